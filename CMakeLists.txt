@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(ffconform VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(FFCONFORM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FFCONFORM_BUILD_TESTS "Build the Catch2 tests" ON)
+option(FFCONFORM_BUILD_BENCH "Build the benchmarks in bench/ (never run by ctest)" ON)
+
+# No -ffast-math anywhere: the shim must reproduce Mesa's float operation order.
+add_compile_options(-Wall -Wextra)
+if(FFCONFORM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# OpenImageIO through pkg-config: Debian bookworm's CMake config for it names /usr/include/opencv4,
+# which libopenimageio-dev does not install, and Imath's Python targets, which it does not need.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+add_library(OpenImageIO::OpenImageIO ALIAS PkgConfig::OIIO)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+
+include(cmake/FFConformSuite.cmake)
+
+# Headers every component shares: Error/Result, Case, GlTable (scenes/include), Image (compare/include).
+add_library(ffconform_common INTERFACE)
+target_include_directories(ffconform_common INTERFACE
+  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/include ${CMAKE_CURRENT_SOURCE_DIR}/compare/include)
+
+add_subdirectory(scenes)
+add_subdirectory(compare)
+add_subdirectory(reference)
+add_subdirectory(app)
+
+if(FFCONFORM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FFCONFORM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# app: the ffconform CLI

@@ -1,0 +1,1 @@
+# bench: speed/accuracy benchmarks, never run by ctest

@@ -1,0 +1,9 @@
+# Metrics, coverage/shading split, diff images and heatmaps, image file I/O, idiff-style judging.
+add_library(ffconform_compare
+  src/compare.cpp
+  src/diff_images.cpp
+  src/image_io.cpp
+  src/idiff.cpp
+)
+target_include_directories(ffconform_compare PUBLIC include PRIVATE src)
+target_link_libraries(ffconform_compare PUBLIC ffconform_common PRIVATE OpenImageIO::OpenImageIO)

@@ -1,0 +1,1 @@
+# reference: Mesa through OSMesa

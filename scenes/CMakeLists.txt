@@ -1,0 +1,10 @@
+# Scene format, parser, sweep expansion, geometry generators, replay over the GL table.
+add_library(ffconform_scenes
+  src/json.cpp
+  src/scene.cpp
+  src/sweep.cpp
+  src/geometry.cpp
+  src/replay.cpp
+)
+target_include_directories(ffconform_scenes PUBLIC include PRIVATE src)
+target_link_libraries(ffconform_scenes PUBLIC ffconform_common PRIVATE glm::glm)

@@ -1,0 +1,80 @@
+// The GL 1.x entry points a case is replayed through.
+//
+// Every backend is driven by the same sequence of calls on this table: for Mesa the pointers are
+// libOSMesa's own functions (dlsym), for the shim they are the shim's. Nothing else about a case
+// reaches a backend (ARCHITECTURE.md, "Data flow").
+#pragma once
+
+#include <GL/gl.h>
+
+namespace ffc {
+
+struct GlTable {
+    // State
+    void (*Enable)(GLenum cap) = nullptr;
+    void (*Disable)(GLenum cap) = nullptr;
+    void (*ShadeModel)(GLenum mode) = nullptr;
+    void (*FrontFace)(GLenum mode) = nullptr;
+    void (*CullFace)(GLenum mode) = nullptr;
+    void (*DepthFunc)(GLenum func) = nullptr;
+    void (*Viewport)(GLint x, GLint y, GLsizei width, GLsizei height) = nullptr;
+    void (*ClearColor)(GLclampf r, GLclampf g, GLclampf b, GLclampf a) = nullptr;
+    void (*ClearDepth)(GLclampd depth) = nullptr;
+    void (*ClearStencil)(GLint s) = nullptr;
+    void (*Clear)(GLbitfield mask) = nullptr;
+    void (*StencilFunc)(GLenum func, GLint ref, GLuint mask) = nullptr;
+    void (*StencilOp)(GLenum fail, GLenum zfail, GLenum zpass) = nullptr;
+    // Matrices
+    void (*MatrixMode)(GLenum mode) = nullptr;
+    void (*LoadIdentity)() = nullptr;
+    void (*LoadMatrixf)(const GLfloat* m) = nullptr;
+    void (*MultMatrixf)(const GLfloat* m) = nullptr;
+    void (*PushMatrix)() = nullptr;
+    void (*PopMatrix)() = nullptr;
+    void (*Translatef)(GLfloat x, GLfloat y, GLfloat z) = nullptr;
+    void (*Rotatef)(GLfloat angle, GLfloat x, GLfloat y, GLfloat z) = nullptr;
+    void (*Scalef)(GLfloat x, GLfloat y, GLfloat z) = nullptr;
+    void (*Frustum)(GLdouble l, GLdouble r, GLdouble b, GLdouble t, GLdouble n, GLdouble f) = nullptr;
+    void (*Ortho)(GLdouble l, GLdouble r, GLdouble b, GLdouble t, GLdouble n, GLdouble f) = nullptr;
+    // Lighting and material
+    void (*Lightf)(GLenum light, GLenum pname, GLfloat param) = nullptr;
+    void (*Lightfv)(GLenum light, GLenum pname, const GLfloat* params) = nullptr;
+    void (*LightModelf)(GLenum pname, GLfloat param) = nullptr;
+    void (*LightModelfv)(GLenum pname, const GLfloat* params) = nullptr;
+    void (*LightModeli)(GLenum pname, GLint param) = nullptr;
+    void (*Materialf)(GLenum face, GLenum pname, GLfloat param) = nullptr;
+    void (*Materialfv)(GLenum face, GLenum pname, const GLfloat* params) = nullptr;
+    void (*ColorMaterial)(GLenum face, GLenum mode) = nullptr;
+    // Immediate mode
+    void (*Begin)(GLenum mode) = nullptr;
+    void (*End)() = nullptr;
+    void (*Color4f)(GLfloat r, GLfloat g, GLfloat b, GLfloat a) = nullptr;
+    void (*Normal3f)(GLfloat x, GLfloat y, GLfloat z) = nullptr;
+    void (*Vertex3f)(GLfloat x, GLfloat y, GLfloat z) = nullptr;
+    void (*Vertex4f)(GLfloat x, GLfloat y, GLfloat z, GLfloat w) = nullptr;
+    // Readback and errors
+    void (*Finish)() = nullptr;
+    void (*ReadPixels)(GLint x, GLint y, GLsizei width, GLsizei height, GLenum format, GLenum type,
+                       GLvoid* pixels) = nullptr;
+    GLenum (*GetError)() = nullptr;
+    const GLubyte* (*GetString)(GLenum name) = nullptr;
+};
+
+// Names of every entry above, in declaration order, as GL exports them ("glEnable", ...).
+// A backend that resolves symbols by name walks this list.
+inline constexpr const char* kGlTableNames[] = {
+    "glEnable",      "glDisable",     "glShadeModel",   "glFrontFace",     "glCullFace",   "glDepthFunc",
+    "glViewport",    "glClearColor",  "glClearDepth",   "glClearStencil",  "glClear",      "glStencilFunc",
+    "glStencilOp",   "glMatrixMode",  "glLoadIdentity", "glLoadMatrixf",   "glMultMatrixf", "glPushMatrix",
+    "glPopMatrix",   "glTranslatef",  "glRotatef",      "glScalef",        "glFrustum",    "glOrtho",
+    "glLightf",      "glLightfv",     "glLightModelf",  "glLightModelfv",  "glLightModeli", "glMaterialf",
+    "glMaterialfv",  "glColorMaterial", "glBegin",      "glEnd",           "glColor4f",    "glNormal3f",
+    "glVertex3f",    "glVertex4f",    "glFinish",       "glReadPixels",    "glGetError",   "glGetString",
+};
+
+// The table viewed as an array of untyped slots, in the order of kGlTableNames.
+inline void** gl_table_slots(GlTable& table) { return reinterpret_cast<void**>(&table); }
+inline constexpr int kGlTableSize = sizeof(kGlTableNames) / sizeof(kGlTableNames[0]);
+static_assert(sizeof(GlTable) == kGlTableSize * sizeof(void*), "kGlTableNames must list every GlTable entry");
+
+} // namespace ffc
