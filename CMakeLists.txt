@@ -13,6 +13,10 @@ option(FFCONFORM_BUILD_BENCH "Build the benchmarks in bench/ (never run by ctest
 
 # No -ffast-math anywhere: the shim must reproduce Mesa's float operation order.
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports std::string's operator+ inlined at -O2 as overlapping memcpy (GCC bug 105329).
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wno-restrict>)
+endif()
 if(FFCONFORM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -27,6 +31,7 @@ add_library(OpenImageIO::OpenImageIO ALIAS PkgConfig::OIIO)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 
 include(cmake/FFConformSuite.cmake)
 

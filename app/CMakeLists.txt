@@ -1,1 +1,10 @@
-# app: the ffconform CLI
+# The ffconform CLI. Everything but main.cpp is a library, so tests link the code that ships.
+add_library(ffconform_app STATIC run.cpp worker.cpp cache.cpp)
+target_include_directories(ffconform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ffconform_app PUBLIC ffconform_scenes ffconform_compare ffconform_reference Threads::Threads)
+target_compile_definitions(ffconform_app PRIVATE
+  FFCONFORM_VERSION="${PROJECT_VERSION}" FFCONFORM_SUITES_DIR="${PROJECT_SOURCE_DIR}/scenes/suites")
+
+add_executable(ffconform main.cpp)
+target_link_libraries(ffconform PRIVATE ffconform_app CLI11::CLI11)
+target_compile_definitions(ffconform PRIVATE FFCONFORM_VERSION="${PROJECT_VERSION}")

@@ -4,6 +4,8 @@ add_library(ffconform_compare
   src/diff_images.cpp
   src/image_io.cpp
   src/idiff.cpp
+  src/report.cpp
+  src/oiio_files.cpp
 )
 target_include_directories(ffconform_compare PUBLIC include PRIVATE src)
-target_link_libraries(ffconform_compare PUBLIC ffconform_common PRIVATE OpenImageIO::OpenImageIO)
+target_link_libraries(ffconform_compare PUBLIC ffconform_common PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)

@@ -1,1 +1,9 @@
-# reference: Mesa through OSMesa
+# Mesa through OSMesa: library loading (system Mesa or any OSMesa-ABI library), driver choice,
+# rendering a case through the GL table, RGBA8/float/coverage readback, backend identity.
+add_library(ffconform_reference
+  src/backend_name.cpp
+  src/osmesa_backend.cpp
+  src/cpu_caps.cpp
+)
+target_include_directories(ffconform_reference PUBLIC include PRIVATE src)
+target_link_libraries(ffconform_reference PUBLIC ffconform_common PRIVATE ffconform_scenes ${CMAKE_DL_LIBS})

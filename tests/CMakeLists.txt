@@ -18,3 +18,27 @@ ffconform_add_test_program(test_scenes SOURCES test_json.cpp test_scene_parse.cp
   test_geometry.cpp test_replay.cpp LIBS ffconform_scenes glm::glm)
 ffconform_add_test_program(test_compare SOURCES test_compare.cpp test_image_io.cpp test_idiff.cpp
   LIBS ffconform_compare OpenImageIO::OpenImageIO)
+
+# Stand-in OSMesa libraries: one that behaves (renders black), one that aborts and one that hangs on a
+# chosen case, and a library without the OSMesa ABI.
+foreach(flavour IN ITEMS none abort hang)
+  set(lib fake_osmesa_${flavour})
+  if(flavour STREQUAL "none")
+    set(lib fake_osmesa)
+  endif()
+  string(TOUPPER ${flavour} mode)
+  add_library(${lib} SHARED fixtures/fake_osmesa.c)
+  target_compile_definitions(${lib} PRIVATE FAKE_MODE=FAKE_MODE_${mode})
+  target_compile_options(${lib} PRIVATE -fvisibility=hidden -Wno-unused-parameter)
+  # Loaded into worker processes that may not carry the sanitizer runtime first.
+  target_compile_options(${lib} PRIVATE -fno-sanitize=all)
+  target_link_options(${lib} PRIVATE -fno-sanitize=all)
+  set_target_properties(${lib} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+add_library(not_osmesa SHARED fixtures/not_osmesa.c)
+target_compile_options(not_osmesa PRIVATE -fvisibility=hidden -fno-sanitize=all)
+target_link_options(not_osmesa PRIVATE -fno-sanitize=all)
+set_target_properties(not_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+ffconform_add_test_program(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli ffconform fake_osmesa fake_osmesa_abort fake_osmesa_hang not_osmesa)

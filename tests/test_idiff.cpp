@@ -1,1 +1,232 @@
-// (being written)
+// ffconform diff against the real OpenImageIO 2.4.7 idiff: the same pairs, the same exit codes.
+//
+// Measured on /usr/bin/idiff (OpenImageIO 2.4.7.1):
+//   identical 0 PASS; differences over -fail 2 FAILURE; over -fail but within -failpercent 1 WARNING
+//   (when warnings exceed -warnpercent); failures <= -allowfailures 0 PASS, even past -hardfail;
+//   warnings alone (no failure) 0 PASS; different sizes: compared over the union padded with 0,
+//   2 FAILURE (no "different size" code 3); missing or non-image file 4; bad usage (unknown option,
+//   missing value, not two files) 1; --help 0; -q prints only FAILURE, on stderr. A non-numeric value ("abc") is read as 0 by idiff;
+//   ffconform rejects it with usage exit 1 (a deliberate deviation, tested below).
+#include "ffconform/idiff.h"
+#include "ffconform/image_io.h"
+
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path idiff_dir() {
+    fs::path dir = fs::path(FFCONFORM_BINARY_DIR) / "test-idiff";
+    fs::create_directories(dir);
+    return dir;
+}
+
+// 4x4 RGBA8 grey 128 with `changes` applied: {x, y (GL, bottom-up), channel, new value}.
+struct Change {
+    int x, y, c, v;
+};
+std::string make_png(const std::string& name, std::vector<Change> changes, int w = 4, int h = 4) {
+    ffc::Image img;
+    img.width = w;
+    img.height = h;
+    img.rgba8.assign(std::size_t(w * h * 4), 128);
+    for (std::size_t i = 3; i < img.rgba8.size(); i += 4) img.rgba8[i] = 255;
+    for (const auto& ch : changes) img.rgba8[std::size_t((ch.y * w + ch.x) * 4 + ch.c)] = std::uint8_t(ch.v);
+    const std::string path = (idiff_dir() / name).string();
+    auto s = ffc::write_image(img, path);
+    REQUIRE(s.ok());
+    return path;
+}
+
+bool have_idiff() { return std::system("command -v idiff >/dev/null 2>&1") == 0; }
+
+struct RealRun {
+    int exit_code = -1;
+    std::vector<std::string> lines;
+};
+RealRun run_real_idiff(const std::vector<std::string>& args) {
+    std::string cmd = "idiff";
+    for (const auto& a : args) cmd += " '" + a + "'";
+    cmd += " 2>/dev/null";
+    RealRun r;
+    FILE* p = popen(cmd.c_str(), "r");
+    REQUIRE(p != nullptr);
+    std::string text;
+    char buf[4096];
+    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) text.append(buf, n);
+    const int status = pclose(p);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) r.lines.push_back(line);
+    return r;
+}
+
+std::vector<std::string> with_files(std::vector<std::string> options, const std::string& a, const std::string& b) {
+    options.push_back(a);
+    options.push_back(b);
+    return options;
+}
+
+} // namespace
+
+TEST_CASE("ffconform diff exits with the same code as idiff 2.4.7 on every constructed pair", "[idiff]") {
+    if (!have_idiff()) {
+        WARN("idiff is not on PATH; skipping the comparison with the real tool");
+        return;
+    }
+    const std::string base = make_png("base.png", {});
+    const std::string same = make_png("same.png", {});
+    const std::string one_lsb = make_png("one_lsb.png", {{1, 1, 0, 129}});
+    const std::string four_lsb = make_png("four_lsb.png", {{0, 0, 0, 129}, {1, 0, 0, 129}, {0, 1, 0, 129}, {1, 1, 0, 129}});
+    const std::string huge = make_png("huge.png", {{0, 0, 0, 129}, {1, 0, 0, 129}, {0, 1, 0, 129}, {1, 1, 0, 129}, {3, 3, 0, 230}});
+    const std::string wide = make_png("wide.png", {}, 5, 4);
+    const std::string missing = (idiff_dir() / "no-such-file.png").string();
+    const std::string not_image = (idiff_dir() / "not-an-image.png").string();
+    std::ofstream(not_image) << "hello\n";
+
+    struct Row {
+        const char* what;
+        std::vector<std::string> options;
+        std::string a, b;
+        int expected; // what idiff 2.4.7 returned when these tests were written
+    };
+    const std::vector<Row> rows = {
+        {"identical", {}, base, same, 0},
+        {"one pixel off by 1 LSB", {}, base, one_lsb, 2},
+        {"1 LSB under a 0.004 fail threshold", {"-fail", "0.004"}, base, one_lsb, 0},
+        {"1 LSB over a 0.00392 fail threshold", {"-fail", "0.00392"}, base, one_lsb, 2},
+        {"many pixels off", {}, base, four_lsb, 2},
+        {"one pixel hugely off, within -failpercent but past -hardfail", {"-failpercent", "50", "-hardfail", "0.35"}, base, huge, 2},
+        {"-hardfail with no pixel over -fail", {"-fail", "0.5", "-hardfail", "0.1"}, base, huge, 0},
+        {"-failpercent allowing, warnings over -warnpercent", {"-failpercent", "10"}, base, one_lsb, 1},
+        {"-failpercent exactly at the failing share", {"-failpercent", "6.25"}, base, one_lsb, 1},
+        {"-failpercent just under the failing share", {"-failpercent", "6.24"}, base, one_lsb, 2},
+        {"-failpercent and -warnpercent allowing", {"-failpercent", "50", "-warnpercent", "50"}, base, huge, 0},
+        {"-hardwarn past the largest error", {"-failpercent", "50", "-warnpercent", "50", "-hardwarn", "0.1"}, base, huge, 1},
+        {"-allowfailures covering the failures", {"-allowfailures", "1"}, base, one_lsb, 0},
+        {"-allowfailures too few", {"-allowfailures", "1"}, base, four_lsb, 2},
+        {"-allowfailures past -hardfail", {"-allowfailures", "5", "-hardfail", "0.1"}, base, huge, 0},
+        {"-warn only: warnings without failures", {"-fail", "0.5", "-warn", "0.01"}, base, huge, 0},
+        {"-failrelative under the relative error", {"-failrelative", "0.56"}, base, huge, 2},
+        {"-failrelative over the relative error", {"-failrelative", "0.58"}, base, huge, 0},
+        {"two-dash spelling", {"--fail", "0.5"}, base, one_lsb, 0},
+        {"-v on identical", {"-v"}, base, same, 0},
+        {"-q on a failure", {"-q"}, base, huge, 2},
+        {"size mismatch", {}, base, wide, 2},
+        {"size mismatch, other order", {}, wide, base, 2},
+        {"missing file", {}, base, missing, 4},
+        {"non-image file", {}, base, not_image, 4},
+    };
+    for (const auto& row : rows) {
+        CAPTURE(row.what, row.options);
+        const auto args = with_files(row.options, row.a, row.b);
+        const RealRun real = run_real_idiff(args);
+        const ffc::IdiffOutcome ours = ffc::idiff_main(args);
+        CHECK(real.exit_code == row.expected);
+        CHECK(ours.exit_code == real.exit_code);
+    }
+}
+
+TEST_CASE("ffconform diff prints the statistics lines idiff 2.4.7 prints, word for word", "[idiff]") {
+    if (!have_idiff()) {
+        WARN("idiff is not on PATH; skipping the comparison with the real tool");
+        return;
+    }
+    const std::string base = make_png("text_base.png", {});
+    const std::string huge = make_png("text_huge.png", {{0, 0, 0, 129}, {1, 0, 0, 129}, {3, 3, 0, 230}});
+    const std::string one_lsb = make_png("text_one.png", {{1, 1, 0, 129}});
+    using Opts = std::vector<std::string>;
+    const auto [options, b] = GENERATE_COPY(table<Opts, std::string>({
+        {Opts{}, huge}, {Opts{"-v", "-fail", "0.004"}, one_lsb}, {Opts{"-failpercent", "10"}, one_lsb},
+        {Opts{"-v"}, base}, {Opts{"-q"}, huge}, {Opts{"-q", "-failpercent", "50"}, huge}, {Opts{}, base},
+    }));
+    CAPTURE(options, b);
+    const auto args = with_files(options, base, b);
+    const RealRun real = run_real_idiff(args);
+    const ffc::IdiffOutcome ours = ffc::idiff_main(args);
+    CHECK(ours.lines == real.lines);
+    CHECK(ours.exit_code == real.exit_code);
+}
+
+TEST_CASE("a size mismatch is compared over the union, named, and fails", "[idiff]") {
+    const std::string base = make_png("sz_base.png", {});
+    const std::string wide = make_png("sz_wide.png", {}, 5, 4);
+    const auto out = ffc::idiff_main({base, wide});
+    CHECK(out.exit_code == ffc::kIdiffFailure);
+    REQUIRE(out.lines.size() >= 3);
+    CHECK(out.lines[1] == "  Sizes differ: 4x4x4 vs 5x4x4; compared over 5x4x4 with missing values as 0");
+    CHECK(out.lines.back() == "FAILURE");
+    CHECK(std::find(out.lines.begin(), out.lines.end(), "  4 pixels (20%) over 1e-06") != out.lines.end());
+}
+
+TEST_CASE("bad usage exits 1 as idiff 2.4.7 does, with a message naming the bad value", "[idiff]") {
+    using Args = std::vector<std::string>;
+    const auto [args, message] = GENERATE(table<Args, std::string>({
+        {Args{"-fail", "abc", "a.png", "b.png"}, "diff: -fail: \"abc\" is not a number; expected a threshold such as 0.004"},
+        {Args{"a.png", "b.png", "-fail"}, "diff: -fail: missing value; expected a threshold such as 0.004"},
+        {Args{"-allowfailures", "1.5", "a.png", "b.png"},
+         "diff: -allowfailures: \"1.5\" is not a whole number of pixels; expected a pixel count such as 10"},
+        {Args{"a.png"}, "diff: expected two image files (image1 image2), got 1: \"a.png\""},
+        {Args{"a.png", "b.png", "c.png"}, "diff: expected two image files (image1 image2), got 3: \"a.png\", \"b.png\", \"c.png\""},
+        {Args{"-zzz", "a.png", "b.png"},
+         "diff: unknown option \"-zzz\"; expected one of -fail -failrelative -failpercent -hardfail -allowfailures "
+         "-warn -warnrelative -warnpercent -hardwarn -o -od -abs -scale -v -q -a"},
+    }));
+    CAPTURE(args);
+    const auto out = ffc::idiff_main(args);
+    CHECK(out.exit_code == ffc::kIdiffUsage);
+    REQUIRE(out.error_lines.size() == 1);
+    CHECK(out.error_lines[0] == message);
+}
+
+TEST_CASE("the real idiff exits 1 for the same usage errors, except that it reads abc as 0", "[idiff]") {
+    if (!have_idiff()) {
+        WARN("idiff is not on PATH; skipping the comparison with the real tool");
+        return;
+    }
+    const std::string base = make_png("usage_base.png", {});
+    CHECK(run_real_idiff({"-zzz", base, base}).exit_code == 1);
+    CHECK(run_real_idiff({base, base, "-fail"}).exit_code == 1);
+    CHECK(run_real_idiff({base}).exit_code == 1);
+    CHECK(run_real_idiff({"--help"}).exit_code == 0);
+    CHECK(ffc::idiff_main({"--help"}).exit_code == 0);
+    CHECK(run_real_idiff({"-fail", "abc", base, base}).exit_code == 0); // the deviation: ours exits 1
+}
+
+TEST_CASE("-o writes A minus B, -abs its magnitude, -scale multiplies, -od skips an equal pair", "[idiff]") {
+    const std::string base = make_png("o_base.png", {});
+    const std::string brighter = make_png("o_bright.png", {{0, 0, 0, 154}}); // +26/255 at GL (0,0)
+    const fs::path dir = idiff_dir();
+    SECTION("signed: A - B is negative where B is brighter, written as 0 in a PNG") {
+        const std::string out = (dir / "o_signed.png").string();
+        ffc::idiff_main({"-o", out, base, brighter});
+        auto img = ffc::read_image(out);
+        REQUIRE(img.ok());
+        CHECK(img->rgba8[0] == 0);
+        CHECK(img->rgba8[4] == 0);
+    }
+    SECTION("absolute and scaled in EXR: 26/255 * 2 at the changed pixel, 0 elsewhere") {
+        const std::string out = (dir / "o_abs.exr").string();
+        ffc::idiff_main({"-o", out, "-abs", "-scale", "2", base, brighter});
+        auto img = ffc::read_image(out);
+        REQUIRE(img.ok());
+        REQUIRE(img->rgba_float.size() == 64);
+        CHECK_THAT(img->rgba_float[0], Catch::Matchers::WithinAbs(2.0 * 26.0 / 255.0, 1e-6));
+        CHECK(img->rgba_float[4] == 0.0f);
+    }
+    SECTION("-od writes nothing for identical images") {
+        const std::string out = (dir / "o_none.png").string();
+        fs::remove(out);
+        CHECK(ffc::idiff_main({"-o", out, "-od", base, base}).exit_code == 0);
+        CHECK_FALSE(fs::exists(out));
+    }
+}

@@ -1,1 +1,347 @@
-// (being written)
+// Replay: the exact GL call sequence a case issues, recorded through a GlTable of logging functions.
+#include "ffconform/case.h"
+#include "ffconform/replay.h"
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::vector<std::string> g_log;
+GLenum g_error = GL_NO_ERROR;
+
+std::string num(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+}
+
+std::string name(GLenum e) {
+    switch (e) {
+#define N(x) case x: return #x;
+        N(GL_LIGHT0) N(GL_LIGHT1) N(GL_LIGHT2) N(GL_LIGHT3) N(GL_LIGHT7) N(GL_AMBIENT) N(GL_DIFFUSE) N(GL_SPECULAR)
+        N(GL_POSITION) N(GL_SPOT_DIRECTION) N(GL_SPOT_EXPONENT) N(GL_SPOT_CUTOFF) N(GL_CONSTANT_ATTENUATION)
+        N(GL_LINEAR_ATTENUATION) N(GL_QUADRATIC_ATTENUATION) N(GL_EMISSION) N(GL_SHININESS) N(GL_AMBIENT_AND_DIFFUSE)
+        N(GL_FRONT) N(GL_BACK) N(GL_FRONT_AND_BACK) N(GL_LIGHTING) N(GL_COLOR_MATERIAL) N(GL_NORMALIZE)
+        N(GL_RESCALE_NORMAL) N(GL_DEPTH_TEST) N(GL_CULL_FACE) N(GL_STENCIL_TEST) N(GL_FLAT) N(GL_CW) N(GL_LEQUAL)
+        N(GL_ALWAYS) N(GL_KEEP) N(GL_REPLACE) N(GL_PROJECTION) N(GL_MODELVIEW) N(GL_TRIANGLES)
+        N(GL_LIGHT_MODEL_AMBIENT) N(GL_LIGHT_MODEL_LOCAL_VIEWER) N(GL_LIGHT_MODEL_TWO_SIDE)
+        N(GL_LIGHT_MODEL_COLOR_CONTROL) N(GL_SEPARATE_SPECULAR_COLOR)
+#undef N
+    case GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT:
+        return "GL_COLOR_BUFFER_BIT|GL_DEPTH_BUFFER_BIT|GL_STENCIL_BUFFER_BIT";
+    default: return "0x" + std::to_string(e);
+    }
+}
+
+std::string list(const GLfloat* v, int n) {
+    std::string out;
+    for (int i = 0; i < n; ++i) out += (i ? " " : "") + num(v[i]);
+    return out;
+}
+
+void log(std::string s) { g_log.push_back(std::move(s)); }
+
+ffc::GlTable recorder() {
+    ffc::GlTable t;
+    t.Enable = [](GLenum c) { log("glEnable(" + name(c) + ")"); };
+    t.Disable = [](GLenum c) { log("glDisable(" + name(c) + ")"); };
+    t.ShadeModel = [](GLenum m) { log("glShadeModel(" + name(m) + ")"); };
+    t.FrontFace = [](GLenum m) { log("glFrontFace(" + name(m) + ")"); };
+    t.CullFace = [](GLenum m) { log("glCullFace(" + name(m) + ")"); };
+    t.DepthFunc = [](GLenum f) { log("glDepthFunc(" + name(f) + ")"); };
+    t.Viewport = [](GLint x, GLint y, GLsizei w, GLsizei h) {
+        log("glViewport(" + num(x) + ", " + num(y) + ", " + num(w) + ", " + num(h) + ")");
+    };
+    t.ClearColor = [](GLclampf r, GLclampf g, GLclampf b, GLclampf a) {
+        log("glClearColor(" + num(r) + ", " + num(g) + ", " + num(b) + ", " + num(a) + ")");
+    };
+    t.ClearDepth = [](GLclampd d) { log("glClearDepth(" + num(d) + ")"); };
+    t.ClearStencil = [](GLint s) { log("glClearStencil(" + num(s) + ")"); };
+    t.Clear = [](GLbitfield m) { log("glClear(" + name(m) + ")"); };
+    t.StencilFunc = [](GLenum f, GLint r, GLuint m) { log("glStencilFunc(" + name(f) + ", " + num(r) + ", " + num(m) + ")"); };
+    t.StencilOp = [](GLenum a, GLenum b, GLenum c) { log("glStencilOp(" + name(a) + ", " + name(b) + ", " + name(c) + ")"); };
+    t.MatrixMode = [](GLenum m) { log("glMatrixMode(" + name(m) + ")"); };
+    t.LoadIdentity = [] { log("glLoadIdentity()"); };
+    t.LoadMatrixf = [](const GLfloat* m) { log("glLoadMatrixf(" + list(m, 16) + ")"); };
+    t.MultMatrixf = [](const GLfloat* m) { log("glMultMatrixf(" + list(m, 16) + ")"); };
+    t.PushMatrix = [] { log("glPushMatrix()"); };
+    t.PopMatrix = [] { log("glPopMatrix()"); };
+    t.Translatef = [](GLfloat x, GLfloat y, GLfloat z) { log("glTranslatef(" + num(x) + ", " + num(y) + ", " + num(z) + ")"); };
+    t.Rotatef = [](GLfloat a, GLfloat x, GLfloat y, GLfloat z) {
+        log("glRotatef(" + num(a) + ", " + num(x) + ", " + num(y) + ", " + num(z) + ")");
+    };
+    t.Scalef = [](GLfloat x, GLfloat y, GLfloat z) { log("glScalef(" + num(x) + ", " + num(y) + ", " + num(z) + ")"); };
+    t.Frustum = [](GLdouble l, GLdouble r, GLdouble b, GLdouble tp, GLdouble n, GLdouble f) {
+        log("glFrustum(" + num(l) + ", " + num(r) + ", " + num(b) + ", " + num(tp) + ", " + num(n) + ", " + num(f) + ")");
+    };
+    t.Ortho = [](GLdouble l, GLdouble r, GLdouble b, GLdouble tp, GLdouble n, GLdouble f) {
+        log("glOrtho(" + num(l) + ", " + num(r) + ", " + num(b) + ", " + num(tp) + ", " + num(n) + ", " + num(f) + ")");
+    };
+    t.Lightf = [](GLenum l, GLenum p, GLfloat v) { log("glLightf(" + name(l) + ", " + name(p) + ", " + num(v) + ")"); };
+    t.Lightfv = [](GLenum l, GLenum p, const GLfloat* v) {
+        log("glLightfv(" + name(l) + ", " + name(p) + ", " + list(v, p == GL_SPOT_DIRECTION ? 3 : 4) + ")");
+    };
+    t.LightModelf = [](GLenum p, GLfloat v) { log("glLightModelf(" + name(p) + ", " + num(v) + ")"); };
+    t.LightModelfv = [](GLenum p, const GLfloat* v) { log("glLightModelfv(" + name(p) + ", " + list(v, 4) + ")"); };
+    t.LightModeli = [](GLenum p, GLint v) {
+        log("glLightModeli(" + name(p) + ", " + (p == GL_LIGHT_MODEL_COLOR_CONTROL ? name(static_cast<GLenum>(v)) : num(v)) + ")");
+    };
+    t.Materialf = [](GLenum f, GLenum p, GLfloat v) { log("glMaterialf(" + name(f) + ", " + name(p) + ", " + num(v) + ")"); };
+    t.Materialfv = [](GLenum f, GLenum p, const GLfloat* v) {
+        log("glMaterialfv(" + name(f) + ", " + name(p) + ", " + list(v, 4) + ")");
+    };
+    t.ColorMaterial = [](GLenum f, GLenum m) { log("glColorMaterial(" + name(f) + ", " + name(m) + ")"); };
+    t.Begin = [](GLenum m) { log("glBegin(" + name(m) + ")"); };
+    t.End = [] { log("glEnd()"); };
+    t.Color4f = [](GLfloat r, GLfloat g, GLfloat b, GLfloat a) {
+        log("glColor4f(" + num(r) + ", " + num(g) + ", " + num(b) + ", " + num(a) + ")");
+    };
+    t.Normal3f = [](GLfloat x, GLfloat y, GLfloat z) { log("glNormal3f(" + num(x) + ", " + num(y) + ", " + num(z) + ")"); };
+    t.Vertex3f = [](GLfloat x, GLfloat y, GLfloat z) { log("glVertex3f(" + num(x) + ", " + num(y) + ", " + num(z) + ")"); };
+    t.Vertex4f = [](GLfloat x, GLfloat y, GLfloat z, GLfloat w) {
+        log("glVertex4f(" + num(x) + ", " + num(y) + ", " + num(z) + ", " + num(w) + ")");
+    };
+    t.Finish = [] { log("glFinish()"); };
+    t.ReadPixels = [](GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, GLvoid*) { log("glReadPixels()"); };
+    t.GetError = [] {
+        GLenum e = g_error;
+        g_error = GL_NO_ERROR;
+        return e;
+    };
+    t.GetString = [](GLenum) -> const GLubyte* { return nullptr; };
+    return t;
+}
+
+const std::vector<std::string> kPrologue = {
+    "glViewport(0, 0, 64, 64)",
+    "glClearColor(0, 0, 0, 0)",
+    "glClearDepth(1)",
+    "glClearStencil(0)",
+    "glClear(GL_COLOR_BUFFER_BIT|GL_DEPTH_BUFFER_BIT|GL_STENCIL_BUFFER_BIT)",
+    "glEnable(GL_STENCIL_TEST)",
+    "glStencilFunc(GL_ALWAYS, 1, 255)",
+    "glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE)",
+};
+
+// The calls between the frame prologue and glFinish, for a scene given as text.
+std::vector<std::string> body(const std::string& scene_text) {
+    auto cases = ffc::load_scene_text(scene_text, "r.json");
+    if (!cases) FAIL(cases.error().message);
+    REQUIRE(cases->size() == 1);
+    g_log.clear();
+    auto status = ffc::replay_case((*cases)[0].canonical, recorder());
+    if (!status) FAIL(status.error().message);
+    REQUIRE(g_log.size() >= kPrologue.size() + 1);
+    CHECK(std::vector<std::string>(g_log.begin(), g_log.begin() + static_cast<std::ptrdiff_t>(kPrologue.size())) == kPrologue);
+    CHECK(g_log.back() == "glFinish()");
+    return std::vector<std::string>(g_log.begin() + static_cast<std::ptrdiff_t>(kPrologue.size()), g_log.end() - 1);
+}
+
+using Calls = std::vector<std::string>;
+
+} // namespace
+
+TEST_CASE("Every table entry of the recorder is set, as replay requires", "[replay]") {
+    ffc::GlTable t = recorder();
+    for (int i = 0; i < ffc::kGlTableSize; ++i) {
+        CAPTURE(ffc::kGlTableNames[i]);
+        CHECK(ffc::gl_table_slots(t)[i] != nullptr);
+    }
+}
+
+TEST_CASE("A default scene issues the frame and no state or lighting calls at all", "[replay]") {
+    CHECK(body(R"({"name": "d"})") == Calls{});
+}
+
+TEST_CASE("The viewport and clear colour come from the scene", "[replay]") {
+    auto cases = ffc::load_scene_text(R"({"size": [8, 4], "clear_color": [0.5, 0, 0, 1]})", "r.json");
+    REQUIRE(cases.ok());
+    g_log.clear();
+    REQUIRE(ffc::replay_case((*cases)[0].canonical, recorder()).ok());
+    REQUIRE(g_log.size() >= 2);
+    CHECK(g_log[0] == "glViewport(0, 0, 8, 4)");
+    CHECK(g_log[1] == "glClearColor(0.5, 0, 0, 1)");
+}
+
+TEST_CASE("A light in camera space is set with the camera matrix current", "[replay]") {
+    CHECK(body(R"({"lighting": true, "modelview": [{"translate": [0, 0, -5]}],
+                   "lights": [{"position": [1, 2, 3, 1], "space": "camera", "diffuse": [0.5, 0.5, 0.5, 1]}]})") ==
+          Calls{
+              "glTranslatef(0, 0, -5)",
+              "glEnable(GL_LIGHT0)",
+              "glLightfv(GL_LIGHT0, GL_DIFFUSE, 0.5 0.5 0.5 1)",
+              "glLightfv(GL_LIGHT0, GL_POSITION, 1 2 3 1)",
+              "glEnable(GL_LIGHTING)",
+          });
+}
+
+TEST_CASE("A light in eye space under a camera is set with the identity current", "[replay]") {
+    CHECK(body(R"({"modelview": [{"translate": [0, 0, -5]}],
+                   "lights": [{"index": 2, "position": [0, 0, 1, 0], "spot_direction": [0, 0, -1], "spot_cutoff": 30}]})") ==
+          Calls{
+              "glTranslatef(0, 0, -5)",
+              "glEnable(GL_LIGHT2)",
+              "glLightf(GL_LIGHT2, GL_SPOT_CUTOFF, 30)",
+              // position and direction equal GL's defaults in eye space: nothing to set
+          });
+    CHECK(body(R"({"modelview": [{"translate": [0, 0, -5]}], "lights": [{"position": [0, 1, 0, 0]}]})") ==
+          Calls{
+              "glTranslatef(0, 0, -5)",
+              "glEnable(GL_LIGHT0)",
+              "glPushMatrix()",
+              "glLoadIdentity()",
+              "glLightfv(GL_LIGHT0, GL_POSITION, 0 1 0 0)",
+              "glPopMatrix()",
+          });
+    CHECK(body(R"({"lights": [{"position": [0, 1, 0, 0]}]})") ==
+          Calls{"glEnable(GL_LIGHT0)", "glLightfv(GL_LIGHT0, GL_POSITION, 0 1 0 0)"});
+}
+
+TEST_CASE("A light with its own space applies those ops after glLoadIdentity", "[replay]") {
+    CHECK(body(R"({"lights": [{"index": 1, "position": [0, 0, 1, 0], "spot_direction": [0, 0, -1],
+                   "space": [{"rotate": [90, 0, 1, 0]}], "spot_exponent": 2, "constant_attenuation": 0.5,
+                   "linear_attenuation": 0.25, "quadratic_attenuation": 0.125, "ambient": [0.1, 0.1, 0.1, 1],
+                   "specular": [1, 1, 1, 1]}]})") ==
+          Calls{
+              "glEnable(GL_LIGHT1)",
+              "glLightfv(GL_LIGHT1, GL_AMBIENT, 0.100000001 0.100000001 0.100000001 1)",
+              "glLightfv(GL_LIGHT1, GL_SPECULAR, 1 1 1 1)",
+              "glLightf(GL_LIGHT1, GL_SPOT_EXPONENT, 2)",
+              "glLightf(GL_LIGHT1, GL_CONSTANT_ATTENUATION, 0.5)",
+              "glLightf(GL_LIGHT1, GL_LINEAR_ATTENUATION, 0.25)",
+              "glLightf(GL_LIGHT1, GL_QUADRATIC_ATTENUATION, 0.125)",
+              "glPushMatrix()",
+              "glLoadIdentity()",
+              "glRotatef(90, 0, 1, 0)",
+              "glLightfv(GL_LIGHT1, GL_POSITION, 0 0 1 0)",
+              "glLightfv(GL_LIGHT1, GL_SPOT_DIRECTION, 0 0 -1)",
+              "glPopMatrix()",
+          });
+}
+
+TEST_CASE("Light model, materials in front_and_back, front, back order, then colour material", "[replay]") {
+    CHECK(body(R"({"light_model": {"ambient": [0, 0, 0, 1], "local_viewer": true, "two_side": true,
+                                   "color_control": "separate_specular_color"},
+                   "material": {"back": {"diffuse": [0, 0, 1, 1]}, "front": {"shininess": 16},
+                                "front_and_back": {"specular": [1, 1, 1, 1], "emission": [0, 0, 0, 1], "ambient": [0, 0, 0, 1]}},
+                   "color_material": {"face": "front", "mode": "ambient_and_diffuse"},
+                   "normalize": true, "rescale_normal": true, "shade_model": "flat", "lighting": true,
+                   "depth_test": true, "depth_func": "lequal", "cull_face": "front", "front_face": "cw"})") ==
+          Calls{
+              "glLightModelfv(GL_LIGHT_MODEL_AMBIENT, 0 0 0 1)",
+              "glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, 1)",
+              "glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, 1)",
+              "glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SEPARATE_SPECULAR_COLOR)",
+              "glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, 0 0 0 1)",
+              "glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, 1 1 1 1)",
+              "glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, 0 0 0 1)",
+              "glMaterialf(GL_FRONT, GL_SHININESS, 16)",
+              "glMaterialfv(GL_BACK, GL_DIFFUSE, 0 0 1 1)",
+              "glColorMaterial(GL_FRONT, GL_AMBIENT_AND_DIFFUSE)",
+              "glEnable(GL_COLOR_MATERIAL)",
+              "glEnable(GL_NORMALIZE)",
+              "glEnable(GL_RESCALE_NORMAL)",
+              "glShadeModel(GL_FLAT)",
+              "glEnable(GL_LIGHTING)",
+              "glEnable(GL_DEPTH_TEST)",
+              "glDepthFunc(GL_LEQUAL)",
+              "glEnable(GL_CULL_FACE)",
+              "glCullFace(GL_FRONT)",
+              "glFrontFace(GL_CW)",
+          });
+    // The default colour material needs no glColorMaterial; "back" culling is GL's default mode.
+    CHECK(body(R"({"color_material": {}, "cull_face": "back"})") ==
+          Calls{"glEnable(GL_COLOR_MATERIAL)", "glEnable(GL_CULL_FACE)"});
+}
+
+TEST_CASE("Projection ops go to GL_PROJECTION, and GLU matrices are multiplied in", "[replay]") {
+    CHECK(body(R"({"projection": [{"frustum": [-1, 1, -1, 1, 1, 10]}, {"ortho": [-2, 2, -2, 2, -1, 1]}],
+                   "modelview": [{"perspective": [90, 1, 1, 3]}, {"lookat": {"eye": [0, 0, 2], "center": [0, 0, 0], "up": [0, 1, 0]}},
+                                 {"scale": [1, 2, 3]}, {"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 4,5,6,1]}]})") ==
+          Calls{
+              "glMatrixMode(GL_PROJECTION)",
+              "glFrustum(-1, 1, -1, 1, 1, 10)",
+              "glOrtho(-2, 2, -2, 2, -1, 1)",
+              "glMatrixMode(GL_MODELVIEW)",
+              // gluPerspective(90, 1, 1, 3): f = cot(45) = 1, (f+n)/(n-f) = -2, 2fn/(n-f) = -3
+              "glMultMatrixf(1 0 0 0 0 1 0 0 0 0 -2 -1 0 0 -3 0)",
+              // gluLookAt from (0,0,2) to the origin: a translation by -2 in z
+              "glMultMatrixf(1 0 0 0 0 1 0 0 0 0 1 0 0 0 -2 1)",
+              "glScalef(1, 2, 3)",
+              "glMultMatrixf(1 0 0 0 0 1 0 0 0 0 1 0 4 5 6 1)",
+          });
+}
+
+TEST_CASE("Objects are drawn between push and pop with colour, normal and vertex per vertex", "[replay]") {
+    CHECK(body(R"({"color": [1, 0, 0, 1], "objects": [
+        {"type": "triangles", "positions": [[0,0,0],[1,0,0],[0,1,0]], "transform": [{"translate": [1, 0, 0]}]},
+        {"type": "triangles", "positions": [[0,0,0],[1,0,0],[0,1,0]], "color": [0, 1, 0, 1],
+         "colors": [[1,1,1,1],[0,0,0,1],[0.5,0.5,0.5,1]], "normals": [[0,0,1],[0,1,0],[1,0,0]]}]})") ==
+          Calls{
+              "glColor4f(1, 0, 0, 1)",
+              "glPushMatrix()",
+              "glTranslatef(1, 0, 0)",
+              "glBegin(GL_TRIANGLES)",
+              "glNormal3f(0, 0, 1)",
+              "glVertex3f(0, 0, 0)",
+              "glNormal3f(0, 0, 1)",
+              "glVertex3f(1, 0, 0)",
+              "glNormal3f(0, 0, 1)",
+              "glVertex3f(0, 1, 0)",
+              "glEnd()",
+              "glPopMatrix()",
+              "glPushMatrix()",
+              "glColor4f(0, 1, 0, 1)",
+              "glBegin(GL_TRIANGLES)",
+              "glColor4f(1, 1, 1, 1)",
+              "glNormal3f(0, 0, 1)",
+              "glVertex3f(0, 0, 0)",
+              "glColor4f(0, 0, 0, 1)",
+              "glNormal3f(0, 1, 0)",
+              "glVertex3f(1, 0, 0)",
+              "glColor4f(0.5, 0.5, 0.5, 1)",
+              "glNormal3f(1, 0, 0)",
+              "glVertex3f(0, 1, 0)",
+              "glEnd()",
+              "glPopMatrix()",
+          });
+}
+
+TEST_CASE("A generated object emits three vertices per triangle", "[replay]") {
+    auto calls = body(R"({"objects": [{"type": "sphere", "slices": 4, "stacks": 3}]})");
+    size_t vertices = 0, normals = 0;
+    for (const auto& c : calls) {
+        vertices += c.rfind("glVertex3f(", 0) == 0;
+        normals += c.rfind("glNormal3f(", 0) == 0;
+    }
+    CHECK(vertices == 3 * 2 * 4 * 2);
+    CHECK(normals == vertices);
+}
+
+TEST_CASE("shade_model phong is refused before any GL call", "[replay]") {
+    auto cases = ffc::load_scene_text(R"({"shade_model": "phong"})", "r.json");
+    REQUIRE(cases.ok());
+    g_log.clear();
+    auto status = ffc::replay_case((*cases)[0].canonical, recorder());
+    REQUIRE_FALSE(status.ok());
+    CHECK(status.error().message == "shade_model \"phong\" needs per-pixel lighting, which this backend does not provide");
+    CHECK(g_log.empty());
+}
+
+TEST_CASE("A GL error after the frame is returned by name", "[replay]") {
+    g_error = GL_INVALID_VALUE;
+    auto status = ffc::replay_case("{}", recorder());
+    REQUIRE_FALSE(status.ok());
+    CHECK(status.error().message == "GL reported GL_INVALID_VALUE while replaying the case; expected no GL error");
+    g_error = GL_NO_ERROR;
+}
+
+TEST_CASE("A canonical text that is not a valid scene is an error, not a crash", "[replay]") {
+    auto status = ffc::replay_case("{\"lights\": 3}", recorder());
+    REQUIRE_FALSE(status.ok());
+    CHECK(status.error().message == "<case>:1:12: error: lights: expected an array of light objects, got the number 3");
+}

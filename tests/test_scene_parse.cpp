@@ -1,1 +1,476 @@
-// (being written)
+// The scene parser: every key reaches the model, every default is GL's initial state, every error
+// message is exact.
+#include "../scenes/src/json.h"
+#include "../scenes/src/scene.h"
+
+#include "ffconform/case.h"
+
+#include <catch2/catch.hpp>
+
+#include <functional>
+#include <string>
+
+using ffc::scene::LightSpace;
+using ffc::scene::MatrixOp;
+using ffc::scene::NormalKind;
+using ffc::scene::ObjectType;
+using ffc::scene::Scene;
+using ffc::scene::Vec4;
+using ffc::scene::VertexColors;
+
+namespace {
+
+ffc::Result<Scene> parse_text(const std::string& text) {
+    auto v = ffc::json::parse(text, "x.json");
+    if (!v) return v.error();
+    return ffc::scene::parse_scene(*v, "x.json", "x");
+}
+
+std::string error_of(const std::string& text) {
+    auto r = ffc::load_scene_text(text, "x.json");
+    return r ? std::string("ok") : r.error().message;
+}
+
+} // namespace
+
+TEST_CASE("An empty scene is GL's initial state", "[scene]") {
+    auto r = parse_text("{}");
+    REQUIRE(r.ok());
+    const Scene& s = *r;
+    CHECK(s.name == "x");
+    CHECK(s.width == 64);  // ffconform's default, not GL's
+    CHECK(s.height == 64);
+    CHECK(s.tolerance.max_lsb == 0);
+    CHECK(s.tolerance.max_percent == 0);
+    CHECK(s.clear_color == Vec4{0, 0, 0, 0});
+    CHECK_FALSE(s.depth_test);
+    CHECK(s.depth_func == GL_LESS);
+    CHECK_FALSE(s.cull_face);
+    CHECK(s.cull_mode == GL_BACK);
+    CHECK(s.front_face == GL_CCW);
+    CHECK(s.projection.empty());
+    CHECK(s.modelview.empty());
+    CHECK_FALSE(s.lighting);
+    CHECK(s.lights.empty());
+    CHECK(s.light_model_ambient == Vec4{0.2, 0.2, 0.2, 1});
+    CHECK_FALSE(s.local_viewer);
+    CHECK_FALSE(s.two_side);
+    CHECK_FALSE(s.separate_specular);
+    for (const auto& m : {s.front_material(), s.back_material()}) {
+        CHECK(m.ambient == Vec4{0.2, 0.2, 0.2, 1});
+        CHECK(m.diffuse == Vec4{0.8, 0.8, 0.8, 1});
+        CHECK(m.specular == Vec4{0, 0, 0, 1});
+        CHECK(m.emission == Vec4{0, 0, 0, 1});
+        CHECK(m.shininess == 0);
+    }
+    CHECK_FALSE(s.color_material);
+    CHECK(s.color_material_face == GL_FRONT_AND_BACK);
+    CHECK(s.color_material_mode == GL_AMBIENT_AND_DIFFUSE);
+    CHECK_FALSE(s.normalize);
+    CHECK_FALSE(s.rescale_normal);
+    CHECK(s.shade_model == Scene::Shade::Smooth);
+    CHECK(s.color == Vec4{1, 1, 1, 1});
+    CHECK(s.objects.empty());
+}
+
+TEST_CASE("Every light defaults to GL's initial light state", "[scene]") {
+    auto r = parse_text(R"({"lights": [{}, {}, {"index": 7}]})");
+    REQUIRE(r.ok());
+    REQUIRE(r->lights.size() == 3);
+    for (const auto& l : r->lights) {
+        CAPTURE(l.index);
+        const double on = l.index == 0 ? 1 : 0;  // light 0 is white, the others black (table 6.10)
+        CHECK(l.ambient == Vec4{0, 0, 0, 1});
+        CHECK(l.diffuse == Vec4{on, on, on, 1});
+        CHECK(l.specular == Vec4{on, on, on, 1});
+        CHECK(l.position == Vec4{0, 0, 1, 0});
+        CHECK(l.spot_direction == ffc::scene::Vec3{0, 0, -1});
+        CHECK(l.spot_exponent == 0);
+        CHECK(l.spot_cutoff == 180);
+        CHECK(l.constant_attenuation == 1);
+        CHECK(l.linear_attenuation == 0);
+        CHECK(l.quadratic_attenuation == 0);
+        CHECK(l.space == LightSpace::Eye);
+    }
+    CHECK(r->lights[0].index == 0);
+    CHECK(r->lights[1].index == 1);
+    CHECK(r->lights[2].index == 7);
+}
+
+TEST_CASE("Object parameters default to the documented values", "[scene]") {
+    auto r = parse_text(R"({"objects": [{"type": "plane"}, {"type": "sphere"}, {"type": "cylinder", "radius": 0.5},
+        {"type": "cone"}, {"type": "torus"}, {"type": "cube"}, {"type": "triangles", "positions": [[0,0,0],[1,0,0],[0,1,0]]}]})");
+    REQUIRE(r.ok());
+    const auto& o = r->objects;
+    REQUIRE(o.size() == 7);
+    CHECK(o[0].plane_size == std::array<double, 2>{2, 2});
+    CHECK(o[0].plane_divisions == std::array<int, 2>{1, 1});
+    CHECK(o[0].normals == NormalKind::Analytic);
+    CHECK(o[0].vertex_colors == VertexColors::None);
+    CHECK_FALSE(o[0].color.has_value());
+    CHECK(o[1].radius == 1);
+    CHECK(o[1].slices == 16);
+    CHECK(o[1].stacks == 8);
+    CHECK(o[2].top_radius == 0.5);  // = radius
+    CHECK(o[2].height == 2);
+    CHECK(o[2].stacks == 1);
+    CHECK(o[2].caps);
+    CHECK(o[3].top_radius == 0);
+    CHECK(o[4].major_radius == 1);
+    CHECK(o[4].minor_radius == 0.25);
+    CHECK(o[4].rings == 16);
+    CHECK(o[4].sides == 8);
+    CHECK(o[5].cube_size == 2);
+    CHECK(o[5].cube_divisions == 1);
+    CHECK(o[6].normals == NormalKind::Face);  // triangles without normals
+}
+
+TEST_CASE("Every key reaches the scene model with its value", "[scene]") {
+    using Check = std::function<bool(const Scene&)>;
+    auto [text, check] = GENERATE(table<std::string, Check>({
+        {R"({"name": "spot-1.a_b"})", [](const Scene& s) { return s.name == "spot-1.a_b"; }},
+        {R"({"description": "anything"})", [](const Scene& s) { return s.name == "x"; }},
+        {R"({"size": [32, 4096]})", [](const Scene& s) { return s.width == 32 && s.height == 4096; }},
+        {R"({"tolerance": {"max_lsb": 2, "max_percent": 0.5}})",
+         [](const Scene& s) { return s.tolerance.max_lsb == 2 && s.tolerance.max_percent == 0.5; }},
+        {R"({"clear_color": [0.1, 0.2, 0.3, 0.4]})", [](const Scene& s) { return s.clear_color == Vec4{0.1, 0.2, 0.3, 0.4}; }},
+        {R"({"depth_test": true})", [](const Scene& s) { return s.depth_test; }},
+        {R"({"depth_func": "lequal"})", [](const Scene& s) { return s.depth_func == GL_LEQUAL; }},
+        {R"({"depth_func": "always"})", [](const Scene& s) { return s.depth_func == GL_ALWAYS; }},
+        {R"({"cull_face": "none"})", [](const Scene& s) { return !s.cull_face && s.cull_mode == GL_BACK; }},
+        {R"({"cull_face": "front"})", [](const Scene& s) { return s.cull_face && s.cull_mode == GL_FRONT; }},
+        {R"({"cull_face": "back"})", [](const Scene& s) { return s.cull_face && s.cull_mode == GL_BACK; }},
+        {R"({"cull_face": "front_and_back"})", [](const Scene& s) { return s.cull_face && s.cull_mode == GL_FRONT_AND_BACK; }},
+        {R"({"front_face": "cw"})", [](const Scene& s) { return s.front_face == GL_CW; }},
+        {R"({"projection": [{"frustum": [-1, 1, -1, 1, 1, 10]}]})",
+         [](const Scene& s) {
+             return s.projection.size() == 1 && s.projection[0].kind == MatrixOp::Kind::Frustum &&
+                    s.projection[0].args == std::vector<double>{-1, 1, -1, 1, 1, 10};
+         }},
+        {R"({"projection": [{"ortho": [-1, 1, -1, 1, -1, 1]}, {"perspective": [60, 1, 0.5, 20]}]})",
+         [](const Scene& s) {
+             return s.projection.size() == 2 && s.projection[0].kind == MatrixOp::Kind::Ortho &&
+                    s.projection[1].kind == MatrixOp::Kind::Perspective &&
+                    s.projection[1].args == std::vector<double>{60, 1, 0.5, 20};
+         }},
+        {R"({"modelview": [{"lookat": {"eye": [0, 0, 5], "center": [0, 0, 0], "up": [0, 1, 0]}}, {"translate": [1, 2, 3]},
+             {"rotate": [90, 0, 1, 0]}, {"scale": [2, 2, 2]}, {"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}]})",
+         [](const Scene& s) {
+             return s.modelview.size() == 5 && s.modelview[0].kind == MatrixOp::Kind::LookAt &&
+                    s.modelview[0].args == std::vector<double>{0, 0, 5, 0, 0, 0, 0, 1, 0} &&
+                    s.modelview[1].kind == MatrixOp::Kind::Translate && s.modelview[2].kind == MatrixOp::Kind::Rotate &&
+                    s.modelview[3].kind == MatrixOp::Kind::Scale && s.modelview[4].kind == MatrixOp::Kind::Matrix &&
+                    s.modelview[4].args.size() == 16;
+         }},
+        {R"({"lighting": true})", [](const Scene& s) { return s.lighting; }},
+        {R"({"lights": [{"index": 3, "ambient": [0.1,0.1,0.1,1], "diffuse": [0.5,0.5,0.5,1], "specular": [0.2,0.2,0.2,1],
+             "position": [1,2,3,1], "spot_direction": [0,-1,0], "spot_exponent": 128, "spot_cutoff": 90,
+             "constant_attenuation": 0, "linear_attenuation": 0.5, "quadratic_attenuation": 0.25}]})",
+         [](const Scene& s) {
+             const auto& l = s.lights.at(0);
+             return l.index == 3 && l.ambient == Vec4{0.1, 0.1, 0.1, 1} && l.diffuse == Vec4{0.5, 0.5, 0.5, 1} &&
+                    l.specular == Vec4{0.2, 0.2, 0.2, 1} && l.position == Vec4{1, 2, 3, 1} && l.position_stated &&
+                    l.spot_direction == ffc::scene::Vec3{0, -1, 0} && l.spot_direction_stated && l.spot_exponent == 128 &&
+                    l.spot_cutoff == 90 && l.constant_attenuation == 0 && l.linear_attenuation == 0.5 &&
+                    l.quadratic_attenuation == 0.25;
+         }},
+        {R"({"lights": [{"spot_cutoff": 180, "spot_exponent": 0}]})",
+         [](const Scene& s) { return s.lights.at(0).spot_cutoff == 180; }},
+        {R"({"lights": [{"space": "camera"}]})", [](const Scene& s) { return s.lights.at(0).space == LightSpace::Camera; }},
+        {R"({"lights": [{"space": "eye"}]})", [](const Scene& s) { return s.lights.at(0).space == LightSpace::Eye; }},
+        {R"({"lights": [{"space": [{"rotate": [45, 1, 0, 0]}]}]})",
+         [](const Scene& s) {
+             return s.lights.at(0).space == LightSpace::Ops && s.lights[0].space_ops.size() == 1 &&
+                    s.lights[0].space_ops[0].kind == MatrixOp::Kind::Rotate;
+         }},
+        {R"({"light_model": {"ambient": [0,0,0,1], "local_viewer": true, "two_side": true, "color_control": "separate_specular_color"}})",
+         [](const Scene& s) {
+             return s.light_model_ambient == Vec4{0, 0, 0, 1} && s.local_viewer && s.two_side && s.separate_specular;
+         }},
+        {R"({"light_model": {"color_control": "single_color"}})", [](const Scene& s) { return !s.separate_specular; }},
+        {R"({"material": {"front_and_back": {"ambient": [1,0,0,1], "shininess": 10}, "front": {"diffuse": [0,1,0,1], "shininess": 20},
+             "back": {"specular": [0,0,1,1], "emission": [0.5,0.5,0.5,1]}}})",
+         [](const Scene& s) {
+             auto f = s.front_material(), b = s.back_material();
+             return f.ambient == Vec4{1, 0, 0, 1} && f.diffuse == Vec4{0, 1, 0, 1} && f.shininess == 20 &&
+                    b.ambient == Vec4{1, 0, 0, 1} && b.diffuse == Vec4{0.8, 0.8, 0.8, 1} && b.shininess == 10 &&
+                    b.specular == Vec4{0, 0, 1, 1} && b.emission == Vec4{0.5, 0.5, 0.5, 1} && f.specular == Vec4{0, 0, 0, 1};
+         }},
+        {R"({"color_material": {}})",
+         [](const Scene& s) {
+             return s.color_material && s.color_material_face == GL_FRONT_AND_BACK &&
+                    s.color_material_mode == GL_AMBIENT_AND_DIFFUSE;
+         }},
+        {R"({"color_material": {"face": "back", "mode": "emission"}})",
+         [](const Scene& s) { return s.color_material_face == GL_BACK && s.color_material_mode == GL_EMISSION; }},
+        {R"({"color_material": {"face": "front", "mode": "specular"}})",
+         [](const Scene& s) { return s.color_material_face == GL_FRONT && s.color_material_mode == GL_SPECULAR; }},
+        {R"({"normalize": true, "rescale_normal": true})", [](const Scene& s) { return s.normalize && s.rescale_normal; }},
+        {R"({"shade_model": "flat"})", [](const Scene& s) { return s.shade_model == Scene::Shade::Flat; }},
+        {R"({"shade_model": "phong"})", [](const Scene& s) { return s.shade_model == Scene::Shade::Phong; }},
+        {R"({"color": [1, 0.5, 0, 1]})", [](const Scene& s) { return s.color == Vec4{1, 0.5, 0, 1}; }},
+        {R"({"objects": [{"type": "plane", "size": [4, 1], "divisions": [3, 2], "normals": "face", "color": [1,0,0,1],
+             "vertex_colors": "uv", "transform": [{"translate": [0, 0, -1]}]}]})",
+         [](const Scene& s) {
+             const auto& o = s.objects.at(0);
+             return o.type == ObjectType::Plane && o.plane_size == std::array<double, 2>{4, 1} &&
+                    o.plane_divisions == std::array<int, 2>{3, 2} && o.normals == NormalKind::Face &&
+                    o.color == Vec4{1, 0, 0, 1} && o.vertex_colors == VertexColors::Uv && o.transform.size() == 1;
+         }},
+        {R"({"objects": [{"type": "sphere", "radius": 2, "slices": 3, "stacks": 2, "normals": "vertex_average", "vertex_colors": "normal"}]})",
+         [](const Scene& s) {
+             const auto& o = s.objects.at(0);
+             return o.radius == 2 && o.slices == 3 && o.stacks == 2 && o.normals == NormalKind::VertexAverage &&
+                    o.vertex_colors == VertexColors::Normal;
+         }},
+        {R"({"objects": [{"type": "cylinder", "radius": 1, "top_radius": 0.5, "height": 3, "slices": 5, "stacks": 4, "caps": false}]})",
+         [](const Scene& s) {
+             const auto& o = s.objects.at(0);
+             return o.type == ObjectType::Cylinder && o.top_radius == 0.5 && o.height == 3 && o.slices == 5 &&
+                    o.stacks == 4 && !o.caps;
+         }},
+        {R"({"objects": [{"type": "cone", "radius": 0, "top_radius": 1, "vertex_colors": "position"}]})",
+         [](const Scene& s) {
+             const auto& o = s.objects.at(0);
+             return o.type == ObjectType::Cone && o.radius == 0 && o.top_radius == 1 && o.vertex_colors == VertexColors::Position;
+         }},
+        {R"({"objects": [{"type": "torus", "major_radius": 2, "minor_radius": 0.5, "rings": 5, "sides": 4}]})",
+         [](const Scene& s) {
+             const auto& o = s.objects.at(0);
+             return o.major_radius == 2 && o.minor_radius == 0.5 && o.rings == 5 && o.sides == 4;
+         }},
+        {R"({"objects": [{"type": "cube", "size": 1, "divisions": 3}]})",
+         [](const Scene& s) { return s.objects.at(0).cube_size == 1 && s.objects[0].cube_divisions == 3; }},
+        {R"({"objects": [{"type": "triangles", "positions": [[0,0,0],[1,0,0],[0,1,0]], "normals": [[0,0,1],[0,0,1],[0,0,2]],
+             "colors": [[1,0,0,1],[0,1,0,1],[0,0,1,1]]}]})",
+         [](const Scene& s) {
+             const auto& o = s.objects.at(0);
+             return o.positions.size() == 3 && o.given_normals.size() == 3 && o.given_normals[2][2] == 2 &&
+                    o.colors.size() == 3 && o.normals == NormalKind::Analytic;
+         }},
+        {R"({"objects": [{"type": "triangles", "positions": [[0,0,0],[1,0,0],[0,1,0]], "normals": "vertex_average"}]})",
+         [](const Scene& s) { return s.objects.at(0).normals == NormalKind::VertexAverage; }},
+    }));
+    CAPTURE(text);
+    auto r = parse_text(text);
+    if (!r) FAIL(r.error().message);
+    CHECK(check(*r));
+}
+
+TEST_CASE("Every validation error is exact: location, key path, bad value and what is expected", "[scene]") {
+    auto [text, expected] = GENERATE(table<std::string, std::string>({
+        // unknown keys, with a suggestion when one is near
+        {R"({"lights": [{"cutof": 30}]})",
+         "x.json:1:14: error: lights[0]: unknown key \"cutof\"; expected one of index, ambient, diffuse, specular, position, "
+         "spot_direction, spot_exponent, spot_cutoff, constant_attenuation, linear_attenuation, quadratic_attenuation, space"},
+        {R"({"lights": [{"spot_cutof": 30}]})",
+         "x.json:1:14: error: lights[0]: unknown key \"spot_cutof\"; expected one of index, ambient, diffuse, specular, position, "
+         "spot_direction, spot_exponent, spot_cutoff, constant_attenuation, linear_attenuation, quadratic_attenuation, space; "
+         "did you mean \"spot_cutoff\"?"},
+        {R"({"lightning": true})",
+         "x.json:1:2: error: unknown key \"lightning\"; expected one of name, description, size, tolerance, clear_color, "
+         "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
+         "color_material, normalize, rescale_normal, shade_model, color, objects, sweep; did you mean \"lighting\"?"},
+        {R"({"objects": [{"type": "plane", "radius": 1}]})",
+         "x.json:1:32: error: objects[0]: unknown key \"radius\" for type \"plane\"; expected one of type, transform, normals, "
+         "color, vertex_colors, size, divisions"},
+        {R"({"material": {"front": {"shinyness": 3}}})",
+         "x.json:1:25: error: material.front: unknown key \"shinyness\"; expected one of ambient, diffuse, specular, emission, "
+         "shininess; did you mean \"shininess\"?"},
+        // ranges
+        {R"({"material": {"front": {"shininess": 128.5}}})",
+         "x.json:1:38: error: material.front.shininess: 128.5 is out of range; expected 0..128"},
+        {R"({"material": {"back": {"shininess": -1}}})",
+         "x.json:1:37: error: material.back.shininess: -1 is out of range; expected 0..128"},
+        {R"({"lights": [{"spot_exponent": -1}]})",
+         "x.json:1:31: error: lights[0].spot_exponent: -1 is out of range; expected 0..128"},
+        {R"({"lights": [{"spot_exponent": 128.5}]})",
+         "x.json:1:31: error: lights[0].spot_exponent: 128.5 is out of range; expected 0..128"},
+        {R"({"lights": [{"spot_cutoff": 90.5}]})",
+         "x.json:1:29: error: lights[0].spot_cutoff: 90.5 is out of range; expected 0..90 or 180"},
+        {R"({"lights": [{"spot_cutoff": 95}]})",
+         "x.json:1:29: error: lights[0].spot_cutoff: 95 is out of range; expected 0..90 or 180"},
+        {R"({"lights": [{"spot_cutoff": -0.5}]})",
+         "x.json:1:29: error: lights[0].spot_cutoff: -0.5 is out of range; expected 0..90 or 180"},
+        {R"({"lights": [{"constant_attenuation": -1}]})",
+         "x.json:1:38: error: lights[0].constant_attenuation: -1 is out of range; expected a number >= 0"},
+        {R"({"lights": [{"linear_attenuation": -0.1}]})",
+         "x.json:1:36: error: lights[0].linear_attenuation: -0.1 is out of range; expected a number >= 0"},
+        {R"({"lights": [{"quadratic_attenuation": -2}]})",
+         "x.json:1:39: error: lights[0].quadratic_attenuation: -2 is out of range; expected a number >= 0"},
+        {R"({"lights": [{"index": 8}]})", "x.json:1:23: error: lights[0].index: 8 is out of range; expected 0..7"},
+        {R"({"lights": [{"index": 1.5}]})",
+         "x.json:1:23: error: lights[0].index: expected an integer 0..7, got the number 1.5"},
+        {R"({"lights": [{"index": 2}, {"index": 2}]})",
+         "x.json:1:37: error: lights[1].index: light 2 is already given by lights[0]; expected a unique index 0..7"},
+        {R"({"lights": [{"index": 1}, {}]})",
+         "x.json:1:27: error: lights[1]: light 1 (its position in the list) is already given by lights[0]; expected a unique index 0..7"},
+        {R"({"lights": [{},{},{},{},{},{},{},{},{}]})",
+         "x.json:1:37: error: lights[8]: light 8 (its position in the list) is out of range; expected at most 8 lights, 0..7"},
+        {R"({"size": [0, 64]})", "x.json:1:11: error: size[0]: 0 is out of range; expected 1..4096"},
+        {R"({"size": [64, 5000]})", "x.json:1:15: error: size[1]: 5000 is out of range; expected 1..4096"},
+        {R"({"size": 64})", "x.json:1:10: error: size: expected an array of 2 integers, got the number 64"},
+        {R"({"tolerance": {"max_lsb": 256}})", "x.json:1:27: error: tolerance.max_lsb: 256 is out of range; expected 0..255"},
+        {R"({"tolerance": {"max_percent": 101}})",
+         "x.json:1:31: error: tolerance.max_percent: 101 is out of range; expected 0..100"},
+        {R"({"objects": [{"type": "sphere", "slices": 2}]})",
+         "x.json:1:43: error: objects[0].slices: 2 is out of range; expected 3..1024"},
+        {R"({"objects": [{"type": "sphere", "stacks": 1}]})",
+         "x.json:1:43: error: objects[0].stacks: 1 is out of range; expected 2..1024"},
+        {R"({"objects": [{"type": "sphere", "radius": 0}]})",
+         "x.json:1:43: error: objects[0].radius: 0 is out of range; expected a number > 0"},
+        {R"({"objects": [{"type": "plane", "divisions": [1, 1025]}]})",
+         "x.json:1:49: error: objects[0].divisions[1]: 1025 is out of range; expected 1..1024"},
+        {R"({"objects": [{"type": "cone", "radius": 0}]})",
+         "x.json:1:14: error: objects[0]: radius and top_radius are both 0; expected at least one of them > 0"},
+        {R"({"objects": [{"type": "cube", "divisions": 1024}, {"type": "cube", "divisions": 1024}]})",
+         "x.json:1:13: error: objects: 25165824 triangles is more than the limit of 4000000; expected fewer slices, stacks or divisions"},
+        // wrong types
+        {R"({"clear_color": "black"})",
+         "x.json:1:17: error: clear_color: expected an array of 4 numbers, got a string"},
+        {R"({"clear_color": [0, 0, 0]})",
+         "x.json:1:17: error: clear_color: expected an array of 4 numbers, got an array of 3 elements"},
+        {R"({"lights": [{"diffuse": [1, "1", 1, 1]}]})",
+         "x.json:1:29: error: lights[0].diffuse[1]: expected a number, got a string"},
+        {R"({"lighting": 1})", "x.json:1:14: error: lighting: expected true or false, got the number 1"},
+        {R"({"lights": {}})", "x.json:1:12: error: lights: expected an array of light objects, got an object"},
+        {R"({"lights": [3]})", "x.json:1:13: error: lights[0]: expected an object, got the number 3"},
+        {R"({"name": 3})", "x.json:1:10: error: name: expected a string, got the number 3"},
+        {R"({"name": "a b"})",
+         "x.json:1:10: error: name: \"a b\" is not a valid name; expected letters, digits, '_', '.' and '-' only"},
+        {R"([])", "x.json:1:1: error: expected an object, got an array of 0 elements"},
+        {R"({"lights": [{"space": 1}]})",
+         "x.json:1:23: error: lights[0].space: expected \"eye\", \"camera\" or an array of matrix ops, got the number 1"},
+        // enums
+        {R"({"cull_face": "frnt"})",
+         "x.json:1:15: error: cull_face: unknown value \"frnt\"; expected one of none, front, back, front_and_back; did you mean \"front\"?"},
+        {R"({"shade_model": "gouraud"})",
+         "x.json:1:17: error: shade_model: unknown value \"gouraud\"; expected one of smooth, flat, phong"},
+        {R"({"front_face": "CCW"})",
+         "x.json:1:16: error: front_face: unknown value \"CCW\"; expected one of ccw, cw"},
+        {R"({"depth_func": "lesser"})",
+         "x.json:1:16: error: depth_func: unknown value \"lesser\"; expected one of never, less, equal, lequal, greater, notequal, gequal, always; did you mean \"less\"?"},
+        {R"({"lights": [{"space": "world"}]})",
+         "x.json:1:23: error: lights[0].space: unknown value \"world\"; expected one of eye, camera"},
+        {R"({"light_model": {"color_control": "separate"}})",
+         "x.json:1:35: error: light_model.color_control: unknown value \"separate\"; expected one of single_color, separate_specular_color"},
+        {R"({"color_material": {"mode": "diffuse_and_ambient"}})",
+         "x.json:1:29: error: color_material.mode: unknown value \"diffuse_and_ambient\"; expected one of ambient_and_diffuse, ambient, diffuse, specular, emission"},
+        {R"({"objects": [{"type": "teapot"}]})",
+         "x.json:1:23: error: objects[0].type: unknown value \"teapot\"; expected one of plane, sphere, cylinder, cone, torus, cube, triangles"},
+        {R"({"objects": [{"type": "sphere", "normals": "smooth"}]})",
+         "x.json:1:44: error: objects[0].normals: unknown value \"smooth\"; expected one of face, vertex_average, analytic"},
+        {R"({"objects": [{}]})",
+         "x.json:1:14: error: objects[0]: missing key \"type\"; expected one of plane, sphere, cylinder, cone, torus, cube, triangles"},
+        // matrix ops
+        {R"({"modelview": [{"translate": [1, 2]}]})",
+         "x.json:1:30: error: modelview[0].translate: expected an array of 3 numbers, got an array of 2 elements"},
+        {R"({"modelview": [{"translate": [1, 2, 3], "scale": [1, 1, 1]}]})",
+         "x.json:1:16: error: modelview[0]: expected an object with exactly one key (one of frustum, ortho, perspective, lookat, translate, rotate, scale, matrix), got 2 keys"},
+        {R"({"projection": [{"frustrum": [-1, 1, -1, 1, 1, 10]}]})",
+         "x.json:1:18: error: projection[0]: unknown key \"frustrum\"; expected one of frustum, ortho, perspective, lookat, translate, rotate, scale, matrix; did you mean \"frustum\"?"},
+        {R"({"projection": [{"frustum": [-1, 1, -1, 1, 0, 10]}]})",
+         "x.json:1:29: error: projection[0].frustum: near 0 is out of range; expected near > 0"},
+        {R"({"projection": [{"ortho": [1, 1, -1, 1, 0, 10]}]})",
+         "x.json:1:27: error: projection[0].ortho: left and right are both 1; expected them to differ"},
+        {R"({"projection": [{"perspective": [180, 1, 1, 10]}]})",
+         "x.json:1:33: error: projection[0].perspective: fovy 180 is out of range; expected 0 < fovy < 180"},
+        {R"({"modelview": [{"lookat": {"eye": [0,0,1], "center": [0,0,1], "up": [0,1,0]}}]})",
+         "x.json:1:27: error: modelview[0].lookat: eye and center are the same point; expected them to differ"},
+        {R"({"modelview": [{"lookat": {"eye": [0,0,1], "center": [0,0,0], "up": [0,0,2]}}]})",
+         "x.json:1:27: error: modelview[0].lookat: up is parallel to the view direction (center - eye); expected an up vector across it"},
+        {R"({"modelview": [{"rotate": [30, 0, 0, 0]}]})",
+         "x.json:1:27: error: modelview[0].rotate: the rotation axis is (0, 0, 0); expected a nonzero axis"},
+        // triangles
+        {R"({"objects": [{"type": "triangles", "positions": [[0,0,0],[1,0,0]]}]})",
+         "x.json:1:49: error: objects[0].positions: 2 positions is not a positive multiple of 3; expected 3 vertices per triangle"},
+        {R"({"objects": [{"type": "triangles", "positions": [[0,0,0],[1,0,0],[0,1,0]], "normals": "analytic"}]})",
+         "x.json:1:87: error: objects[0].normals: \"analytic\" needs the normals themselves for type \"triangles\"; expected an array of [x, y, z] (one per position), \"face\" or \"vertex_average\""},
+        {R"({"objects": [{"type": "triangles", "positions": [[0,0,0],[1,0,0],[0,1,0]], "colors": [[1,1,1,1]]}]})",
+         "x.json:1:86: error: objects[0].colors: 1 colours for 3 positions; expected one colour per position"},
+        {R"({"objects": [{"type": "triangles"}]})",
+         "x.json:1:14: error: objects[0]: missing key \"positions\" for type \"triangles\"; expected an array of [x, y, z]"},
+        {R"({"objects": [{"type": "plane", "primitive": "quads"}]})",
+         "x.json:1:32: error: objects[0]: unknown key \"primitive\" for type \"plane\"; expected one of type, transform, normals, color, vertex_colors, size, divisions"},
+    }));
+    CAPTURE(text);
+    CHECK(error_of(text) == expected);
+}
+
+TEST_CASE("Range edges that GL accepts are accepted", "[scene]") {
+    auto text = GENERATE(as<std::string>{}, R"({"lights": [{"spot_cutoff": 180}]})", R"({"lights": [{"spot_cutoff": 90}]})",
+                         R"({"lights": [{"spot_cutoff": 0}]})", R"({"lights": [{"spot_exponent": 128}]})",
+                         R"({"material": {"front": {"shininess": 128}}})", R"({"lights": [{"constant_attenuation": 0}]})",
+                         R"({"size": [1, 4096]})", R"({"lights": [{"index": 7}, {"index": 0}]})");
+    CAPTURE(text);
+    CHECK(error_of(text) == "ok");
+}
+
+TEST_CASE("A missing scene file is a clean error naming the file", "[scene]") {
+    auto r = ffc::load_scene_file("/nonexistent/dir/spot.json");
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().message == "/nonexistent/dir/spot.json: error: cannot open scene file: No such file or directory");
+    auto d = ffc::load_scene_file("/tmp");
+    REQUIRE_FALSE(d.ok());
+    CHECK(d.error().message == "/tmp: error: cannot open scene file: Is a directory");
+}
+
+TEST_CASE("A JSON syntax error in a scene names the file, line and column", "[scene]") {
+    CHECK(error_of("{\n  \"lighting\": true,\n}") ==
+          "x.json:3:1: error: trailing ',' before '}' is not allowed in JSON; expected a string key");
+}
+
+TEST_CASE("The file stem is the default scene name, and must be a valid name", "[scene]") {
+    auto r = ffc::load_scene_text("{}", "suites/spot_light.json");
+    REQUIRE(r.ok());
+    REQUIRE(r->size() == 1);
+    CHECK((*r)[0].id == "spot_light");
+    CHECK((*r)[0].source == "suites/spot_light.json");
+    CHECK((*r)[0].width == 64);
+    auto bad = ffc::load_scene_text("{}", "my scene.json");
+    REQUIRE_FALSE(bad.ok());
+    CHECK(bad.error().message ==
+          "my scene.json: error: the file name \"my scene\" is not a valid case name; add a \"name\" key of letters, digits, "
+          "'_', '.' and '-'");
+    CHECK(ffc::load_scene_text(R"({"name": "ok"})", "my scene.json").ok());
+}
+
+TEST_CASE("Random byte flips of a valid scene give a scene or a clean error, never a crash", "[scene]") {
+    const std::string base = R"({"name": "fuzz", "size": [16, 16], "lighting": true,
+      "lights": [{"position": [1, 2, 3, 1], "spot_cutoff": 30, "space": "camera"}],
+      "modelview": [{"lookat": {"eye": [0, 0, 5], "center": [0, 0, 0], "up": [0, 1, 0]}}],
+      "material": {"front": {"shininess": 20}},
+      "objects": [{"type": "sphere", "slices": 4, "stacks": 3}, {"type": "cone", "slices": 3},
+                  {"type": "triangles", "positions": [[0,0,0],[1,0,0],[0,1,0]]}],
+      "sweep": {"axes": [{"path": "lights[0].spot_cutoff", "values": [10, 20]}]}})";
+    REQUIRE(ffc::load_scene_text(base, "f.json").ok());
+    std::uint32_t state = 12345;
+    auto next = [&] {
+        state = state * 1664525u + 1013904223u;
+        return state >> 8;
+    };
+    const char alphabet[] = "{}[]\",:0123456789-+.eE \ntruefalsnl\\u\xff\x01";
+    int ok = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        std::string text = base;
+        const int flips = 1 + static_cast<int>(next() % 4);
+        for (int f = 0; f < flips; ++f) {
+            size_t at = next() % text.size();
+            switch (next() % 3) {
+            case 0: text[at] = alphabet[next() % (sizeof alphabet - 1)]; break;
+            case 1: text.erase(at, 1 + next() % 3); break;
+            default: text[at] = static_cast<char>(next() & 0xff); break;
+            }
+            if (text.empty()) text = "{";
+        }
+        auto r = ffc::load_scene_text(text, "f.json");
+        if (r) {
+            ++ok;
+        } else {
+            CAPTURE(text);
+            CHECK(r.error().message.rfind("f.json", 0) == 0);
+            CHECK(r.error().message.find('\n') == std::string::npos);
+        }
+    }
+    CHECK(ok > 0);
+}

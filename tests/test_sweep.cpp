@@ -1,1 +1,158 @@
-// (being written)
+// Sweep expansion: case counts, ids, order, path creation and errors.
+#include "ffconform/case.h"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+namespace {
+
+std::vector<std::string> ids_of(const std::string& text) {
+    auto r = ffc::load_scene_text(text, "s.json");
+    if (!r) FAIL(r.error().message);
+    std::vector<std::string> ids;
+    for (const auto& c : *r) ids.push_back(c.id);
+    return ids;
+}
+
+std::string error_of(const std::string& text) {
+    auto r = ffc::load_scene_text(text, "s.json");
+    return r ? std::string("ok") : r.error().message;
+}
+
+} // namespace
+
+TEST_CASE("A scene without a sweep is one case named after the scene", "[sweep]") {
+    auto r = ffc::load_scene_text(R"({"name": "plain", "size": [32, 16], "tolerance": {"max_lsb": 1, "max_percent": 2.5},
+                                      "description": "ignored", "lighting": true})", "s.json");
+    REQUIRE(r.ok());
+    REQUIRE(r->size() == 1);
+    const auto& c = (*r)[0];
+    CHECK(c.id == "plain");
+    CHECK(c.source == "s.json");
+    CHECK(c.width == 32);
+    CHECK(c.height == 16);
+    CHECK(c.tolerance.max_lsb == 1);
+    CHECK(c.tolerance.max_percent == 2.5);
+    // Only what the scene states, keys sorted, no description: defaults are not filled in.
+    CHECK(c.canonical == R"({"lighting":true,"name":"plain","size":[32,16],"tolerance":{"max_lsb":1,"max_percent":2.5}})");
+}
+
+TEST_CASE("A grid sweep gives every combination, last axis fastest", "[sweep]") {
+    const std::string text = R"({"name": "spot", "lights": [{"spot_cutoff": 10}], "sweep": {"axes": [
+        {"path": "lights[0].spot_cutoff", "name": "cutoff", "values": [15, 30, 45]},
+        {"path": "lights[0].spot_exponent", "values": [0, 0.5]}]}})";
+    CHECK(ids_of(text) == std::vector<std::string>{
+                              "spot/cutoff=15,spot_exponent=0", "spot/cutoff=15,spot_exponent=0.5",
+                              "spot/cutoff=30,spot_exponent=0", "spot/cutoff=30,spot_exponent=0.5",
+                              "spot/cutoff=45,spot_exponent=0", "spot/cutoff=45,spot_exponent=0.5"});
+    auto r = ffc::load_scene_text(text, "s.json");
+    REQUIRE(r.ok());
+    CHECK((*r)[5].canonical == R"({"lights":[{"spot_cutoff":45,"spot_exponent":0.5}],"name":"spot"})");
+}
+
+TEST_CASE("A one_at_a_time sweep varies each axis alone, the others at the base scene's value", "[sweep]") {
+    const std::string text = R"({"name": "oat", "lights": [{"spot_cutoff": 10}], "sweep": {"mode": "one_at_a_time", "axes": [
+        {"path": "lights[0].spot_cutoff", "name": "cutoff", "values": [15, 30]},
+        {"path": "light_model.local_viewer", "values": [true, false]},
+        {"path": "clear_color", "values": [[0, 0, 1, 0], [1e-30, 0.5, 1, 1]]}]}})";
+    CHECK(ids_of(text) == std::vector<std::string>{"oat/cutoff=15", "oat/cutoff=30", "oat/local_viewer=true",
+                                                   "oat/local_viewer=false", "oat/clear_color=0:0:1:0",
+                                                   "oat/clear_color=1e-30:0.5:1:1"});
+    auto r = ffc::load_scene_text(text, "s.json");
+    REQUIRE(r.ok());
+    CHECK((*r)[2].canonical == R"({"light_model":{"local_viewer":true},"lights":[{"spot_cutoff":10}],"name":"oat"})");
+    CHECK((*r)[4].canonical == R"({"clear_color":[0,0,1,0],"lights":[{"spot_cutoff":10}],"name":"oat"})");
+}
+
+TEST_CASE("Swept values print shortest round-trip numbers, strings as is, arrays joined by ':'", "[sweep]") {
+    CHECK(ids_of(R"({"name": "v", "sweep": {"axes": [{"path": "shade_model", "values": ["flat", "smooth"]},
+                     {"path": "size", "values": [[8, 4]]}, {"path": "tolerance.max_percent", "name": "p", "values": [0.1, 1e-5, 50]}]}})") ==
+          std::vector<std::string>{"v/shade_model=flat,size=8:4,p=0.1", "v/shade_model=flat,size=8:4,p=1e-05",
+                                   "v/shade_model=flat,size=8:4,p=50", "v/shade_model=smooth,size=8:4,p=0.1",
+                                   "v/shade_model=smooth,size=8:4,p=1e-05", "v/shade_model=smooth,size=8:4,p=50"});
+}
+
+TEST_CASE("A sweep path creates missing object keys but not array elements", "[sweep]") {
+    auto r = ffc::load_scene_text(R"({"name": "c", "sweep": {"axes": [{"path": "material.front.shininess", "values": [5]}]}})",
+                                  "s.json");
+    REQUIRE(r.ok());
+    CHECK((*r)[0].id == "c/shininess=5");
+    CHECK((*r)[0].canonical == R"({"material":{"front":{"shininess":5}},"name":"c"})");
+    auto sized = ffc::load_scene_text(R"({"size": [8, 8], "sweep": {"axes": [{"path": "size[1]", "values": [7]}]}})", "s.json");
+    REQUIRE(sized.ok());
+    CHECK((*sized)[0].id == "s/size.1=7");
+    CHECK((*sized)[0].height == 7);
+}
+
+TEST_CASE("Sweep errors are exact and point at the offending text", "[sweep]") {
+    auto [text, expected] = GENERATE(table<std::string, std::string>({
+        {R"({"sweep": {"axes": [{"path": "lights[0].spot_cutoff", "values": [10]}]}})",
+         "s.json:1:30: error: sweep.axes[0].path: \"lights[0].spot_cutoff\": lights does not exist, so lights[0] cannot be "
+         "reached (array elements are not created)"},
+        {R"({"lights": [{}], "sweep": {"axes": [{"path": "lights[3].spot_cutoff", "values": [10]}]}})",
+         "s.json:1:46: error: sweep.axes[0].path: \"lights[3].spot_cutoff\": lights[3] does not exist; lights has 1 element "
+         "(array elements are not created)"},
+        {R"({"size": [8, 8], "sweep": {"axes": [{"path": "size.x", "values": [10]}]}})",
+         "s.json:1:46: error: sweep.axes[0].path: \"size.x\": size is an array, not an object"},
+        {R"({"sweep": {"axes": [{"path": "lights[x]", "values": [10]}]}})",
+         "s.json:1:30: error: sweep.axes[0].path: \"lights[x]\" is not a key path; expected names and [index] joined by '.', "
+         "like \"lights[0].spot_cutoff\""},
+        {R"({"sweep": {"axes": [{"path": "name", "values": ["a"]}]}})",
+         "s.json:1:30: error: sweep.axes[0].path: \"name\" cannot be swept; expected a key of the scene"},
+        // a bad swept value is reported at the value inside "values"
+        {R"({"lights": [{}], "sweep": {"axes": [{"path": "lights[0].spot_cutoff", "values": [30,
+                95]}]}})",
+         "s.json:2:17: error: lights[0].spot_cutoff: 95 is out of range; expected 0..90 or 180"},
+        {R"({"lights": [{}], "sweep": {"axes": [{"path": "lights[0].cutof", "values": [30]}]}})",
+         "s.json:1:46: error: lights[0]: unknown key \"cutof\"; expected one of index, ambient, diffuse, specular, position, "
+         "spot_direction, spot_exponent, spot_cutoff, constant_attenuation, linear_attenuation, quadratic_attenuation, space"},
+        {R"({"sweep": {"axes": [{"path": "lighting", "values": [true, true]}]}})",
+         "s.json:1:59: error: sweep.axes[0].values[1]: \"true\" is already values[0] of this axis; expected distinct values"},
+        {R"({"sweep": {"axes": [{"path": "lighting", "values": [true]}, {"path": "light_model.lighting", "values": [false]}]}})",
+         "s.json:1:70: error: sweep.axes[1]: axis name \"lighting\" is already used by sweep.axes[0]; expected distinct names (add \"name\")"},
+        {R"({"sweep": {"axes": [{"path": "description", "values": ["a b"]}]}})",
+         "s.json: error: case id \"s/description=a b\" holds ' '; expected only letters, digits and _ . : = , / + -"},
+        {R"({"sweep": {"axes": [{"path": "lighting", "values": []}]}})",
+         "s.json:1:52: error: sweep.axes[0].values: expected a non-empty array of values, got an empty array"},
+        {R"({"sweep": {"axes": [{"path": "lighting", "values": [{}]}]}})",
+         "s.json:1:53: error: sweep.axes[0].values[0]: expected a number, string, bool or array of them, got an object"},
+        {R"({"sweep": {"axes": [{"path": "lighting"}]}})",
+         "s.json:1:21: error: sweep.axes[0]: missing key \"values\"; expected a non-empty array of values"},
+        {R"({"sweep": {"mode": "random", "axes": []}})",
+         "s.json:1:20: error: sweep.mode: unknown value \"random\"; expected one of grid, one_at_a_time"},
+        {R"({"sweep": {"axes": []}})", "s.json:1:20: error: sweep.axes: expected a non-empty array of axes, got an empty array"},
+        {R"({"sweep": {"axis": []}})", "s.json:1:12: error: sweep: unknown key \"axis\"; expected one of mode, axes"},
+    }));
+    CAPTURE(text);
+    CHECK(error_of(text) == expected);
+}
+
+TEST_CASE("A grid of more than 100000 cases is an error before anything is expanded", "[sweep]") {
+    std::string values;
+    for (int i = 0; i < 100; ++i) values += (i ? "," : "") + std::to_string(i);
+    const std::string axis = R"({"path": "clear_color[0]", "name": "A", "values": [)" + values + "]}";
+    auto named = [&](const char* n) {
+        std::string a = axis;
+        a.replace(a.find("\"A\""), 3, std::string("\"") + n + "\"");
+        return a;
+    };
+    const std::string text = R"({"clear_color": [0, 0, 0, 0], "sweep": {"axes": [)" + named("a") + "," + named("b") + "," +
+                             R"({"path": "lighting", "values": [true, false]}]}})";
+    CHECK(error_of(text) == "ok");  // 100 x 100 x 2 = 20000 cases is within the limit
+    std::string big = R"({"clear_color": [0, 0, 0, 0], "sweep": {"axes": [)" + named("a") + "," + named("b") + "," + named("c") + "]}}";
+    CHECK(error_of(big) == "s.json:1:40: error: sweep: the grid has 1000000 cases (100 x 100 x 100), more than the limit of "
+                           "100000; expected fewer axes or values");
+}
+
+TEST_CASE("A grid of exactly 100000 cases is expanded", "[sweep][.slow]") {
+    std::string values;
+    for (int i = 0; i < 1000; ++i) values += (i ? "," : "") + std::to_string(i);
+    const std::string text = R"({"clear_color": [0, 0, 0, 0], "sweep": {"axes": [{"path": "clear_color[0]", "name": "r", "values": [)" +
+                             values + R"(]}, {"path": "clear_color[1]", "name": "g", "values": [0,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,22,23,24,25,26,27,28,29,30,31,32,33,34,35,36,37,38,39,40,41,42,43,44,45,46,47,48,49,50,51,52,53,54,55,56,57,58,59,60,61,62,63,64,65,66,67,68,69,70,71,72,73,74,75,76,77,78,79,80,81,82,83,84,85,86,87,88,89,90,91,92,93,94,95,96,97,98,99]}]}})";
+    auto r = ffc::load_scene_text(text, "s.json");
+    REQUIRE(r.ok());
+    CHECK(r->size() == 100000);
+    CHECK(r->back().id == "s/r=999,g=99");
+}

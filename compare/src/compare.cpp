@@ -1,1 +1,147 @@
-// (being written)
+// compare_frames: the metrics of compare.h. Pixels are visited in memory order (y from the bottom
+// row up, then x), channels R, G, B, A; a maximum is replaced only by a strictly larger value, so a
+// tie reports the first such sample in that order.
+#include "ffconform/compare.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+namespace ffc {
+namespace {
+
+struct Accumulator {
+    double sum_abs = 0.0;
+    double sum_sq = 0.0;
+};
+
+// One float sample pair: equal when both are NaN (any payload) or when they compare equal
+// (+0 == -0, +inf == +inf). Otherwise the difference is |test - ref|, +inf when either side is NaN.
+bool float_equal(float r, float t) {
+    if (std::isnan(r) || std::isnan(t)) return std::isnan(r) && std::isnan(t);
+    return r == t;
+}
+
+double float_abs_diff(float r, float t) {
+    if (float_equal(r, t)) return 0.0;
+    if (std::isnan(r) || std::isnan(t)) return std::numeric_limits<double>::infinity();
+    const double d = std::fabs(double(t) - double(r));
+    return std::isnan(d) ? std::numeric_limits<double>::infinity() : d; // inf - inf never reaches here
+}
+
+void finish(ChannelStats& s, const Accumulator& a, std::int64_t n, double peak) {
+    if (n == 0) {
+        s.psnr = std::numeric_limits<double>::infinity();
+        return;
+    }
+    s.mean_abs = a.sum_abs / double(n);
+    const double mse = a.sum_sq / double(n);
+    s.rmse = std::sqrt(mse);
+    s.psnr = mse == 0.0 ? std::numeric_limits<double>::infinity() : 10.0 * std::log10(peak * peak / mse);
+}
+
+} // namespace
+
+Comparison compare_frames(const Image& ref, const Image& test) {
+    Comparison cmp;
+    cmp.width = ref.width;
+    cmp.height = ref.height;
+    const std::size_t n = ref.pixel_count();
+    cmp.pixels = std::int64_t(n);
+    if (ref.width != test.width || ref.height != test.height || ref.rgba8.size() != n * 4 ||
+        test.rgba8.size() != n * 4) {
+        // Precondition broken: nothing can be matched up, so every pixel is a coverage mismatch.
+        cmp.coverage_mismatch = cmp.pixels;
+        for (auto& s : cmp.lsb) s.psnr = std::numeric_limits<double>::infinity();
+        return cmp;
+    }
+    const bool has_coverage = ref.coverage.size() == n && test.coverage.size() == n;
+    cmp.has_float = ref.rgba_float.size() == n * 4 && test.rgba_float.size() == n * 4;
+
+    std::array<Accumulator, 4> acc8{}, accf{};
+    for (std::size_t i = 0; i < n; ++i) {
+        const int x = int(i % std::size_t(ref.width));
+        const int y = int(i / std::size_t(ref.width));
+        if (cmp.has_float) {
+            for (int c = 0; c < 4; ++c) {
+                cmp.nonfinite_ref += std::isfinite(ref.rgba_float[i * 4 + c]) ? 0 : 1;
+                cmp.nonfinite_test += std::isfinite(test.rgba_float[i * 4 + c]) ? 0 : 1;
+            }
+        }
+        if (has_coverage && (ref.coverage[i] != 0) != (test.coverage[i] != 0)) {
+            ++cmp.coverage_mismatch;
+            continue;
+        }
+        ++cmp.pixels_both_covered;
+
+        bool differs8 = false;
+        int pixel_max = 0;
+        for (int c = 0; c < 4; ++c) {
+            const int r = ref.rgba8[i * 4 + c];
+            const int t = test.rgba8[i * 4 + c];
+            const int d = std::abs(t - r);
+            acc8[c].sum_abs += d;
+            acc8[c].sum_sq += double(d) * double(d);
+            ChannelStats& s = cmp.lsb[c];
+            if (d != 0) {
+                ++s.differing;
+                differs8 = true;
+            }
+            pixel_max = std::max(pixel_max, d);
+            if (d > s.max_abs) {
+                s.max_abs = d;
+                s.max_x = x;
+                s.max_y = y;
+                s.ref_at_max = r;
+                s.test_at_max = t;
+            }
+            if (d > cmp.max_abs_lsb) {
+                cmp.max_abs_lsb = d;
+                cmp.max_at.x = x;
+                cmp.max_at.y = y;
+                cmp.max_at.channel = c;
+                for (int k = 0; k < 4; ++k) {
+                    cmp.max_at.ref[k] = ref.rgba8[i * 4 + k];
+                    cmp.max_at.test[k] = test.rgba8[i * 4 + k];
+                }
+            }
+        }
+        cmp.pixels_differing += differs8 ? 1 : 0;
+        ++cmp.lsb_histogram[static_cast<std::size_t>(pixel_max)];
+
+        if (!cmp.has_float) continue;
+        bool differs_f = false;
+        for (int c = 0; c < 4; ++c) {
+            const float r = ref.rgba_float[i * 4 + c];
+            const float t = test.rgba_float[i * 4 + c];
+            const double d = float_abs_diff(r, t);
+            accf[c].sum_abs += d;
+            accf[c].sum_sq += d * d;
+            ChannelStats& s = cmp.fp[c];
+            if (d != 0.0) {
+                ++s.differing;
+                differs_f = true;
+            }
+            if (d > s.max_abs) {
+                s.max_abs = d;
+                s.max_x = x;
+                s.max_y = y;
+                s.ref_at_max = r;
+                s.test_at_max = t;
+            }
+        }
+        cmp.float_pixels_differing += differs_f ? 1 : 0;
+    }
+
+    for (int c = 0; c < 4; ++c) {
+        finish(cmp.lsb[c], acc8[c], cmp.pixels_both_covered, 255.0);
+        if (cmp.has_float) {
+            finish(cmp.fp[c], accf[c], cmp.pixels_both_covered, 1.0);
+            cmp.max_abs_float = std::max(cmp.max_abs_float, cmp.fp[c].max_abs);
+        }
+    }
+    return cmp;
+}
+
+} // namespace ffc

@@ -1,1 +1,308 @@
-// (being written)
+// ffconform diff: OpenImageIO 2.4.7 idiff's behaviour, measured on the installed binary (the
+// probes are the pairs in tests/test_idiff.cpp). Our own code: only the observable behaviour is
+// reproduced.
+#include "ffconform/idiff.h"
+
+#include "oiio_files.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <optional>
+
+namespace ffc {
+namespace {
+
+std::string fmt_g(double v, const char* spec = "%g") {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, spec, v);
+    return buf;
+}
+
+// Shortest text that reads back as the same float: how idiff 2.4.7 prints pixel values
+// (128/255 -> "0.5019608", 230 * (1/255.f) -> "0.90196085").
+std::string fmt_float(float v) {
+    char buf[64];
+    auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
+std::optional<double> parse_number(const std::string& s) {
+    if (s == "inf" || s == "+inf" || s == "infinity") return std::numeric_limits<double>::infinity();
+    double v = 0.0;
+    const char* first = s.data() + (s.size() > 1 && s[0] == '+' ? 1 : 0);
+    auto [ptr, ec] = std::from_chars(first, s.data() + s.size(), v);
+    if (ec != std::errc() || ptr != s.data() + s.size() || s.empty()) return std::nullopt;
+    return v;
+}
+
+struct Plane {
+    int width = 0, height = 0, channels = 0;
+    std::vector<float> values; // top-down, as in the file
+    std::vector<std::string> names;
+    float at(int x, int y, int c) const {
+        if (x >= width || y >= height || c >= channels) return 0.0f;
+        return values[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(channels) + std::size_t(c)];
+    }
+};
+
+Result<Plane> read_plane(const std::string& path) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) return Error{path + ": error: cannot read image: " + OIIO::geterror()};
+    const OIIO::ImageSpec& spec = in->spec();
+    Plane p;
+    p.width = spec.width;
+    p.height = spec.height * std::max(1, spec.depth);
+    p.channels = spec.nchannels;
+    p.names = spec.channelnames;
+    p.values.resize(std::size_t(p.width) * std::size_t(p.height) * std::size_t(p.channels));
+    if (!in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::FLOAT, p.values.data())) {
+        return Error{path + ": error: cannot read image: " + in->geterror()};
+    }
+    return p;
+}
+
+bool exceeds(double diff, float a, float b, double thresh, double relative) {
+    return diff > thresh && diff > relative * (std::fabs(double(a)) + std::fabs(double(b))) * 0.5;
+}
+
+std::string values_of(const Plane& p, int x, int y) {
+    std::string s;
+    for (int c = 0; c < p.channels; ++c) s += (c ? ", " : "") + fmt_float(p.at(x, y, c));
+    return s;
+}
+
+} // namespace
+
+std::vector<std::string> idiff_usage() {
+    return {
+        "usage: ffconform diff [options] image1 image2   (the options and exit codes of OpenImageIO's idiff)",
+        "    -v                    Verbose status messages",
+        "    -q                    Quiet (minimal messages)",
+        "    -a                    Compare all subimages/miplevels (frames have one)",
+        "    -fail VAL             Failure absolute difference threshold (default: 1e-06)",
+        "    -failrelative VAL     Failure relative threshold (default: 0)",
+        "    -failpercent PERCENT  Allow this percentage of failures (default: 0)",
+        "    -hardfail VAL         Fail if any one pixel exceeds this error (default: inf)",
+        "    -allowfailures N      OK for this number of pixels to fail by any amount (default: 0)",
+        "    -warn VAL             Warning absolute difference threshold (default: 1e-06)",
+        "    -warnrelative VAL     Warning relative threshold (default: 0)",
+        "    -warnpercent PERCENT  Allow this percentage of warnings (default: 0)",
+        "    -hardwarn VAL         Warn if any one pixel exceeds this error (default: inf)",
+        "    -o FILENAME           Output difference image",
+        "    -od                   Output image only if nonzero difference",
+        "    -abs                  Output image of absolute value, not signed difference",
+        "    -scale FACTOR         Scale the output image by this factor (default: 1)",
+        "exit status: 0 PASS (or --help), 1 WARNING (or bad usage), 2 FAILURE, 4 a file could not be read",
+    };
+}
+
+Result<IdiffOptions> parse_idiff_args(const std::vector<std::string>& args) {
+    IdiffOptions o;
+    struct Valued {
+        double* target;
+        const char* expected;
+    };
+    const std::map<std::string, Valued> thresholds = {
+        {"fail", {&o.fail, "a threshold such as 0.004"}},
+        {"failrelative", {&o.fail_relative, "a relative threshold such as 0.01"}},
+        {"failpercent", {&o.fail_percent, "a percentage such as 0.5"}},
+        {"hardfail", {&o.hard_fail, "a threshold such as 0.1"}},
+        {"warn", {&o.warn, "a threshold such as 0.004"}},
+        {"warnrelative", {&o.warn_relative, "a relative threshold such as 0.01"}},
+        {"warnpercent", {&o.warn_percent, "a percentage such as 0.5"}},
+        {"hardwarn", {&o.hard_warn, "a threshold such as 0.1"}},
+        {"scale", {&o.scale, "a factor such as 8"}},
+    };
+    const std::map<std::string, bool*> flags = {
+        {"v", &o.verbose}, {"q", &o.quiet}, {"a", &o.all_subimages}, {"od", &o.output_only_if_different},
+        {"abs", &o.absolute}, {"help", &o.help}, {"h", &o.help},
+    };
+    std::vector<std::string> files;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        const std::string& arg = args[i];
+        if (arg.size() < 2 || arg[0] != '-') {
+            files.push_back(arg);
+            continue;
+        }
+        const std::string name = arg.substr(arg.size() > 2 && arg[1] == '-' ? 2 : 1);
+        const std::string shown = "-" + name;
+        auto next = [&](const char* expected) -> Result<std::string> {
+            if (i + 1 >= args.size()) {
+                return Error{"diff: " + shown + ": missing value; expected " + expected};
+            }
+            return args[++i];
+        };
+        if (auto f = flags.find(name); f != flags.end()) {
+            *f->second = true;
+        } else if (auto t = thresholds.find(name); t != thresholds.end()) {
+            auto text = next(t->second.expected);
+            if (!text) return text.error();
+            auto v = parse_number(*text);
+            if (!v) {
+                return Error{"diff: " + shown + ": \"" + *text + "\" is not a number; expected " + t->second.expected};
+            }
+            *t->second.target = double(float(*v)); // idiff keeps its thresholds as float
+        } else if (name == "allowfailures") {
+            auto text = next("a pixel count such as 10");
+            if (!text) return text.error();
+            std::int64_t n = 0;
+            auto [ptr, ec] = std::from_chars(text->data(), text->data() + text->size(), n);
+            if (ec != std::errc() || ptr != text->data() + text->size() || text->empty() || n < 0) {
+                return Error{"diff: -allowfailures: \"" + *text +
+                             "\" is not a whole number of pixels; expected a pixel count such as 10"};
+            }
+            o.allow_failures = n;
+        } else if (name == "o") {
+            auto text = next("an output file name such as diff.exr");
+            if (!text) return text.error();
+            o.output = *text;
+        } else if (name == "p") {
+            return Error{"diff: -p: perceptual comparison is not supported; compare numerically with -fail and -warn"};
+        } else {
+            return Error{"diff: unknown option \"" + arg + "\"; expected one of -fail -failrelative -failpercent "
+                         "-hardfail -allowfailures -warn -warnrelative -warnpercent -hardwarn -o -od -abs -scale -v -q -a"};
+        }
+    }
+    if (o.help) return o;
+    if (files.size() != 2) {
+        std::string got;
+        for (const auto& f : files) got += (got.empty() ? "" : ", ") + ("\"" + f + "\"");
+        return Error{"diff: expected two image files (image1 image2), got " + std::to_string(files.size()) +
+                     (got.empty() ? std::string() : ": " + got)};
+    }
+    o.file_a = files[0];
+    o.file_b = files[1];
+    return o;
+}
+
+IdiffOutcome run_idiff(const IdiffOptions& o) {
+    IdiffOutcome out;
+    if (o.help) {
+        out.lines = idiff_usage();
+        out.exit_code = kIdiffPass; // idiff 2.4.7 exits 0 after --help
+        return out;
+    }
+    if (!o.quiet) out.lines.push_back("Comparing \"" + o.file_a + "\" and \"" + o.file_b + "\"");
+    auto a = read_plane(o.file_a);
+    if (!a) {
+        out.error_lines.push_back(a.error().message);
+        out.exit_code = kIdiffFileError;
+        return out;
+    }
+    auto b = read_plane(o.file_b);
+    if (!b) {
+        out.error_lines.push_back(b.error().message);
+        out.exit_code = kIdiffFileError;
+        return out;
+    }
+    const int W = std::max(a->width, b->width), H = std::max(a->height, b->height);
+    const int C = std::max(a->channels, b->channels);
+    const std::int64_t npels = std::int64_t(W) * H;
+
+    double sum = 0.0, sum_sq = 0.0, max_err = 0.0;
+    int max_x = -1, max_y = -1, max_c = -1;
+    std::int64_t nwarn = 0, nfail = 0;
+    std::vector<float> diff(std::size_t(npels) * std::size_t(C));
+    for (int y = 0; y < H; ++y) {
+        for (int x = 0; x < W; ++x) {
+            bool warned = false, failed = false;
+            for (int c = 0; c < C; ++c) {
+                const float va = a->at(x, y, c), vb = b->at(x, y, c);
+                const double d = std::fabs(double(va) - double(vb));
+                diff[(std::size_t(y) * std::size_t(W) + std::size_t(x)) * std::size_t(C) + std::size_t(c)] = va - vb;
+                sum += d;
+                sum_sq += d * d;
+                if (d > max_err) {
+                    max_err = d, max_x = x, max_y = y, max_c = c;
+                }
+                warned = warned || exceeds(d, va, vb, o.warn, o.warn_relative);
+                failed = failed || exceeds(d, va, vb, o.fail, o.fail_relative);
+            }
+            nwarn += warned ? 1 : 0;
+            nfail += failed ? 1 : 0;
+        }
+    }
+    const double nvals = double(npels) * double(C);
+    const double mean = nvals > 0 ? sum / nvals : 0.0;
+    const double rms = nvals > 0 ? std::sqrt(sum_sq / nvals) : 0.0;
+    const double psnr = rms == 0.0 ? std::numeric_limits<double>::infinity() : 20.0 * std::log10(1.0 / rms);
+
+    int verdict = kIdiffPass;
+    if (double(nfail) > o.fail_percent / 100.0 * double(npels) || max_err > o.hard_fail) verdict = kIdiffFailure;
+    else if (double(nwarn) > o.warn_percent / 100.0 * double(npels) || max_err > o.hard_warn) verdict = kIdiffWarning;
+    if (nfail <= o.allow_failures) verdict = kIdiffPass; // idiff 2.4.7: this overrides everything above
+
+    if (!o.quiet && (o.verbose || verdict != kIdiffPass)) {
+        if (a->width != b->width || a->height != b->height || a->channels != b->channels) {
+            out.lines.push_back("  Sizes differ: " + std::to_string(a->width) + "x" + std::to_string(a->height) + "x" +
+                                std::to_string(a->channels) + " vs " + std::to_string(b->width) + "x" +
+                                std::to_string(b->height) + "x" + std::to_string(b->channels) +
+                                "; compared over " + std::to_string(W) + "x" + std::to_string(H) + "x" +
+                                std::to_string(C) + " with missing values as 0");
+        }
+        out.lines.push_back("  Mean error = " + fmt_g(mean));
+        out.lines.push_back("  RMS error = " + fmt_g(rms));
+        out.lines.push_back("  Peak SNR = " + fmt_g(psnr));
+        if (max_c >= 0) {
+            std::string cname = max_c < a->channels ? a->names[std::size_t(max_c)]
+                                : max_c < b->channels ? b->names[std::size_t(max_c)] : std::to_string(max_c);
+            out.lines.push_back("  Max error  = " + fmt_g(max_err) + " @ (" + std::to_string(max_x) + ", " +
+                                std::to_string(max_y) + ", " + cname + ")  values are " +
+                                values_of(*a, max_x, max_y) + " vs " + values_of(*b, max_x, max_y));
+        } else {
+            out.lines.push_back("  Max error  = 0");
+        }
+        auto over = [&](std::int64_t n, double t) {
+            return "  " + std::to_string(n) + " pixels (" + fmt_g(npels ? 100.0 * double(n) / double(npels) : 0.0, "%.3g") +
+                   "%) over " + fmt_g(t);
+        };
+        out.lines.push_back(over(nwarn, o.warn));
+        out.lines.push_back(over(nfail, o.fail));
+    }
+
+    if (!o.output.empty() && (!o.output_only_if_different || max_err > 0.0)) {
+        for (auto& v : diff) {
+            if (o.absolute) v = std::fabs(v);
+            v = float(double(v) * o.scale);
+        }
+        const std::string ext = detail::lower_extension(o.output);
+        Status written = Ok{};
+        if (ext == "exr" || ext == "tif" || ext == "tiff") {
+            written = detail::write_pixels(o.output, W, H, C, {}, diff);
+        } else {
+            std::vector<std::uint8_t> u8(diff.size());
+            for (std::size_t i = 0; i < diff.size(); ++i) {
+                const float v = diff[i];
+                u8[i] = !(v > 0.0f) ? 0 : v >= 1.0f ? 255 : std::uint8_t(std::lround(double(v) * 255.0));
+            }
+            written = detail::write_pixels(o.output, W, H, C, u8, {});
+        }
+        // idiff 2.4.7 keeps its verdict when the difference image cannot be written; so do we.
+        if (!written) out.error_lines.push_back(written.error().message);
+    }
+
+    // idiff 2.4.7 -q prints only FAILURE, and on standard error.
+    if (verdict == kIdiffFailure) (o.quiet ? out.error_lines : out.lines).push_back("FAILURE");
+    else if (!o.quiet) out.lines.push_back(verdict == kIdiffWarning ? "WARNING" : "PASS");
+    out.exit_code = verdict;
+    return out;
+}
+
+IdiffOutcome idiff_main(const std::vector<std::string>& args) {
+    auto options = parse_idiff_args(args);
+    if (!options) {
+        IdiffOutcome out;
+        out.exit_code = kIdiffUsage;
+        out.error_lines.push_back(options.error().message);
+        return out;
+    }
+    return run_idiff(*options);
+}
+
+} // namespace ffc

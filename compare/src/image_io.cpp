@@ -1,1 +1,131 @@
-// (being written)
+// Frames to and from image files through OpenImageIO. Files are top-down; frames bottom-up.
+#include "ffconform/image_io.h"
+
+#include "oiio_files.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+namespace ffc {
+namespace {
+
+bool holds_float(const std::string& ext) { return ext == "exr" || ext == "tif" || ext == "tiff"; }
+bool lacks_alpha(const std::string& ext) {
+    return ext == "ppm" || ext == "pnm" || ext == "jpg" || ext == "jpeg" || ext == "hdr";
+}
+
+std::uint8_t u8_from_unit(float v) {
+    if (!(v > 0.0f)) return 0; // NaN, negatives
+    if (v >= 1.0f) return 255;
+    return std::uint8_t(std::lround(double(v) * 255.0));
+}
+
+} // namespace
+
+Status write_image(const Image& image, const std::string& path) {
+    const std::string ext = detail::lower_extension(path);
+    if (ext.empty() || !std::unique_ptr<OIIO::ImageOutput>(OIIO::ImageOutput::create("probe." + ext))) {
+        OIIO::geterror(); // drop OpenImageIO's pending message about the probe
+        return Error{path + ": error: cannot write image: " +
+                     (ext.empty() ? std::string("the name has no extension")
+                                  : "unknown extension \"." + ext + "\"") +
+                     "; use .png, .exr, .tif or .ppm"};
+    }
+    const std::size_t n = image.pixel_count();
+    if (image.empty() || image.rgba8.size() != n * 4) {
+        return Error{path + ": error: cannot write image: the frame is " + std::to_string(image.width) + "x" +
+                     std::to_string(image.height) + " with " + std::to_string(image.rgba8.size()) +
+                     " RGBA8 bytes; expected a non-empty frame with width*height*4 bytes"};
+    }
+    const int channels = lacks_alpha(ext) ? 3 : 4;
+    const bool as_float = holds_float(ext) && image.rgba_float.size() == n * 4;
+    std::vector<std::uint8_t> u8;
+    std::vector<float> f;
+    if (as_float) f.resize(n * std::size_t(channels));
+    else u8.resize(n * std::size_t(channels));
+    for (int row = 0; row < image.height; ++row) {
+        const int y = image.height - 1 - row;
+        for (int x = 0; x < image.width; ++x) {
+            const std::size_t src = (std::size_t(y) * std::size_t(image.width) + std::size_t(x)) * 4;
+            const std::size_t dst = (std::size_t(row) * std::size_t(image.width) + std::size_t(x)) * std::size_t(channels);
+            for (int c = 0; c < channels; ++c) {
+                if (as_float) f[dst + std::size_t(c)] = image.rgba_float[src + std::size_t(c)];
+                else u8[dst + std::size_t(c)] = image.rgba8[src + std::size_t(c)];
+            }
+        }
+    }
+    return detail::write_pixels(path, image.width, image.height, channels, u8, f);
+}
+
+Result<Image> read_image(const std::string& path) {
+    // Frames hold straight (unassociated) alpha, as GL's readback does: ask OpenImageIO not to
+    // premultiply PNG/TIFF data on the way in (its default would change RGB wherever alpha < 1).
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
+    if (!in) {
+        return Error{path + ": error: cannot read image: " + OIIO::geterror()};
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    const int nch = spec.nchannels;
+    if (spec.width <= 0 || spec.height <= 0 || nch <= 0 || spec.depth > 1) {
+        return Error{path + ": error: cannot read image: it is " + std::to_string(spec.width) + "x" +
+                     std::to_string(spec.height) + "x" + std::to_string(spec.depth) + " with " +
+                     std::to_string(nch) + " channels; expected a 2D image with 1 to 4 or more channels"};
+    }
+    const bool is_float = spec.format.basetype == OIIO::TypeDesc::FLOAT ||
+                          spec.format.basetype == OIIO::TypeDesc::HALF ||
+                          spec.format.basetype == OIIO::TypeDesc::DOUBLE;
+    const bool is_u8 = spec.format.basetype == OIIO::TypeDesc::UINT8;
+    const std::size_t n = std::size_t(spec.width) * std::size_t(spec.height);
+    std::vector<std::uint8_t> raw8;
+    std::vector<float> rawf;
+    bool ok;
+    if (is_u8) {
+        raw8.resize(n * std::size_t(nch));
+        ok = in->read_image(0, 0, 0, nch, OIIO::TypeDesc::UINT8, raw8.data());
+    } else {
+        rawf.resize(n * std::size_t(nch));
+        ok = in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, rawf.data());
+    }
+    if (!ok) {
+        return Error{path + ": error: cannot read image: " + in->geterror()};
+    }
+    in->close();
+
+    Image img;
+    img.width = spec.width;
+    img.height = spec.height;
+    img.rgba8.resize(n * 4);
+    if (is_float) img.rgba_float.resize(n * 4);
+    // Expansion: 1 channel = grey, 2 = grey + alpha, 3 = RGB, 4+ = RGBA (extra channels dropped).
+    auto source_channel = [nch](int c) -> int {
+        if (nch == 1) return c < 3 ? 0 : -1;
+        if (nch == 2) return c < 3 ? 0 : 1;
+        if (nch == 3) return c < 3 ? c : -1;
+        return c;
+    };
+    for (int row = 0; row < img.height; ++row) {
+        const int y = img.height - 1 - row;
+        for (int x = 0; x < img.width; ++x) {
+            const std::size_t src = (std::size_t(row) * std::size_t(img.width) + std::size_t(x)) * std::size_t(nch);
+            const std::size_t dst = (std::size_t(y) * std::size_t(img.width) + std::size_t(x)) * 4;
+            for (int c = 0; c < 4; ++c) {
+                const int s = source_channel(c);
+                if (is_u8) {
+                    img.rgba8[dst + std::size_t(c)] = s < 0 ? 255 : raw8[src + std::size_t(s)];
+                } else {
+                    const float v = s < 0 ? 1.0f : rawf[src + std::size_t(s)];
+                    img.rgba8[dst + std::size_t(c)] = u8_from_unit(v);
+                    if (is_float) img.rgba_float[dst + std::size_t(c)] = v;
+                }
+            }
+        }
+    }
+    return img;
+}
+
+} // namespace ffc

@@ -1,1 +1,212 @@
-// (being written)
+// Replay: a case's canonical JSON becomes GL 1.x calls on a GlTable (replay.h).
+//
+// Only calls that change GL's state are issued (ARCHITECTURE.md, "Model only what a scene requires"):
+// a parameter equal to GL's initial value is not set, so a default scene issues no lighting calls.
+// The frame itself (viewport, clear values, clear, stencil coverage marking, glFinish) is always issued.
+#include "ffconform/replay.h"
+
+#include "geometry.h"
+#include "json.h"
+#include "scene.h"
+
+#include <array>
+#include <cstdio>
+
+namespace ffc {
+
+namespace {
+
+using scene::LightSpace;
+using scene::MatrixOp;
+using scene::Scene;
+
+std::array<GLfloat, 4> f4(const scene::Vec4& v) {
+    return {static_cast<GLfloat>(v[0]), static_cast<GLfloat>(v[1]), static_cast<GLfloat>(v[2]), static_cast<GLfloat>(v[3])};
+}
+
+std::array<GLfloat, 4> f3(const scene::Vec3& v) {
+    return {static_cast<GLfloat>(v[0]), static_cast<GLfloat>(v[1]), static_cast<GLfloat>(v[2]), 0.0f};
+}
+
+void mult(const GlTable& gl, const std::array<double, 16>& m) {
+    GLfloat f[16];
+    for (size_t i = 0; i < 16; ++i) f[i] = static_cast<GLfloat>(m[i]);
+    gl.MultMatrixf(f);
+}
+
+void apply_ops(const GlTable& gl, const std::vector<MatrixOp>& ops) {
+    for (const MatrixOp& op : ops) {
+        const auto& a = op.args;
+        auto f = [&](size_t i) { return static_cast<GLfloat>(a[i]); };
+        switch (op.kind) {
+        case MatrixOp::Kind::Frustum: gl.Frustum(a[0], a[1], a[2], a[3], a[4], a[5]); break;
+        case MatrixOp::Kind::Ortho: gl.Ortho(a[0], a[1], a[2], a[3], a[4], a[5]); break;
+        // GLU is not in the table: its matrices are computed in double and multiplied in as floats.
+        case MatrixOp::Kind::Perspective:
+        case MatrixOp::Kind::LookAt:
+        case MatrixOp::Kind::Matrix: mult(gl, scene::op_matrix(op)); break;
+        case MatrixOp::Kind::Translate: gl.Translatef(f(0), f(1), f(2)); break;
+        case MatrixOp::Kind::Rotate: gl.Rotatef(f(0), f(1), f(2), f(3)); break;
+        case MatrixOp::Kind::Scale: gl.Scalef(f(0), f(1), f(2)); break;
+        }
+    }
+}
+
+void set_light(const GlTable& gl, const Scene& s, const scene::Light& l) {
+    const GLenum id = static_cast<GLenum>(GL_LIGHT0 + l.index);
+    const scene::Light d = scene::default_light(l.index);
+    gl.Enable(id);
+    if (l.ambient != d.ambient) gl.Lightfv(id, GL_AMBIENT, f4(l.ambient).data());
+    if (l.diffuse != d.diffuse) gl.Lightfv(id, GL_DIFFUSE, f4(l.diffuse).data());
+    if (l.specular != d.specular) gl.Lightfv(id, GL_SPECULAR, f4(l.specular).data());
+    if (l.spot_exponent != d.spot_exponent) gl.Lightf(id, GL_SPOT_EXPONENT, static_cast<GLfloat>(l.spot_exponent));
+    if (l.spot_cutoff != d.spot_cutoff) gl.Lightf(id, GL_SPOT_CUTOFF, static_cast<GLfloat>(l.spot_cutoff));
+    if (l.constant_attenuation != d.constant_attenuation)
+        gl.Lightf(id, GL_CONSTANT_ATTENUATION, static_cast<GLfloat>(l.constant_attenuation));
+    if (l.linear_attenuation != d.linear_attenuation)
+        gl.Lightf(id, GL_LINEAR_ATTENUATION, static_cast<GLfloat>(l.linear_attenuation));
+    if (l.quadratic_attenuation != d.quadratic_attenuation)
+        gl.Lightf(id, GL_QUADRATIC_ATTENUATION, static_cast<GLfloat>(l.quadratic_attenuation));
+
+    // POSITION and SPOT_DIRECTION are transformed by the modelview in force at the call
+    // (OpenGL 2.1 §2.14.2): set up the one "space" names, and only when a call is made.
+    const bool eye = l.space == LightSpace::Eye;
+    const bool position = l.position_stated && (l.position != d.position || !eye);
+    const bool direction = l.spot_direction_stated && (l.spot_direction != d.spot_direction || !eye);
+    if (!position && !direction) return;
+    const bool wrap = (l.space == LightSpace::Eye && !s.modelview.empty()) || l.space == LightSpace::Ops;
+    if (wrap) {
+        gl.PushMatrix();
+        gl.LoadIdentity();
+        apply_ops(gl, l.space_ops);
+    }
+    if (position) gl.Lightfv(id, GL_POSITION, f4(l.position).data());
+    if (direction) gl.Lightfv(id, GL_SPOT_DIRECTION, f3(l.spot_direction).data());
+    if (wrap) gl.PopMatrix();
+}
+
+void set_material(const GlTable& gl, GLenum face, const scene::MaterialBlock& m) {
+    if (m.ambient) gl.Materialfv(face, GL_AMBIENT, f4(*m.ambient).data());
+    if (m.diffuse) gl.Materialfv(face, GL_DIFFUSE, f4(*m.diffuse).data());
+    if (m.specular) gl.Materialfv(face, GL_SPECULAR, f4(*m.specular).data());
+    if (m.emission) gl.Materialfv(face, GL_EMISSION, f4(*m.emission).data());
+    if (m.shininess) gl.Materialf(face, GL_SHININESS, static_cast<GLfloat>(*m.shininess));
+}
+
+std::string gl_error_name(GLenum e) {
+    switch (e) {
+    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+    case GL_STACK_OVERFLOW: return "GL_STACK_OVERFLOW";
+    case GL_STACK_UNDERFLOW: return "GL_STACK_UNDERFLOW";
+    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+    default: {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "GL error 0x%04X", e);
+        return buf;
+    }
+    }
+}
+
+} // namespace
+
+Status replay_case(std::string_view canonical, const GlTable& gl) {
+    const std::string origin = "<case>";
+    auto root = json::parse(canonical, origin);
+    if (!root) return root.error();
+    auto parsed = scene::parse_scene(*root, origin, "case");
+    if (!parsed) return parsed.error();
+    const Scene& s = *parsed;
+    if (s.shade_model == Scene::Shade::Phong)
+        return Error{"shade_model \"phong\" needs per-pixel lighting, which this backend does not provide"};
+    // Generate all geometry before the first GL call, so nothing is half-issued on failure.
+    std::vector<geometry::TriangleList> meshes;
+    for (const auto& o : s.objects) meshes.push_back(geometry::generate(o));
+
+    // The frame: viewport, clear, and coverage marking in the stencil buffer.
+    gl.Viewport(0, 0, s.width, s.height);
+    const auto clear = f4(s.clear_color);
+    gl.ClearColor(clear[0], clear[1], clear[2], clear[3]);
+    gl.ClearDepth(1.0);
+    gl.ClearStencil(0);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    gl.Enable(GL_STENCIL_TEST);
+    gl.StencilFunc(GL_ALWAYS, 1, 0xff);
+    gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+
+    if (!s.projection.empty()) {
+        gl.MatrixMode(GL_PROJECTION);
+        apply_ops(gl, s.projection);  // onto the initial identity
+        gl.MatrixMode(GL_MODELVIEW);
+    }
+    apply_ops(gl, s.modelview);
+
+    for (const auto& l : s.lights) set_light(gl, s, l);
+
+    const Scene defaults;
+    if (s.light_model_ambient != defaults.light_model_ambient)
+        gl.LightModelfv(GL_LIGHT_MODEL_AMBIENT, f4(s.light_model_ambient).data());
+    if (s.local_viewer) gl.LightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, GL_TRUE);
+    if (s.two_side) gl.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+    if (s.separate_specular) gl.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SEPARATE_SPECULAR_COLOR);
+
+    set_material(gl, GL_FRONT_AND_BACK, s.material_front_and_back);
+    set_material(gl, GL_FRONT, s.material_front);
+    set_material(gl, GL_BACK, s.material_back);
+
+    if (s.color_material) {
+        // glColorMaterial first: enabling copies the current colour into the tracked parameters.
+        if (s.color_material_face != defaults.color_material_face || s.color_material_mode != defaults.color_material_mode)
+            gl.ColorMaterial(s.color_material_face, s.color_material_mode);
+        gl.Enable(GL_COLOR_MATERIAL);
+    }
+    if (s.normalize) gl.Enable(GL_NORMALIZE);
+    if (s.rescale_normal) gl.Enable(GL_RESCALE_NORMAL);
+    if (s.shade_model == Scene::Shade::Flat) gl.ShadeModel(GL_FLAT);
+    if (s.lighting) gl.Enable(GL_LIGHTING);
+    if (s.depth_test) gl.Enable(GL_DEPTH_TEST);
+    if (s.depth_func != defaults.depth_func) gl.DepthFunc(s.depth_func);
+    if (s.cull_face) gl.Enable(GL_CULL_FACE);
+    if (s.cull_mode != defaults.cull_mode) gl.CullFace(s.cull_mode);
+    if (s.front_face != defaults.front_face) gl.FrontFace(s.front_face);
+
+    // The current colour, tracked so that glColor4f is issued only when it changes.
+    std::array<GLfloat, 4> current{1, 1, 1, 1};
+    auto set_color = [&](std::array<GLfloat, 4> c) {
+        if (c == current) return;
+        gl.Color4f(c[0], c[1], c[2], c[3]);
+        current = c;
+    };
+    set_color(f4(s.color));
+    for (size_t k = 0; k < s.objects.size(); ++k) {
+        const auto& o = s.objects[k];
+        const auto& mesh = meshes[k];
+        gl.PushMatrix();
+        apply_ops(gl, o.transform);
+        set_color(f4(o.color.value_or(s.color)));
+        gl.Begin(GL_TRIANGLES);
+        for (size_t v = 0; v < mesh.positions.size(); ++v) {
+            if (!mesh.colors.empty()) {
+                const auto& c = mesh.colors[v];
+                current = {static_cast<GLfloat>(c.r), static_cast<GLfloat>(c.g), static_cast<GLfloat>(c.b),
+                           static_cast<GLfloat>(c.a)};
+                gl.Color4f(current[0], current[1], current[2], current[3]);
+            }
+            const auto& n = mesh.normals[v];
+            const auto& p = mesh.positions[v];
+            gl.Normal3f(static_cast<GLfloat>(n.x), static_cast<GLfloat>(n.y), static_cast<GLfloat>(n.z));
+            gl.Vertex3f(static_cast<GLfloat>(p.x), static_cast<GLfloat>(p.y), static_cast<GLfloat>(p.z));
+        }
+        gl.End();
+        gl.PopMatrix();
+    }
+    gl.Finish();
+
+    const GLenum error = gl.GetError();
+    if (error != GL_NO_ERROR)
+        return Error{"GL reported " + gl_error_name(error) + " while replaying the case; expected no GL error"};
+    return Ok{};
+}
+
+} // namespace ffc

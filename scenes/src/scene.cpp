@@ -1,1 +1,695 @@
-// (being written)
+#include "scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <string_view>
+
+namespace ffc::scene {
+
+using json::Location;
+using json::Type;
+using json::Value;
+
+std::string error_text(const std::string& origin, Location loc, const std::string& path, const std::string& what) {
+    std::string out = origin;
+    if (loc.line > 0) out += ":" + std::to_string(loc.line) + ":" + std::to_string(loc.column);
+    out += ": error: ";
+    if (!path.empty()) out += path + ": ";
+    return out + what;
+}
+
+int edit_distance(std::string_view a, std::string_view b) {
+    std::vector<int> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+    for (size_t i = 1; i <= a.size(); ++i) {
+        int diag = row[0];
+        row[0] = static_cast<int>(i);
+        for (size_t j = 1; j <= b.size(); ++j) {
+            int up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+bool valid_name(std::string_view name) {
+    if (name.empty()) return false;
+    for (char c : name)
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-')) return false;
+    return true;
+}
+
+Light default_light(int index) {
+    Light l;
+    l.index = index;
+    if (index == 0) {
+        l.diffuse = {1, 1, 1, 1};
+        l.specular = {1, 1, 1, 1};
+    }
+    return l;
+}
+
+static Material apply(Material m, const MaterialBlock& b) {
+    if (b.ambient) m.ambient = *b.ambient;
+    if (b.diffuse) m.diffuse = *b.diffuse;
+    if (b.specular) m.specular = *b.specular;
+    if (b.emission) m.emission = *b.emission;
+    if (b.shininess) m.shininess = *b.shininess;
+    return m;
+}
+
+Material Scene::front_material() const { return apply(apply(Material{}, material_front_and_back), material_front); }
+Material Scene::back_material() const { return apply(apply(Material{}, material_front_and_back), material_back); }
+
+// ---- matrices ---------------------------------------------------------------------------------------
+
+std::array<double, 16> op_matrix(const MatrixOp& op) {
+    std::array<double, 16> m{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    const auto& a = op.args;
+    auto at = [&](int col, int row) -> double& { return m[static_cast<size_t>(col * 4 + row)]; };
+    switch (op.kind) {
+    case MatrixOp::Kind::Frustum: {  // OpenGL 2.1 §2.11.2, glFrustum
+        double l = a[0], r = a[1], b = a[2], t = a[3], n = a[4], f = a[5];
+        m = {};
+        at(0, 0) = 2 * n / (r - l);
+        at(1, 1) = 2 * n / (t - b);
+        at(2, 0) = (r + l) / (r - l);
+        at(2, 1) = (t + b) / (t - b);
+        at(2, 2) = -(f + n) / (f - n);
+        at(2, 3) = -1;
+        at(3, 2) = -2 * f * n / (f - n);
+        break;
+    }
+    case MatrixOp::Kind::Ortho: {  // glOrtho
+        double l = a[0], r = a[1], b = a[2], t = a[3], n = a[4], f = a[5];
+        at(0, 0) = 2 / (r - l);
+        at(1, 1) = 2 / (t - b);
+        at(2, 2) = -2 / (f - n);
+        at(3, 0) = -(r + l) / (r - l);
+        at(3, 1) = -(t + b) / (t - b);
+        at(3, 2) = -(f + n) / (f - n);
+        break;
+    }
+    case MatrixOp::Kind::Perspective: {  // gluPerspective: f = cot(fovy/2)
+        double fovy = a[0] * M_PI / 180.0, aspect = a[1], n = a[2], f = a[3];
+        double c = std::cos(fovy / 2) / std::sin(fovy / 2);
+        m = {};
+        at(0, 0) = c / aspect;
+        at(1, 1) = c;
+        at(2, 2) = (f + n) / (n - f);
+        at(2, 3) = -1;
+        at(3, 2) = 2 * f * n / (n - f);
+        break;
+    }
+    case MatrixOp::Kind::LookAt: {  // gluLookAt: rows s, u, -f, then a translation by -eye
+        Vec3 eye{a[0], a[1], a[2]}, center{a[3], a[4], a[5]}, up{a[6], a[7], a[8]};
+        auto sub = [](Vec3 p, Vec3 q) { return Vec3{p[0] - q[0], p[1] - q[1], p[2] - q[2]}; };
+        auto cross = [](Vec3 p, Vec3 q) {
+            return Vec3{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
+        };
+        auto norm = [](Vec3 p) {
+            double len = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+            return Vec3{p[0] / len, p[1] / len, p[2] / len};
+        };
+        Vec3 f = norm(sub(center, eye));
+        Vec3 s = norm(cross(f, up));
+        Vec3 u = cross(s, f);
+        for (int c = 0; c < 3; ++c) {
+            at(c, 0) = s[static_cast<size_t>(c)];
+            at(c, 1) = u[static_cast<size_t>(c)];
+            at(c, 2) = -f[static_cast<size_t>(c)];
+        }
+        for (int r = 0; r < 3; ++r)
+            at(3, r) = -(at(0, r) * eye[0] + at(1, r) * eye[1] + at(2, r) * eye[2]);
+        break;
+    }
+    case MatrixOp::Kind::Translate:
+        at(3, 0) = a[0];
+        at(3, 1) = a[1];
+        at(3, 2) = a[2];
+        break;
+    case MatrixOp::Kind::Scale:
+        at(0, 0) = a[0];
+        at(1, 1) = a[1];
+        at(2, 2) = a[2];
+        break;
+    case MatrixOp::Kind::Rotate: {  // glRotate, OpenGL 2.1 §2.11.2
+        double ang = a[0] * M_PI / 180.0;
+        double len = std::sqrt(a[1] * a[1] + a[2] * a[2] + a[3] * a[3]);
+        double x = a[1] / len, y = a[2] / len, z = a[3] / len, c = std::cos(ang), s = std::sin(ang);
+        at(0, 0) = x * x * (1 - c) + c;
+        at(1, 0) = x * y * (1 - c) - z * s;
+        at(2, 0) = x * z * (1 - c) + y * s;
+        at(0, 1) = y * x * (1 - c) + z * s;
+        at(1, 1) = y * y * (1 - c) + c;
+        at(2, 1) = y * z * (1 - c) - x * s;
+        at(0, 2) = x * z * (1 - c) - y * s;
+        at(1, 2) = y * z * (1 - c) + x * s;
+        at(2, 2) = z * z * (1 - c) + c;
+        break;
+    }
+    case MatrixOp::Kind::Matrix:
+        for (size_t i = 0; i < 16; ++i) m[i] = a[i];
+        break;
+    }
+    for (double& x : m) x += 0.0;  // -0 becomes +0: the same matrix, and stable text in logs and tests
+    return m;
+}
+
+// ---- the parser -------------------------------------------------------------------------------------
+
+namespace {
+
+// Raised inside the parser only; parse_scene turns it into an Error value.
+struct Failure {
+    std::string message;
+};
+
+std::string join(std::initializer_list<std::string_view> names) {
+    std::string out;
+    for (auto n : names) {
+        if (!out.empty()) out += ", ";
+        out += n;
+    }
+    return out;
+}
+
+std::string suggestion(std::string_view bad, std::initializer_list<std::string_view> names) {
+    int best = 3;
+    std::string_view pick;
+    for (auto n : names) {
+        int d = edit_distance(bad, n);
+        if (d < best) {
+            best = d;
+            pick = n;
+        }
+    }
+    return pick.empty() ? std::string() : "; did you mean \"" + std::string(pick) + "\"?";
+}
+
+std::string child(const std::string& path, std::string_view key) {
+    return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+std::string element(const std::string& path, size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+std::string got(const Value& v) {
+    switch (v.type) {
+    case Type::Array:
+        return "got an array of " + std::to_string(v.items.size()) + (v.items.size() == 1 ? " element" : " elements");
+    case Type::Number: return "got the number " + v.text;
+    case Type::Bool: return v.boolean ? "got true" : "got false";
+    default: return std::string("got ") + json::describe(v.type);
+    }
+}
+
+class Reader {
+  public:
+    explicit Reader(const std::string& origin) : origin_(origin) {}
+
+    [[noreturn]] void fail(Location loc, const std::string& path, const std::string& what) const {
+        throw Failure{error_text(origin_, loc, path, what)};
+    }
+
+    void expect_object(const Value& v, const std::string& path) const {
+        if (!v.is(Type::Object)) fail(v.loc, path, "expected an object, " + got(v));
+    }
+
+    void check_keys(const Value& v, const std::string& path, std::initializer_list<std::string_view> allowed,
+                    const std::string& context = "") const {
+        expect_object(v, path);
+        for (size_t i = 0; i < v.keys.size(); ++i) {
+            const std::string& k = v.keys[i];
+            if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+                fail(v.key_locs[i], path,
+                     "unknown key \"" + k + "\"" + context + "; expected one of " + join(allowed) + suggestion(k, allowed));
+        }
+    }
+
+    double number(const Value& v, const std::string& path) const {
+        if (!v.is(Type::Number)) fail(v.loc, path, "expected a number, " + got(v));
+        return v.number;
+    }
+
+    double number_in(const Value& v, const std::string& path, double lo, double hi, const char* range) const {
+        double x = number(v, path);
+        if (!(x >= lo && x <= hi)) fail(v.loc, path, v.text + " is out of range; expected " + range);
+        return x;
+    }
+
+    double positive(const Value& v, const std::string& path) const {
+        double x = number(v, path);
+        if (!(x > 0)) fail(v.loc, path, v.text + " is out of range; expected a number > 0");
+        return x;
+    }
+
+    double non_negative(const Value& v, const std::string& path) const {
+        double x = number(v, path);
+        if (!(x >= 0)) fail(v.loc, path, v.text + " is out of range; expected a number >= 0");
+        return x;
+    }
+
+    int integer(const Value& v, const std::string& path, int lo, int hi) const {
+        if (!v.is(Type::Number) || v.number != std::floor(v.number))
+            fail(v.loc, path, "expected an integer " + std::to_string(lo) + ".." + std::to_string(hi) + ", " + got(v));
+        if (v.number < lo || v.number > hi)
+            fail(v.loc, path, v.text + " is out of range; expected " + std::to_string(lo) + ".." + std::to_string(hi));
+        return static_cast<int>(v.number);
+    }
+
+    bool boolean(const Value& v, const std::string& path) const {
+        if (!v.is(Type::Bool)) fail(v.loc, path, "expected true or false, " + got(v));
+        return v.boolean;
+    }
+
+    std::string string(const Value& v, const std::string& path) const {
+        if (!v.is(Type::String)) fail(v.loc, path, "expected a string, " + got(v));
+        return v.text;
+    }
+
+    // Returns the position of the string in `names`.
+    int choice(const Value& v, const std::string& path, std::initializer_list<std::string_view> names) const {
+        if (!v.is(Type::String)) fail(v.loc, path, "expected a string (one of " + join(names) + "), " + got(v));
+        int i = 0;
+        for (auto n : names) {
+            if (v.text == n) return i;
+            ++i;
+        }
+        fail(v.loc, path, "unknown value \"" + v.text + "\"; expected one of " + join(names) + suggestion(v.text, names));
+    }
+
+    std::vector<double> numbers(const Value& v, const std::string& path, size_t n) const {
+        if (!v.is(Type::Array) || v.items.size() != n)
+            fail(v.loc, path, "expected an array of " + std::to_string(n) + " numbers, " + got(v));
+        std::vector<double> out;
+        for (size_t i = 0; i < n; ++i) out.push_back(number(v.items[i], element(path, i)));
+        return out;
+    }
+
+    template <size_t N> std::array<double, N> vec(const Value& v, const std::string& path) const {
+        auto xs = numbers(v, path, N);
+        std::array<double, N> out;
+        std::copy(xs.begin(), xs.end(), out.begin());
+        return out;
+    }
+
+    const Value& array(const Value& v, const std::string& path, const char* what) const {
+        if (!v.is(Type::Array)) fail(v.loc, path, std::string("expected an array of ") + what + ", " + got(v));
+        return v;
+    }
+
+    std::vector<MatrixOp> ops(const Value& v, const std::string& path) const {
+        array(v, path, "matrix ops");
+        std::vector<MatrixOp> out;
+        for (size_t i = 0; i < v.items.size(); ++i) out.push_back(op(v.items[i], element(path, i)));
+        return out;
+    }
+
+    MatrixOp op(const Value& v, const std::string& path) const {
+        static const std::initializer_list<std::string_view> kOps = {
+            "frustum", "ortho", "perspective", "lookat", "translate", "rotate", "scale", "matrix"};
+        if (!v.is(Type::Object) || v.items.size() != 1)
+            fail(v.loc, path,
+                 "expected an object with exactly one key (one of " + join(kOps) + "), " +
+                     (v.is(Type::Object) ? "got " + std::to_string(v.items.size()) + " keys" : got(v)));
+        check_keys(v, path, kOps);
+        const std::string& key = v.keys[0];
+        const Value& a = v.items[0];
+        std::string p = child(path, key);
+        MatrixOp op;
+        auto differ = [&](double x, double y, const char* nx, const char* ny) {
+            if (x == y)
+                fail(a.loc, p, std::string(nx) + " and " + ny + " are both " + json::number_text(x) +
+                                   "; expected them to differ");
+        };
+        auto positive_arg = [&](double x, const char* name) {
+            if (!(x > 0))
+                fail(a.loc, p, std::string(name) + " " + json::number_text(x) + " is out of range; expected " + name +
+                                   " > 0");
+        };
+        if (key == "frustum" || key == "ortho") {
+            op.kind = key == "frustum" ? MatrixOp::Kind::Frustum : MatrixOp::Kind::Ortho;
+            op.args = numbers(a, p, 6);
+            differ(op.args[0], op.args[1], "left", "right");
+            differ(op.args[2], op.args[3], "bottom", "top");
+            if (op.kind == MatrixOp::Kind::Frustum) {
+                positive_arg(op.args[4], "near");
+                positive_arg(op.args[5], "far");
+            }
+            differ(op.args[4], op.args[5], "near", "far");
+        } else if (key == "perspective") {
+            op.kind = MatrixOp::Kind::Perspective;
+            op.args = numbers(a, p, 4);
+            if (!(op.args[0] > 0 && op.args[0] < 180))
+                fail(a.loc, p, "fovy " + json::number_text(op.args[0]) + " is out of range; expected 0 < fovy < 180");
+            positive_arg(op.args[1], "aspect");
+            positive_arg(op.args[2], "near");
+            positive_arg(op.args[3], "far");
+            differ(op.args[2], op.args[3], "near", "far");
+        } else if (key == "lookat") {
+            op.kind = MatrixOp::Kind::LookAt;
+            check_keys(a, p, {"eye", "center", "up"});
+            for (const char* k : {"eye", "center", "up"}) {
+                const Value* e = a.find(k);
+                if (!e) fail(a.loc, p, std::string("missing key \"") + k + "\"; expected eye, center and up");
+                auto xs = numbers(*e, child(p, k), 3);
+                op.args.insert(op.args.end(), xs.begin(), xs.end());
+            }
+            const auto& x = op.args;
+            Vec3 f{x[3] - x[0], x[4] - x[1], x[5] - x[2]};
+            if (f[0] == 0 && f[1] == 0 && f[2] == 0) fail(a.loc, p, "eye and center are the same point; expected them to differ");
+            Vec3 c{f[1] * x[8] - f[2] * x[7], f[2] * x[6] - f[0] * x[8], f[0] * x[7] - f[1] * x[6]};
+            if (c[0] == 0 && c[1] == 0 && c[2] == 0)
+                fail(a.loc, p, "up is parallel to the view direction (center - eye); expected an up vector across it");
+        } else if (key == "translate" || key == "scale") {
+            op.kind = key == "translate" ? MatrixOp::Kind::Translate : MatrixOp::Kind::Scale;
+            op.args = numbers(a, p, 3);
+        } else if (key == "rotate") {
+            op.kind = MatrixOp::Kind::Rotate;
+            op.args = numbers(a, p, 4);
+            if (op.args[1] == 0 && op.args[2] == 0 && op.args[3] == 0)
+                fail(a.loc, p, "the rotation axis is (0, 0, 0); expected a nonzero axis");
+        } else {
+            op.kind = MatrixOp::Kind::Matrix;
+            op.args = numbers(a, p, 16);
+        }
+        return op;
+    }
+
+    Light light(const Value& v, const std::string& path, size_t position) const {
+        check_keys(v, path,
+                   {"index", "ambient", "diffuse", "specular", "position", "spot_direction", "spot_exponent",
+                    "spot_cutoff", "constant_attenuation", "linear_attenuation", "quadratic_attenuation", "space"});
+        int index;
+        if (const Value* i = v.find("index")) {
+            index = integer(*i, child(path, "index"), 0, 7);
+        } else {
+            if (position > 7)
+                fail(v.loc, path, "light " + std::to_string(position) +
+                                      " (its position in the list) is out of range; expected at most 8 lights, 0..7");
+            index = static_cast<int>(position);
+        }
+        Light l = default_light(index);
+        for (size_t i = 0; i < v.keys.size(); ++i) {
+            const std::string& k = v.keys[i];
+            const Value& x = v.items[i];
+            std::string p = child(path, k);
+            if (k == "ambient") l.ambient = vec<4>(x, p);
+            else if (k == "diffuse") l.diffuse = vec<4>(x, p);
+            else if (k == "specular") l.specular = vec<4>(x, p);
+            else if (k == "position") {
+                l.position = vec<4>(x, p);
+                l.position_stated = true;
+            } else if (k == "spot_direction") {
+                l.spot_direction = vec<3>(x, p);
+                l.spot_direction_stated = true;
+            }
+            else if (k == "spot_exponent") l.spot_exponent = number_in(x, p, 0, 128, "0..128");
+            else if (k == "spot_cutoff") {
+                double c = number(x, p);
+                if (!((c >= 0 && c <= 90) || c == 180)) fail(x.loc, p, x.text + " is out of range; expected 0..90 or 180");
+                l.spot_cutoff = c;
+            } else if (k == "constant_attenuation") l.constant_attenuation = non_negative(x, p);
+            else if (k == "linear_attenuation") l.linear_attenuation = non_negative(x, p);
+            else if (k == "quadratic_attenuation") l.quadratic_attenuation = non_negative(x, p);
+            else if (k == "space") {
+                if (x.is(Type::Array)) {
+                    l.space = LightSpace::Ops;
+                    l.space_ops = ops(x, p);
+                } else if (x.is(Type::String)) {
+                    l.space = choice(x, p, {"eye", "camera"}) == 0 ? LightSpace::Eye : LightSpace::Camera;
+                } else {
+                    fail(x.loc, p, "expected \"eye\", \"camera\" or an array of matrix ops, " + got(x));
+                }
+            }
+        }
+        return l;
+    }
+
+    MaterialBlock material_block(const Value& v, const std::string& path) const {
+        check_keys(v, path, {"ambient", "diffuse", "specular", "emission", "shininess"});
+        MaterialBlock m;
+        for (size_t i = 0; i < v.keys.size(); ++i) {
+            const std::string& k = v.keys[i];
+            const Value& x = v.items[i];
+            std::string p = child(path, k);
+            if (k == "ambient") m.ambient = vec<4>(x, p);
+            else if (k == "diffuse") m.diffuse = vec<4>(x, p);
+            else if (k == "specular") m.specular = vec<4>(x, p);
+            else if (k == "emission") m.emission = vec<4>(x, p);
+            else m.shininess = number_in(x, p, 0, 128, "0..128");
+        }
+        return m;
+    }
+
+    // Triangles this object will emit, for the per-scene limit.
+    static double triangle_count(const Object& o) {
+        switch (o.type) {
+        case ObjectType::Plane: return 2.0 * o.plane_divisions[0] * o.plane_divisions[1];
+        case ObjectType::Sphere: return 2.0 * o.slices * (o.stacks - 1);
+        case ObjectType::Cylinder:
+        case ObjectType::Cone: return 2.0 * o.slices * o.stacks + 2.0 * o.slices;
+        case ObjectType::Torus: return 2.0 * o.rings * o.sides;
+        case ObjectType::Cube: return 12.0 * o.cube_divisions * o.cube_divisions;
+        case ObjectType::Triangles: return static_cast<double>(o.positions.size()) / 3;
+        }
+        return 0;
+    }
+
+    Object object(const Value& v, const std::string& path) const {
+        static const std::initializer_list<std::string_view> kTypes = {
+            "plane", "sphere", "cylinder", "cone", "torus", "cube", "triangles"};
+        expect_object(v, path);
+        const Value* t = v.find("type");
+        if (!t) fail(v.loc, path, "missing key \"type\"; expected one of " + join(kTypes));
+        Object o;
+        o.type = static_cast<ObjectType>(choice(*t, child(path, "type"), kTypes));
+        std::string for_type = " for type \"" + t->text + "\"";
+        switch (o.type) {
+        case ObjectType::Plane:
+            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "size", "divisions"}, for_type);
+            break;
+        case ObjectType::Sphere:
+            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "radius", "slices", "stacks"},
+                       for_type);
+            break;
+        case ObjectType::Cylinder:
+        case ObjectType::Cone:
+            check_keys(v, path,
+                       {"type", "transform", "normals", "color", "vertex_colors", "radius", "top_radius", "height",
+                        "slices", "stacks", "caps"},
+                       for_type);
+            o.stacks = 1;
+            break;
+        case ObjectType::Torus:
+            check_keys(v, path,
+                       {"type", "transform", "normals", "color", "vertex_colors", "major_radius", "minor_radius",
+                        "rings", "sides"},
+                       for_type);
+            break;
+        case ObjectType::Cube:
+            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "size", "divisions"}, for_type);
+            break;
+        case ObjectType::Triangles:
+            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "positions", "colors"},
+                       for_type);
+            o.normals = NormalKind::Face;
+            break;
+        }
+        bool top_radius_given = false;
+        const Value* normals_kind = nullptr;
+        for (size_t i = 0; i < v.keys.size(); ++i) {
+            const std::string& k = v.keys[i];
+            const Value& x = v.items[i];
+            std::string p = child(path, k);
+            if (k == "type") continue;
+            if (k == "transform") o.transform = ops(x, p);
+            else if (k == "normals") {
+                if (o.type == ObjectType::Triangles && x.is(Type::Array)) {
+                    for (size_t j = 0; j < x.items.size(); ++j) o.given_normals.push_back(vec<3>(x.items[j], element(p, j)));
+                    o.normals = NormalKind::Analytic;
+                } else {
+                    normals_kind = &x;
+                    o.normals = static_cast<NormalKind>(choice(x, p, {"face", "vertex_average", "analytic"}));
+                }
+            } else if (k == "color") o.color = vec<4>(x, p);
+            else if (k == "vertex_colors")
+                o.vertex_colors = static_cast<VertexColors>(choice(x, p, {"none", "uv", "normal", "position"}));
+            else if (k == "size" && o.type == ObjectType::Plane) {
+                numbers(x, p, 2);
+                for (size_t j = 0; j < 2; ++j) o.plane_size[j] = positive(x.items[j], element(p, j));
+            } else if (k == "divisions" && o.type == ObjectType::Plane) {
+                if (!x.is(Type::Array) || x.items.size() != 2) fail(x.loc, p, "expected an array of 2 integers, " + got(x));
+                for (size_t j = 0; j < 2; ++j) o.plane_divisions[j] = integer(x.items[j], element(p, j), 1, 1024);
+            } else if (k == "size") o.cube_size = positive(x, p);
+            else if (k == "divisions") o.cube_divisions = integer(x, p, 1, 1024);
+            else if (k == "radius") o.radius = o.type == ObjectType::Sphere ? positive(x, p) : non_negative(x, p);
+            else if (k == "top_radius") {
+                o.top_radius = non_negative(x, p);
+                top_radius_given = true;
+            } else if (k == "height") o.height = positive(x, p);
+            else if (k == "slices") o.slices = integer(x, p, 3, 1024);
+            else if (k == "stacks") o.stacks = integer(x, p, o.type == ObjectType::Sphere ? 2 : 1, 1024);
+            else if (k == "caps") o.caps = boolean(x, p);
+            else if (k == "major_radius") o.major_radius = positive(x, p);
+            else if (k == "minor_radius") o.minor_radius = positive(x, p);
+            else if (k == "rings") o.rings = integer(x, p, 3, 1024);
+            else if (k == "sides") o.sides = integer(x, p, 3, 1024);
+            else if (k == "positions") {
+                array(x, p, "[x, y, z] positions");
+                for (size_t j = 0; j < x.items.size(); ++j) o.positions.push_back(vec<3>(x.items[j], element(p, j)));
+            } else if (k == "colors") {
+                array(x, p, "[r, g, b, a] colours");
+                for (size_t j = 0; j < x.items.size(); ++j) o.colors.push_back(vec<4>(x.items[j], element(p, j)));
+            }
+        }
+        if (o.type == ObjectType::Cylinder && !top_radius_given) o.top_radius = o.radius;
+        if (o.type == ObjectType::Cone && !top_radius_given) o.top_radius = 0;
+        if ((o.type == ObjectType::Cylinder || o.type == ObjectType::Cone) && o.radius == 0 && o.top_radius == 0)
+            fail(v.loc, path, "radius and top_radius are both 0; expected at least one of them > 0");
+        if (o.type == ObjectType::Triangles) {
+            const Value* pos = v.find("positions");
+            if (!pos) fail(v.loc, path, "missing key \"positions\" for type \"triangles\"; expected an array of [x, y, z]");
+            if (o.positions.empty() || o.positions.size() % 3 != 0)
+                fail(pos->loc, child(path, "positions"),
+                     std::to_string(o.positions.size()) +
+                         " positions is not a positive multiple of 3; expected 3 vertices per triangle");
+            if (!o.given_normals.empty() && o.given_normals.size() != o.positions.size())
+                fail(v.find("normals")->loc, child(path, "normals"),
+                     std::to_string(o.given_normals.size()) + " normals for " + std::to_string(o.positions.size()) +
+                         " positions; expected one normal per position");
+            if (const Value* n = v.find("normals"); n && n->is(Type::Array) && o.given_normals.empty())
+                fail(n->loc, child(path, "normals"), "0 normals for " + std::to_string(o.positions.size()) +
+                                                         " positions; expected one normal per position");
+            if (normals_kind && o.normals == NormalKind::Analytic)
+                fail(normals_kind->loc, child(path, "normals"),
+                     "\"analytic\" needs the normals themselves for type \"triangles\"; expected an array of [x, y, z] "
+                     "(one per position), \"face\" or \"vertex_average\"");
+            if (!o.colors.empty() && o.colors.size() != o.positions.size())
+                fail(v.find("colors")->loc, child(path, "colors"),
+                     std::to_string(o.colors.size()) + " colours for " + std::to_string(o.positions.size()) +
+                         " positions; expected one colour per position");
+            if (!o.colors.empty() && o.vertex_colors != VertexColors::None)
+                fail(v.find("vertex_colors")->loc, child(path, "vertex_colors"),
+                     "\"" + v.find("vertex_colors")->text + "\" conflicts with \"colors\"; expected one of them");
+        }
+        return o;
+    }
+
+    Scene scene(const Value& root, const std::string& default_name) const {
+        check_keys(root, "",
+                   {"name", "description", "size", "tolerance", "clear_color", "depth_test", "depth_func", "cull_face",
+                    "front_face", "projection", "modelview", "lighting", "lights", "light_model", "material",
+                    "color_material", "normalize", "rescale_normal", "shade_model", "color", "objects", "sweep"});
+        Scene s;
+        s.name = default_name;
+        for (size_t i = 0; i < root.keys.size(); ++i) {
+            const std::string& k = root.keys[i];
+            const Value& x = root.items[i];
+            if (k == "name") {
+                s.name = string(x, k);
+                if (!valid_name(s.name))
+                    fail(x.loc, k, "\"" + s.name + "\" is not a valid name; expected letters, digits, '_', '.' and '-' only");
+            } else if (k == "description") string(x, k);
+            else if (k == "size") {
+                if (!x.is(Type::Array) || x.items.size() != 2) fail(x.loc, k, "expected an array of 2 integers, " + got(x));
+                s.width = integer(x.items[0], "size[0]", 1, 4096);
+                s.height = integer(x.items[1], "size[1]", 1, 4096);
+            } else if (k == "tolerance") {
+                check_keys(x, k, {"max_lsb", "max_percent"});
+                if (const Value* t = x.find("max_lsb")) s.tolerance.max_lsb = integer(*t, "tolerance.max_lsb", 0, 255);
+                if (const Value* t = x.find("max_percent"))
+                    s.tolerance.max_percent = number_in(*t, "tolerance.max_percent", 0, 100, "0..100");
+            } else if (k == "clear_color") s.clear_color = vec<4>(x, k);
+            else if (k == "depth_test") s.depth_test = boolean(x, k);
+            else if (k == "depth_func") {
+                static constexpr GLenum kFuncs[] = {GL_NEVER, GL_LESS, GL_EQUAL, GL_LEQUAL, GL_GREATER, GL_NOTEQUAL, GL_GEQUAL, GL_ALWAYS};
+                s.depth_func = kFuncs[choice(x, k, {"never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always"})];
+            } else if (k == "cull_face") {
+                int c = choice(x, k, {"none", "front", "back", "front_and_back"});
+                static constexpr GLenum kModes[] = {GL_BACK, GL_FRONT, GL_BACK, GL_FRONT_AND_BACK};
+                s.cull_face = c != 0;
+                s.cull_mode = kModes[c];
+            } else if (k == "front_face") s.front_face = choice(x, k, {"ccw", "cw"}) == 0 ? GL_CCW : GL_CW;
+            else if (k == "projection") s.projection = ops(x, k);
+            else if (k == "modelview") s.modelview = ops(x, k);
+            else if (k == "lighting") s.lighting = boolean(x, k);
+            else if (k == "lights") {
+                array(x, k, "light objects");
+                for (size_t j = 0; j < x.items.size(); ++j) {
+                    std::string p = element(k, j);
+                    Light l = light(x.items[j], p, j);
+                    for (size_t m = 0; m < s.lights.size(); ++m) {
+                        if (s.lights[m].index == l.index) {
+                            const Value* iv = x.items[j].find("index");
+                            fail(iv ? iv->loc : x.items[j].loc, iv ? child(p, "index") : p,
+                                 "light " + std::to_string(l.index) + (iv ? "" : " (its position in the list)") +
+                                     " is already given by " + element(k, m) + "; expected a unique index 0..7");
+                        }
+                    }
+                    s.lights.push_back(l);
+                }
+            } else if (k == "light_model") {
+                check_keys(x, k, {"ambient", "local_viewer", "two_side", "color_control"});
+                if (const Value* t = x.find("ambient")) s.light_model_ambient = vec<4>(*t, "light_model.ambient");
+                if (const Value* t = x.find("local_viewer")) s.local_viewer = boolean(*t, "light_model.local_viewer");
+                if (const Value* t = x.find("two_side")) s.two_side = boolean(*t, "light_model.two_side");
+                if (const Value* t = x.find("color_control"))
+                    s.separate_specular =
+                        choice(*t, "light_model.color_control", {"single_color", "separate_specular_color"}) == 1;
+            } else if (k == "material") {
+                check_keys(x, k, {"front_and_back", "front", "back"});
+                if (const Value* t = x.find("front_and_back"))
+                    s.material_front_and_back = material_block(*t, "material.front_and_back");
+                if (const Value* t = x.find("front")) s.material_front = material_block(*t, "material.front");
+                if (const Value* t = x.find("back")) s.material_back = material_block(*t, "material.back");
+            } else if (k == "color_material") {
+                check_keys(x, k, {"face", "mode"});
+                s.color_material = true;
+                static constexpr GLenum kFaces[] = {GL_FRONT_AND_BACK, GL_FRONT, GL_BACK};
+                static constexpr GLenum kModes[] = {GL_AMBIENT_AND_DIFFUSE, GL_AMBIENT, GL_DIFFUSE, GL_SPECULAR, GL_EMISSION};
+                if (const Value* t = x.find("face"))
+                    s.color_material_face = kFaces[choice(*t, "color_material.face", {"front_and_back", "front", "back"})];
+                if (const Value* t = x.find("mode"))
+                    s.color_material_mode = kModes[choice(*t, "color_material.mode",
+                                                          {"ambient_and_diffuse", "ambient", "diffuse", "specular", "emission"})];
+            } else if (k == "normalize") s.normalize = boolean(x, k);
+            else if (k == "rescale_normal") s.rescale_normal = boolean(x, k);
+            else if (k == "shade_model")
+                s.shade_model = static_cast<Scene::Shade>(choice(x, k, {"smooth", "flat", "phong"}));
+            else if (k == "color") s.color = vec<4>(x, k);
+            else if (k == "objects") {
+                array(x, k, "objects");
+                double triangles = 0;
+                for (size_t j = 0; j < x.items.size(); ++j) {
+                    s.objects.push_back(object(x.items[j], element(k, j)));
+                    triangles += triangle_count(s.objects.back());
+                }
+                if (triangles > kMaxTriangles)
+                    fail(x.loc, k, json::number_text(triangles) + " triangles is more than the limit of " +
+                                       std::to_string(kMaxTriangles) + "; expected fewer slices, stacks or divisions");
+            }
+            // "sweep" is expanded by sweep.cpp before a case reaches here.
+        }
+        return s;
+    }
+
+    static constexpr int kMaxTriangles = 4'000'000;
+
+  private:
+    const std::string& origin_;
+};
+
+} // namespace
+
+Result<Scene> parse_scene(const json::Value& root, const std::string& origin, const std::string& default_name) {
+    try {
+        Reader r(origin);
+        return r.scene(root, default_name);
+    } catch (const Failure& f) {
+        return Error{f.message};
+    }
+}
+
+} // namespace ffc::scene

@@ -1,1 +1,362 @@
-// (being written)
+// Sweep expansion and scene loading: load_scene_file / load_scene_text (case.h).
+#include "json.h"
+#include "scene.h"
+
+#include "ffconform/case.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unordered_set>
+
+namespace ffc {
+
+namespace {
+
+using json::Location;
+using json::Type;
+using json::Value;
+using scene::error_text;
+
+constexpr size_t kMaxCases = 100000;
+
+// One component of a key path: an object key, or an array index.
+struct PathPart {
+    std::string key;   // empty for an index
+    size_t index = 0;
+};
+
+struct Axis {
+    std::string path_text;
+    std::string key;  // "sweep.axes[N].path", for errors
+    std::vector<PathPart> path;
+    Location path_loc;
+    std::string name;
+    std::vector<const Value*> values;
+    std::vector<std::string> value_texts;  // as they appear in case ids
+};
+
+struct Failure {
+    std::string message;
+};
+
+// Parses "a.b[0].c": names of [A-Za-z_][A-Za-z0-9_]*, each followed by any number of [N].
+bool parse_path(const std::string& text, std::vector<PathPart>& out) {
+    size_t i = 0;
+    auto name_char = [&](size_t k, bool first) {
+        char c = text[k];
+        return std::isalpha(static_cast<unsigned char>(c)) || c == '_' || (!first && std::isdigit(static_cast<unsigned char>(c)));
+    };
+    while (true) {
+        size_t start = i;
+        while (i < text.size() && name_char(i, i == start)) ++i;
+        if (i == start) return false;
+        out.push_back({text.substr(start, i - start), 0});
+        while (i < text.size() && text[i] == '[') {
+            size_t d = ++i;
+            size_t idx = 0;
+            while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) {
+                if (i - d > 6) return false;
+                idx = idx * 10 + static_cast<size_t>(text[i] - '0');
+                ++i;
+            }
+            if (i == d || i >= text.size() || text[i] != ']') return false;
+            ++i;
+            out.push_back({"", idx});
+        }
+        if (i == text.size()) return true;
+        if (text[i] != '.') return false;
+        ++i;
+    }
+}
+
+std::string path_prefix(const std::vector<PathPart>& parts, size_t n) {
+    std::string out;
+    for (size_t i = 0; i < n; ++i) {
+        if (parts[i].key.empty()) out += "[" + std::to_string(parts[i].index) + "]";
+        else out += (out.empty() ? "" : ".") + parts[i].key;
+    }
+    return out;
+}
+
+// Text of a swept value inside a case id; false for values that cannot name a case (objects, null).
+bool id_text(const Value& v, std::string& out) {
+    switch (v.type) {
+    case Type::Number: out += json::number_text(v.number); return true;
+    case Type::String: out += v.text; return true;
+    case Type::Bool: out += v.boolean ? "true" : "false"; return true;
+    case Type::Array:
+        for (size_t i = 0; i < v.items.size(); ++i) {
+            if (i) out += ':';
+            if (!id_text(v.items[i], out)) return false;
+        }
+        return true;
+    default: return false;
+    }
+}
+
+std::string count_text(double n) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.0f", n);
+    return buf;
+}
+
+bool valid_id(const std::string& id, char& bad) {
+    for (char c : id) {
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || std::strchr("_.:=,/+-", c))) {
+            bad = c;
+            return false;
+        }
+    }
+    return true;
+}
+
+class Expander {
+  public:
+    explicit Expander(const std::string& origin) : origin_(origin) {}
+
+    [[noreturn]] void fail(Location loc, const std::string& path, const std::string& what) const {
+        throw Failure{error_text(origin_, loc, path, what)};
+    }
+
+    // Puts `value` at `axis.path` in `root`, creating missing object keys on the way.
+    void substitute(Value& root, const Axis& axis, const Value& value) const {
+        Value* cur = &root;
+        const auto& parts = axis.path;
+        const std::string where = "\"" + axis.path_text + "\": ";
+        for (size_t i = 0; i < parts.size(); ++i) {
+            const PathPart& part = parts[i];
+            const bool last = i + 1 == parts.size();
+            const std::string here = path_prefix(parts, i + 1);
+            const std::string parent = i == 0 ? std::string("the scene") : path_prefix(parts, i);
+            if (part.key.empty()) {
+                if (!cur->is(Type::Array))
+                    fail(axis.path_loc, axis.key, where + parent + " is " + json::describe(cur->type) + ", not an array");
+                if (part.index >= cur->items.size())
+                    fail(axis.path_loc, axis.key,
+                         where + here + " does not exist; " + parent + " has " + std::to_string(cur->items.size()) +
+                             (cur->items.size() == 1 ? " element" : " elements") + " (array elements are not created)");
+                cur = &cur->items[part.index];
+            } else {
+                if (!cur->is(Type::Object))
+                    fail(axis.path_loc, axis.key, where + parent + " is " + json::describe(cur->type) + ", not an object");
+                Value* next = cur->find(part.key);
+                if (!next) {
+                    if (!last && parts[i + 1].key.empty())
+                        fail(axis.path_loc, axis.key,
+                             where + here + " does not exist, so " + path_prefix(parts, i + 2) +
+                                 " cannot be reached (array elements are not created)");
+                    cur->keys.push_back(part.key);
+                    cur->key_locs.push_back(axis.path_loc);
+                    cur->items.push_back(Value::make_object(axis.path_loc));
+                    next = &cur->items.back();
+                }
+                cur = next;
+            }
+        }
+        *cur = value;
+    }
+
+    std::vector<Case> run(const Value& root, const std::string& default_name) {
+        if (!root.is(Type::Object)) {
+            // Let the scene parser word the error.
+            auto r = scene::parse_scene(root, origin_, default_name);
+            throw Failure{r ? std::string("unreachable") : r.error().message};
+        }
+        Value base = root;
+        base.erase("sweep");
+        base.erase("description");  // free text: not part of what is rendered or cached
+        std::string name = default_name;
+        if (const Value* n = base.find("name"); n && n->is(Type::String)) name = n->text;
+        else if (!n && !scene::valid_name(default_name))
+            fail({}, "", "the file name \"" + default_name +
+                             "\" is not a valid case name; add a \"name\" key of letters, digits, '_', '.' and '-'");
+
+        const Value* sweep = root.find("sweep");
+        if (!sweep) return {make_case(base, name, name)};
+
+        bool grid = true;
+        std::vector<Axis> axes = read_sweep(*sweep, grid);
+
+        std::vector<Case> cases;
+        std::unordered_set<std::string> ids;
+        auto add = [&](const std::vector<int>& pick) {
+            Value v = base;
+            std::string id = name + "/";
+            bool first = true;
+            for (size_t a = 0; a < axes.size(); ++a) {
+                if (pick[a] < 0) continue;
+                substitute(v, axes[a], *axes[a].values[static_cast<size_t>(pick[a])]);
+                id += (first ? "" : ",") + axes[a].name + "=" + axes[a].value_texts[static_cast<size_t>(pick[a])];
+                first = false;
+            }
+            if (!ids.insert(id).second) fail(sweep->loc, "sweep", "case id \"" + id + "\" appears twice; expected unique ids");
+            cases.push_back(make_case(v, name, id));
+        };
+
+        if (grid) {
+            double total = 1;
+            std::string product;
+            for (const Axis& a : axes) {
+                total *= static_cast<double>(a.values.size());
+                product += (product.empty() ? "" : " x ") + std::to_string(a.values.size());
+            }
+            if (total > kMaxCases)
+                fail(sweep->loc, "sweep",
+                     "the grid has " + count_text(total) + " cases (" + product + "), more than the limit of " +
+                         std::to_string(kMaxCases) + "; expected fewer axes or values");
+            std::vector<int> pick(axes.size(), 0);
+            while (true) {
+                add(pick);
+                // Odometer: the last axis varies fastest.
+                size_t a = axes.size();
+                while (a > 0) {
+                    --a;
+                    if (++pick[a] < static_cast<int>(axes[a].values.size())) break;
+                    pick[a] = 0;
+                    if (a == 0) return cases;
+                }
+            }
+        }
+        size_t total = 0;
+        for (const Axis& a : axes) total += a.values.size();
+        if (total > kMaxCases)
+            fail(sweep->loc, "sweep",
+                 "one_at_a_time gives " + std::to_string(total) + " cases, more than the limit of " +
+                     std::to_string(kMaxCases) + "; expected fewer values");
+        for (size_t a = 0; a < axes.size(); ++a)
+            for (size_t k = 0; k < axes[a].values.size(); ++k) {
+                std::vector<int> pick(axes.size(), -1);
+                pick[a] = static_cast<int>(k);
+                add(pick);
+            }
+        return cases;
+    }
+
+  private:
+    const std::string& origin_;
+
+    Case make_case(const Value& v, const std::string& name, const std::string& id) const {
+        auto s = scene::parse_scene(v, origin_, name);
+        if (!s) throw Failure{s.error().message};
+        char bad = 0;
+        if (!valid_id(id, bad))
+            fail({}, "", "case id \"" + id + "\" holds '" + std::string(1, bad) +
+                             "'; expected only letters, digits and _ . : = , / + -");
+        Case c;
+        c.id = id;
+        c.source = origin_;
+        c.canonical = json::canonical(v);
+        c.tolerance = s->tolerance;
+        c.width = s->width;
+        c.height = s->height;
+        return c;
+    }
+
+    std::vector<Axis> read_sweep(const Value& sweep, bool& grid) {
+        if (!sweep.is(Type::Object)) fail(sweep.loc, "sweep", "expected an object with \"axes\" and \"mode\", got " + std::string(json::describe(sweep.type)));
+        for (size_t i = 0; i < sweep.keys.size(); ++i)
+            if (sweep.keys[i] != "mode" && sweep.keys[i] != "axes")
+                fail(sweep.key_locs[i], "sweep", "unknown key \"" + sweep.keys[i] + "\"; expected one of mode, axes");
+        if (const Value* m = sweep.find("mode")) {
+            if (m->is(Type::String) && m->text == "grid") grid = true;
+            else if (m->is(Type::String) && m->text == "one_at_a_time") grid = false;
+            else if (m->is(Type::String)) fail(m->loc, "sweep.mode", "unknown value \"" + m->text + "\"; expected one of grid, one_at_a_time");
+            else fail(m->loc, "sweep.mode", "expected a string (one of grid, one_at_a_time), got " + std::string(json::describe(m->type)));
+        }
+        const Value* axes_v = sweep.find("axes");
+        if (!axes_v) fail(sweep.loc, "sweep", "missing key \"axes\"; expected an array of {\"path\", \"values\"} objects");
+        if (!axes_v->is(Type::Array) || axes_v->items.empty())
+            fail(axes_v->loc, "sweep.axes",
+                 "expected a non-empty array of axes, got " +
+                     (axes_v->is(Type::Array) ? std::string("an empty array") : std::string(json::describe(axes_v->type))));
+        std::vector<Axis> axes;
+        for (size_t i = 0; i < axes_v->items.size(); ++i) {
+            const Value& a = axes_v->items[i];
+            std::string p = "sweep.axes[" + std::to_string(i) + "]";
+            if (!a.is(Type::Object)) fail(a.loc, p, "expected an object with \"path\" and \"values\", got " + std::string(json::describe(a.type)));
+            for (size_t k = 0; k < a.keys.size(); ++k)
+                if (a.keys[k] != "path" && a.keys[k] != "name" && a.keys[k] != "values")
+                    fail(a.key_locs[k], p, "unknown key \"" + a.keys[k] + "\"; expected one of path, name, values");
+            Axis axis;
+            const Value* path = a.find("path");
+            if (!path) fail(a.loc, p, "missing key \"path\"; expected a key path like \"lights[0].spot_cutoff\"");
+            if (!path->is(Type::String)) fail(path->loc, p + ".path", "expected a string, got " + std::string(json::describe(path->type)));
+            axis.path_text = path->text;
+            axis.path_loc = path->loc;
+            axis.key = p + ".path";
+            if (!parse_path(path->text, axis.path))
+                fail(path->loc, p + ".path",
+                     "\"" + path->text + "\" is not a key path; expected names and [index] joined by '.', like \"lights[0].spot_cutoff\"");
+            if (axis.path[0].key == "sweep" || axis.path[0].key == "name")
+                fail(path->loc, p + ".path", "\"" + axis.path[0].key + "\" cannot be swept; expected a key of the scene");
+            // Default name: the last key, with any trailing indices as ".N" ("clear_color[0]" -> "clear_color.0").
+            size_t last = axis.path.size();
+            while (last > 0 && axis.path[last - 1].key.empty()) --last;
+            axis.name = axis.path[last - 1].key;
+            for (size_t k = last; k < axis.path.size(); ++k) axis.name += "." + std::to_string(axis.path[k].index);
+            if (const Value* n = a.find("name")) {
+                if (!n->is(Type::String)) fail(n->loc, p + ".name", "expected a string, got " + std::string(json::describe(n->type)));
+                if (!scene::valid_name(n->text))
+                    fail(n->loc, p + ".name", "\"" + n->text + "\" is not a valid axis name; expected letters, digits, '_', '.' and '-' only");
+                axis.name = n->text;
+            }
+            for (size_t k = 0; k < axes.size(); ++k)
+                if (axes[k].name == axis.name)
+                    fail(a.find("name") ? a.find("name")->loc : path->loc, p,
+                         "axis name \"" + axis.name + "\" is already used by sweep.axes[" + std::to_string(k) +
+                             "]; expected distinct names (add \"name\")");
+            const Value* values = a.find("values");
+            if (!values) fail(a.loc, p, "missing key \"values\"; expected a non-empty array of values");
+            if (!values->is(Type::Array) || values->items.empty())
+                fail(values->loc, p + ".values",
+                     "expected a non-empty array of values, got " +
+                         (values->is(Type::Array) ? std::string("an empty array") : std::string(json::describe(values->type))));
+            for (size_t k = 0; k < values->items.size(); ++k) {
+                const Value& v = values->items[k];
+                std::string vp = p + ".values[" + std::to_string(k) + "]";
+                std::string text;
+                if (!id_text(v, text))
+                    fail(v.loc, vp, "expected a number, string, bool or array of them, got " + std::string(json::describe(v.type)));
+                for (size_t q = 0; q < axis.value_texts.size(); ++q)
+                    if (axis.value_texts[q] == text)
+                        fail(v.loc, vp, "\"" + text + "\" is already values[" + std::to_string(q) +
+                                            "] of this axis; expected distinct values");
+                axis.values.push_back(&v);
+                axis.value_texts.push_back(text);
+            }
+            axes.push_back(std::move(axis));
+        }
+        return axes;
+    }
+};
+
+} // namespace
+
+Result<std::vector<Case>> load_scene_text(std::string_view text, const std::string& origin) {
+    auto root = json::parse(text, origin);
+    if (!root) return root.error();
+    try {
+        std::string stem = std::filesystem::path(origin).stem().string();
+        return Expander(origin).run(*root, stem);
+    } catch (const Failure& f) {
+        return Error{f.message};
+    }
+}
+
+Result<std::vector<Case>> load_scene_file(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        return Error{path + ": error: cannot open scene file: " + std::strerror(EISDIR)};
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return Error{path + ": error: cannot open scene file: " + std::strerror(errno)};
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) return Error{path + ": error: cannot read scene file: " + std::strerror(errno)};
+    return load_scene_text(text.str(), path);
+}
+
+} // namespace ffc

@@ -1,0 +1,208 @@
+// ffconform: does this renderer light and shade a scene exactly as Mesa does? The CLI: flags and
+// orchestration only; the work is in scenes/, reference/, compare/ and app/run.cpp.
+#include "run.h"
+#include "worker.h"
+
+#include "ffconform/idiff.h"
+#include "ffconform/image_io.h"
+
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <unistd.h>
+
+namespace {
+
+using namespace ffc;
+
+std::string this_executable(const char* argv0) {
+    std::error_code ec;
+    auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string(argv0) : self.string();
+}
+
+void add_selection_flags(CLI::App& cmd, std::vector<std::string>& inputs, std::vector<std::string>& filters,
+                         std::string& shard) {
+    cmd.add_option("inputs", inputs, "Scene files, folders of them, or built-in suite names (default: default)");
+    cmd.add_option("--filter", filters, "Only cases whose id matches this glob (repeatable; any may match)");
+    cmd.add_option("--shard", shard, "Only shard I of N (I/N, 0-based), by a hash of the case id");
+}
+
+int list_command(const std::vector<std::string>& inputs, const std::vector<std::string>& filters,
+                 const std::optional<Shard>& shard, bool json) {
+    auto selection = select_cases(inputs, filters, shard);
+    if (!selection) {
+        std::fprintf(stderr, "ffconform: %s\n", selection.error().message.c_str());
+        return kExitBadInput;
+    }
+    if (json) std::printf("[\n");
+    for (std::size_t i = 0; i < selection->cases.size(); ++i) {
+        const Case& c = selection->cases[i];
+        if (json)
+            std::printf("  {\"id\": \"%s\", \"source\": \"%s\", \"width\": %d, \"height\": %d}%s\n", c.id.c_str(),
+                        c.source.c_str(), c.width, c.height, i + 1 < selection->cases.size() ? "," : "");
+        else
+            std::printf("%s\n", c.id.c_str());
+    }
+    if (json) std::printf("]\n");
+    return kExitPass;
+}
+
+int render_command(const std::string& executable, const std::vector<std::string>& inputs, const std::string& id,
+                   const std::string& backend, const std::string& output, double timeout_s) {
+    auto selection = select_cases(inputs, {}, std::nullopt);
+    if (!selection) {
+        std::fprintf(stderr, "ffconform: %s\n", selection.error().message.c_str());
+        return kExitBadInput;
+    }
+    const Case* chosen = nullptr;
+    for (const auto& c : selection->cases)
+        if (id.empty() ? selection->cases.size() == 1 : c.id == id) chosen = &c;
+    if (!chosen) {
+        if (id.empty())
+            std::fprintf(stderr, "ffconform: render: the inputs hold %zu cases; name one with --case ID "
+                                 "(`ffconform list` prints them)\n", selection->cases.size());
+        else
+            std::fprintf(stderr, "ffconform: render: --case \"%s\": no such case; `ffconform list` prints the ids\n",
+                         id.c_str());
+        return kExitBadInput;
+    }
+    if (auto spec = parse_backend_name(backend); !spec) {
+        std::fprintf(stderr, "ffconform: --backend: %s\n", spec.error().message.c_str());
+        return kExitBadInput;
+    }
+    Worker worker;
+    WorkerStart start = worker.start(executable, backend, timeout_s);
+    if (!start.ok) {
+        std::fprintf(stderr, "ffconform: --backend: %s\n", start.message.c_str());
+        return start.bad_input ? kExitBadInput : kExitBackend;
+    }
+    RenderOutcome outcome = worker.render(chosen->canonical, chosen->width, chosen->height, timeout_s);
+    if (outcome.kind != RenderOutcome::Kind::ok) {
+        std::fprintf(stderr, "ffconform: render %s on %s: %s\n", chosen->id.c_str(), backend.c_str(),
+                     outcome.message.c_str());
+        return kExitBackend;
+    }
+    if (auto written = write_image(outcome.image, output); !written) {
+        std::fprintf(stderr, "ffconform: %s\n", written.error().message.c_str());
+        return kExitBadInput;
+    }
+    std::printf("ffconform: %s on %s (%s) -> %s (%.1f ms)\n", chosen->id.c_str(), start.identity.name.c_str(),
+                start.identity.renderer.c_str(), output.c_str(), outcome.ms);
+    return kExitPass;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    std::signal(SIGPIPE, SIG_IGN); // a worker that dies mid-write must not take the parent with it
+    const std::string executable = this_executable(argv[0]);
+
+    // Subcommands whose arguments are not CLI11's to parse.
+    if (argc >= 2 && std::string(argv[1]) == "__worker") {
+        if (argc != 3) return kExitBadInput;
+        return worker_main(argv[2]);
+    }
+    if (argc >= 2 && std::string(argv[1]) == "diff") {
+        // idiff's spellings (-fail 0.004, -o diff.png): single-dash long options, so parsed by compare/.
+        std::vector<std::string> args(argv + 2, argv + argc);
+        IdiffOutcome outcome = idiff_main(args);
+        for (const auto& line : outcome.lines) std::printf("%s\n", line.c_str());
+        for (const auto& line : outcome.error_lines) std::fprintf(stderr, "ffconform: %s\n", line.c_str());
+        return outcome.exit_code;
+    }
+
+    CLI::App app{"ffconform: checks OpenGL fixed-function lighting and shading against Mesa, pixel by pixel.\n"
+                 "Exit status of run: 0 every case within tolerance, 1 a case out of tolerance, 2 bad input or usage,\n"
+                 "3 a backend crashed or could not start. `ffconform diff --help` for image diffing (idiff's options)."};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("ffconform ") + FFCONFORM_VERSION);
+
+    RunOptions run;
+    run.executable = executable;
+    std::string run_shard;
+    auto* run_cmd = app.add_subcommand("run", "Render the cases on the reference and the test backend, compare, report");
+    add_selection_flags(*run_cmd, run.inputs, run.filters, run_shard);
+    run_cmd->add_option("--ref", run.ref, "Reference backend: mesa, mesa:llvmpipe, mesa:softpipe, osmesa:PATH")
+        ->capture_default_str();
+    run_cmd->add_option("--test", run.test, "Backend under test (same names)")->capture_default_str();
+    std::string out;
+    run_cmd->add_option("--out", out, "Report folder (default: $TEST_UNDECLARED_OUTPUTS_DIR or ./ffconform-out)");
+    run_cmd->add_option("--jobs,-j", run.jobs, "Cases rendered at once (default: one per CPU core)")
+        ->check(CLI::Range(1, 256));
+    run_cmd->add_flag("--keep-images", run.keep_images, "Write ref/test/diff/heatmap PNGs for every case, not only failures");
+    run_cmd->add_flag("--no-cache", run.no_cache, "Render every frame; neither read nor write the reference cache");
+    run_cmd->add_option("--cache-dir", run.cache_dir, "Reference cache folder (default: $XDG_CACHE_HOME/ffconform)");
+    int max_lsb = -1;
+    double max_percent = -1;
+    run_cmd->add_option("--max-lsb", max_lsb, "Tolerance for every case: largest allowed 8-bit difference, LSB")
+        ->check(CLI::Range(0, 255));
+    run_cmd->add_option("--max-percent", max_percent, "Tolerance for every case: share of pixels allowed over --max-lsb")
+        ->check(CLI::Range(0.0, 100.0));
+    run_cmd->add_option("--timeout", run.timeout_s, "Seconds one backend may take for one case before it is killed")
+        ->check(CLI::Range(0.1, 86400.0))
+        ->capture_default_str();
+    run_cmd->add_flag("--quiet,-q", run.quiet, "Print failing cases and the summary only");
+
+    std::vector<std::string> list_inputs, list_filters;
+    std::string list_shard;
+    bool list_json = false;
+    auto* list_cmd = app.add_subcommand("list", "Print the case ids the inputs expand to");
+    add_selection_flags(*list_cmd, list_inputs, list_filters, list_shard);
+    list_cmd->add_flag("--json", list_json, "Print a JSON array of {id, source, width, height}");
+
+    std::vector<std::string> render_inputs;
+    std::string render_case, render_backend = "mesa:llvmpipe", render_output;
+    double render_timeout = 120.0;
+    auto* render_cmd = app.add_subcommand("render", "Render one case on one backend to an image file");
+    render_cmd->add_option("inputs", render_inputs, "Scene file, folder or built-in suite")->required();
+    render_cmd->add_option("--case", render_case, "The case id (needed when the inputs hold more than one)");
+    render_cmd->add_option("--backend,-b", render_backend, "Backend")->capture_default_str();
+    render_cmd->add_option("-o,--output", render_output, "Output file: .png (RGBA8) or .exr/.tif (float RGBA)")->required();
+    render_cmd->add_option("--timeout", render_timeout, "Seconds before the backend is killed")->capture_default_str();
+
+    app.add_subcommand("diff", "Compare two image files with idiff's options and exit codes (see `diff --help`)");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);
+        std::fprintf(stderr, "ffconform: %s\n", e.what());
+        std::fprintf(stderr, "ffconform: run `ffconform --help` for usage\n");
+        return kExitBadInput;
+    }
+
+    auto shard_of = [](const std::string& text) -> std::optional<Result<Shard>> {
+        if (text.empty()) return std::nullopt;
+        return parse_shard(text, "--shard");
+    };
+    if (run_cmd->parsed()) {
+        if (!out.empty()) run.out = out;
+        if (max_lsb >= 0) run.max_lsb = max_lsb;
+        if (max_percent >= 0) run.max_percent = max_percent;
+        if (auto shard = shard_of(run_shard)) {
+            if (!*shard) return std::fprintf(stderr, "ffconform: %s\n", shard->error().message.c_str()), kExitBadInput;
+            run.shard = shard->value();
+        }
+        return run_command(run);
+    }
+    if (list_cmd->parsed()) {
+        std::optional<Shard> shard;
+        if (auto parsed = shard_of(list_shard)) {
+            if (!*parsed) return std::fprintf(stderr, "ffconform: %s\n", parsed->error().message.c_str()), kExitBadInput;
+            shard = parsed->value();
+        } else {
+            auto from_environment = shard_from_environment();
+            if (!from_environment)
+                return std::fprintf(stderr, "ffconform: %s\n", from_environment.error().message.c_str()), kExitBadInput;
+            shard = *from_environment;
+        }
+        return list_command(list_inputs, list_filters, shard, list_json);
+    }
+    if (render_cmd->parsed())
+        return render_command(executable, render_inputs, render_case, render_backend, render_output, render_timeout);
+    return kExitBadInput;
+}

@@ -1,0 +1,66 @@
+// `ffconform run`: load scenes, pick this shard's cases, render each on the reference and the test
+// backend in worker processes (or take frames from the cache), compare, judge, report.
+#pragma once
+
+#include "ffconform/case.h"
+#include "ffconform/compare.h"
+#include "ffconform/error.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ffc {
+
+// Exit codes of `ffconform run` (ARCHITECTURE.md, "Exit codes").
+enum ExitCode : int { kExitPass = 0, kExitFail = 1, kExitBadInput = 2, kExitBackend = 3 };
+
+struct Shard {
+    int index = 0; // 0-based
+    int count = 1;
+};
+// Parses "I/N" (0 <= I < N). `what` names the input in the error ("--shard", "TEST_SHARD_INDEX").
+Result<Shard> parse_shard(const std::string& text, const std::string& what);
+// Whether a case belongs to a shard: by a hash of its id, so a case stays in its shard whatever else
+// the suite holds, and the shards partition any set of cases exactly once.
+// The shard CI asks for: Bazel's TEST_SHARD_INDEX/TEST_TOTAL_SHARDS, else GoogleTest's
+// GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS; none when unset.
+Result<std::optional<Shard>> shard_from_environment();
+bool in_shard(const std::string& case_id, const Shard& shard);
+
+struct RunOptions {
+    std::vector<std::string> inputs;   // scene files, folders of them, or built-in suite names; empty: "default"
+    std::string ref = "mesa:llvmpipe";
+    std::string test = "mesa:softpipe"; // until the shim lands
+    std::optional<std::string> out;     // report folder; default: TEST_UNDECLARED_OUTPUTS_DIR or ./ffconform-out
+    int jobs = 0;                       // 0: one per CPU core
+    std::vector<std::string> filters;   // globs on case ids, any may match
+    std::optional<Shard> shard;         // overrides the CI environment's
+    bool keep_images = false;
+    bool no_cache = false;
+    std::string cache_dir;              // "" : $XDG_CACHE_HOME/ffconform
+    std::optional<int> max_lsb;         // override every case's tolerance
+    std::optional<double> max_percent;
+    double timeout_s = 120.0;           // per case and backend
+    bool quiet = false;                 // only the summary
+    std::string executable;             // this program, for worker processes
+};
+
+// The cases the inputs name, filtered and sharded, in input order. Errors are bad input (exit 2).
+struct CaseSelection {
+    std::vector<Case> cases;
+    std::size_t before_filter = 0;
+};
+Result<CaseSelection> select_cases(const std::vector<std::string>& inputs, const std::vector<std::string>& filters,
+                                   const std::optional<Shard>& shard);
+
+// Where built-in suites live (FFCONFORM_SUITES, else the source tree's scenes/suites).
+std::string suites_dir();
+
+// Whether a case passes: no more than max_percent of its pixels are over max_lsb or differ in coverage.
+bool within_tolerance(const Comparison& metrics, const Tolerance& tolerance);
+
+// Runs and returns the exit code; prints progress and the summary.
+int run_command(const RunOptions& options);
+
+} // namespace ffc

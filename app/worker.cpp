@@ -1,0 +1,348 @@
+#include "worker.h"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <fcntl.h>
+
+namespace ffc {
+
+namespace {
+
+constexpr int kRequestFd = 3;
+constexpr int kResponseFd = 4;
+constexpr std::uint32_t kMaxFrame = 1u << 30;
+
+// --- framing: little helpers over a byte string -------------------------------------------------
+void put_u32(std::string& out, std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); }
+void put_f64(std::string& out, double v) { out.append(reinterpret_cast<const char*>(&v), 8); }
+void put_str(std::string& out, const std::string& s) {
+    put_u32(out, static_cast<std::uint32_t>(s.size()));
+    out += s;
+}
+
+struct Reader {
+    const std::string& data;
+    std::size_t at = 0;
+    bool ok = true;
+    std::uint32_t u32() {
+        std::uint32_t v = 0;
+        if (at + 4 > data.size()) return ok = false, 0;
+        std::memcpy(&v, data.data() + at, 4);
+        at += 4;
+        return v;
+    }
+    double f64() {
+        double v = 0;
+        if (at + 8 > data.size()) return ok = false, 0.0;
+        std::memcpy(&v, data.data() + at, 8);
+        at += 8;
+        return v;
+    }
+    std::string str() {
+        std::uint32_t n = u32();
+        if (!ok || at + n > data.size()) return ok = false, std::string();
+        std::string s = data.substr(at, n);
+        at += n;
+        return s;
+    }
+    template <class T> void bytes(std::vector<T>& v, std::size_t count) {
+        if (!ok || at + count * sizeof(T) > data.size()) return void(ok = false);
+        v.resize(count);
+        std::memcpy(v.data(), data.data() + at, count * sizeof(T));
+        at += count * sizeof(T);
+    }
+};
+
+bool write_all(int fd, const char* p, std::size_t n) {
+    while (n > 0) {
+        ssize_t w = ::write(fd, p, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) return false;
+        p += w;
+        n -= static_cast<std::size_t>(w);
+    }
+    return true;
+}
+
+bool send_frame(int fd, const std::string& payload) {
+    std::string frame;
+    put_u32(frame, static_cast<std::uint32_t>(payload.size()));
+    return write_all(fd, frame.data(), 4) && write_all(fd, payload.data(), payload.size());
+}
+
+enum class ReadStatus { ok, closed, timeout };
+
+// Reads exactly n bytes, waiting at most until `deadline` (steady clock); deadline == max: no limit.
+ReadStatus read_exact(int fd, char* p, std::size_t n, std::chrono::steady_clock::time_point deadline) {
+    while (n > 0) {
+        int wait_ms = -1;
+        if (deadline != std::chrono::steady_clock::time_point::max()) {
+            auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+            if (left.count() <= 0) return ReadStatus::timeout;
+            wait_ms = static_cast<int>(std::min<long long>(left.count(), 1 << 30));
+        }
+        pollfd pfd{fd, POLLIN, 0};
+        int r = ::poll(&pfd, 1, wait_ms);
+        if (r < 0 && errno == EINTR) continue;
+        if (r == 0) return ReadStatus::timeout;
+        if (r < 0) return ReadStatus::closed;
+        ssize_t got = ::read(fd, p, n);
+        if (got < 0 && errno == EINTR) continue;
+        if (got <= 0) return ReadStatus::closed;
+        p += got;
+        n -= static_cast<std::size_t>(got);
+    }
+    return ReadStatus::ok;
+}
+
+ReadStatus read_frame(int fd, std::string& payload, std::chrono::steady_clock::time_point deadline) {
+    std::uint32_t size = 0;
+    if (auto s = read_exact(fd, reinterpret_cast<char*>(&size), 4, deadline); s != ReadStatus::ok) return s;
+    if (size > kMaxFrame) return ReadStatus::closed;
+    payload.resize(size);
+    return read_exact(fd, payload.data(), size, deadline);
+}
+
+std::chrono::steady_clock::time_point deadline_after(double seconds) {
+    if (seconds <= 0) return std::chrono::steady_clock::time_point::max();
+    return std::chrono::steady_clock::now() +
+           std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
+}
+
+void encode_identity(std::string& out, const BackendIdentity& id) {
+    put_str(out, id.name);
+    put_str(out, id.library);
+    put_str(out, id.renderer);
+    put_str(out, id.version);
+    put_str(out, id.driver);
+    put_u32(out, static_cast<std::uint32_t>(id.cpu_caps.size()));
+    for (const auto& cap : id.cpu_caps) put_str(out, cap);
+}
+
+BackendIdentity decode_identity(Reader& in) {
+    BackendIdentity id;
+    id.name = in.str();
+    id.library = in.str();
+    id.renderer = in.str();
+    id.version = in.str();
+    id.driver = in.str();
+    std::uint32_t n = in.u32();
+    for (std::uint32_t i = 0; in.ok && i < n && i < 64; ++i) id.cpu_caps.push_back(in.str());
+    return id;
+}
+
+enum : std::uint32_t { kHelloOk = 0, kHelloBadInput = 1, kHelloFailed = 2, kRenderOk = 0, kRenderError = 1 };
+enum : std::uint32_t { kHasFloat = 1, kHasCoverage = 2 };
+
+} // namespace
+
+// --- the child -----------------------------------------------------------------------------------
+int worker_main(const std::string& backend_name) {
+    // Anything Mesa prints to stdout must not mix with the parent's output: send it to stderr.
+    ::dup2(STDERR_FILENO, STDOUT_FILENO);
+    std::string hello;
+    auto spec = parse_backend_name(backend_name);
+    if (!spec) {
+        put_u32(hello, kHelloBadInput);
+        put_str(hello, spec.error().message);
+        send_frame(kResponseFd, hello);
+        return 2;
+    }
+    OpenError error;
+    auto backend = open_osmesa_backend(*spec, error);
+    if (!backend) {
+        put_u32(hello, error.bad_input ? kHelloBadInput : kHelloFailed);
+        put_str(hello, error.message);
+        send_frame(kResponseFd, hello);
+        return error.bad_input ? 2 : 3;
+    }
+    put_u32(hello, kHelloOk);
+    encode_identity(hello, backend->identity());
+    if (!send_frame(kResponseFd, hello)) return 3;
+
+    std::string request;
+    while (read_frame(kRequestFd, request, std::chrono::steady_clock::time_point::max()) == ReadStatus::ok) {
+        Reader in{request};
+        int width = static_cast<int>(in.u32());
+        int height = static_cast<int>(in.u32());
+        std::string canonical = in.str();
+        std::string reply;
+        if (!in.ok) return 3;
+        auto t0 = std::chrono::steady_clock::now();
+        auto frame = backend->render(canonical, width, height);
+        double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        if (!frame) {
+            put_u32(reply, kRenderError);
+            put_f64(reply, ms);
+            put_str(reply, frame.error().message);
+        } else {
+            const Image& image = *frame;
+            put_u32(reply, kRenderOk);
+            put_f64(reply, ms);
+            put_u32(reply, static_cast<std::uint32_t>(image.width));
+            put_u32(reply, static_cast<std::uint32_t>(image.height));
+            put_u32(reply, (image.rgba_float.empty() ? 0u : kHasFloat) | (image.coverage.empty() ? 0u : kHasCoverage));
+            reply.append(reinterpret_cast<const char*>(image.rgba8.data()), image.rgba8.size());
+            reply.append(reinterpret_cast<const char*>(image.rgba_float.data()), image.rgba_float.size() * sizeof(float));
+            reply.append(reinterpret_cast<const char*>(image.coverage.data()), image.coverage.size());
+        }
+        if (!send_frame(kResponseFd, reply)) return 3;
+    }
+    return 0;
+}
+
+// --- the parent ----------------------------------------------------------------------------------
+Worker::~Worker() { stop(); }
+
+WorkerStart Worker::start(const std::string& executable, const std::string& backend_name, double timeout_s) {
+    stop();
+    WorkerStart result;
+    int requests[2], responses[2];
+    if (::pipe2(requests, O_CLOEXEC) != 0 || ::pipe2(responses, O_CLOEXEC) != 0) {
+        result.message = std::string("cannot create a pipe for the worker: ") + std::strerror(errno);
+        return result;
+    }
+    pid_t pid = ::fork();
+    if (pid < 0) {
+        result.message = std::string("cannot start a worker process: ") + std::strerror(errno);
+        return result;
+    }
+    if (pid == 0) {
+        // Child: requests on fd 3, responses on fd 4. The pipe ends may already sit on 3 or 4, so they
+        // are first moved above 10; dup2 onto 3 and 4 then always makes fresh fds without close-on-exec.
+        int request_end = ::fcntl(requests[0], F_DUPFD_CLOEXEC, 10);
+        int response_end = ::fcntl(responses[1], F_DUPFD_CLOEXEC, 10);
+        if (request_end < 0 || response_end < 0) ::_exit(127);
+        ::dup2(request_end, kRequestFd);
+        ::dup2(response_end, kResponseFd);
+        int devnull = ::open("/dev/null", O_RDONLY);
+        if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+        ::execl(executable.c_str(), executable.c_str(), "__worker", backend_name.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    ::close(requests[0]);
+    ::close(responses[1]);
+    pid_ = pid;
+    to_worker_ = requests[1];
+    from_worker_ = responses[0];
+
+    std::string hello;
+    auto status = read_frame(from_worker_, hello, deadline_after(timeout_s));
+    if (status != ReadStatus::ok) {
+        if (status == ReadStatus::timeout) ::kill(pid_, SIGKILL);
+        std::string death = collect_death();
+        result.message = backend_name + ": the worker " +
+                         (status == ReadStatus::timeout ? "did not start within " + std::to_string(int(timeout_s)) + " s"
+                                                        : "died while starting (" + death + ")");
+        return result;
+    }
+    Reader in{hello};
+    std::uint32_t kind = in.u32();
+    if (kind != kHelloOk) {
+        result.bad_input = kind == kHelloBadInput;
+        result.message = in.str();
+        stop();
+        return result;
+    }
+    result.identity = decode_identity(in);
+    result.ok = in.ok;
+    if (!result.ok) result.message = backend_name + ": the worker sent a malformed greeting";
+    return result;
+}
+
+RenderOutcome Worker::render(const std::string& canonical, int width, int height, double timeout_s) {
+    RenderOutcome outcome;
+    std::string request;
+    put_u32(request, static_cast<std::uint32_t>(width));
+    put_u32(request, static_cast<std::uint32_t>(height));
+    put_str(request, canonical);
+    // A worker that died between cases shows up here as a failed write (SIGPIPE is ignored by main).
+    std::string reply;
+    ReadStatus status = ReadStatus::closed;
+    if (send_frame(to_worker_, request)) status = read_frame(from_worker_, reply, deadline_after(timeout_s));
+    if (status != ReadStatus::ok) {
+        if (status == ReadStatus::timeout) {
+            ::kill(pid_, SIGKILL);
+            collect_death();
+            outcome.kind = RenderOutcome::Kind::timeout;
+            outcome.message = "no frame within " + std::to_string(int(timeout_s)) + " s; worker killed";
+            outcome.ms = timeout_s * 1000.0;
+        } else {
+            outcome.kind = RenderOutcome::Kind::crash;
+            outcome.message = collect_death();
+        }
+        return outcome;
+    }
+    Reader in{reply};
+    std::uint32_t kind = in.u32();
+    outcome.ms = in.f64();
+    if (kind == kRenderError) {
+        outcome.kind = RenderOutcome::Kind::error;
+        outcome.message = in.str();
+        return outcome;
+    }
+    Image& image = outcome.image;
+    image.width = static_cast<int>(in.u32());
+    image.height = static_cast<int>(in.u32());
+    std::uint32_t flags = in.u32();
+    std::size_t pixels = image.pixel_count();
+    in.bytes(image.rgba8, pixels * 4);
+    if (flags & kHasFloat) in.bytes(image.rgba_float, pixels * 4);
+    if (flags & kHasCoverage) in.bytes(image.coverage, pixels);
+    if (!in.ok || image.width != width || image.height != height) {
+        outcome.kind = RenderOutcome::Kind::error;
+        outcome.message = "the worker sent a malformed frame";
+    }
+    return outcome;
+}
+
+std::string Worker::collect_death() {
+    if (to_worker_ >= 0) ::close(to_worker_);
+    if (from_worker_ >= 0) ::close(from_worker_);
+    to_worker_ = from_worker_ = -1;
+    if (pid_ <= 0) return "no worker";
+    int wstatus = 0;
+    pid_t r;
+    do r = ::waitpid(pid_, &wstatus, 0);
+    while (r < 0 && errno == EINTR);
+    pid_ = -1;
+    if (r < 0) return "worker lost";
+    if (WIFSIGNALED(wstatus)) {
+        int sig = WTERMSIG(wstatus);
+        const char* abbrev = sigabbrev_np(sig);
+        return "worker killed by signal " + std::to_string(sig) + (abbrev ? std::string(" (SIG") + abbrev + ")" : "");
+    }
+    if (WIFEXITED(wstatus)) return "worker exited with status " + std::to_string(WEXITSTATUS(wstatus));
+    return "worker ended";
+}
+
+void Worker::stop() {
+    if (pid_ <= 0) return;
+    ::close(to_worker_); // EOF: the worker's loop ends and it exits
+    to_worker_ = -1;
+    // Give it a moment to exit cleanly; then make sure.
+    for (int i = 0; i < 200; ++i) {
+        int wstatus;
+        if (::waitpid(pid_, &wstatus, WNOHANG) == pid_) {
+            pid_ = -1;
+            break;
+        }
+        ::usleep(5000);
+    }
+    if (pid_ > 0) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, nullptr, 0);
+        pid_ = -1;
+    }
+    if (from_worker_ >= 0) ::close(from_worker_);
+    from_worker_ = -1;
+}
+
+} // namespace ffc

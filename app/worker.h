@@ -1,0 +1,53 @@
+// Worker processes: each backend renders in a process of its own (Mesa fixes its gallium driver once
+// per process, and a hostile case may crash or hang a driver). The parent streams cases to a worker
+// over a pipe and gets frames back; a crash or hang becomes a result, and the run goes on.
+#pragma once
+
+#include "ffconform/backend.h"
+#include "ffconform/error.h"
+#include "ffconform/image.h"
+
+#include <string>
+#include <sys/types.h>
+
+namespace ffc {
+
+struct RenderOutcome {
+    enum class Kind { ok, error, crash, timeout } kind = Kind::ok;
+    Image image;
+    double ms = 0.0;     // time the worker spent rendering (both readbacks)
+    std::string message; // error text, or the signal / exit status of a crashed worker
+};
+
+struct WorkerStart {
+    bool ok = false;
+    bool bad_input = false; // the backend named something that cannot work (exit 2), else exit 3
+    std::string message;
+    BackendIdentity identity;
+};
+
+class Worker {
+  public:
+    Worker() = default;
+    Worker(const Worker&) = delete;
+    Worker& operator=(const Worker&) = delete;
+    ~Worker();
+
+    // Starts `executable __worker BACKEND` and waits (at most timeout_s) for it to report its identity.
+    WorkerStart start(const std::string& executable, const std::string& backend_name, double timeout_s);
+    bool running() const { return pid_ > 0; }
+    // Renders one case. After a crash or timeout the worker is gone; start() a new one.
+    RenderOutcome render(const std::string& canonical, int width, int height, double timeout_s);
+    void stop();
+
+  private:
+    std::string collect_death(); // reaps the child, describes how it ended
+    pid_t pid_ = -1;
+    int to_worker_ = -1;
+    int from_worker_ = -1;
+};
+
+// The child's side: `ffconform __worker BACKEND` (fds 3 = requests in, 4 = responses out).
+int worker_main(const std::string& backend_name);
+
+} // namespace ffc

@@ -1,0 +1,62 @@
+// The run report: report.json (schema "ffconform-report/1", ARCHITECTURE.md "Report contract") and
+// junit.xml. Both are written to a temporary name and renamed, so a reader never sees half a file.
+#pragma once
+
+#include "ffconform/case.h"
+#include "ffconform/compare.h"
+#include "ffconform/error.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace ffc {
+
+// A backend as reports name it (mirrors reference's BackendIdentity without depending on it).
+struct ReportBackend {
+    std::string name, library, renderer, version, driver;
+    std::vector<std::string> cpu_caps;
+};
+
+enum class CaseStatus { pass, fail, crash, timeout, error };
+const char* to_string(CaseStatus status);
+
+struct CaseReport {
+    std::string id;
+    std::string source;        // scene file
+    CaseStatus status = CaseStatus::pass;
+    std::string message;       // why it failed / crashed / errored; "" on pass
+    std::string failed_side;   // "ref" or "test" for crash/timeout/error
+    bool compared = false;     // metrics below are meaningful
+    Comparison metrics;
+    Tolerance tolerance;
+    double ref_ms = 0.0, test_ms = 0.0; // render time (0 when served from the cache)
+    bool ref_cached = false, test_cached = false;
+    std::map<std::string, std::string> images; // "ref", "test", "diff", "heatmap" → path relative to the report folder
+};
+
+struct RunReport {
+    std::string tool_version;
+    ReportBackend ref, test;
+    std::vector<CaseReport> cases;
+    std::string shard;    // "I/N" when sharded, else ""
+    double wall_ms = 0.0;
+};
+
+struct RunSummary {
+    std::int64_t cases = 0, passed = 0, failed = 0, crashed = 0, errors = 0;
+    std::int64_t pixels = 0, pixels_differing = 0, coverage_mismatch = 0;
+    int max_abs_lsb = 0;
+};
+RunSummary summarize(const RunReport& report);
+
+// One line per case for people: "PASS spot/cutoff=45 (max 0 LSB, 0 of 4096 px differ)".
+std::string describe_case(const CaseReport& c);
+
+Status write_report_json(const RunReport& report, const std::string& path);
+Status write_junit_xml(const RunReport& report, const std::string& path);
+
+// Writes `text` to path via a temporary file in the same folder and rename(2).
+Status write_file_atomically(const std::string& path, const std::string& text);
+
+} // namespace ffc

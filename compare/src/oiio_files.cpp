@@ -1,0 +1,58 @@
+#include "oiio_files.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <unistd.h>
+
+namespace ffc::detail {
+
+std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+std::string temp_name_for(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    return path + ".tmp-" + std::to_string(::getpid()) + (ext.empty() ? std::string() : ext);
+}
+
+Status write_pixels(const std::string& path, int width, int height, int channels,
+                    const std::vector<std::uint8_t>& u8_pixels, const std::vector<float>& float_pixels) {
+    const bool as_float = !float_pixels.empty();
+    const std::string tmp = temp_name_for(path);
+    auto out = OIIO::ImageOutput::create(tmp);
+    if (!out) {
+        return Error{path + ": error: cannot write image: " + OIIO::geterror()};
+    }
+    OIIO::ImageSpec spec(width, height, channels, as_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+    if (channels == 4) spec.alpha_channel = 3;
+    // The pixels are straight alpha: without this OpenImageIO would un-premultiply them for PNG.
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+    if (!out->open(tmp, spec)) {
+        return Error{path + ": error: cannot write image: " + out->geterror()};
+    }
+    const bool wrote = as_float ? out->write_image(OIIO::TypeDesc::FLOAT, float_pixels.data())
+                                : out->write_image(OIIO::TypeDesc::UINT8, u8_pixels.data());
+    std::string reason = wrote ? std::string() : out->geterror();
+    if (!out->close() && wrote) {
+        reason = out->geterror();
+    }
+    out.reset();
+    if (!reason.empty() || !wrote) {
+        std::remove(tmp.c_str());
+        return Error{path + ": error: cannot write image: " + (reason.empty() ? "write failed" : reason)};
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        std::remove(tmp.c_str());
+        return Error{path + ": error: cannot write image: cannot rename the temporary file \"" + tmp + "\" onto it"};
+    }
+    return Ok{};
+}
+
+} // namespace ffc::detail

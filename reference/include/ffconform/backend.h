@@ -1,0 +1,66 @@
+// Backends: what renders a case. A backend name is `kind[:variant]` (ARCHITECTURE.md, "Backends").
+#pragma once
+
+#include "ffconform/error.h"
+#include "ffconform/image.h"
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ffc {
+
+// Everything about a backend that can change its pixels; recorded in every report and part of the
+// reference cache key.
+struct BackendIdentity {
+    std::string name;     // as given on the command line, normalised: "mesa:llvmpipe", "osmesa:/abs/path.so"
+    std::string library;  // absolute path of the library that rendered
+    std::string renderer; // GL_RENDERER
+    std::string version;  // GL_VERSION
+    std::string driver;   // gallium driver asked for ("llvmpipe", "softpipe"), or "" when the library chose
+    std::vector<std::string> cpu_caps; // CPU features that change llvmpipe's arithmetic, e.g. "avx2", "fma",
+                                       // and "override=<GALLIUM_OVERRIDE_CPU_CAPS>" when that is set
+
+    // One line that changes whenever any field above does (cache keys, report comparisons).
+    std::string fingerprint() const;
+};
+
+enum class BackendKind { mesa, osmesa };
+
+// A parsed backend name.
+struct BackendSpec {
+    std::string name;    // normalised name
+    BackendKind kind = BackendKind::mesa;
+    std::string driver;  // mesa: "llvmpipe" or "softpipe"
+    std::string library; // osmesa: the path given; mesa: "libOSMesa.so.8" (found the way dlopen finds it)
+};
+
+// Parses "mesa", "mesa:llvmpipe", "mesa:softpipe", "osmesa:PATH". Errors name the bad value and list
+// the names that work.
+Result<BackendSpec> parse_backend_name(std::string_view name);
+
+// A backend opened in this process. Mesa fixes its gallium driver once per process, so open one per
+// process (the CLI does it in a worker process).
+class Backend {
+  public:
+    virtual ~Backend() = default;
+    virtual const BackendIdentity& identity() const = 0;
+    // Renders one case (Case::canonical) at width x height: RGBA8, float RGBA and coverage, rows
+    // bottom-up. Each case starts from GL's initial state.
+    virtual Result<Image> render(std::string_view canonical, int width, int height) = 0;
+};
+
+// Loads the library, checks that it has the OSMesa ABI, creates a context and reads its identity.
+// For kind mesa it sets GALLIUM_DRIVER first, so call it before anything else in the process loads Mesa.
+// Errors: "not an OSMesa library" (bad input) vs. a context that could not be created.
+struct OpenError {
+    bool bad_input = false; // true: the user named something that cannot work (exit 2), else exit 3
+    std::string message;
+};
+std::unique_ptr<Backend> open_osmesa_backend(const BackendSpec& spec, OpenError& error);
+
+// CPU features llvmpipe's code generation depends on, as this machine reports them.
+std::vector<std::string> arithmetic_cpu_caps();
+
+} // namespace ffc

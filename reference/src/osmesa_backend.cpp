@@ -1,0 +1,171 @@
+// Mesa (or any OSMesa-ABI library) as a backend: dlopen, resolve the OSMesa context API and every
+// GlTable entry, render each case into a caller-owned buffer (RGBA8, then float), read coverage from
+// the stencil buffer.
+#include "ffconform/backend.h"
+#include "ffconform/gl_table.h"
+#include "ffconform/replay.h"
+
+#include <dlfcn.h>
+#include <link.h>
+
+#include <cstdlib>
+#include <cstring>
+
+namespace ffc {
+
+namespace {
+
+// The OSMesa ABI (GL/osmesa.h), declared here because the library is loaded at run time.
+using OSMesaContextHandle = void*;
+constexpr GLenum kOsmesaRgba = GL_RGBA; // OSMESA_RGBA == GL_RGBA
+using CreateContextExtFn = OSMesaContextHandle (*)(GLenum format, GLint depth_bits, GLint stencil_bits,
+                                                   GLint accum_bits, OSMesaContextHandle share);
+using MakeCurrentFn = GLboolean (*)(OSMesaContextHandle, void* buffer, GLenum type, GLsizei width, GLsizei height);
+using DestroyContextFn = void (*)(OSMesaContextHandle);
+using GetProcAddressFn = void* (*)(const char* name);
+using PushAttribFn = void (*)(GLbitfield mask);
+using VoidFn = void (*)();
+
+class OsmesaBackend final : public Backend {
+  public:
+    ~OsmesaBackend() override {
+        if (context_) destroy_context_(context_);
+        // The library stays loaded: Mesa registers atexit handlers and TLS destructors.
+    }
+
+    bool open(const BackendSpec& spec, OpenError& error) {
+        if (spec.kind == BackendKind::mesa) setenv("GALLIUM_DRIVER", spec.driver.c_str(), 1);
+        handle_ = dlopen(spec.library.c_str(), RTLD_NOW | RTLD_LOCAL);
+        if (!handle_) {
+            error = {spec.kind == BackendKind::osmesa, spec.name + ": cannot load the library: " + dlerror()};
+            return false;
+        }
+        identity_.name = spec.name;
+        identity_.driver = spec.kind == BackendKind::mesa ? spec.driver : "";
+        identity_.library = loaded_path(spec.library);
+        identity_.cpu_caps = arithmetic_cpu_caps();
+
+        auto need = [&](const char* symbol) -> void* {
+            void* address = dlsym(handle_, symbol);
+            if (!address && error.message.empty())
+                error = {true, spec.name + ": not an OSMesa library: \"" + identity_.library +
+                                   "\" does not export " + symbol + "; expected a libOSMesa.so.8-compatible library"};
+            return address;
+        };
+        auto create = reinterpret_cast<CreateContextExtFn>(need("OSMesaCreateContextExt"));
+        make_current_ = reinterpret_cast<MakeCurrentFn>(need("OSMesaMakeCurrent"));
+        destroy_context_ = reinterpret_cast<DestroyContextFn>(need("OSMesaDestroyContext"));
+        auto get_proc = reinterpret_cast<GetProcAddressFn>(dlsym(handle_, "OSMesaGetProcAddress"));
+        if (!error.message.empty()) return false;
+
+        auto resolve = [&](const char* symbol) -> void* {
+            void* address = dlsym(handle_, symbol);
+            if (!address && get_proc) address = get_proc(symbol);
+            if (!address && error.message.empty())
+                error = {true, spec.name + ": not an OSMesa library: \"" + identity_.library +
+                                   "\" provides no " + symbol + "; expected every GL 1.x entry point"};
+            return address;
+        };
+        void** slots = gl_table_slots(gl_);
+        for (int i = 0; i < kGlTableSize; ++i) slots[i] = resolve(kGlTableNames[i]);
+        push_attrib_ = reinterpret_cast<PushAttribFn>(resolve("glPushAttrib"));
+        pop_attrib_ = reinterpret_cast<VoidFn>(resolve("glPopAttrib"));
+        if (!error.message.empty()) return false;
+
+        // 24 depth bits and 8 stencil bits: replay_case's precondition (coverage lives in the stencil).
+        context_ = create(kOsmesaRgba, 24, 8, 0, nullptr);
+        if (!context_) {
+            error = {false, spec.name + ": OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0) failed"};
+            return false;
+        }
+        rgba8_.assign(4 * 4 * 4, 0);
+        if (!make_current_(context_, rgba8_.data(), GL_UNSIGNED_BYTE, 4, 4)) {
+            error = {false, spec.name + ": OSMesaMakeCurrent failed on a 4x4 RGBA8 buffer"};
+            return false;
+        }
+        auto text = [&](GLenum name) {
+            const GLubyte* s = gl_.GetString(name);
+            return s ? std::string(reinterpret_cast<const char*>(s)) : std::string();
+        };
+        identity_.renderer = text(GL_RENDERER);
+        identity_.version = text(GL_VERSION);
+        return true;
+    }
+
+    const BackendIdentity& identity() const override { return identity_; }
+
+    Result<Image> render(std::string_view canonical, int width, int height) override {
+        Image image;
+        image.width = width;
+        image.height = height;
+        const std::size_t pixels = image.pixel_count();
+
+        image.rgba8.assign(pixels * 4, 0);
+        if (!make_current_(context_, image.rgba8.data(), GL_UNSIGNED_BYTE, width, height))
+            return Error{identity_.name + ": OSMesaMakeCurrent failed for a " + std::to_string(width) + "x" +
+                         std::to_string(height) + " RGBA8 buffer"};
+        if (auto status = replay_from_initial_state(canonical); !status) return status.error();
+        image.coverage.assign(pixels, 0);
+        gl_.ReadPixels(0, 0, width, height, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, image.coverage.data());
+
+        image.rgba_float.assign(pixels * 4, 0.0f);
+        if (!make_current_(context_, image.rgba_float.data(), GL_FLOAT, width, height))
+            return Error{identity_.name + ": OSMesaMakeCurrent failed for a float RGBA buffer"};
+        if (auto status = replay_from_initial_state(canonical); !status) return status.error();
+        return image;
+    }
+
+  private:
+    // One context serves every case of this process (creating one costs 20 ms on llvmpipe and about
+    // half a second on softpipe). Each case must still begin in GL's initial state: every piece of state
+    // a replay may touch is saved by glPushAttrib(GL_ALL_ATTRIB_BITS) and the two matrix stacks' tops,
+    // and restored afterwards. tests/test_reference.cpp checks that a case renders the same after any other.
+    Status replay_from_initial_state(std::string_view canonical) {
+        while (gl_.GetError() != GL_NO_ERROR) {
+        }
+        gl_.MatrixMode(GL_PROJECTION);
+        gl_.PushMatrix();
+        gl_.MatrixMode(GL_MODELVIEW);
+        gl_.PushMatrix();
+        push_attrib_(GL_ALL_ATTRIB_BITS);
+        Status status = replay_case(canonical, gl_);
+        pop_attrib_();
+        gl_.MatrixMode(GL_PROJECTION);
+        gl_.PopMatrix();
+        gl_.MatrixMode(GL_MODELVIEW);
+        gl_.PopMatrix();
+        if (!status) return Error{identity_.name + ": " + status.error().message};
+        return Ok{};
+    }
+
+    // The file dlopen actually loaded (it searched the library path for a bare soname).
+    std::string loaded_path(const std::string& fallback) const {
+        link_map* map = nullptr;
+        if (dlinfo(handle_, RTLD_DI_LINKMAP, &map) == 0 && map && map->l_name && *map->l_name) {
+            char resolved[4096];
+            if (realpath(map->l_name, resolved)) return resolved;
+            return map->l_name;
+        }
+        return fallback;
+    }
+
+    void* handle_ = nullptr;
+    OSMesaContextHandle context_ = nullptr;
+    MakeCurrentFn make_current_ = nullptr;
+    DestroyContextFn destroy_context_ = nullptr;
+    PushAttribFn push_attrib_ = nullptr;
+    VoidFn pop_attrib_ = nullptr;
+    GlTable gl_;
+    BackendIdentity identity_;
+    std::vector<std::uint8_t> rgba8_;
+};
+
+} // namespace
+
+std::unique_ptr<Backend> open_osmesa_backend(const BackendSpec& spec, OpenError& error) {
+    auto backend = std::make_unique<OsmesaBackend>();
+    if (!backend->open(spec, error)) return nullptr;
+    return backend;
+}
+
+} // namespace ffc

@@ -1,0 +1,161 @@
+// The scene model: what a scene file states, with every unstated value at GL's initial state
+// (OpenGL 2.1 spec, tables 6.5-6.12), and the parser that validates a JSON DOM into it.
+// Internal to scenes/; the rest of ffconform sees only Case (case.h) and replay (replay.h).
+#pragma once
+
+#include "ffconform/case.h"
+#include "ffconform/error.h"
+#include "json.h"
+
+#include <GL/gl.h>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ffc::scene {
+
+using Vec3 = std::array<double, 3>;
+using Vec4 = std::array<double, 4>;
+
+// One matrix operation of a "projection", "modelview", "transform" or light "space" list.
+struct MatrixOp {
+    enum class Kind { Frustum, Ortho, Perspective, LookAt, Translate, Rotate, Scale, Matrix };
+    Kind kind = Kind::Translate;
+    // Frustum/Ortho: l r b t n f. Perspective: fovy (degrees) aspect near far. LookAt: eye[3] center[3]
+    // up[3]. Translate/Scale: x y z. Rotate: degrees x y z. Matrix: 16 values, column-major.
+    std::vector<double> args;
+    bool operator==(const MatrixOp&) const = default;
+};
+
+// The matrix an op multiplies onto the current one, column-major as glMultMatrix takes it
+// (gluPerspective's and gluLookAt's matrices for Perspective and LookAt), computed in double.
+std::array<double, 16> op_matrix(const MatrixOp& op);
+
+enum class LightSpace { Eye, Camera, Ops };
+
+struct Light {
+    int index = 0;                 // GL_LIGHT0 + index
+    Vec4 ambient{0, 0, 0, 1};
+    Vec4 diffuse{0, 0, 0, 1};      // light 0: (1,1,1,1)
+    Vec4 specular{0, 0, 0, 1};     // light 0: (1,1,1,1)
+    Vec4 position{0, 0, 1, 0};     // in the coordinates named by `space`
+    Vec3 spot_direction{0, 0, -1};
+    double spot_exponent = 0;
+    double spot_cutoff = 180;
+    double constant_attenuation = 1;
+    double linear_attenuation = 0;
+    double quadratic_attenuation = 0;
+    LightSpace space = LightSpace::Eye;
+    std::vector<MatrixOp> space_ops;  // LightSpace::Ops: applied after glLoadIdentity
+    // Whether the scene states them: a stated position or direction is transformed by the modelview in
+    // force (`space`), so even GL's default value can change GL's state.
+    bool position_stated = false;
+    bool spot_direction_stated = false;
+    bool operator==(const Light&) const = default;
+};
+
+// GL's initial state of light `index` (0..7).
+Light default_light(int index);
+
+// Material parameters one "material" block states; unstated ones are left as they are.
+struct MaterialBlock {
+    std::optional<Vec4> ambient, diffuse, specular, emission;
+    std::optional<double> shininess;
+    bool operator==(const MaterialBlock&) const = default;
+};
+
+// The material of one face after applying front_and_back, then front or back, to GL's initial material.
+struct Material {
+    Vec4 ambient{0.2, 0.2, 0.2, 1};
+    Vec4 diffuse{0.8, 0.8, 0.8, 1};
+    Vec4 specular{0, 0, 0, 1};
+    Vec4 emission{0, 0, 0, 1};
+    double shininess = 0;
+    bool operator==(const Material&) const = default;
+};
+
+enum class ObjectType { Plane, Sphere, Cylinder, Cone, Torus, Cube, Triangles };
+enum class NormalKind { Face, VertexAverage, Analytic };
+enum class VertexColors { None, Uv, Normal, Position };
+
+struct Object {
+    ObjectType type = ObjectType::Plane;
+    std::vector<MatrixOp> transform;
+    NormalKind normals = NormalKind::Analytic;
+    std::optional<Vec4> color;
+    VertexColors vertex_colors = VertexColors::None;
+    // plane
+    std::array<double, 2> plane_size{2, 2};
+    std::array<int, 2> plane_divisions{1, 1};
+    // sphere, cylinder, cone
+    double radius = 1;
+    int slices = 16;
+    int stacks = 8;      // sphere default 8, cylinder/cone default 1
+    // cylinder, cone
+    double top_radius = 1;  // cylinder default = radius, cone default 0
+    double height = 2;
+    bool caps = true;
+    // torus
+    double major_radius = 1;
+    double minor_radius = 0.25;
+    int rings = 16;
+    int sides = 8;
+    // cube
+    double cube_size = 2;
+    int cube_divisions = 1;
+    // triangles
+    std::vector<Vec3> positions;
+    std::vector<Vec3> given_normals;  // empty: none given
+    std::vector<Vec4> colors;         // empty: none given
+};
+
+struct Scene {
+    std::string name;
+    int width = 64, height = 64;
+    Tolerance tolerance;
+    Vec4 clear_color{0, 0, 0, 0};
+    bool depth_test = false;
+    GLenum depth_func = GL_LESS;
+    bool cull_face = false;
+    GLenum cull_mode = GL_BACK;
+    GLenum front_face = GL_CCW;
+    std::vector<MatrixOp> projection;
+    std::vector<MatrixOp> modelview;
+    bool lighting = false;
+    std::vector<Light> lights;       // in the order written; only the listed lights are enabled
+    Vec4 light_model_ambient{0.2, 0.2, 0.2, 1};
+    bool local_viewer = false;
+    bool two_side = false;
+    bool separate_specular = false;
+    MaterialBlock material_front_and_back, material_front, material_back;
+    bool color_material = false;
+    GLenum color_material_face = GL_FRONT_AND_BACK;
+    GLenum color_material_mode = GL_AMBIENT_AND_DIFFUSE;
+    bool normalize = false;
+    bool rescale_normal = false;
+    enum class Shade { Smooth, Flat, Phong } shade_model = Shade::Smooth;
+    Vec4 color{1, 1, 1, 1};
+    std::vector<Object> objects;
+
+    Material front_material() const;
+    Material back_material() const;
+};
+
+// Validates a scene DOM (the whole file, or one resolved case) into a Scene. `origin` names the file in
+// errors; `default_name` is used when the scene has no "name". A top-level "sweep" key is skipped
+// (sweep.cpp expands it before calling this for each case).
+Result<Scene> parse_scene(const json::Value& root, const std::string& origin, const std::string& default_name);
+
+// The house error text "ORIGIN:LINE:COL: error: PATH: WHAT" ("ORIGIN: error: ..." without a location,
+// and no "PATH: " when path is empty).
+std::string error_text(const std::string& origin, json::Location loc, const std::string& path, const std::string& what);
+
+// Levenshtein distance, for "did you mean" suggestions.
+int edit_distance(std::string_view a, std::string_view b);
+
+// True when `name` is a valid scene name: one or more of [A-Za-z0-9_.-].
+bool valid_name(std::string_view name);
+
+} // namespace ffc::scene

@@ -1,0 +1,229 @@
+// The `ffconform` CLI end to end: exit codes, reports, workers that crash or hang, bad input, shards,
+// the reference cache and the CI-engine environment.
+#include "cli_helpers.h"
+
+#include <catch2/catch.hpp>
+
+#include <set>
+
+using namespace ffc::test;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kLitQuad = shell_quote(source_path("tests/data/lit-quad.json"));
+const std::string kMisbehaving = shell_quote(source_path("tests/data/misbehaving.json"));
+std::string osmesa(const std::string& fixture) { return "osmesa:" + fixture_library(fixture); }
+} // namespace
+
+TEST_CASE("run exits 0 and writes report.json and junit.xml when every case is within tolerance", "[cli][run]") {
+    TempDir dir;
+    auto r = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test mesa:llvmpipe --no-cache --out " +
+                           shell_quote(dir / "out"));
+    CAPTURE(r.out, r.err);
+    REQUIRE(r.exit_code == 0);
+    auto report = read_json(dir / "out/report.json");
+    CHECK(report["schema"] == "ffconform-report/1");
+    CHECK(report["ref"]["name"] == "mesa:llvmpipe");
+    CHECK(report["ref"]["renderer"].get<std::string>().rfind("llvmpipe", 0) == 0);
+    CHECK(report["ref"]["version"].get<std::string>().find("Mesa") != std::string::npos);
+    CHECK_FALSE(report["ref"]["library"].get<std::string>().empty());
+    CHECK(report["summary"]["cases"] == 1);
+    CHECK(report["summary"]["passed"] == 1);
+    CHECK(report["summary"]["pixels"] == 256);
+    CHECK(report["summary"]["max_abs_lsb"] == 0);
+    REQUIRE(report["cases"].size() == 1);
+    CHECK(report["cases"][0]["id"] == "lit_quad");
+    CHECK(report["cases"][0]["status"] == "pass");
+    std::string junit = read_text(dir / "out/junit.xml");
+    CHECK(junit.find("<testcase classname=\"ffconform.lit-quad\" name=\"lit_quad\"") != std::string::npos);
+    CHECK(junit.find("<failure") == std::string::npos);
+    CHECK(r.out.find("PASS\n") != std::string::npos);
+}
+
+TEST_CASE("run exits 1 and writes ref, test, diff and heatmap images when a case is out of tolerance",
+          "[cli][run]") {
+    TempDir dir;
+    auto r = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test " + osmesa("fake_osmesa") +
+                           " --no-cache --out " + shell_quote(dir / "out"));
+    CAPTURE(r.out, r.err);
+    REQUIRE(r.exit_code == 1);
+    auto report = read_json(dir / "out/report.json");
+    CHECK(report["summary"]["failed"] == 1);
+    const auto& c = report["cases"][0];
+    CHECK(c["status"] == "fail");
+    // Mesa lights the plane; the fake library draws nothing: every plane pixel is a coverage mismatch.
+    CHECK(c["coverage_mismatch"].get<int>() > 0);
+    for (const char* kind : {"ref", "test", "diff", "heatmap"}) {
+        CAPTURE(kind);
+        REQUIRE(c["images"].contains(kind));
+        CHECK(fs::exists(dir / ("out/" + c["images"][kind].get<std::string>())));
+    }
+    std::string junit = read_text(dir / "out/junit.xml");
+    CHECK(junit.find("<failure message=\"max ") != std::string::npos);
+    CHECK(junit.find("images/lit_quad.heatmap.png") != std::string::npos);
+    CHECK(r.out.find("FAILURE\n") != std::string::npos);
+}
+
+TEST_CASE("a worker that aborts is reported as a crash with its signal, and the run goes on", "[cli][worker]") {
+    TempDir dir;
+    const std::string lib = osmesa("fake_osmesa_abort");
+    auto r = run_ffconform("run " + kMisbehaving + " --ref " + lib + " --test " + lib + " --jobs 1 --no-cache --out " +
+                           shell_quote(dir / "out"));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 3);
+    auto report = read_json(dir / "out/report.json");
+    REQUIRE(report["cases"].size() == 3);
+    CHECK(report["cases"][0]["status"] == "pass");
+    CHECK(report["cases"][1]["id"] == "misbehaving/clear=0.25:0:0:0");
+    CHECK(report["cases"][1]["status"] == "crash");
+    CHECK(report["cases"][1]["failed_side"] == "ref");
+    CHECK(report["cases"][1]["message"] == "worker killed by signal 6 (SIGABRT)");
+    CHECK(report["cases"][2]["status"] == "pass"); // a new worker took over
+    CHECK(report["summary"]["crashed"] == 1);
+    CHECK(read_text(dir / "out/junit.xml").find("type=\"crash\"") != std::string::npos);
+}
+
+TEST_CASE("a worker that hangs is killed at the timeout and reported, and the run goes on", "[cli][worker]") {
+    TempDir dir;
+    const std::string lib = osmesa("fake_osmesa_hang");
+    auto r = run_ffconform("run " + kMisbehaving + " --ref " + lib + " --test " + lib +
+                           " --jobs 1 --timeout 1 --no-cache --out " + shell_quote(dir / "out"));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 3);
+    auto report = read_json(dir / "out/report.json");
+    REQUIRE(report["cases"].size() == 3);
+    CHECK(report["cases"][0]["status"] == "pass");
+    CHECK(report["cases"][1]["status"] == "timeout");
+    CHECK(report["cases"][1]["message"] == "no frame within 1 s; worker killed");
+    CHECK(report["cases"][2]["status"] == "pass");
+}
+
+TEST_CASE("bad input gets one clear line naming it, exit 2, and nothing is written", "[cli][errors]") {
+    TempDir dir;
+    struct Row {
+        std::string args;
+        std::string message;
+    };
+    const std::string out = " --out " + shell_quote(dir / "out");
+    auto row = GENERATE_COPY(table<std::string, std::string>({
+        {"run no-such-scene.json" + out,
+         "ffconform: no-such-scene.json: error: no such scene file, folder or built-in suite; built-in suites: default\n"},
+        {"run " + kLitQuad + " --ref mesa:swrast" + out,
+         "ffconform: --ref: backend \"mesa:swrast\": unknown Mesa driver \"swrast\"; expected llvmpipe or softpipe\n"},
+        {"run " + kLitQuad + " --test vulkan" + out,
+         "ffconform: --test: unknown backend \"vulkan\"; expected one of mesa, mesa:llvmpipe, mesa:softpipe, osmesa:PATH\n"},
+        {"run " + kLitQuad + " --test osmesa:/no/such/lib.so" + out,
+         "ffconform: --test: backend \"osmesa:/no/such/lib.so\": no such library file \"/no/such/lib.so\"; expected "
+         "the path of an OSMesa-ABI shared library\n"},
+        {"run " + kLitQuad + " --no-cache --test " + osmesa("not_osmesa") + out,
+         "ffconform: --test: " + osmesa("not_osmesa") + ": not an OSMesa library: \"" + fixture_library("not_osmesa") +
+             "\" does not export OSMesaCreateContextExt; expected a libOSMesa.so.8-compatible library\n"},
+        {"run " + kLitQuad + " --shard 3/3" + out,
+         "ffconform: --shard: \"3/3\" is not a shard; expected I/N with 0 <= I < N, e.g. 0/4\n"},
+        {"run " + kLitQuad + " --filter 'nothing*'" + out,
+         "ffconform: --filter \"nothing*\": no case id matches (of 1 cases); `ffconform list` prints the ids\n"},
+    }));
+    CAPTURE(std::get<0>(row));
+    auto r = run_ffconform(std::get<0>(row));
+    CHECK(r.exit_code == 2);
+    CHECK(r.err == std::get<1>(row));
+    CHECK_FALSE(fs::exists(dir / "out/report.json"));
+}
+
+TEST_CASE("an --out folder holding files ffconform did not write is refused and left untouched", "[cli][errors]") {
+    TempDir dir;
+    fs::create_directories(dir / "mine");
+    { std::ofstream(dir / "mine/notes.txt") << "my notes"; }
+    auto r = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test mesa:llvmpipe --out " + shell_quote(dir / "mine"));
+    CHECK(r.exit_code == 2);
+    CHECK(r.err == "ffconform: --out " + (dir / "mine") +
+                       ": error: the folder holds \"notes.txt\", which ffconform did not write; choose a new or empty "
+                       "folder (nothing was changed)\n");
+    CHECK(read_text(dir / "mine/notes.txt") == "my notes");
+    CHECK_FALSE(fs::exists(dir / "mine/report.json"));
+
+    SECTION("a folder an earlier run wrote is reused, and its stale images are removed") {
+        const std::string out = shell_quote(dir / "out");
+        auto failing = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test " + osmesa("fake_osmesa") +
+                                     " --no-cache --out " + out);
+        REQUIRE(failing.exit_code == 1);
+        REQUIRE(fs::exists(dir / "out/images/lit_quad.diff.png"));
+        auto passing = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test mesa:llvmpipe --no-cache --out " + out);
+        CHECK(passing.exit_code == 0);
+        CHECK_FALSE(fs::exists(dir / "out/images/lit_quad.diff.png"));
+        CHECK(fs::exists(dir / "out/report.json"));
+    }
+}
+
+TEST_CASE("shards partition the default suite's cases exactly once", "[cli][shard]") {
+    auto all = run_ffconform("list");
+    REQUIRE(all.exit_code == 0);
+    std::multiset<std::string> every;
+    std::istringstream lines(all.out);
+    for (std::string id; std::getline(lines, id);) every.insert(id);
+    REQUIRE(every.size() >= 20);
+    const int count = GENERATE(1, 2, 3, 7);
+    CAPTURE(count);
+    std::multiset<std::string> united;
+    for (int i = 0; i < count; ++i) {
+        // Half the shards through --shard, half through Bazel's environment.
+        auto r = i % 2 ? run_ffconform("list --shard " + std::to_string(i) + "/" + std::to_string(count))
+                       : run_ffconform("list", "TEST_TOTAL_SHARDS=" + std::to_string(count) +
+                                                   " TEST_SHARD_INDEX=" + std::to_string(i));
+        REQUIRE(r.exit_code == 0);
+        std::istringstream shard_lines(r.out);
+        for (std::string id; std::getline(shard_lines, id);) united.insert(id);
+    }
+    CHECK(united == every);
+}
+
+TEST_CASE("a second run of an unchanged suite renders nothing on Mesa", "[cli][cache]") {
+    TempDir dir;
+    const std::string args = "run " + kMisbehaving + " " + kLitQuad +
+                             " --ref mesa:llvmpipe --test mesa:softpipe --cache-dir " + shell_quote(dir / "cache");
+    auto cold = run_ffconform(args + " --out " + shell_quote(dir / "cold"));
+    REQUIRE(cold.exit_code <= 1);
+    auto warm = run_ffconform(args + " --out " + shell_quote(dir / "warm"));
+    REQUIRE(warm.exit_code == cold.exit_code);
+    auto before = read_json(dir / "cold/report.json");
+    auto after = read_json(dir / "warm/report.json");
+    REQUIRE(after["cases"].size() == 4);
+    for (std::size_t i = 0; i < 4; ++i) {
+        CAPTURE(i);
+        CHECK(before["cases"][i]["ref_cached"] == false);
+        CHECK(after["cases"][i]["ref_cached"] == true);
+        CHECK(after["cases"][i]["test_cached"] == true);
+        CHECK(after["cases"][i]["pixels_differing"] == before["cases"][i]["pixels_differing"]);
+    }
+    CHECK(after["ref"] == before["ref"]);
+    SECTION("--no-cache renders again") {
+        auto fresh = run_ffconform(args + " --no-cache --out " + shell_quote(dir / "fresh"));
+        CHECK(read_json(dir / "fresh/report.json")["cases"][0]["ref_cached"] == false);
+    }
+}
+
+TEST_CASE("Bazel's test environment is honoured: outputs dir, XML output file, shard status file", "[cli][ci]") {
+    TempDir dir;
+    fs::create_directories(dir / "undeclared");
+    auto r = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test mesa:llvmpipe --no-cache",
+                           "TEST_UNDECLARED_OUTPUTS_DIR=" + shell_quote(dir / "undeclared") +
+                               " XML_OUTPUT_FILE=" + shell_quote(dir / "test.xml") +
+                               " TEST_SHARD_STATUS_FILE=" + shell_quote(dir / "shard-status") +
+                               " TEST_TOTAL_SHARDS=1 TEST_SHARD_INDEX=0");
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(fs::exists(dir / "undeclared/report.json"));
+    CHECK(read_text(dir / "test.xml").find("name=\"lit_quad\"") != std::string::npos);
+    CHECK(fs::exists(dir / "shard-status"));
+}
+
+TEST_CASE("without a terminal, progress is one line per case", "[cli][run]") {
+    TempDir dir;
+    const std::string lib = osmesa("fake_osmesa");
+    auto r = run_ffconform("run " + kMisbehaving + " --ref " + lib + " --test " + lib + " --no-cache --out " +
+                           shell_quote(dir / "out"));
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find('\r') == std::string::npos);
+    CHECK(r.out.find("[1/3] PASS misbehaving/clear=") != std::string::npos);
+    CHECK(r.out.find("[3/3] PASS misbehaving/clear=") != std::string::npos);
+}
