@@ -7,7 +7,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 using ffc::scene::LightSpace;
@@ -473,4 +476,44 @@ TEST_CASE("Random byte flips of a valid scene give a scene or a clean error, nev
         }
     }
     CHECK(ok > 0);
+}
+
+TEST_CASE("The worked example in scenes/README.md loads into the cases it promises", "[scene]") {
+    std::ifstream in(std::string(FFCONFORM_SOURCE_DIR) + "/scenes/README.md");
+    REQUIRE(in.good());
+    std::stringstream all;
+    all << in.rdbuf();
+    const std::string text = all.str();
+    const size_t section = text.find("## Worked example");
+    REQUIRE(section != std::string::npos);
+    const size_t start = text.find("```json\n", section);
+    REQUIRE(start != std::string::npos);
+    const size_t end = text.find("```", start + 8);
+    auto cases = ffc::load_scene_text(text.substr(start + 8, end - start - 8), "README.md");
+    if (!cases) FAIL(cases.error().message);
+    REQUIRE(cases->size() == 3);
+    CHECK((*cases)[0].id == "spot/cutoff=15");
+    CHECK((*cases)[2].id == "spot/cutoff=45");
+    CHECK((*cases)[1].width == 128);
+}
+
+TEST_CASE("Every built-in suite scene loads and replays its canonical text back to the same cases", "[scene]") {
+    size_t files = 0;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(FFCONFORM_SOURCE_DIR) + "/scenes/suites")) {
+        if (entry.path().extension() != ".json") continue;
+        ++files;
+        CAPTURE(entry.path().string());
+        auto cases = ffc::load_scene_file(entry.path().string());
+        if (!cases) FAIL(cases.error().message);
+        CHECK_FALSE(cases->empty());
+        for (const auto& c : *cases) {
+            // The canonical text is itself a valid one-case scene with the same size and canonical text.
+            auto again = ffc::load_scene_text(c.canonical, entry.path().string());
+            if (!again) FAIL(again.error().message);
+            REQUIRE(again->size() == 1);
+            CHECK((*again)[0].canonical == c.canonical);
+            CHECK((*again)[0].width == c.width);
+        }
+    }
+    CHECK(files > 0);
 }
