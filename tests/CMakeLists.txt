@@ -42,3 +42,12 @@ set_target_properties(not_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CUR
 
 ffconform_add_test_program(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli ffconform fake_osmesa fake_osmesa_abort fake_osmesa_hang not_osmesa)
+
+# The default suite through CTest, one test per scene file. Until the shim is the test backend this
+# compares Mesa's two drivers; they differ measurably (softpipe's fill rule includes right/top edges,
+# powf vs llvmpipe's exp2/log2 pow), so the bound is the one measured on the suite, not zero:
+# at most 0.1% of a case's pixels more than 1 LSB off or differing in coverage.
+ffconform_add_suite(NAME default SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/default
+  ARGS --ref mesa:llvmpipe --test mesa:softpipe --max-lsb 1 --max-percent 0.1)
+
+ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconform_reference ffconform_scenes)

@@ -227,3 +227,32 @@ TEST_CASE("without a terminal, progress is one line per case", "[cli][run]") {
     CHECK(r.out.find("[1/3] PASS misbehaving/clear=") != std::string::npos);
     CHECK(r.out.find("[3/3] PASS misbehaving/clear=") != std::string::npos);
 }
+
+TEST_CASE("render writes one case to PNG and EXR, and diff answers as idiff does on those files", "[cli][render][diff]") {
+    TempDir dir;
+    const std::string spot = shell_quote(source_path("scenes/suites/default/spot.json"));
+    auto llvmpipe = run_ffconform("render " + spot + " --case spot/cutoff=30,exponent=8 -o " + shell_quote(dir / "l.png"));
+    CAPTURE(llvmpipe.out, llvmpipe.err);
+    REQUIRE(llvmpipe.exit_code == 0);
+    auto softpipe = run_ffconform("render " + spot + " --case spot/cutoff=30,exponent=8 --backend mesa:softpipe -o " +
+                                  shell_quote(dir / "s.png"));
+    REQUIRE(softpipe.exit_code == 0);
+    auto exr = run_ffconform("render " + spot + " --case spot/cutoff=30,exponent=8 -o " + shell_quote(dir / "l.exr"));
+    REQUIRE(exr.exit_code == 0);
+    CHECK(fs::file_size(dir / "l.exr") > 0);
+
+    auto ambiguous = run_ffconform("render " + spot + " -o " + shell_quote(dir / "x.png"));
+    CHECK(ambiguous.exit_code == 2);
+    CHECK(ambiguous.err == "ffconform: render: the inputs hold 6 cases; name one with --case ID (`ffconform list` prints them)\n");
+
+    const std::string a = shell_quote(dir / "l.png"), b = shell_quote(dir / "s.png");
+    for (const std::string options : {"", "-fail 0.004", "-failpercent 1", "-warn 0.001 -fail 1", "-hardfail 0.5"}) {
+        CAPTURE(options);
+        auto ours = run_ffconform("diff " + options + " " + a + " " + b);
+        int theirs = std::system(("idiff " + options + " " + a + " " + b + " >/dev/null 2>&1").c_str());
+        REQUIRE(WIFEXITED(theirs));
+        CHECK(ours.exit_code == WEXITSTATUS(theirs));
+    }
+    auto missing = run_ffconform("diff " + a + " " + shell_quote(dir / "missing.png"));
+    CHECK(missing.exit_code == 4);
+}

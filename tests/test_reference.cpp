@@ -1,0 +1,82 @@
+// The Mesa reference backend in-process: names, identity, and that one context serves many cases
+// without one case's state leaking into the next.
+#include "ffconform/backend.h"
+#include "ffconform/case.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+
+namespace {
+
+std::vector<ffc::Case> default_suite() {
+    std::vector<std::string> files;
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(FFCONFORM_SOURCE_DIR) + "/scenes/suites/default"))
+        files.push_back(entry.path().string());
+    std::sort(files.begin(), files.end());
+    std::vector<ffc::Case> cases;
+    for (const auto& file : files) {
+        auto loaded = ffc::load_scene_file(file);
+        REQUIRE(loaded);
+        cases.insert(cases.end(), loaded->begin(), loaded->end());
+    }
+    return cases;
+}
+
+bool same_frame(const ffc::Image& a, const ffc::Image& b) {
+    return a.width == b.width && a.height == b.height && a.rgba8 == b.rgba8 && a.coverage == b.coverage &&
+           a.rgba_float.size() == b.rgba_float.size() &&
+           std::memcmp(a.rgba_float.data(), b.rgba_float.data(), a.rgba_float.size() * sizeof(float)) == 0;
+}
+
+} // namespace
+
+TEST_CASE("backend names parse to their normalised form, and bad ones name what works", "[reference]") {
+    auto [name, normalised] = GENERATE(table<std::string, std::string>({
+        {"mesa", "mesa:llvmpipe"}, {"mesa:llvmpipe", "mesa:llvmpipe"}, {"mesa:softpipe", "mesa:softpipe"}}));
+    CAPTURE(name);
+    auto spec = ffc::parse_backend_name(name);
+    REQUIRE(spec);
+    CHECK(spec->name == normalised);
+    CHECK(spec->kind == ffc::BackendKind::mesa);
+    CHECK(ffc::parse_backend_name("mesa:lavapipe").error().message ==
+          "backend \"mesa:lavapipe\": unknown Mesa driver \"lavapipe\"; expected llvmpipe or softpipe");
+    CHECK(ffc::parse_backend_name("osmesa:").error().message ==
+          "backend \"osmesa:\": no library path; expected osmesa:PATH, e.g. osmesa:/usr/lib/x86_64-linux-gnu/libOSMesa.so.8");
+}
+
+TEST_CASE("llvmpipe renders every default case the same whatever case came before it", "[reference][mesa]") {
+    const auto cases = default_suite();
+    REQUIRE(cases.size() >= 20);
+    auto spec = ffc::parse_backend_name("mesa:llvmpipe");
+    REQUIRE(spec);
+    ffc::OpenError error;
+    auto backend = ffc::open_osmesa_backend(*spec, error);
+    REQUIRE(backend);
+    CHECK(backend->identity().renderer.rfind("llvmpipe", 0) == 0);
+    CHECK(backend->identity().library.find("libOSMesa.so.8") != std::string::npos);
+
+    std::vector<ffc::Image> forward;
+    for (const auto& c : cases) {
+        auto frame = backend->render(c.canonical, c.width, c.height);
+        REQUIRE(frame);
+        forward.push_back(std::move(*frame));
+    }
+    // Backwards, so each case follows a different one than before: any state left behind shows.
+    std::size_t same = 0;
+    for (std::size_t i = cases.size(); i-- > 0;) {
+        CAPTURE(cases[i].id);
+        auto frame = backend->render(cases[i].canonical, cases[i].width, cases[i].height);
+        REQUIRE(frame);
+        CHECK(same_frame(*frame, forward[i]));
+        same += same_frame(*frame, forward[i]);
+    }
+    CHECK(same == cases.size());
+    // The frames are real: something was drawn and lit in every case.
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        CAPTURE(cases[i].id);
+        CHECK(std::count(forward[i].coverage.begin(), forward[i].coverage.end(), 1) > 0);
+    }
+}
