@@ -51,3 +51,7 @@ ffconform_add_suite(NAME default SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/defa
   ARGS --ref mesa:llvmpipe --test mesa:softpipe --max-lsb 1 --max-percent 0.1)
 
 ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconform_reference ffconform_scenes)
+
+# The README's two commands (slow: builds a fresh clone). Excluded from the sanitizer workflow.
+add_test(NAME readme_quickstart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_quickstart.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(readme_quickstart PROPERTIES LABELS "quickstart" TIMEOUT 1200)
