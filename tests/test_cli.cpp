@@ -111,7 +111,10 @@ TEST_CASE("bad input gets one clear line naming it, exit 2, and nothing is writt
         {"run " + kLitQuad + " --ref mesa:swrast" + out,
          "ffconform: --ref: backend \"mesa:swrast\": unknown Mesa driver \"swrast\"; expected llvmpipe or softpipe\n"},
         {"run " + kLitQuad + " --test vulkan" + out,
-         "ffconform: --test: unknown backend \"vulkan\"; expected one of mesa, mesa:llvmpipe, mesa:softpipe, osmesa:PATH\n"},
+         "ffconform: --test: unknown backend \"vulkan\"; expected one of mesa, mesa:llvmpipe, mesa:softpipe, "
+         "osmesa:PATH, shim, shim:llvmpipe, shim:softpipe, shim:spec\n"},
+        {"run " + kLitQuad + " --test shim:fast" + out,
+         "ffconform: --test: backend \"shim:fast\": unknown shim profile \"fast\"; expected llvmpipe, softpipe or spec\n"},
         {"run " + kLitQuad + " --test osmesa:/no/such/lib.so" + out,
          "ffconform: --test: backend \"osmesa:/no/such/lib.so\": no such library file \"/no/such/lib.so\"; expected "
          "the path of an OSMesa-ABI shared library\n"},

@@ -1,12 +1,23 @@
 #include "ffconform/backend.h"
 
+#include <cstdlib>
 #include <filesystem>
 
 namespace ffc {
 
 namespace {
-constexpr const char* kKnownNames = "mesa, mesa:llvmpipe, mesa:softpipe, osmesa:PATH";
+constexpr const char* kKnownNames =
+    "mesa, mesa:llvmpipe, mesa:softpipe, osmesa:PATH, shim, shim:llvmpipe, shim:softpipe, shim:spec";
 } // namespace
+
+std::string shim_library_path() {
+    if (const char* path = std::getenv("FFCONFORM_SHIM_LIBRARY"); path && *path) return path;
+#ifdef FFCONFORM_SHIM_LIBRARY
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(FFCONFORM_SHIM_LIBRARY, ec)) return FFCONFORM_SHIM_LIBRARY;
+#endif
+    return "";
+}
 
 std::string BackendIdentity::fingerprint() const {
     std::string caps;
@@ -37,9 +48,21 @@ Result<BackendSpec> parse_backend_name(std::string_view name) {
         spec.name = "osmesa:" + spec.library;
         return spec;
     }
-    if (name.starts_with("shim"))
-        return Error{"backend \"" + std::string(name) +
-                     "\": the shim engine is not part of this build yet; available: " + kKnownNames};
+    if (name == "shim" || name.starts_with("shim:")) {
+        std::string profile = name == "shim" ? "llvmpipe" : std::string(name.substr(5));
+        if (profile != "llvmpipe" && profile != "softpipe" && profile != "spec")
+            return Error{"backend \"" + std::string(name) + "\": unknown shim profile \"" + profile +
+                         "\"; expected llvmpipe, softpipe or spec"};
+        spec.kind = BackendKind::shim;
+        spec.driver = profile;
+        spec.name = "shim:" + profile;
+        spec.library = shim_library_path();
+        if (spec.library.empty())
+            return Error{"backend \"" + std::string(name) +
+                         "\": this build has no shim library; build the ffshim_osmesa target or set "
+                         "FFCONFORM_SHIM_LIBRARY to its libOSMesa.so.8"};
+        return spec;
+    }
     if (name.starts_with("mesa:"))
         return Error{"backend \"" + std::string(name) + "\": unknown Mesa driver \"" +
                      std::string(name.substr(5)) + "\"; expected llvmpipe or softpipe"};

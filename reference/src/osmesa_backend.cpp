@@ -35,13 +35,14 @@ class OsmesaBackend final : public Backend {
 
     bool open(const BackendSpec& spec, OpenError& error) {
         if (spec.kind == BackendKind::mesa) setenv("GALLIUM_DRIVER", spec.driver.c_str(), 1);
+        if (spec.kind == BackendKind::shim) setenv("FFSHIM_PROFILE", spec.driver.c_str(), 1);
         handle_ = dlopen(spec.library.c_str(), RTLD_NOW | RTLD_LOCAL);
         if (!handle_) {
-            error = {spec.kind == BackendKind::osmesa, spec.name + ": cannot load the library: " + dlerror()};
+            error = {spec.kind != BackendKind::mesa, spec.name + ": cannot load the library: " + dlerror()};
             return false;
         }
         identity_.name = spec.name;
-        identity_.driver = spec.kind == BackendKind::mesa ? spec.driver : "";
+        identity_.driver = spec.kind == BackendKind::osmesa ? "" : spec.driver;
         identity_.library = loaded_path(spec.library);
         identity_.cpu_caps = arithmetic_cpu_caps();
 

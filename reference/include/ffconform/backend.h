@@ -26,17 +26,26 @@ struct BackendIdentity {
     std::string fingerprint() const;
 };
 
-enum class BackendKind { mesa, osmesa };
+enum class BackendKind {
+    mesa,   // the system libOSMesa with a gallium driver
+    osmesa, // any OSMesa-ABI library the user names
+    shim,   // ffconform's own engine, loaded as the OSMesa-ABI drop-in it builds (libOSMesa.so.8 in shim/api)
+};
 
 // A parsed backend name.
 struct BackendSpec {
     std::string name;    // normalised name
     BackendKind kind = BackendKind::mesa;
-    std::string driver;  // mesa: "llvmpipe" or "softpipe"
-    std::string library; // osmesa: the path given; mesa: "libOSMesa.so.8" (found the way dlopen finds it)
+    std::string driver;  // mesa: "llvmpipe" or "softpipe"; shim: the profile, "llvmpipe", "softpipe" or "spec"
+    std::string library; // osmesa: the path given; mesa: "libOSMesa.so.8" (found the way dlopen finds it);
+                         // shim: the drop-in library this build made (FFCONFORM_SHIM_LIBRARY overrides)
 };
 
-// Parses "mesa", "mesa:llvmpipe", "mesa:softpipe", "osmesa:PATH". Errors name the bad value and list
+// The shim's drop-in library: $FFCONFORM_SHIM_LIBRARY, else the one this build made; "" when none.
+std::string shim_library_path();
+
+// Parses "mesa", "mesa:llvmpipe", "mesa:softpipe", "osmesa:PATH", "shim", "shim:llvmpipe", "shim:softpipe",
+// "shim:spec". Errors name the bad value and list
 // the names that work.
 Result<BackendSpec> parse_backend_name(std::string_view name);
 
