@@ -4,6 +4,7 @@ add_library(ffconform_reference
   src/backend_name.cpp
   src/osmesa_backend.cpp
   src/cpu_caps.cpp
+  src/phong_program.cpp
 )
 target_include_directories(ffconform_reference PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_reference PUBLIC ffconform_common PRIVATE ffconform_scenes ${CMAKE_DL_LIBS})

@@ -80,3 +80,41 @@ TEST_CASE("llvmpipe renders every default case the same whatever case came befor
         CHECK(std::count(forward[i].coverage.begin(), forward[i].coverage.end(), 1) > 0);
     }
 }
+
+TEST_CASE("shade_model phong renders on Mesa through the generated GLSL program, with fixed function's coverage",
+          "[reference][mesa][phong]") {
+    auto cases = ffc::load_scene_file(std::string(FFCONFORM_SOURCE_DIR) + "/scenes/suites/default/shade-models.json");
+    REQUIRE(cases);
+    auto find = [&](const std::string& id) {
+        for (const auto& c : *cases)
+            if (c.id == id) return c;
+        FAIL("no case " << id);
+        return ffc::Case{};
+    };
+    const ffc::Case smooth = find("shade_models/shade=smooth,normals=vertex_average");
+    const ffc::Case phong = find("shade_models/shade=phong,normals=vertex_average");
+    auto spec = ffc::parse_backend_name("mesa:llvmpipe");
+    ffc::OpenError error;
+    auto backend = ffc::open_osmesa_backend(*spec, error);
+    REQUIRE(backend);
+    auto gouraud = backend->render(smooth.canonical, smooth.width, smooth.height);
+    auto per_pixel = backend->render(phong.canonical, phong.width, phong.height);
+    REQUIRE(gouraud);
+    REQUIRE(per_pixel);
+    // ftransform() keeps the fixed-function position: the same pixels are drawn.
+    CHECK(per_pixel->coverage == gouraud->coverage);
+    // The lighting differs (a per-pixel highlight), but both are lit from the same state.
+    std::size_t differing = 0;
+    int brightest_phong = 0, brightest_gouraud = 0;
+    for (std::size_t i = 0; i < gouraud->rgba8.size(); i += 4) {
+        differing += gouraud->rgba8[i] != per_pixel->rgba8[i];
+        brightest_phong = std::max<int>(brightest_phong, per_pixel->rgba8[i]);
+        brightest_gouraud = std::max<int>(brightest_gouraud, gouraud->rgba8[i]);
+    }
+    CHECK(differing > 100);
+    CHECK(brightest_phong > 200);
+    // After a phong case the fixed-function pipeline is back: smooth renders as before.
+    auto again = backend->render(smooth.canonical, smooth.width, smooth.height);
+    REQUIRE(again);
+    CHECK(same_frame(*again, *gouraud));
+}

@@ -4,10 +4,12 @@
 #include "ffconform/backend.h"
 #include "ffconform/gl_table.h"
 #include "ffconform/replay.h"
+#include "phong_program.h"
 
 #include <dlfcn.h>
 #include <link.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -25,6 +27,28 @@ using DestroyContextFn = void (*)(OSMesaContextHandle);
 using GetProcAddressFn = void* (*)(const char* name);
 using PushAttribFn = void (*)(GLbitfield mask);
 using VoidFn = void (*)();
+
+// The GL 2.0 calls the "phong" program needs; optional (a GL 1.x library renders no phong case).
+struct GlslEntryPoints {
+    GLuint (*CreateShader)(GLenum) = nullptr;
+    void (*ShaderSource)(GLuint, GLsizei, const char* const*, const GLint*) = nullptr;
+    void (*CompileShader)(GLuint) = nullptr;
+    void (*GetShaderiv)(GLuint, GLenum, GLint*) = nullptr;
+    void (*GetShaderInfoLog)(GLuint, GLsizei, GLsizei*, char*) = nullptr;
+    GLuint (*CreateProgram)() = nullptr;
+    void (*AttachShader)(GLuint, GLuint) = nullptr;
+    void (*LinkProgram)(GLuint) = nullptr;
+    void (*GetProgramiv)(GLuint, GLenum, GLint*) = nullptr;
+    void (*GetProgramInfoLog)(GLuint, GLsizei, GLsizei*, char*) = nullptr;
+    void (*UseProgram)(GLuint) = nullptr;
+    void (*DeleteShader)(GLuint) = nullptr;
+    void (*DeleteProgram)(GLuint) = nullptr;
+};
+constexpr const char* kGlslNames[] = {"glCreateShader",  "glShaderSource",     "glCompileShader", "glGetShaderiv",
+                                      "glGetShaderInfoLog", "glCreateProgram", "glAttachShader",  "glLinkProgram",
+                                      "glGetProgramiv",  "glGetProgramInfoLog", "glUseProgram",   "glDeleteShader",
+                                      "glDeleteProgram"};
+static_assert(sizeof(GlslEntryPoints) == sizeof(kGlslNames) / sizeof(kGlslNames[0]) * sizeof(void*));
 
 class OsmesaBackend final : public Backend {
   public:
@@ -72,6 +96,20 @@ class OsmesaBackend final : public Backend {
         push_attrib_ = reinterpret_cast<PushAttribFn>(resolve("glPushAttrib"));
         pop_attrib_ = reinterpret_cast<VoidFn>(resolve("glPopAttrib"));
         if (!error.message.empty()) return false;
+        bool has_glsl = true;
+        void** glsl_slots = reinterpret_cast<void**>(&glsl_);
+        for (std::size_t i = 0; i < sizeof(kGlslNames) / sizeof(kGlslNames[0]); ++i) {
+            glsl_slots[i] = dlsym(handle_, kGlslNames[i]);
+            if (!glsl_slots[i] && get_proc) glsl_slots[i] = get_proc(kGlslNames[i]);
+            has_glsl = has_glsl && glsl_slots[i];
+        }
+        if (has_glsl) {
+            extensions_.backend = this;
+            extensions_.begin_per_pixel_lighting = [](void* self, const PerPixelLighting& lighting) {
+                return static_cast<OsmesaBackend*>(self)->begin_phong(lighting);
+            };
+            extensions_.end_per_pixel_lighting = [](void* self) { static_cast<OsmesaBackend*>(self)->end_phong(); };
+        }
 
         // 24 depth bits and 8 stencil bits: replay_case's precondition (coverage lives in the stencil).
         context_ = create(kOsmesaRgba, 24, 8, 0, nullptr);
@@ -129,7 +167,8 @@ class OsmesaBackend final : public Backend {
         gl_.MatrixMode(GL_MODELVIEW);
         gl_.PushMatrix();
         push_attrib_(GL_ALL_ATTRIB_BITS);
-        Status status = replay_case(canonical, gl_);
+        Status status = replay_case(canonical, gl_, &extensions_);
+        if (!status && program_) end_phong();
         pop_attrib_();
         gl_.MatrixMode(GL_PROJECTION);
         gl_.PopMatrix();
@@ -137,6 +176,47 @@ class OsmesaBackend final : public Backend {
         gl_.PopMatrix();
         if (!status) return Error{identity_.name + ": " + status.error().message};
         return Ok{};
+    }
+
+    // shade_model "phong": compile the program for this lighting configuration and use it until end_phong.
+    bool begin_phong(const PerPixelLighting& lighting) {
+        GLuint shaders[2] = {compile(GL_VERTEX_SHADER, phong_vertex_shader(lighting)),
+                             compile(GL_FRAGMENT_SHADER, phong_fragment_shader(lighting))};
+        if (!shaders[0] || !shaders[1]) return false;
+        program_ = glsl_.CreateProgram();
+        for (GLuint shader : shaders) glsl_.AttachShader(program_, shader);
+        glsl_.LinkProgram(program_);
+        for (GLuint shader : shaders) glsl_.DeleteShader(shader);
+        GLint linked = GL_FALSE;
+        glsl_.GetProgramiv(program_, GL_LINK_STATUS, &linked);
+        if (!linked) {
+            char log[2048] = {};
+            glsl_.GetProgramInfoLog(program_, sizeof log, nullptr, log);
+            std::fprintf(stderr, "ffconform: %s: the phong program did not link: %s\n", identity_.name.c_str(), log);
+            end_phong();
+            return false;
+        }
+        glsl_.UseProgram(program_);
+        return true;
+    }
+    void end_phong() {
+        glsl_.UseProgram(0); // not part of glPushAttrib's state: restored here
+        if (program_) glsl_.DeleteProgram(program_);
+        program_ = 0;
+    }
+    GLuint compile(GLenum kind, const std::string& source) {
+        GLuint shader = glsl_.CreateShader(kind);
+        const char* text = source.c_str();
+        glsl_.ShaderSource(shader, 1, &text, nullptr);
+        glsl_.CompileShader(shader);
+        GLint compiled = GL_FALSE;
+        glsl_.GetShaderiv(shader, GL_COMPILE_STATUS, &compiled);
+        if (compiled) return shader;
+        char log[2048] = {};
+        glsl_.GetShaderInfoLog(shader, sizeof log, nullptr, log);
+        std::fprintf(stderr, "ffconform: %s: the phong shader did not compile: %s\n", identity_.name.c_str(), log);
+        glsl_.DeleteShader(shader);
+        return 0;
     }
 
     // The file dlopen actually loaded (it searched the library path for a bare soname).
@@ -157,6 +237,9 @@ class OsmesaBackend final : public Backend {
     PushAttribFn push_attrib_ = nullptr;
     VoidFn pop_attrib_ = nullptr;
     GlTable gl_;
+    GlslEntryPoints glsl_;
+    GlExtensions extensions_;
+    GLuint program_ = 0;
     BackendIdentity identity_;
     std::vector<std::uint8_t> rgba8_;
 };

@@ -111,14 +111,39 @@ std::string gl_error_name(GLenum e) {
 
 } // namespace
 
-Status replay_case(std::string_view canonical, const GlTable& gl) {
+namespace {
+
+PerPixelLighting per_pixel_lighting_of(const Scene& s) {
+    PerPixelLighting p;
+    p.lighting = s.lighting;
+    for (const auto& l : s.lights) {
+        const auto i = static_cast<std::size_t>(l.index);
+        p.light_mask = static_cast<std::uint8_t>(p.light_mask | (1u << i));
+        p.positional[i] = l.position[3] != 0.0;
+        p.spot[i] = l.spot_cutoff != 180.0;
+        p.attenuated[i] = p.positional[i] && (l.constant_attenuation != 1.0 || l.linear_attenuation != 0.0 ||
+                                              l.quadratic_attenuation != 0.0);
+    }
+    p.local_viewer = s.local_viewer;
+    p.two_side = s.two_side;
+    p.separate_specular = s.separate_specular;
+    p.color_material = s.color_material;
+    p.color_material_face = s.color_material_face;
+    p.color_material_mode = s.color_material_mode;
+    return p;
+}
+
+} // namespace
+
+Status replay_case(std::string_view canonical, const GlTable& gl, const GlExtensions* extensions) {
     const std::string origin = "<case>";
     auto root = json::parse(canonical, origin);
     if (!root) return root.error();
     auto parsed = scene::parse_scene(*root, origin, "case");
     if (!parsed) return parsed.error();
     const Scene& s = *parsed;
-    if (s.shade_model == Scene::Shade::Phong)
+    const bool per_pixel = s.shade_model == Scene::Shade::Phong;
+    if (per_pixel && !(extensions && extensions->begin_per_pixel_lighting && extensions->end_per_pixel_lighting))
         return Error{"shade_model \"phong\" needs per-pixel lighting, which this backend does not provide"};
     // Generate all geometry before the first GL call, so nothing is half-issued on failure.
     std::vector<geometry::TriangleList> meshes;
@@ -179,6 +204,10 @@ Status replay_case(std::string_view canonical, const GlTable& gl) {
         current = c;
     };
     set_color(f4(s.color));
+    if (per_pixel && !extensions->begin_per_pixel_lighting(extensions->backend, per_pixel_lighting_of(s))) {
+        gl.Finish();
+        return Error{"shade_model \"phong\": the backend could not set up per-pixel lighting"};
+    }
     for (size_t k = 0; k < s.objects.size(); ++k) {
         const auto& o = s.objects[k];
         const auto& mesh = meshes[k];
@@ -202,6 +231,7 @@ Status replay_case(std::string_view canonical, const GlTable& gl) {
         gl.PopMatrix();
     }
     gl.Finish();
+    if (per_pixel) extensions->end_per_pixel_lighting(extensions->backend);
 
     const GLenum error = gl.GetError();
     if (error != GL_NO_ERROR)

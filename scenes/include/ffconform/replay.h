@@ -4,17 +4,46 @@
 #include "ffconform/error.h"
 #include "ffconform/gl_table.h"
 
+#include <array>
+#include <cstdint>
 #include <string_view>
 
 namespace ffc {
+
+// What per-pixel lighting (shade_model "phong") must evaluate, resolved from the scene so a backend can
+// specialise its fragment program. The values themselves (colours, positions, attenuation factors) are
+// GL state set through the table before this is asked for; per-pixel lighting reads them from GL.
+struct PerPixelLighting {
+    bool lighting = false;             // GL_LIGHTING; when false the fragment colour is the interpolated colour
+    std::uint8_t light_mask = 0;       // bit i: GL_LIGHTi is enabled
+    std::array<bool, 8> positional{};  // w != 0
+    std::array<bool, 8> spot{};        // cutoff != 180
+    std::array<bool, 8> attenuated{};  // positional and (k0, k1, k2) != (1, 0, 0)
+    bool local_viewer = false;
+    bool two_side = false;
+    bool separate_specular = false;
+    bool color_material = false;
+    GLenum color_material_face = GL_FRONT_AND_BACK;
+    GLenum color_material_mode = GL_AMBIENT_AND_DIFFUSE;
+};
+
+// Calls beyond GL 1.x a backend may offer; absent entries are null.
+struct GlExtensions {
+    void* backend = nullptr;
+    // Switches the following geometry to per-pixel lighting of the interpolated eye-space normal and
+    // position; state must already be set. Returns false (with GL state untouched) when it cannot.
+    bool (*begin_per_pixel_lighting)(void* backend, const PerPixelLighting& lighting) = nullptr;
+    void (*end_per_pixel_lighting)(void* backend) = nullptr;
+};
 
 // Issues the whole frame of one case on `gl`: viewport, clear (colour, depth, stencil), coverage
 // marking (stencil test ALWAYS/REPLACE with 1, so the stencil buffer holds exactly the pixels a
 // fragment reached), every piece of state the scene sets, the geometry, and glFinish.
 // Preconditions: a context is current on `gl` with a framebuffer of the case's size that has
 // 24 depth bits and 8 stencil bits. `canonical` is Case::canonical.
-// Returns an Error when the case cannot be replayed on this table (e.g. shade_model "phong" on a
-// table without per-pixel lighting) or when GL reported an error (the GL error is named).
-Status replay_case(std::string_view canonical, const GlTable& gl);
+// shade_model "phong" needs extensions->begin_per_pixel_lighting.
+// Returns an Error when the case cannot be replayed on this table (e.g. shade_model "phong" without
+// per-pixel lighting) or when GL reported an error (the GL error is named).
+Status replay_case(std::string_view canonical, const GlTable& gl, const GlExtensions* extensions = nullptr);
 
 } // namespace ffc
