@@ -146,6 +146,10 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0.1, 86400.0))
         ->capture_default_str();
     run_cmd->add_flag("--quiet,-q", run.quiet, "Print failing cases and the summary only");
+    std::string cpu_caps;
+    const char* cpu_caps_help = "CPU features Mesa's llvmpipe and the shim may use, as GALLIUM_OVERRIDE_CPU_CAPS "
+                                "takes them (e.g. sse4.1: no AVX, no FMA)";
+    run_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
 
     std::vector<std::string> list_inputs, list_filters;
     std::string list_shard;
@@ -163,6 +167,7 @@ int main(int argc, char** argv) {
     render_cmd->add_option("--backend,-b", render_backend, "Backend")->capture_default_str();
     render_cmd->add_option("-o,--output", render_output, "Output file: .png (RGBA8) or .exr/.tif (float RGBA)")->required();
     render_cmd->add_option("--timeout", render_timeout, "Seconds before the backend is killed")->capture_default_str();
+    render_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
 
     app.add_subcommand("diff", "Compare two image files with idiff's options and exit codes (see `diff --help`)");
 
@@ -174,6 +179,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "ffconform: run `ffconform --help` for usage\n");
         return kExitBadInput;
     }
+
+    // Workers inherit it, so every backend of the run, Mesa and shim alike, sees the same CPU.
+    if (!cpu_caps.empty()) setenv("GALLIUM_OVERRIDE_CPU_CAPS", cpu_caps.c_str(), 1);
 
     auto shard_of = [](const std::string& text) -> std::optional<Result<Shard>> {
         if (text.empty()) return std::nullopt;

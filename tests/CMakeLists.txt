@@ -55,3 +55,9 @@ ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconf
 # The README's two commands (slow: builds a fresh clone). Excluded from the sanitizer workflow.
 add_test(NAME readme_quickstart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_quickstart.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(readme_quickstart PROPERTIES LABELS "quickstart" TIMEOUT 1200)
+
+# The extremes suite: every case must render on both Mesa drivers without a crash, a hang or a GL error
+# (exit 3); their colours may differ without bound (llvmpipe and softpipe resolve attenuation (0,0,0),
+# lights at 1e30 and a light at a vertex to opposite colours), so the tolerance here is "anything".
+ffconform_add_suite(NAME extremes SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
+  ARGS --ref mesa:llvmpipe --test mesa:softpipe --max-lsb 255 --max-percent 100)

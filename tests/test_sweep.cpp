@@ -117,7 +117,12 @@ TEST_CASE("Sweep errors are exact and point at the offending text", "[sweep]") {
         {R"({"sweep": {"axes": [{"path": "lighting", "values": []}]}})",
          "s.json:1:52: error: sweep.axes[0].values: expected a non-empty array of values, got an empty array"},
         {R"({"sweep": {"axes": [{"path": "lighting", "values": [{}]}]}})",
-         "s.json:1:53: error: sweep.axes[0].values[0]: expected a number, string, bool or array of them, got an object"},
+         "s.json:1:53: error: sweep.axes[0].values[0]: expected a number, string, bool or array of them, got an object "
+         "(give the axis \"labels\" to sweep objects)"},
+        {R"({"sweep": {"axes": [{"path": "lighting", "values": [true, false], "labels": ["on"]}]}})",
+         "s.json:1:77: error: sweep.axes[0].labels: expected an array of 2 strings, one per value"},
+        {R"({"sweep": {"axes": [{"path": "lighting", "values": [true], "labels": ["o n"]}]}})",
+         "s.json:1:71: error: sweep.axes[0].labels[0]: expected a label of letters, digits, '_', '.' and '-', got \"o n\""},
         {R"({"sweep": {"axes": [{"path": "lighting"}]}})",
          "s.json:1:21: error: sweep.axes[0]: missing key \"values\"; expected a non-empty array of values"},
         {R"({"sweep": {"mode": "random", "axes": []}})",
@@ -127,6 +132,18 @@ TEST_CASE("Sweep errors are exact and point at the offending text", "[sweep]") {
     }));
     CAPTURE(text);
     CHECK(error_of(text) == expected);
+}
+
+TEST_CASE("Labels name swept values in case ids, so whole objects can be swept", "[sweep]") {
+    auto cases = ffc::load_scene_text(
+        R"({"name": "k", "lights": [{}], "sweep": {"axes": [{"path": "lights[0]", "name": "light",
+            "values": [{"position": [0, 0, 1, 1]}, {"constant_attenuation": 0}], "labels": ["point", "k0_zero"]}]}})",
+        "s.json");
+    REQUIRE(cases);
+    REQUIRE(cases->size() == 2);
+    CHECK((*cases)[0].id == "k/light=point");
+    CHECK((*cases)[1].id == "k/light=k0_zero");
+    CHECK((*cases)[1].canonical.find("\"constant_attenuation\":0") != std::string::npos);
 }
 
 TEST_CASE("A grid of more than 100000 cases is an error before anything is expanded", "[sweep]") {

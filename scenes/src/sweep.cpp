@@ -279,8 +279,8 @@ class Expander {
             std::string p = "sweep.axes[" + std::to_string(i) + "]";
             if (!a.is(Type::Object)) fail(a.loc, p, "expected an object with \"path\" and \"values\", got " + std::string(json::describe(a.type)));
             for (size_t k = 0; k < a.keys.size(); ++k)
-                if (a.keys[k] != "path" && a.keys[k] != "name" && a.keys[k] != "values")
-                    fail(a.key_locs[k], p, "unknown key \"" + a.keys[k] + "\"; expected one of path, name, values");
+                if (a.keys[k] != "path" && a.keys[k] != "name" && a.keys[k] != "values" && a.keys[k] != "labels")
+                    fail(a.key_locs[k], p, "unknown key \"" + a.keys[k] + "\"; expected one of path, name, values, labels");
             Axis axis;
             const Value* path = a.find("path");
             if (!path) fail(a.loc, p, "missing key \"path\"; expected a key path like \"lights[0].spot_cutoff\"");
@@ -315,12 +315,26 @@ class Expander {
                 fail(values->loc, p + ".values",
                      "expected a non-empty array of values, got " +
                          (values->is(Type::Array) ? std::string("an empty array") : std::string(json::describe(values->type))));
+            // "labels": the values' names in case ids, one per value; then a value may be anything,
+            // objects included (a whole light, a whole object).
+            const Value* labels = a.find("labels");
+            if (labels && (!labels->is(Type::Array) || labels->items.size() != values->items.size()))
+                fail(labels->loc, p + ".labels",
+                     "expected an array of " + std::to_string(values->items.size()) + " strings, one per value");
             for (size_t k = 0; k < values->items.size(); ++k) {
                 const Value& v = values->items[k];
                 std::string vp = p + ".values[" + std::to_string(k) + "]";
                 std::string text;
-                if (!id_text(v, text))
-                    fail(v.loc, vp, "expected a number, string, bool or array of them, got " + std::string(json::describe(v.type)));
+                if (labels) {
+                    const Value& label = labels->items[k];
+                    std::string lp = p + ".labels[" + std::to_string(k) + "]";
+                    if (!label.is(Type::String) || !scene::valid_name(label.text))
+                        fail(label.loc, lp, "expected a label of letters, digits, '_', '.' and '-', got " +
+                                                (label.is(Type::String) ? "\"" + label.text + "\"" : std::string(json::describe(label.type))));
+                    text = label.text;
+                } else if (!id_text(v, text))
+                    fail(v.loc, vp, "expected a number, string, bool or array of them, got " + std::string(json::describe(v.type)) +
+                                        " (give the axis \"labels\" to sweep objects)");
                 for (size_t q = 0; q < axis.value_texts.size(); ++q)
                     if (axis.value_texts[q] == text)
                         fail(v.loc, vp, "\"" + text + "\" is already values[" + std::to_string(q) +
