@@ -1,0 +1,109 @@
+// Render time per backend, side by side in one run: each backend in its own worker process (Mesa and
+// the shim both call themselves libOSMesa.so.8, and a process can hold only one of them), the same
+// cases, the same machine, interleaved so that load on the machine hits every backend alike.
+//
+//   bench_render [--repeat N] [--case GLOB] BACKEND... 
+//
+// For each case and backend: the first frame (a fresh state: llvmpipe compiles its shaders then) and
+// the median of the next N frames (state already seen: llvmpipe's shader cache is warm). A frame is
+// what `ffconform run` times: the case replayed twice (RGBA8 and float readback) plus coverage.
+// Ratios are printed against the first backend named.
+#include "worker.h"
+
+#include "ffconform/case.h"
+
+#include <fnmatch.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Timing {
+    double first_ms = 0;
+    double median_ms = 0;
+};
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    int repeat = 9;
+    std::string glob = "*";
+    std::vector<std::string> backends;
+    for (int i = 1; i < argc; ++i) {
+        std::string arg = argv[i];
+        if (arg == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+        else if (arg == "--case" && i + 1 < argc) glob = argv[++i];
+        else backends.push_back(arg);
+    }
+    if (backends.empty()) backends = {"mesa:llvmpipe", "mesa:softpipe"};
+    const std::string executable = FFCONFORM_EXECUTABLE;
+
+    std::vector<ffc::Case> cases;
+    std::vector<std::string> files;
+    for (const auto& entry : std::filesystem::directory_iterator(FFCONFORM_SUITES_DIR "/default"))
+        files.push_back(entry.path().string());
+    std::sort(files.begin(), files.end());
+    for (const auto& file : files) {
+        auto loaded = ffc::load_scene_file(file);
+        if (!loaded) return std::fprintf(stderr, "bench_render: %s\n", loaded.error().message.c_str()), 2;
+        for (auto& c : *loaded)
+            if (fnmatch(glob.c_str(), c.id.c_str(), 0) == 0) cases.push_back(std::move(c));
+    }
+    if (cases.empty()) return std::fprintf(stderr, "bench_render: no case matches \"%s\"\n", glob.c_str()), 2;
+
+    std::printf("%-52s", "case");
+    for (const auto& b : backends) std::printf(" %15s first/median ms", b.c_str());
+    std::printf("\n");
+    std::vector<std::vector<Timing>> all(backends.size());
+    for (const auto& c : cases) {
+        std::printf("%-52s", c.id.c_str());
+        for (std::size_t b = 0; b < backends.size(); ++b) {
+            // A new worker per case and backend: the first frame really meets a fresh state.
+            ffc::Worker worker;
+            ffc::WorkerStart start = worker.start(executable, backends[b], 120);
+            if (!start.ok) return std::fprintf(stderr, "\nbench_render: %s\n", start.message.c_str()), 3;
+            Timing t;
+            std::vector<double> warm;
+            for (int r = 0; r <= repeat; ++r) {
+                ffc::RenderOutcome out = worker.render(c.canonical, c.width, c.height, 120);
+                if (out.kind != ffc::RenderOutcome::Kind::ok)
+                    return std::fprintf(stderr, "\nbench_render: %s on %s: %s\n", c.id.c_str(), backends[b].c_str(),
+                                        out.message.c_str()),
+                           3;
+                if (r == 0) t.first_ms = out.ms;
+                else warm.push_back(out.ms);
+            }
+            t.median_ms = median(warm);
+            all[b].push_back(t);
+            std::printf(" %14.2f / %-14.2f", t.first_ms, t.median_ms);
+            std::fflush(stdout);
+        }
+        std::printf("\n");
+    }
+    std::printf("\nmedian over %zu cases (ratio = %s / backend):\n", cases.size(), backends[0].c_str());
+    std::vector<double> base_first, base_warm;
+    for (const auto& t : all[0]) base_first.push_back(t.first_ms), base_warm.push_back(t.median_ms);
+    for (std::size_t b = 0; b < backends.size(); ++b) {
+        std::vector<double> first, warm, ratio_first, ratio_warm;
+        for (std::size_t i = 0; i < cases.size(); ++i) {
+            first.push_back(all[b][i].first_ms);
+            warm.push_back(all[b][i].median_ms);
+            ratio_first.push_back(base_first[i] / all[b][i].first_ms);
+            ratio_warm.push_back(base_warm[i] / all[b][i].median_ms);
+        }
+        std::printf("  %-16s first %8.2f ms (x%.2f)   warm %8.2f ms (x%.2f)\n", backends[b].c_str(), median(first),
+                    median(ratio_first), median(warm), median(ratio_warm));
+    }
+    return 0;
+}
