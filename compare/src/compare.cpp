@@ -30,6 +30,23 @@ double float_abs_diff(float r, float t) {
     return std::isnan(d) ? std::numeric_limits<double>::infinity() : d; // inf - inf never reaches here
 }
 
+// Adds one sample's difference d (of ref value r and test value t at x, y) to a channel's statistics;
+// true when the sample differs.
+bool accumulate(ChannelStats& s, Accumulator& a, double d, int x, int y, double r, double t) {
+    a.sum_abs += d;
+    a.sum_sq += d * d;
+    if (d > s.max_abs) {
+        s.max_abs = d;
+        s.max_x = x;
+        s.max_y = y;
+        s.ref_at_max = r;
+        s.test_at_max = t;
+    }
+    if (d == 0.0) return false;
+    ++s.differing;
+    return true;
+}
+
 void finish(ChannelStats& s, const Accumulator& a, std::int64_t n, double peak) {
     if (n == 0) {
         s.psnr = std::numeric_limits<double>::infinity();
@@ -81,21 +98,8 @@ Comparison compare_frames(const Image& ref, const Image& test) {
             const int r = ref.rgba8[i * 4 + c];
             const int t = test.rgba8[i * 4 + c];
             const int d = std::abs(t - r);
-            acc8[c].sum_abs += d;
-            acc8[c].sum_sq += double(d) * double(d);
-            ChannelStats& s = cmp.lsb[c];
-            if (d != 0) {
-                ++s.differing;
-                differs8 = true;
-            }
+            differs8 = accumulate(cmp.lsb[c], acc8[c], d, x, y, r, t) || differs8;
             pixel_max = std::max(pixel_max, d);
-            if (d > s.max_abs) {
-                s.max_abs = d;
-                s.max_x = x;
-                s.max_y = y;
-                s.ref_at_max = r;
-                s.test_at_max = t;
-            }
             if (d > cmp.max_abs_lsb) {
                 cmp.max_abs_lsb = d;
                 cmp.max_at.x = x;
@@ -116,20 +120,7 @@ Comparison compare_frames(const Image& ref, const Image& test) {
             const float r = ref.rgba_float[i * 4 + c];
             const float t = test.rgba_float[i * 4 + c];
             const double d = float_abs_diff(r, t);
-            accf[c].sum_abs += d;
-            accf[c].sum_sq += d * d;
-            ChannelStats& s = cmp.fp[c];
-            if (d != 0.0) {
-                ++s.differing;
-                differs_f = true;
-            }
-            if (d > s.max_abs) {
-                s.max_abs = d;
-                s.max_x = x;
-                s.max_y = y;
-                s.ref_at_max = r;
-                s.test_at_max = t;
-            }
+            differs_f = accumulate(cmp.fp[c], accf[c], d, x, y, r, t) || differs_f;
         }
         cmp.float_pixels_differing += differs_f ? 1 : 0;
     }
