@@ -40,6 +40,7 @@ add_library(ffconform_common INTERFACE)
 target_include_directories(ffconform_common INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/scenes/include ${CMAKE_CURRENT_SOURCE_DIR}/compare/include)
 
+add_subdirectory(shim)
 add_subdirectory(scenes)
 add_subdirectory(compare)
 add_subdirectory(reference)

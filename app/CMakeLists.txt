@@ -8,3 +8,6 @@ target_compile_definitions(ffconform_app PRIVATE
 add_executable(ffconform main.cpp)
 target_link_libraries(ffconform PRIVATE ffconform_app CLI11::CLI11)
 target_compile_definitions(ffconform PRIVATE FFCONFORM_VERSION="${PROJECT_VERSION}")
+if(TARGET ffshim_osmesa)
+  add_dependencies(ffconform ffshim_osmesa)
+endif()

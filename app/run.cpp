@@ -68,11 +68,11 @@ Result<std::vector<std::string>> resolve_input(const std::string& input) {
         fs::path suite_file = fs::path(suites_dir()) / (input + ".json");
         if (fs::exists(suite_file, ec)) return std::vector<std::string>{suite_file.string()};
     }
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(suites_dir(), ec)) names.push_back(entry.path().stem().string());
+    std::sort(names.begin(), names.end());
     std::string builtins;
-    for (const auto& entry : fs::directory_iterator(suites_dir(), ec)) {
-        std::string name = entry.path().stem().string();
-        builtins += (builtins.empty() ? "" : ", ") + name;
-    }
+    for (const auto& name : names) builtins += (builtins.empty() ? "" : ", ") + name;
     return Error{input + ": error: no such scene file, folder or built-in suite; built-in suites: " +
                  (builtins.empty() ? "(none found in " + suites_dir() + ")" : builtins)};
 }

@@ -8,3 +8,8 @@ add_library(ffconform_reference
 )
 target_include_directories(ffconform_reference PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_reference PUBLIC ffconform_common PRIVATE ffconform_scenes ${CMAKE_DL_LIBS})
+
+# The shim's drop-in library is what the shim backends load (BackendKind::shim).
+if(TARGET ffshim_osmesa)
+  target_compile_definitions(ffconform_reference PRIVATE FFCONFORM_SHIM_LIBRARY="$<TARGET_FILE:ffshim_osmesa>")
+endif()

@@ -61,3 +61,16 @@ set_tests_properties(readme_quickstart PROPERTIES LABELS "quickstart" TIMEOUT 12
 # lights at 1e30 and a light at a vertex to opposite colours), so the tolerance here is "anything".
 ffconform_add_suite(NAME extremes SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
   ARGS --ref mesa:llvmpipe --test mesa:softpipe --max-lsb 255 --max-percent 100)
+
+# The shim against Mesa in the same process: each Mesa driver is fixed per process, so softpipe has a
+# test program of its own.
+foreach(t IN ITEMS test_shim_raster test_shim_raster_softpipe test_shim_api)
+  ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api PkgConfig::OSMESA)
+  target_compile_definitions(${t} PRIVATE FFSHIM_OSMESA_DIR="$<TARGET_FILE_DIR:ffshim_osmesa>")
+  add_dependencies(${t} ffshim_osmesa)
+endforeach()
+
+ffconform_add_test_program(test_shim_light
+  SOURCES test_shim_light.cpp test_shim_light_mesa.cpp shim_light/mesa_probe.cpp
+  LIBS ffshim_light PkgConfig::OSMESA)
+target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -210,7 +211,7 @@ struct KnownDeviation {
     const char* what;
     const char* reason;
 };
-[[maybe_unused]] constexpr KnownDeviation kKnownMesaDeviations[] = {
+constexpr KnownDeviation kKnownMesaDeviations[] = {
     {"glColorMaterial(GL_BACK, mode) with mode != GL_EMISSION, back faces",
      "Mesa 22.3 (llvmpipe and softpipe) lights the tracked back term with the right red channel but "
      "undefined green/blue (0 or 1 on llvmpipe depending on vector width, other values on softpipe); the shim "
@@ -310,6 +311,8 @@ const Extreme kExtremes[] = {
     {"rotation: object-space lighting, directional shiny", [](ProbeSet& p) { p.state.lighting.lights[0].position_eye = {1, 2, 3, 0}; p.state.modelview = glm::rotate(glm::mat4(1), 1.1f, glm::vec3(0.3f, 0.9f, 0.1f)); }},
     {"8 lights", [](ProbeSet& p) { Gen g(5); for (int i = 1; i < 8; ++i) p.state.lighting.lights[i] = g.light(); }},
     {"NaN and out-of-range vertex colours, lighting off", [](ProbeSet& p) { p.state.lighting.enabled = false; for (auto& v : p.vertices) v.color = {NAN, -1, 2, INFINITY}; }},
+    {"denormal colours and light products flush to zero", [](ProbeSet& p) { auto& ls = p.state.lighting; ls.lights[0].diffuse = {1e-20f, 1e-19f, 3e-19f, 1}; ls.front.diffuse = {1e-20f, 1e-20f, 2e-19f, 1}; ls.front.emission = {1e-40f, 0, 0, 1}; ls.model.ambient = {0, 0, 0, 1}; }},
+    {"denormal vertex colours, lighting off", [](ProbeSet& p) { p.state.lighting.enabled = false; for (auto& v : p.vertices) v.color = {1e-40f, -3e-39f, 1.17549435e-38f, 5e-45f}; }},
     {"colour material GL_EMISSION on the back face", [](ProbeSet& p) { auto& ls = p.state.lighting; ls.color_material = true; ls.color_material_face = GL_BACK; ls.color_material_mode = GL_EMISSION; ls.model.two_side = true; p.back = true; }},
 };
 
@@ -358,25 +361,23 @@ TEST_CASE("The spot cone test is strict: cos(cutoff) equal to the vertex's spot 
     const glm::vec3 d{0.0f - 0.3f, 0.0f + 0.2f, 2.0f - 0.0f};
     const float d2 = (d.z * d.z + d.y * d.y) + d.x * d.x;
     const float r = 1.0f / std::sqrt(d2);
-    const float s = -((-(d.x * r)) * 0.0f + (-(d.y * r)) * 0.0f) + 0.0f; // placeholder, replaced below
-    (void)s;
-    const float vpz = d.z * r;
-    const float spot = ((-vpz) * -1.0f + (-(d.y * r)) * 0.0f) + (-(d.x * r)) * 0.0f;
+    // -VP = -(d * r); dot3 order (z, y, x) against (0, 0, -1)
+    const float spot = ((-(d.z * r)) * -1.0f + (-(d.y * r)) * 0.0f) + (-(d.x * r)) * 0.0f;
     std::vector<ProbeSet> sets;
-    std::vector<int> relation; // -1: cos < s, 0: cos == s, +1: cos > s
-    const double guess = std::acos(double(spot)) * 180.0 / M_PI;
-    float c = static_cast<float>(guess);
-    for (int k = 0; k < 400 && sets.size() < 24; ++k) {
-        for (float cut : {std::nextafter(c, 0.0f), c, std::nextafter(c, 90.0f)}) {
+    std::vector<int> relation; // -1: cos(cutoff) < s (lit), 0: equal, +1: greater (dark)
+    float up = static_cast<float>(std::acos(double(spot)) * 180.0 / M_PI), down = up;
+    for (int k = 0; k < 64; ++k) {
+        for (float cut : {up, down}) {
             const float cc = std::cos(static_cast<float>(double(cut) * M_PI / 180.0));
             ProbeSet p = base;
             p.state.lighting.lights[0].spot_cutoff = cut;
             sets.push_back(p);
             relation.push_back(cc < spot ? -1 : cc == spot ? 0 : 1);
         }
-        c = (k % 2) ? std::nextafter(c, 0.0f) : std::nextafter(c, 90.0f);
-        c = static_cast<float>(guess) + (k % 2 ? -1.0f : 1.0f) * float(k / 2) * 1e-5f;
+        up = std::nextafter(up, 90.0f);
+        down = std::nextafter(down, 0.0f);
     }
+    CAPTURE(spot);
     REQUIRE(std::count(relation.begin(), relation.end(), 0) > 0); // at least one exact tie
     const auto d_i = GENERATE(range(0, 3));
     const DriverCase& dc = kDrivers[d_i];
@@ -402,4 +403,40 @@ TEST_CASE("The spot cone test is strict: cos(cutoff) equal to the vertex's spot 
     }
     CHECK(exact == sets.size());
     CHECK(ties_dark == ties); // Mesa: cos(cutoff) == s is outside the cone
+}
+
+TEST_CASE("Mesa's GL_BACK-only colour material differs from GL only in green and blue (known deviation)", "[shim][light][mesa]") {
+    // kKnownMesaDeviations[0]: the shim follows GL; this measures that Mesa's difference stays confined.
+    Gen g(4321);
+    std::vector<ProbeSet> sets;
+    for (GLenum mode : {GL_AMBIENT, GL_DIFFUSE, GL_SPECULAR, GL_AMBIENT_AND_DIFFUSE}) {
+        ProbeSet p = g.set(64);
+        p.state.lighting.color_material = true;
+        p.state.lighting.color_material_face = GL_BACK;
+        p.state.lighting.color_material_mode = mode;
+        p.state.lighting.model.two_side = true;
+        p.back = true;
+        sets.push_back(p);
+    }
+    const auto d = GENERATE(range(0, 3));
+    const DriverCase& dc = kDrivers[d];
+    CAPTURE(dc.name);
+    const probe::MesaResult mesa = probe::render_with_mesa(dc.driver, sets);
+    REQUIRE(mesa.ok);
+    VertexStage stage;
+    std::size_t red_alpha_exact = 0, green_blue_exact = 0, n = 0;
+    for (std::size_t s = 0; s < sets.size(); ++s) {
+        stage.configure(sets[s].state, dc.arithmetic);
+        std::vector<VertexOut> out(sets[s].vertices.size());
+        stage.run(sets[s].vertices.data(), out.data(), out.size());
+        for (std::size_t v = 0; v < out.size(); ++v, ++n) {
+            const glm::vec4 got = probe::expected_pixel(out[v], sets[s].state, true);
+            red_alpha_exact += same_bits(mesa.pixels[s][v].x, got.x) && same_bits(mesa.pixels[s][v].w, got.w);
+            green_blue_exact += same_bits(mesa.pixels[s][v].y, got.y) && same_bits(mesa.pixels[s][v].z, got.z);
+        }
+    }
+    std::printf("[shim][light] known deviation, %s: GL_BACK colour material red+alpha exact %zu/%zu, green+blue exact %zu/%zu\n",
+                dc.name, red_alpha_exact, n, green_blue_exact, n);
+    CHECK(red_alpha_exact == n); // 0 ulp where Mesa is defined
+    CHECK(green_blue_exact < n); // still deviating: if this fails, Mesa changed, drop the deviation
 }

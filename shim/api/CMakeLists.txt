@@ -1,0 +1,27 @@
+# The GL/OSMesa API: the context object and every entry point. Built twice over the same objects:
+# ffshim_api (static, in-process; no global gl*/OSMesa* symbols) and ffshim_osmesa, the drop-in
+# libOSMesa.so.8 exporting only the GL and OSMesa names.
+add_library(ffshim_api STATIC
+  src/gl_matrix.cpp
+  src/gl_light.cpp
+  src/gl_state.cpp
+  src/gl_draw.cpp
+  src/gl_lists.cpp
+  src/osmesa.cpp)
+target_include_directories(ffshim_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ffshim_api PUBLIC ffshim_state ffshim_light ffshim_raster)
+target_compile_features(ffshim_api PUBLIC cxx_std_20)
+target_compile_options(ffshim_api PRIVATE -ffp-contract=off)
+set_target_properties(ffshim_api PROPERTIES
+  POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+add_library(ffshim_osmesa SHARED src/exports.cpp)
+target_link_libraries(ffshim_osmesa PRIVATE ffshim_api)
+target_compile_options(ffshim_osmesa PRIVATE -ffp-contract=off)
+set_target_properties(ffshim_osmesa PROPERTIES
+  OUTPUT_NAME OSMesa VERSION 8.0.0 SOVERSION 8
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# Only the GL/OSMesa names (and ffshim_select_profile) are exported; everything else is local.
+target_link_options(ffshim_osmesa PRIVATE
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/libOSMesa.map -Wl,--no-undefined)
+set_property(TARGET ffshim_osmesa APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/libOSMesa.map)

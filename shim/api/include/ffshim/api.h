@@ -1,0 +1,23 @@
+// The shim's GL 1.x / OSMesa API for in-process use. The static library ffshim_api defines no
+// global gl* or OSMesa* symbols (a process may also dlopen the system libOSMesa); its entry points
+// are reached by name through lookup(). The shared library (libOSMesa.so.8) exports the same
+// functions under their GL and OSMesa names.
+#pragma once
+
+#include <GL/osmesa.h>
+
+namespace ffshim {
+
+// The shim's function for a GL or OSMesa name ("glEnable", "OSMesaCreateContextExt", ...), the
+// same pointer OSMesaGetProcAddress returns; nullptr for a name the shim does not implement.
+void* lookup(const char* name) noexcept;
+
+} // namespace ffshim
+
+extern "C" {
+// Selects whose arithmetic a context reproduces: "llvmpipe" (default, FFSHIM_PROFILE for the
+// drop-in), "softpipe" or "spec". Returns 1 on success, 0 for an unknown name or a null context.
+// llvmpipe's FMA use follows the CPU unless GALLIUM_OVERRIDE_CPU_CAPS disables it (as Mesa's
+// u_cpu_detect.c reads it: nosse, sse, sse2, sse3, ssse3 and sse4.1 all turn FMA off).
+__attribute__((visibility("default"))) int ffshim_select_profile(OSMesaContext ctx, const char* name);
+}

@@ -1,0 +1,147 @@
+// The GL context: every piece of GL state of one OSMesa context, explicit (no globals besides the
+// thread-local current-context pointer GL requires).
+#pragma once
+
+#include "ffshim/raster.h"
+#include "ffshim/state.h"
+#include "ffshim/vertex_stage.h"
+
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+#include <glm/glm.hpp>
+
+#include <array>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ffshim::api {
+
+inline constexpr int kMaxModelviewDepth = 32;  // Mesa config.h MAX_MODELVIEW_STACK_DEPTH
+inline constexpr int kMaxProjectionDepth = 32; // MAX_PROJECTION_STACK_DEPTH
+inline constexpr int kMaxTextureDepth = 10;    // MAX_TEXTURE_STACK_DEPTH
+inline constexpr int kMaxAttribDepth = 16;     // MAX_ATTRIB_STACK_DEPTH
+inline constexpr int kMaxListNesting = 64;     // MAX_LIST_NESTING
+inline constexpr int kMaxViewport = 16384;     // MAX_VIEWPORT_WIDTH / HEIGHT
+
+// The state glPushAttrib(GL_ALL_ATTRIB_BITS) saves.
+struct AttribState {
+    LightingState lighting;
+    RasterState raster;       // derived fields (flat, two_side, color_sum) are set per draw
+    ClearValues clear;
+    GLenum shade_model = GL_SMOOTH;
+    GLenum matrix_mode = GL_MODELVIEW;
+    bool dither = true;
+    bool auto_normal = false;
+    glm::vec4 current_color{1, 1, 1, 1};
+    glm::vec3 current_normal{0, 0, 1};
+};
+
+struct AttribEntry {
+    GLbitfield mask;
+    AttribState saved;
+};
+
+struct ClientArray {
+    bool enabled = false;
+    GLint size = 4;
+    GLenum type = GL_FLOAT;
+    GLsizei stride = 0;
+    const void* pointer = nullptr;
+};
+
+// A display list is a sequence of recorded calls.
+using ListCommand = std::function<void()>;
+
+struct ListState {
+    std::map<GLuint, std::vector<ListCommand>> lists;
+    GLuint compiling = 0;         // list being compiled, 0 when none
+    GLenum mode = 0;              // GL_COMPILE or GL_COMPILE_AND_EXECUTE
+    std::vector<ListCommand> pending;
+    int call_depth = 0;
+    GLuint base = 0;
+    bool replaying = false;       // executing commands of a list (not recording them)
+};
+
+} // namespace ffshim::api
+
+// The OSMesaContext handle type of GL/osmesa.h.
+struct osmesa_context {
+    // Profile and arithmetic.
+    ffshim::Arithmetic arithmetic;
+
+    // Configuration from OSMesaCreateContextExt.
+    GLenum format = OSMESA_RGBA;
+    GLint depth_bits = 24, stencil_bits = 8, accum_bits = 0;
+
+    // The user's buffer (OSMesaMakeCurrent) and our framebuffer.
+    void* user_buffer = nullptr;
+    GLenum user_type = GL_UNSIGNED_BYTE;
+    GLint width = 0, height = 0;
+    GLint row_length = 0;  // OSMESA_ROW_LENGTH, 0 = width
+    bool y_up = true;      // OSMESA_Y_UP
+    bool ever_current = false;
+    ffshim::Framebuffer fb;
+
+    // Server state.
+    ffshim::api::AttribState st;
+    std::array<std::vector<glm::mat4>, 3> stacks{
+        std::vector<glm::mat4>{glm::mat4(1.0f)}, std::vector<glm::mat4>{glm::mat4(1.0f)},
+        std::vector<glm::mat4>{glm::mat4(1.0f)}};
+    std::vector<ffshim::api::AttribEntry> attrib_stack;
+    GLenum error = GL_NO_ERROR;
+    GLint pack_alignment = 4;
+
+    // Immediate mode.
+    bool in_begin_end = false;
+    GLenum begin_mode = 0;
+    std::vector<ffshim::VertexIn> vertices;
+
+    // Client arrays.
+    ffshim::api::ClientArray vertex_array, normal_array, color_array, texcoord_array;
+
+    // Display lists.
+    ffshim::api::ListState lists;
+
+    // The vertex stage and when to reconfigure it.
+    ffshim::VertexStage vertex_stage;
+    bool vertex_dirty = true;
+    std::vector<ffshim::VertexOut> vertex_out;
+
+    std::string renderer;
+};
+
+namespace ffshim::api {
+
+// The current context of this thread (GL's one piece of global state).
+osmesa_context* current() noexcept;
+void set_current(osmesa_context* ctx) noexcept;
+
+// Records the first error since the last glGetError (Mesa keeps the first).
+inline void set_error(osmesa_context* c, GLenum e) {
+    if (c->error == GL_NO_ERROR) c->error = e;
+}
+
+glm::mat4& top(osmesa_context* c, GLenum mode);
+inline glm::mat4& top(osmesa_context* c) { return top(c, c->st.matrix_mode); }
+
+// Runs the vertex stage and the raster stage on a primitive of the current state.
+void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& vertices);
+
+// Copies the framebuffer into the user's buffer (glFinish / glFlush).
+void copy_to_user(osmesa_context* c);
+
+// Whether a display list is being compiled; if so, stores cmd; returns true when the caller must
+// not also execute it now (GL_COMPILE).
+bool record(osmesa_context* c, ListCommand cmd);
+
+// Colour material: the tracked material attributes take the current colour.
+void update_color_material(osmesa_context* c);
+
+// The GL renderer string of the context's profile and the profile by name.
+void apply_profile(osmesa_context* c, Profile p);
+bool cpu_has_fma_for_llvmpipe() noexcept;
+
+} // namespace ffshim::api

@@ -1,0 +1,31 @@
+// Shared prologue macros of the GL entry points.
+#pragma once
+
+#include "context.h"
+#include "entry_points.h"
+
+#include <array>
+#include <cstring>
+
+// The current context, or return (GL calls without a current context do nothing).
+#define FF_CTX(...)                                                                                \
+    osmesa_context* c = ::ffshim::api::current();                                                  \
+    if (!c) return __VA_ARGS__
+
+// Display-list compile: store the call (arguments captured by value) and, in GL_COMPILE mode,
+// return without executing it.
+#define FF_SAVE(call)                                                                              \
+    if (::ffshim::api::record(c, [=]() { call; })) return
+
+// Calls that are illegal between glBegin and glEnd: GL_INVALID_OPERATION and no effect.
+#define FF_OUTSIDE_BEGIN_END(...)                                                                  \
+    if (c->in_begin_end) {                                                                         \
+        ::ffshim::api::set_error(c, GL_INVALID_OPERATION);                                         \
+        return __VA_ARGS__;                                                                        \
+    }
+
+#define FF_ERROR(e, ...)                                                                           \
+    do {                                                                                           \
+        ::ffshim::api::set_error(c, e);                                                            \
+        return __VA_ARGS__;                                                                        \
+    } while (0)

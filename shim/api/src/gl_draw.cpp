@@ -1,0 +1,419 @@
+// Immediate mode, vertex arrays, drawing, clearing, readback and the frame copy to the user's
+// OSMesa buffer.
+#include "gl_common.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace ffshim::api {
+
+namespace {
+
+bool valid_prim(GLenum mode) { return mode <= GL_POLYGON; }
+
+// UBYTE_TO_FLOAT: u / 255 (a division, as Mesa's glColor*ub).
+float ubyte_to_float(GLubyte u) { return static_cast<float>(u) / 255.0f; }
+
+template <typename T>
+double fetch(const void* base, std::size_t offset) {
+    T v;
+    std::memcpy(&v, static_cast<const char*>(base) + offset, sizeof v);
+    return static_cast<double>(v);
+}
+
+int type_size(GLenum type) {
+    switch (type) {
+    case GL_BYTE: case GL_UNSIGNED_BYTE: return 1;
+    case GL_SHORT: case GL_UNSIGNED_SHORT: return 2;
+    case GL_INT: case GL_UNSIGNED_INT: case GL_FLOAT: return 4;
+    case GL_DOUBLE: return 8;
+    default: return 0;
+    }
+}
+
+// One component of an array element; normalized maps integer types to [-1,1] / [0,1] as GL does
+// for colours and normals.
+float component(const ClientArray& a, std::size_t index, int comp, bool normalized) {
+    const int ts = type_size(a.type);
+    const std::size_t stride = a.stride ? static_cast<std::size_t>(a.stride) : static_cast<std::size_t>(ts * a.size);
+    const std::size_t off = index * stride + static_cast<std::size_t>(comp * ts);
+    switch (a.type) {
+    case GL_FLOAT: return static_cast<float>(fetch<float>(a.pointer, off));
+    case GL_DOUBLE: return static_cast<float>(fetch<double>(a.pointer, off));
+    case GL_INT: {
+        const double v = fetch<std::int32_t>(a.pointer, off);
+        return normalized ? static_cast<float>((2.0 * v + 1.0) / 4294967295.0) : static_cast<float>(v);
+    }
+    case GL_UNSIGNED_INT: {
+        const double v = fetch<std::uint32_t>(a.pointer, off);
+        return normalized ? static_cast<float>(v / 4294967295.0) : static_cast<float>(v);
+    }
+    case GL_SHORT: {
+        const double v = fetch<std::int16_t>(a.pointer, off);
+        return normalized ? static_cast<float>((2.0 * v + 1.0) / 65535.0) : static_cast<float>(v);
+    }
+    case GL_UNSIGNED_SHORT: {
+        const double v = fetch<std::uint16_t>(a.pointer, off);
+        return normalized ? static_cast<float>(v / 65535.0) : static_cast<float>(v);
+    }
+    case GL_BYTE: {
+        const double v = fetch<std::int8_t>(a.pointer, off);
+        return normalized ? static_cast<float>((2.0 * v + 1.0) / 255.0) : static_cast<float>(v);
+    }
+    case GL_UNSIGNED_BYTE: {
+        const auto v = static_cast<GLubyte>(fetch<std::uint8_t>(a.pointer, off));
+        return normalized ? ubyte_to_float(v) : static_cast<float>(v);
+    }
+    default: return 0.0f;
+    }
+}
+
+VertexIn array_vertex(osmesa_context* c, std::size_t i) {
+    VertexIn v;
+    v.position = {0, 0, 0, 1};
+    for (int k = 0; k < c->vertex_array.size; ++k) v.position[k] = component(c->vertex_array, i, k, false);
+    v.normal = c->st.current_normal;
+    if (c->normal_array.enabled && c->normal_array.pointer)
+        for (int k = 0; k < 3; ++k) v.normal[k] = component(c->normal_array, i, k, true);
+    v.color = c->st.current_color;
+    if (c->color_array.enabled && c->color_array.pointer) {
+        v.color = {0, 0, 0, 1};
+        for (int k = 0; k < c->color_array.size; ++k) v.color[k] = component(c->color_array, i, k, true);
+    }
+    return v;
+}
+
+void add_vertex(osmesa_context* c, const glm::vec4& p) {
+    if (!c->in_begin_end) return; // glVertex outside glBegin/glEnd has no effect
+    c->vertices.push_back({p, c->st.current_normal, c->st.current_color});
+}
+
+void set_color(osmesa_context* c, const glm::vec4& col) {
+    c->st.current_color = col;
+    if (c->st.lighting.color_material) update_color_material(c);
+}
+
+bool valid_array_type(GLenum type, std::initializer_list<GLenum> legal) {
+    return std::find(legal.begin(), legal.end(), type) != legal.end();
+}
+
+void set_pointer(osmesa_context* c, ClientArray& a, GLint size, GLenum type, GLsizei stride, const void* ptr,
+                 std::initializer_list<GLenum> legal, GLint min_size, GLint max_size, bool size3or4 = false) {
+    if (c->in_begin_end) FF_ERROR(GL_INVALID_OPERATION);
+    if (stride < 0) FF_ERROR(GL_INVALID_VALUE);
+    if (!valid_array_type(type, legal)) FF_ERROR(GL_INVALID_ENUM);
+    if (size < min_size || size > max_size || (size3or4 && size != 3 && size != 4)) FF_ERROR(GL_INVALID_VALUE);
+    a.size = size;
+    a.type = type;
+    a.stride = stride;
+    a.pointer = ptr;
+}
+
+ClientArray* client_array(osmesa_context* c, GLenum array) {
+    switch (array) {
+    case GL_VERTEX_ARRAY: return &c->vertex_array;
+    case GL_NORMAL_ARRAY: return &c->normal_array;
+    case GL_COLOR_ARRAY: return &c->color_array;
+    case GL_TEXTURE_COORD_ARRAY: return &c->texcoord_array;
+    default: return nullptr;
+    }
+}
+
+// The drawing of a gathered primitive, recorded in display lists (arrays are dereferenced at
+// compile time, as GL requires).
+void draw_or_record(osmesa_context* c, GLenum mode, std::vector<VertexIn> verts) {
+    auto cmd = [mode, verts]() {
+        osmesa_context* cc = current();
+        if (!cc) return;
+        if (cc->in_begin_end) {
+            set_error(cc, GL_INVALID_OPERATION);
+            return;
+        }
+        draw_vertices(cc, mode, verts);
+    };
+    if (record(c, cmd)) return;
+    draw_vertices(c, mode, verts);
+}
+
+} // namespace
+
+void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& vertices) {
+    if (vertices.empty() || c->fb.width() <= 0) return;
+    if (c->vertex_dirty) {
+        VertexState vs;
+        vs.modelview = top(c, GL_MODELVIEW);
+        vs.projection = top(c, GL_PROJECTION);
+        vs.lighting = c->st.lighting;
+        c->vertex_stage.configure(vs, c->arithmetic);
+        c->vertex_dirty = false;
+    }
+    c->vertex_out.resize(vertices.size());
+    c->vertex_stage.run(vertices.data(), c->vertex_out.data(), vertices.size());
+    RasterState rs = c->st.raster;
+    rs.flat = c->st.shade_model == GL_FLAT;
+    rs.two_side = c->st.lighting.enabled && c->st.lighting.model.two_side;
+    rs.color_sum = c->st.lighting.enabled && c->st.lighting.model.separate_specular;
+    if (c->depth_bits <= 0) rs.depth.enabled = false;
+    if (c->stencil_bits <= 0) rs.stencil.enabled = false;
+    ffshim::draw(c->fb, mode, c->vertex_out, rs, c->arithmetic);
+}
+
+void copy_to_user(osmesa_context* c) {
+    if (!c->user_buffer || c->fb.width() <= 0) return;
+    const int w = c->fb.width(), h = c->fb.height();
+    const int row_len = c->row_length > 0 ? c->row_length : w;
+    for (int y = 0; y < h; ++y) {
+        const int dst_row = c->y_up ? y : h - 1 - y;
+        if (c->user_type == GL_FLOAT) {
+            auto* dst = static_cast<float*>(c->user_buffer) + static_cast<std::size_t>(dst_row) * row_len * 4;
+            std::memcpy(dst, &c->fb.rgba32f()[static_cast<std::size_t>(y) * w * 4], sizeof(float) * 4 * w);
+        } else {
+            auto* dst = static_cast<GLubyte*>(c->user_buffer) + static_cast<std::size_t>(dst_row) * row_len * 4;
+            std::memcpy(dst, &c->fb.rgba8()[static_cast<std::size_t>(y) * w * 4], 4u * w);
+        }
+    }
+}
+
+} // namespace ffshim::api
+
+namespace ffshim::gl {
+using namespace ffshim::api;
+
+void Begin(GLenum mode) {
+    FF_CTX();
+    FF_SAVE(Begin(mode));
+    if (c->in_begin_end) FF_ERROR(GL_INVALID_OPERATION);
+    if (!valid_prim(mode)) FF_ERROR(GL_INVALID_ENUM);
+    c->in_begin_end = true;
+    c->begin_mode = mode;
+    c->vertices.clear();
+}
+
+void End() {
+    FF_CTX();
+    FF_SAVE(End());
+    if (!c->in_begin_end) FF_ERROR(GL_INVALID_OPERATION);
+    c->in_begin_end = false;
+    std::vector<VertexIn> verts;
+    verts.swap(c->vertices);
+    draw_vertices(c, c->begin_mode, verts);
+}
+
+void Color4f(GLfloat r, GLfloat g, GLfloat b, GLfloat a) {
+    FF_CTX();
+    FF_SAVE(Color4f(r, g, b, a));
+    set_color(c, {r, g, b, a});
+}
+void Color3f(GLfloat r, GLfloat g, GLfloat b) { Color4f(r, g, b, 1.0f); }
+void Color4fv(const GLfloat* v) { Color4f(v[0], v[1], v[2], v[3]); }
+void Color3fv(const GLfloat* v) { Color4f(v[0], v[1], v[2], 1.0f); }
+void Color3ub(GLubyte r, GLubyte g, GLubyte b) {
+    Color4f(ubyte_to_float(r), ubyte_to_float(g), ubyte_to_float(b), 1.0f);
+}
+void Color4ub(GLubyte r, GLubyte g, GLubyte b, GLubyte a) {
+    Color4f(ubyte_to_float(r), ubyte_to_float(g), ubyte_to_float(b), ubyte_to_float(a));
+}
+void Color3d(GLdouble r, GLdouble g, GLdouble b) {
+    Color4f(static_cast<GLfloat>(r), static_cast<GLfloat>(g), static_cast<GLfloat>(b), 1.0f);
+}
+void Color4d(GLdouble r, GLdouble g, GLdouble b, GLdouble a) {
+    Color4f(static_cast<GLfloat>(r), static_cast<GLfloat>(g), static_cast<GLfloat>(b), static_cast<GLfloat>(a));
+}
+
+void Normal3f(GLfloat x, GLfloat y, GLfloat z) {
+    FF_CTX();
+    FF_SAVE(Normal3f(x, y, z));
+    c->st.current_normal = {x, y, z};
+}
+void Normal3fv(const GLfloat* v) { Normal3f(v[0], v[1], v[2]); }
+void Normal3d(GLdouble x, GLdouble y, GLdouble z) {
+    Normal3f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), static_cast<GLfloat>(z));
+}
+
+void Vertex4f(GLfloat x, GLfloat y, GLfloat z, GLfloat w) {
+    FF_CTX();
+    FF_SAVE(Vertex4f(x, y, z, w));
+    add_vertex(c, {x, y, z, w});
+}
+void Vertex2f(GLfloat x, GLfloat y) { Vertex4f(x, y, 0.0f, 1.0f); }
+void Vertex2i(GLint x, GLint y) { Vertex4f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), 0.0f, 1.0f); }
+void Vertex3f(GLfloat x, GLfloat y, GLfloat z) { Vertex4f(x, y, z, 1.0f); }
+void Vertex3fv(const GLfloat* v) { Vertex4f(v[0], v[1], v[2], 1.0f); }
+void Vertex4fv(const GLfloat* v) { Vertex4f(v[0], v[1], v[2], v[3]); }
+void Vertex3d(GLdouble x, GLdouble y, GLdouble z) {
+    Vertex4f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), static_cast<GLfloat>(z), 1.0f);
+}
+void TexCoord2f(GLfloat, GLfloat) {} // accepted; texturing is not modelled
+
+void EnableClientState(GLenum array) {
+    FF_CTX();
+    ClientArray* a = client_array(c, array);
+    if (!a) FF_ERROR(GL_INVALID_ENUM);
+    a->enabled = true;
+}
+
+void DisableClientState(GLenum array) {
+    FF_CTX();
+    ClientArray* a = client_array(c, array);
+    if (!a) FF_ERROR(GL_INVALID_ENUM);
+    a->enabled = false;
+}
+
+void VertexPointer(GLint size, GLenum type, GLsizei stride, const GLvoid* ptr) {
+    FF_CTX();
+    set_pointer(c, c->vertex_array, size, type, stride, ptr, {GL_SHORT, GL_INT, GL_FLOAT, GL_DOUBLE}, 2, 4);
+}
+
+void NormalPointer(GLenum type, GLsizei stride, const GLvoid* ptr) {
+    FF_CTX();
+    set_pointer(c, c->normal_array, 3, type, stride, ptr, {GL_BYTE, GL_SHORT, GL_INT, GL_FLOAT, GL_DOUBLE}, 3, 3);
+}
+
+void ColorPointer(GLint size, GLenum type, GLsizei stride, const GLvoid* ptr) {
+    FF_CTX();
+    set_pointer(c, c->color_array, size, type, stride, ptr,
+                {GL_BYTE, GL_UNSIGNED_BYTE, GL_SHORT, GL_UNSIGNED_SHORT, GL_INT, GL_UNSIGNED_INT, GL_FLOAT, GL_DOUBLE},
+                3, 4, true);
+}
+
+void TexCoordPointer(GLint size, GLenum type, GLsizei stride, const GLvoid* ptr) {
+    FF_CTX();
+    set_pointer(c, c->texcoord_array, size, type, stride, ptr, {GL_SHORT, GL_INT, GL_FLOAT, GL_DOUBLE}, 1, 4);
+}
+
+void ArrayElement(GLint i) {
+    FF_CTX();
+    if (!c->vertex_array.enabled || !c->vertex_array.pointer || i < 0) return;
+    const VertexIn v = array_vertex(c, static_cast<std::size_t>(i));
+    // Recorded as the attribute calls it expands to.
+    if (c->color_array.enabled) Color4f(v.color.r, v.color.g, v.color.b, v.color.a);
+    if (c->normal_array.enabled) Normal3f(v.normal.x, v.normal.y, v.normal.z);
+    Vertex4f(v.position.x, v.position.y, v.position.z, v.position.w);
+}
+
+void DrawArrays(GLenum mode, GLint first, GLsizei count) {
+    FF_CTX();
+    if (!c->lists.compiling || c->lists.replaying) FF_OUTSIDE_BEGIN_END();
+    if (count < 0 || first < 0) FF_ERROR(GL_INVALID_VALUE);
+    if (!valid_prim(mode)) FF_ERROR(GL_INVALID_ENUM);
+    if (!c->vertex_array.enabled || !c->vertex_array.pointer) return;
+    std::vector<VertexIn> verts;
+    verts.reserve(static_cast<std::size_t>(count));
+    for (GLsizei i = 0; i < count; ++i) verts.push_back(array_vertex(c, static_cast<std::size_t>(first + i)));
+    draw_or_record(c, mode, std::move(verts));
+}
+
+void DrawElements(GLenum mode, GLsizei count, GLenum type, const GLvoid* indices) {
+    FF_CTX();
+    if (!c->lists.compiling || c->lists.replaying) FF_OUTSIDE_BEGIN_END();
+    if (count < 0) FF_ERROR(GL_INVALID_VALUE);
+    if (!valid_prim(mode)) FF_ERROR(GL_INVALID_ENUM);
+    if (type != GL_UNSIGNED_BYTE && type != GL_UNSIGNED_SHORT && type != GL_UNSIGNED_INT) FF_ERROR(GL_INVALID_ENUM);
+    if (!c->vertex_array.enabled || !c->vertex_array.pointer || !indices) return;
+    std::vector<VertexIn> verts;
+    verts.reserve(static_cast<std::size_t>(count));
+    for (GLsizei i = 0; i < count; ++i) {
+        std::size_t idx = 0;
+        if (type == GL_UNSIGNED_BYTE) idx = static_cast<const GLubyte*>(indices)[i];
+        else if (type == GL_UNSIGNED_SHORT) idx = static_cast<const GLushort*>(indices)[i];
+        else idx = static_cast<const GLuint*>(indices)[i];
+        verts.push_back(array_vertex(c, idx));
+    }
+    draw_or_record(c, mode, std::move(verts));
+}
+
+void Clear(GLbitfield mask) {
+    FF_CTX();
+    FF_SAVE(Clear(mask));
+    FF_OUTSIDE_BEGIN_END();
+    if (mask & ~GLbitfield(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT | GL_ACCUM_BUFFER_BIT))
+        FF_ERROR(GL_INVALID_VALUE);
+    if (c->depth_bits <= 0) mask &= ~GLbitfield(GL_DEPTH_BUFFER_BIT);
+    if (c->stencil_bits <= 0) mask &= ~GLbitfield(GL_STENCIL_BUFFER_BIT);
+    ffshim::clear(c->fb, mask, c->st.clear, c->st.raster, c->arithmetic);
+}
+
+void Flush() {
+    FF_CTX();
+    FF_OUTSIDE_BEGIN_END();
+    copy_to_user(c);
+}
+
+void Finish() {
+    FF_CTX();
+    FF_OUTSIDE_BEGIN_END();
+    copy_to_user(c);
+}
+
+void ReadPixels(GLint x, GLint y, GLsizei width, GLsizei height, GLenum format, GLenum type, GLvoid* pixels) {
+    FF_CTX();
+    FF_OUTSIDE_BEGIN_END();
+    if (width < 0 || height < 0) FF_ERROR(GL_INVALID_VALUE);
+    int comps = 0;
+    switch (format) {
+    case GL_RGBA: comps = 4; break;
+    case GL_RGB: comps = 3; break;
+    case GL_STENCIL_INDEX: comps = 1; if (c->stencil_bits <= 0) FF_ERROR(GL_INVALID_OPERATION); break;
+    case GL_DEPTH_COMPONENT: comps = 1; if (c->depth_bits <= 0) FF_ERROR(GL_INVALID_OPERATION); break;
+    default: FF_ERROR(GL_INVALID_ENUM);
+    }
+    int tsize = 0;
+    switch (type) {
+    case GL_UNSIGNED_BYTE: tsize = 1; break;
+    case GL_FLOAT: tsize = 4; break;
+    case GL_UNSIGNED_INT: tsize = 4; break;
+    default: FF_ERROR(GL_INVALID_ENUM);
+    }
+    if (!pixels) return;
+    const Framebuffer& fb = c->fb;
+    const std::size_t row_bytes = static_cast<std::size_t>(width) * comps * tsize;
+    const std::size_t align = static_cast<std::size_t>(c->pack_alignment);
+    const std::size_t stride = (row_bytes + align - 1) / align * align;
+    auto* out = static_cast<unsigned char*>(pixels);
+    for (int j = 0; j < height; ++j) {
+        const int fy = y + j;
+        if (fy < 0 || fy >= fb.height()) continue;
+        for (int i = 0; i < width; ++i) {
+            const int fx = x + i;
+            if (fx < 0 || fx >= fb.width()) continue;
+            const std::size_t p = static_cast<std::size_t>(fy) * fb.width() + fx;
+            unsigned char* dst = out + j * stride + static_cast<std::size_t>(i) * comps * tsize;
+            float f[4];
+            GLubyte u[4];
+            if (format == GL_STENCIL_INDEX) {
+                u[0] = fb.stencil()[p];
+                f[0] = u[0];
+            } else if (format == GL_DEPTH_COMPONENT) {
+                const std::uint32_t d = fb.depth()[p];
+                f[0] = static_cast<float>(d * (1.0 / 16777215.0));
+                u[0] = static_cast<GLubyte>(d >> 16);
+                if (type == GL_UNSIGNED_INT) {
+                    const GLuint v = (d << 8) | (d >> 16);
+                    std::memcpy(dst, &v, 4);
+                    continue;
+                }
+            } else if (fb.format() == ColorFormat::rgba8) {
+                for (int k = 0; k < 4; ++k) {
+                    u[k] = fb.rgba8()[p * 4 + k];
+                    f[k] = ubyte_to_float(u[k]);
+                }
+            } else {
+                for (int k = 0; k < 4; ++k) {
+                    f[k] = fb.rgba32f()[p * 4 + k];
+                    u[k] = unorm8_from_float_gallium(f[k]);
+                }
+            }
+            for (int k = 0; k < comps; ++k) {
+                if (type == GL_UNSIGNED_BYTE) dst[k] = u[k];
+                else if (type == GL_FLOAT) std::memcpy(dst + 4 * k, &f[k], 4);
+                else {
+                    const GLuint v = static_cast<GLuint>(u[k]) * 0x01010101u;
+                    std::memcpy(dst + 4 * k, &v, 4);
+                }
+            }
+        }
+    }
+}
+
+} // namespace ffshim::gl

@@ -1,0 +1,124 @@
+// Display lists: recorded closures of the compiled calls (src/mesa/main/dlist.c semantics for
+// GL_COMPILE and GL_COMPILE_AND_EXECUTE; queries, client state and glFinish are never compiled).
+#include "gl_common.h"
+
+namespace ffshim::api {
+
+bool record(osmesa_context* c, ListCommand cmd) {
+    if (!c->lists.compiling || c->lists.replaying) return false;
+    c->lists.pending.push_back(std::move(cmd));
+    return c->lists.mode == GL_COMPILE;
+}
+
+namespace {
+
+void execute(osmesa_context* c, GLuint list) {
+    auto it = c->lists.lists.find(list);
+    if (it == c->lists.lists.end()) return;
+    if (c->lists.call_depth >= kMaxListNesting) return;
+    const std::vector<ListCommand> cmds = it->second; // a list may delete or redefine itself
+    const bool was = c->lists.replaying;
+    c->lists.replaying = true;
+    ++c->lists.call_depth;
+    for (const ListCommand& cmd : cmds) cmd();
+    --c->lists.call_depth;
+    c->lists.replaying = was;
+}
+
+} // namespace
+
+} // namespace ffshim::api
+
+namespace ffshim::gl {
+using namespace ffshim::api;
+
+GLuint GenLists(GLsizei range) {
+    FF_CTX(0);
+    FF_OUTSIDE_BEGIN_END(0);
+    if (range < 0) FF_ERROR(GL_INVALID_VALUE, 0);
+    if (range == 0) return 0;
+    // The first run of range unused names.
+    GLuint base = 1;
+    for (;;) {
+        bool free = true;
+        for (GLuint i = 0; i < static_cast<GLuint>(range); ++i)
+            if (c->lists.lists.count(base + i)) {
+                free = false;
+                base = base + i + 1;
+                break;
+            }
+        if (free) break;
+    }
+    for (GLuint i = 0; i < static_cast<GLuint>(range); ++i) c->lists.lists[base + i];
+    return base;
+}
+
+void NewList(GLuint list, GLenum mode) {
+    FF_CTX();
+    FF_OUTSIDE_BEGIN_END();
+    if (list == 0) FF_ERROR(GL_INVALID_VALUE);
+    if (mode != GL_COMPILE && mode != GL_COMPILE_AND_EXECUTE) FF_ERROR(GL_INVALID_ENUM);
+    if (c->lists.compiling) FF_ERROR(GL_INVALID_OPERATION);
+    c->lists.compiling = list;
+    c->lists.mode = mode;
+    c->lists.pending.clear();
+}
+
+void EndList() {
+    FF_CTX();
+    FF_OUTSIDE_BEGIN_END();
+    if (!c->lists.compiling) FF_ERROR(GL_INVALID_OPERATION);
+    c->lists.lists[c->lists.compiling] = std::move(c->lists.pending);
+    c->lists.pending.clear();
+    c->lists.compiling = 0;
+    c->lists.mode = 0;
+}
+
+void CallList(GLuint list) {
+    FF_CTX();
+    FF_SAVE(CallList(list));
+    if (list == 0) FF_ERROR(GL_INVALID_VALUE);
+    execute(c, list);
+}
+
+void CallLists(GLsizei n, GLenum type, const GLvoid* lists) {
+    FF_CTX();
+    if (n < 0) FF_ERROR(GL_INVALID_VALUE);
+    if (type != GL_UNSIGNED_BYTE && type != GL_UNSIGNED_SHORT && type != GL_UNSIGNED_INT && type != GL_BYTE &&
+        type != GL_SHORT && type != GL_INT)
+        FF_ERROR(GL_INVALID_ENUM);
+    for (GLsizei i = 0; i < n && lists; ++i) {
+        long v = 0;
+        switch (type) {
+        case GL_UNSIGNED_BYTE: v = static_cast<const GLubyte*>(lists)[i]; break;
+        case GL_BYTE: v = static_cast<const GLbyte*>(lists)[i]; break;
+        case GL_UNSIGNED_SHORT: v = static_cast<const GLushort*>(lists)[i]; break;
+        case GL_SHORT: v = static_cast<const GLshort*>(lists)[i]; break;
+        case GL_UNSIGNED_INT: v = static_cast<long>(static_cast<const GLuint*>(lists)[i]); break;
+        default: v = static_cast<const GLint*>(lists)[i]; break;
+        }
+        CallList(static_cast<GLuint>(c->lists.base + v));
+    }
+}
+
+void ListBase(GLuint base) {
+    FF_CTX();
+    FF_SAVE(ListBase(base));
+    FF_OUTSIDE_BEGIN_END();
+    c->lists.base = base;
+}
+
+void DeleteLists(GLuint list, GLsizei range) {
+    FF_CTX();
+    FF_OUTSIDE_BEGIN_END();
+    if (range < 0) FF_ERROR(GL_INVALID_VALUE);
+    for (GLsizei i = 0; i < range; ++i) c->lists.lists.erase(list + static_cast<GLuint>(i));
+}
+
+GLboolean IsList(GLuint list) {
+    FF_CTX(GL_FALSE);
+    FF_OUTSIDE_BEGIN_END(GL_FALSE);
+    return c->lists.lists.count(list) ? GL_TRUE : GL_FALSE;
+}
+
+} // namespace ffshim::gl

@@ -1,0 +1,455 @@
+// Enables, raster and fragment state, the attribute stack, errors and queries.
+#include "gl_common.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace ffshim::api {
+
+namespace {
+
+bool valid_func(GLenum f) { return f >= GL_NEVER && f <= GL_ALWAYS; }
+
+bool valid_stencil_op(GLenum op) {
+    switch (op) {
+    case GL_KEEP: case GL_ZERO: case GL_REPLACE: case GL_INCR: case GL_DECR: case GL_INVERT:
+    case GL_INCR_WRAP: case GL_DECR_WRAP: return true;
+    default: return false;
+    }
+}
+
+// The boolean behind an enable cap, or nullptr for a cap the shim does not know.
+bool* cap_flag(osmesa_context* c, GLenum cap) {
+    AttribState& s = c->st;
+    if (cap >= GL_LIGHT0 && cap <= GL_LIGHT7) return &s.lighting.lights[cap - GL_LIGHT0].enabled;
+    switch (cap) {
+    case GL_LIGHTING: return &s.lighting.enabled;
+    case GL_NORMALIZE: return &s.lighting.normalize;
+    case GL_RESCALE_NORMAL: return &s.lighting.rescale_normal;
+    case GL_COLOR_MATERIAL: return &s.lighting.color_material;
+    case GL_DEPTH_TEST: return &s.raster.depth.enabled;
+    case GL_STENCIL_TEST: return &s.raster.stencil.enabled;
+    case GL_CULL_FACE: return &s.raster.cull;
+    case GL_DITHER: return &s.dither;
+    case GL_AUTO_NORMAL: return &s.auto_normal;
+    default: return nullptr;
+    }
+}
+
+void set_cap(GLenum cap, bool on) {
+    FF_CTX();
+    FF_SAVE(set_cap(cap, on));
+    FF_OUTSIDE_BEGIN_END();
+    bool* f = cap_flag(c, cap);
+    if (!f) FF_ERROR(GL_INVALID_ENUM);
+    if (*f == on) return;
+    *f = on;
+    if (cap == GL_COLOR_MATERIAL && on) update_color_material(c);
+    c->vertex_dirty = true;
+}
+
+void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
+    AttribState& d = c->st;
+    // GL_CURRENT_BIT: Mesa 22.3 keeps vbo's current colour and normal through glPopAttrib (they
+    // read back, and draw, as last set), so the shim does not restore them either.
+    if (mask & (GL_ENABLE_BIT | GL_LIGHTING_BIT)) {
+        d.lighting.enabled = s.lighting.enabled;
+        d.lighting.color_material = s.lighting.color_material;
+        for (int i = 0; i < 8; ++i) d.lighting.lights[i].enabled = s.lighting.lights[i].enabled;
+    }
+    if (mask & (GL_ENABLE_BIT | GL_TRANSFORM_BIT)) {
+        d.lighting.normalize = s.lighting.normalize;
+        d.lighting.rescale_normal = s.lighting.rescale_normal;
+    }
+    if (mask & (GL_ENABLE_BIT | GL_DEPTH_BUFFER_BIT)) d.raster.depth.enabled = s.raster.depth.enabled;
+    if (mask & (GL_ENABLE_BIT | GL_STENCIL_BUFFER_BIT)) d.raster.stencil.enabled = s.raster.stencil.enabled;
+    if (mask & (GL_ENABLE_BIT | GL_POLYGON_BIT)) d.raster.cull = s.raster.cull;
+    if (mask & (GL_ENABLE_BIT | GL_COLOR_BUFFER_BIT)) d.dither = s.dither;
+    if (mask & (GL_ENABLE_BIT | GL_EVAL_BIT)) d.auto_normal = s.auto_normal;
+    if (mask & GL_LIGHTING_BIT) {
+        const bool enabled[9] = {d.lighting.enabled, d.lighting.lights[0].enabled, d.lighting.lights[1].enabled,
+                                 d.lighting.lights[2].enabled, d.lighting.lights[3].enabled,
+                                 d.lighting.lights[4].enabled, d.lighting.lights[5].enabled,
+                                 d.lighting.lights[6].enabled, d.lighting.lights[7].enabled};
+        const bool norm = d.lighting.normalize, rescale = d.lighting.rescale_normal;
+        d.lighting = s.lighting;
+        d.lighting.normalize = norm;
+        d.lighting.rescale_normal = rescale;
+        d.lighting.enabled = enabled[0];
+        for (int i = 0; i < 8; ++i) d.lighting.lights[i].enabled = enabled[i + 1];
+        d.shade_model = s.shade_model;
+    }
+    if (mask & GL_POLYGON_BIT) {
+        d.raster.cull_face = s.raster.cull_face;
+        d.raster.front_face = s.raster.front_face;
+    }
+    if (mask & GL_DEPTH_BUFFER_BIT) {
+        d.raster.depth.func = s.raster.depth.func;
+        d.raster.depth.write = s.raster.depth.write;
+        d.clear.depth = s.clear.depth;
+    }
+    if (mask & GL_STENCIL_BUFFER_BIT) {
+        const bool en = d.raster.stencil.enabled;
+        d.raster.stencil = s.raster.stencil;
+        d.raster.stencil.enabled = en;
+        d.clear.stencil = s.clear.stencil;
+    }
+    if (mask & GL_VIEWPORT_BIT) d.raster.viewport = s.raster.viewport;
+    if (mask & GL_TRANSFORM_BIT) d.matrix_mode = s.matrix_mode;
+    if (mask & GL_COLOR_BUFFER_BIT) {
+        std::copy(std::begin(s.clear.color), std::end(s.clear.color), std::begin(d.clear.color));
+        std::copy(std::begin(s.raster.color_write), std::end(s.raster.color_write), std::begin(d.raster.color_write));
+    }
+    c->vertex_dirty = true;
+}
+
+enum class Kind { integer, floating, boolean, color };
+
+// The values of a glGet pname; false for an unknown pname.
+bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) {
+    const AttribState& s = c->st;
+    kind = Kind::integer;
+    auto mat = [&](const glm::mat4& m) {
+        kind = Kind::floating;
+        const float* p = &m[0][0];
+        v.assign(p, p + 16);
+    };
+    const bool float_fb = c->fb.format() == ColorFormat::rgba32f;
+    if (bool* f = cap_flag(c, pname)) {
+        kind = Kind::boolean;
+        v = {*f ? 1.0 : 0.0};
+        return true;
+    }
+    switch (pname) {
+    case GL_RED_BITS: case GL_GREEN_BITS: case GL_BLUE_BITS: case GL_ALPHA_BITS:
+        v = {float_fb ? 32.0 : 8.0}; return true;
+    case GL_DEPTH_BITS: v = {c->depth_bits > 0 ? 24.0 : 0.0}; return true;
+    case GL_STENCIL_BITS: v = {c->stencil_bits > 0 ? 8.0 : 0.0}; return true;
+    case GL_ACCUM_RED_BITS: case GL_ACCUM_GREEN_BITS: case GL_ACCUM_BLUE_BITS: case GL_ACCUM_ALPHA_BITS:
+        v = {0.0}; return true;
+    case GL_MODELVIEW_MATRIX: mat(c->stacks[0].back()); return true;
+    case GL_PROJECTION_MATRIX: mat(c->stacks[1].back()); return true;
+    case GL_TEXTURE_MATRIX: mat(c->stacks[2].back()); return true;
+    case GL_MODELVIEW_STACK_DEPTH: v = {double(c->stacks[0].size())}; return true;
+    case GL_PROJECTION_STACK_DEPTH: v = {double(c->stacks[1].size())}; return true;
+    case GL_TEXTURE_STACK_DEPTH: v = {double(c->stacks[2].size())}; return true;
+    case GL_MAX_MODELVIEW_STACK_DEPTH: v = {double(kMaxModelviewDepth)}; return true;
+    case GL_MAX_PROJECTION_STACK_DEPTH: v = {double(kMaxProjectionDepth)}; return true;
+    case GL_MAX_TEXTURE_STACK_DEPTH: v = {double(kMaxTextureDepth)}; return true;
+    case GL_MAX_ATTRIB_STACK_DEPTH: v = {double(kMaxAttribDepth)}; return true;
+    case GL_ATTRIB_STACK_DEPTH: v = {double(c->attrib_stack.size())}; return true;
+    case GL_MAX_LIST_NESTING: v = {double(kMaxListNesting)}; return true;
+    case GL_MAX_LIGHTS: v = {8.0}; return true;
+    case GL_MAX_VIEWPORT_DIMS: v = {double(kMaxViewport), double(kMaxViewport)}; return true;
+    case GL_MATRIX_MODE: v = {double(s.matrix_mode)}; return true;
+    case GL_VIEWPORT:
+        v = {double(s.raster.viewport.x), double(s.raster.viewport.y), double(s.raster.viewport.width),
+             double(s.raster.viewport.height)};
+        return true;
+    case GL_DEPTH_RANGE:
+        kind = Kind::color;
+        v = {s.raster.viewport.near_z, s.raster.viewport.far_z};
+        return true;
+    case GL_SHADE_MODEL: v = {double(s.shade_model)}; return true;
+    case GL_FRONT_FACE: v = {double(s.raster.front_face)}; return true;
+    case GL_CULL_FACE_MODE: v = {double(s.raster.cull_face)}; return true;
+    case GL_DEPTH_FUNC: v = {double(s.raster.depth.func)}; return true;
+    case GL_DEPTH_WRITEMASK: kind = Kind::boolean; v = {s.raster.depth.write ? 1.0 : 0.0}; return true;
+    case GL_DEPTH_CLEAR_VALUE: kind = Kind::color; v = {s.clear.depth}; return true;
+    case GL_COLOR_CLEAR_VALUE:
+        kind = Kind::color;
+        v.assign(std::begin(s.clear.color), std::end(s.clear.color));
+        return true;
+    case GL_COLOR_WRITEMASK:
+        kind = Kind::boolean;
+        for (bool b : s.raster.color_write) v.push_back(b ? 1.0 : 0.0);
+        return true;
+    case GL_STENCIL_CLEAR_VALUE: v = {double(s.clear.stencil)}; return true;
+    case GL_STENCIL_FUNC: v = {double(s.raster.stencil.func)}; return true;
+    case GL_STENCIL_REF: v = {double(s.raster.stencil.ref)}; return true;
+    case GL_STENCIL_VALUE_MASK: v = {double(s.raster.stencil.value_mask & 0xffu)}; return true;
+    case GL_STENCIL_WRITEMASK: v = {double(s.raster.stencil.write_mask & 0xffu)}; return true;
+    case GL_STENCIL_FAIL: v = {double(s.raster.stencil.fail)}; return true;
+    case GL_STENCIL_PASS_DEPTH_FAIL: v = {double(s.raster.stencil.depth_fail)}; return true;
+    case GL_STENCIL_PASS_DEPTH_PASS: v = {double(s.raster.stencil.depth_pass)}; return true;
+    case GL_CURRENT_COLOR:
+        kind = Kind::color;
+        v = {s.current_color.r, s.current_color.g, s.current_color.b, s.current_color.a};
+        return true;
+    case GL_CURRENT_NORMAL:
+        kind = Kind::floating;
+        v = {s.current_normal.x, s.current_normal.y, s.current_normal.z};
+        return true;
+    case GL_LIGHT_MODEL_AMBIENT: {
+        kind = Kind::color;
+        const auto& a = s.lighting.model.ambient;
+        v = {a.r, a.g, a.b, a.a};
+        return true;
+    }
+    case GL_LIGHT_MODEL_LOCAL_VIEWER: kind = Kind::boolean; v = {s.lighting.model.local_viewer ? 1.0 : 0.0}; return true;
+    case GL_LIGHT_MODEL_TWO_SIDE: kind = Kind::boolean; v = {s.lighting.model.two_side ? 1.0 : 0.0}; return true;
+    case GL_LIGHT_MODEL_COLOR_CONTROL:
+        v = {double(s.lighting.model.separate_specular ? GL_SEPARATE_SPECULAR_COLOR : GL_SINGLE_COLOR)};
+        return true;
+    case GL_COLOR_MATERIAL_FACE: v = {double(s.lighting.color_material_face)}; return true;
+    case GL_COLOR_MATERIAL_PARAMETER: v = {double(s.lighting.color_material_mode)}; return true;
+    case GL_LIST_INDEX: v = {double(c->lists.compiling)}; return true;
+    case GL_LIST_MODE: v = {double(c->lists.compiling ? c->lists.mode : 0)}; return true;
+    case GL_LIST_BASE: v = {double(c->lists.base)}; return true;
+    case GL_PACK_ALIGNMENT: v = {double(c->pack_alignment)}; return true;
+    case GL_VERTEX_ARRAY: kind = Kind::boolean; v = {c->vertex_array.enabled ? 1.0 : 0.0}; return true;
+    case GL_NORMAL_ARRAY: kind = Kind::boolean; v = {c->normal_array.enabled ? 1.0 : 0.0}; return true;
+    case GL_COLOR_ARRAY: kind = Kind::boolean; v = {c->color_array.enabled ? 1.0 : 0.0}; return true;
+    case GL_TEXTURE_COORD_ARRAY: kind = Kind::boolean; v = {c->texcoord_array.enabled ? 1.0 : 0.0}; return true;
+    default: return false;
+    }
+}
+
+GLint float_to_int_color(double f) {
+    // FLOAT_TO_INT: maps [-1,1] to the full integer range.
+    const double r = f * 2147483647.0;
+    return static_cast<GLint>(std::clamp(r, -2147483648.0, 2147483647.0));
+}
+
+template <typename T, typename Convert>
+void get(GLenum pname, T* params, Convert convert) {
+    FF_CTX();
+    FF_OUTSIDE_BEGIN_END();
+    std::vector<double> v;
+    Kind kind;
+    if (!query(c, pname, v, kind)) FF_ERROR(GL_INVALID_ENUM);
+    if (!params) return;
+    for (std::size_t i = 0; i < v.size(); ++i) params[i] = convert(v[i], kind);
+}
+
+} // namespace
+
+} // namespace ffshim::api
+
+namespace ffshim::gl {
+using namespace ffshim::api;
+
+void Enable(GLenum cap) { set_cap(cap, true); }
+void Disable(GLenum cap) { set_cap(cap, false); }
+
+GLboolean IsEnabled(GLenum cap) {
+    FF_CTX(GL_FALSE);
+    FF_OUTSIDE_BEGIN_END(GL_FALSE);
+    if (cap == GL_VERTEX_ARRAY) return c->vertex_array.enabled;
+    if (cap == GL_NORMAL_ARRAY) return c->normal_array.enabled;
+    if (cap == GL_COLOR_ARRAY) return c->color_array.enabled;
+    if (cap == GL_TEXTURE_COORD_ARRAY) return c->texcoord_array.enabled;
+    bool* f = cap_flag(c, cap);
+    if (!f) FF_ERROR(GL_INVALID_ENUM, GL_FALSE);
+    return *f ? GL_TRUE : GL_FALSE;
+}
+
+void ShadeModel(GLenum mode) {
+    FF_CTX();
+    FF_SAVE(ShadeModel(mode));
+    FF_OUTSIDE_BEGIN_END();
+    if (mode != GL_FLAT && mode != GL_SMOOTH) FF_ERROR(GL_INVALID_ENUM);
+    c->st.shade_model = mode;
+}
+
+void FrontFace(GLenum mode) {
+    FF_CTX();
+    FF_SAVE(FrontFace(mode));
+    FF_OUTSIDE_BEGIN_END();
+    if (mode != GL_CW && mode != GL_CCW) FF_ERROR(GL_INVALID_ENUM);
+    c->st.raster.front_face = mode;
+}
+
+void CullFace(GLenum mode) {
+    FF_CTX();
+    FF_SAVE(CullFace(mode));
+    FF_OUTSIDE_BEGIN_END();
+    if (mode != GL_FRONT && mode != GL_BACK && mode != GL_FRONT_AND_BACK) FF_ERROR(GL_INVALID_ENUM);
+    c->st.raster.cull_face = mode;
+}
+
+void DepthFunc(GLenum func) {
+    FF_CTX();
+    FF_SAVE(DepthFunc(func));
+    FF_OUTSIDE_BEGIN_END();
+    if (!valid_func(func)) FF_ERROR(GL_INVALID_ENUM);
+    c->st.raster.depth.func = func;
+}
+
+void DepthMask(GLboolean flag) {
+    FF_CTX();
+    FF_SAVE(DepthMask(flag));
+    FF_OUTSIDE_BEGIN_END();
+    c->st.raster.depth.write = flag != GL_FALSE;
+}
+
+void DepthRange(GLclampd n, GLclampd f) {
+    FF_CTX();
+    FF_SAVE(DepthRange(n, f));
+    FF_OUTSIDE_BEGIN_END();
+    c->st.raster.viewport.near_z = static_cast<float>(std::clamp(n, 0.0, 1.0));
+    c->st.raster.viewport.far_z = static_cast<float>(std::clamp(f, 0.0, 1.0));
+}
+
+void ColorMask(GLboolean r, GLboolean g, GLboolean b, GLboolean a) {
+    FF_CTX();
+    FF_SAVE(ColorMask(r, g, b, a));
+    FF_OUTSIDE_BEGIN_END();
+    c->st.raster.color_write[0] = r;
+    c->st.raster.color_write[1] = g;
+    c->st.raster.color_write[2] = b;
+    c->st.raster.color_write[3] = a;
+}
+
+void Viewport(GLint x, GLint y, GLsizei width, GLsizei height) {
+    FF_CTX();
+    FF_SAVE(Viewport(x, y, width, height));
+    FF_OUTSIDE_BEGIN_END();
+    if (width < 0 || height < 0) FF_ERROR(GL_INVALID_VALUE);
+    ffshim::Viewport& v = c->st.raster.viewport;
+    v.x = x;
+    v.y = y;
+    v.width = std::min(width, kMaxViewport);
+    v.height = std::min(height, kMaxViewport);
+}
+
+void ClearColor(GLclampf r, GLclampf g, GLclampf b, GLclampf a) {
+    FF_CTX();
+    FF_SAVE(ClearColor(r, g, b, a));
+    FF_OUTSIDE_BEGIN_END();
+    c->st.clear.color[0] = r;
+    c->st.clear.color[1] = g;
+    c->st.clear.color[2] = b;
+    c->st.clear.color[3] = a;
+}
+
+void ClearDepth(GLclampd depth) {
+    FF_CTX();
+    FF_SAVE(ClearDepth(depth));
+    FF_OUTSIDE_BEGIN_END();
+    c->st.clear.depth = std::clamp(depth, 0.0, 1.0);
+}
+
+void ClearStencil(GLint s) {
+    FF_CTX();
+    FF_SAVE(ClearStencil(s));
+    FF_OUTSIDE_BEGIN_END();
+    c->st.clear.stencil = s;
+}
+
+void StencilFunc(GLenum func, GLint ref, GLuint mask) {
+    FF_CTX();
+    FF_SAVE(StencilFunc(func, ref, mask));
+    FF_OUTSIDE_BEGIN_END();
+    if (!valid_func(func)) FF_ERROR(GL_INVALID_ENUM);
+    c->st.raster.stencil.func = func;
+    c->st.raster.stencil.ref = ref;
+    c->st.raster.stencil.value_mask = mask;
+}
+
+void StencilOp(GLenum fail, GLenum zfail, GLenum zpass) {
+    FF_CTX();
+    FF_SAVE(StencilOp(fail, zfail, zpass));
+    FF_OUTSIDE_BEGIN_END();
+    if (!valid_stencil_op(fail) || !valid_stencil_op(zfail) || !valid_stencil_op(zpass)) FF_ERROR(GL_INVALID_ENUM);
+    c->st.raster.stencil.fail = fail;
+    c->st.raster.stencil.depth_fail = zfail;
+    c->st.raster.stencil.depth_pass = zpass;
+}
+
+void StencilMask(GLuint mask) {
+    FF_CTX();
+    FF_SAVE(StencilMask(mask));
+    FF_OUTSIDE_BEGIN_END();
+    c->st.raster.stencil.write_mask = mask;
+}
+
+void Hint(GLenum target, GLenum mode) {
+    FF_CTX();
+    FF_SAVE(Hint(target, mode));
+    FF_OUTSIDE_BEGIN_END();
+    if (mode != GL_FASTEST && mode != GL_NICEST && mode != GL_DONT_CARE) FF_ERROR(GL_INVALID_ENUM);
+    switch (target) {
+    case GL_PERSPECTIVE_CORRECTION_HINT: case GL_POINT_SMOOTH_HINT: case GL_LINE_SMOOTH_HINT:
+    case GL_POLYGON_SMOOTH_HINT: case GL_FOG_HINT: return; // accepted; llvmpipe ignores them
+    default: FF_ERROR(GL_INVALID_ENUM);
+    }
+}
+
+void PushAttrib(GLbitfield mask) {
+    FF_CTX();
+    FF_SAVE(PushAttrib(mask));
+    FF_OUTSIDE_BEGIN_END();
+    if (static_cast<int>(c->attrib_stack.size()) >= kMaxAttribDepth) FF_ERROR(GL_STACK_OVERFLOW);
+    c->attrib_stack.push_back({mask, c->st});
+}
+
+void PopAttrib() {
+    FF_CTX();
+    FF_SAVE(PopAttrib());
+    FF_OUTSIDE_BEGIN_END();
+    if (c->attrib_stack.empty()) FF_ERROR(GL_STACK_UNDERFLOW);
+    const AttribEntry e = c->attrib_stack.back();
+    c->attrib_stack.pop_back();
+    restore(c, e.mask, e.saved);
+}
+
+void PixelStorei(GLenum pname, GLint param) {
+    FF_CTX();
+    FF_OUTSIDE_BEGIN_END();
+    switch (pname) {
+    case GL_PACK_ALIGNMENT:
+    case GL_UNPACK_ALIGNMENT:
+        if (param != 1 && param != 2 && param != 4 && param != 8) FF_ERROR(GL_INVALID_VALUE);
+        if (pname == GL_PACK_ALIGNMENT) c->pack_alignment = param;
+        return;
+    case GL_PACK_ROW_LENGTH: case GL_PACK_SKIP_ROWS: case GL_PACK_SKIP_PIXELS:
+    case GL_UNPACK_ROW_LENGTH: case GL_UNPACK_SKIP_ROWS: case GL_UNPACK_SKIP_PIXELS:
+        if (param < 0) FF_ERROR(GL_INVALID_VALUE);
+        if (param != 0) FF_ERROR(GL_INVALID_OPERATION); // only the defaults are modelled
+        return;
+    default: FF_ERROR(GL_INVALID_ENUM);
+    }
+}
+
+GLenum GetError() {
+    FF_CTX(GL_NO_ERROR);
+    FF_OUTSIDE_BEGIN_END(0);
+    const GLenum e = c->error;
+    c->error = GL_NO_ERROR;
+    return e;
+}
+
+const GLubyte* GetString(GLenum name) {
+    FF_CTX(nullptr);
+    FF_OUTSIDE_BEGIN_END(nullptr);
+    switch (name) {
+    case GL_VENDOR: return reinterpret_cast<const GLubyte*>("ffconform");
+    case GL_RENDERER: return reinterpret_cast<const GLubyte*>(c->renderer.c_str());
+    case GL_VERSION: return reinterpret_cast<const GLubyte*>("1.5 ffshim");
+    case GL_EXTENSIONS: return reinterpret_cast<const GLubyte*>("");
+    default: FF_ERROR(GL_INVALID_ENUM, nullptr);
+    }
+}
+
+void GetIntegerv(GLenum pname, GLint* params) {
+    get(pname, params, [](double v, Kind k) {
+        if (k == Kind::color) return float_to_int_color(v);
+        return static_cast<GLint>(std::lround(v));
+    });
+}
+
+void GetFloatv(GLenum pname, GLfloat* params) {
+    get(pname, params, [](double v, Kind) { return static_cast<GLfloat>(v); });
+}
+
+void GetDoublev(GLenum pname, GLdouble* params) {
+    get(pname, params, [](double v, Kind) { return v; });
+}
+
+void GetBooleanv(GLenum pname, GLboolean* params) {
+    get(pname, params, [](double v, Kind) { return static_cast<GLboolean>(v != 0.0 ? GL_TRUE : GL_FALSE); });
+}
+
+} // namespace ffshim::gl

@@ -1,0 +1,117 @@
+// The raster stage: primitive assembly, clipping, perspective divide and viewport, triangle setup,
+// rasterization and per-fragment operations (stencil, depth, colour write) into a Framebuffer.
+//
+// The shim's counterpart of Mesa 22.3's gallium draw module (draw_pipe_clip.c, viewport) followed
+// by llvmpipe (lp_setup_tri.c, lp_state_setup.c, lp_bld_interp.c, lp_bld_depth.c) or softpipe
+// (sp_setup.c, sp_quad_depth_test.c). Which one's arithmetic is reproduced is chosen by
+// Arithmetic::profile (softpipe: its rules; llvmpipe and spec: llvmpipe's rules), and
+// Arithmetic::fma says whether llvmpipe's multiply-adds are fused.
+#pragma once
+
+#include "ffshim/state.h"
+
+#include <GL/gl.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace ffshim {
+
+enum class ColorFormat : std::uint8_t {
+    rgba8,   // GL_UNSIGNED_BYTE: fragments clamped to [0,1], stored as saturate(round(x * 255))
+    rgba32f, // GL_FLOAT: fragments stored unclamped (GL_FIXED_ONLY)
+};
+
+// Colour, 24-bit depth and 8-bit stencil planes. Rows are bottom-up: row 0 is window y = 0, as
+// glReadPixels and OSMesa (OSMESA_Y_UP) deliver them.
+class Framebuffer {
+  public:
+    void allocate(int width, int height, ColorFormat format);
+
+    int width() const noexcept { return width_; }
+    int height() const noexcept { return height_; }
+    ColorFormat format() const noexcept { return format_; }
+
+    // Per pixel: 4 channels RGBA; only the plane of format() is allocated.
+    std::span<std::uint8_t> rgba8() noexcept { return rgba8_; }
+    std::span<const std::uint8_t> rgba8() const noexcept { return rgba8_; }
+    std::span<float> rgba32f() noexcept { return rgba32f_; }
+    std::span<const float> rgba32f() const noexcept { return rgba32f_; }
+    std::span<std::uint32_t> depth() noexcept { return depth_; } // unorm24 in the low bits
+    std::span<const std::uint32_t> depth() const noexcept { return depth_; }
+    std::span<std::uint8_t> stencil() noexcept { return stencil_; }
+    std::span<const std::uint8_t> stencil() const noexcept { return stencil_; }
+
+  private:
+    int width_ = 0, height_ = 0;
+    ColorFormat format_ = ColorFormat::rgba8;
+    std::vector<std::uint8_t> rgba8_;
+    std::vector<float> rgba32f_;
+    std::vector<std::uint32_t> depth_;
+    std::vector<std::uint8_t> stencil_;
+};
+
+struct Viewport {
+    int x = 0, y = 0, width = 0, height = 0;
+    float near_z = 0.0f, far_z = 1.0f; // glDepthRange, clamped to [0,1]
+};
+
+struct DepthTest {
+    bool enabled = false; // GL_DEPTH_TEST
+    GLenum func = GL_LESS;
+    bool write = true;    // glDepthMask
+};
+
+struct StencilTest {
+    bool enabled = false; // GL_STENCIL_TEST
+    GLenum func = GL_ALWAYS;
+    GLint ref = 0;
+    GLuint value_mask = ~0u;
+    GLuint write_mask = ~0u;
+    GLenum fail = GL_KEEP, depth_fail = GL_KEEP, depth_pass = GL_KEEP;
+};
+
+// Everything the raster stage reads for one draw.
+struct RasterState {
+    Viewport viewport;
+    bool cull = false;           // GL_CULL_FACE
+    GLenum cull_face = GL_BACK;
+    GLenum front_face = GL_CCW;
+    bool flat = false;           // glShadeModel(GL_FLAT)
+    bool two_side = false;       // lighting enabled and GL_LIGHT_MODEL_TWO_SIDE: back faces use color[1]
+    bool color_sum = false;      // add the secondary colour (separate specular) to the primary, RGB only
+    DepthTest depth;
+    StencilTest stencil;
+    bool color_write[4] = {true, true, true, true}; // glColorMask
+};
+
+struct ClearValues {
+    float color[4] = {0, 0, 0, 0};
+    double depth = 1.0;
+    GLint stencil = 0;
+};
+
+// glClear of the whole framebuffer: mask of GL_COLOR_BUFFER_BIT, GL_DEPTH_BUFFER_BIT,
+// GL_STENCIL_BUFFER_BIT. Colour to unorm8 as gallium's float_to_ubyte; depth as util_pack_z.
+void clear(Framebuffer& fb, GLbitfield mask, const ClearValues& values, const RasterState& state,
+           const Arithmetic& arithmetic);
+
+// Assembles the primitives of a glBegin mode (GL_TRIANGLES, GL_TRIANGLE_STRIP, GL_TRIANGLE_FAN,
+// GL_QUADS, GL_QUAD_STRIP, GL_POLYGON; points and lines are accepted and not drawn) from n
+// transformed vertices, in the vertex order llvmpipe's setup receives them, and draws them.
+void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, const RasterState& state,
+          const Arithmetic& arithmetic);
+
+// One triangle, vertices in the order given (the last is the provoking vertex).
+void draw_triangle(Framebuffer& fb, const VertexOut& v0, const VertexOut& v1, const VertexOut& v2,
+                   const RasterState& state, const Arithmetic& arithmetic);
+
+// Float to unorm8 as llvmpipe converts a fragment colour: saturate(round-to-nearest-even(x * 255)),
+// NaN to 0.
+std::uint8_t unorm8_from_float_llvmpipe(float x) noexcept;
+// gallium's float_to_ubyte (u_math.h): softpipe's colour store and every clear.
+std::uint8_t unorm8_from_float_gallium(float x) noexcept;
+
+} // namespace ffshim

@@ -1,0 +1,236 @@
+// Primitive assembly, view-volume clipping and the viewport transform: what Mesa's gallium draw
+// module does between the vertex shader and the driver's triangle setup.
+#include "rs_internal.h"
+
+#include <cmath>
+#include <vector>
+
+namespace ffshim::raster {
+
+ViewportXform viewport_xform(const Viewport& vp, int fb_height) {
+    // _mesa_get_viewport_xform (floats, depth in double), then st_atom_viewport.c flips y for a
+    // window-system framebuffer (Y_0_TOP): scale.y = -scale.y, translate.y = fb_height - translate.y.
+    ViewportXform x{};
+    const float half_width = 0.5f * static_cast<float>(vp.width);
+    const float half_height = 0.5f * static_cast<float>(vp.height);
+    x.scale[0] = half_width;
+    x.translate[0] = half_width + static_cast<float>(vp.x);
+    x.scale[1] = -half_height;
+    x.translate[1] = static_cast<float>(fb_height) - (half_height + static_cast<float>(vp.y));
+    const double n = vp.near_z, f = vp.far_z;
+    x.scale[2] = static_cast<float>(0.5 * (f - n));
+    x.translate[2] = static_cast<float>(0.5 * (n + f));
+    return x;
+}
+
+namespace {
+
+// draw's clip planes in plane-index order (draw_context.c): dot4(clip, plane) < 0 is outside.
+constexpr float kPlanes[6][4] = {
+    {-1, 0, 0, 1}, {1, 0, 0, 1}, {0, -1, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {0, 0, -1, 1},
+};
+
+float dot4(const glm::vec4& a, const float* b) {
+    // Left to right, unfused (Mesa's C is compiled without FMA for x86-64 baseline).
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+}
+
+unsigned compute_clipmask(const glm::vec4& c) {
+    // draw_llvm.c generate_clipmask (and draw_cliptest_tmp.h): strict comparisons.
+    unsigned m = 0;
+    if (c.x > c.w) m |= 1u << 0;
+    if (-c.w > c.x) m |= 1u << 1;
+    if (c.y > c.w) m |= 1u << 2;
+    if (-c.w > c.y) m |= 1u << 3;
+    if (0.0f > c.z + c.w) m |= 1u << 4;
+    if (c.z > c.w) m |= 1u << 5;
+    return m;
+}
+
+// Window coordinates of a vertex the vertex shader emitted. llvmpipe (draw_llvm.c
+// generate_viewport): oow = 1/w, ndc = x * oow, win = fmuladd(ndc, scale, translate), fused on
+// FMA CPUs. softpipe (draw_cliptest_tmp.h, C): x * oow * scale + translate, unfused.
+glm::vec4 window_from_clip(const glm::vec4& c, const ViewportXform& x, bool fused) {
+    const float oow = 1.0f / c.w;
+    glm::vec4 w;
+    for (int i = 0; i < 3; ++i) {
+        const float ndc = c[i] * oow;
+        w[i] = fused ? std::fma(ndc, x.scale[i], x.translate[i]) : ndc * x.scale[i] + x.translate[i];
+    }
+    w[3] = oow;
+    return w;
+}
+
+// draw_pipe_clip.c interp(): out + t * (in - out) for every attribute; the new vertex's window
+// position is computed in C (unfused): pos * oow * scale + translate.
+ClipVertex clip_interp(float t, const ClipVertex& out, const ClipVertex& in, const ViewportXform& x) {
+    ClipVertex v;
+    auto lerp = [t](const glm::vec4& o, const glm::vec4& i) {
+        glm::vec4 r;
+        for (int k = 0; k < 4; ++k) r[k] = o[k] + t * (i[k] - o[k]); // LINTERP
+        return r;
+    };
+    v.clip = lerp(out.clip, in.clip);
+    const float oow = 1.0f / v.clip[3];
+    for (int i = 0; i < 3; ++i) v.win[i] = v.clip[i] * oow * x.scale[i] + x.translate[i];
+    v.win[3] = oow;
+    for (int f = 0; f < 2; ++f)
+        for (int w = 0; w < 2; ++w) v.color[f][w] = lerp(out.color[f][w], in.color[f][w]);
+    v.clipmask = 0;
+    return v;
+}
+
+void emit(const DrawContext& dc, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
+    if (dc.softpipe)
+        setup_triangle_softpipe(dc, a, b, c);
+    else
+        setup_triangle_llvmpipe(dc, a, b, c);
+}
+
+bool is_inf_or_nan(float x) { return !std::isfinite(x); }
+
+// draw_pipe_clip.c do_clip_tri: Sutherland-Hodgman against each plane of the combined mask in
+// plane-index order, then a fan (i-1, i, 0) whose vertex 0 carries the provoking vertex's
+// colours when flat shading.
+void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2,
+                   unsigned clipmask) {
+    std::vector<ClipVertex> in{v0, v1, v2}, out;
+    in.reserve(12);
+    out.reserve(12);
+    while (clipmask && in.size() >= 3) {
+        const int plane = __builtin_ctz(clipmask);
+        clipmask &= ~(1u << plane);
+        out.clear();
+        const std::size_t n = in.size();
+        in.push_back(in[0]);
+        const ClipVertex* prev = &in[0];
+        float dp_prev = dot4(prev->clip, kPlanes[plane]);
+        if (is_inf_or_nan(dp_prev)) return;
+        for (std::size_t i = 1; i <= n; ++i) {
+            const ClipVertex* cur = &in[i];
+            const float dp = dot4(cur->clip, kPlanes[plane]);
+            if (is_inf_or_nan(dp)) return; // draw discards the whole primitive
+            bool different_sign;
+            if (dp_prev >= 0.0f) {
+                out.push_back(*prev);
+                different_sign = dp < 0.0f;
+            } else {
+                different_sign = !(dp < 0.0f);
+            }
+            if (different_sign) {
+                // Interpolate from the vertex nearer the plane (the smaller |t|), so that t stays
+                // small: draw_pipe_clip.c as of Mesa 22.x.
+                const float denom = dp - dp_prev;
+                if (dp < 0.0f) { // going out
+                    if (-dp < dp_prev)
+                        out.push_back(clip_interp(dp / denom, *cur, *prev, dc.xform));
+                    else
+                        out.push_back(clip_interp(-dp_prev / denom, *prev, *cur, dc.xform));
+                } else { // coming back in
+                    if (-dp_prev < dp)
+                        out.push_back(clip_interp(-dp_prev / denom, *prev, *cur, dc.xform));
+                    else
+                        out.push_back(clip_interp(dp / denom, *cur, *prev, dc.xform));
+                }
+            }
+            prev = cur;
+            dp_prev = dp;
+        }
+        std::swap(in, out);
+    }
+    const std::size_t n = in.size();
+    if (n < 3) return;
+    if (dc.state.flat) {
+        // copy_flat: the provoking (last) vertex's colours onto a copy of polygon vertex 0.
+        for (int f = 0; f < 2; ++f)
+            for (int w = 0; w < 2; ++w) in[0].color[f][w] = v2.color[f][w];
+    }
+    for (std::size_t i = 2; i < n; ++i) emit(dc, in[i - 1], in[i], in[0]);
+}
+
+void process_triangle(const DrawContext& dc, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
+    const unsigned any = a.clipmask | b.clipmask | c.clipmask;
+    if (any == 0) {
+        emit(dc, a, b, c);
+        return;
+    }
+    if (a.clipmask & b.clipmask & c.clipmask) return; // trivially outside one plane
+    clip_triangle(dc, a, b, c, any);
+}
+
+} // namespace
+} // namespace ffshim::raster
+
+namespace ffshim {
+using namespace raster;
+
+void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, const RasterState& state,
+          const Arithmetic& arithmetic) {
+    if (fb.width() <= 0 || fb.height() <= 0) return;
+    const bool softpipe = arithmetic.profile == Profile::softpipe;
+    const bool fused = !softpipe && arithmetic.fma;
+    DrawContext dc{fb, state, arithmetic, viewport_xform(state.viewport, fb.height()), softpipe, 0, 0,
+                   fb.width(), fb.height()};
+
+    std::vector<ClipVertex> v(vertices.size());
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+        v[i].clip = vertices[i].clip;
+        v[i].win = window_from_clip(vertices[i].clip, dc.xform, fused);
+        for (int f = 0; f < 2; ++f)
+            for (int w = 0; w < 2; ++w) v[i].color[f][w] = vertices[i].color[f][w];
+        v[i].clipmask = compute_clipmask(vertices[i].clip);
+    }
+    const std::size_t n = v.size();
+    auto tri = [&](std::size_t i0, std::size_t i1, std::size_t i2) { process_triangle(dc, v[i0], v[i1], v[i2]); };
+
+    // Vertex orders of lp_setup_vbuf.c / draw_decompose_tmp.h with the last vertex provoking
+    // (GL_POLYGON: the first; GL_QUADS and GL_QUAD_STRIP: the quad's last).
+    switch (mode) {
+    case GL_TRIANGLES:
+        for (std::size_t i = 2; i < n; i += 3) tri(i - 2, i - 1, i);
+        break;
+    case GL_TRIANGLE_STRIP:
+        for (std::size_t i = 2; i < n; ++i) tri(i + (i & 1) - 2, i - (i & 1) - 1, i);
+        break;
+    case GL_TRIANGLE_FAN:
+        for (std::size_t i = 2; i < n; ++i) tri(0, i - 1, i);
+        break;
+    case GL_QUADS: {
+        // lp_setup_draw_arrays splits a smooth quad (0,1,2),(0,2,3) (its rectangle path); flat
+        // quads, every quad of a draw that reaches draw's clipper (draw_decompose_tmp.h) and
+        // every softpipe quad (sp_prim_vbuf.c) are split (0,1,3),(1,2,3).
+        bool any_clipped = false;
+        for (const ClipVertex& cv : v) any_clipped = any_clipped || cv.clipmask != 0;
+        const bool split_012 = !softpipe && !state.flat && !any_clipped;
+        for (std::size_t i = 3; i < n; i += 4) {
+            if (split_012) {
+                tri(i - 3, i - 2, i - 1);
+                tri(i - 3, i - 1, i);
+            } else {
+                tri(i - 3, i - 2, i);
+                tri(i - 2, i - 1, i);
+            }
+        }
+        break;
+    }
+    case GL_QUAD_STRIP:
+        for (std::size_t i = 3; i < n; i += 2) {
+            tri(i - 3, i - 2, i);
+            tri(i - 1, i - 3, i);
+        }
+        break;
+    case GL_POLYGON:
+        for (std::size_t i = 2; i < n; ++i) tri(i - 1, i, 0);
+        break;
+    default: // points and lines: accepted, not rasterized
+        break;
+    }
+}
+
+void draw_triangle(Framebuffer& fb, const VertexOut& v0, const VertexOut& v1, const VertexOut& v2,
+                   const RasterState& state, const Arithmetic& arithmetic) {
+    const VertexOut vs[3] = {v0, v1, v2};
+    draw(fb, GL_TRIANGLES, vs, state, arithmetic);
+}
+
+} // namespace ffshim

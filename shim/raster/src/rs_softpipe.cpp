@@ -1,0 +1,171 @@
+// softpipe's triangle setup and rasterization (Mesa 22.3 sp_setup.c, tgsi_exec.c
+// eval_*_coef, sp_fs_exec.c setup_pos_vector, sp_quad_depth_test.c): vertices sorted by y, float
+// scanline edges with ceil/truncate (pixels on top and right edges are included), attribute
+// plane equations from vmin, evaluated per 2x2 quad by increments.
+#include "rs_internal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace ffshim::raster {
+
+namespace {
+
+struct Edge {
+    float dx, dy, dxdy, sx;
+    float sy;
+    int lines;
+};
+
+struct Coef {
+    float a0, dadx, dady;
+};
+
+struct Tri {
+    const ClipVertex *vmin, *vmid, *vmax;
+    Edge emaj, etop, ebot;
+    float oneoverarea;
+};
+
+constexpr float kPixelOffset = 0.5f;
+
+// tri_linear_coeff: v = (vmin, vmid, vmax) values.
+Coef linear_coef(const Tri& t, float vmin, float vmid, float vmax) {
+    const float botda = vmid - vmin;
+    const float majda = vmax - vmin;
+    const float a = t.ebot.dy * majda - botda * t.emaj.dy;
+    const float b = t.emaj.dx * botda - majda * t.ebot.dx;
+    Coef c;
+    c.dadx = a * t.oneoverarea;
+    c.dady = b * t.oneoverarea;
+    c.a0 = vmin - (c.dadx * (t.vmin->win.x - kPixelOffset) + c.dady * (t.vmin->win.y - kPixelOffset));
+    return c;
+}
+
+void init_edge(Edge& e, float x_start, float y_start, float y_end) {
+    e.sy = std::ceil(y_start);
+    e.lines = static_cast<int>(std::ceil(y_end - e.sy));
+    e.dxdy = e.dy != 0.0f ? e.dx / e.dy : 0.0f;
+    e.sx = x_start + (e.sy - y_start) * e.dxdy;
+}
+
+} // namespace
+
+void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1,
+                             const ClipVertex& v2) {
+    // calc_det: e = v0 - v2, f = v1 - v2, det = ex*fy - ey*fx (window y down).
+    const float ex = v0.win.x - v2.win.x, ey = v0.win.y - v2.win.y;
+    const float fx = v1.win.x - v2.win.x, fy = v1.win.y - v2.win.y;
+    const float det = ex * fy - ey * fx;
+    if (det == 0.0f) return; // draw's cull stage drops zero-area triangles (and 1/area is inf)
+    // det < 0 in y-down window space is counter-clockwise in GL's y-up window space.
+    const bool front = is_front(dc.state, det < 0.0f);
+
+    Tri t;
+    {
+        const float y0 = v0.win.y, y1 = v1.win.y, y2 = v2.win.y;
+        if (y0 <= y1) {
+            if (y1 <= y2) t = {&v0, &v1, &v2, {}, {}, {}, 0};
+            else if (y2 <= y0) t = {&v2, &v0, &v1, {}, {}, {}, 0};
+            else t = {&v0, &v2, &v1, {}, {}, {}, 0};
+        } else {
+            if (y0 <= y2) t = {&v1, &v0, &v2, {}, {}, {}, 0};
+            else if (y2 <= y1) t = {&v2, &v1, &v0, {}, {}, {}, 0};
+            else t = {&v1, &v2, &v0, {}, {}, {}, 0};
+        }
+    }
+    t.ebot.dx = t.vmid->win.x - t.vmin->win.x;
+    t.ebot.dy = t.vmid->win.y - t.vmin->win.y;
+    t.emaj.dx = t.vmax->win.x - t.vmin->win.x;
+    t.emaj.dy = t.vmax->win.y - t.vmin->win.y;
+    t.etop.dx = t.vmax->win.x - t.vmid->win.x;
+    t.etop.dy = t.vmax->win.y - t.vmid->win.y;
+    const float area = t.emaj.dx * t.ebot.dy - t.ebot.dx * t.emaj.dy;
+    t.oneoverarea = 1.0f / area;
+    if (!std::isfinite(t.oneoverarea)) return;
+    if (is_culled(dc.state, front)) return;
+
+    // Coefficients (setup_tri_coefficients).
+    const Coef cz = linear_coef(t, t.vmin->win.z, t.vmid->win.z, t.vmax->win.z);
+    const Coef cw = linear_coef(t, t.vmin->win.w, t.vmid->win.w, t.vmax->win.w);
+    const int face = (dc.state.two_side && !front) ? 1 : 0; // draw's twoside stage
+    const int nsets = dc.state.color_sum ? 2 : 1;
+    Coef cc[2][4];
+    for (int k = 0; k < nsets && !dc.state.flat; ++k) {
+        for (int ch = 0; ch < 4; ++ch) {
+            // tri_persp_coeff: premultiply by 1/w.
+            const float mina = t.vmin->color[face][k][ch] * t.vmin->win.w;
+            const float mida = t.vmid->color[face][k][ch] * t.vmid->win.w;
+            const float maxa = t.vmax->color[face][k][ch] * t.vmax->win.w;
+            cc[k][ch] = linear_coef(t, mina, mida, maxa);
+        }
+    }
+    const ClipVertex& provoking = v2;
+
+    // Edges (setup_tri_edges): x shifted by +offset, y by -offset.
+    const float vmin_x = t.vmin->win.x + kPixelOffset, vmid_x = t.vmid->win.x + kPixelOffset;
+    const float vmin_y = t.vmin->win.y - kPixelOffset, vmid_y = t.vmid->win.y - kPixelOffset;
+    const float vmax_y = t.vmax->win.y - kPixelOffset;
+    init_edge(t.emaj, vmin_x, vmin_y, vmax_y);
+    init_edge(t.etop, vmid_x, vmid_y, vmax_y);
+    init_edge(t.ebot, vmin_x, vmin_y, vmid_y);
+
+    auto shade = [&](int x, int y) {
+        // Quad origin (even x, even y) and the pixel's place in the quad.
+        const int qx = x & ~1, qy = y & ~1;
+        const bool right = (x & 1) != 0, lower = (y & 1) != 0;
+        auto at = [&](const Coef& c) {
+            float a = c.a0 + c.dadx * static_cast<float>(qx) + c.dady * static_cast<float>(qy);
+            if (right) a = a + c.dadx;
+            if (lower) a = a + c.dady;
+            return a;
+        };
+        glm::vec4 color[2]{};
+        if (dc.state.flat) {
+            color[0] = provoking.color[face][0];
+            color[1] = provoking.color[face][1];
+        } else {
+            const float w = at(cw);
+            for (int k = 0; k < nsets; ++k)
+                for (int ch = 0; ch < 4; ++ch) color[k][ch] = at(cc[k][ch]) / w;
+        }
+        glm::vec4 out = color[0];
+        if (nsets > 1) {
+            out.r = out.r + color[1].r;
+            out.g = out.g + color[1].g;
+            out.b = out.b + color[1].b;
+        }
+        // convert_quad_depth: (unsigned)(z * (2^24 - 1)), truncating.
+        float zs = at(cz) * 16777215.0f;
+        zs = std::clamp(zs, 0.0f, 16777215.0f);
+        write_fragment(dc, x, y, static_cast<std::uint32_t>(zs), out);
+    };
+
+    const int minx = dc.clip_x0, maxx = dc.clip_x1, miny = dc.clip_y0, maxy = dc.clip_y1;
+    auto subtriangle = [&](Edge& eleft, Edge& eright, int lines) {
+        const int sy = static_cast<int>(eleft.sy);
+        int start_y = std::max(sy, miny) - sy;
+        int finish_y = std::min(sy + lines, maxy) - sy;
+        for (int y = start_y; y < finish_y; ++y) {
+            int left = static_cast<int>(eleft.sx + static_cast<float>(y) * eleft.dxdy);
+            int right = static_cast<int>(eright.sx + static_cast<float>(y) * eright.dxdy);
+            left = std::max(left, minx);
+            right = std::min(right, maxx);
+            for (int x = left; x < right; ++x) shade(x, sy + y);
+        }
+        eleft.sx += static_cast<float>(lines) * eleft.dxdy;
+        eright.sx += static_cast<float>(lines) * eright.dxdy;
+        eleft.sy += static_cast<float>(lines);
+        eright.sy += static_cast<float>(lines);
+    };
+    if (t.oneoverarea < 0.0f) {
+        subtriangle(t.emaj, t.ebot, t.ebot.lines);
+        subtriangle(t.emaj, t.etop, t.etop.lines);
+    } else {
+        subtriangle(t.ebot, t.emaj, t.ebot.lines);
+        subtriangle(t.etop, t.emaj, t.etop.lines);
+    }
+}
+
+} // namespace ffshim::raster

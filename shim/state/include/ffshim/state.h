@@ -1,0 +1,98 @@
+// GL 1.x fixed-function state as the shim's pipeline stages read it. Plain values; the API layer
+// (shim/api) owns the state machine (errors, matrix stacks, colour-material tracking) and hands
+// these structs to the stages. Every default is GL's initial state (OpenGL 2.1 tables 6.9-6.12).
+#pragma once
+
+#include <GL/gl.h>
+#include <glm/glm.hpp>
+
+#include <array>
+#include <cstdint>
+
+namespace ffshim {
+
+// Whose arithmetic the shim reproduces (ARCHITECTURE.md, "Backends"; MESA-FACTS.md).
+enum class Profile : std::uint8_t {
+    llvmpipe, // Mesa 22.3 llvmpipe: its float op order, exp2/log2 pow, FMA where the CPU has it, its fill rule
+    softpipe, // Mesa 22.3 softpipe: powf, exact 1/sqrtf, its fill rule (includes right/top edges)
+    spec,     // the GL spec's equations in double precision with the spec's conditions: an oracle
+};
+
+// CPU features that change llvmpipe's arithmetic. fma: llvmpipe fuses multiply-adds in viewport and
+// interpolation (and its pow polynomial) when the CPU has FMA, unless GALLIUM_OVERRIDE_CPU_CAPS
+// says otherwise.
+struct Arithmetic {
+    Profile profile = Profile::llvmpipe;
+    bool fma = true;
+};
+
+struct Light {
+    bool enabled = false;
+    glm::vec4 ambient{0, 0, 0, 1};
+    glm::vec4 diffuse{0, 0, 0, 1};  // light 0: (1,1,1,1)
+    glm::vec4 specular{0, 0, 0, 1}; // light 0: (1,1,1,1)
+    glm::vec4 position_eye{0, 0, 1, 0};    // eye coordinates (transformed by the modelview at glLight time)
+    glm::vec3 spot_direction_eye{0, 0, -1}; // eye coordinates (upper 3x3 of the modelview at glLight time)
+    float spot_exponent = 0.0f;  // [0, 128]
+    float spot_cutoff = 180.0f;  // [0, 90] or 180, degrees
+    float constant_attenuation = 1.0f;  // >= 0
+    float linear_attenuation = 0.0f;    // >= 0
+    float quadratic_attenuation = 0.0f; // >= 0
+};
+
+struct Material {
+    glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1};
+    glm::vec4 diffuse{0.8f, 0.8f, 0.8f, 1};
+    glm::vec4 specular{0, 0, 0, 1};
+    glm::vec4 emission{0, 0, 0, 1};
+    float shininess = 0.0f; // [0, 128]
+};
+
+struct LightModel {
+    glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1};
+    bool local_viewer = false;
+    bool two_side = false;
+    bool separate_specular = false; // GL_LIGHT_MODEL_COLOR_CONTROL = GL_SEPARATE_SPECULAR_COLOR
+};
+
+struct LightingState {
+    bool enabled = false; // GL_LIGHTING
+    std::array<Light, 8> lights{};
+    Material front, back;
+    LightModel model;
+    bool color_material = false;                 // GL_COLOR_MATERIAL
+    GLenum color_material_face = GL_FRONT_AND_BACK;
+    GLenum color_material_mode = GL_AMBIENT_AND_DIFFUSE;
+    bool normalize = false;      // GL_NORMALIZE
+    bool rescale_normal = false; // GL_RESCALE_NORMAL
+};
+
+// Everything the vertex stage needs for one draw.
+struct VertexState {
+    // GL_MODELVIEW top (column-major, as GL). The light stage treats it as glLoadMatrixf'd: Mesa derives
+    // its type and inverse (hence normals, object-space lighting) from the values (m_matrix.c).
+    glm::mat4 modelview{1.0f};
+    glm::mat4 projection{1.0f}; // GL_PROJECTION top
+    LightingState lighting;
+    bool per_pixel = false;     // shade model "phong": also output eye position and normal for the fragment stage
+};
+
+// One vertex as glBegin/glEnd or an array delivers it, in object coordinates.
+struct VertexIn {
+    glm::vec4 position{0, 0, 0, 1};
+    glm::vec3 normal{0, 0, 1};
+    glm::vec4 color{1, 1, 1, 1};
+};
+
+// What the vertex stage hands to primitive assembly and the rasterizer.
+struct VertexOut {
+    glm::vec4 clip{0, 0, 0, 1};
+    // [face][which]: face 0 front, 1 back; which 0 primary, 1 secondary (separate specular).
+    // Lighting off: [0][0] = [1][0] = the vertex colour, secondary (0,0,0,0).
+    // Colours are what llvmpipe interpolates: clamped to [0,1] per vertex (clamp_vertex_color).
+    glm::vec4 color[2][2]{};
+    glm::vec3 eye_position{0};  // per_pixel only
+    glm::vec3 eye_normal{0};    // per_pixel only (transformed, normalised as the state says)
+};
+
+} // namespace ffshim

@@ -1,0 +1,466 @@
+// The shim's GL/OSMesa API against Mesa 22.3 (the system libOSMesa, llvmpipe): every error rule
+// and its "no effect", state queries and Mesa's float matrix arithmetic, colour-material tracking,
+// the attribute stack, display lists, and the drop-in libOSMesa.so.8 driven by a C program.
+#include "ffshim/api.h"
+
+#include <catch2/catch.hpp>
+
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace {
+
+#define API_FUNCS(X)                                                                                    \
+    X(Enable) X(Disable) X(IsEnabled) X(ShadeModel) X(FrontFace) X(CullFace) X(DepthFunc) X(Viewport)    \
+    X(ClearColor) X(Clear) X(MatrixMode) X(LoadIdentity) X(LoadMatrixf) X(MultMatrixf) X(MultMatrixd)    \
+    X(PushMatrix) X(PopMatrix) X(Translatef) X(Translated) X(Rotatef) X(Rotated) X(Scalef) X(Frustum)    \
+    X(Ortho) X(Lightf) X(Lightfv) X(GetLightfv) X(LightModelf) X(LightModelfv) X(LightModeli)           \
+    X(Materialf) X(Materialfv) X(GetMaterialfv) X(ColorMaterial) X(Begin) X(End) X(Color4f) X(Color3ub) \
+    X(Normal3f) X(Vertex3f) X(Finish) X(ReadPixels) X(GetError) X(GetString) X(GetIntegerv) X(GetFloatv) \
+    X(PushAttrib) X(PopAttrib) X(GenLists) X(NewList) X(EndList) X(CallList) X(DeleteLists) X(IsList)   \
+    X(DepthRange) X(StencilFunc) X(StencilOp) X(EnableClientState) X(VertexPointer) X(ColorPointer)      \
+    X(DrawArrays) X(DrawElements)
+
+struct Api {
+#define X(n) decltype(&gl##n) n = nullptr;
+    API_FUNCS(X)
+#undef X
+};
+
+struct Ctx {
+    bool shim;
+    Api gl;
+    OSMesaContext ctx = nullptr;
+    std::vector<std::uint8_t> buf;
+    explicit Ctx(bool is_shim, int w = 32, int h = 32) : shim(is_shim), buf(std::size_t(w) * h * 4) {
+        if (shim) {
+#define X(n) gl.n = reinterpret_cast<decltype(gl.n)>(ffshim::lookup("gl" #n));
+            API_FUNCS(X)
+#undef X
+            auto create = reinterpret_cast<decltype(&OSMesaCreateContextExt)>(ffshim::lookup("OSMesaCreateContextExt"));
+            auto make = reinterpret_cast<decltype(&OSMesaMakeCurrent)>(ffshim::lookup("OSMesaMakeCurrent"));
+            ctx = create(OSMESA_RGBA, 24, 8, 0, nullptr);
+            make(ctx, buf.data(), GL_UNSIGNED_BYTE, w, h);
+        } else {
+#define X(n) gl.n = &gl##n;
+            API_FUNCS(X)
+#undef X
+            ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+            OSMesaMakeCurrent(ctx, buf.data(), GL_UNSIGNED_BYTE, w, h);
+        }
+    }
+    ~Ctx() {
+        if (shim) reinterpret_cast<decltype(&OSMesaDestroyContext)>(ffshim::lookup("OSMesaDestroyContext"))(ctx);
+        else OSMesaDestroyContext(ctx);
+    }
+};
+
+// What a scenario observes: GL errors and queried values, bit for bit.
+struct Log {
+    std::vector<std::string> lines;
+    const Api* gl;
+    void error(const char* what) {
+        char b[96];
+        std::snprintf(b, sizeof b, "%s: error 0x%04x", what, gl->GetError());
+        lines.push_back(b);
+    }
+    void floats(const char* what, const float* v, int n) {
+        std::string s = std::string(what) + ":";
+        for (int i = 0; i < n; ++i) {
+            char b[32];
+            std::snprintf(b, sizeof b, " %a", double(v[i]));
+            s += b;
+        }
+        lines.push_back(s);
+    }
+    void get_float(const char* what, GLenum pname, int n) {
+        float v[16] = {};
+        gl->GetFloatv(pname, v);
+        floats(what, v, n);
+    }
+    void get_int(const char* what, GLenum pname) {
+        GLint v = -1;
+        gl->GetIntegerv(pname, &v);
+        lines.push_back(std::string(what) + ": " + std::to_string(v));
+    }
+    void light(const char* what, GLenum l, GLenum pname, int n) {
+        float v[4] = {};
+        gl->GetLightfv(l, pname, v);
+        floats(what, v, n);
+    }
+    void material(const char* what, GLenum face, GLenum pname, int n) {
+        float v[4] = {};
+        gl->GetMaterialfv(face, pname, v);
+        floats(what, v, n);
+    }
+};
+
+using Scenario = std::function<void(const Api&, Log&)>;
+
+// Runs a scenario on Mesa and on the shim and checks that they observe the same things.
+void same_as_mesa(const Scenario& s) {
+    std::vector<std::string> out[2];
+    for (int k = 0; k < 2; ++k) {
+        Ctx c(k == 1);
+        Log log{{}, &c.gl};
+        s(c.gl, log);
+        log.error("final");
+        out[k] = log.lines;
+    }
+    REQUIRE(out[0].size() == out[1].size());
+    for (std::size_t i = 0; i < out[0].size(); ++i) {
+        CAPTURE(i);
+        CHECK(out[1][i] == out[0][i]); // shim == mesa
+    }
+}
+
+} // namespace
+
+TEST_CASE("out-of-range lighting parameters are GL_INVALID_VALUE and have no effect, as in Mesa", "[shim][api]") {
+    same_as_mesa([](const Api& gl, Log& log) {
+        gl.Materialf(GL_FRONT, GL_SHININESS, 129.0f);
+        log.error("shininess 129");
+        gl.Materialf(GL_FRONT, GL_SHININESS, -0.5f);
+        log.error("shininess -0.5");
+        gl.Materialf(GL_FRONT_AND_BACK, GL_SHININESS, 128.0f);
+        log.error("shininess 128");
+        log.material("front shininess", GL_FRONT, GL_SHININESS, 1);
+        gl.Lightf(GL_LIGHT1, GL_SPOT_EXPONENT, 128.5f);
+        log.error("spot exponent 128.5");
+        gl.Lightf(GL_LIGHT1, GL_SPOT_EXPONENT, -1.0f);
+        log.error("spot exponent -1");
+        log.light("spot exponent", GL_LIGHT1, GL_SPOT_EXPONENT, 1);
+        gl.Lightf(GL_LIGHT1, GL_SPOT_CUTOFF, 90.5f);
+        log.error("cutoff 90.5");
+        gl.Lightf(GL_LIGHT1, GL_SPOT_CUTOFF, -1.0f);
+        log.error("cutoff -1");
+        gl.Lightf(GL_LIGHT1, GL_SPOT_CUTOFF, 45.0f);
+        log.error("cutoff 45");
+        log.light("cutoff", GL_LIGHT1, GL_SPOT_CUTOFF, 1);
+        gl.Lightf(GL_LIGHT1, GL_SPOT_CUTOFF, 180.0f);
+        log.error("cutoff 180");
+        log.light("cutoff", GL_LIGHT1, GL_SPOT_CUTOFF, 1);
+        for (GLenum p : {GL_CONSTANT_ATTENUATION, GL_LINEAR_ATTENUATION, GL_QUADRATIC_ATTENUATION}) {
+            gl.Lightf(GL_LIGHT2, p, -1.0f);
+            log.error("negative attenuation");
+            log.light("attenuation", GL_LIGHT2, p, 1);
+        }
+    });
+}
+
+TEST_CASE("bad enums are GL_INVALID_ENUM as in Mesa", "[shim][api]") {
+    same_as_mesa([](const Api& gl, Log& log) {
+        const float one[4] = {1, 1, 1, 1};
+        gl.Lightfv(GL_LIGHT0 + 8, GL_DIFFUSE, one);
+        log.error("light 8");
+        gl.Lightf(GL_LIGHT0, GL_SHININESS, 1.0f);
+        log.error("light pname");
+        gl.Materialfv(GL_LEFT, GL_DIFFUSE, one);
+        log.error("material face");
+        gl.Materialfv(GL_FRONT, GL_SPOT_CUTOFF, one);
+        log.error("material pname");
+        float v[4];
+        gl.GetMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, v);
+        log.error("get material front and back");
+        gl.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_FRONT);
+        log.error("color control");
+        gl.LightModeli(GL_SPOT_CUTOFF, 1);
+        log.error("light model pname");
+        gl.ColorMaterial(GL_FRONT, GL_SHININESS);
+        log.error("color material mode");
+        gl.Enable(GL_LIGHT0 + 8);
+        log.error("enable light 8");
+        gl.MatrixMode(GL_LIGHTING);
+        log.error("matrix mode");
+        gl.ShadeModel(GL_LINE);
+        log.error("shade model");
+        gl.FrontFace(GL_FRONT);
+        log.error("front face");
+        gl.CullFace(GL_CCW);
+        log.error("cull face");
+        gl.DepthFunc(GL_KEEP);
+        log.error("depth func");
+        gl.Begin(GL_POLYGON + 20);
+        log.error("begin mode");
+        gl.GetString(GL_LIGHT0);
+        log.error("get string");
+    });
+}
+
+TEST_CASE("calls between glBegin and glEnd are GL_INVALID_OPERATION and have no effect", "[shim][api]") {
+    same_as_mesa([](const Api& gl, Log& log) {
+        gl.End();
+        log.error("end without begin");
+        gl.Begin(GL_TRIANGLES);
+        gl.Enable(GL_LIGHTING);
+        gl.MatrixMode(GL_PROJECTION);
+        gl.Translatef(1, 2, 3);
+        gl.Lightf(GL_LIGHT0, GL_SPOT_CUTOFF, 10.0f);
+        gl.Begin(GL_TRIANGLES);
+        gl.Materialf(GL_FRONT, GL_SHININESS, 5.0f); // legal inside
+        gl.End();
+        log.error("inside begin/end");
+        GLboolean on = gl.IsEnabled(GL_LIGHTING);
+        log.lines.push_back(on ? "lighting on" : "lighting off");
+        log.get_int("matrix mode", GL_MATRIX_MODE);
+        log.get_float("modelview", GL_MODELVIEW_MATRIX, 16);
+        log.light("cutoff", GL_LIGHT0, GL_SPOT_CUTOFF, 1);
+        log.material("shininess", GL_FRONT, GL_SHININESS, 1);
+    });
+}
+
+TEST_CASE("matrix stacks overflow and underflow at Mesa's depths", "[shim][api]") {
+    same_as_mesa([](const Api& gl, Log& log) {
+        log.get_int("max modelview depth", GL_MAX_MODELVIEW_STACK_DEPTH);
+        log.get_int("max projection depth", GL_MAX_PROJECTION_STACK_DEPTH);
+        for (GLenum mode : {GL_MODELVIEW, GL_PROJECTION}) {
+            gl.MatrixMode(mode);
+            gl.PopMatrix();
+            log.error("pop at depth 1");
+            for (int i = 0; i < 40; ++i) {
+                gl.Translatef(float(i), 0, 0);
+                gl.PushMatrix();
+            }
+            log.error("push 40");
+            log.get_int("depth", mode == GL_MODELVIEW ? GL_MODELVIEW_STACK_DEPTH : GL_PROJECTION_STACK_DEPTH);
+            log.get_float("top", mode == GL_MODELVIEW ? GL_MODELVIEW_MATRIX : GL_PROJECTION_MATRIX, 16);
+            for (int i = 0; i < 40; ++i) gl.PopMatrix();
+            log.error("pop 40");
+        }
+        for (int i = 0; i < 20; ++i) gl.PushAttrib(GL_ALL_ATTRIB_BITS);
+        log.error("push attrib 20");
+        for (int i = 0; i < 20; ++i) gl.PopAttrib();
+        log.error("pop attrib 20");
+    });
+}
+
+TEST_CASE("matrix commands reproduce Mesa's float arithmetic bit for bit", "[shim][api]") {
+    same_as_mesa([](const Api& gl, Log& log) {
+        gl.MatrixMode(GL_PROJECTION);
+        gl.Frustum(-0.7, 1.3, -0.9, 1.1, 1.7, 23.0);
+        log.get_float("frustum", GL_PROJECTION_MATRIX, 16);
+        gl.Ortho(-3, 2, -1, 4, -5, 7.5);
+        log.get_float("frustum*ortho", GL_PROJECTION_MATRIX, 16);
+        gl.Frustum(1, 1, 0, 1, 1, 2);
+        log.error("frustum l == r");
+        gl.Frustum(-1, 1, -1, 1, 0, 2);
+        log.error("frustum near 0");
+        gl.MatrixMode(GL_MODELVIEW);
+        gl.Rotatef(33.3f, 0.3f, -0.8f, 0.5f);
+        log.get_float("rotate general", GL_MODELVIEW_MATRIX, 16);
+        gl.Rotatef(-71.0f, 0, 0, 1);
+        gl.Rotatef(12.5f, 0, -1, 0);
+        gl.Rotatef(200.0f, 1, 0, 0);
+        log.get_float("rotate axes", GL_MODELVIEW_MATRIX, 16);
+        gl.Translatef(1.25f, -3.5f, 0.7f);
+        gl.Scalef(0.3f, 1.7f, -2.1f);
+        gl.Translated(0.1, 0.2, 0.3);
+        gl.Rotated(17.0, 1.0, 1.0, 1.0);
+        const double md[16] = {1.1, 0.2, 0.3, 0.1, -0.4, 0.9, 0.05, 0, 0.3, 0.3, 1.2, 0, 0.5, -0.6, 0.7, 1};
+        gl.MultMatrixd(md);
+        log.get_float("composite", GL_MODELVIEW_MATRIX, 16);
+        const float pos[4] = {1.5f, -2.0f, 3.25f, 1.0f}, dir[3] = {0.2f, -0.3f, -1.0f};
+        gl.Lightfv(GL_LIGHT3, GL_POSITION, pos);
+        gl.Lightfv(GL_LIGHT3, GL_SPOT_DIRECTION, dir);
+        log.light("light position (eye)", GL_LIGHT3, GL_POSITION, 4);
+        log.light("spot direction (eye)", GL_LIGHT3, GL_SPOT_DIRECTION, 3);
+    });
+}
+
+TEST_CASE("colour material tracks glColor and masks glMaterial as in Mesa", "[shim][api]") {
+    same_as_mesa([](const Api& gl, Log& log) {
+        const float green[4] = {0, 1, 0, 1}, grey[4] = {0.5f, 0.5f, 0.5f, 1};
+        gl.Color4f(0.25f, 0.5f, 0.75f, 0.6f);
+        gl.ColorMaterial(GL_FRONT, GL_AMBIENT_AND_DIFFUSE);
+        gl.Enable(GL_COLOR_MATERIAL);
+        log.material("front ambient after enable", GL_FRONT, GL_AMBIENT, 4);
+        log.material("back diffuse untouched", GL_BACK, GL_DIFFUSE, 4);
+        gl.Color3ub(10, 200, 30);
+        log.material("front diffuse tracks glColor", GL_FRONT, GL_DIFFUSE, 4);
+        gl.Materialfv(GL_FRONT, GL_DIFFUSE, green);
+        log.error("material while tracked");
+        log.material("front diffuse still tracked", GL_FRONT, GL_DIFFUSE, 4);
+        gl.Materialfv(GL_FRONT, GL_SPECULAR, grey);
+        log.material("front specular set", GL_FRONT, GL_SPECULAR, 4);
+        gl.Disable(GL_COLOR_MATERIAL);
+        gl.Color4f(1, 0, 0, 1);
+        log.material("front diffuse after disable", GL_FRONT, GL_DIFFUSE, 4);
+        gl.Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE, green);
+        log.material("ambient and diffuse", GL_BACK, GL_AMBIENT, 4);
+        gl.Lightf(GL_LIGHT0, GL_AMBIENT, 0.5f);
+        log.error("glLightf with a vector pname");
+        log.light("light0 ambient", GL_LIGHT0, GL_AMBIENT, 4);
+    });
+}
+
+TEST_CASE("glPopAttrib restores what glPushAttrib(GL_ALL_ATTRIB_BITS) saved", "[shim][api]") {
+    same_as_mesa([](const Api& gl, Log& log) {
+        gl.PushAttrib(GL_ALL_ATTRIB_BITS);
+        gl.Enable(GL_LIGHTING);
+        gl.Enable(GL_LIGHT2);
+        gl.Enable(GL_DEPTH_TEST);
+        gl.DepthFunc(GL_GEQUAL);
+        gl.ShadeModel(GL_FLAT);
+        gl.FrontFace(GL_CW);
+        gl.Viewport(1, 2, 3, 4);
+        gl.Materialf(GL_FRONT, GL_SHININESS, 17.0f);
+        gl.Lightf(GL_LIGHT2, GL_LINEAR_ATTENUATION, 2.0f);
+        gl.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, 1);
+        gl.Color4f(0.1f, 0.2f, 0.3f, 0.4f);
+        gl.MatrixMode(GL_PROJECTION);
+        gl.PopAttrib();
+        log.error("pop");
+        for (GLenum cap : {GL_LIGHTING, GL_LIGHT2, GL_DEPTH_TEST})
+            log.lines.push_back(gl.IsEnabled(cap) ? "on" : "off");
+        log.get_int("depth func", GL_DEPTH_FUNC);
+        log.get_int("shade model", GL_SHADE_MODEL);
+        log.get_int("front face", GL_FRONT_FACE);
+        log.get_int("matrix mode", GL_MATRIX_MODE);
+        log.get_float("viewport", GL_VIEWPORT, 4);
+        log.get_float("current color", GL_CURRENT_COLOR, 4);
+        log.get_int("two side", GL_LIGHT_MODEL_TWO_SIDE);
+        log.material("shininess", GL_FRONT, GL_SHININESS, 1);
+        log.light("linear attenuation", GL_LIGHT2, GL_LINEAR_ATTENUATION, 1);
+    });
+}
+
+TEST_CASE("queries of framebuffer depths and limits answer as Mesa's OSMesa context", "[shim][api]") {
+    same_as_mesa([](const Api&, Log& log) {
+        log.get_int("depth bits", GL_DEPTH_BITS);
+        log.get_int("stencil bits", GL_STENCIL_BITS);
+        log.get_int("red bits", GL_RED_BITS);
+        log.get_int("max lights", GL_MAX_LIGHTS);
+        log.get_float("viewport", GL_VIEWPORT, 4);
+        log.get_float("light0 diffuse", GL_LIGHT_MODEL_AMBIENT, 4);
+        log.light("light0 specular", GL_LIGHT0, GL_SPECULAR, 4);
+        log.light("light1 diffuse", GL_LIGHT1, GL_DIFFUSE, 4);
+        log.material("front diffuse", GL_FRONT, GL_DIFFUSE, 4);
+    });
+}
+
+TEST_CASE("the shim names its profile in GL_RENDERER and GL_VERSION", "[shim][api]") {
+    Ctx c(true);
+    CHECK(std::string(reinterpret_cast<const char*>(c.gl.GetString(GL_RENDERER))) == "ffshim llvmpipe profile");
+    CHECK(std::string(reinterpret_cast<const char*>(c.gl.GetString(GL_VERSION))) == "1.5 ffshim");
+    CHECK(ffshim_select_profile(c.ctx, "softpipe") == 1);
+    CHECK(std::string(reinterpret_cast<const char*>(c.gl.GetString(GL_RENDERER))) == "ffshim softpipe profile");
+    CHECK(ffshim_select_profile(c.ctx, "nonsense") == 0);
+    CHECK(ffshim::lookup("glNotAFunction") == nullptr);
+    auto gpa = reinterpret_cast<decltype(&OSMesaGetProcAddress)>(ffshim::lookup("OSMesaGetProcAddress"));
+    CHECK(reinterpret_cast<void*>(gpa("glBegin")) == ffshim::lookup("glBegin"));
+}
+
+namespace {
+
+// Renders a small scene with display lists and vertex arrays; returns the frame.
+std::vector<std::uint8_t> render_lists(bool shim) {
+    Ctx c(shim, 48, 48);
+    const Api& gl = c.gl;
+    const GLuint base = gl.GenLists(2);
+    gl.NewList(base, GL_COMPILE);
+    gl.ShadeModel(GL_FLAT);
+    gl.Begin(GL_TRIANGLES);
+    gl.Color4f(1, 0, 0, 1);
+    gl.Vertex3f(-0.9f, -0.9f, 0);
+    gl.Color4f(0, 1, 0, 1);
+    gl.Vertex3f(0.8f, -0.7f, 0);
+    gl.Color4f(0, 0, 1, 1);
+    gl.Vertex3f(-0.2f, 0.9f, 0);
+    gl.End();
+    gl.EndList();
+    gl.NewList(base + 1, GL_COMPILE_AND_EXECUTE);
+    gl.ShadeModel(GL_SMOOTH);
+    gl.Translatef(0.3f, 0.1f, 0);
+    gl.EndList();
+    static const float pos[] = {-0.5f, -0.5f, 0, 0.9f, 0.2f, 0, 0.1f, 0.95f, 0, 0.6f, 0.8f, 0};
+    static const GLubyte col[] = {255, 255, 0, 255, 0, 255, 255, 255, 255, 0, 255, 255, 10, 20, 30, 255};
+    static const GLushort idx[] = {0, 1, 2, 2, 1, 3};
+    gl.EnableClientState(GL_VERTEX_ARRAY);
+    gl.EnableClientState(GL_COLOR_ARRAY);
+    gl.VertexPointer(3, GL_FLOAT, 0, pos);
+    gl.ColorPointer(4, GL_UNSIGNED_BYTE, 0, col);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    gl.CallList(base);      // flat triangle, shifted by the translate executed at compile time
+    gl.DrawElements(GL_TRIANGLES, 6, GL_UNSIGNED_SHORT, idx); // smooth (list base set FLAT)
+    gl.ShadeModel(GL_SMOOTH);
+    gl.DrawArrays(GL_TRIANGLE_FAN, 0, 4);
+    gl.Finish();
+    return c.buf;
+}
+
+const char* kCProgram = R"(
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <stdio.h>
+#include <string.h>
+int main(int argc, char** argv) {
+    static unsigned char buf[40 * 30 * 4];
+    OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, NULL);
+    if (!ctx || !OSMesaMakeCurrent(ctx, buf, GL_UNSIGNED_BYTE, 40, 30)) return 2;
+    GLint w = 0; OSMesaGetIntegerv(OSMESA_WIDTH, &w);
+    if (w != 40 || OSMesaGetCurrentContext() != ctx) return 3;
+    if (!strstr((const char*)glGetString(GL_RENDERER), "ffshim")) return 4;
+    glClearColor(0.1f, 0.2f, 0.3f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glBegin(GL_TRIANGLES);
+    glColor3f(1, 0, 0); glVertex3f(-0.9f, -0.8f, 0.2f);
+    glColor3f(0, 1, 0); glVertex3f(0.9f, -0.6f, -0.3f);
+    glColor3f(0, 0, 1); glVertex3f(0.1f, 0.9f, 0.5f);
+    glEnd();
+    glFinish();
+    FILE* f = fopen(argv[1], "wb");
+    fwrite(buf, 1, sizeof buf, f);
+    fclose(f);
+    OSMesaDestroyContext(ctx);
+    return 0;
+}
+)";
+
+} // namespace
+
+TEST_CASE("display lists and vertex arrays render as on Mesa", "[shim][api]") {
+    const auto mesa = render_lists(false);
+    const auto shim = render_lists(true);
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < mesa.size(); i += 4) differing += std::memcmp(&mesa[i], &shim[i], 4) != 0;
+    CHECK(differing == 0); // tolerance: none
+}
+
+TEST_CASE("the drop-in libOSMesa.so.8 renders a C program's frame as the in-process shim does", "[shim][api]") {
+    const std::string dir = FFSHIM_OSMESA_DIR;
+    const std::string src = "/tmp/ffshim_dropin_test.c", exe = "/tmp/ffshim_dropin_test", out = "/tmp/ffshim_dropin_test.rgba";
+    std::ofstream(src) << kCProgram;
+    const std::string cc = "cc -o " + exe + " " + src + " " + dir + "/libOSMesa.so.8";
+    REQUIRE(std::system(cc.c_str()) == 0);
+    const std::string run = "LD_LIBRARY_PATH=" + dir + " " + exe + " " + out;
+    REQUIRE(std::system(run.c_str()) == 0);
+    std::vector<std::uint8_t> dropin(40 * 30 * 4);
+    std::ifstream(out, std::ios::binary).read(reinterpret_cast<char*>(dropin.data()), std::streamsize(dropin.size()));
+
+    // The same calls in process.
+    Ctx c(true, 40, 30);
+    const Api& gl = c.gl;
+    gl.ClearColor(0.1f, 0.2f, 0.3f, 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.Begin(GL_TRIANGLES);
+    gl.Color4f(1, 0, 0, 1); gl.Vertex3f(-0.9f, -0.8f, 0.2f);
+    gl.Color4f(0, 1, 0, 1); gl.Vertex3f(0.9f, -0.6f, -0.3f);
+    gl.Color4f(0, 0, 1, 1); gl.Vertex3f(0.1f, 0.9f, 0.5f);
+    gl.End();
+    gl.Finish();
+    CHECK(dropin == c.buf);
+    std::size_t covered = 0;
+    for (std::size_t i = 0; i < c.buf.size(); i += 4) covered += c.buf[i] != 26;
+    CHECK(covered > 100); // the triangle was drawn
+}

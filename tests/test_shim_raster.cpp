@@ -1,0 +1,457 @@
+// The shim's raster stage against Mesa 22.3's own rasterizer, bit for bit: the same GL calls are
+// replayed on the system libOSMesa (llvmpipe, or softpipe in test_shim_raster_softpipe) and on the
+// shim, and RGBA8 pixels, float pixels (0 ulp) and stencil coverage are compared.
+#include "ffshim/api.h"
+
+#include <catch2/catch.hpp>
+
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#ifndef FFSHIM_RASTER_DRIVER
+#define FFSHIM_RASTER_DRIVER "llvmpipe"
+#endif
+
+namespace {
+
+// Mesa's driver is chosen once per process: fix it before the first context.
+const bool kDriverSet = [] {
+    setenv("GALLIUM_DRIVER", FFSHIM_RASTER_DRIVER, 1);
+    return true;
+}();
+
+#define GL_FUNCS(X)                                                                                 \
+    X(Enable) X(Disable) X(ShadeModel) X(FrontFace) X(CullFace) X(DepthFunc) X(Viewport) X(ClearColor) \
+    X(ClearDepth) X(ClearStencil) X(Clear) X(StencilFunc) X(StencilOp) X(MatrixMode) X(LoadIdentity)   \
+    X(Frustum) X(Ortho) X(Translatef) X(Rotatef) X(Scalef) X(Begin) X(End) X(Color4f) X(Normal3f)      \
+    X(Vertex3f) X(Vertex4f) X(Finish) X(ReadPixels) X(GetError) X(GetString) X(Lightfv) X(LightModeli) \
+    X(Materialfv) X(DepthRange)
+
+struct Gl {
+#define X(n) decltype(&gl##n) n = nullptr;
+    GL_FUNCS(X)
+#undef X
+};
+
+// One OSMesa context of either implementation, rendering into its own buffer.
+struct Target {
+    bool shim;
+    GLenum type;
+    int w, h;
+    Gl gl;
+    OSMesaContext ctx = nullptr;
+    std::vector<std::uint8_t> rgba8;
+    std::vector<float> rgba32f;
+    decltype(&OSMesaMakeCurrent) make_current = nullptr;
+    decltype(&OSMesaDestroyContext) destroy = nullptr;
+
+    Target(bool is_shim, GLenum t, int width, int height) : shim(is_shim), type(t), w(width), h(height) {
+        decltype(&OSMesaCreateContextExt) create;
+        if (shim) {
+            create = reinterpret_cast<decltype(create)>(ffshim::lookup("OSMesaCreateContextExt"));
+            make_current = reinterpret_cast<decltype(make_current)>(ffshim::lookup("OSMesaMakeCurrent"));
+            destroy = reinterpret_cast<decltype(destroy)>(ffshim::lookup("OSMesaDestroyContext"));
+#define X(n) gl.n = reinterpret_cast<decltype(gl.n)>(ffshim::lookup("gl" #n));
+            GL_FUNCS(X)
+#undef X
+        } else {
+            create = &OSMesaCreateContextExt;
+            make_current = &OSMesaMakeCurrent;
+            destroy = &OSMesaDestroyContext;
+#define X(n) gl.n = &gl##n;
+            GL_FUNCS(X)
+#undef X
+        }
+        ctx = create(OSMESA_RGBA, 24, 8, 0, nullptr);
+        if (shim) ffshim_select_profile(ctx, FFSHIM_RASTER_DRIVER);
+        if (type == GL_FLOAT) rgba32f.assign(std::size_t(w) * h * 4, 0.0f);
+        else rgba8.assign(std::size_t(w) * h * 4, 0);
+        bind();
+    }
+    ~Target() { destroy(ctx); }
+    void bind() {
+        void* b = type == GL_FLOAT ? static_cast<void*>(rgba32f.data()) : static_cast<void*>(rgba8.data());
+        make_current(ctx, b, type, w, h);
+    }
+    std::vector<std::uint8_t> stencil() {
+        std::vector<std::uint8_t> s(std::size_t(w) * h);
+        gl.ReadPixels(0, 0, w, h, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, s.data());
+        return s;
+    }
+};
+
+struct Diff {
+    std::size_t pixels = 0, differing = 0, stencil_differing = 0;
+    int max_lsb = 0;
+    double rate() const { return pixels ? 1.0 - double(differing) / double(pixels) : 1.0; }
+};
+
+using Scene = std::function<void(const Gl&)>;
+
+void prologue(const Gl& gl) {
+    gl.ClearColor(0, 0, 0, 0);
+    gl.ClearStencil(0);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    // ffconform marks coverage with the stencil: ALWAYS / REPLACE, here INCR to also see double hits.
+    gl.Enable(GL_STENCIL_TEST);
+    gl.StencilFunc(GL_ALWAYS, 1, 0xff);
+    gl.StencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+}
+
+// Renders the scene on Mesa and the shim and compares every pixel.
+Diff compare(const Scene& scene, GLenum type, int w = 128, int h = 128, std::vector<std::uint8_t>* shim_stencil = nullptr) {
+    Target mesa(false, type, w, h), shim(true, type, w, h);
+    Diff d;
+    std::vector<std::uint8_t> s[2];
+    Target* t[2] = {&mesa, &shim};
+    for (int k = 0; k < 2; ++k) {
+        t[k]->bind();
+        prologue(t[k]->gl);
+        scene(t[k]->gl);
+        t[k]->gl.Finish();
+        s[k] = t[k]->stencil();
+    }
+    d.pixels = std::size_t(w) * h;
+    for (std::size_t i = 0; i < d.pixels; ++i) {
+        bool same = true;
+        for (int c = 0; c < 4; ++c) {
+            if (type == GL_FLOAT) {
+                if (std::memcmp(&mesa.rgba32f[i * 4 + c], &shim.rgba32f[i * 4 + c], 4) != 0) same = false;
+            } else {
+                const int diff = std::abs(int(mesa.rgba8[i * 4 + c]) - int(shim.rgba8[i * 4 + c]));
+                d.max_lsb = std::max(d.max_lsb, diff);
+                if (diff) same = false;
+            }
+        }
+        if (!same && type == GL_FLOAT && std::getenv("FFSHIM_DUMP") && d.differing < 5)
+            std::printf("  px %zu,%zu mesa %a %a %a %a shim %a %a %a %a\n", i % w, i / w, mesa.rgba32f[i * 4],
+                        mesa.rgba32f[i * 4 + 1], mesa.rgba32f[i * 4 + 2], mesa.rgba32f[i * 4 + 3], shim.rgba32f[i * 4],
+                        shim.rgba32f[i * 4 + 1], shim.rgba32f[i * 4 + 2], shim.rgba32f[i * 4 + 3]);
+        if (s[0][i] != s[1][i]) {
+            same = false;
+            ++d.stencil_differing;
+        }
+        if (!same) ++d.differing;
+    }
+    if (shim_stencil) *shim_stencil = s[1];
+    return d;
+}
+
+void report(const char* what, const Diff& d) {
+    UNSCOPED_INFO(what << ": " << d.pixels - d.differing << "/" << d.pixels << " pixels identical ("
+                       << 100.0 * d.rate() << "%), stencil differing " << d.stencil_differing
+                       << ", max " << d.max_lsb << " LSB");
+    std::printf("[%s] %s: %zu/%zu identical (%.4f%%), stencil differing %zu, max %d LSB\n", FFSHIM_RASTER_DRIVER,
+                what, d.pixels - d.differing, d.pixels, 100.0 * d.rate(), d.stencil_differing, d.max_lsb);
+}
+
+float urand(std::mt19937& r, float lo, float hi) {
+    return std::uniform_real_distribution<float>(lo, hi)(r);
+}
+
+Scene random_triangles(unsigned seed, int n, float extent, bool flat, bool depth) {
+    return [=](const Gl& gl) {
+        std::mt19937 r(seed);
+        gl.ShadeModel(flat ? GL_FLAT : GL_SMOOTH);
+        if (depth) {
+            gl.Enable(GL_DEPTH_TEST);
+            gl.DepthFunc(GL_LESS);
+        }
+        gl.Begin(GL_TRIANGLES);
+        for (int i = 0; i < n * 3; ++i) {
+            gl.Color4f(urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1));
+            gl.Vertex3f(urand(r, -extent, extent), urand(r, -extent, extent), depth ? urand(r, -1, 1) : 0.0f);
+        }
+        gl.End();
+    };
+}
+
+// NDC of pixel coordinate p (in pixels, window space) for a size-s viewport.
+float ndc(float p, int s) { return p * 2.0f / float(s) - 1.0f; }
+
+} // namespace
+
+TEST_CASE("600 random smooth triangles match Mesa bit for bit", "[shim][raster]") {
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+        CAPTURE(type);
+        const Diff d = compare(random_triangles(1, 600, 1.0f, false, false), type, 256, 256);
+        report(type == GL_FLOAT ? "random smooth, float" : "random smooth, rgba8", d);
+        CHECK(d.differing == 0); // tolerance: none
+    }
+}
+
+TEST_CASE("600 random flat-shaded triangles match Mesa bit for bit", "[shim][raster]") {
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+        const Diff d = compare(random_triangles(2, 600, 1.0f, true, false), type, 256, 256);
+        report(type == GL_FLOAT ? "random flat, float" : "random flat, rgba8", d);
+        CHECK(d.differing == 0);
+    }
+}
+
+TEST_CASE("overlapping random triangles with the depth test match Mesa", "[shim][raster]") {
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+        const Diff d = compare(random_triangles(3, 300, 1.0f, false, true), type, 128, 128);
+        report("depth-tested random", d);
+        CHECK(d.differing == 0);
+    }
+}
+
+TEST_CASE("triangles with vertices on pixel centres and pixel edges follow Mesa's fill rule", "[shim][raster]") {
+    const int S = 64;
+    auto scene = [S](const Gl& gl) {
+        gl.Begin(GL_TRIANGLES);
+        // Every combination of centre (k + 0.5) and edge (k) coordinates, both windings.
+        const float offs[2] = {0.5f, 0.0f};
+        int cell = 0;
+        for (float ox : offs)
+            for (float oy : offs)
+                for (int wind = 0; wind < 2; ++wind)
+                    for (int shape = 0; shape < 3; ++shape, ++cell) {
+                        const float bx = float((cell % 6) * 10 + 1) + ox, by = float((cell / 6) * 10 + 1) + oy;
+                        float xs[3] = {bx, bx + 8, bx}, ys[3] = {by, by, by + 8};
+                        if (shape == 1) { xs[1] = bx + 8; ys[1] = by + 8; }
+                        if (shape == 2) { xs[2] = bx + 4; ys[2] = by + 8; }
+                        const int order[2][3] = {{0, 1, 2}, {0, 2, 1}};
+                        for (int v = 0; v < 3; ++v) {
+                            const int k = order[wind][v];
+                            gl.Color4f(float(k == 0), float(k == 1), float(k == 2), 1);
+                            gl.Vertex3f(ndc(xs[k], S), ndc(ys[k], S), 0);
+                        }
+                    }
+        gl.End();
+    };
+    const Diff d = compare(scene, GL_UNSIGNED_BYTE, S, S);
+    report("pixel-centre/edge vertices", d);
+    CHECK(d.differing == 0);
+}
+
+TEST_CASE("triangles sharing edges cover every pixel exactly once", "[shim][raster]") {
+    const int S = 96;
+    auto scene = [S](const Gl& gl) {
+        // A fan and a strip of thin triangles over a 2-D grid of jittered points.
+        std::mt19937 r(7);
+        const int N = 9;
+        float px[N][N], py[N][N];
+        for (int j = 0; j < N; ++j)
+            for (int i = 0; i < N; ++i) {
+                const float jx = (i == 0 || i == N - 1) ? 0 : urand(r, -3, 3);
+                const float jy = (j == 0 || j == N - 1) ? 0 : urand(r, -3, 3);
+                px[j][i] = ndc(8.0f + float(i) * 10.0f + jx, S);
+                py[j][i] = ndc(8.0f + float(j) * 10.0f + jy, S);
+            }
+        for (int j = 0; j + 1 < N; ++j) {
+            gl.Begin(GL_TRIANGLE_STRIP);
+            for (int i = 0; i < N; ++i) {
+                gl.Color4f(urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1), 1);
+                gl.Vertex3f(px[j][i], py[j][i], 0);
+                gl.Color4f(urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1), 1);
+                gl.Vertex3f(px[j + 1][i], py[j + 1][i], 0);
+            }
+            gl.End();
+        }
+    };
+    std::vector<std::uint8_t> st;
+    const Diff d = compare(scene, GL_UNSIGNED_BYTE, S, S, &st);
+    report("shared edges (strips)", d);
+    CHECK(d.differing == 0);
+    // Invariant: inside the grid (pixel centres 9..87 away from the jittered border) no pixel is
+    // hit twice and none is missed.
+    int doubles = 0, gaps = 0;
+    for (int y = 10; y < 86; ++y)
+        for (int x = 10; x < 86; ++x) {
+            doubles += st[std::size_t(y) * S + x] > 1;
+            gaps += st[std::size_t(y) * S + x] == 0;
+        }
+    CHECK(doubles == 0);
+    CHECK(gaps == 0);
+}
+
+TEST_CASE("tiny, sliver and zero-area triangles match Mesa", "[shim][raster]") {
+    const int S = 64;
+    auto scene = [S](const Gl& gl) {
+        std::mt19937 r(11);
+        gl.Begin(GL_TRIANGLES);
+        for (int i = 0; i < 400; ++i) {
+            const float cx = urand(r, 2, 62), cy = urand(r, 2, 62);
+            const int kind = i % 4;
+            float x[3], y[3];
+            for (int v = 0; v < 3; ++v) {
+                const float s = kind == 0 ? 0.6f : 3.0f;
+                x[v] = cx + urand(r, -s, s);
+                y[v] = cy + urand(r, -s, s);
+            }
+            if (kind == 1) { x[2] = x[0] + (x[1] - x[0]) * 0.5f + 0.01f; y[2] = y[0] + (y[1] - y[0]) * 0.5f; } // sliver
+            if (kind == 2) { x[2] = x[0]; y[2] = y[0]; } // zero area (repeated vertex)
+            if (kind == 3) { x[1] = x[0] + 20; y[1] = y[0] + 0.3f; } // long sliver
+            for (int v = 0; v < 3; ++v) {
+                gl.Color4f(urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1), 1);
+                gl.Vertex3f(ndc(x[v], S), ndc(y[v], S), 0);
+            }
+        }
+        gl.End();
+    };
+    const Diff d = compare(scene, GL_UNSIGNED_BYTE, S, S);
+    report("tiny/sliver/zero-area", d);
+    CHECK(d.differing == 0);
+    const Diff f = compare(scene, GL_FLOAT, S, S);
+    report("tiny/sliver/zero-area, float", f);
+    CHECK(f.differing == 0);
+}
+
+TEST_CASE("large triangles crossing the side planes are clipped as Mesa clips them", "[shim][raster]") {
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+        const Diff d = compare(random_triangles(5, 60, 4.0f, false, false), type, 128, 128);
+        report(type == GL_FLOAT ? "large/side-clipped, float" : "large/side-clipped, rgba8", d);
+        CHECK(d.differing == 0);
+        const Diff f = compare(random_triangles(6, 60, 4.0f, true, false), type, 128, 128);
+        report("large/side-clipped, flat", f);
+        CHECK(f.differing == 0);
+    }
+}
+
+TEST_CASE("triangles with w != 1 crossing the near and far planes match Mesa", "[shim][raster]") {
+    auto scene = [](const Gl& gl) {
+        std::mt19937 r(9);
+        gl.Enable(GL_DEPTH_TEST);
+        gl.Begin(GL_TRIANGLES);
+        for (int i = 0; i < 150; ++i)
+            for (int v = 0; v < 3; ++v) {
+                const float w = urand(r, 0.3f, 3.0f);
+                gl.Color4f(urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1));
+                gl.Vertex4f(urand(r, -1.3f, 1.3f) * w, urand(r, -1.3f, 1.3f) * w, urand(r, -2.0f, 2.0f) * w, w);
+            }
+        gl.End();
+    };
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+        const Diff d = compare(scene, type, 128, 128);
+        report(type == GL_FLOAT ? "near/far + w, float" : "near/far + w, rgba8", d);
+        CHECK(d.differing == 0);
+    }
+}
+
+TEST_CASE("every glBegin primitive type decomposes as llvmpipe's setup receives it", "[shim][raster]") {
+    for (GLenum shade : {GL_SMOOTH, GL_FLAT}) {
+        for (GLenum mode : {GL_TRIANGLE_STRIP, GL_TRIANGLE_FAN, GL_QUADS, GL_QUAD_STRIP, GL_POLYGON}) {
+            CAPTURE(shade, mode);
+            auto scene = [=](const Gl& gl) {
+                std::mt19937 r(mode * 31 + shade);
+                gl.ShadeModel(shade);
+                gl.Begin(mode);
+                for (int i = 0; i < 12; ++i) {
+                    const float a = float(i) * 0.5f;
+                    const float rad = (mode == GL_POLYGON || mode == GL_TRIANGLE_FAN) ? 0.9f : 0.2f + 0.06f * float(i);
+                    gl.Color4f(urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1), 1);
+                    if (mode == GL_POLYGON || mode == GL_TRIANGLE_FAN)
+                        gl.Vertex3f(rad * std::cos(a), rad * std::sin(a), 0);
+                    else
+                        gl.Vertex3f(-0.9f + 0.15f * float(i), (i & 1) ? 0.6f : -0.5f + urand(r, -0.2f, 0.2f), 0);
+                }
+                gl.End();
+            };
+            const Diff d = compare(scene, GL_FLOAT, 96, 96);
+            report("primitive decomposition", d);
+            CHECK(d.differing == 0);
+        }
+    }
+}
+
+TEST_CASE("quads with a vertex outside the view volume are split as draw's clipper splits them", "[shim][raster]") {
+    for (GLenum shade : {GL_SMOOTH, GL_FLAT}) {
+        auto scene = [=](const Gl& gl) {
+            std::mt19937 r(77);
+            gl.ShadeModel(shade);
+            gl.Begin(GL_QUADS);
+            for (int q = 0; q < 8; ++q)
+                for (int v = 0; v < 4; ++v) {
+                    const float cx = -0.6f + 0.4f * float(q % 4), cy = q < 4 ? -0.4f : 0.5f;
+                    const float dx = (v == 1 || v == 2) ? 0.3f : -0.3f, dy = v >= 2 ? 0.35f : -0.3f;
+                    gl.Color4f(urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1), 1);
+                    gl.Vertex3f(cx + dx + urand(r, -0.1f, 0.1f), cy + dy + (q == 7 && v == 2 ? 1.0f : 0.0f), 0);
+                }
+            gl.End();
+        };
+        const Diff d = compare(scene, GL_FLOAT, 96, 96);
+        report("clipped quads", d);
+        CHECK(d.differing == 0);
+    }
+}
+
+TEST_CASE("perspective projections and transforms match Mesa", "[shim][raster]") {
+    auto scene = [](const Gl& gl) {
+        std::mt19937 r(21);
+        gl.MatrixMode(GL_PROJECTION);
+        gl.LoadIdentity();
+        gl.Frustum(-1, 1, -1, 1, 1.5, 20);
+        gl.MatrixMode(GL_MODELVIEW);
+        gl.LoadIdentity();
+        gl.Translatef(0, 0, -4);
+        gl.Rotatef(30, 1, 1, 0);
+        gl.Scalef(1.2f, 1.0f, 0.8f);
+        gl.Enable(GL_DEPTH_TEST);
+        gl.Begin(GL_TRIANGLES);
+        for (int i = 0; i < 200; ++i)
+            for (int v = 0; v < 3; ++v) {
+                gl.Color4f(urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1), 1);
+                gl.Vertex3f(urand(r, -2.5f, 2.5f), urand(r, -2.5f, 2.5f), urand(r, -3.5f, 3.5f));
+            }
+        gl.End();
+    };
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+        const Diff d = compare(scene, type, 128, 128);
+        report(type == GL_FLOAT ? "frustum + transforms, float" : "frustum + transforms, rgba8", d);
+        CHECK(d.differing == 0);
+    }
+}
+
+TEST_CASE("face culling and glFrontFace select the same triangles as Mesa", "[shim][raster]") {
+    for (GLenum front : {GL_CCW, GL_CW})
+        for (GLenum cull : {GL_BACK, GL_FRONT, GL_FRONT_AND_BACK}) {
+            auto scene = [=](const Gl& gl) {
+                gl.FrontFace(front);
+                gl.Enable(GL_CULL_FACE);
+                gl.CullFace(cull);
+                random_triangles(13, 100, 1.0f, false, false)(gl);
+            };
+            const Diff d = compare(scene, GL_UNSIGNED_BYTE, 96, 96);
+            report("culling", d);
+            CHECK(d.differing == 0);
+        }
+}
+
+TEST_CASE("two-sided lighting picks the back colour by the fixed-point area sign", "[shim][raster]") {
+    auto scene = [](const Gl& gl) {
+        const float white[4] = {1, 1, 1, 1}, red[4] = {1, 0, 0, 1}, blue[4] = {0, 0, 1, 1};
+        gl.Enable(GL_LIGHTING);
+        gl.Enable(GL_LIGHT0);
+        gl.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, 1);
+        gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, white);
+        gl.Materialfv(GL_FRONT, GL_DIFFUSE, red);
+        gl.Materialfv(GL_BACK, GL_DIFFUSE, blue);
+        gl.Normal3f(0, 0, 1);
+        random_triangles(17, 100, 1.0f, false, false)(gl);
+    };
+    const Diff d = compare(scene, GL_UNSIGNED_BYTE, 96, 96);
+    report("two-sided lighting", d);
+    CHECK(d.differing == 0);
+}
+
+TEST_CASE("a longer randomized comparison over 40 seeds matches Mesa", "[shim][raster]") {
+    Diff total;
+    for (unsigned seed = 100; seed < 140; ++seed) {
+        const Diff d = compare(random_triangles(seed, 200, 1.5f, seed & 1, seed & 2), seed & 4 ? GL_FLOAT : GL_UNSIGNED_BYTE, 128, 128);
+        total.pixels += d.pixels;
+        total.differing += d.differing;
+        total.max_lsb = std::max(total.max_lsb, d.max_lsb);
+    }
+    report("40 seeds", total);
+    CHECK(total.differing == 0);
+}
