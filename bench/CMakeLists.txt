@@ -5,7 +5,11 @@ target_link_libraries(bench_loop PRIVATE ffconform_scenes ffconform_compare benc
 target_compile_definitions(bench_loop PRIVATE FFCONFORM_SUITES_DIR="${PROJECT_SOURCE_DIR}/scenes/suites")
 
 add_executable(bench_render bench_render.cpp)
-target_link_libraries(bench_render PRIVATE ffconform_app)
+target_link_libraries(bench_render PRIVATE ffconform_app nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_render PRIVATE FFCONFORM_SUITES_DIR="${PROJECT_SOURCE_DIR}/scenes/suites"
   FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
 add_dependencies(bench_render ffconform)
+
+add_executable(bench_shim bench_shim.cpp)
+target_link_libraries(bench_shim PRIVATE ffshim_api ffconform_scenes benchmark::benchmark nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_shim PRIVATE FFCONFORM_SUITES_DIR="${PROJECT_SOURCE_DIR}/scenes/suites")

@@ -2,7 +2,7 @@
 // the shim both call themselves libOSMesa.so.8, and a process can hold only one of them), the same
 // cases, the same machine, interleaved so that load on the machine hits every backend alike.
 //
-//   bench_render [--repeat N] [--case GLOB] BACKEND... 
+//   bench_render [--repeat N] [--case GLOB] [--size PIXELS] BACKEND...
 //
 // For each case and backend: the first frame (a fresh state: llvmpipe compiles its shaders then) and
 // the median of the next N frames (state already seen: llvmpipe's shader cache is warm). A frame is
@@ -12,6 +12,8 @@
 
 #include "ffconform/case.h"
 
+#include <nlohmann/json.hpp>
+
 #include <fnmatch.h>
 #include <unistd.h>
 
@@ -19,6 +21,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -38,12 +41,14 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
     int repeat = 9;
+    int size = 0; // 0: each scene's own size
     std::string glob = "*";
     std::vector<std::string> backends;
     for (int i = 1; i < argc; ++i) {
         std::string arg = argv[i];
         if (arg == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
         else if (arg == "--case" && i + 1 < argc) glob = argv[++i];
+        else if (arg == "--size" && i + 1 < argc) size = std::max(1, std::atoi(argv[++i]));
         else backends.push_back(arg);
     }
     if (backends.empty()) backends = {"mesa:llvmpipe", "mesa:softpipe"};
@@ -55,7 +60,11 @@ int main(int argc, char** argv) {
         files.push_back(entry.path().string());
     std::sort(files.begin(), files.end());
     for (const auto& file : files) {
-        auto loaded = ffc::load_scene_file(file);
+        // --size: the same scene at another image size (the viewport follows "size").
+        std::ifstream in(file);
+        nlohmann::json scene = nlohmann::json::parse(in);
+        if (size) scene["size"] = {size, size};
+        auto loaded = ffc::load_scene_text(scene.dump(), file);
         if (!loaded) return std::fprintf(stderr, "bench_render: %s\n", loaded.error().message.c_str()), 2;
         for (auto& c : *loaded)
             if (fnmatch(glob.c_str(), c.id.c_str(), 0) == 0) cases.push_back(std::move(c));

@@ -83,16 +83,16 @@ TEST_CASE("llvmpipe renders every default case the same whatever case came befor
 
 TEST_CASE("shade_model phong renders on Mesa through the generated GLSL program, with fixed function's coverage",
           "[reference][mesa][phong]") {
-    auto cases = ffc::load_scene_file(std::string(FFCONFORM_SOURCE_DIR) + "/scenes/suites/default/shade-models.json");
+    auto cases = ffc::load_scene_file(std::string(FFCONFORM_SOURCE_DIR) + "/scenes/suites/default/phong.json");
     REQUIRE(cases);
-    auto find = [&](const std::string& id) {
-        for (const auto& c : *cases)
-            if (c.id == id) return c;
-        FAIL("no case " << id);
-        return ffc::Case{};
-    };
-    const ffc::Case smooth = find("shade_models/shade=smooth,normals=vertex_average");
-    const ffc::Case phong = find("shade_models/shade=phong,normals=vertex_average");
+    const ffc::Case phong = cases->front(); // phong/scene=coarse_sphere
+    REQUIRE(phong.id == "phong/scene=coarse_sphere");
+    // The same case with GL's default shade model (smooth): drop the key from the canonical text.
+    ffc::Case smooth = phong;
+    const std::string key = "\"shade_model\":\"phong\",";
+    const auto at = smooth.canonical.find(key);
+    REQUIRE(at != std::string::npos);
+    smooth.canonical.erase(at, key.size());
     auto spec = ffc::parse_backend_name("mesa:llvmpipe");
     ffc::OpenError error;
     auto backend = ffc::open_osmesa_backend(*spec, error);
