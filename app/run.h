@@ -31,7 +31,7 @@ bool in_shard(const std::string& case_id, const Shard& shard);
 struct RunOptions {
     std::vector<std::string> inputs;   // scene files, folders of them, or built-in suite names; empty: "default"
     std::string ref = "mesa:llvmpipe";
-    std::string test = "mesa:softpipe"; // until the shim lands
+    std::string test = "shim";          // shim:llvmpipe
     std::optional<std::string> out;     // report folder; default: TEST_UNDECLARED_OUTPUTS_DIR or ./ffconform-out
     int jobs = 0;                       // 0: one per CPU core
     std::vector<std::string> filters;   // globs on case ids, any may match

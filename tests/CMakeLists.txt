@@ -43,11 +43,16 @@ set_target_properties(not_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CUR
 ffconform_add_test_program(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli ffconform fake_osmesa fake_osmesa_abort fake_osmesa_hang not_osmesa)
 
-# The default suite through CTest, one test per scene file. Until the shim is the test backend this
-# compares Mesa's two drivers; they differ measurably (softpipe's fill rule includes right/top edges,
-# powf vs llvmpipe's exp2/log2 pow), so the bound is the one measured on the suite, not zero:
-# at most 0.1% of a case's pixels more than 1 LSB off or differing in coverage.
+# The default suite through CTest, one test per scene file: the shim against each Mesa driver, exactly
+# (every pixel, every coverage bit; phong within 1 LSB as its scene tolerance says).
 ffconform_add_suite(NAME default SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/default
+  ARGS --ref mesa:llvmpipe --test shim:llvmpipe)
+ffconform_add_suite(NAME default-softpipe SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/default
+  ARGS --ref mesa:softpipe --test shim:softpipe)
+# Mesa's two drivers against each other: they differ measurably (softpipe's fill rule includes
+# right/top edges; powf vs llvmpipe's exp2/log2 pow), so the bound is the one measured on the suite:
+# at most 0.1% of a case's pixels more than 1 LSB off or differing in coverage.
+ffconform_add_suite(NAME default-mesa-drivers SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/default
   ARGS --ref mesa:llvmpipe --test mesa:softpipe --max-lsb 1 --max-percent 0.1)
 
 ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconform_reference ffconform_scenes)
@@ -56,10 +61,15 @@ ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconf
 add_test(NAME readme_quickstart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_quickstart.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(readme_quickstart PROPERTIES LABELS "quickstart" TIMEOUT 1200)
 
-# The extremes suite: every case must render on both Mesa drivers without a crash, a hang or a GL error
-# (exit 3); their colours may differ without bound (llvmpipe and softpipe resolve attenuation (0,0,0),
-# lights at 1e30 and a light at a vertex to opposite colours), so the tolerance here is "anything".
+# The extremes suite: the shim reproduces each Mesa driver exactly, NaN/Inf resolution included.
 ffconform_add_suite(NAME extremes SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
+  ARGS --ref mesa:llvmpipe --test shim:llvmpipe)
+ffconform_add_suite(NAME extremes-softpipe SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
+  ARGS --ref mesa:softpipe --test shim:softpipe)
+# Mesa's drivers against each other on the extremes: every case must render without a crash, hang or GL
+# error (exit 3); their colours may differ without bound (llvmpipe and softpipe resolve attenuation
+# (0,0,0), lights at 1e30 and a light at a vertex to opposite colours).
+ffconform_add_suite(NAME extremes-mesa-drivers SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
   ARGS --ref mesa:llvmpipe --test mesa:softpipe --max-lsb 255 --max-percent 100)
 
 # The shim against Mesa in the same process: each Mesa driver is fixed per process, so softpipe has a
@@ -69,6 +79,8 @@ foreach(t IN ITEMS test_shim_raster test_shim_raster_softpipe test_shim_api)
   target_compile_definitions(${t} PRIVATE FFSHIM_OSMESA_DIR="$<TARGET_FILE_DIR:ffshim_osmesa>")
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
+
+ffconform_add_test_program(test_shim_phong SOURCES test_shim_phong.cpp LIBS ffshim_api ffconform_reference ffconform_scenes PkgConfig::OSMESA)
 
 ffconform_add_test_program(test_shim_light
   SOURCES test_shim_light.cpp test_shim_light_mesa.cpp shim_light/mesa_probe.cpp

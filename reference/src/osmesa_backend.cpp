@@ -27,6 +27,7 @@ using DestroyContextFn = void (*)(OSMesaContextHandle);
 using GetProcAddressFn = void* (*)(const char* name);
 using PushAttribFn = void (*)(GLbitfield mask);
 using VoidFn = void (*)();
+using SetPerPixelLightingFn = void (*)(GLboolean enable); // the shim's ffshim_set_per_pixel_lighting
 
 // The GL 2.0 calls the "phong" program needs; optional (a GL 1.x library renders no phong case).
 struct GlslEntryPoints {
@@ -103,7 +104,22 @@ class OsmesaBackend final : public Backend {
             if (!glsl_slots[i] && get_proc) glsl_slots[i] = get_proc(kGlslNames[i]);
             has_glsl = has_glsl && glsl_slots[i];
         }
-        if (has_glsl) {
+        // The shim's drop-in library renders "phong" natively (it has no GLSL): its extension switches
+        // per-pixel lighting on and off around the geometry. Real Mesa runs the GLSL program instead.
+        auto set_per_pixel = reinterpret_cast<SetPerPixelLightingFn>(dlsym(handle_, "ffshim_set_per_pixel_lighting"));
+        if (!set_per_pixel && get_proc)
+            set_per_pixel = reinterpret_cast<SetPerPixelLightingFn>(get_proc("ffshim_set_per_pixel_lighting"));
+        if (set_per_pixel) {
+            set_per_pixel_lighting_ = set_per_pixel;
+            extensions_.backend = this;
+            extensions_.begin_per_pixel_lighting = [](void* self, const PerPixelLighting&) {
+                static_cast<OsmesaBackend*>(self)->set_per_pixel_lighting_(GL_TRUE);
+                return true;
+            };
+            extensions_.end_per_pixel_lighting = [](void* self) {
+                static_cast<OsmesaBackend*>(self)->set_per_pixel_lighting_(GL_FALSE);
+            };
+        } else if (has_glsl) {
             extensions_.backend = this;
             extensions_.begin_per_pixel_lighting = [](void* self, const PerPixelLighting& lighting) {
                 return static_cast<OsmesaBackend*>(self)->begin_phong(lighting);
@@ -169,6 +185,7 @@ class OsmesaBackend final : public Backend {
         push_attrib_(GL_ALL_ATTRIB_BITS);
         Status status = replay_case(canonical, gl_, &extensions_);
         if (!status && program_) end_phong();
+        if (!status && set_per_pixel_lighting_) set_per_pixel_lighting_(GL_FALSE); // not in glPushAttrib's state
         pop_attrib_();
         gl_.MatrixMode(GL_PROJECTION);
         gl_.PopMatrix();
@@ -240,6 +257,7 @@ class OsmesaBackend final : public Backend {
     GlslEntryPoints glsl_;
     GlExtensions extensions_;
     GLuint program_ = 0;
+    SetPerPixelLightingFn set_per_pixel_lighting_ = nullptr;
     BackendIdentity identity_;
     std::vector<std::uint8_t> rgba8_;
 };

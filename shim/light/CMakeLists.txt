@@ -1,9 +1,10 @@
-# shim/light: the vertex stage (transform + fixed-function lighting) for shim:llvmpipe, shim:softpipe
+# shim/light: the vertex stage (transform + fixed-function lighting) and per-pixel lighting for shim:llvmpipe, shim:softpipe
 # and shim:spec.
 add_library(ffshim_light STATIC
   src/vertex_stage.cpp
   src/light_math.cpp
-  src/light_spec.cpp)
+  src/light_spec.cpp
+  src/fragment_light.cpp)
 target_include_directories(ffshim_light PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_SOURCE_DIR}/../state/include)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "ffshim/raster.h"
+#include "ffshim/fragment_light.h"
 #include "ffshim/state.h"
 #include "ffshim/vertex_stage.h"
 
@@ -98,6 +99,9 @@ struct osmesa_context {
     bool in_begin_end = false;
     GLenum begin_mode = 0;
     std::vector<ffshim::VertexIn> vertices;
+    // A current colour / normal set outside glBegin/glEnd since the last draw (Mesa's vbo has not
+    // flushed it into ctx->Current yet): glPopAttrib does not restore it (gl_state.cpp restore()).
+    bool current_color_pending = false, current_normal_pending = false;
 
     // Client arrays.
     ffshim::api::ClientArray vertex_array, normal_array, color_array, texcoord_array;
@@ -109,6 +113,11 @@ struct osmesa_context {
     ffshim::VertexStage vertex_stage;
     bool vertex_dirty = true;
     std::vector<ffshim::VertexOut> vertex_out;
+
+    // ffshim_set_per_pixel_lighting: draws light per fragment (shade model "phong"). Context state outside
+    // GL's: glPushAttrib does not save it. The fragment stage is configured with the vertex stage.
+    bool per_pixel_lighting = false;
+    ffshim::FragmentLighting fragment_lighting;
 
     std::string renderer;
 };

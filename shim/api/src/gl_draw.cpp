@@ -2,6 +2,8 @@
 // OSMesa buffer.
 #include "gl_common.h"
 
+#include "ffshim/api.h"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -91,6 +93,7 @@ void add_vertex(osmesa_context* c, const glm::vec4& p) {
 
 void set_color(osmesa_context* c, const glm::vec4& col) {
     c->st.current_color = col;
+    c->current_color_pending = !c->in_begin_end;
     if (c->st.lighting.color_material) update_color_material(c);
 }
 
@@ -139,13 +142,17 @@ void draw_or_record(osmesa_context* c, GLenum mode, std::vector<VertexIn> verts)
 } // namespace
 
 void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& vertices) {
+    // A draw flushes Mesa's vbo: the current values are in ctx->Current from now on.
+    c->current_color_pending = c->current_normal_pending = false;
     if (vertices.empty() || c->fb.width() <= 0) return;
     if (c->vertex_dirty) {
         VertexState vs;
         vs.modelview = top(c, GL_MODELVIEW);
         vs.projection = top(c, GL_PROJECTION);
         vs.lighting = c->st.lighting;
+        vs.per_pixel = c->per_pixel_lighting;
         c->vertex_stage.configure(vs, c->arithmetic);
+        if (vs.per_pixel) c->fragment_lighting.configure(vs.lighting, c->arithmetic);
         c->vertex_dirty = false;
     }
     c->vertex_out.resize(vertices.size());
@@ -156,6 +163,7 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
     rs.color_sum = c->st.lighting.enabled && c->st.lighting.model.separate_specular;
     if (c->depth_bits <= 0) rs.depth.enabled = false;
     if (c->stencil_bits <= 0) rs.stencil.enabled = false;
+    if (c->per_pixel_lighting) rs.fragment = &c->fragment_lighting;
     ffshim::draw(c->fb, mode, c->vertex_out, rs, c->arithmetic);
 }
 
@@ -176,6 +184,15 @@ void copy_to_user(osmesa_context* c) {
 }
 
 } // namespace ffshim::api
+
+extern "C" void ffshim_set_per_pixel_lighting(GLboolean enable) {
+    osmesa_context* c = ffshim::api::current();
+    if (!c) return;
+    const bool on = enable != GL_FALSE;
+    if (on == c->per_pixel_lighting) return;
+    c->per_pixel_lighting = on;
+    c->vertex_dirty = true;
+}
 
 namespace ffshim::gl {
 using namespace ffshim::api;
@@ -225,6 +242,7 @@ void Normal3f(GLfloat x, GLfloat y, GLfloat z) {
     FF_CTX();
     FF_SAVE(Normal3f(x, y, z));
     c->st.current_normal = {x, y, z};
+    c->current_normal_pending = !c->in_begin_end;
 }
 void Normal3fv(const GLfloat* v) { Normal3f(v[0], v[1], v[2]); }
 void Normal3d(GLdouble x, GLdouble y, GLdouble z) {

@@ -51,8 +51,15 @@ void set_cap(GLenum cap, bool on) {
 
 void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
     AttribState& d = c->st;
-    // GL_CURRENT_BIT: Mesa 22.3 keeps vbo's current colour and normal through glPopAttrib (they
-    // read back, and draw, as last set), so the shim does not restore them either.
+    // GL_CURRENT_BIT: Mesa 22.3's vbo holds a glColor/glNormal issued outside glBegin/glEnd in its
+    // vertex store until the next flush, and that flush lands after glPopAttrib's restore: such a value
+    // survives the pop (it reads back, and draws, as last set). Values that glEnd already flushed into
+    // ctx->Current are restored like the rest (measured: a colour set inside glBegin/glEnd, then
+    // glFinish and glPopAttrib, draws and reads back as the pushed colour).
+    if (mask & GL_CURRENT_BIT) {
+        if (!c->current_color_pending) d.current_color = s.current_color;
+        if (!c->current_normal_pending) d.current_normal = s.current_normal;
+    }
     if (mask & (GL_ENABLE_BIT | GL_LIGHTING_BIT)) {
         d.lighting.enabled = s.lighting.enabled;
         d.lighting.color_material = s.lighting.color_material;

@@ -177,6 +177,7 @@ void* lookup(const char* name) noexcept {
     static const Entry table[] = {
         FFSHIM_GL_ENTRY_POINTS(FFSHIM_GL_ENTRY) FFSHIM_OSMESA_ENTRY_POINTS(FFSHIM_OSMESA_ENTRY)
         {"ffshim_select_profile", reinterpret_cast<void*>(&ffshim_select_profile)},
+        {"ffshim_set_per_pixel_lighting", reinterpret_cast<void*>(&ffshim_set_per_pixel_lighting)},
     };
 #undef FFSHIM_GL_ENTRY
 #undef FFSHIM_OSMESA_ENTRY

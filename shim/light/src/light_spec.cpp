@@ -82,8 +82,13 @@ void run(const VertexState& state, const VertexIn* in, VertexOut* out, std::size
         else if (ls.rescale_normal) normal *= rescale;
         if (!std::isfinite(glm::dot(normal, normal))) normal = dvec3(0.0);
         if (state.per_pixel) {
-            vo.eye_position = glm::vec3(V);
-            vo.eye_normal = glm::vec3(normal);
+            // The phong program's varyings: (MV * position).xyz, the inverse transpose times the normal
+            // (no NORMALIZE/RESCALE), the unclamped colour. Lighting happens per fragment.
+            vo.eye_position = glm::vec3(dvec3(eye4));
+            vo.eye_normal = glm::vec3(normal_matrix * dvec3(vi.normal));
+            vo.vertex_color = vi.color;
+            vo.color[0][0] = vo.color[1][0] = to_float(dvec4(vi.color));
+            continue;
         }
         if (!ls.enabled) {
             const glm::vec4 c = to_float(dvec4(vi.color));

@@ -275,8 +275,19 @@ void run_mesa(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t co
         vo = VertexOut{};
         vo.clip = transform_columns(s.mvp, vi.position);
         if (s.per_pixel) {
-            const vec4 e = transform_columns(s.mv, vi.position);
-            vo.eye_position = rgb(e);
+            // The phong program's vertex shader (reference/src/phong_program.cpp): lighting happens per
+            // fragment, so only its varyings are computed here.
+            // gl_ModelViewMatrix * gl_Vertex: lower_mat_op_to_vec's col0*x + col1*y + col2*z + col3*w,
+            // left to right and unfused (llvmpipe lowers ffma) -- transform_columns' order.
+            vo.eye_position = rgb(transform_columns(s.mv, vi.position));
+            // gl_NormalMatrix * gl_Normal: the uniform is STATE_MODELVIEW_MATRIX_INVERSE's rows, i.e. column
+            // j of the mat3 is row j of Mesa's inverse; so component i sums inv(j, i) * n[j] for j = 0, 1, 2.
+            const vec3 nn = vi.normal;
+            for (int i = 0; i < 3; ++i)
+                vo.eye_normal[i] = (s.inv[4 * i] * nn.x + s.inv[4 * i + 1] * nn.y) + s.inv[4 * i + 2] * nn.z;
+            vo.vertex_color = vi.color; // gl_Color into a user varying: not clamped
+            vo.color[0][0] = vo.color[1][0] = sat<Ar>(vi.color);
+            continue;
         }
         if (!s.lighting) {
             const vec4 c = sat<Ar>(vi.color);
@@ -298,7 +309,6 @@ void run_mesa(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t co
             n = vec3{n.x * s.normal_scale, n.y * s.normal_scale, n.z * s.normal_scale};
         }
         sc.n = n;
-        if (s.per_pixel) vo.eye_normal = n;
         sc.V = transform_columns(s.mv, vi.position);
         if (s.local_viewer) {
             const vec3 V3 = rgb(sc.V);

@@ -10,13 +10,27 @@
 
 namespace ffshim::raster {
 
+inline constexpr int kVaryings = 10;
+
 // A vertex between the vertex stage and triangle setup (draw module's vertex_header).
 struct ClipVertex {
     glm::vec4 clip{0, 0, 0, 1};  // clip coordinates
     glm::vec4 win{0, 0, 0, 1};   // window x, y (y down, as llvmpipe's tiles), z, and 1/w
     glm::vec4 color[2][2]{};     // [face][primary, secondary], as VertexOut
     unsigned clipmask = 0;       // draw's bits: 0 x>w, 1 x<-w, 2 y>w, 3 y<-w, 4 z<-w, 5 z>w
+    // Per-pixel lighting's varyings (RasterState::fragment set): eye position xyz, eye normal xyz, colour rgba.
+    float varying[kVaryings]{};
 };
+
+// The varyings in a fragment's interpolated form.
+inline FragmentIn fragment_in(const float* v, bool front) {
+    FragmentIn f;
+    f.eye_position = {v[0], v[1], v[2]};
+    f.eye_normal = {v[3], v[4], v[5]};
+    f.color = {v[6], v[7], v[8], v[9]};
+    f.front = front;
+    return f;
+}
 
 // The viewport transform in gallium terms (st_atom_viewport.c with Y_0_TOP framebuffers).
 struct ViewportXform {

@@ -116,12 +116,12 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
     const Coef cz = s.linear(v0->win.z, v1->win.z, v2->win.z);
     const Coef cw = s.linear(v0->win.w, v1->win.w, v2->win.w);
 
-    const int face = (dc.state.two_side && !front) ? 1 : 0;
-    const int nsets = dc.state.color_sum ? 2 : 1;
+    const int face = (dc.state.two_side && !front && !dc.state.fragment) ? 1 : 0;
+    const int nsets = (dc.state.color_sum && !dc.state.fragment) ? 2 : 1;
     Coef cc[2][4];
     glm::vec4 flat[2];
-    const bool flatshade = dc.state.flat;
-    for (int k = 0; k < nsets; ++k) {
+    const bool flatshade = dc.state.flat && !dc.state.fragment;
+    for (int k = 0; k < nsets && !dc.state.fragment; ++k) {
         if (flatshade) {
             flat[k] = v2->color[face][k]; // emit_constant_coef from the provoking vertex
             continue;
@@ -134,6 +134,13 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
             cc[k][ch] = s.linear(a0, a1, a2);
         }
     }
+
+    // Per-pixel lighting's varyings: perspective-correct like the colours (emit_perspective_coef).
+    const FragmentShader* fragment = dc.state.fragment;
+    Coef cv[kVaryings];
+    if (fragment)
+        for (int k = 0; k < kVaryings; ++k)
+            cv[k] = s.linear(v0->varying[k] * v0->win.w, v1->varying[k] * v1->win.w, v2->varying[k] * v2->win.w);
 
     const bool fused = dc.arithmetic.fma && dc.arithmetic.profile != Profile::softpipe;
     for (int py = by0; py <= by1; ++py) {
@@ -149,7 +156,12 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
             if (!inside) continue;
             const float fx = static_cast<float>(px), fy = static_cast<float>(py);
             glm::vec4 color[2]{};
-            if (flatshade) {
+            if (fragment) {
+                const float oow = 1.0f / eval(cw, fx, fy, fused);
+                float var[kVaryings];
+                for (int k = 0; k < kVaryings; ++k) var[k] = eval(cv[k], fx, fy, fused) * oow;
+                color[0] = fragment->shade(fragment_in(var, front));
+            } else if (flatshade) {
                 color[0] = flat[0];
                 if (nsets > 1) color[1] = flat[1];
             } else {

@@ -2,6 +2,7 @@
 // module does between the vertex shader and the driver's triangle setup.
 #include "rs_internal.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -76,6 +77,7 @@ ClipVertex clip_interp(float t, const ClipVertex& out, const ClipVertex& in, con
     v.win[3] = oow;
     for (int f = 0; f < 2; ++f)
         for (int w = 0; w < 2; ++w) v.color[f][w] = lerp(out.color[f][w], in.color[f][w]);
+    for (int k = 0; k < kVaryings; ++k) v.varying[k] = out.varying[k] + t * (in.varying[k] - out.varying[k]);
     v.clipmask = 0;
     return v;
 }
@@ -179,6 +181,14 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, con
         for (int f = 0; f < 2; ++f)
             for (int w = 0; w < 2; ++w) v[i].color[f][w] = vertices[i].color[f][w];
         v[i].clipmask = compute_clipmask(vertices[i].clip);
+        if (state.fragment) {
+            const VertexOut& vo = vertices[i];
+            const float var[kVaryings] = {vo.eye_position.x, vo.eye_position.y, vo.eye_position.z,
+                                          vo.eye_normal.x,   vo.eye_normal.y,   vo.eye_normal.z,
+                                          vo.vertex_color.r, vo.vertex_color.g, vo.vertex_color.b,
+                                          vo.vertex_color.a};
+            std::copy(var, var + kVaryings, v[i].varying);
+        }
     }
     const std::size_t n = v.size();
     auto tri = [&](std::size_t i0, std::size_t i1, std::size_t i2) { process_triangle(dc, v[i0], v[i1], v[i2]); };

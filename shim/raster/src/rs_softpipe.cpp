@@ -89,10 +89,12 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
     // Coefficients (setup_tri_coefficients).
     const Coef cz = linear_coef(t, t.vmin->win.z, t.vmid->win.z, t.vmax->win.z);
     const Coef cw = linear_coef(t, t.vmin->win.w, t.vmid->win.w, t.vmax->win.w);
-    const int face = (dc.state.two_side && !front) ? 1 : 0; // draw's twoside stage
-    const int nsets = dc.state.color_sum ? 2 : 1;
+    const FragmentShader* fragment = dc.state.fragment;
+    const int face = (dc.state.two_side && !front && !fragment) ? 1 : 0; // draw's twoside stage
+    const int nsets = (dc.state.color_sum && !fragment) ? 2 : 1;
+    const bool flatshade = dc.state.flat && !fragment;
     Coef cc[2][4];
-    for (int k = 0; k < nsets && !dc.state.flat; ++k) {
+    for (int k = 0; k < nsets && !flatshade && !fragment; ++k) {
         for (int ch = 0; ch < 4; ++ch) {
             // tri_persp_coeff: premultiply by 1/w.
             const float mina = t.vmin->color[face][k][ch] * t.vmin->win.w;
@@ -102,6 +104,12 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         }
     }
     const ClipVertex& provoking = v2;
+    // Per-pixel lighting's varyings: perspective-correct like the colours (tri_persp_coeff).
+    Coef cv[kVaryings];
+    if (fragment)
+        for (int k = 0; k < kVaryings; ++k)
+            cv[k] = linear_coef(t, t.vmin->varying[k] * t.vmin->win.w, t.vmid->varying[k] * t.vmid->win.w,
+                                t.vmax->varying[k] * t.vmax->win.w);
 
     // Edges (setup_tri_edges): x shifted by +offset, y by -offset.
     const float vmin_x = t.vmin->win.x + kPixelOffset, vmid_x = t.vmid->win.x + kPixelOffset;
@@ -122,7 +130,12 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
             return a;
         };
         glm::vec4 color[2]{};
-        if (dc.state.flat) {
+        if (fragment) {
+            const float w = at(cw);
+            float var[kVaryings];
+            for (int k = 0; k < kVaryings; ++k) var[k] = at(cv[k]) / w;
+            color[0] = fragment->shade(fragment_in(var, front));
+        } else if (flatshade) {
             color[0] = provoking.color[face][0];
             color[1] = provoking.color[face][1];
         } else {

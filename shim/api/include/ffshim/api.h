@@ -20,4 +20,10 @@ extern "C" {
 // llvmpipe's FMA use follows the CPU unless GALLIUM_OVERRIDE_CPU_CAPS disables it (as Mesa's
 // u_cpu_detect.c reads it: nosse, sse, sse2, sse3, ssse3 and sse4.1 all turn FMA off).
 __attribute__((visibility("default"))) int ffshim_select_profile(OSMesaContext ctx, const char* name);
+
+// Shim extension: while enabled, draws on the current context light per fragment (shade model "phong"):
+// the GL 1.x lighting equation on the interpolated eye-space normal and position, as the GLSL program of
+// reference/src/phong_program.cpp defines it, from the context's GL lighting state. No GL error; not
+// saved by glPushAttrib; not compiled into display lists. No effect without a current context.
+__attribute__((visibility("default"))) void ffshim_set_per_pixel_lighting(GLboolean enable);
 }

@@ -85,6 +85,10 @@ struct RasterState {
     DepthTest depth;
     StencilTest stencil;
     bool color_write[4] = {true, true, true, true}; // glColorMask
+    // Per-pixel lighting (shade model "phong"): when set, every covered fragment's colour is
+    // fragment->shade() of the perspective-correct interpolated VertexOut::eye_position, eye_normal and
+    // vertex_color (the same plane equations as colours), and flat, two_side and color_sum are ignored.
+    const FragmentShader* fragment = nullptr;
 };
 
 struct ClearValues {

@@ -91,8 +91,29 @@ struct VertexOut {
     // Lighting off: [0][0] = [1][0] = the vertex colour, secondary (0,0,0,0).
     // Colours are what llvmpipe interpolates: clamped to [0,1] per vertex (clamp_vertex_color).
     glm::vec4 color[2][2]{};
-    glm::vec3 eye_position{0};  // per_pixel only
-    glm::vec3 eye_normal{0};    // per_pixel only (transformed, normalised as the state says)
+    // per_pixel only: what the GLSL program of shade model "phong" (reference/src/phong_program.cpp) hands
+    // its fragment shader as varyings: (MV * position).xyz, gl_NormalMatrix * gl_Normal (eye space, not
+    // normalised: GL_NORMALIZE / GL_RESCALE_NORMAL do not apply), and gl_Color, unclamped (a user varying).
+    glm::vec3 eye_position{0};
+    glm::vec3 eye_normal{0};
+    glm::vec4 vertex_color{1, 1, 1, 1};
+};
+
+// One fragment's inputs to per-pixel lighting, interpolated perspective-correctly by the raster stage.
+struct FragmentIn {
+    glm::vec3 eye_position{0};
+    glm::vec3 eye_normal{0, 0, 1}; // not normalised
+    glm::vec4 color{1, 1, 1, 1};   // the interpolated vertex colour, unclamped
+    bool front = true;             // gl_FrontFacing: the triangle's fixed-point orientation
+};
+
+// The fragment stage the raster stage calls per covered fragment when per-pixel lighting is on
+// (implemented by shim/light's FragmentLighting). Returns the fragment colour the framebuffer stores
+// (clamped on conversion to unorm8, stored as is in a float framebuffer).
+class FragmentShader {
+  public:
+    virtual ~FragmentShader() = default;
+    virtual glm::vec4 shade(const FragmentIn& fragment) const noexcept = 0;
 };
 
 } // namespace ffshim

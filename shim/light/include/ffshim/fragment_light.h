@@ -1,0 +1,42 @@
+// Per-pixel lighting (shade model "phong"): the GL 1.x lighting equation (OpenGL 2.1 section 2.14.1)
+// evaluated per fragment on the interpolated eye-space position and normal, exactly as the GLSL 1.20
+// program of reference/src/phong_program.cpp defines it, with the float operations of the driver that
+// runs that program:
+//   llvmpipe   NIR scalarised: dot = (z*z' + y*y') + x*x'; normalize(v) = v * (1/sqrt(dot(v,v)));
+//              pow = exp2(log2(x) * y) with gallivm's polynomials (fused on FMA CPUs); no other fusing
+//   softpipe   TGSI: dot = (x*x' + y*y') + z*z'; pow = powf
+//   spec       the same equation in double precision (an oracle)
+// Differences from the fixed-function vertex stage, all the program's: the light position is used as
+// stored (xyz, w ignored), the spot direction and directional light vector are normalised in the program,
+// the cone test is >=, 0^0 = 1, the half vector of a local viewer is normalize(vp + normalize(-v)), and with
+// two-sided lighting a back-facing fragment (gl_FrontFacing) negates the normal and uses the back material.
+// Output: clamp(primary) + (clamp(specular), 0) with separate specular, else clamp(primary + specular);
+// alpha is the diffuse alpha. Lighting off: clamp(colour).
+#pragma once
+
+#include "ffshim/state.h"
+
+#include <memory>
+
+namespace ffshim {
+
+class FragmentLighting final : public FragmentShader {
+  public:
+    FragmentLighting();
+    ~FragmentLighting() override;
+    FragmentLighting(FragmentLighting&&) noexcept;
+    FragmentLighting& operator=(FragmentLighting&&) noexcept;
+
+    // Resolves the lighting state into one specialised program per enabled light (directional or
+    // positional, spot, attenuated, local viewer) and the uniforms. Call when state changes.
+    void configure(const LightingState& lighting, const Arithmetic& arithmetic);
+
+    // The colour of one fragment (see the header comment); unclamped only in the separate-specular sum.
+    glm::vec4 shade(const FragmentIn& fragment) const noexcept override;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace ffshim

@@ -1,0 +1,293 @@
+// Per-pixel lighting: the fragment shader of reference/src/phong_program.cpp, operation for operation,
+// in the float arithmetic of the driver that runs it (see fragment_light.h).
+//
+// Operation order, as Mesa 22.3 compiles the GLSL (builtin_functions.cpp, nir_lower_alu_to_scalar,
+// lp_bld_arit.c; MESA-FACTS.md for the same ops in vertex programs):
+//   normalize(v) = v * rsq(dot(v, v)), rsq = 1/sqrt (lp_build_rsqrt: rcp of sqrt, each correctly rounded)
+//   length(v) = sqrt(dot(v, v)); a / b a correctly rounded division
+//   dot3 scalarised from the last component: (z*z' + y*y') + x*x' (llvmpipe); TGSI DP3 x, y, z (softpipe)
+//   a * b + c never fused (llvmpipe lowers ffma); pow = lp_pow (llvmpipe) or powf (softpipe)
+//   max(x, 0.0) returns the non-NaN operand; clamp(x, 0, 1) = min(max(x, 0), 1)
+// Terms that read only uniforms (normalize(light position), normalize(spot direction)) are computed once in
+// configure() with the same operations, which gives the same bits as computing them per fragment.
+#include "ffshim/fragment_light.h"
+
+#include "ffshim/light_math.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ffshim {
+namespace {
+
+namespace lm = lightmath;
+
+template <class F>
+using V3 = glm::vec<3, F>;
+template <class F>
+using V4 = glm::vec<4, F>;
+
+// ---- arithmetic models ---------------------------------------------------------------------------
+
+struct LlvmpipeFma {
+    using F = float;
+    static F dot3(V3<F> a, V3<F> b) { return (a.z * b.z + a.y * b.y) + a.x * b.x; }
+    static F pow(F x, F y) { return lm::lp_pow(x, y, true); }
+    static F rsq(F x) { return 1.0f / std::sqrt(x); }
+};
+struct LlvmpipeNoFma {
+    using F = float;
+    static F dot3(V3<F> a, V3<F> b) { return (a.z * b.z + a.y * b.y) + a.x * b.x; }
+    static F pow(F x, F y) { return lm::lp_pow(x, y, false); }
+    static F rsq(F x) { return 1.0f / std::sqrt(x); }
+};
+struct Softpipe {
+    using F = float;
+    static F dot3(V3<F> a, V3<F> b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+    static F pow(F x, F y) { return std::pow(x, y); }
+    static F rsq(F x) { return 1.0f / std::sqrt(x); }
+};
+// The oracle: the program's equation in double precision; a zero-length vector normalises to 0.
+struct Spec {
+    using F = double;
+    static F dot3(V3<F> a, V3<F> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+    static F pow(F x, F y) { return std::pow(x, y); }
+    static F rsq(F x) { return x > 0.0 ? 1.0 / std::sqrt(x) : 0.0; }
+};
+
+template <class Ar, class F = typename Ar::F>
+V3<F> normalize(V3<F> v) {
+    const F r = Ar::rsq(Ar::dot3(v, v));
+    return {v.x * r, v.y * r, v.z * r};
+}
+template <class F>
+F max0(F x) { return std::fmax(x, F(0)); } // max(x, 0.0): NaN -> 0
+template <class F>
+F sat(F x) { return std::fmin(std::fmax(x, F(0)), F(1)); }
+
+// ---- resolved state ------------------------------------------------------------------------------
+
+enum Term { kAmbient = 0, kDiffuse = 1, kSpecular = 2, kEmission = 3 };
+
+template <class F>
+struct LightU {
+    V3<F> position{0};  // gl_LightSource[i].position.xyz (EyePosition as glLight stored it)
+    V3<F> vp_dir{0};    // directional: normalize(position.xyz)
+    V3<F> spot_dir{0};  // normalize(spotDirection)
+    F cos_cutoff = 0;   // spotCosCutoff (Mesa's _CosCutoff)
+    F spot_exponent = 0;
+    F k0 = 1, k1 = 0, k2 = 0;
+    V4<F> color[3];     // ambient, diffuse, specular
+};
+
+template <class F>
+struct FaceU {
+    V4<F> material[4]; // ambient, diffuse, specular, emission
+    F shininess = 0;
+    unsigned tracked = 0; // bit Term: colour material replaces it by the interpolated colour
+};
+
+// One fragment's values shared by every light.
+template <class F>
+struct Frag {
+    V3<F> n, v, toward_eye;
+    V4<F> m[4]; // ma, md, ms, me
+    F shininess;
+    V4<F> primary;
+    V3<F> specular;
+};
+
+template <class F>
+struct Data {
+    bool lighting = false;
+    bool two_side = false;
+    bool separate = false;
+    bool local_viewer = false;
+    V4<F> lm_ambient{0};
+    FaceU<F> face[2];
+    int count = 0;
+    LightU<F> light[8];
+    void (*fn[8])(const LightU<F>&, Frag<F>&) = {};
+};
+
+// One light, specialised as the generator specialises the program (phong_program.cpp).
+template <class Ar, bool Positional, bool Spot, bool Atten>
+void light_program(const LightU<typename Ar::F>& L, Frag<typename Ar::F>& fr) {
+    using F = typename Ar::F;
+    V3<F> vp;
+    F att = 1;
+    if constexpr (Positional) {
+        vp = V3<F>{L.position.x - fr.v.x, L.position.y - fr.v.y, L.position.z - fr.v.z};
+        const F d = std::sqrt(Ar::dot3(vp, vp));
+        vp = V3<F>{vp.x / d, vp.y / d, vp.z / d};
+        if constexpr (Atten) att = F(1) / ((L.k0 + L.k1 * d) + (L.k2 * d) * d);
+    } else {
+        vp = L.vp_dir;
+    }
+    if constexpr (Spot) {
+        const F spot_cos = Ar::dot3(-vp, L.spot_dir);
+        if (spot_cos >= L.cos_cutoff)
+            att = att * (L.spot_exponent == F(0) ? F(1) : Ar::pow(max0(spot_cos), L.spot_exponent));
+        else
+            att = 0;
+    }
+    const V3<F>& n = fr.n;
+    const F n_dot_vp = max0(Ar::dot3(n, vp));
+    const V3<F> h = normalize<Ar>(V3<F>{vp.x + fr.toward_eye.x, vp.y + fr.toward_eye.y, vp.z + fr.toward_eye.z});
+    const F n_dot_h = max0(Ar::dot3(n, h));
+    const F spec_factor = n_dot_vp > F(0) ? (fr.shininess == F(0) ? F(1) : Ar::pow(n_dot_h, fr.shininess)) : F(0);
+    // primary += att * (L.ambient * ma + n_dot_vp * L.diffuse * md)
+    // With att the literal 1.0 (no attenuation, no spot) Mesa's compiler folds 1.0 * (...) and the sum comes
+    // out as (primary + ambient) + diffuse; otherwise primary + att * (ambient + diffuse). Both measured
+    // bit for bit against llvmpipe (tests/test_shim_phong.cpp, float framebuffer).
+    for (int c = 0; c < 4; ++c) {
+        const F ambient = L.color[kAmbient][c] * fr.m[kAmbient][c];
+        const F diffuse = (n_dot_vp * L.color[kDiffuse][c]) * fr.m[kDiffuse][c];
+        if constexpr (!Spot && !Atten) fr.primary[c] = (fr.primary[c] + ambient) + diffuse;
+        else fr.primary[c] = fr.primary[c] + att * (ambient + diffuse);
+    }
+    const F s = att * spec_factor;
+    for (int c = 0; c < 3; ++c) fr.specular[c] = fr.specular[c] + s * (L.color[kSpecular][c] * fr.m[kSpecular][c]);
+}
+
+template <class Ar>
+using LightFn = void (*)(const LightU<typename Ar::F>&, Frag<typename Ar::F>&);
+
+template <class Ar>
+LightFn<Ar> pick(bool positional, bool spot, bool atten) {
+    if (!positional) return spot ? &light_program<Ar, false, true, false> : &light_program<Ar, false, false, false>;
+    if (spot) return atten ? &light_program<Ar, true, true, true> : &light_program<Ar, true, true, false>;
+    return atten ? &light_program<Ar, true, false, true> : &light_program<Ar, true, false, false>;
+}
+
+template <class Ar>
+glm::vec4 shade_program(const Data<typename Ar::F>& s, const FragmentIn& in) {
+    using F = typename Ar::F;
+    const V4<F> color(in.color);
+    if (!s.lighting) return glm::vec4(sat(color.x), sat(color.y), sat(color.z), sat(color.w));
+    Frag<F> fr;
+    fr.n = normalize<Ar>(V3<F>(in.eye_normal));
+    const int f = (s.two_side && !in.front) ? 1 : 0;
+    if (f) fr.n = -fr.n;
+    const FaceU<F>& face = s.face[f];
+    for (int t = 0; t < 4; ++t) fr.m[t] = (face.tracked & (1u << t)) ? color : face.material[t];
+    fr.shininess = face.shininess;
+    fr.v = V3<F>(in.eye_position);
+    fr.toward_eye = s.local_viewer ? normalize<Ar>(-fr.v) : V3<F>{0, 0, 1};
+    // primary = me + gl_LightModel.ambient * ma
+    for (int c = 0; c < 4; ++c) fr.primary[c] = fr.m[kEmission][c] + s.lm_ambient[c] * fr.m[kAmbient][c];
+    fr.specular = V3<F>{0};
+    for (int k = 0; k < s.count; ++k) s.fn[k](s.light[k], fr);
+    fr.primary.w = fr.m[kDiffuse].w;
+    glm::vec4 out;
+    if (s.separate) {
+        for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(sat(fr.primary[c]) + sat(fr.specular[c]));
+        out.w = static_cast<float>(sat(fr.primary.w));
+    } else {
+        for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(sat(fr.primary[c] + fr.specular[c]));
+        out.w = static_cast<float>(sat(fr.primary.w));
+    }
+    return out;
+}
+
+template <class Ar>
+void configure_data(Data<typename Ar::F>& s, const LightingState& ls) {
+    using F = typename Ar::F;
+    s = Data<F>{};
+    s.lighting = ls.enabled;
+    s.two_side = ls.model.two_side;
+    s.separate = ls.model.separate_specular;
+    s.local_viewer = ls.model.local_viewer;
+    s.lm_ambient = V4<F>(ls.model.ambient);
+    unsigned terms = 0; // phong_program.cpp tracks(): which terms colour material replaces
+    if (ls.color_material) {
+        switch (ls.color_material_mode) {
+        case GL_AMBIENT: terms = 1u << kAmbient; break;
+        case GL_DIFFUSE: terms = 1u << kDiffuse; break;
+        case GL_SPECULAR: terms = 1u << kSpecular; break;
+        case GL_EMISSION: terms = 1u << kEmission; break;
+        case GL_AMBIENT_AND_DIFFUSE: terms = (1u << kAmbient) | (1u << kDiffuse); break;
+        default: break;
+        }
+    }
+    const Material* mats[2] = {&ls.front, &ls.back};
+    for (int f = 0; f < 2; ++f) {
+        FaceU<F>& face = s.face[f];
+        face.material[kAmbient] = V4<F>(mats[f]->ambient);
+        face.material[kDiffuse] = V4<F>(mats[f]->diffuse);
+        face.material[kSpecular] = V4<F>(mats[f]->specular);
+        face.material[kEmission] = V4<F>(mats[f]->emission);
+        face.shininess = F(mats[f]->shininess);
+        const GLenum which = f ? GL_BACK : GL_FRONT;
+        if (ls.color_material && (ls.color_material_face == GL_FRONT_AND_BACK || ls.color_material_face == which))
+            face.tracked = terms;
+    }
+    for (int i = 0; i < 8; ++i) {
+        const Light& L = ls.lights[i];
+        if (!L.enabled) continue;
+        LightU<F>& u = s.light[s.count];
+        u.position = V3<F>(glm::vec3(L.position_eye));
+        u.vp_dir = normalize<Ar>(u.position);
+        u.spot_dir = normalize<Ar>(V3<F>(L.spot_direction_eye));
+        // Mesa's _CosCutoff (light.c): cos of the cutoff in radians, negative -> 0; as the vertex stage.
+        float cc = std::cos(static_cast<float>(static_cast<double>(L.spot_cutoff) * M_PI / 180.0));
+        if (cc < 0) cc = 0;
+        u.cos_cutoff = F(cc);
+        u.spot_exponent = F(L.spot_exponent);
+        u.k0 = F(L.constant_attenuation);
+        u.k1 = F(L.linear_attenuation);
+        u.k2 = F(L.quadratic_attenuation);
+        u.color[kAmbient] = V4<F>(L.ambient);
+        u.color[kDiffuse] = V4<F>(L.diffuse);
+        u.color[kSpecular] = V4<F>(L.specular);
+        // PerPixelLighting's keys (scenes/src/replay.cpp): w != 0, cutoff != 180, (k0, k1, k2) != (1, 0, 0).
+        const bool positional = L.position_eye.w != 0.0f;
+        const bool attenuated = positional && (L.constant_attenuation != 1.0f || L.linear_attenuation != 0.0f ||
+                                               L.quadratic_attenuation != 0.0f);
+        s.fn[s.count] = pick<Ar>(positional, L.spot_cutoff != 180.0f, attenuated);
+        ++s.count;
+    }
+}
+
+} // namespace
+
+struct FragmentLighting::Impl {
+    Data<float> f;
+    Data<double> d;
+    glm::vec4 (*shade_f)(const Data<float>&, const FragmentIn&) = nullptr;
+    glm::vec4 (*shade_d)(const Data<double>&, const FragmentIn&) = nullptr;
+};
+
+FragmentLighting::FragmentLighting() : impl_(std::make_unique<Impl>()) { configure(LightingState{}, Arithmetic{}); }
+FragmentLighting::~FragmentLighting() = default;
+FragmentLighting::FragmentLighting(FragmentLighting&&) noexcept = default;
+FragmentLighting& FragmentLighting::operator=(FragmentLighting&&) noexcept = default;
+
+void FragmentLighting::configure(const LightingState& lighting, const Arithmetic& arithmetic) {
+    Impl& s = *impl_;
+    s.shade_f = nullptr;
+    s.shade_d = nullptr;
+    auto choose = [&](auto tag) {
+        using Ar = decltype(tag);
+        configure_data<Ar>(s.f, lighting);
+        s.shade_f = &shade_program<Ar>;
+    };
+    switch (arithmetic.profile) {
+    case Profile::spec:
+        configure_data<Spec>(s.d, lighting);
+        s.shade_d = &shade_program<Spec>;
+        break;
+    case Profile::softpipe: choose(Softpipe{}); break;
+    case Profile::llvmpipe:
+    default:
+        if (arithmetic.fma) choose(LlvmpipeFma{});
+        else choose(LlvmpipeNoFma{});
+        break;
+    }
+}
+
+glm::vec4 FragmentLighting::shade(const FragmentIn& fragment) const noexcept {
+    return impl_->shade_d ? impl_->shade_d(impl_->d, fragment) : impl_->shade_f(impl_->f, fragment);
+}
+
+} // namespace ffshim
