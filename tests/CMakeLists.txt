@@ -83,6 +83,6 @@ endforeach()
 ffconform_add_test_program(test_shim_phong SOURCES test_shim_phong.cpp LIBS ffshim_api ffconform_reference ffconform_scenes PkgConfig::OSMESA)
 
 ffconform_add_test_program(test_shim_light
-  SOURCES test_shim_light.cpp test_shim_light_mesa.cpp shim_light/mesa_probe.cpp
+  SOURCES test_shim_light.cpp test_shim_light_mesa.cpp test_shim_light_generic.cpp shim_light/mesa_probe.cpp
   LIBS ffshim_light PkgConfig::OSMESA)
 target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -12,14 +12,14 @@ namespace ffshim::lightmath {
 namespace {
 
 // lp_build_mad -> llvm.fmuladd: one rounding when the CPU has FMA, two otherwise.
-inline float mad(float a, float b, float c, bool fma) noexcept {
+[[gnu::always_inline]] inline float mad(float a, float b, float c, bool fma) noexcept {
     return fma ? std::fma(a, b, c) : a * b + c;
 }
 
 // lp_build_polynomial: even and odd coefficients in two Horner chains over x^2, joined by
 // mad(odd, x, even). Coefficients are doubles rounded to float when the constant is built.
 template <std::size_t N>
-float polynomial(float x, const double (&c)[N], bool fma) noexcept {
+[[gnu::always_inline]] inline float polynomial(float x, const double (&c)[N], bool fma) noexcept {
     const float x2 = x * x;
     float even = 0, odd = 0;
     bool have_even = false, have_odd = false;
@@ -43,9 +43,7 @@ constexpr double kExp2Poly[] = {1.000000000000000000000, 0.693153073200168932794
 constexpr double kLog2Poly[] = {2.88539009343309178325, 0.961791550404184197881, 0.577440339438736392009,
                                 0.403343858251329912514, 0.406718052498846252698};
 
-} // namespace
-
-float lp_log2_safe(float x, bool fma) noexcept {
+[[gnu::always_inline]] inline float log2_safe(float x, bool fma) noexcept {
     const std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
     const auto exponent = static_cast<std::int32_t>((bits & 0x7f800000u) >> 23) - 127;
     const float logexp = static_cast<float>(exponent);
@@ -61,7 +59,7 @@ float lp_log2_safe(float x, bool fma) noexcept {
     return res;
 }
 
-float lp_exp2(float x, bool fma) noexcept {
+[[gnu::always_inline]] inline float exp2(float x, bool fma) noexcept {
     if (std::isnan(x)) return x; // minps/maxps hand the NaN on; the polynomial keeps it
     // minps(128, x) then maxps(-126.99999, x)
     x = (128.0f < x) ? 128.0f : x;
@@ -74,9 +72,32 @@ float lp_exp2(float x, bool fma) noexcept {
     return expipart * polynomial(fpart, kExp2Poly, fma);
 }
 
-float lp_pow(float x, float y, bool fma) noexcept {
+[[gnu::always_inline]] inline float pow(float x, float y, bool fma) noexcept {
     if (x == 0.0f) return 0.0f; // ordered compare: NaN falls through
-    return lp_exp2(lp_log2_safe(x, fma) * y, fma);
+    return exp2(log2_safe(x, fma) * y, fma);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// The fused model compiled for CPUs with FMA: std::fma and std::floor become single instructions
+// instead of libm calls. The same correctly rounded operations, so the same bits; chosen only where the
+// CPU has FMA (Arithmetic::fma may be asked for elsewhere, e.g. by tests, and then takes the libm path).
+[[gnu::target("fma")]] float pow_fused_hw(float x, float y) noexcept { return pow(x, y, true); }
+bool cpu_has_fma() noexcept {
+    static const bool has = __builtin_cpu_supports("fma");
+    return has;
+}
+#endif
+
+} // namespace
+
+float lp_log2_safe(float x, bool fma) noexcept { return log2_safe(x, fma); }
+float lp_exp2(float x, bool fma) noexcept { return exp2(x, fma); }
+
+float lp_pow(float x, float y, bool fma) noexcept {
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (fma && cpu_has_fma()) return pow_fused_hw(x, y);
+#endif
+    return pow(x, y, fma);
 }
 
 void normalize3_mesa(float v[3]) noexcept {

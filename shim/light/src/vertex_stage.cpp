@@ -110,6 +110,7 @@ struct LightUniforms {
     vec3 k{1, 0, 0};    // constant, linear, quadratic
     vec3 color[3];      // light ambient, diffuse, specular (for colour-material products)
     vec3 prod[2][3];    // STATE_LIGHTPROD [face][term], computed in C
+    bool positional = false, spot = false, attenuated = false; // read only by the generic path
 };
 
 struct Scratch {
@@ -119,7 +120,8 @@ struct Scratch {
     vec3 acc0[2];     // _col0/_bfc0
     vec3 acc1[2];     // _col1/_bfc1 (aliases acc0 without separate specular)
     vec3* col1[2];
-    vec3 prod[8][2][3]; // per-vertex light products when colour material tracks a term
+    const vec3* prod[8][2];        // light products [light][face] -> [term]: the uniforms, or prod_storage
+    vec3 prod_storage[8][2][3];    // per-vertex light products when colour material tracks a term
     float shininess[2];
 };
 
@@ -163,13 +165,35 @@ namespace {
 using ImplT = light_detail::StageData;
 using light_detail::LightFn;
 
-// One light, specialised. Mirrors build_lighting() for light i.
-template <class Ar, bool Positional, bool Spot, bool Atten, bool Shiny, bool Local, bool TwoSide>
-void light_program(const ImplT& s, int i, Scratch& sc) {
+// The flags a light program is compiled for. Fixed: known at configure time, so every test below folds
+// away and each light runs only its own terms (the specialised path). Generic: read from the state per
+// light and vertex, one program for every light (what a renderer that does not specialise runs; kept
+// for bench_vertex's comparison, and tested to give the same bits).
+template <bool Positional, bool Spot, bool Atten, bool Shiny, bool Local, bool TwoSide> struct FixedFlags {
+    static constexpr bool positional(const ImplT&, const LightUniforms&) { return Positional; }
+    static constexpr bool spot(const ImplT&, const LightUniforms&) { return Spot; }
+    static constexpr bool attenuated(const ImplT&, const LightUniforms&) { return Atten; }
+    static constexpr bool shiny(const ImplT&, const LightUniforms&) { return Shiny; }
+    static constexpr bool local(const ImplT&, const LightUniforms&) { return Local; }
+    static constexpr bool two_side(const ImplT&, const LightUniforms&) { return TwoSide; }
+};
+struct GenericFlags {
+    static bool positional(const ImplT&, const LightUniforms& L) { return L.positional; }
+    static bool spot(const ImplT&, const LightUniforms& L) { return L.spot; }
+    static bool attenuated(const ImplT&, const LightUniforms& L) { return L.attenuated; }
+    static bool shiny(const ImplT& s, const LightUniforms&) { return !s.shininess_zero; }
+    static bool local(const ImplT& s, const LightUniforms&) { return s.local_viewer; }
+    static bool two_side(const ImplT& s, const LightUniforms&) { return s.two_side; }
+};
+
+// One light. Mirrors build_lighting() for light i.
+template <class Ar, class Flags> void light_program(const ImplT& s, int i, Scratch& sc) {
     const LightUniforms& L = s.lu[i];
+    const bool Positional = Flags::positional(s, L), Spot = Flags::spot(s, L), Atten = Flags::attenuated(s, L);
+    const bool Shiny = Flags::shiny(s, L), Local = Flags::local(s, L), TwoSide = Flags::two_side(s, L);
     vec3 VP;
     float r = 0, d2 = 0;
-    if constexpr (Positional) {
+    if (Positional) {
         VP = vec3{L.position.x - sc.V.x, L.position.y - sc.V.y, L.position.z - sc.V.z};
         d2 = Ar::dot3(VP, VP);
         r = rsq(d2);
@@ -177,14 +201,14 @@ void light_program(const ImplT& s, int i, Scratch& sc) {
     } else {
         VP = L.vp_inf;
     }
-    constexpr bool kHasAtt = Spot || (Atten && Positional);
+    const bool kHasAtt = Spot || (Atten && Positional);
     float att = 1;
-    if constexpr (Spot) {
+    if (Spot) {
         const float sd = Ar::dot3(-VP, L.spot_dir);
         const float slt = (L.cos_cutoff < sd) ? 1.0f : 0.0f;
         att = slt * Ar::pow(std::fabs(sd), L.spot_exponent);
     }
-    if constexpr (Atten && Positional) {
+    if (Atten && Positional) {
         // RCP(RSQ(d2)) became SQRT(d2) (NIR algebraic), so (r*(1/r), 1/r, 1/r^2) became (r*d, d, ...)
         const float d = std::sqrt(std::fabs(d2));
         // and (1/r)*(1/r) became d*d, which llvmpipe's NIR further folds to |d2| (measured).
@@ -193,15 +217,15 @@ void light_program(const ImplT& s, int i, Scratch& sc) {
         att = Spot ? ad * att : ad;
     }
     vec3 H{0};
-    if constexpr (Shiny) {
-        if constexpr (Local) {
+    if (Shiny) {
+        if (Local) {
             H = vec3{VP.x - sc.eye_hat.x, VP.y - sc.eye_hat.y, VP.z - sc.eye_hat.z};
-        } else if constexpr (!Positional) {
+        } else if (!Positional) {
             H = L.half_inf;
         } else {
             H = vec3{VP.x + 0.0f, VP.y + 0.0f, VP.z + 1.0f};
         }
-        if constexpr (Local || Positional) {
+        if (Local || Positional) {
             const float hr = rsq(Ar::dot3(H, H));
             H = vec3{H.x * hr, H.y * hr, H.z * hr};
         }
@@ -209,7 +233,7 @@ void light_program(const ImplT& s, int i, Scratch& sc) {
     const float nl = Ar::dot3(sc.n, VP);
     const float nh = Shiny ? Ar::dot3(sc.n, H) : nl;
 
-    constexpr int kFaces = TwoSide ? 2 : 1;
+    const int kFaces = TwoSide ? 2 : 1;
     for (int f = 0; f < kFaces; ++f) {
         // back face: dots negated, shininess from the back material
         const float x = f ? -nl : nl;
@@ -217,13 +241,13 @@ void light_program(const ImplT& s, int i, Scratch& sc) {
         const vec3* prod = sc.prod[i][f];
         float ly, lz;
         vec3& col0 = sc.acc0[f];
-        if constexpr (kHasAtt) {
+        if (kHasAtt) {
             // with shininess zero DP3 filled dots.w too, so LIT's exponent is the dot itself
             lit<Ar>(x, y, Shiny ? sc.shininess[f] : x, ly, lz);
             ly = ly * att;
             lz = lz * att;
             col0 = mad(att, prod[kAmbient], col0);
-        } else if constexpr (Shiny) {
+        } else if (Shiny) {
             lit<Ar>(x, y, sc.shininess[f], ly, lz);
             col0 = add(prod[kAmbient], col0);
         } else { // emit_degenerate_lit: MAX lit, (0,0,0,1), dots; SLT lit.z, 0, dots
@@ -238,8 +262,8 @@ void light_program(const ImplT& s, int i, Scratch& sc) {
 
 template <class Ar, bool Positional, bool Spot, bool Atten, bool Shiny, bool Local>
 LightFn pick5(bool two) {
-    return two ? &light_program<Ar, Positional, Spot, Atten, Shiny, Local, true>
-               : &light_program<Ar, Positional, Spot, Atten, Shiny, Local, false>;
+    return two ? &light_program<Ar, FixedFlags<Positional, Spot, Atten, Shiny, Local, true>>
+               : &light_program<Ar, FixedFlags<Positional, Spot, Atten, Shiny, Local, false>>;
 }
 template <class Ar, bool Positional, bool Spot, bool Atten, bool Shiny>
 LightFn pick4(bool local, bool two) {
@@ -316,27 +340,36 @@ void run_mesa(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t co
             sc.eye_hat = vec3{V3.x * r, V3.y * r, V3.z * r};
         }
         // ---- materials (colour material replaces tracked terms per vertex) ----
-        vec4 mat[2][4];
-        for (int f = 0; f < 2; ++f)
-            for (int t = 0; t < 4; ++t) mat[f][t] = (s.cm_mask & (1u << (f * 4 + t))) ? vi.color : s.material[f][t];
         vec4 scene[2] = {s.scene[0], s.scene[1]};
-        for (int f = 0; f < 2; ++f) {
-            sc.shininess[f] = s.shininess[f];
-            const unsigned bits = (s.cm_mask >> (f * 4)) & 0xfu;
-            if (bits & 0xbu) { // emission, ambient or diffuse tracked: MAD in the program (same float ops)
-                scene[f] = vec4{s.lm_ambient.x * mat[f][0].x + mat[f][3].x, s.lm_ambient.y * mat[f][0].y + mat[f][3].y,
-                                s.lm_ambient.z * mat[f][0].z + mat[f][3].z, mat[f][1].w};
-            }
+        sc.shininess[0] = s.shininess[0];
+        sc.shininess[1] = s.shininess[1];
+        if (s.cm_mask == 0) {
+            // Nothing tracked: the products computed in C at configure time serve every vertex.
             for (int li : s.lights)
-                for (int t = 0; t < 3; ++t) {
-                    if (bits & (1u << t)) {
-                        const vec3 lc = s.lu[li].color[t];
-                        const vec4 mc = mat[f][t];
-                        sc.prod[li][f][t] = vec3{lc.x * mc.x, lc.y * mc.y, lc.z * mc.z};
-                    } else {
-                        sc.prod[li][f][t] = s.lu[li].prod[f][t];
-                    }
+                for (int f = 0; f < 2; ++f) sc.prod[li][f] = s.lu[li].prod[f];
+        } else {
+            vec4 mat[2][4];
+            for (int f = 0; f < 2; ++f)
+                for (int t = 0; t < 4; ++t) mat[f][t] = (s.cm_mask & (1u << (f * 4 + t))) ? vi.color : s.material[f][t];
+            for (int f = 0; f < 2; ++f) {
+                const unsigned bits = (s.cm_mask >> (f * 4)) & 0xfu;
+                if (bits & 0xbu) { // emission, ambient or diffuse tracked: MAD in the program (same float ops)
+                    scene[f] = vec4{s.lm_ambient.x * mat[f][0].x + mat[f][3].x, s.lm_ambient.y * mat[f][0].y + mat[f][3].y,
+                                    s.lm_ambient.z * mat[f][0].z + mat[f][3].z, mat[f][1].w};
                 }
+                for (int li : s.lights) {
+                    for (int t = 0; t < 3; ++t) {
+                        if (bits & (1u << t)) {
+                            const vec3 lc = s.lu[li].color[t];
+                            const vec4 mc = mat[f][t];
+                            sc.prod_storage[li][f][t] = vec3{lc.x * mc.x, lc.y * mc.y, lc.z * mc.z};
+                        } else {
+                            sc.prod_storage[li][f][t] = s.lu[li].prod[f][t];
+                        }
+                    }
+                    sc.prod[li][f] = sc.prod_storage[li][f];
+                }
+            }
         }
         for (int f = 0; f < 2; ++f) {
             sc.acc0[f] = rgb(scene[f]);
@@ -363,7 +396,7 @@ VertexStage::~VertexStage() = default;
 VertexStage::VertexStage(VertexStage&&) noexcept = default;
 VertexStage& VertexStage::operator=(VertexStage&&) noexcept = default;
 
-void VertexStage::configure(const VertexState& state, const Arithmetic& arithmetic) {
+void VertexStage::configure(const VertexState& state, const Arithmetic& arithmetic, Specialisation specialise) {
     light_detail::StageData& s = *impl_;
     s = light_detail::StageData{};
     s.arith = arithmetic;
@@ -498,8 +531,13 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
             const Light& L = ls.lights[s.lights[k]];
             const bool attenuated = L.constant_attenuation != 1.0f || L.linear_attenuation != 0.0f ||
                                     L.quadratic_attenuation != 0.0f;
-            s.fn[k] = pick<Ar>(L.position_eye.w != 0.0f, L.spot_cutoff != 180.0f, attenuated, !s.shininess_zero,
-                               s.local_viewer, s.two_side);
+            LightUniforms& u = s.lu[s.lights[k]];
+            u.positional = L.position_eye.w != 0.0f;
+            u.spot = L.spot_cutoff != 180.0f;
+            u.attenuated = attenuated && u.positional;
+            s.fn[k] = specialise == Specialisation::per_state
+                          ? pick<Ar>(u.positional, u.spot, attenuated, !s.shininess_zero, s.local_viewer, s.two_side)
+                          : &light_program<Ar, GenericFlags>;
         }
         s.runner = &run_mesa<Ar>;
     };

@@ -30,6 +30,11 @@
 
 namespace ffshim {
 
+// How configure() resolves the lighting: per_state picks one compiled program per enabled light (the
+// path every draw takes); generic runs one program for all lights that tests the state's flags per light
+// and vertex, with the same arithmetic and the same bits (bench/bench_vertex measures what specialising saves).
+enum class Specialisation { per_state, generic };
+
 class VertexStage {
   public:
     VertexStage();
@@ -41,7 +46,8 @@ class VertexStage {
     // attenuated, local viewer, two side, separate specular, colour material, shininess zero,
     // normalize mode) and the derived uniforms (MVP, normal matrix, half vectors). Call when state
     // changes, never per vertex.
-    void configure(const VertexState& state, const Arithmetic& arithmetic);
+    void configure(const VertexState& state, const Arithmetic& arithmetic,
+                   Specialisation specialise = Specialisation::per_state);
 
     // Transforms and lights n vertices.
     void run(const VertexIn* in, VertexOut* out, std::size_t n) const;

@@ -1,0 +1,80 @@
+// "Model only what a scene requires", measured: the vertex stage's specialised path (one compiled program
+// per enabled light, chosen when state changes) against the generic one (a single program that tests the
+// state's flags per light and vertex), on the same vertices, in one run. Both give the same bits
+// (tests/test_shim_light_generic.cpp). Report the ratio generic / specialised per scenario.
+//   build/bench/bench_vertex
+#include "ffshim/vertex_stage.h"
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+namespace {
+
+enum Scenario { kOneDirectional, kSpotAttenuated, kEightMixed };
+
+ffshim::VertexState scenario(int which) {
+    ffshim::VertexState vs;
+    vs.modelview[3] = glm::vec4(0, 0, -3, 1);
+    auto& l = vs.lighting;
+    l.enabled = true;
+    l.front.specular = {0.5f, 0.5f, 0.5f, 1};
+    l.front.shininess = 24;
+    auto light = [&](int i, glm::vec4 position) -> ffshim::Light& {
+        ffshim::Light& L = l.lights[std::size_t(i)];
+        L.enabled = true;
+        L.diffuse = L.specular = {0.6f, 0.6f, 0.6f, 1};
+        L.position_eye = position;
+        return L;
+    };
+    switch (which) {
+    case kOneDirectional: light(0, {1, 1, 1, 0}); break;
+    case kSpotAttenuated: {
+        ffshim::Light& L = light(0, {0, 0, 1, 1});
+        L.spot_cutoff = 30;
+        L.spot_exponent = 8;
+        L.linear_attenuation = 0.5f;
+        break;
+    }
+    case kEightMixed:
+        for (int i = 0; i < 8; ++i) {
+            ffshim::Light& L = light(i, {float(i % 3) - 1, float(i % 2), 1, i % 2 ? 1.0f : 0.0f});
+            if (i % 4 == 1) L.spot_cutoff = 40;
+            if (i % 4 == 3) L.quadratic_attenuation = 0.3f;
+        }
+        break;
+    }
+    return vs;
+}
+
+void BM_VertexStage(benchmark::State& state, ffshim::Profile profile, bool fma, ffshim::Specialisation specialise) {
+    const ffshim::VertexState vs = scenario(static_cast<int>(state.range(0)));
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::vector<ffshim::VertexIn> in(4096);
+    for (auto& v : in) {
+        v.position = {u(rng), u(rng), u(rng), 1};
+        v.normal = {u(rng), u(rng), 1};
+    }
+    std::vector<ffshim::VertexOut> out(in.size());
+    ffshim::VertexStage stage;
+    stage.configure(vs, {profile, fma}, specialise);
+    for (auto _ : state) {
+        stage.run(in.data(), out.data(), in.size());
+        benchmark::DoNotOptimize(out.data());
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(in.size()));
+}
+
+using ffshim::Profile;
+using ffshim::Specialisation;
+// Arg: 0 one directional light, 1 one attenuated spot, 2 eight mixed lights.
+BENCHMARK_CAPTURE(BM_VertexStage, llvmpipe_specialised, Profile::llvmpipe, true, Specialisation::per_state)->DenseRange(0, 2);
+BENCHMARK_CAPTURE(BM_VertexStage, llvmpipe_generic, Profile::llvmpipe, true, Specialisation::generic)->DenseRange(0, 2);
+BENCHMARK_CAPTURE(BM_VertexStage, softpipe_specialised, Profile::softpipe, false, Specialisation::per_state)->DenseRange(0, 2);
+BENCHMARK_CAPTURE(BM_VertexStage, softpipe_generic, Profile::softpipe, false, Specialisation::generic)->DenseRange(0, 2);
+
+} // namespace
+
+BENCHMARK_MAIN();
