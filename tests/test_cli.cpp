@@ -259,3 +259,23 @@ TEST_CASE("render writes one case to PNG and EXR, and diff answers as idiff does
     auto missing = run_ffconform("diff " + a + " " + shell_quote(dir / "missing.png"));
     CHECK(missing.exit_code == 4);
 }
+
+TEST_CASE("on the extremes suite shim:spec lets no NaN or Inf reach the float buffer, and every case renders",
+          "[cli][shim][extremes]") {
+    TempDir dir;
+    auto r = run_ffconform("run extremes --ref mesa:llvmpipe --test shim:spec --max-lsb 255 --max-percent 100 "
+                           "--no-cache --out " + shell_quote(dir / "out"));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 0); // nothing crashed, hung or raised a GL error
+    auto report = read_json(dir / "out/report.json");
+    REQUIRE(report["cases"].size() >= 25);
+    std::int64_t nonfinite_mesa = 0;
+    for (const auto& c : report["cases"]) {
+        CAPTURE(c["id"].get<std::string>());
+        REQUIRE(c.contains("float"));
+        CHECK(c["float"]["nonfinite_test"] == 0);
+        nonfinite_mesa += c["float"]["nonfinite_ref"].get<std::int64_t>();
+    }
+    // Mesa's own NaN/Inf stay inside its vertex pipeline too (its colour clamp resolves them): reported, 0 here.
+    CHECK(nonfinite_mesa == 0);
+}
