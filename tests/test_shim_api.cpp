@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
@@ -438,11 +440,14 @@ TEST_CASE("display lists and vertex arrays render as on Mesa", "[shim][api]") {
 
 TEST_CASE("the drop-in libOSMesa.so.8 renders a C program's frame as the in-process shim does", "[shim][api]") {
     const std::string dir = FFSHIM_OSMESA_DIR;
-    const std::string src = "/tmp/ffshim_dropin_test.c", exe = "/tmp/ffshim_dropin_test", out = "/tmp/ffshim_dropin_test.rgba";
+    const std::string stem = "/tmp/ffshim_dropin_test_" + std::to_string(::getpid());
+    const std::string src = stem + ".c", exe = stem, out = stem + ".rgba";
     std::ofstream(src) << kCProgram;
     const std::string cc = "cc -o " + exe + " " + src + " " + dir + "/libOSMesa.so.8";
     REQUIRE(std::system(cc.c_str()) == 0);
-    const std::string run = "LD_LIBRARY_PATH=" + dir + " " + exe + " " + out;
+    // Under the sanitizer build the drop-in carries ASan, which the plain C program does not load first.
+    const std::string run = "ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=0 LD_LIBRARY_PATH=" + dir + " " + exe +
+                            " " + out;
     REQUIRE(std::system(run.c_str()) == 0);
     std::vector<std::uint8_t> dropin(40 * 30 * 4);
     std::ifstream(out, std::ios::binary).read(reinterpret_cast<char*>(dropin.data()), std::streamsize(dropin.size()));
@@ -463,4 +468,5 @@ TEST_CASE("the drop-in libOSMesa.so.8 renders a C program's frame as the in-proc
     std::size_t covered = 0;
     for (std::size_t i = 0; i < c.buf.size(); i += 4) covered += c.buf[i] != 26;
     CHECK(covered > 100); // the triangle was drawn
+    for (const std::string& file : {src, exe, out}) std::remove(file.c_str());
 }
