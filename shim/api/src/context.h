@@ -113,6 +113,7 @@ struct osmesa_context {
     ffshim::VertexStage vertex_stage;
     bool vertex_dirty = true;
     std::vector<ffshim::VertexOut> vertex_out;
+    ffshim::DrawScratch draw_scratch; // the raster stage's per-draw storage, reused
 
     // ffshim_set_per_pixel_lighting: draws light per fragment (shade model "phong"). Context state outside
     // GL's: glPushAttrib does not save it. The fragment stage is configured with the vertex stage.

@@ -164,7 +164,7 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
     if (c->depth_bits <= 0) rs.depth.enabled = false;
     if (c->stencil_bits <= 0) rs.stencil.enabled = false;
     if (c->per_pixel_lighting) rs.fragment = &c->fragment_lighting;
-    ffshim::draw(c->fb, mode, c->vertex_out, rs, c->arithmetic);
+    ffshim::draw(c->fb, mode, c->vertex_out, rs, c->arithmetic, c->draw_scratch);
 }
 
 void copy_to_user(osmesa_context* c) {
@@ -215,6 +215,9 @@ void End() {
     std::vector<VertexIn> verts;
     verts.swap(c->vertices);
     draw_vertices(c, c->begin_mode, verts);
+    // Hand the storage back for the next glBegin (no reallocation per primitive).
+    verts.clear();
+    if (c->vertices.empty()) c->vertices.swap(verts);
 }
 
 void Color4f(GLfloat r, GLfloat g, GLfloat b, GLfloat a) {

@@ -6,6 +6,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace ffshim::raster {
@@ -40,6 +41,28 @@ struct ViewportXform {
 
 ViewportXform viewport_xform(const Viewport& vp, int fb_height);
 
+// The per-fragment state of one draw, resolved once per draw (lp_state_fs.c style) instead of per
+// fragment: the stencil reference and masks narrowed to 8 bits, the planes' base pointers.
+struct FragmentOps {
+    bool stencil = false, depth = false, depth_write = false;
+    bool rgba8 = true;
+    bool all_color_write = true; // every channel of glColorMask set
+    bool color_write[4] = {true, true, true, true};
+    GLenum stencil_func = GL_ALWAYS, depth_func = GL_LESS;
+    GLenum stencil_fail = GL_KEEP, stencil_depth_fail = GL_KEEP, stencil_depth_pass = GL_KEEP;
+    std::uint8_t ref = 0;         // clamp(ref, 0, 255)
+    std::uint8_t masked_ref = 0;  // ref & value_mask
+    std::uint8_t value_mask = 0xff;
+    std::uint8_t write_mask = 0xff;
+    int width = 0, height = 0;
+    std::uint8_t* color8 = nullptr;
+    float* color32f = nullptr;
+    std::uint32_t* depth_plane = nullptr;
+    std::uint8_t* stencil_plane = nullptr;
+};
+
+FragmentOps fragment_ops(Framebuffer& fb, const RasterState& st);
+
 // Everything a triangle setup needs besides the vertices.
 struct DrawContext {
     Framebuffer& fb;
@@ -48,6 +71,7 @@ struct DrawContext {
     ViewportXform xform;
     bool softpipe;
     int clip_x0, clip_y0, clip_x1, clip_y1; // pixel rectangle (y down), exclusive max
+    FragmentOps ops;
 };
 
 // Triangle setup and rasterization; v2 is the provoking vertex.
@@ -56,9 +80,189 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& v0, const 
 void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1,
                              const ClipVertex& v2);
 
+[[gnu::always_inline]] inline bool compare_func(GLenum func, std::uint32_t a, std::uint32_t b) {
+    switch (func) {
+    case GL_NEVER: return false;
+    case GL_LESS: return a < b;
+    case GL_EQUAL: return a == b;
+    case GL_LEQUAL: return a <= b;
+    case GL_GREATER: return a > b;
+    case GL_NOTEQUAL: return a != b;
+    case GL_GEQUAL: return a >= b;
+    case GL_ALWAYS:
+    default: return true;
+    }
+}
+
+[[gnu::always_inline]] inline std::uint8_t stencil_op(GLenum op, std::uint8_t s, std::uint8_t ref) {
+    switch (op) {
+    case GL_ZERO: return 0;
+    case GL_REPLACE: return ref;
+    case GL_INCR: return s == 255 ? 255 : static_cast<std::uint8_t>(s + 1);
+    case GL_DECR: return s == 0 ? 0 : static_cast<std::uint8_t>(s - 1);
+    case GL_INVERT: return static_cast<std::uint8_t>(~s);
+    case GL_INCR_WRAP: return static_cast<std::uint8_t>(s + 1);
+    case GL_DECR_WRAP: return static_cast<std::uint8_t>(s - 1);
+    case GL_KEEP:
+    default: return s;
+    }
+}
+
+// Storage index of pixel (x, y_down): rows are bottom-up.
+[[gnu::always_inline]] inline std::size_t pixel_index(const FragmentOps& f, int x, int y_down) {
+    return static_cast<std::size_t>(f.height - 1 - y_down) * static_cast<std::size_t>(f.width) +
+           static_cast<std::size_t>(x);
+}
+
+// Stencil test, depth test against the unorm24 value z24 and stencil update of the pixel at storage
+// index i; true when the colour is to be written.
+[[gnu::always_inline]] inline bool fragment_tests(const FragmentOps& f, std::size_t i, std::uint32_t z24) {
+    if (f.stencil) {
+        std::uint8_t& s = f.stencil_plane[i];
+        auto update = [&](GLenum op) {
+            const std::uint8_t nv = stencil_op(op, s, f.ref);
+            s = static_cast<std::uint8_t>((s & ~f.write_mask) | (nv & f.write_mask));
+        };
+        if (!compare_func(f.stencil_func, f.masked_ref, s & f.value_mask)) {
+            update(f.stencil_fail);
+            return false;
+        }
+        if (f.depth) {
+            std::uint32_t& d = f.depth_plane[i];
+            if (!compare_func(f.depth_func, z24, d)) {
+                update(f.stencil_depth_fail);
+                return false;
+            }
+            if (f.depth_write) d = z24;
+        }
+        update(f.stencil_depth_pass);
+        return true;
+    }
+    if (f.depth) {
+        std::uint32_t& d = f.depth_plane[i];
+        if (!compare_func(f.depth_func, z24, d)) return false;
+        if (f.depth_write) d = z24;
+    }
+    return true;
+}
+
+// The unorm8 colour store of storage index i, under glColorMask.
+[[gnu::always_inline]] inline void store_rgba8(const FragmentOps& f, std::size_t i, const std::uint8_t rgba[4]) {
+    std::uint8_t* p = f.color8 + i * 4;
+    if (f.all_color_write) {
+        p[0] = rgba[0], p[1] = rgba[1], p[2] = rgba[2], p[3] = rgba[3];
+        return;
+    }
+    for (int k = 0; k < 4; ++k)
+        if (f.color_write[k]) p[k] = rgba[k];
+}
+
+[[gnu::always_inline]] inline void store_rgba32f(const FragmentOps& f, std::size_t i, const float rgba[4]) {
+    float* p = f.color32f + i * 4;
+    for (int k = 0; k < 4; ++k)
+        if (f.color_write[k]) p[k] = rgba[k];
+}
+
+// fragment_tests + store_rgba8 for n consecutive pixels from storage index i0 (colours as four
+// unorm8 planes), in the common states only: every colour channel written, and no stencil test or
+// one that always passes and keeps the stencil on a depth failure (replay's GL_ALWAYS,
+// KEEP/KEEP/REPLACE). The depth function is resolved once per span. False, doing nothing, otherwise.
+enum class SpanStencil { none, op, replace }; // replace: the pass op is GL_REPLACE
+
+template <SpanStencil Stencil, typename DepthPass>
+[[gnu::always_inline]] inline void write_span_rgba8_with(const FragmentOps& f, std::size_t i0, int n,
+                                                         const std::uint32_t* z24, const std::uint8_t* const* u8,
+                                                         DepthPass pass) {
+    std::uint32_t* depth = f.depth_plane + i0;
+    std::uint8_t* stencil = f.stencil_plane + i0;
+    std::uint8_t* color = f.color8 + i0 * 4;
+    const bool write_z = f.depth && f.depth_write;
+    for (int j = 0; j < n; ++j) {
+        if (f.depth) {
+            if (!pass(z24[j], depth[j])) continue;
+            if (write_z) depth[j] = z24[j];
+        }
+        if constexpr (Stencil != SpanStencil::none) {
+            const std::uint8_t nv =
+                Stencil == SpanStencil::replace ? f.ref : stencil_op(f.stencil_depth_pass, stencil[j], f.ref);
+            stencil[j] = static_cast<std::uint8_t>((stencil[j] & ~f.write_mask) | (nv & f.write_mask));
+        }
+        std::uint8_t* p = color + 4 * j;
+        p[0] = u8[0][j], p[1] = u8[1][j], p[2] = u8[2][j], p[3] = u8[3][j];
+    }
+}
+
+template <SpanStencil Stencil>
+[[gnu::always_inline]] inline bool write_span_rgba8_depth(const FragmentOps& f, std::size_t i0, int n,
+                                                          const std::uint32_t* z24, const std::uint8_t* const* u8) {
+    switch (f.depth ? f.depth_func : GL_ALWAYS) {
+    case GL_LESS:
+        write_span_rgba8_with<Stencil>(f, i0, n, z24, u8, [](std::uint32_t a, std::uint32_t b) { return a < b; });
+        return true;
+    case GL_LEQUAL:
+        write_span_rgba8_with<Stencil>(f, i0, n, z24, u8, [](std::uint32_t a, std::uint32_t b) { return a <= b; });
+        return true;
+    case GL_ALWAYS:
+        write_span_rgba8_with<Stencil>(f, i0, n, z24, u8, [](std::uint32_t, std::uint32_t) { return true; });
+        return true;
+    default: return false;
+    }
+}
+
+[[gnu::always_inline]] inline bool write_span_rgba8(const FragmentOps& f, std::size_t i0, int n,
+                                                    const std::uint32_t* z24, const std::uint8_t* const* u8) {
+    if (!f.rgba8 || !f.all_color_write) return false;
+    if (!f.stencil) return write_span_rgba8_depth<SpanStencil::none>(f, i0, n, z24, u8);
+    if (f.stencil_func != GL_ALWAYS || (f.depth && f.stencil_depth_fail != GL_KEEP)) return false;
+    if (f.stencil_depth_pass == GL_REPLACE) return write_span_rgba8_depth<SpanStencil::replace>(f, i0, n, z24, u8);
+    return write_span_rgba8_depth<SpanStencil::op>(f, i0, n, z24, u8);
+}
+
+// Round to nearest integer in the current rounding mode (nearest even by default), exactly as
+// std::nearbyint, for 0 <= y < 2^23: y + 2^23 rounds to an integer in the current mode and the
+// subtraction is exact. Plain adds, so it inlines and vectorizes (no libm call).
+[[gnu::always_inline]] inline float round_small_nonnegative(float y) {
+    constexpr float k2p23 = 8388608.0f;
+    return (y + k2p23) - k2p23;
+}
+
+// unorm8_from_float_llvmpipe, inline: saturate(round-to-nearest-even(x * 255)), NaN to 0.
+[[gnu::always_inline]] inline std::uint8_t unorm8_llvmpipe(float x) {
+    x = x > 0.0f ? x : 0.0f; // NaN -> 0
+    x = x > 1.0f ? 1.0f : x;
+    return static_cast<std::uint8_t>(static_cast<int>(round_small_nonnegative(x * 255.0f)));
+}
+
+// unorm8_from_float_gallium, inline: u_math.h float_to_ubyte, the 2^15 magic-number rounding on f * 255/256.
+inline std::uint8_t unorm8_gallium(float f) {
+    if (!(f > 0.0f)) return 0;
+    if (f >= 1.0f) return 255;
+    const float t = f * (255.0f / 256.0f) + 32768.0f;
+    std::uint32_t bits;
+    __builtin_memcpy(&bits, &t, sizeof bits);
+    return static_cast<std::uint8_t>(bits);
+}
+
 // Per-fragment operations at pixel (x, y_down): stencil test, depth test against the unorm24
 // value z24, stencil update, colour write.
-void write_fragment(const DrawContext& dc, int x, int y_down, std::uint32_t z24, const glm::vec4& color);
+inline void write_fragment(const DrawContext& dc, int x, int y_down, std::uint32_t z24, const glm::vec4& color) {
+    const FragmentOps& f = dc.ops;
+    const std::size_t i = pixel_index(f, x, y_down);
+    if (!fragment_tests(f, i, z24)) return;
+    if (f.rgba8) {
+        std::uint8_t rgba[4];
+        for (int k = 0; k < 4; ++k) {
+            // softpipe: the colour is clamped to [0,1] (NaN -> 0) before float_to_ubyte.
+            const float c = color[k];
+            rgba[k] = dc.softpipe ? unorm8_gallium(c != c ? 0.0f : (c < 0.0f ? 0.0f : (1.0f < c ? 1.0f : c)))
+                                  : unorm8_llvmpipe(c);
+        }
+        store_rgba8(f, i, rgba);
+    } else {
+        const float rgba[4] = {color[0], color[1], color[2], color[3]};
+        store_rgba32f(f, i, rgba);
+    }
+}
 
 // Whether a triangle of GL-space orientation ccw (counter-clockwise in window y-up) faces front.
 inline bool is_front(const RasterState& st, bool ccw) { return ccw == (st.front_face == GL_CCW); }

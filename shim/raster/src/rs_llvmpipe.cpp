@@ -3,6 +3,8 @@
 // fill rule, float plane equations for the attributes on the unsnapped positions.
 #include "rs_internal.h"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -45,11 +47,260 @@ struct Setup {
     }
 };
 
-// lp_bld_interp.c attribs_update_simple: a = fmuladd(dady, y, fmuladd(dadx, x, a0)).
-inline float eval(const Coef& c, float px, float py, bool fused) {
-    if (fused) return std::fma(c.dady, py, std::fma(c.dadx, px, c.a0));
-    const float a = c.a0 + c.dadx * px;
-    return a + c.dady * py;
+// lp_bld_interp.c attribs_update_simple: a = fmuladd(dady, y, fmuladd(dadx, x, a0)). Fused is a
+// template argument so that the per-pixel loops are compiled once with hardware FMA (vfmadd, in
+// rasterize_fma's target) and once without; __builtin_fmaf is the correctly rounded fusion
+// everywhere (a libm call where the target has no FMA).
+template <bool Fused>
+[[gnu::always_inline]] inline float eval(const Coef& c, float px, float py) {
+    if constexpr (Fused) {
+        return __builtin_fmaf(c.dady, py, __builtin_fmaf(c.dadx, px, c.a0));
+    } else {
+        const float a = c.a0 + c.dadx * px;
+        return a + c.dady * py;
+    }
+}
+
+// Everything the pixel loop reads, from setup_triangle_llvmpipe.
+struct Triangle {
+    Plane plane[3];
+    int bx0, bx1, by0, by1; // pixel bounding box (inclusive), y down
+    Coef cz, cw;
+    Coef cc[2][4];
+    glm::vec4 flat[2];
+    Coef cv[kVaryings];
+    int nsets;
+    bool flatshade;
+    bool front;
+    bool convex; // no edge function value can wrap around int64 (every |coordinate| < 2^28 in fixed point)
+};
+
+constexpr int kChunk = 64; // pixels of one row span shaded together
+
+// Depth: min(z, 1) in the interpolator (lp_bld_interp.c), then to unorm24 by
+// iround(z * (2^24 - 1)) (lp_build_clamped_float_to_unsigned_norm, 24 = mantissa+1).
+[[gnu::always_inline]] inline std::uint32_t z24_from_z(float z) {
+    z = 1.0f < z ? 1.0f : z; // std::min(z, 1.0f): NaN stays NaN
+    float zs = z * 16777215.0f;
+    zs = zs > 0.0f ? zs : 0.0f; // NaN -> 0
+    // Round to nearest even: below 2^23 by the magic-number add; from 2^23 up every float is an integer.
+    // Both computed unconditionally (then selected) so that the loop vectorizes under -ftrapping-math.
+    const float small = round_small_nonnegative(zs);
+    const float r = zs < 8388608.0f ? small : zs;
+    return static_cast<std::uint32_t>(static_cast<std::int32_t>(r));
+}
+
+// The smooth-shaded span (no fragment shader, not flat) in SIMD lanes: depth to unorm24, the
+// perspective-correct colours and, for rgba8, their unorm8 values, for pixels x0..x0+n-1 (lanes past
+// n are computed and ignored; the arrays hold kChunk). Every lane does the scalar code's IEEE
+// operations in the same order: maxps(a, b) is a > b ? a : b and minps(a, b) is a < b ? a : b (so
+// minps(1, z) is std::min(z, 1.0f), NaN kept), cvtps2dq rounds to nearest even as llvmpipe does.
+struct SpanOut {
+    std::uint32_t z24[kChunk];
+    float col[4][kChunk];
+    std::uint8_t u8[4][kChunk];
+};
+
+// Unfused (llvmpipe without FMA, spec), SSE2: a = (a0 + dadx*x) + dady*y.
+void smooth_span_sse2(const Triangle& t, int x0, int n, float fy, bool colors, bool rgba8, SpanOut& o) {
+    const __m128 vfy = _mm_set1_ps(fy);
+    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+    const __m128 k24 = _mm_set1_ps(16777215.0f), k255 = _mm_set1_ps(255.0f);
+    auto ev = [&](const Coef& c, __m128 fx) {
+        const __m128 a = _mm_add_ps(_mm_set1_ps(c.a0), _mm_mul_ps(_mm_set1_ps(c.dadx), fx));
+        return _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(c.dady), vfy));
+    };
+    for (int j = 0; j < n; j += 4) {
+        const __m128 fx = _mm_cvtepi32_ps(_mm_add_epi32(_mm_set1_epi32(x0 + j), _mm_setr_epi32(0, 1, 2, 3)));
+        __m128 z = _mm_min_ps(one, ev(t.cz, fx));
+        z = _mm_max_ps(_mm_mul_ps(z, k24), zero);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(o.z24 + j), _mm_cvtps_epi32(z));
+        if (!colors) continue;
+        const __m128 oow = _mm_div_ps(one, ev(t.cw, fx));
+        __m128 c[4];
+        for (int ch = 0; ch < 4; ++ch) c[ch] = _mm_mul_ps(ev(t.cc[0][ch], fx), oow);
+        if (t.nsets > 1)
+            for (int ch = 0; ch < 3; ++ch) c[ch] = _mm_add_ps(c[ch], _mm_mul_ps(ev(t.cc[1][ch], fx), oow));
+        for (int ch = 0; ch < 4; ++ch) {
+            _mm_storeu_ps(o.col[ch] + j, c[ch]);
+            if (!rgba8) continue;
+            const __m128 x = _mm_min_ps(one, _mm_max_ps(c[ch], zero));
+            const __m128i u = _mm_cvtps_epi32(_mm_mul_ps(x, k255));
+            const __m128i b = _mm_packus_epi16(_mm_packs_epi32(u, u), _mm_setzero_si128());
+            const int bytes = _mm_cvtsi128_si32(b);
+            __builtin_memcpy(o.u8[ch] + j, &bytes, 4);
+        }
+    }
+}
+
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+// Fused (llvmpipe on FMA CPUs), AVX2: a = fma(dady, y, fma(dadx, x, a0)).
+void smooth_span_avx2(const Triangle& t, int x0, int n, float fy, bool colors, bool rgba8, SpanOut& o) {
+    const __m256 vfy = _mm256_set1_ps(fy);
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+    const __m256 k24 = _mm256_set1_ps(16777215.0f), k255 = _mm256_set1_ps(255.0f);
+    auto ev = [&](const Coef& c, __m256 fx) {
+        return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), vfy,
+                               _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
+    };
+    for (int j = 0; j < n; j += 8) {
+        const __m256 fx = _mm256_cvtepi32_ps(
+            _mm256_add_epi32(_mm256_set1_epi32(x0 + j), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+        __m256 z = _mm256_min_ps(one, ev(t.cz, fx));
+        z = _mm256_max_ps(_mm256_mul_ps(z, k24), zero);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(o.z24 + j), _mm256_cvtps_epi32(z));
+        if (!colors) continue;
+        const __m256 oow = _mm256_div_ps(one, ev(t.cw, fx));
+        __m256 c[4];
+        for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_mul_ps(ev(t.cc[0][ch], fx), oow);
+        if (t.nsets > 1)
+            for (int ch = 0; ch < 3; ++ch) c[ch] = _mm256_add_ps(c[ch], _mm256_mul_ps(ev(t.cc[1][ch], fx), oow));
+        for (int ch = 0; ch < 4; ++ch) {
+            _mm256_storeu_ps(o.col[ch] + j, c[ch]);
+            if (!rgba8) continue;
+            const __m256 x = _mm256_min_ps(one, _mm256_max_ps(c[ch], zero));
+            const __m256i u = _mm256_cvtps_epi32(_mm256_mul_ps(x, k255));
+            const __m128i w = _mm_packs_epi32(_mm256_castsi256_si128(u), _mm256_extracti128_si256(u, 1));
+            const __m128i b = _mm_packus_epi16(w, w);
+            _mm_storel_epi64(reinterpret_cast<__m128i*>(o.u8[ch] + j), b);
+        }
+    }
+}
+#pragma GCC pop_options
+
+// Shades the covered pixels x0..x0+n-1 of row py (n <= kChunk) and writes them.
+template <bool Fused, int Simd>
+[[gnu::always_inline]] inline void shade_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py) {
+    const FragmentOps& ops = dc.ops;
+    const FragmentShader* fragment = dc.state.fragment;
+    const float fy = static_cast<float>(py);
+    const std::size_t i0 = pixel_index(ops, x0, py);
+    SpanOut o;
+    std::uint32_t* z24 = o.z24;
+    auto& col = o.col;
+    auto& u8 = o.u8;
+    const bool smooth = !fragment && !t.flatshade;
+    if constexpr (Simd == 2) smooth_span_avx2(t, x0, n, fy, smooth, ops.rgba8, o);
+    if constexpr (Simd == 1) smooth_span_sse2(t, x0, n, fy, smooth, ops.rgba8, o);
+    const bool converted = Simd != 0 && smooth; // col (and u8 for rgba8) are done
+    float fx[kChunk];
+    if (fragment || !converted)
+        for (int j = 0; j < n; ++j) fx[j] = static_cast<float>(x0 + j);
+    if constexpr (Simd == 0)
+        for (int j = 0; j < n; ++j) z24[j] = z24_from_z(eval<Fused>(t.cz, fx[j], fy));
+
+    if (fragment) {
+        float oow[kChunk];
+        for (int j = 0; j < n; ++j) oow[j] = 1.0f / eval<Fused>(t.cw, fx[j], fy);
+        float var[kVaryings][kChunk];
+        for (int k = 0; k < kVaryings; ++k)
+            for (int j = 0; j < n; ++j) var[k][j] = eval<Fused>(t.cv[k], fx[j], fy) * oow[j];
+        for (int j = 0; j < n; ++j) {
+            float v[kVaryings];
+            for (int k = 0; k < kVaryings; ++k) v[k] = var[k][j];
+            const glm::vec4 c = fragment->shade(fragment_in(v, t.front));
+            for (int ch = 0; ch < 4; ++ch) col[ch][j] = c[ch];
+        }
+    } else if (t.flatshade) {
+        glm::vec4 out = t.flat[0];
+        if (t.nsets > 1) {
+            out.r = out.r + t.flat[1].r;
+            out.g = out.g + t.flat[1].g;
+            out.b = out.b + t.flat[1].b;
+        }
+        for (int ch = 0; ch < 4; ++ch)
+            for (int j = 0; j < n; ++j) col[ch][j] = out[ch];
+    } else if (!converted) {
+        float oow[kChunk];
+        for (int j = 0; j < n; ++j) oow[j] = 1.0f / eval<Fused>(t.cw, fx[j], fy); // lp_build_rcp: a correctly rounded division
+        for (int ch = 0; ch < 4; ++ch)
+            for (int j = 0; j < n; ++j) col[ch][j] = eval<Fused>(t.cc[0][ch], fx[j], fy) * oow[j];
+        if (t.nsets > 1) {
+            // Fixed-function colour sum: primary + secondary, RGB only, unclamped.
+            for (int ch = 0; ch < 3; ++ch)
+                for (int j = 0; j < n; ++j) col[ch][j] = col[ch][j] + eval<Fused>(t.cc[1][ch], fx[j], fy) * oow[j];
+        }
+    }
+
+    if (ops.rgba8) {
+        if (!converted)
+            for (int ch = 0; ch < 4; ++ch)
+                for (int j = 0; j < n; ++j) u8[ch][j] = unorm8_llvmpipe(col[ch][j]);
+        const std::uint8_t* const planes[4] = {u8[0], u8[1], u8[2], u8[3]};
+        if (write_span_rgba8(ops, i0, n, z24, planes)) return;
+        for (int j = 0; j < n; ++j) {
+            const std::size_t i = i0 + static_cast<std::size_t>(j);
+            if (!fragment_tests(ops, i, z24[j])) continue;
+            const std::uint8_t rgba[4] = {u8[0][j], u8[1][j], u8[2][j], u8[3][j]};
+            store_rgba8(ops, i, rgba);
+        }
+    } else {
+        for (int j = 0; j < n; ++j) {
+            const std::size_t i = i0 + static_cast<std::size_t>(j);
+            if (!fragment_tests(ops, i, z24[j])) continue;
+            const float rgba[4] = {col[0][j], col[1][j], col[2][j], col[3][j]};
+            store_rgba32f(ops, i, rgba);
+        }
+    }
+}
+
+// The pixel loop: exact integer edge functions stepped per pixel (the same int64 values as
+// c + (dcdy*y - dcdx*x) * FIXED_ONE, in wrapping arithmetic), covered runs shaded together.
+template <bool Fused, int Simd>
+[[gnu::always_inline]] inline void rasterize(const DrawContext& dc, const Triangle& t) {
+    using U = std::uint64_t;
+    U step[3];
+    for (int e = 0; e < 3; ++e) step[e] = U(0) - (U(t.plane[e].dcdx) << kFixedOrder);
+    for (int py = t.by0; py <= t.by1; ++py) {
+        U v[3];
+        for (int e = 0; e < 3; ++e)
+            v[e] = U(t.plane[e].c) + ((U(t.plane[e].dcdy) * U(std::int64_t(py)) -
+                                       U(t.plane[e].dcdx) * U(std::int64_t(t.bx0))) << kFixedOrder);
+        if (t.convex) {
+            // Without wrap-around every edge function is linear in x, so the covered pixels of a row
+            // are one run: find its ends with the exact tests.
+            int px = t.bx0;
+            while (px <= t.bx1 && !(std::int64_t(v[0]) > 0 && std::int64_t(v[1]) > 0 && std::int64_t(v[2]) > 0)) {
+                for (int e = 0; e < 3; ++e) v[e] += step[e];
+                ++px;
+            }
+            const int run = px;
+            while (px <= t.bx1 && std::int64_t(v[0]) > 0 && std::int64_t(v[1]) > 0 && std::int64_t(v[2]) > 0) {
+                for (int e = 0; e < 3; ++e) v[e] += step[e];
+                ++px;
+            }
+            for (int x0 = run; x0 < px; x0 += kChunk) shade_span<Fused, Simd>(dc, t, x0, std::min(kChunk, px - x0), py);
+            continue;
+        }
+        int run = -1; // first pixel of the current covered run
+        for (int px = t.bx0; px <= t.bx1; ++px) {
+            const bool inside = std::int64_t(v[0]) > 0 && std::int64_t(v[1]) > 0 && std::int64_t(v[2]) > 0;
+            for (int e = 0; e < 3; ++e) v[e] += step[e];
+            if (inside) {
+                if (run < 0) run = px;
+                if (px - run + 1 == kChunk) {
+                    shade_span<Fused, Simd>(dc, t, run, kChunk, py);
+                    run = -1;
+                }
+            } else if (run >= 0) {
+                shade_span<Fused, Simd>(dc, t, run, px - run, py);
+                run = -1;
+            }
+        }
+        if (run >= 0) shade_span<Fused, Simd>(dc, t, run, t.bx1 + 1 - run, py);
+    }
+}
+
+// Hardware FMA (the only variant that runs fused where the CPU has FMA and AVX2).
+[[gnu::target("avx2,fma")]] void rasterize_fma(const DrawContext& dc, const Triangle& t) { rasterize<true, 2>(dc, t); }
+// Fused through libm's fmaf, where the CPU lacks FMA.
+void rasterize_fused_libm(const DrawContext& dc, const Triangle& t) { rasterize<true, 0>(dc, t); }
+void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<false, 1>(dc, t); }
+
+bool cpu_has_fma() {
+    static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    return has;
 }
 
 } // namespace
@@ -77,7 +328,8 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
     }
 
     // Edge planes (do_triangle_ccw), in window y-down fixed point.
-    Plane plane[3];
+    Triangle t;
+    Plane* plane = t.plane;
     const std::int32_t dcdy_[3] = {x[0] - x[1], x[1] - x[2], x[2] - x[0]};
     const std::int32_t dcdx_[3] = {y[0] - y[1], y[1] - y[2], y[2] - y[0]};
     for (int i = 0; i < 3; ++i) {
@@ -94,11 +346,16 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
     // Pixel bounding box (inclusive), clipped to the framebuffer/scissor rectangle.
     const std::int32_t minx = std::min({x[0], x[1], x[2]}), maxx = std::max({x[0], x[1], x[2]});
     const std::int32_t miny = std::min({y[0], y[1], y[2]}), maxy = std::max({y[0], y[1], y[2]});
-    const int bx0 = std::max(dc.clip_x0, static_cast<int>((minx + 255) >> kFixedOrder));
-    const int bx1 = std::min(dc.clip_x1 - 1, static_cast<int>((maxx + 255) >> kFixedOrder));
-    const int by0 = std::max(dc.clip_y0, static_cast<int>((miny + 255) >> kFixedOrder));
-    const int by1 = std::min(dc.clip_y1 - 1, static_cast<int>((maxy + 256) >> kFixedOrder));
-    if (bx0 > bx1 || by0 > by1) return;
+    t.bx0 = std::max(dc.clip_x0, static_cast<int>((minx + 255) >> kFixedOrder));
+    t.bx1 = std::min(dc.clip_x1 - 1, static_cast<int>((maxx + 255) >> kFixedOrder));
+    t.by0 = std::max(dc.clip_y0, static_cast<int>((miny + 255) >> kFixedOrder));
+    t.by1 = std::min(dc.clip_y1 - 1, static_cast<int>((maxy + 256) >> kFixedOrder));
+    if (t.bx0 > t.bx1 || t.by0 > t.by1) return;
+    t.convex = true;
+    for (int i = 0; i < 3; ++i)
+        t.convex = t.convex && x[i] > -(1 << 28) && x[i] < (1 << 28) && y[i] > -(1 << 28) && y[i] < (1 << 28);
+    // ... and the pixel rectangle below 2^20 pixels, so (dcdy*y - dcdx*x) * 256 < 2^58.
+    t.convex = t.convex && t.bx0 > -(1 << 20) && t.bx1 < (1 << 20) && t.by0 > -(1 << 20) && t.by1 < (1 << 20);
 
     // Attribute setup on the unsnapped float positions (lp_state_setup.c init_args).
     Setup s;
@@ -113,17 +370,16 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
     s.dx20_ooa = dx20 * ooa;
     s.dx01_ooa = dx01 * ooa;
 
-    const Coef cz = s.linear(v0->win.z, v1->win.z, v2->win.z);
-    const Coef cw = s.linear(v0->win.w, v1->win.w, v2->win.w);
+    t.cz = s.linear(v0->win.z, v1->win.z, v2->win.z);
+    t.cw = s.linear(v0->win.w, v1->win.w, v2->win.w);
 
     const int face = (dc.state.two_side && !front && !dc.state.fragment) ? 1 : 0;
-    const int nsets = (dc.state.color_sum && !dc.state.fragment) ? 2 : 1;
-    Coef cc[2][4];
-    glm::vec4 flat[2];
-    const bool flatshade = dc.state.flat && !dc.state.fragment;
-    for (int k = 0; k < nsets && !dc.state.fragment; ++k) {
-        if (flatshade) {
-            flat[k] = v2->color[face][k]; // emit_constant_coef from the provoking vertex
+    t.nsets = (dc.state.color_sum && !dc.state.fragment) ? 2 : 1;
+    t.flatshade = dc.state.flat && !dc.state.fragment;
+    t.front = front;
+    for (int k = 0; k < t.nsets && !dc.state.fragment; ++k) {
+        if (t.flatshade) {
+            t.flat[k] = v2->color[face][k]; // emit_constant_coef from the provoking vertex
             continue;
         }
         for (int ch = 0; ch < 4; ++ch) {
@@ -131,62 +387,22 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
             const float a0 = v0->color[face][k][ch] * v0->win.w;
             const float a1 = v1->color[face][k][ch] * v1->win.w;
             const float a2 = v2->color[face][k][ch] * v2->win.w;
-            cc[k][ch] = s.linear(a0, a1, a2);
+            t.cc[k][ch] = s.linear(a0, a1, a2);
         }
     }
 
     // Per-pixel lighting's varyings: perspective-correct like the colours (emit_perspective_coef).
-    const FragmentShader* fragment = dc.state.fragment;
-    Coef cv[kVaryings];
-    if (fragment)
+    if (dc.state.fragment)
         for (int k = 0; k < kVaryings; ++k)
-            cv[k] = s.linear(v0->varying[k] * v0->win.w, v1->varying[k] * v1->win.w, v2->varying[k] * v2->win.w);
+            t.cv[k] = s.linear(v0->varying[k] * v0->win.w, v1->varying[k] * v1->win.w, v2->varying[k] * v2->win.w);
 
     const bool fused = dc.arithmetic.fma && dc.arithmetic.profile != Profile::softpipe;
-    for (int py = by0; py <= by1; ++py) {
-        for (int px = bx0; px <= bx1; ++px) {
-            bool inside = true;
-            for (const Plane& p : plane) {
-                const std::int64_t v = p.c + (p.dcdy * py - p.dcdx * px) * (std::int64_t(1) << kFixedOrder);
-                if (v <= 0) {
-                    inside = false;
-                    break;
-                }
-            }
-            if (!inside) continue;
-            const float fx = static_cast<float>(px), fy = static_cast<float>(py);
-            glm::vec4 color[2]{};
-            if (fragment) {
-                const float oow = 1.0f / eval(cw, fx, fy, fused);
-                float var[kVaryings];
-                for (int k = 0; k < kVaryings; ++k) var[k] = eval(cv[k], fx, fy, fused) * oow;
-                color[0] = fragment->shade(fragment_in(var, front));
-            } else if (flatshade) {
-                color[0] = flat[0];
-                if (nsets > 1) color[1] = flat[1];
-            } else {
-                const float w = eval(cw, fx, fy, fused);
-                const float oow = 1.0f / w; // lp_build_rcp: a correctly rounded division
-                for (int k = 0; k < nsets; ++k)
-                    for (int ch = 0; ch < 4; ++ch) color[k][ch] = eval(cc[k][ch], fx, fy, fused) * oow;
-            }
-            glm::vec4 out = color[0];
-            if (nsets > 1) {
-                // Fixed-function colour sum: primary + secondary, RGB only, unclamped.
-                out.r = out.r + color[1].r;
-                out.g = out.g + color[1].g;
-                out.b = out.b + color[1].b;
-            }
-            // Depth: min(z, 1) in the interpolator (lp_bld_interp.c), then to unorm24 by
-            // iround(z * (2^24 - 1)) (lp_build_clamped_float_to_unsigned_norm, 24 = mantissa+1).
-            float z = eval(cz, fx, fy, fused);
-            z = std::min(z, 1.0f);
-            float zs = z * 16777215.0f;
-            if (!(zs > 0.0f)) zs = 0.0f;
-            const auto z24 = static_cast<std::uint32_t>(std::nearbyint(zs));
-            write_fragment(dc, px, py, z24, out);
-        }
-    }
+    if (!fused)
+        rasterize_unfused(dc, t);
+    else if (cpu_has_fma())
+        rasterize_fma(dc, t);
+    else
+        rasterize_fused_libm(dc, t);
 }
 
 } // namespace ffshim::raster

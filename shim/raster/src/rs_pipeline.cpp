@@ -36,7 +36,7 @@ float dot4(const glm::vec4& a, const float* b) {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
 }
 
-unsigned compute_clipmask(const glm::vec4& c) {
+[[gnu::always_inline]] inline unsigned compute_clipmask(const glm::vec4& c) {
     // draw_llvm.c generate_clipmask (and draw_cliptest_tmp.h): strict comparisons.
     unsigned m = 0;
     if (c.x > c.w) m |= 1u << 0;
@@ -51,12 +51,16 @@ unsigned compute_clipmask(const glm::vec4& c) {
 // Window coordinates of a vertex the vertex shader emitted. llvmpipe (draw_llvm.c
 // generate_viewport): oow = 1/w, ndc = x * oow, win = fmuladd(ndc, scale, translate), fused on
 // FMA CPUs. softpipe (draw_cliptest_tmp.h, C): x * oow * scale + translate, unfused.
-glm::vec4 window_from_clip(const glm::vec4& c, const ViewportXform& x, bool fused) {
+template <bool Fused>
+[[gnu::always_inline]] inline glm::vec4 window_from_clip(const glm::vec4& c, const ViewportXform& x) {
     const float oow = 1.0f / c.w;
     glm::vec4 w;
     for (int i = 0; i < 3; ++i) {
         const float ndc = c[i] * oow;
-        w[i] = fused ? std::fma(ndc, x.scale[i], x.translate[i]) : ndc * x.scale[i] + x.translate[i];
+        if constexpr (Fused)
+            w[i] = __builtin_fmaf(ndc, x.scale[i], x.translate[i]);
+        else
+            w[i] = ndc * x.scale[i] + x.translate[i];
     }
     w[3] = oow;
     return w;
@@ -160,36 +164,79 @@ void process_triangle(const DrawContext& dc, const ClipVertex& a, const ClipVert
     clip_triangle(dc, a, b, c, any);
 }
 
-} // namespace
-} // namespace ffshim::raster
-
-namespace ffshim {
-using namespace raster;
-
-void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, const RasterState& state,
-          const Arithmetic& arithmetic) {
-    if (fb.width() <= 0 || fb.height() <= 0) return;
-    const bool softpipe = arithmetic.profile == Profile::softpipe;
-    const bool fused = !softpipe && arithmetic.fma;
-    DrawContext dc{fb, state, arithmetic, viewport_xform(state.viewport, fb.height()), softpipe, 0, 0,
-                   fb.width(), fb.height()};
-
-    std::vector<ClipVertex> v(vertices.size());
+// The vertex stage's output as clip-space vertices with window positions and clip masks.
+template <bool Fused>
+[[gnu::always_inline]] inline void clip_vertices(ClipVertex* v, std::span<const VertexOut> vertices,
+                                                 const ViewportXform& xform, bool varyings) {
     for (std::size_t i = 0; i < vertices.size(); ++i) {
         v[i].clip = vertices[i].clip;
-        v[i].win = window_from_clip(vertices[i].clip, dc.xform, fused);
+        v[i].win = window_from_clip<Fused>(vertices[i].clip, xform);
         for (int f = 0; f < 2; ++f)
             for (int w = 0; w < 2; ++w) v[i].color[f][w] = vertices[i].color[f][w];
         v[i].clipmask = compute_clipmask(vertices[i].clip);
-        if (state.fragment) {
+        if (varyings) {
             const VertexOut& vo = vertices[i];
             const float var[kVaryings] = {vo.eye_position.x, vo.eye_position.y, vo.eye_position.z,
                                           vo.eye_normal.x,   vo.eye_normal.y,   vo.eye_normal.z,
                                           vo.vertex_color.r, vo.vertex_color.g, vo.vertex_color.b,
                                           vo.vertex_color.a};
             std::copy(var, var + kVaryings, v[i].varying);
+        } else {
+            std::fill(v[i].varying, v[i].varying + kVaryings, 0.0f); // as a fresh vertex (unused)
         }
     }
+}
+
+// Compiled with hardware FMA for the fused viewport (as rs_llvmpipe.cpp's rasterize_fma).
+[[gnu::target("avx2,fma")]] void clip_vertices_fma(ClipVertex* v, std::span<const VertexOut> vertices,
+                                                   const ViewportXform& xform, bool varyings) {
+    clip_vertices<true>(v, vertices, xform, varyings);
+}
+void clip_vertices_fused_libm(ClipVertex* v, std::span<const VertexOut> vertices, const ViewportXform& xform,
+                              bool varyings) {
+    clip_vertices<true>(v, vertices, xform, varyings);
+}
+void clip_vertices_unfused(ClipVertex* v, std::span<const VertexOut> vertices, const ViewportXform& xform,
+                           bool varyings) {
+    clip_vertices<false>(v, vertices, xform, varyings);
+}
+
+bool cpu_has_fma() {
+    static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    return has;
+}
+
+} // namespace
+} // namespace ffshim::raster
+
+namespace ffshim {
+using namespace raster;
+
+DrawScratch::DrawScratch() : vertices_(std::make_unique<std::vector<ClipVertex>>()) {}
+DrawScratch::~DrawScratch() = default;
+
+void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, const RasterState& state,
+          const Arithmetic& arithmetic) {
+    DrawScratch scratch;
+    draw(fb, mode, vertices, state, arithmetic, scratch);
+}
+
+void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, const RasterState& state,
+          const Arithmetic& arithmetic, DrawScratch& scratch) {
+    if (fb.width() <= 0 || fb.height() <= 0) return;
+    const bool softpipe = arithmetic.profile == Profile::softpipe;
+    const bool fused = !softpipe && arithmetic.fma;
+    DrawContext dc{fb, state, arithmetic, viewport_xform(state.viewport, fb.height()), softpipe, 0, 0,
+                   fb.width(), fb.height(), fragment_ops(fb, state)};
+
+    std::vector<ClipVertex>& v = scratch.vertices();
+    v.resize(vertices.size());
+    if (!fused)
+        clip_vertices_unfused(v.data(), vertices, dc.xform, state.fragment != nullptr);
+    else if (cpu_has_fma())
+        clip_vertices_fma(v.data(), vertices, dc.xform, state.fragment != nullptr);
+    else
+        clip_vertices_fused_libm(v.data(), vertices, dc.xform, state.fragment != nullptr);
     const std::size_t n = v.size();
     auto tri = [&](std::size_t i0, std::size_t i1, std::size_t i2) { process_triangle(dc, v[i0], v[i1], v[i2]); };
 

@@ -4,6 +4,8 @@
 // plane equations from vmin, evaluated per 2x2 quad by increments.
 #include "rs_internal.h"
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -48,6 +50,59 @@ void init_edge(Edge& e, float x_start, float y_start, float y_end) {
     e.lines = static_cast<int>(std::ceil(y_end - e.sy));
     e.dxdy = e.dy != 0.0f ? e.dx / e.dy : 0.0f;
     e.sx = x_start + (e.sy - y_start) * e.dxdy;
+}
+
+constexpr int kChunk = 64; // pixels of one row span shaded together
+
+struct SpanOut {
+    std::uint32_t z24[kChunk];
+    float col[4][kChunk];
+    std::uint8_t u8[4][kChunk];
+};
+
+// The smooth-shaded (not flat, no fragment shader) span x0..x0+n-1 of row y in SSE2 lanes, each
+// lane doing the scalar code's operations in its order (lanes past n are computed and ignored):
+// at() = ((a0 + dadx*qx) + dady*qy) [+ dadx if x odd] [+ dady if y odd]; colour = at(c) / at(w);
+// depth = (unsigned)clamp(at(z) * (2^24 - 1), 0, 2^24 - 1), where minps(hi, v) is hi < v ? hi : v and
+// maxps(t, 0) gives 0 for NaN and -0 as the scalar conversion does; for rgba8 the clamp to [0,1]
+// (NaN -> 0) and float_to_ubyte, whose magic-number form is exact at 0 and 1 as well.
+void smooth_span_sse2(const Coef& cz, const Coef& cw, const Coef (&cc)[2][4], int nsets, int x0,
+                      int n, int y, bool rgba8, SpanOut& o) {
+    const __m128 fqy = _mm_set1_ps(static_cast<float>(y & ~1));
+    const bool lower = (y & 1) != 0;
+    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+    const __m128 k24 = _mm_set1_ps(16777215.0f);
+    const __m128 kscale = _mm_set1_ps(255.0f / 256.0f), kmagic = _mm_set1_ps(32768.0f);
+    const __m128i lowbyte = _mm_set1_epi32(0xff);
+    for (int j = 0; j < n; j += 4) {
+        const __m128i xi = _mm_add_epi32(_mm_set1_epi32(x0 + j), _mm_setr_epi32(0, 1, 2, 3));
+        const __m128 fqx = _mm_cvtepi32_ps(_mm_and_si128(xi, _mm_set1_epi32(~1)));
+        const __m128 odd = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(xi, _mm_set1_epi32(1)), _mm_set1_epi32(1)));
+        auto at = [&](const Coef& c) {
+            const __m128 dadx = _mm_set1_ps(c.dadx);
+            __m128 a = _mm_add_ps(_mm_add_ps(_mm_set1_ps(c.a0), _mm_mul_ps(dadx, fqx)),
+                                  _mm_mul_ps(_mm_set1_ps(c.dady), fqy));
+            a = _mm_or_ps(_mm_and_ps(odd, _mm_add_ps(a, dadx)), _mm_andnot_ps(odd, a));
+            if (lower) a = _mm_add_ps(a, _mm_set1_ps(c.dady));
+            return a;
+        };
+        const __m128 zs = _mm_max_ps(_mm_min_ps(k24, _mm_mul_ps(at(cz), k24)), zero);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(o.z24 + j), _mm_cvttps_epi32(zs));
+        const __m128 w = at(cw);
+        __m128 c[4];
+        for (int ch = 0; ch < 4; ++ch) c[ch] = _mm_div_ps(at(cc[0][ch]), w);
+        if (nsets > 1)
+            for (int ch = 0; ch < 3; ++ch) c[ch] = _mm_add_ps(c[ch], _mm_div_ps(at(cc[1][ch]), w));
+        for (int ch = 0; ch < 4; ++ch) {
+            _mm_storeu_ps(o.col[ch] + j, c[ch]);
+            if (!rgba8) continue;
+            const __m128 f = _mm_max_ps(_mm_min_ps(one, c[ch]), zero);
+            const __m128i bits = _mm_and_si128(_mm_castps_si128(_mm_add_ps(_mm_mul_ps(f, kscale), kmagic)), lowbyte);
+            const __m128i b = _mm_packus_epi16(_mm_packs_epi32(bits, bits), _mm_setzero_si128());
+            const int bytes = _mm_cvtsi128_si32(b);
+            __builtin_memcpy(o.u8[ch] + j, &bytes, 4);
+        }
+    }
 }
 
 } // namespace
@@ -155,6 +210,27 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         write_fragment(dc, x, y, static_cast<std::uint32_t>(zs), out);
     };
 
+    const bool smooth = !fragment && !flatshade;
+    auto shade_smooth = [&](int x0, int n, int y) {
+        SpanOut o;
+        const FragmentOps& ops = dc.ops;
+        smooth_span_sse2(cz, cw, cc, nsets, x0, n, y, ops.rgba8, o);
+        const std::size_t i0 = pixel_index(ops, x0, y);
+        const std::uint8_t* const planes[4] = {o.u8[0], o.u8[1], o.u8[2], o.u8[3]};
+        if (write_span_rgba8(ops, i0, n, o.z24, planes)) return;
+        for (int j = 0; j < n; ++j) {
+            const std::size_t i = i0 + static_cast<std::size_t>(j);
+            if (!fragment_tests(ops, i, o.z24[j])) continue;
+            if (ops.rgba8) {
+                const std::uint8_t rgba[4] = {o.u8[0][j], o.u8[1][j], o.u8[2][j], o.u8[3][j]};
+                store_rgba8(ops, i, rgba);
+            } else {
+                const float rgba[4] = {o.col[0][j], o.col[1][j], o.col[2][j], o.col[3][j]};
+                store_rgba32f(ops, i, rgba);
+            }
+        }
+    };
+
     const int minx = dc.clip_x0, maxx = dc.clip_x1, miny = dc.clip_y0, maxy = dc.clip_y1;
     auto subtriangle = [&](Edge& eleft, Edge& eright, int lines) {
         const int sy = static_cast<int>(eleft.sy);
@@ -165,7 +241,11 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
             int right = static_cast<int>(eright.sx + static_cast<float>(y) * eright.dxdy);
             left = std::max(left, minx);
             right = std::min(right, maxx);
-            for (int x = left; x < right; ++x) shade(x, sy + y);
+            if (smooth) {
+                for (int x0 = left; x0 < right; x0 += kChunk) shade_smooth(x0, std::min(kChunk, right - x0), sy + y);
+            } else {
+                for (int x = left; x < right; ++x) shade(x, sy + y);
+            }
         }
         eleft.sx += static_cast<float>(lines) * eleft.dxdy;
         eright.sx += static_cast<float>(lines) * eright.dxdy;

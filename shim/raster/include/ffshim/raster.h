@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -102,11 +103,32 @@ struct ClearValues {
 void clear(Framebuffer& fb, GLbitfield mask, const ClearValues& values, const RasterState& state,
            const Arithmetic& arithmetic);
 
+namespace raster {
+struct ClipVertex;
+}
+
+// Storage that draw() reuses from one draw to the next (its clip-space vertices), so that a draw
+// does not allocate; one per context. Holds no state: the output never depends on it.
+class DrawScratch {
+  public:
+    DrawScratch();
+    ~DrawScratch();
+    DrawScratch(const DrawScratch&) = delete;
+    DrawScratch& operator=(const DrawScratch&) = delete;
+    std::vector<raster::ClipVertex>& vertices() noexcept { return *vertices_; }
+
+  private:
+    std::unique_ptr<std::vector<raster::ClipVertex>> vertices_;
+};
+
 // Assembles the primitives of a glBegin mode (GL_TRIANGLES, GL_TRIANGLE_STRIP, GL_TRIANGLE_FAN,
 // GL_QUADS, GL_QUAD_STRIP, GL_POLYGON; points and lines are accepted and not drawn) from n
 // transformed vertices, in the vertex order llvmpipe's setup receives them, and draws them.
 void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, const RasterState& state,
           const Arithmetic& arithmetic);
+// The same, with the vertices' storage taken from scratch.
+void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, const RasterState& state,
+          const Arithmetic& arithmetic, DrawScratch& scratch);
 
 // One triangle, vertices in the order given (the last is the provoking vertex).
 void draw_triangle(Framebuffer& fb, const VertexOut& v0, const VertexOut& v1, const VertexOut& v2,
