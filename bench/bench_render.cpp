@@ -4,9 +4,11 @@
 //
 //   bench_render [--repeat N] [--case GLOB] [--size PIXELS] BACKEND...
 //
-// For each case and backend: the first frame (a fresh state: llvmpipe compiles its shaders then) and
-// the median of the next N frames (state already seen: llvmpipe's shader cache is warm). A frame is
-// what `ffconform run` times: the case replayed twice (RGBA8 and float readback) plus coverage.
+// For each case and backend, in a new worker process: the first frame of an unlit triangle at the same
+// size (the process warms up: code pages, buffers), then the case's first frame (a fresh state in a warm
+// process: llvmpipe compiles the state's shaders now), then the median of N more frames of the case
+// (state already seen: llvmpipe's shader cache is warm). A frame is what `ffconform run` times: the case
+// replayed twice (RGBA8 and float readback) plus coverage.
 // Ratios are printed against the first backend named.
 #include "worker.h"
 
@@ -28,8 +30,9 @@
 namespace {
 
 struct Timing {
-    double first_ms = 0;
-    double median_ms = 0;
+    double process_ms = 0; // the warm-up frame: first frame of a fresh process
+    double first_ms = 0;   // the case's first frame: a fresh state
+    double median_ms = 0;  // the case again: a state seen before
 };
 
 double median(std::vector<double> v) {
@@ -84,6 +87,12 @@ int main(int argc, char** argv) {
             if (!start.ok) return std::fprintf(stderr, "\nbench_render: %s\n", start.message.c_str()), 3;
             Timing t;
             std::vector<double> warm;
+            const std::string warmup = "{\"objects\":[{\"positions\":[[-1,-1,0],[1,-1,0],[0,1,0]],\"type\":\"triangles\"}],"
+                                       "\"size\":[" + std::to_string(c.width) + "," + std::to_string(c.height) + "]}";
+            ffc::RenderOutcome first = worker.render(warmup, c.width, c.height, 120);
+            if (first.kind != ffc::RenderOutcome::Kind::ok)
+                return std::fprintf(stderr, "\nbench_render: warm-up on %s: %s\n", backends[b].c_str(), first.message.c_str()), 3;
+            t.process_ms = first.ms;
             for (int r = 0; r <= repeat; ++r) {
                 ffc::RenderOutcome out = worker.render(c.canonical, c.width, c.height, 120);
                 if (out.kind != ffc::RenderOutcome::Kind::ok)
@@ -100,19 +109,23 @@ int main(int argc, char** argv) {
         }
         std::printf("\n");
     }
-    std::printf("\nmedian over %zu cases (ratio = %s / backend):\n", cases.size(), backends[0].c_str());
-    std::vector<double> base_first, base_warm;
-    for (const auto& t : all[0]) base_first.push_back(t.first_ms), base_warm.push_back(t.median_ms);
+    std::printf("\nmedian over %zu cases (xR = %s time / this backend's time, median of per-case ratios):\n",
+                cases.size(), backends[0].c_str());
     for (std::size_t b = 0; b < backends.size(); ++b) {
-        std::vector<double> first, warm, ratio_first, ratio_warm;
+        std::vector<double> process, first, warm, ratio_process, ratio_first, ratio_warm;
         for (std::size_t i = 0; i < cases.size(); ++i) {
-            first.push_back(all[b][i].first_ms);
-            warm.push_back(all[b][i].median_ms);
-            ratio_first.push_back(base_first[i] / all[b][i].first_ms);
-            ratio_warm.push_back(base_warm[i] / all[b][i].median_ms);
+            const Timing& t = all[b][i];
+            const Timing& base = all[0][i];
+            process.push_back(t.process_ms);
+            first.push_back(t.first_ms);
+            warm.push_back(t.median_ms);
+            ratio_process.push_back(base.process_ms / t.process_ms);
+            ratio_first.push_back(base.first_ms / t.first_ms);
+            ratio_warm.push_back(base.median_ms / t.median_ms);
         }
-        std::printf("  %-16s first %8.2f ms (x%.2f)   warm %8.2f ms (x%.2f)\n", backends[b].c_str(), median(first),
-                    median(ratio_first), median(warm), median(ratio_warm));
+        std::printf("  %-16s fresh process %8.2f ms (x%.2f)   fresh state %8.2f ms (x%.2f)   warm %8.2f ms (x%.2f)\n",
+                    backends[b].c_str(), median(process), median(ratio_process), median(first), median(ratio_first),
+                    median(warm), median(ratio_warm));
     }
     return 0;
 }

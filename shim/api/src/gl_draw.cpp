@@ -155,8 +155,6 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
         if (vs.per_pixel) c->fragment_lighting.configure(vs.lighting, c->arithmetic);
         c->vertex_dirty = false;
     }
-    c->vertex_out.resize(vertices.size());
-    c->vertex_stage.run(vertices.data(), c->vertex_out.data(), vertices.size());
     RasterState rs = c->st.raster;
     rs.flat = c->st.shade_model == GL_FLAT;
     rs.two_side = c->st.lighting.enabled && c->st.lighting.model.two_side;
@@ -164,7 +162,17 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
     if (c->depth_bits <= 0) rs.depth.enabled = false;
     if (c->stencil_bits <= 0) rs.stencil.enabled = false;
     if (c->per_pixel_lighting) rs.fragment = &c->fragment_lighting;
-    ffshim::draw(c->fb, mode, c->vertex_out, rs, c->arithmetic, c->draw_scratch);
+    // Independent triangles are shaded and rasterized in batches: the same triangles in the same order,
+    // so the same pixels, through buffers that stay small and cache-resident however large the primitive
+    // (a first frame then touches few new pages, which cost more than the arithmetic on this VM).
+    constexpr std::size_t kTriangleBatch = 3 * 256;
+    const std::size_t step = mode == GL_TRIANGLES ? kTriangleBatch : vertices.size();
+    for (std::size_t first = 0; first < vertices.size(); first += step) {
+        const std::size_t count = std::min(step, vertices.size() - first);
+        c->vertex_out.resize(count);
+        c->vertex_stage.run(vertices.data() + first, c->vertex_out.data(), count);
+        ffshim::draw(c->fb, mode, c->vertex_out, rs, c->arithmetic, c->draw_scratch);
+    }
 }
 
 void copy_to_user(osmesa_context* c) {
