@@ -4,6 +4,7 @@
 // ffshim_set_per_pixel_lighting(GL_TRUE). Tolerance: 1 LSB in RGBA8 and identical coverage (the scene
 // files' phong tolerance); the float framebuffer's largest difference is measured and printed.
 #include "ffshim/api.h"
+#include "shim_mesa_target.h"
 
 #include "../reference/src/phong_program.h"
 
@@ -224,56 +225,36 @@ void draw_scene(const Gl& gl, const PhongScene& s, Begin begin, End end) {
     gl.Finish();
 }
 
-struct Target {
-    bool shim;
-    GLenum type;
-    int w, h;
-    Gl gl;
+void resolve(Gl& gl, bool shim) {
+    if (shim) {
+#define X(n) gl.n = reinterpret_cast<decltype(gl.n)>(ffshim::lookup("gl" #n));
+        GL_FUNCS(X)
+#undef X
+    } else {
+#define X(n) gl.n = &gl##n;
+        GL_FUNCS(X)
+#undef X
+    }
+}
+
+struct Target : OsmesaTarget<Gl> {
     Glsl glsl;
-    OSMesaContext ctx = nullptr;
-    std::vector<std::uint8_t> rgba8;
-    std::vector<float> rgba32f;
-    decltype(&OSMesaMakeCurrent) make_current = nullptr;
-    decltype(&OSMesaDestroyContext) destroy = nullptr;
     void (*set_per_pixel)(GLboolean) = nullptr;
 
-    Target(bool is_shim, GLenum t, int width, int height) : shim(is_shim), type(t), w(width), h(height) {
-        decltype(&OSMesaCreateContextExt) create;
+    Target(bool is_shim, GLenum t, int width, int height) : OsmesaTarget<Gl>(is_shim, t, width, height, "llvmpipe") {
         if (shim) {
-            create = reinterpret_cast<decltype(create)>(ffshim::lookup("OSMesaCreateContextExt"));
-            make_current = reinterpret_cast<decltype(make_current)>(ffshim::lookup("OSMesaMakeCurrent"));
-            destroy = reinterpret_cast<decltype(destroy)>(ffshim::lookup("OSMesaDestroyContext"));
             set_per_pixel = reinterpret_cast<void (*)(GLboolean)>(ffshim::lookup("ffshim_set_per_pixel_lighting"));
-#define X(n) gl.n = reinterpret_cast<decltype(gl.n)>(ffshim::lookup("gl" #n));
-            GL_FUNCS(X)
-#undef X
-        } else {
-            create = &OSMesaCreateContextExt;
-            make_current = &OSMesaMakeCurrent;
-            destroy = &OSMesaDestroyContext;
-#define X(n) gl.n = &gl##n;
-            GL_FUNCS(X)
-#undef X
+            return;
         }
-        ctx = create(OSMESA_RGBA, 24, 8, 0, nullptr);
-        if (type == GL_FLOAT) rgba32f.assign(std::size_t(w) * h * 4, 0.0f);
-        else rgba8.assign(std::size_t(w) * h * 4, 0);
-        void* b = type == GL_FLOAT ? static_cast<void*>(rgba32f.data()) : static_cast<void*>(rgba8.data());
-        make_current(ctx, b, type, w, h);
-        if (!shim) {
 #define GLSL(field, name) glsl.field = reinterpret_cast<decltype(glsl.field)>(OSMesaGetProcAddress(name));
-            GLSL(CreateShader, "glCreateShader") GLSL(ShaderSource, "glShaderSource")
-            GLSL(CompileShader, "glCompileShader") GLSL(GetShaderiv, "glGetShaderiv")
-            GLSL(CreateProgram, "glCreateProgram") GLSL(AttachShader, "glAttachShader")
-            GLSL(LinkProgram, "glLinkProgram") GLSL(GetProgramiv, "glGetProgramiv")
-            GLSL(UseProgram, "glUseProgram") GLSL(DeleteProgram, "glDeleteProgram")
-            GLSL(DeleteShader, "glDeleteShader")
+        GLSL(CreateShader, "glCreateShader") GLSL(ShaderSource, "glShaderSource")
+        GLSL(CompileShader, "glCompileShader") GLSL(GetShaderiv, "glGetShaderiv")
+        GLSL(CreateProgram, "glCreateProgram") GLSL(AttachShader, "glAttachShader")
+        GLSL(LinkProgram, "glLinkProgram") GLSL(GetProgramiv, "glGetProgramiv")
+        GLSL(UseProgram, "glUseProgram") GLSL(DeleteProgram, "glDeleteProgram")
+        GLSL(DeleteShader, "glDeleteShader")
 #undef GLSL
-        }
     }
-    ~Target() { destroy(ctx); }
-    Target(const Target&) = delete;
-    Target& operator=(const Target&) = delete;
 
     GLuint program(const ffc::PerPixelLighting& key) {
         const std::string src[2] = {ffc::phong_vertex_shader(key), ffc::phong_fragment_shader(key)};

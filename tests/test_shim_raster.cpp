@@ -2,6 +2,7 @@
 // replayed on the system libOSMesa (llvmpipe, or softpipe in test_shim_raster_softpipe) and on the
 // shim, and RGBA8 pixels, float pixels (0 ulp) and stencil coverage are compared.
 #include "ffshim/api.h"
+#include "shim_mesa_target.h"
 
 #include <catch2/catch.hpp>
 
@@ -42,51 +43,21 @@ struct Gl {
 #undef X
 };
 
-// One OSMesa context of either implementation, rendering into its own buffer.
-struct Target {
-    bool shim;
-    GLenum type;
-    int w, h;
-    Gl gl;
-    OSMesaContext ctx = nullptr;
-    std::vector<std::uint8_t> rgba8;
-    std::vector<float> rgba32f;
-    decltype(&OSMesaMakeCurrent) make_current = nullptr;
-    decltype(&OSMesaDestroyContext) destroy = nullptr;
-
-    Target(bool is_shim, GLenum t, int width, int height) : shim(is_shim), type(t), w(width), h(height) {
-        decltype(&OSMesaCreateContextExt) create;
-        if (shim) {
-            create = reinterpret_cast<decltype(create)>(ffshim::lookup("OSMesaCreateContextExt"));
-            make_current = reinterpret_cast<decltype(make_current)>(ffshim::lookup("OSMesaMakeCurrent"));
-            destroy = reinterpret_cast<decltype(destroy)>(ffshim::lookup("OSMesaDestroyContext"));
+void resolve(Gl& gl, bool shim) {
+    if (shim) {
 #define X(n) gl.n = reinterpret_cast<decltype(gl.n)>(ffshim::lookup("gl" #n));
-            GL_FUNCS(X)
+        GL_FUNCS(X)
 #undef X
-        } else {
-            create = &OSMesaCreateContextExt;
-            make_current = &OSMesaMakeCurrent;
-            destroy = &OSMesaDestroyContext;
+    } else {
 #define X(n) gl.n = &gl##n;
-            GL_FUNCS(X)
+        GL_FUNCS(X)
 #undef X
-        }
-        ctx = create(OSMESA_RGBA, 24, 8, 0, nullptr);
-        if (shim) ffshim_select_profile(ctx, FFSHIM_RASTER_DRIVER);
-        if (type == GL_FLOAT) rgba32f.assign(std::size_t(w) * h * 4, 0.0f);
-        else rgba8.assign(std::size_t(w) * h * 4, 0);
-        bind();
     }
-    ~Target() { destroy(ctx); }
-    void bind() {
-        void* b = type == GL_FLOAT ? static_cast<void*>(rgba32f.data()) : static_cast<void*>(rgba8.data());
-        make_current(ctx, b, type, w, h);
-    }
-    std::vector<std::uint8_t> stencil() {
-        std::vector<std::uint8_t> s(std::size_t(w) * h);
-        gl.ReadPixels(0, 0, w, h, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, s.data());
-        return s;
-    }
+}
+
+struct Target : OsmesaTarget<Gl> {
+    Target(bool is_shim, GLenum t, int width, int height)
+        : OsmesaTarget<Gl>(is_shim, t, width, height, FFSHIM_RASTER_DRIVER) {}
 };
 
 struct Diff {
