@@ -12,6 +12,18 @@
 #include <cstdint>
 #include <vector>
 
+// Defines `void resolve(Gl& gl, bool shim)` from a test's X-macro list of GL entry points.
+#define FFSHIM_GL_FROM_SHIM(n) gl.n = reinterpret_cast<decltype(gl.n)>(ffshim::lookup("gl" #n));
+#define FFSHIM_GL_FROM_MESA(n) gl.n = &gl##n;
+#define FFSHIM_DEFINE_RESOLVE(GL_FUNCS)                                                                      \
+    void resolve(Gl& gl, bool shim) {                                                                        \
+        if (shim) {                                                                                          \
+            GL_FUNCS(FFSHIM_GL_FROM_SHIM)                                                                    \
+        } else {                                                                                             \
+            GL_FUNCS(FFSHIM_GL_FROM_MESA)                                                                    \
+        }                                                                                                    \
+    }
+
 template <class Gl> struct OsmesaTarget {
     bool shim;
     GLenum type;

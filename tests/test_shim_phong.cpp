@@ -225,17 +225,7 @@ void draw_scene(const Gl& gl, const PhongScene& s, Begin begin, End end) {
     gl.Finish();
 }
 
-void resolve(Gl& gl, bool shim) {
-    if (shim) {
-#define X(n) gl.n = reinterpret_cast<decltype(gl.n)>(ffshim::lookup("gl" #n));
-        GL_FUNCS(X)
-#undef X
-    } else {
-#define X(n) gl.n = &gl##n;
-        GL_FUNCS(X)
-#undef X
-    }
-}
+FFSHIM_DEFINE_RESOLVE(GL_FUNCS)
 
 struct Target : OsmesaTarget<Gl> {
     Glsl glsl;

@@ -43,17 +43,7 @@ struct Gl {
 #undef X
 };
 
-void resolve(Gl& gl, bool shim) {
-    if (shim) {
-#define X(n) gl.n = reinterpret_cast<decltype(gl.n)>(ffshim::lookup("gl" #n));
-        GL_FUNCS(X)
-#undef X
-    } else {
-#define X(n) gl.n = &gl##n;
-        GL_FUNCS(X)
-#undef X
-    }
-}
+FFSHIM_DEFINE_RESOLVE(GL_FUNCS)
 
 struct Target : OsmesaTarget<Gl> {
     Target(bool is_shim, GLenum t, int width, int height)
