@@ -25,7 +25,8 @@ if ! bash -c "$first" >"$log" 2>&1; then
   fail "the README's first command failed: $first"
 fi
 grep -Eq '^ffconform: mesa:llvmpipe vs [a-z:]+: [0-9]+ cases: ' "$log" || { tail -n 30 "$log" >&2; fail "no summary line"; }
-cases=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["summary"]["cases"])' ffconform-out/report.json)
+# summary.cases is the only "cases" key with a number (the other is the array of cases).
+cases=$(grep -oE '"cases": [0-9]+' ffconform-out/report.json | head -n 1 | grep -oE '[0-9]+$' || echo 0)
 [ "$cases" -ge 20 ] || fail "the default suite ran $cases cases; expected at least 20"
 grep -q '<testsuites name="ffconform"' ffconform-out/junit.xml || fail "no junit.xml"
 echo "readme_quickstart: the first command compared $cases cases; the second is in .ci/run"
