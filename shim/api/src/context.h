@@ -66,6 +66,17 @@ struct ListState {
     bool replaying = false;       // executing commands of a list (not recording them)
 };
 
+// The distinct vertices of one batch and, per vertex of the batch, the index of its distinct copy.
+// Lighting is a function of the vertex (position, normal, colour) and of the state alone, so a vertex
+// repeated bit for bit (a mesh drawn as independent triangles repeats each about six times) is lit
+// once and its result shared: the same output, a fraction of the work.
+struct DistinctVertices {
+    std::vector<VertexIn> vertices;
+    std::vector<std::uint32_t> elements;
+    std::vector<std::uint32_t> table; // open addressing: index into vertices + 1; 0 is an empty slot
+    void build(const VertexIn* in, std::size_t n);
+};
+
 } // namespace ffshim::api
 
 // The OSMesaContext handle type of GL/osmesa.h.
@@ -113,6 +124,7 @@ struct osmesa_context {
     ffshim::VertexStage vertex_stage;
     bool vertex_dirty = true;
     std::vector<ffshim::VertexOut> vertex_out;
+    ffshim::api::DistinctVertices distinct; // a lit batch's distinct vertices (gl_draw.cpp)
     ffshim::DrawScratch draw_scratch; // the raster stage's per-draw storage, reused
 
     // ffshim_set_per_pixel_lighting: draws light per fragment (shade model "phong"). Context state outside

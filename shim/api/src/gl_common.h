@@ -13,9 +13,10 @@
     if (!c) return __VA_ARGS__
 
 // Display-list compile: store the call (arguments captured by value) and, in GL_COMPILE mode,
-// return without executing it.
+// return without executing it. Outside a glNewList the command is not even built (it would cost
+// more than a glVertex).
 #define FF_SAVE(call)                                                                              \
-    if (::ffshim::api::record(c, [=]() { call; })) return
+    if (c->lists.compiling && ::ffshim::api::record(c, [=]() { call; })) return
 
 // Calls that are illegal between glBegin and glEnd: GL_INVALID_OPERATION and no effect.
 #define FF_OUTSIDE_BEGIN_END(...)                                                                  \

@@ -86,9 +86,20 @@ VertexIn array_vertex(osmesa_context* c, std::size_t i) {
     return v;
 }
 
+// Independent triangles are shaded and rasterized in batches of this many vertices: the same
+// triangles in the same order, so the same pixels, through buffers that stay small and cache-resident
+// however large the primitive (a first frame then touches few new pages, which cost more than the
+// arithmetic on this VM).
+constexpr std::size_t kTriangleBatch = 3 * 256;
+
 void add_vertex(osmesa_context* c, const glm::vec4& p) {
     if (!c->in_begin_end) return; // glVertex outside glBegin/glEnd has no effect
     c->vertices.push_back({p, c->st.current_normal, c->st.current_color});
+    // GL_TRIANGLES is drawn as its batches fill (Mesa's vbo, too, draws a full buffer before glEnd).
+    if (c->begin_mode == GL_TRIANGLES && c->vertices.size() == kTriangleBatch) {
+        draw_vertices(c, GL_TRIANGLES, c->vertices);
+        c->vertices.clear();
+    }
 }
 
 void set_color(osmesa_context* c, const glm::vec4& col) {
@@ -162,16 +173,52 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
     if (c->depth_bits <= 0) rs.depth.enabled = false;
     if (c->stencil_bits <= 0) rs.stencil.enabled = false;
     if (c->per_pixel_lighting) rs.fragment = &c->fragment_lighting;
-    // Independent triangles are shaded and rasterized in batches: the same triangles in the same order,
-    // so the same pixels, through buffers that stay small and cache-resident however large the primitive
-    // (a first frame then touches few new pages, which cost more than the arithmetic on this VM).
-    constexpr std::size_t kTriangleBatch = 3 * 256;
+    // Lit vertices are worth lighting once each (DistinctVertices); unlit ones cost less to transform
+    // again than to look up.
+    const bool share = c->st.lighting.enabled;
     const std::size_t step = mode == GL_TRIANGLES ? kTriangleBatch : vertices.size();
     for (std::size_t first = 0; first < vertices.size(); first += step) {
         const std::size_t count = std::min(step, vertices.size() - first);
-        c->vertex_out.resize(count);
-        c->vertex_stage.run(vertices.data() + first, c->vertex_out.data(), count);
-        ffshim::draw(c->fb, mode, c->vertex_out, rs, c->arithmetic, c->draw_scratch);
+        if (share) {
+            c->distinct.build(vertices.data() + first, count);
+            c->vertex_out.resize(c->distinct.vertices.size());
+            c->vertex_stage.run(c->distinct.vertices.data(), c->vertex_out.data(), c->distinct.vertices.size());
+            ffshim::draw(c->fb, mode, c->vertex_out, c->distinct.elements, rs, c->arithmetic, c->draw_scratch);
+        } else {
+            c->vertex_out.resize(count);
+            c->vertex_stage.run(vertices.data() + first, c->vertex_out.data(), count);
+            ffshim::draw(c->fb, mode, c->vertex_out, rs, c->arithmetic, c->draw_scratch);
+        }
+    }
+}
+
+void DistinctVertices::build(const VertexIn* in, std::size_t n) {
+    static_assert(sizeof(VertexIn) == 11 * sizeof(std::uint32_t), "VertexIn: 11 floats, no padding");
+    std::size_t size = 64;
+    while (size < 2 * n) size *= 2;
+    table.assign(size, 0);
+    vertices.clear();
+    elements.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t words[11];
+        std::memcpy(words, &in[i], sizeof words);
+        std::uint32_t h = 2166136261u;
+        for (std::uint32_t w : words) h = (h ^ w) * 16777619u;
+        h ^= h >> 15;
+        std::size_t slot = h & (size - 1);
+        for (;; slot = (slot + 1) & (size - 1)) {
+            const std::uint32_t entry = table[slot];
+            if (entry == 0) {
+                vertices.push_back(in[i]);
+                table[slot] = static_cast<std::uint32_t>(vertices.size());
+                elements[i] = static_cast<std::uint32_t>(vertices.size() - 1);
+                break;
+            }
+            if (std::memcmp(&vertices[entry - 1], &in[i], sizeof(VertexIn)) == 0) {
+                elements[i] = entry - 1;
+                break;
+            }
+        }
     }
 }
 

@@ -223,6 +223,11 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, con
 
 void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, const RasterState& state,
           const Arithmetic& arithmetic, DrawScratch& scratch) {
+    draw(fb, mode, vertices, {}, state, arithmetic, scratch);
+}
+
+void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std::span<const std::uint32_t> elements,
+          const RasterState& state, const Arithmetic& arithmetic, DrawScratch& scratch) {
     if (fb.width() <= 0 || fb.height() <= 0) return;
     const bool softpipe = arithmetic.profile == Profile::softpipe;
     const bool fused = !softpipe && arithmetic.fma;
@@ -237,8 +242,10 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, con
         clip_vertices_fma(v.data(), vertices, dc.xform, state.fragment != nullptr);
     else
         clip_vertices_fused_libm(v.data(), vertices, dc.xform, state.fragment != nullptr);
-    const std::size_t n = v.size();
-    auto tri = [&](std::size_t i0, std::size_t i1, std::size_t i2) { process_triangle(dc, v[i0], v[i1], v[i2]); };
+    const bool indexed = !elements.empty();
+    const std::size_t n = indexed ? elements.size() : v.size();
+    auto at = [&](std::size_t i) -> const ClipVertex& { return v[indexed ? elements[i] : i]; };
+    auto tri = [&](std::size_t i0, std::size_t i1, std::size_t i2) { process_triangle(dc, at(i0), at(i1), at(i2)); };
 
     // Vertex orders of lp_setup_vbuf.c / draw_decompose_tmp.h with the last vertex provoking
     // (GL_POLYGON: the first; GL_QUADS and GL_QUAD_STRIP: the quad's last).

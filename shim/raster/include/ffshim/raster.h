@@ -129,6 +129,11 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, con
 // The same, with the vertices' storage taken from scratch.
 void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, const RasterState& state,
           const Arithmetic& arithmetic, DrawScratch& scratch);
+// The same, with the primitive's vertices given by elements, indices into vertices (as glDrawElements:
+// the same pixels as drawing vertices[elements[0]], vertices[elements[1]], ... in that order), so that
+// a vertex shared by several triangles is transformed once.
+void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std::span<const std::uint32_t> elements,
+          const RasterState& state, const Arithmetic& arithmetic, DrawScratch& scratch);
 
 // One triangle, vertices in the order given (the last is the provoking vertex).
 void draw_triangle(Framebuffer& fb, const VertexOut& v0, const VertexOut& v1, const VertexOut& v2,
