@@ -1,6 +1,8 @@
 #include "worker.h"
 
+#include <malloc.h>
 #include <poll.h>
+#include <sys/mman.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -8,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 
@@ -144,9 +147,36 @@ enum : std::uint32_t { kHasFloat = 1, kHasCoverage = 2 };
 } // namespace
 
 // --- the child -----------------------------------------------------------------------------------
+namespace {
+
+// A case's time must not depend on which cases ran before it in the same worker. glibc hands large
+// blocks back to the kernel when they are freed and a first touch of new memory costs a page fault
+// (about 10 us each on these VMs: a 256x256 case's buffers and geometry are several hundred pages),
+// so the worker keeps what it frees and populates a first heap of kWarmHeap bytes now, in one call,
+// before any case is timed. Every backend's worker does the same.
+constexpr std::size_t kWarmHeap = 32u << 20;
+
+void warm_heap() {
+    ::mallopt(M_MMAP_THRESHOLD, 512 << 20); // large blocks from the heap, not from their own mappings
+    ::mallopt(M_TRIM_THRESHOLD, 1 << 30);   // and freed memory kept
+    void* block = std::malloc(kWarmHeap);
+    if (!block) return;
+    const std::uintptr_t page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(block) + page - 1) & ~(page - 1);
+    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(block) + kWarmHeap) & ~(page - 1);
+#ifdef MADV_POPULATE_WRITE
+    if (end <= begin || ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE) != 0)
+#endif
+        std::memset(block, 0, kWarmHeap); // kernels before 5.14: fault it in page by page
+    std::free(block);
+}
+
+} // namespace
+
 int worker_main(const std::string& backend_name) {
     // Anything Mesa prints to stdout must not mix with the parent's output: send it to stderr.
     ::dup2(STDERR_FILENO, STDOUT_FILENO);
+    warm_heap();
     std::string hello;
     auto spec = parse_backend_name(backend_name);
     if (!spec) {

@@ -154,19 +154,21 @@ class OsmesaBackend final : public Backend {
         image.width = width;
         image.height = height;
         const std::size_t pixels = image.pixel_count();
+        auto prepared = prepare_case(canonical);
+        if (!prepared) return Error{identity_.name + ": " + prepared.error().message};
 
         image.rgba8.assign(pixels * 4, 0);
         if (!make_current_(context_, image.rgba8.data(), GL_UNSIGNED_BYTE, width, height))
             return Error{identity_.name + ": OSMesaMakeCurrent failed for a " + std::to_string(width) + "x" +
                          std::to_string(height) + " RGBA8 buffer"};
-        if (auto status = replay_from_initial_state(canonical); !status) return status.error();
+        if (auto status = replay_from_initial_state(*prepared); !status) return status.error();
         image.coverage.assign(pixels, 0);
         gl_.ReadPixels(0, 0, width, height, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, image.coverage.data());
 
         image.rgba_float.assign(pixels * 4, 0.0f);
         if (!make_current_(context_, image.rgba_float.data(), GL_FLOAT, width, height))
             return Error{identity_.name + ": OSMesaMakeCurrent failed for a float RGBA buffer"};
-        if (auto status = replay_from_initial_state(canonical); !status) return status.error();
+        if (auto status = replay_from_initial_state(*prepared); !status) return status.error();
         return image;
     }
 
@@ -175,7 +177,7 @@ class OsmesaBackend final : public Backend {
     // half a second on softpipe). Each case must still begin in GL's initial state: every piece of state
     // a replay may touch is saved by glPushAttrib(GL_ALL_ATTRIB_BITS) and the two matrix stacks' tops,
     // and restored afterwards. tests/test_reference.cpp checks that a case renders the same after any other.
-    Status replay_from_initial_state(std::string_view canonical) {
+    Status replay_from_initial_state(const PreparedCase& prepared) {
         while (gl_.GetError() != GL_NO_ERROR) {
         }
         gl_.MatrixMode(GL_PROJECTION);
@@ -183,7 +185,7 @@ class OsmesaBackend final : public Backend {
         gl_.MatrixMode(GL_MODELVIEW);
         gl_.PushMatrix();
         push_attrib_(GL_ALL_ATTRIB_BITS);
-        Status status = replay_case(canonical, gl_, &extensions_);
+        Status status = replay_case(prepared, gl_, &extensions_);
         if (!status && program_) end_phong();
         if (!status && set_per_pixel_lighting_) set_per_pixel_lighting_(GL_FALSE); // not in glPushAttrib's state
         pop_attrib_();

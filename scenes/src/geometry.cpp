@@ -29,6 +29,10 @@ struct Mesh {
     std::vector<dvec3> points;
     std::vector<Corner> corners;  // 3 per triangle
 
+    void reserve(std::size_t point_count, std::size_t triangle_count) {
+        points.reserve(point_count);
+        corners.reserve(3 * triangle_count);
+    }
     int add(dvec3 p) {
         points.push_back(p);
         return static_cast<int>(points.size()) - 1;
@@ -50,6 +54,7 @@ void plane(const Object& o, Mesh& m) {
     const int nx = o.plane_divisions[0], ny = o.plane_divisions[1];
     const double w = o.plane_size[0], h = o.plane_size[1];
     std::vector<int> id(static_cast<size_t>((nx + 1) * (ny + 1)));
+    m.reserve(id.size(), 2 * static_cast<size_t>(nx) * static_cast<size_t>(ny));
     for (int j = 0; j <= ny; ++j)
         for (int i = 0; i <= nx; ++i)
             id[static_cast<size_t>(j * (nx + 1) + i)] = m.add({-w / 2 + w * i / nx, -h / 2 + h * j / ny, 0});
@@ -67,6 +72,7 @@ void plane(const Object& o, Mesh& m) {
 void sphere(const Object& o, Mesh& m) {
     const int slices = o.slices, stacks = o.stacks;
     const double r = o.radius;
+    m.reserve(static_cast<size_t>(slices) * static_cast<size_t>(stacks + 1), 2 * static_cast<size_t>(slices) * static_cast<size_t>(stacks));
     // Stack j at polar angle theta = pi j / stacks from +z; slice i at azimuth phi = 2 pi i / slices.
     auto dir = [&](int i, int j) {
         double theta = M_PI * j / stacks, phi = 2 * M_PI * i / slices;
@@ -156,6 +162,7 @@ void torus(const Object& o, Mesh& m) {
         return dvec3{std::cos(psi) * std::cos(phi), std::cos(psi) * std::sin(phi), std::sin(psi)};
     };
     std::vector<int> id(static_cast<size_t>(rings * sides));
+    m.reserve(id.size(), 2 * id.size());
     for (int i = 0; i < rings; ++i)
         for (int k = 0; k < sides; ++k) {
             double phi = 2 * M_PI * i / rings;

@@ -135,19 +135,43 @@ PerPixelLighting per_pixel_lighting_of(const Scene& s) {
 
 } // namespace
 
-Status replay_case(std::string_view canonical, const GlTable& gl, const GlExtensions* extensions) {
+struct PreparedCase::Parts {
+    Scene scene;
+    std::vector<geometry::TriangleList> meshes; // one per object
+};
+
+PreparedCase::PreparedCase() = default;
+PreparedCase::~PreparedCase() = default;
+PreparedCase::PreparedCase(PreparedCase&&) noexcept = default;
+PreparedCase& PreparedCase::operator=(PreparedCase&&) noexcept = default;
+
+Result<PreparedCase> prepare_case(std::string_view canonical) {
     const std::string origin = "<case>";
     auto root = json::parse(canonical, origin);
     if (!root) return root.error();
     auto parsed = scene::parse_scene(*root, origin, "case");
     if (!parsed) return parsed.error();
-    const Scene& s = *parsed;
+    PreparedCase prepared;
+    prepared.parts_ = std::make_unique<PreparedCase::Parts>();
+    prepared.parts_->scene = std::move(*parsed);
+    // All geometry before the first GL call, so nothing is half-issued on failure.
+    for (const auto& o : prepared.parts_->scene.objects) prepared.parts_->meshes.push_back(geometry::generate(o));
+    return prepared;
+}
+
+Status replay_case(std::string_view canonical, const GlTable& gl, const GlExtensions* extensions) {
+    auto prepared = prepare_case(canonical);
+    if (!prepared) return prepared.error();
+    return replay_case(*prepared, gl, extensions);
+}
+
+Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions) {
+    if (!prepared.parts_) return Error{"replay_case: the case was not prepared (prepare_case)"};
+    const Scene& s = prepared.parts_->scene;
+    const std::vector<geometry::TriangleList>& meshes = prepared.parts_->meshes;
     const bool per_pixel = s.shade_model == Scene::Shade::Phong;
     if (per_pixel && !(extensions && extensions->begin_per_pixel_lighting && extensions->end_per_pixel_lighting))
         return Error{"shade_model \"phong\" needs per-pixel lighting, which this backend does not provide"};
-    // Generate all geometry before the first GL call, so nothing is half-issued on failure.
-    std::vector<geometry::TriangleList> meshes;
-    for (const auto& o : s.objects) meshes.push_back(geometry::generate(o));
 
     // The frame: viewport, clear, and coverage marking in the stencil buffer.
     gl.Viewport(0, 0, s.width, s.height);

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string_view>
 
 namespace ffc {
@@ -45,5 +46,27 @@ struct GlExtensions {
 // Returns an Error when the case cannot be replayed on this table (e.g. shade_model "phong" without
 // per-pixel lighting) or when GL reported an error (the GL error is named).
 Status replay_case(std::string_view canonical, const GlTable& gl, const GlExtensions* extensions = nullptr);
+
+// A case parsed and its geometry generated once, to be replayed any number of times (a backend replays
+// each case twice, for the RGBA8 and the float buffer). Move-only.
+class PreparedCase {
+  public:
+    PreparedCase();
+    ~PreparedCase();
+    PreparedCase(PreparedCase&&) noexcept;
+    PreparedCase& operator=(PreparedCase&&) noexcept;
+
+  private:
+    struct Parts;
+    std::unique_ptr<Parts> parts_;
+    friend Result<PreparedCase> prepare_case(std::string_view canonical);
+    friend Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions);
+};
+
+// Parses `canonical` (Case::canonical) and generates its geometry; an Error names what is wrong.
+Result<PreparedCase> prepare_case(std::string_view canonical);
+
+// replay_case on a prepared case: the same GL calls as replay_case(canonical, ...).
+Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions = nullptr);
 
 } // namespace ffc

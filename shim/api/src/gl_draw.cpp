@@ -202,10 +202,15 @@ void DistinctVertices::build(const VertexIn* in, std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) {
         std::uint32_t words[11];
         std::memcpy(words, &in[i], sizeof words);
-        std::uint32_t h = 2166136261u;
-        for (std::uint32_t w : words) h = (h ^ w) * 16777619u;
-        h ^= h >> 15;
-        std::size_t slot = h & (size - 1);
+        // Independent products (no chain of 11 dependent multiplies), folded to the table's size.
+        constexpr std::uint64_t kOdd[11] = {0x9E3779B97F4A7C15u, 0xC2B2AE3D27D4EB4Fu, 0x165667B19E3779F9u,
+                                            0xD6E8FEB86659FD93u, 0xFF51AFD7ED558CCDu, 0xC4CEB9FE1A85EC53u,
+                                            0x94D049BB133111EBu, 0xBF58476D1CE4E5B9u, 0x2545F4914F6CDD1Du,
+                                            0x9FB21C651E98DF25u, 0xD1B54A32D192ED03u};
+        std::uint64_t h = 0;
+        for (int k = 0; k < 11; ++k) h += words[k] * kOdd[k];
+        h ^= h >> 32;
+        std::size_t slot = static_cast<std::size_t>(h ^ (h >> 16)) & (size - 1);
         for (;; slot = (slot + 1) & (size - 1)) {
             const std::uint32_t entry = table[slot];
             if (entry == 0) {
@@ -214,7 +219,11 @@ void DistinctVertices::build(const VertexIn* in, std::size_t n) {
                 elements[i] = static_cast<std::uint32_t>(vertices.size() - 1);
                 break;
             }
-            if (std::memcmp(&vertices[entry - 1], &in[i], sizeof(VertexIn)) == 0) {
+            std::uint32_t seen[11];
+            std::memcpy(seen, &vertices[entry - 1], sizeof seen);
+            bool same = true;
+            for (int k = 0; k < 11; ++k) same &= seen[k] == words[k];
+            if (same) {
                 elements[i] = entry - 1;
                 break;
             }

@@ -11,7 +11,9 @@
 namespace ffshim::api {
 
 namespace {
-thread_local osmesa_context* t_current = nullptr;
+// initial-exec: a load from the thread pointer instead of a __tls_get_addr call in every GL entry point
+// (the library's one TLS variable fits glibc's static TLS surplus for dlopen, as Mesa's current context does).
+[[gnu::tls_model("initial-exec")]] thread_local osmesa_context* t_current = nullptr;
 } // namespace
 
 osmesa_context* current() noexcept { return t_current; }

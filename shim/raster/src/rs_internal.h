@@ -163,19 +163,18 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         if (f.color_write[k]) p[k] = rgba[k];
 }
 
-// fragment_tests + store_rgba8 for n consecutive pixels from storage index i0 (colours as four
-// unorm8 planes), in the common states only: every colour channel written, and no stencil test or
-// one that always passes and keeps the stencil on a depth failure (replay's GL_ALWAYS,
-// KEEP/KEEP/REPLACE). The depth function is resolved once per span. False, doing nothing, otherwise.
+// fragment_tests + the colour store for n consecutive pixels from storage index i0, in the common
+// states only: every colour channel written, and no stencil test or one that always passes and keeps
+// the stencil on a depth failure (replay's GL_ALWAYS, KEEP/KEEP/REPLACE). The depth function is
+// resolved once per span. False, doing nothing, otherwise. store(j, i) writes pixel j of the span at
+// storage index i.
 enum class SpanStencil { none, op, replace }; // replace: the pass op is GL_REPLACE
 
-template <SpanStencil Stencil, typename DepthPass>
-[[gnu::always_inline]] inline void write_span_rgba8_with(const FragmentOps& f, std::size_t i0, int n,
-                                                         const std::uint32_t* z24, const std::uint8_t* const* u8,
-                                                         DepthPass pass) {
+template <SpanStencil Stencil, typename DepthPass, typename Store>
+[[gnu::always_inline]] inline void write_span_with(const FragmentOps& f, std::size_t i0, int n, const std::uint32_t* z24,
+                                                   DepthPass pass, Store store) {
     std::uint32_t* depth = f.depth_plane + i0;
     std::uint8_t* stencil = f.stencil_plane + i0;
-    std::uint8_t* color = f.color8 + i0 * 4;
     const bool write_z = f.depth && f.depth_write;
     for (int j = 0; j < n; ++j) {
         if (f.depth) {
@@ -187,35 +186,55 @@ template <SpanStencil Stencil, typename DepthPass>
                 Stencil == SpanStencil::replace ? f.ref : stencil_op(f.stencil_depth_pass, stencil[j], f.ref);
             stencil[j] = static_cast<std::uint8_t>((stencil[j] & ~f.write_mask) | (nv & f.write_mask));
         }
-        std::uint8_t* p = color + 4 * j;
-        p[0] = u8[0][j], p[1] = u8[1][j], p[2] = u8[2][j], p[3] = u8[3][j];
+        store(j, i0 + static_cast<std::size_t>(j));
     }
 }
 
-template <SpanStencil Stencil>
-[[gnu::always_inline]] inline bool write_span_rgba8_depth(const FragmentOps& f, std::size_t i0, int n,
-                                                          const std::uint32_t* z24, const std::uint8_t* const* u8) {
+template <SpanStencil Stencil, typename Store>
+[[gnu::always_inline]] inline bool write_span_depth(const FragmentOps& f, std::size_t i0, int n, const std::uint32_t* z24,
+                                                    Store store) {
     switch (f.depth ? f.depth_func : GL_ALWAYS) {
     case GL_LESS:
-        write_span_rgba8_with<Stencil>(f, i0, n, z24, u8, [](std::uint32_t a, std::uint32_t b) { return a < b; });
+        write_span_with<Stencil>(f, i0, n, z24, [](std::uint32_t a, std::uint32_t b) { return a < b; }, store);
         return true;
     case GL_LEQUAL:
-        write_span_rgba8_with<Stencil>(f, i0, n, z24, u8, [](std::uint32_t a, std::uint32_t b) { return a <= b; });
+        write_span_with<Stencil>(f, i0, n, z24, [](std::uint32_t a, std::uint32_t b) { return a <= b; }, store);
         return true;
     case GL_ALWAYS:
-        write_span_rgba8_with<Stencil>(f, i0, n, z24, u8, [](std::uint32_t, std::uint32_t) { return true; });
+        write_span_with<Stencil>(f, i0, n, z24, [](std::uint32_t, std::uint32_t) { return true; }, store);
         return true;
     default: return false;
     }
 }
 
+template <typename Store>
+[[gnu::always_inline]] inline bool write_span(const FragmentOps& f, std::size_t i0, int n, const std::uint32_t* z24,
+                                              Store store) {
+    if (!f.all_color_write) return false;
+    if (!f.stencil) return write_span_depth<SpanStencil::none>(f, i0, n, z24, store);
+    if (f.stencil_func != GL_ALWAYS || (f.depth && f.stencil_depth_fail != GL_KEEP)) return false;
+    if (f.stencil_depth_pass == GL_REPLACE) return write_span_depth<SpanStencil::replace>(f, i0, n, z24, store);
+    return write_span_depth<SpanStencil::op>(f, i0, n, z24, store);
+}
+
+// write_span into the unorm8 colour buffer, colours as four unorm8 planes.
 [[gnu::always_inline]] inline bool write_span_rgba8(const FragmentOps& f, std::size_t i0, int n,
                                                     const std::uint32_t* z24, const std::uint8_t* const* u8) {
-    if (!f.rgba8 || !f.all_color_write) return false;
-    if (!f.stencil) return write_span_rgba8_depth<SpanStencil::none>(f, i0, n, z24, u8);
-    if (f.stencil_func != GL_ALWAYS || (f.depth && f.stencil_depth_fail != GL_KEEP)) return false;
-    if (f.stencil_depth_pass == GL_REPLACE) return write_span_rgba8_depth<SpanStencil::replace>(f, i0, n, z24, u8);
-    return write_span_rgba8_depth<SpanStencil::op>(f, i0, n, z24, u8);
+    if (!f.rgba8) return false;
+    return write_span(f, i0, n, z24, [&](int j, std::size_t i) {
+        std::uint8_t* p = f.color8 + i * 4;
+        p[0] = u8[0][j], p[1] = u8[1][j], p[2] = u8[2][j], p[3] = u8[3][j];
+    });
+}
+
+// write_span into the float colour buffer, colours as four float planes.
+[[gnu::always_inline]] inline bool write_span_rgba32f(const FragmentOps& f, std::size_t i0, int n,
+                                                      const std::uint32_t* z24, const float* const* col) {
+    if (f.rgba8) return false;
+    return write_span(f, i0, n, z24, [&](int j, std::size_t i) {
+        float* p = f.color32f + i * 4;
+        p[0] = col[0][j], p[1] = col[1][j], p[2] = col[2][j], p[3] = col[3][j];
+    });
 }
 
 // Round to nearest integer in the current rounding mode (nearest even by default), exactly as

@@ -18,7 +18,7 @@ constexpr float kFixedOne = 256.0f;
 
 // calc_fixed_position: (v - pixel_offset) * FIXED_ONE, converted with cvtps2dq (round to nearest
 // even in the default MXCSR mode).
-std::int32_t snap(float v) { return static_cast<std::int32_t>(std::nearbyint((v - 0.5f) * kFixedOne)); }
+std::int32_t snap(float v) { return _mm_cvtss_si32(_mm_set_ss((v - 0.5f) * kFixedOne)); }
 
 struct Plane {
     // lp_rast_plane: inside when c + dcdy*y - dcdx*x > 0 at pixel (x, y) in fixed point.
@@ -236,6 +236,8 @@ template <bool Fused, int Simd>
             store_rgba8(ops, i, rgba);
         }
     } else {
+        const float* const planes[4] = {col[0], col[1], col[2], col[3]};
+        if (write_span_rgba32f(ops, i0, n, z24, planes)) return;
         for (int j = 0; j < n; ++j) {
             const std::size_t i = i0 + static_cast<std::size_t>(j);
             if (!fragment_tests(ops, i, z24[j])) continue;
