@@ -30,7 +30,7 @@ namespace {
     X(Normal3f) X(Vertex3f) X(Finish) X(ReadPixels) X(GetError) X(GetString) X(GetIntegerv) X(GetFloatv) \
     X(PushAttrib) X(PopAttrib) X(GenLists) X(NewList) X(EndList) X(CallList) X(DeleteLists) X(IsList)   \
     X(DepthRange) X(StencilFunc) X(StencilOp) X(EnableClientState) X(VertexPointer) X(ColorPointer)      \
-    X(DrawArrays) X(DrawElements)
+    X(DrawArrays) X(DrawElements) X(ClearStencil)
 
 struct Api {
 #define X(n) decltype(&gl##n) n = nullptr;
@@ -469,4 +469,48 @@ TEST_CASE("the drop-in libOSMesa.so.8 renders a C program's frame as the in-proc
     for (std::size_t i = 0; i < c.buf.size(); i += 4) covered += c.buf[i] != 26;
     CHECK(covered > 100); // the triangle was drawn
     for (const std::string& file : {src, exe, out}) std::remove(file.c_str());
+}
+
+TEST_CASE("glReadPixels of rectangles partly outside the framebuffer writes what Mesa writes", "[shim][api]") {
+    // Pixels outside the framebuffer are left as they were (0xAB here); rows are padded to
+    // GL_PACK_ALIGNMENT 4 (a 5-pixel stencil row takes 8 bytes).
+    struct Read {
+        GLint x, y;
+        GLsizei w, h;
+        GLenum format, type;
+    };
+    const Read reads[] = {{0, 0, 32, 32, GL_RGBA, GL_UNSIGNED_BYTE},  {-3, -2, 9, 7, GL_RGBA, GL_UNSIGNED_BYTE},
+                          {28, 27, 9, 8, GL_RGBA, GL_UNSIGNED_BYTE},  {-4, 5, 5, 3, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE},
+                          {30, -1, 5, 4, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE}, {3, 4, 6, 5, GL_RGBA, GL_FLOAT},
+                          {40, 40, 4, 4, GL_RGBA, GL_UNSIGNED_BYTE}};
+    std::vector<std::vector<std::uint8_t>> out[2];
+    for (int k = 0; k < 2; ++k) {
+        Ctx c(k == 1);
+        const Api& gl = c.gl;
+        gl.ClearColor(0.25f, 0.5f, 0.75f, 1.0f);
+        gl.ClearStencil(0);
+        gl.Clear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+        gl.Enable(GL_STENCIL_TEST);
+        gl.StencilFunc(GL_ALWAYS, 1, 0xff);
+        gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        gl.Begin(GL_TRIANGLES);
+        gl.Color4f(1, 0, 0, 1);
+        gl.Vertex3f(-0.9f, -0.8f, 0);
+        gl.Color4f(0, 1, 0, 1);
+        gl.Vertex3f(0.9f, -0.6f, 0);
+        gl.Color4f(0, 0, 1, 1);
+        gl.Vertex3f(0.1f, 0.9f, 0);
+        gl.End();
+        gl.Finish();
+        for (const Read& r : reads) {
+            std::vector<std::uint8_t> bytes(4096, 0xAB);
+            gl.ReadPixels(r.x, r.y, r.w, r.h, r.format, r.type, bytes.data());
+            out[k].push_back(bytes);
+        }
+        CHECK(gl.GetError() == GL_NO_ERROR);
+    }
+    for (std::size_t i = 0; i < std::size(reads); ++i) {
+        CAPTURE(i);
+        CHECK(out[1][i] == out[0][i]); // shim == mesa
+    }
 }

@@ -202,15 +202,13 @@ void DistinctVertices::build(const VertexIn* in, std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) {
         std::uint32_t words[11];
         std::memcpy(words, &in[i], sizeof words);
-        // Independent products (no chain of 11 dependent multiplies), folded to the table's size.
-        constexpr std::uint64_t kOdd[11] = {0x9E3779B97F4A7C15u, 0xC2B2AE3D27D4EB4Fu, 0x165667B19E3779F9u,
-                                            0xD6E8FEB86659FD93u, 0xFF51AFD7ED558CCDu, 0xC4CEB9FE1A85EC53u,
-                                            0x94D049BB133111EBu, 0xBF58476D1CE4E5B9u, 0x2545F4914F6CDD1Du,
-                                            0x9FB21C651E98DF25u, 0xD1B54A32D192ED03u};
-        std::uint64_t h = 0;
-        for (int k = 0; k < 11; ++k) h += words[k] * kOdd[k];
-        h ^= h >> 32;
-        std::size_t slot = static_cast<std::size_t>(h ^ (h >> 16)) & (size - 1);
+        // Hashed on position xyz and normal (words 0-2, 4-6), what tells a mesh's vertices apart, by
+        // independent products (no chain of dependent multiplies); compared on all 11 words.
+        constexpr std::uint64_t kOdd[6] = {0x9E3779B97F4A7C15u, 0xC2B2AE3D27D4EB4Fu, 0x165667B19E3779F9u,
+                                           0xD6E8FEB86659FD93u, 0xFF51AFD7ED558CCDu, 0xC4CEB9FE1A85EC53u};
+        const std::uint64_t h = (words[0] * kOdd[0] + words[1] * kOdd[1] + words[2] * kOdd[2]) +
+                                (words[4] * kOdd[3] + words[5] * kOdd[4] + words[6] * kOdd[5]);
+        std::size_t slot = static_cast<std::size_t>((h >> 32) ^ (h >> 48)) & (size - 1);
         for (;; slot = (slot + 1) & (size - 1)) {
             const std::uint32_t entry = table[slot];
             if (entry == 0) {
@@ -456,6 +454,24 @@ void ReadPixels(GLint x, GLint y, GLsizei width, GLsizei height, GLenum format, 
     const std::size_t align = static_cast<std::size_t>(c->pack_alignment);
     const std::size_t stride = (row_bytes + align - 1) / align * align;
     auto* out = static_cast<unsigned char*>(pixels);
+    // The buffer's own layout requested: the pixels inside the framebuffer are copied row by row.
+    const void* same_layout = nullptr;
+    if (format == GL_STENCIL_INDEX && type == GL_UNSIGNED_BYTE) same_layout = fb.stencil().data();
+    else if (format == GL_RGBA && type == GL_UNSIGNED_BYTE && fb.format() == ColorFormat::rgba8) same_layout = fb.rgba8().data();
+    else if (format == GL_RGBA && type == GL_FLOAT && fb.format() == ColorFormat::rgba32f) same_layout = fb.rgba32f().data();
+    if (same_layout) {
+        const long long x0 = std::max<long long>(x, 0), x1 = std::min<long long>(static_cast<long long>(x) + width, fb.width());
+        const std::size_t pixel_bytes = static_cast<std::size_t>(comps) * tsize;
+        for (int j = 0; j < height && x0 < x1; ++j) {
+            const long long fy = static_cast<long long>(y) + j;
+            if (fy < 0 || fy >= fb.height()) continue;
+            std::memcpy(out + j * stride + static_cast<std::size_t>(x0 - x) * pixel_bytes,
+                        static_cast<const unsigned char*>(same_layout) +
+                            static_cast<std::size_t>(fy * fb.width() + x0) * pixel_bytes,
+                        static_cast<std::size_t>(x1 - x0) * pixel_bytes);
+        }
+        return;
+    }
     for (int j = 0; j < height; ++j) {
         const int fy = y + j;
         if (fy < 0 || fy >= fb.height()) continue;
@@ -480,8 +496,9 @@ void ReadPixels(GLint x, GLint y, GLsizei width, GLsizei height, GLenum format, 
                 }
             } else if (fb.format() == ColorFormat::rgba8) {
                 for (int k = 0; k < 4; ++k) {
+                    // util_format's R8G8B8A8_UNORM unpack: u * (1/255), a product (glColor*ub divides).
                     u[k] = fb.rgba8()[p * 4 + k];
-                    f[k] = ubyte_to_float(u[k]);
+                    f[k] = static_cast<float>(u[k]) * (1.0f / 255.0f);
                 }
             } else {
                 for (int k = 0; k < 4; ++k) {

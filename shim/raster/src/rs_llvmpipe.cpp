@@ -294,8 +294,48 @@ template <bool Fused, int Simd>
     }
 }
 
-// Hardware FMA (the only variant that runs fused where the CPU has FMA and AVX2).
-[[gnu::target("avx2,fma")]] void rasterize_fma(const DrawContext& dc, const Triangle& t) { rasterize<true, 2>(dc, t); }
+// Hardware FMA (the only variant that runs fused where the CPU has FMA and AVX2), and AVX2 for the
+// edge functions: four pixels' values at once in int64 lanes (the same wrapping sums and signed tests
+// as rasterize's scalar loop, stepped by x and, row to row, by y), each row's coverage as bit masks of
+// up to 64 pixels whose runs are shaded.
+[[gnu::target("avx2,fma")]] void rasterize_fma(const DrawContext& dc, const Triangle& t) {
+    using U = std::uint64_t;
+    __m256i row[3], step4[3], down[3];
+    for (int e = 0; e < 3; ++e) {
+        const U step = U(0) - (U(t.plane[e].dcdx) << kFixedOrder);
+        const U v = U(t.plane[e].c) + ((U(t.plane[e].dcdy) * U(std::int64_t(t.by0)) -
+                                        U(t.plane[e].dcdx) * U(std::int64_t(t.bx0))) << kFixedOrder);
+        row[e] = _mm256_setr_epi64x(std::int64_t(v), std::int64_t(v + step), std::int64_t(v + 2 * step),
+                                    std::int64_t(v + 3 * step));
+        step4[e] = _mm256_set1_epi64x(std::int64_t(4 * step));
+        down[e] = _mm256_set1_epi64x(std::int64_t(U(t.plane[e].dcdy) << kFixedOrder));
+    }
+    const __m256i zero = _mm256_setzero_si256();
+    for (int py = t.by0; py <= t.by1; ++py) {
+        __m256i ve[3] = {row[0], row[1], row[2]};
+        for (int base = t.bx0; base <= t.bx1; base += 64) {
+            const int count = std::min(64, t.bx1 + 1 - base);
+            std::uint64_t mask = 0;
+            for (int k = 0; k < count; k += 4) {
+                const __m256i inside = _mm256_and_si256(
+                    _mm256_and_si256(_mm256_cmpgt_epi64(ve[0], zero), _mm256_cmpgt_epi64(ve[1], zero)),
+                    _mm256_cmpgt_epi64(ve[2], zero));
+                mask |= std::uint64_t(_mm256_movemask_pd(_mm256_castsi256_pd(inside))) << k;
+                for (int e = 0; e < 3; ++e) ve[e] = _mm256_add_epi64(ve[e], step4[e]);
+            }
+            if (count < 64) mask &= (std::uint64_t(1) << count) - 1;
+            while (mask) {
+                const int first = __builtin_ctzll(mask);
+                const std::uint64_t gaps = ~(mask >> first);
+                const int length = gaps ? __builtin_ctzll(gaps) : 64 - first;
+                shade_span<true, 2>(dc, t, base + first, length, py);
+                if (first + length >= 64) break;
+                mask &= ~std::uint64_t(0) << (first + length);
+            }
+        }
+        for (int e = 0; e < 3; ++e) row[e] = _mm256_add_epi64(row[e], down[e]);
+    }
+}
 // Fused through libm's fmaf, where the CPU lacks FMA.
 void rasterize_fused_libm(const DrawContext& dc, const Triangle& t) { rasterize<true, 0>(dc, t); }
 void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<false, 1>(dc, t); }
