@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
+#include <unordered_map>
 
 namespace ffc {
 
@@ -197,31 +199,46 @@ class OsmesaBackend final : public Backend {
         return Ok{};
     }
 
-    // shade_model "phong": compile the program for this lighting configuration and use it until end_phong.
+    // shade_model "phong": the program for this lighting configuration, in use until end_phong. Programs
+    // are kept per configuration (their source text) for the worker's life: compiling and linking one costs
+    // llvmpipe ~100 ms, and a suite's phong cases share a few configurations. Values (colours, positions)
+    // are GL state the program reads, so a kept program serves every case of its configuration.
     bool begin_phong(const PerPixelLighting& lighting) {
-        GLuint shaders[2] = {compile(GL_VERTEX_SHADER, phong_vertex_shader(lighting)),
-                             compile(GL_FRAGMENT_SHADER, phong_fragment_shader(lighting))};
-        if (!shaders[0] || !shaders[1]) return false;
-        program_ = glsl_.CreateProgram();
-        for (GLuint shader : shaders) glsl_.AttachShader(program_, shader);
-        glsl_.LinkProgram(program_);
-        for (GLuint shader : shaders) glsl_.DeleteShader(shader);
-        GLint linked = GL_FALSE;
-        glsl_.GetProgramiv(program_, GL_LINK_STATUS, &linked);
-        if (!linked) {
-            char log[2048] = {};
-            glsl_.GetProgramInfoLog(program_, sizeof log, nullptr, log);
-            std::fprintf(stderr, "ffconform: %s: the phong program did not link: %s\n", identity_.name.c_str(), log);
-            end_phong();
-            return false;
+        std::string vertex = phong_vertex_shader(lighting), fragment = phong_fragment_shader(lighting);
+        std::string key = vertex + '\0' + fragment;
+        auto kept = programs_.find(key);
+        if (kept == programs_.end()) {
+            const GLuint program = link(vertex, fragment);
+            if (!program) return false;
+            kept = programs_.emplace(std::move(key), program).first;
         }
+        program_ = kept->second;
         glsl_.UseProgram(program_);
         return true;
     }
     void end_phong() {
         glsl_.UseProgram(0); // not part of glPushAttrib's state: restored here
-        if (program_) glsl_.DeleteProgram(program_);
         program_ = 0;
+    }
+    GLuint link(const std::string& vertex, const std::string& fragment) {
+        GLuint shaders[2] = {compile(GL_VERTEX_SHADER, vertex), compile(GL_FRAGMENT_SHADER, fragment)};
+        if (!shaders[0] || !shaders[1]) {
+            for (GLuint shader : shaders)
+                if (shader) glsl_.DeleteShader(shader);
+            return 0;
+        }
+        const GLuint program = glsl_.CreateProgram();
+        for (GLuint shader : shaders) glsl_.AttachShader(program, shader);
+        glsl_.LinkProgram(program);
+        for (GLuint shader : shaders) glsl_.DeleteShader(shader);
+        GLint linked = GL_FALSE;
+        glsl_.GetProgramiv(program, GL_LINK_STATUS, &linked);
+        if (linked) return program;
+        char log[2048] = {};
+        glsl_.GetProgramInfoLog(program, sizeof log, nullptr, log);
+        std::fprintf(stderr, "ffconform: %s: the phong program did not link: %s\n", identity_.name.c_str(), log);
+        glsl_.DeleteProgram(program);
+        return 0;
     }
     GLuint compile(GLenum kind, const std::string& source) {
         GLuint shader = glsl_.CreateShader(kind);
@@ -258,7 +275,8 @@ class OsmesaBackend final : public Backend {
     GlTable gl_;
     GlslEntryPoints glsl_;
     GlExtensions extensions_;
-    GLuint program_ = 0;
+    GLuint program_ = 0;                               // in use between begin_phong and end_phong
+    std::unordered_map<std::string, GLuint> programs_; // kept phong programs by their source text
     SetPerPixelLightingFn set_per_pixel_lighting_ = nullptr;
     BackendIdentity identity_;
     std::vector<std::uint8_t> rgba8_;

@@ -74,6 +74,11 @@ struct DistinctVertices {
     std::vector<VertexIn> vertices;
     std::vector<std::uint32_t> elements;
     std::vector<std::uint32_t> table; // open addressing: index into vertices + 1; 0 is an empty slot
+    // Empties the batch for up to n vertices.
+    void begin(std::size_t n);
+    // Appends one vertex to the batch (at most the n given to begin).
+    void add(const VertexIn& v);
+    // begin(n) and add() of in[0..n-1].
     void build(const VertexIn* in, std::size_t n);
 };
 
@@ -110,6 +115,7 @@ struct osmesa_context {
     bool in_begin_end = false;
     GLenum begin_mode = 0;
     std::vector<ffshim::VertexIn> vertices;
+    bool gather_distinct = false; // lit GL_TRIANGLES: vertices go straight into `distinct`
     // A current colour / normal set outside glBegin/glEnd since the last draw (Mesa's vbo has not
     // flushed it into ctx->Current yet): glPopAttrib does not restore it (gl_state.cpp restore()).
     bool current_color_pending = false, current_normal_pending = false;
@@ -151,6 +157,8 @@ inline glm::mat4& top(osmesa_context* c) { return top(c, c->st.matrix_mode); }
 
 // Runs the vertex stage and the raster stage on a primitive of the current state.
 void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& vertices);
+// The same for the batch in c->distinct (its vertices lit once, drawn by its elements).
+void draw_distinct(osmesa_context* c, GLenum mode);
 
 // Copies the framebuffer into the user's buffer (glFinish / glFlush).
 void copy_to_user(osmesa_context* c);

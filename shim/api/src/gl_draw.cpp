@@ -94,6 +94,14 @@ constexpr std::size_t kTriangleBatch = 3 * 256;
 
 void add_vertex(osmesa_context* c, const glm::vec4& p) {
     if (!c->in_begin_end) return; // glVertex outside glBegin/glEnd has no effect
+    if (c->gather_distinct) {
+        c->distinct.add({p, c->st.current_normal, c->st.current_color});
+        if (c->distinct.elements.size() == kTriangleBatch) {
+            draw_distinct(c, GL_TRIANGLES);
+            c->distinct.begin(kTriangleBatch);
+        }
+        return;
+    }
     c->vertices.push_back({p, c->st.current_normal, c->st.current_color});
     // GL_TRIANGLES is drawn as its batches fill (Mesa's vbo, too, draws a full buffer before glEnd).
     if (c->begin_mode == GL_TRIANGLES && c->vertices.size() == kTriangleBatch) {
@@ -152,10 +160,9 @@ void draw_or_record(osmesa_context* c, GLenum mode, std::vector<VertexIn> verts)
 
 } // namespace
 
-void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& vertices) {
-    // A draw flushes Mesa's vbo: the current values are in ctx->Current from now on.
-    c->current_color_pending = c->current_normal_pending = false;
-    if (vertices.empty() || c->fb.width() <= 0) return;
+namespace {
+
+void configure_vertex_stage(osmesa_context* c) {
     if (c->vertex_dirty) {
         VertexState vs;
         vs.modelview = top(c, GL_MODELVIEW);
@@ -166,6 +173,9 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
         if (vs.per_pixel) c->fragment_lighting.configure(vs.lighting, c->arithmetic);
         c->vertex_dirty = false;
     }
+}
+
+RasterState raster_state(const osmesa_context* c) {
     RasterState rs = c->st.raster;
     rs.flat = c->st.shade_model == GL_FLAT;
     rs.two_side = c->st.lighting.enabled && c->st.lighting.model.two_side;
@@ -173,6 +183,26 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
     if (c->depth_bits <= 0) rs.depth.enabled = false;
     if (c->stencil_bits <= 0) rs.stencil.enabled = false;
     if (c->per_pixel_lighting) rs.fragment = &c->fragment_lighting;
+    return rs;
+}
+
+} // namespace
+
+void draw_distinct(osmesa_context* c, GLenum mode) {
+    if (c->fb.width() <= 0) return;
+    configure_vertex_stage(c);
+    const RasterState rs = raster_state(c);
+    c->vertex_out.resize(c->distinct.vertices.size());
+    c->vertex_stage.run(c->distinct.vertices.data(), c->vertex_out.data(), c->distinct.vertices.size());
+    ffshim::draw(c->fb, mode, c->vertex_out, c->distinct.elements, rs, c->arithmetic, c->draw_scratch);
+}
+
+void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& vertices) {
+    // A draw flushes Mesa's vbo: the current values are in ctx->Current from now on.
+    c->current_color_pending = c->current_normal_pending = false;
+    if (vertices.empty() || c->fb.width() <= 0) return;
+    configure_vertex_stage(c);
+    const RasterState rs = raster_state(c);
     // Lit vertices are worth lighting once each (DistinctVertices); unlit ones cost less to transform
     // again than to look up.
     const bool share = c->st.lighting.enabled;
@@ -181,9 +211,7 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
         const std::size_t count = std::min(step, vertices.size() - first);
         if (share) {
             c->distinct.build(vertices.data() + first, count);
-            c->vertex_out.resize(c->distinct.vertices.size());
-            c->vertex_stage.run(c->distinct.vertices.data(), c->vertex_out.data(), c->distinct.vertices.size());
-            ffshim::draw(c->fb, mode, c->vertex_out, c->distinct.elements, rs, c->arithmetic, c->draw_scratch);
+            draw_distinct(c, mode);
         } else {
             c->vertex_out.resize(count);
             c->vertex_stage.run(vertices.data() + first, c->vertex_out.data(), count);
@@ -193,38 +221,44 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
 }
 
 void DistinctVertices::build(const VertexIn* in, std::size_t n) {
+    begin(n);
+    for (std::size_t i = 0; i < n; ++i) add(in[i]);
+}
+
+void DistinctVertices::begin(std::size_t n) {
     static_assert(sizeof(VertexIn) == 11 * sizeof(std::uint32_t), "VertexIn: 11 floats, no padding");
     std::size_t size = 64;
     while (size < 2 * n) size *= 2;
     table.assign(size, 0);
     vertices.clear();
-    elements.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        std::uint32_t words[11];
-        std::memcpy(words, &in[i], sizeof words);
-        // Hashed on position xyz and normal (words 0-2, 4-6), what tells a mesh's vertices apart, by
-        // independent products (no chain of dependent multiplies); compared on all 11 words.
-        constexpr std::uint64_t kOdd[6] = {0x9E3779B97F4A7C15u, 0xC2B2AE3D27D4EB4Fu, 0x165667B19E3779F9u,
-                                           0xD6E8FEB86659FD93u, 0xFF51AFD7ED558CCDu, 0xC4CEB9FE1A85EC53u};
-        const std::uint64_t h = (words[0] * kOdd[0] + words[1] * kOdd[1] + words[2] * kOdd[2]) +
-                                (words[4] * kOdd[3] + words[5] * kOdd[4] + words[6] * kOdd[5]);
-        std::size_t slot = static_cast<std::size_t>((h >> 32) ^ (h >> 48)) & (size - 1);
-        for (;; slot = (slot + 1) & (size - 1)) {
-            const std::uint32_t entry = table[slot];
-            if (entry == 0) {
-                vertices.push_back(in[i]);
-                table[slot] = static_cast<std::uint32_t>(vertices.size());
-                elements[i] = static_cast<std::uint32_t>(vertices.size() - 1);
-                break;
-            }
-            std::uint32_t seen[11];
-            std::memcpy(seen, &vertices[entry - 1], sizeof seen);
-            bool same = true;
-            for (int k = 0; k < 11; ++k) same &= seen[k] == words[k];
-            if (same) {
-                elements[i] = entry - 1;
-                break;
-            }
+    elements.clear();
+}
+
+void DistinctVertices::add(const VertexIn& v) {
+    const std::size_t size = table.size();
+    std::uint32_t words[11];
+    std::memcpy(words, &v, sizeof words);
+    // Hashed on position xyz and normal (words 0-2, 4-6), what tells a mesh's vertices apart, by
+    // independent products (no chain of dependent multiplies); compared on all 11 words.
+    constexpr std::uint64_t kOdd[6] = {0x9E3779B97F4A7C15u, 0xC2B2AE3D27D4EB4Fu, 0x165667B19E3779F9u,
+                                       0xD6E8FEB86659FD93u, 0xFF51AFD7ED558CCDu, 0xC4CEB9FE1A85EC53u};
+    const std::uint64_t h = (words[0] * kOdd[0] + words[1] * kOdd[1] + words[2] * kOdd[2]) +
+                            (words[4] * kOdd[3] + words[5] * kOdd[4] + words[6] * kOdd[5]);
+    for (std::size_t slot = static_cast<std::size_t>((h >> 32) ^ (h >> 48)) & (size - 1);; slot = (slot + 1) & (size - 1)) {
+        const std::uint32_t entry = table[slot];
+        if (entry == 0) {
+            vertices.push_back(v);
+            table[slot] = static_cast<std::uint32_t>(vertices.size());
+            elements.push_back(static_cast<std::uint32_t>(vertices.size() - 1));
+            return;
+        }
+        std::uint32_t seen[11];
+        std::memcpy(seen, &vertices[entry - 1], sizeof seen);
+        bool same = true;
+        for (int k = 0; k < 11; ++k) same &= seen[k] == words[k];
+        if (same) {
+            elements.push_back(entry - 1);
+            return;
         }
     }
 }
@@ -267,6 +301,9 @@ void Begin(GLenum mode) {
     c->in_begin_end = true;
     c->begin_mode = mode;
     c->vertices.clear();
+    // Lighting cannot change before glEnd, so lit independent triangles are gathered as distinct vertices.
+    c->gather_distinct = mode == GL_TRIANGLES && c->st.lighting.enabled;
+    if (c->gather_distinct) c->distinct.begin(kTriangleBatch);
 }
 
 void End() {
@@ -274,6 +311,12 @@ void End() {
     FF_SAVE(End());
     if (!c->in_begin_end) FF_ERROR(GL_INVALID_OPERATION);
     c->in_begin_end = false;
+    if (c->gather_distinct) {
+        c->gather_distinct = false;
+        c->current_color_pending = c->current_normal_pending = false; // as draw_vertices
+        if (!c->distinct.elements.empty()) draw_distinct(c, GL_TRIANGLES);
+        return;
+    }
     std::vector<VertexIn> verts;
     verts.swap(c->vertices);
     draw_vertices(c, c->begin_mode, verts);
