@@ -2,7 +2,7 @@
 // the shim both call themselves libOSMesa.so.8, and a process can hold only one of them), the same
 // cases, the same machine, interleaved so that load on the machine hits every backend alike.
 //
-//   bench_render [--repeat N] [--case GLOB] [--size PIXELS] BACKEND...
+//   bench_render [--repeat N] [--case GLOB] [--size PIXELS] [--mesa-disk-cache] BACKEND...
 //
 // For each case and backend, in a new worker process: the first frame of an unlit triangle at the same
 // size (the process warms up: code pages, buffers), then the case's first frame (a fresh state in a warm
@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -47,14 +48,20 @@ int main(int argc, char** argv) {
     int size = 0; // 0: each scene's own size
     std::string glob = "*";
     std::vector<std::string> backends;
+    bool disk_cache = false; // Mesa's on-disk shader cache; off unless --mesa-disk-cache
     for (int i = 1; i < argc; ++i) {
         std::string arg = argv[i];
         if (arg == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
         else if (arg == "--case" && i + 1 < argc) glob = argv[++i];
         else if (arg == "--size" && i + 1 < argc) size = std::max(1, std::atoi(argv[++i]));
+        else if (arg == "--mesa-disk-cache") disk_cache = true;
         else backends.push_back(arg);
     }
     if (backends.empty()) backends = {"mesa:llvmpipe", "mesa:softpipe"};
+    // A fresh state means llvmpipe compiles the state's shaders; its on-disk cache (on by default in
+    // Mesa, filled by any earlier run on this machine) would replace that by a file read. The workers
+    // inherit this environment.
+    if (!disk_cache) ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
     const std::string executable = FFCONFORM_EXECUTABLE;
 
     std::vector<ffc::Case> cases;
@@ -109,23 +116,38 @@ int main(int argc, char** argv) {
         }
         std::printf("\n");
     }
-    std::printf("\nmedian over %zu cases (xR = %s time / this backend's time, median of per-case ratios):\n",
-                cases.size(), backends[0].c_str());
-    for (std::size_t b = 0; b < backends.size(); ++b) {
-        std::vector<double> process, first, warm, ratio_process, ratio_first, ratio_warm;
-        for (std::size_t i = 0; i < cases.size(); ++i) {
-            const Timing& t = all[b][i];
-            const Timing& base = all[0][i];
-            process.push_back(t.process_ms);
-            first.push_back(t.first_ms);
-            warm.push_back(t.median_ms);
-            ratio_process.push_back(base.process_ms / t.process_ms);
-            ratio_first.push_back(base.first_ms / t.first_ms);
-            ratio_warm.push_back(base.median_ms / t.median_ms);
+    // Medians over all cases, and apart over the fixed-function ones and the phong ones (the reference
+    // renders phong with a GLSL program, whose costs are of another kind).
+    auto summarise = [&](const char* title, auto keep) {
+        std::vector<std::size_t> picked;
+        for (std::size_t i = 0; i < cases.size(); ++i)
+            if (keep(cases[i])) picked.push_back(i);
+        if (picked.empty()) return;
+        std::printf("\nmedian over %zu %s (xR = %s time / this backend's time, median of per-case ratios):\n",
+                    picked.size(), title, backends[0].c_str());
+        for (std::size_t b = 0; b < backends.size(); ++b) {
+            std::vector<double> process, first, warm, ratio_process, ratio_first, ratio_warm;
+            for (std::size_t i : picked) {
+                const Timing& t = all[b][i];
+                const Timing& base = all[0][i];
+                process.push_back(t.process_ms);
+                first.push_back(t.first_ms);
+                warm.push_back(t.median_ms);
+                ratio_process.push_back(base.process_ms / t.process_ms);
+                ratio_first.push_back(base.first_ms / t.first_ms);
+                ratio_warm.push_back(base.median_ms / t.median_ms);
+            }
+            std::printf("  %-16s fresh process %8.2f ms (x%.2f)   fresh state %8.2f ms (x%.2f)   warm %8.2f ms (x%.2f)\n",
+                        backends[b].c_str(), median(process), median(ratio_process), median(first), median(ratio_first),
+                        median(warm), median(ratio_warm));
         }
-        std::printf("  %-16s fresh process %8.2f ms (x%.2f)   fresh state %8.2f ms (x%.2f)   warm %8.2f ms (x%.2f)\n",
-                    backends[b].c_str(), median(process), median(ratio_process), median(first), median(ratio_first),
-                    median(warm), median(ratio_warm));
-    }
+    };
+    auto is_phong = [](const ffc::Case& c) { return c.canonical.find("\"phong\"") != std::string::npos; };
+    summarise("cases", [](const ffc::Case&) { return true; });
+    summarise("fixed-function cases", [&](const ffc::Case& c) { return !is_phong(c); });
+    summarise("phong cases", is_phong);
+    std::printf("\nMesa's on-disk shader cache: %s\n",
+                disk_cache ? "on (fresh state may load llvmpipe's compiled shaders from an earlier run)"
+                           : "off (MESA_SHADER_CACHE_DISABLE=true: a fresh state is compiled, as on a new machine)");
     return 0;
 }
