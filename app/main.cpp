@@ -3,6 +3,7 @@
 #include "run.h"
 #include "worker.h"
 
+#include "ffconform/coverage.h"
 #include "ffconform/idiff.h"
 #include "ffconform/image_io.h"
 
@@ -31,13 +32,46 @@ void add_selection_flags(CLI::App& cmd, std::vector<std::string>& inputs, std::v
     cmd.add_option("--shard", shard, "Only shard I of N (I/N, 0-based), by a hash of the case id");
 }
 
+// list --coverage: the coverage table over the selected cases. Exit 0 when every row is exercised,
+// 1 when some row is not (so CI can require full coverage), 2 on bad input.
+int coverage_command(const std::vector<Case>& cases, bool json) {
+    const auto& rows = coverage_classes();
+    std::vector<std::size_t> counts(rows.size(), 0);
+    for (const Case& c : cases) {
+        auto exercised = classes_exercised(c.canonical);
+        if (!exercised) {
+            std::fprintf(stderr, "ffconform: %s: %s\n", c.id.c_str(), exercised.error().message.c_str());
+            return kExitBadInput;
+        }
+        for (std::size_t i : *exercised) ++counts[i];
+    }
+    std::size_t unexercised = 0;
+    for (std::size_t n : counts) unexercised += n == 0;
+    if (json) {
+        std::printf("[\n");
+        for (std::size_t i = 0; i < rows.size(); ++i)
+            std::printf("  {\"parameter\": \"%s\", \"class\": \"%s\", \"cases\": %zu}%s\n", rows[i].parameter.c_str(),
+                        rows[i].value_class.c_str(), counts[i], i + 1 < rows.size() ? "," : "");
+        std::printf("]\n");
+    } else {
+        std::printf("%-36s %-36s %6s\n", "parameter", "class", "cases");
+        for (std::size_t i = 0; i < rows.size(); ++i)
+            std::printf("%-36s %-36s %6zu%s\n", rows[i].parameter.c_str(), rows[i].value_class.c_str(), counts[i],
+                        counts[i] ? "" : "  <- not exercised");
+        std::printf("%zu rows over %zu cases: %zu exercised, %zu not\n", rows.size(), cases.size(),
+                    rows.size() - unexercised, unexercised);
+    }
+    return unexercised ? kExitFail : kExitPass;
+}
+
 int list_command(const std::vector<std::string>& inputs, const std::vector<std::string>& filters,
-                 const std::optional<Shard>& shard, bool json) {
+                 const std::optional<Shard>& shard, bool json, bool coverage) {
     auto selection = select_cases(inputs, filters, shard);
     if (!selection) {
         std::fprintf(stderr, "ffconform: %s\n", selection.error().message.c_str());
         return kExitBadInput;
     }
+    if (coverage) return coverage_command(selection->cases, json);
     if (json) std::printf("[\n");
     for (std::size_t i = 0; i < selection->cases.size(); ++i) {
         const Case& c = selection->cases[i];
@@ -153,10 +187,13 @@ int main(int argc, char** argv) {
 
     std::vector<std::string> list_inputs, list_filters;
     std::string list_shard;
-    bool list_json = false;
+    bool list_json = false, list_coverage = false;
     auto* list_cmd = app.add_subcommand("list", "Print the case ids the inputs expand to");
     add_selection_flags(*list_cmd, list_inputs, list_filters, list_shard);
     list_cmd->add_flag("--json", list_json, "Print a JSON array of {id, source, width, height}");
+    list_cmd->add_flag("--coverage", list_coverage,
+                       "Print, per lighting parameter and value class, how many cases exercise it; exit 1 if a row "
+                       "has none");
 
     std::vector<std::string> render_inputs;
     std::string render_case, render_backend = "mesa:llvmpipe", render_output;
@@ -208,7 +245,7 @@ int main(int argc, char** argv) {
                 return std::fprintf(stderr, "ffconform: %s\n", from_environment.error().message.c_str()), kExitBadInput;
             shard = *from_environment;
         }
-        return list_command(list_inputs, list_filters, shard, list_json);
+        return list_command(list_inputs, list_filters, shard, list_json, list_coverage);
     }
     if (render_cmd->parsed())
         return render_command(executable, render_inputs, render_case, render_backend, render_output, render_timeout);

@@ -5,6 +5,7 @@ add_library(ffconform_scenes
   src/sweep.cpp
   src/geometry.cpp
   src/replay.cpp
+  src/coverage.cpp
 )
 target_include_directories(ffconform_scenes PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_scenes PUBLIC ffconform_common PRIVATE glm::glm)

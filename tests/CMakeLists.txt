@@ -15,7 +15,7 @@ function(ffconform_add_test_program name)
 endfunction()
 
 ffconform_add_test_program(test_scenes SOURCES test_json.cpp test_scene_parse.cpp test_sweep.cpp
-  test_geometry.cpp test_replay.cpp LIBS ffconform_scenes glm::glm)
+  test_geometry.cpp test_replay.cpp test_coverage.cpp LIBS ffconform_scenes glm::glm)
 ffconform_add_test_program(test_compare SOURCES test_compare.cpp test_image_io.cpp test_idiff.cpp
   LIBS ffconform_compare OpenImageIO::OpenImageIO)
 
@@ -55,6 +55,21 @@ ffconform_add_suite(NAME default-softpipe SCENES ${PROJECT_SOURCE_DIR}/scenes/su
 ffconform_add_suite(NAME default-mesa-drivers SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/default
   ARGS --ref mesa:llvmpipe --test mesa:softpipe --max-lsb 1 --max-percent 0.1)
 
+# Every row of the coverage table (every light parameter and value class, light model, materials, colour
+# material, normal handling, shade model) is exercised by some case of the default suite or, for the
+# settings where Mesa departs from the spec, of mesa-deviations.
+add_test(NAME coverage/default COMMAND ffconform list --coverage default mesa-deviations)
+
+# Where Mesa 22.3 departs from the GL spec and the shim does not (yet) model it: the mismatch must still be
+# there (exit 1, not a crash or an error), so a change on either side is noticed.
+file(GLOB deviation_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/suites/mesa-deviations/*.json)
+foreach(file IN LISTS deviation_scenes)
+  get_filename_component(stem "${file}" NAME_WE)
+  add_test(NAME mesa-deviations/${stem} COMMAND sh -c "\"$1\" run \"$2\" --out \"$3\" --quiet; test $? -eq 1" sh
+    $<TARGET_FILE:ffconform> ${file} ${CMAKE_BINARY_DIR}/reports/mesa-deviations/${stem})
+  set_tests_properties(mesa-deviations/${stem} PROPERTIES LABELS "suite;mesa-deviations")
+endforeach()
+
 ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconform_reference ffconform_scenes)
 
 # The README's two commands (slow: builds a fresh clone). Excluded from the sanitizer workflow.
@@ -86,3 +101,4 @@ ffconform_add_test_program(test_shim_light
   SOURCES test_shim_light.cpp test_shim_light_mesa.cpp test_shim_light_generic.cpp shim_light/mesa_probe.cpp
   LIBS ffshim_light PkgConfig::OSMESA)
 target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+

@@ -1,8 +1,12 @@
 // Sweep expansion: case counts, ids, order, path creation and errors.
 #include "ffconform/case.h"
 
+#include "../scenes/src/json.h"
+
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <string>
 #include <vector>
 
@@ -19,6 +23,32 @@ std::vector<std::string> ids_of(const std::string& text) {
 std::string error_of(const std::string& text) {
     auto r = ffc::load_scene_text(text, "s.json");
     return r ? std::string("ok") : r.error().message;
+}
+
+// The value at `path` (object keys, and array indices as digits) of a case's canonical JSON, printed as case
+// ids print it.
+std::string value_text(const std::string& canonical, const std::vector<std::string>& path) {
+    auto root = ffc::json::parse(canonical, "canonical");
+    if (!root) FAIL(root.error().message);
+    const ffc::json::Value* v = &*root;
+    for (const std::string& part : path) {
+        if (std::isdigit(static_cast<unsigned char>(part[0]))) {
+            size_t i = std::stoul(part);
+            v = v->is(ffc::json::Type::Array) && i < v->items.size() ? &v->items[i] : nullptr;
+        } else
+            v = v->is(ffc::json::Type::Object) ? v->find(part) : nullptr;
+        if (!v) return "(missing)";
+    }
+    switch (v->type) {
+    case ffc::json::Type::Number:
+        return ffc::json::number_text(v->number);
+    case ffc::json::Type::String:
+        return v->text;
+    case ffc::json::Type::Bool:
+        return v->boolean ? "true" : "false";
+    default:
+        return "(not a scalar)";
+    }
 }
 
 } // namespace
@@ -126,7 +156,11 @@ TEST_CASE("Sweep errors are exact and point at the offending text", "[sweep]") {
         {R"({"sweep": {"axes": [{"path": "lighting"}]}})",
          "s.json:1:21: error: sweep.axes[0]: missing key \"values\"; expected a non-empty array of values"},
         {R"({"sweep": {"mode": "random", "axes": []}})",
-         "s.json:1:20: error: sweep.mode: unknown value \"random\"; expected one of grid, one_at_a_time"},
+         "s.json:1:20: error: sweep.mode: unknown value \"random\"; expected one of grid, one_at_a_time, "
+         "pairwise"},
+        {R"({"sweep": {"mode": 2, "axes": []}})",
+         "s.json:1:20: error: sweep.mode: expected a string (one of grid, one_at_a_time, pairwise), got a "
+         "number"},
         {R"({"sweep": {"axes": []}})", "s.json:1:20: error: sweep.axes: expected a non-empty array of axes, got an empty array"},
         {R"({"sweep": {"axis": []}})", "s.json:1:12: error: sweep: unknown key \"axis\"; expected one of mode, axes"},
     }));
@@ -172,4 +206,119 @@ TEST_CASE("A grid of exactly 100000 cases is expanded", "[sweep][.slow]") {
     REQUIRE(r.ok());
     CHECK(r->size() == 100000);
     CHECK(r->back().id == "s/r=999,g=99");
+}
+
+namespace {
+
+const std::string kPairwise6 =
+    R"({"name": "pw", "lights": [{}], "clear_color": [0, 0, 0, 1], "sweep": {"mode": "pairwise", "axes": [
+        {"path": "lighting", "values": [true, false]},
+        {"path": "lights[0].spot_cutoff", "name": "cutoff", "values": [15, 30, 45]},
+        {"path": "lights[0].spot_exponent", "name": "exponent", "values": [0, 0.5, 2]},
+        {"path": "clear_color[0]", "name": "red", "values": [0, 0.25, 0.5, 1]},
+        {"path": "light_model.local_viewer", "values": [true, false]},
+        {"path": "shade_model", "values": ["flat", "smooth", "phong"]}]}})";
+
+} // namespace
+
+TEST_CASE("A pairwise sweep covers every pair of values of every two axes in few cases", "[sweep]") {
+    const std::vector<std::string> names = {"lighting", "cutoff",       "exponent",
+                                            "red",      "local_viewer", "shade_model"};
+    const std::vector<std::vector<std::string>> paths = {
+        {"lighting"},         {"lights", "0", "spot_cutoff"},  {"lights", "0", "spot_exponent"},
+        {"clear_color", "0"}, {"light_model", "local_viewer"}, {"shade_model"}};
+    const std::vector<std::vector<std::string>> values = {{"true", "false"}, {"15", "30", "45"},
+                                                          {"0", "0.5", "2"}, {"0", "0.25", "0.5", "1"},
+                                                          {"true", "false"}, {"flat", "smooth", "phong"}};
+    auto r = ffc::load_scene_text(kPairwise6, "s.json");
+    REQUIRE(r.ok());
+    // Each case's values, read from what is rendered (the canonical JSON), as value indices.
+    std::vector<std::vector<size_t>> rows;
+    for (const auto& c : *r) {
+        CAPTURE(c.id, c.canonical);
+        std::vector<size_t> row;
+        std::string id = "pw/";
+        for (size_t a = 0; a < names.size(); ++a) {
+            const std::string text = value_text(c.canonical, paths[a]);
+            auto it = std::find(values[a].begin(), values[a].end(), text);
+            REQUIRE(it != values[a].end());
+            row.push_back(static_cast<size_t>(it - values[a].begin()));
+            id += (a ? "," : "") + names[a] + "=" + text;
+        }
+        CHECK(c.id == id); // every axis named, in the order of the axes
+        rows.push_back(row);
+    }
+    size_t missing = 0;
+    for (size_t a = 0; a < names.size(); ++a)
+        for (size_t b = a + 1; b < names.size(); ++b)
+            for (size_t va = 0; va < values[a].size(); ++va)
+                for (size_t vb = 0; vb < values[b].size(); ++vb)
+                    if (std::none_of(rows.begin(), rows.end(), [&](const std::vector<size_t>& row) {
+                            return row[a] == va && row[b] == vb;
+                        })) {
+                        UNSCOPED_INFO("no case has " << names[a] << "=" << values[a][va] << " and "
+                                                     << names[b] << "=" << values[b][vb]);
+                        ++missing;
+                    }
+    CHECK(missing == 0);
+    // At least 4 x 3 (the two largest axes), at most half as many again; the grid has 864.
+    CHECK(r->size() >= 12);
+    CHECK(r->size() <= 18);
+    // The first case starts from the first pair (lighting=true, cutoff=15); on every other axis all values
+    // cover equally many new pairs, so the lowest index wins.
+    CHECK(r->front().id == "pw/lighting=true,cutoff=15,exponent=0,red=0,local_viewer=true,shade_model=flat");
+}
+
+TEST_CASE("A pairwise sweep gives the same cases in the same order every time", "[sweep]") {
+    const std::vector<std::string> first = ids_of(kPairwise6);
+    CHECK(first.size() >= 12);
+    CHECK(ids_of(kPairwise6) == first);
+    auto a = ffc::load_scene_text(kPairwise6, "s.json");
+    auto b = ffc::load_scene_text(kPairwise6, "s.json");
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    REQUIRE(a->size() == b->size());
+    for (size_t i = 0; i < a->size(); ++i)
+        CHECK((*a)[i].canonical == (*b)[i].canonical);
+}
+
+TEST_CASE("A pairwise sweep of one axis, or of two, is the grid", "[sweep]") {
+    auto with_mode = [](const std::string& axes, const std::string& mode) {
+        return R"({"name": "g", "lights": [{}], "sweep": {)" + mode + R"("axes": [)" + axes + "]}}";
+    };
+    const std::string one = R"({"path": "lights[0].spot_cutoff", "name": "cutoff", "values": [15, 30, 45]})";
+    const std::string two = one + R"(, {"path": "lights[0]", "name": "light", "labels": ["point", "k0_zero"],
+        "values": [{"position": [0, 0, 1, 1]}, {"constant_attenuation": 0}]})";
+    for (const std::string& axes : {one, two}) {
+        CAPTURE(axes);
+        auto grid = ffc::load_scene_text(with_mode(axes, ""), "s.json");
+        auto pairwise = ffc::load_scene_text(with_mode(axes, R"("mode": "pairwise", )"), "s.json");
+        REQUIRE(grid.ok());
+        REQUIRE(pairwise.ok());
+        REQUIRE(pairwise->size() == grid->size());
+        for (size_t i = 0; i < grid->size(); ++i) {
+            CHECK((*pairwise)[i].id == (*grid)[i].id);
+            CHECK((*pairwise)[i].canonical == (*grid)[i].canonical);
+        }
+    }
+    CHECK(ids_of(with_mode(two, R"("mode": "pairwise", )")) ==
+          std::vector<std::string>{"g/cutoff=15,light=point", "g/cutoff=15,light=k0_zero",
+                                   "g/cutoff=30,light=point", "g/cutoff=30,light=k0_zero",
+                                   "g/cutoff=45,light=point", "g/cutoff=45,light=k0_zero"});
+}
+
+TEST_CASE("A pairwise sweep whose two largest axes exceed 100000 pairs is an error before expansion",
+          "[sweep]") {
+    auto axis = [](const char* name, int n) {
+        std::string values;
+        for (int i = 0; i < n; ++i)
+            values += (i ? "," : "") + std::to_string(i);
+        return R"({"path": "clear_color[)" + std::string(name) + R"(]", "name": "c)" + name +
+               R"(", "values": [)" + values + "]}";
+    };
+    const std::string text = R"({"clear_color": [0, 0, 0, 0], "sweep": {"mode": "pairwise", "axes": [)" +
+                             axis("0", 2) + "," + axis("1", 400) + "," + axis("2", 300) + "]}}";
+    CHECK(error_of(text) ==
+          "s.json:1:40: error: sweep: pairwise needs at least 120000 cases (400 x 300, the two "
+          "largest axes), more than the limit of 100000; expected fewer values");
 }

@@ -4,13 +4,16 @@
 
 #include "ffconform/case.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <unordered_set>
+#include <utility>
 
 namespace ffc {
 
@@ -114,6 +117,72 @@ bool valid_id(const std::string& id, char& bad) {
     return true;
 }
 
+enum class Mode { Grid, OneAtATime, Pairwise };
+
+// A covering array of strength 2 over axes of `sizes` values: rows of value indices in which every value of
+// every axis meets every value of every other axis at least once. Greedy and deterministic: each row starts
+// from the first uncovered pair (axes i < j, then values a, b), then fills the other axes in order, each with
+// the value that covers the most still-uncovered pairs with the values already in the row (ties: the lowest
+// index). Gives up after `limit` + 1 rows.
+std::vector<std::vector<int>> pairwise_rows(const std::vector<size_t>& sizes, size_t limit) {
+    const size_t n = sizes.size();
+    // One flag per pair of values a, b of axes i < j, at start + a * sizes[j] + b of table (i, j); the
+    // tables lie in the order (i, j), so the flags lie in the order of the pairs.
+    struct Table {
+        size_t i, j, start, end;
+    };
+    std::vector<Table> tables;
+    std::vector<size_t> start(n * n, 0);
+    size_t flags = 0;
+    for (size_t i = 0; i < n; ++i)
+        for (size_t j = i + 1; j < n; ++j) {
+            start[i * n + j] = flags;
+            tables.push_back({i, j, flags, flags + sizes[i] * sizes[j]});
+            flags += sizes[i] * sizes[j];
+        }
+    std::vector<char> covered(flags, 0);
+    auto flag = [&](size_t i, size_t a, size_t j, size_t b) -> char& {
+        if (i > j) {
+            std::swap(i, j);
+            std::swap(a, b);
+        }
+        return covered[start[i * n + j] + a * sizes[j] + b];
+    };
+    std::vector<std::vector<int>> rows;
+    size_t uncovered = flags;
+    size_t next = 0;  // every flag before this one is set
+    size_t t = 0;     // the table that holds `next`
+    while (uncovered > 0 && rows.size() <= limit) {
+        while (covered[next]) ++next;
+        while (next >= tables[t].end) ++t;
+        const Table& first = tables[t];
+        std::vector<int> row(n, -1);
+        row[first.i] = static_cast<int>((next - first.start) / sizes[first.j]);
+        row[first.j] = static_cast<int>((next - first.start) % sizes[first.j]);
+        for (size_t k = 0; k < n; ++k) {
+            if (row[k] >= 0) continue;
+            size_t best = 0, best_gain = 0;
+            for (size_t v = 0; v < sizes[k]; ++v) {
+                size_t gain = 0;
+                for (size_t m = 0; m < n; ++m)
+                    if (row[m] >= 0 && !flag(k, v, m, static_cast<size_t>(row[m]))) ++gain;
+                if (gain > best_gain) {
+                    best = v;
+                    best_gain = gain;
+                }
+            }
+            row[k] = static_cast<int>(best);
+        }
+        for (const Table& p : tables) {
+            char& f = flag(p.i, static_cast<size_t>(row[p.i]), p.j, static_cast<size_t>(row[p.j]));
+            if (!f) --uncovered;
+            f = 1;
+        }
+        rows.push_back(std::move(row));
+    }
+    return rows;
+}
+
 class Expander {
   public:
     explicit Expander(const std::string& origin) : origin_(origin) {}
@@ -178,8 +247,9 @@ class Expander {
         const Value* sweep = root.find("sweep");
         if (!sweep) return {make_case(base, name, name)};
 
-        bool grid = true;
-        std::vector<Axis> axes = read_sweep(*sweep, grid);
+        Mode mode = Mode::Grid;
+        std::vector<Axis> axes = read_sweep(*sweep, mode);
+        if (mode == Mode::Pairwise && axes.size() < 2) mode = Mode::Grid;  // no pairs: every value once
 
         std::vector<Case> cases;
         std::unordered_set<std::string> ids;
@@ -197,7 +267,7 @@ class Expander {
             cases.push_back(make_case(v, name, id));
         };
 
-        if (grid) {
+        if (mode == Mode::Grid) {
             double total = 1;
             std::string product;
             for (const Axis& a : axes) {
@@ -220,6 +290,26 @@ class Expander {
                     if (a == 0) return cases;
                 }
             }
+        }
+        if (mode == Mode::Pairwise) {
+            // Every value pair of the two largest axes needs a case of its own.
+            std::vector<size_t> sizes;
+            for (const Axis& a : axes) sizes.push_back(a.values.size());
+            std::vector<size_t> sorted = sizes;
+            std::sort(sorted.begin(), sorted.end(), std::greater<>());
+            if (static_cast<double>(sorted[0]) * static_cast<double>(sorted[1]) > kMaxCases)
+                fail(sweep->loc, "sweep",
+                     "pairwise needs at least " + count_text(static_cast<double>(sorted[0]) * sorted[1]) +
+                         " cases (" + std::to_string(sorted[0]) + " x " + std::to_string(sorted[1]) +
+                         ", the two largest axes), more than the limit of " + std::to_string(kMaxCases) +
+                         "; expected fewer values");
+            std::vector<std::vector<int>> rows = pairwise_rows(sizes, kMaxCases);
+            if (rows.size() > kMaxCases)
+                fail(sweep->loc, "sweep",
+                     "pairwise gives more cases than the limit of " + std::to_string(kMaxCases) +
+                         "; expected fewer axes or values");
+            for (const std::vector<int>& row : rows) add(row);
+            return cases;
         }
         size_t total = 0;
         for (const Axis& a : axes) total += a.values.size();
@@ -256,16 +346,22 @@ class Expander {
         return c;
     }
 
-    std::vector<Axis> read_sweep(const Value& sweep, bool& grid) {
+    std::vector<Axis> read_sweep(const Value& sweep, Mode& mode) {
         if (!sweep.is(Type::Object)) fail(sweep.loc, "sweep", "expected an object with \"axes\" and \"mode\", got " + std::string(json::describe(sweep.type)));
         for (size_t i = 0; i < sweep.keys.size(); ++i)
             if (sweep.keys[i] != "mode" && sweep.keys[i] != "axes")
                 fail(sweep.key_locs[i], "sweep", "unknown key \"" + sweep.keys[i] + "\"; expected one of mode, axes");
         if (const Value* m = sweep.find("mode")) {
-            if (m->is(Type::String) && m->text == "grid") grid = true;
-            else if (m->is(Type::String) && m->text == "one_at_a_time") grid = false;
-            else if (m->is(Type::String)) fail(m->loc, "sweep.mode", "unknown value \"" + m->text + "\"; expected one of grid, one_at_a_time");
-            else fail(m->loc, "sweep.mode", "expected a string (one of grid, one_at_a_time), got " + std::string(json::describe(m->type)));
+            if (m->is(Type::String) && m->text == "grid") mode = Mode::Grid;
+            else if (m->is(Type::String) && m->text == "one_at_a_time") mode = Mode::OneAtATime;
+            else if (m->is(Type::String) && m->text == "pairwise") mode = Mode::Pairwise;
+            else if (m->is(Type::String))
+                fail(m->loc, "sweep.mode",
+                     "unknown value \"" + m->text + "\"; expected one of grid, one_at_a_time, pairwise");
+            else
+                fail(m->loc, "sweep.mode",
+                     "expected a string (one of grid, one_at_a_time, pairwise), got " +
+                         std::string(json::describe(m->type)));
         }
         const Value* axes_v = sweep.find("axes");
         if (!axes_v) fail(sweep.loc, "sweep", "missing key \"axes\"; expected an array of {\"path\", \"values\"} objects");

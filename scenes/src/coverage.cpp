@@ -1,0 +1,197 @@
+// Coverage classes of a case (coverage.h), from its parsed scene.
+#include "ffconform/coverage.h"
+
+#include "json.h"
+#include "scene.h"
+
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <utility>
+
+namespace ffc {
+
+namespace {
+
+using scene::Scene;
+using scene::Vec4;
+
+// The rows of one table, built by the same walk that classifies a scene: `emit` is called with every
+// (parameter, class) pair; in table mode the walk visits every class of every parameter.
+using Emit = std::function<void(const std::string& parameter, const std::string& value_class)>;
+
+const char* const kColourClasses[] = {"0", "(0,1)", ">=1"};
+const char* colour_class(const Vec4& c) {
+    const double m = std::max({c[0], c[1], c[2]});
+    return m <= 0 ? kColourClasses[0] : m < 1 ? kColourClasses[1] : kColourClasses[2];
+}
+
+const char* const kShininessClasses[] = {"0", "(0,128)", "128"}; // also the spot exponent's
+const char* range_0_128(double v) { return v <= 0 ? kShininessClasses[0] : v < 128 ? kShininessClasses[1] : kShininessClasses[2]; }
+
+const char* const kCutoffClasses[] = {"180 (no spot)", "0", "(0,90)", "90"};
+const char* cutoff_class(double v) {
+    return v == 180 ? kCutoffClasses[0] : v <= 0 ? kCutoffClasses[1] : v < 90 ? kCutoffClasses[2] : kCutoffClasses[3];
+}
+
+const char* const kConstantClasses[] = {"0", "(0,1)", "1", ">1"};
+const char* constant_class(double v) {
+    return v <= 0 ? kConstantClasses[0] : v < 1 ? kConstantClasses[1] : v == 1 ? kConstantClasses[2] : kConstantClasses[3];
+}
+const char* const kZeroOrMore[] = {"0", ">0"};
+const char* const kOffOn[] = {"off", "on"};
+const char* const kFaces[] = {"front_and_back", "front", "back"};
+const char* const kModes[] = {"ambient_and_diffuse", "ambient", "diffuse", "specular", "emission"};
+
+std::string face_name(GLenum face) { return face == GL_FRONT ? kFaces[1] : face == GL_BACK ? kFaces[2] : kFaces[0]; }
+std::string mode_name(GLenum mode) {
+    switch (mode) {
+    case GL_AMBIENT: return kModes[1];
+    case GL_DIFFUSE: return kModes[2];
+    case GL_SPECULAR: return kModes[3];
+    case GL_EMISSION: return kModes[4];
+    default: return kModes[0];
+    }
+}
+
+template <std::size_t N>
+void all(const Emit& emit, const std::string& parameter, const char* const (&classes)[N]) {
+    for (const char* c : classes) emit(parameter, c);
+}
+
+void material_rows(const Emit& emit, const std::string& face, const scene::Material* m) {
+    const std::string p = "material." + face + ".";
+    for (const char* term : {"ambient", "diffuse", "specular", "emission"}) {
+        if (!m) {
+            all(emit, p + term, kColourClasses);
+            continue;
+        }
+        const Vec4& c = std::string_view(term) == "ambient"  ? m->ambient
+                        : std::string_view(term) == "diffuse" ? m->diffuse
+                        : std::string_view(term) == "specular" ? m->specular
+                                                               : m->emission;
+        emit(p + term, colour_class(c));
+    }
+    if (m) emit(p + "shininess", range_0_128(m->shininess));
+    else all(emit, p + "shininess", kShininessClasses);
+}
+
+void light_rows(const Emit& emit, int index, const scene::Light* l) {
+    const std::string p = "GL_LIGHT" + std::to_string(index);
+    if (!l) {
+        emit(p, "enabled");
+        for (const char* term : {".ambient", ".diffuse", ".specular"}) all(emit, p + term, kColourClasses);
+        emit(p + ".position", "w=0 (directional)");
+        emit(p + ".position", "w!=0 (positional)");
+        all(emit, p + ".spot_cutoff", kCutoffClasses);
+        all(emit, p + ".spot_exponent", kShininessClasses);
+        emit(p + ".spot_direction", "(0,0,-1)");
+        emit(p + ".spot_direction", "other");
+        all(emit, p + ".constant_attenuation", kConstantClasses);
+        all(emit, p + ".linear_attenuation", kZeroOrMore);
+        all(emit, p + ".quadratic_attenuation", kZeroOrMore);
+        return;
+    }
+    emit(p, "enabled");
+    emit(p + ".ambient", colour_class(l->ambient));
+    emit(p + ".diffuse", colour_class(l->diffuse));
+    emit(p + ".specular", colour_class(l->specular));
+    const bool positional = l->position[3] != 0;
+    emit(p + ".position", positional ? "w!=0 (positional)" : "w=0 (directional)");
+    if (!positional) return; // GL ignores spot and attenuation for directional lights
+    emit(p + ".spot_cutoff", cutoff_class(l->spot_cutoff));
+    if (l->spot_cutoff != 180) {
+        emit(p + ".spot_exponent", range_0_128(l->spot_exponent));
+        const bool down = l->spot_direction[0] == 0 && l->spot_direction[1] == 0 && l->spot_direction[2] == -1;
+        emit(p + ".spot_direction", down ? "(0,0,-1)" : "other");
+    }
+    emit(p + ".constant_attenuation", constant_class(l->constant_attenuation));
+    emit(p + ".linear_attenuation", kZeroOrMore[l->linear_attenuation > 0]);
+    emit(p + ".quadratic_attenuation", kZeroOrMore[l->quadratic_attenuation > 0]);
+}
+
+// The walk: with s == nullptr every class of every parameter (the table), else the classes s exercises.
+void walk(const Scene* s, const Emit& emit) {
+    if (!s) all(emit, "lighting", kOffOn);
+    else emit("lighting", kOffOn[s->lighting]);
+    const char* const shades[] = {"smooth", "flat", "phong"};
+    if (!s) all(emit, "shade_model", shades);
+    else emit("shade_model", shades[static_cast<int>(s->shade_model)]);
+    if (s && !s->lighting) return; // nothing below changes an unlit image
+    if (!s) {
+        all(emit, "normalize", kOffOn);
+        all(emit, "rescale_normal", kOffOn);
+        all(emit, "light_model.ambient", kColourClasses);
+        for (const char* p : {"light_model.local_viewer", "light_model.two_side"}) {
+            emit(p, "false");
+            emit(p, "true");
+        }
+        emit("light_model.color_control", "single_color");
+        emit("light_model.color_control", "separate_specular_color");
+        material_rows(emit, "front", nullptr);
+        material_rows(emit, "back", nullptr);
+        emit("color_material", "off");
+        for (const char* face : kFaces)
+            for (const char* mode : kModes) emit("color_material", std::string(face) + ", " + mode);
+        for (int i = 0; i < 8; ++i) light_rows(emit, i, nullptr);
+        return;
+    }
+    emit("normalize", kOffOn[s->normalize]);
+    emit("rescale_normal", kOffOn[s->rescale_normal]);
+    emit("light_model.ambient", colour_class(s->light_model_ambient));
+    emit("light_model.local_viewer", s->local_viewer ? "true" : "false");
+    emit("light_model.two_side", s->two_side ? "true" : "false");
+    emit("light_model.color_control", s->separate_specular ? "separate_specular_color" : "single_color");
+    const scene::Material front = s->front_material();
+    material_rows(emit, "front", &front);
+    if (s->two_side) {
+        const scene::Material back = s->back_material();
+        material_rows(emit, "back", &back);
+    }
+    emit("color_material", s->color_material ? face_name(s->color_material_face) + ", " + mode_name(s->color_material_mode)
+                                             : std::string("off"));
+    for (const auto& l : s->lights) light_rows(emit, l.index, &l);
+}
+
+const std::map<std::pair<std::string, std::string>, std::size_t>& row_index() {
+    static const auto index = [] {
+        std::map<std::pair<std::string, std::string>, std::size_t> m;
+        const auto& rows = coverage_classes();
+        for (std::size_t i = 0; i < rows.size(); ++i) m.emplace(std::pair{rows[i].parameter, rows[i].value_class}, i);
+        return m;
+    }();
+    return index;
+}
+
+} // namespace
+
+const std::vector<CoverageClass>& coverage_classes() {
+    static const std::vector<CoverageClass> rows = [] {
+        std::vector<CoverageClass> r;
+        walk(nullptr, [&](const std::string& p, const std::string& c) { r.push_back({p, c}); });
+        return r;
+    }();
+    return rows;
+}
+
+Result<std::vector<std::size_t>> classes_exercised(std::string_view canonical) {
+    const std::string origin = "<case>";
+    auto root = json::parse(canonical, origin);
+    if (!root) return root.error();
+    auto parsed = scene::parse_scene(*root, origin, "case");
+    if (!parsed) return parsed.error();
+    std::vector<std::size_t> out;
+    const auto& index = row_index();
+    std::string missing;
+    walk(&*parsed, [&](const std::string& p, const std::string& c) {
+        auto it = index.find({p, c});
+        if (it == index.end()) missing = p + " = " + c;
+        else out.push_back(it->second);
+    });
+    if (!missing.empty()) return Error{"coverage: no table row for " + missing + " (a bug in coverage.cpp)"};
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
+} // namespace ffc

@@ -1,0 +1,76 @@
+// The coverage table (coverage.h): which rows a case exercises, and that a parameter counts only
+// where it can change the image.
+#include "ffconform/case.h"
+#include "ffconform/coverage.h"
+
+#include <catch2/catch.hpp>
+
+#include <set>
+#include <string>
+
+namespace {
+
+// The rows a one-case scene exercises, as "parameter = class" strings.
+std::set<std::string> rows_of(const std::string& scene) {
+    auto cases = ffc::load_scene_text(scene, "coverage-test");
+    if (!cases) FAIL(cases.error().message);
+    REQUIRE(cases->size() == 1);
+    auto exercised = ffc::classes_exercised((*cases)[0].canonical);
+    REQUIRE(exercised);
+    std::set<std::string> out;
+    for (std::size_t i : *exercised) {
+        const auto& row = ffc::coverage_classes().at(i);
+        out.insert(row.parameter + " = " + row.value_class);
+    }
+    return out;
+}
+
+} // namespace
+
+TEST_CASE("the coverage table has one row per parameter and class, none repeated", "[coverage]") {
+    const auto& rows = ffc::coverage_classes();
+    std::set<std::pair<std::string, std::string>> seen;
+    for (const auto& r : rows) CHECK(seen.insert({r.parameter, r.value_class}).second);
+    // 8 lights x 29 rows, and the rest: lighting 2, shade 3, normalize 2, rescale 2, light model 9,
+    // materials 2 x 15, colour material 16.
+    CHECK(rows.size() == 8 * 29 + 2 + 3 + 2 + 2 + 9 + 30 + 16);
+}
+
+TEST_CASE("a spot light's boundary values land in their classes", "[coverage]") {
+    const auto rows = rows_of(R"({"lighting": true, "lights": [{"index": 5, "position": [0, 0, 1, 1],
+        "spot_cutoff": 90, "spot_exponent": 128, "constant_attenuation": 0, "linear_attenuation": 1,
+        "diffuse": [2, 0, 0, 1]}], "material": {"front": {"shininess": 128}}})");
+    CHECK(rows.count("GL_LIGHT5 = enabled"));
+    CHECK(rows.count("GL_LIGHT5.spot_cutoff = 90"));
+    CHECK(rows.count("GL_LIGHT5.spot_exponent = 128"));
+    CHECK(rows.count("GL_LIGHT5.spot_direction = (0,0,-1)"));
+    CHECK(rows.count("GL_LIGHT5.constant_attenuation = 0"));
+    CHECK(rows.count("GL_LIGHT5.linear_attenuation = >0"));
+    CHECK(rows.count("GL_LIGHT5.quadratic_attenuation = 0"));
+    CHECK(rows.count("GL_LIGHT5.diffuse = >=1"));
+    CHECK(rows.count("GL_LIGHT5.ambient = 0"));
+    CHECK(rows.count("material.front.shininess = 128"));
+    CHECK(rows.count("material.front.diffuse = (0,1)")); // GL's 0.8
+    CHECK_FALSE(rows.count("GL_LIGHT0 = enabled"));      // only listed lights are enabled
+}
+
+TEST_CASE("parameters that cannot change the image are not counted", "[coverage]") {
+    // A directional light ignores spot and attenuation; cutoff 180 makes exponent and direction moot;
+    // the back material needs two-sided lighting; nothing but lighting and shading counts unlit.
+    const auto directional = rows_of(R"({"lighting": true, "lights": [{"position": [0, 0, 1, 0],
+        "spot_cutoff": 10, "spot_exponent": 5, "linear_attenuation": 1}]})");
+    CHECK(directional.count("GL_LIGHT0.position = w=0 (directional)"));
+    for (const auto& r : directional) {
+        CHECK(r.find("spot_") == std::string::npos);
+        CHECK(r.find("attenuation") == std::string::npos);
+        CHECK(r.find("material.back") == std::string::npos);
+    }
+    const auto no_spot = rows_of(R"({"lighting": true, "lights": [{"position": [0, 0, 1, 1], "spot_exponent": 5}]})");
+    CHECK(no_spot.count("GL_LIGHT0.spot_cutoff = 180 (no spot)"));
+    CHECK_FALSE(no_spot.count("GL_LIGHT0.spot_exponent = (0,128)"));
+    const auto two_side = rows_of(R"({"lighting": true, "light_model": {"two_side": true},
+        "material": {"back": {"emission": [0.5, 0, 0, 1]}}})");
+    CHECK(two_side.count("material.back.emission = (0,1)"));
+    const auto unlit = rows_of(R"({"shade_model": "flat", "lights": [{"position": [0, 0, 1, 1]}]})");
+    CHECK(unlit == std::set<std::string>{"lighting = off", "shade_model = flat"});
+}
