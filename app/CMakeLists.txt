@@ -1,5 +1,5 @@
 # The ffconform CLI. Everything but main.cpp is a library, so tests link the code that ships.
-add_library(ffconform_app STATIC run.cpp worker.cpp cache.cpp)
+add_library(ffconform_app STATIC run.cpp worker.cpp cache.cpp bench.cpp)
 target_include_directories(ffconform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ffconform_app PUBLIC ffconform_scenes ffconform_compare ffconform_reference Threads::Threads)
 target_compile_definitions(ffconform_app PRIVATE

@@ -1,5 +1,6 @@
 // ffconform: does this renderer light and shade a scene exactly as Mesa does? The CLI: flags and
 // orchestration only; the work is in scenes/, reference/, compare/ and app/run.cpp.
+#include "bench.h"
 #include "run.h"
 #include "worker.h"
 
@@ -206,6 +207,16 @@ int main(int argc, char** argv) {
     render_cmd->add_option("--timeout", render_timeout, "Seconds before the backend is killed")->capture_default_str();
     render_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
 
+    BenchOptions bench;
+    auto* bench_cmd = app.add_subcommand("bench", "Time and error against the truth per backend, shade model and "
+                                                  "tessellation; a table, CSV, JSON and a Pareto plot");
+    bench_cmd->add_option("backends", bench.backends, "Backends (default: mesa:llvmpipe mesa:softpipe shim:llvmpipe "
+                                                      "shim:softpipe shim:spec)");
+    bench_cmd->add_option("--size", bench.size, "Image width and height in pixels")->capture_default_str();
+    bench_cmd->add_option("--repeat", bench.repeat, "Frames after the first; their median is reported")->capture_default_str();
+    bench_cmd->add_option("--out", bench.out, "Folder for bench.csv, bench.json and pareto.svg")->capture_default_str();
+    bench_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
+
     app.add_subcommand("diff", "Compare two image files with idiff's options and exit codes (see `diff --help`)");
 
     try {
@@ -247,6 +258,7 @@ int main(int argc, char** argv) {
         }
         return list_command(list_inputs, list_filters, shard, list_json, list_coverage);
     }
+    if (bench_cmd->parsed()) return bench_command(executable, bench);
     if (render_cmd->parsed())
         return render_command(executable, render_inputs, render_case, render_backend, render_output, render_timeout);
     return kExitBadInput;

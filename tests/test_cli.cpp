@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <set>
 
 using namespace ffc::test;
@@ -278,4 +279,46 @@ TEST_CASE("on the extremes suite shim:spec lets no NaN or Inf reach the float bu
     }
     // Mesa's own NaN/Inf stay inside its vertex pipeline too (its colour clamp resolves them): reported, 0 here.
     CHECK(nonfinite_mesa == 0);
+}
+
+TEST_CASE("bench measures every backend, shade model and tessellation against the shim:spec phong truth",
+          "[cli][bench]") {
+    TempDir dir;
+    auto r = run_ffconform("bench shim:spec shim:llvmpipe --size 24 --repeat 1 --out " + shell_quote(dir / "b"));
+    CAPTURE(r.out, r.err);
+    REQUIRE(r.exit_code == 0);
+    auto bench = read_json(dir / "b/bench.json");
+    CHECK(bench["schema"] == "ffconform-bench/1");
+    const auto& rows = bench["rows"];
+    REQUIRE(rows.size() == 2 * 2 * 5 * 3); // backends x scenes x tessellations x shade models
+    std::set<std::string> shades;
+    for (const auto& row : rows) {
+        shades.insert(row["shade"].get<std::string>());
+        CHECK(row["median_ms"].get<double>() > 0);
+        // The truth is shim:spec's own phong at the finest tessellation: there it has no error at all,
+        // and flat shading of the coarsest mesh is far from it.
+        if (row["backend"] == "shim:spec" && row["shade"] == "phong" &&
+            (row["tessellation"] == "96x48" || row["tessellation"] == "128x128"))
+            CHECK(row["max_lsb"] == 0);
+        if (row["shade"] == "flat" && (row["tessellation"] == "6x3" || row["tessellation"] == "2x2"))
+            CHECK(row["rmse_lsb"].get<double>() > 1.0);
+    }
+    CHECK(shades == std::set<std::string>{"flat", "smooth", "phong"});
+    const std::string csv = read_text(dir / "b/bench.csv");
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == 61);
+    CHECK(read_text(dir / "b/pareto.svg").find("<svg") == 0);
+}
+
+TEST_CASE("bench refuses an output folder holding someone else's file and changes nothing", "[cli][bench]") {
+    TempDir dir;
+    fs::create_directories(dir / "b");
+    { std::ofstream(dir / "b/notes.txt") << "mine"; }
+    auto r = run_ffconform("bench shim:spec --size 16 --repeat 1 --out " + shell_quote(dir / "b"));
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("notes.txt") != std::string::npos);
+    CHECK(read_text(dir / "b/notes.txt") == "mine");
+    CHECK_FALSE(fs::exists(dir / "b/bench.csv"));
+    auto bad = run_ffconform("bench shim:spec --size 3 --out " + shell_quote(dir / "c"));
+    CHECK(bad.exit_code == 2);
+    CHECK(bad.err == "ffconform: bench: --size 3: expected 8..2048 pixels\n");
 }

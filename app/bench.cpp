@@ -1,0 +1,334 @@
+// ffconform bench (bench.h).
+#include "bench.h"
+
+#include "run.h"
+#include "worker.h"
+
+#include "ffconform/case.h"
+#include "ffconform/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace ffc {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The fixed scenes: a lit sphere (a spot and an attenuated point light, a highlight) and a plane under a
+// spot (the cone edge). {TESS} becomes the tessellation, {SHADE} the shade model, {SIZE} the size.
+struct BenchScene {
+    const char* name;
+    const char* text;
+    std::vector<std::pair<std::string, std::string>> tessellations; // label, JSON fragment; the last is the finest
+};
+
+const std::vector<BenchScene>& bench_scenes() {
+    static const std::vector<BenchScene> scenes = {
+        {"sphere",
+         R"({"name": "bench_sphere", "size": [{SIZE}, {SIZE}], "depth_test": true,
+             "projection": [{"perspective": [40, 1, 1, 10]}], "modelview": [{"translate": [0, 0, -4]}],
+             "lighting": true, "shade_model": "{SHADE}",
+             "lights": [{"diffuse": [0.8, 0.7, 0.6, 1], "specular": [1, 1, 1, 1], "position": [1, 1, 2, 1],
+                         "spot_direction": [-0.4, -0.4, -1], "spot_cutoff": 35, "spot_exponent": 6, "space": "camera"},
+                        {"index": 1, "diffuse": [0.2, 0.3, 0.6, 1], "position": [-1.5, 0.5, 1, 1],
+                         "linear_attenuation": 0.4, "space": "camera"}],
+             "material": {"front_and_back": {"specular": [0.8, 0.8, 0.8, 1], "shininess": 40}},
+             "objects": [{"type": "sphere", "radius": 1, {TESS}}]})",
+         {{"6x3", R"("slices": 6, "stacks": 3)"},
+          {"12x6", R"("slices": 12, "stacks": 6)"},
+          {"24x12", R"("slices": 24, "stacks": 12)"},
+          {"48x24", R"("slices": 48, "stacks": 24)"},
+          {"96x48", R"("slices": 96, "stacks": 48)"}}},
+        {"plane_spot",
+         R"({"name": "bench_plane_spot", "size": [{SIZE}, {SIZE}],
+             "projection": [{"frustum": [-0.5, 0.5, -0.5, 0.5, 1, 10]}], "modelview": [{"translate": [0, 0, -2.2]}],
+             "lighting": true, "shade_model": "{SHADE}", "light_model": {"ambient": [0.05, 0.05, 0.05, 1]},
+             "lights": [{"specular": [0.6, 0.6, 0.6, 1], "position": [0.2, 0, 1, 1], "spot_cutoff": 30,
+                         "spot_exponent": 8, "space": "camera"}],
+             "material": {"front_and_back": {"specular": [0.5, 0.5, 0.5, 1], "shininess": 24}},
+             "objects": [{"type": "plane", "size": [3, 3], {TESS}}]})",
+         {{"2x2", R"("divisions": [2, 2])"},
+          {"8x8", R"("divisions": [8, 8])"},
+          {"24x24", R"("divisions": [24, 24])"},
+          {"64x64", R"("divisions": [64, 64])"},
+          {"128x128", R"("divisions": [128, 128])"}}},
+    };
+    return scenes;
+}
+
+const char* const kShades[] = {"flat", "smooth", "phong"};
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+    return s;
+}
+
+struct Row {
+    std::string scene, tessellation, shade, backend;
+    int triangles_hint = 0;
+    double first_ms = 0, median_ms = 0;
+    int max_lsb = 0;
+    double rmse = 0, percent_over_1 = 0;
+};
+
+// Error of `test` against `truth` (RGBA8, same size): over pixels either covers, channel RGB differences.
+void measure_error(const Image& truth, const Image& test, Row& row) {
+    const std::size_t n = truth.pixel_count();
+    double sum_sq = 0;
+    std::size_t samples = 0, over = 0, pixels = 0;
+    int max_lsb = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool a = truth.coverage.empty() || truth.coverage[i], b = test.coverage.empty() || test.coverage[i];
+        if (!a && !b) continue;
+        ++pixels;
+        int worst = 0;
+        for (int ch = 0; ch < 3; ++ch) {
+            const int d = std::abs(int(truth.rgba8[i * 4 + ch]) - int(test.rgba8[i * 4 + ch]));
+            sum_sq += double(d) * d;
+            ++samples;
+            worst = std::max(worst, d);
+        }
+        max_lsb = std::max(max_lsb, worst);
+        over += worst > 1;
+    }
+    row.max_lsb = max_lsb;
+    row.rmse = samples ? std::sqrt(sum_sq / samples) : 0;
+    row.percent_over_1 = pixels ? 100.0 * over / pixels : 0;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// Error against time, one point per configuration, a colour per backend, the Pareto front (no other
+// point both faster and more accurate) joined by a line. Log-scaled time.
+std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::string>& backends) {
+    const double w = 760, h = 480, left = 70, right = 180, top = 30, bottom = 50;
+    double tmin = 1e30, tmax = 0, emax = 0;
+    for (const Row& r : rows) {
+        tmin = std::min(tmin, r.median_ms);
+        tmax = std::max(tmax, r.median_ms);
+        emax = std::max(emax, r.rmse);
+    }
+    tmin = std::max(tmin, 1e-3);
+    const double lt0 = std::floor(std::log10(tmin)), lt1 = std::ceil(std::log10(std::max(tmax, tmin * 1.01)));
+    emax = emax > 0 ? emax * 1.1 : 1;
+    auto x = [&](double ms) { return left + (std::log10(std::max(ms, 1e-3)) - lt0) / (lt1 - lt0) * (w - left - right); };
+    auto y = [&](double e) { return h - bottom - e / emax * (h - top - bottom); };
+    const char* colours[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"};
+    char b[512];
+    std::string s;
+    std::snprintf(b, sizeof b,
+                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" font-family=\"sans-serif\" "
+                  "font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+                  w, h);
+    s += b;
+    std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"18\">ffconform bench: error against the truth (RMSE, LSB) vs time per frame</text>\n", left);
+    s += b;
+    std::snprintf(b, sizeof b, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n",
+                  left, h - bottom, w - right, h - bottom, left, top, left, h - bottom);
+    s += b;
+    for (double lt = lt0; lt <= lt1; ++lt) {
+        std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%g ms</text>\n", x(std::pow(10, lt)), h - bottom + 18, std::pow(10, lt));
+        s += b;
+    }
+    for (int k = 0; k <= 4; ++k) {
+        std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\" text-anchor=\"end\">%.1f</text>\n", left - 6, y(emax * k / 4) + 4, emax * k / 4);
+        s += b;
+    }
+    std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">time per frame (median, log scale)</text>\n", (left + w - right) / 2, h - 12);
+    s += b;
+    // Pareto front over all points.
+    std::vector<const Row*> sorted;
+    for (const Row& r : rows) sorted.push_back(&r);
+    std::sort(sorted.begin(), sorted.end(), [](const Row* a, const Row* c) {
+        return a->median_ms != c->median_ms ? a->median_ms < c->median_ms : a->rmse < c->rmse;
+    });
+    std::string front;
+    double best = 1e30;
+    for (const Row* r : sorted)
+        if (r->rmse < best) {
+            best = r->rmse;
+            std::snprintf(b, sizeof b, "%g,%g ", x(r->median_ms), y(r->rmse));
+            front += b;
+        }
+    s += "<polyline fill=\"none\" stroke=\"#888\" stroke-dasharray=\"4 3\" points=\"" + front + "\"/>\n";
+    for (std::size_t k = 0; k < backends.size(); ++k) {
+        const char* colour = colours[k % 7];
+        for (const Row& r : rows) {
+            if (r.backend != backends[k]) continue;
+            const char* shape = r.shade == std::string("flat") ? "rect" : r.shade == std::string("smooth") ? "circle" : "diamond";
+            const double px = x(r.median_ms), py = y(r.rmse);
+            if (shape == std::string("rect"))
+                std::snprintf(b, sizeof b, "<rect x=\"%g\" y=\"%g\" width=\"7\" height=\"7\" fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></rect>\n",
+                              px - 3.5, py - 3.5, colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms, r.rmse);
+            else if (shape == std::string("circle"))
+                std::snprintf(b, sizeof b, "<circle cx=\"%g\" cy=\"%g\" r=\"4\" fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></circle>\n",
+                              px, py, colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms, r.rmse);
+            else
+                std::snprintf(b, sizeof b, "<polygon points=\"%g,%g %g,%g %g,%g %g,%g\" fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></polygon>\n",
+                              px, py - 5, px + 5, py, px, py + 5, px - 5, py, colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms, r.rmse);
+            s += b;
+        }
+        std::snprintf(b, sizeof b, "<rect x=\"%g\" y=\"%g\" width=\"10\" height=\"10\" fill=\"%s\"/><text x=\"%g\" y=\"%g\">%s</text>\n",
+                      w - right + 20, top + 20.0 * k, colour, w - right + 36, top + 20.0 * k + 9, backends[k].c_str());
+        s += b;
+    }
+    std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\">square flat, circle smooth,</text><text x=\"%g\" y=\"%g\">diamond phong; dashed: Pareto front</text>\n",
+                  w - right + 20, top + 20.0 * backends.size() + 20, w - right + 20, top + 20.0 * backends.size() + 36);
+    s += b;
+    return s + "</svg>\n";
+}
+
+} // namespace
+
+int bench_command(const std::string& executable, const BenchOptions& options) {
+    std::vector<std::string> backends = options.backends;
+    if (backends.empty()) backends = {"mesa:llvmpipe", "mesa:softpipe", "shim:llvmpipe", "shim:softpipe", "shim:spec"};
+    if (options.size < 8 || options.size > 2048)
+        return std::fprintf(stderr, "ffconform: bench: --size %d: expected 8..2048 pixels\n", options.size), kExitBadInput;
+    if (options.repeat < 1 || options.repeat > 1000)
+        return std::fprintf(stderr, "ffconform: bench: --repeat %d: expected 1..1000\n", options.repeat), kExitBadInput;
+    for (const auto& b : backends)
+        if (auto spec = parse_backend_name(b); !spec)
+            return std::fprintf(stderr, "ffconform: bench: %s\n", spec.error().message.c_str()), kExitBadInput;
+    // The output folder: new, or holding only what an earlier bench wrote.
+    const std::set<std::string> ours = {"bench.csv", "bench.json", "pareto.svg"};
+    std::error_code ec;
+    if (fs::exists(options.out, ec)) {
+        if (!fs::is_directory(options.out, ec))
+            return std::fprintf(stderr, "ffconform: bench: --out %s: exists and is not a folder; expected a new folder or one "
+                                        "an earlier bench wrote\n", options.out.c_str()), kExitBadInput;
+        for (const auto& entry : fs::directory_iterator(options.out, ec))
+            if (!ours.count(entry.path().filename().string()))
+                return std::fprintf(stderr, "ffconform: bench: --out %s: the folder holds \"%s\", which ffconform bench did not "
+                                            "write; choose a new folder (nothing was changed)\n",
+                                    options.out.c_str(), entry.path().filename().string().c_str()), kExitBadInput;
+    }
+
+    // Cases: scene x tessellation x shade, and the truth of each scene.
+    struct Config { std::string scene, tessellation, shade; Case c; };
+    std::vector<Config> configs;
+    std::map<std::string, Case> truth_case;
+    auto make = [&](const BenchScene& s, const std::string& tess, const std::string& shade) -> Result<Case> {
+        std::string text = replace_all(replace_all(replace_all(s.text, "{TESS}", tess), "{SHADE}", shade), "{SIZE}",
+                                       std::to_string(options.size));
+        auto cases = load_scene_text(text, s.name);
+        if (!cases) return cases.error();
+        return (*cases)[0];
+    };
+    for (const auto& s : bench_scenes()) {
+        for (const auto& [label, tess] : s.tessellations)
+            for (const char* shade : kShades) {
+                auto c = make(s, tess, shade);
+                if (!c) return std::fprintf(stderr, "ffconform: bench: %s\n", c.error().message.c_str()), kExitBackend;
+                configs.push_back({s.name, label, shade, *c});
+            }
+        auto t = make(s, s.tessellations.back().second, "phong");
+        truth_case.emplace(s.name, *t);
+    }
+
+    // The truth: shim:spec, per-pixel, finest.
+    std::map<std::string, Image> truth;
+    {
+        Worker w;
+        WorkerStart start = w.start(executable, "shim:spec", options.timeout_s);
+        if (!start.ok) return std::fprintf(stderr, "ffconform: bench: shim:spec: %s\n", start.message.c_str()), kExitBackend;
+        for (const auto& [name, c] : truth_case) {
+            RenderOutcome out = w.render(c.canonical, c.width, c.height, options.timeout_s);
+            if (out.kind != RenderOutcome::Kind::ok)
+                return std::fprintf(stderr, "ffconform: bench: truth of %s: %s\n", name.c_str(), out.message.c_str()), kExitBackend;
+            truth[name] = std::move(out.image);
+        }
+    }
+
+    std::vector<Row> rows;
+    std::printf("%-11s %-8s %-7s %-14s %10s %10s %8s %8s %9s\n", "scene", "tess", "shade", "backend", "first ms",
+                "median ms", "max LSB", "RMSE", "% >1 LSB");
+    for (const auto& backend : backends) {
+        Worker w;
+        WorkerStart start = w.start(executable, backend, options.timeout_s);
+        if (!start.ok) return std::fprintf(stderr, "ffconform: bench: %s: %s\n", backend.c_str(), start.message.c_str()), kExitBackend;
+        for (const auto& cfg : configs) {
+            Row row{cfg.scene, cfg.tessellation, cfg.shade, backend};
+            std::vector<double> times;
+            Image last;
+            for (int r = 0; r <= options.repeat; ++r) {
+                RenderOutcome out = w.render(cfg.c.canonical, cfg.c.width, cfg.c.height, options.timeout_s);
+                if (out.kind != RenderOutcome::Kind::ok)
+                    return std::fprintf(stderr, "ffconform: bench: %s on %s: %s\n", cfg.c.id.c_str(), backend.c_str(),
+                                        out.message.c_str()), kExitBackend;
+                if (r == 0) row.first_ms = out.ms;
+                else times.push_back(out.ms);
+                if (r == options.repeat) last = std::move(out.image);
+            }
+            row.median_ms = median(times);
+            measure_error(truth[cfg.scene], last, row);
+            std::printf("%-11s %-8s %-7s %-14s %10.3f %10.3f %8d %8.2f %9.2f\n", row.scene.c_str(), row.tessellation.c_str(),
+                        row.shade.c_str(), backend.c_str(), row.first_ms, row.median_ms, row.max_lsb, row.rmse,
+                        row.percent_over_1);
+            std::fflush(stdout);
+            rows.push_back(row);
+        }
+    }
+
+    // Per backend: median time over all configurations, relative to the first backend.
+    std::printf("\nmedian time per frame over %zu configurations (x = %s / backend), and error at phong, finest:\n",
+                configs.size(), backends[0].c_str());
+    std::map<std::string, std::vector<double>> ratio;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const Row& base = rows[i % configs.size()];
+        ratio[rows[i].backend].push_back(base.median_ms / std::max(rows[i].median_ms, 1e-6));
+    }
+    for (const auto& b : backends) {
+        std::vector<double> t;
+        std::string finest;
+        for (const Row& r : rows)
+            if (r.backend == b) {
+                t.push_back(r.median_ms);
+                if (r.shade == "phong" && r.tessellation == bench_scenes()[0].tessellations.back().first) {
+                    char buf[96];
+                    std::snprintf(buf, sizeof buf, "max %d LSB, RMSE %.2f", r.max_lsb, r.rmse);
+                    finest = buf;
+                }
+            }
+        std::printf("  %-14s %8.3f ms (x%.2f)   sphere phong 96x48: %s\n", b.c_str(), median(t), median(ratio[b]), finest.c_str());
+    }
+
+    std::string csv = "scene,tessellation,shade,backend,first_ms,median_ms,max_lsb,rmse_lsb,percent_over_1_lsb\n";
+    std::string json = "{\n  \"schema\": \"ffconform-bench/1\",\n  \"size\": " + std::to_string(options.size) +
+                       ",\n  \"repeat\": " + std::to_string(options.repeat) +
+                       ",\n  \"truth\": \"shim:spec, shade_model phong, finest tessellation\",\n  \"rows\": [\n";
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const Row& r = rows[i];
+        char b[512];
+        std::snprintf(b, sizeof b, "%s,%s,%s,%s,%.4f,%.4f,%d,%.4f,%.4f\n", r.scene.c_str(), r.tessellation.c_str(),
+                      r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms, r.max_lsb, r.rmse, r.percent_over_1);
+        csv += b;
+        std::snprintf(b, sizeof b,
+                      "    {\"scene\": \"%s\", \"tessellation\": \"%s\", \"shade\": \"%s\", \"backend\": \"%s\", \"first_ms\": %.4f, "
+                      "\"median_ms\": %.4f, \"max_lsb\": %d, \"rmse_lsb\": %.4f, \"percent_over_1_lsb\": %.4f}%s\n",
+                      r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms,
+                      r.max_lsb, r.rmse, r.percent_over_1, i + 1 < rows.size() ? "," : "");
+        json += b;
+    }
+    json += "  ]\n}\n";
+    fs::create_directories(options.out, ec);
+    for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+             {"bench.csv", csv}, {"bench.json", json}, {"pareto.svg", pareto_svg(rows, backends)}})
+        if (auto st = write_file_atomically((fs::path(options.out) / name).string(), text); !st)
+            return std::fprintf(stderr, "ffconform: bench: %s\n", st.error().message.c_str()), kExitBadInput;
+    std::printf("ffconform: bench: %s/bench.csv, bench.json, pareto.svg\n", options.out.c_str());
+    return kExitPass;
+}
+
+} // namespace ffc
