@@ -102,3 +102,5 @@ ffconform_add_test_program(test_shim_light
   LIBS ffshim_light PkgConfig::OSMESA)
 target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# Float against double, term by term: the error budget of the llvmpipe profile's lighting arithmetic.
+ffconform_add_test_program(test_error_budget SOURCES test_error_budget.cpp LIBS ffshim_light)
