@@ -185,6 +185,15 @@ int main(int argc, char** argv) {
     const char* cpu_caps_help = "CPU features Mesa's llvmpipe and the shim may use, as GALLIUM_OVERRIDE_CPU_CAPS "
                                 "takes them (e.g. sse4.1: no AVX, no FMA)";
     run_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
+    bool no_knife_edge = false;
+    run_cmd->add_flag("--no-knife-edge", no_knife_edge,
+                      "Do not render the knife-edge masks (pixels where a lighting decision sits on its threshold)");
+    run_cmd->add_option("--knife-edge-epsilon", run.knife_edge_epsilon,
+                        "How close to its threshold a decision (spot cosine vs cos cutoff, n.L, n.H vs 0) is a knife edge")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    run_cmd->add_flag("--ignore-knife-edge", run.ignore_knife_edge,
+                      "Judge tolerances without the knife-edge pixels (they are still counted and reported)");
 
     std::vector<std::string> list_inputs, list_filters;
     std::string list_shard;
@@ -237,6 +246,10 @@ int main(int argc, char** argv) {
     };
     if (run_cmd->parsed()) {
         if (!out.empty()) run.out = out;
+        run.knife_edge = !no_knife_edge;
+        if (run.ignore_knife_edge && no_knife_edge)
+            return std::fprintf(stderr, "ffconform: --ignore-knife-edge needs the masks; drop --no-knife-edge\n"),
+                   kExitBadInput;
         if (max_lsb >= 0) run.max_lsb = max_lsb;
         if (max_percent >= 0) run.max_percent = max_percent;
         if (auto shard = shard_of(run_shard)) {

@@ -4,6 +4,7 @@
 #include "worker.h"
 
 #include "ffconform/image_io.h"
+#include "ffconform/knife_edge.h"
 #include "ffconform/report.h"
 
 #include <fnmatch.h>
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -191,6 +193,31 @@ Frame render_on(Side& side, std::size_t job, const Case& c, const RenderCache& c
     frame.ok = frame.outcome.kind == RenderOutcome::Kind::ok;
     if (frame.ok) cache.store(side.identity, c.canonical, c.width, c.height, frame.outcome.image);
     return frame;
+}
+
+// Knife edges: the mask's pixels (red > 0.5 where the mask case drew) counted, their differences
+// counted, and the comparison repeated with them left out (made equal on both sides).
+void measure_knife_edge(const Image& ref, const Image& test, const Image& mask, CaseReport& r) {
+    if (mask.width != ref.width || mask.height != ref.height || ref.width != test.width || ref.height != test.height)
+        return;
+    Image a = ref, b = test;
+    const std::size_t n = ref.pixel_count();
+    r.knife_edge_measured = true;
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool on_mask = mask.rgba8[i * 4] > 127 && (mask.coverage.empty() || mask.coverage[i]);
+        if (!on_mask) continue;
+        ++r.knife_edge_pixels;
+        bool differs = std::memcmp(&a.rgba8[i * 4], &b.rgba8[i * 4], 4) != 0;
+        if (!a.coverage.empty() && !b.coverage.empty()) {
+            differs = differs || a.coverage[i] != b.coverage[i];
+            b.coverage[i] = a.coverage[i];
+        }
+        r.knife_edge_differing += differs;
+        std::memcpy(&b.rgba8[i * 4], &a.rgba8[i * 4], 4);
+        if (!a.rgba_float.empty() && b.rgba_float.size() == a.rgba_float.size())
+            std::memcpy(&b.rgba_float[i * 4], &a.rgba_float[i * 4], 4 * sizeof(float));
+    }
+    r.outside_knife_edge = compare_frames(a, b);
 }
 
 CaseStatus status_of(RenderOutcome::Kind kind) {
@@ -394,7 +421,31 @@ int run_command(const RunOptions& options) {
                 const Image& test = frames[1].outcome.image;
                 r.metrics = compare_frames(ref, test);
                 r.compared = true;
-                r.status = within_tolerance(r.metrics, c.tolerance) ? CaseStatus::pass : CaseStatus::fail;
+                bool mask_failed = false;
+                if (options.knife_edge) {
+                    auto mask_case = knife_edge_case(c.canonical, options.knife_edge_epsilon);
+                    if (!mask_case) {
+                        mask_failed = true;
+                        r.message = "knife-edge mask: " + mask_case.error().message;
+                    } else if (*mask_case) {
+                        Case m = c;
+                        m.id = c.id + " (knife-edge mask)";
+                        m.canonical = std::move(**mask_case);
+                        Frame mask = render_on(sides[0], job, m, cache, options);
+                        if (!mask.ok) {
+                            mask_failed = true;
+                            r.failed_side = sides[0].label;
+                            r.message = "knife-edge mask: " + mask.outcome.message;
+                        } else {
+                            measure_knife_edge(ref, test, mask.outcome.image, r);
+                        }
+                    }
+                }
+                const Comparison& judged =
+                    options.ignore_knife_edge && r.knife_edge_measured ? r.outside_knife_edge : r.metrics;
+                r.status = mask_failed                                  ? CaseStatus::error
+                           : within_tolerance(judged, c.tolerance) ? CaseStatus::pass
+                                                                   : CaseStatus::fail;
                 if (r.status == CaseStatus::fail || options.keep_images) {
                     const std::string stem = image_stem(c.id);
                     std::lock_guard lock(out_mutex);
@@ -446,6 +497,10 @@ int run_command(const RunOptions& options) {
                   (long long)s.errors, (long long)s.pixels_differing, (long long)s.pixels, percent,
                   (long long)s.coverage_mismatch, s.max_abs_lsb);
     std::printf("ffconform: %s vs %s: %s\n", report.ref.name.c_str(), report.test.name.c_str(), line);
+    if (s.knife_edge_differing > 0)
+        std::printf("ffconform: %lld of the differing pixels are at knife edges (a lighting decision on its threshold: "
+                    "spot cone edge, n.L or n.H = 0)%s\n",
+                    (long long)s.knife_edge_differing, options.ignore_knife_edge ? "; not judged (--ignore-knife-edge)" : "");
     std::printf("ffconform: report: %s (%.1f s)\n", (out.root / "report.json").string().c_str(), report.wall_ms / 1000.0);
     const char* verdict = s.crashed + s.errors ? "ERROR" : s.failed ? "FAILURE" : "PASS";
     std::printf("%s\n", verdict);

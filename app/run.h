@@ -37,6 +37,9 @@ struct RunOptions {
     std::vector<std::string> filters;   // globs on case ids, any may match
     std::optional<Shard> shard;         // overrides the CI environment's
     bool keep_images = false;
+    bool knife_edge = true;             // render each lit case's knife-edge mask and report those pixels apart
+    double knife_edge_epsilon = 1.0 / 65536.0;
+    bool ignore_knife_edge = false;     // judge the tolerance without the knife-edge pixels
     bool no_cache = false;
     std::string cache_dir;              // "" : $XDG_CACHE_HOME/ffconform
     std::optional<int> max_lsb;         // override every case's tolerance

@@ -6,6 +6,7 @@ add_library(ffconform_scenes
   src/geometry.cpp
   src/replay.cpp
   src/coverage.cpp
+  src/knife_edge.cpp
 )
 target_include_directories(ffconform_scenes PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_scenes PUBLIC ffconform_common PRIVATE glm::glm)

@@ -322,3 +322,38 @@ TEST_CASE("bench refuses an output folder holding someone else's file and change
     CHECK(bad.exit_code == 2);
     CHECK(bad.err == "ffconform: bench: --size 3: expected 8..2048 pixels\n");
 }
+
+TEST_CASE("knife-edge pixels are counted and reported apart, and --ignore-knife-edge judges without them",
+          "[cli][run][knife-edge]") {
+    // Vertices exactly on a 45-degree cone: the spec's test (s >= cos cutoff) lights them, Mesa's strict
+    // float test does not. Every such difference lies on the knife-edge mask; elsewhere at most 1 LSB.
+    TempDir dir;
+    const std::string spot = shell_quote(source_path("scenes/suites/default/spot.json"));
+    auto r = run_ffconform("run " + spot + " --filter 'spot/cutoff=45,exponent=0' --test shim:spec --out " +
+                           shell_quote(dir / "a"));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 1);
+    auto report = read_json(dir / "a/report.json");
+    REQUIRE(report["cases"].size() == 1);
+    const auto& ke = report["cases"][0]["knife_edge"];
+    REQUIRE(ke.is_object());
+    const std::int64_t differing = report["cases"][0]["pixels_differing"];
+    CHECK(differing > 50);
+    CHECK(ke["differing"].get<std::int64_t>() >= differing - 2);
+    CHECK(ke["pixels"].get<std::int64_t>() >= ke["differing"].get<std::int64_t>());
+    CHECK(ke["outside"]["max_abs_lsb"].get<int>() <= 1);
+    CHECK(report["summary"]["knife_edge_differing"].get<std::int64_t>() == ke["differing"].get<std::int64_t>());
+    CHECK(r.out.find("at knife edges") != std::string::npos);
+
+    auto ignoring = run_ffconform("run " + spot + " --filter 'spot/cutoff=45,exponent=0' --test shim:spec --max-lsb 1 "
+                                  "--ignore-knife-edge --out " + shell_quote(dir / "b"));
+    CAPTURE(ignoring.out, ignoring.err);
+    CHECK(ignoring.exit_code == 0);
+
+    // Unlit cases have no mask; --no-knife-edge renders none.
+    auto off = run_ffconform("run " + spot + " --filter 'spot/cutoff=45,exponent=0' --test shim:spec --no-knife-edge "
+                             "--out " + shell_quote(dir / "c"));
+    CHECK(read_json(dir / "c/report.json")["cases"][0]["knife_edge"].is_null());
+    auto both = run_ffconform("run " + spot + " --no-knife-edge --ignore-knife-edge --out " + shell_quote(dir / "d"));
+    CHECK(both.exit_code == 2);
+}

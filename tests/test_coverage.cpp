@@ -2,6 +2,7 @@
 // where it can change the image.
 #include "ffconform/case.h"
 #include "ffconform/coverage.h"
+#include "ffconform/knife_edge.h"
 
 #include <catch2/catch.hpp>
 
@@ -73,4 +74,36 @@ TEST_CASE("parameters that cannot change the image are not counted", "[coverage]
     CHECK(two_side.count("material.back.emission = (0,1)"));
     const auto unlit = rows_of(R"({"shade_model": "flat", "lights": [{"position": [0, 0, 1, 1]}]})");
     CHECK(unlit == std::set<std::string>{"lighting = off", "shade_model = flat"});
+}
+
+TEST_CASE("the knife-edge mask case marks the triangles at a spot's cone edge and nothing unlit", "[knife-edge]") {
+    auto cases = ffc::load_scene_text(R"({"name": "ke", "size": [32, 32], "lighting": true,
+        "projection": [{"frustum": [-0.5, 0.5, -0.5, 0.5, 1, 10]}], "modelview": [{"translate": [0, 0, -2.2]}],
+        "lights": [{"position": [0, 0, 1, 1], "spot_cutoff": 45, "space": "camera"}],
+        "objects": [{"type": "plane", "size": [3, 3], "divisions": [12, 12], "transform": [{"scale": [1, 1, 1]}]}]})",
+                                      "knife-edge-test");
+    REQUIRE(cases);
+    auto mask = ffc::knife_edge_case((*cases)[0].canonical);
+    REQUIRE(mask);
+    REQUIRE(*mask);
+    auto mask_cases = ffc::load_scene_text(**mask, "mask");
+    REQUIRE(mask_cases); // a valid scene
+    const std::string& text = **mask;
+    CHECK(text.find("\"lighting\"") == std::string::npos);
+    CHECK(text.find("\"triangles\"") != std::string::npos);
+    CHECK(text.find("\"transform\"") != std::string::npos); // the object's own transform is kept
+    // In eye space the light is 1 above the plane's centre, so the 45-degree cone edge passes through the
+    // grid vertices at radius 1 ((+-1, 0), (0, +-1) on the 0.25 grid): some triangles are marked, most not.
+    std::size_t white = 0, black = 0;
+    for (std::size_t at = text.find("[1,1,1,1]"); at != std::string::npos; at = text.find("[1,1,1,1]", at + 1)) ++white;
+    for (std::size_t at = text.find("[0,0,0,1]"); at != std::string::npos; at = text.find("[0,0,0,1]", at + 1)) ++black;
+    CHECK(white > 0);
+    CHECK(black > white);
+    CHECK((white + black) == 12 * 12 * 2 * 3);
+
+    auto unlit = ffc::load_scene_text(R"({"name": "u", "objects": [{"type": "plane"}]})", "unlit-test");
+    REQUIRE(unlit);
+    auto none = ffc::knife_edge_case((*unlit)[0].canonical);
+    REQUIRE(none);
+    CHECK_FALSE(*none);
 }

@@ -38,6 +38,7 @@ RunSummary summarize(const RunReport& report) {
         s.pixels_differing += c.metrics.pixels_differing;
         s.coverage_mismatch += c.metrics.coverage_mismatch;
         s.max_abs_lsb = std::max(s.max_abs_lsb, c.metrics.max_abs_lsb);
+        s.knife_edge_differing += c.knife_edge_differing;
     }
     return s;
 }
@@ -66,6 +67,11 @@ std::string metrics_text(const CaseReport& c) {
     out << "; " << m.pixels_differing << " of " << m.pixels << " px differ ("
         << format_percent(m.pixels ? 100.0 * double(m.pixels_differing) / double(m.pixels) : 0.0) << ")";
     out << "; coverage mismatch " << m.coverage_mismatch << " px";
+    if (c.knife_edge_measured && c.knife_edge_differing > 0) {
+        const Comparison& o = c.outside_knife_edge;
+        out << "; " << c.knife_edge_differing << " of them at knife edges (" << c.knife_edge_pixels
+            << " px), elsewhere max " << o.max_abs_lsb << " LSB, " << o.pixels_differing + o.coverage_mismatch << " px";
+    }
     out << "; tolerance " << c.tolerance.max_lsb << " LSB, " << c.tolerance.max_percent << "%";
     return out.str();
 }
@@ -146,7 +152,8 @@ Status write_report_json(const RunReport& report, const std::string& path) {
                       {"pixels", s.pixels},
                       {"pixels_differing", s.pixels_differing},
                       {"coverage_mismatch", s.coverage_mismatch},
-                      {"max_abs_lsb", s.max_abs_lsb}};
+                      {"max_abs_lsb", s.max_abs_lsb},
+                      {"knife_edge_differing", s.knife_edge_differing}};
     auto& cases = doc["cases"] = nlohmann::ordered_json::array();
     for (const auto& c : report.cases) {
         nlohmann::ordered_json j;
@@ -180,6 +187,16 @@ Status write_report_json(const RunReport& report, const std::string& path) {
                 fp["nonfinite_test"] = m.nonfinite_test;
                 for (int i = 0; i < 4; ++i) fp["channels"][std::string(1, "RGBA"[i])] = channel_json(m.fp[size_t(i)]);
             }
+        }
+        if (c.knife_edge_measured) {
+            const Comparison& o = c.outside_knife_edge;
+            j["knife_edge"] = {{"pixels", c.knife_edge_pixels},
+                               {"differing", c.knife_edge_differing},
+                               {"outside", {{"max_abs_lsb", o.max_abs_lsb},
+                                            {"pixels_differing", o.pixels_differing},
+                                            {"coverage_mismatch", o.coverage_mismatch}}}};
+        } else {
+            j["knife_edge"] = nullptr;
         }
         if (!c.images.empty()) j["images"] = c.images;
         cases.push_back(std::move(j));

@@ -33,6 +33,11 @@ struct CaseReport {
     double ref_ms = 0.0, test_ms = 0.0; // render time (0 when served from the cache)
     bool ref_cached = false, test_cached = false;
     std::map<std::string, std::string> images; // "ref", "test", "diff", "heatmap" → path relative to the report folder
+    // Knife edges (knife_edge.h): pixels drawn where a lighting decision sits on its threshold.
+    bool knife_edge_measured = false;      // the case is lit and its mask was rendered
+    std::int64_t knife_edge_pixels = 0;    // pixels of the mask
+    std::int64_t knife_edge_differing = 0; // of those, pixels that differ (any 8-bit channel, or coverage)
+    Comparison outside_knife_edge;         // the comparison with the mask's pixels left out
 };
 
 struct RunReport {
@@ -47,6 +52,7 @@ struct RunSummary {
     std::int64_t cases = 0, passed = 0, failed = 0, crashed = 0, errors = 0;
     std::int64_t pixels = 0, pixels_differing = 0, coverage_mismatch = 0;
     int max_abs_lsb = 0;
+    std::int64_t knife_edge_differing = 0; // differing pixels (of pixels_differing + coverage_mismatch) at knife edges
 };
 RunSummary summarize(const RunReport& report);
 
