@@ -173,6 +173,22 @@ struct Frame {
     RenderOutcome outcome;
 };
 
+// Renders on the side's worker for this job (started if it is not running).
+RenderOutcome render_uncached(Side& side, std::size_t job, const std::string& canonical, int width, int height,
+                              const RunOptions& options) {
+    Worker& worker = *side.workers[job];
+    if (!worker.running()) {
+        WorkerStart start = worker.start(options.executable, side.spec.name, options.timeout_s);
+        if (!start.ok) {
+            RenderOutcome failed;
+            failed.kind = RenderOutcome::Kind::crash;
+            failed.message = start.message;
+            return failed;
+        }
+    }
+    return worker.render(canonical, width, height, options.timeout_s);
+}
+
 Frame render_on(Side& side, std::size_t job, const Case& c, const RenderCache& cache, const RunOptions& options) {
     Frame frame;
     if (auto hit = cache.load(side.identity, c.canonical, c.width, c.height)) {
@@ -180,16 +196,7 @@ Frame render_on(Side& side, std::size_t job, const Case& c, const RenderCache& c
         frame.outcome.image = std::move(*hit);
         return frame;
     }
-    Worker& worker = *side.workers[job];
-    if (!worker.running()) {
-        WorkerStart start = worker.start(options.executable, side.spec.name, options.timeout_s);
-        if (!start.ok) {
-            frame.outcome.kind = RenderOutcome::Kind::crash;
-            frame.outcome.message = start.message;
-            return frame;
-        }
-    }
-    frame.outcome = worker.render(c.canonical, c.width, c.height, options.timeout_s);
+    frame.outcome = render_uncached(side, job, c.canonical, c.width, c.height, options);
     frame.ok = frame.outcome.kind == RenderOutcome::Kind::ok;
     if (frame.ok) cache.store(side.identity, c.canonical, c.width, c.height, frame.outcome.image);
     return frame;
@@ -423,21 +430,25 @@ int run_command(const RunOptions& options) {
                 r.compared = true;
                 bool mask_failed = false;
                 if (options.knife_edge) {
-                    auto mask_case = knife_edge_case(c.canonical, options.knife_edge_epsilon);
-                    if (!mask_case) {
+                    // The mask frame is cached under the case itself (deriving the mask case costs more
+                    // than reading its frame back).
+                    char epsilon[40];
+                    std::snprintf(epsilon, sizeof epsilon, "%.17g", options.knife_edge_epsilon);
+                    const std::string mask_key = std::string("knife-edge mask, epsilon ") + epsilon + ", of " + c.canonical;
+                    if (auto hit = cache.load(sides[0].identity, mask_key, c.width, c.height)) {
+                        measure_knife_edge(ref, test, *hit, r);
+                    } else if (auto mask_case = knife_edge_case(c.canonical, options.knife_edge_epsilon); !mask_case) {
                         mask_failed = true;
                         r.message = "knife-edge mask: " + mask_case.error().message;
                     } else if (*mask_case) {
-                        Case m = c;
-                        m.id = c.id + " (knife-edge mask)";
-                        m.canonical = std::move(**mask_case);
-                        Frame mask = render_on(sides[0], job, m, cache, options);
-                        if (!mask.ok) {
+                        RenderOutcome mask = render_uncached(sides[0], job, **mask_case, c.width, c.height, options);
+                        if (mask.kind != RenderOutcome::Kind::ok) {
                             mask_failed = true;
                             r.failed_side = sides[0].label;
-                            r.message = "knife-edge mask: " + mask.outcome.message;
+                            r.message = "knife-edge mask: " + mask.message;
                         } else {
-                            measure_knife_edge(ref, test, mask.outcome.image, r);
+                            cache.store(sides[0].identity, mask_key, c.width, c.height, mask.image);
+                            measure_knife_edge(ref, test, mask.image, r);
                         }
                     }
                 }
