@@ -1,6 +1,7 @@
 // ffconform: does this renderer light and shade a scene exactly as Mesa does? The CLI: flags and
 // orchestration only; the work is in scenes/, reference/, compare/ and app/run.cpp.
 #include "bench.h"
+#include "curves.h"
 #include "run.h"
 #include "worker.h"
 
@@ -226,6 +227,23 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--out", bench.out, "Folder for bench.csv, bench.json and pareto.svg")->capture_default_str();
     bench_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
 
+    CurvesOptions curves;
+    curves.executable = executable;
+    auto* curves_cmd = app.add_subcommand(
+        "curves", "Curve checks (SGI conformance): monotonic, uniform steps and clamping along lighting ramps, "
+                  "per backend; no reference image");
+    curves_cmd->add_option("ramps", curves.inputs,
+                           "Ramp scene files, folders or built-in suites (default: curves)");
+    curves_cmd->add_option("--backend,-b", curves.backends,
+                           "Backend (repeatable; default: mesa:llvmpipe mesa:softpipe shim:llvmpipe "
+                           "shim:softpipe shim:spec)")
+        ->allow_extra_args(false);
+    curves_cmd->add_option("--json", curves.json, "Also write the results as JSON to this file");
+    curves_cmd->add_option("--timeout", curves.timeout_s, "Seconds one backend may take for one step")
+        ->check(CLI::Range(0.1, 86400.0))
+        ->capture_default_str();
+    curves_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
+
     app.add_subcommand("diff", "Compare two image files with idiff's options and exit codes (see `diff --help`)");
 
     try {
@@ -272,6 +290,7 @@ int main(int argc, char** argv) {
         return list_command(list_inputs, list_filters, shard, list_json, list_coverage);
     }
     if (bench_cmd->parsed()) return bench_command(executable, bench);
+    if (curves_cmd->parsed()) return curves_command(curves);
     if (render_cmd->parsed())
         return render_command(executable, render_inputs, render_case, render_backend, render_output, render_timeout);
     return kExitBadInput;

@@ -43,6 +43,10 @@ set_target_properties(not_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CUR
 ffconform_add_test_program(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli ffconform fake_osmesa fake_osmesa_abort fake_osmesa_hang not_osmesa)
 
+# `ffconform curves` (the SGI-style curve checks on scenes/suites/curves) end to end, and its model.
+ffconform_add_test_program(test_curves SOURCES test_curves.cpp LIBS ffconform_app nlohmann_json::nlohmann_json)
+add_dependencies(test_curves ffconform fake_osmesa)
+
 # The default suite through CTest, one test per scene file: the shim against each Mesa driver, exactly
 # (every pixel, every coverage bit; phong within 1 LSB as its scene tolerance says).
 ffconform_add_suite(NAME default SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/default

@@ -1,0 +1,722 @@
+#include "curves.h"
+
+#include "run.h"
+#include "worker.h"
+
+#include "ffconform/backend.h"
+#include "ffconform/case.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <thread>
+
+namespace ffc {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr int kChannel = 0;                  // the channel measured: red
+constexpr double kMaxSpread = 1.0 / 16384.0; // the plane's corners must be lit alike within this (1/64 LSB)
+const std::vector<std::string> kDefaultBackends = {"mesa:llvmpipe", "mesa:softpipe", "shim:llvmpipe",
+                                                   "shim:softpipe", "shim:spec"};
+
+// --- the model: GL 2.1 §2.14.1 in double precision ------------------------------------------------
+
+struct Vec3 {
+    double x = 0, y = 0, z = 0;
+};
+Vec3 operator+(Vec3 a, Vec3 b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+Vec3 operator-(Vec3 a, Vec3 b) {
+    return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+Vec3 operator*(Vec3 a, double s) {
+    return {a.x * s, a.y * s, a.z * s};
+}
+double dot(Vec3 a, Vec3 b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+Vec3 normalized(Vec3 v) {
+    double length = std::sqrt(dot(v, v));
+    return length > 0 ? v * (1.0 / length) : Vec3{};
+}
+using Rgba = std::array<double, 4>;
+
+struct ModelError {
+    std::string what;
+};
+
+double number_at(const json& object, const char* key, double fallback) {
+    if (!object.is_object() || !object.contains(key)) return fallback;
+    const json& v = object.at(key);
+    if (!v.is_number()) throw ModelError{std::string("\"") + key + "\" is not a number"};
+    return v.get<double>();
+}
+
+Rgba rgba_at(const json& object, const char* key, Rgba fallback) {
+    if (!object.is_object() || !object.contains(key)) return fallback;
+    const json& v = object.at(key);
+    if (!v.is_array() || v.size() != 4) throw ModelError{std::string("\"") + key + "\" is not 4 numbers"};
+    Rgba out{};
+    for (std::size_t i = 0; i < 4; ++i)
+        out[i] = v[i].get<double>();
+    return out;
+}
+
+std::string string_at(const json& object, const char* key, const std::string& fallback) {
+    if (!object.is_object() || !object.contains(key)) return fallback;
+    const json& v = object.at(key);
+    return v.is_string() ? v.get<std::string>() : std::string();
+}
+
+bool bool_at(const json& object, const char* key, bool fallback) {
+    if (!object.is_object() || !object.contains(key)) return fallback;
+    return object.at(key).is_boolean() && object.at(key).get<bool>();
+}
+
+bool empty_ops(const json& object, const char* key) {
+    return !object.contains(key) || (object.at(key).is_array() && object.at(key).empty());
+}
+
+struct Light {
+    Rgba ambient, diffuse, specular, position;
+    Vec3 spot_direction;
+    double exponent = 0, cutoff = 180, k0 = 1, k1 = 0, k2 = 0;
+};
+struct Material {
+    Rgba ambient{0.2, 0.2, 0.2, 1}, diffuse{0.8, 0.8, 0.8, 1}, specular{0, 0, 0, 1}, emission{0, 0, 0, 1};
+    double shininess = 0;
+};
+
+void merge_material(const json& block, Material& m) {
+    if (!block.is_object()) return;
+    m.ambient = rgba_at(block, "ambient", m.ambient);
+    m.diffuse = rgba_at(block, "diffuse", m.diffuse);
+    m.specular = rgba_at(block, "specular", m.specular);
+    m.emission = rgba_at(block, "emission", m.emission);
+    m.shininess = number_at(block, "shininess", m.shininess);
+}
+
+struct VertexColour {
+    Rgba rgba{};
+    bool outside_cone = false;
+};
+
+// The lit colour of one vertex (eye space: the modelview is the identity), clamped as GL clamps it.
+VertexColour light_vertex(Vec3 v, Vec3 n, const Light& light, const Material& m, const Rgba& scene_ambient,
+                          bool local_viewer, bool separate_specular) {
+    const bool positional = light.position[3] != 0.0;
+    Vec3 p{light.position[0], light.position[1], light.position[2]};
+    Vec3 vp = positional ? p * (1.0 / light.position[3]) - v : p;
+    const double d = std::sqrt(dot(vp, vp));
+    const Vec3 l = normalized(vp);
+    double att = 1.0;
+    if (positional) {
+        const double denominator = light.k0 + light.k1 * d + light.k2 * d * d;
+        if (!(denominator > 0)) throw ModelError{"the attenuation denominator k0 + k1 d + k2 d^2 is 0"};
+        att = 1.0 / denominator;
+    }
+    VertexColour out;
+    double spot = 1.0;
+    if (light.cutoff != 180.0) {
+        const double s = dot(l * -1.0, normalized(light.spot_direction));
+        out.outside_cone = !(s >= std::cos(light.cutoff * std::numbers::pi / 180.0));
+        spot = out.outside_cone ? 0.0 : std::pow(std::max(s, 0.0), light.exponent);
+    }
+    const double n_dot_l = std::max(dot(n, l), 0.0);
+    const Vec3 eye = local_viewer ? normalized(v * -1.0) : Vec3{0, 0, 1};
+    const double n_dot_h = std::max(dot(n, normalized(l + eye)), 0.0);
+    const double f = n_dot_l > 0 ? 1.0 : 0.0;
+    const double specular = f * std::pow(n_dot_h, m.shininess);
+    Rgba primary{}, secondary{};
+    for (int c = 0; c < 3; ++c) {
+        primary[c] =
+            m.emission[c] + m.ambient[c] * scene_ambient[c] +
+            att * spot * (m.ambient[c] * light.ambient[c] + n_dot_l * m.diffuse[c] * light.diffuse[c]);
+        const double spec = att * spot * specular * m.specular[c] * light.specular[c];
+        (separate_specular ? secondary[c] : primary[c]) += spec;
+    }
+    primary[3] = m.diffuse[3];
+    for (int c = 0; c < 4; ++c) {
+        double value = std::clamp(primary[c], 0.0, 1.0);
+        if (c < 3) value = std::min(value + std::clamp(secondary[c], 0.0, 1.0), 1.0); // the colour sum
+        out.rgba[c] = value;
+    }
+    return out;
+}
+
+CurveModel model_of(const json& scene) {
+    static const std::vector<std::string> understood = {
+        "name",           "size",        "tolerance",   "clear_color", "depth_test",
+        "depth_func",     "cull_face",   "front_face",  "projection",  "modelview",
+        "lighting",       "lights",      "light_model", "material",    "normalize",
+        "rescale_normal", "shade_model", "color",       "objects"};
+    for (const auto& [key, value] : scene.items())
+        if (std::find(understood.begin(), understood.end(), key) == understood.end())
+            throw ModelError{"\"" + key + "\" is not modelled (curves models one light on one plane)"};
+    if (!bool_at(scene, "lighting", false)) throw ModelError{"\"lighting\" is not true"};
+    if (!empty_ops(scene, "modelview"))
+        throw ModelError{"\"modelview\" is not empty (the model works in eye space)"};
+    const std::string shade = string_at(scene, "shade_model", "smooth");
+    if (shade != "smooth" && shade != "flat")
+        throw ModelError{"\"shade_model\" \"" + shade + "\" is not modelled"};
+
+    const json& lights = scene.contains("lights") ? scene.at("lights") : json::array();
+    if (!lights.is_array() || lights.size() != 1)
+        throw ModelError{"\"lights\" does not hold exactly one light"};
+    const json& lj = lights[0];
+    const bool first = number_at(lj, "index", 0) == 0;
+    const std::string space = string_at(lj, "space", "eye");
+    if (space != "eye" && space != "camera") throw ModelError{"lights[0].space is an op list (not modelled)"};
+    Light light;
+    light.ambient = rgba_at(lj, "ambient", {0, 0, 0, 1});
+    light.diffuse = rgba_at(lj, "diffuse", first ? Rgba{1, 1, 1, 1} : Rgba{0, 0, 0, 1});
+    light.specular = rgba_at(lj, "specular", first ? Rgba{1, 1, 1, 1} : Rgba{0, 0, 0, 1});
+    light.position = rgba_at(lj, "position", {0, 0, 1, 0});
+    if (lj.contains("spot_direction")) {
+        const json& s = lj.at("spot_direction");
+        if (!s.is_array() || s.size() != 3) throw ModelError{"lights[0].spot_direction is not 3 numbers"};
+        light.spot_direction = {s[0].get<double>(), s[1].get<double>(), s[2].get<double>()};
+    } else {
+        light.spot_direction = {0, 0, -1};
+    }
+    light.exponent = number_at(lj, "spot_exponent", 0);
+    light.cutoff = number_at(lj, "spot_cutoff", 180);
+    light.k0 = number_at(lj, "constant_attenuation", 1);
+    light.k1 = number_at(lj, "linear_attenuation", 0);
+    light.k2 = number_at(lj, "quadratic_attenuation", 0);
+    if (light.position[3] == 0.0 && light.cutoff != 180.0)
+        throw ModelError{"a directional spotlight (the spec applies the cone, Mesa does not; not modelled)"};
+
+    const json& lm = scene.contains("light_model") ? scene.at("light_model") : json::object();
+    const Rgba scene_ambient = rgba_at(lm, "ambient", {0.2, 0.2, 0.2, 1});
+    const bool local_viewer = bool_at(lm, "local_viewer", false);
+    const bool separate = string_at(lm, "color_control", "single_color") == "separate_specular_color";
+
+    Material material;
+    if (scene.contains("material")) {
+        merge_material(scene.at("material").value("front_and_back", json()), material);
+        merge_material(scene.at("material").value("front", json()), material);
+    }
+
+    const json& objects = scene.contains("objects") ? scene.at("objects") : json::array();
+    if (!objects.is_array() || objects.size() != 1)
+        throw ModelError{"\"objects\" does not hold exactly one object"};
+    const json& plane = objects[0];
+    if (string_at(plane, "type", "") != "plane") throw ModelError{"objects[0] is not a plane"};
+    if (!empty_ops(plane, "transform")) throw ModelError{"objects[0].transform is not empty"};
+    if (plane.contains("divisions") && plane.at("divisions") != json::array({1, 1}))
+        throw ModelError{"objects[0].divisions is not [1, 1] (the model lights the four corners)"};
+    double w = 2, h = 2;
+    if (plane.contains("size")) {
+        w = plane.at("size")[0].get<double>();
+        h = plane.at("size")[1].get<double>();
+    }
+
+    CurveModel model;
+    Rgba low{1, 1, 1, 1}, high{0, 0, 0, 0};
+    bool inside_somewhere = false;
+    for (double sx : {-0.5, 0.5})
+        for (double sy : {-0.5, 0.5}) {
+            VertexColour vc = light_vertex({sx * w, sy * h, 0}, {0, 0, 1}, light, material, scene_ambient,
+                                           local_viewer, separate);
+            model.outside_cone = model.outside_cone || vc.outside_cone;
+            inside_somewhere = inside_somewhere || !vc.outside_cone;
+            for (int c = 0; c < 4; ++c)
+                low[c] = std::min(low[c], vc.rgba[c]), high[c] = std::max(high[c], vc.rgba[c]);
+        }
+    if (model.outside_cone && inside_somewhere)
+        throw ModelError{"the plane straddles the spot cone's edge (its corners must be lit alike)"};
+    for (int c = 0; c < 4; ++c) {
+        model.rgba[c] = 0.5 * (low[c] + high[c]);
+        model.spread = std::max(model.spread, high[c] - low[c]);
+    }
+    if (model.spread > kMaxSpread) {
+        char text[160];
+        std::snprintf(
+            text, sizeof text,
+            "the plane's corners are lit %.3g apart (at most 2^-14 allowed); make the plane smaller",
+            model.spread);
+        throw ModelError{text};
+    }
+    return model;
+}
+
+// --- ramps ---------------------------------------------------------------------------------------
+
+struct Step {
+    Case c;
+    std::string param; // the swept value as the case id writes it
+    CurveModel model;
+};
+struct Ramp {
+    std::string name, source, axis;
+    std::vector<Step> steps;
+    int direction = 0; // the model's: -1 non-increasing, +1 non-decreasing, 0 constant
+    bool crosses_cone = false;
+};
+
+Result<std::vector<Ramp>> load_ramps(const std::vector<std::string>& inputs) {
+    auto selection =
+        select_cases(inputs.empty() ? std::vector<std::string>{"curves"} : inputs, {}, std::nullopt);
+    if (!selection) return selection.error();
+    std::vector<Ramp> ramps;
+    std::map<std::string, std::size_t> by_source;
+    for (Case& c : selection->cases) {
+        const auto slash = c.id.find('/');
+        const auto equals = c.id.find('=', slash == std::string::npos ? 0 : slash);
+        const std::string what = c.source + ": error: curves: case \"" + c.id + "\": ";
+        if (slash == std::string::npos || equals == std::string::npos ||
+            c.id.find(',', slash) != std::string::npos)
+            return Error{what + "a ramp is a scene with exactly one sweep axis, its steps in order"};
+        auto [it, fresh] = by_source.emplace(c.source, ramps.size());
+        if (fresh) {
+            Ramp ramp;
+            ramp.name = c.id.substr(0, slash);
+            ramp.source = c.source;
+            ramp.axis = c.id.substr(slash + 1, equals - slash - 1);
+            ramps.push_back(std::move(ramp));
+        }
+        Ramp& ramp = ramps[it->second];
+        Step step;
+        step.param = c.id.substr(equals + 1);
+        try {
+            step.model = model_of(json::parse(c.canonical));
+        } catch (const ModelError& e) {
+            return Error{what + e.what};
+        } catch (const std::exception& e) {
+            return Error{what + "the model cannot read the scene: " + e.what()};
+        }
+        step.c = std::move(c);
+        ramp.steps.push_back(std::move(step));
+    }
+    for (Ramp& ramp : ramps) {
+        const std::string what = ramp.source + ": error: curves: ramp \"" + ramp.name + "\": ";
+        if (ramp.steps.size() < 2) return Error{what + "a ramp needs at least 2 steps"};
+        const double first = ramp.steps.front().model.rgba[kChannel],
+                     last = ramp.steps.back().model.rgba[kChannel];
+        ramp.direction = last < first ? -1 : last > first ? 1 : 0;
+        for (std::size_t i = 1; i < ramp.steps.size(); ++i) {
+            const double delta = ramp.steps[i].model.rgba[kChannel] - ramp.steps[i - 1].model.rgba[kChannel];
+            if (delta * ramp.direction < 0 || (ramp.direction == 0 && delta != 0))
+                return Error{what + "the model is not monotonic at step " + std::to_string(i) + " (" +
+                             ramp.axis + "=" + ramp.steps[i].param + "); a ramp must be"};
+        }
+        for (const Step& s : ramp.steps)
+            ramp.crosses_cone = ramp.crosses_cone || s.model.outside_cone;
+    }
+    return ramps;
+}
+
+// --- measuring -----------------------------------------------------------------------------------
+
+struct Sample {
+    int value8 = 0;
+    std::optional<double> value_float;
+    // The float image's worst value: the one farthest outside [0, 1] (NaN counts as the farthest).
+    double worst = 0;
+    int worst_x = 0, worst_y = 0, worst_channel = 0;
+    bool outside_unit = false;
+};
+struct Measurement {
+    std::vector<Sample> samples; // one per step, when every step rendered
+    std::string error;           // a step that could not render
+};
+struct BackendRun {
+    std::string name;
+    BackendIdentity identity;
+    std::string start_error;
+    bool bad_input = false;
+    std::vector<Measurement> ramps; // parallel to the ramps
+};
+
+Sample sample_of(const Image& image) {
+    Sample s;
+    const std::size_t centre =
+        std::size_t(image.height / 2) * std::size_t(image.width) + std::size_t(image.width / 2);
+    s.value8 = image.rgba8[centre * 4 + kChannel];
+    if (image.rgba_float.size() != image.pixel_count() * 4) return s;
+    s.value_float = image.rgba_float[centre * 4 + kChannel];
+    double badness = -INFINITY; // how far outside [0, 1]; NaN counts as infinitely far
+    for (std::size_t i = 0; i < image.rgba_float.size(); ++i) {
+        const double v = image.rgba_float[i];
+        const double outside = std::isnan(v) ? INFINITY : std::max(v - 1.0, -v);
+        if (outside > badness) {
+            badness = outside;
+            s.worst = v;
+            s.worst_x = int((i / 4) % std::size_t(image.width));
+            s.worst_y = int((i / 4) / std::size_t(image.width));
+            s.worst_channel = int(i % 4);
+        }
+    }
+    s.outside_unit = badness > 0;
+    return s;
+}
+
+void measure(BackendRun& run, const std::vector<Ramp>& ramps, const CurvesOptions& options) {
+    Worker worker;
+    run.ramps.resize(ramps.size());
+    for (std::size_t r = 0; r < ramps.size(); ++r) {
+        Measurement& m = run.ramps[r];
+        for (const Step& step : ramps[r].steps) {
+            if (!worker.running()) {
+                WorkerStart start = worker.start(options.executable, run.name, options.timeout_s);
+                if (!start.ok) {
+                    if (run.identity.name.empty())
+                        run.start_error = start.message, run.bad_input = start.bad_input;
+                    m.error = start.message;
+                    break;
+                }
+                if (run.identity.name.empty()) run.identity = start.identity;
+            }
+            RenderOutcome outcome =
+                worker.render(step.c.canonical, step.c.width, step.c.height, options.timeout_s);
+            if (outcome.kind != RenderOutcome::Kind::ok) {
+                m.error = step.c.id + ": " + outcome.message;
+                worker.stop();
+                break;
+            }
+            m.samples.push_back(sample_of(outcome.image));
+        }
+        if (!m.error.empty()) m.samples.clear();
+        if (!run.start_error.empty()) {
+            for (std::size_t rest = r + 1; rest < ramps.size(); ++rest)
+                run.ramps[rest].error = run.start_error;
+            break;
+        }
+    }
+    worker.stop();
+}
+
+// --- judging -------------------------------------------------------------------------------------
+
+struct Verdict {
+    std::string ramp, backend, property;
+    enum class Status { ok, broken, not_applicable, error } status = Status::ok;
+    int step = -1; // the first step that breaks it
+    std::string param;
+    double from = 0, to = 0;
+    bool has_from = false;
+    int broken_steps = 0;
+    std::string detail; // why, for the first broken step
+    std::string message;
+
+    const char* status_name() const {
+        switch (status) {
+        case Status::ok:
+            return "ok";
+        case Status::broken:
+            return "broken";
+        case Status::not_applicable:
+            return "n/a";
+        default:
+            return "error";
+        }
+    }
+};
+
+std::string format_value(double v, bool eight_bit) {
+    char text[48];
+    if (eight_bit)
+        std::snprintf(text, sizeof text, "%d", int(v));
+    else
+        std::snprintf(text, sizeof text, "%.7g", v);
+    return text;
+}
+
+// Records a broken step (the first one is the one reported).
+void breaks(Verdict& v, const Ramp& ramp, std::size_t i, std::optional<double> from, double to,
+            const std::string& detail) {
+    ++v.broken_steps;
+    if (v.status == Verdict::Status::broken) return;
+    v.status = Verdict::Status::broken;
+    v.step = int(i);
+    v.param = ramp.steps[i].param;
+    v.has_from = from.has_value();
+    v.from = from.value_or(0);
+    v.to = to;
+    v.detail = detail;
+}
+
+void finish(Verdict& v, const Ramp& ramp, bool eight_bit) {
+    if (v.status == Verdict::Status::ok) v.message = "ok";
+    if (v.status != Verdict::Status::broken) return;
+    v.message = "broken at step " + std::to_string(v.step) + " (" + ramp.axis + "=" + v.param +
+                "): " + (v.has_from ? format_value(v.from, eight_bit) + " -> " : std::string()) +
+                format_value(v.to, eight_bit) + " (" + v.detail + ")";
+    if (v.broken_steps > 1)
+        v.message +=
+            "; " + std::to_string(v.broken_steps) + " of " + std::to_string(ramp.steps.size()) + " steps";
+}
+
+std::vector<std::string> properties_of(const Ramp& ramp) {
+    std::vector<std::string> names = {"monotonic", "steps", "steps8", "clamp"};
+    if (ramp.crosses_cone) names.push_back("cutoff");
+    return names;
+}
+
+std::vector<Verdict> judge(const Ramp& ramp, const BackendRun& run, const Measurement& m) {
+    std::vector<Verdict> out;
+    for (const std::string& property : properties_of(ramp)) {
+        Verdict v;
+        v.ramp = ramp.name;
+        v.backend = run.name;
+        v.property = property;
+        if (!m.error.empty()) {
+            v.status = Verdict::Status::error;
+            v.message = "error: " + m.error;
+            out.push_back(v);
+            continue;
+        }
+        const auto& s = m.samples;
+        auto model = [&](std::size_t i) { return ramp.steps[i].model.rgba[kChannel]; };
+        const bool uses_float = property == "steps" || property == "clamp";
+        if (uses_float && !s.front().value_float) {
+            v.status = Verdict::Status::not_applicable;
+            v.message = "n/a (the backend gave no float image)";
+            out.push_back(v);
+            continue;
+        }
+        char detail[200];
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            if (property == "monotonic" && i > 0) {
+                const int delta = s[i].value8 - s[i - 1].value8;
+                if (ramp.direction < 0 ? delta > 0 : ramp.direction > 0 ? delta < 0 : delta != 0) {
+                    std::snprintf(detail, sizeof detail, "%s, the model %s", delta > 0 ? "rises" : "falls",
+                                  ramp.direction < 0   ? "does not rise"
+                                  : ramp.direction > 0 ? "does not fall"
+                                                       : "is constant");
+                    breaks(v, ramp, i, s[i - 1].value8, s[i].value8, detail);
+                }
+            } else if ((property == "steps" || property == "steps8") && i > 0) {
+                const bool eight = property == "steps8";
+                const double a = eight ? s[i - 1].value8 / 255.0 : *s[i - 1].value_float;
+                const double b = eight ? s[i].value8 / 255.0 : *s[i].value_float;
+                const double excess = std::fabs((b - a) - (model(i) - model(i - 1)));
+                if (!(excess <= kCurveEpsilon)) {
+                    std::snprintf(detail, sizeof detail,
+                                  "model %.7g -> %.7g: the step is off by %.5f > eps %.5f", model(i - 1),
+                                  model(i), excess, kCurveEpsilon);
+                    breaks(v, ramp, i, eight ? s[i - 1].value8 : a, eight ? s[i].value8 : b, detail);
+                }
+            } else if (property == "clamp") {
+                if (s[i].outside_unit) {
+                    std::snprintf(detail, sizeof detail, "%.9g %s at pixel %d,%d channel %c", s[i].worst,
+                                  s[i].worst >= 0          ? "> 1"
+                                  : std::isnan(s[i].worst) ? "is NaN"
+                                                           : "< 0",
+                                  s[i].worst_x, s[i].worst_y, "RGBA"[s[i].worst_channel]);
+                    breaks(v, ramp, i, i > 0 ? std::optional<double>(*s[i - 1].value_float) : std::nullopt,
+                           *s[i].value_float, detail);
+                }
+            } else if (property == "cutoff" && ramp.steps[i].model.outside_cone) {
+                const double expected = model(i) * 255.0;
+                if (!(std::fabs(s[i].value8 - expected) <= 0.5)) {
+                    std::snprintf(detail, sizeof detail,
+                                  "outside the cone: ambient only is %.7g (8-bit %.5g)", model(i), expected);
+                    breaks(v, ramp, i, i > 0 ? std::optional<double>(s[i - 1].value8) : std::nullopt,
+                           s[i].value8, detail);
+                }
+            }
+        }
+        finish(v, ramp, property != "steps" && property != "clamp");
+        out.push_back(v);
+    }
+    return out;
+}
+
+// --- reporting -----------------------------------------------------------------------------------
+
+json verdict_json(const Verdict& v) {
+    json j = {{"ramp", v.ramp},
+              {"backend", v.backend},
+              {"property", v.property},
+              {"ok", v.status == Verdict::Status::ok || v.status == Verdict::Status::not_applicable},
+              {"status", v.status_name()},
+              {"message", v.message}};
+    if (v.status == Verdict::Status::broken) {
+        j["step"] = v.step;
+        j["param"] = v.param;
+        j["from"] = v.has_from ? json(v.from) : json();
+        j["to"] = v.to;
+        j["broken_steps"] = v.broken_steps;
+        j["detail"] = v.detail;
+    }
+    return j;
+}
+
+json nullable(double v) {
+    return std::isfinite(v) ? json(v) : json();
+}
+
+Status write_json(const std::string& path, const std::vector<Ramp>& ramps,
+                  const std::vector<BackendRun>& runs, const std::vector<Verdict>& verdicts, int exit_code) {
+    json doc;
+    doc["schema"] = "ffconform-curves/1";
+    doc["eps"] = kCurveEpsilon;
+    doc["channel"] = "red";
+    doc["backends"] = json::array();
+    for (const BackendRun& run : runs) {
+        json b = {{"name", run.name},
+                  {"library", run.identity.library},
+                  {"renderer", run.identity.renderer},
+                  {"version", run.identity.version},
+                  {"cpu_caps", run.identity.cpu_caps}};
+        if (!run.start_error.empty()) b["error"] = run.start_error;
+        doc["backends"].push_back(b);
+    }
+    doc["ramps"] = json::array();
+    for (std::size_t r = 0; r < ramps.size(); ++r) {
+        const Ramp& ramp = ramps[r];
+        json jr = {{"name", ramp.name},
+                   {"source", ramp.source},
+                   {"axis", ramp.axis},
+                   {"direction", ramp.direction < 0   ? "non-increasing"
+                                 : ramp.direction > 0 ? "non-decreasing"
+                                                      : "constant"},
+                   {"properties", properties_of(ramp)}};
+        jr["steps"] = json::array();
+        for (std::size_t i = 0; i < ramp.steps.size(); ++i)
+            jr["steps"].push_back({{"index", i},
+                                   {"id", ramp.steps[i].c.id},
+                                   {"param", ramp.steps[i].param},
+                                   {"model", ramp.steps[i].model.rgba[kChannel]},
+                                   {"outside_cone", ramp.steps[i].model.outside_cone}});
+        jr["measurements"] = json::array();
+        for (const BackendRun& run : runs) {
+            const Measurement& m = run.ramps[r];
+            json jm = {{"backend", run.name}};
+            if (!m.error.empty()) jm["error"] = m.error;
+            json v8 = json::array(), vf = json::array();
+            for (const Sample& s : m.samples) {
+                v8.push_back(s.value8);
+                vf.push_back(s.value_float ? nullable(*s.value_float) : json());
+            }
+            jm["rgba8"] = v8;
+            jm["float"] = vf;
+            jr["measurements"].push_back(jm);
+        }
+        doc["ramps"].push_back(jr);
+    }
+    doc["results"] = json::array();
+    int ok = 0, broken = 0, errors = 0, not_applicable = 0;
+    for (const Verdict& v : verdicts) {
+        doc["results"].push_back(verdict_json(v));
+        ok += v.status == Verdict::Status::ok;
+        broken += v.status == Verdict::Status::broken;
+        errors += v.status == Verdict::Status::error;
+        not_applicable += v.status == Verdict::Status::not_applicable;
+    }
+    doc["summary"] = {{"properties", verdicts.size()},
+                      {"ok", ok},
+                      {"broken", broken},
+                      {"errors", errors},
+                      {"n/a", not_applicable},
+                      {"exit_code", exit_code}};
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    if (!out) return Error{"--json " + path + ": error: cannot write the file"};
+    out << doc.dump(2) << "\n";
+    out.close();
+    if (!out) return Error{"--json " + path + ": error: cannot write the file"};
+    return Ok{};
+}
+
+} // namespace
+
+Result<CurveModel> curve_model(const std::string& canonical) {
+    try {
+        return model_of(json::parse(canonical));
+    } catch (const ModelError& e) {
+        return Error{e.what};
+    } catch (const std::exception& e) {
+        return Error{std::string("the model cannot read the scene: ") + e.what()};
+    }
+}
+
+int curves_command(const CurvesOptions& options) {
+    auto ramps = load_ramps(options.inputs);
+    if (!ramps) return std::fprintf(stderr, "ffconform: %s\n", ramps.error().message.c_str()), kExitBadInput;
+
+    if (!options.json.empty() && !std::ofstream(options.json, std::ios::app))
+        return std::fprintf(stderr, "ffconform: --json %s: error: cannot write the file\n",
+                            options.json.c_str()),
+               kExitBadInput;
+
+    std::vector<BackendRun> runs;
+    for (const std::string& name : options.backends.empty() ? kDefaultBackends : options.backends) {
+        auto spec = parse_backend_name(name);
+        if (!spec)
+            return std::fprintf(stderr, "ffconform: --backend: %s\n", spec.error().message.c_str()),
+                   kExitBadInput;
+        BackendRun run;
+        run.name = spec->name;
+        runs.push_back(std::move(run));
+    }
+
+    // One worker per backend, the backends side by side.
+    std::vector<std::thread> threads;
+    for (BackendRun& run : runs)
+        threads.emplace_back([&run, &ramps, &options] { measure(run, *ramps, options); });
+    for (auto& t : threads)
+        t.join();
+
+    bool backend_failed = false, bad_input = false;
+    for (const BackendRun& run : runs) {
+        if (!run.start_error.empty()) {
+            std::fprintf(stderr, "ffconform: --backend %s: %s\n", run.name.c_str(), run.start_error.c_str());
+            bad_input = bad_input || run.bad_input;
+        }
+        for (std::size_t r = 0; r < ramps->size(); ++r)
+            if (!run.ramps[r].error.empty()) {
+                backend_failed = true;
+                if (run.start_error.empty())
+                    std::fprintf(stderr, "ffconform: curves %s on %s: %s\n", (*ramps)[r].name.c_str(),
+                                 run.name.c_str(), run.ramps[r].error.c_str());
+            }
+    }
+    if (bad_input) return kExitBadInput;
+
+    std::vector<Verdict> verdicts;
+    for (std::size_t r = 0; r < ramps->size(); ++r)
+        for (const BackendRun& run : runs)
+            for (Verdict& v : judge((*ramps)[r], run, run.ramps[r]))
+                verdicts.push_back(std::move(v));
+
+    std::size_t ramp_width = 4, backend_width = 7;
+    for (const Ramp& ramp : *ramps)
+        ramp_width = std::max(ramp_width, ramp.name.size());
+    for (const BackendRun& run : runs)
+        backend_width = std::max(backend_width, run.name.size());
+    const int rw = int(ramp_width), bw = int(backend_width);
+    std::printf("%-*s  %-*s  %-9s  %s\n", rw, "ramp", bw, "backend", "property", "result");
+    int broken = 0, held = 0;
+    for (const Verdict& v : verdicts) {
+        std::printf("%-*s  %-*s  %-9s  %s\n", rw, v.ramp.c_str(), bw, v.backend.c_str(), v.property.c_str(),
+                    v.message.c_str());
+        broken += v.status == Verdict::Status::broken;
+        held += v.status == Verdict::Status::ok;
+    }
+    const int exit_code = backend_failed ? kExitBackend : broken ? kExitFail : kExitPass;
+    std::printf(
+        "ffconform: curves: %zu ramps on %zu backends (eps %.6f): %d properties hold, %d broken, %zu not "
+        "judged\n",
+        ramps->size(), runs.size(), kCurveEpsilon, held, broken,
+        verdicts.size() - std::size_t(held + broken));
+    std::printf("%s\n", backend_failed ? "ERROR" : broken ? "FAILURE" : "PASS");
+
+    if (!options.json.empty())
+        if (auto written = write_json(options.json, *ramps, runs, verdicts, exit_code); !written)
+            return std::fprintf(stderr, "ffconform: %s\n", written.error().message.c_str()), kExitBackend;
+    return exit_code;
+}
+
+} // namespace ffc

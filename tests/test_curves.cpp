@@ -1,0 +1,184 @@
+// `ffconform curves` end to end: the SGI-style curve checks on the built-in ramps (scenes/suites/curves),
+// their exit codes, the table and the JSON document; and the double-precision model they are judged by.
+#include "cli_helpers.h"
+
+#include "curves.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+using namespace ffc::test;
+
+namespace {
+
+// Every ramp of scenes/suites/curves and the properties each is judged on.
+const std::map<std::string, std::set<std::string>> kRamps = {
+    {"distance_linear", {"monotonic", "steps", "steps8", "clamp"}},
+    {"distance_quadratic", {"monotonic", "steps", "steps8", "clamp"}},
+    {"spot_exponent", {"monotonic", "steps", "steps8", "clamp"}},
+    {"spot_angle", {"monotonic", "steps", "steps8", "clamp", "cutoff"}},
+    {"shininess", {"monotonic", "steps", "steps8", "clamp"}},
+    {"shininess_attenuated", {"monotonic", "steps", "steps8", "clamp"}},
+};
+
+std::string fake_backend() {
+    return "osmesa:" + fixture_library("fake_osmesa");
+}
+
+} // namespace
+
+TEST_CASE("curves judges every ramp and property: shim:spec holds them all, Mesa breaks only shininess 0 "
+          "under attenuation",
+          "[cli][curves]") {
+    TempDir dir;
+    const std::string json_file = dir / "curves.json";
+    auto r =
+        run_ffconform("curves --backend shim:spec --backend mesa:llvmpipe --json " + shell_quote(json_file));
+    CAPTURE(r.out, r.err);
+    // Mesa's LIT with attenuation makes (n.h)^0 other than 1 (shim/README.md): a real finding, exit 1.
+    REQUIRE(r.exit_code == 1);
+    CHECK(r.out.rfind("ramp ", 0) == 0);
+    CHECK(r.out.find("\nFAILURE\n") != std::string::npos);
+
+    auto doc = read_json(json_file);
+    CHECK(doc["schema"] == "ffconform-curves/1");
+    CHECK(std::fabs(doc["eps"].get<double>() - (1.0 / 255 + 1.0 / 8192)) < 1e-12);
+    REQUIRE(doc["backends"].size() == 2);
+    CHECK(doc["backends"][0]["name"] == "shim:spec");
+    CHECK(doc["backends"][1]["name"] == "mesa:llvmpipe");
+
+    std::set<std::string> ramps;
+    for (const auto& ramp : doc["ramps"]) {
+        const std::string name = ramp["name"];
+        ramps.insert(name);
+        CAPTURE(name);
+        CHECK(ramp["direction"] == "non-increasing");
+        CHECK(ramp["steps"].size() >= 17);
+        REQUIRE(ramp["measurements"].size() == 2);
+        for (const auto& m : ramp["measurements"])
+            CHECK(m["rgba8"].size() == ramp["steps"].size());
+        // The ramps span the 8-bit range: not all 0, not all 255.
+        const auto& values = ramp["measurements"][0]["rgba8"];
+        CHECK(values.front().get<int>() - values.back().get<int>() >= 128);
+    }
+    std::set<std::string> expected_ramps;
+    for (const auto& [name, properties] : kRamps)
+        expected_ramps.insert(name);
+    CHECK(ramps == expected_ramps);
+
+    // One row per ramp, backend and property; the table prints the same rows.
+    std::map<std::string, std::map<std::string, std::set<std::string>>> seen; // backend -> ramp -> properties
+    for (const auto& row : doc["results"]) {
+        const std::string ramp = row["ramp"], backend = row["backend"], property = row["property"];
+        CAPTURE(ramp, backend, property, row.dump());
+        seen[backend][ramp].insert(property);
+        CHECK(r.out.find(row["message"].get<std::string>()) != std::string::npos);
+        const bool mesa_deviation = backend == "mesa:llvmpipe" && ramp == "shininess_attenuated" &&
+                                    (property == "steps" || property == "steps8");
+        if (!mesa_deviation) {
+            CHECK(row["status"] == "ok");
+            CHECK(row["message"] == "ok");
+            continue;
+        }
+        // The step from shininess 0 to 4: the spec says att (n.h)^0 = att = 2/3, Mesa gives less.
+        CHECK(row["status"] == "broken");
+        CHECK(row["step"] == 1);
+        CHECK(row["param"] == "4");
+        CHECK(row["broken_steps"] == 1);
+        CHECK(row["message"].get<std::string>().rfind("broken at step 1 (shininess=4): ", 0) == 0);
+    }
+    for (const char* backend : {"shim:spec", "mesa:llvmpipe"}) {
+        CAPTURE(backend);
+        CHECK(seen[backend] == kRamps);
+    }
+    CHECK(doc["summary"]["broken"] == 2);
+    CHECK(doc["summary"]["exit_code"] == 1);
+}
+
+TEST_CASE("curves exits 0 when every property holds, and prints one table row per ramp, backend and property",
+          "[cli][curves]") {
+    const std::string ramp = shell_quote(source_path("scenes/suites/curves/spot-angle.json"));
+    auto r = run_ffconform("curves " + ramp + " --backend mesa:llvmpipe --backend shim:llvmpipe");
+    CAPTURE(r.out, r.err);
+    REQUIRE(r.exit_code == 0);
+    for (const char* backend : {"mesa:llvmpipe", "shim:llvmpipe"})
+        for (const char* property : {"monotonic", "steps", "steps8", "clamp", "cutoff"}) {
+            CAPTURE(backend, property);
+            const std::string row =
+                std::string(backend) + "  " + (std::string(property) + "          ").substr(0, 9);
+            CHECK(r.out.find("spot_angle  " + row + "  ok\n") != std::string::npos);
+        }
+    CHECK(r.out.find("\nPASS\n") != std::string::npos);
+}
+
+TEST_CASE("curves catches a backend that does not light: every step flat where the model falls",
+          "[cli][curves]") {
+    TempDir dir;
+    const std::string ramp = shell_quote(source_path("scenes/suites/curves/spot-angle.json"));
+    auto r = run_ffconform("curves " + ramp + " --backend " + fake_backend() + " --json " +
+                           shell_quote(dir / "c.json"));
+    CAPTURE(r.out, r.err);
+    REQUIRE(r.exit_code == 1);
+    auto doc = read_json(dir / "c.json");
+    std::map<std::string, std::string> status;
+    for (const auto& row : doc["results"])
+        status[row["property"]] = row["status"];
+    // Black everywhere: never rises, stays in [0, 1], is 0 beyond the cone; its steps are not the model's.
+    CHECK(status["monotonic"] == "ok");
+    CHECK(status["clamp"] != "broken");
+    CHECK(status["cutoff"] == "ok");
+    CHECK(status["steps8"] == "broken");
+}
+
+TEST_CASE("curves exits 2 on a bad backend name or a scene the model does not cover", "[cli][curves]") {
+    auto bad_backend = run_ffconform("curves --backend nope");
+    CAPTURE(bad_backend.err);
+    CHECK(bad_backend.exit_code == 2);
+    CHECK(bad_backend.out.empty());
+
+    // The default suite's spot scene has two sweep axes and a 48x48 plane: not a ramp.
+    auto not_a_ramp = run_ffconform("curves " + shell_quote(source_path("scenes/suites/default/spot.json")));
+    CAPTURE(not_a_ramp.err);
+    CHECK(not_a_ramp.exit_code == 2);
+    CHECK(not_a_ramp.err.find("one sweep axis") != std::string::npos);
+}
+
+TEST_CASE("the curve model is the spec's equation in double precision", "[curves][model]") {
+    const double a = 0.3420201433256687, c = 0.9396926207859084; // sin, cos 20 degrees
+    const std::string light =
+        "{\"position\": [0, 0, 2, 1], \"linear_attenuation\": 0.5, \"spot_cutoff\": 30, "
+        "\"spot_exponent\": 4, \"spot_direction\": [" +
+        std::to_string(a) + ", 0, " + std::to_string(-c) + "]}";
+    auto scene = [&](const std::string& light_json) {
+        return "{\"lighting\": true, \"lights\": [" + light_json +
+               "], \"light_model\": {\"ambient\": [0.1, 0.2, 0.3, 1]}, "
+               "\"objects\": [{\"type\": \"plane\", \"size\": [1e-05, 1e-05]}]}";
+    };
+    auto inside = ffc::curve_model(scene(light));
+    REQUIRE(inside);
+    // ambient 0.2 * 0.1 + att 1/(1 + 0.5 * 2) * cos(20)^4 * diffuse 0.8 * n.L 1 (default material, light 0)
+    const double spot = std::pow(c, 4); // the direction is printed to 6 digits: good to about 1e-6
+    CHECK(std::fabs(inside->rgba[0] - (0.02 + 0.5 * spot * 0.8)) < 1e-5);
+    CHECK(std::fabs(inside->rgba[2] - (0.06 + 0.5 * spot * 0.8)) < 1e-5);
+    CHECK(inside->rgba[3] == 1.0);
+    CHECK_FALSE(inside->outside_cone);
+
+    auto outside =
+        ffc::curve_model(scene("{\"position\": [0, 0, 2, 1], \"spot_cutoff\": 10, \"spot_direction\": [" +
+                               std::to_string(a) + ", 0, " + std::to_string(-c) + "]}"));
+    REQUIRE(outside);
+    CHECK(outside->outside_cone);
+    CHECK(std::fabs(outside->rgba[0] - 0.02) < 1e-12); // ambient only
+
+    auto clamped = ffc::curve_model(scene("{\"position\": [0, 0, 1, 1], \"diffuse\": [4, 4, 4, 1]}"));
+    REQUIRE(clamped);
+    CHECK(clamped->rgba[0] == 1.0);
+
+    auto unsupported = ffc::curve_model("{\"lighting\": true, \"lights\": [{}], \"color_material\": {}, "
+                                        "\"objects\": [{\"type\": \"plane\"}]}");
+    REQUIRE_FALSE(unsupported);
+    CHECK(unsupported.error().message.find("color_material") != std::string::npos);
+}
