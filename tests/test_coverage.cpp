@@ -107,3 +107,26 @@ TEST_CASE("the knife-edge mask case marks the triangles at a spot's cone edge an
     REQUIRE(none);
     CHECK_FALSE(*none);
 }
+
+TEST_CASE("with specular_model phong the knife edge is r.v, and the mask case is plain GL", "[knife-edge]") {
+    // n = (sin -22.5deg, 0, cos 22.5deg), l = (1, 0, 1)/sqrt 2: n.l = 0.383 > 0 and r = 2(n.l)n - l has r.z = 0,
+    // so the Phong reflection model's r.v = 0 sits on its threshold, while n.h = 0.707 does not.
+    const std::string n = "[-0.38268343236508977, 0, 0.92387953251128676]";
+    auto scene = [&](const char* model) {
+        return std::string(R"({"name": "ke", "lighting": true, "specular_model": ")") + model +
+               R"(", "lights": [{"position": [0.70710678118654752, 0, 0.70710678118654752, 0]}],
+               "objects": [{"type": "triangles", "positions": [[0, 0, -2], [1, 0, -2], [0, 1, -2]],
+               "normals": [)" + n + ", " + n + ", " + n + "]}]}";
+    };
+    for (const char* model : {"phong", "blinn"}) {
+        CAPTURE(model);
+        auto cases = ffc::load_scene_text(scene(model), "knife-edge-specular");
+        REQUIRE(cases);
+        auto mask = ffc::knife_edge_case((*cases)[0].canonical);
+        REQUIRE(mask);
+        REQUIRE(*mask);
+        const std::string& text = **mask;
+        CHECK(text.find("specular_model") == std::string::npos); // the mask needs no extension to render
+        CHECK((text.find("[1,1,1,1]") != std::string::npos) == (std::string(model) == "phong"));
+    }
+}

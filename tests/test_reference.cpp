@@ -61,7 +61,7 @@ TEST_CASE("llvmpipe renders every default case the same whatever case came befor
     std::vector<ffc::Image> forward;
     for (const auto& c : cases) {
         auto frame = backend->render(c.canonical, c.width, c.height);
-        REQUIRE(frame);
+        if (!frame) FAIL(c.id + ": " + frame.error().message);
         forward.push_back(std::move(*frame));
     }
     // Backwards, so each case follows a different one than before: any state left behind shows.

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -330,6 +331,117 @@ TEST_CASE("shade_model phong is refused before any GL call", "[replay]") {
     REQUIRE_FALSE(status.ok());
     CHECK(status.error().message == "shade_model \"phong\" needs per-pixel lighting, which this backend does not provide");
     CHECK(g_log.empty());
+}
+
+namespace {
+
+// Extensions that log their calls into the same log as the GL calls, with the lighting they are told.
+std::string describe(const ffc::PerPixelLighting& l) {
+    return std::string(l.specular_model == ffc::SpecularModel::phong ? "phong" : "blinn") +
+           (l.per_vertex ? ", per vertex" : ", per pixel") + (l.lighting ? ", lit" : ", unlit") +
+           ", lights " + std::to_string(l.light_mask) + (l.local_viewer ? ", local viewer" : "") +
+           (l.normalize ? ", normalize" : "");
+}
+
+ffc::GlExtensions logging_extensions() {
+    ffc::GlExtensions e;
+    e.begin_per_pixel_lighting = [](void*, const ffc::PerPixelLighting& l) {
+        log("begin_per_pixel_lighting(" + describe(l) + ")");
+        return true;
+    };
+    e.end_per_pixel_lighting = [](void*) { log("end_per_pixel_lighting()"); };
+    e.begin_specular_model = [](void*, const ffc::PerPixelLighting& l) {
+        log("begin_specular_model(" + describe(l) + ")");
+        return true;
+    };
+    e.end_specular_model = [](void*) { log("end_specular_model()"); };
+    return e;
+}
+
+// Every call of a one-case scene replayed with `extensions`, frame included.
+std::vector<std::string> replay_log(const std::string& scene_text, const ffc::GlExtensions& extensions) {
+    auto cases = ffc::load_scene_text(scene_text, "r.json");
+    if (!cases) FAIL(cases.error().message);
+    REQUIRE(cases->size() == 1);
+    g_log.clear();
+    auto status = ffc::replay_case((*cases)[0].canonical, recorder(), &extensions);
+    if (!status) FAIL(status.error().message);
+    return g_log;
+}
+
+} // namespace
+
+TEST_CASE("specular_model phong is refused before any GL call without the extension", "[replay]") {
+    for (const char* text : {R"({"specular_model": "phong"})", R"({"specular_model": "phong", "lighting": true})"}) {
+        auto cases = ffc::load_scene_text(text, "r.json");
+        REQUIRE(cases.ok());
+        g_log.clear();
+        auto status = ffc::replay_case((*cases)[0].canonical, recorder());
+        REQUIRE_FALSE(status.ok());
+        CHECK(status.error().message ==
+              "specular_model \"phong\" needs the Phong reflection model, which this backend does not provide");
+        CHECK(g_log.empty());
+        // A backend with per-pixel lighting only is refused as well.
+        ffc::GlExtensions per_pixel_only = logging_extensions();
+        per_pixel_only.begin_specular_model = nullptr;
+        per_pixel_only.end_specular_model = nullptr;
+        status = ffc::replay_case((*cases)[0].canonical, recorder(), &per_pixel_only);
+        REQUIRE_FALSE(status.ok());
+        CHECK(g_log.empty());
+    }
+}
+
+TEST_CASE("specular_model phong asks the backend for the model around the geometry, per vertex or per pixel",
+          "[replay]") {
+    const std::string scene = R"({"lighting": true, "lights": [{"position": [1, 1, 1, 0]}],
+        "light_model": {"local_viewer": true}, "normalize": true, "specular_model": "phong",
+        "objects": [{"type": "triangles", "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}]})";
+    const ffc::GlExtensions extensions = logging_extensions();
+    // Gouraud: the model per vertex, switched on after all state and the colour, off after glFinish.
+    const auto smooth = replay_log(scene, extensions);
+    const auto begin = std::find(smooth.begin(), smooth.end(),
+                                 "begin_specular_model(phong, per vertex, lit, lights 1, local viewer, normalize)");
+    REQUIRE(begin != smooth.end());
+    CHECK(*(begin - 1) == "glEnable(GL_LIGHTING)"); // the last state call (the colour is GL's)
+    CHECK(*(begin + 1) == "glPushMatrix()");        // the first object
+    REQUIRE(smooth.size() >= 2);
+    CHECK(smooth[smooth.size() - 2] == "glFinish()");
+    CHECK(smooth.back() == "end_specular_model()");
+    CHECK(std::count_if(smooth.begin(), smooth.end(), [](const std::string& c) { return c.find("_lighting(") != c.npos; }) ==
+          0);
+
+    // Per pixel: the model first, then per-pixel lighting with the same model; ended in reverse order.
+    std::string phong_scene = scene;
+    phong_scene.insert(1, R"("shade_model": "phong", )");
+    const auto phong = replay_log(phong_scene, extensions);
+    const std::vector<std::string> tail(phong.end() - 3, phong.end());
+    CHECK(tail == std::vector<std::string>{"glFinish()", "end_per_pixel_lighting()", "end_specular_model()"});
+    const auto b = std::find(phong.begin(), phong.end(),
+                             "begin_specular_model(phong, per pixel, lit, lights 1, local viewer, normalize)");
+    REQUIRE(b != phong.end());
+    CHECK(*(b + 1) == "begin_per_pixel_lighting(phong, per pixel, lit, lights 1, local viewer, normalize)");
+    CHECK(*(b + 2) == "glPushMatrix()");
+}
+
+TEST_CASE("specular_model blinn issues exactly the calls of a scene without the key", "[replay]") {
+    const std::string plain = R"({"lighting": true, "lights": [{"position": [1, 1, 1, 0]}],
+        "objects": [{"type": "triangles", "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}]})";
+    std::string blinn = plain;
+    blinn.insert(1, R"("specular_model": "blinn", )");
+    const ffc::GlExtensions extensions = logging_extensions();
+    CHECK(body(blinn) == body(plain));
+    const auto with_extensions = replay_log(blinn, extensions);
+    CHECK(with_extensions == replay_log(plain, extensions));
+    CHECK(std::none_of(with_extensions.begin(), with_extensions.end(),
+                       [](const std::string& c) { return c.find("begin_") == 0 || c.find("end_") == 0; }));
+    // Per pixel: per-pixel lighting is told blinn, and no specular model is asked for.
+    std::string phong_shade = blinn;
+    phong_shade.insert(1, R"("shade_model": "phong", )");
+    const auto per_pixel = replay_log(phong_shade, extensions);
+    CHECK(std::count(per_pixel.begin(), per_pixel.end(), "begin_per_pixel_lighting(blinn, per pixel, lit, lights 1)") ==
+          1);
+    CHECK(std::none_of(per_pixel.begin(), per_pixel.end(),
+                       [](const std::string& c) { return c.find("specular_model") != c.npos; }));
 }
 
 TEST_CASE("A GL error after the frame is returned by name", "[replay]") {

@@ -72,6 +72,7 @@ TEST_CASE("An empty scene is GL's initial state", "[scene]") {
     CHECK_FALSE(s.normalize);
     CHECK_FALSE(s.rescale_normal);
     CHECK(s.shade_model == Scene::Shade::Smooth);
+    CHECK(s.specular_model == Scene::Specular::Blinn);
     CHECK(s.color == Vec4{1, 1, 1, 1});
     CHECK(s.objects.empty());
 }
@@ -211,6 +212,8 @@ TEST_CASE("Every key reaches the scene model with its value", "[scene]") {
         {R"({"normalize": true, "rescale_normal": true})", [](const Scene& s) { return s.normalize && s.rescale_normal; }},
         {R"({"shade_model": "flat"})", [](const Scene& s) { return s.shade_model == Scene::Shade::Flat; }},
         {R"({"shade_model": "phong"})", [](const Scene& s) { return s.shade_model == Scene::Shade::Phong; }},
+        {R"({"specular_model": "phong"})", [](const Scene& s) { return s.specular_model == Scene::Specular::Phong; }},
+        {R"({"specular_model": "blinn"})", [](const Scene& s) { return s.specular_model == Scene::Specular::Blinn; }},
         {R"({"color": [1, 0.5, 0, 1]})", [](const Scene& s) { return s.color == Vec4{1, 0.5, 0, 1}; }},
         {R"({"objects": [{"type": "plane", "size": [4, 1], "divisions": [3, 2], "normals": "face", "color": [1,0,0,1],
              "vertex_colors": "uv", "transform": [{"translate": [0, 0, -1]}]}]})",
@@ -273,7 +276,13 @@ TEST_CASE("Every validation error is exact: location, key path, bad value and wh
         {R"({"lightning": true})",
          "x.json:1:2: error: unknown key \"lightning\"; expected one of name, description, size, tolerance, clear_color, "
          "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
-         "color_material, normalize, rescale_normal, shade_model, color, objects, sweep; did you mean \"lighting\"?"},
+         "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep; did you mean "
+         "\"lighting\"?"},
+        {R"({"specular_mode": "phong"})",
+         "x.json:1:2: error: unknown key \"specular_mode\"; expected one of name, description, size, tolerance, clear_color, "
+         "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
+         "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep; did you mean "
+         "\"specular_model\"?"},
         {R"({"objects": [{"type": "plane", "radius": 1}]})",
          "x.json:1:32: error: objects[0]: unknown key \"radius\" for type \"plane\"; expected one of type, transform, normals, "
          "color, vertex_colors, size, divisions"},
@@ -349,6 +358,10 @@ TEST_CASE("Every validation error is exact: location, key path, bad value and wh
          "x.json:1:15: error: cull_face: unknown value \"frnt\"; expected one of none, front, back, front_and_back; did you mean \"front\"?"},
         {R"({"shade_model": "gouraud"})",
          "x.json:1:17: error: shade_model: unknown value \"gouraud\"; expected one of smooth, flat, phong"},
+        {R"({"specular_model": "blin"})",
+         "x.json:1:20: error: specular_model: unknown value \"blin\"; expected one of blinn, phong; did you mean \"blinn\"?"},
+        {R"({"specular_model": true})",
+         "x.json:1:20: error: specular_model: expected a string (one of blinn, phong), got true"},
         {R"({"front_face": "CCW"})",
          "x.json:1:16: error: front_face: unknown value \"CCW\"; expected one of ccw, cw"},
         {R"({"depth_func": "lesser"})",

@@ -3,7 +3,12 @@
 // drawn with the same GL calls on both; Mesa additionally uses the program, the shim
 // ffshim_set_per_pixel_lighting(GL_TRUE). Tolerance: 1 LSB in RGBA8 and identical coverage (the scene
 // files' phong tolerance); the float framebuffer's largest difference is measured and printed.
+// specular_model "phong" (the Phong reflection model, (r.v)^s): the shim's vertex stage and fragment lighting
+// against Mesa running the reference's per-vertex program (specular_vertex_shader) and phong program, the
+// shim's values against hand-computed ones, and the per-vertex program with blinn against Mesa's own fixed
+// function.
 #include "ffshim/api.h"
+#include "ffshim/vertex_stage.h"
 #include "shim_mesa_target.h"
 
 #include "../reference/src/phong_program.h"
@@ -88,6 +93,9 @@ struct PhongScene {
     GLenum cm_face = GL_FRONT_AND_BACK, cm_mode = GL_AMBIENT_AND_DIFFUSE;
     Geometry geometry = Geometry::sphere;
     bool perspective = false;
+    ffc::SpecularModel specular = ffc::SpecularModel::blinn;
+    bool per_vertex = false; // Gouraud (or flat) with the specular model: the per-vertex program
+    bool flat = false;       // glShadeModel(GL_FLAT), per vertex only
 };
 
 // The reference's specialisation key, as scenes/src/replay.cpp derives it from a scene.
@@ -108,6 +116,8 @@ ffc::PerPixelLighting key_of(const PhongScene& s) {
     p.color_material = s.color_material;
     p.color_material_face = s.cm_face;
     p.color_material_mode = s.cm_mode;
+    p.specular_model = s.specular;
+    p.per_vertex = s.per_vertex;
     return p;
 }
 
@@ -209,6 +219,7 @@ void draw_scene(const Gl& gl, const PhongScene& s, Begin begin, End end) {
         gl.Enable(GL_COLOR_MATERIAL);
     }
     if (s.lighting) gl.Enable(GL_LIGHTING);
+    if (s.flat) gl.ShadeModel(GL_FLAT);
     gl.Rotatef(20, 1, 0, 0); // a modelview that is not the identity: a real normal matrix
     gl.Rotatef(-15, 0, 1, 0);
     begin();
@@ -230,10 +241,12 @@ FFSHIM_DEFINE_RESOLVE(GL_FUNCS)
 struct Target : OsmesaTarget<Gl> {
     Glsl glsl;
     void (*set_per_pixel)(GLboolean) = nullptr;
+    void (*set_specular)(GLint) = nullptr;
 
     Target(bool is_shim, GLenum t, int width, int height) : OsmesaTarget<Gl>(is_shim, t, width, height, "llvmpipe") {
         if (shim) {
             set_per_pixel = reinterpret_cast<void (*)(GLboolean)>(ffshim::lookup("ffshim_set_per_pixel_lighting"));
+            set_specular = reinterpret_cast<void (*)(GLint)>(ffshim::lookup("ffshim_set_specular_model"));
             return;
         }
 #define GLSL(field, name) glsl.field = reinterpret_cast<decltype(glsl.field)>(OSMesaGetProcAddress(name));
@@ -246,11 +259,14 @@ struct Target : OsmesaTarget<Gl> {
 #undef GLSL
     }
 
+    // The reference's program for the key: per vertex the vertex shader alone (fixed-function fragments).
     GLuint program(const ffc::PerPixelLighting& key) {
-        const std::string src[2] = {ffc::phong_vertex_shader(key), ffc::phong_fragment_shader(key)};
+        const std::string src[2] = {key.per_vertex ? ffc::specular_vertex_shader(key) : ffc::phong_vertex_shader(key),
+                                    key.per_vertex ? std::string() : ffc::phong_fragment_shader(key)};
         const GLenum kinds[2] = {GL_VERTEX_SHADER, GL_FRAGMENT_SHADER};
         const GLuint p = glsl.CreateProgram();
         for (int k = 0; k < 2; ++k) {
+            if (src[k].empty()) continue;
             const GLuint sh = glsl.CreateShader(kinds[k]);
             const char* text = src[k].c_str();
             glsl.ShaderSource(sh, 1, &text, nullptr);
@@ -267,15 +283,40 @@ struct Target : OsmesaTarget<Gl> {
         return linked ? p : 0;
     }
 
-    // Renders the scene per pixel; returns false when Mesa cannot build the program.
-    bool render(const PhongScene& s) {
+    // Renders the scene per pixel, or per vertex with its specular model; returns false when Mesa cannot build
+    // the program. fixed_function: Mesa without any program (per vertex only).
+    bool render(const PhongScene& s, bool fixed_function = false) {
+        const GLint model = s.specular == ffc::SpecularModel::phong ? FFSHIM_SPECULAR_PHONG : FFSHIM_SPECULAR_BLINN;
         if (shim) {
-            draw_scene(gl, s, [&] { set_per_pixel(GL_TRUE); }, [&] { set_per_pixel(GL_FALSE); });
+            draw_scene(
+                gl, s,
+                [&] {
+                    set_specular(model);
+                    if (!s.per_vertex) set_per_pixel(GL_TRUE);
+                },
+                [&] {
+                    set_per_pixel(GL_FALSE);
+                    set_specular(FFSHIM_SPECULAR_BLINN);
+                });
+            return true;
+        }
+        if (fixed_function) {
+            draw_scene(gl, s, [] {}, [] {});
             return true;
         }
         const GLuint p = program(key_of(s));
         if (!p) return false;
-        draw_scene(gl, s, [&] { glsl.UseProgram(p); }, [&] { glsl.UseProgram(0); });
+        const bool two_side = s.per_vertex && s.two_side; // a vertex program's back colours need the enable
+        draw_scene(
+            gl, s,
+            [&] {
+                glsl.UseProgram(p);
+                if (two_side) gl.Enable(GL_VERTEX_PROGRAM_TWO_SIDE);
+            },
+            [&] {
+                glsl.UseProgram(0);
+                if (two_side) gl.Disable(GL_VERTEX_PROGRAM_TWO_SIDE);
+            });
         glsl.DeleteProgram(p);
         return true;
     }
@@ -294,8 +335,9 @@ struct Diff {
 };
 
 // Renders on both and compares: RGBA8 (LSB) or float (absolute difference), and the stencil coverage.
-Diff compare(const PhongScene& s, GLenum type, int size = 128) {
-    Target mesa(false, type, size, size), shim(true, type, size, size);
+// mesa_fixed_function: the "shim" side is Mesa's fixed function instead (per-vertex scenes only).
+Diff compare(const PhongScene& s, GLenum type, int size = 128, bool mesa_fixed_function = false) {
+    Target mesa(false, type, size, size), shim(!mesa_fixed_function, type, size, size);
     Diff d;
     d.pixels = std::size_t(size) * size;
     std::vector<std::uint8_t> st[2];
@@ -304,7 +346,7 @@ Diff compare(const PhongScene& s, GLenum type, int size = 128) {
         t[k]->make_current(t[k]->ctx, type == GL_FLOAT ? static_cast<void*>(t[k]->rgba32f.data())
                                                        : static_cast<void*>(t[k]->rgba8.data()),
                            type, size, size);
-        REQUIRE(t[k]->render(s));
+        REQUIRE(t[k]->render(s, k == 1 && mesa_fixed_function));
         st[k] = t[k]->stencil();
         d.error[k] = t[k]->gl.GetError();
     }
@@ -505,4 +547,207 @@ TEST_CASE("per-pixel lighting is not Gouraud shading, and switching it off resto
     draw_scene(t.gl, s, [&] { t.set_per_pixel(GL_TRUE); }, [&] { t.set_per_pixel(GL_FALSE); });
     draw_scene(t.gl, s, [] {}, [] {});
     CHECK(t.rgba8 == gouraud);
+}
+
+namespace {
+
+// The scenes with the Phong reflection model, per vertex (Gouraud, and flat on the sphere scenes) and per pixel.
+std::vector<PhongScene> reflection_scenes() {
+    std::vector<PhongScene> out;
+    for (const PhongScene& base : scenes()) {
+        if (!base.lighting) continue;
+        for (int mode = 0; mode < 3; ++mode) {
+            PhongScene s = base;
+            s.specular = ffc::SpecularModel::phong;
+            s.per_vertex = mode != 2;
+            s.flat = mode == 1;
+            if (s.flat && s.geometry != Geometry::sphere) continue;
+            out.push_back(s);
+        }
+    }
+    return out;
+}
+
+const char* mode_name(const PhongScene& s) { return !s.per_vertex ? "per pixel" : s.flat ? "flat" : "per vertex"; }
+
+} // namespace
+
+TEST_CASE("the Phong reflection model matches Mesa's GLSL programs per vertex and per pixel", "[shim][phong][specular]") {
+    const std::vector<PhongScene> all = reflection_scenes();
+    const int i = GENERATE_COPY(range(0, int(all.size())));
+    const PhongScene& s = all[std::size_t(i)];
+    CAPTURE(s.name, mode_name(s));
+    const Diff d = compare(s, GL_UNSIGNED_BYTE);
+    std::printf("[specular phong, %s] ", mode_name(s));
+    report(s, GL_UNSIGNED_BYTE, d);
+    CHECK(d.error[0] == GL_NO_ERROR);
+    CHECK(d.error[1] == GL_NO_ERROR);
+    REQUIRE(d.covered > d.pixels / 8);
+    CHECK(d.lit > d.covered / 4);
+    CHECK(d.coverage_mismatch == 0);
+    // Measured: 0 LSB on every scene, and identical float buffers except per pixel with two lights under a
+    // perspective ("local viewer", "perspective sphere": 1 ulp on 1-2% of pixels, as with blinn there).
+    CHECK(d.max_lsb == 0);
+
+    const Diff f = compare(s, GL_FLOAT);
+    std::printf("[specular phong, %s] ", mode_name(s));
+    report(s, GL_FLOAT, f);
+    CHECK(f.coverage_mismatch == 0);
+    CHECK(f.float_max_abs <= 1.0 / 255.0);
+}
+
+TEST_CASE("the per-vertex program with blinn is Mesa's fixed function, bit for bit", "[phong][specular]") {
+    // specular_vertex_shader mirrors ffvertex_prog.c; with GL's own specular term it must give Mesa's fixed
+    // function exactly, so that with phong only the specular term differs. Two known exceptions: Mesa's
+    // glColorMaterial(GL_BACK, non-emission) bug (vertex_stage.h; the program follows GL there), and scenes Mesa
+    // lights in object space (directional lights only, infinite viewer, no separate specular, a rigid modelview),
+    // which the eye-space program matches in RGBA8 but not in the last bits of the float buffer.
+    std::vector<PhongScene> all;
+    for (PhongScene s : scenes()) {
+        if (!s.lighting || (s.color_material && s.cm_face == GL_BACK)) continue;
+        s.per_vertex = true;
+        all.push_back(s);
+        s.flat = true;
+        all.push_back(s);
+    }
+    const int i = GENERATE_COPY(range(0, int(all.size())));
+    const PhongScene& s = all[std::size_t(i)];
+    CAPTURE(s.name, s.flat);
+    bool eye_space = s.local_viewer || s.separate;
+    for (const LightDesc& l : s.lights) eye_space = eye_space || l.position[3] != 0 || l.spot_cutoff != 180;
+    for (GLenum type : {GLenum(GL_UNSIGNED_BYTE), GLenum(GL_FLOAT)}) {
+        const Diff d = compare(s, type, 96, true);
+        std::printf("[blinn program vs fixed function, %s] ", s.flat ? "flat" : "smooth");
+        report(s, type, d);
+        CHECK(d.error[0] == GL_NO_ERROR);
+        CHECK(d.error[1] == GL_NO_ERROR);
+        CHECK(d.coverage_mismatch == 0);
+        if (type == GL_UNSIGNED_BYTE || eye_space) CHECK(d.differing == 0);
+        else CHECK(d.float_max_abs < 1e-5);
+    }
+}
+
+namespace {
+
+// One vertex through the shim's vertex stage: the primary colour of [face].
+glm::vec4 lit_vertex(const ffshim::VertexState& vs, ffshim::Profile profile, glm::vec3 position, glm::vec3 normal,
+                     int face = 0) {
+    ffshim::VertexStage stage;
+    stage.configure(vs, {profile, true});
+    ffshim::VertexIn in;
+    in.position = glm::vec4(position, 1.0f);
+    in.normal = normal;
+    ffshim::VertexOut out;
+    stage.run(&in, &out, 1);
+    return out.color[face][0];
+}
+
+// Only the specular term lights: black materials but the specular, no ambient.
+ffshim::VertexState specular_only(ffshim::SpecularModel model, glm::vec4 light_position, float shininess) {
+    ffshim::VertexState vs;
+    vs.specular = model;
+    auto& l = vs.lighting;
+    l.enabled = true;
+    l.model.ambient = {0, 0, 0, 1};
+    for (ffshim::Material* m : {&l.front, &l.back}) {
+        m->ambient = m->diffuse = {0, 0, 0, 1};
+        m->specular = {1, 1, 1, 1};
+        m->shininess = shininess;
+    }
+    l.lights[0].enabled = true;
+    l.lights[0].diffuse = l.lights[0].specular = {1, 1, 1, 1}; // GL's light 0
+    l.lights[0].position_eye = light_position;
+    return vs;
+}
+
+} // namespace
+
+TEST_CASE("the shim's Phong specular per vertex is (r.v)^s with r = 2(n.l)n - l, computed by hand",
+          "[shim][specular]") {
+    using ffshim::SpecularModel;
+    const auto profile = GENERATE(ffshim::Profile::llvmpipe, ffshim::Profile::softpipe, ffshim::Profile::spec);
+    CAPTURE(int(profile));
+    // n = (0, 0, 1), l = (1, 0, 1)/sqrt 2, v = (0, 0, 1): r = 2 (1/sqrt 2) n - l = (-1/sqrt 2, 0, 1/sqrt 2),
+    // r.v = 1/sqrt 2, (r.v)^2 = 0.5. Blinn: h = normalize(l + v) = (0.38268, 0, 0.92388), (n.h)^2 = 0.85355.
+    {
+        const auto phong = specular_only(SpecularModel::phong, {1, 0, 1, 0}, 2);
+        const auto blinn = specular_only(SpecularModel::blinn, {1, 0, 1, 0}, 2);
+        const glm::vec4 p = lit_vertex(phong, profile, {0, 0, -3}, {0, 0, 1});
+        const glm::vec4 b = lit_vertex(blinn, profile, {0, 0, -3}, {0, 0, 1});
+        CHECK(p.r == Approx(0.5).margin(1e-6));
+        CHECK(p.g == p.r);
+        CHECK(b.r == Approx(0.85355339).margin(1e-6));
+        CHECK(p.r < b.r); // Phong's highlight falls off faster: the angle r-v is twice the angle n-h
+    }
+    // n = (0.6, 0, 0.8), l = (0, 0.6, 0.8), shininess 3: n.l = 0.64, r = 1.28 n - l = (0.768, -0.6, 0.224),
+    // r.v = 0.224, 0.224^3 = 0.011239424. Blinn: h = (0, 0.6, 1.8)/|.|, n.h = 1.44/1.8973666 = 0.7589466,
+    // ^3 = 0.4371533.
+    {
+        const auto phong = specular_only(SpecularModel::phong, {0, 0.6f, 0.8f, 0}, 3);
+        const auto blinn = specular_only(SpecularModel::blinn, {0, 0.6f, 0.8f, 0}, 3);
+        CHECK(lit_vertex(phong, profile, {0.2f, 0.1f, -2}, {0.6f, 0, 0.8f}).b == Approx(0.011239424).margin(2e-6));
+        CHECK(lit_vertex(blinn, profile, {0.2f, 0.1f, -2}, {0.6f, 0, 0.8f}).b == Approx(0.4371533).margin(2e-6));
+    }
+    // The mirror direction: n = h = normalize(l + v) gives r = v, so both models give 1.
+    {
+        const glm::vec3 n = glm::normalize(glm::vec3(0.6f, 0, 1.8f));
+        const auto phong = specular_only(SpecularModel::phong, {0.6f, 0, 0.8f, 0}, 40);
+        const auto blinn = specular_only(SpecularModel::blinn, {0.6f, 0, 0.8f, 0}, 40);
+        CHECK(lit_vertex(phong, profile, {0, 0, -2}, n).r == Approx(1.0).margin(1e-4));
+        CHECK(lit_vertex(blinn, profile, {0, 0, -2}, n).r == Approx(1.0).margin(1e-4));
+    }
+    // A local viewer and a point light: vertex p = (1, 0, -2), light at (1, 2, 0) (l = (0, 1, 1)/sqrt 2),
+    // n = (0, 0, 1), v = -p/|p| = (-1, 0, 2)/sqrt 5. r = 2 (1/sqrt 2) n - l = (0, -1, 1)/sqrt 2,
+    // r.v = 2/sqrt 10 = 0.6324555, squared 0.4.
+    {
+        auto phong = specular_only(SpecularModel::phong, {1, 2, 0, 1}, 2);
+        phong.lighting.model.local_viewer = true;
+        CHECK(lit_vertex(phong, profile, {1, 0, -2}, {0, 0, 1}).r == Approx(0.4).margin(2e-6));
+        // The infinite viewer instead: r.v = r.z = 1/sqrt 2, squared 0.5.
+        phong.lighting.model.local_viewer = false;
+        CHECK(lit_vertex(phong, profile, {1, 0, -2}, {0, 0, 1}).r == Approx(0.5).margin(2e-6));
+    }
+    // Two-sided: the back face lights -n, whose reflection vector is the same r; the front gets no specular
+    // (n.l < 0). n = (0, 0, -1), l = (1, 0, 1)/sqrt 2: back face as the first case, 0.5.
+    {
+        auto phong = specular_only(SpecularModel::phong, {1, 0, 1, 0}, 2);
+        phong.lighting.model.two_side = true;
+        CHECK(lit_vertex(phong, profile, {0, 0, -3}, {0, 0, -1}, 0).r == 0.0f);
+        CHECK(lit_vertex(phong, profile, {0, 0, -3}, {0, 0, -1}, 1).r == Approx(0.5).margin(1e-6));
+    }
+    // Shininess 0: (anything)^0 = 1 where n.l > 0, the same for both models.
+    {
+        const auto phong = specular_only(SpecularModel::phong, {1, 0, 1, 0}, 0);
+        CHECK(lit_vertex(phong, profile, {0, 0, -3}, {0, 0, 1}).r == 1.0f);
+    }
+}
+
+TEST_CASE("the shim's Phong specular per pixel differs from Blinn's where the models differ", "[shim][specular]") {
+    // The sphere under a grazing light, per pixel: Phong's highlight is smaller (fewer bright pixels); lighting
+    // without a specular term is the same image.
+    PhongScene s = scenes()[0];
+    s.lights[0].position[0] = -0.9f, s.lights[0].position[1] = 0.2f, s.lights[0].position[2] = 0.35f;
+    auto render = [&](ffc::SpecularModel model) {
+        Target t(true, GL_UNSIGNED_BYTE, 96, 96);
+        PhongScene m = s;
+        m.specular = model;
+        REQUIRE(t.render(m));
+        CHECK(t.gl.GetError() == GL_NO_ERROR);
+        return t.rgba8;
+    };
+    const auto blinn = render(ffc::SpecularModel::blinn), phong = render(ffc::SpecularModel::phong);
+    std::size_t differing = 0, bright[2] = {0, 0};
+    for (std::size_t k = 0; k < blinn.size(); k += 4) {
+        differing += blinn[k] != phong[k];
+        bright[0] += blinn[k] > 200;
+        bright[1] += phong[k] > 200;
+    }
+    std::printf("[specular] grazing sphere per pixel: %zu px differ, bright (R > 200): blinn %zu, phong %zu\n",
+                differing, bright[0], bright[1]);
+    CHECK(differing > blinn.size() / 4 / 20);
+    CHECK(bright[1] < bright[0]);
+    // Without a specular power the two models are the same image.
+    s.front.specular[0] = s.front.specular[1] = s.front.specular[2] = 0;
+    s.back.specular[0] = s.back.specular[1] = s.back.specular[2] = 0;
+    CHECK(render(ffc::SpecularModel::blinn) == render(ffc::SpecularModel::phong));
 }

@@ -30,6 +30,9 @@ using GetProcAddressFn = void* (*)(const char* name);
 using PushAttribFn = void (*)(GLbitfield mask);
 using VoidFn = void (*)();
 using SetPerPixelLightingFn = void (*)(GLboolean enable); // the shim's ffshim_set_per_pixel_lighting
+using SetSpecularModelFn = void (*)(GLint model);          // the shim's ffshim_set_specular_model
+constexpr GLint kShimSpecularBlinn = 0, kShimSpecularPhong = 1; // FFSHIM_SPECULAR_BLINN, _PHONG (ffshim/api.h)
+constexpr GLenum kVertexProgramTwoSide = 0x8643;            // GL_VERTEX_PROGRAM_TWO_SIDE (GL 2.0)
 
 // The GL 2.0 calls the "phong" program needs; optional (a GL 1.x library renders no phong case).
 struct GlslEntryPoints {
@@ -111,6 +114,22 @@ class OsmesaBackend final : public Backend {
         auto set_per_pixel = reinterpret_cast<SetPerPixelLightingFn>(dlsym(handle_, "ffshim_set_per_pixel_lighting"));
         if (!set_per_pixel && get_proc)
             set_per_pixel = reinterpret_cast<SetPerPixelLightingFn>(get_proc("ffshim_set_per_pixel_lighting"));
+        auto set_specular = reinterpret_cast<SetSpecularModelFn>(dlsym(handle_, "ffshim_set_specular_model"));
+        if (!set_specular && get_proc)
+            set_specular = reinterpret_cast<SetSpecularModelFn>(get_proc("ffshim_set_specular_model"));
+        if (set_specular) {
+            // The shim evaluates the Phong reflection model natively, per vertex and per fragment.
+            set_specular_model_ = set_specular;
+            extensions_.backend = this;
+            extensions_.begin_specular_model = [](void* self, const PerPixelLighting& lighting) {
+                static_cast<OsmesaBackend*>(self)->set_specular_model_(
+                    lighting.specular_model == SpecularModel::phong ? kShimSpecularPhong : kShimSpecularBlinn);
+                return true;
+            };
+            extensions_.end_specular_model = [](void* self) {
+                static_cast<OsmesaBackend*>(self)->set_specular_model_(kShimSpecularBlinn);
+            };
+        }
         if (set_per_pixel) {
             set_per_pixel_lighting_ = set_per_pixel;
             extensions_.backend = this;
@@ -127,6 +146,13 @@ class OsmesaBackend final : public Backend {
                 return static_cast<OsmesaBackend*>(self)->begin_phong(lighting);
             };
             extensions_.end_per_pixel_lighting = [](void* self) { static_cast<OsmesaBackend*>(self)->end_phong(); };
+            if (!set_specular) {
+                // Mesa: per fragment the phong program has the specular model; per vertex a vertex program does.
+                extensions_.begin_specular_model = [](void* self, const PerPixelLighting& lighting) {
+                    return static_cast<OsmesaBackend*>(self)->begin_specular_model(lighting);
+                };
+                extensions_.end_specular_model = [](void* self) { static_cast<OsmesaBackend*>(self)->end_phong(); };
+            }
         }
 
         // 24 depth bits and 8 stencil bits: replay_case's precondition (coverage lives in the stencil).
@@ -190,6 +216,7 @@ class OsmesaBackend final : public Backend {
         Status status = replay_case(prepared, gl_, &extensions_);
         if (!status && program_) end_phong();
         if (!status && set_per_pixel_lighting_) set_per_pixel_lighting_(GL_FALSE); // not in glPushAttrib's state
+        if (!status && set_specular_model_) set_specular_model_(kShimSpecularBlinn);
         pop_attrib_();
         gl_.MatrixMode(GL_PROJECTION);
         gl_.PopMatrix();
@@ -204,7 +231,23 @@ class OsmesaBackend final : public Backend {
     // llvmpipe ~100 ms, and a suite's phong cases share a few configurations. Values (colours, positions)
     // are GL state the program reads, so a kept program serves every case of its configuration.
     bool begin_phong(const PerPixelLighting& lighting) {
-        std::string vertex = phong_vertex_shader(lighting), fragment = phong_fragment_shader(lighting);
+        return use_program(phong_vertex_shader(lighting), phong_fragment_shader(lighting));
+    }
+    // specular_model "phong" (the only model replay asks for). Per vertex: the fixed-function vertex program in
+    // GLSL with the Phong reflection model (specular_vertex_shader), fragments fixed function, until end_phong.
+    // Per fragment: nothing here, begin_phong's program follows with lighting.specular_model. Unlit: nothing
+    // to change.
+    bool begin_specular_model(const PerPixelLighting& lighting) {
+        if (!lighting.per_vertex || !lighting.lighting) return true;
+        if (!use_program(specular_vertex_shader(lighting), std::string())) return false;
+        if (lighting.two_side) {
+            gl_.Enable(kVertexProgramTwoSide); // a vertex program's back colours are used only when enabled
+            two_side_ = true;
+        }
+        return true;
+    }
+    // Uses the program of these sources (no fragment shader when `fragment` is empty), linked once.
+    bool use_program(std::string vertex, std::string fragment) {
         std::string key = vertex + '\0' + fragment;
         auto kept = programs_.find(key);
         if (kept == programs_.end()) {
@@ -217,20 +260,26 @@ class OsmesaBackend final : public Backend {
         return true;
     }
     void end_phong() {
+        if (!program_) return;
         glsl_.UseProgram(0); // not part of glPushAttrib's state: restored here
         program_ = 0;
+        if (two_side_) gl_.Disable(kVertexProgramTwoSide);
+        two_side_ = false;
     }
     GLuint link(const std::string& vertex, const std::string& fragment) {
-        GLuint shaders[2] = {compile(GL_VERTEX_SHADER, vertex), compile(GL_FRAGMENT_SHADER, fragment)};
-        if (!shaders[0] || !shaders[1]) {
+        const bool has_fragment = !fragment.empty();
+        GLuint shaders[2] = {compile(GL_VERTEX_SHADER, vertex), has_fragment ? compile(GL_FRAGMENT_SHADER, fragment) : 0};
+        if (!shaders[0] || (has_fragment && !shaders[1])) {
             for (GLuint shader : shaders)
                 if (shader) glsl_.DeleteShader(shader);
             return 0;
         }
         const GLuint program = glsl_.CreateProgram();
-        for (GLuint shader : shaders) glsl_.AttachShader(program, shader);
+        for (GLuint shader : shaders)
+            if (shader) glsl_.AttachShader(program, shader);
         glsl_.LinkProgram(program);
-        for (GLuint shader : shaders) glsl_.DeleteShader(shader);
+        for (GLuint shader : shaders)
+            if (shader) glsl_.DeleteShader(shader);
         GLint linked = GL_FALSE;
         glsl_.GetProgramiv(program, GL_LINK_STATUS, &linked);
         if (linked) return program;
@@ -276,8 +325,10 @@ class OsmesaBackend final : public Backend {
     GlslEntryPoints glsl_;
     GlExtensions extensions_;
     GLuint program_ = 0;                               // in use between begin_phong and end_phong
+    bool two_side_ = false;                            // GL_VERTEX_PROGRAM_TWO_SIDE enabled with program_
     std::unordered_map<std::string, GLuint> programs_; // kept phong programs by their source text
     SetPerPixelLightingFn set_per_pixel_lighting_ = nullptr;
+    SetSpecularModelFn set_specular_model_ = nullptr;
     BackendIdentity identity_;
     std::vector<std::uint8_t> rgba8_;
 };

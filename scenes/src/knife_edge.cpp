@@ -42,14 +42,19 @@ struct EyeLight {
     double cos_cutoff = -1;
 };
 
-// The decisions at one vertex, each as a signed distance from its threshold (n·L, n·H, s − cos cutoff).
+// The decisions at one vertex, each as a signed distance from its threshold (n·L, n·H, s − cos cutoff); with
+// specular_model "phong" r·V, r = 2(n·L)n − L, in place of n·H.
 void decisions(const scene::Scene& s, const std::vector<EyeLight>& lights, dvec3 p, dvec3 n, std::vector<double>& out) {
     out.clear();
     const dvec3 v = s.local_viewer ? unit(-p) : dvec3(0, 0, 1);
     for (const EyeLight& l : lights) {
         const dvec3 to_light = l.position.w != 0 ? unit(dvec3(l.position) / l.position.w - p) : unit(dvec3(l.position));
-        out.push_back(glm::dot(n, to_light));
-        out.push_back(glm::dot(n, unit(to_light + v)));
+        const double n_dot_l = glm::dot(n, to_light);
+        out.push_back(n_dot_l);
+        if (s.specular_model == scene::Scene::Specular::Phong)
+            out.push_back(glm::dot(2.0 * n_dot_l * n - to_light, v));
+        else
+            out.push_back(glm::dot(n, unit(to_light + v)));
         if (l.spot) out.push_back(glm::dot(-to_light, l.direction) - l.cos_cutoff);
     }
 }
@@ -91,7 +96,7 @@ Result<std::optional<std::string>> knife_edge_case(std::string_view canonical, d
     // The mask scene: the case's own frame, unlit, its objects as the same triangles with per-vertex colours.
     json::Value mask = *root;
     for (const char* key : {"lighting", "lights", "light_model", "material", "color_material", "normalize",
-                            "rescale_normal", "shade_model", "color", "description", "tolerance"})
+                            "rescale_normal", "shade_model", "specular_model", "color", "description", "tolerance"})
         mask.erase(key);
     if (json::Value* clear = mask.find("clear_color")) *clear = array({0, 0, 0, 0});
     json::Value* objects = mask.find("objects");

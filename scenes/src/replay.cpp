@@ -130,6 +130,10 @@ PerPixelLighting per_pixel_lighting_of(const Scene& s) {
     p.color_material = s.color_material;
     p.color_material_face = s.color_material_face;
     p.color_material_mode = s.color_material_mode;
+    p.specular_model = s.specular_model == Scene::Specular::Phong ? SpecularModel::phong : SpecularModel::blinn;
+    p.per_vertex = s.shade_model != Scene::Shade::Phong;
+    p.normalize = s.normalize;
+    p.rescale_normal = s.rescale_normal;
     return p;
 }
 
@@ -172,6 +176,10 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
     const bool per_pixel = s.shade_model == Scene::Shade::Phong;
     if (per_pixel && !(extensions && extensions->begin_per_pixel_lighting && extensions->end_per_pixel_lighting))
         return Error{"shade_model \"phong\" needs per-pixel lighting, which this backend does not provide"};
+    const bool phong_specular = s.specular_model == Scene::Specular::Phong;
+    if (phong_specular && !(extensions && extensions->begin_specular_model && extensions->end_specular_model))
+        return Error{
+            "specular_model \"phong\" needs the Phong reflection model, which this backend does not provide"};
 
     // The frame: viewport, clear, and coverage marking in the stencil buffer.
     gl.Viewport(0, 0, s.width, s.height);
@@ -228,8 +236,14 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
         current = c;
     };
     set_color(f4(s.color));
-    if (per_pixel && !extensions->begin_per_pixel_lighting(extensions->backend, per_pixel_lighting_of(s))) {
+    const PerPixelLighting lighting = per_pixel_lighting_of(s);
+    if (phong_specular && !extensions->begin_specular_model(extensions->backend, lighting)) {
         gl.Finish();
+        return Error{"specular_model \"phong\": the backend could not set up the Phong reflection model"};
+    }
+    if (per_pixel && !extensions->begin_per_pixel_lighting(extensions->backend, lighting)) {
+        gl.Finish();
+        if (phong_specular) extensions->end_specular_model(extensions->backend);
         return Error{"shade_model \"phong\": the backend could not set up per-pixel lighting"};
     }
     for (size_t k = 0; k < s.objects.size(); ++k) {
@@ -256,6 +270,7 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
     }
     gl.Finish();
     if (per_pixel) extensions->end_per_pixel_lighting(extensions->backend);
+    if (phong_specular) extensions->end_specular_model(extensions->backend);
 
     const GLenum error = gl.GetError();
     if (error != GL_NO_ERROR)

@@ -581,7 +581,8 @@ class Reader {
         check_keys(root, "",
                    {"name", "description", "size", "tolerance", "clear_color", "depth_test", "depth_func", "cull_face",
                     "front_face", "projection", "modelview", "lighting", "lights", "light_model", "material",
-                    "color_material", "normalize", "rescale_normal", "shade_model", "color", "objects", "sweep"});
+                    "color_material", "normalize", "rescale_normal", "shade_model", "specular_model", "color", "objects",
+                    "sweep"});
         Scene s;
         s.name = default_name;
         for (size_t i = 0; i < root.keys.size(); ++i) {
@@ -658,6 +659,8 @@ class Reader {
             else if (k == "rescale_normal") s.rescale_normal = boolean(x, k);
             else if (k == "shade_model")
                 s.shade_model = static_cast<Scene::Shade>(choice(x, k, {"smooth", "flat", "phong"}));
+            else if (k == "specular_model")
+                s.specular_model = static_cast<Scene::Specular>(choice(x, k, {"blinn", "phong"}));
             else if (k == "color") s.color = vec<4>(x, k);
             else if (k == "objects") {
                 array(x, k, "objects");

@@ -136,6 +136,8 @@ struct Scene {
     bool normalize = false;
     bool rescale_normal = false;
     enum class Shade { Smooth, Flat, Phong } shade_model = Shade::Smooth;
+    // ffconform: the specular term, GL's Blinn-Phong (n.h)^s or the Phong reflection model (r.v)^s (beyond GL 1.x).
+    enum class Specular { Blinn, Phong } specular_model = Specular::Blinn;
     Vec4 color{1, 1, 1, 1};
     std::vector<Object> objects;
 

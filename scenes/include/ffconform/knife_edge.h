@@ -20,10 +20,11 @@ inline constexpr double kDefaultKnifeEdgeEpsilon = 1.0 / 65536.0;
 // off, every triangle white (1,1,1,1) when its lighting depends on a knife edge, black otherwise, on a
 // black clear colour, so its red channel is the case's knife-edge mask pixel for pixel (the positions
 // and transforms are the case's own, so the coverage is too). Evaluated in double per vertex in eye
-// space for every enabled light: |n·L| < epsilon, |n·H| < epsilon, and for spots |s − cos(cutoff)| <
-// epsilon with s = −L·normalize(spot direction). Smooth and flat shading decide per vertex, so a triangle
-// is marked when one of its vertices is; per-pixel shading (phong) decides per fragment, so a triangle is
-// also marked when a decision changes sign between its vertices (a superset of the pixels concerned).
+// space for every enabled light: |n·L| < epsilon, |n·H| < epsilon (|r·V| with specular_model "phong",
+// r = 2(n·L)n − L), and for spots |s − cos(cutoff)| < epsilon with s = −L·normalize(spot direction).
+// Smooth and flat shading decide per vertex, so a triangle is marked when one of its vertices is;
+// per-pixel shading (phong) decides per fragment, so a triangle is also marked when a decision changes
+// sign between its vertices (a superset of the pixels concerned).
 // Returns nullopt when no pixel can be a knife edge (lighting off or no light): nothing to render.
 Result<std::optional<std::string>> knife_edge_case(std::string_view canonical, double epsilon = kDefaultKnifeEdgeEpsilon);
 

@@ -11,9 +11,15 @@
 
 namespace ffc {
 
-// What per-pixel lighting (shade_model "phong") must evaluate, resolved from the scene so a backend can
-// specialise its fragment program. The values themselves (colours, positions, attenuation factors) are
-// GL state set through the table before this is asked for; per-pixel lighting reads them from GL.
+// The specular term of the lighting equation: GL's Blinn-Phong (n.h)^s with h = normalize(l + v), or the
+// Phong reflection model (r.v)^s with r = 2(n.l)n - l (scene key "specular_model"; beyond GL 1.x). v is the
+// unit vector towards the eye: (0, 0, 1) for an infinite viewer, -normalize(eye position) for a local one.
+enum class SpecularModel : std::uint8_t { blinn, phong };
+
+// What lighting beyond GL 1.x must evaluate -- per-pixel lighting (shade_model "phong") and/or the Phong
+// reflection model (specular_model "phong") -- resolved from the scene so a backend can specialise its
+// program. The values themselves (colours, positions, attenuation factors) are GL state set through the
+// table before this is asked for; the backend reads them from GL.
 struct PerPixelLighting {
     bool lighting = false;             // GL_LIGHTING; when false the fragment colour is the interpolated colour
     std::uint8_t light_mask = 0;       // bit i: GL_LIGHTi is enabled
@@ -26,6 +32,12 @@ struct PerPixelLighting {
     bool color_material = false;
     GLenum color_material_face = GL_FRONT_AND_BACK;
     GLenum color_material_mode = GL_AMBIENT_AND_DIFFUSE;
+    SpecularModel specular_model = SpecularModel::blinn;
+    // Per vertex (shade_model smooth or flat: the colours are interpolated) rather than per fragment; then
+    // GL_NORMALIZE and GL_RESCALE_NORMAL apply to the eye-space normal as in fixed function.
+    bool per_vertex = false;
+    bool normalize = false;
+    bool rescale_normal = false;
 };
 
 // Calls beyond GL 1.x a backend may offer; absent entries are null.
@@ -35,6 +47,11 @@ struct GlExtensions {
     // position; state must already be set. Returns false (with GL state untouched) when it cannot.
     bool (*begin_per_pixel_lighting)(void* backend, const PerPixelLighting& lighting) = nullptr;
     void (*end_per_pixel_lighting)(void* backend) = nullptr;
+    // Switches the following geometry's lighting to lighting.specular_model (only ever phong): per vertex when
+    // lighting.per_vertex, else per fragment together with begin_per_pixel_lighting, which is called after it
+    // with the same lighting. State must already be set. Returns false (GL state untouched) when it cannot.
+    bool (*begin_specular_model)(void* backend, const PerPixelLighting& lighting) = nullptr;
+    void (*end_specular_model)(void* backend) = nullptr;
 };
 
 // Issues the whole frame of one case on `gl`: viewport, clear (colour, depth, stencil), coverage
@@ -42,7 +59,8 @@ struct GlExtensions {
 // fragment reached), every piece of state the scene sets, the geometry, and glFinish.
 // Preconditions: a context is current on `gl` with a framebuffer of the case's size that has
 // 24 depth bits and 8 stencil bits. `canonical` is Case::canonical.
-// shade_model "phong" needs extensions->begin_per_pixel_lighting.
+// shade_model "phong" needs extensions->begin_per_pixel_lighting, specular_model "phong"
+// extensions->begin_specular_model; specular_model "blinn" (the default) calls no extension.
 // Returns an Error when the case cannot be replayed on this table (e.g. shade_model "phong" without
 // per-pixel lighting) or when GL reported an error (the GL error is named).
 Status replay_case(std::string_view canonical, const GlTable& gl, const GlExtensions* extensions = nullptr);

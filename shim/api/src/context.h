@@ -137,6 +137,9 @@ struct osmesa_context {
     // GL's: glPushAttrib does not save it. The fragment stage is configured with the vertex stage.
     bool per_pixel_lighting = false;
     ffshim::FragmentLighting fragment_lighting;
+    // ffshim_set_specular_model: the specular term of both per-vertex and per-fragment lighting. Outside
+    // GL's state, like per_pixel_lighting.
+    ffshim::SpecularModel specular_model = ffshim::SpecularModel::blinn;
 
     std::string renderer;
 };

@@ -1,7 +1,7 @@
 // The shared library's exported GL and OSMesa names: thin extern "C" wrappers over the static
 // library's functions. Everything else in libOSMesa.so.8 is hidden (-fvisibility=hidden). The shim's own
-// extensions (ffshim_select_profile, ffshim_set_per_pixel_lighting) are extern "C" already, declared
-// with default visibility in ffshim/api.h; libOSMesa.map lists them.
+// extensions (ffshim_select_profile, ffshim_set_per_pixel_lighting, ffshim_set_specular_model) are extern "C"
+// already, declared with default visibility in ffshim/api.h; libOSMesa.map lists them.
 #include "entry_points.h"
 #include "osmesa_api.h"
 

@@ -169,8 +169,9 @@ void configure_vertex_stage(osmesa_context* c) {
         vs.projection = top(c, GL_PROJECTION);
         vs.lighting = c->st.lighting;
         vs.per_pixel = c->per_pixel_lighting;
+        vs.specular = c->specular_model;
         c->vertex_stage.configure(vs, c->arithmetic);
-        if (vs.per_pixel) c->fragment_lighting.configure(vs.lighting, c->arithmetic);
+        if (vs.per_pixel) c->fragment_lighting.configure(vs.lighting, c->arithmetic, vs.specular);
         c->vertex_dirty = false;
     }
 }
@@ -287,6 +288,15 @@ extern "C" void ffshim_set_per_pixel_lighting(GLboolean enable) {
     const bool on = enable != GL_FALSE;
     if (on == c->per_pixel_lighting) return;
     c->per_pixel_lighting = on;
+    c->vertex_dirty = true;
+}
+
+extern "C" void ffshim_set_specular_model(GLint model) {
+    osmesa_context* c = ffshim::api::current();
+    if (!c || (model != FFSHIM_SPECULAR_BLINN && model != FFSHIM_SPECULAR_PHONG)) return;
+    const auto m = model == FFSHIM_SPECULAR_PHONG ? ffshim::SpecularModel::phong : ffshim::SpecularModel::blinn;
+    if (m == c->specular_model) return;
+    c->specular_model = m;
     c->vertex_dirty = true;
 }
 

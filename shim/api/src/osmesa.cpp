@@ -180,6 +180,7 @@ void* lookup(const char* name) noexcept {
         FFSHIM_GL_ENTRY_POINTS(FFSHIM_GL_ENTRY) FFSHIM_OSMESA_ENTRY_POINTS(FFSHIM_OSMESA_ENTRY)
         {"ffshim_select_profile", reinterpret_cast<void*>(&ffshim_select_profile)},
         {"ffshim_set_per_pixel_lighting", reinterpret_cast<void*>(&ffshim_set_per_pixel_lighting)},
+        {"ffshim_set_specular_model", reinterpret_cast<void*>(&ffshim_set_specular_model)},
     };
 #undef FFSHIM_GL_ENTRY
 #undef FFSHIM_OSMESA_ENTRY

@@ -91,6 +91,7 @@ struct FaceU {
 template <class F>
 struct Frag {
     V3<F> n, v, toward_eye;
+    bool local_viewer;
     V4<F> m[4]; // ma, md, ms, me
     F shininess;
     V4<F> primary;
@@ -103,6 +104,7 @@ struct Data {
     bool two_side = false;
     bool separate = false;
     bool local_viewer = false;
+    bool reflect = false; // SpecularModel::phong
     V4<F> lm_ambient{0};
     FaceU<F> face[2];
     int count = 0;
@@ -110,8 +112,9 @@ struct Data {
     void (*fn[8])(const LightU<F>&, Frag<F>&) = {};
 };
 
-// One light, specialised as the generator specialises the program (phong_program.cpp).
-template <class Ar, bool Positional, bool Spot, bool Atten>
+// One light, specialised as the generator specialises the program (phong_program.cpp). Reflect: the Phong
+// reflection model's (r.v)^s in place of GL's (n.h)^s (specular_model "phong").
+template <class Ar, bool Positional, bool Spot, bool Atten, bool Reflect = false>
 void light_program(const LightU<typename Ar::F>& L, Frag<typename Ar::F>& fr) {
     using F = typename Ar::F;
     V3<F> vp;
@@ -133,8 +136,18 @@ void light_program(const LightU<typename Ar::F>& L, Frag<typename Ar::F>& fr) {
     }
     const V3<F>& n = fr.n;
     const F n_dot_vp = max0(Ar::dot3(n, vp));
-    const V3<F> h = normalize<Ar>(V3<F>{vp.x + fr.toward_eye.x, vp.y + fr.toward_eye.y, vp.z + fr.toward_eye.z});
-    const F n_dot_h = max0(Ar::dot3(n, h));
+    F n_dot_h;
+    if constexpr (Reflect) {
+        // vec3 r = (2.0 * n_dot_vp) * n - vp; max(r.z, 0.0) for the infinite viewer's (0, 0, 1), else
+        // max(dot(r, toward_eye), 0.0). n_dot_vp is clamped, which changes r only where n_dot_vp <= 0, and there
+        // the specular term is 0 anyway.
+        const F t = F(2) * n_dot_vp;
+        const V3<F> r{t * n.x - vp.x, t * n.y - vp.y, t * n.z - vp.z};
+        n_dot_h = max0(fr.local_viewer ? Ar::dot3(r, fr.toward_eye) : r.z);
+    } else {
+        const V3<F> h = normalize<Ar>(V3<F>{vp.x + fr.toward_eye.x, vp.y + fr.toward_eye.y, vp.z + fr.toward_eye.z});
+        n_dot_h = max0(Ar::dot3(n, h));
+    }
     const F spec_factor = n_dot_vp > F(0) ? (fr.shininess == F(0) ? F(1) : Ar::pow(n_dot_h, fr.shininess)) : F(0);
     // primary += att * (L.ambient * ma + n_dot_vp * L.diffuse * md)
     // With att the literal 1.0 (no attenuation, no spot) Mesa's compiler folds 1.0 * (...) and the sum comes
@@ -153,11 +166,17 @@ void light_program(const LightU<typename Ar::F>& L, Frag<typename Ar::F>& fr) {
 template <class Ar>
 using LightFn = void (*)(const LightU<typename Ar::F>&, Frag<typename Ar::F>&);
 
-template <class Ar>
+template <class Ar, bool Reflect>
 LightFn<Ar> pick(bool positional, bool spot, bool atten) {
-    if (!positional) return spot ? &light_program<Ar, false, true, false> : &light_program<Ar, false, false, false>;
-    if (spot) return atten ? &light_program<Ar, true, true, true> : &light_program<Ar, true, true, false>;
-    return atten ? &light_program<Ar, true, false, true> : &light_program<Ar, true, false, false>;
+    if (!positional)
+        return spot ? &light_program<Ar, false, true, false, Reflect> : &light_program<Ar, false, false, false, Reflect>;
+    if (spot)
+        return atten ? &light_program<Ar, true, true, true, Reflect> : &light_program<Ar, true, true, false, Reflect>;
+    return atten ? &light_program<Ar, true, false, true, Reflect> : &light_program<Ar, true, false, false, Reflect>;
+}
+template <class Ar>
+LightFn<Ar> pick(bool positional, bool spot, bool atten, bool reflect) {
+    return reflect ? pick<Ar, true>(positional, spot, atten) : pick<Ar, false>(positional, spot, atten);
 }
 
 template <class Ar>
@@ -174,6 +193,7 @@ glm::vec4 shade_program(const Data<typename Ar::F>& s, const FragmentIn& in) {
     fr.shininess = face.shininess;
     fr.v = V3<F>(in.eye_position);
     fr.toward_eye = s.local_viewer ? normalize<Ar>(-fr.v) : V3<F>{0, 0, 1};
+    fr.local_viewer = s.local_viewer;
     // primary = me + gl_LightModel.ambient * ma
     for (int c = 0; c < 4; ++c) fr.primary[c] = fr.m[kEmission][c] + s.lm_ambient[c] * fr.m[kAmbient][c];
     fr.specular = V3<F>{0};
@@ -191,9 +211,10 @@ glm::vec4 shade_program(const Data<typename Ar::F>& s, const FragmentIn& in) {
 }
 
 template <class Ar>
-void configure_data(Data<typename Ar::F>& s, const LightingState& ls) {
+void configure_data(Data<typename Ar::F>& s, const LightingState& ls, SpecularModel specular) {
     using F = typename Ar::F;
     s = Data<F>{};
+    s.reflect = specular == SpecularModel::phong;
     s.lighting = ls.enabled;
     s.two_side = ls.model.two_side;
     s.separate = ls.model.separate_specular;
@@ -244,7 +265,7 @@ void configure_data(Data<typename Ar::F>& s, const LightingState& ls) {
         const bool positional = L.position_eye.w != 0.0f;
         const bool attenuated = positional && (L.constant_attenuation != 1.0f || L.linear_attenuation != 0.0f ||
                                                L.quadratic_attenuation != 0.0f);
-        s.fn[s.count] = pick<Ar>(positional, L.spot_cutoff != 180.0f, attenuated);
+        s.fn[s.count] = pick<Ar>(positional, L.spot_cutoff != 180.0f, attenuated, s.reflect);
         ++s.count;
     }
 }
@@ -263,18 +284,18 @@ FragmentLighting::~FragmentLighting() = default;
 FragmentLighting::FragmentLighting(FragmentLighting&&) noexcept = default;
 FragmentLighting& FragmentLighting::operator=(FragmentLighting&&) noexcept = default;
 
-void FragmentLighting::configure(const LightingState& lighting, const Arithmetic& arithmetic) {
+void FragmentLighting::configure(const LightingState& lighting, const Arithmetic& arithmetic, SpecularModel specular) {
     Impl& s = *impl_;
     s.shade_f = nullptr;
     s.shade_d = nullptr;
     auto choose = [&](auto tag) {
         using Ar = decltype(tag);
-        configure_data<Ar>(s.f, lighting);
+        configure_data<Ar>(s.f, lighting, specular);
         s.shade_f = &shade_program<Ar>;
     };
     switch (arithmetic.profile) {
     case Profile::spec:
-        configure_data<Spec>(s.d, lighting);
+        configure_data<Spec>(s.d, lighting, specular);
         s.shade_d = &shade_program<Spec>;
         break;
     case Profile::softpipe: choose(Softpipe{}); break;

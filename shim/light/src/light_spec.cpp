@@ -136,8 +136,15 @@ void run(const VertexState& state, const VertexIn* in, VertexOut* out, std::size
                 const double ndotl = glm::dot(nrm, VP);
                 const double diff = std::max(ndotl, 0.0);
                 const dvec3 eye_dir = ls.model.local_viewer ? unit(-V) : dvec3(0, 0, 1);
-                const dvec3 h = unit(VP + eye_dir);
-                const double ndoth = std::max(glm::dot(nrm, h), 0.0);
+                double ndoth;
+                if (state.specular == SpecularModel::phong) {
+                    // The Phong reflection model (beyond GL): r = 2(n.VP)n - VP, (r.v)^s in place of (n.h)^s
+                    const dvec3 r = 2.0 * ndotl * nrm - VP;
+                    ndoth = std::max(glm::dot(r, eye_dir), 0.0);
+                } else {
+                    const dvec3 h = unit(VP + eye_dir);
+                    ndoth = std::max(glm::dot(nrm, h), 0.0);
+                }
                 const double fi = diff != 0.0 ? 1.0 : 0.0;
                 const double spec = fi * std::pow(ndoth, fm.shininess); // pow(0, 0) == 1
                 const double k = att * spot;

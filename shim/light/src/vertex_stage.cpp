@@ -142,6 +142,7 @@ struct StageData {
     bool two_side = false;
     bool separate = false;
     bool local_viewer = false;
+    bool reflect = false;      // SpecularModel::phong (beyond GL): (r.v)^s for (n.h)^s, lighting in eye space
     bool shininess_zero = true; // key.material_shininess_is_zero
     unsigned cm_mask = 0;      // tracked terms: bit (face*4 + {0 amb,1 diff,2 spec,3 emission})
     float mvp[16]{}, mv[16]{}, inv[16]{}; // inv: Mesa's modelview inverse (rows of the inverse transpose)
@@ -168,22 +169,28 @@ using light_detail::LightFn;
 // The flags a light program is compiled for. Fixed: known at configure time, so every test below folds
 // away and each light runs only its own terms (the specialised path). Generic: read from the state per
 // light and vertex, one program for every light (what a renderer that does not specialise runs; kept
-// for bench_vertex's comparison, and tested to give the same bits).
-template <bool Positional, bool Spot, bool Atten, bool Shiny, bool Local, bool TwoSide> struct FixedFlags {
+// for bench_vertex's comparison, and tested to give the same bits). Reflect: the Phong reflection model
+// (beyond GL; only with Shiny) in place of GL's half vector.
+template <bool Positional, bool Spot, bool Atten, bool Shiny, bool Local, bool TwoSide, bool Reflect = false>
+struct FixedFlags {
+    static constexpr bool kFixed = true;
     static constexpr bool positional(const ImplT&, const LightUniforms&) { return Positional; }
     static constexpr bool spot(const ImplT&, const LightUniforms&) { return Spot; }
     static constexpr bool attenuated(const ImplT&, const LightUniforms&) { return Atten; }
     static constexpr bool shiny(const ImplT&, const LightUniforms&) { return Shiny; }
     static constexpr bool local(const ImplT&, const LightUniforms&) { return Local; }
     static constexpr bool two_side(const ImplT&, const LightUniforms&) { return TwoSide; }
+    static constexpr bool reflect(const ImplT&, const LightUniforms&) { return Reflect; }
 };
 struct GenericFlags {
+    static constexpr bool kFixed = false;
     static bool positional(const ImplT&, const LightUniforms& L) { return L.positional; }
     static bool spot(const ImplT&, const LightUniforms& L) { return L.spot; }
     static bool attenuated(const ImplT&, const LightUniforms& L) { return L.attenuated; }
     static bool shiny(const ImplT& s, const LightUniforms&) { return !s.shininess_zero; }
     static bool local(const ImplT& s, const LightUniforms&) { return s.local_viewer; }
     static bool two_side(const ImplT& s, const LightUniforms&) { return s.two_side; }
+    static bool reflect(const ImplT& s, const LightUniforms&) { return s.reflect; }
 };
 
 // One light. Mirrors build_lighting() for light i.
@@ -191,6 +198,7 @@ template <class Ar, class Flags> void light_program(const ImplT& s, int i, Scrat
     const LightUniforms& L = s.lu[i];
     const bool Positional = Flags::positional(s, L), Spot = Flags::spot(s, L), Atten = Flags::attenuated(s, L);
     const bool Shiny = Flags::shiny(s, L), Local = Flags::local(s, L), TwoSide = Flags::two_side(s, L);
+    const bool Reflect = Shiny && Flags::reflect(s, L);
     vec3 VP;
     float r = 0, d2 = 0;
     if (Positional) {
@@ -217,7 +225,8 @@ template <class Ar, class Flags> void light_program(const ImplT& s, int i, Scrat
         att = Spot ? ad * att : ad;
     }
     vec3 H{0};
-    if (Shiny) {
+    // (a specialised phong program skips the half vector; the generic one computes it as it always did)
+    if (Shiny && !(Flags::kFixed && Reflect)) {
         if (Local) {
             H = vec3{VP.x - sc.eye_hat.x, VP.y - sc.eye_hat.y, VP.z - sc.eye_hat.z};
         } else if (!Positional) {
@@ -231,13 +240,21 @@ template <class Ar, class Flags> void light_program(const ImplT& s, int i, Scrat
         }
     }
     const float nl = Ar::dot3(sc.n, VP);
-    const float nh = Shiny ? Ar::dot3(sc.n, H) : nl;
+    float nh = Shiny ? Ar::dot3(sc.n, H) : nl;
+    if (Reflect) {
+        // The Phong reflection model in place of n.h: r = 2(n.VP)n - VP, then r.v with v = (0, 0, 1), or
+        // -normalize(V) for a local viewer, in the operations of the GLSL program that renders it on Mesa
+        // (reference/src/phong_program.cpp). Both faces have the same r: -n gives the same 2(n.VP)n.
+        const float t = 2.0f * nl;
+        const vec3 R{t * sc.n.x - VP.x, t * sc.n.y - VP.y, t * sc.n.z - VP.z};
+        nh = Local ? Ar::dot3(R, -sc.eye_hat) : R.z;
+    }
 
     const int kFaces = TwoSide ? 2 : 1;
     for (int f = 0; f < kFaces; ++f) {
         // back face: dots negated, shininess from the back material
         const float x = f ? -nl : nl;
-        const float y = f ? -nh : nh;
+        const float y = (f && !Reflect) ? -nh : nh;
         const vec3* prod = sc.prod[i][f];
         float ly, lz;
         vec3& col0 = sc.acc0[f];
@@ -260,33 +277,44 @@ template <class Ar, class Flags> void light_program(const ImplT& s, int i, Scrat
     }
 }
 
+template <class Ar, bool Positional, bool Spot, bool Atten, bool Shiny, bool Local, bool Reflect>
+LightFn pick6(bool two) {
+    return two ? &light_program<Ar, FixedFlags<Positional, Spot, Atten, Shiny, Local, true, Reflect>>
+               : &light_program<Ar, FixedFlags<Positional, Spot, Atten, Shiny, Local, false, Reflect>>;
+}
 template <class Ar, bool Positional, bool Spot, bool Atten, bool Shiny, bool Local>
-LightFn pick5(bool two) {
-    return two ? &light_program<Ar, FixedFlags<Positional, Spot, Atten, Shiny, Local, true>>
-               : &light_program<Ar, FixedFlags<Positional, Spot, Atten, Shiny, Local, false>>;
+LightFn pick5([[maybe_unused]] bool reflect, bool two) {
+    // the specular model matters only where there is a specular power: without one, fold the flag away
+    if constexpr (Shiny) {
+        if (reflect) return pick6<Ar, Positional, Spot, Atten, Shiny, Local, true>(two);
+    }
+    return pick6<Ar, Positional, Spot, Atten, Shiny, Local, false>(two);
 }
 template <class Ar, bool Positional, bool Spot, bool Atten, bool Shiny>
-LightFn pick4(bool local, bool two) {
-    return local ? pick5<Ar, Positional, Spot, Atten, Shiny, true>(two)
-                 : pick5<Ar, Positional, Spot, Atten, Shiny, false>(two);
+LightFn pick4(bool local, bool reflect, bool two) {
+    return local ? pick5<Ar, Positional, Spot, Atten, Shiny, true>(reflect, two)
+                 : pick5<Ar, Positional, Spot, Atten, Shiny, false>(reflect, two);
 }
 template <class Ar, bool Positional, bool Spot, bool Atten>
-LightFn pick3(bool shiny, bool local, bool two) {
-    return shiny ? pick4<Ar, Positional, Spot, Atten, true>(local, two)
-                 : pick4<Ar, Positional, Spot, Atten, false>(local, two);
+LightFn pick3(bool shiny, bool local, bool reflect, bool two) {
+    return shiny ? pick4<Ar, Positional, Spot, Atten, true>(local, reflect, two)
+                 : pick4<Ar, Positional, Spot, Atten, false>(local, reflect, two);
 }
 template <class Ar, bool Positional, bool Spot>
-LightFn pick2(bool atten, bool shiny, bool local, bool two) {
+LightFn pick2(bool atten, bool shiny, bool local, bool reflect, bool two) {
     // a directional light never reads its attenuation factors: fold the flag away
-    if constexpr (!Positional) return pick3<Ar, false, Spot, false>(shiny, local, two);
+    if constexpr (!Positional) return pick3<Ar, false, Spot, false>(shiny, local, reflect, two);
     else
-        return atten ? pick3<Ar, true, Spot, true>(shiny, local, two) : pick3<Ar, true, Spot, false>(shiny, local, two);
+        return atten ? pick3<Ar, true, Spot, true>(shiny, local, reflect, two)
+                     : pick3<Ar, true, Spot, false>(shiny, local, reflect, two);
 }
 template <class Ar>
-LightFn pick(bool positional, bool spot, bool atten, bool shiny, bool local, bool two) {
+LightFn pick(bool positional, bool spot, bool atten, bool shiny, bool local, bool reflect, bool two) {
     if (positional)
-        return spot ? pick2<Ar, true, true>(atten, shiny, local, two) : pick2<Ar, true, false>(atten, shiny, local, two);
-    return spot ? pick2<Ar, false, true>(atten, shiny, local, two) : pick2<Ar, false, false>(atten, shiny, local, two);
+        return spot ? pick2<Ar, true, true>(atten, shiny, local, reflect, two)
+                    : pick2<Ar, true, false>(atten, shiny, local, reflect, two);
+    return spot ? pick2<Ar, false, true>(atten, shiny, local, reflect, two)
+                : pick2<Ar, false, false>(atten, shiny, local, reflect, two);
 }
 
 vec3 rgb(vec4 v) { return vec3{v.x, v.y, v.z}; }
@@ -429,8 +457,11 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
     s.local_viewer = ls.model.local_viewer;
     s.two_side = ls.model.two_side;
     s.separate = ls.model.separate_specular;
+    s.reflect = state.specular == SpecularModel::phong;
     const bool need_vertices = any_positional_or_spot || s.separate || s.local_viewer;
-    s.need_eye = need_vertices || !mv.length_preserving();
+    // The Phong reflection model is beyond Mesa's fixed-function program: it is lit in eye space, as the GLSL
+    // program that renders it on Mesa is.
+    s.need_eye = need_vertices || !mv.length_preserving() || s.reflect;
     s.normalize = ls.normalize;
     s.rescale = ls.rescale_normal;
 
@@ -536,7 +567,8 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
             u.spot = L.spot_cutoff != 180.0f;
             u.attenuated = attenuated && u.positional;
             s.fn[k] = specialise == Specialisation::per_state
-                          ? pick<Ar>(u.positional, u.spot, attenuated, !s.shininess_zero, s.local_viewer, s.two_side)
+                          ? pick<Ar>(u.positional, u.spot, attenuated, !s.shininess_zero, s.local_viewer, s.reflect,
+                                     s.two_side)
                           : &light_program<Ar, GenericFlags>;
         }
         s.runner = &run_mesa<Ar>;

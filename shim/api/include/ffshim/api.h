@@ -26,4 +26,14 @@ __attribute__((visibility("default"))) int ffshim_select_profile(OSMesaContext c
 // reference/src/phong_program.cpp defines it, from the context's GL lighting state. No GL error; not
 // saved by glPushAttrib; not compiled into display lists. No effect without a current context.
 __attribute__((visibility("default"))) void ffshim_set_per_pixel_lighting(GLboolean enable);
+
+// Shim extension: selects the specular term the current context's lighting uses from the next draw on, per
+// vertex and per fragment alike: FFSHIM_SPECULAR_BLINN (GL's (n.h)^s, the initial value) or
+// FFSHIM_SPECULAR_PHONG (the Phong reflection model, (r.v)^s with r = 2(n.VP)n - VP and v = (0, 0, 1), or
+// -normalize(V) with a local viewer; beyond GL 1.x). Per vertex, phong lights in eye space with the operations of
+// the GLSL program reference/src/phong_program.cpp renders it with on Mesa. Another value is ignored. No GL error;
+// not saved by glPushAttrib; not compiled into display lists. No effect without a current context.
+#define FFSHIM_SPECULAR_BLINN 0
+#define FFSHIM_SPECULAR_PHONG 1
+__attribute__((visibility("default"))) void ffshim_set_specular_model(GLint model);
 }

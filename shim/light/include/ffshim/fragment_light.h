@@ -10,6 +10,8 @@
 // stored (xyz, w ignored), the spot direction and directional light vector are normalised in the program,
 // the cone test is >=, 0^0 = 1, the half vector of a local viewer is normalize(vp + normalize(-v)), and with
 // two-sided lighting a back-facing fragment (gl_FrontFacing) negates the normal and uses the back material.
+// specular_model "phong" (configure's SpecularModel::phong): r = (2 * max(n.vp, 0)) * n - vp, and
+// max(r.z, 0) (infinite viewer) or max(dot(r, normalize(-v)), 0) in place of max(n.h, 0).
 // Output: clamp(primary) + (clamp(specular), 0) with separate specular, else clamp(primary + specular);
 // alpha is the diffuse alpha. Lighting off: clamp(colour).
 #pragma once
@@ -28,8 +30,10 @@ class FragmentLighting final : public FragmentShader {
     FragmentLighting& operator=(FragmentLighting&&) noexcept;
 
     // Resolves the lighting state into one specialised program per enabled light (directional or
-    // positional, spot, attenuated, local viewer) and the uniforms. Call when state changes.
-    void configure(const LightingState& lighting, const Arithmetic& arithmetic);
+    // positional, spot, attenuated, local viewer, specular model) and the uniforms. Call when state changes.
+    // SpecularModel::phong: (r.v)^s with r = 2(n.VP)n - VP (beyond GL), as the program's specular_model "phong".
+    void configure(const LightingState& lighting, const Arithmetic& arithmetic,
+                   SpecularModel specular = SpecularModel::blinn);
 
     // The colour of one fragment (see the header comment); unclamped only in the separate-specular sum.
     glm::vec4 shade(const FragmentIn& fragment) const noexcept override;

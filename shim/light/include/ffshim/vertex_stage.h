@@ -17,6 +17,13 @@
 // Known deviation kept on purpose: glColorMaterial(GL_BACK, non-emission) — Mesa 22.3 gives undefined
 // green/blue for the tracked back term; the shim uses the vertex colour (tests/test_shim_light_mesa.cpp).
 //
+// Beyond GL: VertexState::specular == SpecularModel::phong (ffshim_set_specular_model) replaces (n.h)^s by the
+// Phong reflection model's (r.v)^s, r = 2(n.VP)n - VP, v = (0,0,1) or -normalize(V) with a local viewer, lit in
+// eye space; the rest is the program above. Its Mesa reference is not fixed function but the GLSL vertex program of
+// reference/src/phong_program.cpp (specular_vertex_shader), which mirrors ffvertex_prog.c's operations: the
+// llvmpipe and softpipe profiles reproduce it bit for bit (tests/test_shim_phong.cpp). Without a specular power
+// (shininess 0) the model changes nothing.
+//
 // shim:spec limits (no NaN/Inf reaches its output): attenuation 1/(k0+k1 d+k2 d^2) with a zero denominator
 // is its limit, clamped to 1e30 (lit terms then clamp to 1); a zero, NaN or infinite-length vector (normal
 // with NORMALIZE, VP with the light at the vertex, h) becomes 0, so its terms vanish; a singular modelview
@@ -44,7 +51,7 @@ class VertexStage {
 
     // Resolves the state into the specialised lighting path (which lights, directional/point/spot,
     // attenuated, local viewer, two side, separate specular, colour material, shininess zero,
-    // normalize mode) and the derived uniforms (MVP, normal matrix, half vectors). Call when state
+    // normalize mode, specular model) and the derived uniforms (MVP, normal matrix, half vectors). Call when state
     // changes, never per vertex.
     void configure(const VertexState& state, const Arithmetic& arithmetic,
                    Specialisation specialise = Specialisation::per_state);

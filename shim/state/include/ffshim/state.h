@@ -67,6 +67,10 @@ struct LightingState {
     bool rescale_normal = false; // GL_RESCALE_NORMAL
 };
 
+// The specular term (beyond GL 1.x, set by ffshim_set_specular_model): GL's Blinn-Phong (n.h)^s, or the Phong
+// reflection model (r.v)^s with r = 2(n.VP)n - VP and v = (0,0,1) (infinite viewer) or -normalize(V) (local).
+enum class SpecularModel : std::uint8_t { blinn, phong };
+
 // Everything the vertex stage needs for one draw.
 struct VertexState {
     // GL_MODELVIEW top (column-major, as GL). The light stage treats it as glLoadMatrixf'd: Mesa derives
@@ -75,6 +79,7 @@ struct VertexState {
     glm::mat4 projection{1.0f}; // GL_PROJECTION top
     LightingState lighting;
     bool per_pixel = false;     // shade model "phong": also output eye position and normal for the fragment stage
+    SpecularModel specular = SpecularModel::blinn;
 };
 
 // One vertex as glBegin/glEnd or an array delivers it, in object coordinates.
