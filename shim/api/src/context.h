@@ -77,7 +77,7 @@ struct DistinctVertices {
     // Empties the batch for up to n vertices.
     void begin(std::size_t n);
     // Appends one vertex to the batch (at most the n given to begin).
-    void add(const VertexIn& v);
+    void add(const glm::vec4& position, const glm::vec3& normal, const glm::vec4& color);
     // begin(n) and add() of in[0..n-1].
     void build(const VertexIn* in, std::size_t n);
 };

@@ -5,6 +5,7 @@
 #include "ffshim/api.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <vector>
 
@@ -95,7 +96,7 @@ constexpr std::size_t kTriangleBatch = 3 * 256;
 void add_vertex(osmesa_context* c, const glm::vec4& p) {
     if (!c->in_begin_end) return; // glVertex outside glBegin/glEnd has no effect
     if (c->gather_distinct) {
-        c->distinct.add({p, c->st.current_normal, c->st.current_color});
+        c->distinct.add(p, c->st.current_normal, c->st.current_color);
         if (c->distinct.elements.size() == kTriangleBatch) {
             draw_distinct(c, GL_TRIANGLES);
             c->distinct.begin(kTriangleBatch);
@@ -223,7 +224,7 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
 
 void DistinctVertices::build(const VertexIn* in, std::size_t n) {
     begin(n);
-    for (std::size_t i = 0; i < n; ++i) add(in[i]);
+    for (std::size_t i = 0; i < n; ++i) add(in[i].position, in[i].normal, in[i].color);
 }
 
 void DistinctVertices::begin(std::size_t n) {
@@ -235,29 +236,26 @@ void DistinctVertices::begin(std::size_t n) {
     elements.clear();
 }
 
-void DistinctVertices::add(const VertexIn& v) {
+void DistinctVertices::add(const glm::vec4& position, const glm::vec3& normal, const glm::vec4& color) {
     const std::size_t size = table.size();
-    std::uint32_t words[11];
-    std::memcpy(words, &v, sizeof words);
-    // Hashed on position xyz and normal (words 0-2, 4-6), what tells a mesh's vertices apart, by
-    // independent products (no chain of dependent multiplies); compared on all 11 words.
-    constexpr std::uint64_t kOdd[6] = {0x9E3779B97F4A7C15u, 0xC2B2AE3D27D4EB4Fu, 0x165667B19E3779F9u,
-                                       0xD6E8FEB86659FD93u, 0xFF51AFD7ED558CCDu, 0xC4CEB9FE1A85EC53u};
-    const std::uint64_t h = (words[0] * kOdd[0] + words[1] * kOdd[1] + words[2] * kOdd[2]) +
-                            (words[4] * kOdd[3] + words[5] * kOdd[4] + words[6] * kOdd[5]);
+    const auto bits = [](float f) { return static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(f)); };
+    // Hashed on position xyz and normal, what tells a mesh's vertices apart, by independent products (no
+    // chain of dependent multiplies); compared bit for bit on position, normal and colour.
+    const std::uint64_t h = (bits(position.x) * 0x9E3779B97F4A7C15u + bits(position.y) * 0xC2B2AE3D27D4EB4Fu +
+                             bits(position.z) * 0x165667B19E3779F9u) +
+                            (bits(normal.x) * 0xD6E8FEB86659FD93u + bits(normal.y) * 0xFF51AFD7ED558CCDu +
+                             bits(normal.z) * 0xC4CEB9FE1A85EC53u);
     for (std::size_t slot = static_cast<std::size_t>((h >> 32) ^ (h >> 48)) & (size - 1);; slot = (slot + 1) & (size - 1)) {
         const std::uint32_t entry = table[slot];
         if (entry == 0) {
-            vertices.push_back(v);
+            vertices.push_back({position, normal, color});
             table[slot] = static_cast<std::uint32_t>(vertices.size());
             elements.push_back(static_cast<std::uint32_t>(vertices.size() - 1));
             return;
         }
-        std::uint32_t seen[11];
-        std::memcpy(seen, &vertices[entry - 1], sizeof seen);
-        bool same = true;
-        for (int k = 0; k < 11; ++k) same &= seen[k] == words[k];
-        if (same) {
+        const VertexIn& seen = vertices[entry - 1];
+        if (std::memcmp(&seen.position, &position, sizeof position) == 0 &&
+            std::memcmp(&seen.normal, &normal, sizeof normal) == 0 && std::memcmp(&seen.color, &color, sizeof color) == 0) {
             elements.push_back(entry - 1);
             return;
         }
