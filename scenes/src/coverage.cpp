@@ -128,6 +128,8 @@ void walk(const Scene* s, const Emit& emit) {
         }
         emit("light_model.color_control", "single_color");
         emit("light_model.color_control", "separate_specular_color");
+        emit("specular_model", "blinn");
+        emit("specular_model", "phong");
         material_rows(emit, "front", nullptr);
         material_rows(emit, "back", nullptr);
         emit("color_material", "off");
@@ -142,6 +144,7 @@ void walk(const Scene* s, const Emit& emit) {
     emit("light_model.local_viewer", s->local_viewer ? "true" : "false");
     emit("light_model.two_side", s->two_side ? "true" : "false");
     emit("light_model.color_control", s->separate_specular ? "separate_specular_color" : "single_color");
+    emit("specular_model", s->specular_model == Scene::Specular::Phong ? "phong" : "blinn");
     const scene::Material front = s->front_material();
     material_rows(emit, "front", &front);
     if (s->two_side) {
