@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
@@ -263,13 +264,16 @@ WorkerStart Worker::start(const std::string& executable, const std::string& back
     to_worker_ = requests[1];
     from_worker_ = responses[0];
 
+    // Starting loads a driver and creates a context (softpipe ~0.5 s, several seconds under sanitizers or a
+    // loaded machine): a per-frame timeout as short as 1 s must not fail the start.
+    const double start_s = timeout_s > 0 ? std::max(timeout_s, kMinStartSeconds) : timeout_s;
     std::string hello;
-    auto status = read_frame(from_worker_, hello, deadline_after(timeout_s));
+    auto status = read_frame(from_worker_, hello, deadline_after(start_s));
     if (status != ReadStatus::ok) {
         if (status == ReadStatus::timeout) ::kill(pid_, SIGKILL);
         std::string death = collect_death();
         result.message = backend_name + ": the worker " +
-                         (status == ReadStatus::timeout ? "did not start within " + std::to_string(int(timeout_s)) + " s"
+                         (status == ReadStatus::timeout ? "did not start within " + std::to_string(int(start_s)) + " s"
                                                         : "died while starting (" + death + ")");
         return result;
     }

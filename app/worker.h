@@ -33,7 +33,9 @@ class Worker {
     Worker& operator=(const Worker&) = delete;
     ~Worker();
 
-    // Starts `executable __worker BACKEND` and waits (at most timeout_s) for it to report its identity.
+    // Starts `executable __worker BACKEND` and waits (at most max(timeout_s, kMinStartSeconds)) for it to
+    // report its identity.
+    static constexpr double kMinStartSeconds = 30.0;
     WorkerStart start(const std::string& executable, const std::string& backend_name, double timeout_s);
     bool running() const { return pid_ > 0; }
     // Renders one case. After a crash or timeout the worker is gone; start() a new one.
