@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -166,17 +167,20 @@ std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::stri
         const char* colour = colours[k % 7];
         for (const Row& r : rows) {
             if (r.backend != backends[k]) continue;
-            const char* shape = r.shade == std::string("flat") ? "rect" : r.shade == std::string("smooth") ? "circle" : "diamond";
+            // The marker's shape tells the shade model: square flat, circle smooth, diamond phong.
             const double px = x(r.median_ms), py = y(r.rmse);
-            if (shape == std::string("rect"))
-                std::snprintf(b, sizeof b, "<rect x=\"%g\" y=\"%g\" width=\"7\" height=\"7\" fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></rect>\n",
-                              px - 3.5, py - 3.5, colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms, r.rmse);
-            else if (shape == std::string("circle"))
-                std::snprintf(b, sizeof b, "<circle cx=\"%g\" cy=\"%g\" r=\"4\" fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></circle>\n",
-                              px, py, colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms, r.rmse);
+            char marker[160];
+            if (r.shade == "flat")
+                std::snprintf(marker, sizeof marker, "rect x=\"%g\" y=\"%g\" width=\"7\" height=\"7\"", px - 3.5, py - 3.5);
+            else if (r.shade == "smooth")
+                std::snprintf(marker, sizeof marker, "circle cx=\"%g\" cy=\"%g\" r=\"4\"", px, py);
             else
-                std::snprintf(b, sizeof b, "<polygon points=\"%g,%g %g,%g %g,%g %g,%g\" fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></polygon>\n",
-                              px, py - 5, px + 5, py, px, py + 5, px - 5, py, colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms, r.rmse);
+                std::snprintf(marker, sizeof marker, "polygon points=\"%g,%g %g,%g %g,%g %g,%g\"", px, py - 5, px + 5, py,
+                              px, py + 5, px - 5, py);
+            const std::string tag(marker, std::strcspn(marker, " "));
+            std::snprintf(b, sizeof b, "<%s fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></%s>\n", marker,
+                          colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms,
+                          r.rmse, tag.c_str());
             s += b;
         }
         std::snprintf(b, sizeof b, "<rect x=\"%g\" y=\"%g\" width=\"10\" height=\"10\" fill=\"%s\"/><text x=\"%g\" y=\"%g\">%s</text>\n",

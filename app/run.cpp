@@ -207,24 +207,24 @@ Frame render_on(Side& side, std::size_t job, const Case& c, const RenderCache& c
 void measure_knife_edge(const Image& ref, const Image& test, const Image& mask, CaseReport& r) {
     if (mask.width != ref.width || mask.height != ref.height || ref.width != test.width || ref.height != test.height)
         return;
-    Image a = ref, b = test;
+    Image outside = test; // the test frame with the mask's pixels set to the reference's
     const std::size_t n = ref.pixel_count();
     r.knife_edge_measured = true;
     for (std::size_t i = 0; i < n; ++i) {
         const bool on_mask = mask.rgba8[i * 4] > 127 && (mask.coverage.empty() || mask.coverage[i]);
         if (!on_mask) continue;
         ++r.knife_edge_pixels;
-        bool differs = std::memcmp(&a.rgba8[i * 4], &b.rgba8[i * 4], 4) != 0;
-        if (!a.coverage.empty() && !b.coverage.empty()) {
-            differs = differs || a.coverage[i] != b.coverage[i];
-            b.coverage[i] = a.coverage[i];
+        bool differs = std::memcmp(&ref.rgba8[i * 4], &outside.rgba8[i * 4], 4) != 0;
+        if (!ref.coverage.empty() && !outside.coverage.empty()) {
+            differs = differs || ref.coverage[i] != outside.coverage[i];
+            outside.coverage[i] = ref.coverage[i];
         }
         r.knife_edge_differing += differs;
-        std::memcpy(&b.rgba8[i * 4], &a.rgba8[i * 4], 4);
-        if (!a.rgba_float.empty() && b.rgba_float.size() == a.rgba_float.size())
-            std::memcpy(&b.rgba_float[i * 4], &a.rgba_float[i * 4], 4 * sizeof(float));
+        std::memcpy(&outside.rgba8[i * 4], &ref.rgba8[i * 4], 4);
+        if (!ref.rgba_float.empty() && outside.rgba_float.size() == ref.rgba_float.size())
+            std::memcpy(&outside.rgba_float[i * 4], &ref.rgba_float[i * 4], 4 * sizeof(float));
     }
-    r.outside_knife_edge = compare_frames(a, b);
+    r.outside_knife_edge = compare_frames(ref, outside);
 }
 
 CaseStatus status_of(RenderOutcome::Kind kind) {

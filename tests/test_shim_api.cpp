@@ -10,6 +10,7 @@
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -363,6 +364,16 @@ TEST_CASE("the shim names its profile in GL_RENDERER and GL_VERSION", "[shim][ap
 
 namespace {
 
+// One triangle in z = 0 with red, green and blue corners at (xy[0], xy[1]), (xy[2], xy[3]), (xy[4], xy[5]).
+void rgb_triangle(const Api& gl, const std::array<float, 6>& xy) {
+    gl.Begin(GL_TRIANGLES);
+    for (int k = 0; k < 3; ++k) {
+        gl.Color4f(k == 0, k == 1, k == 2, 1);
+        gl.Vertex3f(xy[2 * k], xy[2 * k + 1], 0);
+    }
+    gl.End();
+}
+
 // Renders a small scene with display lists and vertex arrays; returns the frame.
 std::vector<std::uint8_t> render_lists(bool shim) {
     Ctx c(shim, 48, 48);
@@ -370,14 +381,7 @@ std::vector<std::uint8_t> render_lists(bool shim) {
     const GLuint base = gl.GenLists(2);
     gl.NewList(base, GL_COMPILE);
     gl.ShadeModel(GL_FLAT);
-    gl.Begin(GL_TRIANGLES);
-    gl.Color4f(1, 0, 0, 1);
-    gl.Vertex3f(-0.9f, -0.9f, 0);
-    gl.Color4f(0, 1, 0, 1);
-    gl.Vertex3f(0.8f, -0.7f, 0);
-    gl.Color4f(0, 0, 1, 1);
-    gl.Vertex3f(-0.2f, 0.9f, 0);
-    gl.End();
+    rgb_triangle(gl, {-0.9f, -0.9f, 0.8f, -0.7f, -0.2f, 0.9f});
     gl.EndList();
     gl.NewList(base + 1, GL_COMPILE_AND_EXECUTE);
     gl.ShadeModel(GL_SMOOTH);
@@ -493,14 +497,7 @@ TEST_CASE("glReadPixels of rectangles partly outside the framebuffer writes what
         gl.Enable(GL_STENCIL_TEST);
         gl.StencilFunc(GL_ALWAYS, 1, 0xff);
         gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-        gl.Begin(GL_TRIANGLES);
-        gl.Color4f(1, 0, 0, 1);
-        gl.Vertex3f(-0.9f, -0.8f, 0);
-        gl.Color4f(0, 1, 0, 1);
-        gl.Vertex3f(0.9f, -0.6f, 0);
-        gl.Color4f(0, 0, 1, 1);
-        gl.Vertex3f(0.1f, 0.9f, 0);
-        gl.End();
+        rgb_triangle(gl, {-0.9f, -0.8f, 0.9f, -0.6f, 0.1f, 0.9f});
         gl.Finish();
         for (const Read& r : reads) {
             std::vector<std::uint8_t> bytes(4096, 0xAB);

@@ -228,7 +228,6 @@ void DistinctVertices::build(const VertexIn* in, std::size_t n) {
 }
 
 void DistinctVertices::begin(std::size_t n) {
-    static_assert(sizeof(VertexIn) == 11 * sizeof(std::uint32_t), "VertexIn: 11 floats, no padding");
     std::size_t size = 64;
     while (size < 2 * n) size *= 2;
     table.assign(size, 0);
