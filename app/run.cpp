@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -298,9 +299,96 @@ bool within_tolerance(const Comparison& m, const Tolerance& tolerance) {
     return m.pixels > 0 && 100.0 * double(over) / double(m.pixels) <= tolerance.max_percent;
 }
 
+namespace {
+
+struct Family {
+    const char* name;
+    BackendKind kind;
+};
+constexpr Family kFamilies[] = {
+    {"mesa", BackendKind::mesa}, {"osmesa", BackendKind::osmesa}, {"shim", BackendKind::shim}};
+
+// A pattern's backend name as parse_backend_name normalises it ("shim" -> "shim:llvmpipe"); "" for a family.
+std::string normalised_name(const std::string& text) {
+    if (text.ends_with(":*")) return "";
+    if (auto spec = parse_backend_name(text)) return spec->name;
+    return text == "shim" ? "shim:llvmpipe" : text; // a shim name in a build without the shim library
+}
+
+std::string value_text(float v) { return std::isnan(v) ? "NaN" : v > 0 ? "+Inf" : "-Inf"; }
+
+} // namespace
+
+Status check_backend_pattern(const BackendPattern& pattern) {
+    const std::string& text = pattern.text;
+    if (text.find('*') != std::string::npos) {
+        for (const Family& f : kFamilies)
+            if (text == std::string(f.name) + ":*") return Ok{};
+        return Error{pattern.where + ": \"" + text +
+                     "\" is not a backend family; expected mesa:*, osmesa:* or shim:*, or one backend's name"};
+    }
+    auto spec = parse_backend_name(text);
+    if (spec) return Ok{};
+    // Without the shim library no run can use a shim backend; the pattern is taken as written.
+    if ((text == "shim" || text.starts_with("shim:")) && shim_library_path().empty()) return Ok{};
+    return Error{pattern.where + ": " + spec.error().message + " (or a family: mesa:*, osmesa:*, shim:*)"};
+}
+
+bool pattern_matches(const BackendPattern& pattern, const BackendSpec& backend) {
+    for (const Family& f : kFamilies)
+        if (pattern.text == std::string(f.name) + ":*") return backend.kind == f.kind;
+    return normalised_name(pattern.text) == backend.name;
+}
+
+AppliedExpectation apply_expectation(const Expectation& expect, const BackendSpec& ref,
+                                     const BackendSpec& test) {
+    AppliedExpectation applied;
+    for (const BackendPattern& p : expect.finite) {
+        applied.finite_ref = applied.finite_ref || pattern_matches(p, ref);
+        applied.finite_test = applied.finite_test || pattern_matches(p, test);
+    }
+    for (const KnownDeviation& d : expect.differ) {
+        const bool straight = pattern_matches(d.between[0], ref) && pattern_matches(d.between[1], test);
+        const bool swapped = pattern_matches(d.between[1], ref) && pattern_matches(d.between[0], test);
+        if (straight || swapped) {
+            applied.deviation = d;
+            break;
+        }
+    }
+    return applied;
+}
+
+CaseVerdict judge_case(bool within, const Image& ref, const Image& test, const AppliedExpectation& expect,
+                       const std::string& ref_name, const std::string& test_name) {
+    for (int s = 0; s < 2; ++s) {
+        if (!(s == 0 ? expect.finite_ref : expect.finite_test)) continue;
+        if (auto bad = find_nonfinite(s == 0 ? ref : test)) {
+            char at[160];
+            std::snprintf(at, sizeof at, " at pixel (%d,%d) channel %c (%lld non-finite samples in the frame)",
+                          bad->x, bad->y, "RGBA"[bad->channel & 3], static_cast<long long>(bad->samples));
+            return {CaseStatus::fail, "expect.finite: " + (s == 0 ? ref_name : test_name) + " wrote " +
+                                          value_text(bad->value) + at +
+                                          "; expected no NaN or Inf in its float buffer"};
+        }
+    }
+    if (!expect.deviation) return {within ? CaseStatus::pass : CaseStatus::fail, ""};
+    const KnownDeviation& d = *expect.deviation;
+    const std::string pair = d.between[0].text + " vs " + d.between[1].text;
+    if (!within) return {CaseStatus::xfail, "known deviation (" + d.key + ", " + pair + "): " + d.why};
+    return {CaseStatus::xpass, "the known deviation is gone: within tolerance, where " + d.key + " (" + pair +
+                                   ") expects a difference (\"" + d.why + "\"); update the scene's expect"};
+}
+
 Result<CaseSelection> select_cases(const std::vector<std::string>& inputs, const std::vector<std::string>& filters,
                                    const std::optional<Shard>& shard) {
     CaseSelection selection;
+    std::set<std::string> checked; // pattern texts already checked (each case of a file repeats them)
+    auto check = [&](const BackendPattern& p) -> Status {
+        if (checked.count(p.text)) return Ok{};
+        if (auto status = check_backend_pattern(p); !status) return status;
+        checked.insert(p.text);
+        return Ok{};
+    };
     std::map<std::string, std::string> seen; // id -> source
     std::vector<std::string> names = inputs.empty() ? std::vector<std::string>{"default"} : inputs;
     for (const auto& input : names) {
@@ -314,6 +402,11 @@ Result<CaseSelection> select_cases(const std::vector<std::string>& inputs, const
                 if (!fresh)
                     return Error{c.source + ": error: case id \"" + c.id + "\" is also a case of " + it->second +
                                  "; give one of the scenes another \"name\""};
+                for (const BackendPattern& p : c.expect.finite)
+                    if (auto status = check(p); !status) return status.error();
+                for (const KnownDeviation& d : c.expect.differ)
+                    for (const BackendPattern& p : d.between)
+                        if (auto status = check(p); !status) return status.error();
                 ++selection.before_filter;
                 bool wanted = filters.empty();
                 for (const auto& glob : filters) wanted = wanted || fnmatch(glob.c_str(), c.id.c_str(), 0) == 0;
@@ -454,10 +547,20 @@ int run_command(const RunOptions& options) {
                 }
                 const Comparison& judged =
                     options.ignore_knife_edge && r.knife_edge_measured ? r.outside_knife_edge : r.metrics;
-                r.status = mask_failed                                  ? CaseStatus::error
-                           : within_tolerance(judged, c.tolerance) ? CaseStatus::pass
-                                                                   : CaseStatus::fail;
-                if (r.status == CaseStatus::fail || options.keep_images) {
+                const AppliedExpectation expect = apply_expectation(c.expect, sides[0].spec, sides[1].spec);
+                r.expect_applies = expect.applies();
+                if (expect.finite_ref) r.finite_checked.push_back(sides[0].spec.name);
+                if (expect.finite_test) r.finite_checked.push_back(sides[1].spec.name);
+                r.deviation = expect.deviation;
+                if (mask_failed) {
+                    r.status = CaseStatus::error;
+                } else {
+                    CaseVerdict verdict = judge_case(within_tolerance(judged, c.tolerance), ref, test, expect,
+                                                     sides[0].spec.name, sides[1].spec.name);
+                    r.status = verdict.status;
+                    r.message = verdict.message;
+                }
+                if (r.status == CaseStatus::fail || r.status == CaseStatus::xfail || options.keep_images) {
                     const std::string stem = image_stem(c.id);
                     std::lock_guard lock(out_mutex);
                     for (const char* kind : {"ref", "test", "diff", "heatmap"}) {
@@ -502,21 +605,27 @@ int run_command(const RunOptions& options) {
     char line[512];
     const double percent = s.pixels ? 100.0 * double(s.pixels_differing) / double(s.pixels) : 0.0;
     std::snprintf(line, sizeof line,
-                  "%lld cases: %lld passed, %lld failed, %lld crashed, %lld errors; %lld of %lld pixels differ "
-                  "(%.4f%%), %lld coverage mismatches, max %d LSB",
-                  (long long)s.cases, (long long)s.passed, (long long)s.failed, (long long)s.crashed,
-                  (long long)s.errors, (long long)s.pixels_differing, (long long)s.pixels, percent,
-                  (long long)s.coverage_mismatch, s.max_abs_lsb);
+                  "%lld cases: %lld passed, %lld failed, %lld xfail, %lld xpass, %lld crashed, %lld errors; %lld of "
+                  "%lld pixels differ (%.4f%%), %lld coverage mismatches, max %d LSB",
+                  (long long)s.cases, (long long)s.passed, (long long)s.failed, (long long)s.xfailed,
+                  (long long)s.xpassed, (long long)s.crashed, (long long)s.errors, (long long)s.pixels_differing,
+                  (long long)s.pixels, percent, (long long)s.coverage_mismatch, s.max_abs_lsb);
     std::printf("ffconform: %s vs %s: %s\n", report.ref.name.c_str(), report.test.name.c_str(), line);
     if (s.knife_edge_differing > 0)
         std::printf("ffconform: %lld of the differing pixels are at knife edges (a lighting decision on its threshold: "
                     "spot cone edge, n.L or n.H = 0)%s\n",
                     (long long)s.knife_edge_differing, options.ignore_knife_edge ? "; not judged (--ignore-knife-edge)" : "");
     std::printf("ffconform: report: %s (%.1f s)\n", (out.root / "report.json").string().c_str(), report.wall_ms / 1000.0);
-    const char* verdict = s.crashed + s.errors ? "ERROR" : s.failed ? "FAILURE" : "PASS";
+    if (s.xfailed > 0)
+        std::printf("ffconform: %lld cases differ as their scenes expect (xfail: known deviations, not failures)\n",
+                    (long long)s.xfailed);
+    if (s.xpassed > 0)
+        std::printf("ffconform: %lld known deviations are gone (xpass): update the \"expect\" of their scenes\n",
+                    (long long)s.xpassed);
+    const char* verdict = s.crashed + s.errors ? "ERROR" : s.failed + s.xpassed ? "FAILURE" : "PASS";
     std::printf("%s\n", verdict);
     if (s.crashed + s.errors) return kExitBackend;
-    if (s.failed) return kExitFail;
+    if (s.failed + s.xpassed) return kExitFail;
     return image_error ? kExitBackend : kExitPass;
 }
 

@@ -43,6 +43,11 @@ set_target_properties(not_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CUR
 ffconform_add_test_program(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli ffconform fake_osmesa fake_osmesa_abort fake_osmesa_hang not_osmesa)
 
+# A scene's "expect" (known deviations, finite output): parsing and validation, backend patterns, judging.
+# Its backend names include shim ones, which the parser accepts only where the shim library exists.
+ffconform_add_test_program(test_expect SOURCES test_expect.cpp LIBS ffconform_app)
+add_dependencies(test_expect ffshim_osmesa)
+
 # `ffconform curves` (the SGI-style curve checks on scenes/suites/curves) end to end, and its model.
 ffconform_add_test_program(test_curves SOURCES test_curves.cpp LIBS ffconform_app nlohmann_json::nlohmann_json)
 add_dependencies(test_curves ffconform fake_osmesa)
@@ -80,16 +85,21 @@ ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconf
 add_test(NAME readme_quickstart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_quickstart.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(readme_quickstart PROPERTIES LABELS "quickstart" TIMEOUT 1200)
 
-# The extremes suite: the shim reproduces each Mesa driver exactly, NaN/Inf resolution included.
+# The extremes suite, exact (the default tolerance): each scene's "expect" states the outcome. The shim
+# reproduces each Mesa driver exactly, NaN/Inf resolution included (no known deviation between them);
+# every shim backend's float buffer holds no NaN or Inf (expect.finite); where Mesa's drivers differ from
+# each other or from the spec, expect.differ names the cases and why, and they must still differ: a case
+# that differs where no deviation is known, or agrees where one is, fails the test.
 ffconform_add_suite(NAME extremes SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
   ARGS --ref mesa:llvmpipe --test shim:llvmpipe)
 ffconform_add_suite(NAME extremes-softpipe SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
   ARGS --ref mesa:softpipe --test shim:softpipe)
-# Mesa's drivers against each other on the extremes: every case must render without a crash, hang or GL
-# error (exit 3); their colours may differ without bound (llvmpipe and softpipe resolve attenuation
-# (0,0,0), lights at 1e30 and a light at a vertex to opposite colours).
 ffconform_add_suite(NAME extremes-mesa-drivers SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
-  ARGS --ref mesa:llvmpipe --test mesa:softpipe --max-lsb 255 --max-percent 100)
+  ARGS --ref mesa:llvmpipe --test mesa:softpipe)
+ffconform_add_suite(NAME extremes-spec SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
+  ARGS --ref mesa:llvmpipe --test shim:spec)
+ffconform_add_suite(NAME extremes-spec-softpipe SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
+  ARGS --ref mesa:softpipe --test shim:spec)
 
 # The shim against Mesa in the same process: each Mesa driver is fixed per process, so softpipe has a
 # test program of its own.

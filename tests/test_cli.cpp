@@ -263,22 +263,151 @@ TEST_CASE("render writes one case to PNG and EXR, and diff answers as idiff does
 
 TEST_CASE("on the extremes suite shim:spec lets no NaN or Inf reach the float buffer, and every case renders",
           "[cli][shim][extremes]") {
+    // Exact, as ctest runs it: the scenes' "expect" makes Mesa's known departures from the spec xfail.
     TempDir dir;
-    auto r = run_ffconform("run extremes --ref mesa:llvmpipe --test shim:spec --max-lsb 255 --max-percent 100 "
-                           "--no-cache --out " + shell_quote(dir / "out"));
+    auto r = run_ffconform("run extremes --ref mesa:llvmpipe --test shim:spec --no-cache --out " +
+                           shell_quote(dir / "out"));
     CAPTURE(r.out, r.err);
-    CHECK(r.exit_code == 0); // nothing crashed, hung or raised a GL error
+    // Nothing crashed, hung, raised a GL error, differed where no deviation is known, or agreed where one is.
+    CHECK(r.exit_code == 0);
     auto report = read_json(dir / "out/report.json");
     REQUIRE(report["cases"].size() >= 25);
+    CHECK(report["summary"]["failed"] == 0);
+    CHECK(report["summary"]["xpassed"] == 0);
+    CHECK(report["summary"]["xfailed"].get<int>() > 0);
     std::int64_t nonfinite_mesa = 0;
     for (const auto& c : report["cases"]) {
         CAPTURE(c["id"].get<std::string>());
         REQUIRE(c.contains("float"));
         CHECK(c["float"]["nonfinite_test"] == 0);
+        // Every case of the suite requires it of every shim backend (expect.finite "shim:*").
+        REQUIRE(c["expect"].is_object());
+        CHECK(c["expect"]["finite"] == nlohmann::json::array({"shim:spec"}));
+        if (c["status"] == "xfail") CHECK(c["expect"]["differ"]["why"].get<std::string>().size() > 20);
+        else CHECK(c["status"] == "pass");
         nonfinite_mesa += c["float"]["nonfinite_ref"].get<std::int64_t>();
     }
     // Mesa's own NaN/Inf stay inside its vertex pipeline too (its colour clamp resolves them): reported, 0 here.
     CHECK(nonfinite_mesa == 0);
+}
+
+namespace {
+// The lit quad with an "expect": the fake library (which draws nothing) is known to differ from Mesa, and
+// shim:llvmpipe is said to differ from llvmpipe (it does not: a deviation that is gone).
+std::string write_expecting_scene(const TempDir& dir) {
+    const std::string path = dir / "expecting.json";
+    std::ofstream(path) << R"({
+  "name": "expecting",
+  "size": [16, 16],
+  "lighting": true,
+  "lights": [{"position": [0, 0, 1, 1]}],
+  "objects": [{"type": "plane", "size": [1.5, 1.5], "divisions": [2, 2]}],
+  "expect": {
+    "finite": ["osmesa:*", "shim:*"],
+    "differ": [
+      {"between": ["mesa:llvmpipe", "osmesa:*"], "why": "the fake library draws nothing"},
+      {"between": ["shim:llvmpipe", "mesa:llvmpipe"], "why": "pretend the shim is off by one"}
+    ]
+  }
+}
+)";
+    return path;
+}
+} // namespace
+
+TEST_CASE("a known deviation that is still there is an xfail: reported with its reason, and the run passes",
+          "[cli][run][expect]") {
+    TempDir dir;
+    const std::string scene = write_expecting_scene(dir);
+    auto r = run_ffconform("run " + shell_quote(scene) + " --ref mesa:llvmpipe --test " + osmesa("fake_osmesa") +
+                           " --no-cache --out " + shell_quote(dir / "out"));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find("[1/1] XFAIL expecting (max ") != std::string::npos);
+    CHECK(r.out.find("): known deviation (expect.differ[0], mesa:llvmpipe vs osmesa:*): the fake library draws "
+                     "nothing\n") != std::string::npos);
+    CHECK(r.out.find("1 cases: 0 passed, 0 failed, 1 xfail, 0 xpass, 0 crashed, 0 errors;") != std::string::npos);
+    CHECK(r.out.find("\nPASS\n") != std::string::npos);
+    auto report = read_json(dir / "out/report.json");
+    CHECK(report["summary"]["xfailed"] == 1);
+    CHECK(report["summary"]["xpassed"] == 0);
+    CHECK(report["summary"]["failed"] == 0);
+    const auto& c = report["cases"][0];
+    CHECK(c["status"] == "xfail");
+    CHECK(c["message"] == "known deviation (expect.differ[0], mesa:llvmpipe vs osmesa:*): the fake library draws nothing");
+    CHECK(c["coverage_mismatch"].get<int>() > 0);
+    CHECK(c["expect"]["finite"] == nlohmann::json::array({"osmesa:" + fixture_library("fake_osmesa")}));
+    CHECK(c["expect"]["differ"] == nlohmann::json{{"key", "expect.differ[0]"},
+                                                  {"between", {"mesa:llvmpipe", "osmesa:*"}},
+                                                  {"why", "the fake library draws nothing"}});
+    CHECK(c["images"].contains("diff"));
+    // JUnit as pytest writes an xfail: a skipped test with the reason.
+    const std::string junit = read_text(dir / "out/junit.xml");
+    CHECK(junit.find("failures=\"0\" errors=\"0\" skipped=\"1\"") != std::string::npos);
+    CHECK(junit.find("<skipped message=\"known deviation (expect.differ[0], mesa:llvmpipe vs osmesa:*): the fake "
+                     "library draws nothing\" type=\"xfail\">") != std::string::npos);
+    CHECK(junit.find("<failure") == std::string::npos);
+
+    SECTION("a pair that no entry names is judged as usual") {
+        auto plain = run_ffconform("run " + shell_quote(scene) + " --ref mesa:softpipe --test " + osmesa("fake_osmesa") +
+                                   " --no-cache --out " + shell_quote(dir / "plain"));
+        CHECK(plain.exit_code == 1);
+        CHECK(read_json(dir / "plain/report.json")["cases"][0]["status"] == "fail");
+    }
+}
+
+TEST_CASE("a known deviation that is gone is an xpass, which fails the run and asks for the scene's expect to be "
+          "updated",
+          "[cli][run][expect]") {
+    TempDir dir;
+    const std::string scene = write_expecting_scene(dir);
+    auto r = run_ffconform("run " + shell_quote(scene) + " --ref mesa:llvmpipe --test shim --no-cache --out " +
+                           shell_quote(dir / "out"));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 1);
+    const std::string message = "the known deviation is gone: within tolerance, where expect.differ[1] (shim:llvmpipe "
+                                "vs mesa:llvmpipe) expects a difference (\"pretend the shim is off by one\"); update "
+                                "the scene's expect";
+    CHECK(r.out.find("[1/1] XPASS expecting (max 0 LSB; 0 of 256 px differ") != std::string::npos);
+    CHECK(r.out.find("): " + message + "\n") != std::string::npos);
+    CHECK(r.out.find("1 known deviations are gone (xpass): update the \"expect\" of their scenes\n") != std::string::npos);
+    CHECK(r.out.find("\nFAILURE\n") != std::string::npos);
+    auto report = read_json(dir / "out/report.json");
+    CHECK(report["summary"]["xpassed"] == 1);
+    CHECK(report["summary"]["xfailed"] == 0);
+    const auto& c = report["cases"][0];
+    CHECK(c["status"] == "xpass");
+    CHECK(c["message"] == message);
+    CHECK(c["expect"]["finite"] == nlohmann::json::array({"shim:llvmpipe"}));
+    CHECK(c["expect"]["differ"]["key"] == "expect.differ[1]");
+    // JUnit as pytest writes a strict xpass: a failure.
+    const std::string junit = read_text(dir / "out/junit.xml");
+    CHECK(junit.find("failures=\"1\" errors=\"0\" skipped=\"0\"") != std::string::npos);
+    CHECK(junit.find("<failure message=\"the known deviation is gone: ") != std::string::npos);
+    CHECK(junit.find("type=\"xpass\">") != std::string::npos);
+
+    SECTION("without an expectation for the pair, a case that agrees passes and has no expect in the report") {
+        auto plain = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test shim --no-cache --out " +
+                                   shell_quote(dir / "plain"));
+        CHECK(plain.exit_code == 0);
+        CHECK(read_json(dir / "plain/report.json")["cases"][0]["expect"].is_null());
+    }
+}
+
+TEST_CASE("a scene's expect naming a backend that does not exist is bad input: one line, exit 2", "[cli][expect][errors]") {
+    TempDir dir;
+    const std::string scene = dir / "bad-expect.json";
+    std::ofstream(scene) << "{\"expect\": {\"differ\": [{\"between\": [\"mesa:swrast\", \"shim\"], \"why\": \"w\"}]}}\n";
+    for (const std::string& command : {"run " + shell_quote(scene) + " --out " + shell_quote(dir / "out"),
+                                      "list " + shell_quote(scene)}) {
+        CAPTURE(command);
+        auto r = run_ffconform(command);
+        CHECK(r.exit_code == 2);
+        CHECK(r.err == "ffconform: " + scene + ":1:37: error: expect.differ[0].between[0]: backend \"mesa:swrast\": "
+                       "unknown Mesa driver \"swrast\"; expected llvmpipe or softpipe (or a family: mesa:*, osmesa:*, "
+                       "shim:*)\n");
+        CHECK_FALSE(fs::exists(dir / "out/report.json"));
+    }
 }
 
 TEST_CASE("bench measures every backend, shade model and tessellation against the shim:spec phong truth",

@@ -261,3 +261,22 @@ TEST_CASE("the LSB histogram counts each same-coverage pixel once, at its larges
     for (auto n : cmp.lsb_histogram) total += n;
     CHECK(total == cmp.pixels_both_covered);
 }
+
+TEST_CASE("find_nonfinite names the first NaN or Inf sample in memory order and counts them all", "[compare]") {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    auto img = flat(3, 2, 0, 0, 0);
+    CHECK_FALSE(ffc::find_nonfinite(img)); // no float buffer: nothing to find
+    img.rgba_float.assign(3 * 2 * 4, 0.5f);
+    CHECK_FALSE(ffc::find_nonfinite(img));
+    img.rgba_float[(1 * 3 + 2) * 4 + 3] = nan;  // pixel (2,1), alpha
+    img.rgba_float[(1 * 3 + 0) * 4 + 1] = -inf; // pixel (0,1), green: first in memory order
+    img.rgba_float[(0 * 3 + 1) * 4 + 0] = std::numeric_limits<float>::max(); // finite
+    auto found = ffc::find_nonfinite(img);
+    REQUIRE(found);
+    CHECK(found->x == 0);
+    CHECK(found->y == 1);
+    CHECK(found->channel == 1);
+    CHECK(found->value == -inf);
+    CHECK(found->samples == 2);
+}

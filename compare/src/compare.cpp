@@ -135,4 +135,20 @@ Comparison compare_frames(const Image& ref, const Image& test) {
     return cmp;
 }
 
+std::optional<NonFinite> find_nonfinite(const Image& image) {
+    std::optional<NonFinite> found;
+    const int width = std::max(image.width, 1);
+    for (std::size_t i = 0; i < image.rgba_float.size(); ++i) {
+        const float v = image.rgba_float[i];
+        if (std::isfinite(v)) continue;
+        if (!found) {
+            const std::size_t pixel = i / 4;
+            found = NonFinite{static_cast<int>(pixel % std::size_t(width)),
+                              static_cast<int>(pixel / std::size_t(width)), static_cast<int>(i % 4), v, 0};
+        }
+        ++found->samples;
+    }
+    return found;
+}
+
 } // namespace ffc

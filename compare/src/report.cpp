@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +19,8 @@ const char* to_string(CaseStatus status) {
     case CaseStatus::crash: return "crash";
     case CaseStatus::timeout: return "timeout";
     case CaseStatus::error: return "error";
+    case CaseStatus::xfail: return "xfail";
+    case CaseStatus::xpass: return "xpass";
     }
     return "error";
 }
@@ -32,6 +35,8 @@ RunSummary summarize(const RunReport& report) {
         case CaseStatus::crash:
         case CaseStatus::timeout: ++s.crashed; break;
         case CaseStatus::error: ++s.errors; break;
+        case CaseStatus::xfail: ++s.xfailed; break;
+        case CaseStatus::xpass: ++s.xpassed; break;
         }
         if (!c.compared) continue;
         s.pixels += c.metrics.pixels;
@@ -111,10 +116,10 @@ std::string xml_escape(std::string_view text) {
 } // namespace
 
 std::string describe_case(const CaseReport& c) {
-    std::string head = c.status == CaseStatus::pass ? "PASS" : c.status == CaseStatus::fail ? "FAIL"
-                       : c.status == CaseStatus::crash ? "CRASH" : c.status == CaseStatus::timeout ? "TIMEOUT" : "ERROR";
+    std::string head = to_string(c.status);
+    for (char& ch : head) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
     if (!c.compared) return head + " " + c.id + ": " + c.failed_side + ": " + c.message;
-    return head + " " + c.id + " (" + metrics_text(c) + ")";
+    return head + " " + c.id + " (" + metrics_text(c) + ")" + (c.message.empty() ? "" : ": " + c.message);
 }
 
 Status write_file_atomically(const std::string& path, const std::string& text) {
@@ -149,6 +154,8 @@ Status write_report_json(const RunReport& report, const std::string& path) {
                       {"failed", s.failed},
                       {"crashed", s.crashed},
                       {"errors", s.errors},
+                      {"xfailed", s.xfailed},
+                      {"xpassed", s.xpassed},
                       {"pixels", s.pixels},
                       {"pixels_differing", s.pixels_differing},
                       {"coverage_mismatch", s.coverage_mismatch},
@@ -198,6 +205,18 @@ Status write_report_json(const RunReport& report, const std::string& path) {
         } else {
             j["knife_edge"] = nullptr;
         }
+        if (c.expect_applies) {
+            auto& e = j["expect"];
+            e["finite"] = c.finite_checked;
+            if (c.deviation)
+                e["differ"] = {{"key", c.deviation->key},
+                               {"between", {c.deviation->between[0].text, c.deviation->between[1].text}},
+                               {"why", c.deviation->why}};
+            else
+                e["differ"] = nullptr;
+        } else {
+            j["expect"] = nullptr;
+        }
         if (!c.images.empty()) j["images"] = c.images;
         cases.push_back(std::move(j));
     }
@@ -210,10 +229,12 @@ Status write_junit_xml(const RunReport& report, const std::string& path) {
     char seconds[32];
     std::snprintf(seconds, sizeof seconds, "%.3f", report.wall_ms / 1000.0);
     x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    x << "<testsuites name=\"ffconform\" tests=\"" << s.cases << "\" failures=\"" << s.failed << "\" errors=\""
+    // As pytest writes them: an xfail is <skipped type="xfail"> with its reason, an xpass a <failure>.
+    const std::int64_t failures = s.failed + s.xpassed;
+    x << "<testsuites name=\"ffconform\" tests=\"" << s.cases << "\" failures=\"" << failures << "\" errors=\""
       << s.crashed + s.errors << "\" time=\"" << seconds << "\">\n";
-    x << "  <testsuite name=\"ffconform\" tests=\"" << s.cases << "\" failures=\"" << s.failed << "\" errors=\""
-      << s.crashed + s.errors << "\" skipped=\"0\" time=\"" << seconds << "\">\n";
+    x << "  <testsuite name=\"ffconform\" tests=\"" << s.cases << "\" failures=\"" << failures << "\" errors=\""
+      << s.crashed + s.errors << "\" skipped=\"" << s.xfailed << "\" time=\"" << seconds << "\">\n";
     x << "    <properties>\n";
     auto property = [&](const std::string& name, const std::string& value) {
         x << "      <property name=\"" << xml_escape(name) << "\" value=\"" << xml_escape(value) << "\"/>\n";
@@ -238,8 +259,15 @@ Status write_junit_xml(const RunReport& report, const std::string& path) {
         std::string images;
         for (const auto& [kind, file] : c.images) images += "\n" + kind + ": " + file;
         if (c.status == CaseStatus::fail) {
-            x << "      <failure message=\"" << xml_escape(metrics_text(c)) << "\" type=\"tolerance\">"
+            x << "      <failure message=\"" << xml_escape(c.message.empty() ? metrics_text(c) : c.message)
+              << "\" type=\"" << (c.message.empty() ? "tolerance" : "finite") << "\">"
               << xml_escape(describe_case(c) + images) << "</failure>\n";
+        } else if (c.status == CaseStatus::xpass) {
+            x << "      <failure message=\"" << xml_escape(c.message) << "\" type=\"xpass\">"
+              << xml_escape(describe_case(c)) << "</failure>\n";
+        } else if (c.status == CaseStatus::xfail) {
+            x << "      <skipped message=\"" << xml_escape(c.message) << "\" type=\"xfail\">"
+              << xml_escape(describe_case(c) + images) << "</skipped>\n";
         } else if (c.status != CaseStatus::pass) {
             x << "      <error message=\"" << xml_escape(c.failed_side + ": " + c.message) << "\" type=\""
               << to_string(c.status) << "\">" << xml_escape(describe_case(c)) << "</error>\n";

@@ -582,7 +582,7 @@ class Reader {
                    {"name", "description", "size", "tolerance", "clear_color", "depth_test", "depth_func", "cull_face",
                     "front_face", "projection", "modelview", "lighting", "lights", "light_model", "material",
                     "color_material", "normalize", "rescale_normal", "shade_model", "specular_model", "color", "objects",
-                    "sweep"});
+                    "sweep", "expect"});
         Scene s;
         s.name = default_name;
         for (size_t i = 0; i < root.keys.size(); ++i) {
@@ -673,7 +673,7 @@ class Reader {
                     fail(x.loc, k, json::number_text(triangles) + " triangles is more than the limit of " +
                                        std::to_string(kMaxTriangles) + "; expected fewer slices, stacks or divisions");
             }
-            // "sweep" is expanded by sweep.cpp before a case reaches here.
+            // "sweep" is expanded and "expect" read by sweep.cpp before a case reaches here.
         }
         return s;
     }

@@ -146,8 +146,8 @@ struct Scene {
 };
 
 // Validates a scene DOM (the whole file, or one resolved case) into a Scene. `origin` names the file in
-// errors; `default_name` is used when the scene has no "name". A top-level "sweep" key is skipped
-// (sweep.cpp expands it before calling this for each case).
+// errors; `default_name` is used when the scene has no "name". Top-level "sweep" and "expect" keys are
+// skipped (sweep.cpp expands the sweep and reads "expect" into each Case).
 Result<Scene> parse_scene(const json::Value& root, const std::string& origin, const std::string& default_name);
 
 // The house error text "ORIGIN:LINE:COL: error: PATH: WHAT" ("ORIGIN: error: ..." without a location,

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <sstream>
 #include <unordered_set>
 #include <utility>
@@ -230,6 +231,15 @@ class Expander {
     }
 
     std::vector<Case> run(const Value& root, const std::string& default_name) {
+        std::vector<Case> cases = expand(root, default_name);
+        if (const Value* expect = root.find("expect")) attach_expect(cases, *expect);
+        return cases;
+    }
+
+  private:
+    const std::string& origin_;
+
+    std::vector<Case> expand(const Value& root, const std::string& default_name) {
         if (!root.is(Type::Object)) {
             // Let the scene parser word the error.
             auto r = scene::parse_scene(root, origin_, default_name);
@@ -238,6 +248,7 @@ class Expander {
         Value base = root;
         base.erase("sweep");
         base.erase("description");  // free text: not part of what is rendered or cached
+        base.erase("expect");       // a judgement of the frame, not part of it (attach_expect reads it)
         std::string name = default_name;
         if (const Value* n = base.find("name"); n && n->is(Type::String)) name = n->text;
         else if (!n && !scene::valid_name(default_name))
@@ -326,8 +337,146 @@ class Expander {
         return cases;
     }
 
-  private:
-    const std::string& origin_;
+    // The start of an error message about the value at `loc`, key path `key`: "ORIGIN:L:C: error: KEY".
+    std::string where(Location loc, const std::string& key) const {
+        return error_text(origin_, loc, "", "") + key;
+    }
+
+    static std::string got_type(const Value& v) { return std::string("got ") + json::describe(v.type); }
+
+    // A backend pattern: any string here; the CLI checks it against the backend names it knows.
+    BackendPattern pattern(const Value& v, const std::string& key) const {
+        if (!v.is(Type::String) || v.text.empty())
+            fail(v.loc, key,
+                 "expected a backend name or family (\"mesa:llvmpipe\", \"shim:*\"), " +
+                     (v.is(Type::String) ? std::string("got an empty string") : got_type(v)));
+        return {v.text, where(v.loc, key)};
+    }
+
+    void check_keys(const Value& v, const std::string& key,
+                    std::initializer_list<std::string_view> allowed) const {
+        std::string list;
+        for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        if (!v.is(Type::Object)) fail(v.loc, key, "expected an object with keys " + list + ", " + got_type(v));
+        for (size_t i = 0; i < v.keys.size(); ++i) {
+            if (std::find(allowed.begin(), allowed.end(), v.keys[i]) != allowed.end()) continue;
+            std::string hint;
+            for (auto a : allowed)
+                if (scene::edit_distance(v.keys[i], a) < 3) hint = "; did you mean \"" + std::string(a) + "\"?";
+            fail(v.key_locs[i], key, "unknown key \"" + v.keys[i] + "\"; expected one of " + list + hint);
+        }
+    }
+
+    // Scene key "expect" (case.h, Expectation), read after the sweep is expanded: "cases" selects cases
+    // by their label, the text of the case id after "<name>/" ("at=0:0:0:1", "n=tiny,normalize=true"),
+    // compared whole.
+    void attach_expect(std::vector<Case>& cases, const Value& expect) const {
+        check_keys(expect, "expect", {"finite", "differ"});
+        // A scene without a sweep has one case, whose id is the name: it has no label.
+        auto label_of = [](const Case& c) {
+            size_t slash = c.id.find('/');
+            return slash == std::string::npos ? std::string() : c.id.substr(slash + 1);
+        };
+        const bool swept = !cases.empty() && !label_of(cases[0]).empty();
+        Expectation common;
+        if (const Value* finite = expect.find("finite")) {
+            if (!finite->is(Type::Array))
+                fail(finite->loc, "expect.finite",
+                     "expected an array of backend names or families, " + got_type(*finite));
+            for (size_t i = 0; i < finite->items.size(); ++i) {
+                const std::string key = "expect.finite[" + std::to_string(i) + "]";
+                BackendPattern p = pattern(finite->items[i], key);
+                for (size_t k = 0; k < common.finite.size(); ++k)
+                    if (common.finite[k].text == p.text)
+                        fail(finite->items[i].loc, key,
+                             "\"" + p.text + "\" is already expect.finite[" + std::to_string(k) +
+                                 "]; expected each backend once");
+                common.finite.push_back(std::move(p));
+            }
+        }
+        for (Case& c : cases) c.expect.finite = common.finite;
+        const Value* differ = expect.find("differ");
+        if (!differ) return;
+        if (!differ->is(Type::Array))
+            fail(differ->loc, "expect.differ",
+                 "expected an array of {\"between\", \"cases\", \"why\"} objects, " + got_type(*differ));
+        for (size_t j = 0; j < differ->items.size(); ++j) {
+            const Value& entry = differ->items[j];
+            const std::string key = "expect.differ[" + std::to_string(j) + "]";
+            check_keys(entry, key, {"between", "cases", "why"});
+            KnownDeviation d;
+            d.key = key;
+            const Value* between = entry.find("between");
+            if (!between)
+                fail(entry.loc, key, "missing key \"between\"; expected the two backends that differ, e.g. "
+                                     "[\"mesa:llvmpipe\", \"shim:spec\"]");
+            if (!between->is(Type::Array) || between->items.size() != 2)
+                fail(between->loc, key + ".between",
+                     "expected an array of 2 backend names or families, " +
+                         (between->is(Type::Array) ? "got " + std::to_string(between->items.size()) +
+                                                         (between->items.size() == 1 ? " element" : " elements")
+                                                   : got_type(*between)));
+            for (size_t k = 0; k < 2; ++k)
+                d.between[k] = pattern(between->items[k], key + ".between[" + std::to_string(k) + "]");
+            if (d.between[0].text == d.between[1].text)
+                fail(between->items[1].loc, key + ".between[1]",
+                     "\"" + d.between[1].text + "\" is also between[0]; expected two different backends");
+            const Value* why = entry.find("why");
+            if (!why)
+                fail(entry.loc, key,
+                     "missing key \"why\"; expected a sentence saying why these backends differ");
+            if (!why->is(Type::String) || why->text.empty())
+                fail(why->loc, key + ".why",
+                     "expected a sentence saying why these backends differ, " +
+                         (why->is(Type::String) ? std::string("got an empty string") : got_type(*why)));
+            d.why = why->text;
+            std::vector<bool> selected(cases.size(), true);
+            if (const Value* which = entry.find("cases")) {
+                const std::string ckey = key + ".cases";
+                if (!swept)
+                    fail(which->loc, ckey,
+                         "the scene has no sweep, so its one case \"" +
+                             (cases.empty() ? std::string() : cases[0].id) +
+                             "\" has no label to select; expected no \"cases\" (the entry then applies to "
+                             "that case)");
+                if (!which->is(Type::Array) || which->items.empty())
+                    fail(which->loc, ckey,
+                         "expected a non-empty array of case labels (the text of a case id after \"" +
+                             scene_name(cases[0]) + "/\"), " +
+                             (which->is(Type::Array) ? std::string("got an empty array") : got_type(*which)));
+                selected.assign(cases.size(), false);
+                for (size_t k = 0; k < which->items.size(); ++k) {
+                    const Value& v = which->items[k];
+                    const std::string vkey = ckey + "[" + std::to_string(k) + "]";
+                    if (!v.is(Type::String))
+                        fail(v.loc, vkey,
+                             "expected a case label like \"" + label_of(cases[0]) + "\", " + got_type(v));
+                    for (size_t q = 0; q < k; ++q)
+                        if (which->items[q].is(Type::String) && which->items[q].text == v.text)
+                            fail(v.loc, vkey, "\"" + v.text + "\" is already cases[" + std::to_string(q) +
+                                                  "]; expected each case once");
+                    bool found = false;
+                    for (size_t i = 0; i < cases.size(); ++i)
+                        if (label_of(cases[i]) == v.text) selected[i] = found = true;
+                    if (!found) {
+                        std::string labels;
+                        const size_t shown = std::min<size_t>(cases.size(), 12);
+                        for (size_t i = 0; i < shown; ++i) labels += (i ? ", " : "") + label_of(cases[i]);
+                        if (shown < cases.size())
+                            labels += " and " + std::to_string(cases.size() - shown) +
+                                      " more (`ffconform list` prints the ids)";
+                        fail(v.loc, vkey,
+                             "\"" + v.text + "\" is no case of this scene; expected the text after \"" +
+                                 scene_name(cases[0]) + "/\" of one of its case ids: " + labels);
+                    }
+                }
+            }
+            for (size_t i = 0; i < cases.size(); ++i)
+                if (selected[i]) cases[i].expect.differ.push_back(d);
+        }
+    }
+
+    static std::string scene_name(const Case& c) { return c.id.substr(0, c.id.find('/')); }
 
     Case make_case(const Value& v, const std::string& name, const std::string& id) const {
         auto s = scene::parse_scene(v, origin_, name);
@@ -387,7 +536,7 @@ class Expander {
             if (!parse_path(path->text, axis.path))
                 fail(path->loc, p + ".path",
                      "\"" + path->text + "\" is not a key path; expected names and [index] joined by '.', like \"lights[0].spot_cutoff\"");
-            if (axis.path[0].key == "sweep" || axis.path[0].key == "name")
+            if (axis.path[0].key == "sweep" || axis.path[0].key == "name" || axis.path[0].key == "expect")
                 fail(path->loc, p + ".path", "\"" + axis.path[0].key + "\" cannot be swept; expected a key of the scene");
             // Default name: the last key, with any trailing indices as ".N" ("clear_color[0]" -> "clear_color.0").
             size_t last = axis.path.size();

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace ffc {
@@ -59,6 +60,17 @@ struct Comparison {
         return pixels ? 100.0 * double(pixels_differing + coverage_mismatch) / double(pixels) : 0.0;
     }
 };
+
+// The first NaN or infinite sample of a frame's float buffer, in memory order (bottom row first, then x,
+// channels R, G, B, A), and how many such samples there are.
+struct NonFinite {
+    int x = -1, y = -1, channel = -1; // GL coordinates: y = 0 is the bottom row; channel 0..3 = R, G, B, A
+    float value = 0.0f;               // NaN, +inf or -inf
+    std::int64_t samples = 0;         // non-finite samples in the whole frame
+};
+// Every pixel counts (coverage is not consulted). nullopt when every sample is finite, or the frame has
+// no float buffer (8-bit values cannot be NaN or Inf).
+std::optional<NonFinite> find_nonfinite(const Image& image);
 
 // Compares two frames of the same size. Precondition: ref and test have equal width and height.
 // Coverage: only when both frames carry coverage does a pixel covered on exactly one side count as a

@@ -7,6 +7,7 @@
 #include "ffconform/error.h"
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,10 @@ struct ReportBackend {
     std::vector<std::string> cpu_caps;
 };
 
-enum class CaseStatus { pass, fail, crash, timeout, error };
+// xfail: out of tolerance where the scene expects it (a known deviation, Case::expect.differ); does not
+// fail the run. xpass: within tolerance where the scene expects a deviation: it is gone, and that fails
+// the run (as pytest's strict xfail), so the scene's "expect" gets updated.
+enum class CaseStatus { pass, fail, crash, timeout, error, xfail, xpass };
 const char* to_string(CaseStatus status);
 
 struct CaseReport {
@@ -38,6 +42,10 @@ struct CaseReport {
     std::int64_t knife_edge_pixels = 0;    // pixels of the mask
     std::int64_t knife_edge_differing = 0; // of those, pixels that differ (any 8-bit channel, or coverage)
     Comparison outside_knife_edge;         // the comparison with the mask's pixels left out
+    // The scene's "expect" as it applied to this run's pair of backends (case.h, Expectation).
+    bool expect_applies = false;             // an expectation named one of the run's backends
+    std::vector<std::string> finite_checked; // backends whose float buffer had to hold no NaN/Inf
+    std::optional<KnownDeviation> deviation; // the known deviation between the two (xfail/xpass judging)
 };
 
 struct RunReport {
@@ -50,13 +58,15 @@ struct RunReport {
 
 struct RunSummary {
     std::int64_t cases = 0, passed = 0, failed = 0, crashed = 0, errors = 0;
+    std::int64_t xfailed = 0, xpassed = 0; // expected failures, and unexpected passes (which fail the run)
     std::int64_t pixels = 0, pixels_differing = 0, coverage_mismatch = 0;
     int max_abs_lsb = 0;
     std::int64_t knife_edge_differing = 0; // differing pixels (of pixels_differing + coverage_mismatch) at knife edges
 };
 RunSummary summarize(const RunReport& report);
 
-// One line per case for people: "PASS spot/cutoff=45 (max 0 LSB, 0 of 4096 px differ)".
+// One line per case for people: "PASS spot/cutoff=45 (max 0 LSB, 0 of 4096 px differ)", then ": message"
+// when the case has one (why it failed, or the known deviation).
 std::string describe_case(const CaseReport& c);
 
 Status write_report_json(const RunReport& report, const std::string& path);

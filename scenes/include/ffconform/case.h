@@ -4,6 +4,7 @@
 
 #include "ffconform/error.h"
 
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,12 +18,43 @@ struct Tolerance {
     double max_percent = 0.0;   // largest allowed share of differing pixels, in percent (0..100)
 };
 
+// A backend as a scene's "expect" names it: an exact backend name ("mesa:llvmpipe", "shim") or a family
+// ("shim:*": every backend of that kind). scenes/ checks only that it is a string; the CLI (app/run.cpp)
+// checks and matches it with the backend-name parser (ffconform/backend.h).
+struct BackendPattern {
+    std::string text;  // as written
+    std::string where; // "FILE:LINE:COL: error: KEYPATH" ("...: error: expect.finite[1]"): the start of an
+                       // error message about it
+};
+
+// A known deviation: scene key "expect.differ[i]", an entry whose "cases" select this case (all of them
+// when it has no "cases"). When the run's (ref, test) pair is `between` in either order, the case is
+// judged inverted: out of tolerance is "xfail" (expected), within tolerance is "xpass" (the deviation is
+// gone: a failure, so the scene gets updated).
+struct KnownDeviation {
+    std::array<BackendPattern, 2> between;
+    std::string why; // the reason, quoted in reports
+    std::string key; // "expect.differ[0]", for messages
+};
+
+// What a scene expects of its cases beyond the tolerance (scene key "expect"). A judgement, not
+// rendering state: it is not part of Case::canonical, so it changes no cache key.
+struct Expectation {
+    // Backends whose float buffer must hold no NaN or Inf ("expect.finite").
+    std::vector<BackendPattern> finite;
+    // The known deviations that apply to this case, in file order; the first whose pair matches a run
+    // decides.
+    std::vector<KnownDeviation> differ;
+    bool empty() const { return finite.empty() && differ.empty(); }
+};
+
 struct Case {
     std::string id;        // stable, readable: "<scene name>" or "<scene name>/axis=value,axis=value"
     std::string source;    // the scene file it came from (or "<text>" origin)
     std::string canonical; // the resolved scene as canonical JSON (sorted keys, no sweep): what is sent
                            // to workers and hashed for the reference cache
     Tolerance tolerance;
+    Expectation expect;
     int width = 0;         // image size in pixels
     int height = 0;
 };
