@@ -150,9 +150,15 @@ void RenderCache::store(const BackendIdentity& backend, const std::string& canon
     write_atomically(std::filesystem::path(dir_) / "frames" / (hash_hex(key) + ".bin"), b);
 }
 
-std::optional<BackendIdentity> RenderCache::load_identity(const std::string& backend_name) const {
+namespace {
+std::string identity_key(const BackendSpec& backend) {
+    return backend.name + "\n" + backend.library + "\n" + steering_environment();
+}
+} // namespace
+
+std::optional<BackendIdentity> RenderCache::load_identity(const BackendSpec& backend) const {
     if (!enabled_) return std::nullopt;
-    const std::string key = backend_name + "\n" + steering_environment();
+    const std::string key = identity_key(backend);
     auto text = read_all(std::filesystem::path(dir_) / "identity" / (hash_hex(key) + ".txt"));
     if (!text) return std::nullopt;
     std::istringstream in(*text);
@@ -176,11 +182,11 @@ std::optional<BackendIdentity> RenderCache::load_identity(const std::string& bac
     return id;
 }
 
-void RenderCache::store_identity(const std::string& backend_name, const BackendIdentity& id) const {
+void RenderCache::store_identity(const BackendSpec& backend, const BackendIdentity& id) const {
     if (!enabled_) return;
     for (const auto* field : {&id.name, &id.library, &id.renderer, &id.version, &id.driver})
         if (field->find('\n') != std::string::npos) return;
-    const std::string key = backend_name + "\n" + steering_environment();
+    const std::string key = identity_key(backend);
     std::string caps;
     for (const auto& cap : id.cpu_caps) caps += (caps.empty() ? "" : ",") + cap;
     std::string text = key + id.name + "\n" + id.library + "\n" + id.renderer + "\n" + id.version + "\n" + id.driver +

@@ -22,10 +22,11 @@ class RenderCache {
     std::optional<Image> load(const BackendIdentity& backend, const std::string& canonical, int width, int height) const;
     void store(const BackendIdentity& backend, const std::string& canonical, int width, int height, const Image& image) const;
 
-    // Identity of a backend by name without loading it: valid while the environment that steers Mesa
-    // and the library file are unchanged.
-    std::optional<BackendIdentity> load_identity(const std::string& backend_name) const;
-    void store_identity(const std::string& backend_name, const BackendIdentity& identity) const;
+    // Identity of a backend without loading it: valid for the same name and library (the path the name resolves to:
+    // another shim build is another library) while the environment that steers Mesa and the library file are
+    // unchanged.
+    std::optional<BackendIdentity> load_identity(const BackendSpec& backend) const;
+    void store_identity(const BackendSpec& backend, const BackendIdentity& identity) const;
 
     static std::string default_dir();
 

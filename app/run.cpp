@@ -467,7 +467,7 @@ int run_command(const RunOptions& options) {
         if (!spec) return print_error("--" + side.label + ": " + spec.error().message), kExitBadInput;
         side.spec = *spec;
         for (std::size_t j = 0; j < jobs; ++j) side.workers.push_back(std::make_unique<Worker>());
-        if (auto known = cache.load_identity(side.spec.name)) {
+        if (auto known = cache.load_identity(side.spec)) {
             side.identity = *known;
             continue;
         }
@@ -477,7 +477,7 @@ int run_command(const RunOptions& options) {
             return start.bad_input ? kExitBadInput : kExitBackend;
         }
         side.identity = start.identity;
-        cache.store_identity(side.spec.name, side.identity);
+        cache.store_identity(side.spec, side.identity);
     }
 
     // --- the cases --------------------------------------------------------------------------

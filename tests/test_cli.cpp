@@ -206,6 +206,25 @@ TEST_CASE("a second run of an unchanged suite renders nothing on Mesa", "[cli][c
     }
 }
 
+TEST_CASE("a cached identity and its frames are not reused for another build of the shim library", "[cli][cache]") {
+    TempDir dir;
+    const std::string args = "run " + kLitQuad + " --ref mesa:llvmpipe --test shim:llvmpipe --cache-dir " +
+                             shell_quote(dir / "cache");
+    auto first = run_ffconform(args + " --out " + shell_quote(dir / "first"));
+    REQUIRE(first.exit_code == 0);
+    const std::string library = read_json(dir / "first/report.json")["test"]["library"];
+    fs::create_directories(dir / "other");
+    fs::copy_file(library, dir / "other/libOSMesa.so.8");
+    const std::string other = dir / "other/libOSMesa.so.8";
+    auto second = run_ffconform(args + " --out " + shell_quote(dir / "second"), "FFCONFORM_SHIM_LIBRARY=" + shell_quote(other));
+    CAPTURE(second.out, second.err);
+    REQUIRE(second.exit_code == 0);
+    auto report = read_json(dir / "second/report.json");
+    CHECK(report["test"]["library"] == other);
+    CHECK(report["cases"][0]["test_cached"] == false);
+    CHECK(report["cases"][0]["ref_cached"] == true);
+}
+
 TEST_CASE("Bazel's test environment is honoured: outputs dir, XML output file, shard status file", "[cli][ci]") {
     TempDir dir;
     fs::create_directories(dir / "undeclared");
