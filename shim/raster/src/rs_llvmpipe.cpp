@@ -6,6 +6,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -167,6 +168,83 @@ void smooth_span_avx2(const Triangle& t, int x0, int n, float fy, bool colors, b
         }
     }
 }
+
+// Byte j of kByteMask[m] is 0xff where bit j of m is set.
+constexpr std::array<std::uint64_t, 256> byte_masks() {
+    std::array<std::uint64_t, 256> t{};
+    for (int m = 0; m < 256; ++m)
+        for (int j = 0; j < 8; ++j)
+            if (m & (1 << j)) t[std::size_t(m)] |= std::uint64_t(0xff) << (8 * j);
+    return t;
+}
+constexpr std::array<std::uint64_t, 256> kByteMask = byte_masks();
+
+// write_span's result for the span's first n & ~7 pixels, eight at a time: the depth test (LESS, LEQUAL, ALWAYS or
+// none) and write, the stencil kept or replaced by ref under the write mask where the depth test passes (replay's
+// coverage marking), and the colour of every channel (rgba8: the four unorm8 planes; else four float planes). Pixel
+// by pixel the same as write_span. Returns how many pixels it wrote (0 in any other state): the rest go to write_span.
+int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint32_t* z24, const std::uint8_t* const* u8,
+                    const float* const* col) {
+    if (!f.all_color_write || n < 8) return 0;
+    if (f.stencil && (f.stencil_func != GL_ALWAYS || (f.depth && f.stencil_depth_fail != GL_KEEP) ||
+                      (f.stencil_depth_pass != GL_KEEP && f.stencil_depth_pass != GL_REPLACE)))
+        return 0;
+    const GLenum func = f.depth ? f.depth_func : GL_ALWAYS;
+    if (func != GL_LESS && func != GL_LEQUAL && func != GL_ALWAYS) return 0;
+    const bool replace_stencil = f.stencil && f.stencil_depth_pass == GL_REPLACE;
+    const std::uint64_t keep = ~(std::uint64_t(0x0101010101010101) * f.write_mask);
+    const std::uint64_t put = std::uint64_t(0x0101010101010101) * (f.ref & f.write_mask);
+    const __m256i all = _mm256_set1_epi32(-1);
+    const int blocks = n & ~7;
+    for (int j = 0; j < blocks; j += 8) {
+        const std::size_t i = i0 + static_cast<std::size_t>(j);
+        const __m256i z = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(z24 + j));
+        __m256i pass = all;
+        if (func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
+            std::uint32_t* depth = f.depth_plane + i;
+            const __m256i d = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(depth));
+            pass = func == GL_LESS ? _mm256_cmpgt_epi32(d, z) : _mm256_andnot_si256(_mm256_cmpgt_epi32(z, d), all);
+            if (f.depth_write) _mm256_storeu_si256(reinterpret_cast<__m256i*>(depth), _mm256_blendv_epi8(d, z, pass));
+        } else if (f.depth && f.depth_write) {
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(f.depth_plane + i), z);
+        }
+        const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
+        if (bits == 0) continue;
+        if (replace_stencil) {
+            std::uint64_t s;
+            __builtin_memcpy(&s, f.stencil_plane + i, 8);
+            const std::uint64_t lanes = kByteMask[std::size_t(bits)];
+            s = (s & ~lanes) | (((s & keep) | put) & lanes);
+            __builtin_memcpy(f.stencil_plane + i, &s, 8);
+        }
+        if (f.rgba8) {
+            auto plane = [&](int ch) {
+                std::uint64_t v;
+                __builtin_memcpy(&v, u8[ch] + j, 8);
+                return _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(v)));
+            };
+            const __m256i rgba = _mm256_or_si256(_mm256_or_si256(plane(0), _mm256_slli_epi32(plane(1), 8)),
+                                                 _mm256_or_si256(_mm256_slli_epi32(plane(2), 16), _mm256_slli_epi32(plane(3), 24)));
+            _mm256_maskstore_epi32(reinterpret_cast<int*>(f.color8 + i * 4), pass, rgba);
+            continue;
+        }
+        // Four float planes to eight RGBA pixels (a 4x8 transpose), two pixels per store.
+        const __m256 r = _mm256_loadu_ps(col[0] + j), g = _mm256_loadu_ps(col[1] + j);
+        const __m256 b = _mm256_loadu_ps(col[2] + j), a = _mm256_loadu_ps(col[3] + j);
+        const __m256 rg_lo = _mm256_unpacklo_ps(r, g), rg_hi = _mm256_unpackhi_ps(r, g);
+        const __m256 ba_lo = _mm256_unpacklo_ps(b, a), ba_hi = _mm256_unpackhi_ps(b, a);
+        const __m256 p04 = _mm256_shuffle_ps(rg_lo, ba_lo, 0x44), p15 = _mm256_shuffle_ps(rg_lo, ba_lo, 0xee);
+        const __m256 p26 = _mm256_shuffle_ps(rg_hi, ba_hi, 0x44), p37 = _mm256_shuffle_ps(rg_hi, ba_hi, 0xee);
+        const __m256 pixels[4] = {_mm256_permute2f128_ps(p04, p15, 0x20), _mm256_permute2f128_ps(p26, p37, 0x20),
+                                  _mm256_permute2f128_ps(p04, p15, 0x31), _mm256_permute2f128_ps(p26, p37, 0x31)};
+        float* out = f.color32f + i * 4;
+        for (int k = 0; k < 4; ++k) {
+            const __m256i idx = _mm256_setr_epi32(2 * k, 2 * k, 2 * k, 2 * k, 2 * k + 1, 2 * k + 1, 2 * k + 1, 2 * k + 1);
+            _mm256_maskstore_ps(out + 8 * k, _mm256_permutevar8x32_epi32(pass, idx), pixels[k]);
+        }
+    }
+    return blocks;
+}
 #pragma GCC pop_options
 
 // Shades the covered pixels x0..x0+n-1 of row py (n <= kChunk) and writes them.
@@ -223,22 +301,31 @@ template <bool Fused, int Simd>
         }
     }
 
-    if (ops.rgba8) {
-        if (!converted)
-            for (int ch = 0; ch < 4; ++ch)
-                for (int j = 0; j < n; ++j) u8[ch][j] = unorm8_llvmpipe(col[ch][j]);
+    if (ops.rgba8 && !converted)
+        for (int ch = 0; ch < 4; ++ch)
+            for (int j = 0; j < n; ++j) u8[ch][j] = unorm8_llvmpipe(col[ch][j]);
+    // Eight pixels at a time where the state allows (AVX2), pixels first..n-1 one by one.
+    int first = 0;
+    if constexpr (Simd == 2) {
         const std::uint8_t* const planes[4] = {u8[0], u8[1], u8[2], u8[3]};
-        if (write_span_rgba8(ops, i0, n, z24, planes)) return;
-        for (int j = 0; j < n; ++j) {
+        const float* const fplanes[4] = {col[0], col[1], col[2], col[3]};
+        first = write_span_avx2(ops, i0, n, z24, planes, fplanes);
+        if (first == n) return;
+    }
+    const std::size_t at = i0 + static_cast<std::size_t>(first);
+    if (ops.rgba8) {
+        const std::uint8_t* const planes[4] = {u8[0] + first, u8[1] + first, u8[2] + first, u8[3] + first};
+        if (write_span_rgba8(ops, at, n - first, z24 + first, planes)) return;
+        for (int j = first; j < n; ++j) {
             const std::size_t i = i0 + static_cast<std::size_t>(j);
             if (!fragment_tests(ops, i, z24[j])) continue;
             const std::uint8_t rgba[4] = {u8[0][j], u8[1][j], u8[2][j], u8[3][j]};
             store_rgba8(ops, i, rgba);
         }
     } else {
-        const float* const planes[4] = {col[0], col[1], col[2], col[3]};
-        if (write_span_rgba32f(ops, i0, n, z24, planes)) return;
-        for (int j = 0; j < n; ++j) {
+        const float* const planes[4] = {col[0] + first, col[1] + first, col[2] + first, col[3] + first};
+        if (write_span_rgba32f(ops, at, n - first, z24 + first, planes)) return;
+        for (int j = first; j < n; ++j) {
             const std::size_t i = i0 + static_cast<std::size_t>(j);
             if (!fragment_tests(ops, i, z24[j])) continue;
             const float rgba[4] = {col[0][j], col[1][j], col[2][j], col[3][j]};
