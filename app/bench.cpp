@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -66,6 +68,9 @@ const std::vector<BenchScene>& bench_scenes() {
 }
 
 const char* const kShades[] = {"flat", "smooth", "phong"};
+
+// The lane beside shim:llvmpipe that lights with one generic program (FFSHIM_LIGHTING=generic).
+constexpr const char* kGenericLabel = "shim:llvmpipe+generic";
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
     for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
@@ -193,11 +198,91 @@ std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::stri
     return s + "</svg>\n";
 }
 
+// The summary: per lane the median time over all configurations and the median of per-configuration ratios to
+// the first backend; then the trades the bench exists to show. Rows are [lane][configuration]. Returns the trades
+// as the JSON array's entries.
+std::string print_summary(const std::vector<Row>& rows, const std::vector<std::string>& labels, std::size_t count,
+                          const std::string& first) {
+    // Per backend: median time over all configurations, and the median of per-configuration ratios to the first.
+    std::printf("\nmedian time per frame over %zu configurations (x = median of %s / backend per configuration), and "
+                "error at phong, finest:\n", count, first.c_str());
+    // The rows of two lanes on the same configurations (of one shade model, or all).
+    auto row_pairs = [&](const std::string& over, const std::string& under, const char* shade) {
+        std::vector<std::pair<const Row*, const Row*>> pairs;
+        for (std::size_t c = 0; c < count; ++c) {
+            const Row *a = nullptr, *b = nullptr;
+            for (std::size_t l = 0; l < labels.size(); ++l) {
+                if (labels[l] == over) a = &rows[l * count + c];
+                if (labels[l] == under) b = &rows[l * count + c];
+            }
+            if (a && b && (!shade || rows[c].shade == shade)) pairs.emplace_back(a, b);
+        }
+        return pairs;
+    };
+    auto ratio_of = [&](const std::string& over, const std::string& under, const char* shade) {
+        std::vector<double> ratios;
+        for (const auto& [a, b] : row_pairs(over, under, shade)) ratios.push_back(a->median_ms / std::max(b->median_ms, 1e-6));
+        return ratios;
+    };
+    std::string summary_json;
+    for (const auto& label : labels) {
+        std::vector<double> t;
+        std::string finest;
+        for (const Row& r : rows)
+            if (r.backend == label) {
+                t.push_back(r.median_ms);
+                if (r.shade == "phong" && r.tessellation == bench_scenes()[0].tessellations.back().first) {
+                    char buf[96];
+                    std::snprintf(buf, sizeof buf, "max %d LSB, RMSE %.2f", r.max_lsb, r.rmse);
+                    finest = buf;
+                }
+            }
+        std::printf("  %-22s %8.3f ms (x%.2f)   sphere phong 96x48: %s\n", label.c_str(), median(t),
+                    median(ratio_of(first, label, nullptr)), finest.c_str());
+    }
+    // The two trades the bench exists to show, as medians (and ranges) of per-configuration ratios.
+    struct Trade { const char* name; std::string over, under; const char* shade; };
+    const std::vector<Trade> trades = {
+        {"shim:fast over shim:llvmpipe, smooth", "shim:llvmpipe", "shim:fast", "smooth"},
+        {"shim:fast over shim:llvmpipe, flat", "shim:llvmpipe", "shim:fast", "flat"},
+        {"specialised over generic lighting, smooth", kGenericLabel, "shim:llvmpipe", "smooth"},
+        {"specialised over generic lighting, flat", kGenericLabel, "shim:llvmpipe", "flat"},
+    };
+    for (const Trade& trade : trades) {
+        std::vector<double> r = ratio_of(trade.over, trade.under, trade.shade);
+        if (r.empty()) continue;
+        const auto [lo, hi] = std::minmax_element(r.begin(), r.end());
+        // What the faster one gives up: its error against the truth less the other's, per configuration.
+        double rmse_change = 0, worst_rmse_change = 0;
+        int worst_lsb_change = 0;
+        std::vector<double> rmse_changes;
+        for (const auto& [slow, fast] : row_pairs(trade.over, trade.under, trade.shade)) {
+            rmse_changes.push_back(fast->rmse - slow->rmse);
+            worst_rmse_change = std::max(worst_rmse_change, fast->rmse - slow->rmse);
+            worst_lsb_change = std::max(worst_lsb_change, fast->max_lsb - slow->max_lsb);
+        }
+        rmse_change = median(rmse_changes);
+        std::printf("  speed-up, %s: x%.2f median over %zu configurations (x%.2f..x%.2f); error against the truth: RMSE "
+                    "%+.3f LSB median (worst %+.3f), max LSB worst %+d\n",
+                    trade.name, median(r), r.size(), *lo, *hi, rmse_change, worst_rmse_change, worst_lsb_change);
+        char b[512];
+        std::snprintf(b, sizeof b, "%s    {\"trade\": \"%s\", \"faster\": \"%s\", \"than\": \"%s\", \"shade\": \"%s\", "
+                                   "\"median_ratio\": %.4f, \"min_ratio\": %.4f, \"max_ratio\": %.4f, \"configurations\": %zu, "
+                                   "\"rmse_change_median\": %.4f, \"rmse_change_worst\": %.4f, \"max_lsb_change_worst\": %d}",
+                      summary_json.empty() ? "" : ",\n", trade.name, trade.under.c_str(), trade.over.c_str(), trade.shade,
+                      median(r), *lo, *hi, r.size(), rmse_change, worst_rmse_change, worst_lsb_change);
+        summary_json += b;
+    }
+
+    return summary_json;
+}
+
 } // namespace
 
 int bench_command(const std::string& executable, const BenchOptions& options) {
     std::vector<std::string> backends = options.backends;
-    if (backends.empty()) backends = {"mesa:llvmpipe", "mesa:softpipe", "shim:llvmpipe", "shim:softpipe", "shim:spec"};
+    if (backends.empty())
+        backends = {"mesa:llvmpipe", "mesa:softpipe", "shim:llvmpipe", "shim:softpipe", "shim:spec", "shim:fast"};
     if (options.size < 8 || options.size > 2048)
         return std::fprintf(stderr, "ffconform: bench: --size %d: expected 8..2048 pixels\n", options.size), kExitBadInput;
     if (options.repeat < 1 || options.repeat > 1000)
@@ -255,63 +340,71 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
         }
     }
 
-    std::vector<Row> rows;
-    std::printf("%-11s %-8s %-7s %-14s %10s %10s %8s %8s %9s\n", "scene", "tess", "shade", "backend", "first ms",
-                "median ms", "max LSB", "RMSE", "% >1 LSB");
+    // Every backend's worker runs side by side: each configuration goes round the backends in turn (one backend's
+    // frames of a configuration in a row, so each keeps its caches warm; the order rotating from one configuration
+    // to the next), so the machine's drift (these machines are shared) falls on all of them alike. Beside
+    // shim:llvmpipe, the same profile with one generic lighting program (FFSHIM_LIGHTING=generic): what
+    // specialising saves.
+    struct Lane {
+        std::string label, backend;
+        bool generic = false;
+        Worker worker;
+    };
+    std::deque<Lane> lanes; // Worker stays where it was started
+    auto add_lane = [&](const std::string& label, const std::string& backend, bool generic) {
+        Lane& lane = lanes.emplace_back();
+        lane.label = label;
+        lane.backend = backend;
+        lane.generic = generic;
+    };
     for (const auto& backend : backends) {
-        Worker w;
-        WorkerStart start = w.start(executable, backend, options.timeout_s);
-        if (!start.ok) return std::fprintf(stderr, "ffconform: bench: %s: %s\n", backend.c_str(), start.message.c_str()), kExitBackend;
-        for (const auto& cfg : configs) {
-            Row row{cfg.scene, cfg.tessellation, cfg.shade, backend};
-            std::vector<double> times;
-            Image last;
+        add_lane(backend, backend, false);
+        if (backend == "shim:llvmpipe") add_lane(kGenericLabel, backend, true);
+    }
+    for (Lane& lane : lanes) {
+        if (lane.generic) ::setenv("FFSHIM_LIGHTING", "generic", 1);
+        WorkerStart start = lane.worker.start(executable, lane.backend, options.timeout_s);
+        if (lane.generic) ::unsetenv("FFSHIM_LIGHTING");
+        if (!start.ok) return std::fprintf(stderr, "ffconform: bench: %s: %s\n", lane.label.c_str(), start.message.c_str()), kExitBackend;
+    }
+    std::printf("%-11s %-8s %-7s %-22s %10s %10s %8s %8s %9s\n", "scene", "tess", "shade", "backend", "first ms",
+                "median ms", "max LSB", "RMSE", "% >1 LSB");
+    std::vector<Row> rows(configs.size() * lanes.size()); // [lane][configuration]
+    for (std::size_t c = 0; c < configs.size(); ++c) {
+        const Config& cfg = configs[c];
+        std::vector<std::vector<double>> times(lanes.size());
+        for (std::size_t k = 0; k < lanes.size(); ++k) {
+            const std::size_t l = (c + k) % lanes.size(); // the order rotates, so no backend always follows the same one
             for (int r = 0; r <= options.repeat; ++r) {
-                RenderOutcome out = w.render(cfg.c.canonical, cfg.c.width, cfg.c.height, options.timeout_s);
+                RenderOutcome out = lanes[l].worker.render(cfg.c.canonical, cfg.c.width, cfg.c.height, options.timeout_s);
                 if (out.kind != RenderOutcome::Kind::ok)
-                    return std::fprintf(stderr, "ffconform: bench: %s on %s: %s\n", cfg.c.id.c_str(), backend.c_str(),
+                    return std::fprintf(stderr, "ffconform: bench: %s on %s: %s\n", cfg.c.id.c_str(), lanes[l].label.c_str(),
                                         out.message.c_str()), kExitBackend;
-                if (r == 0) row.first_ms = out.ms;
-                else times.push_back(out.ms);
-                if (r == options.repeat) last = std::move(out.image);
+                Row& row = rows[l * configs.size() + c];
+                if (r == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, 0, out.ms};
+                else times[l].push_back(out.ms);
+                if (r == options.repeat) measure_error(truth[cfg.scene], out.image, row);
             }
-            row.median_ms = median(times);
-            measure_error(truth[cfg.scene], last, row);
-            std::printf("%-11s %-8s %-7s %-14s %10.3f %10.3f %8d %8.2f %9.2f\n", row.scene.c_str(), row.tessellation.c_str(),
-                        row.shade.c_str(), backend.c_str(), row.first_ms, row.median_ms, row.max_lsb, row.rmse,
-                        row.percent_over_1);
-            std::fflush(stdout);
-            rows.push_back(row);
         }
+        for (std::size_t l = 0; l < lanes.size(); ++l) {
+            Row& row = rows[l * configs.size() + c];
+            row.median_ms = median(times[l]);
+            std::printf("%-11s %-8s %-7s %-22s %10.3f %10.3f %8d %8.2f %9.2f\n", row.scene.c_str(), row.tessellation.c_str(),
+                        row.shade.c_str(), row.backend.c_str(), row.first_ms, row.median_ms, row.max_lsb, row.rmse,
+                        row.percent_over_1);
+        }
+        std::fflush(stdout);
     }
 
-    // Per backend: median time over all configurations, relative to the first backend.
-    std::printf("\nmedian time per frame over %zu configurations (x = %s / backend), and error at phong, finest:\n",
-                configs.size(), backends[0].c_str());
-    std::map<std::string, std::vector<double>> ratio;
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-        const Row& base = rows[i % configs.size()];
-        ratio[rows[i].backend].push_back(base.median_ms / std::max(rows[i].median_ms, 1e-6));
-    }
-    for (const auto& b : backends) {
-        std::vector<double> t;
-        std::string finest;
-        for (const Row& r : rows)
-            if (r.backend == b) {
-                t.push_back(r.median_ms);
-                if (r.shade == "phong" && r.tessellation == bench_scenes()[0].tessellations.back().first) {
-                    char buf[96];
-                    std::snprintf(buf, sizeof buf, "max %d LSB, RMSE %.2f", r.max_lsb, r.rmse);
-                    finest = buf;
-                }
-            }
-        std::printf("  %-14s %8.3f ms (x%.2f)   sphere phong 96x48: %s\n", b.c_str(), median(t), median(ratio[b]), finest.c_str());
-    }
+    std::vector<std::string> labels;
+    for (const Lane& lane : lanes) labels.push_back(lane.label);
+    const std::string summary_json = print_summary(rows, labels, configs.size(), backends[0]);
 
     std::string csv = "scene,tessellation,shade,backend,first_ms,median_ms,max_lsb,rmse_lsb,percent_over_1_lsb\n";
     std::string json = "{\n  \"schema\": \"ffconform-bench/1\",\n  \"size\": " + std::to_string(options.size) +
                        ",\n  \"repeat\": " + std::to_string(options.repeat) +
-                       ",\n  \"truth\": \"shim:spec, shade_model phong, finest tessellation\",\n  \"rows\": [\n";
+                       ",\n  \"truth\": \"shim:spec, shade_model phong, finest tessellation\",\n  \"speedups\": [\n" +
+                       summary_json + "\n  ],\n  \"rows\": [\n";
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const Row& r = rows[i];
         char b[512];
@@ -328,7 +421,7 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
     json += "  ]\n}\n";
     fs::create_directories(options.out, ec);
     for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
-             {"bench.csv", csv}, {"bench.json", json}, {"pareto.svg", pareto_svg(rows, backends)}})
+             {"bench.csv", csv}, {"bench.json", json}, {"pareto.svg", pareto_svg(rows, labels)}})
         if (auto st = write_file_atomically((fs::path(options.out) / name).string(), text); !st)
             return std::fprintf(stderr, "ffconform: bench: %s\n", st.error().message.c_str()), kExitBadInput;
     std::printf("ffconform: bench: %s/bench.csv, bench.json, pareto.svg\n", options.out.c_str());

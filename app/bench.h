@@ -11,7 +11,7 @@
 namespace ffc {
 
 struct BenchOptions {
-    std::vector<std::string> backends; // empty: mesa:llvmpipe mesa:softpipe shim:llvmpipe shim:softpipe shim:spec
+    std::vector<std::string> backends; // empty: mesa:llvmpipe mesa:softpipe shim:llvmpipe shim:softpipe shim:spec shim:fast
     int size = 128;                    // image width and height, pixels
     int repeat = 5;                    // frames after the first; the median is reported
     std::string out = "ffconform-bench";

@@ -26,7 +26,7 @@ using nlohmann::json;
 constexpr int kChannel = 0;                  // the channel measured: red
 constexpr double kMaxSpread = 1.0 / 16384.0; // the plane's corners must be lit alike within this (1/64 LSB)
 const std::vector<std::string> kDefaultBackends = {"mesa:llvmpipe", "mesa:softpipe", "shim:llvmpipe",
-                                                   "shim:softpipe", "shim:spec"};
+                                                   "shim:softpipe", "shim:spec", "shim:fast"};
 
 // --- the model: GL 2.1 §2.14.1 in double precision ------------------------------------------------
 

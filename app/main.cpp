@@ -221,7 +221,7 @@ int main(int argc, char** argv) {
     auto* bench_cmd = app.add_subcommand("bench", "Time and error against the truth per backend, shade model and "
                                                   "tessellation; a table, CSV, JSON and a Pareto plot");
     bench_cmd->add_option("backends", bench.backends, "Backends (default: mesa:llvmpipe mesa:softpipe shim:llvmpipe "
-                                                      "shim:softpipe shim:spec)");
+                                                      "shim:softpipe shim:spec shim:fast)");
     bench_cmd->add_option("--size", bench.size, "Image width and height in pixels")->capture_default_str();
     bench_cmd->add_option("--repeat", bench.repeat, "Frames after the first; their median is reported")->capture_default_str();
     bench_cmd->add_option("--out", bench.out, "Folder for bench.csv, bench.json and pareto.svg")->capture_default_str();
@@ -236,7 +236,7 @@ int main(int argc, char** argv) {
                            "Ramp scene files, folders or built-in suites (default: curves)");
     curves_cmd->add_option("--backend,-b", curves.backends,
                            "Backend (repeatable; default: mesa:llvmpipe mesa:softpipe shim:llvmpipe "
-                           "shim:softpipe shim:spec)")
+                           "shim:softpipe shim:spec shim:fast)")
         ->allow_extra_args(false);
     curves_cmd->add_option("--json", curves.json, "Also write the results as JSON to this file");
     curves_cmd->add_option("--timeout", curves.timeout_s, "Seconds one backend may take for one step")

@@ -1,6 +1,6 @@
 // The shim in-process: time per frame of default-suite cases at a given size, per profile, so profiles
-// compare side by side in one run without process or pipe overhead. A frame is one replay of the case
-// into an RGBA8 buffer (what a program linked to the drop-in pays per frame).
+// compare side by side in one run without process or pipe overhead. A frame is one replay of the case,
+// parsed once, into an RGBA8 buffer (what a program linked to the drop-in pays per frame).
 //   build/bench/bench_shim [--benchmark_filter=...]
 #include "ffconform/case.h"
 #include "ffconform/gl_table.h"
@@ -42,13 +42,14 @@ void BM_ShimFrame(benchmark::State& state, const char* profile, const char* file
     OSMesaContext ctx = create(OSMESA_RGBA, 24, 8, 0, nullptr);
     ffshim_select_profile(ctx, profile);
     make_current(ctx, buffer.data(), GL_UNSIGNED_BYTE, size, size);
+    auto prepared = ffc::prepare_case(c.canonical);
     for (auto _ : state) {
         gl.MatrixMode(GL_PROJECTION);
         gl.PushMatrix();
         gl.MatrixMode(GL_MODELVIEW);
         gl.PushMatrix();
         push_attrib(GL_ALL_ATTRIB_BITS);
-        if (!ffc::replay_case(c.canonical, gl)) state.SkipWithError("replay failed");
+        if (!ffc::replay_case(*prepared, gl)) state.SkipWithError("replay failed");
         pop_attrib();
         gl.MatrixMode(GL_PROJECTION);
         gl.PopMatrix();
@@ -65,10 +66,13 @@ void BM_ShimFrame(benchmark::State& state, const char* profile, const char* file
 FRAME(llvmpipe, "spot.json", 3, spot);
 FRAME(softpipe, "spot.json", 3, spot);
 FRAME(spec, "spot.json", 3, spot);
+FRAME(fast, "spot.json", 3, spot);
 FRAME(llvmpipe, "eight-lights.json", 0, eight_lights);
 FRAME(spec, "eight-lights.json", 0, eight_lights);
+FRAME(fast, "eight-lights.json", 0, eight_lights);
 FRAME(llvmpipe, "directional.json", 0, directional);
 FRAME(spec, "directional.json", 0, directional);
+FRAME(fast, "directional.json", 0, directional);
 
 } // namespace
 

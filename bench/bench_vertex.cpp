@@ -12,6 +12,7 @@
 // directional lights (h computed once in C), which phong gives up: +20 instructions of normal transform per
 // vertex (~55 vs ~57 ns). pow itself is data-dependent (its base is 0 more often with phong's narrower lobe).
 //   build/bench/bench_vertex [--benchmark_filter=SpecularModel]
+#include "ffshim/fragment_light.h"
 #include "ffshim/vertex_stage.h"
 
 #include <benchmark/benchmark.h>
@@ -110,6 +111,31 @@ void BM_SpecularModel(benchmark::State& state, ffshim::SpecularModel model) {
     state.SetItemsProcessed(state.iterations() * std::int64_t(in.size()));
 }
 
+// BM_FragmentSpecularModel: the same question per pixel (shade model "phong"), on the fragment stage of the
+// llvmpipe profile: 4096 fragments of a point light and one directional light, (n.h)^s against (r.v)^s.
+// Arg: 0 infinite viewer, 1 local viewer. Measured (callgrind, instructions per fragment with pow, toggled on
+// FragmentLighting::shade): blinn 688 / phong 608 (infinite viewer), 712 / 657 (local viewer); ~76 / ~73 ns and
+// ~90 / ~82 ns. Per pixel both vectors are formed per fragment, and h needs a normalisation that r does not, so
+// Blinn-Phong saves nothing there either.
+void BM_FragmentSpecularModel(benchmark::State& state, ffshim::SpecularModel model) {
+    ffshim::VertexState vs = scenario(kOneDirectional);
+    vs.lighting.lights[1] = vs.lighting.lights[0];
+    vs.lighting.lights[1].position_eye = {1, 1, 1, 1};
+    vs.lighting.model.local_viewer = state.range(0) == 1;
+    ffshim::FragmentLighting lighting;
+    lighting.configure(vs.lighting, {ffshim::Profile::llvmpipe, true}, model);
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::vector<ffshim::FragmentIn> in(4096);
+    for (auto& f : in) {
+        f.eye_position = {u(rng), u(rng), u(rng) - 3.0f};
+        f.eye_normal = glm::vec3(u(rng), u(rng), 1);
+    }
+    for (auto _ : state)
+        for (const auto& f : in) benchmark::DoNotOptimize(lighting.shade(f));
+    state.SetItemsProcessed(state.iterations() * std::int64_t(in.size()));
+}
+
 using ffshim::Profile;
 using ffshim::Specialisation;
 // Arg: 0 one directional light, 1 one attenuated spot, 2 eight mixed lights.
@@ -120,6 +146,8 @@ BENCHMARK_CAPTURE(BM_VertexStage, softpipe_generic, Profile::softpipe, false, Sp
 // Arg: 0 directional (blinn in object space), 1 directional in eye space, 2 point light, 3 point light + local viewer.
 BENCHMARK_CAPTURE(BM_SpecularModel, blinn, ffshim::SpecularModel::blinn)->DenseRange(0, 3);
 BENCHMARK_CAPTURE(BM_SpecularModel, phong, ffshim::SpecularModel::phong)->DenseRange(0, 3);
+BENCHMARK_CAPTURE(BM_FragmentSpecularModel, blinn, ffshim::SpecularModel::blinn)->DenseRange(0, 1);
+BENCHMARK_CAPTURE(BM_FragmentSpecularModel, phong, ffshim::SpecularModel::phong)->DenseRange(0, 1);
 
 } // namespace
 

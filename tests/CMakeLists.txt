@@ -58,6 +58,10 @@ ffconform_add_suite(NAME default SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/defa
   ARGS --ref mesa:llvmpipe --test shim:llvmpipe)
 ffconform_add_suite(NAME default-softpipe SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/default
   ARGS --ref mesa:softpipe --test shim:softpipe)
+# shim:fast trades accuracy for speed: every pixel within 8 LSB of llvmpipe and none differing in coverage
+# (measured: max 7 LSB, on two shininess-0 cases at n.L = 0; 95% of the suite's pixels exact).
+ffconform_add_suite(NAME default-fast SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/default
+  ARGS --ref mesa:llvmpipe --test shim:fast --max-lsb 8)
 # Mesa's two drivers against each other: they differ measurably (softpipe's fill rule includes
 # right/top edges; powf vs llvmpipe's exp2/log2 pow), so the bound is the one measured on the suite:
 # at most 0.1% of a case's pixels more than 1 LSB off or differing in coverage.
@@ -100,6 +104,10 @@ ffconform_add_suite(NAME extremes-spec SCENES ${PROJECT_SOURCE_DIR}/scenes/suite
   ARGS --ref mesa:llvmpipe --test shim:spec)
 ffconform_add_suite(NAME extremes-spec-softpipe SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
   ARGS --ref mesa:softpipe --test shim:spec)
+# shim:fast against the spec at the extremes: within 2 LSB (its table pow and estimates), finite, and where it
+# resolves an overflow as Mesa does, a known deviation.
+ffconform_add_suite(NAME extremes-fast SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
+  ARGS --ref shim:spec --test shim:fast --max-lsb 2)
 
 # The shim against Mesa in the same process: each Mesa driver is fixed per process, so softpipe has a
 # test program of its own.
@@ -112,7 +120,8 @@ endforeach()
 ffconform_add_test_program(test_shim_phong SOURCES test_shim_phong.cpp LIBS ffshim_api ffconform_reference ffconform_scenes PkgConfig::OSMESA)
 
 ffconform_add_test_program(test_shim_light
-  SOURCES test_shim_light.cpp test_shim_light_mesa.cpp test_shim_light_generic.cpp shim_light/mesa_probe.cpp
+  SOURCES test_shim_light.cpp test_shim_light_mesa.cpp test_shim_light_generic.cpp test_shim_fast.cpp
+    shim_light/mesa_probe.cpp
   LIBS ffshim_light PkgConfig::OSMESA)
 target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -113,9 +113,9 @@ TEST_CASE("bad input gets one clear line naming it, exit 2, and nothing is writt
          "ffconform: --ref: backend \"mesa:swrast\": unknown Mesa driver \"swrast\"; expected llvmpipe or softpipe\n"},
         {"run " + kLitQuad + " --test vulkan" + out,
          "ffconform: --test: unknown backend \"vulkan\"; expected one of mesa, mesa:llvmpipe, mesa:softpipe, "
-         "osmesa:PATH, shim, shim:llvmpipe, shim:softpipe, shim:spec\n"},
-        {"run " + kLitQuad + " --test shim:fast" + out,
-         "ffconform: --test: backend \"shim:fast\": unknown shim profile \"fast\"; expected llvmpipe, softpipe or spec\n"},
+         "osmesa:PATH, shim, shim:llvmpipe, shim:softpipe, shim:spec, shim:fast\n"},
+        {"run " + kLitQuad + " --test shim:quick" + out,
+         "ffconform: --test: backend \"shim:quick\": unknown shim profile \"quick\"; expected llvmpipe, softpipe, spec or fast\n"},
         {"run " + kLitQuad + " --test osmesa:/no/such/lib.so" + out,
          "ffconform: --test: backend \"osmesa:/no/such/lib.so\": no such library file \"/no/such/lib.so\"; expected "
          "the path of an OSMesa-ABI shared library\n"},
@@ -432,16 +432,19 @@ TEST_CASE("a scene's expect naming a backend that does not exist is bad input: o
 TEST_CASE("bench measures every backend, shade model and tessellation against the shim:spec phong truth",
           "[cli][bench]") {
     TempDir dir;
-    auto r = run_ffconform("bench shim:spec shim:llvmpipe --size 24 --repeat 1 --out " + shell_quote(dir / "b"));
+    auto r = run_ffconform("bench shim:spec shim:llvmpipe shim:fast --size 24 --repeat 1 --out " + shell_quote(dir / "b"));
     CAPTURE(r.out, r.err);
     REQUIRE(r.exit_code == 0);
     auto bench = read_json(dir / "b/bench.json");
     CHECK(bench["schema"] == "ffconform-bench/1");
     const auto& rows = bench["rows"];
-    REQUIRE(rows.size() == 2 * 2 * 5 * 3); // backends x scenes x tessellations x shade models
+    // backends (shim:llvmpipe twice: specialised and generic lighting) x scenes x tessellations x shade models
+    REQUIRE(rows.size() == 4 * 2 * 5 * 3);
+    std::set<std::string> lanes;
     std::set<std::string> shades;
     for (const auto& row : rows) {
         shades.insert(row["shade"].get<std::string>());
+        lanes.insert(row["backend"].get<std::string>());
         CHECK(row["median_ms"].get<double>() > 0);
         // The truth is shim:spec's own phong at the finest tessellation: there it has no error at all,
         // and flat shading of the coarsest mesh is far from it.
@@ -452,8 +455,25 @@ TEST_CASE("bench measures every backend, shade model and tessellation against th
             CHECK(row["rmse_lsb"].get<double>() > 1.0);
     }
     CHECK(shades == std::set<std::string>{"flat", "smooth", "phong"});
+    CHECK(lanes == std::set<std::string>{"shim:spec", "shim:llvmpipe", "shim:llvmpipe+generic", "shim:fast"});
+    // The two trades, per shade model: shim:fast over shim:llvmpipe, specialised over generic lighting. Generic
+    // lighting renders the same bits, so it changes no error; shim:fast states what it gives up.
+    std::set<std::string> trades;
+    for (const auto& trade : bench["speedups"]) {
+        trades.insert(trade["trade"].get<std::string>());
+        CHECK(trade["configurations"] == 10);
+        CHECK(trade["median_ratio"].get<double>() > 0);
+        if (trade["than"] == "shim:llvmpipe+generic") {
+            CHECK(trade["rmse_change_worst"] == 0);
+            CHECK(trade["max_lsb_change_worst"] == 0);
+        }
+    }
+    CHECK(trades == std::set<std::string>{"shim:fast over shim:llvmpipe, smooth", "shim:fast over shim:llvmpipe, flat",
+                                          "specialised over generic lighting, smooth",
+                                          "specialised over generic lighting, flat"});
+    CHECK(r.out.find("speed-up, shim:fast over shim:llvmpipe, smooth: x") != std::string::npos);
     const std::string csv = read_text(dir / "b/bench.csv");
-    CHECK(std::count(csv.begin(), csv.end(), '\n') == 61);
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == 121);
     CHECK(read_text(dir / "b/pareto.svg").find("<svg") == 0);
 }
 

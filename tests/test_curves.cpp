@@ -30,13 +30,13 @@ std::string fake_backend() {
 
 } // namespace
 
-TEST_CASE("curves judges every ramp and property: shim:spec holds them all, Mesa breaks only shininess 0 "
-          "under attenuation",
+TEST_CASE("curves judges every ramp and property: shim:spec and shim:fast hold them all, Mesa breaks only "
+          "shininess 0 under attenuation",
           "[cli][curves]") {
     TempDir dir;
     const std::string json_file = dir / "curves.json";
     auto r =
-        run_ffconform("curves --backend shim:spec --backend mesa:llvmpipe --json " + shell_quote(json_file));
+        run_ffconform("curves --backend shim:spec --backend mesa:llvmpipe --backend shim:fast --json " + shell_quote(json_file));
     CAPTURE(r.out, r.err);
     // Mesa's LIT with attenuation makes (n.h)^0 other than 1 (shim/README.md): a real finding, exit 1.
     REQUIRE(r.exit_code == 1);
@@ -46,9 +46,11 @@ TEST_CASE("curves judges every ramp and property: shim:spec holds them all, Mesa
     auto doc = read_json(json_file);
     CHECK(doc["schema"] == "ffconform-curves/1");
     CHECK(std::fabs(doc["eps"].get<double>() - (1.0 / 255 + 1.0 / 8192)) < 1e-12);
-    REQUIRE(doc["backends"].size() == 2);
+    REQUIRE(doc["backends"].size() == 3);
     CHECK(doc["backends"][0]["name"] == "shim:spec");
     CHECK(doc["backends"][1]["name"] == "mesa:llvmpipe");
+    // shim:fast's table pow is monotonic and its estimates keep the steps within eps.
+    CHECK(doc["backends"][2]["name"] == "shim:fast");
 
     std::set<std::string> ramps;
     for (const auto& ramp : doc["ramps"]) {
@@ -57,7 +59,7 @@ TEST_CASE("curves judges every ramp and property: shim:spec holds them all, Mesa
         CAPTURE(name);
         CHECK(ramp["direction"] == "non-increasing");
         CHECK(ramp["steps"].size() >= 17);
-        REQUIRE(ramp["measurements"].size() == 2);
+        REQUIRE(ramp["measurements"].size() == 3);
         for (const auto& m : ramp["measurements"])
             CHECK(m["rgba8"].size() == ramp["steps"].size());
         // The ramps span the 8-bit range: not all 0, not all 255.
@@ -90,7 +92,7 @@ TEST_CASE("curves judges every ramp and property: shim:spec holds them all, Mesa
         CHECK(row["broken_steps"] == 1);
         CHECK(row["message"].get<std::string>().rfind("broken at step 1 (shininess=4): ", 0) == 0);
     }
-    for (const char* backend : {"shim:spec", "mesa:llvmpipe"}) {
+    for (const char* backend : {"shim:spec", "mesa:llvmpipe", "shim:fast"}) {
         CAPTURE(backend);
         CHECK(seen[backend] == kRamps);
     }

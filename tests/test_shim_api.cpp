@@ -356,7 +356,10 @@ TEST_CASE("the shim names its profile in GL_RENDERER and GL_VERSION", "[shim][ap
     CHECK(std::string(reinterpret_cast<const char*>(c.gl.GetString(GL_VERSION))) == "1.5 ffshim");
     CHECK(ffshim_select_profile(c.ctx, "softpipe") == 1);
     CHECK(std::string(reinterpret_cast<const char*>(c.gl.GetString(GL_RENDERER))) == "ffshim softpipe profile");
+    CHECK(ffshim_select_profile(c.ctx, "fast") == 1);
+    CHECK(std::string(reinterpret_cast<const char*>(c.gl.GetString(GL_RENDERER))) == "ffshim fast profile");
     CHECK(ffshim_select_profile(c.ctx, "nonsense") == 0);
+    CHECK(std::string(reinterpret_cast<const char*>(c.gl.GetString(GL_RENDERER))) == "ffshim fast profile");
     CHECK(ffshim::lookup("glNotAFunction") == nullptr);
     auto gpa = reinterpret_cast<decltype(&OSMesaGetProcAddress)>(ffshim::lookup("OSMesaGetProcAddress"));
     CHECK(reinterpret_cast<void*>(gpa("glBegin")) == ffshim::lookup("glBegin"));

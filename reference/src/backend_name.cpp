@@ -7,7 +7,7 @@ namespace ffc {
 
 namespace {
 constexpr const char* kKnownNames =
-    "mesa, mesa:llvmpipe, mesa:softpipe, osmesa:PATH, shim, shim:llvmpipe, shim:softpipe, shim:spec";
+    "mesa, mesa:llvmpipe, mesa:softpipe, osmesa:PATH, shim, shim:llvmpipe, shim:softpipe, shim:spec, shim:fast";
 } // namespace
 
 std::string shim_library_path() {
@@ -50,9 +50,9 @@ Result<BackendSpec> parse_backend_name(std::string_view name) {
     }
     if (name == "shim" || name.starts_with("shim:")) {
         std::string profile = name == "shim" ? "llvmpipe" : std::string(name.substr(5));
-        if (profile != "llvmpipe" && profile != "softpipe" && profile != "spec")
+        if (profile != "llvmpipe" && profile != "softpipe" && profile != "spec" && profile != "fast")
             return Error{"backend \"" + std::string(name) + "\": unknown shim profile \"" + profile +
-                         "\"; expected llvmpipe, softpipe or spec"};
+                         "\"; expected llvmpipe, softpipe, spec or fast"};
         spec.kind = BackendKind::shim;
         spec.driver = profile;
         spec.name = "shim:" + profile;

@@ -2,6 +2,7 @@
 # and shim:spec.
 add_library(ffshim_light STATIC
   src/vertex_stage.cpp
+  src/vertex_fast.cpp
   src/light_math.cpp
   src/light_spec.cpp
   src/fragment_light.cpp)

@@ -88,6 +88,9 @@ struct DistinctVertices {
 struct osmesa_context {
     // Profile and arithmetic.
     ffshim::Arithmetic arithmetic;
+    // FFSHIM_LIGHTING=generic at context creation: one lighting program for every light configuration instead of
+    // one specialised to the state (the same bits; what `ffconform bench` measures specialising saves).
+    ffshim::Specialisation specialisation = ffshim::Specialisation::per_state;
 
     // Configuration from OSMesaCreateContextExt.
     GLenum format = OSMESA_RGBA;

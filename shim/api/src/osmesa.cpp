@@ -37,11 +37,12 @@ bool cpu_has_fma_for_llvmpipe() noexcept {
 
 void apply_profile(osmesa_context* c, Profile p) {
     c->arithmetic.profile = p;
-    c->arithmetic.fma = p == Profile::llvmpipe ? cpu_has_fma_for_llvmpipe() : false;
+    c->arithmetic.fma = p == Profile::llvmpipe || p == Profile::fast ? cpu_has_fma_for_llvmpipe() : false;
     switch (p) {
     case Profile::llvmpipe: c->renderer = "ffshim llvmpipe profile"; break;
     case Profile::softpipe: c->renderer = "ffshim softpipe profile"; break;
     case Profile::spec: c->renderer = "ffshim spec profile"; break;
+    case Profile::fast: c->renderer = "ffshim fast profile"; break;
     }
     c->vertex_dirty = true;
 }
@@ -52,6 +53,7 @@ bool profile_from_name(const char* name, Profile& p) {
     if (n == "llvmpipe") p = Profile::llvmpipe;
     else if (n == "softpipe") p = Profile::softpipe;
     else if (n == "spec") p = Profile::spec;
+    else if (n == "fast") p = Profile::fast;
     else return false;
     return true;
 }
@@ -73,6 +75,8 @@ OSMesaContext CreateContextExt(GLenum format, GLint depthBits, GLint stencilBits
     Profile p = Profile::llvmpipe;
     if (!profile_from_name(std::getenv("FFSHIM_PROFILE"), p)) p = Profile::llvmpipe;
     apply_profile(c, p);
+    if (const char* lighting = std::getenv("FFSHIM_LIGHTING"); lighting && std::strcmp(lighting, "generic") == 0)
+        c->specialisation = Specialisation::generic;
     // Light 0's initial colours (OpenGL 2.1 table 6.11).
     c->st.lighting.lights[0].diffuse = {1, 1, 1, 1};
     c->st.lighting.lights[0].specular = {1, 1, 1, 1};

@@ -300,6 +300,7 @@ void FragmentLighting::configure(const LightingState& lighting, const Arithmetic
         break;
     case Profile::softpipe: choose(Softpipe{}); break;
     case Profile::llvmpipe:
+    case Profile::fast: // per-pixel lighting is llvmpipe's in shim:fast
     default:
         if (arithmetic.fma) choose(LlvmpipeFma{});
         else choose(LlvmpipeNoFma{});

@@ -13,6 +13,7 @@
 
 #include "ffshim/light_math.h"
 #include "light_spec.h"
+#include "vertex_fast.h"
 
 #include <algorithm>
 #include <cmath>
@@ -155,6 +156,7 @@ struct StageData {
     LightUniforms lu[8];
     LightFn fn[8]{};           // per enabled light (indexed like `lights`)
     VertexState state;         // kept for the spec profile
+    fast_light::Program fast;  // shim:fast's lighting (when lit per vertex on a CPU with AVX2 and FMA)
     void (*runner)(const StageData&, const VertexIn*, VertexOut*, std::size_t) = nullptr;
 };
 } // namespace light_detail
@@ -417,6 +419,47 @@ void run_spec(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t co
     spec::run(s.state, in, out, count);
 }
 
+void run_fast(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t count) {
+    fast_light::run(s.fast, in, out, count);
+}
+
+// shim:fast's program: the uniforms configure() resolved in eye space, pow tables for the exponents.
+void build_fast_program(ImplT& s) {
+    fast_light::Program& f = s.fast;
+    std::copy(std::begin(s.mv), std::end(s.mv), f.mv);
+    std::copy(std::begin(s.mvp), std::end(s.mvp), f.mvp);
+    std::copy(std::begin(s.inv), std::end(s.inv), f.inv);
+    f.normalize = s.normalize;
+    f.normal_scale = !s.normalize && s.rescale ? s.normal_scale : 1.0f;
+    f.two_side = s.two_side;
+    f.separate = s.separate;
+    f.local_viewer = s.local_viewer;
+    f.reflect = s.reflect;
+    f.shiny = !s.shininess_zero;
+    f.cm_mask = s.cm_mask;
+    f.lm_ambient = s.lm_ambient;
+    for (int face = 0; face < 2; ++face) {
+        for (int t = 0; t < 4; ++t) f.material[face][t] = s.material[face][t];
+        if (f.shiny) f.shine_pow[face] = fast_light::pow_table(s.shininess[face]);
+    }
+    for (int i : s.lights) {
+        const LightUniforms& u = s.lu[i];
+        fast_light::Light L;
+        L.positional = u.positional;
+        L.spot = u.spot;
+        L.attenuated = u.attenuated;
+        L.position = u.position;
+        L.vp_inf = u.vp_inf;
+        L.half_inf = u.half_inf;
+        L.spot_dir = u.spot_dir;
+        L.cos_cutoff = u.cos_cutoff;
+        if (u.spot && u.spot_exponent != 0.0f) L.spot_pow = fast_light::pow_table(u.spot_exponent);
+        L.k = u.k;
+        for (int t = 0; t < 3; ++t) L.color[t] = u.color[t];
+        f.lights.push_back(std::move(L));
+    }
+}
+
 } // namespace
 
 VertexStage::VertexStage() : impl_(std::make_unique<Impl>()) { configure(VertexState{}, Arithmetic{}); }
@@ -461,7 +504,8 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
     const bool need_vertices = any_positional_or_spot || s.separate || s.local_viewer;
     // The Phong reflection model is beyond Mesa's fixed-function program: it is lit in eye space, as the GLSL
     // program that renders it on Mesa is.
-    s.need_eye = need_vertices || !mv.length_preserving() || s.reflect;
+    // shim:fast lights in eye space always (one program, no object-space variant).
+    s.need_eye = need_vertices || !mv.length_preserving() || s.reflect || arithmetic.profile == Profile::fast;
     s.normalize = ls.normalize;
     s.rescale = ls.rescale_normal;
 
@@ -576,6 +620,10 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
     if (arithmetic.profile == Profile::softpipe) choose(Softpipe{});
     else if (arithmetic.fma) choose(LlvmpipeFma{});
     else choose(LlvmpipeNoFma{});
+    if (arithmetic.profile == Profile::fast && s.lighting && !s.per_pixel && fast_light::available()) {
+        build_fast_program(s);
+        s.runner = &run_fast;
+    }
 }
 
 namespace {

@@ -74,6 +74,7 @@ struct Triangle {
     bool flatshade;
     bool front;
     bool convex; // no edge function value can wrap around int64 (every |coordinate| < 2^28 in fixed point)
+    bool affine; // shim:fast: colours interpolated linearly in window space (cc holds colours, not colour/w)
 };
 
 constexpr int kChunk = 64; // pixels of one row span shaded together
@@ -152,11 +153,17 @@ void smooth_span_avx2(const Triangle& t, int x0, int n, float fy, bool colors, b
         z = _mm256_max_ps(_mm256_mul_ps(z, k24), zero);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(o.z24 + j), _mm256_cvtps_epi32(z));
         if (!colors) continue;
-        const __m256 oow = _mm256_div_ps(one, ev(t.cw, fx));
         __m256 c[4];
-        for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_mul_ps(ev(t.cc[0][ch], fx), oow);
-        if (t.nsets > 1)
-            for (int ch = 0; ch < 3; ++ch) c[ch] = _mm256_add_ps(c[ch], _mm256_mul_ps(ev(t.cc[1][ch], fx), oow));
+        if (t.affine) {
+            for (int ch = 0; ch < 4; ++ch) c[ch] = ev(t.cc[0][ch], fx);
+            if (t.nsets > 1)
+                for (int ch = 0; ch < 3; ++ch) c[ch] = _mm256_add_ps(c[ch], ev(t.cc[1][ch], fx));
+        } else {
+            const __m256 oow = _mm256_div_ps(one, ev(t.cw, fx));
+            for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_mul_ps(ev(t.cc[0][ch], fx), oow);
+            if (t.nsets > 1)
+                for (int ch = 0; ch < 3; ++ch) c[ch] = _mm256_add_ps(c[ch], _mm256_mul_ps(ev(t.cc[1][ch], fx), oow));
+        }
         for (int ch = 0; ch < 4; ++ch) {
             _mm256_storeu_ps(o.col[ch] + j, c[ch]);
             if (!rgba8) continue;
@@ -499,8 +506,11 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
     s.dx20_ooa = dx20 * ooa;
     s.dx01_ooa = dx01 * ooa;
 
+    const bool fused = dc.arithmetic.fma && dc.arithmetic.profile != Profile::softpipe;
+    // shim:fast trades perspective-correct colours for a plane per colour (its AVX2 span only).
+    t.affine = dc.arithmetic.profile == Profile::fast && !dc.state.fragment && fused && cpu_has_fma();
     t.cz = s.linear(v0->win.z, v1->win.z, v2->win.z);
-    t.cw = s.linear(v0->win.w, v1->win.w, v2->win.w);
+    if (!t.affine) t.cw = s.linear(v0->win.w, v1->win.w, v2->win.w);
 
     const int face = (dc.state.two_side && !front && !dc.state.fragment) ? 1 : 0;
     t.nsets = (dc.state.color_sum && !dc.state.fragment) ? 2 : 1;
@@ -512,6 +522,10 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
             continue;
         }
         for (int ch = 0; ch < 4; ++ch) {
+            if (t.affine) {
+                t.cc[k][ch] = s.linear(v0->color[face][k][ch], v1->color[face][k][ch], v2->color[face][k][ch]);
+                continue;
+            }
             // emit_perspective_coef: premultiply by 1/w (position w holds 1/w).
             const float a0 = v0->color[face][k][ch] * v0->win.w;
             const float a1 = v1->color[face][k][ch] * v1->win.w;
@@ -525,7 +539,6 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
         for (int k = 0; k < kVaryings; ++k)
             t.cv[k] = s.linear(v0->varying[k] * v0->win.w, v1->varying[k] * v1->win.w, v2->varying[k] * v2->win.w);
 
-    const bool fused = dc.arithmetic.fma && dc.arithmetic.profile != Profile::softpipe;
     if (!fused)
         rasterize_unfused(dc, t);
     else if (cpu_has_fma())

@@ -16,7 +16,8 @@ void* lookup(const char* name) noexcept;
 
 extern "C" {
 // Selects whose arithmetic a context reproduces: "llvmpipe" (default, FFSHIM_PROFILE for the
-// drop-in), "softpipe" or "spec". Returns 1 on success, 0 for an unknown name or a null context.
+// drop-in), "softpipe", "spec" or "fast" (speed over accuracy: not Mesa's bits, shim/README.md). Returns 1
+// on success, 0 for an unknown name or a null context.
 // llvmpipe's FMA use follows the CPU unless GALLIUM_OVERRIDE_CPU_CAPS disables it (as Mesa's
 // u_cpu_detect.c reads it: nosse, sse, sse2, sse3, ssse3 and sse4.1 all turn FMA off).
 __attribute__((visibility("default"))) int ffshim_select_profile(OSMesaContext ctx, const char* name);

@@ -16,6 +16,8 @@ enum class Profile : std::uint8_t {
     llvmpipe, // Mesa 22.3 llvmpipe: its float op order, exp2/log2 pow, FMA where the CPU has it, its fill rule
     softpipe, // Mesa 22.3 softpipe: powf, exact 1/sqrtf, its fill rule (includes right/top edges)
     spec,     // the GL spec's equations in double precision with the spec's conditions: an oracle
+    fast,     // speed over accuracy: llvmpipe's raster, per-vertex lighting eight vertices at a time with table pow and
+              // estimated 1/sqrt (shim/light/src/vertex_fast.h); not Mesa's bits
 };
 
 // CPU features that change llvmpipe's arithmetic. fma: llvmpipe fuses multiply-adds in viewport and

@@ -1,0 +1,290 @@
+// shim:fast's lighting, eight vertices per step (vertex_fast.h).
+#include "vertex_fast.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+namespace ffshim::fast_light {
+
+std::shared_ptr<const PowTable> pow_table(float exponent) {
+    thread_local std::map<float, std::shared_ptr<const PowTable>> kept;
+    if (auto it = kept.find(exponent); it != kept.end()) return it->second;
+    if (kept.size() >= 256) kept.clear(); // tables already handed out live on with their programs
+    auto table = std::make_shared<PowTable>();
+    table->exponent = exponent;
+    for (int i = 0; i <= kPowTableSize; ++i)
+        table->value[i] = exponent == 0.0f
+                              ? 1.0f
+                              : static_cast<float>(std::pow(double(i) / kPowTableSize, double(exponent)));
+    table->value[kPowTableSize + 1] = table->value[kPowTableSize];
+    kept.emplace(exponent, table);
+    return table;
+}
+
+#if defined(__x86_64__)
+
+bool available() {
+    static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    return has;
+}
+
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+
+namespace {
+
+using V = __m256;
+constexpr int kLanes = 8;
+
+inline V splat(float x) {
+    return _mm256_set1_ps(x);
+}
+inline V zero() {
+    return _mm256_setzero_ps();
+}
+inline V add(V a, V b) {
+    return _mm256_add_ps(a, b);
+}
+inline V sub(V a, V b) {
+    return _mm256_sub_ps(a, b);
+}
+inline V mul(V a, V b) {
+    return _mm256_mul_ps(a, b);
+}
+inline V madd(V a, V b, V c) {
+    return _mm256_fmadd_ps(a, b, c);
+} // a*b + c
+// max/min hand on their second operand when the first is NaN: the possibly-NaN value goes first.
+inline V max0(V x) {
+    return _mm256_max_ps(x, zero());
+}
+inline V clamp01(V x) {
+    return _mm256_min_ps(_mm256_max_ps(x, zero()), splat(1.0f));
+}
+inline V select(V mask, V x) {
+    return _mm256_and_ps(mask, x);
+} // x where mask, else 0
+inline V greater(V a, V b) {
+    return _mm256_cmp_ps(a, b, _CMP_GT_OQ);
+}
+
+struct V3 {
+    V x, y, z;
+};
+inline V3 splat3(glm::vec3 v) {
+    return {splat(v.x), splat(v.y), splat(v.z)};
+}
+inline V dot(const V3& a, const V3& b) {
+    return madd(a.x, b.x, madd(a.y, b.y, mul(a.z, b.z)));
+}
+inline V3 scale(const V3& a, V s) {
+    return {mul(a.x, s), mul(a.y, s), mul(a.z, s)};
+}
+inline V3 minus(const V3& a, const V3& b) {
+    return {sub(a.x, b.x), sub(a.y, b.y), sub(a.z, b.z)};
+}
+inline V3 times(const V3& a, const V3& b) {
+    return {mul(a.x, b.x), mul(a.y, b.y), mul(a.z, b.z)};
+}
+inline V3 madd3(V s, const V3& a, const V3& c) {
+    return {madd(s, a.x, c.x), madd(s, a.y, c.y), madd(s, a.z, c.z)};
+}
+inline V3 normalized(const V3& a) {
+    return scale(a, _mm256_rsqrt_ps(dot(a, a)));
+}
+
+// x^e: for x in [0, 1] the two neighbouring samples, linearly interpolated; below 0 (and NaN) 0; above 1 (a
+// normal longer than 1 without GL_NORMALIZE) powf, lane by lane (rare).
+inline V pow_lookup(const PowTable& table, V x) {
+    const V f = mul(clamp01(x), splat(static_cast<float>(kPowTableSize)));
+    const __m256i i = _mm256_cvttps_epi32(f);
+    const V t = sub(f, _mm256_cvtepi32_ps(i));
+    const V a = _mm256_i32gather_ps(table.value.data(), i, 4);
+    const V b = _mm256_i32gather_ps(table.value.data() + 1, i, 4);
+    V result = madd(t, sub(b, a), a);
+    if (const int above = _mm256_movemask_ps(greater(x, splat(1.0f)))) {
+        alignas(32) float xs[kLanes], rs[kLanes];
+        _mm256_store_ps(xs, x);
+        _mm256_store_ps(rs, result);
+        for (int lane = 0; lane < kLanes; ++lane)
+            if (above & (1 << lane)) rs[lane] = std::min(std::pow(xs[lane], table.exponent), 3.0e38f);
+        result = _mm256_load_ps(rs);
+    }
+    return result;
+}
+
+// One of M * (x, y, z, w) for column-major M: row r.
+inline V row(const float m[16], int r, V x, V y, V z, V w) {
+    return madd(splat(m[r]), x, madd(splat(m[4 + r]), y, madd(splat(m[8 + r]), z, mul(splat(m[12 + r]), w))));
+}
+
+// The lanes of one step, structure of arrays (inputs) and what is written back.
+struct Lanes {
+    alignas(32) float in[11][kLanes];      // position xyzw, normal xyz, colour rgba
+    alignas(32) float out[4 + 16][kLanes]; // clip xyzw, colour [face][which] rgba
+};
+
+void light_lanes(const Program& p, Lanes& lanes) {
+    auto load = [&](int k) { return _mm256_load_ps(lanes.in[k]); };
+    auto store = [&](int k, V v) { _mm256_store_ps(lanes.out[k], v); };
+    const V px = load(0), py = load(1), pz = load(2), pw = load(3);
+    for (int r = 0; r < 4; ++r)
+        store(r, row(p.mvp, r, px, py, pz, pw));
+    const V3 eye{row(p.mv, 0, px, py, pz, pw), row(p.mv, 1, px, py, pz, pw), row(p.mv, 2, px, py, pz, pw)};
+    const V3 normal_in{load(4), load(5), load(6)};
+    V3 n{dot(normal_in, splat3({p.inv[0], p.inv[1], p.inv[2]})),
+         dot(normal_in, splat3({p.inv[4], p.inv[5], p.inv[6]})),
+         dot(normal_in, splat3({p.inv[8], p.inv[9], p.inv[10]}))};
+    if (p.normalize)
+        n = normalized(n);
+    else if (p.normal_scale != 1.0f)
+        n = scale(n, splat(p.normal_scale));
+    V3 eye_hat{};
+    if (p.local_viewer) eye_hat = normalized(eye);
+    const V3 vertex_rgb{load(7), load(8), load(9)};
+    const V vertex_alpha = load(10);
+
+    // Materials per face: the vertex colour where colour material tracks the term.
+    V3 material[2][4];
+    V alpha[2];
+    for (int f = 0; f < 2; ++f) {
+        for (int t = 0; t < 4; ++t)
+            material[f][t] =
+                (p.cm_mask >> (f * 4 + t)) & 1u ? vertex_rgb : splat3(glm::vec3(p.material[f][t]));
+        alpha[f] = (p.cm_mask >> (f * 4 + 1)) & 1u ? vertex_alpha : splat(p.material[f][1].w);
+    }
+    const int faces = p.two_side ? 2 : 1;
+    V3 primary[2], secondary[2];
+    for (int f = 0; f < faces; ++f) {
+        primary[f] = madd3(splat(1.0f), times(splat3(p.lm_ambient), material[f][0]), material[f][3]);
+        secondary[f] = {zero(), zero(), zero()};
+    }
+
+    const V one = splat(1.0f);
+    for (const Light& L : p.lights) {
+        V3 vp;
+        V d2 = zero(), inv_d = zero();
+        if (L.positional) {
+            vp = minus(splat3(L.position), eye);
+            d2 = dot(vp, vp);
+            inv_d = _mm256_rsqrt_ps(d2);
+            vp = scale(vp, inv_d);
+        } else {
+            vp = splat3(L.vp_inf);
+        }
+        V att = one;
+        bool attenuates = false;
+        if (L.spot) {
+            const V cos_angle = _mm256_xor_ps(dot(vp, splat3(L.spot_dir)), splat(-0.0f));
+            att = select(greater(cos_angle, splat(L.cos_cutoff)),
+                         L.spot_pow ? pow_lookup(*L.spot_pow, cos_angle) : one);
+            attenuates = true;
+        }
+        if (L.attenuated) {
+            const V d = mul(d2, inv_d);
+            const V denominator = madd(splat(L.k.z), d2, madd(splat(L.k.y), d, splat(L.k.x)));
+            att = mul(att, _mm256_rcp_ps(denominator));
+            attenuates = true;
+        }
+        if (attenuates) {
+            // shim:spec's limits: a NaN factor (a light at the vertex or 1e30 away: 0 * inf) drops the
+            // light's terms instead of poisoning the sum; a zero denominator's +inf becomes 1e30 (the lit
+            // terms clamp to 1).
+            att = _mm256_min_ps(max0(att), splat(1e30f));
+        }
+        const V nl = dot(n, vp);
+        V nh = zero();
+        if (p.shiny) {
+            if (p.reflect) {
+                const V twice = add(nl, nl);
+                const V3 r = minus(scale(n, twice), vp);
+                nh = p.local_viewer ? _mm256_xor_ps(dot(r, eye_hat), splat(-0.0f)) : r.z;
+            } else {
+                V3 h;
+                if (p.local_viewer)
+                    h = normalized(minus(vp, eye_hat));
+                else if (L.positional)
+                    h = normalized({vp.x, vp.y, add(vp.z, one)});
+                else
+                    h = splat3(L.half_inf);
+                nh = dot(n, h);
+            }
+        }
+        for (int f = 0; f < faces; ++f) {
+            const V x = f ? _mm256_xor_ps(nl, splat(-0.0f)) : nl;
+            const V y = (f && !p.reflect) ? _mm256_xor_ps(nh, splat(-0.0f)) : nh;
+            const V lit = greater(x, zero());
+            V diffuse = max0(x);
+            V specular = select(lit, p.shiny ? pow_lookup(*p.shine_pow[f], y) : one);
+            V3 ambient = times(splat3(L.color[0]), material[f][0]);
+            if (attenuates) {
+                diffuse = mul(diffuse, att);
+                specular = mul(specular, att);
+                ambient = scale(ambient, att);
+            }
+            primary[f] = madd3(one, ambient, primary[f]);
+            primary[f] = madd3(diffuse, times(splat3(L.color[1]), material[f][1]), primary[f]);
+            V3& to = p.separate ? secondary[f] : primary[f];
+            to = madd3(specular, times(splat3(L.color[2]), material[f][2]), to);
+        }
+    }
+    for (int f = 0; f < 2; ++f) {
+        const int src = p.two_side ? f : 0;
+        const int k = 4 + f * 8;
+        store(k + 0, clamp01(primary[src].x));
+        store(k + 1, clamp01(primary[src].y));
+        store(k + 2, clamp01(primary[src].z));
+        store(k + 3, clamp01(alpha[src]));
+        store(k + 4, p.separate ? clamp01(secondary[src].x) : zero());
+        store(k + 5, p.separate ? clamp01(secondary[src].y) : zero());
+        store(k + 6, p.separate ? clamp01(secondary[src].z) : zero());
+        store(k + 7, one);
+    }
+}
+
+} // namespace
+
+void run(const Program& program, const VertexIn* in, VertexOut* out, std::size_t n) {
+    Lanes lanes;
+    for (std::size_t base = 0; base < n; base += kLanes) {
+        const std::size_t count = std::min<std::size_t>(kLanes, n - base);
+        for (int j = 0; j < kLanes; ++j) {
+            const VertexIn& v =
+                in[base + std::min<std::size_t>(j, count - 1)]; // the tail repeats the last vertex
+            const float values[11] = {v.position.x, v.position.y, v.position.z, v.position.w,
+                                      v.normal.x,   v.normal.y,   v.normal.z,   v.color.x,
+                                      v.color.y,    v.color.z,    v.color.w};
+            for (int k = 0; k < 11; ++k)
+                lanes.in[k][j] = values[k];
+        }
+        light_lanes(program, lanes);
+        for (std::size_t j = 0; j < count; ++j) {
+            VertexOut& vo = out[base + j];
+            vo = VertexOut{};
+            for (int r = 0; r < 4; ++r)
+                vo.clip[r] = lanes.out[r][j];
+            for (int f = 0; f < 2; ++f)
+                for (int w = 0; w < 2; ++w)
+                    for (int c = 0; c < 4; ++c)
+                        vo.color[f][w][c] = lanes.out[4 + f * 8 + w * 4 + c][j];
+        }
+    }
+}
+
+#pragma GCC pop_options
+
+#else
+
+bool available() {
+    return false;
+}
+void run(const Program&, const VertexIn*, VertexOut*, std::size_t) {}
+
+#endif
+
+} // namespace ffshim::fast_light

@@ -1,0 +1,131 @@
+// shim:fast (Profile::fast) trades accuracy for speed on purpose: per-vertex lighting eight vertices at a
+// time with table pow and estimated 1/sqrt (shim/light/src/vertex_fast.h). These tests hold it to the error
+// it states (shim/README.md, "shim:fast") against the spec profile, and to finite output on degenerate input.
+#include "ffshim/vertex_stage.h"
+#include "shim_light/random_state.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace {
+
+using ffshim::Arithmetic;
+using ffshim::Profile;
+
+struct Errors {
+    std::size_t channels = 0, over_half_lsb = 0, over_one_lsb = 0;
+    double max_lsb = 0, max_clip_relative = 0;
+};
+
+// Lights `in` on a `test` and a spec stage of state `vs` and adds their differences to `e`.
+void compare(const ffshim::VertexState& vs, const std::vector<ffshim::VertexIn>& in, Errors& e,
+             Arithmetic test) {
+    ffshim::VertexStage fast, spec;
+    fast.configure(vs, test);
+    spec.configure(vs, Arithmetic{Profile::spec, false});
+    std::vector<ffshim::VertexOut> a(in.size()), b(in.size());
+    fast.run(in.data(), a.data(), in.size());
+    spec.run(in.data(), b.data(), in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) {
+        for (int f = 0; f < 2; ++f)
+            for (int w = 0; w < 2; ++w)
+                for (int c = 0; c < 4; ++c) {
+                    const double d =
+                        std::fabs(double(a[i].color[f][w][c]) - double(b[i].color[f][w][c])) * 255.0;
+                    ++e.channels;
+                    e.over_half_lsb += d > 0.5;
+                    e.over_one_lsb += d > 1.0;
+                    e.max_lsb = std::max(e.max_lsb, d);
+                }
+        for (int c = 0; c < 4; ++c)
+            e.max_clip_relative =
+                std::max(e.max_clip_relative, std::fabs(double(a[i].clip[c]) - double(b[i].clip[c])) /
+                                                  std::max(1e-6, std::fabs(double(b[i].clip[c]))));
+    }
+}
+
+} // namespace
+
+TEST_CASE("shim:fast lights within its stated error of the spec on random states", "[shim][light][fast]") {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> signed_unit(-1.0f, 1.0f), unit(0.0f, 1.0f);
+    Errors fast, llvmpipe;
+    for (int state = 0; state < 400; ++state) {
+        ffshim::VertexState vs = ffshim_test::random_state(rng);
+        if (state % 4 == 1) { // colour material, each face and mode
+            vs.lighting.color_material = true;
+            vs.lighting.color_material_face = (state / 4) % 2 ? GL_FRONT : GL_FRONT_AND_BACK;
+            vs.lighting.color_material_mode = (state / 8) % 2 ? GL_AMBIENT_AND_DIFFUSE : GL_SPECULAR;
+        }
+        if (state % 4 == 2) vs.specular = ffshim::SpecularModel::phong;
+        std::vector<ffshim::VertexIn> in(37); // not a multiple of eight: the tail is lit too
+        for (auto& v : in) {
+            v.position = {signed_unit(rng), signed_unit(rng), signed_unit(rng), 1};
+            v.normal = {signed_unit(rng), signed_unit(rng), 1};
+            v.color = {unit(rng), unit(rng), unit(rng), unit(rng)};
+        }
+        compare(vs, in, fast, {Profile::fast, true});
+        compare(vs, in, llvmpipe, {Profile::llvmpipe, true});
+    }
+    CAPTURE(fast.channels, fast.over_one_lsb, fast.max_lsb, fast.max_clip_relative);
+    CAPTURE(llvmpipe.channels, llvmpipe.over_one_lsb, llvmpipe.max_lsb);
+    // Measured: 236,800 channels, max 3.47 LSB, 116 (0.05%) over 1 LSB (a pow table sample or an rsqrt
+    // estimate moving a value across a rounding boundary, or a lighting decision at n.L or the cone edge);
+    // llvmpipe's float arithmetic is further from the spec on the same vertices (max 84.7 LSB, 3.4% over 1
+    // LSB: Mesa's departures).
+    CHECK(fast.max_lsb <= 4.0);
+    CHECK(fast.over_one_lsb * 1000 <= fast.channels); // at most 0.1%
+    CHECK(fast.max_clip_relative <= 1e-6);
+}
+
+TEST_CASE("shim:fast writes finite colours in [0, 1] where the input is degenerate", "[shim][light][fast]") {
+    // A light at a vertex (VP = 0/0), lights 1e30 away (d^2 overflows), attenuation (0,0,0), zero and huge
+    // normals with and without GL_NORMALIZE: Mesa's profiles reproduce Mesa's NaN and Inf; shim:fast, like
+    // shim:spec, ends them as 0 or 1.
+    for (int variant = 0; variant < 16; ++variant) {
+        ffshim::VertexState vs;
+        vs.modelview[3] = glm::vec4(0, 0, -2, 1);
+        auto& l = vs.lighting;
+        l.enabled = true;
+        l.normalize = variant & 1;
+        l.model.local_viewer = variant & 2;
+        l.front.specular = {1, 1, 1, 1};
+        l.front.shininess = 30;
+        ffshim::Light& at_vertex = l.lights[0];
+        at_vertex.enabled = true;
+        at_vertex.position_eye = {0, 0, -2, 1}; // the first vertex's eye position
+        at_vertex.spot_cutoff = (variant & 4) ? 45.0f : 180.0f;
+        at_vertex.spot_exponent = 8;
+        at_vertex.linear_attenuation = (variant & 8) ? 1.0f : 0.0f;
+        ffshim::Light& far = l.lights[1];
+        far = at_vertex;
+        far.position_eye = {0, 0, 1e30f, 1};
+        ffshim::Light& zero_attenuation = l.lights[2];
+        zero_attenuation = at_vertex;
+        zero_attenuation.position_eye = {1, 1, 1, 1};
+        zero_attenuation.constant_attenuation = 0;
+        zero_attenuation.linear_attenuation = 0;
+        std::vector<ffshim::VertexIn> in(9);
+        const glm::vec3 normals[] = {{0, 0, 1}, {0, 0, 0}, {1e-30f, 0, 0}, {1e30f, 1e30f, 0}, {0, 1, 1}};
+        for (std::size_t i = 0; i < in.size(); ++i) {
+            in[i].position = {0.1f * float(i % 3), 0.1f * float(i / 3) - 0.1f, 0, 1};
+            in[i].normal = normals[i % 5];
+        }
+        in[0].position = {0, 0, 0, 1};
+        ffshim::VertexStage stage;
+        stage.configure(vs, {Profile::fast, true});
+        std::vector<ffshim::VertexOut> out(in.size());
+        stage.run(in.data(), out.data(), in.size());
+        for (std::size_t i = 0; i < in.size(); ++i)
+            for (int f = 0; f < 2; ++f)
+                for (int w = 0; w < 2; ++w)
+                    for (int c = 0; c < 4; ++c) {
+                        const float x = out[i].color[f][w][c];
+                        CAPTURE(variant, i, f, w, c, x);
+                        CHECK((std::isfinite(x) && x >= 0.0f && x <= 1.0f));
+                    }
+    }
+}
