@@ -19,9 +19,9 @@ ffconform_add_test_program(test_scenes SOURCES test_json.cpp test_scene_parse.cp
 ffconform_add_test_program(test_compare SOURCES test_compare.cpp test_image_io.cpp test_idiff.cpp
   LIBS ffconform_compare OpenImageIO::OpenImageIO)
 
-# Stand-in OSMesa libraries: one that behaves (renders black), one that aborts and one that hangs on a
-# chosen case, and a library without the OSMesa ABI.
-foreach(flavour IN ITEMS none abort hang)
+# Stand-in OSMesa libraries: one that behaves (renders black), one that aborts, one that hangs and one that
+# writes NaN and Inf into its float buffer on a chosen case, and a library without the OSMesa ABI.
+foreach(flavour IN ITEMS none abort hang nan)
   set(lib fake_osmesa_${flavour})
   if(flavour STREQUAL "none")
     set(lib fake_osmesa)
@@ -41,7 +41,7 @@ target_link_options(not_osmesa PRIVATE -fno-sanitize=all)
 set_target_properties(not_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 ffconform_add_test_program(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
-add_dependencies(test_cli ffconform fake_osmesa fake_osmesa_abort fake_osmesa_hang not_osmesa)
+add_dependencies(test_cli ffconform fake_osmesa fake_osmesa_abort fake_osmesa_hang fake_osmesa_nan not_osmesa)
 
 # A scene's "expect" (known deviations, finite output): parsing and validation, backend patterns, judging.
 # Its backend names include shim ones, which the parser accepts only where the shim library exists.

@@ -375,6 +375,34 @@ TEST_CASE("a known deviation that is still there is an xfail: reported with its 
     }
 }
 
+TEST_CASE("a backend that must be finite and writes NaN fails the case, naming pixel, channel and value",
+          "[cli][run][expect]") {
+    TempDir dir;
+    const std::string scene = dir / "nan.json";
+    std::ofstream(scene) << R"({"name": "nan", "size": [4, 4], "clear_color": [0.25, 0, 0, 0],
+        "objects": [{"type": "triangles", "positions": [[-1, -1, 0], [1, -1, 0], [0, 1, 0]]}],
+        "expect": {"finite": ["osmesa:*"]}})";
+    // The reference draws nothing either: the RGBA8 frames agree, only the float buffer is wrong.
+    auto r = run_ffconform("run " + shell_quote(scene) + " --ref " + osmesa("fake_osmesa") + " --test " +
+                           osmesa("fake_osmesa_nan") + " --no-cache --out " + shell_quote(dir / "out"));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 1);
+    const std::string test_name = "osmesa:" + fixture_library("fake_osmesa_nan");
+    auto report = read_json(dir / "out/report.json");
+    const auto& c = report["cases"][0];
+    CHECK(c["status"] == "fail");
+    CHECK(c["max_abs_lsb"] == 0);
+    const std::string message = c["message"];
+    CHECK(message.rfind("expect.finite: " + test_name + " wrote NaN at pixel (1,", 0) == 0);
+    CHECK(message.find(") channel G (2 non-finite samples in the frame); expected no NaN or Inf in its float buffer") !=
+          std::string::npos);
+    CHECK(c["expect"]["finite"] ==
+          nlohmann::json::array({"osmesa:" + fixture_library("fake_osmesa"), test_name}));
+    CHECK(r.out.find(message) != std::string::npos);
+    const std::string junit = read_text(dir / "out/junit.xml");
+    CHECK(junit.find("type=\"finite\"") != std::string::npos);
+}
+
 TEST_CASE("a known deviation that is gone is an xpass, which fails the run and asks for the scene's expect to be "
           "updated",
           "[cli][run][expect]") {
