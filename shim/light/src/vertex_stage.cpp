@@ -620,7 +620,8 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
     if (arithmetic.profile == Profile::softpipe) choose(Softpipe{});
     else if (arithmetic.fma) choose(LlvmpipeFma{});
     else choose(LlvmpipeNoFma{});
-    if (arithmetic.profile == Profile::fast && s.lighting && !s.per_pixel && fast_light::available()) {
+    // (arithmetic.fma: GALLIUM_OVERRIDE_CPU_CAPS=sse4.1 turns AVX off for shim:fast too)
+    if (arithmetic.profile == Profile::fast && arithmetic.fma && s.lighting && !s.per_pixel && fast_light::available()) {
         build_fast_program(s);
         s.runner = &run_fast;
     }
