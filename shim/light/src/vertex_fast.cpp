@@ -56,9 +56,10 @@ inline V sub(V a, V b) {
 inline V mul(V a, V b) {
     return _mm256_mul_ps(a, b);
 }
+// a*b + c
 inline V madd(V a, V b, V c) {
     return _mm256_fmadd_ps(a, b, c);
-} // a*b + c
+}
 // max/min hand on their second operand when the first is NaN: the possibly-NaN value goes first.
 inline V max0(V x) {
     return _mm256_max_ps(x, zero());
@@ -66,9 +67,10 @@ inline V max0(V x) {
 inline V clamp01(V x) {
     return _mm256_min_ps(_mm256_max_ps(x, zero()), splat(1.0f));
 }
+// x where mask, else 0
 inline V select(V mask, V x) {
     return _mm256_and_ps(mask, x);
-} // x where mask, else 0
+}
 inline V greater(V a, V b) {
     return _mm256_cmp_ps(a, b, _CMP_GT_OQ);
 }
@@ -129,121 +131,116 @@ struct Lanes {
     alignas(32) float out[4 + 16][kLanes]; // clip xyzw, colour [face][which] rgba
 };
 
+// What a step's lights read: the transformed normal, eye position and viewer vector, the materials per face
+// (the vertex colour where colour material tracks the term); and what they add to.
+struct Surface {
+    V3 eye, n, eye_hat;
+    V3 material[2][4]; // [face] ambient, diffuse, specular, emission
+    int faces = 1;
+};
+struct Sums {
+    V3 primary[2], secondary[2];
+};
+
+// One light's terms on the step's eight vertices, added to `sums`.
+void add_light(const Program& p, const Light& L, const Surface& s, Sums& sums) {
+    const V one = splat(1.0f);
+    V3 vp;
+    V d2 = zero(), inv_d = zero();
+    if (L.positional) {
+        vp = minus(splat3(L.position), s.eye);
+        d2 = dot(vp, vp);
+        inv_d = _mm256_rsqrt_ps(d2);
+        vp = scale(vp, inv_d);
+    } else {
+        vp = splat3(L.vp_inf);
+    }
+    V att = one;
+    const bool attenuates = L.spot || L.attenuated;
+    if (L.spot) {
+        const V cos_angle = _mm256_xor_ps(dot(vp, splat3(L.spot_dir)), splat(-0.0f));
+        att = select(greater(cos_angle, splat(L.cos_cutoff)), L.spot_pow ? pow_lookup(*L.spot_pow, cos_angle) : one);
+    }
+    if (L.attenuated) {
+        const V d = mul(d2, inv_d);
+        const V denominator = madd(splat(L.k.z), d2, madd(splat(L.k.y), d, splat(L.k.x)));
+        att = mul(att, _mm256_rcp_ps(denominator));
+    }
+    // shim:spec's limits: a NaN factor (a light at the vertex or 1e30 away: 0 * inf) drops the light's terms
+    // instead of poisoning the sum; a zero denominator's +inf becomes 1e30 (the lit terms clamp to 1).
+    if (attenuates) att = _mm256_min_ps(max0(att), splat(1e30f));
+    const V nl = dot(s.n, vp);
+    V nh = zero();
+    if (p.shiny && p.reflect) {
+        const V3 r = minus(scale(s.n, add(nl, nl)), vp);
+        nh = p.local_viewer ? _mm256_xor_ps(dot(r, s.eye_hat), splat(-0.0f)) : r.z;
+    } else if (p.shiny) {
+        V3 h;
+        if (p.local_viewer) h = normalized(minus(vp, s.eye_hat));
+        else if (L.positional) h = normalized({vp.x, vp.y, add(vp.z, one)});
+        else h = splat3(L.half_inf);
+        nh = dot(s.n, h);
+    }
+    for (int f = 0; f < s.faces; ++f) {
+        const V x = f ? _mm256_xor_ps(nl, splat(-0.0f)) : nl;
+        const V y = (f && !p.reflect) ? _mm256_xor_ps(nh, splat(-0.0f)) : nh;
+        V diffuse = max0(x);
+        V specular = select(greater(x, zero()), p.shiny ? pow_lookup(*p.shine_pow[f], y) : one);
+        V3 ambient = times(splat3(L.color[0]), s.material[f][0]);
+        if (attenuates) {
+            diffuse = mul(diffuse, att);
+            specular = mul(specular, att);
+            ambient = scale(ambient, att);
+        }
+        V3& primary = sums.primary[f];
+        primary = madd3(one, ambient, primary);
+        primary = madd3(diffuse, times(splat3(L.color[1]), s.material[f][1]), primary);
+        V3& to = p.separate ? sums.secondary[f] : primary;
+        to = madd3(specular, times(splat3(L.color[2]), s.material[f][2]), to);
+    }
+}
+
 void light_lanes(const Program& p, Lanes& lanes) {
     auto load = [&](int k) { return _mm256_load_ps(lanes.in[k]); };
     auto store = [&](int k, V v) { _mm256_store_ps(lanes.out[k], v); };
     const V px = load(0), py = load(1), pz = load(2), pw = load(3);
-    for (int r = 0; r < 4; ++r)
-        store(r, row(p.mvp, r, px, py, pz, pw));
-    const V3 eye{row(p.mv, 0, px, py, pz, pw), row(p.mv, 1, px, py, pz, pw), row(p.mv, 2, px, py, pz, pw)};
+    for (int r = 0; r < 4; ++r) store(r, row(p.mvp, r, px, py, pz, pw));
+    Surface s;
+    s.eye = {row(p.mv, 0, px, py, pz, pw), row(p.mv, 1, px, py, pz, pw), row(p.mv, 2, px, py, pz, pw)};
     const V3 normal_in{load(4), load(5), load(6)};
-    V3 n{dot(normal_in, splat3({p.inv[0], p.inv[1], p.inv[2]})),
-         dot(normal_in, splat3({p.inv[4], p.inv[5], p.inv[6]})),
-         dot(normal_in, splat3({p.inv[8], p.inv[9], p.inv[10]}))};
-    if (p.normalize)
-        n = normalized(n);
-    else if (p.normal_scale != 1.0f)
-        n = scale(n, splat(p.normal_scale));
-    V3 eye_hat{};
-    if (p.local_viewer) eye_hat = normalized(eye);
+    s.n = {dot(normal_in, splat3({p.inv[0], p.inv[1], p.inv[2]})), dot(normal_in, splat3({p.inv[4], p.inv[5], p.inv[6]})),
+           dot(normal_in, splat3({p.inv[8], p.inv[9], p.inv[10]}))};
+    if (p.normalize) s.n = normalized(s.n);
+    else if (p.normal_scale != 1.0f) s.n = scale(s.n, splat(p.normal_scale));
+    s.eye_hat = p.local_viewer ? normalized(s.eye) : V3{zero(), zero(), zero()};
     const V3 vertex_rgb{load(7), load(8), load(9)};
     const V vertex_alpha = load(10);
-
-    // Materials per face: the vertex colour where colour material tracks the term.
-    V3 material[2][4];
     V alpha[2];
     for (int f = 0; f < 2; ++f) {
         for (int t = 0; t < 4; ++t)
-            material[f][t] =
-                (p.cm_mask >> (f * 4 + t)) & 1u ? vertex_rgb : splat3(glm::vec3(p.material[f][t]));
+            s.material[f][t] = (p.cm_mask >> (f * 4 + t)) & 1u ? vertex_rgb : splat3(glm::vec3(p.material[f][t]));
         alpha[f] = (p.cm_mask >> (f * 4 + 1)) & 1u ? vertex_alpha : splat(p.material[f][1].w);
     }
-    const int faces = p.two_side ? 2 : 1;
-    V3 primary[2], secondary[2];
-    for (int f = 0; f < faces; ++f) {
-        primary[f] = madd3(splat(1.0f), times(splat3(p.lm_ambient), material[f][0]), material[f][3]);
-        secondary[f] = {zero(), zero(), zero()};
+    s.faces = p.two_side ? 2 : 1;
+    Sums sums;
+    for (int f = 0; f < s.faces; ++f) { // the scene colour: ambient * material ambient + emission
+        sums.primary[f] = madd3(splat(1.0f), times(splat3(p.lm_ambient), s.material[f][0]), s.material[f][3]);
+        sums.secondary[f] = {zero(), zero(), zero()};
     }
-
-    const V one = splat(1.0f);
-    for (const Light& L : p.lights) {
-        V3 vp;
-        V d2 = zero(), inv_d = zero();
-        if (L.positional) {
-            vp = minus(splat3(L.position), eye);
-            d2 = dot(vp, vp);
-            inv_d = _mm256_rsqrt_ps(d2);
-            vp = scale(vp, inv_d);
-        } else {
-            vp = splat3(L.vp_inf);
-        }
-        V att = one;
-        bool attenuates = false;
-        if (L.spot) {
-            const V cos_angle = _mm256_xor_ps(dot(vp, splat3(L.spot_dir)), splat(-0.0f));
-            att = select(greater(cos_angle, splat(L.cos_cutoff)),
-                         L.spot_pow ? pow_lookup(*L.spot_pow, cos_angle) : one);
-            attenuates = true;
-        }
-        if (L.attenuated) {
-            const V d = mul(d2, inv_d);
-            const V denominator = madd(splat(L.k.z), d2, madd(splat(L.k.y), d, splat(L.k.x)));
-            att = mul(att, _mm256_rcp_ps(denominator));
-            attenuates = true;
-        }
-        if (attenuates) {
-            // shim:spec's limits: a NaN factor (a light at the vertex or 1e30 away: 0 * inf) drops the
-            // light's terms instead of poisoning the sum; a zero denominator's +inf becomes 1e30 (the lit
-            // terms clamp to 1).
-            att = _mm256_min_ps(max0(att), splat(1e30f));
-        }
-        const V nl = dot(n, vp);
-        V nh = zero();
-        if (p.shiny) {
-            if (p.reflect) {
-                const V twice = add(nl, nl);
-                const V3 r = minus(scale(n, twice), vp);
-                nh = p.local_viewer ? _mm256_xor_ps(dot(r, eye_hat), splat(-0.0f)) : r.z;
-            } else {
-                V3 h;
-                if (p.local_viewer)
-                    h = normalized(minus(vp, eye_hat));
-                else if (L.positional)
-                    h = normalized({vp.x, vp.y, add(vp.z, one)});
-                else
-                    h = splat3(L.half_inf);
-                nh = dot(n, h);
-            }
-        }
-        for (int f = 0; f < faces; ++f) {
-            const V x = f ? _mm256_xor_ps(nl, splat(-0.0f)) : nl;
-            const V y = (f && !p.reflect) ? _mm256_xor_ps(nh, splat(-0.0f)) : nh;
-            const V lit = greater(x, zero());
-            V diffuse = max0(x);
-            V specular = select(lit, p.shiny ? pow_lookup(*p.shine_pow[f], y) : one);
-            V3 ambient = times(splat3(L.color[0]), material[f][0]);
-            if (attenuates) {
-                diffuse = mul(diffuse, att);
-                specular = mul(specular, att);
-                ambient = scale(ambient, att);
-            }
-            primary[f] = madd3(one, ambient, primary[f]);
-            primary[f] = madd3(diffuse, times(splat3(L.color[1]), material[f][1]), primary[f]);
-            V3& to = p.separate ? secondary[f] : primary[f];
-            to = madd3(specular, times(splat3(L.color[2]), material[f][2]), to);
-        }
-    }
+    for (const Light& L : p.lights) add_light(p, L, s, sums);
     for (int f = 0; f < 2; ++f) {
         const int src = p.two_side ? f : 0;
         const int k = 4 + f * 8;
-        store(k + 0, clamp01(primary[src].x));
-        store(k + 1, clamp01(primary[src].y));
-        store(k + 2, clamp01(primary[src].z));
+        const V3& primary = sums.primary[src];
+        const V3& secondary = sums.secondary[src];
+        store(k + 0, clamp01(primary.x));
+        store(k + 1, clamp01(primary.y));
+        store(k + 2, clamp01(primary.z));
         store(k + 3, clamp01(alpha[src]));
-        store(k + 4, p.separate ? clamp01(secondary[src].x) : zero());
-        store(k + 5, p.separate ? clamp01(secondary[src].y) : zero());
-        store(k + 6, p.separate ? clamp01(secondary[src].z) : zero());
-        store(k + 7, one);
+        store(k + 4, p.separate ? clamp01(secondary.x) : zero());
+        store(k + 5, p.separate ? clamp01(secondary.y) : zero());
+        store(k + 6, p.separate ? clamp01(secondary.z) : zero());
+        store(k + 7, splat(1.0f));
     }
 }
 
