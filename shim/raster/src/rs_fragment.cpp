@@ -93,6 +93,12 @@ FragmentOps fragment_ops(Framebuffer& fb, const RasterState& st) {
     f.color32f = f.rgba8 ? nullptr : fb.rgba32f().data();
     f.depth_plane = fb.depth().data();
     f.stencil_plane = fb.stencil().data();
+    f.span_writable = f.all_color_write &&
+                      (!f.stencil || (f.stencil_func == GL_ALWAYS && !(f.depth && f.stencil_depth_fail != GL_KEEP)));
+    const GLenum depth_func = f.depth ? f.depth_func : GL_ALWAYS;
+    f.span_simd = f.span_writable &&
+                  (!f.stencil || f.stencil_depth_pass == GL_KEEP || f.stencil_depth_pass == GL_REPLACE) &&
+                  (depth_func == GL_LESS || depth_func == GL_LEQUAL || depth_func == GL_ALWAYS);
     return f;
 }
 

@@ -59,6 +59,11 @@ struct FragmentOps {
     float* color32f = nullptr;
     std::uint32_t* depth_plane = nullptr;
     std::uint8_t* stencil_plane = nullptr;
+    // Decided once per draw by fragment_ops: write_span handles this state (every colour channel written; no
+    // stencil test, or one that always passes and keeps the stencil on a depth failure), and so does the AVX2 span
+    // writer (also: depth LESS, LEQUAL, ALWAYS or off; the stencil kept or replaced where the depth test passes).
+    bool span_writable = false;
+    bool span_simd = false;
 };
 
 FragmentOps fragment_ops(Framebuffer& fb, const RasterState& st);
@@ -210,9 +215,8 @@ template <SpanStencil Stencil, typename Store>
 template <typename Store>
 [[gnu::always_inline]] inline bool write_span(const FragmentOps& f, std::size_t i0, int n, const std::uint32_t* z24,
                                               Store store) {
-    if (!f.all_color_write) return false;
+    if (!f.span_writable) return false;
     if (!f.stencil) return write_span_depth<SpanStencil::none>(f, i0, n, z24, store);
-    if (f.stencil_func != GL_ALWAYS || (f.depth && f.stencil_depth_fail != GL_KEEP)) return false;
     if (f.stencil_depth_pass == GL_REPLACE) return write_span_depth<SpanStencil::replace>(f, i0, n, z24, store);
     return write_span_depth<SpanStencil::op>(f, i0, n, z24, store);
 }

@@ -192,12 +192,8 @@ constexpr std::array<std::uint64_t, 256> kByteMask = byte_masks();
 // by pixel the same as write_span. Returns how many pixels it wrote (0 in any other state): the rest go to write_span.
 int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint32_t* z24, const std::uint8_t* const* u8,
                     const float* const* col) {
-    if (!f.all_color_write || n < 8) return 0;
-    if (f.stencil && (f.stencil_func != GL_ALWAYS || (f.depth && f.stencil_depth_fail != GL_KEEP) ||
-                      (f.stencil_depth_pass != GL_KEEP && f.stencil_depth_pass != GL_REPLACE)))
-        return 0;
+    if (!f.span_simd || n < 8) return 0;
     const GLenum func = f.depth ? f.depth_func : GL_ALWAYS;
-    if (func != GL_LESS && func != GL_LEQUAL && func != GL_ALWAYS) return 0;
     const bool replace_stencil = f.stencil && f.stencil_depth_pass == GL_REPLACE;
     const std::uint64_t keep = ~(std::uint64_t(0x0101010101010101) * f.write_mask);
     const std::uint64_t put = std::uint64_t(0x0101010101010101) * (f.ref & f.write_mask);
