@@ -79,7 +79,6 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
 
 struct Row {
     std::string scene, tessellation, shade, backend;
-    int triangles_hint = 0;
     double first_ms = 0, median_ms = 0;
     int max_lsb = 0;
     double rmse = 0, percent_over_1 = 0;
@@ -381,7 +380,7 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
                     return std::fprintf(stderr, "ffconform: bench: %s on %s: %s\n", cfg.c.id.c_str(), lanes[l].label.c_str(),
                                         out.message.c_str()), kExitBackend;
                 Row& row = rows[l * configs.size() + c];
-                if (r == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, 0, out.ms};
+                if (r == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, out.ms};
                 else times[l].push_back(out.ms);
                 if (r == options.repeat) measure_error(truth[cfg.scene], out.image, row);
             }
