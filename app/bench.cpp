@@ -1,5 +1,6 @@
 // ffconform bench (bench.h).
 #include "bench.h"
+#include "bench_scenes.h"
 
 #include "run.h"
 #include "worker.h"
@@ -25,57 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The fixed scenes: a lit sphere (a spot and an attenuated point light, a highlight) and a plane under a
-// spot (the cone edge). {TESS} becomes the tessellation, {SHADE} the shade model, {SIZE} the size.
-struct BenchScene {
-    const char* name;
-    const char* text;
-    std::vector<std::pair<std::string, std::string>> tessellations; // label, JSON fragment; the last is the finest
-};
-
-const std::vector<BenchScene>& bench_scenes() {
-    static const std::vector<BenchScene> scenes = {
-        {"sphere",
-         R"({"name": "bench_sphere", "size": [{SIZE}, {SIZE}], "depth_test": true,
-             "projection": [{"perspective": [40, 1, 1, 10]}], "modelview": [{"translate": [0, 0, -4]}],
-             "lighting": true, "shade_model": "{SHADE}",
-             "lights": [{"diffuse": [0.8, 0.7, 0.6, 1], "specular": [1, 1, 1, 1], "position": [1, 1, 2, 1],
-                         "spot_direction": [-0.4, -0.4, -1], "spot_cutoff": 35, "spot_exponent": 6, "space": "camera"},
-                        {"index": 1, "diffuse": [0.2, 0.3, 0.6, 1], "position": [-1.5, 0.5, 1, 1],
-                         "linear_attenuation": 0.4, "space": "camera"}],
-             "material": {"front_and_back": {"specular": [0.8, 0.8, 0.8, 1], "shininess": 40}},
-             "objects": [{"type": "sphere", "radius": 1, {TESS}}]})",
-         {{"6x3", R"("slices": 6, "stacks": 3)"},
-          {"12x6", R"("slices": 12, "stacks": 6)"},
-          {"24x12", R"("slices": 24, "stacks": 12)"},
-          {"48x24", R"("slices": 48, "stacks": 24)"},
-          {"96x48", R"("slices": 96, "stacks": 48)"}}},
-        {"plane_spot",
-         R"({"name": "bench_plane_spot", "size": [{SIZE}, {SIZE}],
-             "projection": [{"frustum": [-0.5, 0.5, -0.5, 0.5, 1, 10]}], "modelview": [{"translate": [0, 0, -2.2]}],
-             "lighting": true, "shade_model": "{SHADE}", "light_model": {"ambient": [0.05, 0.05, 0.05, 1]},
-             "lights": [{"specular": [0.6, 0.6, 0.6, 1], "position": [0.2, 0, 1, 1], "spot_cutoff": 30,
-                         "spot_exponent": 8, "space": "camera"}],
-             "material": {"front_and_back": {"specular": [0.5, 0.5, 0.5, 1], "shininess": 24}},
-             "objects": [{"type": "plane", "size": [3, 3], {TESS}}]})",
-         {{"2x2", R"("divisions": [2, 2])"},
-          {"8x8", R"("divisions": [8, 8])"},
-          {"24x24", R"("divisions": [24, 24])"},
-          {"64x64", R"("divisions": [64, 64])"},
-          {"128x128", R"("divisions": [128, 128])"}}},
-    };
-    return scenes;
-}
-
-const char* const kShades[] = {"flat", "smooth", "phong"};
-
 // The lane beside shim:llvmpipe that lights with one generic program (FFSHIM_LIGHTING=generic).
 constexpr const char* kGenericLabel = "shim:llvmpipe+generic";
-
-std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
-    return s;
-}
 
 struct Row {
     std::string scene, tessellation, shade, backend;
@@ -230,7 +182,7 @@ std::string print_summary(const std::vector<Row>& rows, const std::vector<std::s
         for (const Row& r : rows)
             if (r.backend == label) {
                 t.push_back(r.median_ms);
-                if (r.shade == "phong" && r.tessellation == bench_scenes()[0].tessellations.back().first) {
+                if (r.scene == "sphere" && r.shade == "phong" && r.tessellation == "96x48") {
                     char buf[96];
                     std::snprintf(buf, sizeof buf, "max %d LSB, RMSE %.2f", r.max_lsb, r.rmse);
                     finest = buf;
@@ -307,22 +259,11 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
     struct Config { std::string scene, tessellation, shade; Case c; };
     std::vector<Config> configs;
     std::map<std::string, Case> truth_case;
-    auto make = [&](const BenchScene& s, const std::string& tess, const std::string& shade) -> Result<Case> {
-        std::string text = replace_all(replace_all(replace_all(s.text, "{TESS}", tess), "{SHADE}", shade), "{SIZE}",
-                                       std::to_string(options.size));
-        auto cases = load_scene_text(text, s.name);
-        if (!cases) return cases.error();
-        return (*cases)[0];
-    };
-    for (const auto& s : bench_scenes()) {
-        for (const auto& [label, tess] : s.tessellations)
-            for (const char* shade : kShades) {
-                auto c = make(s, tess, shade);
-                if (!c) return std::fprintf(stderr, "ffconform: bench: %s\n", c.error().message.c_str()), kExitBackend;
-                configs.push_back({s.name, label, shade, *c});
-            }
-        auto t = make(s, s.tessellations.back().second, "phong");
-        truth_case.emplace(s.name, *t);
+    for (const BenchConfig& b : bench_configs(options.size)) {
+        auto cases = load_scene_text(b.text, b.scene);
+        if (!cases) return std::fprintf(stderr, "ffconform: bench: %s\n", cases.error().message.c_str()), kExitBackend;
+        if (b.truth) truth_case.emplace(b.scene, (*cases)[0]);
+        else configs.push_back({b.scene, b.tessellation, b.shade, (*cases)[0]});
     }
 
     // The truth: shim:spec, per-pixel, finest.

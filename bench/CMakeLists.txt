@@ -11,7 +11,7 @@ target_compile_definitions(bench_render PRIVATE FFCONFORM_SUITES_DIR="${PROJECT_
 add_dependencies(bench_render ffconform)
 
 add_executable(bench_shim bench_shim.cpp)
-target_link_libraries(bench_shim PRIVATE ffshim_api ffconform_scenes benchmark::benchmark nlohmann_json::nlohmann_json)
+target_link_libraries(bench_shim PRIVATE ffshim_api ffconform_bench_scenes ffconform_scenes benchmark::benchmark nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_shim PRIVATE FFCONFORM_SUITES_DIR="${PROJECT_SOURCE_DIR}/scenes/suites")
 
 add_executable(bench_vertex bench_vertex.cpp)

@@ -143,6 +143,7 @@ BENCHMARK_CAPTURE(BM_VertexStage, llvmpipe_specialised, Profile::llvmpipe, true,
 BENCHMARK_CAPTURE(BM_VertexStage, llvmpipe_generic, Profile::llvmpipe, true, Specialisation::generic)->DenseRange(0, 2);
 BENCHMARK_CAPTURE(BM_VertexStage, softpipe_specialised, Profile::softpipe, false, Specialisation::per_state)->DenseRange(0, 2);
 BENCHMARK_CAPTURE(BM_VertexStage, softpipe_generic, Profile::softpipe, false, Specialisation::generic)->DenseRange(0, 2);
+BENCHMARK_CAPTURE(BM_VertexStage, fast, Profile::fast, true, Specialisation::per_state)->DenseRange(0, 2);
 // Arg: 0 directional (blinn in object space), 1 directional in eye space, 2 point light, 3 point light + local viewer.
 BENCHMARK_CAPTURE(BM_SpecularModel, blinn, ffshim::SpecularModel::blinn)->DenseRange(0, 3);
 BENCHMARK_CAPTURE(BM_SpecularModel, phong, ffshim::SpecularModel::phong)->DenseRange(0, 3);

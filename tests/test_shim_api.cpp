@@ -514,3 +514,35 @@ TEST_CASE("glReadPixels of rectangles partly outside the framebuffer writes what
         CHECK(out[1][i] == out[0][i]); // shim == mesa
     }
 }
+
+TEST_CASE("binding a buffer of the other colour type starts from fresh buffers, as Mesa's OSMesa does", "[shim][api]") {
+    // RGBA8 cleared red (depth 1), then a float buffer bound and cleared, then an RGBA8 buffer (its memory 0x40)
+    // bound again and a triangle drawn at depth 0.5 under GL_LESS without a clear: Mesa 22.3 neither keeps the
+    // first buffer's colour and depth nor reads the user's memory (the whole buffer ends 0: the triangle fails
+    // against a zero depth). A shim that kept a buffer per type would show red and the triangle.
+    std::vector<std::uint8_t> out[2];
+    for (int k = 0; k < 2; ++k) {
+        Ctx c(k == 1, 16, 16);
+        const Api& gl = c.gl;
+        auto make = c.shim ? reinterpret_cast<decltype(&OSMesaMakeCurrent)>(ffshim::lookup("OSMesaMakeCurrent"))
+                           : &OSMesaMakeCurrent;
+        std::vector<float> rgba32f(16 * 16 * 4);
+        gl.ClearColor(1, 0, 0, 1);
+        gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        gl.Finish();
+        REQUIRE(make(c.ctx, rgba32f.data(), GL_FLOAT, 16, 16));
+        gl.ClearColor(0, 0, 1, 1);
+        gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        gl.Finish();
+        std::fill(c.buf.begin(), c.buf.end(), std::uint8_t(0x40));
+        REQUIRE(make(c.ctx, c.buf.data(), GL_UNSIGNED_BYTE, 16, 16));
+        gl.Enable(GL_DEPTH_TEST);
+        gl.DepthFunc(GL_LESS);
+        rgb_triangle(gl, {-1, -1, 1, -1, -1, 1});
+        gl.Finish();
+        CHECK(gl.GetError() == GL_NO_ERROR);
+        out[k] = c.buf;
+    }
+    CHECK(out[0] == std::vector<std::uint8_t>(out[0].size(), 0)); // what Mesa 22.3 measurably does
+    CHECK(out[1] == out[0]);                                      // shim == mesa
+}

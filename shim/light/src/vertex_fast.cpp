@@ -125,11 +125,36 @@ inline V row(const float m[16], int r, V x, V y, V z, V w) {
     return madd(splat(m[r]), x, madd(splat(m[4 + r]), y, madd(splat(m[8 + r]), z, mul(splat(m[12 + r]), w))));
 }
 
-// The lanes of one step, structure of arrays (inputs) and what is written back.
+// The lanes of one step, structure of arrays: what is read (position xyzw, normal xyz, colour rgba) and what is
+// written back (clip xyzw, colour [face][which] rgba).
 struct Lanes {
-    alignas(32) float in[11][kLanes];      // position xyzw, normal xyz, colour rgba
-    alignas(32) float out[4 + 16][kLanes]; // clip xyzw, colour [face][which] rgba
+    V in[11];
+    V out[4 + 16];
 };
+
+// Four-vectors of eight vertices to four lanes-vectors and back: rows[j] and rows[j + 4] share a 256-bit
+// register (low and high half), then each half is a 4x4 transpose.
+inline void transpose4(V& a, V& b, V& c, V& d) {
+    const V t0 = _mm256_unpacklo_ps(a, b), t1 = _mm256_unpackhi_ps(a, b);
+    const V t2 = _mm256_unpacklo_ps(c, d), t3 = _mm256_unpackhi_ps(c, d);
+    a = _mm256_shuffle_ps(t0, t2, 0x44);
+    b = _mm256_shuffle_ps(t0, t2, 0xee);
+    c = _mm256_shuffle_ps(t1, t3, 0x44);
+    d = _mm256_shuffle_ps(t1, t3, 0xee);
+}
+// x, y, z, w of the four floats at each of src[0..7].
+inline void load_transposed(const float* const src[kLanes], V* xyzw) {
+    for (int j = 0; j < 4; ++j)
+        xyzw[j] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(src[j])), _mm_loadu_ps(src[j + 4]), 1);
+    transpose4(xyzw[0], xyzw[1], xyzw[2], xyzw[3]);
+}
+// The inverse for the first `count` of dst[0..7].
+inline void store_transposed(V x, V y, V z, V w, float* const dst[kLanes], std::size_t count) {
+    transpose4(x, y, z, w);
+    const V rows[4] = {x, y, z, w};
+    for (std::size_t j = 0; j < count; ++j)
+        _mm_storeu_ps(dst[j], j < 4 ? _mm256_castps256_ps128(rows[j]) : _mm256_extractf128_ps(rows[j - 4], 1));
+}
 
 // What a step's lights read: the transformed normal, eye position and viewer vector, the materials per face
 // (the vertex colour where colour material tracks the term); and what they add to.
@@ -201,8 +226,8 @@ void add_light(const Program& p, const Light& L, const Surface& s, Sums& sums) {
 }
 
 void light_lanes(const Program& p, Lanes& lanes) {
-    auto load = [&](int k) { return _mm256_load_ps(lanes.in[k]); };
-    auto store = [&](int k, V v) { _mm256_store_ps(lanes.out[k], v); };
+    auto load = [&](int k) { return lanes.in[k]; };
+    auto store = [&](int k, V v) { lanes.out[k] = v; };
     const V px = load(0), py = load(1), pz = load(2), pw = load(3);
     for (int r = 0; r < 4; ++r) store(r, row(p.mvp, r, px, py, pz, pw));
     Surface s;
@@ -250,25 +275,32 @@ void run(const Program& program, const VertexIn* in, VertexOut* out, std::size_t
     Lanes lanes;
     for (std::size_t base = 0; base < n; base += kLanes) {
         const std::size_t count = std::min<std::size_t>(kLanes, n - base);
+        const float* position[kLanes];
+        const float* normal[kLanes]; // xyz and the colour's r, which the w row ignores
+        const float* color[kLanes];
         for (int j = 0; j < kLanes; ++j) {
-            const VertexIn& v =
-                in[base + std::min<std::size_t>(j, count - 1)]; // the tail repeats the last vertex
-            const float values[11] = {v.position.x, v.position.y, v.position.z, v.position.w,
-                                      v.normal.x,   v.normal.y,   v.normal.z,   v.color.x,
-                                      v.color.y,    v.color.z,    v.color.w};
-            for (int k = 0; k < 11; ++k)
-                lanes.in[k][j] = values[k];
+            const VertexIn& v = in[base + std::min<std::size_t>(j, count - 1)]; // the tail repeats the last vertex
+            position[j] = &v.position.x;
+            normal[j] = &v.normal.x;
+            color[j] = &v.color.x;
         }
+        V normal_xyzw[4];
+        load_transposed(position, lanes.in);
+        load_transposed(normal, normal_xyzw);
+        load_transposed(color, lanes.in + 7);
+        lanes.in[4] = normal_xyzw[0];
+        lanes.in[5] = normal_xyzw[1];
+        lanes.in[6] = normal_xyzw[2];
         light_lanes(program, lanes);
-        for (std::size_t j = 0; j < count; ++j) {
-            VertexOut& vo = out[base + j];
-            vo = VertexOut{};
-            for (int r = 0; r < 4; ++r)
-                vo.clip[r] = lanes.out[r][j];
-            for (int f = 0; f < 2; ++f)
-                for (int w = 0; w < 2; ++w)
-                    for (int c = 0; c < 4; ++c)
-                        vo.color[f][w][c] = lanes.out[4 + f * 8 + w * 4 + c][j];
+        // clip and colour [face][which]; the per-pixel varyings of VertexOut are not read where this runs.
+        float* dst[kLanes];
+        for (int k = 0; k < 5; ++k) {
+            for (std::size_t j = 0; j < count; ++j) {
+                VertexOut& vo = out[base + j];
+                dst[j] = k == 0 ? &vo.clip.x : &vo.color[(k - 1) / 2][(k - 1) % 2].x;
+            }
+            const V* rows = lanes.out + 4 * k;
+            store_transposed(rows[0], rows[1], rows[2], rows[3], dst, count);
         }
     }
 }
