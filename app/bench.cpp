@@ -31,7 +31,7 @@ constexpr const char* kGenericLabel = "shim:llvmpipe+generic";
 
 struct Row {
     std::string scene, tessellation, shade, backend;
-    double first_ms = 0, median_ms = 0;
+    double first_ms = 0, median_ms = 0, min_ms = 0; // min_ms: the fastest repeat (interference only adds time)
     int max_lsb = 0;
     double rmse = 0, percent_over_1 = 0;
 };
@@ -307,15 +307,18 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
         if (lane.generic) ::unsetenv("FFSHIM_LIGHTING");
         if (!start.ok) return std::fprintf(stderr, "ffconform: bench: %s: %s\n", lane.label.c_str(), start.message.c_str()), kExitBackend;
     }
-    std::printf("%-11s %-8s %-7s %-22s %10s %10s %8s %8s %9s\n", "scene", "tess", "shade", "backend", "first ms",
-                "median ms", "max LSB", "RMSE", "% >1 LSB");
+    std::printf("%-11s %-8s %-7s %-22s %10s %10s %10s %8s %8s %9s\n", "scene", "tess", "shade", "backend", "first ms",
+                "median ms", "min ms", "max LSB", "RMSE", "% >1 LSB");
     std::vector<Row> rows(configs.size() * lanes.size()); // [lane][configuration]
     for (std::size_t c = 0; c < configs.size(); ++c) {
         const Config& cfg = configs[c];
         std::vector<std::vector<double>> times(lanes.size());
-        for (std::size_t k = 0; k < lanes.size(); ++k) {
-            const std::size_t l = (c + k) % lanes.size(); // the order rotates, so no backend always follows the same one
-            for (int r = 0; r <= options.repeat; ++r) {
+        // Frame by frame round the lanes (the first frames, then each repeat), so that every lane's frames spread over
+        // the same stretch of time and the machine's drift falls on all alike; the order rotates per configuration
+        // and per round, so no backend always follows the same one.
+        for (int r = 0; r <= options.repeat; ++r) {
+            for (std::size_t k = 0; k < lanes.size(); ++k) {
+                const std::size_t l = (c + k + static_cast<std::size_t>(r)) % lanes.size();
                 RenderOutcome out = lanes[l].worker.render(cfg.c.canonical, cfg.c.width, cfg.c.height, options.timeout_s);
                 if (out.kind != RenderOutcome::Kind::ok)
                     return std::fprintf(stderr, "ffconform: bench: %s on %s: %s\n", cfg.c.id.c_str(), lanes[l].label.c_str(),
@@ -329,8 +332,9 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
         for (std::size_t l = 0; l < lanes.size(); ++l) {
             Row& row = rows[l * configs.size() + c];
             row.median_ms = median(times[l]);
-            std::printf("%-11s %-8s %-7s %-22s %10.3f %10.3f %8d %8.2f %9.2f\n", row.scene.c_str(), row.tessellation.c_str(),
-                        row.shade.c_str(), row.backend.c_str(), row.first_ms, row.median_ms, row.max_lsb, row.rmse,
+            row.min_ms = *std::min_element(times[l].begin(), times[l].end());
+            std::printf("%-11s %-8s %-7s %-22s %10.3f %10.3f %10.3f %8d %8.2f %9.2f\n", row.scene.c_str(), row.tessellation.c_str(),
+                        row.shade.c_str(), row.backend.c_str(), row.first_ms, row.median_ms, row.min_ms, row.max_lsb, row.rmse,
                         row.percent_over_1);
         }
         std::fflush(stdout);
@@ -340,7 +344,7 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
     for (const Lane& lane : lanes) labels.push_back(lane.label);
     const std::string summary_json = print_summary(rows, labels, configs.size(), backends[0]);
 
-    std::string csv = "scene,tessellation,shade,backend,first_ms,median_ms,max_lsb,rmse_lsb,percent_over_1_lsb\n";
+    std::string csv = "scene,tessellation,shade,backend,first_ms,median_ms,min_ms,max_lsb,rmse_lsb,percent_over_1_lsb\n";
     std::string json = "{\n  \"schema\": \"ffconform-bench/1\",\n  \"size\": " + std::to_string(options.size) +
                        ",\n  \"repeat\": " + std::to_string(options.repeat) +
                        ",\n  \"truth\": \"shim:spec, shade_model phong, finest tessellation\",\n  \"speedups\": [\n" +
@@ -348,13 +352,13 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const Row& r = rows[i];
         char b[512];
-        std::snprintf(b, sizeof b, "%s,%s,%s,%s,%.4f,%.4f,%d,%.4f,%.4f\n", r.scene.c_str(), r.tessellation.c_str(),
-                      r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms, r.max_lsb, r.rmse, r.percent_over_1);
+        std::snprintf(b, sizeof b, "%s,%s,%s,%s,%.4f,%.4f,%.4f,%d,%.4f,%.4f\n", r.scene.c_str(), r.tessellation.c_str(),
+                      r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms, r.min_ms, r.max_lsb, r.rmse, r.percent_over_1);
         csv += b;
         std::snprintf(b, sizeof b,
                       "    {\"scene\": \"%s\", \"tessellation\": \"%s\", \"shade\": \"%s\", \"backend\": \"%s\", \"first_ms\": %.4f, "
-                      "\"median_ms\": %.4f, \"max_lsb\": %d, \"rmse_lsb\": %.4f, \"percent_over_1_lsb\": %.4f}%s\n",
-                      r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms,
+                      "\"median_ms\": %.4f, \"min_ms\": %.4f, \"max_lsb\": %d, \"rmse_lsb\": %.4f, \"percent_over_1_lsb\": %.4f}%s\n",
+                      r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms, r.min_ms,
                       r.max_lsb, r.rmse, r.percent_over_1, i + 1 < rows.size() ? "," : "");
         json += b;
     }

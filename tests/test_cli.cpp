@@ -474,6 +474,8 @@ TEST_CASE("bench measures every backend, shade model and tessellation against th
         shades.insert(row["shade"].get<std::string>());
         lanes.insert(row["backend"].get<std::string>());
         CHECK(row["median_ms"].get<double>() > 0);
+        CHECK(row["min_ms"].get<double>() > 0); // the fastest repeat, at most the median
+        CHECK(row["min_ms"].get<double>() <= row["median_ms"].get<double>());
         // The truth is shim:spec's own phong at the finest tessellation: there it has no error at all,
         // and flat shading of the coarsest mesh is far from it.
         if (row["backend"] == "shim:spec" && row["shade"] == "phong" &&
