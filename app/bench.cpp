@@ -196,6 +196,7 @@ std::string print_summary(const std::vector<Row>& rows, const std::vector<std::s
     const std::vector<Trade> trades = {
         {"shim:fast over shim:llvmpipe, smooth", "shim:llvmpipe", "shim:fast", "smooth"},
         {"shim:fast over shim:llvmpipe, flat", "shim:llvmpipe", "shim:fast", "flat"},
+        {"shim:fast over shim:llvmpipe, phong", "shim:llvmpipe", "shim:fast", "phong"},
         {"specialised over generic lighting, smooth", kGenericLabel, "shim:llvmpipe", "smooth"},
         {"specialised over generic lighting, flat", kGenericLabel, "shim:llvmpipe", "flat"},
     };

@@ -486,8 +486,8 @@ TEST_CASE("bench measures every backend, shade model and tessellation against th
     }
     CHECK(shades == std::set<std::string>{"flat", "smooth", "phong"});
     CHECK(lanes == std::set<std::string>{"shim:spec", "shim:llvmpipe", "shim:llvmpipe+generic", "shim:fast"});
-    // The two trades, per shade model: shim:fast over shim:llvmpipe, specialised over generic lighting. Generic
-    // lighting renders the same bits, so it changes no error; shim:fast states what it gives up.
+    // The two trades: shim:fast over shim:llvmpipe per shade model, specialised over generic lighting (flat and
+    // smooth). Generic lighting renders the same bits, so it changes no error; shim:fast states what it gives up.
     std::set<std::string> trades;
     for (const auto& trade : bench["speedups"]) {
         trades.insert(trade["trade"].get<std::string>());
@@ -499,6 +499,7 @@ TEST_CASE("bench measures every backend, shade model and tessellation against th
         }
     }
     CHECK(trades == std::set<std::string>{"shim:fast over shim:llvmpipe, smooth", "shim:fast over shim:llvmpipe, flat",
+                                          "shim:fast over shim:llvmpipe, phong",
                                           "specialised over generic lighting, smooth",
                                           "specialised over generic lighting, flat"});
     CHECK(r.out.find("speed-up, shim:fast over shim:llvmpipe, smooth: x") != std::string::npos);

@@ -1,6 +1,7 @@
-// shim:fast (Profile::fast) trades accuracy for speed on purpose: per-vertex lighting eight vertices at a
+// shim:fast (Profile::fast) trades accuracy for speed on purpose: per-vertex and per-pixel lighting eight at a
 // time with table pow and estimated 1/sqrt (shim/light/src/vertex_fast.h). These tests hold it to the error
 // it states (shim/README.md, "shim:fast") against the spec profile, and to finite output on degenerate input.
+#include "ffshim/fragment_light.h"
 #include "ffshim/vertex_stage.h"
 #include "shim_light/random_state.h"
 
@@ -128,4 +129,123 @@ TEST_CASE("shim:fast writes finite colours in [0, 1] where the input is degenera
                         CHECK((std::isfinite(x) && x >= 0.0f && x <= 1.0f));
                     }
     }
+}
+
+namespace {
+
+// Fragments as FragmentShader::shade_span takes them: varying[k][j], padded to a multiple of eight.
+struct Fragments {
+    int n;
+    std::vector<std::vector<float>> varying = std::vector<std::vector<float>>(10);
+    explicit Fragments(int count) : n(count) {
+        for (auto& v : varying) v.assign(std::size_t((count + 7) / 8 * 8), 0.0f);
+    }
+    std::vector<const float*> rows() const {
+        std::vector<const float*> r;
+        for (const auto& v : varying) r.push_back(v.data());
+        return r;
+    }
+    ffshim::FragmentIn at(int j, bool front) const {
+        ffshim::FragmentIn in;
+        in.eye_position = {varying[0][j], varying[1][j], varying[2][j]};
+        in.eye_normal = {varying[3][j], varying[4][j], varying[5][j]};
+        in.color = {varying[6][j], varying[7][j], varying[8][j], varying[9][j]};
+        in.front = front;
+        return in;
+    }
+};
+
+// shade_span of the fast profile: rgba[c][j].
+std::vector<std::vector<float>> shade_fast(const ffshim::FragmentLighting& fast, const Fragments& frags, bool front) {
+    std::vector<std::vector<float>> rgba(4, std::vector<float>(frags.varying[0].size()));
+    float* out[4] = {rgba[0].data(), rgba[1].data(), rgba[2].data(), rgba[3].data()};
+    fast.shade_span(frags.rows().data(), frags.n, front, out);
+    return rgba;
+}
+
+} // namespace
+
+TEST_CASE("shim:fast's per-pixel lighting is within its stated error of the spec on random states",
+          "[shim][light][fast]") {
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> signed_unit(-1.0f, 1.0f), unit(0.0f, 1.0f);
+    Errors e;
+    std::size_t single_differs = 0;
+    for (int state = 0; state < 400; ++state) {
+        ffshim::VertexState vs = ffshim_test::random_state(rng);
+        if (state % 4 == 1) {
+            vs.lighting.color_material = true;
+            vs.lighting.color_material_mode = (state / 4) % 2 ? GL_AMBIENT_AND_DIFFUSE : GL_SPECULAR;
+        }
+        vs.lighting.model.two_side = state % 3 == 0;
+        const auto model = state % 4 == 2 ? ffshim::SpecularModel::phong : ffshim::SpecularModel::blinn;
+        ffshim::FragmentLighting fast, spec;
+        fast.configure(vs.lighting, {Profile::fast, true}, model);
+        spec.configure(vs.lighting, {Profile::spec, false}, model);
+        Fragments frags(37); // not a multiple of eight: the tail is shaded too
+        for (int j = 0; j < frags.n; ++j) {
+            const float values[10] = {signed_unit(rng), signed_unit(rng), -3 + signed_unit(rng),
+                                      signed_unit(rng), signed_unit(rng), unit(rng) + 0.1f,
+                                      unit(rng),        unit(rng),        unit(rng), unit(rng)};
+            for (int k = 0; k < 10; ++k) frags.varying[std::size_t(k)][std::size_t(j)] = values[k];
+        }
+        const bool front = state % 2 == 0;
+        const auto rgba = shade_fast(fast, frags, front);
+        for (int j = 0; j < frags.n; ++j) {
+            const glm::vec4 truth = spec.shade(frags.at(j, front));
+            const glm::vec4 one = fast.shade(frags.at(j, front));
+            for (int c = 0; c < 4; ++c) {
+                const double d = std::fabs(double(rgba[std::size_t(c)][std::size_t(j)]) - double(truth[c])) * 255.0;
+                ++e.channels;
+                e.over_one_lsb += d > 1.0;
+                e.max_lsb = std::max(e.max_lsb, d);
+                single_differs += one[c] != rgba[std::size_t(c)][std::size_t(j)];
+            }
+        }
+    }
+    CAPTURE(e.channels, e.over_one_lsb, e.max_lsb);
+    // Measured: 59,200 channels, max 1.07 LSB, 2 over 1 LSB (without the Newton step on n and h: 4.6 LSB, 26).
+    CHECK(e.max_lsb <= 2.0);
+    CHECK(e.over_one_lsb * 10000 <= e.channels); // at most 0.01%
+    CHECK(single_differs == 0);                  // one fragment alone shades as in a span
+}
+
+TEST_CASE("shim:fast's per-pixel lighting writes finite colours in [0, 1] where the input is degenerate",
+          "[shim][light][fast]") {
+    // A fragment at a light (VP = 0/0), a light 1e30 away, attenuation (0,0,0), zero and huge normals.
+    ffshim::LightingState l;
+    l.enabled = true;
+    l.model.local_viewer = true;
+    l.front.specular = {1, 1, 1, 1};
+    l.front.shininess = 30;
+    ffshim::Light& at_fragment = l.lights[0];
+    at_fragment.enabled = true;
+    at_fragment.diffuse = at_fragment.specular = {1, 1, 1, 1};
+    at_fragment.position_eye = {0, 0, -2, 1};
+    at_fragment.spot_cutoff = 45;
+    at_fragment.spot_exponent = 8;
+    at_fragment.linear_attenuation = 1;
+    ffshim::Light& far = l.lights[1];
+    far = at_fragment;
+    far.position_eye = {0, 0, 1e30f, 1};
+    ffshim::Light& zero_attenuation = l.lights[2];
+    zero_attenuation = at_fragment;
+    zero_attenuation.position_eye = {1, 1, 1, 1};
+    zero_attenuation.constant_attenuation = 0;
+    zero_attenuation.linear_attenuation = 0;
+    ffshim::FragmentLighting fast;
+    fast.configure(l, {Profile::fast, true});
+    Fragments frags(5);
+    const glm::vec3 normals[] = {{0, 0, 1}, {0, 0, 0}, {1e-30f, 0, 0}, {1e30f, 1e30f, 0}, {0, 1, 1}};
+    for (int j = 0; j < frags.n; ++j) {
+        const float values[10] = {0, 0, -2, normals[j].x, normals[j].y, normals[j].z, 1, 1, 1, 1};
+        for (int k = 0; k < 10; ++k) frags.varying[std::size_t(k)][std::size_t(j)] = values[k];
+    }
+    const auto rgba = shade_fast(fast, frags, true);
+    for (int j = 0; j < frags.n; ++j)
+        for (int c = 0; c < 4; ++c) {
+            const float x = rgba[std::size_t(c)][std::size_t(j)];
+            CAPTURE(j, c, x);
+            CHECK((std::isfinite(x) && x >= 0.0f && x <= 1.0f));
+        }
 }

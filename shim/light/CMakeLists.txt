@@ -5,7 +5,8 @@ add_library(ffshim_light STATIC
   src/vertex_fast.cpp
   src/light_math.cpp
   src/light_spec.cpp
-  src/fragment_light.cpp)
+  src/fragment_light.cpp
+  src/fragment_fast.cpp)
 target_include_directories(ffshim_light PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_SOURCE_DIR}/../state/include)

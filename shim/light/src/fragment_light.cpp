@@ -14,6 +14,8 @@
 
 #include "ffshim/light_math.h"
 
+#include "vertex_fast.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -275,6 +277,7 @@ void configure_data(Data<typename Ar::F>& s, const LightingState& ls, SpecularMo
 struct FragmentLighting::Impl {
     Data<float> f;
     Data<double> d;
+    std::unique_ptr<fast_light::FragmentProgram> fast; // shim:fast on a CPU with AVX2 and FMA
     glm::vec4 (*shade_f)(const Data<float>&, const FragmentIn&) = nullptr;
     glm::vec4 (*shade_d)(const Data<double>&, const FragmentIn&) = nullptr;
 };
@@ -288,6 +291,11 @@ void FragmentLighting::configure(const LightingState& lighting, const Arithmetic
     Impl& s = *impl_;
     s.shade_f = nullptr;
     s.shade_d = nullptr;
+    s.fast.reset();
+    if (arithmetic.profile == Profile::fast && arithmetic.fma && fast_light::available()) {
+        s.fast = std::make_unique<fast_light::FragmentProgram>(fast_light::fragment_program(lighting, specular));
+        return;
+    }
     auto choose = [&](auto tag) {
         using Ar = decltype(tag);
         configure_data<Ar>(s.f, lighting, specular);
@@ -300,7 +308,7 @@ void FragmentLighting::configure(const LightingState& lighting, const Arithmetic
         break;
     case Profile::softpipe: choose(Softpipe{}); break;
     case Profile::llvmpipe:
-    case Profile::fast: // per-pixel lighting is llvmpipe's in shim:fast
+    case Profile::fast: // without AVX2 and FMA, per-pixel lighting is llvmpipe's in shim:fast
     default:
         if (arithmetic.fma) choose(LlvmpipeFma{});
         else choose(LlvmpipeNoFma{});
@@ -309,7 +317,24 @@ void FragmentLighting::configure(const LightingState& lighting, const Arithmetic
 }
 
 glm::vec4 FragmentLighting::shade(const FragmentIn& fragment) const noexcept {
+    if (impl_->fast) { // one fragment as a span of one
+        const float v[10] = {fragment.eye_position.x, fragment.eye_position.y, fragment.eye_position.z,
+                             fragment.eye_normal.x,   fragment.eye_normal.y,   fragment.eye_normal.z,
+                             fragment.color.r,        fragment.color.g,        fragment.color.b,
+                             fragment.color.a};
+        const float* varying[10];
+        for (int k = 0; k < 10; ++k) varying[k] = &v[k];
+        float c[4];
+        float* const rgba[4] = {&c[0], &c[1], &c[2], &c[3]};
+        fast_light::shade_fragments(*impl_->fast, varying, 1, fragment.front, rgba);
+        return {c[0], c[1], c[2], c[3]};
+    }
     return impl_->shade_d ? impl_->shade_d(impl_->d, fragment) : impl_->shade_f(impl_->f, fragment);
+}
+
+void FragmentLighting::shade_span(const float* const* varying, int n, bool front, float* const* rgba) const noexcept {
+    if (impl_->fast) return fast_light::shade_fragments(*impl_->fast, varying, n, front, rgba);
+    FragmentShader::shade_span(varying, n, front, rgba);
 }
 
 } // namespace ffshim

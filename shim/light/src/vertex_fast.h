@@ -5,12 +5,11 @@
 //   - 1/sqrt and 1/x from the hardware estimates (rsqrtps, rcpps: relative error below 1.5 * 2^-12), no
 //     Newton step;
 //   - always in eye space, in this file's operation order (not Mesa's), FMA where it helps;
-//   - degenerate input ends finite, at shim:spec's limits where that is cheap: a NaN attenuation or spot
-//   factor
+//   - degenerate input ends finite, at shim:spec's limits where that is cheap: a NaN attenuation or spot factor
 //     (a light at a vertex or 1e30 away) drops the light's terms, a zero denominator's +inf becomes 1e30 (lit
 //     terms clamp to 1), a NaN dot product lights nothing; colours are clamped with NaN -> 0.
-// The vertex stage (vertex_stage.cpp) resolves the state into a Program; everything else (unlit, the
-// per-pixel varyings) runs llvmpipe's arithmetic.
+// The vertex stage (vertex_stage.cpp) resolves the state into a Program; unlit vertices and the per-pixel varyings
+// run llvmpipe's arithmetic. Per-pixel lighting with the same trades: FragmentProgram and shade_fragments below.
 #pragma once
 
 #include "ffshim/state.h"
@@ -60,7 +59,34 @@ struct Program {
     std::vector<Light> lights; // enabled lights in GL_LIGHT0..7 order
 };
 
-// Whether this CPU runs run() (AVX2 and FMA); where it does not, the vertex stage uses llvmpipe's path.
+// Per-pixel lighting (shade model "phong"), fragment_fast.cpp: the equation of FragmentLighting (the GLSL program of
+// reference/src/phong_program.cpp: light position xyz as stored, spot test >=, 0^0 = 1, a back-facing fragment of a
+// two-sided model negates the normal) with the same trades as run(): pow tables, rsqrt/rcp estimates, eight
+// fragments per step; NaN factors drop a light's terms, colours clamp with NaN -> 0.
+struct FragmentLight {
+    bool positional = false, spot = false, attenuated = false;
+    glm::vec3 position{0}; // as stored (eye space xyz)
+    glm::vec3 vp_dir{0};   // directional: normalize(position)
+    glm::vec3 spot_dir{0}; // normalised
+    float cos_cutoff = 0;
+    std::shared_ptr<const PowTable> spot_pow; // exponent > 0
+    glm::vec3 k{1, 0, 0};
+    glm::vec3 color[3]{}; // ambient, diffuse, specular (RGB: the fragment's alpha is the diffuse material's)
+};
+struct FragmentProgram {
+    bool lighting = false, two_side = false, separate = false, local_viewer = false, reflect = false;
+    glm::vec3 lm_ambient{0};
+    glm::vec4 material[2][4]{};               // [face] ambient, diffuse, specular, emission
+    unsigned tracked[2] = {0, 0};             // bit t: colour material replaces material[face][t]
+    std::shared_ptr<const PowTable> shine_pow[2]; // shininess > 0
+    std::vector<FragmentLight> lights;        // enabled lights in GL_LIGHT0..7 order
+};
+FragmentProgram fragment_program(const LightingState& lighting, SpecularModel specular);
+// FragmentShader::shade_span's contract (ffshim/state.h); needs available().
+void shade_fragments(const FragmentProgram& program, const float* const* varying, int n, bool front,
+                     float* const* rgba);
+
+// Whether this CPU runs run() and shade_fragments() (AVX2 and FMA); where it does not, llvmpipe's path runs.
 bool available();
 
 // Transforms and lights n vertices (lighting on, per-vertex).

@@ -277,12 +277,10 @@ template <bool Fused, int Simd>
         float var[kVaryings][kChunk];
         for (int k = 0; k < kVaryings; ++k)
             for (int j = 0; j < n; ++j) var[k][j] = eval<Fused>(t.cv[k], fx[j], fy) * oow[j];
-        for (int j = 0; j < n; ++j) {
-            float v[kVaryings];
-            for (int k = 0; k < kVaryings; ++k) v[k] = var[k][j];
-            const glm::vec4 c = fragment->shade(fragment_in(v, t.front));
-            for (int ch = 0; ch < 4; ++ch) col[ch][j] = c[ch];
-        }
+        const float* varying[kVaryings];
+        for (int k = 0; k < kVaryings; ++k) varying[k] = var[k];
+        float* const rgba[4] = {col[0], col[1], col[2], col[3]};
+        fragment->shade_span(varying, n, t.front, rgba); // arrays of kChunk, a multiple of 8
     } else if (t.flatshade) {
         glm::vec4 out = t.flat[0];
         if (t.nsets > 1) {

@@ -37,6 +37,8 @@ class FragmentLighting final : public FragmentShader {
 
     // The colour of one fragment (see the header comment); unclamped only in the separate-specular sum.
     glm::vec4 shade(const FragmentIn& fragment) const noexcept override;
+    // shim:fast (AVX2 and FMA): eight fragments per step with its trades (vertex_fast.h); else one by one.
+    void shade_span(const float* const* varying, int n, bool front, float* const* rgba) const noexcept override;
 
   private:
     struct Impl;

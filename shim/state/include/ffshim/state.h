@@ -121,6 +121,21 @@ class FragmentShader {
   public:
     virtual ~FragmentShader() = default;
     virtual glm::vec4 shade(const FragmentIn& fragment) const noexcept = 0;
+    // n fragments of one triangle at once (front: its orientation): varying[k][j] is varying k of fragment j, in
+    // FragmentIn's order (eye position xyz, eye normal xyz, colour rgba), and rgba[c][j] receives channel c of its
+    // colour. Every array holds n rounded up to a multiple of 8 floats (an implementation may read and write the
+    // padding). The default shades the fragments one by one.
+    virtual void shade_span(const float* const* varying, int n, bool front, float* const* rgba) const noexcept {
+        for (int j = 0; j < n; ++j) {
+            FragmentIn in;
+            in.eye_position = {varying[0][j], varying[1][j], varying[2][j]};
+            in.eye_normal = {varying[3][j], varying[4][j], varying[5][j]};
+            in.color = {varying[6][j], varying[7][j], varying[8][j], varying[9][j]};
+            in.front = front;
+            const glm::vec4 c = shade(in);
+            for (int ch = 0; ch < 4; ++ch) rgba[ch][j] = c[ch];
+        }
+    }
 };
 
 } // namespace ffshim
