@@ -48,6 +48,29 @@ void compare(const ffshim::VertexState& vs, const std::vector<ffshim::VertexIn>&
     }
 }
 
+// Lighting whose lights are degenerate where the eye position is (0, 0, -2): one there (VP = 0/0), one 1e30 away
+// (d^2 overflows), one with attenuation (0, 0, 0); a specular material of shininess 30.
+void degenerate_lights(ffshim::LightingState& l, float spot_cutoff, float linear_attenuation) {
+    l.enabled = true;
+    l.front.specular = {1, 1, 1, 1};
+    l.front.shininess = 30;
+    ffshim::Light& at_point = l.lights[0];
+    at_point.enabled = true;
+    at_point.diffuse = at_point.specular = {1, 1, 1, 1};
+    at_point.position_eye = {0, 0, -2, 1};
+    at_point.spot_cutoff = spot_cutoff;
+    at_point.spot_exponent = 8;
+    at_point.linear_attenuation = linear_attenuation;
+    ffshim::Light& far = l.lights[1];
+    far = at_point;
+    far.position_eye = {0, 0, 1e30f, 1};
+    ffshim::Light& zero_attenuation = l.lights[2];
+    zero_attenuation = at_point;
+    zero_attenuation.position_eye = {1, 1, 1, 1};
+    zero_attenuation.constant_attenuation = 0;
+    zero_attenuation.linear_attenuation = 0;
+}
+
 } // namespace
 
 TEST_CASE("shim:fast lights within its stated error of the spec on random states", "[shim][light][fast]") {
@@ -90,25 +113,9 @@ TEST_CASE("shim:fast writes finite colours in [0, 1] where the input is degenera
         ffshim::VertexState vs;
         vs.modelview[3] = glm::vec4(0, 0, -2, 1);
         auto& l = vs.lighting;
-        l.enabled = true;
+        degenerate_lights(l, (variant & 4) ? 45.0f : 180.0f, (variant & 8) ? 1.0f : 0.0f); // the first vertex's eye position
         l.normalize = variant & 1;
         l.model.local_viewer = variant & 2;
-        l.front.specular = {1, 1, 1, 1};
-        l.front.shininess = 30;
-        ffshim::Light& at_vertex = l.lights[0];
-        at_vertex.enabled = true;
-        at_vertex.position_eye = {0, 0, -2, 1}; // the first vertex's eye position
-        at_vertex.spot_cutoff = (variant & 4) ? 45.0f : 180.0f;
-        at_vertex.spot_exponent = 8;
-        at_vertex.linear_attenuation = (variant & 8) ? 1.0f : 0.0f;
-        ffshim::Light& far = l.lights[1];
-        far = at_vertex;
-        far.position_eye = {0, 0, 1e30f, 1};
-        ffshim::Light& zero_attenuation = l.lights[2];
-        zero_attenuation = at_vertex;
-        zero_attenuation.position_eye = {1, 1, 1, 1};
-        zero_attenuation.constant_attenuation = 0;
-        zero_attenuation.linear_attenuation = 0;
         std::vector<ffshim::VertexIn> in(9);
         const glm::vec3 normals[] = {{0, 0, 1}, {0, 0, 0}, {1e-30f, 0, 0}, {1e30f, 1e30f, 0}, {0, 1, 1}};
         for (std::size_t i = 0; i < in.size(); ++i) {
@@ -214,25 +221,8 @@ TEST_CASE("shim:fast's per-pixel lighting writes finite colours in [0, 1] where 
           "[shim][light][fast]") {
     // A fragment at a light (VP = 0/0), a light 1e30 away, attenuation (0,0,0), zero and huge normals.
     ffshim::LightingState l;
-    l.enabled = true;
+    degenerate_lights(l, 45.0f, 1.0f); // the fragments' eye position
     l.model.local_viewer = true;
-    l.front.specular = {1, 1, 1, 1};
-    l.front.shininess = 30;
-    ffshim::Light& at_fragment = l.lights[0];
-    at_fragment.enabled = true;
-    at_fragment.diffuse = at_fragment.specular = {1, 1, 1, 1};
-    at_fragment.position_eye = {0, 0, -2, 1};
-    at_fragment.spot_cutoff = 45;
-    at_fragment.spot_exponent = 8;
-    at_fragment.linear_attenuation = 1;
-    ffshim::Light& far = l.lights[1];
-    far = at_fragment;
-    far.position_eye = {0, 0, 1e30f, 1};
-    ffshim::Light& zero_attenuation = l.lights[2];
-    zero_attenuation = at_fragment;
-    zero_attenuation.position_eye = {1, 1, 1, 1};
-    zero_attenuation.constant_attenuation = 0;
-    zero_attenuation.linear_attenuation = 0;
     ffshim::FragmentLighting fast;
     fast.configure(l, {Profile::fast, true});
     Fragments frags(5);

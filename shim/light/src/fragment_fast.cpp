@@ -27,17 +27,6 @@ FragmentProgram fragment_program(const LightingState& ls, SpecularModel specular
     p.local_viewer = ls.model.local_viewer;
     p.reflect = specular == SpecularModel::phong;
     p.lm_ambient = glm::vec3(ls.model.ambient);
-    unsigned terms = 0; // which terms colour material replaces (as FragmentLighting)
-    if (ls.color_material) {
-        switch (ls.color_material_mode) {
-        case GL_AMBIENT: terms = 1u << kAmbient; break;
-        case GL_DIFFUSE: terms = 1u << kDiffuse; break;
-        case GL_SPECULAR: terms = 1u << kSpecular; break;
-        case GL_EMISSION: terms = 1u << kEmission; break;
-        case GL_AMBIENT_AND_DIFFUSE: terms = (1u << kAmbient) | (1u << kDiffuse); break;
-        default: break;
-        }
-    }
     const ffshim::Material* materials[2] = {&ls.front, &ls.back};
     for (int f = 0; f < 2; ++f) {
         const ffshim::Material& m = *materials[f];
@@ -46,9 +35,7 @@ FragmentProgram fragment_program(const LightingState& ls, SpecularModel specular
         p.material[f][kSpecular] = m.specular;
         p.material[f][kEmission] = m.emission;
         if (m.shininess > 0.0f) p.shine_pow[f] = pow_table(m.shininess);
-        const GLenum which = f ? GL_BACK : GL_FRONT;
-        if (ls.color_material && (ls.color_material_face == GL_FRONT_AND_BACK || ls.color_material_face == which))
-            p.tracked[f] = terms;
+        p.tracked[f] = color_material_terms(ls, f ? GL_BACK : GL_FRONT);
     }
     for (const ffshim::Light& L : ls.lights) {
         if (!L.enabled) continue;

@@ -222,17 +222,6 @@ void configure_data(Data<typename Ar::F>& s, const LightingState& ls, SpecularMo
     s.separate = ls.model.separate_specular;
     s.local_viewer = ls.model.local_viewer;
     s.lm_ambient = V4<F>(ls.model.ambient);
-    unsigned terms = 0; // phong_program.cpp tracks(): which terms colour material replaces
-    if (ls.color_material) {
-        switch (ls.color_material_mode) {
-        case GL_AMBIENT: terms = 1u << kAmbient; break;
-        case GL_DIFFUSE: terms = 1u << kDiffuse; break;
-        case GL_SPECULAR: terms = 1u << kSpecular; break;
-        case GL_EMISSION: terms = 1u << kEmission; break;
-        case GL_AMBIENT_AND_DIFFUSE: terms = (1u << kAmbient) | (1u << kDiffuse); break;
-        default: break;
-        }
-    }
     const Material* mats[2] = {&ls.front, &ls.back};
     for (int f = 0; f < 2; ++f) {
         FaceU<F>& face = s.face[f];
@@ -241,9 +230,7 @@ void configure_data(Data<typename Ar::F>& s, const LightingState& ls, SpecularMo
         face.material[kSpecular] = V4<F>(mats[f]->specular);
         face.material[kEmission] = V4<F>(mats[f]->emission);
         face.shininess = F(mats[f]->shininess);
-        const GLenum which = f ? GL_BACK : GL_FRONT;
-        if (ls.color_material && (ls.color_material_face == GL_FRONT_AND_BACK || ls.color_material_face == which))
-            face.tracked = terms;
+        face.tracked = color_material_terms(ls, f ? GL_BACK : GL_FRONT); // phong_program.cpp tracks()
     }
     for (int i = 0; i < 8; ++i) {
         const Light& L = ls.lights[i];

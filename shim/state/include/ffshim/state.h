@@ -69,6 +69,20 @@ struct LightingState {
     bool rescale_normal = false; // GL_RESCALE_NORMAL
 };
 
+// The material terms colour material replaces by the current colour on `face` (GL_FRONT or GL_BACK): bit 0 ambient,
+// 1 diffuse, 2 specular, 3 emission; 0 where colour material is off or tracks the other face.
+inline unsigned color_material_terms(const LightingState& ls, GLenum face) {
+    if (!ls.color_material || (ls.color_material_face != GL_FRONT_AND_BACK && ls.color_material_face != face)) return 0;
+    switch (ls.color_material_mode) {
+    case GL_AMBIENT: return 1u;
+    case GL_DIFFUSE: return 2u;
+    case GL_SPECULAR: return 4u;
+    case GL_EMISSION: return 8u;
+    case GL_AMBIENT_AND_DIFFUSE: return 3u;
+    default: return 0u;
+    }
+}
+
 // The specular term (beyond GL 1.x, set by ffshim_set_specular_model): GL's Blinn-Phong (n.h)^s, or the Phong
 // reflection model (r.v)^s with r = 2(n.VP)n - VP and v = (0,0,1) (infinite viewer) or -normalize(V) (local).
 enum class SpecularModel : std::uint8_t { blinn, phong };
