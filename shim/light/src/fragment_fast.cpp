@@ -166,20 +166,7 @@ void shade8(const FragmentProgram& p, const float* const* varying, int j0, bool 
 } // namespace
 
 void shade_fragments(const FragmentProgram& p, const float* const* varying, int n, bool front, float* const* rgba) {
-    const int blocks = n & ~7;
-    for (int j = 0; j < blocks; j += 8) shade8(p, varying, j, front, rgba);
-    if (blocks == n) return;
-    // The last partial block from copies whose padding repeats the last fragment (no uninitialised lane).
-    alignas(32) float in[10][8], out[4][8];
-    const float* in_rows[10];
-    float* out_rows[4] = {out[0], out[1], out[2], out[3]};
-    for (int k = 0; k < 10; ++k) {
-        for (int j = 0; j < 8; ++j) in[k][j] = varying[k][std::min(blocks + j, n - 1)];
-        in_rows[k] = in[k];
-    }
-    shade8(p, in_rows, 0, front, out_rows);
-    for (int c = 0; c < 4; ++c)
-        for (int j = blocks; j < n; ++j) rgba[c][j] = out[c][j - blocks];
+    for (int j = 0; j < n; j += 8) shade8(p, varying, j, front, rgba); // the arrays are padded to eight
 }
 
 #pragma GCC pop_options

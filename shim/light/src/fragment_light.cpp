@@ -304,17 +304,20 @@ void FragmentLighting::configure(const LightingState& lighting, const Arithmetic
 }
 
 glm::vec4 FragmentLighting::shade(const FragmentIn& fragment) const noexcept {
-    if (impl_->fast) { // one fragment as a span of one
+    if (impl_->fast) { // one fragment as a span of one, its padding copies of it
         const float v[10] = {fragment.eye_position.x, fragment.eye_position.y, fragment.eye_position.z,
                              fragment.eye_normal.x,   fragment.eye_normal.y,   fragment.eye_normal.z,
                              fragment.color.r,        fragment.color.g,        fragment.color.b,
                              fragment.color.a};
+        float lanes[10][8], c[4][8];
         const float* varying[10];
-        for (int k = 0; k < 10; ++k) varying[k] = &v[k];
-        float c[4];
-        float* const rgba[4] = {&c[0], &c[1], &c[2], &c[3]};
+        for (int k = 0; k < 10; ++k) {
+            std::fill(lanes[k], lanes[k] + 8, v[k]);
+            varying[k] = lanes[k];
+        }
+        float* const rgba[4] = {c[0], c[1], c[2], c[3]};
         fast_light::shade_fragments(*impl_->fast, varying, 1, fragment.front, rgba);
-        return {c[0], c[1], c[2], c[3]};
+        return {c[0][0], c[1][0], c[2][0], c[3][0]};
     }
     return impl_->shade_d ? impl_->shade_d(impl_->d, fragment) : impl_->shade_f(impl_->f, fragment);
 }

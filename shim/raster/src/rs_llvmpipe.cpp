@@ -266,17 +266,20 @@ template <bool Fused, int Simd>
     if constexpr (Simd == 1) smooth_span_sse2(t, x0, n, fy, smooth, ops.rgba8, o);
     const bool converted = Simd != 0 && smooth; // col (and u8 for rgba8) are done
     float fx[kChunk];
+    // With a fragment shader the varyings fill whole groups of eight (shade_span's padding), so every lane it reads
+    // is a value.
+    const int lanes = fragment ? (n + 7) & ~7 : n;
     if (fragment || !converted)
-        for (int j = 0; j < n; ++j) fx[j] = static_cast<float>(x0 + j);
+        for (int j = 0; j < lanes; ++j) fx[j] = static_cast<float>(x0 + j);
     if constexpr (Simd == 0)
         for (int j = 0; j < n; ++j) z24[j] = z24_from_z(eval<Fused>(t.cz, fx[j], fy));
 
     if (fragment) {
         float oow[kChunk];
-        for (int j = 0; j < n; ++j) oow[j] = 1.0f / eval<Fused>(t.cw, fx[j], fy);
+        for (int j = 0; j < lanes; ++j) oow[j] = 1.0f / eval<Fused>(t.cw, fx[j], fy);
         float var[kVaryings][kChunk];
         for (int k = 0; k < kVaryings; ++k)
-            for (int j = 0; j < n; ++j) var[k][j] = eval<Fused>(t.cv[k], fx[j], fy) * oow[j];
+            for (int j = 0; j < lanes; ++j) var[k][j] = eval<Fused>(t.cv[k], fx[j], fy) * oow[j];
         const float* varying[kVaryings];
         for (int k = 0; k < kVaryings; ++k) varying[k] = var[k];
         float* const rgba[4] = {col[0], col[1], col[2], col[3]};
