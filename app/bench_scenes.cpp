@@ -12,7 +12,8 @@ namespace {
 struct BenchScene {
     const char* name;
     const char* text;
-    std::vector<std::pair<std::string, std::string>> tessellations; // label, JSON fragment; the last is the finest
+    std::vector<std::pair<std::string, std::string>>
+        tessellations; // label, JSON fragment; the last is the finest
 };
 
 const std::vector<BenchScene>& bench_scenes() {
@@ -52,7 +53,8 @@ const std::vector<BenchScene>& bench_scenes() {
 const char* const kShades[] = {"flat", "smooth", "phong"};
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+        s.replace(at, from.size(), to);
     return s;
 }
 
@@ -67,7 +69,8 @@ std::vector<BenchConfig> bench_configs(int size) {
     std::vector<BenchConfig> configs;
     for (const BenchScene& s : bench_scenes())
         for (const auto& [label, tessellation] : s.tessellations)
-            for (const char* shade : kShades) configs.push_back({s.name, label, shade, fill(s, tessellation, shade, size)});
+            for (const char* shade : kShades)
+                configs.push_back({s.name, label, shade, fill(s, tessellation, shade, size)});
     for (const BenchScene& s : bench_scenes()) {
         const auto& [label, finest] = s.tessellations.back();
         configs.push_back({s.name, label, "phong", fill(s, finest, "phong", size), true});

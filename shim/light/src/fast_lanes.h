@@ -1,6 +1,7 @@
 // shim:fast's eight-lane arithmetic (AVX2 and FMA), shared by its vertex lighting (vertex_fast.cpp) and its
 // per-pixel lighting (fragment_fast.cpp). Included inside namespace ffshim::fast_light and inside a
-// `#pragma GCC target("avx2,fma")` region, after <immintrin.h>, <algorithm>, <cmath> and vertex_fast.h (PowTable).
+// `#pragma GCC target("avx2,fma")` region, after <immintrin.h>, <algorithm>, <cmath> and vertex_fast.h
+// (PowTable).
 #pragma once
 
 namespace lanes {

@@ -71,8 +71,8 @@ namespace {
 using namespace lanes;
 
 // normalized() with one Newton step on the rsqrt estimate (relative error ~2^-22 instead of 1.5 * 2^-12): a
-// fragment's n.h goes through pow with exponents up to 128, which turned the estimate's error into up to 4.6 LSB
-// at highlights (1.07 LSB with the step, at no measurable cost in `ffconform bench`).
+// fragment's n.h goes through pow with exponents up to 128, which turned the estimate's error into up to 4.6
+// LSB at highlights (1.07 LSB with the step, at no measurable cost in `ffconform bench`).
 inline V3 normalized_refined(const V3& a) {
     const V d = dot(a, a);
     const V r = _mm256_rsqrt_ps(d);
@@ -87,9 +87,11 @@ struct Fragment {
     V3 primary, specular;
 };
 
-// x^e from the table for x in [0, 1] (1 where the table is null: exponent 0); x above 1 is an estimate's excess.
+// x^e from the table for x in [0, 1] (1 where the table is null: exponent 0); x above 1 is an estimate's
+// excess.
 inline V pow_or_one(const PowTable* table, V x) {
-    return table ? pow_lookup(*table, _mm256_min_ps(splat(1.0f), x)) : splat(1.0f); // min(1, NaN) keeps NaN -> 0
+    return table ? pow_lookup(*table, _mm256_min_ps(splat(1.0f), x))
+                 : splat(1.0f); // min(1, NaN) keeps NaN -> 0
 }
 
 void add_light(const FragmentProgram& p, const FragmentLight& L, Fragment& fr) {
@@ -122,13 +124,14 @@ void add_light(const FragmentProgram& p, const FragmentLight& L, Fragment& fr) {
         n_dot_h = max0(p.local_viewer ? dot(r, fr.toward_eye) : r.z);
     } else {
         n_dot_h = max0(dot(fr.n, normalized_refined({add(vp.x, fr.toward_eye.x), add(vp.y, fr.toward_eye.y),
-                                            add(vp.z, fr.toward_eye.z)})));
+                                                     add(vp.z, fr.toward_eye.z)})));
     }
     const V spec_factor = select(greater(n_dot_vp, zero()), pow_or_one(fr.shine, n_dot_h));
     const V3 lit = madd3(n_dot_vp, times(splat3(L.color[kDiffuse]), fr.m[kDiffuse]),
                          times(splat3(L.color[kAmbient]), fr.m[kAmbient]));
     fr.primary = madd3(att, lit, fr.primary);
-    fr.specular = madd3(mul(att, spec_factor), times(splat3(L.color[kSpecular]), fr.m[kSpecular]), fr.specular);
+    fr.specular =
+        madd3(mul(att, spec_factor), times(splat3(L.color[kSpecular]), fr.m[kSpecular]), fr.specular);
 }
 
 // Fragments j0..j0+7 (their arrays hold them all).
@@ -148,25 +151,30 @@ void shade8(const FragmentProgram& p, const float* const* varying, int j0, bool 
     fr.n = normalized_refined({load(3), load(4), load(5)});
     const int face = (p.two_side && !front) ? 1 : 0;
     if (face) fr.n = scale(fr.n, splat(-1.0f));
-    for (int t = 0; t < 4; ++t) fr.m[t] = (p.tracked[face] >> t) & 1u ? color : splat3(glm::vec3(p.material[face][t]));
+    for (int t = 0; t < 4; ++t)
+        fr.m[t] = (p.tracked[face] >> t) & 1u ? color : splat3(glm::vec3(p.material[face][t]));
     const V diffuse_alpha = (p.tracked[face] >> kDiffuse) & 1u ? alpha : splat(p.material[face][kDiffuse].w);
     fr.shine = p.shine_pow[face].get();
     fr.v = {load(0), load(1), load(2)};
     fr.toward_eye = p.local_viewer ? normalized(scale(fr.v, splat(-1.0f))) : V3{zero(), zero(), splat(1.0f)};
     fr.primary = madd3(splat(1.0f), times(splat3(p.lm_ambient), fr.m[kAmbient]), fr.m[kEmission]);
     fr.specular = {zero(), zero(), zero()};
-    for (const FragmentLight& L : p.lights) add_light(p, L, fr);
+    for (const FragmentLight& L : p.lights)
+        add_light(p, L, fr);
     const V* primary[3] = {&fr.primary.x, &fr.primary.y, &fr.primary.z};
     const V* specular[3] = {&fr.specular.x, &fr.specular.y, &fr.specular.z};
     for (int c = 0; c < 3; ++c)
-        store(c, p.separate ? add(clamp01(*primary[c]), clamp01(*specular[c])) : clamp01(add(*primary[c], *specular[c])));
+        store(c, p.separate ? add(clamp01(*primary[c]), clamp01(*specular[c]))
+                            : clamp01(add(*primary[c], *specular[c])));
     store(3, clamp01(diffuse_alpha));
 }
 
 } // namespace
 
-void shade_fragments(const FragmentProgram& p, const float* const* varying, int n, bool front, float* const* rgba) {
-    for (int j = 0; j < n; j += 8) shade8(p, varying, j, front, rgba); // the arrays are padded to eight
+void shade_fragments(const FragmentProgram& p, const float* const* varying, int n, bool front,
+                     float* const* rgba) {
+    for (int j = 0; j < n; j += 8)
+        shade8(p, varying, j, front, rgba); // the arrays are padded to eight
 }
 
 #pragma GCC pop_options

@@ -61,8 +61,9 @@ struct Program {
 
 // Per-pixel lighting (shade model "phong"), fragment_fast.cpp: the equation of FragmentLighting (the GLSL program of
 // reference/src/phong_program.cpp: light position xyz as stored, spot test >=, 0^0 = 1, a back-facing fragment of a
-// two-sided model negates the normal) with the same trades as run(): pow tables, rsqrt/rcp estimates, eight
-// fragments per step; NaN factors drop a light's terms, colours clamp with NaN -> 0.
+// two-sided model negates the normal) with the same trades as run(): pow tables, rsqrt/rcp estimates (n and h
+// refined by one Newton step), eight fragments per step; NaN factors drop a light's terms, colours clamp with NaN
+// -> 0.
 struct FragmentLight {
     bool positional = false, spot = false, attenuated = false;
     glm::vec3 position{0}; // as stored (eye space xyz)
