@@ -48,7 +48,7 @@ FragmentProgram fragment_program(const LightingState& ls, SpecularModel specular
         u.position = glm::vec3(L.position_eye);
         u.vp_dir = normalized_or_zero(u.position);
         u.spot_dir = normalized_or_zero(glm::vec3(L.spot_direction_eye));
-        u.cos_cutoff = std::max(0.0f, std::cos(static_cast<float>(double(L.spot_cutoff) * M_PI / 180.0)));
+        u.cos_cutoff = mesa_cos_cutoff(L.spot_cutoff);
         if (u.spot && L.spot_exponent != 0.0f) u.spot_pow = pow_table(L.spot_exponent);
         u.k = {L.constant_attenuation, L.linear_attenuation, L.quadratic_attenuation};
         u.color[kAmbient] = glm::vec3(L.ambient);

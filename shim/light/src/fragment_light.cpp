@@ -239,10 +239,7 @@ void configure_data(Data<typename Ar::F>& s, const LightingState& ls, SpecularMo
         u.position = V3<F>(glm::vec3(L.position_eye));
         u.vp_dir = normalize<Ar>(u.position);
         u.spot_dir = normalize<Ar>(V3<F>(L.spot_direction_eye));
-        // Mesa's _CosCutoff (light.c): cos of the cutoff in radians, negative -> 0; as the vertex stage.
-        float cc = std::cos(static_cast<float>(static_cast<double>(L.spot_cutoff) * M_PI / 180.0));
-        if (cc < 0) cc = 0;
-        u.cos_cutoff = F(cc);
+        u.cos_cutoff = F(mesa_cos_cutoff(L.spot_cutoff)); // as the vertex stage
         u.spot_exponent = F(L.spot_exponent);
         u.k0 = F(L.constant_attenuation);
         u.k1 = F(L.linear_attenuation);

@@ -584,9 +584,7 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
         lm::normalize3_mesa(sd);
         lm::normalize3_mesa(sd);
         u.spot_dir = vec3{sd[0], sd[1], sd[2]};
-        // _CosCutoff = cosf(cutoff * M_PI / 180.0) (double argument rounded to float), negative -> 0
-        u.cos_cutoff = std::cos(static_cast<float>(static_cast<double>(L.spot_cutoff) * M_PI / 180.0));
-        if (u.cos_cutoff < 0) u.cos_cutoff = 0;
+        u.cos_cutoff = mesa_cos_cutoff(L.spot_cutoff);
         u.spot_exponent = L.spot_exponent;
         u.k = vec3{L.constant_attenuation, L.linear_attenuation, L.quadratic_attenuation};
         u.color[0] = rgb(L.ambient);

@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 namespace ffshim {
@@ -41,6 +42,13 @@ struct Light {
     float linear_attenuation = 0.0f;    // >= 0
     float quadratic_attenuation = 0.0f; // >= 0
 };
+
+// Mesa's _CosCutoff (light.c): cosf of the cutoff in radians (the double argument rounded to float), negative -> 0.
+// The cone test of the vertex stage and of the per-pixel program compares against it.
+inline float mesa_cos_cutoff(float cutoff_degrees) {
+    const float c = std::cos(static_cast<float>(static_cast<double>(cutoff_degrees) * M_PI / 180.0));
+    return c < 0.0f ? 0.0f : c;
+}
 
 struct Material {
     glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1};
