@@ -53,30 +53,33 @@ struct Target : OsmesaTarget<Gl> {
 struct Diff {
     std::size_t pixels = 0, differing = 0, stencil_differing = 0;
     int max_lsb = 0;
+    float max_float = 0; // largest |Mesa - shim| of a float channel
     double rate() const { return pixels ? 1.0 - double(differing) / double(pixels) : 1.0; }
 };
 
 using Scene = std::function<void(const Gl&)>;
 
-void prologue(const Gl& gl) {
+// ffconform marks coverage with the stencil: ALWAYS / REPLACE; INCR (the default here) also sees double hits.
+void prologue(const Gl& gl, GLenum stencil_pass) {
     gl.ClearColor(0, 0, 0, 0);
     gl.ClearStencil(0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-    // ffconform marks coverage with the stencil: ALWAYS / REPLACE, here INCR to also see double hits.
     gl.Enable(GL_STENCIL_TEST);
     gl.StencilFunc(GL_ALWAYS, 1, 0xff);
-    gl.StencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+    gl.StencilOp(GL_KEEP, GL_KEEP, stencil_pass);
 }
 
-// Renders the scene on Mesa and the shim and compares every pixel.
-Diff compare(const Scene& scene, GLenum type, int w = 128, int h = 128, std::vector<std::uint8_t>* shim_stencil = nullptr) {
+// Renders the scene on Mesa and the shim (the shim under `profile`) and compares every pixel.
+Diff compare(const Scene& scene, GLenum type, int w = 128, int h = 128, std::vector<std::uint8_t>* shim_stencil = nullptr,
+             const char* profile = FFSHIM_RASTER_DRIVER, GLenum stencil_pass = GL_INCR) {
     Target mesa(false, type, w, h), shim(true, type, w, h);
+    ffshim_select_profile(shim.ctx, profile);
     Diff d;
     std::vector<std::uint8_t> s[2];
     Target* t[2] = {&mesa, &shim};
     for (int k = 0; k < 2; ++k) {
         t[k]->bind();
-        prologue(t[k]->gl);
+        prologue(t[k]->gl, stencil_pass);
         scene(t[k]->gl);
         t[k]->gl.Finish();
         s[k] = t[k]->stencil();
@@ -87,6 +90,7 @@ Diff compare(const Scene& scene, GLenum type, int w = 128, int h = 128, std::vec
         for (int c = 0; c < 4; ++c) {
             if (type == GL_FLOAT) {
                 if (std::memcmp(&mesa.rgba32f[i * 4 + c], &shim.rgba32f[i * 4 + c], 4) != 0) same = false;
+                d.max_float = std::max(d.max_float, std::fabs(mesa.rgba32f[i * 4 + c] - shim.rgba32f[i * 4 + c]));
             } else {
                 const int diff = std::abs(int(mesa.rgba8[i * 4 + c]) - int(shim.rgba8[i * 4 + c]));
                 d.max_lsb = std::max(d.max_lsb, diff);
@@ -110,9 +114,10 @@ Diff compare(const Scene& scene, GLenum type, int w = 128, int h = 128, std::vec
 void report(const char* what, const Diff& d) {
     UNSCOPED_INFO(what << ": " << d.pixels - d.differing << "/" << d.pixels << " pixels identical ("
                        << 100.0 * d.rate() << "%), stencil differing " << d.stencil_differing
-                       << ", max " << d.max_lsb << " LSB");
-    std::printf("[%s] %s: %zu/%zu identical (%.4f%%), stencil differing %zu, max %d LSB\n", FFSHIM_RASTER_DRIVER,
-                what, d.pixels - d.differing, d.pixels, 100.0 * d.rate(), d.stencil_differing, d.max_lsb);
+                       << ", max " << d.max_lsb << " LSB, max float " << d.max_float);
+    std::printf("[%s] %s: %zu/%zu identical (%.4f%%), stencil differing %zu, max %d LSB, max float %g\n",
+                FFSHIM_RASTER_DRIVER, what, d.pixels - d.differing, d.pixels, 100.0 * d.rate(), d.stencil_differing,
+                d.max_lsb, double(d.max_float));
 }
 
 float urand(std::mt19937& r, float lo, float hi) {
@@ -166,9 +171,9 @@ TEST_CASE("overlapping random triangles with the depth test match Mesa", "[shim]
     }
 }
 
-TEST_CASE("triangles with vertices on pixel centres and pixel edges follow Mesa's fill rule", "[shim][raster]") {
-    const int S = 64;
-    auto scene = [S](const Gl& gl) {
+// Triangles in an S x S viewport (S = 64) with vertices on pixel centres and pixel edges.
+Scene fill_rule_triangles(int S) {
+    return [S](const Gl& gl) {
         gl.Begin(GL_TRIANGLES);
         // Every combination of centre (k + 0.5) and edge (k) coordinates, both windings.
         const float offs[2] = {0.5f, 0.0f};
@@ -190,7 +195,11 @@ TEST_CASE("triangles with vertices on pixel centres and pixel edges follow Mesa'
                     }
         gl.End();
     };
-    const Diff d = compare(scene, GL_UNSIGNED_BYTE, S, S);
+}
+
+TEST_CASE("triangles with vertices on pixel centres and pixel edges follow Mesa's fill rule", "[shim][raster]") {
+    const int S = 64;
+    const Diff d = compare(fill_rule_triangles(S), GL_UNSIGNED_BYTE, S, S);
     report("pixel-centre/edge vertices", d);
     CHECK(d.differing == 0);
 }
@@ -236,9 +245,9 @@ TEST_CASE("triangles sharing edges cover every pixel exactly once", "[shim][rast
     CHECK(gaps == 0);
 }
 
-TEST_CASE("tiny, sliver and zero-area triangles match Mesa", "[shim][raster]") {
-    const int S = 64;
-    auto scene = [S](const Gl& gl) {
+// 400 triangles in an S x S viewport (S = 64): tiny, slivers, zero-area (a repeated vertex) and long slivers.
+Scene tiny_triangles(int S) {
+    return [S](const Gl& gl) {
         std::mt19937 r(11);
         gl.Begin(GL_TRIANGLES);
         for (int i = 0; i < 400; ++i) {
@@ -260,6 +269,11 @@ TEST_CASE("tiny, sliver and zero-area triangles match Mesa", "[shim][raster]") {
         }
         gl.End();
     };
+}
+
+TEST_CASE("tiny, sliver and zero-area triangles match Mesa", "[shim][raster]") {
+    const int S = 64;
+    const Scene scene = tiny_triangles(S);
     const Diff d = compare(scene, GL_UNSIGNED_BYTE, S, S);
     report("tiny/sliver/zero-area", d);
     CHECK(d.differing == 0);
@@ -416,3 +430,46 @@ TEST_CASE("a longer randomized comparison over 40 seeds matches Mesa", "[shim][r
     report("40 seeds", total);
     CHECK(total.differing == 0);
 }
+
+#ifndef FFSHIM_RASTER_SOFTPIPE
+// shim:fast's own raster (eight pixels per step, edge functions in int32 where they fit, colours as planes)
+// against llvmpipe, in ffconform's state (stencil ALWAYS/REPLACE marking coverage). Coverage and depth are
+// llvmpipe's bit for bit, so the stencil planes match and, depth-tested, the same triangle wins every pixel;
+// with w = 1 the perspective-correct colours are the planes, so a colour differs only by rounding: at most 1
+// LSB (in under 1% of the pixels), or 2^-16 in float (1/256 LSB). Triangles of every size: 256x256 ones
+// overflow int32 and take the int64 path.
+TEST_CASE("shim:fast covers and depth-tests as llvmpipe, its colours within 1 LSB", "[shim][raster][fast]") {
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT})
+        for (bool depth : {false, true}) {
+            CAPTURE(type, depth);
+            const Diff d = compare(random_triangles(depth ? 5 : 4, 600, 1.0f, false, depth), type, 256, 256,
+                                   nullptr, "fast", GL_REPLACE);
+            report(type == GL_FLOAT ? "fast, random smooth, float" : "fast, random smooth, rgba8", d);
+            CHECK(d.stencil_differing == 0);
+            CHECK(d.max_lsb <= 1);
+            CHECK(d.max_float <= 0x1p-16f);
+            if (type == GL_UNSIGNED_BYTE)
+                CHECK(d.differing < d.pixels / 100); // a real difference hides in no 1 LSB
+        }
+    const int S = 64;
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT})
+        for (const Scene& scene : {tiny_triangles(S), fill_rule_triangles(S)}) {
+            const Diff d = compare(scene, type, S, S, nullptr, "fast", GL_REPLACE);
+            report(type == GL_FLOAT ? "fast, tiny/sliver/zero-area or on pixel centres, float"
+                                    : "fast, tiny/sliver/zero-area or on pixel centres",
+                   d);
+            CHECK(d.stencil_differing == 0);
+            CHECK(d.max_lsb <= 1);
+            CHECK(d.max_float <= 0x1p-16f);
+        }
+}
+
+TEST_CASE("shim:fast's flat-shaded triangles are llvmpipe's bit for bit", "[shim][raster][fast]") {
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+        const Diff d =
+            compare(random_triangles(6, 600, 1.0f, true, true), type, 256, 256, nullptr, "fast", GL_REPLACE);
+        report(type == GL_FLOAT ? "fast, random flat, float" : "fast, random flat, rgba8", d);
+        CHECK(d.differing == 0);
+    }
+}
+#endif

@@ -16,6 +16,7 @@ namespace {
 
 constexpr int kFixedOrder = 8; // FIXED_ORDER: sub-pixel bits
 constexpr float kFixedOne = 256.0f;
+constexpr std::int64_t kFixedOne32 = 256;
 
 // calc_fixed_position: (v - pixel_offset) * FIXED_ONE, converted with cvtps2dq (round to nearest
 // even in the default MXCSR mode).
@@ -186,6 +187,21 @@ constexpr std::array<std::uint64_t, 256> byte_masks() {
 }
 constexpr std::array<std::uint64_t, 256> kByteMask = byte_masks();
 
+// Four float planes (r, g, b, a of eight pixels) to eight RGBA pixels at out (a 4x8 transpose), two pixels per
+// store, the lanes of pass only.
+[[gnu::always_inline]] inline void store_float_pixels(float* out, __m256i pass, const __m256 (&v)[4]) {
+    const __m256 rg_lo = _mm256_unpacklo_ps(v[0], v[1]), rg_hi = _mm256_unpackhi_ps(v[0], v[1]);
+    const __m256 ba_lo = _mm256_unpacklo_ps(v[2], v[3]), ba_hi = _mm256_unpackhi_ps(v[2], v[3]);
+    const __m256 p04 = _mm256_shuffle_ps(rg_lo, ba_lo, 0x44), p15 = _mm256_shuffle_ps(rg_lo, ba_lo, 0xee);
+    const __m256 p26 = _mm256_shuffle_ps(rg_hi, ba_hi, 0x44), p37 = _mm256_shuffle_ps(rg_hi, ba_hi, 0xee);
+    const __m256 pixels[4] = {_mm256_permute2f128_ps(p04, p15, 0x20), _mm256_permute2f128_ps(p26, p37, 0x20),
+                              _mm256_permute2f128_ps(p04, p15, 0x31), _mm256_permute2f128_ps(p26, p37, 0x31)};
+    for (int k = 0; k < 4; ++k) {
+        const __m256i idx = _mm256_setr_epi32(2 * k, 2 * k, 2 * k, 2 * k, 2 * k + 1, 2 * k + 1, 2 * k + 1, 2 * k + 1);
+        _mm256_maskstore_ps(out + 8 * k, _mm256_permutevar8x32_epi32(pass, idx), pixels[k]);
+    }
+}
+
 // write_span's result for the span's first n & ~7 pixels, eight at a time: the depth test (LESS, LEQUAL, ALWAYS or
 // none) and write, the stencil kept or replaced by ref under the write mask where the depth test passes (replay's
 // coverage marking), and the colour of every channel (rgba8: the four unorm8 planes; else four float planes). Pixel
@@ -231,20 +247,9 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
             _mm256_maskstore_epi32(reinterpret_cast<int*>(f.color8 + i * 4), pass, rgba);
             continue;
         }
-        // Four float planes to eight RGBA pixels (a 4x8 transpose), two pixels per store.
-        const __m256 r = _mm256_loadu_ps(col[0] + j), g = _mm256_loadu_ps(col[1] + j);
-        const __m256 b = _mm256_loadu_ps(col[2] + j), a = _mm256_loadu_ps(col[3] + j);
-        const __m256 rg_lo = _mm256_unpacklo_ps(r, g), rg_hi = _mm256_unpackhi_ps(r, g);
-        const __m256 ba_lo = _mm256_unpacklo_ps(b, a), ba_hi = _mm256_unpackhi_ps(b, a);
-        const __m256 p04 = _mm256_shuffle_ps(rg_lo, ba_lo, 0x44), p15 = _mm256_shuffle_ps(rg_lo, ba_lo, 0xee);
-        const __m256 p26 = _mm256_shuffle_ps(rg_hi, ba_hi, 0x44), p37 = _mm256_shuffle_ps(rg_hi, ba_hi, 0xee);
-        const __m256 pixels[4] = {_mm256_permute2f128_ps(p04, p15, 0x20), _mm256_permute2f128_ps(p26, p37, 0x20),
-                                  _mm256_permute2f128_ps(p04, p15, 0x31), _mm256_permute2f128_ps(p26, p37, 0x31)};
-        float* out = f.color32f + i * 4;
-        for (int k = 0; k < 4; ++k) {
-            const __m256i idx = _mm256_setr_epi32(2 * k, 2 * k, 2 * k, 2 * k, 2 * k + 1, 2 * k + 1, 2 * k + 1, 2 * k + 1);
-            _mm256_maskstore_ps(out + 8 * k, _mm256_permutevar8x32_epi32(pass, idx), pixels[k]);
-        }
+        const __m256 planes[4] = {_mm256_loadu_ps(col[0] + j), _mm256_loadu_ps(col[1] + j), _mm256_loadu_ps(col[2] + j),
+                                  _mm256_loadu_ps(col[3] + j)};
+        store_float_pixels(f.color32f + i * 4, pass, planes);
     }
     return blocks;
 }
@@ -427,6 +432,123 @@ template <bool Fused, int Simd>
         for (int e = 0; e < 3; ++e) row[e] = _mm256_add_epi64(row[e], down[e]);
     }
 }
+// shim:fast's raster, for a triangle whose colours are planes (Triangle::affine), in a state the AVX2 span writer
+// handles. The coverage is llvmpipe's, bit for bit: the same edge functions, evaluated in int32 lanes where every
+// value over the triangle's (padded) pixel rectangle fits, which the corners decide, since the functions are linear.
+// So is the depth: llvmpipe's fused plane and unorm24 rounding. The colours trade: one fma per channel and eight
+// pixels from a per-row base; into rgba8 the planes are of 255 * colour, rounded by cvtps2dq and saturated by the
+// packs (NaN to 0 as llvmpipe). Eight pixels per step from the triangle's first column, covered or not (no run
+// search, no span buffers). False, drawing nothing, where an edge function would not fit in int32.
+template <bool Rgba8>
+[[gnu::target("avx2,fma")]] bool rasterize_fast(const DrawContext& dc, const Triangle& t) {
+    const FragmentOps& f = dc.ops;
+    const int width = t.bx1 - t.bx0 + 1;
+    const int padded = (width + 7) & ~7;
+    const std::int64_t rows = t.by1 - t.by0;
+    std::int64_t base[3], step_x[3], step_y[3];
+    auto fits = [](std::int64_t v) { return v > -(std::int64_t(1) << 30) && v < (std::int64_t(1) << 30); };
+    for (int e = 0; e < 3; ++e) {
+        step_x[e] = -(t.plane[e].dcdx * kFixedOne32);
+        step_y[e] = t.plane[e].dcdy * kFixedOne32;
+        base[e] = t.plane[e].c + (t.plane[e].dcdy * t.by0 - t.plane[e].dcdx * t.bx0) * kFixedOne32;
+        const std::int64_t across = step_x[e] * (padded - 1), down = step_y[e] * rows;
+        if (!fits(base[e]) || !fits(base[e] + across) || !fits(base[e] + down) || !fits(base[e] + across + down) ||
+            !fits(across) || !fits(step_x[e] * 8))
+            return false;
+    }
+    // The colour planes (the colour sum's two added into one), in units of 1/255 for rgba8.
+    const float unit = Rgba8 ? 255.0f : 1.0f;
+    Coef c[4];
+    for (int ch = 0; ch < 4; ++ch) {
+        Coef p = t.flatshade ? Coef{t.flat[0][ch], 0.0f, 0.0f} : t.cc[0][ch];
+        if (t.nsets > 1 && ch < 3) {
+            const Coef q = t.flatshade ? Coef{t.flat[1][ch], 0.0f, 0.0f} : t.cc[1][ch];
+            p = {p.a0 + q.a0, p.dadx + q.dadx, p.dady + q.dady};
+        }
+        c[ch] = {p.a0 * unit, p.dadx * unit, p.dady * unit};
+    }
+    const GLenum func = f.depth ? f.depth_func : GL_ALWAYS;
+    const bool write_z = f.depth && f.depth_write;
+    const bool replace_stencil = f.stencil && f.stencil_depth_pass == GL_REPLACE;
+    const auto keep = static_cast<std::uint8_t>(~f.write_mask), put = static_cast<std::uint8_t>(f.ref & f.write_mask);
+    const std::uint64_t keep8 = std::uint64_t(0x0101010101010101) * keep, put8 = std::uint64_t(0x0101010101010101) * put;
+    const std::size_t pixels = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i zero = _mm256_setzero_si256(), all = _mm256_set1_epi32(-1);
+    const __m256 one = _mm256_set1_ps(1.0f), k24 = _mm256_set1_ps(16777215.0f), k255 = _mm256_set1_ps(255.0f);
+    const __m256i tail = _mm256_cmpgt_epi32(_mm256_set1_epi32(width - (padded - 8)), lane); // last block's columns
+    __m256i lane_x[3], block_x[3];
+    for (int e = 0; e < 3; ++e) {
+        lane_x[e] = _mm256_mullo_epi32(lane, _mm256_set1_epi32(static_cast<std::int32_t>(step_x[e])));
+        block_x[e] = _mm256_set1_epi32(static_cast<std::int32_t>(step_x[e] * 8));
+    }
+    // Bytes r0..r3 g0..g3 b0..b3 a0..a3 of each 128-bit half to four RGBA pixels.
+    const __m256i to_pixels =
+        _mm256_broadcastsi128_si256(_mm_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15));
+    const __m256 fx0 = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(t.bx0), lane));
+    for (int py = t.by0; py <= t.by1; ++py) {
+        const std::int64_t dy = py - t.by0;
+        __m256i ve[3];
+        for (int e = 0; e < 3; ++e)
+            ve[e] = _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(base[e] + step_y[e] * dy)), lane_x[e]);
+        const __m256 fy = _mm256_set1_ps(static_cast<float>(py));
+        __m256 row[4];
+        for (int ch = 0; ch < 4; ++ch)
+            row[ch] = _mm256_fmadd_ps(_mm256_set1_ps(c[ch].dady), fy, _mm256_set1_ps(c[ch].a0));
+        const std::size_t i_row = pixel_index(f, t.bx0, py);
+        __m256 fx = fx0;
+        for (int b = 0; b < padded; b += 8, fx = _mm256_add_ps(fx, _mm256_set1_ps(8.0f))) {
+            __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(ve[0], zero), _mm256_cmpgt_epi32(ve[1], zero));
+            inside = _mm256_and_si256(inside, _mm256_cmpgt_epi32(ve[2], zero));
+            for (int e = 0; e < 3; ++e) ve[e] = _mm256_add_epi32(ve[e], block_x[e]);
+            if (b + 8 == padded) inside = _mm256_and_si256(inside, tail);
+            if (_mm256_testz_si256(inside, inside)) continue;
+            const std::size_t i = i_row + static_cast<std::size_t>(b);
+            __m256 z = _mm256_fmadd_ps(_mm256_set1_ps(t.cz.dady), fy,
+                                       _mm256_fmadd_ps(_mm256_set1_ps(t.cz.dadx), fx, _mm256_set1_ps(t.cz.a0)));
+            z = _mm256_max_ps(_mm256_mul_ps(_mm256_min_ps(one, z), k24), _mm256_setzero_ps());
+            const __m256i z24 = _mm256_cvtps_epi32(z);
+            int* depth = reinterpret_cast<int*>(f.depth_plane + i);
+            __m256i pass = inside;
+            if (func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
+                const __m256i d = _mm256_maskload_epi32(depth, inside);
+                pass = _mm256_and_si256(pass, func == GL_LESS ? _mm256_cmpgt_epi32(d, z24)
+                                                              : _mm256_andnot_si256(_mm256_cmpgt_epi32(z24, d), all));
+            }
+            if (write_z) _mm256_maskstore_epi32(depth, pass, z24);
+            const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
+            if (bits == 0) continue;
+            if (replace_stencil) {
+                std::uint8_t* stencil = f.stencil_plane + i;
+                if (i + 8 <= pixels) { // eight bytes at once, the passing ones replaced
+                    std::uint64_t s8;
+                    __builtin_memcpy(&s8, stencil, 8);
+                    const std::uint64_t lanes = kByteMask[std::size_t(bits)];
+                    s8 = (s8 & ~lanes) | (((s8 & keep8) | put8) & lanes);
+                    __builtin_memcpy(stencil, &s8, 8);
+                } else {
+                    for (int m = bits; m; m &= m - 1) {
+                        std::uint8_t& s1 = stencil[__builtin_ctz(m)];
+                        s1 = static_cast<std::uint8_t>((s1 & keep) | put);
+                    }
+                }
+            }
+            __m256 v[4];
+            for (int ch = 0; ch < 4; ++ch) v[ch] = _mm256_fmadd_ps(_mm256_set1_ps(c[ch].dadx), fx, row[ch]);
+            if constexpr (Rgba8) {
+                __m256i u[4];
+                for (int ch = 0; ch < 4; ++ch) u[ch] = _mm256_cvtps_epi32(_mm256_min_ps(k255, v[ch])); // NaN stays NaN
+                const __m256i rg = _mm256_packs_epi32(u[0], u[1]), ba = _mm256_packs_epi32(u[2], u[3]);
+                const __m256i bytes = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), to_pixels);
+                _mm256_maskstore_epi32(reinterpret_cast<int*>(f.color8 + i * 4), pass, bytes);
+            } else {
+                store_float_pixels(f.color32f + i * 4, pass, v);
+            }
+        }
+    }
+    return true;
+}
+
 // Fused through libm's fmaf, where the CPU lacks FMA.
 void rasterize_fused_libm(const DrawContext& dc, const Triangle& t) { rasterize<true, 0>(dc, t); }
 void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<false, 1>(dc, t); }
@@ -536,6 +658,11 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
         for (int k = 0; k < kVaryings; ++k)
             t.cv[k] = s.linear(v0->varying[k] * v0->win.w, v1->varying[k] * v1->win.w, v2->varying[k] * v2->win.w);
 
+    // shim:fast: its own pixel loop where it applies (else the one below, colours still planes).
+    if (t.affine && t.convex && dc.ops.span_simd) {
+        const bool drawn = dc.ops.rgba8 ? rasterize_fast<true>(dc, t) : rasterize_fast<false>(dc, t);
+        if (drawn) return;
+    }
     if (!fused)
         rasterize_unfused(dc, t);
     else if (cpu_has_fma())
