@@ -438,10 +438,17 @@ template <bool Fused, int Simd>
 // So is the depth: llvmpipe's fused plane and unorm24 rounding. The colours trade: one fma per channel and eight
 // pixels from a per-row base; into rgba8 the planes are of 255 * colour, rounded by cvtps2dq and saturated by the
 // packs (NaN to 0 as llvmpipe). Eight pixels per step from the triangle's first column, covered or not (no run
-// search, no span buffers). False, drawing nothing, where an edge function would not fit in int32.
-template <bool Rgba8>
+// search, no span buffers). False, drawing nothing, where an edge function would not fit in int32. Compiled per
+// depth function (Func: GL_LESS, GL_LEQUAL, or GL_ALWAYS for any state without a depth test) and for the stencil
+// replaced where the depth test passes (ReplaceStencil) or kept.
+template <bool Rgba8, GLenum Func, bool ReplaceStencil>
 [[gnu::target("avx2,fma")]] bool rasterize_fast(const DrawContext& dc, const Triangle& t) {
     const FragmentOps& f = dc.ops;
+    // Locals: stores through the planes could alias f, which would be read again per block.
+    std::uint32_t* const depth_plane = f.depth_plane;
+    std::uint8_t* const stencil_plane = f.stencil_plane;
+    std::uint8_t* const color8 = f.color8;
+    float* const color32f = f.color32f;
     const int width = t.bx1 - t.bx0 + 1;
     const int padded = (width + 7) & ~7;
     const std::int64_t rows = t.by1 - t.by0;
@@ -467,9 +474,7 @@ template <bool Rgba8>
         }
         c[ch] = {p.a0 * unit, p.dadx * unit, p.dady * unit};
     }
-    const GLenum func = f.depth ? f.depth_func : GL_ALWAYS;
     const bool write_z = f.depth && f.depth_write;
-    const bool replace_stencil = f.stencil && f.stencil_depth_pass == GL_REPLACE;
     const auto keep = static_cast<std::uint8_t>(~f.write_mask), put = static_cast<std::uint8_t>(f.ref & f.write_mask);
     const std::uint64_t keep8 = std::uint64_t(0x0101010101010101) * keep, put8 = std::uint64_t(0x0101010101010101) * put;
     const std::size_t pixels = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
@@ -508,18 +513,18 @@ template <bool Rgba8>
                                        _mm256_fmadd_ps(_mm256_set1_ps(t.cz.dadx), fx, _mm256_set1_ps(t.cz.a0)));
             z = _mm256_max_ps(_mm256_mul_ps(_mm256_min_ps(one, z), k24), _mm256_setzero_ps());
             const __m256i z24 = _mm256_cvtps_epi32(z);
-            int* depth = reinterpret_cast<int*>(f.depth_plane + i);
+            int* depth = reinterpret_cast<int*>(depth_plane + i);
             __m256i pass = inside;
-            if (func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
+            if constexpr (Func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
                 const __m256i d = _mm256_maskload_epi32(depth, inside);
-                pass = _mm256_and_si256(pass, func == GL_LESS ? _mm256_cmpgt_epi32(d, z24)
+                pass = _mm256_and_si256(pass, Func == GL_LESS ? _mm256_cmpgt_epi32(d, z24)
                                                               : _mm256_andnot_si256(_mm256_cmpgt_epi32(z24, d), all));
             }
             if (write_z) _mm256_maskstore_epi32(depth, pass, z24);
             const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
             if (bits == 0) continue;
-            if (replace_stencil) {
-                std::uint8_t* stencil = f.stencil_plane + i;
+            if constexpr (ReplaceStencil) {
+                std::uint8_t* stencil = stencil_plane + i;
                 if (i + 8 <= pixels) { // eight bytes at once, the passing ones replaced
                     std::uint64_t s8;
                     __builtin_memcpy(&s8, stencil, 8);
@@ -540,13 +545,26 @@ template <bool Rgba8>
                 for (int ch = 0; ch < 4; ++ch) u[ch] = _mm256_cvtps_epi32(_mm256_min_ps(k255, v[ch])); // NaN stays NaN
                 const __m256i rg = _mm256_packs_epi32(u[0], u[1]), ba = _mm256_packs_epi32(u[2], u[3]);
                 const __m256i bytes = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), to_pixels);
-                _mm256_maskstore_epi32(reinterpret_cast<int*>(f.color8 + i * 4), pass, bytes);
+                _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, bytes);
             } else {
-                store_float_pixels(f.color32f + i * 4, pass, v);
+                store_float_pixels(color32f + i * 4, pass, v);
             }
         }
     }
     return true;
+}
+
+// rasterize_fast for the state of dc.ops (span_simd: depth LESS, LEQUAL, ALWAYS or off).
+template <bool Rgba8, GLenum Func> bool rasterize_fast_stencil(const DrawContext& dc, const Triangle& t) {
+    const bool replace = dc.ops.stencil && dc.ops.stencil_depth_pass == GL_REPLACE;
+    return replace ? rasterize_fast<Rgba8, Func, true>(dc, t) : rasterize_fast<Rgba8, Func, false>(dc, t);
+}
+template <bool Rgba8> bool rasterize_fast_state(const DrawContext& dc, const Triangle& t) {
+    switch (dc.ops.depth ? dc.ops.depth_func : GL_ALWAYS) {
+    case GL_LESS: return rasterize_fast_stencil<Rgba8, GL_LESS>(dc, t);
+    case GL_LEQUAL: return rasterize_fast_stencil<Rgba8, GL_LEQUAL>(dc, t);
+    default: return rasterize_fast_stencil<Rgba8, GL_ALWAYS>(dc, t);
+    }
 }
 
 // Fused through libm's fmaf, where the CPU lacks FMA.
@@ -660,7 +678,7 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
 
     // shim:fast: its own pixel loop where it applies (else the one below, colours still planes).
     if (t.affine && t.convex && dc.ops.span_simd) {
-        const bool drawn = dc.ops.rgba8 ? rasterize_fast<true>(dc, t) : rasterize_fast<false>(dc, t);
+        const bool drawn = dc.ops.rgba8 ? rasterize_fast_state<true>(dc, t) : rasterize_fast_state<false>(dc, t);
         if (drawn) return;
     }
     if (!fused)
