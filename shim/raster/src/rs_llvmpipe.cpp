@@ -542,7 +542,8 @@ template <bool Rgba8, GLenum Func, bool ReplaceStencil>
             for (int ch = 0; ch < 4; ++ch) v[ch] = _mm256_fmadd_ps(_mm256_set1_ps(c[ch].dadx), fx, row[ch]);
             if constexpr (Rgba8) {
                 __m256i u[4];
-                for (int ch = 0; ch < 4; ++ch) u[ch] = _mm256_cvtps_epi32(_mm256_min_ps(k255, v[ch])); // NaN stays NaN
+                // minps(255, NaN) is NaN, which cvtps2dq makes INT32_MIN and the packs 0 (llvmpipe's NaN to 0).
+                for (int ch = 0; ch < 4; ++ch) u[ch] = _mm256_cvtps_epi32(_mm256_min_ps(k255, v[ch]));
                 const __m256i rg = _mm256_packs_epi32(u[0], u[1]), ba = _mm256_packs_epi32(u[2], u[3]);
                 const __m256i bytes = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), to_pixels);
                 _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, bytes);
