@@ -453,15 +453,14 @@ template <bool Rgba8, GLenum Func, bool ReplaceStencil>
     const int padded = (width + 7) & ~7;
     const std::int64_t rows = t.by1 - t.by0;
     std::int64_t base[3], step_x[3], step_y[3];
-    auto fits = [](std::int64_t v) { return v > -(std::int64_t(1) << 30) && v < (std::int64_t(1) << 30); };
     for (int e = 0; e < 3; ++e) {
         step_x[e] = -(t.plane[e].dcdx * kFixedOne32);
         step_y[e] = t.plane[e].dcdy * kFixedOne32;
         base[e] = t.plane[e].c + (t.plane[e].dcdy * t.by0 - t.plane[e].dcdx * t.bx0) * kFixedOne32;
-        const std::int64_t across = step_x[e] * (padded - 1), down = step_y[e] * rows;
-        if (!fits(base[e]) || !fits(base[e] + across) || !fits(base[e] + down) || !fits(base[e] + across + down) ||
-            !fits(across) || !fits(step_x[e] * 8))
-            return false;
+        // Every value the loop forms (pixels of the padded rectangle, one step past its last block and row, the
+        // lane offsets) is within this bound of 0: below 2^30, int32 sums of them are exact.
+        const std::int64_t bound = std::abs(base[e]) + std::abs(step_x[e]) * padded + std::abs(step_y[e]) * (rows + 1);
+        if (bound >= (std::int64_t(1) << 30)) return false;
     }
     // The colour planes (the colour sum's two added into one), in units of 1/255 for rgba8.
     const float unit = Rgba8 ? 255.0f : 1.0f;
@@ -482,9 +481,11 @@ template <bool Rgba8, GLenum Func, bool ReplaceStencil>
     const __m256i zero = _mm256_setzero_si256(), all = _mm256_set1_epi32(-1);
     const __m256 one = _mm256_set1_ps(1.0f), k24 = _mm256_set1_ps(16777215.0f), k255 = _mm256_set1_ps(255.0f);
     const __m256i tail = _mm256_cmpgt_epi32(_mm256_set1_epi32(width - (padded - 8)), lane); // last block's columns
-    __m256i lane_x[3], block_x[3];
+    __m256i row_e[3], down_e[3], block_x[3]; // row_e: the row's first block, stepped down a row at a time
     for (int e = 0; e < 3; ++e) {
-        lane_x[e] = _mm256_mullo_epi32(lane, _mm256_set1_epi32(static_cast<std::int32_t>(step_x[e])));
+        const __m256i lane_x = _mm256_mullo_epi32(lane, _mm256_set1_epi32(static_cast<std::int32_t>(step_x[e])));
+        row_e[e] = _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(base[e])), lane_x);
+        down_e[e] = _mm256_set1_epi32(static_cast<std::int32_t>(step_y[e]));
         block_x[e] = _mm256_set1_epi32(static_cast<std::int32_t>(step_x[e] * 8));
     }
     // Bytes r0..r3 g0..g3 b0..b3 a0..a3 of each 128-bit half to four RGBA pixels.
@@ -492,10 +493,8 @@ template <bool Rgba8, GLenum Func, bool ReplaceStencil>
         _mm256_broadcastsi128_si256(_mm_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15));
     const __m256 fx0 = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(t.bx0), lane));
     for (int py = t.by0; py <= t.by1; ++py) {
-        const std::int64_t dy = py - t.by0;
-        __m256i ve[3];
-        for (int e = 0; e < 3; ++e)
-            ve[e] = _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(base[e] + step_y[e] * dy)), lane_x[e]);
+        __m256i ve[3] = {row_e[0], row_e[1], row_e[2]};
+        for (int e = 0; e < 3; ++e) row_e[e] = _mm256_add_epi32(row_e[e], down_e[e]);
         const __m256 fy = _mm256_set1_ps(static_cast<float>(py));
         __m256 row[4];
         for (int ch = 0; ch < 4; ++ch)
@@ -625,9 +624,7 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
     t.by0 = std::max(dc.clip_y0, static_cast<int>((miny + 255) >> kFixedOrder));
     t.by1 = std::min(dc.clip_y1 - 1, static_cast<int>((maxy + 256) >> kFixedOrder));
     if (t.bx0 > t.bx1 || t.by0 > t.by1) return;
-    t.convex = true;
-    for (int i = 0; i < 3; ++i)
-        t.convex = t.convex && x[i] > -(1 << 28) && x[i] < (1 << 28) && y[i] > -(1 << 28) && y[i] < (1 << 28);
+    t.convex = minx > -(1 << 28) && maxx < (1 << 28) && miny > -(1 << 28) && maxy < (1 << 28); // every vertex
     // ... and the pixel rectangle below 2^20 pixels, so (dcdy*y - dcdx*x) * 256 < 2^58.
     t.convex = t.convex && t.bx0 > -(1 << 20) && t.bx1 < (1 << 20) && t.by0 > -(1 << 20) && t.by1 < (1 << 20);
 
