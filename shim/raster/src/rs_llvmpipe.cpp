@@ -434,7 +434,7 @@ template <bool Fused, int Simd>
 }
 // shim:fast's raster, for a triangle whose colours are planes (Triangle::affine), in a state the AVX2 span writer
 // handles. The coverage is llvmpipe's, bit for bit: the same edge functions, evaluated in int32 lanes where every
-// value over the triangle's (padded) pixel rectangle fits, which the corners decide, since the functions are linear.
+// value over the triangle's (padded) pixel rectangle fits, which a bound per function decides (they are linear).
 // So is the depth: llvmpipe's fused plane and unorm24 rounding. The colours trade: one fma per channel and eight
 // pixels from a per-row base; into rgba8 the planes are of 255 * colour, rounded by cvtps2dq and saturated by the
 // packs (NaN to 0 as llvmpipe). Eight pixels per step from the triangle's first column, covered or not (no run
