@@ -138,11 +138,20 @@ void smooth_span_sse2(const Triangle& t, int x0, int n, float fy, bool colors, b
 
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
+// llvmpipe's depth of eight pixels, z24_from_z in lanes: z from the fused plane fma(dady, y, fma(dadx, x, a0)),
+// minps(1, z) (NaN kept), times 2^24 - 1, maxps(., 0) (NaN -> 0), cvtps2dq (nearest even).
+[[gnu::always_inline]] inline __m256i z24_lanes(const Coef& cz, __m256 fx, __m256 fy) {
+    const __m256 z =
+        _mm256_fmadd_ps(_mm256_set1_ps(cz.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(cz.dadx), fx, _mm256_set1_ps(cz.a0)));
+    const __m256 scaled = _mm256_mul_ps(_mm256_min_ps(_mm256_set1_ps(1.0f), z), _mm256_set1_ps(16777215.0f));
+    return _mm256_cvtps_epi32(_mm256_max_ps(scaled, _mm256_setzero_ps()));
+}
+
 // Fused (llvmpipe on FMA CPUs), AVX2: a = fma(dady, y, fma(dadx, x, a0)).
 void smooth_span_avx2(const Triangle& t, int x0, int n, float fy, bool colors, bool rgba8, SpanOut& o) {
     const __m256 vfy = _mm256_set1_ps(fy);
     const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
-    const __m256 k24 = _mm256_set1_ps(16777215.0f), k255 = _mm256_set1_ps(255.0f);
+    const __m256 k255 = _mm256_set1_ps(255.0f);
     auto ev = [&](const Coef& c, __m256 fx) {
         return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), vfy,
                                _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
@@ -150,9 +159,7 @@ void smooth_span_avx2(const Triangle& t, int x0, int n, float fy, bool colors, b
     for (int j = 0; j < n; j += 8) {
         const __m256 fx = _mm256_cvtepi32_ps(
             _mm256_add_epi32(_mm256_set1_epi32(x0 + j), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
-        __m256 z = _mm256_min_ps(one, ev(t.cz, fx));
-        z = _mm256_max_ps(_mm256_mul_ps(z, k24), zero);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(o.z24 + j), _mm256_cvtps_epi32(z));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(o.z24 + j), z24_lanes(t.cz, fx, vfy));
         if (!colors) continue;
         __m256 c[4];
         if (t.affine) {
@@ -186,6 +193,22 @@ constexpr std::array<std::uint64_t, 256> byte_masks() {
     return t;
 }
 constexpr std::array<std::uint64_t, 256> kByteMask = byte_masks();
+
+// The depth test of eight unorm24 values z against the stored d: GL_LESS, else GL_LEQUAL (unorm24 values: the signed
+// compare is the unsigned one). All ones where it passes.
+[[gnu::always_inline]] inline __m256i depth_passes(GLenum func, __m256i z, __m256i d) {
+    return func == GL_LESS ? _mm256_cmpgt_epi32(d, z) : _mm256_andnot_si256(_mm256_cmpgt_epi32(z, d), _mm256_set1_epi32(-1));
+}
+
+// Stencil bytes s[0..7] where bit j of bits is set: the bits of keep kept, those of put set (ref under the write
+// mask, each byte).
+[[gnu::always_inline]] inline void replace_stencil8(std::uint8_t* s, int bits, std::uint64_t keep, std::uint64_t put) {
+    std::uint64_t v;
+    __builtin_memcpy(&v, s, 8);
+    const std::uint64_t lanes = kByteMask[std::size_t(bits)];
+    v = (v & ~lanes) | (((v & keep) | put) & lanes);
+    __builtin_memcpy(s, &v, 8);
+}
 
 // Four float planes (r, g, b, a of eight pixels) to eight RGBA pixels at out (a 4x8 transpose), two pixels per
 // store, the lanes of pass only.
@@ -222,20 +245,14 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
         if (func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
             std::uint32_t* depth = f.depth_plane + i;
             const __m256i d = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(depth));
-            pass = func == GL_LESS ? _mm256_cmpgt_epi32(d, z) : _mm256_andnot_si256(_mm256_cmpgt_epi32(z, d), all);
+            pass = depth_passes(func, z, d);
             if (f.depth_write) _mm256_storeu_si256(reinterpret_cast<__m256i*>(depth), _mm256_blendv_epi8(d, z, pass));
         } else if (f.depth && f.depth_write) {
             _mm256_storeu_si256(reinterpret_cast<__m256i*>(f.depth_plane + i), z);
         }
         const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
         if (bits == 0) continue;
-        if (replace_stencil) {
-            std::uint64_t s;
-            __builtin_memcpy(&s, f.stencil_plane + i, 8);
-            const std::uint64_t lanes = kByteMask[std::size_t(bits)];
-            s = (s & ~lanes) | (((s & keep) | put) & lanes);
-            __builtin_memcpy(f.stencil_plane + i, &s, 8);
-        }
+        if (replace_stencil) replace_stencil8(f.stencil_plane + i, bits, keep, put);
         if (f.rgba8) {
             auto plane = [&](int ch) {
                 std::uint64_t v;
@@ -478,8 +495,8 @@ template <bool Rgba8, GLenum Func, bool ReplaceStencil>
     const std::uint64_t keep8 = std::uint64_t(0x0101010101010101) * keep, put8 = std::uint64_t(0x0101010101010101) * put;
     const std::size_t pixels = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
     const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i zero = _mm256_setzero_si256(), all = _mm256_set1_epi32(-1);
-    const __m256 one = _mm256_set1_ps(1.0f), k24 = _mm256_set1_ps(16777215.0f), k255 = _mm256_set1_ps(255.0f);
+    const __m256i zero = _mm256_setzero_si256();
+    const __m256 k255 = _mm256_set1_ps(255.0f);
     const __m256i tail = _mm256_cmpgt_epi32(_mm256_set1_epi32(width - (padded - 8)), lane); // last block's columns
     __m256i row_e[3], down_e[3], block_x[3]; // row_e: the row's first block, stepped down a row at a time
     for (int e = 0; e < 3; ++e) {
@@ -508,28 +525,19 @@ template <bool Rgba8, GLenum Func, bool ReplaceStencil>
             if (b + 8 == padded) inside = _mm256_and_si256(inside, tail);
             if (_mm256_testz_si256(inside, inside)) continue;
             const std::size_t i = i_row + static_cast<std::size_t>(b);
-            __m256 z = _mm256_fmadd_ps(_mm256_set1_ps(t.cz.dady), fy,
-                                       _mm256_fmadd_ps(_mm256_set1_ps(t.cz.dadx), fx, _mm256_set1_ps(t.cz.a0)));
-            z = _mm256_max_ps(_mm256_mul_ps(_mm256_min_ps(one, z), k24), _mm256_setzero_ps());
-            const __m256i z24 = _mm256_cvtps_epi32(z);
+            const __m256i z24 = z24_lanes(t.cz, fx, fy);
             int* depth = reinterpret_cast<int*>(depth_plane + i);
             __m256i pass = inside;
             if constexpr (Func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
-                const __m256i d = _mm256_maskload_epi32(depth, inside);
-                pass = _mm256_and_si256(pass, Func == GL_LESS ? _mm256_cmpgt_epi32(d, z24)
-                                                              : _mm256_andnot_si256(_mm256_cmpgt_epi32(z24, d), all));
+                pass = _mm256_and_si256(pass, depth_passes(Func, z24, _mm256_maskload_epi32(depth, inside)));
             }
             if (write_z) _mm256_maskstore_epi32(depth, pass, z24);
             const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
             if (bits == 0) continue;
             if constexpr (ReplaceStencil) {
                 std::uint8_t* stencil = stencil_plane + i;
-                if (i + 8 <= pixels) { // eight bytes at once, the passing ones replaced
-                    std::uint64_t s8;
-                    __builtin_memcpy(&s8, stencil, 8);
-                    const std::uint64_t lanes = kByteMask[std::size_t(bits)];
-                    s8 = (s8 & ~lanes) | (((s8 & keep8) | put8) & lanes);
-                    __builtin_memcpy(stencil, &s8, 8);
+                if (i + 8 <= pixels) { // eight bytes at once
+                    replace_stencil8(stencil, bits, keep8, put8);
                 } else {
                     for (int m = bits; m; m &= m - 1) {
                         std::uint8_t& s1 = stencil[__builtin_ctz(m)];
