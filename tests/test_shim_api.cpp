@@ -10,6 +10,7 @@
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdio>
@@ -31,7 +32,7 @@ namespace {
     X(Normal3f) X(Vertex3f) X(Finish) X(ReadPixels) X(GetError) X(GetString) X(GetIntegerv) X(GetFloatv) \
     X(PushAttrib) X(PopAttrib) X(GenLists) X(NewList) X(EndList) X(CallList) X(DeleteLists) X(IsList)   \
     X(DepthRange) X(StencilFunc) X(StencilOp) X(EnableClientState) X(VertexPointer) X(ColorPointer)      \
-    X(DrawArrays) X(DrawElements) X(ClearStencil)
+    X(DrawArrays) X(DrawElements) X(ClearStencil) X(ColorMask) X(StencilMask) X(ClearDepth) X(DepthMask)
 
 struct Api {
 #define X(n) decltype(&gl##n) n = nullptr;
@@ -513,6 +514,69 @@ TEST_CASE("glReadPixels of rectangles partly outside the framebuffer writes what
         CAPTURE(i);
         CHECK(out[1][i] == out[0][i]); // shim == mesa
     }
+}
+
+TEST_CASE("glClear under colour, depth and stencil masks writes what Mesa writes, on fresh and on used buffers", "[shim][api]") {
+    // An odd size (37x23: no power of two of pixels) and a clear colour of four different channels; each buffer type
+    // fresh from its binding (the shim writes a fresh plane's zeros only when a clear does not cover it all), then
+    // cleared whole, then cleared again under masks. Read back: colour, depth and stencil, compared bit for bit.
+    constexpr int w = 37, h = 23;
+    std::vector<std::vector<std::uint8_t>> out[2];
+    for (int k = 0; k < 2; ++k) {
+        Ctx c(k == 1, w, h);
+        const Api& gl = c.gl;
+        auto make = c.shim ? reinterpret_cast<decltype(&OSMesaMakeCurrent)>(ffshim::lookup("OSMesaMakeCurrent"))
+                           : &OSMesaMakeCurrent;
+        std::vector<float> rgba32f(std::size_t(w) * h * 4);
+        auto read = [&](bool float_buffer) {
+            std::vector<std::uint8_t> colour(std::size_t(w) * h * 16), depth(std::size_t(w) * h * 4), stencil(w * h * 2);
+            gl.ReadPixels(0, 0, w, h, GL_RGBA, float_buffer ? GL_FLOAT : GL_UNSIGNED_BYTE, colour.data());
+            gl.ReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+            gl.ReadPixels(0, 0, w, h, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, stencil.data());
+            out[k].push_back(colour);
+            out[k].push_back(depth);
+            out[k].push_back(stencil);
+        };
+        for (const bool float_buffer : {false, true, false}) {
+            if (float_buffer) REQUIRE(make(c.ctx, rgba32f.data(), GL_FLOAT, w, h));
+            else REQUIRE(make(c.ctx, c.buf.data(), GL_UNSIGNED_BYTE, w, h));
+            // Fresh: masked clears keep the fresh zeros of the masked channels, depth and stencil bits.
+            gl.ColorMask(GL_TRUE, GL_FALSE, GL_TRUE, GL_FALSE);
+            gl.StencilMask(0x0f);
+            gl.DepthMask(GL_FALSE);
+            gl.ClearColor(0.25f, 0.5f, 0.75f, 1.0f);
+            gl.ClearStencil(0xff);
+            gl.ClearDepth(0.5);
+            gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+            read(float_buffer);
+            // Whole clears, then masked ones over them.
+            gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+            gl.StencilMask(0xff);
+            gl.DepthMask(GL_TRUE);
+            gl.ClearStencil(0x5a);
+            gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+            read(float_buffer);
+            gl.ColorMask(GL_FALSE, GL_TRUE, GL_FALSE, GL_TRUE);
+            gl.StencilMask(0xf0);
+            gl.ClearColor(0.125f, 0.375f, 0.625f, 0.875f);
+            gl.ClearStencil(0xa5);
+            gl.ClearDepth(0.25);
+            gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+            read(float_buffer);
+            gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+            gl.StencilMask(0xff);
+        }
+        CHECK(gl.GetError() == GL_NO_ERROR);
+    }
+    REQUIRE(out[1].size() == out[0].size());
+    for (std::size_t i = 0; i < out[0].size(); ++i) {
+        CAPTURE(i);
+        CHECK(out[1][i] == out[0][i]); // shim == mesa
+    }
+    // The clears did something: every pixel's stencil is 0x0f after the fresh buffer's masked clear, 0x5a after the
+    // whole one (rows padded to GL_PACK_ALIGNMENT 4).
+    CHECK(std::count(out[0][2].begin(), out[0][2].end(), 0x0f) == w * h);
+    CHECK(std::count(out[0][5].begin(), out[0][5].end(), 0x5a) == w * h);
 }
 
 TEST_CASE("binding a buffer of the other colour type starts from fresh buffers, as Mesa's OSMesa does", "[shim][api]") {

@@ -12,11 +12,16 @@ void Framebuffer::allocate(int width, int height, ColorFormat format) {
     width_ = std::max(width, 0);
     height_ = std::max(height, 0);
     format_ = format;
-    const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
-    rgba8_.assign(format == ColorFormat::rgba8 ? n * 4 : 0, 0);
-    rgba32f_.assign(format == ColorFormat::rgba32f ? n * 4 : 0, 0.0f);
-    depth_.assign(n, 0);
-    stencil_.assign(n, 0);
+    const std::size_t n = pixels();
+    // Grown, never shrunk: a plane's storage is zeroed on access (fresh_), not here.
+    const auto grow = [](auto& v, std::size_t size) {
+        if (v.size() < size) v.resize(size);
+    };
+    if (format == ColorFormat::rgba8) grow(rgba8_, n * 4);
+    else grow(rgba32f_, n * 4);
+    grow(depth_, n);
+    grow(stencil_, n);
+    fresh_ = color | depth_plane | stencil_plane;
 }
 
 std::uint8_t unorm8_from_float_llvmpipe(float x) noexcept {
@@ -30,41 +35,87 @@ std::uint8_t unorm8_from_float_gallium(float f) noexcept {
     return raster::unorm8_gallium(f);
 }
 
+namespace {
+
+// Fills count 32-bit words with `value` at the speed of memset: glibc's memset and x86's `rep stosd` write
+// whole cache lines without reading them first (a store loop reads each line it writes, which costs as
+// much as the writing on a plane that has left the cache since the last frame).
+void fill_words(void* dst, std::size_t count, std::uint32_t value) {
+    if ((value & 0xffu) * 0x01010101u == value) {
+        std::memset(dst, static_cast<int>(value & 0xffu), count * 4);
+        return;
+    }
+#if defined(__x86_64__)
+    asm volatile("rep stosl" : "+D"(dst), "+c"(count) : "a"(value) : "memory");
+#else
+    auto* p = static_cast<std::uint32_t*>(dst);
+    std::fill_n(p, count, value);
+#endif
+}
+
+// Fills count 16-byte elements with `pattern`: a word fill where the four words are equal, else the
+// first elements by stores and the rest by copies of what is already filled, doubling.
+void fill_quads(float* dst, std::size_t count, const float (&pattern)[4]) {
+    std::uint32_t w[4];
+    std::memcpy(w, pattern, sizeof w);
+    if (w[0] == w[1] && w[0] == w[2] && w[0] == w[3]) return fill_words(dst, count * 4, w[0]);
+    const std::size_t first = std::min<std::size_t>(count, 256);
+    for (std::size_t i = 0; i < first; ++i) std::memcpy(dst + 4 * i, pattern, sizeof pattern);
+    for (std::size_t done = first; done < count;) {
+        const std::size_t n = std::min(done, count - done);
+        std::memcpy(dst + 4 * done, dst, n * sizeof pattern);
+        done += n;
+    }
+}
+
+} // namespace
+
 void clear(Framebuffer& fb, GLbitfield mask, const ClearValues& values, const RasterState& state,
            const Arithmetic& arithmetic) {
     (void)arithmetic;
-    const std::size_t n = static_cast<std::size_t>(fb.width()) * static_cast<std::size_t>(fb.height());
+    const bool all_channels = state.color_write[0] && state.color_write[1] && state.color_write[2] && state.color_write[3];
     if (mask & GL_COLOR_BUFFER_BIT) {
+        if (all_channels) fb.overwrite(Framebuffer::color);
         if (fb.format() == ColorFormat::rgba8) {
             std::uint8_t c[4];
             for (int i = 0; i < 4; ++i) c[i] = unorm8_from_float_gallium(values.color[i]);
             auto p = fb.rgba8();
-            if (state.color_write[0] && state.color_write[1] && state.color_write[2] && state.color_write[3]) {
+            if (all_channels) {
                 std::uint32_t pattern;
                 std::memcpy(&pattern, c, sizeof pattern);
-                for (std::size_t i = 0; i < n; ++i) std::memcpy(&p[i * 4], &pattern, sizeof pattern);
+                fill_words(p.data(), p.size() / 4, pattern);
             } else {
-                for (std::size_t i = 0; i < n; ++i)
+                for (std::size_t i = 0; i < p.size(); i += 4)
                     for (int k = 0; k < 4; ++k)
-                        if (state.color_write[k]) p[i * 4 + k] = c[k];
+                        if (state.color_write[k]) p[i + k] = c[k];
             }
         } else {
             auto p = fb.rgba32f();
-            for (std::size_t i = 0; i < n; ++i)
-                for (int k = 0; k < 4; ++k)
-                    if (state.color_write[k]) p[i * 4 + k] = values.color[k];
+            if (all_channels) {
+                fill_quads(p.data(), p.size() / 4, values.color);
+            } else {
+                for (std::size_t i = 0; i < p.size(); i += 4)
+                    for (int k = 0; k < 4; ++k)
+                        if (state.color_write[k]) p[i + k] = values.color[k];
+            }
         }
     }
     if ((mask & GL_DEPTH_BUFFER_BIT) && state.depth.write) {
         // util_pack_z for Z24: 1.0 -> 0xffffff, else lrint(z * 0xffffff) in double.
         const double z = std::clamp(values.depth, 0.0, 1.0);
         const std::uint32_t z24 = z == 1.0 ? 0xffffffu : static_cast<std::uint32_t>(std::lrint(z * 16777215.0));
-        std::fill(fb.depth().begin(), fb.depth().end(), z24);
+        fb.overwrite(Framebuffer::depth_plane);
+        fill_words(fb.depth().data(), fb.depth().size(), z24);
     }
     if (mask & GL_STENCIL_BUFFER_BIT) {
         const std::uint8_t wm = static_cast<std::uint8_t>(state.stencil.write_mask);
         const std::uint8_t v = static_cast<std::uint8_t>(values.stencil);
-        for (auto& s : fb.stencil()) s = static_cast<std::uint8_t>((s & ~wm) | (v & wm));
+        if (wm == 0xff) {
+            fb.overwrite(Framebuffer::stencil_plane);
+            std::memset(fb.stencil().data(), v, fb.stencil().size());
+        } else {
+            for (auto& s : fb.stencil()) s = static_cast<std::uint8_t>((s & ~wm) | (v & wm));
+        }
     }
 }
 

@@ -12,6 +12,7 @@
 
 #include <GL/gl.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -27,31 +28,53 @@ enum class ColorFormat : std::uint8_t {
 
 // Colour, 24-bit depth and 8-bit stencil planes. Rows are bottom-up: row 0 is window y = 0, as
 // glReadPixels and OSMesa (OSMESA_Y_UP) deliver them.
+//
+// allocate() gives fresh planes that read as zeros. Their zeros are written on a plane's first access,
+// unless overwrite() says first that the whole plane is about to be written (a glClear of all of it,
+// what a program does first on a new buffer): a fresh buffer and its clear then cost one fill, not two.
+// Storage is kept across allocate() calls (a binding of the other colour type, then back, reallocates
+// nothing).
 class Framebuffer {
   public:
+    enum Plane : unsigned { color = 1, depth_plane = 2, stencil_plane = 4 };
+
     void allocate(int width, int height, ColorFormat format);
+    // The whole of `planes` (a set of Plane) is written next: their pending zeros are dropped.
+    void overwrite(unsigned planes) noexcept { fresh_ &= ~planes; }
 
     int width() const noexcept { return width_; }
     int height() const noexcept { return height_; }
     ColorFormat format() const noexcept { return format_; }
 
-    // Per pixel: 4 channels RGBA; only the plane of format() is allocated.
-    std::span<std::uint8_t> rgba8() noexcept { return rgba8_; }
-    std::span<const std::uint8_t> rgba8() const noexcept { return rgba8_; }
-    std::span<float> rgba32f() noexcept { return rgba32f_; }
-    std::span<const float> rgba32f() const noexcept { return rgba32f_; }
-    std::span<std::uint32_t> depth() noexcept { return depth_; } // unorm24 in the low bits
-    std::span<const std::uint32_t> depth() const noexcept { return depth_; }
-    std::span<std::uint8_t> stencil() noexcept { return stencil_; }
-    std::span<const std::uint8_t> stencil() const noexcept { return stencil_; }
+    // Per pixel: 4 channels RGBA; only the plane of format() is non-empty.
+    std::span<std::uint8_t> rgba8() const noexcept { return {color_plane(rgba8_, ColorFormat::rgba8), color_size(ColorFormat::rgba8)}; }
+    std::span<float> rgba32f() const noexcept { return {color_plane(rgba32f_, ColorFormat::rgba32f), color_size(ColorFormat::rgba32f)}; }
+    std::span<std::uint32_t> depth() const noexcept { return {settled(depth_, depth_plane), pixels()}; } // unorm24 in the low bits
+    std::span<std::uint8_t> stencil() const noexcept { return {settled(stencil_, stencil_plane), pixels()}; }
 
   private:
+    std::size_t pixels() const noexcept { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); }
+    std::size_t color_size(ColorFormat f) const noexcept { return format_ == f ? pixels() * 4 : 0; }
+    std::size_t plane_size(Plane plane) const noexcept { return plane == color ? pixels() * 4 : pixels(); }
+    // `v`'s storage, its pending zeros written first (reading a fresh plane writes it: the planes are mutable).
+    template <typename T>
+    T* settled(std::vector<T>& v, Plane plane) const noexcept {
+        if (fresh_ & plane) {
+            std::fill_n(v.data(), plane_size(plane), T{});
+            fresh_ &= ~plane;
+        }
+        return v.data();
+    }
+    template <typename T>
+    T* color_plane(std::vector<T>& v, ColorFormat f) const noexcept { return format_ == f ? settled(v, color) : v.data(); }
+
     int width_ = 0, height_ = 0;
     ColorFormat format_ = ColorFormat::rgba8;
-    std::vector<std::uint8_t> rgba8_;
-    std::vector<float> rgba32f_;
-    std::vector<std::uint32_t> depth_;
-    std::vector<std::uint8_t> stencil_;
+    mutable unsigned fresh_ = 0; // the planes (Plane) whose zeros are not written yet
+    mutable std::vector<std::uint8_t> rgba8_;
+    mutable std::vector<float> rgba32f_;
+    mutable std::vector<std::uint32_t> depth_;
+    mutable std::vector<std::uint8_t> stencil_;
 };
 
 struct Viewport {
