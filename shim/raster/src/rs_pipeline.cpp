@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace ffshim::raster {
@@ -95,30 +96,57 @@ void emit(const DrawContext& dc, const ClipVertex& a, const ClipVertex& b, const
 
 bool is_inf_or_nan(float x) { return !std::isfinite(x); }
 
+// A clipped polygon on the stack, its vertices not constructed until written (no allocation, no initialising
+// per clipped triangle). A plane adds at most one vertex to a convex polygon (3 + 6 from a triangle), and the
+// loop closes it with a copy of its first; there is room for twice that, and a polygon that rounding would
+// grow past it is dropped (Mesa's clipper has a fixed bound too).
+struct Polygon {
+    static constexpr std::size_t kRoom = 2 * (3 + 6) + 1;
+    union Slots {
+        Slots() {}
+        ClipVertex v[kRoom];
+    } slots;
+    std::size_t n = 0;
+    bool overflow = false;
+    std::size_t size() const { return n; }
+    void push_back(const ClipVertex& x) {
+        if (n == kRoom) {
+            overflow = true;
+            return;
+        }
+        std::memcpy(static_cast<void*>(&slots.v[n++]), &x, sizeof x);
+    }
+    ClipVertex& operator[](std::size_t i) { return slots.v[i]; }
+};
+
 // draw_pipe_clip.c do_clip_tri: Sutherland-Hodgman against each plane of the combined mask in
 // plane-index order, then a fan (i-1, i, 0) whose vertex 0 carries the provoking vertex's
 // colours when flat shading.
 void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2,
                    unsigned clipmask) {
-    std::vector<ClipVertex> in{v0, v1, v2}, out;
-    in.reserve(12);
-    out.reserve(12);
-    while (clipmask && in.size() >= 3) {
+    Polygon polygons[2];
+    Polygon* in = &polygons[0];
+    Polygon* out = &polygons[1];
+    in->push_back(v0);
+    in->push_back(v1);
+    in->push_back(v2);
+    while (clipmask && in->size() >= 3) {
         const int plane = __builtin_ctz(clipmask);
         clipmask &= ~(1u << plane);
-        out.clear();
-        const std::size_t n = in.size();
-        in.push_back(in[0]);
-        const ClipVertex* prev = &in[0];
+        out->n = 0;
+        const std::size_t n = in->size();
+        in->push_back((*in)[0]);
+        if (in->overflow) return;
+        const ClipVertex* prev = &(*in)[0];
         float dp_prev = dot4(prev->clip, kPlanes[plane]);
         if (is_inf_or_nan(dp_prev)) return;
         for (std::size_t i = 1; i <= n; ++i) {
-            const ClipVertex* cur = &in[i];
+            const ClipVertex* cur = &(*in)[i];
             const float dp = dot4(cur->clip, kPlanes[plane]);
             if (is_inf_or_nan(dp)) return; // draw discards the whole primitive
             bool different_sign;
             if (dp_prev >= 0.0f) {
-                out.push_back(*prev);
+                out->push_back(*prev);
                 different_sign = dp < 0.0f;
             } else {
                 different_sign = !(dp < 0.0f);
@@ -129,29 +157,30 @@ void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex
                 const float denom = dp - dp_prev;
                 if (dp < 0.0f) { // going out
                     if (-dp < dp_prev)
-                        out.push_back(clip_interp(dp / denom, *cur, *prev, dc.xform));
+                        out->push_back(clip_interp(dp / denom, *cur, *prev, dc.xform));
                     else
-                        out.push_back(clip_interp(-dp_prev / denom, *prev, *cur, dc.xform));
+                        out->push_back(clip_interp(-dp_prev / denom, *prev, *cur, dc.xform));
                 } else { // coming back in
                     if (-dp_prev < dp)
-                        out.push_back(clip_interp(-dp_prev / denom, *prev, *cur, dc.xform));
+                        out->push_back(clip_interp(-dp_prev / denom, *prev, *cur, dc.xform));
                     else
-                        out.push_back(clip_interp(dp / denom, *cur, *prev, dc.xform));
+                        out->push_back(clip_interp(dp / denom, *cur, *prev, dc.xform));
                 }
             }
             prev = cur;
             dp_prev = dp;
         }
+        if (out->overflow) return;
         std::swap(in, out);
     }
-    const std::size_t n = in.size();
+    const std::size_t n = in->size();
     if (n < 3) return;
     if (dc.state.flat) {
         // copy_flat: the provoking (last) vertex's colours onto a copy of polygon vertex 0.
         for (int f = 0; f < 2; ++f)
-            for (int w = 0; w < 2; ++w) in[0].color[f][w] = v2.color[f][w];
+            for (int w = 0; w < 2; ++w) (*in)[0].color[f][w] = v2.color[f][w];
     }
-    for (std::size_t i = 2; i < n; ++i) emit(dc, in[i - 1], in[i], in[0]);
+    for (std::size_t i = 2; i < n; ++i) emit(dc, (*in)[i - 1], (*in)[i], (*in)[0]);
 }
 
 void process_triangle(const DrawContext& dc, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
