@@ -74,6 +74,7 @@ struct DistinctVertices {
     std::vector<VertexIn> vertices;
     std::vector<std::uint32_t> elements;
     std::vector<std::uint32_t> table; // open addressing: index into vertices + 1; 0 is an empty slot
+    int table_shift = 58;             // 64 - log2(table.size()): a hash's top bits are its slot
     // Empties the batch for up to n vertices.
     void begin(std::size_t n);
     // Appends one vertex to the batch (at most the n given to begin).

@@ -14,9 +14,10 @@
 
 // Display-list compile: store the call (arguments captured by value) and, in GL_COMPILE mode,
 // return without executing it. Outside a glNewList the command is not even built (it would cost
-// more than a glVertex).
+// more than a glVertex), and its building is out of line (record_call): an entry point such as
+// glVertex3f keeps the prologue of the call it executes, not that of a std::function's.
 #define FF_SAVE(call)                                                                              \
-    if (c->lists.compiling && ::ffshim::api::record(c, [=]() { call; })) return
+    if (c->lists.compiling && ::ffshim::api::record_call(c, [=]() { call; })) [[unlikely]] return
 
 // Calls that are illegal between glBegin and glEnd: GL_INVALID_OPERATION and no effect.
 #define FF_OUTSIDE_BEGIN_END(...)                                                                  \
@@ -30,3 +31,13 @@
         ::ffshim::api::set_error(c, e);                                                            \
         return __VA_ARGS__;                                                                        \
     } while (0)
+
+namespace ffshim::api {
+
+// FF_SAVE's recording: the call as a list command, built only inside glNewList.
+template <typename Call>
+[[gnu::noinline, gnu::cold]] bool record_call(osmesa_context* c, const Call& call) {
+    return record(c, ListCommand(call));
+}
+
+} // namespace ffshim::api

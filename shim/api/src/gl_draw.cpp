@@ -93,16 +93,18 @@ VertexIn array_vertex(osmesa_context* c, std::size_t i) {
 // arithmetic on this VM).
 constexpr std::size_t kTriangleBatch = 3 * 256;
 
-void add_vertex(osmesa_context* c, const glm::vec4& p) {
-    if (!c->in_begin_end) return; // glVertex outside glBegin/glEnd has no effect
-    if (c->gather_distinct) {
-        c->distinct.add(p, c->st.current_normal, c->st.current_color);
-        if (c->distinct.elements.size() == kTriangleBatch) {
-            draw_distinct(c, GL_TRIANGLES);
-            c->distinct.begin(kTriangleBatch);
-        }
-        return;
+// A vertex of lit independent triangles (c->gather_distinct), the common case of a lit mesh: out of line, so that
+// glVertex's own body is a test and a jump.
+[[gnu::noinline]] void add_distinct_vertex(osmesa_context* c, float x, float y, float z, float w) {
+    c->distinct.add({x, y, z, w}, c->st.current_normal, c->st.current_color);
+    if (c->distinct.elements.size() == kTriangleBatch) [[unlikely]] {
+        draw_distinct(c, GL_TRIANGLES);
+        c->distinct.begin(kTriangleBatch);
     }
+}
+
+[[gnu::noinline]] void add_vertex(osmesa_context* c, const glm::vec4& p) {
+    if (!c->in_begin_end) return; // glVertex outside glBegin/glEnd has no effect
     c->vertices.push_back({p, c->st.current_normal, c->st.current_color});
     // GL_TRIANGLES is drawn as its batches fill (Mesa's vbo, too, draws a full buffer before glEnd).
     if (c->begin_mode == GL_TRIANGLES && c->vertices.size() == kTriangleBatch) {
@@ -228,23 +230,26 @@ void DistinctVertices::build(const VertexIn* in, std::size_t n) {
 }
 
 void DistinctVertices::begin(std::size_t n) {
-    std::size_t size = 64;
-    while (size < 2 * n) size *= 2;
-    table.assign(size, 0);
+    int bits = 6;
+    while ((std::size_t(1) << bits) < 2 * n) ++bits;
+    table.assign(std::size_t(1) << bits, 0);
+    table_shift = 64 - bits;
     vertices.clear();
+    vertices.reserve(n);
     elements.clear();
+    elements.reserve(n);
 }
 
 void DistinctVertices::add(const glm::vec4& position, const glm::vec3& normal, const glm::vec4& color) {
-    const std::size_t size = table.size();
     const auto bits = [](float f) { return static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(f)); };
-    // Hashed on position xyz and normal, what tells a mesh's vertices apart, by independent products (no
-    // chain of dependent multiplies); compared bit for bit on position, normal and colour.
-    const std::uint64_t h = (bits(position.x) * 0x9E3779B97F4A7C15u + bits(position.y) * 0xC2B2AE3D27D4EB4Fu +
-                             bits(position.z) * 0x165667B19E3779F9u) +
-                            (bits(normal.x) * 0xD6E8FEB86659FD93u + bits(normal.y) * 0xFF51AFD7ED558CCDu +
-                             bits(normal.z) * 0xC4CEB9FE1A85EC53u);
-    for (std::size_t slot = static_cast<std::size_t>((h >> 32) ^ (h >> 48)) & (size - 1);; slot = (slot + 1) & (size - 1)) {
+    // Hashed on position xyz and normal, what tells a mesh's vertices apart: three independent products of their
+    // bits in pairs, the slot from the sum's top bits (multiplicative hashing); compared bit for bit on position,
+    // normal and colour.
+    const std::uint64_t h = (bits(position.x) | bits(position.y) << 32) * 0x9E3779B97F4A7C15u +
+                            (bits(position.z) | bits(normal.x) << 32) * 0xC2B2AE3D27D4EB4Fu +
+                            (bits(normal.y) | bits(normal.z) << 32) * 0x165667B19E3779F9u;
+    const std::size_t mask = table.size() - 1;
+    for (std::size_t slot = static_cast<std::size_t>(h >> table_shift);; slot = (slot + 1) & mask) {
         const std::uint32_t entry = table[slot];
         if (entry == 0) {
             vertices.push_back({position, normal, color});
@@ -367,6 +372,7 @@ void Normal3d(GLdouble x, GLdouble y, GLdouble z) {
 void Vertex4f(GLfloat x, GLfloat y, GLfloat z, GLfloat w) {
     FF_CTX();
     FF_SAVE(Vertex4f(x, y, z, w));
+    if (c->gather_distinct) return add_distinct_vertex(c, x, y, z, w); // only between glBegin and glEnd
     add_vertex(c, {x, y, z, w});
 }
 void Vertex2f(GLfloat x, GLfloat y) { Vertex4f(x, y, 0.0f, 1.0f); }
