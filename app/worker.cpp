@@ -206,15 +206,16 @@ int worker_main(const std::string& backend_name) {
         std::string canonical = in.str();
         std::string reply;
         if (!in.ok) return 3;
+        // The frame is timed, not the making of the buffers it renders into (alike for every backend).
+        Image image = blank_image(width, height);
         auto t0 = std::chrono::steady_clock::now();
-        auto frame = backend->render(canonical, width, height);
+        auto frame = backend->render_into(canonical, image);
         double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         if (!frame) {
             put_u32(reply, kRenderError);
             put_f64(reply, ms);
             put_str(reply, frame.error().message);
         } else {
-            const Image& image = *frame;
             put_u32(reply, kRenderOk);
             put_f64(reply, ms);
             put_u32(reply, static_cast<std::uint32_t>(image.width));

@@ -178,11 +178,8 @@ class OsmesaBackend final : public Backend {
 
     const BackendIdentity& identity() const override { return identity_; }
 
-    Result<Image> render(std::string_view canonical, int width, int height) override {
-        Image image;
-        image.width = width;
-        image.height = height;
-        const std::size_t pixels = image.pixel_count();
+    Status render_into(std::string_view canonical, Image& image) override {
+        const int width = image.width, height = image.height;
         // The case of the last render is kept prepared: a benchmark's repeated frames of one case then time the
         // rendering, not the parsing and geometry generation that every backend would pay alike.
         if (canonical != prepared_canonical_ || !prepared_) {
@@ -193,19 +190,16 @@ class OsmesaBackend final : public Backend {
         }
         const PreparedCase* prepared = prepared_.get();
 
-        image.rgba8.assign(pixels * 4, 0);
         if (!make_current_(context_, image.rgba8.data(), GL_UNSIGNED_BYTE, width, height))
             return Error{identity_.name + ": OSMesaMakeCurrent failed for a " + std::to_string(width) + "x" +
                          std::to_string(height) + " RGBA8 buffer"};
         if (auto status = replay_from_initial_state(*prepared); !status) return status.error();
-        image.coverage.assign(pixels, 0);
         gl_.ReadPixels(0, 0, width, height, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, image.coverage.data());
 
-        image.rgba_float.assign(pixels * 4, 0.0f);
         if (!make_current_(context_, image.rgba_float.data(), GL_FLOAT, width, height))
             return Error{identity_.name + ": OSMesaMakeCurrent failed for a float RGBA buffer"};
         if (auto status = replay_from_initial_state(*prepared); !status) return status.error();
-        return image;
+        return Ok{};
     }
 
   private:
@@ -344,6 +338,23 @@ class OsmesaBackend final : public Backend {
 };
 
 } // namespace
+
+Image blank_image(int width, int height) {
+    Image image;
+    image.width = width;
+    image.height = height;
+    const std::size_t pixels = image.pixel_count();
+    image.rgba8.assign(pixels * 4, 0);
+    image.coverage.assign(pixels, 0);
+    image.rgba_float.assign(pixels * 4, 0.0f);
+    return image;
+}
+
+Result<Image> Backend::render(std::string_view canonical, int width, int height) {
+    Image image = blank_image(width, height);
+    if (auto status = render_into(canonical, image); !status) return status.error();
+    return image;
+}
 
 std::unique_ptr<Backend> open_osmesa_backend(const BackendSpec& spec, OpenError& error) {
     auto backend = std::make_unique<OsmesaBackend>();

@@ -57,8 +57,14 @@ class Backend {
     virtual const BackendIdentity& identity() const = 0;
     // Renders one case (Case::canonical) at width x height: RGBA8, float RGBA and coverage, rows
     // bottom-up. Each case starts from GL's initial state.
-    virtual Result<Image> render(std::string_view canonical, int width, int height) = 0;
+    Result<Image> render(std::string_view canonical, int width, int height);
+    // The same into `image`, as blank_image(width, height) made it: the frame alone, which the worker
+    // times (the result's buffers are the caller's, as an OSMesa program's are).
+    virtual Status render_into(std::string_view canonical, Image& image) = 0;
 };
+
+// An image of width x height with its three buffers allocated and zeroed, for Backend::render_into.
+Image blank_image(int width, int height);
 
 // Loads the library, checks that it has the OSMesa ABI, creates a context and reads its identity.
 // For kind mesa it sets GALLIUM_DRIVER first, so call it before anything else in the process loads Mesa.
