@@ -77,8 +77,8 @@ struct DistinctVertices {
     int table_shift = 58;             // 64 - log2(table.size()): a hash's top bits are its slot
     // Empties the batch for up to n vertices.
     void begin(std::size_t n);
-    // Appends one vertex to the batch (at most the n given to begin).
-    void add(const glm::vec4& position, const glm::vec3& normal, const glm::vec4& color);
+    // Appends one vertex to the batch (at most the n given to begin). Inline in gl_draw.cpp, its one user.
+    inline void add(const glm::vec4& position, const glm::vec3& normal, const glm::vec4& color);
     // begin(n) and add() of in[0..n-1].
     void build(const VertexIn* in, std::size_t n);
 };
@@ -150,8 +150,11 @@ struct osmesa_context {
 
 namespace ffshim::api {
 
-// The current context of this thread (GL's one piece of global state).
-osmesa_context* current() noexcept;
+// The current context of this thread (GL's one piece of global state). initial-exec: a load from the thread
+// pointer, inline in every GL entry point, instead of a __tls_get_addr call (the library's one TLS variable fits
+// glibc's static TLS surplus for dlopen, as Mesa's current context does); constinit: no TLS wrapper call either.
+[[gnu::tls_model("initial-exec")]] extern constinit thread_local osmesa_context* t_current;
+inline osmesa_context* current() noexcept { return t_current; }
 void set_current(osmesa_context* ctx) noexcept;
 
 // Records the first error since the last glGetError (Mesa keeps the first).

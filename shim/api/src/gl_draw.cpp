@@ -11,6 +11,34 @@
 
 namespace ffshim::api {
 
+// Inline in glVertex's path (add_distinct_vertex): one function's prologue per vertex, not two.
+[[gnu::always_inline]] inline void DistinctVertices::add(const glm::vec4& position, const glm::vec3& normal,
+                                                         const glm::vec4& color) {
+    const auto bits = [](float f) { return static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(f)); };
+    // Hashed on position xyz and normal, what tells a mesh's vertices apart: three independent products of their
+    // bits in pairs, the slot from the sum's top bits (multiplicative hashing); compared bit for bit on position,
+    // normal and colour.
+    const std::uint64_t h = (bits(position.x) | bits(position.y) << 32) * 0x9E3779B97F4A7C15u +
+                            (bits(position.z) | bits(normal.x) << 32) * 0xC2B2AE3D27D4EB4Fu +
+                            (bits(normal.y) | bits(normal.z) << 32) * 0x165667B19E3779F9u;
+    const std::size_t mask = table.size() - 1;
+    for (std::size_t slot = static_cast<std::size_t>(h >> table_shift);; slot = (slot + 1) & mask) {
+        const std::uint32_t entry = table[slot];
+        if (entry == 0) {
+            vertices.push_back({position, normal, color});
+            table[slot] = static_cast<std::uint32_t>(vertices.size());
+            elements.push_back(static_cast<std::uint32_t>(vertices.size() - 1));
+            return;
+        }
+        const VertexIn& seen = vertices[entry - 1];
+        if (std::memcmp(&seen.position, &position, sizeof position) == 0 &&
+            std::memcmp(&seen.normal, &normal, sizeof normal) == 0 && std::memcmp(&seen.color, &color, sizeof color) == 0) {
+            elements.push_back(entry - 1);
+            return;
+        }
+    }
+}
+
 namespace {
 
 bool valid_prim(GLenum mode) { return mode <= GL_POLYGON; }
@@ -238,32 +266,6 @@ void DistinctVertices::begin(std::size_t n) {
     vertices.reserve(n);
     elements.clear();
     elements.reserve(n);
-}
-
-void DistinctVertices::add(const glm::vec4& position, const glm::vec3& normal, const glm::vec4& color) {
-    const auto bits = [](float f) { return static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(f)); };
-    // Hashed on position xyz and normal, what tells a mesh's vertices apart: three independent products of their
-    // bits in pairs, the slot from the sum's top bits (multiplicative hashing); compared bit for bit on position,
-    // normal and colour.
-    const std::uint64_t h = (bits(position.x) | bits(position.y) << 32) * 0x9E3779B97F4A7C15u +
-                            (bits(position.z) | bits(normal.x) << 32) * 0xC2B2AE3D27D4EB4Fu +
-                            (bits(normal.y) | bits(normal.z) << 32) * 0x165667B19E3779F9u;
-    const std::size_t mask = table.size() - 1;
-    for (std::size_t slot = static_cast<std::size_t>(h >> table_shift);; slot = (slot + 1) & mask) {
-        const std::uint32_t entry = table[slot];
-        if (entry == 0) {
-            vertices.push_back({position, normal, color});
-            table[slot] = static_cast<std::uint32_t>(vertices.size());
-            elements.push_back(static_cast<std::uint32_t>(vertices.size() - 1));
-            return;
-        }
-        const VertexIn& seen = vertices[entry - 1];
-        if (std::memcmp(&seen.position, &position, sizeof position) == 0 &&
-            std::memcmp(&seen.normal, &normal, sizeof normal) == 0 && std::memcmp(&seen.color, &color, sizeof color) == 0) {
-            elements.push_back(entry - 1);
-            return;
-        }
-    }
 }
 
 void copy_to_user(osmesa_context* c) {

@@ -10,13 +10,8 @@
 
 namespace ffshim::api {
 
-namespace {
-// initial-exec: a load from the thread pointer instead of a __tls_get_addr call in every GL entry point
-// (the library's one TLS variable fits glibc's static TLS surplus for dlopen, as Mesa's current context does).
-[[gnu::tls_model("initial-exec")]] thread_local osmesa_context* t_current = nullptr;
-} // namespace
+constinit thread_local osmesa_context* t_current = nullptr;
 
-osmesa_context* current() noexcept { return t_current; }
 void set_current(osmesa_context* ctx) noexcept { t_current = ctx; }
 
 bool cpu_has_fma_for_llvmpipe() noexcept {
