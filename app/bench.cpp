@@ -242,6 +242,19 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
     for (const auto& b : backends)
         if (auto spec = parse_backend_name(b); !spec)
             return std::fprintf(stderr, "ffconform: bench: %s\n", spec.error().message.c_str()), kExitBadInput;
+    // The one CPU of every worker.
+    int cpu = options.cpu;
+    if (cpu != BenchOptions::kCpuUnpinned) {
+        const std::vector<int> cpus = allowed_cpus();
+        if (cpu == BenchOptions::kCpuAuto) {
+            cpu = cpus.empty() ? BenchOptions::kCpuUnpinned : cpus.back();
+        } else if (std::find(cpus.begin(), cpus.end(), cpu) == cpus.end()) {
+            std::string list;
+            for (int c : cpus) list += (list.empty() ? "" : " ") + std::to_string(c);
+            return std::fprintf(stderr, "ffconform: bench: --cpu %d: not a CPU this process may run on; expected one of: %s, "
+                                        "or -1 for none\n", cpu, list.c_str()), kExitBadInput;
+        }
+    }
     // The output folder: new, or holding only what an earlier bench wrote.
     const std::set<std::string> ours = {"bench.csv", "bench.json", "pareto.svg"};
     std::error_code ec;
@@ -271,7 +284,7 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
     std::map<std::string, Image> truth;
     {
         Worker w;
-        WorkerStart start = w.start(executable, "shim:spec", options.timeout_s);
+        WorkerStart start = w.start(executable, "shim:spec", options.timeout_s, cpu);
         if (!start.ok) return std::fprintf(stderr, "ffconform: bench: shim:spec: %s\n", start.message.c_str()), kExitBackend;
         for (const auto& [name, c] : truth_case) {
             RenderOutcome out = w.render(c.canonical, c.width, c.height, options.timeout_s);
@@ -304,10 +317,11 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
     }
     for (Lane& lane : lanes) {
         if (lane.generic) ::setenv("FFSHIM_LIGHTING", "generic", 1);
-        WorkerStart start = lane.worker.start(executable, lane.backend, options.timeout_s);
+        WorkerStart start = lane.worker.start(executable, lane.backend, options.timeout_s, cpu);
         if (lane.generic) ::unsetenv("FFSHIM_LIGHTING");
         if (!start.ok) return std::fprintf(stderr, "ffconform: bench: %s: %s\n", lane.label.c_str(), start.message.c_str()), kExitBackend;
     }
+    if (cpu >= 0) std::printf("every worker on CPU %d (--cpu)\n", cpu);
     std::printf("%-11s %-8s %-7s %-22s %10s %10s %10s %8s %8s %9s\n", "scene", "tess", "shade", "backend", "first ms",
                 "median ms", "min ms", "max LSB", "RMSE", "% >1 LSB");
     std::vector<Row> rows(configs.size() * lanes.size()); // [lane][configuration]

@@ -16,6 +16,11 @@ struct BenchOptions {
     int repeat = 5;                    // frames after the first; the median is reported
     std::string out = "ffconform-bench";
     double timeout_s = 120.0;          // per frame
+    // The CPU every worker is pinned to, so that every backend's frames run on the same core (two cores of a
+    // shared VM can differ by 40%): kCpuAuto the highest-numbered CPU this process may use (CPU 0 usually takes
+    // the most interrupts), kCpuUnpinned (-1) none.
+    static constexpr int kCpuAuto = -1000, kCpuUnpinned = -1;
+    int cpu = kCpuAuto;
 };
 
 // Exit codes as `run`: 0 done, 2 bad input (nothing written), 3 a backend failed to start or render.

@@ -226,6 +226,10 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--repeat", bench.repeat, "Frames after the first; their median is reported")->capture_default_str();
     bench_cmd->add_option("--out", bench.out, "Folder for bench.csv, bench.json and pareto.svg")->capture_default_str();
     bench_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
+    int bench_cpu = BenchOptions::kCpuAuto;
+    bench_cmd->add_option("--cpu", bench_cpu,
+                          "The CPU every worker runs on, so all backends are timed on the same core (default: the "
+                          "highest-numbered CPU allowed; -1: not pinned)");
 
     CurvesOptions curves;
     curves.executable = executable;
@@ -289,7 +293,10 @@ int main(int argc, char** argv) {
         }
         return list_command(list_inputs, list_filters, shard, list_json, list_coverage);
     }
-    if (bench_cmd->parsed()) return bench_command(executable, bench);
+    if (bench_cmd->parsed()) {
+        if (bench_cmd->count("--cpu")) bench.cpu = bench_cpu;
+        return bench_command(executable, bench);
+    }
     if (curves_cmd->parsed()) return curves_command(curves);
     if (render_cmd->parsed())
         return render_command(executable, render_inputs, render_case, render_backend, render_output, render_timeout);

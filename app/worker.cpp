@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
+#include <sched.h>
 
 namespace ffc {
 
@@ -233,7 +234,17 @@ int worker_main(const std::string& backend_name) {
 // --- the parent ----------------------------------------------------------------------------------
 Worker::~Worker() { stop(); }
 
-WorkerStart Worker::start(const std::string& executable, const std::string& backend_name, double timeout_s) {
+std::vector<int> allowed_cpus() {
+    std::vector<int> cpus;
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (::sched_getaffinity(0, sizeof set, &set) != 0) return cpus;
+    for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+        if (CPU_ISSET(cpu, &set)) cpus.push_back(cpu);
+    return cpus;
+}
+
+WorkerStart Worker::start(const std::string& executable, const std::string& backend_name, double timeout_s, int cpu) {
     stop();
     WorkerStart result;
     int requests[2], responses[2];
@@ -256,6 +267,12 @@ WorkerStart Worker::start(const std::string& executable, const std::string& back
         ::dup2(response_end, kResponseFd);
         int devnull = ::open("/dev/null", O_RDONLY);
         if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+        if (cpu >= 0) {
+            cpu_set_t set;
+            CPU_ZERO(&set);
+            CPU_SET(cpu, &set);
+            if (::sched_setaffinity(0, sizeof set, &set) != 0) ::_exit(127);
+        }
         ::execl(executable.c_str(), executable.c_str(), "__worker", backend_name.c_str(), static_cast<char*>(nullptr));
         ::_exit(127);
     }

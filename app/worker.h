@@ -8,6 +8,7 @@
 #include "ffconform/image.h"
 
 #include <string>
+#include <vector>
 #include <sys/types.h>
 
 namespace ffc {
@@ -34,9 +35,9 @@ class Worker {
     ~Worker();
 
     // Starts `executable __worker BACKEND` and waits (at most max(timeout_s, kMinStartSeconds)) for it to
-    // report its identity.
+    // report its identity. cpu >= 0: the worker runs on that CPU alone (sched_setaffinity before exec).
     static constexpr double kMinStartSeconds = 30.0;
-    WorkerStart start(const std::string& executable, const std::string& backend_name, double timeout_s);
+    WorkerStart start(const std::string& executable, const std::string& backend_name, double timeout_s, int cpu = -1);
     bool running() const { return pid_ > 0; }
     // Renders one case. After a crash or timeout the worker is gone; start() a new one.
     RenderOutcome render(const std::string& canonical, int width, int height, double timeout_s);
@@ -48,6 +49,9 @@ class Worker {
     int to_worker_ = -1;
     int from_worker_ = -1;
 };
+
+// The CPUs this process may run on, ascending (sched_getaffinity); empty if it cannot say.
+std::vector<int> allowed_cpus();
 
 // The child's side: `ffconform __worker BACKEND` (fds 3 = requests in, 4 = responses out).
 int worker_main(const std::string& backend_name);

@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <sched.h>
+
 #include <algorithm>
 #include <set>
 
@@ -503,6 +505,14 @@ TEST_CASE("bench measures every backend, shade model and tessellation against th
                                           "specialised over generic lighting, smooth",
                                           "specialised over generic lighting, flat"});
     CHECK(r.out.find("speed-up, shim:fast over shim:llvmpipe, smooth: x") != std::string::npos);
+    // Every worker on one CPU, the highest-numbered this process may use.
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    REQUIRE(sched_getaffinity(0, sizeof allowed, &allowed) == 0);
+    int last = -1;
+    for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+        if (CPU_ISSET(cpu, &allowed)) last = cpu;
+    CHECK(r.out.find("every worker on CPU " + std::to_string(last) + " (--cpu)\n") != std::string::npos);
     const std::string csv = read_text(dir / "b/bench.csv");
     CHECK(std::count(csv.begin(), csv.end(), '\n') == 121);
     CHECK(read_text(dir / "b/pareto.svg").find("<svg") == 0);
@@ -520,6 +530,11 @@ TEST_CASE("bench refuses an output folder holding someone else's file and change
     auto bad = run_ffconform("bench shim:spec --size 3 --out " + shell_quote(dir / "c"));
     CHECK(bad.exit_code == 2);
     CHECK(bad.err == "ffconform: bench: --size 3: expected 8..2048 pixels\n");
+    auto no_cpu = run_ffconform("bench shim:spec --size 16 --cpu 4096 --out " + shell_quote(dir / "c"));
+    CHECK(no_cpu.exit_code == 2);
+    CHECK(no_cpu.err.find("ffconform: bench: --cpu 4096: not a CPU this process may run on; expected one of: ") == 0);
+    CHECK(std::count(no_cpu.err.begin(), no_cpu.err.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(dir / "c"));
 }
 
 TEST_CASE("knife-edge pixels are counted and reported apart, and --ignore-knife-edge judges without them",
