@@ -31,9 +31,27 @@ struct Coef {
     float a0, dadx, dady;
 };
 
+// Four attributes' planes (a colour's channels), one per lane.
+struct Coef4 {
+    __m128 a0, dadx, dady;
+};
+
 struct Setup {
     // init_args() of lp_state_setup.c: shared terms of every attribute's plane equation.
     float x0_center, y0_center, dx01_ooa, dy01_ooa, dx20_ooa, dy20_ooa;
+
+    // linear() of four attributes at once: the same operations lane by lane, so the same bits.
+    Coef4 linear4(__m128 a0, __m128 a1, __m128 a2) const {
+        const __m128 da01 = _mm_sub_ps(a0, a1);
+        const __m128 da20 = _mm_sub_ps(a2, a0);
+        Coef4 c;
+        c.dadx = _mm_sub_ps(_mm_mul_ps(da01, _mm_set1_ps(dy20_ooa)), _mm_mul_ps(da20, _mm_set1_ps(dy01_ooa)));
+        c.dady = _mm_sub_ps(_mm_mul_ps(da20, _mm_set1_ps(dx01_ooa)), _mm_mul_ps(_mm_set1_ps(dx20_ooa), da01));
+        const __m128 dadx_x0 = _mm_mul_ps(c.dadx, _mm_set1_ps(x0_center));
+        const __m128 dady_y0 = _mm_mul_ps(c.dady, _mm_set1_ps(y0_center));
+        c.a0 = _mm_sub_ps(a0, _mm_add_ps(dadx_x0, dady_y0));
+        return c;
+    }
 
     Coef linear(float a0, float a1, float a2) const {
         // emit_linear_coef / calc_coef4: the operation order is llvmpipe's (no fusion).
@@ -76,6 +94,9 @@ struct Triangle {
     bool front;
     bool convex; // no edge function value can wrap around int64 (every |coordinate| < 2^28 in fixed point)
     bool affine; // shim:fast: colours interpolated linearly in window space (cc holds colours, not colour/w)
+    // shim:fast's pixel loop: the colour planes, channel per lane, the colour sum's two added into one and in the
+    // loop's units (255 for rgba8); cc is not filled for it.
+    Coef4 fast;
 };
 
 constexpr int kChunk = 64; // pixels of one row span shaded together
@@ -479,17 +500,10 @@ template <bool Rgba8, GLenum Func, bool ReplaceStencil>
         const std::int64_t bound = std::abs(base[e]) + std::abs(step_x[e]) * padded + std::abs(step_y[e]) * (rows + 1);
         if (bound >= (std::int64_t(1) << 30)) return false;
     }
-    // The colour planes (the colour sum's two added into one), in units of 1/255 for rgba8.
-    const float unit = Rgba8 ? 255.0f : 1.0f;
-    Coef c[4];
-    for (int ch = 0; ch < 4; ++ch) {
-        Coef p = t.flatshade ? Coef{t.flat[0][ch], 0.0f, 0.0f} : t.cc[0][ch];
-        if (t.nsets > 1 && ch < 3) {
-            const Coef q = t.flatshade ? Coef{t.flat[1][ch], 0.0f, 0.0f} : t.cc[1][ch];
-            p = {p.a0 + q.a0, p.dadx + q.dadx, p.dady + q.dady};
-        }
-        c[ch] = {p.a0 * unit, p.dadx * unit, p.dady * unit};
-    }
+    alignas(16) float a0[4], dadx[4], dady[4]; // the colour planes (Triangle::fast), a channel each
+    _mm_store_ps(a0, t.fast.a0);
+    _mm_store_ps(dadx, t.fast.dadx);
+    _mm_store_ps(dady, t.fast.dady);
     const bool write_z = f.depth && f.depth_write;
     const auto keep = static_cast<std::uint8_t>(~f.write_mask), put = static_cast<std::uint8_t>(f.ref & f.write_mask);
     const std::uint64_t keep8 = std::uint64_t(0x0101010101010101) * keep, put8 = std::uint64_t(0x0101010101010101) * put;
@@ -515,7 +529,7 @@ template <bool Rgba8, GLenum Func, bool ReplaceStencil>
         const __m256 fy = _mm256_set1_ps(static_cast<float>(py));
         __m256 row[4];
         for (int ch = 0; ch < 4; ++ch)
-            row[ch] = _mm256_fmadd_ps(_mm256_set1_ps(c[ch].dady), fy, _mm256_set1_ps(c[ch].a0));
+            row[ch] = _mm256_fmadd_ps(_mm256_set1_ps(dady[ch]), fy, _mm256_set1_ps(a0[ch]));
         const std::size_t i_row = pixel_index(f, t.bx0, py);
         __m256 fx = fx0;
         for (int b = 0; b < padded; b += 8, fx = _mm256_add_ps(fx, _mm256_set1_ps(8.0f))) {
@@ -546,7 +560,7 @@ template <bool Rgba8, GLenum Func, bool ReplaceStencil>
                 }
             }
             __m256 v[4];
-            for (int ch = 0; ch < 4; ++ch) v[ch] = _mm256_fmadd_ps(_mm256_set1_ps(c[ch].dadx), fx, row[ch]);
+            for (int ch = 0; ch < 4; ++ch) v[ch] = _mm256_fmadd_ps(_mm256_set1_ps(dadx[ch]), fx, row[ch]);
             if constexpr (Rgba8) {
                 __m256i u[4];
                 // minps(255, NaN) is NaN, which cvtps2dq makes INT32_MIN and the packs 0 (llvmpipe's NaN to 0).
@@ -573,6 +587,30 @@ template <bool Rgba8> bool rasterize_fast_state(const DrawContext& dc, const Tri
     case GL_LEQUAL: return rasterize_fast_stencil<Rgba8, GL_LEQUAL>(dc, t);
     default: return rasterize_fast_stencil<Rgba8, GL_ALWAYS>(dc, t);
     }
+}
+
+// shim:fast's colour planes (Triangle::fast) from the vertices' colours of `face`, four channels at once, then its
+// pixel loop; false, drawing nothing, where the loop does not apply (an edge function past int32).
+bool rasterize_fast_planes(const DrawContext& dc, Triangle& t, const Setup& s, std::array<const ClipVertex*, 3> v,
+                           int face) {
+    Coef4 sets[2];
+    for (int k = 0; k < t.nsets; ++k) {
+        const __m128 c2 = _mm_loadu_ps(&v[2]->color[face][k][0]);
+        if (t.flatshade) { // emit_constant_coef from the provoking vertex
+            sets[k] = {c2, _mm_setzero_ps(), _mm_setzero_ps()};
+            continue;
+        }
+        sets[k] = s.linear4(_mm_loadu_ps(&v[0]->color[face][k][0]), _mm_loadu_ps(&v[1]->color[face][k][0]), c2);
+    }
+    Coef4 p = sets[0];
+    if (t.nsets > 1) { // the secondary colour added to red, green and blue (alpha kept as it is, not plus 0)
+        const __m128 rgb = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+        const auto plus = [&](__m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(rgb, _mm_add_ps(a, b)), _mm_andnot_ps(rgb, a)); };
+        p = {plus(p.a0, sets[1].a0), plus(p.dadx, sets[1].dadx), plus(p.dady, sets[1].dady)};
+    }
+    const __m128 unit = _mm_set1_ps(dc.ops.rgba8 ? 255.0f : 1.0f); // rgba8: planes of 255 * colour
+    t.fast = {_mm_mul_ps(p.a0, unit), _mm_mul_ps(p.dadx, unit), _mm_mul_ps(p.dady, unit)};
+    return dc.ops.rgba8 ? rasterize_fast_state<true>(dc, t) : rasterize_fast_state<false>(dc, t);
 }
 
 // Fused through libm's fmaf, where the CPU lacks FMA.
@@ -659,6 +697,10 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
     t.nsets = (dc.state.color_sum && !dc.state.fragment) ? 2 : 1;
     t.flatshade = dc.state.flat && !dc.state.fragment;
     t.front = front;
+    // shim:fast's own pixel loop where it applies (else the ones below, colours still planes).
+    if (t.affine && t.convex && dc.ops.span_simd) {
+        if (rasterize_fast_planes(dc, t, s, {v0, v1, v2}, face)) return;
+    }
     for (int k = 0; k < t.nsets && !dc.state.fragment; ++k) {
         if (t.flatshade) {
             t.flat[k] = v2->color[face][k]; // emit_constant_coef from the provoking vertex
@@ -682,11 +724,6 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
         for (int k = 0; k < kVaryings; ++k)
             t.cv[k] = s.linear(v0->varying[k] * v0->win.w, v1->varying[k] * v1->win.w, v2->varying[k] * v2->win.w);
 
-    // shim:fast: its own pixel loop where it applies (else the one below, colours still planes).
-    if (t.affine && t.convex && dc.ops.span_simd) {
-        const bool drawn = dc.ops.rgba8 ? rasterize_fast_state<true>(dc, t) : rasterize_fast_state<false>(dc, t);
-        if (drawn) return;
-    }
     if (!fused)
         rasterize_unfused(dc, t);
     else if (cpu_has_fma())
