@@ -272,6 +272,11 @@ void copy_to_user(osmesa_context* c) {
     if (!c->user_buffer || c->fb.width() <= 0) return;
     const int w = c->fb.width(), h = c->fb.height();
     const int row_len = c->row_length > 0 ? c->row_length : w;
+    if (c->y_up && row_len == w) { // the same layout: one copy (long copies run at memcpy's best speed)
+        if (c->user_type == GL_FLOAT) std::memcpy(c->user_buffer, c->fb.rgba32f().data(), c->fb.rgba32f().size_bytes());
+        else std::memcpy(c->user_buffer, c->fb.rgba8().data(), c->fb.rgba8().size_bytes());
+        return;
+    }
     for (int y = 0; y < h; ++y) {
         const int dst_row = c->y_up ? y : h - 1 - y;
         if (c->user_type == GL_FLOAT) {
