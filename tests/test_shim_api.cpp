@@ -516,6 +516,41 @@ TEST_CASE("glReadPixels of rectangles partly outside the framebuffer writes what
     }
 }
 
+TEST_CASE("glFinish copies the frame into the user's buffer as Mesa does, for every OSMESA_Y_UP and OSMESA_ROW_LENGTH",
+          "[shim][api]") {
+    // A 29x17 frame into a buffer of 40-pixel rows (its padding 0x5c, left as it is), rows bottom-up and top-down,
+    // RGBA8 and float; and the default layout (one copy of the whole frame).
+    constexpr int w = 29, h = 17, row = 40;
+    for (const bool float_buffer : {false, true}) {
+        for (const int row_length : {0, row}) {
+            for (const bool y_up : {true, false}) {
+                CAPTURE(float_buffer, row_length, y_up);
+                std::vector<std::uint8_t> out[2];
+                for (int k = 0; k < 2; ++k) {
+                    Ctx c(k == 1, w, h);
+                    const Api& gl = c.gl;
+                    auto make = c.shim ? reinterpret_cast<decltype(&OSMesaMakeCurrent)>(ffshim::lookup("OSMesaMakeCurrent"))
+                                       : &OSMesaMakeCurrent;
+                    auto store = c.shim ? reinterpret_cast<decltype(&OSMesaPixelStore)>(ffshim::lookup("OSMesaPixelStore"))
+                                        : &OSMesaPixelStore;
+                    const std::size_t bytes = std::size_t(row) * h * 4 * (float_buffer ? 4 : 1);
+                    out[k].assign(bytes, 0x5c);
+                    REQUIRE(make(c.ctx, out[k].data(), float_buffer ? GL_FLOAT : GL_UNSIGNED_BYTE, w, h));
+                    store(OSMESA_ROW_LENGTH, row_length);
+                    store(OSMESA_Y_UP, y_up ? 1 : 0);
+                    gl.ClearColor(0.25f, 0.5f, 0.75f, 1.0f);
+                    gl.Clear(GL_COLOR_BUFFER_BIT);
+                    rgb_triangle(gl, {-0.9f, -0.8f, 0.9f, -0.6f, 0.1f, 0.9f});
+                    gl.Finish();
+                    CHECK(gl.GetError() == GL_NO_ERROR);
+                }
+                CHECK(out[1] == out[0]); // shim == mesa, the padding and the rows' order included
+                CHECK(std::count(out[0].begin(), out[0].end(), 0x5c) < static_cast<long>(out[0].size()) / 2);
+            }
+        }
+    }
+}
+
 TEST_CASE("glClear under colour, depth and stencil masks writes what Mesa writes, on fresh and on used buffers", "[shim][api]") {
     // An odd size (37x23: no power of two of pixels) and a clear colour of four different channels; each buffer type
     // fresh from its binding (the shim writes a fresh plane's zeros only when a clear does not cover it all), then
