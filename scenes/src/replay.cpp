@@ -139,9 +139,29 @@ PerPixelLighting per_pixel_lighting_of(const Scene& s) {
 
 } // namespace
 
+// A mesh as the GL calls take it: per vertex, its normal then its position (6 floats), and its colour (4, or
+// none), converted once when the case is prepared rather than per vertex per frame.
+struct GlMesh {
+    std::vector<GLfloat> normal_position;
+    std::vector<GLfloat> colors;
+};
+
+GlMesh gl_mesh(const geometry::TriangleList& mesh) {
+    GlMesh m;
+    m.normal_position.reserve(mesh.positions.size() * 6);
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+        const auto& n = mesh.normals[v];
+        const auto& p = mesh.positions[v];
+        for (double x : {n.x, n.y, n.z, p.x, p.y, p.z}) m.normal_position.push_back(static_cast<GLfloat>(x));
+    }
+    for (const auto& c : mesh.colors)
+        for (double x : {c.r, c.g, c.b, c.a}) m.colors.push_back(static_cast<GLfloat>(x));
+    return m;
+}
+
 struct PreparedCase::Parts {
     Scene scene;
-    std::vector<geometry::TriangleList> meshes; // one per object
+    std::vector<GlMesh> meshes; // one per object
 };
 
 PreparedCase::PreparedCase() = default;
@@ -159,7 +179,7 @@ Result<PreparedCase> prepare_case(std::string_view canonical) {
     prepared.parts_ = std::make_unique<PreparedCase::Parts>();
     prepared.parts_->scene = std::move(*parsed);
     // All geometry before the first GL call, so nothing is half-issued on failure.
-    for (const auto& o : prepared.parts_->scene.objects) prepared.parts_->meshes.push_back(geometry::generate(o));
+    for (const auto& o : prepared.parts_->scene.objects) prepared.parts_->meshes.push_back(gl_mesh(geometry::generate(o)));
     return prepared;
 }
 
@@ -172,7 +192,7 @@ Status replay_case(std::string_view canonical, const GlTable& gl, const GlExtens
 Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions) {
     if (!prepared.parts_) return Error{"replay_case: the case was not prepared (prepare_case)"};
     const Scene& s = prepared.parts_->scene;
-    const std::vector<geometry::TriangleList>& meshes = prepared.parts_->meshes;
+    const std::vector<GlMesh>& meshes = prepared.parts_->meshes;
     const bool per_pixel = s.shade_model == Scene::Shade::Phong;
     if (per_pixel && !(extensions && extensions->begin_per_pixel_lighting && extensions->end_per_pixel_lighting))
         return Error{"shade_model \"phong\" needs per-pixel lighting, which this backend does not provide"};
@@ -253,17 +273,16 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
         apply_ops(gl, o.transform);
         set_color(f4(o.color.value_or(s.color)));
         gl.Begin(GL_TRIANGLES);
-        for (size_t v = 0; v < mesh.positions.size(); ++v) {
+        const size_t vertices = mesh.normal_position.size() / 6;
+        const GLfloat* np = mesh.normal_position.data();
+        for (size_t v = 0; v < vertices; ++v, np += 6) {
             if (!mesh.colors.empty()) {
-                const auto& c = mesh.colors[v];
-                current = {static_cast<GLfloat>(c.r), static_cast<GLfloat>(c.g), static_cast<GLfloat>(c.b),
-                           static_cast<GLfloat>(c.a)};
+                const GLfloat* c = &mesh.colors[4 * v];
+                current = {c[0], c[1], c[2], c[3]};
                 gl.Color4f(current[0], current[1], current[2], current[3]);
             }
-            const auto& n = mesh.normals[v];
-            const auto& p = mesh.positions[v];
-            gl.Normal3f(static_cast<GLfloat>(n.x), static_cast<GLfloat>(n.y), static_cast<GLfloat>(n.z));
-            gl.Vertex3f(static_cast<GLfloat>(p.x), static_cast<GLfloat>(p.y), static_cast<GLfloat>(p.z));
+            gl.Normal3f(np[0], np[1], np[2]);
+            gl.Vertex3f(np[3], np[4], np[5]);
         }
         gl.End();
         gl.PopMatrix();
