@@ -294,9 +294,8 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
         }
     }
 
-    // Every backend's worker runs side by side: each configuration goes round the backends in turn (one backend's
-    // frames of a configuration in a row, so each keeps its caches warm; the order rotating from one configuration
-    // to the next), so the machine's drift (these machines are shared) falls on all of them alike. Beside
+    // Every backend's worker runs side by side, on one CPU: each configuration goes round the backends in turn, a
+    // few frames each (see below), so the machine's drift (these machines are shared) falls on all of them alike. Beside
     // shim:llvmpipe, the same profile with one generic lighting program (FFSHIM_LIGHTING=generic): what
     // specialising saves.
     struct Lane {
@@ -328,21 +327,30 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
     for (std::size_t c = 0; c < configs.size(); ++c) {
         const Config& cfg = configs[c];
         std::vector<std::vector<double>> times(lanes.size());
-        // Frame by frame round the lanes (the first frames, then each repeat), so that every lane's frames spread over
-        // the same stretch of time and the machine's drift falls on all alike; the order rotates per configuration
-        // and per round, so no backend always follows the same one.
-        for (int r = 0; r <= options.repeat; ++r) {
+        // Round 0: every lane's first frame of the configuration (a fresh state: llvmpipe compiles its shaders now).
+        // Then rounds of a few frames per lane in a row, the lanes' order rotating per configuration and per round, so
+        // that every lane's frames spread over the same stretch of time and no backend always follows the same one.
+        // The lanes share one CPU, so a lane's first frame after another lane's refills the caches the other one
+        // evicted: it is not timed (kWarmFrames), and the next kTimedFrames are.
+        constexpr int kWarmFrames = 1, kTimedFrames = 3;
+        int timed = 0;
+        for (int round = 0; round == 0 || timed < options.repeat; ++round) {
+            const int count = round == 0 ? 1 : std::min(kTimedFrames, options.repeat - timed);
             for (std::size_t k = 0; k < lanes.size(); ++k) {
-                const std::size_t l = (c + k + static_cast<std::size_t>(r)) % lanes.size();
-                RenderOutcome out = lanes[l].worker.render(cfg.c.canonical, cfg.c.width, cfg.c.height, options.timeout_s);
-                if (out.kind != RenderOutcome::Kind::ok)
-                    return std::fprintf(stderr, "ffconform: bench: %s on %s: %s\n", cfg.c.id.c_str(), lanes[l].label.c_str(),
-                                        out.message.c_str()), kExitBackend;
-                Row& row = rows[l * configs.size() + c];
-                if (r == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, out.ms};
-                else times[l].push_back(out.ms);
-                if (r == options.repeat) measure_error(truth[cfg.scene], out.image, row);
+                const std::size_t l = (c + k + static_cast<std::size_t>(round)) % lanes.size();
+                for (int f = round == 0 ? kWarmFrames : 0; f < kWarmFrames + count; ++f) {
+                    RenderOutcome out = lanes[l].worker.render(cfg.c.canonical, cfg.c.width, cfg.c.height, options.timeout_s);
+                    if (out.kind != RenderOutcome::Kind::ok)
+                        return std::fprintf(stderr, "ffconform: bench: %s on %s: %s\n", cfg.c.id.c_str(),
+                                            lanes[l].label.c_str(), out.message.c_str()), kExitBackend;
+                    Row& row = rows[l * configs.size() + c];
+                    if (round == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, out.ms};
+                    else if (f >= kWarmFrames) times[l].push_back(out.ms);
+                    if (round > 0 && timed + count == options.repeat && f + 1 == kWarmFrames + count)
+                        measure_error(truth[cfg.scene], out.image, row);
+                }
             }
+            if (round > 0) timed += count;
         }
         for (std::size_t l = 0; l < lanes.size(); ++l) {
             Row& row = rows[l * configs.size() + c];
