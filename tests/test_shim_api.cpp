@@ -572,32 +572,27 @@ TEST_CASE("glClear under colour, depth and stencil masks writes what Mesa writes
             out[k].push_back(depth);
             out[k].push_back(stencil);
         };
+        // One glClear of all three buffers under the masks (colour channels as bits r, g, b, a = 1, 2, 4, 8), then the
+        // readback.
+        auto clear = [&](int channels, GLuint stencil_mask, bool depth_mask, std::array<float, 4> colour, GLint stencil,
+                         double depth, bool float_buffer) {
+            gl.ColorMask(channels & 1, (channels >> 1) & 1, (channels >> 2) & 1, (channels >> 3) & 1);
+            gl.StencilMask(stencil_mask);
+            gl.DepthMask(depth_mask ? GL_TRUE : GL_FALSE);
+            gl.ClearColor(colour[0], colour[1], colour[2], colour[3]);
+            gl.ClearStencil(stencil);
+            gl.ClearDepth(depth);
+            gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+            read(float_buffer);
+        };
         for (const bool float_buffer : {false, true, false}) {
             if (float_buffer) REQUIRE(make(c.ctx, rgba32f.data(), GL_FLOAT, w, h));
             else REQUIRE(make(c.ctx, c.buf.data(), GL_UNSIGNED_BYTE, w, h));
             // Fresh: masked clears keep the fresh zeros of the masked channels, depth and stencil bits.
-            gl.ColorMask(GL_TRUE, GL_FALSE, GL_TRUE, GL_FALSE);
-            gl.StencilMask(0x0f);
-            gl.DepthMask(GL_FALSE);
-            gl.ClearColor(0.25f, 0.5f, 0.75f, 1.0f);
-            gl.ClearStencil(0xff);
-            gl.ClearDepth(0.5);
-            gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-            read(float_buffer);
+            clear(1 | 4, 0x0f, false, {0.25f, 0.5f, 0.75f, 1.0f}, 0xff, 0.5, float_buffer);
             // Whole clears, then masked ones over them.
-            gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-            gl.StencilMask(0xff);
-            gl.DepthMask(GL_TRUE);
-            gl.ClearStencil(0x5a);
-            gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-            read(float_buffer);
-            gl.ColorMask(GL_FALSE, GL_TRUE, GL_FALSE, GL_TRUE);
-            gl.StencilMask(0xf0);
-            gl.ClearColor(0.125f, 0.375f, 0.625f, 0.875f);
-            gl.ClearStencil(0xa5);
-            gl.ClearDepth(0.25);
-            gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-            read(float_buffer);
+            clear(15, 0xff, true, {0.25f, 0.5f, 0.75f, 1.0f}, 0x5a, 0.5, float_buffer);
+            clear(2 | 8, 0xf0, true, {0.125f, 0.375f, 0.625f, 0.875f}, 0xa5, 0.25, float_buffer);
             gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
             gl.StencilMask(0xff);
         }
