@@ -37,9 +37,9 @@ std::uint8_t unorm8_from_float_gallium(float f) noexcept {
 
 namespace {
 
-// Fills count 32-bit words with `value` at the speed of memset: glibc's memset and x86's `rep stosd` write
-// whole cache lines without reading them first (a store loop reads each line it writes, which costs as
-// much as the writing on a plane that has left the cache since the last frame).
+// Fills count 32-bit words with `value` at the speed of memset (glibc's memset, or x86's `rep stosd`): a store
+// loop was measured slower on planes that have left the cache since the last frame (ffconform bench's frames
+// bind two buffers in turn).
 void fill_words(void* dst, std::size_t count, std::uint32_t value) {
     if ((value & 0xffu) * 0x01010101u == value) {
         std::memset(dst, static_cast<int>(value & 0xffu), count * 4);

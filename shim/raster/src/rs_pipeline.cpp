@@ -99,7 +99,7 @@ bool is_inf_or_nan(float x) { return !std::isfinite(x); }
 // A clipped polygon on the stack, its vertices not constructed until written (no allocation, no initialising
 // per clipped triangle). A plane adds at most one vertex to a convex polygon (3 + 6 from a triangle), and the
 // loop closes it with a copy of its first; there is room for twice that, and a polygon that rounding would
-// grow past it is dropped (Mesa's clipper has a fixed bound too).
+// grow past it is dropped.
 struct Polygon {
     static constexpr std::size_t kRoom = 2 * (3 + 6) + 1;
     union Slots {

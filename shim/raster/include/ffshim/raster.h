@@ -46,17 +46,29 @@ class Framebuffer {
     int height() const noexcept { return height_; }
     ColorFormat format() const noexcept { return format_; }
 
-    // Per pixel: 4 channels RGBA; only the plane of format() is non-empty.
-    std::span<std::uint8_t> rgba8() const noexcept { return {color_plane(rgba8_, ColorFormat::rgba8), color_size(ColorFormat::rgba8)}; }
-    std::span<float> rgba32f() const noexcept { return {color_plane(rgba32f_, ColorFormat::rgba32f), color_size(ColorFormat::rgba32f)}; }
-    std::span<std::uint32_t> depth() const noexcept { return {settled(depth_, depth_plane), pixels()}; } // unorm24 in the low bits
-    std::span<std::uint8_t> stencil() const noexcept { return {settled(stencil_, stencil_plane), pixels()}; }
+    // Per pixel: 4 channels RGBA; only the plane of format() is non-empty. Depth: unorm24 in the low bits.
+    std::span<std::uint8_t> rgba8() noexcept { return {color_plane(rgba8_, ColorFormat::rgba8), rgba8_size()}; }
+    std::span<const std::uint8_t> rgba8() const noexcept {
+        return {color_plane(rgba8_, ColorFormat::rgba8), rgba8_size()};
+    }
+    std::span<float> rgba32f() noexcept { return {color_plane(rgba32f_, ColorFormat::rgba32f), rgba32f_size()}; }
+    std::span<const float> rgba32f() const noexcept {
+        return {color_plane(rgba32f_, ColorFormat::rgba32f), rgba32f_size()};
+    }
+    std::span<std::uint32_t> depth() noexcept { return {settled(depth_, depth_plane), pixels()}; }
+    std::span<const std::uint32_t> depth() const noexcept { return {settled(depth_, depth_plane), pixels()}; }
+    std::span<std::uint8_t> stencil() noexcept { return {settled(stencil_, stencil_plane), pixels()}; }
+    std::span<const std::uint8_t> stencil() const noexcept { return {settled(stencil_, stencil_plane), pixels()}; }
 
   private:
-    std::size_t pixels() const noexcept { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); }
-    std::size_t color_size(ColorFormat f) const noexcept { return format_ == f ? pixels() * 4 : 0; }
+    std::size_t pixels() const noexcept {
+        return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+    }
+    std::size_t rgba8_size() const noexcept { return format_ == ColorFormat::rgba8 ? pixels() * 4 : 0; }
+    std::size_t rgba32f_size() const noexcept { return format_ == ColorFormat::rgba32f ? pixels() * 4 : 0; }
     std::size_t plane_size(Plane plane) const noexcept { return plane == color ? pixels() * 4 : pixels(); }
-    // `v`'s storage, its pending zeros written first (reading a fresh plane writes it: the planes are mutable).
+    // `v`'s storage, its pending zeros written first (a read of a fresh plane writes them: hence the
+    // mutable storage).
     template <typename T>
     T* settled(std::vector<T>& v, Plane plane) const noexcept {
         if (fresh_ & plane) {
@@ -66,7 +78,9 @@ class Framebuffer {
         return v.data();
     }
     template <typename T>
-    T* color_plane(std::vector<T>& v, ColorFormat f) const noexcept { return format_ == f ? settled(v, color) : v.data(); }
+    T* color_plane(std::vector<T>& v, ColorFormat f) const noexcept {
+        return format_ == f ? settled(v, color) : v.data();
+    }
 
     int width_ = 0, height_ = 0;
     ColorFormat format_ = ColorFormat::rgba8;
