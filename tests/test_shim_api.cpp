@@ -51,16 +51,25 @@ struct Ctx {
             API_FUNCS(X)
 #undef X
             auto create = reinterpret_cast<decltype(&OSMesaCreateContextExt)>(ffshim::lookup("OSMesaCreateContextExt"));
-            auto make = reinterpret_cast<decltype(&OSMesaMakeCurrent)>(ffshim::lookup("OSMesaMakeCurrent"));
             ctx = create(OSMESA_RGBA, 24, 8, 0, nullptr);
-            make(ctx, buf.data(), GL_UNSIGNED_BYTE, w, h);
         } else {
 #define X(n) gl.n = &gl##n;
             API_FUNCS(X)
 #undef X
             ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
-            OSMesaMakeCurrent(ctx, buf.data(), GL_UNSIGNED_BYTE, w, h);
         }
+        make_current(buf.data(), GL_UNSIGNED_BYTE, w, h);
+    }
+    // OSMesaMakeCurrent and OSMesaPixelStore of this context's implementation.
+    bool make_current(void* buffer, GLenum type, int w, int h) const {
+        auto make = shim ? reinterpret_cast<decltype(&OSMesaMakeCurrent)>(ffshim::lookup("OSMesaMakeCurrent"))
+                         : &OSMesaMakeCurrent;
+        return make(ctx, buffer, type, w, h) == GL_TRUE;
+    }
+    void pixel_store(GLint pname, GLint value) const {
+        auto store = shim ? reinterpret_cast<decltype(&OSMesaPixelStore)>(ffshim::lookup("OSMesaPixelStore"))
+                          : &OSMesaPixelStore;
+        store(pname, value);
     }
     ~Ctx() {
         if (shim) reinterpret_cast<decltype(&OSMesaDestroyContext)>(ffshim::lookup("OSMesaDestroyContext"))(ctx);
@@ -529,15 +538,11 @@ TEST_CASE("glFinish copies the frame into the user's buffer as Mesa does, for ev
                 for (int k = 0; k < 2; ++k) {
                     Ctx c(k == 1, w, h);
                     const Api& gl = c.gl;
-                    auto make = c.shim ? reinterpret_cast<decltype(&OSMesaMakeCurrent)>(ffshim::lookup("OSMesaMakeCurrent"))
-                                       : &OSMesaMakeCurrent;
-                    auto store = c.shim ? reinterpret_cast<decltype(&OSMesaPixelStore)>(ffshim::lookup("OSMesaPixelStore"))
-                                        : &OSMesaPixelStore;
                     const std::size_t bytes = std::size_t(row) * h * 4 * (float_buffer ? 4 : 1);
                     out[k].assign(bytes, 0x5c);
-                    REQUIRE(make(c.ctx, out[k].data(), float_buffer ? GL_FLOAT : GL_UNSIGNED_BYTE, w, h));
-                    store(OSMESA_ROW_LENGTH, row_length);
-                    store(OSMESA_Y_UP, y_up ? 1 : 0);
+                    REQUIRE(c.make_current(out[k].data(), float_buffer ? GL_FLOAT : GL_UNSIGNED_BYTE, w, h));
+                    c.pixel_store(OSMESA_ROW_LENGTH, row_length);
+                    c.pixel_store(OSMESA_Y_UP, y_up ? 1 : 0);
                     gl.ClearColor(0.25f, 0.5f, 0.75f, 1.0f);
                     gl.Clear(GL_COLOR_BUFFER_BIT);
                     rgb_triangle(gl, {-0.9f, -0.8f, 0.9f, -0.6f, 0.1f, 0.9f});
@@ -560,8 +565,6 @@ TEST_CASE("glClear under colour, depth and stencil masks writes what Mesa writes
     for (int k = 0; k < 2; ++k) {
         Ctx c(k == 1, w, h);
         const Api& gl = c.gl;
-        auto make = c.shim ? reinterpret_cast<decltype(&OSMesaMakeCurrent)>(ffshim::lookup("OSMesaMakeCurrent"))
-                           : &OSMesaMakeCurrent;
         std::vector<float> rgba32f(std::size_t(w) * h * 4);
         auto read = [&](bool float_buffer) {
             std::vector<std::uint8_t> colour(std::size_t(w) * h * 16), depth(std::size_t(w) * h * 4), stencil(w * h * 2);
@@ -586,8 +589,8 @@ TEST_CASE("glClear under colour, depth and stencil masks writes what Mesa writes
             read(float_buffer);
         };
         for (const bool float_buffer : {false, true, false}) {
-            if (float_buffer) REQUIRE(make(c.ctx, rgba32f.data(), GL_FLOAT, w, h));
-            else REQUIRE(make(c.ctx, c.buf.data(), GL_UNSIGNED_BYTE, w, h));
+            if (float_buffer) REQUIRE(c.make_current(rgba32f.data(), GL_FLOAT, w, h));
+            else REQUIRE(c.make_current(c.buf.data(), GL_UNSIGNED_BYTE, w, h));
             // Fresh: masked clears keep the fresh zeros of the masked channels, depth and stencil bits.
             clear(1 | 4, 0x0f, false, {0.25f, 0.5f, 0.75f, 1.0f}, 0xff, 0.5, float_buffer);
             // Whole clears, then masked ones over them.
@@ -618,18 +621,16 @@ TEST_CASE("binding a buffer of the other colour type starts from fresh buffers, 
     for (int k = 0; k < 2; ++k) {
         Ctx c(k == 1, 16, 16);
         const Api& gl = c.gl;
-        auto make = c.shim ? reinterpret_cast<decltype(&OSMesaMakeCurrent)>(ffshim::lookup("OSMesaMakeCurrent"))
-                           : &OSMesaMakeCurrent;
         std::vector<float> rgba32f(16 * 16 * 4);
         gl.ClearColor(1, 0, 0, 1);
         gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         gl.Finish();
-        REQUIRE(make(c.ctx, rgba32f.data(), GL_FLOAT, 16, 16));
+        REQUIRE(c.make_current(rgba32f.data(), GL_FLOAT, 16, 16));
         gl.ClearColor(0, 0, 1, 1);
         gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         gl.Finish();
         std::fill(c.buf.begin(), c.buf.end(), std::uint8_t(0x40));
-        REQUIRE(make(c.ctx, c.buf.data(), GL_UNSIGNED_BYTE, 16, 16));
+        REQUIRE(c.make_current(c.buf.data(), GL_UNSIGNED_BYTE, 16, 16));
         gl.Enable(GL_DEPTH_TEST);
         gl.DepthFunc(GL_LESS);
         rgb_triangle(gl, {-1, -1, 1, -1, -1, 1});

@@ -605,7 +605,9 @@ bool rasterize_fast_planes(const DrawContext& dc, Triangle& t, const Setup& s, s
     Coef4 p = sets[0];
     if (t.nsets > 1) { // the secondary colour added to red, green and blue (alpha kept as it is, not plus 0)
         const __m128 rgb = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
-        const auto plus = [&](__m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(rgb, _mm_add_ps(a, b)), _mm_andnot_ps(rgb, a)); };
+        const auto plus = [&](__m128 a, __m128 b) {
+            return _mm_or_ps(_mm_and_ps(rgb, _mm_add_ps(a, b)), _mm_andnot_ps(rgb, a));
+        };
         p = {plus(p.a0, sets[1].a0), plus(p.dadx, sets[1].dadx), plus(p.dady, sets[1].dady)};
     }
     const __m128 unit = _mm_set1_ps(dc.ops.rgba8 ? 255.0f : 1.0f); // rgba8: planes of 255 * colour
