@@ -464,6 +464,48 @@ TEST_CASE("shim:fast covers and depth-tests as llvmpipe, its colours within 1 LS
         }
 }
 
+// shim:fast sets up a triangle under 32 pixels each way in int32 from its vertices, a larger one through the general
+// setup: triangles of 29 to 35 pixels, of both windings, culled or not, half with their vertices on pixel centres, some
+// past the framebuffer's edges (a viewport larger than it, so that no vertex is clipped but the pixel rectangle is),
+// cover and depth-test as llvmpipe's.
+TEST_CASE("shim:fast's small-triangle setup covers as llvmpipe on both sides of its 32-pixel limit",
+          "[shim][raster][fast]") {
+    const int S = 96;
+    for (bool cull : {false, true}) {
+        auto scene = [=](const Gl& gl) {
+            std::mt19937 r(cull ? 23 : 29);
+            gl.Viewport(-16, -16, S + 32, S + 32);
+            gl.Enable(GL_DEPTH_TEST);
+            gl.DepthFunc(GL_LESS);
+            if (cull) gl.Enable(GL_CULL_FACE);
+            gl.Begin(GL_TRIANGLES);
+            for (int i = 0; i < 300; ++i) {
+                const float w = urand(r, 29.0f, 35.0f), h = urand(r, 29.0f, 35.0f);
+                const float x0 = urand(r, -12.0f, float(S) + 12.0f - w), y0 = urand(r, -12.0f, float(S) + 12.0f - h);
+                // Corners of the w x h box: a right triangle, or one with its third vertex inside the top edge.
+                float x[3] = {x0, x0 + w, i % 2 ? x0 : x0 + urand(r, 0.0f, w)};
+                float y[3] = {y0, y0 + urand(r, 0.0f, h), y0 + h};
+                if (i % 3 == 0) std::swap(x[1], x[2]), std::swap(y[1], y[2]); // the other winding
+                if (i % 4 < 2) // on pixel centres: edges through centres, where the fill rule decides
+                    for (int v = 0; v < 3; ++v) x[v] = std::floor(x[v]) + 0.5f, y[v] = std::floor(y[v]) + 0.5f;
+                for (int v = 0; v < 3; ++v) {
+                    gl.Color4f(urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1), 1);
+                    gl.Vertex3f(ndc(x[v] + 16.0f, S + 32), ndc(y[v] + 16.0f, S + 32), urand(r, -1, 1));
+                }
+            }
+            gl.End();
+        };
+        for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+            CAPTURE(cull, type);
+            const Diff d = compare(scene, type, S, S, nullptr, "fast", GL_REPLACE);
+            report(type == GL_FLOAT ? "fast, 29-35 px triangles, float" : "fast, 29-35 px triangles, rgba8", d);
+            CHECK(d.stencil_differing == 0);
+            CHECK(d.max_lsb <= 1);
+            CHECK(d.max_float <= 0x1p-16f);
+        }
+    }
+}
+
 TEST_CASE("shim:fast's flat-shaded triangles are llvmpipe's bit for bit", "[shim][raster][fast]") {
     for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
         const Diff d =

@@ -68,6 +68,10 @@ struct FragmentOps {
 
 FragmentOps fragment_ops(Framebuffer& fb, const RasterState& st);
 
+// shim:fast's pixel loop (rs_llvmpipe.cpp), compiled per fragment state; FastTriangle is what it reads.
+struct FastTriangle;
+using FastLoop = void (*)(const FragmentOps& ops, const FastTriangle& t);
+
 // Everything a triangle setup needs besides the vertices.
 struct DrawContext {
     Framebuffer& fb;
@@ -77,7 +81,12 @@ struct DrawContext {
     bool softpipe;
     int clip_x0, clip_y0, clip_x1, clip_y1; // pixel rectangle (y down), exclusive max
     FragmentOps ops;
+    FastLoop fast_loop = nullptr; // fast_loop_for(*this): shim:fast's loop for this draw, null where it does not apply
 };
+
+// shim:fast's pixel loop for the draw's state: its profile, no fragment shader, FMA and AVX2 on the CPU, and a
+// fragment state the AVX2 span writer handles (FragmentOps::span_simd); else null.
+FastLoop fast_loop_for(const DrawContext& dc);
 
 // Triangle setup and rasterization; v2 is the provoking vertex.
 void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1,

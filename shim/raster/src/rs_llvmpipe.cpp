@@ -94,9 +94,6 @@ struct Triangle {
     bool front;
     bool convex; // no edge function value can wrap around int64 (every |coordinate| < 2^28 in fixed point)
     bool affine; // shim:fast: colours interpolated linearly in window space (cc holds colours, not colour/w)
-    // shim:fast's pixel loop: the colour planes, channel per lane, the colour sum's two added into one and in the
-    // loop's units (255 for rgba8); cc is not filled for it.
-    Coef4 fast;
 };
 
 constexpr int kChunk = 64; // pixels of one row span shaded together
@@ -470,66 +467,118 @@ template <bool Fused, int Simd>
         for (int e = 0; e < 3; ++e) row[e] = _mm256_add_epi64(row[e], down[e]);
     }
 }
-// shim:fast's raster, for a triangle whose colours are planes (Triangle::affine), in a state the AVX2 span writer
-// handles. The coverage is llvmpipe's, bit for bit: the same edge functions, evaluated in int32 lanes where every
-// value over the triangle's (padded) pixel rectangle fits, which a bound per function decides (they are linear).
-// So is the depth: llvmpipe's fused plane and unorm24 rounding. The colours trade: one fma per channel and eight
-// pixels from a per-row base; into rgba8 the planes are of 255 * colour, rounded by cvtps2dq and saturated by the
-// packs (NaN to 0 as llvmpipe). Eight pixels per step from the triangle's first column, covered or not (no run
-// search, no span buffers). False, drawing nothing, where an edge function would not fit in int32. Compiled per
-// depth function (Func: GL_LESS, GL_LEQUAL, or GL_ALWAYS for any state without a depth test) and for the stencil
-// replaced where the depth test passes (ReplaceStencil) or kept.
+} // namespace
+
+// shim:fast's triangle as its pixel loop reads it: the edge functions at the first pixel of the pixel rectangle
+// (inclusive, y down) and their steps a pixel right and a row down, each an exact int32 whose every value over the
+// rectangle padded to whole blocks of eight (and one step past) stays below 2^30 in magnitude; llvmpipe's depth plane;
+// the colour planes, a channel per lane, the colour sum's two added into one, in the loop's units (255 for rgba8).
+struct FastTriangle {
+    std::int32_t base[3], step_x[3], step_y[3];
+    int bx0, bx1, by0, by1;
+    Coef cz;
+    Coef4 color;
+};
+
+namespace {
+
+// shim:fast's raster, for a triangle whose colours are planes, in a state the AVX2 span writer handles. The coverage
+// is llvmpipe's, bit for bit: the same edge functions, in int32 lanes. So is the depth: llvmpipe's fused plane and
+// unorm24 rounding. The colours trade: one fma per channel and eight pixels from a per-row base; into rgba8 the
+// planes are of 255 * colour, rounded by cvtps2dq and saturated by the packs (NaN to 0 as llvmpipe). Eight pixels per
+// step from the triangle's first column, covered or not (no run search, no span buffers). Compiled per depth function
+// (Func: GL_LESS, GL_LEQUAL, or GL_ALWAYS for any state without a depth test) and for the stencil replaced where the
+// depth test passes (ReplaceStencil) or kept.
+#pragma GCC push_options
+#pragma GCC target("avx2,fma") // the lambdas', too
 template <bool Rgba8, GLenum Func, bool ReplaceStencil>
-[[gnu::target("avx2,fma")]] bool rasterize_fast(const DrawContext& dc, const Triangle& t) {
-    const FragmentOps& f = dc.ops;
+void fast_loop(const FragmentOps& f, const FastTriangle& t) {
     // Locals: stores through the planes could alias f, which would be read again per block.
     std::uint32_t* const depth_plane = f.depth_plane;
     std::uint8_t* const stencil_plane = f.stencil_plane;
     std::uint8_t* const color8 = f.color8;
     float* const color32f = f.color32f;
+    const bool write_z = f.depth && f.depth_write;
+    const std::size_t pixels = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
     const int width = t.bx1 - t.bx0 + 1;
     const int padded = (width + 7) & ~7;
-    const std::int64_t rows = t.by1 - t.by0;
-    std::int64_t base[3], step_x[3], step_y[3];
-    for (int e = 0; e < 3; ++e) {
-        step_x[e] = -(t.plane[e].dcdx * kFixedOne32);
-        step_y[e] = t.plane[e].dcdy * kFixedOne32;
-        base[e] = t.plane[e].c + (t.plane[e].dcdy * t.by0 - t.plane[e].dcdx * t.bx0) * kFixedOne32;
-        // Every value the loop forms (pixels of the padded rectangle, one step past its last block and row, the
-        // lane offsets) is within this bound of 0: below 2^30, int32 sums of them are exact.
-        const std::int64_t bound = std::abs(base[e]) + std::abs(step_x[e]) * padded + std::abs(step_y[e]) * (rows + 1);
-        if (bound >= (std::int64_t(1) << 30)) return false;
-    }
-    alignas(16) float a0[4], dadx[4], dady[4]; // the colour planes (Triangle::fast), a channel each
-    _mm_store_ps(a0, t.fast.a0);
-    _mm_store_ps(dadx, t.fast.dadx);
-    _mm_store_ps(dady, t.fast.dady);
-    const bool write_z = f.depth && f.depth_write;
-    const auto keep = static_cast<std::uint8_t>(~f.write_mask), put = static_cast<std::uint8_t>(f.ref & f.write_mask);
-    const std::uint64_t keep8 = std::uint64_t(0x0101010101010101) * keep, put8 = std::uint64_t(0x0101010101010101) * put;
-    const std::size_t pixels = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
     const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m256i zero = _mm256_setzero_si256();
-    const __m256 k255 = _mm256_set1_ps(255.0f);
     const __m256i tail = _mm256_cmpgt_epi32(_mm256_set1_epi32(width - (padded - 8)), lane); // last block's columns
-    __m256i row_e[3], down_e[3], block_x[3]; // row_e: the row's first block, stepped down a row at a time
+    __m256i row_e[3], down_e[3]; // row_e: the row's first block, stepped down a row at a time
     for (int e = 0; e < 3; ++e) {
-        const __m256i lane_x = _mm256_mullo_epi32(lane, _mm256_set1_epi32(static_cast<std::int32_t>(step_x[e])));
-        row_e[e] = _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(base[e])), lane_x);
-        down_e[e] = _mm256_set1_epi32(static_cast<std::int32_t>(step_y[e]));
-        block_x[e] = _mm256_set1_epi32(static_cast<std::int32_t>(step_x[e] * 8));
+        const __m256i lane_x = _mm256_mullo_epi32(lane, _mm256_set1_epi32(t.step_x[e]));
+        row_e[e] = _mm256_add_epi32(_mm256_set1_epi32(t.base[e]), lane_x);
+        down_e[e] = _mm256_set1_epi32(t.step_y[e]);
     }
-    // Bytes r0..r3 g0..g3 b0..b3 a0..a3 of each 128-bit half to four RGBA pixels.
-    const __m256i to_pixels =
-        _mm256_broadcastsi128_si256(_mm_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15));
     const __m256 fx0 = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(t.bx0), lane));
+    // The eight pixels from storage index i whose lanes `inside` sets, at columns fx, of colours row + dadx * fx (row:
+    // the colour planes' a0 + dady * y): depth, stencil and colour.
+    const auto shade_block = [&](std::size_t i, __m256i inside, __m256 fx, __m256 fy, const __m256 (&row)[4])
+        [[gnu::always_inline]] {
+        const __m256i z24 = z24_lanes(t.cz, fx, fy);
+        int* depth = reinterpret_cast<int*>(depth_plane + i);
+        __m256i pass = inside;
+        if constexpr (Func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
+            pass = _mm256_and_si256(pass, depth_passes(Func, z24, _mm256_maskload_epi32(depth, inside)));
+        }
+        if (write_z) _mm256_maskstore_epi32(depth, pass, z24);
+        const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
+        if (bits == 0) return;
+        if constexpr (ReplaceStencil) {
+            const auto keep = static_cast<std::uint8_t>(~f.write_mask), put = static_cast<std::uint8_t>(f.ref & f.write_mask);
+            std::uint8_t* stencil = stencil_plane + i;
+            if (i + 8 <= pixels) { // eight bytes at once
+                const std::uint64_t bytes = 0x0101010101010101;
+                replace_stencil8(stencil, bits, bytes * keep, bytes * put);
+            } else {
+                for (int m = bits; m; m &= m - 1) {
+                    std::uint8_t& s1 = stencil[__builtin_ctz(m)];
+                    s1 = static_cast<std::uint8_t>((s1 & keep) | put);
+                }
+            }
+        }
+        __m256 v[4];
+        for (int ch = 0; ch < 4; ++ch) v[ch] = _mm256_fmadd_ps(_mm256_set1_ps(t.color.dadx[ch]), fx, row[ch]);
+        if constexpr (Rgba8) {
+            __m256i u[4];
+            // minps(255, NaN) is NaN, which cvtps2dq makes INT32_MIN and the packs 0 (llvmpipe's NaN to 0).
+            for (int ch = 0; ch < 4; ++ch) u[ch] = _mm256_cvtps_epi32(_mm256_min_ps(_mm256_set1_ps(255.0f), v[ch]));
+            const __m256i rg = _mm256_packs_epi32(u[0], u[1]), ba = _mm256_packs_epi32(u[2], u[3]);
+            // Bytes r0..r3 g0..g3 b0..b3 a0..a3 of each 128-bit half to four RGBA pixels.
+            const __m256i to_pixels =
+                _mm256_broadcastsi128_si256(_mm_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15));
+            const __m256i bytes = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), to_pixels);
+            _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, bytes);
+        } else {
+            store_float_pixels(color32f + i * 4, pass, v);
+        }
+    };
+    const auto color_row = [&](__m256 fy, __m256 (&row)[4]) [[gnu::always_inline]] {
+        for (int ch = 0; ch < 4; ++ch)
+            row[ch] = _mm256_fmadd_ps(_mm256_set1_ps(t.color.dady[ch]), fy, _mm256_set1_ps(t.color.a0[ch]));
+    };
+    if (padded == 8) { // one block per row (a fine mesh's triangles): the colours' row only where a pixel is covered
+        for (int py = t.by0; py <= t.by1; ++py) {
+            __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(row_e[0], zero), _mm256_cmpgt_epi32(row_e[1], zero));
+            inside = _mm256_and_si256(_mm256_and_si256(inside, _mm256_cmpgt_epi32(row_e[2], zero)), tail);
+            for (int e = 0; e < 3; ++e) row_e[e] = _mm256_add_epi32(row_e[e], down_e[e]);
+            if (_mm256_testz_si256(inside, inside)) continue;
+            const __m256 fy = _mm256_set1_ps(static_cast<float>(py));
+            __m256 row[4];
+            color_row(fy, row);
+            shade_block(pixel_index(f, t.bx0, py), inside, fx0, fy, row);
+        }
+        return;
+    }
+    __m256i block_x[3];
+    for (int e = 0; e < 3; ++e) block_x[e] = _mm256_set1_epi32(t.step_x[e] * 8);
     for (int py = t.by0; py <= t.by1; ++py) {
         __m256i ve[3] = {row_e[0], row_e[1], row_e[2]};
         for (int e = 0; e < 3; ++e) row_e[e] = _mm256_add_epi32(row_e[e], down_e[e]);
         const __m256 fy = _mm256_set1_ps(static_cast<float>(py));
         __m256 row[4];
-        for (int ch = 0; ch < 4; ++ch)
-            row[ch] = _mm256_fmadd_ps(_mm256_set1_ps(dady[ch]), fy, _mm256_set1_ps(a0[ch]));
+        color_row(fy, row);
         const std::size_t i_row = pixel_index(f, t.bx0, py);
         __m256 fx = fx0;
         for (int b = 0; b < padded; b += 8, fx = _mm256_add_ps(fx, _mm256_set1_ps(8.0f))) {
@@ -538,96 +587,163 @@ template <bool Rgba8, GLenum Func, bool ReplaceStencil>
             for (int e = 0; e < 3; ++e) ve[e] = _mm256_add_epi32(ve[e], block_x[e]);
             if (b + 8 == padded) inside = _mm256_and_si256(inside, tail);
             if (_mm256_testz_si256(inside, inside)) continue;
-            const std::size_t i = i_row + static_cast<std::size_t>(b);
-            const __m256i z24 = z24_lanes(t.cz, fx, fy);
-            int* depth = reinterpret_cast<int*>(depth_plane + i);
-            __m256i pass = inside;
-            if constexpr (Func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
-                pass = _mm256_and_si256(pass, depth_passes(Func, z24, _mm256_maskload_epi32(depth, inside)));
-            }
-            if (write_z) _mm256_maskstore_epi32(depth, pass, z24);
-            const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
-            if (bits == 0) continue;
-            if constexpr (ReplaceStencil) {
-                std::uint8_t* stencil = stencil_plane + i;
-                if (i + 8 <= pixels) { // eight bytes at once
-                    replace_stencil8(stencil, bits, keep8, put8);
-                } else {
-                    for (int m = bits; m; m &= m - 1) {
-                        std::uint8_t& s1 = stencil[__builtin_ctz(m)];
-                        s1 = static_cast<std::uint8_t>((s1 & keep) | put);
-                    }
-                }
-            }
-            __m256 v[4];
-            for (int ch = 0; ch < 4; ++ch) v[ch] = _mm256_fmadd_ps(_mm256_set1_ps(dadx[ch]), fx, row[ch]);
-            if constexpr (Rgba8) {
-                __m256i u[4];
-                // minps(255, NaN) is NaN, which cvtps2dq makes INT32_MIN and the packs 0 (llvmpipe's NaN to 0).
-                for (int ch = 0; ch < 4; ++ch) u[ch] = _mm256_cvtps_epi32(_mm256_min_ps(k255, v[ch]));
-                const __m256i rg = _mm256_packs_epi32(u[0], u[1]), ba = _mm256_packs_epi32(u[2], u[3]);
-                const __m256i bytes = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), to_pixels);
-                _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, bytes);
-            } else {
-                store_float_pixels(color32f + i * 4, pass, v);
-            }
+            shade_block(i_row + static_cast<std::size_t>(b), inside, fx, fy, row);
         }
     }
-    return true;
 }
+#pragma GCC pop_options
 
-// rasterize_fast for the state of dc.ops (span_simd: depth LESS, LEQUAL, ALWAYS or off).
-template <bool Rgba8, GLenum Func> bool rasterize_fast_stencil(const DrawContext& dc, const Triangle& t) {
-    const bool replace = dc.ops.stencil && dc.ops.stencil_depth_pass == GL_REPLACE;
-    return replace ? rasterize_fast<Rgba8, Func, true>(dc, t) : rasterize_fast<Rgba8, Func, false>(dc, t);
+template <bool Rgba8, GLenum Func> FastLoop fast_loop_stencil(const FragmentOps& ops) {
+    const bool replace = ops.stencil && ops.stencil_depth_pass == GL_REPLACE;
+    return replace ? fast_loop<Rgba8, Func, true> : fast_loop<Rgba8, Func, false>;
 }
-template <bool Rgba8> bool rasterize_fast_state(const DrawContext& dc, const Triangle& t) {
-    switch (dc.ops.depth ? dc.ops.depth_func : GL_ALWAYS) {
-    case GL_LESS: return rasterize_fast_stencil<Rgba8, GL_LESS>(dc, t);
-    case GL_LEQUAL: return rasterize_fast_stencil<Rgba8, GL_LEQUAL>(dc, t);
-    default: return rasterize_fast_stencil<Rgba8, GL_ALWAYS>(dc, t);
+template <bool Rgba8> FastLoop fast_loop_depth(const FragmentOps& ops) {
+    switch (ops.depth ? ops.depth_func : GL_ALWAYS) {
+    case GL_LESS: return fast_loop_stencil<Rgba8, GL_LESS>(ops);
+    case GL_LEQUAL: return fast_loop_stencil<Rgba8, GL_LEQUAL>(ops);
+    default: return fast_loop_stencil<Rgba8, GL_ALWAYS>(ops);
     }
 }
-
-// shim:fast's colour planes (Triangle::fast) from the vertices' colours of `face`, four channels at once, then its
-// pixel loop; false, drawing nothing, where the loop does not apply (an edge function past int32).
-bool rasterize_fast_planes(const DrawContext& dc, Triangle& t, const Setup& s, std::array<const ClipVertex*, 3> v,
-                           int face) {
-    Coef4 sets[2];
-    for (int k = 0; k < t.nsets; ++k) {
-        const __m128 c2 = _mm_loadu_ps(&v[2]->color[face][k][0]);
-        if (t.flatshade) { // emit_constant_coef from the provoking vertex
-            sets[k] = {c2, _mm_setzero_ps(), _mm_setzero_ps()};
-            continue;
-        }
-        sets[k] = s.linear4(_mm_loadu_ps(&v[0]->color[face][k][0]), _mm_loadu_ps(&v[1]->color[face][k][0]), c2);
-    }
-    Coef4 p = sets[0];
-    if (t.nsets > 1) { // the secondary colour added to red, green and blue (alpha kept as it is, not plus 0)
-        const __m128 rgb = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
-        const auto plus = [&](__m128 a, __m128 b) {
-            return _mm_or_ps(_mm_and_ps(rgb, _mm_add_ps(a, b)), _mm_andnot_ps(rgb, a));
-        };
-        p = {plus(p.a0, sets[1].a0), plus(p.dadx, sets[1].dadx), plus(p.dady, sets[1].dady)};
-    }
-    const __m128 unit = _mm_set1_ps(dc.ops.rgba8 ? 255.0f : 1.0f); // rgba8: planes of 255 * colour
-    t.fast = {_mm_mul_ps(p.a0, unit), _mm_mul_ps(p.dadx, unit), _mm_mul_ps(p.dady, unit)};
-    return dc.ops.rgba8 ? rasterize_fast_state<true>(dc, t) : rasterize_fast_state<false>(dc, t);
-}
-
-// Fused through libm's fmaf, where the CPU lacks FMA.
-void rasterize_fused_libm(const DrawContext& dc, const Triangle& t) { rasterize<true, 0>(dc, t); }
-void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<false, 1>(dc, t); }
 
 bool cpu_has_fma() {
     static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
     return has;
 }
 
+// The shared terms of the attributes' planes (lp_state_setup.c init_args), on the unsnapped float positions.
+Setup attribute_setup(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2) {
+    Setup s;
+    s.x0_center = v0.win.x - 0.5f;
+    s.y0_center = v0.win.y - 0.5f;
+    const float dx01 = v0.win.x - v1.win.x, dy01 = v0.win.y - v1.win.y;
+    const float dx20 = v2.win.x - v0.win.x, dy20 = v2.win.y - v0.win.y;
+    const float e = dx01 * dy20, f = dy01 * dx20;
+    const float ooa = 1.0f / (e - f);
+    s.dy20_ooa = dy20 * ooa;
+    s.dy01_ooa = dy01 * ooa;
+    s.dx20_ooa = dx20 * ooa;
+    s.dx01_ooa = dx01 * ooa;
+    return s;
+}
+
+// shim:fast's colour planes (FastTriangle::color) from the vertices' colours of `face`, four channels at once: nsets
+// colour sets (2: primary and secondary), constant from the provoking vertex v2 when flat.
+Coef4 fast_color_planes(const DrawContext& dc, const Setup& s, const ClipVertex& v0, const ClipVertex& v1,
+                        const ClipVertex& v2, int face, int nsets, bool flat) {
+    const auto planes = [&](int k) -> Coef4 {
+        const __m128 c2 = _mm_loadu_ps(&v2.color[face][k][0]);
+        if (flat) return {c2, _mm_setzero_ps(), _mm_setzero_ps()}; // emit_constant_coef from the provoking vertex
+        return s.linear4(_mm_loadu_ps(&v0.color[face][k][0]), _mm_loadu_ps(&v1.color[face][k][0]), c2);
+    };
+    Coef4 p = planes(0);
+    if (nsets > 1) { // the secondary colour added to red, green and blue (alpha kept as it is, not plus 0)
+        const Coef4 secondary = planes(1);
+        const __m128 rgb = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+        const auto plus = [&](__m128 a, __m128 b) {
+            return _mm_or_ps(_mm_and_ps(rgb, _mm_add_ps(a, b)), _mm_andnot_ps(rgb, a));
+        };
+        p = {plus(p.a0, secondary.a0), plus(p.dadx, secondary.dadx), plus(p.dady, secondary.dady)};
+    }
+    const __m128 unit = _mm_set1_ps(dc.ops.rgba8 ? 255.0f : 1.0f); // rgba8: planes of 255 * colour
+    return {_mm_mul_ps(p.a0, unit), _mm_mul_ps(p.dadx, unit), _mm_mul_ps(p.dady, unit)};
+}
+
+// Which colours a triangle reads: the back face's under two-sided lighting, and how many sets (colour sum: 2).
+int color_face(const RasterState& st, bool front) { return (st.two_side && !front && !st.fragment) ? 1 : 0; }
+int color_sets(const RasterState& st) { return (st.color_sum && !st.fragment) ? 2 : 1; }
+
+// The general setup's triangle through shim:fast's loop: its edge functions at the pixel rectangle's first pixel and
+// their steps, if every value the loop forms is within 2^30 of 0 (they are linear, so a bound per function decides);
+// false, drawing nothing, where one is not.
+bool rasterize_fast_planes(const DrawContext& dc, const Triangle& t, const Setup& s, const ClipVertex& v0,
+                           const ClipVertex& v1, const ClipVertex& v2, int face) {
+    FastTriangle ft;
+    const int padded = (t.bx1 - t.bx0 + 1 + 7) & ~7;
+    const std::int64_t rows = t.by1 - t.by0;
+    for (int e = 0; e < 3; ++e) {
+        const std::int64_t step_x = -(t.plane[e].dcdx * kFixedOne32), step_y = t.plane[e].dcdy * kFixedOne32;
+        const std::int64_t base = t.plane[e].c + (t.plane[e].dcdy * t.by0 - t.plane[e].dcdx * t.bx0) * kFixedOne32;
+        // Every value the loop forms (pixels of the padded rectangle, one step past its last block and row, the
+        // lane offsets) is within this bound of 0: below 2^30, int32 sums of them are exact.
+        const std::int64_t bound = std::abs(base) + std::abs(step_x) * padded + std::abs(step_y) * (rows + 1);
+        if (bound >= (std::int64_t(1) << 30)) return false;
+        ft.base[e] = static_cast<std::int32_t>(base);
+        ft.step_x[e] = static_cast<std::int32_t>(step_x);
+        ft.step_y[e] = static_cast<std::int32_t>(step_y);
+    }
+    ft.bx0 = t.bx0, ft.bx1 = t.bx1, ft.by0 = t.by0, ft.by1 = t.by1;
+    ft.cz = t.cz;
+    ft.color = fast_color_planes(dc, s, v0, v1, v2, face, t.nsets, t.flatshade);
+    dc.fast_loop(dc.ops, ft);
+    return true;
+}
+
+// Below this extent in fixed point (32 pixels) either way, every edge function over a triangle's padded pixel
+// rectangle is below 2^28 in magnitude: |dcdx| * (x extent + 9 pixels) + |dcdy| * (y extent + 2 pixels), in 1/256 px.
+constexpr std::int64_t kSmallExtent = std::int64_t(32) << kFixedOrder;
+
+// shim:fast's setup of a triangle of at most kSmallExtent each way (the fine meshes' triangles): the same snapping,
+// area, facing, culling, pixel rectangle and fill rule as setup_triangle_llvmpipe, the edge functions formed in int32
+// straight from the vertices relative to the rectangle's first pixel (the same values as its int64 planes), no
+// bound to check; the same depth and colour planes. False, doing nothing, for a larger triangle.
+bool setup_small_fast(const DrawContext& dc, const ClipVertex& in0, const ClipVertex& in1, const ClipVertex& in2) {
+    const ClipVertex* v0 = &in0;
+    const ClipVertex* v1 = &in1;
+    const ClipVertex* v2 = &in2;
+    std::int32_t x[3] = {snap(v0->win.x), snap(v1->win.x), snap(v2->win.x)};
+    std::int32_t y[3] = {snap(v0->win.y), snap(v1->win.y), snap(v2->win.y)};
+    const std::int64_t minx = std::min({x[0], x[1], x[2]}), maxx = std::max({x[0], x[1], x[2]});
+    const std::int64_t miny = std::min({y[0], y[1], y[2]}), maxy = std::max({y[0], y[1], y[2]});
+    if (maxx - minx >= kSmallExtent || maxy - miny >= kSmallExtent) return false;
+    // Differences of coordinates below 2^13 apart: int32 products are exact.
+    const std::int32_t area = (x[0] - x[1]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[0] - y[1]);
+    if (area == 0) return true;
+    const bool front = is_front(dc.state, area > 0);
+    if (is_culled(dc.state, front)) return true;
+    if (area < 0) { // rotate_fixed_position_01, as setup_triangle_llvmpipe
+        std::swap(v0, v1);
+        std::swap(x[0], x[1]);
+        std::swap(y[0], y[1]);
+    }
+    FastTriangle t;
+    t.bx0 = static_cast<int>(std::max<std::int64_t>(dc.clip_x0, (minx + 255) >> kFixedOrder));
+    t.bx1 = static_cast<int>(std::min<std::int64_t>(dc.clip_x1 - 1, (maxx + 255) >> kFixedOrder));
+    t.by0 = static_cast<int>(std::max<std::int64_t>(dc.clip_y0, (miny + 255) >> kFixedOrder));
+    t.by1 = static_cast<int>(std::min<std::int64_t>(dc.clip_y1 - 1, (maxy + 256) >> kFixedOrder));
+    if (t.bx0 > t.bx1 || t.by0 > t.by1) return true;
+    // Every vertex within the extent of the rectangle's first pixel, which lies within [min, max + 256) each way.
+    const std::int32_t ox = t.bx0 << kFixedOrder, oy = t.by0 << kFixedOrder;
+    for (int i = 0; i < 3; ++i) {
+        const int j = i == 2 ? 0 : i + 1;
+        const std::int32_t dcdy = x[i] - x[j], dcdx = y[i] - y[j];
+        // c + dcdy * y - dcdx * x at the first pixel, c = dcdx * x_i - dcdy * y_i (+ 1: the fill rule's own edges).
+        t.base[i] = dcdx * (x[i] - ox) - dcdy * (y[i] - oy) + ((dcdx < 0 || (dcdx == 0 && dcdy < 0)) ? 1 : 0);
+        t.step_x[i] = -dcdx * static_cast<std::int32_t>(kFixedOne32);
+        t.step_y[i] = dcdy * static_cast<std::int32_t>(kFixedOne32);
+    }
+    const Setup s = attribute_setup(*v0, *v1, *v2);
+    t.cz = s.linear(v0->win.z, v1->win.z, v2->win.z);
+    t.color = fast_color_planes(dc, s, *v0, *v1, *v2, color_face(dc.state, front), color_sets(dc.state),
+                                dc.state.flat);
+    dc.fast_loop(dc.ops, t);
+    return true;
+}
+
+// Fused through libm's fmaf, where the CPU lacks FMA.
+void rasterize_fused_libm(const DrawContext& dc, const Triangle& t) { rasterize<true, 0>(dc, t); }
+void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<false, 1>(dc, t); }
+
 } // namespace
+
+FastLoop fast_loop_for(const DrawContext& dc) {
+    const Arithmetic& a = dc.arithmetic;
+    if (a.profile != Profile::fast || dc.state.fragment || !a.fma || !cpu_has_fma() || !dc.ops.span_simd) return nullptr;
+    return dc.ops.rgba8 ? fast_loop_depth<true>(dc.ops) : fast_loop_depth<false>(dc.ops);
+}
 
 void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const ClipVertex& in1,
                              const ClipVertex& in2) {
+    if (dc.fast_loop && setup_small_fast(dc, in0, in1, in2)) return;
     const ClipVertex* v0 = &in0;
     const ClipVertex* v1 = &in1;
     const ClipVertex* v2 = &in2;
@@ -676,18 +792,7 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
     // ... and the pixel rectangle below 2^20 pixels, so (dcdy*y - dcdx*x) * 256 < 2^58.
     t.convex = t.convex && t.bx0 > -(1 << 20) && t.bx1 < (1 << 20) && t.by0 > -(1 << 20) && t.by1 < (1 << 20);
 
-    // Attribute setup on the unsnapped float positions (lp_state_setup.c init_args).
-    Setup s;
-    s.x0_center = v0->win.x - 0.5f;
-    s.y0_center = v0->win.y - 0.5f;
-    const float dx01 = v0->win.x - v1->win.x, dy01 = v0->win.y - v1->win.y;
-    const float dx20 = v2->win.x - v0->win.x, dy20 = v2->win.y - v0->win.y;
-    const float e = dx01 * dy20, f = dy01 * dx20;
-    const float ooa = 1.0f / (e - f);
-    s.dy20_ooa = dy20 * ooa;
-    s.dy01_ooa = dy01 * ooa;
-    s.dx20_ooa = dx20 * ooa;
-    s.dx01_ooa = dx01 * ooa;
+    const Setup s = attribute_setup(*v0, *v1, *v2);
 
     const bool fused = dc.arithmetic.fma && dc.arithmetic.profile != Profile::softpipe;
     // shim:fast trades perspective-correct colours for a plane per colour (its AVX2 span only).
@@ -695,14 +800,12 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
     t.cz = s.linear(v0->win.z, v1->win.z, v2->win.z);
     if (!t.affine) t.cw = s.linear(v0->win.w, v1->win.w, v2->win.w);
 
-    const int face = (dc.state.two_side && !front && !dc.state.fragment) ? 1 : 0;
-    t.nsets = (dc.state.color_sum && !dc.state.fragment) ? 2 : 1;
+    const int face = color_face(dc.state, front);
+    t.nsets = color_sets(dc.state);
     t.flatshade = dc.state.flat && !dc.state.fragment;
     t.front = front;
     // shim:fast's own pixel loop where it applies (else the ones below, colours still planes).
-    if (t.affine && t.convex && dc.ops.span_simd) {
-        if (rasterize_fast_planes(dc, t, s, {v0, v1, v2}, face)) return;
-    }
+    if (dc.fast_loop && t.convex && rasterize_fast_planes(dc, t, s, *v0, *v1, *v2, face)) return;
     for (int k = 0; k < t.nsets && !dc.state.fragment; ++k) {
         if (t.flatshade) {
             t.flat[k] = v2->color[face][k]; // emit_constant_coef from the provoking vertex

@@ -262,6 +262,7 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
     const bool fused = !softpipe && arithmetic.fma;
     DrawContext dc{fb, state, arithmetic, viewport_xform(state.viewport, fb.height()), softpipe, 0, 0,
                    fb.width(), fb.height(), fragment_ops(fb, state)};
+    dc.fast_loop = fast_loop_for(dc);
 
     std::vector<ClipVertex>& v = scratch.vertices();
     v.resize(vertices.size());
