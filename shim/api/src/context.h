@@ -183,5 +183,6 @@ void update_color_material(osmesa_context* c);
 // The GL renderer string of the context's profile and the profile by name.
 void apply_profile(osmesa_context* c, Profile p);
 bool cpu_has_fma_for_llvmpipe() noexcept;
+bool cpu_has_avx512_for_fast() noexcept; // AVX-512 F, VL, BW and DQ, not turned off by GALLIUM_OVERRIDE_CPU_CAPS
 
 } // namespace ffshim::api

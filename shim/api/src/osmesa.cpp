@@ -30,9 +30,23 @@ bool cpu_has_fma_for_llvmpipe() noexcept {
 #endif
 }
 
+bool cpu_has_avx512_for_fast() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_cpu_init();
+    if (!cpu_has_fma_for_llvmpipe()) return false;
+    bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                  __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
+    if (const char* o = std::getenv("GALLIUM_OVERRIDE_CPU_CAPS"); o && std::strcmp(o, "avx") == 0) avx512 = false;
+    return avx512;
+#else
+    return false;
+#endif
+}
+
 void apply_profile(osmesa_context* c, Profile p) {
     c->arithmetic.profile = p;
     c->arithmetic.fma = p == Profile::llvmpipe || p == Profile::fast ? cpu_has_fma_for_llvmpipe() : false;
+    c->arithmetic.avx512 = p == Profile::fast && cpu_has_avx512_for_fast();
     switch (p) {
     case Profile::llvmpipe: c->renderer = "ffshim llvmpipe profile"; break;
     case Profile::softpipe: c->renderer = "ffshim softpipe profile"; break;

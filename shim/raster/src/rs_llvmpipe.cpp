@@ -471,7 +471,7 @@ template <bool Fused, int Simd>
 
 // shim:fast's triangle as its pixel loop reads it: the edge functions at the first pixel of the pixel rectangle
 // (inclusive, y down) and their steps a pixel right and a row down, each an exact int32 whose every value over the
-// rectangle padded to whole blocks of eight (and one step past) stays below 2^30 in magnitude; llvmpipe's depth plane;
+// rectangle padded to whole blocks of sixteen (and one step past) stays below 2^30 in magnitude; llvmpipe's depth plane;
 // the colour planes, a channel per lane, the colour sum's two added into one, in the loop's units (255 for rgba8).
 struct FastTriangle {
     std::int32_t base[3], step_x[3], step_y[3];
@@ -593,20 +593,146 @@ void fast_loop(const FragmentOps& f, const FastTriangle& t) {
 }
 #pragma GCC pop_options
 
-template <bool Rgba8, GLenum Func> FastLoop fast_loop_stencil(const FragmentOps& ops) {
+// fast_loop sixteen pixels per step, on CPUs with AVX-512 (Arithmetic::avx512): the same edge functions, depth,
+// colours and stores pixel for pixel, in 512-bit lanes under mask registers (masked loads and stores of whole
+// blocks; the stencil's bytes, too, so no bound on the plane's end is needed). One block per row for triangles up to
+// sixteen pixels wide.
+#pragma GCC push_options
+#pragma GCC target("avx2,fma,bmi2,avx512f,avx512vl,avx512bw,avx512dq")
+// GCC 12's AVX-512 intrinsics pass an undefined vector as their merge source (GCC bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+template <bool Rgba8, GLenum Func, bool ReplaceStencil>
+void fast_loop16(const FragmentOps& f, const FastTriangle& t) {
+    std::uint32_t* const depth_plane = f.depth_plane;
+    std::uint8_t* const stencil_plane = f.stencil_plane;
+    std::uint8_t* const color8 = f.color8;
+    float* const color32f = f.color32f;
+    const bool write_z = f.depth && f.depth_write;
+    const int width = t.bx1 - t.bx0 + 1;
+    const int padded = (width + 15) & ~15;
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const __m512i zero = _mm512_setzero_si512();
+    const auto tail = static_cast<__mmask16>((1u << (width - (padded - 16))) - 1); // last block's columns
+    __m512i row_e[3], down_e[3];
+    for (int e = 0; e < 3; ++e) {
+        row_e[e] = _mm512_add_epi32(_mm512_set1_epi32(t.base[e]), _mm512_mullo_epi32(lane, _mm512_set1_epi32(t.step_x[e])));
+        down_e[e] = _mm512_set1_epi32(t.step_y[e]);
+    }
+    const __m512 fx0 = _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_set1_epi32(t.bx0), lane));
+    const auto inside_of = [&](const __m512i (&ve)[3]) {
+        __mmask16 k = _mm512_cmpgt_epi32_mask(ve[0], zero);
+        k = _mm512_mask_cmpgt_epi32_mask(k, ve[1], zero);
+        return _mm512_mask_cmpgt_epi32_mask(k, ve[2], zero);
+    };
+    const auto shade_block = [&](std::size_t i, __mmask16 inside, __m512 fx, __m512 fy, const __m512 (&row)[4]) {
+        // z24_lanes in sixteen lanes: the same operations.
+        const __m512 z = _mm512_fmadd_ps(_mm512_set1_ps(t.cz.dady), fy,
+                                         _mm512_fmadd_ps(_mm512_set1_ps(t.cz.dadx), fx, _mm512_set1_ps(t.cz.a0)));
+        const __m512 scaled = _mm512_mul_ps(_mm512_min_ps(_mm512_set1_ps(1.0f), z), _mm512_set1_ps(16777215.0f));
+        const __m512i z24 = _mm512_cvtps_epi32(_mm512_max_ps(scaled, _mm512_setzero_ps()));
+        std::uint32_t* depth = depth_plane + i;
+        __mmask16 pass = inside;
+        if constexpr (Func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
+            const __m512i d = _mm512_maskz_loadu_epi32(inside, depth);
+            pass = Func == GL_LESS ? _mm512_mask_cmpgt_epi32_mask(inside, d, z24) : _mm512_mask_cmpge_epi32_mask(inside, d, z24);
+        }
+        if (write_z) _mm512_mask_storeu_epi32(depth, pass, z24);
+        if (pass == 0) return;
+        if constexpr (ReplaceStencil) {
+            const __m128i s = _mm_maskz_loadu_epi8(pass, stencil_plane + i);
+            const __m128i keep = _mm_set1_epi8(static_cast<char>(~f.write_mask));
+            const __m128i put = _mm_set1_epi8(static_cast<char>(f.ref & f.write_mask));
+            _mm_mask_storeu_epi8(stencil_plane + i, pass, _mm_or_si128(_mm_and_si128(s, keep), put));
+        }
+        __m512 v[4];
+        for (int ch = 0; ch < 4; ++ch) v[ch] = _mm512_fmadd_ps(_mm512_set1_ps(t.color.dadx[ch]), fx, row[ch]);
+        if constexpr (Rgba8) {
+            __m512i u[4];
+            for (int ch = 0; ch < 4; ++ch) u[ch] = _mm512_cvtps_epi32(_mm512_min_ps(_mm512_set1_ps(255.0f), v[ch]));
+            const __m512i rg = _mm512_packs_epi32(u[0], u[1]), ba = _mm512_packs_epi32(u[2], u[3]);
+            const __m512i to_pixels =
+                _mm512_broadcast_i32x4(_mm_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15));
+            const __m512i bytes = _mm512_shuffle_epi8(_mm512_packus_epi16(rg, ba), to_pixels);
+            _mm512_mask_storeu_epi32(color8 + i * 4, pass, bytes);
+        } else {
+            // Per 128-bit lane j: pixel 4j + k in p[k]; then a 4x4 transpose of the lanes to pixels 4m..4m+3 per store.
+            const __m512 rg_lo = _mm512_unpacklo_ps(v[0], v[1]), rg_hi = _mm512_unpackhi_ps(v[0], v[1]);
+            const __m512 ba_lo = _mm512_unpacklo_ps(v[2], v[3]), ba_hi = _mm512_unpackhi_ps(v[2], v[3]);
+            const __m512 p0 = _mm512_shuffle_ps(rg_lo, ba_lo, 0x44), p1 = _mm512_shuffle_ps(rg_lo, ba_lo, 0xee);
+            const __m512 p2 = _mm512_shuffle_ps(rg_hi, ba_hi, 0x44), p3 = _mm512_shuffle_ps(rg_hi, ba_hi, 0xee);
+            const __m512 t0 = _mm512_shuffle_f32x4(p0, p1, 0x44), t1 = _mm512_shuffle_f32x4(p2, p3, 0x44);
+            const __m512 t2 = _mm512_shuffle_f32x4(p0, p1, 0xee), t3 = _mm512_shuffle_f32x4(p2, p3, 0xee);
+            const __m512 pixels[4] = {_mm512_shuffle_f32x4(t0, t1, 0x88), _mm512_shuffle_f32x4(t0, t1, 0xdd),
+                                      _mm512_shuffle_f32x4(t2, t3, 0x88), _mm512_shuffle_f32x4(t2, t3, 0xdd)};
+            for (int m = 0; m < 4; ++m) {
+                // The four pixels' bits, each to its four floats.
+                const unsigned bits = (pass >> (4 * m)) & 15u;
+                const auto k = static_cast<__mmask16>(_pdep_u32(bits, 0x1111u) * 15u);
+                _mm512_mask_storeu_ps(color32f + (i + 4 * m) * 4, k, pixels[m]);
+            }
+        }
+    };
+    const auto color_row = [&](__m512 fy, __m512 (&row)[4]) {
+        for (int ch = 0; ch < 4; ++ch)
+            row[ch] = _mm512_fmadd_ps(_mm512_set1_ps(t.color.dady[ch]), fy, _mm512_set1_ps(t.color.a0[ch]));
+    };
+    if (padded == 16) { // one block per row: the colours' row only where a pixel is covered
+        for (int py = t.by0; py <= t.by1; ++py) {
+            const __mmask16 inside = inside_of(row_e) & tail;
+            for (int e = 0; e < 3; ++e) row_e[e] = _mm512_add_epi32(row_e[e], down_e[e]);
+            if (inside == 0) continue;
+            const __m512 fy = _mm512_set1_ps(static_cast<float>(py));
+            __m512 row[4];
+            color_row(fy, row);
+            shade_block(pixel_index(f, t.bx0, py), inside, fx0, fy, row);
+        }
+        return;
+    }
+    __m512i block_x[3];
+    for (int e = 0; e < 3; ++e) block_x[e] = _mm512_set1_epi32(t.step_x[e] * 16);
+    for (int py = t.by0; py <= t.by1; ++py) {
+        __m512i ve[3] = {row_e[0], row_e[1], row_e[2]};
+        for (int e = 0; e < 3; ++e) row_e[e] = _mm512_add_epi32(row_e[e], down_e[e]);
+        const __m512 fy = _mm512_set1_ps(static_cast<float>(py));
+        __m512 row[4];
+        color_row(fy, row);
+        const std::size_t i_row = pixel_index(f, t.bx0, py);
+        __m512 fx = fx0;
+        for (int b = 0; b < padded; b += 16, fx = _mm512_add_ps(fx, _mm512_set1_ps(16.0f))) {
+            __mmask16 inside = inside_of(ve);
+            for (int e = 0; e < 3; ++e) ve[e] = _mm512_add_epi32(ve[e], block_x[e]);
+            if (b + 16 == padded) inside &= tail;
+            if (inside == 0) continue;
+            shade_block(i_row + static_cast<std::size_t>(b), inside, fx, fy, row);
+        }
+    }
+}
+#pragma GCC diagnostic pop
+#pragma GCC pop_options
+
+template <bool Rgba8, GLenum Func> FastLoop fast_loop_stencil(const FragmentOps& ops, bool avx512) {
     const bool replace = ops.stencil && ops.stencil_depth_pass == GL_REPLACE;
+    if (avx512) return replace ? fast_loop16<Rgba8, Func, true> : fast_loop16<Rgba8, Func, false>;
     return replace ? fast_loop<Rgba8, Func, true> : fast_loop<Rgba8, Func, false>;
 }
-template <bool Rgba8> FastLoop fast_loop_depth(const FragmentOps& ops) {
+template <bool Rgba8> FastLoop fast_loop_depth(const FragmentOps& ops, bool avx512) {
     switch (ops.depth ? ops.depth_func : GL_ALWAYS) {
-    case GL_LESS: return fast_loop_stencil<Rgba8, GL_LESS>(ops);
-    case GL_LEQUAL: return fast_loop_stencil<Rgba8, GL_LEQUAL>(ops);
-    default: return fast_loop_stencil<Rgba8, GL_ALWAYS>(ops);
+    case GL_LESS: return fast_loop_stencil<Rgba8, GL_LESS>(ops, avx512);
+    case GL_LEQUAL: return fast_loop_stencil<Rgba8, GL_LEQUAL>(ops, avx512);
+    default: return fast_loop_stencil<Rgba8, GL_ALWAYS>(ops, avx512);
     }
 }
 
 bool cpu_has_fma() {
     static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    return has;
+}
+bool cpu_has_avx512() {
+    static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                            __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+                            __builtin_cpu_supports("bmi2");
     return has;
 }
 
@@ -658,7 +784,7 @@ int color_sets(const RasterState& st) { return (st.color_sum && !st.fragment) ? 
 bool rasterize_fast_planes(const DrawContext& dc, const Triangle& t, const Setup& s, const ClipVertex& v0,
                            const ClipVertex& v1, const ClipVertex& v2, int face) {
     FastTriangle ft;
-    const int padded = (t.bx1 - t.bx0 + 1 + 7) & ~7;
+    const int padded = (t.bx1 - t.bx0 + 1 + 15) & ~15; // whole blocks of sixteen (fast_loop16), or of eight
     const std::int64_t rows = t.by1 - t.by0;
     for (int e = 0; e < 3; ++e) {
         const std::int64_t step_x = -(t.plane[e].dcdx * kFixedOne32), step_y = t.plane[e].dcdy * kFixedOne32;
@@ -679,7 +805,7 @@ bool rasterize_fast_planes(const DrawContext& dc, const Triangle& t, const Setup
 }
 
 // Below this extent in fixed point (32 pixels) either way, every edge function over a triangle's padded pixel
-// rectangle is below 2^28 in magnitude: |dcdx| * (x extent + 9 pixels) + |dcdy| * (y extent + 2 pixels), in 1/256 px.
+// rectangle is below 2^28 in magnitude: |dcdx| * (x extent + 17 pixels) + |dcdy| * (y extent + 2 pixels), in 1/256 px.
 constexpr std::int64_t kSmallExtent = std::int64_t(32) << kFixedOrder;
 
 // shim:fast's setup of a triangle of at most kSmallExtent each way (the fine meshes' triangles): the same snapping,
@@ -738,7 +864,8 @@ void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<fal
 FastLoop fast_loop_for(const DrawContext& dc) {
     const Arithmetic& a = dc.arithmetic;
     if (a.profile != Profile::fast || dc.state.fragment || !a.fma || !cpu_has_fma() || !dc.ops.span_simd) return nullptr;
-    return dc.ops.rgba8 ? fast_loop_depth<true>(dc.ops) : fast_loop_depth<false>(dc.ops);
+    const bool avx512 = a.avx512 && cpu_has_avx512();
+    return dc.ops.rgba8 ? fast_loop_depth<true>(dc.ops, avx512) : fast_loop_depth<false>(dc.ops, avx512);
 }
 
 void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const ClipVertex& in1,

@@ -27,6 +27,9 @@ enum class Profile : std::uint8_t {
 struct Arithmetic {
     Profile profile = Profile::llvmpipe;
     bool fma = true;
+    // shim:fast only: its pixel loop takes sixteen pixels per step where the CPU has AVX-512 (F, VL, BW, DQ); the
+    // same pixels as its eight-pixel loop. Off under GALLIUM_OVERRIDE_CPU_CAPS=avx (or a lower level), as Mesa.
+    bool avx512 = false;
 };
 
 struct Light {
