@@ -474,7 +474,7 @@ template <bool Fused, int Simd>
 // rectangle padded to whole blocks of sixteen (and one step past) stays below 2^30 in magnitude; llvmpipe's depth plane;
 // the colour planes, a channel per lane, the colour sum's two added into one, in the loop's units (255 for rgba8).
 struct FastTriangle {
-    std::int32_t base[3], step_x[3], step_y[3];
+    std::int32_t base[4], step_x[4], step_y[4]; // three edges (lane 3: unused, for four-lane stores)
     int bx0, bx1, by0, by1;
     Coef cz;
     Coef4 color;
@@ -754,8 +754,9 @@ Setup attribute_setup(const ClipVertex& v0, const ClipVertex& v1, const ClipVert
 
 // shim:fast's colour planes (FastTriangle::color) from the vertices' colours of `face`, four channels at once: nsets
 // colour sets (2: primary and secondary), constant from the provoking vertex v2 when flat.
-Coef4 fast_color_planes(const DrawContext& dc, const Setup& s, const ClipVertex& v0, const ClipVertex& v1,
-                        const ClipVertex& v2, int face, int nsets, bool flat) {
+[[gnu::always_inline]] inline Coef4 fast_color_planes(const DrawContext& dc, const Setup& s, const ClipVertex& v0,
+                                                     const ClipVertex& v1, const ClipVertex& v2, int face, int nsets,
+                                                     bool flat) {
     const auto planes = [&](int k) -> Coef4 {
         const __m128 c2 = _mm_loadu_ps(&v2.color[face][k][0]);
         if (flat) return {c2, _mm_setzero_ps(), _mm_setzero_ps()}; // emit_constant_coef from the provoking vertex
@@ -808,48 +809,88 @@ bool rasterize_fast_planes(const DrawContext& dc, const Triangle& t, const Setup
 // rectangle is below 2^28 in magnitude: |dcdx| * (x extent + 17 pixels) + |dcdy| * (y extent + 2 pixels), in 1/256 px.
 constexpr std::int64_t kSmallExtent = std::int64_t(32) << kFixedOrder;
 
-// shim:fast's setup of a triangle of at most kSmallExtent each way (the fine meshes' triangles): the same snapping,
-// area, facing, culling, pixel rectangle and fill rule as setup_triangle_llvmpipe, the edge functions formed in int32
-// straight from the vertices relative to the rectangle's first pixel (the same values as its int64 planes), no
-// bound to check; the same depth and colour planes. False, doing nothing, for a larger triangle.
-bool setup_small_fast(const DrawContext& dc, const ClipVertex& in0, const ClipVertex& in1, const ClipVertex& in2) {
-    const ClipVertex* v0 = &in0;
-    const ClipVertex* v1 = &in1;
-    const ClipVertex* v2 = &in2;
-    std::int32_t x[3] = {snap(v0->win.x), snap(v1->win.x), snap(v2->win.x)};
-    std::int32_t y[3] = {snap(v0->win.y), snap(v1->win.y), snap(v2->win.y)};
-    const std::int64_t minx = std::min({x[0], x[1], x[2]}), maxx = std::max({x[0], x[1], x[2]});
-    const std::int64_t miny = std::min({y[0], y[1], y[2]}), maxy = std::max({y[0], y[1], y[2]});
-    if (maxx - minx >= kSmallExtent || maxy - miny >= kSmallExtent) return false;
-    // Differences of coordinates below 2^13 apart: int32 products are exact.
-    const std::int32_t area = (x[0] - x[1]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[0] - y[1]);
+// shim:fast's setup of a triangle under kSmallExtent each way (the fine meshes' triangles), branch-free in SSE lanes:
+// the same snapping, area, facing, culling, pixel rectangle and fill rule as setup_triangle_llvmpipe, the edge
+// functions formed in int32 straight from the vertices relative to the rectangle's first pixel (the same values as
+// its int64 planes, with no bound to check), the same float operations for the depth and colour planes. False, doing
+// nothing, for a larger triangle.
+[[gnu::target("avx2,fma")]] bool setup_small_fast(const DrawContext& dc, const ClipVertex& in0, const ClipVertex& in1,
+                                                  const ClipVertex& in2) {
+    // Window positions (x, y, z, 1/w), and x, y snapped as snap() does: (v - 0.5) * 256, cvtps2dq.
+    __m128 w0 = _mm_loadu_ps(&in0.win.x), w1 = _mm_loadu_ps(&in1.win.x);
+    const __m128 w2 = _mm_loadu_ps(&in2.win.x);
+    const __m128 half = _mm_set1_ps(0.5f);
+    const auto fixed = [&](__m128 w) { return _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(w, half), _mm_set1_ps(kFixedOne))); };
+    __m128i s0 = fixed(w0), s1 = fixed(w1);
+    const __m128i s2 = fixed(w2);
+    // Lanes 0, 1: x and y of the rectangle's corners; their difference, wrapped, as unsigned below the extent.
+    const __m128i lo = _mm_min_epi32(_mm_min_epi32(s0, s1), s2), hi = _mm_max_epi32(_mm_max_epi32(s0, s1), s2);
+    const __m128i limit = _mm_set1_epi32(static_cast<std::int32_t>(kSmallExtent));
+    const __m128i extent = _mm_sub_epi32(hi, lo);
+    if (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_min_epu32(extent, limit), limit))) & 3) return false;
+    // x0 x1 x2 and y0 y1 y2 in lanes 0..2, and the edges' differences (dcdy: x_i - x_i+1; dcdx: y_i - y_i+1).
+    const auto coords = [](__m128i a, __m128i b, __m128i c, __m128i& x, __m128i& y) {
+        const __m128i ab = _mm_unpacklo_epi32(a, b), cc = _mm_shuffle_epi32(c, _MM_SHUFFLE(1, 1, 0, 0));
+        x = _mm_unpacklo_epi64(ab, cc);
+        y = _mm_unpackhi_epi64(ab, cc);
+    };
+    const auto next = [](__m128i v) { return _mm_shuffle_epi32(v, _MM_SHUFFLE(3, 0, 2, 1)); };
+    __m128i x, y;
+    coords(s0, s1, s2, x, y);
+    __m128i dcdy = _mm_sub_epi32(x, next(x)), dcdx = _mm_sub_epi32(y, next(y));
+    // (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1): differences below 2^13, exact in int32.
+    const __m128i products = _mm_mullo_epi32(dcdy, _mm_shuffle_epi32(dcdx, _MM_SHUFFLE(3, 0, 1, 2)));
+    const std::int32_t area = _mm_cvtsi128_si32(products) - _mm_extract_epi32(products, 2);
     if (area == 0) return true;
     const bool front = is_front(dc.state, area > 0);
     if (is_culled(dc.state, front)) return true;
+    const ClipVertex* v0 = &in0;
+    const ClipVertex* v1 = &in1;
     if (area < 0) { // rotate_fixed_position_01, as setup_triangle_llvmpipe
         std::swap(v0, v1);
-        std::swap(x[0], x[1]);
-        std::swap(y[0], y[1]);
+        std::swap(w0, w1);
+        std::swap(s0, s1);
+        coords(s0, s1, s2, x, y);
+        dcdy = _mm_sub_epi32(x, next(x));
+        dcdx = _mm_sub_epi32(y, next(y));
     }
+    // The pixel rectangle: ((min + 255) >> 8, (max + 255 | 256) >> 8) within the clip rectangle. A sum that wraps
+    // (a coordinate within 256 of 2^31) leaves it empty, as the exact sums do.
+    __m128i first = _mm_srai_epi32(_mm_add_epi32(lo, _mm_set1_epi32(255)), kFixedOrder);
+    __m128i last = _mm_srai_epi32(_mm_add_epi32(hi, _mm_setr_epi32(255, 256, 0, 0)), kFixedOrder);
+    first = _mm_max_epi32(first, _mm_setr_epi32(dc.clip_x0, dc.clip_y0, 0, 0));
+    last = _mm_min_epi32(last, _mm_setr_epi32(dc.clip_x1 - 1, dc.clip_y1 - 1, 0, 0));
+    if (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(first, last))) & 3) return true;
     FastTriangle t;
-    t.bx0 = static_cast<int>(std::max<std::int64_t>(dc.clip_x0, (minx + 255) >> kFixedOrder));
-    t.bx1 = static_cast<int>(std::min<std::int64_t>(dc.clip_x1 - 1, (maxx + 255) >> kFixedOrder));
-    t.by0 = static_cast<int>(std::max<std::int64_t>(dc.clip_y0, (miny + 255) >> kFixedOrder));
-    t.by1 = static_cast<int>(std::min<std::int64_t>(dc.clip_y1 - 1, (maxy + 256) >> kFixedOrder));
-    if (t.bx0 > t.bx1 || t.by0 > t.by1) return true;
-    // Every vertex within the extent of the rectangle's first pixel, which lies within [min, max + 256) each way.
-    const std::int32_t ox = t.bx0 << kFixedOrder, oy = t.by0 << kFixedOrder;
-    for (int i = 0; i < 3; ++i) {
-        const int j = i == 2 ? 0 : i + 1;
-        const std::int32_t dcdy = x[i] - x[j], dcdx = y[i] - y[j];
-        // c + dcdy * y - dcdx * x at the first pixel, c = dcdx * x_i - dcdy * y_i (+ 1: the fill rule's own edges).
-        t.base[i] = dcdx * (x[i] - ox) - dcdy * (y[i] - oy) + ((dcdx < 0 || (dcdx == 0 && dcdy < 0)) ? 1 : 0);
-        t.step_x[i] = -dcdx * static_cast<std::int32_t>(kFixedOne32);
-        t.step_y[i] = dcdy * static_cast<std::int32_t>(kFixedOne32);
-    }
-    const Setup s = attribute_setup(*v0, *v1, *v2);
-    t.cz = s.linear(v0->win.z, v1->win.z, v2->win.z);
-    t.color = fast_color_planes(dc, s, *v0, *v1, *v2, color_face(dc.state, front), color_sets(dc.state),
+    t.bx0 = _mm_cvtsi128_si32(first), t.by0 = _mm_extract_epi32(first, 1);
+    t.bx1 = _mm_cvtsi128_si32(last), t.by1 = _mm_extract_epi32(last, 1);
+    // c + dcdy * y - dcdx * x at the first pixel, c = dcdx * x_i - dcdy * y_i, + 1 on the fill rule's own edges
+    // (dcdx < 0, or dcdx == 0 and dcdy < 0); every vertex lies within the extent of the first pixel.
+    const __m128i origin = _mm_slli_epi32(first, kFixedOrder);
+    const __m128i ox = _mm_shuffle_epi32(origin, 0), oy = _mm_shuffle_epi32(origin, _MM_SHUFFLE(1, 1, 1, 1));
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i own = _mm_or_si128(_mm_cmpgt_epi32(zero, dcdx),
+                                     _mm_and_si128(_mm_cmpeq_epi32(dcdx, zero), _mm_cmpgt_epi32(zero, dcdy)));
+    const __m128i base = _mm_sub_epi32(_mm_sub_epi32(_mm_mullo_epi32(dcdx, _mm_sub_epi32(x, ox)),
+                                                     _mm_mullo_epi32(dcdy, _mm_sub_epi32(y, oy))), own);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(t.base), base);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(t.step_x), _mm_slli_epi32(_mm_sub_epi32(zero, dcdx), kFixedOrder));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(t.step_y), _mm_slli_epi32(dcdy, kFixedOrder));
+    // attribute_setup's operations in lanes: d01 = (dx01, dy01, dz01), d20 = (dx20, dy20, dz20), e - f = dx01 * dy20 -
+    // dy01 * dx20, ooa = 1 / (e - f).
+    const __m128 d01 = _mm_sub_ps(w0, w1), d20 = _mm_sub_ps(w2, w0);
+    const __m128 ef = _mm_mul_ps(d01, _mm_shuffle_ps(d20, d20, _MM_SHUFFLE(3, 2, 0, 1)));
+    const __m128 ooa = _mm_div_ss(_mm_set_ss(1.0f), _mm_sub_ss(ef, _mm_movehdup_ps(ef)));
+    const __m128 ooa4 = _mm_shuffle_ps(ooa, ooa, 0);
+    alignas(16) float c0[4], o01[4], o20[4];
+    _mm_store_ps(c0, _mm_sub_ps(w0, half));
+    _mm_store_ps(o01, _mm_mul_ps(d01, ooa4));
+    _mm_store_ps(o20, _mm_mul_ps(d20, ooa4));
+    Setup s;
+    s.x0_center = c0[0], s.y0_center = c0[1];
+    s.dx01_ooa = o01[0], s.dy01_ooa = o01[1], s.dx20_ooa = o20[0], s.dy20_ooa = o20[1];
+    t.cz = s.linear(v0->win.z, v1->win.z, in2.win.z);
+    t.color = fast_color_planes(dc, s, *v0, *v1, in2, color_face(dc.state, front), color_sets(dc.state),
                                 dc.state.flat);
     dc.fast_loop(dc.ops, t);
     return true;
