@@ -116,11 +116,12 @@ foreach(t IN ITEMS test_shim_raster test_shim_raster_softpipe test_shim_api)
   target_compile_definitions(${t} PRIVATE FFSHIM_OSMESA_DIR="$<TARGET_FILE_DIR:ffshim_osmesa>")
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
-# shim:fast's eight-pixel (AVX2) loop on a CPU whose AVX-512 would take the sixteen-pixel one: GALLIUM_OVERRIDE_CPU_CAPS=avx
-# turns AVX-512 off for the shim (Mesa reads the same variable; the tests compare against it under it).
-add_test(NAME "test_shim_raster: shim:fast's raster under GALLIUM_OVERRIDE_CPU_CAPS=avx" COMMAND test_shim_raster "[fast]")
-set_tests_properties("test_shim_raster: shim:fast's raster under GALLIUM_OVERRIDE_CPU_CAPS=avx" PROPERTIES
-  ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=avx")
+# shim:fast's eight-pixel (AVX2) loop on a CPU whose AVX-512 would take the sixteen-pixel one:
+# GALLIUM_OVERRIDE_CPU_CAPS=avx turns AVX-512 off for the shim (Mesa reads the same variable; the tests compare
+# against it under it).
+set(avx2_test "test_shim_raster: shim:fast's raster under GALLIUM_OVERRIDE_CPU_CAPS=avx")
+add_test(NAME ${avx2_test} COMMAND test_shim_raster "[fast]")
+set_tests_properties(${avx2_test} PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=avx")
 
 ffconform_add_test_program(test_shim_phong SOURCES test_shim_phong.cpp LIBS ffshim_api ffconform_reference ffconform_scenes PkgConfig::OSMESA)
 

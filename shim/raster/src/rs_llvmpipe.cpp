@@ -471,8 +471,9 @@ template <bool Fused, int Simd>
 
 // shim:fast's triangle as its pixel loop reads it: the edge functions at the first pixel of the pixel rectangle
 // (inclusive, y down) and their steps a pixel right and a row down, each an exact int32 whose every value over the
-// rectangle padded to whole blocks of sixteen (and one step past) stays below 2^30 in magnitude; llvmpipe's depth plane;
-// the colour planes, a channel per lane, the colour sum's two added into one, in the loop's units (255 for rgba8).
+// rectangle padded to whole blocks of sixteen (and one step past) stays below 2^30 in magnitude; llvmpipe's depth
+// plane; the colour planes, a channel per lane, the colour sum's two added into one, in the loop's units (255 for
+// rgba8).
 struct FastTriangle {
     std::int32_t base[4], step_x[4], step_y[4]; // three edges (lane 3: unused, for four-lane stores)
     int bx0, bx1, by0, by1;
@@ -526,7 +527,8 @@ void fast_loop(const FragmentOps& f, const FastTriangle& t) {
         const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
         if (bits == 0) return;
         if constexpr (ReplaceStencil) {
-            const auto keep = static_cast<std::uint8_t>(~f.write_mask), put = static_cast<std::uint8_t>(f.ref & f.write_mask);
+            const auto keep = static_cast<std::uint8_t>(~f.write_mask);
+            const auto put = static_cast<std::uint8_t>(f.ref & f.write_mask);
             std::uint8_t* stencil = stencil_plane + i;
             if (i + 8 <= pixels) { // eight bytes at once
                 const std::uint64_t bytes = 0x0101010101010101;
@@ -617,7 +619,8 @@ void fast_loop16(const FragmentOps& f, const FastTriangle& t) {
     const auto tail = static_cast<__mmask16>((1u << (width - (padded - 16))) - 1); // last block's columns
     __m512i row_e[3], down_e[3];
     for (int e = 0; e < 3; ++e) {
-        row_e[e] = _mm512_add_epi32(_mm512_set1_epi32(t.base[e]), _mm512_mullo_epi32(lane, _mm512_set1_epi32(t.step_x[e])));
+        const __m512i lane_x = _mm512_mullo_epi32(lane, _mm512_set1_epi32(t.step_x[e]));
+        row_e[e] = _mm512_add_epi32(_mm512_set1_epi32(t.base[e]), lane_x);
         down_e[e] = _mm512_set1_epi32(t.step_y[e]);
     }
     const __m512 fx0 = _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_set1_epi32(t.bx0), lane));
@@ -636,7 +639,8 @@ void fast_loop16(const FragmentOps& f, const FastTriangle& t) {
         __mmask16 pass = inside;
         if constexpr (Func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
             const __m512i d = _mm512_maskz_loadu_epi32(inside, depth);
-            pass = Func == GL_LESS ? _mm512_mask_cmpgt_epi32_mask(inside, d, z24) : _mm512_mask_cmpge_epi32_mask(inside, d, z24);
+            pass = Func == GL_LESS ? _mm512_mask_cmpgt_epi32_mask(inside, d, z24)
+                                   : _mm512_mask_cmpge_epi32_mask(inside, d, z24);
         }
         if (write_z) _mm512_mask_storeu_epi32(depth, pass, z24);
         if (pass == 0) return;
@@ -820,7 +824,9 @@ constexpr std::int64_t kSmallExtent = std::int64_t(32) << kFixedOrder;
     __m128 w0 = _mm_loadu_ps(&in0.win.x), w1 = _mm_loadu_ps(&in1.win.x);
     const __m128 w2 = _mm_loadu_ps(&in2.win.x);
     const __m128 half = _mm_set1_ps(0.5f);
-    const auto fixed = [&](__m128 w) { return _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(w, half), _mm_set1_ps(kFixedOne))); };
+    const auto fixed = [&](__m128 w) {
+        return _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(w, half), _mm_set1_ps(kFixedOne)));
+    };
     __m128i s0 = fixed(w0), s1 = fixed(w1);
     const __m128i s2 = fixed(w2);
     // Lanes 0, 1: x and y of the rectangle's corners; their difference, wrapped, as unsigned below the extent.
@@ -904,7 +910,8 @@ void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<fal
 
 FastLoop fast_loop_for(const DrawContext& dc) {
     const Arithmetic& a = dc.arithmetic;
-    if (a.profile != Profile::fast || dc.state.fragment || !a.fma || !cpu_has_fma() || !dc.ops.span_simd) return nullptr;
+    if (a.profile != Profile::fast || dc.state.fragment || !a.fma || !cpu_has_fma() || !dc.ops.span_simd)
+        return nullptr;
     const bool avx512 = a.avx512 && cpu_has_avx512();
     return dc.ops.rgba8 ? fast_loop_depth<true>(dc.ops, avx512) : fast_loop_depth<false>(dc.ops, avx512);
 }
