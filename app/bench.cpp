@@ -331,24 +331,25 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
         // Then rounds of a few frames per lane in a row, the lanes' order rotating per configuration and per round, so
         // that every lane's frames spread over the same stretch of time and no backend always follows the same one.
         // The lanes share one CPU, so a lane's first frame after another lane's refills the caches the other one
-        // evicted: it is not timed (kWarmFrames), and the next kTimedFrames are.
+        // evicted: it is not timed (kWarmFrames), and the next kTimedFrames are. A round's frames of a lane are one
+        // request, rendered back to back (the image of the last one comes back): the transfer of an image through the
+        // pipe, which evicts as much as a small frame touches, falls between rounds, not between timed frames.
         constexpr int kWarmFrames = 1, kTimedFrames = 3;
         int timed = 0;
         for (int round = 0; round == 0 || timed < options.repeat; ++round) {
             const int count = round == 0 ? 1 : std::min(kTimedFrames, options.repeat - timed);
+            const int first = round == 0 ? 0 : kWarmFrames; // frames of the request not timed
             for (std::size_t k = 0; k < lanes.size(); ++k) {
                 const std::size_t l = (c + k + static_cast<std::size_t>(round)) % lanes.size();
-                for (int f = round == 0 ? kWarmFrames : 0; f < kWarmFrames + count; ++f) {
-                    RenderOutcome out = lanes[l].worker.render(cfg.c.canonical, cfg.c.width, cfg.c.height, options.timeout_s);
-                    if (out.kind != RenderOutcome::Kind::ok)
-                        return std::fprintf(stderr, "ffconform: bench: %s on %s: %s\n", cfg.c.id.c_str(),
-                                            lanes[l].label.c_str(), out.message.c_str()), kExitBackend;
-                    Row& row = rows[l * configs.size() + c];
-                    if (round == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, out.ms};
-                    else if (f >= kWarmFrames) times[l].push_back(out.ms);
-                    if (round > 0 && timed + count == options.repeat && f + 1 == kWarmFrames + count)
-                        measure_error(truth[cfg.scene], out.image, row);
-                }
+                RenderOutcome out =
+                    lanes[l].worker.render(cfg.c.canonical, cfg.c.width, cfg.c.height, options.timeout_s, first + count);
+                if (out.kind != RenderOutcome::Kind::ok)
+                    return std::fprintf(stderr, "ffconform: bench: %s on %s: %s\n", cfg.c.id.c_str(),
+                                        lanes[l].label.c_str(), out.message.c_str()), kExitBackend;
+                Row& row = rows[l * configs.size() + c];
+                if (round == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, out.ms};
+                else times[l].insert(times[l].end(), out.frame_ms.begin() + first, out.frame_ms.end());
+                if (round > 0 && timed + count == options.repeat) measure_error(truth[cfg.scene], out.image, row);
             }
             if (round > 0) timed += count;
         }

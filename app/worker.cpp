@@ -205,20 +205,26 @@ int worker_main(const std::string& backend_name) {
         int width = static_cast<int>(in.u32());
         int height = static_cast<int>(in.u32());
         std::string canonical = in.str();
+        const std::uint32_t frames = in.u32();
         std::string reply;
-        if (!in.ok) return 3;
-        // The frame is timed, not the making of the buffers it renders into (alike for every backend).
+        if (!in.ok || frames == 0) return 3;
+        // Each frame is timed, not the making of the buffers it renders into (alike for every backend).
         Image image = blank_image(width, height);
-        auto t0 = std::chrono::steady_clock::now();
-        auto frame = backend->render_into(canonical, image);
-        double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        std::vector<double> times;
+        Status frame = Ok{};
+        for (std::uint32_t f = 0; f < frames && frame; ++f) {
+            auto t0 = std::chrono::steady_clock::now();
+            frame = backend->render_into(canonical, image);
+            times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
         if (!frame) {
             put_u32(reply, kRenderError);
-            put_f64(reply, ms);
+            put_f64(reply, times.back());
             put_str(reply, frame.error().message);
         } else {
             put_u32(reply, kRenderOk);
-            put_f64(reply, ms);
+            put_u32(reply, static_cast<std::uint32_t>(times.size()));
+            for (double ms : times) put_f64(reply, ms);
             put_u32(reply, static_cast<std::uint32_t>(image.width));
             put_u32(reply, static_cast<std::uint32_t>(image.height));
             put_u32(reply, (image.rgba_float.empty() ? 0u : kHasFloat) | (image.coverage.empty() ? 0u : kHasCoverage));
@@ -309,16 +315,18 @@ WorkerStart Worker::start(const std::string& executable, const std::string& back
     return result;
 }
 
-RenderOutcome Worker::render(const std::string& canonical, int width, int height, double timeout_s) {
+RenderOutcome Worker::render(const std::string& canonical, int width, int height, double timeout_s, int frames) {
     RenderOutcome outcome;
     std::string request;
+    frames = std::max(frames, 1);
     put_u32(request, static_cast<std::uint32_t>(width));
     put_u32(request, static_cast<std::uint32_t>(height));
     put_str(request, canonical);
+    put_u32(request, static_cast<std::uint32_t>(frames));
     // A worker that died between cases shows up here as a failed write (SIGPIPE is ignored by main).
     std::string reply;
     ReadStatus status = ReadStatus::closed;
-    if (send_frame(to_worker_, request)) status = read_frame(from_worker_, reply, deadline_after(timeout_s));
+    if (send_frame(to_worker_, request)) status = read_frame(from_worker_, reply, deadline_after(timeout_s * frames));
     if (status != ReadStatus::ok) {
         if (status == ReadStatus::timeout) {
             ::kill(pid_, SIGKILL);
@@ -334,12 +342,15 @@ RenderOutcome Worker::render(const std::string& canonical, int width, int height
     }
     Reader in{reply};
     std::uint32_t kind = in.u32();
-    outcome.ms = in.f64();
     if (kind == kRenderError) {
+        outcome.ms = in.f64();
         outcome.kind = RenderOutcome::Kind::error;
         outcome.message = in.str();
         return outcome;
     }
+    const std::uint32_t count = in.u32();
+    for (std::uint32_t f = 0; f < count && in.ok; ++f) outcome.frame_ms.push_back(in.f64());
+    if (!outcome.frame_ms.empty()) outcome.ms = outcome.frame_ms.back();
     Image& image = outcome.image;
     image.width = static_cast<int>(in.u32());
     image.height = static_cast<int>(in.u32());
@@ -348,7 +359,7 @@ RenderOutcome Worker::render(const std::string& canonical, int width, int height
     in.bytes(image.rgba8, pixels * 4);
     if (flags & kHasFloat) in.bytes(image.rgba_float, pixels * 4);
     if (flags & kHasCoverage) in.bytes(image.coverage, pixels);
-    if (!in.ok || image.width != width || image.height != height) {
+    if (!in.ok || image.width != width || image.height != height || count != static_cast<std::uint32_t>(frames)) {
         outcome.kind = RenderOutcome::Kind::error;
         outcome.message = "the worker sent a malformed frame";
     }

@@ -16,7 +16,8 @@ namespace ffc {
 struct RenderOutcome {
     enum class Kind { ok, error, crash, timeout } kind = Kind::ok;
     Image image;
-    double ms = 0.0;     // time the worker spent rendering (both readbacks)
+    double ms = 0.0;     // time the worker spent rendering (both readbacks); of the last frame, when several
+    std::vector<double> frame_ms; // every frame's time, in order (render's `frames`)
     std::string message; // error text, or the signal / exit status of a crashed worker
 };
 
@@ -39,8 +40,9 @@ class Worker {
     static constexpr double kMinStartSeconds = 30.0;
     WorkerStart start(const std::string& executable, const std::string& backend_name, double timeout_s, int cpu = -1);
     bool running() const { return pid_ > 0; }
-    // Renders one case. After a crash or timeout the worker is gone; start() a new one.
-    RenderOutcome render(const std::string& canonical, int width, int height, double timeout_s);
+    // Renders one case, `frames` times back to back into the same buffers (each frame timed, the image of the last
+    // one sent back; timeout_s per frame). After a crash or timeout the worker is gone; start() a new one.
+    RenderOutcome render(const std::string& canonical, int width, int height, double timeout_s, int frames = 1);
     void stop();
 
   private:
