@@ -492,6 +492,33 @@ namespace {
 // depth test passes (ReplaceStencil) or kept.
 #pragma GCC push_options
 #pragma GCC target("avx2,fma") // the lambdas', too
+// Eight lanes of AVX2 for walk_blocks: a mask is all ones in a covered lane.
+struct Lanes8 {
+    using Int = __m256i;
+    using Float = __m256;
+    using Mask = __m256i;
+    static constexpr int kWidth = 8;
+    static Int lane() { return _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7); }
+    static Int splat(std::int32_t v) { return _mm256_set1_epi32(v); }
+    static Int add(Int a, Int b) { return _mm256_add_epi32(a, b); }
+    static Int lane_times(std::int32_t step) { return _mm256_mullo_epi32(lane(), splat(step)); }
+    static Float columns(int x0) { return _mm256_cvtepi32_ps(add(splat(x0), lane())); }
+    static Float splat_f(float v) { return _mm256_set1_ps(v); }
+    static Float add_f(Float a, Float b) { return _mm256_add_ps(a, b); }
+    static Float madd_f(Float a, Float b, Float c) { return _mm256_fmadd_ps(a, b, c); }
+    static Mask inside(const Int (&ve)[3]) {
+        const Int zero = _mm256_setzero_si256();
+        const Int two = _mm256_and_si256(_mm256_cmpgt_epi32(ve[0], zero), _mm256_cmpgt_epi32(ve[1], zero));
+        return _mm256_and_si256(two, _mm256_cmpgt_epi32(ve[2], zero));
+    }
+    static Mask first_lanes(int n) { return _mm256_cmpgt_epi32(splat(n), lane()); }
+    static Mask both(Mask a, Mask b) { return _mm256_and_si256(a, b); }
+    static bool none(Mask m) { return _mm256_testz_si256(m, m); }
+};
+namespace lanes8 {
+#include "rs_fast_walk.h"
+} // namespace lanes8
+
 template <bool Rgba8, GLenum Func, bool ReplaceStencil>
 void fast_loop(const FragmentOps& f, const FastTriangle& t) {
     // Locals: stores through the planes could alias f, which would be read again per block.
@@ -501,18 +528,6 @@ void fast_loop(const FragmentOps& f, const FastTriangle& t) {
     float* const color32f = f.color32f;
     const bool write_z = f.depth && f.depth_write;
     const std::size_t pixels = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
-    const int width = t.bx1 - t.bx0 + 1;
-    const int padded = (width + 7) & ~7;
-    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i zero = _mm256_setzero_si256();
-    const __m256i tail = _mm256_cmpgt_epi32(_mm256_set1_epi32(width - (padded - 8)), lane); // last block's columns
-    __m256i row_e[3], down_e[3]; // row_e: the row's first block, stepped down a row at a time
-    for (int e = 0; e < 3; ++e) {
-        const __m256i lane_x = _mm256_mullo_epi32(lane, _mm256_set1_epi32(t.step_x[e]));
-        row_e[e] = _mm256_add_epi32(_mm256_set1_epi32(t.base[e]), lane_x);
-        down_e[e] = _mm256_set1_epi32(t.step_y[e]);
-    }
-    const __m256 fx0 = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(t.bx0), lane));
     // The eight pixels from storage index i whose lanes `inside` sets, at columns fx, of colours row + dadx * fx (row:
     // the colour planes' a0 + dady * y): depth, stencil and colour.
     const auto shade_block = [&](std::size_t i, __m256i inside, __m256 fx, __m256 fy, const __m256 (&row)[4])
@@ -556,42 +571,7 @@ void fast_loop(const FragmentOps& f, const FastTriangle& t) {
             store_float_pixels(color32f + i * 4, pass, v);
         }
     };
-    const auto color_row = [&](__m256 fy, __m256 (&row)[4]) [[gnu::always_inline]] {
-        for (int ch = 0; ch < 4; ++ch)
-            row[ch] = _mm256_fmadd_ps(_mm256_set1_ps(t.color.dady[ch]), fy, _mm256_set1_ps(t.color.a0[ch]));
-    };
-    if (padded == 8) { // one block per row (a fine mesh's triangles): the colours' row only where a pixel is covered
-        for (int py = t.by0; py <= t.by1; ++py) {
-            __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(row_e[0], zero), _mm256_cmpgt_epi32(row_e[1], zero));
-            inside = _mm256_and_si256(_mm256_and_si256(inside, _mm256_cmpgt_epi32(row_e[2], zero)), tail);
-            for (int e = 0; e < 3; ++e) row_e[e] = _mm256_add_epi32(row_e[e], down_e[e]);
-            if (_mm256_testz_si256(inside, inside)) continue;
-            const __m256 fy = _mm256_set1_ps(static_cast<float>(py));
-            __m256 row[4];
-            color_row(fy, row);
-            shade_block(pixel_index(f, t.bx0, py), inside, fx0, fy, row);
-        }
-        return;
-    }
-    __m256i block_x[3];
-    for (int e = 0; e < 3; ++e) block_x[e] = _mm256_set1_epi32(t.step_x[e] * 8);
-    for (int py = t.by0; py <= t.by1; ++py) {
-        __m256i ve[3] = {row_e[0], row_e[1], row_e[2]};
-        for (int e = 0; e < 3; ++e) row_e[e] = _mm256_add_epi32(row_e[e], down_e[e]);
-        const __m256 fy = _mm256_set1_ps(static_cast<float>(py));
-        __m256 row[4];
-        color_row(fy, row);
-        const std::size_t i_row = pixel_index(f, t.bx0, py);
-        __m256 fx = fx0;
-        for (int b = 0; b < padded; b += 8, fx = _mm256_add_ps(fx, _mm256_set1_ps(8.0f))) {
-            __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(ve[0], zero), _mm256_cmpgt_epi32(ve[1], zero));
-            inside = _mm256_and_si256(inside, _mm256_cmpgt_epi32(ve[2], zero));
-            for (int e = 0; e < 3; ++e) ve[e] = _mm256_add_epi32(ve[e], block_x[e]);
-            if (b + 8 == padded) inside = _mm256_and_si256(inside, tail);
-            if (_mm256_testz_si256(inside, inside)) continue;
-            shade_block(i_row + static_cast<std::size_t>(b), inside, fx, fy, row);
-        }
-    }
+    lanes8::walk_blocks<Lanes8>(f, t, shade_block);
 }
 #pragma GCC pop_options
 
@@ -605,6 +585,33 @@ void fast_loop(const FragmentOps& f, const FastTriangle& t) {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// Sixteen lanes of AVX-512 for walk_blocks: a mask register's bit per covered lane.
+struct Lanes16 {
+    using Int = __m512i;
+    using Float = __m512;
+    using Mask = __mmask16;
+    static constexpr int kWidth = 16;
+    static Int lane() { return _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15); }
+    static Int splat(std::int32_t v) { return _mm512_set1_epi32(v); }
+    static Int add(Int a, Int b) { return _mm512_add_epi32(a, b); }
+    static Int lane_times(std::int32_t step) { return _mm512_mullo_epi32(lane(), splat(step)); }
+    static Float columns(int x0) { return _mm512_cvtepi32_ps(add(splat(x0), lane())); }
+    static Float splat_f(float v) { return _mm512_set1_ps(v); }
+    static Float add_f(Float a, Float b) { return _mm512_add_ps(a, b); }
+    static Float madd_f(Float a, Float b, Float c) { return _mm512_fmadd_ps(a, b, c); }
+    static Mask inside(const Int (&ve)[3]) {
+        const Int zero = _mm512_setzero_si512();
+        const Mask k = _mm512_mask_cmpgt_epi32_mask(_mm512_cmpgt_epi32_mask(ve[0], zero), ve[1], zero);
+        return _mm512_mask_cmpgt_epi32_mask(k, ve[2], zero);
+    }
+    static Mask first_lanes(int n) { return static_cast<Mask>((1u << n) - 1); } // 1 <= n <= 16
+    static Mask both(Mask a, Mask b) { return static_cast<Mask>(a & b); }
+    static bool none(Mask m) { return m == 0; }
+};
+namespace lanes16 {
+#include "rs_fast_walk.h"
+} // namespace lanes16
+
 template <bool Rgba8, GLenum Func, bool ReplaceStencil>
 void fast_loop16(const FragmentOps& f, const FastTriangle& t) {
     std::uint32_t* const depth_plane = f.depth_plane;
@@ -612,23 +619,6 @@ void fast_loop16(const FragmentOps& f, const FastTriangle& t) {
     std::uint8_t* const color8 = f.color8;
     float* const color32f = f.color32f;
     const bool write_z = f.depth && f.depth_write;
-    const int width = t.bx1 - t.bx0 + 1;
-    const int padded = (width + 15) & ~15;
-    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    const __m512i zero = _mm512_setzero_si512();
-    const auto tail = static_cast<__mmask16>((1u << (width - (padded - 16))) - 1); // last block's columns
-    __m512i row_e[3], down_e[3];
-    for (int e = 0; e < 3; ++e) {
-        const __m512i lane_x = _mm512_mullo_epi32(lane, _mm512_set1_epi32(t.step_x[e]));
-        row_e[e] = _mm512_add_epi32(_mm512_set1_epi32(t.base[e]), lane_x);
-        down_e[e] = _mm512_set1_epi32(t.step_y[e]);
-    }
-    const __m512 fx0 = _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_set1_epi32(t.bx0), lane));
-    const auto inside_of = [&](const __m512i (&ve)[3]) {
-        __mmask16 k = _mm512_cmpgt_epi32_mask(ve[0], zero);
-        k = _mm512_mask_cmpgt_epi32_mask(k, ve[1], zero);
-        return _mm512_mask_cmpgt_epi32_mask(k, ve[2], zero);
-    };
     const auto shade_block = [&](std::size_t i, __mmask16 inside, __m512 fx, __m512 fy, const __m512 (&row)[4]) {
         // z24_lanes in sixteen lanes: the same operations.
         const __m512 z = _mm512_fmadd_ps(_mm512_set1_ps(t.cz.dady), fy,
@@ -678,40 +668,7 @@ void fast_loop16(const FragmentOps& f, const FastTriangle& t) {
             }
         }
     };
-    const auto color_row = [&](__m512 fy, __m512 (&row)[4]) {
-        for (int ch = 0; ch < 4; ++ch)
-            row[ch] = _mm512_fmadd_ps(_mm512_set1_ps(t.color.dady[ch]), fy, _mm512_set1_ps(t.color.a0[ch]));
-    };
-    if (padded == 16) { // one block per row: the colours' row only where a pixel is covered
-        for (int py = t.by0; py <= t.by1; ++py) {
-            const __mmask16 inside = inside_of(row_e) & tail;
-            for (int e = 0; e < 3; ++e) row_e[e] = _mm512_add_epi32(row_e[e], down_e[e]);
-            if (inside == 0) continue;
-            const __m512 fy = _mm512_set1_ps(static_cast<float>(py));
-            __m512 row[4];
-            color_row(fy, row);
-            shade_block(pixel_index(f, t.bx0, py), inside, fx0, fy, row);
-        }
-        return;
-    }
-    __m512i block_x[3];
-    for (int e = 0; e < 3; ++e) block_x[e] = _mm512_set1_epi32(t.step_x[e] * 16);
-    for (int py = t.by0; py <= t.by1; ++py) {
-        __m512i ve[3] = {row_e[0], row_e[1], row_e[2]};
-        for (int e = 0; e < 3; ++e) row_e[e] = _mm512_add_epi32(row_e[e], down_e[e]);
-        const __m512 fy = _mm512_set1_ps(static_cast<float>(py));
-        __m512 row[4];
-        color_row(fy, row);
-        const std::size_t i_row = pixel_index(f, t.bx0, py);
-        __m512 fx = fx0;
-        for (int b = 0; b < padded; b += 16, fx = _mm512_add_ps(fx, _mm512_set1_ps(16.0f))) {
-            __mmask16 inside = inside_of(ve);
-            for (int e = 0; e < 3; ++e) ve[e] = _mm512_add_epi32(ve[e], block_x[e]);
-            if (b + 16 == padded) inside &= tail;
-            if (inside == 0) continue;
-            shade_block(i_row + static_cast<std::size_t>(b), inside, fx, fy, row);
-        }
-    }
+    lanes16::walk_blocks<Lanes16>(f, t, shade_block);
 }
 #pragma GCC diagnostic pop
 #pragma GCC pop_options
