@@ -483,13 +483,6 @@ struct FastTriangle {
 
 namespace {
 
-// shim:fast's raster, for a triangle whose colours are planes, in a state the AVX2 span writer handles. The coverage
-// is llvmpipe's, bit for bit: the same edge functions, in int32 lanes. So is the depth: llvmpipe's fused plane and
-// unorm24 rounding. The colours trade: one fma per channel and eight pixels from a per-row base; into rgba8 the
-// planes are of 255 * colour, rounded by cvtps2dq and saturated by the packs (NaN to 0 as llvmpipe). Eight pixels per
-// step from the triangle's first column, covered or not (no run search, no span buffers). Compiled per depth function
-// (Func: GL_LESS, GL_LEQUAL, or GL_ALWAYS for any state without a depth test) and for the stencil replaced where the
-// depth test passes (ReplaceStencil) or kept.
 #pragma GCC push_options
 #pragma GCC target("avx2,fma") // the lambdas', too
 // Eight lanes of AVX2 for walk_blocks: a mask is all ones in a covered lane.
@@ -519,6 +512,13 @@ namespace lanes8 {
 #include "rs_fast_walk.h"
 } // namespace lanes8
 
+// shim:fast's raster, for a triangle whose colours are planes, in a state the AVX2 span writer handles. The coverage
+// is llvmpipe's, bit for bit: the same edge functions, in int32 lanes. So is the depth: llvmpipe's fused plane and
+// unorm24 rounding. The colours trade: one fma per channel and eight pixels from a per-row base; into rgba8 the
+// planes are of 255 * colour, rounded by cvtps2dq and saturated by the packs (NaN to 0 as llvmpipe). Eight pixels per
+// step from the triangle's first column, covered or not (walk_blocks; no run search, no span buffers). Compiled per
+// depth function (Func: GL_LESS, GL_LEQUAL, or GL_ALWAYS for any state without a depth test) and for the stencil
+// replaced where the depth test passes (ReplaceStencil) or kept.
 template <bool Rgba8, GLenum Func, bool ReplaceStencil>
 void fast_loop(const FragmentOps& f, const FastTriangle& t) {
     // Locals: stores through the planes could alias f, which would be read again per block.
