@@ -766,8 +766,9 @@ bool rasterize_fast_planes(const DrawContext& dc, const Triangle& t, const Setup
     return true;
 }
 
-// Below this extent in fixed point (32 pixels) either way, every edge function over a triangle's padded pixel
-// rectangle is below 2^28 in magnitude: |dcdx| * (x extent + 17 pixels) + |dcdy| * (y extent + 2 pixels), in 1/256 px.
+// Below this extent in fixed point (32 pixels) either way, every edge function over a triangle's pixel rectangle
+// padded to blocks of sixteen is below 2^29 in magnitude: at most |dcdx| (2 x extent + 17 pixels) + |dcdy| (2 y extent
+// + 2 pixels) in 1/256 px, each slope and extent below 2^13.
 constexpr std::int64_t kSmallExtent = std::int64_t(32) << kFixedOrder;
 
 // shim:fast's setup of a triangle under kSmallExtent each way (the fine meshes' triangles), branch-free in SSE lanes:
