@@ -85,7 +85,8 @@ struct DrawContext {
 };
 
 // shim:fast's pixel loop for the draw's state: its profile, no fragment shader, FMA and AVX2 on the CPU, and a
-// fragment state the AVX2 span writer handles (FragmentOps::span_simd); else null.
+// fragment state the AVX2 span writer handles (FragmentOps::span_simd); else null. Sixteen pixels per step where
+// Arithmetic::avx512 is set and the CPU has AVX-512, else eight.
 FastLoop fast_loop_for(const DrawContext& dc);
 
 // Triangle setup and rasterization; v2 is the provoking vertex.
