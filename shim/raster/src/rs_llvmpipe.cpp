@@ -698,18 +698,21 @@ bool cpu_has_avx512() {
 }
 
 // The shared terms of the attributes' planes (lp_state_setup.c init_args), on the unsnapped float positions.
-Setup attribute_setup(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2) {
+[[gnu::always_inline]] inline Setup attribute_setup(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2) {
+    // The scalar operations in lanes x and y: d01 = v0 - v1, d20 = v2 - v0, e - f = dx01 * dy20 - dy01 * dx20,
+    // ooa = 1 / (e - f), then d01 * ooa, d20 * ooa and v0 - 0.5.
+    const __m128 w0 = _mm_loadu_ps(&v0.win.x), w1 = _mm_loadu_ps(&v1.win.x), w2 = _mm_loadu_ps(&v2.win.x);
+    const __m128 d01 = _mm_sub_ps(w0, w1), d20 = _mm_sub_ps(w2, w0);
+    const __m128 ef = _mm_mul_ps(d01, _mm_shuffle_ps(d20, d20, _MM_SHUFFLE(3, 2, 0, 1))); // (e, f)
+    const __m128 ooa = _mm_div_ss(_mm_set_ss(1.0f), _mm_sub_ss(ef, _mm_shuffle_ps(ef, ef, _MM_SHUFFLE(1, 1, 1, 1))));
+    const __m128 ooa4 = _mm_shuffle_ps(ooa, ooa, 0);
+    alignas(16) float c0[4], o01[4], o20[4];
+    _mm_store_ps(c0, _mm_sub_ps(w0, _mm_set1_ps(0.5f)));
+    _mm_store_ps(o01, _mm_mul_ps(d01, ooa4));
+    _mm_store_ps(o20, _mm_mul_ps(d20, ooa4));
     Setup s;
-    s.x0_center = v0.win.x - 0.5f;
-    s.y0_center = v0.win.y - 0.5f;
-    const float dx01 = v0.win.x - v1.win.x, dy01 = v0.win.y - v1.win.y;
-    const float dx20 = v2.win.x - v0.win.x, dy20 = v2.win.y - v0.win.y;
-    const float e = dx01 * dy20, f = dy01 * dx20;
-    const float ooa = 1.0f / (e - f);
-    s.dy20_ooa = dy20 * ooa;
-    s.dy01_ooa = dy01 * ooa;
-    s.dx20_ooa = dx20 * ooa;
-    s.dx01_ooa = dx01 * ooa;
+    s.x0_center = c0[0], s.y0_center = c0[1];
+    s.dx01_ooa = o01[0], s.dy01_ooa = o01[1], s.dx20_ooa = o20[0], s.dy20_ooa = o20[1];
     return s;
 }
 
@@ -779,7 +782,7 @@ constexpr std::int64_t kSmallExtent = std::int64_t(32) << kFixedOrder;
 [[gnu::target("avx2,fma")]] bool setup_small_fast(const DrawContext& dc, const ClipVertex& in0, const ClipVertex& in1,
                                                   const ClipVertex& in2) {
     // Window positions (x, y, z, 1/w), and x, y snapped as snap() does: (v - 0.5) * 256, cvtps2dq.
-    __m128 w0 = _mm_loadu_ps(&in0.win.x), w1 = _mm_loadu_ps(&in1.win.x);
+    const __m128 w0 = _mm_loadu_ps(&in0.win.x), w1 = _mm_loadu_ps(&in1.win.x);
     const __m128 w2 = _mm_loadu_ps(&in2.win.x);
     const __m128 half = _mm_set1_ps(0.5f);
     const auto fixed = [&](__m128 w) {
@@ -812,7 +815,6 @@ constexpr std::int64_t kSmallExtent = std::int64_t(32) << kFixedOrder;
     const ClipVertex* v1 = &in1;
     if (area < 0) { // rotate_fixed_position_01, as setup_triangle_llvmpipe
         std::swap(v0, v1);
-        std::swap(w0, w1);
         std::swap(s0, s1);
         coords(s0, s1, s2, x, y);
         dcdy = _mm_sub_epi32(x, next(x));
@@ -840,19 +842,7 @@ constexpr std::int64_t kSmallExtent = std::int64_t(32) << kFixedOrder;
     _mm_storeu_si128(reinterpret_cast<__m128i*>(t.base), base);
     _mm_storeu_si128(reinterpret_cast<__m128i*>(t.step_x), _mm_slli_epi32(_mm_sub_epi32(zero, dcdx), kFixedOrder));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(t.step_y), _mm_slli_epi32(dcdy, kFixedOrder));
-    // attribute_setup's operations in lanes: d01 = (dx01, dy01, dz01), d20 = (dx20, dy20, dz20), e - f = dx01 * dy20 -
-    // dy01 * dx20, ooa = 1 / (e - f).
-    const __m128 d01 = _mm_sub_ps(w0, w1), d20 = _mm_sub_ps(w2, w0);
-    const __m128 ef = _mm_mul_ps(d01, _mm_shuffle_ps(d20, d20, _MM_SHUFFLE(3, 2, 0, 1)));
-    const __m128 ooa = _mm_div_ss(_mm_set_ss(1.0f), _mm_sub_ss(ef, _mm_movehdup_ps(ef)));
-    const __m128 ooa4 = _mm_shuffle_ps(ooa, ooa, 0);
-    alignas(16) float c0[4], o01[4], o20[4];
-    _mm_store_ps(c0, _mm_sub_ps(w0, half));
-    _mm_store_ps(o01, _mm_mul_ps(d01, ooa4));
-    _mm_store_ps(o20, _mm_mul_ps(d20, ooa4));
-    Setup s;
-    s.x0_center = c0[0], s.y0_center = c0[1];
-    s.dx01_ooa = o01[0], s.dy01_ooa = o01[1], s.dx20_ooa = o20[0], s.dy20_ooa = o20[1];
+    const Setup s = attribute_setup(*v0, *v1, in2);
     t.cz = s.linear(v0->win.z, v1->win.z, in2.win.z);
     t.color = fast_color_planes(dc, s, *v0, *v1, in2, color_face(dc.state, front), color_sets(dc.state),
                                 dc.state.flat);
