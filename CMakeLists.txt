@@ -35,12 +35,8 @@ find_package(Threads REQUIRED)
 
 include(cmake/FFConformSuite.cmake)
 
-# Headers every component shares: Error/Result, Case, GlTable (scenes/include), Image (compare/include).
-add_library(ffconform_common INTERFACE)
-target_include_directories(ffconform_common INTERFACE
-  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/include ${CMAKE_CURRENT_SOURCE_DIR}/compare/include)
-
 add_subdirectory(shim)
+add_subdirectory(core)
 add_subdirectory(scenes)
 add_subdirectory(compare)
 add_subdirectory(reference)

@@ -55,38 +55,6 @@ struct ModelError {
     std::string what;
 };
 
-double number_at(const json& object, const char* key, double fallback) {
-    if (!object.is_object() || !object.contains(key)) return fallback;
-    const json& v = object.at(key);
-    if (!v.is_number()) throw ModelError{std::string("\"") + key + "\" is not a number"};
-    return v.get<double>();
-}
-
-Rgba rgba_at(const json& object, const char* key, Rgba fallback) {
-    if (!object.is_object() || !object.contains(key)) return fallback;
-    const json& v = object.at(key);
-    if (!v.is_array() || v.size() != 4) throw ModelError{std::string("\"") + key + "\" is not 4 numbers"};
-    Rgba out{};
-    for (std::size_t i = 0; i < 4; ++i)
-        out[i] = v[i].get<double>();
-    return out;
-}
-
-std::string string_at(const json& object, const char* key, const std::string& fallback) {
-    if (!object.is_object() || !object.contains(key)) return fallback;
-    const json& v = object.at(key);
-    return v.is_string() ? v.get<std::string>() : std::string();
-}
-
-bool bool_at(const json& object, const char* key, bool fallback) {
-    if (!object.is_object() || !object.contains(key)) return fallback;
-    return object.at(key).is_boolean() && object.at(key).get<bool>();
-}
-
-bool empty_ops(const json& object, const char* key) {
-    return !object.contains(key) || (object.at(key).is_array() && object.at(key).empty());
-}
-
 struct Light {
     Rgba ambient, diffuse, specular, position;
     Vec3 spot_direction;
@@ -97,15 +65,6 @@ struct Material {
     double shininess = 0;
 };
 
-void merge_material(const json& block, Material& m) {
-    if (!block.is_object()) return;
-    m.ambient = rgba_at(block, "ambient", m.ambient);
-    m.diffuse = rgba_at(block, "diffuse", m.diffuse);
-    m.specular = rgba_at(block, "specular", m.specular);
-    m.emission = rgba_at(block, "emission", m.emission);
-    m.shininess = number_at(block, "shininess", m.shininess);
-}
-
 struct VertexColour {
     Rgba rgba{};
     bool outside_cone = false;
@@ -114,20 +73,22 @@ struct VertexColour {
 // The lit colour of one vertex (eye space: the modelview is the identity), clamped as GL clamps it.
 VertexColour light_vertex(Vec3 v, Vec3 n, const Light& light, const Material& m, const Rgba& scene_ambient,
                           bool local_viewer, bool separate_specular) {
-    const bool positional = light.position[3] != 0.0;
+    const ffshim::LightClass kind = ffshim::classify_light(light.position[3], light.cutoff, light.k0, light.k1,
+                                                           light.k2, ffshim::LightRules::spec);
+    const bool positional = kind.positional;
     Vec3 p{light.position[0], light.position[1], light.position[2]};
     Vec3 vp = positional ? p * (1.0 / light.position[3]) - v : p;
     const double d = std::sqrt(dot(vp, vp));
     const Vec3 l = normalized(vp);
     double att = 1.0;
-    if (positional) {
+    if (kind.attenuated) {
         const double denominator = light.k0 + light.k1 * d + light.k2 * d * d;
         if (!(denominator > 0)) throw ModelError{"the attenuation denominator k0 + k1 d + k2 d^2 is 0"};
         att = 1.0 / denominator;
     }
     VertexColour out;
     double spot = 1.0;
-    if (light.cutoff != 180.0) {
+    if (kind.spot) {
         const double s = dot(l * -1.0, normalized(light.spot_direction));
         out.outside_cone = !(s >= std::cos(light.cutoff * std::numbers::pi / 180.0));
         spot = out.outside_cone ? 0.0 : std::pow(std::max(s, 0.0), light.exponent);
@@ -154,73 +115,47 @@ VertexColour light_vertex(Vec3 v, Vec3 n, const Light& light, const Material& m,
     return out;
 }
 
-CurveModel model_of(const json& scene) {
-    static const std::vector<std::string> understood = {
-        "name",           "size",        "tolerance",   "clear_color", "depth_test",
-        "depth_func",     "cull_face",   "front_face",  "projection",  "modelview",
-        "lighting",       "lights",      "light_model", "material",    "normalize",
-        "rescale_normal", "shade_model", "color",       "objects"};
-    for (const auto& [key, value] : scene.items())
-        if (std::find(understood.begin(), understood.end(), key) == understood.end())
-            throw ModelError{"\"" + key + "\" is not modelled (curves models one light on one plane)"};
-    if (!bool_at(scene, "lighting", false)) throw ModelError{"\"lighting\" is not true"};
-    if (!empty_ops(scene, "modelview"))
-        throw ModelError{"\"modelview\" is not empty (the model works in eye space)"};
-    const std::string shade = string_at(scene, "shade_model", "smooth");
-    if (shade != "smooth" && shade != "flat")
-        throw ModelError{"\"shade_model\" \"" + shade + "\" is not modelled"};
+Rgba rgba(const scene::Vec4& v) { return {v[0], v[1], v[2], v[3]}; }
 
-    const json& lights = scene.contains("lights") ? scene.at("lights") : json::array();
-    if (!lights.is_array() || lights.size() != 1)
-        throw ModelError{"\"lights\" does not hold exactly one light"};
-    const json& lj = lights[0];
-    const bool first = number_at(lj, "index", 0) == 0;
-    const std::string space = string_at(lj, "space", "eye");
-    if (space != "eye" && space != "camera") throw ModelError{"lights[0].space is an op list (not modelled)"};
+// The model of one step, from the case's typed scene; a scene beyond one light on one plane in eye space
+// is refused, naming what is not modelled.
+CurveModel model_of(const scene::Scene& s) {
+    using scene::Scene;
+    if (!s.lighting) throw ModelError{"\"lighting\" is not true"};
+    if (!s.modelview.empty()) throw ModelError{"\"modelview\" is not empty (the model works in eye space)"};
+    if (s.shade_model == Scene::Shade::Phong) throw ModelError{"\"shade_model\" \"phong\" is not modelled"};
+    if (s.specular_model != Scene::Specular::Blinn) throw ModelError{"\"specular_model\" is not modelled"};
+    if (s.color_material) throw ModelError{"\"color_material\" is not modelled"};
+    if (s.lights.size() != 1) throw ModelError{"\"lights\" does not hold exactly one light"};
+    const scene::Light& l = s.lights[0];
+    if (l.space == scene::LightSpace::Ops) throw ModelError{"lights[0].space is an op list (not modelled)"};
+    // The model is the spec's equation; where Mesa classifies the light otherwise, no one model fits both.
+    if (!(scene::light_class(l, ffshim::LightRules::spec) == scene::light_class(l, ffshim::LightRules::mesa)))
+        throw ModelError{"lights[0]: Mesa and the spec give this light different terms (not modelled)"};
     Light light;
-    light.ambient = rgba_at(lj, "ambient", {0, 0, 0, 1});
-    light.diffuse = rgba_at(lj, "diffuse", first ? Rgba{1, 1, 1, 1} : Rgba{0, 0, 0, 1});
-    light.specular = rgba_at(lj, "specular", first ? Rgba{1, 1, 1, 1} : Rgba{0, 0, 0, 1});
-    light.position = rgba_at(lj, "position", {0, 0, 1, 0});
-    if (lj.contains("spot_direction")) {
-        const json& s = lj.at("spot_direction");
-        if (!s.is_array() || s.size() != 3) throw ModelError{"lights[0].spot_direction is not 3 numbers"};
-        light.spot_direction = {s[0].get<double>(), s[1].get<double>(), s[2].get<double>()};
-    } else {
-        light.spot_direction = {0, 0, -1};
-    }
-    light.exponent = number_at(lj, "spot_exponent", 0);
-    light.cutoff = number_at(lj, "spot_cutoff", 180);
-    light.k0 = number_at(lj, "constant_attenuation", 1);
-    light.k1 = number_at(lj, "linear_attenuation", 0);
-    light.k2 = number_at(lj, "quadratic_attenuation", 0);
-    if (light.position[3] == 0.0 && light.cutoff != 180.0)
-        throw ModelError{"a directional spotlight (the spec applies the cone, Mesa does not; not modelled)"};
+    light.ambient = rgba(l.ambient);
+    light.diffuse = rgba(l.diffuse);
+    light.specular = rgba(l.specular);
+    light.position = rgba(l.position);
+    light.spot_direction = {l.spot_direction[0], l.spot_direction[1], l.spot_direction[2]};
+    light.exponent = l.spot_exponent;
+    light.cutoff = l.spot_cutoff;
+    light.k0 = l.constant_attenuation;
+    light.k1 = l.linear_attenuation;
+    light.k2 = l.quadratic_attenuation;
+    const scene::Material front = s.front_material();
+    Material material{rgba(front.ambient), rgba(front.diffuse), rgba(front.specular), rgba(front.emission),
+                      front.shininess};
 
-    const json& lm = scene.contains("light_model") ? scene.at("light_model") : json::object();
-    const Rgba scene_ambient = rgba_at(lm, "ambient", {0.2, 0.2, 0.2, 1});
-    const bool local_viewer = bool_at(lm, "local_viewer", false);
-    const bool separate = string_at(lm, "color_control", "single_color") == "separate_specular_color";
-
-    Material material;
-    if (scene.contains("material")) {
-        merge_material(scene.at("material").value("front_and_back", json()), material);
-        merge_material(scene.at("material").value("front", json()), material);
-    }
-
-    const json& objects = scene.contains("objects") ? scene.at("objects") : json::array();
-    if (!objects.is_array() || objects.size() != 1)
-        throw ModelError{"\"objects\" does not hold exactly one object"};
-    const json& plane = objects[0];
-    if (string_at(plane, "type", "") != "plane") throw ModelError{"objects[0] is not a plane"};
-    if (!empty_ops(plane, "transform")) throw ModelError{"objects[0].transform is not empty"};
-    if (plane.contains("divisions") && plane.at("divisions") != json::array({1, 1}))
+    if (s.objects.size() != 1) throw ModelError{"\"objects\" does not hold exactly one object"};
+    const scene::Object& plane = s.objects[0];
+    if (plane.type != scene::ObjectType::Plane) throw ModelError{"objects[0] is not a plane"};
+    if (!plane.transform.empty()) throw ModelError{"objects[0].transform is not empty"};
+    if (plane.plane_divisions != std::array<int, 2>{1, 1})
         throw ModelError{"objects[0].divisions is not [1, 1] (the model lights the four corners)"};
-    double w = 2, h = 2;
-    if (plane.contains("size")) {
-        w = plane.at("size")[0].get<double>();
-        h = plane.at("size")[1].get<double>();
-    }
+    const double w = plane.plane_size[0], h = plane.plane_size[1];
+    const Rgba scene_ambient = rgba(s.light_model_ambient);
+    const bool local_viewer = s.local_viewer, separate = s.separate_specular;
 
     CurveModel model;
     Rgba low{1, 1, 1, 1}, high{0, 0, 0, 0};
@@ -290,7 +225,7 @@ Result<std::vector<Ramp>> load_ramps(const std::vector<std::string>& inputs) {
         Step step;
         step.param = c.id.substr(equals + 1);
         try {
-            step.model = model_of(json::parse(c.canonical));
+            step.model = model_of(*c.scene);
         } catch (const ModelError& e) {
             return Error{what + e.what};
         } catch (const std::exception& e) {
@@ -632,9 +567,9 @@ Status write_json(const std::string& path, const std::vector<Ramp>& ramps,
 
 } // namespace
 
-Result<CurveModel> curve_model(const std::string& canonical) {
+Result<CurveModel> curve_model(const scene::Scene& scene) {
     try {
-        return model_of(json::parse(canonical));
+        return model_of(scene);
     } catch (const ModelError& e) {
         return Error{e.what};
     } catch (const std::exception& e) {

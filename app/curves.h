@@ -13,6 +13,7 @@
 #pragma once
 
 #include "ffconform/error.h"
+#include "ffconform/scene.h"
 
 #include <array>
 #include <string>
@@ -38,7 +39,7 @@ struct CurveModel {
     double spread = 0.0; // largest difference of a channel between the plane's corners
     bool outside_cone = false;
 };
-Result<CurveModel> curve_model(const std::string& canonical);
+Result<CurveModel> curve_model(const scene::Scene& scene);
 
 // Prints the table, writes --json, returns the exit code: 0 every property holds on every backend,
 // 1 some property is broken, 2 bad input, 3 a backend could not start or render.

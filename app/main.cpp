@@ -40,7 +40,7 @@ int coverage_command(const std::vector<Case>& cases, bool json) {
     const auto& rows = coverage_classes();
     std::vector<std::size_t> counts(rows.size(), 0);
     for (const Case& c : cases) {
-        auto exercised = classes_exercised(c.canonical);
+        auto exercised = classes_exercised(*c.scene);
         if (!exercised) {
             std::fprintf(stderr, "ffconform: %s: %s\n", c.id.c_str(), exercised.error().message.c_str());
             return kExitBadInput;

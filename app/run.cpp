@@ -530,11 +530,12 @@ int run_command(const RunOptions& options) {
                     const std::string mask_key = std::string("knife-edge mask, epsilon ") + epsilon + ", of " + c.canonical;
                     if (auto hit = cache.load(sides[0].identity, mask_key, c.width, c.height)) {
                         measure_knife_edge(ref, test, *hit, r);
-                    } else if (auto mask_case = knife_edge_case(c.canonical, options.knife_edge_epsilon); !mask_case) {
+                    } else if (auto mask_case = knife_edge_case(*c.scene, options.knife_edge_epsilon); !mask_case) {
                         mask_failed = true;
                         r.message = "knife-edge mask: " + mask_case.error().message;
                     } else if (*mask_case) {
-                        RenderOutcome mask = render_uncached(sides[0], job, **mask_case, c.width, c.height, options);
+                        RenderOutcome mask = render_uncached(sides[0], job, scene::canonical_text(**mask_case), c.width,
+                                                             c.height, options);
                         if (mask.kind != RenderOutcome::Kind::ok) {
                             mask_failed = true;
                             r.failed_side = sides[0].label;

@@ -211,10 +211,13 @@ int worker_main(const std::string& backend_name) {
         // Each frame is timed, not the making of the buffers it renders into (alike for every backend).
         Image image = blank_image(width, height);
         std::vector<double> times;
-        Status frame = Ok{};
+        // The case crosses the process boundary as its canonical text: the one place it is parsed back.
+        auto scene = scene::parse_canonical(canonical);
+        Status frame = scene ? Status(Ok{}) : Status(scene.error());
+        if (!scene) times.push_back(0.0);
         for (std::uint32_t f = 0; f < frames && frame; ++f) {
             auto t0 = std::chrono::steady_clock::now();
-            frame = backend->render_into(canonical, image);
+            frame = backend->render_into(*scene, image);
             times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         }
         if (!frame) {

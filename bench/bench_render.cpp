@@ -142,7 +142,10 @@ int main(int argc, char** argv) {
                         median(warm), median(ratio_warm));
         }
     };
-    auto is_phong = [](const ffc::Case& c) { return c.canonical.find("\"phong\"") != std::string::npos; };
+    auto is_phong = [](const ffc::Case& c) {
+        return c.scene->shade_model == ffc::scene::Scene::Shade::Phong ||
+               c.scene->specular_model == ffc::scene::Scene::Specular::Phong;
+    };
     summarise("cases", [](const ffc::Case&) { return true; });
     summarise("fixed-function cases", [&](const ffc::Case& c) { return !is_phong(c); });
     summarise("phong cases", is_phong);

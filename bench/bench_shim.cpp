@@ -45,7 +45,7 @@ void time_frames(benchmark::State& state, const char* profile, const ffc::Case& 
     OSMesaContext ctx = create(OSMESA_RGBA, 24, 8, 0, nullptr);
     ffshim_select_profile(ctx, profile);
     make_current(ctx, buffer.data(), GL_UNSIGNED_BYTE, size, c.height);
-    auto prepared = ffc::prepare_case(c.canonical);
+    auto prepared = ffc::prepare_case(*c.scene);
     for (auto _ : state) {
         gl.MatrixMode(GL_PROJECTION);
         gl.PushMatrix();

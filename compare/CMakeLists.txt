@@ -8,4 +8,4 @@ add_library(ffconform_compare
   src/oiio_files.cpp
 )
 target_include_directories(ffconform_compare PUBLIC include PRIVATE src)
-target_link_libraries(ffconform_compare PUBLIC ffconform_common PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+target_link_libraries(ffconform_compare PUBLIC ffconform_core PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)

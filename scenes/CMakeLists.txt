@@ -1,7 +1,5 @@
 # Scene format, parser, sweep expansion, geometry generators, replay over the GL table.
 add_library(ffconform_scenes
-  src/json.cpp
-  src/scene.cpp
   src/sweep.cpp
   src/geometry.cpp
   src/replay.cpp
@@ -9,4 +7,4 @@ add_library(ffconform_scenes
   src/knife_edge.cpp
 )
 target_include_directories(ffconform_scenes PUBLIC include PRIVATE src)
-target_link_libraries(ffconform_scenes PUBLIC ffconform_common PRIVATE glm::glm)
+target_link_libraries(ffconform_scenes PUBLIC ffconform_core PRIVATE glm::glm)

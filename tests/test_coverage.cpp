@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <set>
 #include <string>
 
@@ -16,7 +17,7 @@ std::set<std::string> rows_of(const std::string& scene) {
     auto cases = ffc::load_scene_text(scene, "coverage-test");
     if (!cases) FAIL(cases.error().message);
     REQUIRE(cases->size() == 1);
-    auto exercised = ffc::classes_exercised((*cases)[0].canonical);
+    auto exercised = ffc::classes_exercised(*(*cases)[0].scene);
     REQUIRE(exercised);
     std::set<std::string> out;
     for (std::size_t i : *exercised) {
@@ -56,16 +57,21 @@ TEST_CASE("a spot light's boundary values land in their classes", "[coverage]") 
 }
 
 TEST_CASE("parameters that cannot change the image are not counted", "[coverage]") {
-    // A directional light ignores spot and attenuation; cutoff 180 makes exponent and direction moot;
-    // the back material needs two-sided lighting; nothing but lighting and shading counts unlit.
+    // A directional light ignores attenuation but not its spot cone (measured on llvmpipe and softpipe: a
+    // directional light at cutoff 10 aimed away lights a plane at the ambient term only, 10 of 255, where
+    // cutoff 180 gives 214; docs/mesa-facts.md, "Directional spotlights"); cutoff 180 makes exponent and
+    // direction moot; the back material needs two-sided lighting; nothing but lighting and shading counts unlit.
     const auto directional = rows_of(R"({"lighting": true, "lights": [{"position": [0, 0, 1, 0],
         "spot_cutoff": 10, "spot_exponent": 5, "linear_attenuation": 1}]})");
     CHECK(directional.count("GL_LIGHT0.position = w=0 (directional)"));
+    CHECK(directional.count("GL_LIGHT0.spot_cutoff = (0,90)"));
+    CHECK(directional.count("GL_LIGHT0.spot_exponent = (0,128)"));
     for (const auto& r : directional) {
-        CHECK(r.find("spot_") == std::string::npos);
         CHECK(r.find("attenuation") == std::string::npos);
         CHECK(r.find("material.back") == std::string::npos);
     }
+    const auto directional_no_spot = rows_of(R"({"lighting": true, "lights": [{"position": [0, 0, 1, 0]}]})");
+    for (const auto& r : directional_no_spot) CHECK(r.find("spot_") == std::string::npos);
     const auto no_spot = rows_of(R"({"lighting": true, "lights": [{"position": [0, 0, 1, 1], "spot_exponent": 5}]})");
     CHECK(no_spot.count("GL_LIGHT0.spot_cutoff = 180 (no spot)"));
     CHECK_FALSE(no_spot.count("GL_LIGHT0.spot_exponent = (0,128)"));
@@ -83,27 +89,29 @@ TEST_CASE("the knife-edge mask case marks the triangles at a spot's cone edge an
         "objects": [{"type": "plane", "size": [3, 3], "divisions": [12, 12], "transform": [{"scale": [1, 1, 1]}]}]})",
                                       "knife-edge-test");
     REQUIRE(cases);
-    auto mask = ffc::knife_edge_case((*cases)[0].canonical);
+    auto mask = ffc::knife_edge_case(*(*cases)[0].scene);
     REQUIRE(mask);
     REQUIRE(*mask);
-    auto mask_cases = ffc::load_scene_text(**mask, "mask");
+    auto mask_cases = ffc::load_scene_text(ffc::scene::canonical_text(**mask), "mask");
     REQUIRE(mask_cases); // a valid scene
-    const std::string& text = **mask;
-    CHECK(text.find("\"lighting\"") == std::string::npos);
-    CHECK(text.find("\"triangles\"") != std::string::npos);
-    CHECK(text.find("\"transform\"") != std::string::npos); // the object's own transform is kept
+    const ffc::scene::Scene& m = **mask;
+    CHECK_FALSE(m.lighting);
+    REQUIRE(m.objects.size() == 1);
+    CHECK(m.objects[0].type == ffc::scene::ObjectType::Triangles);
+    CHECK(m.objects[0].transform == (*cases)[0].scene->objects[0].transform); // the object's own transform
     // In eye space the light is 1 above the plane's centre, so the 45-degree cone edge passes through the
     // grid vertices at radius 1 ((+-1, 0), (0, +-1) on the 0.25 grid): some triangles are marked, most not.
-    std::size_t white = 0, black = 0;
-    for (std::size_t at = text.find("[1,1,1,1]"); at != std::string::npos; at = text.find("[1,1,1,1]", at + 1)) ++white;
-    for (std::size_t at = text.find("[0,0,0,1]"); at != std::string::npos; at = text.find("[0,0,0,1]", at + 1)) ++black;
+    const std::size_t white = std::size_t(std::count(m.objects[0].colors.begin(), m.objects[0].colors.end(),
+                                                     ffc::scene::Vec4{1, 1, 1, 1}));
+    const std::size_t black = std::size_t(std::count(m.objects[0].colors.begin(), m.objects[0].colors.end(),
+                                                     ffc::scene::Vec4{0, 0, 0, 1}));
     CHECK(white > 0);
     CHECK(black > white);
     CHECK((white + black) == 12 * 12 * 2 * 3);
 
     auto unlit = ffc::load_scene_text(R"({"name": "u", "objects": [{"type": "plane"}]})", "unlit-test");
     REQUIRE(unlit);
-    auto none = ffc::knife_edge_case((*unlit)[0].canonical);
+    auto none = ffc::knife_edge_case(*(*unlit)[0].scene);
     REQUIRE(none);
     CHECK_FALSE(*none);
 }
@@ -122,10 +130,10 @@ TEST_CASE("with specular_model phong the knife edge is r.v, and the mask case is
         CAPTURE(model);
         auto cases = ffc::load_scene_text(scene(model), "knife-edge-specular");
         REQUIRE(cases);
-        auto mask = ffc::knife_edge_case((*cases)[0].canonical);
+        auto mask = ffc::knife_edge_case(*(*cases)[0].scene);
         REQUIRE(mask);
         REQUIRE(*mask);
-        const std::string& text = **mask;
+        const std::string text = ffc::scene::canonical_text(**mask);
         CHECK(text.find("specular_model") == std::string::npos); // the mask needs no extension to render
         CHECK((text.find("[1,1,1,1]") != std::string::npos) == (std::string(model) == "phong"));
     }

@@ -3,6 +3,7 @@
 #include "cli_helpers.h"
 
 #include "curves.h"
+#include "ffconform/case.h"
 
 #include <catch2/catch.hpp>
 
@@ -154,10 +155,15 @@ TEST_CASE("the curve model is the spec's equation in double precision", "[curves
         "{\"position\": [0, 0, 2, 1], \"linear_attenuation\": 0.5, \"spot_cutoff\": 30, "
         "\"spot_exponent\": 4, \"spot_direction\": [" +
         std::to_string(a) + ", 0, " + std::to_string(-c) + "]}";
+    auto typed = [](const std::string& text) {
+        auto cases = ffc::load_scene_text(text, "model-test");
+        REQUIRE(cases);
+        return *cases->at(0).scene;
+    };
     auto scene = [&](const std::string& light_json) {
-        return "{\"lighting\": true, \"lights\": [" + light_json +
-               "], \"light_model\": {\"ambient\": [0.1, 0.2, 0.3, 1]}, "
-               "\"objects\": [{\"type\": \"plane\", \"size\": [1e-05, 1e-05]}]}";
+        return typed("{\"lighting\": true, \"lights\": [" + light_json +
+                     "], \"light_model\": {\"ambient\": [0.1, 0.2, 0.3, 1]}, "
+                     "\"objects\": [{\"type\": \"plane\", \"size\": [1e-05, 1e-05]}]}");
     };
     auto inside = ffc::curve_model(scene(light));
     REQUIRE(inside);
@@ -179,8 +185,8 @@ TEST_CASE("the curve model is the spec's equation in double precision", "[curves
     REQUIRE(clamped);
     CHECK(clamped->rgba[0] == 1.0);
 
-    auto unsupported = ffc::curve_model("{\"lighting\": true, \"lights\": [{}], \"color_material\": {}, "
-                                        "\"objects\": [{\"type\": \"plane\"}]}");
+    auto unsupported = ffc::curve_model(typed("{\"lighting\": true, \"lights\": [{}], \"color_material\": {}, "
+                                              "\"objects\": [{\"type\": \"plane\"}]}"));
     REQUIRE_FALSE(unsupported);
     CHECK(unsupported.error().message.find("color_material") != std::string::npos);
 }

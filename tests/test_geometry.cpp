@@ -1,7 +1,7 @@
 // Geometry generators: counts, orientation, normals, degenerate points.
 #include "../scenes/src/geometry.h"
-#include "../scenes/src/json.h"
-#include "../scenes/src/scene.h"
+#include "ffconform/json.h"
+#include "ffconform/scene.h"
 
 #include <catch2/catch.hpp>
 

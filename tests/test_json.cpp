@@ -1,5 +1,5 @@
 // The scene JSON reader: strict RFC 8259, locations, canonical text.
-#include "../scenes/src/json.h"
+#include "ffconform/json.h"
 
 #include <catch2/catch.hpp>
 

@@ -60,7 +60,7 @@ TEST_CASE("llvmpipe renders every default case the same whatever case came befor
 
     std::vector<ffc::Image> forward;
     for (const auto& c : cases) {
-        auto frame = backend->render(c.canonical, c.width, c.height);
+        auto frame = backend->render(*c.scene);
         if (!frame) FAIL(c.id + ": " + frame.error().message);
         forward.push_back(std::move(*frame));
     }
@@ -68,7 +68,7 @@ TEST_CASE("llvmpipe renders every default case the same whatever case came befor
     std::size_t same = 0;
     for (std::size_t i = cases.size(); i-- > 0;) {
         CAPTURE(cases[i].id);
-        auto frame = backend->render(cases[i].canonical, cases[i].width, cases[i].height);
+        auto frame = backend->render(*cases[i].scene);
         REQUIRE(frame);
         CHECK(same_frame(*frame, forward[i]));
         same += same_frame(*frame, forward[i]);
@@ -87,18 +87,17 @@ TEST_CASE("shade_model phong renders on Mesa through the generated GLSL program,
     REQUIRE(cases);
     const ffc::Case phong = cases->front(); // phong/scene=coarse_sphere
     REQUIRE(phong.id == "phong/scene=coarse_sphere");
-    // The same case with GL's default shade model (smooth): drop the key from the canonical text.
-    ffc::Case smooth = phong;
-    const std::string key = "\"shade_model\":\"phong\",";
-    const auto at = smooth.canonical.find(key);
-    REQUIRE(at != std::string::npos);
-    smooth.canonical.erase(at, key.size());
+    // The same case with GL's default shade model (smooth): the parameter put back to its default.
+    REQUIRE(phong.scene->shade_model == ffc::scene::Scene::Shade::Phong);
+    auto smooth = ffc::scene::with_default(*phong.scene, "shade_model");
+    REQUIRE(smooth);
+    REQUIRE(smooth->shade_model == ffc::scene::Scene::Shade::Smooth);
     auto spec = ffc::parse_backend_name("mesa:llvmpipe");
     ffc::OpenError error;
     auto backend = ffc::open_osmesa_backend(*spec, error);
     REQUIRE(backend);
-    auto gouraud = backend->render(smooth.canonical, smooth.width, smooth.height);
-    auto per_pixel = backend->render(phong.canonical, phong.width, phong.height);
+    auto gouraud = backend->render(*smooth);
+    auto per_pixel = backend->render(*phong.scene);
     REQUIRE(gouraud);
     REQUIRE(per_pixel);
     // ftransform() keeps the fixed-function position: the same pixels are drawn.
@@ -114,7 +113,7 @@ TEST_CASE("shade_model phong renders on Mesa through the generated GLSL program,
     CHECK(differing > 100);
     CHECK(brightest_phong > 200);
     // After a phong case the fixed-function pipeline is back: smooth renders as before.
-    auto again = backend->render(smooth.canonical, smooth.width, smooth.height);
+    auto again = backend->render(*smooth);
     REQUIRE(again);
     CHECK(same_frame(*again, *gouraud));
 }

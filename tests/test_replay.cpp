@@ -134,7 +134,7 @@ std::vector<std::string> body(const std::string& scene_text) {
     if (!cases) FAIL(cases.error().message);
     REQUIRE(cases->size() == 1);
     g_log.clear();
-    auto status = ffc::replay_case((*cases)[0].canonical, recorder());
+    auto status = ffc::replay_case(*(*cases)[0].scene, recorder());
     if (!status) FAIL(status.error().message);
     REQUIRE(g_log.size() >= kPrologue.size() + 1);
     CHECK(std::vector<std::string>(g_log.begin(), g_log.begin() + static_cast<std::ptrdiff_t>(kPrologue.size())) == kPrologue);
@@ -162,7 +162,7 @@ TEST_CASE("The viewport and clear colour come from the scene", "[replay]") {
     auto cases = ffc::load_scene_text(R"({"size": [8, 4], "clear_color": [0.5, 0, 0, 1]})", "r.json");
     REQUIRE(cases.ok());
     g_log.clear();
-    REQUIRE(ffc::replay_case((*cases)[0].canonical, recorder()).ok());
+    REQUIRE(ffc::replay_case(*(*cases)[0].scene, recorder()).ok());
     REQUIRE(g_log.size() >= 2);
     CHECK(g_log[0] == "glViewport(0, 0, 8, 4)");
     CHECK(g_log[1] == "glClearColor(0.5, 0, 0, 1)");
@@ -327,7 +327,7 @@ TEST_CASE("shade_model phong is refused before any GL call", "[replay]") {
     auto cases = ffc::load_scene_text(R"({"shade_model": "phong"})", "r.json");
     REQUIRE(cases.ok());
     g_log.clear();
-    auto status = ffc::replay_case((*cases)[0].canonical, recorder());
+    auto status = ffc::replay_case(*(*cases)[0].scene, recorder());
     REQUIRE_FALSE(status.ok());
     CHECK(status.error().message == "shade_model \"phong\" needs per-pixel lighting, which this backend does not provide");
     CHECK(g_log.empty());
@@ -364,7 +364,7 @@ std::vector<std::string> replay_log(const std::string& scene_text, const ffc::Gl
     if (!cases) FAIL(cases.error().message);
     REQUIRE(cases->size() == 1);
     g_log.clear();
-    auto status = ffc::replay_case((*cases)[0].canonical, recorder(), &extensions);
+    auto status = ffc::replay_case(*(*cases)[0].scene, recorder(), &extensions);
     if (!status) FAIL(status.error().message);
     return g_log;
 }
@@ -376,7 +376,7 @@ TEST_CASE("specular_model phong is refused before any GL call without the extens
         auto cases = ffc::load_scene_text(text, "r.json");
         REQUIRE(cases.ok());
         g_log.clear();
-        auto status = ffc::replay_case((*cases)[0].canonical, recorder());
+        auto status = ffc::replay_case(*(*cases)[0].scene, recorder());
         REQUIRE_FALSE(status.ok());
         CHECK(status.error().message ==
               "specular_model \"phong\" needs the Phong reflection model, which this backend does not provide");
@@ -385,7 +385,7 @@ TEST_CASE("specular_model phong is refused before any GL call without the extens
         ffc::GlExtensions per_pixel_only = logging_extensions();
         per_pixel_only.begin_specular_model = nullptr;
         per_pixel_only.end_specular_model = nullptr;
-        status = ffc::replay_case((*cases)[0].canonical, recorder(), &per_pixel_only);
+        status = ffc::replay_case(*(*cases)[0].scene, recorder(), &per_pixel_only);
         REQUIRE_FALSE(status.ok());
         CHECK(g_log.empty());
     }
@@ -446,14 +446,15 @@ TEST_CASE("specular_model blinn issues exactly the calls of a scene without the 
 
 TEST_CASE("A GL error after the frame is returned by name", "[replay]") {
     g_error = GL_INVALID_VALUE;
-    auto status = ffc::replay_case("{}", recorder());
+    auto status = ffc::replay_case(ffc::scene::Scene{}, recorder());
     REQUIRE_FALSE(status.ok());
     CHECK(status.error().message == "GL reported GL_INVALID_VALUE while replaying the case; expected no GL error");
     g_error = GL_NO_ERROR;
 }
 
-TEST_CASE("A canonical text that is not a valid scene is an error, not a crash", "[replay]") {
-    auto status = ffc::replay_case("{\"lights\": 3}", recorder());
-    REQUIRE_FALSE(status.ok());
-    CHECK(status.error().message == "<case>:1:12: error: lights: expected an array of light objects, got the number 3");
+TEST_CASE("A canonical text that is not a valid scene is an error where a worker parses it, not a crash",
+          "[replay]") {
+    auto scene = ffc::scene::parse_canonical("{\"lights\": 3}");
+    REQUIRE_FALSE(scene.ok());
+    CHECK(scene.error().message == "<case>:1:12: error: lights: expected an array of light objects, got the number 3");
 }

@@ -1,7 +1,7 @@
 // The scene parser: every key reaches the model, every default is GL's initial state, every error
 // message is exact.
-#include "../scenes/src/json.h"
-#include "../scenes/src/scene.h"
+#include "ffconform/json.h"
+#include "ffconform/scene.h"
 
 #include "ffconform/case.h"
 
@@ -526,7 +526,92 @@ TEST_CASE("Every built-in suite scene loads and replays its canonical text back 
             REQUIRE(again->size() == 1);
             CHECK((*again)[0].canonical == c.canonical);
             CHECK((*again)[0].width == c.width);
+            // parse -> canonical -> parse is the identity on the typed scene (what a worker receives).
+            auto parsed = ffc::scene::parse_canonical(c.canonical);
+            if (!parsed) FAIL(parsed.error().message);
+            CHECK(*parsed == *c.scene);
+            CHECK(ffc::scene::canonical_text(*parsed) == c.canonical);
+            CHECK(ffc::scene::parse_scene(ffc::scene::to_dom(*c.scene), "dom", "x").value() == *c.scene);
         }
     }
     CHECK(files > 0);
+}
+
+namespace {
+
+ffc::scene::Scene scene_of(const std::string& text) {
+    auto cases = ffc::load_scene_text(text, "edit.json");
+    if (!cases) FAIL(cases.error().message);
+    return *cases->at(0).scene;
+}
+
+} // namespace
+
+TEST_CASE("Edits set a parameter by key path, validated by the parser, and leave the input unchanged",
+          "[scene][edit]") {
+    const auto base = scene_of(R"({"name": "e", "lighting": true, "lights": [{"position": [0, 0, 1, 1]}],
+        "objects": [{"type": "sphere"}]})");
+    auto spot = ffc::scene::with_value(base, "lights[0].spot_cutoff", ffc::json::Value::make_number(30));
+    REQUIRE(spot);
+    CHECK(spot->lights[0].spot_cutoff == 30);
+    CHECK(base.lights[0].spot_cutoff == 180);
+    auto created = ffc::scene::with_value(base, "material.front.shininess", ffc::json::Value::make_number(64));
+    REQUIRE(created);
+    CHECK(created->front_material().shininess == 64);
+    CHECK(created->back_material().shininess == 0);
+
+    auto out_of_range = ffc::scene::with_value(base, "lights[0].spot_cutoff", ffc::json::Value::make_number(91));
+    REQUIRE_FALSE(out_of_range);
+    CHECK(out_of_range.error().message ==
+          "edit \"lights[0].spot_cutoff\": error: lights[0].spot_cutoff: 91 is out of range; expected 0..90 or 180");
+    auto missing = ffc::scene::with_value(base, "lights[2].diffuse", ffc::json::Value::make_number(1));
+    REQUIRE_FALSE(missing);
+    CHECK(missing.error().message == "edit \"lights[2].diffuse\": error: lights[2] does not exist; lights has 1 "
+                                     "element (array elements are not created)");
+    auto not_a_path = ffc::scene::with_value(base, "lights[0", ffc::json::Value::make_number(1));
+    REQUIRE_FALSE(not_a_path);
+    CHECK(not_a_path.error().message.find("is not a key path") != std::string::npos);
+}
+
+TEST_CASE("Edits put a parameter back to GL's default, remove a light or an object, replace the geometry",
+          "[scene][edit]") {
+    const auto base = scene_of(R"({"name": "e", "lighting": true, "shade_model": "flat",
+        "lights": [{"position": [0, 0, 1, 1], "spot_cutoff": 20}, {"index": 3, "diffuse": [1, 0, 0, 1]}],
+        "objects": [{"type": "sphere"}, {"type": "cube", "size": 0.5}]})");
+    auto smooth = ffc::scene::with_default(base, "shade_model");
+    REQUIRE(smooth);
+    CHECK(smooth->shade_model == ffc::scene::Scene::Shade::Smooth);
+    auto no_cone = ffc::scene::with_default(base, "lights[0].spot_cutoff");
+    REQUIRE(no_cone);
+    CHECK(no_cone->lights[0].spot_cutoff == 180);
+    auto same = ffc::scene::with_default(base, "normalize"); // not stated: already GL's initial value
+    REQUIRE(same);
+    CHECK(*same == base);
+
+    auto one_light = ffc::scene::without_light(base, 0);
+    REQUIRE(one_light);
+    REQUIRE(one_light->lights.size() == 1);
+    CHECK(one_light->lights[0].index == 3); // GL_LIGHT3 stays GL_LIGHT3
+    auto reparsed = ffc::scene::parse_canonical(ffc::scene::canonical_text(*one_light));
+    REQUIRE(reparsed);
+    CHECK(*reparsed == *one_light);
+    CHECK_FALSE(ffc::scene::without_light(base, 2));
+
+    auto one_object = ffc::scene::without_object(base, 0);
+    REQUIRE(one_object);
+    REQUIRE(one_object->objects.size() == 1);
+    CHECK(one_object->objects[0].type == ffc::scene::ObjectType::Cube);
+
+    ffc::scene::Object triangle;
+    triangle.type = ffc::scene::ObjectType::Triangles;
+    triangle.normals = ffc::scene::NormalKind::Face;
+    triangle.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    auto replaced = ffc::scene::with_objects(base, {triangle});
+    REQUIRE(replaced);
+    REQUIRE(replaced->objects.size() == 1);
+    CHECK(replaced->objects[0] == triangle);
+    triangle.positions.pop_back(); // 2 positions: not a triangle
+    auto bad = ffc::scene::with_objects(base, {triangle});
+    REQUIRE_FALSE(bad);
+    CHECK(bad.error().message.find("not a positive multiple of 3") != std::string::npos);
 }

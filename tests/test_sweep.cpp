@@ -1,11 +1,12 @@
 // Sweep expansion: case counts, ids, order, path creation and errors.
 #include "ffconform/case.h"
 
-#include "../scenes/src/json.h"
+#include "ffconform/json.h"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <string>
 #include <vector>
@@ -25,31 +26,6 @@ std::string error_of(const std::string& text) {
     return r ? std::string("ok") : r.error().message;
 }
 
-// The value at `path` (object keys, and array indices as digits) of a case's canonical JSON, printed as case
-// ids print it.
-std::string value_text(const std::string& canonical, const std::vector<std::string>& path) {
-    auto root = ffc::json::parse(canonical, "canonical");
-    if (!root) FAIL(root.error().message);
-    const ffc::json::Value* v = &*root;
-    for (const std::string& part : path) {
-        if (std::isdigit(static_cast<unsigned char>(part[0]))) {
-            size_t i = std::stoul(part);
-            v = v->is(ffc::json::Type::Array) && i < v->items.size() ? &v->items[i] : nullptr;
-        } else
-            v = v->is(ffc::json::Type::Object) ? v->find(part) : nullptr;
-        if (!v) return "(missing)";
-    }
-    switch (v->type) {
-    case ffc::json::Type::Number:
-        return ffc::json::number_text(v->number);
-    case ffc::json::Type::String:
-        return v->text;
-    case ffc::json::Type::Bool:
-        return v->boolean ? "true" : "false";
-    default:
-        return "(not a scalar)";
-    }
-}
 
 } // namespace
 
@@ -224,22 +200,30 @@ const std::string kPairwise6 =
 TEST_CASE("A pairwise sweep covers every pair of values of every two axes in few cases", "[sweep]") {
     const std::vector<std::string> names = {"lighting", "cutoff",       "exponent",
                                             "red",      "local_viewer", "shade_model"};
-    const std::vector<std::vector<std::string>> paths = {
-        {"lighting"},         {"lights", "0", "spot_cutoff"},  {"lights", "0", "spot_exponent"},
-        {"clear_color", "0"}, {"light_model", "local_viewer"}, {"shade_model"}};
     const std::vector<std::vector<std::string>> values = {{"true", "false"}, {"15", "30", "45"},
                                                           {"0", "0.5", "2"}, {"0", "0.25", "0.5", "1"},
                                                           {"true", "false"}, {"flat", "smooth", "phong"}};
     auto r = ffc::load_scene_text(kPairwise6, "s.json");
     REQUIRE(r.ok());
-    // Each case's values, read from what is rendered (the canonical JSON), as value indices.
+    // Each case's values, read from what is rendered (the typed scene), as value indices.
+    auto typed_value = [](const ffc::scene::Scene& s, size_t axis) -> std::string {
+        using ffc::json::number_text;
+        switch (axis) {
+        case 0: return s.lighting ? "true" : "false";
+        case 1: return number_text(s.lights.at(0).spot_cutoff);
+        case 2: return number_text(s.lights.at(0).spot_exponent);
+        case 3: return number_text(s.clear_color[0]);
+        case 4: return s.local_viewer ? "true" : "false";
+        default: return std::array{"smooth", "flat", "phong"}[static_cast<size_t>(s.shade_model)];
+        }
+    };
     std::vector<std::vector<size_t>> rows;
     for (const auto& c : *r) {
         CAPTURE(c.id, c.canonical);
         std::vector<size_t> row;
         std::string id = "pw/";
         for (size_t a = 0; a < names.size(); ++a) {
-            const std::string text = value_text(c.canonical, paths[a]);
+            const std::string text = typed_value(*c.scene, a);
             auto it = std::find(values[a].begin(), values[a].end(), text);
             REQUIRE(it != values[a].end());
             row.push_back(static_cast<size_t>(it - values[a].begin()));

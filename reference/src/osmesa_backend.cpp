@@ -178,15 +178,14 @@ class OsmesaBackend final : public Backend {
 
     const BackendIdentity& identity() const override { return identity_; }
 
-    Status render_into(std::string_view canonical, Image& image) override {
+    Status render_into(const scene::Scene& scene, Image& image) override {
         const int width = image.width, height = image.height;
         // The case of the last render is kept prepared: a benchmark's repeated frames of one case then time the
         // rendering, not the parsing and geometry generation that every backend would pay alike.
-        if (canonical != prepared_canonical_ || !prepared_) {
-            auto fresh = prepare_case(canonical);
+        if (!prepared_ || !(prepared_->scene() == scene)) {
+            auto fresh = prepare_case(scene);
             if (!fresh) return Error{identity_.name + ": " + fresh.error().message};
             prepared_ = std::make_unique<PreparedCase>(std::move(*fresh));
-            prepared_canonical_ = std::string(canonical);
         }
         const PreparedCase* prepared = prepared_.get();
 
@@ -329,7 +328,6 @@ class OsmesaBackend final : public Backend {
     GLuint program_ = 0;                               // in use between begin_phong and end_phong
     bool two_side_ = false;                            // GL_VERTEX_PROGRAM_TWO_SIDE enabled with program_
     std::unordered_map<std::string, GLuint> programs_; // kept phong programs by their source text
-    std::string prepared_canonical_;                   // the last case rendered, and its prepared replay
     std::unique_ptr<PreparedCase> prepared_;
     SetPerPixelLightingFn set_per_pixel_lighting_ = nullptr;
     SetSpecularModelFn set_specular_model_ = nullptr;
@@ -350,9 +348,9 @@ Image blank_image(int width, int height) {
     return image;
 }
 
-Result<Image> Backend::render(std::string_view canonical, int width, int height) {
-    Image image = blank_image(width, height);
-    if (auto status = render_into(canonical, image); !status) return status.error();
+Result<Image> Backend::render(const scene::Scene& scene) {
+    Image image = blank_image(scene.width, scene.height);
+    if (auto status = render_into(scene, image); !status) return status.error();
     return image;
 }
 

@@ -1,8 +1,8 @@
 // Coverage classes of a case (coverage.h), from its parsed scene.
 #include "ffconform/coverage.h"
 
-#include "json.h"
-#include "scene.h"
+#include "ffconform/json.h"
+#include "ffconform/scene.h"
 
 #include <algorithm>
 #include <functional>
@@ -96,15 +96,17 @@ void light_rows(const Emit& emit, int index, const scene::Light* l) {
     emit(p + ".ambient", colour_class(l->ambient));
     emit(p + ".diffuse", colour_class(l->diffuse));
     emit(p + ".specular", colour_class(l->specular));
-    const bool positional = l->position[3] != 0;
-    emit(p + ".position", positional ? "w!=0 (positional)" : "w=0 (directional)");
-    if (!positional) return; // GL ignores spot and attenuation for directional lights
-    emit(p + ".spot_cutoff", cutoff_class(l->spot_cutoff));
-    if (l->spot_cutoff != 180) {
+    const ffshim::LightClass kind = scene::light_class(*l);
+    emit(p + ".position", kind.positional ? "w!=0 (positional)" : "w=0 (directional)");
+    // Spot parameters count where the classification (ffshim/light_class.h) gives the light a spot term, and a
+    // positional light's cutoff 180 as the class "no spot"; attenuation only for positional lights.
+    if (kind.positional || kind.spot) emit(p + ".spot_cutoff", cutoff_class(l->spot_cutoff));
+    if (kind.spot) {
         emit(p + ".spot_exponent", range_0_128(l->spot_exponent));
         const bool down = l->spot_direction[0] == 0 && l->spot_direction[1] == 0 && l->spot_direction[2] == -1;
         emit(p + ".spot_direction", down ? "(0,0,-1)" : "other");
     }
+    if (!kind.positional) return;
     emit(p + ".constant_attenuation", constant_class(l->constant_attenuation));
     emit(p + ".linear_attenuation", kZeroOrMore[l->linear_attenuation > 0]);
     emit(p + ".quadratic_attenuation", kZeroOrMore[l->quadratic_attenuation > 0]);
@@ -177,16 +179,11 @@ const std::vector<CoverageClass>& coverage_classes() {
     return rows;
 }
 
-Result<std::vector<std::size_t>> classes_exercised(std::string_view canonical) {
-    const std::string origin = "<case>";
-    auto root = json::parse(canonical, origin);
-    if (!root) return root.error();
-    auto parsed = scene::parse_scene(*root, origin, "case");
-    if (!parsed) return parsed.error();
+Result<std::vector<std::size_t>> classes_exercised(const scene::Scene& scene) {
     std::vector<std::size_t> out;
     const auto& index = row_index();
     std::string missing;
-    walk(&*parsed, [&](const std::string& p, const std::string& c) {
+    walk(&scene, [&](const std::string& p, const std::string& c) {
         auto it = index.find({p, c});
         if (it == index.end()) missing = p + " = " + c;
         else out.push_back(it->second);

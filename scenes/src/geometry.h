@@ -2,7 +2,7 @@
 // front faces counter-clockwise seen from outside, with the normal kind the scene asks for.
 #pragma once
 
-#include "scene.h"
+#include "ffconform/scene.h"
 
 #include <glm/glm.hpp>
 

@@ -2,8 +2,7 @@
 #include "ffconform/knife_edge.h"
 
 #include "geometry.h"
-#include "json.h"
-#include "scene.h"
+#include "ffconform/scene.h"
 
 #include <glm/glm.hpp>
 
@@ -59,24 +58,10 @@ void decisions(const scene::Scene& s, const std::vector<EyeLight>& lights, dvec3
     }
 }
 
-json::Value number(double v) { return json::Value::make_number(v); }
-json::Value array(std::initializer_list<double> values) {
-    json::Value a;
-    a.type = json::Type::Array;
-    for (double v : values) a.items.push_back(number(v));
-    return a;
-}
-
 } // namespace
 
-Result<std::optional<std::string>> knife_edge_case(std::string_view canonical, double epsilon) {
-    const std::string origin = "<case>";
-    auto root = json::parse(canonical, origin);
-    if (!root) return root.error();
-    auto parsed = scene::parse_scene(*root, origin, "case");
-    if (!parsed) return parsed.error();
-    const scene::Scene& s = *parsed;
-    if (!s.lighting || s.lights.empty()) return std::optional<std::string>();
+Result<std::optional<scene::Scene>> knife_edge_case(const scene::Scene& s, double epsilon) {
+    if (!s.lighting || s.lights.empty() || s.objects.empty()) return std::optional<scene::Scene>();
 
     const dmat4 camera = product(s.modelview);
     std::vector<EyeLight> lights;
@@ -87,36 +72,35 @@ Result<std::optional<std::string>> knife_edge_case(std::string_view canonical, d
         EyeLight e;
         e.position = at_call * dvec4(l.position[0], l.position[1], l.position[2], l.position[3]);
         e.direction = unit(dmat3(at_call) * dvec3(l.spot_direction[0], l.spot_direction[1], l.spot_direction[2]));
-        e.spot = l.position[3] != 0 && l.spot_cutoff != 180;
+        e.spot = scene::light_class(l).spot;
         e.cos_cutoff = std::cos(l.spot_cutoff * M_PI / 180.0);
         lights.push_back(e);
     }
     const bool per_pixel = s.shade_model == scene::Scene::Shade::Phong;
 
-    // The mask scene: the case's own frame, unlit, its objects as the same triangles with per-vertex colours.
-    json::Value mask = *root;
-    for (const char* key : {"lighting", "lights", "light_model", "material", "color_material", "normalize",
-                            "rescale_normal", "shade_model", "specular_model", "color", "description", "tolerance"})
-        mask.erase(key);
-    if (json::Value* clear = mask.find("clear_color")) *clear = array({0, 0, 0, 0});
-    json::Value* objects = mask.find("objects");
-    if (!objects) return std::optional<std::string>();
+    // The mask scene: the case's own frame (size, projection, modelview, depth and culling), unlit, on a black
+    // clear colour, its objects as the same triangles with per-vertex colours and their own transforms.
+    scene::Scene mask;
+    mask.name = s.name;
+    mask.width = s.width;
+    mask.height = s.height;
+    mask.depth_test = s.depth_test;
+    mask.depth_func = s.depth_func;
+    mask.cull_face = s.cull_face;
+    mask.cull_mode = s.cull_mode;
+    mask.front_face = s.front_face;
+    mask.projection = s.projection;
+    mask.modelview = s.modelview;
     std::vector<double> d[3];
-    for (std::size_t k = 0; k < s.objects.size() && k < objects->items.size(); ++k) {
-        const auto& object = s.objects[k];
+    std::vector<scene::Object> objects;
+    for (const auto& object : s.objects) {
         const geometry::TriangleList mesh = geometry::generate(object);
         const dmat4 modelview = camera * product(object.transform);
         const dmat3 normal_matrix = glm::transpose(glm::inverse(dmat3(modelview)));
-        json::Value triangles = json::Value::make_object();
-        triangles.keys = {"type", "positions", "colors"};
-        triangles.items = {json::Value::make_string("triangles"), json::Value{}, json::Value{}};
-        triangles.items[1].type = triangles.items[2].type = json::Type::Array;
-        triangles.key_locs.resize(3);
-        if (const json::Value* transform = objects->items[k].find("transform")) {
-            triangles.keys.push_back("transform");
-            triangles.items.push_back(*transform);
-            triangles.key_locs.emplace_back();
-        }
+        scene::Object triangles;
+        triangles.type = scene::ObjectType::Triangles;
+        triangles.normals = scene::NormalKind::Face;
+        triangles.transform = object.transform;
         for (std::size_t t = 0; t + 2 < mesh.positions.size(); t += 3) {
             for (int c = 0; c < 3; ++c) {
                 const dvec3 p = dvec3(modelview * dvec4(mesh.positions[t + c], 1.0));
@@ -131,13 +115,14 @@ Result<std::optional<std::string>> knife_edge_case(std::string_view canonical, d
             const double f = edge ? 1.0 : 0.0;
             for (int c = 0; c < 3; ++c) {
                 const dvec3& p = mesh.positions[t + c];
-                triangles.items[1].items.push_back(array({p.x, p.y, p.z}));
-                triangles.items[2].items.push_back(array({f, f, f, 1}));
+                triangles.positions.push_back({p.x, p.y, p.z});
+                triangles.colors.push_back({f, f, f, 1});
             }
         }
-        objects->items[k] = std::move(triangles);
+        objects.push_back(std::move(triangles));
     }
-    return std::optional<std::string>(json::canonical(mask));
+    mask.objects = std::move(objects);
+    return std::optional<scene::Scene>(std::move(mask));
 }
 
 } // namespace ffc

@@ -1,4 +1,4 @@
-// Replay: a case's canonical JSON becomes GL 1.x calls on a GlTable (replay.h).
+// Replay: a case's scene becomes GL 1.x calls on a GlTable (replay.h).
 //
 // Only calls that change GL's state are issued (ARCHITECTURE.md, "Model only what a scene requires"):
 // a parameter equal to GL's initial value is not set, so a default scene issues no lighting calls.
@@ -6,8 +6,8 @@
 #include "ffconform/replay.h"
 
 #include "geometry.h"
-#include "json.h"
-#include "scene.h"
+#include "ffconform/json.h"
+#include "ffconform/scene.h"
 
 #include <array>
 #include <cstdio>
@@ -111,18 +111,16 @@ std::string gl_error_name(GLenum e) {
 
 } // namespace
 
-namespace {
-
 PerPixelLighting per_pixel_lighting_of(const Scene& s) {
     PerPixelLighting p;
     p.lighting = s.lighting;
     for (const auto& l : s.lights) {
         const auto i = static_cast<std::size_t>(l.index);
         p.light_mask = static_cast<std::uint8_t>(p.light_mask | (1u << i));
-        p.positional[i] = l.position[3] != 0.0;
-        p.spot[i] = l.spot_cutoff != 180.0;
-        p.attenuated[i] = p.positional[i] && (l.constant_attenuation != 1.0 || l.linear_attenuation != 0.0 ||
-                                              l.quadratic_attenuation != 0.0);
+        const ffshim::LightClass c = scene::light_class(l);
+        p.positional[i] = c.positional;
+        p.spot[i] = c.spot;
+        p.attenuated[i] = c.attenuated;
     }
     p.local_viewer = s.local_viewer;
     p.two_side = s.two_side;
@@ -136,8 +134,6 @@ PerPixelLighting per_pixel_lighting_of(const Scene& s) {
     p.rescale_normal = s.rescale_normal;
     return p;
 }
-
-} // namespace
 
 // A mesh as the GL calls take it: per vertex, its normal then its position (6 floats), and its colour (4, or
 // none), converted once when the case is prepared rather than per vertex per frame.
@@ -168,23 +164,19 @@ PreparedCase::PreparedCase() = default;
 PreparedCase::~PreparedCase() = default;
 PreparedCase::PreparedCase(PreparedCase&&) noexcept = default;
 PreparedCase& PreparedCase::operator=(PreparedCase&&) noexcept = default;
+const Scene& PreparedCase::scene() const { return parts_->scene; }
 
-Result<PreparedCase> prepare_case(std::string_view canonical) {
-    const std::string origin = "<case>";
-    auto root = json::parse(canonical, origin);
-    if (!root) return root.error();
-    auto parsed = scene::parse_scene(*root, origin, "case");
-    if (!parsed) return parsed.error();
+Result<PreparedCase> prepare_case(const Scene& scene) {
     PreparedCase prepared;
     prepared.parts_ = std::make_unique<PreparedCase::Parts>();
-    prepared.parts_->scene = std::move(*parsed);
+    prepared.parts_->scene = scene;
     // All geometry before the first GL call, so nothing is half-issued on failure.
     for (const auto& o : prepared.parts_->scene.objects) prepared.parts_->meshes.push_back(gl_mesh(geometry::generate(o)));
     return prepared;
 }
 
-Status replay_case(std::string_view canonical, const GlTable& gl, const GlExtensions* extensions) {
-    auto prepared = prepare_case(canonical);
+Status replay_case(const Scene& scene, const GlTable& gl, const GlExtensions* extensions) {
+    auto prepared = prepare_case(scene);
     if (!prepared) return prepared.error();
     return replay_case(*prepared, gl, extensions);
 }

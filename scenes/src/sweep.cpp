@@ -1,6 +1,6 @@
 // Sweep expansion and scene loading: load_scene_file / load_scene_text (case.h).
-#include "json.h"
-#include "scene.h"
+#include "ffconform/json.h"
+#include "ffconform/scene.h"
 
 #include "ffconform/case.h"
 
@@ -27,11 +27,7 @@ using scene::error_text;
 
 constexpr size_t kMaxCases = 100000;
 
-// One component of a key path: an object key, or an array index.
-struct PathPart {
-    std::string key;   // empty for an index
-    size_t index = 0;
-};
+using json::PathPart;
 
 struct Axis {
     std::string path_text;
@@ -46,45 +42,6 @@ struct Axis {
 struct Failure {
     std::string message;
 };
-
-// Parses "a.b[0].c": names of [A-Za-z_][A-Za-z0-9_]*, each followed by any number of [N].
-bool parse_path(const std::string& text, std::vector<PathPart>& out) {
-    size_t i = 0;
-    auto name_char = [&](size_t k, bool first) {
-        char c = text[k];
-        return std::isalpha(static_cast<unsigned char>(c)) || c == '_' || (!first && std::isdigit(static_cast<unsigned char>(c)));
-    };
-    while (true) {
-        size_t start = i;
-        while (i < text.size() && name_char(i, i == start)) ++i;
-        if (i == start) return false;
-        out.push_back({text.substr(start, i - start), 0});
-        while (i < text.size() && text[i] == '[') {
-            size_t d = ++i;
-            size_t idx = 0;
-            while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) {
-                if (i - d > 6) return false;
-                idx = idx * 10 + static_cast<size_t>(text[i] - '0');
-                ++i;
-            }
-            if (i == d || i >= text.size() || text[i] != ']') return false;
-            ++i;
-            out.push_back({"", idx});
-        }
-        if (i == text.size()) return true;
-        if (text[i] != '.') return false;
-        ++i;
-    }
-}
-
-std::string path_prefix(const std::vector<PathPart>& parts, size_t n) {
-    std::string out;
-    for (size_t i = 0; i < n; ++i) {
-        if (parts[i].key.empty()) out += "[" + std::to_string(parts[i].index) + "]";
-        else out += (out.empty() ? "" : ".") + parts[i].key;
-    }
-    return out;
-}
 
 // Text of a swept value inside a case id; false for values that cannot name a case (objects, null).
 bool id_text(const Value& v, std::string& out) {
@@ -194,40 +151,8 @@ class Expander {
 
     // Puts `value` at `axis.path` in `root`, creating missing object keys on the way.
     void substitute(Value& root, const Axis& axis, const Value& value) const {
-        Value* cur = &root;
-        const auto& parts = axis.path;
-        const std::string where = "\"" + axis.path_text + "\": ";
-        for (size_t i = 0; i < parts.size(); ++i) {
-            const PathPart& part = parts[i];
-            const bool last = i + 1 == parts.size();
-            const std::string here = path_prefix(parts, i + 1);
-            const std::string parent = i == 0 ? std::string("the scene") : path_prefix(parts, i);
-            if (part.key.empty()) {
-                if (!cur->is(Type::Array))
-                    fail(axis.path_loc, axis.key, where + parent + " is " + json::describe(cur->type) + ", not an array");
-                if (part.index >= cur->items.size())
-                    fail(axis.path_loc, axis.key,
-                         where + here + " does not exist; " + parent + " has " + std::to_string(cur->items.size()) +
-                             (cur->items.size() == 1 ? " element" : " elements") + " (array elements are not created)");
-                cur = &cur->items[part.index];
-            } else {
-                if (!cur->is(Type::Object))
-                    fail(axis.path_loc, axis.key, where + parent + " is " + json::describe(cur->type) + ", not an object");
-                Value* next = cur->find(part.key);
-                if (!next) {
-                    if (!last && parts[i + 1].key.empty())
-                        fail(axis.path_loc, axis.key,
-                             where + here + " does not exist, so " + path_prefix(parts, i + 2) +
-                                 " cannot be reached (array elements are not created)");
-                    cur->keys.push_back(part.key);
-                    cur->key_locs.push_back(axis.path_loc);
-                    cur->items.push_back(Value::make_object(axis.path_loc));
-                    next = &cur->items.back();
-                }
-                cur = next;
-            }
-        }
-        *cur = value;
+        const std::string why = json::put_at_path(root, axis.path, value, axis.path_loc);
+        if (!why.empty()) fail(axis.path_loc, axis.key, "\"" + axis.path_text + "\": " + why);
     }
 
     std::vector<Case> run(const Value& root, const std::string& default_name) {
@@ -485,14 +410,7 @@ class Expander {
         if (!valid_id(id, bad))
             fail({}, "", "case id \"" + id + "\" holds '" + std::string(1, bad) +
                              "'; expected only letters, digits and _ . : = , / + -");
-        Case c;
-        c.id = id;
-        c.source = origin_;
-        c.canonical = json::canonical(v);
-        c.tolerance = s->tolerance;
-        c.width = s->width;
-        c.height = s->height;
-        return c;
+        return ffc::make_case(std::make_shared<const Scene>(std::move(*s)), id, origin_);
     }
 
     std::vector<Axis> read_sweep(const Value& sweep, Mode& mode) {
@@ -533,7 +451,7 @@ class Expander {
             axis.path_text = path->text;
             axis.path_loc = path->loc;
             axis.key = p + ".path";
-            if (!parse_path(path->text, axis.path))
+            if (!json::parse_key_path(path->text, axis.path))
                 fail(path->loc, p + ".path",
                      "\"" + path->text + "\" is not a key path; expected names and [index] joined by '.', like \"lights[0].spot_cutoff\"");
             if (axis.path[0].key == "sweep" || axis.path[0].key == "name" || axis.path[0].key == "expect")

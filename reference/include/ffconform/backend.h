@@ -3,6 +3,7 @@
 
 #include "ffconform/error.h"
 #include "ffconform/image.h"
+#include "ffconform/scene.h"
 
 #include <memory>
 #include <string>
@@ -55,12 +56,12 @@ class Backend {
   public:
     virtual ~Backend() = default;
     virtual const BackendIdentity& identity() const = 0;
-    // Renders one case (Case::canonical) at width x height: RGBA8, float RGBA and coverage, rows
-    // bottom-up. Each case starts from GL's initial state.
-    Result<Image> render(std::string_view canonical, int width, int height);
-    // The same into `image`, as blank_image(width, height) made it: the frame alone, which the worker
-    // times (the result's buffers are the caller's, as an OSMesa program's are).
-    virtual Status render_into(std::string_view canonical, Image& image) = 0;
+    // Renders one case's scene at its size: RGBA8, float RGBA and coverage, rows bottom-up. Each case
+    // starts from GL's initial state.
+    Result<Image> render(const scene::Scene& scene);
+    // The same into `image`, as blank_image(scene.width, scene.height) made it: the frame alone, which the
+    // worker times (the result's buffers are the caller's, as an OSMesa program's are).
+    virtual Status render_into(const scene::Scene& scene, Image& image) = 0;
 };
 
 // An image of width x height with its three buffers allocated and zeroed, for Backend::render_into.

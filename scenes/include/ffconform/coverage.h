@@ -3,6 +3,7 @@
 #pragma once
 
 #include "ffconform/error.h"
+#include "ffconform/scene.h"
 
 #include <cstddef>
 #include <string>
@@ -26,7 +27,7 @@ const std::vector<CoverageClass>& coverage_classes();
 // The rows (indices into coverage_classes(), ascending, each once) that a case exercises: a parameter
 // counts only where it can change the image (no lighting parameter with lighting off, no spot or
 // attenuation parameter of a directional light, no spot exponent or direction with cutoff 180, no back
-// material without two-sided lighting). `canonical` is Case::canonical.
-Result<std::vector<std::size_t>> classes_exercised(std::string_view canonical);
+// material without two-sided lighting).
+Result<std::vector<std::size_t>> classes_exercised(const scene::Scene& scene);
 
 } // namespace ffc

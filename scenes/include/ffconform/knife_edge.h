@@ -5,6 +5,7 @@
 #pragma once
 
 #include "ffconform/error.h"
+#include "ffconform/scene.h"
 
 #include <optional>
 #include <string>
@@ -16,7 +17,7 @@ namespace ffc {
 // vectors: about 256 float ulps near 1).
 inline constexpr double kDefaultKnifeEdgeEpsilon = 1.0 / 65536.0;
 
-// The mask case of a case (`canonical` is Case::canonical): the same frame and geometry with lighting
+// The mask scene of a case's scene: the same frame and geometry with lighting
 // off, every triangle white (1,1,1,1) when its lighting depends on a knife edge, black otherwise, on a
 // black clear colour, so its red channel is the case's knife-edge mask pixel for pixel (the positions
 // and transforms are the case's own, so the coverage is too). Evaluated in double per vertex in eye
@@ -26,6 +27,7 @@ inline constexpr double kDefaultKnifeEdgeEpsilon = 1.0 / 65536.0;
 // per-pixel shading (phong) decides per fragment, so a triangle is also marked when a decision changes
 // sign between its vertices (a superset of the pixels concerned).
 // Returns nullopt when no pixel can be a knife edge (lighting off or no light): nothing to render.
-Result<std::optional<std::string>> knife_edge_case(std::string_view canonical, double epsilon = kDefaultKnifeEdgeEpsilon);
+Result<std::optional<scene::Scene>> knife_edge_case(const scene::Scene& scene,
+                                                   double epsilon = kDefaultKnifeEdgeEpsilon);
 
 } // namespace ffc

@@ -3,6 +3,7 @@
 
 #include "ffconform/error.h"
 #include "ffconform/gl_table.h"
+#include "ffconform/scene.h"
 
 #include <array>
 #include <cstdint>
@@ -23,9 +24,10 @@ enum class SpecularModel : std::uint8_t { blinn, phong };
 struct PerPixelLighting {
     bool lighting = false;             // GL_LIGHTING; when false the fragment colour is the interpolated colour
     std::uint8_t light_mask = 0;       // bit i: GL_LIGHTi is enabled
-    std::array<bool, 8> positional{};  // w != 0
-    std::array<bool, 8> spot{};        // cutoff != 180
-    std::array<bool, 8> attenuated{};  // positional and (k0, k1, k2) != (1, 0, 0)
+    // GL_LIGHTi's class (ffshim/light_class.h, as scene::light_class gives it)
+    std::array<bool, 8> positional{};
+    std::array<bool, 8> spot{};
+    std::array<bool, 8> attenuated{};
     bool local_viewer = false;
     bool two_side = false;
     bool separate_specular = false;
@@ -39,6 +41,9 @@ struct PerPixelLighting {
     bool normalize = false;
     bool rescale_normal = false;
 };
+
+// The per-pixel lighting a scene asks for (its lights classified by scene::light_class).
+PerPixelLighting per_pixel_lighting_of(const scene::Scene& scene);
 
 // Calls beyond GL 1.x a backend may offer; absent entries are null.
 struct GlExtensions {
@@ -58,12 +63,12 @@ struct GlExtensions {
 // marking (stencil test ALWAYS/REPLACE with 1, so the stencil buffer holds exactly the pixels a
 // fragment reached), every piece of state the scene sets, the geometry, and glFinish.
 // Preconditions: a context is current on `gl` with a framebuffer of the case's size that has
-// 24 depth bits and 8 stencil bits. `canonical` is Case::canonical.
+// 24 depth bits and 8 stencil bits.
 // shade_model "phong" needs extensions->begin_per_pixel_lighting, specular_model "phong"
 // extensions->begin_specular_model; specular_model "blinn" (the default) calls no extension.
 // Returns an Error when the case cannot be replayed on this table (e.g. shade_model "phong" without
 // per-pixel lighting) or when GL reported an error (the GL error is named).
-Status replay_case(std::string_view canonical, const GlTable& gl, const GlExtensions* extensions = nullptr);
+Status replay_case(const scene::Scene& scene, const GlTable& gl, const GlExtensions* extensions = nullptr);
 
 // A case parsed and its geometry generated once, to be replayed any number of times (a backend replays
 // each case twice, for the RGBA8 and the float buffer). Move-only.
@@ -73,18 +78,19 @@ class PreparedCase {
     ~PreparedCase();
     PreparedCase(PreparedCase&&) noexcept;
     PreparedCase& operator=(PreparedCase&&) noexcept;
+    const scene::Scene& scene() const; // the scene it was prepared from
 
   private:
     struct Parts;
     std::unique_ptr<Parts> parts_;
-    friend Result<PreparedCase> prepare_case(std::string_view canonical);
+    friend Result<PreparedCase> prepare_case(const scene::Scene& scene);
     friend Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions);
 };
 
-// Parses `canonical` (Case::canonical) and generates its geometry; an Error names what is wrong.
-Result<PreparedCase> prepare_case(std::string_view canonical);
+// Copies the scene and generates its geometry; an Error names what is wrong.
+Result<PreparedCase> prepare_case(const scene::Scene& scene);
 
-// replay_case on a prepared case: the same GL calls as replay_case(canonical, ...).
+// replay_case on a prepared case: the same GL calls as replay_case(scene, ...).
 Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions = nullptr);
 
 } // namespace ffc

@@ -1,11 +1,12 @@
 // The scene model: what a scene file states, with every unstated value at GL's initial state
-// (OpenGL 2.1 spec, tables 6.5-6.12), and the parser that validates a JSON DOM into it.
-// Internal to scenes/; the rest of ffconform sees only Case (case.h) and replay (replay.h).
+// (OpenGL 2.1 spec, tables 6.5-6.12); the parser that validates a JSON DOM into it; its canonical text;
+// and typed, validated edits. The one data model of a case: replay, coverage, knife edges, curves, and
+// the tools that edit scenes (reduce, blame, fuzz) all work on it.
 #pragma once
 
-#include "ffconform/case.h"
 #include "ffconform/error.h"
-#include "json.h"
+#include "ffconform/json.h"
+#include "ffshim/light_class.h"
 
 #include <GL/gl.h>
 
@@ -13,6 +14,18 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+namespace ffc {
+
+// What the comparator tolerates before a case fails. Set per scene (key "tolerance") or suite,
+// overridable on the command line.
+struct Tolerance {
+    int max_lsb = 0;            // largest allowed |ref - test| of any 8-bit channel, in LSB (0..255)
+    double max_percent = 0.0;   // largest allowed share of differing pixels, in percent (0..100)
+    bool operator==(const Tolerance&) const = default;
+};
+
+} // namespace ffc
 
 namespace ffc::scene {
 
@@ -58,6 +71,13 @@ struct Light {
 
 // GL's initial state of light `index` (0..7).
 Light default_light(int index);
+
+// Which terms of the lighting equation the light has under `rules` (positional, spot, attenuated): the
+// one classification (ffshim/light_class.h) that replay, coverage, knife edges and curves ask.
+inline ffshim::LightClass light_class(const Light& l, ffshim::LightRules rules = ffshim::LightRules::mesa) {
+    return ffshim::classify_light(l.position[3], l.spot_cutoff, l.constant_attenuation, l.linear_attenuation,
+                                  l.quadratic_attenuation, rules);
+}
 
 // Material parameters one "material" block states; unstated ones are left as they are.
 struct MaterialBlock {
@@ -109,6 +129,7 @@ struct Object {
     std::vector<Vec3> positions;
     std::vector<Vec3> given_normals;  // empty: none given
     std::vector<Vec4> colors;         // empty: none given
+    bool operator==(const Object&) const = default;
 };
 
 struct Scene {
@@ -143,12 +164,38 @@ struct Scene {
 
     Material front_material() const;
     Material back_material() const;
+    bool operator==(const Scene&) const = default;
 };
 
 // Validates a scene DOM (the whole file, or one resolved case) into a Scene. `origin` names the file in
 // errors; `default_name` is used when the scene has no "name". Top-level "sweep" and "expect" keys are
 // skipped (sweep.cpp expands the sweep and reads "expect" into each Case).
 Result<Scene> parse_scene(const json::Value& root, const std::string& origin, const std::string& default_name);
+
+// ---- canonical text ---------------------------------------------------------------------------------
+// The scene as a DOM in the scene-file format, stating only what differs from GL's initial state (and
+// what the scene states although it equals it: a light's position or spot direction, which a stated
+// modelview transforms). parse_scene(to_dom(s)) == s.
+json::Value to_dom(const Scene& scene);
+// json::canonical(to_dom(scene)): compact, keys sorted, numbers as their shortest round-trip text. What
+// cache keys hash and workers receive; parse_canonical(canonical_text(s)) == s.
+std::string canonical_text(const Scene& scene);
+// The inverse of canonical_text, for a process that receives a case (a worker). `origin` names it in errors.
+Result<Scene> parse_canonical(std::string_view text, const std::string& origin = "<case>");
+
+// ---- edits -------------------------------------------------------------------------------------------
+// Each returns a new, validated scene (the input is unchanged), or an Error in the house form naming the
+// key path and what would be right. Key paths are the scene file's: "lights[0].spot_cutoff",
+// "material.front.shininess", "objects[1].radius", "light_model.two_side".
+// Sets the value at `path` (creating the objects on the way, as a sweep does).
+Result<Scene> with_value(const Scene& scene, std::string_view path, const json::Value& value);
+// Puts the parameter at `path` back to GL's initial state (removes it from the scene's text).
+Result<Scene> with_default(const Scene& scene, std::string_view path);
+// Removes the light at `position` in scene.lights (0-based; not the GL_LIGHTi index), or the object.
+Result<Scene> without_light(const Scene& scene, std::size_t position);
+Result<Scene> without_object(const Scene& scene, std::size_t position);
+// Replaces the geometry: every object, in order (an empty list draws nothing).
+Result<Scene> with_objects(const Scene& scene, std::vector<Object> objects);
 
 // The house error text "ORIGIN:LINE:COL: error: PATH: WHAT" ("ORIGIN: error: ..." without a location,
 // and no "PATH: " when path is empty).

@@ -3,20 +3,15 @@
 #pragma once
 
 #include "ffconform/error.h"
+#include "ffconform/scene.h"
 
 #include <array>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace ffc {
-
-// What the comparator tolerates before a case fails. Set per scene (key "tolerance") or suite,
-// overridable on the command line.
-struct Tolerance {
-    int max_lsb = 0;            // largest allowed |ref - test| of any 8-bit channel, in LSB (0..255)
-    double max_percent = 0.0;   // largest allowed share of differing pixels, in percent (0..100)
-};
 
 // A backend as a scene's "expect" names it: an exact backend name ("mesa:llvmpipe", "shim") or a family
 // ("shim:*": every backend of that kind). scenes/ checks only that it is a string; the CLI (app/run.cpp)
@@ -48,16 +43,23 @@ struct Expectation {
     bool empty() const { return finite.empty() && differ.empty(); }
 };
 
+using Scene = scene::Scene;
+
 struct Case {
     std::string id;        // stable, readable: "<scene name>" or "<scene name>/axis=value,axis=value"
     std::string source;    // the scene file it came from (or "<text>" origin)
-    std::string canonical; // the resolved scene as canonical JSON (sorted keys, no sweep): what is sent
-                           // to workers and hashed for the reference cache
+    std::shared_ptr<const Scene> scene; // the resolved scene (every sweep axis fixed); never null in a
+                                        // loaded case
+    std::string canonical; // canonical_text(*scene), derived once when the case is made: what is sent to
+                           // workers and hashed for the reference cache (nothing parses it back but a worker)
     Tolerance tolerance;
     Expectation expect;
     int width = 0;         // image size in pixels
     int height = 0;
 };
+
+// A case of one scene: id and source as given, canonical text, tolerance and size derived from it.
+Case make_case(std::shared_ptr<const Scene> scene, std::string id, std::string source);
 
 // Reads a scene file and expands its sweeps into cases, in declaration order.
 Result<std::vector<Case>> load_scene_file(const std::string& path);

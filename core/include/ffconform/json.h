@@ -42,8 +42,29 @@ struct Value {
 
     static Value make_number(double v, Location loc = {});
     static Value make_string(std::string s, Location loc = {});
+    static Value make_bool(bool b, Location loc = {});
+    static Value make_array(std::vector<Value> items = {}, Location loc = {});
     static Value make_object(Location loc = {});
+    // Type::Object: appends a member (the caller keeps keys unique).
+    void add(std::string key, Value value);
 };
+
+// One component of a key path ("lights[0].spot_cutoff" is lights, [0], spot_cutoff).
+struct PathPart {
+    std::string key;  // empty for an index
+    size_t index = 0;
+};
+// Parses "a.b[0].c": names of [A-Za-z_][A-Za-z0-9_]*, each followed by any number of [N]; false when it
+// is not a key path.
+bool parse_key_path(std::string_view text, std::vector<PathPart>& out);
+// The first `n` parts as text ("lights[0]").
+std::string key_path_text(const std::vector<PathPart>& parts, size_t n);
+// Puts `value` at `path` in `root`, creating missing object keys on the way (never array elements; new
+// keys get `loc`). Returns "" on success, else why not ("lights[3] does not exist; lights has 1 element
+// (array elements are not created)").
+std::string put_at_path(Value& root, const std::vector<PathPart>& path, const Value& value, Location loc = {});
+// Removes the member at `path`; false when nothing is there.
+bool erase_at_path(Value& root, const std::vector<PathPart>& path);
 
 // Nesting deeper than this (arrays and objects) is an error, so hostile input cannot exhaust the stack.
 inline constexpr int kMaxDepth = 256;

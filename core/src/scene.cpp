@@ -1,4 +1,4 @@
-#include "scene.h"
+#include "ffconform/scene.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "json.h"
+#include "ffconform/json.h"
 
 #include <algorithm>
 #include <cctype>
@@ -60,6 +60,28 @@ Value Value::make_string(std::string s, Location loc) {
     out.text = std::move(s);
     out.loc = loc;
     return out;
+}
+
+Value Value::make_bool(bool b, Location loc) {
+    Value out;
+    out.type = Type::Bool;
+    out.boolean = b;
+    out.loc = loc;
+    return out;
+}
+
+Value Value::make_array(std::vector<Value> items, Location loc) {
+    Value out;
+    out.type = Type::Array;
+    out.items = std::move(items);
+    out.loc = loc;
+    return out;
+}
+
+void Value::add(std::string key, Value value) {
+    keys.push_back(std::move(key));
+    key_locs.push_back(value.loc);
+    items.push_back(std::move(value));
 }
 
 Value Value::make_object(Location loc) {
@@ -508,6 +530,103 @@ bool equal(const Value& a, const Value& b) {
         return true;
     }
     return false;
+}
+
+} // namespace ffc::json
+
+namespace ffc::json {
+
+bool parse_key_path(std::string_view text, std::vector<PathPart>& out) {
+    size_t i = 0;
+    auto name_char = [&](size_t k, bool first) {
+        const unsigned char c = static_cast<unsigned char>(text[k]);
+        return std::isalpha(c) || c == '_' || (!first && std::isdigit(c));
+    };
+    while (true) {
+        const size_t start = i;
+        while (i < text.size() && name_char(i, i == start)) ++i;
+        if (i == start) return false;
+        out.push_back({std::string(text.substr(start, i - start)), 0});
+        while (i < text.size() && text[i] == '[') {
+            const size_t digits = ++i;
+            size_t index = 0;
+            while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) {
+                if (i - digits > 6) return false;
+                index = index * 10 + static_cast<size_t>(text[i] - '0');
+                ++i;
+            }
+            if (i == digits || i >= text.size() || text[i] != ']') return false;
+            ++i;
+            out.push_back({"", index});
+        }
+        if (i == text.size()) return true;
+        if (text[i] != '.') return false;
+        ++i;
+    }
+}
+
+std::string key_path_text(const std::vector<PathPart>& parts, size_t n) {
+    std::string out;
+    for (size_t i = 0; i < n && i < parts.size(); ++i) {
+        if (parts[i].key.empty()) out += "[" + std::to_string(parts[i].index) + "]";
+        else out += (out.empty() ? "" : ".") + parts[i].key;
+    }
+    return out;
+}
+
+std::string put_at_path(Value& root, const std::vector<PathPart>& parts, const Value& value, Location loc) {
+    Value* cur = &root;
+    for (size_t i = 0; i < parts.size(); ++i) {
+        const PathPart& part = parts[i];
+        const std::string here = key_path_text(parts, i + 1);
+        const std::string parent = i == 0 ? std::string("the scene") : key_path_text(parts, i);
+        if (part.key.empty()) {
+            if (!cur->is(Type::Array)) return parent + " is " + describe(cur->type) + ", not an array";
+            if (part.index >= cur->items.size())
+                return here + " does not exist; " + parent + " has " + std::to_string(cur->items.size()) +
+                       (cur->items.size() == 1 ? " element" : " elements") + " (array elements are not created)";
+            cur = &cur->items[part.index];
+            continue;
+        }
+        if (!cur->is(Type::Object)) return parent + " is " + describe(cur->type) + ", not an object";
+        Value* next = cur->find(part.key);
+        if (!next) {
+            if (i + 1 < parts.size() && parts[i + 1].key.empty())
+                return here + " does not exist, so " + key_path_text(parts, i + 2) +
+                       " cannot be reached (array elements are not created)";
+            cur->keys.push_back(part.key);
+            cur->key_locs.push_back(loc);
+            cur->items.push_back(Value::make_object(loc));
+            next = &cur->items.back();
+        }
+        cur = next;
+    }
+    *cur = value;
+    return "";
+}
+
+bool erase_at_path(Value& root, const std::vector<PathPart>& parts) {
+    if (parts.empty()) return false;
+    Value* cur = &root;
+    for (size_t i = 0; i + 1 < parts.size(); ++i) {
+        const PathPart& part = parts[i];
+        if (part.key.empty()) {
+            if (!cur->is(Type::Array) || part.index >= cur->items.size()) return false;
+            cur = &cur->items[part.index];
+        } else {
+            cur = cur->is(Type::Object) ? cur->find(part.key) : nullptr;
+            if (!cur) return false;
+        }
+    }
+    const PathPart& last = parts.back();
+    if (last.key.empty()) {
+        if (!cur->is(Type::Array) || last.index >= cur->items.size()) return false;
+        cur->items.erase(cur->items.begin() + static_cast<std::ptrdiff_t>(last.index));
+        return true;
+    }
+    if (!cur->is(Type::Object) || !cur->find(last.key)) return false;
+    cur->erase(last.key);
+    return true;
 }
 
 } // namespace ffc::json

@@ -1,0 +1,303 @@
+// A Scene back to the scene-file format (to_dom, canonical_text), and the typed edits, which go through
+// that format so that every edit is validated by the one parser (scene.h).
+#include "ffconform/scene.h"
+
+#include <utility>
+
+namespace ffc::scene {
+
+namespace {
+
+using json::Value;
+
+Value number(double v) { return Value::make_number(v); }
+
+template <std::size_t N> Value numbers(const std::array<double, N>& v) {
+    std::vector<Value> items;
+    for (double x : v) items.push_back(number(x));
+    return Value::make_array(std::move(items));
+}
+
+Value numbers(const std::vector<double>& v) {
+    std::vector<Value> items;
+    for (double x : v) items.push_back(number(x));
+    return Value::make_array(std::move(items));
+}
+
+template <class T> Value list(const std::vector<T>& v) {
+    std::vector<Value> items;
+    for (const T& x : v) items.push_back(numbers(x));
+    return Value::make_array(std::move(items));
+}
+
+// `names` in the order of the enum or table the parser maps them to.
+template <class T, std::size_t N>
+const char* name_of(T value, const T (&values)[N], const char* const (&names)[N]) {
+    for (std::size_t i = 0; i < N; ++i)
+        if (values[i] == value) return names[i];
+    return names[0];
+}
+
+Value op_dom(const MatrixOp& op) {
+    static const char* const kNames[] = {"frustum", "ortho", "perspective", "lookat",
+                                         "translate", "rotate", "scale", "matrix"};
+    Value o = Value::make_object();
+    if (op.kind == MatrixOp::Kind::LookAt) {
+        Value a = Value::make_object();
+        const char* const parts[] = {"eye", "center", "up"};
+        for (std::size_t i = 0; i < 3; ++i)
+            a.add(parts[i], numbers(std::vector<double>(op.args.begin() + static_cast<std::ptrdiff_t>(3 * i),
+                                                        op.args.begin() + static_cast<std::ptrdiff_t>(3 * i + 3))));
+        o.add("lookat", std::move(a));
+    } else {
+        o.add(kNames[static_cast<int>(op.kind)], numbers(op.args));
+    }
+    return o;
+}
+
+Value ops_dom(const std::vector<MatrixOp>& ops) {
+    std::vector<Value> items;
+    for (const MatrixOp& op : ops) items.push_back(op_dom(op));
+    return Value::make_array(std::move(items));
+}
+
+// Adds `key` when `value` differs from `initial`.
+template <class T> void add_if(Value& o, const char* key, const T& value, const T& initial, Value dom) {
+    if (!(value == initial)) o.add(key, std::move(dom));
+}
+
+// `position`: the light's place in the list, which is its index unless "index" says otherwise.
+Value light_dom(const Light& l, std::size_t position) {
+    const Light d = default_light(l.index);
+    Value o = Value::make_object();
+    if (std::size_t(l.index) != position) o.add("index", number(l.index));
+    add_if(o, "ambient", l.ambient, d.ambient, numbers(l.ambient));
+    add_if(o, "diffuse", l.diffuse, d.diffuse, numbers(l.diffuse));
+    add_if(o, "specular", l.specular, d.specular, numbers(l.specular));
+    if (l.position_stated || l.position != d.position) o.add("position", numbers(l.position));
+    if (l.spot_direction_stated || l.spot_direction != d.spot_direction)
+        o.add("spot_direction", numbers(l.spot_direction));
+    add_if(o, "spot_exponent", l.spot_exponent, d.spot_exponent, number(l.spot_exponent));
+    add_if(o, "spot_cutoff", l.spot_cutoff, d.spot_cutoff, number(l.spot_cutoff));
+    add_if(o, "constant_attenuation", l.constant_attenuation, d.constant_attenuation, number(l.constant_attenuation));
+    add_if(o, "linear_attenuation", l.linear_attenuation, d.linear_attenuation, number(l.linear_attenuation));
+    add_if(o, "quadratic_attenuation", l.quadratic_attenuation, d.quadratic_attenuation,
+           number(l.quadratic_attenuation));
+    if (l.space == LightSpace::Camera) o.add("space", Value::make_string("camera"));
+    if (l.space == LightSpace::Ops) o.add("space", ops_dom(l.space_ops));
+    return o;
+}
+
+Value material_dom(const MaterialBlock& m) {
+    Value o = Value::make_object();
+    if (m.ambient) o.add("ambient", numbers(*m.ambient));
+    if (m.diffuse) o.add("diffuse", numbers(*m.diffuse));
+    if (m.specular) o.add("specular", numbers(*m.specular));
+    if (m.emission) o.add("emission", numbers(*m.emission));
+    if (m.shininess) o.add("shininess", number(*m.shininess));
+    return o;
+}
+
+Value object_dom(const Object& x) {
+    static const char* const kTypes[] = {"plane", "sphere", "cylinder", "cone", "torus", "cube", "triangles"};
+    static const char* const kNormals[] = {"face", "vertex_average", "analytic"};
+    static const char* const kColors[] = {"none", "uv", "normal", "position"};
+    const Object d; // the struct's initial values are the parser's for every type but those set below
+    Value o = Value::make_object();
+    o.add("type", Value::make_string(kTypes[static_cast<int>(x.type)]));
+    if (!x.transform.empty()) o.add("transform", ops_dom(x.transform));
+    const bool triangles = x.type == ObjectType::Triangles;
+    if (triangles && !x.given_normals.empty()) o.add("normals", list(x.given_normals));
+    else if (x.normals != (triangles ? NormalKind::Face : NormalKind::Analytic))
+        o.add("normals", Value::make_string(kNormals[static_cast<int>(x.normals)]));
+    if (x.color) o.add("color", numbers(*x.color));
+    if (x.vertex_colors != VertexColors::None)
+        o.add("vertex_colors", Value::make_string(kColors[static_cast<int>(x.vertex_colors)]));
+    switch (x.type) {
+    case ObjectType::Plane:
+        add_if(o, "size", x.plane_size, d.plane_size, numbers(x.plane_size));
+        if (x.plane_divisions != d.plane_divisions)
+            o.add("divisions", numbers(std::array<double, 2>{double(x.plane_divisions[0]), double(x.plane_divisions[1])}));
+        break;
+    case ObjectType::Sphere:
+        add_if(o, "radius", x.radius, d.radius, number(x.radius));
+        add_if(o, "slices", x.slices, d.slices, number(x.slices));
+        add_if(o, "stacks", x.stacks, d.stacks, number(x.stacks));
+        break;
+    case ObjectType::Cylinder:
+    case ObjectType::Cone: {
+        add_if(o, "radius", x.radius, d.radius, number(x.radius));
+        const double top = x.type == ObjectType::Cylinder ? x.radius : 0.0;
+        add_if(o, "top_radius", x.top_radius, top, number(x.top_radius));
+        add_if(o, "height", x.height, d.height, number(x.height));
+        add_if(o, "slices", x.slices, d.slices, number(x.slices));
+        add_if(o, "stacks", x.stacks, 1, number(x.stacks));
+        add_if(o, "caps", x.caps, d.caps, Value::make_bool(x.caps));
+        break;
+    }
+    case ObjectType::Torus:
+        add_if(o, "major_radius", x.major_radius, d.major_radius, number(x.major_radius));
+        add_if(o, "minor_radius", x.minor_radius, d.minor_radius, number(x.minor_radius));
+        add_if(o, "rings", x.rings, d.rings, number(x.rings));
+        add_if(o, "sides", x.sides, d.sides, number(x.sides));
+        break;
+    case ObjectType::Cube:
+        add_if(o, "size", x.cube_size, d.cube_size, number(x.cube_size));
+        add_if(o, "divisions", x.cube_divisions, d.cube_divisions, number(x.cube_divisions));
+        break;
+    case ObjectType::Triangles:
+        o.add("positions", list(x.positions));
+        if (!x.colors.empty()) o.add("colors", list(x.colors));
+        break;
+    }
+    return o;
+}
+
+// The parser's tables, in its order (scene.cpp, Reader::scene).
+constexpr GLenum kDepthFuncs[] = {GL_NEVER, GL_LESS, GL_EQUAL, GL_LEQUAL, GL_GREATER, GL_NOTEQUAL, GL_GEQUAL, GL_ALWAYS};
+const char* const kDepthFuncNames[] = {"never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always"};
+constexpr GLenum kCullModes[] = {GL_FRONT, GL_BACK, GL_FRONT_AND_BACK};
+const char* const kCullModeNames[] = {"front", "back", "front_and_back"};
+constexpr GLenum kFaces[] = {GL_FRONT_AND_BACK, GL_FRONT, GL_BACK};
+const char* const kFaceNames[] = {"front_and_back", "front", "back"};
+constexpr GLenum kColorModes[] = {GL_AMBIENT_AND_DIFFUSE, GL_AMBIENT, GL_DIFFUSE, GL_SPECULAR, GL_EMISSION};
+const char* const kColorModeNames[] = {"ambient_and_diffuse", "ambient", "diffuse", "specular", "emission"};
+
+void add_light_model(Value& o, const Scene& s, const Scene& d) {
+    Value lm = Value::make_object();
+    add_if(lm, "ambient", s.light_model_ambient, d.light_model_ambient, numbers(s.light_model_ambient));
+    add_if(lm, "local_viewer", s.local_viewer, d.local_viewer, Value::make_bool(s.local_viewer));
+    add_if(lm, "two_side", s.two_side, d.two_side, Value::make_bool(s.two_side));
+    if (s.separate_specular) lm.add("color_control", Value::make_string("separate_specular_color"));
+    if (!lm.keys.empty()) o.add("light_model", std::move(lm));
+}
+
+void add_materials(Value& o, const Scene& s) {
+    Value m = Value::make_object();
+    const std::pair<const char*, const MaterialBlock*> blocks[] = {
+        {"front_and_back", &s.material_front_and_back}, {"front", &s.material_front}, {"back", &s.material_back}};
+    for (const auto& [key, block] : blocks)
+        if (!(*block == MaterialBlock{})) m.add(key, material_dom(*block));
+    if (!m.keys.empty()) o.add("material", std::move(m));
+}
+
+} // namespace
+
+json::Value to_dom(const Scene& s) {
+    const Scene d;
+    Value o = Value::make_object();
+    o.add("name", Value::make_string(s.name));
+    if (s.width != d.width || s.height != d.height)
+        o.add("size", numbers(std::array<double, 2>{double(s.width), double(s.height)}));
+    if (!(s.tolerance == d.tolerance)) {
+        Value t = Value::make_object();
+        add_if(t, "max_lsb", s.tolerance.max_lsb, d.tolerance.max_lsb, number(s.tolerance.max_lsb));
+        add_if(t, "max_percent", s.tolerance.max_percent, d.tolerance.max_percent, number(s.tolerance.max_percent));
+        o.add("tolerance", std::move(t));
+    }
+    add_if(o, "clear_color", s.clear_color, d.clear_color, numbers(s.clear_color));
+    add_if(o, "depth_test", s.depth_test, d.depth_test, Value::make_bool(s.depth_test));
+    add_if(o, "depth_func", s.depth_func, d.depth_func,
+           Value::make_string(name_of(s.depth_func, kDepthFuncs, kDepthFuncNames)));
+    if (s.cull_face) o.add("cull_face", Value::make_string(name_of(s.cull_mode, kCullModes, kCullModeNames)));
+    if (s.front_face != d.front_face) o.add("front_face", Value::make_string("cw"));
+    if (!s.projection.empty()) o.add("projection", ops_dom(s.projection));
+    if (!s.modelview.empty()) o.add("modelview", ops_dom(s.modelview));
+    add_if(o, "lighting", s.lighting, d.lighting, Value::make_bool(s.lighting));
+    if (!s.lights.empty()) {
+        std::vector<Value> lights;
+        for (std::size_t k = 0; k < s.lights.size(); ++k) lights.push_back(light_dom(s.lights[k], k));
+        o.add("lights", Value::make_array(std::move(lights)));
+    }
+    add_light_model(o, s, d);
+    add_materials(o, s);
+    if (s.color_material) {
+        Value cm = Value::make_object();
+        if (s.color_material_face != d.color_material_face)
+            cm.add("face", Value::make_string(name_of(s.color_material_face, kFaces, kFaceNames)));
+        if (s.color_material_mode != d.color_material_mode)
+            cm.add("mode", Value::make_string(name_of(s.color_material_mode, kColorModes, kColorModeNames)));
+        o.add("color_material", std::move(cm));
+    }
+    add_if(o, "normalize", s.normalize, d.normalize, Value::make_bool(s.normalize));
+    add_if(o, "rescale_normal", s.rescale_normal, d.rescale_normal, Value::make_bool(s.rescale_normal));
+    static const char* const kShades[] = {"smooth", "flat", "phong"};
+    if (s.shade_model != d.shade_model)
+        o.add("shade_model", Value::make_string(kShades[static_cast<int>(s.shade_model)]));
+    if (s.specular_model != d.specular_model) o.add("specular_model", Value::make_string("phong"));
+    add_if(o, "color", s.color, d.color, numbers(s.color));
+    if (!s.objects.empty()) {
+        std::vector<Value> objects;
+        for (const Object& x : s.objects) objects.push_back(object_dom(x));
+        o.add("objects", Value::make_array(std::move(objects)));
+    }
+    return o;
+}
+
+std::string canonical_text(const Scene& scene) { return json::canonical(to_dom(scene)); }
+
+Result<Scene> parse_canonical(std::string_view text, const std::string& origin) {
+    auto root = json::parse(text, origin);
+    if (!root) return root.error();
+    return parse_scene(*root, origin, "case");
+}
+
+namespace {
+
+Result<std::vector<json::PathPart>> key_path(std::string_view path, const std::string& origin) {
+    std::vector<json::PathPart> parts;
+    if (!json::parse_key_path(path, parts))
+        return Error{origin + ": error: \"" + std::string(path) +
+                     "\" is not a key path; expected names and [index] joined by '.', like \"lights[0].spot_cutoff\""};
+    if (parts[0].key == "name" || parts[0].key == "sweep" || parts[0].key == "expect")
+        return Error{origin + ": error: \"" + parts[0].key + "\" is not rendering state; expected a key of the scene"};
+    return parts;
+}
+
+} // namespace
+
+Result<Scene> with_value(const Scene& scene, std::string_view path, const json::Value& value) {
+    const std::string origin = "edit \"" + std::string(path) + "\"";
+    auto parts = key_path(path, origin);
+    if (!parts) return parts.error();
+    Value dom = to_dom(scene);
+    if (std::string why = json::put_at_path(dom, *parts, value); !why.empty())
+        return Error{origin + ": error: " + why};
+    return parse_scene(dom, origin, scene.name);
+}
+
+Result<Scene> with_default(const Scene& scene, std::string_view path) {
+    const std::string origin = "default \"" + std::string(path) + "\"";
+    auto parts = key_path(path, origin);
+    if (!parts) return parts.error();
+    Value dom = to_dom(scene);
+    if (!json::erase_at_path(dom, *parts)) return scene; // not stated: already GL's initial value
+    return parse_scene(dom, origin, scene.name);
+}
+
+Result<Scene> without_light(const Scene& scene, std::size_t position) {
+    if (position >= scene.lights.size())
+        return Error{"remove light: error: lights[" + std::to_string(position) + "] does not exist; the scene has " +
+                     std::to_string(scene.lights.size()) + " lights"};
+    Scene out = scene;
+    out.lights.erase(out.lights.begin() + static_cast<std::ptrdiff_t>(position));
+    return out;
+}
+
+Result<Scene> without_object(const Scene& scene, std::size_t position) {
+    if (position >= scene.objects.size())
+        return Error{"remove object: error: objects[" + std::to_string(position) + "] does not exist; the scene has " +
+                     std::to_string(scene.objects.size()) + " objects"};
+    Scene out = scene;
+    out.objects.erase(out.objects.begin() + static_cast<std::ptrdiff_t>(position));
+    return out;
+}
+
+Result<Scene> with_objects(const Scene& scene, std::vector<Object> objects) {
+    Scene out = scene;
+    out.objects = std::move(objects);
+    // Through the parser: the objects' own rules (counts, ranges, the triangle limit) hold for the result.
+    return parse_scene(to_dom(out), "replace objects", scene.name);
+}
+
+} // namespace ffc::scene
