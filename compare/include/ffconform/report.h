@@ -1,4 +1,4 @@
-// The run report: report.json (schema "ffconform-report/1", ARCHITECTURE.md "Report contract") and
+// The run report: report.json (schema "ffconform-report/1", docs/architecture.md, "Report contract") and
 // junit.xml. Both are written to a temporary name and renamed, so a reader never sees half a file.
 #pragma once
 
