@@ -271,6 +271,10 @@ TEST_CASE("render writes one case to PNG and EXR, and diff answers as idiff does
     CHECK(ambiguous.err == "ffconform: render: the inputs hold 6 cases; name one with --case ID (`ffconform list` prints them)\n");
 
     const std::string a = shell_quote(dir / "l.png"), b = shell_quote(dir / "s.png");
+    // The comparison is the point of this test: without idiff it fails (CI installs openimageio-tools).
+    if (std::system("command -v idiff >/dev/null 2>&1") != 0)
+        FAIL("idiff is not on PATH: this test compares ffconform diff with OpenImageIO's idiff; install it "
+             "(Debian: apt-get install openimageio-tools) and run it again");
     for (const std::string options : {"", "-fail 0.004", "-failpercent 1", "-warn 0.001 -fail 1", "-hardfail 0.5"}) {
         CAPTURE(options);
         auto ours = run_ffconform("diff " + options + " " + a + " " + b);

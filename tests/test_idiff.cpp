@@ -47,14 +47,34 @@ std::string make_png(const std::string& name, std::vector<Change> changes, int w
     return path;
 }
 
-bool have_idiff() { return std::system("command -v idiff >/dev/null 2>&1") == 0; }
+// The installed idiff's path, "" when there is none. These tests exist to compare with it, so a machine
+// without it fails them (require_idiff) instead of passing them unchecked: CI installs openimageio-tools.
+const std::string& idiff_path() {
+    static const std::string path = [] {
+        std::string found;
+        if (FILE* p = popen("command -v idiff 2>/dev/null", "r")) {
+            char buf[4096];
+            while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) found.append(buf, n);
+            pclose(p);
+        }
+        while (!found.empty() && (found.back() == '\n' || found.back() == '\r')) found.pop_back();
+        return found;
+    }();
+    return path;
+}
+
+void require_idiff() {
+    if (idiff_path().empty())
+        FAIL("idiff is not on PATH: these tests compare ffconform diff with OpenImageIO's idiff 2.4.7 and cannot "
+             "pass without it; install it (Debian: apt-get install openimageio-tools) and run them again");
+}
 
 struct RealRun {
     int exit_code = -1;
     std::vector<std::string> lines;
 };
 RealRun run_real_idiff(const std::vector<std::string>& args) {
-    std::string cmd = "idiff";
+    std::string cmd = "'" + idiff_path() + "'";
     for (const auto& a : args) cmd += " '" + a + "'";
     cmd += " 2>/dev/null";
     RealRun r;
@@ -79,10 +99,7 @@ std::vector<std::string> with_files(std::vector<std::string> options, const std:
 } // namespace
 
 TEST_CASE("ffconform diff exits with the same code as idiff 2.4.7 on every constructed pair", "[idiff]") {
-    if (!have_idiff()) {
-        WARN("idiff is not on PATH; skipping the comparison with the real tool");
-        return;
-    }
+    require_idiff();
     const std::string base = make_png("base.png", {});
     const std::string same = make_png("same.png", {});
     const std::string one_lsb = make_png("one_lsb.png", {{1, 1, 0, 129}});
@@ -137,10 +154,7 @@ TEST_CASE("ffconform diff exits with the same code as idiff 2.4.7 on every const
 }
 
 TEST_CASE("ffconform diff prints the statistics lines idiff 2.4.7 prints, word for word", "[idiff]") {
-    if (!have_idiff()) {
-        WARN("idiff is not on PATH; skipping the comparison with the real tool");
-        return;
-    }
+    require_idiff();
     const std::string base = make_png("text_base.png", {});
     const std::string huge = make_png("text_huge.png", {{0, 0, 0, 129}, {1, 0, 0, 129}, {3, 3, 0, 230}});
     const std::string one_lsb = make_png("text_one.png", {{1, 1, 0, 129}});
@@ -189,10 +203,7 @@ TEST_CASE("bad usage exits 1 as idiff 2.4.7 does, with a message naming the bad 
 }
 
 TEST_CASE("the real idiff exits 1 for the same usage errors, except that it reads abc as 0", "[idiff]") {
-    if (!have_idiff()) {
-        WARN("idiff is not on PATH; skipping the comparison with the real tool");
-        return;
-    }
+    require_idiff();
     const std::string base = make_png("usage_base.png", {});
     CHECK(run_real_idiff({"-zzz", base, base}).exit_code == 1);
     CHECK(run_real_idiff({base, base, "-fail"}).exit_code == 1);
