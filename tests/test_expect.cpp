@@ -94,9 +94,18 @@ TEST_CASE("Every expect validation error is exact: location, key path, bad value
           "[expect][scene]") {
     auto row = GENERATE(table<std::string, std::string>({
         {R"({"expect": {"finit": ["shim:*"]}})", "s.json:1:13: error: expect: unknown key \"finit\"; "
-                                                 "expected one of finite, differ; did you mean \"finite\"?"},
+                                                 "expected one of finite, differ, broken; did you mean \"finite\"?"},
         {R"({"expect": []})",
-         "s.json:1:12: error: expect: expected an object with keys finite, differ, got an array"},
+         "s.json:1:12: error: expect: expected an object with keys finite, differ, broken, got an array"},
+        {R"({"expect": {"broken": {}}})",
+         "s.json:1:23: error: expect.broken: expected an array of {\"backends\", \"property\", \"why\"} objects, got "
+         "an object"},
+        {R"({"expect": {"broken": [{"backends": [], "property": "steps", "why": "w"}]}})",
+         "s.json:1:37: error: expect.broken[0].backends: expected a non-empty array of backend names or families, got "
+         "an empty array"},
+        {R"({"expect": {"broken": [{"backends": ["mesa:*"], "why": "w"}]}})",
+         "s.json:1:24: error: expect.broken[0]: missing key \"property\"; expected the curve property that breaks, "
+         "e.g. \"steps\""},
         {R"({"expect": {"finite": "shim:*"}})",
          "s.json:1:23: error: expect.finite: expected an array of backend names or families, got a string"},
         {R"({"expect": {"finite": [1]}})", "s.json:1:24: error: expect.finite[0]: expected a backend name or "

@@ -371,7 +371,7 @@ class Expander {
     // by their label, the text of the case id after "<name>/" ("at=0:0:0:1", "n=tiny,normalize=true"),
     // compared whole.
     void attach_expect(std::vector<Case>& cases, const Value& expect) const {
-        check_keys(expect, "expect", {"finite", "differ"});
+        check_keys(expect, "expect", {"finite", "differ", "broken"});
         // A scene without a sweep has one case, whose id is the name: it has no label.
         auto label_of = [](const Case& c) {
             size_t slash = c.id.find('/');
@@ -395,6 +395,7 @@ class Expander {
             }
         }
         for (Case& c : cases) c.expect.finite = common.finite;
+        attach_broken(cases, expect);
         const Value* differ = expect.find("differ");
         if (!differ) return;
         if (!differ->is(Type::Array))
@@ -473,6 +474,59 @@ class Expander {
             }
             for (size_t i = 0; i < cases.size(); ++i)
                 if (selected[i]) cases[i].expect.differ.push_back(d);
+        }
+    }
+
+    // Scene key "expect.broken" (case.h, KnownBreak): curve properties these backends break, for every case.
+    void attach_broken(std::vector<Case>& cases, const Value& expect) const {
+        const Value* broken = expect.find("broken");
+        if (!broken) return;
+        if (!broken->is(Type::Array))
+            fail(broken->loc, "expect.broken",
+                 "expected an array of {\"backends\", \"property\", \"why\"} objects, " + got_type(*broken));
+        for (size_t j = 0; j < broken->items.size(); ++j) {
+            const Value& entry = broken->items[j];
+            const std::string key = "expect.broken[" + std::to_string(j) + "]";
+            check_keys(entry, key, {"backends", "property", "why"});
+            KnownBreak b;
+            b.key = key;
+            const Value* backends = entry.find("backends");
+            if (!backends)
+                fail(entry.loc, key, "missing key \"backends\"; expected the backends that break the property, "
+                                     "e.g. [\"mesa:*\"]");
+            if (!backends->is(Type::Array) || backends->items.empty())
+                fail(backends->loc, key + ".backends",
+                     "expected a non-empty array of backend names or families, " +
+                         (backends->is(Type::Array) ? std::string("got an empty array") : got_type(*backends)));
+            for (size_t k = 0; k < backends->items.size(); ++k) {
+                const std::string bkey = key + ".backends[" + std::to_string(k) + "]";
+                BackendPattern p = pattern(backends->items[k], bkey);
+                for (size_t q = 0; q < b.backends.size(); ++q)
+                    if (b.backends[q].text == p.text)
+                        fail(backends->items[k].loc, bkey,
+                             "\"" + p.text + "\" is already backends[" + std::to_string(q) +
+                                 "]; expected each backend once");
+                b.backends.push_back(std::move(p));
+            }
+            const Value* property = entry.find("property");
+            if (!property)
+                fail(entry.loc, key, "missing key \"property\"; expected the curve property that breaks, "
+                                     "e.g. \"steps\"");
+            if (!property->is(Type::String) || property->text.empty())
+                fail(property->loc, key + ".property",
+                     "expected the name of a curve property (monotonic, steps, steps8, clamp, cutoff), " +
+                         (property->is(Type::String) ? std::string("got an empty string") : got_type(*property)));
+            b.property = property->text;
+            b.property_where = where(property->loc, key + ".property");
+            const Value* why = entry.find("why");
+            if (!why)
+                fail(entry.loc, key, "missing key \"why\"; expected a sentence saying why the property breaks");
+            if (!why->is(Type::String) || why->text.empty())
+                fail(why->loc, key + ".why",
+                     "expected a sentence saying why the property breaks, " +
+                         (why->is(Type::String) ? std::string("got an empty string") : got_type(*why)));
+            b.why = why->text;
+            for (Case& c : cases) c.expect.broken.push_back(b);
         }
     }
 

@@ -37,6 +37,19 @@ struct KnownDeviation {
     std::string key; // "expect.differ[0]", for messages
 };
 
+// A property of an `ffconform curves` ramp (README.md, "Curve checks") that these backends are known to
+// break: scene key "expect.broken[i]", for every case of the file. While the property stays broken the
+// curves command reports it "xfail" with `why`; once it holds, "xpass", a failure, so the ramp gets updated.
+// `ffconform run` does not read it. scenes/ checks the entry's shape; the curves command checks the
+// property's name and the backend patterns, where it knows them.
+struct KnownBreak {
+    std::vector<BackendPattern> backends;
+    std::string property;       // "steps", as the curves table names it
+    std::string property_where; // "FILE:LINE:COL: error: expect.broken[0].property", for messages
+    std::string why;            // the reason, quoted in reports
+    std::string key;            // "expect.broken[0]", for messages
+};
+
 // What a scene expects of its cases beyond the tolerance (scene key "expect"). A judgement, not
 // rendering state: it is not part of Case::canonical, so it changes no cache key.
 struct Expectation {
@@ -45,7 +58,9 @@ struct Expectation {
     // The known deviations that apply to this case, in file order; the first whose pair matches a run
     // decides.
     std::vector<KnownDeviation> differ;
-    bool empty() const { return finite.empty() && differ.empty(); }
+    // Curve properties known to break ("expect.broken"), in file order; read by `ffconform curves` only.
+    std::vector<KnownBreak> broken;
+    bool empty() const { return finite.empty() && differ.empty() && broken.empty(); }
 };
 
 struct Case {
