@@ -265,6 +265,9 @@ struct Ramp {
     bool crosses_cone = false;
 };
 
+std::vector<std::string> properties_of(const Ramp& ramp);
+Status check_known_breaks(const Ramp& ramp);
+
 Result<std::vector<Ramp>> load_ramps(const std::vector<std::string>& inputs) {
     auto selection =
         select_cases(inputs.empty() ? std::vector<std::string>{"curves"} : inputs, {}, std::nullopt);
@@ -313,6 +316,7 @@ Result<std::vector<Ramp>> load_ramps(const std::vector<std::string>& inputs) {
         }
         for (const Step& s : ramp.steps)
             ramp.crosses_cone = ramp.crosses_cone || s.model.outside_cone;
+        if (auto checked = check_known_breaks(ramp); !checked) return checked.error();
     }
     return ramps;
 }
@@ -401,7 +405,8 @@ void measure(BackendRun& run, const std::vector<Ramp>& ramps, const CurvesOption
 
 struct Verdict {
     std::string ramp, backend, property;
-    enum class Status { ok, broken, not_applicable, error } status = Status::ok;
+    // xfail: broken where the ramp's expect.broken says so; xpass: holds where it says it breaks.
+    enum class Status { ok, broken, not_applicable, error, xfail, xpass } status = Status::ok;
     int step = -1; // the first step that breaks it
     std::string param;
     double from = 0, to = 0;
@@ -409,6 +414,7 @@ struct Verdict {
     int broken_steps = 0;
     std::string detail; // why, for the first broken step
     std::string message;
+    std::string expect_key, why; // the expect.broken entry that applied (xfail, xpass), else ""
 
     const char* status_name() const {
         switch (status) {
@@ -418,6 +424,10 @@ struct Verdict {
             return "broken";
         case Status::not_applicable:
             return "n/a";
+        case Status::xfail:
+            return "xfail";
+        case Status::xpass:
+            return "xpass";
         default:
             return "error";
         }
@@ -462,6 +472,52 @@ std::vector<std::string> properties_of(const Ramp& ramp) {
     std::vector<std::string> names = {"monotonic", "steps", "steps8", "clamp"};
     if (ramp.crosses_cone) names.push_back("cutoff");
     return names;
+}
+
+// --- expectations: the ramp's "expect.broken" (case.h, KnownBreak; README.md, "Curve checks") --------
+
+// Every entry names a property this ramp is judged on and backends the backend-name parser accepts.
+Status check_known_breaks(const Ramp& ramp) {
+    const std::vector<std::string> properties = properties_of(ramp);
+    for (const KnownBreak& b : ramp.steps.front().c.expect.broken) {
+        if (std::find(properties.begin(), properties.end(), b.property) == properties.end()) {
+            std::string list;
+            for (const std::string& p : properties) list += (list.empty() ? "" : ", ") + p;
+            return Error{b.property_where + ": \"" + b.property + "\" is not a property ramp \"" + ramp.name +
+                         "\" is judged on; expected one of " + list};
+        }
+        for (const BackendPattern& p : b.backends)
+            if (auto checked = check_backend_pattern(p); !checked) return checked.error();
+    }
+    return Ok{};
+}
+
+// Where an entry names this backend and property, the verdict is inverted, like run's strict xfail: broken
+// is "xfail" (expected, the run passes), holding is "xpass" (the expectation is stale: the run fails).
+// Errors and n/a stay as they are. The first entry that names the backend and property decides.
+void apply_known_breaks(const Ramp& ramp, const BackendRun& run, std::vector<Verdict>& verdicts) {
+    auto spec = parse_backend_name(run.name);
+    if (!spec) return;
+    for (Verdict& v : verdicts)
+        for (const KnownBreak& b : ramp.steps.front().c.expect.broken) {
+            if (b.property != v.property) continue;
+            if (std::none_of(b.backends.begin(), b.backends.end(),
+                             [&](const BackendPattern& p) { return pattern_matches(p, *spec); }))
+                continue;
+            if (v.status == Verdict::Status::broken) {
+                v.status = Verdict::Status::xfail;
+                v.message = "xfail: " + v.message + "; known (" + b.key + "): " + b.why;
+            } else if (v.status == Verdict::Status::ok) {
+                v.status = Verdict::Status::xpass;
+                v.message = "xpass: holds, but " + b.key + " says " + run.name + " breaks it (\"" + b.why +
+                            "\"); update the ramp's expect";
+            } else {
+                break;
+            }
+            v.expect_key = b.key;
+            v.why = b.why;
+            break;
+        }
 }
 
 std::vector<Verdict> judge(const Ramp& ramp, const BackendRun& run, const Measurement& m) {
@@ -531,6 +587,7 @@ std::vector<Verdict> judge(const Ramp& ramp, const BackendRun& run, const Measur
         finish(v, ramp, property != "steps" && property != "clamp");
         out.push_back(v);
     }
+    apply_known_breaks(ramp, run, out);
     return out;
 }
 
@@ -540,10 +597,12 @@ json verdict_json(const Verdict& v) {
     json j = {{"ramp", v.ramp},
               {"backend", v.backend},
               {"property", v.property},
-              {"ok", v.status == Verdict::Status::ok || v.status == Verdict::Status::not_applicable},
+              {"ok", v.status == Verdict::Status::ok || v.status == Verdict::Status::not_applicable ||
+                         v.status == Verdict::Status::xfail},
               {"status", v.status_name()},
               {"message", v.message}};
-    if (v.status == Verdict::Status::broken) {
+    if (!v.expect_key.empty()) j["expect"] = {{"key", v.expect_key}, {"why", v.why}};
+    if (v.status == Verdict::Status::broken || v.status == Verdict::Status::xfail) {
         j["step"] = v.step;
         j["param"] = v.param;
         j["from"] = v.has_from ? json(v.from) : json();
@@ -608,17 +667,21 @@ Status write_json(const std::string& path, const std::vector<Ramp>& ramps,
         doc["ramps"].push_back(jr);
     }
     doc["results"] = json::array();
-    int ok = 0, broken = 0, errors = 0, not_applicable = 0;
+    int ok = 0, broken = 0, errors = 0, not_applicable = 0, xfail = 0, xpass = 0;
     for (const Verdict& v : verdicts) {
         doc["results"].push_back(verdict_json(v));
         ok += v.status == Verdict::Status::ok;
         broken += v.status == Verdict::Status::broken;
+        xfail += v.status == Verdict::Status::xfail;
+        xpass += v.status == Verdict::Status::xpass;
         errors += v.status == Verdict::Status::error;
         not_applicable += v.status == Verdict::Status::not_applicable;
     }
     doc["summary"] = {{"properties", verdicts.size()},
                       {"ok", ok},
                       {"broken", broken},
+                      {"xfail", xfail},
+                      {"xpass", xpass},
                       {"errors", errors},
                       {"n/a", not_applicable},
                       {"exit_code", exit_code}};
@@ -698,20 +761,22 @@ int curves_command(const CurvesOptions& options) {
         backend_width = std::max(backend_width, run.name.size());
     const int rw = int(ramp_width), bw = int(backend_width);
     std::printf("%-*s  %-*s  %-9s  %s\n", rw, "ramp", bw, "backend", "property", "result");
-    int broken = 0, held = 0;
+    int broken = 0, held = 0, xfail = 0, xpass = 0;
     for (const Verdict& v : verdicts) {
         std::printf("%-*s  %-*s  %-9s  %s\n", rw, v.ramp.c_str(), bw, v.backend.c_str(), v.property.c_str(),
                     v.message.c_str());
         broken += v.status == Verdict::Status::broken;
         held += v.status == Verdict::Status::ok;
+        xfail += v.status == Verdict::Status::xfail;
+        xpass += v.status == Verdict::Status::xpass;
     }
-    const int exit_code = backend_failed ? kExitBackend : broken ? kExitFail : kExitPass;
+    const int exit_code = backend_failed ? kExitBackend : broken || xpass ? kExitFail : kExitPass;
     std::printf(
-        "ffconform: curves: %zu ramps on %zu backends (eps %.6f): %d properties hold, %d broken, %zu not "
-        "judged\n",
-        ramps->size(), runs.size(), kCurveEpsilon, held, broken,
-        verdicts.size() - std::size_t(held + broken));
-    std::printf("%s\n", backend_failed ? "ERROR" : broken ? "FAILURE" : "PASS");
+        "ffconform: curves: %zu ramps on %zu backends (eps %.6f): %d properties hold, %d broken, %d known broken "
+        "(xfail), %d no longer broken (xpass), %zu not judged\n",
+        ramps->size(), runs.size(), kCurveEpsilon, held, broken, xfail, xpass,
+        verdicts.size() - std::size_t(held + broken + xfail + xpass));
+    std::printf("%s\n", backend_failed ? "ERROR" : broken || xpass ? "FAILURE" : "PASS");
 
     if (!options.json.empty())
         if (auto written = write_json(options.json, *ramps, runs, verdicts, exit_code); !written)

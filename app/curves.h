@@ -9,6 +9,8 @@
 //   clamp      every float of the image lies in [0, 1] (GL clamps the vertex colour)
 //   cutoff     where the model puts the vertices outside the spot cone, the 8-bit value is the model's
 //              ambient-only value (only ramps that cross a cone edge)
+// A ramp's "expect.broken" (case.h, KnownBreak) names properties some backends are known to break: those rows
+// are "xfail" while broken and "xpass" (a failure) once they hold.
 // README.md ("Curve checks") documents the command; the ramps are scenes/suites/curves/.
 #pragma once
 
@@ -41,7 +43,8 @@ struct CurveModel {
 Result<CurveModel> curve_model(const std::string& canonical);
 
 // Prints the table, writes --json, returns the exit code: 0 every property holds on every backend,
-// 1 some property is broken, 2 bad input, 3 a backend could not start or render.
+// 1 some property is broken unexpectedly or an expected break is gone, 2 bad input, 3 a backend could not
+// start or render.
 int curves_command(const CurvesOptions& options);
 
 } // namespace ffc

@@ -3,11 +3,18 @@
 #include "cli_helpers.h"
 
 #include "curves.h"
+#include "run.h"
+
+#include "ffconform/backend.h"
+#include "ffconform/case.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 using namespace ffc::test;
@@ -28,20 +35,50 @@ std::string fake_backend() {
     return "osmesa:" + fixture_library("fake_osmesa");
 }
 
+// The known breaks the ramps state (scene key "expect.broken"), read by the shipped scene loader:
+// ramp name -> its entries.
+std::map<std::string, std::vector<ffc::KnownBreak>> known_breaks() {
+    std::map<std::string, std::vector<ffc::KnownBreak>> out;
+    for (const auto& entry : std::filesystem::directory_iterator(source_path("scenes/suites/curves"))) {
+        auto cases = ffc::load_scene_file(entry.path().string());
+        REQUIRE(cases);
+        REQUIRE_FALSE(cases->empty());
+        const std::string& id = cases->front().id;
+        out[id.substr(0, id.find('/'))] = cases->front().expect.broken;
+    }
+    return out;
+}
+
+// The entry of `breaks` that names this backend and property (the first, as the curves command takes it).
+std::optional<ffc::KnownBreak> known_break(const std::vector<ffc::KnownBreak>& breaks, const std::string& backend,
+                                           const std::string& property) {
+    auto spec = ffc::parse_backend_name(backend);
+    REQUIRE(spec);
+    for (const ffc::KnownBreak& b : breaks) {
+        if (b.property != property) continue;
+        for (const ffc::BackendPattern& p : b.backends)
+            if (ffc::pattern_matches(p, *spec)) return b;
+    }
+    return std::nullopt;
+}
+
 } // namespace
 
-TEST_CASE("curves judges every ramp and property: shim:spec and shim:fast hold them all, Mesa breaks only "
-          "shininess 0 under attenuation",
+TEST_CASE("curves judges every ramp and property: each holds, or breaks where its ramp's expect.broken says "
+          "why",
           "[cli][curves]") {
     TempDir dir;
     const std::string json_file = dir / "curves.json";
     auto r =
         run_ffconform("curves --backend shim:spec --backend mesa:llvmpipe --backend shim:fast --json " + shell_quote(json_file));
     CAPTURE(r.out, r.err);
-    // Mesa's LIT with attenuation makes (n.h)^0 other than 1 (shim/README.md): a real finding, exit 1.
-    REQUIRE(r.exit_code == 1);
+    const auto breaks = known_breaks();
+    // The ramps state at least one known break (Mesa's shininess 0 under attenuation, README.md "Curve checks");
+    // every one still breaks (an xfail), so the run passes.
+    REQUIRE_FALSE(breaks.at("shininess_attenuated").empty());
+    REQUIRE(r.exit_code == 0);
     CHECK(r.out.rfind("ramp ", 0) == 0);
-    CHECK(r.out.find("\nFAILURE\n") != std::string::npos);
+    CHECK(r.out.find("\nPASS\n") != std::string::npos);
 
     auto doc = read_json(json_file);
     CHECK(doc["schema"] == "ffconform-curves/1");
@@ -71,33 +108,113 @@ TEST_CASE("curves judges every ramp and property: shim:spec and shim:fast hold t
         expected_ramps.insert(name);
     CHECK(ramps == expected_ramps);
 
-    // One row per ramp, backend and property; the table prints the same rows.
+    // One row per ramp, backend and property; the table prints the same rows. A row is "ok", or "xfail" with
+    // the reason where its ramp's data names the backend and property; nothing else.
     std::map<std::string, std::map<std::string, std::set<std::string>>> seen; // backend -> ramp -> properties
+    int xfailed = 0;
     for (const auto& row : doc["results"]) {
         const std::string ramp = row["ramp"], backend = row["backend"], property = row["property"];
         CAPTURE(ramp, backend, property, row.dump());
         seen[backend][ramp].insert(property);
         CHECK(r.out.find(row["message"].get<std::string>()) != std::string::npos);
-        const bool mesa_deviation = backend == "mesa:llvmpipe" && ramp == "shininess_attenuated" &&
-                                    (property == "steps" || property == "steps8");
-        if (!mesa_deviation) {
+        const auto known = known_break(breaks.at(ramp), backend, property);
+        if (!known) {
             CHECK(row["status"] == "ok");
             CHECK(row["message"] == "ok");
             continue;
         }
-        // The step from shininess 0 to 4: the spec says att (n.h)^0 = att = 2/3, Mesa gives less.
-        CHECK(row["status"] == "broken");
-        CHECK(row["step"] == 1);
-        CHECK(row["param"] == "4");
-        CHECK(row["broken_steps"] == 1);
-        CHECK(row["message"].get<std::string>().rfind("broken at step 1 (shininess=4): ", 0) == 0);
+        ++xfailed;
+        CHECK(row["status"] == "xfail");
+        CHECK(row["ok"] == true);
+        CHECK(row["expect"]["key"] == known->key);
+        CHECK(row["expect"]["why"] == known->why);
+        CHECK(row["step"].get<int>() >= 1);
+        CHECK(row["broken_steps"].get<int>() >= 1);
+        const std::string message = row["message"];
+        CHECK(message.rfind("xfail: broken at step ", 0) == 0);
+        CHECK(message.find(known->why) != std::string::npos);
     }
     for (const char* backend : {"shim:spec", "mesa:llvmpipe", "shim:fast"}) {
         CAPTURE(backend);
         CHECK(seen[backend] == kRamps);
     }
-    CHECK(doc["summary"]["broken"] == 2);
+    CHECK(xfailed > 0);
+    CHECK(doc["summary"]["broken"] == 0);
+    CHECK(doc["summary"]["xpass"] == 0);
+    CHECK(doc["summary"]["xfail"] == xfailed);
+    CHECK(doc["summary"]["exit_code"] == 0);
+}
+
+namespace {
+
+// A copy of the `shininess` ramp (every property holds on every backend) with `expect` added.
+std::string shininess_ramp_with(const TempDir& dir, const std::string& expect) {
+    std::string text = read_text(source_path("scenes/suites/curves/shininess.json"));
+    const std::string anchor = "\"objects\":";
+    const auto at = text.find(anchor);
+    REQUIRE(at != std::string::npos);
+    text.insert(at, "\"expect\": " + expect + ",\n  ");
+    const std::string path = dir / "shininess.json";
+    std::ofstream(path) << text;
+    return path;
+}
+
+} // namespace
+
+TEST_CASE("a known break that no longer breaks is an xpass: curves fails and asks for the ramp's expect to be "
+          "updated",
+          "[cli][curves]") {
+    TempDir dir;
+    const std::string ramp = shininess_ramp_with(
+        dir, R"({"broken": [{"backends": ["shim:*"], "property": "steps", "why": "a stale claim"}]})");
+    auto r = run_ffconform("curves " + shell_quote(ramp) + " --backend shim:spec --json " + shell_quote(dir / "c.json"));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(r.out.find("\nFAILURE\n") != std::string::npos);
+    auto doc = read_json(dir / "c.json");
+    std::map<std::string, nlohmann::json> rows;
+    for (const auto& row : doc["results"])
+        rows[row["property"]] = row;
+    CHECK(rows["steps"]["status"] == "xpass");
+    CHECK(rows["steps"]["ok"] == false);
+    CHECK(rows["steps"]["message"] == "xpass: holds, but expect.broken[0] says shim:spec breaks it (\"a stale "
+                                      "claim\"); update the ramp's expect");
+    CHECK(rows["steps8"]["status"] == "ok"); // the entry names steps only
+    CHECK(doc["summary"]["xpass"] == 1);
     CHECK(doc["summary"]["exit_code"] == 1);
+}
+
+TEST_CASE("curves refuses a known break of a property the ramp is not judged on, or of an unknown backend, "
+          "naming where",
+          "[cli][curves]") {
+    TempDir dir;
+    SECTION("property") {
+        const std::string ramp = shininess_ramp_with(
+            dir, R"({"broken": [{"backends": ["mesa:*"], "property": "cutoff", "why": "no cone here"}]})");
+        auto r = run_ffconform("curves " + shell_quote(ramp) + " --backend shim:spec");
+        CAPTURE(r.out, r.err);
+        CHECK(r.exit_code == 2);
+        CHECK(r.out.empty());
+        CHECK(r.err.rfind("ffconform: " + ramp + ":", 0) == 0);
+        CHECK(r.err.find(": error: expect.broken[0].property: \"cutoff\" is not a property ramp \"shininess\" is "
+                         "judged on; expected one of monotonic, steps, steps8, clamp") != std::string::npos);
+    }
+    SECTION("backend") {
+        const std::string ramp = shininess_ramp_with(
+            dir, R"({"broken": [{"backends": ["mesa:nope"], "property": "steps", "why": "a typo"}]})");
+        auto r = run_ffconform("curves " + shell_quote(ramp) + " --backend shim:spec");
+        CAPTURE(r.out, r.err);
+        CHECK(r.exit_code == 2);
+        CHECK(r.err.find("expect.broken[0].backends[0]") != std::string::npos);
+    }
+    SECTION("shape") {
+        const std::string ramp =
+            shininess_ramp_with(dir, R"({"broken": [{"backends": ["mesa:*"], "property": "steps"}]})");
+        auto r = run_ffconform("curves " + shell_quote(ramp) + " --backend shim:spec");
+        CAPTURE(r.out, r.err);
+        CHECK(r.exit_code == 2);
+        CHECK(r.err.find("expect.broken[0]: missing key \"why\"") != std::string::npos);
+    }
 }
 
 TEST_CASE("curves exits 0 when every property holds, and prints one table row per ramp, backend and property",
