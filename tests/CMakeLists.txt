@@ -83,7 +83,8 @@ foreach(file IN LISTS deviation_scenes)
   set_tests_properties(mesa-deviations/${stem} PROPERTIES LABELS "suite;mesa-deviations")
 endforeach()
 
-ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconform_reference ffconform_scenes)
+# Links ffconform_app for select_cases: the test takes the default suite as `ffconform run` selects it.
+ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconform_app)
 
 # The README's two commands (slow: builds a fresh clone). Excluded from the sanitizer workflow.
 add_test(NAME readme_quickstart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_quickstart.sh ${PROJECT_SOURCE_DIR})

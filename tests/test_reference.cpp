@@ -1,5 +1,7 @@
 // The Mesa reference backend in-process: names, identity, and that one context serves many cases
 // without one case's state leaking into the next.
+#include "run.h"
+
 #include "ffconform/backend.h"
 #include "ffconform/case.h"
 
@@ -7,22 +9,14 @@
 
 #include <algorithm>
 #include <cstring>
-#include <filesystem>
 
 namespace {
 
+// The default suite as `ffconform run default` selects it (app/run.h), in its order.
 std::vector<ffc::Case> default_suite() {
-    std::vector<std::string> files;
-    for (const auto& entry : std::filesystem::directory_iterator(std::string(FFCONFORM_SOURCE_DIR) + "/scenes/suites/default"))
-        files.push_back(entry.path().string());
-    std::sort(files.begin(), files.end());
-    std::vector<ffc::Case> cases;
-    for (const auto& file : files) {
-        auto loaded = ffc::load_scene_file(file);
-        REQUIRE(loaded);
-        cases.insert(cases.end(), loaded->begin(), loaded->end());
-    }
-    return cases;
+    auto selection = ffc::select_cases({"default"}, {}, std::nullopt);
+    REQUIRE(selection);
+    return selection->cases;
 }
 
 bool same_frame(const ffc::Image& a, const ffc::Image& b) {
