@@ -40,6 +40,7 @@ add_subdirectory(core)
 add_subdirectory(scenes)
 add_subdirectory(compare)
 add_subdirectory(reference)
+add_subdirectory(evaluate)
 add_subdirectory(app)
 
 if(FFCONFORM_BUILD_TESTS)

@@ -3,7 +3,7 @@
 #include "bench_scenes.h"
 
 #include "run.h"
-#include "worker.h"
+#include "ffconform/worker.h"
 
 #include "ffconform/case.h"
 #include "ffconform/report.h"

@@ -1,7 +1,7 @@
 #include "curves.h"
 
 #include "run.h"
-#include "worker.h"
+#include "ffconform/worker.h"
 
 #include "ffconform/backend.h"
 #include "ffconform/case.h"

@@ -3,7 +3,7 @@
 #include "bench.h"
 #include "curves.h"
 #include "run.h"
-#include "worker.h"
+#include "ffconform/worker.h"
 
 #include "ffconform/coverage.h"
 #include "ffconform/idiff.h"

@@ -1,7 +1,7 @@
 #include "run.h"
 
-#include "cache.h"
-#include "worker.h"
+#include "ffconform/cache.h"
+#include "ffconform/worker.h"
 
 #include "ffconform/image_io.h"
 #include "ffconform/knife_edge.h"
@@ -139,7 +139,7 @@ struct Progress {
     std::size_t total = 0, done = 0;
     std::mutex mutex;
 
-    void report(const CaseReport& c) {
+    void report(const CaseResult& c) {
         std::lock_guard lock(mutex);
         ++done;
         std::string line = describe_case(c);
@@ -158,82 +158,6 @@ struct Progress {
 
 ReportBackend to_report(const BackendIdentity& id) {
     return {id.name, id.library, id.renderer, id.version, id.driver, id.cpu_caps};
-}
-
-// One side of the comparison: a backend, the cache in front of it and a worker per job.
-struct Side {
-    std::string label; // "ref" / "test"
-    BackendSpec spec;
-    BackendIdentity identity;
-    std::vector<std::unique_ptr<Worker>> workers;
-};
-
-struct Frame {
-    bool ok = false;
-    bool cached = false;
-    RenderOutcome outcome;
-};
-
-// Renders on the side's worker for this job (started if it is not running).
-RenderOutcome render_uncached(Side& side, std::size_t job, const std::string& canonical, int width, int height,
-                              const RunOptions& options) {
-    Worker& worker = *side.workers[job];
-    if (!worker.running()) {
-        WorkerStart start = worker.start(options.executable, side.spec.name, options.timeout_s);
-        if (!start.ok) {
-            RenderOutcome failed;
-            failed.kind = RenderOutcome::Kind::crash;
-            failed.message = start.message;
-            return failed;
-        }
-    }
-    return worker.render(canonical, width, height, options.timeout_s);
-}
-
-Frame render_on(Side& side, std::size_t job, const Case& c, const RenderCache& cache, const RunOptions& options) {
-    Frame frame;
-    if (auto hit = cache.load(side.identity, c.canonical, c.width, c.height)) {
-        frame.ok = frame.cached = true;
-        frame.outcome.image = std::move(*hit);
-        return frame;
-    }
-    frame.outcome = render_uncached(side, job, c.canonical, c.width, c.height, options);
-    frame.ok = frame.outcome.kind == RenderOutcome::Kind::ok;
-    if (frame.ok) cache.store(side.identity, c.canonical, c.width, c.height, frame.outcome.image);
-    return frame;
-}
-
-// Knife edges: the mask's pixels (red > 0.5 where the mask case drew) counted, their differences
-// counted, and the comparison repeated with them left out (made equal on both sides).
-void measure_knife_edge(const Image& ref, const Image& test, const Image& mask, CaseReport& r) {
-    if (mask.width != ref.width || mask.height != ref.height || ref.width != test.width || ref.height != test.height)
-        return;
-    Image outside = test; // the test frame with the mask's pixels set to the reference's
-    const std::size_t n = ref.pixel_count();
-    r.knife_edge_measured = true;
-    for (std::size_t i = 0; i < n; ++i) {
-        const bool on_mask = mask.rgba8[i * 4] > 127 && (mask.coverage.empty() || mask.coverage[i]);
-        if (!on_mask) continue;
-        ++r.knife_edge_pixels;
-        bool differs = std::memcmp(&ref.rgba8[i * 4], &outside.rgba8[i * 4], 4) != 0;
-        if (!ref.coverage.empty() && !outside.coverage.empty()) {
-            differs = differs || ref.coverage[i] != outside.coverage[i];
-            outside.coverage[i] = ref.coverage[i];
-        }
-        r.knife_edge_differing += differs;
-        std::memcpy(&outside.rgba8[i * 4], &ref.rgba8[i * 4], 4);
-        if (!ref.rgba_float.empty() && outside.rgba_float.size() == ref.rgba_float.size())
-            std::memcpy(&outside.rgba_float[i * 4], &ref.rgba_float[i * 4], 4 * sizeof(float));
-    }
-    r.outside_knife_edge = compare_frames(ref, outside);
-}
-
-CaseStatus status_of(RenderOutcome::Kind kind) {
-    switch (kind) {
-    case RenderOutcome::Kind::crash: return CaseStatus::crash;
-    case RenderOutcome::Kind::timeout: return CaseStatus::timeout;
-    default: return CaseStatus::error;
-    }
 }
 
 std::string image_stem(const std::string& id) {
@@ -292,93 +216,6 @@ bool in_shard(const std::string& case_id, const Shard& shard) {
     return shard.count <= 1 || fnv1a(case_id) % static_cast<std::uint64_t>(shard.count) == static_cast<std::uint64_t>(shard.index);
 }
 
-bool within_tolerance(const Comparison& m, const Tolerance& tolerance) {
-    std::int64_t over = m.coverage_mismatch;
-    for (int d = std::max(0, tolerance.max_lsb + 1); d < 256; ++d) over += m.lsb_histogram[static_cast<std::size_t>(d)];
-    if (over == 0) return true;
-    return m.pixels > 0 && 100.0 * double(over) / double(m.pixels) <= tolerance.max_percent;
-}
-
-namespace {
-
-struct Family {
-    const char* name;
-    BackendKind kind;
-};
-constexpr Family kFamilies[] = {
-    {"mesa", BackendKind::mesa}, {"osmesa", BackendKind::osmesa}, {"shim", BackendKind::shim}};
-
-// A pattern's backend name as parse_backend_name normalises it ("shim" -> "shim:llvmpipe"); "" for a family.
-std::string normalised_name(const std::string& text) {
-    if (text.ends_with(":*")) return "";
-    if (auto spec = parse_backend_name(text)) return spec->name;
-    return text == "shim" ? "shim:llvmpipe" : text; // a shim name in a build without the shim library
-}
-
-std::string value_text(float v) { return std::isnan(v) ? "NaN" : v > 0 ? "+Inf" : "-Inf"; }
-
-} // namespace
-
-Status check_backend_pattern(const BackendPattern& pattern) {
-    const std::string& text = pattern.text;
-    if (text.find('*') != std::string::npos) {
-        for (const Family& f : kFamilies)
-            if (text == std::string(f.name) + ":*") return Ok{};
-        return Error{pattern.where + ": \"" + text +
-                     "\" is not a backend family; expected mesa:*, osmesa:* or shim:*, or one backend's name"};
-    }
-    auto spec = parse_backend_name(text);
-    if (spec) return Ok{};
-    // Without the shim library no run can use a shim backend; the pattern is taken as written.
-    if ((text == "shim" || text.starts_with("shim:")) && shim_library_path().empty()) return Ok{};
-    return Error{pattern.where + ": " + spec.error().message + " (or a family: mesa:*, osmesa:*, shim:*)"};
-}
-
-bool pattern_matches(const BackendPattern& pattern, const BackendSpec& backend) {
-    for (const Family& f : kFamilies)
-        if (pattern.text == std::string(f.name) + ":*") return backend.kind == f.kind;
-    return normalised_name(pattern.text) == backend.name;
-}
-
-AppliedExpectation apply_expectation(const Expectation& expect, const BackendSpec& ref,
-                                     const BackendSpec& test) {
-    AppliedExpectation applied;
-    for (const BackendPattern& p : expect.finite) {
-        applied.finite_ref = applied.finite_ref || pattern_matches(p, ref);
-        applied.finite_test = applied.finite_test || pattern_matches(p, test);
-    }
-    for (const KnownDeviation& d : expect.differ) {
-        const bool straight = pattern_matches(d.between[0], ref) && pattern_matches(d.between[1], test);
-        const bool swapped = pattern_matches(d.between[1], ref) && pattern_matches(d.between[0], test);
-        if (straight || swapped) {
-            applied.deviation = d;
-            break;
-        }
-    }
-    return applied;
-}
-
-CaseVerdict judge_case(bool within, const Image& ref, const Image& test, const AppliedExpectation& expect,
-                       const std::string& ref_name, const std::string& test_name) {
-    for (int s = 0; s < 2; ++s) {
-        if (!(s == 0 ? expect.finite_ref : expect.finite_test)) continue;
-        if (auto bad = find_nonfinite(s == 0 ? ref : test)) {
-            char at[160];
-            std::snprintf(at, sizeof at, " at pixel (%d,%d) channel %c (%lld non-finite samples in the frame)",
-                          bad->x, bad->y, "RGBA"[bad->channel & 3], static_cast<long long>(bad->samples));
-            return {CaseStatus::fail, "expect.finite: " + (s == 0 ? ref_name : test_name) + " wrote " +
-                                          value_text(bad->value) + at +
-                                          "; expected no NaN or Inf in its float buffer"};
-        }
-    }
-    if (!expect.deviation) return {within ? CaseStatus::pass : CaseStatus::fail, ""};
-    const KnownDeviation& d = *expect.deviation;
-    const std::string pair = d.between[0].text + " vs " + d.between[1].text;
-    if (!within) return {CaseStatus::xfail, "known deviation (" + d.key + ", " + pair + "): " + d.why};
-    return {CaseStatus::xpass, "the known deviation is gone: within tolerance, where " + d.key + " (" + pair +
-                                   ") expects a difference (\"" + d.why + "\"); update the scene's expect"};
-}
-
 Result<CaseSelection> select_cases(const std::vector<std::string>& inputs, const std::vector<std::string>& filters,
                                    const std::optional<Shard>& shard) {
     CaseSelection selection;
@@ -417,48 +254,37 @@ Result<CaseSelection> select_cases(const std::vector<std::string>& inputs, const
     return selection;
 }
 
-int run_command(const RunOptions& options) {
-    const auto t0 = std::chrono::steady_clock::now();
+namespace {
 
-    // --- inputs -----------------------------------------------------------------------------
-    std::optional<Shard> shard = options.shard;
+// The run's cases: this shard's (the flag's, else the CI environment's), filtered, with the flags' tolerance.
+Result<std::vector<Case>> cases_of_run(const RunOptions& options, std::optional<Shard>& shard) {
+    shard = options.shard;
     if (!shard) {
         auto from_environment = shard_from_environment();
-        if (!from_environment) return print_error(from_environment.error().message), kExitBadInput;
+        if (!from_environment) return from_environment.error();
         shard = *from_environment;
     }
     if (const char* status_file = std::getenv("TEST_SHARD_STATUS_FILE"); status_file && *status_file)
         std::ofstream(status_file, std::ios::app); // tells Bazel this test honours sharding
-
     auto selection = select_cases(options.inputs, options.filters, shard);
-    if (!selection) return print_error(selection.error().message), kExitBadInput;
+    if (!selection) return selection.error();
     if (!options.filters.empty() && selection->cases.empty() && !shard) {
         std::string globs;
         for (const auto& g : options.filters) globs += (globs.empty() ? "\"" : ", \"") + g + "\"";
-        print_error("--filter " + globs + ": no case id matches (of " + std::to_string(selection->before_filter) +
-                    " cases); `ffconform list` prints the ids");
-        return kExitBadInput;
+        return Error{"--filter " + globs + ": no case id matches (of " + std::to_string(selection->before_filter) +
+                     " cases); `ffconform list` prints the ids"};
     }
-    std::vector<Case>& cases = selection->cases;
-    for (auto& c : cases) {
+    for (auto& c : selection->cases) {
         if (options.max_lsb) c.tolerance.max_lsb = *options.max_lsb;
         if (options.max_percent) c.tolerance.max_percent = *options.max_percent;
     }
+    return std::move(selection->cases);
+}
 
-    std::string out_path = options.out ? *options.out : "";
-    if (out_path.empty()) {
-        const char* bazel_out = std::getenv("TEST_UNDECLARED_OUTPUTS_DIR");
-        out_path = bazel_out && *bazel_out ? bazel_out : "ffconform-out";
-    }
-    OutputFolder out;
-    if (auto status = out.open(out_path); !status) return print_error(status.error().message), kExitBadInput;
-
-    // --- backends ---------------------------------------------------------------------------
-    RenderCache cache(options.cache_dir, !options.no_cache);
-    const std::size_t jobs = std::max<std::size_t>(
-        1, std::min<std::size_t>(options.jobs > 0 ? std::size_t(options.jobs) : std::max(1u, std::thread::hardware_concurrency()),
-                                 std::max<std::size_t>(cases.size(), 1)));
-    Side sides[2];
+// Both sides' backends and identities (from the cache, else from a first worker), `jobs` workers each.
+// Returns the exit code on failure.
+std::optional<int> open_sides(Side (&sides)[2], const RunOptions& options, const RenderCache& cache,
+                              std::size_t jobs) {
     const std::string* names[2] = {&options.ref, &options.test};
     for (int s = 0; s < 2; ++s) {
         Side& side = sides[s];
@@ -479,130 +305,35 @@ int run_command(const RunOptions& options) {
         side.identity = start.identity;
         cache.store_identity(side.spec, side.identity);
     }
+    return std::nullopt;
+}
 
-    // --- the cases --------------------------------------------------------------------------
-    RunReport report;
-    report.tool_version = FFCONFORM_VERSION;
-    report.ref = to_report(sides[0].identity);
-    report.test = to_report(sides[1].identity);
-    if (shard && shard->count > 1) report.shard = std::to_string(shard->index) + "/" + std::to_string(shard->count);
-    report.cases.resize(cases.size());
-
-    Progress progress;
-    progress.tty = ::isatty(STDOUT_FILENO) && !std::getenv("NO_COLOR") && std::getenv("TERM") &&
-                   std::string(std::getenv("TERM")) != "dumb";
-    progress.quiet = options.quiet;
-    progress.total = cases.size();
-    std::mutex out_mutex;
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> image_error{false};
-
-    auto work = [&](std::size_t job) {
-        for (std::size_t i; (i = next.fetch_add(1)) < cases.size();) {
-            const Case& c = cases[i];
-            CaseReport& r = report.cases[i];
-            r.id = c.id;
-            r.source = c.source;
-            r.tolerance = c.tolerance;
-            Frame frames[2];
-            for (int s = 0; s < 2; ++s) {
-                frames[s] = render_on(sides[s], job, c, cache, options);
-                (s == 0 ? r.ref_ms : r.test_ms) = frames[s].cached ? 0.0 : frames[s].outcome.ms;
-                (s == 0 ? r.ref_cached : r.test_cached) = frames[s].cached;
-                if (!frames[s].ok) {
-                    r.status = status_of(frames[s].outcome.kind);
-                    r.failed_side = sides[s].label;
-                    r.message = frames[s].outcome.message;
-                    break;
-                }
-            }
-            if (frames[0].ok && frames[1].ok) {
-                const Image& ref = frames[0].outcome.image;
-                const Image& test = frames[1].outcome.image;
-                r.metrics = compare_frames(ref, test);
-                r.compared = true;
-                bool mask_failed = false;
-                if (options.knife_edge) {
-                    // The mask frame is cached under the case itself (deriving the mask case costs more
-                    // than reading its frame back).
-                    char epsilon[40];
-                    std::snprintf(epsilon, sizeof epsilon, "%.17g", options.knife_edge_epsilon);
-                    const std::string mask_key = std::string("knife-edge mask, epsilon ") + epsilon + ", of " + c.canonical;
-                    if (auto hit = cache.load(sides[0].identity, mask_key, c.width, c.height)) {
-                        measure_knife_edge(ref, test, *hit, r);
-                    } else if (auto mask_case = knife_edge_case(*c.scene, options.knife_edge_epsilon); !mask_case) {
-                        mask_failed = true;
-                        r.message = "knife-edge mask: " + mask_case.error().message;
-                    } else if (*mask_case) {
-                        RenderOutcome mask = render_uncached(sides[0], job, scene::canonical_text(**mask_case), c.width,
-                                                             c.height, options);
-                        if (mask.kind != RenderOutcome::Kind::ok) {
-                            mask_failed = true;
-                            r.failed_side = sides[0].label;
-                            r.message = "knife-edge mask: " + mask.message;
-                        } else {
-                            cache.store(sides[0].identity, mask_key, c.width, c.height, mask.image);
-                            measure_knife_edge(ref, test, mask.image, r);
-                        }
-                    }
-                }
-                const Comparison& judged =
-                    options.ignore_knife_edge && r.knife_edge_measured ? r.outside_knife_edge : r.metrics;
-                const AppliedExpectation expect = apply_expectation(c.expect, sides[0].spec, sides[1].spec);
-                r.expect_applies = expect.applies();
-                if (expect.finite_ref) r.finite_checked.push_back(sides[0].spec.name);
-                if (expect.finite_test) r.finite_checked.push_back(sides[1].spec.name);
-                r.deviation = expect.deviation;
-                if (mask_failed) {
-                    r.status = CaseStatus::error;
-                } else {
-                    CaseVerdict verdict = judge_case(within_tolerance(judged, c.tolerance), ref, test, expect,
-                                                     sides[0].spec.name, sides[1].spec.name);
-                    r.status = verdict.status;
-                    r.message = verdict.message;
-                }
-                if (r.status == CaseStatus::fail || r.status == CaseStatus::xfail || options.keep_images) {
-                    const std::string stem = image_stem(c.id);
-                    std::lock_guard lock(out_mutex);
-                    for (const char* kind : {"ref", "test", "diff", "heatmap"}) {
-                        std::string rel = stem + "." + kind + ".png";
-                        if (!out.claim(rel)) image_error = true;
-                        std::string path = (out.root / rel).string();
-                        Status written = std::string(kind) == "ref"    ? write_image(ref, path)
-                                         : std::string(kind) == "test" ? write_image(test, path)
-                                         : std::string(kind) == "diff" ? write_signed_diff_png(ref, test, path)
-                                                                       : write_heatmap_png(ref, test, path);
-                        if (!written) {
-                            print_error(written.error().message);
-                            image_error = true;
-                        } else {
-                            r.images[kind] = rel;
-                        }
-                    }
-                }
-            }
-            progress.report(r);
+// The ref, test, diff and heatmap PNGs of a case, claimed in the output folder first; false on a failure.
+bool write_case_images(OutputFolder& out, const Image (&frames)[2], CaseResult& r) {
+    bool ok = true;
+    const std::string stem = image_stem(r.id);
+    for (const char* kind : {"ref", "test", "diff", "heatmap"}) {
+        const std::string rel = stem + "." + kind + ".png";
+        if (!out.claim(rel)) ok = false;
+        const std::string path = (out.root / rel).string();
+        const std::string k = kind;
+        Status written = k == "ref"    ? write_image(frames[0], path)
+                         : k == "test" ? write_image(frames[1], path)
+                         : k == "diff" ? write_signed_diff_png(frames[0], frames[1], path)
+                                       : write_heatmap_png(frames[0], frames[1], path);
+        if (!written) {
+            print_error(written.error().message);
+            ok = false;
+        } else {
+            r.images[kind] = rel;
         }
-    };
-    std::vector<std::thread> threads;
-    for (std::size_t j = 1; j < jobs; ++j) threads.emplace_back(work, j);
-    work(0);
-    for (auto& t : threads) t.join();
-    for (auto& side : sides)
-        for (auto& w : side.workers) w->stop();
-
-    // --- reports ----------------------------------------------------------------------------
-    report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const RunSummary s = summarize(report);
-    for (const char* file : {"report.json", "junit.xml"}) {
-        if (!out.claim(file)) image_error = true;
-        Status status = std::string(file) == "report.json" ? write_report_json(report, (out.root / file).string())
-                                                           : write_junit_xml(report, (out.root / file).string());
-        if (!status) return print_error(status.error().message), kExitBackend;
     }
-    if (const char* xml = std::getenv("XML_OUTPUT_FILE"); xml && *xml)
-        if (auto status = write_junit_xml(report, xml); !status) print_error(status.error().message);
+    return ok;
+}
 
+// The summary lines and the verdict; returns the exit code.
+int print_summary(const RunReport& report, const RunOptions& options, const fs::path& out_root, bool image_error) {
+    const RunSummary s = summarize(report);
     char line[512];
     const double percent = s.pixels ? 100.0 * double(s.pixels_differing) / double(s.pixels) : 0.0;
     std::snprintf(line, sizeof line,
@@ -616,7 +347,7 @@ int run_command(const RunOptions& options) {
         std::printf("ffconform: %lld of the differing pixels are at knife edges (a lighting decision on its threshold: "
                     "spot cone edge, n.L or n.H = 0)%s\n",
                     (long long)s.knife_edge_differing, options.ignore_knife_edge ? "; not judged (--ignore-knife-edge)" : "");
-    std::printf("ffconform: report: %s (%.1f s)\n", (out.root / "report.json").string().c_str(), report.wall_ms / 1000.0);
+    std::printf("ffconform: report: %s (%.1f s)\n", (out_root / "report.json").string().c_str(), report.wall_ms / 1000.0);
     if (s.xfailed > 0)
         std::printf("ffconform: %lld cases differ as their scenes expect (xfail: known deviations, not failures)\n",
                     (long long)s.xfailed);
@@ -628,6 +359,83 @@ int run_command(const RunOptions& options) {
     if (s.crashed + s.errors) return kExitBackend;
     if (s.failed + s.xpassed) return kExitFail;
     return image_error ? kExitBackend : kExitPass;
+}
+
+// report.json, junit.xml (and Bazel's XML_OUTPUT_FILE); false on a failure to write.
+Status write_reports(const RunReport& report, OutputFolder& out, bool& image_error) {
+    for (const char* file : {"report.json", "junit.xml"}) {
+        if (!out.claim(file)) image_error = true;
+        Status status = std::string(file) == "report.json" ? write_report_json(report, (out.root / file).string())
+                                                           : write_junit_xml(report, (out.root / file).string());
+        if (!status) return status;
+    }
+    if (const char* xml = std::getenv("XML_OUTPUT_FILE"); xml && *xml)
+        if (auto status = write_junit_xml(report, xml); !status) print_error(status.error().message);
+    return Ok{};
+}
+
+} // namespace
+
+int run_command(const RunOptions& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::optional<Shard> shard;
+    auto selected = cases_of_run(options, shard);
+    if (!selected) return print_error(selected.error().message), kExitBadInput;
+    const std::vector<Case>& cases = *selected;
+
+    std::string out_path = options.out ? *options.out : "";
+    if (out_path.empty()) {
+        const char* bazel_out = std::getenv("TEST_UNDECLARED_OUTPUTS_DIR");
+        out_path = bazel_out && *bazel_out ? bazel_out : "ffconform-out";
+    }
+    OutputFolder out;
+    if (auto status = out.open(out_path); !status) return print_error(status.error().message), kExitBadInput;
+
+    RenderCache cache(options.cache_dir, !options.no_cache);
+    const std::size_t cores = options.jobs > 0 ? std::size_t(options.jobs) : std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t jobs = std::max<std::size_t>(1, std::min<std::size_t>(cores, std::max<std::size_t>(cases.size(), 1)));
+    Side sides[2];
+    if (auto failed = open_sides(sides, options, cache, jobs)) return *failed;
+
+    RunReport report;
+    report.tool_version = FFCONFORM_VERSION;
+    report.ref = to_report(sides[0].identity);
+    report.test = to_report(sides[1].identity);
+    if (shard && shard->count > 1) report.shard = std::to_string(shard->index) + "/" + std::to_string(shard->count);
+    report.cases.resize(cases.size());
+    Progress progress;
+    progress.tty = ::isatty(STDOUT_FILENO) && !std::getenv("NO_COLOR") && std::getenv("TERM") &&
+                   std::string(std::getenv("TERM")) != "dumb";
+    progress.quiet = options.quiet;
+    progress.total = cases.size();
+    const EvaluateOptions evaluate{options.knife_edge, options.knife_edge_epsilon, options.ignore_knife_edge,
+                                   options.timeout_s, options.executable};
+    std::mutex out_mutex;
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> image_error{false};
+    auto work = [&](std::size_t job) {
+        for (std::size_t i; (i = next.fetch_add(1)) < cases.size();) {
+            Image frames[2];
+            CaseResult& r = report.cases[i] = evaluate_case(cases[i], sides, job, cache, evaluate, frames);
+            if (r.compared && (r.status == CaseStatus::fail || r.status == CaseStatus::xfail || options.keep_images)) {
+                std::lock_guard lock(out_mutex);
+                if (!write_case_images(out, frames, r)) image_error = true;
+            }
+            progress.report(r);
+        }
+    };
+    std::vector<std::thread> threads;
+    for (std::size_t j = 1; j < jobs; ++j) threads.emplace_back(work, j);
+    work(0);
+    for (auto& t : threads) t.join();
+    for (auto& side : sides)
+        for (auto& w : side.workers) w->stop();
+
+    report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    bool failed_write = image_error;
+    if (auto status = write_reports(report, out, failed_write); !status)
+        return print_error(status.error().message), kExitBackend;
+    return print_summary(report, options, out.root, failed_write);
 }
 
 } // namespace ffc

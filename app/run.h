@@ -6,6 +6,7 @@
 #include "ffconform/case.h"
 #include "ffconform/compare.h"
 #include "ffconform/error.h"
+#include "ffconform/evaluate.h"
 #include "ffconform/report.h"
 
 #include <optional>
@@ -62,38 +63,6 @@ Result<CaseSelection> select_cases(const std::vector<std::string>& inputs, const
 
 // Where built-in suites live (FFCONFORM_SUITES, else the source tree's scenes/suites).
 std::string suites_dir();
-
-// Whether a case passes: no more than max_percent of its pixels are over max_lsb or differ in coverage.
-bool within_tolerance(const Comparison& metrics, const Tolerance& tolerance);
-
-// A scene's backend pattern (case.h, BackendPattern) is an exact backend name that parse_backend_name
-// accepts ("shim" and "shim:llvmpipe" are the same backend), or "KIND:*" with KIND mesa, osmesa or shim:
-// every backend of that kind. The error is one line: the pattern's file, line, column and key, the bad
-// value and what would be right. (Where the build has no shim library, shim names are taken as written:
-// no run here can use them.)
-Status check_backend_pattern(const BackendPattern& pattern);
-// Whether a checked pattern names the backend.
-bool pattern_matches(const BackendPattern& pattern, const BackendSpec& backend);
-
-// What a case's expectations say about a run of `ref` against `test`.
-struct AppliedExpectation {
-    bool finite_ref = false, finite_test = false; // that side's float buffer must hold no NaN/Inf
-    std::optional<KnownDeviation> deviation;      // the first expect.differ entry whose pair is (ref, test)
-                                                  // in either order
-    bool applies() const { return finite_ref || finite_test || deviation.has_value(); }
-};
-AppliedExpectation apply_expectation(const Expectation& expect, const BackendSpec& ref,
-                                     const BackendSpec& test);
-
-// The verdict on a compared case. A NaN or Inf in the float buffer of a side that must be finite fails the
-// case, whatever else holds ("expect.finite: shim:spec wrote NaN at pixel (3,5) channel G ..."). Otherwise
-// `within` (the tolerance) decides: pass/fail, or, where a known deviation applies, xfail/xpass.
-struct CaseVerdict {
-    CaseStatus status = CaseStatus::pass;
-    std::string message; // "" on pass
-};
-CaseVerdict judge_case(bool within, const Image& ref, const Image& test, const AppliedExpectation& expect,
-                       const std::string& ref_name, const std::string& test_name);
 
 // Runs and returns the exit code; prints progress and the summary.
 int run_command(const RunOptions& options);

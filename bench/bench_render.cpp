@@ -10,7 +10,7 @@
 // (state already seen: llvmpipe's shader cache is warm). A frame is what `ffconform run` times: the case
 // replayed twice (RGBA8 and float readback) plus coverage.
 // Ratios are printed against the first backend named.
-#include "worker.h"
+#include "ffconform/worker.h"
 
 #include "ffconform/case.h"
 

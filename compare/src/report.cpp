@@ -62,7 +62,7 @@ std::string pixel_text(const std::array<int, 4>& v) {
     return text;
 }
 
-std::string metrics_text(const CaseReport& c) {
+std::string metrics_text(const CaseResult& c) {
     const Comparison& m = c.metrics;
     std::ostringstream out;
     out << "max " << m.max_abs_lsb << " LSB";
@@ -115,7 +115,7 @@ std::string xml_escape(std::string_view text) {
 
 } // namespace
 
-std::string describe_case(const CaseReport& c) {
+std::string describe_case(const CaseResult& c) {
     std::string head = to_string(c.status);
     for (char& ch : head) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
     if (!c.compared) return head + " " + c.id + ": " + c.failed_side + ": " + c.message;

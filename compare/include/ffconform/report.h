@@ -25,7 +25,7 @@ struct ReportBackend {
 enum class CaseStatus { pass, fail, crash, timeout, error, xfail, xpass };
 const char* to_string(CaseStatus status);
 
-struct CaseReport {
+struct CaseResult {
     std::string id;
     std::string source;        // scene file
     CaseStatus status = CaseStatus::pass;
@@ -51,7 +51,7 @@ struct CaseReport {
 struct RunReport {
     std::string tool_version;
     ReportBackend ref, test;
-    std::vector<CaseReport> cases;
+    std::vector<CaseResult> cases;
     std::string shard;    // "I/N" when sharded, else ""
     double wall_ms = 0.0;
 };
@@ -67,7 +67,7 @@ RunSummary summarize(const RunReport& report);
 
 // One line per case for people: "PASS spot/cutoff=45 (max 0 LSB, 0 of 4096 px differ)", then ": message"
 // when the case has one (why it failed, or the known deviation).
-std::string describe_case(const CaseReport& c);
+std::string describe_case(const CaseResult& c);
 
 Status write_report_json(const RunReport& report, const std::string& path);
 Status write_junit_xml(const RunReport& report, const std::string& path);

@@ -1,4 +1,4 @@
-#include "worker.h"
+#include "ffconform/worker.h"
 
 #include <malloc.h>
 #include <poll.h>

@@ -1,0 +1,237 @@
+// Evaluation of one case (evaluate.h): render on both sides, compare, knife edges, expectations, verdict.
+#include "ffconform/evaluate.h"
+
+#include "ffconform/knife_edge.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+namespace ffc {
+
+namespace {
+
+CaseStatus status_of(RenderOutcome::Kind kind) {
+    switch (kind) {
+    case RenderOutcome::Kind::crash: return CaseStatus::crash;
+    case RenderOutcome::Kind::timeout: return CaseStatus::timeout;
+    default: return CaseStatus::error;
+    }
+}
+
+} // namespace
+
+bool within_tolerance(const Comparison& m, const Tolerance& tolerance) {
+    std::int64_t over = m.coverage_mismatch;
+    for (int d = std::max(0, tolerance.max_lsb + 1); d < 256; ++d) over += m.lsb_histogram[static_cast<std::size_t>(d)];
+    if (over == 0) return true;
+    return m.pixels > 0 && 100.0 * double(over) / double(m.pixels) <= tolerance.max_percent;
+}
+
+namespace {
+
+struct Family {
+    const char* name;
+    BackendKind kind;
+};
+constexpr Family kFamilies[] = {
+    {"mesa", BackendKind::mesa}, {"osmesa", BackendKind::osmesa}, {"shim", BackendKind::shim}};
+
+// A pattern's backend name as parse_backend_name normalises it ("shim" -> "shim:llvmpipe"); "" for a family.
+std::string normalised_name(const std::string& text) {
+    if (text.ends_with(":*")) return "";
+    if (auto spec = parse_backend_name(text)) return spec->name;
+    return text == "shim" ? "shim:llvmpipe" : text; // a shim name in a build without the shim library
+}
+
+std::string value_text(float v) { return std::isnan(v) ? "NaN" : v > 0 ? "+Inf" : "-Inf"; }
+
+} // namespace
+
+Status check_backend_pattern(const BackendPattern& pattern) {
+    const std::string& text = pattern.text;
+    if (text.find('*') != std::string::npos) {
+        for (const Family& f : kFamilies)
+            if (text == std::string(f.name) + ":*") return Ok{};
+        return Error{pattern.where + ": \"" + text +
+                     "\" is not a backend family; expected mesa:*, osmesa:* or shim:*, or one backend's name"};
+    }
+    auto spec = parse_backend_name(text);
+    if (spec) return Ok{};
+    // Without the shim library no run can use a shim backend; the pattern is taken as written.
+    if ((text == "shim" || text.starts_with("shim:")) && shim_library_path().empty()) return Ok{};
+    return Error{pattern.where + ": " + spec.error().message + " (or a family: mesa:*, osmesa:*, shim:*)"};
+}
+
+bool pattern_matches(const BackendPattern& pattern, const BackendSpec& backend) {
+    for (const Family& f : kFamilies)
+        if (pattern.text == std::string(f.name) + ":*") return backend.kind == f.kind;
+    return normalised_name(pattern.text) == backend.name;
+}
+
+AppliedExpectation apply_expectation(const Expectation& expect, const BackendSpec& ref,
+                                     const BackendSpec& test) {
+    AppliedExpectation applied;
+    for (const BackendPattern& p : expect.finite) {
+        applied.finite_ref = applied.finite_ref || pattern_matches(p, ref);
+        applied.finite_test = applied.finite_test || pattern_matches(p, test);
+    }
+    for (const KnownDeviation& d : expect.differ) {
+        const bool straight = pattern_matches(d.between[0], ref) && pattern_matches(d.between[1], test);
+        const bool swapped = pattern_matches(d.between[1], ref) && pattern_matches(d.between[0], test);
+        if (straight || swapped) {
+            applied.deviation = d;
+            break;
+        }
+    }
+    return applied;
+}
+
+CaseVerdict judge_case(bool within, const Image& ref, const Image& test, const AppliedExpectation& expect,
+                       const std::string& ref_name, const std::string& test_name) {
+    for (int s = 0; s < 2; ++s) {
+        if (!(s == 0 ? expect.finite_ref : expect.finite_test)) continue;
+        if (auto bad = find_nonfinite(s == 0 ? ref : test)) {
+            char at[160];
+            std::snprintf(at, sizeof at, " at pixel (%d,%d) channel %c (%lld non-finite samples in the frame)",
+                          bad->x, bad->y, "RGBA"[bad->channel & 3], static_cast<long long>(bad->samples));
+            return {CaseStatus::fail, "expect.finite: " + (s == 0 ? ref_name : test_name) + " wrote " +
+                                          value_text(bad->value) + at +
+                                          "; expected no NaN or Inf in its float buffer"};
+        }
+    }
+    if (!expect.deviation) return {within ? CaseStatus::pass : CaseStatus::fail, ""};
+    const KnownDeviation& d = *expect.deviation;
+    const std::string pair = d.between[0].text + " vs " + d.between[1].text;
+    if (!within) return {CaseStatus::xfail, "known deviation (" + d.key + ", " + pair + "): " + d.why};
+    return {CaseStatus::xpass, "the known deviation is gone: within tolerance, where " + d.key + " (" + pair +
+                                   ") expects a difference (\"" + d.why + "\"); update the scene's expect"};
+}
+
+RenderOutcome render_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width, int height,
+                               const EvaluateOptions& options) {
+    Worker& worker = *side.workers[job];
+    if (!worker.running()) {
+        WorkerStart start = worker.start(options.executable, side.spec.name, options.timeout_s);
+        if (!start.ok) {
+            RenderOutcome failed;
+            failed.kind = RenderOutcome::Kind::crash;
+            failed.message = start.message;
+            return failed;
+        }
+    }
+    return worker.render(scene_text, width, height, options.timeout_s);
+}
+
+SideFrame render_case(Side& side, std::size_t job, const Case& c, const RenderCache& cache,
+                      const EvaluateOptions& options) {
+    SideFrame frame;
+    if (auto hit = cache.load(side.identity, c.canonical, c.width, c.height)) {
+        frame.ok = frame.cached = true;
+        frame.outcome.image = std::move(*hit);
+        return frame;
+    }
+    frame.outcome = render_on_worker(side, job, c.canonical, c.width, c.height, options);
+    frame.ok = frame.outcome.kind == RenderOutcome::Kind::ok;
+    if (frame.ok) cache.store(side.identity, c.canonical, c.width, c.height, frame.outcome.image);
+    return frame;
+}
+
+void measure_knife_edge(const Image& ref, const Image& test, const Image& mask, CaseResult& r) {
+    if (mask.width != ref.width || mask.height != ref.height || ref.width != test.width || ref.height != test.height)
+        return;
+    Image outside = test; // the test frame with the mask's pixels set to the reference's
+    const std::size_t n = ref.pixel_count();
+    r.knife_edge_measured = true;
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool on_mask = mask.rgba8[i * 4] > 127 && (mask.coverage.empty() || mask.coverage[i]);
+        if (!on_mask) continue;
+        ++r.knife_edge_pixels;
+        bool differs = std::memcmp(&ref.rgba8[i * 4], &outside.rgba8[i * 4], 4) != 0;
+        if (!ref.coverage.empty() && !outside.coverage.empty()) {
+            differs = differs || ref.coverage[i] != outside.coverage[i];
+            outside.coverage[i] = ref.coverage[i];
+        }
+        r.knife_edge_differing += differs;
+        std::memcpy(&outside.rgba8[i * 4], &ref.rgba8[i * 4], 4);
+        if (!ref.rgba_float.empty() && outside.rgba_float.size() == ref.rgba_float.size())
+            std::memcpy(&outside.rgba_float[i * 4], &ref.rgba_float[i * 4], 4 * sizeof(float));
+    }
+    r.outside_knife_edge = compare_frames(ref, outside);
+}
+
+namespace {
+
+// The knife-edge mask of the case on the reference side (cached under the case itself: deriving the mask
+// scene costs more than reading its frame back), measured into `r`; false when the mask could not be made.
+bool knife_edges(const Case& c, Side& ref_side, std::size_t job, const RenderCache& cache,
+                 const EvaluateOptions& options, const Image& ref, const Image& test, CaseResult& r) {
+    char epsilon[40];
+    std::snprintf(epsilon, sizeof epsilon, "%.17g", options.knife_edge_epsilon);
+    const std::string mask_key = std::string("knife-edge mask, epsilon ") + epsilon + ", of " + c.canonical;
+    if (auto hit = cache.load(ref_side.identity, mask_key, c.width, c.height)) {
+        measure_knife_edge(ref, test, *hit, r);
+        return true;
+    }
+    auto mask_scene = knife_edge_case(*c.scene, options.knife_edge_epsilon);
+    if (!mask_scene) {
+        r.message = "knife-edge mask: " + mask_scene.error().message;
+        return false;
+    }
+    if (!*mask_scene) return true; // nothing can be a knife edge
+    RenderOutcome mask =
+        render_on_worker(ref_side, job, scene::canonical_text(**mask_scene), c.width, c.height, options);
+    if (mask.kind != RenderOutcome::Kind::ok) {
+        r.failed_side = ref_side.label;
+        r.message = "knife-edge mask: " + mask.message;
+        return false;
+    }
+    cache.store(ref_side.identity, mask_key, c.width, c.height, mask.image);
+    measure_knife_edge(ref, test, mask.image, r);
+    return true;
+}
+
+} // namespace
+
+CaseResult evaluate_case(const Case& c, Side (&sides)[2], std::size_t job, const RenderCache& cache,
+                         const EvaluateOptions& options, Image (&frames)[2]) {
+    CaseResult r;
+    r.id = c.id;
+    r.source = c.source;
+    r.tolerance = c.tolerance;
+    for (int s = 0; s < 2; ++s) {
+        SideFrame frame = render_case(sides[s], job, c, cache, options);
+        (s == 0 ? r.ref_ms : r.test_ms) = frame.cached ? 0.0 : frame.outcome.ms;
+        (s == 0 ? r.ref_cached : r.test_cached) = frame.cached;
+        if (!frame.ok) {
+            r.status = status_of(frame.outcome.kind);
+            r.failed_side = sides[s].label;
+            r.message = frame.outcome.message;
+            return r;
+        }
+        frames[s] = std::move(frame.outcome.image);
+    }
+    const Image& ref = frames[0];
+    const Image& test = frames[1];
+    r.metrics = compare_frames(ref, test);
+    r.compared = true;
+    const bool mask_ok = !options.knife_edge || knife_edges(c, sides[0], job, cache, options, ref, test, r);
+    const Comparison& judged = options.ignore_knife_edge && r.knife_edge_measured ? r.outside_knife_edge : r.metrics;
+    const AppliedExpectation expect = apply_expectation(c.expect, sides[0].spec, sides[1].spec);
+    r.expect_applies = expect.applies();
+    if (expect.finite_ref) r.finite_checked.push_back(sides[0].spec.name);
+    if (expect.finite_test) r.finite_checked.push_back(sides[1].spec.name);
+    r.deviation = expect.deviation;
+    if (!mask_ok) {
+        r.status = CaseStatus::error;
+        return r;
+    }
+    CaseVerdict verdict = judge_case(within_tolerance(judged, c.tolerance), ref, test, expect, sides[0].spec.name,
+                                     sides[1].spec.name);
+    r.status = verdict.status;
+    r.message = verdict.message;
+    return r;
+}
+
+} // namespace ffc
