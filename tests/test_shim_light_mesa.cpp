@@ -1,5 +1,6 @@
 // The shim's vertex stage against the real Mesa 22.3 (libOSMesa), bit for bit: llvmpipe with and without
 // FMA, and softpipe. Every float channel of every probe pixel must be identical (0 ulp; NaN == NaN).
+#include "ffshim/light_class.h"
 #include "ffshim/vertex_stage.h"
 #include "shim_light/mesa_probe.h"
 
@@ -439,4 +440,124 @@ TEST_CASE("Mesa's GL_BACK-only colour material differs from GL only in green and
                 dc.name, red_alpha_exact, n, green_blue_exact, n);
     CHECK(red_alpha_exact == n); // 0 ulp where Mesa is defined
     CHECK(green_blue_exact < n); // still deviating: if this fails, Mesa changed, drop the deviation
+}
+
+TEST_CASE("A directional light with a spot cutoff below 180 is a spotlight on Mesa, as in the spec", "[shim][light][mesa]") {
+    // ffshim/light_class.h: the spot factor applies whatever GL_POSITION's w is, against VP = the light's
+    // direction; attenuation never applies to a directional light. Two light directions, the spot direction
+    // along the light, 20 degrees off it and reversed, cutoffs 10..90, exponents 0 and 8; a plane's vertices
+    // (normal +z) and a few tilted normals, a shiny material and a light with an ambient term, so that
+    // every term the spot factor scales shows.
+    struct Row {
+        glm::vec3 to_light; // GL_POSITION xyz, w = 0
+        const char* aim;
+        float cutoff, exponent;
+        double spot; // the spec's spot factor, in double
+    };
+    std::vector<Row> rows;
+    std::vector<ProbeSet> sets;
+    const glm::dvec3 lights[] = {{0, 0, 1}, glm::dvec3(1, 2, 2) / 3.0};
+    const glm::dvec3 perps[] = {{1, 0, 0}, glm::dvec3(2, -1, 0) / std::sqrt(5.0)};
+    Gen g(777);
+    for (int l = 0; l < 2; ++l) {
+        const glm::dvec3 down = -lights[l]; // the direction the light travels: -VP
+        const double a = 20.0 * M_PI / 180.0;
+        const struct {
+            const char* name;
+            glm::dvec3 dir;
+        } aims[] = {{"along the light", down}, {"20 degrees off", std::cos(a) * down + std::sin(a) * perps[l]},
+                    {"reversed", -down}};
+        for (const auto& aim : aims)
+            for (float cutoff : {10.0f, 30.0f, 45.0f, 60.0f, 90.0f})
+                for (float exponent : {0.0f, 8.0f}) {
+                    ProbeSet p;
+                    LightingState& ls = p.state.lighting;
+                    ls.enabled = true;
+                    ls.model.ambient = {0.1f, 0.1f, 0.1f, 1};
+                    ls.front.ambient = {0.5f, 0.4f, 0.3f, 1};
+                    ls.front.diffuse = {0.8f, 0.7f, 0.6f, 1};
+                    ls.front.specular = {0.5f, 0.5f, 0.5f, 1};
+                    ls.front.emission = {0.05f, 0, 0, 1};
+                    ls.front.shininess = 16;
+                    Light& L = ls.lights[0];
+                    L.enabled = true;
+                    L.ambient = {0.3f, 0.3f, 0.3f, 1};
+                    L.diffuse = {1, 1, 1, 1};
+                    L.specular = {1, 1, 1, 1};
+                    L.position_eye = glm::vec4(glm::vec3(lights[l]), 0);
+                    L.spot_direction_eye = glm::vec3(aim.dir);
+                    L.spot_cutoff = cutoff;
+                    L.spot_exponent = exponent;
+                    L.linear_attenuation = 0.5f; // never applies to a directional light
+                    for (int v = 0; v < 16; ++v) {
+                        VertexIn vi;
+                        vi.position = {g.uni(-1, 1), g.uni(-1, 1), 0, 1};
+                        vi.normal = v < 8 ? glm::vec3(0, 0, 1) : glm::normalize(glm::vec3(g.uni(-0.5f, 0.5f), g.uni(-0.5f, 0.5f), 1));
+                        vi.color = g.color();
+                        p.vertices.push_back(vi);
+                    }
+                    const double c = glm::dot(down, glm::normalize(aim.dir));
+                    const double spot = c >= std::cos(double(cutoff) * M_PI / 180.0) ? std::pow(c, double(exponent)) : 0.0;
+                    rows.push_back({glm::vec3(lights[l]), aim.name, cutoff, exponent, spot});
+                    sets.push_back(p);
+                }
+    }
+    const auto d = GENERATE(range(0, 3));
+    const DriverCase& dc = kDrivers[d];
+    CAPTURE(dc.name);
+    const probe::MesaResult mesa = probe::render_with_mesa(dc.driver, sets);
+    REQUIRE(mesa.ok);
+    VertexStage stage;
+    auto shim_pixels = [&](const ProbeSet& p) {
+        stage.configure(p.state, dc.arithmetic);
+        std::vector<VertexOut> out(p.vertices.size());
+        stage.run(p.vertices.data(), out.data(), out.size());
+        std::vector<glm::vec4> px;
+        for (const VertexOut& o : out) px.push_back(probe::expected_pixel(o, p.state, false));
+        return px;
+    };
+    std::size_t discriminating = 0;
+    for (std::size_t s = 0; s < sets.size(); ++s) {
+        const Row& r = rows[s];
+        CAPTURE(s, r.to_light.x, r.to_light.y, r.to_light.z, r.aim, r.cutoff, r.exponent, r.spot);
+        const std::vector<glm::vec4> got = shim_pixels(sets[s]);
+        // The other rule -- no spot factor for a directional light -- renders as cutoff 180 does.
+        ProbeSet no_spot = sets[s];
+        no_spot.state.lighting.lights[0].spot_cutoff = 180.0f;
+        const std::vector<glm::vec4> unspotted = shim_pixels(no_spot);
+        std::size_t exact = 0, as_unspotted = 0, scene_only = 0;
+        const LightingState& ls = sets[s].state.lighting;
+        const glm::vec4 scene = ls.front.emission + ls.model.ambient * ls.front.ambient;
+        for (std::size_t v = 0; v < got.size(); ++v) {
+            const glm::vec4 m = mesa.pixels[s][v];
+            bool all = true, same_as_unspotted = true;
+            for (int c = 0; c < 4; ++c) {
+                all &= same_bits(m[c], got[v][c]);
+                same_as_unspotted &= same_bits(m[c], unspotted[v][c]);
+            }
+            exact += all;
+            as_unspotted += same_as_unspotted;
+            scene_only += std::fabs(m.x - scene.x) < 1e-6f && std::fabs(m.y - scene.y) < 1e-6f &&
+                          std::fabs(m.z - scene.z) < 1e-6f;
+        }
+        CHECK(exact == got.size()); // the shim's profile, bit for bit
+        if (r.spot == 0.0) {
+            CHECK(scene_only == got.size()); // outside the cone: the light's ambient goes too
+        }
+        if (std::fabs(r.spot - 1.0) > 1e-6) {
+            ++discriminating;
+            CHECK(as_unspotted == 0); // Mesa's pixels are not what ignoring the spot gives
+        }
+    }
+    CHECK(discriminating == 32); // 2 lights x (reversed: 10; 20 degrees off: cutoff 10 both exponents, 8 at 30..90)
+}
+
+TEST_CASE("classify_light: a directional light can be a spotlight and is never attenuated, for Mesa and the spec", "[shim][light]") {
+    for (LightRules rules : {LightRules::mesa, LightRules::spec}) {
+        CAPTURE(rules == LightRules::spec);
+        CHECK(classify_light(0.0, 45.0, 1.0, 0.0, 0.0, rules) == LightClass{false, true, false});
+        CHECK(classify_light(0.0, 180.0, 1.0, 0.5, 0.0, rules) == LightClass{false, false, false});
+        CHECK(classify_light(1.0, 180.0, 1.0, 0.0, 0.0, rules) == LightClass{true, false, false});
+        CHECK(classify_light(2.0, 0.0, 0.0, 0.0, 1.0, rules) == LightClass{true, true, true});
+    }
 }

@@ -40,16 +40,13 @@ FragmentProgram fragment_program(const LightingState& ls, SpecularModel specular
     for (const ffshim::Light& L : ls.lights) {
         if (!L.enabled) continue;
         FragmentLight u;
-        // The program's keys (scenes/src/replay.cpp PerPixelLighting): w != 0, cutoff != 180, k != (1, 0, 0).
-        u.positional = L.position_eye.w != 0.0f;
-        u.spot = L.spot_cutoff != 180.0f;
-        u.attenuated = u.positional && (L.constant_attenuation != 1.0f || L.linear_attenuation != 0.0f ||
-                                        L.quadratic_attenuation != 0.0f);
+        // The program's keys, as the GLSL program that renders it on Mesa is chosen (ffshim/light_class.h).
+        u.kind = classify_light(L);
         u.position = glm::vec3(L.position_eye);
         u.vp_dir = normalized_or_zero(u.position);
         u.spot_dir = normalized_or_zero(glm::vec3(L.spot_direction_eye));
         u.cos_cutoff = mesa_cos_cutoff(L.spot_cutoff);
-        if (u.spot && L.spot_exponent != 0.0f) u.spot_pow = pow_table(L.spot_exponent);
+        if (u.kind.spot && L.spot_exponent != 0.0f) u.spot_pow = pow_table(L.spot_exponent);
         u.k = {L.constant_attenuation, L.linear_attenuation, L.quadratic_attenuation};
         u.color[kAmbient] = glm::vec3(L.ambient);
         u.color[kDiffuse] = glm::vec3(L.diffuse);
@@ -98,25 +95,25 @@ void add_light(const FragmentProgram& p, const FragmentLight& L, Fragment& fr) {
     const V one = splat(1.0f);
     V3 vp;
     V att = one;
-    if (L.positional) {
+    if (L.kind.positional) {
         vp = minus(splat3(L.position), fr.v);
         const V d2 = dot(vp, vp);
         const V inv_d = _mm256_rsqrt_ps(d2);
         vp = scale(vp, inv_d);
-        if (L.attenuated) {
+        if (L.kind.attenuated) {
             const V d = mul(d2, inv_d);
             att = _mm256_rcp_ps(madd(madd(splat(L.k.z), d, splat(L.k.y)), d, splat(L.k.x)));
         }
     } else {
         vp = splat3(L.vp_dir);
     }
-    if (L.spot) {
+    if (L.kind.spot) {
         const V spot_cos = _mm256_xor_ps(dot(vp, splat3(L.spot_dir)), splat(-0.0f));
         const V inside = _mm256_cmp_ps(spot_cos, splat(L.cos_cutoff), _CMP_GE_OQ);
         att = select(inside, mul(att, pow_or_one(L.spot_pow.get(), spot_cos)));
     }
     // A NaN factor (a light at the fragment: 0 * inf) drops the light's terms; +inf becomes 1e30.
-    if (L.positional || L.spot) att = _mm256_min_ps(max0(att), splat(1e30f));
+    if (L.kind.positional || L.kind.spot) att = _mm256_min_ps(max0(att), splat(1e30f));
     const V n_dot_vp = max0(dot(fr.n, vp));
     V n_dot_h;
     if (p.reflect) {

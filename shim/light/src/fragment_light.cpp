@@ -12,6 +12,7 @@
 // configure() with the same operations, which gives the same bits as computing them per fragment.
 #include "ffshim/fragment_light.h"
 
+#include "ffshim/light_class.h"
 #include "ffshim/light_math.h"
 
 #include "vertex_fast.h"
@@ -176,9 +177,9 @@ LightFn<Ar> pick(bool positional, bool spot, bool atten) {
         return atten ? &light_program<Ar, true, true, true, Reflect> : &light_program<Ar, true, true, false, Reflect>;
     return atten ? &light_program<Ar, true, false, true, Reflect> : &light_program<Ar, true, false, false, Reflect>;
 }
-template <class Ar>
-LightFn<Ar> pick(bool positional, bool spot, bool atten, bool reflect) {
-    return reflect ? pick<Ar, true>(positional, spot, atten) : pick<Ar, false>(positional, spot, atten);
+template <class Ar> LightFn<Ar> pick(const LightClass& kind, bool reflect) {
+    return reflect ? pick<Ar, true>(kind.positional, kind.spot, kind.attenuated)
+                   : pick<Ar, false>(kind.positional, kind.spot, kind.attenuated);
 }
 
 template <class Ar>
@@ -247,11 +248,9 @@ void configure_data(Data<typename Ar::F>& s, const LightingState& ls, SpecularMo
         u.color[kAmbient] = V4<F>(L.ambient);
         u.color[kDiffuse] = V4<F>(L.diffuse);
         u.color[kSpecular] = V4<F>(L.specular);
-        // PerPixelLighting's keys (scenes/src/replay.cpp): w != 0, cutoff != 180, (k0, k1, k2) != (1, 0, 0).
-        const bool positional = L.position_eye.w != 0.0f;
-        const bool attenuated = positional && (L.constant_attenuation != 1.0f || L.linear_attenuation != 0.0f ||
-                                               L.quadratic_attenuation != 0.0f);
-        s.fn[s.count] = pick<Ar>(positional, L.spot_cutoff != 180.0f, attenuated, s.reflect);
+        // The GLSL program's keys, as the per-vertex programs' (ffshim/light_class.h): the program that renders
+        // per-pixel lighting on Mesa is chosen by the same classification.
+        s.fn[s.count] = pick<Ar>(classify_light(L), s.reflect);
         ++s.count;
     }
 }

@@ -4,6 +4,8 @@
 // that no NaN or infinity reaches the output.
 #include "light_spec.h"
 
+#include "ffshim/light_class.h"
+
 #include <glm/glm.hpp>
 
 #include <algorithm>
@@ -110,11 +112,15 @@ void run(const VertexState& state, const VertexIn* in, VertexOut* out, std::size
             for (const Light& L : ls.lights) {
                 if (!L.enabled) continue;
                 const dvec4 P(L.position_eye);
+                // The spec's conditions: att_i for w != 0 only, spot_i for cutoff != 180 whatever w is.
+                const LightClass kind = classify_light(L, LightRules::spec);
                 dvec3 VP;
                 double att = 1.0;
-                if (P.w == 0.0) {
+                if (!kind.positional) {
                     VP = unit(dvec3(P));
                 } else {
+                    // The equation itself for every positional light, (1, 0, 0) included (exactly 1 at a
+                    // finite distance), rather than kind.attenuated's shortcut: the oracle stays literal.
                     const dvec3 d = dvec3(P) / P.w - V;
                     const double dist = std::sqrt(glm::dot(d, d));
                     VP = unit(d);
@@ -124,7 +130,7 @@ void run(const VertexState& state, const VertexIn* in, VertexOut* out, std::size
                     if (std::isnan(att)) att = kMaxAttenuation;
                 }
                 double spot = 1.0;
-                if (L.spot_cutoff != 180.0f) {
+                if (kind.spot) {
                     const double c = glm::dot(-VP, unit(dvec3(L.spot_direction_eye)));
                     const double cos_cutoff =
                         L.spot_cutoff == 90.0f ? 0.0 : std::cos(double(L.spot_cutoff) * M_PI / 180.0);

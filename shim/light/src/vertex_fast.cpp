@@ -94,7 +94,7 @@ void add_light(const Program& p, const Light& L, const Surface& s, Sums& sums) {
     const V one = splat(1.0f);
     V3 vp;
     V d2 = zero(), inv_d = zero();
-    if (L.positional) {
+    if (L.kind.positional) {
         vp = minus(splat3(L.position), s.eye);
         d2 = dot(vp, vp);
         inv_d = _mm256_rsqrt_ps(d2);
@@ -103,12 +103,12 @@ void add_light(const Program& p, const Light& L, const Surface& s, Sums& sums) {
         vp = splat3(L.vp_inf);
     }
     V att = one;
-    const bool attenuates = L.spot || L.attenuated;
-    if (L.spot) {
+    const bool attenuates = L.kind.spot || L.kind.attenuated;
+    if (L.kind.spot) {
         const V cos_angle = _mm256_xor_ps(dot(vp, splat3(L.spot_dir)), splat(-0.0f));
         att = select(greater(cos_angle, splat(L.cos_cutoff)), L.spot_pow ? pow_lookup(*L.spot_pow, cos_angle) : one);
     }
-    if (L.attenuated) {
+    if (L.kind.attenuated) {
         const V d = mul(d2, inv_d);
         const V denominator = madd(splat(L.k.z), d2, madd(splat(L.k.y), d, splat(L.k.x)));
         att = mul(att, _mm256_rcp_ps(denominator));
@@ -124,7 +124,7 @@ void add_light(const Program& p, const Light& L, const Surface& s, Sums& sums) {
     } else if (p.shiny) {
         V3 h;
         if (p.local_viewer) h = normalized(minus(vp, s.eye_hat));
-        else if (L.positional) h = normalized({vp.x, vp.y, add(vp.z, one)});
+        else if (L.kind.positional) h = normalized({vp.x, vp.y, add(vp.z, one)});
         else h = splat3(L.half_inf);
         nh = dot(s.n, h);
     }

@@ -12,6 +12,7 @@
 // run llvmpipe's arithmetic. Per-pixel lighting with the same trades: FragmentProgram and shade_fragments below.
 #pragma once
 
+#include "ffshim/light_class.h"
 #include "ffshim/state.h"
 
 #include <array>
@@ -33,7 +34,7 @@ struct PowTable {
 std::shared_ptr<const PowTable> pow_table(float exponent);
 
 struct Light {
-    bool positional = false, spot = false, attenuated = false;
+    LightClass kind; // classify_light(LightRules::mesa), as the vertex stage chose it
     glm::vec3 position{0}; // eye space, divided by w (positional)
     glm::vec3 vp_inf{0};   // normalised direction to a directional light
     glm::vec3 half_inf{0}; // normalize(vp_inf + (0,0,1)) (directional, infinite viewer)
@@ -65,7 +66,7 @@ struct Program {
 // refined by one Newton step), eight fragments per step; NaN factors drop a light's terms, colours clamp with NaN
 // -> 0.
 struct FragmentLight {
-    bool positional = false, spot = false, attenuated = false;
+    LightClass kind; // classify_light(LightRules::mesa)
     glm::vec3 position{0}; // as stored (eye space xyz)
     glm::vec3 vp_dir{0};   // directional: normalize(position)
     glm::vec3 spot_dir{0}; // normalised

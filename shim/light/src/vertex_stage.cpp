@@ -11,6 +11,7 @@
 //   operand; compares are ordered; vertex colours are saturated with NaN -> 1.
 #include "ffshim/vertex_stage.h"
 
+#include "ffshim/light_class.h"
 #include "ffshim/light_math.h"
 #include "light_spec.h"
 #include "vertex_fast.h"
@@ -111,7 +112,7 @@ struct LightUniforms {
     vec3 k{1, 0, 0};    // constant, linear, quadratic
     vec3 color[3];      // light ambient, diffuse, specular (for colour-material products)
     vec3 prod[2][3];    // STATE_LIGHTPROD [face][term], computed in C
-    bool positional = false, spot = false, attenuated = false; // read only by the generic path
+    LightClass kind; // classify_light(LightRules::mesa): chooses the program; read per vertex by the generic one
 };
 
 struct Scratch {
@@ -186,9 +187,9 @@ struct FixedFlags {
 };
 struct GenericFlags {
     static constexpr bool kFixed = false;
-    static bool positional(const ImplT&, const LightUniforms& L) { return L.positional; }
-    static bool spot(const ImplT&, const LightUniforms& L) { return L.spot; }
-    static bool attenuated(const ImplT&, const LightUniforms& L) { return L.attenuated; }
+    static bool positional(const ImplT&, const LightUniforms& L) { return L.kind.positional; }
+    static bool spot(const ImplT&, const LightUniforms& L) { return L.kind.spot; }
+    static bool attenuated(const ImplT&, const LightUniforms& L) { return L.kind.attenuated; }
     static bool shiny(const ImplT& s, const LightUniforms&) { return !s.shininess_zero; }
     static bool local(const ImplT& s, const LightUniforms&) { return s.local_viewer; }
     static bool two_side(const ImplT& s, const LightUniforms&) { return s.two_side; }
@@ -445,15 +446,13 @@ void build_fast_program(ImplT& s) {
     for (int i : s.lights) {
         const LightUniforms& u = s.lu[i];
         fast_light::Light L;
-        L.positional = u.positional;
-        L.spot = u.spot;
-        L.attenuated = u.attenuated;
+        L.kind = u.kind;
         L.position = u.position;
         L.vp_inf = u.vp_inf;
         L.half_inf = u.half_inf;
         L.spot_dir = u.spot_dir;
         L.cos_cutoff = u.cos_cutoff;
-        if (u.spot && u.spot_exponent != 0.0f) L.spot_pow = fast_light::pow_table(u.spot_exponent);
+        if (u.kind.spot && u.spot_exponent != 0.0f) L.spot_pow = fast_light::pow_table(u.spot_exponent);
         L.k = u.k;
         for (int t = 0; t < 3; ++t) L.color[t] = u.color[t];
         f.lights.push_back(std::move(L));
@@ -489,13 +488,15 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
     std::copy(mv.m.begin(), mv.m.end(), s.mv);
     std::copy(mv.inv.begin(), mv.inv.end(), s.inv);
 
-    // Lights, in GL_LIGHT0..7 order, and the flags that decide eye or object space (light.c).
+    // Lights, in GL_LIGHT0..7 order, each classified once, and the flags that decide eye or object space
+    // (light.c: a positional light or a spotlight, directional ones included, needs the vertex).
     bool any_positional_or_spot = false;
     for (int i = 0; i < 8; ++i) {
         if (!ls.lights[i].enabled) continue;
         s.lights.push_back(i);
-        const Light& L = ls.lights[i];
-        if (L.position_eye.w != 0.0f || L.spot_cutoff != 180.0f) any_positional_or_spot = true;
+        const LightClass kind = classify_light(ls.lights[i]);
+        s.lu[i].kind = kind;
+        if (kind.positional || kind.spot) any_positional_or_spot = true;
     }
     s.local_viewer = ls.model.local_viewer;
     s.two_side = ls.model.two_side;
@@ -601,16 +602,10 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
     auto choose = [&](auto tag) {
         using Ar = decltype(tag);
         for (std::size_t k = 0; k < s.lights.size(); ++k) {
-            const Light& L = ls.lights[s.lights[k]];
-            const bool attenuated = L.constant_attenuation != 1.0f || L.linear_attenuation != 0.0f ||
-                                    L.quadratic_attenuation != 0.0f;
-            LightUniforms& u = s.lu[s.lights[k]];
-            u.positional = L.position_eye.w != 0.0f;
-            u.spot = L.spot_cutoff != 180.0f;
-            u.attenuated = attenuated && u.positional;
+            const LightClass& kind = s.lu[s.lights[k]].kind;
             s.fn[k] = specialise == Specialisation::per_state
-                          ? pick<Ar>(u.positional, u.spot, attenuated, !s.shininess_zero, s.local_viewer, s.reflect,
-                                     s.two_side)
+                          ? pick<Ar>(kind.positional, kind.spot, kind.attenuated, !s.shininess_zero, s.local_viewer,
+                                     s.reflect, s.two_side)
                           : &light_program<Ar, GenericFlags>;
         }
         s.runner = &run_mesa<Ar>;
