@@ -2,7 +2,7 @@
 // in the float arithmetic of the driver that runs it (see fragment_light.h).
 //
 // Operation order, as Mesa 22.3 compiles the GLSL (builtin_functions.cpp, nir_lower_alu_to_scalar,
-// lp_bld_arit.c; MESA-FACTS.md for the same ops in vertex programs):
+// lp_bld_arit.c; docs/mesa-facts.md, "Lighting", for the same ops in vertex programs):
 //   normalize(v) = v * rsq(dot(v, v)), rsq = 1/sqrt (lp_build_rsqrt: rcp of sqrt, each correctly rounded)
 //   length(v) = sqrt(dot(v, v)); a / b a correctly rounded division
 //   dot3 scalarised from the last component: (z*z' + y*y') + x*x' (llvmpipe); TGSI DP3 x, y, z (softpipe)

@@ -5,7 +5,7 @@
 // (template instances chosen by positional/spot/attenuated/shininess/local viewer/two side) and the
 // uniforms Mesa computes in C (prog_statevars.c, light.c, m_matrix.c). run() only executes them.
 //
-// Operation order (MESA-FACTS.md, confirmed by the probes in tests/test_shim_light_mesa.cpp):
+// Operation order (docs/mesa-facts.md, "Lighting"; confirmed by the probes in tests/test_shim_light_mesa.cpp):
 //   DP3 (llvmpipe, NIR scalarised) = (z*z' + y*y') + x*x'; MUL/MAD/ADD unfused; RSQ = 1/sqrtf(|x|);
 //   RCP = 1/x; pow = lightmath::lp_pow (llvmpipe) or powf (softpipe); fmax/fmin return the non-NaN
 //   operand; compares are ordered; vertex colours are saturated with NaN -> 1.

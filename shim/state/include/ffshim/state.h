@@ -12,7 +12,7 @@
 
 namespace ffshim {
 
-// Whose arithmetic the shim reproduces (ARCHITECTURE.md, "Backends"; MESA-FACTS.md).
+// Whose arithmetic the shim reproduces (docs/architecture.md, "Backends"; docs/mesa-facts.md).
 enum class Profile : std::uint8_t {
     llvmpipe, // Mesa 22.3 llvmpipe: its float op order, exp2/log2 pow, FMA where the CPU has it, its fill rule
     softpipe, // Mesa 22.3 softpipe: powf, exact 1/sqrtf, its fill rule (includes right/top edges)
