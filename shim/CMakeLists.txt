@@ -1,7 +1,10 @@
 # The shim: our own GL 1.x fixed-function engine. One folder per pipeline stage.
-add_library(ffshim_state INTERFACE)
-target_include_directories(ffshim_state INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/state/include)
-target_link_libraries(ffshim_state INTERFACE glm::glm)
+# The state the stages read, and the CPU capabilities decided once per context (state/src/cpu_caps.cpp).
+add_library(ffshim_state STATIC state/src/cpu_caps.cpp)
+target_include_directories(ffshim_state PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/state/include)
+target_link_libraries(ffshim_state PUBLIC glm::glm)
+target_compile_features(ffshim_state PUBLIC cxx_std_20)
+set_target_properties(ffshim_state PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/light/CMakeLists.txt)
   add_subdirectory(light)

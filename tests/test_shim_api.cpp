@@ -2,6 +2,7 @@
 // and its "no effect", state queries and Mesa's float matrix arithmetic, colour-material tracking,
 // the attribute stack, display lists, and the drop-in libOSMesa.so.8 driven by a C program.
 #include "ffshim/api.h"
+#include "ffshim/cpu_caps.h"
 
 #include <catch2/catch.hpp>
 
@@ -640,4 +641,48 @@ TEST_CASE("binding a buffer of the other colour type starts from fresh buffers, 
     }
     CHECK(out[0] == std::vector<std::uint8_t>(out[0].size(), 0)); // what Mesa 22.3 measurably does
     CHECK(out[1] == out[0]);                                      // shim == mesa
+}
+
+TEST_CASE("GALLIUM_OVERRIDE_CPU_CAPS lowers the CPU's caps as Mesa's check_cpu_caps_override does", "[shim][api][cpu]") {
+    ffshim::CpuFeatures all;
+    all.sse4_1 = all.avx = all.avx2 = all.fma = all.f16c = all.bmi2 = true;
+    all.avx512f = all.avx512vl = all.avx512bw = all.avx512dq = true;
+    SECTION("unset, empty or unknown: the CPU's own") {
+        for (const char* o : {static_cast<const char*>(nullptr), "", "avx2", "bogus"}) {
+            CAPTURE(o ? o : "(unset)");
+            const ffshim::CpuCaps c = ffshim::cpu_caps(all, o);
+            CHECK(c.mesa == all);
+            CHECK(c.llvmpipe_fma());
+            CHECK(c.fast_avx512());
+        }
+    }
+    SECTION("sse4.1 and below: no AVX, so no FMA and no AVX-512 (the non-FMA model)") {
+        for (const char* o : {"sse4.1", "ssse3", "sse3", "sse2", "sse", "nosse"}) {
+            CAPTURE(o);
+            const ffshim::CpuCaps c = ffshim::cpu_caps(all, o);
+            CHECK_FALSE(c.mesa.avx);
+            CHECK_FALSE(c.mesa.fma);
+            CHECK_FALSE(c.mesa.avx512f);
+            CHECK(c.mesa.sse4_1 == (std::string_view(o) == "sse4.1"));
+            CHECK_FALSE(c.llvmpipe_fma());
+            CHECK_FALSE(c.fast_avx512());
+            CHECK(c.detected == all); // what the CPU executes is not overridden
+        }
+    }
+    SECTION("avx: FMA kept, AVX-512 off (shim:fast's eight-pixel loop)") {
+        const ffshim::CpuCaps c = ffshim::cpu_caps(all, "avx");
+        CHECK(c.llvmpipe_fma());
+        CHECK_FALSE(c.fast_avx512());
+        CHECK_FALSE(c.mesa.avx512vl);
+    }
+    SECTION("an override never adds what the CPU lacks") {
+        ffshim::CpuFeatures old = all;
+        old.avx2 = old.fma = old.avx512f = old.avx512vl = old.avx512bw = old.avx512dq = false;
+        const ffshim::CpuCaps c = ffshim::cpu_caps(old, "avx");
+        CHECK(c.mesa == old);
+        CHECK_FALSE(c.llvmpipe_fma());
+    }
+    SECTION("names in util_cpu_caps' spelling") {
+        CHECK(ffshim::cpu_feature_names(ffshim::cpu_caps(all, "sse4.1").mesa) == std::vector<std::string>{"sse4.1", "bmi2"});
+    }
 }

@@ -7,10 +7,8 @@ add_library(ffshim_light STATIC
   src/light_spec.cpp
   src/fragment_light.cpp
   src/fragment_fast.cpp)
-target_include_directories(ffshim_light PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/include
-  ${CMAKE_CURRENT_SOURCE_DIR}/../state/include)
-target_link_libraries(ffshim_light PUBLIC glm::glm)
+target_include_directories(ffshim_light PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ffshim_light PUBLIC ffshim_state glm::glm)
 target_compile_features(ffshim_light PUBLIC cxx_std_20)
 # Bit-exactness with Mesa: never fuse a multiply-add the driver does not fuse (std::fma marks the ones
 # llvmpipe fuses), and no fast-math.

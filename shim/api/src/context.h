@@ -87,7 +87,9 @@ struct DistinctVertices {
 
 // The OSMesaContext handle type of GL/osmesa.h.
 struct osmesa_context {
-    // Profile and arithmetic.
+    // The CPU as this context found it when created: CPUID and GALLIUM_OVERRIDE_CPU_CAPS, read once.
+    ffshim::CpuCaps cpu;
+    // Profile and arithmetic (apply_profile: from the profile and `cpu`).
     ffshim::Arithmetic arithmetic;
     // FFSHIM_LIGHTING=generic at context creation: one lighting program for every light configuration instead of
     // one specialised to the state (the same bits; what `ffconform bench` measures specialising saves).
@@ -181,8 +183,7 @@ bool record(osmesa_context* c, ListCommand cmd);
 void update_color_material(osmesa_context* c);
 
 // The GL renderer string of the context's profile and the profile by name.
+// Its Arithmetic from the profile and the context's CpuCaps.
 void apply_profile(osmesa_context* c, Profile p);
-bool cpu_has_fma_for_llvmpipe() noexcept;
-bool cpu_has_avx512_for_fast() noexcept; // AVX-512 F, VL, BW and DQ, not turned off by GALLIUM_OVERRIDE_CPU_CAPS
 
 } // namespace ffshim::api

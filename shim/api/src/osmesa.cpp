@@ -14,39 +14,12 @@ constinit thread_local osmesa_context* t_current = nullptr;
 
 void set_current(osmesa_context* ctx) noexcept { t_current = ctx; }
 
-bool cpu_has_fma_for_llvmpipe() noexcept {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_cpu_init();
-    bool fma = __builtin_cpu_supports("fma") && __builtin_cpu_supports("avx");
-    // u_cpu_detect.c check_cpu_caps_override: each of these names clears a feature at or below
-    // AVX, and clearing AVX clears FMA. "avx" only clears AVX-512.
-    if (const char* o = std::getenv("GALLIUM_OVERRIDE_CPU_CAPS")) {
-        for (const char* name : {"nosse", "sse", "sse2", "sse3", "ssse3", "sse4.1"})
-            if (std::strcmp(o, name) == 0) fma = false;
-    }
-    return fma;
-#else
-    return false;
-#endif
-}
-
-bool cpu_has_avx512_for_fast() noexcept {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_cpu_init();
-    if (!cpu_has_fma_for_llvmpipe()) return false;
-    bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                  __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
-    if (const char* o = std::getenv("GALLIUM_OVERRIDE_CPU_CAPS"); o && std::strcmp(o, "avx") == 0) avx512 = false;
-    return avx512;
-#else
-    return false;
-#endif
-}
-
 void apply_profile(osmesa_context* c, Profile p) {
     c->arithmetic.profile = p;
-    c->arithmetic.fma = p == Profile::llvmpipe || p == Profile::fast ? cpu_has_fma_for_llvmpipe() : false;
-    c->arithmetic.avx512 = p == Profile::fast && cpu_has_avx512_for_fast();
+    // From the caps decided when the context was made (CreateContextExt), as Mesa decides util_cpu_caps once.
+    c->arithmetic.fma = (p == Profile::llvmpipe || p == Profile::fast) && c->cpu.llvmpipe_fma();
+    c->arithmetic.avx512 = p == Profile::fast && c->cpu.fast_avx512();
+    c->arithmetic.cpu = c->cpu.detected;
     switch (p) {
     case Profile::llvmpipe: c->renderer = "ffshim llvmpipe profile"; break;
     case Profile::softpipe: c->renderer = "ffshim softpipe profile"; break;
@@ -81,6 +54,7 @@ OSMesaContext CreateContextExt(GLenum format, GLint depthBits, GLint stencilBits
     c->depth_bits = depthBits;
     c->stencil_bits = stencilBits;
     c->accum_bits = accumBits;
+    c->cpu = detect_cpu_caps();
     Profile p = Profile::llvmpipe;
     if (!profile_from_name(std::getenv("FFSHIM_PROFILE"), p)) p = Profile::llvmpipe;
     apply_profile(c, p);

@@ -35,8 +35,12 @@ using V4 = glm::vec<4, F>;
 struct LlvmpipeFma {
     using F = float;
     static F dot3(V3<F> a, V3<F> b) { return (a.z * b.z + a.y * b.y) + a.x * b.x; }
-    static F pow(F x, F y) { return lm::lp_pow(x, y, true); }
+    static F pow(F x, F y) { return lm::lp_pow_fma_hw(x, y); } // Arithmetic::cpu.fma only
     static F rsq(F x) { return 1.0f / std::sqrt(x); }
+};
+// The fused model on a CPU without FMA (asked for by hand): libm's fmaf, the same bits.
+struct LlvmpipeFmaLibm : LlvmpipeFma {
+    static F pow(F x, F y) { return lm::lp_pow(x, y, true); }
 };
 struct LlvmpipeNoFma {
     using F = float;
@@ -275,7 +279,7 @@ void FragmentLighting::configure(const LightingState& lighting, const Arithmetic
     s.shade_f = nullptr;
     s.shade_d = nullptr;
     s.fast.reset();
-    if (arithmetic.profile == Profile::fast && arithmetic.fma && fast_light::available()) {
+    if (arithmetic.profile == Profile::fast && arithmetic.fma && arithmetic.cpu.avx2_fma()) {
         s.fast = std::make_unique<fast_light::FragmentProgram>(fast_light::fragment_program(lighting, specular));
         return;
     }
@@ -293,7 +297,8 @@ void FragmentLighting::configure(const LightingState& lighting, const Arithmetic
     case Profile::llvmpipe:
     case Profile::fast: // without AVX2 and FMA, per-pixel lighting is llvmpipe's in shim:fast
     default:
-        if (arithmetic.fma) choose(LlvmpipeFma{});
+        if (arithmetic.fma && arithmetic.cpu.fma) choose(LlvmpipeFma{});
+        else if (arithmetic.fma) choose(LlvmpipeFmaLibm{});
         else choose(LlvmpipeNoFma{});
         break;
     }

@@ -79,13 +79,8 @@ constexpr double kLog2Poly[] = {2.88539009343309178325, 0.961791550404184197881,
 
 #if defined(__x86_64__) && defined(__GNUC__)
 // The fused model compiled for CPUs with FMA: std::fma and std::floor become single instructions
-// instead of libm calls. The same correctly rounded operations, so the same bits; chosen only where the
-// CPU has FMA (Arithmetic::fma may be asked for elsewhere, e.g. by tests, and then takes the libm path).
+// instead of libm calls. The same correctly rounded operations, so the same bits.
 [[gnu::target("fma")]] float pow_fused_hw(float x, float y) noexcept { return pow(x, y, true); }
-bool cpu_has_fma() noexcept {
-    static const bool has = __builtin_cpu_supports("fma");
-    return has;
-}
 #endif
 
 } // namespace
@@ -93,11 +88,14 @@ bool cpu_has_fma() noexcept {
 float lp_log2_safe(float x, bool fma) noexcept { return log2_safe(x, fma); }
 float lp_exp2(float x, bool fma) noexcept { return exp2(x, fma); }
 
-float lp_pow(float x, float y, bool fma) noexcept {
+float lp_pow(float x, float y, bool fma) noexcept { return pow(x, y, fma); }
+
+float lp_pow_fma_hw(float x, float y) noexcept {
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (fma && cpu_has_fma()) return pow_fused_hw(x, y);
+    return pow_fused_hw(x, y);
+#else
+    return pow(x, y, true);
 #endif
-    return pow(x, y, fma);
 }
 
 void normalize3_mesa(float v[3]) noexcept {

@@ -28,11 +28,6 @@ std::shared_ptr<const PowTable> pow_table(float exponent) {
 
 #if defined(__x86_64__)
 
-bool available() {
-    static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-    return has;
-}
-
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
 
@@ -231,9 +226,6 @@ void run(const Program& program, const VertexIn* in, VertexOut* out, std::size_t
 
 #else
 
-bool available() {
-    return false;
-}
 void run(const Program&, const VertexIn*, VertexOut*, std::size_t) {}
 
 #endif

@@ -84,13 +84,12 @@ struct FragmentProgram {
     std::vector<FragmentLight> lights;        // enabled lights in GL_LIGHT0..7 order
 };
 FragmentProgram fragment_program(const LightingState& lighting, SpecularModel specular);
-// FragmentShader::shade_span's contract (ffshim/state.h); needs available().
+// FragmentShader::shade_span's contract (ffshim/state.h); needs AVX2 and FMA (Arithmetic::cpu.avx2_fma()).
 void shade_fragments(const FragmentProgram& program, const float* const* varying, int n, bool front,
                      float* const* rgba);
 
-// Whether this CPU runs run() and shade_fragments() (AVX2 and FMA); where it does not, llvmpipe's path runs.
-bool available();
-
+// run() and shade_fragments() need AVX2 and FMA (Arithmetic::cpu.avx2_fma(), asked by their callers); where the CPU
+// lacks them, llvmpipe's path runs.
 // Transforms and lights n vertices (lighting on, per-vertex).
 void run(const Program& program, const VertexIn* in, VertexOut* out, std::size_t n);
 

@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #if defined(__SSE__)
@@ -51,6 +52,11 @@ struct LlvmpipeFma {
     static float dot3(vec3 a, vec3 b) { return dot3_zyx(a, b); }
     static float sat(float x) { return sat_nan1(x); }
     static constexpr bool kSquareOfSqrtIsAbs = true; // attenuation's d^2 term reads |d2|
+    static float pow(float x, float y) { return lm::lp_pow_fma_hw(x, y); } // Arithmetic::cpu.fma only
+};
+// The fused model on a CPU without FMA (asked for by hand: a context never is): libm's fmaf, the same bits.
+// Runs the generic program only, so that the rare case costs no specialised instances.
+struct LlvmpipeFmaLibm : LlvmpipeFma {
     static float pow(float x, float y) { return lm::lp_pow(x, y, true); }
 };
 struct LlvmpipeNoFma {
@@ -599,22 +605,25 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
             }
     }
 
-    auto choose = [&](auto tag) {
+    auto choose = [&](auto tag, auto specialisable) {
         using Ar = decltype(tag);
         for (std::size_t k = 0; k < s.lights.size(); ++k) {
-            const LightClass& kind = s.lu[s.lights[k]].kind;
-            s.fn[k] = specialise == Specialisation::per_state
-                          ? pick<Ar>(kind.positional, kind.spot, kind.attenuated, !s.shininess_zero, s.local_viewer,
-                                     s.reflect, s.two_side)
-                          : &light_program<Ar, GenericFlags>;
+            s.fn[k] = &light_program<Ar, GenericFlags>;
+            if constexpr (decltype(specialisable)::value) {
+                const LightClass& kind = s.lu[s.lights[k]].kind;
+                if (specialise == Specialisation::per_state)
+                    s.fn[k] = pick<Ar>(kind.positional, kind.spot, kind.attenuated, !s.shininess_zero, s.local_viewer,
+                                       s.reflect, s.two_side);
+            }
         }
         s.runner = &run_mesa<Ar>;
     };
-    if (arithmetic.profile == Profile::softpipe) choose(Softpipe{});
-    else if (arithmetic.fma) choose(LlvmpipeFma{});
-    else choose(LlvmpipeNoFma{});
+    if (arithmetic.profile == Profile::softpipe) choose(Softpipe{}, std::true_type{});
+    else if (arithmetic.fma && arithmetic.cpu.fma) choose(LlvmpipeFma{}, std::true_type{});
+    else if (arithmetic.fma) choose(LlvmpipeFmaLibm{}, std::false_type{});
+    else choose(LlvmpipeNoFma{}, std::true_type{});
     // (arithmetic.fma: GALLIUM_OVERRIDE_CPU_CAPS=sse4.1 turns AVX off for shim:fast too)
-    if (arithmetic.profile == Profile::fast && arithmetic.fma && s.lighting && !s.per_pixel && fast_light::available()) {
+    if (arithmetic.profile == Profile::fast && arithmetic.fma && arithmetic.cpu.avx2_fma() && s.lighting && !s.per_pixel) {
         build_fast_program(s);
         s.runner = &run_fast;
     }

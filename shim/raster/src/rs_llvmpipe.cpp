@@ -686,17 +686,6 @@ template <bool Rgba8> FastLoop fast_loop_depth(const FragmentOps& ops, bool avx5
     }
 }
 
-bool cpu_has_fma() {
-    static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-    return has;
-}
-bool cpu_has_avx512() {
-    static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                            __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
-                            __builtin_cpu_supports("bmi2");
-    return has;
-}
-
 // The shared terms of the attributes' planes (lp_state_setup.c init_args), on the unsnapped float positions.
 [[gnu::always_inline]] inline Setup attribute_setup(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2) {
     // The scalar operations in lanes x and y: d01 = v0 - v1, d20 = v2 - v0, e - f = dx01 * dy20 - dy01 * dx20,
@@ -858,9 +847,9 @@ void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<fal
 
 FastLoop fast_loop_for(const DrawContext& dc) {
     const Arithmetic& a = dc.arithmetic;
-    if (a.profile != Profile::fast || dc.state.fragment || !a.fma || !cpu_has_fma() || !dc.ops.span_simd)
+    if (a.profile != Profile::fast || dc.state.fragment || !a.fma || !a.cpu.avx2_fma() || !dc.ops.span_simd)
         return nullptr;
-    const bool avx512 = a.avx512 && cpu_has_avx512();
+    const bool avx512 = a.avx512 && a.cpu.avx512();
     return dc.ops.rgba8 ? fast_loop_depth<true>(dc.ops, avx512) : fast_loop_depth<false>(dc.ops, avx512);
 }
 
@@ -919,7 +908,7 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
 
     const bool fused = dc.arithmetic.fma && dc.arithmetic.profile != Profile::softpipe;
     // shim:fast trades perspective-correct colours for a plane per colour (its AVX2 span only).
-    t.affine = dc.arithmetic.profile == Profile::fast && !dc.state.fragment && fused && cpu_has_fma();
+    t.affine = dc.arithmetic.profile == Profile::fast && !dc.state.fragment && fused && dc.arithmetic.cpu.avx2_fma();
     t.cz = s.linear(v0->win.z, v1->win.z, v2->win.z);
     if (!t.affine) t.cw = s.linear(v0->win.w, v1->win.w, v2->win.w);
 
@@ -954,7 +943,7 @@ void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& in0, const
 
     if (!fused)
         rasterize_unfused(dc, t);
-    else if (cpu_has_fma())
+    else if (dc.arithmetic.cpu.avx2_fma())
         rasterize_fma(dc, t);
     else
         rasterize_fused_libm(dc, t);

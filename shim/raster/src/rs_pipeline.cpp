@@ -230,11 +230,6 @@ void clip_vertices_unfused(ClipVertex* v, std::span<const VertexOut> vertices, c
     clip_vertices<false>(v, vertices, xform, varyings);
 }
 
-bool cpu_has_fma() {
-    static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-    return has;
-}
-
 } // namespace
 } // namespace ffshim::raster
 
@@ -268,7 +263,7 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
     v.resize(vertices.size());
     if (!fused)
         clip_vertices_unfused(v.data(), vertices, dc.xform, state.fragment != nullptr);
-    else if (cpu_has_fma())
+    else if (arithmetic.cpu.avx2_fma())
         clip_vertices_fma(v.data(), vertices, dc.xform, state.fragment != nullptr);
     else
         clip_vertices_fused_libm(v.data(), vertices, dc.xform, state.fragment != nullptr);

@@ -19,7 +19,8 @@ extern "C" {
 // drop-in), "softpipe", "spec" or "fast" (speed over accuracy: not Mesa's bits, shim/README.md). Returns 1
 // on success, 0 for an unknown name or a null context.
 // llvmpipe's FMA use follows the CPU unless GALLIUM_OVERRIDE_CPU_CAPS disables it (as Mesa's
-// u_cpu_detect.c reads it: nosse, sse, sse2, sse3, ssse3 and sse4.1 all turn FMA off).
+// u_cpu_detect.c reads it: nosse, sse, sse2, sse3, ssse3 and sse4.1 all turn FMA off), both read when the
+// context was created (ffshim/cpu_caps.h).
 __attribute__((visibility("default"))) int ffshim_select_profile(OSMesaContext ctx, const char* name);
 
 // Shim extension: while enabled, draws on the current context light per fragment (shade model "phong"):

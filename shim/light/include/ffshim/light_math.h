@@ -22,7 +22,11 @@ float lp_log2_safe(float x, bool fma) noexcept;
 float lp_exp2(float x, bool fma) noexcept;
 
 // pow as llvmpipe builds it (lp_build_pow): x == 0 ? 0 : exp2(log2_safe(x) * y). So pow(0, 0) == 0.
+// Fused (fma) through std::fma: libm's fmaf, on any CPU.
 float lp_pow(float x, float y, bool fma) noexcept;
+// lp_pow(x, y, true) compiled for the CPU's FMA instructions: the same bits, faster. Only where the CPU has
+// FMA (Arithmetic::cpu.fma); the caller decides, from its Arithmetic.
+float lp_pow_fma_hw(float x, float y) noexcept;
 
 // ---- Mesa C-side helpers ---------------------------------------------------------------------------
 

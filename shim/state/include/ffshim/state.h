@@ -3,6 +3,8 @@
 // these structs to the stages. Every default is GL's initial state (OpenGL 2.1 tables 6.9-6.12).
 #pragma once
 
+#include "ffshim/cpu_caps.h"
+
 #include <GL/gl.h>
 #include <glm/glm.hpp>
 
@@ -21,15 +23,20 @@ enum class Profile : std::uint8_t {
               // estimated 1/sqrt (shim/light/src/vertex_fast.h); not Mesa's bits
 };
 
-// CPU features that change llvmpipe's arithmetic. fma: llvmpipe fuses multiply-adds in viewport and
-// interpolation (and its pow polynomial) when the CPU has FMA, unless GALLIUM_OVERRIDE_CPU_CAPS
-// says otherwise.
+// Whose arithmetic a stage computes and what the CPU executes. A context fills it once, at creation, from its
+// CpuCaps (ffshim/cpu_caps.h); the stages read it and ask the CPU nothing.
 struct Arithmetic {
     Profile profile = Profile::llvmpipe;
+    // llvmpipe fuses multiply-adds in viewport and interpolation (and its pow polynomial): CpuCaps::llvmpipe_fma(),
+    // the CPU's FMA unless GALLIUM_OVERRIDE_CPU_CAPS turns it off. May be asked for on any CPU (tests): where `cpu`
+    // lacks FMA the fused operations go through libm's fmaf, the same bits.
     bool fma = true;
-    // shim:fast only: its pixel loop takes sixteen pixels per step where the CPU has AVX-512 (F, VL, BW, DQ); the
-    // same pixels as its eight-pixel loop. Off under GALLIUM_OVERRIDE_CPU_CAPS=avx (or a lower level), as Mesa.
+    // shim:fast only: its pixel loop takes sixteen pixels per step (CpuCaps::fast_avx512(): AVX-512 F, VL, BW, DQ,
+    // not turned off by GALLIUM_OVERRIDE_CPU_CAPS=avx or lower, as Mesa's); the same pixels as its eight-pixel loop.
     bool avx512 = false;
+    // What this CPU executes (CPUID; an override does not change it): which compiled code paths may run. Defaults
+    // to this CPU's, so that an Arithmetic made by hand (tests, benchmarks) runs the code a context would.
+    CpuFeatures cpu = detect_cpu_features();
 };
 
 struct Light {
