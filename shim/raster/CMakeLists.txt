@@ -2,6 +2,9 @@
 add_library(ffshim_raster STATIC
   src/rs_pipeline.cpp
   src/rs_llvmpipe.cpp
+  src/rs_fast.cpp
+  src/rs_fast_avx2.cpp
+  src/rs_fast_avx512.cpp
   src/rs_softpipe.cpp
   src/rs_fragment.cpp)
 target_include_directories(ffshim_raster PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -10,3 +13,7 @@ target_compile_features(ffshim_raster PUBLIC cxx_std_20)
 # Mesa's float operation order is reproduced literally: no contraction, FMA only via std::fma.
 target_compile_options(ffshim_raster PRIVATE -ffp-contract=off)
 set_target_properties(ffshim_raster PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# shim:fast's loops, each file compiled for its own instruction set (and run only where Arithmetic::cpu has it).
+set_source_files_properties(src/rs_fast_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(src/rs_fast_avx512.cpp PROPERTIES
+  COMPILE_OPTIONS "-mavx2;-mfma;-mbmi2;-mavx512f;-mavx512vl;-mavx512bw;-mavx512dq")

@@ -1,13 +1,20 @@
 // shim:fast's walk over a triangle's pixel rectangle in blocks of L::kWidth pixels, shared by its AVX2 loop (eight
-// lanes) and its AVX-512 loop (sixteen) in rs_llvmpipe.cpp. Deliberately without an include guard: it is included
-// once inside each loop's `#pragma GCC target` region, in a namespace of its own, so that each copy is compiled for
-// its instruction set; after FastTriangle, FragmentOps and pixel_index.
+// lanes, rs_fast_avx2.cpp) and its AVX-512 loop (sixteen, rs_fast_avx512.cpp). Each of those files is compiled for its
+// own instruction set, and the walk is always inlined into its loop, in an unnamed namespace: each file's copy is
+// compiled for that file's instructions and shared with no other.
 //
 // L gives the lanes: Int, Float and Mask (covered lanes), kWidth, and splat, add, lane_times (lane k: k * step),
 // columns (lane k: x0 + k as float), splat_f, add_f, madd_f (a * b + c, fused), inside (every edge function > 0),
 // first_lanes (lanes below n), both (and), none. shade(i, inside, fx, fy, row) shades the block at storage index i:
 // its covered lanes, columns fx, row fy, and the colours' row (a0 + dady * fy per channel, fused) it starts from.
 // A triangle no wider than a block takes one block per row, its colours' row formed only where a pixel is covered.
+#pragma once
+
+#include "rs_fast.h"
+
+namespace ffshim::raster {
+namespace {
+
 template <typename L, typename Shade>
 [[gnu::always_inline]] inline void walk_blocks(const FragmentOps& f, const FastTriangle& t, Shade shade) {
     using Int = typename L::Int;
@@ -57,3 +64,6 @@ template <typename L, typename Shade>
         }
     }
 }
+
+} // namespace
+} // namespace ffshim::raster

@@ -68,9 +68,15 @@ struct FragmentOps {
 
 FragmentOps fragment_ops(Framebuffer& fb, const RasterState& st);
 
-// shim:fast's pixel loop (rs_llvmpipe.cpp), compiled per fragment state; FastTriangle is what it reads.
+// shim:fast's pixel loop (rs_fast_avx2.cpp, rs_fast_avx512.cpp), compiled per fragment state; FastTriangle
+// (rs_fast.h) is what it reads.
 struct FastTriangle;
 using FastLoop = void (*)(const FragmentOps& ops, const FastTriangle& t);
+
+struct DrawContext;
+// A triangle setup (v2 the provoking vertex): llvmpipe's, softpipe's or shim:fast's, chosen once per draw.
+using SetupTriangle = void (*)(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1,
+                               const ClipVertex& v2);
 
 // Everything a triangle setup needs besides the vertices.
 struct DrawContext {
@@ -82,18 +88,21 @@ struct DrawContext {
     int clip_x0, clip_y0, clip_x1, clip_y1; // pixel rectangle (y down), exclusive max
     FragmentOps ops;
     FastLoop fast_loop = nullptr; // fast_loop_for(*this): shim:fast's loop for this draw, null where it does not apply
+    SetupTriangle setup = nullptr; // setup_for(*this): the draw's triangle setup
 };
 
-// shim:fast's pixel loop for the draw's state: its profile, no fragment shader, FMA and AVX2 on the CPU, and a
-// fragment state the AVX2 span writer handles (FragmentOps::span_simd); else null. Sixteen pixels per step where
-// Arithmetic::avx512 is set and the CPU has AVX-512, else eight.
+// shim:fast's pixel loop for the draw's state (rs_fast.cpp): its profile, no fragment shader, FMA and AVX2 on the
+// CPU (Arithmetic::cpu), and a fragment state the AVX2 span writer handles (FragmentOps::span_simd); else null.
+// Sixteen pixels per step where Arithmetic::avx512 is set and the CPU has AVX-512, else eight.
 FastLoop fast_loop_for(const DrawContext& dc);
 
-// Triangle setup and rasterization; v2 is the provoking vertex.
+// Triangle setup and rasterization; v2 is the provoking vertex. setup_triangle_fast (rs_fast.cpp): shim:fast's
+// setup where dc.fast_loop is set, llvmpipe's coverage through shim:fast's loop.
 void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1,
                              const ClipVertex& v2);
 void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1,
                              const ClipVertex& v2);
+void setup_triangle_fast(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2);
 
 [[gnu::always_inline]] inline bool compare_func(GLenum func, std::uint32_t a, std::uint32_t b) {
     switch (func) {

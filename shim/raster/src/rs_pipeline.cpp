@@ -88,10 +88,7 @@ ClipVertex clip_interp(float t, const ClipVertex& out, const ClipVertex& in, con
 }
 
 void emit(const DrawContext& dc, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
-    if (dc.softpipe)
-        setup_triangle_softpipe(dc, a, b, c);
-    else
-        setup_triangle_llvmpipe(dc, a, b, c);
+    dc.setup(dc, a, b, c);
 }
 
 bool is_inf_or_nan(float x) { return !std::isfinite(x); }
@@ -258,6 +255,8 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
     DrawContext dc{fb, state, arithmetic, viewport_xform(state.viewport, fb.height()), softpipe, 0, 0,
                    fb.width(), fb.height(), fragment_ops(fb, state)};
     dc.fast_loop = fast_loop_for(dc);
+    // The setup, once per draw (as lp_setup_choose_triangle), not per triangle.
+    dc.setup = softpipe ? &setup_triangle_softpipe : dc.fast_loop ? &setup_triangle_fast : &setup_triangle_llvmpipe;
 
     std::vector<ClipVertex>& v = scratch.vertices();
     v.resize(vertices.size());

@@ -1,0 +1,112 @@
+// llvmpipe's triangle setup as the raster files share it (rs_llvmpipe.cpp, and shim:fast's rs_fast*.cpp, which
+// keep llvmpipe's coverage and depth): fixed-point constants, edge planes, attribute planes and the triangle the
+// general pixel loop reads.
+#pragma once
+
+#include "rs_internal.h"
+
+#include <immintrin.h>
+
+#include <cstdint>
+
+namespace ffshim::raster {
+
+inline constexpr int kFixedOrder = 8; // FIXED_ORDER: sub-pixel bits
+inline constexpr float kFixedOne = 256.0f;
+inline constexpr std::int64_t kFixedOne32 = 256;
+
+struct Plane {
+    // lp_rast_plane: inside when c + dcdy*y - dcdx*x > 0 at pixel (x, y) in fixed point.
+    std::int64_t c, dcdx, dcdy;
+};
+
+struct Coef {
+    float a0, dadx, dady;
+};
+
+// Four attributes' planes (a colour's channels), one per lane.
+struct Coef4 {
+    __m128 a0, dadx, dady;
+};
+
+// Everything the pixel loop reads, from setup_triangle_llvmpipe.
+struct Triangle {
+    Plane plane[3];
+    int bx0, bx1, by0, by1; // pixel bounding box (inclusive), y down
+    Coef cz, cw;
+    Coef cc[2][4];
+    glm::vec4 flat[2];
+    Coef cv[kVaryings];
+    int nsets;
+    bool flatshade;
+    bool front;
+    bool convex; // no edge function value can wrap around int64 (every |coordinate| < 2^28 in fixed point)
+    bool affine; // shim:fast: colours interpolated linearly in window space (cc holds colours, not colour/w)
+};
+
+// Its member functions are always inlined, so each file compiles them with its own instruction set.
+struct Setup {
+    // init_args() of lp_state_setup.c: shared terms of every attribute's plane equation.
+    float x0_center, y0_center, dx01_ooa, dy01_ooa, dx20_ooa, dy20_ooa;
+
+    // linear() of four attributes at once: the same operations lane by lane, so the same bits.
+    [[gnu::always_inline]] Coef4 linear4(__m128 a0, __m128 a1, __m128 a2) const {
+        const __m128 da01 = _mm_sub_ps(a0, a1);
+        const __m128 da20 = _mm_sub_ps(a2, a0);
+        Coef4 c;
+        c.dadx = _mm_sub_ps(_mm_mul_ps(da01, _mm_set1_ps(dy20_ooa)), _mm_mul_ps(da20, _mm_set1_ps(dy01_ooa)));
+        c.dady = _mm_sub_ps(_mm_mul_ps(da20, _mm_set1_ps(dx01_ooa)), _mm_mul_ps(_mm_set1_ps(dx20_ooa), da01));
+        const __m128 dadx_x0 = _mm_mul_ps(c.dadx, _mm_set1_ps(x0_center));
+        const __m128 dady_y0 = _mm_mul_ps(c.dady, _mm_set1_ps(y0_center));
+        c.a0 = _mm_sub_ps(a0, _mm_add_ps(dadx_x0, dady_y0));
+        return c;
+    }
+
+    [[gnu::always_inline]] Coef linear(float a0, float a1, float a2) const {
+        // emit_linear_coef / calc_coef4: the operation order is llvmpipe's (no fusion).
+        const float da01 = a0 - a1;
+        const float da20 = a2 - a0;
+        Coef c;
+        c.dadx = da01 * dy20_ooa - da20 * dy01_ooa;
+        c.dady = da20 * dx01_ooa - dx20_ooa * da01;
+        const float dadx_x0 = c.dadx * x0_center;
+        const float dady_y0 = c.dady * y0_center;
+        c.a0 = a0 - (dadx_x0 + dady_y0);
+        return c;
+    }
+};
+
+// The functions below are compiled into each file that calls them with that file's instruction set (an
+// unnamed namespace: no shared out-of-line copy that one file's AVX could leak into another's).
+namespace {
+
+// calc_fixed_position: (v - pixel_offset) * FIXED_ONE, converted with cvtps2dq (round to nearest
+// even in the default MXCSR mode).
+inline std::int32_t snap(float v) { return _mm_cvtss_si32(_mm_set_ss((v - 0.5f) * kFixedOne)); }
+
+// The shared terms of the attributes' planes (lp_state_setup.c init_args), on the unsnapped float positions.
+[[gnu::always_inline]] inline Setup attribute_setup(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2) {
+    // The scalar operations in lanes x and y: d01 = v0 - v1, d20 = v2 - v0, e - f = dx01 * dy20 - dy01 * dx20,
+    // ooa = 1 / (e - f), then d01 * ooa, d20 * ooa and v0 - 0.5.
+    const __m128 w0 = _mm_loadu_ps(&v0.win.x), w1 = _mm_loadu_ps(&v1.win.x), w2 = _mm_loadu_ps(&v2.win.x);
+    const __m128 d01 = _mm_sub_ps(w0, w1), d20 = _mm_sub_ps(w2, w0);
+    const __m128 ef = _mm_mul_ps(d01, _mm_shuffle_ps(d20, d20, _MM_SHUFFLE(3, 2, 0, 1))); // (e, f)
+    const __m128 ooa = _mm_div_ss(_mm_set_ss(1.0f), _mm_sub_ss(ef, _mm_shuffle_ps(ef, ef, _MM_SHUFFLE(1, 1, 1, 1))));
+    const __m128 ooa4 = _mm_shuffle_ps(ooa, ooa, 0);
+    alignas(16) float c0[4], o01[4], o20[4];
+    _mm_store_ps(c0, _mm_sub_ps(w0, _mm_set1_ps(0.5f)));
+    _mm_store_ps(o01, _mm_mul_ps(d01, ooa4));
+    _mm_store_ps(o20, _mm_mul_ps(d20, ooa4));
+    Setup s;
+    s.x0_center = c0[0], s.y0_center = c0[1];
+    s.dx01_ooa = o01[0], s.dy01_ooa = o01[1], s.dx20_ooa = o20[0], s.dy20_ooa = o20[1];
+    return s;
+}
+
+// Which colours a triangle reads: the back face's under two-sided lighting, and how many sets (colour sum: 2).
+inline int color_face(const RasterState& st, bool front) { return (st.two_side && !front && !st.fragment) ? 1 : 0; }
+inline int color_sets(const RasterState& st) { return (st.color_sum && !st.fragment) ? 2 : 1; }
+
+} // namespace
+
+} // namespace ffshim::raster
