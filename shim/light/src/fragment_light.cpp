@@ -2,7 +2,7 @@
 // in the float arithmetic of the driver that runs it (see fragment_light.h).
 //
 // Operation order, as Mesa 22.3 compiles the GLSL (builtin_functions.cpp, nir_lower_alu_to_scalar,
-// lp_bld_arit.c; MESA-FACTS.md for the same ops in vertex programs):
+// lp_bld_arit.c; docs/mesa-facts.md, "Lighting", for the same ops in vertex programs):
 //   normalize(v) = v * rsq(dot(v, v)), rsq = 1/sqrt (lp_build_rsqrt: rcp of sqrt, each correctly rounded)
 //   length(v) = sqrt(dot(v, v)); a / b a correctly rounded division
 //   dot3 scalarised from the last component: (z*z' + y*y') + x*x' (llvmpipe); TGSI DP3 x, y, z (softpipe)
@@ -12,6 +12,7 @@
 // configure() with the same operations, which gives the same bits as computing them per fragment.
 #include "ffshim/fragment_light.h"
 
+#include "ffshim/light_class.h"
 #include "ffshim/light_math.h"
 
 #include "vertex_fast.h"
@@ -34,8 +35,12 @@ using V4 = glm::vec<4, F>;
 struct LlvmpipeFma {
     using F = float;
     static F dot3(V3<F> a, V3<F> b) { return (a.z * b.z + a.y * b.y) + a.x * b.x; }
-    static F pow(F x, F y) { return lm::lp_pow(x, y, true); }
+    static F pow(F x, F y) { return lm::lp_pow_fma_hw(x, y); } // Arithmetic::cpu.fma only
     static F rsq(F x) { return 1.0f / std::sqrt(x); }
+};
+// The fused model on a CPU without FMA (asked for by hand): libm's fmaf, the same bits.
+struct LlvmpipeFmaLibm : LlvmpipeFma {
+    static F pow(F x, F y) { return lm::lp_pow(x, y, true); }
 };
 struct LlvmpipeNoFma {
     using F = float;
@@ -176,9 +181,9 @@ LightFn<Ar> pick(bool positional, bool spot, bool atten) {
         return atten ? &light_program<Ar, true, true, true, Reflect> : &light_program<Ar, true, true, false, Reflect>;
     return atten ? &light_program<Ar, true, false, true, Reflect> : &light_program<Ar, true, false, false, Reflect>;
 }
-template <class Ar>
-LightFn<Ar> pick(bool positional, bool spot, bool atten, bool reflect) {
-    return reflect ? pick<Ar, true>(positional, spot, atten) : pick<Ar, false>(positional, spot, atten);
+template <class Ar> LightFn<Ar> pick(const LightClass& kind, bool reflect) {
+    return reflect ? pick<Ar, true>(kind.positional, kind.spot, kind.attenuated)
+                   : pick<Ar, false>(kind.positional, kind.spot, kind.attenuated);
 }
 
 template <class Ar>
@@ -247,11 +252,9 @@ void configure_data(Data<typename Ar::F>& s, const LightingState& ls, SpecularMo
         u.color[kAmbient] = V4<F>(L.ambient);
         u.color[kDiffuse] = V4<F>(L.diffuse);
         u.color[kSpecular] = V4<F>(L.specular);
-        // PerPixelLighting's keys (scenes/src/replay.cpp): w != 0, cutoff != 180, (k0, k1, k2) != (1, 0, 0).
-        const bool positional = L.position_eye.w != 0.0f;
-        const bool attenuated = positional && (L.constant_attenuation != 1.0f || L.linear_attenuation != 0.0f ||
-                                               L.quadratic_attenuation != 0.0f);
-        s.fn[s.count] = pick<Ar>(positional, L.spot_cutoff != 180.0f, attenuated, s.reflect);
+        // The GLSL program's keys, as the per-vertex programs' (ffshim/light_class.h): the program that renders
+        // per-pixel lighting on Mesa is chosen by the same classification.
+        s.fn[s.count] = pick<Ar>(classify_light(L), s.reflect);
         ++s.count;
     }
 }
@@ -276,7 +279,7 @@ void FragmentLighting::configure(const LightingState& lighting, const Arithmetic
     s.shade_f = nullptr;
     s.shade_d = nullptr;
     s.fast.reset();
-    if (arithmetic.profile == Profile::fast && arithmetic.fma && fast_light::available()) {
+    if (arithmetic.profile == Profile::fast && arithmetic.fma && arithmetic.cpu.avx2_fma()) {
         s.fast = std::make_unique<fast_light::FragmentProgram>(fast_light::fragment_program(lighting, specular));
         return;
     }
@@ -294,7 +297,8 @@ void FragmentLighting::configure(const LightingState& lighting, const Arithmetic
     case Profile::llvmpipe:
     case Profile::fast: // without AVX2 and FMA, per-pixel lighting is llvmpipe's in shim:fast
     default:
-        if (arithmetic.fma) choose(LlvmpipeFma{});
+        if (arithmetic.fma && arithmetic.cpu.fma) choose(LlvmpipeFma{});
+        else if (arithmetic.fma) choose(LlvmpipeFmaLibm{});
         else choose(LlvmpipeNoFma{});
         break;
     }

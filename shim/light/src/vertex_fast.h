@@ -12,6 +12,7 @@
 // run llvmpipe's arithmetic. Per-pixel lighting with the same trades: FragmentProgram and shade_fragments below.
 #pragma once
 
+#include "ffshim/light_class.h"
 #include "ffshim/state.h"
 
 #include <array>
@@ -33,7 +34,7 @@ struct PowTable {
 std::shared_ptr<const PowTable> pow_table(float exponent);
 
 struct Light {
-    bool positional = false, spot = false, attenuated = false;
+    LightClass kind; // classify_light(LightRules::mesa), as the vertex stage chose it
     glm::vec3 position{0}; // eye space, divided by w (positional)
     glm::vec3 vp_inf{0};   // normalised direction to a directional light
     glm::vec3 half_inf{0}; // normalize(vp_inf + (0,0,1)) (directional, infinite viewer)
@@ -65,7 +66,7 @@ struct Program {
 // refined by one Newton step), eight fragments per step; NaN factors drop a light's terms, colours clamp with NaN
 // -> 0.
 struct FragmentLight {
-    bool positional = false, spot = false, attenuated = false;
+    LightClass kind; // classify_light(LightRules::mesa)
     glm::vec3 position{0}; // as stored (eye space xyz)
     glm::vec3 vp_dir{0};   // directional: normalize(position)
     glm::vec3 spot_dir{0}; // normalised
@@ -83,13 +84,12 @@ struct FragmentProgram {
     std::vector<FragmentLight> lights;        // enabled lights in GL_LIGHT0..7 order
 };
 FragmentProgram fragment_program(const LightingState& lighting, SpecularModel specular);
-// FragmentShader::shade_span's contract (ffshim/state.h); needs available().
+// FragmentShader::shade_span's contract (ffshim/state.h); needs AVX2 and FMA (Arithmetic::cpu.avx2_fma()).
 void shade_fragments(const FragmentProgram& program, const float* const* varying, int n, bool front,
                      float* const* rgba);
 
-// Whether this CPU runs run() and shade_fragments() (AVX2 and FMA); where it does not, llvmpipe's path runs.
-bool available();
-
+// run() and shade_fragments() need AVX2 and FMA (Arithmetic::cpu.avx2_fma(), asked by their callers); where the CPU
+// lacks them, llvmpipe's path runs.
 // Transforms and lights n vertices (lighting on, per-vertex).
 void run(const Program& program, const VertexIn* in, VertexOut* out, std::size_t n);
 

@@ -5,18 +5,20 @@
 // (template instances chosen by positional/spot/attenuated/shininess/local viewer/two side) and the
 // uniforms Mesa computes in C (prog_statevars.c, light.c, m_matrix.c). run() only executes them.
 //
-// Operation order (MESA-FACTS.md, confirmed by the probes in tests/test_shim_light_mesa.cpp):
+// Operation order (docs/mesa-facts.md, "Lighting"; confirmed by the probes in tests/test_shim_light_mesa.cpp):
 //   DP3 (llvmpipe, NIR scalarised) = (z*z' + y*y') + x*x'; MUL/MAD/ADD unfused; RSQ = 1/sqrtf(|x|);
 //   RCP = 1/x; pow = lightmath::lp_pow (llvmpipe) or powf (softpipe); fmax/fmin return the non-NaN
 //   operand; compares are ordered; vertex colours are saturated with NaN -> 1.
 #include "ffshim/vertex_stage.h"
 
+#include "ffshim/light_class.h"
 #include "ffshim/light_math.h"
 #include "light_spec.h"
 #include "vertex_fast.h"
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #if defined(__SSE__)
@@ -50,6 +52,11 @@ struct LlvmpipeFma {
     static float dot3(vec3 a, vec3 b) { return dot3_zyx(a, b); }
     static float sat(float x) { return sat_nan1(x); }
     static constexpr bool kSquareOfSqrtIsAbs = true; // attenuation's d^2 term reads |d2|
+    static float pow(float x, float y) { return lm::lp_pow_fma_hw(x, y); } // Arithmetic::cpu.fma only
+};
+// The fused model on a CPU without FMA (asked for by hand: a context never is): libm's fmaf, the same bits.
+// Runs the generic program only, so that the rare case costs no specialised instances.
+struct LlvmpipeFmaLibm : LlvmpipeFma {
     static float pow(float x, float y) { return lm::lp_pow(x, y, true); }
 };
 struct LlvmpipeNoFma {
@@ -111,7 +118,7 @@ struct LightUniforms {
     vec3 k{1, 0, 0};    // constant, linear, quadratic
     vec3 color[3];      // light ambient, diffuse, specular (for colour-material products)
     vec3 prod[2][3];    // STATE_LIGHTPROD [face][term], computed in C
-    bool positional = false, spot = false, attenuated = false; // read only by the generic path
+    LightClass kind; // classify_light(LightRules::mesa): chooses the program; read per vertex by the generic one
 };
 
 struct Scratch {
@@ -186,9 +193,9 @@ struct FixedFlags {
 };
 struct GenericFlags {
     static constexpr bool kFixed = false;
-    static bool positional(const ImplT&, const LightUniforms& L) { return L.positional; }
-    static bool spot(const ImplT&, const LightUniforms& L) { return L.spot; }
-    static bool attenuated(const ImplT&, const LightUniforms& L) { return L.attenuated; }
+    static bool positional(const ImplT&, const LightUniforms& L) { return L.kind.positional; }
+    static bool spot(const ImplT&, const LightUniforms& L) { return L.kind.spot; }
+    static bool attenuated(const ImplT&, const LightUniforms& L) { return L.kind.attenuated; }
     static bool shiny(const ImplT& s, const LightUniforms&) { return !s.shininess_zero; }
     static bool local(const ImplT& s, const LightUniforms&) { return s.local_viewer; }
     static bool two_side(const ImplT& s, const LightUniforms&) { return s.two_side; }
@@ -445,15 +452,13 @@ void build_fast_program(ImplT& s) {
     for (int i : s.lights) {
         const LightUniforms& u = s.lu[i];
         fast_light::Light L;
-        L.positional = u.positional;
-        L.spot = u.spot;
-        L.attenuated = u.attenuated;
+        L.kind = u.kind;
         L.position = u.position;
         L.vp_inf = u.vp_inf;
         L.half_inf = u.half_inf;
         L.spot_dir = u.spot_dir;
         L.cos_cutoff = u.cos_cutoff;
-        if (u.spot && u.spot_exponent != 0.0f) L.spot_pow = fast_light::pow_table(u.spot_exponent);
+        if (u.kind.spot && u.spot_exponent != 0.0f) L.spot_pow = fast_light::pow_table(u.spot_exponent);
         L.k = u.k;
         for (int t = 0; t < 3; ++t) L.color[t] = u.color[t];
         f.lights.push_back(std::move(L));
@@ -489,13 +494,15 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
     std::copy(mv.m.begin(), mv.m.end(), s.mv);
     std::copy(mv.inv.begin(), mv.inv.end(), s.inv);
 
-    // Lights, in GL_LIGHT0..7 order, and the flags that decide eye or object space (light.c).
+    // Lights, in GL_LIGHT0..7 order, each classified once, and the flags that decide eye or object space
+    // (light.c: a positional light or a spotlight, directional ones included, needs the vertex).
     bool any_positional_or_spot = false;
     for (int i = 0; i < 8; ++i) {
         if (!ls.lights[i].enabled) continue;
         s.lights.push_back(i);
-        const Light& L = ls.lights[i];
-        if (L.position_eye.w != 0.0f || L.spot_cutoff != 180.0f) any_positional_or_spot = true;
+        const LightClass kind = classify_light(ls.lights[i]);
+        s.lu[i].kind = kind;
+        if (kind.positional || kind.spot) any_positional_or_spot = true;
     }
     s.local_viewer = ls.model.local_viewer;
     s.two_side = ls.model.two_side;
@@ -598,28 +605,25 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
             }
     }
 
-    auto choose = [&](auto tag) {
+    auto choose = [&](auto tag, auto specialisable) {
         using Ar = decltype(tag);
         for (std::size_t k = 0; k < s.lights.size(); ++k) {
-            const Light& L = ls.lights[s.lights[k]];
-            const bool attenuated = L.constant_attenuation != 1.0f || L.linear_attenuation != 0.0f ||
-                                    L.quadratic_attenuation != 0.0f;
-            LightUniforms& u = s.lu[s.lights[k]];
-            u.positional = L.position_eye.w != 0.0f;
-            u.spot = L.spot_cutoff != 180.0f;
-            u.attenuated = attenuated && u.positional;
-            s.fn[k] = specialise == Specialisation::per_state
-                          ? pick<Ar>(u.positional, u.spot, attenuated, !s.shininess_zero, s.local_viewer, s.reflect,
-                                     s.two_side)
-                          : &light_program<Ar, GenericFlags>;
+            s.fn[k] = &light_program<Ar, GenericFlags>;
+            if constexpr (decltype(specialisable)::value) {
+                const LightClass& kind = s.lu[s.lights[k]].kind;
+                if (specialise == Specialisation::per_state)
+                    s.fn[k] = pick<Ar>(kind.positional, kind.spot, kind.attenuated, !s.shininess_zero, s.local_viewer,
+                                       s.reflect, s.two_side);
+            }
         }
         s.runner = &run_mesa<Ar>;
     };
-    if (arithmetic.profile == Profile::softpipe) choose(Softpipe{});
-    else if (arithmetic.fma) choose(LlvmpipeFma{});
-    else choose(LlvmpipeNoFma{});
+    if (arithmetic.profile == Profile::softpipe) choose(Softpipe{}, std::true_type{});
+    else if (arithmetic.fma && arithmetic.cpu.fma) choose(LlvmpipeFma{}, std::true_type{});
+    else if (arithmetic.fma) choose(LlvmpipeFmaLibm{}, std::false_type{});
+    else choose(LlvmpipeNoFma{}, std::true_type{});
     // (arithmetic.fma: GALLIUM_OVERRIDE_CPU_CAPS=sse4.1 turns AVX off for shim:fast too)
-    if (arithmetic.profile == Profile::fast && arithmetic.fma && s.lighting && !s.per_pixel && fast_light::available()) {
+    if (arithmetic.profile == Profile::fast && arithmetic.fma && arithmetic.cpu.avx2_fma() && s.lighting && !s.per_pixel) {
         build_fast_program(s);
         s.runner = &run_fast;
     }
