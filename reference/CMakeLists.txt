@@ -7,7 +7,7 @@ add_library(ffconform_reference
   src/phong_program.cpp
 )
 target_include_directories(ffconform_reference PUBLIC include PRIVATE src)
-target_link_libraries(ffconform_reference PUBLIC ffconform_core PRIVATE ffconform_scenes ${CMAKE_DL_LIBS})
+target_link_libraries(ffconform_reference PUBLIC ffconform_core PRIVATE ffconform_scenes ffshim_state ${CMAKE_DL_LIBS})
 
 # The shim's drop-in library is what the shim backends load (BackendKind::shim).
 if(TARGET ffshim_osmesa)

@@ -1,22 +1,21 @@
 #include "ffconform/backend.h"
 
+#include "ffshim/cpu_caps.h"
+
 #include <cstdlib>
+#include <set>
 
 namespace ffc {
 
 // llvmpipe's gallivm picks its vector width and whether it fuses multiply-adds from these features
-// (util_get_cpu_caps); GALLIUM_OVERRIDE_CPU_CAPS replaces what it detects (MESA-FACTS.md, "Raster").
+// (util_get_cpu_caps); GALLIUM_OVERRIDE_CPU_CAPS lowers what it detects (docs/mesa-facts.md, "Raster
+// (llvmpipe)"). The features come from the one place that decides them (ffshim/cpu_caps.h); the report
+// lists those that change llvmpipe's arithmetic, as detected, and the override as set.
 std::vector<std::string> arithmetic_cpu_caps() {
+    static const std::set<std::string> kArithmetic = {"sse4.1", "avx", "avx2", "fma", "f16c", "avx512f"};
     std::vector<std::string> caps;
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("sse4.1")) caps.emplace_back("sse4.1");
-    if (__builtin_cpu_supports("avx")) caps.emplace_back("avx");
-    if (__builtin_cpu_supports("avx2")) caps.emplace_back("avx2");
-    if (__builtin_cpu_supports("fma")) caps.emplace_back("fma");
-    if (__builtin_cpu_supports("f16c")) caps.emplace_back("f16c");
-    if (__builtin_cpu_supports("avx512f")) caps.emplace_back("avx512f");
-#endif
+    for (const std::string& name : ffshim::cpu_feature_names(ffshim::detect_cpu_caps().detected))
+        if (kArithmetic.count(name)) caps.push_back(name);
     if (const char* override_caps = std::getenv("GALLIUM_OVERRIDE_CPU_CAPS"); override_caps && *override_caps)
         caps.push_back(std::string("override=") + override_caps);
     if (const char* width = std::getenv("LP_NATIVE_VECTOR_WIDTH"); width && *width)
