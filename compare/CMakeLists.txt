@@ -6,6 +6,7 @@ add_library(ffconform_compare
   src/idiff.cpp
   src/report.cpp
   src/oiio_files.cpp
+  src/json_writer.cpp
 )
 target_include_directories(ffconform_compare PUBLIC include PRIVATE src)
-target_link_libraries(ffconform_compare PUBLIC ffconform_core PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+target_link_libraries(ffconform_compare PUBLIC ffconform_core nlohmann_json::nlohmann_json PRIVATE OpenImageIO::OpenImageIO)

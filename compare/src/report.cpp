@@ -1,6 +1,6 @@
 #include "ffconform/report.h"
 
-#include <nlohmann/json.hpp>
+#include "ffconform/json_writer.h"
 
 #include <cctype>
 #include <cmath>
@@ -220,7 +220,7 @@ Status write_report_json(const RunReport& report, const std::string& path) {
         if (!c.images.empty()) j["images"] = c.images;
         cases.push_back(std::move(j));
     }
-    return write_file_atomically(path, doc.dump(2) + "\n");
+    return write_json_file(path, doc);
 }
 
 Status write_junit_xml(const RunReport& report, const std::string& path) {
