@@ -8,6 +8,7 @@
 #include "ffconform/coverage.h"
 #include "ffconform/idiff.h"
 #include "ffconform/image_io.h"
+#include "ffconform/json_writer.h"
 
 #include <CLI/CLI.hpp>
 
@@ -50,11 +51,10 @@ int coverage_command(const std::vector<Case>& cases, bool json) {
     std::size_t unexercised = 0;
     for (std::size_t n : counts) unexercised += n == 0;
     if (json) {
-        std::printf("[\n");
+        JsonDocument table = JsonDocument::array();
         for (std::size_t i = 0; i < rows.size(); ++i)
-            std::printf("  {\"parameter\": \"%s\", \"class\": \"%s\", \"cases\": %zu}%s\n", rows[i].parameter.c_str(),
-                        rows[i].value_class.c_str(), counts[i], i + 1 < rows.size() ? "," : "");
-        std::printf("]\n");
+            table.push_back({{"parameter", rows[i].parameter}, {"class", rows[i].value_class}, {"cases", counts[i]}});
+        std::fputs(json_text(table).c_str(), stdout);
     } else {
         std::printf("%-36s %-36s %6s\n", "parameter", "class", "cases");
         for (std::size_t i = 0; i < rows.size(); ++i)
@@ -74,16 +74,14 @@ int list_command(const std::vector<std::string>& inputs, const std::vector<std::
         return kExitBadInput;
     }
     if (coverage) return coverage_command(selection->cases, json);
-    if (json) std::printf("[\n");
-    for (std::size_t i = 0; i < selection->cases.size(); ++i) {
-        const Case& c = selection->cases[i];
-        if (json)
-            std::printf("  {\"id\": \"%s\", \"source\": \"%s\", \"width\": %d, \"height\": %d}%s\n", c.id.c_str(),
-                        c.source.c_str(), c.width, c.height, i + 1 < selection->cases.size() ? "," : "");
-        else
-            std::printf("%s\n", c.id.c_str());
+    if (!json) {
+        for (const Case& c : selection->cases) std::printf("%s\n", c.id.c_str());
+        return kExitPass;
     }
-    if (json) std::printf("]\n");
+    JsonDocument list = JsonDocument::array();
+    for (const Case& c : selection->cases)
+        list.push_back({{"id", c.id}, {"source", c.source}, {"width", c.width}, {"height", c.height}});
+    std::fputs(json_text(list).c_str(), stdout);
     return kExitPass;
 }
 
@@ -131,125 +129,198 @@ int render_command(const std::string& executable, const std::vector<std::string>
     return kExitPass;
 }
 
+constexpr const char* kCpuCapsHelp = "CPU features Mesa's llvmpipe and the shim may use, as GALLIUM_OVERRIDE_CPU_CAPS "
+                                    "takes them (e.g. sse4.1: no AVX, no FMA)";
+
+std::optional<Result<Shard>> shard_of(const std::string& text) {
+    if (text.empty()) return std::nullopt;
+    return parse_shard(text, "--shard");
+}
+
+int bad_input(const std::string& message) {
+    std::fprintf(stderr, "ffconform: %s\n", message.c_str());
+    return kExitBadInput;
+}
+
+// --- run ---------------------------------------------------------------------------------------------
+struct RunFlags {
+    RunOptions options;
+    std::string shard, out;
+    int max_lsb = -1;
+    double max_percent = -1;
+    bool no_knife_edge = false;
+};
+
+CLI::App* add_run(CLI::App& app, RunFlags& f, std::string& cpu_caps) {
+    RunOptions& run = f.options;
+    auto* cmd = app.add_subcommand("run", "Render the cases on the reference and the test backend, compare, report");
+    add_selection_flags(*cmd, run.inputs, run.filters, f.shard);
+    cmd->add_option("--ref", run.ref, "Reference backend: mesa, mesa:llvmpipe, mesa:softpipe, osmesa:PATH")
+        ->capture_default_str();
+    cmd->add_option("--test", run.test, "Backend under test (same names)")->capture_default_str();
+    cmd->add_option("--out", f.out, "Report folder (default: $TEST_UNDECLARED_OUTPUTS_DIR or ./ffconform-out)");
+    cmd->add_option("--jobs,-j", run.jobs, "Cases rendered at once (default: one per CPU core)")->check(CLI::Range(1, 256));
+    cmd->add_flag("--keep-images", run.keep_images, "Write ref/test/diff/heatmap PNGs for every case, not only failures");
+    cmd->add_flag("--no-cache", run.no_cache, "Render every frame; neither read nor write the reference cache");
+    cmd->add_option("--cache-dir", run.cache_dir, "Reference cache folder (default: $XDG_CACHE_HOME/ffconform)");
+    cmd->add_option("--max-lsb", f.max_lsb, "Tolerance for every case: largest allowed 8-bit difference, LSB")
+        ->check(CLI::Range(0, 255));
+    cmd->add_option("--max-percent", f.max_percent, "Tolerance for every case: share of pixels allowed over --max-lsb")
+        ->check(CLI::Range(0.0, 100.0));
+    cmd->add_option("--timeout", run.timeout_s, "Seconds one backend may take for one case before it is killed")
+        ->check(CLI::Range(0.1, 86400.0))
+        ->capture_default_str();
+    cmd->add_flag("--quiet,-q", run.quiet, "Print failing cases and the summary only");
+    cmd->add_option("--cpu-caps", cpu_caps, kCpuCapsHelp);
+    cmd->add_flag("--no-knife-edge", f.no_knife_edge,
+                  "Do not render the knife-edge masks (pixels where a lighting decision sits on its threshold)");
+    cmd->add_option("--knife-edge-epsilon", run.knife_edge_epsilon,
+                    "How close to its threshold a decision (spot cosine vs cos cutoff, n.L, n.H vs 0) is a knife edge")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    cmd->add_flag("--ignore-knife-edge", run.ignore_knife_edge,
+                  "Judge tolerances without the knife-edge pixels (they are still counted and reported)");
+    return cmd;
+}
+
+int run_with(RunFlags& f) {
+    RunOptions& run = f.options;
+    if (!f.out.empty()) run.out = f.out;
+    run.knife_edge = !f.no_knife_edge;
+    if (run.ignore_knife_edge && f.no_knife_edge)
+        return bad_input("--ignore-knife-edge needs the masks; drop --no-knife-edge");
+    if (f.max_lsb >= 0) run.max_lsb = f.max_lsb;
+    if (f.max_percent >= 0) run.max_percent = f.max_percent;
+    if (auto shard = shard_of(f.shard)) {
+        if (!*shard) return bad_input(shard->error().message);
+        run.shard = shard->value();
+    }
+    return run_command(run);
+}
+
+// --- list --------------------------------------------------------------------------------------------
+struct ListFlags {
+    std::vector<std::string> inputs, filters;
+    std::string shard;
+    bool json = false, coverage = false;
+};
+
+CLI::App* add_list(CLI::App& app, ListFlags& f) {
+    auto* cmd = app.add_subcommand("list", "Print the case ids the inputs expand to");
+    add_selection_flags(*cmd, f.inputs, f.filters, f.shard);
+    cmd->add_flag("--json", f.json, "Print a JSON array of {id, source, width, height}");
+    cmd->add_flag("--coverage", f.coverage,
+                  "Print, per lighting parameter and value class, how many cases exercise it; exit 1 if a row has none");
+    return cmd;
+}
+
+int list_with(const ListFlags& f) {
+    std::optional<Shard> shard;
+    if (auto parsed = shard_of(f.shard)) {
+        if (!*parsed) return bad_input(parsed->error().message);
+        shard = parsed->value();
+    } else {
+        auto from_environment = shard_from_environment();
+        if (!from_environment) return bad_input(from_environment.error().message);
+        shard = *from_environment;
+    }
+    return list_command(f.inputs, f.filters, shard, f.json, f.coverage);
+}
+
+// --- render, bench, curves ------------------------------------------------------------------------------
+struct RenderFlags {
+    std::vector<std::string> inputs;
+    std::string id, backend = "mesa:llvmpipe", output;
+    double timeout_s = 120.0;
+};
+
+CLI::App* add_render(CLI::App& app, RenderFlags& f, std::string& cpu_caps) {
+    auto* cmd = app.add_subcommand("render", "Render one case on one backend to an image file");
+    cmd->add_option("inputs", f.inputs, "Scene file, folder or built-in suite")->required();
+    cmd->add_option("--case", f.id, "The case id (needed when the inputs hold more than one)");
+    cmd->add_option("--backend,-b", f.backend, "Backend")->capture_default_str();
+    cmd->add_option("-o,--output", f.output, "Output file: .png (RGBA8) or .exr/.tif (float RGBA)")->required();
+    cmd->add_option("--timeout", f.timeout_s, "Seconds before the backend is killed")->capture_default_str();
+    cmd->add_option("--cpu-caps", cpu_caps, kCpuCapsHelp);
+    return cmd;
+}
+
+struct BenchFlags {
+    BenchOptions options;
+    int cpu = BenchOptions::kCpuAuto;
+};
+
+CLI::App* add_bench(CLI::App& app, BenchFlags& f, std::string& cpu_caps) {
+    BenchOptions& bench = f.options;
+    auto* cmd = app.add_subcommand("bench", "Time and error against the truth per backend, shade model and "
+                                            "tessellation; a table, CSV, JSON and a Pareto plot");
+    cmd->add_option("backends", bench.backends, "Backends (default: mesa:llvmpipe mesa:softpipe shim:llvmpipe "
+                                                "shim:softpipe shim:spec shim:fast)");
+    cmd->add_option("--size", bench.size, "Image width and height in pixels")->capture_default_str();
+    cmd->add_option("--repeat", bench.repeat, "Frames after the first; their median is reported")->capture_default_str();
+    cmd->add_option("--out", bench.out, "Folder for bench.csv, bench.json and pareto.svg")->capture_default_str();
+    cmd->add_option("--cpu-caps", cpu_caps, kCpuCapsHelp);
+    cmd->add_option("--cpu", f.cpu,
+                    "The CPU every worker runs on, so all backends are timed on the same core (default: the "
+                    "highest-numbered CPU allowed; -1: not pinned)");
+    return cmd;
+}
+
+CLI::App* add_curves(CLI::App& app, CurvesOptions& curves, std::string& cpu_caps) {
+    auto* cmd = app.add_subcommand("curves", "Curve checks (SGI conformance): monotonic, uniform steps and clamping "
+                                             "along lighting ramps, per backend; no reference image");
+    cmd->add_option("ramps", curves.inputs, "Ramp scene files, folders or built-in suites (default: curves)");
+    cmd->add_option("--backend,-b", curves.backends,
+                    "Backend (repeatable; default: mesa:llvmpipe mesa:softpipe shim:llvmpipe shim:softpipe shim:spec "
+                    "shim:fast)")
+        ->allow_extra_args(false);
+    cmd->add_option("--json", curves.json, "Also write the results as JSON to this file");
+    cmd->add_option("--timeout", curves.timeout_s, "Seconds one backend may take for one step")
+        ->check(CLI::Range(0.1, 86400.0))
+        ->capture_default_str();
+    cmd->add_option("--cpu-caps", cpu_caps, kCpuCapsHelp);
+    return cmd;
+}
+
+// The subcommands whose arguments are not CLI11's to parse: the worker side of a worker process, and `diff`
+// (idiff's single-dash long options, -fail 0.004, -o diff.png, parsed by compare/). nullopt for the others.
+std::optional<int> unparsed_subcommand(int argc, char** argv) {
+    if (argc < 2) return std::nullopt;
+    const std::string name = argv[1];
+    if (name == "__worker") return argc == 3 ? worker_main(argv[2]) : kExitBadInput;
+    if (name != "diff") return std::nullopt;
+    IdiffOutcome outcome = idiff_main(std::vector<std::string>(argv + 2, argv + argc));
+    for (const auto& line : outcome.lines) std::printf("%s\n", line.c_str());
+    for (const auto& line : outcome.error_lines) std::fprintf(stderr, "ffconform: %s\n", line.c_str());
+    return outcome.exit_code;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
     std::signal(SIGPIPE, SIG_IGN); // a worker that dies mid-write must not take the parent with it
     const std::string executable = this_executable(argv[0]);
-
-    // Subcommands whose arguments are not CLI11's to parse.
-    if (argc >= 2 && std::string(argv[1]) == "__worker") {
-        if (argc != 3) return kExitBadInput;
-        return worker_main(argv[2]);
-    }
-    if (argc >= 2 && std::string(argv[1]) == "diff") {
-        // idiff's spellings (-fail 0.004, -o diff.png): single-dash long options, so parsed by compare/.
-        std::vector<std::string> args(argv + 2, argv + argc);
-        IdiffOutcome outcome = idiff_main(args);
-        for (const auto& line : outcome.lines) std::printf("%s\n", line.c_str());
-        for (const auto& line : outcome.error_lines) std::fprintf(stderr, "ffconform: %s\n", line.c_str());
-        return outcome.exit_code;
-    }
+    if (auto code = unparsed_subcommand(argc, argv)) return *code;
 
     CLI::App app{"ffconform: checks OpenGL fixed-function lighting and shading against Mesa, pixel by pixel.\n"
                  "Exit status of run: 0 every case within tolerance, 1 a case out of tolerance, 2 bad input or usage,\n"
                  "3 a backend crashed or could not start. `ffconform diff --help` for image diffing (idiff's options)."};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("ffconform ") + FFCONFORM_VERSION);
-
-    RunOptions run;
-    run.executable = executable;
-    std::string run_shard;
-    auto* run_cmd = app.add_subcommand("run", "Render the cases on the reference and the test backend, compare, report");
-    add_selection_flags(*run_cmd, run.inputs, run.filters, run_shard);
-    run_cmd->add_option("--ref", run.ref, "Reference backend: mesa, mesa:llvmpipe, mesa:softpipe, osmesa:PATH")
-        ->capture_default_str();
-    run_cmd->add_option("--test", run.test, "Backend under test (same names)")->capture_default_str();
-    std::string out;
-    run_cmd->add_option("--out", out, "Report folder (default: $TEST_UNDECLARED_OUTPUTS_DIR or ./ffconform-out)");
-    run_cmd->add_option("--jobs,-j", run.jobs, "Cases rendered at once (default: one per CPU core)")
-        ->check(CLI::Range(1, 256));
-    run_cmd->add_flag("--keep-images", run.keep_images, "Write ref/test/diff/heatmap PNGs for every case, not only failures");
-    run_cmd->add_flag("--no-cache", run.no_cache, "Render every frame; neither read nor write the reference cache");
-    run_cmd->add_option("--cache-dir", run.cache_dir, "Reference cache folder (default: $XDG_CACHE_HOME/ffconform)");
-    int max_lsb = -1;
-    double max_percent = -1;
-    run_cmd->add_option("--max-lsb", max_lsb, "Tolerance for every case: largest allowed 8-bit difference, LSB")
-        ->check(CLI::Range(0, 255));
-    run_cmd->add_option("--max-percent", max_percent, "Tolerance for every case: share of pixels allowed over --max-lsb")
-        ->check(CLI::Range(0.0, 100.0));
-    run_cmd->add_option("--timeout", run.timeout_s, "Seconds one backend may take for one case before it is killed")
-        ->check(CLI::Range(0.1, 86400.0))
-        ->capture_default_str();
-    run_cmd->add_flag("--quiet,-q", run.quiet, "Print failing cases and the summary only");
     std::string cpu_caps;
-    const char* cpu_caps_help = "CPU features Mesa's llvmpipe and the shim may use, as GALLIUM_OVERRIDE_CPU_CAPS "
-                                "takes them (e.g. sse4.1: no AVX, no FMA)";
-    run_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
-    bool no_knife_edge = false;
-    run_cmd->add_flag("--no-knife-edge", no_knife_edge,
-                      "Do not render the knife-edge masks (pixels where a lighting decision sits on its threshold)");
-    run_cmd->add_option("--knife-edge-epsilon", run.knife_edge_epsilon,
-                        "How close to its threshold a decision (spot cosine vs cos cutoff, n.L, n.H vs 0) is a knife edge")
-        ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
-    run_cmd->add_flag("--ignore-knife-edge", run.ignore_knife_edge,
-                      "Judge tolerances without the knife-edge pixels (they are still counted and reported)");
-
-    std::vector<std::string> list_inputs, list_filters;
-    std::string list_shard;
-    bool list_json = false, list_coverage = false;
-    auto* list_cmd = app.add_subcommand("list", "Print the case ids the inputs expand to");
-    add_selection_flags(*list_cmd, list_inputs, list_filters, list_shard);
-    list_cmd->add_flag("--json", list_json, "Print a JSON array of {id, source, width, height}");
-    list_cmd->add_flag("--coverage", list_coverage,
-                       "Print, per lighting parameter and value class, how many cases exercise it; exit 1 if a row "
-                       "has none");
-
-    std::vector<std::string> render_inputs;
-    std::string render_case, render_backend = "mesa:llvmpipe", render_output;
-    double render_timeout = 120.0;
-    auto* render_cmd = app.add_subcommand("render", "Render one case on one backend to an image file");
-    render_cmd->add_option("inputs", render_inputs, "Scene file, folder or built-in suite")->required();
-    render_cmd->add_option("--case", render_case, "The case id (needed when the inputs hold more than one)");
-    render_cmd->add_option("--backend,-b", render_backend, "Backend")->capture_default_str();
-    render_cmd->add_option("-o,--output", render_output, "Output file: .png (RGBA8) or .exr/.tif (float RGBA)")->required();
-    render_cmd->add_option("--timeout", render_timeout, "Seconds before the backend is killed")->capture_default_str();
-    render_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
-
-    BenchOptions bench;
-    auto* bench_cmd = app.add_subcommand("bench", "Time and error against the truth per backend, shade model and "
-                                                  "tessellation; a table, CSV, JSON and a Pareto plot");
-    bench_cmd->add_option("backends", bench.backends, "Backends (default: mesa:llvmpipe mesa:softpipe shim:llvmpipe "
-                                                      "shim:softpipe shim:spec shim:fast)");
-    bench_cmd->add_option("--size", bench.size, "Image width and height in pixels")->capture_default_str();
-    bench_cmd->add_option("--repeat", bench.repeat, "Frames after the first; their median is reported")->capture_default_str();
-    bench_cmd->add_option("--out", bench.out, "Folder for bench.csv, bench.json and pareto.svg")->capture_default_str();
-    bench_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
-    int bench_cpu = BenchOptions::kCpuAuto;
-    bench_cmd->add_option("--cpu", bench_cpu,
-                          "The CPU every worker runs on, so all backends are timed on the same core (default: the "
-                          "highest-numbered CPU allowed; -1: not pinned)");
-
+    RunFlags run;
+    run.options.executable = executable;
+    ListFlags list;
+    RenderFlags render;
+    BenchFlags bench;
     CurvesOptions curves;
     curves.executable = executable;
-    auto* curves_cmd = app.add_subcommand(
-        "curves", "Curve checks (SGI conformance): monotonic, uniform steps and clamping along lighting ramps, "
-                  "per backend; no reference image");
-    curves_cmd->add_option("ramps", curves.inputs,
-                           "Ramp scene files, folders or built-in suites (default: curves)");
-    curves_cmd->add_option("--backend,-b", curves.backends,
-                           "Backend (repeatable; default: mesa:llvmpipe mesa:softpipe shim:llvmpipe "
-                           "shim:softpipe shim:spec shim:fast)")
-        ->allow_extra_args(false);
-    curves_cmd->add_option("--json", curves.json, "Also write the results as JSON to this file");
-    curves_cmd->add_option("--timeout", curves.timeout_s, "Seconds one backend may take for one step")
-        ->check(CLI::Range(0.1, 86400.0))
-        ->capture_default_str();
-    curves_cmd->add_option("--cpu-caps", cpu_caps, cpu_caps_help);
-
+    CLI::App* run_cmd = add_run(app, run, cpu_caps);
+    CLI::App* list_cmd = add_list(app, list);
+    CLI::App* render_cmd = add_render(app, render, cpu_caps);
+    CLI::App* bench_cmd = add_bench(app, bench, cpu_caps);
+    CLI::App* curves_cmd = add_curves(app, curves, cpu_caps);
     app.add_subcommand("diff", "Compare two image files with idiff's options and exit codes (see `diff --help`)");
-
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -258,47 +329,17 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "ffconform: run `ffconform --help` for usage\n");
         return kExitBadInput;
     }
-
     // Workers inherit it, so every backend of the run, Mesa and shim alike, sees the same CPU.
     if (!cpu_caps.empty()) setenv("GALLIUM_OVERRIDE_CPU_CAPS", cpu_caps.c_str(), 1);
 
-    auto shard_of = [](const std::string& text) -> std::optional<Result<Shard>> {
-        if (text.empty()) return std::nullopt;
-        return parse_shard(text, "--shard");
-    };
-    if (run_cmd->parsed()) {
-        if (!out.empty()) run.out = out;
-        run.knife_edge = !no_knife_edge;
-        if (run.ignore_knife_edge && no_knife_edge)
-            return std::fprintf(stderr, "ffconform: --ignore-knife-edge needs the masks; drop --no-knife-edge\n"),
-                   kExitBadInput;
-        if (max_lsb >= 0) run.max_lsb = max_lsb;
-        if (max_percent >= 0) run.max_percent = max_percent;
-        if (auto shard = shard_of(run_shard)) {
-            if (!*shard) return std::fprintf(stderr, "ffconform: %s\n", shard->error().message.c_str()), kExitBadInput;
-            run.shard = shard->value();
-        }
-        return run_command(run);
-    }
-    if (list_cmd->parsed()) {
-        std::optional<Shard> shard;
-        if (auto parsed = shard_of(list_shard)) {
-            if (!*parsed) return std::fprintf(stderr, "ffconform: %s\n", parsed->error().message.c_str()), kExitBadInput;
-            shard = parsed->value();
-        } else {
-            auto from_environment = shard_from_environment();
-            if (!from_environment)
-                return std::fprintf(stderr, "ffconform: %s\n", from_environment.error().message.c_str()), kExitBadInput;
-            shard = *from_environment;
-        }
-        return list_command(list_inputs, list_filters, shard, list_json, list_coverage);
-    }
+    if (run_cmd->parsed()) return run_with(run);
+    if (list_cmd->parsed()) return list_with(list);
     if (bench_cmd->parsed()) {
-        if (bench_cmd->count("--cpu")) bench.cpu = bench_cpu;
-        return bench_command(executable, bench);
+        if (bench_cmd->count("--cpu")) bench.options.cpu = bench.cpu;
+        return bench_command(executable, bench.options);
     }
     if (curves_cmd->parsed()) return curves_command(curves);
     if (render_cmd->parsed())
-        return render_command(executable, render_inputs, render_case, render_backend, render_output, render_timeout);
+        return render_command(executable, render.inputs, render.id, render.backend, render.output, render.timeout_s);
     return kExitBadInput;
 }

@@ -110,7 +110,8 @@ struct OutputFolder {
         }
         fs::create_directories(root, ec);
         if (ec) return Error{"--out " + path + ": error: cannot create the folder: " + ec.message()};
-        return save_manifest();
+        // A new, empty manifest; claim() appends to it.
+        return write_file_atomically((root / kManifestName).string(), "");
     }
     static void remove_empty_folders(const fs::path& folder) {
         std::error_code ec;
@@ -119,17 +120,17 @@ struct OutputFolder {
             if (entry.is_directory()) remove_empty_folders(entry.path());
         if (fs::is_empty(folder, ec)) fs::remove(folder, ec);
     }
-    // Records a file before it is written, so a run cut short still leaves a truthful manifest.
+    // Records a file before it is written, so a run cut short still leaves a truthful manifest. One line
+    // appended per new file (a run with many failing cases stays linear), flushed before the file is written.
     Status claim(const std::string& rel) {
-        written.insert(rel);
         std::error_code ec;
         fs::create_directories((root / rel).parent_path(), ec);
-        return save_manifest();
-    }
-    Status save_manifest() {
-        std::string text;
-        for (const auto& rel : written) text += rel + "\n";
-        return write_file_atomically((root / kManifestName).string(), text);
+        if (!written.insert(rel).second) return Ok{};
+        std::ofstream manifest(root / kManifestName, std::ios::app | std::ios::binary);
+        manifest << rel << '\n';
+        manifest.flush();
+        if (!manifest) return Error{"--out " + root.string() + ": error: cannot write " + kManifestName};
+        return Ok{};
     }
 };
 

@@ -15,7 +15,7 @@
 
 namespace ffc {
 
-// Exit codes of `ffconform run` (ARCHITECTURE.md, "Exit codes").
+// Exit codes of `ffconform run` (docs/architecture.md, "Exit codes").
 enum ExitCode : int { kExitPass = 0, kExitFail = 1, kExitBadInput = 2, kExitBackend = 3 };
 
 struct Shard {

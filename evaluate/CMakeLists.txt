@@ -2,6 +2,7 @@
 # the reference cache, rendering a case on a side, knife edges, tolerances, expectations, the verdict.
 add_library(ffconform_evaluate STATIC
   src/evaluate.cpp
+  src/curves.cpp
   src/worker.cpp
   src/cache.cpp
 )

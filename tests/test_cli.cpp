@@ -575,3 +575,31 @@ TEST_CASE("knife-edge pixels are counted and reported apart, and --ignore-knife-
     auto both = run_ffconform("run " + spot + " --no-knife-edge --ignore-knife-edge --out " + shell_quote(dir / "d"));
     CHECK(both.exit_code == 2);
 }
+
+TEST_CASE("every machine-readable output escapes a scene path holding quotes, backslashes and non-ASCII",
+          "[cli][json]") {
+    TempDir dir;
+    // A folder name with a double quote, a backslash, a tab and UTF-8 (é, λ): JSON must escape the first three.
+    const std::string folder = dir / "q\"uo\\te\t\xC3\xA9\xCE\xBB";
+    std::filesystem::create_directories(folder);
+    const std::string scene = folder + "/lit.json";
+    std::ofstream(scene) << R"({"name": "lit", "size": [8, 8], "lighting": true, "lights": [{}],
+        "objects": [{"type": "plane"}]})";
+    auto list = run_ffconform("list --json " + shell_quote(scene));
+    CAPTURE(list.out, list.err);
+    REQUIRE(list.exit_code == 0);
+    const auto cases = nlohmann::json::parse(list.out); // throws (fails the test) on broken escaping
+    REQUIRE(cases.size() == 1);
+    CHECK(cases[0]["source"] == scene);
+    CHECK(cases[0]["id"] == "lit");
+    CHECK(list.out.find("q\\\"uo\\\\te\\t\xC3\xA9\xCE\xBB") != std::string::npos); // escaped, UTF-8 kept
+
+    auto coverage = run_ffconform("list --coverage --json " + shell_quote(scene));
+    CHECK(nlohmann::json::parse(coverage.out).is_array());
+
+    auto run = run_ffconform("run " + shell_quote(scene) + " --test shim --out " + shell_quote(dir / "out"));
+    CAPTURE(run.out, run.err);
+    REQUIRE(run.exit_code == 0);
+    const auto report = read_json(dir / "out/report.json");
+    CHECK(report["cases"][0]["source"] == scene);
+}

@@ -1,5 +1,6 @@
 // compare_frames metrics on frames with hand-computed answers; the diff and heatmap PNGs.
 #include "ffconform/compare.h"
+#include "ffconform/json_writer.h"
 
 #include <OpenImageIO/imageio.h>
 #include <catch2/catch.hpp>
@@ -279,4 +280,15 @@ TEST_CASE("find_nonfinite names the first NaN or Inf sample in memory order and 
     CHECK(found->channel == 1);
     CHECK(found->value == -inf);
     CHECK(found->samples == 2);
+}
+
+TEST_CASE("the JSON writer escapes quotes, backslashes and control characters, keeps UTF-8 and replaces bytes "
+          "that are not UTF-8", "[report][json]") {
+    ffc::JsonDocument doc;
+    doc["path"] = std::string("a\"b\\c\x01\xC3\xA9\xFF");
+    doc["z"] = 1;
+    doc["a"] = 2; // keys in the order added
+    const std::string text = ffc::json_text(doc);
+    CHECK(text == "{\n  \"path\": \"a\\\"b\\\\c\\u0001\xC3\xA9\xEF\xBF\xBD\",\n  \"z\": 1,\n  \"a\": 2\n}\n");
+    CHECK(nlohmann::json::parse(text)["path"] == "a\"b\\c\x01\xC3\xA9\xEF\xBF\xBD");
 }

@@ -275,22 +275,28 @@ Result<Scene> with_default(const Scene& scene, std::string_view path) {
     return parse_scene(dom, origin, scene.name);
 }
 
-Result<Scene> without_light(const Scene& scene, std::size_t position) {
-    if (position >= scene.lights.size())
-        return Error{"remove light: error: lights[" + std::to_string(position) + "] does not exist; the scene has " +
-                     std::to_string(scene.lights.size()) + " lights"};
+namespace {
+
+// The scene without element `position` of its list `member` ("lights" or "objects", for the error).
+template <class T>
+Result<Scene> without(const Scene& scene, std::vector<T> Scene::*member, const char* name, std::size_t position) {
+    const std::size_t count = (scene.*member).size();
+    if (position >= count)
+        return Error{std::string("remove ") + name + ": error: " + name + "[" + std::to_string(position) +
+                     "] does not exist; the scene has " + std::to_string(count) + " " + name};
     Scene out = scene;
-    out.lights.erase(out.lights.begin() + static_cast<std::ptrdiff_t>(position));
+    (out.*member).erase((out.*member).begin() + static_cast<std::ptrdiff_t>(position));
     return out;
 }
 
+} // namespace
+
+Result<Scene> without_light(const Scene& scene, std::size_t position) {
+    return without(scene, &Scene::lights, "lights", position);
+}
+
 Result<Scene> without_object(const Scene& scene, std::size_t position) {
-    if (position >= scene.objects.size())
-        return Error{"remove object: error: objects[" + std::to_string(position) + "] does not exist; the scene has " +
-                     std::to_string(scene.objects.size()) + " objects"};
-    Scene out = scene;
-    out.objects.erase(out.objects.begin() + static_cast<std::ptrdiff_t>(position));
-    return out;
+    return without(scene, &Scene::objects, "objects", position);
 }
 
 Result<Scene> with_objects(const Scene& scene, std::vector<Object> objects) {

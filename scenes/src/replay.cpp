@@ -1,6 +1,6 @@
 // Replay: a case's scene becomes GL 1.x calls on a GlTable (replay.h).
 //
-// Only calls that change GL's state are issued (ARCHITECTURE.md, "Model only what a scene requires"):
+// Only calls that change GL's state are issued (docs/architecture.md, "Model only what a scene requires"):
 // a parameter equal to GL's initial value is not set, so a default scene issues no lighting calls.
 // The frame itself (viewport, clear values, clear, stencil coverage marking, glFinish) is always issued.
 #include "ffconform/replay.h"

@@ -1,4 +1,4 @@
-// Library errors are values with a message; only main() chooses the exit code (STYLE.md rule 7).
+// Library errors are values with a message; only main() chooses the exit code (docs/architecture.md, "Exit codes").
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// Backends: what renders a case. A backend name is `kind[:variant]` (ARCHITECTURE.md, "Backends").
+// Backends: what renders a case. A backend name is `kind[:variant]` (docs/architecture.md, "Backends").
 #pragma once
 
 #include "ffconform/error.h"

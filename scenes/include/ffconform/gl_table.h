@@ -2,7 +2,7 @@
 //
 // Every backend is driven by the same sequence of calls on this table: for Mesa the pointers are
 // libOSMesa's own functions (dlsym), for the shim they are the shim's. Nothing else about a case
-// reaches a backend (ARCHITECTURE.md, "Data flow").
+// reaches a backend (docs/architecture.md, "Data flow").
 #pragma once
 
 #include <GL/gl.h>
