@@ -6,6 +6,7 @@
 #include "ffconform/worker.h"
 
 #include "ffconform/case.h"
+#include "ffconform/json_writer.h"
 #include "ffconform/report.h"
 
 #include <algorithm>
@@ -151,8 +152,8 @@ std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::stri
 
 // The summary: per lane the median time over all configurations and the median of per-configuration ratios to
 // the first backend; then the trades the bench exists to show. Rows are [lane][configuration]. Returns the trades
-// as the JSON array's entries.
-std::string print_summary(const std::vector<Row>& rows, const std::vector<std::string>& labels, std::size_t count,
+// as bench.json's "speedups" array.
+JsonDocument print_summary(const std::vector<Row>& rows, const std::vector<std::string>& labels, std::size_t count,
                           const std::string& first) {
     // Per backend: median time over all configurations, and the median of per-configuration ratios to the first.
     std::printf("\nmedian time per frame over %zu configurations (x = median of %s / backend per configuration), and "
@@ -175,7 +176,7 @@ std::string print_summary(const std::vector<Row>& rows, const std::vector<std::s
         for (const auto& [a, b] : row_pairs(over, under, shade)) ratios.push_back(a->median_ms / std::max(b->median_ms, 1e-6));
         return ratios;
     };
-    std::string summary_json;
+    JsonDocument speedups = JsonDocument::array();
     for (const auto& label : labels) {
         std::vector<double> t;
         std::string finest;
@@ -217,16 +218,51 @@ std::string print_summary(const std::vector<Row>& rows, const std::vector<std::s
         std::printf("  speed-up, %s: x%.2f median over %zu configurations (x%.2f..x%.2f); error against the truth: RMSE "
                     "%+.3f LSB median (worst %+.3f), max LSB worst %+d\n",
                     trade.name, median(r), r.size(), *lo, *hi, rmse_change, worst_rmse_change, worst_lsb_change);
-        char b[512];
-        std::snprintf(b, sizeof b, "%s    {\"trade\": \"%s\", \"faster\": \"%s\", \"than\": \"%s\", \"shade\": \"%s\", "
-                                   "\"median_ratio\": %.4f, \"min_ratio\": %.4f, \"max_ratio\": %.4f, \"configurations\": %zu, "
-                                   "\"rmse_change_median\": %.4f, \"rmse_change_worst\": %.4f, \"max_lsb_change_worst\": %d}",
-                      summary_json.empty() ? "" : ",\n", trade.name, trade.under.c_str(), trade.over.c_str(), trade.shade,
-                      median(r), *lo, *hi, r.size(), rmse_change, worst_rmse_change, worst_lsb_change);
-        summary_json += b;
+        speedups.push_back(JsonDocument::object({{"trade", trade.name},
+                                                 {"faster", trade.under},
+                                                 {"than", trade.over},
+                                                 {"shade", trade.shade},
+                                                 {"median_ratio", median(r)},
+                                                 {"min_ratio", *lo},
+                                                 {"max_ratio", *hi},
+                                                 {"configurations", r.size()},
+                                                 {"rmse_change_median", rmse_change},
+                                                 {"rmse_change_worst", worst_rmse_change},
+                                                 {"max_lsb_change_worst", worst_lsb_change}}));
     }
 
-    return summary_json;
+    return speedups;
+}
+
+// One row of bench.csv, in the order of its header.
+std::string csv_line(const Row& r) {
+    char b[512];
+    std::snprintf(b, sizeof b, "%s,%s,%s,%s,%.4f,%.4f,%.4f,%d,%.4f,%.4f\n", r.scene.c_str(), r.tessellation.c_str(),
+                  r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms, r.min_ms, r.max_lsb, r.rmse, r.percent_over_1);
+    return b;
+}
+
+// bench.json (schema ffconform-bench/1): the run's parameters, the trades, then every row, [lane][configuration].
+JsonDocument bench_json(const BenchOptions& options, JsonDocument speedups, const std::vector<Row>& rows) {
+    JsonDocument doc = JsonDocument::object();
+    doc["schema"] = "ffconform-bench/1";
+    doc["size"] = options.size;
+    doc["repeat"] = options.repeat;
+    doc["truth"] = "shim:spec, shade_model phong, finest tessellation";
+    doc["speedups"] = std::move(speedups);
+    JsonDocument& out = doc["rows"] = JsonDocument::array();
+    for (const Row& r : rows)
+        out.push_back(JsonDocument::object({{"scene", r.scene},
+                                            {"tessellation", r.tessellation},
+                                            {"shade", r.shade},
+                                            {"backend", r.backend},
+                                            {"first_ms", r.first_ms},
+                                            {"median_ms", r.median_ms},
+                                            {"min_ms", r.min_ms},
+                                            {"max_lsb", r.max_lsb},
+                                            {"rmse_lsb", r.rmse},
+                                            {"percent_over_1_lsb", r.percent_over_1}}));
+    return doc;
 }
 
 } // namespace
@@ -366,32 +402,16 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
 
     std::vector<std::string> labels;
     for (const Lane& lane : lanes) labels.push_back(lane.label);
-    const std::string summary_json = print_summary(rows, labels, configs.size(), backends[0]);
+    JsonDocument speedups = print_summary(rows, labels, configs.size(), backends[0]);
 
     std::string csv = "scene,tessellation,shade,backend,first_ms,median_ms,min_ms,max_lsb,rmse_lsb,percent_over_1_lsb\n";
-    std::string json = "{\n  \"schema\": \"ffconform-bench/1\",\n  \"size\": " + std::to_string(options.size) +
-                       ",\n  \"repeat\": " + std::to_string(options.repeat) +
-                       ",\n  \"truth\": \"shim:spec, shade_model phong, finest tessellation\",\n  \"speedups\": [\n" +
-                       summary_json + "\n  ],\n  \"rows\": [\n";
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-        const Row& r = rows[i];
-        char b[512];
-        std::snprintf(b, sizeof b, "%s,%s,%s,%s,%.4f,%.4f,%.4f,%d,%.4f,%.4f\n", r.scene.c_str(), r.tessellation.c_str(),
-                      r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms, r.min_ms, r.max_lsb, r.rmse, r.percent_over_1);
-        csv += b;
-        std::snprintf(b, sizeof b,
-                      "    {\"scene\": \"%s\", \"tessellation\": \"%s\", \"shade\": \"%s\", \"backend\": \"%s\", \"first_ms\": %.4f, "
-                      "\"median_ms\": %.4f, \"min_ms\": %.4f, \"max_lsb\": %d, \"rmse_lsb\": %.4f, \"percent_over_1_lsb\": %.4f}%s\n",
-                      r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms, r.min_ms,
-                      r.max_lsb, r.rmse, r.percent_over_1, i + 1 < rows.size() ? "," : "");
-        json += b;
-    }
-    json += "  ]\n}\n";
+    for (const Row& r : rows) csv += csv_line(r);
     fs::create_directories(options.out, ec);
-    for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
-             {"bench.csv", csv}, {"bench.json", json}, {"pareto.svg", pareto_svg(rows, labels)}})
-        if (auto st = write_file_atomically((fs::path(options.out) / name).string(), text); !st)
-            return std::fprintf(stderr, "ffconform: bench: %s\n", st.error().message.c_str()), kExitBadInput;
+    const fs::path out(options.out);
+    Status st = write_file_atomically((out / "bench.csv").string(), csv);
+    if (st) st = write_json_file((out / "bench.json").string(), bench_json(options, std::move(speedups), rows));
+    if (st) st = write_file_atomically((out / "pareto.svg").string(), pareto_svg(rows, labels));
+    if (!st) return std::fprintf(stderr, "ffconform: bench: %s\n", st.error().message.c_str()), kExitBadInput;
     std::printf("ffconform: bench: %s/bench.csv, bench.json, pareto.svg\n", options.out.c_str());
     return kExitPass;
 }
