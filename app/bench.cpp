@@ -265,153 +265,214 @@ JsonDocument bench_json(const BenchOptions& options, JsonDocument speedups, cons
     return doc;
 }
 
+// What bench writes into --out, and all a folder may hold for bench to write there again.
+constexpr const char* kCsvFile = "bench.csv";
+constexpr const char* kJsonFile = "bench.json";
+constexpr const char* kSvgFile = "pareto.svg";
+
+// Prints a step's error in the house form; the caller says which exit code it means.
+int fail(const Error& error, int exit_code) {
+    std::fprintf(stderr, "ffconform: bench: %s\n", error.message.c_str());
+    return exit_code;
+}
+
+// The flags' ranges and the backends' names, before anything is started or written.
+Status validate_options(const BenchOptions& options, const std::vector<std::string>& backends) {
+    if (options.size < 8 || options.size > 2048)
+        return Error{"--size " + std::to_string(options.size) + ": expected 8..2048 pixels"};
+    if (options.repeat < 1 || options.repeat > 1000)
+        return Error{"--repeat " + std::to_string(options.repeat) + ": expected 1..1000"};
+    for (const auto& b : backends)
+        if (auto spec = parse_backend_name(b); !spec) return spec.error();
+    return Ok{};
+}
+
+// The one CPU of every worker: --cpu as given if this process may run on it, the highest-numbered allowed CPU
+// for kCpuAuto, or kCpuUnpinned.
+Result<int> worker_cpu(int requested) {
+    if (requested == BenchOptions::kCpuUnpinned) return requested;
+    const std::vector<int> cpus = allowed_cpus();
+    if (requested == BenchOptions::kCpuAuto) return cpus.empty() ? BenchOptions::kCpuUnpinned : cpus.back();
+    if (std::find(cpus.begin(), cpus.end(), requested) != cpus.end()) return requested;
+    std::string list;
+    for (int c : cpus) list += (list.empty() ? "" : " ") + std::to_string(c);
+    return Error{"--cpu " + std::to_string(requested) + ": not a CPU this process may run on; expected one of: " + list +
+                 ", or -1 for none"};
+}
+
+// The output folder: new, or holding only what an earlier bench wrote, so that nothing else is overwritten.
+Status check_out_folder(const std::string& out) {
+    const std::set<std::string> ours = {kCsvFile, kJsonFile, kSvgFile};
+    std::error_code ec;
+    if (!fs::exists(out, ec)) return Ok{};
+    if (!fs::is_directory(out, ec))
+        return Error{"--out " + out + ": exists and is not a folder; expected a new folder or one an earlier bench wrote"};
+    for (const auto& entry : fs::directory_iterator(out, ec))
+        if (const std::string name = entry.path().filename().string(); !ours.count(name))
+            return Error{"--out " + out + ": the folder holds \"" + name +
+                         "\", which ffconform bench did not write; choose a new folder (nothing was changed)"};
+    return Ok{};
+}
+
+// One configuration (a row of every lane) and the case it renders.
+struct Config {
+    std::string scene, tessellation, shade;
+    Case c;
+};
+
+// The cases: scene x tessellation x shade, and the truth of each scene.
+struct Workload {
+    std::vector<Config> configs;             // in bench_configs' order
+    std::map<std::string, Case> truth_cases; // by scene
+};
+
+Result<Workload> load_workload(int size) {
+    Workload work;
+    for (const BenchConfig& b : bench_configs(size)) {
+        auto cases = load_scene_text(b.text, b.scene);
+        if (!cases) return cases.error();
+        if (b.truth) work.truth_cases.emplace(b.scene, (*cases)[0]);
+        else work.configs.push_back({b.scene, b.tessellation, b.shade, (*cases)[0]});
+    }
+    return work;
+}
+
+// The truth of each scene: shim:spec, per-pixel, finest; its worker is gone before the lanes start.
+Result<std::map<std::string, Image>> render_truth(const std::string& executable,
+                                                   const std::map<std::string, Case>& truth_cases, double timeout_s,
+                                                   int cpu) {
+    Worker w;
+    WorkerStart start = w.start(executable, "shim:spec", timeout_s, cpu);
+    if (!start.ok) return Error{"shim:spec: " + start.message};
+    std::map<std::string, Image> truth;
+    for (const auto& [name, c] : truth_cases) {
+        RenderOutcome out = w.render(c.canonical, c.width, c.height, timeout_s);
+        if (out.kind != RenderOutcome::Kind::ok) return Error{"truth of " + name + ": " + out.message};
+        truth[name] = std::move(out.image);
+    }
+    return truth;
+}
+
+// A backend's worker, started once and kept for every configuration.
+struct Lane {
+    std::string label;
+    Worker worker;
+};
+
+// Every backend's worker, side by side on one CPU; beside shim:llvmpipe, the same profile with one generic
+// lighting program (FFSHIM_LIGHTING=generic, read when the worker starts): what specialising saves.
+Status start_lanes(std::deque<Lane>& lanes, const std::string& executable, const std::vector<std::string>& backends,
+                   double timeout_s, int cpu) {
+    for (const auto& backend : backends)
+        for (const bool generic : {false, true}) {
+            if (generic && backend != "shim:llvmpipe") continue;
+            Lane& lane = lanes.emplace_back();
+            lane.label = generic ? kGenericLabel : backend;
+            if (generic) ::setenv("FFSHIM_LIGHTING", "generic", 1);
+            WorkerStart start = lane.worker.start(executable, backend, timeout_s, cpu);
+            if (generic) ::unsetenv("FFSHIM_LIGHTING");
+            if (!start.ok) return Error{lane.label + ": " + start.message};
+        }
+    return Ok{};
+}
+
+// One configuration on every lane, a row per lane (in the lanes' order), against the scene's `truth`.
+// Round 0: every lane's first frame of the configuration (a fresh state: llvmpipe compiles its shaders now).
+// Then rounds of a few frames per lane in a row, the lanes' order rotating per configuration (`c`) and per round, so
+// that every lane's frames spread over the same stretch of time and no backend always follows the same one; the
+// machine's drift (these machines are shared) falls on all of them alike. The lanes share one CPU, so a lane's
+// first frame after another lane's refills the caches the other one evicted: it is not timed (kWarmFrames), and the
+// next kTimedFrames are. A round's frames of a lane are one request, rendered back to back (the image of the last
+// one comes back): the transfer of an image through the pipe, which evicts as much as a small frame touches, falls
+// between rounds, not between timed frames.
+Result<std::vector<Row>> measure_configuration(std::deque<Lane>& lanes, const Config& cfg, std::size_t c,
+                                               const Image& truth, int repeat, double timeout_s) {
+    constexpr int kWarmFrames = 1, kTimedFrames = 3;
+    std::vector<Row> rows(lanes.size());
+    std::vector<std::vector<double>> times(lanes.size());
+    int timed = 0;
+    for (int round = 0; round == 0 || timed < repeat; ++round) {
+        const int count = round == 0 ? 1 : std::min(kTimedFrames, repeat - timed);
+        const int first = round == 0 ? 0 : kWarmFrames; // frames of the request not timed
+        for (std::size_t k = 0; k < lanes.size(); ++k) {
+            const std::size_t l = (c + k + static_cast<std::size_t>(round)) % lanes.size();
+            RenderOutcome out = lanes[l].worker.render(cfg.c.canonical, cfg.c.width, cfg.c.height, timeout_s, first + count);
+            if (out.kind != RenderOutcome::Kind::ok) return Error{cfg.c.id + " on " + lanes[l].label + ": " + out.message};
+            Row& row = rows[l];
+            if (round == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, out.ms};
+            else times[l].insert(times[l].end(), out.frame_ms.begin() + first, out.frame_ms.end());
+            if (round > 0 && timed + count == repeat) measure_error(truth, out.image, row);
+        }
+        if (round > 0) timed += count;
+    }
+    for (std::size_t l = 0; l < lanes.size(); ++l) {
+        rows[l].median_ms = median(times[l]);
+        rows[l].min_ms = *std::min_element(times[l].begin(), times[l].end());
+    }
+    return rows;
+}
+
+// Every configuration on every lane, the table on stdout as it goes. Returns the rows, [lane][configuration].
+Result<std::vector<Row>> measure_all(std::deque<Lane>& lanes, const std::vector<Config>& configs,
+                                     std::map<std::string, Image>& truth, const BenchOptions& options) {
+    std::printf("%-11s %-8s %-7s %-22s %10s %10s %10s %8s %8s %9s\n", "scene", "tess", "shade", "backend", "first ms",
+                "median ms", "min ms", "max LSB", "RMSE", "% >1 LSB");
+    std::vector<Row> rows(configs.size() * lanes.size());
+    for (std::size_t c = 0; c < configs.size(); ++c) {
+        auto measured = measure_configuration(lanes, configs[c], c, truth[configs[c].scene], options.repeat, options.timeout_s);
+        if (!measured) return measured.error();
+        for (std::size_t l = 0; l < lanes.size(); ++l) {
+            const Row& row = rows[l * configs.size() + c] = (*measured)[l];
+            std::printf("%-11s %-8s %-7s %-22s %10.3f %10.3f %10.3f %8d %8.2f %9.2f\n", row.scene.c_str(),
+                        row.tessellation.c_str(), row.shade.c_str(), row.backend.c_str(), row.first_ms, row.median_ms,
+                        row.min_ms, row.max_lsb, row.rmse, row.percent_over_1);
+        }
+        std::fflush(stdout);
+    }
+    return rows;
+}
+
+// bench.csv, bench.json and pareto.svg into `out`, each atomically, stopping at the first that fails.
+Status write_outputs(const BenchOptions& options, const std::vector<Row>& rows, const std::vector<std::string>& labels,
+                     JsonDocument speedups) {
+    std::string csv = "scene,tessellation,shade,backend,first_ms,median_ms,min_ms,max_lsb,rmse_lsb,percent_over_1_lsb\n";
+    for (const Row& r : rows) csv += csv_line(r);
+    std::error_code ec;
+    fs::create_directories(options.out, ec);
+    const fs::path out(options.out);
+    Status st = write_file_atomically((out / kCsvFile).string(), csv);
+    if (st) st = write_json_file((out / kJsonFile).string(), bench_json(options, std::move(speedups), rows));
+    if (st) st = write_file_atomically((out / kSvgFile).string(), pareto_svg(rows, labels));
+    return st;
+}
+
 } // namespace
 
 int bench_command(const std::string& executable, const BenchOptions& options) {
     std::vector<std::string> backends = options.backends;
     if (backends.empty())
         backends = {"mesa:llvmpipe", "mesa:softpipe", "shim:llvmpipe", "shim:softpipe", "shim:spec", "shim:fast"};
-    if (options.size < 8 || options.size > 2048)
-        return std::fprintf(stderr, "ffconform: bench: --size %d: expected 8..2048 pixels\n", options.size), kExitBadInput;
-    if (options.repeat < 1 || options.repeat > 1000)
-        return std::fprintf(stderr, "ffconform: bench: --repeat %d: expected 1..1000\n", options.repeat), kExitBadInput;
-    for (const auto& b : backends)
-        if (auto spec = parse_backend_name(b); !spec)
-            return std::fprintf(stderr, "ffconform: bench: %s\n", spec.error().message.c_str()), kExitBadInput;
-    // The one CPU of every worker.
-    int cpu = options.cpu;
-    if (cpu != BenchOptions::kCpuUnpinned) {
-        const std::vector<int> cpus = allowed_cpus();
-        if (cpu == BenchOptions::kCpuAuto) {
-            cpu = cpus.empty() ? BenchOptions::kCpuUnpinned : cpus.back();
-        } else if (std::find(cpus.begin(), cpus.end(), cpu) == cpus.end()) {
-            std::string list;
-            for (int c : cpus) list += (list.empty() ? "" : " ") + std::to_string(c);
-            return std::fprintf(stderr, "ffconform: bench: --cpu %d: not a CPU this process may run on; expected one of: %s, "
-                                        "or -1 for none\n", cpu, list.c_str()), kExitBadInput;
-        }
-    }
-    // The output folder: new, or holding only what an earlier bench wrote.
-    const std::set<std::string> ours = {"bench.csv", "bench.json", "pareto.svg"};
-    std::error_code ec;
-    if (fs::exists(options.out, ec)) {
-        if (!fs::is_directory(options.out, ec))
-            return std::fprintf(stderr, "ffconform: bench: --out %s: exists and is not a folder; expected a new folder or one "
-                                        "an earlier bench wrote\n", options.out.c_str()), kExitBadInput;
-        for (const auto& entry : fs::directory_iterator(options.out, ec))
-            if (!ours.count(entry.path().filename().string()))
-                return std::fprintf(stderr, "ffconform: bench: --out %s: the folder holds \"%s\", which ffconform bench did not "
-                                            "write; choose a new folder (nothing was changed)\n",
-                                    options.out.c_str(), entry.path().filename().string().c_str()), kExitBadInput;
-    }
+    if (Status valid = validate_options(options, backends); !valid) return fail(valid.error(), kExitBadInput);
+    Result<int> cpu = worker_cpu(options.cpu);
+    if (!cpu) return fail(cpu.error(), kExitBadInput);
+    if (Status folder = check_out_folder(options.out); !folder) return fail(folder.error(), kExitBadInput);
 
-    // Cases: scene x tessellation x shade, and the truth of each scene.
-    struct Config { std::string scene, tessellation, shade; Case c; };
-    std::vector<Config> configs;
-    std::map<std::string, Case> truth_case;
-    for (const BenchConfig& b : bench_configs(options.size)) {
-        auto cases = load_scene_text(b.text, b.scene);
-        if (!cases) return std::fprintf(stderr, "ffconform: bench: %s\n", cases.error().message.c_str()), kExitBackend;
-        if (b.truth) truth_case.emplace(b.scene, (*cases)[0]);
-        else configs.push_back({b.scene, b.tessellation, b.shade, (*cases)[0]});
-    }
-
-    // The truth: shim:spec, per-pixel, finest.
-    std::map<std::string, Image> truth;
-    {
-        Worker w;
-        WorkerStart start = w.start(executable, "shim:spec", options.timeout_s, cpu);
-        if (!start.ok) return std::fprintf(stderr, "ffconform: bench: shim:spec: %s\n", start.message.c_str()), kExitBackend;
-        for (const auto& [name, c] : truth_case) {
-            RenderOutcome out = w.render(c.canonical, c.width, c.height, options.timeout_s);
-            if (out.kind != RenderOutcome::Kind::ok)
-                return std::fprintf(stderr, "ffconform: bench: truth of %s: %s\n", name.c_str(), out.message.c_str()), kExitBackend;
-            truth[name] = std::move(out.image);
-        }
-    }
-
-    // Every backend's worker runs side by side, on one CPU: each configuration goes round the backends in turn, a
-    // few frames each (see below), so the machine's drift (these machines are shared) falls on all of them alike. Beside
-    // shim:llvmpipe, the same profile with one generic lighting program (FFSHIM_LIGHTING=generic): what
-    // specialising saves.
-    struct Lane {
-        std::string label, backend;
-        bool generic = false;
-        Worker worker;
-    };
-    std::deque<Lane> lanes; // Worker stays where it was started
-    auto add_lane = [&](const std::string& label, const std::string& backend, bool generic) {
-        Lane& lane = lanes.emplace_back();
-        lane.label = label;
-        lane.backend = backend;
-        lane.generic = generic;
-    };
-    for (const auto& backend : backends) {
-        add_lane(backend, backend, false);
-        if (backend == "shim:llvmpipe") add_lane(kGenericLabel, backend, true);
-    }
-    for (Lane& lane : lanes) {
-        if (lane.generic) ::setenv("FFSHIM_LIGHTING", "generic", 1);
-        WorkerStart start = lane.worker.start(executable, lane.backend, options.timeout_s, cpu);
-        if (lane.generic) ::unsetenv("FFSHIM_LIGHTING");
-        if (!start.ok) return std::fprintf(stderr, "ffconform: bench: %s: %s\n", lane.label.c_str(), start.message.c_str()), kExitBackend;
-    }
-    if (cpu >= 0) std::printf("every worker on CPU %d (--cpu)\n", cpu);
-    std::printf("%-11s %-8s %-7s %-22s %10s %10s %10s %8s %8s %9s\n", "scene", "tess", "shade", "backend", "first ms",
-                "median ms", "min ms", "max LSB", "RMSE", "% >1 LSB");
-    std::vector<Row> rows(configs.size() * lanes.size()); // [lane][configuration]
-    for (std::size_t c = 0; c < configs.size(); ++c) {
-        const Config& cfg = configs[c];
-        std::vector<std::vector<double>> times(lanes.size());
-        // Round 0: every lane's first frame of the configuration (a fresh state: llvmpipe compiles its shaders now).
-        // Then rounds of a few frames per lane in a row, the lanes' order rotating per configuration and per round, so
-        // that every lane's frames spread over the same stretch of time and no backend always follows the same one.
-        // The lanes share one CPU, so a lane's first frame after another lane's refills the caches the other one
-        // evicted: it is not timed (kWarmFrames), and the next kTimedFrames are. A round's frames of a lane are one
-        // request, rendered back to back (the image of the last one comes back): the transfer of an image through the
-        // pipe, which evicts as much as a small frame touches, falls between rounds, not between timed frames.
-        constexpr int kWarmFrames = 1, kTimedFrames = 3;
-        int timed = 0;
-        for (int round = 0; round == 0 || timed < options.repeat; ++round) {
-            const int count = round == 0 ? 1 : std::min(kTimedFrames, options.repeat - timed);
-            const int first = round == 0 ? 0 : kWarmFrames; // frames of the request not timed
-            for (std::size_t k = 0; k < lanes.size(); ++k) {
-                const std::size_t l = (c + k + static_cast<std::size_t>(round)) % lanes.size();
-                RenderOutcome out =
-                    lanes[l].worker.render(cfg.c.canonical, cfg.c.width, cfg.c.height, options.timeout_s, first + count);
-                if (out.kind != RenderOutcome::Kind::ok)
-                    return std::fprintf(stderr, "ffconform: bench: %s on %s: %s\n", cfg.c.id.c_str(),
-                                        lanes[l].label.c_str(), out.message.c_str()), kExitBackend;
-                Row& row = rows[l * configs.size() + c];
-                if (round == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, out.ms};
-                else times[l].insert(times[l].end(), out.frame_ms.begin() + first, out.frame_ms.end());
-                if (round > 0 && timed + count == options.repeat) measure_error(truth[cfg.scene], out.image, row);
-            }
-            if (round > 0) timed += count;
-        }
-        for (std::size_t l = 0; l < lanes.size(); ++l) {
-            Row& row = rows[l * configs.size() + c];
-            row.median_ms = median(times[l]);
-            row.min_ms = *std::min_element(times[l].begin(), times[l].end());
-            std::printf("%-11s %-8s %-7s %-22s %10.3f %10.3f %10.3f %8d %8.2f %9.2f\n", row.scene.c_str(), row.tessellation.c_str(),
-                        row.shade.c_str(), row.backend.c_str(), row.first_ms, row.median_ms, row.min_ms, row.max_lsb, row.rmse,
-                        row.percent_over_1);
-        }
-        std::fflush(stdout);
-    }
+    Result<Workload> work = load_workload(options.size);
+    if (!work) return fail(work.error(), kExitBackend);
+    auto truth = render_truth(executable, work->truth_cases, options.timeout_s, *cpu);
+    if (!truth) return fail(truth.error(), kExitBackend);
+    std::deque<Lane> lanes; // a Worker stays where it was started
+    if (Status started = start_lanes(lanes, executable, backends, options.timeout_s, *cpu); !started)
+        return fail(started.error(), kExitBackend);
+    if (*cpu >= 0) std::printf("every worker on CPU %d (--cpu)\n", *cpu);
+    auto rows = measure_all(lanes, work->configs, *truth, options);
+    if (!rows) return fail(rows.error(), kExitBackend);
 
     std::vector<std::string> labels;
     for (const Lane& lane : lanes) labels.push_back(lane.label);
-    JsonDocument speedups = print_summary(rows, labels, configs.size(), backends[0]);
-
-    std::string csv = "scene,tessellation,shade,backend,first_ms,median_ms,min_ms,max_lsb,rmse_lsb,percent_over_1_lsb\n";
-    for (const Row& r : rows) csv += csv_line(r);
-    fs::create_directories(options.out, ec);
-    const fs::path out(options.out);
-    Status st = write_file_atomically((out / "bench.csv").string(), csv);
-    if (st) st = write_json_file((out / "bench.json").string(), bench_json(options, std::move(speedups), rows));
-    if (st) st = write_file_atomically((out / "pareto.svg").string(), pareto_svg(rows, labels));
-    if (!st) return std::fprintf(stderr, "ffconform: bench: %s\n", st.error().message.c_str()), kExitBadInput;
+    JsonDocument speedups = print_summary(*rows, labels, work->configs.size(), backends[0]);
+    if (Status written = write_outputs(options, *rows, labels, std::move(speedups)); !written)
+        return fail(written.error(), kExitBadInput);
     std::printf("ffconform: bench: %s/bench.csv, bench.json, pareto.svg\n", options.out.c_str());
     return kExitPass;
 }
