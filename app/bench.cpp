@@ -11,9 +11,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <map>
@@ -67,10 +67,27 @@ double median(std::vector<double> v) {
     return v.empty() ? 0 : v[v.size() / 2];
 }
 
-// Error against time, one point per configuration, a colour per backend, the Pareto front (no other
-// point both faster and more accurate) joined by a line. Log-scaled time.
-std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::string>& backends) {
-    const double w = 760, h = 480, left = 70, right = 180, top = 30, bottom = 50;
+// printf into a std::string: the SVG is text with many numbers in it.
+__attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
+    char b[512];
+    va_list args;
+    va_start(args, fmt);
+    std::vsnprintf(b, sizeof b, fmt, args);
+    va_end(args);
+    return b;
+}
+
+// pareto.svg's frame, in SVG user units, and its scales: log-scaled time across, error up.
+struct SvgPlot {
+    double w = 760, h = 480, left = 70, right = 180, top = 30, bottom = 50;
+    double lt0 = 0, lt1 = 1; // log10 of the time axis' ends, ms
+    double emax = 1;         // the error axis' top, RMSE in LSB
+    double x(double ms) const { return left + (std::log10(std::max(ms, 1e-3)) - lt0) / (lt1 - lt0) * (w - left - right); }
+    double y(double e) const { return h - bottom - e / emax * (h - top - bottom); }
+};
+
+// The scales that hold every row: time to whole decades, error to 10% above the largest.
+SvgPlot svg_plot(const std::vector<Row>& rows) {
     double tmin = 1e30, tmax = 0, emax = 0;
     for (const Row& r : rows) {
         tmin = std::min(tmin, r.median_ms);
@@ -78,34 +95,33 @@ std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::stri
         emax = std::max(emax, r.rmse);
     }
     tmin = std::max(tmin, 1e-3);
-    const double lt0 = std::floor(std::log10(tmin)), lt1 = std::ceil(std::log10(std::max(tmax, tmin * 1.01)));
-    emax = emax > 0 ? emax * 1.1 : 1;
-    auto x = [&](double ms) { return left + (std::log10(std::max(ms, 1e-3)) - lt0) / (lt1 - lt0) * (w - left - right); };
-    auto y = [&](double e) { return h - bottom - e / emax * (h - top - bottom); };
-    const char* colours[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"};
-    char b[512];
-    std::string s;
-    std::snprintf(b, sizeof b,
-                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" font-family=\"sans-serif\" "
-                  "font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
-                  w, h);
-    s += b;
-    std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"18\">ffconform bench: error against the truth (RMSE, LSB) vs time per frame</text>\n", left);
-    s += b;
-    std::snprintf(b, sizeof b, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n",
-                  left, h - bottom, w - right, h - bottom, left, top, left, h - bottom);
-    s += b;
-    for (double lt = lt0; lt <= lt1; ++lt) {
-        std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%g ms</text>\n", x(std::pow(10, lt)), h - bottom + 18, std::pow(10, lt));
-        s += b;
-    }
-    for (int k = 0; k <= 4; ++k) {
-        std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\" text-anchor=\"end\">%.1f</text>\n", left - 6, y(emax * k / 4) + 4, emax * k / 4);
-        s += b;
-    }
-    std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">time per frame (median, log scale)</text>\n", (left + w - right) / 2, h - 12);
-    s += b;
-    // Pareto front over all points.
+    SvgPlot p;
+    p.lt0 = std::floor(std::log10(tmin));
+    p.lt1 = std::ceil(std::log10(std::max(tmax, tmin * 1.01)));
+    p.emax = emax > 0 ? emax * 1.1 : 1;
+    return p;
+}
+
+// The document's opening, the title, both axes with their ticks and the time axis' label.
+std::string svg_axes(const SvgPlot& p) {
+    std::string s = format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" font-family=\"sans-serif\" "
+                           "font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+                           p.w, p.h);
+    s += format("<text x=\"%g\" y=\"18\">ffconform bench: error against the truth (RMSE, LSB) vs time per frame</text>\n", p.left);
+    s += format("<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n",
+                p.left, p.h - p.bottom, p.w - p.right, p.h - p.bottom, p.left, p.top, p.left, p.h - p.bottom);
+    for (double lt = p.lt0; lt <= p.lt1; ++lt)
+        s += format("<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%g ms</text>\n", p.x(std::pow(10, lt)), p.h - p.bottom + 18,
+                    std::pow(10, lt));
+    for (int k = 0; k <= 4; ++k)
+        s += format("<text x=\"%g\" y=\"%g\" text-anchor=\"end\">%.1f</text>\n", p.left - 6, p.y(p.emax * k / 4) + 4, p.emax * k / 4);
+    s += format("<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">time per frame (median, log scale)</text>\n",
+                (p.left + p.w - p.right) / 2, p.h - 12);
+    return s;
+}
+
+// The Pareto front over all points (no other point both faster and more accurate), as a dashed line.
+std::string svg_pareto_front(const std::vector<Row>& rows, const SvgPlot& p) {
     std::vector<const Row*> sorted;
     for (const Row& r : rows) sorted.push_back(&r);
     std::sort(sorted.begin(), sorted.end(), [](const Row* a, const Row* c) {
@@ -116,84 +132,140 @@ std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::stri
     for (const Row* r : sorted)
         if (r->rmse < best) {
             best = r->rmse;
-            std::snprintf(b, sizeof b, "%g,%g ", x(r->median_ms), y(r->rmse));
-            front += b;
+            front += format("%g,%g ", p.x(r->median_ms), p.y(r->rmse));
         }
-    s += "<polyline fill=\"none\" stroke=\"#888\" stroke-dasharray=\"4 3\" points=\"" + front + "\"/>\n";
+    return "<polyline fill=\"none\" stroke=\"#888\" stroke-dasharray=\"4 3\" points=\"" + front + "\"/>\n";
+}
+
+// One row's point, with its configuration and numbers as the tooltip. The marker's shape tells the shade model:
+// square flat, circle smooth, diamond phong.
+std::string svg_marker(const Row& r, const char* colour, const SvgPlot& p) {
+    const double px = p.x(r.median_ms), py = p.y(r.rmse);
+    std::string tag, shape;
+    if (r.shade == "flat")
+        tag = "rect", shape = format("x=\"%g\" y=\"%g\" width=\"7\" height=\"7\"", px - 3.5, py - 3.5);
+    else if (r.shade == "smooth")
+        tag = "circle", shape = format("cx=\"%g\" cy=\"%g\" r=\"4\"", px, py);
+    else
+        tag = "polygon", shape = format("points=\"%g,%g %g,%g %g,%g %g,%g\"", px, py - 5, px + 5, py, px, py + 5, px - 5, py);
+    return format("<%s %s fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></%s>\n", tag.c_str(), shape.c_str(),
+                  colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms, r.rmse,
+                  tag.c_str());
+}
+
+// Error against time, one point per configuration, a colour per backend, the Pareto front joined by a line.
+std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::string>& backends) {
+    const char* colours[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"};
+    const SvgPlot p = svg_plot(rows);
+    std::string s = svg_axes(p) + svg_pareto_front(rows, p);
+    const double legend_x = p.w - p.right + 20;
     for (std::size_t k = 0; k < backends.size(); ++k) {
         const char* colour = colours[k % 7];
-        for (const Row& r : rows) {
-            if (r.backend != backends[k]) continue;
-            // The marker's shape tells the shade model: square flat, circle smooth, diamond phong.
-            const double px = x(r.median_ms), py = y(r.rmse);
-            char marker[160];
-            if (r.shade == "flat")
-                std::snprintf(marker, sizeof marker, "rect x=\"%g\" y=\"%g\" width=\"7\" height=\"7\"", px - 3.5, py - 3.5);
-            else if (r.shade == "smooth")
-                std::snprintf(marker, sizeof marker, "circle cx=\"%g\" cy=\"%g\" r=\"4\"", px, py);
-            else
-                std::snprintf(marker, sizeof marker, "polygon points=\"%g,%g %g,%g %g,%g %g,%g\"", px, py - 5, px + 5, py,
-                              px, py + 5, px - 5, py);
-            const std::string tag(marker, std::strcspn(marker, " "));
-            std::snprintf(b, sizeof b, "<%s fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></%s>\n", marker,
-                          colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms,
-                          r.rmse, tag.c_str());
-            s += b;
-        }
-        std::snprintf(b, sizeof b, "<rect x=\"%g\" y=\"%g\" width=\"10\" height=\"10\" fill=\"%s\"/><text x=\"%g\" y=\"%g\">%s</text>\n",
-                      w - right + 20, top + 20.0 * k, colour, w - right + 36, top + 20.0 * k + 9, backends[k].c_str());
-        s += b;
+        for (const Row& r : rows)
+            if (r.backend == backends[k]) s += svg_marker(r, colour, p);
+        s += format("<rect x=\"%g\" y=\"%g\" width=\"10\" height=\"10\" fill=\"%s\"/><text x=\"%g\" y=\"%g\">%s</text>\n",
+                    legend_x, p.top + 20.0 * k, colour, legend_x + 16, p.top + 20.0 * k + 9, backends[k].c_str());
     }
-    std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\">square flat, circle smooth,</text><text x=\"%g\" y=\"%g\">diamond phong; dashed: Pareto front</text>\n",
-                  w - right + 20, top + 20.0 * backends.size() + 20, w - right + 20, top + 20.0 * backends.size() + 36);
-    s += b;
+    const double below = p.top + 20.0 * backends.size();
+    s += format("<text x=\"%g\" y=\"%g\">square flat, circle smooth,</text><text x=\"%g\" y=\"%g\">diamond phong; dashed: Pareto front</text>\n",
+                legend_x, below + 20, legend_x, below + 36);
     return s + "</svg>\n";
+}
+
+// The rows of a run, [lane][configuration], and the lanes' labels.
+struct Table {
+    const std::vector<Row>& rows;
+    const std::vector<std::string>& labels;
+    std::size_t count; // configurations
+};
+
+// The rows of two lanes on the same configurations (of one shade model, or all with nullptr).
+std::vector<std::pair<const Row*, const Row*>> row_pairs(const Table& t, const std::string& over,
+                                                         const std::string& under, const char* shade) {
+    std::vector<std::pair<const Row*, const Row*>> pairs;
+    for (std::size_t c = 0; c < t.count; ++c) {
+        const Row *a = nullptr, *b = nullptr;
+        for (std::size_t l = 0; l < t.labels.size(); ++l) {
+            if (t.labels[l] == over) a = &t.rows[l * t.count + c];
+            if (t.labels[l] == under) b = &t.rows[l * t.count + c];
+        }
+        if (a && b && (!shade || t.rows[c].shade == shade)) pairs.emplace_back(a, b);
+    }
+    return pairs;
+}
+
+// Per configuration, the time of `over` over the time of `under`.
+std::vector<double> ratios(const Table& t, const std::string& over, const std::string& under, const char* shade) {
+    std::vector<double> r;
+    for (const auto& [a, b] : row_pairs(t, over, under, shade)) r.push_back(a->median_ms / std::max(b->median_ms, 1e-6));
+    return r;
+}
+
+// Per lane, the median time over all configurations, the median of per-configuration ratios of `first` to it, and
+// its error at the finest phong sphere.
+void print_lane_medians(const Table& t, const std::string& first) {
+    for (const auto& label : t.labels) {
+        std::vector<double> times;
+        std::string finest;
+        for (const Row& r : t.rows)
+            if (r.backend == label) {
+                times.push_back(r.median_ms);
+                if (r.scene == "sphere" && r.shade == "phong" && r.tessellation == "96x48")
+                    finest = format("max %d LSB, RMSE %.2f", r.max_lsb, r.rmse);
+            }
+        std::printf("  %-22s %8.3f ms (x%.2f)   sphere phong 96x48: %s\n", label.c_str(), median(times),
+                    median(ratios(t, first, label, nullptr)), finest.c_str());
+    }
+}
+
+// A trade the bench exists to show: how much faster `under` is than `over` at one shade model.
+struct Trade {
+    const char* name;
+    std::string over, under;
+    const char* shade;
+};
+
+// Prints a trade as the median (and range) of per-configuration ratios, and what the faster one gives up: its error
+// against the truth less the other's, per configuration. Returns its "speedups" entry; null where no configuration
+// has both lanes.
+JsonDocument print_trade(const Table& t, const Trade& trade) {
+    const std::vector<double> r = ratios(t, trade.over, trade.under, trade.shade);
+    if (r.empty()) return nullptr;
+    const auto [lo, hi] = std::minmax_element(r.begin(), r.end());
+    double worst_rmse_change = 0;
+    int worst_lsb_change = 0;
+    std::vector<double> rmse_changes;
+    for (const auto& [slow, fast] : row_pairs(t, trade.over, trade.under, trade.shade)) {
+        rmse_changes.push_back(fast->rmse - slow->rmse);
+        worst_rmse_change = std::max(worst_rmse_change, fast->rmse - slow->rmse);
+        worst_lsb_change = std::max(worst_lsb_change, fast->max_lsb - slow->max_lsb);
+    }
+    const double rmse_change = median(rmse_changes);
+    std::printf("  speed-up, %s: x%.2f median over %zu configurations (x%.2f..x%.2f); error against the truth: RMSE "
+                "%+.3f LSB median (worst %+.3f), max LSB worst %+d\n",
+                trade.name, median(r), r.size(), *lo, *hi, rmse_change, worst_rmse_change, worst_lsb_change);
+    return JsonDocument::object({{"trade", trade.name},
+                                 {"faster", trade.under},
+                                 {"than", trade.over},
+                                 {"shade", trade.shade},
+                                 {"median_ratio", median(r)},
+                                 {"min_ratio", *lo},
+                                 {"max_ratio", *hi},
+                                 {"configurations", r.size()},
+                                 {"rmse_change_median", rmse_change},
+                                 {"rmse_change_worst", worst_rmse_change},
+                                 {"max_lsb_change_worst", worst_lsb_change}});
 }
 
 // The summary: per lane the median time over all configurations and the median of per-configuration ratios to
 // the first backend; then the trades the bench exists to show. Rows are [lane][configuration]. Returns the trades
 // as bench.json's "speedups" array.
 JsonDocument print_summary(const std::vector<Row>& rows, const std::vector<std::string>& labels, std::size_t count,
-                          const std::string& first) {
-    // Per backend: median time over all configurations, and the median of per-configuration ratios to the first.
+                           const std::string& first) {
     std::printf("\nmedian time per frame over %zu configurations (x = median of %s / backend per configuration), and "
                 "error at phong, finest:\n", count, first.c_str());
-    // The rows of two lanes on the same configurations (of one shade model, or all).
-    auto row_pairs = [&](const std::string& over, const std::string& under, const char* shade) {
-        std::vector<std::pair<const Row*, const Row*>> pairs;
-        for (std::size_t c = 0; c < count; ++c) {
-            const Row *a = nullptr, *b = nullptr;
-            for (std::size_t l = 0; l < labels.size(); ++l) {
-                if (labels[l] == over) a = &rows[l * count + c];
-                if (labels[l] == under) b = &rows[l * count + c];
-            }
-            if (a && b && (!shade || rows[c].shade == shade)) pairs.emplace_back(a, b);
-        }
-        return pairs;
-    };
-    auto ratio_of = [&](const std::string& over, const std::string& under, const char* shade) {
-        std::vector<double> ratios;
-        for (const auto& [a, b] : row_pairs(over, under, shade)) ratios.push_back(a->median_ms / std::max(b->median_ms, 1e-6));
-        return ratios;
-    };
-    JsonDocument speedups = JsonDocument::array();
-    for (const auto& label : labels) {
-        std::vector<double> t;
-        std::string finest;
-        for (const Row& r : rows)
-            if (r.backend == label) {
-                t.push_back(r.median_ms);
-                if (r.scene == "sphere" && r.shade == "phong" && r.tessellation == "96x48") {
-                    char buf[96];
-                    std::snprintf(buf, sizeof buf, "max %d LSB, RMSE %.2f", r.max_lsb, r.rmse);
-                    finest = buf;
-                }
-            }
-        std::printf("  %-22s %8.3f ms (x%.2f)   sphere phong 96x48: %s\n", label.c_str(), median(t),
-                    median(ratio_of(first, label, nullptr)), finest.c_str());
-    }
-    // The two trades the bench exists to show, as medians (and ranges) of per-configuration ratios.
-    struct Trade { const char* name; std::string over, under; const char* shade; };
+    const Table table{rows, labels, count};
+    print_lane_medians(table, first);
     const std::vector<Trade> trades = {
         {"shim:fast over shim:llvmpipe, smooth", "shim:llvmpipe", "shim:fast", "smooth"},
         {"shim:fast over shim:llvmpipe, flat", "shim:llvmpipe", "shim:fast", "flat"},
@@ -201,36 +273,9 @@ JsonDocument print_summary(const std::vector<Row>& rows, const std::vector<std::
         {"specialised over generic lighting, smooth", kGenericLabel, "shim:llvmpipe", "smooth"},
         {"specialised over generic lighting, flat", kGenericLabel, "shim:llvmpipe", "flat"},
     };
-    for (const Trade& trade : trades) {
-        std::vector<double> r = ratio_of(trade.over, trade.under, trade.shade);
-        if (r.empty()) continue;
-        const auto [lo, hi] = std::minmax_element(r.begin(), r.end());
-        // What the faster one gives up: its error against the truth less the other's, per configuration.
-        double rmse_change = 0, worst_rmse_change = 0;
-        int worst_lsb_change = 0;
-        std::vector<double> rmse_changes;
-        for (const auto& [slow, fast] : row_pairs(trade.over, trade.under, trade.shade)) {
-            rmse_changes.push_back(fast->rmse - slow->rmse);
-            worst_rmse_change = std::max(worst_rmse_change, fast->rmse - slow->rmse);
-            worst_lsb_change = std::max(worst_lsb_change, fast->max_lsb - slow->max_lsb);
-        }
-        rmse_change = median(rmse_changes);
-        std::printf("  speed-up, %s: x%.2f median over %zu configurations (x%.2f..x%.2f); error against the truth: RMSE "
-                    "%+.3f LSB median (worst %+.3f), max LSB worst %+d\n",
-                    trade.name, median(r), r.size(), *lo, *hi, rmse_change, worst_rmse_change, worst_lsb_change);
-        speedups.push_back(JsonDocument::object({{"trade", trade.name},
-                                                 {"faster", trade.under},
-                                                 {"than", trade.over},
-                                                 {"shade", trade.shade},
-                                                 {"median_ratio", median(r)},
-                                                 {"min_ratio", *lo},
-                                                 {"max_ratio", *hi},
-                                                 {"configurations", r.size()},
-                                                 {"rmse_change_median", rmse_change},
-                                                 {"rmse_change_worst", worst_rmse_change},
-                                                 {"max_lsb_change_worst", worst_lsb_change}}));
-    }
-
+    JsonDocument speedups = JsonDocument::array();
+    for (const Trade& trade : trades)
+        if (JsonDocument entry = print_trade(table, trade); !entry.is_null()) speedups.push_back(std::move(entry));
     return speedups;
 }
 
