@@ -6,13 +6,14 @@
 #include "ffconform/worker.h"
 
 #include "ffconform/case.h"
+#include "ffconform/json_writer.h"
 #include "ffconform/report.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <map>
@@ -66,10 +67,27 @@ double median(std::vector<double> v) {
     return v.empty() ? 0 : v[v.size() / 2];
 }
 
-// Error against time, one point per configuration, a colour per backend, the Pareto front (no other
-// point both faster and more accurate) joined by a line. Log-scaled time.
-std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::string>& backends) {
-    const double w = 760, h = 480, left = 70, right = 180, top = 30, bottom = 50;
+// printf into a std::string: the SVG is text with many numbers in it.
+__attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
+    char b[512];
+    va_list args;
+    va_start(args, fmt);
+    std::vsnprintf(b, sizeof b, fmt, args);
+    va_end(args);
+    return b;
+}
+
+// pareto.svg's frame, in SVG user units, and its scales: log-scaled time across, error up.
+struct SvgPlot {
+    double w = 760, h = 480, left = 70, right = 180, top = 30, bottom = 50;
+    double lt0 = 0, lt1 = 1; // log10 of the time axis' ends, ms
+    double emax = 1;         // the error axis' top, RMSE in LSB
+    double x(double ms) const { return left + (std::log10(std::max(ms, 1e-3)) - lt0) / (lt1 - lt0) * (w - left - right); }
+    double y(double e) const { return h - bottom - e / emax * (h - top - bottom); }
+};
+
+// The scales that hold every row: time to whole decades, error to 10% above the largest.
+SvgPlot svg_plot(const std::vector<Row>& rows) {
     double tmin = 1e30, tmax = 0, emax = 0;
     for (const Row& r : rows) {
         tmin = std::min(tmin, r.median_ms);
@@ -77,34 +95,33 @@ std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::stri
         emax = std::max(emax, r.rmse);
     }
     tmin = std::max(tmin, 1e-3);
-    const double lt0 = std::floor(std::log10(tmin)), lt1 = std::ceil(std::log10(std::max(tmax, tmin * 1.01)));
-    emax = emax > 0 ? emax * 1.1 : 1;
-    auto x = [&](double ms) { return left + (std::log10(std::max(ms, 1e-3)) - lt0) / (lt1 - lt0) * (w - left - right); };
-    auto y = [&](double e) { return h - bottom - e / emax * (h - top - bottom); };
-    const char* colours[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"};
-    char b[512];
-    std::string s;
-    std::snprintf(b, sizeof b,
-                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" font-family=\"sans-serif\" "
-                  "font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
-                  w, h);
-    s += b;
-    std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"18\">ffconform bench: error against the truth (RMSE, LSB) vs time per frame</text>\n", left);
-    s += b;
-    std::snprintf(b, sizeof b, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n",
-                  left, h - bottom, w - right, h - bottom, left, top, left, h - bottom);
-    s += b;
-    for (double lt = lt0; lt <= lt1; ++lt) {
-        std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%g ms</text>\n", x(std::pow(10, lt)), h - bottom + 18, std::pow(10, lt));
-        s += b;
-    }
-    for (int k = 0; k <= 4; ++k) {
-        std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\" text-anchor=\"end\">%.1f</text>\n", left - 6, y(emax * k / 4) + 4, emax * k / 4);
-        s += b;
-    }
-    std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">time per frame (median, log scale)</text>\n", (left + w - right) / 2, h - 12);
-    s += b;
-    // Pareto front over all points.
+    SvgPlot p;
+    p.lt0 = std::floor(std::log10(tmin));
+    p.lt1 = std::ceil(std::log10(std::max(tmax, tmin * 1.01)));
+    p.emax = emax > 0 ? emax * 1.1 : 1;
+    return p;
+}
+
+// The document's opening, the title, both axes with their ticks and the time axis' label.
+std::string svg_axes(const SvgPlot& p) {
+    std::string s = format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" font-family=\"sans-serif\" "
+                           "font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+                           p.w, p.h);
+    s += format("<text x=\"%g\" y=\"18\">ffconform bench: error against the truth (RMSE, LSB) vs time per frame</text>\n", p.left);
+    s += format("<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n",
+                p.left, p.h - p.bottom, p.w - p.right, p.h - p.bottom, p.left, p.top, p.left, p.h - p.bottom);
+    for (double lt = p.lt0; lt <= p.lt1; ++lt)
+        s += format("<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%g ms</text>\n", p.x(std::pow(10, lt)), p.h - p.bottom + 18,
+                    std::pow(10, lt));
+    for (int k = 0; k <= 4; ++k)
+        s += format("<text x=\"%g\" y=\"%g\" text-anchor=\"end\">%.1f</text>\n", p.left - 6, p.y(p.emax * k / 4) + 4, p.emax * k / 4);
+    s += format("<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">time per frame (median, log scale)</text>\n",
+                (p.left + p.w - p.right) / 2, p.h - 12);
+    return s;
+}
+
+// The Pareto front over all points (no other point both faster and more accurate), as a dashed line.
+std::string svg_pareto_front(const std::vector<Row>& rows, const SvgPlot& p) {
     std::vector<const Row*> sorted;
     for (const Row& r : rows) sorted.push_back(&r);
     std::sort(sorted.begin(), sorted.end(), [](const Row* a, const Row* c) {
@@ -115,84 +132,140 @@ std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::stri
     for (const Row* r : sorted)
         if (r->rmse < best) {
             best = r->rmse;
-            std::snprintf(b, sizeof b, "%g,%g ", x(r->median_ms), y(r->rmse));
-            front += b;
+            front += format("%g,%g ", p.x(r->median_ms), p.y(r->rmse));
         }
-    s += "<polyline fill=\"none\" stroke=\"#888\" stroke-dasharray=\"4 3\" points=\"" + front + "\"/>\n";
+    return "<polyline fill=\"none\" stroke=\"#888\" stroke-dasharray=\"4 3\" points=\"" + front + "\"/>\n";
+}
+
+// One row's point, with its configuration and numbers as the tooltip. The marker's shape tells the shade model:
+// square flat, circle smooth, diamond phong.
+std::string svg_marker(const Row& r, const char* colour, const SvgPlot& p) {
+    const double px = p.x(r.median_ms), py = p.y(r.rmse);
+    std::string tag, shape;
+    if (r.shade == "flat")
+        tag = "rect", shape = format("x=\"%g\" y=\"%g\" width=\"7\" height=\"7\"", px - 3.5, py - 3.5);
+    else if (r.shade == "smooth")
+        tag = "circle", shape = format("cx=\"%g\" cy=\"%g\" r=\"4\"", px, py);
+    else
+        tag = "polygon", shape = format("points=\"%g,%g %g,%g %g,%g %g,%g\"", px, py - 5, px + 5, py, px, py + 5, px - 5, py);
+    return format("<%s %s fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></%s>\n", tag.c_str(), shape.c_str(),
+                  colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms, r.rmse,
+                  tag.c_str());
+}
+
+// Error against time, one point per configuration, a colour per backend, the Pareto front joined by a line.
+std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::string>& backends) {
+    const char* colours[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"};
+    const SvgPlot p = svg_plot(rows);
+    std::string s = svg_axes(p) + svg_pareto_front(rows, p);
+    const double legend_x = p.w - p.right + 20;
     for (std::size_t k = 0; k < backends.size(); ++k) {
         const char* colour = colours[k % 7];
-        for (const Row& r : rows) {
-            if (r.backend != backends[k]) continue;
-            // The marker's shape tells the shade model: square flat, circle smooth, diamond phong.
-            const double px = x(r.median_ms), py = y(r.rmse);
-            char marker[160];
-            if (r.shade == "flat")
-                std::snprintf(marker, sizeof marker, "rect x=\"%g\" y=\"%g\" width=\"7\" height=\"7\"", px - 3.5, py - 3.5);
-            else if (r.shade == "smooth")
-                std::snprintf(marker, sizeof marker, "circle cx=\"%g\" cy=\"%g\" r=\"4\"", px, py);
-            else
-                std::snprintf(marker, sizeof marker, "polygon points=\"%g,%g %g,%g %g,%g %g,%g\"", px, py - 5, px + 5, py,
-                              px, py + 5, px - 5, py);
-            const std::string tag(marker, std::strcspn(marker, " "));
-            std::snprintf(b, sizeof b, "<%s fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></%s>\n", marker,
-                          colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms,
-                          r.rmse, tag.c_str());
-            s += b;
-        }
-        std::snprintf(b, sizeof b, "<rect x=\"%g\" y=\"%g\" width=\"10\" height=\"10\" fill=\"%s\"/><text x=\"%g\" y=\"%g\">%s</text>\n",
-                      w - right + 20, top + 20.0 * k, colour, w - right + 36, top + 20.0 * k + 9, backends[k].c_str());
-        s += b;
+        for (const Row& r : rows)
+            if (r.backend == backends[k]) s += svg_marker(r, colour, p);
+        s += format("<rect x=\"%g\" y=\"%g\" width=\"10\" height=\"10\" fill=\"%s\"/><text x=\"%g\" y=\"%g\">%s</text>\n",
+                    legend_x, p.top + 20.0 * k, colour, legend_x + 16, p.top + 20.0 * k + 9, backends[k].c_str());
     }
-    std::snprintf(b, sizeof b, "<text x=\"%g\" y=\"%g\">square flat, circle smooth,</text><text x=\"%g\" y=\"%g\">diamond phong; dashed: Pareto front</text>\n",
-                  w - right + 20, top + 20.0 * backends.size() + 20, w - right + 20, top + 20.0 * backends.size() + 36);
-    s += b;
+    const double below = p.top + 20.0 * backends.size();
+    s += format("<text x=\"%g\" y=\"%g\">square flat, circle smooth,</text><text x=\"%g\" y=\"%g\">diamond phong; dashed: Pareto front</text>\n",
+                legend_x, below + 20, legend_x, below + 36);
     return s + "</svg>\n";
+}
+
+// The rows of a run, [lane][configuration], and the lanes' labels.
+struct Table {
+    const std::vector<Row>& rows;
+    const std::vector<std::string>& labels;
+    std::size_t count; // configurations
+};
+
+// The rows of two lanes on the same configurations (of one shade model, or all with nullptr).
+std::vector<std::pair<const Row*, const Row*>> row_pairs(const Table& t, const std::string& over,
+                                                         const std::string& under, const char* shade) {
+    std::vector<std::pair<const Row*, const Row*>> pairs;
+    for (std::size_t c = 0; c < t.count; ++c) {
+        const Row *a = nullptr, *b = nullptr;
+        for (std::size_t l = 0; l < t.labels.size(); ++l) {
+            if (t.labels[l] == over) a = &t.rows[l * t.count + c];
+            if (t.labels[l] == under) b = &t.rows[l * t.count + c];
+        }
+        if (a && b && (!shade || t.rows[c].shade == shade)) pairs.emplace_back(a, b);
+    }
+    return pairs;
+}
+
+// Per configuration, the time of `over` over the time of `under`.
+std::vector<double> ratios(const Table& t, const std::string& over, const std::string& under, const char* shade) {
+    std::vector<double> r;
+    for (const auto& [a, b] : row_pairs(t, over, under, shade)) r.push_back(a->median_ms / std::max(b->median_ms, 1e-6));
+    return r;
+}
+
+// Per lane, the median time over all configurations, the median of per-configuration ratios of `first` to it, and
+// its error at the finest phong sphere.
+void print_lane_medians(const Table& t, const std::string& first) {
+    for (const auto& label : t.labels) {
+        std::vector<double> times;
+        std::string finest;
+        for (const Row& r : t.rows)
+            if (r.backend == label) {
+                times.push_back(r.median_ms);
+                if (r.scene == "sphere" && r.shade == "phong" && r.tessellation == "96x48")
+                    finest = format("max %d LSB, RMSE %.2f", r.max_lsb, r.rmse);
+            }
+        std::printf("  %-22s %8.3f ms (x%.2f)   sphere phong 96x48: %s\n", label.c_str(), median(times),
+                    median(ratios(t, first, label, nullptr)), finest.c_str());
+    }
+}
+
+// A trade the bench exists to show: how much faster `under` is than `over` at one shade model.
+struct Trade {
+    const char* name;
+    std::string over, under;
+    const char* shade;
+};
+
+// Prints a trade as the median (and range) of per-configuration ratios, and what the faster one gives up: its error
+// against the truth less the other's, per configuration. Returns its "speedups" entry; null where no configuration
+// has both lanes.
+JsonDocument print_trade(const Table& t, const Trade& trade) {
+    const std::vector<double> r = ratios(t, trade.over, trade.under, trade.shade);
+    if (r.empty()) return nullptr;
+    const auto [lo, hi] = std::minmax_element(r.begin(), r.end());
+    double worst_rmse_change = 0;
+    int worst_lsb_change = 0;
+    std::vector<double> rmse_changes;
+    for (const auto& [slow, fast] : row_pairs(t, trade.over, trade.under, trade.shade)) {
+        rmse_changes.push_back(fast->rmse - slow->rmse);
+        worst_rmse_change = std::max(worst_rmse_change, fast->rmse - slow->rmse);
+        worst_lsb_change = std::max(worst_lsb_change, fast->max_lsb - slow->max_lsb);
+    }
+    const double rmse_change = median(rmse_changes);
+    std::printf("  speed-up, %s: x%.2f median over %zu configurations (x%.2f..x%.2f); error against the truth: RMSE "
+                "%+.3f LSB median (worst %+.3f), max LSB worst %+d\n",
+                trade.name, median(r), r.size(), *lo, *hi, rmse_change, worst_rmse_change, worst_lsb_change);
+    return JsonDocument::object({{"trade", trade.name},
+                                 {"faster", trade.under},
+                                 {"than", trade.over},
+                                 {"shade", trade.shade},
+                                 {"median_ratio", median(r)},
+                                 {"min_ratio", *lo},
+                                 {"max_ratio", *hi},
+                                 {"configurations", r.size()},
+                                 {"rmse_change_median", rmse_change},
+                                 {"rmse_change_worst", worst_rmse_change},
+                                 {"max_lsb_change_worst", worst_lsb_change}});
 }
 
 // The summary: per lane the median time over all configurations and the median of per-configuration ratios to
 // the first backend; then the trades the bench exists to show. Rows are [lane][configuration]. Returns the trades
-// as the JSON array's entries.
-std::string print_summary(const std::vector<Row>& rows, const std::vector<std::string>& labels, std::size_t count,
-                          const std::string& first) {
-    // Per backend: median time over all configurations, and the median of per-configuration ratios to the first.
+// as bench.json's "speedups" array.
+JsonDocument print_summary(const std::vector<Row>& rows, const std::vector<std::string>& labels, std::size_t count,
+                           const std::string& first) {
     std::printf("\nmedian time per frame over %zu configurations (x = median of %s / backend per configuration), and "
                 "error at phong, finest:\n", count, first.c_str());
-    // The rows of two lanes on the same configurations (of one shade model, or all).
-    auto row_pairs = [&](const std::string& over, const std::string& under, const char* shade) {
-        std::vector<std::pair<const Row*, const Row*>> pairs;
-        for (std::size_t c = 0; c < count; ++c) {
-            const Row *a = nullptr, *b = nullptr;
-            for (std::size_t l = 0; l < labels.size(); ++l) {
-                if (labels[l] == over) a = &rows[l * count + c];
-                if (labels[l] == under) b = &rows[l * count + c];
-            }
-            if (a && b && (!shade || rows[c].shade == shade)) pairs.emplace_back(a, b);
-        }
-        return pairs;
-    };
-    auto ratio_of = [&](const std::string& over, const std::string& under, const char* shade) {
-        std::vector<double> ratios;
-        for (const auto& [a, b] : row_pairs(over, under, shade)) ratios.push_back(a->median_ms / std::max(b->median_ms, 1e-6));
-        return ratios;
-    };
-    std::string summary_json;
-    for (const auto& label : labels) {
-        std::vector<double> t;
-        std::string finest;
-        for (const Row& r : rows)
-            if (r.backend == label) {
-                t.push_back(r.median_ms);
-                if (r.scene == "sphere" && r.shade == "phong" && r.tessellation == "96x48") {
-                    char buf[96];
-                    std::snprintf(buf, sizeof buf, "max %d LSB, RMSE %.2f", r.max_lsb, r.rmse);
-                    finest = buf;
-                }
-            }
-        std::printf("  %-22s %8.3f ms (x%.2f)   sphere phong 96x48: %s\n", label.c_str(), median(t),
-                    median(ratio_of(first, label, nullptr)), finest.c_str());
-    }
-    // The two trades the bench exists to show, as medians (and ranges) of per-configuration ratios.
-    struct Trade { const char* name; std::string over, under; const char* shade; };
+    const Table table{rows, labels, count};
+    print_lane_medians(table, first);
     const std::vector<Trade> trades = {
         {"shim:fast over shim:llvmpipe, smooth", "shim:llvmpipe", "shim:fast", "smooth"},
         {"shim:fast over shim:llvmpipe, flat", "shim:llvmpipe", "shim:fast", "flat"},
@@ -200,33 +273,222 @@ std::string print_summary(const std::vector<Row>& rows, const std::vector<std::s
         {"specialised over generic lighting, smooth", kGenericLabel, "shim:llvmpipe", "smooth"},
         {"specialised over generic lighting, flat", kGenericLabel, "shim:llvmpipe", "flat"},
     };
-    for (const Trade& trade : trades) {
-        std::vector<double> r = ratio_of(trade.over, trade.under, trade.shade);
-        if (r.empty()) continue;
-        const auto [lo, hi] = std::minmax_element(r.begin(), r.end());
-        // What the faster one gives up: its error against the truth less the other's, per configuration.
-        double rmse_change = 0, worst_rmse_change = 0;
-        int worst_lsb_change = 0;
-        std::vector<double> rmse_changes;
-        for (const auto& [slow, fast] : row_pairs(trade.over, trade.under, trade.shade)) {
-            rmse_changes.push_back(fast->rmse - slow->rmse);
-            worst_rmse_change = std::max(worst_rmse_change, fast->rmse - slow->rmse);
-            worst_lsb_change = std::max(worst_lsb_change, fast->max_lsb - slow->max_lsb);
-        }
-        rmse_change = median(rmse_changes);
-        std::printf("  speed-up, %s: x%.2f median over %zu configurations (x%.2f..x%.2f); error against the truth: RMSE "
-                    "%+.3f LSB median (worst %+.3f), max LSB worst %+d\n",
-                    trade.name, median(r), r.size(), *lo, *hi, rmse_change, worst_rmse_change, worst_lsb_change);
-        char b[512];
-        std::snprintf(b, sizeof b, "%s    {\"trade\": \"%s\", \"faster\": \"%s\", \"than\": \"%s\", \"shade\": \"%s\", "
-                                   "\"median_ratio\": %.4f, \"min_ratio\": %.4f, \"max_ratio\": %.4f, \"configurations\": %zu, "
-                                   "\"rmse_change_median\": %.4f, \"rmse_change_worst\": %.4f, \"max_lsb_change_worst\": %d}",
-                      summary_json.empty() ? "" : ",\n", trade.name, trade.under.c_str(), trade.over.c_str(), trade.shade,
-                      median(r), *lo, *hi, r.size(), rmse_change, worst_rmse_change, worst_lsb_change);
-        summary_json += b;
-    }
+    JsonDocument speedups = JsonDocument::array();
+    for (const Trade& trade : trades)
+        if (JsonDocument entry = print_trade(table, trade); !entry.is_null()) speedups.push_back(std::move(entry));
+    return speedups;
+}
 
-    return summary_json;
+// One row of bench.csv, in the order of its header.
+std::string csv_line(const Row& r) {
+    char b[512];
+    std::snprintf(b, sizeof b, "%s,%s,%s,%s,%.4f,%.4f,%.4f,%d,%.4f,%.4f\n", r.scene.c_str(), r.tessellation.c_str(),
+                  r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms, r.min_ms, r.max_lsb, r.rmse, r.percent_over_1);
+    return b;
+}
+
+// bench.json (schema ffconform-bench/1): the run's parameters, the trades, then every row, [lane][configuration].
+JsonDocument bench_json(const BenchOptions& options, JsonDocument speedups, const std::vector<Row>& rows) {
+    JsonDocument doc = JsonDocument::object();
+    doc["schema"] = "ffconform-bench/1";
+    doc["size"] = options.size;
+    doc["repeat"] = options.repeat;
+    doc["truth"] = "shim:spec, shade_model phong, finest tessellation";
+    doc["speedups"] = std::move(speedups);
+    JsonDocument& out = doc["rows"] = JsonDocument::array();
+    for (const Row& r : rows)
+        out.push_back(JsonDocument::object({{"scene", r.scene},
+                                            {"tessellation", r.tessellation},
+                                            {"shade", r.shade},
+                                            {"backend", r.backend},
+                                            {"first_ms", r.first_ms},
+                                            {"median_ms", r.median_ms},
+                                            {"min_ms", r.min_ms},
+                                            {"max_lsb", r.max_lsb},
+                                            {"rmse_lsb", r.rmse},
+                                            {"percent_over_1_lsb", r.percent_over_1}}));
+    return doc;
+}
+
+// What bench writes into --out, and all a folder may hold for bench to write there again.
+constexpr const char* kCsvFile = "bench.csv";
+constexpr const char* kJsonFile = "bench.json";
+constexpr const char* kSvgFile = "pareto.svg";
+
+// Prints a step's error in the house form; the caller says which exit code it means.
+int fail(const Error& error, int exit_code) {
+    std::fprintf(stderr, "ffconform: bench: %s\n", error.message.c_str());
+    return exit_code;
+}
+
+// The flags' ranges and the backends' names, before anything is started or written.
+Status validate_options(const BenchOptions& options, const std::vector<std::string>& backends) {
+    if (options.size < 8 || options.size > 2048)
+        return Error{"--size " + std::to_string(options.size) + ": expected 8..2048 pixels"};
+    if (options.repeat < 1 || options.repeat > 1000)
+        return Error{"--repeat " + std::to_string(options.repeat) + ": expected 1..1000"};
+    for (const auto& b : backends)
+        if (auto spec = parse_backend_name(b); !spec) return spec.error();
+    return Ok{};
+}
+
+// The one CPU of every worker: --cpu as given if this process may run on it, the highest-numbered allowed CPU
+// for kCpuAuto, or kCpuUnpinned.
+Result<int> worker_cpu(int requested) {
+    if (requested == BenchOptions::kCpuUnpinned) return requested;
+    const std::vector<int> cpus = allowed_cpus();
+    if (requested == BenchOptions::kCpuAuto) return cpus.empty() ? BenchOptions::kCpuUnpinned : cpus.back();
+    if (std::find(cpus.begin(), cpus.end(), requested) != cpus.end()) return requested;
+    std::string list;
+    for (int c : cpus) list += (list.empty() ? "" : " ") + std::to_string(c);
+    return Error{"--cpu " + std::to_string(requested) + ": not a CPU this process may run on; expected one of: " + list +
+                 ", or -1 for none"};
+}
+
+// The output folder: new, or holding only what an earlier bench wrote, so that nothing else is overwritten.
+Status check_out_folder(const std::string& out) {
+    const std::set<std::string> ours = {kCsvFile, kJsonFile, kSvgFile};
+    std::error_code ec;
+    if (!fs::exists(out, ec)) return Ok{};
+    if (!fs::is_directory(out, ec))
+        return Error{"--out " + out + ": exists and is not a folder; expected a new folder or one an earlier bench wrote"};
+    for (const auto& entry : fs::directory_iterator(out, ec))
+        if (const std::string name = entry.path().filename().string(); !ours.count(name))
+            return Error{"--out " + out + ": the folder holds \"" + name +
+                         "\", which ffconform bench did not write; choose a new folder (nothing was changed)"};
+    return Ok{};
+}
+
+// One configuration (a row of every lane) and the case it renders.
+struct Config {
+    std::string scene, tessellation, shade;
+    Case c;
+};
+
+// The cases: scene x tessellation x shade, and the truth of each scene.
+struct Workload {
+    std::vector<Config> configs;             // in bench_configs' order
+    std::map<std::string, Case> truth_cases; // by scene
+};
+
+Result<Workload> load_workload(int size) {
+    Workload work;
+    for (const BenchConfig& b : bench_configs(size)) {
+        auto cases = load_scene_text(b.text, b.scene);
+        if (!cases) return cases.error();
+        if (b.truth) work.truth_cases.emplace(b.scene, (*cases)[0]);
+        else work.configs.push_back({b.scene, b.tessellation, b.shade, (*cases)[0]});
+    }
+    return work;
+}
+
+// The truth of each scene: shim:spec, per-pixel, finest; its worker is gone before the lanes start.
+Result<std::map<std::string, Image>> render_truth(const std::string& executable,
+                                                   const std::map<std::string, Case>& truth_cases, double timeout_s,
+                                                   int cpu) {
+    Worker w;
+    WorkerStart start = w.start(executable, "shim:spec", timeout_s, cpu);
+    if (!start.ok) return Error{"shim:spec: " + start.message};
+    std::map<std::string, Image> truth;
+    for (const auto& [name, c] : truth_cases) {
+        RenderOutcome out = w.render(c.canonical, c.width, c.height, timeout_s);
+        if (out.kind != RenderOutcome::Kind::ok) return Error{"truth of " + name + ": " + out.message};
+        truth[name] = std::move(out.image);
+    }
+    return truth;
+}
+
+// A backend's worker, started once and kept for every configuration.
+struct Lane {
+    std::string label;
+    Worker worker;
+};
+
+// Every backend's worker, side by side on one CPU; beside shim:llvmpipe, the same profile with one generic
+// lighting program (FFSHIM_LIGHTING=generic, read when the worker starts): what specialising saves.
+Status start_lanes(std::deque<Lane>& lanes, const std::string& executable, const std::vector<std::string>& backends,
+                   double timeout_s, int cpu) {
+    for (const auto& backend : backends)
+        for (const bool generic : {false, true}) {
+            if (generic && backend != "shim:llvmpipe") continue;
+            Lane& lane = lanes.emplace_back();
+            lane.label = generic ? kGenericLabel : backend;
+            if (generic) ::setenv("FFSHIM_LIGHTING", "generic", 1);
+            WorkerStart start = lane.worker.start(executable, backend, timeout_s, cpu);
+            if (generic) ::unsetenv("FFSHIM_LIGHTING");
+            if (!start.ok) return Error{lane.label + ": " + start.message};
+        }
+    return Ok{};
+}
+
+// One configuration on every lane, a row per lane (in the lanes' order), against the scene's `truth`.
+// Round 0: every lane's first frame of the configuration (a fresh state: llvmpipe compiles its shaders now).
+// Then rounds of a few frames per lane in a row, the lanes' order rotating per configuration (`c`) and per round, so
+// that every lane's frames spread over the same stretch of time and no backend always follows the same one; the
+// machine's drift (these machines are shared) falls on all of them alike. The lanes share one CPU, so a lane's
+// first frame after another lane's refills the caches the other one evicted: it is not timed (kWarmFrames), and the
+// next kTimedFrames are. A round's frames of a lane are one request, rendered back to back (the image of the last
+// one comes back): the transfer of an image through the pipe, which evicts as much as a small frame touches, falls
+// between rounds, not between timed frames.
+Result<std::vector<Row>> measure_configuration(std::deque<Lane>& lanes, const Config& cfg, std::size_t c,
+                                               const Image& truth, int repeat, double timeout_s) {
+    constexpr int kWarmFrames = 1, kTimedFrames = 3;
+    std::vector<Row> rows(lanes.size());
+    std::vector<std::vector<double>> times(lanes.size());
+    int timed = 0;
+    for (int round = 0; round == 0 || timed < repeat; ++round) {
+        const int count = round == 0 ? 1 : std::min(kTimedFrames, repeat - timed);
+        const int first = round == 0 ? 0 : kWarmFrames; // frames of the request not timed
+        for (std::size_t k = 0; k < lanes.size(); ++k) {
+            const std::size_t l = (c + k + static_cast<std::size_t>(round)) % lanes.size();
+            RenderOutcome out = lanes[l].worker.render(cfg.c.canonical, cfg.c.width, cfg.c.height, timeout_s, first + count);
+            if (out.kind != RenderOutcome::Kind::ok) return Error{cfg.c.id + " on " + lanes[l].label + ": " + out.message};
+            Row& row = rows[l];
+            if (round == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, out.ms};
+            else times[l].insert(times[l].end(), out.frame_ms.begin() + first, out.frame_ms.end());
+            if (round > 0 && timed + count == repeat) measure_error(truth, out.image, row);
+        }
+        if (round > 0) timed += count;
+    }
+    for (std::size_t l = 0; l < lanes.size(); ++l) {
+        rows[l].median_ms = median(times[l]);
+        rows[l].min_ms = *std::min_element(times[l].begin(), times[l].end());
+    }
+    return rows;
+}
+
+// Every configuration on every lane, the table on stdout as it goes. Returns the rows, [lane][configuration].
+Result<std::vector<Row>> measure_all(std::deque<Lane>& lanes, const std::vector<Config>& configs,
+                                     std::map<std::string, Image>& truth, const BenchOptions& options) {
+    std::printf("%-11s %-8s %-7s %-22s %10s %10s %10s %8s %8s %9s\n", "scene", "tess", "shade", "backend", "first ms",
+                "median ms", "min ms", "max LSB", "RMSE", "% >1 LSB");
+    std::vector<Row> rows(configs.size() * lanes.size());
+    for (std::size_t c = 0; c < configs.size(); ++c) {
+        auto measured = measure_configuration(lanes, configs[c], c, truth[configs[c].scene], options.repeat, options.timeout_s);
+        if (!measured) return measured.error();
+        for (std::size_t l = 0; l < lanes.size(); ++l) {
+            const Row& row = rows[l * configs.size() + c] = (*measured)[l];
+            std::printf("%-11s %-8s %-7s %-22s %10.3f %10.3f %10.3f %8d %8.2f %9.2f\n", row.scene.c_str(),
+                        row.tessellation.c_str(), row.shade.c_str(), row.backend.c_str(), row.first_ms, row.median_ms,
+                        row.min_ms, row.max_lsb, row.rmse, row.percent_over_1);
+        }
+        std::fflush(stdout);
+    }
+    return rows;
+}
+
+// bench.csv, bench.json and pareto.svg into `out`, each atomically, stopping at the first that fails.
+Status write_outputs(const BenchOptions& options, const std::vector<Row>& rows, const std::vector<std::string>& labels,
+                     JsonDocument speedups) {
+    std::string csv = "scene,tessellation,shade,backend,first_ms,median_ms,min_ms,max_lsb,rmse_lsb,percent_over_1_lsb\n";
+    for (const Row& r : rows) csv += csv_line(r);
+    std::error_code ec;
+    fs::create_directories(options.out, ec);
+    const fs::path out(options.out);
+    Status st = write_file_atomically((out / kCsvFile).string(), csv);
+    if (st) st = write_json_file((out / kJsonFile).string(), bench_json(options, std::move(speedups), rows));
+    if (st) st = write_file_atomically((out / kSvgFile).string(), pareto_svg(rows, labels));
+    return st;
 }
 
 } // namespace
@@ -235,163 +497,27 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
     std::vector<std::string> backends = options.backends;
     if (backends.empty())
         backends = {"mesa:llvmpipe", "mesa:softpipe", "shim:llvmpipe", "shim:softpipe", "shim:spec", "shim:fast"};
-    if (options.size < 8 || options.size > 2048)
-        return std::fprintf(stderr, "ffconform: bench: --size %d: expected 8..2048 pixels\n", options.size), kExitBadInput;
-    if (options.repeat < 1 || options.repeat > 1000)
-        return std::fprintf(stderr, "ffconform: bench: --repeat %d: expected 1..1000\n", options.repeat), kExitBadInput;
-    for (const auto& b : backends)
-        if (auto spec = parse_backend_name(b); !spec)
-            return std::fprintf(stderr, "ffconform: bench: %s\n", spec.error().message.c_str()), kExitBadInput;
-    // The one CPU of every worker.
-    int cpu = options.cpu;
-    if (cpu != BenchOptions::kCpuUnpinned) {
-        const std::vector<int> cpus = allowed_cpus();
-        if (cpu == BenchOptions::kCpuAuto) {
-            cpu = cpus.empty() ? BenchOptions::kCpuUnpinned : cpus.back();
-        } else if (std::find(cpus.begin(), cpus.end(), cpu) == cpus.end()) {
-            std::string list;
-            for (int c : cpus) list += (list.empty() ? "" : " ") + std::to_string(c);
-            return std::fprintf(stderr, "ffconform: bench: --cpu %d: not a CPU this process may run on; expected one of: %s, "
-                                        "or -1 for none\n", cpu, list.c_str()), kExitBadInput;
-        }
-    }
-    // The output folder: new, or holding only what an earlier bench wrote.
-    const std::set<std::string> ours = {"bench.csv", "bench.json", "pareto.svg"};
-    std::error_code ec;
-    if (fs::exists(options.out, ec)) {
-        if (!fs::is_directory(options.out, ec))
-            return std::fprintf(stderr, "ffconform: bench: --out %s: exists and is not a folder; expected a new folder or one "
-                                        "an earlier bench wrote\n", options.out.c_str()), kExitBadInput;
-        for (const auto& entry : fs::directory_iterator(options.out, ec))
-            if (!ours.count(entry.path().filename().string()))
-                return std::fprintf(stderr, "ffconform: bench: --out %s: the folder holds \"%s\", which ffconform bench did not "
-                                            "write; choose a new folder (nothing was changed)\n",
-                                    options.out.c_str(), entry.path().filename().string().c_str()), kExitBadInput;
-    }
+    if (Status valid = validate_options(options, backends); !valid) return fail(valid.error(), kExitBadInput);
+    Result<int> cpu = worker_cpu(options.cpu);
+    if (!cpu) return fail(cpu.error(), kExitBadInput);
+    if (Status folder = check_out_folder(options.out); !folder) return fail(folder.error(), kExitBadInput);
 
-    // Cases: scene x tessellation x shade, and the truth of each scene.
-    struct Config { std::string scene, tessellation, shade; Case c; };
-    std::vector<Config> configs;
-    std::map<std::string, Case> truth_case;
-    for (const BenchConfig& b : bench_configs(options.size)) {
-        auto cases = load_scene_text(b.text, b.scene);
-        if (!cases) return std::fprintf(stderr, "ffconform: bench: %s\n", cases.error().message.c_str()), kExitBackend;
-        if (b.truth) truth_case.emplace(b.scene, (*cases)[0]);
-        else configs.push_back({b.scene, b.tessellation, b.shade, (*cases)[0]});
-    }
-
-    // The truth: shim:spec, per-pixel, finest.
-    std::map<std::string, Image> truth;
-    {
-        Worker w;
-        WorkerStart start = w.start(executable, "shim:spec", options.timeout_s, cpu);
-        if (!start.ok) return std::fprintf(stderr, "ffconform: bench: shim:spec: %s\n", start.message.c_str()), kExitBackend;
-        for (const auto& [name, c] : truth_case) {
-            RenderOutcome out = w.render(c.canonical, c.width, c.height, options.timeout_s);
-            if (out.kind != RenderOutcome::Kind::ok)
-                return std::fprintf(stderr, "ffconform: bench: truth of %s: %s\n", name.c_str(), out.message.c_str()), kExitBackend;
-            truth[name] = std::move(out.image);
-        }
-    }
-
-    // Every backend's worker runs side by side, on one CPU: each configuration goes round the backends in turn, a
-    // few frames each (see below), so the machine's drift (these machines are shared) falls on all of them alike. Beside
-    // shim:llvmpipe, the same profile with one generic lighting program (FFSHIM_LIGHTING=generic): what
-    // specialising saves.
-    struct Lane {
-        std::string label, backend;
-        bool generic = false;
-        Worker worker;
-    };
-    std::deque<Lane> lanes; // Worker stays where it was started
-    auto add_lane = [&](const std::string& label, const std::string& backend, bool generic) {
-        Lane& lane = lanes.emplace_back();
-        lane.label = label;
-        lane.backend = backend;
-        lane.generic = generic;
-    };
-    for (const auto& backend : backends) {
-        add_lane(backend, backend, false);
-        if (backend == "shim:llvmpipe") add_lane(kGenericLabel, backend, true);
-    }
-    for (Lane& lane : lanes) {
-        if (lane.generic) ::setenv("FFSHIM_LIGHTING", "generic", 1);
-        WorkerStart start = lane.worker.start(executable, lane.backend, options.timeout_s, cpu);
-        if (lane.generic) ::unsetenv("FFSHIM_LIGHTING");
-        if (!start.ok) return std::fprintf(stderr, "ffconform: bench: %s: %s\n", lane.label.c_str(), start.message.c_str()), kExitBackend;
-    }
-    if (cpu >= 0) std::printf("every worker on CPU %d (--cpu)\n", cpu);
-    std::printf("%-11s %-8s %-7s %-22s %10s %10s %10s %8s %8s %9s\n", "scene", "tess", "shade", "backend", "first ms",
-                "median ms", "min ms", "max LSB", "RMSE", "% >1 LSB");
-    std::vector<Row> rows(configs.size() * lanes.size()); // [lane][configuration]
-    for (std::size_t c = 0; c < configs.size(); ++c) {
-        const Config& cfg = configs[c];
-        std::vector<std::vector<double>> times(lanes.size());
-        // Round 0: every lane's first frame of the configuration (a fresh state: llvmpipe compiles its shaders now).
-        // Then rounds of a few frames per lane in a row, the lanes' order rotating per configuration and per round, so
-        // that every lane's frames spread over the same stretch of time and no backend always follows the same one.
-        // The lanes share one CPU, so a lane's first frame after another lane's refills the caches the other one
-        // evicted: it is not timed (kWarmFrames), and the next kTimedFrames are. A round's frames of a lane are one
-        // request, rendered back to back (the image of the last one comes back): the transfer of an image through the
-        // pipe, which evicts as much as a small frame touches, falls between rounds, not between timed frames.
-        constexpr int kWarmFrames = 1, kTimedFrames = 3;
-        int timed = 0;
-        for (int round = 0; round == 0 || timed < options.repeat; ++round) {
-            const int count = round == 0 ? 1 : std::min(kTimedFrames, options.repeat - timed);
-            const int first = round == 0 ? 0 : kWarmFrames; // frames of the request not timed
-            for (std::size_t k = 0; k < lanes.size(); ++k) {
-                const std::size_t l = (c + k + static_cast<std::size_t>(round)) % lanes.size();
-                RenderOutcome out =
-                    lanes[l].worker.render(cfg.c.canonical, cfg.c.width, cfg.c.height, options.timeout_s, first + count);
-                if (out.kind != RenderOutcome::Kind::ok)
-                    return std::fprintf(stderr, "ffconform: bench: %s on %s: %s\n", cfg.c.id.c_str(),
-                                        lanes[l].label.c_str(), out.message.c_str()), kExitBackend;
-                Row& row = rows[l * configs.size() + c];
-                if (round == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, out.ms};
-                else times[l].insert(times[l].end(), out.frame_ms.begin() + first, out.frame_ms.end());
-                if (round > 0 && timed + count == options.repeat) measure_error(truth[cfg.scene], out.image, row);
-            }
-            if (round > 0) timed += count;
-        }
-        for (std::size_t l = 0; l < lanes.size(); ++l) {
-            Row& row = rows[l * configs.size() + c];
-            row.median_ms = median(times[l]);
-            row.min_ms = *std::min_element(times[l].begin(), times[l].end());
-            std::printf("%-11s %-8s %-7s %-22s %10.3f %10.3f %10.3f %8d %8.2f %9.2f\n", row.scene.c_str(), row.tessellation.c_str(),
-                        row.shade.c_str(), row.backend.c_str(), row.first_ms, row.median_ms, row.min_ms, row.max_lsb, row.rmse,
-                        row.percent_over_1);
-        }
-        std::fflush(stdout);
-    }
+    Result<Workload> work = load_workload(options.size);
+    if (!work) return fail(work.error(), kExitBackend);
+    auto truth = render_truth(executable, work->truth_cases, options.timeout_s, *cpu);
+    if (!truth) return fail(truth.error(), kExitBackend);
+    std::deque<Lane> lanes; // a Worker stays where it was started
+    if (Status started = start_lanes(lanes, executable, backends, options.timeout_s, *cpu); !started)
+        return fail(started.error(), kExitBackend);
+    if (*cpu >= 0) std::printf("every worker on CPU %d (--cpu)\n", *cpu);
+    auto rows = measure_all(lanes, work->configs, *truth, options);
+    if (!rows) return fail(rows.error(), kExitBackend);
 
     std::vector<std::string> labels;
     for (const Lane& lane : lanes) labels.push_back(lane.label);
-    const std::string summary_json = print_summary(rows, labels, configs.size(), backends[0]);
-
-    std::string csv = "scene,tessellation,shade,backend,first_ms,median_ms,min_ms,max_lsb,rmse_lsb,percent_over_1_lsb\n";
-    std::string json = "{\n  \"schema\": \"ffconform-bench/1\",\n  \"size\": " + std::to_string(options.size) +
-                       ",\n  \"repeat\": " + std::to_string(options.repeat) +
-                       ",\n  \"truth\": \"shim:spec, shade_model phong, finest tessellation\",\n  \"speedups\": [\n" +
-                       summary_json + "\n  ],\n  \"rows\": [\n";
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-        const Row& r = rows[i];
-        char b[512];
-        std::snprintf(b, sizeof b, "%s,%s,%s,%s,%.4f,%.4f,%.4f,%d,%.4f,%.4f\n", r.scene.c_str(), r.tessellation.c_str(),
-                      r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms, r.min_ms, r.max_lsb, r.rmse, r.percent_over_1);
-        csv += b;
-        std::snprintf(b, sizeof b,
-                      "    {\"scene\": \"%s\", \"tessellation\": \"%s\", \"shade\": \"%s\", \"backend\": \"%s\", \"first_ms\": %.4f, "
-                      "\"median_ms\": %.4f, \"min_ms\": %.4f, \"max_lsb\": %d, \"rmse_lsb\": %.4f, \"percent_over_1_lsb\": %.4f}%s\n",
-                      r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms, r.min_ms,
-                      r.max_lsb, r.rmse, r.percent_over_1, i + 1 < rows.size() ? "," : "");
-        json += b;
-    }
-    json += "  ]\n}\n";
-    fs::create_directories(options.out, ec);
-    for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
-             {"bench.csv", csv}, {"bench.json", json}, {"pareto.svg", pareto_svg(rows, labels)}})
-        if (auto st = write_file_atomically((fs::path(options.out) / name).string(), text); !st)
-            return std::fprintf(stderr, "ffconform: bench: %s\n", st.error().message.c_str()), kExitBadInput;
+    JsonDocument speedups = print_summary(*rows, labels, work->configs.size(), backends[0]);
+    if (Status written = write_outputs(options, *rows, labels, std::move(speedups)); !written)
+        return fail(written.error(), kExitBadInput);
     std::printf("ffconform: bench: %s/bench.csv, bench.json, pareto.svg\n", options.out.c_str());
     return kExitPass;
 }
