@@ -2,9 +2,9 @@
 // GlTable entry, render each case into a caller-owned buffer (RGBA8, then float), read coverage from
 // the stencil buffer.
 #include "ffconform/backend.h"
-#include "ffconform/gl_table.h"
+#include "ffconform/gl_resolve.h"
+#include "ffconform/glsl_lighting.h"
 #include "ffconform/replay.h"
-#include "phong_program.h"
 
 #include <dlfcn.h>
 #include <link.h>
@@ -14,7 +14,6 @@
 #include <cstring>
 #include <memory>
 #include <string>
-#include <unordered_map>
 
 namespace ffc {
 
@@ -33,29 +32,6 @@ using VoidFn = void (*)();
 using SetPerPixelLightingFn = void (*)(GLboolean enable); // the shim's ffshim_set_per_pixel_lighting
 using SetSpecularModelFn = void (*)(GLint model);          // the shim's ffshim_set_specular_model
 constexpr GLint kShimSpecularBlinn = 0, kShimSpecularPhong = 1; // FFSHIM_SPECULAR_BLINN, _PHONG (ffshim/api.h)
-constexpr GLenum kVertexProgramTwoSide = 0x8643;            // GL_VERTEX_PROGRAM_TWO_SIDE (GL 2.0)
-
-// The GL 2.0 calls the "phong" program needs; optional (a GL 1.x library renders no phong case).
-struct GlslEntryPoints {
-    GLuint (*CreateShader)(GLenum) = nullptr;
-    void (*ShaderSource)(GLuint, GLsizei, const char* const*, const GLint*) = nullptr;
-    void (*CompileShader)(GLuint) = nullptr;
-    void (*GetShaderiv)(GLuint, GLenum, GLint*) = nullptr;
-    void (*GetShaderInfoLog)(GLuint, GLsizei, GLsizei*, char*) = nullptr;
-    GLuint (*CreateProgram)() = nullptr;
-    void (*AttachShader)(GLuint, GLuint) = nullptr;
-    void (*LinkProgram)(GLuint) = nullptr;
-    void (*GetProgramiv)(GLuint, GLenum, GLint*) = nullptr;
-    void (*GetProgramInfoLog)(GLuint, GLsizei, GLsizei*, char*) = nullptr;
-    void (*UseProgram)(GLuint) = nullptr;
-    void (*DeleteShader)(GLuint) = nullptr;
-    void (*DeleteProgram)(GLuint) = nullptr;
-};
-constexpr const char* kGlslNames[] = {"glCreateShader",  "glShaderSource",     "glCompileShader", "glGetShaderiv",
-                                      "glGetShaderInfoLog", "glCreateProgram", "glAttachShader",  "glLinkProgram",
-                                      "glGetProgramiv",  "glGetProgramInfoLog", "glUseProgram",   "glDeleteShader",
-                                      "glDeleteProgram"};
-static_assert(sizeof(GlslEntryPoints) == sizeof(kGlslNames) / sizeof(kGlslNames[0]) * sizeof(void*));
 
 class OsmesaBackend final : public Backend {
   public:
@@ -90,34 +66,28 @@ class OsmesaBackend final : public Backend {
         auto get_proc = reinterpret_cast<GetProcAddressFn>(dlsym(handle_, "OSMesaGetProcAddress"));
         if (!error.message.empty()) return false;
 
-        auto resolve = [&](const char* symbol) -> void* {
+        auto lookup = [&](const char* symbol) -> void* {
             void* address = dlsym(handle_, symbol);
-            if (!address && get_proc) address = get_proc(symbol);
-            if (!address && error.message.empty())
-                error = {true, spec.name + ": not an OSMesa library: \"" + identity_.library +
-                                   "\" provides no " + symbol + "; expected every GL 1.x entry point"};
-            return address;
+            return address || !get_proc ? address : get_proc(symbol);
         };
-        void** slots = gl_table_slots(gl_);
-        for (int i = 0; i < kGlTableSize; ++i) slots[i] = resolve(kGlTableNames[i]);
-        push_attrib_ = reinterpret_cast<PushAttribFn>(resolve("glPushAttrib"));
-        pop_attrib_ = reinterpret_cast<VoidFn>(resolve("glPopAttrib"));
-        if (!error.message.empty()) return false;
-        bool has_glsl = true;
-        void** glsl_slots = reinterpret_cast<void**>(&glsl_);
-        for (std::size_t i = 0; i < sizeof(kGlslNames) / sizeof(kGlslNames[0]); ++i) {
-            glsl_slots[i] = dlsym(handle_, kGlslNames[i]);
-            if (!glsl_slots[i] && get_proc) glsl_slots[i] = get_proc(kGlslNames[i]);
-            has_glsl = has_glsl && glsl_slots[i];
+        auto not_osmesa = [&](const std::string& what) {
+            error = {true, spec.name + ": not an OSMesa library: \"" + identity_.library + "\" " + what +
+                               "; expected every GL 1.x entry point"};
+        };
+        if (auto status = resolve_gl_table(lookup, gl_); !status) {
+            not_osmesa(status.error().message);
+            return false;
+        }
+        push_attrib_ = reinterpret_cast<PushAttribFn>(lookup("glPushAttrib"));
+        pop_attrib_ = reinterpret_cast<VoidFn>(lookup("glPopAttrib"));
+        if (!push_attrib_ || !pop_attrib_) {
+            not_osmesa(std::string("provides no ") + (push_attrib_ ? "glPopAttrib" : "glPushAttrib"));
+            return false;
         }
         // The shim's drop-in library renders "phong" natively (it has no GLSL): its extension switches
         // per-pixel lighting on and off around the geometry. Real Mesa runs the GLSL program instead.
-        auto set_per_pixel = reinterpret_cast<SetPerPixelLightingFn>(dlsym(handle_, "ffshim_set_per_pixel_lighting"));
-        if (!set_per_pixel && get_proc)
-            set_per_pixel = reinterpret_cast<SetPerPixelLightingFn>(get_proc("ffshim_set_per_pixel_lighting"));
-        auto set_specular = reinterpret_cast<SetSpecularModelFn>(dlsym(handle_, "ffshim_set_specular_model"));
-        if (!set_specular && get_proc)
-            set_specular = reinterpret_cast<SetSpecularModelFn>(get_proc("ffshim_set_specular_model"));
+        auto set_per_pixel = reinterpret_cast<SetPerPixelLightingFn>(lookup("ffshim_set_per_pixel_lighting"));
+        auto set_specular = reinterpret_cast<SetSpecularModelFn>(lookup("ffshim_set_specular_model"));
         if (set_specular) {
             // The shim evaluates the Phong reflection model natively, per vertex and per fragment.
             set_specular_model_ = set_specular;
@@ -141,19 +111,10 @@ class OsmesaBackend final : public Backend {
             extensions_.end_per_pixel_lighting = [](void* self) {
                 static_cast<OsmesaBackend*>(self)->set_per_pixel_lighting_(GL_FALSE);
             };
-        } else if (has_glsl) {
-            extensions_.backend = this;
-            extensions_.begin_per_pixel_lighting = [](void* self, const PerPixelLighting& lighting) {
-                return static_cast<OsmesaBackend*>(self)->begin_phong(lighting);
-            };
-            extensions_.end_per_pixel_lighting = [](void* self) { static_cast<OsmesaBackend*>(self)->end_phong(); };
-            if (!set_specular) {
-                // Mesa: per fragment the phong program has the specular model; per vertex a vertex program does.
-                extensions_.begin_specular_model = [](void* self, const PerPixelLighting& lighting) {
-                    return static_cast<OsmesaBackend*>(self)->begin_specular_model(lighting);
-                };
-                extensions_.end_specular_model = [](void* self) { static_cast<OsmesaBackend*>(self)->end_phong(); };
-            }
+        } else if (!set_specular && (glsl_ = GlslLighting::open(lookup, gl_, spec.name))) {
+            // Mesa (no shim extension at all): the GLSL programs, per fragment with the specular model, per
+            // vertex for the specular model alone.
+            extensions_ = glsl_->extensions();
         }
 
         // 24 depth bits and 8 stencil bits: replay_case's precondition (coverage lives in the stencil).
@@ -215,7 +176,7 @@ class OsmesaBackend final : public Backend {
         gl_.PushMatrix();
         push_attrib_(GL_ALL_ATTRIB_BITS);
         Status status = replay_case(prepared, gl_, &extensions_);
-        if (!status && program_) end_phong();
+        if (!status && glsl_) glsl_->end();
         if (!status && set_per_pixel_lighting_) set_per_pixel_lighting_(GL_FALSE); // not in glPushAttrib's state
         if (!status && set_specular_model_) set_specular_model_(kShimSpecularBlinn);
         pop_attrib_();
@@ -225,84 +186,6 @@ class OsmesaBackend final : public Backend {
         gl_.PopMatrix();
         if (!status) return Error{identity_.name + ": " + status.error().message};
         return Ok{};
-    }
-
-    // shade_model "phong": the program for this lighting configuration, in use until end_phong. Programs
-    // are kept per configuration (their source text) for the worker's life: compiling and linking one costs
-    // llvmpipe ~100 ms, and a suite's phong cases share a few configurations. Values (colours, positions)
-    // are GL state the program reads, so a kept program serves every case of its configuration.
-    bool begin_phong(const PerPixelLighting& lighting) {
-        return use_program(phong_vertex_shader(lighting), phong_fragment_shader(lighting));
-    }
-    // specular_model "phong" (the only model replay asks for). Per vertex: the fixed-function vertex program in
-    // GLSL with the Phong reflection model (specular_vertex_shader), fragments fixed function, until end_phong.
-    // Per fragment: nothing here, begin_phong's program follows with lighting.specular_model. Unlit: nothing
-    // to change.
-    bool begin_specular_model(const PerPixelLighting& lighting) {
-        if (!lighting.per_vertex || !lighting.lighting) return true;
-        if (!use_program(specular_vertex_shader(lighting), std::string())) return false;
-        if (lighting.two_side) {
-            gl_.Enable(kVertexProgramTwoSide); // a vertex program's back colours are used only when enabled
-            two_side_ = true;
-        }
-        return true;
-    }
-    // Uses the program of these sources (no fragment shader when `fragment` is empty), linked once.
-    bool use_program(std::string vertex, std::string fragment) {
-        std::string key = vertex + '\0' + fragment;
-        auto kept = programs_.find(key);
-        if (kept == programs_.end()) {
-            const GLuint program = link(vertex, fragment);
-            if (!program) return false;
-            kept = programs_.emplace(std::move(key), program).first;
-        }
-        program_ = kept->second;
-        glsl_.UseProgram(program_);
-        return true;
-    }
-    void end_phong() {
-        if (!program_) return;
-        glsl_.UseProgram(0); // not part of glPushAttrib's state: restored here
-        program_ = 0;
-        if (two_side_) gl_.Disable(kVertexProgramTwoSide);
-        two_side_ = false;
-    }
-    GLuint link(const std::string& vertex, const std::string& fragment) {
-        const bool has_fragment = !fragment.empty();
-        GLuint shaders[2] = {compile(GL_VERTEX_SHADER, vertex), has_fragment ? compile(GL_FRAGMENT_SHADER, fragment) : 0};
-        if (!shaders[0] || (has_fragment && !shaders[1])) {
-            for (GLuint shader : shaders)
-                if (shader) glsl_.DeleteShader(shader);
-            return 0;
-        }
-        const GLuint program = glsl_.CreateProgram();
-        for (GLuint shader : shaders)
-            if (shader) glsl_.AttachShader(program, shader);
-        glsl_.LinkProgram(program);
-        for (GLuint shader : shaders)
-            if (shader) glsl_.DeleteShader(shader);
-        GLint linked = GL_FALSE;
-        glsl_.GetProgramiv(program, GL_LINK_STATUS, &linked);
-        if (linked) return program;
-        char log[2048] = {};
-        glsl_.GetProgramInfoLog(program, sizeof log, nullptr, log);
-        std::fprintf(stderr, "ffconform: %s: the phong program did not link: %s\n", identity_.name.c_str(), log);
-        glsl_.DeleteProgram(program);
-        return 0;
-    }
-    GLuint compile(GLenum kind, const std::string& source) {
-        GLuint shader = glsl_.CreateShader(kind);
-        const char* text = source.c_str();
-        glsl_.ShaderSource(shader, 1, &text, nullptr);
-        glsl_.CompileShader(shader);
-        GLint compiled = GL_FALSE;
-        glsl_.GetShaderiv(shader, GL_COMPILE_STATUS, &compiled);
-        if (compiled) return shader;
-        char log[2048] = {};
-        glsl_.GetShaderInfoLog(shader, sizeof log, nullptr, log);
-        std::fprintf(stderr, "ffconform: %s: the phong shader did not compile: %s\n", identity_.name.c_str(), log);
-        glsl_.DeleteShader(shader);
-        return 0;
     }
 
     // The file dlopen actually loaded (it searched the library path for a bare soname).
@@ -323,11 +206,8 @@ class OsmesaBackend final : public Backend {
     PushAttribFn push_attrib_ = nullptr;
     VoidFn pop_attrib_ = nullptr;
     GlTable gl_;
-    GlslEntryPoints glsl_;
+    std::unique_ptr<GlslLighting> glsl_; // Mesa's phong programs; null for the shim and GL 1.x libraries
     GlExtensions extensions_;
-    GLuint program_ = 0;                               // in use between begin_phong and end_phong
-    bool two_side_ = false;                            // GL_VERTEX_PROGRAM_TWO_SIDE enabled with program_
-    std::unordered_map<std::string, GLuint> programs_; // kept phong programs by their source text
     std::unique_ptr<PreparedCase> prepared_;
     SetPerPixelLightingFn set_per_pixel_lighting_ = nullptr;
     SetSpecularModelFn set_specular_model_ = nullptr;
