@@ -113,7 +113,7 @@ ffconform_add_suite(NAME extremes-fast SCENES ${PROJECT_SOURCE_DIR}/scenes/suite
 # The shim against Mesa in the same process: each Mesa driver is fixed per process, so softpipe has a
 # test program of its own.
 foreach(t IN ITEMS test_shim_raster test_shim_raster_softpipe test_shim_api)
-  ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api PkgConfig::OSMESA)
+  ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   target_compile_definitions(${t} PRIVATE FFSHIM_OSMESA_DIR="$<TARGET_FILE_DIR:ffshim_osmesa>")
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
@@ -124,7 +124,10 @@ set(avx2_test "test_shim_raster: shim:fast's raster under GALLIUM_OVERRIDE_CPU_C
 add_test(NAME ${avx2_test} COMMAND test_shim_raster "[fast]")
 set_tests_properties(${avx2_test} PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=avx")
 
+# The shim's per-pixel lighting and specular model against Mesa, both through their backends (mesa:llvmpipe,
+# shim:llvmpipe: the drop-in library), and the reference's per-vertex program on a Mesa context of its own.
 ffconform_add_test_program(test_shim_phong SOURCES test_shim_phong.cpp LIBS ffshim_api ffconform_reference ffconform_scenes PkgConfig::OSMESA)
+add_dependencies(test_shim_phong ffshim_osmesa)
 
 ffconform_add_test_program(test_shim_light
   SOURCES test_shim_light.cpp test_shim_light_mesa.cpp test_shim_light_generic.cpp test_shim_fast.cpp

@@ -1,10 +1,13 @@
 // One OSMesa context of either implementation, the system libOSMesa (Mesa) or the shim in process, each
-// rendering into its own buffer, for tests that replay the same GL calls on both and compare.
-// `Gl` is the test's table of GL entry points; the test defines `void resolve(Gl&, bool shim)`, which
-// fills it from the shim (ffshim::lookup) or from Mesa's exported functions.
+// rendering into its own buffer, for tests that issue the same GL calls on both and compare. The GL calls go
+// through the shipped ffc::GlTable, filled by the shipped resolver (ffconform/gl_resolve.h) from the one
+// lookup below.
 #pragma once
 
+#include "ffconform/gl_resolve.h"
 #include "ffshim/api.h"
+
+#include <catch2/catch.hpp>
 
 #include <GL/gl.h>
 #include <GL/osmesa.h>
@@ -12,44 +15,41 @@
 #include <cstdint>
 #include <vector>
 
-// Defines `void resolve(Gl& gl, bool shim)` from a test's X-macro list of GL entry points.
-#define FFSHIM_GL_FROM_SHIM(n) gl.n = reinterpret_cast<decltype(gl.n)>(ffshim::lookup("gl" #n));
-#define FFSHIM_GL_FROM_MESA(n) gl.n = &gl##n;
-#define FFSHIM_DEFINE_RESOLVE(GL_FUNCS)                                                                      \
-    void resolve(Gl& gl, bool shim) {                                                                        \
-        if (shim) {                                                                                          \
-            GL_FUNCS(FFSHIM_GL_FROM_SHIM)                                                                    \
-        } else {                                                                                             \
-            GL_FUNCS(FFSHIM_GL_FROM_MESA)                                                                    \
-        }                                                                                                    \
-    }
+// Where one implementation keeps the function of a GL or OSMesa name: the shim in process (ffshim::lookup, the
+// pointers its drop-in libOSMesa.so.8 exports) or the system libOSMesa (OSMesaGetProcAddress, which knows the
+// OSMesa calls and every GL entry point). nullptr when it has none.
+inline void* gl_entry_point(bool shim, const char* name) {
+    return shim ? ffshim::lookup(name) : reinterpret_cast<void*>(OSMesaGetProcAddress(name));
+}
+template <class Fn> Fn gl_entry_point(bool shim, const char* name) {
+    return reinterpret_cast<Fn>(gl_entry_point(shim, name));
+}
+inline ffc::GlLookup gl_lookup(bool shim) {
+    return [shim](const char* name) { return gl_entry_point(shim, name); };
+}
 
-template <class Gl> struct OsmesaTarget {
+struct OsmesaTarget {
     bool shim;
     GLenum type;
     int w, h;
-    Gl gl;
+    ffc::GlTable gl;
     OSMesaContext ctx = nullptr;
     std::vector<std::uint8_t> rgba8;
     std::vector<float> rgba32f;
-    decltype(&OSMesaMakeCurrent) make_current = nullptr;
-    decltype(&OSMesaDestroyContext) destroy = nullptr;
+    decltype(&OSMesaMakeCurrent) make_current = gl_entry_point<decltype(&OSMesaMakeCurrent)>(shim, "OSMesaMakeCurrent");
+    decltype(&OSMesaDestroyContext) destroy =
+        gl_entry_point<decltype(&OSMesaDestroyContext)>(shim, "OSMesaDestroyContext");
 
     // profile: the shim's ("llvmpipe", "softpipe", "spec"); ignored for Mesa.
     OsmesaTarget(bool is_shim, GLenum t, int width, int height, const char* profile)
         : shim(is_shim), type(t), w(width), h(height) {
-        decltype(&OSMesaCreateContextExt) create;
-        if (shim) {
-            create = reinterpret_cast<decltype(create)>(ffshim::lookup("OSMesaCreateContextExt"));
-            make_current = reinterpret_cast<decltype(make_current)>(ffshim::lookup("OSMesaMakeCurrent"));
-            destroy = reinterpret_cast<decltype(destroy)>(ffshim::lookup("OSMesaDestroyContext"));
-        } else {
-            create = &OSMesaCreateContextExt;
-            make_current = &OSMesaMakeCurrent;
-            destroy = &OSMesaDestroyContext;
-        }
-        resolve(gl, shim);
-        ctx = create(OSMESA_RGBA, 24, 8, 0, nullptr);
+        const auto resolved = ffc::resolve_gl_table(gl_lookup(shim), gl);
+        if (!resolved) FAIL((shim ? "the shim " : "Mesa ") << resolved.error().message);
+        REQUIRE(make_current);
+        REQUIRE(destroy);
+        ctx = gl_entry_point<decltype(&OSMesaCreateContextExt)>(shim, "OSMesaCreateContextExt")(OSMESA_RGBA, 24, 8, 0,
+                                                                                                nullptr);
+        REQUIRE(ctx);
         if (shim) ffshim_select_profile(ctx, profile);
         if (type == GL_FLOAT) rgba32f.assign(std::size_t(w) * std::size_t(h) * 4, 0.0f);
         else rgba8.assign(std::size_t(w) * std::size_t(h) * 4, 0);

@@ -1,23 +1,23 @@
 // Shade model "phong" (per-pixel lighting): the shim's fragment lighting against Mesa 22.3 llvmpipe running
-// the reference's own GLSL program (reference/src/phong_program.cpp) in the same process. Each scene is
-// drawn with the same GL calls on both; Mesa additionally uses the program, the shim
-// ffshim_set_per_pixel_lighting(GL_TRUE). Tolerance: 1 LSB in RGBA8 and identical coverage (the scene
-// files' phong tolerance); the float framebuffer's largest difference is measured and printed.
+// the reference's own GLSL program (reference/src/phong_program.cpp), both through the code that ships: each
+// scene is an ffc::scene::Scene rendered by the backends "mesa:llvmpipe" and "shim:llvmpipe"
+// (ffc::open_osmesa_backend, replay_case), so Mesa uses the reference's program and the shim its
+// ffshim_set_per_pixel_lighting exactly as `ffconform run` does. Tolerance: 1 LSB in RGBA8 and identical
+// coverage (the scene files' phong tolerance); the float framebuffer's largest difference is measured and printed.
 // specular_model "phong" (the Phong reflection model, (r.v)^s): the shim's vertex stage and fragment lighting
 // against Mesa running the reference's per-vertex program (specular_vertex_shader) and phong program, the
 // shim's values against hand-computed ones, and the per-vertex program with blinn against Mesa's own fixed
 // function.
-#include "ffshim/api.h"
+#include "ffconform/backend.h"
+#include "ffconform/glsl_lighting.h"
+#include "ffconform/replay.h"
+#include "ffconform/scene.h"
 #include "ffshim/vertex_stage.h"
 #include "shim_mesa_target.h"
-
-#include "../reference/src/phong_program.h"
 
 #include <catch2/catch.hpp>
 
 #include <GL/gl.h>
-#include <GL/glext.h>
-#include <GL/osmesa.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,44 +25,19 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace {
 
-// Mesa's driver is chosen once per process: fix it before the first context.
+// Mesa's driver is chosen once per process: fix it before the first context (the "mesa:llvmpipe" backend
+// sets the same; the per-vertex program test also opens a Mesa context of its own).
 const bool kDriverSet = [] {
     setenv("GALLIUM_DRIVER", "llvmpipe", 1);
     return true;
 }();
-
-#define GL_FUNCS(X)                                                                                         \
-    X(Enable) X(Disable) X(ShadeModel) X(FrontFace) X(CullFace) X(DepthFunc) X(Viewport) X(ClearColor)       \
-    X(ClearDepth) X(ClearStencil) X(Clear) X(StencilFunc) X(StencilOp) X(MatrixMode) X(LoadIdentity)         \
-    X(Frustum) X(Ortho) X(Translatef) X(Rotatef) X(Scalef) X(Begin) X(End) X(Color4f) X(Normal3f) X(Vertex3f) \
-    X(Finish) X(ReadPixels) X(GetError) X(Lightfv) X(Lightf) X(LightModeli) X(LightModelfv) X(Materialfv)    \
-    X(Materialf) X(ColorMaterial)
-
-struct Gl {
-#define X(n) decltype(&gl##n) n = nullptr;
-    GL_FUNCS(X)
-#undef X
-};
-
-// The GL 2.0 calls of the reference program, from the system libOSMesa.
-struct Glsl {
-    PFNGLCREATESHADERPROC CreateShader = nullptr;
-    PFNGLSHADERSOURCEPROC ShaderSource = nullptr;
-    PFNGLCOMPILESHADERPROC CompileShader = nullptr;
-    PFNGLGETSHADERIVPROC GetShaderiv = nullptr;
-    PFNGLCREATEPROGRAMPROC CreateProgram = nullptr;
-    PFNGLATTACHSHADERPROC AttachShader = nullptr;
-    PFNGLLINKPROGRAMPROC LinkProgram = nullptr;
-    PFNGLGETPROGRAMIVPROC GetProgramiv = nullptr;
-    PFNGLUSEPROGRAMPROC UseProgram = nullptr;
-    PFNGLDELETEPROGRAMPROC DeleteProgram = nullptr;
-    PFNGLDELETESHADERPROC DeleteShader = nullptr;
-};
 
 struct LightDesc {
     int index = 0;
@@ -98,271 +73,209 @@ struct PhongScene {
     bool flat = false;       // glShadeModel(GL_FLAT), per vertex only
 };
 
-// The reference's specialisation key, as scenes/src/replay.cpp derives it from a scene.
-ffc::PerPixelLighting key_of(const PhongScene& s) {
-    ffc::PerPixelLighting p;
-    p.lighting = s.lighting;
-    for (const LightDesc& l : s.lights) {
-        const auto i = static_cast<std::size_t>(l.index);
-        p.light_mask = static_cast<std::uint8_t>(p.light_mask | (1u << i));
-        p.positional[i] = l.position[3] != 0.0f;
-        p.spot[i] = l.spot_cutoff != 180.0f;
-        p.attenuated[i] = p.positional[i] && (l.attenuation[0] != 1.0f || l.attenuation[1] != 0.0f ||
-                                              l.attenuation[2] != 0.0f);
-    }
-    p.local_viewer = s.local_viewer;
-    p.two_side = s.two_side;
-    p.separate_specular = s.separate;
-    p.color_material = s.color_material;
-    p.color_material_face = s.cm_face;
-    p.color_material_mode = s.cm_mode;
-    p.specular_model = s.specular;
-    p.per_vertex = s.per_vertex;
-    return p;
+using ffc::scene::Object;
+
+// One vertex of a "triangles" object: its colour (varying over the surface, partly outside [0, 1], for the
+// colour material scenes), its normal as given (not unit length) and its position.
+void vertex(Object& o, float x, float y, float z, float nx, float ny, float nz, float scale = 1.0f) {
+    o.colors.push_back({0.5f + 0.6f * x, 0.5f + 0.5f * y, 0.5f - 0.4f * z, 0.75f + 0.2f * x});
+    o.given_normals.push_back({nx, ny, nz});
+    o.positions.push_back({scale * x, scale * y, scale * z});
 }
 
-// A vertex colour that varies over the surface (colour material scenes), partly outside [0, 1].
-void vertex_color(const Gl& gl, float x, float y, float z) {
-    gl.Color4f(0.5f + 0.6f * x, 0.5f + 0.5f * y, 0.5f - 0.4f * z, 0.75f + 0.2f * x);
+Object triangles() {
+    Object o;
+    o.type = ffc::scene::ObjectType::Triangles;
+    return o;
 }
 
-void sphere(const Gl& gl, float radius, int stacks, int slices) {
+Object sphere(float radius, int stacks, int slices) {
     const float pi = 3.14159265f;
-    gl.Begin(GL_TRIANGLES);
-    auto vertex = [&](int i, int j) {
+    Object o = triangles();
+    auto corner = [&](int i, int j) {
         const float theta = pi * float(i) / float(stacks), phi = 2 * pi * float(j) / float(slices);
         const float x = std::sin(theta) * std::cos(phi), y = std::cos(theta), z = std::sin(theta) * std::sin(phi);
-        vertex_color(gl, x, y, z);
-        gl.Normal3f(x, y, z);
-        gl.Vertex3f(radius * x, radius * y, radius * z);
+        vertex(o, x, y, z, x, y, z, radius);
     };
     for (int i = 0; i < stacks; ++i)
         for (int j = 0; j < slices; ++j) {
-            vertex(i, j), vertex(i + 1, j), vertex(i + 1, j + 1);
-            vertex(i, j), vertex(i + 1, j + 1), vertex(i, j + 1);
+            corner(i, j), corner(i + 1, j), corner(i + 1, j + 1);
+            corner(i, j), corner(i + 1, j + 1), corner(i, j + 1);
         }
-    gl.End();
+    return o;
 }
 
 // An n x n grid over [x0, x1] x [y0, y1] at depth z with normal (0, 0, nz) tilted by the position, so the
 // interpolated normal varies; ccw or cw winding.
-void plane(const Gl& gl, float x0, float x1, float y0, float y1, float z, float nz, bool ccw, int n = 8) {
-    gl.Begin(GL_TRIANGLES);
-    auto vertex = [&](int i, int j) {
+Object plane(float x0, float x1, float y0, float y1, float z, float nz, bool ccw, int n = 8) {
+    Object o = triangles();
+    auto corner = [&](int i, int j) {
         const float x = x0 + (x1 - x0) * float(i) / float(n), y = y0 + (y1 - y0) * float(j) / float(n);
-        vertex_color(gl, x, y, z);
-        gl.Normal3f(0.3f * x, 0.3f * y, nz);
-        gl.Vertex3f(x, y, z);
+        vertex(o, x, y, z, 0.3f * x, 0.3f * y, nz);
     };
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
             if (ccw) {
-                vertex(i, j), vertex(i + 1, j), vertex(i + 1, j + 1);
-                vertex(i, j), vertex(i + 1, j + 1), vertex(i, j + 1);
+                corner(i, j), corner(i + 1, j), corner(i + 1, j + 1);
+                corner(i, j), corner(i + 1, j + 1), corner(i, j + 1);
             } else {
-                vertex(i, j), vertex(i + 1, j + 1), vertex(i + 1, j);
-                vertex(i, j), vertex(i, j + 1), vertex(i + 1, j + 1);
+                corner(i, j), corner(i + 1, j + 1), corner(i + 1, j);
+                corner(i, j), corner(i, j + 1), corner(i + 1, j + 1);
             }
         }
-    gl.End();
+    return o;
 }
 
-void apply_material(const Gl& gl, GLenum face, const MaterialDesc& m) {
-    gl.Materialfv(face, GL_AMBIENT, m.ambient);
-    gl.Materialfv(face, GL_DIFFUSE, m.diffuse);
-    gl.Materialfv(face, GL_SPECULAR, m.specular);
-    gl.Materialfv(face, GL_EMISSION, m.emission);
-    gl.Materialf(face, GL_SHININESS, m.shininess);
+template <std::size_t N> std::array<double, N> doubles(const float (&v)[N]) {
+    std::array<double, N> d{};
+    for (std::size_t i = 0; i < N; ++i) d[i] = v[i];
+    return d;
 }
 
-// The whole frame: state, then (between begin and end) the geometry.
-template <class Begin, class End>
-void draw_scene(const Gl& gl, const PhongScene& s, Begin begin, End end) {
-    gl.ClearColor(0, 0, 0, 0);
-    gl.ClearDepth(1.0);
-    gl.ClearStencil(0);
-    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-    gl.Enable(GL_STENCIL_TEST);
-    gl.StencilFunc(GL_ALWAYS, 1, 0xff);
-    gl.StencilOp(GL_KEEP, GL_KEEP, GL_INCR); // INCR: double hits would show as 2
-    gl.Enable(GL_DEPTH_TEST);
-    gl.MatrixMode(GL_PROJECTION);
-    gl.LoadIdentity();
-    if (s.perspective) gl.Frustum(-0.6, 0.6, -0.6, 0.6, 1.5, 10.0);
-    else gl.Ortho(-1.2, 1.2, -1.2, 1.2, -5, 5);
-    gl.MatrixMode(GL_MODELVIEW);
-    gl.LoadIdentity();
-    if (s.perspective) gl.Translatef(0, 0, -3.5f);
-    for (const LightDesc& l : s.lights) {
-        const GLenum L = GL_LIGHT0 + GLenum(l.index);
-        gl.Lightfv(L, GL_POSITION, l.position);
-        gl.Lightfv(L, GL_AMBIENT, l.ambient);
-        gl.Lightfv(L, GL_DIFFUSE, l.diffuse);
-        gl.Lightfv(L, GL_SPECULAR, l.specular);
-        gl.Lightfv(L, GL_SPOT_DIRECTION, l.spot_direction);
-        gl.Lightf(L, GL_SPOT_CUTOFF, l.spot_cutoff);
-        gl.Lightf(L, GL_SPOT_EXPONENT, l.spot_exponent);
-        gl.Lightf(L, GL_CONSTANT_ATTENUATION, l.attenuation[0]);
-        gl.Lightf(L, GL_LINEAR_ATTENUATION, l.attenuation[1]);
-        gl.Lightf(L, GL_QUADRATIC_ATTENUATION, l.attenuation[2]);
-        gl.Enable(L);
+ffc::scene::MaterialBlock material(const MaterialDesc& m) {
+    ffc::scene::MaterialBlock b;
+    b.ambient = doubles(m.ambient), b.diffuse = doubles(m.diffuse), b.specular = doubles(m.specular);
+    b.emission = doubles(m.emission), b.shininess = m.shininess;
+    return b;
+}
+
+// The scene a scene file would state for `s`, size x size pixels, validated as `ffconform` reads one: depth
+// test on, lights set in eye space (under the camera's translation with the perspective) before the two
+// rotations that give a real normal matrix.
+ffc::scene::Scene scene_of(const PhongScene& s, int size) {
+    using ffc::scene::MatrixOp;
+    using Kind = MatrixOp::Kind;
+    ffc::scene::Scene out;
+    out.name = "phong";
+    out.width = out.height = size;
+    out.depth_test = true;
+    const MatrixOp camera{Kind::Translate, {0, 0, -3.5}};
+    out.projection = {s.perspective ? MatrixOp{Kind::Frustum, {-0.6, 0.6, -0.6, 0.6, 1.5, 10.0}}
+                                    : MatrixOp{Kind::Ortho, {-1.2, 1.2, -1.2, 1.2, -5, 5}}};
+    if (s.perspective) out.modelview.push_back(camera);
+    out.modelview.push_back({Kind::Rotate, {20, 1, 0, 0}});
+    out.modelview.push_back({Kind::Rotate, {-15, 0, 1, 0}});
+    out.lighting = s.lighting;
+    for (const LightDesc& d : s.lights) {
+        ffc::scene::Light l = ffc::scene::default_light(d.index);
+        l.ambient = doubles(d.ambient), l.diffuse = doubles(d.diffuse), l.specular = doubles(d.specular);
+        l.position = doubles(d.position), l.spot_direction = doubles(d.spot_direction);
+        l.position_stated = l.spot_direction_stated = true;
+        l.spot_cutoff = d.spot_cutoff, l.spot_exponent = d.spot_exponent;
+        l.constant_attenuation = d.attenuation[0], l.linear_attenuation = d.attenuation[1];
+        l.quadratic_attenuation = d.attenuation[2];
+        if (s.perspective) {
+            l.space = ffc::scene::LightSpace::Ops;
+            l.space_ops = {camera};
+        }
+        out.lights.push_back(l);
     }
-    const float lm_ambient[4] = {0.15f, 0.1f, 0.2f, 1};
-    gl.LightModelfv(GL_LIGHT_MODEL_AMBIENT, lm_ambient);
-    if (s.local_viewer) gl.LightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, GL_TRUE);
-    if (s.two_side) gl.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
-    if (s.separate) gl.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SEPARATE_SPECULAR_COLOR);
-    apply_material(gl, GL_FRONT, s.front);
-    apply_material(gl, GL_BACK, s.back);
-    if (s.color_material) {
-        gl.ColorMaterial(s.cm_face, s.cm_mode);
-        gl.Enable(GL_COLOR_MATERIAL);
-    }
-    if (s.lighting) gl.Enable(GL_LIGHTING);
-    if (s.flat) gl.ShadeModel(GL_FLAT);
-    gl.Rotatef(20, 1, 0, 0); // a modelview that is not the identity: a real normal matrix
-    gl.Rotatef(-15, 0, 1, 0);
-    begin();
+    out.light_model_ambient = {0.15f, 0.1f, 0.2f, 1};
+    out.local_viewer = s.local_viewer;
+    out.two_side = s.two_side;
+    out.separate_specular = s.separate;
+    out.material_front = material(s.front);
+    out.material_back = material(s.back);
+    out.color_material = s.color_material;
+    out.color_material_face = s.cm_face;
+    out.color_material_mode = s.cm_mode;
+    using Shade = ffc::scene::Scene::Shade;
+    out.shade_model = !s.per_vertex ? Shade::Phong : s.flat ? Shade::Flat : Shade::Smooth;
+    out.specular_model =
+        s.specular == ffc::SpecularModel::phong ? ffc::scene::Scene::Specular::Phong : ffc::scene::Scene::Specular::Blinn;
     switch (s.geometry) {
-    case Geometry::sphere: sphere(gl, 1.0f, 12, 16); break;
-    case Geometry::plane: plane(gl, -1.1f, 1.1f, -1.1f, 1.1f, -0.2f, 1.0f, true); break;
+    case Geometry::sphere: out.objects = {sphere(1.0f, 12, 16)}; break;
+    case Geometry::plane: out.objects = {plane(-1.1f, 1.1f, -1.1f, 1.1f, -0.2f, 1.0f, true)}; break;
     case Geometry::facing_planes:
         // Left: front-facing; right: the same surface wound clockwise, so back-facing, normals away.
-        plane(gl, -1.1f, -0.05f, -1.0f, 1.0f, 0.0f, 1.0f, true, 6);
-        plane(gl, 0.05f, 1.1f, -1.0f, 1.0f, 0.0f, -1.0f, false, 6);
+        out.objects = {plane(-1.1f, -0.05f, -1.0f, 1.0f, 0.0f, 1.0f, true, 6),
+                       plane(0.05f, 1.1f, -1.0f, 1.0f, 0.0f, -1.0f, false, 6)};
         break;
     }
-    end();
-    gl.Finish();
+    auto parsed = ffc::scene::parse_canonical(ffc::scene::canonical_text(out), s.name);
+    if (!parsed) FAIL(parsed.error().message);
+    REQUIRE(*parsed == out);
+    return out;
 }
 
-FFSHIM_DEFINE_RESOLVE(GL_FUNCS)
-
-struct Target : OsmesaTarget<Gl> {
-    Glsl glsl;
-    void (*set_per_pixel)(GLboolean) = nullptr;
-    void (*set_specular)(GLint) = nullptr;
-
-    Target(bool is_shim, GLenum t, int width, int height) : OsmesaTarget<Gl>(is_shim, t, width, height, "llvmpipe") {
-        if (shim) {
-            set_per_pixel = reinterpret_cast<void (*)(GLboolean)>(ffshim::lookup("ffshim_set_per_pixel_lighting"));
-            set_specular = reinterpret_cast<void (*)(GLint)>(ffshim::lookup("ffshim_set_specular_model"));
-            return;
-        }
-#define GLSL(field, name) glsl.field = reinterpret_cast<decltype(glsl.field)>(OSMesaGetProcAddress(name));
-        GLSL(CreateShader, "glCreateShader") GLSL(ShaderSource, "glShaderSource")
-        GLSL(CompileShader, "glCompileShader") GLSL(GetShaderiv, "glGetShaderiv")
-        GLSL(CreateProgram, "glCreateProgram") GLSL(AttachShader, "glAttachShader")
-        GLSL(LinkProgram, "glLinkProgram") GLSL(GetProgramiv, "glGetProgramiv")
-        GLSL(UseProgram, "glUseProgram") GLSL(DeleteProgram, "glDeleteProgram")
-        GLSL(DeleteShader, "glDeleteShader")
-#undef GLSL
+// A backend of this process by name, opened once and kept for the process's life (never destroyed: Mesa's
+// exit handlers run before static destructors would).
+ffc::Backend& backend(const std::string& name) {
+    static auto* opened = new std::map<std::string, std::unique_ptr<ffc::Backend>>();
+    std::unique_ptr<ffc::Backend>& b = (*opened)[name];
+    if (!b) {
+        auto spec = ffc::parse_backend_name(name);
+        if (!spec) FAIL(spec.error().message);
+        ffc::OpenError error;
+        b = ffc::open_osmesa_backend(*spec, error);
+        if (!b) FAIL(error.message);
     }
+    return *b;
+}
 
-    // The reference's program for the key: per vertex the vertex shader alone (fixed-function fragments).
-    GLuint program(const ffc::PerPixelLighting& key) {
-        const std::string src[2] = {key.per_vertex ? ffc::specular_vertex_shader(key) : ffc::phong_vertex_shader(key),
-                                    key.per_vertex ? std::string() : ffc::phong_fragment_shader(key)};
-        const GLenum kinds[2] = {GL_VERTEX_SHADER, GL_FRAGMENT_SHADER};
-        const GLuint p = glsl.CreateProgram();
-        for (int k = 0; k < 2; ++k) {
-            if (src[k].empty()) continue;
-            const GLuint sh = glsl.CreateShader(kinds[k]);
-            const char* text = src[k].c_str();
-            glsl.ShaderSource(sh, 1, &text, nullptr);
-            glsl.CompileShader(sh);
-            GLint ok = GL_FALSE;
-            glsl.GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-            if (!ok) return 0;
-            glsl.AttachShader(p, sh);
-            glsl.DeleteShader(sh);
-        }
-        glsl.LinkProgram(p);
-        GLint linked = GL_FALSE;
-        glsl.GetProgramiv(p, GL_LINK_STATUS, &linked);
-        return linked ? p : 0;
-    }
+ffc::Image render(const std::string& backend_name, const PhongScene& s, int size) {
+    auto frame = backend(backend_name).render(scene_of(s, size));
+    if (!frame) FAIL(backend_name << ": " << s.name << ": " << frame.error().message);
+    return std::move(*frame);
+}
 
-    // Renders the scene per pixel, or per vertex with its specular model; returns false when Mesa cannot build
-    // the program. fixed_function: Mesa without any program (per vertex only).
-    bool render(const PhongScene& s, bool fixed_function = false) {
-        const GLint model = s.specular == ffc::SpecularModel::phong ? FFSHIM_SPECULAR_PHONG : FFSHIM_SPECULAR_BLINN;
-        if (shim) {
-            draw_scene(
-                gl, s,
-                [&] {
-                    set_specular(model);
-                    if (!s.per_vertex) set_per_pixel(GL_TRUE);
-                },
-                [&] {
-                    set_per_pixel(GL_FALSE);
-                    set_specular(FFSHIM_SPECULAR_BLINN);
-                });
-            return true;
-        }
-        if (fixed_function) {
-            draw_scene(gl, s, [] {}, [] {});
-            return true;
-        }
-        const GLuint p = program(key_of(s));
-        if (!p) return false;
-        const bool two_side = s.per_vertex && s.two_side; // a vertex program's back colours need the enable
-        draw_scene(
-            gl, s,
-            [&] {
-                glsl.UseProgram(p);
-                if (two_side) gl.Enable(GL_VERTEX_PROGRAM_TWO_SIDE);
-            },
-            [&] {
-                glsl.UseProgram(0);
-                if (two_side) gl.Disable(GL_VERTEX_PROGRAM_TWO_SIDE);
-            });
-        glsl.DeleteProgram(p);
-        return true;
+// replay_case asks for a program only for specular_model "phong"; this asks the reference's per-vertex program
+// (GlslLighting::begin_per_vertex) for GL's own blinn term instead.
+bool begin_blinn_program(void* glsl, const ffc::PerPixelLighting& lighting) {
+    ffc::PerPixelLighting blinn = lighting;
+    blinn.specular_model = ffc::SpecularModel::blinn;
+    return static_cast<ffc::GlslLighting*>(glsl)->begin_per_vertex(blinn);
+}
+
+// Mesa with the reference's per-vertex program (specular_vertex_shader) and GL's blinn term, on a context of
+// its own: no backend runs that program with blinn, so the frame is replayed here on the shipped table with
+// the shipped GlslLighting, the replay's own PerPixelLighting (ffc::per_pixel_lighting_of) choosing it.
+ffc::Image render_blinn_program(const PhongScene& s, int size) {
+    PhongScene phong = s;
+    phong.specular = ffc::SpecularModel::phong; // so that replay_case asks for the program
+    const ffc::scene::Scene scene = scene_of(phong, size);
+    REQUIRE(ffc::per_pixel_lighting_of(scene).per_vertex);
+    ffc::Image image = ffc::blank_image(size, size);
+    // A context per buffer type, each starting from GL's initial state (replay_case does not restore it).
+    for (GLenum type : {GLenum(GL_UNSIGNED_BYTE), GLenum(GL_FLOAT)}) {
+        OsmesaTarget mesa(false, type, size, size, "llvmpipe");
+        auto glsl = ffc::GlslLighting::open(gl_lookup(false), mesa.gl, "mesa:llvmpipe");
+        REQUIRE(glsl);
+        ffc::GlExtensions extensions = glsl->extensions();
+        extensions.begin_specular_model = begin_blinn_program;
+        const auto replayed = ffc::replay_case(scene, mesa.gl, &extensions);
+        if (!replayed) FAIL(s.name << ": " << replayed.error().message);
+        if (type == GL_FLOAT) image.rgba_float = mesa.rgba32f;
+        else image.rgba8 = mesa.rgba8, image.coverage = mesa.stencil();
     }
-    std::vector<std::uint8_t> stencil() const {
-        std::vector<std::uint8_t> st(std::size_t(w) * h);
-        gl.ReadPixels(0, 0, w, h, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, st.data());
-        return st;
-    }
-};
+    return image;
+}
 
 struct Diff {
     std::size_t pixels = 0, covered = 0, differing = 0, coverage_mismatch = 0, lit = 0;
     int max_lsb = 0;
     double float_max_abs = 0;
-    GLenum error[2] = {GL_NO_ERROR, GL_NO_ERROR};
 };
 
-// Renders on both and compares: RGBA8 (LSB) or float (absolute difference), and the stencil coverage.
-// mesa_fixed_function: the "shim" side is Mesa's fixed function instead (per-vertex scenes only).
-Diff compare(const PhongScene& s, GLenum type, int size = 128, bool mesa_fixed_function = false) {
-    Target mesa(false, type, size, size), shim(!mesa_fixed_function, type, size, size);
+// Compares two frames: RGBA8 (LSB) or float (absolute difference), and the stencil coverage. `mesa` is the
+// reference (its pixels decide what is covered and lit).
+Diff compare(const ffc::Image& mesa, const ffc::Image& other, GLenum type) {
     Diff d;
-    d.pixels = std::size_t(size) * size;
-    std::vector<std::uint8_t> st[2];
-    Target* t[2] = {&mesa, &shim};
-    for (int k = 0; k < 2; ++k) {
-        t[k]->make_current(t[k]->ctx, type == GL_FLOAT ? static_cast<void*>(t[k]->rgba32f.data())
-                                                       : static_cast<void*>(t[k]->rgba8.data()),
-                           type, size, size);
-        REQUIRE(t[k]->render(s, k == 1 && mesa_fixed_function));
-        st[k] = t[k]->stencil();
-        d.error[k] = t[k]->gl.GetError();
-    }
+    d.pixels = mesa.pixel_count();
+    REQUIRE(other.pixel_count() == d.pixels);
     for (std::size_t i = 0; i < d.pixels; ++i) {
-        bool same = st[0][i] == st[1][i];
+        bool same = mesa.coverage[i] == other.coverage[i];
         d.coverage_mismatch += !same;
-        d.covered += st[0][i] != 0;
+        d.covered += mesa.coverage[i] != 0;
         bool lit = false;
-        for (int c = 0; c < 4; ++c) {
+        for (std::size_t c = 0; c < 4; ++c) {
             if (type == GL_FLOAT) {
-                const double a = mesa.rgba32f[i * 4 + c], b = shim.rgba32f[i * 4 + c];
-                if (std::memcmp(&mesa.rgba32f[i * 4 + c], &shim.rgba32f[i * 4 + c], 4) != 0) same = false;
+                const double a = mesa.rgba_float[i * 4 + c], b = other.rgba_float[i * 4 + c];
+                if (std::memcmp(&mesa.rgba_float[i * 4 + c], &other.rgba_float[i * 4 + c], 4) != 0) same = false;
                 d.float_max_abs = std::max(d.float_max_abs, std::fabs(a - b));
                 lit = lit || (c < 3 && a > 0.02);
             } else {
-                const int a = mesa.rgba8[i * 4 + c], b = shim.rgba8[i * 4 + c];
+                const int a = mesa.rgba8[i * 4 + c], b = other.rgba8[i * 4 + c];
                 d.max_lsb = std::max(d.max_lsb, std::abs(a - b));
                 if (a != b) same = false;
                 lit = lit || (c < 3 && a > 5);
@@ -372,6 +285,14 @@ Diff compare(const PhongScene& s, GLenum type, int size = 128, bool mesa_fixed_f
         d.differing += !same;
     }
     return d;
+}
+
+// Mesa with the reference's programs against the shim, both through their backends.
+struct Frames {
+    ffc::Image mesa, shim;
+};
+Frames render_both(const PhongScene& s, int size = 128) {
+    return {render("mesa:llvmpipe", s, size), render("shim:llvmpipe", s, size)};
 }
 
 void report(const PhongScene& s, GLenum type, const Diff& d) {
@@ -511,16 +432,15 @@ TEST_CASE("per-pixel lighting matches Mesa's GLSL phong program within 1 LSB wit
     const int i = GENERATE_COPY(range(0, int(all.size())));
     const PhongScene& s = all[std::size_t(i)];
     CAPTURE(s.name);
-    const Diff d = compare(s, GL_UNSIGNED_BYTE);
+    const Frames frames = render_both(s); // a GL error fails the render
+    const Diff d = compare(frames.mesa, frames.shim, GL_UNSIGNED_BYTE);
     report(s, GL_UNSIGNED_BYTE, d);
-    CHECK(d.error[0] == GL_NO_ERROR);
-    CHECK(d.error[1] == GL_NO_ERROR);
     REQUIRE(d.covered > d.pixels / 8); // the scene draws something
     CHECK(d.lit > d.covered / 4);       // and lights it
     CHECK(d.coverage_mismatch == 0);
     CHECK(d.max_lsb <= 1); // tolerance: 1 LSB (the scene files' phong tolerance)
 
-    const Diff f = compare(s, GL_FLOAT);
+    const Diff f = compare(frames.mesa, frames.shim, GL_FLOAT);
     report(s, GL_FLOAT, f);
     CHECK(f.coverage_mismatch == 0);
     CHECK(f.float_max_abs <= 1.0 / 255.0);
@@ -529,24 +449,17 @@ TEST_CASE("per-pixel lighting matches Mesa's GLSL phong program within 1 LSB wit
 TEST_CASE("per-pixel lighting is not Gouraud shading, and switching it off restores Gouraud", "[shim][phong]") {
     PhongScene s = scenes()[10]; // perspective sphere: a sharp highlight
     REQUIRE(std::string(s.name) == "perspective sphere");
-    auto render = [&](bool per_pixel, bool toggle_back) {
-        Target t(true, GL_UNSIGNED_BYTE, 96, 96);
-        draw_scene(t.gl, s, [&] { t.set_per_pixel(per_pixel ? GL_TRUE : GL_FALSE); },
-                   [&] { if (toggle_back) t.set_per_pixel(GL_FALSE); });
-        CHECK(t.gl.GetError() == GL_NO_ERROR);
-        return t.rgba8;
-    };
-    const auto gouraud = render(false, false);
-    const auto phong = render(true, true);
+    PhongScene smooth = s;
+    smooth.per_vertex = true; // shade_model smooth: Gouraud
+    const ffc::Image gouraud = render("shim:llvmpipe", smooth, 96);
+    const ffc::Image phong = render("shim:llvmpipe", s, 96);
     std::size_t differing = 0;
-    for (std::size_t k = 0; k < gouraud.size(); ++k) differing += gouraud[k] != phong[k];
-    CHECK(differing > gouraud.size() / 20);
+    for (std::size_t k = 0; k < gouraud.rgba8.size(); ++k) differing += gouraud.rgba8[k] != phong.rgba8[k];
+    CHECK(differing > gouraud.rgba8.size() / 20);
 
-    // Enabled, drawn, disabled, drawn again: the second frame is Gouraud.
-    Target t(true, GL_UNSIGNED_BYTE, 96, 96);
-    draw_scene(t.gl, s, [&] { t.set_per_pixel(GL_TRUE); }, [&] { t.set_per_pixel(GL_FALSE); });
-    draw_scene(t.gl, s, [] {}, [] {});
-    CHECK(t.rgba8 == gouraud);
+    // On the same context after the per-pixel frame (the backend switched it off after the geometry): Gouraud.
+    const ffc::Image again = render("shim:llvmpipe", smooth, 96);
+    CHECK(again.rgba8 == gouraud.rgba8);
 }
 
 namespace {
@@ -577,11 +490,10 @@ TEST_CASE("the Phong reflection model matches Mesa's GLSL programs per vertex an
     const int i = GENERATE_COPY(range(0, int(all.size())));
     const PhongScene& s = all[std::size_t(i)];
     CAPTURE(s.name, mode_name(s));
-    const Diff d = compare(s, GL_UNSIGNED_BYTE);
+    const Frames frames = render_both(s);
+    const Diff d = compare(frames.mesa, frames.shim, GL_UNSIGNED_BYTE);
     std::printf("[specular phong, %s] ", mode_name(s));
     report(s, GL_UNSIGNED_BYTE, d);
-    CHECK(d.error[0] == GL_NO_ERROR);
-    CHECK(d.error[1] == GL_NO_ERROR);
     REQUIRE(d.covered > d.pixels / 8);
     CHECK(d.lit > d.covered / 4);
     CHECK(d.coverage_mismatch == 0);
@@ -589,7 +501,7 @@ TEST_CASE("the Phong reflection model matches Mesa's GLSL programs per vertex an
     // perspective ("local viewer", "perspective sphere": 1 ulp on 1-2% of pixels, as with blinn there).
     CHECK(d.max_lsb == 0);
 
-    const Diff f = compare(s, GL_FLOAT);
+    const Diff f = compare(frames.mesa, frames.shim, GL_FLOAT);
     std::printf("[specular phong, %s] ", mode_name(s));
     report(s, GL_FLOAT, f);
     CHECK(f.coverage_mismatch == 0);
@@ -615,12 +527,12 @@ TEST_CASE("the per-vertex program with blinn is Mesa's fixed function, bit for b
     CAPTURE(s.name, s.flat);
     bool eye_space = s.local_viewer || s.separate;
     for (const LightDesc& l : s.lights) eye_space = eye_space || l.position[3] != 0 || l.spot_cutoff != 180;
+    const ffc::Image program = render_blinn_program(s, 96);
+    const ffc::Image fixed_function = render("mesa:llvmpipe", s, 96);
     for (GLenum type : {GLenum(GL_UNSIGNED_BYTE), GLenum(GL_FLOAT)}) {
-        const Diff d = compare(s, type, 96, true);
+        const Diff d = compare(program, fixed_function, type);
         std::printf("[blinn program vs fixed function, %s] ", s.flat ? "flat" : "smooth");
         report(s, type, d);
-        CHECK(d.error[0] == GL_NO_ERROR);
-        CHECK(d.error[1] == GL_NO_ERROR);
         CHECK(d.coverage_mismatch == 0);
         if (type == GL_UNSIGNED_BYTE || eye_space) CHECK(d.differing == 0);
         else CHECK(d.float_max_abs < 1e-5);
@@ -728,12 +640,9 @@ TEST_CASE("the shim's Phong specular per pixel differs from Blinn's where the mo
     PhongScene s = scenes()[0];
     s.lights[0].position[0] = -0.9f, s.lights[0].position[1] = 0.2f, s.lights[0].position[2] = 0.35f;
     auto render = [&](ffc::SpecularModel model) {
-        Target t(true, GL_UNSIGNED_BYTE, 96, 96);
         PhongScene m = s;
         m.specular = model;
-        REQUIRE(t.render(m));
-        CHECK(t.gl.GetError() == GL_NO_ERROR);
-        return t.rgba8;
+        return ::render("shim:llvmpipe", m, 96).rgba8;
     };
     const auto blinn = render(ffc::SpecularModel::blinn), phong = render(ffc::SpecularModel::phong);
     std::size_t differing = 0, bright[2] = {0, 0};

@@ -30,24 +30,12 @@ const bool kDriverSet = [] {
     return true;
 }();
 
-#define GL_FUNCS(X)                                                                                 \
-    X(Enable) X(Disable) X(ShadeModel) X(FrontFace) X(CullFace) X(DepthFunc) X(Viewport) X(ClearColor) \
-    X(ClearDepth) X(ClearStencil) X(Clear) X(StencilFunc) X(StencilOp) X(MatrixMode) X(LoadIdentity)   \
-    X(Frustum) X(Ortho) X(Translatef) X(Rotatef) X(Scalef) X(Begin) X(End) X(Color4f) X(Normal3f)      \
-    X(Vertex3f) X(Vertex4f) X(Finish) X(ReadPixels) X(GetError) X(GetString) X(Lightfv) X(LightModeli) \
-    X(Materialfv) X(DepthRange)
+// Every call the scenes make is in the shipped table (shim_mesa_target.h fills it for either implementation).
+using Gl = ffc::GlTable;
 
-struct Gl {
-#define X(n) decltype(&gl##n) n = nullptr;
-    GL_FUNCS(X)
-#undef X
-};
-
-FFSHIM_DEFINE_RESOLVE(GL_FUNCS)
-
-struct Target : OsmesaTarget<Gl> {
+struct Target : OsmesaTarget {
     Target(bool is_shim, GLenum t, int width, int height)
-        : OsmesaTarget<Gl>(is_shim, t, width, height, FFSHIM_RASTER_DRIVER) {}
+        : OsmesaTarget(is_shim, t, width, height, FFSHIM_RASTER_DRIVER) {}
 };
 
 struct Diff {
