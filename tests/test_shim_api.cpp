@@ -3,6 +3,7 @@
 // the attribute stack, display lists, and the drop-in libOSMesa.so.8 driven by a C program.
 #include "ffshim/api.h"
 #include "ffshim/cpu_caps.h"
+#include "shim_mesa_target.h"
 
 #include <catch2/catch.hpp>
 
@@ -41,41 +42,37 @@ struct Api {
 #undef X
 };
 
+// A context of either implementation with the wider table the scenarios need: queries, the attribute stack,
+// display lists and vertex arrays are beyond ffc::GlTable, which holds only what replay issues. Every entry,
+// and the OSMesa calls, come from the one shim-or-Mesa lookup of shim_mesa_target.h.
 struct Ctx {
     bool shim;
     Api gl;
     OSMesaContext ctx = nullptr;
     std::vector<std::uint8_t> buf;
     explicit Ctx(bool is_shim, int w = 32, int h = 32) : shim(is_shim), buf(std::size_t(w) * h * 4) {
-        if (shim) {
-#define X(n) gl.n = reinterpret_cast<decltype(gl.n)>(ffshim::lookup("gl" #n));
-            API_FUNCS(X)
+#define X(n)                                                                                                 \
+    gl.n = gl_entry_point<decltype(gl.n)>(shim, "gl" #n);                                                    \
+    if (!gl.n) FAIL((shim ? "the shim" : "Mesa") << " provides no gl" #n);
+        API_FUNCS(X)
 #undef X
-            auto create = reinterpret_cast<decltype(&OSMesaCreateContextExt)>(ffshim::lookup("OSMesaCreateContextExt"));
-            ctx = create(OSMESA_RGBA, 24, 8, 0, nullptr);
-        } else {
-#define X(n) gl.n = &gl##n;
-            API_FUNCS(X)
-#undef X
-            ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
-        }
+        ctx = osmesa<decltype(&OSMesaCreateContextExt)>("OSMesaCreateContextExt")(OSMESA_RGBA, 24, 8, 0, nullptr);
+        REQUIRE(ctx);
         make_current(buf.data(), GL_UNSIGNED_BYTE, w, h);
     }
-    // OSMesaMakeCurrent and OSMesaPixelStore of this context's implementation.
+    // An OSMesa call of this context's implementation.
+    template <class Fn> Fn osmesa(const char* name) const {
+        const Fn fn = gl_entry_point<Fn>(shim, name);
+        if (!fn) FAIL((shim ? "the shim" : "Mesa") << " provides no " << name);
+        return fn;
+    }
     bool make_current(void* buffer, GLenum type, int w, int h) const {
-        auto make = shim ? reinterpret_cast<decltype(&OSMesaMakeCurrent)>(ffshim::lookup("OSMesaMakeCurrent"))
-                         : &OSMesaMakeCurrent;
-        return make(ctx, buffer, type, w, h) == GL_TRUE;
+        return osmesa<decltype(&OSMesaMakeCurrent)>("OSMesaMakeCurrent")(ctx, buffer, type, w, h) == GL_TRUE;
     }
     void pixel_store(GLint pname, GLint value) const {
-        auto store = shim ? reinterpret_cast<decltype(&OSMesaPixelStore)>(ffshim::lookup("OSMesaPixelStore"))
-                          : &OSMesaPixelStore;
-        store(pname, value);
+        osmesa<decltype(&OSMesaPixelStore)>("OSMesaPixelStore")(pname, value);
     }
-    ~Ctx() {
-        if (shim) reinterpret_cast<decltype(&OSMesaDestroyContext)>(ffshim::lookup("OSMesaDestroyContext"))(ctx);
-        else OSMesaDestroyContext(ctx);
-    }
+    ~Ctx() { gl_entry_point<decltype(&OSMesaDestroyContext)>(shim, "OSMesaDestroyContext")(ctx); }
 };
 
 // What a scenario observes: GL errors and queried values, bit for bit.
