@@ -13,6 +13,7 @@
 #include <GL/osmesa.h>
 
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 // Where one implementation keeps the function of a GL or OSMesa name: the shim in process (ffshim::lookup, the
@@ -26,6 +27,15 @@ template <class Fn> Fn gl_entry_point(bool shim, const char* name) {
 }
 inline ffc::GlLookup gl_lookup(bool shim) {
     return [shim](const char* name) { return gl_entry_point(shim, name); };
+}
+
+// The current context is the implementation `shim` names (the shim's GL_RENDERER is "ffshim <profile> profile"):
+// a lookup that gave both sides the same one would compare it with itself and pass.
+inline void require_implementation(bool shim, const GLubyte* (*get_string)(GLenum)) {
+    const GLubyte* renderer = get_string(GL_RENDERER);
+    REQUIRE(renderer);
+    CAPTURE(reinterpret_cast<const char*>(renderer));
+    REQUIRE((std::strncmp(reinterpret_cast<const char*>(renderer), "ffshim ", 7) == 0) == shim);
 }
 
 struct OsmesaTarget {
@@ -54,6 +64,7 @@ struct OsmesaTarget {
         if (type == GL_FLOAT) rgba32f.assign(std::size_t(w) * std::size_t(h) * 4, 0.0f);
         else rgba8.assign(std::size_t(w) * std::size_t(h) * 4, 0);
         bind();
+        require_implementation(shim, gl.GetString);
     }
     ~OsmesaTarget() { destroy(ctx); }
     OsmesaTarget(const OsmesaTarget&) = delete;

@@ -59,6 +59,7 @@ struct Ctx {
         ctx = osmesa<decltype(&OSMesaCreateContextExt)>("OSMesaCreateContextExt")(OSMESA_RGBA, 24, 8, 0, nullptr);
         REQUIRE(ctx);
         make_current(buf.data(), GL_UNSIGNED_BYTE, w, h);
+        require_implementation(shim, gl.GetString);
     }
     // An OSMesa call of this context's implementation.
     template <class Fn> Fn osmesa(const char* name) const {
