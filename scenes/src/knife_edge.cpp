@@ -78,19 +78,16 @@ Result<std::optional<scene::Scene>> knife_edge_case(const scene::Scene& s, doubl
     }
     const bool per_pixel = s.shade_model == scene::Scene::Shade::Phong;
 
-    // The mask scene: the case's own frame (size, projection, modelview, depth and culling), unlit, on a black
-    // clear colour, its objects as the same triangles with per-vertex colours and their own transforms.
-    scene::Scene mask;
-    mask.name = s.name;
-    mask.width = s.width;
-    mask.height = s.height;
-    mask.depth_test = s.depth_test;
-    mask.depth_func = s.depth_func;
-    mask.cull_face = s.cull_face;
-    mask.cull_mode = s.cull_mode;
-    mask.front_face = s.front_face;
-    mask.projection = s.projection;
-    mask.modelview = s.modelview;
+    // The mask scene: the case's own frame (size, projection, modelview, depth and culling) with everything about
+    // lighting and colour put back to GL's initial state (unlit, a black clear colour), its objects then replaced
+    // by the same triangles with per-vertex colours and their own transforms.
+    scene::Scene mask = s;
+    for (const char* key : {"lighting", "lights", "light_model", "material", "color_material", "normalize",
+                            "rescale_normal", "shade_model", "specular_model", "color", "clear_color", "tolerance"}) {
+        auto reset = scene::with_default(mask, key);
+        if (!reset) return reset.error();
+        mask = std::move(*reset);
+    }
     std::vector<double> d[3];
     std::vector<scene::Object> objects;
     for (const auto& object : s.objects) {
@@ -121,8 +118,9 @@ Result<std::optional<scene::Scene>> knife_edge_case(const scene::Scene& s, doubl
         }
         objects.push_back(std::move(triangles));
     }
-    mask.objects = std::move(objects);
-    return std::optional<scene::Scene>(std::move(mask));
+    auto with_mask = scene::with_objects(mask, std::move(objects));
+    if (!with_mask) return with_mask.error();
+    return std::optional<scene::Scene>(std::move(*with_mask));
 }
 
 } // namespace ffc
