@@ -1,5 +1,5 @@
 // ffconform: does this renderer light and shade a scene exactly as Mesa does? The CLI: flags and
-// orchestration only; the work is in scenes/, reference/, compare/ and app/run.cpp.
+// orchestration only; the work is in core/, scenes/, reference/, compare/ and evaluate/.
 #include "bench.h"
 #include "curves.h"
 #include "run.h"

@@ -14,8 +14,8 @@
 namespace ffc {
 
 // A backend as a scene's "expect" names it: an exact backend name ("mesa:llvmpipe", "shim") or a family
-// ("shim:*": every backend of that kind). scenes/ checks only that it is a string; the CLI (app/run.cpp)
-// checks and matches it with the backend-name parser (ffconform/backend.h).
+// ("shim:*": every backend of that kind). scenes/ checks only that it is a string; evaluate/
+// (ffconform/evaluate.h) checks and matches it with the backend-name parser (ffconform/backend.h).
 struct BackendPattern {
     std::string text;  // as written
     std::string where; // "FILE:LINE:COL: error: KEYPATH" ("...: error: expect.finite[1]"): the start of an
