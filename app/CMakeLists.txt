@@ -6,7 +6,6 @@ target_include_directories(ffconform_bench_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_
 add_library(ffconform_app STATIC run.cpp bench.cpp curves.cpp)
 target_include_directories(ffconform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ffconform_app PUBLIC ffconform_bench_scenes ffconform_evaluate)
-target_link_libraries(ffconform_app PRIVATE nlohmann_json::nlohmann_json) # curves.cpp reads canonical cases
 target_compile_definitions(ffconform_app PRIVATE
   FFCONFORM_VERSION="${PROJECT_VERSION}" FFCONFORM_SUITES_DIR="${PROJECT_SOURCE_DIR}/scenes/suites")
 

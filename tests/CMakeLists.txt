@@ -131,6 +131,15 @@ set_tests_properties(${avx2_test} PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVE
 
 # The shim's per-pixel lighting and specular model against Mesa, both through their backends (mesa:llvmpipe,
 # shim:llvmpipe: the drop-in library), and the reference's per-vertex program on a Mesa context of its own.
+# shim:fast's instruction-set files define only their own entry points: no weak copy of a shared inline
+# function (is_front, std::swap, ...) compiled for AVX2 or AVX-512 that the linker could give the baseline code.
+# nm -A prints "archive:member:address type symbol"; the templates instantiated on the files' own (anonymous)
+# loop types are theirs alone.
+set(isa_test "shim:fast's instruction-set files export no shared inline code")
+add_test(NAME ${isa_test} COMMAND sh -c
+  "nm -A -C --defined-only \"$1\" | grep -E 'rs_fast_avx(2|512)[.]cpp[.]o:[0-9a-f]+ [Ww] ' | grep -v 'anonymous namespace' && exit 1; exit 0"
+  sh $<TARGET_FILE:ffshim_raster>)
+
 ffconform_add_test_program(test_shim_phong SOURCES test_shim_phong.cpp LIBS ffshim_api ffconform_reference ffconform_scenes PkgConfig::OSMESA)
 add_dependencies(test_shim_phong ffshim_osmesa)
 

@@ -587,6 +587,16 @@ TEST_CASE("Edits put a parameter back to GL's default, remove a light or an obje
     auto same = ffc::scene::with_default(base, "normalize"); // not stated: already GL's initial value
     REQUIRE(same);
     CHECK(*same == base);
+    auto typo = ffc::scene::with_default(base, "lights[0].spot_cuttoff");
+    REQUIRE_FALSE(typo);
+    CHECK(typo.error().message.find("unknown key \"spot_cuttoff\"") != std::string::npos);
+    CHECK(typo.error().message.find("did you mean \"spot_cutoff\"?") != std::string::npos);
+    auto missing = ffc::scene::with_default(base, "lights[5].diffuse");
+    REQUIRE_FALSE(missing);
+    CHECK(missing.error().message.find("lights[5] does not exist") != std::string::npos);
+    auto element = ffc::scene::with_default(base, "lights[0]");
+    REQUIRE_FALSE(element);
+    CHECK(element.error().message.find("names a list element") != std::string::npos);
 
     auto one_light = ffc::scene::without_light(base, 0);
     REQUIRE(one_light);

@@ -270,9 +270,19 @@ Result<Scene> with_default(const Scene& scene, std::string_view path) {
     const std::string origin = "default \"" + std::string(path) + "\"";
     auto parts = key_path(path, origin);
     if (!parts) return parts.error();
+    if (parts->back().key.empty())
+        return Error{origin + ": error: \"" + std::string(path) +
+                     "\" names a list element, which has no default; expected a parameter's key path (remove a "
+                     "light or an object with without_light or without_object, so the others keep their GL_LIGHTi)"};
     Value dom = to_dom(scene);
-    if (!json::erase_at_path(dom, *parts)) return scene; // not stated: already GL's initial value
-    return parse_scene(dom, origin, scene.name);
+    if (json::erase_at_path(dom, *parts)) return parse_scene(dom, origin, scene.name);
+    // Not stated: already GL's initial value, if the path names a parameter at all. The parser says: a null put
+    // there is refused as the wrong type where the key exists, and as an unknown key (with a suggestion) where not.
+    if (std::string why = json::put_at_path(dom, *parts, Value{}); !why.empty())
+        return Error{origin + ": error: " + why};
+    auto probe = parse_scene(dom, origin, scene.name);
+    if (!probe && probe.error().message.find("unknown key") != std::string::npos) return probe.error();
+    return scene;
 }
 
 namespace {

@@ -123,7 +123,8 @@ CurveModel model_of(const scene::Scene& s) {
     if (s.lights.size() != 1) throw ModelError{"\"lights\" does not hold exactly one light"};
     const scene::Light& l = s.lights[0];
     if (l.space == scene::LightSpace::Ops) throw ModelError{"lights[0].space is an op list (not modelled)"};
-    // The model is the spec's equation; where Mesa classifies the light otherwise, no one model fits both.
+    // The model is the spec's equation; where Mesa classifies a light otherwise (light_class.h records no such
+    // departure today), no one model fits both.
     if (!(scene::light_class(l, ffshim::LightRules::spec) == scene::light_class(l, ffshim::LightRules::mesa)))
         throw ModelError{"lights[0]: Mesa and the spec give this light different terms (not modelled)"};
     Light light;

@@ -14,6 +14,10 @@ target_compile_features(ffshim_raster PUBLIC cxx_std_20)
 target_compile_options(ffshim_raster PRIVATE -ffp-contract=off)
 set_target_properties(ffshim_raster PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # shim:fast's loops, each file compiled for its own instruction set (and run only where Arithmetic::cpu has it).
-set_source_files_properties(src/rs_fast_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+# Always at -O2, in Debug too: unoptimised, such a file emits weak out-of-line copies of the inline functions
+# it calls (is_front, std::swap, glm's operator[]), compiled for its instruction set, and the linker may pick
+# them for the baseline code, which would then fault on a CPU without AVX2. Optimised, every such call is
+# inlined; the test "shim:fast's instruction-set files export no shared inline code" (tests/) checks it.
+set_source_files_properties(src/rs_fast_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-O2")
 set_source_files_properties(src/rs_fast_avx512.cpp PROPERTIES
-  COMPILE_OPTIONS "-mavx2;-mfma;-mbmi2;-mavx512f;-mavx512vl;-mavx512bw;-mavx512dq")
+  COMPILE_OPTIONS "-mavx2;-mfma;-mbmi2;-mavx512f;-mavx512vl;-mavx512bw;-mavx512dq;-O2")

@@ -189,7 +189,8 @@ Result<Scene> parse_canonical(std::string_view text, const std::string& origin =
 // "material.front.shininess", "objects[1].radius", "light_model.two_side".
 // Sets the value at `path` (creating the objects on the way, as a sweep does).
 Result<Scene> with_value(const Scene& scene, std::string_view path, const json::Value& value);
-// Puts the parameter at `path` back to GL's initial state (removes it from the scene's text).
+// Puts the parameter at `path` back to GL's initial state (removes it from the scene's text); a parameter the
+// scene does not state gives the scene back unchanged. A path to a list element ("lights[0]") is refused.
 Result<Scene> with_default(const Scene& scene, std::string_view path);
 // Removes the light at `position` in scene.lights (0-based; not the GL_LIGHTi index), or the object.
 Result<Scene> without_light(const Scene& scene, std::size_t position);
