@@ -4,7 +4,6 @@
 #include "ffconform/worker.h"
 
 #include "ffconform/image_io.h"
-#include "ffconform/knife_edge.h"
 #include "ffconform/report.h"
 
 #include <fnmatch.h>
