@@ -53,9 +53,9 @@ ffconform_add_test_program(test_curves SOURCES test_curves.cpp LIBS ffconform_ap
 add_dependencies(test_curves ffconform fake_osmesa)
 
 # Suites labelled release-only run in the release workflow, not again under the sanitizers: they pair
-# other drivers (softpipe, Mesa against Mesa) through the same ffconform code that the sanitized default,
-# default-fast, extremes, extremes-spec and extremes-fast suites run, and the shim's softpipe profile is
-# tested under the sanitizers by test_shim_raster_softpipe and test_shim_light. This keeps CI under 20 minutes.
+# other backends (softpipe, shim:fast, shim:spec, Mesa against Mesa) through the same ffconform code that the
+# sanitized default, extremes and mesa-deviations suites run; the shim's softpipe, fast and spec profiles are
+# tested under the sanitizers by test_shim_raster, test_shim_raster_softpipe and test_shim_light.
 
 # The default suite through CTest, one test per scene file: the shim against each Mesa driver, exactly
 # (every pixel, every coverage bit; phong within 1 LSB as its scene tolerance says).
@@ -66,7 +66,7 @@ ffconform_add_suite(NAME default-softpipe SCENES ${PROJECT_SOURCE_DIR}/scenes/su
 # shim:fast trades accuracy for speed: every pixel within 8 LSB of llvmpipe and none differing in coverage
 # (measured: max 7 LSB, on two shininess-0 cases at n.L = 0; 95% of the suite's pixels exact).
 ffconform_add_suite(NAME default-fast SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/default
-  ARGS --ref mesa:llvmpipe --test shim:fast --max-lsb 8)
+  ARGS --ref mesa:llvmpipe --test shim:fast --max-lsb 8 LABELS release-only)
 # Mesa's two drivers against each other: they differ measurably (softpipe's fill rule includes
 # right/top edges; powf vs llvmpipe's exp2/log2 pow), so the bound is the one measured on the suite:
 # at most 0.1% of a case's pixels more than 1 LSB off or differing in coverage.
@@ -107,13 +107,13 @@ ffconform_add_suite(NAME extremes-softpipe SCENES ${PROJECT_SOURCE_DIR}/scenes/s
 ffconform_add_suite(NAME extremes-mesa-drivers SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
   ARGS --ref mesa:llvmpipe --test mesa:softpipe LABELS release-only)
 ffconform_add_suite(NAME extremes-spec SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
-  ARGS --ref mesa:llvmpipe --test shim:spec)
+  ARGS --ref mesa:llvmpipe --test shim:spec LABELS release-only)
 ffconform_add_suite(NAME extremes-spec-softpipe SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
   ARGS --ref mesa:softpipe --test shim:spec LABELS release-only)
 # shim:fast against the spec at the extremes: within 2 LSB (its table pow and estimates), finite, and where it
 # resolves an overflow as Mesa does, a known deviation.
 ffconform_add_suite(NAME extremes-fast SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/extremes
-  ARGS --ref shim:spec --test shim:fast --max-lsb 2)
+  ARGS --ref shim:spec --test shim:fast --max-lsb 2 LABELS release-only)
 
 # The shim against Mesa in the same process: each Mesa driver is fixed per process, so softpipe has a
 # test program of its own.
