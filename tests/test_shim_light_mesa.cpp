@@ -46,6 +46,16 @@ std::string describe(const VertexState& st, const VertexIn& v, bool back) {
     return o.str();
 }
 
+// The pixels the shim's vertex stage gives a probe set under `ar`, read as the probe reads Mesa's.
+std::vector<glm::vec4> shim_pixels(VertexStage& stage, const ProbeSet& ps, const Arithmetic& ar) {
+    stage.configure(ps.state, ar);
+    std::vector<VertexOut> out(ps.vertices.size());
+    stage.run(ps.vertices.data(), out.data(), out.size());
+    std::vector<glm::vec4> pixels;
+    for (const VertexOut& o : out) pixels.push_back(probe::expected_pixel(o, ps.state, ps.back));
+    return pixels;
+}
+
 Tally compare(const probe::Driver& drv, const Arithmetic& ar, const std::vector<ProbeSet>& sets, std::string* renderer) {
     const probe::MesaResult mesa = probe::render_with_mesa(drv, sets);
     REQUIRE(mesa.ok);
@@ -54,12 +64,10 @@ Tally compare(const probe::Driver& drv, const Arithmetic& ar, const std::vector<
     VertexStage stage;
     for (std::size_t s = 0; s < sets.size(); ++s) {
         const ProbeSet& ps = sets[s];
-        stage.configure(ps.state, ar);
-        std::vector<VertexOut> out(ps.vertices.size());
-        stage.run(ps.vertices.data(), out.data(), out.size());
-        for (std::size_t v = 0; v < out.size(); ++v) {
+        const std::vector<glm::vec4> pixels = shim_pixels(stage, ps, ar);
+        for (std::size_t v = 0; v < pixels.size(); ++v) {
             const glm::vec4 want = mesa.pixels[s][v];
-            const glm::vec4 got = probe::expected_pixel(out[v], ps.state, ps.back);
+            const glm::vec4 got = pixels[v];
             bool all = true;
             for (int c = 0; c < 4; ++c) {
                 ++t.channels;
@@ -334,15 +342,11 @@ TEST_CASE("Mesa and the shim agree bit for bit on extreme lighting inputs, NaN a
     VertexStage stage;
     for (std::size_t s = 0; s < sets.size(); ++s) {
         CAPTURE(kExtremes[s].name);
-        stage.configure(sets[s].state, dc.arithmetic);
-        std::vector<VertexOut> out(sets[s].vertices.size());
-        stage.run(sets[s].vertices.data(), out.data(), out.size());
+        const std::vector<glm::vec4> got = shim_pixels(stage, sets[s], dc.arithmetic);
         std::size_t exact = 0;
-        for (std::size_t v = 0; v < out.size(); ++v) {
-            const glm::vec4 got = probe::expected_pixel(out[v], sets[s].state, sets[s].back);
-            for (int c = 0; c < 4; ++c) exact += same_bits(mesa.pixels[s][v][c], got[c]);
-        }
-        CHECK(exact == 4 * out.size()); // 0 ulp, NaN == NaN
+        for (std::size_t v = 0; v < got.size(); ++v)
+            for (int c = 0; c < 4; ++c) exact += same_bits(mesa.pixels[s][v][c], got[v][c]);
+        CHECK(exact == 4 * got.size()); // 0 ulp, NaN == NaN
     }
 }
 
@@ -508,23 +512,15 @@ TEST_CASE("A directional light with a spot cutoff below 180 is a spotlight on Me
     const probe::MesaResult mesa = probe::render_with_mesa(dc.driver, sets);
     REQUIRE(mesa.ok);
     VertexStage stage;
-    auto shim_pixels = [&](const ProbeSet& p) {
-        stage.configure(p.state, dc.arithmetic);
-        std::vector<VertexOut> out(p.vertices.size());
-        stage.run(p.vertices.data(), out.data(), out.size());
-        std::vector<glm::vec4> px;
-        for (const VertexOut& o : out) px.push_back(probe::expected_pixel(o, p.state, false));
-        return px;
-    };
     std::size_t discriminating = 0;
     for (std::size_t s = 0; s < sets.size(); ++s) {
         const Row& r = rows[s];
         CAPTURE(s, r.to_light.x, r.to_light.y, r.to_light.z, r.aim, r.cutoff, r.exponent, r.spot);
-        const std::vector<glm::vec4> got = shim_pixels(sets[s]);
+        const std::vector<glm::vec4> got = shim_pixels(stage, sets[s], dc.arithmetic);
         // The other rule -- no spot factor for a directional light -- renders as cutoff 180 does.
         ProbeSet no_spot = sets[s];
         no_spot.state.lighting.lights[0].spot_cutoff = 180.0f;
-        const std::vector<glm::vec4> unspotted = shim_pixels(no_spot);
+        const std::vector<glm::vec4> unspotted = shim_pixels(stage, no_spot, dc.arithmetic);
         std::size_t exact = 0, as_unspotted = 0, scene_only = 0;
         const LightingState& ls = sets[s].state.lighting;
         const glm::vec4 scene = ls.front.emission + ls.model.ambient * ls.front.ambient;
