@@ -337,10 +337,12 @@ int print_summary(const RunReport& report, const RunOptions& options, const fs::
     char line[512];
     const double percent = s.pixels ? 100.0 * double(s.pixels_differing) / double(s.pixels) : 0.0;
     std::snprintf(line, sizeof line,
-                  "%lld cases: %lld passed, %lld failed, %lld xfail, %lld xpass, %lld crashed, %lld errors; %lld of "
+                  "%lld cases: %lld passed, %lld failed, %lld xfail, %lld xpass, %lld crashed, %lld timeouts, %lld unstable, "
+                  "%lld errors; %lld of "
                   "%lld pixels differ (%.4f%%), %lld coverage mismatches, max %d LSB",
                   (long long)s.cases, (long long)s.passed, (long long)s.failed, (long long)s.xfailed,
-                  (long long)s.xpassed, (long long)s.crashed, (long long)s.errors, (long long)s.pixels_differing,
+                  (long long)s.xpassed, (long long)s.crashed, (long long)s.timeouts, (long long)s.unstable,
+                  (long long)s.errors, (long long)s.pixels_differing,
                   (long long)s.pixels, percent, (long long)s.coverage_mismatch, s.max_abs_lsb);
     std::printf("ffconform: %s vs %s: %s\n", report.ref.name.c_str(), report.test.name.c_str(), line);
     if (s.knife_edge_differing > 0)
@@ -354,10 +356,11 @@ int print_summary(const RunReport& report, const RunOptions& options, const fs::
     if (s.xpassed > 0)
         std::printf("ffconform: %lld known deviations are gone (xpass): update the \"expect\" of their scenes\n",
                     (long long)s.xpassed);
-    const char* verdict = s.crashed + s.errors ? "ERROR" : s.failed + s.xpassed ? "FAILURE" : "PASS";
+    const std::int64_t broken = s.crashed + s.timeouts + s.errors, failing = s.failed + s.xpassed + s.unstable;
+    const char* verdict = broken ? "ERROR" : failing ? "FAILURE" : "PASS";
     std::printf("%s\n", verdict);
-    if (s.crashed + s.errors) return kExitBackend;
-    if (s.failed + s.xpassed) return kExitFail;
+    if (broken) return kExitBackend;
+    if (failing) return kExitFail;
     return image_error ? kExitBackend : kExitPass;
 }
 

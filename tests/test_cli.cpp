@@ -351,7 +351,7 @@ TEST_CASE("a known deviation that is still there is an xfail: reported with its 
     CHECK(r.out.find("[1/1] XFAIL expecting (max ") != std::string::npos);
     CHECK(r.out.find("): known deviation (expect.differ[0], mesa:llvmpipe vs osmesa:*): the fake library draws "
                      "nothing\n") != std::string::npos);
-    CHECK(r.out.find("1 cases: 0 passed, 0 failed, 1 xfail, 0 xpass, 0 crashed, 0 errors;") != std::string::npos);
+    CHECK(r.out.find("1 cases: 0 passed, 0 failed, 1 xfail, 0 xpass, 0 crashed, 0 timeouts, 0 unstable, 0 errors;") != std::string::npos);
     CHECK(r.out.find("\nPASS\n") != std::string::npos);
     auto report = read_json(dir / "out/report.json");
     CHECK(report["summary"]["xfailed"] == 1);

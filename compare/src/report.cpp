@@ -21,6 +21,7 @@ const char* to_string(CaseStatus status) {
     case CaseStatus::error: return "error";
     case CaseStatus::xfail: return "xfail";
     case CaseStatus::xpass: return "xpass";
+    case CaseStatus::unstable: return "unstable";
     }
     return "error";
 }
@@ -32,8 +33,9 @@ RunSummary summarize(const RunReport& report) {
         switch (c.status) {
         case CaseStatus::pass: ++s.passed; break;
         case CaseStatus::fail: ++s.failed; break;
-        case CaseStatus::crash:
-        case CaseStatus::timeout: ++s.crashed; break;
+        case CaseStatus::crash: ++s.crashed; break;
+        case CaseStatus::timeout: ++s.timeouts; break;
+        case CaseStatus::unstable: ++s.unstable; break;
         case CaseStatus::error: ++s.errors; break;
         case CaseStatus::xfail: ++s.xfailed; break;
         case CaseStatus::xpass: ++s.xpassed; break;
@@ -152,7 +154,7 @@ Status write_report_json(const RunReport& report, const std::string& path) {
     doc["summary"] = {{"cases", s.cases},
                       {"passed", s.passed},
                       {"failed", s.failed},
-                      {"crashed", s.crashed},
+                      {"crashed", s.crashed + s.timeouts}, // schema 1: timeouts counted as crashed
                       {"errors", s.errors},
                       {"xfailed", s.xfailed},
                       {"xpassed", s.xpassed},
@@ -230,11 +232,11 @@ Status write_junit_xml(const RunReport& report, const std::string& path) {
     std::snprintf(seconds, sizeof seconds, "%.3f", report.wall_ms / 1000.0);
     x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
     // As pytest writes them: an xfail is <skipped type="xfail"> with its reason, an xpass a <failure>.
-    const std::int64_t failures = s.failed + s.xpassed;
+    const std::int64_t failures = s.failed + s.xpassed + s.unstable;
     x << "<testsuites name=\"ffconform\" tests=\"" << s.cases << "\" failures=\"" << failures << "\" errors=\""
-      << s.crashed + s.errors << "\" time=\"" << seconds << "\">\n";
+      << s.crashed + s.timeouts + s.errors << "\" time=\"" << seconds << "\">\n";
     x << "  <testsuite name=\"ffconform\" tests=\"" << s.cases << "\" failures=\"" << failures << "\" errors=\""
-      << s.crashed + s.errors << "\" skipped=\"" << s.xfailed << "\" time=\"" << seconds << "\">\n";
+      << s.crashed + s.timeouts + s.errors << "\" skipped=\"" << s.xfailed << "\" time=\"" << seconds << "\">\n";
     x << "    <properties>\n";
     auto property = [&](const std::string& name, const std::string& value) {
         x << "      <property name=\"" << xml_escape(name) << "\" value=\"" << xml_escape(value) << "\"/>\n";

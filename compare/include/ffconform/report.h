@@ -21,9 +21,29 @@ struct ReportBackend {
 
 // xfail: out of tolerance where the scene expects it (a known deviation, Case::expect.differ); does not
 // fail the run. xpass: within tolerance where the scene expects a deviation: it is gone, and that fails
-// the run (as pytest's strict xfail), so the scene's "expect" gets updated.
-enum class CaseStatus { pass, fail, crash, timeout, error, xfail, xpass };
+// the run (as pytest's strict xfail), so the scene's "expect" gets updated. unstable: a reference frame
+// rendered twice (a fresh worker, another order: run --check-determinism) came out different; the case is not
+// judged and its frame is never cached.
+enum class CaseStatus { pass, fail, crash, timeout, error, xfail, xpass, unstable };
 const char* to_string(CaseStatus status);
+
+// run --check-determinism: the reference frame rendered again in a fresh worker, in another order.
+struct DeterminismCheck {
+    bool stable = true;
+    std::int64_t pixels_differing = 0; // pixels whose 8-bit value or coverage differs between the two renders
+    int max_abs_lsb = 0;               // the largest 8-bit difference between them
+};
+
+// run --baseline FILE: how a case's status compares with the known-failures file's entry for it.
+// outcome: "pass" (not listed, passed), "new" (not listed, or listed with another status, and not passing),
+// "known" (listed and its status as listed), "fixed" (listed as failing, now passing), "flaky" (listed as a flake:
+// whatever it did is not counted), "skipped" (listed as skip: not run).
+struct BaselineMatch {
+    std::string outcome;
+    std::string expected; // the listed status; "" when not listed
+    std::string reason;   // the listed reason; "" when none
+    std::string pattern;  // the listed case id glob that matched; "" when not listed
+};
 
 struct CaseResult {
     std::string id;
@@ -46,6 +66,21 @@ struct CaseResult {
     bool expect_applies = false;             // an expectation named one of the run's backends
     std::vector<std::string> finite_checked; // backends whose float buffer had to hold no NaN/Inf
     std::optional<KnownDeviation> deviation; // the known deviation between the two (xfail/xpass judging)
+    std::optional<DeterminismCheck> determinism; // set when the run checked it
+    std::optional<BaselineMatch> baseline;       // set when the run had a baseline
+};
+
+// The whole run's baseline figures (run --baseline FILE).
+struct BaselineSummary {
+    std::string file;
+    std::int64_t new_failures = 0, fixed = 0, known = 0, flaky = 0, skipped = 0;
+};
+
+// The Mesa version the shim's profiles model (docs/mesa-facts.md) against the one loaded (GL_VERSION).
+struct MesaVersionCheck {
+    std::string modelled = "22.3.6";
+    std::string loaded;   // the Mesa version in the loaded library's GL_VERSION
+    bool matches = true;
 };
 
 struct RunReport {
@@ -54,11 +89,14 @@ struct RunReport {
     std::vector<CaseResult> cases;
     std::string shard;    // "I/N" when sharded, else ""
     double wall_ms = 0.0;
+    std::optional<BaselineSummary> baseline;        // set when the run had a baseline
+    std::optional<MesaVersionCheck> mesa_version;   // set when a side is a Mesa backend
 };
 
 struct RunSummary {
     std::int64_t cases = 0, passed = 0, failed = 0, crashed = 0, errors = 0;
     std::int64_t xfailed = 0, xpassed = 0; // expected failures, and unexpected passes (which fail the run)
+    std::int64_t timeouts = 0, unstable = 0;
     std::int64_t pixels = 0, pixels_differing = 0, coverage_mismatch = 0;
     int max_abs_lsb = 0;
     std::int64_t knife_edge_differing = 0; // differing pixels (of pixels_differing + coverage_mismatch) at knife edges
