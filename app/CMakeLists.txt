@@ -12,6 +12,7 @@ target_compile_definitions(ffconform_app PRIVATE
 add_executable(ffconform main.cpp)
 target_link_libraries(ffconform PRIVATE ffconform_app CLI11::CLI11)
 target_compile_definitions(ffconform PRIVATE FFCONFORM_VERSION="${PROJECT_VERSION}")
+add_dependencies(ffconform ffconform-worker)
 if(TARGET ffshim_osmesa)
   add_dependencies(ffconform ffshim_osmesa)
 endif()

@@ -28,6 +28,16 @@ std::string this_executable(const char* argv0) {
     return ec ? std::string(argv0) : self.string();
 }
 
+// The program worker processes run: ffconform-worker (evaluate/src/worker_main.cpp, no OpenImageIO) next to
+// this one or in the private library folder of an install; this program itself (`ffconform __worker`) where
+// neither is there.
+std::string worker_executable(const std::string& self) {
+    const std::filesystem::path dir = std::filesystem::path(self).parent_path();
+    for (const auto& candidate : {dir / "ffconform-worker", dir / ".." / "lib" / "ffconform" / "ffconform-worker"})
+        if (::access(candidate.c_str(), X_OK) == 0) return candidate.lexically_normal().string();
+    return self;
+}
+
 void add_selection_flags(CLI::App& cmd, std::vector<std::string>& inputs, std::vector<std::string>& filters,
                          std::string& shard) {
     cmd.add_option("inputs", inputs, "Scene files, folders of them, or built-in suite names (default: default)");
@@ -299,7 +309,7 @@ std::optional<int> unparsed_subcommand(int argc, char** argv) {
 
 int main(int argc, char** argv) {
     std::signal(SIGPIPE, SIG_IGN); // a worker that dies mid-write must not take the parent with it
-    const std::string executable = this_executable(argv[0]);
+    const std::string executable = worker_executable(this_executable(argv[0]));
     if (auto code = unparsed_subcommand(argc, argv)) return *code;
 
     CLI::App app{"ffconform: checks OpenGL fixed-function lighting and shading against Mesa, pixel by pixel.\n"

@@ -3,9 +3,18 @@
 add_library(ffconform_evaluate STATIC
   src/evaluate.cpp
   src/curves.cpp
-  src/worker.cpp
   src/cache.cpp
 )
 target_include_directories(ffconform_evaluate PUBLIC include)
-target_link_libraries(ffconform_evaluate PUBLIC ffconform_core ffconform_scenes ffconform_compare ffconform_reference
-  Threads::Threads)
+target_link_libraries(ffconform_evaluate PUBLIC ffconform_core ffconform_scenes ffconform_compare ffconform_worker
+  ffconform_reference Threads::Threads)
+
+# Worker processes, both sides of the pipe: the backends and the protocol, nothing of compare/ (OpenImageIO).
+add_library(ffconform_worker STATIC src/worker.cpp)
+target_include_directories(ffconform_worker PUBLIC include)
+target_link_libraries(ffconform_worker PUBLIC ffconform_core ffconform_reference Threads::Threads)
+
+# The worker program the CLI starts (worker_main.cpp says why it is apart); it sits next to the CLI.
+add_executable(ffconform-worker src/worker_main.cpp)
+target_link_libraries(ffconform-worker PRIVATE ffconform_worker)
+set_target_properties(ffconform-worker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/app)
