@@ -91,9 +91,11 @@ endforeach()
 # Links ffconform_app for select_cases: the test takes the default suite as `ffconform run` selects it.
 ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconform_app)
 
-# The README's two commands (slow: builds a fresh clone). Excluded from the sanitizer workflow.
+# The README's two commands: the first run as written on this tree's release build (RUN_SERIAL: it
+# configures and builds that tree, which no other test may be reading meanwhile); the second must be what
+# .ci/run runs. Excluded from the sanitizer workflow (it builds and runs the release preset).
 add_test(NAME readme_quickstart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_quickstart.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(readme_quickstart PROPERTIES LABELS "quickstart" TIMEOUT 1200)
+set_tests_properties(readme_quickstart PROPERTIES LABELS "quickstart" TIMEOUT 900 RUN_SERIAL TRUE)
 
 # The extremes suite, exact (the default tolerance): each scene's "expect" states the outcome. The shim
 # reproduces each Mesa driver exactly, NaN/Inf resolution included (no known deviation between them);
@@ -151,3 +153,22 @@ target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Float against double, term by term: the error budget of the llvmpipe profile's lighting arithmetic.
 ffconform_add_test_program(test_error_budget SOURCES test_error_budget.cpp LIBS ffshim_light)
+
+# The sanitizer workflow runs the unit and API tests in full and each suite on a fixed sample of its scene
+# files: spotlights (30 cases), per-pixel lighting with several lights, every colour-material face and mode,
+# eight lights at once, clipping at w = 0 and the degenerate normals; and every mesa-deviations scene. The
+# other suite tests are labelled release-only: under the sanitizers they would run the same ffconform code
+# (scene parsing, workers, the reference, the comparison, the reports) on other light and material values.
+set(sanitized_suite_sample default/lights-spot default/phong-lights default/color-material-faces
+  default/eight-lights extremes/clip-w extremes/normals)
+get_property(registered_tests DIRECTORY PROPERTY TESTS)
+foreach(t IN LISTS registered_tests)
+  if(t MATCHES "^(default|extremes)/" AND NOT t IN_LIST sanitized_suite_sample)
+    set_property(TEST ${t} APPEND PROPERTY LABELS release-only)
+  endif()
+endforeach()
+foreach(t IN LISTS sanitized_suite_sample)
+  if(NOT t IN_LIST registered_tests)
+    message(FATAL_ERROR "tests/CMakeLists.txt: the sanitizer sample names ${t}, which is no suite test")
+  endif()
+endforeach()
