@@ -160,9 +160,31 @@ ReportBackend to_report(const BackendIdentity& id) {
     return {id.name, id.library, id.renderer, id.version, id.driver, id.cpu_caps};
 }
 
+// A case's images are images/<id>.<kind>.png, ':' written as '_' (it confuses some file browsers; '/' makes
+// folders). A path component may hold 255 bytes (NAME_MAX): one that would be longer with ".heatmap.png" keeps
+// its first 180 bytes, then '~' and 16 hex digits of a hash of the whole component, so long sweep ids (a
+// pairwise sweep of many keys) still get a file each, and distinct ids distinct files.
 std::string image_stem(const std::string& id) {
-    std::string stem;
-    for (char ch : id) stem += (ch == ':' ? '_' : ch); // ':' confuses some file browsers; '/' makes folders
+    constexpr std::size_t kMaxComponent = 255 - sizeof(".heatmap.png") + 1, kKept = 180;
+    std::string stem, component;
+    auto flush = [&] {
+        if (component.size() > kMaxComponent) {
+            char hash[24];
+            std::snprintf(hash, sizeof hash, "~%016llx", static_cast<unsigned long long>(fnv1a(component)));
+            component = component.substr(0, kKept) + hash;
+        }
+        stem += component;
+        component.clear();
+    };
+    for (char ch : id) {
+        if (ch == '/') {
+            flush();
+            stem += '/';
+        } else {
+            component += ch == ':' ? '_' : ch;
+        }
+    }
+    flush();
     return "images/" + stem;
 }
 

@@ -40,7 +40,7 @@ target_compile_options(not_osmesa PRIVATE -fvisibility=hidden -fno-sanitize=all)
 target_link_options(not_osmesa PRIVATE -fno-sanitize=all)
 set_target_properties(not_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-ffconform_add_test_program(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
+ffconform_add_test_program(test_cli SOURCES test_cli.cpp test_cli_images.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli ffconform fake_osmesa fake_osmesa_abort fake_osmesa_hang fake_osmesa_nan not_osmesa)
 
 # A scene's "expect" (known deviations, finite output): parsing and validation, backend patterns, judging.
