@@ -151,3 +151,10 @@ target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Float against double, term by term: the error budget of the llvmpipe profile's lighting arithmetic.
 ffconform_add_test_program(test_error_budget SOURCES test_error_budget.cpp LIBS ffshim_light)
+
+# The README's recipes, run as written (tests/readme_recipes.sh says how blocks are marked): each runnable block
+# must exit as the README says and print the lines it quotes. The driver placeholder is the shim's drop-in library.
+# Release only: it runs Mesa's llvmpipe on the whole default suite (a few seconds once the reference cache holds it).
+add_test(NAME readme_recipes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_recipes.sh ${PROJECT_SOURCE_DIR}
+  $<TARGET_FILE_DIR:ffconform> SHIM_LIBRARY=$<TARGET_FILE:ffshim_osmesa>)
+set_tests_properties(readme_recipes PROPERTIES LABELS "release-only" TIMEOUT 300)
