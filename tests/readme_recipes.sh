@@ -100,7 +100,7 @@ for sh_file in "$work"/blocks/*.sh; do
     expect=${expect//"$text"/${values[$name]}}
   fi
   log="$base.log"
-  status=0
+  status=0 started=$SECONDS
   (cd "$dir" && bash -e -o pipefail -c "$script") >"$log" 2>&1 || status=$?
   problems="" checked=0
   [ "$status" -eq "$want_status" ] || problems+="  exit status $status; the README says $want_status"$'\n'
@@ -116,7 +116,7 @@ for sh_file in "$work"/blocks/*.sh; do
     echo "  their output (last 30 lines):"; tail -n 30 "$log" | sed 's/^/    /'
     failed=$((failed + 1))
   else
-    echo "ran: $block (exit $status, $checked output lines found)"
+    echo "ran: $block (exit $status, $checked output lines found, $((SECONDS - started)) s)"
     ran=$((ran + 1))
   fi
 done
