@@ -31,16 +31,17 @@ awk -v out="$work/blocks" '
   function fname(ext) { return sprintf("%s/%03d.%s", out, n, ext) }
   /^## / { in_recipes = ($0 == "## Recipes"); state = ""; next }
   !in_recipes { next }
-  state == "sh" { if ($0 ~ /^```/) { state = "after"; next } print > fname("sh"); next }
-  state == "text" { if ($0 ~ /^```/) { state = ""; next } print > fname("expect"); next }
+  state == "sh" { if ($0 ~ /^```/) { state = "after"; close(fname("sh")); next } print > fname("sh"); next }
+  state == "text" { if ($0 ~ /^```/) { state = ""; close(fname("expect")); next } print > fname("expect"); next }
   /^### / { recipe = substr($0, 5); marker = ""; state = ""; next }
   /^<!-- recipe: .* -->$/ { marker = $0; sub(/^<!-- recipe: /, "", marker); sub(/ -->$/, "", marker); next }
   /^```sh$/ {
     ++n; state = "sh"
     if (recipe == "") { print "a ```sh block before the first ### recipe heading" > "/dev/stderr"; bad = 1 }
     if (marker == "") marker = "(no marker)"
-    print recipe > fname("recipe"); print marker > fname("marker")
-    printf "" > fname("sh"); printf "" > fname("expect")
+    print recipe > fname("recipe"); close(fname("recipe"))
+    print marker > fname("marker"); close(fname("marker"))
+    printf "" > fname("sh"); printf "" > fname("expect"); close(fname("expect"))
     marker = ""; next
   }
   state == "after" && /^```text$/ { state = "text"; next }
