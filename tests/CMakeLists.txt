@@ -154,7 +154,8 @@ ffconform_add_test_program(test_error_budget SOURCES test_error_budget.cpp LIBS 
 
 # The README's recipes, run as written (tests/readme_recipes.sh says how blocks are marked): each runnable block
 # must exit as the README says and print the lines it quotes. The driver placeholder is the shim's drop-in library.
-# Release only: it runs Mesa's llvmpipe on the whole default suite (a few seconds once the reference cache holds it).
+# Release only: it runs Mesa's llvmpipe on the whole default suite through the user's reference cache, as the
+# recipes do (measured on 2 loaded cores: 30 s with the cache filled, 100 s without).
 add_test(NAME readme_recipes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_recipes.sh ${PROJECT_SOURCE_DIR}
   $<TARGET_FILE_DIR:ffconform> SHIM_LIBRARY=$<TARGET_FILE:ffshim_osmesa>)
 set_tests_properties(readme_recipes PROPERTIES LABELS "release-only" TIMEOUT 300)
