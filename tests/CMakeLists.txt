@@ -154,6 +154,14 @@ target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Float against double, term by term: the error budget of the llvmpipe profile's lighting arithmetic.
 ffconform_add_test_program(test_error_budget SOURCES test_error_budget.cpp LIBS ffshim_light)
 
+# The README's recipes, run as written (tests/readme_recipes.sh says how blocks are marked): each runnable block
+# must exit as the README says and print the lines it quotes. The driver placeholder is the shim's drop-in library.
+# Release only: it runs Mesa's llvmpipe on the whole default suite through the user's reference cache, as the
+# recipes do (measured on 2 loaded cores: 30 s with the cache filled, 100 s without).
+add_test(NAME readme_recipes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_recipes.sh ${PROJECT_SOURCE_DIR}
+  $<TARGET_FILE_DIR:ffconform> SHIM_LIBRARY=$<TARGET_FILE:ffshim_osmesa>)
+set_tests_properties(readme_recipes PROPERTIES LABELS "release-only" TIMEOUT 300)
+
 # The sanitizer workflow runs the unit and API tests in full and each suite on a fixed sample of its scene
 # files: spotlights (30 cases), per-pixel lighting with several lights, every colour-material face and mode,
 # eight lights at once, clipping at w = 0 and the degenerate normals; and every mesa-deviations scene. The
