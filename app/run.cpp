@@ -79,6 +79,23 @@ Result<std::vector<std::string>> resolve_input(const std::string& input) {
                  (builtins.empty() ? "(none found in " + suites_dir() + ")" : builtins)};
 }
 
+// The first file under `root` that ffconform did not write (not listed in its manifest); "" when none.
+std::string foreign_file(const fs::path& root) {
+    std::error_code ec;
+    if (!fs::is_directory(root, ec)) return "";
+    std::set<std::string> ours;
+    if (std::ifstream manifest(root / kManifestName); manifest)
+        for (std::string line; std::getline(manifest, line);)
+            if (!line.empty()) ours.insert(line);
+    for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec)) {
+        if (it->is_directory()) continue;
+        std::string rel = fs::relative(it->path(), root, ec).string();
+        if (rel != kManifestName && !ours.count(rel)) return rel;
+    }
+    return "";
+}
+
 // The report folder: created if missing; refused if it holds files ffconform did not write.
 struct OutputFolder {
     fs::path root;
@@ -95,14 +112,9 @@ struct OutputFolder {
             for (std::string line; std::getline(manifest, line);)
                 if (!line.empty()) ours.insert(line);
         if (fs::is_directory(root, ec)) {
-            for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator();
-                 it.increment(ec)) {
-                if (it->is_directory()) continue;
-                std::string rel = fs::relative(it->path(), root, ec).string();
-                if (rel == kManifestName || ours.count(rel)) continue;
+            if (std::string rel = foreign_file(root); !rel.empty())
                 return Error{"--out " + path + ": error: the folder holds \"" + rel +
                              "\", which ffconform did not write; choose a new or empty folder (nothing was changed)"};
-            }
             // Everything there is ours from an earlier run: clear it, so no stale image outlives its case.
             for (const auto& rel : ours) fs::remove(root / rel, ec);
             remove_empty_folders(root / "images");
@@ -264,8 +276,10 @@ Result<std::vector<Case>> cases_of_run(const RunOptions& options, std::optional<
         if (!from_environment) return from_environment.error();
         shard = *from_environment;
     }
-    if (const char* status_file = std::getenv("TEST_SHARD_STATUS_FILE"); status_file && *status_file)
-        std::ofstream(status_file, std::ios::app); // tells Bazel this test honours sharding
+    // Touching the status file tells Bazel (and GoogleTest's runners) that this test honours sharding.
+    for (const char* name : {"TEST_SHARD_STATUS_FILE", "GTEST_SHARD_STATUS_FILE"})
+        if (const char* status_file = std::getenv(name); status_file && *status_file)
+            std::ofstream(status_file, std::ios::app);
     auto selection = select_cases(options.inputs, options.filters, shard);
     if (!selection) return selection.error();
     if (!options.filters.empty() && selection->cases.empty() && !shard) {
@@ -364,16 +378,74 @@ int print_summary(const RunReport& report, const RunOptions& options, const fs::
     return image_error ? kExitBackend : kExitPass;
 }
 
-// report.json, junit.xml (and Bazel's XML_OUTPUT_FILE); false on a failure to write.
-Status write_reports(const RunReport& report, OutputFolder& out, bool& image_error) {
+// A report written beyond the report folder: --junit FILE, --json FILE, Bazel's XML_OUTPUT_FILE, GoogleTest's
+// GTEST_OUTPUT=xml:PATH. `what` names the flag or variable in messages.
+struct ExtraReport {
+    std::string what, path;
+    bool junit = true;
+};
+
+// A file path the run may write at its end: refused now (bad input) if it could not be, so that nothing is
+// rendered for a report that cannot be written.
+Status check_report_path(const std::string& what, const std::string& path) {
+    std::error_code ec;
+    if (path.empty()) return Error{what + ": error: empty path; expected a file name"};
+    if (fs::is_directory(path, ec))
+        return Error{what + " " + path + ": error: is a folder; expected a file name (a new file, or one to replace)"};
+    fs::path folder = fs::path(path).parent_path();
+    if (folder.empty()) folder = ".";
+    if (!fs::is_directory(folder, ec))
+        return Error{what + " " + path + ": error: no folder \"" + folder.string() +
+                     "\"; expected a file in an existing folder"};
+    if (::access(folder.c_str(), W_OK | X_OK) != 0)
+        return Error{what + " " + path + ": error: cannot write in the folder \"" + folder.string() +
+                     "\"; expected a folder this user may write"};
+    return Ok{};
+}
+
+// GTEST_OUTPUT as GoogleTest reads it: "xml" (test_detail.xml here), "xml:FILE", "xml:DIR/" (DIR/ffconform.xml,
+// DIR made if missing). Other formats are refused: ffconform writes JUnit XML only.
+Result<std::string> gtest_output_path(const std::string& value) {
+    const std::string what = "GTEST_OUTPUT=" + value;
+    if (value == "xml") return std::string("test_detail.xml");
+    if (value.rfind("xml:", 0) != 0)
+        return Error{what + ": error: ffconform writes JUnit XML only; expected xml, xml:FILE or xml:DIR/"};
+    std::string path = value.substr(4);
+    if (path.empty() || path.back() != '/') return path;
+    std::error_code ec;
+    fs::create_directories(path, ec);
+    if (ec) return Error{what + ": error: cannot create the folder \"" + path + "\": " + ec.message()};
+    return path + "ffconform.xml";
+}
+
+Result<std::vector<ExtraReport>> extra_reports(const RunOptions& options) {
+    std::vector<ExtraReport> extra;
+    if (options.junit_file) extra.push_back({"--junit", *options.junit_file, true});
+    if (options.json_file) extra.push_back({"--json", *options.json_file, false});
+    if (const char* xml = std::getenv("XML_OUTPUT_FILE"); xml && *xml) extra.push_back({"XML_OUTPUT_FILE", xml, true});
+    if (const char* gtest = std::getenv("GTEST_OUTPUT"); gtest && *gtest) {
+        auto path = gtest_output_path(gtest);
+        if (!path) return path.error();
+        extra.push_back({"GTEST_OUTPUT", *path, true});
+    }
+    for (const auto& e : extra)
+        if (auto status = check_report_path(e.what, e.path); !status) return status.error();
+    return extra;
+}
+
+// report.json and junit.xml in the folder, then every extra report; an error on a failure to write.
+Status write_reports(const RunReport& report, OutputFolder& out, const std::vector<ExtraReport>& extra,
+                     bool& image_error) {
+    const std::string json = report_json_text(report), junit = junit_xml_text(report);
     for (const char* file : {"report.json", "junit.xml"}) {
         if (!out.claim(file)) image_error = true;
-        Status status = std::string(file) == "report.json" ? write_report_json(report, (out.root / file).string())
-                                                           : write_junit_xml(report, (out.root / file).string());
-        if (!status) return status;
+        const bool is_json = std::string(file) == "report.json";
+        if (auto status = write_file_atomically((out.root / file).string(), is_json ? json : junit); !status)
+            return status;
     }
-    if (const char* xml = std::getenv("XML_OUTPUT_FILE"); xml && *xml)
-        if (auto status = write_junit_xml(report, xml); !status) print_error(status.error().message);
+    for (const auto& e : extra)
+        if (auto status = write_file_atomically(e.path, e.junit ? junit : json); !status)
+            return Error{e.what + ": " + status.error().message};
     return Ok{};
 }
 
@@ -381,6 +453,9 @@ Status write_reports(const RunReport& report, OutputFolder& out, bool& image_err
 
 int run_command(const RunOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
+    const std::string started = iso8601_now();
+    auto extra = extra_reports(options);
+    if (!extra) return print_error(extra.error().message), kExitBadInput;
     std::optional<Shard> shard;
     auto selected = cases_of_run(options, shard);
     if (!selected) return print_error(selected.error().message), kExitBadInput;
@@ -388,8 +463,11 @@ int run_command(const RunOptions& options) {
 
     std::string out_path = options.out ? *options.out : "";
     if (out_path.empty()) {
+        // Bazel's outputs folder may hold other tests' or tools' files: then ffconform writes into a folder
+        // of its own there.
         const char* bazel_out = std::getenv("TEST_UNDECLARED_OUTPUTS_DIR");
         out_path = bazel_out && *bazel_out ? bazel_out : "ffconform-out";
+        if (bazel_out && *bazel_out && !foreign_file(out_path).empty()) out_path = (fs::path(out_path) / "ffconform").string();
     }
     OutputFolder out;
     if (auto status = out.open(out_path); !status) return print_error(status.error().message), kExitBadInput;
@@ -405,6 +483,13 @@ int run_command(const RunOptions& options) {
     report.ref = to_report(sides[0].identity);
     report.test = to_report(sides[1].identity);
     if (shard && shard->count > 1) report.shard = std::to_string(shard->index) + "/" + std::to_string(shard->count);
+    report.timestamp = started;
+    report.timeout_s = options.timeout_s;
+    {
+        std::error_code ec;
+        fs::path absolute = fs::absolute(out.root, ec);
+        report.out_dir = (ec ? out.root : absolute).lexically_normal().string();
+    }
     report.cases.resize(cases.size());
     Progress progress;
     progress.tty = ::isatty(STDOUT_FILENO) && !std::getenv("NO_COLOR") && std::getenv("TERM") &&
@@ -436,7 +521,7 @@ int run_command(const RunOptions& options) {
 
     report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     bool failed_write = image_error;
-    if (auto status = write_reports(report, out, failed_write); !status)
+    if (auto status = write_reports(report, out, *extra, failed_write); !status)
         return print_error(status.error().message), kExitBackend;
     return print_summary(report, options, out.root, failed_write);
 }

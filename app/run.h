@@ -36,6 +36,7 @@ struct RunOptions {
     std::string ref = "mesa:llvmpipe";
     std::string test = "shim";          // shim:llvmpipe
     std::optional<std::string> out;     // report folder; default: TEST_UNDECLARED_OUTPUTS_DIR or ./ffconform-out
+    std::optional<std::string> junit_file, json_file; // --junit FILE, --json FILE: the reports also written there
     int jobs = 0;                       // 0: one per CPU core
     std::vector<std::string> filters;   // globs on case ids, any may match
     std::optional<Shard> shard;         // overrides the CI environment's

@@ -16,7 +16,7 @@ endfunction()
 
 ffconform_add_test_program(test_scenes SOURCES test_json.cpp test_scene_parse.cpp test_sweep.cpp
   test_geometry.cpp test_replay.cpp test_coverage.cpp LIBS ffconform_scenes glm::glm)
-ffconform_add_test_program(test_compare SOURCES test_compare.cpp test_image_io.cpp test_idiff.cpp
+ffconform_add_test_program(test_compare SOURCES test_compare.cpp test_image_io.cpp test_idiff.cpp test_report.cpp
   LIBS ffconform_compare OpenImageIO::OpenImageIO)
 
 # Stand-in OSMesa libraries: one that behaves (renders black), one that aborts, one that hangs and one that
@@ -151,3 +151,21 @@ target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Float against double, term by term: the error budget of the llvmpipe profile's lighting arithmetic.
 ffconform_add_test_program(test_error_budget SOURCES test_error_budget.cpp LIBS ffshim_light)
+
+# Every report.json the suites write (every test labelled "suite" writes under build/reports) is valid against
+# docs/report.schema.json: report_schema/start marks the time before them, report_schema/suites checks after
+# them the reports written since (at least one). Running any suite test brings both along (CTest fixtures).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME report_schema/start COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_BINARY_DIR}/reports/.ctest-start)
+add_test(NAME report_schema/suites COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/validate-report
+  --require 1 --since ${CMAKE_BINARY_DIR}/reports/.ctest-start ${CMAKE_BINARY_DIR}/reports)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/reports)
+set_tests_properties(report_schema/start PROPERTIES FIXTURES_SETUP ffconform_reports)
+set_tests_properties(report_schema/suites PROPERTIES FIXTURES_CLEANUP ffconform_reports)
+get_property(registered DIRECTORY PROPERTY TESTS)
+foreach(t IN LISTS registered)
+  get_test_property(${t} LABELS labels)
+  if("suite" IN_LIST labels)
+    set_property(TEST ${t} APPEND PROPERTY FIXTURES_REQUIRED ffconform_reports)
+  endif()
+endforeach()

@@ -69,4 +69,25 @@ inline CommandResult run_ffconform(const std::string& args, const std::string& e
 
 inline nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(read_text(path)); }
 
+// Runs a shell command with no standard input; its exit status and output.
+inline CommandResult run_shell(const std::string& command) {
+    TempDir scratch;
+    const std::string out_file = scratch / "stdout", err_file = scratch / "stderr";
+    int status = std::system((command + " </dev/null >" + shell_quote(out_file) + " 2>" + shell_quote(err_file)).c_str());
+    CommandResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = read_text(out_file);
+    r.err = read_text(err_file);
+    return r;
+}
+
+// The checks every report a test reads goes through: report.json against docs/report.schema.json
+// (scripts/validate-report), junit.xml against tests/junit.xsd (xmllint). Exit status 0 when valid.
+inline CommandResult validate_report_json(const std::string& path) {
+    return run_shell(shell_quote(source_path("scripts/validate-report")) + " " + shell_quote(path));
+}
+inline CommandResult validate_junit_xml(const std::string& path) {
+    return run_shell("xmllint --noout --schema " + shell_quote(source_path("tests/junit.xsd")) + " " + shell_quote(path));
+}
+
 } // namespace ffc::test

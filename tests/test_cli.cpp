@@ -16,6 +16,21 @@ namespace {
 const std::string kLitQuad = shell_quote(source_path("tests/data/lit-quad.json"));
 const std::string kMisbehaving = shell_quote(source_path("tests/data/misbehaving.json"));
 std::string osmesa(const std::string& fixture) { return "osmesa:" + fixture_library(fixture); }
+
+// Every report.json a test here reads must be valid against docs/report.schema.json, every junit.xml against
+// tests/junit.xsd (the JUnit that Jenkins' xUnit plugin, its JUnit plugin and GitLab accept).
+nlohmann::json read_report(const std::string& path) {
+    auto valid = validate_report_json(path);
+    INFO("scripts/validate-report " << path << ":\n" << valid.out << valid.err);
+    CHECK(valid.exit_code == 0);
+    return read_json(path);
+}
+std::string read_junit(const std::string& path) {
+    auto valid = validate_junit_xml(path);
+    INFO("xmllint --schema tests/junit.xsd " << path << ":\n" << valid.out << valid.err);
+    CHECK(valid.exit_code == 0);
+    return read_text(path);
+}
 } // namespace
 
 TEST_CASE("run exits 0 and writes report.json and junit.xml when every case is within tolerance", "[cli][run]") {
@@ -24,8 +39,8 @@ TEST_CASE("run exits 0 and writes report.json and junit.xml when every case is w
                            shell_quote(dir / "out"));
     CAPTURE(r.out, r.err);
     REQUIRE(r.exit_code == 0);
-    auto report = read_json(dir / "out/report.json");
-    CHECK(report["schema"] == "ffconform-report/1");
+    auto report = read_report(dir / "out/report.json");
+    CHECK(report["schema"] == "ffconform-report/2");
     CHECK(report["ref"]["name"] == "mesa:llvmpipe");
     CHECK(report["ref"]["renderer"].get<std::string>().rfind("llvmpipe", 0) == 0);
     CHECK(report["ref"]["version"].get<std::string>().find("Mesa") != std::string::npos);
@@ -37,7 +52,7 @@ TEST_CASE("run exits 0 and writes report.json and junit.xml when every case is w
     REQUIRE(report["cases"].size() == 1);
     CHECK(report["cases"][0]["id"] == "lit_quad");
     CHECK(report["cases"][0]["status"] == "pass");
-    std::string junit = read_text(dir / "out/junit.xml");
+    std::string junit = read_junit(dir / "out/junit.xml");
     CHECK(junit.find("<testcase classname=\"ffconform.lit-quad\" name=\"lit_quad\"") != std::string::npos);
     CHECK(junit.find("<failure") == std::string::npos);
     CHECK(r.out.find("PASS\n") != std::string::npos);
@@ -50,7 +65,7 @@ TEST_CASE("run exits 1 and writes ref, test, diff and heatmap images when a case
                            " --no-cache --out " + shell_quote(dir / "out"));
     CAPTURE(r.out, r.err);
     REQUIRE(r.exit_code == 1);
-    auto report = read_json(dir / "out/report.json");
+    auto report = read_report(dir / "out/report.json");
     CHECK(report["summary"]["failed"] == 1);
     const auto& c = report["cases"][0];
     CHECK(c["status"] == "fail");
@@ -61,9 +76,10 @@ TEST_CASE("run exits 1 and writes ref, test, diff and heatmap images when a case
         REQUIRE(c["images"].contains(kind));
         CHECK(fs::exists(dir / ("out/" + c["images"][kind].get<std::string>())));
     }
-    std::string junit = read_text(dir / "out/junit.xml");
-    CHECK(junit.find("<failure message=\"max ") != std::string::npos);
-    CHECK(junit.find("images/lit_quad.heatmap.png") != std::string::npos);
+    std::string junit = read_junit(dir / "out/junit.xml");
+    CHECK(junit.find("<failure type=\"tolerance\" message=\"max ") != std::string::npos);
+    // Images as attachments (the Jenkins JUnit attachments plugin, GitLab): absolute paths.
+    CHECK(junit.find("[[ATTACHMENT|" + (dir / "out/images/lit_quad.heatmap.png") + "]]") != std::string::npos);
     CHECK(r.out.find("FAILURE\n") != std::string::npos);
 }
 
@@ -74,7 +90,7 @@ TEST_CASE("a worker that aborts is reported as a crash with its signal, and the 
                            shell_quote(dir / "out"));
     CAPTURE(r.out, r.err);
     CHECK(r.exit_code == 3);
-    auto report = read_json(dir / "out/report.json");
+    auto report = read_report(dir / "out/report.json");
     REQUIRE(report["cases"].size() == 3);
     CHECK(report["cases"][0]["status"] == "pass");
     CHECK(report["cases"][1]["id"] == "misbehaving/clear=0.25:0:0:0");
@@ -83,7 +99,7 @@ TEST_CASE("a worker that aborts is reported as a crash with its signal, and the 
     CHECK(report["cases"][1]["message"] == "worker killed by signal 6 (SIGABRT)");
     CHECK(report["cases"][2]["status"] == "pass"); // a new worker took over
     CHECK(report["summary"]["crashed"] == 1);
-    CHECK(read_text(dir / "out/junit.xml").find("type=\"crash\"") != std::string::npos);
+    CHECK(read_junit(dir / "out/junit.xml").find("type=\"crash\"") != std::string::npos);
 }
 
 TEST_CASE("a worker that hangs is killed at the timeout and reported, and the run goes on", "[cli][worker]") {
@@ -93,12 +109,18 @@ TEST_CASE("a worker that hangs is killed at the timeout and reported, and the ru
                            " --jobs 1 --timeout 1 --no-cache --out " + shell_quote(dir / "out"));
     CAPTURE(r.out, r.err);
     CHECK(r.exit_code == 3);
-    auto report = read_json(dir / "out/report.json");
+    auto report = read_report(dir / "out/report.json");
     REQUIRE(report["cases"].size() == 3);
     CHECK(report["cases"][0]["status"] == "pass");
     CHECK(report["cases"][1]["status"] == "timeout");
-    CHECK(report["cases"][1]["message"] == "no frame within 1 s; worker killed");
+    CHECK(report["cases"][1]["message"] == "no frame within 1 s (--timeout); worker killed");
+    CHECK(report["summary"]["timeouts"] == 1);
+    CHECK(report["summary"]["crashed"] == 0);
     CHECK(report["cases"][2]["status"] == "pass");
+    // JUnit names the real limit, the run's --timeout.
+    CHECK(read_junit(dir / "out/junit.xml")
+              .find("<error type=\"timeout\" message=\"ref: no frame within the --timeout of 1 s; worker "
+                    "killed\">") != std::string::npos);
 }
 
 TEST_CASE("bad input gets one clear line naming it, exit 2, and nothing is written", "[cli][errors]") {
@@ -191,8 +213,8 @@ TEST_CASE("a second run of an unchanged suite renders nothing on Mesa", "[cli][c
     REQUIRE(cold.exit_code <= 1);
     auto warm = run_ffconform(args + " --out " + shell_quote(dir / "warm"));
     REQUIRE(warm.exit_code == cold.exit_code);
-    auto before = read_json(dir / "cold/report.json");
-    auto after = read_json(dir / "warm/report.json");
+    auto before = read_report(dir / "cold/report.json");
+    auto after = read_report(dir / "warm/report.json");
     REQUIRE(after["cases"].size() == 4);
     for (std::size_t i = 0; i < 4; ++i) {
         CAPTURE(i);
@@ -204,7 +226,7 @@ TEST_CASE("a second run of an unchanged suite renders nothing on Mesa", "[cli][c
     CHECK(after["ref"] == before["ref"]);
     SECTION("--no-cache renders again") {
         auto fresh = run_ffconform(args + " --no-cache --out " + shell_quote(dir / "fresh"));
-        CHECK(read_json(dir / "fresh/report.json")["cases"][0]["ref_cached"] == false);
+        CHECK(read_report(dir / "fresh/report.json")["cases"][0]["ref_cached"] == false);
     }
 }
 
@@ -214,14 +236,14 @@ TEST_CASE("a cached identity and its frames are not reused for another build of 
                              shell_quote(dir / "cache");
     auto first = run_ffconform(args + " --out " + shell_quote(dir / "first"));
     REQUIRE(first.exit_code == 0);
-    const std::string library = read_json(dir / "first/report.json")["test"]["library"];
+    const std::string library = read_report(dir / "first/report.json")["test"]["library"];
     fs::create_directories(dir / "other");
     fs::copy_file(library, dir / "other/libOSMesa.so.8");
     const std::string other = dir / "other/libOSMesa.so.8";
     auto second = run_ffconform(args + " --out " + shell_quote(dir / "second"), "FFCONFORM_SHIM_LIBRARY=" + shell_quote(other));
     CAPTURE(second.out, second.err);
     REQUIRE(second.exit_code == 0);
-    auto report = read_json(dir / "second/report.json");
+    auto report = read_report(dir / "second/report.json");
     CHECK(report["test"]["library"] == other);
     CHECK(report["cases"][0]["test_cached"] == false);
     CHECK(report["cases"][0]["ref_cached"] == true);
@@ -238,7 +260,7 @@ TEST_CASE("Bazel's test environment is honoured: outputs dir, XML output file, s
     CAPTURE(r.out, r.err);
     CHECK(r.exit_code == 0);
     CHECK(fs::exists(dir / "undeclared/report.json"));
-    CHECK(read_text(dir / "test.xml").find("name=\"lit_quad\"") != std::string::npos);
+    CHECK(read_junit(dir / "test.xml").find("name=\"lit_quad\"") != std::string::npos);
     CHECK(fs::exists(dir / "shard-status"));
 }
 
@@ -295,7 +317,7 @@ TEST_CASE("on the extremes suite shim:spec lets no NaN or Inf reach the float bu
     CAPTURE(r.out, r.err);
     // Nothing crashed, hung, raised a GL error, differed where no deviation is known, or agreed where one is.
     CHECK(r.exit_code == 0);
-    auto report = read_json(dir / "out/report.json");
+    auto report = read_report(dir / "out/report.json");
     REQUIRE(report["cases"].size() >= 25);
     CHECK(report["summary"]["failed"] == 0);
     CHECK(report["summary"]["xpassed"] == 0);
@@ -303,7 +325,7 @@ TEST_CASE("on the extremes suite shim:spec lets no NaN or Inf reach the float bu
     std::int64_t nonfinite_mesa = 0;
     for (const auto& c : report["cases"]) {
         CAPTURE(c["id"].get<std::string>());
-        REQUIRE(c.contains("float"));
+        REQUIRE(c["float"].is_object());
         CHECK(c["float"]["nonfinite_test"] == 0);
         // Every case of the suite requires it of every shim backend (expect.finite "shim:*").
         REQUIRE(c["expect"].is_object());
@@ -353,7 +375,7 @@ TEST_CASE("a known deviation that is still there is an xfail: reported with its 
                      "nothing\n") != std::string::npos);
     CHECK(r.out.find("1 cases: 0 passed, 0 failed, 1 xfail, 0 xpass, 0 crashed, 0 timeouts, 0 unstable, 0 errors;") != std::string::npos);
     CHECK(r.out.find("\nPASS\n") != std::string::npos);
-    auto report = read_json(dir / "out/report.json");
+    auto report = read_report(dir / "out/report.json");
     CHECK(report["summary"]["xfailed"] == 1);
     CHECK(report["summary"]["xpassed"] == 0);
     CHECK(report["summary"]["failed"] == 0);
@@ -367,17 +389,17 @@ TEST_CASE("a known deviation that is still there is an xfail: reported with its 
                                                   {"why", "the fake library draws nothing"}});
     CHECK(c["images"].contains("diff"));
     // JUnit as pytest writes an xfail: a skipped test with the reason.
-    const std::string junit = read_text(dir / "out/junit.xml");
+    const std::string junit = read_junit(dir / "out/junit.xml");
     CHECK(junit.find("failures=\"0\" errors=\"0\" skipped=\"1\"") != std::string::npos);
-    CHECK(junit.find("<skipped message=\"known deviation (expect.differ[0], mesa:llvmpipe vs osmesa:*): the fake "
-                     "library draws nothing\" type=\"xfail\">") != std::string::npos);
+    CHECK(junit.find("<skipped type=\"xfail\" message=\"known deviation (expect.differ[0], mesa:llvmpipe vs osmesa:*): "
+                     "the fake library draws nothing\">") != std::string::npos);
     CHECK(junit.find("<failure") == std::string::npos);
 
     SECTION("a pair that no entry names is judged as usual") {
         auto plain = run_ffconform("run " + shell_quote(scene) + " --ref mesa:softpipe --test " + osmesa("fake_osmesa") +
                                    " --no-cache --out " + shell_quote(dir / "plain"));
         CHECK(plain.exit_code == 1);
-        CHECK(read_json(dir / "plain/report.json")["cases"][0]["status"] == "fail");
+        CHECK(read_report(dir / "plain/report.json")["cases"][0]["status"] == "fail");
     }
 }
 
@@ -394,7 +416,7 @@ TEST_CASE("a backend that must be finite and writes NaN fails the case, naming p
     CAPTURE(r.out, r.err);
     CHECK(r.exit_code == 1);
     const std::string test_name = "osmesa:" + fixture_library("fake_osmesa_nan");
-    auto report = read_json(dir / "out/report.json");
+    auto report = read_report(dir / "out/report.json");
     const auto& c = report["cases"][0];
     CHECK(c["status"] == "fail");
     CHECK(c["max_abs_lsb"] == 0);
@@ -405,7 +427,7 @@ TEST_CASE("a backend that must be finite and writes NaN fails the case, naming p
     CHECK(c["expect"]["finite"] ==
           nlohmann::json::array({"osmesa:" + fixture_library("fake_osmesa"), test_name}));
     CHECK(r.out.find(message) != std::string::npos);
-    const std::string junit = read_text(dir / "out/junit.xml");
+    const std::string junit = read_junit(dir / "out/junit.xml");
     CHECK(junit.find("type=\"finite\"") != std::string::npos);
 }
 
@@ -425,7 +447,7 @@ TEST_CASE("a known deviation that is gone is an xpass, which fails the run and a
     CHECK(r.out.find("): " + message + "\n") != std::string::npos);
     CHECK(r.out.find("1 known deviations are gone (xpass): update the \"expect\" of their scenes\n") != std::string::npos);
     CHECK(r.out.find("\nFAILURE\n") != std::string::npos);
-    auto report = read_json(dir / "out/report.json");
+    auto report = read_report(dir / "out/report.json");
     CHECK(report["summary"]["xpassed"] == 1);
     CHECK(report["summary"]["xfailed"] == 0);
     const auto& c = report["cases"][0];
@@ -434,16 +456,15 @@ TEST_CASE("a known deviation that is gone is an xpass, which fails the run and a
     CHECK(c["expect"]["finite"] == nlohmann::json::array({"shim:llvmpipe"}));
     CHECK(c["expect"]["differ"]["key"] == "expect.differ[1]");
     // JUnit as pytest writes a strict xpass: a failure.
-    const std::string junit = read_text(dir / "out/junit.xml");
+    const std::string junit = read_junit(dir / "out/junit.xml");
     CHECK(junit.find("failures=\"1\" errors=\"0\" skipped=\"0\"") != std::string::npos);
-    CHECK(junit.find("<failure message=\"the known deviation is gone: ") != std::string::npos);
-    CHECK(junit.find("type=\"xpass\">") != std::string::npos);
+    CHECK(junit.find("<failure type=\"xpass\" message=\"the known deviation is gone: ") != std::string::npos);
 
     SECTION("without an expectation for the pair, a case that agrees passes and has no expect in the report") {
         auto plain = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test shim --no-cache --out " +
                                    shell_quote(dir / "plain"));
         CHECK(plain.exit_code == 0);
-        CHECK(read_json(dir / "plain/report.json")["cases"][0]["expect"].is_null());
+        CHECK(read_report(dir / "plain/report.json")["cases"][0]["expect"].is_null());
     }
 }
 
@@ -551,16 +572,16 @@ TEST_CASE("knife-edge pixels are counted and reported apart, and --ignore-knife-
                            shell_quote(dir / "a"));
     CAPTURE(r.out, r.err);
     CHECK(r.exit_code == 1);
-    auto report = read_json(dir / "a/report.json");
+    auto report = read_report(dir / "a/report.json");
     REQUIRE(report["cases"].size() == 1);
     const auto& ke = report["cases"][0]["knife_edge"];
     REQUIRE(ke.is_object());
     const std::int64_t differing = report["cases"][0]["pixels_differing"];
     CHECK(differing > 50);
-    CHECK(ke["differing"].get<std::int64_t>() >= differing - 2);
-    CHECK(ke["pixels"].get<std::int64_t>() >= ke["differing"].get<std::int64_t>());
+    CHECK(ke["pixels_differing"].get<std::int64_t>() >= differing - 2);
+    CHECK(ke["pixels"].get<std::int64_t>() >= ke["pixels_differing"].get<std::int64_t>());
     CHECK(ke["outside"]["max_abs_lsb"].get<int>() <= 1);
-    CHECK(report["summary"]["knife_edge_differing"].get<std::int64_t>() == ke["differing"].get<std::int64_t>());
+    CHECK(report["summary"]["knife_edge_differing"].get<std::int64_t>() == ke["pixels_differing"].get<std::int64_t>());
     CHECK(r.out.find("at knife edges") != std::string::npos);
 
     auto ignoring = run_ffconform("run " + spot + " --filter 'spot/cutoff=45,exponent=0' --test shim:spec --max-lsb 1 "
@@ -571,7 +592,7 @@ TEST_CASE("knife-edge pixels are counted and reported apart, and --ignore-knife-
     // Unlit cases have no mask; --no-knife-edge renders none.
     auto off = run_ffconform("run " + spot + " --filter 'spot/cutoff=45,exponent=0' --test shim:spec --no-knife-edge "
                              "--out " + shell_quote(dir / "c"));
-    CHECK(read_json(dir / "c/report.json")["cases"][0]["knife_edge"].is_null());
+    CHECK(read_report(dir / "c/report.json")["cases"][0]["knife_edge"].is_null());
     auto both = run_ffconform("run " + spot + " --no-knife-edge --ignore-knife-edge --out " + shell_quote(dir / "d"));
     CHECK(both.exit_code == 2);
 }
@@ -600,6 +621,172 @@ TEST_CASE("every machine-readable output escapes a scene path holding quotes, ba
     auto run = run_ffconform("run " + shell_quote(scene) + " --test shim --out " + shell_quote(dir / "out"));
     CAPTURE(run.out, run.err);
     REQUIRE(run.exit_code == 0);
-    const auto report = read_json(dir / "out/report.json");
+    const auto report = read_report(dir / "out/report.json");
     CHECK(report["cases"][0]["source"] == scene);
+}
+
+namespace {
+// The JUnit element a case's status maps to, from the <testcase> of that id to its end.
+std::string junit_case(const std::string& junit, const std::string& id) {
+    auto at = junit.find("name=\"" + id + "\"");
+    if (at == std::string::npos) return "";
+    return junit.substr(at, junit.find("</testcase>", at) - at);
+}
+} // namespace
+
+TEST_CASE("every status the run gives maps to valid JUnit: pass, fail, xfail, xpass, crash, timeout and error",
+          "[cli][junit]") {
+    // (unstable needs run --check-determinism; tests/test_report.cpp writes it.)
+    TempDir dir;
+    const std::string scene = write_expecting_scene(dir);
+    // Per-pixel lighting, which the fake library does not provide: an error on the side that tries first.
+    const std::string phong = dir / "phong.json";
+    std::ofstream(phong) << R"({"name": "phongy", "size": [8, 8], "lighting": true, "lights": [{}],
+        "shade_model": "phong", "objects": [{"type": "plane"}]})";
+    const std::string fake = osmesa("fake_osmesa");
+    struct Run {
+        std::string args, id, status, element;
+        int exit_code;
+    };
+    const Run runs[] = {
+        {"run " + kLitQuad + " --ref mesa:llvmpipe --test mesa:llvmpipe", "lit_quad", "pass", "", 0},
+        {"run " + kLitQuad + " --ref mesa:llvmpipe --test " + fake, "lit_quad", "fail", "<failure type=\"tolerance\"", 1},
+        {"run " + shell_quote(scene) + " --ref mesa:llvmpipe --test " + fake, "expecting", "xfail",
+         "<skipped type=\"xfail\"", 0},
+        {"run " + shell_quote(scene) + " --ref mesa:llvmpipe --test shim", "expecting", "xpass",
+         "<failure type=\"xpass\"", 1},
+        {"run " + kMisbehaving + " --jobs 1 --ref " + osmesa("fake_osmesa_abort") + " --test " + fake,
+         "misbehaving/clear=0.25:0:0:0", "crash", "<error type=\"crash\" message=\"ref: worker killed by signal 6", 3},
+        {"run " + kMisbehaving + " --jobs 1 --timeout 0.5 --ref " + fake + " --test " + osmesa("fake_osmesa_hang"),
+         "misbehaving/clear=0.25:0:0:0", "timeout",
+         "<error type=\"timeout\" message=\"test: no frame within the --timeout of 0.5 s; worker killed\"", 3},
+        {"run " + shell_quote(phong) + " --ref " + fake + " --test " + fake, "phongy", "error",
+         "<error type=\"error\" message=\"ref: " + fake + ": shade_model &quot;phong&quot; needs per-pixel lighting", 3},
+    };
+    int n = 0;
+    for (const Run& run : runs) {
+        CAPTURE(run.status);
+        const std::string out = dir / ("out" + std::to_string(n++));
+        auto r = run_ffconform(run.args + " --no-cache --out " + shell_quote(out));
+        CAPTURE(r.out, r.err);
+        CHECK(r.exit_code == run.exit_code);
+        auto report = read_report(out + "/report.json");
+        const std::string junit = read_junit(out + "/junit.xml");
+        const std::string element = junit_case(junit, run.id);
+        REQUIRE_FALSE(element.empty());
+        if (run.element.empty()) {
+            CHECK(element.find("<failure") == std::string::npos);
+            CHECK(element.find("<error") == std::string::npos);
+            CHECK(element.find("<skipped") == std::string::npos);
+        } else {
+            CHECK(element.find(run.element) != std::string::npos);
+        }
+        CHECK(junit.find("<testsuite name=\"ffconform\" ") != std::string::npos);
+        CHECK(junit.find(" timestamp=\"" + report["timestamp"].get<std::string>() + "\" hostname=\"" +
+                         report["hostname"].get<std::string>() + "\">") != std::string::npos);
+        bool found = false;
+        for (const auto& c : report["cases"])
+            if (c["id"] == run.id) found = c["status"] == run.status;
+        CHECK(found);
+    }
+}
+
+TEST_CASE("a scene file with dots in its name is one JUnit class, its dots made underscores", "[cli][junit]") {
+    TempDir dir;
+    fs::copy_file(source_path("tests/data/lit-quad.json"), dir / "v1.2.lit.json");
+    auto r = run_ffconform("run " + shell_quote(dir / "v1.2.lit.json") +
+                           " --ref mesa:llvmpipe --test mesa:llvmpipe --no-cache --out " + shell_quote(dir / "out"));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 0);
+    const std::string junit = read_junit(dir / "out/junit.xml");
+    CHECK(junit.find("<testcase classname=\"ffconform.v1_2_lit\" name=\"lit_quad\"") != std::string::npos);
+}
+
+TEST_CASE("--junit FILE and --json FILE write the reports there too; a path that cannot be written is refused first",
+          "[cli][report][errors]") {
+    TempDir dir;
+    const std::string base = "run " + kLitQuad + " --ref mesa:llvmpipe --test mesa:llvmpipe --no-cache --out " +
+                             shell_quote(dir / "out");
+    auto r = run_ffconform(base + " --junit " + shell_quote(dir / "ci.xml") + " --json " + shell_quote(dir / "ci.json"));
+    CAPTURE(r.out, r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(read_junit(dir / "ci.xml") == read_text(dir / "out/junit.xml"));
+    CHECK(read_report(dir / "ci.json") == read_json(dir / "out/report.json"));
+
+    // Bad paths: one line naming the flag and the path, exit 2, nothing rendered or written, the user's file kept.
+    fs::remove_all(dir / "out");
+    { std::ofstream(dir / "mine.xml") << "mine"; }
+    fs::create_directories(dir / "folder");
+    const std::string mine = " --junit " + shell_quote(dir / "mine.xml");
+    const std::pair<std::string, std::string> rows[] = {
+        {mine + " --json " + shell_quote(dir / "no/such/r.json"),
+         "ffconform: --json " + (dir / "no/such/r.json") + ": error: no folder \"" + (dir / "no/such") +
+             "\"; expected a file in an existing folder\n"},
+        {" --json " + shell_quote(dir / "folder"),
+         "ffconform: --json " + (dir / "folder") + ": error: is a folder; expected a file name (a new file, or one to replace)\n"},
+        {" --junit ''", "ffconform: --junit: error: empty path; expected a file name\n"},
+    };
+    for (const auto& [flags, message] : rows) {
+        CAPTURE(flags);
+        auto bad = run_ffconform(base + flags);
+        CHECK(bad.exit_code == 2);
+        CHECK(bad.err == message);
+        CHECK(bad.out.empty());
+        CHECK_FALSE(fs::exists(dir / "out"));
+        CHECK(read_text(dir / "mine.xml") == "mine");
+    }
+}
+
+TEST_CASE("a Bazel outputs folder that holds other files gets an ffconform folder of its own", "[cli][ci]") {
+    TempDir dir;
+    fs::create_directories(dir / "undeclared");
+    { std::ofstream(dir / "undeclared/other-tool.log") << "theirs"; }
+    const std::string env = "TEST_UNDECLARED_OUTPUTS_DIR=" + shell_quote(dir / "undeclared");
+    auto r = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test " + osmesa("fake_osmesa") + " --no-cache", env);
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(read_text(dir / "undeclared/other-tool.log") == "theirs");
+    CHECK_FALSE(fs::exists(dir / "undeclared/report.json"));
+    auto report = read_report(dir / "undeclared/ffconform/report.json");
+    CHECK(fs::exists(dir / "undeclared/ffconform/" + report["cases"][0]["images"]["diff"].get<std::string>()));
+    CHECK(r.out.find("report: " + (dir / "undeclared/ffconform/report.json")) != std::string::npos);
+    // A second run finds its own folder there and reuses it.
+    auto again = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test mesa:llvmpipe --no-cache", env);
+    CHECK(again.exit_code == 0);
+    CHECK(read_report(dir / "undeclared/ffconform/report.json")["summary"]["passed"] == 1);
+    CHECK_FALSE(fs::exists(dir / "undeclared/ffconform/images"));
+}
+
+TEST_CASE("GoogleTest's protocol is honoured: GTEST_OUTPUT, GTEST_SHARD_STATUS_FILE, GTEST_TOTAL_SHARDS",
+          "[cli][ci]") {
+    TempDir dir;
+    const std::string fake = osmesa("fake_osmesa");
+    const std::string args = "run " + kMisbehaving + " --ref " + fake + " --test " + fake + " --no-cache --out ";
+    std::set<std::string> ids;
+    for (int i = 0; i < 2; ++i) {
+        CAPTURE(i);
+        const std::string out = dir / ("out" + std::to_string(i));
+        // xml:DIR/ (a folder, made if missing) for shard 0, xml:FILE for shard 1.
+        const std::string gtest = i == 0 ? "xml:" + (dir / "gtest/") : "xml:" + (dir / "shard1.xml");
+        auto r = run_ffconform(args + shell_quote(out),
+                               "GTEST_OUTPUT=" + shell_quote(gtest) + " GTEST_SHARD_STATUS_FILE=" +
+                                   shell_quote(dir / "status") + " GTEST_TOTAL_SHARDS=2 GTEST_SHARD_INDEX=" +
+                                   std::to_string(i));
+        CAPTURE(r.out, r.err);
+        CHECK(r.exit_code == 0);
+        CHECK(fs::exists(dir / "status"));
+        auto report = read_report(out + "/report.json");
+        CHECK(report["shard"] == std::to_string(i) + "/2");
+        for (const auto& c : report["cases"]) ids.insert(c["id"].get<std::string>());
+        const std::string junit = read_junit(i == 0 ? dir / "gtest/ffconform.xml" : dir / "shard1.xml");
+        CHECK(junit == read_text(out + "/junit.xml"));
+        CHECK(junit.find("<property name=\"shard\" value=\"" + std::to_string(i) + "/2\"/>") != std::string::npos);
+    }
+    CHECK(ids.size() == 3); // the two shards together ran every case once
+
+    auto json = run_ffconform(args + shell_quote(dir / "out-json"), "GTEST_OUTPUT=json:" + shell_quote(dir / "x.json"));
+    CHECK(json.exit_code == 2);
+    CHECK(json.err == "ffconform: GTEST_OUTPUT=json:" + (dir / "x.json") +
+                          ": error: ffconform writes JUnit XML only; expected xml, xml:FILE or xml:DIR/\n");
+    CHECK_FALSE(fs::exists(dir / "out-json"));
 }

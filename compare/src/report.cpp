@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -88,13 +89,116 @@ nlohmann::ordered_json backend_json(const ReportBackend& b) {
             {"version", b.version},   {"driver", b.driver},   {"cpu_caps", b.cpu_caps}};
 }
 
-// JSON has no infinity: PSNR of equal channels is written as null.
-nlohmann::ordered_json number(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; }
+using Json = nlohmann::ordered_json;
 
-nlohmann::ordered_json channel_json(const ChannelStats& s) {
-    return {{"max_abs", number(s.max_abs)}, {"max_at", {s.max_x, s.max_y}}, {"ref_at_max", number(s.ref_at_max)},
-            {"test_at_max", number(s.test_at_max)}, {"differing", s.differing}, {"mean_abs", number(s.mean_abs)},
-            {"rmse", number(s.rmse)}, {"psnr", number(s.psnr)}};
+// JSON has no infinity: PSNR of equal channels is written as null.
+Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+Json text_or_null(const std::string& text) { return text.empty() ? Json(nullptr) : Json(text); }
+// Every position in report.json: {"x", "y"} in GL's window coordinates (y = 0 the bottom row), or null for none.
+Json position(int x, int y) { return x < 0 ? Json(nullptr) : Json{{"x", x}, {"y", y}}; }
+
+Json channel_json(const ChannelStats& s) {
+    const bool any = s.max_x >= 0;
+    return {{"max_abs", number(s.max_abs)},
+            {"max_at", position(s.max_x, s.max_y)},
+            {"ref_at_max", any ? number(s.ref_at_max) : Json(nullptr)},
+            {"test_at_max", any ? number(s.test_at_max) : Json(nullptr)},
+            {"pixels_differing", s.differing},
+            {"mean_abs", number(s.mean_abs)},
+            {"rmse", number(s.rmse)},
+            {"psnr", number(s.psnr)}};
+}
+
+Json channels_json(const std::array<ChannelStats, 4>& stats) {
+    Json j = Json::object();
+    for (int i = 0; i < 4; ++i) j[std::string(1, "RGBA"[i])] = channel_json(stats[size_t(i)]);
+    return j;
+}
+
+Json case_json(const CaseResult& c) {
+    const Comparison& m = c.metrics;
+    const bool at = c.compared && m.max_at.x >= 0;
+    Json j;
+    j["id"] = c.id;
+    j["source"] = c.source;
+    j["status"] = to_string(c.status);
+    j["message"] = text_or_null(c.message);
+    j["failed_side"] = text_or_null(c.failed_side);
+    j["compared"] = c.compared;
+    auto metric = [&](auto value) { return c.compared ? Json(value) : Json(nullptr); };
+    j["pixels"] = metric(m.pixels);
+    j["pixels_differing"] = metric(m.pixels_differing);
+    j["coverage_mismatch"] = metric(m.coverage_mismatch);
+    j["max_abs_lsb"] = metric(m.max_abs_lsb);
+    j["max_at"] = at ? position(m.max_at.x, m.max_at.y) : Json(nullptr);
+    j["max_channel"] = at ? Json(std::string(1, "RGBA"[m.max_at.channel & 3])) : Json(nullptr);
+    j["ref_at_max"] = at ? Json(m.max_at.ref) : Json(nullptr);
+    j["test_at_max"] = at ? Json(m.max_at.test) : Json(nullptr);
+    j["ref_ms"] = c.ref_ms;
+    j["test_ms"] = c.test_ms;
+    j["ref_cached"] = c.ref_cached;
+    j["test_cached"] = c.test_cached;
+    j["tolerance"] = {{"max_lsb", c.tolerance.max_lsb}, {"max_percent", c.tolerance.max_percent}};
+    j["channels"] = c.compared ? channels_json(m.lsb) : Json(nullptr);
+    if (c.compared && m.has_float)
+        j["float"] = {{"max_abs", number(m.max_abs_float)},
+                      {"pixels_differing", m.float_pixels_differing},
+                      {"nonfinite_ref", m.nonfinite_ref},
+                      {"nonfinite_test", m.nonfinite_test},
+                      {"channels", channels_json(m.fp)}};
+    else
+        j["float"] = nullptr;
+    if (c.knife_edge_measured) {
+        const Comparison& o = c.outside_knife_edge;
+        j["knife_edge"] = {{"pixels", c.knife_edge_pixels},
+                           {"pixels_differing", c.knife_edge_differing},
+                           {"outside", {{"max_abs_lsb", o.max_abs_lsb},
+                                        {"pixels_differing", o.pixels_differing},
+                                        {"coverage_mismatch", o.coverage_mismatch}}}};
+    } else {
+        j["knife_edge"] = nullptr;
+    }
+    if (c.expect_applies) {
+        Json differ = nullptr;
+        if (c.deviation)
+            differ = {{"key", c.deviation->key},
+                      {"between", {c.deviation->between[0].text, c.deviation->between[1].text}},
+                      {"why", c.deviation->why}};
+        j["expect"] = {{"finite", c.finite_checked}, {"differ", differ}};
+    } else {
+        j["expect"] = nullptr;
+    }
+    if (c.images.empty()) {
+        j["images"] = nullptr;
+    } else {
+        Json images = Json::object();
+        for (const char* kind : {"ref", "test", "diff", "heatmap"}) {
+            auto it = c.images.find(kind);
+            images[kind] = it == c.images.end() ? Json(nullptr) : Json(it->second);
+        }
+        j["images"] = images;
+    }
+    if (c.determinism)
+        j["determinism"] = {{"stable", c.determinism->stable},
+                            {"pixels_differing", c.determinism->pixels_differing},
+                            {"max_abs_lsb", c.determinism->max_abs_lsb}};
+    else
+        j["determinism"] = nullptr;
+    if (c.baseline)
+        j["baseline"] = {{"outcome", c.baseline->outcome},
+                         {"expected", text_or_null(c.baseline->expected)},
+                         {"reason", text_or_null(c.baseline->reason)},
+                         {"pattern", text_or_null(c.baseline->pattern)}};
+    else
+        j["baseline"] = nullptr;
+    return j;
+}
+
+std::string hostname_or(const std::string& given) {
+    if (!given.empty()) return given;
+    char name[256] = {};
+    if (::gethostname(name, sizeof name - 1) != 0 || !*name) return "localhost";
+    return name;
 }
 
 std::string xml_escape(std::string_view text) {
@@ -142,101 +246,139 @@ Status write_file_atomically(const std::string& path, const std::string& text) {
     return Ok{};
 }
 
-Status write_report_json(const RunReport& report, const std::string& path) {
+std::string iso8601_now() {
+    std::time_t now = std::time(nullptr);
+    std::tm utc{};
+    ::gmtime_r(&now, &utc);
+    char text[32];
+    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+    return text;
+}
+
+std::string report_json_text(const RunReport& report) {
     RunSummary s = summarize(report);
-    nlohmann::ordered_json doc;
-    doc["schema"] = "ffconform-report/1";
+    Json doc;
+    doc["schema"] = "ffconform-report/2";
     doc["tool_version"] = report.tool_version;
+    doc["timestamp"] = report.timestamp.empty() ? iso8601_now() : report.timestamp;
+    doc["hostname"] = hostname_or(report.hostname);
     doc["ref"] = backend_json(report.ref);
     doc["test"] = backend_json(report.test);
-    if (!report.shard.empty()) doc["shard"] = report.shard;
+    doc["shard"] = text_or_null(report.shard);
+    doc["timeout_s"] = report.timeout_s;
     doc["wall_ms"] = report.wall_ms;
+    if (report.mesa_version)
+        doc["mesa_version"] = {{"modelled", report.mesa_version->modelled},
+                               {"loaded", text_or_null(report.mesa_version->loaded)},
+                               {"matches", report.mesa_version->matches}};
+    else
+        doc["mesa_version"] = nullptr;
+    if (report.baseline)
+        doc["baseline"] = {{"file", report.baseline->file},
+                           {"new_failures", report.baseline->new_failures},
+                           {"fixed", report.baseline->fixed},
+                           {"known", report.baseline->known},
+                           {"flaky", report.baseline->flaky},
+                           {"skipped", report.baseline->skipped}};
+    else
+        doc["baseline"] = nullptr;
     doc["summary"] = {{"cases", s.cases},
                       {"passed", s.passed},
                       {"failed", s.failed},
-                      {"crashed", s.crashed + s.timeouts}, // schema 1: timeouts counted as crashed
-                      {"errors", s.errors},
                       {"xfailed", s.xfailed},
                       {"xpassed", s.xpassed},
+                      {"unstable", s.unstable},
+                      {"crashed", s.crashed},
+                      {"timeouts", s.timeouts},
+                      {"errors", s.errors},
                       {"pixels", s.pixels},
                       {"pixels_differing", s.pixels_differing},
                       {"coverage_mismatch", s.coverage_mismatch},
                       {"max_abs_lsb", s.max_abs_lsb},
                       {"knife_edge_differing", s.knife_edge_differing}};
-    auto& cases = doc["cases"] = nlohmann::ordered_json::array();
-    for (const auto& c : report.cases) {
-        nlohmann::ordered_json j;
-        j["id"] = c.id;
-        j["source"] = c.source;
-        j["status"] = to_string(c.status);
-        if (!c.message.empty()) j["message"] = c.message;
-        if (!c.failed_side.empty()) j["failed_side"] = c.failed_side;
-        const Comparison& m = c.metrics;
-        j["max_abs_lsb"] = c.compared ? nlohmann::ordered_json(m.max_abs_lsb) : nullptr;
-        j["pixels"] = m.pixels;
-        j["pixels_differing"] = m.pixels_differing;
-        j["coverage_mismatch"] = m.coverage_mismatch;
-        j["max_at"] = m.max_at.x < 0 ? nlohmann::ordered_json(nullptr)
-                                     : nlohmann::ordered_json{{"x", m.max_at.x}, {"y", m.max_at.y},
-                                                              {"channel", std::string(1, "RGBA"[m.max_at.channel & 3])},
-                                                              {"ref", m.max_at.ref}, {"test", m.max_at.test}};
-        j["ref_ms"] = c.ref_ms;
-        j["test_ms"] = c.test_ms;
-        j["ref_cached"] = c.ref_cached;
-        j["test_cached"] = c.test_cached;
-        j["tolerance"] = {{"max_lsb", c.tolerance.max_lsb}, {"max_percent", c.tolerance.max_percent}};
-        if (c.compared) {
-            auto& ch = j["channels"];
-            for (int i = 0; i < 4; ++i) ch[std::string(1, "RGBA"[i])] = channel_json(m.lsb[size_t(i)]);
-            if (m.has_float) {
-                auto& fp = j["float"];
-                fp["max_abs"] = number(m.max_abs_float);
-                fp["pixels_differing"] = m.float_pixels_differing;
-                fp["nonfinite_ref"] = m.nonfinite_ref;
-                fp["nonfinite_test"] = m.nonfinite_test;
-                for (int i = 0; i < 4; ++i) fp["channels"][std::string(1, "RGBA"[i])] = channel_json(m.fp[size_t(i)]);
-            }
-        }
-        if (c.knife_edge_measured) {
-            const Comparison& o = c.outside_knife_edge;
-            j["knife_edge"] = {{"pixels", c.knife_edge_pixels},
-                               {"differing", c.knife_edge_differing},
-                               {"outside", {{"max_abs_lsb", o.max_abs_lsb},
-                                            {"pixels_differing", o.pixels_differing},
-                                            {"coverage_mismatch", o.coverage_mismatch}}}};
-        } else {
-            j["knife_edge"] = nullptr;
-        }
-        if (c.expect_applies) {
-            auto& e = j["expect"];
-            e["finite"] = c.finite_checked;
-            if (c.deviation)
-                e["differ"] = {{"key", c.deviation->key},
-                               {"between", {c.deviation->between[0].text, c.deviation->between[1].text}},
-                               {"why", c.deviation->why}};
-            else
-                e["differ"] = nullptr;
-        } else {
-            j["expect"] = nullptr;
-        }
-        if (!c.images.empty()) j["images"] = c.images;
-        cases.push_back(std::move(j));
-    }
-    return write_json_file(path, doc);
+    Json& cases = doc["cases"] = Json::array();
+    for (const auto& c : report.cases) cases.push_back(case_json(c));
+    return json_text(doc);
 }
 
-Status write_junit_xml(const RunReport& report, const std::string& path) {
+Status write_report_json(const RunReport& report, const std::string& path) {
+    return write_file_atomically(path, report_json_text(report));
+}
+
+std::string junit_classname(const std::string& source) {
+    std::string stem = std::filesystem::path(source).stem().string();
+    for (char& ch : stem)
+        if (ch == '.') ch = '_';
+    return "ffconform." + (stem.empty() ? std::string("scene") : stem);
+}
+
+namespace {
+
+std::string seconds_text(double ms) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3f", std::max(0.0, ms) / 1000.0);
+    return text;
+}
+
+std::string limit_text(double seconds) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", seconds);
+    return text;
+}
+
+// The <failure>, <error> or <skipped> element of a case; "" for a pass. As pytest writes them: an xfail is
+// <skipped type="xfail"> with its reason, an xpass a <failure type="xpass">.
+std::string junit_outcome(const RunReport& report, const CaseResult& c) {
+    std::string element, type, message;
+    switch (c.status) {
+    case CaseStatus::pass: return "";
+    case CaseStatus::fail:
+        element = "failure";
+        type = c.message.empty() ? "tolerance" : "finite";
+        message = c.message.empty() ? metrics_text(c) : c.message;
+        break;
+    case CaseStatus::xpass: element = "failure", type = "xpass", message = c.message; break;
+    case CaseStatus::unstable:
+        element = "failure", type = "unstable", message = c.message;
+        if (message.empty()) {
+            message = "the reference frame came out different when rendered twice";
+            if (c.determinism)
+                message += " (" + std::to_string(c.determinism->pixels_differing) + " px, max " +
+                           std::to_string(c.determinism->max_abs_lsb) + " LSB)";
+        }
+        break;
+    case CaseStatus::xfail: element = "skipped", type = "xfail", message = c.message; break;
+    case CaseStatus::timeout:
+        element = "error", type = "timeout";
+        message = (c.failed_side.empty() ? "" : c.failed_side + ": ") + "no frame within the --timeout of " +
+                  limit_text(report.timeout_s) + " s; worker killed";
+        break;
+    case CaseStatus::crash:
+    case CaseStatus::error:
+        element = "error", type = to_string(c.status);
+        message = (c.failed_side.empty() ? "" : c.failed_side + ": ") + c.message;
+        break;
+    }
+    return "      <" + element + " type=\"" + type + "\" message=\"" + xml_escape(message) + "\">" +
+           xml_escape(describe_case(c)) + "</" + element + ">\n";
+}
+
+} // namespace
+
+std::string junit_xml_text(const RunReport& report) {
     RunSummary s = summarize(report);
     std::ostringstream x;
-    char seconds[32];
-    std::snprintf(seconds, sizeof seconds, "%.3f", report.wall_ms / 1000.0);
-    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    // As pytest writes them: an xfail is <skipped type="xfail"> with its reason, an xpass a <failure>.
+    const std::string seconds = seconds_text(report.wall_ms);
     const std::int64_t failures = s.failed + s.xpassed + s.unstable;
+    const std::int64_t errors = s.crashed + s.timeouts + s.errors;
+    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
     x << "<testsuites name=\"ffconform\" tests=\"" << s.cases << "\" failures=\"" << failures << "\" errors=\""
-      << s.crashed + s.timeouts + s.errors << "\" time=\"" << seconds << "\">\n";
+      << errors << "\" time=\"" << seconds << "\">\n";
     x << "  <testsuite name=\"ffconform\" tests=\"" << s.cases << "\" failures=\"" << failures << "\" errors=\""
-      << s.crashed + s.timeouts + s.errors << "\" skipped=\"" << s.xfailed << "\" time=\"" << seconds << "\">\n";
+      << errors << "\" skipped=\"" << s.xfailed << "\" time=\"" << seconds << "\" timestamp=\""
+      << xml_escape(report.timestamp.empty() ? iso8601_now() : report.timestamp) << "\" hostname=\""
+      << xml_escape(hostname_or(report.hostname)) << "\">\n";
+    // Properties belong to the suite (a JUnit <testcase> has none).
     x << "    <properties>\n";
     auto property = [&](const std::string& name, const std::string& value) {
         x << "      <property name=\"" << xml_escape(name) << "\" value=\"" << xml_escape(value) << "\"/>\n";
@@ -252,39 +394,28 @@ Status write_junit_xml(const RunReport& report, const std::string& path) {
         property(prefix + "cpu_caps", caps);
     }
     if (!report.shard.empty()) property("shard", report.shard);
+    property("timeout_s", limit_text(report.timeout_s));
     x << "    </properties>\n";
+    const std::filesystem::path root =
+        report.out_dir.empty() ? std::filesystem::current_path() : std::filesystem::path(report.out_dir);
     for (const auto& c : report.cases) {
-        std::string stem = std::filesystem::path(c.source).stem().string();
-        std::snprintf(seconds, sizeof seconds, "%.3f", (c.ref_ms + c.test_ms) / 1000.0);
-        x << "    <testcase classname=\"ffconform." << xml_escape(stem) << "\" name=\"" << xml_escape(c.id)
-          << "\" time=\"" << seconds << "\">\n";
-        std::string images;
-        for (const auto& [kind, file] : c.images) images += "\n" + kind + ": " + file;
-        if (c.status == CaseStatus::fail) {
-            x << "      <failure message=\"" << xml_escape(c.message.empty() ? metrics_text(c) : c.message)
-              << "\" type=\"" << (c.message.empty() ? "tolerance" : "finite") << "\">"
-              << xml_escape(describe_case(c) + images) << "</failure>\n";
-        } else if (c.status == CaseStatus::xpass) {
-            x << "      <failure message=\"" << xml_escape(c.message) << "\" type=\"xpass\">"
-              << xml_escape(describe_case(c)) << "</failure>\n";
-        } else if (c.status == CaseStatus::xfail) {
-            x << "      <skipped message=\"" << xml_escape(c.message) << "\" type=\"xfail\">"
-              << xml_escape(describe_case(c) + images) << "</skipped>\n";
-        } else if (c.status != CaseStatus::pass) {
-            x << "      <error message=\"" << xml_escape(c.failed_side + ": " + c.message) << "\" type=\""
-              << to_string(c.status) << "\">" << xml_escape(describe_case(c)) << "</error>\n";
-        }
-        if (!c.images.empty()) {
-            x << "      <properties>\n";
-            for (const auto& [kind, file] : c.images)
-                x << "        <property name=\"image." << xml_escape(kind) << "\" value=\"" << xml_escape(file) << "\"/>\n";
-            x << "      </properties>\n";
-        }
-        if (c.compared) x << "      <system-out>" << xml_escape(describe_case(c)) << "</system-out>\n";
+        x << "    <testcase classname=\"" << xml_escape(junit_classname(c.source)) << "\" name=\"" << xml_escape(c.id)
+          << "\" time=\"" << seconds_text(c.ref_ms + c.test_ms) << "\">\n";
+        x << junit_outcome(report, c);
+        // Images as the Jenkins JUnit attachments plugin and GitLab read them: one [[ATTACHMENT|path]] line each.
+        std::string out = describe_case(c);
+        for (const char* kind : {"ref", "test", "diff", "heatmap"})
+            if (auto it = c.images.find(kind); it != c.images.end())
+                out += "\n[[ATTACHMENT|" + (root / it->second).lexically_normal().string() + "]]";
+        x << "      <system-out>" << xml_escape(out) << "</system-out>\n";
         x << "    </testcase>\n";
     }
     x << "  </testsuite>\n</testsuites>\n";
-    return write_file_atomically(path, x.str());
+    return x.str();
+}
+
+Status write_junit_xml(const RunReport& report, const std::string& path) {
+    return write_file_atomically(path, junit_xml_text(report));
 }
 
 } // namespace ffc

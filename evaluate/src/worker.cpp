@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <fcntl.h>
 #include <sched.h>
@@ -335,7 +336,14 @@ RenderOutcome Worker::render(const std::string& canonical, int width, int height
             ::kill(pid_, SIGKILL);
             collect_death();
             outcome.kind = RenderOutcome::Kind::timeout;
-            outcome.message = "no frame within " + std::to_string(int(timeout_s)) + " s; worker killed";
+            // The real limit (std::to_string(int) made --timeout 0.5 read "0 s").
+            char limit[64];
+            if (frames > 1)
+                std::snprintf(limit, sizeof limit, "%g s (--timeout %g s x %d frames)", timeout_s * frames, timeout_s,
+                              frames);
+            else
+                std::snprintf(limit, sizeof limit, "%g s (--timeout)", timeout_s);
+            outcome.message = std::string("no frame within ") + limit + "; worker killed";
             outcome.ms = timeout_s * 1000.0;
         } else {
             outcome.kind = RenderOutcome::Kind::crash;

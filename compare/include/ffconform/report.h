@@ -1,5 +1,6 @@
-// The run report: report.json (schema "ffconform-report/1", docs/architecture.md, "Report contract") and
-// junit.xml. Both are written to a temporary name and renamed, so a reader never sees half a file.
+// The run report: report.json (schema "ffconform-report/2", docs/report.schema.json; every key documented in
+// docs/report.md) and junit.xml (valid against tests/junit.xsd, the Jenkins xUnit plugin's JUnit rules). Both are
+// written to a temporary name and renamed, so a reader never sees half a file.
 #pragma once
 
 #include "ffconform/case.h"
@@ -89,6 +90,10 @@ struct RunReport {
     std::vector<CaseResult> cases;
     std::string shard;    // "I/N" when sharded, else ""
     double wall_ms = 0.0;
+    std::string timestamp; // when the run started, ISO 8601 in UTC ("2026-12-17T12:40:00Z"); "" : when written
+    std::string hostname;  // the machine that ran it; "" : gethostname() when written
+    std::string out_dir;   // the report folder, absolute: CaseResult::images are relative to it
+    double timeout_s = 0.0; // the run's --timeout (per case and backend), seconds
     std::optional<BaselineSummary> baseline;        // set when the run had a baseline
     std::optional<MesaVersionCheck> mesa_version;   // set when a side is a Mesa backend
 };
@@ -106,6 +111,15 @@ RunSummary summarize(const RunReport& report);
 // One line per case for people: "PASS spot/cutoff=45 (max 0 LSB, 0 of 4096 px differ)", then ": message"
 // when the case has one (why it failed, or the known deviation).
 std::string describe_case(const CaseResult& c);
+
+// The documents as text (what the writers below write).
+std::string report_json_text(const RunReport& report);
+std::string junit_xml_text(const RunReport& report);
+// A JUnit classname for a scene file: "ffconform." and the file's stem with every '.' made '_', so that
+// "a.b.json" is class "ffconform.a_b" (a JUnit reader splits classnames at dots into package and class).
+std::string junit_classname(const std::string& source);
+// "2026-12-17T12:40:00Z": the current time, ISO 8601 in UTC.
+std::string iso8601_now();
 
 Status write_report_json(const RunReport& report, const std::string& path);
 Status write_junit_xml(const RunReport& report, const std::string& path);
