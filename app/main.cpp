@@ -159,8 +159,8 @@ CLI::App* add_run(CLI::App& app, RunFlags& f, std::string& cpu_caps) {
         ->capture_default_str();
     cmd->add_option("--test", run.test, "Backend under test (same names)")->capture_default_str();
     cmd->add_option("--out", f.out, "Report folder (default: $TEST_UNDECLARED_OUTPUTS_DIR or ./ffconform-out)");
-    cmd->add_option("--junit", run.junit_file, "Also write junit.xml to FILE");
-    cmd->add_option("--json", run.json_file, "Also write report.json to FILE");
+    cmd->add_option("--junit", run.junit_file, "Also write junit.xml to FILE")->type_name("FILE");
+    cmd->add_option("--json", run.json_file, "Also write report.json to FILE")->type_name("FILE");
     cmd->add_option("--jobs,-j", run.jobs, "Cases rendered at once (default: one per CPU core)")->check(CLI::Range(1, 256));
     cmd->add_flag("--keep-images", run.keep_images, "Write ref/test/diff/heatmap PNGs for every case, not only failures");
     cmd->add_flag("--no-cache", run.no_cache, "Render every frame; neither read nor write the reference cache");

@@ -702,7 +702,7 @@ TEST_CASE("a scene file with dots in its name is one JUnit class, its dots made 
     CHECK(junit.find("<testcase classname=\"ffconform.v1_2_lit\" name=\"lit_quad\"") != std::string::npos);
 }
 
-TEST_CASE("--junit FILE and --json FILE write the reports there too; a path that cannot be written is refused first",
+TEST_CASE("run --junit FILE and --json FILE write the reports there too, and a path that cannot be written is refused first",
           "[cli][report][errors]") {
     TempDir dir;
     const std::string base = "run " + kLitQuad + " --ref mesa:llvmpipe --test mesa:llvmpipe --no-cache --out " +
