@@ -180,6 +180,15 @@ CLI::App* add_run(CLI::App& app, RunFlags& f, std::string& cpu_caps) {
         ->capture_default_str();
     cmd->add_flag("--ignore-knife-edge", run.ignore_knife_edge,
                   "Judge tolerances without the knife-edge pixels (they are still counted and reported)");
+    cmd->add_flag("--check-determinism", run.check_determinism,
+                  "Render every reference frame again in fresh workers, in reverse order, bypassing the cache; a case "
+                  "whose two frames differ is unstable (docs/determinism.md)");
+    cmd->add_option("--baseline", run.baseline,
+                    "Known-failures file (docs/baseline.md): exit 0 when no failure is new");
+    cmd->add_option("--write-baseline", run.write_baseline,
+                    "Write this run's failures to this file as a baseline (not the --baseline file: see --update-baseline)");
+    cmd->add_option("--update-baseline", run.update_baseline,
+                    "Judge against this baseline file, then rewrite it with this run's failures");
     return cmd;
 }
 

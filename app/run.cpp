@@ -1,6 +1,8 @@
 #include "run.h"
 
+#include "ffconform/baseline.h"
 #include "ffconform/cache.h"
+#include "ffconform/mesa_version.h"
 #include "ffconform/worker.h"
 
 #include "ffconform/image_io.h"
@@ -331,6 +333,39 @@ bool write_case_images(OutputFolder& out, const Image (&frames)[2], CaseResult& 
     return ok;
 }
 
+// The baseline's lines (new failures, fixed entries and flakes, a short list each), and what decides the verdict:
+// only the new failures count.
+void print_baseline(const RunReport& report, std::int64_t& broken, std::int64_t& failing) {
+    const BaselineSummary& b = *report.baseline;
+    std::printf("ffconform: baseline %s: %lld new failures, %lld fixed, %lld known, %lld flaky, %lld skipped\n",
+                b.file.c_str(), (long long)b.new_failures, (long long)b.fixed, (long long)b.known, (long long)b.flaky,
+                (long long)b.skipped);
+    broken = failing = 0;
+    constexpr int kShown = 10;
+    for (const char* outcome : {"new", "fixed", "flaky"}) {
+        int shown = 0, more = 0;
+        for (const CaseResult& c : report.cases) {
+            if (!c.baseline || c.baseline->outcome != outcome) continue;
+            if (c.baseline->outcome == "new") {
+                const bool crashed = c.status == CaseStatus::crash || c.status == CaseStatus::timeout ||
+                                     c.status == CaseStatus::error;
+                ++(crashed ? broken : failing);
+            }
+            if (shown == kShown) {
+                ++more;
+                continue;
+            }
+            ++shown;
+            const std::string listed = c.baseline->expected.empty() ? "not listed" : "listed as " + c.baseline->expected;
+            std::printf("  %s: %s (%s, %s)\n", outcome, c.id.c_str(), to_string(c.status), listed.c_str());
+        }
+        if (more) std::printf("  %s: ... and %d more (report.json)\n", outcome, more);
+    }
+    if (b.fixed > 0)
+        std::printf("ffconform: %lld listed failures pass now: update %s (ffconform run ... --update-baseline %s)\n",
+                    (long long)b.fixed, b.file.c_str(), b.file.c_str());
+}
+
 // The summary lines and the verdict; returns the exit code.
 int print_summary(const RunReport& report, const RunOptions& options, const fs::path& out_root, bool image_error) {
     const RunSummary s = summarize(report);
@@ -356,7 +391,8 @@ int print_summary(const RunReport& report, const RunOptions& options, const fs::
     if (s.xpassed > 0)
         std::printf("ffconform: %lld known deviations are gone (xpass): update the \"expect\" of their scenes\n",
                     (long long)s.xpassed);
-    const std::int64_t broken = s.crashed + s.timeouts + s.errors, failing = s.failed + s.xpassed + s.unstable;
+    std::int64_t broken = s.crashed + s.timeouts + s.errors, failing = s.failed + s.xpassed + s.unstable;
+    if (report.baseline) print_baseline(report, broken, failing);
     const char* verdict = broken ? "ERROR" : failing ? "FAILURE" : "PASS";
     std::printf("%s\n", verdict);
     if (broken) return kExitBackend;
@@ -379,12 +415,136 @@ Status write_reports(const RunReport& report, OutputFolder& out, bool& image_err
 
 } // namespace
 
+namespace {
+
+bool same_file(const std::string& a, const std::string& b) {
+    std::error_code ec;
+    if (fs::equivalent(a, b, ec)) return true;
+    return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
+
+// The run's baselines (docs/baseline.md): the one judged against and the file to write; checked before anything
+// renders, so bad input (exit 2) changes nothing.
+struct BaselineFiles {
+    std::optional<Baseline> judged;
+    std::string write; // "" none
+};
+Result<BaselineFiles> open_baselines(const RunOptions& options) {
+    BaselineFiles files;
+    std::string judge = options.baseline, write = options.write_baseline;
+    if (!options.update_baseline.empty()) {
+        if (!judge.empty() || !write.empty())
+            return Error{"--update-baseline " + options.update_baseline + ": error: given with --baseline or "
+                         "--write-baseline; expected it alone (it is --baseline FILE and --write-baseline FILE of one file)"};
+        judge = write = options.update_baseline;
+    } else if (!judge.empty() && !write.empty() && same_file(judge, write)) {
+        return Error{"--write-baseline " + write + ": error: is the file given as --baseline; expected another file, or "
+                     "--update-baseline " + judge + " to rewrite it in place on purpose (nothing was written)"};
+    }
+    if (!judge.empty()) {
+        auto loaded = load_baseline(judge);
+        if (!loaded) return loaded.error();
+        files.judged = std::move(*loaded);
+    }
+    if (!write.empty()) {
+        std::error_code ec;
+        fs::path folder = fs::path(write).parent_path();
+        if (folder.empty()) folder = ".";
+        const std::string flag = options.update_baseline.empty() ? "--write-baseline " : "--update-baseline ";
+        if (fs::is_directory(write, ec))
+            return Error{flag + write + ": error: is a folder; expected a file to write the baseline to"};
+        if (!fs::is_directory(folder, ec))
+            return Error{flag + write + ": error: the folder " + folder.string() +
+                         " does not exist; expected a file in an existing folder"};
+    }
+    files.write = write;
+    return files;
+}
+
+// The cases a baseline lists as skip are not run; returns how many were left out.
+std::int64_t leave_out_skipped(std::vector<Case>& cases, const Baseline& baseline) {
+    const auto before = cases.size();
+    std::erase_if(cases, [&](const Case& c) {
+        const BaselineEntry* e = baseline_entry(baseline, c.id);
+        return e && e->status == "skip";
+    });
+    return static_cast<std::int64_t>(before - cases.size());
+}
+
+void judge_baseline(RunReport& report, const Baseline& baseline, std::int64_t skipped) {
+    BaselineSummary s;
+    s.file = baseline.file;
+    s.skipped = skipped;
+    for (CaseResult& r : report.cases) {
+        r.baseline = match_baseline(baseline, r.id, r.status);
+        const std::string& o = r.baseline->outcome;
+        s.new_failures += o == "new";
+        s.fixed += o == "fixed";
+        s.known += o == "known";
+        s.flaky += o == "flaky";
+    }
+    report.baseline = s;
+}
+
+// The Mesa version check: report.mesa_version, and one warning line when the loaded Mesa is not the modelled one.
+void check_mesa(RunReport& report, const Side (&sides)[2]) {
+    report.mesa_version = check_mesa_version(sides[0].spec, sides[0].identity, sides[1].spec, sides[1].identity);
+    if (!report.mesa_version || report.mesa_version->matches) return;
+    for (const Side& side : sides)
+        if (mesa_version_in(side.identity.version) == report.mesa_version->loaded) {
+            print_error(mesa_version_warning(*report.mesa_version, "--" + side.label + " " + side.spec.name));
+            return;
+        }
+}
+
+// run --check-determinism's second pass: every case whose reference frame was rendered (`first`) renders it
+// again in fresh workers (`jobs` of them, started for this pass), the cases in reverse order, never from the
+// cache (an isolated case in a worker of its own again). Stable frames are cached afterwards; unstable ones are
+// removed from it.
+void recheck_references(const std::vector<Case>& cases, std::vector<Image>& first, const Side& ref, std::size_t jobs,
+                        const RenderCache& cache, const EvaluateOptions& evaluate, RunReport& report,
+                        Progress& progress) {
+    Side check;
+    check.label = ref.label;
+    check.spec = ref.spec;
+    check.identity = ref.identity;
+    check.cache_frames = false;
+    for (std::size_t j = 0; j < jobs; ++j) check.workers.push_back(std::make_unique<Worker>());
+    std::atomic<std::size_t> next{0};
+    auto work = [&](std::size_t job) {
+        for (std::size_t k; (k = next.fetch_add(1)) < cases.size();) {
+            const std::size_t i = cases.size() - 1 - k;
+            const Case& c = cases[i];
+            CaseResult& r = report.cases[i];
+            if (first[i].width > 0) {
+                if (check_determinism(c, check, job, first[i], evaluate, r)) {
+                    cache.store(ref.identity, c.canonical, c.width, c.height, first[i]);
+                } else {
+                    cache.erase(ref.identity, c.canonical, c.width, c.height);
+                }
+                first[i] = Image{};
+            }
+            progress.report(r);
+        }
+    };
+    std::vector<std::thread> threads;
+    for (std::size_t j = 1; j < jobs; ++j) threads.emplace_back(work, j);
+    work(0);
+    for (auto& t : threads) t.join();
+    for (auto& w : check.workers) w->stop();
+}
+
+} // namespace
+
 int run_command(const RunOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<Shard> shard;
     auto selected = cases_of_run(options, shard);
     if (!selected) return print_error(selected.error().message), kExitBadInput;
-    const std::vector<Case>& cases = *selected;
+    auto baselines = open_baselines(options);
+    if (!baselines) return print_error(baselines.error().message), kExitBadInput;
+    std::vector<Case>& cases = *selected;
+    const std::int64_t skipped = baselines->judged ? leave_out_skipped(cases, *baselines->judged) : 0;
 
     std::string out_path = options.out ? *options.out : "";
     if (out_path.empty()) {
@@ -399,11 +559,14 @@ int run_command(const RunOptions& options) {
     const std::size_t jobs = std::max<std::size_t>(1, std::min<std::size_t>(cores, std::max<std::size_t>(cases.size(), 1)));
     Side sides[2];
     if (auto failed = open_sides(sides, options, cache, jobs)) return *failed;
+    // Checked reference frames are cached only once shown stable (recheck_references).
+    sides[0].cache_frames = !options.check_determinism;
 
     RunReport report;
     report.tool_version = FFCONFORM_VERSION;
     report.ref = to_report(sides[0].identity);
     report.test = to_report(sides[1].identity);
+    check_mesa(report, sides);
     if (shard && shard->count > 1) report.shard = std::to_string(shard->index) + "/" + std::to_string(shard->count);
     report.cases.resize(cases.size());
     Progress progress;
@@ -413,6 +576,7 @@ int run_command(const RunOptions& options) {
     progress.total = cases.size();
     const EvaluateOptions evaluate{options.knife_edge, options.knife_edge_epsilon, options.ignore_knife_edge,
                                    options.timeout_s, options.executable};
+    std::vector<Image> first_ref(options.check_determinism ? cases.size() : 0); // for the second pass
     std::mutex out_mutex;
     std::atomic<std::size_t> next{0};
     std::atomic<bool> image_error{false};
@@ -424,7 +588,8 @@ int run_command(const RunOptions& options) {
                 std::lock_guard lock(out_mutex);
                 if (!write_case_images(out, frames, r)) image_error = true;
             }
-            progress.report(r);
+            if (options.check_determinism) first_ref[i] = std::move(frames[0]); // reported after the second pass
+            else progress.report(r);
         }
     };
     std::vector<std::thread> threads;
@@ -433,11 +598,23 @@ int run_command(const RunOptions& options) {
     for (auto& t : threads) t.join();
     for (auto& side : sides)
         for (auto& w : side.workers) w->stop();
+    if (options.check_determinism) {
+        if (!options.quiet)
+            std::printf("ffconform: --check-determinism: every reference frame again, in fresh workers, in reverse order\n");
+        recheck_references(cases, first_ref, sides[0], jobs, cache, evaluate, report, progress);
+    }
+    if (baselines->judged) judge_baseline(report, *baselines->judged, skipped);
 
     report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     bool failed_write = image_error;
     if (auto status = write_reports(report, out, failed_write); !status)
         return print_error(status.error().message), kExitBackend;
+    if (!baselines->write.empty()) {
+        const std::string text = baseline_text(report.cases, baselines->judged ? &*baselines->judged : nullptr);
+        if (auto status = write_file_atomically(baselines->write, text); !status)
+            return print_error(status.error().message), kExitBackend;
+        std::printf("ffconform: baseline written: %s\n", baselines->write.c_str());
+    }
     return print_summary(report, options, out.root, failed_write);
 }
 

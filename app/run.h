@@ -50,6 +50,10 @@ struct RunOptions {
     double timeout_s = 120.0;           // per case and backend
     bool quiet = false;                 // only the summary
     std::string executable;             // this program, for worker processes
+    bool check_determinism = false;     // every reference frame rendered twice (docs/determinism.md)
+    std::string baseline;               // known-failures file to judge against; "" none (docs/baseline.md)
+    std::string write_baseline;         // file to record this run's failures in; "" none
+    std::string update_baseline;        // both at once, on purpose, of one file; "" none
 };
 
 // The cases the inputs name, filtered and sharded, in input order; every backend pattern of their

@@ -40,6 +40,9 @@ target_compile_options(not_osmesa PRIVATE -fvisibility=hidden -fno-sanitize=all)
 target_link_options(not_osmesa PRIVATE -fno-sanitize=all)
 set_target_properties(not_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
+# Baselines (known-failures files) and the Mesa version check's parsing.
+ffconform_add_test_program(test_baseline SOURCES test_baseline.cpp LIBS ffconform_evaluate)
+
 ffconform_add_test_program(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli ffconform fake_osmesa fake_osmesa_abort fake_osmesa_hang fake_osmesa_nan not_osmesa)
 
@@ -86,6 +89,27 @@ foreach(file IN LISTS deviation_scenes)
   add_test(NAME mesa-deviations/${stem} COMMAND sh -c "\"$1\" run \"$2\" --out \"$3\" --quiet; test $? -eq 1" sh
     $<TARGET_FILE:ffconform> ${file} ${CMAKE_BINARY_DIR}/reports/mesa-deviations/${stem})
   set_tests_properties(mesa-deviations/${stem} PROPERTIES LABELS "suite;mesa-deviations")
+endforeach()
+
+# References that do not depend on order (docs/determinism.md): each suite with --check-determinism, every
+# reference frame rendered again in fresh workers in reverse order. Passes when no case is unstable (isolated cases
+# render alone on both passes); the default suite must pass as well, mesa-deviations must still mismatch (exit 1).
+# Measured on the shared 2-core VM: default 17 s (149 cases; the shim's frames and the masks from the cache),
+# mesa-deviations 42 s (five isolated cases: a worker start per side and pass each), so that one is release-only.
+foreach(entry IN ITEMS "default:0:" "mesa-deviations:1:release-only")
+  string(REPLACE ":" ";" entry "${entry}")
+  list(GET entry 0 suite)
+  list(GET entry 1 expected_exit)
+  list(LENGTH entry fields)
+  set(labels suite determinism)
+  if(fields GREATER 2)
+    list(GET entry 2 extra_label)
+    list(APPEND labels ${extra_label})
+  endif()
+  add_test(NAME determinism/${suite} COMMAND sh -c
+    "out=$(\"$1\" run \"$2\" --check-determinism --quiet --out \"$3\"); rc=$?; printf '%s\\n' \"$out\"; test $rc -eq $4 && printf '%s' \"$out\" | grep -q ' 0 unstable,'"
+    sh $<TARGET_FILE:ffconform> ${suite} ${CMAKE_BINARY_DIR}/reports/determinism/${suite} ${expected_exit})
+  set_tests_properties(determinism/${suite} PROPERTIES LABELS "${labels}")
 endforeach()
 
 # Links ffconform_app for select_cases: the test takes the default suite as `ffconform run` selects it.

@@ -603,3 +603,228 @@ TEST_CASE("every machine-readable output escapes a scene path holding quotes, ba
     const auto report = read_json(dir / "out/report.json");
     CHECK(report["cases"][0]["source"] == scene);
 }
+
+// --- baselines (docs/baseline.md), with the planted-bug library: fake_osmesa renders black, so every lit case
+// fails against Mesa ---------------------------------------------------------------------------------------
+namespace {
+// Three lit cases (a light's distance swept) and one unlit case that renders black everywhere, as the fake does.
+constexpr const char* kSweptQuad = R"({
+  "name": "quad",
+  "size": [16, 16],
+  "lighting": true,
+  "lights": [{"position": [0, 0, 1, 1]}],
+  "objects": [{"type": "plane", "size": [1.5, 1.5], "divisions": [2, 2]}],
+  "sweep": {"axes": [{"path": "lights[0].position[2]", "name": "d", "values": [1, 2, 3]}]}
+})";
+constexpr const char* kDark = R"({"name": "dark", "size": [16, 16]})";
+
+struct BaselineRun {
+    TempDir dir;
+    std::string scenes;
+    BaselineRun() {
+        std::ofstream(dir / "quad.json") << kSweptQuad;
+        std::ofstream(dir / "dark.json") << kDark;
+        scenes = shell_quote(dir / "quad.json") + " " + shell_quote(dir / "dark.json");
+    }
+    CommandResult run(const std::string& flags) {
+        return run_ffconform("run " + scenes + " --ref mesa:llvmpipe --test " + osmesa("fake_osmesa") +
+                             " --no-cache --jobs 2 --no-knife-edge --out " + shell_quote(dir / "out") + " " + flags);
+    }
+    std::string file(const std::string& name) const { return dir / name; }
+};
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+} // namespace
+
+TEST_CASE("run --baseline: an empty baseline makes every failure new (exit 1); a written one makes none new (exit 0)",
+          "[cli][baseline]") {
+    BaselineRun b;
+    write_text(b.file("empty.txt"), "");
+    auto first = b.run("--baseline " + shell_quote(b.file("empty.txt")) + " --write-baseline " +
+                       shell_quote(b.file("known.txt")));
+    CAPTURE(first.out, first.err);
+    CHECK(first.exit_code == 1);
+    CHECK(first.out.find("3 new failures, 0 fixed, 0 known, 0 flaky, 0 skipped") != std::string::npos);
+    CHECK(first.out.find("  new: quad/d=2 (fail, not listed)") != std::string::npos);
+    const std::string known = read_text(b.file("known.txt"));
+    CAPTURE(known);
+    for (const char* id : {"quad/d=1 fail # ", "quad/d=2 fail # ", "quad/d=3 fail # "})
+        CHECK(known.find(std::string("\n") + id) != std::string::npos);
+    CHECK(known.find("dark") == std::string::npos); // it passes
+
+    auto again = b.run("--baseline " + shell_quote(b.file("known.txt")));
+    CAPTURE(again.out, again.err);
+    CHECK(again.exit_code == 0);
+    CHECK(again.out.find("0 new failures, 0 fixed, 3 known") != std::string::npos);
+    CHECK(again.out.find("PASS\n") != std::string::npos);
+}
+
+TEST_CASE("run --baseline: an entry with another failing status is new; one for a passing case is fixed",
+          "[cli][baseline]") {
+    BaselineRun b;
+    write_text(b.file("known.txt"), "quad/d=1 fail\nquad/d=2 crash # was it?\nquad/d=3 fail\n"
+                                    "dark fail # black once\n");
+    auto r = b.run("--baseline " + shell_quote(b.file("known.txt")));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(r.out.find("1 new failures, 1 fixed, 2 known") != std::string::npos);
+    CHECK(r.out.find("  new: quad/d=2 (fail, listed as crash)") != std::string::npos);
+    CHECK(r.out.find("  fixed: dark (pass, listed as fail)") != std::string::npos);
+    CHECK(r.out.find("update " + b.file("known.txt")) != std::string::npos);
+
+    // Fixed alone: reported, exit 0.
+    write_text(b.file("known.txt"), "quad/* fail\ndark fail\n");
+    auto fixed = b.run("--baseline " + shell_quote(b.file("known.txt")));
+    CAPTURE(fixed.out);
+    CHECK(fixed.exit_code == 0);
+    CHECK(fixed.out.find("0 new failures, 1 fixed, 3 known") != std::string::npos);
+}
+
+TEST_CASE("run --baseline: flaky cases are reported apart, skipped ones are not run", "[cli][baseline]") {
+    BaselineRun b;
+    write_text(b.file("known.txt"), "quad/d=1 flaky # sometimes\nquad/d=[23] skip\n");
+    auto r = b.run("--baseline " + shell_quote(b.file("known.txt")));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find("0 new failures, 0 fixed, 0 known, 1 flaky, 2 skipped") != std::string::npos);
+    CHECK(r.out.find("  flaky: quad/d=1 (fail, listed as flaky)") != std::string::npos);
+    auto report = read_json(b.file("out/report.json"));
+    CHECK(report["summary"]["cases"] == 2); // dark and the flaky one
+}
+
+TEST_CASE("a bad baseline, or writing over the --baseline file, is exit 2 with a one-line error, nothing written",
+          "[cli][baseline]") {
+    BaselineRun b;
+    write_text(b.file("bad.txt"), "# fine\nquad/* failing\n");
+    write_text(b.file("mine.txt"), "precious\n");
+    auto bad = b.run("--baseline " + shell_quote(b.file("bad.txt")) + " --write-baseline " + shell_quote(b.file("mine.txt")));
+    CHECK(bad.exit_code == 2);
+    CHECK(bad.err == "ffconform: " + b.file("bad.txt") +
+                         ":2: error: \"failing\" is not a status; expected fail, crash, timeout, error, xpass, unstable, "
+                         "flaky or skip\n");
+    CHECK(read_text(b.file("mine.txt")) == "precious\n");
+    CHECK_FALSE(fs::exists(b.file("out/report.json")));
+
+    write_text(b.file("known.txt"), "quad/* fail\n");
+    auto same = b.run("--baseline " + shell_quote(b.file("known.txt")) + " --write-baseline " +
+                      shell_quote(b.dir.path.string() + "/./known.txt"));
+    CAPTURE(same.err);
+    CHECK(same.exit_code == 2);
+    CHECK(same.err.find("is the file given as --baseline; expected another file, or --update-baseline") !=
+          std::string::npos);
+    CHECK(read_text(b.file("known.txt")) == "quad/* fail\n");
+
+    auto nowhere = b.run("--write-baseline " + shell_quote(b.file("no/such/folder/known.txt")));
+    CHECK(nowhere.exit_code == 2);
+    CHECK(nowhere.err.find("does not exist; expected a file in an existing folder") != std::string::npos);
+}
+
+TEST_CASE("run --update-baseline rewrites the file it judged against: the known stay, the fixed go", "[cli][baseline]") {
+    BaselineRun b;
+    write_text(b.file("known.txt"), "quad/* fail # all of them\ndark fail\nelsewhere/* crash # another suite\n");
+    auto r = b.run("--update-baseline " + shell_quote(b.file("known.txt")));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 0);
+    const std::string text = read_text(b.file("known.txt"));
+    CAPTURE(text);
+    CHECK(text.find("elsewhere/* crash # another suite\n") != std::string::npos); // matched no case of this run
+    CHECK(text.find("\ndark") == std::string::npos);
+    CHECK(text.find("quad/d=3 fail") != std::string::npos);
+    auto again = b.run("--baseline " + shell_quote(b.file("known.txt")));
+    CHECK(again.exit_code == 0);
+    CHECK(again.out.find("0 new failures, 0 fixed, 3 known") != std::string::npos);
+}
+
+// --- the Mesa version check ---------------------------------------------------------------------------
+TEST_CASE("a Mesa side of another version than the shim models gets one warning line", "[cli][mesa-version]") {
+    TempDir dir;
+    const std::string args = "run " + kLitQuad + " --ref " + osmesa("fake_osmesa") + " --test " + osmesa("fake_osmesa") +
+                             " --no-cache --jobs 2 --out " + shell_quote(dir / "out");
+    auto other = run_ffconform(args, "FAKE_OSMESA_GL_VERSION='2.1 Mesa 24.0.1'");
+    CAPTURE(other.out, other.err);
+    CHECK(other.exit_code == 0);
+    const std::string warning = "ffconform: warning: --ref " + osmesa("fake_osmesa") +
+                                " is Mesa 24.0.1; the shim's profiles model Mesa 22.3.6";
+    CHECK(other.err.find(warning) != std::string::npos);
+    CHECK(other.err.find("warning", other.err.find(warning) + warning.size()) == std::string::npos); // once
+    auto same = run_ffconform(args, "FAKE_OSMESA_GL_VERSION='2.1 Mesa 22.3.6'");
+    CHECK(same.exit_code == 0);
+    CHECK(same.err.find("warning") == std::string::npos);
+    auto none = run_ffconform(args); // "1.5 fake": not a Mesa
+    CHECK(none.err.find("warning") == std::string::npos);
+}
+
+TEST_CASE("the system Mesa is the version the shim models: no warning", "[cli][mesa-version]") {
+    TempDir dir;
+    auto r = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test shim --no-cache --out " +
+                           shell_quote(dir / "out"));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(read_json(dir / "out/report.json")["ref"]["version"].get<std::string>().find("Mesa 22.3.6") != std::string::npos);
+    CHECK(r.err.find("warning") == std::string::npos);
+}
+
+// --- run --check-determinism (docs/determinism.md) -----------------------------------------------------
+namespace {
+const std::string kColorMaterialBack = source_path("scenes/suites/mesa-deviations/color-material-back.json");
+const std::string kColorMaterialFaces = source_path("scenes/suites/default/color-material-faces.json");
+} // namespace
+
+TEST_CASE("--check-determinism: the isolated colour-material cases are stable, in any company", "[cli][determinism]") {
+    TempDir dir;
+    auto r = run_ffconform("run " + shell_quote(kColorMaterialFaces) + " " + shell_quote(kColorMaterialBack) +
+                           " --check-determinism --jobs 1 --no-knife-edge --no-cache --out " + shell_quote(dir / "out"));
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 1); // the departures are still there
+    CHECK(r.out.find(" 0 unstable,") != std::string::npos);
+    auto report = read_json(dir / "out/report.json");
+    for (const auto& c : report["cases"]) {
+        CAPTURE(c["id"]);
+        CHECK(c["status"] != "unstable");
+    }
+    // Alone, as in a fresh worker: 154 LSB (docs/determinism.md), whatever ran before.
+    bool seen = false;
+    for (const auto& c : report["cases"])
+        if (c["id"] == "color_material_back/face=back,mode=ambient_and_diffuse") {
+            seen = true;
+            CHECK(c["max_abs_lsb"] == 154);
+        }
+    CHECK(seen);
+}
+
+TEST_CASE("--check-determinism: without isolation, a frame that depends on the case before is unstable, exit 1, "
+          "and not cached", "[cli][determinism]") {
+    TempDir dir;
+    // The colour-material departure without its "isolate": its frames depend on the cases rendered before.
+    std::string scene = read_text(kColorMaterialBack);
+    const auto at = scene.find("  \"isolate\":");
+    REQUIRE(at != std::string::npos);
+    scene.erase(at, scene.find('\n', at) + 1 - at);
+    std::ofstream(dir / "back.json") << scene;
+    const std::string args = "run " + shell_quote(kColorMaterialFaces) + " " + shell_quote(dir / "back.json") +
+                             " --jobs 1 --no-knife-edge --cache-dir " + shell_quote(dir / "cache") + " --out " +
+                             shell_quote(dir / "out");
+    auto r = run_ffconform(args + " --check-determinism");
+    CAPTURE(r.out, r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(r.out.find(" 0 unstable,") == std::string::npos);
+    auto report = read_json(dir / "out/report.json");
+    std::set<std::string> unstable;
+    for (const auto& c : report["cases"])
+        if (c["status"] == "unstable") {
+            unstable.insert(c["id"].get<std::string>());
+            CHECK(c["message"].get<std::string>().find("the reference frame depends on what its worker rendered before") !=
+                  std::string::npos);
+        }
+    CAPTURE(unstable);
+    // Measured (docs/determinism.md): mode=specular follows mode=diffuse in the first pass and mode=emission in
+    // the second, and its reference differs.
+    CHECK(unstable.count("color_material_back/face=back,mode=specular") == 1);
+    for (const auto& id : unstable) CHECK(id.rfind("color_material_back/", 0) == 0); // the default suite's are stable
+    // An unstable frame is never cached: a later run renders it again; a stable one comes from the cache.
+    auto later = run_ffconform(args);
+    auto second = read_json(dir / "out/report.json");
+    for (const auto& c : second["cases"]) {
+        CAPTURE(c["id"]);
+        CHECK(c["ref_cached"] == (unstable.count(c["id"].get<std::string>()) == 0));
+    }
+}

@@ -274,12 +274,12 @@ TEST_CASE("Every validation error is exact: location, key path, bad value and wh
          "spot_direction, spot_exponent, spot_cutoff, constant_attenuation, linear_attenuation, quadratic_attenuation, space; "
          "did you mean \"spot_cutoff\"?"},
         {R"({"lightning": true})",
-         "x.json:1:2: error: unknown key \"lightning\"; expected one of name, description, size, tolerance, clear_color, "
+         "x.json:1:2: error: unknown key \"lightning\"; expected one of name, description, isolate, size, tolerance, clear_color, "
          "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
          "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep, expect; "
          "did you mean \"lighting\"?"},
         {R"({"specular_mode": "phong"})",
-         "x.json:1:2: error: unknown key \"specular_mode\"; expected one of name, description, size, tolerance, clear_color, "
+         "x.json:1:2: error: unknown key \"specular_mode\"; expected one of name, description, isolate, size, tolerance, clear_color, "
          "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
          "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep, expect; "
          "did you mean \"specular_model\"?"},
@@ -624,4 +624,23 @@ TEST_CASE("Edits put a parameter back to GL's default, remove a light or an obje
     auto bad = ffc::scene::with_objects(base, {triangle});
     REQUIRE_FALSE(bad);
     CHECK(bad.error().message.find("not a positive multiple of 3") != std::string::npos);
+}
+
+TEST_CASE("\"isolate\" is a reason, kept in the canonical text only where it is set", "[scene][isolate]") {
+    auto plain = ffc::load_scene_text(R"({"name": "q", "lighting": true})", "x.json");
+    auto isolated = ffc::load_scene_text(R"({"name": "q", "lighting": true, "isolate": "reads stale state"})", "x.json");
+    REQUIRE(plain);
+    REQUIRE(isolated);
+    CHECK((*plain)[0].scene->isolate.empty());
+    CHECK((*isolated)[0].scene->isolate == "reads stale state");
+    CHECK((*plain)[0].id == (*isolated)[0].id);
+    CHECK((*plain)[0].canonical.find("isolate") == std::string::npos);
+    CHECK((*isolated)[0].canonical.find("\"isolate\":\"reads stale state\"") != std::string::npos);
+    auto back = ffc::scene::parse_canonical((*isolated)[0].canonical);
+    REQUIRE(back);
+    CHECK(*back == *(*isolated)[0].scene);
+    CHECK(error_of(R"({"isolate": ""})") ==
+          "x.json:1:13: error: isolate: an empty reason; expected a string saying why the scene's cases must render in "
+          "a worker of their own (what the reference reads that GL leaves undefined)");
+    CHECK(error_of(R"({"isolate": true})") == "x.json:1:13: error: isolate: expected a string, got true");
 }

@@ -579,7 +579,7 @@ class Reader {
 
     Scene scene(const Value& root, const std::string& default_name) const {
         check_keys(root, "",
-                   {"name", "description", "size", "tolerance", "clear_color", "depth_test", "depth_func", "cull_face",
+                   {"name", "description", "isolate", "size", "tolerance", "clear_color", "depth_test", "depth_func", "cull_face",
                     "front_face", "projection", "modelview", "lighting", "lights", "light_model", "material",
                     "color_material", "normalize", "rescale_normal", "shade_model", "specular_model", "color", "objects",
                     "sweep", "expect"});
@@ -593,6 +593,12 @@ class Reader {
                 if (!valid_name(s.name))
                     fail(x.loc, k, "\"" + s.name + "\" is not a valid name; expected letters, digits, '_', '.' and '-' only");
             } else if (k == "description") string(x, k);
+            else if (k == "isolate") {
+                s.isolate = string(x, k);
+                if (s.isolate.find_first_not_of(" \t\n") == std::string::npos)
+                    fail(x.loc, k, "an empty reason; expected a string saying why the scene's cases must render in a "
+                                   "worker of their own (what the reference reads that GL leaves undefined)");
+            }
             else if (k == "size") {
                 if (!x.is(Type::Array) || x.items.size() != 2) fail(x.loc, k, "expected an array of 2 integers, " + got(x));
                 s.width = integer(x.items[0], "size[0]", 1, 4096);

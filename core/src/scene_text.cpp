@@ -187,6 +187,7 @@ json::Value to_dom(const Scene& s) {
     const Scene d;
     Value o = Value::make_object();
     o.add("name", Value::make_string(s.name));
+    if (!s.isolate.empty()) o.add("isolate", Value::make_string(s.isolate));
     if (s.width != d.width || s.height != d.height)
         o.add("size", numbers(std::array<double, 2>{double(s.width), double(s.height)}));
     if (!(s.tolerance == d.tolerance)) {

@@ -150,6 +150,13 @@ void RenderCache::store(const BackendIdentity& backend, const std::string& canon
     write_atomically(std::filesystem::path(dir_) / "frames" / (hash_hex(key) + ".bin"), b);
 }
 
+void RenderCache::erase(const BackendIdentity& backend, const std::string& canonical, int width, int height) const {
+    if (!enabled_) return;
+    std::error_code ec;
+    std::filesystem::remove(std::filesystem::path(dir_) / "frames" / (hash_hex(key_text(backend, canonical, width, height)) + ".bin"),
+                            ec);
+}
+
 namespace {
 std::string identity_key(const BackendSpec& backend) {
     return backend.name + "\n" + backend.library + "\n" + steering_environment();

@@ -127,14 +127,15 @@ RenderOutcome render_on_worker(Side& side, std::size_t job, const std::string& s
 SideFrame render_case(Side& side, std::size_t job, const Case& c, const RenderCache& cache,
                       const EvaluateOptions& options) {
     SideFrame frame;
-    if (auto hit = cache.load(side.identity, c.canonical, c.width, c.height)) {
+    const bool cached = side.cache_frames;
+    if (auto hit = cached ? cache.load(side.identity, c.canonical, c.width, c.height) : std::nullopt) {
         frame.ok = frame.cached = true;
         frame.outcome.image = std::move(*hit);
         return frame;
     }
     frame.outcome = render_on_worker(side, job, c.canonical, c.width, c.height, options);
     frame.ok = frame.outcome.kind == RenderOutcome::Kind::ok;
-    if (frame.ok) cache.store(side.identity, c.canonical, c.width, c.height, frame.outcome.image);
+    if (frame.ok && cached) cache.store(side.identity, c.canonical, c.width, c.height, frame.outcome.image);
     return frame;
 }
 
@@ -194,8 +195,24 @@ bool knife_edges(const Case& c, Side& ref_side, std::size_t job, const RenderCac
 
 } // namespace
 
+Side side_for_one_case(const Side& side) {
+    Side own;
+    own.label = side.label;
+    own.spec = side.spec;
+    own.identity = side.identity;
+    own.cache_frames = side.cache_frames;
+    own.own_workers = true;
+    own.workers.push_back(std::make_unique<Worker>());
+    return own;
+}
+
 CaseResult evaluate_case(const Case& c, Side (&sides)[2], std::size_t job, const RenderCache& cache,
                          const EvaluateOptions& options, Image (&frames)[2]) {
+    if (isolated(c) && !(sides[0].own_workers && sides[1].own_workers)) {
+        // Workers of its own on both sides, stopped when `own` goes (a side's one worker: the case's own).
+        Side own[2] = {side_for_one_case(sides[0]), side_for_one_case(sides[1])};
+        return evaluate_case(c, own, 0, cache, options, frames);
+    }
     CaseResult r;
     r.id = c.id;
     r.source = c.source;
@@ -232,6 +249,55 @@ CaseResult evaluate_case(const Case& c, Side (&sides)[2], std::size_t job, const
     r.status = verdict.status;
     r.message = verdict.message;
     return r;
+}
+
+DeterminismCheck compare_renders(const Image& first, const Image& second) {
+    DeterminismCheck d;
+    if (first.width != second.width || first.height != second.height || first.rgba8.size() != second.rgba8.size()) {
+        d.stable = false;
+        d.pixels_differing = static_cast<std::int64_t>(std::max(first.pixel_count(), second.pixel_count()));
+        d.max_abs_lsb = 255;
+        return d;
+    }
+    const std::size_t n = first.pixel_count();
+    const bool coverage = first.coverage.size() == n && second.coverage.size() == n;
+    for (std::size_t i = 0; i < n; ++i) {
+        int lsb = 0;
+        for (int ch = 0; ch < 4; ++ch)
+            lsb = std::max(lsb, std::abs(int(first.rgba8[i * 4 + ch]) - int(second.rgba8[i * 4 + ch])));
+        const bool covered_apart = coverage && first.coverage[i] != second.coverage[i];
+        if (lsb == 0 && !covered_apart) continue;
+        ++d.pixels_differing;
+        d.max_abs_lsb = std::max(d.max_abs_lsb, lsb);
+    }
+    d.stable = d.pixels_differing == 0;
+    return d;
+}
+
+bool check_determinism(const Case& c, Side& check, std::size_t job, const Image& first, const EvaluateOptions& options,
+                       CaseResult& r) {
+    Side own;
+    if (isolated(c)) own = side_for_one_case(check);
+    RenderOutcome again = isolated(c) ? render_on_worker(own, 0, c.canonical, c.width, c.height, options)
+                                      : render_on_worker(check, job, c.canonical, c.width, c.height, options);
+    if (again.kind != RenderOutcome::Kind::ok) {
+        r.status = status_of(again.kind);
+        r.failed_side = check.label;
+        r.message = "determinism check: the second render failed: " + again.message;
+        return false;
+    }
+    r.determinism = compare_renders(first, again.image);
+    if (r.determinism->stable) return true;
+    char figures[200];
+    std::snprintf(figures, sizeof figures, "%lld of %zu pixels differ, max %d LSB",
+                  (long long)r.determinism->pixels_differing, first.pixel_count(), r.determinism->max_abs_lsb);
+    const std::string was = to_string(r.status);
+    r.message = std::string("the reference frame depends on what its worker rendered before: rendered again in a fresh "
+                            "worker, in another order, ") +
+                figures + "; not judged (it was " + was + ")" +
+                (isolated(c) ? "; the case is isolated, so the renderer itself is not deterministic" : "");
+    r.status = CaseStatus::unstable;
+    return false;
 }
 
 } // namespace ffc

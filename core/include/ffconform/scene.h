@@ -134,6 +134,10 @@ struct Object {
 
 struct Scene {
     std::string name;
+    // Why the scene's cases must each render in a worker of their own ("" when they need not): set on scenes whose
+    // reference reads a value GL leaves undefined, so a frame would depend on the case rendered before it
+    // (docs/determinism.md). Not GL state: no call is replayed for it.
+    std::string isolate;
     int width = 64, height = 64;
     Tolerance tolerance;
     Vec4 clear_color{0, 0, 0, 0};

@@ -21,6 +21,8 @@ class RenderCache {
 
     std::optional<Image> load(const BackendIdentity& backend, const std::string& canonical, int width, int height) const;
     void store(const BackendIdentity& backend, const std::string& canonical, int width, int height, const Image& image) const;
+    // Removes the frame, if the cache holds one (a frame shown to depend on what rendered before it).
+    void erase(const BackendIdentity& backend, const std::string& canonical, int width, int height) const;
 
     // Identity of a backend without loading it: valid for the same name and library (the path the name resolves to:
     // another shim build is another library) while the environment that steers Mesa and the library file are

@@ -58,6 +58,10 @@ struct Side {
     BackendSpec spec;
     BackendIdentity identity;
     std::vector<std::unique_ptr<Worker>> workers;
+    // false: the side's frames neither come from nor go to the cache (run --check-determinism's reference,
+    // whose frames are cached only once they are shown stable). Knife-edge masks are cached either way.
+    bool cache_frames = true;
+    bool own_workers = false; // the workers were started for one case alone (side_for_one_case)
 };
 
 // How a case is evaluated (the CLI's run flags that concern one case).
@@ -78,7 +82,14 @@ struct SideFrame {
 // Renders `scene_text` (a canonical text) on the side's worker `job`, starting it if it is not running.
 RenderOutcome render_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width, int height,
                                const EvaluateOptions& options);
-// The case's frame on the side: from the cache, else rendered and stored.
+// Whether a case renders in workers of its own: its scene says "isolate" (docs/determinism.md). evaluate_case and
+// check_determinism then start a worker per side for the case alone (its knife-edge mask renders after it in the
+// reference's) and stop them after; its frames are cached like any other (a fresh worker's frame is the case's own).
+inline bool isolated(const Case& c) { return c.scene && !c.scene->isolate.empty(); }
+// A copy of the side (backend, identity, cache use) with one worker of its own, not started yet.
+Side side_for_one_case(const Side& side);
+// The case's frame on the side: from the cache, else rendered and stored (a side with cache_frames false:
+// rendered, not cached).
 SideFrame render_case(Side& side, std::size_t job, const Case& c, const RenderCache& cache,
                       const EvaluateOptions& options);
 
@@ -90,5 +101,16 @@ void measure_knife_edge(const Image& ref, const Image& test, const Image& mask, 
 // caller's images), the comparison, the knife edges, the expectations and the verdict.
 CaseResult evaluate_case(const Case& c, Side (&sides)[2], std::size_t job, const RenderCache& cache,
                          const EvaluateOptions& options, Image (&frames)[2]);
+
+// run --check-determinism. Two renders of one frame compared: pixels whose 8-bit value or coverage differs,
+// and the largest 8-bit difference.
+DeterminismCheck compare_renders(const Image& first, const Image& second);
+// The case's reference frame rendered again on `check` (a side of fresh workers that render the cases in
+// another order; never the cache; an isolated case in a worker of its own) and compared with `first`, the frame
+// the case was judged on: fills r.determinism. A frame that differs makes the case `unstable` (its verdict is
+// void: the message says what it was); a second render that fails makes it crash/timeout/error on "ref".
+// Returns whether the frame was shown stable.
+bool check_determinism(const Case& c, Side& check, std::size_t job, const Image& first, const EvaluateOptions& options,
+                       CaseResult& r);
 
 } // namespace ffc
