@@ -40,8 +40,8 @@ target_compile_options(not_osmesa PRIVATE -fvisibility=hidden -fno-sanitize=all)
 target_link_options(not_osmesa PRIVATE -fno-sanitize=all)
 set_target_properties(not_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-# Baselines (known-failures files) and the Mesa version check's parsing.
-ffconform_add_test_program(test_baseline SOURCES test_baseline.cpp LIBS ffconform_evaluate)
+# Baselines (known-failures files), the Mesa version check's parsing and the determinism check's comparison.
+ffconform_add_test_program(test_run_checks SOURCES test_baseline.cpp test_determinism.cpp LIBS ffconform_evaluate)
 
 ffconform_add_test_program(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli ffconform fake_osmesa fake_osmesa_abort fake_osmesa_hang fake_osmesa_nan not_osmesa)
