@@ -4,6 +4,8 @@ add_library(ffconform_evaluate STATIC
   src/evaluate.cpp
   src/curves.cpp
   src/cache.cpp
+  src/baseline.cpp
+  src/mesa_version.cpp
 )
 target_include_directories(ffconform_evaluate PUBLIC include)
 target_link_libraries(ffconform_evaluate PUBLIC ffconform_core ffconform_scenes ffconform_compare ffconform_worker
