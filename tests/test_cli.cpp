@@ -956,7 +956,7 @@ const std::string kColorMaterialBack = source_path("scenes/suites/mesa-deviation
 const std::string kColorMaterialFaces = source_path("scenes/suites/default/color-material-faces.json");
 } // namespace
 
-TEST_CASE("--check-determinism: the isolated colour-material cases are stable, in any company", "[cli][determinism]") {
+TEST_CASE("run --check-determinism: the isolated colour-material cases are stable, in any company", "[cli][determinism]") {
     TempDir dir;
     auto r = run_ffconform("run " + shell_quote(kColorMaterialFaces) + " " + shell_quote(kColorMaterialBack) +
                            " --check-determinism --jobs 1 --no-knife-edge --no-cache --out " + shell_quote(dir / "out"));
@@ -978,7 +978,7 @@ TEST_CASE("--check-determinism: the isolated colour-material cases are stable, i
     CHECK(seen);
 }
 
-TEST_CASE("--check-determinism: without isolation, a frame that depends on the case before is unstable, exit 1, "
+TEST_CASE("run --check-determinism: without isolation, a frame that depends on the case before is unstable, exit 1, "
           "and not cached", "[cli][determinism]") {
     TempDir dir;
     // The colour-material departure without its "isolate": its frames depend on the cases rendered before.
