@@ -222,3 +222,10 @@ foreach(t IN LISTS sanitized_suite_sample)
     message(FATAL_ERROR "tests/CMakeLists.txt: the sanitizer sample names ${t}, which is no suite test")
   endif()
 endforeach()
+
+# ffconform diff against OpenImageIO's idiff, word for word, on generated pairs (docs/diff.md). Skipped, not
+# passed, where idiff is not installed. About 160 tool runs: 195 s on 2 loaded cores; release only (the diff
+# code runs under the sanitizers in test_compare).
+add_test(NAME diff/idiff_text COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/idiff/compare_text.sh
+  $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_BINARY_DIR}/idiff-text)
+set_tests_properties(diff/idiff_text PROPERTIES SKIP_RETURN_CODE 77 LABELS "diff;release-only" TIMEOUT 900)

@@ -171,15 +171,51 @@ TEST_CASE("ffconform diff prints the statistics lines idiff 2.4.7 prints, word f
     CHECK(ours.exit_code == real.exit_code);
 }
 
-TEST_CASE("a size mismatch is compared over the union, named, and fails", "[idiff]") {
+TEST_CASE("a size mismatch is compared over the union, named on stderr only, and fails", "[idiff]") {
     const std::string base = make_png("sz_base.png", {});
     const std::string wide = make_png("sz_wide.png", {}, 5, 4);
     const auto out = ffc::idiff_main({base, wide});
     CHECK(out.exit_code == ffc::kIdiffFailure);
     REQUIRE(out.lines.size() >= 3);
-    CHECK(out.lines[1] == "  Sizes differ: 4x4x4 vs 5x4x4; compared over 5x4x4 with missing values as 0");
+    CHECK(out.lines[1] == "  Mean error = 0.125294"); // idiff's text: no line of ours between
     CHECK(out.lines.back() == "FAILURE");
-    CHECK(std::find(out.lines.begin(), out.lines.end(), "  4 pixels (20%) over 1e-06") != out.lines.end());
+    // Percentages of the first image's 16 pixels, as idiff 2.4.7 prints them.
+    CHECK(std::find(out.lines.begin(), out.lines.end(), "  4 pixels (25%) over 1e-06") != out.lines.end());
+    REQUIRE(out.error_lines.size() == 1);
+    CHECK(out.error_lines[0] == "diff: note: the sizes differ, 4x4x4 vs 5x4x4; compared over 5x4x4 with missing values "
+                                "as 0, percentages of the first image's pixels (as idiff does)");
+    const auto other_order = ffc::idiff_main({wide, base});
+    CHECK(std::find(other_order.lines.begin(), other_order.lines.end(), "  4 pixels (20%) over 1e-06") !=
+          other_order.lines.end());
+}
+
+TEST_CASE("float PSNR is taken against the images' peak magnitude, at least 1, as idiff 2.4.7 does", "[idiff]") {
+    const fs::path dir = idiff_dir();
+    auto exr = [&](const std::string& name, float r, float a) {
+        ffc::Image img;
+        img.width = img.height = 4;
+        img.rgba8.assign(64, 128);
+        img.rgba_float.assign(64, 0.5f);
+        for (std::size_t i = 3; i < 64; i += 4) img.rgba_float[i] = a;
+        img.rgba_float[0] = r;
+        const std::string path = (dir / name).string();
+        REQUIRE(ffc::write_image(img, path).ok());
+        return path;
+    };
+    auto psnr_line = [](const ffc::IdiffOutcome& out) {
+        for (const auto& l : out.lines)
+            if (l.rfind("  Peak SNR = ", 0) == 0) return l;
+        return std::string("(none)");
+    };
+    // One value of 64 off by d: RMS = d / 8.
+    CHECK(psnr_line(ffc::idiff_main({exr("p_half.exr", 0.5f, 1), exr("p_six.exr", 0.6f, 1)})) ==
+          "  Peak SNR = 38.0618"); // peak 1: 20 log10(1 / 0.0125)
+    CHECK(psnr_line(ffc::idiff_main({exr("p_half2.exr", 0.5f, 1), exr("p_four.exr", 4.0f, 1)})) ==
+          "  Peak SNR = 19.2216"); // peak 4: 20 log10(4 / 0.4375)
+    CHECK(psnr_line(ffc::idiff_main({exr("p_neg.exr", -4.0f, 1), exr("p_neg_half.exr", -0.5f, 1)})) ==
+          "  Peak SNR = 19.2216"); // |-4|
+    CHECK(psnr_line(ffc::idiff_main({exr("p_small.exr", 0.2f, 0.2f), exr("p_small2.exr", 0.25f, 0.2f)})) ==
+          "  Peak SNR = 44.0824"); // every value under 1: peak 1, 20 log10(1 / 0.00625)
 }
 
 TEST_CASE("bad usage exits 1 as idiff 2.4.7 does, with a message naming the bad value", "[idiff]") {

@@ -45,6 +45,12 @@ struct Plane {
     int width = 0, height = 0, channels = 0;
     std::vector<float> values; // top-down, as in the file
     std::vector<std::string> names;
+    // The largest magnitude of any value, alpha included: the peak idiff's PSNR is taken against.
+    double peak() const {
+        double m = 0.0;
+        for (float v : values) m = std::max(m, std::fabs(double(v)));
+        return m;
+    }
     float at(int x, int y, int c) const {
         if (x >= width || y >= height || c >= channels) return 0.0f;
         return values[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(channels) + std::size_t(c)];
@@ -201,9 +207,13 @@ IdiffOutcome run_idiff(const IdiffOptions& o) {
         out.exit_code = kIdiffFileError;
         return out;
     }
+    // The statistics run over the union of the two sizes and channel counts, missing values being 0;
+    // the pixel count that the percentages (printed and -failpercent/-warnpercent) are taken of is the
+    // first image's (idiff 2.4.7: 4 failing pixels of a 4x4 vs a 5x4 image are "25%", of 5x4 vs 4x4 "20%").
     const int W = std::max(a->width, b->width), H = std::max(a->height, b->height);
     const int C = std::max(a->channels, b->channels);
     const std::int64_t npels = std::int64_t(W) * H;
+    const std::int64_t npels_a = std::int64_t(a->width) * a->height;
 
     double sum = 0.0, sum_sq = 0.0, max_err = 0.0;
     int max_x = -1, max_y = -1, max_c = -1;
@@ -231,20 +241,31 @@ IdiffOutcome run_idiff(const IdiffOptions& o) {
     const double nvals = double(npels) * double(C);
     const double mean = nvals > 0 ? sum / nvals : 0.0;
     const double rms = nvals > 0 ? std::sqrt(sum_sq / nvals) : 0.0;
-    const double psnr = rms == 0.0 ? std::numeric_limits<double>::infinity() : 20.0 * std::log10(1.0 / rms);
+    // PSNR against the images' peak: 1, or the largest magnitude of any value (alpha included) of
+    // either image when that is larger (idiff 2.4.7 on float files: 0.5 vs 4.0 in one pixel of 4x4
+    // RGBA gives RMS 0.4375 and "Peak SNR = 19.2216" = 20 log10(4 / 0.4375)).
+    const double peak = std::max({1.0, a->peak(), b->peak()});
+    const double psnr = rms == 0.0 ? std::numeric_limits<double>::infinity() : 20.0 * std::log10(peak / rms);
 
     int verdict = kIdiffPass;
-    if (double(nfail) > o.fail_percent / 100.0 * double(npels) || max_err > o.hard_fail) verdict = kIdiffFailure;
-    else if (double(nwarn) > o.warn_percent / 100.0 * double(npels) || max_err > o.hard_warn) verdict = kIdiffWarning;
+    if (double(nfail) > o.fail_percent / 100.0 * double(npels_a) || max_err > o.hard_fail) verdict = kIdiffFailure;
+    else if (double(nwarn) > o.warn_percent / 100.0 * double(npels_a) || max_err > o.hard_warn) verdict = kIdiffWarning;
     if (nfail <= o.allow_failures) verdict = kIdiffPass; // idiff 2.4.7: this overrides everything above
 
+    if (a->width != b->width || a->height != b->height || a->channels != b->channels) {
+        // Not in idiff's text: said on standard error, so that standard output stays idiff's.
+        out.error_lines.push_back("diff: note: the sizes differ, " + std::to_string(a->width) + "x" +
+                                  std::to_string(a->height) + "x" + std::to_string(a->channels) + " vs " +
+                                  std::to_string(b->width) + "x" + std::to_string(b->height) + "x" +
+                                  std::to_string(b->channels) + "; compared over " + std::to_string(W) + "x" +
+                                  std::to_string(H) + "x" + std::to_string(C) +
+                                  " with missing values as 0, percentages of the first image's pixels (as idiff does)");
+    }
     if (!o.quiet && (o.verbose || verdict != kIdiffPass)) {
-        if (a->width != b->width || a->height != b->height || a->channels != b->channels) {
-            out.lines.push_back("  Sizes differ: " + std::to_string(a->width) + "x" + std::to_string(a->height) + "x" +
-                                std::to_string(a->channels) + " vs " + std::to_string(b->width) + "x" +
-                                std::to_string(b->height) + "x" + std::to_string(b->channels) +
-                                "; compared over " + std::to_string(W) + "x" + std::to_string(H) + "x" +
-                                std::to_string(C) + " with missing values as 0");
+        // idiff 2.4.7 -a names the first image's size before the statistics.
+        if (o.all_subimages) {
+            out.lines.push_back(std::to_string(a->width) + " x " + std::to_string(a->height) + ", " +
+                                std::to_string(a->channels) + " channels");
         }
         out.lines.push_back("  Mean error = " + fmt_g(mean));
         out.lines.push_back("  RMS error = " + fmt_g(rms));
@@ -259,8 +280,8 @@ IdiffOutcome run_idiff(const IdiffOptions& o) {
             out.lines.push_back("  Max error  = 0");
         }
         auto over = [&](std::int64_t n, double t) {
-            return "  " + std::to_string(n) + " pixels (" + fmt_g(npels ? 100.0 * double(n) / double(npels) : 0.0, "%.3g") +
-                   "%) over " + fmt_g(t);
+            return "  " + std::to_string(n) + " pixels (" +
+                   fmt_g(npels_a ? 100.0 * double(n) / double(npels_a) : 0.0, "%.3g") + "%) over " + fmt_g(t);
         };
         out.lines.push_back(over(nwarn, o.warn));
         out.lines.push_back(over(nfail, o.fail));

@@ -59,7 +59,10 @@ Result<IdiffOptions> parse_idiff_args(const std::vector<std::string>& args);
 
 // Compares the two files as idiff 2.4.7 does and returns its verdict:
 // - both read as float, subimage 0; different sizes or channel counts are compared over the union,
-//   missing values being 0 (idiff 2.4.7 pads likewise, and so fails);
+//   missing values being 0 (idiff 2.4.7 pads likewise, and so fails), and the percentages (printed,
+//   -failpercent, -warnpercent) are of the first image's pixel count, as idiff's are; the size
+//   difference is noted on standard error only (error_lines), so that standard output is idiff's;
+// - PSNR = 20 log10(peak / RMS), peak = max(1, largest |value| of either image), as idiff 2.4.7;
 // - a pixel warns/fails when any channel's |a - b| exceeds the threshold (and the relative one);
 // - FAILURE when failures > fail_percent of all pixels or the largest error > hard_fail, else
 //   WARNING when warnings > warn_percent or the largest error > hard_warn, else PASS; and PASS
