@@ -229,3 +229,7 @@ endforeach()
 add_test(NAME diff/idiff_text COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/idiff/compare_text.sh
   $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_BINARY_DIR}/idiff-text)
 set_tests_properties(diff/idiff_text PROPERTIES SKIP_RETURN_CODE 77 LABELS "diff;release-only" TIMEOUT 900)
+# EXR alpha: a PNG and an EXR of one frame with partial alpha compare equal (docs/diff.md, "Alpha").
+add_test(NAME diff/alpha_png_exr COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/idiff/alpha_png_exr.sh
+  $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_SOURCE_DIR}/data/alpha-partial.json ${CMAKE_CURRENT_BINARY_DIR}/alpha-png-exr)
+set_tests_properties(diff/alpha_png_exr PROPERTIES SKIP_RETURN_CODE 77 LABELS "diff" TIMEOUT 300)

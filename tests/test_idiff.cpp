@@ -215,7 +215,8 @@ TEST_CASE("float PSNR is taken against the images' peak magnitude, at least 1, a
     CHECK(psnr_line(ffc::idiff_main({exr("p_neg.exr", -4.0f, 1), exr("p_neg_half.exr", -0.5f, 1)})) ==
           "  Peak SNR = 19.2216"); // |-4|
     CHECK(psnr_line(ffc::idiff_main({exr("p_small.exr", 0.2f, 0.2f), exr("p_small2.exr", 0.25f, 0.2f)})) ==
-          "  Peak SNR = 44.0824"); // every value under 1: peak 1, 20 log10(1 / 0.00625)
+          "  Peak SNR = 58.0618"); // every value under 1 (the EXR holds 0.2 * 0.2 vs 0.25 * 0.2, premultiplied):
+                                   // peak 1, not 0.2: 20 log10(1 / 0.00125)
 }
 
 TEST_CASE("bad usage exits 1 as idiff 2.4.7 does, with a message naming the bad value", "[idiff]") {

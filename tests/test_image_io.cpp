@@ -23,7 +23,7 @@ ffc::Image gradient(int w, int h) {
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             img.rgba8.insert(img.rgba8.end(), {std::uint8_t(x * 40), std::uint8_t(y * 60), std::uint8_t(x + y), std::uint8_t(200 + x)});
-            img.rgba_float.insert(img.rgba_float.end(), {0.1f * float(x), -1.5f + float(y), 3.0e-8f, 1e6f});
+            img.rgba_float.insert(img.rgba_float.end(), {0.1f * float(x), -1.5f + float(y), y ? 3.0e-8f : 1e6f, 1.0f});
         }
     return img;
 }
@@ -64,7 +64,29 @@ TEST_CASE("an EXR round trip keeps float values exactly, beyond half precision",
     // rgba8 derives from the floats: clamp to [0, 1], round(v * 255). x = 2: 0.2 -> 51.
     CHECK(back->rgba8[2 * 4] == 51);
     CHECK(back->rgba8[1] == 0);   // -1.5 clamps to 0
-    CHECK(back->rgba8[3] == 255); // 1e6 clamps to 255
+    CHECK(back->rgba8[2] == 255); // 1e6 clamps to 255
+}
+
+TEST_CASE("an EXR holds premultiplied alpha, as OpenEXR and OpenImageIO's readers expect, and reads back straight",
+          "[image_io][alpha]") {
+    ffc::Image img;
+    img.width = 2;
+    img.height = 1;
+    img.rgba8 = {51, 102, 153, 128, 200, 100, 50, 0};
+    img.rgba_float = {0.2f, 0.4f, 0.6f, 0.5f, 0.8f, 0.4f, 0.2f, 0.0f};
+    const std::string path = (io_dir() / "alpha.exr").string();
+    REQUIRE(ffc::write_image(img, path).ok());
+    auto in = OIIO::ImageInput::open(path);
+    REQUIRE(in);
+    std::vector<float> raw(8);
+    REQUIRE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, raw.data()));
+    // What any OpenEXR reader sees: colour times alpha; alpha 0 leaves no colour.
+    CHECK(raw == std::vector<float>{0.2f * 0.5f, 0.4f * 0.5f, 0.6f * 0.5f, 0.5f, 0.0f, 0.0f, 0.0f, 0.0f});
+    auto back = ffc::read_image(path);
+    REQUIRE(back.ok());
+    REQUIRE(back->rgba_float.size() == 8);
+    for (std::size_t i = 0; i < 4; ++i) CHECK_THAT(back->rgba_float[i], Catch::Matchers::WithinULP(img.rgba_float[i], 1));
+    CHECK(std::vector<float>(back->rgba_float.begin() + 4, back->rgba_float.end()) == std::vector<float>{0, 0, 0, 0});
 }
 
 TEST_CASE("grey, grey-alpha and RGB files expand to RGBA", "[image_io]") {

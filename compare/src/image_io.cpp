@@ -13,6 +13,10 @@ namespace ffc {
 namespace {
 
 bool holds_float(const std::string& ext) { return ext == "exr" || ext == "tif" || ext == "tiff"; }
+// OpenEXR's alpha is associated (premultiplied), and OpenImageIO reads every EXR that way: it has no
+// tag for straight alpha in EXR (oiio:UnassociatedAlpha is not stored). Frames are straight, so an
+// EXR gets c * a on the way out and c / a on the way in (docs/diff.md, "Alpha").
+bool premultiplied(const std::string& ext) { return ext == "exr"; }
 bool lacks_alpha(const std::string& ext) {
     return ext == "ppm" || ext == "pnm" || ext == "jpg" || ext == "jpeg" || ext == "hdr";
 }
@@ -55,6 +59,9 @@ Status write_image(const Image& image, const std::string& path) {
                 if (as_float) f[dst + std::size_t(c)] = image.rgba_float[src + std::size_t(c)];
                 else u8[dst + std::size_t(c)] = image.rgba8[src + std::size_t(c)];
             }
+            if (as_float && channels == 4 && premultiplied(ext)) {
+                for (int c = 0; c < 3; ++c) f[dst + std::size_t(c)] *= f[dst + 3];
+            }
         }
     }
     return detail::write_pixels(path, image.width, image.height, channels, u8, f);
@@ -95,6 +102,15 @@ Result<Image> read_image(const std::string& path) {
         return Error{path + ": error: cannot read image: " + in->geterror()};
     }
     in->close();
+    // Back to straight alpha (see premultiplied); where alpha is 0 the colour was lost and stays 0.
+    if (premultiplied(detail::lower_extension(path)) && nch >= 4 && !rawf.empty()) {
+        for (std::size_t i = 0; i < n; ++i) {
+            float* px = &rawf[i * std::size_t(nch)];
+            if (px[3] != 0.0f) {
+                for (int c = 0; c < 3; ++c) px[c] /= px[3];
+            }
+        }
+    }
 
     Image img;
     img.width = spec.width;

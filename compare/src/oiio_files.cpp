@@ -32,8 +32,10 @@ Status write_pixels(const std::string& path, int width, int height, int channels
     }
     OIIO::ImageSpec spec(width, height, channels, as_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
     if (channels == 4) spec.alpha_channel = 3;
-    // The pixels are straight alpha: without this OpenImageIO would un-premultiply them for PNG.
-    spec.attribute("oiio:UnassociatedAlpha", 1);
+    // The pixels are straight alpha: without this OpenImageIO would un-premultiply them for PNG and
+    // TIFF (which record it: PNG by definition, TIFF as ExtraSamples = unassociated). OpenEXR has no
+    // straight alpha: write_image premultiplies for it, and nothing is tagged.
+    if (lower_extension(path) != "exr") spec.attribute("oiio:UnassociatedAlpha", 1);
     if (!out->open(tmp, spec)) {
         return Error{path + ": error: cannot write image: " + out->geterror()};
     }
