@@ -233,3 +233,7 @@ set_tests_properties(diff/idiff_text PROPERTIES SKIP_RETURN_CODE 77 LABELS "diff
 add_test(NAME diff/alpha_png_exr COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/idiff/alpha_png_exr.sh
   $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_SOURCE_DIR}/data/alpha-partial.json ${CMAKE_CURRENT_BINARY_DIR}/alpha-png-exr)
 set_tests_properties(diff/alpha_png_exr PROPERTIES SKIP_RETURN_CODE 77 LABELS "diff" TIMEOUT 300)
+# docs/scene.schema.json: the built-in scenes valid, typos and bad values rejected, its keys the parser's.
+add_test(NAME schema/scenes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_scene_schema.py ${PROJECT_SOURCE_DIR}
+  $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_BINARY_DIR}/schema-scenes)
+set_tests_properties(schema/scenes PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs" TIMEOUT 300)
