@@ -237,3 +237,7 @@ set_tests_properties(diff/alpha_png_exr PROPERTIES SKIP_RETURN_CODE 77 LABELS "d
 add_test(NAME schema/scenes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_scene_schema.py ${PROJECT_SOURCE_DIR}
   $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_BINARY_DIR}/schema-scenes)
 set_tests_properties(schema/scenes PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs" TIMEOUT 300)
+# docs/ci/*.yml: valid YAML, the documented jobs, matrix/parallel and artifacts, only flags the binary has.
+add_test(NAME ci/examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci/check_ci_examples.py ${PROJECT_SOURCE_DIR}
+  $<TARGET_FILE:ffconform> ${CMAKE_BINARY_DIR})
+set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs" TIMEOUT 120)
