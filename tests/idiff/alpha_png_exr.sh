@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# One rendered frame with partial alpha, written as PNG (8-bit, straight alpha) and as EXR (float,
-# premultiplied), must compare equal within 8-bit quantisation with ffconform diff and with idiff: both read
+# One rendered frame with partial alpha, written as PNG (8-bit, straight alpha), as EXR (float,
+# premultiplied) and as TIFF (float, straight, tagged unassociated), must compare equal within 8-bit quantisation with ffconform diff and with idiff: both read
 # the PNG premultiplied and the EXR as stored (docs/diff.md, "Alpha").
 # Bound, per channel: 2/255 = 0.00784 (the PNG's 8-bit colour and alpha are each within 1/2 LSB of the
 # floats, scaled by the other factor <= 1, and OpenImageIO premultiplies 8-bit data in 8 bits, truncating:
@@ -20,8 +20,8 @@ for tool in idiff oiiotool; do
   fi
 done
 mkdir -p "$dir" || exit 2
-png=$dir/frame.png exr=$dir/frame.exr
-for out in "$png" "$exr"; do
+png=$dir/frame.png exr=$dir/frame.exr tif=$dir/frame.tif
+for out in "$png" "$exr" "$tif"; do
   "$ff" render "$scene" --backend shim -o "$out" || { echo "alpha_png_exr.sh: ffconform render -o $out failed" >&2; exit 2; }
 done
 # The frame must hold partial alpha, or this checks nothing.
@@ -32,12 +32,14 @@ if ! awk -v lo="$amin" -v hi="$amax" 'BEGIN {exit !(lo > 0 && lo < 1 && hi < 1)}
   exit 1
 fi
 status=0
-for tool in "$ff diff" idiff; do
-  if ! text=$($tool -fail 0.0079 -warn 0.0079 "$png" "$exr" 2>&1); then
-    echo "alpha_png_exr.sh: $tool: the PNG and the EXR of one frame differ by more than 8-bit quantisation (0.0079):"
-    printf '%s\n' "$text" | sed 's/^/    | /'
-    status=1
-  fi
+for float_file in "$exr" "$tif"; do
+  for tool in "$ff diff" idiff; do
+    if ! text=$($tool -fail 0.0079 -warn 0.0079 "$png" "$float_file" 2>&1); then
+      echo "alpha_png_exr.sh: $tool: the PNG and $float_file of one frame differ by more than 8-bit quantisation (0.0079):"
+      printf '%s\n' "$text" | sed 's/^/    | /'
+      status=1
+    fi
+  done
 done
-[ "$status" -eq 0 ] && echo "alpha_png_exr.sh: PNG and EXR of one frame (alpha in [$amin, $amax]) equal within 0.0079 for ffconform diff and idiff"
+[ "$status" -eq 0 ] && echo "alpha_png_exr.sh: PNG, EXR and TIFF of one frame (alpha in [$amin, $amax]) equal within 0.0079 for ffconform diff and idiff"
 exit "$status"
