@@ -17,9 +17,9 @@ import re
 import subprocess
 import sys
 
-# In the schema ahead of the parser: another change adds them to core/src/scene.cpp. Entries that the parser
-# has since gained are reported and harmless; a key in neither list that the parser lacks is a failure.
-PENDING = {"isolate": "top-level \"isolate\": \"<reason>\" (a non-empty string), being added to the parser"}
+# Keys in the schema ahead of the parser, each with the change that adds it to the parser (none now). Entries that
+# the parser has since gained are reported and harmless; a schema key in neither that the parser lacks fails.
+PENDING = {}
 
 BASE = {
     "name": "schema_probe", "size": [8, 8], "lighting": True,
@@ -141,7 +141,7 @@ def main(argv):
     if failures:
         return 1
     print(f"check_scene_schema.py: {len(scenes)} scenes valid, {len(INVALID)} invalid scenes rejected by schema and "
-          f"parser, {len(known_parser)} parser keys = schema keys (pending: {', '.join(sorted(PENDING))})")
+          f"parser, {len(known_parser)} parser keys = schema keys" + (f" (pending: {', '.join(sorted(PENDING))})" if PENDING else ""))
     return 0
 
 
