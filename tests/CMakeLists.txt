@@ -222,3 +222,22 @@ foreach(t IN LISTS sanitized_suite_sample)
     message(FATAL_ERROR "tests/CMakeLists.txt: the sanitizer sample names ${t}, which is no suite test")
   endif()
 endforeach()
+
+# ffconform diff against OpenImageIO's idiff, word for word, on generated pairs (docs/diff.md). Skipped, not
+# passed, where idiff is not installed. About 160 tool runs: 195 s on 2 loaded cores; release only (the diff
+# code runs under the sanitizers in test_compare).
+add_test(NAME diff/idiff_text COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/idiff/compare_text.sh
+  $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_BINARY_DIR}/idiff-text)
+set_tests_properties(diff/idiff_text PROPERTIES SKIP_RETURN_CODE 77 LABELS "diff;release-only" TIMEOUT 900)
+# EXR alpha: a PNG and an EXR of one frame with partial alpha compare equal (docs/diff.md, "Alpha").
+add_test(NAME diff/alpha_png_exr COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/idiff/alpha_png_exr.sh
+  $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_SOURCE_DIR}/data/alpha-partial.json ${CMAKE_CURRENT_BINARY_DIR}/alpha-png-exr)
+set_tests_properties(diff/alpha_png_exr PROPERTIES SKIP_RETURN_CODE 77 LABELS "diff" TIMEOUT 300)
+# docs/scene.schema.json: the built-in scenes valid, typos and bad values rejected, its keys the parser's.
+add_test(NAME schema/scenes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_scene_schema.py ${PROJECT_SOURCE_DIR}
+  $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_BINARY_DIR}/schema-scenes)
+set_tests_properties(schema/scenes PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs" TIMEOUT 300)
+# docs/ci/*.yml: valid YAML, the documented jobs, matrix/parallel and artifacts, only flags the binary has.
+add_test(NAME ci/examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci/check_ci_examples.py ${PROJECT_SOURCE_DIR}
+  $<TARGET_FILE:ffconform> ${CMAKE_BINARY_DIR})
+set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs" TIMEOUT 120)
