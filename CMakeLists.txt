@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
-project(ffconform VERSION 0.1.0 LANGUAGES C CXX)
+# The one version number: version.h (--version, the reports' tool_version), the CMake package's version file,
+# the .deb. docs/stability.md says what a major, minor and patch change may break.
+project(ffconform VERSION 0.2.0 LANGUAGES C CXX
+  DESCRIPTION "Checks OpenGL fixed-function lighting and shading against Mesa, pixel by pixel")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -32,6 +35,24 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+
+# The install layout; the build tree mirrors it (ffconform in build/bin, the shim in build/lib/ffconform, the
+# suites linked at build/share/ffconform/suites), so the binary finds its files relative to itself in both
+# (core/include/ffconform/install_layout.h). Paths relative to the prefix, so an installed tree can be moved.
+include(GNUInstallDirs)
+set(FFCONFORM_INSTALL_PRIVATE_LIBDIR "${CMAKE_INSTALL_LIBDIR}/ffconform")
+set(FFCONFORM_INSTALL_SUITESDIR "${CMAKE_INSTALL_DATADIR}/ffconform/suites")
+set(FFCONFORM_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/ffconform")
+foreach(dir IN ITEMS CMAKE_INSTALL_BINDIR CMAKE_INSTALL_LIBDIR CMAKE_INSTALL_DATADIR)
+  if(IS_ABSOLUTE "${${dir}}")
+    message(FATAL_ERROR "${dir}=\"${${dir}}\" is absolute; ffconform finds its files relative to its "
+      "executable, so it must be relative to CMAKE_INSTALL_PREFIX (e.g. bin, lib, share)")
+  endif()
+endforeach()
+file(RELATIVE_PATH FFCONFORM_BINDIR_TO_PREFIX "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix")
+file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/ffconform")
+file(CREATE_LINK "${PROJECT_SOURCE_DIR}/scenes/suites" "${PROJECT_BINARY_DIR}/${FFCONFORM_INSTALL_SUITESDIR}" SYMBOLIC)
+configure_file(cmake/version.h.in "${PROJECT_BINARY_DIR}/generated/ffconform/version.h" @ONLY)
 
 include(cmake/FFConformSuite.cmake)
 

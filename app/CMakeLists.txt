@@ -6,12 +6,11 @@ target_include_directories(ffconform_bench_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_
 add_library(ffconform_app STATIC run.cpp bench.cpp curves.cpp)
 target_include_directories(ffconform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ffconform_app PUBLIC ffconform_bench_scenes ffconform_evaluate)
-target_compile_definitions(ffconform_app PRIVATE
-  FFCONFORM_VERSION="${PROJECT_VERSION}" FFCONFORM_SUITES_DIR="${PROJECT_SOURCE_DIR}/scenes/suites")
 
 add_executable(ffconform main.cpp)
 target_link_libraries(ffconform PRIVATE ffconform_app CLI11::CLI11)
-target_compile_definitions(ffconform PRIVATE FFCONFORM_VERSION="${PROJECT_VERSION}")
+# In bin/ as installed, so the layout lookup (ffconform/install_layout.h) serves the build tree too.
+set_target_properties(ffconform PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
 add_dependencies(ffconform ffconform-worker)
 if(TARGET ffshim_osmesa)
   add_dependencies(ffconform ffshim_osmesa)

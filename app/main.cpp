@@ -8,7 +8,9 @@
 #include "ffconform/coverage.h"
 #include "ffconform/idiff.h"
 #include "ffconform/image_io.h"
+#include "ffconform/install_layout.h"
 #include "ffconform/json_writer.h"
+#include "ffconform/version.h"
 
 #include <CLI/CLI.hpp>
 
@@ -28,14 +30,14 @@ std::string this_executable(const char* argv0) {
     return ec ? std::string(argv0) : self.string();
 }
 
-// The program worker processes run: ffconform-worker (evaluate/src/worker_main.cpp, no OpenImageIO) next to
-// this one or in the private library folder of an install; this program itself (`ffconform __worker`) where
-// neither is there.
+// The program worker processes run: ffconform-worker (evaluate/src/worker_main.cpp, no OpenImageIO) in the
+// private folder (ffconform/install_layout.h); this program itself (`ffconform __worker`) where it is not
+// there.
 std::string worker_executable(const std::string& self) {
-    const std::filesystem::path dir = std::filesystem::path(self).parent_path();
-    for (const auto& candidate : {dir / "ffconform-worker", dir / ".." / "lib" / "ffconform" / "ffconform-worker"})
-        if (::access(candidate.c_str(), X_OK) == 0) return candidate.lexically_normal().string();
-    return self;
+    const std::string dir = private_lib_dir();
+    if (dir.empty()) return self;
+    const std::filesystem::path candidate = std::filesystem::path(dir) / "ffconform-worker";
+    return ::access(candidate.c_str(), X_OK) == 0 ? candidate.string() : self;
 }
 
 void add_selection_flags(CLI::App& cmd, std::vector<std::string>& inputs, std::vector<std::string>& filters,
@@ -326,6 +328,13 @@ int main(int argc, char** argv) {
     CLI::App app{"ffconform: checks OpenGL fixed-function lighting and shading against Mesa, pixel by pixel.\n"
                  "Exit status of run: 0 every case within tolerance, 1 a case out of tolerance, 2 bad input or usage,\n"
                  "3 a backend crashed or could not start. `ffconform diff --help` for image diffing (idiff's options)."};
+    app.footer(
+        "Environment: FFCONFORM_SUITES (the built-in suites' folder), FFCONFORM_SHIM_LIBRARY (the\n"
+        "shim's libOSMesa.so.8), XDG_CACHE_HOME (reference cache: $XDG_CACHE_HOME/ffconform, else\n"
+        "~/.cache/ffconform), GALLIUM_OVERRIDE_CPU_CAPS and LP_NATIVE_VECTOR_WIDTH (llvmpipe's CPU\n"
+        "features, for Mesa and the shim), TEST_UNDECLARED_OUTPUTS_DIR (default --out), XML_OUTPUT_FILE\n"
+        "(a copy of junit.xml), TEST_TOTAL_SHARDS/TEST_SHARD_INDEX or GTEST_TOTAL_SHARDS/GTEST_SHARD_INDEX\n"
+        "(default --shard; TEST_SHARD_STATUS_FILE is touched), NO_COLOR.");
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("ffconform ") + FFCONFORM_VERSION);
     std::string cpu_caps;

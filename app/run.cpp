@@ -7,6 +7,7 @@
 
 #include "ffconform/image_io.h"
 #include "ffconform/report.h"
+#include "ffconform/version.h"
 
 #include <fnmatch.h>
 #include <unistd.h>
@@ -29,10 +30,6 @@
 namespace fs = std::filesystem;
 
 namespace ffc {
-
-#ifndef FFCONFORM_VERSION
-#define FFCONFORM_VERSION "0"
-#endif
 
 namespace {
 
@@ -203,15 +200,6 @@ std::string image_stem(const std::string& id) {
 }
 
 } // namespace
-
-std::string suites_dir() {
-    if (const char* dir = std::getenv("FFCONFORM_SUITES"); dir && *dir) return dir;
-#ifdef FFCONFORM_SUITES_DIR
-    return FFCONFORM_SUITES_DIR;
-#else
-    return "scenes/suites";
-#endif
-}
 
 Result<Shard> parse_shard(const std::string& text, const std::string& what) {
     auto slash = text.find('/');

@@ -7,6 +7,7 @@
 #include "ffconform/compare.h"
 #include "ffconform/error.h"
 #include "ffconform/evaluate.h"
+#include "ffconform/install_layout.h" // suites_dir()
 #include "ffconform/report.h"
 
 #include <optional>
@@ -65,9 +66,6 @@ struct CaseSelection {
 };
 Result<CaseSelection> select_cases(const std::vector<std::string>& inputs, const std::vector<std::string>& filters,
                                    const std::optional<Shard>& shard);
-
-// Where built-in suites live (FFCONFORM_SUITES, else the source tree's scenes/suites).
-std::string suites_dir();
 
 // Runs and returns the exit code; prints progress and the summary.
 int run_command(const RunOptions& options);

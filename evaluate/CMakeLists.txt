@@ -16,7 +16,9 @@ add_library(ffconform_worker STATIC src/worker.cpp)
 target_include_directories(ffconform_worker PUBLIC include)
 target_link_libraries(ffconform_worker PUBLIC ffconform_core ffconform_reference Threads::Threads)
 
-# The worker program the CLI starts (worker_main.cpp says why it is apart); it sits next to the CLI.
+# The worker program the CLI starts (worker_main.cpp says why it is apart); it sits in the private folder
+# (lib/ffconform, next to the shim), installed and in the build tree alike (ffconform/install_layout.h).
 add_executable(ffconform-worker src/worker_main.cpp)
 target_link_libraries(ffconform-worker PRIVATE ffconform_worker)
-set_target_properties(ffconform-worker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/app)
+set_target_properties(ffconform-worker PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")

@@ -11,8 +11,5 @@ add_library(ffconform_reference
 )
 target_include_directories(ffconform_reference PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_reference PUBLIC ffconform_core ffconform_scenes PRIVATE ffshim_state ${CMAKE_DL_LIBS})
-
-# The shim's drop-in library is what the shim backends load (BackendKind::shim).
-if(TARGET ffshim_osmesa)
-  target_compile_definitions(ffconform_reference PRIVATE FFCONFORM_SHIM_LIBRARY="$<TARGET_FILE:ffshim_osmesa>")
-endif()
+# The shim backends load the shim's drop-in library from the private folder (shim_library_path(),
+# ffconform/install_layout.h); shim/api/CMakeLists.txt builds it there.

@@ -10,7 +10,8 @@ function(ffconform_add_test_program name)
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:ffconform_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARG_LIBS})
   target_compile_definitions(${name} PRIVATE
-    FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
   catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES ENVIRONMENT "NO_COLOR=1")
 endfunction()
 
@@ -114,6 +115,10 @@ endforeach()
 
 # Links ffconform_app for select_cases: the test takes the default suite as `ffconform run` selects it.
 ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconform_app)
+
+# `ffconform --help` names every environment variable that app/, core/, evaluate/ and reference/ read.
+add_test(NAME cli/help-names-environment
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/help_env_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ffconform>)
 
 # The README's two commands: the first run as written on this tree's release build (RUN_SERIAL: it
 # configures and builds that tree, which no other test may be reading meanwhile); the second must be what

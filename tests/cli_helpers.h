@@ -47,7 +47,7 @@ struct TempDir {
     std::string operator/(const std::string& name) const { return (path / name).string(); }
 };
 
-inline std::string ffconform_binary() { return std::string(FFCONFORM_BINARY_DIR) + "/app/ffconform"; }
+inline std::string ffconform_binary() { return FFCONFORM_EXECUTABLE; }
 inline std::string source_path(const std::string& rel) { return std::string(FFCONFORM_SOURCE_DIR) + "/" + rel; }
 inline std::string fixture_library(const std::string& name) {
     return std::string(FFCONFORM_BINARY_DIR) + "/tests/lib" + name + ".so";

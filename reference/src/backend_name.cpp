@@ -1,6 +1,5 @@
 #include "ffconform/backend.h"
 
-#include <cstdlib>
 #include <filesystem>
 
 namespace ffc {
@@ -9,15 +8,6 @@ namespace {
 constexpr const char* kKnownNames =
     "mesa, mesa:llvmpipe, mesa:softpipe, osmesa:PATH, shim, shim:llvmpipe, shim:softpipe, shim:spec, shim:fast";
 } // namespace
-
-std::string shim_library_path() {
-    if (const char* path = std::getenv("FFCONFORM_SHIM_LIBRARY"); path && *path) return path;
-#ifdef FFCONFORM_SHIM_LIBRARY
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(FFCONFORM_SHIM_LIBRARY, ec)) return FFCONFORM_SHIM_LIBRARY;
-#endif
-    return "";
-}
 
 std::string BackendIdentity::fingerprint() const {
     std::string caps;
@@ -58,9 +48,10 @@ Result<BackendSpec> parse_backend_name(std::string_view name) {
         spec.name = "shim:" + profile;
         spec.library = shim_library_path();
         if (spec.library.empty())
-            return Error{"backend \"" + std::string(name) +
-                         "\": this build has no shim library; build the ffshim_osmesa target or set "
-                         "FFCONFORM_SHIM_LIBRARY to its libOSMesa.so.8"};
+            return Error{
+                "backend \"" + std::string(name) + "\": no shim library at \"" + private_lib_dir() +
+                "/libOSMesa.so.8\"; build the ffshim_osmesa target, or set FFCONFORM_SHIM_LIBRARY to "
+                "the path of the shim's libOSMesa.so.8"};
         return spec;
     }
     if (name.starts_with("mesa:"))

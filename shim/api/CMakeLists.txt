@@ -20,6 +20,8 @@ target_link_libraries(ffshim_osmesa PRIVATE ffshim_api)
 target_compile_options(ffshim_osmesa PRIVATE -ffp-contract=off)
 set_target_properties(ffshim_osmesa PROPERTIES
   OUTPUT_NAME OSMesa VERSION 8.0.0 SOVERSION 8
+  # The private folder, as installed (lib/ffconform), where the shim backends look for it.
+  LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${FFCONFORM_INSTALL_PRIVATE_LIBDIR}"
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 # Only the GL/OSMesa names (and ffshim_select_profile) are exported; everything else is local.
 target_link_options(ffshim_osmesa PRIVATE

@@ -3,6 +3,7 @@
 
 #include "ffconform/error.h"
 #include "ffconform/image.h"
+#include "ffconform/install_layout.h" // shim_library_path()
 #include "ffconform/scene.h"
 
 #include <memory>
@@ -39,11 +40,8 @@ struct BackendSpec {
     BackendKind kind = BackendKind::mesa;
     std::string driver;  // mesa: "llvmpipe" or "softpipe"; shim: the profile, "llvmpipe", "softpipe" or "spec"
     std::string library; // osmesa: the path given; mesa: "libOSMesa.so.8" (found the way dlopen finds it);
-                         // shim: the drop-in library this build made (FFCONFORM_SHIM_LIBRARY overrides)
+                         // shim: shim_library_path() (ffconform/install_layout.h)
 };
-
-// The shim's drop-in library: $FFCONFORM_SHIM_LIBRARY, else the one this build made; "" when none.
-std::string shim_library_path();
 
 // Parses "mesa", "mesa:llvmpipe", "mesa:softpipe", "osmesa:PATH", "shim", "shim:llvmpipe", "shim:softpipe",
 // "shim:spec". Errors name the bad value and list
