@@ -116,6 +116,9 @@ endforeach()
 # Links ffconform_app for select_cases: the test takes the default suite as `ffconform run` selects it.
 ffconform_add_test_program(test_reference SOURCES test_reference.cpp LIBS ffconform_app)
 
+# ffconform_add_suite on its own (a fake ffconform; no rendering): names, commands, labels, properties, errors.
+add_test(NAME cmake/ffconform_add_suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite_function_test.sh ${PROJECT_SOURCE_DIR})
+
 # `ffconform --help` names every environment variable that app/, core/, evaluate/ and reference/ read.
 add_test(NAME cli/help-names-environment
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/help_env_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ffconform>)
