@@ -71,3 +71,5 @@ endif()
 if(FFCONFORM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(cmake/install.cmake)

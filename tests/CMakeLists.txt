@@ -123,6 +123,18 @@ add_test(NAME cmake/ffconform_add_suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suit
 add_test(NAME cli/help-names-environment
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/help_env_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ffconform>)
 
+# Installing: `cmake --install` to a prefix that is then moved; no source or build path in the installed
+# binary or shim; a project outside this tree (tests/external_project, copied away) finds the package with
+# CMAKE_PREFIX_PATH alone and runs its suites through ctest -L and --output-junit. No rebuild of ffconform:
+# it installs what the build made. Release only: the sanitizer build is not what users install.
+add_test(NAME install/relocated-external-project
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
+set_tests_properties(install/relocated-external-project PROPERTIES LABELS "install;release-only" TIMEOUT 300)
+# The .deb: what cpack -G DEB packs (the install layout under /usr, the version, the dependencies).
+add_test(NAME install/deb-package
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
+set_tests_properties(install/deb-package PROPERTIES LABELS "install;release-only" TIMEOUT 300)
+
 # The README's two commands: the first run as written on this tree's release build (RUN_SERIAL: it
 # configures and builds that tree, which no other test may be reading meanwhile); the second must be what
 # .ci/run runs. Excluded from the sanitizer workflow (it builds and runs the release preset).
