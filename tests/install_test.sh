@@ -59,6 +59,24 @@ status=0
   grep -qF FFCONFORM_SHIM_LIBRARY "$work/lonely.log" ||
   fail "a binary without lib/ffconform: exit $status, \"$(cat "$work/lonely.log")\"; expected 2, the path it looked at and FFCONFORM_SHIM_LIBRARY"
 
+# The version file: same major version. 0.1 is satisfied by this 0.x; a request for the next major is refused
+# naming the version found.
+next_major=$(( ${version%%.*} + 1 )).0
+for request in "${version%.*}" "$next_major"; do
+  mkdir -p "$work/version-$request"
+  printf 'cmake_minimum_required(VERSION 3.25)\nproject(v LANGUAGES NONE)\nfind_package(ffconform %s CONFIG REQUIRED)\n' \
+    "$request" >"$work/version-$request/CMakeLists.txt"
+  status=0
+  cmake -S "$work/version-$request" -B "$work/version-$request/build" -DCMAKE_PREFIX_PATH="$prefix" \
+    >"$work/version.log" 2>&1 || status=$?
+  if [ "$request" = "$next_major" ]; then
+    [ $status -ne 0 ] && tr '\n' ' ' <"$work/version.log" | tr -s ' ' | grep -qF "version: $version" ||
+      fail "find_package(ffconform $request) against $version: exit $status; expected a refusal naming version $version"
+  else
+    [ $status -eq 0 ] || { cat "$work/version.log" >&2; fail "find_package(ffconform $request) refused version $version"; }
+  fi
+done
+
 cp -R "$src/tests/external_project" "$work/external"
 ext=$work/external-build
 cmake -S "$work/external" -B "$ext" -DCMAKE_PREFIX_PATH="$prefix" >"$work/configure.log" 2>&1 ||
