@@ -30,7 +30,8 @@ expect_error() {
 
 mkdir -p "$work/good/src/local" && echo '{}' >"$work/good/src/local/w.json"
 configure good "ffconform_add_suite(NAME s SCENES $work/scenes $work/other/x.json local/w.json
-  EXECUTABLE $work/fake-ffconform ARGS --ref mesa:llvmpipe --test shim LABELS mine PROPERTIES WILL_FAIL TRUE TIMEOUT 7)" ||
+  EXECUTABLE $work/fake-ffconform ARGS --ref mesa:llvmpipe --test shim LABELS mine PROPERTIES WILL_FAIL TRUE TIMEOUT 7
+  ENVIRONMENT \"A=1;B=2\")" ||
   { cat "$work/good/log" >&2; fail "a good call does not configure"; }
 ctest --test-dir "$work/good/build" --show-only=json-v1 >"$work/good/tests.json"
 python3 - "$work" <<'PY' || fail "the registered tests are not what the call asks for"
@@ -51,6 +52,7 @@ for name, scene in want.items():
     if sorted(props.get("LABELS", [])) != ["mine", "s", "suite"]: die(f"{name}: labels {props.get('LABELS')}")
     if props.get("WILL_FAIL") is not True: die(f"{name}: WILL_FAIL {props.get('WILL_FAIL')}; expected true")
     if props.get("TIMEOUT") != 7: die(f"{name}: TIMEOUT {props.get('TIMEOUT')}; expected 7")
+    if props.get("ENVIRONMENT") != ["A=1", "B=2"]: die(f"{name}: ENVIRONMENT {props.get('ENVIRONMENT')}")
 PY
 
 expect_error duplicate "ffconform_add_suite(NAME s SCENES $work/scenes/a $work/scenes/b EXECUTABLE $work/fake-ffconform)" \
