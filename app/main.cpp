@@ -329,12 +329,12 @@ int main(int argc, char** argv) {
                  "Exit status of run: 0 every case within tolerance, 1 a case out of tolerance, 2 bad input or usage,\n"
                  "3 a backend crashed or could not start. `ffconform diff --help` for image diffing (idiff's options)."};
     app.footer(
-        "Environment: FFCONFORM_SUITES (the built-in suites' folder), FFCONFORM_SHIM_LIBRARY (the\n"
-        "shim's libOSMesa.so.8), XDG_CACHE_HOME (reference cache: $XDG_CACHE_HOME/ffconform, else\n"
-        "~/.cache/ffconform), GALLIUM_OVERRIDE_CPU_CAPS and LP_NATIVE_VECTOR_WIDTH (llvmpipe's CPU\n"
-        "features, for Mesa and the shim), TEST_UNDECLARED_OUTPUTS_DIR (default --out), XML_OUTPUT_FILE\n"
-        "(a copy of junit.xml), TEST_TOTAL_SHARDS/TEST_SHARD_INDEX or GTEST_TOTAL_SHARDS/GTEST_SHARD_INDEX\n"
-        "(default --shard; TEST_SHARD_STATUS_FILE is touched), NO_COLOR.");
+        "Environment: FFCONFORM_SUITES (the built-in suites' folder), FFCONFORM_SHIM_LIBRARY (the shim's\n"
+        "libOSMesa.so.8), XDG_CACHE_HOME (reference cache: $XDG_CACHE_HOME/ffconform, else ~/.cache/ffconform),\n"
+        "GALLIUM_OVERRIDE_CPU_CAPS and LP_NATIVE_VECTOR_WIDTH (llvmpipe's CPU features, for Mesa and the shim),\n"
+        "TEST_UNDECLARED_OUTPUTS_DIR (default --out), XML_OUTPUT_FILE and GTEST_OUTPUT=xml:PATH (copies of\n"
+        "junit.xml), TEST_TOTAL_SHARDS/TEST_SHARD_INDEX or GTEST_TOTAL_SHARDS/GTEST_SHARD_INDEX (default\n"
+        "--shard; TEST_SHARD_STATUS_FILE or GTEST_SHARD_STATUS_FILE is touched), NO_COLOR.");
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("ffconform ") + FFCONFORM_VERSION);
     std::string cpu_caps;

@@ -88,7 +88,7 @@ file(GLOB deviation_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/suites
 foreach(file IN LISTS deviation_scenes)
   get_filename_component(stem "${file}" NAME_WE)
   add_test(NAME mesa-deviations/${stem} COMMAND sh -c "\"$1\" run \"$2\" --out \"$3\" --quiet; test $? -eq 1" sh
-    $<TARGET_FILE:ffconform> ${file} ${CMAKE_BINARY_DIR}/reports/mesa-deviations/${stem})
+    $<TARGET_FILE:ffconform> ${file} ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports/mesa-deviations/${stem})
   set_tests_properties(mesa-deviations/${stem} PROPERTIES LABELS "suite;mesa-deviations")
 endforeach()
 
@@ -109,7 +109,7 @@ foreach(entry IN ITEMS "default:0:" "mesa-deviations:1:release-only")
   endif()
   add_test(NAME determinism/${suite} COMMAND sh -c
     "out=$(\"$1\" run \"$2\" --check-determinism --quiet --out \"$3\"); rc=$?; printf '%s\\n' \"$out\"; test $rc -eq $4 && printf '%s' \"$out\" | grep -q ' 0 unstable,'"
-    sh $<TARGET_FILE:ffconform> ${suite} ${CMAKE_BINARY_DIR}/reports/determinism/${suite} ${expected_exit})
+    sh $<TARGET_FILE:ffconform> ${suite} ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports/determinism/${suite} ${expected_exit})
   set_tests_properties(determinism/${suite} PROPERTIES LABELS "${labels}")
 endforeach()
 
@@ -206,14 +206,14 @@ add_test(NAME readme_recipes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_recipes.
   $<TARGET_FILE_DIR:ffconform> SHIM_LIBRARY=$<TARGET_FILE:ffshim_osmesa>)
 set_tests_properties(readme_recipes PROPERTIES LABELS "release-only" TIMEOUT 300)
 
-# Every report.json the suites write (every test labelled "suite" writes under build/reports) is valid against
-# docs/report.schema.json: report_schema/start marks the time before them, report_schema/suites checks after
+# Every report.json the suites write (every test labelled "suite" writes under build/tests/ffconform-reports,
+# where ffconform_add_suite puts them) is valid against docs/report.schema.json: report_schema/start marks the time before them, report_schema/suites checks after
 # them the reports written since (at least one). Running any suite test brings both along (CTest fixtures).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
-add_test(NAME report_schema/start COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_BINARY_DIR}/reports/.ctest-start)
+add_test(NAME report_schema/start COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports/.ctest-start)
 add_test(NAME report_schema/suites COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/validate-report
-  --require 1 --since ${CMAKE_BINARY_DIR}/reports/.ctest-start ${CMAKE_BINARY_DIR}/reports)
-file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/reports)
+  --require 1 --since ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports/.ctest-start ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports)
 set_tests_properties(report_schema/start PROPERTIES FIXTURES_SETUP ffconform_reports)
 set_tests_properties(report_schema/suites PROPERTIES FIXTURES_CLEANUP ffconform_reports)
 get_property(registered DIRECTORY PROPERTY TESTS)
