@@ -20,7 +20,7 @@ jobs:
     env:
       SHARDS: 4
       # Where the release preset puts the binary.
-      FFCONFORM: build/app/ffconform
+      FFCONFORM: build/bin/ffconform
       OUT: ffconform-out/shard-${{ matrix.shard }}
     steps:
       - name: Install git, for the checkout

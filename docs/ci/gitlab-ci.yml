@@ -11,7 +11,7 @@ ffconform:
   parallel: 4
   variables:
     # Where the release preset puts the binary.
-    FFCONFORM: build/app/ffconform
+    FFCONFORM: build/bin/ffconform
   cache:
     key: ffconform-ref-$CI_NODE_INDEX
     paths:
