@@ -199,11 +199,13 @@ target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 ffconform_add_test_program(test_error_budget SOURCES test_error_budget.cpp LIBS ffshim_light)
 
 # The README's recipes, run as written (tests/readme_recipes.sh says how blocks are marked): each runnable block
-# must exit as the README says and print the lines it quotes. The driver placeholder is the shim's drop-in library.
+# must exit as the README says and print the lines it quotes. The driver placeholder is the shim's drop-in library;
+# BUILD_DIR makes the script install this build into its temporary folder once (FFCONFORM_PREFIX), for the
+# recipes that install ffconform or use its CMake package.
 # Release only: it runs Mesa's llvmpipe on the whole default suite through the user's reference cache, as the
 # recipes do (measured on 2 loaded cores: 30 s with the cache filled, 100 s without).
 add_test(NAME readme_recipes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_recipes.sh ${PROJECT_SOURCE_DIR}
-  $<TARGET_FILE_DIR:ffconform> SHIM_LIBRARY=$<TARGET_FILE:ffshim_osmesa>)
+  $<TARGET_FILE_DIR:ffconform> SHIM_LIBRARY=$<TARGET_FILE:ffshim_osmesa> BUILD_DIR=${PROJECT_BINARY_DIR})
 set_tests_properties(readme_recipes PROPERTIES LABELS "release-only" TIMEOUT 300)
 
 # Every report.json the suites write (every test labelled "suite" writes under build/tests/ffconform-reports,

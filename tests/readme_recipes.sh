@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's recipes, run as written. Under "## Recipes", every ```sh block must follow a marker line:
 #   <!-- recipe: exit N -->                              run it; it must exit N
-#   <!-- recipe: exit N; placeholder TEXT = NAME -->     the same, TEXT replaced by NAME's value (given below)
+#   <!-- recipe: exit N; placeholder TEXT = NAME -->     the same, TEXT replaced by NAME's value (given below);
+#                                                        more "; placeholder TEXT = NAME" may follow, applied in order
 #   <!-- recipe: not yet runnable (why) -->              skipped, and listed as skipped
 # A ```text block right after a ```sh block (blank lines between at most) is what the commands print: each of its
 # lines must appear in their output (stdout and stderr together), in any order. A line that is only "..." stands
@@ -10,6 +11,9 @@
 # The blocks of one recipe (one ### heading) run in order, each in its own bash -e, in one fresh folder, with the
 # built ffconform first on PATH.
 # Usage: readme_recipes.sh SOURCE_DIR FFCONFORM_DIR [NAME=VALUE...]   (the values placeholders may name)
+# Always defined: SOURCE_DIR (the source tree) and INSTALL_PREFIX (a folder in this test's temporary folder that
+# does not exist yet, for a recipe that installs). BUILD_DIR=DIR (the build tree) also defines FFCONFORM_PREFIX: DIR
+# installed once (cmake --install) into this test's temporary folder, for the recipes that use the CMake package.
 set -euo pipefail
 src=$1
 ffconform_dir=$2
@@ -24,6 +28,14 @@ done
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/ffconform-recipes-XXXXXX")
 trap 'rm -rf "$work"' EXIT
+
+values[SOURCE_DIR]=$(cd "$src" && pwd)
+values[INSTALL_PREFIX]=$work/install-prefix
+if [ -n "${values[BUILD_DIR]+set}" ] && [ -z "${values[FFCONFORM_PREFIX]+set}" ]; then
+  cmake --install "${values[BUILD_DIR]}" --prefix "$work/prefix" >"$work/install.log" 2>&1 ||
+    { cat "$work/install.log" >&2; fail "cmake --install ${values[BUILD_DIR]} failed"; }
+  values[FFCONFORM_PREFIX]=$work/prefix
+fi
 
 # Split the recipes into blocks: $work/blocks/NNN.{recipe,marker,sh,expect}.
 mkdir -p "$work/blocks"
@@ -88,18 +100,23 @@ for sh_file in "$work"/blocks/*.sh; do
     skipped=$((skipped + 1))
     continue
   fi
-  [[ $marker =~ ^exit\ ([0-9]+)(\;\ placeholder\ (.+)\ =\ ([A-Za-z_]+))?$ ]] ||
-    fail "$block: the marker \"$marker\" is none of \"exit N\", \"exit N; placeholder TEXT = NAME\", \"not yet runnable (why)\""
+  bad_marker="$block: the marker \"$marker\" is none of \"exit N\", \"exit N; placeholder TEXT = NAME[; placeholder ...]\", \"not yet runnable (why)\""
+  [[ $marker =~ ^exit\ ([0-9]+)(\;\ placeholder\ .+)?$ ]] || fail "$bad_marker"
   want_status=${BASH_REMATCH[1]}
+  placeholders=${BASH_REMATCH[2]}
   script=$(cat "$sh_file")
   expect=$(cat "$base.expect")
-  if [ -n "${BASH_REMATCH[2]}" ]; then
-    text=${BASH_REMATCH[3]} name=${BASH_REMATCH[4]}
+  while [ -n "$placeholders" ]; do
+    placeholders=${placeholders#; placeholder }
+    one=${placeholders%%; placeholder *}
+    placeholders=${placeholders:${#one}}
+    [[ $one =~ ^(.+)\ =\ ([A-Za-z_]+)$ ]] || fail "$bad_marker"
+    text=${BASH_REMATCH[1]} name=${BASH_REMATCH[2]}
     [ -n "${values[$name]+set}" ] || fail "$block: placeholder value $name was not given to the test"
     [[ $script == *"$text"* ]] || fail "$block: the placeholder \"$text\" is not in its commands"
     script=${script//"$text"/${values[$name]}}
     expect=${expect//"$text"/${values[$name]}}
-  fi
+  done
   log="$base.log"
   status=0 started=$SECONDS
   (cd "$dir" && bash -e -o pipefail -c "$script") >"$log" 2>&1 || status=$?
