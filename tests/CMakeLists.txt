@@ -203,7 +203,8 @@ ffconform_add_test_program(test_error_budget SOURCES test_error_budget.cpp LIBS 
 # BUILD_DIR makes the script install this build into its temporary folder once (FFCONFORM_PREFIX), for the
 # recipes that install ffconform or use its CMake package.
 # Release only: it runs Mesa's llvmpipe on the whole default suite through the user's reference cache, as the
-# recipes do (measured on 2 loaded cores: 30 s with the cache filled, 100 s without).
+# recipes do (measured on 2 shared cores: 12-17 s with the cache filled; about 100 s without, measured before
+# the install, CTest and baseline recipes ran, which add 3 s).
 add_test(NAME readme_recipes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_recipes.sh ${PROJECT_SOURCE_DIR}
   $<TARGET_FILE_DIR:ffconform> SHIM_LIBRARY=$<TARGET_FILE:ffshim_osmesa> BUILD_DIR=${PROJECT_BINARY_DIR})
 set_tests_properties(readme_recipes PROPERTIES LABELS "release-only" TIMEOUT 300)
