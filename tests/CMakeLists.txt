@@ -3,6 +3,10 @@ include(Catch)
 
 add_library(ffconform_catch_main OBJECT catch_main.cpp)
 target_link_libraries(ffconform_catch_main PUBLIC Catch2::Catch2)
+# Catch2's own runner (nothing of ours) unoptimised, without debug information or sanitizers: it is the
+# costliest file of either build to compile (measured with g++ 12: 49 s of CPU with -O0 -g and the sanitizers,
+# 33 s at -O2, 18 s like this), and the tests run no slower for it.
+set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS "-O0;-g0;-fno-sanitize=all")
 
 # One test program per component; every TEST_CASE is registered with CTest on its own.
 function(ffconform_add_test_program name)
@@ -209,16 +213,20 @@ add_test(NAME readme_recipes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_recipes.
   $<TARGET_FILE_DIR:ffconform> SHIM_LIBRARY=$<TARGET_FILE:ffshim_osmesa> BUILD_DIR=${PROJECT_BINARY_DIR})
 set_tests_properties(readme_recipes PROPERTIES LABELS "release-only" TIMEOUT 300)
 
-# Every report.json the suites write (every test labelled "suite" writes under build/tests/ffconform-reports,
-# where ffconform_add_suite puts them) is valid against docs/report.schema.json: report_schema/start marks the time before them, report_schema/suites checks after
-# them the reports written since (at least one). Running any suite test brings both along (CTest fixtures).
+# Every report.json and junit.xml the suites write (every test labelled "suite" writes under
+# build/tests/ffconform-reports, where ffconform_add_suite puts them) is valid against docs/report.schema.json and
+# tests/junit.xsd: report_schema/start marks the time before them, report_schema/suites and suites-junit check
+# after them the reports written since (at least one). Running any suite test brings them along (CTest fixtures).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME report_schema/start COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports/.ctest-start)
 add_test(NAME report_schema/suites COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/validate-report
   --require 1 --since ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports/.ctest-start ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports)
 set_tests_properties(report_schema/start PROPERTIES FIXTURES_SETUP ffconform_reports)
-set_tests_properties(report_schema/suites PROPERTIES FIXTURES_CLEANUP ffconform_reports)
+add_test(NAME report_schema/suites-junit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate_junit.sh
+  ${CMAKE_CURRENT_SOURCE_DIR}/junit.xsd ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports/.ctest-start
+  ${CMAKE_CURRENT_BINARY_DIR}/ffconform-reports)
+set_tests_properties(report_schema/suites report_schema/suites-junit PROPERTIES FIXTURES_CLEANUP ffconform_reports)
 get_property(registered DIRECTORY PROPERTY TESTS)
 foreach(t IN LISTS registered)
   get_test_property(${t} LABELS labels)
