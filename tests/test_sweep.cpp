@@ -165,9 +165,11 @@ TEST_CASE("A grid of more than 100000 cases is an error before anything is expan
         a.replace(a.find("\"A\""), 3, std::string("\"") + n + "\"");
         return a;
     };
-    const std::string text = R"({"clear_color": [0, 0, 0, 0], "sweep": {"axes": [)" + named("a") + "," + named("b") + "," +
-                             R"({"path": "lighting", "values": [true, false]}]}})";
-    CHECK(error_of(text) == "ok");  // 100 x 100 x 2 = 20000 cases is within the limit
+    // Three axes within the limit expand (100 x 2 x 2 = 400 cases: expanding tens of thousands took 50 s under the
+    // sanitizers; the exact limit is the [.slow] test below).
+    const std::string text = R"({"clear_color": [0, 0, 0, 0], "sweep": {"axes": [)" + named("a") + "," +
+                             R"({"path": "lighting", "values": [true, false]}, {"path": "clear_color[1]", "values": [0, 1]}]}})";
+    CHECK(error_of(text) == "ok");
     std::string big = R"({"clear_color": [0, 0, 0, 0], "sweep": {"axes": [)" + named("a") + "," + named("b") + "," + named("c") + "]}}";
     CHECK(error_of(big) == "s.json:1:40: error: sweep: the grid has 1000000 cases (100 x 100 x 100), more than the limit of "
                            "100000; expected fewer axes or values");
