@@ -100,8 +100,10 @@ endforeach()
 # reference frame rendered again in fresh workers in reverse order. Passes when no case is unstable (isolated cases
 # render alone on both passes); the default suite must pass as well, mesa-deviations must still mismatch (exit 1).
 # Measured on the shared 2-core VM: default 17 s (149 cases; the shim's frames and the masks from the cache),
-# mesa-deviations 42 s (five isolated cases: a worker start per side and pass each), so that one is release-only.
-foreach(entry IN ITEMS "default:0:" "mesa-deviations:1:release-only")
+# mesa-deviations 42 s (five isolated cases: a worker start per side and pass each), so that one is release-only;
+# so is default's under the sanitizers (109 s in a fresh-clone .ci/run: the sanitized shim renders the suite three
+# times), where test_cli's determinism tests run the check's code.
+foreach(entry IN ITEMS "default:0:release-only" "mesa-deviations:1:release-only")
   string(REPLACE ":" ";" entry "${entry}")
   list(GET entry 0 suite)
   list(GET entry 1 expected_exit)
@@ -236,14 +238,14 @@ foreach(t IN LISTS registered)
 endforeach()
 
 # The sanitizer workflow runs the unit and API tests in full and each suite on a fixed sample of its scene
-# files: spotlights (30 cases), per-pixel lighting with several lights, every colour-material face and mode,
+# files: spotlights (cutoff and exponent), per-pixel lighting with several lights, every colour-material face and mode,
 # eight lights at once, clipping at w = 0 and the degenerate normals; and every mesa-deviations scene. The
 # other suite tests are labelled release-only: under the sanitizers they would run the same ffconform code
 # (scene parsing, workers, the reference, the comparison, the reports) on other light and material values.
 # The debug preset (CMakePresets.json) also leaves out, by name, the three test_idiff tests that run the real
 # idiff program beside ours: agreement with another program is established by the release run (and by
 # diff/idiff_text); test_idiff's own tests of every option still run under the sanitizers.
-set(sanitized_suite_sample default/lights-spot default/phong-lights default/color-material-faces
+set(sanitized_suite_sample default/spot default/phong-lights default/color-material-faces
   default/eight-lights extremes/clip-w extremes/normals)
 get_property(registered_tests DIRECTORY PROPERTY TESTS)
 foreach(t IN LISTS registered_tests)
@@ -270,8 +272,16 @@ set_tests_properties(diff/alpha_png_exr PROPERTIES SKIP_RETURN_CODE 77 LABELS "d
 # docs/scene.schema.json: the built-in scenes valid, typos and bad values rejected, its keys the parser's.
 add_test(NAME schema/scenes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_scene_schema.py ${PROJECT_SOURCE_DIR}
   $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_BINARY_DIR}/schema-scenes)
-set_tests_properties(schema/scenes PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs" TIMEOUT 300)
+# Release only, as ci/examples: they check files against schemas; the parser's errors on bad scenes run under
+# the sanitizers in test_scenes.
+set_tests_properties(schema/scenes PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs;release-only" TIMEOUT 300)
 # docs/ci/*.yml: valid YAML, the documented jobs, matrix/parallel and artifacts, only flags the binary has.
 add_test(NAME ci/examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci/check_ci_examples.py ${PROJECT_SOURCE_DIR}
   $<TARGET_FILE:ffconform> ${CMAKE_BINARY_DIR})
-set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs" TIMEOUT 120)
+set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs;release-only" TIMEOUT 120)
+
+# A Catch2 test name must not start with '-': the test program reads it as an option (a name "-o writes ..."
+# made it write its output to a file of that name and run every test of the program, so the test it named passed
+# whatever it did), and CTest runs each test by its name.
+add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
+  "grep -n 'TEST_CASE(\"-' \"$1\"/*.cpp && exit 1; exit 0" sh ${CMAKE_CURRENT_SOURCE_DIR})

@@ -250,7 +250,7 @@ TEST_CASE("the real idiff exits 1 for the same usage errors, except that it read
     CHECK(run_real_idiff({"-fail", "abc", base, base}).exit_code == 0); // the deviation: ours exits 1
 }
 
-TEST_CASE("-o writes A minus B, -abs its magnitude, -scale multiplies, -od skips an equal pair", "[idiff]") {
+TEST_CASE("diff -o writes A minus B, -abs its magnitude, -scale multiplies, -od skips an equal pair", "[idiff]") {
     const std::string base = make_png("o_base.png", {});
     const std::string brighter = make_png("o_bright.png", {{0, 0, 0, 154}}); // +26/255 at GL (0,0)
     const fs::path dir = idiff_dir();
