@@ -616,6 +616,34 @@ void recheck_references(const std::vector<Case>& cases, std::vector<Image>& firs
     for (auto& w : check.workers) w->stop();
 }
 
+// The report folder: --out, else Bazel's outputs folder (or a folder of ffconform's own in it, when it holds
+// other tests' or tools' files), else ./ffconform-out.
+std::string report_folder_path(const RunOptions& options) {
+    if (options.out && !options.out->empty()) return *options.out;
+    const char* bazel_out = std::getenv("TEST_UNDECLARED_OUTPUTS_DIR");
+    if (!bazel_out || !*bazel_out) return "ffconform-out";
+    if (!foreign_file(bazel_out).empty()) return (fs::path(bazel_out) / "ffconform").string();
+    return bazel_out;
+}
+
+// What the report says about the run before any case is evaluated.
+RunReport start_report(const RunOptions& options, const Side (&sides)[2], const std::optional<Shard>& shard,
+                       const std::string& started, const fs::path& out_root, std::size_t case_count) {
+    RunReport report;
+    report.tool_version = FFCONFORM_VERSION;
+    report.ref = to_report(sides[0].identity);
+    report.test = to_report(sides[1].identity);
+    check_mesa(report, sides);
+    if (shard && shard->count > 1) report.shard = std::to_string(shard->index) + "/" + std::to_string(shard->count);
+    report.timestamp = started;
+    report.timeout_s = options.timeout_s;
+    std::error_code ec;
+    fs::path absolute = fs::absolute(out_root, ec);
+    report.out_dir = (ec ? out_root : absolute).lexically_normal().string();
+    report.cases.resize(case_count);
+    return report;
+}
+
 } // namespace
 
 int run_command(const RunOptions& options) {
@@ -631,16 +659,8 @@ int run_command(const RunOptions& options) {
     std::vector<Case>& cases = *selected;
     const std::int64_t skipped = baselines->judged ? leave_out_skipped(cases, *baselines->judged) : 0;
 
-    std::string out_path = options.out ? *options.out : "";
-    if (out_path.empty()) {
-        // Bazel's outputs folder may hold other tests' or tools' files: then ffconform writes into a folder
-        // of its own there.
-        const char* bazel_out = std::getenv("TEST_UNDECLARED_OUTPUTS_DIR");
-        out_path = bazel_out && *bazel_out ? bazel_out : "ffconform-out";
-        if (bazel_out && *bazel_out && !foreign_file(out_path).empty()) out_path = (fs::path(out_path) / "ffconform").string();
-    }
     OutputFolder out;
-    if (auto status = out.open(out_path); !status) return print_error(status.error().message), kExitBadInput;
+    if (auto status = out.open(report_folder_path(options)); !status) return print_error(status.error().message), kExitBadInput;
 
     RenderCache cache(options.cache_dir, !options.no_cache);
     const std::size_t cores = options.jobs > 0 ? std::size_t(options.jobs) : std::max(1u, std::thread::hardware_concurrency());
@@ -650,20 +670,7 @@ int run_command(const RunOptions& options) {
     // Checked reference frames are cached only once shown stable (recheck_references).
     sides[0].cache_frames = !options.check_determinism;
 
-    RunReport report;
-    report.tool_version = FFCONFORM_VERSION;
-    report.ref = to_report(sides[0].identity);
-    report.test = to_report(sides[1].identity);
-    check_mesa(report, sides);
-    if (shard && shard->count > 1) report.shard = std::to_string(shard->index) + "/" + std::to_string(shard->count);
-    report.timestamp = started;
-    report.timeout_s = options.timeout_s;
-    {
-        std::error_code ec;
-        fs::path absolute = fs::absolute(out.root, ec);
-        report.out_dir = (ec ? out.root : absolute).lexically_normal().string();
-    }
-    report.cases.resize(cases.size());
+    RunReport report = start_report(options, sides, shard, started, out.root, cases.size());
     Progress progress;
     progress.tty = ::isatty(STDOUT_FILENO) && !std::getenv("NO_COLOR") && std::getenv("TERM") &&
                    std::string(std::getenv("TERM")) != "dumb";
