@@ -46,6 +46,17 @@ struct BaselineMatch {
     std::string pattern;  // the listed case id glob that matched; "" when not listed
 };
 
+// Blame (ffconform/blame.h): one share of a failing case's error (report.json cases[].blame[], docs/report.md).
+struct BlameEntry {
+    std::optional<int> light; // GL_LIGHT0 + light (0..7), or none for terms of no one light
+    // "emission", "scene_ambient", "ambient", "diffuse", "specular", "attenuation", "spot", "raster" (coverage or
+    // interpolation: the lit vertex colours agree), "clamped" (a colour saturated on one side hides the term)
+    std::string term;
+    double share = 0.0;   // of the case's error, 0..1; the entries of one case sum to 1 (within rounding)
+    double max_abs = 0.0; // the largest |ref - test| of the term's renders, float colour units
+    bool operator==(const BlameEntry&) const = default;
+};
+
 struct CaseResult {
     std::string id;
     std::string source;        // scene file
@@ -69,6 +80,7 @@ struct CaseResult {
     std::optional<KnownDeviation> deviation; // the known deviation between the two (xfail/xpass judging)
     std::optional<DeterminismCheck> determinism; // set when the run checked it
     std::optional<BaselineMatch> baseline;       // set when the run had a baseline
+    std::optional<std::vector<BlameEntry>> blame; // set when the case failed and was blamed (run, not --no-blame)
 };
 
 // The whole run's baseline figures (run --baseline FILE).
