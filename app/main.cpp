@@ -161,6 +161,7 @@ struct RunFlags {
     int max_lsb = -1;
     double max_percent = -1;
     bool no_knife_edge = false;
+    bool no_blame = false;
 };
 
 CLI::App* add_run(CLI::App& app, RunFlags& f, std::string& cpu_caps) {
@@ -203,6 +204,12 @@ CLI::App* add_run(CLI::App& app, RunFlags& f, std::string& cpu_caps) {
                     "Write this run's failures to this file as a baseline (not the --baseline file: see --update-baseline)");
     cmd->add_option("--update-baseline", run.update_baseline,
                     "Judge against this baseline file, then rewrite it with this run's failures");
+    // Blame (docs/reference.md, "Blame").
+    cmd->add_flag("--no-blame", f.no_blame, "Do not blame failing cases (report.json cases[].blame is null)");
+    cmd->add_option("--blame-limit", run.blame_limit,
+                    "Blame at most this many failing cases, worst first: which light and term the error comes from")
+        ->check(CLI::Range(0, 1000000))
+        ->capture_default_str();
     return cmd;
 }
 
@@ -210,6 +217,7 @@ int run_with(RunFlags& f) {
     RunOptions& run = f.options;
     if (!f.out.empty()) run.out = f.out;
     run.knife_edge = !f.no_knife_edge;
+    run.blame = !f.no_blame;
     if (run.ignore_knife_edge && f.no_knife_edge)
         return bad_input("--ignore-knife-edge needs the masks; drop --no-knife-edge");
     if (f.max_lsb >= 0) run.max_lsb = f.max_lsb;

@@ -1,6 +1,7 @@
 #include "run.h"
 
 #include "ffconform/baseline.h"
+#include "ffconform/blame.h"
 #include "ffconform/cache.h"
 #include "ffconform/mesa_version.h"
 #include "ffconform/worker.h"
@@ -616,6 +617,41 @@ void recheck_references(const std::vector<Case>& cases, std::vector<Image>& firs
     for (auto& w : check.workers) w->stop();
 }
 
+// Blame (ffconform/blame.h): the failing cases, worst first, at most --blame-limit, on the run's workers; each
+// blamed case's line again, now naming its top entry, and one line of what it cost.
+void blame_failures(const std::vector<Case>& cases, RunReport& report, Side (&sides)[2], std::size_t jobs,
+                    const RunOptions& options, const EvaluateOptions& evaluate) {
+    const std::vector<std::size_t> chosen = cases_to_blame(report.cases, std::size_t(std::max(0, options.blame_limit)));
+    if (chosen.empty()) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    const BlameOptions blame{options.timeout_s};
+    std::atomic<std::size_t> next{0};
+    std::mutex print;
+    auto work = [&](std::size_t job) {
+        for (std::size_t k; (k = next.fetch_add(1)) < chosen.size();) {
+            CaseResult& r = report.cases[chosen[k]];
+            auto entries = blame_case(cases[chosen[k]], sides, job, blame, evaluate);
+            std::lock_guard lock(print);
+            if (!entries) {
+                print_error(r.id + ": " + entries.error().message);
+                continue;
+            }
+            r.blame = std::move(*entries);
+            std::printf("[blame %zu/%zu] %s\n", k + 1, chosen.size(), describe_case(r).c_str());
+            std::fflush(stdout);
+        }
+    };
+    std::vector<std::thread> threads;
+    for (std::size_t j = 1; j < std::min(jobs, chosen.size()); ++j) threads.emplace_back(work, j);
+    work(0);
+    for (auto& t : threads) t.join();
+    std::int64_t failing = 0;
+    for (const CaseResult& r : report.cases) failing += r.status == CaseStatus::fail && r.compared;
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("ffconform: blamed %zu of %lld failing cases, worst first (--blame-limit %d): %.1f s\n", chosen.size(),
+                (long long)failing, options.blame_limit, seconds);
+}
+
 // The report folder: --out, else Bazel's outputs folder (or a folder of ffconform's own in it, when it holds
 // other tests' or tools' files), else ./ffconform-out.
 std::string report_folder_path(const RunOptions& options) {
@@ -698,13 +734,14 @@ int run_command(const RunOptions& options) {
     for (std::size_t j = 1; j < jobs; ++j) threads.emplace_back(work, j);
     work(0);
     for (auto& t : threads) t.join();
-    for (auto& side : sides)
-        for (auto& w : side.workers) w->stop();
     if (options.check_determinism) {
         if (!options.quiet)
             std::printf("ffconform: --check-determinism: every reference frame again, in fresh workers, in reverse order\n");
         recheck_references(cases, first_ref, sides[0], jobs, cache, evaluate, report, progress);
     }
+    if (options.blame) blame_failures(cases, report, sides, jobs, options, evaluate);
+    for (auto& side : sides)
+        for (auto& w : side.workers) w->stop();
     if (baselines->judged) judge_baseline(report, *baselines->judged, skipped);
 
     report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -56,6 +56,9 @@ struct RunOptions {
     std::string baseline;               // known-failures file to judge against; "" none (docs/baseline.md)
     std::string write_baseline;         // file to record this run's failures in; "" none
     std::string update_baseline;        // both at once, on purpose, of one file; "" none
+    // Blame (ffconform/blame.h): the failing cases' errors by light and term, worst first, at most blame_limit.
+    bool blame = true;                  // false: --no-blame
+    int blame_limit = 20;
 };
 
 // The cases the inputs name, filtered and sharded, in input order; every backend pattern of their

@@ -285,3 +285,27 @@ set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs;rel
 # whatever it did), and CTest runs each test by its name.
 add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
   "grep -n 'TEST_CASE(\"-' \"$1\"/*.cpp && exit 1; exit 0" sh ${CMAKE_CURRENT_SOURCE_DIR})
+
+# ---- Blame (issue 15, item 2) ----------------------------------------------------------------------------------
+# The planted perturbation: an OSMesa-ABI library that forwards to the real Mesa (by the absolute path found here,
+# so it never loads itself) and changes one parameter named by FFCONFORM_PERTURB (tests/fixtures/perturb_osmesa.c
+# says which and how). Other tests use it as --test osmesa:$<TARGET_FILE:perturb_osmesa>.
+add_library(perturb_osmesa SHARED fixtures/perturb_osmesa.c)
+target_compile_definitions(perturb_osmesa PRIVATE PERTURB_MESA_LIBRARY="${OSMESA_LIBDIR}/libOSMesa.so.8")
+target_compile_options(perturb_osmesa PRIVATE -fvisibility=hidden -fno-sanitize=all)
+target_link_options(perturb_osmesa PRIVATE -fno-sanitize=all)
+target_link_libraries(perturb_osmesa PRIVATE ${CMAKE_DL_LIBS})
+set_target_properties(perturb_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Blame at unit level: the text naming the top entry, the cases chosen, the report keys.
+ffconform_add_test_program(test_blame SOURCES test_blame.cpp LIBS ffconform_evaluate nlohmann_json::nlohmann_json)
+# Blame end to end: `ffconform run` against each planted perturbation (seconds each: two Mesa workers and about
+# a dozen renders per side), labelled release-only like the suites: under the sanitizers test_blame runs the report
+# code, and the suites' sample the workers.
+add_executable(test_blame_perturb test_blame_perturb.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+target_link_libraries(test_blame_perturb PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_compile_definitions(test_blame_perturb PRIVATE
+  FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
+add_dependencies(test_blame_perturb ffconform perturb_osmesa)
+catch_discover_tests(test_blame_perturb TEST_PREFIX "test_blame_perturb: "
+  PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "blame;release-only")

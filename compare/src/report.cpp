@@ -191,7 +191,24 @@ Json case_json(const CaseResult& c) {
                          {"pattern", text_or_null(c.baseline->pattern)}};
     else
         j["baseline"] = nullptr;
+    if (c.blame) {
+        Json entries = Json::array();
+        for (const BlameEntry& e : *c.blame)
+            entries.push_back({{"light", e.light ? Json(*e.light) : Json(nullptr)},
+                               {"term", e.term},
+                               {"share", number(e.share)},
+                               {"max_abs", number(e.max_abs)}});
+        j["blame"] = entries;
+    } else {
+        j["blame"] = nullptr;
+    }
     return j;
+}
+
+// "; GL_LIGHT1 spot: 91% of the error" after a blamed case's text; "" when it was not blamed.
+std::string blame_suffix(const CaseResult& c) {
+    if (!c.blame || c.blame->empty()) return "";
+    return "; " + describe_blame(c.blame->front());
 }
 
 std::string hostname_or(const std::string& given) {
@@ -221,10 +238,20 @@ std::string xml_escape(std::string_view text) {
 
 } // namespace
 
+std::string describe_blame(const BlameEntry& entry) {
+    const std::string who = entry.light ? "GL_LIGHT" + std::to_string(*entry.light) + " " : "";
+    const double percent = 100.0 * entry.share;
+    const std::string share = percent > 0 && percent < 0.5 ? "<1" : std::to_string(int(std::lround(percent)));
+    return who + entry.term + ": " + share + "% of the error";
+}
+
 std::string describe_case(const CaseResult& c) {
     std::string head = to_string(c.status);
     for (char& ch : head) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
     if (!c.compared) return head + " " + c.id + ": " + c.failed_side + ": " + c.message;
+    if (c.blame && !c.blame->empty())
+        return head + " " + c.id + " (" + metrics_text(c) + "): " + (c.message.empty() ? "" : c.message + "; ") +
+               describe_blame(c.blame->front());
     return head + " " + c.id + " (" + metrics_text(c) + ")" + (c.message.empty() ? "" : ": " + c.message);
 }
 
@@ -335,7 +362,7 @@ std::string junit_outcome(const RunReport& report, const CaseResult& c) {
     case CaseStatus::fail:
         element = "failure";
         type = c.message.empty() ? "tolerance" : "finite";
-        message = c.message.empty() ? metrics_text(c) : c.message;
+        message = (c.message.empty() ? metrics_text(c) : c.message) + blame_suffix(c);
         break;
     case CaseStatus::xpass: element = "failure", type = "xpass", message = c.message; break;
     case CaseStatus::unstable:

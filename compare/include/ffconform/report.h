@@ -56,6 +56,9 @@ struct BlameEntry {
     double max_abs = 0.0; // the largest |ref - test| of the term's renders, float colour units
     bool operator==(const BlameEntry&) const = default;
 };
+// "GL_LIGHT1 spot: 91% of the error", "raster: 100% of the error": an entry (the top one) as the terminal line
+// and the JUnit failure text name it. Shares round to whole percent; under 1% reads "<1%".
+std::string describe_blame(const BlameEntry& entry);
 
 struct CaseResult {
     std::string id;

@@ -15,19 +15,26 @@
 
 namespace ffc {
 
-// BlameEntry (one share of a case's error) is in ffconform/report.h, with the CaseResult that holds it.
-
-// "GL_LIGHT1 spot: 91% of the error", "raster: 100% of the error": the top entry as the terminal line and JUnit
-// failure text name it.
-std::string describe_blame(const BlameEntry& top);
+// BlameEntry (one share of a case's error) is in ffconform/report.h, with the CaseResult that holds it, and so is
+// describe_blame ("GL_LIGHT1 spot: 91% of the error"), which the report writers use for the terminal line and
+// the JUnit failure text.
 
 struct BlameOptions {
     double timeout_s = 120.0; // per render and side
 };
 
-// The case's error attributed, sorted by share (largest first). Renders on worker `job` of both sides (never
-// the cache: the edited scenes are not suite cases). An Error when a side fails to render an edited scene.
+// The case's error attributed, sorted by share (largest first; ties by light, terms of no light first, then by
+// term), the shares summing to 1; entries under 0.01% of the error are left out. Renders on worker `job` of both
+// sides (never the cache: the edited scenes are not suite cases; an isolated case in workers of its own). An
+// Error when a side fails to render an edited scene. Deterministic: the same frames give the same entries.
+// Costs 2 renders per side for an unlit case; a lit one adds emission and scene ambient (where not black) and
+// per light up to 6 (alone, without its cone, without its attenuation, and each colour term that is not black).
 Result<std::vector<BlameEntry>> blame_case(const Case& c, Side (&sides)[2], std::size_t job, const BlameOptions& options,
                                            const EvaluateOptions& evaluate);
+
+// The failing cases `run` blames: those of status fail (an xpass or an unstable case has no error to blame),
+// worst first -- by max_abs_lsb, then pixels_differing, then coverage_mismatch, larger first; ties in report
+// order -- at most `limit` of them. Indices into `results`.
+std::vector<std::size_t> cases_to_blame(const std::vector<CaseResult>& results, std::size_t limit);
 
 } // namespace ffc

@@ -1,0 +1,413 @@
+// Blame (blame.h): a failing case's error attributed to the lights and terms of the lighting equation.
+//
+// GL's lit colour (OpenGL 2.1 §2.14.1) is a sum: emission + scene ambient * material ambient + for each light
+// att * spot * (ambient + diffuse + specular), clamped to [0, 1] per vertex (or per fragment, phong). Each
+// term is rendered alone by scene edits that switch the others off on the light side (a light's colours, the
+// light model's ambient), never on the material side, so colour material (the vertex colour feeding a material
+// colour), two-side lighting (the back material) and separate specular need no case of their own. The
+// attenuation and spot factors are not colours: they are measured as ratios of renders -- the light alone with
+// and without its cone, with and without its attenuation -- per pixel, on the float buffer.
+//
+// Per pixel and channel, the difference of the two frames is split by a telescoping sum over the renders:
+//   F_ref - F_test = (s_ref - s_test) N_ref + s_test (N_ref - N_test),  s = F / N (the spot factor)
+//   N_ref - N_test = (a_ref - a_test) B_ref + a_test (B_ref - B_test),  a = N / B (the attenuation factor)
+//   B = ambient + diffuse + specular of the bare light (no cone, no attenuation)
+// so each term's part is the magnitude of its piece; the frame's difference at the pixel is shared among the
+// pieces in proportion (they bound it: the triangle inequality). Where the renders do not add up -- the terms'
+// sum exceeds the frame on a side, or a ratio's denominator is saturated -- a clamp hides the terms and the
+// pixel's share goes to `clamped`. Where every piece is zero but the frames differ, and where coverage
+// differs, the share is `raster`.
+#include "ffconform/blame.h"
+
+#include "ffconform/scene.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <tuple>
+
+namespace ffc {
+
+namespace {
+
+// The renders of one lit term add up to the whole frame within float rounding (each term is computed apart,
+// then interpolated): 1/4096 of full scale, a sixteenth of an 8-bit step, separates that rounding from a clamp.
+constexpr double kAddTolerance = 1.0 / 4096.0;
+// A denominator render this dark gives no ratio (the factor is read as 0: nothing of the light reaches there).
+constexpr double kDark = 1e-6;
+// A render value this close to 1 may be a clamped one: a ratio with it as the denominator is not the factor.
+constexpr double kSaturated = 1.0 - 1e-6;
+// Entries under this share are left out (float noise); the others are scaled to sum to 1.
+constexpr double kMinShare = 1e-4;
+// A pixel whose coverage differs counts at least one 8-bit step (its colours may happen to agree).
+constexpr double kCoverageWeight = 1.0 / 255.0;
+
+using scene::Scene;
+
+json::Value number_array(std::initializer_list<double> values) {
+    std::vector<json::Value> items;
+    for (double v : values) items.push_back(json::Value::make_number(v));
+    return json::Value::make_array(std::move(items));
+}
+const json::Value& black() {
+    static const json::Value value = number_array({0, 0, 0, 1});
+    return value;
+}
+
+bool rgb_zero(const scene::Vec4& v) { return v[0] == 0 && v[1] == 0 && v[2] == 0; }
+
+std::string light_path(std::size_t position, const char* key) {
+    return "lights[" + std::to_string(position) + "]." + key;
+}
+
+// Whether colour material feeds `mode` (GL_AMBIENT, GL_DIFFUSE, GL_SPECULAR, GL_EMISSION) on some face.
+bool colour_feeds(const Scene& s, GLenum mode) {
+    if (!s.color_material) return false;
+    if (s.color_material_mode == mode) return true;
+    return s.color_material_mode == GL_AMBIENT_AND_DIFFUSE && (mode == GL_AMBIENT || mode == GL_DIFFUSE);
+}
+
+// Whether the material side of a term is black on both faces, so that the term is zero whatever the light
+// (a render of it would be black on both sides and is skipped).
+bool material_black(const Scene& s, GLenum mode) {
+    if (colour_feeds(s, mode)) return false;
+    const scene::Material f = s.front_material(), b = s.back_material();
+    switch (mode) {
+    case GL_AMBIENT: return rgb_zero(f.ambient) && rgb_zero(b.ambient);
+    case GL_DIFFUSE: return rgb_zero(f.diffuse) && rgb_zero(b.diffuse);
+    case GL_SPECULAR: return rgb_zero(f.specular) && rgb_zero(b.specular);
+    default: return rgb_zero(f.emission) && rgb_zero(b.emission);
+    }
+}
+
+// Chains edits, keeping the first error.
+struct Edit {
+    Result<Scene> scene;
+    Edit& set(const std::string& path, const json::Value& value) {
+        if (scene) scene = with_value(*scene, path, value);
+        return *this;
+    }
+    Edit& reset(const std::string& path) {
+        if (scene) scene = with_default(*scene, path);
+        return *this;
+    }
+};
+
+// The scene with every light's colours black except those of the light at `keep` (none: every light).
+Edit lights_dark(const Scene& s, std::optional<std::size_t> keep) {
+    Edit e{s};
+    for (std::size_t i = 0; i < s.lights.size(); ++i) {
+        if (keep && *keep == i) continue;
+        for (const char* key : {"ambient", "diffuse", "specular"}) e.set(light_path(i, key), black());
+    }
+    return e;
+}
+
+// No emission: black on both faces, and colour material off where it feeds the emission (the vertex colour
+// would be the emission otherwise; in that mode it feeds nothing else).
+Edit& without_emission(Edit& e, const Scene& s) {
+    if (s.color_material && s.color_material_mode == GL_EMISSION) e.reset("color_material");
+    return e.set("material.front.emission", black()).set("material.back.emission", black());
+}
+
+// One render of a scene on both sides: the float buffer (or the 8-bit one as fractions) and coverage.
+struct Frames {
+    Image side[2];
+};
+
+double at(const Image& image, std::size_t i) {
+    return image.rgba_float.empty() ? image.rgba8[i] / 255.0 : double(image.rgba_float[i]);
+}
+bool covered(const Image& image, std::size_t pixel) { return image.coverage.empty() || image.coverage[pixel]; }
+
+// A light's renders (indices into the list of frames; -1 when not rendered).
+struct LightRenders {
+    std::size_t position = 0; // in scene.lights
+    int gl_index = 0;         // GL_LIGHT0 + gl_index
+    bool spot = false, attenuated = false;
+    int full = -1, no_spot = -1, bare = -1; // F, N, B; N == F without a cone, B == N without attenuation
+    int term[3] = {-1, -1, -1};             // ambient, diffuse, specular of the bare light
+};
+
+constexpr const char* kTermNames[] = {"ambient", "diffuse", "specular"};
+
+// Entry keys in the report's order of ties: terms of no light first, then by light, then by term.
+int term_rank(const std::string& term) {
+    static const char* order[] = {"emission", "scene_ambient", "ambient", "diffuse", "specular",
+                                  "attenuation", "spot", "clamped", "raster"};
+    for (int i = 0; i < 9; ++i)
+        if (term == order[i]) return i;
+    return 9;
+}
+
+struct Tally {
+    double error = 0.0;   // the frame difference attributed, summed over pixels and channels
+    double max_abs = 0.0; // the largest piece (or, for raster and clamped, frame difference) of one pixel
+};
+using Key = std::pair<int, std::string>; // (GL light index or -1, term)
+
+class Blamer {
+  public:
+    Blamer(const Case& c, Side (&sides)[2], std::size_t job, const EvaluateOptions& evaluate)
+        : c_(c), sides_(sides), job_(job), evaluate_(evaluate) {}
+
+    Result<std::vector<BlameEntry>> run() {
+        const Scene& s = *c_.scene;
+        auto whole = render(Edit{s}, "the case");
+        if (!whole) return whole.error();
+        if (!s.lighting) return attribute({-1, -1}, {}); // unlit: only the raster can differ
+        int emission = -1, scene_ambient = -1;
+        // Emission alone: every light dark, no scene ambient.
+        if (!material_black(s, GL_EMISSION)) {
+            auto r = render(lights_dark(s, std::nullopt).set("light_model.ambient", black()), "emission alone");
+            if (!r) return r.error();
+            emission = *r;
+        }
+        // Scene ambient alone (light_model.ambient * the material's ambient).
+        if (!rgb_zero(s.light_model_ambient) && !material_black(s, GL_AMBIENT)) {
+            Edit e = lights_dark(s, std::nullopt);
+            auto r = render(without_emission(e, s), "the scene ambient alone");
+            if (!r) return r.error();
+            scene_ambient = *r;
+        }
+        std::vector<LightRenders> lights;
+        for (std::size_t i = 0; i < s.lights.size(); ++i) {
+            auto l = light_renders(s, i);
+            if (!l) return l.error();
+            if (l->full >= 0) lights.push_back(*l);
+        }
+        return attribute({emission, scene_ambient}, lights);
+    }
+
+  private:
+    // Renders on both sides; returns the frames' index.
+    Result<int> render(const Edit& edit, const std::string& what) {
+        if (!edit.scene) return Error{"blame: " + what + ": " + edit.scene.error().message};
+        const std::string text = scene::canonical_text(edit.scene.value());
+        Frames f;
+        for (int s = 0; s < 2; ++s) {
+            RenderOutcome out = render_on_worker(sides_[s], job_, text, c_.width, c_.height, evaluate_);
+            if (out.kind != RenderOutcome::Kind::ok)
+                return Error{"blame: " + sides_[s].label + " " + sides_[s].spec.name + ": rendering " + what +
+                             ": " + out.message};
+            f.side[s] = std::move(out.image);
+            if (f.side[s].width != c_.width || f.side[s].height != c_.height || f.side[s].rgba8.empty())
+                return Error{"blame: " + sides_[s].label + ": rendering " + what + ": the frame has the wrong size"};
+        }
+        frames_.push_back(std::move(f));
+        return int(frames_.size() - 1);
+    }
+
+    Result<LightRenders> light_renders(const Scene& s, std::size_t i) {
+        const scene::Light& light = s.lights[i];
+        LightRenders l;
+        l.position = i;
+        l.gl_index = light.index;
+        const ffshim::LightClass kind = scene::light_class(light);
+        l.spot = kind.spot;
+        l.attenuated = kind.attenuated;
+        const bool has[3] = {!rgb_zero(light.ambient) && !material_black(s, GL_AMBIENT),
+                             !rgb_zero(light.diffuse) && !material_black(s, GL_DIFFUSE),
+                             !rgb_zero(light.specular) && !material_black(s, GL_SPECULAR)};
+        if (!has[0] && !has[1] && !has[2]) return l; // the light adds nothing on either side
+        const std::string name = "GL_LIGHT" + std::to_string(light.index);
+        Edit alone = lights_dark(s, i);
+        alone.set("light_model.ambient", black());
+        without_emission(alone, s);
+        auto full = render(alone, name + " alone");
+        if (!full) return full.error();
+        l.full = l.no_spot = l.bare = *full;
+        Edit bare = alone;
+        if (l.spot) {
+            bare.reset(light_path(i, "spot_cutoff"));
+            auto r = render(bare, name + " without its cone");
+            if (!r) return r.error();
+            l.no_spot = l.bare = *r;
+        }
+        if (l.attenuated) {
+            for (const char* k : {"constant_attenuation", "linear_attenuation", "quadratic_attenuation"})
+                bare.reset(light_path(i, k));
+            auto r = render(bare, name + " without its attenuation");
+            if (!r) return r.error();
+            l.bare = *r;
+        }
+        for (int t = 0; t < 3; ++t) {
+            if (!has[t]) continue;
+            Edit term = bare;
+            for (int u = 0; u < 3; ++u)
+                if (u != t) term.set(light_path(i, kTermNames[u]), black());
+            auto r = render(term, name + " " + kTermNames[t] + " alone");
+            if (!r) return r.error();
+            l.term[t] = *r;
+        }
+        return l;
+    }
+
+    double value(int frames, int side, std::size_t i) const {
+        return frames < 0 ? 0.0 : at(frames_[std::size_t(frames)].side[side], i);
+    }
+
+    void add(std::map<Key, Tally>& tally, int light, const char* term, double error, double piece) {
+        Tally& t = tally[{light, term}];
+        t.error += error;
+        t.max_abs = std::max(t.max_abs, piece);
+    }
+
+    // The frames' difference (frames_[0]) split per pixel and channel among the pieces of the renders.
+    std::vector<BlameEntry> attribute(std::array<int, 2> plain, const std::vector<LightRenders>& lights) {
+        const Image(&whole)[2] = frames_[0].side;
+        const std::size_t pixels = whole[0].pixel_count();
+        std::map<Key, Tally> tally;
+        struct Piece {
+            int light;
+            const char* term;
+            double value;
+            bool clamped;
+        };
+        std::vector<Piece> pieces;
+        for (std::size_t p = 0; p < pixels; ++p) {
+            const bool cov[2] = {covered(whole[0], p), covered(whole[1], p)};
+            if (!cov[0] && !cov[1]) continue;
+            if (cov[0] != cov[1]) {
+                double e = 0;
+                for (int ch = 0; ch < 4; ++ch) e += std::fabs(at(whole[0], p * 4 + ch) - at(whole[1], p * 4 + ch));
+                add(tally, -1, "raster", std::max(e, kCoverageWeight), e);
+                continue;
+            }
+            // Alpha carries no term (it is the material's diffuse alpha): the lit colour's channels only.
+            for (int ch = 0; ch < 3; ++ch) {
+                const std::size_t i = p * 4 + std::size_t(ch);
+                const double e = std::fabs(at(whole[0], i) - at(whole[1], i));
+                if (e == 0) continue;
+                pieces.clear();
+                bool top_clamped = false;
+                double sum[2] = {value(plain[0], 0, i) + value(plain[1], 0, i),
+                                 value(plain[0], 1, i) + value(plain[1], 1, i)};
+                pieces.push_back({-1, "emission", std::fabs(value(plain[0], 0, i) - value(plain[0], 1, i)), false});
+                pieces.push_back(
+                    {-1, "scene_ambient", std::fabs(value(plain[1], 0, i) - value(plain[1], 1, i)), false});
+                for (const LightRenders& l : lights) {
+                    double F[2], N[2], B[2], T[2][3], spot[2] = {1, 1}, att[2] = {1, 1};
+                    bool clamped = false;
+                    for (int s = 0; s < 2; ++s) {
+                        F[s] = value(l.full, s, i);
+                        N[s] = value(l.no_spot, s, i);
+                        B[s] = value(l.bare, s, i);
+                        sum[s] += F[s];
+                        double terms = 0;
+                        for (int t = 0; t < 3; ++t) terms += T[s][t] = value(l.term[t], s, i);
+                        if (l.spot) spot[s] = N[s] > kDark ? F[s] / N[s] : 0.0;
+                        if (l.attenuated) att[s] = B[s] > kDark ? N[s] / B[s] : 0.0;
+                        // The bare light's terms add up to it unless it is clamped; a ratio over a saturated
+                        // render is not the factor.
+                        clamped = clamped || terms > B[s] + kAddTolerance ||
+                                  (l.spot && (F[s] > N[s] + kAddTolerance || N[s] >= kSaturated)) ||
+                                  (l.attenuated && (N[s] >= kSaturated || B[s] >= kSaturated));
+                    }
+                    if (l.spot) pieces.push_back({l.gl_index, "spot", std::fabs(spot[0] - spot[1]) * N[0], clamped});
+                    if (l.attenuated)
+                        pieces.push_back(
+                            {l.gl_index, "attenuation", spot[1] * std::fabs(att[0] - att[1]) * B[0], clamped});
+                    for (int t = 0; t < 3; ++t)
+                        pieces.push_back({l.gl_index, kTermNames[t],
+                                          spot[1] * att[1] * std::fabs(T[0][t] - T[1][t]), clamped});
+                }
+                // The terms add up to the frame unless the frame's colour is clamped on that side.
+                for (int s = 0; s < 2; ++s)
+                    top_clamped = top_clamped || sum[s] > at(whole[s], i) + kAddTolerance;
+                if (top_clamped) {
+                    add(tally, -1, "clamped", e, e);
+                    continue;
+                }
+                double total = 0;
+                for (const Piece& piece : pieces) total += piece.value;
+                if (total <= 0) { // every lighting render agrees here: interpolation
+                    add(tally, -1, "raster", e, e);
+                    continue;
+                }
+                const double explained = std::min(e, total);
+                for (const Piece& piece : pieces) {
+                    if (piece.value <= 0) continue;
+                    add(tally, piece.light, piece.clamped ? "clamped" : piece.term, explained * piece.value / total,
+                        piece.value);
+                }
+                if (e > explained) add(tally, -1, "raster", e - explained, e - explained);
+            }
+        }
+        return entries(tally);
+    }
+
+    std::vector<BlameEntry> entries(const std::map<Key, Tally>& tally) const {
+        double total = 0;
+        for (const auto& [key, t] : tally) total += t.error;
+        std::vector<BlameEntry> out;
+        if (total <= 0) {
+            // The float frames agree (and coverage does): the 8-bit frames differ in how they were written.
+            double max_abs = 0;
+            const Image(&whole)[2] = frames_[0].side;
+            for (std::size_t i = 0; i < whole[0].rgba8.size() && i < whole[1].rgba8.size(); ++i)
+                max_abs = std::max(max_abs, std::fabs(double(whole[0].rgba8[i]) - double(whole[1].rgba8[i])) / 255.0);
+            out.push_back({std::nullopt, "raster", 1.0, max_abs});
+            return out;
+        }
+        double kept = 0;
+        for (const auto& [key, t] : tally)
+            if (t.error / total >= kMinShare) kept += t.error;
+        for (const auto& [key, t] : tally) {
+            if (t.error / total < kMinShare) continue;
+            BlameEntry e;
+            if (key.first >= 0) e.light = key.first;
+            e.term = key.second;
+            e.share = t.error / kept;
+            e.max_abs = t.max_abs;
+            out.push_back(e);
+        }
+        std::sort(out.begin(), out.end(), [](const BlameEntry& a, const BlameEntry& b) {
+            if (a.share != b.share) return a.share > b.share;
+            const int la = a.light.value_or(-1), lb = b.light.value_or(-1);
+            if (la != lb) return la < lb;
+            return term_rank(a.term) < term_rank(b.term);
+        });
+        return out;
+    }
+
+    const Case& c_;
+    Side (&sides_)[2];
+    std::size_t job_;
+    const EvaluateOptions& evaluate_;
+    std::vector<Frames> frames_; // [0]: the case itself
+};
+
+} // namespace
+
+std::vector<std::size_t> cases_to_blame(const std::vector<CaseResult>& results, std::size_t limit) {
+    std::vector<std::size_t> failing;
+    for (std::size_t i = 0; i < results.size(); ++i)
+        if (results[i].status == CaseStatus::fail && results[i].compared) failing.push_back(i);
+    auto worse = [&](std::size_t a, std::size_t b) {
+        const Comparison &x = results[a].metrics, &y = results[b].metrics;
+        return std::tuple(x.max_abs_lsb, x.pixels_differing, x.coverage_mismatch) >
+               std::tuple(y.max_abs_lsb, y.pixels_differing, y.coverage_mismatch);
+    };
+    std::stable_sort(failing.begin(), failing.end(), worse);
+    if (failing.size() > limit) failing.resize(limit);
+    return failing;
+}
+
+Result<std::vector<BlameEntry>> blame_case(const Case& c, Side (&sides)[2], std::size_t job, const BlameOptions& options,
+                                           const EvaluateOptions& evaluate) {
+    if (!c.scene) return Error{"blame: " + c.id + ": the case has no scene"};
+    EvaluateOptions renders = evaluate;
+    renders.timeout_s = options.timeout_s;
+    if (isolated(c) && !(sides[0].own_workers && sides[1].own_workers)) {
+        // An isolated case renders in workers of its own (docs/determinism.md); its edits render there after it.
+        Side own[2] = {side_for_one_case(sides[0]), side_for_one_case(sides[1])};
+        return Blamer(c, own, 0, renders).run();
+    }
+    return Blamer(c, sides, job, renders).run();
+}
+
+} // namespace ffc
