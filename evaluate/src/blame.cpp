@@ -33,8 +33,10 @@ namespace ffc {
 
 namespace {
 
-// The renders of one lit term add up to the whole frame within float rounding (each term is computed apart,
-// then interpolated): 1/4096 of full scale, a sixteenth of an 8-bit step, separates that rounding from a clamp.
+// The renders of the terms add up to the whole frame within float rounding (measured on Mesa: the frame is never
+// over the sum by more than 6e-6; a clamp makes the sum larger than the frame, by up to 0.84 --
+// docs/mesa-facts.md, "Blame: the terms add up to the frame"): 1/4096 of full scale, a sixteenth of an 8-bit step,
+// separates that rounding from a clamp.
 constexpr double kAddTolerance = 1.0 / 4096.0;
 // A denominator render this dark gives no ratio (the factor is read as 0: nothing of the light reaches there).
 constexpr double kDark = 1e-6;
