@@ -55,6 +55,9 @@ TEST_CASE("run against a planted perturbation fails, and blame's top entry names
         Row{"linear_attenuation:1", blame_scene("attenuation"), 1, "attenuation"},
         Row{"shininess", blame_scene("shininess"), 0, "specular"},
         Row{"normal_sign", blame_scene("normal") + " --filter 'blame-normal/diffuse=0.7*'", 0, "diffuse"},
+        // A spotlight's normals flipped: its diffuse term changes, not its cone (the factors are measured on a probe
+        // that reads no normal).
+        Row{"normal_sign", blame_scene("spot"), 1, "diffuse"},
         // Per-pixel lighting (GLSL on Mesa): the same scene edits, the factors as ratios of per-pixel renders.
         Row{"linear_attenuation", "default --filter 'phong_lights/spot_cutoff=25'", 0, "attenuation"},
     }));

@@ -5,18 +5,18 @@
 // term is rendered alone by scene edits that switch the others off on the light side (a light's colours, the
 // light model's ambient), never on the material side, so colour material (the vertex colour feeding a material
 // colour), two-side lighting (the back material) and separate specular need no case of their own. The
-// attenuation and spot factors are not colours: they are measured as ratios of renders -- the light alone with
-// and without its cone, with and without its attenuation -- per pixel, on the float buffer.
+// attenuation and spot factors are not colours: they are measured as ratios of renders of a probe -- the light's
+// ambient alone on a white ambient material, which reads no normal, with and without the light's cone -- so that
+// a difference in a colour term (a normal, a shininess) never reads as one in a factor.
 //
-// Per pixel and channel, the difference of the two frames is split by a telescoping sum over the renders:
-//   F_ref - F_test = (s_ref - s_test) N_ref + s_test (N_ref - N_test),  s = F / N (the spot factor)
-//   N_ref - N_test = (a_ref - a_test) B_ref + a_test (B_ref - B_test),  a = N / B (the attenuation factor)
-//   B = ambient + diffuse + specular of the bare light (no cone, no attenuation)
+// Per pixel and channel of the float buffer, with F the light alone, B the light without its cone and attenuation
+// and spot, att the probe's factors, F = spot * att * B, and the frames' difference splits as a telescoping sum:
+//   F_ref - F_test = (spot_ref - spot_test) att_ref B_ref + spot_test (att_ref - att_test) B_ref
+//                    + spot_test att_test (B_ref - B_test),   B = ambient + diffuse + specular of the bare light
 // so each term's part is the magnitude of its piece; the frame's difference at the pixel is shared among the
-// pieces in proportion (they bound it: the triangle inequality). Where the renders do not add up -- the terms'
-// sum exceeds the frame on a side, or a ratio's denominator is saturated -- a clamp hides the terms and the
-// pixel's share goes to `clamped`. Where every piece is zero but the frames differ, and where coverage
-// differs, the share is `raster`.
+// pieces in proportion. Where the renders do not add up -- the terms' sum exceeds the frame on a side, or a probe
+// is saturated -- a clamp hides the terms and the pixel's share goes to `clamped`. Where coverage differs, or the
+// pieces explain less than half the difference (every lighting render agrees), the rest is `raster`.
 #include "ffconform/blame.h"
 
 #include "ffconform/scene.h"
@@ -42,6 +42,13 @@ constexpr double kAddTolerance = 1.0 / 4096.0;
 constexpr double kDark = 1e-6;
 // A render value this close to 1 may be a clamped one: a ratio with it as the denominator is not the factor.
 constexpr double kSaturated = 1.0 - 1e-6;
+// The factor probe: the light's ambient at this grey on a white ambient material, nothing else lit, so that the
+// probe reads kProbe * att * spot per pixel with no normal in it (the ambient term reads none) and room for an
+// attenuation up to 16 before it clamps.
+constexpr double kProbe = 1.0 / 16.0;
+// Where the pieces of the lighting renders explain less than this share of a pixel's difference, the rest of it
+// is the raster's (the lit colours agree there; the pixels do not).
+constexpr double kExplained = 0.5;
 // Entries under this share are left out (float noise); the others are scaled to sum to 1.
 constexpr double kMinShare = 1e-4;
 // A pixel whose coverage differs counts at least one 8-bit step (its colours may happen to agree).
@@ -130,8 +137,11 @@ struct LightRenders {
     std::size_t position = 0; // in scene.lights
     int gl_index = 0;         // GL_LIGHT0 + gl_index
     bool spot = false, attenuated = false;
-    int full = -1, no_spot = -1, bare = -1; // F, N, B; N == F without a cone, B == N without attenuation
-    int term[3] = {-1, -1, -1};             // ambient, diffuse, specular of the bare light
+    int full = -1;           // F: the light alone, as the scene has it
+    int bare = -1;           // B: the light alone without its cone and its attenuation (F when it has neither)
+    int term[3] = {-1, -1, -1}; // ambient, diffuse, specular of the bare light
+    int probe = -1;          // P: the factor probe with the light's cone and attenuation (kProbe * att * spot)
+    int probe_no_cone = -1;  // the probe without the cone (kProbe * att), for a light with both factors
 };
 
 constexpr const char* kTermNames[] = {"ambient", "diffuse", "specular"};
@@ -221,20 +231,35 @@ class Blamer {
         without_emission(alone, s);
         auto full = render(alone, name + " alone");
         if (!full) return full.error();
-        l.full = l.no_spot = l.bare = *full;
+        l.full = l.bare = *full;
         Edit bare = alone;
-        if (l.spot) {
+        if (l.spot || l.attenuated) {
+            // The factors are measured on a probe whose lit colour reads no normal (the ambient term), so that a
+            // difference in the colour terms -- a normal, a shininess -- does not read as one in a factor: the
+            // light's ambient grey on a white ambient material (colour material off: it would feed the ambient).
+            Edit probe = lights_dark(s, std::nullopt);
+            probe.set("light_model.ambient", black());
+            without_emission(probe, s);
+            if (s.color_material) probe.reset("color_material");
+            const json::Value grey = number_array({kProbe, kProbe, kProbe, 1});
+            probe.set(light_path(i, "ambient"), grey)
+                .set("material.front.ambient", number_array({1, 1, 1, 1}))
+                .set("material.back.ambient", number_array({1, 1, 1, 1}));
+            auto p = render(probe, name + "'s factor probe");
+            if (!p) return p.error();
+            l.probe = *p;
+            if (l.spot && l.attenuated) {
+                probe.reset(light_path(i, "spot_cutoff"));
+                auto q = render(probe, name + "'s factor probe without its cone");
+                if (!q) return q.error();
+                l.probe_no_cone = *q;
+            }
             bare.reset(light_path(i, "spot_cutoff"));
-            auto r = render(bare, name + " without its cone");
-            if (!r) return r.error();
-            l.no_spot = l.bare = *r;
-        }
-        if (l.attenuated) {
             for (const char* k : {"constant_attenuation", "linear_attenuation", "quadratic_attenuation"})
                 bare.reset(light_path(i, k));
-            auto r = render(bare, name + " without its attenuation");
-            if (!r) return r.error();
-            l.bare = *r;
+            auto b = render(bare, name + " without its cone and attenuation");
+            if (!b) return b.error();
+            l.bare = *b;
         }
         for (int t = 0; t < 3; ++t) {
             if (!has[t]) continue;
@@ -292,24 +317,33 @@ class Blamer {
                 pieces.push_back(
                     {-1, "scene_ambient", std::fabs(value(plain[1], 0, i) - value(plain[1], 1, i)), false});
                 for (const LightRenders& l : lights) {
-                    double F[2], N[2], B[2], T[2][3], spot[2] = {1, 1}, att[2] = {1, 1};
+                    double B[2], T[2][3], spot[2] = {1, 1}, att[2] = {1, 1};
                     bool clamped = false;
                     for (int s = 0; s < 2; ++s) {
-                        F[s] = value(l.full, s, i);
-                        N[s] = value(l.no_spot, s, i);
+                        sum[s] += value(l.full, s, i);
                         B[s] = value(l.bare, s, i);
-                        sum[s] += F[s];
                         double terms = 0;
                         for (int t = 0; t < 3; ++t) terms += T[s][t] = value(l.term[t], s, i);
-                        if (l.spot) spot[s] = N[s] > kDark ? F[s] / N[s] : 0.0;
-                        if (l.attenuated) att[s] = B[s] > kDark ? N[s] / B[s] : 0.0;
-                        // The bare light's terms add up to it unless it is clamped; a ratio over a saturated
-                        // render is not the factor.
-                        clamped = clamped || terms > B[s] + kAddTolerance ||
-                                  (l.spot && (F[s] > N[s] + kAddTolerance || N[s] >= kSaturated)) ||
-                                  (l.attenuated && (N[s] >= kSaturated || B[s] >= kSaturated));
+                        // The factors from the probe: P = kProbe * att * spot, and without the cone kProbe * att.
+                        const double p = value(l.probe, s, i);
+                        if (l.spot && l.attenuated) {
+                            const double q = value(l.probe_no_cone, s, i);
+                            spot[s] = q > kDark * kProbe ? p / q : 0.0;
+                            att[s] = q / kProbe;
+                            clamped = clamped || q >= kSaturated;
+                        } else if (l.spot) {
+                            spot[s] = p / kProbe;
+                        } else if (l.attenuated) {
+                            att[s] = p / kProbe;
+                        }
+                        // The bare light's terms add up to it unless it is clamped; a saturated probe is not the
+                        // factor.
+                        clamped = clamped || terms > B[s] + kAddTolerance || (l.probe >= 0 && p >= kSaturated);
                     }
-                    if (l.spot) pieces.push_back({l.gl_index, "spot", std::fabs(spot[0] - spot[1]) * N[0], clamped});
+                    // F = spot * att * B, so F_ref - F_test = (spot_ref - spot_test) att_ref B_ref
+                    //   + spot_test (att_ref - att_test) B_ref + spot_test att_test (B_ref - B_test).
+                    if (l.spot)
+                        pieces.push_back({l.gl_index, "spot", std::fabs(spot[0] - spot[1]) * att[0] * B[0], clamped});
                     if (l.attenuated)
                         pieces.push_back(
                             {l.gl_index, "attenuation", spot[1] * std::fabs(att[0] - att[1]) * B[0], clamped});
@@ -330,7 +364,9 @@ class Blamer {
                     add(tally, -1, "raster", e, e);
                     continue;
                 }
-                const double explained = std::min(e, total);
+                // The pieces model each light as a product of per-pixel factors, which interpolation makes only
+                // nearly true: where they explain most of the difference they share all of it.
+                const double explained = total >= kExplained * e ? e : total;
                 for (const Piece& piece : pieces) {
                     if (piece.value <= 0) continue;
                     add(tally, piece.light, piece.clamped ? "clamped" : piece.term, explained * piece.value / total,

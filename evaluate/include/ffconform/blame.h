@@ -28,7 +28,8 @@ struct BlameOptions {
 // sides (never the cache: the edited scenes are not suite cases; an isolated case in workers of its own). An
 // Error when a side fails to render an edited scene. Deterministic: the same frames give the same entries.
 // Costs 2 renders per side for an unlit case; a lit one adds emission and scene ambient (where not black) and
-// per light up to 6 (alone, without its cone, without its attenuation, and each colour term that is not black).
+// per light up to 7 (alone; with a cone or attenuation, without them and one or two factor probes; each colour term
+// that is not black).
 Result<std::vector<BlameEntry>> blame_case(const Case& c, Side (&sides)[2], std::size_t job, const BlameOptions& options,
                                            const EvaluateOptions& evaluate);
 
