@@ -58,6 +58,9 @@ TEST_CASE("run against a planted perturbation fails, and blame's top entry names
         // A spotlight's normals flipped: its diffuse term changes, not its cone (the factors are measured on a probe
         // that reads no normal).
         Row{"normal_sign", blame_scene("spot"), 1, "diffuse"},
+        // Colour material feeding the specular colour: the term is still the light's specular (edits are on the
+        // light side, so the vertex colour keeps feeding the material).
+        Row{"shininess", "default --filter 'color_material_faces/face=front,mode=specular'", 0, "specular"},
         // Per-pixel lighting (GLSL on Mesa): the same scene edits, the factors as ratios of per-pixel renders.
         Row{"linear_attenuation", "default --filter 'phong_lights/spot_cutoff=25'", 0, "attenuation"},
     }));
@@ -149,4 +152,28 @@ TEST_CASE("run with --no-blame writes blame null, and with --blame-limit 1 blame
         const std::string junit = read_text(dir / "out/junit.xml");
         CHECK(junit.find("GL_LIGHT0 diffuse: 100% of the error") != std::string::npos);
     }
+}
+
+TEST_CASE("the perturbation library without FFCONFORM_PERTURB is Mesa: every pixel equal, nothing blamed",
+          "[blame][perturb]") {
+    TempDir dir;
+    auto r = run_perturbed("", blame_scene("spot") + " " + blame_scene("shininess"), dir);
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 0);
+    const auto report = read_json(dir / "out/report.json");
+    for (const auto& c : report["cases"]) {
+        CHECK(c["status"] == "pass");
+        CHECK(c["blame"].is_null());
+    }
+}
+
+TEST_CASE("the perturbation library refuses a parameter it does not know, naming the ones it does", "[blame][perturb]") {
+    TempDir dir;
+    auto r = run_perturbed("spot_cuttof:1", blame_scene("spot"), dir);
+    CHECK(r.exit_code == 3); // the backend cannot start
+    CHECK(r.err.find("FFCONFORM_PERTURB=spot_cuttof:1: error: no such parameter; expected spot_cutoff[:L]") !=
+          std::string::npos);
+    auto index = run_perturbed("spot_cutoff:9", blame_scene("spot"), dir);
+    CHECK(index.exit_code == 3);
+    CHECK(index.err.find("the index \"9\" is not 0..7") != std::string::npos);
 }
