@@ -177,3 +177,19 @@ TEST_CASE("the perturbation library refuses a parameter it does not know, naming
     CHECK(index.exit_code == 3);
     CHECK(index.err.find("the index \"9\" is not 0..7") != std::string::npos);
 }
+
+TEST_CASE("blame is deterministic: the same run twice gives the same entries, bit for bit", "[blame][perturb]") {
+    // Two lights share this error (the flipped normals darken both diffuse terms), so the shares are not trivial.
+    TempDir first, second;
+    auto a = run_perturbed("normal_sign", blame_scene("spot"), first, "-j 2");
+    auto b = run_perturbed("normal_sign", blame_scene("spot"), second, "-j 1");
+    INFO(a.out << a.err << b.out << b.err);
+    REQUIRE(a.exit_code == 1);
+    REQUIRE(b.exit_code == 1);
+    const auto blame_a = read_json(first / "out/report.json")["cases"][0]["blame"];
+    const auto blame_b = read_json(second / "out/report.json")["cases"][0]["blame"];
+    REQUIRE(blame_a.size() == 2);
+    CHECK(blame_a == blame_b);
+    CHECK(blame_a[0]["light"] == 1);
+    CHECK(blame_a[1]["light"] == 0);
+}
