@@ -302,7 +302,7 @@ ffconform_add_test_program(test_blame SOURCES test_blame.cpp LIBS ffconform_eval
 # a dozen renders per side), labelled release-only like the suites: under the sanitizers test_blame runs the report
 # code, and the suites' sample the workers.
 add_executable(test_blame_perturb test_blame_perturb.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
-target_link_libraries(test_blame_perturb PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_link_libraries(test_blame_perturb PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json ffconform_evaluate)
 target_compile_definitions(test_blame_perturb PRIVATE
   FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}"
   FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")

@@ -1,6 +1,8 @@
 // Blame end to end: `ffconform run` against the planted perturbations (tests/fixtures/perturb_osmesa.c: the real
 // Mesa with one parameter changed), where the cause is known, so blame's top entry must name it; and the flags
 // (--no-blame, --blame-limit) and reports (report.json, junit.xml) of such runs.
+#include "ffconform/blame.h"
+
 #include "cli_helpers.h"
 
 #include <catch2/catch.hpp>
@@ -192,4 +194,40 @@ TEST_CASE("blame is deterministic: the same run twice gives the same entries, bi
     CHECK(blame_a == blame_b);
     CHECK(blame_a[0]["light"] == 1);
     CHECK(blame_a[1]["light"] == 0);
+}
+
+TEST_CASE("blame_case through the library, as reduce and fuzz call it, names the planted light and term, and a case "
+          "whose frames agree is raster with max_abs 0",
+          "[blame][perturb]") {
+    auto cases = ffc::load_scene_file(source_path("tests/data/blame/spot.json"));
+    REQUIRE(cases);
+    REQUIRE(cases->size() == 1);
+    const std::string names[2] = {"mesa:llvmpipe", "osmesa:" + fixture_library("perturb_osmesa")};
+    ffc::Side sides[2];
+    for (int s = 0; s < 2; ++s) {
+        sides[s].label = s == 0 ? "ref" : "test";
+        auto spec = ffc::parse_backend_name(names[s]);
+        REQUIRE(spec);
+        sides[s].spec = *spec;
+        sides[s].workers.push_back(std::make_unique<ffc::Worker>());
+    }
+    ffc::EvaluateOptions evaluate;
+    evaluate.executable = FFCONFORM_EXECUTABLE;
+    const char* perturb = GENERATE("spot_cutoff:1", "");
+    CAPTURE(perturb);
+    ::setenv("FFCONFORM_PERTURB", perturb, 1); // the workers, started by blame_case, inherit it
+    auto entries = ffc::blame_case(cases->front(), sides, 0, ffc::BlameOptions{}, evaluate);
+    ::unsetenv("FFCONFORM_PERTURB");
+    for (auto& side : sides) side.workers[0]->stop();
+    REQUIRE(entries);
+    REQUIRE(!entries->empty());
+    if (*perturb) {
+        CHECK(entries->front().light == 1);
+        CHECK(entries->front().term == "spot");
+        CHECK(ffc::describe_blame(entries->front()) == "GL_LIGHT1 spot: 100% of the error");
+    } else {
+        CHECK(*entries == std::vector<ffc::BlameEntry>{{std::nullopt, "raster", 1.0, 0.0}});
+    }
+    CHECK(ffc::blame_case(cases->front(), sides, 1, ffc::BlameOptions{}, evaluate).error().message ==
+          "blame: blame-spot: the ref side has no worker 1 (it has 1)");
 }

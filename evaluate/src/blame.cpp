@@ -438,6 +438,10 @@ std::vector<std::size_t> cases_to_blame(const std::vector<CaseResult>& results, 
 Result<std::vector<BlameEntry>> blame_case(const Case& c, Side (&sides)[2], std::size_t job, const BlameOptions& options,
                                            const EvaluateOptions& evaluate) {
     if (!c.scene) return Error{"blame: " + c.id + ": the case has no scene"};
+    for (const Side& side : sides)
+        if (job >= side.workers.size())
+            return Error{"blame: " + c.id + ": the " + side.label + " side has no worker " + std::to_string(job) +
+                         " (it has " + std::to_string(side.workers.size()) + ")"};
     EvaluateOptions renders = evaluate;
     renders.timeout_s = options.timeout_s;
     if (isolated(c) && !(sides[0].own_workers && sides[1].own_workers)) {

@@ -24,9 +24,12 @@ struct BlameOptions {
 };
 
 // The case's error attributed, sorted by share (largest first; ties by light, terms of no light first, then by
-// term), the shares summing to 1; entries under 0.01% of the error are left out. Renders on worker `job` of both
-// sides (never the cache: the edited scenes are not suite cases; an isolated case in workers of its own). An
-// Error when a side fails to render an edited scene. Deterministic: the same frames give the same entries.
+// term), the shares summing to 1; entries under 0.01% of the error are left out. Renders the case itself again
+// and its edits on worker `job` of both sides (each side needs more than `job` workers; one not running is started
+// with evaluate.executable; never the cache: the edited scenes are not suite cases; an isolated case in workers of
+// its own). Any case may be blamed: one whose float and 8-bit frames agree everywhere gives a single entry, raster
+// with share 1 and max_abs 0. An Error when a side fails to render a scene or has no worker `job`.
+// Deterministic: the same frames give the same entries.
 // Costs 2 renders per side for an unlit case; a lit one adds emission and scene ambient (where not black) and
 // per light up to 7 (alone; with a cone or attenuation, without them and one or two factor probes; each colour term
 // that is not black).
