@@ -15,6 +15,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,29 @@ struct DistinctVertices {
     void build(const VertexIn* in, std::size_t n);
 };
 
+inline constexpr int kMaxNameStackDepth = 64; // MAX_NAME_STACK_DEPTH
+
+// glRenderMode and the feedback and selection buffers (gl_feedback.cpp; docs/mesa-facts.md, "Feedback and
+// selection"). Not saved by glPushAttrib, as in GL.
+struct RenderModeState {
+    GLenum mode = GL_RENDER;
+    // glFeedbackBuffer: the user's buffer, its size in floats, its type; count goes on past size (overflow).
+    GLenum feedback_type = GL_2D;
+    GLfloat* feedback_buffer = nullptr;
+    GLsizei feedback_size = 0;
+    GLsizei feedback_count = 0;
+    // glSelectBuffer; count (in GLuints) goes on past size.
+    GLuint* select_buffer = nullptr;
+    GLsizei select_size = 0;
+    GLsizei select_count = 0;
+    GLint hits = 0;
+    // The pending hit: whether a primitive hit since the last record, its window z range.
+    bool hit = false;
+    float hit_min_z = 1.0f, hit_max_z = 0.0f;
+    std::array<GLuint, kMaxNameStackDepth> names{};
+    int name_depth = 0;
+};
+
 } // namespace ffshim::api
 
 // The OSMesaContext handle type of GL/osmesa.h.
@@ -125,6 +149,13 @@ struct osmesa_context {
     // A current colour / normal set outside glBegin/glEnd since the last draw (Mesa's vbo has not
     // flushed it into ctx->Current yet): glPopAttrib does not restore it (gl_state.cpp restore()).
     bool current_color_pending = false, current_normal_pending = false;
+
+    // Feedback and selection; in GL_FEEDBACK mode each glVertex's texture coordinate (texcoords, beside vertices)
+    // and the current one (glTexCoord; texturing is not modelled, but feedback reports it).
+    ffshim::api::RenderModeState render;
+    std::vector<glm::vec4> texcoords;
+    glm::vec4 current_texcoord{0, 0, 0, 1};
+    ffshim::FeedbackClipSlots feedback_clip_slots;
 
     // Client arrays.
     ffshim::api::ClientArray vertex_array, normal_array, color_array, texcoord_array;
@@ -171,6 +202,13 @@ inline glm::mat4& top(osmesa_context* c) { return top(c, c->st.matrix_mode); }
 void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& vertices);
 // The same for the batch in c->distinct (its vertices lit once, drawn by its elements).
 void draw_distinct(osmesa_context* c, GLenum mode);
+
+// A primitive in GL_FEEDBACK or GL_SELECT mode, its vertices transformed and lit: clipped, then written to the
+// feedback buffer (texture coordinates from c->texcoords where it holds one per vertex, else the current one) or
+// recorded as a hit (gl_feedback.cpp). Draws nothing.
+void feedback_vertices(osmesa_context* c, GLenum mode, std::span<const VertexOut> vertices, const RasterState& rs);
+// The glGet values of the feedback and selection state; false for another pname.
+bool feedback_query(const osmesa_context* c, GLenum pname, std::vector<double>& v);
 
 // Copies the framebuffer into the user's buffer (glFinish / glFlush).
 void copy_to_user(osmesa_context* c);

@@ -78,6 +78,7 @@
     X(void, Vertex4f, (GLfloat x, GLfloat y, GLfloat z, GLfloat w), (x, y, z, w))                              \
     X(void, Vertex4fv, (const GLfloat* v), (v))                                                                \
     X(void, TexCoord2f, (GLfloat s, GLfloat t), (s, t))                                                        \
+    X(void, TexCoord4f, (GLfloat s, GLfloat t, GLfloat r, GLfloat q), (s, t, r, q))                            \
     X(void, EnableClientState, (GLenum array), (array))                                                        \
     X(void, DisableClientState, (GLenum array), (array))                                                       \
     X(void, VertexPointer, (GLint size, GLenum type, GLsizei stride, const GLvoid* ptr), (size, type, stride, ptr)) \
@@ -106,7 +107,16 @@
     X(void, GetIntegerv, (GLenum pname, GLint* params), (pname, params))                                       \
     X(void, GetFloatv, (GLenum pname, GLfloat* params), (pname, params))                                       \
     X(void, GetDoublev, (GLenum pname, GLdouble* params), (pname, params))                                     \
-    X(void, GetBooleanv, (GLenum pname, GLboolean* params), (pname, params))
+    X(void, GetBooleanv, (GLenum pname, GLboolean* params), (pname, params))                                   \
+    X(void, GetPointerv, (GLenum pname, GLvoid** params), (pname, params))                                     \
+    X(GLint, RenderMode, (GLenum mode), (mode))                                                                \
+    X(void, FeedbackBuffer, (GLsizei size, GLenum type, GLfloat* buffer), (size, type, buffer))                \
+    X(void, PassThrough, (GLfloat token), (token))                                                             \
+    X(void, SelectBuffer, (GLsizei size, GLuint* buffer), (size, buffer))                                      \
+    X(void, InitNames, (), ())                                                                                 \
+    X(void, PushName, (GLuint name), (name))                                                                   \
+    X(void, PopName, (), ())                                                                                   \
+    X(void, LoadName, (GLuint name), (name))
 
 #define FFSHIM_DECLARE_GL(ret, name, params, args) ret name params;
 

@@ -134,10 +134,12 @@ constexpr std::size_t kTriangleBatch = 3 * 256;
 [[gnu::noinline]] void add_vertex(osmesa_context* c, const glm::vec4& p) {
     if (!c->in_begin_end) return; // glVertex outside glBegin/glEnd has no effect
     c->vertices.push_back({p, c->st.current_normal, c->st.current_color});
+    if (c->render.mode == GL_FEEDBACK) c->texcoords.push_back(c->current_texcoord);
     // GL_TRIANGLES is drawn as its batches fill (Mesa's vbo, too, draws a full buffer before glEnd).
     if (c->begin_mode == GL_TRIANGLES && c->vertices.size() == kTriangleBatch) {
         draw_vertices(c, GL_TRIANGLES, c->vertices);
         c->vertices.clear();
+        c->texcoords.clear();
     }
 }
 
@@ -235,6 +237,11 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
     if (vertices.empty() || c->fb.width() <= 0) return;
     configure_vertex_stage(c);
     const RasterState rs = raster_state(c);
+    if (c->render.mode != GL_RENDER) { // feedback or selection: Mesa's draw pipeline, nothing drawn
+        c->vertex_out.resize(vertices.size());
+        c->vertex_stage.run(vertices.data(), c->vertex_out.data(), vertices.size());
+        return feedback_vertices(c, mode, c->vertex_out, rs);
+    }
     // Lit vertices are worth lighting once each (DistinctVertices); unlit ones cost less to transform
     // again than to look up.
     const bool share = c->st.lighting.enabled;
@@ -320,8 +327,10 @@ void Begin(GLenum mode) {
     c->in_begin_end = true;
     c->begin_mode = mode;
     c->vertices.clear();
-    // Lighting cannot change before glEnd, so lit independent triangles are gathered as distinct vertices.
-    c->gather_distinct = mode == GL_TRIANGLES && c->st.lighting.enabled;
+    c->texcoords.clear();
+    // Lighting cannot change before glEnd, so lit independent triangles are gathered as distinct vertices (when
+    // drawn: feedback and selection take every vertex as it came).
+    c->gather_distinct = mode == GL_TRIANGLES && c->st.lighting.enabled && c->render.mode == GL_RENDER;
     if (c->gather_distinct) c->distinct.begin(kTriangleBatch);
 }
 
@@ -339,6 +348,7 @@ void End() {
     std::vector<VertexIn> verts;
     verts.swap(c->vertices);
     draw_vertices(c, c->begin_mode, verts);
+    c->texcoords.clear();
     // Hand the storage back for the next glBegin (no reallocation per primitive).
     verts.clear();
     if (c->vertices.empty()) c->vertices.swap(verts);
@@ -390,7 +400,13 @@ void Vertex4fv(const GLfloat* v) { Vertex4f(v[0], v[1], v[2], v[3]); }
 void Vertex3d(GLdouble x, GLdouble y, GLdouble z) {
     Vertex4f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), static_cast<GLfloat>(z), 1.0f);
 }
-void TexCoord2f(GLfloat, GLfloat) {} // accepted; texturing is not modelled
+// Texturing is not modelled; the coordinate is kept for feedback, which reports it.
+void TexCoord4f(GLfloat s, GLfloat t, GLfloat r, GLfloat q) {
+    FF_CTX();
+    FF_SAVE(TexCoord4f(s, t, r, q));
+    c->current_texcoord = {s, t, r, q};
+}
+void TexCoord2f(GLfloat s, GLfloat t) { TexCoord4f(s, t, 0.0f, 1.0f); }
 
 void EnableClientState(GLenum array) {
     FF_CTX();

@@ -209,7 +209,7 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
     case GL_NORMAL_ARRAY: kind = Kind::boolean; v = {c->normal_array.enabled ? 1.0 : 0.0}; return true;
     case GL_COLOR_ARRAY: kind = Kind::boolean; v = {c->color_array.enabled ? 1.0 : 0.0}; return true;
     case GL_TEXTURE_COORD_ARRAY: kind = Kind::boolean; v = {c->texcoord_array.enabled ? 1.0 : 0.0}; return true;
-    default: return false;
+    default: return feedback_query(c, pname, v);
     }
 }
 

@@ -89,6 +89,8 @@ struct DrawContext {
     FragmentOps ops;
     FastLoop fast_loop = nullptr; // fast_loop_for(*this): shim:fast's loop for this draw, null where it does not apply
     SetupTriangle setup = nullptr; // setup_for(*this): the draw's triangle setup
+    // Feedback only: the primary colours left in Mesa's clip stage's temporary vertices (FeedbackClipSlots).
+    FeedbackClipSlots* clip_slots = nullptr;
 };
 
 // shim:fast's pixel loop for the draw's state (rs_fast.cpp): its profile, no fragment shader, FMA and AVX2 on the

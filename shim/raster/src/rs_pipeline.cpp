@@ -122,6 +122,7 @@ struct Polygon {
 void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2,
                    unsigned clipmask) {
     Polygon polygons[2];
+    std::size_t slot = 0; // feedback: Mesa's temporary vertices used so far
     Polygon* in = &polygons[0];
     Polygon* out = &polygons[1];
     in->push_back(v0);
@@ -163,6 +164,16 @@ void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex
                     else
                         out->push_back(clip_interp(dp / denom, *cur, *prev, dc.xform));
                 }
+                // Feedback: the new vertex is Mesa's next temporary vertex. Under flat shading draw_pipe_clip.c
+                // interpolates only the other attributes, so its colour is what that slot held (measured);
+                // drawing never reads it.
+                if (dc.clip_slots && !out->overflow && out->size() > 0) {
+                    if (slot == FeedbackClipSlots::kSlots) return;
+                    glm::vec4& held = dc.clip_slots->color[slot++];
+                    glm::vec4& color = (*out)[out->size() - 1].color[0][0];
+                    if (dc.state.flat) color = held;
+                    else held = color;
+                }
             }
             prev = cur;
             dp_prev = dp;
@@ -176,6 +187,11 @@ void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex
         // copy_flat: the provoking (last) vertex's colours onto a copy of polygon vertex 0.
         for (int f = 0; f < 2; ++f)
             for (int w = 0; w < 2; ++w) (*in)[0].color[f][w] = v2.color[f][w];
+        // Mesa copies polygon vertex 0 into its next temporary vertex first (dup_vert).
+        if (dc.clip_slots) {
+            if (slot == FeedbackClipSlots::kSlots) return;
+            dc.clip_slots->color[slot++] = v2.color[0][0];
+        }
     }
     for (std::size_t i = 2; i < n; ++i) emit(dc, (*in)[i - 1], (*in)[i], (*in)[0]);
 }
@@ -319,6 +335,173 @@ void draw_triangle(Framebuffer& fb, const VertexOut& v0, const VertexOut& v1, co
                    const RasterState& state, const Arithmetic& arithmetic) {
     const VertexOut vs[3] = {v0, v1, v2};
     draw(fb, GL_TRIANGLES, vs, state, arithmetic);
+}
+
+} // namespace ffshim
+
+// Feedback and selection: Mesa 22.3's draw pipeline as st_cb_feedback.c sets it up (docs/mesa-facts.md, "Feedback and
+// selection"). The same decomposition, clip masks, window transform and clipper as drawing; then the feedback or
+// selection stage where drawing has the driver's setup.
+namespace ffshim::raster {
+namespace {
+
+// A draw whose triangle "setup" hands the triangle to a FeedbackSink.
+struct FeedbackDraw : DrawContext {
+    FeedbackSink* sink;
+    float height; // the framebuffer's height: the draw module's y is y-down (Y_0_TOP)
+};
+
+// st_cb_feedback.c feedback_vertex: y flipped back to GL's y-up, w = 1 / (1/w), the COL0 slot.
+FeedbackVertex feedback_vertex(const FeedbackDraw& d, const ClipVertex& v) {
+    FeedbackVertex f;
+    f.window = {v.win.x, d.height - v.win.y, v.win.z, 1.0f / v.win.w};
+    f.color = v.color[0][0];
+    f.texcoord = {v.varying[0], v.varying[1], v.varying[2], v.varying[3]};
+    return f;
+}
+
+void feedback_setup(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2) {
+    const auto& d = static_cast<const FeedbackDraw&>(dc);
+    d.sink->triangle(feedback_vertex(d, v0), feedback_vertex(d, v1), feedback_vertex(d, v2));
+}
+
+// draw_pipe_cull.c and draw_pipe_twoside.c, which run before the clipper: the determinant of the unclipped window
+// positions (y down) decides the face; zero area is culled. The two-sided stage copies the back colours into the
+// front slots of a back face's vertices.
+void feedback_triangle(const FeedbackDraw& d, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
+    const RasterState& st = d.state;
+    if (st.cull || st.two_side) {
+        const float ex = a.win.x - c.win.x, ey = a.win.y - c.win.y;
+        const float fx = b.win.x - c.win.x, fy = b.win.y - c.win.y;
+        const float det = ex * fy - ey * fx;
+        // A face is front only when det has the front face's sign: zero area (and NaN) is a back face to the
+        // culling, culled with GL_BACK and kept with GL_FRONT whatever glFrontFace says (measured), while the
+        // two-sided stage takes the back colours only for the back face's sign.
+        const bool ccw_front = st.front_face == GL_CCW;
+        const bool front = ccw_front ? det < 0.0f : det > 0.0f;
+        if (is_culled(st, front)) return;
+        const bool back = ccw_front ? det > 0.0f : det < 0.0f;
+        if (st.two_side && back) {
+            ClipVertex v[3] = {a, b, c};
+            for (ClipVertex& x : v)
+                for (int w = 0; w < 2; ++w) x.color[0][w] = x.color[1][w];
+            process_triangle(d, v[0], v[1], v[2]);
+            return;
+        }
+    }
+    process_triangle(d, a, b, c);
+}
+
+// draw_pipe_clip.c do_clip_line: the parameters t0, t1 cut off each end against every plane of the combined mask,
+// the line dropped once they meet; a clipped end interpolated from its own vertex towards the other, and given the
+// provoking (second) vertex's colours when flat shading.
+void feedback_line(const FeedbackDraw& d, const ClipVertex& v0, const ClipVertex& v1) {
+    unsigned clipmask = v0.clipmask | v1.clipmask;
+    if (clipmask == 0) {
+        d.sink->line(feedback_vertex(d, v0), feedback_vertex(d, v1));
+        return;
+    }
+    if (v0.clipmask & v1.clipmask) return; // trivially outside one plane
+    float t0 = 0.0f, t1 = 0.0f;
+    while (clipmask) {
+        const int plane = __builtin_ctz(clipmask);
+        clipmask &= ~(1u << plane);
+        const float dp0 = dot4(v0.clip, kPlanes[plane]);
+        const float dp1 = dot4(v1.clip, kPlanes[plane]);
+        if (is_inf_or_nan(dp0) || is_inf_or_nan(dp1)) return;
+        if (dp1 < 0.0f) t1 = std::max(t1, dp1 / (dp1 - dp0));
+        if (dp0 < 0.0f) t0 = std::max(t0, dp0 / (dp0 - dp1));
+        if (t0 + t1 >= 1.0f) return;
+    }
+    ClipVertex n0 = v0, n1 = v1;
+    if (v0.clipmask) n0 = clip_interp(t0, v0, v1, d.xform);
+    if (v1.clipmask) n1 = clip_interp(t1, v1, v0, d.xform);
+    if (d.state.flat) {
+        if (v0.clipmask)
+            for (int f = 0; f < 2; ++f)
+                for (int w = 0; w < 2; ++w) n0.color[f][w] = v1.color[f][w];
+        if (v1.clipmask)
+            for (int f = 0; f < 2; ++f)
+                for (int w = 0; w < 2; ++w) n1.color[f][w] = v1.color[f][w];
+    }
+    // The clipped ends are Mesa's temporary vertices 0 and 1, their colours written (copy_flat when flat).
+    if (v0.clipmask) d.clip_slots->color[0] = n0.color[0][0];
+    if (v1.clipmask) d.clip_slots->color[1] = n1.color[0][0];
+    d.sink->line(feedback_vertex(d, n0), feedback_vertex(d, n1));
+}
+
+} // namespace
+} // namespace ffshim::raster
+
+namespace ffshim {
+using namespace raster;
+
+void feedback(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std::span<const glm::vec4> texcoords,
+              const RasterState& state, const Arithmetic& arithmetic, FeedbackClipSlots& slots, FeedbackSink& sink) {
+    const bool softpipe = arithmetic.profile == Profile::softpipe;
+    const bool fused = !softpipe && arithmetic.fma;
+    FeedbackDraw d{{fb, state, arithmetic, viewport_xform(state.viewport, fb.height()), softpipe, 0, 0, fb.width(),
+                    fb.height(), FragmentOps{}},
+                   &sink, static_cast<float>(fb.height())};
+    d.setup = &feedback_setup;
+    d.clip_slots = &slots;
+    std::vector<ClipVertex> v(vertices.size());
+    if (!fused)
+        clip_vertices_unfused(v.data(), vertices, d.xform, false);
+    else if (arithmetic.cpu.avx2_fma())
+        clip_vertices_fma(v.data(), vertices, d.xform, false);
+    else
+        clip_vertices_fused_libm(v.data(), vertices, d.xform, false);
+    // The texture coordinate rides in the varyings, which the clipper interpolates as it does colours.
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        const glm::vec4 t = i < texcoords.size() ? texcoords[i] : glm::vec4(0, 0, 0, 1);
+        for (int k = 0; k < 4; ++k) v[i].varying[k] = t[k];
+    }
+    const std::size_t n = v.size();
+    auto tri = [&](std::size_t i0, std::size_t i1, std::size_t i2) { feedback_triangle(d, v[i0], v[i1], v[i2]); };
+    auto line = [&](std::size_t i0, std::size_t i1) { feedback_line(d, v[i0], v[i1]); };
+    // draw_decompose_tmp.h with the last vertex provoking; quads always (0,1,3),(1,2,3) (the pipeline's split).
+    switch (mode) {
+    case GL_POINTS:
+        for (const ClipVertex& p : v)
+            if (p.clipmask == 0) sink.point(feedback_vertex(d, p)); // draw_pipe_clip.c clip_point
+        break;
+    case GL_LINES:
+        for (std::size_t i = 1; i < n; i += 2) line(i - 1, i);
+        break;
+    case GL_LINE_STRIP:
+        for (std::size_t i = 1; i < n; ++i) line(i - 1, i);
+        break;
+    case GL_LINE_LOOP:
+        for (std::size_t i = 1; i < n; ++i) line(i - 1, i);
+        if (n >= 2) line(n - 1, 0);
+        break;
+    case GL_TRIANGLES:
+        for (std::size_t i = 2; i < n; i += 3) tri(i - 2, i - 1, i);
+        break;
+    case GL_TRIANGLE_STRIP:
+        for (std::size_t i = 2; i < n; ++i) tri(i + (i & 1) - 2, i - (i & 1) - 1, i);
+        break;
+    case GL_TRIANGLE_FAN:
+        for (std::size_t i = 2; i < n; ++i) tri(0, i - 1, i);
+        break;
+    case GL_QUADS:
+        for (std::size_t i = 3; i < n; i += 4) {
+            tri(i - 3, i - 2, i);
+            tri(i - 2, i - 1, i);
+        }
+        break;
+    case GL_QUAD_STRIP: // the pipeline's order: (2,0,3) before (0,1,3) (measured)
+        for (std::size_t i = 3; i < n; i += 2) {
+            tri(i - 1, i - 3, i);
+            tri(i - 3, i - 2, i);
+        }
+        break;
+    case GL_POLYGON:
+        for (std::size_t i = 2; i < n; ++i) tri(i - 1, i, 0);
+        break;
+    default: break;
+    }
 }
 
 } // namespace ffshim

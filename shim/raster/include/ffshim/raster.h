@@ -10,6 +10,8 @@
 
 #include "ffshim/state.h"
 
+#include <glm/glm.hpp>
+
 #include <GL/gl.h>
 
 #include <algorithm>
@@ -175,6 +177,43 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
 // One triangle, vertices in the order given (the last is the provoking vertex).
 void draw_triangle(Framebuffer& fb, const VertexOut& v0, const VertexOut& v1, const VertexOut& v2,
                    const RasterState& state, const Arithmetic& arithmetic);
+
+// Feedback and selection (glRenderMode GL_FEEDBACK, GL_SELECT): the primitives Mesa 22.3's gallium draw pipeline
+// hands its feedback or selection stage (st_cb_feedback.c), in place of rasterizing them. docs/mesa-facts.md,
+// "Feedback and selection", says what it keeps and drops.
+struct FeedbackVertex {
+    glm::vec4 window{0, 0, 0, 1}; // x, y (GL's y up: the framebuffer height minus the draw module's y), z, 1/(1/w)
+    glm::vec4 color{0, 0, 0, 0};  // the primary colour (COL0; the back colour on a two-sided back face), clamped
+    glm::vec4 texcoord{0, 0, 0, 1};
+};
+
+// What receives the surviving primitives, in the order Mesa emits them.
+class FeedbackSink {
+  public:
+    virtual void point(const FeedbackVertex& v) = 0;
+    virtual void line(const FeedbackVertex& v0, const FeedbackVertex& v1) = 0;
+    virtual void triangle(const FeedbackVertex& v0, const FeedbackVertex& v1, const FeedbackVertex& v2) = 0;
+
+  protected:
+    ~FeedbackSink() = default;
+};
+
+// The primary colours Mesa's clip stage (draw_pipe_clip.c) leaves in its temporary vertices, which live as long as
+// the GL context. Under flat shading its interpolation skips the colours, so a vertex the clipper makes for a
+// triangle reports whatever its slot held (0 in a fresh context): what feedback reads. One per context.
+struct FeedbackClipSlots {
+    static constexpr std::size_t kSlots = 12; // MAX_CLIPPED_VERTICES + 1
+    glm::vec4 color[kSlots]{};
+};
+
+// Decomposes a glBegin mode's n vertices into points, lines and triangles (draw_decompose's orders: every polygon a
+// triangle), culls (GL_CULL_FACE; zero-area triangles too) and picks two-sided colours on the window-space
+// determinant before clipping, clips (points outside the view volume dropped, lines and triangles cut as
+// draw_pipe_clip.c does; flat shading only reaches the vertices the clipper writes) and hands each primitive to
+// sink. texcoords[i] is vertex i's texture coordinate (interpolated at clipped vertices); (0,0,0,1) past its end.
+// fb gives the window's size (nothing is drawn into it).
+void feedback(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std::span<const glm::vec4> texcoords,
+              const RasterState& state, const Arithmetic& arithmetic, FeedbackClipSlots& slots, FeedbackSink& sink);
 
 // Float to unorm8 as llvmpipe converts a fragment colour: saturate(round-to-nearest-even(x * 255)),
 // NaN to 0.
