@@ -386,6 +386,7 @@ TEST_CASE("selection writes Mesa's hit records: nested names, depths, the far pl
         gl.End();
         log.state("in select");
         const GLint hits = gl.RenderMode(GL_RENDER);
+        CHECK(hits == 6); // the empty stack; 7; 7 9 11; 7 9; 3; 3 4 (the far points and the culled face hit nothing)
         log.add("hits: " + std::to_string(hits));
         log.uints("records", b.select.data(), 64);
         log.state("after");
@@ -569,5 +570,51 @@ TEST_CASE("display lists compile glPassThrough and the name calls, and execute g
             gl.DrawArrays(GL_TRIANGLE_FAN, 0, 4);
             gl.DrawArrays(GL_LINE_LOOP, 0, 4);
         });
+    });
+}
+
+TEST_CASE("a lit mesh of more triangles than one batch is fed back and selected as in Mesa", "[shim][feedback][select]") {
+    same_as_mesa([](const Api& gl, Log& log, Buffers& b) {
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<float> coord(-1.3f, 1.3f), unit(0.0f, 1.0f);
+        struct V {
+            float x, y, z, nx, ny, nz, s;
+        };
+        std::vector<V> mesh(900); // 300 triangles: more than the shim's 768-vertex batch
+        for (V& v : mesh) v = {coord(rng), coord(rng), 0.8f * coord(rng), unit(rng) - 0.5f, unit(rng) - 0.5f, 1, unit(rng)};
+        perspective(gl);
+        gl.Enable(GL_LIGHTING);
+        gl.Enable(GL_LIGHT0);
+        const float pos[4] = {0.5f, 1, 2, 1};
+        gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
+        auto draw = [&] {
+            gl.Begin(GL_TRIANGLES);
+            for (const V& v : mesh) {
+                gl.TexCoord2f(v.s, 1 - v.s);
+                gl.Normal3f(v.nx, v.ny, v.nz);
+                gl.Vertex3f(v.x, v.y, v.z);
+            }
+            gl.End();
+        };
+        std::vector<float> big(300 * 47 + 16, -7.0f); // every triangle in GL_3D_COLOR_TEXTURE
+        gl.FeedbackBuffer(static_cast<GLsizei>(big.size()), GL_3D_COLOR_TEXTURE, big.data());
+        gl.RenderMode(GL_FEEDBACK);
+        draw();
+        const GLint n = gl.RenderMode(GL_RENDER);
+        CHECK(n > 100 * 47); // most of the mesh is in view, and all of it fits
+        log.floats("mesh", big.data(), n < 0 ? static_cast<int>(big.size()) : n);
+        gl.SelectBuffer(static_cast<GLsizei>(b.select.size()), b.select.data());
+        gl.RenderMode(GL_SELECT);
+        for (GLuint part = 0; part < 3; ++part) {
+            gl.LoadName(part); // no stack yet: GL_INVALID_OPERATION, as in Mesa
+            gl.PushName(part);
+            draw();
+            gl.PopName();
+        }
+        const GLint hits = gl.RenderMode(GL_RENDER);
+        CHECK(hits == 3);
+        log.add("hits: " + std::to_string(hits));
+        log.uints("records", b.select.data(), 16);
+        log.error("mesh");
     });
 }
