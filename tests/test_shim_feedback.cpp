@@ -266,6 +266,11 @@ TEST_CASE("culled faces and zero-area triangles are left out of feedback as in M
             vertex(gl, -2.5f, -0.5f, 0, 1, 0, 0); // clockwise, clipped
             vertex(gl, 0.0f, 2.5f, 0, 0, 0, 1);
             vertex(gl, 2.5f, -0.5f, 0, 0, 1, 0);
+            for (const float side : {1.0f, -1.0f}) { // a vertex behind the eye: culled by the clipped part's face
+                vertex(gl, -0.5f * side, -0.5f, 0, 1, 0, 0);
+                vertex(gl, 0.5f * side, -0.5f, 0, 0, 1, 0);
+                vertex(gl, 0.2f, 0.4f, 4.5f, 0, 0, 1);
+            }
             gl.End();
             pentagon(gl, GL_QUAD_STRIP);
         };

@@ -169,10 +169,12 @@ void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex
                 // drawing never reads it.
                 if (dc.clip_slots && !out->overflow && out->size() > 0) {
                     if (slot == FeedbackClipSlots::kSlots) return;
-                    glm::vec4& held = dc.clip_slots->color[slot++];
-                    glm::vec4& color = (*out)[out->size() - 1].color[0][0];
-                    if (dc.state.flat) color = held;
-                    else held = color;
+                    glm::vec4* held = dc.clip_slots->color[slot++];
+                    ClipVertex& made = (*out)[out->size() - 1];
+                    for (int f = 0; f < 2; ++f) {
+                        if (dc.state.flat) made.color[f][0] = held[f];
+                        else held[f] = made.color[f][0];
+                    }
                 }
             }
             prev = cur;
@@ -190,7 +192,8 @@ void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex
         // Mesa copies polygon vertex 0 into its next temporary vertex first (dup_vert).
         if (dc.clip_slots) {
             if (slot == FeedbackClipSlots::kSlots) return;
-            dc.clip_slots->color[slot++] = v2.color[0][0];
+            for (int f = 0; f < 2; ++f) dc.clip_slots->color[slot][f] = v2.color[f][0];
+            ++slot;
         }
     }
     for (std::size_t i = 2; i < n; ++i) emit(dc, (*in)[i - 1], (*in)[i], (*in)[0]);
@@ -351,45 +354,34 @@ struct FeedbackDraw : DrawContext {
     float height; // the framebuffer's height: the draw module's y is y-down (Y_0_TOP)
 };
 
-// st_cb_feedback.c feedback_vertex: y flipped back to GL's y-up, w = 1 / (1/w), the COL0 slot.
-FeedbackVertex feedback_vertex(const FeedbackDraw& d, const ClipVertex& v) {
+// st_cb_feedback.c feedback_vertex: y flipped back to GL's y-up, w = 1 / (1/w), the COL0 slot (face: which colour
+// the two-sided stage put there).
+FeedbackVertex feedback_vertex(const FeedbackDraw& d, const ClipVertex& v, int face = 0) {
     FeedbackVertex f;
     f.window = {v.win.x, d.height - v.win.y, v.win.z, 1.0f / v.win.w};
-    f.color = v.color[0][0];
+    f.color = v.color[face][0];
     f.texcoord = {v.varying[0], v.varying[1], v.varying[2], v.varying[3]};
     return f;
 }
 
+// The stages after the clipper, per triangle it emits: draw_pipe_cull.c and draw_pipe_twoside.c on the clipped
+// window positions (y down). A face is front only when the determinant has the front face's sign, so zero area
+// (and NaN) is a back face to the culling, culled with GL_BACK and kept with GL_FRONT whatever glFrontFace says,
+// while the two-sided stage takes the back colours only for the back face's sign (measured, as is culling after
+// clipping: a triangle with a vertex behind the eye is culled by its clipped part's orientation).
 void feedback_setup(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2) {
     const auto& d = static_cast<const FeedbackDraw&>(dc);
-    d.sink->triangle(feedback_vertex(d, v0), feedback_vertex(d, v1), feedback_vertex(d, v2));
-}
-
-// draw_pipe_cull.c and draw_pipe_twoside.c, which run before the clipper: the determinant of the unclipped window
-// positions (y down) decides the face; zero area is culled. The two-sided stage copies the back colours into the
-// front slots of a back face's vertices.
-void feedback_triangle(const FeedbackDraw& d, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
     const RasterState& st = d.state;
+    int face = 0;
     if (st.cull || st.two_side) {
-        const float ex = a.win.x - c.win.x, ey = a.win.y - c.win.y;
-        const float fx = b.win.x - c.win.x, fy = b.win.y - c.win.y;
+        const float ex = v0.win.x - v2.win.x, ey = v0.win.y - v2.win.y;
+        const float fx = v1.win.x - v2.win.x, fy = v1.win.y - v2.win.y;
         const float det = ex * fy - ey * fx;
-        // A face is front only when det has the front face's sign: zero area (and NaN) is a back face to the
-        // culling, culled with GL_BACK and kept with GL_FRONT whatever glFrontFace says (measured), while the
-        // two-sided stage takes the back colours only for the back face's sign.
         const bool ccw_front = st.front_face == GL_CCW;
-        const bool front = ccw_front ? det < 0.0f : det > 0.0f;
-        if (is_culled(st, front)) return;
-        const bool back = ccw_front ? det > 0.0f : det < 0.0f;
-        if (st.two_side && back) {
-            ClipVertex v[3] = {a, b, c};
-            for (ClipVertex& x : v)
-                for (int w = 0; w < 2; ++w) x.color[0][w] = x.color[1][w];
-            process_triangle(d, v[0], v[1], v[2]);
-            return;
-        }
+        if (is_culled(st, ccw_front ? det < 0.0f : det > 0.0f)) return;
+        if (st.two_side && (ccw_front ? det > 0.0f : det < 0.0f)) face = 1;
     }
-    process_triangle(d, a, b, c);
+    d.sink->triangle(feedback_vertex(d, v0, face), feedback_vertex(d, v1, face), feedback_vertex(d, v2, face));
 }
 
 // draw_pipe_clip.c do_clip_line: the parameters t0, t1 cut off each end against every plane of the combined mask,
@@ -425,8 +417,10 @@ void feedback_line(const FeedbackDraw& d, const ClipVertex& v0, const ClipVertex
                 for (int w = 0; w < 2; ++w) n1.color[f][w] = v1.color[f][w];
     }
     // The clipped ends are Mesa's temporary vertices 0 and 1, their colours written (copy_flat when flat).
-    if (v0.clipmask) d.clip_slots->color[0] = n0.color[0][0];
-    if (v1.clipmask) d.clip_slots->color[1] = n1.color[0][0];
+    for (int f = 0; f < 2; ++f) {
+        if (v0.clipmask) d.clip_slots->color[0][f] = n0.color[f][0];
+        if (v1.clipmask) d.clip_slots->color[1][f] = n1.color[f][0];
+    }
     d.sink->line(feedback_vertex(d, n0), feedback_vertex(d, n1));
 }
 
@@ -458,7 +452,7 @@ void feedback(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices,
         for (int k = 0; k < 4; ++k) v[i].varying[k] = t[k];
     }
     const std::size_t n = v.size();
-    auto tri = [&](std::size_t i0, std::size_t i1, std::size_t i2) { feedback_triangle(d, v[i0], v[i1], v[i2]); };
+    auto tri = [&](std::size_t i0, std::size_t i1, std::size_t i2) { process_triangle(d, v[i0], v[i1], v[i2]); };
     auto line = [&](std::size_t i0, std::size_t i1) { feedback_line(d, v[i0], v[i1]); };
     // draw_decompose_tmp.h with the last vertex provoking; quads always (0,1,3),(1,2,3) (the pipeline's split).
     switch (mode) {

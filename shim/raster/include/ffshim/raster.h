@@ -203,13 +203,13 @@ class FeedbackSink {
 // triangle reports whatever its slot held (0 in a fresh context): what feedback reads. One per context.
 struct FeedbackClipSlots {
     static constexpr std::size_t kSlots = 12; // MAX_CLIPPED_VERTICES + 1
-    glm::vec4 color[kSlots]{};
+    glm::vec4 color[kSlots][2]{};             // [slot][face]: the front and back primary colours
 };
 
 // Decomposes a glBegin mode's n vertices into points, lines and triangles (draw_decompose's orders: every polygon a
-// triangle), culls (GL_CULL_FACE; zero-area triangles too) and picks two-sided colours on the window-space
-// determinant before clipping, clips (points outside the view volume dropped, lines and triangles cut as
-// draw_pipe_clip.c does; flat shading only reaches the vertices the clipper writes) and hands each primitive to
+// triangle), clips them (points outside the view volume dropped, lines and triangles cut as draw_pipe_clip.c does;
+// flat shading only reaches the vertices the clipper writes), then culls (GL_CULL_FACE; zero area is a back face)
+// and picks two-sided colours on each clipped triangle's window-space determinant, and hands each primitive to
 // sink. texcoords[i] is vertex i's texture coordinate (interpolated at clipped vertices); (0,0,0,1) past its end.
 // fb gives the window's size (nothing is drawn into it).
 void feedback(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std::span<const glm::vec4> texcoords,
