@@ -309,3 +309,7 @@ target_compile_definitions(test_blame_perturb PRIVATE
 add_dependencies(test_blame_perturb ffconform perturb_osmesa)
 catch_discover_tests(test_blame_perturb TEST_PREFIX "test_blame_perturb: "
   PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "blame;release-only")
+# Feedback and selection mode on the shim against Mesa in the same process, one program per Mesa driver.
+foreach(t IN ITEMS test_shim_feedback test_shim_feedback_softpipe)
+  ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
+endforeach()
