@@ -7,6 +7,9 @@ add_library(ffconform_app STATIC run.cpp bench.cpp curves.cpp)
 target_include_directories(ffconform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ffconform_app PUBLIC ffconform_bench_scenes ffconform_evaluate)
 
+# `ffconform export` (issue 15, item 4).
+target_sources(ffconform_app PRIVATE export.cpp)
+
 add_executable(ffconform main.cpp)
 target_link_libraries(ffconform PRIVATE ffconform_app CLI11::CLI11)
 # In bin/ as installed, so the layout lookup (ffconform/install_layout.h) serves the build tree too.

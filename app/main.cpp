@@ -2,6 +2,7 @@
 // orchestration only; the work is in core/, scenes/, reference/, compare/ and evaluate/.
 #include "bench.h"
 #include "curves.h"
+#include "export.h"
 #include "run.h"
 #include "ffconform/worker.h"
 
@@ -305,6 +306,17 @@ CLI::App* add_curves(CLI::App& app, CurvesOptions& curves, std::string& cpu_caps
     return cmd;
 }
 
+// --- export (issue 15, item 4) ---------------------------------------------------------------------------
+CLI::App* add_export(CLI::App& app, ExportOptions& f) {
+    auto* cmd = app.add_subcommand("export", "One case as its GL call stream (--format calls) or as a standalone C "
+                                             "program on OSMesa that writes the frame as a PPM (--format c)");
+    cmd->add_option("inputs", f.inputs, "Scene file, folder or built-in suite")->required();
+    cmd->add_option("--case", f.id, "The case id (needed when the inputs hold more than one)");
+    cmd->add_option("--format", f.format, "c or calls");
+    cmd->add_option("-o,--output", f.output, "Output file, written atomically (default: stdout)");
+    return cmd;
+}
+
 // The subcommands whose arguments are not CLI11's to parse: the worker side of a worker process, and `diff`
 // (idiff's single-dash long options, -fail 0.004, -o diff.png, parsed by compare/). nullopt for the others.
 std::optional<int> unparsed_subcommand(int argc, char** argv) {
@@ -350,6 +362,8 @@ int main(int argc, char** argv) {
     CLI::App* render_cmd = add_render(app, render, cpu_caps);
     CLI::App* bench_cmd = add_bench(app, bench, cpu_caps);
     CLI::App* curves_cmd = add_curves(app, curves, cpu_caps);
+    ExportOptions export_flags;
+    CLI::App* export_cmd = add_export(app, export_flags);
     app.add_subcommand("diff", "Compare two image files with idiff's options and exit codes (see `diff --help`)");
     try {
         app.parse(argc, argv);
@@ -369,6 +383,7 @@ int main(int argc, char** argv) {
         return bench_command(executable, bench.options);
     }
     if (curves_cmd->parsed()) return curves_command(curves);
+    if (export_cmd->parsed()) return export_command(export_flags);
     if (render_cmd->parsed())
         return render_command(executable, render.inputs, render.id, render.backend, render.output, render.timeout_s);
     return kExitBadInput;

@@ -8,6 +8,7 @@ add_library(ffconform_reference
   src/gl_resolve.cpp
   src/glsl_lighting.cpp
   src/phong_program.cpp
+  src/case_stream.cpp
 )
 target_include_directories(ffconform_reference PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_reference PUBLIC ffconform_core ffconform_scenes PRIVATE ffshim_state ${CMAKE_DL_LIBS})

@@ -285,3 +285,9 @@ set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs;rel
 # whatever it did), and CTest runs each test by its name.
 add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
   "grep -n 'TEST_CASE(\"-' \"$1\"/*.cpp && exit 1; exit 0" sh ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The call stream (issue 15, item 4: docs/calls.md): record, text, parse, execute on the shim and on Mesa, parse
+# errors, illegal calls on worker processes of both sides.
+ffconform_add_test_program(test_calls SOURCES test_calls.cpp LIBS ffconform_app)
+target_compile_definitions(test_calls PRIVATE FFCONFORM_WORKER="$<TARGET_FILE:ffconform-worker>")
+add_dependencies(test_calls ffconform-worker ffshim_osmesa)

@@ -124,6 +124,21 @@ RenderOutcome render_on_worker(Side& side, std::size_t job, const std::string& s
     return worker.render(scene_text, width, height, options.timeout_s);
 }
 
+CallStreamOutcome render_call_stream_on_worker(Side& side, std::size_t job, const std::string& stream,
+                                               const EvaluateOptions& options, bool errors_after_each_call) {
+    Worker& worker = *side.workers[job];
+    if (!worker.running()) {
+        WorkerStart start = worker.start(options.executable, side.spec.name, options.timeout_s);
+        if (!start.ok) {
+            CallStreamOutcome failed;
+            failed.frame.kind = RenderOutcome::Kind::crash;
+            failed.frame.message = start.message;
+            return failed;
+        }
+    }
+    return worker.render_call_stream(stream, options.timeout_s, errors_after_each_call);
+}
+
 SideFrame render_case(Side& side, std::size_t job, const Case& c, const RenderCache& cache,
                       const EvaluateOptions& options) {
     SideFrame frame;

@@ -146,6 +146,31 @@ BackendIdentity decode_identity(Reader& in) {
 
 enum : std::uint32_t { kHelloOk = 0, kHelloBadInput = 1, kHelloFailed = 2, kRenderOk = 0, kRenderError = 1 };
 enum : std::uint32_t { kHasFloat = 1, kHasCoverage = 2 };
+// A request's first word is the case's width, or this for a call stream (no width comes near it): then the
+// stream's text and a flags word (kStreamErrors) follow, and the reply to a frame adds the errors after each call.
+constexpr std::uint32_t kCallStreamRequest = 0xCA11CA11u;
+enum : std::uint32_t { kStreamErrors = 1 };
+
+void put_image(std::string& reply, const Image& image) {
+    put_u32(reply, static_cast<std::uint32_t>(image.width));
+    put_u32(reply, static_cast<std::uint32_t>(image.height));
+    put_u32(reply, (image.rgba_float.empty() ? 0u : kHasFloat) | (image.coverage.empty() ? 0u : kHasCoverage));
+    reply.append(reinterpret_cast<const char*>(image.rgba8.data()), image.rgba8.size());
+    reply.append(reinterpret_cast<const char*>(image.rgba_float.data()), image.rgba_float.size() * sizeof(float));
+    reply.append(reinterpret_cast<const char*>(image.coverage.data()), image.coverage.size());
+}
+
+bool read_image(Reader& in, Image& image) {
+    image.width = static_cast<int>(in.u32());
+    image.height = static_cast<int>(in.u32());
+    const std::uint32_t flags = in.u32();
+    if (!in.ok || image.width < 0 || image.height < 0 || image.width > 1 << 15 || image.height > 1 << 15) return false;
+    const std::size_t pixels = image.pixel_count();
+    in.bytes(image.rgba8, pixels * 4);
+    if (flags & kHasFloat) in.bytes(image.rgba_float, pixels * 4);
+    if (flags & kHasCoverage) in.bytes(image.coverage, pixels);
+    return in.ok;
+}
 
 } // namespace
 
@@ -172,6 +197,39 @@ void warm_heap() {
 #endif
         std::memset(block, 0, kWarmHeap); // kernels before 5.14: fault it in page by page
     std::free(block);
+}
+
+} // namespace
+
+namespace {
+
+// A call stream request (kCallStreamRequest): parsed and executed here, the reply a frame and its errors.
+std::string serve_call_stream(Backend& backend, Reader& in) {
+    const std::string text = in.str();
+    const std::uint32_t flags = in.u32();
+    std::string reply;
+    auto fail = [&](const std::string& message, double ms) {
+        put_u32(reply, kRenderError);
+        put_f64(reply, ms);
+        put_str(reply, message);
+        return reply;
+    };
+    if (!in.ok) return fail("the worker got a malformed call stream request", 0.0);
+    auto stream = calls::parse_stream(text, "call stream");
+    if (!stream) return fail(stream.error().message, 0.0);
+    Image image = blank_image(stream->header.width, stream->header.height);
+    std::vector<GLenum> errors;
+    const auto t0 = std::chrono::steady_clock::now();
+    Status status = backend.execute_into(*stream, flags & kStreamErrors, image, errors);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!status) return fail(status.error().message, ms);
+    put_u32(reply, kRenderOk);
+    put_u32(reply, 1);
+    put_f64(reply, ms);
+    put_image(reply, image);
+    put_u32(reply, static_cast<std::uint32_t>(errors.size()));
+    for (GLenum e : errors) put_u32(reply, e);
+    return reply;
 }
 
 } // namespace
@@ -203,6 +261,11 @@ int worker_main(const std::string& backend_name) {
     std::string request;
     while (read_frame(kRequestFd, request, std::chrono::steady_clock::time_point::max()) == ReadStatus::ok) {
         Reader in{request};
+        if (request.size() >= 4 && std::memcmp(request.data(), &kCallStreamRequest, 4) == 0) {
+            in.u32();
+            if (!send_frame(kResponseFd, serve_call_stream(*backend, in))) return 3;
+            continue;
+        }
         int width = static_cast<int>(in.u32());
         int height = static_cast<int>(in.u32());
         std::string canonical = in.str();
@@ -229,12 +292,7 @@ int worker_main(const std::string& backend_name) {
             put_u32(reply, kRenderOk);
             put_u32(reply, static_cast<std::uint32_t>(times.size()));
             for (double ms : times) put_f64(reply, ms);
-            put_u32(reply, static_cast<std::uint32_t>(image.width));
-            put_u32(reply, static_cast<std::uint32_t>(image.height));
-            put_u32(reply, (image.rgba_float.empty() ? 0u : kHasFloat) | (image.coverage.empty() ? 0u : kHasCoverage));
-            reply.append(reinterpret_cast<const char*>(image.rgba8.data()), image.rgba8.size());
-            reply.append(reinterpret_cast<const char*>(image.rgba_float.data()), image.rgba_float.size() * sizeof(float));
-            reply.append(reinterpret_cast<const char*>(image.coverage.data()), image.coverage.size());
+            put_image(reply, image);
         }
         if (!send_frame(kResponseFd, reply)) return 3;
     }
@@ -363,18 +421,56 @@ RenderOutcome Worker::render(const std::string& canonical, int width, int height
     for (std::uint32_t f = 0; f < count && in.ok; ++f) outcome.frame_ms.push_back(in.f64());
     if (!outcome.frame_ms.empty()) outcome.ms = outcome.frame_ms.back();
     Image& image = outcome.image;
-    image.width = static_cast<int>(in.u32());
-    image.height = static_cast<int>(in.u32());
-    std::uint32_t flags = in.u32();
-    std::size_t pixels = image.pixel_count();
-    in.bytes(image.rgba8, pixels * 4);
-    if (flags & kHasFloat) in.bytes(image.rgba_float, pixels * 4);
-    if (flags & kHasCoverage) in.bytes(image.coverage, pixels);
-    if (!in.ok || image.width != width || image.height != height || count != static_cast<std::uint32_t>(frames)) {
+    if (!read_image(in, image) || image.width != width || image.height != height || count != static_cast<std::uint32_t>(frames)) {
         outcome.kind = RenderOutcome::Kind::error;
         outcome.message = "the worker sent a malformed frame";
     }
     return outcome;
+}
+
+CallStreamOutcome Worker::render_call_stream(const std::string& stream, double timeout_s, bool errors) {
+    CallStreamOutcome result;
+    RenderOutcome& outcome = result.frame;
+    std::string request;
+    put_u32(request, kCallStreamRequest);
+    put_str(request, stream);
+    put_u32(request, errors ? kStreamErrors : 0u);
+    std::string reply;
+    ReadStatus status = ReadStatus::closed;
+    if (send_frame(to_worker_, request)) status = read_frame(from_worker_, reply, deadline_after(timeout_s));
+    if (status != ReadStatus::ok) {
+        if (status == ReadStatus::timeout) {
+            ::kill(pid_, SIGKILL);
+            collect_death();
+            outcome.kind = RenderOutcome::Kind::timeout;
+            char limit[64];
+            std::snprintf(limit, sizeof limit, "%g s (--timeout)", timeout_s);
+            outcome.message = std::string("no frame within ") + limit + "; worker killed";
+            outcome.ms = timeout_s * 1000.0;
+        } else {
+            outcome.kind = RenderOutcome::Kind::crash;
+            outcome.message = collect_death();
+        }
+        return result;
+    }
+    Reader in{reply};
+    if (in.u32() == kRenderError) {
+        outcome.ms = in.f64();
+        outcome.kind = RenderOutcome::Kind::error;
+        outcome.message = in.str();
+        return result;
+    }
+    const std::uint32_t count = in.u32();
+    for (std::uint32_t f = 0; f < count && f < 1 && in.ok; ++f) outcome.frame_ms.push_back(in.f64());
+    if (!outcome.frame_ms.empty()) outcome.ms = outcome.frame_ms.back();
+    const bool image_ok = count == 1 && read_image(in, outcome.image);
+    const std::uint32_t n = in.u32();
+    for (std::uint32_t k = 0; k < n && in.ok && k < (1u << 24); ++k) result.errors.push_back(in.u32());
+    if (!image_ok || !in.ok) {
+        outcome.kind = RenderOutcome::Kind::error;
+        outcome.message = "the worker sent a malformed frame";
+    }
+    return result;
 }
 
 std::string Worker::collect_death() {

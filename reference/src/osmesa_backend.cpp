@@ -28,6 +28,7 @@ using MakeCurrentFn = GLboolean (*)(OSMesaContextHandle, void* buffer, GLenum ty
 using DestroyContextFn = void (*)(OSMesaContextHandle);
 using GetProcAddressFn = void* (*)(const char* name);
 using PushAttribFn = void (*)(GLbitfield mask);
+using GetIntegervFn = void (*)(GLenum pname, GLint* params);
 using VoidFn = void (*)();
 using SetPerPixelLightingFn = void (*)(GLboolean enable); // the shim's ffshim_set_per_pixel_lighting
 using SetSpecularModelFn = void (*)(GLint model);          // the shim's ffshim_set_specular_model
@@ -80,6 +81,10 @@ class OsmesaBackend final : public Backend {
         }
         push_attrib_ = reinterpret_cast<PushAttribFn>(lookup("glPushAttrib"));
         pop_attrib_ = reinterpret_cast<VoidFn>(lookup("glPopAttrib"));
+        get_integerv_ = reinterpret_cast<GetIntegervFn>(lookup("glGetIntegerv"));
+        // The GL 2.0 calls a call stream may make (absent ones stay null: a stream that needs one is refused).
+        for (int i = 0; i < calls::kGlslTableSize; ++i)
+            calls::glsl_table_slots(glsl_calls_)[i] = lookup(calls::kGlslTableNames[i]);
         if (!push_attrib_ || !pop_attrib_) {
             not_osmesa(std::string("provides no ") + (push_attrib_ ? "glPopAttrib" : "glPushAttrib"));
             return false;
@@ -162,7 +167,67 @@ class OsmesaBackend final : public Backend {
         return Ok{};
     }
 
+    Status execute_into(const calls::Stream& stream, bool errors_after_each_call, Image& image,
+                        std::vector<GLenum>& errors) override {
+        const calls::Header& h = stream.header;
+        if (h.depth_bits != 24 || h.stencil_bits != 8)
+            return Error{identity_.name + ": the stream needs " + std::to_string(h.depth_bits) + " depth and " +
+                         std::to_string(h.stencil_bits) + " stencil bits; this backend's context has 24 and 8"};
+        if (image.width != h.width || image.height != h.height)
+            return Error{identity_.name + ": the stream's frame is " + std::to_string(h.width) + "x" +
+                         std::to_string(h.height) + ", the image " + std::to_string(image.width) + "x" +
+                         std::to_string(image.height)};
+        if (!make_current_(context_, image.rgba8.data(), GL_UNSIGNED_BYTE, h.width, h.height))
+            return Error{identity_.name + ": OSMesaMakeCurrent failed for a " + std::to_string(h.width) + "x" +
+                         std::to_string(h.height) + " RGBA8 buffer"};
+        if (auto status = execute_from_initial_state(stream, errors_after_each_call ? &errors : nullptr); !status)
+            return status;
+        gl_.ReadPixels(0, 0, h.width, h.height, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, image.coverage.data());
+        if (!make_current_(context_, image.rgba_float.data(), GL_FLOAT, h.width, h.height))
+            return Error{identity_.name + ": OSMesaMakeCurrent failed for a float RGBA buffer"};
+        return execute_from_initial_state(stream, nullptr);
+    }
+
   private:
+    // A stream's frame between the same saves and restores as a case's (replay_from_initial_state), and what
+    // glPushAttrib does not hold undone by hand: an open glBegin, matrices pushed or popped, the stream's
+    // programs.
+    Status execute_from_initial_state(const calls::Stream& stream, std::vector<GLenum>* errors) {
+        while (gl_.GetError() != GL_NO_ERROR) {
+        }
+        push_attrib_(GL_ALL_ATTRIB_BITS);
+        calls::ExecuteOptions options;
+        options.errors_after_each_call = errors != nullptr;
+        auto result = calls::execute_stream(stream, gl_, &glsl_calls_, options);
+        if (result) {
+            if (result->inside_begin) gl_.End();
+            if (glsl_calls_.UseProgram && (!result->programs.empty() || !result->shaders.empty()))
+                glsl_calls_.UseProgram(0);
+            for (GLuint p : result->programs) glsl_calls_.DeleteProgram(p);
+            for (GLuint s : result->shaders) glsl_calls_.DeleteShader(s);
+            if (errors) *errors = std::move(result->errors);
+        }
+        pop_attrib_();
+        // Every case begins with each matrix stack one identity deep: pop what the stream pushed, and load the
+        // identity where it changed or popped (at depth 1 a pop only raises GL_STACK_UNDERFLOW).
+        const GLenum modes[3] = {GL_PROJECTION, GL_TEXTURE, GL_MODELVIEW};
+        const GLenum depths[3] = {GL_PROJECTION_STACK_DEPTH, GL_TEXTURE_STACK_DEPTH, GL_MODELVIEW_STACK_DEPTH};
+        for (int m = 0; m < 3; ++m) {
+            gl_.MatrixMode(modes[m]);
+            for (GLint d = 0, guard = 0; get_integerv_ && guard < 64; ++guard) {
+                get_integerv_(depths[m], &d);
+                if (d <= 1) break;
+                gl_.PopMatrix();
+            }
+            gl_.LoadIdentity();
+        }
+        gl_.MatrixMode(GL_MODELVIEW);
+        while (gl_.GetError() != GL_NO_ERROR) {
+        }
+        if (!result) return Error{identity_.name + ": " + result.error().message};
+        return Ok{};
+    }
+
     // One context serves every case of this process (creating one costs 20 ms on llvmpipe and about
     // half a second on softpipe). Each case must still begin in GL's initial state: every piece of state
     // a replay may touch is saved by glPushAttrib(GL_ALL_ATTRIB_BITS) and the two matrix stacks' tops,
@@ -205,7 +270,9 @@ class OsmesaBackend final : public Backend {
     DestroyContextFn destroy_context_ = nullptr;
     PushAttribFn push_attrib_ = nullptr;
     VoidFn pop_attrib_ = nullptr;
+    GetIntegervFn get_integerv_ = nullptr;
     GlTable gl_;
+    calls::GlslTable glsl_calls_; // a call stream's GL 2.0 calls; null entries where the library has none
     std::unique_ptr<GlslLighting> glsl_; // Mesa's phong programs; null for the shim and GL 1.x libraries
     GlExtensions extensions_;
     std::unique_ptr<PreparedCase> prepared_;
@@ -226,6 +293,10 @@ Image blank_image(int width, int height) {
     image.coverage.assign(pixels, 0);
     image.rgba_float.assign(pixels * 4, 0.0f);
     return image;
+}
+
+Status Backend::execute_into(const calls::Stream&, bool, Image&, std::vector<GLenum>&) {
+    return Error{identity().name + ": this backend does not execute call streams"};
 }
 
 Result<Image> Backend::render(const scene::Scene& scene) {

@@ -82,6 +82,12 @@ struct SideFrame {
 // Renders `scene_text` (a canonical text) on the side's worker `job`, starting it if it is not running.
 RenderOutcome render_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width, int height,
                                const EvaluateOptions& options);
+// Executes a call stream's text (docs/calls.md) on the side's worker `job`, starting it if it is not running: the
+// frame (RGBA8, float, coverage) and, with errors_after_each_call, glGetError after each call of the RGBA8 pass.
+// A stream that does not parse, or needs what the backend lacks, is an `error` outcome naming it; a crash or hang
+// of the driver a `crash` or `timeout` outcome (options.timeout_s), after which the worker restarts on next use.
+CallStreamOutcome render_call_stream_on_worker(Side& side, std::size_t job, const std::string& stream,
+                                               const EvaluateOptions& options, bool errors_after_each_call = true);
 // Whether a case renders in workers of its own: its scene says "isolate" (docs/determinism.md). evaluate_case and
 // check_determinism then start a worker per side for the case alone (its knife-edge mask renders after it in the
 // reference's) and stop them after; its frames are cached like any other (a fresh worker's frame is the case's own).

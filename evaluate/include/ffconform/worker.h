@@ -7,6 +7,7 @@
 #include "ffconform/error.h"
 #include "ffconform/image.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 #include <sys/types.h>
@@ -19,6 +20,13 @@ struct RenderOutcome {
     double ms = 0.0;     // time the worker spent rendering (both readbacks); of the last frame, when several
     std::vector<double> frame_ms; // every frame's time, in order (render's `frames`)
     std::string message; // error text, or the signal / exit status of a crashed worker
+};
+
+// A call stream's frame on a worker (Worker::render_call_stream).
+struct CallStreamOutcome {
+    RenderOutcome frame;               // kind, image (RGBA8, float, coverage), ms, message, as for a case
+    std::vector<std::uint32_t> errors; // with errors: glGetError after each call of the RGBA8 pass, in order
+                                       // (calls::kErrorNotChecked between glBegin and glEnd)
 };
 
 struct WorkerStart {
@@ -43,6 +51,10 @@ class Worker {
     // Renders one case, `frames` times back to back into the same buffers (each frame timed, the image of the last
     // one sent back; timeout_s per frame). After a crash or timeout the worker is gone; start() a new one.
     RenderOutcome render(const std::string& canonical, int width, int height, double timeout_s, int frames = 1);
+    // Executes a call stream's text (docs/calls.md; parsed in the worker, its errors an `error` outcome) from GL's
+    // initial state, within timeout_s, with glGetError after each call when `errors`; a crash or timeout as for
+    // render().
+    CallStreamOutcome render_call_stream(const std::string& stream, double timeout_s, bool errors);
     void stop();
 
   private:

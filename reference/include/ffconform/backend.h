@@ -1,6 +1,7 @@
 // Backends: what renders a case. A backend name is `kind[:variant]` (docs/architecture.md, "Backends").
 #pragma once
 
+#include "ffconform/calls.h"
 #include "ffconform/error.h"
 #include "ffconform/image.h"
 #include "ffconform/install_layout.h" // shim_library_path()
@@ -60,6 +61,14 @@ class Backend {
     // The same into `image`, as blank_image(scene.width, scene.height) made it: the frame alone, which the
     // worker times (the result's buffers are the caller's, as an OSMesa program's are).
     virtual Status render_into(const scene::Scene& scene, Image& image) = 0;
+    // A call stream (ffconform/calls.h) from GL's initial state into `image` (blank_image of the stream's size),
+    // as render_into renders a case: the stream's frame into the RGBA8 buffer (coverage from the stencil), then
+    // again into the float buffer. With errors_after_each_call, `errors` gets glGetError after each call of the
+    // RGBA8 pass (calls::execute_stream). State an illegal stream leaves behind (an open glBegin, pushed
+    // matrices, its programs) is undone, so the next case or stream starts from the initial state again.
+    // Errors: the stream needs an entry point or a context this backend lacks.
+    virtual Status execute_into(const calls::Stream& stream, bool errors_after_each_call, Image& image,
+                                std::vector<GLenum>& errors);
 };
 
 // An image of width x height with its three buffers allocated and zeroed, for Backend::render_into.

@@ -1,0 +1,153 @@
+// execute_stream (calls.h): a parsed stream issued on a GlTable, call by call.
+#include "ffconform/calls.h"
+
+#include <array>
+#include <cstring>
+#include <unordered_map>
+
+namespace ffc::calls {
+
+namespace {
+
+// The table slot of a call's entry point, by name; nullptr when the tables lack it.
+void* entry_point(CallId id, const GlTable& gl, const GlslTable* glsl) {
+    const char* name = call_info(id).name;
+    GlTable g = gl;
+    for (int i = 0; i < kGlTableSize; ++i)
+        if (std::strcmp(name, kGlTableNames[i]) == 0) return gl_table_slots(g)[i];
+    if (!glsl) return nullptr;
+    GlslTable s = *glsl;
+    for (int i = 0; i < kGlslTableSize; ++i)
+        if (std::strcmp(name, kGlslTableNames[i]) == 0) return glsl_table_slots(s)[i];
+    return nullptr;
+}
+
+// One call's arguments as the C types GL takes.
+struct Args {
+    const Call& call;
+    const std::unordered_map<std::int64_t, GLuint>& objects;
+    // A pointer argument padded with zeros to the most GL reads (16 floats), so an illegal call that names a
+    // pname of more values than the stream gave reads zeros, not past the array.
+    std::array<GLfloat, 16> floats{};
+
+    std::int64_t i(std::size_t k) const { return std::get<std::int64_t>(call.args[k]); }
+    GLenum e(std::size_t k) const { return static_cast<GLenum>(i(k)); }
+    GLint n(std::size_t k) const { return static_cast<GLint>(i(k)); }
+    GLuint u(std::size_t k) const { return static_cast<GLuint>(i(k)); }
+    GLfloat f(std::size_t k) const { return std::get<float>(call.args[k]); }
+    GLdouble d(std::size_t k) const { return std::get<double>(call.args[k]); }
+    const GLfloat* fv(std::size_t k) {
+        const auto& v = std::get<std::vector<float>>(call.args[k]);
+        std::copy(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(v.size(), 16)), floats.begin());
+        return floats.data();
+    }
+    // The stream's object name as this GL named it; a name the stream never created is passed as written (an
+    // illegal call keeps its illegal name).
+    GLuint object(std::size_t k) const {
+        auto it = objects.find(i(k));
+        return it == objects.end() ? u(k) : it->second;
+    }
+};
+
+} // namespace
+
+Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, const GlslTable* glsl,
+                                     const ExecuteOptions& options) {
+    for (const Call& call : stream.calls)
+        if (!entry_point(call.id, gl, glsl))
+            return Error{"line " + std::to_string(call.line) + ": the stream calls " + call_info(call.id).name +
+                         ", which this GL does not provide; expected a GL " + stream.header.gl_version +
+                         " implementation"};
+    if (options.errors_after_each_call && !gl.GetError)
+        return Error{"glGetError is missing from the table; errors after each call need it"};
+
+    ExecuteResult result;
+    std::unordered_map<std::int64_t, GLuint> objects{{0, 0}};
+    bool inside_begin = false; // after glBegin, before glEnd
+    if (options.errors_after_each_call) {
+        result.errors.reserve(stream.calls.size());
+        while (gl.GetError() != GL_NO_ERROR) {
+        }
+    }
+    for (const Call& call : stream.calls) {
+        Args a{call, objects};
+        switch (call.id) {
+        case CallId::Enable: gl.Enable(a.e(0)); break;
+        case CallId::Disable: gl.Disable(a.e(0)); break;
+        case CallId::ShadeModel: gl.ShadeModel(a.e(0)); break;
+        case CallId::FrontFace: gl.FrontFace(a.e(0)); break;
+        case CallId::CullFace: gl.CullFace(a.e(0)); break;
+        case CallId::DepthFunc: gl.DepthFunc(a.e(0)); break;
+        case CallId::Viewport: gl.Viewport(a.n(0), a.n(1), a.n(2), a.n(3)); break;
+        case CallId::ClearColor: gl.ClearColor(a.f(0), a.f(1), a.f(2), a.f(3)); break;
+        case CallId::ClearDepth: gl.ClearDepth(a.d(0)); break;
+        case CallId::ClearStencil: gl.ClearStencil(a.n(0)); break;
+        case CallId::Clear: gl.Clear(static_cast<GLbitfield>(a.i(0))); break;
+        case CallId::StencilFunc: gl.StencilFunc(a.e(0), a.n(1), a.u(2)); break;
+        case CallId::StencilOp: gl.StencilOp(a.e(0), a.e(1), a.e(2)); break;
+        case CallId::MatrixMode: gl.MatrixMode(a.e(0)); break;
+        case CallId::LoadIdentity: gl.LoadIdentity(); break;
+        case CallId::LoadMatrixf: gl.LoadMatrixf(a.fv(0)); break;
+        case CallId::MultMatrixf: gl.MultMatrixf(a.fv(0)); break;
+        case CallId::PushMatrix: gl.PushMatrix(); break;
+        case CallId::PopMatrix: gl.PopMatrix(); break;
+        case CallId::Translatef: gl.Translatef(a.f(0), a.f(1), a.f(2)); break;
+        case CallId::Rotatef: gl.Rotatef(a.f(0), a.f(1), a.f(2), a.f(3)); break;
+        case CallId::Scalef: gl.Scalef(a.f(0), a.f(1), a.f(2)); break;
+        case CallId::Frustum: gl.Frustum(a.d(0), a.d(1), a.d(2), a.d(3), a.d(4), a.d(5)); break;
+        case CallId::Ortho: gl.Ortho(a.d(0), a.d(1), a.d(2), a.d(3), a.d(4), a.d(5)); break;
+        case CallId::Lightf: gl.Lightf(a.e(0), a.e(1), a.f(2)); break;
+        case CallId::Lightfv: gl.Lightfv(a.e(0), a.e(1), a.fv(2)); break;
+        case CallId::LightModelf: gl.LightModelf(a.e(0), a.f(1)); break;
+        case CallId::LightModelfv: gl.LightModelfv(a.e(0), a.fv(1)); break;
+        case CallId::LightModeli: gl.LightModeli(a.e(0), a.n(1)); break;
+        case CallId::Materialf: gl.Materialf(a.e(0), a.e(1), a.f(2)); break;
+        case CallId::Materialfv: gl.Materialfv(a.e(0), a.e(1), a.fv(2)); break;
+        case CallId::ColorMaterial: gl.ColorMaterial(a.e(0), a.e(1)); break;
+        case CallId::Begin: gl.Begin(a.e(0)); break;
+        case CallId::End: gl.End(); break;
+        case CallId::Color4f: gl.Color4f(a.f(0), a.f(1), a.f(2), a.f(3)); break;
+        case CallId::Normal3f: gl.Normal3f(a.f(0), a.f(1), a.f(2)); break;
+        case CallId::Vertex3f: gl.Vertex3f(a.f(0), a.f(1), a.f(2)); break;
+        case CallId::Vertex4f: gl.Vertex4f(a.f(0), a.f(1), a.f(2), a.f(3)); break;
+        case CallId::Finish: gl.Finish(); break;
+        case CallId::CreateShader: {
+            const GLuint name = glsl->CreateShader(a.e(0));
+            if (call.ret) objects[*call.ret] = name;
+            if (name) result.shaders.push_back(name);
+            break;
+        }
+        case CallId::ShaderSource: {
+            const auto& texts = std::get<std::vector<std::string>>(call.args[2]);
+            std::vector<const char*> strings;
+            for (const auto& t : texts) strings.push_back(t.c_str());
+            std::vector<GLint> lengths;
+            if (const auto* l = std::get_if<std::vector<std::int64_t>>(&call.args[3]))
+                for (auto x : *l) lengths.push_back(static_cast<GLint>(x));
+            const bool has_lengths = std::holds_alternative<std::vector<std::int64_t>>(call.args[3]);
+            glsl->ShaderSource(a.object(0), a.n(1), strings.data(), has_lengths ? lengths.data() : nullptr);
+            break;
+        }
+        case CallId::CompileShader: glsl->CompileShader(a.object(0)); break;
+        case CallId::CreateProgram: {
+            const GLuint name = glsl->CreateProgram();
+            if (call.ret) objects[*call.ret] = name;
+            if (name) result.programs.push_back(name);
+            break;
+        }
+        case CallId::AttachShader: glsl->AttachShader(a.object(0), a.object(1)); break;
+        case CallId::LinkProgram: glsl->LinkProgram(a.object(0)); break;
+        case CallId::UseProgram: glsl->UseProgram(a.object(0)); break;
+        case CallId::DeleteShader: glsl->DeleteShader(a.object(0)); break;
+        case CallId::DeleteProgram: glsl->DeleteProgram(a.object(0)); break;
+        case CallId::Count: break;
+        }
+        if (call.id == CallId::Begin) inside_begin = true;
+        if (call.id == CallId::End) inside_begin = false;
+        if (options.errors_after_each_call) result.errors.push_back(inside_begin ? kErrorNotChecked : gl.GetError());
+    }
+    result.inside_begin = inside_begin;
+    return result;
+}
+
+} // namespace ffc::calls

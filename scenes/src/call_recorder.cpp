@@ -1,0 +1,202 @@
+// Recorder (calls.h): GL tables whose functions append calls to the recorder current on the thread.
+//
+// A GlTable holds plain function pointers, with no room for a `this`: like a GL context, the recorder is
+// current per thread, and the functions find it there.
+#include "ffconform/calls.h"
+
+#include <GL/glext.h>
+
+#include <cstring>
+
+namespace ffc::calls {
+
+namespace {
+thread_local Recorder* t_current = nullptr;
+} // namespace
+
+// The recorder's private parts, for the table functions below.
+struct RecorderAccess {
+    static void add(CallId id, std::vector<Arg> args, std::optional<std::uint32_t> ret = std::nullopt) {
+        if (!t_current) return; // no recorder current: the call goes nowhere, as a GL call without a context
+        Call call;
+        call.id = id;
+        call.args = std::move(args);
+        call.ret = ret;
+        if (id >= CallId::CreateShader) t_current->stream_.header.gl_version = "2.0";
+        t_current->stream_.calls.push_back(std::move(call));
+    }
+    static std::uint32_t create() { return t_current ? t_current->next_object_++ : 0; }
+};
+
+namespace {
+
+using A = RecorderAccess;
+Arg I(std::int64_t v) { return v; }
+Arg F(GLfloat v) { return v; }
+Arg D(GLdouble v) { return v; }
+Arg Fs(const GLfloat* p, std::size_t n) { return std::vector<float>(p, p + n); }
+
+// How many floats a pointer call reads for `pname` (what GL reads; an unknown pname reads none).
+std::size_t light_floats(GLenum pname) {
+    switch (pname) {
+    case GL_AMBIENT: case GL_DIFFUSE: case GL_SPECULAR: case GL_POSITION: return 4;
+    case GL_SPOT_DIRECTION: return 3;
+    case GL_SPOT_EXPONENT: case GL_SPOT_CUTOFF: case GL_CONSTANT_ATTENUATION: case GL_LINEAR_ATTENUATION:
+    case GL_QUADRATIC_ATTENUATION: return 1;
+    default: return 0;
+    }
+}
+std::size_t material_floats(GLenum pname) {
+    switch (pname) {
+    case GL_AMBIENT: case GL_DIFFUSE: case GL_SPECULAR: case GL_EMISSION: case GL_AMBIENT_AND_DIFFUSE: return 4;
+    case GL_COLOR_INDEXES: return 3;
+    case GL_SHININESS: return 1;
+    default: return 0;
+    }
+}
+std::size_t light_model_floats(GLenum pname) {
+    return pname == GL_LIGHT_MODEL_AMBIENT ? 4
+           : pname == GL_LIGHT_MODEL_LOCAL_VIEWER || pname == GL_LIGHT_MODEL_TWO_SIDE ||
+                   pname == GL_LIGHT_MODEL_COLOR_CONTROL
+               ? 1
+               : 0;
+}
+
+const GlTable& recording_gl() {
+    static const GlTable table = [] {
+        GlTable t;
+        t.Enable = [](GLenum cap) { A::add(CallId::Enable, {I(cap)}); };
+        t.Disable = [](GLenum cap) { A::add(CallId::Disable, {I(cap)}); };
+        t.ShadeModel = [](GLenum mode) { A::add(CallId::ShadeModel, {I(mode)}); };
+        t.FrontFace = [](GLenum mode) { A::add(CallId::FrontFace, {I(mode)}); };
+        t.CullFace = [](GLenum mode) { A::add(CallId::CullFace, {I(mode)}); };
+        t.DepthFunc = [](GLenum func) { A::add(CallId::DepthFunc, {I(func)}); };
+        t.Viewport = [](GLint x, GLint y, GLsizei w, GLsizei h) { A::add(CallId::Viewport, {I(x), I(y), I(w), I(h)}); };
+        t.ClearColor = [](GLclampf r, GLclampf g, GLclampf b, GLclampf a) {
+            A::add(CallId::ClearColor, {F(r), F(g), F(b), F(a)});
+        };
+        t.ClearDepth = [](GLclampd d) { A::add(CallId::ClearDepth, {D(d)}); };
+        t.ClearStencil = [](GLint s) { A::add(CallId::ClearStencil, {I(s)}); };
+        t.Clear = [](GLbitfield mask) { A::add(CallId::Clear, {I(mask)}); };
+        t.StencilFunc = [](GLenum func, GLint ref, GLuint mask) { A::add(CallId::StencilFunc, {I(func), I(ref), I(mask)}); };
+        t.StencilOp = [](GLenum a, GLenum b, GLenum c) { A::add(CallId::StencilOp, {I(a), I(b), I(c)}); };
+        t.MatrixMode = [](GLenum mode) { A::add(CallId::MatrixMode, {I(mode)}); };
+        t.LoadIdentity = [] { A::add(CallId::LoadIdentity, {}); };
+        t.LoadMatrixf = [](const GLfloat* m) { A::add(CallId::LoadMatrixf, {Fs(m, 16)}); };
+        t.MultMatrixf = [](const GLfloat* m) { A::add(CallId::MultMatrixf, {Fs(m, 16)}); };
+        t.PushMatrix = [] { A::add(CallId::PushMatrix, {}); };
+        t.PopMatrix = [] { A::add(CallId::PopMatrix, {}); };
+        t.Translatef = [](GLfloat x, GLfloat y, GLfloat z) { A::add(CallId::Translatef, {F(x), F(y), F(z)}); };
+        t.Rotatef = [](GLfloat a, GLfloat x, GLfloat y, GLfloat z) { A::add(CallId::Rotatef, {F(a), F(x), F(y), F(z)}); };
+        t.Scalef = [](GLfloat x, GLfloat y, GLfloat z) { A::add(CallId::Scalef, {F(x), F(y), F(z)}); };
+        t.Frustum = [](GLdouble l, GLdouble r, GLdouble b, GLdouble tp, GLdouble n, GLdouble f) {
+            A::add(CallId::Frustum, {D(l), D(r), D(b), D(tp), D(n), D(f)});
+        };
+        t.Ortho = [](GLdouble l, GLdouble r, GLdouble b, GLdouble tp, GLdouble n, GLdouble f) {
+            A::add(CallId::Ortho, {D(l), D(r), D(b), D(tp), D(n), D(f)});
+        };
+        t.Lightf = [](GLenum light, GLenum pname, GLfloat v) { A::add(CallId::Lightf, {I(light), I(pname), F(v)}); };
+        t.Lightfv = [](GLenum light, GLenum pname, const GLfloat* v) {
+            A::add(CallId::Lightfv, {I(light), I(pname), Fs(v, light_floats(pname))});
+        };
+        t.LightModelf = [](GLenum pname, GLfloat v) { A::add(CallId::LightModelf, {I(pname), F(v)}); };
+        t.LightModelfv = [](GLenum pname, const GLfloat* v) {
+            A::add(CallId::LightModelfv, {I(pname), Fs(v, light_model_floats(pname))});
+        };
+        t.LightModeli = [](GLenum pname, GLint v) { A::add(CallId::LightModeli, {I(pname), I(v)}); };
+        t.Materialf = [](GLenum face, GLenum pname, GLfloat v) { A::add(CallId::Materialf, {I(face), I(pname), F(v)}); };
+        t.Materialfv = [](GLenum face, GLenum pname, const GLfloat* v) {
+            A::add(CallId::Materialfv, {I(face), I(pname), Fs(v, material_floats(pname))});
+        };
+        t.ColorMaterial = [](GLenum face, GLenum mode) { A::add(CallId::ColorMaterial, {I(face), I(mode)}); };
+        t.Begin = [](GLenum mode) { A::add(CallId::Begin, {I(mode)}); };
+        t.End = [] { A::add(CallId::End, {}); };
+        t.Color4f = [](GLfloat r, GLfloat g, GLfloat b, GLfloat a) { A::add(CallId::Color4f, {F(r), F(g), F(b), F(a)}); };
+        t.Normal3f = [](GLfloat x, GLfloat y, GLfloat z) { A::add(CallId::Normal3f, {F(x), F(y), F(z)}); };
+        t.Vertex3f = [](GLfloat x, GLfloat y, GLfloat z) { A::add(CallId::Vertex3f, {F(x), F(y), F(z)}); };
+        t.Vertex4f = [](GLfloat x, GLfloat y, GLfloat z, GLfloat w) { A::add(CallId::Vertex4f, {F(x), F(y), F(z), F(w)}); };
+        t.Finish = [] { A::add(CallId::Finish, {}); };
+        // Queries: answered, not recorded (docs/calls.md, "Queries").
+        t.ReadPixels = [](GLint, GLint, GLsizei w, GLsizei h, GLenum, GLenum, GLvoid* pixels) {
+            if (pixels && w > 0 && h > 0) std::memset(pixels, 0, static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+        };
+        t.GetError = []() -> GLenum { return GL_NO_ERROR; };
+        t.GetString = [](GLenum) -> const GLubyte* { return reinterpret_cast<const GLubyte*>("ffconform call recorder"); };
+        return t;
+    }();
+    return table;
+}
+
+const GlslTable& recording_glsl() {
+    static const GlslTable table = [] {
+        GlslTable t;
+        t.CreateShader = [](GLenum type) -> GLuint {
+            const std::uint32_t name = A::create();
+            A::add(CallId::CreateShader, {I(type)}, name);
+            return name;
+        };
+        t.ShaderSource = [](GLuint shader, GLsizei count, const char* const* strings, const GLint* lengths) {
+            std::vector<std::string> texts;
+            std::vector<std::int64_t> sizes;
+            for (GLsizei k = 0; k < count && strings; ++k) {
+                if (lengths && lengths[k] >= 0) texts.emplace_back(strings[k], static_cast<std::size_t>(lengths[k]));
+                else texts.emplace_back(strings[k]);
+                if (lengths) sizes.push_back(lengths[k]);
+            }
+            A::add(CallId::ShaderSource,
+                   {I(shader), I(count), std::move(texts), lengths ? Arg(std::move(sizes)) : Arg(std::monostate{})});
+        };
+        t.CompileShader = [](GLuint shader) { A::add(CallId::CompileShader, {I(shader)}); };
+        t.CreateProgram = []() -> GLuint {
+            const std::uint32_t name = A::create();
+            A::add(CallId::CreateProgram, {}, name);
+            return name;
+        };
+        t.AttachShader = [](GLuint program, GLuint shader) { A::add(CallId::AttachShader, {I(program), I(shader)}); };
+        t.LinkProgram = [](GLuint program) { A::add(CallId::LinkProgram, {I(program)}); };
+        t.UseProgram = [](GLuint program) { A::add(CallId::UseProgram, {I(program)}); };
+        t.DeleteShader = [](GLuint shader) { A::add(CallId::DeleteShader, {I(shader)}); };
+        t.DeleteProgram = [](GLuint program) { A::add(CallId::DeleteProgram, {I(program)}); };
+        t.GetShaderiv = [](GLuint, GLenum, GLint* params) {
+            if (params) *params = GL_TRUE;
+        };
+        t.GetShaderInfoLog = [](GLuint, GLsizei size, GLsizei* length, char* log) {
+            if (length) *length = 0;
+            if (log && size > 0) *log = '\0';
+        };
+        t.GetProgramiv = [](GLuint, GLenum, GLint* params) {
+            if (params) *params = GL_TRUE;
+        };
+        t.GetProgramInfoLog = [](GLuint, GLsizei size, GLsizei* length, char* log) {
+            if (length) *length = 0;
+            if (log && size > 0) *log = '\0';
+        };
+        return t;
+    }();
+    return table;
+}
+
+} // namespace
+
+Recorder::Recorder(Header header) { stream_.header = std::move(header); }
+Recorder::~Recorder() {
+    if (t_current == this) t_current = nullptr;
+}
+
+const GlTable& Recorder::gl() const { return recording_gl(); }
+const GlslTable& Recorder::glsl() const { return recording_glsl(); }
+
+void* Recorder::lookup(const char* name) {
+    GlTable gl = recording_gl();
+    GlslTable glsl = recording_glsl();
+    for (int i = 0; i < kGlTableSize; ++i)
+        if (std::strcmp(name, kGlTableNames[i]) == 0) return gl_table_slots(gl)[i];
+    for (int i = 0; i < kGlslTableSize; ++i)
+        if (std::strcmp(name, kGlslTableNames[i]) == 0) return glsl_table_slots(glsl)[i];
+    return nullptr;
+}
+
+Recorder::Current::Current(Recorder& recorder) : previous_(t_current) { t_current = &recorder; }
+Recorder::Current::~Current() { t_current = previous_; }
+
+} // namespace ffc::calls

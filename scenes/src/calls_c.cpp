@@ -1,0 +1,402 @@
+// write_c_program (calls.h): a call stream as a standalone C program, what a user attaches to a driver bug
+// report. Generated from the stream, so the program cannot drift from the calls ffconform issues.
+#include "ffconform/calls.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <set>
+
+namespace ffc::calls {
+
+namespace {
+
+bool is_vertex_call(CallId id) {
+    return id == CallId::Color4f || id == CallId::Normal3f || id == CallId::Vertex3f || id == CallId::Vertex4f;
+}
+
+// A run of per-vertex calls this long or longer becomes a table the program walks (the same calls in the same
+// order): a mesh's thousands of calls compile in a fraction of the time as data than as statements.
+constexpr std::size_t kTableRun = 8;
+
+std::string c_float(float v) {
+    const std::string t = float_text(v);
+    if (t == "nan") return "NAN";
+    if (t == "inf") return "INFINITY";
+    if (t == "-inf") return "-INFINITY";
+    const bool has_point = t.find_first_of(".e") != std::string::npos;
+    return t + (has_point ? "f" : ".0f");
+}
+
+std::string c_double(double v) {
+    const std::string t = double_text(v);
+    if (t == "nan") return "NAN";
+    if (t == "inf") return "INFINITY";
+    if (t == "-inf") return "-INFINITY";
+    return t + (t.find_first_of(".e") != std::string::npos ? "" : ".0");
+}
+
+std::string c_int(std::int64_t v) {
+    if (v == -2147483648LL) return "(-2147483647 - 1)";
+    return std::to_string(v);
+}
+
+std::string c_enum(CallId call, std::int64_t v) {
+    if (call == CallId::Begin && v == 0) return "GL_POINTS";
+    if (call == CallId::Begin && v == 1) return "GL_LINES";
+    if (call == CallId::StencilOp && v == 0) return "GL_ZERO";
+    std::string name = enum_name(v);
+    if (!name.empty()) return name;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "(GLenum)0x%llX", static_cast<unsigned long long>(v));
+    return buf;
+}
+
+std::string c_bitfield(std::int64_t v) {
+    static const std::pair<std::int64_t, const char*> bits[] = {{0x4000, "GL_COLOR_BUFFER_BIT"},
+                                                                {0x100, "GL_DEPTH_BUFFER_BIT"},
+                                                                {0x400, "GL_STENCIL_BUFFER_BIT"},
+                                                                {0x200, "GL_ACCUM_BUFFER_BIT"}};
+    std::string text;
+    std::int64_t rest = v;
+    for (auto [bit, name] : bits)
+        if (v & bit) {
+            text += (text.empty() ? "" : " | ") + std::string(name);
+            rest &= ~bit;
+        }
+    if (rest || text.empty()) return "(GLbitfield)" + std::to_string(v) + "u";
+    return text;
+}
+
+// A C string literal of `s`, one source line per literal line.
+std::string c_string(const std::string& s, const char* indent) {
+    std::string out = "\"";
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        const unsigned char c = static_cast<unsigned char>(s[k]);
+        switch (c) {
+        case '"': out += "\\\""; break;
+        case '\\': out += "\\\\"; break;
+        case '\t': out += "\\t"; break;
+        case '\r': out += "\\r"; break;
+        case '\n':
+            out += "\\n\"";
+            if (k + 1 < s.size()) out += std::string("\n") + indent + "\"";
+            else return out;
+            break;
+        default:
+            if (c < 0x20 || c >= 0x7f) {
+                char buf[8];
+                std::snprintf(buf, sizeof buf, "\\%03o", c);
+                out += buf;
+            } else {
+                out += static_cast<char>(c);
+            }
+        }
+    }
+    return out + "\"";
+}
+
+// The most floats GL reads through a call's pointer (the C array is this long, zero-filled past the stream's).
+std::size_t pointer_floats(CallId id) { return id == CallId::LoadMatrixf || id == CallId::MultMatrixf ? 16 : 4; }
+
+std::string comment_text(const std::string& s) {
+    std::string out;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        if (s[k] == '*' && k + 1 < s.size() && s[k + 1] == '/') {
+            out += "* /";
+            ++k;
+        } else if (s[k] == '\n') {
+            out += ' ';
+        } else {
+            out += s[k];
+        }
+    }
+    return out;
+}
+
+class CWriter {
+  public:
+    CWriter(const Stream& stream, const std::string& default_ppm) : s_(stream), ppm_(default_ppm) {
+        if (ppm_.empty()) ppm_ = "frame.ppm";
+        for (const Call& c : s_.calls) {
+            if (c.id >= CallId::CreateShader) gl2_.insert(call_info(c.id).name);
+            if (c.ret) max_object_ = std::max<std::uint64_t>(max_object_, *c.ret);
+        }
+        if (gl2_.count("glCompileShader")) gl2_.insert("glGetShaderiv"), gl2_.insert("glGetShaderInfoLog");
+        if (gl2_.count("glLinkProgram")) gl2_.insert("glGetProgramiv"), gl2_.insert("glGetProgramInfoLog");
+    }
+
+    std::string write() {
+        head();
+        tables();
+        frame();
+        tail();
+        return out_;
+    }
+
+  private:
+    static std::string line_of(std::size_t index) { return std::to_string(index + 2); } // line 1 is the header
+
+    void head() {
+        const Header& h = s_.header;
+        const std::string name = h.case_id.empty() ? std::string("a call stream") : "case " + h.case_id;
+        out_ += "/* " + comment_text(name) + ": a reproducer exported by " +
+                (h.tool_version.empty() ? std::string("ffconform") : comment_text(h.tool_version)) + ".\n";
+        if (!h.scene.empty()) out_ += " * Scene file: " + comment_text(h.scene) + "\n";
+        out_ += " *\n";
+        out_ += " * It issues exactly the GL calls of the case's call stream (ffconform export --format calls; the format\n"
+                " * is ffconform's docs/calls.md), in order, on an OSMesa context of " +
+                std::to_string(h.width) + "x" + std::to_string(h.height) + " RGBA8 pixels with " +
+                std::to_string(h.depth_bits) + " depth and " + std::to_string(h.stencil_bits) +
+                " stencil bits,\n"
+                " * and writes the frame as a binary PPM (P6, rows top-down) to argv[1], by default " +
+                comment_text(ppm_) + ".\n";
+        if (!gl2_.empty())
+            out_ += " * The case renders through GLSL programs (as ffconform's reference does on Mesa); their GL 2.0 entry\n"
+                    " * points come from OSMesaGetProcAddress.\n";
+        out_ += " *\n"
+                " * Build and run:   cc -o case case.c -lOSMesa && ./case out.ppm\n"
+                " * Mesa's driver:   GALLIUM_DRIVER=llvmpipe (the default) or GALLIUM_DRIVER=softpipe\n"
+                " * Another library: LD_LIBRARY_PATH=DIR ./case (any libOSMesa.so.8 with the OSMesa ABI)\n"
+                " */\n"
+                "#include <GL/osmesa.h>\n#include <GL/gl.h>\n#include <GL/glext.h>\n\n"
+                "#include <math.h>\n#include <stddef.h>\n#include <stdio.h>\n#include <stdlib.h>\n\n";
+        out_ += "#define WIDTH " + std::to_string(h.width) + "\n#define HEIGHT " + std::to_string(h.height) + "\n\n";
+        if (!gl2_.empty()) {
+            out_ += "/* GL 2.0 entry points, from OSMesaGetProcAddress. */\n";
+            for (const auto& fn : gl2_) out_ += "static " + proc_type(fn) + " p_" + fn + ";\n";
+            // Through void (*)(void), which GCC's -Wcast-function-type lets convert to any function type.
+            out_ += "\nstatic int missing(const char *name) {\n"
+                    "    fprintf(stderr, \"OSMesaGetProcAddress(\\\"%s\\\") found nothing; expected a GL 2.0 library\\n\", name);\n"
+                    "    return 0;\n}\n\n"
+                    "static int load_gl2(void) {\n";
+            for (const auto& fn : gl2_)
+                out_ += "    if (!(p_" + fn + " = (" + proc_type(fn) + ")(void (*)(void))OSMesaGetProcAddress(\"" + fn +
+                        "\"))) return missing(\"" + fn + "\");\n";
+            out_ += "    return 1;\n}\n\n";
+            out_ += "/* The stream's shader and program names (its \"ret\" values) as this GL names them. */\n"
+                    "static GLuint object[" + std::to_string(max_object_ + 1) + "];\n\n";
+            if (gl2_.count("glGetShaderiv"))
+                out_ += "/* Not calls of the stream: a shader that does not compile is reported, as ffconform does. */\n"
+                        "static void check_shader(GLuint shader) {\n"
+                        "    GLint ok = GL_FALSE;\n    p_glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);\n"
+                        "    if (!ok) {\n        char log[2048] = {0};\n"
+                        "        p_glGetShaderInfoLog(shader, sizeof log, NULL, log);\n"
+                        "        fprintf(stderr, \"a shader did not compile: %s\\n\", log);\n    }\n}\n\n";
+            if (gl2_.count("glGetProgramiv"))
+                out_ += "static void check_program(GLuint program) {\n"
+                        "    GLint ok = GL_FALSE;\n    p_glGetProgramiv(program, GL_LINK_STATUS, &ok);\n"
+                        "    if (!ok) {\n        char log[2048] = {0};\n"
+                        "        p_glGetProgramInfoLog(program, sizeof log, NULL, log);\n"
+                        "        fprintf(stderr, \"a program did not link: %s\\n\", log);\n    }\n}\n\n";
+        }
+    }
+
+    static std::string proc_type(std::string fn) {
+        std::string upper;
+        for (char c : fn) upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+        return "PFN" + upper + "PROC";
+    }
+
+    // Runs of per-vertex calls long enough for a table: [begin, end) indices into the stream's calls.
+    void find_runs() {
+        for (std::size_t k = 0; k < s_.calls.size();) {
+            if (!is_vertex_call(s_.calls[k].id)) {
+                ++k;
+                continue;
+            }
+            std::size_t e = k;
+            while (e < s_.calls.size() && is_vertex_call(s_.calls[e].id)) ++e;
+            if (e - k >= kTableRun) runs_.push_back({k, e});
+            k = e;
+        }
+    }
+
+    void tables() {
+        find_runs();
+        if (runs_.empty()) return;
+        out_ += "/* Per-vertex calls as data: issue() makes each row's call, in order (a row's unused values are 0). */\n"
+                "enum vertex_op { COLOR4F, NORMAL3F, VERTEX3F, VERTEX4F };\n"
+                "struct vertex_call {\n    enum vertex_op op;\n    GLfloat v[4];\n};\n\n"
+                "static void issue(const struct vertex_call *calls, size_t count) {\n"
+                "    for (size_t i = 0; i < count; ++i) {\n"
+                "        const GLfloat *v = calls[i].v;\n"
+                "        switch (calls[i].op) {\n"
+                "        case COLOR4F: glColor4f(v[0], v[1], v[2], v[3]); break;\n"
+                "        case NORMAL3F: glNormal3f(v[0], v[1], v[2]); break;\n"
+                "        case VERTEX3F: glVertex3f(v[0], v[1], v[2]); break;\n"
+                "        case VERTEX4F: glVertex4f(v[0], v[1], v[2], v[3]); break;\n"
+                "        }\n    }\n}\n\n";
+        for (std::size_t r = 0; r < runs_.size(); ++r) {
+            out_ += "/* Stream lines " + line_of(runs_[r].first) + "-" + line_of(runs_[r].second - 1) + ". */\n";
+            out_ += "static const struct vertex_call calls" + std::to_string(r + 1) + "[] = {\n";
+            for (std::size_t k = runs_[r].first; k < runs_[r].second; ++k) {
+                const Call& c = s_.calls[k];
+                static const char* ops[] = {"COLOR4F", "NORMAL3F", "VERTEX3F", "VERTEX4F"};
+                const int op = c.id == CallId::Color4f ? 0 : c.id == CallId::Normal3f ? 1 : c.id == CallId::Vertex3f ? 2 : 3;
+                out_ += std::string("    {") + ops[op] + ", {";
+                for (std::size_t a = 0; a < c.args.size(); ++a)
+                    out_ += (a ? ", " : "") + c_float(std::get<float>(c.args[a]));
+                out_ += "}},\n";
+            }
+            out_ += "};\n\n";
+        }
+    }
+
+    std::string object(const Arg& a) const {
+        const auto v = std::get<std::int64_t>(a);
+        if (v == 0) return "0";
+        // A name the stream created maps to this GL's; any other is passed as written (an illegal call's).
+        for (const Call& c : s_.calls)
+            if (c.ret && *c.ret == v) return "object[" + std::to_string(v) + "]";
+        return std::to_string(v) + "u";
+    }
+
+    std::string argument(const Call& c, std::size_t k) const {
+        const Param p = call_info(c.id).params[k];
+        const Arg& a = c.args[k];
+        switch (p) {
+        case Param::Enum: return c_enum(c.id, std::get<std::int64_t>(a));
+        case Param::Bitfield: return c_bitfield(std::get<std::int64_t>(a));
+        case Param::Int: {
+            const auto v = std::get<std::int64_t>(a);
+            if (c.id == CallId::LightModeli && k == 1 && !enum_name(v).empty() && v > 1) return enum_name(v);
+            return c_int(v);
+        }
+        case Param::UInt: return std::to_string(std::get<std::int64_t>(a)) + "u";
+        case Param::Float: return c_float(std::get<float>(a));
+        case Param::Double: return c_double(std::get<double>(a));
+        case Param::Object: return object(a);
+        case Param::Floats:
+        case Param::Strings:
+        case Param::IntsOrNull: return "v"; // declared by statement()
+        }
+        return "0";
+    }
+
+    // One call as a C statement (a block when it needs an array).
+    std::string statement(const Call& c) const {
+        const CallInfo& info = call_info(c.id);
+        const std::string fn = c.id >= CallId::CreateShader ? "p_" + std::string(info.name) : std::string(info.name);
+        std::string decl;
+        std::vector<std::string> args;
+        for (std::size_t k = 0; k < c.args.size(); ++k) {
+            const Param p = info.params[k];
+            if (p == Param::Floats) {
+                const auto& v = std::get<std::vector<float>>(c.args[k]);
+                decl += "static const GLfloat v[" + std::to_string(std::max(v.size(), pointer_floats(c.id))) + "] = {";
+                for (std::size_t i = 0; i < v.size(); ++i) decl += (i ? ", " : "") + c_float(v[i]);
+                if (v.empty()) decl += "0";
+                decl += "}; ";
+                args.push_back("v");
+            } else if (p == Param::Strings) {
+                const auto& v = std::get<std::vector<std::string>>(c.args[k]);
+                decl += "static const char *const s[] = {\n";
+                for (const auto& text : v) decl += "        " + c_string(text, "        ") + ",\n";
+                if (v.empty()) decl += "        NULL,\n";
+                decl += "    };\n    ";
+                args.push_back("s");
+            } else if (p == Param::IntsOrNull) {
+                if (const auto* v = std::get_if<std::vector<std::int64_t>>(&c.args[k]); v && !v->empty()) {
+                    decl += "static const GLint n[] = {";
+                    for (std::size_t i = 0; i < v->size(); ++i) decl += (i ? ", " : "") + c_int((*v)[i]);
+                    decl += "}; ";
+                    args.push_back("n");
+                } else {
+                    args.push_back("NULL");
+                }
+            } else {
+                args.push_back(argument(c, k));
+            }
+        }
+        std::string call = fn + "(";
+        for (std::size_t k = 0; k < args.size(); ++k) call += (k ? ", " : "") + args[k];
+        call += ")";
+        if (c.ret) call = "object[" + std::to_string(*c.ret) + "] = " + call;
+        call += ";";
+        if (c.id == CallId::CompileShader) call += " check_shader(" + args[0] + ");";
+        if (c.id == CallId::LinkProgram) call += " check_program(" + args[0] + ");";
+        if (decl.empty()) return "    " + call + "\n";
+        if (decl.find('\n') != std::string::npos) return "    {\n    " + decl + call + "\n    }\n";
+        return "    { " + decl + call + " }\n";
+    }
+
+    void frame() {
+        out_ += "/* The frame: every call of the stream, in order (stream line numbers in the comments). */\n"
+                "static void frame(void) {\n";
+        std::size_t run = 0;
+        int depth = 0; // inside glBegin/glEnd
+        for (std::size_t k = 0; k < s_.calls.size(); ++k) {
+            if (run < runs_.size() && runs_[run].first == k) {
+                const std::size_t count = runs_[run].second - runs_[run].first;
+                out_ += std::string(depth ? "    " : "") + "    issue(calls" + std::to_string(run + 1) +
+                        ", sizeof calls" + std::to_string(run + 1) + " / sizeof calls" + std::to_string(run + 1) +
+                        "[0]); /* lines " + line_of(k) + "-" + line_of(runs_[run].second - 1) + ": " +
+                        std::to_string(count) + " calls */\n";
+                k = runs_[run].second - 1;
+                ++run;
+                continue;
+            }
+            const Call& c = s_.calls[k];
+            if (c.id == CallId::End && depth) --depth;
+            std::string st = statement(c);
+            if (depth) st = "    " + st;
+            out_ += st;
+            if (c.id == CallId::Begin) ++depth;
+        }
+        out_ += "}\n\n";
+    }
+
+    void tail() {
+        out_ += "/* The frame as a binary PPM, rows top-down (OSMesa's buffer holds the bottom row first). */\n"
+                "static int write_ppm(const char *path, const unsigned char *rgba) {\n"
+                "    FILE *file = fopen(path, \"wb\");\n"
+                "    if (!file) return 0;\n"
+                "    fprintf(file, \"P6\\n%d %d\\n255\\n\", WIDTH, HEIGHT);\n"
+                "    for (int y = HEIGHT - 1; y >= 0; --y)\n"
+                "        for (int x = 0; x < WIDTH; ++x)\n"
+                "            fwrite(rgba + 4 * ((size_t)y * WIDTH + x), 1, 3, file);\n"
+                "    return fclose(file) == 0;\n"
+                "}\n\n"
+                "int main(int argc, char **argv) {\n"
+                "    const char *path = argc > 1 ? argv[1] : " +
+                c_string(ppm_, "") +
+                ";\n"
+                "    OSMesaContext context = OSMesaCreateContextExt(OSMESA_RGBA, " +
+                std::to_string(s_.header.depth_bits) + ", " + std::to_string(s_.header.stencil_bits) +
+                ", 0, NULL);\n"
+                "    if (!context) {\n"
+                "        fprintf(stderr, \"OSMesaCreateContextExt(OSMESA_RGBA, " +
+                std::to_string(s_.header.depth_bits) + ", " + std::to_string(s_.header.stencil_bits) +
+                ", 0, NULL) failed\\n\");\n"
+                "        return 1;\n    }\n"
+                "    unsigned char *buffer = calloc((size_t)WIDTH * HEIGHT, 4);\n"
+                "    if (!buffer || !OSMesaMakeCurrent(context, buffer, GL_UNSIGNED_BYTE, WIDTH, HEIGHT)) {\n"
+                "        fprintf(stderr, \"OSMesaMakeCurrent failed on a %dx%d RGBA8 buffer\\n\", WIDTH, HEIGHT);\n"
+                "        return 1;\n    }\n";
+        if (!gl2_.empty()) out_ += "    if (!load_gl2()) return 1;\n";
+        out_ += "    frame(); /* ends with glFinish: the buffer holds the frame */\n"
+                "    GLenum error = glGetError();\n"
+                "    if (error != GL_NO_ERROR) fprintf(stderr, \"GL error 0x%04X after the frame\\n\", error);\n"
+                "    if (!write_ppm(path, buffer)) {\n"
+                "        fprintf(stderr, \"cannot write %s\\n\", path);\n"
+                "        return 1;\n    }\n"
+                "    OSMesaDestroyContext(context);\n"
+                "    free(buffer);\n"
+                "    return 0;\n}\n";
+    }
+
+    const Stream& s_;
+    std::string ppm_;
+    std::set<std::string> gl2_; // the GL 2.0 entry points the program loads
+    std::uint64_t max_object_ = 0;
+    std::vector<std::pair<std::size_t, std::size_t>> runs_;
+    std::string out_;
+};
+
+} // namespace
+
+std::string write_c_program(const Stream& stream, const std::string& default_ppm) {
+    return CWriter(stream, default_ppm).write();
+}
+
+} // namespace ffc::calls
