@@ -291,3 +291,39 @@ add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
 ffconform_add_test_program(test_calls SOURCES test_calls.cpp LIBS ffconform_app)
 target_compile_definitions(test_calls PRIVATE FFCONFORM_WORKER="$<TARGET_FILE:ffconform-worker>")
 add_dependencies(test_calls ffconform-worker ffshim_osmesa)
+
+# `ffconform export`: every default-suite case's C program built with cc (ccache-wrapped where found, so a rerun
+# compiles nothing) and run on Mesa llvmpipe against the reference's frame: release-only (the build of 149
+# programs); the programs on the shim's drop-in library through LD_LIBRARY_PATH; the CLI's outputs and errors.
+find_program(FFCONFORM_CCACHE ccache)
+set(export_cc cc)
+if(FFCONFORM_CCACHE)
+  set(export_cc "${FFCONFORM_CCACHE} cc")
+endif()
+include(CheckLinkerFlag)
+check_linker_flag(C "-fuse-ld=gold" FFCONFORM_CC_HAS_GOLD)
+set(export_ldflags "")
+if(FFCONFORM_CC_HAS_GOLD)
+  set(export_ldflags "-fuse-ld=gold")
+endif()
+add_executable(test_export test_export.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+target_link_libraries(test_export PRIVATE Catch2::Catch2 ffconform_app nlohmann_json::nlohmann_json)
+target_compile_definitions(test_export PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}" FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>"
+  FFCONFORM_EXPORT_CC="${export_cc}" FFCONFORM_EXPORT_LDFLAGS="${export_ldflags}")
+add_dependencies(test_export ffconform ffshim_osmesa)
+foreach(entry IN ITEMS "mesa:every default-suite program writes the reference's frame:release-only"
+                       "shim:a program runs on the shim's libOSMesa.so.8:" "cli:the CLI's outputs and errors:")
+  string(REPLACE ":" ";" entry "${entry}")
+  list(GET entry 0 tag)
+  list(GET entry 1 title)
+  list(LENGTH entry fields)
+  add_test(NAME "test_export: ${title}" COMMAND test_export "[export][${tag}]")
+  set_tests_properties("test_export: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "export")
+  if(fields GREATER 2)
+    list(GET entry 2 label)
+    if(label)
+      set_tests_properties("test_export: ${title}" PROPERTIES LABELS "export;${label}")
+    endif()
+  endif()
+endforeach()

@@ -214,31 +214,35 @@ class CWriter {
     void tables() {
         find_runs();
         if (runs_.empty()) return;
-        out_ += "/* Per-vertex calls as data: issue() makes each row's call, in order (a row's unused values are 0). */\n"
-                "enum vertex_op { COLOR4F, NORMAL3F, VERTEX3F, VERTEX4F };\n"
-                "struct vertex_call {\n    enum vertex_op op;\n    GLfloat v[4];\n};\n\n"
-                "static void issue(const struct vertex_call *calls, size_t count) {\n"
-                "    for (size_t i = 0; i < count; ++i) {\n"
-                "        const GLfloat *v = calls[i].v;\n"
-                "        switch (calls[i].op) {\n"
-                "        case COLOR4F: glColor4f(v[0], v[1], v[2], v[3]); break;\n"
-                "        case NORMAL3F: glNormal3f(v[0], v[1], v[2]); break;\n"
-                "        case VERTEX3F: glVertex3f(v[0], v[1], v[2]); break;\n"
-                "        case VERTEX4F: glVertex4f(v[0], v[1], v[2], v[3]); break;\n"
+        // One letter per call and the calls' arguments in one array: as data, a mesh's thousands of calls compile
+        // in a fraction of the time they take as statements.
+        out_ += "/* Per-vertex calls as data: issue() makes one call per letter of `ops`, in order, taking its arguments\n"
+                " * from `args`: c glColor4f (4), n glNormal3f (3), v glVertex3f (3), w glVertex4f (4). */\n"
+                "static void issue(const char *ops, const GLfloat *v) {\n"
+                "    for (; *ops; ++ops) {\n"
+                "        switch (*ops) {\n"
+                "        case 'c': glColor4f(v[0], v[1], v[2], v[3]); v += 4; break;\n"
+                "        case 'n': glNormal3f(v[0], v[1], v[2]); v += 3; break;\n"
+                "        case 'v': glVertex3f(v[0], v[1], v[2]); v += 3; break;\n"
+                "        case 'w': glVertex4f(v[0], v[1], v[2], v[3]); v += 4; break;\n"
                 "        }\n    }\n}\n\n";
         for (std::size_t r = 0; r < runs_.size(); ++r) {
+            const std::string n = std::to_string(r + 1);
             out_ += "/* Stream lines " + line_of(runs_[r].first) + "-" + line_of(runs_[r].second - 1) + ". */\n";
-            out_ += "static const struct vertex_call calls" + std::to_string(r + 1) + "[] = {\n";
+            std::string ops, args;
+            std::size_t on_line = 0;
             for (std::size_t k = runs_[r].first; k < runs_[r].second; ++k) {
                 const Call& c = s_.calls[k];
-                static const char* ops[] = {"COLOR4F", "NORMAL3F", "VERTEX3F", "VERTEX4F"};
-                const int op = c.id == CallId::Color4f ? 0 : c.id == CallId::Normal3f ? 1 : c.id == CallId::Vertex3f ? 2 : 3;
-                out_ += std::string("    {") + ops[op] + ", {";
-                for (std::size_t a = 0; a < c.args.size(); ++a)
-                    out_ += (a ? ", " : "") + c_float(std::get<float>(c.args[a]));
-                out_ += "}},\n";
+                ops += c.id == CallId::Color4f ? 'c' : c.id == CallId::Normal3f ? 'n' : c.id == CallId::Vertex3f ? 'v' : 'w';
+                if ((k - runs_[r].first + 1) % 96 == 0 && k + 1 < runs_[r].second) ops += "\"\n    \"";
+                for (const Arg& a : c.args) {
+                    args += (on_line ? " " : "    ") + c_float(std::get<float>(a)) + ",";
+                    if (++on_line == 12) args += "\n", on_line = 0;
+                }
             }
-            out_ += "};\n\n";
+            if (on_line) args += "\n";
+            out_ += "static const char ops" + n + "[] =\n    \"" + ops + "\";\n";
+            out_ += "static const GLfloat args" + n + "[] = {\n" + args + "};\n\n";
         }
     }
 
@@ -328,10 +332,9 @@ class CWriter {
         for (std::size_t k = 0; k < s_.calls.size(); ++k) {
             if (run < runs_.size() && runs_[run].first == k) {
                 const std::size_t count = runs_[run].second - runs_[run].first;
-                out_ += std::string(depth ? "    " : "") + "    issue(calls" + std::to_string(run + 1) +
-                        ", sizeof calls" + std::to_string(run + 1) + " / sizeof calls" + std::to_string(run + 1) +
-                        "[0]); /* lines " + line_of(k) + "-" + line_of(runs_[run].second - 1) + ": " +
-                        std::to_string(count) + " calls */\n";
+                out_ += std::string(depth ? "    " : "") + "    issue(ops" + std::to_string(run + 1) + ", args" +
+                        std::to_string(run + 1) + "); /* stream lines " + line_of(k) + "-" +
+                        line_of(runs_[run].second - 1) + ": " + std::to_string(count) + " calls */\n";
                 k = runs_[run].second - 1;
                 ++run;
                 continue;
