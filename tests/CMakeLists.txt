@@ -288,9 +288,26 @@ add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
 
 # The call stream (issue 15, item 4: docs/calls.md): record, text, parse, execute on the shim and on Mesa, parse
 # errors, illegal calls on worker processes of both sides.
-ffconform_add_test_program(test_calls SOURCES test_calls.cpp LIBS ffconform_app)
-target_compile_definitions(test_calls PRIVATE FFCONFORM_WORKER="$<TARGET_FILE:ffconform-worker>")
+# Registered by tag, so the three that stream the whole default suite (6 to 11 s each in release) can be
+# release-only: the sanitizer workflow runs the same code on a sample of four cases.
+add_executable(test_calls test_calls.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+target_link_libraries(test_calls PRIVATE Catch2::Catch2 ffconform_app)
+target_compile_definitions(test_calls PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FFCONFORM_WORKER="$<TARGET_FILE:ffconform-worker>")
 add_dependencies(test_calls ffconform-worker ffshim_osmesa)
+foreach(entry IN ITEMS "roundtrip:every default-suite stream reads back as itself:release-only"
+                       "mesa:every default-suite stream executes on Mesa as the reference renders:release-only"
+                       "shim:every default-suite stream executes on the shim as replayed:release-only"
+                       "sample:a sample of streams round-trips and executes on the shim:"
+                       "floats:floats are shortest round-trip text:" "errors:bad streams are refused with line and column:"
+                       "worker:illegal calls on workers of both sides give the same errors:")
+  string(REPLACE ":" ";" entry "${entry}")
+  list(GET entry 0 tag)
+  list(GET entry 1 title)
+  list(GET entry 2 label)
+  add_test(NAME "test_calls: ${title}" COMMAND test_calls "[calls][${tag}]")
+  set_tests_properties("test_calls: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "calls;${label}")
+endforeach()
 
 # `ffconform export`: every default-suite case's C program built with cc (ccache-wrapped where found, so a rerun
 # compiles nothing) and run on Mesa llvmpipe against the reference's frame: release-only (the build of 149
@@ -317,13 +334,7 @@ foreach(entry IN ITEMS "mesa:every default-suite program writes the reference's 
   string(REPLACE ":" ";" entry "${entry}")
   list(GET entry 0 tag)
   list(GET entry 1 title)
-  list(LENGTH entry fields)
+  list(GET entry 2 label)
   add_test(NAME "test_export: ${title}" COMMAND test_export "[export][${tag}]")
-  set_tests_properties("test_export: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "export")
-  if(fields GREATER 2)
-    list(GET entry 2 label)
-    if(label)
-      set_tests_properties("test_export: ${title}" PROPERTIES LABELS "export;${label}")
-    endif()
-  endif()
+  set_tests_properties("test_export: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "export;${label}")
 endforeach()

@@ -82,7 +82,7 @@ std::string parse_error(const std::string& text) {
 } // namespace
 
 TEST_CASE("Every default-suite case's call stream reads back as itself: text, parse and text again are the same",
-          "[calls]") {
+          "[calls][roundtrip]") {
     const auto cases = default_suite();
     REQUIRE(cases.size() >= 100);
     std::size_t with_glsl = 0;
@@ -103,7 +103,7 @@ TEST_CASE("Every default-suite case's call stream reads back as itself: text, pa
     CHECK(with_glsl > 0);
 }
 
-TEST_CASE("Floats are written as the shortest text that reads back as the same float, extremes included", "[calls]") {
+TEST_CASE("Floats are written as the shortest text that reads back as the same float, extremes included", "[calls][floats]") {
     const float values[] = {0.1f, 1.0f / 3.0f, -0.0f, 1e-45f, 3.4028235e38f, 16777217.0f, 0.05f};
     for (float v : values) {
         CAPTURE(v);
@@ -135,7 +135,7 @@ TEST_CASE("A call stream executed on the shim renders the same frame as replay_c
     check_executes_as_replayed("shim:llvmpipe", false);
 }
 
-TEST_CASE("A stream with an unknown call or a bad argument is refused with its line and column", "[calls]") {
+TEST_CASE("A stream with an unknown call or a bad argument is refused with its line and column", "[calls][errors]") {
     CHECK(parse_error(stream_of("{\"call\":\"glEnable\",\"args\":[\"GL_LIGHTING\"]}\n{\"call\":\"glFrobnicate\",\"args\":[]}\n")) ==
           "bad.calls:3:9: error: unknown call \"glFrobnicate\"; expected a GL call of ffconform-calls/1 (docs/calls.md, "
           "\"Calls\"): a reader issues no call it does not know");
@@ -212,4 +212,36 @@ TEST_CASE("A stream of illegal calls runs on workers of both sides, with the sam
     }
     CHECK(frames[0].rgba8 == frames[1].rgba8);
     CHECK(frames[0].coverage == frames[1].coverage);
+}
+
+TEST_CASE("A few cases' streams round-trip and execute on the shim as replayed (the sanitizer build's sample)",
+          "[calls][sample]") {
+    const auto cases = default_suite();
+    auto shim = open_backend("shim:llvmpipe");
+    std::size_t checked = 0;
+    for (const char* prefix : {"spot/", "attenuation/", "two_side", "phong/"})
+        for (const Case& c : cases) {
+            if (c.id.rfind(prefix, 0) != 0) continue;
+            CAPTURE(c.id);
+            auto recorded = record_case_stream(*c.scene);
+            REQUIRE(recorded);
+            const std::string text = calls::write_stream(*recorded);
+            auto parsed = calls::parse_stream(text, c.id);
+            REQUIRE(parsed);
+            CHECK(calls::write_stream(*parsed) == text);
+            if (!is_phong(*c.scene)) { // the shim has no GLSL (see above)
+                auto replayed = shim->render(*c.scene);
+                REQUIRE(replayed);
+                Image executed = blank_image(c.width, c.height);
+                std::vector<GLenum> errors;
+                REQUIRE(shim->execute_into(*parsed, true, executed, errors));
+                CHECK(same_frame(executed, *replayed));
+                CHECK(std::count_if(errors.begin(), errors.end(), [](GLenum e) {
+                          return e != GL_NO_ERROR && e != calls::kErrorNotChecked;
+                      }) == 0);
+            }
+            ++checked;
+            break;
+        }
+    CHECK(checked == 4);
 }
