@@ -209,6 +209,24 @@ TEST_CASE("A stream of illegal calls runs on workers of both sides, with the sam
         CallStreamOutcome again = render_call_stream_on_worker(side, 0, stream, options);
         REQUIRE(again.frame.kind == RenderOutcome::Kind::ok);
         CHECK(same_frame(again.frame.image, image));
+        // A stream that leaves matrices pushed, lighting on and a glBegin open leaves nothing behind: a case
+        // renders after it as on a fresh worker.
+        const std::string leaky = stream_of(
+            "{\"call\":\"glMatrixMode\",\"args\":[\"GL_PROJECTION\"]}\n{\"call\":\"glPushMatrix\",\"args\":[]}\n"
+            "{\"call\":\"glScalef\",\"args\":[0.5,0.5,0.5]}\n{\"call\":\"glMatrixMode\",\"args\":[\"GL_MODELVIEW\"]}\n"
+            "{\"call\":\"glPushMatrix\",\"args\":[]}\n{\"call\":\"glPushMatrix\",\"args\":[]}\n"
+            "{\"call\":\"glRotatef\",\"args\":[30,0,0,1]}\n{\"call\":\"glEnable\",\"args\":[\"GL_LIGHTING\"]}\n"
+            "{\"call\":\"glBegin\",\"args\":[\"GL_TRIANGLES\"]}\n{\"call\":\"glVertex3f\",\"args\":[0,0,0]}\n");
+        REQUIRE(render_call_stream_on_worker(side, 0, leaky, options).frame.kind == RenderOutcome::Kind::ok);
+        const auto suite = default_suite();
+        const Case& spot = suite.front();
+        RenderOutcome after = render_on_worker(side, 0, spot.canonical, spot.width, spot.height, options);
+        Side fresh = side_for_one_case(side);
+        RenderOutcome alone = render_on_worker(fresh, 0, spot.canonical, spot.width, spot.height, options);
+        INFO(after.message);
+        REQUIRE(after.kind == RenderOutcome::Kind::ok);
+        REQUIRE(alone.kind == RenderOutcome::Kind::ok);
+        CHECK(same_frame(after.image, alone.image));
     }
     CHECK(frames[0].rgba8 == frames[1].rgba8);
     CHECK(frames[0].coverage == frames[1].coverage);
