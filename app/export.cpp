@@ -44,23 +44,29 @@ std::string ppm_name(const std::string& id) {
 } // namespace
 
 int export_command(const ExportOptions& options) {
+    // One line in the house form, "INPUT: error: what was wrong, the bad value quoted, and what would be right".
     if (options.format != "c" && options.format != "calls")
-        return fail("export: --format " + (options.format.empty() ? std::string("is missing") : "\"" + options.format + "\" is not one export writes") +
-                    "; expected --format c (a C program) or --format calls (the call stream)");
+        return fail(options.format.empty()
+                        ? "export: error: no --format; expected --format c (a C program) or --format calls (the call stream)"
+                        : "--format: error: \"" + options.format + "\" is not a format export writes; expected c (a C "
+                                                                "program) or calls (the call stream)");
     auto selection = select_cases(options.inputs, {}, std::nullopt);
     if (!selection) return fail(selection.error().message);
     const auto& cases = selection->cases;
+    const std::string inputs = options.inputs.size() == 1 ? options.inputs[0] : "the inputs";
     const Case* chosen = nullptr;
     for (const auto& c : cases)
         if (options.id.empty() ? cases.size() == 1 : c.id == options.id) chosen = &c;
     if (!chosen && options.id.empty())
-        return fail("export: the inputs hold " + std::to_string(cases.size()) + " cases; expected --case ID naming one: " +
+        return fail(inputs + ": error: holds " + std::to_string(cases.size()) +
+                    " cases and export writes one; expected --case ID naming one: " + some_ids(cases));
+    if (!chosen)
+        return fail("--case: error: \"" + options.id + "\" is no case of " + inputs + "; expected one of " +
                     some_ids(cases));
-    if (!chosen) return fail("export: --case \"" + options.id + "\": no such case; expected one of " + some_ids(cases));
     if (!options.output.empty()) {
         std::error_code ec;
         if (std::filesystem::equivalent(options.output, chosen->source, ec))
-            return fail("export: -o \"" + options.output + "\" is the scene file itself; expected another file");
+            return fail("-o: error: \"" + options.output + "\" is the scene file itself; expected another file");
     }
 
     calls::Header header;

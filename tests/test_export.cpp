@@ -162,20 +162,22 @@ TEST_CASE("export writes the call stream or the C program to stdout or atomicall
     auto several = ffc::test::run_ffconform("export " + shell_quote(spot) + " --format c");
     CHECK(several.exit_code == 2);
     CHECK(several.out.empty());
-    CHECK(several.err == "ffconform: export: the inputs hold 6 cases; expected --case ID naming one: "
-                         "spot/cutoff=15,exponent=0, spot/cutoff=15,exponent=8, spot/cutoff=30,exponent=0, "
+    CHECK(several.err == "ffconform: " + spot + ": error: holds 6 cases and export writes one; expected --case ID "
+                         "naming one: spot/cutoff=15,exponent=0, spot/cutoff=15,exponent=8, spot/cutoff=30,exponent=0, "
                          "spot/cutoff=30,exponent=8, ... (`ffconform list` prints all 6)\n");
     auto unknown = ffc::test::run_ffconform("export " + shell_quote(spot) + " --case spot/cutoff=99 --format c");
     CHECK(unknown.exit_code == 2);
-    CHECK(unknown.err.rfind("ffconform: export: --case \"spot/cutoff=99\": no such case; expected one of spot/cutoff=15,exponent=0, ", 0) == 0);
+    CHECK(unknown.err.rfind("ffconform: --case: error: \"spot/cutoff=99\" is no case of " + spot +
+                            "; expected one of spot/cutoff=15,exponent=0, ", 0) == 0);
     auto format = ffc::test::run_ffconform("export " + shell_quote(spot) + " --case spot/cutoff=30,exponent=8 --format png");
     CHECK(format.exit_code == 2);
-    CHECK(format.err == "ffconform: export: --format \"png\" is not one export writes; expected --format c (a C program) "
-                        "or --format calls (the call stream)\n");
+    CHECK(format.err == "ffconform: --format: error: \"png\" is not a format export writes; expected c (a C program) "
+                        "or calls (the call stream)\n");
     // The scene file is never the output.
     ffc::test::run_shell("cp " + shell_quote(spot) + " " + shell_quote(tmp / "spot.json"));
     auto self = ffc::test::run_ffconform("export " + shell_quote(tmp / "spot.json") +
                                          " --case spot/cutoff=30,exponent=8 --format calls -o " + shell_quote(tmp / "spot.json"));
     CHECK(self.exit_code == 2);
+    CHECK(self.err.rfind("ffconform: -o: error: ", 0) == 0);
     CHECK(read_text(tmp / "spot.json") == read_text(spot));
 }
