@@ -310,8 +310,10 @@ foreach(entry IN ITEMS "roundtrip:every default-suite stream reads back as itsel
 endforeach()
 
 # `ffconform export`: every default-suite case's C program built with cc (ccache-wrapped where found, so a rerun
-# compiles nothing) and run on Mesa llvmpipe against the reference's frame: release-only (the build of 149
-# programs); the programs on the shim's drop-in library through LD_LIBRARY_PATH; the CLI's outputs and errors.
+# compiles nothing) and run on Mesa llvmpipe against the reference's frame (measured on the shared 2-core VM at a
+# load of 14: 57 s with ccache warm, 4 min cold; release-only); programs on the shim's drop-in library through
+# LD_LIBRARY_PATH (release-only too: under the sanitizers the drop-in is instrumented and a plain C program cannot
+# load it); the CLI's outputs and errors.
 find_program(FFCONFORM_CCACHE ccache)
 set(export_cc cc)
 if(FFCONFORM_CCACHE)
@@ -330,7 +332,7 @@ target_compile_definitions(test_export PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_S
   FFCONFORM_EXPORT_CC="${export_cc}" FFCONFORM_EXPORT_LDFLAGS="${export_ldflags}")
 add_dependencies(test_export ffconform ffshim_osmesa)
 foreach(entry IN ITEMS "mesa:every default-suite program writes the reference's frame:release-only"
-                       "shim:a program runs on the shim's libOSMesa.so.8:" "cli:the CLI's outputs and errors:")
+                       "shim:a program runs on the shim's libOSMesa.so.8:release-only" "cli:the CLI's outputs and errors:")
   string(REPLACE ":" ";" entry "${entry}")
   list(GET entry 0 tag)
   list(GET entry 1 title)
