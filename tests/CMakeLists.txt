@@ -288,8 +288,8 @@ add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
 
 # The call stream (issue 15, item 4: docs/calls.md): record, text, parse, execute on the shim and on Mesa, parse
 # errors, illegal calls on worker processes of both sides.
-# Registered by tag, so the three that stream the whole default suite (6 to 11 s each in release) can be
-# release-only: the sanitizer workflow runs the same code on a sample of four cases.
+# Registered by tag, so the three that stream the whole default suite (17, 18 and 8.5 s in release, measured on the
+# shared 2-core VM at a load of 14) can be release-only: the sanitizer workflow runs the same code on a sample of four cases.
 add_executable(test_calls test_calls.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
 target_link_libraries(test_calls PRIVATE Catch2::Catch2 ffconform_app)
 target_compile_definitions(test_calls PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

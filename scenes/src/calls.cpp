@@ -682,7 +682,7 @@ class StreamParser {
         for (auto [key, out] : {std::pair<const char*, int*>{"width", &h.width}, {"height", &h.height}}) {
             const json::Value* x = v.find(key);
             if (!x) return fail(v.loc.column, std::string("the header has no \"") + key + "\"; expected the frame's size");
-            if (!integer(*x, 1, 16384, n, key)) return;
+            if (!integer(*x, 1, 4096, n, key)) return; // a scene's limit (its "size")
             *out = static_cast<int>(n);
         }
         const json::Value* context = v.find("context");
