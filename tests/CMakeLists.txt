@@ -312,6 +312,7 @@ catch_discover_tests(test_blame_perturb TEST_PREFIX "test_blame_perturb: "
 # Feedback and selection mode on the shim against Mesa in the same process, one program per Mesa driver.
 foreach(t IN ITEMS test_shim_feedback test_shim_feedback_softpipe)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
+endforeach()
 # The call stream (issue 15, item 4: docs/calls.md): record, text, parse, execute on the shim and on Mesa, parse
 # errors, illegal calls on worker processes of both sides.
 # Registered by tag, so the three that stream the whole default suite (17, 18 and 8.5 s in release, measured on the
