@@ -53,7 +53,9 @@ struct BlameEntry {
     // interpolation: the lit vertex colours agree), "clamped" (a colour saturated on one side hides the term)
     std::string term;
     double share = 0.0;   // of the case's error, 0..1; the entries of one case sum to 1 (within rounding)
-    double max_abs = 0.0; // the largest |ref - test| of the term's renders, float colour units
+    double max_abs = 0.0; // the largest difference of one pixel's channel that the entry stands for, float colour
+                          // units: |ref - test| of the term's renders as the light's factors let it through (of the
+                          // frames, for raster and clamped)
     bool operator==(const BlameEntry&) const = default;
 };
 // "GL_LIGHT1 spot: 91% of the error", "raster: 100% of the error": an entry (the top one) as the terminal line
