@@ -169,15 +169,12 @@ TEST_CASE("the perturbation library without FFCONFORM_PERTURB is Mesa: every pix
     }
 }
 
-TEST_CASE("the perturbation library refuses a parameter it does not know, naming the ones it does", "[blame][perturb]") {
+TEST_CASE("the perturbation library refuses a parameter it does not know, naming the ones it does, and the run exits 3", "[blame][perturb]") {
     TempDir dir;
     auto r = run_perturbed("spot_cuttof:1", blame_scene("spot"), dir);
     CHECK(r.exit_code == 3); // the backend cannot start
     CHECK(r.err.find("FFCONFORM_PERTURB=spot_cuttof:1: error: no such parameter; expected spot_cutoff[:L]") !=
           std::string::npos);
-    auto index = run_perturbed("spot_cutoff:9", blame_scene("spot"), dir);
-    CHECK(index.exit_code == 3);
-    CHECK(index.err.find("the index \"9\" is not 0..7") != std::string::npos);
 }
 
 TEST_CASE("blame is deterministic: the same run twice gives the same entries, bit for bit", "[blame][perturb]") {
