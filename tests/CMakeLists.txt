@@ -311,7 +311,7 @@ endforeach()
 
 # `ffconform export`: every default-suite case's C program built with cc (ccache-wrapped where found, so a rerun
 # compiles nothing) and run on Mesa llvmpipe against the reference's frame (measured on the shared 2-core VM at a
-# load of 14: 57 s with ccache warm, 4 min cold; release-only); programs on the shim's drop-in library through
+# load of 15: 51 s with ccache warm, 193 s cold; release-only); programs on the shim's drop-in library through
 # LD_LIBRARY_PATH (release-only too: under the sanitizers the drop-in is instrumented and a plain C program cannot
 # load it); the CLI's outputs and errors.
 find_program(FFCONFORM_CCACHE ccache)

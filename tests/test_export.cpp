@@ -70,7 +70,7 @@ std::string build_and_run(const std::vector<const Case*>& cases, const std::file
     const std::string script =
         "(cd " + shell_quote(dir.string()) +
         " && ls case_*.c | xargs -P 4 -n 4 sh -c 'for f; do b=${f%.c}; " FFCONFORM_EXPORT_CC
-        " -c -O0 -Wall -Wextra -Werror -o $b.o $f && cc " FFCONFORM_EXPORT_LDFLAGS " -o $b $b.o -lOSMesa || exit 255; "
+        " -c -O0 -std=c99 -pedantic -Wall -Wextra -Werror -o $b.o $f && cc " FFCONFORM_EXPORT_LDFLAGS " -o $b $b.o -lOSMesa || exit 255; "
         "done' sh"
         " && ls case_*.c | xargs -P 4 -n 8 sh -c 'for f; do b=${f%.c}; " + env +
         " ./$b || exit 255; done' sh)";

@@ -17,6 +17,7 @@ bool is_vertex_call(CallId id) {
 // A run of per-vertex calls this long or longer becomes a table the program walks (the same calls in the same
 // order): a mesh's thousands of calls compile in a fraction of the time as data than as statements.
 constexpr std::size_t kTableRun = 8;
+constexpr std::size_t kMaxRun = 4000;
 
 std::string c_float(float v) {
     const std::string t = float_text(v);
@@ -206,7 +207,10 @@ class CWriter {
             }
             std::size_t e = k;
             while (e < s_.calls.size() && is_vertex_call(s_.calls[e].id)) ++e;
-            if (e - k >= kTableRun) runs_.push_back({k, e});
+            if (e - k >= kTableRun)
+                // At most kMaxRun calls a table: its letters are one string literal, and ISO C asks compilers for
+                // 4095 characters (-pedantic warns beyond).
+                for (std::size_t b = k; b < e; b += kMaxRun) runs_.push_back({b, std::min(e, b + kMaxRun)});
             k = e;
         }
     }

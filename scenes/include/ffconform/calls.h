@@ -134,7 +134,7 @@ std::string double_text(double v);
 // The stream as a standalone C program (OSMesa and GL only): it issues exactly the stream's calls on an OSMesa
 // context of the header's size and writes the frame as a binary PPM (P6, rows top-down) to argv[1], by default
 // `default_ppm` ("" gives "frame.ppm"). GL 2.0 calls go through OSMesaGetProcAddress. `cc -o case case.c
-// -lOSMesa` builds it, warnings-clean with -Wall -Wextra; docs/calls.md, "As a C program".
+// -lOSMesa` builds it, warnings-clean with -std=c99 -pedantic -Wall -Wextra; docs/calls.md, "As a C program".
 std::string write_c_program(const Stream& stream, const std::string& default_ppm);
 
 // ---- recording -------------------------------------------------------------------------------------------
