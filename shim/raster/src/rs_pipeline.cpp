@@ -171,7 +171,8 @@ void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex
                     if (slot == FeedbackClipSlots::kSlots) return;
                     glm::vec4* held = dc.clip_slots->color[slot++];
                     ClipVertex& made = (*out)[out->size() - 1];
-                    for (int f = 0; f < 2; ++f) {
+                    const int faces = dc.state.two_side ? 2 : 1; // the back colours are outputs only then
+                    for (int f = 0; f < faces; ++f) {
                         if (dc.state.flat) made.color[f][0] = held[f];
                         else held[f] = made.color[f][0];
                     }
@@ -192,7 +193,7 @@ void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex
         // Mesa copies polygon vertex 0 into its next temporary vertex first (dup_vert).
         if (dc.clip_slots) {
             if (slot == FeedbackClipSlots::kSlots) return;
-            for (int f = 0; f < 2; ++f) dc.clip_slots->color[slot][f] = v2.color[f][0];
+            for (int f = 0; f < (dc.state.two_side ? 2 : 1); ++f) dc.clip_slots->color[slot][f] = v2.color[f][0];
             ++slot;
         }
     }
@@ -417,7 +418,7 @@ void feedback_line(const FeedbackDraw& d, const ClipVertex& v0, const ClipVertex
                 for (int w = 0; w < 2; ++w) n1.color[f][w] = v1.color[f][w];
     }
     // The clipped ends are Mesa's temporary vertices 0 and 1, their colours written (copy_flat when flat).
-    for (int f = 0; f < 2; ++f) {
+    for (int f = 0; f < (d.state.two_side ? 2 : 1); ++f) {
         if (v0.clipmask) d.clip_slots->color[0][f] = n0.color[f][0];
         if (v1.clipmask) d.clip_slots->color[1][f] = n1.color[f][0];
     }
