@@ -167,8 +167,7 @@ void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex
                 // Feedback: the new vertex is Mesa's next temporary vertex. Under flat shading draw_pipe_clip.c
                 // interpolates only the other attributes, so its colour is what that slot held (measured);
                 // drawing never reads it.
-                if (dc.clip_slots && !out->overflow && out->size() > 0) {
-                    if (slot == FeedbackClipSlots::kSlots) return;
+                if (dc.clip_slots && !out->overflow && out->size() > 0 && slot < FeedbackClipSlots::kSlots) {
                     glm::vec4* held = dc.clip_slots->color[slot++];
                     ClipVertex& made = (*out)[out->size() - 1];
                     const int faces = dc.state.two_side ? 2 : 1; // the back colours are outputs only then
@@ -191,8 +190,7 @@ void clip_triangle(const DrawContext& dc, const ClipVertex& v0, const ClipVertex
         for (int f = 0; f < 2; ++f)
             for (int w = 0; w < 2; ++w) (*in)[0].color[f][w] = v2.color[f][w];
         // Mesa copies polygon vertex 0 into its next temporary vertex first (dup_vert).
-        if (dc.clip_slots) {
-            if (slot == FeedbackClipSlots::kSlots) return;
+        if (dc.clip_slots && slot < FeedbackClipSlots::kSlots) {
             for (int f = 0; f < (dc.state.two_side ? 2 : 1); ++f) dc.clip_slots->color[slot][f] = v2.color[f][0];
             ++slot;
         }

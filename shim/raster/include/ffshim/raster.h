@@ -201,8 +201,12 @@ class FeedbackSink {
 // The primary colours Mesa's clip stage (draw_pipe_clip.c) leaves in its temporary vertices, which live as long as
 // the GL context. Under flat shading its interpolation skips the colours, so a vertex the clipper makes for a
 // triangle reports whatever its slot held (0 in a fresh context): what feedback reads. One per context.
+// Not modelled: where the back colours sit in Mesa's vertex changes with the vertex shader's outputs, so a slot's
+// back colours from a two-sided draw are kept only as colours (docs/mesa-facts.md, "Feedback and selection").
 struct FeedbackClipSlots {
-    static constexpr std::size_t kSlots = 12; // MAX_CLIPPED_VERTICES + 1
+    // Room for every vertex the clipper can make of one triangle (two per plane) and the copy of polygon vertex 0;
+    // Mesa allocates its temporary vertices in the same order, from the first.
+    static constexpr std::size_t kSlots = 2 * 6 + 1;
     glm::vec4 color[kSlots][2]{};             // [slot][face]: the front and back primary colours
 };
 
