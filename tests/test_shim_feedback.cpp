@@ -39,7 +39,7 @@ const bool kDriverSet = [] {
     X(LightModelfv) X(Materialf) X(Materialfv) X(Begin) X(End) X(Color4f) X(Normal3f) X(Vertex3f) X(Vertex4f)     \
     X(TexCoord2f) X(TexCoord4f) X(GetError) X(GetString) X(GetIntegerv) X(GetPointerv) X(GenLists) X(NewList)   \
     X(EndList) X(CallList) X(EnableClientState) X(VertexPointer) X(DrawArrays) X(RenderMode) X(FeedbackBuffer)    \
-    X(PassThrough) X(SelectBuffer) X(InitNames) X(PushName) X(PopName) X(LoadName)
+    X(PassThrough) X(SelectBuffer) X(InitNames) X(PushName) X(PopName) X(LoadName) X(Finish)
 
 struct Api {
 #define X(n) decltype(&gl##n) n = nullptr;
@@ -685,4 +685,70 @@ TEST_CASE("random primitives, states and feedback types are fed back and selecte
             log.error(what);
         }
     });
+}
+
+// The fact explain relies on (docs/mesa-facts.md, "Feedback and selection"): on this process's driver, the colour
+// Mesa's feedback reports for a lit vertex is the colour the driver renders for it. Each vertex is drawn as the
+// provoking vertex of a large flat-shaded triangle into the float buffer and the pixel just below it read back.
+TEST_CASE("Mesa's feedback colour of a lit vertex is the colour its driver renders, bit for bit", "[feedback][mesa]") {
+    Ctx mesa(false);
+    const Api& gl = mesa.gl;
+    std::mt19937 rng(22);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f), signed_unit(-1.0f, 1.0f);
+    gl.MatrixMode(GL_PROJECTION);
+    gl.Frustum(-1, 1, -1, 1, 1, 10);
+    gl.MatrixMode(GL_MODELVIEW);
+    gl.Translatef(0, 0, -3);
+    gl.Enable(GL_LIGHTING);
+    gl.ShadeModel(GL_FLAT);
+    int compared = 0, equal = 0;
+    for (int s = 0; s < 8; ++s) { // each state costs llvmpipe two JIT compiles (feedback's draw and its own)
+        for (int l = 0; l < 2; ++l) {
+            const GLenum L = GL_LIGHT0 + static_cast<GLenum>(l);
+            gl.Enable(L);
+            const float pos[4] = {signed_unit(rng) * 2, signed_unit(rng) * 2, unit(rng) * 4, unit(rng) < 0.3f ? 0.0f : 1.0f};
+            const float dif[4] = {unit(rng), unit(rng), unit(rng), 1}, spe[4] = {unit(rng), unit(rng), unit(rng), 1};
+            gl.Lightfv(L, GL_POSITION, pos);
+            gl.Lightfv(L, GL_DIFFUSE, dif);
+            gl.Lightfv(L, GL_SPECULAR, spe);
+            gl.Lightf(L, GL_SPOT_CUTOFF, unit(rng) < 0.4f ? 20 + 70 * unit(rng) : 180.0f);
+            const float dir[3] = {-pos[0], -pos[1], -pos[2] - 3};
+            gl.Lightfv(L, GL_SPOT_DIRECTION, dir);
+            gl.Lightf(L, GL_SPOT_EXPONENT, 20 * unit(rng));
+            gl.Lightf(L, GL_LINEAR_ATTENUATION, unit(rng) < 0.5f ? 0.3f * unit(rng) : 0.0f);
+        }
+        const float md[4] = {unit(rng), unit(rng), unit(rng), unit(rng)}, ms[4] = {unit(rng), unit(rng), unit(rng), 1};
+        gl.Materialfv(GL_FRONT, GL_DIFFUSE, md);
+        gl.Materialfv(GL_FRONT, GL_SPECULAR, ms);
+        gl.Materialf(GL_FRONT, GL_SHININESS, 100 * unit(rng));
+        gl.LightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, s % 3 == 1);
+        for (int v = 0; v < 6; ++v) {
+            const float p[3] = {1.4f * signed_unit(rng), 1.4f * signed_unit(rng), 0.5f * signed_unit(rng)};
+            const float n[3] = {signed_unit(rng), signed_unit(rng), unit(rng) + 0.2f};
+            float fb[8] = {};
+            gl.FeedbackBuffer(8, GL_3D_COLOR, fb);
+            gl.RenderMode(GL_FEEDBACK);
+            gl.Begin(GL_POINTS);
+            gl.Normal3f(n[0], n[1], n[2]);
+            gl.Vertex3f(p[0], p[1], p[2]);
+            gl.End();
+            REQUIRE(gl.RenderMode(GL_RENDER) == 8);
+            const int x = static_cast<int>(fb[1]), y = static_cast<int>(fb[2]) - 2;
+            if (x < 0 || x >= 64 || y < 0 || y >= 48) continue;
+            std::fill(mesa.buf.begin(), mesa.buf.end(), -1.0f);
+            gl.Begin(GL_TRIANGLES); // p provokes; the triangle covers the pixels just below it
+            gl.Normal3f(n[0], n[1], n[2]);
+            gl.Vertex3f(p[0] - 40, p[1] - 40, p[2]);
+            gl.Vertex3f(p[0] + 40, p[1] - 40, p[2]);
+            gl.Vertex3f(p[0], p[1], p[2]);
+            gl.End();
+            gl.Finish();
+            const float* px = &mesa.buf[(static_cast<std::size_t>(y) * 64 + static_cast<std::size_t>(x)) * 4];
+            ++compared;
+            equal += std::memcmp(px, fb + 4, 4 * sizeof(float)) == 0;
+        }
+    }
+    INFO(FFSHIM_FEEDBACK_DRIVER << ": " << equal << " of " << compared << " vertices equal");
+    REQUIRE(compared >= 24);
+    CHECK(equal == compared);
 }
