@@ -22,3 +22,6 @@ add_executable(ffconform-worker src/worker_main.cpp)
 target_link_libraries(ffconform-worker PRIVATE ffconform_worker)
 set_target_properties(ffconform-worker PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
+
+# Reduce (ffconform/reduce.h): delta debugging over the typed scene.
+target_sources(ffconform_evaluate PRIVATE src/reduce.cpp)

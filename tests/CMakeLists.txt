@@ -285,3 +285,6 @@ set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs;rel
 # whatever it did), and CTest runs each test by its name.
 add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
   "grep -n 'TEST_CASE(\"-' \"$1\"/*.cpp && exit 1; exit 0" sh ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Reduce (delta debugging over the typed scene) under synthetic predicates, and generated objects as triangles.
+ffconform_add_test_program(test_reduce SOURCES test_reduce.cpp LIBS ffconform_evaluate glm::glm)

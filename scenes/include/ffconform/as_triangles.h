@@ -1,0 +1,14 @@
+// A generated object (plane, sphere, cylinder, cone, torus, cube) as the "triangles" object that holds exactly
+// the triangles its generator makes: positions, normals and colours per vertex, its transform and colour. Replay
+// issues the same calls for both (the same glColor, glNormal and glVertex values in the same order), so a backend
+// draws the same frame; `reduce` uses it to cut a mesh below its generator's minimum tessellation.
+#pragma once
+
+#include "ffconform/scene.h"
+
+namespace ffc {
+
+// `object` itself when it is already a "triangles" object.
+scene::Object as_triangles(const scene::Object& object);
+
+} // namespace ffc
