@@ -15,3 +15,6 @@ add_dependencies(ffconform ffconform-worker)
 if(TARGET ffshim_osmesa)
   add_dependencies(ffconform ffshim_osmesa)
 endif()
+
+# `ffconform reduce` (app/reduce.cpp).
+target_sources(ffconform_app PRIVATE reduce.cpp)

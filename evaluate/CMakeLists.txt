@@ -24,4 +24,4 @@ set_target_properties(ffconform-worker PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
 
 # Reduce (ffconform/reduce.h): delta debugging over the typed scene.
-target_sources(ffconform_evaluate PRIVATE src/reduce.cpp)
+target_sources(ffconform_evaluate PRIVATE src/reduce.cpp src/reduce_case.cpp)

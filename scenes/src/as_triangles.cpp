@@ -23,4 +23,10 @@ scene::Object as_triangles(const scene::Object& object) {
     return out;
 }
 
+std::size_t triangle_count(const scene::Scene& scene) {
+    std::size_t n = 0;
+    for (const scene::Object& o : scene.objects) n += geometry::generate(o).triangle_count();
+    return n;
+}
+
 } // namespace ffc

@@ -6,9 +6,14 @@
 
 #include "ffconform/scene.h"
 
+#include <cstddef>
+
 namespace ffc {
 
 // `object` itself when it is already a "triangles" object.
 scene::Object as_triangles(const scene::Object& object);
+
+// The triangles replay draws for the scene's objects (the generators' counts, a "triangles" object's own).
+std::size_t triangle_count(const scene::Scene& scene);
 
 } // namespace ffc

@@ -1,0 +1,149 @@
+// `ffconform reduce`: choose the case, open both backends, reduce, write the scene file. The reduction is
+// evaluate/ (ffconform/reduce.h).
+#include "reduce.h"
+
+#include "run.h" // select_cases, exit codes
+
+#include "ffconform/as_triangles.h"
+#include "ffconform/reduce.h"
+#include "ffconform/report.h" // write_file_atomically
+
+#include <cstdio>
+#include <filesystem>
+#include <system_error>
+
+namespace ffc {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int fail(int code, const std::string& message) {
+    std::fprintf(stderr, "ffconform: %s\n", message.c_str());
+    return code;
+}
+
+// "1 light, 2 objects, 48 triangles, 64x64"
+std::string size_text(const scene::Scene& s) {
+    auto count = [](std::size_t n, const char* one, const char* many) {
+        return std::to_string(n) + " " + (n == 1 ? one : many);
+    };
+    return count(s.lights.size(), "light", "lights") + ", " + count(s.objects.size(), "object", "objects") + ", " +
+           count(triangle_count(s), "triangle", "triangles") + ", " + std::to_string(s.width) + "x" +
+           std::to_string(s.height);
+}
+
+// The output may be any file but the input (nor a folder, nor in a folder that does not exist): checked before
+// anything renders, so a reduction never ends in a file it cannot write.
+std::optional<std::string> output_problem(const std::string& output, const std::string& input, const Case& c) {
+    std::error_code ec;
+    const fs::path out(output);
+    if (fs::is_directory(out, ec)) return "-o \"" + output + "\" is a folder; expected a file name for the reduced scene";
+    for (const std::string& given : {input, c.source})
+        if (fs::exists(out, ec) && fs::exists(given, ec) && fs::equivalent(out, given, ec))
+            return "-o \"" + output + "\" is the input scene file " + given +
+                   ", which reduce never overwrites; expected another file name (small.json)";
+    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    if (!fs::is_directory(parent, ec))
+        return "-o \"" + output + "\": the folder " + parent.string() + " does not exist; expected a file in an existing folder";
+    return std::nullopt;
+}
+
+// Both sides' backends, started (their identities are reported) with one worker each.
+std::optional<int> open_sides(Side (&sides)[2], const ReduceCommandOptions& options) {
+    const std::string* names[2] = {&options.ref, &options.test};
+    for (int s = 0; s < 2; ++s) {
+        Side& side = sides[s];
+        side.label = s == 0 ? "ref" : "test";
+        side.cache_frames = false;
+        auto spec = parse_backend_name(*names[s]);
+        if (!spec) return fail(kExitBadInput, "--" + side.label + ": " + spec.error().message);
+        side.spec = *spec;
+        side.workers.push_back(std::make_unique<Worker>());
+        WorkerStart start = side.workers[0]->start(options.executable, side.spec.name, options.timeout_s);
+        if (!start.ok) return fail(start.bad_input ? kExitBadInput : kExitBackend, "--" + side.label + ": " + start.message);
+        side.identity = start.identity;
+    }
+    return std::nullopt;
+}
+
+Result<const Case*> choose_case(const std::vector<Case>& cases, const std::string& id) {
+    if (id.empty()) {
+        if (cases.size() == 1) return &cases[0];
+        return Error{"reduce: the input holds " + std::to_string(cases.size()) +
+                     " cases; name one with --case ID (`ffconform list` prints them)"};
+    }
+    for (const Case& c : cases)
+        if (c.id == id) return &c;
+    return Error{"reduce: --case \"" + id + "\": no such case in the input; `ffconform list` prints the ids"};
+}
+
+} // namespace
+
+int reduce_command(const ReduceCommandOptions& options) {
+    auto selection = select_cases({options.input}, {}, std::nullopt);
+    if (!selection) return fail(kExitBadInput, selection.error().message);
+    auto chosen = choose_case(selection->cases, options.id);
+    if (!chosen) return fail(kExitBadInput, chosen.error().message);
+    const Case& c = **chosen;
+    if (auto problem = output_problem(options.output, options.input, c)) return fail(kExitBadInput, *problem);
+
+    Side sides[2];
+    if (auto failed = open_sides(sides, options)) return *failed;
+    // The case itself first, as `run` judges it (no cache: a perturbed library's frames must not be another's).
+    const EvaluateOptions evaluate{options.ignore_knife_edge, 1.0 / 65536.0, options.ignore_knife_edge,
+                                   options.timeout_s, options.executable};
+    Image frames[2];
+    const RenderCache no_cache("", false);
+    const CaseResult first = evaluate_case(c, sides, 0, no_cache, evaluate, frames);
+    const std::string pair = sides[0].spec.name + " vs " + sides[1].spec.name;
+    switch (first.status) {
+    case CaseStatus::crash:
+    case CaseStatus::timeout:
+    case CaseStatus::error:
+        return fail(kExitBackend, c.id + ": error: " + first.failed_side + " could not render the case: " + first.message);
+    case CaseStatus::pass:
+    case CaseStatus::xpass:
+    case CaseStatus::unstable:
+        return fail(kExitFail, c.id + ": error: the case does not fail on " + pair +
+                                   " (within tolerance); nothing to reduce: expected a case out of tolerance");
+    case CaseStatus::fail:
+    case CaseStatus::xfail: break;
+    }
+
+    std::size_t tried = 0;
+    auto on_step = [&](const ReduceStep& step) {
+        if (step.change.find(" back to its generator") == std::string::npos &&
+            step.change.find("the frame differs") == std::string::npos)
+            ++tried;
+        if (options.quiet) return;
+        std::printf("[%zu] %s%s%s — %s\n", tried, step.change.c_str(), step.outcome.empty() ? "" : ": ",
+                    step.outcome.c_str(), step.kept ? "kept" : "dropped");
+        std::fflush(stdout);
+    };
+    std::printf("ffconform: reduce %s on %s (%s)\n", c.id.c_str(), pair.c_str(), size_text(*c.scene).c_str());
+    std::fflush(stdout);
+    auto reduced = reduce_case(c, sides, 0, evaluate, on_step, options.max_steps);
+    for (auto& side : sides)
+        for (auto& w : side.workers) w->stop();
+    if (!reduced) {
+        // Only a case that cannot be blamed or a backend's failure gets here (the case was seen failing).
+        return fail(kExitBackend, reduced.error().message);
+    }
+
+    scene::Scene small = reduced->scene;
+    const std::string suffix = "-reduced";
+    if (small.name.size() < suffix.size() || small.name.compare(small.name.size() - suffix.size(), suffix.size(), suffix))
+        small.name += suffix;
+    const std::string description = "Reduced by ffconform reduce from case \"" + c.id + "\" of " + c.source + " (" +
+                                    pair + "): fails with " + describe_blame(reduced->top) + ".";
+    if (auto written = write_file_atomically(options.output, scene_file_text(small, description)); !written)
+        return fail(kExitBadInput, written.error().message);
+    std::printf("ffconform: reduced %s to %s in %zu steps (%zu kept%s): %s -> %s\n", c.id.c_str(),
+                size_text(small).c_str(), reduced->steps, reduced->kept,
+                reduced->fixed_point ? "" : ", stopped at --max-steps", describe_blame(reduced->top).c_str(),
+                options.output.c_str());
+    return kExitPass;
+}
+
+} // namespace ffc
