@@ -2,6 +2,7 @@
 // orchestration only; the work is in core/, scenes/, reference/, compare/ and evaluate/.
 #include "bench.h"
 #include "curves.h"
+#include "reduce.h"
 #include "run.h"
 #include "ffconform/worker.h"
 
@@ -313,6 +314,29 @@ CLI::App* add_curves(CLI::App& app, CurvesOptions& curves, std::string& cpu_caps
     return cmd;
 }
 
+// --- reduce --------------------------------------------------------------------------------------------
+CLI::App* add_reduce(CLI::App& app, ReduceCommandOptions& f, std::string& cpu_caps) {
+    auto* cmd = app.add_subcommand("reduce", "Shrink a failing case to a small scene file that fails the same way "
+                                             "(the same top blame entry): delta debugging over the scene");
+    cmd->add_option("scene", f.input, "Scene file (or folder or built-in suite) that holds the case")->required();
+    cmd->add_option("--case", f.id, "The case id (needed when the input holds more than one)");
+    cmd->add_option("--ref", f.ref, "Reference backend")->capture_default_str();
+    cmd->add_option("--test", f.test, "Backend under test")->capture_default_str();
+    cmd->add_option("-o,--output", f.output, "The reduced scene file (written whole or not at all; never the input)")
+        ->required();
+    cmd->add_option("--max-steps", f.max_steps, "Candidates tried before the reduction stops where it is")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    cmd->add_option("--timeout", f.timeout_s, "Seconds one backend may take for one render before it is killed")
+        ->check(CLI::Range(0.1, 86400.0))
+        ->capture_default_str();
+    cmd->add_flag("--ignore-knife-edge", f.ignore_knife_edge,
+                  "Judge the tolerance without the knife-edge pixels, as run --ignore-knife-edge");
+    cmd->add_flag("--quiet,-q", f.quiet, "Print the first and last lines only, not each step");
+    cmd->add_option("--cpu-caps", cpu_caps, kCpuCapsHelp);
+    return cmd;
+}
+
 // The subcommands whose arguments are not CLI11's to parse: the worker side of a worker process, and `diff`
 // (idiff's single-dash long options, -fail 0.004, -o diff.png, parsed by compare/). nullopt for the others.
 std::optional<int> unparsed_subcommand(int argc, char** argv) {
@@ -358,6 +382,9 @@ int main(int argc, char** argv) {
     CLI::App* render_cmd = add_render(app, render, cpu_caps);
     CLI::App* bench_cmd = add_bench(app, bench, cpu_caps);
     CLI::App* curves_cmd = add_curves(app, curves, cpu_caps);
+    ReduceCommandOptions reduce;
+    reduce.executable = executable;
+    CLI::App* reduce_cmd = add_reduce(app, reduce, cpu_caps);
     app.add_subcommand("diff", "Compare two image files with idiff's options and exit codes (see `diff --help`)");
     try {
         app.parse(argc, argv);
@@ -377,6 +404,7 @@ int main(int argc, char** argv) {
         return bench_command(executable, bench.options);
     }
     if (curves_cmd->parsed()) return curves_command(curves);
+    if (reduce_cmd->parsed()) return reduce_command(reduce);
     if (render_cmd->parsed())
         return render_command(executable, render.inputs, render.id, render.backend, render.output, render.timeout_s);
     return kExitBadInput;

@@ -18,6 +18,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// "max 0 LSB, 0 of 4096 px differ, 0 coverage mismatches, tolerance 0 LSB, 0%": what `run` measured of the case.
+std::string measured(const CaseResult& r) {
+    char text[200];
+    std::snprintf(text, sizeof text, "max %d LSB, %lld of %lld px differ, %lld coverage mismatches; tolerance %d LSB, %g%%",
+                  r.metrics.max_abs_lsb, static_cast<long long>(r.metrics.pixels_differing),
+                  static_cast<long long>(r.metrics.pixels), static_cast<long long>(r.metrics.coverage_mismatch),
+                  r.tolerance.max_lsb, r.tolerance.max_percent);
+    return text;
+}
+
 int fail(int code, const std::string& message) {
     std::fprintf(stderr, "ffconform: %s\n", message.c_str());
     return code;
@@ -38,14 +48,15 @@ std::string size_text(const scene::Scene& s) {
 std::optional<std::string> output_problem(const std::string& output, const std::string& input, const Case& c) {
     std::error_code ec;
     const fs::path out(output);
-    if (fs::is_directory(out, ec)) return "-o \"" + output + "\" is a folder; expected a file name for the reduced scene";
+    const std::string at = "-o " + output + ": error: ";
+    if (fs::is_directory(out, ec)) return at + "a folder; expected a file name for the reduced scene (small.json)";
     for (const std::string& given : {input, c.source})
         if (fs::exists(out, ec) && fs::exists(given, ec) && fs::equivalent(out, given, ec))
-            return "-o \"" + output + "\" is the input scene file " + given +
-                   ", which reduce never overwrites; expected another file name (small.json)";
+            return at + "the input scene file \"" + given +
+                   "\", which reduce never overwrites; expected another file name (small.json)";
     const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
     if (!fs::is_directory(parent, ec))
-        return "-o \"" + output + "\": the folder " + parent.string() + " does not exist; expected a file in an existing folder";
+        return at + "the folder \"" + parent.string() + "\" does not exist; expected a file in an existing folder";
     return std::nullopt;
 }
 
@@ -67,15 +78,16 @@ std::optional<int> open_sides(Side (&sides)[2], const ReduceCommandOptions& opti
     return std::nullopt;
 }
 
-Result<const Case*> choose_case(const std::vector<Case>& cases, const std::string& id) {
+Result<const Case*> choose_case(const std::vector<Case>& cases, const std::string& input, const std::string& id) {
     if (id.empty()) {
         if (cases.size() == 1) return &cases[0];
-        return Error{"reduce: the input holds " + std::to_string(cases.size()) +
-                     " cases; name one with --case ID (`ffconform list` prints them)"};
+        return Error{input + ": error: holds " + std::to_string(cases.size()) +
+                     " cases; expected --case ID naming one (`ffconform list " + input + "` prints them)"};
     }
     for (const Case& c : cases)
         if (c.id == id) return &c;
-    return Error{"reduce: --case \"" + id + "\": no such case in the input; `ffconform list` prints the ids"};
+    return Error{input + ": error: --case \"" + id + "\": no such case; expected one of the ids `ffconform list " +
+                 input + "` prints"};
 }
 
 } // namespace
@@ -83,7 +95,7 @@ Result<const Case*> choose_case(const std::vector<Case>& cases, const std::strin
 int reduce_command(const ReduceCommandOptions& options) {
     auto selection = select_cases({options.input}, {}, std::nullopt);
     if (!selection) return fail(kExitBadInput, selection.error().message);
-    auto chosen = choose_case(selection->cases, options.id);
+    auto chosen = choose_case(selection->cases, options.input, options.id);
     if (!chosen) return fail(kExitBadInput, chosen.error().message);
     const Case& c = **chosen;
     if (auto problem = output_problem(options.output, options.input, c)) return fail(kExitBadInput, *problem);
@@ -105,8 +117,8 @@ int reduce_command(const ReduceCommandOptions& options) {
     case CaseStatus::pass:
     case CaseStatus::xpass:
     case CaseStatus::unstable:
-        return fail(kExitFail, c.id + ": error: the case does not fail on " + pair +
-                                   " (within tolerance); nothing to reduce: expected a case out of tolerance");
+        return fail(kExitFail, c.id + ": error: does not fail on " + pair + " (" + measured(first) +
+                                   "); nothing to reduce: expected a case out of tolerance");
     case CaseStatus::fail:
     case CaseStatus::xfail: break;
     }
@@ -121,7 +133,8 @@ int reduce_command(const ReduceCommandOptions& options) {
                     step.outcome.c_str(), step.kept ? "kept" : "dropped");
         std::fflush(stdout);
     };
-    std::printf("ffconform: reduce %s on %s (%s)\n", c.id.c_str(), pair.c_str(), size_text(*c.scene).c_str());
+    std::printf("ffconform: reduce %s on %s (%s): %s\n", c.id.c_str(), pair.c_str(), size_text(*c.scene).c_str(),
+                measured(first).c_str());
     std::fflush(stdout);
     auto reduced = reduce_case(c, sides, 0, evaluate, on_step, options.max_steps);
     for (auto& side : sides)
@@ -136,13 +149,14 @@ int reduce_command(const ReduceCommandOptions& options) {
     if (small.name.size() < suffix.size() || small.name.compare(small.name.size() - suffix.size(), suffix.size(), suffix))
         small.name += suffix;
     const std::string description = "Reduced by ffconform reduce from case \"" + c.id + "\" of " + c.source + " (" +
-                                    pair + "): fails with " + describe_blame(reduced->top) + ".";
+                                    pair + "): fails with " + describe_blame(reduced->reduced_top) + " (the case: " +
+                                    describe_blame(reduced->top) + ").";
     if (auto written = write_file_atomically(options.output, scene_file_text(small, description)); !written)
         return fail(kExitBadInput, written.error().message);
-    std::printf("ffconform: reduced %s to %s in %zu steps (%zu kept%s): %s -> %s\n", c.id.c_str(),
+    std::printf("ffconform: reduced %s to %s in %zu steps (%zu kept%s): %s (the case: %s) -> %s\n", c.id.c_str(),
                 size_text(small).c_str(), reduced->steps, reduced->kept,
-                reduced->fixed_point ? "" : ", stopped at --max-steps", describe_blame(reduced->top).c_str(),
-                options.output.c_str());
+                reduced->fixed_point ? "" : ", stopped at --max-steps", describe_blame(reduced->reduced_top).c_str(),
+                describe_blame(reduced->top).c_str(), options.output.c_str());
     return kExitPass;
 }
 

@@ -312,3 +312,15 @@ catch_discover_tests(test_blame_perturb TEST_PREFIX "test_blame_perturb: "
 
 # Reduce (delta debugging over the typed scene) under synthetic predicates, and generated objects as triangles.
 ffconform_add_test_program(test_reduce SOURCES test_reduce.cpp LIBS ffconform_evaluate glm::glm)
+# `ffconform reduce` end to end: its refusals, a case that does not fail (seconds).
+ffconform_add_test_program(test_reduce_cli SOURCES test_reduce_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_reduce_cli ffconform)
+# `ffconform reduce` on real mismatches (llvmpipe vs softpipe, the planted perturbations): each reduction renders a few
+# hundred frames, so release-only.
+add_executable(test_reduce_e2e test_reduce_e2e.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+target_link_libraries(test_reduce_e2e PRIVATE Catch2::Catch2 ffconform_scenes nlohmann_json::nlohmann_json)
+target_compile_definitions(test_reduce_e2e PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}" FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
+catch_discover_tests(test_reduce_e2e TEST_PREFIX "test_reduce_e2e: " PROPERTIES ENVIRONMENT "NO_COLOR=1"
+  LABELS "release-only")
+add_dependencies(test_reduce_e2e ffconform perturb_osmesa)

@@ -120,13 +120,16 @@ Result<ReduceOutcome> reduce_case(const Case& c, Side (&shared)[2], std::size_t 
         return Error{c.id + ": error: the case does not fail on " + shared[0].spec.name + " vs " + shared[1].spec.name +
                      ": it " + last + "; expected a failing case to reduce"};
     const BlameEntry top = *want;
+    BlameEntry kept_top = top; // of the scene in force
 
     StillFails still_fails = [&](const scene::Scene& candidate) -> Result<bool> {
         std::optional<BlameEntry> got;
         if (Status s = blame_of(candidate_case(c, candidate), got); !s) return false; // fails another way
         if (!got) return false;
         last = (same_class(*got, top) ? "still fails (" : "fails another way (") + describe_blame(*got) + ")";
-        return same_class(*got, top);
+        if (!same_class(*got, top)) return false;
+        kept_top = *got; // a candidate that still fails is kept
+        return true;
     };
     ReduceOptions options;
     options.max_steps = max_steps;
@@ -157,6 +160,7 @@ Result<ReduceOutcome> reduce_case(const Case& c, Side (&shared)[2], std::size_t 
     ReduceOutcome out;
     out.scene = std::move(reduced->scene);
     out.top = top;
+    out.reduced_top = kept_top;
     out.steps = reduced->steps;
     out.kept = reduced->kept;
     out.fixed_point = reduced->fixed_point;

@@ -68,7 +68,8 @@ Result<scene::Scene> reduce_scene(const scene::Scene& start, const StillFails& s
 
 struct ReduceOutcome {
     scene::Scene scene;       // the reduced scene (a scene file's content: scene::to_dom; scene_file_text)
-    BlameEntry top;           // the top blame entry it keeps (the original case's light and term)
+    BlameEntry top;           // the case's top blame entry, whose light and term the reduction keeps
+    BlameEntry reduced_top;   // the reduced scene's top entry: the same light and term, its own share
     std::size_t steps = 0;    // candidates tried
     std::size_t kept = 0;     // of those, kept
     bool fixed_point = true;  // false: stopped at the step bound
