@@ -1,7 +1,8 @@
 // `ffconform reduce` on real mismatches: Mesa's llvmpipe against its softpipe, and Mesa against the planted
 // perturbations of tests/fixtures/perturb_osmesa.c (a spot cutoff, a linear attenuation, a shininess, a normal's
-// sign). The reduced scene must be small and `run` must fail it with the same top blame entry. Heavy (each reduction
-// renders a few hundred frames): label release-only.
+// sign). The reduced scene must be small, `run` must fail it with the same top blame entry, and its exported C program
+// must reproduce the mismatch. Heavy (each reduction renders a few hundred frames): label release-only. (That the same
+// steps give the same scene is test_reduce's; that blame gives the same entries for the same frames, test_blame's.)
 #include "cli_helpers.h"
 #include "ffconform/as_triangles.h"
 #include "ffconform/case.h"
@@ -68,39 +69,39 @@ TEST_CASE("reduce shrinks a llvmpipe vs softpipe mismatch to a scene that run fa
     CHECK(run_top(dir / "small.json", backends, "", dir) == r.top);
 }
 
-TEST_CASE("reduce is deterministic: the same case twice prints the same steps and writes the same bytes",
-          "[reduce][e2e]") {
-    TempDir dir;
-    const std::string args = "default --case unlit/shade=flat --ref mesa:llvmpipe --test mesa:softpipe -o ";
-    auto first = run_ffconform("reduce " + args + shell_quote(dir / "a.json"));
-    auto second = run_ffconform("reduce " + args + shell_quote(dir / "b.json"));
-    REQUIRE(first.exit_code == 0);
-    REQUIRE(second.exit_code == 0);
-    auto steps = [&](std::string out, const std::string& file) { // the output file's name apart
-        for (std::size_t at; (at = out.find(file)) != std::string::npos;) out.replace(at, file.size(), "FILE");
-        return out;
-    };
-    CHECK(steps(first.out, dir / "a.json") == steps(second.out, dir / "b.json"));
-    CHECK(read_text(dir / "a.json") == read_text(dir / "b.json"));
-}
-
 TEST_CASE("reduce shrinks each planted perturbation to one light and at most 16 triangles, and run still fails it",
           "[reduce][e2e]") {
-    // The case of the default suite each perturbation is planted on, and the light and term blame must name.
+    // Blame's scenes for the perturbations (tests/data/blame): the spot and the attenuation are planted on GL_LIGHT1
+    // beside a GL_LIGHT0, so the light that stays must stay GL_LIGHT1 at position 0.
     auto row = GENERATE(table<std::string, std::string, std::string>({
-        {"spot_cutoff:0", "spot/cutoff=45,exponent=0", "GL_LIGHT0 spot"},
-        {"linear_attenuation:0", "attenuation/linear=0.5", "GL_LIGHT0 attenuation"},
-        {"shininess", "materials/shininess=5", "GL_LIGHT0 specular"},
-        {"normal_sign", "directional/position=1:1:1:0", "GL_LIGHT0 diffuse"},
+        {"spot_cutoff:1", "spot.json", "GL_LIGHT1 spot"},
+        {"linear_attenuation:1", "attenuation.json", "GL_LIGHT1 attenuation"},
+        {"shininess", "shininess.json", "GL_LIGHT0 specular"},
+        {"normal_sign", "normal.json --case blame-normal/diffuse=0.7:0.7:0.7:1", "GL_LIGHT0 diffuse"},
     }));
-    const auto& [perturbation, id, expected] = row;
-    CAPTURE(perturbation, id);
+    const auto& [perturbation, scene, expected] = row;
+    CAPTURE(perturbation, scene);
     TempDir dir;
     const std::string env = "FFCONFORM_PERTURB=" + perturbation;
     const std::string backends = "--ref mesa:llvmpipe --test " + shell_quote("osmesa:" + fixture_library("perturb_osmesa"));
-    const Reduced r = reduce("default --case " + shell_quote(id) + " " + backends, env, dir / "small.json");
+    const Reduced r = reduce(shell_quote(source_path("tests/data/blame/")) + scene + " " + backends, env, dir / "small.json");
     CHECK(r.top == expected);
-    CHECK(r.c.scene->lights.size() == 1);
+    REQUIRE(r.c.scene->lights.size() == 1);
+    CHECK("GL_LIGHT" + std::to_string(r.c.scene->lights[0].index) == expected.substr(0, 9));
     CHECK(ffc::triangle_count(*r.c.scene) <= 16);
     CHECK(run_top(dir / "small.json", backends, env, dir) == r.top);
+
+    // `export c` of the reduced case reproduces the mismatch: the program on Mesa and on the perturbed library (as the
+    // libOSMesa.so.8 the loader finds first) writes two frames that differ.
+    auto exported = run_ffconform("export " + shell_quote(dir / "small.json") + " --format c -o " + shell_quote(dir / "case.c"));
+    REQUIRE(exported.exit_code == 0);
+    fs::create_directories(dir / "lib");
+    fs::create_symlink(fixture_library("perturb_osmesa"), dir / "lib/libOSMesa.so.8");
+    auto built = run_shell("cd " + shell_quote(dir.path.string()) + " && cc -o case case.c -lOSMesa && ./case mesa.ppm && " +
+                           "LD_LIBRARY_PATH=lib " + env + " ./case perturbed.ppm");
+    INFO(built.out << built.err);
+    REQUIRE(built.exit_code == 0);
+    const std::string mesa = read_text(dir / "mesa.ppm"), perturbed = read_text(dir / "perturbed.ppm");
+    CHECK(mesa.size() == perturbed.size());
+    CHECK(mesa != perturbed);
 }
