@@ -111,3 +111,25 @@ TEST_CASE("shade_model phong renders on Mesa through the generated GLSL program,
     REQUIRE(again);
     CHECK(same_frame(*again, *gouraud));
 }
+
+TEST_CASE("a frame whose width is not a multiple of 4 reads its coverage pixel for pixel, rows unpadded",
+          "[reference][mesa]") {
+    // A quad over the left half of NDC (identity matrices): columns 0-2 of 6 drawn in every row, 3-5 not.
+    auto cases = ffc::load_scene_text(R"({"name": "odd-width", "size": [6, 5], "objects": [{"type": "triangles",
+        "positions": [[-1, -1, 0], [0, -1, 0], [0, 1, 0], [-1, -1, 0], [0, 1, 0], [-1, 1, 0]]}]})",
+                                      "odd-width.json");
+    REQUIRE(cases);
+    auto spec = ffc::parse_backend_name("mesa:llvmpipe");
+    REQUIRE(spec);
+    ffc::OpenError error;
+    auto backend = ffc::open_osmesa_backend(*spec, error);
+    REQUIRE(backend);
+    auto frame = backend->render(*(*cases)[0].scene);
+    REQUIRE(frame);
+    REQUIRE(frame->coverage.size() == 30);
+    for (int y = 0; y < 5; ++y)
+        for (int x = 0; x < 6; ++x) {
+            CAPTURE(x, y);
+            CHECK(int(frame->coverage[std::size_t(y * 6 + x)]) == (x < 3 ? 1 : 0));
+        }
+}

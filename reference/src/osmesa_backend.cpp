@@ -9,6 +9,7 @@
 #include <dlfcn.h>
 #include <link.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -159,7 +160,7 @@ class OsmesaBackend final : public Backend {
             return Error{identity_.name + ": OSMesaMakeCurrent failed for a " + std::to_string(width) + "x" +
                          std::to_string(height) + " RGBA8 buffer"};
         if (auto status = replay_from_initial_state(*prepared); !status) return status.error();
-        gl_.ReadPixels(0, 0, width, height, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, image.coverage.data());
+        read_coverage(width, height, image.coverage);
 
         if (!make_current_(context_, image.rgba_float.data(), GL_FLOAT, width, height))
             return Error{identity_.name + ": OSMesaMakeCurrent failed for a float RGBA buffer"};
@@ -182,13 +183,32 @@ class OsmesaBackend final : public Backend {
                          std::to_string(h.height) + " RGBA8 buffer"};
         if (auto status = execute_from_initial_state(stream, errors_after_each_call ? &errors : nullptr); !status)
             return status;
-        gl_.ReadPixels(0, 0, h.width, h.height, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, image.coverage.data());
+        read_coverage(h.width, h.height, image.coverage);
         if (!make_current_(context_, image.rgba_float.data(), GL_FLOAT, h.width, h.height))
             return Error{identity_.name + ": OSMesaMakeCurrent failed for a float RGBA buffer"};
         return execute_from_initial_state(stream, nullptr);
     }
 
   private:
+    // The stencil buffer (coverage) into `coverage`, one byte per pixel, rows packed. glReadPixels starts each row
+    // on a multiple of GL_PACK_ALIGNMENT bytes (OpenGL 2.1, section 4.3.2), 4 in GL's initial state, which replay
+    // never changes: rows of a width that is not a multiple of 4 are read padded, then copied together. Read
+    // straight into `coverage`, such a frame's rows would land askew and its last rows past the end (a 6x12 frame
+    // needs 94 bytes, the buffer holds 72: the worker aborted on the corrupted heap, on Mesa and on the shim alike).
+    void read_coverage(int width, int height, std::vector<std::uint8_t>& coverage) {
+        const std::size_t w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
+        const std::size_t stride = (w + 3) / 4 * 4;
+        if (stride == w) {
+            gl_.ReadPixels(0, 0, width, height, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, coverage.data());
+            return;
+        }
+        std::vector<std::uint8_t> padded(stride * h);
+        gl_.ReadPixels(0, 0, width, height, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, padded.data());
+        for (std::size_t y = 0; y < h; ++y)
+            std::copy_n(padded.begin() + static_cast<std::ptrdiff_t>(y * stride), w,
+                        coverage.begin() + static_cast<std::ptrdiff_t>(y * w));
+    }
+
     // A stream's frame between the same saves and restores as a case's (replay_from_initial_state), and what
     // glPushAttrib does not hold undone by hand: an open glBegin, matrices pushed or popped, the stream's
     // programs.
