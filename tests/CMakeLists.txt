@@ -327,13 +327,32 @@ add_dependencies(test_reduce_e2e ffconform perturb_osmesa)
 
 # The call stream (issue 15, item 4: docs/calls.md): record, text, parse, execute on the shim and on Mesa, parse
 # errors, illegal calls on worker processes of both sides.
-ffconform_add_test_program(test_calls SOURCES test_calls.cpp LIBS ffconform_app)
-target_compile_definitions(test_calls PRIVATE FFCONFORM_WORKER="$<TARGET_FILE:ffconform-worker>")
+# Registered by tag, so the three that stream the whole default suite (17, 18 and 8.5 s in release, measured on the
+# shared 2-core VM at a load of 14) can be release-only: the sanitizer workflow runs the same code on a sample of four cases.
+add_executable(test_calls test_calls.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+target_link_libraries(test_calls PRIVATE Catch2::Catch2 ffconform_app)
+target_compile_definitions(test_calls PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FFCONFORM_WORKER="$<TARGET_FILE:ffconform-worker>")
 add_dependencies(test_calls ffconform-worker ffshim_osmesa)
+foreach(entry IN ITEMS "roundtrip:every default-suite stream reads back as itself:release-only"
+                       "mesa:every default-suite stream executes on Mesa as the reference renders:release-only"
+                       "shim:every default-suite stream executes on the shim as replayed:release-only"
+                       "sample:a sample of streams round-trips and executes on the shim:"
+                       "floats:floats are shortest round-trip text:" "errors:bad streams are refused with line and column:"
+                       "worker:illegal calls on workers of both sides give the same errors:")
+  string(REPLACE ":" ";" entry "${entry}")
+  list(GET entry 0 tag)
+  list(GET entry 1 title)
+  list(GET entry 2 label)
+  add_test(NAME "test_calls: ${title}" COMMAND test_calls "[calls][${tag}]")
+  set_tests_properties("test_calls: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "calls;${label}")
+endforeach()
 
 # `ffconform export`: every default-suite case's C program built with cc (ccache-wrapped where found, so a rerun
-# compiles nothing) and run on Mesa llvmpipe against the reference's frame: release-only (the build of 149
-# programs); the programs on the shim's drop-in library through LD_LIBRARY_PATH; the CLI's outputs and errors.
+# compiles nothing) and run on Mesa llvmpipe against the reference's frame (measured on the shared 2-core VM at a
+# load of 15: 51 s with ccache warm, 193 s cold; release-only); programs on the shim's drop-in library through
+# LD_LIBRARY_PATH (release-only too: under the sanitizers the drop-in is instrumented and a plain C program cannot
+# load it); the CLI's outputs and errors.
 find_program(FFCONFORM_CCACHE ccache)
 set(export_cc cc)
 if(FFCONFORM_CCACHE)
@@ -352,17 +371,11 @@ target_compile_definitions(test_export PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_S
   FFCONFORM_EXPORT_CC="${export_cc}" FFCONFORM_EXPORT_LDFLAGS="${export_ldflags}")
 add_dependencies(test_export ffconform ffshim_osmesa)
 foreach(entry IN ITEMS "mesa:every default-suite program writes the reference's frame:release-only"
-                       "shim:a program runs on the shim's libOSMesa.so.8:" "cli:the CLI's outputs and errors:")
+                       "shim:a program runs on the shim's libOSMesa.so.8:release-only" "cli:the CLI's outputs and errors:")
   string(REPLACE ":" ";" entry "${entry}")
   list(GET entry 0 tag)
   list(GET entry 1 title)
-  list(LENGTH entry fields)
+  list(GET entry 2 label)
   add_test(NAME "test_export: ${title}" COMMAND test_export "[export][${tag}]")
-  set_tests_properties("test_export: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "export")
-  if(fields GREATER 2)
-    list(GET entry 2 label)
-    if(label)
-      set_tests_properties("test_export: ${title}" PROPERTIES LABELS "export;${label}")
-    endif()
-  endif()
+  set_tests_properties("test_export: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "export;${label}")
 endforeach()
