@@ -5,6 +5,7 @@ add_library(ffconform_scenes
   src/replay.cpp
   src/coverage.cpp
   src/knife_edge.cpp
+  src/as_triangles.cpp
   src/calls.cpp
   src/call_recorder.cpp
   src/call_executor.cpp
