@@ -124,6 +124,21 @@ RenderOutcome render_on_worker(Side& side, std::size_t job, const std::string& s
     return worker.render(scene_text, width, height, options.timeout_s);
 }
 
+RenderOutcome render_points_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width,
+                                      int height, const std::vector<LitPoint>& points, const EvaluateOptions& options) {
+    Worker& worker = *side.workers[job];
+    if (!worker.running()) {
+        WorkerStart start = worker.start(options.executable, side.spec.name, options.timeout_s);
+        if (!start.ok) {
+            RenderOutcome failed;
+            failed.kind = RenderOutcome::Kind::crash;
+            failed.message = start.message;
+            return failed;
+        }
+    }
+    return worker.render_points(scene_text, width, height, points, options.timeout_s);
+}
+
 SideFrame render_case(Side& side, std::size_t job, const Case& c, const RenderCache& cache,
                       const EvaluateOptions& options) {
     SideFrame frame;

@@ -146,6 +146,8 @@ BackendIdentity decode_identity(Reader& in) {
 
 enum : std::uint32_t { kHelloOk = 0, kHelloBadInput = 1, kHelloFailed = 2, kRenderOk = 0, kRenderError = 1 };
 enum : std::uint32_t { kHasFloat = 1, kHasCoverage = 2 };
+// A request whose first word is this (no frame is that wide) is explain's points request (points_reply).
+constexpr std::uint32_t kPointsRequest = 0xffffffffu;
 
 } // namespace
 
@@ -172,6 +174,50 @@ void warm_heap() {
 #endif
         std::memset(block, 0, kWarmHeap); // kernels before 5.14: fault it in page by page
     std::free(block);
+}
+
+// explain's points request: kPointsRequest, width, height, the canonical case, a count and that many (object, vertex,
+// negate_normal) words. The reply is render's: kRenderOk, one time, the size, the flags, RGBA8 (zero), float and
+// coverage; or kRenderError, a time and the message.
+std::string points_reply(Backend& backend, Reader& in) {
+    in.u32();
+    const int width = static_cast<int>(in.u32());
+    const int height = static_cast<int>(in.u32());
+    const std::string canonical = in.str();
+    const std::uint32_t count = in.u32();
+    std::vector<LitPoint> points;
+    for (std::uint32_t i = 0; in.ok && i < count && i < (1u << 20); ++i) {
+        LitPoint p;
+        p.object = in.u32();
+        p.vertex = in.u32();
+        p.negate_normal = in.u32() != 0;
+        points.push_back(p);
+    }
+    std::string reply;
+    auto scene = scene::parse_canonical(canonical);
+    Status status = !in.ok ? Status(Error{"the points request was malformed"})
+                   : scene ? Status(Ok{})
+                           : Status(scene.error());
+    Image image = blank_image(width, height);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (status) status = backend.render_points_into(*scene, points, image);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!status) {
+        put_u32(reply, kRenderError);
+        put_f64(reply, ms);
+        put_str(reply, status.error().message);
+        return reply;
+    }
+    put_u32(reply, kRenderOk);
+    put_u32(reply, 1);
+    put_f64(reply, ms);
+    put_u32(reply, static_cast<std::uint32_t>(image.width));
+    put_u32(reply, static_cast<std::uint32_t>(image.height));
+    put_u32(reply, kHasFloat | kHasCoverage);
+    reply.append(reinterpret_cast<const char*>(image.rgba8.data()), image.rgba8.size());
+    reply.append(reinterpret_cast<const char*>(image.rgba_float.data()), image.rgba_float.size() * sizeof(float));
+    reply.append(reinterpret_cast<const char*>(image.coverage.data()), image.coverage.size());
+    return reply;
 }
 
 } // namespace
@@ -203,6 +249,10 @@ int worker_main(const std::string& backend_name) {
     std::string request;
     while (read_frame(kRequestFd, request, std::chrono::steady_clock::time_point::max()) == ReadStatus::ok) {
         Reader in{request};
+        if (request.size() >= 4 && std::memcmp(request.data(), &kPointsRequest, 4) == 0) {
+            if (!send_frame(kResponseFd, points_reply(*backend, in))) return 3;
+            continue;
+        }
         int width = static_cast<int>(in.u32());
         int height = static_cast<int>(in.u32());
         std::string canonical = in.str();
@@ -320,13 +370,17 @@ WorkerStart Worker::start(const std::string& executable, const std::string& back
 }
 
 RenderOutcome Worker::render(const std::string& canonical, int width, int height, double timeout_s, int frames) {
-    RenderOutcome outcome;
     std::string request;
     frames = std::max(frames, 1);
     put_u32(request, static_cast<std::uint32_t>(width));
     put_u32(request, static_cast<std::uint32_t>(height));
     put_str(request, canonical);
     put_u32(request, static_cast<std::uint32_t>(frames));
+    return exchange(request, width, height, timeout_s, frames);
+}
+
+RenderOutcome Worker::exchange(const std::string& request, int width, int height, double timeout_s, int frames) {
+    RenderOutcome outcome;
     // A worker that died between cases shows up here as a failed write (SIGPIPE is ignored by main).
     std::string reply;
     ReadStatus status = ReadStatus::closed;
@@ -375,6 +429,22 @@ RenderOutcome Worker::render(const std::string& canonical, int width, int height
         outcome.message = "the worker sent a malformed frame";
     }
     return outcome;
+}
+
+RenderOutcome Worker::render_points(const std::string& canonical, int width, int height,
+                                    const std::vector<LitPoint>& points, double timeout_s) {
+    std::string request;
+    put_u32(request, kPointsRequest);
+    put_u32(request, static_cast<std::uint32_t>(width));
+    put_u32(request, static_cast<std::uint32_t>(height));
+    put_str(request, canonical);
+    put_u32(request, static_cast<std::uint32_t>(points.size()));
+    for (const LitPoint& p : points) {
+        put_u32(request, p.object);
+        put_u32(request, p.vertex);
+        put_u32(request, p.negate_normal ? 1u : 0u);
+    }
+    return exchange(request, width, height, timeout_s, 1);
 }
 
 std::string Worker::collect_death() {

@@ -162,12 +162,31 @@ class OsmesaBackend final : public Backend {
         return Ok{};
     }
 
+    Status render_points_into(const scene::Scene& scene, std::span<const LitPoint> points, Image& image) override {
+        if (!prepared_ || !(prepared_->scene() == scene)) {
+            auto fresh = prepare_case(scene);
+            if (!fresh) return Error{identity_.name + ": " + fresh.error().message};
+            prepared_ = std::make_unique<PreparedCase>(std::move(*fresh));
+        }
+        if (!make_current_(context_, image.rgba_float.data(), GL_FLOAT, image.width, image.height))
+            return Error{identity_.name + ": OSMesaMakeCurrent failed for a float RGBA buffer"};
+        const PreparedCase& prepared = *prepared_;
+        if (auto status = replay_from_initial_state([&] { return replay_points(prepared, gl_, &extensions_, points); });
+            !status)
+            return status.error();
+        gl_.ReadPixels(0, 0, image.width, image.height, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, image.coverage.data());
+        return Ok{};
+    }
+
   private:
     // One context serves every case of this process (creating one costs 20 ms on llvmpipe and about
     // half a second on softpipe). Each case must still begin in GL's initial state: every piece of state
     // a replay may touch is saved by glPushAttrib(GL_ALL_ATTRIB_BITS) and the two matrix stacks' tops,
     // and restored afterwards. tests/test_reference.cpp checks that a case renders the same after any other.
     Status replay_from_initial_state(const PreparedCase& prepared) {
+        return replay_from_initial_state([&] { return replay_case(prepared, gl_, &extensions_); });
+    }
+    template <class Replay> Status replay_from_initial_state(Replay replay) {
         while (gl_.GetError() != GL_NO_ERROR) {
         }
         gl_.MatrixMode(GL_PROJECTION);
@@ -175,7 +194,7 @@ class OsmesaBackend final : public Backend {
         gl_.MatrixMode(GL_MODELVIEW);
         gl_.PushMatrix();
         push_attrib_(GL_ALL_ATTRIB_BITS);
-        Status status = replay_case(prepared, gl_, &extensions_);
+        Status status = replay();
         if (!status && glsl_) glsl_->end();
         if (!status && set_per_pixel_lighting_) set_per_pixel_lighting_(GL_FALSE); // not in glPushAttrib's state
         if (!status && set_specular_model_) set_specular_model_(kShimSpecularBlinn);
@@ -226,6 +245,10 @@ Image blank_image(int width, int height) {
     image.coverage.assign(pixels, 0);
     image.rgba_float.assign(pixels * 4, 0.0f);
     return image;
+}
+
+Status Backend::render_points_into(const scene::Scene&, std::span<const LitPoint>, Image&) {
+    return Error{identity().name + ": this backend cannot draw a case's vertices as points"};
 }
 
 Result<Image> Backend::render(const scene::Scene& scene) {

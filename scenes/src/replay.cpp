@@ -155,6 +155,13 @@ GlMesh gl_mesh(const geometry::TriangleList& mesh) {
     return m;
 }
 
+// glColor4f(c) unless c is the current colour.
+static void set_current_color(const GlTable& gl, std::array<GLfloat, 4>& current, std::array<GLfloat, 4> c) {
+    if (c == current) return;
+    gl.Color4f(c[0], c[1], c[2], c[3]);
+    current = c;
+}
+
 struct PreparedCase::Parts {
     Scene scene;
     std::vector<GlMesh> meshes; // one per object
@@ -181,10 +188,11 @@ Status replay_case(const Scene& scene, const GlTable& gl, const GlExtensions* ex
     return replay_case(*prepared, gl, extensions);
 }
 
-Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions) {
-    if (!prepared.parts_) return Error{"replay_case: the case was not prepared (prepare_case)"};
-    const Scene& s = prepared.parts_->scene;
-    const std::vector<GlMesh>& meshes = prepared.parts_->meshes;
+namespace {
+
+// What replay_case issues before the geometry: the frame, every piece of state, the current colour (tracked in
+// `current`: glColor4f is issued only when it changes) and the extensions' begin calls.
+Status begin_frame(const Scene& s, const GlTable& gl, const GlExtensions* extensions, std::array<GLfloat, 4>& current) {
     const bool per_pixel = s.shade_model == Scene::Shade::Phong;
     if (per_pixel && !(extensions && extensions->begin_per_pixel_lighting && extensions->end_per_pixel_lighting))
         return Error{"shade_model \"phong\" needs per-pixel lighting, which this backend does not provide"};
@@ -240,14 +248,8 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
     if (s.cull_mode != defaults.cull_mode) gl.CullFace(s.cull_mode);
     if (s.front_face != defaults.front_face) gl.FrontFace(s.front_face);
 
-    // The current colour, tracked so that glColor4f is issued only when it changes.
-    std::array<GLfloat, 4> current{1, 1, 1, 1};
-    auto set_color = [&](std::array<GLfloat, 4> c) {
-        if (c == current) return;
-        gl.Color4f(c[0], c[1], c[2], c[3]);
-        current = c;
-    };
-    set_color(f4(s.color));
+    current = {1, 1, 1, 1};
+    set_current_color(gl, current, f4(s.color));
     const PerPixelLighting lighting = per_pixel_lighting_of(s);
     if (phong_specular && !extensions->begin_specular_model(extensions->backend, lighting)) {
         gl.Finish();
@@ -258,6 +260,29 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
         if (phong_specular) extensions->end_specular_model(extensions->backend);
         return Error{"shade_model \"phong\": the backend could not set up per-pixel lighting"};
     }
+    return Ok{};
+}
+
+// What replay_case issues after the geometry: glFinish, the extensions' end calls, and the GL error check.
+Status end_frame(const Scene& s, const GlTable& gl, const GlExtensions* extensions) {
+    gl.Finish();
+    if (s.shade_model == Scene::Shade::Phong) extensions->end_per_pixel_lighting(extensions->backend);
+    if (s.specular_model == Scene::Specular::Phong) extensions->end_specular_model(extensions->backend);
+    const GLenum error = gl.GetError();
+    if (error != GL_NO_ERROR)
+        return Error{"GL reported " + gl_error_name(error) + " while replaying the case; expected no GL error"};
+    return Ok{};
+}
+
+} // namespace
+
+Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions) {
+    if (!prepared.parts_) return Error{"replay_case: the case was not prepared (prepare_case)"};
+    const Scene& s = prepared.parts_->scene;
+    const std::vector<GlMesh>& meshes = prepared.parts_->meshes;
+    std::array<GLfloat, 4> current;
+    if (auto status = begin_frame(s, gl, extensions, current); !status) return status;
+    auto set_color = [&](std::array<GLfloat, 4> c) { set_current_color(gl, current, c); };
     for (size_t k = 0; k < s.objects.size(); ++k) {
         const auto& o = s.objects[k];
         const auto& mesh = meshes[k];
@@ -279,14 +304,78 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
         gl.End();
         gl.PopMatrix();
     }
-    gl.Finish();
-    if (per_pixel) extensions->end_per_pixel_lighting(extensions->backend);
-    if (phong_specular) extensions->end_specular_model(extensions->backend);
+    return end_frame(s, gl, extensions);
+}
 
-    const GLenum error = gl.GetError();
-    if (error != GL_NO_ERROR)
-        return Error{"GL reported " + gl_error_name(error) + " while replaying the case; expected no GL error"};
-    return Ok{};
+// ---- ffconform explain: lit vertices drawn alone -----------------------------------------------------------
+
+Result<std::vector<std::array<float, 10>>> prepared_vertices(const PreparedCase& prepared, std::size_t object) {
+    if (!prepared.parts_ || object >= prepared.parts_->meshes.size())
+        return Error{"prepared_vertices: object " + std::to_string(object) + " is not in the case"};
+    const GlMesh& m = prepared.parts_->meshes[object];
+    std::vector<std::array<float, 10>> out(m.normal_position.size() / 6);
+    for (std::size_t v = 0; v < out.size(); ++v) {
+        for (int i = 0; i < 6; ++i) out[v][i] = m.normal_position[6 * v + i];
+        for (int i = 0; i < 4; ++i) out[v][6 + i] = m.colors.empty() ? -1.0f : m.colors[4 * v + i];
+    }
+    return out;
+}
+
+Status replay_points(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions,
+                     std::span<const LitPoint> points) {
+    if (!prepared.parts_) return Error{"replay_points: the case was not prepared (prepare_case)"};
+    const Scene& s = prepared.parts_->scene;
+    const std::vector<GlMesh>& meshes = prepared.parts_->meshes;
+    if (points.size() > static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height))
+        return Error{"replay_points: " + std::to_string(points.size()) + " points do not fit a " +
+                     std::to_string(s.width) + "x" + std::to_string(s.height) + " frame"};
+    for (const LitPoint& p : points)
+        if (p.object >= meshes.size() || p.vertex >= meshes[p.object].normal_position.size() / 6)
+            return Error{"replay_points: vertex " + std::to_string(p.vertex) + " of object " +
+                         std::to_string(p.object) + " is not in the case"};
+    std::array<GLfloat, 4> current;
+    if (auto status = begin_frame(s, gl, extensions, current); !status) return status;
+    // Each point alone on its pixel, whatever the depth test would make of it.
+    if (s.depth_test) gl.Disable(GL_DEPTH_TEST);
+    auto set_color = [&](std::array<GLfloat, 4> c) { set_current_color(gl, current, c); };
+    // The objects and their colour calls in replay_case's order, so that colour material has followed exactly the
+    // glColor calls it follows in the case when a vertex is drawn; the vertices asked for are drawn as points.
+    for (std::size_t k = 0; k < s.objects.size(); ++k) {
+        const auto& mesh = meshes[k];
+        gl.PushMatrix();
+        apply_ops(gl, s.objects[k].transform);
+        set_color(f4(s.objects[k].color.value_or(s.color)));
+        const std::size_t vertices = mesh.normal_position.size() / 6;
+        for (std::size_t v = 0; v < vertices; ++v) {
+            if (!mesh.colors.empty()) {
+                const GLfloat* c = &mesh.colors[4 * v];
+                current = {c[0], c[1], c[2], c[3]};
+                gl.Color4f(current[0], current[1], current[2], current[3]);
+            }
+            for (std::size_t j = 0; j < points.size(); ++j) {
+                if (points[j].object != k || points[j].vertex != v) continue;
+                // A projection that sends every eye-space point with w = 1 to the centre of pixel j: clip =
+                // (x_ndc w, y_ndc w, 0, w). Lighting is in eye (or object) space and never reads the projection.
+                const int px = static_cast<int>(j % static_cast<std::size_t>(s.width));
+                const int py = static_cast<int>(j / static_cast<std::size_t>(s.width));
+                GLfloat proj[16] = {};
+                proj[12] = static_cast<GLfloat>((2.0 * (px + 0.5)) / s.width - 1.0);
+                proj[13] = static_cast<GLfloat>((2.0 * (py + 0.5)) / s.height - 1.0);
+                proj[15] = 1.0f;
+                gl.MatrixMode(GL_PROJECTION);
+                gl.LoadMatrixf(proj);
+                gl.MatrixMode(GL_MODELVIEW);
+                const GLfloat* np = &mesh.normal_position[6 * v];
+                const GLfloat sign = points[j].negate_normal ? -1.0f : 1.0f;
+                gl.Begin(GL_POINTS);
+                gl.Normal3f(sign * np[0], sign * np[1], sign * np[2]);
+                gl.Vertex3f(np[3], np[4], np[5]);
+                gl.End();
+            }
+        }
+        gl.PopMatrix();
+    }
+    return end_frame(s, gl, extensions);
 }
 
 } // namespace ffc

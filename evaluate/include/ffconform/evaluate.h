@@ -82,6 +82,10 @@ struct SideFrame {
 // Renders `scene_text` (a canonical text) on the side's worker `job`, starting it if it is not running.
 RenderOutcome render_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width, int height,
                                const EvaluateOptions& options);
+// ffconform explain: the case's vertices drawn lit as points (Worker::render_points) on the side's worker `job`,
+// starting it if it is not running.
+RenderOutcome render_points_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width,
+                                      int height, const std::vector<LitPoint>& points, const EvaluateOptions& options);
 // Whether a case renders in workers of its own: its scene says "isolate" (docs/determinism.md). evaluate_case and
 // check_determinism then start a worker per side for the case alone (its knife-edge mask renders after it in the
 // reference's) and stop them after; its frames are cached like any other (a fresh worker's frame is the case's own).

@@ -43,9 +43,15 @@ class Worker {
     // Renders one case, `frames` times back to back into the same buffers (each frame timed, the image of the last
     // one sent back; timeout_s per frame). After a crash or timeout the worker is gone; start() a new one.
     RenderOutcome render(const std::string& canonical, int width, int height, double timeout_s, int frames = 1);
+    // ffconform explain: the case's vertices `points` drawn lit as points (Backend::render_points_into); the
+    // outcome's image holds the float buffer and coverage (its RGBA8 buffer zero). Crash and timeout as render().
+    RenderOutcome render_points(const std::string& canonical, int width, int height, const std::vector<LitPoint>& points,
+                                double timeout_s);
     void stop();
 
   private:
+    // Sends a request, waits at most timeout_s * frames for the reply and decodes it (render's reply format).
+    RenderOutcome exchange(const std::string& request, int width, int height, double timeout_s, int frames);
     std::string collect_death(); // reaps the child, describes how it ended
     pid_t pid_ = -1;
     int to_worker_ = -1;

@@ -4,9 +4,11 @@
 #include "ffconform/error.h"
 #include "ffconform/image.h"
 #include "ffconform/install_layout.h" // shim_library_path()
+#include "ffconform/replay.h" // LitPoint
 #include "ffconform/scene.h"
 
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -60,6 +62,10 @@ class Backend {
     // The same into `image`, as blank_image(scene.width, scene.height) made it: the frame alone, which the
     // worker times (the result's buffers are the caller's, as an OSMesa program's are).
     virtual Status render_into(const scene::Scene& scene, Image& image) = 0;
+    // ffconform explain: the case's state, then the listed vertices drawn lit as points (replay_points,
+    // ffconform/replay.h) into `image`'s float buffer and coverage (blank_image(scene.width, scene.height); its
+    // RGBA8 buffer is left as it is). The default refuses.
+    virtual Status render_points_into(const scene::Scene& scene, std::span<const LitPoint> points, Image& image);
 };
 
 // An image of width x height with its three buffers allocated and zeroed, for Backend::render_into.

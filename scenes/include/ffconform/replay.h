@@ -8,7 +8,9 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string_view>
+#include <vector>
 
 namespace ffc {
 
@@ -70,6 +72,14 @@ struct GlExtensions {
 // per-pixel lighting) or when GL reported an error (the GL error is named).
 Status replay_case(const scene::Scene& scene, const GlTable& gl, const GlExtensions* extensions = nullptr);
 
+// ffconform explain (replay_points, below). One vertex of a case's geometry drawn alone: vertex `vertex` (0-based, three per triangle) of object `object`, as
+// replay_case submits it; negate_normal: with its normal negated (explain's back-face colours).
+struct LitPoint {
+    std::uint32_t object = 0;
+    std::uint32_t vertex = 0;
+    bool negate_normal = false;
+};
+
 // A case parsed and its geometry generated once, to be replayed any number of times (a backend replays
 // each case twice, for the RGBA8 and the float buffer). Move-only.
 class PreparedCase {
@@ -85,6 +95,8 @@ class PreparedCase {
     std::unique_ptr<Parts> parts_;
     friend Result<PreparedCase> prepare_case(const scene::Scene& scene);
     friend Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions);
+    friend Result<std::vector<std::array<float, 10>>> prepared_vertices(const PreparedCase&, std::size_t);
+    friend Status replay_points(const PreparedCase&, const GlTable&, const GlExtensions*, std::span<const LitPoint>);
 };
 
 // Copies the scene and generates its geometry; an Error names what is wrong.
@@ -92,5 +104,20 @@ Result<PreparedCase> prepare_case(const scene::Scene& scene);
 
 // replay_case on a prepared case: the same GL calls as replay_case(scene, ...).
 Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions = nullptr);
+
+// ---- ffconform explain (evaluate/include/ffconform/explain.h) -----------------------------------------------
+
+// Object `object`'s vertices as replay_case submits them: normal xyz, position xyz, colour rgba (all -1 where the
+// object has no per-vertex colours). An Error for an object the case does not have.
+Result<std::vector<std::array<float, 10>>> prepared_vertices(const PreparedCase& prepared, std::size_t object);
+
+// The case's frame and state as replay_case issues them, then, in place of its triangles, points[j] drawn lit as a
+// single GL_POINTS point at the centre of pixel (j % width, j / width) of the case's frame (rows bottom-up): the
+// modelview and object transforms are the case's, the projection sends the vertex to its pixel (lighting never reads
+// it), the depth test is off, and the glColor calls colour material follows are those of replay_case up to that
+// vertex. Reading the float buffer at pixel j gives the driver's own lit colour of that vertex (primary plus
+// secondary where separate specular is on). Needs an eye-space w > 0 (an affine modelview gives 1).
+Status replay_points(const PreparedCase& prepared, const GlTable& gl, const GlExtensions* extensions,
+                     std::span<const LitPoint> points);
 
 } // namespace ffc

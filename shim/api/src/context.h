@@ -147,6 +147,12 @@ struct osmesa_context {
     // GL's state, like per_pixel_lighting.
     ffshim::SpecularModel specular_model = ffshim::SpecularModel::blinn;
 
+    // ffshim::observe_draws (in-process only): told each draw's state and vertices; the state the vertex stage was
+    // last configured with.
+    void (*draw_observer)(void*, const ffshim::VertexState&, GLenum, const ffshim::VertexIn*, std::size_t) = nullptr;
+    void* draw_observer_user = nullptr;
+    ffshim::VertexState vertex_state;
+
     std::string renderer;
 };
 

@@ -204,6 +204,7 @@ void configure_vertex_stage(osmesa_context* c) {
         c->vertex_stage.configure(vs, c->arithmetic, c->specialisation);
         if (vs.per_pixel) c->fragment_lighting.configure(vs.lighting, c->arithmetic, vs.specular);
         c->vertex_dirty = false;
+        c->vertex_state = vs;
     }
 }
 
@@ -223,6 +224,11 @@ RasterState raster_state(const osmesa_context* c) {
 void draw_distinct(osmesa_context* c, GLenum mode) {
     if (c->fb.width() <= 0) return;
     configure_vertex_stage(c);
+    if (c->draw_observer) [[unlikely]] {
+        std::vector<VertexIn> in_order;
+        for (std::uint32_t e : c->distinct.elements) in_order.push_back(c->distinct.vertices[e]);
+        c->draw_observer(c->draw_observer_user, c->vertex_state, mode, in_order.data(), in_order.size());
+    }
     const RasterState rs = raster_state(c);
     c->vertex_out.resize(c->distinct.vertices.size());
     c->vertex_stage.run(c->distinct.vertices.data(), c->vertex_out.data(), c->distinct.vertices.size());
@@ -245,6 +251,8 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
             c->distinct.build(vertices.data() + first, count);
             draw_distinct(c, mode);
         } else {
+            if (c->draw_observer) [[unlikely]]
+                c->draw_observer(c->draw_observer_user, c->vertex_state, mode, vertices.data() + first, count);
             c->vertex_out.resize(count);
             c->vertex_stage.run(vertices.data() + first, c->vertex_out.data(), count);
             ffshim::draw(c->fb, mode, c->vertex_out, rs, c->arithmetic, c->draw_scratch);
@@ -253,6 +261,7 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
 }
 
 void DistinctVertices::build(const VertexIn* in, std::size_t n) {
+    // (the observer sees these vertices in draw_distinct, through the elements)
     begin(n);
     for (std::size_t i = 0; i < n; ++i) add(in[i].position, in[i].normal, in[i].color);
 }

@@ -176,6 +176,13 @@ void* lookup(const char* name) noexcept {
     return nullptr;
 }
 
+void observe_draws(DrawObserver observer, void* user) noexcept {
+    osmesa_context* c = api::current();
+    if (!c) return;
+    c->draw_observer = observer;
+    c->draw_observer_user = user;
+}
+
 } // namespace ffshim
 
 extern "C" int ffshim_select_profile(OSMesaContext ctx, const char* name) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "ffshim/state.h"
+#include "ffshim/vertex_stage.h"
 
 #include <cstddef>
 
@@ -17,5 +18,7 @@ inline constexpr double kMaxAttenuation = 1e30;
 inline constexpr double kConeSlack = 1e-12;
 
 void run(const VertexState& state, const VertexIn* in, VertexOut* out, std::size_t n);
+// One vertex of run(), every term recorded (VertexStage::trace); `trace` may be null.
+void run_one(const VertexState& state, const VertexIn& in, VertexOut& out, VertexTrace* trace);
 
 } // namespace ffshim::spec

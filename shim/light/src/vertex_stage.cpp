@@ -131,6 +131,7 @@ struct Scratch {
     const vec3* prod[8][2];        // light products [light][face] -> [term]: the uniforms, or prod_storage
     vec3 prod_storage[8][2][3];    // per-vertex light products when colour material tracks a term
     float shininess[2];
+    VertexTrace* trace = nullptr;  // VertexStage::trace only (TraceFlags' program writes each light's terms)
 };
 
 } // namespace
@@ -165,6 +166,7 @@ struct StageData {
     VertexState state;         // kept for the spec profile
     fast_light::Program fast;  // shim:fast's lighting (when lit per vertex on a CPU with AVX2 and FMA)
     void (*runner)(const StageData&, const VertexIn*, VertexOut*, std::size_t) = nullptr;
+    void (*tracer)(const StageData&, const VertexIn&, VertexTrace&) = nullptr; // null: trace() refuses (shim:fast)
 };
 } // namespace light_detail
 
@@ -183,6 +185,7 @@ using light_detail::LightFn;
 template <bool Positional, bool Spot, bool Atten, bool Shiny, bool Local, bool TwoSide, bool Reflect = false>
 struct FixedFlags {
     static constexpr bool kFixed = true;
+    static constexpr bool kTrace = false;
     static constexpr bool positional(const ImplT&, const LightUniforms&) { return Positional; }
     static constexpr bool spot(const ImplT&, const LightUniforms&) { return Spot; }
     static constexpr bool attenuated(const ImplT&, const LightUniforms&) { return Atten; }
@@ -193,6 +196,7 @@ struct FixedFlags {
 };
 struct GenericFlags {
     static constexpr bool kFixed = false;
+    static constexpr bool kTrace = false;
     static bool positional(const ImplT&, const LightUniforms& L) { return L.kind.positional; }
     static bool spot(const ImplT&, const LightUniforms& L) { return L.kind.spot; }
     static bool attenuated(const ImplT&, const LightUniforms& L) { return L.kind.attenuated; }
@@ -200,6 +204,11 @@ struct GenericFlags {
     static bool local(const ImplT& s, const LightUniforms&) { return s.local_viewer; }
     static bool two_side(const ImplT& s, const LightUniforms&) { return s.two_side; }
     static bool reflect(const ImplT& s, const LightUniforms&) { return s.reflect; }
+};
+// The generic program that also records every term into Scratch::trace (VertexStage::trace): the same operations,
+// so the same bits; the records are copies of values the program computes anyway.
+struct TraceFlags : GenericFlags {
+    static constexpr bool kTrace = true;
 };
 
 // One light. Mirrors build_lighting() for light i.
@@ -220,10 +229,12 @@ template <class Ar, class Flags> void light_program(const ImplT& s, int i, Scrat
     }
     const bool kHasAtt = Spot || (Atten && Positional);
     float att = 1;
+    [[maybe_unused]] float trace_sd = 0, trace_spot = 1, trace_ad = 1;
     if (Spot) {
         const float sd = Ar::dot3(-VP, L.spot_dir);
         const float slt = (L.cos_cutoff < sd) ? 1.0f : 0.0f;
         att = slt * Ar::pow(std::fabs(sd), L.spot_exponent);
+        if constexpr (Flags::kTrace) trace_sd = sd, trace_spot = att;
     }
     if (Atten && Positional) {
         // RCP(RSQ(d2)) became SQRT(d2) (NIR algebraic), so (r*(1/r), 1/r, 1/r^2) became (r*d, d, ...)
@@ -232,6 +243,7 @@ template <class Ar, class Flags> void light_program(const ImplT& s, int i, Scrat
         const vec3 dist{r * d, d, Ar::kSquareOfSqrtIsAbs ? std::fabs(d2) : d * d};
         const float ad = 1.0f / Ar::dot3(L.k, dist);
         att = Spot ? ad * att : ad;
+        if constexpr (Flags::kTrace) trace_ad = ad;
     }
     vec3 H{0};
     // (a specialised phong program skips the half vector; the generic one computes it as it always did)
@@ -267,22 +279,48 @@ template <class Ar, class Flags> void light_program(const ImplT& s, int i, Scrat
         const vec3* prod = sc.prod[i][f];
         float ly, lz;
         vec3& col0 = sc.acc0[f];
+        [[maybe_unused]] float power = 0;
         if (kHasAtt) {
             // with shininess zero DP3 filled dots.w too, so LIT's exponent is the dot itself
             lit<Ar>(x, y, Shiny ? sc.shininess[f] : x, ly, lz);
+            power = lz;
             ly = ly * att;
             lz = lz * att;
             col0 = mad(att, prod[kAmbient], col0);
         } else if (Shiny) {
             lit<Ar>(x, y, sc.shininess[f], ly, lz);
+            power = lz;
             col0 = add(prod[kAmbient], col0);
         } else { // emit_degenerate_lit: MAX lit, (0,0,0,1), dots; SLT lit.z, 0, dots
             ly = fmax_nn(0.0f, x);
             lz = (0.0f < x) ? 1.0f : 0.0f;
+            power = lz;
             col0 = add(prod[kAmbient], col0);
         }
         col0 = mad(ly, prod[kDiffuse], col0);
         *sc.col1[f] = mad(lz, prod[kSpecular], *sc.col1[f]);
+        if constexpr (Flags::kTrace) {
+            // The products the MADs above added, rounded as they were (MAD is unfused).
+            const vec3 pa = prod[kAmbient], pd = prod[kDiffuse], ps = prod[kSpecular];
+            LightTerms t;
+            t.light = i;
+            t.positional = L.kind.positional;
+            t.spotlight = L.kind.spot;
+            t.attenuated = Atten && Positional;
+            t.vp = glm::dvec3(VP);
+            t.distance = Positional ? double(std::sqrt(std::fabs(d2))) : 0.0;
+            t.attenuation = trace_ad;
+            t.spot_cos = trace_sd;
+            t.cos_cutoff = Spot ? double(L.cos_cutoff) : -1.0;
+            t.spot = trace_spot;
+            t.n_dot_l = x;
+            t.n_dot_h = y;
+            t.specular_power = power;
+            t.ambient = kHasAtt ? glm::dvec3(att * pa.x, att * pa.y, att * pa.z) : glm::dvec3(pa);
+            t.diffuse = glm::dvec3(ly * pd.x, ly * pd.y, ly * pd.z);
+            t.specular = glm::dvec3(lz * ps.x, lz * ps.y, lz * ps.z);
+            sc.trace->face[f].lights.push_back(t);
+        }
     }
 }
 
@@ -328,14 +366,15 @@ LightFn pick(bool positional, bool spot, bool atten, bool shiny, bool local, boo
 
 vec3 rgb(vec4 v) { return vec3{v.x, v.y, v.z}; }
 
-template <class Ar>
-void run_mesa(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t count) {
-    for (std::size_t v = 0; v < count; ++v) {
-        const VertexIn& vi = in[v];
-        VertexOut& vo = out[v];
+// One vertex of the Mesa profiles' program. Trace: VertexStage::trace's variant, which lights per-pixel state per
+// vertex, runs TraceFlags' program for every light and records into `trace`.
+template <class Ar, bool Trace>
+[[gnu::always_inline]] inline void light_vertex(const ImplT& s, const VertexIn& vi, VertexOut& vo,
+                                                [[maybe_unused]] VertexTrace* trace) {
+    {
         vo = VertexOut{};
         vo.clip = transform_columns(s.mvp, vi.position);
-        if (s.per_pixel) {
+        if (s.per_pixel && !Trace) {
             // The phong program's vertex shader (reference/src/phong_program.cpp): lighting happens per
             // fragment, so only its varyings are computed here.
             // gl_ModelViewMatrix * gl_Vertex: lower_mat_op_to_vec's col0*x + col1*y + col2*z + col3*w,
@@ -348,12 +387,19 @@ void run_mesa(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t co
                 vo.eye_normal[i] = (s.inv[4 * i] * nn.x + s.inv[4 * i + 1] * nn.y) + s.inv[4 * i + 2] * nn.z;
             vo.vertex_color = vi.color; // gl_Color into a user varying: not clamped
             vo.color[0][0] = vo.color[1][0] = sat<Ar>(vi.color);
-            continue;
+            return;
+        }
+        if constexpr (Trace) {
+            trace->eye_position = glm::dvec4(transform_columns(s.mv, vi.position));
+            trace->object_space = !s.need_eye;
+            trace->lit = s.lighting;
+            trace->faces = s.two_side ? 2 : 1;
         }
         if (!s.lighting) {
             const vec4 c = sat<Ar>(vi.color);
             vo.color[0][0] = vo.color[1][0] = c;
-            continue;
+            if constexpr (Trace) trace->color[0][0] = trace->color[1][0] = c;
+            return;
         }
         Scratch sc;
         // ---- normal (get_transformed_normal) ----
@@ -363,6 +409,7 @@ void run_mesa(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t co
                      Ar::dot3(vi.normal, vec3{s.inv[4], s.inv[5], s.inv[6]}),
                      Ar::dot3(vi.normal, vec3{s.inv[8], s.inv[9], s.inv[10]})};
         }
+        if constexpr (Trace) trace->normal = glm::dvec3(n);
         if (s.normalize) {
             const float r = rsq(Ar::dot3(n, n));
             n = vec3{n.x * r, n.y * r, n.z * r};
@@ -371,6 +418,10 @@ void run_mesa(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t co
         }
         sc.n = n;
         sc.V = transform_columns(s.mv, vi.position);
+        if constexpr (Trace) {
+            trace->unit_normal = glm::dvec3(n);
+            sc.trace = trace;
+        }
         if (s.local_viewer) {
             const vec3 V3 = rgb(sc.V);
             const float r = rsq(Ar::dot3(V3, V3));
@@ -413,13 +464,36 @@ void run_mesa(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t co
             sc.acc1[f] = vec3{0};
             sc.col1[f] = s.separate ? &sc.acc1[f] : &sc.acc0[f];
         }
-        for (std::size_t k = 0; k < s.lights.size(); ++k) s.fn[k](s, s.lights[k], sc);
+        if constexpr (Trace) {
+            for (int f = 0; f < 2; ++f) trace->face[f].scene = glm::dvec3(sc.acc0[f]);
+            for (std::size_t k = 0; k < s.lights.size(); ++k) light_program<Ar, TraceFlags>(s, s.lights[k], sc);
+        } else {
+            for (std::size_t k = 0; k < s.lights.size(); ++k) s.fn[k](s, s.lights[k], sc);
+        }
         for (int f = 0; f < 2; ++f) {
             const int src = s.two_side ? f : 0;
             vo.color[f][0] = sat<Ar>(vec4{sc.acc0[src], scene[src].w});
             vo.color[f][1] = s.separate ? sat<Ar>(vec4{sc.acc1[src], 1.0f}) : vec4{0, 0, 0, 1};
+            if constexpr (Trace) {
+                FaceTerms& ft = trace->face[f];
+                ft.primary = glm::dvec3(sc.acc0[src]);
+                ft.secondary = s.separate ? glm::dvec3(sc.acc1[src]) : glm::dvec3(0.0);
+                ft.color[0] = trace->color[f][0] = vo.color[f][0];
+                ft.color[1] = trace->color[f][1] = vo.color[f][1];
+            }
         }
     }
+}
+
+template <class Ar>
+void run_mesa(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t count) {
+    for (std::size_t v = 0; v < count; ++v) light_vertex<Ar, false>(s, in[v], out[v], nullptr);
+}
+
+template <class Ar>
+void trace_mesa(const ImplT& s, const VertexIn& in, VertexTrace& trace) {
+    VertexOut out;
+    light_vertex<Ar, true>(s, in, out, &trace);
 }
 
 void run_spec(const ImplT& s, const VertexIn* in, VertexOut* out, std::size_t count) {
@@ -483,6 +557,10 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
 
     if (arithmetic.profile == Profile::spec) {
         s.runner = &run_spec;
+        s.tracer = [](const light_detail::StageData& d, const VertexIn& in, VertexTrace& trace) {
+            VertexOut out;
+            spec::run_one(d.state, in, out, &trace);
+        };
         return;
     }
 
@@ -617,6 +695,7 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
             }
         }
         s.runner = &run_mesa<Ar>;
+        s.tracer = &trace_mesa<Ar>;
     };
     if (arithmetic.profile == Profile::softpipe) choose(Softpipe{}, std::true_type{});
     else if (arithmetic.fma && arithmetic.cpu.fma) choose(LlvmpipeFma{}, std::true_type{});
@@ -626,6 +705,7 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
     if (arithmetic.profile == Profile::fast && arithmetic.fma && arithmetic.cpu.avx2_fma() && s.lighting && !s.per_pixel) {
         build_fast_program(s);
         s.runner = &run_fast;
+        s.tracer = nullptr;
     }
 }
 
@@ -663,6 +743,16 @@ class FlushDenormals {
 void VertexStage::run(const VertexIn* in, VertexOut* out, std::size_t n) const {
     const FlushDenormals ftz(impl_->arith.profile != Profile::spec);
     impl_->runner(*impl_, in, out, n);
+}
+
+bool VertexStage::trace(const VertexIn& in, VertexTrace& trace) const {
+    if (!impl_->tracer) return false;
+    if (impl_->arith.profile == Profile::fast) return false;
+    VertexTrace fresh;
+    const FlushDenormals ftz(impl_->arith.profile != Profile::spec);
+    impl_->tracer(*impl_, in, fresh);
+    trace = std::move(fresh);
+    return true;
 }
 
 } // namespace ffshim

@@ -242,6 +242,32 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, con
     draw(fb, mode, vertices, state, arithmetic, scratch);
 }
 
+namespace {
+
+// A point of size 1 (glPointSize's initial value; the shim has no glPointSize), what ffconform explain draws to read a
+// driver's lit vertex colour: the pixel whose square [x, x+1) x [y, y+1) holds the window position, a point outside
+// the view volume dropped (draw's point clipping tests the position only). Its fragment has the vertex's front colour
+// (a point faces front), primary plus secondary with a colour sum, or the fragment shader of the vertex's varyings.
+// Depth: min(z, 1) to unorm24 by rounding to nearest, as the triangles' interpolator. Measured against Mesa only for
+// points at pixel centres (docs/mesa-facts.md, "Lit vertex colours").
+void draw_point(const DrawContext& dc, const ClipVertex& v) {
+    if (v.clipmask != 0 || !(std::isfinite(v.win.x) && std::isfinite(v.win.y))) return;
+    const int x = static_cast<int>(std::floor(v.win.x)), y_down = static_cast<int>(std::floor(v.win.y));
+    if (x < dc.clip_x0 || x >= dc.clip_x1 || y_down < dc.clip_y0 || y_down >= dc.clip_y1) return;
+    glm::vec4 color = v.color[0][0];
+    if (dc.state.fragment) {
+        color = dc.state.fragment->shade(fragment_in(v.varying, true));
+    } else if (dc.state.color_sum) {
+        for (int k = 0; k < 3; ++k) color[k] = color[k] + v.color[0][1][k];
+    }
+    const float z = 1.0f < v.win.z ? 1.0f : v.win.z;
+    const float zs = z * 16777215.0f;
+    const std::uint32_t z24 = zs > 0.0f ? static_cast<std::uint32_t>(std::nearbyint(zs)) : 0u;
+    write_fragment(dc, x, y_down, z24, color);
+}
+
+} // namespace
+
 void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, const RasterState& state,
           const Arithmetic& arithmetic, DrawScratch& scratch) {
     draw(fb, mode, vertices, {}, state, arithmetic, scratch);
@@ -310,7 +336,10 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
     case GL_POLYGON:
         for (std::size_t i = 2; i < n; ++i) tri(i - 1, i, 0);
         break;
-    default: // points and lines: accepted, not rasterized
+    case GL_POINTS:
+        for (std::size_t i = 0; i < n; ++i) draw_point(dc, at(i));
+        break;
+    default: // lines: accepted, not rasterized
         break;
     }
 }

@@ -4,13 +4,24 @@
 // functions under their GL and OSMesa names.
 #pragma once
 
+#include "ffshim/state.h"
+
 #include <GL/osmesa.h>
+
+#include <cstddef>
 
 namespace ffshim {
 
 // The shim's function for a GL or OSMesa name ("glEnable", "OSMesaCreateContextExt", ...), the
 // same pointer OSMesaGetProcAddress returns; nullptr for a name the shim does not implement.
 void* lookup(const char* name) noexcept;
+
+// In-process only (ffconform explain): `observer` is told every draw of the current context before its vertex
+// stage runs: the vertex state it lights under and its vertices in submission order (a long glBegin/glEnd arrives
+// in several draws, in order). Null stops it. No effect without a current context.
+using DrawObserver = void (*)(void* user, const VertexState& state, GLenum mode, const VertexIn* vertices,
+                              std::size_t count);
+void observe_draws(DrawObserver observer, void* user) noexcept;
 
 } // namespace ffshim
 

@@ -34,6 +34,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <vector>
 
 namespace ffshim {
 
@@ -41,6 +42,46 @@ namespace ffshim {
 // path every draw takes); generic runs one program for all lights that tests the state's flags per light
 // and vertex, with the same arithmetic and the same bits (bench/bench_vertex measures what specialising saves).
 enum class Specialisation { per_state, generic };
+
+// One light's terms at one vertex and face, as the profile's program computes them (VertexStage::trace). Values in
+// double so that one type holds the Mesa profiles' floats (exactly) and shim:spec's doubles.
+struct LightTerms {
+    int light = 0;                   // GL_LIGHTi
+    bool positional = false, spotlight = false, attenuated = false; // the light's class under the profile's rules
+    glm::dvec3 vp{0};                // unit vector from the vertex to the light (directional: the light's direction)
+    double distance = 0;             // |P - V| for a positional light, else 0
+    double attenuation = 1;          // 1 / (k0 + k1 d + k2 d^2) (Mesa: k0 times rsq(d^2) sqrt(d^2)); 1 if not attenuated
+    double spot_cos = 0;             // -VP . normalised spot direction (spotlights; else 0)
+    double cos_cutoff = -1;          // cos(cutoff) as the profile compares it (spotlights; else -1)
+    double spot = 1;                 // the spot factor (0 outside the cone; 1 for cutoff 180)
+    double n_dot_l = 0;              // n . VP, the face's normal (negated on the back face)
+    double n_dot_h = 0;              // n . h, or r . v with specular model phong
+    double specular_power = 0;       // the specular factor (n.h)^s (0 where n.l <= 0), before attenuation and spot
+    glm::dvec3 ambient{0}, diffuse{0}, specular{0}; // the light's contributions: attenuation and spot applied
+};
+
+// One face's sum at one vertex.
+struct FaceTerms {
+    glm::dvec3 scene{0};             // emission + scene ambient * material ambient
+    std::vector<LightTerms> lights;  // enabled lights in GL_LIGHTi order
+    glm::dvec3 primary{0};           // the sum before the clamp (specular included without separate specular)
+    glm::dvec3 secondary{0};         // the specular sum with separate specular, else 0
+    glm::vec4 color[2]{};            // after the clamp: primary, secondary, as VertexOut::color[face]
+};
+
+// Everything the lighting of one vertex computed (VertexStage::trace).
+struct VertexTrace {
+    glm::dvec4 eye_position{0};      // MV * position (the profile's operations)
+    glm::dvec3 normal{0};            // the normal the lights see, before GL_NORMALIZE / GL_RESCALE_NORMAL
+    glm::dvec3 unit_normal{0};       // and after
+    // Mesa lights in object space when every light is directional and the modelview preserves lengths
+    // (docs/mesa-facts.md, "Lighting"): then vp, the normals and the position above are in object space.
+    bool object_space = false;
+    bool lit = false;                // GL_LIGHTING (unlit: only color is set)
+    int faces = 1;                   // 2 with two-sided lighting
+    FaceTerms face[2];               // front, back
+    glm::vec4 color[2][2]{};         // the stage's output colours, VertexOut::color
+};
 
 class VertexStage {
   public:
@@ -58,6 +99,12 @@ class VertexStage {
 
     // Transforms and lights n vertices.
     void run(const VertexIn* in, VertexOut* out, std::size_t n) const;
+
+    // Lights one vertex with the same operations as run() (the Mesa profiles: the generic light program, which
+    // gives the specialised ones' bits) and records every term (ffconform explain). trace.color equals run()'s
+    // VertexOut::color bit for bit (tests/test_shim_light.cpp). Per-pixel state is traced as per-vertex lighting.
+    // False, with `trace` untouched, for shim:fast (its approximations are not the terms of one equation).
+    bool trace(const VertexIn& in, VertexTrace& trace) const;
 
   private:
     struct Impl;
