@@ -15,3 +15,7 @@ add_dependencies(ffconform ffconform-worker)
 if(TARGET ffshim_osmesa)
   add_dependencies(ffconform ffshim_osmesa)
 endif()
+
+# `ffconform explain` (issue 15, item 1): its flag table and command, in the app library so tests link it.
+target_sources(ffconform_app PRIVATE explain.cpp)
+target_link_libraries(ffconform_app PUBLIC CLI11::CLI11)

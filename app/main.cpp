@@ -2,6 +2,7 @@
 // orchestration only; the work is in core/, scenes/, reference/, compare/ and evaluate/.
 #include "bench.h"
 #include "curves.h"
+#include "explain.h"
 #include "run.h"
 #include "ffconform/worker.h"
 
@@ -351,6 +352,9 @@ int main(int argc, char** argv) {
     CLI::App* bench_cmd = add_bench(app, bench, cpu_caps);
     CLI::App* curves_cmd = add_curves(app, curves, cpu_caps);
     app.add_subcommand("diff", "Compare two image files with idiff's options and exit codes (see `diff --help`)");
+    ExplainFlags explain; // issue 15, item 1
+    explain.executable = executable;
+    CLI::App* explain_cmd = add_explain(app, explain);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -369,6 +373,7 @@ int main(int argc, char** argv) {
         return bench_command(executable, bench.options);
     }
     if (curves_cmd->parsed()) return curves_command(curves);
+    if (explain_cmd->parsed()) return explain_command(explain);
     if (render_cmd->parsed())
         return render_command(executable, render.inputs, render.id, render.backend, render.output, render.timeout_s);
     return kExitBadInput;

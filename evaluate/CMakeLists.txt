@@ -11,6 +11,11 @@ target_include_directories(ffconform_evaluate PUBLIC include)
 target_link_libraries(ffconform_evaluate PUBLIC ffconform_core ffconform_scenes ffconform_compare ffconform_worker
   ffconform_reference Threads::Threads)
 
+# ffconform explain (explain.h): it replays a case on the shim in this process to read the vertex state each vertex
+# is lit under (ffshim::observe_draws) and traces the terms with the shim's own light code.
+target_sources(ffconform_evaluate PRIVATE src/explain.cpp)
+target_link_libraries(ffconform_evaluate PUBLIC ffshim_api)
+
 # Worker processes, both sides of the pipe: the backends and the protocol, nothing of compare/ (OpenImageIO).
 add_library(ffconform_worker STATIC src/worker.cpp)
 target_include_directories(ffconform_worker PUBLIC include)

@@ -1,0 +1,605 @@
+// ffconform explain (explain.h): one pixel of a case, from both sides' values to the covering triangles, their
+// vertices' lighting terms and each driver's own lit colours, to a verdict.
+#include "ffconform/explain.h"
+
+#include "ffconform/gl_resolve.h"
+#include "ffconform/replay.h"
+#include "ffshim/api.h"
+#include "ffshim/cpu_caps.h"
+
+#include <GL/osmesa.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <sstream>
+
+namespace ffc {
+
+namespace {
+
+// ---- the shim in this process ----------------------------------------------------------------------
+
+using CreateContextExtFn = OSMesaContext (*)(GLenum, GLint, GLint, GLint, OSMesaContext);
+using MakeCurrentFn = GLboolean (*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei);
+using DestroyContextFn = void (*)(OSMesaContext);
+using SetPerPixelLightingFn = void (*)(GLboolean);
+using SetSpecularModelFn = void (*)(GLint);
+
+struct Observed {
+    CapturedVertices* out;
+};
+
+void observe(void* user, const ffshim::VertexState& state, GLenum, const ffshim::VertexIn* vertices, std::size_t n) {
+    CapturedVertices& c = *static_cast<Observed*>(user)->out;
+    // A draw of a state already seen (the next batch of one glBegin/glEnd) shares its entry.
+    if (c.states.empty() || std::memcmp(&c.states.back(), &state, sizeof state) != 0) c.states.push_back(state);
+    for (std::size_t i = 0; i < n; ++i) {
+        c.vertices.push_back(vertices[i]);
+        c.state_of.push_back(static_cast<std::uint32_t>(c.states.size() - 1));
+    }
+}
+
+// Vertex offsets of each object in replay order, and the total.
+std::vector<std::size_t> object_offsets(const PreparedCase& prepared, std::size_t objects, std::size_t& total) {
+    std::vector<std::size_t> offsets;
+    total = 0;
+    for (std::size_t k = 0; k < objects; ++k) {
+        offsets.push_back(total);
+        total += prepared_vertices(prepared, k)->size();
+    }
+    return offsets;
+}
+
+} // namespace
+
+Result<CapturedVertices> capture_shim_vertices(const scene::Scene& scene) {
+    auto lookup = [](const char* name) { return ffshim::lookup(name); };
+    GlTable gl;
+    if (auto status = resolve_gl_table(lookup, gl); !status) return Error{"the shim: " + status.error().message};
+    auto create = reinterpret_cast<CreateContextExtFn>(lookup("OSMesaCreateContextExt"));
+    auto make_current = reinterpret_cast<MakeCurrentFn>(lookup("OSMesaMakeCurrent"));
+    auto destroy = reinterpret_cast<DestroyContextFn>(lookup("OSMesaDestroyContext"));
+    auto set_per_pixel = reinterpret_cast<SetPerPixelLightingFn>(lookup("ffshim_set_per_pixel_lighting"));
+    auto set_specular = reinterpret_cast<SetSpecularModelFn>(lookup("ffshim_set_specular_model"));
+    auto prepared = prepare_case(scene);
+    if (!prepared) return prepared.error();
+
+    OSMesaContext context = create(GL_RGBA, 24, 8, 0, nullptr);
+    if (!context) return Error{"the shim: OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0) failed"};
+    std::vector<float> buffer(static_cast<std::size_t>(scene.width) * static_cast<std::size_t>(scene.height) * 4);
+    if (!make_current(context, buffer.data(), GL_FLOAT, scene.width, scene.height)) {
+        destroy(context);
+        return Error{"the shim: OSMesaMakeCurrent failed on a float buffer"};
+    }
+    // The shim's extensions as the shim backend sets them (reference/src/osmesa_backend.cpp): the specular model and
+    // per-pixel lighting are part of the vertex state a draw sees.
+    struct Ext {
+        SetPerPixelLightingFn per_pixel;
+        SetSpecularModelFn specular;
+    } ext_fns{set_per_pixel, set_specular};
+    GlExtensions ext;
+    ext.backend = &ext_fns;
+    ext.begin_per_pixel_lighting = [](void* b, const PerPixelLighting&) {
+        static_cast<Ext*>(b)->per_pixel(GL_TRUE);
+        return true;
+    };
+    ext.end_per_pixel_lighting = [](void* b) { static_cast<Ext*>(b)->per_pixel(GL_FALSE); };
+    ext.begin_specular_model = [](void* b, const PerPixelLighting& l) {
+        static_cast<Ext*>(b)->specular(l.specular_model == SpecularModel::phong ? FFSHIM_SPECULAR_PHONG
+                                                                               : FFSHIM_SPECULAR_BLINN);
+        return true;
+    };
+    ext.end_specular_model = [](void* b) { static_cast<Ext*>(b)->specular(FFSHIM_SPECULAR_BLINN); };
+
+    CapturedVertices captured;
+    Observed observed{&captured};
+    ffshim::observe_draws(&observe, &observed);
+    Status status = replay_case(*prepared, gl, &ext);
+    ffshim::observe_draws(nullptr, nullptr);
+    destroy(context);
+    if (!status) return Error{"the shim: " + status.error().message};
+
+    std::size_t total = 0;
+    const auto offsets = object_offsets(*prepared, scene.objects.size(), total);
+    if (captured.vertices.size() != total)
+        return Error{"the shim drew " + std::to_string(captured.vertices.size()) + " vertices where the case has " +
+                     std::to_string(total) + "; expected every vertex of its triangles"};
+    for (std::size_t k = 0; k < offsets.size(); ++k) {
+        const std::size_t end = k + 1 < offsets.size() ? offsets[k + 1] : total;
+        for (std::size_t v = offsets[k]; v < end; ++v) {
+            captured.object_of.push_back(static_cast<std::uint32_t>(k));
+            captured.index_in_object.push_back(static_cast<std::uint32_t>(v - offsets[k]));
+        }
+    }
+    return captured;
+}
+
+TermsProfile terms_profile_of(const BackendSpec& backend) {
+    TermsProfile p;
+    std::string driver = backend.driver;
+    if (backend.kind == BackendKind::shim) {
+        p.why = "the test backend's own profile";
+    } else if (backend.kind == BackendKind::mesa) {
+        p.why = "the shim profile of " + backend.name + ", bit-exact with that driver";
+    } else {
+        driver = "llvmpipe";
+        p.why = backend.name + " is not a shim profile and its driver is unknown: llvmpipe's profile";
+    }
+    p.name = "shim:" + driver;
+    const ffshim::CpuCaps caps = ffshim::detect_cpu_caps();
+    p.arithmetic.profile = driver == "softpipe" ? ffshim::Profile::softpipe
+                           : driver == "spec"   ? ffshim::Profile::spec
+                           : driver == "fast"   ? ffshim::Profile::fast
+                                                : ffshim::Profile::llvmpipe;
+    p.arithmetic.fma = (p.arithmetic.profile == ffshim::Profile::llvmpipe ||
+                        p.arithmetic.profile == ffshim::Profile::fast) &&
+                       caps.llvmpipe_fma();
+    p.arithmetic.cpu = caps.detected;
+    return p;
+}
+
+const char* verdict_name(ExplainVerdict verdict) {
+    switch (verdict) {
+    case ExplainVerdict::lighting: return "lighting";
+    case ExplainVerdict::raster: return "raster";
+    case ExplainVerdict::both: return "both";
+    }
+    return "raster";
+}
+
+ExplainVerdict explain_verdict(bool vertex_colors_differ, bool coverage_differs) {
+    if (!vertex_colors_differ) return ExplainVerdict::raster;
+    return coverage_differs ? ExplainVerdict::both : ExplainVerdict::lighting;
+}
+
+bool colors_differ(const std::array<float, 4>& a, const std::array<float, 4>& b) {
+    for (int k = 0; k < 4; ++k) {
+        if (std::isnan(a[k]) && std::isnan(b[k])) continue;
+        if (!(a[k] == b[k])) return true;
+    }
+    return false;
+}
+
+namespace {
+
+// ---- the scenes explain renders ----------------------------------------------------------------------
+
+// Triangle index k as an RGB8 colour, exact through unorm8 (x/255 in float times 255 rounds back to x).
+scene::Vec4 index_color(std::size_t k) {
+    const std::size_t id = k + 1;
+    return {static_cast<double>(id & 0xff) / 255.0, static_cast<double>((id >> 8) & 0xff) / 255.0,
+            static_cast<double>((id >> 16) & 0xff) / 255.0, 1.0};
+}
+
+// The case unlit, flat, each triangle in the colour of its index (index_color), with the case's projection,
+// modelview, object transforms, culling, front face and depth test: its coverage is the case's, triangle by triangle.
+Result<scene::Scene> index_scene(const scene::Scene& s, const PreparedCase& prepared) {
+    scene::Scene id = s;
+    id.lighting = false;
+    id.lights.clear();
+    id.shade_model = scene::Scene::Shade::Flat;
+    id.specular_model = scene::Scene::Specular::Blinn;
+    id.color_material = false;
+    id.material_front = id.material_back = id.material_front_and_back = scene::MaterialBlock{};
+    id.two_side = id.local_viewer = id.separate_specular = false;
+    id.normalize = id.rescale_normal = false;
+    id.clear_color = {0, 0, 0, 0};
+    std::size_t triangle = 0;
+    for (std::size_t k = 0; k < s.objects.size(); ++k) {
+        auto verts = prepared_vertices(prepared, k);
+        if (!verts) return verts.error();
+        scene::Object o;
+        o.type = scene::ObjectType::Triangles;
+        o.transform = s.objects[k].transform;
+        o.normals = scene::NormalKind::Face;
+        for (std::size_t v = 0; v < verts->size(); ++v) {
+            const auto& a = (*verts)[v];
+            o.positions.push_back({a[3], a[4], a[5]});
+            o.colors.push_back(index_color(triangle + v / 3));
+        }
+        triangle += verts->size() / 3;
+        id.objects[k] = std::move(o);
+    }
+    return id;
+}
+
+// The scene whose front faces are lit as the case's back faces are: front and back materials exchanged (colour
+// material's face too). Drawn with negated normals, its front colour is the case's back colour.
+scene::Scene back_scene(const scene::Scene& s) {
+    scene::Scene b = s;
+    std::swap(b.material_front, b.material_back);
+    if (b.color_material_face == GL_FRONT) b.color_material_face = GL_BACK;
+    else if (b.color_material_face == GL_BACK) b.color_material_face = GL_FRONT;
+    return b;
+}
+
+constexpr int kPointsSide = 8; // the points frame: 8x8 pixels, room for 64 vertices
+
+std::string failure_text(const Side& side, const RenderOutcome& outcome, const std::string& what) {
+    const char* kind = outcome.kind == RenderOutcome::Kind::crash     ? "crashed"
+                       : outcome.kind == RenderOutcome::Kind::timeout ? "timed out"
+                                                                      : "failed";
+    return "--" + side.label + " " + side.spec.name + ": " + what + " " + kind + ": " + outcome.message;
+}
+
+std::array<float, 4> float_at(const Image& image, std::size_t i) {
+    return {image.rgba_float[4 * i], image.rgba_float[4 * i + 1], image.rgba_float[4 * i + 2],
+            image.rgba_float[4 * i + 3]};
+}
+
+} // namespace
+
+std::variant<Explanation, ExplainError> explain_pixel(const Case& c, int x, int y, Side (&sides)[2],
+                                                      const EvaluateOptions& options) {
+    const scene::Scene& s = *c.scene;
+    if (x < 0 || y < 0 || x >= c.width || y >= c.height) {
+        char text[320];
+        std::snprintf(text, sizeof text,
+                      "%s: --pixel %d,%d: outside the %dx%d image; expected x in 0..%d and y in 0..%d (y counted from "
+                      "the bottom row, as run's max_at)",
+                      c.id.c_str(), x, y, c.width, c.height, c.width - 1, c.height - 1);
+        return ExplainError{true, text};
+    }
+    Explanation e;
+    e.case_id = c.id;
+    e.x = x;
+    e.y = y;
+    e.width = c.width;
+    e.height = c.height;
+    for (int k = 0; k < 2; ++k) e.backend[k] = sides[k].spec.name;
+    e.profile = terms_profile_of(sides[1].spec);
+    e.two_side = s.lighting && s.two_side;
+    e.per_pixel = s.lighting && s.shade_model == scene::Scene::Shade::Phong;
+    const std::size_t at = static_cast<std::size_t>(y) * static_cast<std::size_t>(c.width) + static_cast<std::size_t>(x);
+
+    auto prepared = prepare_case(s);
+    if (!prepared) return ExplainError{true, c.id + ": " + prepared.error().message};
+    auto ids = index_scene(s, *prepared);
+    if (!ids) return ExplainError{true, c.id + ": " + ids.error().message};
+    const std::string id_text = scene::canonical_text(*ids);
+
+    // The pixel and its covering triangle on each side.
+    for (int k = 0; k < 2; ++k) {
+        RenderOutcome frame = render_on_worker(sides[k], 0, c.canonical, c.width, c.height, options);
+        if (frame.kind != RenderOutcome::Kind::ok) return ExplainError{false, failure_text(sides[k], frame, "the case")};
+        ExplainedPixel& p = e.pixel[k];
+        p.covered = frame.image.coverage[at] != 0;
+        for (int ch = 0; ch < 4; ++ch) p.rgba8[ch] = frame.image.rgba8[4 * at + ch];
+        p.rgba = float_at(frame.image, at);
+        RenderOutcome index = render_on_worker(sides[k], 0, id_text, c.width, c.height, options);
+        if (index.kind != RenderOutcome::Kind::ok)
+            return ExplainError{false, failure_text(sides[k], index, "the triangle-index render")};
+        if (index.image.coverage[at] != 0) {
+            const std::uint8_t* rgb = &index.image.rgba8[4 * at];
+            const long id = long(rgb[0]) | long(rgb[1]) << 8 | long(rgb[2]) << 16;
+            p.triangle = id - 1;
+        }
+    }
+    e.pixel_differs = e.pixel[0].covered != e.pixel[1].covered || e.pixel[0].rgba8 != e.pixel[1].rgba8;
+    e.coverage_differs = e.pixel[0].triangle != e.pixel[1].triangle;
+
+    // The covering triangles' vertices.
+    std::size_t total = 0;
+    const auto offsets = object_offsets(*prepared, s.objects.size(), total);
+    std::vector<std::size_t> globals; // vertex indices over the case, in order of listing
+    for (int k = 0; k < 2; ++k) {
+        const long t = e.pixel[k].triangle;
+        if (t < 0 || static_cast<std::size_t>(3 * t + 2) >= total) continue;
+        if (k == 1 && t == e.pixel[0].triangle) continue;
+        for (int v = 0; v < 3; ++v) globals.push_back(static_cast<std::size_t>(3 * t + v));
+    }
+    auto captured = capture_shim_vertices(s);
+    if (!captured) return ExplainError{false, c.id + ": " + captured.error().message};
+    std::vector<LitPoint> points;
+    for (std::size_t g : globals) {
+        ExplainedVertex v;
+        v.triangle = g / 3;
+        v.object = captured->object_of[g];
+        v.vertex = captured->index_in_object[g];
+        v.in = captured->vertices[g];
+        const ffshim::VertexState& state = captured->states[captured->state_of[g]];
+        ffshim::VertexStage stage;
+        stage.configure(state, e.profile.arithmetic, ffshim::Specialisation::generic);
+        v.traced = stage.trace(v.in, v.profile);
+        ffshim::Arithmetic spec;
+        spec.profile = ffshim::Profile::spec;
+        stage.configure(state, spec, ffshim::Specialisation::generic);
+        stage.trace(v.in, v.spec);
+        e.vertices.push_back(std::move(v));
+        points.push_back({static_cast<std::uint32_t>(captured->object_of[g]),
+                          static_cast<std::uint32_t>(captured->index_in_object[g]), false});
+    }
+    (void)offsets;
+
+    // Each driver's own lit colours: the vertices drawn lit as points (front), and for two-sided lighting as points
+    // of negated normals under exchanged materials (back).
+    if (!points.empty() && s.lighting) {
+        scene::Scene front = s;
+        front.width = front.height = kPointsSide;
+        const std::string front_text = scene::canonical_text(front);
+        std::string back_text;
+        std::vector<LitPoint> back_points = points;
+        if (e.two_side) {
+            scene::Scene back = back_scene(s);
+            back.width = back.height = kPointsSide;
+            back_text = scene::canonical_text(back);
+            for (LitPoint& p : back_points) p.negate_normal = true;
+        }
+        for (int k = 0; k < 2; ++k) {
+            RenderOutcome lit =
+                render_points_on_worker(sides[k], 0, front_text, kPointsSide, kPointsSide, points, options);
+            if (lit.kind != RenderOutcome::Kind::ok)
+                return ExplainError{false, failure_text(sides[k], lit, "drawing the vertices as points")};
+            for (std::size_t j = 0; j < points.size(); ++j) {
+                SideVertexColor& sc = e.vertices[j].side[k];
+                sc.drawn = lit.image.coverage[j] != 0;
+                if (sc.drawn) sc.front = float_at(lit.image, j);
+            }
+            if (!e.two_side) continue;
+            RenderOutcome back =
+                render_points_on_worker(sides[k], 0, back_text, kPointsSide, kPointsSide, back_points, options);
+            if (back.kind != RenderOutcome::Kind::ok)
+                return ExplainError{false, failure_text(sides[k], back, "drawing the back faces' vertices as points")};
+            for (std::size_t j = 0; j < points.size(); ++j) {
+                SideVertexColor& sc = e.vertices[j].side[k];
+                sc.back_drawn = back.image.coverage[j] != 0;
+                if (sc.back_drawn) sc.back = float_at(back.image, j);
+            }
+        }
+    } else if (!points.empty()) {
+        // Unlit: the vertex colour is the current colour, clamped, on every conformant implementation alike; the
+        // shim's clamp of it stands for both sides.
+        for (ExplainedVertex& v : e.vertices)
+            for (int k = 0; k < 2; ++k) {
+                v.side[k].drawn = true;
+                for (int ch = 0; ch < 4; ++ch) v.side[k].front[ch] = v.profile.color[0][0][ch];
+            }
+    }
+
+    // The verdict.
+    for (ExplainedVertex& v : e.vertices) {
+        const SideVertexColor& a = v.side[0];
+        const SideVertexColor& b = v.side[1];
+        bool differ = a.drawn != b.drawn || (a.drawn && colors_differ(a.front, b.front));
+        if (e.two_side) differ = differ || a.back_drawn != b.back_drawn || (a.back_drawn && colors_differ(a.back, b.back));
+        v.colors_differ = differ;
+        e.vertex_colors_differ = e.vertex_colors_differ || differ;
+    }
+    e.verdict = explain_verdict(e.vertex_colors_differ, e.coverage_differs);
+    auto triangle_text = [](long t) { return t < 0 ? std::string("no triangle") : "triangle " + std::to_string(t); };
+    switch (e.verdict) {
+    case ExplainVerdict::raster:
+        e.reason = e.coverage_differs
+                       ? "the lit vertex colours agree; the pixel is covered by " + triangle_text(e.pixel[0].triangle) +
+                             " on ref and " + triangle_text(e.pixel[1].triangle) + " on test (coverage)"
+                   : e.pixel_differs ? "the covering triangle and its lit vertex colours agree; the pixel differs in "
+                                       "interpolation or the fragment stage"
+                                     : "the covering triangle and its lit vertex colours agree, and so does the pixel";
+        break;
+    case ExplainVerdict::lighting:
+        e.reason = "the same triangle covers the pixel on both sides, and its lit vertex colours differ";
+        break;
+    case ExplainVerdict::both:
+        e.reason = "the lit vertex colours differ, and the pixel is covered by " + triangle_text(e.pixel[0].triangle) +
+                   " on ref and " + triangle_text(e.pixel[1].triangle) + " on test";
+        break;
+    }
+    if (e.per_pixel) e.reason += " (shade model phong: the colours are lit per fragment; the vertex terms are per vertex)";
+    return e;
+}
+
+// ---- output -------------------------------------------------------------------------------------------
+
+namespace {
+
+JsonDocument vec(const glm::dvec3& v) { return JsonDocument::array({v.x, v.y, v.z}); }
+JsonDocument vec(const glm::dvec4& v) { return JsonDocument::array({v.x, v.y, v.z, v.w}); }
+JsonDocument vec(const glm::vec4& v) { return JsonDocument::array({v.x, v.y, v.z, v.w}); }
+JsonDocument vec(const glm::vec3& v) { return JsonDocument::array({v.x, v.y, v.z}); }
+JsonDocument vec(const std::array<float, 4>& v) { return JsonDocument::array({v[0], v[1], v[2], v[3]}); }
+// A float as JSON: NaN and infinities as strings ("nan", "inf", "-inf"), since JSON has no such numbers.
+JsonDocument num(double x) {
+    if (std::isnan(x)) return "nan";
+    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+    return x;
+}
+
+JsonDocument light_json(const ffshim::LightTerms& t) {
+    JsonDocument j = JsonDocument::object();
+    j["light"] = t.light;
+    j["vp"] = vec(t.vp);
+    j["distance"] = t.positional ? num(t.distance) : JsonDocument(nullptr);
+    j["attenuation"] = num(t.attenuation);
+    j["spot_cos"] = t.spotlight ? num(t.spot_cos) : JsonDocument(nullptr);
+    j["cos_cutoff"] = t.spotlight ? num(t.cos_cutoff) : JsonDocument(nullptr);
+    j["spot"] = num(t.spot);
+    j["n_dot_l"] = num(t.n_dot_l);
+    j["n_dot_h"] = num(t.n_dot_h);
+    j["specular_power"] = num(t.specular_power);
+    j["ambient"] = vec(t.ambient);
+    j["diffuse"] = vec(t.diffuse);
+    j["specular"] = vec(t.specular);
+    return j;
+}
+
+JsonDocument side_color_json(const SideVertexColor& c) {
+    JsonDocument j = JsonDocument::object();
+    j["front"] = c.drawn ? vec(c.front) : JsonDocument(nullptr);
+    j["back"] = c.back_drawn ? vec(c.back) : JsonDocument(nullptr);
+    return j;
+}
+
+JsonDocument pixel_json(const std::string& backend, const ExplainedPixel& p) {
+    JsonDocument j = JsonDocument::object();
+    j["backend"] = backend;
+    j["covered"] = p.covered;
+    j["rgba8"] = JsonDocument::array({p.rgba8[0], p.rgba8[1], p.rgba8[2], p.rgba8[3]});
+    j["rgba"] = vec(p.rgba);
+    j["triangle"] = p.triangle < 0 ? JsonDocument(nullptr) : JsonDocument(p.triangle);
+    return j;
+}
+
+} // namespace
+
+JsonDocument explanation_json(const Explanation& e) {
+    JsonDocument j = JsonDocument::object();
+    j["schema"] = "ffconform-explain/1";
+    j["case"] = e.case_id;
+    j["pixel"] = {{"x", e.x}, {"y", e.y}};
+    j["ref"] = pixel_json(e.backend[0], e.pixel[0]);
+    j["test"] = pixel_json(e.backend[1], e.pixel[1]);
+    j["verdict"] = verdict_name(e.verdict);
+    j["reason"] = e.reason;
+    j["pixel_differs"] = e.pixel_differs;
+    j["coverage_differs"] = e.coverage_differs;
+    j["vertex_colors_differ"] = e.vertex_colors_differ;
+    j["profile"] = {{"name", e.profile.name}, {"why", e.profile.why}};
+    j["two_side"] = e.two_side;
+    j["per_pixel"] = e.per_pixel;
+    JsonDocument vertices = JsonDocument::array();
+    for (const ExplainedVertex& v : e.vertices) {
+        JsonDocument jv = JsonDocument::object();
+        jv["triangle"] = v.triangle;
+        jv["object"] = v.object;
+        jv["vertex"] = v.vertex;
+        jv["position"] = vec(v.in.position);
+        jv["normal_in"] = vec(v.in.normal);
+        jv["color_in"] = vec(v.in.color);
+        jv["ref_color"] = side_color_json(v.side[0]);
+        jv["test_color"] = side_color_json(v.side[1]);
+        jv["colors_differ"] = v.colors_differ;
+        const ffshim::VertexTrace* traces[2] = {&v.profile, &v.spec};
+        for (int which = 0; which < 2; ++which) {
+            const ffshim::VertexTrace& t = *traces[which];
+            JsonDocument jt = JsonDocument::object();
+            const bool have = which == 1 || v.traced;
+            jt["eye_position"] = have ? vec(t.eye_position) : JsonDocument(nullptr);
+            jt["normal"] = have ? vec(t.normal) : JsonDocument(nullptr);
+            jt["unit_normal"] = have ? vec(t.unit_normal) : JsonDocument(nullptr);
+            jt["object_space"] = t.object_space;
+            JsonDocument faces = JsonDocument::array();
+            JsonDocument lights = JsonDocument::array();
+            for (int f = 0; have && t.lit && f < t.faces; ++f) {
+                const ffshim::FaceTerms& ft = t.face[f];
+                faces.push_back({{"face", f ? "back" : "front"},
+                                 {"scene", vec(ft.scene)},
+                                 {"sum", vec(ft.primary)},
+                                 {"secondary_sum", vec(ft.secondary)},
+                                 {"clamped", vec(ft.color[0])},
+                                 {"secondary_clamped", vec(ft.color[1])}});
+                for (const ffshim::LightTerms& l : ft.lights) {
+                    JsonDocument jl = light_json(l);
+                    jl["face"] = f ? "back" : "front";
+                    lights.push_back(std::move(jl));
+                }
+            }
+            jt["faces"] = std::move(faces);
+            jt["lights"] = std::move(lights);
+            jt["color"] = have ? vec(t.color[0][0]) : JsonDocument(nullptr);
+            if (which == 0) {
+                // The keys at the vertex's top level: the terms profile's.
+                for (auto& [key, value] : jt.items()) jv[key] = value;
+            } else {
+                jv["spec"] = std::move(jt);
+            }
+        }
+        vertices.push_back(std::move(jv));
+    }
+    j["vertices"] = std::move(vertices);
+    return j;
+}
+
+namespace {
+
+std::string g(double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.9g", x);
+    return b;
+}
+std::string v3(const glm::dvec3& v) { return "(" + g(v.x) + ", " + g(v.y) + ", " + g(v.z) + ")"; }
+std::string v4(const std::array<float, 4>& v) {
+    return "(" + g(v[0]) + ", " + g(v[1]) + ", " + g(v[2]) + ", " + g(v[3]) + ")";
+}
+std::string v4(const glm::vec4& v) { return v4(std::array<float, 4>{v.x, v.y, v.z, v.w}); }
+
+void row(std::ostringstream& out, const std::string& name, const std::string& a, const std::string& b) {
+    char line[512];
+    std::snprintf(line, sizeof line, "    %-26s %-46s %s\n", name.c_str(), a.c_str(), b.c_str());
+    out << line;
+}
+
+} // namespace
+
+std::string explanation_text(const Explanation& e) {
+    std::ostringstream out;
+    out << e.case_id << " pixel (" << e.x << "," << e.y << ") of " << e.width << "x" << e.height
+        << " (y counted from the bottom row)\n";
+    for (int k = 0; k < 2; ++k) {
+        const ExplainedPixel& p = e.pixel[k];
+        char line[512];
+        std::snprintf(line, sizeof line, "  %-4s %-22s rgba8 (%d,%d,%d,%d)  float %s  %s\n", k ? "test" : "ref",
+                      e.backend[k].c_str(), p.rgba8[0], p.rgba8[1], p.rgba8[2], p.rgba8[3], v4(p.rgba).c_str(),
+                      p.triangle < 0 ? (p.covered ? "covered, triangle unknown" : "not covered")
+                                     : ("triangle " + std::to_string(p.triangle)).c_str());
+        out << line;
+    }
+    out << "  terms: " << e.profile.name << " (" << e.profile.why << ") beside shim:spec\n";
+    for (const ExplainedVertex& v : e.vertices) {
+        out << "\n  triangle " << v.triangle << " vertex " << v.vertex % 3 << " (object " << v.object << ", vertex "
+            << v.vertex << ")" << (v.colors_differ ? "  <- lit colours differ" : "") << "\n";
+        row(out, "", e.profile.name, "shim:spec");
+        if (!v.traced) row(out, "(terms)", "not traceable (shim:fast)", "");
+        row(out, "eye position", v3(glm::dvec3(v.profile.eye_position)) + (v.profile.object_space ? " object sp." : ""),
+            v3(glm::dvec3(v.spec.eye_position)));
+        row(out, "normal", v3(v.profile.normal), v3(v.spec.normal));
+        row(out, "normal, normalised", v3(v.profile.unit_normal), v3(v.spec.unit_normal));
+        for (int f = 0; v.profile.lit && f < v.profile.faces; ++f) {
+            const ffshim::FaceTerms& a = v.profile.face[f];
+            const ffshim::FaceTerms& b = v.spec.face[f];
+            const std::string face = f ? "back " : "";
+            row(out, face + "scene colour", v3(a.scene), v3(b.scene));
+            for (std::size_t li = 0; li < a.lights.size(); ++li) {
+                const ffshim::LightTerms& la = a.lights[li];
+                const ffshim::LightTerms lb = li < b.lights.size() ? b.lights[li] : ffshim::LightTerms{};
+                const std::string L = face + "GL_LIGHT" + std::to_string(la.light) + " ";
+                row(out, L + "VP", v3(la.vp), v3(lb.vp));
+                if (la.positional) row(out, L + "distance", g(la.distance), g(lb.distance));
+                row(out, L + "attenuation", g(la.attenuation), g(lb.attenuation));
+                if (la.spotlight) {
+                    row(out, L + "spot cos", g(la.spot_cos) + (la.spot_cos > la.cos_cutoff ? " > " : " <= ") +
+                                                 g(la.cos_cutoff),
+                        g(lb.spot_cos) + (lb.spot_cos >= lb.cos_cutoff ? " >= " : " < ") + g(lb.cos_cutoff));
+                    row(out, L + "spot", g(la.spot), g(lb.spot));
+                }
+                row(out, L + "n.L", g(la.n_dot_l), g(lb.n_dot_l));
+                row(out, L + "n.H", g(la.n_dot_h), g(lb.n_dot_h));
+                row(out, L + "specular power", g(la.specular_power), g(lb.specular_power));
+                row(out, L + "ambient", v3(la.ambient), v3(lb.ambient));
+                row(out, L + "diffuse", v3(la.diffuse), v3(lb.diffuse));
+                row(out, L + "specular", v3(la.specular), v3(lb.specular));
+            }
+            row(out, face + "sum", v3(a.primary), v3(b.primary));
+            if (a.secondary != glm::dvec3(0.0) || b.secondary != glm::dvec3(0.0))
+                row(out, face + "specular sum", v3(a.secondary), v3(b.secondary));
+            row(out, face + "clamped", v4(a.color[0]), v4(b.color[0]));
+        }
+        if (!v.profile.lit) row(out, "colour (unlit)", v4(v.profile.color[0][0]), v4(v.spec.color[0][0]));
+        auto own = [](const SideVertexColor& c, bool back) {
+            if (back) return c.back_drawn ? v4(c.back) : std::string("not drawn");
+            return c.drawn ? v4(c.front) : std::string("not drawn");
+        };
+        row(out, "lit colour: ref", own(v.side[0], false), e.backend[0]);
+        row(out, "lit colour: test", own(v.side[1], false), e.backend[1]);
+        if (e.two_side) {
+            row(out, "back colour: ref", own(v.side[0], true), e.backend[0]);
+            row(out, "back colour: test", own(v.side[1], true), e.backend[1]);
+        }
+    }
+    if (e.vertices.empty()) out << "\n  no triangle covers the pixel on either side\n";
+    out << "\nverdict: " << verdict_name(e.verdict) << ": " << e.reason << "\n";
+    return out.str();
+}
+
+} // namespace ffc
