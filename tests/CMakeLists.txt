@@ -285,3 +285,13 @@ set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs;rel
 # whatever it did), and CTest runs each test by its name.
 add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
   "grep -n 'TEST_CASE(\"-' \"$1\"/*.cpp && exit 1; exit 0" sh ${CMAKE_CURRENT_SOURCE_DIR})
+
+# ffconform explain (issue 15, item 1): the traced terms are the vertex stage's, the verdict follows the lit vertex
+# colours (against Mesa), bad input is one line and exit 2.
+ffconform_add_test_program(test_explain SOURCES test_explain.cpp LIBS ffconform_app nlohmann_json::nlohmann_json)
+add_dependencies(test_explain ffconform ffconform-worker ffshim_osmesa)
+# The default suite through explain against softpipe (149 cases, about 30 s on 2 shared cores): hidden from Catch2's
+# discovery and registered here, release-only.
+set(explain_suite_test "On every default-suite case shim:llvmpipe vs mesa:softpipe, explain's verdict agrees with whether the vertex colours differ")
+add_test(NAME "test_explain: ${explain_suite_test}" COMMAND test_explain "${explain_suite_test}")
+set_tests_properties("test_explain: ${explain_suite_test}" PROPERTIES LABELS "release-only" ENVIRONMENT "NO_COLOR=1" TIMEOUT 300)

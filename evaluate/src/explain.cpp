@@ -232,7 +232,7 @@ std::array<float, 4> float_at(const Image& image, std::size_t i) {
 } // namespace
 
 std::variant<Explanation, ExplainError> explain_pixel(const Case& c, int x, int y, Side (&sides)[2],
-                                                      const EvaluateOptions& options) {
+                                                      const EvaluateOptions& options, const Image* const (*frames)[2]) {
     const scene::Scene& s = *c.scene;
     if (x < 0 || y < 0 || x >= c.width || y >= c.height) {
         char text[320];
@@ -262,12 +262,17 @@ std::variant<Explanation, ExplainError> explain_pixel(const Case& c, int x, int 
 
     // The pixel and its covering triangle on each side.
     for (int k = 0; k < 2; ++k) {
-        RenderOutcome frame = render_on_worker(sides[k], 0, c.canonical, c.width, c.height, options);
-        if (frame.kind != RenderOutcome::Kind::ok) return ExplainError{false, failure_text(sides[k], frame, "the case")};
+        RenderOutcome frame;
+        if (!frames || !(*frames)[k]) {
+            frame = render_on_worker(sides[k], 0, c.canonical, c.width, c.height, options);
+            if (frame.kind != RenderOutcome::Kind::ok)
+                return ExplainError{false, failure_text(sides[k], frame, "the case")};
+        }
+        const Image& image = frames && (*frames)[k] ? *(*frames)[k] : frame.image;
         ExplainedPixel& p = e.pixel[k];
-        p.covered = frame.image.coverage[at] != 0;
-        for (int ch = 0; ch < 4; ++ch) p.rgba8[ch] = frame.image.rgba8[4 * at + ch];
-        p.rgba = float_at(frame.image, at);
+        p.covered = image.coverage[at] != 0;
+        for (int ch = 0; ch < 4; ++ch) p.rgba8[ch] = image.rgba8[4 * at + ch];
+        p.rgba = float_at(image, at);
         RenderOutcome index = render_on_worker(sides[k], 0, id_text, c.width, c.height, options);
         if (index.kind != RenderOutcome::Kind::ok)
             return ExplainError{false, failure_text(sides[k], index, "the triangle-index render")};

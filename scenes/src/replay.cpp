@@ -339,14 +339,17 @@ Status replay_points(const PreparedCase& prepared, const GlTable& gl, const GlEx
     if (s.depth_test) gl.Disable(GL_DEPTH_TEST);
     auto set_color = [&](std::array<GLfloat, 4> c) { set_current_color(gl, current, c); };
     // The objects and their colour calls in replay_case's order, so that colour material has followed exactly the
-    // glColor calls it follows in the case when a vertex is drawn; the vertices asked for are drawn as points.
-    for (std::size_t k = 0; k < s.objects.size(); ++k) {
+    // glColor calls it follows in the case when a vertex is drawn; the vertices asked for are drawn as points. The
+    // walk ends at the last point: a glColor after the last draw would outlive glPopAttrib (as Mesa's vbo keeps a
+    // colour not yet flushed by a draw; shim/api/src/gl_state.cpp) and reach the next case the context renders.
+    std::size_t left = points.size();
+    for (std::size_t k = 0; k < s.objects.size() && left > 0; ++k) {
         const auto& mesh = meshes[k];
         gl.PushMatrix();
         apply_ops(gl, s.objects[k].transform);
         set_color(f4(s.objects[k].color.value_or(s.color)));
         const std::size_t vertices = mesh.normal_position.size() / 6;
-        for (std::size_t v = 0; v < vertices; ++v) {
+        for (std::size_t v = 0; v < vertices && left > 0; ++v) {
             if (!mesh.colors.empty()) {
                 const GLfloat* c = &mesh.colors[4 * v];
                 current = {c[0], c[1], c[2], c[3]};
@@ -354,6 +357,7 @@ Status replay_points(const PreparedCase& prepared, const GlTable& gl, const GlEx
             }
             for (std::size_t j = 0; j < points.size(); ++j) {
                 if (points[j].object != k || points[j].vertex != v) continue;
+                --left;
                 // A projection that sends every eye-space point with w = 1 to the centre of pixel j: clip =
                 // (x_ndc w, y_ndc w, 0, w). Lighting is in eye (or object) space and never reads the projection.
                 const int px = static_cast<int>(j % static_cast<std::size_t>(s.width));

@@ -104,9 +104,11 @@ struct ExplainError {
 };
 
 // Explains pixel (x, y) of case `c` (y bottom-up) between sides[0] (ref) and sides[1] (test), rendering on worker 0
-// of each (started when first used; kept running for the next call).
+// of each (started when first used; kept running for the next call). `frames`: the case's frames on the two sides
+// where the caller has them (they are then not rendered again); null to render them.
 std::variant<Explanation, ExplainError> explain_pixel(const Case& c, int x, int y, Side (&sides)[2],
-                                                      const EvaluateOptions& options);
+                                                      const EvaluateOptions& options,
+                                                      const Image* const (*frames)[2] = nullptr);
 
 // The verdict from its parts: no lit vertex colour differs -> raster; colours differ and the covering triangles
 // are the same -> lighting; colours differ and the covering triangles differ -> both.

@@ -1,0 +1,356 @@
+// ffconform explain (evaluate/include/ffconform/explain.h, app/explain.cpp): the traced terms are the vertex stage's,
+// the verdict follows the lit vertex colours, and bad input is one line with exit 2.
+#include "cli_helpers.h"
+
+#include "ffconform/explain.h"
+#include "ffshim/fragment_light.h"
+#include "ffshim/cpu_caps.h"
+
+#include <catch2/catch.hpp>
+
+#include <bit>
+#include <cstring>
+#include <filesystem>
+#include <set>
+
+namespace {
+
+using namespace ffc;
+
+std::vector<Case> default_suite() {
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(test::source_path("scenes/suites/default")))
+        if (entry.path().extension() == ".json") files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    std::vector<Case> cases;
+    for (const auto& f : files) {
+        auto loaded = load_scene_file(f.string());
+        REQUIRE(loaded);
+        for (auto& c : *loaded) cases.push_back(std::move(c));
+    }
+    return cases;
+}
+
+Case case_named(const std::string& file, const std::string& id) {
+    auto loaded = load_scene_file(test::source_path(file));
+    REQUIRE(loaded);
+    for (auto& c : *loaded)
+        if (c.id == id) return c;
+    FAIL("no case " << id << " in " << file);
+    return {};
+}
+
+static_assert(sizeof(ffshim::VertexIn) == 11 * sizeof(float), "a vertex is its 11 floats");
+
+bool same_bits(const glm::vec4& a, const glm::vec4& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+ffshim::Arithmetic arithmetic(ffshim::Profile profile, bool fma) {
+    ffshim::Arithmetic a;
+    a.profile = profile;
+    a.fma = fma;
+    return a;
+}
+
+std::string worker_program() {
+    const std::string worker = std::string(FFCONFORM_BINARY_DIR) + "/lib/ffconform/ffconform-worker";
+    return std::filesystem::exists(worker) ? worker : test::ffconform_binary();
+}
+
+// Sides with one worker each, as the CLI makes them.
+void open_sides(Side (&sides)[2], const std::string& ref, const std::string& test) {
+    const std::string* names[2] = {&ref, &test};
+    for (int k = 0; k < 2; ++k) {
+        sides[k].label = k ? "test" : "ref";
+        auto spec = parse_backend_name(*names[k]);
+        REQUIRE(spec);
+        sides[k].spec = *spec;
+        sides[k].workers.clear();
+        sides[k].workers.push_back(std::make_unique<Worker>());
+    }
+}
+
+EvaluateOptions evaluate_options() {
+    EvaluateOptions o;
+    o.executable = worker_program();
+    o.timeout_s = 60;
+    return o;
+}
+
+Image render(Side& side, const Case& c) {
+    RenderOutcome r = render_on_worker(side, 0, c.canonical, c.width, c.height, evaluate_options());
+    REQUIRE(r.kind == RenderOutcome::Kind::ok);
+    return std::move(r.image);
+}
+
+// The colour a profile's pipeline gives a vertex's fragment when the vertex is drawn as a point: primary plus
+// secondary (RGB) per vertex, or the per-pixel program on the vertex's varyings (shade model phong).
+std::array<float, 4> profile_point_color(const ffshim::VertexState& state, const ffshim::VertexIn& in,
+                                         const ffshim::Arithmetic& ar, bool back) {
+    ffshim::VertexStage stage;
+    stage.configure(state, ar);
+    ffshim::VertexOut out;
+    stage.run(&in, &out, 1);
+    glm::vec4 c;
+    if (state.per_pixel) {
+        ffshim::FragmentLighting fragment;
+        fragment.configure(state.lighting, ar, state.specular);
+        ffshim::FragmentIn f;
+        f.eye_position = out.eye_position;
+        f.eye_normal = out.eye_normal;
+        f.color = out.vertex_color;
+        f.front = !back;
+        c = fragment.shade(f);
+    } else {
+        const int face = back ? 1 : 0;
+        c = out.color[face][0];
+        if (state.lighting.enabled && state.lighting.model.separate_specular)
+            for (int k = 0; k < 3; ++k) c[k] = c[k] + out.color[face][1][k];
+    }
+    return {c.x, c.y, c.z, c.w};
+}
+
+// Whether a scale op builds the modelview or an object's transform.
+bool scales(const scene::Scene& s) {
+    auto any = [](const std::vector<scene::MatrixOp>& ops) {
+        for (const auto& op : ops)
+            if (op.kind == scene::MatrixOp::Kind::Scale) return true;
+        return false;
+    };
+    if (any(s.modelview)) return true;
+    for (const auto& o : s.objects)
+        if (any(o.transform)) return true;
+    return false;
+}
+
+} // namespace
+
+TEST_CASE("VertexStage::trace lights every vertex of the default suite to run()'s colours, bit for bit",
+          "[explain][shim]") {
+    const bool fma = ffshim::detect_cpu_caps().llvmpipe_fma();
+    const ffshim::Arithmetic profiles[] = {arithmetic(ffshim::Profile::llvmpipe, fma),
+                                           arithmetic(ffshim::Profile::llvmpipe, false),
+                                           arithmetic(ffshim::Profile::softpipe, false),
+                                           arithmetic(ffshim::Profile::spec, false)};
+    std::size_t vertices = 0, mismatches = 0, lit = 0;
+    for (const Case& c : default_suite()) {
+        CAPTURE(c.id);
+        auto captured = capture_shim_vertices(*c.scene);
+        REQUIRE(captured);
+        for (std::size_t s = 0; s < captured->states.size(); ++s) {
+            // Per-pixel state is traced as per-vertex lighting: compare with run() lighting per vertex.
+            ffshim::VertexState state = captured->states[s];
+            state.per_pixel = false;
+            // Every distinct vertex (a mesh submits each about six times, once per triangle around it).
+            std::vector<ffshim::VertexIn> in;
+            std::set<std::array<std::uint32_t, 11>> seen;
+            for (std::size_t v = 0; v < captured->vertices.size(); ++v) {
+                if (captured->state_of[v] != s) continue;
+                std::array<std::uint32_t, 11> key;
+                std::memcpy(key.data(), &captured->vertices[v], sizeof key);
+                if (seen.insert(key).second) in.push_back(captured->vertices[v]);
+            }
+            lit += state.lighting.enabled ? in.size() : 0;
+            for (const ffshim::Arithmetic& ar : profiles) {
+                ffshim::VertexStage stage;
+                stage.configure(state, ar); // the specialised programs every draw runs
+                std::vector<ffshim::VertexOut> out(in.size());
+                stage.run(in.data(), out.data(), in.size());
+                for (std::size_t v = 0; v < in.size(); ++v) {
+                    ffshim::VertexTrace trace;
+                    bool same = stage.trace(in[v], trace);
+                    ++vertices;
+                    for (int f = 0; f < 2; ++f)
+                        for (int w = 0; w < 2; ++w) same = same && same_bits(trace.color[f][w], out[v].color[f][w]);
+                    mismatches += !same;
+                }
+            }
+        }
+    }
+    INFO(vertices << " vertex traces (" << lit << " lit vertices per profile)");
+    CHECK(vertices > 10000);
+    CHECK(mismatches == 0);
+}
+
+TEST_CASE("The traced terms add up to the traced sum", "[explain][shim]") {
+    // A point light with attenuation and a spot, specular, one vertex: the sum is the scene colour plus every
+    // light's ambient, diffuse and specular contribution, added in that order in float.
+    const Case c = case_named("scenes/suites/default/spot.json", "spot/cutoff=45,exponent=8");
+    auto captured = capture_shim_vertices(*c.scene);
+    REQUIRE(captured);
+    REQUIRE(!captured->vertices.empty());
+    ffshim::VertexStage stage;
+    stage.configure(captured->states[0], arithmetic(ffshim::Profile::softpipe, false));
+    std::size_t checked = 0;
+    for (std::size_t v = 0; v < captured->vertices.size(); v += 97) {
+        ffshim::VertexTrace t;
+        REQUIRE(stage.trace(captured->vertices[v], t));
+        REQUIRE(t.lit);
+        glm::vec3 sum(t.face[0].scene);
+        for (const ffshim::LightTerms& l : t.face[0].lights)
+            for (const glm::dvec3& term : {l.ambient, l.diffuse, l.specular}) sum += glm::vec3(term);
+        CHECK(sum == glm::vec3(t.face[0].primary));
+        ++checked;
+    }
+    CHECK(checked > 10);
+}
+
+TEST_CASE("On every default-suite case shim:llvmpipe vs mesa:softpipe, explain's verdict agrees with whether the "
+          "vertex colours differ",
+          "[explain][mesa][.suite]") {
+    // Per case a differing pixel where there is one, else a covered pixel near the centre; the verdict must say
+    // lighting (or both) exactly when the covering triangles' lit vertex colours differ, which is computed here from
+    // the shim's two profiles alone (each bit-exact with its driver). Each side's own colours (the vertices drawn as
+    // points) must also equal its profile's: the measurement docs/mesa-facts.md, "Lit vertex colours", records.
+    Side sides[2];
+    open_sides(sides, "mesa:softpipe", "shim:llvmpipe");
+    const ffshim::Arithmetic ar[2] = {arithmetic(ffshim::Profile::softpipe, false),
+                                      arithmetic(ffshim::Profile::llvmpipe, ffshim::detect_cpu_caps().llvmpipe_fma())};
+    std::size_t cases = 0, differing = 0, lighting = 0, vertices = 0, back_faces = 0;
+    std::vector<std::string> inexact;
+    for (const Case& c : default_suite()) {
+        CAPTURE(c.id);
+        const Image frames[2] = {render(sides[0], c), render(sides[1], c)};
+        long pick = -1, covered = -1;
+        double best = 1e30;
+        for (std::size_t i = 0; i < frames[0].pixel_count(); ++i) {
+            const bool differ = frames[0].coverage[i] != frames[1].coverage[i] ||
+                                std::memcmp(&frames[0].rgba8[4 * i], &frames[1].rgba8[4 * i], 4) != 0;
+            if (differ && pick < 0) pick = static_cast<long>(i);
+            if (frames[0].coverage[i] && frames[1].coverage[i]) {
+                const double dx = double(i % c.width) - c.width / 2.0, dy = double(i / c.width) - c.height / 2.0;
+                if (dx * dx + dy * dy < best) best = dx * dx + dy * dy, covered = static_cast<long>(i);
+            }
+        }
+        differing += pick >= 0;
+        if (pick < 0) pick = covered;
+        REQUIRE(pick >= 0);
+        const Image* const given[2] = {&frames[0], &frames[1]};
+        CAPTURE(pick % c.width, pick / c.width);
+        auto outcome = explain_pixel(c, int(pick % c.width), int(pick / c.width), sides, evaluate_options(), &given);
+        REQUIRE(std::holds_alternative<Explanation>(outcome));
+        const Explanation& e = std::get<Explanation>(outcome);
+        auto captured = capture_shim_vertices(*c.scene);
+        REQUIRE(captured);
+        bool expected = false, exact = true;
+        for (const ExplainedVertex& v : e.vertices) {
+            const std::size_t g = 3 * v.triangle + v.vertex % 3;
+            const ffshim::VertexState& state = captured->states[captured->state_of[g]];
+            for (int back = 0; back < (e.two_side ? 2 : 1); ++back) {
+                const auto a = profile_point_color(state, captured->vertices[g], ar[0], back);
+                const auto b = profile_point_color(state, captured->vertices[g], ar[1], back);
+                expected = expected || colors_differ(a, b);
+                if (!c.scene->lighting) continue;
+                // The drivers' own colours through the points are their profiles' colours.
+                const SideVertexColor* own[2] = {&v.side[0], &v.side[1]};
+                for (int k = 0; k < 2; ++k) {
+                    CAPTURE(k, back, v.triangle, v.vertex);
+                    REQUIRE((back ? own[k]->back_drawn : own[k]->drawn));
+                    exact = exact && !colors_differ(back ? own[k]->back : own[k]->front, k ? b : a);
+                }
+                back_faces += back;
+            }
+            ++vertices;
+        }
+        ++cases;
+        if (!exact) {
+            // The shim's profiles are not the drivers' to the bit here: a glScale'd modelview carries Mesa's
+            // history-dependent matrix flags, which the shim does not model (shim/light/include/ffshim/vertex_stage.h).
+            // The profiles cannot be the independent judge of this case; the drivers' own colours decide its verdict.
+            CHECK(scales(*c.scene));
+            inexact.push_back(c.id);
+            continue;
+        }
+        CHECK(e.vertex_colors_differ == expected);
+        CHECK((e.verdict != ExplainVerdict::raster) == expected);
+        lighting += expected;
+    }
+    INFO(cases << " cases, " << differing << " with a differing pixel, " << lighting << " with differing vertex colours, "
+               << vertices << " vertices, " << back_faces << " back-face colours; " << inexact.size()
+               << " where a driver's own colour is not its profile's");
+    CHECK(cases > 50);
+    CHECK(lighting > 0);
+    CHECK(back_faces > 0);
+    CHECK(inexact.size() * 10 < cases);
+}
+
+TEST_CASE("explain on a lighting mismatch says lighting", "[explain][mesa]") {
+    // shim:spec lights in double: inside the spot every lit vertex colour differs from llvmpipe's float, while the
+    // interior pixel's triangle is the same on both sides.
+    const Case c = case_named("scenes/suites/default/spot.json", "spot/cutoff=45,exponent=8");
+    Side sides[2];
+    open_sides(sides, "mesa:llvmpipe", "shim:spec");
+    auto outcome = explain_pixel(c, c.width / 2, c.height / 2, sides, evaluate_options());
+    REQUIRE(std::holds_alternative<Explanation>(outcome));
+    const Explanation& e = std::get<Explanation>(outcome);
+    CHECK(e.pixel[0].triangle >= 0);
+    CHECK(e.pixel[0].triangle == e.pixel[1].triangle);
+    CHECK(e.vertex_colors_differ);
+    CHECK(e.verdict == ExplainVerdict::lighting);
+    CHECK(e.profile.name == "shim:spec");
+    const auto json = explanation_json(e);
+    CHECK(json["verdict"] == "lighting");
+    REQUIRE(json["vertices"].size() == 3);
+    for (const char* key : {"light", "vp", "distance", "attenuation", "spot_cos", "cos_cutoff", "spot", "n_dot_l",
+                            "n_dot_h", "specular_power", "ambient", "diffuse", "specular"})
+        CHECK(json["vertices"][0]["lights"][0].contains(key));
+}
+
+TEST_CASE("explain on a pure coverage mismatch says raster", "[explain]") {
+    // llvmpipe's and softpipe's fill rules differ on edges through pixel centres (softpipe's takes the right and top
+    // edges): a pixel on the edge between two flat triangles of different colours belongs to the one on one side
+    // and the other on the other. Unlit, their vertex colours cannot differ.
+    const Case c = case_named("scenes/suites/default/unlit.json", "unlit/shade=flat");
+    Side sides[2];
+    open_sides(sides, "shim:llvmpipe", "shim:softpipe");
+    const Image frames[2] = {render(sides[0], c), render(sides[1], c)};
+    long pick = -1;
+    for (std::size_t i = 0; i < frames[0].pixel_count() && pick < 0; ++i)
+        if (std::memcmp(&frames[0].rgba8[4 * i], &frames[1].rgba8[4 * i], 4) != 0) pick = static_cast<long>(i);
+    REQUIRE(pick >= 0);
+    const Image* const given[2] = {&frames[0], &frames[1]};
+    auto outcome = explain_pixel(c, int(pick % c.width), int(pick / c.width), sides, evaluate_options(), &given);
+    REQUIRE(std::holds_alternative<Explanation>(outcome));
+    const Explanation& e = std::get<Explanation>(outcome);
+    CHECK(e.pixel_differs);
+    CHECK(e.coverage_differs);
+    CHECK_FALSE(e.vertex_colors_differ);
+    CHECK(e.verdict == ExplainVerdict::raster);
+}
+
+TEST_CASE("explain's verdict: raster without a colour difference, lighting with one, both with a coverage difference too",
+          "[explain]") {
+    CHECK(explain_verdict(false, false) == ExplainVerdict::raster);
+    CHECK(explain_verdict(false, true) == ExplainVerdict::raster);
+    CHECK(explain_verdict(true, false) == ExplainVerdict::lighting);
+    CHECK(explain_verdict(true, true) == ExplainVerdict::both);
+    CHECK_FALSE(colors_differ({0.0f, 1, 1, 1}, {-0.0f, 1, 1, 1}));
+    CHECK_FALSE(colors_differ({NAN, 1, 1, 1}, {NAN, 1, 1, 1}));
+    CHECK(colors_differ({0.5f, 1, 1, 1}, {std::nextafter(0.5f, 1.0f), 1, 1, 1}));
+}
+
+TEST_CASE("explain with a pixel outside the image, an unknown case or no --case is one line of error and exit 2",
+          "[explain][cli]") {
+    const std::string spot = test::shell_quote(test::source_path("scenes/suites/default/spot.json"));
+    SECTION("a pixel outside the image") {
+        auto r = test::run_ffconform("explain " + spot + " --case spot/cutoff=45,exponent=8 --pixel 96,3");
+        CHECK(r.exit_code == 2);
+        CHECK(r.err.find("outside the 96x96 image; expected x in 0..95 and y in 0..95") != std::string::npos);
+        CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+        CHECK(r.err.rfind("ffconform: ", 0) == 0);
+    }
+    SECTION("an unknown case") {
+        auto r = test::run_ffconform("explain " + spot + " --case spot/cutoff=45,exponent=88 --pixel 1,1");
+        CHECK(r.exit_code == 2);
+        CHECK(r.err.find("--case \"spot/cutoff=45,exponent=88\" is not a case of the scene; did you mean "
+                         "\"spot/cutoff=45,exponent=8\"?") != std::string::npos);
+        CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    }
+    SECTION("several cases and no --case") {
+        auto r = test::run_ffconform("explain " + spot + " --pixel 1,1");
+        CHECK(r.exit_code == 2);
+        CHECK(r.err.find("6 cases and no --case; expected --case ID, one of \"spot/cutoff=15,exponent=0\"") !=
+              std::string::npos);
+        CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    }
+}
+
