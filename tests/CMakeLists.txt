@@ -295,3 +295,7 @@ add_dependencies(test_explain ffconform ffconform-worker ffshim_osmesa)
 set(explain_suite_test "On every default-suite case shim:llvmpipe vs mesa:softpipe, explain's verdict agrees with whether the vertex colours differ")
 add_test(NAME "test_explain: ${explain_suite_test}" COMMAND test_explain "${explain_suite_test}")
 set_tests_properties("test_explain: ${explain_suite_test}" PROPERTIES LABELS "release-only" ENVIRONMENT "NO_COLOR=1" TIMEOUT 300)
+# The probe behind docs/mesa-facts.md, "Lit vertex colours": glRenderMode(GL_FEEDBACK) colours against the shim's
+# profiles, per driver in a child process with a time limit. Built, never run by CTest.
+add_executable(probe_feedback probe_feedback.cpp)
+target_link_libraries(probe_feedback PRIVATE ffconform_evaluate)
