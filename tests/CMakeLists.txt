@@ -299,3 +299,34 @@ set_tests_properties("test_explain: ${explain_suite_test}" PROPERTIES LABELS "re
 # profiles, per driver in a child process with a time limit. Built, never run by CTest.
 add_executable(probe_feedback probe_feedback.cpp)
 target_link_libraries(probe_feedback PRIVATE ffconform_evaluate)
+
+# ---- Blame (issue 15, item 2) ----------------------------------------------------------------------------------
+# The planted perturbation: an OSMesa-ABI library that forwards to the real Mesa (by the absolute path found here,
+# so it never loads itself) and changes one parameter named by FFCONFORM_PERTURB (tests/fixtures/perturb_osmesa.c
+# says which and how). Other tests use it as --test osmesa:$<TARGET_FILE:perturb_osmesa>.
+add_library(perturb_osmesa SHARED fixtures/perturb_osmesa.c)
+target_compile_definitions(perturb_osmesa PRIVATE PERTURB_MESA_LIBRARY="${OSMESA_LIBDIR}/libOSMesa.so.8")
+target_compile_options(perturb_osmesa PRIVATE -fvisibility=hidden -fno-sanitize=all)
+target_link_options(perturb_osmesa PRIVATE -fno-sanitize=all)
+target_link_libraries(perturb_osmesa PRIVATE ${CMAKE_DL_LIBS})
+set_target_properties(perturb_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Blame at unit level: the text naming the top entry, the cases chosen, the report keys.
+ffconform_add_test_program(test_blame SOURCES test_blame.cpp LIBS ffconform_evaluate nlohmann_json::nlohmann_json)
+# Blame end to end: `ffconform run` against each planted perturbation (seconds each: two Mesa workers and about
+# a dozen renders per side), labelled release-only like the suites: under the sanitizers test_blame runs the report
+# code, and the suites' sample the workers.
+add_executable(test_blame_perturb test_blame_perturb.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+target_link_libraries(test_blame_perturb PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_compile_definitions(test_blame_perturb PRIVATE
+  FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
+add_dependencies(test_blame_perturb ffconform perturb_osmesa)
+catch_discover_tests(test_blame_perturb TEST_PREFIX "test_blame_perturb: "
+  PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "blame;release-only")
+# explain against the blame engineer's planted perturbations (tests/fixtures/perturb_osmesa.c): four Mesa-backed rows,
+# release-only like test_blame_perturb.
+add_dependencies(test_explain perturb_osmesa)
+set(explain_perturb_test "explain on a case of a planted perturbation says lighting")
+add_test(NAME "test_explain: ${explain_perturb_test}" COMMAND test_explain "${explain_perturb_test}")
+set_tests_properties("test_explain: ${explain_perturb_test}" PROPERTIES LABELS "perturb;release-only"
+  ENVIRONMENT "NO_COLOR=1" TIMEOUT 300)

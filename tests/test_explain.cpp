@@ -354,3 +354,46 @@ TEST_CASE("explain with a pixel outside the image, an unknown case or no --case 
     }
 }
 
+
+TEST_CASE("explain on a case of a planted perturbation says lighting", "[explain][perturb][.perturb]") {
+    // tests/fixtures/perturb_osmesa.c: Mesa with one lighting parameter changed. At the pixel that differs most, the
+    // same triangle covers both sides and its lit vertex colours differ: lighting, never raster.
+    using Row = std::pair<std::string, std::string>;
+    auto [perturb, scene] = GENERATE(table<std::string, std::string>({
+        Row{"spot_cutoff:1", "spot"},
+        Row{"linear_attenuation:1", "attenuation"},
+        Row{"shininess", "shininess"},
+        Row{"normal_sign", "normal"},
+    }));
+    CAPTURE(perturb, scene);
+    auto loaded = load_scene_file(test::source_path("tests/data/blame/" + scene + ".json"));
+    REQUIRE(loaded);
+    REQUIRE(!loaded->empty());
+    ::setenv("FFCONFORM_PERTURB", perturb.c_str(), 1); // read by the perturbing library in the workers started below
+    Side sides[2];
+    open_sides(sides, "mesa:llvmpipe", "osmesa:" + test::fixture_library("perturb_osmesa"));
+    std::size_t explained = 0;
+    for (const Case& c : *loaded) {
+        CAPTURE(c.id);
+        const Image frames[2] = {render(sides[0], c), render(sides[1], c)};
+        long pick = -1;
+        int worst = 0;
+        for (std::size_t i = 0; i < frames[0].pixel_count(); ++i) {
+            if (!frames[0].coverage[i] || !frames[1].coverage[i]) continue;
+            for (int ch = 0; ch < 4; ++ch) {
+                const int d = std::abs(int(frames[0].rgba8[4 * i + ch]) - int(frames[1].rgba8[4 * i + ch]));
+                if (d > worst) worst = d, pick = static_cast<long>(i);
+            }
+        }
+        if (pick < 0) continue; // this case of the scene does not show the perturbation
+        const Image* const given[2] = {&frames[0], &frames[1]};
+        auto outcome = explain_pixel(c, int(pick % c.width), int(pick / c.width), sides, evaluate_options(), &given);
+        REQUIRE(std::holds_alternative<Explanation>(outcome));
+        const Explanation& e = std::get<Explanation>(outcome);
+        CHECK(e.verdict == ExplainVerdict::lighting);
+        CHECK(e.profile.name == "shim:llvmpipe");
+        ++explained;
+    }
+    ::unsetenv("FFCONFORM_PERTURB");
+    CHECK(explained > 0);
+}
