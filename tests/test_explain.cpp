@@ -397,3 +397,75 @@ TEST_CASE("explain on a case of a planted perturbation says lighting", "[explain
     ::unsetenv("FFCONFORM_PERTURB");
     CHECK(explained > 0);
 }
+
+TEST_CASE("FragmentLighting::trace shades the default suite's per-pixel fragments to shade()'s colours, bit for bit",
+          "[explain][shim]") {
+    // Each per-pixel (shade model phong) draw's vertices and their triangles' centroids as fragments, both faces.
+    const bool fma = ffshim::detect_cpu_caps().llvmpipe_fma();
+    const ffshim::Arithmetic profiles[] = {arithmetic(ffshim::Profile::llvmpipe, fma),
+                                           arithmetic(ffshim::Profile::softpipe, false),
+                                           arithmetic(ffshim::Profile::spec, false)};
+    std::size_t fragments = 0, mismatches = 0;
+    for (const Case& c : default_suite()) {
+        if (c.scene->shade_model != scene::Scene::Shade::Phong) continue;
+        CAPTURE(c.id);
+        auto captured = capture_shim_vertices(*c.scene);
+        REQUIRE(captured);
+        for (const ffshim::Arithmetic& ar : profiles) {
+            for (std::size_t t = 0; 3 * t + 2 < captured->vertices.size(); t += 7) {
+                const ffshim::VertexState& state = captured->states[captured->state_of[3 * t]];
+                REQUIRE(state.per_pixel);
+                ffshim::VertexStage stage;
+                stage.configure(state, ar);
+                ffshim::VertexOut out[3];
+                stage.run(&captured->vertices[3 * t], out, 3);
+                ffshim::FragmentLighting lighting;
+                lighting.configure(state.lighting, ar, state.specular);
+                ffshim::FragmentIn f;
+                for (int i = 0; i < 4; ++i) {
+                    const float w[3] = {i == 0 || i == 3 ? 1.0f : 0.0f, i == 1 || i == 3 ? 1.0f : 0.0f,
+                                        i == 2 || i == 3 ? 1.0f : 0.0f};
+                    const float n = w[0] + w[1] + w[2];
+                    f.eye_position = (w[0] * out[0].eye_position + w[1] * out[1].eye_position + w[2] * out[2].eye_position) / n;
+                    f.eye_normal = (w[0] * out[0].eye_normal + w[1] * out[1].eye_normal + w[2] * out[2].eye_normal) / n;
+                    f.color = (w[0] * out[0].vertex_color + w[1] * out[1].vertex_color + w[2] * out[2].vertex_color) / n;
+                    for (bool front : {true, false}) {
+                        f.front = front;
+                        ffshim::FaceTerms terms;
+                        const bool traced = lighting.trace(f, terms);
+                        ++fragments;
+                        mismatches += !(traced && same_bits(terms.color[0], lighting.shade(f)));
+                    }
+                }
+            }
+        }
+    }
+    INFO(fragments << " fragments traced");
+    CHECK(fragments > 1000);
+    CHECK(mismatches == 0);
+}
+
+TEST_CASE("explain on a shade model phong case gives the per-fragment terms at the pixel", "[explain]") {
+    // The terms at the pixel's centre from the interpolated attributes: their colour is the pixel's within the
+    // rounding of the interpolation (the rasterizer interpolates in float).
+    auto loaded = load_scene_file(test::source_path("scenes/suites/default/phong.json"));
+    REQUIRE(loaded);
+    const Case& c = loaded->front();
+    REQUIRE(c.scene->shade_model == scene::Scene::Shade::Phong);
+    Side sides[2];
+    open_sides(sides, "shim:softpipe", "shim:llvmpipe");
+    auto outcome = explain_pixel(c, c.width / 2, c.height / 2, sides, evaluate_options());
+    REQUIRE(std::holds_alternative<Explanation>(outcome));
+    const Explanation& e = std::get<Explanation>(outcome);
+    REQUIRE(e.per_pixel);
+    REQUIRE(e.fragment.has_value());
+    REQUIRE(e.fragment->traced);
+    CHECK(e.fragment->triangle == e.pixel[1].triangle);
+    CHECK(!e.fragment->profile.lights.empty());
+    for (int ch = 0; ch < 4; ++ch)
+        CHECK_THAT(e.fragment->profile.color[0][ch], Catch::Matchers::WithinAbs(e.pixel[1].rgba[ch], 1e-4));
+    const auto json = explanation_json(e);
+    REQUIRE(json["fragment"].is_object());
+    CHECK(json["fragment"]["lights"][0].contains("n_dot_h"));
+    CHECK(json["fragment"]["spec"]["lights"].size() == json["fragment"]["lights"].size());
+}

@@ -5,6 +5,7 @@
 #include "ffconform/gl_resolve.h"
 #include "ffconform/replay.h"
 #include "ffshim/api.h"
+#include "ffshim/fragment_light.h"
 #include "ffshim/cpu_caps.h"
 
 #include <GL/osmesa.h>
@@ -229,6 +230,51 @@ std::array<float, 4> float_at(const Image& image, std::size_t i) {
             image.rgba_float[4 * i + 3]};
 }
 
+// The per-fragment terms at pixel (x, y) of triangle t (FragmentExplained).
+FragmentExplained explain_fragment(const CapturedVertices& captured, std::size_t t, const scene::Scene& s, int x, int y,
+                                   const TermsProfile& profile) {
+    FragmentExplained f;
+    f.triangle = static_cast<long>(t);
+    const ffshim::VertexState& state = captured.states[captured.state_of[3 * t]];
+    ffshim::VertexStage stage;
+    stage.configure(state, profile.arithmetic);
+    ffshim::VertexOut out[3];
+    for (int i = 0; i < 3; ++i) stage.run(&captured.vertices[3 * t + i], &out[i], 1);
+    double wx[3], wy[3], inv_w[3];
+    for (int i = 0; i < 3; ++i) {
+        inv_w[i] = 1.0 / out[i].clip.w;
+        wx[i] = (out[i].clip.x * inv_w[i] * 0.5 + 0.5) * s.width;
+        wy[i] = (out[i].clip.y * inv_w[i] * 0.5 + 0.5) * s.height;
+    }
+    const double px = x + 0.5, py = y + 0.5;
+    const double area = (wx[1] - wx[0]) * (wy[2] - wy[0]) - (wx[2] - wx[0]) * (wy[1] - wy[0]);
+    double lambda[3] = {((wx[1] - px) * (wy[2] - py) - (wx[2] - px) * (wy[1] - py)) / area,
+                        ((wx[2] - px) * (wy[0] - py) - (wx[0] - px) * (wy[2] - py)) / area, 0};
+    lambda[2] = 1.0 - lambda[0] - lambda[1];
+    double mu[3], sum = 0;
+    for (int i = 0; i < 3; ++i) sum += mu[i] = lambda[i] * inv_w[i];
+    glm::dvec3 position(0), normal(0);
+    glm::dvec4 color(0);
+    for (int i = 0; i < 3; ++i) {
+        const double m = mu[i] / sum;
+        position += m * glm::dvec3(out[i].eye_position);
+        normal += m * glm::dvec3(out[i].eye_normal);
+        color += m * glm::dvec4(out[i].vertex_color);
+    }
+    f.in.eye_position = glm::vec3(position);
+    f.in.eye_normal = glm::vec3(normal);
+    f.in.color = glm::vec4(color);
+    f.in.front = (area > 0) == (s.front_face == GL_CCW);
+    ffshim::FragmentLighting lighting;
+    lighting.configure(state.lighting, profile.arithmetic, state.specular);
+    f.traced = lighting.trace(f.in, f.profile);
+    ffshim::Arithmetic spec;
+    spec.profile = ffshim::Profile::spec;
+    lighting.configure(state.lighting, spec, state.specular);
+    lighting.trace(f.in, f.spec);
+    return f;
+}
+
 } // namespace
 
 std::variant<Explanation, ExplainError> explain_pixel(const Case& c, int x, int y, Side (&sides)[2],
@@ -361,6 +407,11 @@ std::variant<Explanation, ExplainError> explain_pixel(const Case& c, int x, int 
                 v.side[k].drawn = true;
                 for (int ch = 0; ch < 4; ++ch) v.side[k].front[ch] = v.profile.color[0][0][ch];
             }
+    }
+
+    if (e.per_pixel) {
+        const long t = e.pixel[1].triangle >= 0 ? e.pixel[1].triangle : e.pixel[0].triangle;
+        if (t >= 0) e.fragment = explain_fragment(*captured, static_cast<std::size_t>(t), s, x, y, e.profile);
     }
 
     // The verdict.
@@ -513,6 +564,32 @@ JsonDocument explanation_json(const Explanation& e) {
         vertices.push_back(std::move(jv));
     }
     j["vertices"] = std::move(vertices);
+    if (e.fragment) {
+        const FragmentExplained& f = *e.fragment;
+        auto face_json = [](const ffshim::FaceTerms& t, bool have) {
+            JsonDocument jt = JsonDocument::object();
+            JsonDocument lights = JsonDocument::array();
+            for (const ffshim::LightTerms& l : t.lights) lights.push_back(light_json(l));
+            jt["lights"] = std::move(lights);
+            jt["scene"] = have ? vec(t.scene) : JsonDocument(nullptr);
+            jt["sum"] = have ? vec(t.primary) : JsonDocument(nullptr);
+            jt["secondary_sum"] = have ? vec(t.secondary) : JsonDocument(nullptr);
+            jt["clamped"] = have ? vec(t.color[0]) : JsonDocument(nullptr);
+            return jt;
+        };
+        JsonDocument jf = JsonDocument::object();
+        jf["triangle"] = f.triangle;
+        jf["eye_position"] = vec(f.in.eye_position);
+        jf["eye_normal"] = vec(f.in.eye_normal);
+        jf["color_in"] = vec(f.in.color);
+        jf["front"] = f.in.front;
+        const JsonDocument terms = face_json(f.profile, f.traced);
+        for (const auto& [key, value] : terms.items()) jf[key] = value;
+        jf["spec"] = face_json(f.spec, true);
+        j["fragment"] = std::move(jf);
+    } else {
+        j["fragment"] = nullptr;
+    }
     return j;
 }
 
@@ -603,6 +680,40 @@ std::string explanation_text(const Explanation& e) {
         }
     }
     if (e.vertices.empty()) out << "\n  no triangle covers the pixel on either side\n";
+    if (e.fragment) {
+        const FragmentExplained& f = *e.fragment;
+        out << "\n  fragment at the pixel (shade model phong; triangle " << f.triangle << "'s attributes interpolated at "
+            << "its centre)\n";
+        row(out, "", e.profile.name, "shim:spec");
+        row(out, "eye position", v3(glm::dvec3(f.in.eye_position)), "");
+        row(out, "eye normal", v3(glm::dvec3(f.in.eye_normal)), f.in.front ? "front-facing" : "back-facing");
+        const ffshim::FaceTerms& a = f.profile;
+        const ffshim::FaceTerms& b = f.spec;
+        row(out, "scene colour", v3(a.scene), v3(b.scene));
+        for (std::size_t li = 0; li < a.lights.size(); ++li) {
+            const ffshim::LightTerms& la = a.lights[li];
+            const ffshim::LightTerms lb = li < b.lights.size() ? b.lights[li] : ffshim::LightTerms{};
+            const std::string L = "GL_LIGHT" + std::to_string(la.light) + " ";
+            row(out, L + "VP", v3(la.vp), v3(lb.vp));
+            if (la.positional) row(out, L + "distance", g(la.distance), g(lb.distance));
+            row(out, L + "attenuation", g(la.attenuation), g(lb.attenuation));
+            if (la.spotlight) {
+                row(out, L + "spot cos", g(la.spot_cos) + (la.spot_cos >= la.cos_cutoff ? " >= " : " < ") +
+                                             g(la.cos_cutoff),
+                    g(lb.spot_cos) + (lb.spot_cos >= lb.cos_cutoff ? " >= " : " < ") + g(lb.cos_cutoff));
+                row(out, L + "spot", g(la.spot), g(lb.spot));
+            }
+            row(out, L + "n.L", g(la.n_dot_l), g(lb.n_dot_l));
+            row(out, L + "n.H", g(la.n_dot_h), g(lb.n_dot_h));
+            row(out, L + "specular power", g(la.specular_power), g(lb.specular_power));
+            row(out, L + "ambient", v3(la.ambient), v3(lb.ambient));
+            row(out, L + "diffuse", v3(la.diffuse), v3(lb.diffuse));
+            row(out, L + "specular", v3(la.specular), v3(lb.specular));
+        }
+        row(out, "sum", v3(a.primary), v3(b.primary));
+        row(out, "specular sum", v3(a.secondary), v3(b.secondary));
+        row(out, "fragment colour", v4(a.color[0]), v4(b.color[0]));
+    }
     out << "\nverdict: " << verdict_name(e.verdict) << ": " << e.reason << "\n";
     return out.str();
 }

@@ -80,6 +80,17 @@ struct ExplainedVertex {
     bool colors_differ = false;      // side[0] and side[1] differ (ExplainVerdict's definition)
 };
 
+// Shade model phong: the per-fragment terms at the pixel, from the shim's fragment light code (FragmentLighting::trace)
+// on the covering triangle's eye-space position, normal and colour interpolated at the pixel's centre (perspective-
+// correct barycentrics in double, from the terms profile's vertex outputs: the inputs the rasterizer interpolates,
+// not its own rounding of them).
+struct FragmentExplained {
+    long triangle = -1;              // whose attributes (the test side's covering triangle, else the ref side's)
+    ffshim::FragmentIn in;           // interpolated
+    bool traced = false;             // false for shim:fast
+    ffshim::FaceTerms profile, spec;
+};
+
 struct Explanation {
     std::string case_id;
     int x = 0, y = 0;                // y counted bottom-up, as GL's window coordinates and run's max_at
@@ -93,6 +104,7 @@ struct Explanation {
     bool pixel_differs = false;      // the two sides' RGBA8 values or coverage differ
     bool coverage_differs = false;   // the covering triangles differ (one side's may be none)
     bool vertex_colors_differ = false;
+    std::optional<FragmentExplained> fragment; // shade model phong only
     ExplainVerdict verdict = ExplainVerdict::raster;
     std::string reason;              // one sentence: why this verdict
 };

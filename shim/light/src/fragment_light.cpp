@@ -85,6 +85,8 @@ struct LightU {
     F spot_exponent = 0;
     F k0 = 1, k1 = 0, k2 = 0;
     V4<F> color[3];     // ambient, diffuse, specular
+    int index = 0;      // GL_LIGHTi
+    LightClass kind;
 };
 
 template <class F>
@@ -103,6 +105,7 @@ struct Frag {
     F shininess;
     V4<F> primary;
     V3<F> specular;
+    FaceTerms* trace = nullptr; // FragmentLighting::trace only (the Trace programs write each light's terms)
 };
 
 template <class F>
@@ -117,29 +120,37 @@ struct Data {
     int count = 0;
     LightU<F> light[8];
     void (*fn[8])(const LightU<F>&, Frag<F>&) = {};
+    void (*traced[8])(const LightU<F>&, Frag<F>&) = {}; // the same programs recording their terms
 };
 
 // One light, specialised as the generator specialises the program (phong_program.cpp). Reflect: the Phong
 // reflection model's (r.v)^s in place of GL's (n.h)^s (specular_model "phong").
-template <class Ar, bool Positional, bool Spot, bool Atten, bool Reflect = false>
+template <class Ar, bool Positional, bool Spot, bool Atten, bool Reflect = false, bool Trace = false>
 void light_program(const LightU<typename Ar::F>& L, Frag<typename Ar::F>& fr) {
     using F = typename Ar::F;
     V3<F> vp;
     F att = 1;
+    [[maybe_unused]] F trace_d = 0, trace_att = 1, trace_spot_cos = 0, trace_spot = 1;
     if constexpr (Positional) {
         vp = V3<F>{L.position.x - fr.v.x, L.position.y - fr.v.y, L.position.z - fr.v.z};
         const F d = std::sqrt(Ar::dot3(vp, vp));
         vp = V3<F>{vp.x / d, vp.y / d, vp.z / d};
         if constexpr (Atten) att = F(1) / ((L.k0 + L.k1 * d) + (L.k2 * d) * d);
+        if constexpr (Trace) trace_d = d, trace_att = att;
     } else {
         vp = L.vp_dir;
     }
     if constexpr (Spot) {
         const F spot_cos = Ar::dot3(-vp, L.spot_dir);
-        if (spot_cos >= L.cos_cutoff)
-            att = att * (L.spot_exponent == F(0) ? F(1) : Ar::pow(max0(spot_cos), L.spot_exponent));
-        else
+        if constexpr (Trace) trace_spot_cos = spot_cos;
+        if (spot_cos >= L.cos_cutoff) {
+            const F factor = L.spot_exponent == F(0) ? F(1) : Ar::pow(max0(spot_cos), L.spot_exponent);
+            att = att * factor;
+            if constexpr (Trace) trace_spot = factor;
+        } else {
             att = 0;
+            if constexpr (Trace) trace_spot = 0;
+        }
     }
     const V3<F>& n = fr.n;
     const F n_dot_vp = max0(Ar::dot3(n, vp));
@@ -168,26 +179,53 @@ void light_program(const LightU<typename Ar::F>& L, Frag<typename Ar::F>& fr) {
     }
     const F s = att * spec_factor;
     for (int c = 0; c < 3; ++c) fr.specular[c] = fr.specular[c] + s * (L.color[kSpecular][c] * fr.m[kSpecular][c]);
+    if constexpr (Trace) {
+        // The program's values; the contributions as the products it adds (rounded as they were).
+        LightTerms t;
+        t.light = L.index;
+        t.positional = L.kind.positional;
+        t.spotlight = L.kind.spot;
+        t.attenuated = Atten;
+        t.vp = glm::dvec3(vp);
+        t.distance = double(trace_d);
+        t.attenuation = double(trace_att);
+        t.spot_cos = double(trace_spot_cos);
+        t.cos_cutoff = Spot ? double(L.cos_cutoff) : -1.0;
+        t.spot = double(trace_spot);
+        t.n_dot_l = double(n_dot_vp);
+        t.n_dot_h = double(n_dot_h);
+        t.specular_power = double(spec_factor);
+        for (int c = 0; c < 3; ++c) {
+            t.ambient[c] = double(att * (L.color[kAmbient][c] * fr.m[kAmbient][c]));
+            t.diffuse[c] = double(att * ((n_dot_vp * L.color[kDiffuse][c]) * fr.m[kDiffuse][c]));
+            t.specular[c] = double(s * (L.color[kSpecular][c] * fr.m[kSpecular][c]));
+        }
+        fr.trace->lights.push_back(t);
+    }
 }
 
 template <class Ar>
 using LightFn = void (*)(const LightU<typename Ar::F>&, Frag<typename Ar::F>&);
 
-template <class Ar, bool Reflect>
+template <class Ar, bool Reflect, bool Trace>
 LightFn<Ar> pick(bool positional, bool spot, bool atten) {
     if (!positional)
-        return spot ? &light_program<Ar, false, true, false, Reflect> : &light_program<Ar, false, false, false, Reflect>;
+        return spot ? &light_program<Ar, false, true, false, Reflect, Trace>
+                    : &light_program<Ar, false, false, false, Reflect, Trace>;
     if (spot)
-        return atten ? &light_program<Ar, true, true, true, Reflect> : &light_program<Ar, true, true, false, Reflect>;
-    return atten ? &light_program<Ar, true, false, true, Reflect> : &light_program<Ar, true, false, false, Reflect>;
+        return atten ? &light_program<Ar, true, true, true, Reflect, Trace>
+                     : &light_program<Ar, true, true, false, Reflect, Trace>;
+    return atten ? &light_program<Ar, true, false, true, Reflect, Trace>
+                 : &light_program<Ar, true, false, false, Reflect, Trace>;
 }
-template <class Ar> LightFn<Ar> pick(const LightClass& kind, bool reflect) {
-    return reflect ? pick<Ar, true>(kind.positional, kind.spot, kind.attenuated)
-                   : pick<Ar, false>(kind.positional, kind.spot, kind.attenuated);
+template <class Ar, bool Trace = false> LightFn<Ar> pick(const LightClass& kind, bool reflect) {
+    return reflect ? pick<Ar, true, Trace>(kind.positional, kind.spot, kind.attenuated)
+                   : pick<Ar, false, Trace>(kind.positional, kind.spot, kind.attenuated);
 }
 
-template <class Ar>
-glm::vec4 shade_program(const Data<typename Ar::F>& s, const FragmentIn& in) {
+// One fragment. Trace: FragmentLighting::trace's variant, which runs the recording programs and fills `trace`.
+template <class Ar, bool Trace = false>
+glm::vec4 shade_program(const Data<typename Ar::F>& s, const FragmentIn& in, [[maybe_unused]] FaceTerms* trace) {
     using F = typename Ar::F;
     const V4<F> color(in.color);
     if (!s.lighting) return glm::vec4(sat(color.x), sat(color.y), sat(color.z), sat(color.w));
@@ -204,7 +242,13 @@ glm::vec4 shade_program(const Data<typename Ar::F>& s, const FragmentIn& in) {
     // primary = me + gl_LightModel.ambient * ma
     for (int c = 0; c < 4; ++c) fr.primary[c] = fr.m[kEmission][c] + s.lm_ambient[c] * fr.m[kAmbient][c];
     fr.specular = V3<F>{0};
-    for (int k = 0; k < s.count; ++k) s.fn[k](s.light[k], fr);
+    if constexpr (Trace) {
+        fr.trace = trace;
+        trace->scene = glm::dvec3(fr.primary.x, fr.primary.y, fr.primary.z);
+        for (int k = 0; k < s.count; ++k) s.traced[k](s.light[k], fr);
+    } else {
+        for (int k = 0; k < s.count; ++k) s.fn[k](s.light[k], fr);
+    }
     fr.primary.w = fr.m[kDiffuse].w;
     glm::vec4 out;
     if (s.separate) {
@@ -214,7 +258,22 @@ glm::vec4 shade_program(const Data<typename Ar::F>& s, const FragmentIn& in) {
         for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(sat(fr.primary[c] + fr.specular[c]));
         out.w = static_cast<float>(sat(fr.primary.w));
     }
+    if constexpr (Trace) {
+        // primary: the sum before the clamp; secondary: the specular sum, which the program adds to it (separate
+        // specular: after each is clamped); color[0]: the fragment's colour.
+        trace->primary = glm::dvec3(fr.primary.x, fr.primary.y, fr.primary.z);
+        trace->secondary = glm::dvec3(fr.specular.x, fr.specular.y, fr.specular.z);
+        trace->color[0] = out;
+        trace->color[1] = glm::vec4(0, 0, 0, 1);
+    }
     return out;
+}
+
+template <class Ar> glm::vec4 shade_untraced(const Data<typename Ar::F>& s, const FragmentIn& in) {
+    return shade_program<Ar>(s, in, nullptr);
+}
+template <class Ar> glm::vec4 shade_traced(const Data<typename Ar::F>& s, const FragmentIn& in, FaceTerms& trace) {
+    return shade_program<Ar, true>(s, in, &trace);
 }
 
 template <class Ar>
@@ -254,7 +313,10 @@ void configure_data(Data<typename Ar::F>& s, const LightingState& ls, SpecularMo
         u.color[kSpecular] = V4<F>(L.specular);
         // The GLSL program's keys, as the per-vertex programs' (ffshim/light_class.h): the program that renders
         // per-pixel lighting on Mesa is chosen by the same classification.
-        s.fn[s.count] = pick<Ar>(classify_light(L), s.reflect);
+        u.index = i;
+        u.kind = classify_light(L);
+        s.fn[s.count] = pick<Ar>(u.kind, s.reflect);
+        s.traced[s.count] = pick<Ar, true>(u.kind, s.reflect);
         ++s.count;
     }
 }
@@ -267,6 +329,8 @@ struct FragmentLighting::Impl {
     std::unique_ptr<fast_light::FragmentProgram> fast; // shim:fast on a CPU with AVX2 and FMA
     glm::vec4 (*shade_f)(const Data<float>&, const FragmentIn&) = nullptr;
     glm::vec4 (*shade_d)(const Data<double>&, const FragmentIn&) = nullptr;
+    glm::vec4 (*trace_f)(const Data<float>&, const FragmentIn&, FaceTerms&) = nullptr;
+    glm::vec4 (*trace_d)(const Data<double>&, const FragmentIn&, FaceTerms&) = nullptr;
 };
 
 FragmentLighting::FragmentLighting() : impl_(std::make_unique<Impl>()) { configure(LightingState{}, Arithmetic{}); }
@@ -278,6 +342,8 @@ void FragmentLighting::configure(const LightingState& lighting, const Arithmetic
     Impl& s = *impl_;
     s.shade_f = nullptr;
     s.shade_d = nullptr;
+    s.trace_f = nullptr;
+    s.trace_d = nullptr;
     s.fast.reset();
     if (arithmetic.profile == Profile::fast && arithmetic.fma && arithmetic.cpu.avx2_fma()) {
         s.fast = std::make_unique<fast_light::FragmentProgram>(fast_light::fragment_program(lighting, specular));
@@ -286,12 +352,14 @@ void FragmentLighting::configure(const LightingState& lighting, const Arithmetic
     auto choose = [&](auto tag) {
         using Ar = decltype(tag);
         configure_data<Ar>(s.f, lighting, specular);
-        s.shade_f = &shade_program<Ar>;
+        s.shade_f = &shade_untraced<Ar>;
+        s.trace_f = &shade_traced<Ar>;
     };
     switch (arithmetic.profile) {
     case Profile::spec:
         configure_data<Spec>(s.d, lighting, specular);
-        s.shade_d = &shade_program<Spec>;
+        s.shade_d = &shade_untraced<Spec>;
+        s.trace_d = &shade_traced<Spec>;
         break;
     case Profile::softpipe: choose(Softpipe{}); break;
     case Profile::llvmpipe:
@@ -326,6 +394,16 @@ glm::vec4 FragmentLighting::shade(const FragmentIn& fragment) const noexcept {
 void FragmentLighting::shade_span(const float* const* varying, int n, bool front, float* const* rgba) const noexcept {
     if (impl_->fast) return fast_light::shade_fragments(*impl_->fast, varying, n, front, rgba);
     FragmentShader::shade_span(varying, n, front, rgba);
+}
+
+bool FragmentLighting::trace(const FragmentIn& fragment, FaceTerms& trace) const {
+    if (impl_->fast) return false;
+    FaceTerms fresh;
+    if (impl_->trace_d) impl_->trace_d(impl_->d, fragment, fresh);
+    else if (impl_->trace_f) impl_->trace_f(impl_->f, fragment, fresh);
+    else return false;
+    trace = std::move(fresh);
+    return true;
 }
 
 } // namespace ffshim

@@ -17,6 +17,7 @@
 #pragma once
 
 #include "ffshim/state.h"
+#include "ffshim/vertex_stage.h" // FaceTerms, LightTerms
 
 #include <memory>
 
@@ -39,6 +40,12 @@ class FragmentLighting final : public FragmentShader {
     glm::vec4 shade(const FragmentIn& fragment) const noexcept override;
     // shim:fast (AVX2 and FMA): eight fragments per step with its trades (vertex_fast.h); else one by one.
     void shade_span(const float* const* varying, int n, bool front, float* const* rgba) const noexcept override;
+
+    // One fragment shaded with the same operations as shade(), every term recorded (ffconform explain): per enabled
+    // light its LightTerms (attenuation the distance factor; spot the cone factor), `scene` the emission plus scene
+    // ambient, `primary` the sum before the clamp, `secondary` the specular sum, color[0] == shade(fragment) bit for
+    // bit (tests/test_explain.cpp). False, `trace` untouched, for shim:fast.
+    bool trace(const FragmentIn& fragment, FaceTerms& trace) const;
 
   private:
     struct Impl;
