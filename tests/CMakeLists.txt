@@ -293,7 +293,9 @@ add_dependencies(test_explain ffconform ffconform-worker ffshim_osmesa)
 # The default suite through explain against softpipe (149 cases, about 30 s on 2 shared cores): hidden from Catch2's
 # discovery and registered here, release-only.
 set(explain_suite_test "On every default-suite case shim:llvmpipe vs mesa:softpipe, explain's verdict agrees with whether the vertex colours differ")
-add_test(NAME "test_explain: ${explain_suite_test}" COMMAND test_explain "${explain_suite_test}")
+# (Catch2 reads a comma in a test spec as "or": escaped; -w NoTests fails the test should the name match nothing.)
+string(REPLACE "," "\\," explain_suite_spec "${explain_suite_test}")
+add_test(NAME "test_explain: ${explain_suite_test}" COMMAND test_explain -w NoTests "${explain_suite_spec}")
 set_tests_properties("test_explain: ${explain_suite_test}" PROPERTIES LABELS "release-only" ENVIRONMENT "NO_COLOR=1" TIMEOUT 300)
 # The probe behind docs/mesa-facts.md, "Lit vertex colours": glRenderMode(GL_FEEDBACK) colours against the shim's
 # profiles, per driver in a child process with a time limit. Built, never run by CTest.
@@ -327,6 +329,6 @@ catch_discover_tests(test_blame_perturb TEST_PREFIX "test_blame_perturb: "
 # release-only like test_blame_perturb.
 add_dependencies(test_explain perturb_osmesa)
 set(explain_perturb_test "explain on a case of a planted perturbation says lighting")
-add_test(NAME "test_explain: ${explain_perturb_test}" COMMAND test_explain "${explain_perturb_test}")
+add_test(NAME "test_explain: ${explain_perturb_test}" COMMAND test_explain -w NoTests "${explain_perturb_test}")
 set_tests_properties("test_explain: ${explain_perturb_test}" PROPERTIES LABELS "perturb;release-only"
   ENVIRONMENT "NO_COLOR=1" TIMEOUT 300)
