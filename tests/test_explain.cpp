@@ -469,3 +469,30 @@ TEST_CASE("explain on a shade model phong case gives the per-fragment terms at t
     CHECK(json["fragment"]["lights"][0].contains("n_dot_h"));
     CHECK(json["fragment"]["spec"]["lights"].size() == json["fragment"]["lights"].size());
 }
+
+TEST_CASE("explain --json prints one document with the issue's keys and exits 0", "[explain][cli]") {
+    const std::string spot = test::shell_quote(test::source_path("scenes/suites/default/spot.json"));
+    auto r = test::run_ffconform("explain " + spot +
+                                 " --case spot/cutoff=45,exponent=8 --pixel 48,48 --ref shim:softpipe --test shim:llvmpipe --json");
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j["schema"] == "ffconform-explain/1");
+    CHECK(j["case"] == "spot/cutoff=45,exponent=8");
+    CHECK(j["pixel"] == nlohmann::json({{"x", 48}, {"y", 48}}));
+    CHECK(j["ref"]["backend"] == "shim:softpipe");
+    CHECK(j["test"]["backend"] == "shim:llvmpipe");
+    CHECK(j["profile"]["name"] == "shim:llvmpipe");
+    const std::string verdict = j["verdict"];
+    CHECK((verdict == "lighting" || verdict == "raster" || verdict == "both"));
+    // Three vertices per covering triangle: one triangle, or two where the fill rules give the pixel to different ones.
+    REQUIRE(j["vertices"].size() >= 3);
+    CHECK(j["vertices"].size() % 3 == 0);
+    CHECK((j["vertices"].size() == 3) == (j["ref"]["triangle"] == j["test"]["triangle"]));
+    for (const auto& v : j["vertices"]) {
+        REQUIRE(v["lights"].size() == 1);
+        CHECK(v["lights"][0]["light"] == 0);
+        CHECK(v["spec"]["lights"].size() == 1);
+        CHECK(v["test_color"]["front"].is_array());
+    }
+}
