@@ -333,7 +333,7 @@ std::variant<Explanation, ExplainError> explain_pixel(const Case& c, int x, int 
 
     // The covering triangles' vertices.
     std::size_t total = 0;
-    const auto offsets = object_offsets(*prepared, s.objects.size(), total);
+    object_offsets(*prepared, s.objects.size(), total);
     std::vector<std::size_t> globals; // vertex indices over the case, in order of listing
     for (int k = 0; k < 2; ++k) {
         const long t = e.pixel[k].triangle;
@@ -362,7 +362,6 @@ std::variant<Explanation, ExplainError> explain_pixel(const Case& c, int x, int 
         points.push_back({static_cast<std::uint32_t>(captured->object_of[g]),
                           static_cast<std::uint32_t>(captured->index_in_object[g]), false});
     }
-    (void)offsets;
 
     // Each driver's own lit colours: the vertices drawn lit as points (front), and for two-sided lighting as points
     // of negated normals under exchanged materials (back).
