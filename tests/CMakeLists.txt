@@ -318,7 +318,7 @@ ffconform_add_test_program(test_blame SOURCES test_blame.cpp LIBS ffconform_eval
 # a dozen renders per side), labelled release-only like the suites: under the sanitizers test_blame runs the report
 # code, and the suites' sample the workers.
 add_executable(test_blame_perturb test_blame_perturb.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
-target_link_libraries(test_blame_perturb PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_link_libraries(test_blame_perturb PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json ffconform_evaluate)
 target_compile_definitions(test_blame_perturb PRIVATE
   FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}"
   FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
@@ -332,3 +332,61 @@ set(explain_perturb_test "explain on a case of a planted perturbation says light
 add_test(NAME "test_explain: ${explain_perturb_test}" COMMAND test_explain -w NoTests "${explain_perturb_test}")
 set_tests_properties("test_explain: ${explain_perturb_test}" PROPERTIES LABELS "perturb;release-only"
   ENVIRONMENT "NO_COLOR=1" TIMEOUT 300)
+# Feedback and selection mode on the shim against Mesa in the same process, one program per Mesa driver.
+foreach(t IN ITEMS test_shim_feedback test_shim_feedback_softpipe)
+  ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
+endforeach()
+# The call stream (issue 15, item 4: docs/calls.md): record, text, parse, execute on the shim and on Mesa, parse
+# errors, illegal calls on worker processes of both sides.
+# Registered by tag, so the three that stream the whole default suite (17, 18 and 8.5 s in release, measured on the
+# shared 2-core VM at a load of 14) can be release-only: the sanitizer workflow runs the same code on a sample of four cases.
+add_executable(test_calls test_calls.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+target_link_libraries(test_calls PRIVATE Catch2::Catch2 ffconform_app)
+target_compile_definitions(test_calls PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FFCONFORM_WORKER="$<TARGET_FILE:ffconform-worker>")
+add_dependencies(test_calls ffconform-worker ffshim_osmesa)
+foreach(entry IN ITEMS "roundtrip:every default-suite stream reads back as itself:release-only"
+                       "mesa:every default-suite stream executes on Mesa as the reference renders:release-only"
+                       "shim:every default-suite stream executes on the shim as replayed:release-only"
+                       "sample:a sample of streams round-trips and executes on the shim:"
+                       "floats:floats are shortest round-trip text:" "errors:bad streams are refused with line and column:"
+                       "worker:illegal calls on workers of both sides give the same errors:")
+  string(REPLACE ":" ";" entry "${entry}")
+  list(GET entry 0 tag)
+  list(GET entry 1 title)
+  list(GET entry 2 label)
+  add_test(NAME "test_calls: ${title}" COMMAND test_calls "[calls][${tag}]")
+  set_tests_properties("test_calls: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "calls;${label}")
+endforeach()
+
+# `ffconform export`: every default-suite case's C program built with cc (ccache-wrapped where found, so a rerun
+# compiles nothing) and run on Mesa llvmpipe against the reference's frame (measured on the shared 2-core VM at a
+# load of 14: 57 s with ccache warm, 4 min cold; release-only); programs on the shim's drop-in library through
+# LD_LIBRARY_PATH (release-only too: under the sanitizers the drop-in is instrumented and a plain C program cannot
+# load it); the CLI's outputs and errors.
+find_program(FFCONFORM_CCACHE ccache)
+set(export_cc cc)
+if(FFCONFORM_CCACHE)
+  set(export_cc "${FFCONFORM_CCACHE} cc")
+endif()
+include(CheckLinkerFlag)
+check_linker_flag(C "-fuse-ld=gold" FFCONFORM_CC_HAS_GOLD)
+set(export_ldflags "")
+if(FFCONFORM_CC_HAS_GOLD)
+  set(export_ldflags "-fuse-ld=gold")
+endif()
+add_executable(test_export test_export.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+target_link_libraries(test_export PRIVATE Catch2::Catch2 ffconform_app nlohmann_json::nlohmann_json)
+target_compile_definitions(test_export PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}" FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>"
+  FFCONFORM_EXPORT_CC="${export_cc}" FFCONFORM_EXPORT_LDFLAGS="${export_ldflags}")
+add_dependencies(test_export ffconform ffshim_osmesa)
+foreach(entry IN ITEMS "mesa:every default-suite program writes the reference's frame:release-only"
+                       "shim:a program runs on the shim's libOSMesa.so.8:release-only" "cli:the CLI's outputs and errors:")
+  string(REPLACE ":" ";" entry "${entry}")
+  list(GET entry 0 tag)
+  list(GET entry 1 title)
+  list(GET entry 2 label)
+  add_test(NAME "test_export: ${title}" COMMAND test_export "[export][${tag}]")
+  set_tests_properties("test_export: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "export;${label}")
+endforeach()
