@@ -21,3 +21,6 @@ endif()
 
 # `ffconform reduce` (app/reduce.cpp).
 target_sources(ffconform_app PRIVATE reduce.cpp)
+# `ffconform explain` (issue 15, item 1): its flag table and command, in the app library so tests link it.
+target_sources(ffconform_app PRIVATE explain.cpp)
+target_link_libraries(ffconform_app PUBLIC CLI11::CLI11)

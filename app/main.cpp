@@ -3,6 +3,7 @@
 #include "bench.h"
 #include "curves.h"
 #include "reduce.h"
+#include "explain.h"
 #include "export.h"
 #include "run.h"
 #include "ffconform/worker.h"
@@ -400,6 +401,9 @@ int main(int argc, char** argv) {
     ExportOptions export_flags;
     CLI::App* export_cmd = add_export(app, export_flags);
     app.add_subcommand("diff", "Compare two image files with idiff's options and exit codes (see `diff --help`)");
+    ExplainFlags explain; // issue 15, item 1
+    explain.executable = executable;
+    CLI::App* explain_cmd = add_explain(app, explain);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -419,6 +423,7 @@ int main(int argc, char** argv) {
     }
     if (curves_cmd->parsed()) return curves_command(curves);
     if (reduce_cmd->parsed()) return reduce_command(reduce);
+    if (explain_cmd->parsed()) return explain_command(explain);
     if (export_cmd->parsed()) return export_command(export_flags);
     if (render_cmd->parsed())
         return render_command(executable, render.inputs, render.id, render.backend, render.output, render.timeout_s);

@@ -286,6 +286,22 @@ set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs;rel
 add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
   "grep -n 'TEST_CASE(\"-' \"$1\"/*.cpp && exit 1; exit 0" sh ${CMAKE_CURRENT_SOURCE_DIR})
 
+# ffconform explain (issue 15, item 1): the traced terms are the vertex stage's, the verdict follows the lit vertex
+# colours (against Mesa), bad input is one line and exit 2.
+ffconform_add_test_program(test_explain SOURCES test_explain.cpp LIBS ffconform_app nlohmann_json::nlohmann_json)
+add_dependencies(test_explain ffconform ffconform-worker ffshim_osmesa)
+# The default suite through explain against softpipe (149 cases, about 30 s on 2 shared cores): hidden from Catch2's
+# discovery and registered here, release-only.
+set(explain_suite_test "On every default-suite case shim:llvmpipe vs mesa:softpipe, explain's verdict agrees with whether the vertex colours differ")
+# (Catch2 reads a comma in a test spec as "or": escaped; -w NoTests fails the test should the name match nothing.)
+string(REPLACE "," "\\," explain_suite_spec "${explain_suite_test}")
+add_test(NAME "test_explain: ${explain_suite_test}" COMMAND test_explain -w NoTests "${explain_suite_spec}")
+set_tests_properties("test_explain: ${explain_suite_test}" PROPERTIES LABELS "release-only" ENVIRONMENT "NO_COLOR=1" TIMEOUT 300)
+# The probe behind docs/mesa-facts.md, "Lit vertex colours": glRenderMode(GL_FEEDBACK) colours against the shim's
+# profiles, per driver in a child process with a time limit. Built, never run by CTest.
+add_executable(probe_feedback probe_feedback.cpp)
+target_link_libraries(probe_feedback PRIVATE ffconform_evaluate)
+
 # ---- Blame (issue 15, item 2) ----------------------------------------------------------------------------------
 # The planted perturbation: an OSMesa-ABI library that forwards to the real Mesa (by the absolute path found here,
 # so it never loads itself) and changes one parameter named by FFCONFORM_PERTURB (tests/fixtures/perturb_osmesa.c
@@ -309,6 +325,13 @@ target_compile_definitions(test_blame_perturb PRIVATE
 add_dependencies(test_blame_perturb ffconform perturb_osmesa)
 catch_discover_tests(test_blame_perturb TEST_PREFIX "test_blame_perturb: "
   PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "blame;release-only")
+# explain against the blame engineer's planted perturbations (tests/fixtures/perturb_osmesa.c): four Mesa-backed rows,
+# release-only like test_blame_perturb.
+add_dependencies(test_explain perturb_osmesa)
+set(explain_perturb_test "explain on a case of a planted perturbation says lighting")
+add_test(NAME "test_explain: ${explain_perturb_test}" COMMAND test_explain -w NoTests "${explain_perturb_test}")
+set_tests_properties("test_explain: ${explain_perturb_test}" PROPERTIES LABELS "perturb;release-only"
+  ENVIRONMENT "NO_COLOR=1" TIMEOUT 300)
 # Feedback and selection mode on the shim against Mesa in the same process, one program per Mesa driver.
 foreach(t IN ITEMS test_shim_feedback test_shim_feedback_softpipe)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)

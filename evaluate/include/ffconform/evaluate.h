@@ -82,6 +82,10 @@ struct SideFrame {
 // Renders `scene_text` (a canonical text) on the side's worker `job`, starting it if it is not running.
 RenderOutcome render_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width, int height,
                                const EvaluateOptions& options);
+// ffconform explain: the case's vertices drawn lit as points (Worker::render_points) on the side's worker `job`,
+// starting it if it is not running.
+RenderOutcome render_points_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width,
+                                      int height, const std::vector<LitPoint>& points, const EvaluateOptions& options);
 // Executes a call stream's text (docs/calls.md) on the side's worker `job`, starting it if it is not running: the
 // frame (RGBA8, float, coverage) and, with errors_after_each_call, glGetError after each call of the RGBA8 pass.
 // A stream that does not parse, or needs what the backend lacks, is an `error` outcome naming it; a crash or hang
