@@ -4,6 +4,8 @@ target_include_directories(ffconform_bench_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_
 
 # The ffconform CLI. Everything but main.cpp is a library, so tests link the code that ships.
 add_library(ffconform_app STATIC run.cpp bench.cpp curves.cpp)
+# `ffconform fuzz` (issue 15, item 5).
+target_sources(ffconform_app PRIVATE fuzz.cpp)
 target_include_directories(ffconform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ffconform_app PUBLIC ffconform_bench_scenes ffconform_evaluate)
 

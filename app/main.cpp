@@ -2,6 +2,7 @@
 // orchestration only; the work is in core/, scenes/, reference/, compare/ and evaluate/.
 #include "bench.h"
 #include "curves.h"
+#include "fuzz.h"
 #include "run.h"
 #include "ffconform/worker.h"
 
@@ -305,6 +306,31 @@ CLI::App* add_curves(CLI::App& app, CurvesOptions& curves, std::string& cpu_caps
     return cmd;
 }
 
+// --- fuzz ------------------------------------------------------------------------------------------------------
+CLI::App* add_fuzz(CLI::App& app, FuzzOptions& f, std::string& cpu_caps) {
+    auto* cmd = app.add_subcommand("fuzz", "Random legal scenes, deterministic by seed, rendered on the reference and "
+                                           "the test backend; every case that does not pass saved with its class");
+    cmd->add_option("--ref", f.ref, "Reference backend")->capture_default_str();
+    cmd->add_option("--test", f.test, "Backend under test")->capture_default_str();
+    cmd->add_option("--seed", f.seed, "The seed: the same seed gives the same scenes")->required();
+    cmd->add_option("--count", f.count, "Cases to generate")->required()->check(CLI::Range(1, 1000000));
+    cmd->add_option("--first", f.first, "Index of the first case (cases K..K+count-1 of the seed)")->capture_default_str();
+    cmd->add_option("--out", f.out, "Folder for findings/*.json and fuzz.json")->capture_default_str();
+    cmd->add_option("--write-scenes", f.write_scenes, "Also write every generated scene as a scene file to this folder");
+    cmd->add_flag("--no-render", [&f](std::int64_t) { f.render = false; },
+                  "Generate (and write with --write-scenes) only; no backend runs");
+    cmd->add_flag("--illegal", f.illegal, "Mix in illegal calls whose GL errors must equal the reference's");
+    cmd->add_option("--jobs,-j", f.jobs, "Cases rendered at once (default: one per CPU core)")->check(CLI::Range(1, 256));
+    cmd->add_option("--timeout", f.timeout_s, "Seconds one backend may take for one case")
+        ->check(CLI::Range(0.1, 86400.0))
+        ->capture_default_str();
+    cmd->add_flag("--no-cache", f.no_cache, "Render every frame; neither read nor write the reference cache");
+    cmd->add_option("--cache-dir", f.cache_dir, "Reference cache folder (default: $XDG_CACHE_HOME/ffconform)");
+    cmd->add_flag("--quiet,-q", f.quiet, "Print findings and the summary only");
+    cmd->add_option("--cpu-caps", cpu_caps, kCpuCapsHelp);
+    return cmd;
+}
+
 // The subcommands whose arguments are not CLI11's to parse: the worker side of a worker process, and `diff`
 // (idiff's single-dash long options, -fail 0.004, -o diff.png, parsed by compare/). nullopt for the others.
 std::optional<int> unparsed_subcommand(int argc, char** argv) {
@@ -350,6 +376,9 @@ int main(int argc, char** argv) {
     CLI::App* render_cmd = add_render(app, render, cpu_caps);
     CLI::App* bench_cmd = add_bench(app, bench, cpu_caps);
     CLI::App* curves_cmd = add_curves(app, curves, cpu_caps);
+    FuzzOptions fuzz;
+    fuzz.executable = executable;
+    CLI::App* fuzz_cmd = add_fuzz(app, fuzz, cpu_caps);
     app.add_subcommand("diff", "Compare two image files with idiff's options and exit codes (see `diff --help`)");
     try {
         app.parse(argc, argv);
@@ -369,6 +398,7 @@ int main(int argc, char** argv) {
         return bench_command(executable, bench.options);
     }
     if (curves_cmd->parsed()) return curves_command(curves);
+    if (fuzz_cmd->parsed()) return fuzz_command(fuzz);
     if (render_cmd->parsed())
         return render_command(executable, render.inputs, render.id, render.backend, render.output, render.timeout_s);
     return kExitBadInput;

@@ -721,3 +721,35 @@ int run_command(const RunOptions& options) {
 }
 
 } // namespace ffc
+
+// ---- shared with `ffconform fuzz` (run.h) ------------------------------------------------------------------------
+namespace ffc {
+
+std::optional<int> open_run_sides(Side (&sides)[2], const RunOptions& options, const RenderCache& cache,
+                                  std::size_t jobs) {
+    return open_sides(sides, options, cache, jobs);
+}
+
+struct ReportFolder::Impl {
+    OutputFolder out;
+    std::string flag;
+};
+ReportFolder::ReportFolder() : impl_(std::make_unique<Impl>()) {}
+ReportFolder::~ReportFolder() = default;
+
+Status ReportFolder::open(const std::string& path, const std::string& flag) {
+    impl_->flag = flag;
+    auto status = impl_->out.open(path);
+    if (!status && flag != "--out" && status.error().message.rfind("--out ", 0) == 0)
+        return Error{flag + status.error().message.substr(5)};
+    return status;
+}
+
+Status ReportFolder::write(const std::string& rel, const std::string& text) {
+    if (auto status = impl_->out.claim(rel); !status) return status;
+    return write_file_atomically((impl_->out.root / rel).string(), text);
+}
+
+std::string ReportFolder::root() const { return impl_->out.root.string(); }
+
+} // namespace ffc

@@ -71,3 +71,32 @@ Result<CaseSelection> select_cases(const std::vector<std::string>& inputs, const
 int run_command(const RunOptions& options);
 
 } // namespace ffc
+
+// ---- shared with `ffconform fuzz` (app/fuzz.cpp): run's pieces, not copies of them -------------------------------
+#include <memory>
+
+namespace ffc {
+
+// The sides of a run as `run` opens them: both backends parsed, identities from the cache or a first worker,
+// `jobs` workers each (started when first used). Prints the error and returns the exit code on failure.
+std::optional<int> open_run_sides(Side (&sides)[2], const RunOptions& options, const RenderCache& cache,
+                                  std::size_t jobs);
+
+// A folder ffconform writes as `run` writes its report folder: created if missing, refused if it holds a file
+// ffconform did not write (its manifest lists those), its earlier files removed when it is opened.
+class ReportFolder {
+  public:
+    ReportFolder();
+    ~ReportFolder();
+    // `flag` names the option in errors ("--out", "--write-scenes").
+    Status open(const std::string& path, const std::string& flag);
+    // Writes `text` to the relative path `rel` (folders made), listed in the manifest first.
+    Status write(const std::string& rel, const std::string& text);
+    std::string root() const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace ffc

@@ -6,6 +6,7 @@ add_library(ffconform_evaluate STATIC
   src/cache.cpp
   src/baseline.cpp
   src/mesa_version.cpp
+  src/fuzz_run.cpp
 )
 target_include_directories(ffconform_evaluate PUBLIC include)
 target_link_libraries(ffconform_evaluate PUBLIC ffconform_core ffconform_scenes ffconform_compare ffconform_worker

@@ -5,6 +5,7 @@ add_library(ffconform_scenes
   src/replay.cpp
   src/coverage.cpp
   src/knife_edge.cpp
+  src/fuzz.cpp
 )
 target_include_directories(ffconform_scenes PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_scenes PUBLIC ffconform_core PRIVATE glm::glm)

@@ -285,3 +285,21 @@ set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs;rel
 # whatever it did), and CTest runs each test by its name.
 add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
   "grep -n 'TEST_CASE(\"-' \"$1\"/*.cpp && exit 1; exit 0" sh ${CMAKE_CURRENT_SOURCE_DIR})
+
+# ---- ffconform fuzz (issue 15, item 5) ---------------------------------------------------------------------------
+# The generator: deterministic by seed, legal, and wide (every coverage row from 252 cases of seed 1).
+ffconform_add_test_program(test_fuzz SOURCES test_fuzz.cpp LIBS ffconform_scenes)
+# The same through the CLI: the scenes written as files, `list --coverage` over them with no zero row (exit 0).
+add_test(NAME fuzz/coverage COMMAND sh -c
+  "\"$1\" fuzz --seed 1 --count 252 --no-render --write-scenes \"$2\" >/dev/null && \"$1\" list --coverage \"$2\" | tail -1"
+  sh $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_BINARY_DIR}/fuzz-scenes)
+set_tests_properties(fuzz/coverage PROPERTIES LABELS fuzz)
+# Findings saved and loadable, a foreign --out refused, --illegal refused (a black backend against Mesa).
+add_test(NAME fuzz/findings COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_cli_test.sh $<TARGET_FILE:ffconform>
+  $<TARGET_FILE:fake_osmesa> ${CMAKE_CURRENT_BINARY_DIR}/fuzz-findings)
+set_tests_properties(fuzz/findings PROPERTIES LABELS "fuzz;release-only")
+# What the fuzzer found, reduced, as suite cases (one worker per side: consecutive cases share it).
+ffconform_add_suite(NAME fuzz-regressions SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/fuzz-regressions
+  ARGS --ref mesa:llvmpipe --test shim:llvmpipe -j1)
+ffconform_add_suite(NAME fuzz-regressions-softpipe SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/fuzz-regressions
+  ARGS --ref mesa:softpipe --test shim:softpipe -j1 LABELS release-only)

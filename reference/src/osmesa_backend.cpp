@@ -28,6 +28,7 @@ using MakeCurrentFn = GLboolean (*)(OSMesaContextHandle, void* buffer, GLenum ty
 using DestroyContextFn = void (*)(OSMesaContextHandle);
 using GetProcAddressFn = void* (*)(const char* name);
 using PushAttribFn = void (*)(GLbitfield mask);
+using PixelStoreiFn = void (*)(GLenum pname, GLint param);
 using VoidFn = void (*)();
 using SetPerPixelLightingFn = void (*)(GLboolean enable); // the shim's ffshim_set_per_pixel_lighting
 using SetSpecularModelFn = void (*)(GLint model);          // the shim's ffshim_set_specular_model
@@ -78,6 +79,8 @@ class OsmesaBackend final : public Backend {
             not_osmesa(status.error().message);
             return false;
         }
+        // Optional: the stand-in libraries of the tests have none (and pad no rows).
+        pixel_store_ = reinterpret_cast<PixelStoreiFn>(lookup("glPixelStorei"));
         push_attrib_ = reinterpret_cast<PushAttribFn>(lookup("glPushAttrib"));
         pop_attrib_ = reinterpret_cast<VoidFn>(lookup("glPopAttrib"));
         if (!push_attrib_ || !pop_attrib_) {
@@ -154,6 +157,10 @@ class OsmesaBackend final : public Backend {
             return Error{identity_.name + ": OSMesaMakeCurrent failed for a " + std::to_string(width) + "x" +
                          std::to_string(height) + " RGBA8 buffer"};
         if (auto status = replay_from_initial_state(*prepared); !status) return status.error();
+        // One byte per pixel, rows packed: GL pads each row to GL_PACK_ALIGNMENT (4 by default), which for a width
+        // that is no multiple of 4 wrote past image.coverage (heap corruption in the worker, SIGABRT or SIGSEGV in a
+        // later case; found by `ffconform fuzz`, kept as scenes/suites/fuzz-regressions/sizes.json).
+        if (pixel_store_) pixel_store_(GL_PACK_ALIGNMENT, 1);
         gl_.ReadPixels(0, 0, width, height, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, image.coverage.data());
 
         if (!make_current_(context_, image.rgba_float.data(), GL_FLOAT, width, height))
@@ -204,6 +211,7 @@ class OsmesaBackend final : public Backend {
     MakeCurrentFn make_current_ = nullptr;
     DestroyContextFn destroy_context_ = nullptr;
     PushAttribFn push_attrib_ = nullptr;
+    PixelStoreiFn pixel_store_ = nullptr;
     VoidFn pop_attrib_ = nullptr;
     GlTable gl_;
     std::unique_ptr<GlslLighting> glsl_; // Mesa's phong programs; null for the shim and GL 1.x libraries

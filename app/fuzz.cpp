@@ -1,0 +1,227 @@
+// `ffconform fuzz` (fuzz.h): flags in, the generator and the loop from scenes/ and evaluate/, files out.
+#include "fuzz.h"
+
+#include "run.h"
+
+#include "ffconform/fuzz.h"
+#include "ffconform/fuzz_run.h"
+#include "ffconform/json_writer.h"
+#include "ffconform/version.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <thread>
+
+namespace ffc {
+
+namespace {
+
+void print_error(const std::string& message) { std::fprintf(stderr, "ffconform: %s\n", message.c_str()); }
+
+// A scene DOM as scene-file text people read: two-space indent, an array of numbers or strings on one line,
+// numbers as their shortest round-trip text (json::number_text), strings escaped by the one JSON writer.
+void write_value(const json::Value& v, int indent, std::string& out) {
+    const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
+    switch (v.type) {
+    case json::Type::Null: out += "null"; return;
+    case json::Type::Bool: out += v.boolean ? "true" : "false"; return;
+    case json::Type::Number: out += json::number_text(v.number); return;
+    case json::Type::String: out += JsonDocument(v.text).dump(-1, ' ', false, JsonDocument::error_handler_t::replace); return;
+    case json::Type::Array: {
+        const bool flat = std::all_of(v.items.begin(), v.items.end(), [](const json::Value& x) {
+            return !x.is(json::Type::Array) && !x.is(json::Type::Object);
+        });
+        out += "[";
+        for (std::size_t i = 0; i < v.items.size(); ++i) {
+            out += i ? (flat ? ", " : ",\n" + pad) : (flat ? "" : "\n" + pad);
+            write_value(v.items[i], indent + 2, out);
+        }
+        if (!flat && !v.items.empty()) out += "\n" + std::string(static_cast<std::size_t>(indent), ' ');
+        out += "]";
+        return;
+    }
+    case json::Type::Object: {
+        out += "{";
+        for (std::size_t i = 0; i < v.items.size(); ++i) {
+            out += (i ? ",\n" : "\n") + pad;
+            write_value(json::Value::make_string(v.keys[i]), indent + 2, out);
+            out += ": ";
+            write_value(v.items[i], indent + 2, out);
+        }
+        if (!v.items.empty()) out += "\n" + std::string(static_cast<std::size_t>(indent), ' ');
+        out += "}";
+        return;
+    }
+    }
+}
+
+// A case's scene as a scene file: its name first, then `description`, then the rest as to_dom gives it.
+std::string scene_file_text(const scene::Scene& s, const std::string& description) {
+    const json::Value dom = scene::to_dom(s);
+    json::Value file = json::Value::make_object();
+    file.add("name", json::Value::make_string(s.name));
+    if (!description.empty()) file.add("description", json::Value::make_string(description));
+    for (std::size_t i = 0; i < dom.keys.size(); ++i)
+        if (dom.keys[i] != "name") file.add(dom.keys[i], dom.items[i]);
+    std::string out;
+    write_value(file, 0, out);
+    return out + "\n";
+}
+
+std::string describe_finding(const FuzzFinding& f, const std::string& cls, const FuzzOptions& o) {
+    const CaseResult& r = f.result;
+    std::string text = "ffconform fuzz --seed " + std::to_string(o.seed) + ", case " + r.id + ", --ref " + o.ref + " --test " + o.test + ": " + to_string(r.status);
+    if (r.compared)
+        text += ", " + std::to_string(r.metrics.pixels_differing) + " of " + std::to_string(r.metrics.pixels) +
+                " px differ, max " + std::to_string(r.metrics.max_abs_lsb) + " LSB, " +
+                std::to_string(r.metrics.coverage_mismatch) + " coverage mismatches";
+    if (!r.message.empty()) text += " (" + r.message + ")";
+    return text + ". Class: " + cls + ".";
+}
+
+JsonDocument finding_json(const FuzzFinding& f, const std::string& cls, const std::string& file) {
+    const CaseResult& r = f.result;
+    JsonDocument j = {{"id", r.id}, {"status", to_string(r.status)}, {"class", cls},
+                      {"file", file}, {"message", r.message}};
+    j["pixels"] = r.compared ? JsonDocument(r.metrics.pixels) : JsonDocument(nullptr);
+    j["pixels_differing"] = r.compared ? JsonDocument(r.metrics.pixels_differing) : JsonDocument(nullptr);
+    j["coverage_mismatch"] = r.compared ? JsonDocument(r.metrics.coverage_mismatch) : JsonDocument(nullptr);
+    j["max_abs_lsb"] = r.compared ? JsonDocument(r.metrics.max_abs_lsb) : JsonDocument(nullptr);
+    j["known_deviation"] = f.known_deviation.empty() ? JsonDocument(nullptr) : JsonDocument(f.known_deviation);
+    JsonDocument blame = nullptr;
+    if (r.blame) {
+        blame = JsonDocument::array();
+        for (const BlameEntry& b : *r.blame)
+            blame.push_back({{"light", b.light ? JsonDocument(*b.light) : JsonDocument(nullptr)},
+                             {"term", b.term},
+                             {"share", b.share},
+                             {"max_abs", b.max_abs}});
+    }
+    j["blame"] = blame;
+    j["reduced"] = nullptr; // reduce_case (ffconform/reduce.h) is not in this build
+    return j;
+}
+
+// Every generated scene as a scene file (--write-scenes), for `ffconform list --coverage DIR` and for rerunning one.
+Status write_scenes(const std::vector<Case>& cases, const std::string& folder) {
+    ReportFolder out;
+    if (auto status = out.open(folder, "--write-scenes"); !status) return status;
+    for (const Case& c : cases)
+        if (auto status = out.write(c.scene->name + ".json", scene_file_text(*c.scene, "")); !status) return status;
+    return Ok{};
+}
+
+} // namespace
+
+int fuzz_command(const FuzzOptions& o) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (o.illegal) {
+        print_error("--illegal: error: needs the call-stream format and a worker request that runs a stream with "
+                    "glGetError after each call (docs/calls.md, branch export), which this build does not have; "
+                    "expected fuzz without --illegal");
+        return kExitBadInput;
+    }
+    if (o.count == 0) return print_error("--count: error: \"0\" cases; expected a count of 1 or more"), kExitBadInput;
+    std::vector<Case> cases;
+    for (std::uint64_t i = o.first; i < o.first + o.count; ++i) {
+        auto c = fuzz_case(o.seed, i);
+        if (!c) return print_error(c.error().message), kExitBackend;
+        cases.push_back(std::move(*c));
+    }
+    if (!o.write_scenes.empty())
+        if (auto status = write_scenes(cases, o.write_scenes); !status)
+            return print_error(status.error().message), kExitBadInput;
+    if (!o.render) {
+        std::printf("ffconform: fuzz --seed %llu: %zu scenes generated%s\n", (unsigned long long)o.seed, cases.size(),
+                    o.write_scenes.empty() ? "" : (", written to " + o.write_scenes).c_str());
+        return kExitPass;
+    }
+
+    ReportFolder out;
+    if (auto status = out.open(o.out, "--out"); !status) return print_error(status.error().message), kExitBadInput;
+    RunOptions run;
+    run.ref = o.ref;
+    run.test = o.test;
+    run.executable = o.executable;
+    run.timeout_s = o.timeout_s;
+    RenderCache cache(o.cache_dir, !o.no_cache);
+    const std::size_t cores = o.jobs > 0 ? std::size_t(o.jobs) : std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t jobs = std::max<std::size_t>(1, std::min(cores, cases.size()));
+    Side sides[2];
+    if (auto failed = open_run_sides(sides, run, cache, jobs)) return *failed;
+
+    const EvaluateOptions evaluate{true, 1.0 / 65536.0, false, o.timeout_s, o.executable};
+    std::size_t done = 0;
+    std::vector<CaseResult> results =
+        evaluate_cases(cases, sides, jobs, cache, evaluate, [&](std::size_t, const CaseResult& r) {
+            ++done;
+            if (r.status != CaseStatus::pass) std::printf("[%zu/%zu] %s\n", done, cases.size(), describe_case(r).c_str());
+            else if (!o.quiet && done % 100 == 0) std::printf("[%zu/%zu] ...\n", done, cases.size());
+            std::fflush(stdout);
+        });
+    for (auto& side : sides)
+        for (auto& w : side.workers) w->stop();
+
+    // Findings: each saved as a scene file with its class; classes counted.
+    std::vector<FuzzFinding> findings = fuzz_findings(cases, results);
+    JsonDocument listed = JsonDocument::array();
+    std::map<std::string, std::vector<std::string>> classes;
+    std::size_t known = 0;
+    bool write_failed = false;
+    for (const FuzzFinding& f : findings) {
+        const std::string cls = finding_class(f);
+        const Case& c = cases[f.index];
+        const std::string file = "findings/" + c.scene->name + ".json";
+        if (auto status = out.write(file, scene_file_text(*c.scene, describe_finding(f, cls, o))); !status) {
+            print_error(status.error().message);
+            write_failed = true;
+        }
+        classes[cls].push_back(f.result.id);
+        known += !f.known_deviation.empty();
+        listed.push_back(finding_json(f, cls, file));
+    }
+    std::size_t passed = 0;
+    for (const CaseResult& r : results) passed += r.status == CaseStatus::pass;
+    const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+    JsonDocument class_list = JsonDocument::array();
+    std::vector<std::pair<std::string, std::vector<std::string>>> sorted(classes.begin(), classes.end());
+    std::stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.second.size() > b.second.size(); });
+    for (const auto& [cls, ids] : sorted) class_list.push_back({{"class", cls}, {"count", ids.size()}, {"cases", ids}});
+    JsonDocument summary = {{"schema", "ffconform-fuzz/1"},
+                            {"tool_version", FFCONFORM_VERSION},
+                            {"seed", o.seed},
+                            {"first", o.first},
+                            {"count", cases.size()},
+                            {"ref", sides[0].identity.name},
+                            {"test", sides[1].identity.name},
+                            {"wall_ms", wall_ms},
+                            {"summary",
+                             {{"cases", cases.size()},
+                              {"passed", passed},
+                              {"findings", findings.size() - known},
+                              {"known_deviations", known}}},
+                            {"classes", class_list},
+                            {"findings", listed}};
+    if (auto status = out.write("fuzz.json", json_text(summary)); !status) {
+        print_error(status.error().message);
+        write_failed = true;
+    }
+
+    std::printf("ffconform: fuzz --seed %llu: %s vs %s: %zu cases, %zu passed, %zu findings, %zu known Mesa deviations "
+                "(%.1f s)\n",
+                (unsigned long long)o.seed, sides[0].identity.name.c_str(), sides[1].identity.name.c_str(), cases.size(),
+                passed, findings.size() - known, known, wall_ms / 1000.0);
+    for (const auto& [cls, ids] : sorted)
+        std::printf("  %5zu  %s (first: %s)\n", ids.size(), cls.c_str(), ids.front().c_str());
+    std::printf("ffconform: findings: %s/fuzz.json\n", out.root().c_str());
+    const bool failing = findings.size() > known;
+    std::printf("%s\n", failing ? "FAILURE" : "PASS");
+    if (write_failed) return kExitBackend;
+    return failing ? kExitFail : kExitPass;
+}
+
+} // namespace ffc

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# `ffconform fuzz` end to end on a backend that renders black (tests/fixtures/fake_osmesa.c) against Mesa: every
+# case that does not pass is saved as a scene file that `ffconform list` loads, fuzz.json lists it with its class,
+# the exit status is 1; an --out folder holding a file ffconform did not write is refused (exit 2, nothing
+# changed); --illegal without the call-stream worker is refused in one line.
+# Usage: fuzz_cli_test.sh FFCONFORM FAKE_OSMESA_LIBRARY WORK_DIR
+set -euo pipefail
+ffconform=$1
+fake=$2
+work=$3
+rm -rf "$work"
+mkdir -p "$work"
+fail() { echo "fuzz_cli_test: $*" >&2; exit 1; }
+
+set +e
+"$ffconform" fuzz --seed 3 --first 5 --count 2 --ref mesa:llvmpipe --test "osmesa:$fake" --out "$work/out" \
+  --cache-dir "$work/cache" -j1 >"$work/stdout" 2>"$work/stderr"
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || { cat "$work/stdout" "$work/stderr"; fail "exit $rc against a black backend; expected 1"; }
+grep -q '"schema": "ffconform-fuzz/1"' "$work/out/fuzz.json" || fail "fuzz.json has no schema line"
+findings=$(ls "$work/out/findings"/*.json 2>/dev/null | wc -l)
+[ "$findings" -ge 1 ] || fail "no findings/*.json written"
+for f in "$work/out/findings"/*.json; do
+  name=$(basename "$f" .json)
+  [ "$("$ffconform" list "$f")" = "$name" ] || fail "$f does not load as the one case $name"
+  grep -q "\"id\": \"fuzz/seed=3/i=${name##*_i}\"" "$work/out/fuzz.json" || fail "fuzz.json does not list $name"
+done
+grep -q '"class": "' "$work/out/fuzz.json" || fail "fuzz.json names no class"
+grep -q '^FAILURE$' "$work/stdout" || fail "the last line is not FAILURE"
+
+mkdir -p "$work/theirs"
+echo keep >"$work/theirs/notes.txt"
+set +e
+"$ffconform" fuzz --seed 3 --count 1 --out "$work/theirs" --cache-dir "$work/cache" 2>"$work/stderr"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "exit $rc for an --out folder with a foreign file; expected 2"
+[ "$(cat "$work/theirs/notes.txt")" = keep ] || fail "the foreign file was changed"
+[ "$(ls "$work/theirs")" = notes.txt ] || fail "something was written into the foreign folder"
+grep -q 'notes.txt' "$work/stderr" || fail "the error does not name the foreign file"
+
+set +e
+"$ffconform" fuzz --seed 3 --count 1 --illegal --out "$work/illegal" 2>"$work/stderr"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "exit $rc for --illegal; expected 2"
+[ "$(wc -l <"$work/stderr")" -eq 1 ] || fail "--illegal's error is not one line"
+echo "fuzz_cli_test: $findings findings saved and listed; foreign folder refused; --illegal refused"
