@@ -148,7 +148,11 @@ std::string c_normalize(const std::string& v) {
 
 std::string specular_vertex_shader(const PerPixelLighting& p) {
     std::string s = "#version 120\nvoid main() {\n    gl_Position = ftransform();\n";
-    if (!p.lighting) return s + "    gl_FrontColor = clamp(gl_Color, 0.0, 1.0);\n}\n";
+    // No clamp() of the colours written: Mesa clamps vertex colours itself (GL_CLAMP_VERTEX_COLOR), as after its
+    // fixed-function program, and only that clamp resolves NaN as fixed function does (llvmpipe to 1; GLSL's clamp
+    // gives 0). Found by `ffconform fuzz`: attenuation (0, 0, 0) under specular_model phong was white in the shim and
+    // black in the reference (scenes/suites/fuzz-regressions/specular-model-nan.json).
+    if (!p.lighting) return s + "    gl_FrontColor = gl_Color;\n}\n";
     // The eye-space normal as ffvertex_prog.c transforms it: DP3 with the rows of the inverse transpose, i.e.
     // the columns of the modelview inverse; then GL_NORMALIZE or GL_RESCALE_NORMAL (lighting in eye space).
     s += R"(    vec4 V = gl_ModelViewMatrix * gl_Vertex;
@@ -248,9 +252,9 @@ std::string specular_vertex_shader(const PerPixelLighting& p) {
     const char* const secondary[2] = {"gl_FrontSecondaryColor", "gl_BackSecondaryColor"};
     for (int f = 0; f < faces; ++f) {
         const std::string F = std::to_string(f);
-        s += std::string("    ") + color[f] + " = clamp(vec4(col0_" + F + ", scene" + F + ".a), 0.0, 1.0);\n";
+        s += std::string("    ") + color[f] + " = vec4(col0_" + F + ", scene" + F + ".a);\n";
         if (p.separate_specular)
-            s += std::string("    ") + secondary[f] + " = clamp(vec4(col1_" + F + ", 1.0), 0.0, 1.0);\n";
+            s += std::string("    ") + secondary[f] + " = vec4(col1_" + F + ", 1.0);\n";
     }
     return s + "}\n";
 }
