@@ -21,56 +21,6 @@ namespace {
 
 void print_error(const std::string& message) { std::fprintf(stderr, "ffconform: %s\n", message.c_str()); }
 
-// A scene DOM as scene-file text people read: two-space indent, an array of numbers or strings on one line,
-// numbers as their shortest round-trip text (json::number_text), strings escaped by the one JSON writer.
-void write_value(const json::Value& v, int indent, std::string& out) {
-    const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
-    switch (v.type) {
-    case json::Type::Null: out += "null"; return;
-    case json::Type::Bool: out += v.boolean ? "true" : "false"; return;
-    case json::Type::Number: out += json::number_text(v.number); return;
-    case json::Type::String: out += JsonDocument(v.text).dump(-1, ' ', false, JsonDocument::error_handler_t::replace); return;
-    case json::Type::Array: {
-        const bool flat = std::all_of(v.items.begin(), v.items.end(), [](const json::Value& x) {
-            return !x.is(json::Type::Array) && !x.is(json::Type::Object);
-        });
-        out += "[";
-        for (std::size_t i = 0; i < v.items.size(); ++i) {
-            out += i ? (flat ? ", " : ",\n" + pad) : (flat ? "" : "\n" + pad);
-            write_value(v.items[i], indent + 2, out);
-        }
-        if (!flat && !v.items.empty()) out += "\n" + std::string(static_cast<std::size_t>(indent), ' ');
-        out += "]";
-        return;
-    }
-    case json::Type::Object: {
-        out += "{";
-        for (std::size_t i = 0; i < v.items.size(); ++i) {
-            out += (i ? ",\n" : "\n") + pad;
-            write_value(json::Value::make_string(v.keys[i]), indent + 2, out);
-            out += ": ";
-            write_value(v.items[i], indent + 2, out);
-        }
-        if (!v.items.empty()) out += "\n" + std::string(static_cast<std::size_t>(indent), ' ');
-        out += "}";
-        return;
-    }
-    }
-}
-
-// A case's scene as a scene file: its name first, then `description`, then the rest as to_dom gives it.
-std::string scene_file_text(const scene::Scene& s, const std::string& description) {
-    const json::Value dom = scene::to_dom(s);
-    json::Value file = json::Value::make_object();
-    file.add("name", json::Value::make_string(s.name));
-    if (!description.empty()) file.add("description", json::Value::make_string(description));
-    for (std::size_t i = 0; i < dom.keys.size(); ++i)
-        if (dom.keys[i] != "name") file.add(dom.keys[i], dom.items[i]);
-    std::string out;
-    write_value(file, 0, out);
-    return out + "\n";
-}
-
 std::string describe_finding(const FuzzFinding& f, const std::string& cls, const FuzzOptions& o) {
     const CaseResult& r = f.result;
     std::string text = "ffconform fuzz --seed " + std::to_string(o.seed) + ", case " + r.id + ", --ref " + o.ref + " --test " + o.test + ": " + to_string(r.status);
@@ -101,7 +51,7 @@ JsonDocument finding_json(const FuzzFinding& f, const std::string& cls, const st
                              {"max_abs", b.max_abs}});
     }
     j["blame"] = blame;
-    j["reduced"] = nullptr; // reduce_case (ffconform/reduce.h) is not in this build
+    j["reduced"] = nullptr; // set by the caller when the finding was reduced
     return j;
 }
 
@@ -162,26 +112,55 @@ int fuzz_command(const FuzzOptions& o) {
             else if (!o.quiet && done % 100 == 0) std::printf("[%zu/%zu] ...\n", done, cases.size());
             std::fflush(stdout);
         });
+    // Findings: each reduced (known Mesa deviations and unstable cases apart), saved as a scene file with its class;
+    // classes counted.
+    std::vector<FuzzFinding> findings = fuzz_findings(cases, results);
+    std::map<std::size_t, ReduceResult> reduced; // by finding
+    for (std::size_t k = 0; k < findings.size() && o.reduce_steps > 0; ++k) {
+        const FuzzFinding& f = findings[k];
+        if (!f.known_deviation.empty() || f.result.status == CaseStatus::unstable) continue;
+        auto r = reduce_finding(cases[f.index], f.result, sides, 0, evaluate, o.reduce_steps);
+        if (!r) {
+            print_error(f.result.id + ": reduce: " + r.error().message);
+            continue;
+        }
+        std::printf("ffconform: %s reduced in %zu steps (%zu kept%s)\n", f.result.id.c_str(), r->steps, r->kept,
+                    r->fixed_point ? "" : ", stopped at --reduce-steps");
+        reduced.emplace(k, std::move(*r));
+    }
     for (auto& side : sides)
         for (auto& w : side.workers) w->stop();
 
-    // Findings: each saved as a scene file with its class; classes counted.
-    std::vector<FuzzFinding> findings = fuzz_findings(cases, results);
     JsonDocument listed = JsonDocument::array();
     std::map<std::string, std::vector<std::string>> classes;
     std::size_t known = 0;
     bool write_failed = false;
-    for (const FuzzFinding& f : findings) {
+    for (std::size_t k = 0; k < findings.size(); ++k) {
+        const FuzzFinding& f = findings[k];
         const std::string cls = finding_class(f);
         const Case& c = cases[f.index];
         const std::string file = "findings/" + c.scene->name + ".json";
-        if (auto status = out.write(file, scene_file_text(*c.scene, describe_finding(f, cls, o))); !status) {
-            print_error(status.error().message);
+        const std::string original = "originals/" + c.scene->name + ".json";
+        const auto r = reduced.find(k);
+        std::string description = describe_finding(f, cls, o);
+        Status written = Ok{};
+        if (r != reduced.end()) {
+            written = out.write(original, scene_file_text(*c.scene, description));
+            description += " Reduced in " + std::to_string(r->second.steps) + " steps from " + original +
+                           " (the same status; the top blame entry is not checked in this build).";
+        }
+        if (written) written = out.write(file, scene_file_text(r != reduced.end() ? r->second.scene : *c.scene, description));
+        if (!written) {
+            print_error(written.error().message);
             write_failed = true;
         }
         classes[cls].push_back(f.result.id);
         known += !f.known_deviation.empty();
-        listed.push_back(finding_json(f, cls, file));
+        JsonDocument j = finding_json(f, cls, file);
+        if (r != reduced.end())
+            j["reduced"] = {{"original", original}, {"steps", r->second.steps}, {"kept", r->second.kept},
+                            {"fixed_point", r->second.fixed_point}};
+        listed.push_back(std::move(j));
     }
     std::size_t passed = 0;
     for (const CaseResult& r : results) passed += r.status == CaseStatus::pass;

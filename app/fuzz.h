@@ -18,6 +18,7 @@ struct FuzzOptions {
     std::string write_scenes;       // "" none: else every generated scene as a scene file there
     bool render = true;             // false: generate (and write) only
     bool illegal = false;
+    std::size_t reduce_steps = 200; // candidates tried per finding (0: findings are saved unreduced)
     int jobs = 0;                   // 0: one per CPU core
     double timeout_s = 120.0;
     bool no_cache = false;

@@ -319,6 +319,8 @@ CLI::App* add_fuzz(CLI::App& app, FuzzOptions& f, std::string& cpu_caps) {
     cmd->add_option("--write-scenes", f.write_scenes, "Also write every generated scene as a scene file to this folder");
     cmd->add_flag("--no-render", [&f](std::int64_t) { f.render = false; },
                   "Generate (and write with --write-scenes) only; no backend runs");
+    cmd->add_option("--reduce-steps", f.reduce_steps, "Candidates tried when reducing each finding (0: not reduced)")
+        ->capture_default_str();
     cmd->add_flag("--illegal", f.illegal, "Mix in illegal calls whose GL errors must equal the reference's");
     cmd->add_option("--jobs,-j", f.jobs, "Cases rendered at once (default: one per CPU core)")->check(CLI::Range(1, 256));
     cmd->add_option("--timeout", f.timeout_s, "Seconds one backend may take for one case")

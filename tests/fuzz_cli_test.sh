@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `ffconform fuzz` end to end on a backend that renders black (tests/fixtures/fake_osmesa.c) against Mesa: every
-# case that does not pass is saved as a scene file that `ffconform list` loads, fuzz.json lists it with its class,
+# case that does not pass is reduced and saved as a scene file that `ffconform list` loads (its original beside it),
+# fuzz.json lists it with its class,
 # the exit status is 1; an --out folder holding a file ffconform did not write is refused (exit 2, nothing
 # changed); --illegal without the call-stream worker is refused in one line.
 # Usage: fuzz_cli_test.sh FFCONFORM FAKE_OSMESA_LIBRARY WORK_DIR
@@ -13,7 +14,7 @@ mkdir -p "$work"
 fail() { echo "fuzz_cli_test: $*" >&2; exit 1; }
 
 set +e
-"$ffconform" fuzz --seed 3 --first 5 --count 2 --ref mesa:llvmpipe --test "osmesa:$fake" --out "$work/out" \
+"$ffconform" fuzz --seed 3 --first 5 --count 2 --reduce-steps 30 --ref mesa:llvmpipe --test "osmesa:$fake" --out "$work/out" \
   --cache-dir "$work/cache" -j1 >"$work/stdout" 2>"$work/stderr"
 rc=$?
 set -e
@@ -25,7 +26,11 @@ for f in "$work/out/findings"/*.json; do
   name=$(basename "$f" .json)
   [ "$("$ffconform" list "$f")" = "$name" ] || fail "$f does not load as the one case $name"
   grep -q "\"id\": \"fuzz/seed=3/i=${name##*_i}\"" "$work/out/fuzz.json" || fail "fuzz.json does not list $name"
+  # Reduced: the unreduced scene kept beside it, the reduced one smaller
+  [ "$("$ffconform" list "$work/out/originals/$name.json")" = "$name" ] || fail "no originals/$name.json"
+  [ "$(wc -c <"$f")" -lt "$(wc -c <"$work/out/originals/$name.json")" ] || fail "$f is no smaller than its original"
 done
+grep -q '"original": "originals/' "$work/out/fuzz.json" || fail "fuzz.json names no reduced finding's original"
 grep -q '"class": "' "$work/out/fuzz.json" || fail "fuzz.json names no class"
 grep -q '^FAILURE$' "$work/stdout" || fail "the last line is not FAILURE"
 

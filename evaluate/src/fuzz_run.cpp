@@ -3,6 +3,8 @@
 
 #include "ffconform/fuzz.h"
 
+#include <memory>
+
 #include <atomic>
 #include <mutex>
 #include <thread>
@@ -45,6 +47,23 @@ std::string finding_class(const FuzzFinding& f) {
         return (top.light ? "GL_LIGHT" + std::to_string(*top.light) + " " : std::string()) + top.term;
     }
     return "mismatch (not blamed: this build has no blame_case, branch blame)";
+}
+
+Result<ReduceResult> reduce_finding(const Case& c, const CaseResult& result, Side (&sides)[2], std::size_t job,
+                                    const EvaluateOptions& options, std::size_t max_steps) {
+    const RenderCache no_cache("", false);
+    EvaluateOptions quick = options;
+    quick.knife_edge = false;
+    quick.ignore_knife_edge = false;
+    const StillFails still_fails = [&](const scene::Scene& candidate) -> Result<bool> {
+        const Case k = make_case(std::make_shared<const scene::Scene>(candidate), c.id, c.source);
+        Image frames[2];
+        const CaseResult r = evaluate_case(k, sides, job, no_cache, quick, frames);
+        return r.status == result.status && r.failed_side == result.failed_side;
+    };
+    ReduceOptions reduce;
+    reduce.max_steps = max_steps;
+    return reduce_scene_steps(*c.scene, still_fails, [](const ReduceStep&) {}, reduce);
 }
 
 std::vector<FuzzFinding> fuzz_findings(const std::vector<Case>& cases, const std::vector<CaseResult>& results) {

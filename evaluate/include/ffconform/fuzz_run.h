@@ -6,6 +6,7 @@
 #include "ffconform/cache.h"
 #include "ffconform/case.h"
 #include "ffconform/evaluate.h"
+#include "ffconform/reduce.h"
 #include "ffconform/report.h"
 
 #include <cstddef>
@@ -36,6 +37,14 @@ struct FuzzFinding {
 // blame entry ("GL_LIGHT1 spot") where the case was blamed, else "mismatch (not blamed: ...)" saying what was
 // missing.
 std::string finding_class(const FuzzFinding& finding);
+
+// A finding's scene reduced (reduce_scene_steps, ffconform/reduce.h): a candidate is kept while it still ends as the
+// case did -- the same status (out of the case's tolerance, or the same crash, timeout or error on the same side),
+// rendered on worker `job` of both sides without the cache or the knife-edge masks. Until blame_case is in the build
+// the top blame entry is not part of the test, so a reduced mismatch may have another cause than the original.
+// At most `max_steps` candidates.
+Result<ReduceResult> reduce_finding(const Case& c, const CaseResult& result, Side (&sides)[2], std::size_t job,
+                                    const EvaluateOptions& options, std::size_t max_steps);
 
 // The findings of a fuzz run's results, in case order.
 std::vector<FuzzFinding> fuzz_findings(const std::vector<Case>& cases, const std::vector<CaseResult>& results);
