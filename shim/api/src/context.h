@@ -125,6 +125,11 @@ struct osmesa_context {
     // A current colour / normal set outside glBegin/glEnd since the last draw (Mesa's vbo has not
     // flushed it into ctx->Current yet): glPopAttrib does not restore it (gl_state.cpp restore()).
     bool current_color_pending = false, current_normal_pending = false;
+    // The material attributes glMaterial set outside glBegin/glEnd since the last draw, per face (front, back), as
+    // gl_light.cpp's attribute bits. Mesa's vbo holds them too until its next flush, which lands after
+    // glEnable(GL_COLOR_MATERIAL) has copied the current colour into the tracked attributes: a stated attribute keeps
+    // its value through the enable (docs/mesa-facts.md, "Colour material").
+    std::array<unsigned, 2> pending_material{};
 
     // Client arrays.
     ffshim::api::ClientArray vertex_array, normal_array, color_array, texcoord_array;
@@ -179,8 +184,9 @@ void copy_to_user(osmesa_context* c);
 // not also execute it now (GL_COMPILE).
 bool record(osmesa_context* c, ListCommand cmd);
 
-// Colour material: the tracked material attributes take the current colour.
-void update_color_material(osmesa_context* c);
+// Colour material: the tracked attributes take the current colour; with keep_pending (glEnable(GL_COLOR_MATERIAL)), not those
+// glMaterial set since the last draw (pending_material).
+void update_color_material(osmesa_context* c, bool keep_pending = false);
 
 // The GL renderer string of the context's profile and the profile by name.
 // Its Arithmetic from the profile and the context's CpuCaps.

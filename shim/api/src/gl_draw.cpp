@@ -232,6 +232,7 @@ void draw_distinct(osmesa_context* c, GLenum mode) {
 void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& vertices) {
     // A draw flushes Mesa's vbo: the current values are in ctx->Current from now on.
     c->current_color_pending = c->current_normal_pending = false;
+    c->pending_material = {};
     if (vertices.empty() || c->fb.width() <= 0) return;
     configure_vertex_stage(c);
     const RasterState rs = raster_state(c);
@@ -333,6 +334,7 @@ void End() {
     if (c->gather_distinct) {
         c->gather_distinct = false;
         c->current_color_pending = c->current_normal_pending = false; // as draw_vertices
+        c->pending_material = {};
         if (!c->distinct.elements.empty()) draw_distinct(c, GL_TRIANGLES);
         return;
     }

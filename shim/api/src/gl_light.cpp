@@ -40,13 +40,27 @@ float int_to_float(GLint i) { return static_cast<float>((2.0 * i + 1.0) / 429496
 
 } // namespace
 
-// _mesa_update_color_material: the tracked material attributes take the current colour.
-void update_color_material(osmesa_context* c) {
-    const unsigned t = tracked(c->st.lighting);
+// _mesa_update_color_material: the tracked material attributes take the current colour. On glEnable the attributes
+// glMaterial stated since the last draw keep their values: Mesa 22.3 applies those when its vbo flushes, after the
+// enable's copy (measured on llvmpipe and softpipe alike: front diffuse 0.3 stated, colour material
+// ambient_and_diffuse, no glColor: the diffuse stays 0.3 and the ambient becomes the current colour; found by
+// `ffconform fuzz`, scenes/suites/fuzz-regressions/color-material-stated.json).
+// Mesa's fixed-function lighting then reads those terms from the material, not from the colour, until the next glColor
+// (LightingState::color_material_kept, in the vertex stage's bits: face*4 + {ambient, diffuse, specular, emission}).
+void update_color_material(osmesa_context* c, bool keep_pending) {
+    LightingState& l = c->st.lighting;
+    l.color_material_kept = 0;
+    const unsigned t = tracked(l);
     if (!t) return;
     const unsigned attr = t & 0xf, faces = t >> 4;
-    if (faces & 1) set_material_attr(c->st.lighting.front, attr, c->st.current_color);
-    if (faces & 2) set_material_attr(c->st.lighting.back, attr, c->st.current_color);
+    for (unsigned f = 0; f < 2; ++f) {
+        if (!(faces & (1u << f))) continue;
+        const unsigned kept = keep_pending ? attr & c->pending_material[f] : 0u;
+        set_material_attr(f == 0 ? l.front : l.back, attr & ~kept, c->st.current_color);
+        const unsigned stage = (kept & kAmbient ? 1u : 0u) | (kept & kDiffuse ? 2u : 0u) | (kept & kSpecular ? 4u : 0u) |
+                               (kept & kEmission ? 8u : 0u);
+        l.color_material_kept |= stage << (4 * f);
+    }
     c->vertex_dirty = true;
 }
 
@@ -239,6 +253,7 @@ void Materialfv(GLenum face, GLenum pname, const GLfloat* params) {
         unsigned a = attr;
         if (t && ((t >> 4) & (1u << f))) a &= ~(t & 0xfu);
         set_material_attr(m, a, v);
+        if (!c->in_begin_end) c->pending_material[f] |= a;
         if (pname == GL_SHININESS) m.shininess = p[0];
     }
     c->vertex_dirty = true;
@@ -294,6 +309,7 @@ void ColorMaterial(GLenum face, GLenum mode) {
         FF_ERROR(GL_INVALID_ENUM);
     c->st.lighting.color_material_face = face;
     c->st.lighting.color_material_mode = mode;
+    if (c->st.lighting.color_material) c->pending_material = {}; // _mesa_ColorMaterial flushes the vbo first
     update_color_material(c);
     c->vertex_dirty = true;
 }

@@ -45,7 +45,7 @@ void set_cap(GLenum cap, bool on) {
     if (!f) FF_ERROR(GL_INVALID_ENUM);
     if (*f == on) return;
     *f = on;
-    if (cap == GL_COLOR_MATERIAL && on) update_color_material(c);
+    if (cap == GL_COLOR_MATERIAL && on) update_color_material(c, /*keep_pending=*/true);
     c->vertex_dirty = true;
 }
 

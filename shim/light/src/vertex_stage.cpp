@@ -537,6 +537,9 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
         }
         if (ls.color_material_face != GL_BACK) s.cm_mask |= terms;
         if (ls.color_material_face != GL_FRONT) s.cm_mask |= terms << 4;
+        // Terms stated before the enable keep the material's value in Mesa's fixed-function program; the GLSL program
+        // of the Phong reflection model reads gl_Color for every tracked term.
+        if (!s.reflect) s.cm_mask &= ~ls.color_material_kept;
     }
 
     const Material* mats[2] = {&ls.front, &ls.back};

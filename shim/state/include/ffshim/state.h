@@ -83,6 +83,10 @@ struct LightingState {
     bool color_material = false;                 // GL_COLOR_MATERIAL
     GLenum color_material_face = GL_FRONT_AND_BACK;
     GLenum color_material_mode = GL_AMBIENT_AND_DIFFUSE;
+    // Tracked terms that keep the material's value in Mesa 22.3's fixed-function lighting, bit face*4 + {ambient,
+    // diffuse, specular, emission}: glMaterial stated them before glEnable(GL_COLOR_MATERIAL) and no glColor came
+    // since (docs/mesa-facts.md, "Colour material"). Its GLSL programs (gl_Color) and the GL spec track them all.
+    unsigned color_material_kept = 0;
     bool normalize = false;      // GL_NORMALIZE
     bool rescale_normal = false; // GL_RESCALE_NORMAL
 };
