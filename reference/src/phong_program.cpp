@@ -138,10 +138,13 @@ std::string scene_color(const PerPixelLighting& p, GLenum face) {
 }
 
 // Mesa's NORMALIZE_3FV, which computes the uniforms ffvertex_prog.c reads (the directional light vector, the
-// spot direction) in C: the squares summed x, y, z, then times 1 / sqrt.
+// spot direction) in C: the squares summed x, y, z, then times 1 / sqrt; a vector of length 0 is left as it is (the
+// macro tests the length), so a zero spot direction gives a spot cosine of 0, not 0 * inf = NaN (found by
+// `ffconform fuzz` on softpipe, whose vertex colour clamp turns that NaN into black: 29 LSB;
+// scenes/suites/fuzz-regressions/spot-direction-zero.json).
 std::string c_normalize(const std::string& v) {
-    return "        " + v + " = " + v + " * (1.0 / sqrt(" + v + ".x * " + v + ".x + " + v + ".y * " + v + ".y + " + v +
-           ".z * " + v + ".z));\n";
+    const std::string squares = v + ".x * " + v + ".x + " + v + ".y * " + v + ".y + " + v + ".z * " + v + ".z";
+    return "        if (" + squares + " != 0.0) " + v + " = " + v + " * (1.0 / sqrt(" + squares + "));\n";
 }
 
 } // namespace
