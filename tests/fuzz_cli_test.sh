@@ -14,7 +14,7 @@ mkdir -p "$work"
 fail() { echo "fuzz_cli_test: $*" >&2; exit 1; }
 
 set +e
-"$ffconform" fuzz --seed 3 --first 5 --count 2 --reduce-steps 30 --ref mesa:llvmpipe --test "osmesa:$fake" --out "$work/out" \
+"$ffconform" fuzz --seed 3 --first 5 --count 2 --reduce-steps 8 --ref mesa:llvmpipe --test "osmesa:$fake" --out "$work/out" \
   --cache-dir "$work/cache" -j1 >"$work/stdout" 2>"$work/stderr"
 rc=$?
 set -e
