@@ -3,7 +3,9 @@
 
 #include "run.h"
 
+#include "ffconform/blame.h"
 #include "ffconform/fuzz.h"
+#include "ffconform/reduce.h"
 #include "ffconform/fuzz_run.h"
 #include "ffconform/json_writer.h"
 #include "ffconform/version.h"
@@ -51,6 +53,8 @@ JsonDocument finding_json(const FuzzFinding& f, const std::string& cls, const st
                              {"max_abs", b.max_abs}});
     }
     j["blame"] = blame;
+    // explain's verdict (lighting, raster or both) is not in this build (branch explain): always null here.
+    j["verdict"] = nullptr;
     j["reduced"] = nullptr; // set by the caller when the finding was reduced
     return j;
 }
@@ -116,9 +120,30 @@ int fuzz_command(const FuzzOptions& o) {
     // classes counted.
     std::vector<FuzzFinding> findings = fuzz_findings(cases, results);
     std::map<std::size_t, ReduceResult> reduced; // by finding
-    for (std::size_t k = 0; k < findings.size() && o.reduce_steps > 0; ++k) {
-        const FuzzFinding& f = findings[k];
+    std::map<std::size_t, bool> same_blame;       // reduced by reduce_case: the same top blame entry kept
+    for (std::size_t k = 0; k < findings.size(); ++k) {
+        FuzzFinding& f = findings[k];
         if (!f.known_deviation.empty() || f.result.status == CaseStatus::unstable) continue;
+        // A mismatch is blamed (ffconform/blame.h), then reduced keeping its top entry (reduce_case); a case that was
+        // not compared, or could not be blamed, is reduced keeping its status (reduce_finding).
+        if (f.result.status == CaseStatus::fail) {
+            auto blame = blame_case(cases[f.index], sides, 0, BlameOptions{o.timeout_s}, evaluate);
+            if (blame) f.result.blame = std::move(*blame);
+            else print_error(f.result.id + ": blame: " + blame.error().message);
+        }
+        if (o.reduce_steps == 0) continue;
+        if (f.result.blame && !f.result.blame->empty()) {
+            auto r = reduce_case(cases[f.index], sides, 0, evaluate, [](const ReduceStep&) {}, o.reduce_steps);
+            if (r) {
+                std::printf("ffconform: %s reduced in %zu steps (%zu kept%s), keeping %s\n", f.result.id.c_str(),
+                            r->steps, r->kept, r->fixed_point ? "" : ", stopped at --reduce-steps",
+                            describe_blame(r->top).c_str());
+                reduced.emplace(k, ReduceResult{std::move(r->scene), r->steps, r->kept, r->fixed_point});
+                same_blame[k] = true;
+                continue;
+            }
+            print_error(f.result.id + ": reduce: " + r.error().message + "; reducing by status instead");
+        }
         auto r = reduce_finding(cases[f.index], f.result, sides, 0, evaluate, o.reduce_steps);
         if (!r) {
             print_error(f.result.id + ": reduce: " + r.error().message);
@@ -147,7 +172,7 @@ int fuzz_command(const FuzzOptions& o) {
         if (r != reduced.end()) {
             written = out.write(original, scene_file_text(*c.scene, description));
             description += " Reduced in " + std::to_string(r->second.steps) + " steps from " + original +
-                           " (the same status; the top blame entry is not checked in this build).";
+                           (same_blame.count(k) ? " (the same top blame entry)." : " (the same status).");
         }
         if (written) written = out.write(file, scene_file_text(r != reduced.end() ? r->second.scene : *c.scene, description));
         if (!written) {
@@ -159,7 +184,7 @@ int fuzz_command(const FuzzOptions& o) {
         JsonDocument j = finding_json(f, cls, file);
         if (r != reduced.end())
             j["reduced"] = {{"original", original}, {"steps", r->second.steps}, {"kept", r->second.kept},
-                            {"fixed_point", r->second.fixed_point}};
+                            {"fixed_point", r->second.fixed_point}, {"same_blame", same_blame.count(k) > 0}};
         listed.push_back(std::move(j));
     }
     std::size_t passed = 0;

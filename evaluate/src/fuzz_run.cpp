@@ -46,7 +46,7 @@ std::string finding_class(const FuzzFinding& f) {
         const BlameEntry& top = f.result.blame->front();
         return (top.light ? "GL_LIGHT" + std::to_string(*top.light) + " " : std::string()) + top.term;
     }
-    return "mismatch (not blamed: this build has no blame_case, branch blame)";
+    return "mismatch (not blamed: blame_case failed or was not run)";
 }
 
 Result<ReduceResult> reduce_finding(const Case& c, const CaseResult& result, Side (&sides)[2], std::size_t job,

@@ -34,14 +34,13 @@ struct FuzzFinding {
 
 // The class a finding is counted under in the summary: "known Mesa deviation (mesa-deviations/NAME)" for a known
 // deviation; "crash", "timeout", "error" or "unstable" for a case that was not compared; for a mismatch, its top
-// blame entry ("GL_LIGHT1 spot") where the case was blamed, else "mismatch (not blamed: ...)" saying what was
-// missing.
+// blame entry ("GL_LIGHT1 spot") where the case was blamed (blame_case), else "mismatch (not blamed: ...)".
 std::string finding_class(const FuzzFinding& finding);
 
 // A finding's scene reduced (reduce_scene_steps, ffconform/reduce.h): a candidate is kept while it still ends as the
 // case did -- the same status (out of the case's tolerance, or the same crash, timeout or error on the same side),
-// rendered on worker `job` of both sides without the cache or the knife-edge masks. Until blame_case is in the build
-// the top blame entry is not part of the test, so a reduced mismatch may have another cause than the original.
+// rendered on worker `job` of both sides without the cache or the knife-edge masks: for findings that reduce_case
+// (the same top blame entry) cannot take -- a crash, timeout or error, or a mismatch blame could not split.
 // At most `max_steps` candidates.
 Result<ReduceResult> reduce_finding(const Case& c, const CaseResult& result, Side (&sides)[2], std::size_t job,
                                     const EvaluateOptions& options, std::size_t max_steps);
