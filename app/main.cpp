@@ -3,6 +3,8 @@
 #include "bench.h"
 #include "curves.h"
 #include "fuzz.h"
+#include "reduce.h"
+#include "export.h"
 #include "run.h"
 #include "ffconform/worker.h"
 
@@ -341,6 +343,40 @@ CLI::App* add_fuzz(CLI::App& app, FuzzOptions& f, std::string& cpu_caps) {
     return cmd;
 }
 
+// --- reduce --------------------------------------------------------------------------------------------
+CLI::App* add_reduce(CLI::App& app, ReduceCommandOptions& f, std::string& cpu_caps) {
+    auto* cmd = app.add_subcommand("reduce", "Shrink a failing case to a small scene file that fails the same way "
+                                             "(the same top blame entry): delta debugging over the scene");
+    cmd->add_option("scene", f.input, "Scene file (or folder or built-in suite) that holds the case")->required();
+    cmd->add_option("--case", f.id, "The case id (needed when the input holds more than one)");
+    cmd->add_option("--ref", f.ref, "Reference backend")->capture_default_str();
+    cmd->add_option("--test", f.test, "Backend under test")->capture_default_str();
+    cmd->add_option("-o,--output", f.output, "The reduced scene file (written whole or not at all; never the input)")
+        ->required();
+    cmd->add_option("--max-steps", f.max_steps, "Candidates tried before the reduction stops where it is")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    cmd->add_option("--timeout", f.timeout_s, "Seconds one backend may take for one render before it is killed")
+        ->check(CLI::Range(0.1, 86400.0))
+        ->capture_default_str();
+    cmd->add_flag("--ignore-knife-edge", f.ignore_knife_edge,
+                  "Judge the tolerance without the knife-edge pixels, as run --ignore-knife-edge");
+    cmd->add_flag("--quiet,-q", f.quiet, "Print the first and last lines only, not each step");
+    cmd->add_option("--cpu-caps", cpu_caps, kCpuCapsHelp);
+    return cmd;
+}
+
+// --- export (issue 15, item 4) ---------------------------------------------------------------------------
+CLI::App* add_export(CLI::App& app, ExportOptions& f) {
+    auto* cmd = app.add_subcommand("export", "One case as its GL call stream (--format calls) or as a standalone C "
+                                             "program on OSMesa that writes the frame as a PPM (--format c)");
+    cmd->add_option("inputs", f.inputs, "Scene file, folder or built-in suite")->required();
+    cmd->add_option("--case", f.id, "The case id (needed when the inputs hold more than one)");
+    cmd->add_option("--format", f.format, "c or calls");
+    cmd->add_option("-o,--output", f.output, "Output file, written atomically (default: stdout)");
+    return cmd;
+}
+
 // The subcommands whose arguments are not CLI11's to parse: the worker side of a worker process, and `diff`
 // (idiff's single-dash long options, -fail 0.004, -o diff.png, parsed by compare/). nullopt for the others.
 std::optional<int> unparsed_subcommand(int argc, char** argv) {
@@ -389,6 +425,11 @@ int main(int argc, char** argv) {
     FuzzOptions fuzz;
     fuzz.executable = executable;
     CLI::App* fuzz_cmd = add_fuzz(app, fuzz, cpu_caps);
+    ReduceCommandOptions reduce;
+    reduce.executable = executable;
+    CLI::App* reduce_cmd = add_reduce(app, reduce, cpu_caps);
+    ExportOptions export_flags;
+    CLI::App* export_cmd = add_export(app, export_flags);
     app.add_subcommand("diff", "Compare two image files with idiff's options and exit codes (see `diff --help`)");
     try {
         app.parse(argc, argv);
@@ -409,6 +450,8 @@ int main(int argc, char** argv) {
     }
     if (curves_cmd->parsed()) return curves_command(curves);
     if (fuzz_cmd->parsed()) return fuzz_command(fuzz);
+    if (reduce_cmd->parsed()) return reduce_command(reduce);
+    if (export_cmd->parsed()) return export_command(export_flags);
     if (render_cmd->parsed())
         return render_command(executable, render.inputs, render.id, render.backend, render.output, render.timeout_s);
     return kExitBadInput;

@@ -286,9 +286,6 @@ set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs;rel
 add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
   "grep -n 'TEST_CASE(\"-' \"$1\"/*.cpp && exit 1; exit 0" sh ${CMAKE_CURRENT_SOURCE_DIR})
 
-# Reduce (delta debugging over the typed scene) under synthetic predicates, and generated objects as triangles.
-ffconform_add_test_program(test_reduce SOURCES test_reduce.cpp LIBS ffconform_evaluate glm::glm)
-
 # ---- ffconform fuzz (issue 15, item 5) ---------------------------------------------------------------------------
 # The generator: deterministic by seed, legal, and wide (every coverage row from 252 cases of seed 1).
 ffconform_add_test_program(test_fuzz SOURCES test_fuzz.cpp LIBS ffconform_scenes)
@@ -329,3 +326,77 @@ target_compile_definitions(test_blame_perturb PRIVATE
 add_dependencies(test_blame_perturb ffconform perturb_osmesa)
 catch_discover_tests(test_blame_perturb TEST_PREFIX "test_blame_perturb: "
   PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "blame;release-only")
+# Feedback and selection mode on the shim against Mesa in the same process, one program per Mesa driver.
+foreach(t IN ITEMS test_shim_feedback test_shim_feedback_softpipe)
+  ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
+endforeach()
+
+# Reduce (delta debugging over the typed scene) under synthetic predicates, and generated objects as triangles.
+ffconform_add_test_program(test_reduce SOURCES test_reduce.cpp LIBS ffconform_evaluate glm::glm)
+# `ffconform reduce` end to end: its refusals, a case that does not fail (seconds).
+ffconform_add_test_program(test_reduce_cli SOURCES test_reduce_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_reduce_cli ffconform)
+# `ffconform reduce` on real mismatches (llvmpipe vs softpipe, the planted perturbations): each reduction renders a few
+# hundred frames, so release-only.
+add_executable(test_reduce_e2e test_reduce_e2e.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+target_link_libraries(test_reduce_e2e PRIVATE Catch2::Catch2 ffconform_scenes nlohmann_json::nlohmann_json)
+target_compile_definitions(test_reduce_e2e PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}" FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
+catch_discover_tests(test_reduce_e2e TEST_PREFIX "test_reduce_e2e: " PROPERTIES ENVIRONMENT "NO_COLOR=1"
+  LABELS "release-only")
+add_dependencies(test_reduce_e2e ffconform perturb_osmesa)
+
+# The call stream (issue 15, item 4: docs/calls.md): record, text, parse, execute on the shim and on Mesa, parse
+# errors, illegal calls on worker processes of both sides.
+# Registered by tag, so the three that stream the whole default suite (17, 18 and 8.5 s in release, measured on the
+# shared 2-core VM at a load of 14) can be release-only: the sanitizer workflow runs the same code on a sample of four cases.
+add_executable(test_calls test_calls.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+target_link_libraries(test_calls PRIVATE Catch2::Catch2 ffconform_app)
+target_compile_definitions(test_calls PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FFCONFORM_WORKER="$<TARGET_FILE:ffconform-worker>")
+add_dependencies(test_calls ffconform-worker ffshim_osmesa)
+foreach(entry IN ITEMS "roundtrip:every default-suite stream reads back as itself:release-only"
+                       "mesa:every default-suite stream executes on Mesa as the reference renders:release-only"
+                       "shim:every default-suite stream executes on the shim as replayed:release-only"
+                       "sample:a sample of streams round-trips and executes on the shim:"
+                       "floats:floats are shortest round-trip text:" "errors:bad streams are refused with line and column:"
+                       "worker:illegal calls on workers of both sides give the same errors:")
+  string(REPLACE ":" ";" entry "${entry}")
+  list(GET entry 0 tag)
+  list(GET entry 1 title)
+  list(GET entry 2 label)
+  add_test(NAME "test_calls: ${title}" COMMAND test_calls "[calls][${tag}]")
+  set_tests_properties("test_calls: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "calls;${label}")
+endforeach()
+
+# `ffconform export`: every default-suite case's C program built with cc (ccache-wrapped where found, so a rerun
+# compiles nothing) and run on Mesa llvmpipe against the reference's frame (measured on the shared 2-core VM at a
+# load of 15: 51 s with ccache warm, 193 s cold; release-only); programs on the shim's drop-in library through
+# LD_LIBRARY_PATH (release-only too: under the sanitizers the drop-in is instrumented and a plain C program cannot
+# load it); the CLI's outputs and errors.
+find_program(FFCONFORM_CCACHE ccache)
+set(export_cc cc)
+if(FFCONFORM_CCACHE)
+  set(export_cc "${FFCONFORM_CCACHE} cc")
+endif()
+include(CheckLinkerFlag)
+check_linker_flag(C "-fuse-ld=gold" FFCONFORM_CC_HAS_GOLD)
+set(export_ldflags "")
+if(FFCONFORM_CC_HAS_GOLD)
+  set(export_ldflags "-fuse-ld=gold")
+endif()
+add_executable(test_export test_export.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+target_link_libraries(test_export PRIVATE Catch2::Catch2 ffconform_app nlohmann_json::nlohmann_json)
+target_compile_definitions(test_export PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}" FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>"
+  FFCONFORM_EXPORT_CC="${export_cc}" FFCONFORM_EXPORT_LDFLAGS="${export_ldflags}")
+add_dependencies(test_export ffconform ffshim_osmesa)
+foreach(entry IN ITEMS "mesa:every default-suite program writes the reference's frame:release-only"
+                       "shim:a program runs on the shim's libOSMesa.so.8:release-only" "cli:the CLI's outputs and errors:")
+  string(REPLACE ":" ";" entry "${entry}")
+  list(GET entry 0 tag)
+  list(GET entry 1 title)
+  list(GET entry 2 label)
+  add_test(NAME "test_export: ${title}" COMMAND test_export "[export][${tag}]")
+  set_tests_properties("test_export: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "export;${label}")
+endforeach()
