@@ -25,6 +25,24 @@ if(FFCONFORM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets (tests/fuzz, docs/fuzzing.md): every library they link is built with coverage
+# instrumentation and ASan+UBSan; only clang ships libFuzzer. The `fuzz` preset sets this up.
+option(FFCONFORM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; the fuzz preset)" OFF)
+if(FFCONFORM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FFCONFORM_FUZZ=ON needs clang, which ships libFuzzer, but the compilers are "
+      "\"${CMAKE_C_COMPILER}\" (${CMAKE_C_COMPILER_ID}) and \"${CMAKE_CXX_COMPILER}\" (${CMAKE_CXX_COMPILER_ID}); "
+      "configure with `cmake --preset fuzz` (clang 14, Debian package clang), or set CMAKE_C_COMPILER=clang and "
+      "CMAKE_CXX_COMPILER=clang++ in a fresh build folder")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined
+    # GCC's spellings the shim uses (gnu::always_inline on a lambda, GCC-only warning groups), which clang 14
+    # ignores and says so: nothing to fix for a fuzzing build.
+    -Wno-ignored-attributes -Wno-unknown-warning-option)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # OpenImageIO through pkg-config: Debian bookworm's CMake config for it names /usr/include/opencv4,
@@ -67,6 +85,8 @@ add_subdirectory(app)
 if(FFCONFORM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(FFCONFORM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(FFCONFORM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -285,3 +285,6 @@ set_tests_properties(ci/examples PROPERTIES SKIP_RETURN_CODE 77 LABELS "docs;rel
 # whatever it did), and CTest runs each test by its name.
 add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
   "grep -n 'TEST_CASE(\"-' \"$1\"/*.cpp && exit 1; exit 0" sh ${CMAKE_CURRENT_SOURCE_DIR})
+
+# libFuzzer targets and the replay of their corpora and findings (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)

@@ -26,6 +26,10 @@ inline constexpr int kMaxTextureDepth = 10;    // MAX_TEXTURE_STACK_DEPTH
 inline constexpr int kMaxAttribDepth = 16;     // MAX_ATTRIB_STACK_DEPTH
 inline constexpr int kMaxListNesting = 64;     // MAX_LIST_NESTING
 inline constexpr int kMaxViewport = 16384;     // MAX_VIEWPORT_WIDTH / HEIGHT
+// GL_VIEWPORT_BOUNDS_RANGE: glViewport clamps x and y into it (ARB_viewport_array, which both drivers expose;
+// docs/mesa-facts.md, "Viewport bounds"). It keeps every window position, hence every fixed-point one, in range.
+inline constexpr int kViewportBoundsMin = -32768;
+inline constexpr int kViewportBoundsMax = 32767;
 
 // The state glPushAttrib(GL_ALL_ATTRIB_BITS) saves.
 struct AttribState {

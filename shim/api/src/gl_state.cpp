@@ -315,8 +315,8 @@ void Viewport(GLint x, GLint y, GLsizei width, GLsizei height) {
     FF_OUTSIDE_BEGIN_END();
     if (width < 0 || height < 0) FF_ERROR(GL_INVALID_VALUE);
     ffshim::Viewport& v = c->st.raster.viewport;
-    v.x = x;
-    v.y = y;
+    v.x = std::clamp(x, kViewportBoundsMin, kViewportBoundsMax);
+    v.y = std::clamp(y, kViewportBoundsMin, kViewportBoundsMax);
     v.width = std::min(width, kMaxViewport);
     v.height = std::min(height, kMaxViewport);
 }

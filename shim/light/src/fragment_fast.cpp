@@ -1,5 +1,6 @@
 // shim:fast's per-pixel lighting, eight fragments per step (vertex_fast.h, "Per-pixel lighting").
 #include "vertex_fast.h"
+#include "ffshim/target_avx2.h"
 
 #include <algorithm>
 #include <cmath>
@@ -58,8 +59,7 @@ FragmentProgram fragment_program(const LightingState& ls, SpecularModel specular
 
 #if defined(__x86_64__)
 
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
+FFSHIM_BEGIN_AVX2_FMA
 
 #include "fast_lanes.h"
 
@@ -174,7 +174,7 @@ void shade_fragments(const FragmentProgram& p, const float* const* varying, int 
         shade8(p, varying, j, front, rgba); // the arrays are padded to eight
 }
 
-#pragma GCC pop_options
+FFSHIM_END_AVX2_FMA
 
 #else
 

@@ -1,5 +1,6 @@
 // shim:fast's lighting, eight vertices per step (vertex_fast.h).
 #include "vertex_fast.h"
+#include "ffshim/target_avx2.h"
 
 #include <algorithm>
 #include <cmath>
@@ -28,8 +29,7 @@ std::shared_ptr<const PowTable> pow_table(float exponent) {
 
 #if defined(__x86_64__)
 
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
+FFSHIM_BEGIN_AVX2_FMA
 
 #include "fast_lanes.h"
 
@@ -222,7 +222,7 @@ void run(const Program& program, const VertexIn* in, VertexOut* out, std::size_t
     }
 }
 
-#pragma GCC pop_options
+FFSHIM_END_AVX2_FMA
 
 #else
 

@@ -2,6 +2,7 @@
 // lp_bld_interp.c): 8-bit sub-pixel snapping, exact integer edge functions with the bottom-left
 // fill rule, float plane equations for the attributes on the unsnapped positions.
 #include "rs_fast.h"
+#include "ffshim/target_avx2.h"
 #include "rs_llvmpipe.h"
 
 #include <immintrin.h>
@@ -91,8 +92,7 @@ void smooth_span_sse2(const Triangle& t, int x0, int n, float fy, bool colors, b
 } // namespace ffshim::raster
 
 // llvmpipe's fused span (hardware FMA and AVX2), with the AVX2 helpers it shares with shim:fast's loop.
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
+FFSHIM_BEGIN_AVX2_FMA
 #include "rs_lanes_avx2.h"
 
 namespace ffshim::raster {
@@ -180,7 +180,7 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
     }
     return blocks;
 }
-#pragma GCC pop_options
+FFSHIM_END_AVX2_FMA
 
 // Shades the covered pixels x0..x0+n-1 of row py (n <= kChunk) and writes them.
 template <bool Fused, int Simd>
@@ -377,7 +377,8 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
     const ClipVertex* v2 = &in2;
     std::int32_t x[3] = {snap(v0->win.x), snap(v1->win.x), snap(v2->win.x)};
     std::int32_t y[3] = {snap(v0->win.y), snap(v1->win.y), snap(v2->win.y)};
-    std::int64_t area = std::int64_t(x[0] - x[1]) * (y[2] - y[0]) - std::int64_t(x[2] - x[0]) * (y[0] - y[1]);
+    std::int64_t area = std::int64_t(wrap_sub(x[0], x[1])) * wrap_sub(y[2], y[0]) -
+                        std::int64_t(wrap_sub(x[2], x[0])) * wrap_sub(y[0], y[1]);
     if (area == 0) return; // zero area in fixed point: dropped
 
     // In window y-down coordinates a positive fixed-point area is counter-clockwise in GL's y-up
@@ -395,8 +396,8 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
     // Edge planes (do_triangle_ccw), in window y-down fixed point.
     Triangle t;
     Plane* plane = t.plane;
-    const std::int32_t dcdy_[3] = {x[0] - x[1], x[1] - x[2], x[2] - x[0]};
-    const std::int32_t dcdx_[3] = {y[0] - y[1], y[1] - y[2], y[2] - y[0]};
+    const std::int32_t dcdy_[3] = {wrap_sub(x[0], x[1]), wrap_sub(x[1], x[2]), wrap_sub(x[2], x[0])};
+    const std::int32_t dcdx_[3] = {wrap_sub(y[0], y[1]), wrap_sub(y[1], y[2]), wrap_sub(y[2], y[0])};
     for (int i = 0; i < 3; ++i) {
         Plane& p = plane[i];
         p.dcdx = dcdx_[i];
@@ -411,10 +412,10 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
     // Pixel bounding box (inclusive), clipped to the framebuffer/scissor rectangle.
     const std::int32_t minx = std::min({x[0], x[1], x[2]}), maxx = std::max({x[0], x[1], x[2]});
     const std::int32_t miny = std::min({y[0], y[1], y[2]}), maxy = std::max({y[0], y[1], y[2]});
-    t.bx0 = std::max(dc.clip_x0, static_cast<int>((minx + 255) >> kFixedOrder));
-    t.bx1 = std::min(dc.clip_x1 - 1, static_cast<int>((maxx + 255) >> kFixedOrder));
-    t.by0 = std::max(dc.clip_y0, static_cast<int>((miny + 255) >> kFixedOrder));
-    t.by1 = std::min(dc.clip_y1 - 1, static_cast<int>((maxy + 256) >> kFixedOrder));
+    t.bx0 = std::max(dc.clip_x0, static_cast<int>(wrap_add(minx, 255) >> kFixedOrder));
+    t.bx1 = std::min(dc.clip_x1 - 1, static_cast<int>(wrap_add(maxx, 255) >> kFixedOrder));
+    t.by0 = std::max(dc.clip_y0, static_cast<int>(wrap_add(miny, 255) >> kFixedOrder));
+    t.by1 = std::min(dc.clip_y1 - 1, static_cast<int>(wrap_add(maxy, 256) >> kFixedOrder));
     if (t.bx0 > t.bx1 || t.by0 > t.by1) return;
     t.convex = minx > -(1 << 28) && maxx < (1 << 28) && miny > -(1 << 28) && maxy < (1 << 28); // every vertex
     // ... and the pixel rectangle below 2^20 pixels, so (dcdy*y - dcdx*x) * 256 < 2^58.

@@ -80,6 +80,16 @@ struct Setup {
 // unnamed namespace: no shared out-of-line copy that one file's AVX could leak into another's).
 namespace {
 
+// Two's complement int32 arithmetic on fixed-point positions, as llvmpipe's SSE does it (calc_fixed_position's
+// _mm_sub_epi32 for dx01, dy01 ...; the bounding box's int sums): a position that overflowed the conversion
+// (cvtps2dq gives INT_MIN for NaN and for |v| * 256 >= 2^31) wraps, as in Mesa, instead of being undefined.
+inline std::int32_t wrap_sub(std::int32_t a, std::int32_t b) {
+    return static_cast<std::int32_t>(static_cast<std::uint32_t>(a) - static_cast<std::uint32_t>(b));
+}
+inline std::int32_t wrap_add(std::int32_t a, std::int32_t b) {
+    return static_cast<std::int32_t>(static_cast<std::uint32_t>(a) + static_cast<std::uint32_t>(b));
+}
+
 // calc_fixed_position: (v - pixel_offset) * FIXED_ONE, converted with cvtps2dq (round to nearest
 // even in the default MXCSR mode).
 inline std::int32_t snap(float v) { return _mm_cvtss_si32(_mm_set_ss((v - 0.5f) * kFixedOne)); }
