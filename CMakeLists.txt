@@ -32,7 +32,7 @@ if(FFCONFORM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "FFCONFORM_FUZZ=ON needs clang, which ships libFuzzer, but the compilers are "
       "\"${CMAKE_C_COMPILER}\" (${CMAKE_C_COMPILER_ID}) and \"${CMAKE_CXX_COMPILER}\" (${CMAKE_CXX_COMPILER_ID}); "
-      "configure with `cmake --preset fuzz` (clang 14, Debian package clang), or set CMAKE_C_COMPILER=clang and "
+      "configure with `cmake --preset fuzz` (clang-14, Debian package clang-14), or set CMAKE_C_COMPILER=clang and "
       "CMAKE_CXX_COMPILER=clang++ in a fresh build folder")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# CI's fuzz stage (.ci/run; docs/fuzzing.md): builds the three libFuzzer targets with the fuzz preset (clang 14,
+# ASan+UBSan; only the libraries they link), then runs all three at once, each for FFCONFORM_FUZZ_SECONDS
+# (default 60) from its seed corpus. The 2 cores are shared three ways: each target gets about 40 s of CPU,
+# and the stage's wall time is the build plus one run. A finding (crash, sanitizer report, broken invariant,
+# timeout, out of memory) fails the stage; its input stays in build-fuzz/ci/<target>/findings/, and the log
+# names it and the command that replays it.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+seconds=${FFCONFORM_FUZZ_SECONDS:-60}
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz
+symbolizer=/usr/lib/llvm-14/bin/llvm-symbolizer
+[ -x "$symbolizer" ] && export ASAN_SYMBOLIZER_PATH="$symbolizer" UBSAN_SYMBOLIZER_PATH="$symbolizer"
+export UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+out=build-fuzz/ci
+rm -rf "$out"
+pids=()
+for target in scene image gl; do
+  mkdir -p "$out/$target/corpus" "$out/$target/findings"
+  args=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+        -artifact_prefix="$out/$target/findings/")
+  [ "$target" = scene ] && args+=(-dict=tests/fuzz/scene.dict)
+  # The first folder receives what the run finds new; the seeds in the repo are only read.
+  build-fuzz/tests/fuzz/fuzz_$target "${args[@]}" "$out/$target/corpus" "tests/fuzz/corpus/$target" \
+    >"$out/$target.log" 2>&1 &
+  pids+=($!)
+done
+failed=0
+i=0
+for target in scene image gl; do
+  status=0
+  wait "${pids[$i]}" || status=$?
+  i=$((i + 1))
+  stats=$(grep -E '^#[0-9]+ +DONE' "$out/$target.log" | tail -1 || true)
+  execs=$(grep -oE 'stat::number_of_executed_units: [0-9]+' "$out/$target.log" | grep -oE '[0-9]+$' || echo '?')
+  echo "fuzz: $target: exit $status, ${execs} runs; ${stats:-no DONE line}"
+  if [ "$status" -ne 0 ]; then
+    failed=1
+    tail -40 "$out/$target.log"
+    for finding in "$out/$target/findings"/*; do
+      [ -e "$finding" ] || continue
+      echo "fuzz: $target: finding $finding; replay it with build-fuzz/tests/fuzz/fuzz_$target $finding," \
+           "and once fixed, keep it as tests/fuzz/regressions/$target/<what it found>"
+    done
+  fi
+done
+exit "$failed"
