@@ -59,8 +59,16 @@ struct Plane {
 
 Result<Plane> read_plane(const std::string& path) {
     auto in = OIIO::ImageInput::open(path);
-    if (!in) return Error{path + ": error: cannot read image: " + OIIO::geterror()};
+    if (!in) return Error{path + ": error: cannot read image: " + detail::one_line(OIIO::geterror())};
     const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
+        return Error{path + ": error: cannot read image: it is " + std::to_string(spec.width) + "x" +
+                     std::to_string(spec.height) + " with " + std::to_string(spec.nchannels) +
+                     " channels; expected at least one pixel and one channel"};
+    }
+    if (const std::string why = detail::oversize_reason(spec.width, spec.height, spec.depth, spec.nchannels); !why.empty()) {
+        return Error{path + ": error: cannot read image: " + why};
+    }
     Plane p;
     p.width = spec.width;
     p.height = spec.height * std::max(1, spec.depth);
@@ -68,7 +76,7 @@ Result<Plane> read_plane(const std::string& path) {
     p.names = spec.channelnames;
     p.values.resize(std::size_t(p.width) * std::size_t(p.height) * std::size_t(p.channels));
     if (!in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::FLOAT, p.values.data())) {
-        return Error{path + ": error: cannot read image: " + in->geterror()};
+        return Error{path + ": error: cannot read image: " + detail::one_line(in->geterror())};
     }
     return p;
 }

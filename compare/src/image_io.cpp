@@ -74,7 +74,7 @@ Result<Image> read_image(const std::string& path) {
     config.attribute("oiio:UnassociatedAlpha", 1);
     auto in = OIIO::ImageInput::open(path, &config);
     if (!in) {
-        return Error{path + ": error: cannot read image: " + OIIO::geterror()};
+        return Error{path + ": error: cannot read image: " + detail::one_line(OIIO::geterror())};
     }
     const OIIO::ImageSpec& spec = in->spec();
     const int nch = spec.nchannels;
@@ -82,6 +82,9 @@ Result<Image> read_image(const std::string& path) {
         return Error{path + ": error: cannot read image: it is " + std::to_string(spec.width) + "x" +
                      std::to_string(spec.height) + "x" + std::to_string(spec.depth) + " with " +
                      std::to_string(nch) + " channels; expected a 2D image with 1 to 4 or more channels"};
+    }
+    if (const std::string why = detail::oversize_reason(spec.width, spec.height, spec.depth, nch); !why.empty()) {
+        return Error{path + ": error: cannot read image: " + why};
     }
     const bool is_float = spec.format.basetype == OIIO::TypeDesc::FLOAT ||
                           spec.format.basetype == OIIO::TypeDesc::HALF ||
@@ -99,7 +102,7 @@ Result<Image> read_image(const std::string& path) {
         ok = in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, rawf.data());
     }
     if (!ok) {
-        return Error{path + ": error: cannot read image: " + in->geterror()};
+        return Error{path + ": error: cannot read image: " + detail::one_line(in->geterror())};
     }
     in->close();
     // Back to straight alpha (see premultiplied); where alpha is 0 the colour was lost and stays 0.

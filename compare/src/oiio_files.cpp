@@ -10,6 +10,28 @@
 
 namespace ffc::detail {
 
+std::string one_line(std::string text) {
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    std::string out;
+    for (char ch : text) {
+        if (ch == '\n') out += "; ";
+        else if (ch != '\r') out += ch;
+    }
+    return out;
+}
+
+std::string oversize_reason(long long width, long long height, long long depth, long long channels) {
+    // Each factor fits 31 bits (OpenImageIO's ints), so no product of two overflows; the third is checked apart.
+    const long long pixels = width * height;
+    if (pixels <= kMaxImagePixels && pixels * std::max(depth, 1LL) <= kMaxImagePixels &&
+        pixels * std::max(depth, 1LL) * channels <= kMaxImageValues)
+        return "";
+    return "it claims " + std::to_string(width) + "x" + std::to_string(height) +
+           (depth > 1 ? "x" + std::to_string(depth) : std::string()) + " pixels of " + std::to_string(channels) +
+           " channels, more than the " + std::to_string(kMaxImagePixels) + " pixels and " +
+           std::to_string(kMaxImageValues) + " values ffconform reads; expected an image of at most 8192x8192 pixels";
+}
+
 std::string lower_extension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
@@ -28,7 +50,7 @@ Status write_pixels(const std::string& path, int width, int height, int channels
     const std::string tmp = temp_name_for(path);
     auto out = OIIO::ImageOutput::create(tmp);
     if (!out) {
-        return Error{path + ": error: cannot write image: " + OIIO::geterror()};
+        return Error{path + ": error: cannot write image: " + one_line(OIIO::geterror())};
     }
     OIIO::ImageSpec spec(width, height, channels, as_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
     if (channels == 4) spec.alpha_channel = 3;
@@ -37,13 +59,13 @@ Status write_pixels(const std::string& path, int width, int height, int channels
     // straight alpha: write_image premultiplies for it, and nothing is tagged.
     if (lower_extension(path) != "exr") spec.attribute("oiio:UnassociatedAlpha", 1);
     if (!out->open(tmp, spec)) {
-        return Error{path + ": error: cannot write image: " + out->geterror()};
+        return Error{path + ": error: cannot write image: " + one_line(out->geterror())};
     }
     const bool wrote = as_float ? out->write_image(OIIO::TypeDesc::FLOAT, float_pixels.data())
                                 : out->write_image(OIIO::TypeDesc::UINT8, u8_pixels.data());
-    std::string reason = wrote ? std::string() : out->geterror();
+    std::string reason = wrote ? std::string() : one_line(out->geterror());
     if (!out->close() && wrote) {
-        reason = out->geterror();
+        reason = one_line(out->geterror());
     }
     out.reset();
     if (!reason.empty() || !wrote) {

@@ -9,6 +9,20 @@
 
 namespace ffc::detail {
 
+// The largest image the readers take: 2^26 pixels (8192x8192; scenes are at most 4096x4096) and 2^28 values
+// (pixels times channels, 16384x16384 grey). A header may claim any size in a few bytes ("P6 100000 100000
+// 255"); the readers allocate the pixels before reading them, so a larger claim is an error, not bad_alloc.
+inline constexpr long long kMaxImagePixels = 1LL << 26;
+inline constexpr long long kMaxImageValues = 1LL << 28;
+
+// "" when a width x height (x depth) image of `channels` channels is within those limits, else why not, as the
+// end of a "cannot read image: " message.
+std::string oversize_reason(long long width, long long height, long long depth, long long channels);
+
+// OpenImageIO's error text as one line: it joins the messages of a failed read with newlines ("JPEG error: ...\n
+// JPEG error: ..."), and an ffconform error is one line. The lines are joined with "; ", and a trailing newline dropped.
+std::string one_line(std::string oiio_error);
+
 // Lower-case extension without the dot ("png"), or "" when the name has none.
 std::string lower_extension(const std::string& path);
 

@@ -131,7 +131,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK((outcome.exit_code == ffc::kIdiffFileError) == (same.exit_code == ffc::kIdiffFileError),
                "the file reads for one comparison and not for the other (exit %d, %d)", same.exit_code,
                outcome.exit_code);
-    for (const auto& line : outcome.lines)
-        FUZZ_CHECK(line.find('\n') == std::string::npos, "an output line holds a newline: %s", line.c_str());
+    for (const ffc::IdiffOutcome* o : {&same, &outcome}) {
+        for (const auto& line : o->lines)
+            FUZZ_CHECK(line.find('\n') == std::string::npos, "an output line holds a newline: %s", line.c_str());
+        for (const auto& line : o->error_lines)
+            FUZZ_CHECK(line.find('\n') == std::string::npos, "an error line holds a newline: %s", line.c_str());
+    }
     return 0;
 }
