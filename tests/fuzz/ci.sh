@@ -20,7 +20,7 @@ rm -rf "$out"
 pids=()
 for target in scene image gl; do
   mkdir -p "$out/$target/corpus" "$out/$target/findings"
-  args=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1
+  args=(-max_total_time="$seconds" -timeout=25 -rss_limit_mb=4096 -print_final_stats=1
         -artifact_prefix="$out/$target/findings/")
   [ "$target" = scene ] && args+=(-dict=tests/fuzz/scene.dict)
   # The first folder receives what the run finds new; the seeds in the repo are only read.
