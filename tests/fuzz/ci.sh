@@ -34,7 +34,7 @@ for target in scene image gl; do
   status=0
   wait "${pids[$i]}" || status=$?
   i=$((i + 1))
-  stats=$(grep -E '^#[0-9]+ +DONE' "$out/$target.log" | tail -1 || true)
+  stats=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$out/$target.log" | tail -1 || true)
   execs=$(grep -oE 'stat::number_of_executed_units: [0-9]+' "$out/$target.log" | grep -oE '[0-9]+$' || echo '?')
   echo "fuzz: $target: exit $status, ${execs} runs; ${stats:-no DONE line}"
   if [ "$status" -ne 0 ]; then
