@@ -13,7 +13,8 @@
 // What is kept legal on the caller's side, since GL cannot check it: every pointer the calls pass points to
 // memory of the size the call reads or writes (exact-size heap blocks, so ASan sees a read past them);
 // array draws stay inside the client arrays; glGenLists asks for at most 1024 names (Mesa, too, makes a list
-// per name); a list calls at most a few lists, so nested lists cannot multiply the work without bound.
+// per name); at most 8 list calls per input, and at most one of them compiled into a list, so nested lists
+// cannot multiply the work without bound (see may_call_lists).
 #include "fuzz_check.h"
 
 #include "ffshim/api.h"
@@ -217,7 +218,8 @@ struct Session {
     // Client arrays: vertices, normals, colours, texture coordinates, each from its own block.
     std::vector<std::unique_ptr<std::uint8_t[]>> arrays;
     std::size_t array_bytes = std::size_t(kArrayVertices) * kArrayStride + 32;
-    int list_calls = 0;
+    int list_calls = 0;          // list calls issued (kListCallBudget)
+    int compiled_list_calls = 0; // ... of them into a list being compiled (may_call_lists)
 
     Session(const Api& api, const std::uint8_t* data, std::size_t size) : gl(api), in(data, size) {
         buffer.resize(std::size_t(kMaxRowLength) * kMaxSide * 16);
@@ -255,6 +257,19 @@ struct Session {
         const GLboolean ok = gl.MakeCurrent(ctx[which], buffer.data(), buffer_type, w, h);
         FUZZ_CHECK(ok == GL_TRUE, "OSMesaMakeCurrent of a %dx%d buffer failed", w, h);
         current = which;
+        return true;
+    }
+
+    // Whether `n` list calls may be issued now. A list that calls lists more than once multiplies the work
+    // by that at every level of nesting (a list calling itself twice runs 2^64 times under GL's nesting limit
+    // of 64, in Mesa as in the shim), so at most one call per input may land in a list being compiled
+    // (GL_LIST_INDEX nonzero; or unknown, inside glBegin/glEnd, where the query is refused).
+    bool may_call_lists(GLsizei n) {
+        GLint compiling = -1;
+        gl.GetIntegerv(GL_LIST_INDEX, &compiling);
+        if (compiling == 0) return true;
+        if (compiled_list_calls + n > 1) return false;
+        compiled_list_calls += n;
         return true;
     }
 
@@ -427,13 +442,14 @@ void Session::step() {
     case 78: { const GLuint list = GLuint(in.bounded(16)); gl.NewList(list, in.enumeration()); break; }
     case 79: gl.EndList(); break;
     case 80: {
-        if (list_calls >= kListCallBudget) break;
+        if (list_calls >= kListCallBudget || !may_call_lists(1)) break;
         ++list_calls;
         gl.CallList(GLuint(in.bounded(16)));
         break;
     }
     case 81: {
-        const GLsizei n = std::min<GLsizei>(in.bounded(4), kListCallBudget - list_calls);
+        GLsizei n = std::min<GLsizei>(in.bounded(4), kListCallBudget - list_calls);
+        if (n > 0 && !may_call_lists(n)) n = 0;
         if (n > 0) list_calls += n;
         const GLenum type = in.enumeration();
         auto names = block<std::uint8_t>(std::size_t(std::max<GLsizei>(n, 0)) * 4 + 1, &in, &Reader::byte);
