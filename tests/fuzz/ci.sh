@@ -20,7 +20,11 @@ rm -rf "$out"
 pids=()
 for target in scene image gl; do
   mkdir -p "$out/$target/corpus" "$out/$target/findings"
-  args=(-max_total_time="$seconds" -timeout=25 -rss_limit_mb=4096 -print_final_stats=1
+  # fuzz_image's timeout is a minute: OpenEXR allocates whatever attribute size an EXR header claims (2 GB),
+  # which under ASan took 3.5 s of CPU, and over 25 s of wall time on a loaded machine (docs/fuzzing.md).
+  timeout=25
+  [ "$target" = image ] && timeout=60
+  args=(-max_total_time="$seconds" -timeout="$timeout" -rss_limit_mb=4096 -print_final_stats=1
         -artifact_prefix="$out/$target/findings/")
   [ "$target" = scene ] && args+=(-dict=tests/fuzz/scene.dict)
   # The first folder receives what the run finds new; the seeds in the repo are only read.
