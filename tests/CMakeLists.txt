@@ -423,3 +423,5 @@ foreach(entry IN ITEMS "mesa:every default-suite program writes the reference's 
   add_test(NAME "test_export: ${title}" COMMAND test_export "[export][${tag}]")
   set_tests_properties("test_export: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "export;${label}")
 endforeach()
+# libFuzzer targets and the replay of their corpora and findings (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)
