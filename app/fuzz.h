@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace ffc {
 
@@ -18,6 +19,7 @@ struct FuzzOptions {
     std::string write_scenes;       // "" none: else every generated scene as a scene file there
     bool render = true;             // false: generate (and write) only
     bool illegal = false;
+    std::vector<std::string> replay; // --illegal --replay FILE...: call streams judged instead of generated ones
     std::size_t reduce_steps = 200; // candidates tried per finding (0: findings are saved unreduced)
     int jobs = 0;                   // 0: one per CPU core
     double timeout_s = 120.0;

@@ -323,8 +323,8 @@ CLI::App* add_fuzz(CLI::App& app, FuzzOptions& f, std::string& cpu_caps) {
                                            "the test backend; every case that does not pass saved with its class");
     cmd->add_option("--ref", f.ref, "Reference backend")->capture_default_str();
     cmd->add_option("--test", f.test, "Backend under test")->capture_default_str();
-    cmd->add_option("--seed", f.seed, "The seed: the same seed gives the same scenes")->required();
-    cmd->add_option("--count", f.count, "Cases to generate")->required()->check(CLI::Range(1, 1000000));
+    auto* seed = cmd->add_option("--seed", f.seed, "The seed: the same seed gives the same scenes");
+    auto* count = cmd->add_option("--count", f.count, "Cases to generate")->check(CLI::Range(1, 1000000));
     cmd->add_option("--first", f.first, "Index of the first case (cases K..K+count-1 of the seed)")->capture_default_str();
     cmd->add_option("--out", f.out, "Folder for findings/*.json and fuzz.json")->capture_default_str();
     cmd->add_option("--write-scenes", f.write_scenes, "Also write every generated scene as a scene file to this folder");
@@ -333,6 +333,13 @@ CLI::App* add_fuzz(CLI::App& app, FuzzOptions& f, std::string& cpu_caps) {
     cmd->add_option("--reduce-steps", f.reduce_steps, "Candidates tried when reducing each finding (0: not reduced)")
         ->capture_default_str();
     cmd->add_flag("--illegal", f.illegal, "Mix in illegal calls whose GL errors must equal the reference's");
+    // --illegal --replay: call streams (.calls) replayed on both sides, judged as --illegal judges its streams;
+    // --seed and --count are needed only without it.
+    auto* replay = cmd->add_option("--replay", f.replay, "With --illegal: replay these call streams (.calls) instead");
+    cmd->callback([seed, count, replay] {
+        if (replay->count() == 0 && (seed->count() == 0 || count->count() == 0))
+            throw CLI::RequiredError(seed->count() == 0 ? "--seed" : "--count");
+    });
     cmd->add_option("--jobs,-j", f.jobs, "Cases rendered at once (default: one per CPU core)")->check(CLI::Range(1, 256));
     cmd->add_option("--timeout", f.timeout_s, "Seconds one backend may take for one case")
         ->check(CLI::Range(0.1, 86400.0))

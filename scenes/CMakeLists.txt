@@ -14,3 +14,5 @@ add_library(ffconform_scenes
 )
 target_include_directories(ffconform_scenes PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_scenes PUBLIC ffconform_core PRIVATE glm::glm)
+# `ffconform fuzz --illegal` (issue 15, item 5): illegal calls mixed into a case's call stream.
+target_sources(ffconform_scenes PRIVATE src/illegal_calls.cpp)

@@ -44,7 +44,8 @@ std::string finding_class(const FuzzFinding& f) {
     }
     if (f.result.blame && !f.result.blame->empty()) {
         const BlameEntry& top = f.result.blame->front();
-        return (top.light ? "GL_LIGHT" + std::to_string(*top.light) + " " : std::string()) + top.term;
+        return (top.light ? "GL_LIGHT" + std::to_string(*top.light) + " " : std::string()) + top.term +
+               (f.verdict.empty() ? std::string() : ", " + f.verdict);
     }
     return "mismatch (not blamed: blame_case failed or was not run)";
 }

@@ -30,11 +30,15 @@ struct FuzzFinding {
     // Where the scene hits a known Mesa departure from GL (known_mesa_deviation): that mesa-deviations scene's
     // name; a mismatch there is not the shim's to fix.
     std::string known_deviation;
+    // explain's verdict ("lighting", "raster" or "both", verdict_name) at the case's max_at pixel, for a blamed
+    // mismatch; "" where explain was not run or could not say (a coverage-only difference has no max_at).
+    std::string verdict;
 };
 
 // The class a finding is counted under in the summary: "known Mesa deviation (mesa-deviations/NAME)" for a known
 // deviation; "crash", "timeout", "error" or "unstable" for a case that was not compared; for a mismatch, its top
-// blame entry ("GL_LIGHT1 spot") where the case was blamed (blame_case), else "mismatch (not blamed: ...)".
+// blame entry ("GL_LIGHT1 spot") where the case was blamed (blame_case), else "mismatch (not blamed: ...)"; then
+// explain's verdict where there is one ("GL_LIGHT1 spot, lighting").
 std::string finding_class(const FuzzFinding& finding);
 
 // A finding's scene reduced (reduce_scene_steps, ffconform/reduce.h): a candidate is kept while it still ends as the
