@@ -57,7 +57,7 @@ struct Tracker {
 std::vector<Call> outside_block(FuzzRandom& r, Tracker& t) {
     const std::int64_t bad = kBadEnums[std::size_t(r.integer(0, int(kBadEnums.size()) - 1))];
     const std::int64_t light = e(GL_LIGHT0) + r.integer(0, 7);
-    switch (r.integer(0, 27)) {
+    switch (r.integer(0, 28)) {
     case 0: return {make(CallId::Lightf, {light, bad, 1.0f})};
     case 1: return {make(CallId::Lightf, {bad, e(GL_SPOT_EXPONENT), 1.0f})};
     case 2: return {make(CallId::Lightf, {light, e(GL_SPOT_EXPONENT), r.chance(0.5) ? -1.0f : 128.5f})};
@@ -98,6 +98,14 @@ std::vector<Call> outside_block(FuzzRandom& r, Tracker& t) {
     case 24: return {make(CallId::Clear, {std::int64_t(0x1)})};
     case 25: return {make(CallId::StencilFunc, {bad, std::int64_t(0), std::int64_t(0xFF)})};
     case 26: return {make(CallId::StencilOp, {e(GL_KEEP), bad, e(GL_KEEP)})};
+    case 27: { // a primitive of a mode past GL_POLYGON: Mesa's compatibility context takes the adjacency modes (and
+               // draws nothing), rejects GL_PATCHES by driver (docs/mesa-facts.md, "glBegin modes past GL_POLYGON")
+        std::vector<Call> block = {make(CallId::Begin, {std::int64_t(r.integer(0x000A, 0x000E))})};
+        for (int i = r.integer(1, 6); i > 0; --i)
+            block.push_back(make(CallId::Vertex3f, {float(r.uniform(-1, 1)), float(r.uniform(-1, 1)), 0.0f}));
+        block.push_back(make(CallId::End));
+        return block;
+    }
     default: return {make(CallId::LightModelf, {bad, 1.0f})};
     }
 }

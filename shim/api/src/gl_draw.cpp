@@ -43,6 +43,22 @@ namespace {
 
 bool valid_prim(GLenum mode) { return mode <= GL_POLYGON; }
 
+// glBegin's modes beyond GL_POLYGON as Mesa 22.3's compatibility context takes them (docs/mesa-facts.md,
+// "glBegin modes past GL_POLYGON", measured with `fuzz --illegal --replay`): GL_LINES_ADJACENCY through
+// GL_TRIANGLE_STRIP_ADJACENCY (0x000A..0x000D) begin a primitive with no error and draw nothing at glEnd;
+// GL_PATCHES (0x000E) is GL_INVALID_OPERATION on llvmpipe (a primitive it supports, invalid without a tessellation
+// program) and GL_INVALID_ENUM on softpipe (no tessellation). shim:spec keeps GL 1.x's GL_INVALID_ENUM for all.
+constexpr GLenum kLinesAdjacency = 0x000A, kTriangleStripAdjacency = 0x000D, kPatches = 0x000E;
+bool adjacency_mode(GLenum mode) { return mode >= kLinesAdjacency && mode <= kTriangleStripAdjacency; }
+GLenum begin_mode_error(const osmesa_context* c, GLenum mode) {
+    if (valid_prim(mode)) return GL_NO_ERROR;
+    const ffshim::Profile profile = c->arithmetic.profile;
+    if (profile == ffshim::Profile::spec) return GL_INVALID_ENUM;
+    if (adjacency_mode(mode)) return GL_NO_ERROR;
+    if (mode == kPatches) return profile == ffshim::Profile::softpipe ? GL_INVALID_ENUM : GL_INVALID_OPERATION;
+    return GL_INVALID_ENUM;
+}
+
 // UBYTE_TO_FLOAT: u / 255 (a division, as Mesa's glColor*ub).
 float ubyte_to_float(GLubyte u) { return static_cast<float>(u) / 255.0f; }
 
@@ -333,7 +349,7 @@ void Begin(GLenum mode) {
     FF_CTX();
     FF_SAVE(Begin(mode));
     if (c->in_begin_end) FF_ERROR(GL_INVALID_OPERATION);
-    if (!valid_prim(mode)) FF_ERROR(GL_INVALID_ENUM);
+    if (const GLenum error = begin_mode_error(c, mode); error != GL_NO_ERROR) FF_ERROR(error);
     c->in_begin_end = true;
     c->begin_mode = mode;
     c->vertices.clear();
@@ -358,7 +374,8 @@ void End() {
     }
     std::vector<VertexIn> verts;
     verts.swap(c->vertices);
-    draw_vertices(c, c->begin_mode, verts);
+    // An adjacency primitive draws nothing (Mesa 22.3, above) but flushes the current values as any draw does.
+    draw_vertices(c, c->begin_mode, adjacency_mode(c->begin_mode) ? std::vector<VertexIn>{} : verts);
     c->texcoords.clear();
     // Hand the storage back for the next glBegin (no reallocation per primitive).
     verts.clear();
