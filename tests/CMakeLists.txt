@@ -423,3 +423,14 @@ foreach(entry IN ITEMS "mesa:every default-suite program writes the reference's 
   add_test(NAME "test_export: ${title}" COMMAND test_export "[export][${tag}]")
   set_tests_properties("test_export: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "export;${label}")
 endforeach()
+
+# ---- ffconform fuzz --illegal (issue 15, item 5) --------------------------------------------------------------
+# GL misuse whose errors (and frames) the shim must give as its Mesa driver does, replayed on both: what
+# `fuzz --illegal` found (the adjacency and GL_PATCHES glBegin modes) and one stream of every illegal family it mixes in.
+file(GLOB FFCONFORM_ILLEGAL_STREAMS ${CMAKE_CURRENT_SOURCE_DIR}/data/illegal/*.calls)
+foreach(driver llvmpipe softpipe)
+  add_test(NAME fuzz-illegal/replay-${driver}
+    COMMAND ffconform fuzz --illegal --replay ${FFCONFORM_ILLEGAL_STREAMS} --ref mesa:${driver} --test shim:${driver}
+            --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz-illegal-${driver} -q)
+  set_tests_properties(fuzz-illegal/replay-${driver} PROPERTIES LABELS fuzz)
+endforeach()
