@@ -3,7 +3,8 @@
 # case that does not pass is reduced and saved as a scene file that `ffconform list` loads (its original beside it),
 # fuzz.json lists it with its class,
 # the exit status is 1; an --out folder holding a file ffconform did not write is refused (exit 2, nothing
-# changed); --illegal without the call-stream worker is refused in one line.
+# changed); each blamed finding's class and `verdict` carry explain's verdict; --illegal passes shim against Mesa on
+# a few generated streams, and refuses a --replay file that does not exist in one line (exit 2).
 # Usage: fuzz_cli_test.sh FFCONFORM FAKE_OSMESA_LIBRARY WORK_DIR
 set -euo pipefail
 ffconform=$1
@@ -45,10 +46,17 @@ set -e
 [ "$(ls "$work/theirs")" = notes.txt ] || fail "something was written into the foreign folder"
 grep -q 'notes.txt' "$work/stderr" || fail "the error does not name the foreign file"
 
+grep -Eq '"verdict": "(lighting|raster|both)"' "$work/out/fuzz.json" || fail "fuzz.json gives no finding explain's verdict"
+grep -Eq '"class": "[^"]*, (lighting|raster|both)"' "$work/out/fuzz.json" || fail "no class names explain's verdict"
+
+"$ffconform" fuzz --illegal --seed 3 --count 8 --ref mesa:llvmpipe --test shim:llvmpipe --out "$work/illegal" -q \
+  >"$work/stdout" 2>&1 || { cat "$work/stdout"; fail "fuzz --illegal of 8 cases fails shim:llvmpipe against Mesa"; }
+grep -q '"illegal": true' "$work/illegal/fuzz.json" || fail "--illegal's fuzz.json does not say illegal"
 set +e
-"$ffconform" fuzz --seed 3 --count 1 --illegal --out "$work/illegal" 2>"$work/stderr"
+"$ffconform" fuzz --illegal --replay "$work/no-such.calls" --out "$work/illegal" 2>"$work/stderr"
 rc=$?
 set -e
-[ "$rc" -eq 2 ] || fail "exit $rc for --illegal; expected 2"
-[ "$(wc -l <"$work/stderr")" -eq 1 ] || fail "--illegal's error is not one line"
-echo "fuzz_cli_test: $findings findings saved and listed; foreign folder refused; --illegal refused"
+[ "$rc" -eq 2 ] || fail "exit $rc for a missing --replay file; expected 2"
+[ "$(wc -l <"$work/stderr")" -eq 1 ] || fail "the missing --replay file's error is not one line"
+grep -q 'no-such.calls' "$work/stderr" || fail "the error does not name the missing file"
+echo "fuzz_cli_test: $findings findings saved, listed and given explain's verdict; foreign folder refused; --illegal passes"
