@@ -45,7 +45,8 @@ bool valid_prim(GLenum mode) { return mode <= GL_POLYGON; }
 
 // glBegin's modes beyond GL_POLYGON as Mesa 22.3's compatibility context takes them (docs/mesa-facts.md,
 // "glBegin modes past GL_POLYGON", measured with `fuzz --illegal --replay`): GL_LINES_ADJACENCY through
-// GL_TRIANGLE_STRIP_ADJACENCY (0x000A..0x000D) begin a primitive with no error and draw nothing at glEnd;
+// GL_TRIANGLE_STRIP_ADJACENCY (0x000A..0x000D) begin a primitive with no error (what Mesa then draws is not settled
+// there; the shim draws nothing);
 // GL_PATCHES (0x000E) is GL_INVALID_OPERATION on llvmpipe (a primitive it supports, invalid without a tessellation
 // program) and GL_INVALID_ENUM on softpipe (no tessellation). shim:spec keeps GL 1.x's GL_INVALID_ENUM for all.
 constexpr GLenum kLinesAdjacency = 0x000A, kTriangleStripAdjacency = 0x000D, kPatches = 0x000E;
@@ -374,7 +375,8 @@ void End() {
     }
     std::vector<VertexIn> verts;
     verts.swap(c->vertices);
-    // An adjacency primitive draws nothing (Mesa 22.3, above) but flushes the current values as any draw does.
+    // An adjacency primitive draws nothing here (what Mesa draws is open, above) but flushes the current values as
+    // any draw does.
     draw_vertices(c, c->begin_mode, adjacency_mode(c->begin_mode) ? std::vector<VertexIn>{} : verts);
     c->texcoords.clear();
     // Hand the storage back for the next glBegin (no reallocation per primitive).
