@@ -109,19 +109,6 @@ std::array<float, 4> profile_point_color(const ffshim::VertexState& state, const
     return {c.x, c.y, c.z, c.w};
 }
 
-// Whether a scale op builds the modelview or an object's transform.
-bool scales(const scene::Scene& s) {
-    auto any = [](const std::vector<scene::MatrixOp>& ops) {
-        for (const auto& op : ops)
-            if (op.kind == scene::MatrixOp::Kind::Scale) return true;
-        return false;
-    };
-    if (any(s.modelview)) return true;
-    for (const auto& o : s.objects)
-        if (any(o.transform)) return true;
-    return false;
-}
-
 } // namespace
 
 TEST_CASE("VertexStage::trace lights every vertex of the default suite to run()'s colours, bit for bit",
@@ -253,10 +240,8 @@ TEST_CASE("On every default-suite case shim:llvmpipe vs mesa:softpipe, explain's
         }
         ++cases;
         if (!exact) {
-            // The shim's profiles are not the drivers' to the bit here: a glScale'd modelview carries Mesa's
-            // history-dependent matrix flags, which the shim does not model (shim/light/include/ffshim/vertex_stage.h).
-            // The profiles cannot be the independent judge of this case; the drivers' own colours decide its verdict.
-            CHECK(scales(*c.scene));
+            // A driver's own colour that is not its profile's: the profiles cannot judge this case. There is none
+            // since the shim keeps Mesa's matrix flags (model_materials' glScale'd transforms were 14 such cases).
             inexact.push_back(c.id);
             continue;
         }
@@ -270,7 +255,8 @@ TEST_CASE("On every default-suite case shim:llvmpipe vs mesa:softpipe, explain's
     CHECK(cases > 50);
     CHECK(lighting > 0);
     CHECK(back_faces > 0);
-    CHECK(inexact.size() * 10 < cases);
+    CAPTURE(inexact);
+    CHECK(inexact.empty());
 }
 
 TEST_CASE("explain on a lighting mismatch says lighting", "[explain][mesa]") {

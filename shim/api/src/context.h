@@ -137,6 +137,10 @@ struct osmesa_context {
     std::array<std::vector<glm::mat4>, 3> stacks{
         std::vector<glm::mat4>{glm::mat4(1.0f)}, std::vector<glm::mat4>{glm::mat4(1.0f)},
         std::vector<glm::mat4>{glm::mat4(1.0f)}};
+    // Each stack entry's GLmatrix flags (lightmath::MatFlag, kMatDirtyFlags), beside `stacks`: Mesa's matrix
+    // commands accumulate them and its analysis reads them (m_matrix.c); an entry starts as the identity, 0.
+    std::array<std::vector<std::uint32_t>, 3> stack_flags{std::vector<std::uint32_t>{0u}, std::vector<std::uint32_t>{0u},
+                                                          std::vector<std::uint32_t>{0u}};
     std::vector<ffshim::api::AttribEntry> attrib_stack;
     GLenum error = GL_NO_ERROR;
     GLint pack_alignment = 4;
@@ -208,6 +212,11 @@ inline void set_error(osmesa_context* c, GLenum e) {
 
 glm::mat4& top(osmesa_context* c, GLenum mode);
 inline glm::mat4& top(osmesa_context* c) { return top(c, c->st.matrix_mode); }
+std::uint32_t& top_flags(osmesa_context* c, GLenum mode);
+inline std::uint32_t& top_flags(osmesa_context* c) { return top_flags(c, c->st.matrix_mode); }
+// _math_matrix_analyse of the modelview top, as Mesa runs it at each draw after a modelview change and in
+// glLight(GL_SPOT_DIRECTION): the flags become the analysed ones, MAT_DIRTY_FLAGS cleared.
+void analyse_modelview(osmesa_context* c);
 
 // Runs the vertex stage and the raster stage on a primitive of the current state.
 void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& vertices);

@@ -199,6 +199,8 @@ void configure_vertex_stage(osmesa_context* c) {
     if (c->vertex_dirty) {
         VertexState vs;
         vs.modelview = top(c, GL_MODELVIEW);
+        vs.modelview_flags = top_flags(c, GL_MODELVIEW);
+        analyse_modelview(c); // the draw's state validation analyses the modelview, as Mesa's does
         vs.projection = top(c, GL_PROJECTION);
         vs.lighting = c->st.lighting;
         vs.per_pixel = c->per_pixel_lighting;

@@ -92,7 +92,9 @@ void Lightfv(GLenum light, GLenum pname, const GLfloat* params) {
             l.position_eye[i] = m[i] * p[0] + m[4 + i] * p[1] + m[8 + i] * p[2] + m[12 + i] * p[3];
         break;
     case GL_SPOT_DIRECTION:
-        // TRANSFORM_DIRECTION by the upper 3x3 of the modelview.
+        // TRANSFORM_DIRECTION by the upper 3x3 of the modelview; Mesa analyses a dirty modelview first,
+        // which replaces its flags by the analysed ones (light.c).
+        analyse_modelview(c);
         for (int i = 0; i < 3; ++i) l.spot_direction_eye[i] = p[0] * m[i] + p[1] * m[4 + i] + p[2] * m[8 + i];
         break;
     case GL_SPOT_EXPONENT:

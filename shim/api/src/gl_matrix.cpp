@@ -2,6 +2,8 @@
 // src/mesa/main/matrix.c): products as matmul4, rotations built as _math_matrix_rotate builds them.
 #include "gl_common.h"
 
+#include "ffshim/light_math.h"
+
 #include <cmath>
 
 namespace ffshim::api {
@@ -35,7 +37,11 @@ void matmul4(float* p, const float* a, const float* b) {
     std::memcpy(p, r, sizeof r);
 }
 
-void mult(osmesa_context* c, const float* m) {
+namespace lm = ffshim::lightmath;
+
+// matrix_multf's flags: the command's flag is or-ed in (and, for glMultMatrixf, MAT_DIRTY_FLAGS).
+void mult(osmesa_context* c, const float* m, std::uint32_t flags) {
+    top_flags(c) |= flags;
     float* t = &top(c)[0][0];
     matmul4(t, t, m);
     c->vertex_dirty = true;
@@ -44,6 +50,12 @@ void mult(osmesa_context* c, const float* m) {
 } // namespace
 
 glm::mat4& top(osmesa_context* c, GLenum mode) { return c->stacks[stack_index(mode)].back(); }
+std::uint32_t& top_flags(osmesa_context* c, GLenum mode) { return c->stack_flags[stack_index(mode)].back(); }
+
+void analyse_modelview(osmesa_context* c) {
+    std::uint32_t& f = top_flags(c, GL_MODELVIEW);
+    f = lm::MesaMatrix::analysed(&top(c, GL_MODELVIEW)[0][0], f).flags;
+}
 
 } // namespace ffshim::api
 
@@ -63,6 +75,7 @@ void LoadIdentity() {
     FF_SAVE(LoadIdentity());
     FF_OUTSIDE_BEGIN_END();
     top(c) = glm::mat4(1.0f);
+    top_flags(c) = 0; // _math_matrix_set_identity: no geometry flags, nothing dirty
     c->vertex_dirty = true;
 }
 
@@ -74,6 +87,7 @@ void LoadMatrixf(const GLfloat* m) {
     FF_SAVE(LoadMatrixf(a.data()));
     FF_OUTSIDE_BEGIN_END();
     std::memcpy(&top(c)[0][0], a.data(), sizeof a);
+    top_flags(c) = lm::kMatGeneral | lm::kMatDirtyFlags; // _math_matrix_loadf
     c->vertex_dirty = true;
 }
 
@@ -91,7 +105,7 @@ void MultMatrixf(const GLfloat* m) {
     std::memcpy(a.data(), m, sizeof a);
     FF_SAVE(MultMatrixf(a.data()));
     FF_OUTSIDE_BEGIN_END();
-    mult(c, a.data());
+    mult(c, a.data(), lm::kMatGeneral | lm::kMatDirtyFlags); // _math_matrix_mul_floats
 }
 
 void MultMatrixd(const GLdouble* m) {
@@ -108,6 +122,8 @@ void PushMatrix() {
     auto& s = c->stacks[stack_index(c->st.matrix_mode)];
     if (static_cast<int>(s.size()) >= max_depth(c->st.matrix_mode)) FF_ERROR(GL_STACK_OVERFLOW);
     s.push_back(s.back());
+    auto& f = c->stack_flags[stack_index(c->st.matrix_mode)];
+    f.push_back(f.back()); // the copy keeps the flags
 }
 
 void PopMatrix() {
@@ -117,6 +133,7 @@ void PopMatrix() {
     auto& s = c->stacks[stack_index(c->st.matrix_mode)];
     if (s.size() <= 1) FF_ERROR(GL_STACK_UNDERFLOW);
     s.pop_back();
+    c->stack_flags[stack_index(c->st.matrix_mode)].pop_back();
     c->vertex_dirty = true;
 }
 
@@ -127,6 +144,7 @@ void Translatef(GLfloat x, GLfloat y, GLfloat z) {
     // _math_matrix_translate: m[12+i] = m[i]*x + m[4+i]*y + m[8+i]*z + m[12+i].
     float* m = &top(c)[0][0];
     for (int i = 0; i < 4; ++i) m[12 + i] = m[i] * x + m[4 + i] * y + m[8 + i] * z + m[12 + i];
+    top_flags(c) |= lm::kMatTranslation;
     c->vertex_dirty = true;
 }
 
@@ -144,6 +162,9 @@ void Scalef(GLfloat x, GLfloat y, GLfloat z) {
         m[4 + i] *= y;
         m[8 + i] *= z;
     }
+    // _math_matrix_scale: uniform when the factors agree within 1e-8
+    const bool uniform = std::fabs(x - y) < 1e-8f && std::fabs(x - z) < 1e-8f;
+    top_flags(c) |= uniform ? lm::kMatUniformScale : lm::kMatGeneralScale;
     c->vertex_dirty = true;
 }
 
@@ -202,7 +223,7 @@ void Rotatef(GLfloat angle, GLfloat x, GLfloat y, GLfloat z) {
         M(2, 1) = (one_c * yz) + xs;
         M(2, 2) = (one_c * zz) + co;
     }
-    mult(c, m);
+    mult(c, m, lm::kMatRotation);
 }
 
 void Rotated(GLdouble angle, GLdouble x, GLdouble y, GLdouble z) {
@@ -224,7 +245,7 @@ void Frustum(GLdouble ld, GLdouble rd, GLdouble bd, GLdouble td, GLdouble nd, GL
     const float cc = -(f + n) / (f - n);
     const float d = -(2.0f * f * n) / (f - n);
     float m[16] = {x, 0, 0, 0, 0, y, 0, 0, a, bb, cc, -1.0f, 0, 0, d, 0};
-    mult(c, m);
+    mult(c, m, lm::kMatPerspective);
 }
 
 void Ortho(GLdouble ld, GLdouble rd, GLdouble bd, GLdouble td, GLdouble nd, GLdouble fd) {
@@ -237,7 +258,7 @@ void Ortho(GLdouble ld, GLdouble rd, GLdouble bd, GLdouble td, GLdouble nd, GLdo
     const float t = static_cast<float>(td), n = static_cast<float>(nd), f = static_cast<float>(fd);
     float m[16] = {2.0f / (r - l), 0, 0, 0, 0, 2.0f / (t - b), 0, 0, 0, 0, -2.0f / (f - n), 0,
                    -(r + l) / (r - l), -(t + b) / (t - b), -(f + n) / (f - n), 1.0f};
-    mult(c, m);
+    mult(c, m, lm::kMatGeneralScale | lm::kMatTranslation);
 }
 
 } // namespace ffshim::gl

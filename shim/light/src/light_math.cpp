@@ -204,6 +204,26 @@ void analyse_from_scratch(MesaMatrix& mat) {
     }
 }
 
+// analyse_from_flags: the type from the flags the matrix commands accumulated (m_matrix.c), used when
+// MAT_DIRTY_FLAGS is clear; only exact entries are looked at, no tolerance.
+void analyse_from_flags(MesaMatrix& mat) {
+    const float* m = mat.m.data();
+    if (test_flags(mat.flags, 0)) {
+        mat.type = MatType::identity;
+    } else if (test_flags(mat.flags, kMatTranslation | kMatUniformScale | kMatGeneralScale)) {
+        mat.type = (m[10] == 1.0f && m[14] == 0.0f) ? MatType::no_rot_2d : MatType::no_rot_3d;
+    } else if (test_flags(mat.flags, k3D)) {
+        const bool two_d = m[8] == 0.0f && m[9] == 0.0f && m[2] == 0.0f && m[6] == 0.0f && m[10] == 1.0f &&
+                           m[14] == 0.0f;
+        mat.type = two_d ? MatType::rot_2d : MatType::rot_3d;
+    } else if (m[4] == 0.0f && m[12] == 0.0f && m[1] == 0.0f && m[13] == 0.0f && m[2] == 0.0f && m[6] == 0.0f &&
+               m[3] == 0.0f && m[7] == 0.0f && m[11] == -1.0f && m[15] == 0.0f) {
+        mat.type = MatType::perspective;
+    } else {
+        mat.type = MatType::general;
+    }
+}
+
 bool invert_3d_general(MesaMatrix& mat) {
     const float* in = mat.m.data();
     float* out = mat.inv.data();
@@ -341,12 +361,9 @@ bool mesa_invert_general(float out[16], const float m[16]) noexcept {
     return true;
 }
 
-MesaMatrix MesaMatrix::loaded(const float m[16]) noexcept {
-    MesaMatrix mat;
-    std::memcpy(mat.m.data(), m, sizeof mat.m);
-    mat.inv = kIdentity;
-    mat.flags = kMatGeneral;
-    analyse_from_scratch(mat);
+namespace {
+// matrix_invert: the routine the type selects (inv_mat_tab); a singular matrix gets the identity.
+void invert(MesaMatrix& mat) {
     bool ok = false;
     switch (mat.type) {
     case MatType::general:
@@ -366,6 +383,19 @@ MesaMatrix MesaMatrix::loaded(const float m[16]) noexcept {
         mat.flags |= kMatSingular;
         mat.inv = kIdentity;
     }
+}
+} // namespace
+
+MesaMatrix MesaMatrix::loaded(const float m[16]) noexcept { return analysed(m, kMatGeneral | kMatDirtyFlags); }
+
+MesaMatrix MesaMatrix::analysed(const float m[16], std::uint32_t flags) noexcept {
+    MesaMatrix mat;
+    std::memcpy(mat.m.data(), m, sizeof mat.m);
+    mat.inv = kIdentity;
+    mat.flags = flags & kGeometry;
+    if (flags & kMatDirtyFlags) analyse_from_scratch(mat);
+    else analyse_from_flags(mat);
+    invert(mat);
     return mat;
 }
 

@@ -564,8 +564,9 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
         return;
     }
 
-    // Matrices: glLoadMatrixf semantics (analyse from scratch), MVP = P * MV as _math_matrix_mul_matrix.
-    const lm::MesaMatrix mv = lm::MesaMatrix::loaded(&state.modelview[0][0]);
+    // Matrices: the modelview analysed as its flags say (from scratch after glLoadMatrixf, else from the flags
+    // its commands set), the projection from scratch; MVP = P * MV as _math_matrix_mul_matrix.
+    const lm::MesaMatrix mv = lm::MesaMatrix::analysed(&state.modelview[0][0], state.modelview_flags);
     const lm::MesaMatrix proj = lm::MesaMatrix::loaded(&state.projection[0][0]);
     const auto mvp = lm::mesa_matmul(proj, mv);
     std::copy(mvp.begin(), mvp.end(), s.mvp);

@@ -45,6 +45,9 @@ enum MatFlag : std::uint32_t {
     kMatGeneral3D = 0x20,
     kMatPerspective = 0x40,
     kMatSingular = 0x80,
+    // MAT_DIRTY_FLAGS: the geometry flags are not to be trusted (glLoadMatrix, glMultMatrix), so the next
+    // analysis starts from scratch; without it, analyse_from_flags reads the flags the matrix commands set.
+    kMatDirtyFlags = 0x200,
 };
 enum class MatType : std::uint8_t { general, identity, no_rot_3d, perspective, rot_2d, no_rot_2d, rot_3d };
 
@@ -59,6 +62,11 @@ struct MesaMatrix {
     // selects (inv_mat_tab). glRotate/glScale-built matrices carry flags from their history instead;
     // that is not modelled here (see VertexState::modelview).
     static MesaMatrix loaded(const float m[16]) noexcept;
+    // A matrix with the flags its commands left (the shim's matrix stacks keep them as Mesa's GLmatrix does):
+    // with kMatDirtyFlags, as loaded(); without, _math_matrix_analyse's analyse_from_flags picks the type from
+    // the flags, so that a glRotate'd and uniformly glScale'd modelview is angle-preserving and inverted by
+    // scaling its transpose, where analyse_from_scratch would call it a general 3D matrix.
+    static MesaMatrix analysed(const float m[16], std::uint32_t flags) noexcept;
 
     bool length_preserving() const noexcept; // _math_matrix_is_length_preserving
     bool is_3d() const noexcept;             // TEST_MAT_FLAGS(MAT_FLAGS_3D)

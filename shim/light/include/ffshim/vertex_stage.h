@@ -8,9 +8,10 @@
 //                        vertex-colour clamp NaN -> 0 (llvmpipe: NaN -> 1)
 //   spec                 OpenGL 2.1 section 2.14.1 in double precision (an oracle, not Mesa)
 // The Mesa profiles run() with denormals flushed (FTZ|DAZ), as Mesa's shaders do; NaN and Inf are
-// reproduced, not avoided. The modelview and projection are treated as loaded with glLoadMatrixf: Mesa
-// analyses them from scratch (m_matrix.c) to pick the inverse routine and eye/object-space lighting.
-// Matrices built with glRotate/glScale carry history-dependent flags in Mesa; not modelled.
+// reproduced, not avoided. The projection is treated as loaded with glLoadMatrixf: Mesa analyses it from
+// scratch (m_matrix.c). The modelview is analysed as VertexState::modelview_flags say: from scratch after
+// glLoadMatrixf/glMultMatrixf, else from the history-dependent flags glRotate/glScale/glTranslate left, which
+// pick the inverse routine (hence the eye-space normal) and eye/object-space lighting.
 //
 // Outputs: color[f][0] primary, clamped; color[f][1] secondary = (specular sum, 1) with separate specular,
 // (0,0,0,1) when lit without it, (0,0,0,0) with lighting off. Without two-sided lighting color[1] == color[0].

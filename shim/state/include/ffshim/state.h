@@ -111,9 +111,12 @@ enum class SpecularModel : std::uint8_t { blinn, phong };
 
 // Everything the vertex stage needs for one draw.
 struct VertexState {
-    // GL_MODELVIEW top (column-major, as GL). The light stage treats it as glLoadMatrixf'd: Mesa derives
-    // its type and inverse (hence normals, object-space lighting) from the values (m_matrix.c).
+    // GL_MODELVIEW top (column-major, as GL), and the GLmatrix flags its commands left (m_matrix.c MAT_FLAG_*,
+    // ffshim::lightmath::MatFlag): Mesa derives its type and inverse (hence normals, object-space lighting) from
+    // the values when MAT_DIRTY_FLAGS (0x200) is set, as after glLoadMatrixf (the default here), else from the
+    // flags glRotate/glScale/glTranslate accumulated.
     glm::mat4 modelview{1.0f};
+    std::uint32_t modelview_flags = 0x201; // MAT_FLAG_GENERAL | MAT_DIRTY_FLAGS
     glm::mat4 projection{1.0f}; // GL_PROJECTION top
     LightingState lighting;
     bool per_pixel = false;     // shade model "phong": also output eye position and normal for the fragment stage
