@@ -59,8 +59,8 @@ struct MesaMatrix {
 
     // A matrix loaded with glLoadMatrixf: flags GENERAL|DIRTY, so Mesa analyses it from scratch
     // (analyse_from_scratch, with its 1e-6 tolerances) and inverts it with the routine its type
-    // selects (inv_mat_tab). glRotate/glScale-built matrices carry flags from their history instead;
-    // that is not modelled here (see VertexState::modelview).
+    // selects (inv_mat_tab). glRotate/glScale-built matrices carry flags from their history instead:
+    // analysed() below (docs/mesa-facts.md, "Matrix flags").
     static MesaMatrix loaded(const float m[16]) noexcept;
     // A matrix with the flags its commands left (the shim's matrix stacks keep them as Mesa's GLmatrix does):
     // with kMatDirtyFlags, as loaded(); without, _math_matrix_analyse's analyse_from_flags picks the type from
