@@ -83,6 +83,30 @@ TEST_CASE("Mesa's matrix inverse agrees with a double inverse and picks its spec
     if (i == 2) CHECK(m.type == lightmath::MatType::no_rot_3d);
 }
 
+TEST_CASE("A glRotate'd and uniformly glScale'd modelview is inverted from its flags as Mesa does: a scaled transpose",
+          "[shim][light]") {
+    // The matrix commands' flags (rotation, uniform scale) make it angle-preserving; the same values analysed from
+    // scratch fail the rotation test under scale and are a general 3D matrix, inverted by cofactors, whose last
+    // bits differ (fuzz-regressions/matrix-flags-rotate-scale; docs/mesa-facts.md, "Matrix flags").
+    const glm::mat4 mv = glm::scale(glm::rotate(glm::mat4(1), 1.898f, glm::normalize(glm::vec3(-0.712f, 0.046f, 0.627f))),
+                                    glm::vec3(0.28f));
+    const float* m = &mv[0][0];
+    const auto flagged = lightmath::MesaMatrix::analysed(m, lightmath::kMatRotation | lightmath::kMatUniformScale);
+    const auto loaded = lightmath::MesaMatrix::loaded(m);
+    CHECK((loaded.flags & lightmath::kMatGeneral3D) != 0);
+    CHECK((flagged.flags & lightmath::kMatGeneral3D) == 0);
+    CHECK_FALSE(flagged.length_preserving());
+    const float scale = 1.0f / (m[0] * m[0] + m[4] * m[4] + m[8] * m[8]); // 1 / |row 0|^2, in float
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+            CAPTURE(r, c);
+            CHECK(flagged.inv[c * 4 + r] == scale * m[r * 4 + c]);
+        }
+    // With MAT_DIRTY_FLAGS (after glLoadMatrixf or glMultMatrixf) the flags are not read: from scratch, as loaded().
+    const auto dirty = lightmath::MesaMatrix::analysed(m, lightmath::kMatRotation | lightmath::kMatDirtyFlags);
+    for (int k = 0; k < 16; ++k) CHECK(std::bit_cast<std::uint32_t>(dirty.inv[k]) == std::bit_cast<std::uint32_t>(loaded.inv[k]));
+}
+
 TEST_CASE("A singular modelview gets Mesa's identity inverse and lights without NaN", "[shim][light]") {
     float zero[16] = {};
     zero[15] = 1;
