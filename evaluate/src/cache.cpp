@@ -1,5 +1,7 @@
 #include "ffconform/cache.h"
 
+#include "ffconform/version.h"
+
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -89,7 +91,10 @@ RenderCache::RenderCache(std::string dir, bool enabled)
 
 std::string RenderCache::key_text(const BackendIdentity& backend, const std::string& canonical, int width,
                                   int height) const {
-    return "ffconform-cache/1\n" + backend.fingerprint() + "\n" + file_stamp(backend.library) + "\n" +
+    // The tool's version is part of the key: how a frame is read back (the coverage rows' alignment, fixed in 0.2.0)
+    // and the reference's own GLSL programs change with it, and a frame of another version must not be served.
+    // /2: frames cached by 0.2.0 builds before those fixes carry /1 and are never read again.
+    return "ffconform-cache/2 " FFCONFORM_VERSION "\n" + backend.fingerprint() + "\n" + file_stamp(backend.library) + "\n" +
            std::to_string(width) + "x" + std::to_string(height) + "\n" + canonical;
 }
 
