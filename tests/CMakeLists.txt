@@ -341,7 +341,7 @@ target_compile_definitions(test_blame_perturb PRIVATE
   FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
 add_dependencies(test_blame_perturb ffconform perturb_osmesa)
 catch_discover_tests(test_blame_perturb TEST_PREFIX "test_blame_perturb: "
-  PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "blame;release-only")
+  PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS release-only) # one label: a list here would reach CTest as two properties
 # explain against the blame engineer's planted perturbations (tests/fixtures/perturb_osmesa.c): four Mesa-backed rows,
 # release-only like test_blame_perturb.
 add_dependencies(test_explain perturb_osmesa)
