@@ -165,6 +165,23 @@ struct IllegalItem {
     StreamVerdict verdict;
 };
 
+// What both fuzz modes open before rendering: the report folder (--out) and the two sides with a worker per job, at
+// most one job per item. An exit code when either cannot be opened.
+std::optional<int> open_fuzz_run(const FuzzOptions& o, std::size_t items, ReportFolder& out, const RenderCache& cache,
+                                 Side (&sides)[2], std::size_t& jobs) {
+    if (auto status = out.open(o.out, "--out"); !status) return print_error(status.error().message), kExitBadInput;
+    RunOptions run;
+    run.ref = o.ref;
+    run.test = o.test;
+    run.executable = o.executable;
+    run.timeout_s = o.timeout_s;
+    const std::size_t cores = o.jobs > 0 ? std::size_t(o.jobs) : std::max(1u, std::thread::hardware_concurrency());
+    jobs = std::max<std::size_t>(1, std::min(cores, items));
+    if (auto failed = open_run_sides(sides, run, cache, jobs)) return failed;
+    jobs = std::max<std::size_t>(1, std::min({jobs, sides[0].workers.size(), sides[1].workers.size()}));
+    return std::nullopt;
+}
+
 int illegal_command(const FuzzOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<IllegalItem> items;
@@ -221,18 +238,10 @@ int illegal_command(const FuzzOptions& o) {
     }
 
     ReportFolder out;
-    if (auto status = out.open(o.out, "--out"); !status) return print_error(status.error().message), kExitBadInput;
-    RunOptions run;
-    run.ref = o.ref;
-    run.test = o.test;
-    run.executable = o.executable;
-    run.timeout_s = o.timeout_s;
     RenderCache cache(o.cache_dir, !o.no_cache);
-    const std::size_t cores = o.jobs > 0 ? std::size_t(o.jobs) : std::max(1u, std::thread::hardware_concurrency());
-    std::size_t jobs = std::max<std::size_t>(1, std::min(cores, items.size()));
     Side sides[2];
-    if (auto failed = open_run_sides(sides, run, cache, jobs)) return *failed;
-    jobs = std::max<std::size_t>(1, std::min({jobs, sides[0].workers.size(), sides[1].workers.size()}));
+    std::size_t jobs = 1;
+    if (auto failed = open_fuzz_run(o, items.size(), out, cache, sides, jobs)) return *failed;
     const EvaluateOptions evaluate{false, 1.0 / 65536.0, false, o.timeout_s, o.executable};
 
     std::atomic<std::size_t> next{0};
@@ -359,17 +368,10 @@ int fuzz_command(const FuzzOptions& o) {
     }
 
     ReportFolder out;
-    if (auto status = out.open(o.out, "--out"); !status) return print_error(status.error().message), kExitBadInput;
-    RunOptions run;
-    run.ref = o.ref;
-    run.test = o.test;
-    run.executable = o.executable;
-    run.timeout_s = o.timeout_s;
     RenderCache cache(o.cache_dir, !o.no_cache);
-    const std::size_t cores = o.jobs > 0 ? std::size_t(o.jobs) : std::max(1u, std::thread::hardware_concurrency());
-    const std::size_t jobs = std::max<std::size_t>(1, std::min(cores, cases.size()));
     Side sides[2];
-    if (auto failed = open_run_sides(sides, run, cache, jobs)) return *failed;
+    std::size_t jobs = 1;
+    if (auto failed = open_fuzz_run(o, cases.size(), out, cache, sides, jobs)) return *failed;
 
     const EvaluateOptions evaluate{true, 1.0 / 65536.0, false, o.timeout_s, o.executable};
     std::size_t done = 0;

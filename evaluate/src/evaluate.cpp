@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 
 namespace ffc {
 
@@ -109,32 +110,36 @@ CaseVerdict judge_case(bool within, const Image& ref, const Image& test, const A
                                    ") expects a difference (\"" + d.why + "\"); update the scene's expect"};
 }
 
+namespace {
+
+// Starts the side's worker `job` if it is not running: the start's failure as a crash outcome, or nothing.
+std::optional<RenderOutcome> start_worker(Side& side, std::size_t job, const EvaluateOptions& options) {
+    Worker& worker = *side.workers[job];
+    if (worker.running()) return std::nullopt;
+    WorkerStart start = worker.start(options.executable, side.spec.name, options.timeout_s);
+    if (start.ok) return std::nullopt;
+    RenderOutcome failed;
+    failed.kind = RenderOutcome::Kind::crash;
+    failed.message = start.message;
+    return failed;
+}
+
+} // namespace
+
 RenderOutcome render_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width, int height,
                                const EvaluateOptions& options) {
     Worker& worker = *side.workers[job];
-    if (!worker.running()) {
-        WorkerStart start = worker.start(options.executable, side.spec.name, options.timeout_s);
-        if (!start.ok) {
-            RenderOutcome failed;
-            failed.kind = RenderOutcome::Kind::crash;
-            failed.message = start.message;
-            return failed;
-        }
-    }
+    if (auto failed = start_worker(side, job, options)) return *failed;
     return worker.render(scene_text, width, height, options.timeout_s);
 }
 
 CallStreamOutcome render_call_stream_on_worker(Side& side, std::size_t job, const std::string& stream,
                                                const EvaluateOptions& options, bool errors_after_each_call) {
     Worker& worker = *side.workers[job];
-    if (!worker.running()) {
-        WorkerStart start = worker.start(options.executable, side.spec.name, options.timeout_s);
-        if (!start.ok) {
-            CallStreamOutcome failed;
-            failed.frame.kind = RenderOutcome::Kind::crash;
-            failed.frame.message = start.message;
-            return failed;
-        }
+    if (auto failed = start_worker(side, job, options)) {
+        CallStreamOutcome result;
+        result.frame = std::move(*failed);
+        return result;
     }
     return worker.render_call_stream(stream, options.timeout_s, errors_after_each_call);
 }
@@ -142,15 +147,7 @@ CallStreamOutcome render_call_stream_on_worker(Side& side, std::size_t job, cons
 RenderOutcome render_points_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width,
                                       int height, const std::vector<LitPoint>& points, const EvaluateOptions& options) {
     Worker& worker = *side.workers[job];
-    if (!worker.running()) {
-        WorkerStart start = worker.start(options.executable, side.spec.name, options.timeout_s);
-        if (!start.ok) {
-            RenderOutcome failed;
-            failed.kind = RenderOutcome::Kind::crash;
-            failed.message = start.message;
-            return failed;
-        }
-    }
+    if (auto failed = start_worker(side, job, options)) return *failed;
     return worker.render_points(scene_text, width, height, points, options.timeout_s);
 }
 

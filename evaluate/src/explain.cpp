@@ -611,6 +611,30 @@ void row(std::ostringstream& out, const std::string& name, const std::string& a,
     out << line;
 }
 
+// One light's terms, the profile's (a) beside shim:spec's (b), each row named `prefix` + "GL_LIGHTi ...". The cone test
+// is shown as each side decides it: shim:spec and the fragment program keep a vertex at the cutoff (>=); the vertex
+// profiles' test is shown strict (" > ") when `profile_strict_cone`.
+void light_rows(std::ostringstream& out, const std::string& prefix, const ffshim::LightTerms& la,
+                const ffshim::LightTerms& lb, bool profile_strict_cone) {
+    const std::string L = prefix + "GL_LIGHT" + std::to_string(la.light) + " ";
+    row(out, L + "VP", v3(la.vp), v3(lb.vp));
+    if (la.positional) row(out, L + "distance", g(la.distance), g(lb.distance));
+    row(out, L + "attenuation", g(la.attenuation), g(lb.attenuation));
+    if (la.spotlight) {
+        const std::string profile_test = profile_strict_cone ? (la.spot_cos > la.cos_cutoff ? " > " : " <= ")
+                                                             : (la.spot_cos >= la.cos_cutoff ? " >= " : " < ");
+        row(out, L + "spot cos", g(la.spot_cos) + profile_test + g(la.cos_cutoff),
+            g(lb.spot_cos) + (lb.spot_cos >= lb.cos_cutoff ? " >= " : " < ") + g(lb.cos_cutoff));
+        row(out, L + "spot", g(la.spot), g(lb.spot));
+    }
+    row(out, L + "n.L", g(la.n_dot_l), g(lb.n_dot_l));
+    row(out, L + "n.H", g(la.n_dot_h), g(lb.n_dot_h));
+    row(out, L + "specular power", g(la.specular_power), g(lb.specular_power));
+    row(out, L + "ambient", v3(la.ambient), v3(lb.ambient));
+    row(out, L + "diffuse", v3(la.diffuse), v3(lb.diffuse));
+    row(out, L + "specular", v3(la.specular), v3(lb.specular));
+}
+
 } // namespace
 
 std::string explanation_text(const Explanation& e) {
@@ -642,24 +666,8 @@ std::string explanation_text(const Explanation& e) {
             const std::string face = f ? "back " : "";
             row(out, face + "scene colour", v3(a.scene), v3(b.scene));
             for (std::size_t li = 0; li < a.lights.size(); ++li) {
-                const ffshim::LightTerms& la = a.lights[li];
                 const ffshim::LightTerms lb = li < b.lights.size() ? b.lights[li] : ffshim::LightTerms{};
-                const std::string L = face + "GL_LIGHT" + std::to_string(la.light) + " ";
-                row(out, L + "VP", v3(la.vp), v3(lb.vp));
-                if (la.positional) row(out, L + "distance", g(la.distance), g(lb.distance));
-                row(out, L + "attenuation", g(la.attenuation), g(lb.attenuation));
-                if (la.spotlight) {
-                    row(out, L + "spot cos", g(la.spot_cos) + (la.spot_cos > la.cos_cutoff ? " > " : " <= ") +
-                                                 g(la.cos_cutoff),
-                        g(lb.spot_cos) + (lb.spot_cos >= lb.cos_cutoff ? " >= " : " < ") + g(lb.cos_cutoff));
-                    row(out, L + "spot", g(la.spot), g(lb.spot));
-                }
-                row(out, L + "n.L", g(la.n_dot_l), g(lb.n_dot_l));
-                row(out, L + "n.H", g(la.n_dot_h), g(lb.n_dot_h));
-                row(out, L + "specular power", g(la.specular_power), g(lb.specular_power));
-                row(out, L + "ambient", v3(la.ambient), v3(lb.ambient));
-                row(out, L + "diffuse", v3(la.diffuse), v3(lb.diffuse));
-                row(out, L + "specular", v3(la.specular), v3(lb.specular));
+                light_rows(out, face, a.lights[li], lb, true);
             }
             row(out, face + "sum", v3(a.primary), v3(b.primary));
             if (a.secondary != glm::dvec3(0.0) || b.secondary != glm::dvec3(0.0))
@@ -690,24 +698,8 @@ std::string explanation_text(const Explanation& e) {
         const ffshim::FaceTerms& b = f.spec;
         row(out, "scene colour", v3(a.scene), v3(b.scene));
         for (std::size_t li = 0; li < a.lights.size(); ++li) {
-            const ffshim::LightTerms& la = a.lights[li];
             const ffshim::LightTerms lb = li < b.lights.size() ? b.lights[li] : ffshim::LightTerms{};
-            const std::string L = "GL_LIGHT" + std::to_string(la.light) + " ";
-            row(out, L + "VP", v3(la.vp), v3(lb.vp));
-            if (la.positional) row(out, L + "distance", g(la.distance), g(lb.distance));
-            row(out, L + "attenuation", g(la.attenuation), g(lb.attenuation));
-            if (la.spotlight) {
-                row(out, L + "spot cos", g(la.spot_cos) + (la.spot_cos >= la.cos_cutoff ? " >= " : " < ") +
-                                             g(la.cos_cutoff),
-                    g(lb.spot_cos) + (lb.spot_cos >= lb.cos_cutoff ? " >= " : " < ") + g(lb.cos_cutoff));
-                row(out, L + "spot", g(la.spot), g(lb.spot));
-            }
-            row(out, L + "n.L", g(la.n_dot_l), g(lb.n_dot_l));
-            row(out, L + "n.H", g(la.n_dot_h), g(lb.n_dot_h));
-            row(out, L + "specular power", g(la.specular_power), g(lb.specular_power));
-            row(out, L + "ambient", v3(la.ambient), v3(lb.ambient));
-            row(out, L + "diffuse", v3(la.diffuse), v3(lb.diffuse));
-            row(out, L + "specular", v3(la.specular), v3(lb.specular));
+            light_rows(out, "", a.lights[li], lb, false);
         }
         row(out, "sum", v3(a.primary), v3(b.primary));
         row(out, "specular sum", v3(a.secondary), v3(b.secondary));

@@ -437,32 +437,36 @@ RenderOutcome Worker::render(const std::string& canonical, int width, int height
     return exchange(request, width, height, timeout_s, frames);
 }
 
-RenderOutcome Worker::exchange(const std::string& request, int width, int height, double timeout_s, int frames) {
-    RenderOutcome outcome;
+bool Worker::send_and_wait(const std::string& request, std::string& reply, double timeout_s, int frames,
+                           RenderOutcome& outcome) {
     // A worker that died between cases shows up here as a failed write (SIGPIPE is ignored by main).
-    std::string reply;
     ReadStatus status = ReadStatus::closed;
     if (send_frame(to_worker_, request)) status = read_frame(from_worker_, reply, deadline_after(timeout_s * frames));
-    if (status != ReadStatus::ok) {
-        if (status == ReadStatus::timeout) {
-            ::kill(pid_, SIGKILL);
-            collect_death();
-            outcome.kind = RenderOutcome::Kind::timeout;
-            // The real limit (std::to_string(int) made --timeout 0.5 read "0 s").
-            char limit[64];
-            if (frames > 1)
-                std::snprintf(limit, sizeof limit, "%g s (--timeout %g s x %d frames)", timeout_s * frames, timeout_s,
-                              frames);
-            else
-                std::snprintf(limit, sizeof limit, "%g s (--timeout)", timeout_s);
-            outcome.message = std::string("no frame within ") + limit + "; worker killed";
-            outcome.ms = timeout_s * 1000.0;
-        } else {
-            outcome.kind = RenderOutcome::Kind::crash;
-            outcome.message = collect_death();
-        }
-        return outcome;
+    if (status == ReadStatus::ok) return true;
+    if (status == ReadStatus::timeout) {
+        ::kill(pid_, SIGKILL);
+        collect_death();
+        outcome.kind = RenderOutcome::Kind::timeout;
+        // The real limit (std::to_string(int) made --timeout 0.5 read "0 s").
+        char limit[64];
+        if (frames > 1)
+            std::snprintf(limit, sizeof limit, "%g s (--timeout %g s x %d frames)", timeout_s * frames, timeout_s,
+                          frames);
+        else
+            std::snprintf(limit, sizeof limit, "%g s (--timeout)", timeout_s);
+        outcome.message = std::string("no frame within ") + limit + "; worker killed";
+        outcome.ms = timeout_s * 1000.0;
+    } else {
+        outcome.kind = RenderOutcome::Kind::crash;
+        outcome.message = collect_death();
     }
+    return false;
+}
+
+RenderOutcome Worker::exchange(const std::string& request, int width, int height, double timeout_s, int frames) {
+    RenderOutcome outcome;
+    std::string reply;
+    if (!send_and_wait(request, reply, timeout_s, frames, outcome)) return outcome;
     Reader in{reply};
     std::uint32_t kind = in.u32();
     if (kind == kRenderError) {
@@ -506,23 +510,7 @@ CallStreamOutcome Worker::render_call_stream(const std::string& stream, double t
     put_str(request, stream);
     put_u32(request, errors ? kStreamErrors : 0u);
     std::string reply;
-    ReadStatus status = ReadStatus::closed;
-    if (send_frame(to_worker_, request)) status = read_frame(from_worker_, reply, deadline_after(timeout_s));
-    if (status != ReadStatus::ok) {
-        if (status == ReadStatus::timeout) {
-            ::kill(pid_, SIGKILL);
-            collect_death();
-            outcome.kind = RenderOutcome::Kind::timeout;
-            char limit[64];
-            std::snprintf(limit, sizeof limit, "%g s (--timeout)", timeout_s);
-            outcome.message = std::string("no frame within ") + limit + "; worker killed";
-            outcome.ms = timeout_s * 1000.0;
-        } else {
-            outcome.kind = RenderOutcome::Kind::crash;
-            outcome.message = collect_death();
-        }
-        return result;
-    }
+    if (!send_and_wait(request, reply, timeout_s, 1, outcome)) return result;
     Reader in{reply};
     if (in.u32() == kRenderError) {
         outcome.ms = in.f64();

@@ -64,6 +64,10 @@ class Worker {
   private:
     // Sends a request, waits at most timeout_s * frames for the reply and decodes it (render's reply format).
     RenderOutcome exchange(const std::string& request, int width, int height, double timeout_s, int frames);
+    // Sends a request and waits at most timeout_s * frames for the reply: false when none came, `outcome` then a
+    // timeout (the worker killed) or a crash (how it ended).
+    bool send_and_wait(const std::string& request, std::string& reply, double timeout_s, int frames,
+                       RenderOutcome& outcome);
     std::string collect_death(); // reaps the child, describes how it ended
     pid_t pid_ = -1;
     int to_worker_ = -1;
