@@ -16,7 +16,17 @@ std::string error_text(const std::string& origin, Location loc, const std::strin
     if (loc.line > 0) out += ":" + std::to_string(loc.line) + ":" + std::to_string(loc.column);
     out += ": error: ";
     if (!path.empty()) out += path + ": ";
-    return out + what;
+    out += what;
+    // An error is one line: a newline or other control character the user's text carried (a key written "a\nb") is
+    // shown escaped, in this one place every scene error passes (found by fuzz_scene).
+    std::string line;
+    for (char c : out) {
+        if (c == '\n') line += "\\n";
+        else if (c == '\r') line += "\\r";
+        else if (static_cast<unsigned char>(c) < 0x20) line += ' ';
+        else line += c;
+    }
+    return line;
 }
 
 int edit_distance(std::string_view a, std::string_view b) {
