@@ -454,6 +454,56 @@ TEST_CASE("display lists and vertex arrays render as on Mesa", "[shim][api]") {
     CHECK(differing == 0); // tolerance: none
 }
 
+TEST_CASE("display-list names are given, reused and deleted as Mesa gives, reuses and deletes them", "[shim][api]") {
+    same_as_mesa([](const Api& gl, Log& log) {
+        auto is_list = [&](const char* what, GLuint name) {
+            log.lines.push_back(std::string(what) + ": " + std::to_string(gl.IsList(name)));
+        };
+        auto gen = [&](const char* what, GLsizei range) {
+            log.lines.push_back(std::string(what) + " -> " + std::to_string(gl.GenLists(range)));
+            log.error(what);
+        };
+        gen("glGenLists(3)", 3);
+        gl.DeleteLists(1, 3);
+        gen("glGenLists(1) after deleting 1..3", 1); // the name after the highest used, not the freed 1
+        is_list("glIsList(1)", 1);
+        gl.NewList(10, GL_COMPILE);
+        gl.EndList();
+        gen("glGenLists(2) after compiling list 10", 2);
+        gl.DeleteLists(0xFFFFFFF0u, 0x20); // wraps past the last name: deletes nothing
+        log.error("wrapping glDeleteLists");
+        is_list("glIsList(10) after the wrapping delete", 10);
+        gl.NewList(0xFFFFFFF5u, GL_COMPILE);
+        gl.EndList();
+        gl.DeleteLists(0xFFFFFFF0u, 0x20);
+        is_list("glIsList(0xFFFFFFF5) after a wrapping delete", 0xFFFFFFF5u);
+        gl.DeleteLists(0xFFFFFFF0u, 0x0F);
+        is_list("glIsList(0xFFFFFFF5) after a delete up to 0xFFFFFFFE", 0xFFFFFFF5u);
+        gen("glGenLists(5) with 0xFFFFFFF5 the highest name used", 5);
+        gen("glGenLists(5) with no room above the highest name", 5); // the lowest free run
+        gl.DeleteLists(5, -1);
+        log.error("glDeleteLists of range -1");
+        gen("glGenLists(-1)", -1);
+        gen("glGenLists(0)", 0);
+    });
+}
+
+TEST_CASE("glDeleteLists of 2^31 - 1 names and glGenLists of 2^31 - 1 names neither hang nor exhaust memory", "[shim][api]") {
+    // Mesa visits every name of the range (about 30 s for this one) and allocates a list per generated name; the
+    // shim visits only the names in use and sets GL_OUT_OF_MEMORY past 2^24 names (docs/mesa-facts.md "Display
+    // list names"). A regression shows as this test's CTest timeout.
+    Ctx c(true);
+    const Api& gl = c.gl;
+    const GLuint base = gl.GenLists(4);
+    gl.DeleteLists(base + 1, 0x7fffffff);
+    CHECK(gl.GetError() == GL_NO_ERROR);
+    CHECK(gl.IsList(base) == GL_TRUE);
+    CHECK(gl.IsList(base + 3) == GL_FALSE);
+    CHECK(gl.GenLists(0x7fffffff) == 0);
+    CHECK(gl.GetError() == GL_OUT_OF_MEMORY);
+    CHECK(gl.IsList(base + 4) == GL_FALSE);
+}
+
 TEST_CASE("the drop-in libOSMesa.so.8 renders a C program's frame as the in-process shim does", "[shim][api]") {
     const std::string dir = FFSHIM_OSMESA_DIR;
     const std::string stem = "/tmp/ffshim_dropin_test_" + std::to_string(::getpid());

@@ -69,7 +69,13 @@ struct ListState {
     int call_depth = 0;
     GLuint base = 0;
     bool replaying = false;       // executing commands of a list (not recording them)
+    GLuint highest_name = 0;      // the highest name ever given a list (glGenLists, glEndList); never lowered
 };
+
+// Mesa's display-list name table holds keys below ~0u - 1 (docs/mesa-facts.md "Display list names").
+constexpr GLuint kLargestListKey = ~GLuint{0} - 1;
+// glGenLists of more names than this sets GL_OUT_OF_MEMORY (Mesa allocates a list per name).
+constexpr GLuint kMaxGeneratedListNames = GLuint{1} << 24;
 
 // The distinct vertices of one batch and, per vertex of the batch, the index of its distinct copy.
 // Lighting is a function of the vertex (position, normal, colour) and of the state alone, so a vertex

@@ -2,6 +2,8 @@
 // GL_COMPILE and GL_COMPILE_AND_EXECUTE; queries, client state and glFinish are never compiled).
 #include "gl_common.h"
 
+#include <algorithm>
+
 namespace ffshim::api {
 
 bool record(osmesa_context* c, ListCommand cmd) {
@@ -25,6 +27,20 @@ void execute(osmesa_context* c, GLuint list) {
     c->lists.replaying = was;
 }
 
+// The first name of count consecutive unused names, as Mesa's name table finds it: the name after the highest
+// ever used (deleting never lowers it) while that leaves room below the largest key, else the lowest run of
+// unused names in 1 .. kLargestListKey - 1; 0 when there is none.
+GLuint free_name_block(const ListState& state, GLuint count) {
+    if (kLargestListKey - count > state.highest_name) return state.highest_name + 1;
+    GLuint start = 1;
+    for (const auto& [name, commands] : state.lists) {
+        if (name >= kLargestListKey) break;
+        if (name >= start && name - start >= count) return start;
+        if (name >= start) start = name + 1;
+    }
+    return kLargestListKey - start >= count ? start : 0;
+}
+
 } // namespace
 
 } // namespace ffshim::api
@@ -37,19 +53,13 @@ GLuint GenLists(GLsizei range) {
     FF_OUTSIDE_BEGIN_END(0);
     if (range < 0) FF_ERROR(GL_INVALID_VALUE, 0);
     if (range == 0) return 0;
-    // The first run of range unused names.
-    GLuint base = 1;
-    for (;;) {
-        bool free = true;
-        for (GLuint i = 0; i < static_cast<GLuint>(range); ++i)
-            if (c->lists.lists.count(base + i)) {
-                free = false;
-                base = base + i + 1;
-                break;
-            }
-        if (free) break;
-    }
-    for (GLuint i = 0; i < static_cast<GLuint>(range); ++i) c->lists.lists[base + i];
+    const GLuint count = static_cast<GLuint>(range);
+    // More names than memory could hold: Mesa would try to allocate them all (docs/mesa-facts.md).
+    if (count > kMaxGeneratedListNames) FF_ERROR(GL_OUT_OF_MEMORY, 0);
+    const GLuint base = free_name_block(c->lists, count);
+    if (base == 0) return 0;
+    for (GLuint i = 0; i < count; ++i) c->lists.lists[base + i];
+    c->lists.highest_name = std::max(c->lists.highest_name, base + count - 1);
     return base;
 }
 
@@ -69,6 +79,7 @@ void EndList() {
     FF_OUTSIDE_BEGIN_END();
     if (!c->lists.compiling) FF_ERROR(GL_INVALID_OPERATION);
     c->lists.lists[c->lists.compiling] = std::move(c->lists.pending);
+    c->lists.highest_name = std::max(c->lists.highest_name, c->lists.compiling);
     c->lists.pending.clear();
     c->lists.compiling = 0;
     c->lists.mode = 0;
@@ -112,7 +123,12 @@ void DeleteLists(GLuint list, GLsizei range) {
     FF_CTX();
     FF_OUTSIDE_BEGIN_END();
     if (range < 0) FF_ERROR(GL_INVALID_VALUE);
-    for (GLsizei i = 0; i < range; ++i) c->lists.lists.erase(list + static_cast<GLuint>(i));
+    // Mesa deletes the names list <= name < list + range in GLuint arithmetic: a range that wraps past the
+    // last name deletes nothing. Only the names in use are visited, so a huge range costs no more than a small.
+    const GLuint end = list + static_cast<GLuint>(range);
+    if (end <= list) return;
+    auto& lists = c->lists.lists;
+    lists.erase(lists.lower_bound(list), lists.lower_bound(end));
 }
 
 GLboolean IsList(GLuint list) {
