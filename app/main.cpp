@@ -410,7 +410,8 @@ int main(int argc, char** argv) {
                  "3 a backend crashed or could not start. `ffconform diff --help` for image diffing (idiff's options)."};
     app.footer(
         "Environment: FFCONFORM_SUITES (the built-in suites' folder), FFCONFORM_SHIM_LIBRARY (the shim's\n"
-        "libOSMesa.so.8), XDG_CACHE_HOME (reference cache: $XDG_CACHE_HOME/ffconform, else ~/.cache/ffconform),\n"
+        "libOSMesa.so.8), FFCONFORM_IMAGE_CODEC (the image codec module, libffconform_images.so),\n"
+        "XDG_CACHE_HOME (reference cache: $XDG_CACHE_HOME/ffconform, else ~/.cache/ffconform),\n"
         "GALLIUM_OVERRIDE_CPU_CAPS and LP_NATIVE_VECTOR_WIDTH (llvmpipe's CPU features, for Mesa and the shim),\n"
         "TEST_UNDECLARED_OUTPUTS_DIR (default --out), XML_OUTPUT_FILE and GTEST_OUTPUT=xml:PATH (copies of\n"
         "junit.xml), TEST_TOTAL_SHARDS/TEST_SHARD_INDEX or GTEST_TOTAL_SHARDS/GTEST_SHARD_INDEX (default\n"

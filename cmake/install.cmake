@@ -13,6 +13,8 @@ install(TARGETS ffconform EXPORT ffconformTargets RUNTIME DESTINATION "${CMAKE_I
 install(TARGETS ffconform-worker RUNTIME DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
 # libOSMesa.so.8 (and the file it names, libOSMesa.so.8.0.0); no libOSMesa.so: nothing links against it.
 install(TARGETS ffshim_osmesa LIBRARY DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}" NAMELINK_SKIP)
+# The image codec module, which the binary opens from the same folder when it reads or writes an image file.
+install(TARGETS ffconform_images LIBRARY DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/scenes/suites/" DESTINATION "${FFCONFORM_INSTALL_SUITESDIR}")
 
 install(EXPORT ffconformTargets NAMESPACE ffconform:: DESTINATION "${FFCONFORM_INSTALL_CMAKEDIR}")

@@ -5,8 +5,25 @@ add_library(ffconform_compare
   src/image_io.cpp
   src/idiff.cpp
   src/report.cpp
-  src/oiio_files.cpp
+  src/image_files.cpp
   src/json_writer.cpp
 )
 target_include_directories(ffconform_compare PUBLIC include PRIVATE src)
-target_link_libraries(ffconform_compare PUBLIC ffconform_core nlohmann_json::nlohmann_json PRIVATE OpenImageIO::OpenImageIO)
+target_link_libraries(ffconform_compare PUBLIC ffconform_core nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})
+
+# The image codec (src/image_codec.h): every OpenImageIO call, in a module the library opens on the first file
+# it reads or writes, so that a process that touches no image file never loads OpenImageIO's 260 libraries.
+add_library(ffconform_images MODULE src/oiio_codec.cpp)
+target_link_libraries(ffconform_images PRIVATE OpenImageIO::OpenImageIO)
+target_compile_features(ffconform_images PRIVATE cxx_std_20)
+set_target_properties(ffconform_images PROPERTIES
+  PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
+# Built before anything that links the library, so that every program of the build tree finds it.
+add_dependencies(ffconform_compare ffconform_images)
+# The same codec compiled into a program (the fuzz targets: OpenImageIO in process, our code around it
+# instrumented); linking it makes the library use it instead of the module.
+add_library(ffconform_images_builtin OBJECT src/oiio_codec.cpp)
+target_compile_definitions(ffconform_images_builtin PRIVATE FFCONFORM_IMAGE_CODEC_BUILTIN)
+target_link_libraries(ffconform_images_builtin PUBLIC OpenImageIO::OpenImageIO)
+target_compile_features(ffconform_images_builtin PRIVATE cxx_std_20)

@@ -23,7 +23,7 @@ mv "$work/installed" "$work/moved"
 prefix=$work/moved
 
 for f in bin/ffconform lib/ffconform/libOSMesa.so.8 lib/ffconform/ffconform-worker \
-  share/ffconform/suites/default/directional.json \
+  lib/ffconform/libffconform_images.so share/ffconform/suites/default/directional.json \
   lib/cmake/ffconform/ffconformConfig.cmake lib/cmake/ffconform/ffconformConfigVersion.cmake \
   lib/cmake/ffconform/ffconformTargets.cmake lib/cmake/ffconform/FFConformSuite.cmake \
   share/doc/ffconform/README.md share/doc/ffconform/CHANGELOG.md share/doc/ffconform/docs/install.md \
@@ -33,7 +33,7 @@ done
 # The shim stays private: a libOSMesa.so.8 in lib/ itself would shadow Mesa's for every program on that path.
 [ ! -e "$prefix/lib/libOSMesa.so.8" ] || fail "the shim is installed in lib/, where it shadows Mesa's libOSMesa.so.8"
 
-for f in bin/ffconform lib/ffconform/libOSMesa.so.8 lib/ffconform/ffconform-worker; do
+for f in bin/ffconform lib/ffconform/libOSMesa.so.8 lib/ffconform/ffconform-worker lib/ffconform/libffconform_images.so; do
   for dir in "$src" "$build"; do
     hit=$(strings -a "$prefix/$f" | grep -F -m 1 -- "$dir" || true)
     [ -z "$hit" ] || fail "the installed $f holds the path $dir: \"$hit\""
@@ -58,6 +58,20 @@ status=0
 [ $status -eq 2 ] && grep -qF "$work/lonely/lib/ffconform/libOSMesa.so.8" "$work/lonely.log" &&
   grep -qF FFCONFORM_SHIM_LIBRARY "$work/lonely.log" ||
   fail "a binary without lib/ffconform: exit $status, \"$(cat "$work/lonely.log")\"; expected 2, the path it looked at and FFCONFORM_SHIM_LIBRARY"
+
+# The moved binary writes and reads image files through its own codec module, and starts without it:
+# OpenImageIO's libraries are loaded only by the codec.
+"$prefix/bin/ffconform" render "$prefix/share/ffconform/suites/default/directional.json" \
+  --case directional/position=1:1:1:0 -o "$work/frame.png" \
+  >"$work/render.log" 2>&1 || { cat "$work/render.log" >&2; fail "the moved binary cannot render a case to PNG"; }
+"$prefix/bin/ffconform" diff "$work/frame.png" "$work/frame.png" >"$work/diff.log" 2>&1 ||
+  { cat "$work/diff.log" >&2; fail "the moved binary cannot diff a PNG with itself"; }
+! ldd "$prefix/bin/ffconform" | grep -q OpenImageIO || fail "bin/ffconform links OpenImageIO itself; only the codec module should"
+status=0
+"$work/lonely/bin/ffconform" diff "$work/frame.png" "$work/frame.png" >"$work/lonely.log" 2>&1 || status=$?
+[ $status -ne 0 ] && grep -qF "$work/lonely/lib/ffconform/libffconform_images.so" "$work/lonely.log" &&
+  grep -qF FFCONFORM_IMAGE_CODEC "$work/lonely.log" ||
+  fail "a binary without its codec module: exit $status, \"$(cat "$work/lonely.log")\"; expected a failure naming the path it looked at and FFCONFORM_IMAGE_CODEC"
 
 # The version file: same major version. 0.1 is satisfied by this 0.x; a request for the next major is refused
 # naming the version found.

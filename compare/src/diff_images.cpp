@@ -2,7 +2,7 @@
 // so file row r holds frame row height - 1 - r.
 #include "ffconform/compare.h"
 
-#include "oiio_files.h"
+#include "image_files.h"
 
 #include <algorithm>
 #include <cmath>

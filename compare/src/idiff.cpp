@@ -3,9 +3,7 @@
 // reproduced.
 #include "ffconform/idiff.h"
 
-#include "oiio_files.h"
-
-#include <OpenImageIO/imageio.h>
+#include "image_files.h"
 
 #include <algorithm>
 #include <charconv>
@@ -58,26 +56,27 @@ struct Plane {
 };
 
 Result<Plane> read_plane(const std::string& path) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) return Error{path + ": error: cannot read image: " + detail::one_line(OIIO::geterror())};
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
-        return Error{path + ": error: cannot read image: it is " + std::to_string(spec.width) + "x" +
-                     std::to_string(spec.height) + " with " + std::to_string(spec.nchannels) +
-                     " channels; expected at least one pixel and one channel"};
-    }
-    if (const std::string why = detail::oversize_reason(spec.width, spec.height, spec.depth, spec.nchannels); !why.empty()) {
+    auto codec = detail::codec_for(path, "read");
+    if (!codec) return codec.error();
+    detail::ReadRequest request;
+    request.always_float = true;
+    request.accept = [](const detail::ImageHeader& h) -> std::string {
+        if (h.width <= 0 || h.height <= 0 || h.channels <= 0) {
+            return "it is " + std::to_string(h.width) + "x" + std::to_string(h.height) + " with " +
+                   std::to_string(h.channels) + " channels; expected at least one pixel and one channel";
+        }
+        return detail::oversize_reason(h.width, h.height, h.depth, h.channels);
+    };
+    detail::ImageHeader header;
+    std::vector<std::uint8_t> unused;
+    Plane p;
+    if (const std::string why = (*codec)->read(path, request, header, unused, p.values); !why.empty()) {
         return Error{path + ": error: cannot read image: " + why};
     }
-    Plane p;
-    p.width = spec.width;
-    p.height = spec.height * std::max(1, spec.depth);
-    p.channels = spec.nchannels;
-    p.names = spec.channelnames;
-    p.values.resize(std::size_t(p.width) * std::size_t(p.height) * std::size_t(p.channels));
-    if (!in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::FLOAT, p.values.data())) {
-        return Error{path + ": error: cannot read image: " + detail::one_line(in->geterror())};
-    }
+    p.width = header.width;
+    p.height = header.height * std::max(1, header.depth);
+    p.channels = header.channels;
+    p.names = header.channel_names;
     return p;
 }
 

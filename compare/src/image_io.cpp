@@ -1,9 +1,7 @@
-// Frames to and from image files through OpenImageIO. Files are top-down; frames bottom-up.
+// Frames to and from image files through the image codec (OpenImageIO). Files are top-down; frames bottom-up.
 #include "ffconform/image_io.h"
 
-#include "oiio_files.h"
-
-#include <OpenImageIO/imageio.h>
+#include "image_files.h"
 
 #include <algorithm>
 #include <cmath>
@@ -31,8 +29,9 @@ std::uint8_t u8_from_unit(float v) {
 
 Status write_image(const Image& image, const std::string& path) {
     const std::string ext = detail::lower_extension(path);
-    if (ext.empty() || !std::unique_ptr<OIIO::ImageOutput>(OIIO::ImageOutput::create("probe." + ext))) {
-        OIIO::geterror(); // drop OpenImageIO's pending message about the probe
+    auto codec = detail::codec_for(path, "write");
+    if (!codec) return codec.error();
+    if (ext.empty() || !(*codec)->can_write_extension(ext)) {
         return Error{path + ": error: cannot write image: " +
                      (ext.empty() ? std::string("the name has no extension")
                                   : "unknown extension \"." + ext + "\"") +
@@ -68,43 +67,29 @@ Status write_image(const Image& image, const std::string& path) {
 }
 
 Result<Image> read_image(const std::string& path) {
+    auto codec = detail::codec_for(path, "read");
+    if (!codec) return codec.error();
     // Frames hold straight (unassociated) alpha, as GL's readback does: ask OpenImageIO not to
     // premultiply PNG/TIFF data on the way in (its default would change RGB wherever alpha < 1).
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in) {
-        return Error{path + ": error: cannot read image: " + detail::one_line(OIIO::geterror())};
-    }
-    const OIIO::ImageSpec& spec = in->spec();
-    const int nch = spec.nchannels;
-    if (spec.width <= 0 || spec.height <= 0 || nch <= 0 || spec.depth > 1) {
-        return Error{path + ": error: cannot read image: it is " + std::to_string(spec.width) + "x" +
-                     std::to_string(spec.height) + "x" + std::to_string(spec.depth) + " with " +
-                     std::to_string(nch) + " channels; expected a 2D image with 1 to 4 or more channels"};
-    }
-    if (const std::string why = detail::oversize_reason(spec.width, spec.height, spec.depth, nch); !why.empty()) {
-        return Error{path + ": error: cannot read image: " + why};
-    }
-    const bool is_float = spec.format.basetype == OIIO::TypeDesc::FLOAT ||
-                          spec.format.basetype == OIIO::TypeDesc::HALF ||
-                          spec.format.basetype == OIIO::TypeDesc::DOUBLE;
-    const bool is_u8 = spec.format.basetype == OIIO::TypeDesc::UINT8;
-    const std::size_t n = std::size_t(spec.width) * std::size_t(spec.height);
+    detail::ReadRequest request;
+    request.straight_alpha = true;
+    request.accept = [](const detail::ImageHeader& h) -> std::string {
+        if (h.width <= 0 || h.height <= 0 || h.channels <= 0 || h.depth > 1) {
+            return "it is " + std::to_string(h.width) + "x" + std::to_string(h.height) + "x" + std::to_string(h.depth) +
+                   " with " + std::to_string(h.channels) + " channels; expected a 2D image with 1 to 4 or more channels";
+        }
+        return detail::oversize_reason(h.width, h.height, h.depth, h.channels);
+    };
+    detail::ImageHeader spec;
     std::vector<std::uint8_t> raw8;
     std::vector<float> rawf;
-    bool ok;
-    if (is_u8) {
-        raw8.resize(n * std::size_t(nch));
-        ok = in->read_image(0, 0, 0, nch, OIIO::TypeDesc::UINT8, raw8.data());
-    } else {
-        rawf.resize(n * std::size_t(nch));
-        ok = in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, rawf.data());
+    if (const std::string why = (*codec)->read(path, request, spec, raw8, rawf); !why.empty()) {
+        return Error{path + ": error: cannot read image: " + why};
     }
-    if (!ok) {
-        return Error{path + ": error: cannot read image: " + detail::one_line(in->geterror())};
-    }
-    in->close();
+    const int nch = spec.channels;
+    const bool is_float = spec.sample == detail::ImageHeader::Sample::floating;
+    const bool is_u8 = spec.sample == detail::ImageHeader::Sample::u8;
+    const std::size_t n = std::size_t(spec.width) * std::size_t(spec.height);
     // Back to straight alpha (see premultiplied); where alpha is 0 the colour was lost and stays 0.
     if (premultiplied(detail::lower_extension(path)) && nch >= 4 && !rawf.empty()) {
         for (std::size_t i = 0; i < n; ++i) {

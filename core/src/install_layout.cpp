@@ -71,4 +71,10 @@ std::string shim_library_path() {
     return fs::is_regular_file(library, ec) ? library.string() : std::string();
 }
 
+std::string image_codec_path() {
+    if (const char* path = non_empty(std::getenv("FFCONFORM_IMAGE_CODEC"))) return path;
+    const std::string dir = private_lib_dir();
+    return dir.empty() ? std::string() : (fs::path(dir) / "libffconform_images.so").string();
+}
+
 } // namespace ffc

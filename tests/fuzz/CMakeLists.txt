@@ -6,7 +6,8 @@
 #   (corpus/<target>/) and every saved finding (regressions/<target>/), under the sanitizers in the debug preset.
 set(ffconform_fuzz_targets scene image gl)
 set(ffconform_fuzz_libs_scene ffconform_scenes)
-set(ffconform_fuzz_libs_image ffconform_compare OpenImageIO::OpenImageIO)
+# fuzz_image takes the image codec in process (OpenImageIO linked, our code around it instrumented).
+set(ffconform_fuzz_libs_image ffconform_compare ffconform_images_builtin)
 set(ffconform_fuzz_libs_gl ffshim_api)
 
 foreach(target IN LISTS ffconform_fuzz_targets)

@@ -2,7 +2,8 @@
 // moved anywhere and the build tree (which mirrors the layout) works the same way. Under the prefix:
 //   bin/ffconform                    the CLI (build/bin/; test programs sit at the same depth, build/tests/)
 //   lib/ffconform/                   the private folder: the drop-in shim libOSMesa.so.8 (never on the
-//                                    loader's path, so it cannot shadow Mesa's) and ffconform-worker
+//                                    loader's path, so it cannot shadow Mesa's), ffconform-worker and the
+//                                    image codec libffconform_images.so (OpenImageIO, opened when needed)
 //   share/ffconform/suites/          the built-in suites (a symlink to scenes/suites in the build tree)
 // The prefix is the executable's folder less lib/ffconform for a program in the private folder, else its
 // folder's parent (bin/ up). The folder names come from GNUInstallDirs at configure time; no absolute build
@@ -28,5 +29,9 @@ std::string suites_dir();
 // The shim's drop-in library: $FFCONFORM_SHIM_LIBRARY when set, else <private_lib_dir>/libOSMesa.so.8 when
 // that file exists; "" when neither.
 std::string shim_library_path();
+
+// The image codec module: $FFCONFORM_IMAGE_CODEC when set, else <private_lib_dir>/libffconform_images.so
+// (whether or not it exists, so that an error can say where it looked); "" when the private folder is unknown.
+std::string image_codec_path();
 
 } // namespace ffc

@@ -1,5 +1,8 @@
-// Internal helpers shared by the writers: file-name extensions and the temp-name-then-rename rule.
+// Internal helpers shared by the readers and writers: the size limits, file-name extensions, the
+// temp-name-then-rename rule, and the codec (image_codec.h) opened with a clear error.
 #pragma once
+
+#include "image_codec.h"
 
 #include "ffconform/error.h"
 
@@ -19,16 +22,15 @@ inline constexpr long long kMaxImageValues = 1LL << 28;
 // end of a "cannot read image: " message.
 std::string oversize_reason(long long width, long long height, long long depth, long long channels);
 
-// OpenImageIO's error text as one line: it joins the messages of a failed read with newlines ("JPEG error: ...\n
-// JPEG error: ..."), and an ffconform error is one line. The lines are joined with "; ", and a trailing newline dropped.
-std::string one_line(std::string oiio_error);
-
 // Lower-case extension without the dot ("png"), or "" when the name has none.
 std::string lower_extension(const std::string& path);
 
 // The temporary name a writer uses before renaming: `path + ".tmp-<pid>.<ext>"`, so that
 // OpenImageIO still chooses the format from the extension.
 std::string temp_name_for(const std::string& path);
+
+// The codec, or the one-line error of an `action` ("read", "write") on `path` when it cannot be loaded.
+Result<const ImageCodec*> codec_for(const std::string& path, const char* action);
 
 // Writes `channels`-channel pixels, top-down rows, as 8-bit (`float_pixels` empty) or float, to a
 // temporary name and renames it onto `path`. Errors name the file and OpenImageIO's reason.
