@@ -1,6 +1,12 @@
 find_package(Catch2 REQUIRED)
 include(Catch)
 
+# The test programs are optimised at -O1 in a release build: the code they check is in the libraries, built at
+# -O3 as users get it, while optimising the tests' own expanded CHECK macros at -O3 took half of the release
+# build's compile time (tests/test_scene_parse.cpp: 17.3 s of CPU at -O3, 8.6 s at -O1, g++ 12). No float result
+# changes: neither level contracts to FMA on the baseline x86-64 target, and no fast-math is used.
+string(REPLACE "-O3" "-O1" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
+
 add_library(ffconform_catch_main OBJECT catch_main.cpp)
 target_link_libraries(ffconform_catch_main PUBLIC Catch2::Catch2)
 # Catch2's own runner (nothing of ours) unoptimised, without debug information or sanitizers: it is the
@@ -8,10 +14,23 @@ target_link_libraries(ffconform_catch_main PUBLIC Catch2::Catch2)
 # 33 s at -O2, 18 s like this), and the tests run no slower for it.
 set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS "-O0;-g0;-fno-sanitize=all")
 
+# Catch2's header, precompiled once per build: parsing it costs each test file about 2 s of CPU (g++ 12,
+# -O2), some 80 s of a build's CPU over the test programs. Every program with ffconform_catch_main reuses it.
+add_library(ffconform_catch_pch OBJECT catch_pch.cpp)
+target_link_libraries(ffconform_catch_pch PUBLIC Catch2::Catch2)
+target_precompile_headers(ffconform_catch_pch PRIVATE <catch2/catch.hpp>)
+# Compiled as the programs' own files are (-fPIE, not a library's -fPIC), or g++ refuses the header for them.
+set_target_properties(ffconform_catch_pch PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+target_compile_options(ffconform_catch_pch PRIVATE -fPIE)
+function(ffconform_use_catch_pch name)
+  target_precompile_headers(${name} REUSE_FROM ffconform_catch_pch)
+endfunction()
+
 # One test program per component; every TEST_CASE is registered with CTest on its own.
 function(ffconform_add_test_program name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:ffconform_catch_main>)
+  ffconform_use_catch_pch(${name})
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARG_LIBS})
   target_compile_definitions(${name} PRIVATE
     FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}"
@@ -335,6 +354,7 @@ ffconform_add_test_program(test_blame SOURCES test_blame.cpp LIBS ffconform_eval
 # a dozen renders per side), labelled release-only like the suites: under the sanitizers test_blame runs the report
 # code, and the suites' sample the workers.
 add_executable(test_blame_perturb test_blame_perturb.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+ffconform_use_catch_pch(test_blame_perturb)
 target_link_libraries(test_blame_perturb PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json ffconform_evaluate)
 target_compile_definitions(test_blame_perturb PRIVATE
   FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}"
@@ -362,6 +382,7 @@ add_dependencies(test_reduce_cli ffconform)
 # `ffconform reduce` on real mismatches (llvmpipe vs softpipe, the planted perturbations): each reduction renders a few
 # hundred frames, so release-only.
 add_executable(test_reduce_e2e test_reduce_e2e.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+ffconform_use_catch_pch(test_reduce_e2e)
 target_link_libraries(test_reduce_e2e PRIVATE Catch2::Catch2 ffconform_scenes nlohmann_json::nlohmann_json)
 target_compile_definitions(test_reduce_e2e PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}" FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
@@ -374,6 +395,7 @@ add_dependencies(test_reduce_e2e ffconform perturb_osmesa)
 # Registered by tag, so the three that stream the whole default suite (17, 18 and 8.5 s in release, measured on the
 # shared 2-core VM at a load of 14) can be release-only: the sanitizer workflow runs the same code on a sample of four cases.
 add_executable(test_calls test_calls.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+ffconform_use_catch_pch(test_calls)
 target_link_libraries(test_calls PRIVATE Catch2::Catch2 ffconform_app)
 target_compile_definitions(test_calls PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FFCONFORM_WORKER="$<TARGET_FILE:ffconform-worker>")
@@ -409,6 +431,7 @@ if(FFCONFORM_CC_HAS_GOLD)
   set(export_ldflags "-fuse-ld=gold")
 endif()
 add_executable(test_export test_export.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+ffconform_use_catch_pch(test_export)
 target_link_libraries(test_export PRIVATE Catch2::Catch2 ffconform_app nlohmann_json::nlohmann_json)
 target_compile_definitions(test_export PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}" FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>"

@@ -8,7 +8,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${FFCONFORM_FUZZ_SECONDS:-60}
-cmake --preset fuzz >/dev/null
+# Unoptimised here (the preset's -O1 is for fuzzing sessions): clang 14 took 87 s of CPU to compile
+# shim/raster/src/rs_llvmpipe.cpp at -O1 with the fuzz instrumentation and 10 s at -O0, and this stage is a
+# minute of fuzzing after a build of some 40 files; the targets run slower, and still cover their seeds.
+cmake --preset fuzz -DCMAKE_C_FLAGS_DEBUG="-O0 -gline-tables-only" -DCMAKE_CXX_FLAGS_DEBUG="-O0 -gline-tables-only" >/dev/null
 cmake --build --preset fuzz
 symbolizer=/usr/lib/llvm-14/bin/llvm-symbolizer
 [ -x "$symbolizer" ] && export ASAN_SYMBOLIZER_PATH="$symbolizer" UBSAN_SYMBOLIZER_PATH="$symbolizer"
