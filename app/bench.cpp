@@ -5,13 +5,13 @@
 #include "run.h"
 #include "ffconform/worker.h"
 
+#include "ffconform/bench_report.h"
 #include "ffconform/case.h"
 #include "ffconform/json_writer.h"
 #include "ffconform/report.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
@@ -30,15 +30,11 @@ namespace fs = std::filesystem;
 // The lane beside shim:llvmpipe that lights with one generic program (FFSHIM_LIGHTING=generic).
 constexpr const char* kGenericLabel = "shim:llvmpipe+generic";
 
-struct Row {
-    std::string scene, tessellation, shade, backend;
-    double first_ms = 0, median_ms = 0, min_ms = 0; // min_ms: the fastest repeat (interference only adds time)
-    int max_lsb = 0;
-    double rmse = 0, percent_over_1 = 0;
-};
+// What every row's error is measured against (bench.json's "truth", bench.html's text).
+constexpr const char* kTruth = "shim:spec, shade_model phong, finest tessellation";
 
 // Error of `test` against `truth` (RGBA8, same size): over pixels either covers, channel RGB differences.
-void measure_error(const Image& truth, const Image& test, Row& row) {
+void measure_error(const Image& truth, const Image& test, BenchRow& row) {
     const std::size_t n = truth.pixel_count();
     double sum_sq = 0;
     std::size_t samples = 0, over = 0, pixels = 0;
@@ -62,129 +58,31 @@ void measure_error(const Image& truth, const Image& test, Row& row) {
     row.percent_over_1 = pixels ? 100.0 * over / pixels : 0;
 }
 
+// A number with two decimals, as the summary prints them.
+std::string fixed2(double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.2f", v);
+    return b;
+}
+
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0 : v[v.size() / 2];
 }
 
-// printf into a std::string: the SVG is text with many numbers in it.
-__attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
-    char b[512];
-    va_list args;
-    va_start(args, fmt);
-    std::vsnprintf(b, sizeof b, fmt, args);
-    va_end(args);
-    return b;
-}
-
-// pareto.svg's frame, in SVG user units, and its scales: log-scaled time across, error up.
-struct SvgPlot {
-    double w = 760, h = 480, left = 70, right = 180, top = 30, bottom = 50;
-    double lt0 = 0, lt1 = 1; // log10 of the time axis' ends, ms
-    double emax = 1;         // the error axis' top, RMSE in LSB
-    double x(double ms) const { return left + (std::log10(std::max(ms, 1e-3)) - lt0) / (lt1 - lt0) * (w - left - right); }
-    double y(double e) const { return h - bottom - e / emax * (h - top - bottom); }
-};
-
-// The scales that hold every row: time to whole decades, error to 10% above the largest.
-SvgPlot svg_plot(const std::vector<Row>& rows) {
-    double tmin = 1e30, tmax = 0, emax = 0;
-    for (const Row& r : rows) {
-        tmin = std::min(tmin, r.median_ms);
-        tmax = std::max(tmax, r.median_ms);
-        emax = std::max(emax, r.rmse);
-    }
-    tmin = std::max(tmin, 1e-3);
-    SvgPlot p;
-    p.lt0 = std::floor(std::log10(tmin));
-    p.lt1 = std::ceil(std::log10(std::max(tmax, tmin * 1.01)));
-    p.emax = emax > 0 ? emax * 1.1 : 1;
-    return p;
-}
-
-// The document's opening, the title, both axes with their ticks and the time axis' label.
-std::string svg_axes(const SvgPlot& p) {
-    std::string s = format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" font-family=\"sans-serif\" "
-                           "font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
-                           p.w, p.h);
-    s += format("<text x=\"%g\" y=\"18\">ffconform bench: error against the truth (RMSE, LSB) vs time per frame</text>\n", p.left);
-    s += format("<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n",
-                p.left, p.h - p.bottom, p.w - p.right, p.h - p.bottom, p.left, p.top, p.left, p.h - p.bottom);
-    for (double lt = p.lt0; lt <= p.lt1; ++lt)
-        s += format("<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%g ms</text>\n", p.x(std::pow(10, lt)), p.h - p.bottom + 18,
-                    std::pow(10, lt));
-    for (int k = 0; k <= 4; ++k)
-        s += format("<text x=\"%g\" y=\"%g\" text-anchor=\"end\">%.1f</text>\n", p.left - 6, p.y(p.emax * k / 4) + 4, p.emax * k / 4);
-    s += format("<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">time per frame (median, log scale)</text>\n",
-                (p.left + p.w - p.right) / 2, p.h - 12);
-    return s;
-}
-
-// The Pareto front over all points (no other point both faster and more accurate), as a dashed line.
-std::string svg_pareto_front(const std::vector<Row>& rows, const SvgPlot& p) {
-    std::vector<const Row*> sorted;
-    for (const Row& r : rows) sorted.push_back(&r);
-    std::sort(sorted.begin(), sorted.end(), [](const Row* a, const Row* c) {
-        return a->median_ms != c->median_ms ? a->median_ms < c->median_ms : a->rmse < c->rmse;
-    });
-    std::string front;
-    double best = 1e30;
-    for (const Row* r : sorted)
-        if (r->rmse < best) {
-            best = r->rmse;
-            front += format("%g,%g ", p.x(r->median_ms), p.y(r->rmse));
-        }
-    return "<polyline fill=\"none\" stroke=\"#888\" stroke-dasharray=\"4 3\" points=\"" + front + "\"/>\n";
-}
-
-// One row's point, with its configuration and numbers as the tooltip. The marker's shape tells the shade model:
-// square flat, circle smooth, diamond phong.
-std::string svg_marker(const Row& r, const char* colour, const SvgPlot& p) {
-    const double px = p.x(r.median_ms), py = p.y(r.rmse);
-    std::string tag, shape;
-    if (r.shade == "flat")
-        tag = "rect", shape = format("x=\"%g\" y=\"%g\" width=\"7\" height=\"7\"", px - 3.5, py - 3.5);
-    else if (r.shade == "smooth")
-        tag = "circle", shape = format("cx=\"%g\" cy=\"%g\" r=\"4\"", px, py);
-    else
-        tag = "polygon", shape = format("points=\"%g,%g %g,%g %g,%g %g,%g\"", px, py - 5, px + 5, py, px, py + 5, px - 5, py);
-    return format("<%s %s fill=\"%s\"><title>%s %s %s %s: %.3f ms, RMSE %.2f</title></%s>\n", tag.c_str(), shape.c_str(),
-                  colour, r.backend.c_str(), r.scene.c_str(), r.tessellation.c_str(), r.shade.c_str(), r.median_ms, r.rmse,
-                  tag.c_str());
-}
-
-// Error against time, one point per configuration, a colour per backend, the Pareto front joined by a line.
-std::string pareto_svg(const std::vector<Row>& rows, const std::vector<std::string>& backends) {
-    const char* colours[] = {"#d62728", "#ff7f0e", "#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"};
-    const SvgPlot p = svg_plot(rows);
-    std::string s = svg_axes(p) + svg_pareto_front(rows, p);
-    const double legend_x = p.w - p.right + 20;
-    for (std::size_t k = 0; k < backends.size(); ++k) {
-        const char* colour = colours[k % 7];
-        for (const Row& r : rows)
-            if (r.backend == backends[k]) s += svg_marker(r, colour, p);
-        s += format("<rect x=\"%g\" y=\"%g\" width=\"10\" height=\"10\" fill=\"%s\"/><text x=\"%g\" y=\"%g\">%s</text>\n",
-                    legend_x, p.top + 20.0 * k, colour, legend_x + 16, p.top + 20.0 * k + 9, backends[k].c_str());
-    }
-    const double below = p.top + 20.0 * backends.size();
-    s += format("<text x=\"%g\" y=\"%g\">square flat, circle smooth,</text><text x=\"%g\" y=\"%g\">diamond phong; dashed: Pareto front</text>\n",
-                legend_x, below + 20, legend_x, below + 36);
-    return s + "</svg>\n";
-}
-
 // The rows of a run, [lane][configuration], and the lanes' labels.
 struct Table {
-    const std::vector<Row>& rows;
+    const std::vector<BenchRow>& rows;
     const std::vector<std::string>& labels;
     std::size_t count; // configurations
 };
 
 // The rows of two lanes on the same configurations (of one shade model, or all with nullptr).
-std::vector<std::pair<const Row*, const Row*>> row_pairs(const Table& t, const std::string& over,
+std::vector<std::pair<const BenchRow*, const BenchRow*>> row_pairs(const Table& t, const std::string& over,
                                                          const std::string& under, const char* shade) {
-    std::vector<std::pair<const Row*, const Row*>> pairs;
+    std::vector<std::pair<const BenchRow*, const BenchRow*>> pairs;
     for (std::size_t c = 0; c < t.count; ++c) {
-        const Row *a = nullptr, *b = nullptr;
+        const BenchRow *a = nullptr, *b = nullptr;
         for (std::size_t l = 0; l < t.labels.size(); ++l) {
             if (t.labels[l] == over) a = &t.rows[l * t.count + c];
             if (t.labels[l] == under) b = &t.rows[l * t.count + c];
@@ -207,11 +105,11 @@ void print_lane_medians(const Table& t, const std::string& first) {
     for (const auto& label : t.labels) {
         std::vector<double> times;
         std::string finest;
-        for (const Row& r : t.rows)
+        for (const BenchRow& r : t.rows)
             if (r.backend == label) {
                 times.push_back(r.median_ms);
                 if (r.scene == "sphere" && r.shade == "phong" && r.tessellation == "96x48")
-                    finest = format("max %d LSB, RMSE %.2f", r.max_lsb, r.rmse);
+                    finest = "max " + std::to_string(r.max_lsb) + " LSB, RMSE " + fixed2(r.rmse);
             }
         std::printf("  %-22s %8.3f ms (x%.2f)   sphere phong 96x48: %s\n", label.c_str(), median(times),
                     median(ratios(t, first, label, nullptr)), finest.c_str());
@@ -260,7 +158,7 @@ JsonDocument print_trade(const Table& t, const Trade& trade) {
 // The summary: per lane the median time over all configurations and the median of per-configuration ratios to
 // the first backend; then the trades the bench exists to show. Rows are [lane][configuration]. Returns the trades
 // as bench.json's "speedups" array.
-JsonDocument print_summary(const std::vector<Row>& rows, const std::vector<std::string>& labels, std::size_t count,
+JsonDocument print_summary(const std::vector<BenchRow>& rows, const std::vector<std::string>& labels, std::size_t count,
                            const std::string& first) {
     std::printf("\nmedian time per frame over %zu configurations (x = median of %s / backend per configuration), and "
                 "error at phong, finest:\n", count, first.c_str());
@@ -279,24 +177,16 @@ JsonDocument print_summary(const std::vector<Row>& rows, const std::vector<std::
     return speedups;
 }
 
-// One row of bench.csv, in the order of its header.
-std::string csv_line(const Row& r) {
-    char b[512];
-    std::snprintf(b, sizeof b, "%s,%s,%s,%s,%.4f,%.4f,%.4f,%d,%.4f,%.4f\n", r.scene.c_str(), r.tessellation.c_str(),
-                  r.shade.c_str(), r.backend.c_str(), r.first_ms, r.median_ms, r.min_ms, r.max_lsb, r.rmse, r.percent_over_1);
-    return b;
-}
-
 // bench.json (schema ffconform-bench/1): the run's parameters, the trades, then every row, [lane][configuration].
-JsonDocument bench_json(const BenchOptions& options, JsonDocument speedups, const std::vector<Row>& rows) {
+JsonDocument bench_json(const BenchOptions& options, JsonDocument speedups, const std::vector<BenchRow>& rows) {
     JsonDocument doc = JsonDocument::object();
     doc["schema"] = "ffconform-bench/1";
     doc["size"] = options.size;
     doc["repeat"] = options.repeat;
-    doc["truth"] = "shim:spec, shade_model phong, finest tessellation";
+    doc["truth"] = kTruth;
     doc["speedups"] = std::move(speedups);
     JsonDocument& out = doc["rows"] = JsonDocument::array();
-    for (const Row& r : rows)
+    for (const BenchRow& r : rows)
         out.push_back(JsonDocument::object({{"scene", r.scene},
                                             {"tessellation", r.tessellation},
                                             {"shade", r.shade},
@@ -314,6 +204,7 @@ JsonDocument bench_json(const BenchOptions& options, JsonDocument speedups, cons
 constexpr const char* kCsvFile = "bench.csv";
 constexpr const char* kJsonFile = "bench.json";
 constexpr const char* kSvgFile = "pareto.svg";
+constexpr const char* kHtmlFile = "bench.html";
 
 // Prints a step's error in the house form; the caller says which exit code it means.
 int fail(const Error& error, int exit_code) {
@@ -347,7 +238,7 @@ Result<int> worker_cpu(int requested) {
 
 // The output folder: new, or holding only what an earlier bench wrote, so that nothing else is overwritten.
 Status check_out_folder(const std::string& out) {
-    const std::set<std::string> ours = {kCsvFile, kJsonFile, kSvgFile};
+    const std::set<std::string> ours = {kCsvFile, kJsonFile, kSvgFile, kHtmlFile};
     std::error_code ec;
     if (!fs::exists(out, ec)) return Ok{};
     if (!fs::is_directory(out, ec))
@@ -430,10 +321,10 @@ Status start_lanes(std::deque<Lane>& lanes, const std::string& executable, const
 // next kTimedFrames are. A round's frames of a lane are one request, rendered back to back (the image of the last
 // one comes back): the transfer of an image through the pipe, which evicts as much as a small frame touches, falls
 // between rounds, not between timed frames.
-Result<std::vector<Row>> measure_configuration(std::deque<Lane>& lanes, const Config& cfg, std::size_t c,
+Result<std::vector<BenchRow>> measure_configuration(std::deque<Lane>& lanes, const Config& cfg, std::size_t c,
                                                const Image& truth, int repeat, double timeout_s) {
     constexpr int kWarmFrames = 1, kTimedFrames = 3;
-    std::vector<Row> rows(lanes.size());
+    std::vector<BenchRow> rows(lanes.size());
     std::vector<std::vector<double>> times(lanes.size());
     int timed = 0;
     for (int round = 0; round == 0 || timed < repeat; ++round) {
@@ -443,8 +334,8 @@ Result<std::vector<Row>> measure_configuration(std::deque<Lane>& lanes, const Co
             const std::size_t l = (c + k + static_cast<std::size_t>(round)) % lanes.size();
             RenderOutcome out = lanes[l].worker.render(cfg.c.canonical, cfg.c.width, cfg.c.height, timeout_s, first + count);
             if (out.kind != RenderOutcome::Kind::ok) return Error{cfg.c.id + " on " + lanes[l].label + ": " + out.message};
-            Row& row = rows[l];
-            if (round == 0) row = Row{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, out.ms};
+            BenchRow& row = rows[l];
+            if (round == 0) row = BenchRow{cfg.scene, cfg.tessellation, cfg.shade, lanes[l].label, out.ms};
             else times[l].insert(times[l].end(), out.frame_ms.begin() + first, out.frame_ms.end());
             if (round > 0 && timed + count == repeat) measure_error(truth, out.image, row);
         }
@@ -458,16 +349,16 @@ Result<std::vector<Row>> measure_configuration(std::deque<Lane>& lanes, const Co
 }
 
 // Every configuration on every lane, the table on stdout as it goes. Returns the rows, [lane][configuration].
-Result<std::vector<Row>> measure_all(std::deque<Lane>& lanes, const std::vector<Config>& configs,
+Result<std::vector<BenchRow>> measure_all(std::deque<Lane>& lanes, const std::vector<Config>& configs,
                                      std::map<std::string, Image>& truth, const BenchOptions& options) {
     std::printf("%-11s %-8s %-7s %-22s %10s %10s %10s %8s %8s %9s\n", "scene", "tess", "shade", "backend", "first ms",
                 "median ms", "min ms", "max LSB", "RMSE", "% >1 LSB");
-    std::vector<Row> rows(configs.size() * lanes.size());
+    std::vector<BenchRow> rows(configs.size() * lanes.size());
     for (std::size_t c = 0; c < configs.size(); ++c) {
         auto measured = measure_configuration(lanes, configs[c], c, truth[configs[c].scene], options.repeat, options.timeout_s);
         if (!measured) return measured.error();
         for (std::size_t l = 0; l < lanes.size(); ++l) {
-            const Row& row = rows[l * configs.size() + c] = (*measured)[l];
+            const BenchRow& row = rows[l * configs.size() + c] = (*measured)[l];
             std::printf("%-11s %-8s %-7s %-22s %10.3f %10.3f %10.3f %8d %8.2f %9.2f\n", row.scene.c_str(),
                         row.tessellation.c_str(), row.shade.c_str(), row.backend.c_str(), row.first_ms, row.median_ms,
                         row.min_ms, row.max_lsb, row.rmse, row.percent_over_1);
@@ -477,17 +368,15 @@ Result<std::vector<Row>> measure_all(std::deque<Lane>& lanes, const std::vector<
     return rows;
 }
 
-// bench.csv, bench.json and pareto.svg into `out`, each atomically, stopping at the first that fails.
-Status write_outputs(const BenchOptions& options, const std::vector<Row>& rows, const std::vector<std::string>& labels,
-                     JsonDocument speedups) {
-    std::string csv = "scene,tessellation,shade,backend,first_ms,median_ms,min_ms,max_lsb,rmse_lsb,percent_over_1_lsb\n";
-    for (const Row& r : rows) csv += csv_line(r);
+// bench.csv, bench.json, pareto.svg and bench.html into `out`, each atomically, stopping at the first that fails.
+Status write_outputs(const BenchOptions& options, const std::vector<BenchRow>& rows, JsonDocument speedups) {
     std::error_code ec;
     fs::create_directories(options.out, ec);
     const fs::path out(options.out);
-    Status st = write_file_atomically((out / kCsvFile).string(), csv);
+    Status st = write_file_atomically((out / kCsvFile).string(), bench_csv(rows));
     if (st) st = write_json_file((out / kJsonFile).string(), bench_json(options, std::move(speedups), rows));
-    if (st) st = write_file_atomically((out / kSvgFile).string(), pareto_svg(rows, labels));
+    if (st) st = write_file_atomically((out / kSvgFile).string(), pareto_svg(rows));
+    if (st) st = write_file_atomically((out / kHtmlFile).string(), bench_html(rows, {options.size, options.repeat, kTruth}));
     return st;
 }
 
@@ -516,9 +405,9 @@ int bench_command(const std::string& executable, const BenchOptions& options) {
     std::vector<std::string> labels;
     for (const Lane& lane : lanes) labels.push_back(lane.label);
     JsonDocument speedups = print_summary(*rows, labels, work->configs.size(), backends[0]);
-    if (Status written = write_outputs(options, *rows, labels, std::move(speedups)); !written)
+    if (Status written = write_outputs(options, *rows, std::move(speedups)); !written)
         return fail(written.error(), kExitBadInput);
-    std::printf("ffconform: bench: %s/bench.csv, bench.json, pareto.svg\n", options.out.c_str());
+    std::printf("ffconform: bench: %s/bench.csv, bench.json, pareto.svg, bench.html\n", options.out.c_str());
     return kExitPass;
 }
 

@@ -2,7 +2,8 @@
 // fixed set of scenes at every shade model (flat, smooth, phong) and tessellation (coarse to fine); per
 // configuration it reports the time per frame (the first frame apart: a new state's cost) and the error
 // against the truth (shim:spec, phong, the finest tessellation): max LSB, RMSE, % pixels > 1 LSB.
-// Output: a table on stdout, bench.csv, bench.json and pareto.svg (error against time) in --out.
+// Output: a table on stdout, bench.csv, bench.json, pareto.svg (error against time, a panel per scene) and
+// bench.html (the figure and the table; ffconform/bench_report.h) in --out.
 #pragma once
 
 #include <string>

@@ -293,7 +293,7 @@ CLI::App* add_bench(CLI::App& app, BenchFlags& f, std::string& cpu_caps) {
                                                 "shim:softpipe shim:spec shim:fast)");
     cmd->add_option("--size", bench.size, "Image width and height in pixels")->capture_default_str();
     cmd->add_option("--repeat", bench.repeat, "Frames after the first; their median is reported")->capture_default_str();
-    cmd->add_option("--out", bench.out, "Folder for bench.csv, bench.json and pareto.svg")->capture_default_str();
+    cmd->add_option("--out", bench.out, "Folder for bench.csv, bench.json, pareto.svg and bench.html")->capture_default_str();
     cmd->add_option("--cpu-caps", cpu_caps, kCpuCapsHelp);
     cmd->add_option("--cpu", f.cpu,
                     "The CPU every worker runs on, so all backends are timed on the same core (default: the "

@@ -8,6 +8,8 @@ add_library(ffconform_compare
   src/image_files.cpp
   src/json_writer.cpp
 )
+# ffconform bench's CSV, figure and page (ffconform/bench_report.h).
+target_sources(ffconform_compare PRIVATE src/bench_report.cpp)
 target_include_directories(ffconform_compare PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_compare PUBLIC ffconform_core nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})
 
