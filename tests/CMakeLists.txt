@@ -23,6 +23,8 @@ ffconform_add_test_program(test_scenes SOURCES test_json.cpp test_scene_parse.cp
   test_geometry.cpp test_replay.cpp test_coverage.cpp LIBS ffconform_scenes glm::glm)
 ffconform_add_test_program(test_compare SOURCES test_compare.cpp test_image_io.cpp test_idiff.cpp test_report.cpp
   LIBS ffconform_compare OpenImageIO::OpenImageIO)
+# bench's figure and page (ffconform/bench_report.h).
+target_sources(test_compare PRIVATE test_bench_report.cpp)
 
 # Stand-in OSMesa libraries: one that behaves (renders black), one that aborts, one that hangs and one that
 # writes NaN and Inf into its float buffer on a chosen case, and a library without the OSMesa ABI.

@@ -541,6 +541,19 @@ TEST_CASE("bench measures every backend, shade model and tessellation against th
     const std::string csv = read_text(dir / "b/bench.csv");
     CHECK(std::count(csv.begin(), csv.end(), '\n') == 121);
     CHECK(read_text(dir / "b/pareto.svg").find("<svg") == 0);
+    // bench.html beside them: the figure and a table row per row of bench.json.
+    const std::string html = read_text(dir / "b/bench.html");
+    CHECK(html.find("<svg id=\"pareto\"") != std::string::npos);
+    const std::size_t tbody = html.find("<tbody>");
+    REQUIRE(tbody != std::string::npos);
+    std::size_t table_rows = 0;
+    for (std::size_t at = html.find("<tr", tbody); at != std::string::npos; at = html.find("<tr", at + 1)) ++table_rows;
+    CHECK(table_rows == rows.size());
+    // A folder bench wrote, bench.html and all, takes a new run.
+    auto again = run_ffconform("bench shim:spec --size 8 --repeat 1 --out " + shell_quote(dir / "b"));
+    CAPTURE(again.err);
+    CHECK(again.exit_code == 0);
+    CHECK(read_text(dir / "b/bench.html") != html);
 }
 
 TEST_CASE("bench refuses an output folder holding someone else's file and changes nothing", "[cli][bench]") {

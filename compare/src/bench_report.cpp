@@ -158,7 +158,9 @@ void draw_panel(Figure& fig, const std::vector<BenchRow>& rows, const std::vecto
                 const std::string& scene, const Scales& s, const std::vector<std::string>& backends,
                 const std::vector<std::string>& shades, double left, double top, bool tick_labels_y) {
     const Box area{left, top, left + Scales::width, top + Scales::full_height};
-    fig.add({left + Scales::width / 2, top - 8, 13, "middle", scene, " font-weight=\"bold\""});
+    // The scene's name centred above, or from the left edge where it is wider than the panel.
+    const bool fits = text_width(scene, 13) <= Scales::width;
+    fig.add({fits ? left + Scales::width / 2 : left, top - 8, 13, fits ? "middle" : "start", scene, " font-weight=\"bold\""});
     fig.body += format("<rect x=\"%.1f\" y=\"%.1f\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"#999\"/>\n", left,
                        top, Scales::width, Scales::height);
     fig.body += format("<rect x=\"%.1f\" y=\"%.1f\" width=\"%g\" height=\"%g\" fill=\"#f2f2f2\" stroke=\"#999\"/>\n",
