@@ -5,8 +5,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <map>
-#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -44,15 +45,31 @@ std::vector<BenchRow> bench_like_rows() {
     return rows;
 }
 
+// An element's attributes: name="value" pairs (the figure quotes every value with ").
 std::map<std::string, std::string> attributes(const std::string& tag) {
-    static const std::regex attribute(R"re(([A-Za-z-]+)="([^"]*)")re");
     std::map<std::string, std::string> out;
-    for (auto it = std::sregex_iterator(tag.begin(), tag.end(), attribute); it != std::sregex_iterator(); ++it)
-        out[(*it)[1]] = (*it)[2];
+    for (std::size_t eq = tag.find("=\""); eq != std::string::npos; eq = tag.find("=\"", eq + 2)) {
+        const std::size_t name = tag.rfind(' ', eq) + 1, end = tag.find('"', eq + 2);
+        out[tag.substr(name, eq - name)] = tag.substr(eq + 2, end - eq - 2);
+        eq = end;
+    }
     return out;
 }
 
-// A <text> element: where it is anchored, its font size and its characters (entities count as one).
+// Each element `<name ...>` of the document: its attributes' text and what follows the opening tag, up to `until`.
+struct Element {
+    std::string tag, content;
+};
+std::vector<Element> elements(const std::string& doc, const std::string& name, const std::string& until) {
+    std::vector<Element> out;
+    for (std::size_t at = doc.find("<" + name + " "); at != std::string::npos; at = doc.find("<" + name + " ", at + 1)) {
+        const std::size_t close = doc.find('>', at), end = doc.find(until, close);
+        out.push_back({doc.substr(at + name.size() + 1, close - at - name.size() - 1), doc.substr(close + 1, end - close - 1)});
+    }
+    return out;
+}
+
+// A <text> element: where it is anchored, its font size and its characters (an entity counts as one).
 struct Text {
     double x, y, size;
     std::string anchor, text;
@@ -60,45 +77,51 @@ struct Text {
 };
 
 std::vector<Text> texts(const std::string& svg) {
-    static const std::regex element(R"re(<text([^>]*)>([^<]*)</text>)re");
     std::vector<Text> out;
-    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), element); it != std::sregex_iterator(); ++it) {
-        auto a = attributes((*it)[1]);
-        const std::string text = std::regex_replace((*it)[2].str(), std::regex("&[a-z#0-9]+;"), "_");
+    for (const Element& e : elements(svg, "text", "</text>")) {
+        auto a = attributes(e.tag);
+        std::string text;
+        for (std::size_t i = 0; i < e.content.size(); ++i) {
+            text += e.content[i];
+            if (e.content[i] == '&') i = e.content.find(';', i);
+        }
         out.push_back({std::stod(a.at("x")), std::stod(a.at("y")), a.count("font-size") ? std::stod(a["font-size"]) : 12,
                        a.count("text-anchor") ? a["text-anchor"] : "start", text, a});
     }
     return out;
 }
 
-// The markers: per tooltip ("backend, scene tessellation shade: ..."), the marker's centre.
+// The markers: per tooltip's first part ("backend, scene tessellation shade"), the marker's centre.
 struct Marker {
     double x, y;
 };
 std::map<std::string, Marker> markers(const std::string& svg) {
-    static const std::regex element(R"re(<(circle|rect|polygon)([^>]*)><title>(.*?): [-0-9.]+ ms median)re");
     std::map<std::string, Marker> out;
-    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), element); it != std::sregex_iterator(); ++it) {
-        auto a = attributes((*it)[2]);
-        Marker m{};
-        if ((*it)[1] == "circle") m = {std::stod(a["cx"]), std::stod(a["cy"])};
-        else if ((*it)[1] == "rect")
-            m = {std::stod(a["x"]) + std::stod(a["width"]) / 2, std::stod(a["y"]) + std::stod(a["height"]) / 2};
-        else { // the diamond's points: top, right, bottom, left
-            double x1, y1, x2, y2;
-            REQUIRE(std::sscanf(a["points"].c_str(), "%lf,%lf %lf,%lf", &x1, &y1, &x2, &y2) == 4);
-            m = {x1, y2};
+    for (const char* shape : {"circle", "rect", "polygon"})
+        for (const Element& e : elements(svg, shape, "</title>")) {
+            if (e.content.rfind("<title>", 0) != 0) continue; // the legend's, with no tooltip
+            auto a = attributes(e.tag);
+            Marker m{};
+            if (shape[0] == 'c') m = {std::stod(a["cx"]), std::stod(a["cy"])};
+            else if (shape[0] == 'r')
+                m = {std::stod(a["x"]) + std::stod(a["width"]) / 2, std::stod(a["y"]) + std::stod(a["height"]) / 2};
+            else { // the diamond's points: top, right, bottom, left
+                double x1, y1, x2, y2;
+                REQUIRE(std::sscanf(a["points"].c_str(), "%lf,%lf %lf,%lf", &x1, &y1, &x2, &y2) == 4);
+                m = {x1, y2};
+            }
+            const std::size_t ms = e.content.find(" ms median");
+            REQUIRE(ms != std::string::npos);
+            out[e.content.substr(7, e.content.rfind(": ", ms) - 7)] = m;
         }
-        out[(*it)[3]] = m;
-    }
     return out;
 }
 
 std::vector<std::pair<double, double>> points_of(const std::string& points) {
     std::vector<std::pair<double, double>> out;
-    std::regex pair(R"(([-0-9.]+),([-0-9.]+))");
-    for (auto it = std::sregex_iterator(points.begin(), points.end(), pair); it != std::sregex_iterator(); ++it)
-        out.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
+    double x, y;
+    int n = 0;
+    for (const char* p = points.c_str(); std::sscanf(p, " %lf,%lf%n", &x, &y, &n) == 2; p += n) out.emplace_back(x, y);
     return out;
 }
 
@@ -204,10 +227,10 @@ TEST_CASE("no text of the bench figure reaches outside its viewBox whatever the 
 TEST_CASE("each shade model's Pareto front runs from fast and inaccurate to slow and accurate", "[bench_report]") {
     const std::vector<BenchRow> rows = bench_like_rows();
     const std::string svg = ffc::pareto_svg(rows);
-    static const std::regex polyline(R"re(<polyline class="front"([^>]*)/>)re");
     std::set<std::pair<std::string, std::string>> fronts;
-    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), polyline); it != std::sregex_iterator(); ++it) {
-        auto a = attributes((*it)[1]);
+    for (const Element& e : elements(svg, "polyline", ">")) {
+        auto a = attributes(e.tag);
+        REQUIRE(a["class"] == "front");
         CAPTURE(a["data-scene"], a["data-shade"], a["points"]);
         CHECK(fronts.insert({a["data-scene"], a["data-shade"]}).second);
         const auto p = points_of(a["points"]);
