@@ -158,8 +158,8 @@ JsonDocument print_trade(const Table& t, const Trade& trade) {
 // The summary: per lane the median time over all configurations and the median of per-configuration ratios to
 // the first backend; then the trades the bench exists to show. Rows are [lane][configuration]. Returns the trades
 // as bench.json's "speedups" array.
-JsonDocument print_summary(const std::vector<BenchRow>& rows, const std::vector<std::string>& labels, std::size_t count,
-                           const std::string& first) {
+JsonDocument print_summary(const std::vector<BenchRow>& rows, const std::vector<std::string>& labels,
+                           std::size_t count, const std::string& first) {
     std::printf("\nmedian time per frame over %zu configurations (x = median of %s / backend per configuration), and "
                 "error at phong, finest:\n", count, first.c_str());
     const Table table{rows, labels, count};
@@ -178,7 +178,8 @@ JsonDocument print_summary(const std::vector<BenchRow>& rows, const std::vector<
 }
 
 // bench.json (schema ffconform-bench/1): the run's parameters, the trades, then every row, [lane][configuration].
-JsonDocument bench_json(const BenchOptions& options, JsonDocument speedups, const std::vector<BenchRow>& rows) {
+JsonDocument bench_json(const BenchOptions& options, JsonDocument speedups,
+                        const std::vector<BenchRow>& rows) {
     JsonDocument doc = JsonDocument::object();
     doc["schema"] = "ffconform-bench/1";
     doc["size"] = options.size;
@@ -368,7 +369,8 @@ Result<std::vector<BenchRow>> measure_all(std::deque<Lane>& lanes, const std::ve
     return rows;
 }
 
-// bench.csv, bench.json, pareto.svg and bench.html into `out`, each atomically, stopping at the first that fails.
+// bench.csv, bench.json, pareto.svg and bench.html into `out`, each atomically, stopping at the first that
+// fails.
 Status write_outputs(const BenchOptions& options, const std::vector<BenchRow>& rows, JsonDocument speedups) {
     std::error_code ec;
     fs::create_directories(options.out, ec);
@@ -376,7 +378,8 @@ Status write_outputs(const BenchOptions& options, const std::vector<BenchRow>& r
     Status st = write_file_atomically((out / kCsvFile).string(), bench_csv(rows));
     if (st) st = write_json_file((out / kJsonFile).string(), bench_json(options, std::move(speedups), rows));
     if (st) st = write_file_atomically((out / kSvgFile).string(), pareto_svg(rows));
-    if (st) st = write_file_atomically((out / kHtmlFile).string(), bench_html(rows, {options.size, options.repeat, kTruth}));
+    if (st)
+        st = write_file_atomically((out / kHtmlFile).string(), bench_html(rows, {options.size, options.repeat, kTruth}));
     return st;
 }
 
