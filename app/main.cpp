@@ -415,7 +415,8 @@ int main(int argc, char** argv) {
         "GALLIUM_OVERRIDE_CPU_CAPS and LP_NATIVE_VECTOR_WIDTH (llvmpipe's CPU features, for Mesa and the shim),\n"
         "TEST_UNDECLARED_OUTPUTS_DIR (default --out), XML_OUTPUT_FILE and GTEST_OUTPUT=xml:PATH (copies of\n"
         "junit.xml), TEST_TOTAL_SHARDS/TEST_SHARD_INDEX or GTEST_TOTAL_SHARDS/GTEST_SHARD_INDEX (default\n"
-        "--shard; TEST_SHARD_STATUS_FILE or GTEST_SHARD_STATUS_FILE is touched), NO_COLOR.");
+        "--shard; TEST_SHARD_STATUS_FILE or GTEST_SHARD_STATUS_FILE is touched), GITHUB_STEP_SUMMARY (run\n"
+        "appends report.md's summary and failing cases to it), NO_COLOR.");
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("ffconform ") + FFCONFORM_VERSION);
     std::string cpu_caps;

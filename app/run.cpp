@@ -8,6 +8,7 @@
 
 #include "ffconform/image_io.h"
 #include "ffconform/report.h"
+#include "ffconform/report_markdown.h"
 #include "ffconform/version.h"
 
 #include <fnmatch.h>
@@ -358,24 +359,17 @@ bool write_case_images(OutputFolder& out, const Image (&frames)[2], CaseResult& 
     return ok;
 }
 
-// The baseline's lines (new failures, fixed entries and flakes, a short list each), and what decides the verdict:
-// only the new failures count.
-void print_baseline(const RunReport& report, std::int64_t& broken, std::int64_t& failing) {
+// The baseline's lines: new failures, fixed entries and flakes, a short list each.
+void print_baseline(const RunReport& report) {
     const BaselineSummary& b = *report.baseline;
     std::printf("ffconform: baseline %s: %lld new failures, %lld fixed, %lld known, %lld flaky, %lld skipped\n",
                 b.file.c_str(), (long long)b.new_failures, (long long)b.fixed, (long long)b.known, (long long)b.flaky,
                 (long long)b.skipped);
-    broken = failing = 0;
     constexpr int kShown = 10;
     for (const char* outcome : {"new", "fixed", "flaky"}) {
         int shown = 0, more = 0;
         for (const CaseResult& c : report.cases) {
             if (!c.baseline || c.baseline->outcome != outcome) continue;
-            if (c.baseline->outcome == "new") {
-                const bool crashed = c.status == CaseStatus::crash || c.status == CaseStatus::timeout ||
-                                     c.status == CaseStatus::error;
-                ++(crashed ? broken : failing);
-            }
             if (shown == kShown) {
                 ++more;
                 continue;
@@ -416,12 +410,11 @@ int print_summary(const RunReport& report, const RunOptions& options, const fs::
     if (s.xpassed > 0)
         std::printf("ffconform: %lld known deviations are gone (xpass): update the \"expect\" of their scenes\n",
                     (long long)s.xpassed);
-    std::int64_t broken = s.crashed + s.timeouts + s.errors, failing = s.failed + s.xpassed + s.unstable;
-    if (report.baseline) print_baseline(report, broken, failing);
-    const char* verdict = broken ? "ERROR" : failing ? "FAILURE" : "PASS";
-    std::printf("%s\n", verdict);
-    if (broken) return kExitBackend;
-    if (failing) return kExitFail;
+    if (report.baseline) print_baseline(report);
+    const RunVerdict verdict = run_verdict(report); // with a baseline, only the new failures count
+    std::printf("%s\n", verdict.text());
+    if (verdict.broken) return kExitBackend;
+    if (verdict.failing) return kExitFail;
     return image_error ? kExitBackend : kExitPass;
 }
 
@@ -480,19 +473,30 @@ Result<std::vector<ExtraReport>> extra_reports(const RunOptions& options) {
     return extra;
 }
 
-// report.json and junit.xml in the folder, then every extra report; an error on a failure to write.
+// report.json, junit.xml and report.md in the folder, then every extra report; an error on a failure to write.
+// Then the Markdown is appended to GitHub Actions' job summary ($GITHUB_STEP_SUMMARY) where it is set: a summary
+// that cannot be written is a warning, not a failed run (the reports are written; the verdict stands).
 Status write_reports(const RunReport& report, OutputFolder& out, const std::vector<ExtraReport>& extra,
                      bool& image_error) {
     const std::string json = report_json_text(report), junit = junit_xml_text(report);
-    for (const char* file : {"report.json", "junit.xml"}) {
+    const std::string markdown = report_markdown_text(report);
+    for (const char* file : {"report.json", "junit.xml", "report.md"}) {
         if (!out.claim(file)) image_error = true;
-        const bool is_json = std::string(file) == "report.json";
-        if (auto status = write_file_atomically((out.root / file).string(), is_json ? json : junit); !status)
-            return status;
+        const std::string name = file;
+        const std::string& text = name == "report.json" ? json : name == "junit.xml" ? junit : markdown;
+        if (auto status = write_file_atomically((out.root / file).string(), text); !status) return status;
     }
     for (const auto& e : extra)
         if (auto status = write_file_atomically(e.path, e.junit ? junit : json); !status)
             return Error{e.what + ": " + status.error().message};
+    if (const char* summary = std::getenv("GITHUB_STEP_SUMMARY"); summary && *summary) {
+        // The job summary page cannot open the report folder's images: their paths as text, not links. A line
+        // break first ends the file's last line, so that the heading starts a line (and ends a table) of its own.
+        const std::string text = "\n" + report_markdown_text(report, {.images = MarkdownImages::paths});
+        if (auto status = append_to_file(summary, text); !status)
+            std::fprintf(stderr, "ffconform: GITHUB_STEP_SUMMARY: warning: %s; no job summary, the run goes on\n",
+                         status.error().message.c_str());
+    }
     return Ok{};
 }
 

@@ -5,6 +5,7 @@ add_library(ffconform_compare
   src/image_io.cpp
   src/idiff.cpp
   src/report.cpp
+  src/report_markdown.cpp
   src/image_files.cpp
   src/json_writer.cpp
 )

@@ -269,6 +269,15 @@ set_tests_properties(diff/idiff_text PROPERTIES SKIP_RETURN_CODE 77 LABELS "diff
 add_test(NAME diff/alpha_png_exr COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/idiff/alpha_png_exr.sh
   $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_SOURCE_DIR}/data/alpha-partial.json ${CMAKE_CURRENT_BINARY_DIR}/alpha-png-exr)
 set_tests_properties(diff/alpha_png_exr PROPERTIES SKIP_RETURN_CODE 77 LABELS "diff" TIMEOUT 300)
+# report.md (docs/report.md): its text from made-up runs (escaping, order, cap, baseline, verdict, appending), and
+# end to end: real failing, blamed and passing runs, each report.md rendered by python3-markdown-it and its tables
+# read back against report.json, GITHUB_STEP_SUMMARY appended to and unwritable. About 6 s; release only (the
+# writer's code runs under the sanitizers in test_report_markdown).
+ffconform_add_test_program(test_report_markdown SOURCES test_report_markdown.cpp LIBS ffconform_compare)
+add_test(NAME report/markdown-renders-as-tables COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/report_markdown_test.py $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report-markdown)
+set_tests_properties(report/markdown-renders-as-tables PROPERTIES LABELS "report;release-only" TIMEOUT 300)
 # docs/scene.schema.json: the built-in scenes valid, typos and bad values rejected, its keys the parser's.
 add_test(NAME schema/scenes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_scene_schema.py ${PROJECT_SOURCE_DIR}
   $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_BINARY_DIR}/schema-scenes)

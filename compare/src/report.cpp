@@ -51,6 +51,22 @@ RunSummary summarize(const RunReport& report) {
     return s;
 }
 
+bool counts_against_run(const CaseResult& c) {
+    if (c.status == CaseStatus::pass || c.status == CaseStatus::xfail) return false;
+    return !c.baseline || c.baseline->outcome == "new";
+}
+
+RunVerdict run_verdict(const RunReport& report) {
+    RunVerdict v;
+    for (const auto& c : report.cases) {
+        if (!counts_against_run(c)) continue;
+        const bool broken = c.status == CaseStatus::crash || c.status == CaseStatus::timeout ||
+                            c.status == CaseStatus::error;
+        ++(broken ? v.broken : v.failing);
+    }
+    return v;
+}
+
 namespace {
 
 std::string format_percent(double p) {

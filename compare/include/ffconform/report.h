@@ -125,6 +125,18 @@ struct RunSummary {
 };
 RunSummary summarize(const RunReport& report);
 
+// The command's verdict, its last line: "ERROR" when a case that counts crashed, timed out or errored, else
+// "FAILURE" when one failed, xpassed or was unstable, else "PASS". With a baseline (RunReport::baseline) only the
+// cases whose outcome is "new" count (docs/baseline.md).
+struct RunVerdict {
+    std::int64_t broken = 0;  // counted crash, timeout and error cases (exit 3)
+    std::int64_t failing = 0; // counted fail, xpass and unstable cases (exit 1)
+    const char* text() const { return broken ? "ERROR" : failing ? "FAILURE" : "PASS"; }
+};
+RunVerdict run_verdict(const RunReport& report);
+// Whether the verdict counts the case: not a pass or an xfail, and with a baseline, a new failure.
+bool counts_against_run(const CaseResult& c);
+
 // One line per case for people: "PASS spot/cutoff=45 (max 0 LSB, 0 of 4096 px differ)", then ": message"
 // when the case has one (why it failed, or the known deviation).
 std::string describe_case(const CaseResult& c);
