@@ -67,13 +67,13 @@ RunVerdict run_verdict(const RunReport& report) {
     return v;
 }
 
-namespace {
-
 std::string format_percent(double p) {
     char text[32];
     std::snprintf(text, sizeof text, p == 0.0 || p >= 0.01 ? "%.2f%%" : "%.4f%%", p);
     return text;
 }
+
+namespace {
 
 std::string pixel_text(const std::array<int, 4>& v) {
     char text[64];

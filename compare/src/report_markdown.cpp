@@ -28,13 +28,6 @@ std::string markdown_escape(std::string_view text) {
 
 namespace {
 
-// As the summary line prints a share of pixels: two decimals, four where two would round a difference to zero.
-std::string percent_text(double p) {
-    char text[32];
-    std::snprintf(text, sizeof text, p == 0.0 || p >= 0.01 ? "%.2f%%" : "%.4f%%", p);
-    return text;
-}
-
 std::string seconds_text(double seconds) {
     char text[32];
     std::snprintf(text, sizeof text, "%.1f s", seconds);
@@ -101,7 +94,7 @@ std::string case_row(const CaseResult& c, MarkdownImages images) {
         << (c.compared ? std::to_string(m.max_abs_lsb) : kNone) << " | "
         << (c.compared ? count(m.pixels_differing) : kNone) << " | "
         << (c.compared ? count(m.coverage_mismatch) : kNone) << " | "
-        << (c.compared ? percent_text(m.percent_differing()) : kNone) << " | "
+        << (c.compared ? format_percent(m.percent_differing()) : kNone) << " | "
         << (c.blame && !c.blame->empty() ? markdown_escape(describe_blame(c.blame->front())) : kNone) << " | "
         << image_cell(c, images) << " | " << (message.empty() ? kNone : markdown_escape(shortened(message, kMessageBytes)))
         << " |\n";
@@ -148,7 +141,7 @@ std::string report_markdown_text(const RunReport& report, const MarkdownOptions&
        << s.unstable << " | " << s.crashed << " | " << s.timeouts << " | " << s.errors << " |\n\n";
 
     md << "- Pixels: " << s.pixels_differing << " of " << s.pixels << " differ ("
-       << percent_text(s.pixels ? 100.0 * double(s.pixels_differing) / double(s.pixels) : 0.0) << "), "
+       << format_percent(s.pixels ? 100.0 * double(s.pixels_differing) / double(s.pixels) : 0.0) << "), "
        << s.coverage_mismatch << " coverage mismatches (drawn on one side only); max " << s.max_abs_lsb << " LSB\n";
     md << "- Knife edges: " << s.knife_edge_differing
        << " of the differing pixels (a lighting decision on its threshold: spot cone edge, n.L or n.H = 0)\n";

@@ -61,6 +61,9 @@ struct BlameEntry {
 // "GL_LIGHT1 spot: 91% of the error", "raster: 100% of the error": an entry (the top one) as the terminal line
 // and the JUnit failure text name it. Shares round to whole percent; under 1% reads "<1%".
 std::string describe_blame(const BlameEntry& entry);
+// A share of pixels as the reports print it, "1.17%": two decimals, four where two would round a difference to
+// zero ("0.0012%").
+std::string format_percent(double percent);
 
 struct CaseResult {
     std::string id;

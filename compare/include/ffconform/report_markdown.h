@@ -6,6 +6,7 @@
 #include "ffconform/error.h"
 #include "ffconform/report.h"
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
