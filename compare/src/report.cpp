@@ -51,13 +51,29 @@ RunSummary summarize(const RunReport& report) {
     return s;
 }
 
-namespace {
+bool counts_against_run(const CaseResult& c) {
+    if (c.status == CaseStatus::pass || c.status == CaseStatus::xfail) return false;
+    return !c.baseline || c.baseline->outcome == "new";
+}
+
+RunVerdict run_verdict(const RunReport& report) {
+    RunVerdict v;
+    for (const auto& c : report.cases) {
+        if (!counts_against_run(c)) continue;
+        const bool broken = c.status == CaseStatus::crash || c.status == CaseStatus::timeout ||
+                            c.status == CaseStatus::error;
+        ++(broken ? v.broken : v.failing);
+    }
+    return v;
+}
 
 std::string format_percent(double p) {
     char text[32];
     std::snprintf(text, sizeof text, p == 0.0 || p >= 0.01 ? "%.2f%%" : "%.4f%%", p);
     return text;
 }
+
+namespace {
 
 std::string pixel_text(const std::array<int, 4>& v) {
     char text[64];

@@ -61,6 +61,9 @@ struct BlameEntry {
 // "GL_LIGHT1 spot: 91% of the error", "raster: 100% of the error": an entry (the top one) as the terminal line
 // and the JUnit failure text name it. Shares round to whole percent; under 1% reads "<1%".
 std::string describe_blame(const BlameEntry& entry);
+// A share of pixels as the reports print it, "1.17%": two decimals, four where two would round a difference to
+// zero ("0.0012%").
+std::string format_percent(double percent);
 
 struct CaseResult {
     std::string id;
@@ -124,6 +127,18 @@ struct RunSummary {
     std::int64_t knife_edge_differing = 0; // differing pixels (of pixels_differing + coverage_mismatch) at knife edges
 };
 RunSummary summarize(const RunReport& report);
+
+// The command's verdict, its last line: "ERROR" when a case that counts crashed, timed out or errored, else
+// "FAILURE" when one failed, xpassed or was unstable, else "PASS". With a baseline (RunReport::baseline) only the
+// cases whose outcome is "new" count (docs/baseline.md).
+struct RunVerdict {
+    std::int64_t broken = 0;  // counted crash, timeout and error cases (exit 3)
+    std::int64_t failing = 0; // counted fail, xpass and unstable cases (exit 1)
+    const char* text() const { return broken ? "ERROR" : failing ? "FAILURE" : "PASS"; }
+};
+RunVerdict run_verdict(const RunReport& report);
+// Whether the verdict counts the case: not a pass or an xfail, and with a baseline, a new failure.
+bool counts_against_run(const CaseResult& c);
 
 // One line per case for people: "PASS spot/cutoff=45 (max 0 LSB, 0 of 4096 px differ)", then ": message"
 // when the case has one (why it failed, or the known deviation).
