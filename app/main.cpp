@@ -180,6 +180,8 @@ CLI::App* add_run(CLI::App& app, RunFlags& f, std::string& cpu_caps) {
     cmd->add_option("--json", run.json_file, "Also write report.json to FILE")->type_name("FILE");
     cmd->add_option("--jobs,-j", run.jobs, "Cases rendered at once (default: one per CPU core)")->check(CLI::Range(1, 256));
     cmd->add_flag("--keep-images", run.keep_images, "Write ref/test/diff/heatmap PNGs for every case, not only failures");
+    cmd->add_flag("--html-embed", run.html_embed,
+                  "Embed the images and pixel values in report.html (one file to copy) instead of referencing images/");
     cmd->add_flag("--no-cache", run.no_cache, "Render every frame; neither read nor write the reference cache");
     cmd->add_option("--cache-dir", run.cache_dir, "Reference cache folder (default: $XDG_CACHE_HOME/ffconform)");
     cmd->add_option("--max-lsb", f.max_lsb, "Tolerance for every case: largest allowed 8-bit difference, LSB")

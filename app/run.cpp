@@ -3,11 +3,13 @@
 #include "ffconform/baseline.h"
 #include "ffconform/blame.h"
 #include "ffconform/cache.h"
+#include "ffconform/explain.h"
 #include "ffconform/mesa_version.h"
 #include "ffconform/worker.h"
 
 #include "ffconform/image_io.h"
 #include "ffconform/report.h"
+#include "ffconform/report_html.h"
 #include "ffconform/version.h"
 
 #include <fnmatch.h>
@@ -335,19 +337,26 @@ std::optional<int> open_sides(Side (&sides)[2], const RunOptions& options, const
     return std::nullopt;
 }
 
-// The ref, test, diff and heatmap PNGs of a case, claimed in the output folder first; false on a failure.
-bool write_case_images(OutputFolder& out, const Image (&frames)[2], CaseResult& r) {
+// The ref, test, diff and heatmap PNGs of a case, the knife-edge mask's PNG (where the case has a mask) and the
+// pixels sidecar report.html reads (report_html.h), claimed in the output folder first; false on a failure.
+bool write_case_images(OutputFolder& out, const Image (&frames)[2], const Image& mask, CaseResult& r) {
     bool ok = true;
     const std::string stem = image_stem(r.id);
-    for (const char* kind : {"ref", "test", "diff", "heatmap"}) {
-        const std::string rel = stem + "." + kind + ".png";
+    const bool has_mask = !mask.empty() && mask.width == frames[0].width && mask.height == frames[0].height;
+    for (const char* kind : {"ref", "test", "diff", "heatmap", "knife", "pixels"}) {
+        const std::string k = kind;
+        if (k == "knife" && !has_mask) continue;
+        const std::string rel = stem + "." + kind + (k == "pixels" ? ".js" : ".png");
         if (!out.claim(rel)) ok = false;
         const std::string path = (out.root / rel).string();
-        const std::string k = kind;
-        Status written = k == "ref"    ? write_image(frames[0], path)
-                         : k == "test" ? write_image(frames[1], path)
-                         : k == "diff" ? write_signed_diff_png(frames[0], frames[1], path)
-                                       : write_heatmap_png(frames[0], frames[1], path);
+        Status written = k == "ref"     ? write_image(frames[0], path)
+                         : k == "test"  ? write_image(frames[1], path)
+                         : k == "diff"  ? write_signed_diff_png(frames[0], frames[1], path)
+                         : k == "knife" ? write_image(knife_mask_image(mask), path)
+                         : k == "pixels"
+                             ? write_file_atomically(path, pixels_sidecar_text(r.id, frames[0], frames[1],
+                                                                               has_mask ? &mask : nullptr))
+                             : write_heatmap_png(frames[0], frames[1], path);
         if (!written) {
             print_error(written.error().message);
             ok = false;
@@ -480,9 +489,9 @@ Result<std::vector<ExtraReport>> extra_reports(const RunOptions& options) {
     return extra;
 }
 
-// report.json and junit.xml in the folder, then every extra report; an error on a failure to write.
+// report.json, junit.xml and report.html in the folder, then every extra report; an error on a failure to write.
 Status write_reports(const RunReport& report, OutputFolder& out, const std::vector<ExtraReport>& extra,
-                     bool& image_error) {
+                     bool& image_error, const HtmlOptions& html) {
     const std::string json = report_json_text(report), junit = junit_xml_text(report);
     for (const char* file : {"report.json", "junit.xml"}) {
         if (!out.claim(file)) image_error = true;
@@ -490,6 +499,8 @@ Status write_reports(const RunReport& report, OutputFolder& out, const std::vect
         if (auto status = write_file_atomically((out.root / file).string(), is_json ? json : junit); !status)
             return status;
     }
+    if (!out.claim("report.html")) image_error = true;
+    if (auto status = write_report_html(report, (out.root / "report.html").string(), html); !status) return status;
     for (const auto& e : extra)
         if (auto status = write_file_atomically(e.path, e.junit ? junit : json); !status)
             return Error{e.what + ": " + status.error().message};
@@ -617,6 +628,14 @@ void recheck_references(const std::vector<Case>& cases, std::vector<Image>& firs
     for (auto& w : check.workers) w->stop();
 }
 
+// The worst pixel of a blamed case explained (explain.h) into r.explain_json, for report.json and report.html; a
+// pixel that cannot be explained (a backend that fails) leaves it empty: the case's verdict stands either way.
+void explain_worst_pixel(const Case& c, CaseResult& r, Side (&sides)[2], const EvaluateOptions& evaluate) {
+    if (!r.compared || r.metrics.max_at.x < 0) return;
+    auto e = explain_pixel(c, r.metrics.max_at.x, r.metrics.max_at.y, sides, evaluate);
+    if (const Explanation* got = std::get_if<Explanation>(&e)) r.explain_json = explanation_json(*got).dump();
+}
+
 // Blame (ffconform/blame.h): the failing cases, worst first, at most --blame-limit, on the run's workers; each
 // blamed case's line again, now naming its top entry, and one line of what it cost.
 void blame_failures(const std::vector<Case>& cases, RunReport& report, Side (&sides)[2], std::size_t jobs,
@@ -645,6 +664,8 @@ void blame_failures(const std::vector<Case>& cases, RunReport& report, Side (&si
     for (std::size_t j = 1; j < std::min(jobs, chosen.size()); ++j) threads.emplace_back(work, j);
     work(0);
     for (auto& t : threads) t.join();
+    // One case after another on worker 0: explain replays each case on the shim in this process.
+    for (std::size_t index : chosen) explain_worst_pixel(cases[index], report.cases[index], sides, evaluate);
     std::int64_t failing = 0;
     for (const CaseResult& r : report.cases) failing += r.status == CaseStatus::fail && r.compared;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -720,11 +741,11 @@ int run_command(const RunOptions& options) {
     std::atomic<bool> image_error{false};
     auto work = [&](std::size_t job) {
         for (std::size_t i; (i = next.fetch_add(1)) < cases.size();) {
-            Image frames[2];
-            CaseResult& r = report.cases[i] = evaluate_case(cases[i], sides, job, cache, evaluate, frames);
+            Image frames[2], mask;
+            CaseResult& r = report.cases[i] = evaluate_case(cases[i], sides, job, cache, evaluate, frames, &mask);
             if (r.compared && (r.status == CaseStatus::fail || r.status == CaseStatus::xfail || options.keep_images)) {
                 std::lock_guard lock(out_mutex);
-                if (!write_case_images(out, frames, r)) image_error = true;
+                if (!write_case_images(out, frames, mask, r)) image_error = true;
             }
             if (options.check_determinism) first_ref[i] = std::move(frames[0]); // reported after the second pass
             else progress.report(r);
@@ -746,7 +767,7 @@ int run_command(const RunOptions& options) {
 
     report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     bool failed_write = image_error;
-    if (auto status = write_reports(report, out, *extra, failed_write); !status)
+    if (auto status = write_reports(report, out, *extra, failed_write, HtmlOptions{options.html_embed}); !status)
         return print_error(status.error().message), kExitBackend;
     if (!baselines->write.empty()) {
         const std::string text = baseline_text(report.cases, baselines->judged ? &*baselines->judged : nullptr);

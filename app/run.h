@@ -42,6 +42,7 @@ struct RunOptions {
     std::vector<std::string> filters;   // globs on case ids, any may match
     std::optional<Shard> shard;         // overrides the CI environment's
     bool keep_images = false;
+    bool html_embed = false; // report.html carries its images and pixels sidecars (docs/report.md, "report.html")
     bool knife_edge = true;             // render each lit case's knife-edge mask and report those pixels apart
     double knife_edge_epsilon = 1.0 / 65536.0;
     bool ignore_knife_edge = false;     // judge the tolerance without the knife-edge pixels

@@ -7,8 +7,17 @@ add_library(ffconform_compare
   src/report.cpp
   src/image_files.cpp
   src/json_writer.cpp
+  src/report_html.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/report_page.cpp
 )
-target_include_directories(ffconform_compare PUBLIC include PRIVATE src)
+target_include_directories(ffconform_compare PUBLIC include PRIVATE src src/report_page)
+# report.html's style and script (src/report_page/page.css, page.js) become string constants of the library; an
+# edit of either re-runs the configure step.
+set(report_page_dir ${CMAKE_CURRENT_SOURCE_DIR}/src/report_page)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${report_page_dir}/page.css ${report_page_dir}/page.js)
+file(READ ${report_page_dir}/page.css FFC_PAGE_CSS)
+file(READ ${report_page_dir}/page.js FFC_PAGE_JS)
+configure_file(${report_page_dir}/report_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/report_page.cpp @ONLY)
 target_link_libraries(ffconform_compare PUBLIC ffconform_core nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})
 
 # The image codec (src/image_codec.h): every OpenImageIO call, in a module the library opens on the first file

@@ -1015,3 +1015,28 @@ TEST_CASE("run --check-determinism: without isolation, a frame that depends on t
         CHECK(c["ref_cached"] == (unstable.count(c["id"].get<std::string>()) == 0));
     }
 }
+
+TEST_CASE("every run writes report.html beside report.json: every case named and no network reference, also for no cases",
+          "[cli][run][html]") {
+    TempDir dir;
+    // Two shards of one case: one of them runs it, the other runs nothing.
+    for (int shard = 0; shard < 2; ++shard) {
+        const std::string out = dir / ("out" + std::to_string(shard));
+        auto r = run_ffconform("run " + kLitQuad + " --ref mesa:llvmpipe --test " + osmesa("fake_osmesa") +
+                               " --no-cache --shard " + std::to_string(shard) + "/2 --out " + shell_quote(out));
+        CAPTURE(r.out, r.err);
+        REQUIRE(fs::exists(out + "/report.html"));
+        const auto report = read_report(out + "/report.json");
+        const std::string html = read_text(out + "/report.html");
+        CHECK(html.find("http://") == std::string::npos);
+        CHECK(html.find("https://") == std::string::npos);
+        for (const auto& c : report["cases"]) CHECK(html.find(c["id"].get<std::string>()) != std::string::npos);
+        if (report["cases"].empty()) continue;
+        // The failing case's page data: its knife-edge PNG (where it has a mask) and pixels sidecar, named by
+        // report.json and listed in the folder's manifest.
+        const auto& c = report["cases"][0];
+        REQUIRE(c["images"]["pixels"].is_string());
+        CHECK(fs::exists(out + "/" + c["images"]["pixels"].get<std::string>()));
+        CHECK(read_text(out + "/.ffconform-out").find("report.html\n") != std::string::npos);
+    }
+}

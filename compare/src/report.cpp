@@ -172,7 +172,7 @@ Json case_json(const CaseResult& c) {
         j["images"] = nullptr;
     } else {
         Json images = Json::object();
-        for (const char* kind : {"ref", "test", "diff", "heatmap"}) {
+        for (const char* kind : {"ref", "test", "diff", "heatmap", "knife", "pixels"}) {
             auto it = c.images.find(kind);
             images[kind] = it == c.images.end() ? Json(nullptr) : Json(it->second);
         }
@@ -202,6 +202,8 @@ Json case_json(const CaseResult& c) {
     } else {
         j["blame"] = nullptr;
     }
+    j["explain"] = c.explain_json.empty() ? Json(nullptr) : Json::parse(c.explain_json, nullptr, false);
+    if (j["explain"].is_discarded()) j["explain"] = nullptr;
     return j;
 }
 
@@ -282,7 +284,7 @@ std::string iso8601_now() {
     return text;
 }
 
-std::string report_json_text(const RunReport& report) {
+JsonDocument report_json_document(const RunReport& report) {
     RunSummary s = summarize(report);
     Json doc;
     doc["schema"] = "ffconform-report/2";
@@ -325,8 +327,10 @@ std::string report_json_text(const RunReport& report) {
                       {"knife_edge_differing", s.knife_edge_differing}};
     Json& cases = doc["cases"] = Json::array();
     for (const auto& c : report.cases) cases.push_back(case_json(c));
-    return json_text(doc);
+    return doc;
 }
+
+std::string report_json_text(const RunReport& report) { return json_text(report_json_document(report)); }
 
 Status write_report_json(const RunReport& report, const std::string& path) {
     return write_file_atomically(path, report_json_text(report));

@@ -194,12 +194,13 @@ namespace {
 // The knife-edge mask of the case on the reference side (cached under the case itself: deriving the mask
 // scene costs more than reading its frame back), measured into `r`; false when the mask could not be made.
 bool knife_edges(const Case& c, Side& ref_side, std::size_t job, const RenderCache& cache,
-                 const EvaluateOptions& options, const Image& ref, const Image& test, CaseResult& r) {
+                 const EvaluateOptions& options, const Image& ref, const Image& test, CaseResult& r, Image* mask_out) {
     char epsilon[40];
     std::snprintf(epsilon, sizeof epsilon, "%.17g", options.knife_edge_epsilon);
     const std::string mask_key = std::string("knife-edge mask, epsilon ") + epsilon + ", of " + c.canonical;
     if (auto hit = cache.load(ref_side.identity, mask_key, c.width, c.height)) {
         measure_knife_edge(ref, test, *hit, r);
+        if (mask_out) *mask_out = std::move(*hit);
         return true;
     }
     auto mask_scene = knife_edge_case(*c.scene, options.knife_edge_epsilon);
@@ -217,6 +218,7 @@ bool knife_edges(const Case& c, Side& ref_side, std::size_t job, const RenderCac
     }
     cache.store(ref_side.identity, mask_key, c.width, c.height, mask.image);
     measure_knife_edge(ref, test, mask.image, r);
+    if (mask_out) *mask_out = std::move(mask.image);
     return true;
 }
 
@@ -234,11 +236,11 @@ Side side_for_one_case(const Side& side) {
 }
 
 CaseResult evaluate_case(const Case& c, Side (&sides)[2], std::size_t job, const RenderCache& cache,
-                         const EvaluateOptions& options, Image (&frames)[2]) {
+                         const EvaluateOptions& options, Image (&frames)[2], Image* mask) {
     if (isolated(c) && !(sides[0].own_workers && sides[1].own_workers)) {
         // Workers of its own on both sides, stopped when `own` goes (a side's one worker: the case's own).
         Side own[2] = {side_for_one_case(sides[0]), side_for_one_case(sides[1])};
-        return evaluate_case(c, own, 0, cache, options, frames);
+        return evaluate_case(c, own, 0, cache, options, frames, mask);
     }
     CaseResult r;
     r.id = c.id;
@@ -260,7 +262,7 @@ CaseResult evaluate_case(const Case& c, Side (&sides)[2], std::size_t job, const
     const Image& test = frames[1];
     r.metrics = compare_frames(ref, test);
     r.compared = true;
-    const bool mask_ok = !options.knife_edge || knife_edges(c, sides[0], job, cache, options, ref, test, r);
+    const bool mask_ok = !options.knife_edge || knife_edges(c, sides[0], job, cache, options, ref, test, r, mask);
     const Comparison& judged = options.ignore_knife_edge && r.knife_edge_measured ? r.outside_knife_edge : r.metrics;
     const AppliedExpectation expect = apply_expectation(c.expect, sides[0].spec, sides[1].spec);
     r.expect_applies = expect.applies();

@@ -6,6 +6,7 @@
 #include "ffconform/case.h"
 #include "ffconform/compare.h"
 #include "ffconform/error.h"
+#include "ffconform/json_writer.h"
 
 #include <map>
 #include <optional>
@@ -73,7 +74,9 @@ struct CaseResult {
     Tolerance tolerance;
     double ref_ms = 0.0, test_ms = 0.0; // render time (0 when served from the cache)
     bool ref_cached = false, test_cached = false;
-    std::map<std::string, std::string> images; // "ref", "test", "diff", "heatmap" → path relative to the report folder
+    // "ref", "test", "diff", "heatmap", and "knife" (the knife-edge mask) and "pixels" (both frames' values for
+    // report.html's inspector: report_html.h, pixels_sidecar_text) where written → path relative to the report folder
+    std::map<std::string, std::string> images;
     // Knife edges (knife_edge.h): pixels drawn where a lighting decision sits on its threshold.
     bool knife_edge_measured = false;      // the case is lit and its mask was rendered
     std::int64_t knife_edge_pixels = 0;    // pixels of the mask
@@ -86,6 +89,9 @@ struct CaseResult {
     std::optional<DeterminismCheck> determinism; // set when the run checked it
     std::optional<BaselineMatch> baseline;       // set when the run had a baseline
     std::optional<std::vector<BlameEntry>> blame; // set when the case failed and was blamed (run, not --no-blame)
+    // The worst pixel (metrics.max_at) explained (explain.h) as `ffconform explain --json` prints it: run explains
+    // each case it blames; "" when not explained.
+    std::string explain_json;
 };
 
 // The whole run's baseline figures (run --baseline FILE).
@@ -129,7 +135,9 @@ RunSummary summarize(const RunReport& report);
 // when the case has one (why it failed, or the known deviation).
 std::string describe_case(const CaseResult& c);
 
-// The documents as text (what the writers below write).
+// The documents as text (what the writers below write). report_json_document is report.json's document (report.html
+// embeds it, so that both show the same figures).
+JsonDocument report_json_document(const RunReport& report);
 std::string report_json_text(const RunReport& report);
 std::string junit_xml_text(const RunReport& report);
 // A JUnit classname for a scene file: "ffconform." and the file's stem with every '.' made '_', so that

@@ -108,9 +108,10 @@ SideFrame render_case(Side& side, std::size_t job, const Case& c, const RenderCa
 void measure_knife_edge(const Image& ref, const Image& test, const Image& mask, CaseResult& result);
 
 // The whole evaluation of one case on worker `job` of both sides: the frames (kept in `frames` for the
-// caller's images), the comparison, the knife edges, the expectations and the verdict.
+// caller's images), the comparison, the knife edges, the expectations and the verdict. `mask`, when given, receives
+// the knife-edge mask (the reference's render of knife_edge_case: red > 0.5 on an edge; left empty when none).
 CaseResult evaluate_case(const Case& c, Side (&sides)[2], std::size_t job, const RenderCache& cache,
-                         const EvaluateOptions& options, Image (&frames)[2]);
+                         const EvaluateOptions& options, Image (&frames)[2], Image* mask = nullptr);
 
 // run --check-determinism. Two renders of one frame compared: pixels whose 8-bit value or coverage differs,
 // and the largest 8-bit difference.
