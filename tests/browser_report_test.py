@@ -242,6 +242,9 @@ def main():
             problems.append("console errors: %s" % errors)
         for extra in args.also:
             driver.get("file://" + os.path.abspath(extra))
+            load = driver.execute_script(
+                "var n = performance.getEntriesByType('navigation')[0]; return n ? n.loadEventEnd : null;")
+            print("%s: %d bytes, load event at %.0f ms" % (extra, os.path.getsize(extra), load or -1))
             errors = console_errors(driver)
             if errors:
                 problems.append("%s: console errors: %s" % (extra, errors))
