@@ -220,6 +220,9 @@ std::string hostname_or(const std::string& given) {
     return name;
 }
 
+
+} // namespace
+
 std::string xml_escape(std::string_view text) {
     std::string out;
     for (char ch : text) {
@@ -237,8 +240,6 @@ std::string xml_escape(std::string_view text) {
     }
     return out;
 }
-
-} // namespace
 
 std::string describe_blame(const BlameEntry& entry) {
     const std::string who = entry.light ? "GL_LIGHT" + std::to_string(*entry.light) + " " : "";

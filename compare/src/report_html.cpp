@@ -25,20 +25,6 @@ std::string script_safe(const std::string& json) {
     return out;
 }
 
-std::string html_escape(const std::string& text) {
-    std::string out;
-    for (char ch : text) {
-        switch (ch) {
-        case '&': out += "&amp;"; break;
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '"': out += "&quot;"; break;
-        default: out += ch;
-        }
-    }
-    return out;
-}
-
 Result<std::string> read_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) return Error{path + ": error: cannot read the file to embed it in report.html (--html-embed)"};
@@ -152,10 +138,10 @@ Result<std::string> report_html_text(const RunReport& report, const HtmlOptions&
     out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
         << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
         << "<link rel=\"icon\" href=\"data:,\">\n"
-        << "<title>ffconform: " << html_escape(report.ref.name) << " vs " << html_escape(report.test.name)
+        << "<title>ffconform: " << xml_escape(report.ref.name) << " vs " << xml_escape(report.test.name)
         << "</title>\n<style>\n" << report_page::kStyle << "</style>\n</head>\n<body>\n"
-        << "<h1>ffconform: <code>" << html_escape(report.ref.name) << "</code> vs <code>"
-        << html_escape(report.test.name) << "</code> <span id=\"verdict\"></span></h1>\n"
+        << "<h1>ffconform: <code>" << xml_escape(report.ref.name) << "</code> vs <code>"
+        << xml_escape(report.test.name) << "</code> <span id=\"verdict\"></span></h1>\n"
         << "<section id=\"summary\"></section>\n"
         << "<div class=\"filters\">"
         << "<label>status <select id=\"f-status\"></select></label>"

@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ffc {
@@ -148,6 +149,9 @@ std::string iso8601_now();
 
 Status write_report_json(const RunReport& report, const std::string& path);
 Status write_junit_xml(const RunReport& report, const std::string& path);
+
+// Text for XML or HTML: & < > " ' as entities; control characters XML 1.0 forbids (all but tab, LF, CR) as '?'.
+std::string xml_escape(std::string_view text);
 
 // Writes `text` to path via a temporary file in the same folder and rename(2).
 Status write_file_atomically(const std::string& path, const std::string& text);

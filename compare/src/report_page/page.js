@@ -420,7 +420,7 @@
   window.ffconformReport = {
     openCase: openCase,
     inspect: inspect,
-    pixelsLoaded: function () { return !!(selected && selected.px); },
+    pixelsLoaded: function () { return !!(selected && selected.px && selected.height); },
     shownIds: function () { return Array.prototype.map.call(document.querySelectorAll('#rows tr'), function (tr) { return tr.dataset.id; }); },
     loadMs: performance.now()
   };
