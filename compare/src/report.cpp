@@ -188,7 +188,7 @@ Json case_json(const CaseResult& c) {
         j["images"] = nullptr;
     } else {
         Json images = Json::object();
-        for (const char* kind : {"ref", "test", "diff", "heatmap"}) {
+        for (const char* kind : {"ref", "test", "diff", "heatmap", "knife", "pixels"}) {
             auto it = c.images.find(kind);
             images[kind] = it == c.images.end() ? Json(nullptr) : Json(it->second);
         }
@@ -218,6 +218,8 @@ Json case_json(const CaseResult& c) {
     } else {
         j["blame"] = nullptr;
     }
+    j["explain"] = c.explain_json.empty() ? Json(nullptr) : Json::parse(c.explain_json, nullptr, false);
+    if (j["explain"].is_discarded()) j["explain"] = nullptr;
     return j;
 }
 
@@ -233,6 +235,9 @@ std::string hostname_or(const std::string& given) {
     if (::gethostname(name, sizeof name - 1) != 0 || !*name) return "localhost";
     return name;
 }
+
+
+} // namespace
 
 std::string xml_escape(std::string_view text) {
     std::string out;
@@ -251,8 +256,6 @@ std::string xml_escape(std::string_view text) {
     }
     return out;
 }
-
-} // namespace
 
 std::string describe_blame(const BlameEntry& entry) {
     const std::string who = entry.light ? "GL_LIGHT" + std::to_string(*entry.light) + " " : "";
@@ -298,7 +301,7 @@ std::string iso8601_now() {
     return text;
 }
 
-std::string report_json_text(const RunReport& report) {
+JsonDocument report_json_document(const RunReport& report) {
     RunSummary s = summarize(report);
     Json doc;
     doc["schema"] = "ffconform-report/2";
@@ -341,8 +344,10 @@ std::string report_json_text(const RunReport& report) {
                       {"knife_edge_differing", s.knife_edge_differing}};
     Json& cases = doc["cases"] = Json::array();
     for (const auto& c : report.cases) cases.push_back(case_json(c));
-    return json_text(doc);
+    return doc;
 }
+
+std::string report_json_text(const RunReport& report) { return json_text(report_json_document(report)); }
 
 Status write_report_json(const RunReport& report, const std::string& path) {
     return write_file_atomically(path, report_json_text(report));
