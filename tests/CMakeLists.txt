@@ -476,7 +476,8 @@ ffconform_add_test_program(test_illegal_calls SOURCES test_illegal_calls.cpp LIB
 # ---- report.html in a real browser (issue 16, item 3) -------------------------------------------------------------
 # Debian's chromium headless through chromium-driver and python3-selenium (scripts/install-deps): the report of a run
 # against the planted spot-cutoff perturbation, sorted, filtered, inspected at its worst pixel, and a screenshot of
-# the case view in the output folder. Skipped (77) without the browser, failed without it where
+# the case view in the output folder; then a small bench's bench.html, its figure drawn whole and screenshot
+# (bench.png). Skipped (77) without the browser, failed without it where
 # FFCONFORM_REQUIRE_BROWSER=1 (.ci/run). Debian's python first: python3-selenium installs there.
 find_program(FFCONFORM_BROWSER_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT FFCONFORM_BROWSER_PYTHON)
@@ -485,6 +486,6 @@ endif()
 add_test(NAME "browser: report.html shows the failing case first and the inspector shows its worst pixel's values"
   COMMAND ${FFCONFORM_BROWSER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/browser_report_test.py
     --ffconform $<TARGET_FILE:ffconform> --perturb $<TARGET_FILE:perturb_osmesa>
-    --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/blame/spot.json --out ${CMAKE_CURRENT_BINARY_DIR}/browser-report)
+    --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/blame/spot.json --out ${CMAKE_CURRENT_BINARY_DIR}/browser-report --bench)
 set_tests_properties("browser: report.html shows the failing case first and the inspector shows its worst pixel's values"
   PROPERTIES LABELS release-only SKIP_RETURN_CODE 77 TIMEOUT 120)

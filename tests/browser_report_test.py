@@ -8,7 +8,7 @@ filter shows the failing case alone; the inspector, moved by a mousemove to the 
 report.json and the PNGs (decoded here with zlib) hold there, and the float values of the pixels sidecar; the explain
 of that pixel is shown. A screenshot of the case view is saved in the output folder (its path printed).
 
-  browser_report_test.py --ffconform EXE --perturb LIBRARY --scene SCENE.json --out DIR [--also PAGE.html ...]
+  browser_report_test.py --ffconform EXE --perturb LIBRARY --scene SCENE.json --out DIR [--bench] [--also PAGE.html ...]
 
 --also: further pages (bench.html, ...) to open, check for console errors and screenshot.
 Exit 0 pass, 1 fail, 77 skip (chromium, chromedriver or selenium missing, and FFCONFORM_REQUIRE_BROWSER is not 1).
@@ -115,6 +115,8 @@ def main():
     ap.add_argument("--scene", required=True, help="a scene the perturbation fails (tests/data/blame/spot.json)")
     ap.add_argument("--out", required=True, help="the test's output folder")
     ap.add_argument("--also", action="append", default=[], help="another page to open, check and screenshot")
+    ap.add_argument("--bench", action="store_true",
+                    help="also run a small `ffconform bench` and open, check and screenshot its bench.html")
     args = ap.parse_args()
     chromium, driver_path = browser_or_skip()
     from selenium import webdriver
@@ -127,6 +129,14 @@ def main():
     env = dict(os.environ, FFCONFORM_PERTURB="spot_cutoff:1", NO_COLOR="1")
     cmd = [args.ffconform, "run", args.scene, "default", "--filter", "blame-spot*", "--filter", "attenuation/constant*",
            "--test", "osmesa:" + args.perturb, "--no-cache", "--keep-images", "--quiet", "--out", report_dir]
+    if args.bench:
+        # A few-second bench (docs/reference.md, "bench"): two shim profiles at 16x16, one repeat.
+        bench_dir = os.path.join(args.out, "bench")
+        bench = subprocess.run([args.ffconform, "bench", "shim:spec", "shim:fast", "--size", "16", "--repeat", "1",
+                                "--out", bench_dir], capture_output=True, text=True)
+        if bench.returncode != 0:
+            fail("ffconform bench exited %d: %s" % (bench.returncode, bench.stdout + bench.stderr))
+        args.also.append(os.path.join(bench_dir, "bench.html"))
     t0 = time.time()
     run = subprocess.run(cmd, env=env, capture_output=True, text=True)
     print("ffconform run: exit %d, %.1f s" % (run.returncode, time.time() - t0))
@@ -248,6 +258,14 @@ def main():
             errors = console_errors(driver)
             if errors:
                 problems.append("%s: console errors: %s" % (extra, errors))
+            # Every figure on the page is drawn whole: its box has a size and lies inside the page's width.
+            for box in driver.execute_script(
+                    "return Array.from(document.querySelectorAll('svg')).map(function (e) {"
+                    " var r = e.getBoundingClientRect(); return [r.left, r.width, r.height,"
+                    " document.documentElement.scrollWidth]; });"):
+                left, width, height, page_width = box
+                if width <= 0 or height <= 0 or left < 0 or left + width > page_width + 1:
+                    problems.append("%s: a figure is not drawn whole: box %s" % (extra, box))
             shot = os.path.abspath(os.path.join(args.out, os.path.splitext(os.path.basename(extra))[0] + ".png"))
             driver.save_screenshot(shot)
             print("screenshot of %s: %s" % (extra, shot))
