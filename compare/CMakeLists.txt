@@ -1,12 +1,15 @@
-# Metrics, coverage/shading split, diff images and heatmaps, image file I/O, idiff-style judging.
+# Image files and `ffconform diff` (image_io.h, idiff.h) on their own, for what needs no report: the fuzz target
+# fuzz_image builds only these three files of the folder.
+add_library(ffconform_image_files STATIC src/image_io.cpp src/idiff.cpp src/image_files.cpp)
+target_include_directories(ffconform_image_files PUBLIC include PRIVATE src)
+target_link_libraries(ffconform_image_files PUBLIC ffconform_core PRIVATE ${CMAKE_DL_LIBS})
+
+# Metrics, coverage/shading split, diff images and heatmaps, the reports (JSON, JUnit, Markdown, HTML), bench's.
 add_library(ffconform_compare
   src/compare.cpp
   src/diff_images.cpp
-  src/image_io.cpp
-  src/idiff.cpp
   src/report.cpp
   src/report_markdown.cpp
-  src/image_files.cpp
   src/json_writer.cpp
   src/report_html.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/report_page.cpp
@@ -21,7 +24,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${report_page_dir
 file(READ ${report_page_dir}/page.css FFC_PAGE_CSS)
 file(READ ${report_page_dir}/page.js FFC_PAGE_JS)
 configure_file(${report_page_dir}/report_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/report_page.cpp @ONLY)
-target_link_libraries(ffconform_compare PUBLIC ffconform_core nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(ffconform_compare PUBLIC ffconform_core ffconform_image_files nlohmann_json::nlohmann_json)
 
 # The image codec (src/image_codec.h): every OpenImageIO call, in a module the library opens on the first file
 # it reads or writes, so that a process that touches no image file never loads OpenImageIO's 260 libraries.
@@ -32,7 +35,7 @@ set_target_properties(ffconform_images PROPERTIES
   PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
 # Built before anything that links the library, so that every program of the build tree finds it.
-add_dependencies(ffconform_compare ffconform_images)
+add_dependencies(ffconform_image_files ffconform_images)
 # The same codec compiled into a program (the fuzz targets: OpenImageIO in process, our code around it
 # instrumented); linking it makes the library use it instead of the module.
 add_library(ffconform_images_builtin OBJECT src/oiio_codec.cpp)

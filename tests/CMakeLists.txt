@@ -14,11 +14,12 @@ target_link_libraries(ffconform_catch_main PUBLIC Catch2::Catch2)
 # 33 s at -O2, 18 s like this), and the tests run no slower for it.
 set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS "-O0;-g0;-fno-sanitize=all")
 
-# Catch2's header, precompiled once per build: parsing it costs each test file about 2 s of CPU (g++ 12,
+# Catch2's header (and nlohmann/json's), precompiled once per build: parsing it costs each test file about 2 s of CPU (g++ 12,
 # -O2), some 80 s of a build's CPU over the test programs. Every program with ffconform_catch_main reuses it.
 add_library(ffconform_catch_pch OBJECT catch_pch.cpp)
-target_link_libraries(ffconform_catch_pch PUBLIC Catch2::Catch2)
-target_precompile_headers(ffconform_catch_pch PRIVATE <catch2/catch.hpp>)
+target_link_libraries(ffconform_catch_pch PUBLIC Catch2::Catch2 nlohmann_json::nlohmann_json)
+# nlohmann/json too: a dozen test files read reports and scenes with it (3 s of CPU each to parse).
+target_precompile_headers(ffconform_catch_pch PRIVATE <catch2/catch.hpp> <nlohmann/json.hpp>)
 # Compiled as the programs' own files are (-fPIE, not a library's -fPIC), or g++ refuses the header for them.
 set_target_properties(ffconform_catch_pch PROPERTIES POSITION_INDEPENDENT_CODE OFF)
 target_compile_options(ffconform_catch_pch PRIVATE -fPIE)
@@ -27,15 +28,20 @@ function(ffconform_use_catch_pch name)
 endfunction()
 
 # One test program per component; every TEST_CASE is registered with CTest on its own.
+# COST: seconds its longest test takes, for CTest's order (below, "The longest tests start first").
 function(ffconform_add_test_program name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "COST" "SOURCES;LIBS" ${ARGN})
+  set(cost)
+  if(ARG_COST)
+    set(cost COST ${ARG_COST})
+  endif()
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:ffconform_catch_main>)
   ffconform_use_catch_pch(${name})
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARG_LIBS})
   target_compile_definitions(${name} PRIVATE
     FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}"
     FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES ENVIRONMENT "NO_COLOR=1")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES ENVIRONMENT "NO_COLOR=1" ${cost})
 endfunction()
 
 ffconform_add_test_program(test_scenes SOURCES test_json.cpp test_scene_parse.cpp test_sweep.cpp
@@ -220,7 +226,7 @@ add_dependencies(test_shim_phong ffshim_osmesa)
 ffconform_add_test_program(test_shim_light
   SOURCES test_shim_light.cpp test_shim_light_mesa.cpp test_shim_light_generic.cpp test_shim_fast.cpp
     shim_light/mesa_probe.cpp
-  LIBS ffshim_light PkgConfig::OSMESA)
+  LIBS ffshim_light PkgConfig::OSMESA COST 58)
 target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Float against double, term by term: the error budget of the llvmpipe profile's lighting arithmetic.
@@ -458,6 +464,13 @@ foreach(entry IN ITEMS "mesa:every default-suite program writes the reference's 
   add_test(NAME "test_export: ${title}" COMMAND test_export "[export][${tag}]")
   set_tests_properties("test_export: ${title}" PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS "export;${label}")
 endforeach()
+# The longest tests start first: CTest runs a higher COST first, and a fresh clone (CI) has no timing history, so
+# without these the longest ran last, alone on one core of a -j2 run (diff/idiff_text: 90 s, started at test
+# 440 of 498). Seconds as measured in CI's release workflow.
+set_tests_properties(diff/idiff_text PROPERTIES COST 90)
+set_tests_properties("test_export: every default-suite program writes the reference's frame" PROPERTIES COST 34)
+set_tests_properties(readme_recipes PROPERTIES COST 14)
+
 # libFuzzer targets and the replay of their corpora and findings (tests/fuzz/CMakeLists.txt).
 add_subdirectory(fuzz)
 

@@ -7,7 +7,7 @@
 set(ffconform_fuzz_targets scene image gl)
 set(ffconform_fuzz_libs_scene ffconform_scenes)
 # fuzz_image takes the image codec in process (OpenImageIO linked, our code around it instrumented).
-set(ffconform_fuzz_libs_image ffconform_compare ffconform_images_builtin)
+set(ffconform_fuzz_libs_image ffconform_image_files ffconform_images_builtin)
 set(ffconform_fuzz_libs_gl ffshim_api)
 
 foreach(target IN LISTS ffconform_fuzz_targets)
