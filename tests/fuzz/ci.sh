@@ -1,13 +1,20 @@
 #!/usr/bin/env bash
 # CI's fuzz stage (.ci/run; docs/fuzzing.md): builds the three libFuzzer targets with the fuzz preset (clang 14,
-# ASan+UBSan; only the libraries they link), then runs all three at once, each for FFCONFORM_FUZZ_SECONDS
-# (default 60) from its seed corpus. The 2 cores are shared three ways: each target gets about 40 s of CPU,
-# and the stage's wall time is the build plus one run. A finding (crash, sanitizer report, broken invariant,
+# ASan+UBSan; only the libraries they link), then runs all three at once from their seed corpora, each a fixed
+# number of inputs from a fixed seed (about a minute in all on 2 cores), so that a run here finds what CI's run
+# finds: CI's verdict is the same on every machine, and a finding in CI is reproduced by running this script.
+# Fuzzing to discover is a longer session's job (docs/fuzzing.md, "Runs so far"). FFCONFORM_FUZZ_SEED and
+# FFCONFORM_FUZZ_RUNS_SCALE (a percentage, default 100) change them; FFCONFORM_FUZZ_SECONDS (default 300) only
+# bounds a run that is slower than expected. A finding (crash, sanitizer report, broken invariant,
 # timeout, out of memory) fails the stage; its input stays in build-fuzz/ci/<target>/findings/, and the log
 # names it and the command that replays it.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-seconds=${FFCONFORM_FUZZ_SECONDS:-60}
+seconds=${FFCONFORM_FUZZ_SECONDS:-300}
+seed=${FFCONFORM_FUZZ_SEED:-1}
+scale=${FFCONFORM_FUZZ_RUNS_SCALE:-100}
+# Inputs per target: about what each ran in 60 s of CI's stage at -O0 (scene 26,726, image 166, gl 6,226).
+declare -A runs=([scene]=$((20000 * scale / 100)) [image]=$((150 * scale / 100)) [gl]=$((5000 * scale / 100)))
 # Unoptimised here (the preset's -O1 is for fuzzing sessions): clang 14 took 87 s of CPU to compile
 # shim/raster/src/rs_llvmpipe.cpp at -O1 with the fuzz instrumentation and 10 s at -O0, and this stage is a
 # minute of fuzzing after a build of some 40 files; the targets run slower, and still cover their seeds.
@@ -27,7 +34,8 @@ for target in scene image gl; do
   # which under ASan took 3.5 s of CPU, and over 25 s of wall time on a loaded machine (docs/fuzzing.md).
   timeout=25
   [ "$target" = image ] && timeout=60
-  args=(-max_total_time="$seconds" -timeout="$timeout" -rss_limit_mb=4096 -print_final_stats=1
+  args=(-seed="$seed" -runs="${runs[$target]}" -max_total_time="$seconds" -timeout="$timeout" -rss_limit_mb=4096
+        -print_final_stats=1
         -artifact_prefix="$out/$target/findings/")
   [ "$target" = scene ] && args+=(-dict=tests/fuzz/scene.dict)
   # The first folder receives what the run finds new; the seeds in the repo are only read.
