@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # CI's fuzz stage (.ci/run; docs/fuzzing.md): builds the three libFuzzer targets with the fuzz preset (clang 14,
 # ASan+UBSan; only the libraries they link), then runs all three at once from their seed corpora, each a fixed
-# number of inputs from a fixed seed (about a minute in all on 2 cores), so that a run here finds what CI's run
-# finds: CI's verdict is the same on every machine, and a finding in CI is reproduced by running this script.
-# Fuzzing to discover is a longer session's job (docs/fuzzing.md, "Runs so far"). FFCONFORM_FUZZ_SEED and
+# number of inputs from a fixed seed (about a minute in all on 2 cores): the same amount of work on every machine,
+# whatever its speed, drawn from the same seed, so that what CI finds a run here most likely finds too. Not bit for
+# bit: two runs here of the same build ended with coverage 1 % apart (scene cov 5609 and 5643, gl 8447 and 8519;
+# image the same), nondeterminism inside the targets or libFuzzer. Fuzzing to discover is a longer session's job (docs/fuzzing.md, "Runs so far"). FFCONFORM_FUZZ_SEED and
 # FFCONFORM_FUZZ_RUNS_SCALE (a percentage, default 100) change them; FFCONFORM_FUZZ_SECONDS (default 300) only
 # bounds a run that is slower than expected. A finding (crash, sanitizer report, broken invariant,
 # timeout, out of memory) fails the stage; its input stays in build-fuzz/ci/<target>/findings/, and the log
