@@ -80,20 +80,6 @@ Status write_scenes(const std::vector<Case>& cases, const std::string& folder) {
 
 // ---- --illegal: call streams with illegal calls, their GL errors compared ----------------------------------
 
-const char* gl_error_name(std::uint32_t e) {
-    switch (e) {
-    case GL_NO_ERROR: return "GL_NO_ERROR";
-    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
-    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
-    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
-    case GL_STACK_OVERFLOW: return "GL_STACK_OVERFLOW";
-    case GL_STACK_UNDERFLOW: return "GL_STACK_UNDERFLOW";
-    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
-    case calls::kErrorNotChecked: return "not checked";
-    default: return "an unknown error";
-    }
-}
-
 // One stream judged on both sides.
 struct StreamVerdict {
     bool agree = true;
@@ -136,9 +122,11 @@ StreamVerdict judge_stream(const calls::Stream& stream, const std::string& text,
             v.line = int(k) + 2;
             v.errors[0] = e0[k];
             v.errors[1] = e1[k];
-            v.cls = std::string(name) + ": ref " + gl_error_name(e0[k]) + ", test " + gl_error_name(e1[k]);
+            v.cls = std::string(name) + ": ref " + calls::gl_error_name(e0[k]) + ", test " +
+                    calls::gl_error_name(e1[k]);
             v.message = "line " + std::to_string(v.line) + " " + calls::write_call(stream.calls[k]) + ": the GL error after it is " +
-                        gl_error_name(e0[k]) + " on the reference, " + gl_error_name(e1[k]) + " on the test backend";
+                        calls::gl_error_name(e0[k]) + " on the reference, " + calls::gl_error_name(e1[k]) +
+                        " on the test backend";
             break;
         }
     v.compared = true;
@@ -295,8 +283,8 @@ int illegal_command(const FuzzOptions& o) {
         j["line"] = v.call >= 0 ? JsonDocument(v.line) : JsonDocument(nullptr);
         j["call_text"] = v.call >= 0 ? JsonDocument(calls::write_call(item.stream.calls[std::size_t(v.call)]))
                                      : JsonDocument(nullptr);
-        j["ref_error"] = v.call >= 0 ? JsonDocument(gl_error_name(v.errors[0])) : JsonDocument(nullptr);
-        j["test_error"] = v.call >= 0 ? JsonDocument(gl_error_name(v.errors[1])) : JsonDocument(nullptr);
+        j["ref_error"] = v.call >= 0 ? JsonDocument(calls::gl_error_name(v.errors[0])) : JsonDocument(nullptr);
+        j["test_error"] = v.call >= 0 ? JsonDocument(calls::gl_error_name(v.errors[1])) : JsonDocument(nullptr);
         j["pixels_differing"] = v.compared ? JsonDocument(v.metrics.pixels_differing) : JsonDocument(nullptr);
         j["coverage_mismatch"] = v.compared ? JsonDocument(v.metrics.coverage_mismatch) : JsonDocument(nullptr);
         j["max_abs_lsb"] = v.compared ? JsonDocument(v.metrics.max_abs_lsb) : JsonDocument(nullptr);

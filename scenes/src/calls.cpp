@@ -857,4 +857,22 @@ Result<Stream> parse_stream(std::string_view text, const std::string& origin) {
     return StreamParser(text, origin).parse();
 }
 
+std::string gl_error_name(GLenum error) {
+    switch (error) {
+    case GL_NO_ERROR: return "GL_NO_ERROR";
+    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+    case GL_STACK_OVERFLOW: return "GL_STACK_OVERFLOW";
+    case GL_STACK_UNDERFLOW: return "GL_STACK_UNDERFLOW";
+    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+    case kErrorNotChecked: return "not checked";
+    default: {
+        char text[32];
+        std::snprintf(text, sizeof text, "GL error 0x%04X", error);
+        return text;
+    }
+    }
+}
+
 } // namespace ffc::calls

@@ -5,6 +5,8 @@
 // The frame itself (viewport, clear values, clear, stencil coverage marking, glFinish) is always issued.
 #include "ffconform/replay.h"
 
+#include "ffconform/calls.h"
+
 #include "geometry.h"
 #include "ffconform/json.h"
 #include "ffconform/scene.h"
@@ -91,22 +93,6 @@ void set_material(const GlTable& gl, GLenum face, const scene::MaterialBlock& m)
     if (m.specular) gl.Materialfv(face, GL_SPECULAR, f4(*m.specular).data());
     if (m.emission) gl.Materialfv(face, GL_EMISSION, f4(*m.emission).data());
     if (m.shininess) gl.Materialf(face, GL_SHININESS, static_cast<GLfloat>(*m.shininess));
-}
-
-std::string gl_error_name(GLenum e) {
-    switch (e) {
-    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
-    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
-    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
-    case GL_STACK_OVERFLOW: return "GL_STACK_OVERFLOW";
-    case GL_STACK_UNDERFLOW: return "GL_STACK_UNDERFLOW";
-    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
-    default: {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "GL error 0x%04X", e);
-        return buf;
-    }
-    }
 }
 
 } // namespace
@@ -270,7 +256,7 @@ Status end_frame(const Scene& s, const GlTable& gl, const GlExtensions* extensio
     if (s.specular_model == Scene::Specular::Phong) extensions->end_specular_model(extensions->backend);
     const GLenum error = gl.GetError();
     if (error != GL_NO_ERROR)
-        return Error{"GL reported " + gl_error_name(error) + " while replaying the case; expected no GL error"};
+        return Error{"GL reported " + calls::gl_error_name(error) + " while replaying the case; expected no GL error"};
     return Ok{};
 }
 

@@ -188,6 +188,9 @@ struct ExecuteOptions {
 // called after glBegin or the calls up to glEnd: their entries read kErrorNotChecked, and the error after
 // glEnd covers them.
 inline constexpr GLenum kErrorNotChecked = 0xFFFFFFFFu;
+// A glGetError value as its name ("GL_INVALID_ENUM", "GL_NO_ERROR"), kErrorNotChecked as "not checked", any other
+// value as "GL error 0x0123": the one wording of GL errors in fuzz findings and replay's errors.
+std::string gl_error_name(GLenum error);
 struct ExecuteResult {
     std::vector<GLenum> errors; // with errors_after_each_call: one per call, in order
     // The objects the stream's glCreateShader / glCreateProgram made, as this GL named them (the caller may
