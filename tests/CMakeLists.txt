@@ -557,3 +557,5 @@ foreach(t IN ITEMS test_shim_fragops test_shim_fragops_softpipe)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
+# glPushAttrib/glPopAttrib of every attribute group: what each restores, on the shim against Mesa in process.
+ffconform_add_test_program(test_shim_attrib SOURCES test_shim_attrib.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)

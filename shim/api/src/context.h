@@ -55,6 +55,8 @@ struct AttribState {
     ffshim::EvalAttrib eval;
     // Issue 17, fragment operations and clip planes (gl_fragops.cpp).
     ClipPlaneState clip_planes;
+    // glListBase (GL_LIST_BIT).
+    GLuint list_base = 0;
 };
 
 struct AttribEntry {
@@ -79,7 +81,6 @@ struct ListState {
     GLenum mode = 0;              // GL_COMPILE or GL_COMPILE_AND_EXECUTE
     std::vector<ListCommand> pending;
     int call_depth = 0;
-    GLuint base = 0;
     bool replaying = false;       // executing commands of a list (not recording them)
     GLuint highest_name = 0;      // the highest name ever given a list (glGenLists, glEndList); never lowered
 };

@@ -108,7 +108,7 @@ void CallLists(GLsizei n, GLenum type, const GLvoid* lists) {
         case GL_UNSIGNED_INT: v = static_cast<long>(static_cast<const GLuint*>(lists)[i]); break;
         default: v = static_cast<const GLint*>(lists)[i]; break;
         }
-        CallList(static_cast<GLuint>(c->lists.base + v));
+        CallList(static_cast<GLuint>(c->st.list_base + v));
     }
 }
 
@@ -116,7 +116,7 @@ void ListBase(GLuint base) {
     FF_CTX();
     FF_SAVE(ListBase(base));
     FF_OUTSIDE_BEGIN_END();
-    c->lists.base = base;
+    c->st.list_base = base;
 }
 
 void DeleteLists(GLuint list, GLsizei range) {

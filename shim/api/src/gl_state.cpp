@@ -69,11 +69,17 @@ void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
         if (!c->current_color_pending) d.current_color = s.current_color;
         if (!c->current_normal_pending) d.current_normal = s.current_normal;
     }
+    // The GL text has GL_LIGHTi's enables in the enable group as well as the lighting group; Mesa 22.3's pop of
+    // GL_ENABLE_BIT leaves them as they are (its enable group has no light enables; test_shim_attrib measures it).
+    // shim:spec follows the GL text.
+    const bool light_enables = (mask & GL_LIGHTING_BIT) ||
+                               ((mask & GL_ENABLE_BIT) && c->arithmetic.profile == ffshim::Profile::spec);
     if (mask & (GL_ENABLE_BIT | GL_LIGHTING_BIT)) {
         d.lighting.enabled = s.lighting.enabled;
         d.lighting.color_material = s.lighting.color_material;
-        for (int i = 0; i < 8; ++i) d.lighting.lights[i].enabled = s.lighting.lights[i].enabled;
     }
+    if (light_enables)
+        for (int i = 0; i < 8; ++i) d.lighting.lights[i].enabled = s.lighting.lights[i].enabled;
     if (mask & (GL_ENABLE_BIT | GL_TRANSFORM_BIT)) {
         d.lighting.normalize = s.lighting.normalize;
         d.lighting.rescale_normal = s.lighting.rescale_normal;
@@ -140,6 +146,8 @@ void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
         d.raster.scissor = s.raster.scissor;
         d.raster.scissor.enabled = enabled;
     }
+    // GL_LIST_BIT: the display-list base (glListBase), which text drawing sets around glCallLists.
+    if (mask & GL_LIST_BIT) d.list_base = s.list_base;
     c->vertex_dirty = true;
 }
 
@@ -240,7 +248,7 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
     case GL_COLOR_MATERIAL_PARAMETER: v = {double(s.lighting.color_material_mode)}; return true;
     case GL_LIST_INDEX: v = {double(c->lists.compiling)}; return true;
     case GL_LIST_MODE: v = {double(c->lists.compiling ? c->lists.mode : 0)}; return true;
-    case GL_LIST_BASE: v = {double(c->lists.base)}; return true;
+    case GL_LIST_BASE: v = {double(c->st.list_base)}; return true;
     case GL_PACK_ALIGNMENT: v = {double(c->pack_alignment)}; return true;
     case GL_VERTEX_ARRAY: kind = Kind::boolean; v = {c->vertex_array.enabled ? 1.0 : 0.0}; return true;
     case GL_NORMAL_ARRAY: kind = Kind::boolean; v = {c->normal_array.enabled ? 1.0 : 0.0}; return true;
