@@ -40,6 +40,17 @@ struct ClipPlaneState {
     glm::vec4 eye[kMaxUserClipPlanes]{};
 };
 
+// Issue 17: the current raster position (glRasterPos, glWindowPos; gl_raster_pos.cpp), part of GL_CURRENT_BIT:
+// window x, y, z and clip w; the colours (lit, or the current ones), the eye distance, the texture coordinate.
+struct RasterPosState {
+    glm::vec4 position{0, 0, 0, 1};
+    bool valid = true;
+    glm::vec4 color{1, 1, 1, 1};
+    glm::vec4 secondary_color{0, 0, 0, 1};
+    glm::vec4 texcoord{0, 0, 0, 1};
+    float distance = 0.0f;
+};
+
 // The state glPushAttrib(GL_ALL_ATTRIB_BITS) saves.
 struct AttribState {
     LightingState lighting;
@@ -55,6 +66,8 @@ struct AttribState {
     ffshim::EvalAttrib eval;
     // Issue 17, fragment operations and clip planes (gl_fragops.cpp).
     ClipPlaneState clip_planes;
+    // Issue 17: the raster position (GL_CURRENT_BIT).
+    RasterPosState raster_pos;
 };
 
 struct AttribEntry {
@@ -249,6 +262,8 @@ struct osmesa_context {
     // Evaluators: the control points of every GL_MAP1_* and GL_MAP2_* target (not attribute state; gl_eval.cpp).
     std::array<ffshim::EvalMap, ffshim::kEvalTargets> map1 = ffshim::initial_eval_maps(1);
     std::array<ffshim::EvalMap, ffshim::kEvalTargets> map2 = ffshim::initial_eval_maps(2);
+    // Issue 17: GL_UNPACK_ALIGNMENT, which glBitmap and glDrawPixels read (client state).
+    GLint unpack_alignment = 4;
 };
 
 namespace ffshim::api {
@@ -310,6 +325,10 @@ bool* eval_cap(osmesa_context* c, GLenum cap);
 // The user clip planes of the draw in clip coordinates (RasterState::user_clip, user_planes): each enabled eye plane
 // times the projection's inverse, which Mesa analyses first (gl_fragops.cpp).
 void set_user_clip_planes(osmesa_context* c, RasterState& rs);
+
+// Issue 17: the glGet values of the raster position and GL_UNPACK_ALIGNMENT (gl_raster_pos.cpp); false for another
+// pname.
+bool raster_pos_query(const osmesa_context* c, GLenum pname, std::vector<double>& v);
 
 // Copies the framebuffer into the user's buffer (glFinish / glFlush).
 void copy_to_user(osmesa_context* c);

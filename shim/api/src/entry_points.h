@@ -245,7 +245,50 @@
     /* Issue 17: clip planes and fragment operations (gl_fragops.cpp). */                                       \
     X(void, ClipPlane, (GLenum plane, const GLdouble* equation), (plane, equation))                           \
     X(void, GetClipPlane, (GLenum plane, GLdouble* equation), (plane, equation))                               \
-    X(void, Scissor, (GLint x, GLint y, GLsizei width, GLsizei height), (x, y, width, height))
+    X(void, Scissor, (GLint x, GLint y, GLsizei width, GLsizei height), (x, y, width, height)) \
+    /* Issue 17: raster position, bitmaps and pixel rectangles (gl_raster_pos.cpp). */ \
+    X(void, RasterPos2s, (GLshort x, GLshort y), (x, y)) \
+    X(void, RasterPos2sv, (const GLshort* v), (v)) \
+    X(void, RasterPos2i, (GLint x, GLint y), (x, y)) \
+    X(void, RasterPos2iv, (const GLint* v), (v)) \
+    X(void, RasterPos2f, (GLfloat x, GLfloat y), (x, y)) \
+    X(void, RasterPos2fv, (const GLfloat* v), (v)) \
+    X(void, RasterPos2d, (GLdouble x, GLdouble y), (x, y)) \
+    X(void, RasterPos2dv, (const GLdouble* v), (v)) \
+    X(void, RasterPos3s, (GLshort x, GLshort y, GLshort z), (x, y, z)) \
+    X(void, RasterPos3sv, (const GLshort* v), (v)) \
+    X(void, RasterPos3i, (GLint x, GLint y, GLint z), (x, y, z)) \
+    X(void, RasterPos3iv, (const GLint* v), (v)) \
+    X(void, RasterPos3f, (GLfloat x, GLfloat y, GLfloat z), (x, y, z)) \
+    X(void, RasterPos3fv, (const GLfloat* v), (v)) \
+    X(void, RasterPos3d, (GLdouble x, GLdouble y, GLdouble z), (x, y, z)) \
+    X(void, RasterPos3dv, (const GLdouble* v), (v)) \
+    X(void, RasterPos4s, (GLshort x, GLshort y, GLshort z, GLshort w), (x, y, z, w)) \
+    X(void, RasterPos4sv, (const GLshort* v), (v)) \
+    X(void, RasterPos4i, (GLint x, GLint y, GLint z, GLint w), (x, y, z, w)) \
+    X(void, RasterPos4iv, (const GLint* v), (v)) \
+    X(void, RasterPos4f, (GLfloat x, GLfloat y, GLfloat z, GLfloat w), (x, y, z, w)) \
+    X(void, RasterPos4fv, (const GLfloat* v), (v)) \
+    X(void, RasterPos4d, (GLdouble x, GLdouble y, GLdouble z, GLdouble w), (x, y, z, w)) \
+    X(void, RasterPos4dv, (const GLdouble* v), (v)) \
+    X(void, WindowPos2s, (GLshort x, GLshort y), (x, y)) \
+    X(void, WindowPos2sv, (const GLshort* v), (v)) \
+    X(void, WindowPos2i, (GLint x, GLint y), (x, y)) \
+    X(void, WindowPos2iv, (const GLint* v), (v)) \
+    X(void, WindowPos2f, (GLfloat x, GLfloat y), (x, y)) \
+    X(void, WindowPos2fv, (const GLfloat* v), (v)) \
+    X(void, WindowPos2d, (GLdouble x, GLdouble y), (x, y)) \
+    X(void, WindowPos2dv, (const GLdouble* v), (v)) \
+    X(void, WindowPos3s, (GLshort x, GLshort y, GLshort z), (x, y, z)) \
+    X(void, WindowPos3sv, (const GLshort* v), (v)) \
+    X(void, WindowPos3i, (GLint x, GLint y, GLint z), (x, y, z)) \
+    X(void, WindowPos3iv, (const GLint* v), (v)) \
+    X(void, WindowPos3f, (GLfloat x, GLfloat y, GLfloat z), (x, y, z)) \
+    X(void, WindowPos3fv, (const GLfloat* v), (v)) \
+    X(void, WindowPos3d, (GLdouble x, GLdouble y, GLdouble z), (x, y, z)) \
+    X(void, WindowPos3dv, (const GLdouble* v), (v)) \
+    X(void, Bitmap, (GLsizei width, GLsizei height, GLfloat xorig, GLfloat yorig, GLfloat xmove, GLfloat ymove, const GLubyte* bitmap), (width, height, xorig, yorig, xmove, ymove, bitmap)) \
+    X(void, DrawPixels, (GLsizei width, GLsizei height, GLenum format, GLenum type, const GLvoid* pixels), (width, height, format, type, pixels))
 
 #define FFSHIM_DECLARE_GL(ret, name, params, args) ret name params;
 

@@ -140,6 +140,8 @@ void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
         d.raster.scissor = s.raster.scissor;
         d.raster.scissor.enabled = enabled;
     }
+    // Issue 17, raster position: GL_CURRENT_BIT holds it (attrib.c copies the whole gl_current_attrib).
+    if (mask & GL_CURRENT_BIT) d.raster_pos = s.raster_pos;
     c->vertex_dirty = true;
 }
 
@@ -273,7 +275,15 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
         return true;
     default:
         if (eval_query(c, pname, v)) return kind = Kind::floating, true; // evaluators (gl_eval.cpp)
-        return feedback_query(c, pname, v);
+        if (feedback_query(c, pname, v)) return true;
+        // Issue 17: the raster position.
+        if (raster_pos_query(c, pname, v)) {
+            kind = pname == GL_CURRENT_RASTER_POSITION_VALID ? Kind::boolean
+                   : pname == GL_CURRENT_RASTER_COLOR || pname == GL_CURRENT_RASTER_SECONDARY_COLOR ? Kind::color
+                   : pname == GL_UNPACK_ALIGNMENT ? kind : Kind::floating;
+            return true;
+        }
+        return false;
     }
 }
 
@@ -476,6 +486,7 @@ void PixelStorei(GLenum pname, GLint param) {
     case GL_UNPACK_ALIGNMENT:
         if (param != 1 && param != 2 && param != 4 && param != 8) FF_ERROR(GL_INVALID_VALUE);
         if (pname == GL_PACK_ALIGNMENT) c->pack_alignment = param;
+        if (pname == GL_UNPACK_ALIGNMENT) c->unpack_alignment = param; // Issue 17: glBitmap, glDrawPixels
         return;
     case GL_PACK_ROW_LENGTH: case GL_PACK_SKIP_ROWS: case GL_PACK_SKIP_PIXELS:
     case GL_UNPACK_ROW_LENGTH: case GL_UNPACK_SKIP_ROWS: case GL_UNPACK_SKIP_PIXELS:

@@ -247,6 +247,18 @@ struct FeedbackClipSlots {
 void feedback(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std::span<const glm::vec4> texcoords,
               const RasterState& state, const Arithmetic& arithmetic, FeedbackClipSlots& slots, FeedbackSink& sink);
 
+// Issue 17, glBitmap and glDrawPixels: the fragments of a window-aligned rectangle of pixels as Mesa 22.3's state
+// tracker draws them (st_cb_bitmap.c, st_cb_drawpixels.c: a quad over the whole framebuffer's viewport, depth range
+// [0,1], through the driver's triangle path). (x, y) is the rectangle's lower left pixel (window, y up); `colors`
+// holds width * height colours, row 0 the bottom one; `mask`, when not empty, one byte per pixel, 0 for no fragment
+// (a clear bit of a bitmap). `window_z` is the raster position's depth; the quad's depth is (z * 2 - 1) * 0.5 + 0.5
+// in float (the quad's clip z and the viewport transform), to unorm24 as the driver's triangles convert it. The
+// framebuffer, the scissor box, stencil and depth tests and glColorMask apply; culling and user clip planes do not
+// (the quad's own rasterizer state).
+void draw_pixel_rect(Framebuffer& fb, int x, int y, int width, int height, float window_z,
+                     std::span<const glm::vec4> colors, std::span<const std::uint8_t> mask, const RasterState& state,
+                     const Arithmetic& arithmetic);
+
 // Float to unorm8 as llvmpipe converts a fragment colour: saturate(round-to-nearest-even(x * 255)),
 // NaN to 0.
 std::uint8_t unorm8_from_float_llvmpipe(float x) noexcept;
