@@ -47,7 +47,8 @@ struct RasterGl {
     void (*GetBooleanv)(GLenum, GLboolean*);
     void (*DepthRange)(GLclampd, GLclampd);
     void (*ColorMask)(GLboolean, GLboolean, GLboolean, GLboolean);
-    explicit RasterGl(bool shim) {
+    bool shim;
+    explicit RasterGl(bool is_shim) : shim(is_shim) {
         const auto get = [&](auto& fn, const char* name) {
             fn = gl_entry_point<std::remove_reference_t<decltype(fn)>>(shim, name);
             REQUIRE(fn);
@@ -348,4 +349,49 @@ TEST_CASE("glDrawPixels and glBitmap errors are Mesa's", "[shim][rasterpos]") {
         r.Bitmap(-1, 1, 0, 0, 0, 0, px);
         CHECK(t.gl.GetError() == GL_INVALID_VALUE);
     }
+}
+
+TEST_CASE("Text from display lists of bitmaps and the raster position kept by glPushAttrib are Mesa's",
+          "[shim][rasterpos]") {
+    const GLenum type = GENERATE(GLenum(GL_UNSIGNED_BYTE), GLenum(GL_FLOAT));
+    CAPTURE(type);
+    const Diff d = compare(
+        [&](const Gl& gl, const RasterGl& r, std::vector<RasterRead>& reads) {
+            const auto gen_lists = gl_entry_point<GLuint (*)(GLsizei)>(r.shim, "glGenLists");
+            const auto list_base = gl_entry_point<void (*)(GLuint)>(r.shim, "glListBase");
+            const auto call_lists = gl_entry_point<void (*)(GLsizei, GLenum, const GLvoid*)>(r.shim, "glCallLists");
+            REQUIRE(gen_lists);
+            REQUIRE(list_base);
+            REQUIRE(call_lists);
+            r.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+            const GLuint base = gen_lists(4);
+            for (GLuint i = 0; i < 4; ++i) { // four glyphs: the pattern shifted, each advancing 9 pixels
+                GLubyte glyph[8];
+                for (int k = 0; k < 8; ++k) glyph[k] = GLubyte(kGlyph[k] >> i | kGlyph[7 - k] << (8 - i));
+                gl.NewList(base + i, GL_COMPILE);
+                r.Bitmap(8, 8, 0.0f, 0.0f, 9.0f, 0.5f, glyph);
+                gl.EndList();
+            }
+            gl.Color4f(0.9f, 0.6f, 0.1f, 1.0f);
+            r.WindowPos2i(3, 40);
+            gl.PushAttrib(GL_CURRENT_BIT);
+            list_base(base);
+            const GLubyte text[] = {0, 1, 2, 3, 3, 2};
+            call_lists(6, GL_UNSIGNED_BYTE, text);
+            reads.push_back(read_raster(r));
+            gl.PopAttrib(); // the raster position back at (3, 40)
+            reads.push_back(read_raster(r));
+            gl.Color4f(0.1f, 0.3f, 0.9f, 1.0f);
+            r.RasterPos4f(-0.7f, -0.5f, 0.0f, 1.0f); // the raster colour is fixed here, not at glBitmap
+            gl.Color4f(1.0f, 0.0f, 0.0f, 1.0f);
+            call_lists(4, GL_UNSIGNED_BYTE, text);
+            reads.push_back(read_raster(r));
+        },
+        type);
+    require_same_raster(d);
+    REQUIRE(d.raster[0].size() == 3);
+    CHECK(d.raster[0][1].v[0] == 3.0f);
+    CHECK(d.raster[0][1].v[1] == 40.0f);
+    CHECK(d.covered > 150);
+    CHECK(d.differing == 0);
 }
