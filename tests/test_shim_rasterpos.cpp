@@ -23,6 +23,11 @@
 #ifndef FFSHIM_RASTERPOS_DRIVER
 #define FFSHIM_RASTERPOS_DRIVER "llvmpipe"
 #endif
+// Random lit states of the raster-position test. The raster colour is Mesa's C code on both drivers; softpipe's
+// contexts are slower to make, so its run draws fewer (the same first ones).
+#ifndef FFSHIM_RASTERPOS_SEEDS
+#define FFSHIM_RASTERPOS_SEEDS 200
+#endif
 
 namespace {
 
@@ -193,7 +198,7 @@ void require_same_raster(const Diff& d) {
 } // namespace
 
 TEST_CASE("A lit raster position has Mesa's position colour and distance bit for bit", "[shim][rasterpos]") {
-    for (unsigned seed = 1; seed <= 200; ++seed) {
+    for (unsigned seed = 1; seed <= FFSHIM_RASTERPOS_SEEDS; ++seed) {
         CAPTURE(seed);
         const Diff d = compare(
             [&](const Gl& gl, const RasterGl& r, std::vector<RasterRead>& reads) {
