@@ -289,6 +289,25 @@ TEST_CASE("Bitmaps draw the raster colour at Mesa's pixels and move the raster p
         CHECK(d.covered > 100);
         CHECK(d.differing == 0);
     }
+    SECTION("under the scissor box and glColorMask") {
+        const Diff d = compare(
+            [&](const Gl& gl, const RasterGl& r, std::vector<RasterRead>&) {
+                std::vector<GLubyte> image(30 * 30 * 4);
+                for (std::size_t i = 0; i < image.size(); ++i) image[i] = GLubyte(i * 7 + 1);
+                gl.Enable(GL_SCISSOR_TEST);
+                gl.Scissor(10, 12, 25, 17);
+                r.ColorMask(GL_TRUE, GL_FALSE, GL_TRUE, GL_TRUE);
+                gl.Color4f(0.25f, 0.5f, 0.75f, 1.0f);
+                r.WindowPos2i(4, 6);
+                r.Bitmap(8, 8, 0, 0, 8, 0, kGlyph);
+                r.Bitmap(8, 8, 0, 0, 8, 0, kGlyph);
+                r.WindowPos2i(20, 20);
+                r.DrawPixels(30, 30, GL_RGBA, GL_UNSIGNED_BYTE, image.data());
+            },
+            type);
+        CHECK(d.covered > 100);
+        CHECK(d.differing == 0);
+    }
     SECTION("an invalid raster position draws and moves nothing") {
         const Diff d = compare(
             [&](const Gl&, const RasterGl& r, std::vector<RasterRead>& reads) {
