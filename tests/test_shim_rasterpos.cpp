@@ -173,6 +173,12 @@ void random_lighting(const Gl& gl, std::mt19937& r) {
     gl.Materialf(GL_FRONT_AND_BACK, GL_SHININESS, urand(r, 1, 100));
     if (r() % 3 == 0) gl.LightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, 1);
     if (r() % 3 == 0) gl.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SEPARATE_SPECULAR_COLOR);
+    if (r() % 3 == 0) gl.Enable(GL_NORMALIZE); // rastpos.c does not normalise the raster normal
+    if (r() % 4 == 0) { // two-sided, a back material of its own: the raster colour is the front one's
+        gl.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, 1);
+        const float back[4] = {urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1), 1};
+        gl.Materialfv(GL_BACK, GL_DIFFUSE, back);
+    }
     gl.Rotatef(urand(r, -180, 180), urand(r, -1, 1), urand(r, -1, 1), urand(r, 0.1f, 1));
     if (r() % 3 == 0) gl.Scalef(urand(r, 0.5f, 2), urand(r, 0.5f, 2), urand(r, 0.5f, 2));
     gl.Normal3f(urand(r, -1, 1), urand(r, -1, 1), urand(r, -1, 1));
