@@ -71,6 +71,7 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
     ExecuteResult result;
     std::unordered_map<std::int64_t, GLuint> objects{{0, 0}};
     bool inside_begin = false; // after glBegin, before glEnd
+    GLint unpack_alignment = 4; // Issue 17: GL_UNPACK_ALIGNMENT as the stream set it (glBitmap's rows)
     if (options.errors_after_each_call) {
         result.errors.reserve(stream.calls.size());
         while (gl.GetError() != GL_NO_ERROR) {
@@ -172,6 +173,21 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
         case CallId::ClipPlane: gl.ClipPlane(a.e(0), a.dv(1)); break;
         // Issue 17: scissor.
         case CallId::Scissor: gl.Scissor(a.n(0), a.n(1), a.n(2), a.n(3)); break;
+        // Issue 17: raster position and bitmaps. glBitmap's rows are passed padded with zeros to what GL reads at
+        // the stream's GL_UNPACK_ALIGNMENT, so a short array reads zeros, not past it.
+        case CallId::RasterPos4f: gl.RasterPos4f(a.f(0), a.f(1), a.f(2), a.f(3)); break;
+        case CallId::PixelStorei:
+            if (a.e(0) == GL_UNPACK_ALIGNMENT && (a.n(1) == 1 || a.n(1) == 2 || a.n(1) == 4 || a.n(1) == 8))
+                unpack_alignment = a.n(1);
+            gl.PixelStorei(a.e(0), a.n(1));
+            break;
+        case CallId::Bitmap: {
+            const auto& v = std::get<std::vector<std::int64_t>>(call.args[6]);
+            std::vector<GLubyte> bits(std::max(v.size(), bitmap_bytes(a.n(0), a.n(1), unpack_alignment)));
+            for (std::size_t k = 0; k < v.size(); ++k) bits[k] = static_cast<GLubyte>(v[k]);
+            gl.Bitmap(a.n(0), a.n(1), a.f(2), a.f(3), a.f(4), a.f(5), bits.data());
+            break;
+        }
         case CallId::Count: break;
         }
         if (call.id == CallId::Begin) inside_begin = true;

@@ -12,6 +12,7 @@ namespace ffc::calls {
 
 namespace {
 thread_local Recorder* t_current = nullptr;
+thread_local GLint t_unpack_alignment = 4; // Issue 17: GL_UNPACK_ALIGNMENT as recorded (glBitmap's rows)
 } // namespace
 
 // The recorder's private parts, for the table functions below.
@@ -150,6 +151,19 @@ const GlTable& recording_gl() {
         };
         // Issue 17: scissor.
         t.Scissor = [](GLint x, GLint y, GLsizei w, GLsizei h) { A::add(CallId::Scissor, {I(x), I(y), I(w), I(h)}); };
+        // Issue 17: raster position and bitmaps; glBitmap records the bytes GL reads at the recorded alignment.
+        t.RasterPos4f = [](GLfloat x, GLfloat y, GLfloat z, GLfloat w) {
+            A::add(CallId::RasterPos4f, {F(x), F(y), F(z), F(w)});
+        };
+        t.PixelStorei = [](GLenum pname, GLint param) {
+            if (pname == GL_UNPACK_ALIGNMENT && (param == 1 || param == 2 || param == 4 || param == 8))
+                t_unpack_alignment = param;
+            A::add(CallId::PixelStorei, {I(pname), I(param)});
+        };
+        t.Bitmap = [](GLsizei w, GLsizei h, GLfloat xo, GLfloat yo, GLfloat xm, GLfloat ym, const GLubyte* bits) {
+            const std::size_t n = bits ? bitmap_bytes(w, h, t_unpack_alignment) : 0;
+            A::add(CallId::Bitmap, {I(w), I(h), F(xo), F(yo), F(xm), F(ym), std::vector<std::int64_t>(bits, bits + n)});
+        };
         return t;
     }();
     return table;

@@ -89,6 +89,10 @@ const std::vector<CallInfo>& infos() {
         {CallId::ClipPlane, "glClipPlane", {P::Enum, P::Doubles}},
         // Issue 17: scissor.
         {CallId::Scissor, "glScissor", {P::Int, P::Int, P::Int, P::Int}},
+        // Issue 17: raster position and bitmaps.
+        {CallId::RasterPos4f, "glRasterPos4f", {P::Float, P::Float, P::Float, P::Float}},
+        {CallId::Bitmap, "glBitmap", {P::Int, P::Int, P::Float, P::Float, P::Float, P::Float, P::Bytes}},
+        {CallId::PixelStorei, "glPixelStorei", {P::Enum, P::Int}},
     };
     return table;
 }
@@ -146,6 +150,8 @@ constexpr EnumName kEnums[] = {
     {GL_CLIP_PLANE0, "GL_CLIP_PLANE0"}, {GL_CLIP_PLANE1, "GL_CLIP_PLANE1"}, {GL_CLIP_PLANE2, "GL_CLIP_PLANE2"},
     {GL_CLIP_PLANE3, "GL_CLIP_PLANE3"}, {GL_CLIP_PLANE4, "GL_CLIP_PLANE4"}, {GL_CLIP_PLANE5, "GL_CLIP_PLANE5"},
     {GL_CLIP_PLANE0 + 6, "GL_CLIP_PLANE6"}, {GL_CLIP_PLANE0 + 7, "GL_CLIP_PLANE7"},
+    // Issue 17: raster position and bitmaps (glPixelStorei's pname).
+    {GL_UNPACK_ALIGNMENT, "GL_UNPACK_ALIGNMENT"},
 };
 
 // Names the parser reads beyond kEnums (values with several names, and GL_TRUE/GL_FALSE for GLint arguments).
@@ -285,6 +291,13 @@ void put_arg(std::string& out, CallId call, std::size_t index, Param param, cons
         return;
     }
     case Param::IntsOrNull: {
+        out += '[';
+        const auto& v = std::get<std::vector<std::int64_t>>(arg);
+        for (std::size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + std::to_string(v[i]);
+        out += ']';
+        return;
+    }
+    case Param::Bytes: { // issue 17: glBitmap's rows
         out += '[';
         const auto& v = std::get<std::vector<std::int64_t>>(arg);
         for (std::size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + std::to_string(v[i]);
@@ -695,6 +708,18 @@ class StreamParser {
                              ints[k], "GLint"))
                     return false;
             out = std::move(ints);
+            return true;
+        }
+        case Param::Bytes: { // issue 17: glBitmap's rows, at most 4096 bytes
+            if (!v.is(json::Type::Array) || v.items.size() > 4096) {
+                fail(v.loc.column, "argument " + quoted(v) + " is not an array of at most 4096 bytes; expected one (" +
+                                       std::string(info.name) + " takes const GLubyte*)");
+                return false;
+            }
+            std::vector<std::int64_t> bytes(v.items.size());
+            for (std::size_t k = 0; k < bytes.size(); ++k)
+                if (!integer(v.items[k], 0, 255, bytes[k], "GLubyte")) return false;
+            out = std::move(bytes);
             return true;
         }
         case Param::Doubles: { // issue 17: glClipPlane's equation, exactly 4

@@ -277,6 +277,7 @@ class CWriter {
         case Param::Floats:
         case Param::Strings:
         case Param::IntsOrNull:
+        case Param::Bytes:
         case Param::Doubles: return "v"; // declared by statement()
         }
         return "0";
@@ -290,7 +291,14 @@ class CWriter {
         std::vector<std::string> args;
         for (std::size_t k = 0; k < c.args.size(); ++k) {
             const Param p = info.params[k];
-            if (p == Param::Doubles) { // issue 17
+            if (p == Param::Bytes) { // issue 17: glBitmap's rows
+                const auto& v = std::get<std::vector<std::int64_t>>(c.args[k]);
+                decl += "static const GLubyte b[" + std::to_string(std::max<std::size_t>(v.size(), 1)) + "] = {";
+                for (std::size_t i = 0; i < v.size(); ++i) decl += (i ? ", " : "") + std::to_string(v[i]);
+                if (v.empty()) decl += "0";
+                decl += "}; ";
+                args.push_back("b");
+            } else if (p == Param::Doubles) { // issue 17
                 const auto& v = std::get<std::vector<double>>(c.args[k]);
                 decl += "static const GLdouble v[4] = {";
                 for (std::size_t i = 0; i < v.size(); ++i) decl += (i ? ", " : "") + c_double(v[i]);

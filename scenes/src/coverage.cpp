@@ -117,7 +117,9 @@ void light_rows(const Emit& emit, int index, const scene::Light* l) {
 const char* const kStatedCalls[] = {"glEnable", "glDisable", "glShadeModel", "glLightf", "glLightfv", "glLightModelf",
                                     "glLightModelfv", "glLightModeli", "glMaterialf", "glMaterialfv", "glColorMaterial",
                                     "glColor4f", "glNormal3f", "glNewList", "glEndList", "glCallList", "glPushAttrib",
-                                    "glPopAttrib"};
+                                    "glPopAttrib",
+                                    // Issue 17: raster position and bitmaps.
+                                    "glRasterPos4f", "glBitmap"};
 const char* const kCallPlaces[] = {"before the objects", "between objects", "inside glBegin/glEnd",
                                    "in a display list (GL_COMPILE)", "in a display list (GL_COMPILE_AND_EXECUTE)",
                                    "between glPushAttrib and glPopAttrib"};

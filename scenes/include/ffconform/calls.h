@@ -72,6 +72,8 @@ enum class CallId : std::uint8_t {
     ClipPlane,
     // Issue 17: scissor.
     Scissor,
+    // Issue 17: raster position and bitmaps.
+    RasterPos4f, Bitmap, PixelStorei,
     Count
 };
 
@@ -92,7 +94,9 @@ enum class Param : std::uint8_t {
     Strings,   // const char* const*: an array of strings
     IntsOrNull, // const GLint*: an array of integers, or null
     // Issue 17.
-    Doubles    // const GLdouble*: an array of doubles (glClipPlane's 4)
+    Doubles,   // const GLdouble*: an array of doubles (glClipPlane's 4)
+    // Issue 17: raster position and bitmaps.
+    Bytes      // const GLubyte*: an array of integers 0..255 (glBitmap's rows)
 };
 
 struct CallInfo {
@@ -107,6 +111,13 @@ inline bool is_gl20_call(CallId id) { return id >= CallId::CreateShader && id <=
 // glMap2f's points: the floats its strides and orders reach, or 0 where they are not a legal map.
 std::size_t map2_point_floats(std::int64_t target, std::int64_t ustride, std::int64_t uorder, std::int64_t vstride,
                               std::int64_t vorder);
+// Issue 17: the bytes glBitmap reads for a width x height bitmap at an unpack alignment (rows of ceil(width / 8)
+// bytes, padded to the alignment); 0 for a negative size.
+inline std::size_t bitmap_bytes(std::int64_t width, std::int64_t height, std::int64_t alignment) {
+    if (width <= 0 || height <= 0 || alignment <= 0) return 0;
+    const std::int64_t row = (width + 7) / 8, a = alignment;
+    return static_cast<std::size_t>((row + a - 1) / a * a * height);
+}
 // nullptr when the stream format has no call of that name.
 const CallInfo* find_call(std::string_view name);
 

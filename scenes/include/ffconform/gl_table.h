@@ -77,6 +77,11 @@ struct GlTable {
     void (*ClipPlane)(GLenum plane, const GLdouble* equation) = nullptr;
     // Issue 17: scissor.
     void (*Scissor)(GLint x, GLint y, GLsizei width, GLsizei height) = nullptr;
+    // Issue 17: raster position and bitmaps.
+    void (*RasterPos4f)(GLfloat x, GLfloat y, GLfloat z, GLfloat w) = nullptr;
+    void (*Bitmap)(GLsizei width, GLsizei height, GLfloat xorig, GLfloat yorig, GLfloat xmove, GLfloat ymove,
+                   const GLubyte* bitmap) = nullptr;
+    void (*PixelStorei)(GLenum pname, GLint param) = nullptr;
 };
 
 // Names of every entry above, in declaration order, as GL exports them ("glEnable", ...).
@@ -99,6 +104,8 @@ inline constexpr const char* kGlTableNames[] = {
     "glClipPlane",
     // Issue 17: scissor.
     "glScissor",
+    // Issue 17: raster position and bitmaps.
+    "glRasterPos4f", "glBitmap", "glPixelStorei",
 };
 
 // The table viewed as an array of untyped slots, in the order of kGlTableNames.
