@@ -32,7 +32,11 @@ std::vector<Case> default_suite() {
             const bool triangles = std::all_of(c.scene->objects.begin(), c.scene->objects.end(), [](const auto& o) {
                 return o.primitive == scene::Primitive::Triangles;
             });
-            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor) cases.push_back(std::move(c));
+            // Issue 17: nor bitmaps (glBitmap in the calls), which explain does not trace.
+            const bool bitmaps = std::any_of(c.scene->calls.begin(), c.scene->calls.end(),
+                                             [](const auto& call) { return call.call == "glBitmap"; });
+            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor && !bitmaps)
+                cases.push_back(std::move(c));
         }
     }
     return cases;
@@ -120,6 +124,9 @@ std::array<float, 4> profile_point_color(const ffshim::VertexState& state, const
 // triangle render apply user clip planes or a scissor box (issue 17) yet.
 bool has_evaluated_object(const ffc::scene::Scene& s) {
     if (!s.clip_planes.empty() || s.scissor) return true;
+    // Issue 17: bitmaps (glBitmap in the scene's calls) are pixels explain does not trace.
+    for (const auto& call : s.calls)
+        if (call.call == "glBitmap") return true;
     for (const auto& o : s.objects)
         if (o.type == ffc::scene::ObjectType::BezierPatch) return true;
     return false;

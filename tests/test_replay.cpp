@@ -153,6 +153,15 @@ ffc::GlTable recorder() {
         log("glScissor(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(w) + ", " +
             std::to_string(h) + ")");
     };
+    // Issue 17: raster position and bitmaps.
+    t.RasterPos4f = [](GLfloat x, GLfloat y, GLfloat z, GLfloat w) {
+        log("glRasterPos4f(" + num(x) + ", " + num(y) + ", " + num(z) + ", " + num(w) + ")");
+    };
+    t.Bitmap = [](GLsizei w, GLsizei h, GLfloat xo, GLfloat yo, GLfloat xm, GLfloat ym, const GLubyte*) {
+        log("glBitmap(" + std::to_string(w) + ", " + std::to_string(h) + ", " + num(xo) + ", " + num(yo) + ", " +
+            num(xm) + ", " + num(ym) + ")");
+    };
+    t.PixelStorei = [](GLenum p, GLint v) { log("glPixelStorei(" + std::to_string(p) + ", " + std::to_string(v) + ")"); };
     return t;
 }
 
