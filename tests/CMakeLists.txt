@@ -559,3 +559,8 @@ foreach(t IN ITEMS test_shim_fragops test_shim_fragops_softpipe)
 endforeach()
 # glPushAttrib/glPopAttrib of every attribute group: what each restores, on the shim against Mesa in process.
 ffconform_add_test_program(test_shim_attrib SOURCES test_shim_attrib.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
+# Issue 17, raster position, bitmaps and pixel rectangles: the shim against each Mesa driver in process, bit for bit.
+foreach(t IN ITEMS test_shim_rasterpos test_shim_rasterpos_softpipe)
+  ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
+  add_dependencies(${t} ffshim_osmesa)
+endforeach()
