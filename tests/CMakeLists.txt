@@ -557,3 +557,12 @@ foreach(t IN ITEMS test_shim_fragops test_shim_fragops_softpipe)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
+# Issue 17, fog: the shim against each Mesa driver in process, bit for bit; llvmpipe also without FMA.
+foreach(t IN ITEMS test_shim_fog test_shim_fog_softpipe)
+  ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
+  add_dependencies(${t} ffshim_osmesa)
+endforeach()
+add_test(NAME "test_shim_fog: fog matches llvmpipe without FMA (GALLIUM_OVERRIDE_CPU_CAPS=sse4.1)"
+  COMMAND test_shim_fog)
+set_tests_properties("test_shim_fog: fog matches llvmpipe without FMA (GALLIUM_OVERRIDE_CPU_CAPS=sse4.1)"
+  PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=sse4.1")

@@ -172,6 +172,10 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
         case CallId::ClipPlane: gl.ClipPlane(a.e(0), a.dv(1)); break;
         // Issue 17: scissor.
         case CallId::Scissor: gl.Scissor(a.n(0), a.n(1), a.n(2), a.n(3)); break;
+        // Issue 17: fog.
+        case CallId::Fogf: gl.Fogf(a.e(0), a.f(1)); break;
+        case CallId::Fogfv: gl.Fogfv(a.e(0), a.fv(1)); break;
+        case CallId::Fogi: gl.Fogi(a.e(0), a.n(1)); break;
         case CallId::Count: break;
         }
         if (call.id == CallId::Begin) inside_begin = true;

@@ -150,6 +150,10 @@ const GlTable& recording_gl() {
         };
         // Issue 17: scissor.
         t.Scissor = [](GLint x, GLint y, GLsizei w, GLsizei h) { A::add(CallId::Scissor, {I(x), I(y), I(w), I(h)}); };
+        // Issue 17: fog.
+        t.Fogf = [](GLenum pname, GLfloat v) { A::add(CallId::Fogf, {I(pname), F(v)}); };
+        t.Fogfv = [](GLenum pname, const GLfloat* v) { A::add(CallId::Fogfv, {I(pname), Fs(v, pname == GL_FOG_COLOR ? 4 : 1)}); };
+        t.Fogi = [](GLenum pname, GLint v) { A::add(CallId::Fogi, {I(pname), I(v)}); };
         return t;
     }();
     return table;

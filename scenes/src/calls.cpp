@@ -89,6 +89,10 @@ const std::vector<CallInfo>& infos() {
         {CallId::ClipPlane, "glClipPlane", {P::Enum, P::Doubles}},
         // Issue 17: scissor.
         {CallId::Scissor, "glScissor", {P::Int, P::Int, P::Int, P::Int}},
+        // Issue 17: fog.
+        {CallId::Fogf, "glFogf", {P::Enum, P::Float}},
+        {CallId::Fogfv, "glFogfv", {P::Enum, P::Floats}},
+        {CallId::Fogi, "glFogi", {P::Enum, P::Int}},
     };
     return table;
 }
@@ -146,6 +150,11 @@ constexpr EnumName kEnums[] = {
     {GL_CLIP_PLANE0, "GL_CLIP_PLANE0"}, {GL_CLIP_PLANE1, "GL_CLIP_PLANE1"}, {GL_CLIP_PLANE2, "GL_CLIP_PLANE2"},
     {GL_CLIP_PLANE3, "GL_CLIP_PLANE3"}, {GL_CLIP_PLANE4, "GL_CLIP_PLANE4"}, {GL_CLIP_PLANE5, "GL_CLIP_PLANE5"},
     {GL_CLIP_PLANE0 + 6, "GL_CLIP_PLANE6"}, {GL_CLIP_PLANE0 + 7, "GL_CLIP_PLANE7"},
+    // Issue 17: fog's parameters, modes and coordinate sources.
+    {GL_FOG_MODE, "GL_FOG_MODE"}, {GL_FOG_DENSITY, "GL_FOG_DENSITY"}, {GL_FOG_START, "GL_FOG_START"},
+    {GL_FOG_END, "GL_FOG_END"}, {GL_FOG_COLOR, "GL_FOG_COLOR"}, {GL_FOG_INDEX, "GL_FOG_INDEX"},
+    {GL_FOG_COORD_SRC, "GL_FOG_COORD_SRC"}, {GL_LINEAR, "GL_LINEAR"}, {GL_EXP, "GL_EXP"}, {GL_EXP2, "GL_EXP2"},
+    {GL_FOG_COORD, "GL_FOG_COORD"}, {GL_FRAGMENT_DEPTH, "GL_FRAGMENT_DEPTH"},
 };
 
 // Names the parser reads beyond kEnums (values with several names, and GL_TRUE/GL_FALSE for GLint arguments).
@@ -166,6 +175,8 @@ constexpr EnumName kAttribBits[] = {
     {GL_POLYGON_BIT, "GL_POLYGON_BIT"}, {GL_LIGHTING_BIT, "GL_LIGHTING_BIT"}, {GL_DEPTH_BUFFER_BIT, "GL_DEPTH_BUFFER_BIT"},
     {GL_ENABLE_BIT, "GL_ENABLE_BIT"}, {GL_TRANSFORM_BIT, "GL_TRANSFORM_BIT"}, {GL_COLOR_BUFFER_BIT, "GL_COLOR_BUFFER_BIT"},
     {GL_STENCIL_BUFFER_BIT, "GL_STENCIL_BUFFER_BIT"}, {GL_VIEWPORT_BIT, "GL_VIEWPORT_BIT"},
+    // Issue 17: fog.
+    {GL_FOG_BIT, "GL_FOG_BIT"},
 };
 
 // The bits a bitfield argument of `call` is written with.
@@ -591,6 +602,14 @@ class StreamParser {
             switch (pname) {
             case GL_LIGHT_MODEL_AMBIENT: return 4;
             case GL_LIGHT_MODEL_LOCAL_VIEWER: case GL_LIGHT_MODEL_TWO_SIDE: case GL_LIGHT_MODEL_COLOR_CONTROL: return 1;
+            default: return 0;
+            }
+        // Issue 17: fog.
+        case CallId::Fogfv:
+            switch (pname) {
+            case GL_FOG_COLOR: return 4;
+            case GL_FOG_MODE: case GL_FOG_DENSITY: case GL_FOG_START: case GL_FOG_END: case GL_FOG_INDEX:
+            case GL_FOG_COORD_SRC: return 1;
             default: return 0;
             }
         default: return 0;

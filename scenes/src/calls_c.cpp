@@ -268,6 +268,10 @@ class CWriter {
         case Param::Int: {
             const auto v = std::get<std::int64_t>(a);
             if (c.id == CallId::LightModeli && k == 1 && !enum_name(v).empty() && v > 1) return enum_name(v);
+            // Issue 17: glFogi's mode and coordinate source by name.
+            if (c.id == CallId::Fogi && k == 1 && !enum_name(v).empty() && v > 1 &&
+                (std::get<std::int64_t>(c.args[0]) == GL_FOG_MODE || std::get<std::int64_t>(c.args[0]) == GL_FOG_COORD_SRC))
+                return enum_name(v);
             return c_int(v);
         }
         case Param::UInt: return std::to_string(std::get<std::int64_t>(a)) + "u";

@@ -7,9 +7,12 @@ add_library(ffshim_raster STATIC
   src/rs_fast_avx512.cpp
   src/rs_softpipe.cpp
   src/rs_lines.cpp
-  src/rs_fragment.cpp)
+  src/rs_fragment.cpp
+  src/rs_fog.cpp)
 target_include_directories(ffshim_raster PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ffshim_raster PUBLIC ffshim_state)
+# Issue 17, fog: gallivm's exp2 (light_math).
+target_link_libraries(ffshim_raster PRIVATE ffshim_light)
 target_compile_features(ffshim_raster PUBLIC cxx_std_20)
 # Mesa's float operation order is reproduced literally: no contraction, FMA only via std::fma.
 target_compile_options(ffshim_raster PRIVATE -ffp-contract=off)

@@ -77,6 +77,10 @@ struct GlTable {
     void (*ClipPlane)(GLenum plane, const GLdouble* equation) = nullptr;
     // Issue 17: scissor.
     void (*Scissor)(GLint x, GLint y, GLsizei width, GLsizei height) = nullptr;
+    // Issue 17: fog.
+    void (*Fogf)(GLenum pname, GLfloat param) = nullptr;
+    void (*Fogfv)(GLenum pname, const GLfloat* params) = nullptr;
+    void (*Fogi)(GLenum pname, GLint param) = nullptr;
 };
 
 // Names of every entry above, in declaration order, as GL exports them ("glEnable", ...).
@@ -99,6 +103,8 @@ inline constexpr const char* kGlTableNames[] = {
     "glClipPlane",
     // Issue 17: scissor.
     "glScissor",
+    // Issue 17: fog.
+    "glFogf", "glFogfv", "glFogi",
 };
 
 // The table viewed as an array of untyped slots, in the order of kGlTableNames.

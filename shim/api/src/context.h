@@ -55,6 +55,7 @@ struct AttribState {
     ffshim::EvalAttrib eval;
     // Issue 17, fragment operations and clip planes (gl_fragops.cpp).
     ClipPlaneState clip_planes;
+    GLenum fog_hint = GL_DONT_CARE; // issue 17: glHint(GL_FOG_HINT) (GL_HINT_BIT)
 };
 
 struct AttribEntry {

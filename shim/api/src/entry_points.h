@@ -245,7 +245,12 @@
     /* Issue 17: clip planes and fragment operations (gl_fragops.cpp). */                                       \
     X(void, ClipPlane, (GLenum plane, const GLdouble* equation), (plane, equation))                           \
     X(void, GetClipPlane, (GLenum plane, GLdouble* equation), (plane, equation))                               \
-    X(void, Scissor, (GLint x, GLint y, GLsizei width, GLsizei height), (x, y, width, height))
+    X(void, Scissor, (GLint x, GLint y, GLsizei width, GLsizei height), (x, y, width, height))               \
+    /* Issue 17: fog (gl_fog.cpp). */                                                                          \
+    X(void, Fogf, (GLenum pname, GLfloat param), (pname, param))                                               \
+    X(void, Fogfv, (GLenum pname, const GLfloat* params), (pname, params))                                     \
+    X(void, Fogi, (GLenum pname, GLint param), (pname, param))                                                 \
+    X(void, Fogiv, (GLenum pname, const GLint* params), (pname, params))
 
 #define FFSHIM_DECLARE_GL(ret, name, params, args) ret name params;
 

@@ -235,6 +235,24 @@ void configure_vertex_stage(osmesa_context* c) {
     }
 }
 
+// Issue 17: the fog coordinates of n vertices the vertex stage transformed (nothing where fog is off). Mesa's
+// program takes the eye z from its eye position where lighting computed one: a positional light or a local viewer.
+void fog_vertices(osmesa_context* c, const VertexIn* in, VertexOut* out, std::size_t n) {
+    const Fog& fog = c->st.raster.fog;
+    if (!fog.enabled) [[likely]] return;
+    if (fog.coord_src != GL_FRAGMENT_DEPTH) { // glFogCoord is not implemented: the current fog coordinate, 0
+        for (std::size_t i = 0; i < n; ++i) out[i].fog = 0.0f;
+        return;
+    }
+    const LightingState& ls = c->st.lighting;
+    bool eye_position = false;
+    if (ls.enabled && !c->per_pixel_lighting) {
+        eye_position = ls.model.local_viewer;
+        for (const Light& l : ls.lights) eye_position = eye_position || (l.enabled && l.position_eye.w != 0.0f);
+    }
+    fog_coordinates(c->vertex_state.modelview, eye_position, c->arithmetic, {in, n}, {out, n});
+}
+
 RasterState raster_state(osmesa_context* c) {
     RasterState rs = c->st.raster;
     rs.flat = c->st.shade_model == GL_FLAT;
@@ -260,6 +278,7 @@ void draw_distinct(osmesa_context* c, GLenum mode) {
     const RasterState rs = raster_state(c);
     c->vertex_out.resize(c->distinct.vertices.size());
     c->vertex_stage.run(c->distinct.vertices.data(), c->vertex_out.data(), c->distinct.vertices.size());
+    fog_vertices(c, c->distinct.vertices.data(), c->vertex_out.data(), c->distinct.vertices.size());
     ffshim::draw(c->fb, mode, c->vertex_out, c->distinct.elements, rs, c->arithmetic, c->draw_scratch);
 }
 
@@ -290,6 +309,7 @@ void draw_vertices(osmesa_context* c, GLenum mode, const std::vector<VertexIn>& 
                 c->draw_observer(c->draw_observer_user, c->vertex_state, mode, vertices.data() + first, count);
             c->vertex_out.resize(count);
             c->vertex_stage.run(vertices.data() + first, c->vertex_out.data(), count);
+            fog_vertices(c, vertices.data() + first, c->vertex_out.data(), count);
             ffshim::draw(c->fb, mode, c->vertex_out, rs, c->arithmetic, c->draw_scratch);
         }
     }
@@ -320,6 +340,7 @@ void draw_runs(osmesa_context* c, GLenum mode, const VertexIn* v, std::size_t n,
         c->vertex_dirty = true;
         configure_vertex_stage(c);
         c->vertex_stage.run(v + first, c->vertex_out.data() + first, last - first);
+        fog_vertices(c, v + first, c->vertex_out.data() + first, last - first);
     }
     l.front = front;
     l.back = back;

@@ -27,6 +27,8 @@ bool* cap_flag(osmesa_context* c, GLenum cap) {
     if (cap >= GL_CLIP_PLANE0 && cap < GL_CLIP_PLANE0 + kMaxUserClipPlanes) return &s.clip_planes.enabled[cap - GL_CLIP_PLANE0];
     // Issue 17: the scissor test.
     if (cap == GL_SCISSOR_TEST) return &s.raster.scissor.enabled;
+    // Issue 17: fog.
+    if (cap == GL_FOG) return &s.raster.fog.enabled;
     switch (cap) {
     case GL_LIGHTING: return &s.lighting.enabled;
     case GL_NORMALIZE: return &s.lighting.normalize;
@@ -140,6 +142,14 @@ void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
         d.raster.scissor = s.raster.scissor;
         d.raster.scissor.enabled = enabled;
     }
+    // Issue 17, fog: GL_ENABLE_BIT and GL_FOG_BIT hold the enable, GL_FOG_BIT the rest (attrib.c), GL_HINT_BIT the hint.
+    if (mask & (GL_ENABLE_BIT | GL_FOG_BIT)) d.raster.fog.enabled = s.raster.fog.enabled;
+    if (mask & GL_FOG_BIT) {
+        const bool enabled = d.raster.fog.enabled;
+        d.raster.fog = s.raster.fog;
+        d.raster.fog.enabled = enabled;
+    }
+    if (mask & GL_HINT_BIT) d.fog_hint = s.fog_hint;
     c->vertex_dirty = true;
 }
 
@@ -270,6 +280,18 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
     case GL_SCISSOR_BOX:
         v = {double(s.raster.scissor.x), double(s.raster.scissor.y), double(s.raster.scissor.width),
              double(s.raster.scissor.height)};
+        return true;
+    // Issue 17: fog.
+    case GL_FOG_MODE: v = {double(s.raster.fog.mode)}; return true;
+    case GL_FOG_DENSITY: kind = Kind::floating; v = {s.raster.fog.density}; return true;
+    case GL_FOG_START: kind = Kind::floating; v = {s.raster.fog.start}; return true;
+    case GL_FOG_END: kind = Kind::floating; v = {s.raster.fog.end}; return true;
+    case GL_FOG_INDEX: kind = Kind::floating; v = {s.raster.fog.index}; return true;
+    case GL_FOG_COORD_SRC: v = {double(s.raster.fog.coord_src)}; return true;
+    case GL_FOG_HINT: v = {double(s.fog_hint)}; return true;
+    case GL_FOG_COLOR: // the clamped colour where fragment colours are clamped (an RGBA8 buffer), as Mesa's get
+        kind = Kind::color;
+        for (float x : s.raster.fog.color) v.push_back(float_fb ? x : std::clamp(x, 0.0f, 1.0f));
         return true;
     default:
         if (eval_query(c, pname, v)) return kind = Kind::floating, true; // evaluators (gl_eval.cpp)
@@ -445,7 +467,8 @@ void Hint(GLenum target, GLenum mode) {
     if (mode != GL_FASTEST && mode != GL_NICEST && mode != GL_DONT_CARE) FF_ERROR(GL_INVALID_ENUM);
     switch (target) {
     case GL_PERSPECTIVE_CORRECTION_HINT: case GL_POINT_SMOOTH_HINT: case GL_LINE_SMOOTH_HINT:
-    case GL_POLYGON_SMOOTH_HINT: case GL_FOG_HINT: return; // accepted; llvmpipe ignores them
+    case GL_POLYGON_SMOOTH_HINT: return; // accepted; llvmpipe ignores them
+    case GL_FOG_HINT: c->st.fog_hint = mode; return; // issue 17: kept for glGet; changes nothing drawn (measured)
     default: FF_ERROR(GL_INVALID_ENUM);
     }
 }

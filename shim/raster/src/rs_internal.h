@@ -21,6 +21,7 @@ struct ClipVertex {
     unsigned clipmask = 0;       // draw's bits: 0 x>w, 1 x<-w, 2 y>w, 3 y<-w, 4 z<-w, 5 z>w
     // Per-pixel lighting's varyings (RasterState::fragment set): eye position xyz, eye normal xyz, colour rgba.
     float varying[kVaryings]{};
+    float fog = 0.0f; // issue 17: the fog coordinate (VertexOut::fog)
 };
 
 // The varyings in a fragment's interpolated form.
@@ -73,6 +74,25 @@ FragmentOps fragment_ops(Framebuffer& fb, const RasterState& st);
 struct FastTriangle;
 using FastLoop = void (*)(const FragmentOps& ops, const FastTriangle& t);
 
+// Issue 17: fog as one draw computes it (rs_fog.cpp): resolved from RasterState::fog once per draw.
+struct FogProgram {
+    bool enabled = false;
+    GLenum mode = GL_EXP;
+    Profile profile = Profile::llvmpipe;
+    bool fma = false;       // llvmpipe: exp2's polynomial fused
+    // Mesa's STATE_FOG_PARAMS_OPTIMIZED (prog_statevars.c): -1/(end - start) (1 where end == start),
+    // end/(end - start), density/ln 2, density/sqrt(ln 2).
+    float params[4] = {0, 0, 0, 0};
+    float start = 0, end = 1, density = 1; // shim:spec's formula
+    float color[3] = {0, 0, 0};            // STATE_FOG_COLOR: clamped to [0, 1] (for every buffer: measured)
+};
+
+FogProgram fog_program(const Fog& fog, const Arithmetic& arithmetic, ColorFormat format);
+
+// Fogs n fragments: rgb[c][j] (channel c of fragment j) blended with the fog colour by the factor of fog coordinate
+// fogc[j], as the profile's fragment shader does (alpha untouched).
+void apply_fog(const FogProgram& fog, const float* fogc, int n, float* const* rgb);
+
 struct DrawContext;
 // A triangle setup (v2 the provoking vertex): llvmpipe's, softpipe's or shim:fast's, chosen once per draw.
 using SetupTriangle = void (*)(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1,
@@ -91,6 +111,7 @@ struct DrawContext {
     SetupTriangle setup = nullptr; // setup_for(*this): the draw's triangle setup
     // Feedback only: the primary colours left in Mesa's clip stage's temporary vertices (FeedbackClipSlots).
     FeedbackClipSlots* clip_slots = nullptr;
+    FogProgram fog{}; // issue 17: fog_program(state.fog, ...), once per draw
 };
 
 // shim:fast's pixel loop for the draw's state (rs_fast.cpp): its profile, no fragment shader, FMA and AVX2 on the

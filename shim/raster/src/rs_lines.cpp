@@ -441,6 +441,7 @@ void wide_line_softpipe(const DrawContext& dc, const ClipVertex& l0, const ClipV
     st.two_side = false;
     DrawContext tri{dc.fb, st, dc.arithmetic, dc.xform, dc.softpipe, dc.clip_x0, dc.clip_y0, dc.clip_x1, dc.clip_y1,
                     dc.ops};
+    tri.fog = dc.fog; // issue 17
     setup_triangle_softpipe(tri, v0, v2, v3);
     setup_triangle_softpipe(tri, v0, v3, v1);
 }

@@ -166,7 +166,7 @@ template <bool Fused, int Simd>
     std::uint32_t* z24 = o.z24;
     auto& col = o.col;
     auto& u8 = o.u8;
-    const bool smooth = !fragment && !t.flatshade;
+    const bool smooth = !fragment && !t.flatshade && !dc.fog.enabled; // fogged colours: the scalar path below
     if constexpr (Simd == 2) smooth_span_avx2(t, x0, n, fy, smooth, ops.rgba8, o);
     if constexpr (Simd == 1) smooth_span_sse2(t, x0, n, fy, smooth, ops.rgba8, o);
     const bool converted = Simd != 0 && smooth; // col (and u8 for rgba8) are done
@@ -210,6 +210,13 @@ template <bool Fused, int Simd>
         }
     }
 
+    // Issue 17: fog, on the final fragment colour (before any later fragment operation); rs_fog.cpp.
+    if (dc.fog.enabled) [[unlikely]] {
+        float fogc[kChunk];
+        for (int j = 0; j < n; ++j) fogc[j] = eval<Fused>(t.cf, fx[j], fy) * (1.0f / eval<Fused>(t.cw, fx[j], fy));
+        float* const rgb[3] = {col[0], col[1], col[2]};
+        apply_fog(dc.fog, fogc, n, rgb);
+    }
     if (ops.rgba8 && !converted)
         for (int ch = 0; ch < 4; ++ch)
             for (int j = 0; j < n; ++j) u8[ch][j] = unorm8_llvmpipe(col[ch][j]);
@@ -398,8 +405,8 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
 
     const bool fused = dc.arithmetic.fma && dc.arithmetic.profile != Profile::softpipe;
     // shim:fast trades perspective-correct colours for a plane per colour (its AVX2 span only).
-    t.affine =
-        dc.arithmetic.profile == Profile::fast && !dc.state.fragment && fused && dc.arithmetic.cpu.avx2_fma();
+    t.affine = dc.arithmetic.profile == Profile::fast && !dc.state.fragment && !dc.fog.enabled && fused &&
+               dc.arithmetic.cpu.avx2_fma();
     t.cz = s.linear(v0->win.z, v1->win.z, v2->win.z);
     if (!t.affine) t.cw = s.linear(v0->win.w, v1->win.w, v2->win.w);
 
@@ -432,6 +439,9 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
     if (dc.state.fragment)
         for (int k = 0; k < kVaryings; ++k)
             t.cv[k] = s.linear(v0->varying[k] * v0->win.w, v1->varying[k] * v1->win.w, v2->varying[k] * v2->win.w);
+
+    // Issue 17: the fog coordinate, perspective-correct like the colours (emit_perspective_coef).
+    if (dc.fog.enabled) t.cf = s.linear(v0->fog * v0->win.w, v1->fog * v1->win.w, v2->fog * v2->win.w);
 
     if (!fused)
         rasterize_unfused(dc, t);

@@ -37,6 +37,7 @@ struct Triangle {
     Coef cc[2][4];
     glm::vec4 flat[2];
     Coef cv[kVaryings];
+    Coef cf; // issue 17: the fog coordinate times 1/w (DrawContext::fog enabled)
     int nsets;
     bool flatshade;
     bool front;

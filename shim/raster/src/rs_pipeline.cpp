@@ -84,6 +84,7 @@ ClipVertex clip_interp(float t, const ClipVertex& out, const ClipVertex& in, con
     for (int f = 0; f < 2; ++f)
         for (int w = 0; w < 2; ++w) v.color[f][w] = lerp(out.color[f][w], in.color[f][w]);
     for (int k = 0; k < kVaryings; ++k) v.varying[k] = out.varying[k] + t * (in.varying[k] - out.varying[k]);
+    v.fog = out.fog + t * (in.fog - out.fog); // issue 17
     v.clipmask = 0;
     return v;
 }
@@ -324,6 +325,7 @@ struct LineDraw {
                     for (int w = 0; w < 2; ++w)
                         for (int k = 0; k < 4; ++k) v.color[f][w][k] = mix(a.color[f][w][k], b.color[f][w][k]);
                 for (int k = 0; k < kVaryings; ++k) v.varying[k] = mix(a.varying[k], b.varying[k]);
+                v.fog = mix(a.fog, b.fog); // issue 17
                 return v;
             };
             const ClipVertex s = t0 > 0.0f ? lerp(t0) : a;
@@ -374,6 +376,7 @@ template <bool Fused>
         for (int f = 0; f < 2; ++f)
             for (int w = 0; w < 2; ++w) v[i].color[f][w] = vertices[i].color[f][w];
         v[i].clipmask = compute_clipmask(vertices[i].clip);
+        v[i].fog = vertices[i].fog; // issue 17
         if (varyings) {
             const VertexOut& vo = vertices[i];
             const float var[kVaryings] = {vo.eye_position.x, vo.eye_position.y, vo.eye_position.z,
@@ -439,6 +442,7 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
         dc.clip_y1 = static_cast<int>(std::min<long long>(dc.clip_y1, static_cast<long long>(fb.height()) - sc.y));
         if (dc.clip_x1 <= dc.clip_x0 || dc.clip_y1 <= dc.clip_y0) return;
     }
+    dc.fog = fog_program(state.fog, arithmetic, fb.format()); // issue 17
     dc.fast_loop = fast_loop_for(dc);
     // The setup, once per draw (as lp_setup_choose_triangle), not per triangle.
     dc.setup = softpipe ? &setup_triangle_softpipe : dc.fast_loop ? &setup_triangle_fast : &setup_triangle_llvmpipe;

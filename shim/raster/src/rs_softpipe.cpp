@@ -166,6 +166,11 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
             cv[k] = linear_coef(t, t.vmin->varying[k] * t.vmin->win.w, t.vmid->varying[k] * t.vmid->win.w,
                                 t.vmax->varying[k] * t.vmax->win.w);
 
+    // Issue 17: the fog coordinate, perspective-correct like the colours (tri_persp_coeff).
+    Coef cf{};
+    if (dc.fog.enabled)
+        cf = linear_coef(t, t.vmin->fog * t.vmin->win.w, t.vmid->fog * t.vmid->win.w, t.vmax->fog * t.vmax->win.w);
+
     // Edges (setup_tri_edges): x shifted by +offset, y by -offset.
     const float vmin_x = t.vmin->win.x + kPixelOffset, vmid_x = t.vmid->win.x + kPixelOffset;
     const float vmin_y = t.vmin->win.y - kPixelOffset, vmid_y = t.vmid->win.y - kPixelOffset;
@@ -204,13 +209,19 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
             out.g = out.g + color[1].g;
             out.b = out.b + color[1].b;
         }
+        // Issue 17: fog, on the fragment shader's final colour (rs_fog.cpp).
+        if (dc.fog.enabled) [[unlikely]] {
+            const float fogc = at(cf) / at(cw);
+            float* const rgb[3] = {&out.r, &out.g, &out.b};
+            apply_fog(dc.fog, &fogc, 1, rgb);
+        }
         // convert_quad_depth: (unsigned)(z * (2^24 - 1)), truncating.
         float zs = at(cz) * 16777215.0f;
         zs = std::clamp(zs, 0.0f, 16777215.0f);
         write_fragment(dc, x, y, static_cast<std::uint32_t>(zs), out);
     };
 
-    const bool smooth = !fragment && !flatshade;
+    const bool smooth = !fragment && !flatshade && !dc.fog.enabled;
     auto shade_smooth = [&](int x0, int n, int y) {
         SpanOut o;
         const FragmentOps& ops = dc.ops;

@@ -122,6 +122,17 @@ struct Scissor {
     int x = 0, y = 0, width = 0, height = 0; // window pixels, y up; width, height >= 0
 };
 
+// Issue 17: fog (glFog, GL_FOG), as set; rs_fog.cpp derives what a draw computes from it (docs/mesa-facts.md, "Fog").
+struct Fog {
+    bool enabled = false;                  // GL_FOG
+    GLenum mode = GL_EXP;                  // GL_FOG_MODE: GL_LINEAR, GL_EXP, GL_EXP2
+    float density = 1.0f;                  // GL_FOG_DENSITY, >= 0
+    float start = 0.0f, end = 1.0f;        // GL_FOG_START, GL_FOG_END (eye-space distances)
+    float color[4] = {0, 0, 0, 0};         // GL_FOG_COLOR as given (Mesa's ColorUnclamped)
+    GLenum coord_src = GL_FRAGMENT_DEPTH;  // GL_FOG_COORD_SRC (only GL_FRAGMENT_DEPTH is drawn)
+    float index = 0.0f;                    // GL_FOG_INDEX (colour-index mode: kept, never used)
+};
+
 // Everything the raster stage reads for one draw.
 struct RasterState {
     Viewport viewport;
@@ -153,6 +164,8 @@ struct RasterState {
     // Issue 17: the scissor test (GL_SCISSOR_TEST, glScissor's box in window pixels, y up). Draws and clears touch
     // only the pixels inside the box (and the framebuffer).
     Scissor scissor;
+    // Issue 17: fog. Each vertex's fog coordinate is VertexOut::fog (fog_coordinates below).
+    Fog fog;
 };
 
 struct ClearValues {
@@ -246,6 +259,13 @@ struct FeedbackClipSlots {
 // fb gives the window's size (nothing is drawn into it).
 void feedback(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std::span<const glm::vec4> texcoords,
               const RasterState& state, const Arithmetic& arithmetic, FeedbackClipSlots& slots, FeedbackSink& sink);
+
+// Issue 17, fog: each vertex's fog coordinate (VertexOut::fog) as Mesa 22.3's fixed-function vertex program computes
+// it (ffvertex_prog.c build_fog with the default GL_EYE_PLANE_ABSOLUTE_NV distance): |eye z|, the eye z taken from the
+// whole eye position where the program computes one (eye_position: lighting with a positional light or a local
+// viewer), else from its own DP4 with the modelview's third row; each profile's operation order (rs_fog.cpp).
+void fog_coordinates(const glm::mat4& modelview, bool eye_position, const Arithmetic& arithmetic,
+                     std::span<const VertexIn> in, std::span<VertexOut> out);
 
 // Float to unorm8 as llvmpipe converts a fragment colour: saturate(round-to-nearest-even(x * 255)),
 // NaN to 0.

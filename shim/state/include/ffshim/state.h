@@ -148,6 +148,8 @@ struct VertexOut {
     glm::vec3 eye_position{0};
     glm::vec3 eye_normal{0};
     glm::vec4 vertex_color{1, 1, 1, 1};
+    // Issue 17: the fog coordinate (set by ffshim::fog_coordinates where fog is on; else unused).
+    float fog = 0.0f;
 };
 
 // One fragment's inputs to per-pixel lighting, interpolated perspective-correctly by the raster stage.
