@@ -85,6 +85,10 @@ template <bool Softpipe>
 void apply_mesa(const FogProgram& p, const float* fogc, int n, float* const* rgb) {
     for (int j = 0; j < n; ++j) {
         const float f = mesa_factor<Softpipe>(p, fogc[j]);
+        if constexpr (Softpipe) {
+            for (int ch = 0; ch < 3; ++ch) rgb[ch][j] = f * (rgb[ch][j] - p.color[ch]) + p.color[ch];
+            continue;
+        }
         const float g = 1.0f - f;
         for (int ch = 0; ch < 3; ++ch) {
             const float fogged = p.color[ch] * g;
