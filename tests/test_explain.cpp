@@ -32,7 +32,8 @@ std::vector<Case> default_suite() {
             const bool triangles = std::all_of(c.scene->objects.begin(), c.scene->objects.end(), [](const auto& o) {
                 return o.primitive == scene::Primitive::Triangles;
             });
-            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor) cases.push_back(std::move(c));
+            // Nor are fogged cases (issue 17): explain does not model fog yet.
+            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor && !c.scene->fog) cases.push_back(std::move(c));
         }
     }
     return cases;
@@ -120,6 +121,7 @@ std::array<float, 4> profile_point_color(const ffshim::VertexState& state, const
 // triangle render apply user clip planes or a scissor box (issue 17) yet.
 bool has_evaluated_object(const ffc::scene::Scene& s) {
     if (!s.clip_planes.empty() || s.scissor) return true;
+    if (s.fog) return true; // issue 17: nor fog
     for (const auto& o : s.objects)
         if (o.type == ffc::scene::ObjectType::BezierPatch) return true;
     return false;

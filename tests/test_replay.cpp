@@ -153,6 +153,12 @@ ffc::GlTable recorder() {
         log("glScissor(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(w) + ", " +
             std::to_string(h) + ")");
     };
+    // Issue 17: fog.
+    t.Fogf = [](GLenum p, GLfloat v) { log("glFogf(0x" + std::to_string(p) + ", " + num(v) + ")"); };
+    t.Fogi = [](GLenum p, GLint v) { log("glFogi(0x" + std::to_string(p) + ", " + std::to_string(v) + ")"); };
+    t.Fogfv = [](GLenum p, const GLfloat* v) {
+        log("glFogfv(0x" + std::to_string(p) + ", " + num(v[0]) + " " + num(v[1]) + " " + num(v[2]) + " " + num(v[3]) + ")");
+    };
     return t;
 }
 
@@ -563,5 +569,19 @@ TEST_CASE("The scissor box is set and enabled after the clip planes, so the fram
               "glEnable(0x" + std::to_string(GL_CLIP_PLANE0) + ")",
               "glScissor(3, -2, 10, 20)",
               "glEnable(0x" + std::to_string(GL_SCISSOR_TEST) + ")",
+          });
+}
+
+TEST_CASE("Fog is set and enabled after the scissor box with every parameter stated", "[replay][fog]") {
+    CHECK(body(R"({"scissor": [0, 0, 8, 8], "fog": {"mode": "linear", "start": 2, "end": 6, "color": [0.5, 0.25, 1, 0]}})") ==
+          Calls{
+              "glScissor(0, 0, 8, 8)",
+              "glEnable(0x" + std::to_string(GL_SCISSOR_TEST) + ")",
+              "glFogi(0x" + std::to_string(GL_FOG_MODE) + ", " + std::to_string(GL_LINEAR) + ")",
+              "glFogf(0x" + std::to_string(GL_FOG_DENSITY) + ", 1)",
+              "glFogf(0x" + std::to_string(GL_FOG_START) + ", 2)",
+              "glFogf(0x" + std::to_string(GL_FOG_END) + ", 6)",
+              "glFogfv(0x" + std::to_string(GL_FOG_COLOR) + ", 0.5 0.25 1 0)",
+              "glEnable(0x" + std::to_string(GL_FOG) + ")",
           });
 }

@@ -277,13 +277,13 @@ TEST_CASE("Every validation error is exact: location, key path, bad value and wh
          "x.json:1:2: error: unknown key \"lightning\"; expected one of name, description, isolate, size, tolerance, clear_color, "
          "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
          "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep, expect, calls, "
-         "line_width, point_size, line_stipple, clip_planes, scissor; "
+         "line_width, point_size, line_stipple, clip_planes, scissor, fog; "
          "did you mean \"lighting\"?"},
         {R"({"specular_mode": "phong"})",
          "x.json:1:2: error: unknown key \"specular_mode\"; expected one of name, description, isolate, size, tolerance, clear_color, "
          "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
          "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep, expect, calls, "
-         "line_width, point_size, line_stipple, clip_planes, scissor; "
+         "line_width, point_size, line_stipple, clip_planes, scissor, fog; "
          "did you mean \"specular_model\"?"},
         {R"({"objects": [{"type": "plane", "radius": 1}]})",
          "x.json:1:32: error: objects[0]: unknown key \"radius\" for type \"plane\"; expected one of type, transform, normals, "
@@ -718,4 +718,36 @@ TEST_CASE("Clip plane errors name the plane and what is expected", "[scene][clip
     CHECK(error_of(R"({"clip_planes": [{"index": 1}]})") ==
           "x.json:1:18: error: clip_planes[0]: no \"equation\"; expected \"equation\": [a, b, c, d]");
     CHECK(error_of(R"({"clip_planes": [{"equation": [1, 0, 0]}]})").find("clip_planes[0].equation") != std::string::npos);
+}
+
+// Issue 17: fog.
+TEST_CASE("Fog reaches the scene model and the canonical text only where stated", "[scene][fog]") {
+    auto r = parse_text(R"({"fog": {"mode": "linear", "start": 2, "end": 6.5, "color": [0.5, 0.25, 1, 0]}})");
+    REQUIRE(r);
+    REQUIRE(r->fog);
+    CHECK(r->fog->mode == ffc::scene::Fog::Mode::Linear);
+    CHECK(r->fog->density == 1);
+    CHECK(r->fog->end == 6.5);
+    CHECK(r->fog->color == ffc::scene::Vec4{0.5, 0.25, 1, 0});
+    const std::string text = ffc::scene::canonical_text(*r);
+    CHECK(text.find("\"fog\":{\"color\":[0.5,0.25,1,0],\"density\":1,\"end\":6.5,\"mode\":\"linear\",\"start\":2}") !=
+          std::string::npos);
+    auto back = ffc::scene::parse_canonical(text);
+    REQUIRE(back);
+    CHECK(*back == *r);
+    auto defaults = parse_text(R"({"fog": {}})");
+    REQUIRE(defaults);
+    REQUIRE(defaults->fog);
+    CHECK(defaults->fog->mode == ffc::scene::Fog::Mode::Exp);
+    auto none = parse_text("{}");
+    REQUIRE(none);
+    CHECK(ffc::scene::canonical_text(*none).find("fog") == std::string::npos);
+}
+
+TEST_CASE("Fog errors name the parameter and what is expected", "[scene][fog]") {
+    CHECK(error_of(R"({"fog": {"density": -1}})") ==
+          "x.json:1:21: error: fog.density: -1 is out of range; expected a number >= 0");
+    CHECK(error_of(R"({"fog": {"mode": "exp3"}})").find("fog.mode: unknown value \"exp3\"; expected one of linear, exp, exp2") !=
+          std::string::npos);
+    CHECK(error_of(R"({"fog": {"colour": [1, 1, 1, 1]}})").find("fog: unknown key \"colour\"") != std::string::npos);
 }

@@ -188,6 +188,73 @@ TEST_CASE("Fog at its extremes matches Mesa: start equal to end and end before s
     }
 }
 
+TEST_CASE("The fog coordinate source GL_FOG_COORD without glFogCoord fogs every fragment at coordinate 0 as Mesa does", "[shim][fog]") {
+    const FogCase f{GL_LINEAR, 1.0f, -1.0f, 3.0f, {0.9f, 0.1f, 0.2f, 1.0f}}; // f = 0.75 at coordinate 0
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+        CAPTURE(type);
+        const Scene base = sphere(f, Light::directional, false, 0.0f);
+        const Scene coord = [&](const Gl& gl, bool fog) {
+            gl.Fogi(GL_FOG_COORD_SRC, GL_FOG_COORD);
+            base(gl, fog);
+        };
+        const Diff d = compare(coord, type);
+        CHECK(d.differing == 0);
+        CHECK(d.fogged > 1000);
+    }
+}
+
+TEST_CASE("Fogged lines and points of several widths and sizes match Mesa bit for bit", "[shim][fog]") {
+    const FogCase cases[] = {
+        {GL_LINEAR, 1.0f, 3.0f, 9.0f, {0.9f, 0.9f, 0.2f, 1.0f}},
+        {GL_EXP, 0.3f, 0, 1, {0.1f, 0.6f, 0.9f, 1.0f}},
+        {GL_EXP2, 0.25f, 0, 1, {1.0f, 0.3f, 0.6f, 1.0f}},
+    };
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+        for (const FogCase& f : cases) {
+            for (bool lit : {false, true}) {
+                CAPTURE(type, f.mode, lit);
+                const Scene lines = [&](const Gl& gl, bool fog) {
+                    gl.MatrixMode(GL_PROJECTION);
+                    gl.Frustum(-0.5, 0.5, -0.5, 0.5, 1.0, 30.0);
+                    gl.MatrixMode(GL_MODELVIEW);
+                    gl.Rotatef(20.0f, 1.0f, 0.0f, 0.0f);
+                    if (lit) {
+                        gl.Enable(GL_LIGHTING);
+                        gl.Enable(GL_LIGHT0);
+                    }
+                    set_fog(gl, f);
+                    if (!fog) gl.Disable(GL_FOG);
+                    const float widths[3] = {1.0f, 3.0f, 6.0f};
+                    for (int k = 0; k < 3; ++k) {
+                        gl.LineWidth(widths[k]);
+                        gl.Begin(GL_LINE_STRIP);
+                        for (int i = 0; i <= 8; ++i) {
+                            gl.Color4f(1.0f, 0.25f * float(k), 0.1f * float(i), 1.0f);
+                            gl.Normal3f(0.0f, 0.6f, 0.8f);
+                            gl.Vertex3f(-1.5f + 0.375f * float(i), -0.9f + 0.6f * float(k), -2.0f - 1.6f * float(i));
+                        }
+                        gl.End();
+                    }
+                    const float sizes[2] = {1.0f, 4.0f};
+                    for (int k = 0; k < 2; ++k) {
+                        gl.PointSize(sizes[k]);
+                        gl.Begin(GL_POINTS);
+                        for (int i = 0; i < 12; ++i) {
+                            gl.Color4f(0.2f, 1.0f, 0.5f, 1.0f);
+                            gl.Vertex3f(-1.4f + 0.25f * float(i), 0.9f + 0.4f * float(k), -1.5f - 2.5f * float(i));
+                        }
+                        gl.End();
+                    }
+                };
+                const Diff d = compare(lines, type);
+                CHECK(d.differing == 0);
+                CHECK(d.covered > 200);
+                CHECK(d.fogged > 100);
+            }
+        }
+    }
+}
+
 TEST_CASE("glFog's state reads back as on Mesa and GL_FOG_BIT restores it", "[shim][fog]") {
     float got[2][24];
     GLenum errors[2][6];

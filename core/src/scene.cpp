@@ -653,7 +653,9 @@ class Reader {
                     // Lines and points (issue 17)
                     "line_width", "point_size", "line_stipple",
                     // Issue 17: user clip planes.
-                    "clip_planes", "scissor"});
+                    "clip_planes", "scissor",
+                    // Issue 17: fog.
+                    "fog"});
         Scene s;
         s.name = default_name;
         for (size_t i = 0; i < root.keys.size(); ++i) {
@@ -772,6 +774,17 @@ class Reader {
                                                integer(x.items[1], "scissor[1]", -4096, 4096),
                                                integer(x.items[2], "scissor[2]", 0, 8192),
                                                integer(x.items[3], "scissor[3]", 0, 8192)};
+            }
+            // Issue 17: fog {mode, density, start, end, color}.
+            else if (k == "fog") {
+                check_keys(x, k, {"mode", "density", "start", "end", "color"});
+                Fog f;
+                if (const Value* t = x.find("mode")) f.mode = static_cast<Fog::Mode>(choice(*t, "fog.mode", {"linear", "exp", "exp2"}));
+                if (const Value* t = x.find("density")) f.density = non_negative(*t, "fog.density");
+                if (const Value* t = x.find("start")) f.start = number(*t, "fog.start");
+                if (const Value* t = x.find("end")) f.end = number(*t, "fog.end");
+                if (const Value* t = x.find("color")) f.color = vec<4>(*t, "fog.color");
+                s.fog = f;
             }
             // "sweep" is expanded and "expect" read by sweep.cpp before a case reaches here.
         }

@@ -319,6 +319,17 @@ json::Value to_dom(const Scene& s) {
         for (int v : *s.scissor) box.push_back(number(v));
         o.add("scissor", Value::make_array(std::move(box)));
     }
+    // Issue 17: fog, only where stated, every parameter written.
+    if (s.fog) {
+        static const char* const kFogModes[] = {"linear", "exp", "exp2"};
+        Value f = Value::make_object();
+        f.add("color", numbers(s.fog->color));
+        f.add("density", number(s.fog->density));
+        f.add("end", number(s.fog->end));
+        f.add("mode", Value::make_string(kFogModes[static_cast<int>(s.fog->mode)]));
+        f.add("start", number(s.fog->start));
+        o.add("fog", std::move(f));
+    }
     return o;
 }
 

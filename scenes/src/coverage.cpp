@@ -243,6 +243,10 @@ void walk_issue17(const Scene* s, const Emit& emit) {
     else emit("clip_planes", kPlaneCounts[std::min<std::size_t>(s->clip_planes.size(), 2)]);
     if (!s) all(emit, "scissor", kOffOn);
     else emit("scissor", kOffOn[s->scissor.has_value()]);
+    // Issue 17: fog, by mode.
+    static const char* const kFogModes[] = {"off", "linear", "exp", "exp2"};
+    if (!s) all(emit, "fog", kFogModes);
+    else emit("fog", kFogModes[s->fog ? 1 + static_cast<int>(s->fog->mode) : 0]);
 }
 
 // The whole walk: with s == nullptr every class of every parameter (the table), else the classes s exercises.

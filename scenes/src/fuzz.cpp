@@ -425,6 +425,16 @@ Scene random_scene(FuzzRandom& rng) {
         const int x = rng.integer(-4, s.width), y = rng.integer(-4, s.height);
         s.scissor = std::array<int, 4>{x, y, rng.integer(0, s.width + 4), rng.integer(0, s.height + 4)};
     }
+    // Issue 17: fog (not with per-pixel lighting, whose Mesa reference is a GLSL program without fog).
+    if (s.shade_model != scene::Scene::Shade::Phong && rng.chance(0.1)) {
+        scene::Fog f;
+        f.mode = static_cast<scene::Fog::Mode>(rng.integer(0, 2));
+        f.density = tidy(rng.uniform(0.0, 1.0));
+        f.start = tidy(rng.uniform(-2.0, 6.0));
+        f.end = tidy(rng.uniform(-2.0, 12.0));
+        for (int i = 0; i < 4; ++i) f.color[static_cast<std::size_t>(i)] = tidy(rng.uniform(0.0, 1.0));
+        s.fog = f;
+    }
     return s;
 }
 

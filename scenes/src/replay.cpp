@@ -283,6 +283,16 @@ Status begin_frame(const Scene& s, const GlTable& gl, const GlExtensions* extens
         gl.Scissor((*s.scissor)[0], (*s.scissor)[1], (*s.scissor)[2], (*s.scissor)[3]);
         gl.Enable(GL_SCISSOR_TEST);
     }
+    // Issue 17: fog.
+    if (s.fog) {
+        const GLenum modes[] = {GL_LINEAR, GL_EXP, GL_EXP2};
+        gl.Fogi(GL_FOG_MODE, static_cast<GLint>(modes[static_cast<int>(s.fog->mode)]));
+        gl.Fogf(GL_FOG_DENSITY, static_cast<GLfloat>(s.fog->density));
+        gl.Fogf(GL_FOG_START, static_cast<GLfloat>(s.fog->start));
+        gl.Fogf(GL_FOG_END, static_cast<GLfloat>(s.fog->end));
+        gl.Fogfv(GL_FOG_COLOR, f4(s.fog->color).data());
+        gl.Enable(GL_FOG);
+    }
 
     current = {1, 1, 1, 1};
     set_current_color(gl, current, f4(s.color));

@@ -185,6 +185,15 @@ struct StateCall {
 
 // Issue 17: a user clip plane (glClipPlane(GL_CLIP_PLANE0 + index, equation), then glEnable), given after the
 // scene's modelview: the equation is in the coordinates that modelview takes to eye space.
+// Issue 17: fog (glFog then glEnable(GL_FOG)), the scene key "fog".
+struct Fog {
+    enum class Mode { Linear, Exp, Exp2 } mode = Mode::Exp; // GL_LINEAR, GL_EXP, GL_EXP2
+    double density = 1;                 // GL_FOG_DENSITY, >= 0
+    double start = 0, end = 1;          // GL_FOG_START, GL_FOG_END (eye-space distances)
+    Vec4 color{0, 0, 0, 0};             // GL_FOG_COLOR
+    bool operator==(const Fog&) const = default;
+};
+
 struct ClipPlane {
     int index = 0;                  // GL_CLIP_PLANE0 + index, 0..7
     Vec4 equation{0, 0, 0, 0};      // (a, b, c, d): points with a x + b y + c z + d w >= 0 are kept
@@ -235,6 +244,8 @@ struct Scene {
     std::vector<ClipPlane> clip_planes;
     // Issue 17: the scissor box (glScissor then glEnable(GL_SCISSOR_TEST)) in window pixels, y up; none: no test.
     std::optional<std::array<int, 4>> scissor;
+    // Issue 17: fog; none: GL_FOG off.
+    std::optional<Fog> fog;
 
     Material front_material() const;
     Material back_material() const;

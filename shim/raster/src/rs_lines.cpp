@@ -35,6 +35,7 @@ struct Attributes {
     Coef cz, cw;
     Coef cc[2][4];
     Coef cv[kVaryings];
+    Coef cf{};         // issue 17: the fog coordinate times w (DrawContext::fog enabled)
     glm::vec4 flat[2]; // flat shading: the provoking vertex's colours
     int nsets = 1;
     bool flatshade = false;
@@ -62,6 +63,11 @@ template <bool Fused>
         for (int ch = 0; ch < 4; ++ch) out[ch] = eval<Fused>(a.cc[0][ch], fx, fy) * oow;
         if (a.nsets > 1)
             for (int ch = 0; ch < 3; ++ch) out[ch] = out[ch] + eval<Fused>(a.cc[1][ch], fx, fy) * oow;
+    }
+    if (dc.fog.enabled) [[unlikely]] { // issue 17 (rs_fog.cpp)
+        const float fogc = eval<Fused>(a.cf, fx, fy) * (1.0f / eval<Fused>(a.cw, fx, fy));
+        float* const rgb[3] = {&out[0], &out[1], &out[2]};
+        apply_fog(dc.fog, &fogc, 1, rgb);
     }
     write_fragment(dc, px, py, z24, out);
 }
@@ -135,6 +141,7 @@ Attributes line_attributes(const DrawContext& dc, const ClipVertex& v1, const Cl
     }
     if (dc.state.fragment)
         for (int k = 0; k < kVaryings; ++k) at.cv[k] = linear(v1.varying[k] * v1.win.w, v2.varying[k] * v2.win.w);
+    if (dc.fog.enabled) at.cf = linear(v1.fog * v1.win.w, v2.fog * v2.win.w); // issue 17
     return at;
 }
 
@@ -348,6 +355,11 @@ void shade_softpipe(const DrawContext& dc, const Attributes& a, int x, int y) {
         out = c[0];
         if (a.nsets > 1)
             for (int ch = 0; ch < 3; ++ch) out[ch] = out[ch] + c[1][ch];
+    }
+    if (dc.fog.enabled) [[unlikely]] { // issue 17 (rs_fog.cpp)
+        const float fogc = at_quad(a.cf, x, y) / at_quad(a.cw, x, y);
+        float* const rgb[3] = {&out[0], &out[1], &out[2]};
+        apply_fog(dc.fog, &fogc, 1, rgb);
     }
     // convert_quad_depth: (unsigned)(z * (2^24 - 1)), not clamped: x86-64 converts through a 64-bit truncation
     // (cvttss2si; NaN and overflow give 2^63), of which the low 32 bits are kept. So a pixel whose depth reaches
