@@ -83,7 +83,8 @@ Result<std::optional<scene::Scene>> knife_edge_case(const scene::Scene& s, doubl
     // by the same triangles with per-vertex colours and their own transforms.
     scene::Scene mask = s;
     for (const char* key : {"lighting", "lights", "light_model", "material", "color_material", "normalize",
-                            "rescale_normal", "shade_model", "specular_model", "color", "clear_color", "tolerance"}) {
+                            "rescale_normal", "shade_model", "specular_model", "color", "clear_color", "tolerance",
+                            "fog"}) { // issue 17: the mask is drawn without fog
         auto reset = scene::with_default(mask, key);
         if (!reset) return reset.error();
         mask = std::move(*reset);
