@@ -46,7 +46,7 @@ float spec_factor(const FogProgram& p, float fogc) {
     const double c = fogc;
     double f = 1.0;
     switch (p.mode) {
-    case GL_LINEAR: f = p.end == p.start ? c * -1.0 + p.end * 1.0 : (double(p.end) - c) / (double(p.end) - p.start); break;
+    case GL_LINEAR: f = p.end == p.start ? c - p.end : (double(p.end) - c) / (double(p.end) - p.start); break;
     case GL_EXP: f = std::exp(-(double(p.density) * c)); break;
     case GL_EXP2: f = std::exp(-(double(p.density) * c) * (double(p.density) * c)); break;
     default: break;
