@@ -203,6 +203,19 @@ TEST_CASE("The fog coordinate source GL_FOG_COORD without glFogCoord fogs every 
     }
 }
 
+TEST_CASE("GL_FOG_COLOR reads back from a float buffer as on Mesa", "[shim][fog]") {
+    float got[2][4];
+    for (int k = 0; k < 2; ++k) {
+        OsmesaTarget t(k == 1, GL_FLOAT, 8, 8, FFSHIM_FOG_DRIVER);
+        const GLfloat color[4] = {1.5f, -0.25f, 0.5f, 2.0f};
+        t.gl.Fogfv(GL_FOG_COLOR, color);
+        gl_entry_point<void (*)(GLenum, GLfloat*)>(k == 1, "glGetFloatv")(GL_FOG_COLOR, got[k]);
+        REQUIRE(t.gl.GetError() == GL_NO_ERROR);
+    }
+    CAPTURE(got[0][0], got[0][1], got[0][2], got[0][3]);
+    CHECK(std::memcmp(got[0], got[1], sizeof got[0]) == 0);
+}
+
 TEST_CASE("Fogged lines and points of several widths and sizes match Mesa bit for bit", "[shim][fog]") {
     const FogCase cases[] = {
         {GL_LINEAR, 1.0f, 3.0f, 9.0f, {0.9f, 0.9f, 0.2f, 1.0f}},

@@ -289,9 +289,9 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
     case GL_FOG_INDEX: kind = Kind::floating; v = {s.raster.fog.index}; return true;
     case GL_FOG_COORD_SRC: v = {double(s.raster.fog.coord_src)}; return true;
     case GL_FOG_HINT: v = {double(s.fog_hint)}; return true;
-    case GL_FOG_COLOR: // the clamped colour where fragment colours are clamped (an RGBA8 buffer), as Mesa's get
+    case GL_FOG_COLOR: // clamped to [0, 1], a float buffer's too (measured: test_shim_fog)
         kind = Kind::color;
-        for (float x : s.raster.fog.color) v.push_back(float_fb ? x : std::clamp(x, 0.0f, 1.0f));
+        for (float x : s.raster.fog.color) v.push_back(std::clamp(x, 0.0f, 1.0f));
         return true;
     default:
         if (eval_query(c, pname, v)) return kind = Kind::floating, true; // evaluators (gl_eval.cpp)
