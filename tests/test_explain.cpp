@@ -32,10 +32,11 @@ std::vector<Case> default_suite() {
             const bool triangles = std::all_of(c.scene->objects.begin(), c.scene->objects.end(), [](const auto& o) {
                 return o.primitive == scene::Primitive::Triangles;
             });
-            // Issue 17: nor bitmaps (glBitmap in the calls), which explain does not trace.
+            // Issue 17: nor bitmaps or fog (glBitmap in the calls), which explain does not trace or model.
             const bool bitmaps = std::any_of(c.scene->calls.begin(), c.scene->calls.end(),
                                              [](const auto& call) { return call.call == "glBitmap"; });
-            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor && !bitmaps)
+            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor && !bitmaps &&
+                !c.scene->fog)
                 cases.push_back(std::move(c));
         }
     }
@@ -127,6 +128,7 @@ bool has_evaluated_object(const ffc::scene::Scene& s) {
     // Issue 17: bitmaps (glBitmap in the scene's calls) are pixels explain does not trace.
     for (const auto& call : s.calls)
         if (call.call == "glBitmap") return true;
+    if (s.fog) return true; // issue 17: nor fog
     for (const auto& o : s.objects)
         if (o.type == ffc::scene::ObjectType::BezierPatch) return true;
     return false;

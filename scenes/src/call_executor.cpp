@@ -188,6 +188,10 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
             gl.Bitmap(a.n(0), a.n(1), a.f(2), a.f(3), a.f(4), a.f(5), bits.data());
             break;
         }
+        // Issue 17: fog.
+        case CallId::Fogf: gl.Fogf(a.e(0), a.f(1)); break;
+        case CallId::Fogfv: gl.Fogfv(a.e(0), a.fv(1)); break;
+        case CallId::Fogi: gl.Fogi(a.e(0), a.n(1)); break;
         case CallId::Count: break;
         }
         if (call.id == CallId::Begin) inside_begin = true;

@@ -164,6 +164,10 @@ const GlTable& recording_gl() {
             const std::size_t n = bits ? bitmap_bytes(w, h, t_unpack_alignment) : 0;
             A::add(CallId::Bitmap, {I(w), I(h), F(xo), F(yo), F(xm), F(ym), std::vector<std::int64_t>(bits, bits + n)});
         };
+        // Issue 17: fog.
+        t.Fogf = [](GLenum pname, GLfloat v) { A::add(CallId::Fogf, {I(pname), F(v)}); };
+        t.Fogfv = [](GLenum pname, const GLfloat* v) { A::add(CallId::Fogfv, {I(pname), Fs(v, pname == GL_FOG_COLOR ? 4 : 1)}); };
+        t.Fogi = [](GLenum pname, GLint v) { A::add(CallId::Fogi, {I(pname), I(v)}); };
         return t;
     }();
     return table;

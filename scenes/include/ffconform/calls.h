@@ -74,6 +74,8 @@ enum class CallId : std::uint8_t {
     Scissor,
     // Issue 17: raster position and bitmaps.
     RasterPos4f, Bitmap, PixelStorei,
+    // Issue 17: fog.
+    Fogf, Fogfv, Fogi,
     Count
 };
 

@@ -82,6 +82,10 @@ struct GlTable {
     void (*Bitmap)(GLsizei width, GLsizei height, GLfloat xorig, GLfloat yorig, GLfloat xmove, GLfloat ymove,
                    const GLubyte* bitmap) = nullptr;
     void (*PixelStorei)(GLenum pname, GLint param) = nullptr;
+    // Issue 17: fog.
+    void (*Fogf)(GLenum pname, GLfloat param) = nullptr;
+    void (*Fogfv)(GLenum pname, const GLfloat* params) = nullptr;
+    void (*Fogi)(GLenum pname, GLint param) = nullptr;
 };
 
 // Names of every entry above, in declaration order, as GL exports them ("glEnable", ...).
@@ -106,6 +110,8 @@ inline constexpr const char* kGlTableNames[] = {
     "glScissor",
     // Issue 17: raster position and bitmaps.
     "glRasterPos4f", "glBitmap", "glPixelStorei",
+    // Issue 17: fog.
+    "glFogf", "glFogfv", "glFogi",
 };
 
 // The table viewed as an array of untyped slots, in the order of kGlTableNames.

@@ -70,6 +70,7 @@ struct AttribState {
     GLuint list_base = 0;
     // Issue 17: the raster position (GL_CURRENT_BIT).
     RasterPosState raster_pos;
+    GLenum fog_hint = GL_DONT_CARE; // issue 17: glHint(GL_FOG_HINT) (GL_HINT_BIT)
 };
 
 struct AttribEntry {

@@ -288,7 +288,12 @@
     X(void, WindowPos3d, (GLdouble x, GLdouble y, GLdouble z), (x, y, z)) \
     X(void, WindowPos3dv, (const GLdouble* v), (v)) \
     X(void, Bitmap, (GLsizei width, GLsizei height, GLfloat xorig, GLfloat yorig, GLfloat xmove, GLfloat ymove, const GLubyte* bitmap), (width, height, xorig, yorig, xmove, ymove, bitmap)) \
-    X(void, DrawPixels, (GLsizei width, GLsizei height, GLenum format, GLenum type, const GLvoid* pixels), (width, height, format, type, pixels))
+    X(void, DrawPixels, (GLsizei width, GLsizei height, GLenum format, GLenum type, const GLvoid* pixels), (width, height, format, type, pixels)) \
+    /* Issue 17: fog (gl_fog.cpp). */                                                                          \
+    X(void, Fogf, (GLenum pname, GLfloat param), (pname, param))                                               \
+    X(void, Fogfv, (GLenum pname, const GLfloat* params), (pname, params))                                     \
+    X(void, Fogi, (GLenum pname, GLint param), (pname, param))                                                 \
+    X(void, Fogiv, (GLenum pname, const GLint* params), (pname, params))
 
 #define FFSHIM_DECLARE_GL(ret, name, params, args) ret name params;
 
