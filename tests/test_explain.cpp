@@ -32,7 +32,10 @@ std::vector<Case> default_suite() {
             const bool triangles = std::all_of(c.scene->objects.begin(), c.scene->objects.end(), [](const auto& o) {
                 return o.primitive == scene::Primitive::Triangles;
             });
-            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor) cases.push_back(std::move(c));
+            // Issue 17: nor the alpha test and polygon stipple, which it does not apply either.
+            const bool fragment_kills = c.scene->alpha_test || c.scene->polygon_stipple;
+            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor && !fragment_kills)
+                cases.push_back(std::move(c));
         }
     }
     return cases;
@@ -120,6 +123,7 @@ std::array<float, 4> profile_point_color(const ffshim::VertexState& state, const
 // triangle render apply user clip planes or a scissor box (issue 17) yet.
 bool has_evaluated_object(const ffc::scene::Scene& s) {
     if (!s.clip_planes.empty() || s.scissor) return true;
+    if (s.alpha_test || s.polygon_stipple) return true; // issue 17: alpha test and polygon stipple
     for (const auto& o : s.objects)
         if (o.type == ffc::scene::ObjectType::BezierPatch) return true;
     return false;

@@ -153,6 +153,12 @@ ffc::GlTable recorder() {
         log("glScissor(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(w) + ", " +
             std::to_string(h) + ")");
     };
+    // Issue 17: alpha test and polygon stipple (the stipple's first row and last byte stand for its 128 bytes).
+    t.AlphaFunc = [](GLenum f, GLclampf r) { log("glAlphaFunc(0x" + std::to_string(f) + ", " + num(r) + ")"); };
+    t.PolygonStipple = [](const GLubyte* m) {
+        log("glPolygonStipple(" + std::to_string(m[0]) + " " + std::to_string(m[1]) + " " + std::to_string(m[2]) + " " +
+            std::to_string(m[3]) + " .. " + std::to_string(m[127]) + ")");
+    };
     return t;
 }
 
@@ -563,5 +569,18 @@ TEST_CASE("The scissor box is set and enabled after the clip planes, so the fram
               "glEnable(0x" + std::to_string(GL_CLIP_PLANE0) + ")",
               "glScissor(3, -2, 10, 20)",
               "glEnable(0x" + std::to_string(GL_SCISSOR_TEST) + ")",
+          });
+}
+
+TEST_CASE("The alpha test and the polygon stipple are set and enabled after the scissor box", "[replay][alpha]") {
+    CHECK(body(R"({"scissor": [0, 0, 8, 8], "alpha_test": {"func": "greater", "ref": 0.25}, "polygon_stipple": "diagonal"})") ==
+          Calls{
+              "glScissor(0, 0, 8, 8)",
+              "glEnable(0x" + std::to_string(GL_SCISSOR_TEST) + ")",
+              "glAlphaFunc(0x" + std::to_string(GL_GREATER) + ", 0.25)",
+              "glEnable(0x" + std::to_string(GL_ALPHA_TEST) + ")",
+              // diagonal's bottom row is ff000000 (high byte first); its top row fe000001 ends in 1
+              "glPolygonStipple(255 0 0 0 .. 1)",
+              "glEnable(0x" + std::to_string(GL_POLYGON_STIPPLE) + ")",
           });
 }

@@ -277,13 +277,13 @@ TEST_CASE("Every validation error is exact: location, key path, bad value and wh
          "x.json:1:2: error: unknown key \"lightning\"; expected one of name, description, isolate, size, tolerance, clear_color, "
          "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
          "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep, expect, calls, "
-         "line_width, point_size, line_stipple, clip_planes, scissor; "
+         "line_width, point_size, line_stipple, clip_planes, scissor, alpha_test, polygon_stipple; "
          "did you mean \"lighting\"?"},
         {R"({"specular_mode": "phong"})",
          "x.json:1:2: error: unknown key \"specular_mode\"; expected one of name, description, isolate, size, tolerance, clear_color, "
          "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
          "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep, expect, calls, "
-         "line_width, point_size, line_stipple, clip_planes, scissor; "
+         "line_width, point_size, line_stipple, clip_planes, scissor, alpha_test, polygon_stipple; "
          "did you mean \"specular_model\"?"},
         {R"({"objects": [{"type": "plane", "radius": 1}]})",
          "x.json:1:32: error: objects[0]: unknown key \"radius\" for type \"plane\"; expected one of type, transform, normals, "
@@ -718,4 +718,38 @@ TEST_CASE("Clip plane errors name the plane and what is expected", "[scene][clip
     CHECK(error_of(R"({"clip_planes": [{"index": 1}]})") ==
           "x.json:1:18: error: clip_planes[0]: no \"equation\"; expected \"equation\": [a, b, c, d]");
     CHECK(error_of(R"({"clip_planes": [{"equation": [1, 0, 0]}]})").find("clip_planes[0].equation") != std::string::npos);
+}
+
+// Issue 17: alpha test and polygon stipple.
+TEST_CASE("An alpha test and a polygon stipple reach the scene model and the canonical text only where stated", "[scene][alpha]") {
+    auto r = parse_text(R"({"alpha_test": {"func": "gequal", "ref": 1.5}, "polygon_stipple": "diagonal"})");
+    REQUIRE(r);
+    REQUIRE(r->alpha_test);
+    CHECK(r->alpha_test->func == GL_GEQUAL);
+    CHECK(r->alpha_test->ref == 1.5);
+    REQUIRE(r->polygon_stipple);
+    CHECK((*r->polygon_stipple)[0] == 0xff000000u);
+    CHECK((*r->polygon_stipple)[1] == 0x7f800000u); // the band one pixel further right
+    const std::string text = ffc::scene::canonical_text(*r);
+    CHECK(text.find("\"alpha_test\":{\"func\":\"gequal\",\"ref\":1.5}") != std::string::npos);
+    CHECK(text.find("\"polygon_stipple\":[\"ff000000\",\"7f800000\",") != std::string::npos);
+    auto back = ffc::scene::parse_canonical(text);
+    REQUIRE(back);
+    CHECK(*back == *r);
+    auto rows = parse_text(R"({"polygon_stipple": ["80000000", "00000001", "AAAAAAAA", "0", "0", "0", "0", "0", "0", "0",
+        "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0"]})");
+    CHECK(!rows); // a row of one digit is no row
+    auto none = parse_text("{}");
+    REQUIRE(none);
+    CHECK(ffc::scene::canonical_text(*none).find("alpha_test") == std::string::npos);
+    CHECK(ffc::scene::canonical_text(*none).find("polygon_stipple") == std::string::npos);
+}
+
+TEST_CASE("Alpha test and polygon stipple errors name the key and what is expected", "[scene][alpha]") {
+    CHECK(error_of(R"({"alpha_test": {"func": "less_than"}})").find("alpha_test.func") != std::string::npos);
+    CHECK(error_of(R"({"alpha_test": {"ref": "half"}})").find("alpha_test.ref: expected a number") != std::string::npos);
+    CHECK(error_of(R"({"polygon_stipple": "stripes"})") ==
+          "x.json:1:21: error: polygon_stipple: unknown pattern \"stripes\"; expected one of zero, one, halftone, checker, "
+          "diagonal or an array of 32 rows of 8 hex digits");
+    CHECK(error_of(R"({"polygon_stipple": ["ffffffff"]})").find("an array of 32 rows") != std::string::npos);
 }

@@ -365,3 +365,216 @@ TEST_CASE("The scissor box starts as the first buffer's size and is saved by GL_
     CHECK(errors[0] == errors[1]);
     CHECK(values[1][2] == 24);
 }
+
+// Issue 17: alpha test and polygon stipple.
+
+// Random lit triangles whose colour-material diffuse alpha varies per vertex (so the lit alpha varies across each),
+// some vertices at alpha exactly 0 or 1, under the alpha test of `func` and `ref` and, with `stipple`, a random
+// polygon stipple pattern.
+Scene alpha_stipple_triangles(unsigned seed, GLenum func, float ref, bool stipple) {
+    return [=](const Gl& gl, bool shim) {
+        std::mt19937 r(seed);
+        gl.MatrixMode(GL_PROJECTION);
+        gl.Frustum(-0.6, 0.6, -0.6, 0.6, 1, 5);
+        gl.MatrixMode(GL_MODELVIEW);
+        gl.Translatef(0, 0, -2.5f);
+        gl.Enable(GL_LIGHTING);
+        gl.Enable(GL_LIGHT0);
+        const GLfloat pos[4] = {0.4f, 0.6f, 1, 0};
+        gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
+        gl.ColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+        gl.Enable(GL_COLOR_MATERIAL);
+        gl.AlphaFunc(func, ref);
+        gl.Enable(GL_ALPHA_TEST);
+        if (stipple) {
+            GLubyte pattern[128];
+            for (GLubyte& b : pattern) b = GLubyte(r());
+            gl.PolygonStipple(pattern);
+            gl.Enable(GL_POLYGON_STIPPLE);
+        }
+        (void)shim;
+        gl.Begin(GL_TRIANGLES);
+        for (int i = 0; i < 30; ++i) {
+            const unsigned pick = r() % 4;
+            const float a = pick == 0 ? 0.0f : pick == 1 ? 1.0f : urand(r, 0, 1);
+            const float cr = urand(r, 0, 1), cg = urand(r, 0, 1), cb = urand(r, 0, 1);
+            gl.Color4f(cr, cg, cb, a);
+            const float nx = urand(r, -1, 1), ny = urand(r, -1, 1);
+            gl.Normal3f(nx, ny, 1);
+            const float x = urand(r, -1.2f, 1.2f), y = urand(r, -1.2f, 1.2f), z = urand(r, -0.8f, 0.8f);
+            gl.Vertex3f(x, y, z);
+        }
+        gl.End();
+    };
+}
+
+TEST_CASE("Lit triangles of varying alpha under every alpha test function and ref match Mesa bit for bit", "[shim][fragops][alpha]") {
+    const GLenum funcs[] = {GL_NEVER, GL_LESS, GL_EQUAL, GL_LEQUAL, GL_GREATER, GL_NOTEQUAL, GL_GEQUAL, GL_ALWAYS};
+    // Exactly 0 and 1, a value and the next one up whose unorm8 is the same, and refs outside [0, 1].
+    const float refs[] = {0.0f, 1.0f, 0.5f, 0.502f, 0.37f, -0.5f, 1.5f};
+    std::size_t covered[8] = {};
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+        for (int f = 0; f < 8; ++f) {
+            for (float ref : refs) {
+                CAPTURE(type, funcs[f], ref);
+                const Diff d = compare(alpha_stipple_triangles(11u + unsigned(f), funcs[f], ref, false), type, 48, 48);
+                CHECK(d.differing == 0);
+                covered[f] += d.covered;
+            }
+        }
+    }
+    CHECK(covered[0] == 0);    // GL_NEVER draws nothing
+    CHECK(covered[7] > 5000);  // GL_ALWAYS draws the triangles
+    // Every ordered comparison passes some fragments (GL_EQUAL, index 2, rarely meets a varying alpha: the suites'
+    // alpha_test cases hold it).
+    for (int f : {1, 3, 4, 5, 6}) CHECK(covered[f] > 0);
+}
+
+TEST_CASE("Polygon stipple cuts filled triangles anchored at the window corner and leaves lines and points whole as on Mesa", "[shim][fragops][stipple]") {
+    // A window height that is no multiple of 32 and a viewport at an odd offset: the pattern stays on the window. (The
+    // width stays a multiple of 4: compare's stencil readback packs rows at glReadPixels' default alignment.)
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+        for (unsigned seed = 1; seed <= 4; ++seed) {
+            const Scene stippled = [seed](const Gl& gl, bool shim) {
+                gl.Viewport(3, 5, 40, 37);
+                alpha_stipple_triangles(seed, GL_ALWAYS, 0, true)(gl, shim);
+            };
+            CAPTURE(type, seed);
+            const Diff d = compare(stippled, type, 52, 45);
+            CHECK(d.differing == 0);
+            CHECK(d.covered > 200);
+        }
+        // White lines and points under a pattern that clears every bit but one per row: all of them drawn.
+        const Scene lines = [](const Gl& gl, bool) {
+            GLubyte pattern[128] = {};
+            for (int r = 0; r < 32; ++r) pattern[4 * r + (r / 8)] = GLubyte(0x80 >> (r % 8));
+            gl.PolygonStipple(pattern);
+            gl.Enable(GL_POLYGON_STIPPLE);
+            gl.Begin(GL_LINES);
+            for (int i = 0; i < 8; ++i) {
+                gl.Vertex3f(-0.9f, -0.85f + 0.2f * float(i), 0);
+                gl.Vertex3f(0.9f, -0.8f + 0.2f * float(i), 0);
+            }
+            gl.End();
+            gl.Begin(GL_POINTS);
+            for (int i = 0; i < 16; ++i) gl.Vertex3f(-0.9f + 0.11f * float(i), 0.95f, 0);
+            gl.End();
+        };
+        CAPTURE(type);
+        const Diff d = compare(lines, type, 52, 45);
+        CHECK(d.differing == 0);
+        CHECK(d.covered > 8 * 40);
+    }
+}
+
+TEST_CASE("Alpha test and stipple state reads back and is saved by its attribute groups and display lists as on Mesa", "[shim][fragops][alpha]") {
+    constexpr int kValues = 32; // 14 per buffer type, from 0 (RGBA8) and 16 (float)
+    GLfloat values[2][kValues] = {};
+    GLenum errors[2][3] = {};
+    GLubyte patterns[2][3][128] = {};
+    for (int k = 0; k < 2; ++k) {
+        for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+            OsmesaTarget t(k == 1, type, 8, 8, FFSHIM_FRAGOPS_DRIVER);
+            const Gl& gl = t.gl;
+            const bool shim = k == 1;
+            auto get_float = gl_entry_point<void (*)(GLenum, GLfloat*)>(shim, "glGetFloatv");
+            auto get_integer = gl_entry_point<void (*)(GLenum, GLint*)>(shim, "glGetIntegerv");
+            auto is_enabled = gl_entry_point<GLboolean (*)(GLenum)>(shim, "glIsEnabled");
+            auto push = gl_entry_point<void (*)(GLbitfield)>(shim, "glPushAttrib");
+            auto pop = gl_entry_point<void (*)()>(shim, "glPopAttrib");
+            auto get_stipple = gl_entry_point<void (*)(GLubyte*)>(shim, "glGetPolygonStipple");
+            auto new_list = gl_entry_point<void (*)(GLuint, GLenum)>(shim, "glNewList");
+            auto end_list = gl_entry_point<void (*)()>(shim, "glEndList");
+            auto call_list = gl_entry_point<void (*)(GLuint)>(shim, "glCallList");
+            int n = type == GL_FLOAT ? kValues / 2 : 0;
+            auto func_and_ref = [&] {
+                GLint func = 0;
+                get_integer(GL_ALPHA_TEST_FUNC, &func);
+                values[k][n++] = GLfloat(func);
+                get_float(GL_ALPHA_TEST_REF, &values[k][n++]);
+            };
+            func_and_ref(); // GL_ALWAYS, 0
+            GLubyte a[128], b[128];
+            for (int i = 0; i < 128; ++i) a[i] = GLubyte(i * 37 + 5), b[i] = GLubyte(~a[i]);
+            gl.PolygonStipple(a);
+            gl.AlphaFunc(GL_GREATER, 1.5f);
+            func_and_ref(); // the ref reads back clamped
+            push(GL_COLOR_BUFFER_BIT | GL_POLYGON_STIPPLE_BIT);
+            gl.AlphaFunc(GL_LESS, -0.25f);
+            gl.Enable(GL_ALPHA_TEST);
+            gl.PolygonStipple(b);
+            pop();
+            func_and_ref();
+            values[k][n++] = is_enabled(GL_ALPHA_TEST);
+            get_stipple(patterns[k][0]);
+            push(GL_ENABLE_BIT);
+            gl.Enable(GL_POLYGON_STIPPLE);
+            gl.Enable(GL_ALPHA_TEST);
+            pop();
+            values[k][n++] = is_enabled(GL_POLYGON_STIPPLE);
+            push(GL_POLYGON_BIT);
+            gl.Enable(GL_POLYGON_STIPPLE);
+            pop();
+            values[k][n++] = is_enabled(GL_POLYGON_STIPPLE);
+            gl.Enable(GL_POLYGON_STIPPLE);
+            // A display list keeps the pattern and the test as compiled.
+            new_list(1, GL_COMPILE);
+            gl.PolygonStipple(b);
+            gl.AlphaFunc(GL_EQUAL, 0.25f);
+            end_list();
+            func_and_ref(); // unchanged by the compile
+            get_stipple(patterns[k][1]);
+            for (GLubyte& x : b) x = 0;
+            call_list(1);
+            func_and_ref();
+            get_stipple(patterns[k][2]);
+            values[k][n++] = is_enabled(GL_POLYGON_STIPPLE);
+            gl.AlphaFunc(GL_NEVER - 1, 0.5f);
+            errors[k][0] = gl.GetError();
+            gl.Begin(GL_TRIANGLES);
+            gl.AlphaFunc(GL_LESS, 0.5f);
+            gl.End();
+            errors[k][1] = gl.GetError();
+            errors[k][2] = gl.GetError();
+        }
+    }
+    for (int i = 0; i < kValues; ++i) {
+        CAPTURE(i);
+        CHECK(values[0][i] == values[1][i]);
+    }
+    for (int i = 0; i < 3; ++i) CHECK(errors[0][i] == errors[1][i]);
+    for (int i = 0; i < 3; ++i) CHECK(std::memcmp(patterns[0][i], patterns[1][i], 128) == 0);
+    CHECK(values[1][3] == 1.0f);    // glAlphaFunc(GL_GREATER, 1.5) reads back 1
+    CHECK(errors[1][0] == GL_INVALID_ENUM);
+}
+
+TEST_CASE("An all-zero stipple pattern draws as Mesa draws it before and after a context's first draw", "[shim][fragops][stipple]") {
+    std::size_t covered[2] = {};
+    for (const bool draw_first : {false, true}) {
+        const Scene zero = [draw_first](const Gl& gl, bool) {
+            auto rect = [&](float y0, float y1) {
+                gl.Begin(GL_QUADS);
+                gl.Vertex3f(-0.8f, y0, 0);
+                gl.Vertex3f(0.8f, y0, 0);
+                gl.Vertex3f(0.8f, y1, 0);
+                gl.Vertex3f(-0.8f, y1, 0);
+                gl.End();
+            };
+            if (draw_first) rect(0.5f, 0.9f);
+            const GLubyte none[128] = {};
+            gl.PolygonStipple(none);
+            gl.Enable(GL_POLYGON_STIPPLE);
+            rect(-0.9f, 0.4f);
+        };
+        for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+            CAPTURE(draw_first, type);
+            const Diff d = compare(zero, type, 32, 32);
+            CHECK(d.differing == 0);
+            covered[draw_first] = d.covered;
+        }
+    }
+    // Before the first draw Mesa hands its driver no pattern: the stippled rectangle is whole. After a draw the
+    // pattern is handed and the rectangle draws nothing, so only the first, smaller one is left.
+    CHECK(covered[1] > 0);
+    CHECK(covered[0] > 2 * covered[1]);
+}

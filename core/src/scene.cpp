@@ -653,7 +653,9 @@ class Reader {
                     // Lines and points (issue 17)
                     "line_width", "point_size", "line_stipple",
                     // Issue 17: user clip planes.
-                    "clip_planes", "scissor"});
+                    "clip_planes", "scissor",
+                    // Issue 17: alpha test and polygon stipple.
+                    "alpha_test", "polygon_stipple"});
         Scene s;
         s.name = default_name;
         for (size_t i = 0; i < root.keys.size(); ++i) {
@@ -773,10 +775,42 @@ class Reader {
                                                integer(x.items[2], "scissor[2]", 0, 8192),
                                                integer(x.items[3], "scissor[3]", 0, 8192)};
             }
+            // Issue 17: the alpha test {func, ref} and the polygon stipple (a named pattern or 32 rows in hex).
+            else if (k == "alpha_test") {
+                check_keys(x, k, {"func", "ref"});
+                static constexpr GLenum kFuncs[] = {GL_NEVER, GL_LESS, GL_EQUAL, GL_LEQUAL, GL_GREATER, GL_NOTEQUAL, GL_GEQUAL, GL_ALWAYS};
+                AlphaTestSpec a;
+                if (const Value* t = x.find("func"))
+                    a.func = kFuncs[choice(*t, "alpha_test.func", {"never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always"})];
+                if (const Value* t = x.find("ref")) a.ref = number_in(*t, "alpha_test.ref", -1e6, 1e6, "-1e6..1e6");
+                s.alpha_test = a;
+            } else if (k == "polygon_stipple") s.polygon_stipple = stipple(x, k);
             // "sweep" is expanded and "expect" read by sweep.cpp before a case reaches here.
         }
         if (const Value* x = root.find("calls")) check_call_places(s, *x);
         return s;
+    }
+
+    // Issue 17: "polygon_stipple": a named pattern (named_stipple) or an array of 32 rows, bottom row first, each 8 hex
+    // digits with the leftmost pixel in the most significant bit ("80000000": only x = 0 mod 32 drawn).
+    StipplePattern stipple(const Value& x, const std::string& k) const {
+        if (x.is(Type::String)) {
+            if (auto p = named_stipple(x.text)) return *p;
+            fail(x.loc, k, "unknown pattern \"" + x.text + "\"; expected one of " + kStippleNames +
+                               " or an array of 32 rows of 8 hex digits");
+        }
+        if (!x.is(Type::Array) || x.items.size() != 32)
+            fail(x.loc, k, "expected a pattern name or an array of 32 rows of 8 hex digits, " + got(x));
+        StipplePattern p{};
+        for (std::size_t r = 0; r < 32; ++r) {
+            const Value& row = x.items[r];
+            const std::string path = element(k, r);
+            const std::string t = string(row, path);
+            const bool hex = t.size() == 8 && t.find_first_not_of("0123456789abcdefABCDEF") == std::string::npos;
+            if (!hex) fail(row.loc, path, "\"" + t + "\" is not a row; expected 8 hex digits, e.g. \"aaaaaaaa\"");
+            p[r] = static_cast<std::uint32_t>(std::stoul(t, nullptr, 16));
+        }
+        return p;
     }
 
     // One entry of "calls": {"call": NAME, "args": [...], and a place}. The call's name and its arguments' types are
@@ -897,6 +931,21 @@ Result<Scene> parse_scene(const json::Value& root, const std::string& origin, co
     } catch (const Failure& f) {
         return Error{f.message};
     }
+}
+
+// Issue 17: zero and one draw nothing and everything; halftone alternates single pixels; checker has 8-pixel squares;
+// diagonal an 8-pixel band stepping one pixel right per row up, which shows any shift of the anchor in x or y.
+std::optional<StipplePattern> named_stipple(std::string_view name) {
+    StipplePattern p{};
+    for (std::uint32_t r = 0; r < 32; ++r) {
+        if (name == "zero") p[r] = 0;
+        else if (name == "one") p[r] = ~0u;
+        else if (name == "halftone") p[r] = r % 2 ? 0xaaaaaaaau : 0x55555555u;
+        else if (name == "checker") p[r] = (r / 8) % 2 ? 0x00ff00ffu : 0xff00ff00u;
+        else if (name == "diagonal") p[r] = r == 0 ? 0xff000000u : (0xff000000u >> r) | (0xff000000u << (32 - r));
+        else return std::nullopt;
+    }
+    return p;
 }
 
 } // namespace ffc::scene

@@ -2,6 +2,7 @@
 // that format so that every edit is validated by the one parser (scene.h).
 #include "ffconform/scene.h"
 
+#include <cstdio>
 #include <utility>
 
 namespace ffc::scene {
@@ -318,6 +319,22 @@ json::Value to_dom(const Scene& s) {
         std::vector<Value> box;
         for (int v : *s.scissor) box.push_back(number(v));
         o.add("scissor", Value::make_array(std::move(box)));
+    }
+    // Issue 17: the alpha test and the polygon stipple (always as its 32 rows), only where stated.
+    if (s.alpha_test) {
+        Value a = Value::make_object();
+        a.add("func", Value::make_string(name_of(s.alpha_test->func, kDepthFuncs, kDepthFuncNames)));
+        a.add("ref", number(s.alpha_test->ref));
+        o.add("alpha_test", std::move(a));
+    }
+    if (s.polygon_stipple) {
+        std::vector<Value> rows;
+        for (std::uint32_t r : *s.polygon_stipple) {
+            char hex[9];
+            std::snprintf(hex, sizeof hex, "%08x", static_cast<unsigned>(r));
+            rows.push_back(Value::make_string(hex));
+        }
+        o.add("polygon_stipple", Value::make_array(std::move(rows)));
     }
     return o;
 }

@@ -48,6 +48,13 @@ struct Args {
         std::copy(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(v.size(), 4)), doubles.begin());
         return doubles.data();
     }
+    // Issue 17: a Bytes argument (glPolygonStipple's 128), zeros past what the stream gave.
+    std::array<GLubyte, 128> bytes{};
+    const GLubyte* bv(std::size_t k) {
+        const auto& v = std::get<std::vector<std::int64_t>>(call.args[k]);
+        for (std::size_t j = 0; j < std::min<std::size_t>(v.size(), 128); ++j) bytes[j] = static_cast<GLubyte>(v[j]);
+        return bytes.data();
+    }
     // The stream's object name as this GL named it; a name the stream never created is passed as written (an
     // illegal call keeps its illegal name).
     GLuint object(std::size_t k) const {
@@ -172,6 +179,9 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
         case CallId::ClipPlane: gl.ClipPlane(a.e(0), a.dv(1)); break;
         // Issue 17: scissor.
         case CallId::Scissor: gl.Scissor(a.n(0), a.n(1), a.n(2), a.n(3)); break;
+        // Issue 17: alpha test and polygon stipple.
+        case CallId::AlphaFunc: gl.AlphaFunc(a.e(0), a.f(1)); break;
+        case CallId::PolygonStipple: gl.PolygonStipple(a.bv(0)); break;
         case CallId::Count: break;
         }
         if (call.id == CallId::Begin) inside_begin = true;

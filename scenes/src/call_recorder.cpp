@@ -150,6 +150,11 @@ const GlTable& recording_gl() {
         };
         // Issue 17: scissor.
         t.Scissor = [](GLint x, GLint y, GLsizei w, GLsizei h) { A::add(CallId::Scissor, {I(x), I(y), I(w), I(h)}); };
+        // Issue 17: alpha test and polygon stipple.
+        t.AlphaFunc = [](GLenum func, GLclampf ref) { A::add(CallId::AlphaFunc, {I(func), F(ref)}); };
+        t.PolygonStipple = [](const GLubyte* mask) {
+            A::add(CallId::PolygonStipple, {std::vector<std::int64_t>(mask, mask + 128)});
+        };
         return t;
     }();
     return table;

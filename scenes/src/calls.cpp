@@ -89,6 +89,9 @@ const std::vector<CallInfo>& infos() {
         {CallId::ClipPlane, "glClipPlane", {P::Enum, P::Doubles}},
         // Issue 17: scissor.
         {CallId::Scissor, "glScissor", {P::Int, P::Int, P::Int, P::Int}},
+        // Issue 17: alpha test and polygon stipple.
+        {CallId::AlphaFunc, "glAlphaFunc", {P::Enum, P::Float}},
+        {CallId::PolygonStipple, "glPolygonStipple", {P::Bytes}},
     };
     return table;
 }
@@ -146,6 +149,8 @@ constexpr EnumName kEnums[] = {
     {GL_CLIP_PLANE0, "GL_CLIP_PLANE0"}, {GL_CLIP_PLANE1, "GL_CLIP_PLANE1"}, {GL_CLIP_PLANE2, "GL_CLIP_PLANE2"},
     {GL_CLIP_PLANE3, "GL_CLIP_PLANE3"}, {GL_CLIP_PLANE4, "GL_CLIP_PLANE4"}, {GL_CLIP_PLANE5, "GL_CLIP_PLANE5"},
     {GL_CLIP_PLANE0 + 6, "GL_CLIP_PLANE6"}, {GL_CLIP_PLANE0 + 7, "GL_CLIP_PLANE7"},
+    // Issue 17: alpha test and polygon stipple (GL_ALPHA_TEST is a capability above).
+    {GL_POLYGON_STIPPLE, "GL_POLYGON_STIPPLE"},
 };
 
 // Names the parser reads beyond kEnums (values with several names, and GL_TRUE/GL_FALSE for GLint arguments).
@@ -166,6 +171,8 @@ constexpr EnumName kAttribBits[] = {
     {GL_POLYGON_BIT, "GL_POLYGON_BIT"}, {GL_LIGHTING_BIT, "GL_LIGHTING_BIT"}, {GL_DEPTH_BUFFER_BIT, "GL_DEPTH_BUFFER_BIT"},
     {GL_ENABLE_BIT, "GL_ENABLE_BIT"}, {GL_TRANSFORM_BIT, "GL_TRANSFORM_BIT"}, {GL_COLOR_BUFFER_BIT, "GL_COLOR_BUFFER_BIT"},
     {GL_STENCIL_BUFFER_BIT, "GL_STENCIL_BUFFER_BIT"}, {GL_VIEWPORT_BIT, "GL_VIEWPORT_BIT"},
+    // Issue 17: alpha test and polygon stipple.
+    {GL_POLYGON_STIPPLE_BIT, "GL_POLYGON_STIPPLE_BIT"},
 };
 
 // The bits a bitfield argument of `call` is written with.
@@ -284,7 +291,8 @@ void put_arg(std::string& out, CallId call, std::size_t index, Param param, cons
         out += ']';
         return;
     }
-    case Param::IntsOrNull: {
+    case Param::IntsOrNull:
+    case Param::Bytes: { // issue 17: glPolygonStipple's bytes
         out += '[';
         const auto& v = std::get<std::vector<std::int64_t>>(arg);
         for (std::size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + std::to_string(v[i]);
@@ -707,6 +715,18 @@ class StreamParser {
             for (std::size_t k = 0; k < 4; ++k)
                 if (!real(v.items[k], doubles[k], "GLdouble")) return false;
             out = std::move(doubles);
+            return true;
+        }
+        case Param::Bytes: { // issue 17: glPolygonStipple's pattern, exactly 128 bytes
+            if (!v.is(json::Type::Array) || v.items.size() != 128) {
+                fail(v.loc.column, "argument " + quoted(v) + " is not an array of 128 integers 0..255; expected one (" +
+                                       std::string(info.name) + " takes const GLubyte[128])");
+                return false;
+            }
+            std::vector<std::int64_t> bytes(128);
+            for (std::size_t k = 0; k < 128; ++k)
+                if (!integer(v.items[k], 0, 255, bytes[k], "GLubyte")) return false;
+            out = std::move(bytes);
             return true;
         }
         }

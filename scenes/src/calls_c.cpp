@@ -277,7 +277,8 @@ class CWriter {
         case Param::Floats:
         case Param::Strings:
         case Param::IntsOrNull:
-        case Param::Doubles: return "v"; // declared by statement()
+        case Param::Doubles:
+        case Param::Bytes: return "v"; // declared by statement()
         }
         return "0";
     }
@@ -290,7 +291,13 @@ class CWriter {
         std::vector<std::string> args;
         for (std::size_t k = 0; k < c.args.size(); ++k) {
             const Param p = info.params[k];
-            if (p == Param::Doubles) { // issue 17
+            if (p == Param::Bytes) { // issue 17: glPolygonStipple's pattern
+                const auto& v = std::get<std::vector<std::int64_t>>(c.args[k]);
+                decl += "static const GLubyte v[128] = {";
+                for (std::size_t i = 0; i < v.size(); ++i) decl += (i ? ", " : "") + std::to_string(v[i]);
+                decl += "}; ";
+                args.push_back("v");
+            } else if (p == Param::Doubles) { // issue 17
                 const auto& v = std::get<std::vector<double>>(c.args[k]);
                 decl += "static const GLdouble v[4] = {";
                 for (std::size_t i = 0; i < v.size(); ++i) decl += (i ? ", " : "") + c_double(v[i]);

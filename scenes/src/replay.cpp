@@ -283,6 +283,18 @@ Status begin_frame(const Scene& s, const GlTable& gl, const GlExtensions* extens
         gl.Scissor((*s.scissor)[0], (*s.scissor)[1], (*s.scissor)[2], (*s.scissor)[3]);
         gl.Enable(GL_SCISSOR_TEST);
     }
+    // Issue 17: the alpha test and the polygon stipple (glPolygonStipple's bytes: rows bottom up, MSB leftmost).
+    if (s.alpha_test) {
+        gl.AlphaFunc(s.alpha_test->func, static_cast<GLfloat>(s.alpha_test->ref));
+        gl.Enable(GL_ALPHA_TEST);
+    }
+    if (s.polygon_stipple) {
+        GLubyte bytes[128];
+        for (int r = 0; r < 32; ++r)
+            for (int b = 0; b < 4; ++b) bytes[4 * r + b] = static_cast<GLubyte>((*s.polygon_stipple)[r] >> (24 - 8 * b));
+        gl.PolygonStipple(bytes);
+        gl.Enable(GL_POLYGON_STIPPLE);
+    }
 
     current = {1, 1, 1, 1};
     set_current_color(gl, current, f4(s.color));

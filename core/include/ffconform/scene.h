@@ -11,8 +11,10 @@
 #include <GL/gl.h>
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ffc {
@@ -191,6 +193,16 @@ struct ClipPlane {
     bool operator==(const ClipPlane&) const = default;
 };
 
+// Issue 17: the alpha test (glAlphaFunc(func, ref), then glEnable(GL_ALPHA_TEST)).
+struct AlphaTestSpec {
+    GLenum func = GL_ALWAYS;
+    double ref = 0;                 // as given (glAlphaFunc takes a float): Mesa compares floats against it unclamped
+    bool operator==(const AlphaTestSpec&) const = default;
+};
+
+// Issue 17: a polygon stipple pattern: row 0 is the window's bottom row (mod 32), bit 31 the leftmost pixel (mod 32).
+using StipplePattern = std::array<std::uint32_t, 32>;
+
 struct Scene {
     std::string name;
     // Why the scene's cases must each render in a worker of their own ("" when they need not): set on scenes whose
@@ -235,6 +247,10 @@ struct Scene {
     std::vector<ClipPlane> clip_planes;
     // Issue 17: the scissor box (glScissor then glEnable(GL_SCISSOR_TEST)) in window pixels, y up; none: no test.
     std::optional<std::array<int, 4>> scissor;
+    // Issue 17: the alpha test; none: no test.
+    std::optional<AlphaTestSpec> alpha_test;
+    // Issue 17: glPolygonStipple then glEnable(GL_POLYGON_STIPPLE); none: no stipple.
+    std::optional<StipplePattern> polygon_stipple;
 
     Material front_material() const;
     Material back_material() const;
@@ -245,6 +261,11 @@ struct Scene {
 // errors; `default_name` is used when the scene has no "name". Top-level "sweep" and "expect" keys are
 // skipped (sweep.cpp expands the sweep and reads "expect" into each Case).
 Result<Scene> parse_scene(const json::Value& root, const std::string& origin, const std::string& default_name);
+
+// Issue 17: the polygon stipple patterns a scene may name (scenes/README.md, "polygon_stipple"); none for another name.
+std::optional<StipplePattern> named_stipple(std::string_view name);
+// Their names, as a list for messages: "zero, one, halftone, checker, diagonal".
+inline constexpr const char* kStippleNames = "zero, one, halftone, checker, diagonal";
 
 // ---- canonical text ---------------------------------------------------------------------------------
 // The scene as a DOM in the scene-file format, stating only what differs from GL's initial state (and

@@ -72,6 +72,8 @@ enum class CallId : std::uint8_t {
     ClipPlane,
     // Issue 17: scissor.
     Scissor,
+    // Issue 17: alpha test and polygon stipple.
+    AlphaFunc, PolygonStipple,
     Count
 };
 
@@ -92,7 +94,9 @@ enum class Param : std::uint8_t {
     Strings,   // const char* const*: an array of strings
     IntsOrNull, // const GLint*: an array of integers, or null
     // Issue 17.
-    Doubles    // const GLdouble*: an array of doubles (glClipPlane's 4)
+    Doubles,   // const GLdouble*: an array of doubles (glClipPlane's 4)
+    // Issue 17: alpha test and polygon stipple.
+    Bytes      // const GLubyte*: an array of integers 0..255 (glPolygonStipple's 128), held as IntsOrNull's integers
 };
 
 struct CallInfo {

@@ -249,6 +249,15 @@ struct osmesa_context {
     // Evaluators: the control points of every GL_MAP1_* and GL_MAP2_* target (not attribute state; gl_eval.cpp).
     std::array<ffshim::EvalMap, ffshim::kEvalTargets> map1 = ffshim::initial_eval_maps(1);
     std::array<ffshim::EvalMap, ffshim::kEvalTargets> map2 = ffshim::initial_eval_maps(2);
+    // Issue 17, polygon stipple: Mesa 22.3's state tracker hands the driver a pattern at a draw only where it differs
+    // from the one it last handed, a record that starts all zero, and the drivers start with every bit set
+    // (set_polygon_stipple, gl_fragtests.cpp). Not attribute state.
+    std::array<std::uint32_t, 32> stipple_handed{};
+    std::array<std::uint32_t, 32> stipple_driver = [] {
+        std::array<std::uint32_t, 32> a;
+        a.fill(~0u);
+        return a;
+    }();
 };
 
 namespace ffshim::api {
@@ -310,6 +319,8 @@ bool* eval_cap(osmesa_context* c, GLenum cap);
 // The user clip planes of the draw in clip coordinates (RasterState::user_clip, user_planes): each enabled eye plane
 // times the projection's inverse, which Mesa analyses first (gl_fragops.cpp).
 void set_user_clip_planes(osmesa_context* c, RasterState& rs);
+// Issue 17: the stipple pattern the draw's driver holds (RasterState::stipple_rows; gl_fragtests.cpp).
+void set_polygon_stipple(osmesa_context* c, RasterState& rs);
 
 // Copies the framebuffer into the user's buffer (glFinish / glFlush).
 void copy_to_user(osmesa_context* c);

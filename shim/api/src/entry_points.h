@@ -245,7 +245,11 @@
     /* Issue 17: clip planes and fragment operations (gl_fragops.cpp). */                                       \
     X(void, ClipPlane, (GLenum plane, const GLdouble* equation), (plane, equation))                           \
     X(void, GetClipPlane, (GLenum plane, GLdouble* equation), (plane, equation))                               \
-    X(void, Scissor, (GLint x, GLint y, GLsizei width, GLsizei height), (x, y, width, height))
+    X(void, Scissor, (GLint x, GLint y, GLsizei width, GLsizei height), (x, y, width, height))                 \
+    /* Issue 17: alpha test and polygon stipple (gl_fragtests.cpp). */                                          \
+    X(void, AlphaFunc, (GLenum func, GLclampf ref), (func, ref))                                               \
+    X(void, PolygonStipple, (const GLubyte* mask), (mask))                                                     \
+    X(void, GetPolygonStipple, (GLubyte* mask), (mask))
 
 #define FFSHIM_DECLARE_GL(ret, name, params, args) ret name params;
 

@@ -244,6 +244,7 @@ RasterState raster_state(osmesa_context* c) {
     if (c->stencil_bits <= 0) rs.stencil.enabled = false;
     if (c->per_pixel_lighting) rs.fragment = &c->fragment_lighting;
     set_user_clip_planes(c, rs);
+    set_polygon_stipple(c, rs); // issue 17
     return rs;
 }
 

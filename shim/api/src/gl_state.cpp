@@ -27,6 +27,9 @@ bool* cap_flag(osmesa_context* c, GLenum cap) {
     if (cap >= GL_CLIP_PLANE0 && cap < GL_CLIP_PLANE0 + kMaxUserClipPlanes) return &s.clip_planes.enabled[cap - GL_CLIP_PLANE0];
     // Issue 17: the scissor test.
     if (cap == GL_SCISSOR_TEST) return &s.raster.scissor.enabled;
+    // Issue 17: the alpha test and polygon stipple.
+    if (cap == GL_ALPHA_TEST) return &s.raster.alpha_test.enabled;
+    if (cap == GL_POLYGON_STIPPLE) return &s.raster.polygon_stipple;
     switch (cap) {
     case GL_LIGHTING: return &s.lighting.enabled;
     case GL_NORMALIZE: return &s.lighting.normalize;
@@ -140,6 +143,17 @@ void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
         d.raster.scissor = s.raster.scissor;
         d.raster.scissor.enabled = enabled;
     }
+    // Issue 17, alpha test and polygon stipple (Mesa 22.3's attrib.c): GL_ENABLE_BIT and GL_COLOR_BUFFER_BIT hold
+    // the alpha test's enable, GL_COLOR_BUFFER_BIT its function and ref; GL_ENABLE_BIT and GL_POLYGON_BIT the
+    // stipple's enable, GL_POLYGON_STIPPLE_BIT its pattern.
+    if (mask & (GL_ENABLE_BIT | GL_COLOR_BUFFER_BIT)) d.raster.alpha_test.enabled = s.raster.alpha_test.enabled;
+    if (mask & GL_COLOR_BUFFER_BIT) {
+        d.raster.alpha_test.func = s.raster.alpha_test.func;
+        d.raster.alpha_test.ref = s.raster.alpha_test.ref;
+    }
+    if (mask & (GL_ENABLE_BIT | GL_POLYGON_BIT)) d.raster.polygon_stipple = s.raster.polygon_stipple;
+    if (mask & GL_POLYGON_STIPPLE_BIT)
+        std::copy(std::begin(s.raster.stipple_rows), std::end(s.raster.stipple_rows), std::begin(d.raster.stipple_rows));
     c->vertex_dirty = true;
 }
 
@@ -271,6 +285,10 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
         v = {double(s.raster.scissor.x), double(s.raster.scissor.y), double(s.raster.scissor.width),
              double(s.raster.scissor.height)};
         return true;
+    // Issue 17: the alpha test's function and ref; the ref reads back clamped to [0,1] into either buffer (measured),
+    // though the drivers compare against it as given where they compare floats.
+    case GL_ALPHA_TEST_FUNC: v = {double(s.raster.alpha_test.func)}; return true;
+    case GL_ALPHA_TEST_REF: kind = Kind::color; v = {std::clamp(s.raster.alpha_test.ref, 0.0f, 1.0f)}; return true;
     default:
         if (eval_query(c, pname, v)) return kind = Kind::floating, true; // evaluators (gl_eval.cpp)
         return feedback_query(c, pname, v);

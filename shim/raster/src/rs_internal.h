@@ -64,9 +64,23 @@ struct FragmentOps {
     // writer (also: depth LESS, LEQUAL, ALWAYS or off; the stencil kept or replaced where the depth test passes).
     bool span_writable = false;
     bool span_simd = false;
+    // Issue 17: the alpha test and polygon stipple (rs_fragtests.cpp), decided per draw by set_fragment_kills. With
+    // either on, `kills` is set, the span writers step aside, and each fragment asks fragment_survives first.
+    bool kills = false;
+    bool alpha_test = false;
+    bool alpha_unorm8 = false;    // compare unorm8 alpha with unorm8 ref (llvmpipe into rgba8), else floats
+    GLenum alpha_func = GL_ALWAYS;
+    float alpha_ref = 0.0f;       // as glAlphaFunc gave it (float compares)
+    std::uint8_t alpha_ref8 = 0;  // the unorm8 of the ref clamped to [0,1] (unorm8 compares)
+    const std::uint32_t* stipple = nullptr; // RasterState::stipple_rows for a draw of polygons, else null
 };
 
 FragmentOps fragment_ops(Framebuffer& fb, const RasterState& st);
+
+// Issue 17 (rs_fragtests.cpp): the alpha test and polygon stipple of a draw of `mode` (stipple for polygons only).
+void set_fragment_kills(FragmentOps& f, const RasterState& st, const Arithmetic& arithmetic, GLenum mode);
+// Whether the fragment at (x, y_down) with the shaded alpha passes the stipple and the alpha test (f.kills set).
+bool fragment_survives(const FragmentOps& f, int x, int y_down, float alpha);
 
 // shim:fast's pixel loop (rs_fast_avx2.cpp, rs_fast_avx512.cpp), compiled per fragment state; FastTriangle
 // (rs_fast.h) is what it reads.
@@ -292,6 +306,7 @@ inline std::uint8_t unorm8_gallium(float f) {
 inline void write_fragment(const DrawContext& dc, int x, int y_down, std::uint32_t z24, const glm::vec4& color) {
     const FragmentOps& f = dc.ops;
     const std::size_t i = pixel_index(f, x, y_down);
+    if (f.kills && !fragment_survives(f, x, y_down, color[3])) return; // issue 17: alpha test, stipple
     if (!fragment_tests(f, i, z24)) return;
     if (f.rgba8) {
         std::uint8_t rgba[4];

@@ -227,6 +227,7 @@ template <bool Fused, int Simd>
         if (write_span_rgba8(ops, at, n - first, z24 + first, planes)) return;
         for (int j = first; j < n; ++j) {
             const std::size_t i = i0 + static_cast<std::size_t>(j);
+            if (ops.kills && !fragment_survives(ops, x0 + j, py, col[3][j])) continue; // issue 17
             if (!fragment_tests(ops, i, z24[j])) continue;
             const std::uint8_t rgba[4] = {u8[0][j], u8[1][j], u8[2][j], u8[3][j]};
             store_rgba8(ops, i, rgba);
@@ -236,6 +237,7 @@ template <bool Fused, int Simd>
         if (write_span_rgba32f(ops, at, n - first, z24 + first, planes)) return;
         for (int j = first; j < n; ++j) {
             const std::size_t i = i0 + static_cast<std::size_t>(j);
+            if (ops.kills && !fragment_survives(ops, x0 + j, py, col[3][j])) continue; // issue 17
             if (!fragment_tests(ops, i, z24[j])) continue;
             const float rgba[4] = {col[0][j], col[1][j], col[2][j], col[3][j]};
             store_rgba32f(ops, i, rgba);

@@ -439,6 +439,8 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
         dc.clip_y1 = static_cast<int>(std::min<long long>(dc.clip_y1, static_cast<long long>(fb.height()) - sc.y));
         if (dc.clip_x1 <= dc.clip_x0 || dc.clip_y1 <= dc.clip_y0) return;
     }
+    // Issue 17: the alpha test and polygon stipple (rs_fragtests.cpp), before the span writers are chosen.
+    if (state.alpha_test.enabled || state.polygon_stipple) set_fragment_kills(dc.ops, state, arithmetic, mode);
     dc.fast_loop = fast_loop_for(dc);
     // The setup, once per draw (as lp_setup_choose_triangle), not per triangle.
     dc.setup = softpipe ? &setup_triangle_softpipe : dc.fast_loop ? &setup_triangle_fast : &setup_triangle_llvmpipe;

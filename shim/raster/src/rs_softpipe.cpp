@@ -220,6 +220,7 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         if (write_span_rgba8(ops, i0, n, o.z24, planes)) return;
         for (int j = 0; j < n; ++j) {
             const std::size_t i = i0 + static_cast<std::size_t>(j);
+            if (ops.kills && !fragment_survives(ops, x0 + j, y, o.col[3][j])) continue; // issue 17
             if (!fragment_tests(ops, i, o.z24[j])) continue;
             if (ops.rgba8) {
                 const std::uint8_t rgba[4] = {o.u8[0][j], o.u8[1][j], o.u8[2][j], o.u8[3][j]};

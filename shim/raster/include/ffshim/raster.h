@@ -122,6 +122,13 @@ struct Scissor {
     int x = 0, y = 0, width = 0, height = 0; // window pixels, y up; width, height >= 0
 };
 
+// glAlphaFunc and GL_ALPHA_TEST (issue 17; docs/mesa-facts.md, "Alpha test and polygon stipple").
+struct AlphaTest {
+    bool enabled = false;
+    GLenum func = GL_ALWAYS;
+    float ref = 0.0f; // as given, not clamped: llvmpipe's float buffers and softpipe compare against it so
+};
+
 // Everything the raster stage reads for one draw.
 struct RasterState {
     Viewport viewport;
@@ -153,6 +160,12 @@ struct RasterState {
     // Issue 17: the scissor test (GL_SCISSOR_TEST, glScissor's box in window pixels, y up). Draws and clears touch
     // only the pixels inside the box (and the framebuffer).
     Scissor scissor;
+    // Issue 17: the alpha test and polygon stipple (rs_fragtests.cpp). stipple_rows[r] is the pattern's row for window
+    // y (up) = r mod 32, bit 31 the pixel at window x = 0 mod 32 (glPolygonStipple's first byte of a row, MSB first).
+    AlphaTest alpha_test;
+    bool polygon_stipple = false; // GL_POLYGON_STIPPLE: filled polygons only, never lines or points
+    std::uint32_t stipple_rows[32] = {~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u,
+                                      ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u};
 };
 
 struct ClearValues {
