@@ -36,8 +36,8 @@ TEST_CASE("the coverage table has one row per parameter and class, none repeated
     // 8 lights x 29 rows, and the rest: lighting 2, shade 3, normalize 2, rescale 2, light model 9,
     // specular model 2, materials 2 x 15, colour material 16; call-order probes: 18 calls and 6 places;
     // evaluators: vertex 2, normal 3, colour 2; lines and points: primitive 5, line width 3, line stipple 3, point
-    // size 3; clip planes 3, scissor 2; alpha test 9 and its ref 5, polygon stipple 4.
-    CHECK(rows.size() == 8 * 29 + 2 + 3 + 2 + 2 + 9 + 2 + 30 + 16 + 18 + 6 + 2 + 3 + 2 + 5 + 3 + 3 + 3 + 3 + 2 + 9 + 5 + 4);
+    // size 3; clip planes 3, scissor 2; alpha test 9 and its ref 3, polygon stipple 2.
+    CHECK(rows.size() == 8 * 29 + 2 + 3 + 2 + 2 + 9 + 2 + 30 + 16 + 18 + 6 + 2 + 3 + 2 + 5 + 3 + 3 + 3 + 3 + 2 + 9 + 3 + 2);
 }
 
 TEST_CASE("an object drawn as lines counts its primitive width and stipple and not the point size", "[coverage]") {
@@ -165,13 +165,14 @@ TEST_CASE("a scissor box counts as scissor on whether the case is lit or not", "
     CHECK(rows_of(R"({"lighting": true})").count("scissor = off"));
 }
 
-TEST_CASE("An alpha test counts by its function and ref and a stipple by its pattern whether the case is lit or not", "[coverage]") {
+TEST_CASE("An alpha test counts by its function and ref and a stipple as on whether the case is lit or not", "[coverage]") {
     const auto rows = rows_of(R"({"alpha_test": {"func": "equal", "ref": 1.5}, "polygon_stipple": "zero"})");
     CHECK(rows.count("alpha_test = equal"));
     CHECK(rows.count("alpha_test.ref = >1"));
-    CHECK(rows.count("polygon_stipple = all zero"));
-    CHECK(rows_of(R"({"polygon_stipple": "diagonal", "alpha_test": {}})").count("polygon_stipple = pattern"));
+    CHECK(rows.count("polygon_stipple = on"));
+    CHECK(rows_of(R"({"alpha_test": {"ref": -0.5}})").count("alpha_test.ref = <0"));
     CHECK(rows_of(R"({"alpha_test": {}})").count("alpha_test = always"));
-    CHECK(rows_of(R"({"alpha_test": {}})").count("alpha_test.ref = 0"));
+    CHECK(rows_of(R"({"alpha_test": {}})").count("alpha_test.ref = [0,1]"));
     CHECK(rows_of(R"({"lighting": true})").count("alpha_test = off"));
+    CHECK(rows_of(R"({"lighting": true})").count("polygon_stipple = off"));
 }

@@ -549,8 +549,12 @@ TEST_CASE("Alpha test and stipple state reads back and is saved by its attribute
 }
 
 TEST_CASE("An all-zero stipple pattern draws as Mesa draws it before and after a context's first draw", "[shim][fragops][stipple]") {
+    // On softpipe the pattern its driver starts with is not defined: a fresh process drew every pixel, a process that
+    // had made contexts before drew 14 of 312 (measured), so only the pattern handed after a draw is compared there.
+    const bool softpipe = std::string(FFSHIM_FRAGOPS_DRIVER) == "softpipe";
     std::size_t covered[2] = {};
     for (const bool draw_first : {false, true}) {
+        if (softpipe && !draw_first) continue;
         const Scene zero = [draw_first](const Gl& gl, bool) {
             auto rect = [&](float y0, float y1) {
                 gl.Begin(GL_QUADS);
@@ -576,5 +580,5 @@ TEST_CASE("An all-zero stipple pattern draws as Mesa draws it before and after a
     // Before the first draw Mesa hands its driver no pattern: the stippled rectangle is whole. After a draw the
     // pattern is handed and the rectangle draws nothing, so only the first, smaller one is left.
     CHECK(covered[1] > 0);
-    CHECK(covered[0] > 2 * covered[1]);
+    if (!softpipe) CHECK(covered[0] > 2 * covered[1]);
 }

@@ -245,8 +245,8 @@ void walk_issue17(const Scene* s, const Emit& emit) {
     else emit("scissor", kOffOn[s->scissor.has_value()]);
     // Issue 17: the alpha test's function (and its ref's class where on) and the polygon stipple's pattern class.
     static const char* const kAlphaFuncs[] = {"off", "never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always"};
-    static const char* const kAlphaRefs[] = {"<0", "0", "(0,1)", "1", ">1"};
-    static const char* const kStipples[] = {"off", "all zero", "all one", "pattern"};
+    static const char* const kAlphaRefs[] = {"<0", "[0,1]", ">1"}; // outside [0,1]: Mesa's float compares differ
+    static const char* const kStipples[] = {"off", "on"};
     if (!s) {
         all(emit, "alpha_test", kAlphaFuncs);
         all(emit, "alpha_test.ref", kAlphaRefs);
@@ -255,15 +255,9 @@ void walk_issue17(const Scene* s, const Emit& emit) {
         emit("alpha_test", kAlphaFuncs[s->alpha_test ? 1 + (s->alpha_test->func - GL_NEVER) : 0]);
         if (s->alpha_test) {
             const double r = s->alpha_test->ref;
-            emit("alpha_test.ref", kAlphaRefs[r < 0 ? 0 : r == 0 ? 1 : r < 1 ? 2 : r == 1 ? 3 : 4]);
+            emit("alpha_test.ref", kAlphaRefs[r < 0 ? 0 : r <= 1 ? 1 : 2]);
         }
-        int stipple = 0;
-        if (s->polygon_stipple) {
-            bool zero = true, one = true;
-            for (std::uint32_t row : *s->polygon_stipple) zero = zero && row == 0, one = one && row == ~0u;
-            stipple = zero ? 1 : one ? 2 : 3;
-        }
-        emit("polygon_stipple", kStipples[stipple]);
+        emit("polygon_stipple", kStipples[s->polygon_stipple.has_value()]);
     }
 }
 

@@ -425,6 +425,20 @@ Scene random_scene(FuzzRandom& rng) {
         const int x = rng.integer(-4, s.width), y = rng.integer(-4, s.height);
         s.scissor = std::array<int, 4>{x, y, rng.integer(0, s.width + 4), rng.integer(0, s.height + 4)};
     }
+    // Issue 17: the alpha test and polygon stipple, from a stream of their own. No all-zero pattern (softpipe's frame
+    // of one is not defined), and a stippled scene's height a multiple of 32 (Mesa flips the pattern's rows for the
+    // height only when the pattern changes: docs/mesa-facts.md, "Alpha test and polygon stipple").
+    FuzzRandom ft(rng.next());
+    if (ft.chance(0.3)) {
+        static constexpr GLenum kFuncs[] = {GL_NEVER, GL_LESS, GL_EQUAL, GL_LEQUAL, GL_GREATER, GL_NOTEQUAL, GL_GEQUAL, GL_ALWAYS};
+        static constexpr double kRefs[] = {-0.5, 0, 0.25, 0.5, 0.75, 1, 1.5};
+        s.alpha_test = scene::AlphaTestSpec{kFuncs[ft.integer(0, 7)], kRefs[ft.integer(0, 6)]};
+    }
+    if (ft.chance(0.15)) {
+        static constexpr const char* kPatterns[] = {"one", "halftone", "checker", "diagonal"};
+        s.polygon_stipple = scene::named_stipple(kPatterns[ft.integer(0, 3)]);
+        s.height = std::max(32, (s.height + 31) / 32 * 32);
+    }
     return s;
 }
 
