@@ -32,11 +32,12 @@ std::vector<Case> default_suite() {
             const bool triangles = std::all_of(c.scene->objects.begin(), c.scene->objects.end(), [](const auto& o) {
                 return o.primitive == scene::Primitive::Triangles;
             });
-            // Issue 17: nor bitmaps or fog (glBitmap in the calls), which explain does not trace or model.
+            // Issue 17: nor bitmaps (glBitmap in the calls), fog, the alpha test or polygon stipple, which explain does not
+            // trace or apply.
             const bool bitmaps = std::any_of(c.scene->calls.begin(), c.scene->calls.end(),
                                              [](const auto& call) { return call.call == "glBitmap"; });
             if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor && !bitmaps &&
-                !c.scene->fog)
+                !c.scene->fog && !c.scene->alpha_test && !c.scene->polygon_stipple)
                 cases.push_back(std::move(c));
         }
     }
@@ -129,6 +130,7 @@ bool has_evaluated_object(const ffc::scene::Scene& s) {
     for (const auto& call : s.calls)
         if (call.call == "glBitmap") return true;
     if (s.fog) return true; // issue 17: nor fog
+    if (s.alpha_test || s.polygon_stipple) return true; // issue 17: alpha test and polygon stipple
     for (const auto& o : s.objects)
         if (o.type == ffc::scene::ObjectType::BezierPatch) return true;
     return false;

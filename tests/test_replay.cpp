@@ -168,6 +168,12 @@ ffc::GlTable recorder() {
     t.Fogfv = [](GLenum p, const GLfloat* v) {
         log("glFogfv(0x" + std::to_string(p) + ", " + num(v[0]) + " " + num(v[1]) + " " + num(v[2]) + " " + num(v[3]) + ")");
     };
+    // Issue 17: alpha test and polygon stipple (the stipple's first row and last byte stand for its 128 bytes).
+    t.AlphaFunc = [](GLenum f, GLclampf r) { log("glAlphaFunc(0x" + std::to_string(f) + ", " + num(r) + ")"); };
+    t.PolygonStipple = [](const GLubyte* m) {
+        log("glPolygonStipple(" + std::to_string(m[0]) + " " + std::to_string(m[1]) + " " + std::to_string(m[2]) + " " +
+            std::to_string(m[3]) + " .. " + std::to_string(m[127]) + ")");
+    };
     return t;
 }
 
@@ -592,5 +598,18 @@ TEST_CASE("Fog is set and enabled after the scissor box with every parameter sta
               "glFogf(0x" + std::to_string(GL_FOG_END) + ", 6)",
               "glFogfv(0x" + std::to_string(GL_FOG_COLOR) + ", 0.5 0.25 1 0)",
               "glEnable(0x" + std::to_string(GL_FOG) + ")",
+          });
+}
+
+TEST_CASE("The alpha test and the polygon stipple are set and enabled after the scissor box", "[replay][alpha]") {
+    CHECK(body(R"({"scissor": [0, 0, 8, 8], "alpha_test": {"func": "greater", "ref": 0.25}, "polygon_stipple": "diagonal"})") ==
+          Calls{
+              "glScissor(0, 0, 8, 8)",
+              "glEnable(0x" + std::to_string(GL_SCISSOR_TEST) + ")",
+              "glAlphaFunc(0x" + std::to_string(GL_GREATER) + ", 0.25)",
+              "glEnable(0x" + std::to_string(GL_ALPHA_TEST) + ")",
+              // diagonal's bottom row is ff000000 (high byte first); its top row fe000001 ends in 1
+              "glPolygonStipple(255 0 0 0 .. 1)",
+              "glEnable(0x" + std::to_string(GL_POLYGON_STIPPLE) + ")",
           });
 }

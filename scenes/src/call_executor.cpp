@@ -48,6 +48,13 @@ struct Args {
         std::copy(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(v.size(), 4)), doubles.begin());
         return doubles.data();
     }
+    // Issue 17: a Bytes argument (glPolygonStipple's 128), zeros past what the stream gave.
+    std::array<GLubyte, 128> bytes{};
+    const GLubyte* bv(std::size_t k) {
+        const auto& v = std::get<std::vector<std::int64_t>>(call.args[k]);
+        for (std::size_t j = 0; j < std::min<std::size_t>(v.size(), 128); ++j) bytes[j] = static_cast<GLubyte>(v[j]);
+        return bytes.data();
+    }
     // The stream's object name as this GL named it; a name the stream never created is passed as written (an
     // illegal call keeps its illegal name).
     GLuint object(std::size_t k) const {
@@ -192,6 +199,9 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
         case CallId::Fogf: gl.Fogf(a.e(0), a.f(1)); break;
         case CallId::Fogfv: gl.Fogfv(a.e(0), a.fv(1)); break;
         case CallId::Fogi: gl.Fogi(a.e(0), a.n(1)); break;
+        // Issue 17: alpha test and polygon stipple.
+        case CallId::AlphaFunc: gl.AlphaFunc(a.e(0), a.f(1)); break;
+        case CallId::PolygonStipple: gl.PolygonStipple(a.bv(0)); break;
         case CallId::Count: break;
         }
         if (call.id == CallId::Begin) inside_begin = true;

@@ -168,6 +168,11 @@ const GlTable& recording_gl() {
         t.Fogf = [](GLenum pname, GLfloat v) { A::add(CallId::Fogf, {I(pname), F(v)}); };
         t.Fogfv = [](GLenum pname, const GLfloat* v) { A::add(CallId::Fogfv, {I(pname), Fs(v, pname == GL_FOG_COLOR ? 4 : 1)}); };
         t.Fogi = [](GLenum pname, GLint v) { A::add(CallId::Fogi, {I(pname), I(v)}); };
+        // Issue 17: alpha test and polygon stipple.
+        t.AlphaFunc = [](GLenum func, GLclampf ref) { A::add(CallId::AlphaFunc, {I(func), F(ref)}); };
+        t.PolygonStipple = [](const GLubyte* mask) {
+            A::add(CallId::PolygonStipple, {std::vector<std::int64_t>(mask, mask + 128)});
+        };
         return t;
     }();
     return table;

@@ -97,6 +97,9 @@ const std::vector<CallInfo>& infos() {
         {CallId::Fogf, "glFogf", {P::Enum, P::Float}},
         {CallId::Fogfv, "glFogfv", {P::Enum, P::Floats}},
         {CallId::Fogi, "glFogi", {P::Enum, P::Int}},
+        // Issue 17: alpha test and polygon stipple.
+        {CallId::AlphaFunc, "glAlphaFunc", {P::Enum, P::Float}},
+        {CallId::PolygonStipple, "glPolygonStipple", {P::Bytes}},
     };
     return table;
 }
@@ -161,6 +164,8 @@ constexpr EnumName kEnums[] = {
     {GL_FOG_END, "GL_FOG_END"}, {GL_FOG_COLOR, "GL_FOG_COLOR"}, {GL_FOG_INDEX, "GL_FOG_INDEX"},
     {GL_FOG_COORD_SRC, "GL_FOG_COORD_SRC"}, {GL_LINEAR, "GL_LINEAR"}, {GL_EXP, "GL_EXP"}, {GL_EXP2, "GL_EXP2"},
     {GL_FOG_COORD, "GL_FOG_COORD"}, {GL_FRAGMENT_DEPTH, "GL_FRAGMENT_DEPTH"},
+    // Issue 17: alpha test and polygon stipple (GL_ALPHA_TEST is a capability above).
+    {GL_POLYGON_STIPPLE, "GL_POLYGON_STIPPLE"},
 };
 
 // Names the parser reads beyond kEnums (values with several names, and GL_TRUE/GL_FALSE for GLint arguments).
@@ -183,6 +188,8 @@ constexpr EnumName kAttribBits[] = {
     {GL_STENCIL_BUFFER_BIT, "GL_STENCIL_BUFFER_BIT"}, {GL_VIEWPORT_BIT, "GL_VIEWPORT_BIT"},
     // Issue 17: fog.
     {GL_FOG_BIT, "GL_FOG_BIT"},
+    // Issue 17: alpha test and polygon stipple.
+    {GL_POLYGON_STIPPLE_BIT, "GL_POLYGON_STIPPLE_BIT"},
 };
 
 // The bits a bitfield argument of `call` is written with.
@@ -301,14 +308,8 @@ void put_arg(std::string& out, CallId call, std::size_t index, Param param, cons
         out += ']';
         return;
     }
-    case Param::IntsOrNull: {
-        out += '[';
-        const auto& v = std::get<std::vector<std::int64_t>>(arg);
-        for (std::size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + std::to_string(v[i]);
-        out += ']';
-        return;
-    }
-    case Param::Bytes: { // issue 17: glBitmap's rows
+    case Param::IntsOrNull:
+    case Param::Bytes: { // issue 17: glBitmap's rows, glPolygonStipple's pattern
         out += '[';
         const auto& v = std::get<std::vector<std::int64_t>>(arg);
         for (std::size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + std::to_string(v[i]);
@@ -729,18 +730,6 @@ class StreamParser {
             out = std::move(ints);
             return true;
         }
-        case Param::Bytes: { // issue 17: glBitmap's rows, at most 4096 bytes
-            if (!v.is(json::Type::Array) || v.items.size() > 4096) {
-                fail(v.loc.column, "argument " + quoted(v) + " is not an array of at most 4096 bytes; expected one (" +
-                                       std::string(info.name) + " takes const GLubyte*)");
-                return false;
-            }
-            std::vector<std::int64_t> bytes(v.items.size());
-            for (std::size_t k = 0; k < bytes.size(); ++k)
-                if (!integer(v.items[k], 0, 255, bytes[k], "GLubyte")) return false;
-            out = std::move(bytes);
-            return true;
-        }
         case Param::Doubles: { // issue 17: glClipPlane's equation, exactly 4
             if (!v.is(json::Type::Array) || v.items.size() != 4) {
                 fail(v.loc.column, "argument " + quoted(v) + " is not an array of 4 doubles; expected one (" +
@@ -751,6 +740,22 @@ class StreamParser {
             for (std::size_t k = 0; k < 4; ++k)
                 if (!real(v.items[k], doubles[k], "GLdouble")) return false;
             out = std::move(doubles);
+            return true;
+        }
+        case Param::Bytes: { // issue 17: glPolygonStipple's pattern (exactly 128), glBitmap's rows (at most 4096)
+            const bool stipple = std::string_view(info.name) == "glPolygonStipple";
+            if (!v.is(json::Type::Array) || (stipple ? v.items.size() != 128 : v.items.size() > 4096)) {
+                fail(v.loc.column, "argument " + quoted(v) +
+                                       (stipple ? " is not an array of 128 integers 0..255; expected one ("
+                                                : " is not an array of at most 4096 bytes; expected one (") +
+                                       std::string(info.name) +
+                                       (stipple ? " takes const GLubyte[128])" : " takes const GLubyte*)"));
+                return false;
+            }
+            std::vector<std::int64_t> bytes(v.items.size());
+            for (std::size_t k = 0; k < bytes.size(); ++k)
+                if (!integer(v.items[k], 0, 255, bytes[k], "GLubyte")) return false;
+            out = std::move(bytes);
             return true;
         }
         }

@@ -295,9 +295,10 @@ class CWriter {
         std::vector<std::string> args;
         for (std::size_t k = 0; k < c.args.size(); ++k) {
             const Param p = info.params[k];
-            if (p == Param::Bytes) { // issue 17: glBitmap's rows
+            if (p == Param::Bytes) { // issue 17: glBitmap's rows; glPolygonStipple's pattern, always the 128 GL reads
                 const auto& v = std::get<std::vector<std::int64_t>>(c.args[k]);
-                decl += "static const GLubyte b[" + std::to_string(std::max<std::size_t>(v.size(), 1)) + "] = {";
+                const std::size_t n = std::max<std::size_t>(v.size(), c.id == CallId::PolygonStipple ? 128 : 1);
+                decl += "static const GLubyte b[" + std::to_string(n) + "] = {";
                 for (std::size_t i = 0; i < v.size(); ++i) decl += (i ? ", " : "") + std::to_string(v[i]);
                 if (v.empty()) decl += "0";
                 decl += "}; ";

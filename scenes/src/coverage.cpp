@@ -249,6 +249,22 @@ void walk_issue17(const Scene* s, const Emit& emit) {
     static const char* const kFogModes[] = {"off", "linear", "exp", "exp2"};
     if (!s) all(emit, "fog", kFogModes);
     else emit("fog", kFogModes[s->fog ? 1 + static_cast<int>(s->fog->mode) : 0]);
+    // Issue 17: the alpha test's function (and its ref's class where on) and the polygon stipple's pattern class.
+    static const char* const kAlphaFuncs[] = {"off", "never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always"};
+    static const char* const kAlphaRefs[] = {"<0", "[0,1]", ">1"}; // outside [0,1]: Mesa's float compares differ
+    static const char* const kStipples[] = {"off", "on"};
+    if (!s) {
+        all(emit, "alpha_test", kAlphaFuncs);
+        all(emit, "alpha_test.ref", kAlphaRefs);
+        all(emit, "polygon_stipple", kStipples);
+    } else {
+        emit("alpha_test", kAlphaFuncs[s->alpha_test ? 1 + (s->alpha_test->func - GL_NEVER) : 0]);
+        if (s->alpha_test) {
+            const double r = s->alpha_test->ref;
+            emit("alpha_test.ref", kAlphaRefs[r < 0 ? 0 : r <= 1 ? 1 : 2]);
+        }
+        emit("polygon_stipple", kStipples[s->polygon_stipple.has_value()]);
+    }
 }
 
 // The whole walk: with s == nullptr every class of every parameter (the table), else the classes s exercises.

@@ -9,7 +9,9 @@ add_library(ffshim_raster STATIC
   src/rs_lines.cpp
   src/rs_fragment.cpp
   src/rs_pixels.cpp # Issue 17: glBitmap and glDrawPixels
-  src/rs_fog.cpp)
+  src/rs_fog.cpp # Issue 17: fog
+  # Issue 17: alpha test and polygon stipple.
+  src/rs_fragtests.cpp)
 target_include_directories(ffshim_raster PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ffshim_raster PUBLIC ffshim_state)
 # Issue 17, fog: gallivm's exp2 (light_math).

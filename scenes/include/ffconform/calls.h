@@ -76,6 +76,8 @@ enum class CallId : std::uint8_t {
     RasterPos4f, Bitmap, PixelStorei,
     // Issue 17: fog.
     Fogf, Fogfv, Fogi,
+    // Issue 17: alpha test and polygon stipple.
+    AlphaFunc, PolygonStipple,
     Count
 };
 
@@ -97,8 +99,8 @@ enum class Param : std::uint8_t {
     IntsOrNull, // const GLint*: an array of integers, or null
     // Issue 17.
     Doubles,   // const GLdouble*: an array of doubles (glClipPlane's 4)
-    // Issue 17: raster position and bitmaps.
-    Bytes      // const GLubyte*: an array of integers 0..255 (glBitmap's rows)
+    // Issue 17: raster position and bitmaps; alpha test and polygon stipple.
+    Bytes      // const GLubyte*: an array of integers 0..255 (glBitmap's rows, glPolygonStipple's 128)
 };
 
 struct CallInfo {

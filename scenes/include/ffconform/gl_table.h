@@ -86,6 +86,9 @@ struct GlTable {
     void (*Fogf)(GLenum pname, GLfloat param) = nullptr;
     void (*Fogfv)(GLenum pname, const GLfloat* params) = nullptr;
     void (*Fogi)(GLenum pname, GLint param) = nullptr;
+    // Issue 17: alpha test and polygon stipple.
+    void (*AlphaFunc)(GLenum func, GLclampf ref) = nullptr;
+    void (*PolygonStipple)(const GLubyte* mask) = nullptr;
 };
 
 // Names of every entry above, in declaration order, as GL exports them ("glEnable", ...).
@@ -112,6 +115,8 @@ inline constexpr const char* kGlTableNames[] = {
     "glRasterPos4f", "glBitmap", "glPixelStorei",
     // Issue 17: fog.
     "glFogf", "glFogfv", "glFogi",
+    // Issue 17: alpha test and polygon stipple.
+    "glAlphaFunc", "glPolygonStipple",
 };
 
 // The table viewed as an array of untyped slots, in the order of kGlTableNames.

@@ -293,7 +293,11 @@
     X(void, Fogf, (GLenum pname, GLfloat param), (pname, param))                                               \
     X(void, Fogfv, (GLenum pname, const GLfloat* params), (pname, params))                                     \
     X(void, Fogi, (GLenum pname, GLint param), (pname, param))                                                 \
-    X(void, Fogiv, (GLenum pname, const GLint* params), (pname, params))
+    X(void, Fogiv, (GLenum pname, const GLint* params), (pname, params)) \
+    /* Issue 17: alpha test and polygon stipple (gl_fragtests.cpp). */                                          \
+    X(void, AlphaFunc, (GLenum func, GLclampf ref), (func, ref))                                               \
+    X(void, PolygonStipple, (const GLubyte* mask), (mask))                                                     \
+    X(void, GetPolygonStipple, (GLubyte* mask), (mask))
 
 #define FFSHIM_DECLARE_GL(ret, name, params, args) ret name params;
 

@@ -132,6 +132,12 @@ struct Fog {
     GLenum coord_src = GL_FRAGMENT_DEPTH;  // GL_FOG_COORD_SRC (only GL_FRAGMENT_DEPTH is drawn)
     float index = 0.0f;                    // GL_FOG_INDEX (colour-index mode: kept, never used)
 };
+// glAlphaFunc and GL_ALPHA_TEST (issue 17; docs/mesa-facts.md, "Alpha test and polygon stipple").
+struct AlphaTest {
+    bool enabled = false;
+    GLenum func = GL_ALWAYS;
+    float ref = 0.0f; // as given, not clamped: llvmpipe's float buffers and softpipe compare against it so
+};
 
 // Everything the raster stage reads for one draw.
 struct RasterState {
@@ -166,6 +172,12 @@ struct RasterState {
     Scissor scissor;
     // Issue 17: fog. Each vertex's fog coordinate is VertexOut::fog (fog_coordinates below).
     Fog fog;
+    // Issue 17: the alpha test and polygon stipple (rs_fragtests.cpp). stipple_rows[r] is the pattern's row for window
+    // y (up) = r mod 32, bit 31 the pixel at window x = 0 mod 32 (glPolygonStipple's first byte of a row, MSB first).
+    AlphaTest alpha_test;
+    bool polygon_stipple = false; // GL_POLYGON_STIPPLE: filled polygons only, never lines or points
+    std::uint32_t stipple_rows[32] = {~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u,
+                                      ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u};
 };
 
 struct ClearValues {
