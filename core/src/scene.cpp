@@ -653,7 +653,9 @@ class Reader {
                     // Lines and points (issue 17)
                     "line_width", "point_size", "line_stipple",
                     // Issue 17: user clip planes.
-                    "clip_planes", "scissor"});
+                    "clip_planes", "scissor",
+                    // Issue 17: polygon mode and offset.
+                    "polygon_mode", "polygon_offset"});
         Scene s;
         s.name = default_name;
         for (size_t i = 0; i < root.keys.size(); ++i) {
@@ -772,6 +774,22 @@ class Reader {
                                                integer(x.items[1], "scissor[1]", -4096, 4096),
                                                integer(x.items[2], "scissor[2]", 0, 8192),
                                                integer(x.items[3], "scissor[3]", 0, 8192)};
+            }
+            // Issue 17: polygon mode per face and polygon offset.
+            else if (k == "polygon_mode") {
+                check_keys(x, k, {"front", "back"});
+                constexpr GLenum kModes[] = {GL_FILL, GL_LINE, GL_POINT};
+                if (const Value* t = x.find("front")) s.polygon_front = kModes[choice(*t, "polygon_mode.front", {"fill", "line", "point"})];
+                if (const Value* t = x.find("back")) s.polygon_back = kModes[choice(*t, "polygon_mode.back", {"fill", "line", "point"})];
+            } else if (k == "polygon_offset") {
+                check_keys(x, k, {"factor", "units", "fill", "line", "point"});
+                PolygonOffset p;
+                if (const Value* t = x.find("factor")) p.factor = number(*t, "polygon_offset.factor");
+                if (const Value* t = x.find("units")) p.units = number(*t, "polygon_offset.units");
+                if (const Value* t = x.find("fill")) p.fill = boolean(*t, "polygon_offset.fill");
+                if (const Value* t = x.find("line")) p.line = boolean(*t, "polygon_offset.line");
+                if (const Value* t = x.find("point")) p.point = boolean(*t, "polygon_offset.point");
+                s.polygon_offset = p;
             }
             // "sweep" is expanded and "expect" read by sweep.cpp before a case reaches here.
         }

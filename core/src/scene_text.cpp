@@ -319,6 +319,24 @@ json::Value to_dom(const Scene& s) {
         for (int v : *s.scissor) box.push_back(number(v));
         o.add("scissor", Value::make_array(std::move(box)));
     }
+    // Issue 17: polygon mode (the faces not filled) and offset, only where stated.
+    auto mode_name = [](GLenum m) { return m == GL_LINE ? "line" : m == GL_POINT ? "point" : "fill"; };
+    if (s.polygon_front != GL_FILL || s.polygon_back != GL_FILL) {
+        Value pm = Value::make_object();
+        if (s.polygon_front != GL_FILL) pm.add("front", Value::make_string(mode_name(s.polygon_front)));
+        if (s.polygon_back != GL_FILL) pm.add("back", Value::make_string(mode_name(s.polygon_back)));
+        o.add("polygon_mode", std::move(pm));
+    }
+    if (s.polygon_offset) {
+        const PolygonOffset& p = *s.polygon_offset;
+        Value po = Value::make_object();
+        if (p.factor != 0) po.add("factor", number(p.factor));
+        if (p.units != 0) po.add("units", number(p.units));
+        if (p.fill) po.add("fill", Value::make_bool(true));
+        if (p.line) po.add("line", Value::make_bool(true));
+        if (p.point) po.add("point", Value::make_bool(true));
+        o.add("polygon_offset", std::move(po));
+    }
     return o;
 }
 

@@ -172,6 +172,9 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
         case CallId::ClipPlane: gl.ClipPlane(a.e(0), a.dv(1)); break;
         // Issue 17: scissor.
         case CallId::Scissor: gl.Scissor(a.n(0), a.n(1), a.n(2), a.n(3)); break;
+        // Issue 17: polygon mode and offset.
+        case CallId::PolygonMode: gl.PolygonMode(a.e(0), a.e(1)); break;
+        case CallId::PolygonOffset: gl.PolygonOffset(a.f(0), a.f(1)); break;
         case CallId::Count: break;
         }
         if (call.id == CallId::Begin) inside_begin = true;

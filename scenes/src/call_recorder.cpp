@@ -150,6 +150,9 @@ const GlTable& recording_gl() {
         };
         // Issue 17: scissor.
         t.Scissor = [](GLint x, GLint y, GLsizei w, GLsizei h) { A::add(CallId::Scissor, {I(x), I(y), I(w), I(h)}); };
+        // Issue 17: polygon mode and offset.
+        t.PolygonMode = [](GLenum face, GLenum mode) { A::add(CallId::PolygonMode, {I(face), I(mode)}); };
+        t.PolygonOffset = [](GLfloat factor, GLfloat units) { A::add(CallId::PolygonOffset, {F(factor), F(units)}); };
         return t;
     }();
     return table;

@@ -89,6 +89,9 @@ const std::vector<CallInfo>& infos() {
         {CallId::ClipPlane, "glClipPlane", {P::Enum, P::Doubles}},
         // Issue 17: scissor.
         {CallId::Scissor, "glScissor", {P::Int, P::Int, P::Int, P::Int}},
+        // Issue 17: polygon mode and offset.
+        {CallId::PolygonMode, "glPolygonMode", {P::Enum, P::Enum}},
+        {CallId::PolygonOffset, "glPolygonOffset", {P::Float, P::Float}},
     };
     return table;
 }
@@ -146,6 +149,8 @@ constexpr EnumName kEnums[] = {
     {GL_CLIP_PLANE0, "GL_CLIP_PLANE0"}, {GL_CLIP_PLANE1, "GL_CLIP_PLANE1"}, {GL_CLIP_PLANE2, "GL_CLIP_PLANE2"},
     {GL_CLIP_PLANE3, "GL_CLIP_PLANE3"}, {GL_CLIP_PLANE4, "GL_CLIP_PLANE4"}, {GL_CLIP_PLANE5, "GL_CLIP_PLANE5"},
     {GL_CLIP_PLANE0 + 6, "GL_CLIP_PLANE6"}, {GL_CLIP_PLANE0 + 7, "GL_CLIP_PLANE7"},
+    // Issue 17: polygon offset's other enables.
+    {GL_POLYGON_OFFSET_LINE, "GL_POLYGON_OFFSET_LINE"}, {GL_POLYGON_OFFSET_POINT, "GL_POLYGON_OFFSET_POINT"},
 };
 
 // Names the parser reads beyond kEnums (values with several names, and GL_TRUE/GL_FALSE for GLint arguments).

@@ -243,6 +243,19 @@ void walk_issue17(const Scene* s, const Emit& emit) {
     else emit("clip_planes", kPlaneCounts[std::min<std::size_t>(s->clip_planes.size(), 2)]);
     if (!s) all(emit, "scissor", kOffOn);
     else emit("scissor", kOffOn[s->scissor.has_value()]);
+    // Issue 17: polygon mode per face, and polygon offset (which modes it is enabled for).
+    static const char* const kModes[] = {"fill", "line", "point"};
+    auto mode = [](GLenum m) { return kModes[m == GL_LINE ? 1 : m == GL_POINT ? 2 : 0]; };
+    if (!s) all(emit, "polygon mode front", kModes);
+    else emit("polygon mode front", mode(s->polygon_front));
+    if (!s) all(emit, "polygon mode back", kModes);
+    else emit("polygon mode back", mode(s->polygon_back));
+    static const char* const kOffsets[] = {"off", "fill", "line or point"};
+    if (!s) return all(emit, "polygon offset", kOffsets);
+    const bool any = s->polygon_offset && (s->polygon_offset->fill || s->polygon_offset->line || s->polygon_offset->point);
+    if (!any) emit("polygon offset", kOffsets[0]);
+    if (any && s->polygon_offset->fill) emit("polygon offset", kOffsets[1]);
+    if (any && (s->polygon_offset->line || s->polygon_offset->point)) emit("polygon offset", kOffsets[2]);
 }
 
 // The whole walk: with s == nullptr every class of every parameter (the table), else the classes s exercises.

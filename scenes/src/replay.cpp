@@ -283,6 +283,22 @@ Status begin_frame(const Scene& s, const GlTable& gl, const GlExtensions* extens
         gl.Scissor((*s.scissor)[0], (*s.scissor)[1], (*s.scissor)[2], (*s.scissor)[3]);
         gl.Enable(GL_SCISSOR_TEST);
     }
+    // Issue 17: polygon mode per face (one call where both faces share a mode) and polygon offset.
+    if (s.polygon_front != GL_FILL || s.polygon_back != GL_FILL) {
+        if (s.polygon_front == s.polygon_back) {
+            gl.PolygonMode(GL_FRONT_AND_BACK, s.polygon_front);
+        } else {
+            if (s.polygon_front != GL_FILL) gl.PolygonMode(GL_FRONT, s.polygon_front);
+            if (s.polygon_back != GL_FILL) gl.PolygonMode(GL_BACK, s.polygon_back);
+        }
+    }
+    if (s.polygon_offset) {
+        const auto& p = *s.polygon_offset;
+        if (p.factor != 0 || p.units != 0) gl.PolygonOffset(static_cast<GLfloat>(p.factor), static_cast<GLfloat>(p.units));
+        if (p.fill) gl.Enable(GL_POLYGON_OFFSET_FILL);
+        if (p.line) gl.Enable(GL_POLYGON_OFFSET_LINE);
+        if (p.point) gl.Enable(GL_POLYGON_OFFSET_POINT);
+    }
 
     current = {1, 1, 1, 1};
     set_current_color(gl, current, f4(s.color));

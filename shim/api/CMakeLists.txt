@@ -7,6 +7,7 @@ add_library(ffshim_api STATIC
   src/gl_state.cpp
   src/gl_draw.cpp
   src/gl_fragops.cpp
+  src/gl_polygon.cpp
   src/gl_lists.cpp
   src/gl_feedback.cpp
   src/gl_eval.cpp

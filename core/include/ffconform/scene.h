@@ -191,6 +191,13 @@ struct ClipPlane {
     bool operator==(const ClipPlane&) const = default;
 };
 
+// Issue 17: glPolygonOffset(factor, units) and the GL_POLYGON_OFFSET_FILL / LINE / POINT enables.
+struct PolygonOffset {
+    double factor = 0, units = 0;
+    bool fill = false, line = false, point = false;
+    bool operator==(const PolygonOffset&) const = default;
+};
+
 struct Scene {
     std::string name;
     // Why the scene's cases must each render in a worker of their own ("" when they need not): set on scenes whose
@@ -235,6 +242,9 @@ struct Scene {
     std::vector<ClipPlane> clip_planes;
     // Issue 17: the scissor box (glScissor then glEnable(GL_SCISSOR_TEST)) in window pixels, y up; none: no test.
     std::optional<std::array<int, 4>> scissor;
+    // Issue 17: glPolygonMode per face (GL_FILL, GL_LINE, GL_POINT) and the polygon offset (none: not stated).
+    GLenum polygon_front = GL_FILL, polygon_back = GL_FILL;
+    std::optional<PolygonOffset> polygon_offset;
 
     Material front_material() const;
     Material back_material() const;

@@ -72,6 +72,8 @@ enum class CallId : std::uint8_t {
     ClipPlane,
     // Issue 17: scissor.
     Scissor,
+    // Issue 17: polygon mode and offset.
+    PolygonMode, PolygonOffset,
     Count
 };
 

@@ -77,6 +77,9 @@ struct GlTable {
     void (*ClipPlane)(GLenum plane, const GLdouble* equation) = nullptr;
     // Issue 17: scissor.
     void (*Scissor)(GLint x, GLint y, GLsizei width, GLsizei height) = nullptr;
+    // Issue 17: polygon mode and offset.
+    void (*PolygonMode)(GLenum face, GLenum mode) = nullptr;
+    void (*PolygonOffset)(GLfloat factor, GLfloat units) = nullptr;
 };
 
 // Names of every entry above, in declaration order, as GL exports them ("glEnable", ...).
@@ -99,6 +102,8 @@ inline constexpr const char* kGlTableNames[] = {
     "glClipPlane",
     // Issue 17: scissor.
     "glScissor",
+    // Issue 17: polygon mode and offset.
+    "glPolygonMode", "glPolygonOffset",
 };
 
 // The table viewed as an array of untyped slots, in the order of kGlTableNames.

@@ -245,7 +245,10 @@
     /* Issue 17: clip planes and fragment operations (gl_fragops.cpp). */                                       \
     X(void, ClipPlane, (GLenum plane, const GLdouble* equation), (plane, equation))                           \
     X(void, GetClipPlane, (GLenum plane, GLdouble* equation), (plane, equation))                               \
-    X(void, Scissor, (GLint x, GLint y, GLsizei width, GLsizei height), (x, y, width, height))
+    X(void, Scissor, (GLint x, GLint y, GLsizei width, GLsizei height), (x, y, width, height))               \
+    /* Issue 17: polygon mode and offset (gl_polygon.cpp). */                                                   \
+    X(void, PolygonMode, (GLenum face, GLenum mode), (face, mode))                                             \
+    X(void, PolygonOffset, (GLfloat factor, GLfloat units), (factor, units))
 
 #define FFSHIM_DECLARE_GL(ret, name, params, args) ret name params;
 

@@ -27,6 +27,10 @@ bool* cap_flag(osmesa_context* c, GLenum cap) {
     if (cap >= GL_CLIP_PLANE0 && cap < GL_CLIP_PLANE0 + kMaxUserClipPlanes) return &s.clip_planes.enabled[cap - GL_CLIP_PLANE0];
     // Issue 17: the scissor test.
     if (cap == GL_SCISSOR_TEST) return &s.raster.scissor.enabled;
+    // Issue 17: polygon offset.
+    if (cap == GL_POLYGON_OFFSET_FILL) return &s.raster.offset_fill;
+    if (cap == GL_POLYGON_OFFSET_LINE) return &s.raster.offset_line;
+    if (cap == GL_POLYGON_OFFSET_POINT) return &s.raster.offset_point;
     switch (cap) {
     case GL_LIGHTING: return &s.lighting.enabled;
     case GL_NORMALIZE: return &s.lighting.normalize;
@@ -135,6 +139,19 @@ void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
         std::copy(std::begin(s.clip_planes.eye), std::end(s.clip_planes.eye), std::begin(d.clip_planes.eye));
     // Issue 17, scissor: GL_ENABLE_BIT and GL_SCISSOR_BIT hold the enable, GL_SCISSOR_BIT the box.
     if (mask & (GL_ENABLE_BIT | GL_SCISSOR_BIT)) d.raster.scissor.enabled = s.raster.scissor.enabled;
+    // Issue 17, polygon mode and offset (attrib.c): the offset enables in GL_ENABLE_BIT and GL_POLYGON_BIT; the modes,
+    // factor and units in GL_POLYGON_BIT.
+    if (mask & (GL_ENABLE_BIT | GL_POLYGON_BIT)) {
+        d.raster.offset_fill = s.raster.offset_fill;
+        d.raster.offset_line = s.raster.offset_line;
+        d.raster.offset_point = s.raster.offset_point;
+    }
+    if (mask & GL_POLYGON_BIT) {
+        d.raster.polygon_front = s.raster.polygon_front;
+        d.raster.polygon_back = s.raster.polygon_back;
+        d.raster.offset_factor = s.raster.offset_factor;
+        d.raster.offset_units = s.raster.offset_units;
+    }
     if (mask & GL_SCISSOR_BIT) {
         const bool enabled = d.raster.scissor.enabled;
         d.raster.scissor = s.raster.scissor;
@@ -197,6 +214,10 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
     case GL_LINE_STIPPLE_PATTERN: v = {double(s.raster.stipple_pattern)}; return true;
     case GL_LINE_STIPPLE_REPEAT: v = {double(s.raster.stipple_factor)}; return true;
     case GL_FRONT_FACE: v = {double(s.raster.front_face)}; return true;
+    // Issue 17: polygon mode and offset
+    case GL_POLYGON_MODE: v = {double(s.raster.polygon_front), double(s.raster.polygon_back)}; return true;
+    case GL_POLYGON_OFFSET_FACTOR: kind = Kind::floating; v = {s.raster.offset_factor}; return true;
+    case GL_POLYGON_OFFSET_UNITS: kind = Kind::floating; v = {s.raster.offset_units}; return true;
     case GL_CULL_FACE_MODE: v = {double(s.raster.cull_face)}; return true;
     case GL_DEPTH_FUNC: v = {double(s.raster.depth.func)}; return true;
     case GL_DEPTH_WRITEMASK: kind = Kind::boolean; v = {s.raster.depth.write ? 1.0 : 0.0}; return true;

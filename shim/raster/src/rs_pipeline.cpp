@@ -364,6 +364,157 @@ struct LineDraw {
     }
 };
 
+// Issue 17, polygon mode and offset: the draw module's triangle stages after the clipper, as Mesa 22.3 builds them
+// (draw_pipe_validate.c): cull (which also computes the determinant), two-sided colours, polygon offset, flat
+// shading, then the unfilled stage, which hands a filled face to the driver's triangle setup and a face in GL_LINE or
+// GL_POINT mode to its line or point setup (docs/mesa-facts.md, "Polygon mode and offset"). llvmpipe leaves unfilled
+// polygons to this pipeline (and then its offset and two-sided colours too: lp_state_rasterizer.c); softpipe always
+// takes offset from it.
+// draw_decompose_tmp.h's primitive flags: which edges of a triangle are edges of the GL primitive, and whether the
+// line stipple restarts at it.
+enum : unsigned { kEdge0 = 1, kEdge1 = 2, kEdge2 = 4, kEdgeAll = 7, kResetStipple = 8 };
+
+struct PipelineDraw : DrawContext {
+    SetupTriangle driver_setup = nullptr; // the driver's triangle setup (the draw's own)
+    LineDraw* lines = nullptr;
+    unsigned flags = kEdgeAll | kResetStipple; // the current primitive's flags (set before each triangle)
+    // draw_pipe_offset.c offset_first_tri: whether to offset is decided on the first triangle after a flush (here: of
+    // the draw) for that triangle's face's mode, and kept for the rest.
+    int offset_decided = -1; // -1 not yet, 0 no, 1 yes
+    float offset_units = 0.0f; // glPolygonOffset units times the depth buffer's resolvable difference (draw->mrd * 2)
+};
+
+// The unfilled stage's modes by the determinant's sign (draw_pipe_unfilled.c): [0] for det < 0 (counter-clockwise in
+// GL's window space), [1] otherwise (zero included).
+void unfilled_modes(const RasterState& st, GLenum modes[2]) {
+    const bool ccw_front = st.front_face == GL_CCW;
+    modes[0] = ccw_front ? st.polygon_front : st.polygon_back;
+    modes[1] = ccw_front ? st.polygon_back : st.polygon_front;
+}
+
+void pipeline_setup(const DrawContext& dc, const ClipVertex& in0, const ClipVertex& in1, const ClipVertex& in2) {
+    auto& d = const_cast<PipelineDraw&>(static_cast<const PipelineDraw&>(dc));
+    const RasterState& st = d.state;
+    // draw_pipe_cull.c: det = cross(e, f).z with e = v0 - v2, f = v1 - v2 in window coordinates (y down); zero is
+    // dropped, NaN kept; det < 0 is counter-clockwise.
+    const float ex = in0.win.x - in2.win.x, ey = in0.win.y - in2.win.y;
+    const float fx = in1.win.x - in2.win.x, fy = in1.win.y - in2.win.y;
+    const float det = ex * fy - ey * fx;
+    if (det == 0.0f) return;
+    const bool ccw_front = st.front_face == GL_CCW;
+    if (is_culled(st, (det < 0.0f) == ccw_front)) return;
+    ClipVertex v[3] = {in0, in1, in2};
+    // draw_pipe_twoside.c: the back colours where det * sign < 0 (sign -1 for GL_CCW); both faces' slots then hold
+    // the chosen colours, so the driver's setup reads them whatever face it decides.
+    const bool back = ccw_front ? det > 0.0f : det < 0.0f;
+    for (ClipVertex& x : v)
+        for (int w = 0; w < 2; ++w) {
+            const glm::vec4 c = x.color[st.two_side && back ? 1 : 0][w];
+            x.color[0][w] = x.color[1][w] = c;
+        }
+    GLenum modes[2];
+    unfilled_modes(st, modes);
+    const GLenum mode = modes[det >= 0.0f ? 1 : 0];
+    // draw_pipe_offset.c: max(|dz/dx|, |dz/dy|) * factor + units, added to each vertex's z and saturated.
+    if (st.offset_fill || st.offset_line || st.offset_point) {
+        if (d.offset_decided < 0) {
+            GLenum fill = st.polygon_front;
+            if (st.polygon_back != st.polygon_front && (det < 0.0f) != ccw_front) fill = st.polygon_back;
+            d.offset_decided = (fill == GL_FILL ? st.offset_fill : fill == GL_LINE ? st.offset_line : st.offset_point);
+        }
+        if (d.offset_decided) {
+            const float inv_det = 1.0f / det;
+            const float ez = v[0].win.z - v[2].win.z, fz = v[1].win.z - v[2].win.z;
+            const float a = ey * fz - ez * fy;
+            const float b = ez * fx - ex * fz;
+            const float dzdx = std::fabs(a * inv_det), dzdy = std::fabs(b * inv_det);
+            const float mult = (dzdx > dzdy ? dzdx : dzdy) * st.offset_factor;
+            // The units count on softpipe only: on llvmpipe they change no pixel (measured, docs/mesa-facts.md,
+            // "Polygon mode and offset": llvmpipe gives its draw module no depth format, so draw->mrd stays 0).
+            const float zoffset = (d.softpipe ? d.offset_units : 0.0f) + mult;
+            for (ClipVertex& x : v) {
+                const float z = x.win.z + zoffset;
+                x.win.z = z > 0.0f ? (z > 1.0f ? 1.0f : z) : 0.0f; // SATURATE (CLAMP: NaN to 0)
+            }
+        }
+    }
+    // draw_pipe_flatshade.c: the provoking (last) vertex's colours on the other two.
+    if (st.flat)
+        for (int i = 0; i < 2; ++i)
+            for (int f = 0; f < 2; ++f)
+                for (int w = 0; w < 2; ++w) v[i].color[f][w] = v[2].color[f][w];
+    const unsigned flags = d.flags;
+    switch (mode) {
+    case GL_LINE: {
+        // draw_pipe_unfilled.c lines(): the stipple restarts once per primitive; edges 2, 0, 1 in that order.
+        bool reset = (flags & kResetStipple) != 0;
+        auto edge = [&](unsigned bit, const ClipVertex& a, const ClipVertex& b) {
+            if (!(flags & bit)) return;
+            d.lines->emit(a, b, reset);
+            reset = false;
+        };
+        edge(kEdge2, v[2], v[0]);
+        edge(kEdge0, v[0], v[1]);
+        edge(kEdge1, v[1], v[2]);
+        break;
+    }
+    case GL_POINT:
+        for (int i = 0; i < 3; ++i)
+            if (flags & (kEdge0 << i)) {
+                if (d.softpipe) point_softpipe(d, v[i]);
+                else point_llvmpipe(d, v[i]);
+            }
+        break;
+    default: d.driver_setup(d, v[0], v[1], v[2]); break;
+    }
+}
+
+// Whether this draw's triangles take the draw module's pipeline stages (pipeline_setup).
+bool needs_pipeline(const RasterState& st, bool softpipe) {
+    if (st.polygon_front != GL_FILL || st.polygon_back != GL_FILL) return true;
+    return softpipe && (st.offset_fill || st.offset_line || st.offset_point);
+}
+
+// draw_decompose_tmp.h with the last vertex provoking: the triangles of a glBegin mode and their flags.
+template <typename Tri>
+void decompose_pipeline(GLenum mode, std::size_t n, PipelineDraw& d, Tri tri) {
+    auto emit = [&](unsigned flags, std::size_t a, std::size_t b, std::size_t c) {
+        d.flags = flags;
+        tri(a, b, c);
+    };
+    switch (mode) {
+    case GL_TRIANGLES:
+        for (std::size_t i = 2; i < n; i += 3) emit(kResetStipple | kEdgeAll, i - 2, i - 1, i);
+        break;
+    case GL_TRIANGLE_STRIP:
+        for (std::size_t i = 2; i < n; ++i) emit(kResetStipple | kEdgeAll, i + (i & 1) - 2, i - (i & 1) - 1, i);
+        break;
+    case GL_TRIANGLE_FAN:
+        for (std::size_t i = 2; i < n; ++i) emit(kResetStipple | kEdgeAll, 0, i - 1, i);
+        break;
+    case GL_QUADS:
+        for (std::size_t i = 3; i < n; i += 4) {
+            emit(kResetStipple | kEdge0 | kEdge2, i - 3, i - 2, i);
+            emit(kEdge0 | kEdge1, i - 2, i - 1, i);
+        }
+        break;
+    case GL_QUAD_STRIP:
+        for (std::size_t i = 3; i < n; i += 2) {
+            emit(kResetStipple | kEdge0 | kEdge2, i - 1, i - 3, i);
+            emit(kEdge0 | kEdge1, i - 3, i - 2, i);
+        }
+        break;
+    case GL_POLYGON:
+        for (std::size_t i = 2; i < n; ++i) {
+            unsigned flags = i == 2 ? (kResetStipple | kEdge0 | kEdge2) : kEdge0;
+            if (i + 1 == n) flags |= kEdge1;
+            emit(flags, i - 1, i, 0);
+        }
+        break;
+    default: break;
+    }
+}
+
 // The vertex stage's output as clip-space vertices with window positions and clip masks.
 template <bool Fused>
 [[gnu::always_inline]] inline void clip_vertices(ClipVertex* v, std::span<const VertexOut> vertices,
@@ -455,6 +606,21 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
     const bool indexed = !elements.empty();
     const std::size_t n = indexed ? elements.size() : v.size();
     auto at = [&](std::size_t i) -> const ClipVertex& { return v[indexed ? elements[i] : i]; };
+    // Issue 17: unfilled faces (and softpipe's polygon offset) through the draw module's stages, decided per draw.
+    if (mode >= GL_TRIANGLES && mode <= GL_POLYGON && needs_pipeline(state, softpipe)) [[unlikely]] {
+        LineDraw lines{dc, scratch.stipple_counter()};
+        PipelineDraw pd{dc};
+        pd.driver_setup = dc.setup;
+        pd.setup = &pipeline_setup;
+        pd.lines = &lines;
+        // draw_pipe_offset.c: units * mrd * 2 in double, mrd the 24-bit depth buffer's 1 / (2^24 - 1)
+        // (util_get_depth_format_mrd).
+        pd.offset_units = static_cast<float>(static_cast<double>(state.offset_units) * (1.0 / 16777215.0) * 2.0);
+        decompose_pipeline(mode, n, pd, [&](std::size_t i0, std::size_t i1, std::size_t i2) {
+            process_triangle(pd, at(i0), at(i1), at(i2));
+        });
+        return;
+    }
     auto tri = [&](std::size_t i0, std::size_t i1, std::size_t i2) { process_triangle(dc, at(i0), at(i1), at(i2)); };
 
     // Vertex orders of lp_setup_vbuf.c / draw_decompose_tmp.h with the last vertex provoking

@@ -153,6 +153,13 @@ struct RasterState {
     // Issue 17: the scissor test (GL_SCISSOR_TEST, glScissor's box in window pixels, y up). Draws and clears touch
     // only the pixels inside the box (and the framebuffer).
     Scissor scissor;
+    // Issue 17, polygon mode and offset: glPolygonMode per face (GL_FILL, GL_LINE, GL_POINT), glPolygonOffset's factor
+    // and units and the GL_POLYGON_OFFSET_FILL / LINE / POINT enables. A face that is not filled, and (softpipe) any
+    // offset, send triangles through the draw module's pipeline stages (rs_pipeline.cpp; docs/mesa-facts.md,
+    // "Polygon mode and offset").
+    GLenum polygon_front = GL_FILL, polygon_back = GL_FILL;
+    bool offset_fill = false, offset_line = false, offset_point = false;
+    float offset_factor = 0.0f, offset_units = 0.0f;
 };
 
 struct ClearValues {
