@@ -557,3 +557,8 @@ foreach(t IN ITEMS test_shim_fragops test_shim_fragops_softpipe)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
+# Issue 17, polygon mode and offset: the shim against each Mesa driver in process, bit for bit.
+foreach(t IN ITEMS test_shim_polymode test_shim_polymode_softpipe)
+  ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
+  add_dependencies(${t} ffshim_osmesa)
+endforeach()

@@ -32,7 +32,10 @@ std::vector<Case> default_suite() {
             const bool triangles = std::all_of(c.scene->objects.begin(), c.scene->objects.end(), [](const auto& o) {
                 return o.primitive == scene::Primitive::Triangles;
             });
-            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor) cases.push_back(std::move(c));
+            // Nor are unfilled faces or polygon offset (issue 17), which it does not model yet.
+            const bool polygon = c.scene->polygon_front != GL_FILL || c.scene->polygon_back != GL_FILL ||
+                                 c.scene->polygon_offset.has_value();
+            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor && !polygon) cases.push_back(std::move(c));
         }
     }
     return cases;
@@ -120,6 +123,8 @@ std::array<float, 4> profile_point_color(const ffshim::VertexState& state, const
 // triangle render apply user clip planes or a scissor box (issue 17) yet.
 bool has_evaluated_object(const ffc::scene::Scene& s) {
     if (!s.clip_planes.empty() || s.scissor) return true;
+    // Issue 17: polygon mode and offset, not modelled by explain yet.
+    if (s.polygon_front != GL_FILL || s.polygon_back != GL_FILL || s.polygon_offset) return true;
     for (const auto& o : s.objects)
         if (o.type == ffc::scene::ObjectType::BezierPatch) return true;
     return false;
