@@ -153,6 +153,13 @@ ffc::GlTable recorder() {
         log("glScissor(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(w) + ", " +
             std::to_string(h) + ")");
     };
+    // Issue 17: polygon mode and offset.
+    t.PolygonMode = [](GLenum face, GLenum mode) {
+        log("glPolygonMode(0x" + std::to_string(face) + ", 0x" + std::to_string(mode) + ")");
+    };
+    t.PolygonOffset = [](GLfloat factor, GLfloat units) {
+        log("glPolygonOffset(" + num(factor) + ", " + num(units) + ")");
+    };
     return t;
 }
 
@@ -564,4 +571,16 @@ TEST_CASE("The scissor box is set and enabled after the clip planes, so the fram
               "glScissor(3, -2, 10, 20)",
               "glEnable(0x" + std::to_string(GL_SCISSOR_TEST) + ")",
           });
+}
+
+TEST_CASE("Polygon mode is set per face only where a face is not filled and the offset's enables follow glPolygonOffset", "[replay][polymode]") {
+    CHECK(body(R"({"polygon_mode": {"back": "point"}, "polygon_offset": {"units": -2, "line": true, "point": true}})") ==
+          Calls{
+              "glPolygonMode(0x" + std::to_string(GL_BACK) + ", 0x" + std::to_string(GL_POINT) + ")",
+              "glPolygonOffset(0, -2)",
+              "glEnable(0x" + std::to_string(GL_POLYGON_OFFSET_LINE) + ")",
+              "glEnable(0x" + std::to_string(GL_POLYGON_OFFSET_POINT) + ")",
+          });
+    CHECK(body(R"({"polygon_mode": {"front": "line", "back": "line"}})") ==
+          Calls{"glPolygonMode(0x" + std::to_string(GL_FRONT_AND_BACK) + ", 0x" + std::to_string(GL_LINE) + ")"});
 }

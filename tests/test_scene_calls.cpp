@@ -100,7 +100,7 @@ TEST_CASE("Stated calls are checked when the scene is loaded and each error name
           "x.json:1:12: error: calls[0]: \"glBegin\" is not a call a scene may state; expected one of glEnable, "
           "glDisable, glShadeModel, glLightf, glLightfv, glLightModelf, glLightModelfv, glLightModeli, glMaterialf, "
           "glMaterialfv, glColorMaterial, glColor4f, glNormal3f, glNewList, glEndList, glCallList, glPushAttrib, "
-          "glPopAttrib");
+          "glPopAttrib, glPolygonMode");
     CHECK(error_of(R"({"calls": [{"call": "glEnable", "args": ["GL_LIGHTNING"]}]})") ==
           "x.json:1:12: error: calls[0]: unknown GL enum \"GL_LIGHTNING\"; expected a GL enum name the stream format "
           "knows (docs/calls.md, \"Enums\"), e.g. \"GL_LIGHT0\", or the value as an integer");

@@ -117,7 +117,9 @@ void light_rows(const Emit& emit, int index, const scene::Light* l) {
 const char* const kStatedCalls[] = {"glEnable", "glDisable", "glShadeModel", "glLightf", "glLightfv", "glLightModelf",
                                     "glLightModelfv", "glLightModeli", "glMaterialf", "glMaterialfv", "glColorMaterial",
                                     "glColor4f", "glNormal3f", "glNewList", "glEndList", "glCallList", "glPushAttrib",
-                                    "glPopAttrib"};
+                                    "glPopAttrib",
+                                    // Issue 17: polygon mode.
+                                    "glPolygonMode"};
 const char* const kCallPlaces[] = {"before the objects", "between objects", "inside glBegin/glEnd",
                                    "in a display list (GL_COMPILE)", "in a display list (GL_COMPILE_AND_EXECUTE)",
                                    "between glPushAttrib and glPopAttrib"};
@@ -250,12 +252,11 @@ void walk_issue17(const Scene* s, const Emit& emit) {
     else emit("polygon mode front", mode(s->polygon_front));
     if (!s) all(emit, "polygon mode back", kModes);
     else emit("polygon mode back", mode(s->polygon_back));
-    static const char* const kOffsets[] = {"off", "fill", "line or point"};
+    // (GL_POLYGON_OFFSET_FILL has no row: llvmpipe's offset of filled faces is not modelled yet, and no case has it.)
+    static const char* const kOffsets[] = {"off", "line or point"};
     if (!s) return all(emit, "polygon offset", kOffsets);
-    const bool any = s->polygon_offset && (s->polygon_offset->fill || s->polygon_offset->line || s->polygon_offset->point);
-    if (!any) emit("polygon offset", kOffsets[0]);
-    if (any && s->polygon_offset->fill) emit("polygon offset", kOffsets[1]);
-    if (any && (s->polygon_offset->line || s->polygon_offset->point)) emit("polygon offset", kOffsets[2]);
+    const bool unfilled = s->polygon_offset && (s->polygon_offset->line || s->polygon_offset->point);
+    emit("polygon offset", kOffsets[unfilled ? 1 : 0]);
 }
 
 // The whole walk: with s == nullptr every class of every parameter (the table), else the classes s exercises.

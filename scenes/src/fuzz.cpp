@@ -425,6 +425,18 @@ Scene random_scene(FuzzRandom& rng) {
         const int x = rng.integer(-4, s.width), y = rng.integer(-4, s.height);
         s.scissor = std::array<int, 4>{x, y, rng.integer(0, s.width + 4), rng.integer(0, s.height + 4)};
     }
+    // Issue 17: polygon mode per face, and an offset of the unfilled faces.
+    if (rng.chance(0.15)) {
+        constexpr GLenum kModes[] = {GL_FILL, GL_LINE, GL_POINT};
+        s.polygon_front = kModes[rng.integer(0, 2)];
+        s.polygon_back = kModes[rng.integer(0, 2)];
+        if (rng.chance(0.5)) {
+            ffc::scene::PolygonOffset p;
+            p.units = rng.integer(-1000, 0);
+            p.line = p.point = true;
+            s.polygon_offset = p;
+        }
+    }
     return s;
 }
 

@@ -19,8 +19,8 @@ bool stateable(CallId id) {
     case CallId::LightModelf: case CallId::LightModelfv: case CallId::LightModeli: case CallId::Materialf:
     case CallId::Materialfv: case CallId::ColorMaterial: case CallId::Color4f: case CallId::Normal3f:
     case CallId::NewList: case CallId::EndList: case CallId::CallList: case CallId::PushAttrib: case CallId::PopAttrib:
-    // Issue 17: polygon mode and offset (the hidden-line demo switches them between objects).
-    case CallId::PolygonMode: case CallId::PolygonOffset:
+    // Issue 17: polygon mode (the hidden-line demo draws the filled object, then its edges).
+    case CallId::PolygonMode:
         return true;
     default: return false;
     }
@@ -34,7 +34,7 @@ bool legal_inside_begin(CallId id) {
 const char* const kStateable =
     "glEnable, glDisable, glShadeModel, glLightf, glLightfv, glLightModelf, glLightModelfv, glLightModeli, glMaterialf, "
     "glMaterialfv, glColorMaterial, glColor4f, glNormal3f, glNewList, glEndList, glCallList, glPushAttrib, glPopAttrib, "
-    "glPolygonMode, glPolygonOffset";
+    "glPolygonMode";
 
 // The call's line of a stream, from the typed scene call.
 json::Value call_value(const scene::StateCall& c) {
