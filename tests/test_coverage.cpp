@@ -36,8 +36,8 @@ TEST_CASE("the coverage table has one row per parameter and class, none repeated
     // 8 lights x 29 rows, and the rest: lighting 2, shade 3, normalize 2, rescale 2, light model 9,
     // specular model 2, materials 2 x 15, colour material 16; call-order probes: 19 calls and 6 places;
     // evaluators: vertex 2, normal 3, colour 2; lines and points: primitive 5, line width 3, line stipple 3, point
-    // size 3; clip planes 3, scissor 2; polygon mode front 3, back 3, polygon offset 2.
-    CHECK(rows.size() == 8 * 29 + 2 + 3 + 2 + 2 + 9 + 2 + 30 + 16 + 19 + 6 + 2 + 3 + 2 + 5 + 3 + 3 + 3 + 3 + 2 + 3 + 3 + 2);
+    // size 3; clip planes 3, scissor 2; polygon mode front 3, back 3, polygon offset 3.
+    CHECK(rows.size() == 8 * 29 + 2 + 3 + 2 + 2 + 9 + 2 + 30 + 16 + 19 + 6 + 2 + 3 + 2 + 5 + 3 + 3 + 3 + 3 + 2 + 3 + 3 + 3);
 }
 
 TEST_CASE("an object drawn as lines counts its primitive width and stipple and not the point size", "[coverage]") {

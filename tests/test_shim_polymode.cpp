@@ -158,6 +158,27 @@ TEST_CASE("A wire outline offset by units over its filled self is hidden or show
     }
 }
 
+TEST_CASE("A filled solid pushed back by GL_POLYGON_OFFSET_FILL under its wire outline is drawn as on Mesa", "[shim][polymode]") {
+    for (float factor : {0.0f, 1.0f, 4.0f})
+        for (float units : {0.0f, 1.0f, 1000.0f})
+            for (GLenum type : {GLenum(GL_UNSIGNED_BYTE), GLenum(GL_FLOAT)}) {
+                CAPTURE(factor, units, type);
+                const Diff d = compare(
+                    [&](const Gl& gl) {
+                        gl.PolygonOffset(factor, units);
+                        gl.Enable(GL_POLYGON_OFFSET_FILL);
+                        gl.DepthFunc(GL_LESS);
+                        primitive(GL_TRIANGLES, 11u, 12)(gl);
+                        gl.Disable(GL_POLYGON_OFFSET_FILL);
+                        gl.PolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+                        primitive(GL_TRIANGLES, 11u, 12)(gl);
+                    },
+                    type);
+                CHECK(d.differing == 0);
+                CHECK(d.covered > 0);
+            }
+}
+
 TEST_CASE("Polygon mode and offset read back and are restored by glPopAttrib as on Mesa", "[shim][polymode]") {
     constexpr int kValues = 24;
     double values[2][kValues]{};

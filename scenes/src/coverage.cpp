@@ -252,11 +252,13 @@ void walk_issue17(const Scene* s, const Emit& emit) {
     else emit("polygon mode front", mode(s->polygon_front));
     if (!s) all(emit, "polygon mode back", kModes);
     else emit("polygon mode back", mode(s->polygon_back));
-    // (GL_POLYGON_OFFSET_FILL has no row: llvmpipe's offset of filled faces is not modelled yet, and no case has it.)
-    static const char* const kOffsets[] = {"off", "line or point"};
+    static const char* const kOffsets[] = {"off", "fill", "line or point"};
     if (!s) return all(emit, "polygon offset", kOffsets);
+    const bool fill = s->polygon_offset && s->polygon_offset->fill;
     const bool unfilled = s->polygon_offset && (s->polygon_offset->line || s->polygon_offset->point);
-    emit("polygon offset", kOffsets[unfilled ? 1 : 0]);
+    if (!fill && !unfilled) emit("polygon offset", kOffsets[0]);
+    if (fill) emit("polygon offset", kOffsets[1]);
+    if (unfilled) emit("polygon offset", kOffsets[2]);
 }
 
 // The whole walk: with s == nullptr every class of every parameter (the table), else the classes s exercises.

@@ -178,6 +178,11 @@ template <bool Fused, int Simd>
         for (int j = 0; j < lanes; ++j) fx[j] = static_cast<float>(x0 + j);
     if constexpr (Simd == 0)
         for (int j = 0; j < n; ++j) z24[j] = z24_from_z(eval<Fused>(t.cz, fx[j], fy));
+    // Issue 17: polygon offset (lp_bld_interp.c: the offset added to the interpolated z, before the depth test's
+    // clamp and conversion); the depth again with it, where a triangle has one.
+    if (t.offset) [[unlikely]]
+        for (int j = 0; j < n; ++j)
+            z24[j] = z24_from_z(eval<Fused>(t.cz, static_cast<float>(x0 + j), fy) + t.zoffset);
 
     if (fragment) {
         float oow[kChunk];
@@ -401,6 +406,23 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
     t.affine =
         dc.arithmetic.profile == Profile::fast && !dc.state.fragment && fused && dc.arithmetic.cpu.avx2_fma();
     t.cz = s.linear(v0->win.z, v1->win.z, v2->win.z);
+    // Issue 17: llvmpipe's own offset of filled triangles (lp_state_setup.c lp_do_offset_tri, on the setup's
+    // vertex order): (res1, res2) = cross(d20, d01).xy-style products of d01 = v0 - v1 and d20 = v2 - v0, times
+    // ooa = 1 / (dx01 dy20 - dy01 dx20), made absolute; the larger (unordered: the first) times the factor, plus the
+    // units times twice the 24-bit resolvable difference (in double, then float).
+    if (dc.state.offset_fill && !dc.softpipe && (dc.state.offset_factor != 0.0f || dc.state.offset_units != 0.0f)) {
+        const float dx01 = v0->win.x - v1->win.x, dy01 = v0->win.y - v1->win.y, dz01 = v0->win.z - v1->win.z;
+        const float dx20 = v2->win.x - v0->win.x, dy20 = v2->win.y - v0->win.y, dz20 = v2->win.z - v0->win.z;
+        const float ooa = 1.0f / (dx01 * dy20 - dy01 * dx20);
+        const float res1 = dz20 * dy01 - dy20 * dz01;
+        const float res2 = dx20 * dz01 - dz20 * dx01;
+        const float dzdx = std::fabs(res1 * ooa), dzdy = std::fabs(res2 * ooa);
+        const float max = !(dzdx <= dzdy) ? dzdx : dzdy;
+        const float mult = max * dc.state.offset_factor;
+        const float units = static_cast<float>(static_cast<double>(dc.state.offset_units) * (1.0 / 16777215.0) * 2.0);
+        t.offset = true;
+        t.zoffset = units + mult;
+    }
     if (!t.affine) t.cw = s.linear(v0->win.w, v1->win.w, v2->win.w);
 
     const int face = color_face(dc.state, front);
@@ -409,7 +431,7 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
     t.front = front;
     // shim:fast's own pixel loop where it applies (else the ones below, colours still planes).
     if constexpr (Fast)
-        if (t.convex && rasterize_fast_planes(dc, t, s, *v0, *v1, *v2, face)) return;
+        if (t.convex && !t.offset && rasterize_fast_planes(dc, t, s, *v0, *v1, *v2, face)) return;
     for (int k = 0; k < t.nsets && !dc.state.fragment; ++k) {
         if (t.flatshade) {
             t.flat[k] = v2->color[face][k]; // emit_constant_coef from the provoking vertex

@@ -42,6 +42,10 @@ struct Triangle {
     bool front;
     bool convex; // no edge function value can wrap around int64 (every |coordinate| < 2^28 in fixed point)
     bool affine; // shim:fast: colours interpolated linearly in window space (cc holds colours, not colour/w)
+    // Issue 17: llvmpipe's polygon offset of a filled triangle (lp_do_offset_tri), added to each fragment's
+    // interpolated z; offset says whether there is one (GL_POLYGON_OFFSET_FILL with a nonzero factor or units).
+    bool offset = false;
+    float zoffset = 0.0f;
 };
 
 // Its member functions are always inlined, so each file compiles them with its own instruction set.
