@@ -434,6 +434,7 @@ Scene random_scene(FuzzRandom& rng) {
             ffc::scene::PolygonOffset p;
             p.units = rng.integer(-1000, 0);
             p.line = p.point = true;
+            p.fill = p.units <= -500; // the filled faces too, half the time (no further draw of the generator)
             s.polygon_offset = p;
         }
     }
