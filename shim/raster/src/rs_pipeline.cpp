@@ -377,10 +377,11 @@ enum : unsigned { kEdge0 = 1, kEdge1 = 2, kEdge2 = 4, kEdgeAll = 7, kResetStippl
 struct PipelineDraw : DrawContext {
     SetupTriangle driver_setup = nullptr; // the driver's triangle setup (the draw's own)
     LineDraw* lines = nullptr;
-    unsigned flags = kEdgeAll | kResetStipple; // the current primitive's flags (set before each triangle)
+    // Set per triangle while the draw's setup (which takes the draw as const) runs: mutable.
+    mutable unsigned flags = kEdgeAll | kResetStipple; // the current primitive's flags (set before each triangle)
     // draw_pipe_offset.c offset_first_tri: whether to offset is decided on the first triangle after a flush (here: of
     // the draw) for that triangle's face's mode, and kept for the rest.
-    int offset_decided = -1; // -1 not yet, 0 no, 1 yes
+    mutable int offset_decided = -1; // -1 not yet, 0 no, 1 yes
     float offset_units = 0.0f; // glPolygonOffset units times the depth buffer's resolvable difference (draw->mrd * 2)
 };
 
@@ -393,7 +394,7 @@ void unfilled_modes(const RasterState& st, GLenum modes[2]) {
 }
 
 void pipeline_setup(const DrawContext& dc, const ClipVertex& in0, const ClipVertex& in1, const ClipVertex& in2) {
-    auto& d = const_cast<PipelineDraw&>(static_cast<const PipelineDraw&>(dc));
+    const auto& d = static_cast<const PipelineDraw&>(dc);
     const RasterState& st = d.state;
     // draw_pipe_cull.c: det = cross(e, f).z with e = v0 - v2, f = v1 - v2 in window coordinates (y down); zero is
     // dropped, NaN kept; det < 0 is counter-clockwise.
