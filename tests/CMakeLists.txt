@@ -573,3 +573,8 @@ add_test(NAME "test_shim_fog: fog matches llvmpipe without FMA (GALLIUM_OVERRIDE
   COMMAND test_shim_fog)
 set_tests_properties("test_shim_fog: fog matches llvmpipe without FMA (GALLIUM_OVERRIDE_CPU_CAPS=sse4.1)"
   PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=sse4.1")
+# Issue 17, polygon mode and offset: the shim against each Mesa driver in process, bit for bit.
+foreach(t IN ITEMS test_shim_polymode test_shim_polymode_softpipe)
+  ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
+  add_dependencies(${t} ffshim_osmesa)
+endforeach()

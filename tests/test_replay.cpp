@@ -174,6 +174,13 @@ ffc::GlTable recorder() {
         log("glPolygonStipple(" + std::to_string(m[0]) + " " + std::to_string(m[1]) + " " + std::to_string(m[2]) + " " +
             std::to_string(m[3]) + " .. " + std::to_string(m[127]) + ")");
     };
+    // Issue 17: polygon mode and offset.
+    t.PolygonMode = [](GLenum face, GLenum mode) {
+        log("glPolygonMode(0x" + std::to_string(face) + ", 0x" + std::to_string(mode) + ")");
+    };
+    t.PolygonOffset = [](GLfloat factor, GLfloat units) {
+        log("glPolygonOffset(" + num(factor) + ", " + num(units) + ")");
+    };
     return t;
 }
 
@@ -612,4 +619,16 @@ TEST_CASE("The alpha test and the polygon stipple are set and enabled after the 
               "glPolygonStipple(255 0 0 0 .. 1)",
               "glEnable(0x" + std::to_string(GL_POLYGON_STIPPLE) + ")",
           });
+}
+
+TEST_CASE("Polygon mode is set per face only where a face is not filled and the offset's enables follow glPolygonOffset", "[replay][polymode]") {
+    CHECK(body(R"({"polygon_mode": {"back": "point"}, "polygon_offset": {"units": -2, "line": true, "point": true}})") ==
+          Calls{
+              "glPolygonMode(0x" + std::to_string(GL_BACK) + ", 0x" + std::to_string(GL_POINT) + ")",
+              "glPolygonOffset(0, -2)",
+              "glEnable(0x" + std::to_string(GL_POLYGON_OFFSET_LINE) + ")",
+              "glEnable(0x" + std::to_string(GL_POLYGON_OFFSET_POINT) + ")",
+          });
+    CHECK(body(R"({"polygon_mode": {"front": "line", "back": "line"}})") ==
+          Calls{"glPolygonMode(0x" + std::to_string(GL_FRONT_AND_BACK) + ", 0x" + std::to_string(GL_LINE) + ")"});
 }

@@ -657,7 +657,9 @@ class Reader {
                     // Issue 17: fog.
                     "fog",
                     // Issue 17: alpha test and polygon stipple.
-                    "alpha_test", "polygon_stipple"});
+                    "alpha_test", "polygon_stipple",
+                    // Issue 17: polygon mode and offset.
+                    "polygon_mode", "polygon_offset"});
         Scene s;
         s.name = default_name;
         for (size_t i = 0; i < root.keys.size(); ++i) {
@@ -798,6 +800,22 @@ class Reader {
                 if (const Value* t = x.find("ref")) a.ref = number_in(*t, "alpha_test.ref", -1e6, 1e6, "-1e6..1e6");
                 s.alpha_test = a;
             } else if (k == "polygon_stipple") s.polygon_stipple = stipple(x, k);
+            // Issue 17: polygon mode per face and polygon offset.
+            else if (k == "polygon_mode") {
+                check_keys(x, k, {"front", "back"});
+                constexpr GLenum kModes[] = {GL_FILL, GL_LINE, GL_POINT};
+                if (const Value* t = x.find("front")) s.polygon_front = kModes[choice(*t, "polygon_mode.front", {"fill", "line", "point"})];
+                if (const Value* t = x.find("back")) s.polygon_back = kModes[choice(*t, "polygon_mode.back", {"fill", "line", "point"})];
+            } else if (k == "polygon_offset") {
+                check_keys(x, k, {"factor", "units", "fill", "line", "point"});
+                PolygonOffset p;
+                if (const Value* t = x.find("factor")) p.factor = number(*t, "polygon_offset.factor");
+                if (const Value* t = x.find("units")) p.units = number(*t, "polygon_offset.units");
+                if (const Value* t = x.find("fill")) p.fill = boolean(*t, "polygon_offset.fill");
+                if (const Value* t = x.find("line")) p.line = boolean(*t, "polygon_offset.line");
+                if (const Value* t = x.find("point")) p.point = boolean(*t, "polygon_offset.point");
+                s.polygon_offset = p;
+            }
             // "sweep" is expanded and "expect" read by sweep.cpp before a case reaches here.
         }
         if (const Value* x = root.find("calls")) check_call_places(s, *x);

@@ -202,6 +202,9 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
         // Issue 17: alpha test and polygon stipple.
         case CallId::AlphaFunc: gl.AlphaFunc(a.e(0), a.f(1)); break;
         case CallId::PolygonStipple: gl.PolygonStipple(a.bv(0)); break;
+        // Issue 17: polygon mode and offset.
+        case CallId::PolygonMode: gl.PolygonMode(a.e(0), a.e(1)); break;
+        case CallId::PolygonOffset: gl.PolygonOffset(a.f(0), a.f(1)); break;
         case CallId::Count: break;
         }
         if (call.id == CallId::Begin) inside_begin = true;

@@ -173,6 +173,9 @@ const GlTable& recording_gl() {
         t.PolygonStipple = [](const GLubyte* mask) {
             A::add(CallId::PolygonStipple, {std::vector<std::int64_t>(mask, mask + 128)});
         };
+        // Issue 17: polygon mode and offset.
+        t.PolygonMode = [](GLenum face, GLenum mode) { A::add(CallId::PolygonMode, {I(face), I(mode)}); };
+        t.PolygonOffset = [](GLfloat factor, GLfloat units) { A::add(CallId::PolygonOffset, {F(factor), F(units)}); };
         return t;
     }();
     return table;

@@ -100,6 +100,9 @@ const std::vector<CallInfo>& infos() {
         // Issue 17: alpha test and polygon stipple.
         {CallId::AlphaFunc, "glAlphaFunc", {P::Enum, P::Float}},
         {CallId::PolygonStipple, "glPolygonStipple", {P::Bytes}},
+        // Issue 17: polygon mode and offset.
+        {CallId::PolygonMode, "glPolygonMode", {P::Enum, P::Enum}},
+        {CallId::PolygonOffset, "glPolygonOffset", {P::Float, P::Float}},
     };
     return table;
 }
@@ -166,6 +169,8 @@ constexpr EnumName kEnums[] = {
     {GL_FOG_COORD, "GL_FOG_COORD"}, {GL_FRAGMENT_DEPTH, "GL_FRAGMENT_DEPTH"},
     // Issue 17: alpha test and polygon stipple (GL_ALPHA_TEST is a capability above).
     {GL_POLYGON_STIPPLE, "GL_POLYGON_STIPPLE"},
+    // Issue 17: polygon offset's other enables.
+    {GL_POLYGON_OFFSET_LINE, "GL_POLYGON_OFFSET_LINE"}, {GL_POLYGON_OFFSET_POINT, "GL_POLYGON_OFFSET_POINT"},
 };
 
 // Names the parser reads beyond kEnums (values with several names, and GL_TRUE/GL_FALSE for GLint arguments).

@@ -119,7 +119,9 @@ const char* const kStatedCalls[] = {"glEnable", "glDisable", "glShadeModel", "gl
                                     "glColor4f", "glNormal3f", "glNewList", "glEndList", "glCallList", "glPushAttrib",
                                     "glPopAttrib",
                                     // Issue 17: raster position and bitmaps.
-                                    "glRasterPos4f", "glBitmap"};
+                                    "glRasterPos4f", "glBitmap",
+                                    // Issue 17: polygon mode.
+                                    "glPolygonMode"};
 const char* const kCallPlaces[] = {"before the objects", "between objects", "inside glBegin/glEnd",
                                    "in a display list (GL_COMPILE)", "in a display list (GL_COMPILE_AND_EXECUTE)",
                                    "between glPushAttrib and glPopAttrib"};
@@ -265,6 +267,20 @@ void walk_issue17(const Scene* s, const Emit& emit) {
         }
         emit("polygon_stipple", kStipples[s->polygon_stipple.has_value()]);
     }
+    // Issue 17: polygon mode per face, and polygon offset (which modes it is enabled for).
+    static const char* const kModes[] = {"fill", "line", "point"};
+    auto mode = [](GLenum m) { return kModes[m == GL_LINE ? 1 : m == GL_POINT ? 2 : 0]; };
+    if (!s) all(emit, "polygon mode front", kModes);
+    else emit("polygon mode front", mode(s->polygon_front));
+    if (!s) all(emit, "polygon mode back", kModes);
+    else emit("polygon mode back", mode(s->polygon_back));
+    static const char* const kOffsets[] = {"off", "fill", "line or point"};
+    if (!s) return all(emit, "polygon offset", kOffsets);
+    const bool fill = s->polygon_offset && s->polygon_offset->fill;
+    const bool unfilled = s->polygon_offset && (s->polygon_offset->line || s->polygon_offset->point);
+    if (!fill && !unfilled) emit("polygon offset", kOffsets[0]);
+    if (fill) emit("polygon offset", kOffsets[1]);
+    if (unfilled) emit("polygon offset", kOffsets[2]);
 }
 
 // The whole walk: with s == nullptr every class of every parameter (the table), else the classes s exercises.

@@ -449,6 +449,19 @@ Scene random_scene(FuzzRandom& rng) {
         s.polygon_stipple = scene::named_stipple(kPatterns[ft.integer(0, 3)]);
         s.height = std::max(32, (s.height + 31) / 32 * 32);
     }
+    // Issue 17: polygon mode per face, and an offset of the unfilled faces.
+    if (rng.chance(0.15)) {
+        constexpr GLenum kModes[] = {GL_FILL, GL_LINE, GL_POINT};
+        s.polygon_front = kModes[rng.integer(0, 2)];
+        s.polygon_back = kModes[rng.integer(0, 2)];
+        if (rng.chance(0.5)) {
+            ffc::scene::PolygonOffset p;
+            p.units = rng.integer(-1000, 0);
+            p.line = p.point = true;
+            p.fill = p.units <= -500; // the filled faces too, half the time (no further draw of the generator)
+            s.polygon_offset = p;
+        }
+    }
     return s;
 }
 

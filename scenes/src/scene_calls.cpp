@@ -21,6 +21,8 @@ bool stateable(CallId id) {
     case CallId::NewList: case CallId::EndList: case CallId::CallList: case CallId::PushAttrib: case CallId::PopAttrib:
     // Issue 17: raster position and bitmaps (text labels).
     case CallId::RasterPos4f: case CallId::Bitmap:
+    // Issue 17: polygon mode (the hidden-line demo draws the filled object, then its edges).
+    case CallId::PolygonMode:
         return true;
     default: return false;
     }
@@ -34,7 +36,7 @@ bool legal_inside_begin(CallId id) {
 const char* const kStateable =
     "glEnable, glDisable, glShadeModel, glLightf, glLightfv, glLightModelf, glLightModelfv, glLightModeli, glMaterialf, "
     "glMaterialfv, glColorMaterial, glColor4f, glNormal3f, glNewList, glEndList, glCallList, glPushAttrib, glPopAttrib, "
-    "glRasterPos4f, glBitmap";
+    "glRasterPos4f, glBitmap, glPolygonMode";
 
 // The call's line of a stream, from the typed scene call.
 json::Value call_value(const scene::StateCall& c) {

@@ -212,6 +212,13 @@ struct AlphaTestSpec {
 // Issue 17: a polygon stipple pattern: row 0 is the window's bottom row (mod 32), bit 31 the leftmost pixel (mod 32).
 using StipplePattern = std::array<std::uint32_t, 32>;
 
+// Issue 17: glPolygonOffset(factor, units) and the GL_POLYGON_OFFSET_FILL / LINE / POINT enables.
+struct PolygonOffset {
+    double factor = 0, units = 0;
+    bool fill = false, line = false, point = false;
+    bool operator==(const PolygonOffset&) const = default;
+};
+
 struct Scene {
     std::string name;
     // Why the scene's cases must each render in a worker of their own ("" when they need not): set on scenes whose
@@ -262,6 +269,9 @@ struct Scene {
     std::optional<AlphaTestSpec> alpha_test;
     // Issue 17: glPolygonStipple then glEnable(GL_POLYGON_STIPPLE); none: no stipple.
     std::optional<StipplePattern> polygon_stipple;
+    // Issue 17: glPolygonMode per face (GL_FILL, GL_LINE, GL_POINT) and the polygon offset (none: not stated).
+    GLenum polygon_front = GL_FILL, polygon_back = GL_FILL;
+    std::optional<PolygonOffset> polygon_offset;
 
     Material front_material() const;
     Material back_material() const;

@@ -78,6 +78,8 @@ enum class CallId : std::uint8_t {
     Fogf, Fogfv, Fogi,
     // Issue 17: alpha test and polygon stipple.
     AlphaFunc, PolygonStipple,
+    // Issue 17: polygon mode and offset.
+    PolygonMode, PolygonOffset,
     Count
 };
 

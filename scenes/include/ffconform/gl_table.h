@@ -89,6 +89,9 @@ struct GlTable {
     // Issue 17: alpha test and polygon stipple.
     void (*AlphaFunc)(GLenum func, GLclampf ref) = nullptr;
     void (*PolygonStipple)(const GLubyte* mask) = nullptr;
+    // Issue 17: polygon mode and offset.
+    void (*PolygonMode)(GLenum face, GLenum mode) = nullptr;
+    void (*PolygonOffset)(GLfloat factor, GLfloat units) = nullptr;
 };
 
 // Names of every entry above, in declaration order, as GL exports them ("glEnable", ...).
@@ -117,6 +120,8 @@ inline constexpr const char* kGlTableNames[] = {
     "glFogf", "glFogfv", "glFogi",
     // Issue 17: alpha test and polygon stipple.
     "glAlphaFunc", "glPolygonStipple",
+    // Issue 17: polygon mode and offset.
+    "glPolygonMode", "glPolygonOffset",
 };
 
 // The table viewed as an array of untyped slots, in the order of kGlTableNames.

@@ -297,7 +297,10 @@
     /* Issue 17: alpha test and polygon stipple (gl_fragtests.cpp). */                                          \
     X(void, AlphaFunc, (GLenum func, GLclampf ref), (func, ref))                                               \
     X(void, PolygonStipple, (const GLubyte* mask), (mask))                                                     \
-    X(void, GetPolygonStipple, (GLubyte* mask), (mask))
+    X(void, GetPolygonStipple, (GLubyte* mask), (mask)) \
+    /* Issue 17: polygon mode and offset (gl_polygon.cpp). */                                                   \
+    X(void, PolygonMode, (GLenum face, GLenum mode), (face, mode))                                             \
+    X(void, PolygonOffset, (GLfloat factor, GLfloat units), (factor, units))
 
 #define FFSHIM_DECLARE_GL(ret, name, params, args) ret name params;
 

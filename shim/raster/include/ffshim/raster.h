@@ -178,6 +178,13 @@ struct RasterState {
     bool polygon_stipple = false; // GL_POLYGON_STIPPLE: filled polygons only, never lines or points
     std::uint32_t stipple_rows[32] = {~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u,
                                       ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u};
+    // Issue 17, polygon mode and offset: glPolygonMode per face (GL_FILL, GL_LINE, GL_POINT), glPolygonOffset's factor
+    // and units and the GL_POLYGON_OFFSET_FILL / LINE / POINT enables. A face that is not filled, and (softpipe) any
+    // offset, send triangles through the draw module's pipeline stages (rs_pipeline.cpp; docs/mesa-facts.md,
+    // "Polygon mode and offset").
+    GLenum polygon_front = GL_FILL, polygon_back = GL_FILL;
+    bool offset_fill = false, offset_line = false, offset_point = false;
+    float offset_factor = 0.0f, offset_units = 0.0f;
 };
 
 struct ClearValues {
