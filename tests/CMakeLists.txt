@@ -557,3 +557,12 @@ foreach(t IN ITEMS test_shim_fragops test_shim_fragops_softpipe)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
+# Issue 17, blending: the shim against each Mesa driver in process, bit for bit (about ten seconds each: release-only,
+# the sanitizer workflow leaves them out).
+foreach(t IN ITEMS test_shim_blend test_shim_blend_softpipe)
+  add_executable(${t} ${t}.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+  ffconform_use_catch_pch(${t})
+  target_link_libraries(${t} PRIVATE Catch2::Catch2 ffshim_api ffconform_reference PkgConfig::OSMESA)
+  add_dependencies(${t} ffshim_osmesa)
+  catch_discover_tests(${t} TEST_PREFIX "${t}: " PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS release-only)
+endforeach()

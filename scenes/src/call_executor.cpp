@@ -172,6 +172,12 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
         case CallId::ClipPlane: gl.ClipPlane(a.e(0), a.dv(1)); break;
         // Issue 17: scissor.
         case CallId::Scissor: gl.Scissor(a.n(0), a.n(1), a.n(2), a.n(3)); break;
+        // Issue 17: blending.
+        case CallId::BlendFunc: gl.BlendFunc(a.e(0), a.e(1)); break;
+        case CallId::BlendFuncSeparate: gl.BlendFuncSeparate(a.e(0), a.e(1), a.e(2), a.e(3)); break;
+        case CallId::BlendEquationSeparate: gl.BlendEquationSeparate(a.e(0), a.e(1)); break;
+        case CallId::BlendColor: gl.BlendColor(a.f(0), a.f(1), a.f(2), a.f(3)); break;
+        case CallId::DepthMask: gl.DepthMask(static_cast<GLboolean>(a.n(0))); break;
         case CallId::Count: break;
         }
         if (call.id == CallId::Begin) inside_begin = true;

@@ -150,6 +150,14 @@ const GlTable& recording_gl() {
         };
         // Issue 17: scissor.
         t.Scissor = [](GLint x, GLint y, GLsizei w, GLsizei h) { A::add(CallId::Scissor, {I(x), I(y), I(w), I(h)}); };
+        // Issue 17: blending.
+        t.BlendFunc = [](GLenum s, GLenum d) { A::add(CallId::BlendFunc, {I(s), I(d)}); };
+        t.BlendFuncSeparate = [](GLenum sr, GLenum dr, GLenum sa, GLenum da) {
+            A::add(CallId::BlendFuncSeparate, {I(sr), I(dr), I(sa), I(da)});
+        };
+        t.BlendEquationSeparate = [](GLenum rgb, GLenum alpha) { A::add(CallId::BlendEquationSeparate, {I(rgb), I(alpha)}); };
+        t.BlendColor = [](GLfloat r, GLfloat g, GLfloat b, GLfloat a) { A::add(CallId::BlendColor, {F(r), F(g), F(b), F(a)}); };
+        t.DepthMask = [](GLboolean flag) { A::add(CallId::DepthMask, {I(flag)}); };
         return t;
     }();
     return table;

@@ -89,6 +89,12 @@ const std::vector<CallInfo>& infos() {
         {CallId::ClipPlane, "glClipPlane", {P::Enum, P::Doubles}},
         // Issue 17: scissor.
         {CallId::Scissor, "glScissor", {P::Int, P::Int, P::Int, P::Int}},
+        // Issue 17: blending.
+        {CallId::BlendFunc, "glBlendFunc", {P::Enum, P::Enum}},
+        {CallId::BlendFuncSeparate, "glBlendFuncSeparate", {P::Enum, P::Enum, P::Enum, P::Enum}},
+        {CallId::BlendEquationSeparate, "glBlendEquationSeparate", {P::Enum, P::Enum}},
+        {CallId::BlendColor, "glBlendColor", {P::Float, P::Float, P::Float, P::Float}},
+        {CallId::DepthMask, "glDepthMask", {P::Int}},
     };
     return table;
 }

@@ -11,7 +11,8 @@ add_library(ffshim_api STATIC
   src/gl_feedback.cpp
   src/gl_eval.cpp
   src/osmesa.cpp
-  src/gl_variants.cpp) # i17-exports
+  src/gl_variants.cpp # i17-exports
+  src/gl_blend.cpp) # issue 17: blending
 target_include_directories(ffshim_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ffshim_api PUBLIC ffshim_state ffshim_light ffshim_raster)
 target_compile_features(ffshim_api PUBLIC cxx_std_20)

@@ -7,7 +7,9 @@ add_library(ffshim_raster STATIC
   src/rs_fast_avx512.cpp
   src/rs_softpipe.cpp
   src/rs_lines.cpp
-  src/rs_fragment.cpp)
+  src/rs_fragment.cpp
+  # Issue 17: blending.
+  src/rs_blend.cpp)
 target_include_directories(ffshim_raster PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ffshim_raster PUBLIC ffshim_state)
 target_compile_features(ffshim_raster PUBLIC cxx_std_20)

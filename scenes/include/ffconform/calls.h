@@ -72,6 +72,8 @@ enum class CallId : std::uint8_t {
     ClipPlane,
     // Issue 17: scissor.
     Scissor,
+    // Issue 17: blending.
+    BlendFunc, BlendFuncSeparate, BlendEquationSeparate, BlendColor, DepthMask,
     Count
 };
 

@@ -77,6 +77,12 @@ struct GlTable {
     void (*ClipPlane)(GLenum plane, const GLdouble* equation) = nullptr;
     // Issue 17: scissor.
     void (*Scissor)(GLint x, GLint y, GLsizei width, GLsizei height) = nullptr;
+    // Issue 17: blending (scene key blend; glDepthMask for objects with depth_write false).
+    void (*BlendFunc)(GLenum src, GLenum dst) = nullptr;
+    void (*BlendFuncSeparate)(GLenum src_rgb, GLenum dst_rgb, GLenum src_alpha, GLenum dst_alpha) = nullptr;
+    void (*BlendEquationSeparate)(GLenum rgb, GLenum alpha) = nullptr;
+    void (*BlendColor)(GLfloat r, GLfloat g, GLfloat b, GLfloat a) = nullptr;
+    void (*DepthMask)(GLboolean flag) = nullptr;
 };
 
 // Names of every entry above, in declaration order, as GL exports them ("glEnable", ...).
@@ -99,6 +105,8 @@ inline constexpr const char* kGlTableNames[] = {
     "glClipPlane",
     // Issue 17: scissor.
     "glScissor",
+    // Issue 17: blending.
+    "glBlendFunc", "glBlendFuncSeparate", "glBlendEquationSeparate", "glBlendColor", "glDepthMask",
 };
 
 // The table viewed as an array of untyped slots, in the order of kGlTableNames.

@@ -245,7 +245,13 @@
     /* Issue 17: clip planes and fragment operations (gl_fragops.cpp). */                                       \
     X(void, ClipPlane, (GLenum plane, const GLdouble* equation), (plane, equation))                           \
     X(void, GetClipPlane, (GLenum plane, GLdouble* equation), (plane, equation))                               \
-    X(void, Scissor, (GLint x, GLint y, GLsizei width, GLsizei height), (x, y, width, height))
+    X(void, Scissor, (GLint x, GLint y, GLsizei width, GLsizei height), (x, y, width, height))                 \
+    /* Issue 17: blending (gl_blend.cpp). */                                                                   \
+    X(void, BlendFunc, (GLenum src, GLenum dst), (src, dst))                                                   \
+    X(void, BlendFuncSeparate, (GLenum src_rgb, GLenum dst_rgb, GLenum src_alpha, GLenum dst_alpha), (src_rgb, dst_rgb, src_alpha, dst_alpha)) \
+    X(void, BlendEquation, (GLenum mode), (mode))                                                              \
+    X(void, BlendEquationSeparate, (GLenum rgb, GLenum alpha), (rgb, alpha))                                   \
+    X(void, BlendColor, (GLfloat r, GLfloat g, GLfloat b, GLfloat a), (r, g, b, a))
 
 #define FFSHIM_DECLARE_GL(ret, name, params, args) ret name params;
 

@@ -454,6 +454,7 @@ void emit_vertex(osmesa_context* c, const glm::vec4& position, const glm::vec3& 
 }
 
 void copy_to_user(osmesa_context* c) {
+    c->fb.flush_tiles(); // issue 17, blending: softpipe's flush writes its float tiles back to the unorm8 buffer
     if (!c->user_buffer || c->fb.width() <= 0) return;
     const int w = c->fb.width(), h = c->fb.height();
     const int row_len = c->row_length > 0 ? c->row_length : w;
@@ -667,6 +668,7 @@ void Finish() {
 void ReadPixels(GLint x, GLint y, GLsizei width, GLsizei height, GLenum format, GLenum type, GLvoid* pixels) {
     FF_CTX();
     FF_OUTSIDE_BEGIN_END();
+    c->fb.flush_tiles(); // issue 17, blending: a readback flushes softpipe's tiles
     if (width < 0 || height < 0) FF_ERROR(GL_INVALID_VALUE);
     int comps = 0;
     switch (format) {

@@ -27,6 +27,8 @@ bool* cap_flag(osmesa_context* c, GLenum cap) {
     if (cap >= GL_CLIP_PLANE0 && cap < GL_CLIP_PLANE0 + kMaxUserClipPlanes) return &s.clip_planes.enabled[cap - GL_CLIP_PLANE0];
     // Issue 17: the scissor test.
     if (cap == GL_SCISSOR_TEST) return &s.raster.scissor.enabled;
+    // Issue 17: blending.
+    if (cap == GL_BLEND) return &s.raster.blend.enabled;
     switch (cap) {
     case GL_LIGHTING: return &s.lighting.enabled;
     case GL_NORMALIZE: return &s.lighting.normalize;
@@ -139,6 +141,14 @@ void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
         const bool enabled = d.raster.scissor.enabled;
         d.raster.scissor = s.raster.scissor;
         d.raster.scissor.enabled = enabled;
+    }
+    // Issue 17, blending: GL_ENABLE_BIT and GL_COLOR_BUFFER_BIT hold GL_BLEND, GL_COLOR_BUFFER_BIT the factors,
+    // equations and colour (Mesa's attrib.c).
+    if (mask & (GL_ENABLE_BIT | GL_COLOR_BUFFER_BIT)) d.raster.blend.enabled = s.raster.blend.enabled;
+    if (mask & GL_COLOR_BUFFER_BIT) {
+        const bool enabled = d.raster.blend.enabled;
+        d.raster.blend = s.raster.blend;
+        d.raster.blend.enabled = enabled;
     }
     c->vertex_dirty = true;
 }
@@ -271,6 +281,20 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
         v = {double(s.raster.scissor.x), double(s.raster.scissor.y), double(s.raster.scissor.width),
              double(s.raster.scissor.height)};
         return true;
+    // Issue 17: blending. GL_BLEND_SRC and GL_BLEND_DST are the RGB factors; GL_BLEND_EQUATION the RGB equation.
+    case GL_BLEND_SRC: case GL_BLEND_SRC_RGB: v = {double(s.raster.blend.src_rgb)}; return true;
+    case GL_BLEND_DST: case GL_BLEND_DST_RGB: v = {double(s.raster.blend.dst_rgb)}; return true;
+    case GL_BLEND_SRC_ALPHA: v = {double(s.raster.blend.src_alpha)}; return true;
+    case GL_BLEND_DST_ALPHA: v = {double(s.raster.blend.dst_alpha)}; return true;
+    case GL_BLEND_EQUATION_RGB: v = {double(s.raster.blend.equation_rgb)}; return true;
+    case GL_BLEND_EQUATION_ALPHA: v = {double(s.raster.blend.equation_alpha)}; return true;
+    case GL_BLEND_COLOR: {
+        // Clamped to [0,1] on either buffer type (measured: Mesa 22.3 answers the clamped colour on a float buffer
+        // too, though a float buffer's draw blends with the colour as given).
+        kind = Kind::color;
+        for (float x : s.raster.blend.color) v.push_back(std::clamp(x, 0.0f, 1.0f));
+        return true;
+    }
     default:
         if (eval_query(c, pname, v)) return kind = Kind::floating, true; // evaluators (gl_eval.cpp)
         return feedback_query(c, pname, v);

@@ -22,6 +22,19 @@ void Framebuffer::allocate(int width, int height, ColorFormat format) {
     grow(depth_, n);
     grow(stencil_, n);
     fresh_ = color | depth_plane | stencil_plane;
+    tiles_stale_ = true;
+}
+
+// Issue 17, blending: softpipe's tiles reloaded from the unorm8 buffer where stale (util_format's ubyte_to_float).
+std::span<float> Framebuffer::tile_color() noexcept {
+    const std::size_t n = rgba8_size();
+    if (tile_color_.size() < n) tile_color_.resize(n);
+    if (tiles_stale_) {
+        const std::uint8_t* p = rgba8().data();
+        for (std::size_t i = 0; i < n; ++i) tile_color_[i] = static_cast<float>(p[i]) * (1.0f / 255.0f);
+        tiles_stale_ = false;
+    }
+    return {tile_color_.data(), n};
 }
 
 std::uint8_t unorm8_from_float_llvmpipe(float x) noexcept {
@@ -112,7 +125,9 @@ void clear_scissored(Framebuffer& fb, GLbitfield mask, const ClearValues& values
 
 void clear(Framebuffer& fb, GLbitfield mask, const ClearValues& values, const RasterState& state,
            const Arithmetic& arithmetic) {
-    (void)arithmetic;
+    // Issue 17, blending: softpipe's float tiles take the clear colour too.
+    if (arithmetic.profile == Profile::softpipe && (mask & GL_COLOR_BUFFER_BIT) && fb.format() == ColorFormat::rgba8)
+        [[unlikely]] raster::clear_tiles(fb, values, state);
     if (state.scissor.enabled) return clear_scissored(fb, mask, values, state);
     const bool all_channels = state.color_write[0] && state.color_write[1] && state.color_write[2] && state.color_write[3];
     if (mask & GL_COLOR_BUFFER_BIT) {

@@ -41,6 +41,22 @@ struct ViewportXform {
 
 ViewportXform viewport_xform(const Viewport& vp, int fb_height);
 
+// Issue 17, blending: one draw's blend state as the blend stores read it (blend_ops in rs_blend.cpp). Factors are
+// gallium's PIPE_BLENDFACTOR_ codes (their numbering decides llvmpipe's complementary-factor path), equations GL's.
+struct BlendOps {
+    std::uint8_t src_rgb = 1, dst_rgb = 0x11, src_alpha = 1, dst_alpha = 0x11;
+    GLenum equation_rgb = GL_FUNC_ADD, equation_alpha = GL_FUNC_ADD;
+    bool fused = false;          // llvmpipe's multiply-adds fused (FMA); never for softpipe
+    bool softpipe = false;
+    bool same_rgb_alpha = true;  // the RGB channels' factors and equation are the alpha channel's
+    float color[4]{};            // the constant colour as the draw's buffer type takes it
+    std::uint8_t color8[4]{};    // llvmpipe's unorm8 constant colour
+    float color_unorm8[4]{};     // softpipe's constant for a unorm8 buffer: color8 back to float
+};
+
+// Resolves RasterState::blend for one draw into a unorm8 (rgba8) or float buffer.
+BlendOps blend_ops(const Blend& b, bool rgba8, bool softpipe, bool fused);
+
 // The per-fragment state of one draw, resolved once per draw (lp_state_fs.c style) instead of per
 // fragment: the stencil reference and masks narrowed to 8 bits, the planes' base pointers.
 struct FragmentOps {
@@ -64,6 +80,11 @@ struct FragmentOps {
     // writer (also: depth LESS, LEQUAL, ALWAYS or off; the stencil kept or replaced where the depth test passes).
     bool span_writable = false;
     bool span_simd = false;
+    // Issue 17, blending: set where GL_BLEND is on; blend_ops is then the draw's blend state resolved (rs_blend.cpp).
+    bool blend = false;
+    BlendOps blend_ops;
+    // Issue 17, blending: softpipe over a unorm8 buffer, its float tiles (Framebuffer::tile_color()); else null.
+    float* tile = nullptr;
 };
 
 FragmentOps fragment_ops(Framebuffer& fb, const RasterState& st);
@@ -172,8 +193,20 @@ void setup_triangle_fast(const DrawContext& dc, const ClipVertex& v0, const Clip
     return true;
 }
 
+// Issue 17, blending (rs_blend.cpp): the colour store of storage index i with GL_BLEND on, under glColorMask.
+// llvmpipe's unorm8 blend of its unorm8 source; softpipe's float blend of its float source into a unorm8 buffer; either
+// driver's float blend into a float buffer.
+void blend_rgba8_llvmpipe(const FragmentOps& f, std::size_t i, const std::uint8_t src[4]);
+void blend_rgba8_softpipe(const FragmentOps& f, std::size_t i, const float src[4]);
+// glClear of the colour into softpipe's float tiles (the whole buffer or the scissor box), as given.
+void clear_tiles(Framebuffer& fb, const ClearValues& values, const RasterState& state);
+// softpipe without blending: the fragment's colour, clamped, into its float tile and the unorm8 buffer.
+void store_tile_softpipe(const FragmentOps& f, std::size_t i, const float src[4]);
+void blend_rgba32f(const FragmentOps& f, std::size_t i, const float src[4]);
+
 // The unorm8 colour store of storage index i, under glColorMask.
 [[gnu::always_inline]] inline void store_rgba8(const FragmentOps& f, std::size_t i, const std::uint8_t rgba[4]) {
+    if (f.blend) [[unlikely]] return blend_rgba8_llvmpipe(f, i, rgba); // issue 17, blending
     std::uint8_t* p = f.color8 + i * 4;
     if (f.all_color_write) {
         p[0] = rgba[0], p[1] = rgba[1], p[2] = rgba[2], p[3] = rgba[3];
@@ -184,6 +217,7 @@ void setup_triangle_fast(const DrawContext& dc, const ClipVertex& v0, const Clip
 }
 
 [[gnu::always_inline]] inline void store_rgba32f(const FragmentOps& f, std::size_t i, const float rgba[4]) {
+    if (f.blend) [[unlikely]] return blend_rgba32f(f, i, rgba); // issue 17, blending
     float* p = f.color32f + i * 4;
     for (int k = 0; k < 4; ++k)
         if (f.color_write[k]) p[k] = rgba[k];
@@ -293,6 +327,10 @@ inline void write_fragment(const DrawContext& dc, int x, int y_down, std::uint32
     const FragmentOps& f = dc.ops;
     const std::size_t i = pixel_index(f, x, y_down);
     if (!fragment_tests(f, i, z24)) return;
+    if (f.tile) [[unlikely]] { // issue 17, blending: softpipe over unorm8, through its float tiles
+        const float src[4] = {color[0], color[1], color[2], color[3]};
+        return f.blend ? blend_rgba8_softpipe(f, i, src) : store_tile_softpipe(f, i, src);
+    }
     if (f.rgba8) {
         std::uint8_t rgba[4];
         for (int k = 0; k < 4; ++k) {

@@ -439,6 +439,17 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
         dc.clip_y1 = static_cast<int>(std::min<long long>(dc.clip_y1, static_cast<long long>(fb.height()) - sc.y));
         if (dc.clip_x1 <= dc.clip_x0 || dc.clip_y1 <= dc.clip_y0) return;
     }
+    // Issue 17, blending: resolved once per draw; the pixel loops' span writers do not blend.
+    if (state.blend.enabled) [[unlikely]] {
+        dc.ops.blend = true;
+        dc.ops.blend_ops = blend_ops(state.blend, dc.ops.rgba8, softpipe, fused);
+        dc.ops.span_writable = dc.ops.span_simd = false;
+    }
+    // Issue 17, blending: softpipe over unorm8 writes through its float tiles, blending or not (what a later blend reads).
+    if (softpipe && dc.ops.rgba8) [[unlikely]] {
+        dc.ops.tile = fb.tile_color().data();
+        dc.ops.span_writable = dc.ops.span_simd = false;
+    }
     dc.fast_loop = fast_loop_for(dc);
     // The setup, once per draw (as lp_setup_choose_triangle), not per triangle.
     dc.setup = softpipe ? &setup_triangle_softpipe : dc.fast_loop ? &setup_triangle_fast : &setup_triangle_llvmpipe;

@@ -221,7 +221,10 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         for (int j = 0; j < n; ++j) {
             const std::size_t i = i0 + static_cast<std::size_t>(j);
             if (!fragment_tests(ops, i, o.z24[j])) continue;
-            if (ops.rgba8) {
+            if (ops.tile) [[unlikely]] { // issue 17, blending: softpipe over unorm8, through its float tiles
+                const float src[4] = {o.col[0][j], o.col[1][j], o.col[2][j], o.col[3][j]};
+                ops.blend ? blend_rgba8_softpipe(ops, i, src) : store_tile_softpipe(ops, i, src);
+            } else if (ops.rgba8) {
                 const std::uint8_t rgba[4] = {o.u8[0][j], o.u8[1][j], o.u8[2][j], o.u8[3][j]};
                 store_rgba8(ops, i, rgba);
             } else {

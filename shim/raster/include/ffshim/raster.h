@@ -62,6 +62,15 @@ class Framebuffer {
     std::span<std::uint8_t> stencil() noexcept { return {settled(stencil_, stencil_plane), pixels()}; }
     std::span<const std::uint8_t> stencil() const noexcept { return {settled(stencil_, stencil_plane), pixels()}; }
 
+    // Issue 17, blending: softpipe's tile cache over a unorm8 buffer. softpipe keeps the colour of the tiles a frame
+    // touches in float (the clear colour, each fragment's clamped colour) and converts them to unorm8 only when it
+    // flushes (glFlush, glFinish, a readback); until then a blend reads the float it wrote (measured: docs/mesa-facts.md,
+    // "Blending"). The shim's softpipe profile mirrors every unorm8 colour write into this plane (RGBA per pixel) when
+    // tile_cache() is on; flush_tiles() makes it the stored unorm8 colour times 1/255 again, as softpipe's tiles
+    // reloaded from the buffer are.
+    std::span<float> tile_color() noexcept;
+    void flush_tiles() noexcept { tiles_stale_ = true; }
+
   private:
     std::size_t pixels() const noexcept {
         return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
@@ -91,6 +100,8 @@ class Framebuffer {
     mutable std::vector<float> rgba32f_;
     mutable std::vector<std::uint32_t> depth_;
     mutable std::vector<std::uint8_t> stencil_;
+    std::vector<float> tile_color_; // issue 17, blending: softpipe's float tiles (tile_color())
+    bool tiles_stale_ = true;
 };
 
 struct Viewport {
@@ -120,6 +131,15 @@ inline constexpr int kMaxUserClipPlanes = 8;
 struct Scissor {
     bool enabled = false;
     int x = 0, y = 0, width = 0, height = 0; // window pixels, y up; width, height >= 0
+};
+
+// Issue 17, blending (rs_blend.cpp): GL_BLEND, glBlendFuncSeparate's factors, glBlendEquationSeparate's equations and
+// glBlendColor's colour as set (unclamped; each buffer type takes it its own way: docs/mesa-facts.md, "Blending").
+struct Blend {
+    bool enabled = false;
+    GLenum src_rgb = GL_ONE, dst_rgb = GL_ZERO, src_alpha = GL_ONE, dst_alpha = GL_ZERO;
+    GLenum equation_rgb = GL_FUNC_ADD, equation_alpha = GL_FUNC_ADD;
+    float color[4] = {0, 0, 0, 0};
 };
 
 // Everything the raster stage reads for one draw.
@@ -153,6 +173,8 @@ struct RasterState {
     // Issue 17: the scissor test (GL_SCISSOR_TEST, glScissor's box in window pixels, y up). Draws and clears touch
     // only the pixels inside the box (and the framebuffer).
     Scissor scissor;
+    // Issue 17: blending (GL_BLEND and its state); a draw without it never reads the destination.
+    Blend blend;
 };
 
 struct ClearValues {
