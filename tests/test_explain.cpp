@@ -32,7 +32,9 @@ std::vector<Case> default_suite() {
             const bool triangles = std::all_of(c.scene->objects.begin(), c.scene->objects.end(), [](const auto& o) {
                 return o.primitive == scene::Primitive::Triangles;
             });
-            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor) cases.push_back(std::move(c));
+            // Issue 17, blending: explain does not model blending yet.
+            if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor && !c.scene->blend)
+                cases.push_back(std::move(c));
         }
     }
     return cases;
@@ -120,6 +122,7 @@ std::array<float, 4> profile_point_color(const ffshim::VertexState& state, const
 // triangle render apply user clip planes or a scissor box (issue 17) yet.
 bool has_evaluated_object(const ffc::scene::Scene& s) {
     if (!s.clip_planes.empty() || s.scissor) return true;
+    if (s.blend) return true; // issue 17, blending: not modelled by explain yet
     for (const auto& o : s.objects)
         if (o.type == ffc::scene::ObjectType::BezierPatch) return true;
     return false;

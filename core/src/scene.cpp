@@ -644,6 +644,40 @@ class Reader {
         return o;
     }
 
+    // Issue 17: {"src", "dst", "src_alpha", "dst_alpha", "equation", "equation_alpha", "color", "depth_mask_from"}.
+    Blend blend(const Value& v, const std::string& path, const Scene&) const {
+        check_keys(v, path, {"src", "dst", "src_alpha", "dst_alpha", "equation", "equation_alpha", "color", "depth_mask_from"});
+        auto named = [&](const char* key, const auto& table, GLenum fallback) {
+            const Value* x = v.find(key);
+            if (!x) return fallback;
+            std::vector<std::string> names;
+            for (const auto& n : table) names.push_back(n.name);
+            std::vector<std::string_view> views(names.begin(), names.end());
+            const std::string p = child(path, key);
+            if (!x->is(Type::String)) fail(x->loc, p, "expected a string (one of " + join_views(views) + "), " + got(*x));
+            for (const auto& n : table)
+                if (x->text == n.name) return n.value;
+            fail(x->loc, p, "unknown value \"" + x->text + "\"; expected one of " + join_views(views));
+        };
+        if (!v.find("src") || !v.find("dst")) fail(v.loc, path, "missing key \"src\" or \"dst\"; expected both factors");
+        Blend b;
+        b.src = named("src", kBlendFactors, GL_ONE);
+        b.dst = named("dst", kBlendFactors, GL_ZERO);
+        b.src_alpha = named("src_alpha", kBlendFactors, b.src);
+        b.dst_alpha = named("dst_alpha", kBlendFactors, b.dst);
+        b.equation = named("equation", kBlendEquations, 0x8006);
+        b.equation_alpha = named("equation_alpha", kBlendEquations, b.equation);
+        if (const Value* c = v.find("color")) b.color = vec<4>(*c, child(path, "color"));
+        if (const Value* m = v.find("depth_mask_from")) b.depth_mask_from = integer(*m, child(path, "depth_mask_from"), 0, 1 << 20);
+        return b;
+    }
+
+    static std::string join_views(const std::vector<std::string_view>& names) {
+        std::string out;
+        for (std::size_t i = 0; i < names.size(); ++i) out += (i ? ", \"" : "\"") + std::string(names[i]) + "\"";
+        return out;
+    }
+
     Scene scene(const Value& root, const std::string& default_name) const {
         check_keys(root, "",
                    {"name", "description", "isolate", "size", "tolerance", "clear_color", "depth_test", "depth_func", "cull_face",
@@ -653,7 +687,9 @@ class Reader {
                     // Lines and points (issue 17)
                     "line_width", "point_size", "line_stipple",
                     // Issue 17: user clip planes.
-                    "clip_planes", "scissor"});
+                    "clip_planes", "scissor",
+                    // Issue 17: blending.
+                    "blend"});
         Scene s;
         s.name = default_name;
         for (size_t i = 0; i < root.keys.size(); ++i) {
@@ -773,8 +809,16 @@ class Reader {
                                                integer(x.items[2], "scissor[2]", 0, 8192),
                                                integer(x.items[3], "scissor[3]", 0, 8192)};
             }
+            // Issue 17: blending.
+            else if (k == "blend") s.blend = blend(x, k, s);
             // "sweep" is expanded and "expect" read by sweep.cpp before a case reaches here.
         }
+        // Issue 17: blending's depth_mask_from names an object of the scene (objects may come after "blend").
+        if (const Value* x = root.find("blend"); x && s.blend && s.blend->depth_mask_from >= 0 &&
+                                                 s.blend->depth_mask_from >= static_cast<int>(s.objects.size()))
+            fail(x->find("depth_mask_from")->loc, "blend.depth_mask_from",
+                 "object " + std::to_string(s.blend->depth_mask_from) + " is not in the scene; expected 0.." +
+                     std::to_string(static_cast<int>(s.objects.size()) - 1));
         if (const Value* x = root.find("calls")) check_call_places(s, *x);
         return s;
     }

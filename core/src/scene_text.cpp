@@ -313,6 +313,25 @@ json::Value to_dom(const Scene& s) {
         }
         o.add("clip_planes", Value::make_array(std::move(planes)));
     }
+    // Issue 17: blending, only where stated; each key only where it differs from what it defaults to.
+    if (s.blend) {
+        const Blend& b = *s.blend;
+        auto name = [](const auto& table, GLenum e) {
+            for (const auto& n : table)
+                if (n.value == e) return Value::make_string(n.name);
+            return Value::make_string("?");
+        };
+        Value bo = Value::make_object();
+        bo.add("src", name(kBlendFactors, b.src));
+        bo.add("dst", name(kBlendFactors, b.dst));
+        if (b.src_alpha != b.src) bo.add("src_alpha", name(kBlendFactors, b.src_alpha));
+        if (b.dst_alpha != b.dst) bo.add("dst_alpha", name(kBlendFactors, b.dst_alpha));
+        if (b.equation != 0x8006) bo.add("equation", name(kBlendEquations, b.equation));
+        if (b.equation_alpha != b.equation) bo.add("equation_alpha", name(kBlendEquations, b.equation_alpha));
+        if (b.color) bo.add("color", numbers(*b.color));
+        if (b.depth_mask_from >= 0) bo.add("depth_mask_from", number(b.depth_mask_from));
+        o.add("blend", std::move(bo));
+    }
     // Issue 17: the scissor box, only where stated.
     if (s.scissor) {
         std::vector<Value> box;

@@ -159,6 +159,8 @@ class CWriter {
                 " * Mesa's driver:   GALLIUM_DRIVER=llvmpipe (the default) or GALLIUM_DRIVER=softpipe\n"
                 " * Another library: LD_LIBRARY_PATH=DIR ./case (any libOSMesa.so.8 with the OSMesa ABI)\n"
                 " */\n"
+                // Issue 17, blending: glBlendFuncSeparate and glBlendEquationSeparate are declared by glext.h only.
+                "#define GL_GLEXT_PROTOTYPES\n"
                 "#include <GL/osmesa.h>\n#include <GL/gl.h>\n#include <GL/glext.h>\n\n"
                 "#include <math.h>\n#include <stddef.h>\n#include <stdio.h>\n#include <stdlib.h>\n\n";
         out_ += "#define WIDTH " + std::to_string(h.width) + "\n#define HEIGHT " + std::to_string(h.height) + "\n\n";

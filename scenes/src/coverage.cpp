@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <utility>
 
@@ -243,6 +244,24 @@ void walk_issue17(const Scene* s, const Emit& emit) {
     else emit("clip_planes", kPlaneCounts[std::min<std::size_t>(s->clip_planes.size(), 2)]);
     if (!s) all(emit, "scissor", kOffOn);
     else emit("scissor", kOffOn[s->scissor.has_value()]);
+    // Issue 17: blending, and for blended scenes the RGB equation and whether a factor reads the constant colour.
+    static const char* const kEquations[] = {"add", "subtract", "reverse_subtract", "min", "max"};
+    static const char* const kConstant[] = {"no", "yes"};
+    if (!s) {
+        all(emit, "blend", kOffOn);
+        all(emit, "blend.equation", kEquations);
+        all(emit, "blend.constant_color", kConstant);
+    } else {
+        emit("blend", kOffOn[s->blend.has_value()]);
+        if (s->blend) {
+            const scene::Blend& b = *s->blend;
+            for (std::size_t i = 0; i < std::size(scene::kBlendEquations); ++i)
+                if (scene::kBlendEquations[i].value == b.equation) emit("blend.equation", kEquations[i]);
+            auto constant = [](GLenum f) { return f >= 0x8001 && f <= 0x8004; };
+            emit("blend.constant_color", kConstant[constant(b.src) || constant(b.dst) || constant(b.src_alpha) ||
+                                                   constant(b.dst_alpha)]);
+        }
+    }
 }
 
 // The whole walk: with s == nullptr every class of every parameter (the table), else the classes s exercises.

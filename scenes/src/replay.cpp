@@ -283,6 +283,17 @@ Status begin_frame(const Scene& s, const GlTable& gl, const GlExtensions* extens
         gl.Scissor((*s.scissor)[0], (*s.scissor)[1], (*s.scissor)[2], (*s.scissor)[3]);
         gl.Enable(GL_SCISSOR_TEST);
     }
+    // Issue 17: blending (glBlendFunc where RGB and alpha share their factors; the equation and colour only where
+    // they differ from GL's initial state).
+    if (s.blend) {
+        const scene::Blend& b = *s.blend;
+        if (b.src_alpha == b.src && b.dst_alpha == b.dst) gl.BlendFunc(b.src, b.dst);
+        else gl.BlendFuncSeparate(b.src, b.dst, b.src_alpha, b.dst_alpha);
+        if (b.equation != GL_FUNC_ADD || b.equation_alpha != GL_FUNC_ADD) gl.BlendEquationSeparate(b.equation, b.equation_alpha);
+        if (b.color) gl.BlendColor(static_cast<GLfloat>((*b.color)[0]), static_cast<GLfloat>((*b.color)[1]),
+                                   static_cast<GLfloat>((*b.color)[2]), static_cast<GLfloat>((*b.color)[3]));
+        gl.Enable(GL_BLEND);
+    }
 
     current = {1, 1, 1, 1};
     set_current_color(gl, current, f4(s.color));
@@ -342,6 +353,8 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
         const auto& o = s.objects[k];
         const auto& mesh = meshes[k];
         if (!placed.empty()) issue_calls(placed, next, gl, current, static_cast<int>(k), -1);
+        // Issue 17, blending: the translucent objects from depth_mask_from on do not write depth.
+        if (s.blend && s.blend->depth_mask_from == static_cast<int>(k)) gl.DepthMask(GL_FALSE);
         gl.PushMatrix();
         apply_ops(gl, o.transform);
         set_color(f4(o.color.value_or(s.color)));

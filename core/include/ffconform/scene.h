@@ -191,6 +191,31 @@ struct ClipPlane {
     bool operator==(const ClipPlane&) const = default;
 };
 
+// Issue 17: blending (scene key "blend"): glBlendFuncSeparate, glBlendEquationSeparate, glBlendColor and
+// glEnable(GL_BLEND) before the first object; glDepthMask(GL_FALSE) before object depth_mask_from (the classic
+// translucency order: opaque objects first, then translucent ones that do not write depth).
+struct Blend {
+    GLenum src = GL_ONE, dst = GL_ZERO, src_alpha = GL_ONE, dst_alpha = GL_ZERO;
+    GLenum equation = GL_FUNC_ADD, equation_alpha = GL_FUNC_ADD;
+    std::optional<Vec4> color;      // glBlendColor, only where given
+    int depth_mask_from = -1;       // an object's index, or -1: depth writes stay on
+    bool operator==(const Blend&) const = default;
+};
+// The scene file's names of blend factors and equations, in one table each (parser and canonical text).
+struct BlendName {
+    const char* name;
+    GLenum value;
+};
+inline constexpr BlendName kBlendFactors[] = {
+    {"zero", GL_ZERO}, {"one", GL_ONE}, {"src_color", GL_SRC_COLOR}, {"one_minus_src_color", GL_ONE_MINUS_SRC_COLOR},
+    {"dst_color", GL_DST_COLOR}, {"one_minus_dst_color", GL_ONE_MINUS_DST_COLOR}, {"src_alpha", GL_SRC_ALPHA},
+    {"one_minus_src_alpha", GL_ONE_MINUS_SRC_ALPHA}, {"dst_alpha", GL_DST_ALPHA},
+    {"one_minus_dst_alpha", GL_ONE_MINUS_DST_ALPHA}, {"src_alpha_saturate", GL_SRC_ALPHA_SATURATE},
+    {"constant_color", 0x8001}, {"one_minus_constant_color", 0x8002}, {"constant_alpha", 0x8003},
+    {"one_minus_constant_alpha", 0x8004}};
+inline constexpr BlendName kBlendEquations[] = {
+    {"add", 0x8006}, {"subtract", 0x800A}, {"reverse_subtract", 0x800B}, {"min", 0x8007}, {"max", 0x8008}};
+
 struct Scene {
     std::string name;
     // Why the scene's cases must each render in a worker of their own ("" when they need not): set on scenes whose
@@ -235,6 +260,8 @@ struct Scene {
     std::vector<ClipPlane> clip_planes;
     // Issue 17: the scissor box (glScissor then glEnable(GL_SCISSOR_TEST)) in window pixels, y up; none: no test.
     std::optional<std::array<int, 4>> scissor;
+    // Issue 17: blending; none: GL_BLEND stays off.
+    std::optional<Blend> blend;
 
     Material front_material() const;
     Material back_material() const;
