@@ -36,8 +36,8 @@ TEST_CASE("the coverage table has one row per parameter and class, none repeated
     // 8 lights x 29 rows, and the rest: lighting 2, shade 3, normalize 2, rescale 2, light model 9,
     // specular model 2, materials 2 x 15, colour material 16; call-order probes: 18 calls and 6 places;
     // evaluators: vertex 2, normal 3, colour 2; lines and points: primitive 5, line width 3, line stipple 3, point
-    // size 3; clip planes 3, scissor 2.
-    CHECK(rows.size() == 8 * 29 + 2 + 3 + 2 + 2 + 9 + 2 + 30 + 16 + 18 + 6 + 2 + 3 + 2 + 5 + 3 + 3 + 3 + 3 + 2);
+    // size 3; clip planes 3, scissor 2; blending: blend 2, equation 5, constant colour 2.
+    CHECK(rows.size() == 8 * 29 + 2 + 3 + 2 + 2 + 9 + 2 + 30 + 16 + 18 + 6 + 2 + 3 + 2 + 5 + 3 + 3 + 3 + 3 + 2 + 2 + 5 + 2);
 }
 
 TEST_CASE("an object drawn as lines counts its primitive width and stipple and not the point size", "[coverage]") {
@@ -91,7 +91,8 @@ TEST_CASE("parameters that cannot change the image are not counted", "[coverage]
         "material": {"back": {"emission": [0.5, 0, 0, 1]}}})");
     CHECK(two_side.count("material.back.emission = (0,1)"));
     const auto unlit = rows_of(R"({"shade_model": "flat", "lights": [{"position": [0, 0, 1, 1]}]})");
-    CHECK(unlit == std::set<std::string>{"lighting = off", "shade_model = flat", "clip_planes = 0", "scissor = off"});
+    CHECK(unlit == std::set<std::string>{"lighting = off", "shade_model = flat", "clip_planes = 0", "scissor = off",
+                                         "blend = off"});
 }
 
 TEST_CASE("the knife-edge mask case marks the triangles at a spot's cone edge and nothing unlit", "[knife-edge]") {
@@ -162,4 +163,14 @@ TEST_CASE("clip planes land in their count class whether the case is lit or not"
 TEST_CASE("a scissor box counts as scissor on whether the case is lit or not", "[coverage]") {
     CHECK(rows_of(R"({"scissor": [0, 0, 8, 8]})").count("scissor = on"));
     CHECK(rows_of(R"({"lighting": true})").count("scissor = off"));
+}
+
+TEST_CASE("A blended case counts its equation and whether a factor reads the constant colour", "[coverage]") {
+    const auto rows = rows_of(R"({"blend": {"src": "constant_alpha", "dst": "one", "equation": "max"}})");
+    CHECK(rows.count("blend = on"));
+    CHECK(rows.count("blend.equation = max"));
+    CHECK(rows.count("blend.constant_color = yes"));
+    const auto plain = rows_of(R"({"blend": {"src": "src_alpha", "dst": "one_minus_src_alpha"}})");
+    CHECK(plain.count("blend.equation = add"));
+    CHECK(plain.count("blend.constant_color = no"));
 }

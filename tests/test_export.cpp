@@ -84,7 +84,7 @@ std::string build_and_run(const std::vector<const Case*>& cases, const std::file
 
 // The first and the last case of each scene file: the cases of one file differ only in the values of its sweep,
 // which the writer prints alike, and compiling and running every case's program (149 then) took 41 s of CI's release
-// workflow; these cover every scene file, so every kind of call the suite makes (52 of 194 programs now).
+// workflow; these cover every scene file, so every kind of call the suite makes (56 of 206 programs now).
 std::vector<Case> first_and_last_case_of_each_scene(const std::vector<Case>& cases) {
     std::vector<Case> picked;
     for (std::size_t k = 0; k < cases.size(); ++k) {

@@ -153,6 +153,19 @@ ffc::GlTable recorder() {
         log("glScissor(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(w) + ", " +
             std::to_string(h) + ")");
     };
+    // Issue 17: blending.
+    t.BlendFunc = [](GLenum s, GLenum d) { log("glBlendFunc(" + std::to_string(s) + ", " + std::to_string(d) + ")"); };
+    t.BlendFuncSeparate = [](GLenum sr, GLenum dr, GLenum sa, GLenum da) {
+        log("glBlendFuncSeparate(" + std::to_string(sr) + ", " + std::to_string(dr) + ", " + std::to_string(sa) + ", " +
+            std::to_string(da) + ")");
+    };
+    t.BlendEquationSeparate = [](GLenum rgb, GLenum a) {
+        log("glBlendEquationSeparate(" + std::to_string(rgb) + ", " + std::to_string(a) + ")");
+    };
+    t.BlendColor = [](GLfloat r, GLfloat g, GLfloat b, GLfloat a) {
+        log("glBlendColor(" + num(r) + " " + num(g) + " " + num(b) + " " + num(a) + ")");
+    };
+    t.DepthMask = [](GLboolean f) { log("glDepthMask(" + std::to_string(int(f)) + ")"); };
     return t;
 }
 
@@ -564,4 +577,36 @@ TEST_CASE("The scissor box is set and enabled after the clip planes, so the fram
               "glScissor(3, -2, 10, 20)",
               "glEnable(0x" + std::to_string(GL_SCISSOR_TEST) + ")",
           });
+}
+
+TEST_CASE("Blending is set and enabled after the scissor and depth writes stop before the stated object",
+          "[replay][blend]") {
+    const Calls calls = body(R"({"scissor": [0, 0, 8, 8],
+        "blend": {"src": "src_alpha", "dst": "one_minus_src_alpha", "equation_alpha": "max", "color": [0.25, 0.5, 1, 0],
+                  "depth_mask_from": 1},
+        "objects": [{"type": "triangles", "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]},
+                    {"type": "triangles", "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}]})");
+    const std::vector<std::string> expected = {
+        "glScissor(0, 0, 8, 8)",
+        "glEnable(0x" + std::to_string(GL_SCISSOR_TEST) + ")",
+        "glBlendFunc(" + std::to_string(GL_SRC_ALPHA) + ", " + std::to_string(GL_ONE_MINUS_SRC_ALPHA) + ")",
+        "glBlendEquationSeparate(" + std::to_string(GL_FUNC_ADD) + ", " + std::to_string(GL_MAX) + ")",
+        "glBlendColor(0.25 0.5 1 0)",
+        "glEnable(0x" + std::to_string(GL_BLEND) + ")",
+    };
+    REQUIRE(calls.size() > expected.size());
+    CHECK(Calls(calls.begin(), calls.begin() + static_cast<std::ptrdiff_t>(expected.size())) == expected);
+    // glDepthMask(0) once, after the first object's glEnd and before the second object's glBegin.
+    const auto mask = std::find(calls.begin(), calls.end(), "glDepthMask(0)");
+    REQUIRE(mask != calls.end());
+    CHECK(std::count(calls.begin(), calls.end(), "glDepthMask(0)") == 1);
+    CHECK(std::count(calls.begin(), mask, std::string("glEnd()")) == 1);
+    CHECK(std::count(mask, calls.end(), std::string("glEnd()")) == 1);
+}
+
+TEST_CASE("Separate blend factors are replayed with glBlendFuncSeparate", "[replay][blend]") {
+    const Calls calls = body(R"({"blend": {"src": "one", "dst": "zero", "dst_alpha": "one"}})");
+    CHECK(std::count(calls.begin(), calls.end(),
+                     "glBlendFuncSeparate(" + std::to_string(GL_ONE) + ", " + std::to_string(GL_ZERO) + ", " +
+                         std::to_string(GL_ONE) + ", " + std::to_string(GL_ONE) + ")") == 1);
 }

@@ -277,13 +277,13 @@ TEST_CASE("Every validation error is exact: location, key path, bad value and wh
          "x.json:1:2: error: unknown key \"lightning\"; expected one of name, description, isolate, size, tolerance, clear_color, "
          "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
          "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep, expect, calls, "
-         "line_width, point_size, line_stipple, clip_planes, scissor; "
+         "line_width, point_size, line_stipple, clip_planes, scissor, blend; "
          "did you mean \"lighting\"?"},
         {R"({"specular_mode": "phong"})",
          "x.json:1:2: error: unknown key \"specular_mode\"; expected one of name, description, isolate, size, tolerance, clear_color, "
          "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
          "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep, expect, calls, "
-         "line_width, point_size, line_stipple, clip_planes, scissor; "
+         "line_width, point_size, line_stipple, clip_planes, scissor, blend; "
          "did you mean \"specular_model\"?"},
         {R"({"objects": [{"type": "plane", "radius": 1}]})",
          "x.json:1:32: error: objects[0]: unknown key \"radius\" for type \"plane\"; expected one of type, transform, normals, "
@@ -422,6 +422,16 @@ TEST_CASE("Every validation error is exact: location, key path, bad value and wh
         {R"({"objects": [{"type": "plane", "primitive": "quads"}]})",
          "x.json:1:45: error: objects[0].primitive: unknown value \"quads\"; expected one of triangles, points, lines, "
          "line_strip, line_loop"},
+        // blending (issue 17)
+        {R"({"blend": {"src": "src_alpa", "dst": "one"}})",
+         "x.json:1:19: error: blend.src: unknown value \"src_alpa\"; expected one of zero, one, src_color, "
+         "one_minus_src_color, dst_color, one_minus_dst_color, src_alpha, one_minus_src_alpha, dst_alpha, "
+         "one_minus_dst_alpha, src_alpha_saturate, constant_color, one_minus_constant_color, constant_alpha, "
+         "one_minus_constant_alpha; did you mean \"src_alpha\"?"},
+        {R"({"blend": {"src": "one", "dst": "one", "equation": "sub"}})",
+         "x.json:1:52: error: blend.equation: unknown value \"sub\"; expected one of add, subtract, reverse_subtract, min, max"},
+        {R"({"blend": {"src": "one", "dst": "one", "depth_mask_from": 1}, "objects": [{"type": "plane"}]})",
+         "x.json:1:59: error: blend.depth_mask_from: object 1 is not in the scene; expected 0..0"},
     }));
     CAPTURE(text);
     CHECK(error_of(text) == expected);

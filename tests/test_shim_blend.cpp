@@ -224,7 +224,7 @@ std::vector<double> blend_state(const Gl& gl, bool shim) {
 
 } // namespace
 
-TEST_CASE("Blend state reads back errs and is pushed and popped as on Mesa", "[shim][blend]") {
+TEST_CASE("Blend state reads back and errs and is pushed and popped and compiled into lists as on Mesa", "[shim][blend]") {
     for (GLenum type : {GLenum(GL_UNSIGNED_BYTE), GLenum(GL_FLOAT)}) {
         CAPTURE(type);
         std::vector<double> seen[2];
@@ -270,6 +270,15 @@ TEST_CASE("Blend state reads back errs and is pushed and popped as on Mesa", "[s
             gl.BlendFunc(GL_ONE, GL_ONE);
             gl.Disable(GL_BLEND);
             gl.PopAttrib();
+            take();
+            // compiled into a display list: no change until glCallList
+            gl.NewList(1, GL_COMPILE);
+            gl.BlendFunc(GL_DST_COLOR, GL_ZERO);
+            blend_equation(GL_FUNC_SUBTRACT);
+            gl.BlendColor(0.5f, 0.25f, 0.125f, 1.0f);
+            gl.EndList();
+            take();
+            gl.CallList(1);
             take();
         }
         CHECK(seen[0] == seen[1]);

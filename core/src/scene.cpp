@@ -647,35 +647,35 @@ class Reader {
     // Issue 17: {"src", "dst", "src_alpha", "dst_alpha", "equation", "equation_alpha", "color", "depth_mask_from"}.
     Blend blend(const Value& v, const std::string& path, const Scene&) const {
         check_keys(v, path, {"src", "dst", "src_alpha", "dst_alpha", "equation", "equation_alpha", "color", "depth_mask_from"});
-        auto named = [&](const char* key, const auto& table, GLenum fallback) {
+        // choice() takes its names as a list; they are kBlendFactors' and kBlendEquations' names in their order.
+        static const std::initializer_list<std::string_view> kFactorNames = {
+            "zero", "one", "src_color", "one_minus_src_color", "dst_color", "one_minus_dst_color", "src_alpha",
+            "one_minus_src_alpha", "dst_alpha", "one_minus_dst_alpha", "src_alpha_saturate", "constant_color",
+            "one_minus_constant_color", "constant_alpha", "one_minus_constant_alpha"};
+        static const std::initializer_list<std::string_view> kEquationNames = {"add", "subtract", "reverse_subtract",
+                                                                              "min", "max"};
+        auto factor = [&](const char* key, GLenum fallback) {
             const Value* x = v.find(key);
-            if (!x) return fallback;
-            std::vector<std::string> names;
-            for (const auto& n : table) names.push_back(n.name);
-            std::vector<std::string_view> views(names.begin(), names.end());
-            const std::string p = child(path, key);
-            if (!x->is(Type::String)) fail(x->loc, p, "expected a string (one of " + join_views(views) + "), " + got(*x));
-            for (const auto& n : table)
-                if (x->text == n.name) return n.value;
-            fail(x->loc, p, "unknown value \"" + x->text + "\"; expected one of " + join_views(views));
+            return x ? kBlendFactors[choice(*x, child(path, key), kFactorNames)].value : fallback;
         };
-        if (!v.find("src") || !v.find("dst")) fail(v.loc, path, "missing key \"src\" or \"dst\"; expected both factors");
+        auto equation = [&](const char* key, GLenum fallback) {
+            const Value* x = v.find(key);
+            return x ? kBlendEquations[choice(*x, child(path, key), kEquationNames)].value : fallback;
+        };
+        for (const char* key : {"src", "dst"})
+            if (!v.find(key))
+                fail(v.loc, path, std::string("missing key \"") + key + "\"; expected a blend factor (one of " +
+                                      join(kFactorNames) + ")");
         Blend b;
-        b.src = named("src", kBlendFactors, GL_ONE);
-        b.dst = named("dst", kBlendFactors, GL_ZERO);
-        b.src_alpha = named("src_alpha", kBlendFactors, b.src);
-        b.dst_alpha = named("dst_alpha", kBlendFactors, b.dst);
-        b.equation = named("equation", kBlendEquations, 0x8006);
-        b.equation_alpha = named("equation_alpha", kBlendEquations, b.equation);
+        b.src = factor("src", GL_ONE);
+        b.dst = factor("dst", GL_ZERO);
+        b.src_alpha = factor("src_alpha", b.src);
+        b.dst_alpha = factor("dst_alpha", b.dst);
+        b.equation = equation("equation", 0x8006);
+        b.equation_alpha = equation("equation_alpha", b.equation);
         if (const Value* c = v.find("color")) b.color = vec<4>(*c, child(path, "color"));
         if (const Value* m = v.find("depth_mask_from")) b.depth_mask_from = integer(*m, child(path, "depth_mask_from"), 0, 1 << 20);
         return b;
-    }
-
-    static std::string join_views(const std::vector<std::string_view>& names) {
-        std::string out;
-        for (std::size_t i = 0; i < names.size(); ++i) out += (i ? ", \"" : "\"") + std::string(names[i]) + "\"";
-        return out;
     }
 
     Scene scene(const Value& root, const std::string& default_name) const {

@@ -30,6 +30,14 @@ bool valid_equation(GLenum e) {
     }
 }
 
+void set_blend_func(osmesa_context* c, GLenum src_rgb, GLenum dst_rgb, GLenum src_alpha, GLenum dst_alpha) {
+    Blend& b = c->st.raster.blend;
+    b.src_rgb = src_rgb;
+    b.dst_rgb = dst_rgb;
+    b.src_alpha = src_alpha;
+    b.dst_alpha = dst_alpha;
+}
+
 } // namespace
 
 } // namespace ffshim::api
@@ -43,11 +51,7 @@ void BlendFuncSeparate(GLenum src_rgb, GLenum dst_rgb, GLenum src_alpha, GLenum 
     FF_OUTSIDE_BEGIN_END();
     if (!valid_factor(src_rgb) || !valid_factor(dst_rgb) || !valid_factor(src_alpha) || !valid_factor(dst_alpha))
         FF_ERROR(GL_INVALID_ENUM);
-    Blend& b = c->st.raster.blend;
-    b.src_rgb = src_rgb;
-    b.dst_rgb = dst_rgb;
-    b.src_alpha = src_alpha;
-    b.dst_alpha = dst_alpha;
+    set_blend_func(c, src_rgb, dst_rgb, src_alpha, dst_alpha);
 }
 
 void BlendFunc(GLenum src, GLenum dst) {
@@ -55,7 +59,7 @@ void BlendFunc(GLenum src, GLenum dst) {
     FF_SAVE(BlendFunc(src, dst));
     FF_OUTSIDE_BEGIN_END();
     if (!valid_factor(src) || !valid_factor(dst)) FF_ERROR(GL_INVALID_ENUM);
-    BlendFuncSeparate(src, dst, src, dst);
+    set_blend_func(c, src, dst, src, dst);
 }
 
 void BlendEquationSeparate(GLenum rgb, GLenum alpha) {
@@ -72,7 +76,7 @@ void BlendEquation(GLenum mode) {
     FF_SAVE(BlendEquation(mode));
     FF_OUTSIDE_BEGIN_END();
     if (!valid_equation(mode)) FF_ERROR(GL_INVALID_ENUM);
-    BlendEquationSeparate(mode, mode);
+    c->st.raster.blend.equation_rgb = c->st.raster.blend.equation_alpha = mode;
 }
 
 // Kept as given (Mesa's BlendColorUnclamped); a unorm8 buffer's draw clamps it.

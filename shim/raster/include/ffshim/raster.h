@@ -65,8 +65,8 @@ class Framebuffer {
     // Issue 17, blending: softpipe's tile cache over a unorm8 buffer. softpipe keeps the colour of the tiles a frame
     // touches in float (the clear colour, each fragment's clamped colour) and converts them to unorm8 only when it
     // flushes (glFlush, glFinish, a readback); until then a blend reads the float it wrote (measured: docs/mesa-facts.md,
-    // "Blending"). The shim's softpipe profile mirrors every unorm8 colour write into this plane (RGBA per pixel) when
-    // tile_cache() is on; flush_tiles() makes it the stored unorm8 colour times 1/255 again, as softpipe's tiles
+    // "Blending"). The shim's softpipe profile mirrors every unorm8 colour write into this plane (RGBA per pixel);
+    // flush_tiles() makes it the stored unorm8 colour times 1/255 again, as softpipe's tiles
     // reloaded from the buffer are.
     std::span<float> tile_color() noexcept;
     void flush_tiles() noexcept { tiles_stale_ = true; }
