@@ -80,6 +80,13 @@ std::size_t differing(const BlendCase& b, GLenum type, const std::function<void(
         gl.Ortho(0, kSize, 0, kSize, -1, 1);
         gl.MatrixMode(GL_MODELVIEW);
         gl.LoadIdentity();
+        // A blended draw first (a point outside the window): the shim's softpipe profile keeps softpipe's float tiles
+        // from a context's first blended draw on (shim/README.md, "Blending").
+        gl.Enable(GL_BLEND);
+        gl.Begin(GL_POINTS);
+        gl.Vertex3f(-10.0f, -10.0f, 0.0f);
+        gl.End();
+        gl.Disable(GL_BLEND);
         points(gl, false);
         gl.Enable(GL_BLEND);
         gl.BlendFuncSeparate(b.src_rgb, b.dst_rgb, b.src_alpha, b.dst_alpha);

@@ -23,13 +23,17 @@ void Framebuffer::allocate(int width, int height, ColorFormat format) {
     grow(stencil_, n);
     fresh_ = color | depth_plane | stencil_plane;
     tiles_stale_ = true;
+    tiles_cleared_ = false;
 }
 
 // Issue 17, blending: softpipe's tiles reloaded from the unorm8 buffer where stale (util_format's ubyte_to_float).
 std::span<float> Framebuffer::tile_color() noexcept {
     const std::size_t n = rgba8_size();
     if (tile_color_.size() < n) tile_color_.resize(n);
-    if (tiles_stale_) {
+    if (tiles_cleared_) {
+        for (std::size_t i = 0; i < n; ++i) tile_color_[i] = tile_clear_[i % 4];
+        tiles_cleared_ = false;
+    } else if (tiles_stale_) {
         const std::uint8_t* p = rgba8().data();
         for (std::size_t i = 0; i < n; ++i) tile_color_[i] = static_cast<float>(p[i]) * (1.0f / 255.0f);
         tiles_stale_ = false;
@@ -127,7 +131,13 @@ void clear(Framebuffer& fb, GLbitfield mask, const ClearValues& values, const Ra
            const Arithmetic& arithmetic) {
     // Issue 17, blending: softpipe's float tiles take the clear colour too.
     if (arithmetic.profile == Profile::softpipe && (mask & GL_COLOR_BUFFER_BIT) && fb.format() == ColorFormat::rgba8)
-        [[unlikely]] raster::clear_tiles(fb, values, state);
+        [[unlikely]] {
+        const bool whole = !state.scissor.enabled && state.color_write[0] && state.color_write[1] &&
+                           state.color_write[2] && state.color_write[3];
+        if (whole) fb.clear_tiles(values.color);
+        else if (fb.keeps_tiles()) raster::clear_tiles(fb, values, state);
+        else fb.flush_tiles();
+    }
     if (state.scissor.enabled) return clear_scissored(fb, mask, values, state);
     const bool all_channels = state.color_write[0] && state.color_write[1] && state.color_write[2] && state.color_write[3];
     if (mask & GL_COLOR_BUFFER_BIT) {

@@ -446,9 +446,15 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
         dc.ops.span_writable = dc.ops.span_simd = false;
     }
     // Issue 17, blending: softpipe over unorm8 writes through its float tiles, blending or not (what a later blend reads).
+    // Kept from the buffer's first blended draw on (Framebuffer::keep_tiles); before it a draw only marks them stale.
     if (softpipe && dc.ops.rgba8) [[unlikely]] {
-        dc.ops.tile = fb.tile_color().data();
-        dc.ops.span_writable = dc.ops.span_simd = false;
+        if (state.blend.enabled) fb.keep_tiles();
+        if (fb.keeps_tiles()) {
+            dc.ops.tile = fb.tile_color().data();
+            dc.ops.span_writable = dc.ops.span_simd = false;
+        } else {
+            fb.flush_tiles();
+        }
     }
     dc.fast_loop = fast_loop_for(dc);
     // The setup, once per draw (as lp_setup_choose_triangle), not per triangle.

@@ -68,8 +68,17 @@ class Framebuffer {
     // "Blending"). The shim's softpipe profile mirrors every unorm8 colour write into this plane (RGBA per pixel);
     // flush_tiles() makes it the stored unorm8 colour times 1/255 again, as softpipe's tiles
     // reloaded from the buffer are.
+    // To keep softpipe's other draws as fast as before, the plane is kept only from a context's first blended draw on
+    // (keep_tiles(), sticky); a whole clear just notes its colour (clear_tiles()). A frame that draws without blending
+    // before its buffer's first blended draw reads those pixels back from unorm8: up to 1 LSB from softpipe there.
     std::span<float> tile_color() noexcept;
-    void flush_tiles() noexcept { tiles_stale_ = true; }
+    void flush_tiles() noexcept { tiles_stale_ = true, tiles_cleared_ = false; }
+    void clear_tiles(const float (&color)[4]) noexcept {
+        tiles_cleared_ = true, tiles_stale_ = false;
+        std::copy(std::begin(color), std::end(color), std::begin(tile_clear_));
+    }
+    void keep_tiles() noexcept { keep_tiles_ = true; }
+    bool keeps_tiles() const noexcept { return keep_tiles_; }
 
   private:
     std::size_t pixels() const noexcept {
@@ -102,6 +111,9 @@ class Framebuffer {
     mutable std::vector<std::uint8_t> stencil_;
     std::vector<float> tile_color_; // issue 17, blending: softpipe's float tiles (tile_color())
     bool tiles_stale_ = true;
+    bool tiles_cleared_ = false; // the plane is tile_clear_ everywhere, not written yet
+    bool keep_tiles_ = false;
+    float tile_clear_[4]{};
 };
 
 struct Viewport {
