@@ -37,9 +37,10 @@ TEST_CASE("the coverage table has one row per parameter and class, none repeated
     // specular model 2, materials 2 x 15, colour material 16; call-order probes: 19 calls and 6 places;
     // evaluators: vertex 2, normal 3, colour 2; lines and points: primitive 5, line width 3, line stipple 3, point
     // size 3; clip planes 3, scissor 2; raster position and bitmaps: 2 more stated calls, polygon mode 1 more;
-    // fog 4; alpha test 9 and its ref 3, polygon stipple 2; polygon mode front 3, back 3, polygon offset 3.
+    // fog 4; alpha test 9 and its ref 3, polygon stipple 2; polygon mode front 3, back 3, polygon offset 3;
+    // blending: blend 2, equation 5, constant colour 2.
     CHECK(rows.size() == 8 * 29 + 2 + 3 + 2 + 2 + 9 + 2 + 30 + 16 + 19 + 6 + 2 + 3 + 2 + 5 + 3 + 3 + 3 + 3 + 2 + 2 + 4 + 9 + 3 + 2 +
-                         3 + 3 + 3);
+                         3 + 3 + 3 + 2 + 5 + 2);
 }
 
 TEST_CASE("an object drawn as lines counts its primitive width and stipple and not the point size", "[coverage]") {
@@ -95,7 +96,8 @@ TEST_CASE("parameters that cannot change the image are not counted", "[coverage]
     const auto unlit = rows_of(R"({"shade_model": "flat", "lights": [{"position": [0, 0, 1, 1]}]})");
     CHECK(unlit == std::set<std::string>{"lighting = off", "shade_model = flat", "clip_planes = 0", "scissor = off",
                                          "fog = off", "alpha_test = off", "polygon_stipple = off",
-                                         "polygon mode front = fill", "polygon mode back = fill", "polygon offset = off"});
+                                         "polygon mode front = fill", "polygon mode back = fill", "polygon offset = off",
+                                         "blend = off"});
 }
 
 TEST_CASE("the knife-edge mask case marks the triangles at a spot's cone edge and nothing unlit", "[knife-edge]") {
@@ -185,4 +187,14 @@ TEST_CASE("An alpha test counts by its function and ref and a stipple as on whet
     CHECK(rows_of(R"({"alpha_test": {}})").count("alpha_test.ref = [0,1]"));
     CHECK(rows_of(R"({"lighting": true})").count("alpha_test = off"));
     CHECK(rows_of(R"({"lighting": true})").count("polygon_stipple = off"));
+}
+
+TEST_CASE("A blended case counts its equation and whether a factor reads the constant colour", "[coverage]") {
+    const auto rows = rows_of(R"({"blend": {"src": "constant_alpha", "dst": "one", "equation": "max"}})");
+    CHECK(rows.count("blend = on"));
+    CHECK(rows.count("blend.equation = max"));
+    CHECK(rows.count("blend.constant_color = yes"));
+    const auto plain = rows_of(R"({"blend": {"src": "src_alpha", "dst": "one_minus_src_alpha"}})");
+    CHECK(plain.count("blend.equation = add"));
+    CHECK(plain.count("blend.constant_color = no"));
 }

@@ -32,13 +32,14 @@ std::vector<Case> default_suite() {
             const bool triangles = std::all_of(c.scene->objects.begin(), c.scene->objects.end(), [](const auto& o) {
                 return o.primitive == scene::Primitive::Triangles;
             });
-            // Issue 17: nor bitmaps (glBitmap in the calls), fog, the alpha test, polygon stipple, unfilled faces or
-            // polygon offset, which explain does not trace or apply.
+            // Issue 17: nor bitmaps (glBitmap in the calls), fog, the alpha test, polygon stipple, unfilled faces,
+            // polygon offset or blending, which explain does not trace or apply.
             const bool bitmaps = std::any_of(c.scene->calls.begin(), c.scene->calls.end(),
                                              [](const auto& call) { return call.call == "glBitmap"; });
             if (triangles && c.scene->clip_planes.empty() && !c.scene->scissor && !bitmaps &&
                 !c.scene->fog && !c.scene->alpha_test && !c.scene->polygon_stipple &&
-                c.scene->polygon_front == GL_FILL && c.scene->polygon_back == GL_FILL && !c.scene->polygon_offset)
+                c.scene->polygon_front == GL_FILL && c.scene->polygon_back == GL_FILL && !c.scene->polygon_offset &&
+                !c.scene->blend)
                 cases.push_back(std::move(c));
         }
     }
@@ -134,6 +135,7 @@ bool has_evaluated_object(const ffc::scene::Scene& s) {
     if (s.alpha_test || s.polygon_stipple) return true; // issue 17: alpha test and polygon stipple
     // Issue 17: polygon mode and offset, not modelled by explain yet.
     if (s.polygon_front != GL_FILL || s.polygon_back != GL_FILL || s.polygon_offset) return true;
+    if (s.blend) return true; // issue 17, blending: not modelled by explain yet
     for (const auto& o : s.objects)
         if (o.type == ffc::scene::ObjectType::BezierPatch) return true;
     return false;

@@ -644,6 +644,40 @@ class Reader {
         return o;
     }
 
+    // Issue 17: {"src", "dst", "src_alpha", "dst_alpha", "equation", "equation_alpha", "color", "depth_mask_from"}.
+    Blend blend(const Value& v, const std::string& path, const Scene&) const {
+        check_keys(v, path, {"src", "dst", "src_alpha", "dst_alpha", "equation", "equation_alpha", "color", "depth_mask_from"});
+        // choice() takes its names as a list; they are kBlendFactors' and kBlendEquations' names in their order.
+        static const std::initializer_list<std::string_view> kFactorNames = {
+            "zero", "one", "src_color", "one_minus_src_color", "dst_color", "one_minus_dst_color", "src_alpha",
+            "one_minus_src_alpha", "dst_alpha", "one_minus_dst_alpha", "src_alpha_saturate", "constant_color",
+            "one_minus_constant_color", "constant_alpha", "one_minus_constant_alpha"};
+        static const std::initializer_list<std::string_view> kEquationNames = {"add", "subtract", "reverse_subtract",
+                                                                              "min", "max"};
+        auto factor = [&](const char* key, GLenum fallback) {
+            const Value* x = v.find(key);
+            return x ? kBlendFactors[choice(*x, child(path, key), kFactorNames)].value : fallback;
+        };
+        auto equation = [&](const char* key, GLenum fallback) {
+            const Value* x = v.find(key);
+            return x ? kBlendEquations[choice(*x, child(path, key), kEquationNames)].value : fallback;
+        };
+        for (const char* key : {"src", "dst"})
+            if (!v.find(key))
+                fail(v.loc, path, std::string("missing key \"") + key + "\"; expected a blend factor (one of " +
+                                      join(kFactorNames) + ")");
+        Blend b;
+        b.src = factor("src", GL_ONE);
+        b.dst = factor("dst", GL_ZERO);
+        b.src_alpha = factor("src_alpha", b.src);
+        b.dst_alpha = factor("dst_alpha", b.dst);
+        b.equation = equation("equation", 0x8006);
+        b.equation_alpha = equation("equation_alpha", b.equation);
+        if (const Value* c = v.find("color")) b.color = vec<4>(*c, child(path, "color"));
+        if (const Value* m = v.find("depth_mask_from")) b.depth_mask_from = integer(*m, child(path, "depth_mask_from"), 0, 1 << 20);
+        return b;
+    }
+
     Scene scene(const Value& root, const std::string& default_name) const {
         check_keys(root, "",
                    {"name", "description", "isolate", "size", "tolerance", "clear_color", "depth_test", "depth_func", "cull_face",
@@ -659,7 +693,9 @@ class Reader {
                     // Issue 17: alpha test and polygon stipple.
                     "alpha_test", "polygon_stipple",
                     // Issue 17: polygon mode and offset.
-                    "polygon_mode", "polygon_offset"});
+                    "polygon_mode", "polygon_offset",
+                    // Issue 17: blending.
+                    "blend"});
         Scene s;
         s.name = default_name;
         for (size_t i = 0; i < root.keys.size(); ++i) {
@@ -816,8 +852,16 @@ class Reader {
                 if (const Value* t = x.find("point")) p.point = boolean(*t, "polygon_offset.point");
                 s.polygon_offset = p;
             }
+            // Issue 17: blending.
+            else if (k == "blend") s.blend = blend(x, k, s);
             // "sweep" is expanded and "expect" read by sweep.cpp before a case reaches here.
         }
+        // Issue 17: blending's depth_mask_from names an object of the scene (objects may come after "blend").
+        if (const Value* x = root.find("blend"); x && s.blend && s.blend->depth_mask_from >= 0 &&
+                                                 s.blend->depth_mask_from >= static_cast<int>(s.objects.size()))
+            fail(x->find("depth_mask_from")->loc, "blend.depth_mask_from",
+                 "object " + std::to_string(s.blend->depth_mask_from) + " is not in the scene; expected 0.." +
+                     std::to_string(static_cast<int>(s.objects.size()) - 1));
         if (const Value* x = root.find("calls")) check_call_places(s, *x);
         return s;
     }

@@ -103,6 +103,12 @@ const std::vector<CallInfo>& infos() {
         // Issue 17: polygon mode and offset.
         {CallId::PolygonMode, "glPolygonMode", {P::Enum, P::Enum}},
         {CallId::PolygonOffset, "glPolygonOffset", {P::Float, P::Float}},
+        // Issue 17: blending.
+        {CallId::BlendFunc, "glBlendFunc", {P::Enum, P::Enum}},
+        {CallId::BlendFuncSeparate, "glBlendFuncSeparate", {P::Enum, P::Enum, P::Enum, P::Enum}},
+        {CallId::BlendEquationSeparate, "glBlendEquationSeparate", {P::Enum, P::Enum}},
+        {CallId::BlendColor, "glBlendColor", {P::Float, P::Float, P::Float, P::Float}},
+        {CallId::DepthMask, "glDepthMask", {P::Int}},
     };
     return table;
 }

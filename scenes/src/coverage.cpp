@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <utility>
 
@@ -275,12 +276,33 @@ void walk_issue17(const Scene* s, const Emit& emit) {
     if (!s) all(emit, "polygon mode back", kModes);
     else emit("polygon mode back", mode(s->polygon_back));
     static const char* const kOffsets[] = {"off", "fill", "line or point"};
-    if (!s) return all(emit, "polygon offset", kOffsets);
-    const bool fill = s->polygon_offset && s->polygon_offset->fill;
-    const bool unfilled = s->polygon_offset && (s->polygon_offset->line || s->polygon_offset->point);
-    if (!fill && !unfilled) emit("polygon offset", kOffsets[0]);
-    if (fill) emit("polygon offset", kOffsets[1]);
-    if (unfilled) emit("polygon offset", kOffsets[2]);
+    if (!s) {
+        all(emit, "polygon offset", kOffsets);
+    } else {
+        const bool fill = s->polygon_offset && s->polygon_offset->fill;
+        const bool unfilled = s->polygon_offset && (s->polygon_offset->line || s->polygon_offset->point);
+        if (!fill && !unfilled) emit("polygon offset", kOffsets[0]);
+        if (fill) emit("polygon offset", kOffsets[1]);
+        if (unfilled) emit("polygon offset", kOffsets[2]);
+    }
+    // Issue 17: blending, and for blended scenes the RGB equation and whether a factor reads the constant colour.
+    static const char* const kEquations[] = {"add", "subtract", "reverse_subtract", "min", "max"};
+    static const char* const kConstant[] = {"no", "yes"};
+    if (!s) {
+        all(emit, "blend", kOffOn);
+        all(emit, "blend.equation", kEquations);
+        all(emit, "blend.constant_color", kConstant);
+    } else {
+        emit("blend", kOffOn[s->blend.has_value()]);
+        if (s->blend) {
+            const scene::Blend& b = *s->blend;
+            for (std::size_t i = 0; i < std::size(scene::kBlendEquations); ++i)
+                if (scene::kBlendEquations[i].value == b.equation) emit("blend.equation", kEquations[i]);
+            auto constant = [](GLenum f) { return f >= 0x8001 && f <= 0x8004; };
+            emit("blend.constant_color", kConstant[constant(b.src) || constant(b.dst) || constant(b.src_alpha) ||
+                                                   constant(b.dst_alpha)]);
+        }
+    }
 }
 
 // The whole walk: with s == nullptr every class of every parameter (the table), else the classes s exercises.

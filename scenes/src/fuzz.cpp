@@ -449,6 +449,23 @@ Scene random_scene(FuzzRandom& rng) {
         s.polygon_stipple = scene::named_stipple(kPatterns[ft.integer(0, 3)]);
         s.height = std::max(32, (s.height + 31) / 32 * 32);
     }
+    // Issue 17: blending, from a stream of its own: any factor pair and equation, the constant colour where a factor
+    // reads it.
+    FuzzRandom fb(rng.next());
+    if (fb.chance(0.2)) {
+        constexpr int kFactors = static_cast<int>(std::size(scene::kBlendFactors));
+        constexpr int kEquations = static_cast<int>(std::size(scene::kBlendEquations));
+        scene::Blend b;
+        b.src = b.src_alpha = scene::kBlendFactors[fb.integer(0, kFactors - 1)].value;
+        b.dst = b.dst_alpha = scene::kBlendFactors[fb.integer(0, kFactors - 1)].value;
+        if (fb.chance(0.3)) b.dst_alpha = scene::kBlendFactors[fb.integer(0, kFactors - 1)].value;
+        b.equation = b.equation_alpha = scene::kBlendEquations[fb.integer(0, kEquations - 1)].value;
+        auto constant = [](GLenum f) { return f >= 0x8001 && f <= 0x8004; };
+        if (constant(b.src) || constant(b.dst) || constant(b.dst_alpha))
+            b.color = scene::Vec4{tidy(fb.uniform(0.0, 1.0)), tidy(fb.uniform(0.0, 1.0)), tidy(fb.uniform(0.0, 1.0)),
+                                  tidy(fb.uniform(0.0, 1.0))};
+        s.blend = b;
+    }
     // Issue 17: polygon mode per face, and an offset of the unfilled faces.
     if (rng.chance(0.15)) {
         constexpr GLenum kModes[] = {GL_FILL, GL_LINE, GL_POINT};

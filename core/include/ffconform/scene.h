@@ -218,6 +218,30 @@ struct PolygonOffset {
     bool fill = false, line = false, point = false;
     bool operator==(const PolygonOffset&) const = default;
 };
+// Issue 17: blending (scene key "blend"): glBlendFuncSeparate, glBlendEquationSeparate, glBlendColor and
+// glEnable(GL_BLEND) before the first object; glDepthMask(GL_FALSE) before object depth_mask_from (the classic
+// translucency order: opaque objects first, then translucent ones that do not write depth).
+struct Blend {
+    GLenum src = GL_ONE, dst = GL_ZERO, src_alpha = GL_ONE, dst_alpha = GL_ZERO;
+    GLenum equation = GL_FUNC_ADD, equation_alpha = GL_FUNC_ADD;
+    std::optional<Vec4> color;      // glBlendColor, only where given
+    int depth_mask_from = -1;       // an object's index, or -1: depth writes stay on
+    bool operator==(const Blend&) const = default;
+};
+// The scene file's names of blend factors and equations, in one table each (parser and canonical text).
+struct BlendName {
+    const char* name;
+    GLenum value;
+};
+inline constexpr BlendName kBlendFactors[] = {
+    {"zero", GL_ZERO}, {"one", GL_ONE}, {"src_color", GL_SRC_COLOR}, {"one_minus_src_color", GL_ONE_MINUS_SRC_COLOR},
+    {"dst_color", GL_DST_COLOR}, {"one_minus_dst_color", GL_ONE_MINUS_DST_COLOR}, {"src_alpha", GL_SRC_ALPHA},
+    {"one_minus_src_alpha", GL_ONE_MINUS_SRC_ALPHA}, {"dst_alpha", GL_DST_ALPHA},
+    {"one_minus_dst_alpha", GL_ONE_MINUS_DST_ALPHA}, {"src_alpha_saturate", GL_SRC_ALPHA_SATURATE},
+    {"constant_color", 0x8001}, {"one_minus_constant_color", 0x8002}, {"constant_alpha", 0x8003},
+    {"one_minus_constant_alpha", 0x8004}};
+inline constexpr BlendName kBlendEquations[] = {
+    {"add", 0x8006}, {"subtract", 0x800A}, {"reverse_subtract", 0x800B}, {"min", 0x8007}, {"max", 0x8008}};
 
 struct Scene {
     std::string name;
@@ -272,6 +296,8 @@ struct Scene {
     // Issue 17: glPolygonMode per face (GL_FILL, GL_LINE, GL_POINT) and the polygon offset (none: not stated).
     GLenum polygon_front = GL_FILL, polygon_back = GL_FILL;
     std::optional<PolygonOffset> polygon_offset;
+    // Issue 17: blending; none: GL_BLEND stays off.
+    std::optional<Blend> blend;
 
     Material front_material() const;
     Material back_material() const;

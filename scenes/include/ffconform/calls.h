@@ -80,6 +80,8 @@ enum class CallId : std::uint8_t {
     AlphaFunc, PolygonStipple,
     // Issue 17: polygon mode and offset.
     PolygonMode, PolygonOffset,
+    // Issue 17: blending.
+    BlendFunc, BlendFuncSeparate, BlendEquationSeparate, BlendColor, DepthMask,
     Count
 };
 

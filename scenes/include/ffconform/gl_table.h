@@ -92,6 +92,12 @@ struct GlTable {
     // Issue 17: polygon mode and offset.
     void (*PolygonMode)(GLenum face, GLenum mode) = nullptr;
     void (*PolygonOffset)(GLfloat factor, GLfloat units) = nullptr;
+    // Issue 17: blending (scene key blend; glDepthMask for objects with depth_write false).
+    void (*BlendFunc)(GLenum src, GLenum dst) = nullptr;
+    void (*BlendFuncSeparate)(GLenum src_rgb, GLenum dst_rgb, GLenum src_alpha, GLenum dst_alpha) = nullptr;
+    void (*BlendEquationSeparate)(GLenum rgb, GLenum alpha) = nullptr;
+    void (*BlendColor)(GLfloat r, GLfloat g, GLfloat b, GLfloat a) = nullptr;
+    void (*DepthMask)(GLboolean flag) = nullptr;
 };
 
 // Names of every entry above, in declaration order, as GL exports them ("glEnable", ...).
@@ -122,6 +128,8 @@ inline constexpr const char* kGlTableNames[] = {
     "glAlphaFunc", "glPolygonStipple",
     // Issue 17: polygon mode and offset.
     "glPolygonMode", "glPolygonOffset",
+    // Issue 17: blending.
+    "glBlendFunc", "glBlendFuncSeparate", "glBlendEquationSeparate", "glBlendColor", "glDepthMask",
 };
 
 // The table viewed as an array of untyped slots, in the order of kGlTableNames.

@@ -300,7 +300,13 @@
     X(void, GetPolygonStipple, (GLubyte* mask), (mask)) \
     /* Issue 17: polygon mode and offset (gl_polygon.cpp). */                                                   \
     X(void, PolygonMode, (GLenum face, GLenum mode), (face, mode))                                             \
-    X(void, PolygonOffset, (GLfloat factor, GLfloat units), (factor, units))
+    X(void, PolygonOffset, (GLfloat factor, GLfloat units), (factor, units)) \
+    /* Issue 17: blending (gl_blend.cpp). */                                                                   \
+    X(void, BlendFunc, (GLenum src, GLenum dst), (src, dst))                                                   \
+    X(void, BlendFuncSeparate, (GLenum src_rgb, GLenum dst_rgb, GLenum src_alpha, GLenum dst_alpha), (src_rgb, dst_rgb, src_alpha, dst_alpha)) \
+    X(void, BlendEquation, (GLenum mode), (mode))                                                              \
+    X(void, BlendEquationSeparate, (GLenum rgb, GLenum alpha), (rgb, alpha))                                   \
+    X(void, BlendColor, (GLfloat r, GLfloat g, GLfloat b, GLfloat a), (r, g, b, a))
 
 #define FFSHIM_DECLARE_GL(ret, name, params, args) ret name params;
 

@@ -36,6 +36,8 @@ bool* cap_flag(osmesa_context* c, GLenum cap) {
     if (cap == GL_POLYGON_OFFSET_FILL) return &s.raster.offset_fill;
     if (cap == GL_POLYGON_OFFSET_LINE) return &s.raster.offset_line;
     if (cap == GL_POLYGON_OFFSET_POINT) return &s.raster.offset_point;
+    // Issue 17: blending.
+    if (cap == GL_BLEND) return &s.raster.blend.enabled;
     switch (cap) {
     case GL_LIGHTING: return &s.lighting.enabled;
     case GL_NORMALIZE: return &s.lighting.normalize;
@@ -191,6 +193,14 @@ void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
     if (mask & (GL_ENABLE_BIT | GL_POLYGON_BIT)) d.raster.polygon_stipple = s.raster.polygon_stipple;
     if (mask & GL_POLYGON_STIPPLE_BIT)
         std::copy(std::begin(s.raster.stipple_rows), std::end(s.raster.stipple_rows), std::begin(d.raster.stipple_rows));
+    // Issue 17, blending: GL_ENABLE_BIT and GL_COLOR_BUFFER_BIT hold GL_BLEND, GL_COLOR_BUFFER_BIT the factors,
+    // equations and colour (Mesa's attrib.c).
+    if (mask & (GL_ENABLE_BIT | GL_COLOR_BUFFER_BIT)) d.raster.blend.enabled = s.raster.blend.enabled;
+    if (mask & GL_COLOR_BUFFER_BIT) {
+        const bool enabled = d.raster.blend.enabled;
+        d.raster.blend = s.raster.blend;
+        d.raster.blend.enabled = enabled;
+    }
     c->vertex_dirty = true;
 }
 
@@ -342,6 +352,20 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
     // though the drivers compare against it as given where they compare floats.
     case GL_ALPHA_TEST_FUNC: v = {double(s.raster.alpha_test.func)}; return true;
     case GL_ALPHA_TEST_REF: kind = Kind::color; v = {std::clamp(s.raster.alpha_test.ref, 0.0f, 1.0f)}; return true;
+    // Issue 17: blending. GL_BLEND_SRC and GL_BLEND_DST are the RGB factors; GL_BLEND_EQUATION the RGB equation.
+    case GL_BLEND_SRC: case GL_BLEND_SRC_RGB: v = {double(s.raster.blend.src_rgb)}; return true;
+    case GL_BLEND_DST: case GL_BLEND_DST_RGB: v = {double(s.raster.blend.dst_rgb)}; return true;
+    case GL_BLEND_SRC_ALPHA: v = {double(s.raster.blend.src_alpha)}; return true;
+    case GL_BLEND_DST_ALPHA: v = {double(s.raster.blend.dst_alpha)}; return true;
+    case GL_BLEND_EQUATION_RGB: v = {double(s.raster.blend.equation_rgb)}; return true;
+    case GL_BLEND_EQUATION_ALPHA: v = {double(s.raster.blend.equation_alpha)}; return true;
+    case GL_BLEND_COLOR: {
+        // Clamped to [0,1] on either buffer type (measured: Mesa 22.3 answers the clamped colour on a float buffer
+        // too, though a float buffer's draw blends with the colour as given).
+        kind = Kind::color;
+        for (float x : s.raster.blend.color) v.push_back(std::clamp(x, 0.0f, 1.0f));
+        return true;
+    }
     default:
         if (eval_query(c, pname, v)) return kind = Kind::floating, true; // evaluators (gl_eval.cpp)
         if (feedback_query(c, pname, v)) return true;

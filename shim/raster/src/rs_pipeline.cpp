@@ -600,6 +600,23 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
     dc.fog = fog_program(state.fog, arithmetic, fb.format()); // issue 17
     // Issue 17: the alpha test and polygon stipple (rs_fragtests.cpp), before the span writers are chosen.
     if (state.alpha_test.enabled || state.polygon_stipple) set_fragment_kills(dc.ops, state, arithmetic, mode);
+    // Issue 17, blending: resolved once per draw; the pixel loops' span writers do not blend.
+    if (state.blend.enabled) [[unlikely]] {
+        dc.ops.blend = true;
+        dc.ops.blend_ops = blend_ops(state.blend, dc.ops.rgba8, softpipe, fused);
+        dc.ops.span_writable = dc.ops.span_simd = false;
+    }
+    // Issue 17, blending: softpipe over unorm8 writes through its float tiles, blending or not (what a later blend reads).
+    // Kept from the buffer's first blended draw on (Framebuffer::keep_tiles); before it a draw only marks them stale.
+    if (softpipe && dc.ops.rgba8) [[unlikely]] {
+        if (state.blend.enabled) fb.keep_tiles();
+        if (fb.keeps_tiles()) {
+            dc.ops.tile = fb.tile_color().data();
+            dc.ops.span_writable = dc.ops.span_simd = false;
+        } else {
+            fb.flush_tiles();
+        }
+    }
     dc.fast_loop = fast_loop_for(dc);
     // The setup, once per draw (as lp_setup_choose_triangle), not per triangle.
     dc.setup = softpipe ? &setup_triangle_softpipe : dc.fast_loop ? &setup_triangle_fast : &setup_triangle_llvmpipe;

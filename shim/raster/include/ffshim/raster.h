@@ -62,6 +62,24 @@ class Framebuffer {
     std::span<std::uint8_t> stencil() noexcept { return {settled(stencil_, stencil_plane), pixels()}; }
     std::span<const std::uint8_t> stencil() const noexcept { return {settled(stencil_, stencil_plane), pixels()}; }
 
+    // Issue 17, blending: softpipe's tile cache over a unorm8 buffer. softpipe keeps the colour of the tiles a frame
+    // touches in float (the clear colour, each fragment's clamped colour) and converts them to unorm8 only when it
+    // flushes (glFlush, glFinish, a readback); until then a blend reads the float it wrote (measured: docs/mesa-facts.md,
+    // "Blending"). The shim's softpipe profile mirrors every unorm8 colour write into this plane (RGBA per pixel);
+    // flush_tiles() makes it the stored unorm8 colour times 1/255 again, as softpipe's tiles
+    // reloaded from the buffer are.
+    // To keep softpipe's other draws as fast as before, the plane is kept only from a context's first blended draw on
+    // (keep_tiles(), sticky); a whole clear just notes its colour (clear_tiles()). A frame that draws without blending
+    // before its buffer's first blended draw reads those pixels back from unorm8: up to 1 LSB from softpipe there.
+    std::span<float> tile_color() noexcept;
+    void flush_tiles() noexcept { tiles_stale_ = true, tiles_cleared_ = false; }
+    void clear_tiles(const float (&color)[4]) noexcept {
+        tiles_cleared_ = true, tiles_stale_ = false;
+        std::copy(std::begin(color), std::end(color), std::begin(tile_clear_));
+    }
+    void keep_tiles() noexcept { keep_tiles_ = true; }
+    bool keeps_tiles() const noexcept { return keep_tiles_; }
+
   private:
     std::size_t pixels() const noexcept {
         return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
@@ -91,6 +109,11 @@ class Framebuffer {
     mutable std::vector<float> rgba32f_;
     mutable std::vector<std::uint32_t> depth_;
     mutable std::vector<std::uint8_t> stencil_;
+    std::vector<float> tile_color_; // issue 17, blending: softpipe's float tiles (tile_color())
+    bool tiles_stale_ = true;
+    bool tiles_cleared_ = false; // the plane is tile_clear_ everywhere, not written yet
+    bool keep_tiles_ = false;
+    float tile_clear_[4]{};
 };
 
 struct Viewport {
@@ -137,6 +160,14 @@ struct AlphaTest {
     bool enabled = false;
     GLenum func = GL_ALWAYS;
     float ref = 0.0f; // as given, not clamped: llvmpipe's float buffers and softpipe compare against it so
+};
+// Issue 17, blending (rs_blend.cpp): GL_BLEND, glBlendFuncSeparate's factors, glBlendEquationSeparate's equations and
+// glBlendColor's colour as set (unclamped; each buffer type takes it its own way: docs/mesa-facts.md, "Blending").
+struct Blend {
+    bool enabled = false;
+    GLenum src_rgb = GL_ONE, dst_rgb = GL_ZERO, src_alpha = GL_ONE, dst_alpha = GL_ZERO;
+    GLenum equation_rgb = GL_FUNC_ADD, equation_alpha = GL_FUNC_ADD;
+    float color[4] = {0, 0, 0, 0};
 };
 
 // Everything the raster stage reads for one draw.
@@ -185,6 +216,8 @@ struct RasterState {
     GLenum polygon_front = GL_FILL, polygon_back = GL_FILL;
     bool offset_fill = false, offset_line = false, offset_point = false;
     float offset_factor = 0.0f, offset_units = 0.0f;
+    // Issue 17: blending (GL_BLEND and its state); a draw without it never reads the destination.
+    Blend blend;
 };
 
 struct ClearValues {
