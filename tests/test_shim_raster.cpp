@@ -609,3 +609,78 @@ TEST_CASE("shim:fast's flat-shaded triangles are llvmpipe's bit for bit", "[shim
     }
 }
 #endif
+
+// An unlit draw's colour (docs/mesa-facts.md, "Unlit colour"): Mesa interpolates it only where its vbo made the colour
+// a per-vertex attribute; otherwise the fixed-function fragment program reads the current colour as a uniform, exact
+// at every pixel where an interpolated constant wobbles in the last bits. Each call pattern under a perspective
+// projection, every float bit and pixel against Mesa.
+TEST_CASE("unlit draws interpolate the colour only where Mesa's vbo holds it per vertex", "[shim][raster]") {
+    struct Pattern {
+        const char* name;
+        int id;
+    };
+    const Pattern patterns[] = {
+        {"glColor before glBegin: a uniform", 0},
+        {"glColor once inside glBegin: interpolated", 1},
+        {"glColor at every vertex: interpolated", 2},
+        {"a 3-vertex primitive with colours then glColor outside: still per vertex", 3},
+        {"a 12-vertex primitive with colours then a primitive without: still per vertex", 5},
+        {"a state change between them: a uniform again", 6},
+        {"a display list with glColor outside glBegin: a uniform", 9},
+        {"a display list with glColor inside glBegin: interpolated", 10},
+        {"an out-of-range glColor before glBegin: the clamped uniform", 11},
+        {"12 vertices without colour then glColor outside: a uniform", 12},
+        {"3 vertices without colour then glColor outside: per vertex", 13},
+    };
+    for (const Pattern& p : patterns) {
+        auto scene = [&](const Gl& gl) {
+            gl.MatrixMode(GL_PROJECTION);
+            gl.LoadIdentity();
+            gl.Frustum(-1, 1, -1, 1, 1.5, 20);
+            gl.MatrixMode(GL_MODELVIEW);
+            gl.LoadIdentity();
+            gl.Translatef(0, 0, -4);
+            gl.Enable(GL_DEPTH_TEST);
+            std::mt19937 r(21);
+            auto color = [&] { gl.Color4f(0.9f, 0.7f, 0.2f, 1.0f); };
+            auto triangles = [&](int n, bool color_each) {
+                gl.Begin(GL_TRIANGLES);
+                for (int i = 0; i < n * 3; ++i) {
+                    if (color_each) color();
+                    gl.Vertex3f(urand(r, -2.5f, 2.5f), urand(r, -2.5f, 2.5f), urand(r, -3.5f, 3.5f));
+                }
+                gl.End();
+            };
+            switch (p.id) {
+            case 0: color(); triangles(60, false); break;
+            case 1:
+                gl.Begin(GL_TRIANGLES);
+                color();
+                for (int i = 0; i < 180; ++i) gl.Vertex3f(urand(r, -2.5f, 2.5f), urand(r, -2.5f, 2.5f), urand(r, -3.5f, 3.5f));
+                gl.End();
+                break;
+            case 2: triangles(60, true); break;
+            case 3: triangles(1, true); color(); triangles(60, false); break;
+            case 5: triangles(4, true); triangles(60, false); break;
+            case 6: triangles(4, true); gl.DepthFunc(GL_LEQUAL); triangles(60, false); break;
+            case 9:
+            case 10:
+                gl.NewList(5, GL_COMPILE);
+                if (p.id == 9) color();
+                triangles(60, p.id == 10);
+                gl.EndList();
+                gl.CallList(5);
+                break;
+            case 11: gl.Color4f(1.5f, -0.5f, 0.2f, 1.0f); triangles(60, false); break;
+            case 12: triangles(4, false); color(); triangles(60, false); break;
+            case 13: triangles(1, false); color(); triangles(60, false); break;
+            }
+        };
+        for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+            CAPTURE(p.name, type);
+            const Diff d = compare(scene, type, 96, 96);
+            report(p.name, d);
+            CHECK(d.differing == 0);
+        }
+    }
+}

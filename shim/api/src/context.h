@@ -189,6 +189,16 @@ struct osmesa_context {
     // glEnable(GL_COLOR_MATERIAL) has copied the current colour into the tracked attributes: a stated attribute keeps
     // its value through the enable (docs/mesa-facts.md, "Colour material").
     std::array<unsigned, 2> pending_material{};
+    // Mesa 22.3's immediate-mode vertex format (vbo_exec_api.c), as far as the colour goes: whether the colour is
+    // one of its per-vertex attributes, whether a vertex was emitted since the format was last reset, and how many
+    // vertices it holds undrawn. An unlit draw whose colour is not a per-vertex attribute reads the current colour
+    // as a uniform, not interpolated (RasterState::uniform_color; docs/mesa-facts.md, "Unlit colour").
+    struct VboFormat {
+        bool color = false;
+        bool position = false;
+        std::size_t buffered = 0;
+    };
+    VboFormat vbo;
 
     // Feedback and selection; in GL_FEEDBACK mode each glVertex's texture coordinate (texcoords, beside vertices)
     // and the current one (glTexCoord; texturing is not modelled, but feedback reports it).
@@ -286,6 +296,20 @@ void draw_material_runs(osmesa_context* c);
 // Mesa's FLUSH_CURRENT outside a draw (glGetMaterialfv, glGet of GL_CURRENT_COLOR/NORMAL): what its vbo held is in
 // ctx from now on (measured: a glGetMaterialfv between glMaterial and glEnable(GL_COLOR_MATERIAL) makes the enable
 // copy the colour into the stated term as well; docs/mesa-facts.md "Call order").
+// Mesa's FLUSH_VERTICES (vbo_exec_FlushVertices_internal): the buffered vertices are drawn and the vertex format
+// reset, so the colour is no longer a per-vertex attribute (the shim: at every call illegal inside glBegin/glEnd,
+// FF_OUTSIDE_BEGIN_END; Mesa: at each state change that flushes, not at queries or redundant sets).
+inline void vbo_reset(osmesa_context* c) { c->vbo = {}; }
+// A colour given as a vertex attribute (glColor, or an evaluated colour) inside or outside glBegin/glEnd
+// (vbo_exec_fixup_vertex): the colour joins the format; outside glBegin/glEnd, after more than 8 buffered vertices,
+// the format is first reset (vbo_exec_wrap_upgrade_vertex's heuristic), so that glBegin resets it once more and the
+// next primitive reads the colour as current (measured, docs/mesa-facts.md "Unlit colour").
+inline void vbo_color_attribute(osmesa_context* c) {
+    if (c->vbo.color) return;
+    if (!c->in_begin_end && c->vbo.buffered > 8) c->vbo.position = false;
+    c->vbo.color = true;
+    c->vbo.buffered = 0; // the upgrade draws what was buffered
+}
 inline void flush_current(osmesa_context* c) {
     c->current_color_pending = c->current_normal_pending = false;
     c->pending_material = {};

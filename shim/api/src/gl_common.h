@@ -20,11 +20,13 @@
     if (c->lists.compiling && ::ffshim::api::record_call(c, [=]() { call; })) [[unlikely]] return
 
 // Calls that are illegal between glBegin and glEnd: GL_INVALID_OPERATION and no effect.
+// They also end Mesa's immediate-mode vertex format, as its FLUSH_VERTICES does (vbo_reset).
 #define FF_OUTSIDE_BEGIN_END(...)                                                                  \
     if (c->in_begin_end) {                                                                         \
         ::ffshim::api::set_error(c, GL_INVALID_OPERATION);                                         \
         return __VA_ARGS__;                                                                        \
-    }
+    } else                                                                                         \
+        ::ffshim::api::vbo_reset(c)
 
 #define FF_ERROR(e, ...)                                                                           \
     do {                                                                                           \

@@ -169,6 +169,7 @@ constexpr std::size_t kTriangleBatch = 3 * 256;
 void set_color(osmesa_context* c, const glm::vec4& col) {
     c->st.current_color = col;
     c->current_color_pending = !c->in_begin_end;
+    vbo_color_attribute(c);
     if (c->st.lighting.color_material) update_color_material(c);
 }
 
@@ -200,18 +201,25 @@ ClientArray* client_array(osmesa_context* c, GLenum array) {
 
 // The drawing of a gathered primitive, recorded in display lists (arrays are dereferenced at
 // compile time, as GL requires).
-void draw_or_record(osmesa_context* c, GLenum mode, std::vector<VertexIn> verts) {
-    auto cmd = [mode, verts]() {
+// color_input: the colour array is enabled (else the draw reads the current colour, RasterState::uniform_color).
+void draw_or_record(osmesa_context* c, GLenum mode, std::vector<VertexIn> verts, bool color_input) {
+    auto cmd = [mode, verts, color_input]() {
         osmesa_context* cc = current();
         if (!cc) return;
         if (cc->in_begin_end) {
             set_error(cc, GL_INVALID_OPERATION);
             return;
         }
+        vbo_reset(cc);
+        cc->vbo.color = color_input;
         draw_vertices(cc, mode, verts);
+        vbo_reset(cc);
     };
     if (record(c, cmd)) return;
+    vbo_reset(c);
+    c->vbo.color = color_input;
     draw_vertices(c, mode, verts);
+    vbo_reset(c); // an array draw leaves the immediate-mode format empty
 }
 
 } // namespace
@@ -240,6 +248,9 @@ RasterState raster_state(osmesa_context* c) {
     rs.flat = c->st.shade_model == GL_FLAT;
     rs.two_side = c->st.lighting.enabled && c->st.lighting.model.two_side;
     rs.color_sum = c->st.lighting.enabled && c->st.lighting.model.separate_specular;
+    // ff_fragment_shader.cpp filter_fp_input_mask: unlit, a colour that is no per-vertex input is the current colour
+    // (clamped: STATE_CURRENT_ATTRIB_MAYBE_VP_CLAMPED), a uniform; every vertex of the draw holds that colour.
+    rs.uniform_color = !c->st.lighting.enabled && !c->vbo.color;
     if (c->depth_bits <= 0) rs.depth.enabled = false;
     if (c->stencil_bits <= 0) rs.stencil.enabled = false;
     if (c->per_pixel_lighting) rs.fragment = &c->fragment_lighting;
@@ -408,6 +419,8 @@ void DistinctVertices::begin(std::size_t n) {
 void begin_primitive(osmesa_context* c, GLenum mode) {
     if (c->in_begin_end) FF_ERROR(GL_INVALID_OPERATION);
     if (const GLenum error = begin_mode_error(c, mode); error != GL_NO_ERROR) FF_ERROR(error);
+    // vbo_exec_Begin: a format with no vertex yet (attributes given outside glBegin/glEnd only) is reset first.
+    if (!c->vbo.position) vbo_reset(c);
     c->in_begin_end = true;
     c->begin_mode = mode;
     c->vertices.clear();
@@ -421,6 +434,11 @@ void begin_primitive(osmesa_context* c, GLenum mode) {
 void end_primitive(osmesa_context* c) {
     if (!c->in_begin_end) FF_ERROR(GL_INVALID_OPERATION);
     c->in_begin_end = false;
+    const std::size_t emitted = c->gather_distinct ? c->distinct.elements.size() : c->vertices.size();
+    if (emitted) {
+        c->vbo.position = true;
+        c->vbo.buffered += emitted;
+    }
     if (!c->material_runs.empty()) { // call-order probes: glMaterial came inside this glBegin/glEnd
         draw_material_runs(c);
         c->texcoords.clear();
@@ -611,19 +629,23 @@ void ArrayElement(GLint i) {
 
 void DrawArrays(GLenum mode, GLint first, GLsizei count) {
     FF_CTX();
-    if (!c->lists.compiling || c->lists.replaying) FF_OUTSIDE_BEGIN_END();
+    if (!c->lists.compiling || c->lists.replaying) {
+        FF_OUTSIDE_BEGIN_END();
+    }
     if (count < 0 || first < 0) FF_ERROR(GL_INVALID_VALUE);
     if (!valid_prim(mode)) FF_ERROR(GL_INVALID_ENUM);
     if (!c->vertex_array.enabled || !c->vertex_array.pointer) return;
     std::vector<VertexIn> verts;
     verts.reserve(static_cast<std::size_t>(count));
     for (GLsizei i = 0; i < count; ++i) verts.push_back(array_vertex(c, static_cast<std::size_t>(first + i)));
-    draw_or_record(c, mode, std::move(verts));
+    draw_or_record(c, mode, std::move(verts), c->color_array.enabled && c->color_array.pointer);
 }
 
 void DrawElements(GLenum mode, GLsizei count, GLenum type, const GLvoid* indices) {
     FF_CTX();
-    if (!c->lists.compiling || c->lists.replaying) FF_OUTSIDE_BEGIN_END();
+    if (!c->lists.compiling || c->lists.replaying) {
+        FF_OUTSIDE_BEGIN_END();
+    }
     if (count < 0) FF_ERROR(GL_INVALID_VALUE);
     if (!valid_prim(mode)) FF_ERROR(GL_INVALID_ENUM);
     if (type != GL_UNSIGNED_BYTE && type != GL_UNSIGNED_SHORT && type != GL_UNSIGNED_INT) FF_ERROR(GL_INVALID_ENUM);
@@ -637,7 +659,7 @@ void DrawElements(GLenum mode, GLsizei count, GLenum type, const GLvoid* indices
         else idx = static_cast<const GLuint*>(indices)[i];
         verts.push_back(array_vertex(c, idx));
     }
-    draw_or_record(c, mode, std::move(verts));
+    draw_or_record(c, mode, std::move(verts), c->color_array.enabled && c->color_array.pointer);
 }
 
 void Clear(GLbitfield mask) {

@@ -135,7 +135,10 @@ glm::vec4 evaluate2(EvalMap& m, float u, float v, int size) {
 void eval_coord1(osmesa_context* c, float u) {
     const ActiveMaps a = active_maps(c, 1);
     if (!a.vertex) return; // no vertex map: glEvalCoord1 does nothing
-    if (a.color) evaluated_color(c);
+    if (a.color) {
+        evaluated_color(c);
+        vbo_color_attribute(c); // vbo_exec_do_EvalCoord: the evaluated colour is a vertex attribute
+    }
     const glm::vec4 color = a.color ? evaluate1(*a.color, u, 4) : c->st.current_color;
     const glm::vec3 normal = a.normal ? glm::vec3(evaluate1(*a.normal, u, 3)) : c->st.current_normal;
     const glm::vec4 texcoord = a.texcoord ? evaluate1(*a.texcoord, u, a.texcoord_size) : c->current_texcoord;
@@ -146,7 +149,10 @@ void eval_coord1(osmesa_context* c, float u) {
 void eval_coord2(osmesa_context* c, float u, float v) {
     const ActiveMaps a = active_maps(c, 2);
     if (!a.vertex) return;
-    if (a.color) evaluated_color(c);
+    if (a.color) {
+        evaluated_color(c);
+        vbo_color_attribute(c); // vbo_exec_do_EvalCoord: the evaluated colour is a vertex attribute
+    }
     const glm::vec4 color = a.color ? evaluate2(*a.color, u, v, 4) : c->st.current_color;
     glm::vec3 normal = a.normal ? glm::vec3(evaluate2(*a.normal, u, v, 3)) : c->st.current_normal;
     const glm::vec4 texcoord = a.texcoord ? evaluate2(*a.texcoord, u, v, a.texcoord_size) : c->current_texcoord;

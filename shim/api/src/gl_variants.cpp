@@ -195,7 +195,9 @@ void Color4dv(const GLdouble* v) {
 // and GL_INVALID_OPERATION between glBegin and glEnd; a display list records the calls it makes.
 void Rectf(GLfloat x1, GLfloat y1, GLfloat x2, GLfloat y2) {
     FF_CTX();
-    if (!c->lists.compiling || c->lists.replaying) FF_OUTSIDE_BEGIN_END();
+    if (!c->lists.compiling || c->lists.replaying) {
+        FF_OUTSIDE_BEGIN_END();
+    }
     Begin(GL_QUADS);
     Vertex2f(x1, y1);
     Vertex2f(x2, y1);

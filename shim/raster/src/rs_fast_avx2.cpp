@@ -179,7 +179,7 @@ bool setup_small_fast(const DrawContext& dc, const ClipVertex& in0, const ClipVe
     const Setup s = attribute_setup(*v0, *v1, in2);
     t.cz = s.linear(v0->win.z, v1->win.z, in2.win.z);
     t.color = fast_color_planes(dc, s, *v0, *v1, in2, color_face(dc.state, front), color_sets(dc.state),
-                                dc.state.flat);
+                                constant_color(dc.state));
     dc.fast_loop(dc.ops, t);
     return true;
 }

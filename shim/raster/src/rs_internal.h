@@ -13,6 +13,10 @@ namespace ffshim::raster {
 
 inline constexpr int kVaryings = 10;
 
+// Every fragment takes the provoking vertex's colours: flat shading, or an unlit draw whose colour is a uniform
+// (RasterState::uniform_color; its vertices all hold that colour). Per-pixel lighting computes its own.
+inline bool constant_color(const RasterState& st) { return (st.flat || st.uniform_color) && !st.fragment; }
+
 // A vertex between the vertex stage and triangle setup (draw module's vertex_header).
 struct ClipVertex {
     glm::vec4 clip{0, 0, 0, 1};  // clip coordinates

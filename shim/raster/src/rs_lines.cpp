@@ -125,7 +125,7 @@ Attributes line_attributes(const DrawContext& dc, const ClipVertex& v1, const Cl
     at.cz = linear(v1.win.z, v2.win.z);
     at.cw = linear(v1.win.w, v2.win.w);
     at.nsets = color_sets(dc.state);
-    at.flatshade = dc.state.flat && !dc.state.fragment;
+    at.flatshade = constant_color(dc.state);
     for (int k = 0; k < at.nsets && !dc.state.fragment; ++k) {
         if (at.flatshade) {
             at.flat[k] = v2.color[0][k];

@@ -405,7 +405,7 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
 
     const int face = color_face(dc.state, front);
     t.nsets = color_sets(dc.state);
-    t.flatshade = dc.state.flat && !dc.state.fragment;
+    t.flatshade = constant_color(dc.state);
     t.front = front;
     // shim:fast's own pixel loop where it applies (else the ones below, colours still planes).
     if constexpr (Fast)

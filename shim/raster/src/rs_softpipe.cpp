@@ -147,7 +147,7 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
     const FragmentShader* fragment = dc.state.fragment;
     const int face = (dc.state.two_side && !front && !fragment) ? 1 : 0; // draw's twoside stage
     const int nsets = (dc.state.color_sum && !fragment) ? 2 : 1;
-    const bool flatshade = dc.state.flat && !fragment;
+    const bool flatshade = constant_color(dc.state);
     Coef cc[2][4];
     for (int k = 0; k < nsets && !flatshade && !fragment; ++k) {
         for (int ch = 0; ch < 4; ++ch) {

@@ -129,6 +129,9 @@ struct RasterState {
     GLenum cull_face = GL_BACK;
     GLenum front_face = GL_CCW;
     bool flat = false;           // glShadeModel(GL_FLAT)
+    // Unlit, the colour no per-vertex input: every fragment gets the colour itself, as under flat shading (Mesa's
+    // fixed-function fragment program reads the current colour as a uniform; docs/mesa-facts.md, "Unlit colour").
+    bool uniform_color = false;
     bool two_side = false;       // lighting enabled and GL_LIGHT_MODEL_TWO_SIDE: back faces use color[1]
     bool color_sum = false;      // add the secondary colour (separate specular) to the primary, RGB only
     DepthTest depth;
