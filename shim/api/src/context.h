@@ -293,9 +293,6 @@ void draw_distinct(osmesa_context* c, GLenum mode);
 void material_in_begin_end(osmesa_context* c, unsigned bits);
 void material_in_begin_end_set(osmesa_context* c);
 void draw_material_runs(osmesa_context* c);
-// Mesa's FLUSH_CURRENT outside a draw (glGetMaterialfv, glGet of GL_CURRENT_COLOR/NORMAL): what its vbo held is in
-// ctx from now on (measured: a glGetMaterialfv between glMaterial and glEnable(GL_COLOR_MATERIAL) makes the enable
-// copy the colour into the stated term as well; docs/mesa-facts.md "Call order").
 // Mesa's FLUSH_VERTICES (vbo_exec_FlushVertices_internal): the buffered vertices are drawn and the vertex format
 // reset, so the colour is no longer a per-vertex attribute (the shim: at every call illegal inside glBegin/glEnd,
 // FF_OUTSIDE_BEGIN_END; Mesa: at each state change that flushes, not at queries or redundant sets).
@@ -310,6 +307,9 @@ inline void vbo_color_attribute(osmesa_context* c) {
     c->vbo.color = true;
     c->vbo.buffered = 0; // the upgrade draws what was buffered
 }
+// Mesa's FLUSH_CURRENT outside a draw (glGetMaterialfv, glGet of GL_CURRENT_COLOR/NORMAL): what its vbo held is in
+// ctx from now on (measured: a glGetMaterialfv between glMaterial and glEnable(GL_COLOR_MATERIAL) makes the enable
+// copy the colour into the stated term as well; docs/mesa-facts.md "Call order").
 inline void flush_current(osmesa_context* c) {
     c->current_color_pending = c->current_normal_pending = false;
     c->pending_material = {};
