@@ -129,6 +129,16 @@ Scene random_triangles(unsigned seed, int n, float extent, bool flat, bool depth
     };
 }
 
+// A perspective view: glFrustum(-1, 1, -1, 1, 1.5, 20), the modelview 4 units back.
+void frustum_view(const Gl& gl) {
+    gl.MatrixMode(GL_PROJECTION);
+    gl.LoadIdentity();
+    gl.Frustum(-1, 1, -1, 1, 1.5, 20);
+    gl.MatrixMode(GL_MODELVIEW);
+    gl.LoadIdentity();
+    gl.Translatef(0, 0, -4);
+}
+
 // NDC of pixel coordinate p (in pixels, window space) for a size-s viewport.
 float ndc(float p, int s) { return p * 2.0f / float(s) - 1.0f; }
 
@@ -351,12 +361,7 @@ TEST_CASE("quads with a vertex outside the view volume are split as draw's clipp
 TEST_CASE("perspective projections and transforms match Mesa", "[shim][raster]") {
     auto scene = [](const Gl& gl) {
         std::mt19937 r(21);
-        gl.MatrixMode(GL_PROJECTION);
-        gl.LoadIdentity();
-        gl.Frustum(-1, 1, -1, 1, 1.5, 20);
-        gl.MatrixMode(GL_MODELVIEW);
-        gl.LoadIdentity();
-        gl.Translatef(0, 0, -4);
+        frustum_view(gl);
         gl.Rotatef(30, 1, 1, 0);
         gl.Scalef(1.2f, 1.0f, 0.8f);
         gl.Enable(GL_DEPTH_TEST);
@@ -634,12 +639,7 @@ TEST_CASE("unlit draws interpolate the colour only where Mesa's vbo holds it per
     };
     for (const Pattern& p : patterns) {
         auto scene = [&](const Gl& gl) {
-            gl.MatrixMode(GL_PROJECTION);
-            gl.LoadIdentity();
-            gl.Frustum(-1, 1, -1, 1, 1.5, 20);
-            gl.MatrixMode(GL_MODELVIEW);
-            gl.LoadIdentity();
-            gl.Translatef(0, 0, -4);
+            frustum_view(gl);
             gl.Enable(GL_DEPTH_TEST);
             std::mt19937 r(21);
             auto color = [&] { gl.Color4f(0.9f, 0.7f, 0.2f, 1.0f); };

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace ffshim::raster {
 
@@ -169,7 +170,7 @@ template <bool Fused, int Simd>
     const bool smooth = !fragment && !t.flatshade;
     if constexpr (Simd == 2) smooth_span_avx2(t, x0, n, fy, smooth, ops.rgba8, o);
     if constexpr (Simd == 1) smooth_span_sse2(t, x0, n, fy, smooth, ops.rgba8, o);
-    const bool converted = Simd != 0 && smooth; // col (and u8 for rgba8) are done
+    bool converted = Simd != 0 && smooth; // col (and u8 for rgba8) are done
     float fx[kChunk];
     // With a fragment shader the varyings fill whole groups of eight (shade_span's padding), so every lane it reads
     // is a value.
@@ -196,8 +197,12 @@ template <bool Fused, int Simd>
             out.g = out.g + t.flat[1].g;
             out.b = out.b + t.flat[1].b;
         }
-        for (int ch = 0; ch < 4; ++ch)
+        // One colour for the span (flat shading, or an unlit uniform colour): converted to unorm8 once.
+        for (int ch = 0; ch < 4; ++ch) {
             for (int j = 0; j < n; ++j) col[ch][j] = out[ch];
+            if (ops.rgba8) std::memset(u8[ch], unorm8_llvmpipe(out[ch]), static_cast<std::size_t>(n));
+        }
+        converted = true;
     } else if (!converted) {
         float oow[kChunk];
         for (int j = 0; j < n; ++j) oow[j] = 1.0f / eval<Fused>(t.cw, fx[j], fy); // lp_build_rcp: a correctly rounded division
