@@ -32,7 +32,7 @@ struct Api {
 };
 
 // Every piece of state the test sets, to values that differ between variants 0 (state A) and 1 (state B), and from
-// GL's defaults.
+// GL's defaults. Fog, blending, alpha test, polygon mode, offset and stipple and the raster position too (issue 17).
 void set_state(const Api& api, int v) {
     const float f = float(v);
     const auto enable = api.get<void (*)(GLenum)>("glEnable");
@@ -107,6 +107,34 @@ void set_state(const Api& api, int v) {
     api.get<void (*)(GLint, GLfloat, GLfloat)>("glMapGrid1f")(4 + v, f, 2 + f);
     toggle(GL_MAP1_VERTEX_3, v == 1);
     toggle(GL_AUTO_NORMAL, v == 0);
+    // GL_FOG_BIT, GL_HINT_BIT
+    api.get<void (*)(GLenum, GLint)>("glFogi")(GL_FOG_MODE, v ? GL_EXP : GL_LINEAR);
+    api.get<void (*)(GLenum, GLfloat)>("glFogf")(GL_FOG_DENSITY, 0.5f + f);
+    api.get<void (*)(GLenum, GLfloat)>("glFogf")(GL_FOG_START, 1 + f);
+    api.get<void (*)(GLenum, GLfloat)>("glFogf")(GL_FOG_END, 5 + f);
+    const float fog_color[4] = {0.25f, 0.5f - f / 4, 0.75f, 1};
+    api.get<void (*)(GLenum, const GLfloat*)>("glFogfv")(GL_FOG_COLOR, fog_color);
+    api.get<void (*)(GLenum, GLenum)>("glHint")(GL_FOG_HINT, v ? GL_NICEST : GL_FASTEST);
+    toggle(GL_FOG, v == 0);
+    // GL_COLOR_BUFFER_BIT: the alpha test and blending
+    api.get<void (*)(GLenum, GLclampf)>("glAlphaFunc")(v ? GL_GREATER : GL_LESS, 0.25f + f / 2);
+    api.get<void (*)(GLenum, GLenum)>("glBlendFunc")(v ? GL_ONE : GL_SRC_ALPHA, v ? GL_ZERO : GL_ONE_MINUS_SRC_ALPHA);
+    api.get<void (*)(GLenum)>("glBlendEquation")(v ? GL_FUNC_SUBTRACT : GL_FUNC_ADD);
+    api.get<void (*)(GLclampf, GLclampf, GLclampf, GLclampf)>("glBlendColor")(0.125f, 0.25f + f / 4, 0.5f, 1);
+    toggle(GL_ALPHA_TEST, v == 1);
+    toggle(GL_BLEND, v == 0);
+    // GL_POLYGON_BIT, GL_POLYGON_STIPPLE_BIT
+    api.get<void (*)(GLenum, GLenum)>("glPolygonMode")(GL_FRONT, v ? GL_LINE : GL_POINT);
+    api.get<void (*)(GLenum, GLenum)>("glPolygonMode")(GL_BACK, v ? GL_FILL : GL_LINE);
+    api.get<void (*)(GLfloat, GLfloat)>("glPolygonOffset")(1 + f, 2 + f);
+    GLubyte pattern[128];
+    for (int i = 0; i < 128; ++i) pattern[i] = static_cast<GLubyte>(v ? 0x55 + i : 0xf0 ^ i);
+    api.get<void (*)(const GLubyte*)>("glPolygonStipple")(pattern);
+    toggle(GL_POLYGON_OFFSET_FILL, v == 1);
+    toggle(GL_POLYGON_OFFSET_LINE, v == 0);
+    toggle(GL_POLYGON_STIPPLE, v == 1);
+    // GL_CURRENT_BIT: the raster position (lit by the state above)
+    api.get<void (*)(GLfloat, GLfloat, GLfloat)>("glRasterPos3f")(0.1f + f / 4, 0.2f, 0.3f);
 }
 
 struct Query {
@@ -133,6 +161,16 @@ const Query kQueries[] = {
     FF_QUERY(GL_COLOR_CLEAR_VALUE, 4),    FF_QUERY(GL_SCISSOR_BOX, 4),
     FF_QUERY(GL_LIST_BASE, 1),            FF_QUERY(GL_MAP1_GRID_DOMAIN, 2),
     FF_QUERY(GL_MAP1_GRID_SEGMENTS, 1),
+    FF_QUERY(GL_FOG_MODE, 1),             FF_QUERY(GL_FOG_DENSITY, 1),
+    FF_QUERY(GL_FOG_START, 1),            FF_QUERY(GL_FOG_END, 1),
+    FF_QUERY(GL_FOG_COLOR, 4),            FF_QUERY(GL_FOG_HINT, 1),
+    FF_QUERY(GL_ALPHA_TEST_FUNC, 1),      FF_QUERY(GL_ALPHA_TEST_REF, 1),
+    FF_QUERY(GL_BLEND_SRC, 1),            FF_QUERY(GL_BLEND_DST, 1),
+    FF_QUERY(GL_BLEND_EQUATION, 1),       FF_QUERY(GL_BLEND_COLOR, 4),
+    FF_QUERY(GL_POLYGON_MODE, 2),         FF_QUERY(GL_POLYGON_OFFSET_FACTOR, 1),
+    FF_QUERY(GL_POLYGON_OFFSET_UNITS, 1), FF_QUERY(GL_CURRENT_RASTER_POSITION, 4),
+    FF_QUERY(GL_CURRENT_RASTER_COLOR, 4), FF_QUERY(GL_CURRENT_RASTER_POSITION_VALID, 1),
+    FF_QUERY(GL_CURRENT_RASTER_DISTANCE, 1),
 };
 const Query kCaps[] = {
     FF_QUERY(GL_LIGHTING, 1),      FF_QUERY(GL_LIGHT1, 1),       FF_QUERY(GL_COLOR_MATERIAL, 1),
@@ -140,6 +178,8 @@ const Query kCaps[] = {
     FF_QUERY(GL_DEPTH_TEST, 1),    FF_QUERY(GL_STENCIL_TEST, 1), FF_QUERY(GL_LINE_STIPPLE, 1),
     FF_QUERY(GL_CLIP_PLANE0, 1),   FF_QUERY(GL_DITHER, 1),       FF_QUERY(GL_SCISSOR_TEST, 1),
     FF_QUERY(GL_MAP1_VERTEX_3, 1), FF_QUERY(GL_AUTO_NORMAL, 1),
+    FF_QUERY(GL_FOG, 1),           FF_QUERY(GL_ALPHA_TEST, 1),   FF_QUERY(GL_BLEND, 1),
+    FF_QUERY(GL_POLYGON_OFFSET_FILL, 1), FF_QUERY(GL_POLYGON_OFFSET_LINE, 1), FF_QUERY(GL_POLYGON_STIPPLE, 1),
 };
 #undef FF_QUERY
 
@@ -176,6 +216,9 @@ std::vector<Answer> read_state(const Api& api) {
     double plane[4];
     api.get<void (*)(GLenum, GLdouble*)>("glGetClipPlane")(GL_CLIP_PLANE0, plane);
     for (int i = 0; i < 4; ++i) add("clip plane 0[" + std::to_string(i) + "]", float(plane[i]));
+    GLubyte pattern[128];
+    api.get<void (*)(GLubyte*)>("glGetPolygonStipple")(pattern);
+    for (int i = 0; i < 128; i += 9) add("polygon stipple byte " + std::to_string(i), float(pattern[i]));
     add("glGetError", float(api.get<GLenum (*)()>("glGetError")()));
     return out;
 }
@@ -228,7 +271,7 @@ TEST_CASE("Each glPushAttrib group restores on glPopAttrib what Mesa's restores 
             }();
             std::size_t restored = 0;
             for (std::size_t i = 0; i < b.size(); ++i) restored += b[i].bits != mesa[i].bits;
-            CHECK(restored > 40);
+            CHECK(restored > 70);
         }
     }
 }
