@@ -305,8 +305,10 @@ TEST_CASE("Bitmaps draw the raster colour at Mesa's pixels and move the raster p
                 r.ColorMask(GL_TRUE, GL_FALSE, GL_TRUE, GL_TRUE);
                 gl.Color4f(0.25f, 0.5f, 0.75f, 1.0f);
                 r.WindowPos2i(4, 6);
+                r.PixelStorei(GL_UNPACK_ALIGNMENT, 1); // kGlyph's rows are one byte each
                 r.Bitmap(8, 8, 0, 0, 8, 0, kGlyph);
                 r.Bitmap(8, 8, 0, 0, 8, 0, kGlyph);
+                r.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
                 r.WindowPos2i(20, 20);
                 r.DrawPixels(30, 30, GL_RGBA, GL_UNSIGNED_BYTE, image.data());
             },
