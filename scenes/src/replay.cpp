@@ -408,13 +408,16 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
         auto calls_at = [&](size_t v) {
             if (inside) issue_calls(placed, next, gl, current, static_cast<int>(k), static_cast<int>(v));
         };
+        // The arrays' addresses read once: the GL calls in between are opaque to the compiler.
+        const GLfloat* const colors = mesh.colors.empty() ? nullptr : mesh.colors.data();
+        const GLfloat* const normal_position = mesh.normal_position.data();
         auto vertex = [&](size_t v) {
-            if (!mesh.colors.empty()) {
-                const GLfloat* c = &mesh.colors[4 * v];
+            if (colors) {
+                const GLfloat* c = colors + 4 * v;
                 current = {c[0], c[1], c[2], c[3]};
                 gl.Color4f(current[0], current[1], current[2], current[3]);
             }
-            const GLfloat* np = &mesh.normal_position[6 * v];
+            const GLfloat* np = normal_position + 6 * v;
             gl.Normal3f(np[0], np[1], np[2]);
             gl.Vertex3f(np[3], np[4], np[5]);
         };
@@ -426,10 +429,13 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
             gl.Begin(o.primitive == scene::Primitive::Triangles ? GL_TRIANGLES
                      : o.primitive == scene::Primitive::Points  ? GL_POINTS
                                                           : GL_LINE_STRIP);
-            for (size_t v = 0; v < vertices; ++v) {
-                calls_at(v);
-                vertex(v);
-            }
+            if (!inside)
+                for (size_t v = 0; v < vertices; ++v) vertex(v);
+            else
+                for (size_t v = 0; v < vertices; ++v) {
+                    calls_at(v);
+                    vertex(v);
+                }
             calls_at(vertices);
             gl.End();
             break;

@@ -40,10 +40,11 @@ template <std::size_t I> ZeroReturn dynamic_stub() noexcept {
 }
 
 template <std::size_t... I>
-constexpr std::array<void*, sizeof...(I)> dynamic_stub_table(std::index_sequence<I...>) {
-    return {reinterpret_cast<void*>(&dynamic_stub<I>)...};
+constexpr std::array<StubFunction, sizeof...(I)> dynamic_stub_table(std::index_sequence<I...>) {
+    return {&dynamic_stub<I>...};
 }
-const std::array<void*, kDynamicStubs> kDynamicStubTable =
+// Function pointers, not void*: constant-initialized (no code at load time).
+constexpr std::array<StubFunction, kDynamicStubs> kDynamicStubTable =
     dynamic_stub_table(std::make_index_sequence<kDynamicStubs>{});
 
 struct DynamicNames {
@@ -60,10 +61,10 @@ void* dynamic_entry(const char* name) {
     DynamicNames& d = dynamic_names();
     const std::lock_guard lock(d.mutex);
     for (std::size_t i = 0; i < d.used; ++i)
-        if (d.names[i] == name) return kDynamicStubTable[i];
+        if (d.names[i] == name) return reinterpret_cast<void*>(kDynamicStubTable[i]);
     if (d.used == kDynamicStubs) return nullptr;
     d.names[d.used] = name;
-    return kDynamicStubTable[d.used++];
+    return reinterpret_cast<void*>(kDynamicStubTable[d.used++]);
 }
 
 } // namespace
@@ -77,7 +78,7 @@ extern "C" void* ffshim_unimplemented_entry_point(const char* name) noexcept {
     while (lo < hi) {
         const std::size_t mid = lo + (hi - lo) / 2;
         const int order = std::strcmp(kStubs[mid].name, name);
-        if (order == 0) return kStubs[mid].function;
+        if (order == 0) return reinterpret_cast<void*>(kStubs[mid].function);
         if (order < 0)
             lo = mid + 1;
         else

@@ -26,9 +26,12 @@ struct ZeroReturn {
 // Mesa's` on stderr.
 ZeroReturn unimplemented(const char* name, std::atomic_flag& reported) noexcept;
 
+// A stub's own type: a function pointer (not void*), so that kStubs is constant-initialized, relocated by the loader
+// with no code run at load time.
+using StubFunction = ZeroReturn (*)() noexcept;
 struct Stub {
     const char* name;
-    void* function;
+    StubFunction function;
 };
 // Every gl* name of mesa_exports.txt, sorted (strcmp), with its stub (also where the shim implements the
 // name: its export then overrides the weak one, and OSMesaGetProcAddress asks ffshim::lookup first).
@@ -46,7 +49,7 @@ extern const std::size_t kStubCount;
     extern "C" __attribute__((weak, visibility("default"), alias("ffshim_stub_" #name)))                     \
     ffshim::stubs::ZeroReturn                                                                                \
     name() noexcept;
-#define FFSHIM_STUB_ADDRESS(name) reinterpret_cast<void*>(&ffshim_stub_##name)
+#define FFSHIM_STUB_ADDRESS(name) &ffshim_stub_##name
 
 // OSMesaGetProcAddress's answer for a name ffshim::lookup does not know: the stub of a name Mesa exports; for
 // another name that starts with "gl" a stub of its own (the same one each time; at most kDynamicStubs such

@@ -243,9 +243,10 @@ void clear_tiles(Framebuffer& fb, const ClearValues& values, const RasterState& 
 void store_tile_softpipe(const FragmentOps& f, std::size_t i, const float src[4]);
 void blend_rgba32f(const FragmentOps& f, std::size_t i, const float src[4]);
 
-// The unorm8 colour store of storage index i, under glColorMask.
+// The unorm8 colour store of storage index i, under glColorMask. MayBlend false: a draw known not to blend (no test).
+template <bool MayBlend = true>
 [[gnu::always_inline]] inline void store_rgba8(const FragmentOps& f, std::size_t i, const std::uint8_t rgba[4]) {
-    if (f.blend) [[unlikely]] return blend_rgba8_llvmpipe(f, i, rgba); // issue 17, blending
+    if (MayBlend && f.blend) [[unlikely]] return blend_rgba8_llvmpipe(f, i, rgba); // issue 17, blending
     std::uint8_t* p = f.color8 + i * 4;
     if (f.all_color_write) {
         p[0] = rgba[0], p[1] = rgba[1], p[2] = rgba[2], p[3] = rgba[3];
@@ -255,8 +256,9 @@ void blend_rgba32f(const FragmentOps& f, std::size_t i, const float src[4]);
         if (f.color_write[k]) p[k] = rgba[k];
 }
 
+template <bool MayBlend = true>
 [[gnu::always_inline]] inline void store_rgba32f(const FragmentOps& f, std::size_t i, const float rgba[4]) {
-    if (f.blend) [[unlikely]] return blend_rgba32f(f, i, rgba); // issue 17, blending
+    if (MayBlend && f.blend) [[unlikely]] return blend_rgba32f(f, i, rgba); // issue 17, blending
     float* p = f.color32f + i * 4;
     for (int k = 0; k < 4; ++k)
         if (f.color_write[k]) p[k] = rgba[k];

@@ -156,10 +156,13 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
 }
 FFSHIM_END_AVX2_FMA
 
-// Shades the covered pixels x0..x0+n-1 of row py (n <= kChunk) and writes them.
-template <bool Fused, int Simd>
+// Shades the covered pixels x0..x0+n-1 of row py (n <= kChunk) and writes them. Extra: the triangle's draw has one
+// of issue 17's per-fragment steps (polygon offset, fog, alpha test or stipple, blending; extra_steps); without them
+// the span is compiled as before they existed, none of their tests in the per-span and per-pixel code.
+template <bool Fused, int Simd, bool Extra>
 [[gnu::always_inline]] inline void shade_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py) {
     const FragmentOps& ops = dc.ops;
+    const bool fog = Extra && dc.fog.enabled;
     const FragmentShader* fragment = dc.state.fragment;
     const float fy = static_cast<float>(py);
     const std::size_t i0 = pixel_index(ops, x0, py);
@@ -167,7 +170,7 @@ template <bool Fused, int Simd>
     std::uint32_t* z24 = o.z24;
     auto& col = o.col;
     auto& u8 = o.u8;
-    const bool smooth = !fragment && !t.flatshade && !dc.fog.enabled; // fogged colours: the scalar path below
+    const bool smooth = !fragment && !t.flatshade && !fog; // fogged colours: the scalar path below
     if constexpr (Simd == 2) smooth_span_avx2(t, x0, n, fy, smooth, ops.rgba8, o);
     if constexpr (Simd == 1) smooth_span_sse2(t, x0, n, fy, smooth, ops.rgba8, o);
     bool converted = Simd != 0 && smooth; // col (and u8 for rgba8) are done
@@ -181,7 +184,7 @@ template <bool Fused, int Simd>
         for (int j = 0; j < n; ++j) z24[j] = z24_from_z(eval<Fused>(t.cz, fx[j], fy));
     // Issue 17: polygon offset (lp_bld_interp.c: the offset added to the interpolated z, before the depth test's
     // clamp and conversion); the depth again with it, where a triangle has one.
-    if (t.offset) [[unlikely]]
+    if (Extra && t.offset) [[unlikely]]
         for (int j = 0; j < n; ++j)
             z24[j] = z24_from_z(eval<Fused>(t.cz, static_cast<float>(x0 + j), fy) + t.zoffset);
 
@@ -206,9 +209,9 @@ template <bool Fused, int Simd>
         // changes it per fragment below.
         for (int ch = 0; ch < 4; ++ch) {
             for (int j = 0; j < n; ++j) col[ch][j] = out[ch];
-            if (ops.rgba8 && !dc.fog.enabled) std::memset(u8[ch], unorm8_llvmpipe(out[ch]), static_cast<std::size_t>(n));
+            if (ops.rgba8 && !fog) std::memset(u8[ch], unorm8_llvmpipe(out[ch]), static_cast<std::size_t>(n));
         }
-        converted = !dc.fog.enabled;
+        converted = !fog;
     } else if (!converted) {
         float oow[kChunk];
         for (int j = 0; j < n; ++j) oow[j] = 1.0f / eval<Fused>(t.cw, fx[j], fy); // lp_build_rcp: a correctly rounded division
@@ -222,7 +225,7 @@ template <bool Fused, int Simd>
     }
 
     // Issue 17: fog, on the final fragment colour (before any later fragment operation); rs_fog.cpp.
-    if (dc.fog.enabled) [[unlikely]] {
+    if (fog) [[unlikely]] {
         float fogc[kChunk];
         for (int j = 0; j < n; ++j) fogc[j] = eval<Fused>(t.cf, fx[j], fy) * (1.0f / eval<Fused>(t.cw, fx[j], fy));
         float* const rgb[3] = {col[0], col[1], col[2]};
@@ -245,27 +248,27 @@ template <bool Fused, int Simd>
         if (write_span_rgba8(ops, at, n - first, z24 + first, planes)) return;
         for (int j = first; j < n; ++j) {
             const std::size_t i = i0 + static_cast<std::size_t>(j);
-            if (ops.kills && !fragment_survives(ops, x0 + j, py, col[3][j])) continue; // issue 17
+            if (Extra && ops.kills && !fragment_survives(ops, x0 + j, py, col[3][j])) continue; // issue 17
             if (!fragment_tests(ops, i, z24[j])) continue;
             const std::uint8_t rgba[4] = {u8[0][j], u8[1][j], u8[2][j], u8[3][j]};
-            store_rgba8(ops, i, rgba);
+            store_rgba8<Extra>(ops, i, rgba);
         }
     } else {
         const float* const planes[4] = {col[0] + first, col[1] + first, col[2] + first, col[3] + first};
         if (write_span_rgba32f(ops, at, n - first, z24 + first, planes)) return;
         for (int j = first; j < n; ++j) {
             const std::size_t i = i0 + static_cast<std::size_t>(j);
-            if (ops.kills && !fragment_survives(ops, x0 + j, py, col[3][j])) continue; // issue 17
+            if (Extra && ops.kills && !fragment_survives(ops, x0 + j, py, col[3][j])) continue; // issue 17
             if (!fragment_tests(ops, i, z24[j])) continue;
             const float rgba[4] = {col[0][j], col[1][j], col[2][j], col[3][j]};
-            store_rgba32f(ops, i, rgba);
+            store_rgba32f<Extra>(ops, i, rgba);
         }
     }
 }
 
 // The pixel loop: exact integer edge functions stepped per pixel (the same int64 values as
 // c + (dcdy*y - dcdx*x) * FIXED_ONE, in wrapping arithmetic), covered runs shaded together.
-template <bool Fused, int Simd>
+template <bool Fused, int Simd, bool Extra>
 [[gnu::always_inline]] inline void rasterize(const DrawContext& dc, const Triangle& t) {
     using U = std::uint64_t;
     U step[3];
@@ -288,7 +291,7 @@ template <bool Fused, int Simd>
                 for (int e = 0; e < 3; ++e) v[e] += step[e];
                 ++px;
             }
-            for (int x0 = run; x0 < px; x0 += kChunk) shade_span<Fused, Simd>(dc, t, x0, std::min(kChunk, px - x0), py);
+            for (int x0 = run; x0 < px; x0 += kChunk) shade_span<Fused, Simd, Extra>(dc, t, x0, std::min(kChunk, px - x0), py);
             continue;
         }
         int run = -1; // first pixel of the current covered run
@@ -298,15 +301,15 @@ template <bool Fused, int Simd>
             if (inside) {
                 if (run < 0) run = px;
                 if (px - run + 1 == kChunk) {
-                    shade_span<Fused, Simd>(dc, t, run, kChunk, py);
+                    shade_span<Fused, Simd, Extra>(dc, t, run, kChunk, py);
                     run = -1;
                 }
             } else if (run >= 0) {
-                shade_span<Fused, Simd>(dc, t, run, px - run, py);
+                shade_span<Fused, Simd, Extra>(dc, t, run, px - run, py);
                 run = -1;
             }
         }
-        if (run >= 0) shade_span<Fused, Simd>(dc, t, run, t.bx1 + 1 - run, py);
+        if (run >= 0) shade_span<Fused, Simd, Extra>(dc, t, run, t.bx1 + 1 - run, py);
     }
 }
 
@@ -314,7 +317,9 @@ template <bool Fused, int Simd>
 // edge functions: four pixels' values at once in int64 lanes (the same wrapping sums and signed tests
 // as rasterize's scalar loop, stepped by x and, row to row, by y), each row's coverage as bit masks of
 // up to 64 pixels whose runs are shaded.
-[[gnu::target("avx2,fma")]] void rasterize_fma(const DrawContext& dc, const Triangle& t) {
+// flatten: the AVX2 span helpers inlined into both variants (as into the one loop there was before Extra).
+template <bool Extra>
+[[gnu::target("avx2,fma"), gnu::flatten]] void rasterize_fma_steps(const DrawContext& dc, const Triangle& t) {
     using U = std::uint64_t;
     __m256i row[3], step4[3], down[3];
     for (int e = 0; e < 3; ++e) {
@@ -344,7 +349,7 @@ template <bool Fused, int Simd>
                 const int first = __builtin_ctzll(mask);
                 const std::uint64_t gaps = ~(mask >> first);
                 const int length = gaps ? __builtin_ctzll(gaps) : 64 - first;
-                shade_span<true, 2>(dc, t, base + first, length, py);
+                shade_span<true, 2, Extra>(dc, t, base + first, length, py);
                 if (first + length >= 64) break;
                 mask &= ~std::uint64_t(0) << (first + length);
             }
@@ -353,9 +358,25 @@ template <bool Fused, int Simd>
     }
 }
 
+// Whether a triangle takes one of issue 17's per-fragment steps (shade_span's Extra).
+bool extra_steps(const DrawContext& dc, const Triangle& t) {
+    return t.offset || dc.fog.enabled || dc.ops.kills || dc.ops.blend;
+}
+
+[[gnu::target("avx2,fma")]] void rasterize_fma(const DrawContext& dc, const Triangle& t) {
+    if (extra_steps(dc, t)) rasterize_fma_steps<true>(dc, t);
+    else rasterize_fma_steps<false>(dc, t);
+}
+
 // Fused through libm's fmaf, where the CPU lacks FMA.
-void rasterize_fused_libm(const DrawContext& dc, const Triangle& t) { rasterize<true, 0>(dc, t); }
-void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<false, 1>(dc, t); }
+void rasterize_fused_libm(const DrawContext& dc, const Triangle& t) {
+    if (extra_steps(dc, t)) rasterize<true, 0, true>(dc, t);
+    else rasterize<true, 0, false>(dc, t);
+}
+void rasterize_unfused(const DrawContext& dc, const Triangle& t) {
+    if (extra_steps(dc, t)) rasterize<false, 1, true>(dc, t);
+    else rasterize<false, 1, false>(dc, t);
+}
 
 } // namespace
 

@@ -13,11 +13,11 @@ namespace {
 // 1 / i in float for i in 1 .. kMaxEvalOrder - 1 (Mesa's table of reciprocals, built once).
 struct Reciprocals {
     std::array<float, kMaxEvalOrder> r{};
-    Reciprocals() {
+    constexpr Reciprocals() {
         for (int i = 1; i < kMaxEvalOrder; ++i) r[static_cast<std::size_t>(i)] = 1.0f / static_cast<float>(i);
     }
 };
-const Reciprocals kReciprocal;
+constexpr Reciprocals kReciprocal; // computed by the compiler (IEEE float division, as at run time)
 
 // Horner's scheme along one parameter: `order` points of dim components, `stride` floats apart, at t, into out.
 void horner(const float* cp, std::size_t stride, float* out, float t, unsigned dim, unsigned order) {
