@@ -21,6 +21,9 @@ if(TARGET ffshim_osmesa)
   add_dependencies(ffconform ffshim_osmesa)
 endif()
 
+# `ffconform exec` (issue 18): a user's program on both sides through the capture layer.
+target_sources(ffconform_app PRIVATE exec.cpp)
+
 # `ffconform reduce` (app/reduce.cpp).
 target_sources(ffconform_app PRIVATE reduce.cpp)
 # `ffconform explain` (issue 15, item 1): its flag table and command, in the app library so tests link it.

@@ -6,6 +6,7 @@
 #include "reduce.h"
 #include "explain.h"
 #include "export.h"
+#include "exec.h"
 #include "run.h"
 #include "ffconform/worker.h"
 
@@ -387,6 +388,56 @@ CLI::App* add_export(CLI::App& app, ExportOptions& f) {
     return cmd;
 }
 
+// --- exec (issue 18) ---------------------------------------------------------------------------------
+struct ExecFlags {
+    ExecCommandOptions options;
+    std::string out;
+    int max_lsb = -1;
+    double max_percent = -1;
+};
+
+CLI::App* add_exec(CLI::App& app, ExecFlags& f, std::string& cpu_caps) {
+    RunOptions& run = f.options.run;
+    auto* cmd = app.add_subcommand("exec", "Run an unmodified OpenGL program (OSMesa or GLUT) on the reference and the "
+                                           "test backend, compare its frames, report (ffconform exec [OPTIONS] -- "
+                                           "PROGRAM ARGS...)");
+    cmd->add_option("command", f.options.argv, "The program and its arguments, after --")->required();
+    cmd->add_option("--ref", run.ref, "Reference backend: mesa, mesa:llvmpipe, mesa:softpipe, osmesa:PATH")
+        ->capture_default_str();
+    cmd->add_option("--test", run.test, "Backend under test (same names)")->capture_default_str();
+    cmd->add_option("--frames", f.options.frames, "Frames per side, at most (the capture layer's and the headless "
+                                                  "GLUT's limit)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd->add_option("--events", f.options.events_file,
+                    "Scripted input events for a GLUT program (the headless GLUT's event file, docs/glut.md)");
+    cmd->add_option("--name", f.options.name, "The cases' id prefix (default: the program's file name)");
+    cmd->add_option("--out", f.out, "Report folder (default: $TEST_UNDECLARED_OUTPUTS_DIR or ./ffconform-out)");
+    cmd->add_option("--junit", run.junit_file, "Also write junit.xml to FILE")->type_name("FILE");
+    cmd->add_option("--json", run.json_file, "Also write report.json to FILE")->type_name("FILE");
+    cmd->add_flag("--keep-images", run.keep_images, "Write ref/test/diff/heatmap PNGs for every frame, not only failures");
+    cmd->add_flag("--html-embed", run.html_embed,
+                  "Embed the images and pixel values in report.html (one file to copy) instead of referencing images/");
+    cmd->add_option("--max-lsb", f.max_lsb, "Tolerance for every frame: largest allowed 8-bit difference, LSB")
+        ->check(CLI::Range(0, 255));
+    cmd->add_option("--max-percent", f.max_percent, "Tolerance for every frame: share of pixels allowed over --max-lsb")
+        ->check(CLI::Range(0.0, 100.0));
+    cmd->add_option("--timeout", run.timeout_s, "Seconds the program may run on one side before it is killed")
+        ->check(CLI::Range(0.1, 86400.0))
+        ->capture_default_str();
+    cmd->add_flag("--quiet,-q", run.quiet, "Print failing frames and the summary only");
+    cmd->add_option("--cpu-caps", cpu_caps, kCpuCapsHelp);
+    return cmd;
+}
+
+int exec_with(ExecFlags& f) {
+    RunOptions& run = f.options.run;
+    if (!f.out.empty()) run.out = f.out;
+    if (f.max_lsb >= 0) run.max_lsb = f.max_lsb;
+    if (f.max_percent >= 0) run.max_percent = f.max_percent;
+    return exec_command(f.options);
+}
+
 // The subcommands whose arguments are not CLI11's to parse: the worker side of a worker process, and `diff`
 // (idiff's single-dash long options, -fail 0.004, -o diff.png, parsed by compare/). nullopt for the others.
 std::optional<int> unparsed_subcommand(int argc, char** argv) {
@@ -446,6 +497,9 @@ int main(int argc, char** argv) {
     ExplainFlags explain; // issue 15, item 1
     explain.executable = executable;
     CLI::App* explain_cmd = add_explain(app, explain);
+    ExecFlags exec; // issue 18
+    exec.options.run.executable = executable;
+    CLI::App* exec_cmd = add_exec(app, exec, cpu_caps);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -468,6 +522,7 @@ int main(int argc, char** argv) {
     if (reduce_cmd->parsed()) return reduce_command(reduce);
     if (explain_cmd->parsed()) return explain_command(explain);
     if (export_cmd->parsed()) return export_command(export_flags);
+    if (exec_cmd->parsed()) return exec_with(exec);
     if (render_cmd->parsed())
         return render_command(executable, render.inputs, render.id, render.backend, render.output, render.timeout_s);
     return kExitBadInput;

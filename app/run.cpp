@@ -814,4 +814,45 @@ Status ReportFolder::write(const std::string& rel, const std::string& text) {
 
 std::string ReportFolder::root() const { return impl_->out.root.string(); }
 
+struct RunOutput::Impl {
+    OutputFolder out;
+    std::vector<ExtraReport> extra;
+    bool image_error = false;
+};
+RunOutput::RunOutput() : impl_(std::make_unique<Impl>()) {}
+RunOutput::~RunOutput() = default;
+
+Status RunOutput::open(const RunOptions& options) {
+    auto extra = extra_reports(options);
+    if (!extra) return extra.error();
+    impl_->extra = std::move(*extra);
+    return impl_->out.open(report_folder_path(options));
+}
+
+std::string RunOutput::root() const { return impl_->out.root.string(); }
+
+Status RunOutput::write(const std::string& rel, const std::string& text) {
+    if (auto status = impl_->out.claim(rel); !status) return status;
+    return write_file_atomically((impl_->out.root / rel).string(), text);
+}
+
+bool RunOutput::write_case_images(const Image (&frames)[2], CaseResult& r) {
+    const bool ok = ffc::write_case_images(impl_->out, frames, Image{}, r);
+    if (!ok) impl_->image_error = true;
+    return ok;
+}
+
+RunReport RunOutput::start_report(const RunOptions& options, const Side (&sides)[2], const std::string& started,
+                                  std::size_t case_count) const {
+    return ffc::start_report(options, sides, std::nullopt, started, impl_->out.root, case_count);
+}
+
+int RunOutput::finish(RunReport& report, const RunOptions& options) {
+    bool failed_write = impl_->image_error;
+    if (auto status = write_reports(report, impl_->out, impl_->extra, failed_write, HtmlOptions{options.html_embed});
+        !status)
+        return print_error(status.error().message), kExitBackend;
+    return print_summary(report, options, impl_->out.root, failed_write);
+}
+
 } // namespace ffc

@@ -103,4 +103,30 @@ class ReportFolder {
     std::unique_ptr<Impl> impl_;
 };
 
+// ---- shared with `ffconform exec` (app/exec.cpp): a run's report folder and reports, for cases judged elsewhere ----
+
+// The report folder and reports of a run: `exec` judges its frames itself and reports them as run reports cases.
+class RunOutput {
+  public:
+    RunOutput();
+    ~RunOutput();
+    // Checks the extra report paths (--junit, --json, XML_OUTPUT_FILE, GTEST_OUTPUT) and opens the report folder
+    // (--out, TEST_UNDECLARED_OUTPUTS_DIR, ./ffconform-out) as run does; errors are bad input (nothing written).
+    Status open(const RunOptions& options);
+    std::string root() const;
+    // Writes `text` to the relative path `rel` of the folder (listed in its manifest first).
+    Status write(const std::string& rel, const std::string& text);
+    // The case's ref, test, diff and heatmap PNGs and pixels sidecar (r.images); false on a failure (printed).
+    bool write_case_images(const Image (&frames)[2], CaseResult& r);
+    // What the report says before any case: the tool, both backends, the Mesa version check, the time, the folder.
+    RunReport start_report(const RunOptions& options, const Side (&sides)[2], const std::string& started,
+                           std::size_t case_count) const;
+    // report.json, junit.xml, report.md, report.html and the extra reports, then the summary lines; the exit code.
+    int finish(RunReport& report, const RunOptions& options);
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
 } // namespace ffc

@@ -8,6 +8,7 @@ add_library(ffconform_evaluate STATIC
   src/mesa_version.cpp
   src/fuzz_run.cpp
   src/blame.cpp
+  src/exec.cpp
 )
 target_include_directories(ffconform_evaluate PUBLIC include)
 target_link_libraries(ffconform_evaluate PUBLIC ffconform_core ffconform_scenes ffconform_compare ffconform_worker

@@ -319,6 +319,28 @@ JsonDocument report_json_document(const RunReport& report) {
                                {"matches", report.mesa_version->matches}};
     else
         doc["mesa_version"] = nullptr;
+    if (report.exec) {
+        const ExecReport& e = *report.exec;
+        auto side = [](const ExecSideReport& x) {
+            Json j;
+            j["backend"] = x.backend;
+            j["started"] = x.started;
+            j["exit_status"] = x.exit_status ? Json(*x.exit_status) : Json(nullptr);
+            j["signal"] = text_or_null(x.signal);
+            j["timed_out"] = x.timed_out;
+            j["frames_saved"] = x.frames_saved;
+            j["frames_seen"] = x.frames_seen ? Json(*x.frames_seen) : Json(nullptr);
+            j["unimplemented"] = x.unimplemented;
+            j["untraced"] = x.untraced;
+            j["log"] = text_or_null(x.log);
+            j["problem"] = text_or_null(x.problem);
+            return j;
+        };
+        doc["exec"] = {{"program", e.program}, {"args", e.args}, {"frames_limit", e.frames_limit},
+                       {"ref", side(e.ref)}, {"test", side(e.test)}};
+    } else {
+        doc["exec"] = nullptr;
+    }
     if (report.baseline)
         doc["baseline"] = {{"file", report.baseline->file},
                            {"new_failures", report.baseline->new_failures},

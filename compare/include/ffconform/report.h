@@ -111,6 +111,27 @@ struct MesaVersionCheck {
     bool matches = true;
 };
 
+// ffconform exec (issue 18): how the user's program ran on one side.
+struct ExecSideReport {
+    std::string backend;                    // the side's backend name
+    bool started = false;                   // the program was executed
+    std::optional<int> exit_status;         // where it exited
+    std::string signal;                     // "SIGSEGV" where a signal ended it, else ""
+    bool timed_out = false;
+    std::int64_t frames_saved = 0;          // frames the capture layer saved (the cases' frames)
+    std::optional<std::int64_t> frames_seen; // frames the layer saw, saved or not (its summary.json)
+    std::vector<std::string> unimplemented; // entry points the shim reported as not implemented, in order
+    std::vector<std::string> untraced;      // gl* names the frames called that the call-stream format does not hold
+    std::string log;                        // the program's stdout and stderr, relative to the report folder
+    std::string problem;                    // "" or one line: what went wrong with the program on this side
+};
+struct ExecReport {
+    std::string program;           // as given
+    std::vector<std::string> args; // after the program
+    int frames_limit = 0;          // --frames
+    ExecSideReport ref, test;
+};
+
 struct RunReport {
     std::string tool_version;
     ReportBackend ref, test;
@@ -123,6 +144,7 @@ struct RunReport {
     double timeout_s = 0.0; // the run's --timeout (per case and backend), seconds
     std::optional<BaselineSummary> baseline;        // set when the run had a baseline
     std::optional<MesaVersionCheck> mesa_version;   // set when a side is a Mesa backend
+    std::optional<ExecReport> exec;                 // set by ffconform exec: the program and how it ran
 };
 
 struct RunSummary {

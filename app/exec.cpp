@@ -1,0 +1,233 @@
+// `ffconform exec` (exec.h): the program on both sides, its frames paired and judged, run's reports.
+#include "exec.h"
+
+#include "ffconform/cache.h"
+#include "ffconform/compare.h"
+#include "ffconform/exec.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+namespace ffc {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void print_error(const std::string& message) { std::fprintf(stderr, "ffconform: %s\n", message.c_str()); }
+
+// A temporary folder for one side's capture, removed when it goes.
+struct TempFolder {
+    std::string path;
+    TempFolder() {
+        std::string pattern = (fs::temp_directory_path() / "ffconform-exec-XXXXXX").string();
+        if (::mkdtemp(pattern.data())) path = pattern;
+    }
+    ~TempFolder() {
+        std::error_code ec;
+        if (!path.empty()) fs::remove_all(path, ec);
+    }
+};
+
+// The case for frame `n` of both sides (either may lack it).
+CaseResult frame_case(const std::string& id, const std::string& source, const CapturedFrame* ref,
+                      const CapturedFrame* test, const ProgramRun (&runs)[2], const Side (&sides)[2],
+                      const Tolerance& tolerance, Image (&frames)[2]) {
+    CaseResult r;
+    r.id = id;
+    r.source = source;
+    r.tolerance = tolerance;
+    const CapturedFrame* got[2] = {ref, test};
+    for (int s = 0; s < 2; ++s) {
+        if (got[s]) continue;
+        const int other = 1 - s;
+        r.status = runs[s].problem.empty() ? CaseStatus::error
+                   : runs[s].timed_out    ? CaseStatus::timeout
+                   : runs[s].signal       ? CaseStatus::crash
+                                          : CaseStatus::error;
+        r.failed_side = sides[s].label;
+        r.message = "no such frame on " + sides[s].label + " (" + sides[s].spec.name + "): it saved " +
+                    std::to_string(runs[s].frames.size()) + " frames, " + sides[other].label + " " +
+                    std::to_string(runs[other].frames.size()) +
+                    (runs[s].problem.empty() ? "" : "; the program " + runs[s].problem);
+        return r;
+    }
+    if (ref->image.width != test->image.width || ref->image.height != test->image.height) {
+        r.status = CaseStatus::fail;
+        r.message = "the frames differ in size: " + std::to_string(ref->image.width) + "x" +
+                    std::to_string(ref->image.height) + " on ref, " + std::to_string(test->image.width) + "x" +
+                    std::to_string(test->image.height) + " on test";
+        return r;
+    }
+    frames[0] = ref->image;
+    frames[1] = test->image;
+    r.metrics = compare_frames(frames[0], frames[1]);
+    r.compared = true;
+    const CaseVerdict verdict = judge_case(within_tolerance(r.metrics, tolerance), frames[0], frames[1],
+                                           AppliedExpectation{}, sides[0].spec.name, sides[1].spec.name);
+    r.status = verdict.status;
+    r.message = verdict.message;
+    if (r.status == CaseStatus::fail && !runs[1].unimplemented.empty()) {
+        std::string names;
+        for (const auto& n : runs[1].unimplemented) names += (names.empty() ? "" : ", ") + n;
+        r.message += (r.message.empty() ? "" : "; ") + std::string("the program called what the test side does not "
+                                                                   "implement: ") + names;
+    }
+    return r;
+}
+
+ExecSideReport side_report(const Side& side, const ProgramRun& run, const std::string& log) {
+    ExecSideReport x;
+    x.backend = side.spec.name;
+    x.started = run.started;
+    if (run.started && !run.timed_out && !run.signal && run.exit_status >= 0) x.exit_status = run.exit_status;
+    if (run.signal) {
+        const char* abbrev = sigabbrev_np(run.signal);
+        x.signal = abbrev ? std::string("SIG") + abbrev : "signal " + std::to_string(run.signal);
+    }
+    x.timed_out = run.timed_out;
+    x.frames_saved = static_cast<std::int64_t>(run.frames.size());
+    if (run.frames_seen >= 0) x.frames_seen = run.frames_seen;
+    x.unimplemented = run.unimplemented;
+    std::set<std::string> untraced;
+    for (const auto& f : run.frames) untraced.insert(f.untraced.begin(), f.untraced.end());
+    x.untraced.assign(untraced.begin(), untraced.end());
+    x.log = log;
+    x.problem = run.problem;
+    return x;
+}
+
+} // namespace
+
+int exec_command(const ExecCommandOptions& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string started = iso8601_now();
+    if (options.argv.empty())
+        return print_error("exec: error: no program given; expected `ffconform exec [OPTIONS] -- PROGRAM [ARGS...]`"),
+               kExitBadInput;
+    if (options.frames < 1 || options.frames > 1000)
+        return print_error("exec: --frames " + std::to_string(options.frames) + ": error: out of range; expected 1 to 1000"),
+               kExitBadInput;
+    ExecOptions exec;
+    exec.frames = options.frames;
+    exec.timeout_s = options.run.timeout_s;
+    exec.capture_library = capture_library_path();
+    exec.glut_dir = headless_glut_dir();
+    std::error_code ec;
+    if (exec.capture_library.empty() || !fs::exists(exec.capture_library, ec))
+        return print_error("exec: error: the capture layer \"" + exec.capture_library +
+                           "\" is missing; expected libffconform_capture.so in ffconform's private folder (build the "
+                           "ffconform_capture target, or install ffconform)"),
+               kExitBadInput;
+    if (!options.events_file.empty()) {
+        if (!fs::is_regular_file(options.events_file, ec))
+            return print_error("exec: --events " + options.events_file + ": error: no such file; expected a file of "
+                               "scripted input events (docs/glut.md)"),
+                   kExitBadInput;
+        exec.events_file = fs::absolute(options.events_file, ec).string();
+    }
+    const std::string program = options.argv[0];
+    const std::string name = !options.name.empty() ? options.name : fs::path(program).filename().string();
+    if (name.empty() || name.find('/') != std::string::npos)
+        return print_error("exec: --name \"" + name + "\": error: expected a name without '/' for the cases' ids"),
+               kExitBadInput;
+
+    RunOutput out;
+    if (auto status = out.open(options.run); !status) return print_error(status.error().message), kExitBadInput;
+    RenderCache cache(options.run.cache_dir, !options.run.no_cache);
+    Side sides[2];
+    if (auto failed = open_run_sides(sides, options.run, cache, 1)) return *failed;
+    for (auto& side : sides)
+        for (auto& w : side.workers) w->stop();
+
+    ProgramRun runs[2];
+    std::string logs[2];
+    for (int s = 0; s < 2; ++s) {
+        TempFolder capture;
+        if (capture.path.empty()) return print_error("exec: error: cannot create a temporary folder"), kExitBackend;
+        const std::string library =
+            sides[s].spec.kind == BackendKind::mesa && !sides[s].identity.library.empty() ? sides[s].identity.library
+                                                                                           : sides[s].spec.library;
+        const auto environment = program_environment(sides[s].spec, library, exec, capture.path);
+        if (!options.run.quiet)
+            std::printf("ffconform: exec: %s on %s (%s)\n", program.c_str(), sides[s].label.c_str(),
+                        sides[s].spec.name.c_str());
+        std::fflush(stdout);
+        runs[s] = run_program(options.argv, environment, exec, capture.path);
+        if (!runs[s].started) return print_error("exec: " + runs[s].problem), kExitBadInput;
+        logs[s] = "exec/" + sides[s].label + ".log";
+        if (auto status = out.write(logs[s], runs[s].output); !status) print_error(status.error().message);
+        if (!runs[s].problem.empty())
+            print_error("exec: " + program + " on " + sides[s].label + " (" + sides[s].spec.name + "): " +
+                        runs[s].problem + "; its output: " + (fs::path(out.root()) / logs[s]).string());
+        else if (runs[s].exit_status != 0)
+            print_error("exec: " + program + " on " + sides[s].label + " (" + sides[s].spec.name + ") exited with " +
+                        std::to_string(runs[s].exit_status) + "; its output: " + (fs::path(out.root()) / logs[s]).string());
+        for (const auto& fn : runs[s].unimplemented)
+            print_error("exec: " + sides[s].label + " (" + sides[s].spec.name + "): the program called " + fn +
+                        ", which is not implemented there; its frames may differ from Mesa's");
+    }
+
+    Tolerance tolerance;
+    if (options.run.max_lsb) tolerance.max_lsb = *options.run.max_lsb;
+    if (options.run.max_percent) tolerance.max_percent = *options.run.max_percent;
+    std::size_t count = std::max(runs[0].frames.size(), runs[1].frames.size());
+    // A program that ran on both sides and saved no frame is one error case: nothing was compared.
+    const bool none = count == 0;
+    // A program that ended differently on the two sides (an exit status, a signal, a timeout) is one more case.
+    const bool exit_apart = runs[0].exit_status != runs[1].exit_status || runs[0].signal != runs[1].signal ||
+                            runs[0].timed_out != runs[1].timed_out;
+    RunReport report = out.start_report(options.run, sides, started, (none ? 1 : count) + (exit_apart ? 1 : 0));
+    ExecReport e;
+    e.program = program;
+    e.args.assign(options.argv.begin() + 1, options.argv.end());
+    e.frames_limit = options.frames;
+    e.ref = side_report(sides[0], runs[0], logs[0]);
+    e.test = side_report(sides[1], runs[1], logs[1]);
+    report.exec = e;
+    if (none) {
+        CaseResult& r = report.cases[0];
+        r.id = name + "/frames";
+        r.source = program;
+        r.status = CaseStatus::error;
+        r.failed_side = runs[0].problem.empty() && !runs[1].problem.empty() ? "test" : "ref";
+        r.message = "the program saved no frame on either side (a frame ends at glFinish, glFlush, a context switch "
+                    "or destruction, or exit, after something was drawn)";
+        for (int s = 0; s < 2; ++s)
+            if (!runs[s].problem.empty()) r.message += "; on " + sides[s].label + " it " + runs[s].problem;
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+        const CapturedFrame* got[2] = {i < runs[0].frames.size() ? &runs[0].frames[i] : nullptr,
+                                       i < runs[1].frames.size() ? &runs[1].frames[i] : nullptr};
+        Image frames[2];
+        CaseResult& r = report.cases[i] = frame_case(name + "/frame=" + std::to_string(i + 1), program, got[0], got[1],
+                                                     runs, sides, tolerance, frames);
+        if (r.compared && (r.status == CaseStatus::fail || options.run.keep_images)) out.write_case_images(frames, r);
+        if (!options.run.quiet || r.status != CaseStatus::pass) std::printf("%s\n", describe_case(r).c_str());
+    }
+    if (exit_apart) {
+        CaseResult& r = report.cases.back();
+        r.id = name + "/exit";
+        r.source = program;
+        const int s = runs[1].problem.empty() && runs[1].exit_status == 0 ? 0 : 1; // the side that went wrong
+        r.status = runs[s].timed_out ? CaseStatus::timeout : runs[s].signal ? CaseStatus::crash : CaseStatus::fail;
+        r.failed_side = sides[s].label;
+        auto ended = [&](int k) {
+            return runs[k].timed_out ? std::string("timed out")
+                   : runs[k].signal  ? "was killed by " + side_report(sides[k], runs[k], "").signal
+                                     : "exited with " + std::to_string(runs[k].exit_status);
+        };
+        r.message = "the program " + ended(0) + " on ref, " + ended(1) + " on test";
+        std::printf("%s\n", describe_case(r).c_str());
+    }
+    report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out.finish(report, options.run);
+}
+
+} // namespace ffc

@@ -1,0 +1,241 @@
+// ffconform exec's machinery (exec.h): the environment a program runs with, running it under a timeout, and reading
+// what the capture layer wrote (docs/capture.md).
+#include "ffconform/exec.h"
+
+#include "ffconform/install_layout.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <algorithm>
+#include <map>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace ffc {
+
+namespace fs = std::filesystem;
+
+std::string capture_library_path() {
+    const std::string dir = private_lib_dir();
+    return dir.empty() ? std::string() : (fs::path(dir) / "libffconform_capture.so").string();
+}
+
+std::string headless_glut_dir() {
+    const std::string dir = private_lib_dir();
+    if (dir.empty()) return {};
+    const fs::path glut = fs::path(dir) / "glut";
+    std::error_code ec;
+    return fs::exists(glut / "libglut.so.3", ec) ? glut.string() : std::string();
+}
+
+std::vector<std::string> program_environment(const BackendSpec& backend, const std::string& library,
+                                             const ExecOptions& options, const std::string& capture_dir) {
+    std::map<std::string, std::string> env;
+    for (char** e = environ; e && *e; ++e) {
+        const char* eq = std::strchr(*e, '=');
+        if (eq) env[std::string(*e, static_cast<std::size_t>(eq - *e))] = eq + 1;
+    }
+    // The capture layer first, so that its gl* and OSMesa* names win; the backend's library next, so that a program
+    // linked to glvnd's libGL (GLUT programs) reaches OSMesa, and RTLD_NEXT from the layer finds it.
+    std::string preload = options.capture_library + " " + library;
+    if (auto it = env.find("LD_PRELOAD"); it != env.end() && !it->second.empty()) preload += " " + it->second;
+    env["LD_PRELOAD"] = preload;
+    std::string path = fs::path(library).parent_path().string();
+    if (!options.glut_dir.empty()) path = options.glut_dir + (path.empty() ? "" : ":" + path);
+    if (auto it = env.find("LD_LIBRARY_PATH"); it != env.end() && !it->second.empty()) path += ":" + it->second;
+    env["LD_LIBRARY_PATH"] = path;
+    env.erase("GALLIUM_DRIVER");
+    env.erase("FFSHIM_PROFILE");
+    if (backend.kind == BackendKind::mesa) env["GALLIUM_DRIVER"] = backend.driver;
+    if (backend.kind == BackendKind::shim) env["FFSHIM_PROFILE"] = backend.driver;
+    env["FFCONFORM_CAPTURE_DIR"] = capture_dir;
+    env["FFCONFORM_CAPTURE_FRAMES"] = std::to_string(options.frames);
+    env["FFCONFORM_GLUT_FRAMES"] = std::to_string(options.frames);
+    env.erase("FFCONFORM_GLUT_EVENTS");
+    if (!options.events_file.empty()) env["FFCONFORM_GLUT_EVENTS"] = options.events_file;
+    // Mesa's shader cache would make a side's frames depend on earlier runs' files; llvmpipe compiles afresh.
+    env["MESA_SHADER_CACHE_DISABLE"] = "true";
+    std::vector<std::string> out;
+    for (const auto& [k, v] : env) out.push_back(k + "=" + v);
+    return out;
+}
+
+namespace {
+
+std::string read_file(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+std::string describe_signal(int sig) {
+    const char* name = sigabbrev_np(sig);
+    return name ? std::string("SIG") + name : "signal " + std::to_string(sig);
+}
+
+} // namespace
+
+std::vector<std::string> unimplemented_names(const std::string& output) {
+    static const std::string prefix = "ffshim: ", suffix = " is not implemented";
+    std::vector<std::string> names;
+    std::istringstream lines(output);
+    for (std::string line; std::getline(lines, line);) {
+        if (line.rfind(prefix, 0) != 0) continue;
+        const std::size_t end = line.find(suffix, prefix.size());
+        if (end == std::string::npos) continue;
+        std::string name = line.substr(prefix.size(), end - prefix.size());
+        if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
+    return names;
+}
+
+Result<std::vector<CapturedFrame>> read_capture(const std::string& dir) {
+    const fs::path index = fs::path(dir) / "frames.jsonl";
+    std::vector<CapturedFrame> frames;
+    std::ifstream in(index);
+    if (!in) return frames; // no frame was saved
+    int line_number = 0;
+    for (std::string line; std::getline(in, line);) {
+        ++line_number;
+        if (line.empty()) continue;
+        const std::string where = index.string() + ":" + std::to_string(line_number);
+        nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+        if (j.is_discarded() || !j.is_object())
+            return Error{where + ": error: not a JSON object; expected one frame per line (docs/capture.md)"};
+        try {
+            CapturedFrame f;
+            f.number = j.at("frame").get<int>();
+            f.event = j.at("event").get<std::string>();
+            f.context = j.at("context").get<int>();
+            const int width = j.at("width").get<int>(), height = j.at("height").get<int>();
+            if (width < 1 || height < 1 || width > 16384 || height > 16384)
+                return Error{where + ": error: frame size " + std::to_string(width) + "x" + std::to_string(height) +
+                             " is out of range; expected 1 to 16384 each"};
+            if (j.contains("untraced"))
+                for (const auto& name : j.at("untraced")) f.untraced.push_back(name.get<std::string>());
+            const fs::path file = fs::path(dir) / j.at("file").get<std::string>();
+            std::string bytes = read_file(file);
+            const std::size_t expected = std::size_t(width) * std::size_t(height) * 4;
+            if (bytes.size() != expected)
+                return Error{file.string() + ": error: holds " + std::to_string(bytes.size()) + " bytes; expected " +
+                             std::to_string(expected) + " (" + std::to_string(width) + "x" + std::to_string(height) +
+                             " RGBA8)"};
+            f.image.width = width;
+            f.image.height = height;
+            f.image.rgba8.assign(bytes.begin(), bytes.end());
+            frames.push_back(std::move(f));
+        } catch (const nlohmann::json::exception& e) {
+            return Error{where + ": error: " + e.what() + "; expected the keys of docs/capture.md"};
+        }
+    }
+    return frames;
+}
+
+ProgramRun run_program(const std::vector<std::string>& argv, const std::vector<std::string>& environment,
+                       const ExecOptions& options, const std::string& capture_dir) {
+    ProgramRun run;
+    if (argv.empty()) {
+        run.problem = "no program given";
+        return run;
+    }
+    const fs::path log = fs::path(capture_dir) / "program.log";
+    const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (out < 0) {
+        run.problem = "cannot create " + log.string() + ": " + std::strerror(errno);
+        return run;
+    }
+    // A pipe that the child closes on a successful exec: what comes through it is the errno of a failed one.
+    int report[2];
+    if (::pipe2(report, O_CLOEXEC) != 0) {
+        ::close(out);
+        run.problem = std::string("pipe: ") + std::strerror(errno);
+        return run;
+    }
+    std::vector<char*> args, env;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    for (const auto& e : environment) env.push_back(const_cast<char*>(e.c_str()));
+    env.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        ::setpgid(0, 0);
+        ::dup2(out, STDOUT_FILENO);
+        ::dup2(out, STDERR_FILENO);
+        const int null = ::open("/dev/null", O_RDONLY);
+        if (null >= 0) ::dup2(null, STDIN_FILENO);
+        ::execvpe(args[0], args.data(), env.data());
+        const int err = errno;
+        (void)!::write(report[1], &err, sizeof err);
+        ::_exit(127);
+    }
+    ::close(out);
+    ::close(report[1]);
+    if (pid < 0) {
+        ::close(report[0]);
+        run.problem = std::string("fork: ") + std::strerror(errno);
+        return run;
+    }
+    ::setpgid(pid, pid);
+    int exec_errno = 0;
+    const bool exec_failed = ::read(report[0], &exec_errno, sizeof exec_errno) == sizeof exec_errno;
+    ::close(report[0]);
+    int status = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.timeout_s);
+    for (;;) {
+        const pid_t done = ::waitpid(pid, &status, WNOHANG);
+        if (done == pid) break;
+        if (done < 0 && errno != EINTR) break;
+        if (std::chrono::steady_clock::now() >= deadline) {
+            ::kill(-pid, SIGKILL);
+            ::waitpid(pid, &status, 0);
+            run.timed_out = true;
+            break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ::kill(-pid, SIGKILL); // anything the program left running in its group
+    run.output = read_file(log);
+    if (exec_failed) {
+        run.problem = "cannot run \"" + argv[0] + "\": " + std::strerror(exec_errno) +
+                      "; expected a program on PATH or a path to an executable";
+        return run;
+    }
+    run.started = true;
+    if (run.timed_out) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%g", options.timeout_s);
+        run.problem = std::string("timed out after ") + text + " s (--timeout) and was killed";
+    } else if (WIFSIGNALED(status)) {
+        run.signal = WTERMSIG(status);
+        run.problem = "crashed: " + describe_signal(run.signal);
+    } else if (WIFEXITED(status)) {
+        run.exit_status = WEXITSTATUS(status);
+    }
+    run.unimplemented = unimplemented_names(run.output);
+    auto frames = read_capture(capture_dir);
+    if (!frames) {
+        if (run.problem.empty()) run.problem = frames.error().message;
+    } else {
+        run.frames = std::move(*frames);
+    }
+    run.frames_seen = -1;
+    const nlohmann::json summary = nlohmann::json::parse(read_file(fs::path(capture_dir) / "summary.json"), nullptr, false);
+    if (summary.is_object() && summary.contains("frames_seen") && summary["frames_seen"].is_number_integer())
+        run.frames_seen = summary["frames_seen"].get<int>();
+    return run;
+}
+
+} // namespace ffc
