@@ -2,6 +2,7 @@
 #   bin/ffconform
 #   lib/ffconform/libOSMesa.so.8          the drop-in shim, private: never on the loader's path
 #   lib/ffconform/ffconform-worker        the worker processes' program
+#   lib/ffconform/glut/libglut.so.3.12    the headless GLUT (and libglut.so.3), private as the shim is
 #   share/ffconform/suites/               the built-in suites
 #   lib/cmake/ffconform/                  find_package(ffconform CONFIG): ffconform::ffconform, ffconform_add_suite
 #   share/doc/ffconform/                  README.md, CHANGELOG.md, docs/*.md, scenes/README.md
@@ -13,6 +14,11 @@ install(TARGETS ffconform EXPORT ffconformTargets RUNTIME DESTINATION "${CMAKE_I
 install(TARGETS ffconform-worker RUNTIME DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
 # libOSMesa.so.8 (and the file it names, libOSMesa.so.8.0.0); no libOSMesa.so: nothing links against it.
 install(TARGETS ffshim_osmesa LIBRARY DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}" NAMELINK_SKIP)
+# The headless GLUT (docs/glut.md), its own folder so `exec` can put it on LD_LIBRARY_PATH without the shim;
+# libglut.so.3, the soname of freeglut builds elsewhere, beside it as a link.
+install(TARGETS ffconform_glut LIBRARY DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}/glut" NAMELINK_SKIP)
+install(FILES "${PROJECT_BINARY_DIR}/${FFCONFORM_INSTALL_PRIVATE_LIBDIR}/glut/libglut.so.3"
+  DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}/glut")
 # The image codec module, which the binary opens from the same folder when it reads or writes an image file.
 install(TARGETS ffconform_images LIBRARY DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/scenes/suites/" DESTINATION "${FFCONFORM_INSTALL_SUITESDIR}")

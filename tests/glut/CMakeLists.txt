@@ -1,0 +1,36 @@
+# The headless GLUT's behaviour (docs/glut.md): one C program of GLUT scenarios, each run as its own test with the
+# environment it needs. The program links Mesa's libOSMesa itself, so its frames are Mesa's.
+add_executable(glut_behaviour glut_behaviour.c)
+target_link_libraries(glut_behaviour PRIVATE ffconform_glut PkgConfig::OSMESA PkgConfig::GLU)
+# As the library it loads: never instrumented (glut/CMakeLists.txt says why).
+target_compile_options(glut_behaviour PRIVATE -fno-sanitize=all -Wno-missing-field-initializers)
+target_link_options(glut_behaviour PRIVATE -fno-sanitize=all)
+
+function(ffconform_glut_test name scenario)
+  cmake_parse_arguments(ARG "" "" "ENVIRONMENT" ${ARGN})
+  add_test(NAME "glut: ${name}" COMMAND glut_behaviour ${scenario})
+  set_tests_properties("glut: ${name}" PROPERTIES LABELS glut
+    ENVIRONMENT "FFCONFORM_GLUT_DUMP_DIR=;FFCONFORM_GLUT_EVENTS=;${ARG_ENVIRONMENT}")
+endfunction()
+
+ffconform_glut_test("the main loop exits after FFCONFORM_GLUT_FRAMES frames" frames
+  ENVIRONMENT "FFCONFORM_GLUT_FRAMES=3")
+ffconform_glut_test("the main loop exits when nothing could draw again" idle-less
+  ENVIRONMENT "FFCONFORM_GLUT_FRAMES=5")
+ffconform_glut_test("the elapsed time advances FFCONFORM_GLUT_FRAME_MS a frame" clock
+  ENVIRONMENT "FFCONFORM_GLUT_FRAMES=4;FFCONFORM_GLUT_FRAME_MS=10")
+ffconform_glut_test("timers fire at the first pass at or after their due time in registration order" timers
+  ENVIRONMENT "FFCONFORM_GLUT_FRAMES=10")
+ffconform_glut_test("scripted events reach the callbacks before the frames they name" events
+  ENVIRONMENT "FFCONFORM_GLUT_FRAMES=4;FFCONFORM_GLUT_EVENTS=${CMAKE_CURRENT_SOURCE_DIR}/events.txt")
+ffconform_glut_test("glutInit takes the X options out and glutGet answers from the display mode" get)
+ffconform_glut_test("every shape draws inside its bounds with normals facing the viewer" shapes
+  ENVIRONMENT "FFCONFORM_GLUT_FRAMES=100")
+ffconform_glut_test("a bitmap glyph lights its pattern inside its cell and advances its width" text)
+
+# A mistake in the event file: the line and column named, exit status 2, before any window is made.
+add_test(NAME "glut: a bad event file is named with its line and column and exits 2"
+  COMMAND sh -c "out=$(\"$1\" events-error 2>&1); rc=$?; printf '%s\\n' \"$out\"; test $rc -eq 2 && printf '%s' \"$out\" | grep -qF \"$2:2:3: error: unknown event \\\"kye\\\"\"" sh
+    $<TARGET_FILE:glut_behaviour> ${CMAKE_CURRENT_SOURCE_DIR}/bad_events.txt)
+set_tests_properties("glut: a bad event file is named with its line and column and exits 2" PROPERTIES LABELS glut
+  ENVIRONMENT "FFCONFORM_GLUT_EVENTS=${CMAKE_CURRENT_SOURCE_DIR}/bad_events.txt")
