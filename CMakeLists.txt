@@ -101,6 +101,7 @@ add_subdirectory(reference)
 add_subdirectory(evaluate)
 add_subdirectory(app)
 add_subdirectory(glut)
+add_subdirectory(examples)
 
 if(FFCONFORM_BUILD_TESTS)
   enable_testing()

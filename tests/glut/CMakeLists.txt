@@ -34,3 +34,32 @@ add_test(NAME "glut: a bad event file is named with its line and column and exit
     $<TARGET_FILE:glut_behaviour> ${CMAKE_CURRENT_SOURCE_DIR}/bad_events.txt)
 set_tests_properties("glut: a bad event file is named with its line and column and exits 2" PROPERTIES LABELS glut
   ENVIRONMENT "FFCONFORM_GLUT_EVENTS=${CMAKE_CURRENT_SOURCE_DIR}/bad_events.txt")
+
+# Every glut* name Debian's freeglut exports is exported here (its 38 *Ucall variants aside, docs/glut.md), so any
+# program linked against it finds its names.
+find_library(FFCONFORM_SYSTEM_GLUT_FOR_ABI NAMES libglut.so.3.12 glut)
+if(FFCONFORM_SYSTEM_GLUT_FOR_ABI)
+  add_test(NAME "glut: every name Debian's freeglut exports is exported but the Ucall variants"
+    COMMAND sh -c "nm -D --defined-only \"$1\" | awk '{print $3}' | grep '^glut' | grep -v Ucall | sort > \"$3/glut-freeglut.txt\" && nm -D --defined-only \"$2\" | awk '{print $3}' | sort > \"$3/glut-ours.txt\" && missing=$(comm -23 \"$3/glut-freeglut.txt\" \"$3/glut-ours.txt\") && { [ -z \"$missing\" ] || { echo \"missing: $missing\"; exit 1; }; }" sh
+      ${FFCONFORM_SYSTEM_GLUT_FOR_ABI} $<TARGET_FILE:ffconform_glut> ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties("glut: every name Debian's freeglut exports is exported but the Ucall variants" PROPERTIES LABELS glut)
+endif()
+
+# The examples on Mesa (label examples): each exits 0 and dumps its three frames.
+if(FFCONFORM_BUILD_EXAMPLES)
+  foreach(name IN LISTS FFCONFORM_GLUT_EXAMPLES)
+    set(events)
+    if(EXISTS "${PROJECT_SOURCE_DIR}/examples/${name}.events")
+      set(events "${PROJECT_SOURCE_DIR}/examples/${name}.events")
+    endif()
+    add_test(NAME "examples: ${name} runs on Mesa under the headless GLUT and draws its 3 frames"
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/example_test.sh $<TARGET_FILE:example_${name}> 3
+        ${OSMESA_LIBDIR}/libOSMesa.so.8 $<TARGET_FILE_DIR:ffconform_glut> ${events})
+    set_tests_properties("examples: ${name} runs on Mesa under the headless GLUT and draws its 3 frames"
+      PROPERTIES LABELS examples)
+  endforeach()
+  add_test(NAME "examples: osmesa_quadrics runs on Mesa and writes its image"
+    COMMAND sh -c "f=$(mktemp) && trap 'rm -f \"$f\"' EXIT && \"$1\" \"$f\" && head -c 15 \"$f\" | grep -q '^P6' && test $(wc -c < \"$f\") -eq $((15 + 240 * 180 * 3))" sh
+      $<TARGET_FILE:example_osmesa_quadrics>)
+  set_tests_properties("examples: osmesa_quadrics runs on Mesa and writes its image" PROPERTIES LABELS examples)
+endif()
