@@ -1,5 +1,6 @@
-/* Colour material: glColorMaterial(GL_FRONT, GL_AMBIENT_AND_DIFFUSE) with a different glColor for each of a ring
- * of cones and octahedra; the colours rotate one place each frame (the idle callback), the specular stays white. */
+/* Colour material: glColorMaterial(GL_FRONT, GL_AMBIENT_AND_DIFFUSE) with a different glColor for each of a
+ * ring of cones and octahedra; the colours rotate one place each frame (the idle callback), the specular
+ * stays white. */
 #include <GL/glut.h>
 
 static int shift;

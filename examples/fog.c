@@ -1,5 +1,5 @@
-/* Fog over a row of objects receding from the viewer: frame 1 GL_LINEAR, frame 2 GL_EXP, frame 3 GL_EXP2 (the idle
- * callback moves to the next mode), with a grey fog colour that is also the clear colour. */
+/* Fog over a row of objects receding from the viewer: frame 1 GL_LINEAR, frame 2 GL_EXP, frame 3 GL_EXP2 (the
+ * idle callback moves to the next mode), with a grey fog colour that is also the clear colour. */
 #include <GL/glut.h>
 
 static const GLint modes[3] = {GL_LINEAR, GL_EXP, GL_EXP2};

@@ -1,6 +1,6 @@
-/* Keyboard input between frames: 's' toggles flat and smooth shading, 'l' toggles the second light, the arrow keys
- * turn the scene, '+' and '-' change the shininess, Escape quits. Redraws only on input, as interactive demos do;
- * under the headless GLUT, keyboard.events (FFCONFORM_GLUT_EVENTS) presses the keys. */
+/* Keyboard input between frames: 's' toggles flat and smooth shading, 'l' toggles the second light, the arrow
+ * keys turn the scene, '+' and '-' change the shininess, Escape quits. Redraws only on input, as interactive
+ * demos do; under the headless GLUT, keyboard.events (FFCONFORM_GLUT_EVENTS) presses the keys. */
 #include <GL/glut.h>
 #include <stdlib.h>
 
@@ -11,12 +11,22 @@ static void keyboard(unsigned char key, int x, int y) {
     (void)x;
     (void)y;
     switch (key) {
-    case 's': smooth = !smooth; break;
-    case 'l': second_light = !second_light; break;
-    case '+': shininess = shininess * 2.0f > 128.0f ? 128.0f : shininess * 2.0f; break;
-    case '-': shininess *= 0.5f; break;
-    case 27: exit(0);
-    default: return;
+    case 's':
+        smooth = !smooth;
+        break;
+    case 'l':
+        second_light = !second_light;
+        break;
+    case '+':
+        shininess = shininess * 2.0f > 128.0f ? 128.0f : shininess * 2.0f;
+        break;
+    case '-':
+        shininess *= 0.5f;
+        break;
+    case 27:
+        exit(0);
+    default:
+        return;
     }
     glutPostRedisplay();
 }

@@ -1,6 +1,6 @@
-/* Materials: the classic grid of twelve spheres, three rows by four columns, under one light. Row 1 has no ambient
- * reflection, row 2 grey ambient, row 3 coloured ambient; column 1 diffuse only, column 2 diffuse with a low-
- * shininess specular, column 3 the same with a high shininess, column 4 diffuse with emission. */
+/* Materials: the classic grid of twelve spheres, three rows by four columns, under one light. Row 1 has no
+ * ambient reflection, row 2 grey ambient, row 3 coloured ambient; column 1 diffuse only, column 2 diffuse
+ * with a low- shininess specular, column 3 the same with a high shininess, column 4 diffuse with emission. */
 #include <GL/glut.h>
 
 static void init(void) {
@@ -20,7 +20,8 @@ static void init(void) {
     glEnable(GL_LIGHT0);
 }
 
-static void sphere_at(float x, float y, const GLfloat* amb, const GLfloat* spec, float shine, const GLfloat* emission) {
+static void sphere_at(float x, float y, const GLfloat* amb, const GLfloat* spec, float shine,
+                      const GLfloat* emission) {
     static const GLfloat diffuse[] = {0.1f, 0.5f, 0.8f, 1.0f};
     glPushMatrix();
     glTranslatef(x, y, 0.0f);

@@ -1,6 +1,7 @@
-/* An OSMesa program in the style of Mesa's osdemo: an off-screen RGBA context, GLU quadrics (a sphere, a cylinder,
- * a disk and a partial disk) under two lights, three frames turning the scene, each ended by glFinish. Given a file
- * name, it writes the last frame there as a binary PPM, as osdemo writes its image; otherwise it writes nothing. */
+/* An OSMesa program in the style of Mesa's osdemo: an off-screen RGBA context, GLU quadrics (a sphere, a
+ * cylinder, a disk and a partial disk) under two lights, three frames turning the scene, each ended by
+ * glFinish. Given a file name, it writes the last frame there as a binary PPM, as osdemo writes its image;
+ * otherwise it writes nothing. */
 #include <GL/glu.h>
 #include <GL/osmesa.h>
 
@@ -49,8 +50,7 @@ static void scene(float turn) {
 
 static int write_ppm(const char* path, const unsigned char* rgba) {
     FILE* f = fopen(path, "wb");
-    if (!f)
-        return 0;
+    if (!f) return 0;
     fprintf(f, "P6\n%d %d\n255\n", width, height);
     for (int y = height - 1; y >= 0; --y)
         for (int x = 0; x < width; ++x)

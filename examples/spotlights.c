@@ -1,5 +1,6 @@
-/* Spotlights with attenuation: three coloured spots over a finely divided floor, each with its own cutoff, exponent
- * and constant/linear/quadratic attenuation; a timer every 50 ms widens the cutoffs and sharpens the exponents. */
+/* Spotlights with attenuation: three coloured spots over a finely divided floor, each with its own cutoff,
+ * exponent and constant/linear/quadratic attenuation; a timer every 50 ms widens the cutoffs and sharpens the
+ * exponents. */
 #include <GL/glut.h>
 
 static float cutoff = 20.0f, exponent = 2.0f;
@@ -11,7 +12,8 @@ static void timer(int value) {
     glutTimerFunc(50, timer, value + 1);
 }
 
-static void spot(GLenum light, float x, const GLfloat* colour, float cut, float exp_, float kc, float kl, float kq) {
+static void spot(GLenum light, float x, const GLfloat* colour, float cut, float exp_, float kc, float kl,
+                 float kq) {
     const GLfloat position[] = {x, 2.5f, 0.0f, 1.0f};
     const GLfloat direction[] = {0.0f, -1.0f, 0.0f};
     glLightfv(light, GL_DIFFUSE, colour);

@@ -1,5 +1,5 @@
-/* The lit teapot: glutSolidTeapot under two lights (a white directional key light and a dim blue fill point light),
- * a shiny copper material, turning 10 degrees a frame. */
+/* The lit teapot: glutSolidTeapot under two lights (a white directional key light and a dim blue fill point
+ * light), a shiny copper material, turning 10 degrees a frame. */
 #include <GL/glut.h>
 
 static float turn;

@@ -1,5 +1,5 @@
-/* A wireframe overlay: a lit, filled icosahedron and dodecahedron pushed back by glPolygonOffset, then the same
- * shapes in unlit black wire on top, so every edge shows; the shapes turn 15 degrees a frame. */
+/* A wireframe overlay: a lit, filled icosahedron and dodecahedron pushed back by glPolygonOffset, then the
+ * same shapes in unlit black wire on top, so every edge shows; the shapes turn 15 degrees a frame. */
 #include <GL/glut.h>
 
 static float turn;

@@ -1,4 +1,5 @@
-// The event file's parser (docs/glut.md, "The event file"): one event a line, `<frame> <kind> <arguments...>`,
+// The event file's parser (docs/glut.md, "The event file"): one event a line, `<frame> <kind>
+// <arguments...>`,
 // '#' to the end of the line is a comment. Events are kept in file order; a stable sort by frame follows, so
 // events of one frame are delivered in the order they were written.
 #include "glut_events.h"
@@ -24,8 +25,7 @@ std::vector<Token> split(const std::string& line) {
     while (i < line.size()) {
         while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r'))
             ++i;
-        if (i >= line.size() || line[i] == '#')
-            break;
+        if (i >= line.size() || line[i] == '#') break;
         size_t start = i;
         while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r' && line[i] != '#')
             ++i;
@@ -35,12 +35,10 @@ std::vector<Token> split(const std::string& line) {
 }
 
 bool parse_int(const std::string& s, long min, long max, int& out) {
-    if (s.empty())
-        return false;
+    if (s.empty()) return false;
     char* end = nullptr;
     long v = std::strtol(s.c_str(), &end, 0);
-    if (*end != '\0' || v < min || v > max)
-        return false;
+    if (*end != '\0' || v < min || v > max) return false;
     out = static_cast<int>(v);
     return true;
 }
@@ -50,25 +48,27 @@ struct Named {
     int value;
 };
 
-constexpr Named key_names[] = {{"space", ' '},   {"esc", 27},       {"escape", 27}, {"enter", 13},
-                               {"return", 13},   {"tab", 9},        {"backspace", 8}, {"delete", 127}};
+constexpr Named key_names[] = {{"space", ' '}, {"esc", 27}, {"escape", 27},   {"enter", 13},
+                               {"return", 13}, {"tab", 9},  {"backspace", 8}, {"delete", 127}};
 
 constexpr Named special_names[] = {
-    {"f1", GLUT_KEY_F1},         {"f2", GLUT_KEY_F2},           {"f3", GLUT_KEY_F3},       {"f4", GLUT_KEY_F4},
-    {"f5", GLUT_KEY_F5},         {"f6", GLUT_KEY_F6},           {"f7", GLUT_KEY_F7},       {"f8", GLUT_KEY_F8},
-    {"f9", GLUT_KEY_F9},         {"f10", GLUT_KEY_F10},         {"f11", GLUT_KEY_F11},     {"f12", GLUT_KEY_F12},
-    {"left", GLUT_KEY_LEFT},     {"up", GLUT_KEY_UP},           {"right", GLUT_KEY_RIGHT}, {"down", GLUT_KEY_DOWN},
-    {"page_up", GLUT_KEY_PAGE_UP}, {"page_down", GLUT_KEY_PAGE_DOWN}, {"home", GLUT_KEY_HOME},
-    {"end", GLUT_KEY_END},       {"insert", GLUT_KEY_INSERT},   {"delete", GLUT_KEY_DELETE}};
+    {"f1", GLUT_KEY_F1},        {"f2", GLUT_KEY_F2},           {"f3", GLUT_KEY_F3},
+    {"f4", GLUT_KEY_F4},        {"f5", GLUT_KEY_F5},           {"f6", GLUT_KEY_F6},
+    {"f7", GLUT_KEY_F7},        {"f8", GLUT_KEY_F8},           {"f9", GLUT_KEY_F9},
+    {"f10", GLUT_KEY_F10},      {"f11", GLUT_KEY_F11},         {"f12", GLUT_KEY_F12},
+    {"left", GLUT_KEY_LEFT},    {"up", GLUT_KEY_UP},           {"right", GLUT_KEY_RIGHT},
+    {"down", GLUT_KEY_DOWN},    {"page_up", GLUT_KEY_PAGE_UP}, {"page_down", GLUT_KEY_PAGE_DOWN},
+    {"home", GLUT_KEY_HOME},    {"end", GLUT_KEY_END},         {"insert", GLUT_KEY_INSERT},
+    {"delete", GLUT_KEY_DELETE}};
 
-constexpr Named kind_names[] = {{"key", int(EventKind::key)},         {"keyup", int(EventKind::key_up)},
-                                {"special", int(EventKind::special)}, {"specialup", int(EventKind::special_up)},
-                                {"mouse", int(EventKind::mouse)},     {"motion", int(EventKind::motion)},
-                                {"passive", int(EventKind::passive)}, {"reshape", int(EventKind::reshape)},
-                                {"entry", int(EventKind::entry)},     {"close", int(EventKind::close)}};
+constexpr Named kind_names[] = {
+    {"key", int(EventKind::key)},         {"keyup", int(EventKind::key_up)},
+    {"special", int(EventKind::special)}, {"specialup", int(EventKind::special_up)},
+    {"mouse", int(EventKind::mouse)},     {"motion", int(EventKind::motion)},
+    {"passive", int(EventKind::passive)}, {"reshape", int(EventKind::reshape)},
+    {"entry", int(EventKind::entry)},     {"close", int(EventKind::close)}};
 
-template <size_t N>
-bool lookup(const Named (&table)[N], const std::string& name, int& out) {
+template <size_t N> bool lookup(const Named (&table)[N], const std::string& name, int& out) {
     for (const Named& n : table)
         if (name == n.name) {
             out = n.value;
@@ -79,31 +79,35 @@ bool lookup(const Named (&table)[N], const std::string& name, int& out) {
 
 } // namespace
 
-bool parse_events(const std::string& path, const std::string& text, std::vector<Event>& events, std::string& error) {
+bool parse_events(const std::string& path, const std::string& text, std::vector<Event>& events,
+                  std::string& error) {
     std::istringstream in(text);
     std::string line;
     int line_no = 0;
     while (std::getline(in, line)) {
         ++line_no;
         std::vector<Token> tokens = split(line);
-        if (tokens.empty())
-            continue;
+        if (tokens.empty()) continue;
         auto fail = [&](const Token& at, const std::string& what) {
-            error = path + ":" + std::to_string(line_no) + ":" + std::to_string(at.column) + ": error: " + what;
+            error =
+                path + ":" + std::to_string(line_no) + ":" + std::to_string(at.column) + ": error: " + what;
             return false;
         };
         Event ev;
         ev.line = line_no;
         if (!parse_int(tokens[0].text, 1, 1000000000, ev.frame))
-            return fail(tokens[0], "frame number \"" + tokens[0].text + "\" is not a whole number from 1 up; "
-                                   "a line is `<frame> <event> <arguments>`, e.g. `2 key a`");
+            return fail(tokens[0], "frame number \"" + tokens[0].text +
+                                       "\" is not a whole number from 1 up; "
+                                       "a line is `<frame> <event> <arguments>`, e.g. `2 key a`");
         if (tokens.size() < 2)
-            return fail(tokens[0], "the line has a frame number but no event; expected one of key, keyup, special, "
-                                   "specialup, mouse, motion, passive, reshape, entry, close");
+            return fail(tokens[0],
+                        "the line has a frame number but no event; expected one of key, keyup, special, "
+                        "specialup, mouse, motion, passive, reshape, entry, close");
         int kind = 0;
         if (!lookup(kind_names, tokens[1].text, kind))
-            return fail(tokens[1], "unknown event \"" + tokens[1].text + "\"; expected one of key, keyup, special, "
-                                   "specialup, mouse, motion, passive, reshape, entry, close");
+            return fail(tokens[1], "unknown event \"" + tokens[1].text +
+                                       "\"; expected one of key, keyup, special, "
+                                       "specialup, mouse, motion, passive, reshape, entry, close");
         ev.kind = static_cast<EventKind>(kind);
         // Modifier words (+shift, +ctrl, +alt) may follow anywhere after the event's name.
         std::vector<Token> args;
@@ -122,22 +126,20 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
         }
         const Token& last = tokens.back();
         auto need = [&](size_t n, const char* usage) {
-            if (args.size() == n)
-                return true;
+            if (args.size() == n) return true;
             error = path + ":" + std::to_string(line_no) + ":" +
-                    std::to_string(args.size() > n ? args[n].column : last.column) + ": error: \"" + tokens[1].text +
-                    "\" takes " + std::to_string(n) + " argument" + (n == 1 ? "" : "s") + " but has " +
-                    std::to_string(args.size()) + "; expected `<frame> " + usage + "`";
+                    std::to_string(args.size() > n ? args[n].column : last.column) + ": error: \"" +
+                    tokens[1].text + "\" takes " + std::to_string(n) + " argument" + (n == 1 ? "" : "s") +
+                    " but has " + std::to_string(args.size()) + "; expected `<frame> " + usage + "`";
             return false;
         };
         auto coord = [&](const Token& t, int& out) {
-            if (parse_int(t.text, -100000, 100000, out))
-                return true;
-            return fail(t, "coordinate \"" + t.text + "\" is not a whole number (pixels from the window's top left)");
+            if (parse_int(t.text, -100000, 100000, out)) return true;
+            return fail(t, "coordinate \"" + t.text +
+                               "\" is not a whole number (pixels from the window's top left)");
         };
         auto size = [&](const Token& t, int& out) {
-            if (parse_int(t.text, 1, 16384, out))
-                return true;
+            if (parse_int(t.text, 1, 16384, out)) return true;
             return fail(t, "window size \"" + t.text + "\" is not a whole number from 1 to 16384");
         };
         switch (ev.kind) {
@@ -146,33 +148,34 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
         case EventKind::special:
         case EventKind::special_up: {
             bool special = ev.kind == EventKind::special || ev.kind == EventKind::special_up;
-            const char* usage = special ? "special <name or code> [x y]" : "key <character, name or code> [x y]";
-            if (args.size() != 1 && args.size() != 3)
-                return need(args.size() < 1 ? 1 : 3, usage);
+            const char* usage =
+                special ? "special <name or code> [x y]" : "key <character, name or code> [x y]";
+            if (args.size() != 1 && args.size() != 3) return need(args.size() < 1 ? 1 : 3, usage);
             const std::string& k = args[0].text;
             if (special) {
                 std::string lower = k;
                 std::transform(lower.begin(), lower.end(), lower.begin(),
                                [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
                 if (!lookup(special_names, lower, ev.code) && !parse_int(k, 1, 0xFFFF, ev.code))
-                    return fail(args[0], "unknown special key \"" + k + "\"; expected f1-f12, left, up, right, down, "
-                                         "page_up, page_down, home, end, insert, delete or a GLUT_KEY_* code");
+                    return fail(args[0],
+                                "unknown special key \"" + k +
+                                    "\"; expected f1-f12, left, up, right, down, "
+                                    "page_up, page_down, home, end, insert, delete or a GLUT_KEY_* code");
             } else if (k.size() == 1) {
                 ev.code = static_cast<unsigned char>(k[0]);
             } else if (!lookup(key_names, k, ev.code) && !parse_int(k, 0, 255, ev.code)) {
-                return fail(args[0], "key \"" + k + "\" is neither one character, a name (space, esc, enter, tab, "
-                                     "backspace, delete) nor a code from 0 to 255 (e.g. 0x1b)");
+                return fail(args[0], "key \"" + k +
+                                         "\" is neither one character, a name (space, esc, enter, tab, "
+                                         "backspace, delete) nor a code from 0 to 255 (e.g. 0x1b)");
             }
             if (args.size() == 3) {
-                if (!coord(args[1], ev.x) || !coord(args[2], ev.y))
-                    return false;
+                if (!coord(args[1], ev.x) || !coord(args[2], ev.y)) return false;
                 ev.has_xy = true;
             }
             break;
         }
         case EventKind::mouse: {
-            if (!need(4, "mouse <left|middle|right|N> <down|up> <x> <y>"))
-                return false;
+            if (!need(4, "mouse <left|middle|right|N> <down|up> <x> <y>")) return false;
             const std::string& b = args[0].text;
             if (b == "left")
                 ev.code = GLUT_LEFT_BUTTON;
@@ -181,7 +184,8 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
             else if (b == "right")
                 ev.code = GLUT_RIGHT_BUTTON;
             else if (!parse_int(b, 0, 31, ev.code))
-                return fail(args[0], "mouse button \"" + b + "\" is not left, middle, right or a number from 0 to 31");
+                return fail(args[0],
+                            "mouse button \"" + b + "\" is not left, middle, right or a number from 0 to 31");
             const std::string& s = args[1].text;
             if (s == "down")
                 ev.state = GLUT_DOWN;
@@ -189,8 +193,7 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
                 ev.state = GLUT_UP;
             else
                 return fail(args[1], "mouse button state \"" + s + "\" is neither down nor up");
-            if (!coord(args[2], ev.x) || !coord(args[3], ev.y))
-                return false;
+            if (!coord(args[2], ev.x) || !coord(args[3], ev.y)) return false;
             ev.has_xy = true;
             break;
         }
@@ -206,8 +209,7 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
                 return false;
             break;
         case EventKind::entry:
-            if (!need(1, "entry <entered|left>"))
-                return false;
+            if (!need(1, "entry <entered|left>")) return false;
             if (args[0].text == "entered")
                 ev.state = GLUT_ENTERED;
             else if (args[0].text == "left")
@@ -216,13 +218,13 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
                 return fail(args[0], "entry state \"" + args[0].text + "\" is neither entered nor left");
             break;
         case EventKind::close:
-            if (!need(0, "close"))
-                return false;
+            if (!need(0, "close")) return false;
             break;
         }
         events.push_back(ev);
     }
-    std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.frame < b.frame; });
+    std::stable_sort(events.begin(), events.end(),
+                     [](const Event& a, const Event& b) { return a.frame < b.frame; });
     return true;
 }
 

@@ -1,12 +1,13 @@
-// The fonts: one design of our own for every GLUT font name, not a readable typeface but a fixed, documented pattern
-// (docs/glut.md, "Fonts"), so text draws the same calls on every backend. A glyph of character c (33 to 255) is a
-// vertical spine at its left edge and one horizontal bar for each set bit of c's low 7 bits, bit 0 lowest; the space
-// (32) draws nothing and advances; other codes draw nothing and advance nothing.
+// The fonts: one design of our own for every GLUT font name, not a readable typeface but a fixed, documented
+// pattern (docs/glut.md, "Fonts"), so text draws the same calls on every backend. A glyph of character c (33
+// to 255) is a vertical spine at its left edge and one horizontal bar for each set bit of c's low 7 bits, bit
+// 0 lowest; the space (32) draws nothing and advances; other codes draw nothing and advance nothing.
 #include "glut_internal.h"
 
 #include <cstring>
 
-// The font "constants" of freeglut_std.h are the addresses of these (Linux's ABI): their values are never read.
+// The font "constants" of freeglut_std.h are the addresses of these (Linux's ABI): their values are never
+// read.
 extern "C" {
 void* glutStrokeRoman = nullptr;
 void* glutStrokeMonoRoman = nullptr;
@@ -31,53 +32,61 @@ struct BitmapFont {
 };
 
 // Cell sizes close to X11 GLUT's fonts of the same names, so layouts computed from them stay plausible.
-const BitmapFont bitmap_fonts[] = {
-    {&glutBitmap9By15, "9x15", 9, 15, 3},          {&glutBitmap8By13, "8x13", 8, 13, 2},
-    {&glutBitmapTimesRoman10, "Times 10", 6, 13, 3}, {&glutBitmapTimesRoman24, "Times 24", 13, 26, 6},
-    {&glutBitmapHelvetica10, "Helvetica 10", 6, 13, 3}, {&glutBitmapHelvetica12, "Helvetica 12", 7, 15, 3},
-    {&glutBitmapHelvetica18, "Helvetica 18", 10, 22, 5}};
+const BitmapFont bitmap_fonts[] = {{&glutBitmap9By15, "9x15", 9, 15, 3},
+                                   {&glutBitmap8By13, "8x13", 8, 13, 2},
+                                   {&glutBitmapTimesRoman10, "Times 10", 6, 13, 3},
+                                   {&glutBitmapTimesRoman24, "Times 24", 13, 26, 6},
+                                   {&glutBitmapHelvetica10, "Helvetica 10", 6, 13, 3},
+                                   {&glutBitmapHelvetica12, "Helvetica 12", 7, 15, 3},
+                                   {&glutBitmapHelvetica18, "Helvetica 18", 10, 22, 5}};
 
 constexpr float stroke_advance = 104.76f; // GLUT's mono Roman advance, in the font's units
 constexpr float stroke_font_height = 152.38f;
 
 const BitmapFont* bitmap_font(void* font) {
     for (const BitmapFont& f : bitmap_fonts)
-        if (font == static_cast<void*>(f.symbol))
-            return &f;
-    warn_once("a bitmap font call was given an unknown font; use GLUT_BITMAP_9_BY_15 or another GLUT_BITMAP_* name");
+        if (font == static_cast<void*>(f.symbol)) return &f;
+    warn_once("a bitmap font call was given an unknown font; use GLUT_BITMAP_9_BY_15 or another "
+              "GLUT_BITMAP_* name");
     return nullptr;
 }
 
 bool stroke_font(void* font) {
     if (font == static_cast<void*>(&glutStrokeRoman) || font == static_cast<void*>(&glutStrokeMonoRoman))
         return true;
-    warn_once("a stroke font call was given an unknown font; use GLUT_STROKE_ROMAN or GLUT_STROKE_MONO_ROMAN");
+    warn_once(
+        "a stroke font call was given an unknown font; use GLUT_STROKE_ROMAN or GLUT_STROKE_MONO_ROMAN");
     return false;
 }
 
-bool has_glyph(int c) { return c >= 33 && c <= 255; }
-bool advances(int c) { return c >= 32 && c <= 255; }
+bool has_glyph(int c) {
+    return c >= 33 && c <= 255;
+}
+bool advances(int c) {
+    return c >= 32 && c <= 255;
+}
 
-// Row (from the glyph's bottom) of bar `bit` (0-6) in a glyph of `rows` rows; the bars spread over the rows above the
-// bottom one.
-int bar_row(int bit, int rows) { return 1 + bit * (rows - 2) / 7; }
+// Row (from the glyph's bottom) of bar `bit` (0-6) in a glyph of `rows` rows; the bars spread over the rows
+// above the bottom one.
+int bar_row(int bit, int rows) {
+    return 1 + bit * (rows - 2) / 7;
+}
 
 } // namespace
 
 void bitmap_character(void* font, int c) {
     const BitmapFont* f = bitmap_font(font);
-    if (f == nullptr || !advances(c))
-        return;
+    if (f == nullptr || !advances(c)) return;
     const int width = f->advance - 1; // one column of space between glyphs
     const int rows = f->height - 1;
     const int stride = (width + 7) / 8;
     unsigned char bits[32 * 4] = {};
     if (has_glyph(c)) {
         for (int r = 0; r < rows; ++r)
-            bits[r * stride] |= 0x80; // the spine, column 0 (GL_UNPACK_LSB_FIRST false: the high bit is leftmost)
+            bits[r * stride] |=
+                0x80; // the spine, column 0 (GL_UNPACK_LSB_FIRST false: the high bit is leftmost)
         for (int bit = 0; bit < 7; ++bit) {
-            if (!((c >> bit) & 1))
-                continue;
+            if (!((c >> bit) & 1)) continue;
             int r = bar_row(bit, rows);
             for (int x = 1; x < width; ++x)
                 bits[r * stride + x / 8] |= static_cast<unsigned char>(0x80 >> (x % 8));
@@ -91,7 +100,8 @@ void bitmap_character(void* font, int c) {
     glPixelStorei(GL_UNPACK_SKIP_ROWS, 0);
     glPixelStorei(GL_UNPACK_SKIP_PIXELS, 0);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glBitmap(width, rows, 0.0f, static_cast<GLfloat>(f->descent), static_cast<GLfloat>(f->advance), 0.0f, bits);
+    glBitmap(width, rows, 0.0f, static_cast<GLfloat>(f->descent), static_cast<GLfloat>(f->advance), 0.0f,
+             bits);
     glPopClientAttrib();
 }
 
@@ -106,16 +116,14 @@ int bitmap_height(void* font) {
 }
 
 void stroke_character(void* font, int c) {
-    if (!stroke_font(font) || !advances(c))
-        return;
+    if (!stroke_font(font) || !advances(c)) return;
     if (has_glyph(c)) {
         glBegin(GL_LINE_STRIP); // the spine
         glVertex2f(10.0f, 0.0f);
         glVertex2f(10.0f, 100.0f);
         glEnd();
         for (int bit = 0; bit < 7; ++bit) {
-            if (!((c >> bit) & 1))
-                continue;
+            if (!((c >> bit) & 1)) continue;
             const float y = 10.0f + 13.0f * static_cast<float>(bit);
             glBegin(GL_LINE_STRIP);
             glVertex2f(10.0f, y);
@@ -126,8 +134,12 @@ void stroke_character(void* font, int c) {
     glTranslatef(stroke_advance, 0.0f, 0.0f);
 }
 
-float stroke_width(void* font, int c) { return stroke_font(font) && advances(c) ? stroke_advance : 0.0f; }
-float stroke_height(void* font) { return stroke_font(font) ? stroke_font_height : 0.0f; }
+float stroke_width(void* font, int c) {
+    return stroke_font(font) && advances(c) ? stroke_advance : 0.0f;
+}
+float stroke_height(void* font) {
+    return stroke_font(font) ? stroke_font_height : 0.0f;
+}
 
 } // namespace ffglut
 
@@ -135,9 +147,15 @@ using namespace ffglut;
 
 extern "C" {
 
-void glutBitmapCharacter(void* font, int character) { bitmap_character(font, character); }
-int glutBitmapWidth(void* font, int character) { return bitmap_width(font, character); }
-int glutBitmapHeight(void* font) { return bitmap_height(font); }
+void glutBitmapCharacter(void* font, int character) {
+    bitmap_character(font, character);
+}
+int glutBitmapWidth(void* font, int character) {
+    return bitmap_width(font, character);
+}
+int glutBitmapHeight(void* font) {
+    return bitmap_height(font);
+}
 
 int glutBitmapLength(void* font, const unsigned char* string) {
     int longest = 0, line = 0;
@@ -147,16 +165,14 @@ int glutBitmapLength(void* font, const unsigned char* string) {
             continue;
         }
         line += bitmap_width(font, *p);
-        if (line > longest)
-            longest = line;
+        if (line > longest) longest = line;
     }
     return longest;
 }
 
 // GLUT's glutBitmapString: '\n' goes back to the line's first raster x and one line height down.
 void glutBitmapString(void* font, const unsigned char* string) {
-    if (string == nullptr)
-        return;
+    if (string == nullptr) return;
     GLfloat start[4];
     glGetFloatv(GL_CURRENT_RASTER_POSITION, start);
     float x = start[0];
@@ -171,10 +187,18 @@ void glutBitmapString(void* font, const unsigned char* string) {
     }
 }
 
-void glutStrokeCharacter(void* font, int character) { stroke_character(font, character); }
-int glutStrokeWidth(void* font, int character) { return static_cast<int>(stroke_width(font, character) + 0.5f); }
-GLfloat glutStrokeWidthf(void* font, int character) { return stroke_width(font, character); }
-GLfloat glutStrokeHeight(void* font) { return stroke_height(font); }
+void glutStrokeCharacter(void* font, int character) {
+    stroke_character(font, character);
+}
+int glutStrokeWidth(void* font, int character) {
+    return static_cast<int>(stroke_width(font, character) + 0.5f);
+}
+GLfloat glutStrokeWidthf(void* font, int character) {
+    return stroke_width(font, character);
+}
+GLfloat glutStrokeHeight(void* font) {
+    return stroke_height(font);
+}
 
 GLfloat glutStrokeLengthf(void* font, const unsigned char* string) {
     float longest = 0.0f, line = 0.0f;
@@ -184,8 +208,7 @@ GLfloat glutStrokeLengthf(void* font, const unsigned char* string) {
             continue;
         }
         line += stroke_width(font, *p);
-        if (line > longest)
-            longest = line;
+        if (line > longest) longest = line;
     }
     return longest;
 }
@@ -196,8 +219,7 @@ int glutStrokeLength(void* font, const unsigned char* string) {
 
 // GLUT's glutStrokeString: '\n' moves back to the string's start and one font height down.
 void glutStrokeString(void* font, const unsigned char* string) {
-    if (string == nullptr)
-        return;
+    if (string == nullptr) return;
     float line = 0.0f;
     for (const unsigned char* p = string; *p != '\0'; ++p) {
         if (*p == '\n') {

@@ -1,5 +1,6 @@
-// The headless GLUT's internals shared by its source files (docs/glut.md). The public API is freeglut 3.4's, declared
-// by Debian's freeglut headers; libglut.map exports exactly the glut* names and the font data symbols.
+// The headless GLUT's internals shared by its source files (docs/glut.md). The public API is freeglut 3.4's,
+// declared by Debian's freeglut headers; libglut.map exports exactly the glut* names and the font data
+// symbols.
 #pragma once
 
 #include <GL/freeglut.h>
@@ -11,9 +12,11 @@
 
 namespace ffglut {
 
-// One line on stderr, "ffconform glut: <what>", and the process ends with `status` (atexit handlers run).
+// One line on stderr, "ffconform: <message>", where the message is "<input>: error: <what was wrong, the bad
+// value quoted, and what would be right>"; the process ends with `status` (atexit handlers run): 2 for a bad
+// environment variable or event file, 1 for a program's misuse of GLUT or a failed OSMesa call.
 [[noreturn]] void fatal(int status, const std::string& message);
-// Once per distinct message: "ffconform glut: <what>" on stderr.
+// Once per distinct message: "ffconform: glut: warning: <message>" on stderr.
 void warn_once(const std::string& message);
 
 // Fonts (glut_fonts.cpp).

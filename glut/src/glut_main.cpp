@@ -1,6 +1,6 @@
-// The headless GLUT's windows, callbacks, queries and main loop (docs/glut.md). A window is an OSMesa context and
-// an RGBA8 buffer of the window's size; nothing opens a display, sleeps or reads the wall clock, so two runs of one
-// program (on Mesa and on the drop-in) make the same calls in the same order.
+// The headless GLUT's windows, callbacks, queries and main loop (docs/glut.md). A window is an OSMesa context
+// and an RGBA8 buffer of the window's size; nothing opens a display, sleeps or reads the wall clock, so two
+// runs of one program (on Mesa and on the drop-in) make the same calls in the same order.
 #include "glut_events.h"
 #include "glut_internal.h"
 
@@ -47,8 +47,8 @@ struct Window {
     OSMesaContext context = nullptr;
     std::vector<unsigned char> buffer; // RGBA8, the bottom row first (OSMesa's default)
     Callbacks cb;
-    bool mapped = false;         // the first pass has called reshape and the visibility callbacks
-    bool redisplay = true;       // GLUT posts the first display of a new window
+    bool mapped = false;   // the first pass has called reshape and the visibility callbacks
+    bool redisplay = true; // GLUT posts the first display of a new window
     bool reshape_pending = false;
     int requested_width = 0, requested_height = 0;
     int cursor = GLUT_CURSOR_INHERIT;
@@ -74,19 +74,19 @@ struct State {
     bool initialized = false;
     int init_x = -1, init_y = -1, init_width = 300, init_height = 300;
     unsigned init_mode = GLUT_RGBA | GLUT_SINGLE;
-    std::vector<Window> windows;       // index id - 1; destroyed windows stay, not alive
-    int current = 0;                   // current window id, 0 for none
-    OSMesaContext bound = nullptr;     // what this library last made current
+    std::vector<Window> windows;   // index id - 1; destroyed windows stay, not alive
+    int current = 0;               // current window id, 0 for none
+    OSMesaContext bound = nullptr; // what this library last made current
     void (*idle)() = nullptr;
     std::vector<Timer> timers;
     unsigned long long timer_order = 0;
     std::vector<Menu> menus;
     int current_menu = 0;
-    int modifiers = 0;                 // valid while an input callback runs
+    int modifiers = 0; // valid while an input callback runs
     int pointer_x = 0, pointer_y = 0;
-    long long pass = 0;                // main-loop passes so far; the virtual clock is pass * frame_ms
+    long long pass = 0; // main-loop passes so far; the virtual clock is pass * frame_ms
     long long passes_since_frame = 0;
-    int frames = 0;                    // frames ended (glutSwapBuffers, or a single-buffered display's return)
+    int frames = 0; // frames ended (glutSwapBuffers, or a single-buffered display's return)
     int frame_limit = 1;
     int frame_ms = 16;
     std::string dump_dir;
@@ -106,14 +106,13 @@ State& st() {
 // glutInit's parsing of an environment variable that must be a whole number in [min, max].
 int env_int(const char* name, int fallback, int min, int max) {
     const char* v = std::getenv(name);
-    if (v == nullptr || *v == '\0')
-        return fallback;
+    if (v == nullptr || *v == '\0') return fallback;
     char* end = nullptr;
     errno = 0;
     long n = std::strtol(v, &end, 10);
     if (*end != '\0' || errno != 0 || n < min || n > max)
-        fatal(2, std::string(name) + ": error: \"" + v + "\" is not a whole number from " + std::to_string(min) +
-                     " to " + std::to_string(max));
+        fatal(2, std::string(name) + ": error: \"" + v + "\" is not a whole number from " +
+                     std::to_string(min) + " to " + std::to_string(max));
     return static_cast<int>(n);
 }
 
@@ -121,43 +120,41 @@ void read_environment() {
     State& s = st();
     s.frame_limit = env_int("FFCONFORM_GLUT_FRAMES", 1, 1, 1000000);
     s.frame_ms = env_int("FFCONFORM_GLUT_FRAME_MS", 16, 1, 1000000);
-    if (const char* d = std::getenv("FFCONFORM_GLUT_DUMP_DIR"); d != nullptr && *d != '\0')
-        s.dump_dir = d;
+    if (const char* d = std::getenv("FFCONFORM_GLUT_DUMP_DIR"); d != nullptr && *d != '\0') s.dump_dir = d;
     if (const char* path = std::getenv("FFCONFORM_GLUT_EVENTS"); path != nullptr && *path != '\0') {
         std::ifstream in(path, std::ios::binary);
         if (!in)
-            fatal(2, std::string(path) + ": error: cannot read the event file named by FFCONFORM_GLUT_EVENTS (" +
+            fatal(2, std::string(path) +
+                         ": error: cannot read the event file named by FFCONFORM_GLUT_EVENTS (" +
                          std::strerror(errno) + "); give an existing file, or leave the variable unset");
         std::ostringstream text;
         text << in.rdbuf();
         std::string error;
-        if (!parse_events(path, text.str(), s.events, error))
-            fatal(2, error);
+        if (!parse_events(path, text.str(), s.events, error)) fatal(2, error);
     }
 }
 
 Window* window(int id) {
     State& s = st();
-    if (id < 1 || id > static_cast<int>(s.windows.size()) || !s.windows[id - 1].alive)
-        return nullptr;
+    if (id < 1 || id > static_cast<int>(s.windows.size()) || !s.windows[id - 1].alive) return nullptr;
     return &s.windows[id - 1];
 }
 
 Window& current(const char* function) {
     Window* w = window(st().current);
     if (w == nullptr)
-        fatal(1, std::string(function) + " was called with no current window; call glutCreateWindow first");
+        fatal(1,
+              std::string(function) + ": error: called with no current window; call glutCreateWindow first");
     return *w;
 }
 
 void bind(Window& w) {
     State& s = st();
     s.current = w.id;
-    if (s.bound == w.context)
-        return;
+    if (s.bound == w.context) return;
     if (!OSMesaMakeCurrent(w.context, w.buffer.data(), GL_UNSIGNED_BYTE, w.width, w.height))
-        fatal(1, "OSMesaMakeCurrent failed for window " + std::to_string(w.id) + " (" + std::to_string(w.width) +
-                     "x" + std::to_string(w.height) + ")");
+        fatal(1, "OSMesaMakeCurrent: error: failed for window " + std::to_string(w.id) + " (" +
+                     std::to_string(w.width) + "x" + std::to_string(w.height) + ")");
     s.bound = w.context;
 }
 
@@ -167,8 +164,7 @@ void resize(Window& w, int width, int height) {
     w.height = height;
     w.buffer.assign(static_cast<size_t>(width) * height * 4, 0);
     State& s = st();
-    if (s.bound == w.context)
-        s.bound = nullptr; // the buffer moved: bind again
+    if (s.bound == w.context) s.bound = nullptr; // the buffer moved: bind again
     int keep = s.current;
     bind(w);
     s.current = keep;
@@ -211,14 +207,12 @@ void end_frame(Window& w) {
     State& s = st();
     ++s.frames;
     s.passes_since_frame = 0;
-    if (!s.dump_dir.empty())
-        write_dump(w);
+    if (!s.dump_dir.empty()) write_dump(w);
 }
 
 void exit_if_done() {
     State& s = st();
-    if (s.frames >= s.frame_limit)
-        std::exit(0);
+    if (s.frames >= s.frame_limit) std::exit(0);
 }
 
 void with_modifiers(int modifiers, int x, int y, bool has_xy) {
@@ -240,45 +234,37 @@ void deliver(const Event& ev) {
                 break;
             }
     }
-    if (wp == nullptr)
-        return;
+    if (wp == nullptr) return;
     Window& w = *wp;
     bind(w);
     with_modifiers(ev.modifiers, ev.x, ev.y, ev.has_xy);
     const int px = s.pointer_x, py = s.pointer_y;
     switch (ev.kind) {
     case EventKind::key:
-        if (w.cb.keyboard)
-            w.cb.keyboard(static_cast<unsigned char>(ev.code), px, py);
+        if (w.cb.keyboard) w.cb.keyboard(static_cast<unsigned char>(ev.code), px, py);
         break;
     case EventKind::key_up:
-        if (w.cb.keyboard_up)
-            w.cb.keyboard_up(static_cast<unsigned char>(ev.code), px, py);
+        if (w.cb.keyboard_up) w.cb.keyboard_up(static_cast<unsigned char>(ev.code), px, py);
         break;
     case EventKind::special:
-        if (w.cb.special)
-            w.cb.special(ev.code, px, py);
+        if (w.cb.special) w.cb.special(ev.code, px, py);
         break;
     case EventKind::special_up:
-        if (w.cb.special_up)
-            w.cb.special_up(ev.code, px, py);
+        if (w.cb.special_up) w.cb.special_up(ev.code, px, py);
         break;
     case EventKind::mouse:
         // freeglut reports the wheel as buttons 3 and 4 to the mouse callback unless a wheel callback is set.
         if (w.cb.mouse_wheel && (ev.code == 3 || ev.code == 4)) {
-            if (ev.state == GLUT_DOWN)
-                w.cb.mouse_wheel(0, ev.code == 3 ? 1 : -1, px, py);
+            if (ev.state == GLUT_DOWN) w.cb.mouse_wheel(0, ev.code == 3 ? 1 : -1, px, py);
         } else if (w.cb.mouse) {
             w.cb.mouse(ev.code, ev.state, px, py);
         }
         break;
     case EventKind::motion:
-        if (w.cb.motion)
-            w.cb.motion(px, py);
+        if (w.cb.motion) w.cb.motion(px, py);
         break;
     case EventKind::passive:
-        if (w.cb.passive)
-            w.cb.passive(px, py);
+        if (w.cb.passive) w.cb.passive(px, py);
         break;
     case EventKind::reshape:
         w.reshape_pending = true;
@@ -286,17 +272,15 @@ void deliver(const Event& ev) {
         w.requested_height = ev.y;
         break;
     case EventKind::entry:
-        if (w.cb.entry)
-            w.cb.entry(ev.state);
+        if (w.cb.entry) w.cb.entry(ev.state);
         break;
-    case EventKind::close:
-        if (w.cb.close)
-            w.cb.close();
-        if (s.action_on_close == GLUT_ACTION_EXIT)
+    case EventKind::close: // the window manager's close: the close callback, then exit or the window destroyed
+        if (s.action_on_close == GLUT_ACTION_EXIT) {
+            if (w.cb.close) w.cb.close();
             std::exit(0);
-        glutDestroyWindow(w.id);
-        if (s.action_on_close == GLUT_ACTION_GLUTMAINLOOP_RETURNS)
-            s.leave = true;
+        }
+        glutDestroyWindow(w.id); // calls the close callback
+        if (s.action_on_close == GLUT_ACTION_GLUTMAINLOOP_RETURNS) s.leave = true;
         break;
     }
     s.modifiers = 0;
@@ -304,54 +288,46 @@ void deliver(const Event& ev) {
 
 bool any_window_alive() {
     for (const Window& w : st().windows)
-        if (w.alive)
-            return true;
+        if (w.alive) return true;
     return false;
 }
 
-// Whether anything could still draw: a pending redisplay or reshape, a window not yet mapped, an idle callback,
-// a timer, or a scripted event not yet delivered.
+// Whether anything could still draw: a pending redisplay or reshape, a window not yet mapped, an idle
+// callback, a timer, or a scripted event not yet delivered.
 bool work_left() {
     State& s = st();
-    if (s.idle != nullptr || !s.timers.empty() || s.next_event < s.events.size())
-        return true;
+    if (s.idle != nullptr || !s.timers.empty() || s.next_event < s.events.size()) return true;
     for (const Window& w : s.windows)
-        if (w.alive && (w.redisplay || w.reshape_pending || !w.mapped))
-            return true;
+        if (w.alive && (w.redisplay || w.reshape_pending || !w.mapped)) return true;
     return false;
 }
 
-// One pass of the loop, at virtual time pass * frame_ms: map new windows, the scripted events due, the due timers,
-// idle, then the display of each window with a redisplay pending (in window order).
+// One pass of the loop, at virtual time pass * frame_ms: map new windows, the scripted events due, the due
+// timers, idle, then the display of each window with a redisplay pending (in window order).
 void one_pass() {
     State& s = st();
     if (!s.initialized)
-        fatal(1, "the main loop was entered before glutInit; call glutInit(&argc, argv) first");
+        fatal(1, "glutMainLoop: error: entered before glutInit; call glutInit(&argc, argv) first");
     for (size_t i = 0; i < s.windows.size(); ++i) {
         Window& w = s.windows[i];
-        if (!w.alive || w.mapped)
-            continue;
+        if (!w.alive || w.mapped) continue;
         if (w.cb.display == nullptr)
-            fatal(1, "no display callback was registered for window " + std::to_string(w.id) +
-                         "; call glutDisplayFunc after glutCreateWindow");
+            fatal(1, "glutMainLoop: error: no display callback was registered for window " +
+                         std::to_string(w.id) + "; call glutDisplayFunc after glutCreateWindow");
         w.mapped = true;
         call_reshape(w);
-        if (s.windows[i].cb.window_status)
-            s.windows[i].cb.window_status(GLUT_FULLY_RETAINED);
-        if (s.windows[i].alive && s.windows[i].cb.visibility)
-            s.windows[i].cb.visibility(GLUT_VISIBLE);
+        if (s.windows[i].cb.window_status) s.windows[i].cb.window_status(GLUT_FULLY_RETAINED);
+        if (s.windows[i].alive && s.windows[i].cb.visibility) s.windows[i].cb.visibility(GLUT_VISIBLE);
     }
     // Events written for the next frame (or earlier); when nothing else could draw, the next ones anyway.
     bool other_work = s.idle != nullptr || !s.timers.empty();
     for (const Window& w : s.windows)
         other_work = other_work || (w.alive && (w.redisplay || w.reshape_pending));
-    while (s.next_event < s.events.size() &&
-           (s.events[s.next_event].frame <= s.frames + 1 || !other_work)) {
+    while (s.next_event < s.events.size() && (s.events[s.next_event].frame <= s.frames + 1 || !other_work)) {
         int frame = s.events[s.next_event].frame;
         while (s.next_event < s.events.size() && s.events[s.next_event].frame == frame)
             deliver(s.events[s.next_event++]);
-        if (s.leave)
-            return;
+        if (s.leave) return;
         other_work = true; // the rest waits for its frame
     }
     for (Window& w : s.windows)
@@ -368,18 +344,15 @@ void one_pass() {
         s.timers.erase(s.timers.begin());
     }
     for (const Timer& t : due) {
-        if (Window* w = window(s.current))
-            bind(*w);
+        if (Window* w = window(s.current)) bind(*w);
         t.func(t.value);
     }
     if (s.idle != nullptr) {
-        if (Window* w = window(s.current))
-            bind(*w);
+        if (Window* w = window(s.current)) bind(*w);
         s.idle();
     }
     for (size_t i = 0; i < s.windows.size(); ++i) {
-        if (!s.windows[i].alive || !s.windows[i].redisplay || !s.windows[i].mapped)
-            continue;
+        if (!s.windows[i].alive || !s.windows[i].redisplay || !s.windows[i].mapped) continue;
         s.windows[i].redisplay = false;
         bind(s.windows[i]);
         s.windows[i].cb.display();
@@ -392,8 +365,11 @@ void one_pass() {
     }
     ++s.pass;
     if (++s.passes_since_frame > 1000000)
-        fatal(1, "no frame was drawn in 1000000 passes of the main loop (the idle callback never posts a "
-                 "redisplay, or the display callback never calls glutSwapBuffers)");
+        fatal(
+            1,
+            "glutMainLoop: error: no frame was drawn in 1000000 passes of the loop (the idle callback never "
+            "posts a redisplay, or the display callback of a GLUT_DOUBLE window never calls "
+            "glutSwapBuffers)");
 }
 
 void add_timer(unsigned msecs, void (*func)(int), int value) {
@@ -426,15 +402,14 @@ void parse_geometry(const char* g) {
 } // namespace
 
 [[noreturn]] void fatal(int status, const std::string& message) {
-    std::fprintf(stderr, "ffconform glut: %s\n", message.c_str());
+    std::fprintf(stderr, "ffconform: %s\n", message.c_str());
     std::fflush(stderr);
     std::exit(status);
 }
 
 void warn_once(const std::string& message) {
     static std::set<std::string> said;
-    if (said.insert(message).second)
-        std::fprintf(stderr, "ffconform glut: %s\n", message.c_str());
+    if (said.insert(message).second) std::fprintf(stderr, "ffconform: glut: warning: %s\n", message.c_str());
 }
 
 } // namespace ffglut
@@ -443,18 +418,18 @@ using namespace ffglut;
 
 extern "C" {
 
-// ---- initialisation ------------------------------------------------------------------------------------------------
+// ---- initialisation
+// ------------------------------------------------------------------------------------------------
 
 void glutInit(int* pargc, char** argv) {
     State& s = st();
     if (s.initialized)
-        fatal(1, "glutInit was called twice");
+        fatal(1, "glutInit: error: called twice; call it once, before any other GLUT function");
     s.initialized = true;
     read_environment();
-    if (pargc == nullptr || argv == nullptr)
-        return;
-    // X11 GLUT's options: taken out of argv (the rest keeps its order), as GLUT does; -geometry sets the initial size
-    // and position, the others change nothing here.
+    if (pargc == nullptr || argv == nullptr) return;
+    // X11 GLUT's options: taken out of argv (the rest keeps its order), as GLUT does; -geometry sets the
+    // initial size and position, the others change nothing here.
     int out = 1;
     for (int i = 1; i < *pargc; ++i) {
         const char* a = argv[i];
@@ -463,8 +438,7 @@ void glutInit(int* pargc, char** argv) {
                     std::strcmp(a, "-indirect") == 0 || std::strcmp(a, "-gldebug") == 0 ||
                     std::strcmp(a, "-sync") == 0;
         if (with_value && i + 1 < *pargc) {
-            if (std::strcmp(a, "-geometry") == 0)
-                parse_geometry(argv[i + 1]);
+            if (std::strcmp(a, "-geometry") == 0) parse_geometry(argv[i + 1]);
             ++i;
         } else if (!flag) {
             argv[out++] = argv[i];
@@ -487,9 +461,12 @@ void glutInitWindowSize(int width, int height) {
     }
 }
 
-void glutInitDisplayMode(unsigned int mode) { st().init_mode = mode; }
+void glutInitDisplayMode(unsigned int mode) {
+    st().init_mode = mode;
+}
 
-// The words of GLUT's display string that change what glutInitDisplayMode would: the rest is accepted, unused.
+// The words of GLUT's display string that change what glutInitDisplayMode would: the rest is accepted,
+// unused.
 void glutInitDisplayString(const char* display_mode) {
     unsigned mode = 0;
     std::istringstream in(display_mode != nullptr ? display_mode : "");
@@ -516,12 +493,13 @@ void glutInitContextProfile(int) {}
 void glutInitErrorFunc(void (*)(const char*, va_list)) {}
 void glutInitWarningFunc(void (*)(const char*, va_list)) {}
 
-// ---- windows -------------------------------------------------------------------------------------------------------
+// ---- windows
+// -------------------------------------------------------------------------------------------------------
 
 int glutCreateWindow(const char* title) {
     State& s = st();
     if (!s.initialized)
-        fatal(1, "glutCreateWindow was called before glutInit; call glutInit(&argc, argv) first");
+        fatal(1, "glutCreateWindow: error: called before glutInit; call glutInit(&argc, argv) first");
     Window w;
     w.id = static_cast<int>(s.windows.size()) + 1;
     w.alive = true;
@@ -534,18 +512,20 @@ int glutCreateWindow(const char* title) {
     GLint accum = (w.mode & GLUT_ACCUM) ? 16 : 0;
     w.context = OSMesaCreateContextExt(OSMESA_RGBA, depth, stencil, accum, nullptr);
     if (w.context == nullptr)
-        fatal(1, "OSMesaCreateContextExt(OSMESA_RGBA, depth " + std::to_string(depth) + ", stencil " +
-                     std::to_string(stencil) + ", accum " + std::to_string(accum) + ") failed");
+        fatal(1, "OSMesaCreateContextExt: error: OSMESA_RGBA with depth " + std::to_string(depth) +
+                     ", stencil " + std::to_string(stencil) + ", accum " + std::to_string(accum) +
+                     " bits failed: the OSMesa library made no context for the window");
     s.windows.push_back(std::move(w));
     Window& made = s.windows.back();
     resize(made, s.init_width, s.init_height);
     bind(made);
-    // A program linked with libGL.so.1 (glvnd) calls glvnd's gl* names unless an OSMesa library is preloaded: its
-    // frames would stay empty. Said once, here, where it can first be seen.
+    // A program linked with libGL.so.1 (glvnd) calls glvnd's gl* names unless an OSMesa library is preloaded:
+    // its frames would stay empty. Said once, here, where it can first be seen.
     if (glGetString(GL_VERSION) == nullptr)
-        warn_once("glGetString(GL_VERSION) gave nothing in the window's OSMesa context: the program's gl* calls do "
-                  "not reach the OSMesa library (a program linked with libGL.so.1 needs "
-                  "LD_PRELOAD=<a libOSMesa.so.8>)");
+        warn_once(
+            "glGetString(GL_VERSION) gave nothing in the window's OSMesa context: the program's gl* calls do "
+            "not reach the OSMesa library (a program linked with libGL.so.1 needs "
+            "LD_PRELOAD=<a libOSMesa.so.8>)");
     return made.id;
 }
 
@@ -557,8 +537,7 @@ int glutCreateSubWindow(int, int, int, int, int) {
 void glutDestroyWindow(int id) {
     State& s = st();
     Window* w = window(id);
-    if (w == nullptr)
-        return;
+    if (w == nullptr) return;
     if (w->cb.close != nullptr && s.in_loop) {
         int keep = s.current;
         bind(*w);
@@ -574,24 +553,25 @@ void glutDestroyWindow(int id) {
     w->alive = false;
     w->buffer.clear();
     w->buffer.shrink_to_fit();
-    if (s.current == id)
-        s.current = 0;
+    if (s.current == id) s.current = 0;
 }
 
 void glutSetWindow(int id) {
-    if (Window* w = window(id))
-        bind(*w);
+    if (Window* w = window(id)) bind(*w);
 }
 
-int glutGetWindow() { return window(st().current) != nullptr ? st().current : 0; }
+int glutGetWindow() {
+    return window(st().current) != nullptr ? st().current : 0;
+}
 
-void glutSetWindowTitle(const char* title) { current("glutSetWindowTitle").title = title != nullptr ? title : ""; }
+void glutSetWindowTitle(const char* title) {
+    current("glutSetWindowTitle").title = title != nullptr ? title : "";
+}
 void glutSetIconTitle(const char*) {}
 
 void glutReshapeWindow(int width, int height) {
     Window& w = current("glutReshapeWindow");
-    if (width <= 0 || height <= 0)
-        return;
+    if (width <= 0 || height <= 0) return;
     w.reshape_pending = true;
     w.requested_width = width;
     w.requested_height = height;
@@ -601,8 +581,7 @@ void glutPositionWindow(int x, int y) {
     Window& w = current("glutPositionWindow");
     w.x = x;
     w.y = y;
-    if (w.cb.position)
-        w.cb.position(x, y);
+    if (w.cb.position) w.cb.position(x, y);
 }
 
 void glutShowWindow() {}
@@ -610,18 +589,23 @@ void glutHideWindow() {}
 void glutIconifyWindow() {}
 void glutPushWindow() {}
 void glutPopWindow() {}
-void glutFullScreen() { current("glutFullScreen").full_screen = true; } // the window keeps its size
-void glutLeaveFullScreen() { current("glutLeaveFullScreen").full_screen = false; }
+void glutFullScreen() {
+    current("glutFullScreen").full_screen = true;
+} // the window keeps its size
+void glutLeaveFullScreen() {
+    current("glutLeaveFullScreen").full_screen = false;
+}
 void glutFullScreenToggle() {
     Window& w = current("glutFullScreenToggle");
     w.full_screen = !w.full_screen;
 }
 
-void glutPostRedisplay() { current("glutPostRedisplay").redisplay = true; }
+void glutPostRedisplay() {
+    current("glutPostRedisplay").redisplay = true;
+}
 
 void glutPostWindowRedisplay(int id) {
-    if (Window* w = window(id))
-        w->redisplay = true;
+    if (Window* w = window(id)) w->redisplay = true;
 }
 
 void glutSwapBuffers() {
@@ -640,10 +624,16 @@ void glutWarpPointer(int x, int y) {
     st().pointer_y = y;
 }
 
-void glutSetCursor(int cursor) { current("glutSetCursor").cursor = cursor; }
+void glutSetCursor(int cursor) {
+    current("glutSetCursor").cursor = cursor;
+}
 
-void* glutGetWindowData() { return current("glutGetWindowData").user_data; }
-void glutSetWindowData(void* data) { current("glutSetWindowData").user_data = data; }
+void* glutGetWindowData() {
+    return current("glutGetWindowData").user_data;
+}
+void glutSetWindowData(void* data) {
+    current("glutSetWindowData").user_data = data;
+}
 
 // Overlays: none (glutLayerGet(GLUT_OVERLAY_POSSIBLE) is 0).
 void glutEstablishOverlay() {}
@@ -654,7 +644,8 @@ void glutPostWindowOverlayRedisplay(int) {}
 void glutShowOverlay() {}
 void glutHideOverlay() {}
 
-// ---- menus: accepted, never shown or fired -------------------------------------------------------------------------
+// ---- menus: accepted, never shown or fired
+// -------------------------------------------------------------------------
 
 int glutCreateMenu(void (*callback)(int)) {
     State& s = st();
@@ -665,14 +656,14 @@ int glutCreateMenu(void (*callback)(int)) {
 
 void glutDestroyMenu(int menu) {
     State& s = st();
-    if (s.current_menu == menu)
-        s.current_menu = 0;
+    if (s.current_menu == menu) s.current_menu = 0;
 }
 
-int glutGetMenu() { return st().current_menu; }
+int glutGetMenu() {
+    return st().current_menu;
+}
 void glutSetMenu(int menu) {
-    if (menu >= 1 && menu <= static_cast<int>(st().menus.size()))
-        st().current_menu = menu;
+    if (menu >= 1 && menu <= static_cast<int>(st().menus.size())) st().current_menu = menu;
 }
 
 static Menu* current_menu() {
@@ -681,39 +672,41 @@ static Menu* current_menu() {
 }
 
 void glutAddMenuEntry(const char*, int) {
-    if (Menu* m = current_menu())
-        ++m->items;
+    if (Menu* m = current_menu()) ++m->items;
 }
 void glutAddSubMenu(const char*, int) {
-    if (Menu* m = current_menu())
-        ++m->items;
+    if (Menu* m = current_menu()) ++m->items;
 }
 void glutChangeToMenuEntry(int, const char*, int) {}
 void glutChangeToSubMenu(int, const char*, int) {}
 void glutRemoveMenuItem(int) {
-    if (Menu* m = current_menu(); m != nullptr && m->items > 0)
-        --m->items;
+    if (Menu* m = current_menu(); m != nullptr && m->items > 0) --m->items;
 }
 void glutAttachMenu(int) {}
 void glutDetachMenu(int) {}
 void glutSetMenuFont(int, void*) {}
-void* glutGetMenuData() { return current_menu() != nullptr ? current_menu()->user_data : nullptr; }
+void* glutGetMenuData() {
+    return current_menu() != nullptr ? current_menu()->user_data : nullptr;
+}
 void glutSetMenuData(void* data) {
-    if (Menu* m = current_menu())
-        m->user_data = data;
+    if (Menu* m = current_menu()) m->user_data = data;
 }
 
-// ---- callbacks -----------------------------------------------------------------------------------------------------
+// ---- callbacks
+// -----------------------------------------------------------------------------------------------------
 
 void glutTimerFunc(unsigned int time, void (*callback)(int), int value) {
-    if (callback != nullptr)
-        add_timer(time, callback, value);
+    if (callback != nullptr) add_timer(time, callback, value);
 }
 
-void glutIdleFunc(void (*callback)()) { st().idle = callback; }
+void glutIdleFunc(void (*callback)()) {
+    st().idle = callback;
+}
 
-#define FFGLUT_WINDOW_CALLBACK(api, member)                                                                            \
-    void api(decltype(Callbacks::member) callback) { current(#api).cb.member = callback; }
+#define FFGLUT_WINDOW_CALLBACK(api, member)                                                                  \
+    void api(decltype(Callbacks::member) callback) {                                                         \
+        current(#api).cb.member = callback;                                                                  \
+    }
 
 FFGLUT_WINDOW_CALLBACK(glutDisplayFunc, display)
 FFGLUT_WINDOW_CALLBACK(glutReshapeFunc, reshape)
@@ -754,7 +747,8 @@ void glutInitContextFunc(void (*)()) {}
 void glutAppStatusFunc(void (*)(int)) {}
 void glutForceJoystickFunc() {}
 
-// ---- queries -------------------------------------------------------------------------------------------------------
+// ---- queries
+// -------------------------------------------------------------------------------------------------------
 
 int glutGet(GLenum query) {
     State& s = st();
@@ -801,8 +795,7 @@ int glutGet(GLenum query) {
     default:
         break;
     }
-    if (w == nullptr)
-        return 0;
+    if (w == nullptr) return 0;
     switch (query) {
     case GLUT_WINDOW_X:
         return w->x;
@@ -858,32 +851,32 @@ int glutDeviceGet(GLenum query) {
     }
 }
 
-int glutGetModifiers() { return st().modifiers; }
-int glutLayerGet(GLenum query) { return query == GLUT_NORMAL_DAMAGED ? 0 : 0; }
+int glutGetModifiers() {
+    return st().modifiers;
+}
+int glutLayerGet(GLenum query) {
+    return query == GLUT_NORMAL_DAMAGED ? 0 : 0;
+}
 
 int glutExtensionSupported(const char* extension) {
-    if (extension == nullptr || *extension == '\0' || std::strchr(extension, ' ') != nullptr)
-        return 0;
+    if (extension == nullptr || *extension == '\0' || std::strchr(extension, ' ') != nullptr) return 0;
     const char* all = reinterpret_cast<const char*>(glGetString(GL_EXTENSIONS));
-    if (all == nullptr)
-        return 0;
+    if (all == nullptr) return 0;
     const size_t n = std::strlen(extension);
     for (const char* p = all; (p = std::strstr(p, extension)) != nullptr; p += n)
-        if ((p == all || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0'))
-            return 1;
+        if ((p == all || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return 1;
     return 0;
 }
 
 void glutReportErrors() {
     for (GLenum e; (e = glGetError()) != GL_NO_ERROR;)
-        std::fprintf(stderr, "ffconform glut: GL error: %s\n", reinterpret_cast<const char*>(gluErrorString(e)));
+        std::fprintf(stderr, "ffconform: glut: GL error: %s\n",
+                     reinterpret_cast<const char*>(gluErrorString(e)));
 }
 
 GLUTproc glutGetProcAddress(const char* name) {
-    if (name == nullptr)
-        return nullptr;
-    if (std::strncmp(name, "glut", 4) == 0)
-        return reinterpret_cast<GLUTproc>(dlsym(RTLD_DEFAULT, name));
+    if (name == nullptr) return nullptr;
+    if (std::strncmp(name, "glut", 4) == 0) return reinterpret_cast<GLUTproc>(dlsym(RTLD_DEFAULT, name));
     return reinterpret_cast<GLUTproc>(OSMesaGetProcAddress(name));
 }
 
@@ -899,30 +892,41 @@ void glutSetOption(GLenum option, int value) {
 }
 
 int* glutGetModeValues(GLenum, int* size) {
-    if (size != nullptr)
-        *size = 0;
+    if (size != nullptr) *size = 0;
     return nullptr;
 }
 
-void glutIgnoreKeyRepeat(int ignore) { st().ignore_key_repeat = ignore != 0; }
+void glutIgnoreKeyRepeat(int ignore) {
+    st().ignore_key_repeat = ignore != 0;
+}
 void glutSetKeyRepeat(int) {}
 
-// ---- colour maps, game mode, video resizing: an RGBA window only, no display ----------------------------------------
+// ---- colour maps, game mode, video resizing: an RGBA window only, no display
+// ----------------------------------------
 
 void glutSetColor(int, GLfloat, GLfloat, GLfloat) {}
-GLfloat glutGetColor(int, int) { return -1.0f; }
+GLfloat glutGetColor(int, int) {
+    return -1.0f;
+}
 void glutCopyColormap(int) {}
 void glutGameModeString(const char*) {}
-int glutEnterGameMode() { return 0; }
+int glutEnterGameMode() {
+    return 0;
+}
 void glutLeaveGameMode() {}
-int glutGameModeGet(GLenum) { return 0; }
-int glutVideoResizeGet(GLenum) { return 0; }
+int glutGameModeGet(GLenum) {
+    return 0;
+}
+int glutVideoResizeGet(GLenum) {
+    return 0;
+}
 void glutSetupVideoResizing() {}
 void glutStopVideoResizing() {}
 void glutVideoResize(int, int, int, int) {}
 void glutVideoPan(int, int, int, int) {}
 
-// ---- the main loop -------------------------------------------------------------------------------------------------
+// ---- the main loop
+// -------------------------------------------------------------------------------------------------
 
 void glutMainLoopEvent() {
     State& s = st();
@@ -938,10 +942,8 @@ void glutMainLoop() {
     while (!s.leave) {
         one_pass();
         exit_if_done();
-        if (s.leave)
-            break;
-        if (!any_window_alive() || !work_left())
-            std::exit(0); // nothing could ever draw again
+        if (s.leave) break;
+        if (!any_window_alive() || !work_left()) std::exit(0); // nothing could ever draw again
         // Nothing to do before the next timer: jump the virtual clock there, as a real loop would sleep.
         bool busy = s.idle != nullptr || s.next_event < s.events.size();
         for (const Window& w : s.windows)
@@ -952,13 +954,16 @@ void glutMainLoop() {
         }
     }
     s.in_loop = false;
-    if (s.action_on_close == GLUT_ACTION_EXIT)
-        std::exit(0);
+    if (s.action_on_close == GLUT_ACTION_EXIT) std::exit(0);
 }
 
-void glutLeaveMainLoop() { st().leave = true; }
+void glutLeaveMainLoop() {
+    st().leave = true;
+}
 
-void glutExit() { st().leave = true; }
+void glutExit() {
+    st().leave = true;
+}
 
 } // extern "C"
 
@@ -967,12 +972,22 @@ extern "C" {
 void glutSetVertexAttribCoord3(GLint) {}
 void glutSetVertexAttribNormal(GLint) {}
 void glutSetVertexAttribTexCoord2(GLint) {}
-int glutJoystickGetNumAxes(int) { return 0; }
-int glutJoystickGetNumButtons(int) { return 0; }
-int glutJoystickNotWorking(int) { return 1; }
-float glutJoystickGetDeadBand(int, int) { return 0.0f; }
+int glutJoystickGetNumAxes(int) {
+    return 0;
+}
+int glutJoystickGetNumButtons(int) {
+    return 0;
+}
+int glutJoystickNotWorking(int) {
+    return 1;
+}
+float glutJoystickGetDeadBand(int, int) {
+    return 0.0f;
+}
 void glutJoystickSetDeadBand(int, int, float) {}
-float glutJoystickGetSaturation(int, int) { return 0.0f; }
+float glutJoystickGetSaturation(int, int) {
+    return 0.0f;
+}
 void glutJoystickSetSaturation(int, int, float) {}
 void glutJoystickSetMinRange(int, float*) {}
 void glutJoystickSetMaxRange(int, float*) {}

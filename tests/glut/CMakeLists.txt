@@ -26,6 +26,8 @@ ffconform_glut_test("scripted events reach the callbacks before the frames they 
 ffconform_glut_test("glutInit takes the X options out and glutGet answers from the display mode" get)
 ffconform_glut_test("every shape draws inside its bounds with normals facing the viewer" shapes
   ENVIRONMENT "FFCONFORM_GLUT_FRAMES=100")
+ffconform_glut_test("each window draws in its own context and a scripted close destroys the current one" windows
+  ENVIRONMENT "FFCONFORM_GLUT_FRAMES=3;FFCONFORM_GLUT_EVENTS=${CMAKE_CURRENT_SOURCE_DIR}/close_events.txt")
 ffconform_glut_test("a bitmap glyph lights its pattern inside its cell and advances its width" text)
 
 # A mistake in the event file: the line and column named, exit status 2, before any window is made.
