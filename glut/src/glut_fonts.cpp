@@ -72,6 +72,21 @@ int bar_row(int bit, int rows) {
     return 1 + bit * (rows - 2) / 7;
 }
 
+// The widest line of `string` ('\n' separates lines), in the unit `width` gives a character.
+template <typename Width>
+auto longest_line(const unsigned char* string, Width width) {
+    decltype(width(0)) longest{}, line{};
+    for (const unsigned char* p = string; p != nullptr && *p != '\0'; ++p) {
+        if (*p == '\n') {
+            line = {};
+            continue;
+        }
+        line += width(*p);
+        if (line > longest) longest = line;
+    }
+    return longest;
+}
+
 } // namespace
 
 void bitmap_character(void* font, int c) {
@@ -158,16 +173,7 @@ int glutBitmapHeight(void* font) {
 }
 
 int glutBitmapLength(void* font, const unsigned char* string) {
-    int longest = 0, line = 0;
-    for (const unsigned char* p = string; p != nullptr && *p != '\0'; ++p) {
-        if (*p == '\n') {
-            line = 0;
-            continue;
-        }
-        line += bitmap_width(font, *p);
-        if (line > longest) longest = line;
-    }
-    return longest;
+    return longest_line(string, [font](int c) { return bitmap_width(font, c); });
 }
 
 // GLUT's glutBitmapString: '\n' goes back to the line's first raster x and one line height down.
@@ -201,16 +207,7 @@ GLfloat glutStrokeHeight(void* font) {
 }
 
 GLfloat glutStrokeLengthf(void* font, const unsigned char* string) {
-    float longest = 0.0f, line = 0.0f;
-    for (const unsigned char* p = string; p != nullptr && *p != '\0'; ++p) {
-        if (*p == '\n') {
-            line = 0.0f;
-            continue;
-        }
-        line += stroke_width(font, *p);
-        if (line > longest) longest = line;
-    }
-    return longest;
+    return longest_line(string, [font](int c) { return stroke_width(font, c); });
 }
 
 int glutStrokeLength(void* font, const unsigned char* string) {

@@ -854,8 +854,9 @@ int glutDeviceGet(GLenum query) {
 int glutGetModifiers() {
     return st().modifiers;
 }
-int glutLayerGet(GLenum query) {
-    return query == GLUT_NORMAL_DAMAGED ? 0 : 0;
+// No overlay is possible, none in use, nothing damaged.
+int glutLayerGet(GLenum) {
+    return 0;
 }
 
 int glutExtensionSupported(const char* extension) {
