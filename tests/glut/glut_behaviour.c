@@ -319,6 +319,14 @@ static void shapes_display(void) {
     if (s->solid) /* faces the light, normals out: the centre is lit well above black */
         check(centre > 100, "%s: the centre's red is %d, expected > 100 (normals facing the viewer)", s->name,
               centre);
+    if (s->draw ==
+        d_sphere) { /* smooth normals: 14 px from the centre of a 16 px radius, N.L is about 0.48 */
+        int rim = px[((side / 2) * side + side / 2 + 14) * 4];
+        check(rim > 60 && rim < centre - 60,
+              "glutSolidSphere: red %d near the rim, %d at the centre; expected a "
+              "smooth fall (normals per vertex)",
+              rim, centre);
+    }
     ++displays;
     glutSwapBuffers();
     if (++shape_index < shape_count) glutPostRedisplay();
@@ -326,8 +334,6 @@ static void shapes_display(void) {
 static void shapes_final(void) {
     check(shape_index == shape_count, "shapes drawn: %d of %d", shape_index, shape_count);
 }
-
-/* ---- sphere shading: smooth normals make the centre brighter than a point near the rim ---- */
 
 /* ---- text: a bitmap glyph draws inside its cell, advances by its width; a stroke glyph advances ---- */
 static void text_display(void) {
@@ -380,14 +386,17 @@ static void w_display(void) {
     GLint viewport[4];
     glGetIntegerv(GL_VIEWPORT, viewport);
     int want_w = id == 1 ? 40 : 32, want_h = id == 1 ? 30 : 24;
-    if (id < 1 || id > 2 || viewport[2] != want_w || viewport[3] != want_h || glutGet(GLUT_WINDOW_WIDTH) != want_w)
+    if (id < 1 || id > 2 || viewport[2] != want_w || viewport[3] != want_h ||
+        glutGet(GLUT_WINDOW_WIDTH) != want_w)
         ++w_wrong;
     else
         ++w_displays[id];
     glutSwapBuffers();
     glutPostRedisplay();
 }
-static void w_close(void) { ++w_closes; }
+static void w_close(void) {
+    ++w_closes;
+}
 static void windows_final(void) {
     check(w_wrong == 0, "%d displays saw another window's id, viewport or size", w_wrong);
     check(w_displays[1] == 2 && w_displays[2] == 1, "displays: window 1 %d, window 2 %d; expected 2 and 1",
@@ -404,8 +413,8 @@ static void window_for(unsigned mode, int w, int h, void (*display)(void)) {
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        fprintf(stderr,
-                "usage: glut_behaviour frames|idle-less|clock|timers|events|get|shapes|text|windows|events-error\n");
+        fprintf(stderr, "usage: glut_behaviour "
+                        "frames|idle-less|clock|timers|events|get|shapes|text|windows|events-error\n");
         return 2;
     }
     scenario = argv[1];
@@ -468,7 +477,8 @@ int main(int argc, char** argv) {
             window_for(GLUT_RGB | GLUT_DOUBLE, 40, 30, w_display);
             window_for(GLUT_RGB | GLUT_DOUBLE, 32, 24, w_display);
             glutCloseFunc(w_close);
-            check(glutGetWindow() == 2, "the current window is %d after the second glutCreateWindow", glutGetWindow());
+            check(glutGetWindow() == 2, "the current window is %d after the second glutCreateWindow",
+                  glutGetWindow());
             final_checks = windows_final;
         } else if (strcmp(scenario, "text") == 0) {
             window_for(GLUT_RGB | GLUT_DOUBLE, side, side, text_display);
