@@ -590,3 +590,5 @@ endforeach()
 
 # Issue 18, the headless GLUT (glut/): its behaviour, scenario by scenario (label glut).
 add_subdirectory(glut)
+# Issue 18, ffconform exec (label exec): needs the capture layer (capture/).
+add_subdirectory(exec)
