@@ -100,6 +100,7 @@ add_subdirectory(compare)
 add_subdirectory(reference)
 add_subdirectory(evaluate)
 add_subdirectory(app)
+add_subdirectory(capture)
 
 if(FFCONFORM_BUILD_TESTS)
   enable_testing()

@@ -2,6 +2,7 @@
 #   bin/ffconform
 #   lib/ffconform/libOSMesa.so.8          the drop-in shim, private: never on the loader's path
 #   lib/ffconform/ffconform-worker        the worker processes' program
+#   lib/ffconform/libffconform_capture.so the capture layer exec preloads (docs/capture.md)
 #   share/ffconform/suites/               the built-in suites
 #   lib/cmake/ffconform/                  find_package(ffconform CONFIG): ffconform::ffconform, ffconform_add_suite
 #   share/doc/ffconform/                  README.md, CHANGELOG.md, docs/*.md, scenes/README.md
@@ -15,6 +16,8 @@ install(TARGETS ffconform-worker RUNTIME DESTINATION "${FFCONFORM_INSTALL_PRIVAT
 install(TARGETS ffshim_osmesa LIBRARY DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}" NAMELINK_SKIP)
 # The image codec module, which the binary opens from the same folder when it reads or writes an image file.
 install(TARGETS ffconform_images LIBRARY DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
+# The capture layer `ffconform exec` preloads into a program (docs/capture.md), beside the drop-in.
+install(TARGETS ffconform_capture LIBRARY DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/scenes/suites/" DESTINATION "${FFCONFORM_INSTALL_SUITESDIR}")
 
 install(EXPORT ffconformTargets NAMESPACE ffconform:: DESTINATION "${FFCONFORM_INSTALL_CMAKEDIR}")

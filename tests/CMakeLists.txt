@@ -587,3 +587,6 @@ foreach(t IN ITEMS test_shim_blend test_shim_blend_softpipe)
   add_dependencies(${t} ffshim_osmesa)
   catch_discover_tests(${t} TEST_PREFIX "${t}: " PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS release-only)
 endforeach()
+
+# ---- The capture layer (issue 18; docs/capture.md) ------------------------------------------------------------
+add_subdirectory(capture)

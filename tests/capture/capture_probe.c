@@ -1,0 +1,268 @@
+/* A program of tests/capture: draws with OSMesa as a real program would, and dumps what its own
+   glReadPixels(GL_RGBA, GL_UNSIGNED_BYTE) reads before each frame ends (readpixels-TAG.rgba in the current folder),
+   so the test can hold the capture layer's frames against it. Usage: capture_probe MODE (see main). */
+#include <GL/osmesa.h>
+
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void die(const char* what) {
+    fprintf(stderr, "capture_probe: %s\n", what);
+    exit(2);
+}
+
+/* The frame as the program sees it: RGBA8, bottom row first. */
+static void dump(const char* tag, int width, int height) {
+    char path[64];
+    unsigned char* pixels = malloc((size_t)width * height * 4);
+    FILE* f;
+    snprintf(path, sizeof path, "readpixels-%s.rgba", tag);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+    f = fopen(path, "wb");
+    if (f == NULL || fwrite(pixels, 4, (size_t)width * height, f) != (size_t)width * height) die("cannot write a dump");
+    fclose(f);
+    free(pixels);
+}
+
+static OSMesaContext context(GLenum format) {
+    OSMesaContext ctx = OSMesaCreateContextExt(format, 24, 8, 0, NULL);
+    if (ctx == NULL) die("OSMesaCreateContextExt failed");
+    return ctx;
+}
+
+static void bind(OSMesaContext ctx, void* buffer, GLenum type, int width, int height) {
+    if (!OSMesaMakeCurrent(ctx, buffer, type, width, height)) die("OSMesaMakeCurrent failed");
+}
+
+/* A lit triangle over a cleared background, with names the call stream holds (glVertex3f, glNormal3f) and two it
+   does not (glColor3f, glVertex2i). */
+static void draw_lit(float r, float g, float b) {
+    static const GLfloat light[] = {0.2f, 0.3f, 1.0f, 0.0f};
+    glClearColor(r, g, b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_LIGHTING);
+    glEnable(GL_LIGHT0);
+    glLightfv(GL_LIGHT0, GL_POSITION, light);
+    glEnable(GL_COLOR_MATERIAL);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glOrtho(0, 10, 0, 10, -1, 1);
+    glBegin(GL_TRIANGLES);
+    glColor3f(0.9f, 0.6f, 0.3f);
+    glNormal3f(0.0f, 0.0f, 1.0f);
+    glVertex2i(1, 1);
+    glNormal3f(0.6f, 0.0f, 0.8f);
+    glVertex2i(9, 2);
+    glNormal3f(0.0f, 0.6f, 0.8f);
+    glVertex3f(4.0f, 9.0f, 0.0f);
+    glEnd();
+    glDisable(GL_LIGHTING);
+}
+
+/* A smooth triangle of every colour and alpha in between, for the buffer-format conversions. */
+static void draw_gradient(void) {
+    glClearColor(0.1f, 0.2f, 0.3f, 0.4f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glOrtho(0, 1, 0, 1, -1, 1);
+    glShadeModel(GL_SMOOTH);
+    glBegin(GL_TRIANGLES);
+    glColor4f(1.0f, 0.0f, 0.0f, 0.0f);
+    glVertex3f(-0.1f, -0.1f, 0.0f);
+    glColor4f(0.0f, 1.0f, 0.0f, 1.0f);
+    glVertex3f(1.2f, 0.0f, 0.0f);
+    glColor4f(0.0f, 0.0f, 1.0f, 0.5f);
+    glVertex3f(0.3f, 1.1f, 0.0f);
+    glEnd();
+}
+
+struct thread_job {
+    OSMesaContext ctx;
+    int size;
+    float grey;
+    const char* tag;
+};
+
+static void* thread_main(void* arg) {
+    struct thread_job* job = arg;
+    void* buffer = calloc((size_t)job->size * job->size, 4);
+    bind(job->ctx, buffer, GL_UNSIGNED_BYTE, job->size, job->size);
+    draw_lit(job->grey, job->grey, job->grey);
+    dump(job->tag, job->size, job->size);
+    glFinish();
+    OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
+    return buffer; /* freed by main, after its context is destroyed */
+}
+
+int main(int argc, char** argv) {
+    const char* mode = argc > 1 ? argv[1] : "";
+    if (strcmp(mode, "basic") == 0) {
+        /* One frame at glFinish; the second glFinish and the queries after it draw nothing: no second frame. */
+        static unsigned char buffer[40 * 30 * 4];
+        OSMesaContext ctx = context(OSMESA_RGBA);
+        GLint viewport[4];
+        bind(ctx, buffer, GL_UNSIGNED_BYTE, 40, 30);
+        draw_lit(0.2f, 0.1f, 0.4f);
+        dump("1", 40, 30);
+        glFinish();
+        glFinish();
+        glGetIntegerv(GL_VIEWPORT, viewport);
+        (void)glGetError();
+        glFinish();
+        return 0; /* not destroyed: the exit finds nothing new to save */
+    }
+    if (strcmp(mode, "exit") == 0) {
+        /* Drawn but never finished: the frame is saved at exit. */
+        static unsigned char buffer[20 * 20 * 4];
+        bind(context(OSMESA_RGBA), buffer, GL_UNSIGNED_BYTE, 20, 20);
+        draw_lit(0.5f, 0.5f, 0.0f);
+        dump("1", 20, 20);
+        return 0;
+    }
+    if (strcmp(mode, "switch") == 0) {
+        static unsigned char a1[32 * 32 * 4], b[16 * 16 * 4], a2[24 * 20 * 4], c[8 * 8 * 4];
+        OSMesaContext ca = context(OSMESA_RGBA), cb = context(OSMESA_RGBA), cc;
+        bind(ca, a1, GL_UNSIGNED_BYTE, 32, 32);
+        draw_lit(1.0f, 0.0f, 0.0f);
+        dump("A1", 32, 32);
+        bind(cb, b, GL_UNSIGNED_BYTE, 16, 16);  /* frame 1: switching away from A */
+        draw_lit(0.0f, 1.0f, 0.0f);
+        dump("B", 16, 16);
+        glFlush();                              /* frame 2 */
+        bind(ca, a1, GL_UNSIGNED_BYTE, 32, 32); /* B is clean: no frame */
+        bind(ca, a2, GL_UNSIGNED_BYTE, 24, 20); /* A is clean: no frame */
+        glClearColor(0.0f, 0.0f, 1.0f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        bind(ca, a2, GL_UNSIGNED_BYTE, 24, 20); /* the same context and buffer: no frame */
+        draw_lit(0.0f, 0.0f, 1.0f);
+        dump("A2", 24, 20);
+        OSMesaDestroyContext(ca);               /* frame 3: destroying the current context */
+        cc = context(OSMESA_RGBA);
+        bind(cc, c, GL_UNSIGNED_BYTE, 8, 8);
+        draw_lit(0.3f, 0.3f, 0.3f);
+        dump("C", 8, 8);
+        OSMesaDestroyContext(cb);
+        return 0;                               /* frame 4: C at exit */
+    }
+    if (strcmp(mode, "limit") == 0) {
+        /* Five frames; FFCONFORM_CAPTURE_FRAMES decides how many are saved. */
+        static unsigned char buffer[8 * 8 * 4];
+        int i;
+        bind(context(OSMESA_RGBA), buffer, GL_UNSIGNED_BYTE, 8, 8);
+        for (i = 0; i < 5; ++i) {
+            char tag[8];
+            glClearColor(0.2f * (float)i, 0.5f, 0.0f, 1.0f);
+            glClear(GL_COLOR_BUFFER_BIT);
+            snprintf(tag, sizeof tag, "%d", i + 1);
+            dump(tag, 8, 8);
+            glFinish();
+        }
+        return 0;
+    }
+    if (strcmp(mode, "none") == 0) return 0;
+    if (strcmp(mode, "threads") == 0) {
+        /* Two threads, each with its own context current; the contexts are made here, so their numbers are known. */
+        struct thread_job jobs[2];
+        pthread_t threads[2];
+        void* buffers[2];
+        int i;
+        jobs[0].ctx = context(OSMESA_RGBA);
+        jobs[0].size = 10;
+        jobs[0].grey = 0.25f;
+        jobs[0].tag = "T1";
+        jobs[1].ctx = context(OSMESA_RGBA);
+        jobs[1].size = 12;
+        jobs[1].grey = 0.75f;
+        jobs[1].tag = "T2";
+        for (i = 0; i < 2; ++i)
+            if (pthread_create(&threads[i], NULL, thread_main, &jobs[i]) != 0) die("pthread_create failed");
+        for (i = 0; i < 2; ++i) pthread_join(threads[i], &buffers[i]);
+        for (i = 0; i < 2; ++i) {
+            OSMesaDestroyContext(jobs[i].ctx);
+            free(buffers[i]);
+        }
+        return 0;
+    }
+    if (strcmp(mode, "procaddress") == 0) {
+        /* Every call through OSMesaGetProcAddress's pointers: the frame is seen only if they go through the layer. */
+        typedef void (*ClearColorFn)(GLfloat, GLfloat, GLfloat, GLfloat);
+        typedef void (*ClearFn)(GLbitfield);
+        typedef void (*BeginFn)(GLenum);
+        typedef void (*Vertex2iFn)(GLint, GLint);
+        typedef void (*VoidFn)(void);
+        typedef void (*OrthoFn)(GLdouble, GLdouble, GLdouble, GLdouble, GLdouble, GLdouble);
+        static unsigned char buffer[16 * 16 * 4];
+        ClearColorFn clear_color = (ClearColorFn)OSMesaGetProcAddress("glClearColor");
+        ClearFn clear = (ClearFn)OSMesaGetProcAddress("glClear");
+        BeginFn begin = (BeginFn)OSMesaGetProcAddress("glBegin");
+        Vertex2iFn vertex2i = (Vertex2iFn)OSMesaGetProcAddress("glVertex2i");
+        VoidFn end = (VoidFn)OSMesaGetProcAddress("glEnd");
+        VoidFn finish = (VoidFn)OSMesaGetProcAddress("glFinish");
+        OrthoFn ortho = (OrthoFn)OSMesaGetProcAddress("glOrtho");
+        if (!clear_color || !clear || !begin || !vertex2i || !end || !finish || !ortho)
+            die("OSMesaGetProcAddress gave null");
+        bind(context(OSMESA_RGBA), buffer, GL_UNSIGNED_BYTE, 16, 16);
+        clear_color(0.0f, 0.5f, 0.5f, 1.0f);
+        clear(GL_COLOR_BUFFER_BIT);
+        ortho(0, 4, 0, 4, -1, 1);
+        begin(GL_TRIANGLES);
+        vertex2i(0, 0);
+        vertex2i(4, 0);
+        vertex2i(0, 4);
+        end();
+        dump("1", 16, 16);
+        finish();
+        return 0;
+    }
+    if (strcmp(mode, "formats") == 0) {
+        /* Every buffer format and type; prints "INDEX FORMAT TYPE saved|refused" per case, dumps the saved ones. */
+        static const struct {
+            GLenum format, type;
+            int pixel_bytes, row_length, y_up;
+            const char* name;
+        } cases[] = {
+            {OSMESA_RGBA, GL_UNSIGNED_BYTE, 4, 0, 1, "OSMESA_RGBA GL_UNSIGNED_BYTE"},
+            {OSMESA_BGRA, GL_UNSIGNED_BYTE, 4, 0, 1, "OSMESA_BGRA GL_UNSIGNED_BYTE"},
+            {OSMESA_ARGB, GL_UNSIGNED_BYTE, 4, 0, 1, "OSMESA_ARGB GL_UNSIGNED_BYTE"},
+            {OSMESA_RGB, GL_UNSIGNED_BYTE, 3, 0, 1, "OSMESA_RGB GL_UNSIGNED_BYTE"},
+            {OSMESA_BGR, GL_UNSIGNED_BYTE, 3, 0, 1, "OSMESA_BGR GL_UNSIGNED_BYTE"},
+            {OSMESA_RGB_565, GL_UNSIGNED_SHORT_5_6_5, 2, 0, 1, "OSMESA_RGB_565 GL_UNSIGNED_SHORT_5_6_5"},
+            {OSMESA_RGBA, GL_UNSIGNED_SHORT, 8, 0, 1, "OSMESA_RGBA GL_UNSIGNED_SHORT"},
+            {OSMESA_RGBA, GL_FLOAT, 16, 0, 1, "OSMESA_RGBA GL_FLOAT"},
+            {OSMESA_RGBA, GL_UNSIGNED_BYTE, 4, 0, 0, "OSMESA_RGBA GL_UNSIGNED_BYTE OSMESA_Y_UP=0"},
+            {OSMESA_RGBA, GL_UNSIGNED_BYTE, 4, 13, 1, "OSMESA_RGBA GL_UNSIGNED_BYTE OSMESA_ROW_LENGTH=13"},
+            {OSMESA_BGRA, GL_UNSIGNED_BYTE, 4, 13, 0, "OSMESA_BGRA GL_UNSIGNED_BYTE OSMESA_ROW_LENGTH=13 OSMESA_Y_UP=0"},
+            {OSMESA_RGBA, GL_FLOAT, 16, 0, 0, "OSMESA_RGBA GL_FLOAT OSMESA_Y_UP=0"},
+        };
+        const int width = 11, height = 7;
+        size_t i;
+        for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+            OSMesaContext ctx = OSMesaCreateContextExt(cases[i].format, 0, 0, 0, NULL);
+            int row = cases[i].row_length ? cases[i].row_length : width;
+            void* buffer = calloc((size_t)row * height, (size_t)cases[i].pixel_bytes);
+            char tag[16];
+            if (ctx == NULL || !OSMesaMakeCurrent(ctx, buffer, cases[i].type, width, height)) {
+                printf("%zu %s refused\n", i, cases[i].name);
+                if (ctx) OSMesaDestroyContext(ctx);
+                free(buffer);
+                continue;
+            }
+            if (cases[i].row_length) OSMesaPixelStore(OSMESA_ROW_LENGTH, cases[i].row_length);
+            OSMesaPixelStore(OSMESA_Y_UP, cases[i].y_up);
+            draw_gradient();
+            snprintf(tag, sizeof tag, "F%zu", i);
+            dump(tag, width, height);
+            glFinish();
+            printf("%zu %s saved\n", i, cases[i].name);
+            OSMesaDestroyContext(ctx);
+            free(buffer);
+        }
+        return 0;
+    }
+    fprintf(stderr, "capture_probe: unknown mode \"%s\"; give basic, exit, switch, limit, none, threads, procaddress or formats\n", mode);
+    return 2;
+}
