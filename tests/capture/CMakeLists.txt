@@ -7,6 +7,9 @@ target_link_libraries(capture_probe PRIVATE PkgConfig::OSMESA Threads::Threads)
 pkg_check_modules(GLVND_GL REQUIRED IMPORTED_TARGET gl)
 add_executable(capture_glvnd capture_glvnd.c)
 target_link_libraries(capture_glvnd PRIVATE PkgConfig::GLVND_GL PkgConfig::OSMESA)
+# Linked against no GL library: every name the layer exports lacks a next definition.
+add_executable(capture_nolib capture_nolib.c)
+target_link_libraries(capture_nolib PRIVATE ${CMAKE_DL_LIBS})
 add_dependencies(capture_probe ffconform_capture ffshim_osmesa)
 
 set(capture_backends "Mesa" "${OSMESA_LIBDIR}/libOSMesa.so.8" "the drop-in" "$<TARGET_FILE_DIR:ffshim_osmesa>/libOSMesa.so.8")
@@ -38,8 +41,14 @@ foreach(i RANGE 0 ${last} 2)
     endif()
     set(name "capture: ${sentence} (${backend})")
     add_test(NAME "${name}" COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/capture_test.py ${case}
-      --probe $<TARGET_FILE:capture_probe> --glvnd $<TARGET_FILE:capture_glvnd>
+      --probe $<TARGET_FILE:capture_probe> --glvnd $<TARGET_FILE:capture_glvnd> --nolib $<TARGET_FILE:capture_nolib>
       --layer $<TARGET_FILE:ffconform_capture> --osmesa ${library})
     set_tests_properties("${name}" PROPERTIES LABELS capture TIMEOUT 120)
   endforeach()
 endforeach()
+# Once, with no OSMesa library preloaded at all.
+set(name "capture: a name the next library lacks returns 0 and does not crash")
+add_test(NAME "${name}" COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/capture_test.py missing
+  --probe $<TARGET_FILE:capture_probe> --glvnd $<TARGET_FILE:capture_glvnd> --nolib $<TARGET_FILE:capture_nolib>
+  --layer $<TARGET_FILE:ffconform_capture> --osmesa none)
+set_tests_properties("${name}" PROPERTIES LABELS capture TIMEOUT 120)

@@ -2,7 +2,7 @@
 """tests/capture: runs a program of this folder with the capture layer preloaded ahead of an OSMesa library and
 checks what the layer wrote (docs/capture.md) against what the program itself read back with glReadPixels.
 
-usage: capture_test.py CASE --probe PROGRAM --glvnd PROGRAM --layer LIB --osmesa LIB
+usage: capture_test.py CASE --probe PROGRAM --glvnd PROGRAM --nolib PROGRAM --layer LIB --osmesa LIB
 Exit 0 when the case holds; 1 naming what did not."""
 import argparse
 import json
@@ -20,7 +20,7 @@ def check(condition, what):
     return condition
 
 
-def run(args, program_args, capture_dir, extra_env=None, layer=True):
+def run(args, program_args, capture_dir, extra_env=None, layer=True, osmesa=True):
     work = tempfile.mkdtemp(prefix="capture-run-")
     env = dict(os.environ)
     env.pop("FFCONFORM_CAPTURE_DIR", None)
@@ -29,7 +29,7 @@ def run(args, program_args, capture_dir, extra_env=None, layer=True):
         env["FFCONFORM_CAPTURE_DIR"] = capture_dir
     # As `ffconform exec` runs a program: the layer first, then the backend's libOSMesa.so.8 (alone: the same
     # program without the layer).
-    env["LD_PRELOAD"] = (args.layer + " " if layer else "") + args.osmesa
+    env["LD_PRELOAD"] = " ".join(([args.layer] if layer else []) + ([args.osmesa] if osmesa else []))
     env["LD_LIBRARY_PATH"] = os.path.dirname(args.osmesa) + ":" + env.get("LD_LIBRARY_PATH", "")
     # A sanitizer build's runtime is not the first library when anything is preloaded; it need not be.
     env["ASAN_OPTIONS"] = env.get("ASAN_OPTIONS", "") + ":verify_asan_link_order=0:detect_leaks=0"
@@ -216,6 +216,15 @@ def case_glvnd(args, out):
     expect_summary(out, 1, 1, 1)
 
 
+def case_missing(args, out):
+    proc, _ = run(args, [args.nolib], out, osmesa=False)
+    check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stdout} {proc.stderr}")
+    check(proc.stdout == "glGetError 0 OSMesaCreateContextExt null OSMesaGetProcAddress null\n",
+          f"stdout {proc.stdout!r}: a name with no next definition must return 0")
+    check(proc.stderr == "", f"stderr {proc.stderr!r}")
+    expect_summary(out, 0, 0, 0)
+
+
 CASES = {name[len("case_"):]: f for name, f in globals().items() if name.startswith("case_")}
 
 
@@ -224,6 +233,7 @@ def main():
     parser.add_argument("case", choices=sorted(CASES))
     parser.add_argument("--probe", required=True)
     parser.add_argument("--glvnd", required=True)
+    parser.add_argument("--nolib", required=True)
     parser.add_argument("--layer", required=True)
     parser.add_argument("--osmesa", required=True)
     args = parser.parse_args()
