@@ -52,3 +52,9 @@ add_test(NAME "${name}" COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR
   --probe $<TARGET_FILE:capture_probe> --glvnd $<TARGET_FILE:capture_glvnd> --nolib $<TARGET_FILE:capture_nolib>
   --layer $<TARGET_FILE:ffconform_capture> --osmesa none)
 set_tests_properties("${name}" PROPERTIES LABELS capture TIMEOUT 120)
+# The formats again on softpipe, whose readback is its own code.
+set(name "capture: every buffer format softpipe renders reads back as its own glReadPixels reads it (Mesa)")
+add_test(NAME "${name}" COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/capture_test.py formats
+  --probe $<TARGET_FILE:capture_probe> --glvnd $<TARGET_FILE:capture_glvnd> --nolib $<TARGET_FILE:capture_nolib>
+  --layer $<TARGET_FILE:ffconform_capture> --osmesa ${OSMESA_LIBDIR}/libOSMesa.so.8)
+set_tests_properties("${name}" PROPERTIES LABELS capture TIMEOUT 120 ENVIRONMENT GALLIUM_DRIVER=softpipe)
