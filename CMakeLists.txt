@@ -102,6 +102,7 @@ add_subdirectory(evaluate)
 add_subdirectory(app)
 add_subdirectory(glut)
 add_subdirectory(examples)
+add_subdirectory(capture)
 
 if(FFCONFORM_BUILD_TESTS)
   enable_testing()

@@ -3,6 +3,7 @@
 #   lib/ffconform/libOSMesa.so.8          the drop-in shim, private: never on the loader's path
 #   lib/ffconform/ffconform-worker        the worker processes' program
 #   lib/ffconform/glut/libglut.so.3.12    the headless GLUT (and libglut.so.3), private as the shim is
+#   lib/ffconform/libffconform_capture.so the capture layer exec preloads (docs/capture.md)
 #   share/ffconform/suites/               the built-in suites
 #   lib/cmake/ffconform/                  find_package(ffconform CONFIG): ffconform::ffconform, ffconform_add_suite
 #   share/doc/ffconform/                  README.md, CHANGELOG.md, docs/*.md, scenes/README.md
@@ -21,6 +22,8 @@ install(FILES "${PROJECT_BINARY_DIR}/${FFCONFORM_INSTALL_PRIVATE_LIBDIR}/glut/li
   DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}/glut")
 # The image codec module, which the binary opens from the same folder when it reads or writes an image file.
 install(TARGETS ffconform_images LIBRARY DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
+# The capture layer `ffconform exec` preloads into a program (docs/capture.md), beside the drop-in.
+install(TARGETS ffconform_capture LIBRARY DESTINATION "${FFCONFORM_INSTALL_PRIVATE_LIBDIR}")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/scenes/suites/" DESTINATION "${FFCONFORM_INSTALL_SUITESDIR}")
 
 install(EXPORT ffconformTargets NAMESPACE ffconform:: DESTINATION "${FFCONFORM_INSTALL_CMAKEDIR}")

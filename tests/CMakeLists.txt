@@ -592,3 +592,5 @@ endforeach()
 add_subdirectory(glut)
 # Issue 18, ffconform exec (label exec): needs the capture layer (capture/).
 add_subdirectory(exec)
+# ---- The capture layer (issue 18; docs/capture.md) ------------------------------------------------------------
+add_subdirectory(capture)

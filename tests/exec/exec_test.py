@@ -35,7 +35,7 @@ def main():
     program = [a for a in rest if not a.startswith("--exec-opt=") and not a.startswith("--expect-frames=")]
     with tempfile.TemporaryDirectory() as work:
         out = os.path.join(work, "out")
-        env = dict(os.environ, XDG_CACHE_HOME=os.path.join(work, "cache"))
+        env = dict(os.environ)
         test = {"differ": "shim:spec"}.get(scenario, "shim:llvmpipe")
         chosen = [] if any(o.startswith("--test") for o in opts) else ["--test", test]
         command = [ffconform, "exec", "--out", out, *chosen, "-q", *opts, "--", *program]
@@ -67,8 +67,8 @@ def main():
                 fail("no frame was compared")
             for i in frame_ids:
                 c = cases[i]
-                if c["status"] != "pass" or c["metrics"]["pixels_differing"] != 0:
-                    fail(f"{i}: {c['status']}, {c['metrics']['pixels_differing']} px differ; expected identical")
+                if c["status"] != "pass" or c["pixels_differing"] != 0:
+                    fail(f"{i}: {c['status']}, {c['pixels_differing']} px differ; expected identical")
             for side in ("ref", "test"):
                 if e[side]["exit_status"] != 0 or e[side]["frames_saved"] != len(frame_ids):
                     fail(f"{side}: exit {e[side]['exit_status']}, {e[side]['frames_saved']} frames saved")
@@ -76,7 +76,7 @@ def main():
             if done.returncode != 1:
                 fail(f"exit {done.returncode}, expected 1: a frame differs")
             failing = [i for i in frame_ids if cases[i]["status"] == "fail"]
-            if not failing or cases[failing[0]]["metrics"]["pixels_differing"] == 0:
+            if not failing or cases[failing[0]]["pixels_differing"] == 0:
                 fail("no frame fails with differing pixels")
             if not cases[failing[0]]["images"].get("diff"):
                 fail("the failing frame has no diff image")
