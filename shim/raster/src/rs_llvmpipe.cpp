@@ -368,15 +368,10 @@ bool extra_steps(const DrawContext& dc, const Triangle& t) {
     else rasterize_fma_steps<false>(dc, t);
 }
 
-// Fused through libm's fmaf, where the CPU lacks FMA.
-void rasterize_fused_libm(const DrawContext& dc, const Triangle& t) {
-    if (extra_steps(dc, t)) rasterize<true, 0, true>(dc, t);
-    else rasterize<true, 0, false>(dc, t);
-}
-void rasterize_unfused(const DrawContext& dc, const Triangle& t) {
-    if (extra_steps(dc, t)) rasterize<false, 1, true>(dc, t);
-    else rasterize<false, 1, false>(dc, t);
-}
+// Fused through libm's fmaf, where the CPU lacks FMA, and unfused: compiled once each, with the steps tested per
+// span (two copies each would triple this file's compile time for paths that run only without FMA or AVX2).
+void rasterize_fused_libm(const DrawContext& dc, const Triangle& t) { rasterize<true, 0, true>(dc, t); }
+void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<false, 1, true>(dc, t); }
 
 } // namespace
 
