@@ -206,9 +206,12 @@ template <bool Fused, int Simd, bool Extra>
             out.b = out.b + t.flat[1].b;
         }
         // One colour for the span (flat shading, or an unlit uniform colour): converted to unorm8 once, unless fog
-        // changes it per fragment below.
+        // changes it per fragment below. Into rgba8 without issue 17's steps only the unorm8 planes are read (the
+        // float planes are for float buffers, fog and the alpha test).
+        const bool floats = !ops.rgba8 || Extra;
         for (int ch = 0; ch < 4; ++ch) {
-            for (int j = 0; j < n; ++j) col[ch][j] = out[ch];
+            if (floats)
+                for (int j = 0; j < n; ++j) col[ch][j] = out[ch];
             if (ops.rgba8 && !fog) std::memset(u8[ch], unorm8_llvmpipe(out[ch]), static_cast<std::size_t>(n));
         }
         converted = !fog;
