@@ -212,7 +212,7 @@ template <bool Fused, int Simd, bool Extra>
         for (int ch = 0; ch < 4; ++ch) {
             if (floats)
                 for (int j = 0; j < n; ++j) col[ch][j] = out[ch];
-            if (ops.rgba8 && !fog) std::memset(u8[ch], unorm8_llvmpipe(out[ch]), static_cast<std::size_t>(n));
+            if (ops.rgba8 && !fog) std::memset(u8[ch], unorm8_llvmpipe(out[ch]), kChunk); // whole plane: two stores
         }
         converted = !fog;
     } else if (!converted) {
