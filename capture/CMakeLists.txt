@@ -2,16 +2,19 @@
 # every OSMesa* and gl* name of Mesa's exports and saves the program's frames. Beside the drop-in, as installed.
 enable_language(ASM)
 
-# The names the layer wraps in C++ (src/capture.cpp); every other name of the list is a generated trampoline.
+# The names the layer wraps in C++ (src/capture.cpp, and the recorded calls of src/traced_calls.h); every other name
+# of the list is a generated trampoline.
 set(FFCAP_WRAPPED OSMesaCreateContext OSMesaCreateContextExt OSMesaCreateContextAttribs OSMesaMakeCurrent
   OSMesaDestroyContext OSMesaPixelStore OSMesaGetProcAddress glFinish glFlush)
 set(FFCAP_EXPORTS ${PROJECT_SOURCE_DIR}/shim/api/mesa_exports.txt)
 set(FFCAP_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_command(OUTPUT ${FFCAP_GENERATED}/trampolines.S ${FFCAP_GENERATED}/capture_names.h
   COMMAND ${CMAKE_COMMAND} -DLIST=${FFCAP_EXPORTS} "-DWRAPPED=${FFCAP_WRAPPED}"
+          -DTRACED=${CMAKE_CURRENT_SOURCE_DIR}/src/traced_calls.h
           -DOUT_ASM=${FFCAP_GENERATED}/trampolines.S -DOUT_H=${FFCAP_GENERATED}/capture_names.h
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/make_trampolines.cmake
   DEPENDS ${FFCAP_EXPORTS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/make_trampolines.cmake
+          ${CMAKE_CURRENT_SOURCE_DIR}/src/traced_calls.h
   COMMENT "Generating the capture layer's trampolines of Mesa's exports" VERBATIM)
 
 add_library(ffconform_capture SHARED src/capture.cpp src/pixels.cpp ${FFCAP_GENERATED}/trampolines.S

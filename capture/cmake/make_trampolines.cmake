@@ -7,12 +7,22 @@
 #            names (ffcap_names, sorted as LIST is) and the trampolines' own addresses (ffcap_self, null for a
 #            wrapped name) for OSMesaGetProcAddress.
 #   OUT_H:   the count and each wrapped name's index, for the C++ side (capture/src/trampolines.h).
-#   cmake -DLIST=<mesa_exports.txt> -DWRAPPED=<a;b;...> -DOUT_ASM=<trampolines.S> -DOUT_H=<names.h> -P make_trampolines.cmake
+#   cmake -DLIST=<mesa_exports.txt> -DWRAPPED=<a;b;...> [-DTRACED=<traced_calls.h>] -DOUT_ASM=<trampolines.S> -DOUT_H=<names.h> -P make_trampolines.cmake
 cmake_minimum_required(VERSION 3.25)
 file(STRINGS "${LIST}" names REGEX "^(gl|OSMesa)[A-Za-z0-9_]+$")
 list(LENGTH names count)
 if(count EQUAL 0)
   message(FATAL_ERROR "${LIST}: no gl* or OSMesa* names; regenerate it with scripts/mesa-exports")
+endif()
+# The recorded calls' wrappers (capture/src/traced_calls.h, one FFCAP_TRACE(name, ...) per line) are wrapped too.
+if(DEFINED TRACED)
+  # Matched in the whole text: its lines end in the macro's backslashes, which would escape a list's separators.
+  file(READ "${TRACED}" traced_text)
+  string(REGEX MATCHALL "\nFFCAP_TRACE\\(gl[A-Za-z0-9_]+," traced_heads "${traced_text}")
+  foreach(head IN LISTS traced_heads)
+    string(REGEX REPLACE "^\nFFCAP_TRACE\\((gl[A-Za-z0-9_]+),$" "\\1" traced_name "${head}")
+    list(APPEND WRAPPED "${traced_name}")
+  endforeach()
 endif()
 foreach(name IN LISTS WRAPPED)
   if(NOT name IN_LIST names)

@@ -2,9 +2,11 @@
 // call to the next definition and saves the frames a program draws. The names it does not look at are the
 // generated trampolines (trampolines.S); the ones it must see are wrapped here with their real signatures.
 #include "pixels.h"
+#include "traced_calls.h"
 #include "trampolines.h"
 
 #include "ffconform/calls.h"
+#include "ffconform/version.h"
 
 #include <GL/osmesa.h>
 #include <dlfcn.h>
@@ -21,6 +23,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <string>
@@ -39,15 +42,21 @@ constexpr long kDefaultFrameLimit = 100;
 
 // Per name: a call that changes no pixel (a query), so it leaves the buffer clean; and a gl* name the call-stream
 // format (docs/calls.md) does not hold, listed in a frame's "untraced".
+// And a call the layer records into call streams (traced_calls.h, glFinish, glFlush): any other non-query call
+// ends a context's stream.
 struct NameClass {
     bool query = false;
     bool untraced = false;
+    bool recorded = false;
 };
 NameClass g_class[nm::kCount];
 
 bool is_query(std::string_view name) {
     // glGet*, glIs*, glAre*Resident and readback change nothing drawn; glRenderMode's return is a query and its
-    // mode draws nothing into the buffer by itself. glFinish and glFlush end frames (wrapped, never marked).
+    // mode draws nothing into the buffer by itself. glFinish and glFlush end frames (wrapped, never marked). Of
+    // the OSMesa* names only the colour clamp and the post-processing filters change a frame (Mesa calls
+    // OSMesaGetCurrentContext itself, inside its own calls).
+    if (name.starts_with("OSMesa")) return name != "OSMesaColorClamp" && name != "OSMesaPostprocess";
     return name.starts_with("glGet") || name.starts_with("glIs") || name.starts_with("glAre") ||
            name == "glReadPixels" || name == "glReadnPixels" || name == "glReadnPixelsARB" ||
            name == "glRenderMode" || name == "glFinish" || name == "glFlush";
@@ -64,7 +73,14 @@ __attribute__((constructor(101))) void resolve_next() {
         g_class[i].query = is_query(name);
         g_class[i].untraced = name.starts_with("gl") && !g_class[i].query && ffc::calls::find_call(name) == nullptr;
     }
+#define FFCAP_MARK_RECORDED(name, params, args, record) g_class[nm::k_##name].recorded = true;
+    FFCAP_TRACED_CALLS(FFCAP_MARK_RECORDED)
+#undef FFCAP_MARK_RECORDED
+    g_class[nm::k_glFinish].recorded = g_class[nm::k_glFlush].recorded = true;
 }
+
+// A stream longer than this is given up (its frames get "calls": null): memory stays bounded for long programs.
+constexpr std::size_t kMaxStreamCalls = 4'000'000;
 
 struct Context {
     int number = 0;            // 1-based, in creation order
@@ -73,6 +89,11 @@ struct Context {
     bool dirty = false;        // drawn or cleared into since its last frame
     std::set<int> untraced;    // name indices called since its last frame
     std::set<std::string> errors_said; // errors already in summary.json for this context
+    // Every call since creation, while each was one the call-stream format holds (docs/capture.md, "Call
+    // streams"); null once one was not, or the context is not the stream's (OSMESA_RGBA, 24/8 bits, unshared,
+    // every binding GL_UNSIGNED_BYTE of one size).
+    std::unique_ptr<ffc::calls::Recorder> recorder;
+    int stream_width = 0, stream_height = 0;
 };
 
 struct State {
@@ -84,7 +105,9 @@ struct State {
     long frame_limit = kDefaultFrameLimit;
     int frames_saved = 0, frames_seen = 0, contexts = 0;
     std::vector<std::string> errors;
-    std::map<OSMesaContext, Context> by_handle;
+    std::map<OSMesaContext, std::unique_ptr<Context>> by_handle;
+    // Destroyed contexts are kept, not freed: a thread that still has one as t_context must not dangle.
+    std::vector<std::unique_ptr<Context>> retired;
     int jsonl = -1;            // frames.jsonl, O_APPEND
     bool finished = false;
     bool exit_handler = false;
@@ -96,6 +119,7 @@ State& state() {
 }
 
 thread_local OSMesaContext t_current = nullptr;
+thread_local Context* t_context = nullptr; // t_current's Context, for the recorded calls' wrappers (no lock)
 
 // Inside a wrapper on this thread. The next library may call its own exported names (Mesa's
 // OSMesaCreateContextExt calls OSMesaCreateContextAttribs), and those calls reach the layer again: they are
@@ -224,12 +248,31 @@ void harvest(Context* ctx) {
         if (ctx == nullptr) continue;
         if (!g_class[i].query) ctx->dirty = true;
         if (g_class[i].untraced) ctx->untraced.insert(i);
+        if (!g_class[i].query && !g_class[i].recorded) ctx->recorder.reset();
     }
 }
 
 Context* find(State& s, OSMesaContext handle) {
     const auto it = s.by_handle.find(handle);
-    return it == s.by_handle.end() ? nullptr : &it->second;
+    return it == s.by_handle.end() ? nullptr : it->second.get();
+}
+
+// The frame's stream, as text, when every call of the context so far was recorded; "" otherwise.
+std::string stream_text(const Context& ctx) {
+    if (ctx.recorder == nullptr) return "";
+    ffc::calls::Stream stream = ctx.recorder->stream();
+    stream.header.width = ctx.binding.width;
+    stream.header.height = ctx.binding.height;
+    stream.header.tool_version = "ffconform " FFCONFORM_VERSION;
+    return ffc::calls::write_stream(stream);
+}
+
+// glFinish and glFlush are recorded as glFinish: neither changes a pixel, and the format holds only glFinish.
+// So is the layer's own glFinish before a frame it ends: a stream's frame is read back after its last call.
+void record_finish(Context* ctx) {
+    if (ctx == nullptr || ctx->recorder == nullptr) return;
+    const ffc::calls::Recorder::Current current(*ctx->recorder);
+    ctx->recorder->gl().Finish();
 }
 
 // Ends the context's frame if anything was drawn since its last one. `finish`: the frame may not be in the buffer
@@ -237,7 +280,10 @@ Context* find(State& s, OSMesaContext handle) {
 // is still current on this thread.
 void end_frame(State& s, Context& ctx, const char* event, bool finish) {
     if (!ctx.dirty) return;
-    if (finish) real<void (*)()>(nm::k_glFinish)();
+    if (finish) {
+        real<void (*)()>(nm::k_glFinish)();
+        record_finish(&ctx);
+    }
     ctx.dirty = false;
     std::set<int> untraced;
     untraced.swap(ctx.untraced);
@@ -251,15 +297,19 @@ void end_frame(State& s, Context& ctx, const char* event, bool finish) {
         return;
     }
     const int n = s.frames_saved + 1;
-    char file[32];
+    char file[32], calls_file[32];
     std::snprintf(file, sizeof file, "frame-%04d.rgba", n);
+    std::snprintf(calls_file, sizeof calls_file, "frame-%04d.calls", n);
+    const std::string calls = stream_text(ctx);
     std::string error;
-    if (!write_file(path_in(s, file), pixels->data(), pixels->size(), error)) {
+    if ((!calls.empty() && !write_file(path_in(s, calls_file), calls.data(), calls.size(), error)) ||
+        !write_file(path_in(s, file), pixels->data(), pixels->size(), error)) {
         problem(s, error + ": error: cannot write the frame; recording nothing more");
         s.enabled = false;
         return;
     }
     s.frames_saved = n;
+    if (s.frames_saved >= s.frame_limit) ctx.recorder.reset(); // no later frame of it is saved
     Json line;
     line["frame"] = n;
     line["event"] = event;
@@ -267,7 +317,8 @@ void end_frame(State& s, Context& ctx, const char* event, bool finish) {
     line["width"] = ctx.binding.width;
     line["height"] = ctx.binding.height;
     line["file"] = file;
-    line["calls"] = nullptr;
+    if (calls.empty()) line["calls"] = nullptr;
+    else line["calls"] = calls_file;
     Json names = Json::array();
     for (int i : untraced) names.push_back(ffcap_names[i]); // sorted: the names' order is LC_ALL=C's
     line["untraced"] = std::move(names);
@@ -320,16 +371,20 @@ void finish_process() {
 
 __attribute__((destructor)) void at_unload() { finish_process(); }
 
-OSMesaContext created(OSMesaContext handle, GLenum format) {
+// `streamable`: the context is the one a call stream's header describes (docs/calls.md: OSMESA_RGBA, 24 depth and
+// 8 stencil bits, no accumulation buffer) and shares no objects with another.
+OSMesaContext created(OSMesaContext handle, GLenum format, bool streamable) {
     if (handle == nullptr) return handle;
     State& s = state();
     std::lock_guard lock(s.mutex);
     claim(s);
-    Context& ctx = s.by_handle[handle]; // a handle Mesa hands out again after a destroy is a new context
-    ctx = Context{};
+    auto& slot = s.by_handle[handle]; // a handle Mesa hands out again after a destroy is a new context
+    slot = std::make_unique<Context>();
+    Context& ctx = *slot;
     ctx.number = ++s.contexts;
     ctx.format = format;
     ctx.binding.format = format;
+    if (s.enabled && streamable && format == OSMESA_RGBA) ctx.recorder = std::make_unique<ffc::calls::Recorder>(ffc::calls::Header{});
     return handle;
 }
 
@@ -348,8 +403,9 @@ OSMESAproc wrapped(std::string_view name);
 FFCAP_EXPORT OSMesaContext OSMesaCreateContext(GLenum format, OSMesaContext sharelist) {
     if (Nested::inside()) return real<OSMesaContext (*)(GLenum, OSMesaContext)>(nm::k_OSMesaCreateContext)(format, sharelist);
     const Nested nested;
+    // Its buffers are Mesa's choice (not the stream header's stated 24/8): no stream.
     return created(real<OSMesaContext (*)(GLenum, OSMesaContext)>(nm::k_OSMesaCreateContext)(format, sharelist),
-                   format);
+                   format, false);
 }
 
 FFCAP_EXPORT OSMesaContext OSMesaCreateContextExt(GLenum format, GLint depth_bits, GLint stencil_bits,
@@ -358,14 +414,14 @@ FFCAP_EXPORT OSMesaContext OSMesaCreateContextExt(GLenum format, GLint depth_bit
     if (Nested::inside()) return real<Fn>(nm::k_OSMesaCreateContextExt)(format, depth_bits, stencil_bits, accum_bits, sharelist);
     const Nested nested;
     return created(real<Fn>(nm::k_OSMesaCreateContextExt)(format, depth_bits, stencil_bits, accum_bits, sharelist),
-                   format);
+                   format, depth_bits == 24 && stencil_bits == 8 && accum_bits == 0 && sharelist == nullptr);
 }
 
 FFCAP_EXPORT OSMesaContext OSMesaCreateContextAttribs(const int* attribs, OSMesaContext sharelist) {
     using Fn = OSMesaContext (*)(const int*, OSMesaContext);
     if (Nested::inside()) return real<Fn>(nm::k_OSMesaCreateContextAttribs)(attribs, sharelist);
     const Nested nested;
-    return created(real<Fn>(nm::k_OSMesaCreateContextAttribs)(attribs, sharelist), attribs_format(attribs));
+    return created(real<Fn>(nm::k_OSMesaCreateContextAttribs)(attribs, sharelist), attribs_format(attribs), false);
 }
 
 FFCAP_EXPORT GLboolean OSMesaMakeCurrent(OSMesaContext handle, void* buffer, GLenum type, GLsizei width,
@@ -388,11 +444,29 @@ FFCAP_EXPORT GLboolean OSMesaMakeCurrent(OSMesaContext handle, void* buffer, GLe
     harvest(nullptr); // what the library called of its own exports while binding is not the program's
     if (ok) {
         t_current = handle;
-        if (Context* ctx = find(s, handle)) {
+        t_context = find(s, handle);
+        if (Context* ctx = t_context) {
             ctx->binding.buffer = buffer;
             ctx->binding.type = type;
             ctx->binding.width = width;
             ctx->binding.height = height;
+            // A stream's frame is one buffer of GL_UNSIGNED_BYTE from GL's initial state: the first binding sets
+            // the viewport, so every binding must have its size.
+            if (ctx->stream_width == 0) {
+                ctx->stream_width = width;
+                ctx->stream_height = height;
+                // The first binding sets the viewport and the scissor box to the buffer (Mesa's first
+                // _mesa_make_current; GL 1.x, "Controlling the Viewport"): the stream states them, since whoever
+                // executes it may have bound its context before.
+                if (ctx->recorder != nullptr) {
+                    const ffc::calls::Recorder::Current current(*ctx->recorder);
+                    ctx->recorder->gl().Viewport(0, 0, width, height);
+                    ctx->recorder->gl().Scissor(0, 0, width, height);
+                }
+            }
+            if (type != GL_UNSIGNED_BYTE || width != ctx->stream_width || height != ctx->stream_height ||
+                width > 4096 || height > 4096)
+                ctx->recorder.reset();
         }
         if (handle != nullptr && s.enabled && !s.exit_handler) {
             s.exit_handler = true;
@@ -414,8 +488,13 @@ FFCAP_EXPORT void OSMesaDestroyContext(OSMesaContext handle) {
                 end_frame(s, *ctx, "OSMesaDestroyContext", true);
             }
             t_current = nullptr; // Mesa unbinds a current context it destroys
+            t_context = nullptr;
         }
-        s.by_handle.erase(handle);
+        if (auto it = s.by_handle.find(handle); it != s.by_handle.end()) {
+            it->second->recorder.reset();
+            s.retired.push_back(std::move(it->second));
+            s.by_handle.erase(it);
+        }
     }
     real<void (*)(OSMesaContext)>(nm::k_OSMesaDestroyContext)(handle);
 }
@@ -456,6 +535,8 @@ FFCAP_EXPORT void glFinish() {
     State& s = state();
     std::lock_guard lock(s.mutex);
     Context* ctx = find(s, t_current);
+    harvest(ctx); // before the stream takes the glFinish: a call not recorded ends the stream first
+    record_finish(ctx);
     harvest(ctx);
     if (ctx != nullptr) end_frame(s, *ctx, "glFinish", false);
 }
@@ -468,8 +549,39 @@ FFCAP_EXPORT void glFlush() {
     std::lock_guard lock(s.mutex);
     Context* ctx = find(s, t_current);
     harvest(ctx);
+    record_finish(ctx);
+    harvest(ctx);
     if (ctx != nullptr) end_frame(s, *ctx, "glFlush", false);
 }
+
+namespace {
+// glVertex2i's integers become floats exactly only up to 2^24.
+bool exact_int(GLint v) { return v >= -(1 << 24) && v <= (1 << 24); }
+// A call that cannot be recorded without changing a value ends the stream of the context current on this thread.
+void not_recorded() {
+    if (t_context != nullptr) t_context->recorder.reset();
+}
+} // namespace
+
+// The recorded calls (traced_calls.h): marked as a trampoline marks its name, appended to the current context's
+// stream while it has one, then forwarded. No lock: a context is current on one thread at a time.
+#define FFCAP_DEFINE_TRACED(name, params, args, record)                                                         \
+    FFCAP_EXPORT void name params {                                                                            \
+        using Fn = void(*) params;                                                                             \
+        ffcap_called[nm::k_##name] = 1;                                                                        \
+        if (Context* ctx = t_context; ctx != nullptr && ctx->recorder != nullptr && !Nested::inside()) {       \
+            {                                                                                                  \
+                const ffc::calls::Recorder::Current current(*ctx->recorder);                                   \
+                [[maybe_unused]] const ffc::GlTable& t = ctx->recorder->gl();                                  \
+                record;                                                                                        \
+            }                                                                                                  \
+            if (ctx->recorder != nullptr && ctx->recorder->stream().calls.size() > kMaxStreamCalls)            \
+                ctx->recorder.reset();                                                                         \
+        }                                                                                                      \
+        real<Fn>(nm::k_##name) args;                                                                           \
+    }
+FFCAP_TRACED_CALLS(FFCAP_DEFINE_TRACED)
+#undef FFCAP_DEFINE_TRACED
 
 namespace {
 OSMESAproc wrapped(std::string_view name) {
@@ -482,6 +594,10 @@ OSMESAproc wrapped(std::string_view name) {
     if (name == "OSMesaGetProcAddress") return reinterpret_cast<OSMESAproc>(&OSMesaGetProcAddress);
     if (name == "glFinish") return reinterpret_cast<OSMESAproc>(&glFinish);
     if (name == "glFlush") return reinterpret_cast<OSMESAproc>(&glFlush);
+#define FFCAP_PROC(fn, params, args, record)                                                                    \
+    if (name == #fn) return reinterpret_cast<OSMESAproc>(&fn);
+    FFCAP_TRACED_CALLS(FFCAP_PROC)
+#undef FFCAP_PROC
     return nullptr;
 }
 } // namespace

@@ -10,7 +10,10 @@ target_link_libraries(capture_glvnd PRIVATE PkgConfig::GLVND_GL PkgConfig::OSMES
 # Linked against no GL library: every name the layer exports lacks a next definition.
 add_executable(capture_nolib capture_nolib.c)
 target_link_libraries(capture_nolib PRIVATE ${CMAKE_DL_LIBS})
-add_dependencies(capture_probe ffconform_capture ffshim_osmesa)
+# Executes a frame's call stream on Mesa, for the frames whose stream the layer wrote.
+add_executable(capture_replay capture_replay.cpp)
+target_link_libraries(capture_replay PRIVATE ffconform_reference ffconform_scenes)
+add_dependencies(capture_probe ffconform_capture ffshim_osmesa capture_replay)
 
 set(capture_backends "Mesa" "${OSMESA_LIBDIR}/libOSMesa.so.8" "the drop-in" "$<TARGET_FILE_DIR:ffshim_osmesa>/libOSMesa.so.8")
 set(capture_cases
@@ -18,6 +21,7 @@ set(capture_cases
   exit "a frame drawn but never finished is saved at exit"
   switch "switching contexts or buffers and destroying the current context save each context's frame"
   limit "FFCONFORM_CAPTURE_FRAMES caps the frames saved and counts the rest"
+  vectors "a frame drawn with the array variants of glColor glNormal and glVertex keeps a call stream that reproduces it"
   none "a program that makes no context gets an empty frames.jsonl and a summary"
   threads "two threads with a context each save a frame each"
   procaddress "calls through OSMesaGetProcAddress's pointers go through the layer"
@@ -42,6 +46,7 @@ foreach(i RANGE 0 ${last} 2)
     set(name "capture: ${sentence} (${backend})")
     add_test(NAME "${name}" COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/capture_test.py ${case}
       --probe $<TARGET_FILE:capture_probe> --glvnd $<TARGET_FILE:capture_glvnd> --nolib $<TARGET_FILE:capture_nolib>
+      --replay $<TARGET_FILE:capture_replay>
       --layer $<TARGET_FILE:ffconform_capture> --osmesa ${library})
     set_tests_properties("${name}" PROPERTIES LABELS capture TIMEOUT 120)
   endforeach()
@@ -50,11 +55,13 @@ endforeach()
 set(name "capture: a name the next library lacks returns 0 and does not crash")
 add_test(NAME "${name}" COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/capture_test.py missing
   --probe $<TARGET_FILE:capture_probe> --glvnd $<TARGET_FILE:capture_glvnd> --nolib $<TARGET_FILE:capture_nolib>
+      --replay $<TARGET_FILE:capture_replay>
   --layer $<TARGET_FILE:ffconform_capture> --osmesa none)
 set_tests_properties("${name}" PROPERTIES LABELS capture TIMEOUT 120)
 # The formats again on softpipe, whose readback is its own code.
 set(name "capture: every buffer format softpipe renders reads back as its own glReadPixels reads it (Mesa)")
 add_test(NAME "${name}" COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/capture_test.py formats
   --probe $<TARGET_FILE:capture_probe> --glvnd $<TARGET_FILE:capture_glvnd> --nolib $<TARGET_FILE:capture_nolib>
+      --replay $<TARGET_FILE:capture_replay>
   --layer $<TARGET_FILE:ffconform_capture> --osmesa ${OSMESA_LIBDIR}/libOSMesa.so.8)
 set_tests_properties("${name}" PROPERTIES LABELS capture TIMEOUT 120 ENVIRONMENT GALLIUM_DRIVER=softpipe)

@@ -155,12 +155,37 @@ int main(int argc, char** argv) {
         bind(context(OSMESA_RGBA), buffer, GL_UNSIGNED_BYTE, 8, 8);
         for (i = 0; i < 5; ++i) {
             char tag[8];
+            if (i == 2) glColor3ub(10, 20, 30); /* not recorded: this frame and later ones have no stream */
             glClearColor(0.2f * (float)i, 0.5f, 0.0f, 1.0f);
             glClear(GL_COLOR_BUFFER_BIT);
             snprintf(tag, sizeof tag, "%d", i + 1);
             dump(tag, 8, 8);
             glFinish();
         }
+        return 0;
+    }
+    if (strcmp(mode, "vectors") == 0) {
+        /* The array variants the layer records as glColor4f, glNormal3f and glVertex3f. */
+        static unsigned char buffer[24 * 24 * 4];
+        static const GLfloat light[] = {-0.3f, 0.4f, 1.0f, 0.0f}, c3[] = {0.2f, 0.7f, 0.9f},
+                             c4[] = {0.8f, 0.3f, 0.1f, 0.6f}, n[] = {0.0f, 0.6f, 0.8f}, v2[] = {-0.9f, -0.7f},
+                             v3[] = {0.8f, -0.6f, 0.25f}, v3b[] = {0.1f, 0.9f, -0.5f};
+        bind(context(OSMESA_RGBA), buffer, GL_UNSIGNED_BYTE, 24, 24);
+        glClear(GL_COLOR_BUFFER_BIT);
+        glEnable(GL_LIGHTING);
+        glEnable(GL_LIGHT0);
+        glLightfv(GL_LIGHT0, GL_POSITION, light);
+        glEnable(GL_COLOR_MATERIAL);
+        glBegin(GL_TRIANGLES);
+        glColor3fv(c3);
+        glNormal3fv(n);
+        glVertex2fv(v2);
+        glColor4fv(c4);
+        glVertex3fv(v3);
+        glVertex3fv(v3b);
+        glEnd();
+        dump("1", 24, 24);
+        glFinish();
         return 0;
     }
     if (strcmp(mode, "none") == 0) return 0;
@@ -263,6 +288,6 @@ int main(int argc, char** argv) {
         }
         return 0;
     }
-    fprintf(stderr, "capture_probe: unknown mode \"%s\"; give basic, exit, switch, limit, none, threads, procaddress or formats\n", mode);
+    fprintf(stderr, "capture_probe: unknown mode \"%s\"; give basic, exit, switch, limit, vectors, none, threads, procaddress or formats\n", mode);
     return 2;
 }

@@ -2,7 +2,7 @@
 """tests/capture: runs a program of this folder with the capture layer preloaded ahead of an OSMesa library and
 checks what the layer wrote (docs/capture.md) against what the program itself read back with glReadPixels.
 
-usage: capture_test.py CASE --probe PROGRAM --glvnd PROGRAM --nolib PROGRAM --layer LIB --osmesa LIB
+usage: capture_test.py CASE --probe PROGRAM --glvnd PROGRAM --nolib PROGRAM --replay PROGRAM --layer LIB --osmesa LIB
 Exit 0 when the case holds; 1 naming what did not."""
 import argparse
 import json
@@ -60,15 +60,31 @@ def no_layer_output(proc):
         check("ffconform-capture" not in text, f"the layer wrote on {stream}: {text!r}")
 
 
-def expect_frames(capture_dir, work, expected):
-    """expected: (event, context, width, height, dump tag, untraced or None) per frame, in order."""
+def check_stream(args, capture_dir, frame, dump):
+    """The frame's call stream, executed alone on Mesa from GL's initial state, gives the program's frame."""
+    out = os.path.join(tempfile.mkdtemp(prefix="capture-replay-"), "replayed.rgba")
+    proc = subprocess.run([args.replay, os.path.join(capture_dir, frame["calls"]), out], capture_output=True, text=True,
+                          timeout=120, env=dict(os.environ, ASAN_OPTIONS="detect_leaks=0"))
+    if not check(proc.returncode == 0, f"{frame['calls']}: capture_replay failed: {proc.stderr}"):
+        return
+    replayed = read(out)
+    if replayed != dump:
+        w = frame["width"]
+        diff = next((i for i in range(min(len(replayed), len(dump))) if replayed[i] != dump[i]), min(len(replayed), len(dump)))
+        check(False, f"{frame['calls']} executed on Mesa differs from the program's frame first at pixel "
+                     f"({diff // 4 % w}, {diff // 4 // w}) channel {diff % 4} ({len(replayed)} and {len(dump)} bytes)")
+
+
+def expect_frames(args, capture_dir, work, expected):
+    """expected: (event, context, width, height, dump tag, untraced or None, stream) per frame, in order; stream:
+    True where the frame must have a call stream (which must reproduce it on Mesa), False where it must have none."""
     frames = frames_of(capture_dir)
     if not check(len(frames) == len(expected), f"{len(frames)} frames in frames.jsonl, expected {len(expected)}: {frames}"):
         return frames
-    for n, (frame, (event, context, width, height, tag, untraced)) in enumerate(zip(frames, expected), start=1):
+    for n, (frame, (event, context, width, height, tag, untraced, stream)) in enumerate(zip(frames, expected), start=1):
         name = "frame-%04d.rgba" % n
         want = {"frame": n, "event": event, "context": context, "width": width, "height": height, "file": name,
-                "calls": None}
+                "calls": "frame-%04d.calls" % n if stream else None}
         got = {k: frame.get(k) for k in want}
         check(got == want, f"frame {n}: {got}, expected {want}")
         check(list(frame.keys()) == ["frame", "event", "context", "width", "height", "file", "calls", "untraced"],
@@ -84,6 +100,8 @@ def expect_frames(capture_dir, work, expected):
             px = diff // 4
             check(False, f"{name} differs from the program's glReadPixels ({tag}) first at pixel "
                          f"({px % width}, {px // width}) channel {diff % 4}: layer {pixels[diff]}, program {dump[diff]}")
+        if stream and frame.get("calls"):
+            check_stream(args, capture_dir, frame, dump)
     check(not any(f.endswith(".tmp") for f in os.listdir(capture_dir)), f"temporary files left: {os.listdir(capture_dir)}")
     return frames
 
@@ -101,7 +119,7 @@ def case_basic(args, out):
     proc, work = run(args, [args.probe, "basic"], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     check(proc.stdout == "" and proc.stderr == "", f"output: {proc.stdout!r} {proc.stderr!r}")
-    expect_frames(out, work, [("glFinish", 1, 40, 30, "1", LIT)])
+    expect_frames(args, out, work, [("glFinish", 1, 40, 30, "1", LIT, True)])
     expect_summary(out, 1, 1, 1)
 
 
@@ -109,7 +127,7 @@ def case_exit(args, out):
     proc, work = run(args, [args.probe, "exit"], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    expect_frames(out, work, [("exit", 1, 20, 20, "1", LIT)])
+    expect_frames(args, out, work, [("exit", 1, 20, 20, "1", LIT, True)])
     expect_summary(out, 1, 1, 1)
 
 
@@ -117,18 +135,32 @@ def case_switch(args, out):
     proc, work = run(args, [args.probe, "switch"], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    expect_frames(out, work, [("OSMesaMakeCurrent", 1, 32, 32, "A1", LIT), ("glFlush", 2, 16, 16, "B", LIT),
-                              ("OSMesaDestroyContext", 1, 24, 20, "A2", LIT), ("exit", 3, 8, 8, "C", LIT)])
+    expect_frames(args, out, work, [("OSMesaMakeCurrent", 1, 32, 32, "A1", LIT, True), ("glFlush", 2, 16, 16, "B", LIT, True),
+                              # A was bound to a buffer of another size before: no stream reproduces its frame
+                              ("OSMesaDestroyContext", 1, 24, 20, "A2", LIT, False), ("exit", 3, 8, 8, "C", LIT, True)])
     expect_summary(out, 4, 4, 3)
 
 
 def case_limit(args, out):
-    proc, work = run(args, [args.probe, "limit"], out, {"FFCONFORM_CAPTURE_FRAMES": "2"})
+    proc, work = run(args, [args.probe, "limit"], out, {"FFCONFORM_CAPTURE_FRAMES": "3"})
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    expect_frames(out, work, [("glFinish", 1, 8, 8, "1", []), ("glFinish", 1, 8, 8, "2", [])])
-    check(not os.path.exists(os.path.join(out, "frame-0003.rgba")), "frame-0003.rgba was saved past the limit")
-    expect_summary(out, 2, 5, 1)
+    # Frame 3 follows a glColor3ub, which no stream holds: it has none.
+    expect_frames(args, out, work, [("glFinish", 1, 8, 8, "1", [], True), ("glFinish", 1, 8, 8, "2", [], True),
+                                    ("glFinish", 1, 8, 8, "3", ["glColor3ub"], False)])
+    check(not os.path.exists(os.path.join(out, "frame-0004.rgba")), "frame-0004.rgba was saved past the limit")
+    check(not os.path.exists(os.path.join(out, "frame-0003.calls")), "frame-0003.calls was written")
+    expect_summary(out, 3, 5, 1)
+
+
+def case_vectors(args, out):
+    proc, work = run(args, [args.probe, "vectors"], out)
+    check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
+    no_layer_output(proc)
+    # Recorded as glColor4f, glNormal3f and glVertex3f: the stream must still give the frame on Mesa.
+    expect_frames(args, out, work, [("glFinish", 1, 24, 24, "1",
+                                     ["glColor3fv", "glColor4fv", "glNormal3fv", "glVertex2fv", "glVertex3fv"], True)])
+    expect_summary(out, 1, 1, 1)
 
 
 def case_none(args, out):
@@ -148,8 +180,10 @@ def case_threads(args, out):
           f"frames {frames}")
     for f in frames:
         tag = "T1" if f["context"] == 1 else "T2"
-        check(read(os.path.join(out, f["file"])) == read(os.path.join(work, f"readpixels-{tag}.rgba")),
-              f"{f['file']} differs from the program's glReadPixels ({tag})")
+        dump = read(os.path.join(work, f"readpixels-{tag}.rgba"))
+        check(read(os.path.join(out, f["file"])) == dump, f"{f['file']} differs from the program's glReadPixels ({tag})")
+        if check(f["calls"] is not None, f"frame {f['frame']} has no call stream"):
+            check_stream(args, out, f, dump)
     expect_summary(out, 2, 2, 2)
 
 
@@ -158,7 +192,7 @@ def case_procaddress(args, out):
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
     # The frame exists only if glFinish's pointer is the layer's, and lists glVertex2i only if glVertex2i's is.
-    expect_frames(out, work, [("glFinish", 1, 16, 16, "1", ["glVertex2i"])])
+    expect_frames(args, out, work, [("glFinish", 1, 16, 16, "1", ["glVertex2i"], True)])
     expect_summary(out, 1, 1, 1)
 
 
@@ -178,7 +212,7 @@ def case_formats(args, out):
     check(refused == FORMATS_REFUSED, f"Mesa refused cases {sorted(refused)}, expected {sorted(FORMATS_REFUSED)}: {lines}")
     saved = [int(l.split()[0]) for l in lines if l.endswith(" saved")]
     # Every case makes a context (the refused one too): case k's is context k + 1.
-    expect_frames(out, work, [("glFinish", k + 1, 11, 7, f"F{k}", []) for k in saved])
+    expect_frames(args, out, work, [("glFinish", k + 1, 11, 7, f"F{k}", [], False) for k in saved])
 
 
 def case_passthrough(args, out):
@@ -209,7 +243,7 @@ def case_glvnd(args, out):
     proc, work = run(args, [args.glvnd], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    expect_frames(out, work, [("glFinish", 1, 24, 24, "1", ["glColor3f", "glVertex2f"])])
+    expect_frames(args, out, work, [("glFinish", 1, 24, 24, "1", ["glColor3f", "glVertex2f"], True)])
     dump = read(os.path.join(work, "readpixels-1.rgba"))
     colours = {dump[i:i + 4] for i in range(0, len(dump), 4)}
     check(len(colours) >= 2, f"the frame holds {len(colours)} colour(s): the calls did not reach the OSMesa library")
@@ -234,6 +268,7 @@ def main():
     parser.add_argument("--probe", required=True)
     parser.add_argument("--glvnd", required=True)
     parser.add_argument("--nolib", required=True)
+    parser.add_argument("--replay", required=True)
     parser.add_argument("--layer", required=True)
     parser.add_argument("--osmesa", required=True)
     args = parser.parse_args()

@@ -1,0 +1,95 @@
+// The GL calls the layer records into call streams (docs/capture.md, "Call streams"): every call of the
+// ffconform-calls/1 format that a program issues (docs/calls.md, "Calls"; GlTable's entries, queries aside), and
+// the variants normalised to one of them without changing a value. The X-macro is expanded by capture.cpp into
+// exported wrappers; capture/cmake/make_trampolines.cmake reads the names from this file (one FFCAP_TRACE per line)
+// so that they get no trampoline.
+//
+// FFCAP_TRACE(name, parameters, arguments, the recording call on GlTable t)
+#define FFCAP_TRACED_CALLS(FFCAP_TRACE) \
+FFCAP_TRACE(glEnable, (GLenum cap), (cap), t.Enable(cap)) \
+FFCAP_TRACE(glDisable, (GLenum cap), (cap), t.Disable(cap)) \
+FFCAP_TRACE(glShadeModel, (GLenum mode), (mode), t.ShadeModel(mode)) \
+FFCAP_TRACE(glFrontFace, (GLenum mode), (mode), t.FrontFace(mode)) \
+FFCAP_TRACE(glCullFace, (GLenum mode), (mode), t.CullFace(mode)) \
+FFCAP_TRACE(glDepthFunc, (GLenum func), (func), t.DepthFunc(func)) \
+FFCAP_TRACE(glViewport, (GLint x, GLint y, GLsizei w, GLsizei h), (x, y, w, h), t.Viewport(x, y, w, h)) \
+FFCAP_TRACE(glClearColor, (GLclampf r, GLclampf g, GLclampf b, GLclampf a), (r, g, b, a), t.ClearColor(r, g, b, a)) \
+FFCAP_TRACE(glClearDepth, (GLclampd d), (d), t.ClearDepth(d)) \
+FFCAP_TRACE(glClearStencil, (GLint s), (s), t.ClearStencil(s)) \
+FFCAP_TRACE(glClear, (GLbitfield mask), (mask), t.Clear(mask)) \
+FFCAP_TRACE(glStencilFunc, (GLenum func, GLint ref, GLuint mask), (func, ref, mask), t.StencilFunc(func, ref, mask)) \
+FFCAP_TRACE(glStencilOp, (GLenum f, GLenum zf, GLenum zp), (f, zf, zp), t.StencilOp(f, zf, zp)) \
+FFCAP_TRACE(glMatrixMode, (GLenum mode), (mode), t.MatrixMode(mode)) \
+FFCAP_TRACE(glLoadIdentity, (), (), t.LoadIdentity()) \
+FFCAP_TRACE(glLoadMatrixf, (const GLfloat* m), (m), t.LoadMatrixf(m)) \
+FFCAP_TRACE(glMultMatrixf, (const GLfloat* m), (m), t.MultMatrixf(m)) \
+FFCAP_TRACE(glPushMatrix, (), (), t.PushMatrix()) \
+FFCAP_TRACE(glPopMatrix, (), (), t.PopMatrix()) \
+FFCAP_TRACE(glTranslatef, (GLfloat x, GLfloat y, GLfloat z), (x, y, z), t.Translatef(x, y, z)) \
+FFCAP_TRACE(glRotatef, (GLfloat a, GLfloat x, GLfloat y, GLfloat z), (a, x, y, z), t.Rotatef(a, x, y, z)) \
+FFCAP_TRACE(glScalef, (GLfloat x, GLfloat y, GLfloat z), (x, y, z), t.Scalef(x, y, z)) \
+FFCAP_TRACE(glFrustum, (GLdouble l, GLdouble r, GLdouble b, GLdouble tp, GLdouble n, GLdouble f), \
+            (l, r, b, tp, n, f), t.Frustum(l, r, b, tp, n, f)) \
+FFCAP_TRACE(glOrtho, (GLdouble l, GLdouble r, GLdouble b, GLdouble tp, GLdouble n, GLdouble f), \
+            (l, r, b, tp, n, f), t.Ortho(l, r, b, tp, n, f)) \
+FFCAP_TRACE(glLightf, (GLenum light, GLenum pname, GLfloat p), (light, pname, p), t.Lightf(light, pname, p)) \
+FFCAP_TRACE(glLightfv, (GLenum light, GLenum pname, const GLfloat* p), (light, pname, p), t.Lightfv(light, pname, p)) \
+FFCAP_TRACE(glLightModelf, (GLenum pname, GLfloat p), (pname, p), t.LightModelf(pname, p)) \
+FFCAP_TRACE(glLightModelfv, (GLenum pname, const GLfloat* p), (pname, p), t.LightModelfv(pname, p)) \
+FFCAP_TRACE(glLightModeli, (GLenum pname, GLint p), (pname, p), t.LightModeli(pname, p)) \
+FFCAP_TRACE(glMaterialf, (GLenum face, GLenum pname, GLfloat p), (face, pname, p), t.Materialf(face, pname, p)) \
+FFCAP_TRACE(glMaterialfv, (GLenum face, GLenum pname, const GLfloat* p), (face, pname, p), \
+            t.Materialfv(face, pname, p)) \
+FFCAP_TRACE(glColorMaterial, (GLenum face, GLenum mode), (face, mode), t.ColorMaterial(face, mode)) \
+FFCAP_TRACE(glBegin, (GLenum mode), (mode), t.Begin(mode)) \
+FFCAP_TRACE(glEnd, (), (), t.End()) \
+FFCAP_TRACE(glColor4f, (GLfloat r, GLfloat g, GLfloat b, GLfloat a), (r, g, b, a), t.Color4f(r, g, b, a)) \
+FFCAP_TRACE(glNormal3f, (GLfloat x, GLfloat y, GLfloat z), (x, y, z), t.Normal3f(x, y, z)) \
+FFCAP_TRACE(glVertex3f, (GLfloat x, GLfloat y, GLfloat z), (x, y, z), t.Vertex3f(x, y, z)) \
+FFCAP_TRACE(glVertex4f, (GLfloat x, GLfloat y, GLfloat z, GLfloat w), (x, y, z, w), t.Vertex4f(x, y, z, w)) \
+FFCAP_TRACE(glNewList, (GLuint list, GLenum mode), (list, mode), t.NewList(list, mode)) \
+FFCAP_TRACE(glEndList, (), (), t.EndList()) \
+FFCAP_TRACE(glCallList, (GLuint list), (list), t.CallList(list)) \
+FFCAP_TRACE(glPushAttrib, (GLbitfield mask), (mask), t.PushAttrib(mask)) \
+FFCAP_TRACE(glPopAttrib, (), (), t.PopAttrib()) \
+FFCAP_TRACE(glMap2f, (GLenum target, GLfloat u1, GLfloat u2, GLint us, GLint uo, GLfloat v1, GLfloat v2, GLint vs, \
+            GLint vo, const GLfloat* p), (target, u1, u2, us, uo, v1, v2, vs, vo, p), \
+            t.Map2f(target, u1, u2, us, uo, v1, v2, vs, vo, p)) \
+FFCAP_TRACE(glMapGrid2f, (GLint un, GLfloat u1, GLfloat u2, GLint vn, GLfloat v1, GLfloat v2), \
+            (un, u1, u2, vn, v1, v2), t.MapGrid2f(un, u1, u2, vn, v1, v2)) \
+FFCAP_TRACE(glEvalMesh2, (GLenum mode, GLint i1, GLint i2, GLint j1, GLint j2), (mode, i1, i2, j1, j2), \
+            t.EvalMesh2(mode, i1, i2, j1, j2)) \
+FFCAP_TRACE(glLineWidth, (GLfloat w), (w), t.LineWidth(w)) \
+FFCAP_TRACE(glPointSize, (GLfloat s), (s), t.PointSize(s)) \
+FFCAP_TRACE(glLineStipple, (GLint factor, GLushort pattern), (factor, pattern), t.LineStipple(factor, pattern)) \
+FFCAP_TRACE(glClipPlane, (GLenum plane, const GLdouble* eq), (plane, eq), t.ClipPlane(plane, eq)) \
+FFCAP_TRACE(glScissor, (GLint x, GLint y, GLsizei w, GLsizei h), (x, y, w, h), t.Scissor(x, y, w, h)) \
+FFCAP_TRACE(glRasterPos4f, (GLfloat x, GLfloat y, GLfloat z, GLfloat w), (x, y, z, w), t.RasterPos4f(x, y, z, w)) \
+FFCAP_TRACE(glBitmap, (GLsizei w, GLsizei h, GLfloat xo, GLfloat yo, GLfloat xm, GLfloat ym, const GLubyte* b), \
+            (w, h, xo, yo, xm, ym, b), t.Bitmap(w, h, xo, yo, xm, ym, b)) \
+FFCAP_TRACE(glPixelStorei, (GLenum pname, GLint p), (pname, p), t.PixelStorei(pname, p)) \
+FFCAP_TRACE(glFogf, (GLenum pname, GLfloat p), (pname, p), t.Fogf(pname, p)) \
+FFCAP_TRACE(glFogfv, (GLenum pname, const GLfloat* p), (pname, p), t.Fogfv(pname, p)) \
+FFCAP_TRACE(glFogi, (GLenum pname, GLint p), (pname, p), t.Fogi(pname, p)) \
+FFCAP_TRACE(glAlphaFunc, (GLenum func, GLclampf ref), (func, ref), t.AlphaFunc(func, ref)) \
+FFCAP_TRACE(glPolygonStipple, (const GLubyte* mask), (mask), t.PolygonStipple(mask)) \
+FFCAP_TRACE(glPolygonMode, (GLenum face, GLenum mode), (face, mode), t.PolygonMode(face, mode)) \
+FFCAP_TRACE(glPolygonOffset, (GLfloat factor, GLfloat units), (factor, units), t.PolygonOffset(factor, units)) \
+FFCAP_TRACE(glBlendFunc, (GLenum s, GLenum d), (s, d), t.BlendFunc(s, d)) \
+FFCAP_TRACE(glBlendFuncSeparate, (GLenum sr, GLenum dr, GLenum sa, GLenum da), (sr, dr, sa, da), \
+            t.BlendFuncSeparate(sr, dr, sa, da)) \
+FFCAP_TRACE(glBlendEquationSeparate, (GLenum rgb, GLenum alpha), (rgb, alpha), t.BlendEquationSeparate(rgb, alpha)) \
+FFCAP_TRACE(glBlendColor, (GLfloat r, GLfloat g, GLfloat b, GLfloat a), (r, g, b, a), t.BlendColor(r, g, b, a)) \
+FFCAP_TRACE(glDepthMask, (GLboolean flag), (flag), t.DepthMask(flag)) \
+/* Normalised: GL's own definitions of these variants (the GL 1.x spec, "Vertex Specification": a missing */ \
+/* colour alpha is 1, a missing z 0; integers are converted to float, exact below 2^24), checked against */ \
+/* Mesa by tests/capture ("a frame's call stream reproduces it"). */ \
+FFCAP_TRACE(glColor3f, (GLfloat r, GLfloat g, GLfloat b), (r, g, b), t.Color4f(r, g, b, 1.0f)) \
+FFCAP_TRACE(glColor3fv, (const GLfloat* v), (v), t.Color4f(v[0], v[1], v[2], 1.0f)) \
+FFCAP_TRACE(glColor4fv, (const GLfloat* v), (v), t.Color4f(v[0], v[1], v[2], v[3])) \
+FFCAP_TRACE(glNormal3fv, (const GLfloat* v), (v), t.Normal3f(v[0], v[1], v[2])) \
+FFCAP_TRACE(glVertex2f, (GLfloat x, GLfloat y), (x, y), t.Vertex3f(x, y, 0.0f)) \
+FFCAP_TRACE(glVertex2fv, (const GLfloat* v), (v), t.Vertex3f(v[0], v[1], 0.0f)) \
+FFCAP_TRACE(glVertex3fv, (const GLfloat* v), (v), t.Vertex3f(v[0], v[1], v[2])) \
+FFCAP_TRACE(glVertex2i, (GLint x, GLint y), (x, y), exact_int(x) && exact_int(y) ? \
+            t.Vertex3f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), 0.0f) : not_recorded())
