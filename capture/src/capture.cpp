@@ -287,7 +287,7 @@ void end_frame(State& s, Context& ctx, const char* event, bool finish) {
     ctx.dirty = false;
     std::set<int> untraced;
     untraced.swap(ctx.untraced);
-    if (!s.enabled) return;
+    if (!s.enabled || s.finished) return; // after summary.json nothing more is written
     ++s.frames_seen;
     if (s.frames_saved >= s.frame_limit) return;
     auto pixels = ffcap::read_rgba8(ctx.binding);
@@ -360,10 +360,10 @@ void finish_process() {
     State& s = state();
     std::lock_guard lock(s.mutex);
     if (s.finished) return;
-    s.finished = true;
     Context* ctx = find(s, t_current);
     harvest(ctx);
     if (ctx != nullptr) end_frame(s, *ctx, "exit", true);
+    s.finished = true;
     write_summary(s);
     if (s.jsonl >= 0) close(s.jsonl);
     s.jsonl = -1;
@@ -537,7 +537,6 @@ FFCAP_EXPORT void glFinish() {
     Context* ctx = find(s, t_current);
     harvest(ctx); // before the stream takes the glFinish: a call not recorded ends the stream first
     record_finish(ctx);
-    harvest(ctx);
     if (ctx != nullptr) end_frame(s, *ctx, "glFinish", false);
 }
 
@@ -550,7 +549,6 @@ FFCAP_EXPORT void glFlush() {
     Context* ctx = find(s, t_current);
     harvest(ctx);
     record_finish(ctx);
-    harvest(ctx);
     if (ctx != nullptr) end_frame(s, *ctx, "glFlush", false);
 }
 

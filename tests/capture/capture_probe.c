@@ -220,6 +220,7 @@ int main(int argc, char** argv) {
         typedef void (*Vertex2iFn)(GLint, GLint);
         typedef void (*VoidFn)(void);
         typedef void (*OrthoFn)(GLdouble, GLdouble, GLdouble, GLdouble, GLdouble, GLdouble);
+        typedef void (*Color3ubFn)(GLubyte, GLubyte, GLubyte);
         static unsigned char buffer[16 * 16 * 4];
         ClearColorFn clear_color = (ClearColorFn)OSMesaGetProcAddress("glClearColor");
         ClearFn clear = (ClearFn)OSMesaGetProcAddress("glClear");
@@ -228,13 +229,15 @@ int main(int argc, char** argv) {
         VoidFn end = (VoidFn)OSMesaGetProcAddress("glEnd");
         VoidFn finish = (VoidFn)OSMesaGetProcAddress("glFinish");
         OrthoFn ortho = (OrthoFn)OSMesaGetProcAddress("glOrtho");
-        if (!clear_color || !clear || !begin || !vertex2i || !end || !finish || !ortho)
+        Color3ubFn color3ub = (Color3ubFn)OSMesaGetProcAddress("glColor3ub"); /* a trampoline, not a wrapper */
+        if (!clear_color || !clear || !begin || !vertex2i || !end || !finish || !ortho || !color3ub)
             die("OSMesaGetProcAddress gave null");
         bind(context(OSMESA_RGBA), buffer, GL_UNSIGNED_BYTE, 16, 16);
         clear_color(0.0f, 0.5f, 0.5f, 1.0f);
         clear(GL_COLOR_BUFFER_BIT);
         ortho(0, 4, 0, 4, -1, 1);
         begin(GL_TRIANGLES);
+        color3ub(200, 100, 50);
         vertex2i(0, 0);
         vertex2i(4, 0);
         vertex2i(0, 4);

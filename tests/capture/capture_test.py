@@ -191,8 +191,9 @@ def case_procaddress(args, out):
     proc, work = run(args, [args.probe, "procaddress"], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    # The frame exists only if glFinish's pointer is the layer's, and lists glVertex2i only if glVertex2i's is.
-    expect_frames(args, out, work, [("glFinish", 1, 16, 16, "1", ["glVertex2i"], True)])
+    # The frame exists only if glFinish's pointer is the layer's, and lists glColor3ub (a trampoline) and
+    # glVertex2i (a recorded call) only if theirs are; glColor3ub leaves the frame without a stream.
+    expect_frames(args, out, work, [("glFinish", 1, 16, 16, "1", ["glColor3ub", "glVertex2i"], False)])
     expect_summary(out, 1, 1, 1)
 
 
