@@ -73,11 +73,12 @@ ffcap_missing:
     ret
     .size ffcap_missing, .-ffcap_missing
 ${code}
+    /* The arrays 16-byte aligned, as the x86-64 ABI aligns arrays of 16 bytes or more and C++ code assumes. */
     /* The next definition of each name (dlsym(RTLD_NEXT)), filled once when the layer is loaded. */
     .bss
     .globl ffcap_next
     .hidden ffcap_next
-    .p2align 3
+    .p2align 4
     .type ffcap_next, @object
 ffcap_next:
     .zero ${next_bytes}
@@ -85,6 +86,7 @@ ffcap_next:
 
     /* A byte per name, per thread: set by the trampoline, read and cleared when a frame ends. */
     .section .tbss,\"awT\",@nobits
+    .p2align 4
     .globl ffcap_called
     .hidden ffcap_called
     .type ffcap_called, @object
@@ -95,12 +97,13 @@ ffcap_called:
     .section .rodata.str1.1,\"aMS\",@progbits,1
 ${strings}
     .section .data.rel.ro,\"aw\"
-    .p2align 3
+    .p2align 4
     .globl ffcap_names
     .hidden ffcap_names
     .type ffcap_names, @object
 ffcap_names:
 ${name_table}    .size ffcap_names, .-ffcap_names
+    .p2align 4
     .globl ffcap_self
     .hidden ffcap_self
     .type ffcap_self, @object
