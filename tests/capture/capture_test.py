@@ -12,6 +12,7 @@ import sys
 import tempfile
 
 failures = []
+ROOT = None  # every folder a case makes is under this one, removed at the end
 
 
 def check(condition, what):
@@ -21,7 +22,7 @@ def check(condition, what):
 
 
 def run(args, program_args, capture_dir, extra_env=None, layer=True, osmesa=True):
-    work = tempfile.mkdtemp(prefix="capture-run-")
+    work = tempfile.mkdtemp(prefix="run-", dir=ROOT)
     env = dict(os.environ)
     env.pop("FFCONFORM_CAPTURE_DIR", None)
     env.pop("FFCONFORM_CAPTURE_FRAMES", None)
@@ -62,7 +63,7 @@ def no_layer_output(proc):
 
 def check_stream(args, capture_dir, frame, dump):
     """The frame's call stream, executed alone on Mesa from GL's initial state, gives the program's frame."""
-    out = os.path.join(tempfile.mkdtemp(prefix="capture-replay-"), "replayed.rgba")
+    out = os.path.join(tempfile.mkdtemp(prefix="replay-", dir=ROOT), "replayed.rgba")
     proc = subprocess.run([args.replay, os.path.join(capture_dir, frame["calls"]), out], capture_output=True, text=True,
                           timeout=120, env=dict(os.environ, ASAN_OPTIONS="detect_leaks=0"))
     if not check(proc.returncode == 0, f"{frame['calls']}: capture_replay failed: {proc.stderr}"):
@@ -273,8 +274,11 @@ def main():
     parser.add_argument("--layer", required=True)
     parser.add_argument("--osmesa", required=True)
     args = parser.parse_args()
-    out = tempfile.mkdtemp(prefix="capture-out-")
-    CASES[args.case](args, out)
+    global ROOT
+    with tempfile.TemporaryDirectory(prefix="capture-test-") as root:
+        ROOT = root
+        out = tempfile.mkdtemp(prefix="out-", dir=ROOT)
+        CASES[args.case](args, out)
     if failures:
         for f in failures:
             print(f"capture_test {args.case}: {f}", file=sys.stderr)
