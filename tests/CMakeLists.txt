@@ -588,5 +588,9 @@ foreach(t IN ITEMS test_shim_blend test_shim_blend_softpipe)
   catch_discover_tests(${t} TEST_PREFIX "${t}: " PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS release-only)
 endforeach()
 
+# Issue 18, the headless GLUT (glut/): its behaviour, scenario by scenario (label glut).
+add_subdirectory(glut)
+# Issue 18, ffconform exec (label exec): needs the capture layer (capture/).
+add_subdirectory(exec)
 # ---- The capture layer (issue 18; docs/capture.md) ------------------------------------------------------------
 add_subdirectory(capture)
