@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -94,6 +95,9 @@ struct Context {
     // every binding GL_UNSIGNED_BYTE of one size).
     std::unique_ptr<ffc::calls::Recorder> recorder;
     int stream_width = 0, stream_height = 0;
+    // The buffers the context lacks beside the stream header's 24 depth and 8 stencil bits: its frame is the
+    // header's only while the stream never enables the test that would read the missing buffer.
+    bool no_depth = false, no_stencil = false;
 };
 
 struct State {
@@ -260,6 +264,13 @@ Context* find(State& s, OSMesaContext handle) {
 // The frame's stream, as text, when every call of the context so far was recorded; "" otherwise.
 std::string stream_text(const Context& ctx) {
     if (ctx.recorder == nullptr) return "";
+    if (ctx.no_depth || ctx.no_stencil)
+        for (const ffc::calls::Call& call : ctx.recorder->stream().calls) {
+            if (call.id != ffc::calls::CallId::Enable) continue;
+            const auto* cap = std::get_if<std::int64_t>(&call.args.at(0));
+            if (cap != nullptr && ((ctx.no_depth && *cap == GL_DEPTH_TEST) || (ctx.no_stencil && *cap == GL_STENCIL_TEST)))
+                return "";
+        }
     ffc::calls::Stream stream = ctx.recorder->stream();
     stream.header.width = ctx.binding.width;
     stream.header.height = ctx.binding.height;
@@ -371,9 +382,24 @@ void finish_process() {
 
 __attribute__((destructor)) void at_unload() { finish_process(); }
 
-// `streamable`: the context is the one a call stream's header describes (docs/calls.md: OSMESA_RGBA, 24 depth and
-// 8 stencil bits, no accumulation buffer) and shares no objects with another.
-OSMesaContext created(OSMesaContext handle, GLenum format, bool streamable) {
+// What a context has of the call stream header's buffers (docs/calls.md: 24 depth and 8 stencil bits).
+struct Buffers {
+    bool streamable = false; // OSMESA_RGBA, known buffers, no objects shared with another context
+    bool no_depth = false, no_stencil = false;
+};
+
+// OSMesaCreateContextExt's buffers as Mesa 22.3 makes them (docs/mesa-facts.md, "OSMesaCreateContextAttribs"):
+// depth and stencil asked for give Z24S8; depth alone from 24 bits up 24 bits; stencil alone 8; depth 16 to 23 a
+// 16-bit buffer, which no stream's frame has. The accumulation buffer only matters to glAccum, never recorded.
+Buffers ext_buffers(GLenum format, GLint depth, GLint stencil, OSMesaContext sharelist) {
+    Buffers b;
+    b.streamable = format == OSMESA_RGBA && sharelist == nullptr && (depth <= 0 || depth >= 24 || stencil > 0);
+    b.no_depth = depth <= 0;
+    b.no_stencil = stencil <= 0;
+    return b;
+}
+
+OSMesaContext created(OSMesaContext handle, GLenum format, Buffers buffers) {
     if (handle == nullptr) return handle;
     State& s = state();
     std::lock_guard lock(s.mutex);
@@ -384,7 +410,9 @@ OSMesaContext created(OSMesaContext handle, GLenum format, bool streamable) {
     ctx.number = ++s.contexts;
     ctx.format = format;
     ctx.binding.format = format;
-    if (s.enabled && streamable && format == OSMESA_RGBA) ctx.recorder = std::make_unique<ffc::calls::Recorder>(ffc::calls::Header{});
+    if (s.enabled && buffers.streamable) ctx.recorder = std::make_unique<ffc::calls::Recorder>(ffc::calls::Header{});
+    ctx.no_depth = buffers.no_depth;
+    ctx.no_stencil = buffers.no_stencil;
     return handle;
 }
 
@@ -405,7 +433,7 @@ FFCAP_EXPORT OSMesaContext OSMesaCreateContext(GLenum format, OSMesaContext shar
     const Nested nested;
     // Its buffers are Mesa's choice (not the stream header's stated 24/8): no stream.
     return created(real<OSMesaContext (*)(GLenum, OSMesaContext)>(nm::k_OSMesaCreateContext)(format, sharelist),
-                   format, false);
+                   format, Buffers{});
 }
 
 FFCAP_EXPORT OSMesaContext OSMesaCreateContextExt(GLenum format, GLint depth_bits, GLint stencil_bits,
@@ -414,14 +442,14 @@ FFCAP_EXPORT OSMesaContext OSMesaCreateContextExt(GLenum format, GLint depth_bit
     if (Nested::inside()) return real<Fn>(nm::k_OSMesaCreateContextExt)(format, depth_bits, stencil_bits, accum_bits, sharelist);
     const Nested nested;
     return created(real<Fn>(nm::k_OSMesaCreateContextExt)(format, depth_bits, stencil_bits, accum_bits, sharelist),
-                   format, depth_bits == 24 && stencil_bits == 8 && accum_bits == 0 && sharelist == nullptr);
+                   format, ext_buffers(format, depth_bits, stencil_bits, sharelist));
 }
 
 FFCAP_EXPORT OSMesaContext OSMesaCreateContextAttribs(const int* attribs, OSMesaContext sharelist) {
     using Fn = OSMesaContext (*)(const int*, OSMesaContext);
     if (Nested::inside()) return real<Fn>(nm::k_OSMesaCreateContextAttribs)(attribs, sharelist);
     const Nested nested;
-    return created(real<Fn>(nm::k_OSMesaCreateContextAttribs)(attribs, sharelist), attribs_format(attribs), false);
+    return created(real<Fn>(nm::k_OSMesaCreateContextAttribs)(attribs, sharelist), attribs_format(attribs), Buffers{});
 }
 
 FFCAP_EXPORT GLboolean OSMesaMakeCurrent(OSMesaContext handle, void* buffer, GLenum type, GLsizei width,
@@ -555,6 +583,13 @@ FFCAP_EXPORT void glFlush() {
 namespace {
 // glVertex2i's integers become floats exactly only up to 2^24.
 bool exact_int(GLint v) { return v >= -(1 << 24) && v <= (1 << 24); }
+// A double rounded to float, as Mesa's double entry points round it.
+GLfloat f(GLdouble v) { return static_cast<GLfloat>(v); }
+std::array<GLfloat, 16> floats16(const GLdouble* m) {
+    std::array<GLfloat, 16> out{};
+    for (int i = 0; i < 16; ++i) out[static_cast<std::size_t>(i)] = static_cast<GLfloat>(m[i]);
+    return out;
+}
 // A call that cannot be recorded without changing a value ends the stream of the context current on this thread.
 void not_recorded() {
     if (t_context != nullptr) t_context->recorder.reset();

@@ -92,4 +92,22 @@ FFCAP_TRACE(glVertex2f, (GLfloat x, GLfloat y), (x, y), t.Vertex3f(x, y, 0.0f)) 
 FFCAP_TRACE(glVertex2fv, (const GLfloat* v), (v), t.Vertex3f(v[0], v[1], 0.0f)) \
 FFCAP_TRACE(glVertex3fv, (const GLfloat* v), (v), t.Vertex3f(v[0], v[1], v[2])) \
 FFCAP_TRACE(glVertex2i, (GLint x, GLint y), (x, y), exact_int(x) && exact_int(y) ? \
-            t.Vertex3f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), 0.0f) : not_recorded())
+            t.Vertex3f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), 0.0f) : not_recorded()) \
+/* Unsigned bytes as Mesa's vbo takes them (UBYTE_TO_FLOAT: u / 255.0f, a float division). */ \
+FFCAP_TRACE(glColor3ub, (GLubyte r, GLubyte g, GLubyte b), (r, g, b), t.Color4f(r / 255.0f, g / 255.0f, b / 255.0f, 1.0f)) \
+FFCAP_TRACE(glColor4ub, (GLubyte r, GLubyte g, GLubyte b, GLubyte a), (r, g, b, a), \
+            t.Color4f(r / 255.0f, g / 255.0f, b / 255.0f, a / 255.0f)) \
+/* Doubles: Mesa rounds each to float before anything else (its vbo's glVertex3d and glNormal3d, and */ \
+/* _mesa_Translated, _mesa_Scaled, _mesa_Rotated, _mesa_MultMatrixd, _mesa_LoadMatrixd call the float entry */ \
+/* points with (GLfloat) casts), so the stream holds the floats Mesa computes with. */ \
+FFCAP_TRACE(glVertex2d, (GLdouble x, GLdouble y), (x, y), t.Vertex3f(f(x), f(y), 0.0f)) \
+FFCAP_TRACE(glVertex3d, (GLdouble x, GLdouble y, GLdouble z), (x, y, z), t.Vertex3f(f(x), f(y), f(z))) \
+FFCAP_TRACE(glVertex3dv, (const GLdouble* v), (v), t.Vertex3f(f(v[0]), f(v[1]), f(v[2]))) \
+FFCAP_TRACE(glNormal3d, (GLdouble x, GLdouble y, GLdouble z), (x, y, z), t.Normal3f(f(x), f(y), f(z))) \
+FFCAP_TRACE(glNormal3dv, (const GLdouble* v), (v), t.Normal3f(f(v[0]), f(v[1]), f(v[2]))) \
+FFCAP_TRACE(glTranslated, (GLdouble x, GLdouble y, GLdouble z), (x, y, z), t.Translatef(f(x), f(y), f(z))) \
+FFCAP_TRACE(glScaled, (GLdouble x, GLdouble y, GLdouble z), (x, y, z), t.Scalef(f(x), f(y), f(z))) \
+FFCAP_TRACE(glRotated, (GLdouble a, GLdouble x, GLdouble y, GLdouble z), (a, x, y, z), \
+            t.Rotatef(f(a), f(x), f(y), f(z))) \
+FFCAP_TRACE(glMultMatrixd, (const GLdouble* m), (m), t.MultMatrixf(floats16(m).data())) \
+FFCAP_TRACE(glLoadMatrixd, (const GLdouble* m), (m), t.LoadMatrixf(floats16(m).data()))

@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
         bind(context(OSMESA_RGBA), buffer, GL_UNSIGNED_BYTE, 8, 8);
         for (i = 0; i < 5; ++i) {
             char tag[8];
-            if (i == 2) glColor3ub(10, 20, 30); /* not recorded: this frame and later ones have no stream */
+            if (i == 2) glHint(GL_FOG_HINT, GL_NICEST); /* not recorded: this frame and later ones have no stream */
             glClearColor(0.2f * (float)i, 0.5f, 0.0f, 1.0f);
             glClear(GL_COLOR_BUFFER_BIT);
             snprintf(tag, sizeof tag, "%d", i + 1);
@@ -185,6 +185,56 @@ int main(int argc, char** argv) {
         glVertex3fv(v3b);
         glEnd();
         dump("1", 24, 24);
+        glFinish();
+        return 0;
+    }
+    if (strcmp(mode, "doubles") == 0) {
+        /* The double and unsigned-byte variants the layer records as floats, on a context with depth and no
+           stencil buffer (its stream's frame is the 24/8 header's while the stencil test stays off); then a context
+           without a depth buffer that enables the depth test, which no stream reproduces. */
+        static unsigned char a[20 * 20 * 4], b[8 * 8 * 4];
+        static const GLdouble scale[16] = {0.9, 0, 0, 0, 0, 0.8, 0, 0, 0, 0, 1, 0, 0.05, -0.1, 0, 1};
+        static const GLdouble ortho[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1};
+        static const GLdouble v[] = {0.7, -0.6, 0.3}, n[] = {0.1, 0.2, 0.97};
+        OSMesaContext ca = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, NULL);
+        OSMesaContext cb = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, NULL);
+        if (ca == NULL || cb == NULL) die("OSMesaCreateContextExt failed");
+        bind(ca, a, GL_UNSIGNED_BYTE, 20, 20);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_DEPTH_TEST);
+        glEnable(GL_LIGHTING);
+        glEnable(GL_LIGHT0);
+        glEnable(GL_COLOR_MATERIAL);
+        glMatrixMode(GL_PROJECTION);
+        glLoadMatrixd(ortho);
+        glMatrixMode(GL_MODELVIEW);
+        glTranslated(0.1, 0.05, 0.0);
+        glRotated(12.5, 0.0, 0.0, 1.0);
+        glScaled(0.95, 1.05, 1.0);
+        glMultMatrixd(scale);
+        glBegin(GL_TRIANGLES);
+        glColor3ub(200, 90, 17);
+        glNormal3d(0.0, 0.0, 1.0);
+        glVertex3d(-0.9, -0.9, 0.5);
+        glVertex3d(0.9, -0.7, -0.5);
+        glVertex2d(0.0, 0.9);
+        glColor4ub(30, 160, 250, 128);
+        glNormal3dv(n);
+        glVertex3d(-0.8, 0.6, -0.2);
+        glVertex3dv(v);
+        glVertex3d(0.8, 0.8, 0.2);
+        glEnd();
+        dump("D1", 20, 20);
+        glFinish();
+        bind(cb, b, GL_UNSIGNED_BYTE, 8, 8);
+        glEnable(GL_DEPTH_TEST);
+        glClear(GL_COLOR_BUFFER_BIT);
+        glBegin(GL_TRIANGLES);
+        glVertex3d(-1.0, -1.0, 0.0);
+        glVertex3d(1.0, -1.0, 0.0);
+        glVertex3d(0.0, 1.0, 0.0);
+        glEnd();
+        dump("D2", 8, 8);
         glFinish();
         return 0;
     }
@@ -220,7 +270,7 @@ int main(int argc, char** argv) {
         typedef void (*Vertex2iFn)(GLint, GLint);
         typedef void (*VoidFn)(void);
         typedef void (*OrthoFn)(GLdouble, GLdouble, GLdouble, GLdouble, GLdouble, GLdouble);
-        typedef void (*Color3ubFn)(GLubyte, GLubyte, GLubyte);
+        typedef void (*HintFn)(GLenum, GLenum);
         static unsigned char buffer[16 * 16 * 4];
         ClearColorFn clear_color = (ClearColorFn)OSMesaGetProcAddress("glClearColor");
         ClearFn clear = (ClearFn)OSMesaGetProcAddress("glClear");
@@ -229,15 +279,15 @@ int main(int argc, char** argv) {
         VoidFn end = (VoidFn)OSMesaGetProcAddress("glEnd");
         VoidFn finish = (VoidFn)OSMesaGetProcAddress("glFinish");
         OrthoFn ortho = (OrthoFn)OSMesaGetProcAddress("glOrtho");
-        Color3ubFn color3ub = (Color3ubFn)OSMesaGetProcAddress("glColor3ub"); /* a trampoline, not a wrapper */
-        if (!clear_color || !clear || !begin || !vertex2i || !end || !finish || !ortho || !color3ub)
+        HintFn hint = (HintFn)OSMesaGetProcAddress("glHint"); /* a trampoline, not a wrapper */
+        if (!clear_color || !clear || !begin || !vertex2i || !end || !finish || !ortho || !hint)
             die("OSMesaGetProcAddress gave null");
         bind(context(OSMESA_RGBA), buffer, GL_UNSIGNED_BYTE, 16, 16);
         clear_color(0.0f, 0.5f, 0.5f, 1.0f);
         clear(GL_COLOR_BUFFER_BIT);
         ortho(0, 4, 0, 4, -1, 1);
+        hint(GL_PERSPECTIVE_CORRECTION_HINT, GL_NICEST);
         begin(GL_TRIANGLES);
-        color3ub(200, 100, 50);
         vertex2i(0, 0);
         vertex2i(4, 0);
         vertex2i(0, 4);
@@ -291,6 +341,6 @@ int main(int argc, char** argv) {
         }
         return 0;
     }
-    fprintf(stderr, "capture_probe: unknown mode \"%s\"; give basic, exit, switch, limit, vectors, none, threads, procaddress or formats\n", mode);
+    fprintf(stderr, "capture_probe: unknown mode \"%s\"; give basic, exit, switch, limit, vectors, doubles, none, threads, procaddress or formats\n", mode);
     return 2;
 }

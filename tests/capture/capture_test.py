@@ -146,9 +146,9 @@ def case_limit(args, out):
     proc, work = run(args, [args.probe, "limit"], out, {"FFCONFORM_CAPTURE_FRAMES": "3"})
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    # Frame 3 follows a glColor3ub, which no stream holds: it has none.
+    # Frame 3 follows a glHint, which no stream holds: it has none.
     expect_frames(args, out, work, [("glFinish", 1, 8, 8, "1", [], True), ("glFinish", 1, 8, 8, "2", [], True),
-                                    ("glFinish", 1, 8, 8, "3", ["glColor3ub"], False)])
+                                    ("glFinish", 1, 8, 8, "3", ["glHint"], False)])
     check(not os.path.exists(os.path.join(out, "frame-0004.rgba")), "frame-0004.rgba was saved past the limit")
     check(not os.path.exists(os.path.join(out, "frame-0003.calls")), "frame-0003.calls was written")
     expect_summary(out, 3, 5, 1)
@@ -162,6 +162,19 @@ def case_vectors(args, out):
     expect_frames(args, out, work, [("glFinish", 1, 24, 24, "1",
                                      ["glColor3fv", "glColor4fv", "glNormal3fv", "glVertex2fv", "glVertex3fv"], True)])
     expect_summary(out, 1, 1, 1)
+
+
+def case_doubles(args, out):
+    proc, work = run(args, [args.probe, "doubles"], out)
+    check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
+    no_layer_output(proc)
+    expect_frames(args, out, work, [
+        ("glFinish", 1, 20, 20, "D1", ["glColor3ub", "glColor4ub", "glLoadMatrixd", "glMultMatrixd", "glNormal3d",
+                                       "glNormal3dv", "glRotated", "glScaled", "glTranslated", "glVertex2d",
+                                       "glVertex3d", "glVertex3dv"], True),
+        # No depth buffer, and the depth test enabled: no stream holds that frame.
+        ("glFinish", 2, 8, 8, "D2", ["glVertex3d"], False)])
+    expect_summary(out, 2, 2, 2)
 
 
 def case_none(args, out):
@@ -192,9 +205,9 @@ def case_procaddress(args, out):
     proc, work = run(args, [args.probe, "procaddress"], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    # The frame exists only if glFinish's pointer is the layer's, and lists glColor3ub (a trampoline) and
-    # glVertex2i (a recorded call) only if theirs are; glColor3ub leaves the frame without a stream.
-    expect_frames(args, out, work, [("glFinish", 1, 16, 16, "1", ["glColor3ub", "glVertex2i"], False)])
+    # The frame exists only if glFinish's pointer is the layer's, and lists glHint (a trampoline) and glVertex2i
+    # (a recorded call) only if theirs are; glHint leaves the frame without a stream.
+    expect_frames(args, out, work, [("glFinish", 1, 16, 16, "1", ["glHint", "glVertex2i"], False)])
     expect_summary(out, 1, 1, 1)
 
 
@@ -202,6 +215,7 @@ def case_procaddress(args, out):
 # OSMesaMakeCurrent; every other case renders and its frame must be the program's own glReadPixels.
 FORMATS_REFUSED = {4}
 FORMAT_CASES = 12
+STREAMED_FORMATS = {0, 8, 9}
 
 
 def case_formats(args, out):
@@ -213,8 +227,10 @@ def case_formats(args, out):
     refused = {int(l.split()[0]) for l in lines if l.endswith(" refused")}
     check(refused == FORMATS_REFUSED, f"Mesa refused cases {sorted(refused)}, expected {sorted(FORMATS_REFUSED)}: {lines}")
     saved = [int(l.split()[0]) for l in lines if l.endswith(" saved")]
-    # Every case makes a context (the refused one too): case k's is context k + 1.
-    expect_frames(args, out, work, [("glFinish", k + 1, 11, 7, f"F{k}", [], False) for k in saved])
+    # Every case makes a context (the refused one too): case k's is context k + 1. The GL_UNSIGNED_BYTE RGBA ones
+    # have a stream (no depth test, so their missing depth buffer does not matter), whose replay is the frame
+    # whatever OSMESA_Y_UP and OSMESA_ROW_LENGTH were.
+    expect_frames(args, out, work, [("glFinish", k + 1, 11, 7, f"F{k}", [], k in STREAMED_FORMATS) for k in saved])
 
 
 def case_passthrough(args, out):
