@@ -80,8 +80,11 @@ __attribute__((constructor(101))) void resolve_next() {
     g_class[nm::k_glFinish].recorded = g_class[nm::k_glFlush].recorded = true;
 }
 
-// A stream longer than this is given up (its frames get "calls": null): memory stays bounded for long programs.
-constexpr std::size_t kMaxStreamCalls = 4'000'000;
+// A stream longer than this is given up (its frames get "calls": null), and no more stream files are written once
+// they would pass kCallsBudget bytes in all: each frame's file holds every call since its context's creation, so
+// a long program's files grow with the square of its frames.
+constexpr std::size_t kMaxStreamCalls = 1'000'000;
+constexpr std::size_t kCallsBudget = std::size_t{256} << 20;
 
 struct Context {
     int number = 0;            // 1-based, in creation order
@@ -93,12 +96,21 @@ struct Context {
     // Every call since creation, while each was one the call-stream format holds (docs/capture.md, "Call
     // streams"); null once one was not, or the context is not the stream's (OSMESA_RGBA, 24/8 bits, unshared,
     // every binding GL_UNSIGNED_BYTE of one size).
-    std::unique_ptr<ffc::calls::Recorder> recorder;
+    std::unique_ptr<ffc::calls::Recorder> recorder; // the calls since the last frame's file
+    std::string stream_body;      // the lines of every call before those, as the stream's file holds them
+    std::size_t stream_calls = 0; // how many lines stream_body holds
+    bool enables_depth = false, enables_stencil = false; // the stream enables GL_DEPTH_TEST, GL_STENCIL_TEST
     int stream_width = 0, stream_height = 0;
     // The buffers the context lacks beside the stream header's 24 depth and 8 stencil bits: its frame is the
     // header's only while the stream never enables the test that would read the missing buffer.
     bool no_depth = false, no_stencil = false;
 };
+
+// The context's frames have no stream from now on.
+void drop_stream(Context& ctx) {
+    ctx.recorder.reset();
+    std::string().swap(ctx.stream_body);
+}
 
 struct State {
     std::mutex mutex;
@@ -108,6 +120,7 @@ struct State {
     std::string dir;
     long frame_limit = kDefaultFrameLimit;
     int frames_saved = 0, frames_seen = 0, contexts = 0;
+    std::size_t calls_bytes = 0; // written to frame-NNNN.calls files so far
     std::vector<std::string> errors;
     std::map<OSMesaContext, std::unique_ptr<Context>> by_handle;
     // Destroyed contexts are kept, not freed: a thread that still has one as t_context must not dangle.
@@ -252,7 +265,7 @@ void harvest(Context* ctx) {
         if (ctx == nullptr) continue;
         if (!g_class[i].query) ctx->dirty = true;
         if (g_class[i].untraced) ctx->untraced.insert(i);
-        if (!g_class[i].query && !g_class[i].recorded) ctx->recorder.reset();
+        if (!g_class[i].query && !g_class[i].recorded && ctx->recorder != nullptr) drop_stream(*ctx);
     }
 }
 
@@ -261,21 +274,36 @@ Context* find(State& s, OSMesaContext handle) {
     return it == s.by_handle.end() ? nullptr : it->second.get();
 }
 
-// The frame's stream, as text, when every call of the context so far was recorded; "" otherwise.
-std::string stream_text(const Context& ctx) {
+// The frame's stream, as text, when every call of the context so far was recorded; "" otherwise. The calls
+// recorded since the last frame are written out to the context's text and dropped, so each call is turned into
+// text once and kept only as text.
+std::string stream_text(Context& ctx) {
     if (ctx.recorder == nullptr) return "";
-    if (ctx.no_depth || ctx.no_stencil)
-        for (const ffc::calls::Call& call : ctx.recorder->stream().calls) {
-            if (call.id != ffc::calls::CallId::Enable) continue;
-            const auto* cap = std::get_if<std::int64_t>(&call.args.at(0));
-            if (cap != nullptr && ((ctx.no_depth && *cap == GL_DEPTH_TEST) || (ctx.no_stencil && *cap == GL_STENCIL_TEST)))
-                return "";
+    const ffc::calls::Stream recent = ctx.recorder->take();
+    for (const ffc::calls::Call& call : recent.calls) {
+        if (call.id == ffc::calls::CallId::Enable && !call.args.empty()) {
+            const auto* cap = std::get_if<std::int64_t>(&call.args[0]);
+            ctx.enables_depth = ctx.enables_depth || (cap != nullptr && *cap == GL_DEPTH_TEST);
+            ctx.enables_stencil = ctx.enables_stencil || (cap != nullptr && *cap == GL_STENCIL_TEST);
         }
-    ffc::calls::Stream stream = ctx.recorder->stream();
-    stream.header.width = ctx.binding.width;
-    stream.header.height = ctx.binding.height;
-    stream.header.tool_version = "ffconform " FFCONFORM_VERSION;
-    return ffc::calls::write_stream(stream);
+        ctx.stream_body += ffc::calls::write_call(call);
+        ctx.stream_body += '\n';
+    }
+    ctx.stream_calls += recent.calls.size();
+    if (ctx.stream_calls > kMaxStreamCalls || (ctx.no_depth && ctx.enables_depth) ||
+        (ctx.no_stencil && ctx.enables_stencil)) {
+        drop_stream(ctx);
+        return "";
+    }
+    ffc::calls::Stream head;
+    head.header.width = ctx.binding.width;
+    head.header.height = ctx.binding.height;
+    head.header.tool_version = "ffconform " FFCONFORM_VERSION;
+    std::string text = ffc::calls::write_stream(head); // the header line, then the end of the frame
+    const std::string_view end = "{\"end\":\"frame\"}\n";
+    if (!std::string_view(text).ends_with(end)) return "";
+    text.insert(text.size() - end.size(), ctx.stream_body);
+    return text;
 }
 
 // glFinish and glFlush are recorded as glFinish: neither changes a pixel, and the format holds only glFinish.
@@ -311,7 +339,12 @@ void end_frame(State& s, Context& ctx, const char* event, bool finish) {
     char file[32], calls_file[32];
     std::snprintf(file, sizeof file, "frame-%04d.rgba", n);
     std::snprintf(calls_file, sizeof calls_file, "frame-%04d.calls", n);
-    const std::string calls = stream_text(ctx);
+    std::string calls = stream_text(ctx);
+    if (!calls.empty() && s.calls_bytes + calls.size() > kCallsBudget) {
+        drop_stream(ctx); // its later frames' files would be larger still
+        calls.clear();
+    }
+    s.calls_bytes += calls.size();
     std::string error;
     if ((!calls.empty() && !write_file(path_in(s, calls_file), calls.data(), calls.size(), error)) ||
         !write_file(path_in(s, file), pixels->data(), pixels->size(), error)) {
@@ -320,7 +353,7 @@ void end_frame(State& s, Context& ctx, const char* event, bool finish) {
         return;
     }
     s.frames_saved = n;
-    if (s.frames_saved >= s.frame_limit) ctx.recorder.reset(); // no later frame of it is saved
+    if (s.frames_saved >= s.frame_limit) drop_stream(ctx); // no later frame of it is saved
     Json line;
     line["frame"] = n;
     line["event"] = event;
@@ -494,7 +527,7 @@ FFCAP_EXPORT GLboolean OSMesaMakeCurrent(OSMesaContext handle, void* buffer, GLe
             }
             if (type != GL_UNSIGNED_BYTE || width != ctx->stream_width || height != ctx->stream_height ||
                 width > 4096 || height > 4096)
-                ctx->recorder.reset();
+                drop_stream(*ctx);
         }
         if (handle != nullptr && s.enabled && !s.exit_handler) {
             s.exit_handler = true;
@@ -519,7 +552,7 @@ FFCAP_EXPORT void OSMesaDestroyContext(OSMesaContext handle) {
             t_context = nullptr;
         }
         if (auto it = s.by_handle.find(handle); it != s.by_handle.end()) {
-            it->second->recorder.reset();
+            drop_stream(*it->second);
             s.retired.push_back(std::move(it->second));
             s.by_handle.erase(it);
         }
@@ -592,7 +625,7 @@ std::array<GLfloat, 16> floats16(const GLdouble* m) {
 }
 // A call that cannot be recorded without changing a value ends the stream of the context current on this thread.
 void not_recorded() {
-    if (t_context != nullptr) t_context->recorder.reset();
+    if (t_context != nullptr) drop_stream(*t_context);
 }
 } // namespace
 
@@ -609,7 +642,7 @@ void not_recorded() {
                 record;                                                                                        \
             }                                                                                                  \
             if (ctx->recorder != nullptr && ctx->recorder->stream().calls.size() > kMaxStreamCalls)            \
-                ctx->recorder.reset();                                                                         \
+                drop_stream(*ctx);                                                                             \
         }                                                                                                      \
         real<Fn>(nm::k_##name) args;                                                                           \
     }
