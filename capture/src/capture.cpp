@@ -1,6 +1,7 @@
-// The capture layer (docs/capture.md): preloaded ahead of an OSMesa-ABI library, it forwards every OSMesa* and gl*
-// call to the next definition and saves the frames a program draws. The names it does not look at are the
-// generated trampolines (trampolines.S); the ones it must see are wrapped here with their real signatures.
+// The capture layer (docs/capture.md): preloaded ahead of an OSMesa-ABI library, it forwards every OSMesa*
+// and gl* call to the next definition and saves the frames a program draws. The names it does not look at are
+// the generated trampolines (trampolines.S); the ones it must see are wrapped here with their real
+// signatures.
 #include "pixels.h"
 #include "traced_calls.h"
 #include "trampolines.h"
@@ -41,10 +42,10 @@ using Json = nlohmann::ordered_json;
 constexpr const char* kOwnerFile = ".ffconform-capture-owner";
 constexpr long kDefaultFrameLimit = 100;
 
-// Per name: a call that changes no pixel (a query), so it leaves the buffer clean; and a gl* name the call-stream
-// format (docs/calls.md) does not hold, listed in a frame's "untraced".
-// And a call the layer records into call streams (traced_calls.h, glFinish, glFlush): any other non-query call
-// ends a context's stream.
+// Per name: a call that changes no pixel (a query), so it leaves the buffer clean; and a gl* name the
+// call-stream format (docs/calls.md) does not hold, listed in a frame's "untraced". And a call the layer
+// records into call streams (traced_calls.h, glFinish, glFlush): any other non-query call ends a context's
+// stream.
 struct NameClass {
     bool query = false;
     bool untraced = false;
@@ -53,17 +54,19 @@ struct NameClass {
 NameClass g_class[nm::kCount];
 
 bool is_query(std::string_view name) {
-    // glGet*, glIs*, glAre*Resident and readback change nothing drawn; glRenderMode's return is a query and its
-    // mode draws nothing into the buffer by itself. glFinish and glFlush end frames (wrapped, never marked). Of
-    // the OSMesa* names only the colour clamp and the post-processing filters change a frame (Mesa calls
-    // OSMesaGetCurrentContext itself, inside its own calls).
+    // glGet*, glIs*, glAre*Resident and readback change nothing drawn; glRenderMode's return is a query and
+    // its mode draws nothing into the buffer by itself. glFinish and glFlush end frames (wrapped, never
+    // marked). Of the OSMesa* names only the colour clamp and the post-processing filters change a frame
+    // (Mesa calls OSMesaGetCurrentContext itself, inside its own calls).
     if (name.starts_with("OSMesa")) return name != "OSMesaColorClamp" && name != "OSMesaPostprocess";
     return name.starts_with("glGet") || name.starts_with("glIs") || name.starts_with("glAre") ||
            name == "glReadPixels" || name == "glReadnPixels" || name == "glReadnPixelsARB" ||
            name == "glRenderMode" || name == "glFinish" || name == "glFlush";
 }
 
-template <class F> F real(int index) { return reinterpret_cast<F>(ffcap_next[index]); }
+template <class F> F real(int index) {
+    return reinterpret_cast<F>(ffcap_next[index]);
+}
 
 // Resolved once, when the layer is loaded, before the program's own code runs: every name's next definition.
 __attribute__((constructor(101))) void resolve_next() {
@@ -72,7 +75,8 @@ __attribute__((constructor(101))) void resolve_next() {
         ffcap_next[i] = next != nullptr ? next : reinterpret_cast<void*>(&ffcap_missing);
         const std::string_view name = ffcap_names[i];
         g_class[i].query = is_query(name);
-        g_class[i].untraced = name.starts_with("gl") && !g_class[i].query && ffc::calls::find_call(name) == nullptr;
+        g_class[i].untraced =
+            name.starts_with("gl") && !g_class[i].query && ffc::calls::find_call(name) == nullptr;
     }
 #define FFCAP_MARK_RECORDED(name, params, args, record) g_class[nm::k_##name].recorded = true;
     FFCAP_TRACED_CALLS(FFCAP_MARK_RECORDED)
@@ -80,22 +84,22 @@ __attribute__((constructor(101))) void resolve_next() {
     g_class[nm::k_glFinish].recorded = g_class[nm::k_glFlush].recorded = true;
 }
 
-// A stream longer than this is given up (its frames get "calls": null), and no more stream files are written once
-// they would pass kCallsBudget bytes in all: each frame's file holds every call since its context's creation, so
-// a long program's files grow with the square of its frames.
+// A stream longer than this is given up (its frames get "calls": null), and no more stream files are written
+// once they would pass kCallsBudget bytes in all: each frame's file holds every call since its context's
+// creation, so a long program's files grow with the square of its frames.
 constexpr std::size_t kMaxStreamCalls = 1'000'000;
 constexpr std::size_t kCallsBudget = std::size_t{256} << 20;
 
 struct Context {
-    int number = 0;            // 1-based, in creation order
+    int number = 0; // 1-based, in creation order
     GLenum format = OSMESA_RGBA;
-    ffcap::Binding binding;    // the buffer of its last OSMesaMakeCurrent, and its OSMesaPixelStore settings
-    bool dirty = false;        // drawn or cleared into since its last frame
-    std::set<int> untraced;    // name indices called since its last frame
+    ffcap::Binding binding; // the buffer of its last OSMesaMakeCurrent, and its OSMesaPixelStore settings
+    bool dirty = false;     // drawn or cleared into since its last frame
+    std::set<int> untraced; // name indices called since its last frame
     std::set<std::string> errors_said; // errors already in summary.json for this context
-    // Every call since creation, while each was one the call-stream format holds (docs/capture.md, "Call
-    // streams"); null once one was not, or the context is not the stream's (OSMESA_RGBA, 24/8 bits, unshared,
-    // every binding GL_UNSIGNED_BYTE of one size).
+    // Its call stream: every call since creation, while each was one the call-stream format holds and the
+    // context and its bindings are the stream header's (docs/capture.md, "Call streams"). recorder is null
+    // once not.
     std::unique_ptr<ffc::calls::Recorder> recorder; // the calls since the last frame's file
     std::string stream_body;      // the lines of every call before those, as the stream's file holds them
     std::size_t stream_calls = 0; // how many lines stream_body holds
@@ -114,9 +118,9 @@ void drop_stream(Context& ctx) {
 
 struct State {
     std::mutex mutex;
-    bool enabled = false;      // FFCONFORM_CAPTURE_DIR names a folder this process may write
-    bool owner = false;        // this process records into the folder (the first that made a context)
-    bool claimed = false;      // the claim was tried
+    bool enabled = false; // FFCONFORM_CAPTURE_DIR names a folder this process may write
+    bool owner = false;   // this process records into the folder (the first that made a context)
+    bool claimed = false; // the claim was tried
     std::string dir;
     long frame_limit = kDefaultFrameLimit;
     int frames_saved = 0, frames_seen = 0, contexts = 0;
@@ -125,7 +129,7 @@ struct State {
     std::map<OSMesaContext, std::unique_ptr<Context>> by_handle;
     // Destroyed contexts are kept, not freed: a thread that still has one as t_context must not dangle.
     std::vector<std::unique_ptr<Context>> retired;
-    int jsonl = -1;            // frames.jsonl, O_APPEND
+    int jsonl = -1; // frames.jsonl, O_APPEND
     bool finished = false;
     bool exit_handler = false;
 };
@@ -161,7 +165,9 @@ void problem(State& s, const std::string& what) {
     s.errors.push_back(what);
 }
 
-std::string path_in(const State& s, const std::string& name) { return s.dir + "/" + name; }
+std::string path_in(const State& s, const std::string& name) {
+    return s.dir + "/" + name;
+}
 
 // Written to NAME.tmp and renamed over NAME, so a reader never sees half a file.
 bool write_file(const std::string& path, const void* data, std::size_t size, std::string& error) {
@@ -201,10 +207,12 @@ __attribute__((constructor(102))) void read_environment() {
     s.dir = dir;
     struct stat st {};
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode) || access(dir, W_OK | X_OK) != 0) {
-        const char* why = stat(dir, &st) != 0 ? std::strerror(errno) : !S_ISDIR(st.st_mode) ? "not a folder"
-                                                                                           : std::strerror(EACCES);
-        say(std::string("FFCONFORM_CAPTURE_DIR: error: \"") + dir + "\" is not a folder this process can write (" +
-            why + "); give an existing, writable folder. Recording nothing");
+        const char* why = stat(dir, &st) != 0    ? std::strerror(errno)
+                          : !S_ISDIR(st.st_mode) ? "not a folder"
+                                                 : std::strerror(EACCES);
+        say(std::string("FFCONFORM_CAPTURE_DIR: error: \"") + dir +
+            "\" is not a folder this process can write (" + why +
+            "); give an existing, writable folder. Recording nothing");
         return;
     }
     s.enabled = true;
@@ -221,10 +229,12 @@ __attribute__((constructor(102))) void read_environment() {
     }
 }
 
-bool alive(pid_t pid) { return pid > 0 && (kill(pid, 0) == 0 || errno == EPERM); }
+bool alive(pid_t pid) {
+    return pid > 0 && (kill(pid, 0) == 0 || errno == EPERM);
+}
 
-// The first process that makes a context records into the folder; one whose parent (or an earlier process still
-// running) owns it only forwards, so a shell that runs the program does not overwrite its frames.
+// The first process that makes a context records into the folder; one whose parent (or an earlier process
+// still running) owns it only forwards, so a shell that runs the program does not overwrite its frames.
 void claim(State& s) {
     if (!s.enabled || s.claimed) return;
     s.claimed = true;
@@ -275,8 +285,8 @@ Context* find(State& s, OSMesaContext handle) {
 }
 
 // The frame's stream, as text, when every call of the context so far was recorded; "" otherwise. The calls
-// recorded since the last frame are written out to the context's text and dropped, so each call is turned into
-// text once and kept only as text.
+// recorded since the last frame are written out to the context's text and dropped, so each call is turned
+// into text once and kept only as text.
 std::string stream_text(Context& ctx) {
     if (ctx.recorder == nullptr) return "";
     const ffc::calls::Stream recent = ctx.recorder->take();
@@ -314,9 +324,9 @@ void record_finish(Context* ctx) {
     ctx->recorder->gl().Finish();
 }
 
-// Ends the context's frame if anything was drawn since its last one. `finish`: the frame may not be in the buffer
-// yet (Mesa copies it there at glFlush/glFinish; docs/mesa-facts.md, "OSMesa"), so glFinish it first; the context
-// is still current on this thread.
+// Ends the context's frame if anything was drawn since its last one. `finish`: the frame may not be in the
+// buffer yet (Mesa copies it there at glFlush/glFinish; docs/mesa-facts.md, "OSMesa"), so glFinish it first;
+// the context is still current on this thread.
 void end_frame(State& s, Context& ctx, const char* event, bool finish) {
     if (!ctx.dirty) return;
     if (finish) {
@@ -332,7 +342,8 @@ void end_frame(State& s, Context& ctx, const char* event, bool finish) {
     auto pixels = ffcap::read_rgba8(ctx.binding);
     if (!pixels) {
         const std::string what = "context " + std::to_string(ctx.number) + ": " + pixels.error().message;
-        if (ctx.errors_said.insert(what).second) s.errors.push_back(what); // summary.json only: not a layer fault
+        if (ctx.errors_said.insert(what).second)
+            s.errors.push_back(what); // summary.json only: not a layer fault
         return;
     }
     const int n = s.frames_saved + 1;
@@ -361,15 +372,19 @@ void end_frame(State& s, Context& ctx, const char* event, bool finish) {
     line["width"] = ctx.binding.width;
     line["height"] = ctx.binding.height;
     line["file"] = file;
-    if (calls.empty()) line["calls"] = nullptr;
-    else line["calls"] = calls_file;
+    if (calls.empty())
+        line["calls"] = nullptr;
+    else
+        line["calls"] = calls_file;
     Json names = Json::array();
-    for (int i : untraced) names.push_back(ffcap_names[i]); // sorted: the names' order is LC_ALL=C's
+    for (int i : untraced)
+        names.push_back(ffcap_names[i]); // sorted: the names' order is LC_ALL=C's
     line["untraced"] = std::move(names);
     const std::string text = line.dump() + "\n";
     // One write to an O_APPEND file: the line is whole in frames.jsonl before the program goes on.
     if (write(s.jsonl, text.data(), text.size()) != static_cast<ssize_t>(text.size())) {
-        problem(s, path_in(s, "frames.jsonl") + ": error: " + std::strerror(errno) + "; recording nothing more");
+        problem(s,
+                path_in(s, "frames.jsonl") + ": error: " + std::strerror(errno) + "; recording nothing more");
         s.enabled = false;
     }
 }
@@ -397,9 +412,9 @@ void write_summary(State& s) {
         say(error + ": error: cannot write summary.json");
 }
 
-// At exit: the frame of the context current on the exiting thread, then summary.json. Runs once, from the atexit
-// handler registered at the first OSMesaMakeCurrent (so before Mesa's own exit handlers, registered earlier, tear
-// its threads down) or else from the layer's destructor.
+// At exit: the frame of the context current on the exiting thread, then summary.json. Runs once, from the
+// atexit handler registered at the first OSMesaMakeCurrent (so before Mesa's own exit handlers, registered
+// earlier, tear its threads down) or else from the layer's destructor.
 void finish_process() {
     State& s = state();
     std::lock_guard lock(s.mutex);
@@ -413,7 +428,9 @@ void finish_process() {
     s.jsonl = -1;
 }
 
-__attribute__((destructor)) void at_unload() { finish_process(); }
+__attribute__((destructor)) void at_unload() {
+    finish_process();
+}
 
 // What a context has of the call stream header's buffers (docs/calls.md: 24 depth and 8 stencil bits).
 struct Buffers {
@@ -421,13 +438,15 @@ struct Buffers {
     bool no_depth = false, no_stencil = false;
 };
 
-// OSMesaCreateContextExt's buffers as Mesa 22.3 makes them (docs/mesa-facts.md, "OSMesaCreateContextAttribs"):
-// depth and stencil asked for give Z24S8; depth alone from 24 bits up 24 bits; stencil alone 8; depth 16 to 23 a
-// 16-bit buffer, which no stream's frame has. The accumulation buffer only matters to glAccum, never recorded.
+// OSMesaCreateContextExt's buffers as Mesa 22.3 makes them (docs/mesa-facts.md,
+// "OSMesaCreateContextAttribs"): depth and stencil asked for give Z24S8 whatever the numbers; depth alone 24
+// bits from 24 up, 16 bits from 16 to 23 (which no stream's frame has), none below 16; stencil alone 8 bits.
+// The accumulation buffer only matters to glAccum, which is never recorded.
 Buffers ext_buffers(GLenum format, GLint depth, GLint stencil, OSMesaContext sharelist) {
     Buffers b;
-    b.streamable = format == OSMESA_RGBA && sharelist == nullptr && (depth <= 0 || depth >= 24 || stencil > 0);
-    b.no_depth = depth <= 0;
+    const bool depth16 = stencil <= 0 && depth >= 16 && depth < 24;
+    b.streamable = format == OSMESA_RGBA && sharelist == nullptr && !depth16;
+    b.no_depth = depth <= 0 || (stencil <= 0 && depth < 16);
     b.no_stencil = stencil <= 0;
     return b;
 }
@@ -443,7 +462,8 @@ OSMesaContext created(OSMesaContext handle, GLenum format, Buffers buffers) {
     ctx.number = ++s.contexts;
     ctx.format = format;
     ctx.binding.format = format;
-    if (s.enabled && buffers.streamable) ctx.recorder = std::make_unique<ffc::calls::Recorder>(ffc::calls::Header{});
+    if (s.enabled && buffers.streamable)
+        ctx.recorder = std::make_unique<ffc::calls::Recorder>(ffc::calls::Header{});
     ctx.no_depth = buffers.no_depth;
     ctx.no_stencil = buffers.no_stencil;
     return handle;
@@ -462,27 +482,33 @@ OSMESAproc wrapped(std::string_view name);
 } // namespace
 
 FFCAP_EXPORT OSMesaContext OSMesaCreateContext(GLenum format, OSMesaContext sharelist) {
-    if (Nested::inside()) return real<OSMesaContext (*)(GLenum, OSMesaContext)>(nm::k_OSMesaCreateContext)(format, sharelist);
+    if (Nested::inside())
+        return real<OSMesaContext (*)(GLenum, OSMesaContext)>(nm::k_OSMesaCreateContext)(format, sharelist);
     const Nested nested;
     // Its buffers are Mesa's choice (not the stream header's stated 24/8): no stream.
-    return created(real<OSMesaContext (*)(GLenum, OSMesaContext)>(nm::k_OSMesaCreateContext)(format, sharelist),
-                   format, Buffers{});
+    return created(
+        real<OSMesaContext (*)(GLenum, OSMesaContext)>(nm::k_OSMesaCreateContext)(format, sharelist), format,
+        Buffers{});
 }
 
 FFCAP_EXPORT OSMesaContext OSMesaCreateContextExt(GLenum format, GLint depth_bits, GLint stencil_bits,
                                                   GLint accum_bits, OSMesaContext sharelist) {
     using Fn = OSMesaContext (*)(GLenum, GLint, GLint, GLint, OSMesaContext);
-    if (Nested::inside()) return real<Fn>(nm::k_OSMesaCreateContextExt)(format, depth_bits, stencil_bits, accum_bits, sharelist);
+    if (Nested::inside())
+        return real<Fn>(nm::k_OSMesaCreateContextExt)(format, depth_bits, stencil_bits, accum_bits,
+                                                      sharelist);
     const Nested nested;
-    return created(real<Fn>(nm::k_OSMesaCreateContextExt)(format, depth_bits, stencil_bits, accum_bits, sharelist),
-                   format, ext_buffers(format, depth_bits, stencil_bits, sharelist));
+    return created(
+        real<Fn>(nm::k_OSMesaCreateContextExt)(format, depth_bits, stencil_bits, accum_bits, sharelist),
+        format, ext_buffers(format, depth_bits, stencil_bits, sharelist));
 }
 
 FFCAP_EXPORT OSMesaContext OSMesaCreateContextAttribs(const int* attribs, OSMesaContext sharelist) {
     using Fn = OSMesaContext (*)(const int*, OSMesaContext);
     if (Nested::inside()) return real<Fn>(nm::k_OSMesaCreateContextAttribs)(attribs, sharelist);
     const Nested nested;
-    return created(real<Fn>(nm::k_OSMesaCreateContextAttribs)(attribs, sharelist), attribs_format(attribs), Buffers{});
+    return created(real<Fn>(nm::k_OSMesaCreateContextAttribs)(attribs, sharelist), attribs_format(attribs),
+                   Buffers{});
 }
 
 FFCAP_EXPORT GLboolean OSMesaMakeCurrent(OSMesaContext handle, void* buffer, GLenum type, GLsizei width,
@@ -495,8 +521,8 @@ FFCAP_EXPORT GLboolean OSMesaMakeCurrent(OSMesaContext handle, void* buffer, GLe
     if (Context* old = find(s, t_current)) {
         harvest(old);
         const ffcap::Binding& b = old->binding;
-        const bool switches = handle != t_current || buffer != b.buffer || type != b.type || width != b.width ||
-                              height != b.height;
+        const bool switches = handle != t_current || buffer != b.buffer || type != b.type ||
+                              width != b.width || height != b.height;
         if (switches) end_frame(s, *old, "OSMesaMakeCurrent", true);
     } else {
         harvest(nullptr);
@@ -511,14 +537,14 @@ FFCAP_EXPORT GLboolean OSMesaMakeCurrent(OSMesaContext handle, void* buffer, GLe
             ctx->binding.type = type;
             ctx->binding.width = width;
             ctx->binding.height = height;
-            // A stream's frame is one buffer of GL_UNSIGNED_BYTE from GL's initial state: the first binding sets
-            // the viewport, so every binding must have its size.
+            // A stream's frame is one buffer of GL_UNSIGNED_BYTE from GL's initial state: the first binding
+            // sets the viewport, so every binding must have its size.
             if (ctx->stream_width == 0) {
                 ctx->stream_width = width;
                 ctx->stream_height = height;
                 // The first binding sets the viewport and the scissor box to the buffer (Mesa's first
-                // _mesa_make_current; GL 1.x, "Controlling the Viewport"): the stream states them, since whoever
-                // executes it may have bound its context before.
+                // _mesa_make_current; GL 1.x, "Controlling the Viewport"): the stream states them, since
+                // whoever executes it may have bound its context before.
                 if (ctx->recorder != nullptr) {
                     const ffc::calls::Recorder::Current current(*ctx->recorder);
                     ctx->recorder->gl().Viewport(0, 0, width, height);
@@ -568,16 +594,18 @@ FFCAP_EXPORT void OSMesaPixelStore(GLint pname, GLint value) {
     Context* ctx = find(s, t_current);
     if (ctx == nullptr) return;
     // As Mesa takes them: a negative row length is refused, any Y_UP value other than 0 means bottom-up.
-    if (pname == OSMESA_ROW_LENGTH && value >= 0) ctx->binding.row_length = value;
-    else if (pname == OSMESA_Y_UP) ctx->binding.y_up = value != 0;
+    if (pname == OSMESA_ROW_LENGTH && value >= 0)
+        ctx->binding.row_length = value;
+    else if (pname == OSMESA_Y_UP)
+        ctx->binding.y_up = value != 0;
 }
 
 FFCAP_EXPORT OSMESAproc OSMesaGetProcAddress(const char* name) {
     if (name != nullptr) {
         // The layer's own function for every name it exports, so calls through the pointer are seen too.
         const char* const* end = ffcap_names + nm::kCount;
-        const char* const* it =
-            std::lower_bound(ffcap_names, end, name, [](const char* a, const char* b) { return std::strcmp(a, b) < 0; });
+        const char* const* it = std::lower_bound(
+            ffcap_names, end, name, [](const char* a, const char* b) { return std::strcmp(a, b) < 0; });
         if (it != end && std::strcmp(*it, name) == 0) {
             const auto i = it - ffcap_names;
             // Only where the next library has it: GetProcAddress' null for a name it lacks stays null.
@@ -615,36 +643,42 @@ FFCAP_EXPORT void glFlush() {
 
 namespace {
 // glVertex2i's integers become floats exactly only up to 2^24.
-bool exact_int(GLint v) { return v >= -(1 << 24) && v <= (1 << 24); }
+bool exact_int(GLint v) {
+    return v >= -(1 << 24) && v <= (1 << 24);
+}
 // A double rounded to float, as Mesa's double entry points round it.
-GLfloat f(GLdouble v) { return static_cast<GLfloat>(v); }
+GLfloat f(GLdouble v) {
+    return static_cast<GLfloat>(v);
+}
 std::array<GLfloat, 16> floats16(const GLdouble* m) {
     std::array<GLfloat, 16> out{};
-    for (int i = 0; i < 16; ++i) out[static_cast<std::size_t>(i)] = static_cast<GLfloat>(m[i]);
+    for (int i = 0; i < 16; ++i)
+        out[static_cast<std::size_t>(i)] = static_cast<GLfloat>(m[i]);
     return out;
 }
-// A call that cannot be recorded without changing a value ends the stream of the context current on this thread.
+// A call that cannot be recorded without changing a value ends the stream of the context current on this
+// thread.
 void not_recorded() {
     if (t_context != nullptr) drop_stream(*t_context);
 }
 } // namespace
 
-// The recorded calls (traced_calls.h): marked as a trampoline marks its name, appended to the current context's
-// stream while it has one, then forwarded. No lock: a context is current on one thread at a time.
-#define FFCAP_DEFINE_TRACED(name, params, args, record)                                                         \
-    FFCAP_EXPORT void name params {                                                                            \
-        using Fn = void(*) params;                                                                             \
-        ffcap_called[nm::k_##name] = 1;                                                                        \
-        if (Context* ctx = t_context; ctx != nullptr && ctx->recorder != nullptr && !Nested::inside()) {       \
-            {                                                                                                  \
-                const ffc::calls::Recorder::Current current(*ctx->recorder);                                   \
-                [[maybe_unused]] const ffc::GlTable& t = ctx->recorder->gl();                                  \
-                record;                                                                                        \
-            }                                                                                                  \
-            if (ctx->recorder != nullptr && ctx->recorder->stream().calls.size() > kMaxStreamCalls)            \
-                drop_stream(*ctx);                                                                             \
-        }                                                                                                      \
-        real<Fn>(nm::k_##name) args;                                                                           \
+// The recorded calls (traced_calls.h): marked as a trampoline marks its name, appended to the current
+// context's stream while it has one, then forwarded. No lock: a context is current on one thread at a time.
+#define FFCAP_DEFINE_TRACED(name, params, args, record)                                                      \
+    FFCAP_EXPORT void name params {                                                                          \
+        using Fn = void(*) params;                                                                           \
+        ffcap_called[nm::k_##name] = 1;                                                                      \
+        if (Context* ctx = t_context; ctx != nullptr && ctx->recorder != nullptr && !Nested::inside()) {     \
+            {                                                                                                \
+                const ffc::calls::Recorder::Current current(*ctx->recorder);                                 \
+                [[maybe_unused]] const ffc::GlTable& t = ctx->recorder->gl();                                \
+                record;                                                                                      \
+            }                                                                                                \
+            if (ctx->recorder != nullptr && ctx->recorder->stream().calls.size() > kMaxStreamCalls)          \
+                drop_stream(*ctx);                                                                           \
+        }                                                                                                    \
+        real<Fn>(nm::k_##name) args;                                                                         \
     }
 FFCAP_TRACED_CALLS(FFCAP_DEFINE_TRACED)
 #undef FFCAP_DEFINE_TRACED
@@ -653,14 +687,15 @@ namespace {
 OSMESAproc wrapped(std::string_view name) {
     if (name == "OSMesaCreateContext") return reinterpret_cast<OSMESAproc>(&OSMesaCreateContext);
     if (name == "OSMesaCreateContextExt") return reinterpret_cast<OSMESAproc>(&OSMesaCreateContextExt);
-    if (name == "OSMesaCreateContextAttribs") return reinterpret_cast<OSMESAproc>(&OSMesaCreateContextAttribs);
+    if (name == "OSMesaCreateContextAttribs")
+        return reinterpret_cast<OSMESAproc>(&OSMesaCreateContextAttribs);
     if (name == "OSMesaMakeCurrent") return reinterpret_cast<OSMESAproc>(&OSMesaMakeCurrent);
     if (name == "OSMesaDestroyContext") return reinterpret_cast<OSMESAproc>(&OSMesaDestroyContext);
     if (name == "OSMesaPixelStore") return reinterpret_cast<OSMESAproc>(&OSMesaPixelStore);
     if (name == "OSMesaGetProcAddress") return reinterpret_cast<OSMESAproc>(&OSMesaGetProcAddress);
     if (name == "glFinish") return reinterpret_cast<OSMESAproc>(&glFinish);
     if (name == "glFlush") return reinterpret_cast<OSMESAproc>(&glFlush);
-#define FFCAP_PROC(fn, params, args, record)                                                                    \
+#define FFCAP_PROC(fn, params, args, record)                                                                 \
     if (name == #fn) return reinterpret_cast<OSMESAproc>(&fn);
     FFCAP_TRACED_CALLS(FFCAP_PROC)
 #undef FFCAP_PROC

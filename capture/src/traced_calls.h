@@ -5,6 +5,7 @@
 // so that they get no trampoline.
 //
 // FFCAP_TRACE(name, parameters, arguments, the recording call on GlTable t)
+// clang-format off: a table, one entry per line
 #define FFCAP_TRACED_CALLS(FFCAP_TRACE) \
 FFCAP_TRACE(glEnable, (GLenum cap), (cap), t.Enable(cap)) \
 FFCAP_TRACE(glDisable, (GLenum cap), (cap), t.Disable(cap)) \
@@ -94,7 +95,8 @@ FFCAP_TRACE(glVertex3fv, (const GLfloat* v), (v), t.Vertex3f(v[0], v[1], v[2])) 
 FFCAP_TRACE(glVertex2i, (GLint x, GLint y), (x, y), exact_int(x) && exact_int(y) ? \
             t.Vertex3f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), 0.0f) : not_recorded()) \
 /* Unsigned bytes as Mesa's vbo takes them (UBYTE_TO_FLOAT: u / 255.0f, a float division). */ \
-FFCAP_TRACE(glColor3ub, (GLubyte r, GLubyte g, GLubyte b), (r, g, b), t.Color4f(r / 255.0f, g / 255.0f, b / 255.0f, 1.0f)) \
+FFCAP_TRACE(glColor3ub, (GLubyte r, GLubyte g, GLubyte b), (r, g, b), \
+            t.Color4f(r / 255.0f, g / 255.0f, b / 255.0f, 1.0f)) \
 FFCAP_TRACE(glColor4ub, (GLubyte r, GLubyte g, GLubyte b, GLubyte a), (r, g, b, a), \
             t.Color4f(r / 255.0f, g / 255.0f, b / 255.0f, a / 255.0f)) \
 /* Doubles: Mesa rounds each to float before anything else (its vbo's glVertex3d and glNormal3d, and */ \
@@ -111,3 +113,4 @@ FFCAP_TRACE(glRotated, (GLdouble a, GLdouble x, GLdouble y, GLdouble z), (a, x, 
             t.Rotatef(f(a), f(x), f(y), f(z))) \
 FFCAP_TRACE(glMultMatrixd, (const GLdouble* m), (m), t.MultMatrixf(floats16(m).data())) \
 FFCAP_TRACE(glLoadMatrixd, (const GLdouble* m), (m), t.LoadMatrixf(floats16(m).data()))
+// clang-format on

@@ -1,5 +1,5 @@
-/* A program of tests/capture linked as GLUT programs are (-lGL first): its gl* calls bind to glvnd's libGL unless
-   LD_PRELOAD puts an OSMesa library (and the capture layer) ahead of it. Dumps its own glReadPixels as
+/* A program of tests/capture linked as GLUT programs are (-lGL first): its gl* calls bind to glvnd's libGL
+   unless LD_PRELOAD puts an OSMesa library (and the capture layer) ahead of it. Dumps its own glReadPixels as
    readpixels-1.rgba, then glFinish. */
 #include <GL/osmesa.h>
 

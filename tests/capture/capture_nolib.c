@@ -1,5 +1,5 @@
-/* A program of tests/capture linked against no GL library: run with only the capture layer preloaded, every name
-   the layer exports has no next definition. Calls some through dlsym and prints what they returned. */
+/* A program of tests/capture linked against no GL library: run with only the capture layer preloaded, every
+   name the layer exports has no next definition. Calls some through dlsym and prints what they returned. */
 #include <dlfcn.h>
 #include <stdio.h>
 

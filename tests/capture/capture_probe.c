@@ -1,6 +1,7 @@
 /* A program of tests/capture: draws with OSMesa as a real program would, and dumps what its own
-   glReadPixels(GL_RGBA, GL_UNSIGNED_BYTE) reads before each frame ends (readpixels-TAG.rgba in the current folder),
-   so the test can hold the capture layer's frames against it. Usage: capture_probe MODE (see main). */
+   glReadPixels(GL_RGBA, GL_UNSIGNED_BYTE) reads before each frame ends (readpixels-TAG.rgba in the current
+   folder), so the test can hold the capture layer's frames against it. Usage: capture_probe MODE (see main).
+ */
 #include <GL/osmesa.h>
 
 #include <pthread.h>
@@ -22,7 +23,8 @@ static void dump(const char* tag, int width, int height) {
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
     f = fopen(path, "wb");
-    if (f == NULL || fwrite(pixels, 4, (size_t)width * height, f) != (size_t)width * height) die("cannot write a dump");
+    if (f == NULL || fwrite(pixels, 4, (size_t)width * height, f) != (size_t)width * height)
+        die("cannot write a dump");
     fclose(f);
     free(pixels);
 }
@@ -37,8 +39,8 @@ static void bind(OSMesaContext ctx, void* buffer, GLenum type, int width, int he
     if (!OSMesaMakeCurrent(ctx, buffer, type, width, height)) die("OSMesaMakeCurrent failed");
 }
 
-/* A lit triangle over a cleared background, with names the call stream holds (glVertex3f, glNormal3f) and two it
-   does not (glColor3f, glVertex2i). */
+/* A lit triangle over a cleared background, with names the call stream holds (glVertex3f, glNormal3f) and two
+   it does not (glColor3f, glVertex2i). */
 static void draw_lit(float r, float g, float b) {
     static const GLfloat light[] = {0.2f, 0.3f, 1.0f, 0.0f};
     glClearColor(r, g, b, 1.0f);
@@ -101,7 +103,8 @@ static void* thread_main(void* arg) {
 int main(int argc, char** argv) {
     const char* mode = argc > 1 ? argv[1] : "";
     if (strcmp(mode, "basic") == 0) {
-        /* One frame at glFinish; the second glFinish and the queries after it draw nothing: no second frame. */
+        /* One frame at glFinish; the second glFinish and the queries after it draw nothing: no second frame.
+         */
         static unsigned char buffer[40 * 30 * 4];
         OSMesaContext ctx = context(OSMESA_RGBA);
         GLint viewport[4];
@@ -129,7 +132,7 @@ int main(int argc, char** argv) {
         bind(ca, a1, GL_UNSIGNED_BYTE, 32, 32);
         draw_lit(1.0f, 0.0f, 0.0f);
         dump("A1", 32, 32);
-        bind(cb, b, GL_UNSIGNED_BYTE, 16, 16);  /* frame 1: switching away from A */
+        bind(cb, b, GL_UNSIGNED_BYTE, 16, 16); /* frame 1: switching away from A */
         draw_lit(0.0f, 1.0f, 0.0f);
         dump("B", 16, 16);
         glFlush();                              /* frame 2 */
@@ -140,13 +143,13 @@ int main(int argc, char** argv) {
         bind(ca, a2, GL_UNSIGNED_BYTE, 24, 20); /* the same context and buffer: no frame */
         draw_lit(0.0f, 0.0f, 1.0f);
         dump("A2", 24, 20);
-        OSMesaDestroyContext(ca);               /* frame 3: destroying the current context */
+        OSMesaDestroyContext(ca); /* frame 3: destroying the current context */
         cc = context(OSMESA_RGBA);
         bind(cc, c, GL_UNSIGNED_BYTE, 8, 8);
         draw_lit(0.3f, 0.3f, 0.3f);
         dump("C", 8, 8);
         OSMesaDestroyContext(cb);
-        return 0;                               /* frame 4: C at exit */
+        return 0; /* frame 4: C at exit */
     }
     if (strcmp(mode, "limit") == 0) {
         /* Five frames; FFCONFORM_CAPTURE_FRAMES decides how many are saved. */
@@ -155,7 +158,8 @@ int main(int argc, char** argv) {
         bind(context(OSMESA_RGBA), buffer, GL_UNSIGNED_BYTE, 8, 8);
         for (i = 0; i < 5; ++i) {
             char tag[8];
-            if (i == 2) glHint(GL_FOG_HINT, GL_NICEST); /* not recorded: this frame and later ones have no stream */
+            if (i == 2)
+                glHint(GL_FOG_HINT, GL_NICEST); /* not recorded: this frame and later ones have no stream */
             glClearColor(0.2f * (float)i, 0.5f, 0.0f, 1.0f);
             glClear(GL_COLOR_BUFFER_BIT);
             snprintf(tag, sizeof tag, "%d", i + 1);
@@ -190,8 +194,8 @@ int main(int argc, char** argv) {
     }
     if (strcmp(mode, "doubles") == 0) {
         /* The double and unsigned-byte variants the layer records as floats, on a context with depth and no
-           stencil buffer (its stream's frame is the 24/8 header's while the stencil test stays off); then a context
-           without a depth buffer that enables the depth test, which no stream reproduces. */
+           stencil buffer (its stream's frame is the 24/8 header's while the stencil test stays off); then a
+           context without a depth buffer that enables the depth test, which no stream reproduces. */
         static unsigned char a[20 * 20 * 4], b[8 * 8 * 4];
         static const GLdouble scale[16] = {0.9, 0, 0, 0, 0, 0.8, 0, 0, 0, 0, 1, 0, 0.05, -0.1, 0, 1};
         static const GLdouble ortho[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1};
@@ -240,7 +244,8 @@ int main(int argc, char** argv) {
     }
     if (strcmp(mode, "none") == 0) return 0;
     if (strcmp(mode, "threads") == 0) {
-        /* Two threads, each with its own context current; the contexts are made here, so their numbers are known. */
+        /* Two threads, each with its own context current; the contexts are made here, so their numbers are
+         * known. */
         struct thread_job jobs[2];
         pthread_t threads[2];
         void* buffers[2];
@@ -255,7 +260,8 @@ int main(int argc, char** argv) {
         jobs[1].tag = "T2";
         for (i = 0; i < 2; ++i)
             if (pthread_create(&threads[i], NULL, thread_main, &jobs[i]) != 0) die("pthread_create failed");
-        for (i = 0; i < 2; ++i) pthread_join(threads[i], &buffers[i]);
+        for (i = 0; i < 2; ++i)
+            pthread_join(threads[i], &buffers[i]);
         for (i = 0; i < 2; ++i) {
             OSMesaDestroyContext(jobs[i].ctx);
             free(buffers[i]);
@@ -263,7 +269,8 @@ int main(int argc, char** argv) {
         return 0;
     }
     if (strcmp(mode, "procaddress") == 0) {
-        /* Every call through OSMesaGetProcAddress's pointers: the frame is seen only if they go through the layer. */
+        /* Every call through OSMesaGetProcAddress's pointers: the frame is seen only if they go through the
+         * layer. */
         typedef void (*ClearColorFn)(GLfloat, GLfloat, GLfloat, GLfloat);
         typedef void (*ClearFn)(GLbitfield);
         typedef void (*BeginFn)(GLenum);
@@ -297,7 +304,8 @@ int main(int argc, char** argv) {
         return 0;
     }
     if (strcmp(mode, "formats") == 0) {
-        /* Every buffer format and type; prints "INDEX FORMAT TYPE saved|refused" per case, dumps the saved ones. */
+        /* Every buffer format and type; prints "INDEX FORMAT TYPE saved|refused" per case, dumps the saved
+         * ones. */
         static const struct {
             GLenum format, type;
             int pixel_bytes, row_length, y_up;
@@ -313,7 +321,8 @@ int main(int argc, char** argv) {
             {OSMESA_RGBA, GL_FLOAT, 16, 0, 1, "OSMESA_RGBA GL_FLOAT"},
             {OSMESA_RGBA, GL_UNSIGNED_BYTE, 4, 0, 0, "OSMESA_RGBA GL_UNSIGNED_BYTE OSMESA_Y_UP=0"},
             {OSMESA_RGBA, GL_UNSIGNED_BYTE, 4, 13, 1, "OSMESA_RGBA GL_UNSIGNED_BYTE OSMESA_ROW_LENGTH=13"},
-            {OSMESA_BGRA, GL_UNSIGNED_BYTE, 4, 13, 0, "OSMESA_BGRA GL_UNSIGNED_BYTE OSMESA_ROW_LENGTH=13 OSMESA_Y_UP=0"},
+            {OSMESA_BGRA, GL_UNSIGNED_BYTE, 4, 13, 0,
+             "OSMESA_BGRA GL_UNSIGNED_BYTE OSMESA_ROW_LENGTH=13 OSMESA_Y_UP=0"},
             {OSMESA_RGBA, GL_FLOAT, 16, 0, 0, "OSMESA_RGBA GL_FLOAT OSMESA_Y_UP=0"},
         };
         const int width = 11, height = 7;
@@ -341,6 +350,9 @@ int main(int argc, char** argv) {
         }
         return 0;
     }
-    fprintf(stderr, "capture_probe: unknown mode \"%s\"; give basic, exit, switch, limit, vectors, doubles, none, threads, procaddress or formats\n", mode);
+    fprintf(stderr,
+            "capture_probe: unknown mode \"%s\"; give basic, exit, switch, limit, vectors, doubles, none, "
+            "threads, procaddress or formats\n",
+            mode);
     return 2;
 }

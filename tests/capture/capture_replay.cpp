@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
         return 1;
     }
     std::ofstream out(argv[2], std::ios::binary);
-    out.write(reinterpret_cast<const char*>(image.rgba8.data()), static_cast<std::streamsize>(image.rgba8.size()));
+    out.write(reinterpret_cast<const char*>(image.rgba8.data()),
+              static_cast<std::streamsize>(image.rgba8.size()));
     return out ? 0 : 1;
 }
