@@ -7,12 +7,22 @@
 #            names (ffcap_names, sorted as LIST is) and the trampolines' own addresses (ffcap_self, null for a
 #            wrapped name) for OSMesaGetProcAddress.
 #   OUT_H:   the count and each wrapped name's index, for the C++ side (capture/src/trampolines.h).
-#   cmake -DLIST=<mesa_exports.txt> -DWRAPPED=<a;b;...> -DOUT_ASM=<trampolines.S> -DOUT_H=<names.h> -P make_trampolines.cmake
+#   cmake -DLIST=<mesa_exports.txt> -DWRAPPED=<a;b;...> [-DTRACED=<traced_calls.h>] -DOUT_ASM=<trampolines.S> -DOUT_H=<names.h> -P make_trampolines.cmake
 cmake_minimum_required(VERSION 3.25)
 file(STRINGS "${LIST}" names REGEX "^(gl|OSMesa)[A-Za-z0-9_]+$")
 list(LENGTH names count)
 if(count EQUAL 0)
   message(FATAL_ERROR "${LIST}: no gl* or OSMesa* names; regenerate it with scripts/mesa-exports")
+endif()
+# The recorded calls' wrappers (capture/src/traced_calls.h, one FFCAP_TRACE(name, ...) per line) are wrapped too.
+if(DEFINED TRACED)
+  # Matched in the whole text: its lines end in the macro's backslashes, which would escape a list's separators.
+  file(READ "${TRACED}" traced_text)
+  string(REGEX MATCHALL "\nFFCAP_TRACE\\(gl[A-Za-z0-9_]+," traced_heads "${traced_text}")
+  foreach(head IN LISTS traced_heads)
+    string(REGEX REPLACE "^\nFFCAP_TRACE\\((gl[A-Za-z0-9_]+),$" "\\1" traced_name "${head}")
+    list(APPEND WRAPPED "${traced_name}")
+  endforeach()
 endif()
 foreach(name IN LISTS WRAPPED)
   if(NOT name IN_LIST names)
@@ -63,11 +73,12 @@ ffcap_missing:
     ret
     .size ffcap_missing, .-ffcap_missing
 ${code}
+    /* The arrays 16-byte aligned, as the x86-64 ABI aligns arrays of 16 bytes or more and C++ code assumes. */
     /* The next definition of each name (dlsym(RTLD_NEXT)), filled once when the layer is loaded. */
     .bss
     .globl ffcap_next
     .hidden ffcap_next
-    .p2align 3
+    .p2align 4
     .type ffcap_next, @object
 ffcap_next:
     .zero ${next_bytes}
@@ -75,6 +86,7 @@ ffcap_next:
 
     /* A byte per name, per thread: set by the trampoline, read and cleared when a frame ends. */
     .section .tbss,\"awT\",@nobits
+    .p2align 4
     .globl ffcap_called
     .hidden ffcap_called
     .type ffcap_called, @object
@@ -85,12 +97,13 @@ ffcap_called:
     .section .rodata.str1.1,\"aMS\",@progbits,1
 ${strings}
     .section .data.rel.ro,\"aw\"
-    .p2align 3
+    .p2align 4
     .globl ffcap_names
     .hidden ffcap_names
     .type ffcap_names, @object
 ffcap_names:
 ${name_table}    .size ffcap_names, .-ffcap_names
+    .p2align 4
     .globl ffcap_self
     .hidden ffcap_self
     .type ffcap_self, @object

@@ -2,7 +2,7 @@
 """tests/capture: runs a program of this folder with the capture layer preloaded ahead of an OSMesa library and
 checks what the layer wrote (docs/capture.md) against what the program itself read back with glReadPixels.
 
-usage: capture_test.py CASE --probe PROGRAM --glvnd PROGRAM --nolib PROGRAM --layer LIB --osmesa LIB
+usage: capture_test.py CASE --probe PROGRAM --glvnd PROGRAM --nolib PROGRAM --replay PROGRAM --layer LIB --osmesa LIB
 Exit 0 when the case holds; 1 naming what did not."""
 import argparse
 import json
@@ -12,6 +12,7 @@ import sys
 import tempfile
 
 failures = []
+ROOT = None  # every folder a case makes is under this one, removed at the end
 
 
 def check(condition, what):
@@ -21,7 +22,7 @@ def check(condition, what):
 
 
 def run(args, program_args, capture_dir, extra_env=None, layer=True, osmesa=True):
-    work = tempfile.mkdtemp(prefix="capture-run-")
+    work = tempfile.mkdtemp(prefix="run-", dir=ROOT)
     env = dict(os.environ)
     env.pop("FFCONFORM_CAPTURE_DIR", None)
     env.pop("FFCONFORM_CAPTURE_FRAMES", None)
@@ -60,15 +61,31 @@ def no_layer_output(proc):
         check("ffconform-capture" not in text, f"the layer wrote on {stream}: {text!r}")
 
 
-def expect_frames(capture_dir, work, expected):
-    """expected: (event, context, width, height, dump tag, untraced or None) per frame, in order."""
+def check_stream(args, capture_dir, frame, dump):
+    """The frame's call stream, executed alone on Mesa from GL's initial state, gives the program's frame."""
+    out = os.path.join(tempfile.mkdtemp(prefix="replay-", dir=ROOT), "replayed.rgba")
+    proc = subprocess.run([args.replay, os.path.join(capture_dir, frame["calls"]), out], capture_output=True, text=True,
+                          timeout=120, env=dict(os.environ, ASAN_OPTIONS="detect_leaks=0"))
+    if not check(proc.returncode == 0, f"{frame['calls']}: capture_replay failed: {proc.stderr}"):
+        return
+    replayed = read(out)
+    if replayed != dump:
+        w = frame["width"]
+        diff = next((i for i in range(min(len(replayed), len(dump))) if replayed[i] != dump[i]), min(len(replayed), len(dump)))
+        check(False, f"{frame['calls']} executed on Mesa differs from the program's frame first at pixel "
+                     f"({diff // 4 % w}, {diff // 4 // w}) channel {diff % 4} ({len(replayed)} and {len(dump)} bytes)")
+
+
+def expect_frames(args, capture_dir, work, expected):
+    """expected: (event, context, width, height, dump tag, untraced or None, stream) per frame, in order; stream:
+    True where the frame must have a call stream (which must reproduce it on Mesa), False where it must have none."""
     frames = frames_of(capture_dir)
     if not check(len(frames) == len(expected), f"{len(frames)} frames in frames.jsonl, expected {len(expected)}: {frames}"):
         return frames
-    for n, (frame, (event, context, width, height, tag, untraced)) in enumerate(zip(frames, expected), start=1):
+    for n, (frame, (event, context, width, height, tag, untraced, stream)) in enumerate(zip(frames, expected), start=1):
         name = "frame-%04d.rgba" % n
         want = {"frame": n, "event": event, "context": context, "width": width, "height": height, "file": name,
-                "calls": None}
+                "calls": "frame-%04d.calls" % n if stream else None}
         got = {k: frame.get(k) for k in want}
         check(got == want, f"frame {n}: {got}, expected {want}")
         check(list(frame.keys()) == ["frame", "event", "context", "width", "height", "file", "calls", "untraced"],
@@ -84,6 +101,8 @@ def expect_frames(capture_dir, work, expected):
             px = diff // 4
             check(False, f"{name} differs from the program's glReadPixels ({tag}) first at pixel "
                          f"({px % width}, {px // width}) channel {diff % 4}: layer {pixels[diff]}, program {dump[diff]}")
+        if stream and frame.get("calls"):
+            check_stream(args, capture_dir, frame, dump)
     check(not any(f.endswith(".tmp") for f in os.listdir(capture_dir)), f"temporary files left: {os.listdir(capture_dir)}")
     return frames
 
@@ -101,7 +120,7 @@ def case_basic(args, out):
     proc, work = run(args, [args.probe, "basic"], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     check(proc.stdout == "" and proc.stderr == "", f"output: {proc.stdout!r} {proc.stderr!r}")
-    expect_frames(out, work, [("glFinish", 1, 40, 30, "1", LIT)])
+    expect_frames(args, out, work, [("glFinish", 1, 40, 30, "1", LIT, True)])
     expect_summary(out, 1, 1, 1)
 
 
@@ -109,7 +128,7 @@ def case_exit(args, out):
     proc, work = run(args, [args.probe, "exit"], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    expect_frames(out, work, [("exit", 1, 20, 20, "1", LIT)])
+    expect_frames(args, out, work, [("exit", 1, 20, 20, "1", LIT, True)])
     expect_summary(out, 1, 1, 1)
 
 
@@ -117,18 +136,45 @@ def case_switch(args, out):
     proc, work = run(args, [args.probe, "switch"], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    expect_frames(out, work, [("OSMesaMakeCurrent", 1, 32, 32, "A1", LIT), ("glFlush", 2, 16, 16, "B", LIT),
-                              ("OSMesaDestroyContext", 1, 24, 20, "A2", LIT), ("exit", 3, 8, 8, "C", LIT)])
+    expect_frames(args, out, work, [("OSMesaMakeCurrent", 1, 32, 32, "A1", LIT, True), ("glFlush", 2, 16, 16, "B", LIT, True),
+                              # A was bound to a buffer of another size before: no stream reproduces its frame
+                              ("OSMesaDestroyContext", 1, 24, 20, "A2", LIT, False), ("exit", 3, 8, 8, "C", LIT, True)])
     expect_summary(out, 4, 4, 3)
 
 
 def case_limit(args, out):
-    proc, work = run(args, [args.probe, "limit"], out, {"FFCONFORM_CAPTURE_FRAMES": "2"})
+    proc, work = run(args, [args.probe, "limit"], out, {"FFCONFORM_CAPTURE_FRAMES": "3"})
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    expect_frames(out, work, [("glFinish", 1, 8, 8, "1", []), ("glFinish", 1, 8, 8, "2", [])])
-    check(not os.path.exists(os.path.join(out, "frame-0003.rgba")), "frame-0003.rgba was saved past the limit")
-    expect_summary(out, 2, 5, 1)
+    # Frame 3 follows a glHint, which no stream holds: it has none.
+    expect_frames(args, out, work, [("glFinish", 1, 8, 8, "1", [], True), ("glFinish", 1, 8, 8, "2", [], True),
+                                    ("glFinish", 1, 8, 8, "3", ["glHint"], False)])
+    check(not os.path.exists(os.path.join(out, "frame-0004.rgba")), "frame-0004.rgba was saved past the limit")
+    check(not os.path.exists(os.path.join(out, "frame-0003.calls")), "frame-0003.calls was written")
+    expect_summary(out, 3, 5, 1)
+
+
+def case_vectors(args, out):
+    proc, work = run(args, [args.probe, "vectors"], out)
+    check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
+    no_layer_output(proc)
+    # Recorded as glColor4f, glNormal3f and glVertex3f: the stream must still give the frame on Mesa.
+    expect_frames(args, out, work, [("glFinish", 1, 24, 24, "1",
+                                     ["glColor3fv", "glColor4fv", "glNormal3fv", "glVertex2fv", "glVertex3fv"], True)])
+    expect_summary(out, 1, 1, 1)
+
+
+def case_doubles(args, out):
+    proc, work = run(args, [args.probe, "doubles"], out)
+    check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
+    no_layer_output(proc)
+    expect_frames(args, out, work, [
+        ("glFinish", 1, 20, 20, "D1", ["glColor3ub", "glColor4ub", "glLoadMatrixd", "glMultMatrixd", "glNormal3d",
+                                       "glNormal3dv", "glRotated", "glScaled", "glTranslated", "glVertex2d",
+                                       "glVertex3d", "glVertex3dv"], True),
+        # No depth buffer, and the depth test enabled: no stream holds that frame.
+        ("glFinish", 2, 8, 8, "D2", ["glVertex3d"], False)])
+    expect_summary(out, 2, 2, 2)
 
 
 def case_none(args, out):
@@ -148,8 +194,10 @@ def case_threads(args, out):
           f"frames {frames}")
     for f in frames:
         tag = "T1" if f["context"] == 1 else "T2"
-        check(read(os.path.join(out, f["file"])) == read(os.path.join(work, f"readpixels-{tag}.rgba")),
-              f"{f['file']} differs from the program's glReadPixels ({tag})")
+        dump = read(os.path.join(work, f"readpixels-{tag}.rgba"))
+        check(read(os.path.join(out, f["file"])) == dump, f"{f['file']} differs from the program's glReadPixels ({tag})")
+        if check(f["calls"] is not None, f"frame {f['frame']} has no call stream"):
+            check_stream(args, out, f, dump)
     expect_summary(out, 2, 2, 2)
 
 
@@ -157,8 +205,9 @@ def case_procaddress(args, out):
     proc, work = run(args, [args.probe, "procaddress"], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    # The frame exists only if glFinish's pointer is the layer's, and lists glVertex2i only if glVertex2i's is.
-    expect_frames(out, work, [("glFinish", 1, 16, 16, "1", ["glVertex2i"])])
+    # The frame exists only if glFinish's pointer is the layer's, and lists glHint (a trampoline) and glVertex2i
+    # (a recorded call) only if theirs are; glHint leaves the frame without a stream.
+    expect_frames(args, out, work, [("glFinish", 1, 16, 16, "1", ["glHint", "glVertex2i"], False)])
     expect_summary(out, 1, 1, 1)
 
 
@@ -166,6 +215,7 @@ def case_procaddress(args, out):
 # OSMesaMakeCurrent; every other case renders and its frame must be the program's own glReadPixels.
 FORMATS_REFUSED = {4}
 FORMAT_CASES = 12
+STREAMED_FORMATS = {0, 8, 9}
 
 
 def case_formats(args, out):
@@ -177,8 +227,10 @@ def case_formats(args, out):
     refused = {int(l.split()[0]) for l in lines if l.endswith(" refused")}
     check(refused == FORMATS_REFUSED, f"Mesa refused cases {sorted(refused)}, expected {sorted(FORMATS_REFUSED)}: {lines}")
     saved = [int(l.split()[0]) for l in lines if l.endswith(" saved")]
-    # Every case makes a context (the refused one too): case k's is context k + 1.
-    expect_frames(out, work, [("glFinish", k + 1, 11, 7, f"F{k}", []) for k in saved])
+    # Every case makes a context (the refused one too): case k's is context k + 1. The GL_UNSIGNED_BYTE RGBA ones
+    # have a stream (no depth test, so their missing depth buffer does not matter), whose replay is the frame
+    # whatever OSMESA_Y_UP and OSMESA_ROW_LENGTH were.
+    expect_frames(args, out, work, [("glFinish", k + 1, 11, 7, f"F{k}", [], k in STREAMED_FORMATS) for k in saved])
 
 
 def case_passthrough(args, out):
@@ -209,7 +261,7 @@ def case_glvnd(args, out):
     proc, work = run(args, [args.glvnd], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
     no_layer_output(proc)
-    expect_frames(out, work, [("glFinish", 1, 24, 24, "1", ["glColor3f", "glVertex2f"])])
+    expect_frames(args, out, work, [("glFinish", 1, 24, 24, "1", ["glColor3f", "glVertex2f"], True)])
     dump = read(os.path.join(work, "readpixels-1.rgba"))
     colours = {dump[i:i + 4] for i in range(0, len(dump), 4)}
     check(len(colours) >= 2, f"the frame holds {len(colours)} colour(s): the calls did not reach the OSMesa library")
@@ -234,11 +286,15 @@ def main():
     parser.add_argument("--probe", required=True)
     parser.add_argument("--glvnd", required=True)
     parser.add_argument("--nolib", required=True)
+    parser.add_argument("--replay", required=True)
     parser.add_argument("--layer", required=True)
     parser.add_argument("--osmesa", required=True)
     args = parser.parse_args()
-    out = tempfile.mkdtemp(prefix="capture-out-")
-    CASES[args.case](args, out)
+    global ROOT
+    with tempfile.TemporaryDirectory(prefix="capture-test-") as root:
+        ROOT = root
+        out = tempfile.mkdtemp(prefix="out-", dir=ROOT)
+        CASES[args.case](args, out)
     if failures:
         for f in failures:
             print(f"capture_test {args.case}: {f}", file=sys.stderr)
