@@ -65,6 +65,10 @@ std::vector<std::string> program_environment(const BackendSpec& backend, const s
     env["FFCONFORM_GLUT_FRAMES"] = std::to_string(options.frames);
     env.erase("FFCONFORM_GLUT_EVENTS");
     if (!options.events_file.empty()) env["FFCONFORM_GLUT_EVENTS"] = options.events_file;
+    // A sanitizer build's capture layer carries the ASan runtime into a program built without it: the runtime must
+    // not insist on coming first, and leaks in the program or its GL library are not ffconform's findings.
+    std::string asan = env.count("ASAN_OPTIONS") ? env["ASAN_OPTIONS"] : "";
+    env["ASAN_OPTIONS"] = asan + (asan.empty() ? "" : ":") + "verify_asan_link_order=0:detect_leaks=0";
     // Mesa's shader cache would make a side's frames depend on earlier runs' files; llvmpipe compiles afresh.
     env["MESA_SHADER_CACHE_DISABLE"] = "true";
     std::vector<std::string> out;
