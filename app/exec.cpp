@@ -148,6 +148,7 @@ int exec_command(const ExecCommandOptions& options) {
 
     ProgramRun runs[2];
     std::string logs[2];
+    std::vector<std::string> traces[2];
     for (int s = 0; s < 2; ++s) {
         TempFolder capture;
         if (capture.path.empty()) return print_error("exec: error: cannot create a temporary folder"), kExitBackend;
@@ -163,6 +164,18 @@ int exec_command(const ExecCommandOptions& options) {
         if (!runs[s].started) return print_error("exec: " + runs[s].problem), kExitBadInput;
         logs[s] = "exec/" + sides[s].label + ".log";
         if (auto status = out.write(logs[s], runs[s].output); !status) print_error(status.error().message);
+        // Each frame's recorded call stream, a trace in the project's call-stream format (docs/calls.md).
+        for (const CapturedFrame& f : runs[s].frames) {
+            std::string rel;
+            if (!f.calls.empty()) {
+                rel = "exec/" + sides[s].label + "/frame-" + std::to_string(f.number) + ".calls";
+                if (auto status = out.write(rel, f.calls); !status) {
+                    print_error(status.error().message);
+                    rel.clear();
+                }
+            }
+            traces[s].push_back(rel);
+        }
         if (!runs[s].problem.empty())
             print_error("exec: " + program + " on " + sides[s].label + " (" + sides[s].spec.name + "): " +
                         runs[s].problem + "; its output: " + (fs::path(out.root()) / logs[s]).string());
@@ -190,6 +203,8 @@ int exec_command(const ExecCommandOptions& options) {
     e.frames_limit = options.frames;
     e.ref = side_report(sides[0], runs[0], logs[0]);
     e.test = side_report(sides[1], runs[1], logs[1]);
+    e.ref.traces = traces[0];
+    e.test.traces = traces[1];
     report.exec = e;
     if (none) {
         CaseResult& r = report.cases[0];

@@ -333,6 +333,9 @@ JsonDocument report_json_document(const RunReport& report) {
             j["unimplemented"] = x.unimplemented;
             j["untraced"] = x.untraced;
             j["log"] = text_or_null(x.log);
+            Json traces = Json::array();
+            for (const auto& t : x.traces) traces.push_back(text_or_null(t));
+            j["traces"] = traces;
             j["problem"] = text_or_null(x.problem);
             return j;
         };

@@ -130,6 +130,8 @@ Result<std::vector<CapturedFrame>> read_capture(const std::string& dir) {
                              " is out of range; expected 1 to 16384 each"};
             if (j.contains("untraced"))
                 for (const auto& name : j.at("untraced")) f.untraced.push_back(name.get<std::string>());
+            if (j.contains("calls") && j.at("calls").is_string())
+                f.calls = read_file(fs::path(dir) / j.at("calls").get<std::string>());
             const fs::path file = fs::path(dir) / j.at("file").get<std::string>();
             std::string bytes = read_file(file);
             const std::size_t expected = std::size_t(width) * std::size_t(height) * 4;

@@ -72,6 +72,14 @@ def main():
             for side in ("ref", "test"):
                 if e[side]["exit_status"] != 0 or e[side]["frames_saved"] != len(frame_ids):
                     fail(f"{side}: exit {e[side]['exit_status']}, {e[side]['frames_saved']} frames saved")
+                if len(e[side]["traces"]) != len(frame_ids):
+                    fail(f"{side}: {len(e[side]['traces'])} trace entries for {len(frame_ids)} frames")
+                for trace in e[side]["traces"]:
+                    if trace is None:
+                        continue
+                    first = open(os.path.join(out, trace)).readline()
+                    if '"format":"ffconform-calls"' not in first:
+                        fail(f"{trace} does not start with a call-stream header: {first[:80]!r}")
         elif scenario == "differ":
             if done.returncode != 1:
                 fail(f"exit {done.returncode}, expected 1: a frame differs")

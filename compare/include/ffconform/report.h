@@ -123,6 +123,9 @@ struct ExecSideReport {
     std::vector<std::string> unimplemented; // entry points the shim reported as not implemented, in order
     std::vector<std::string> untraced;      // gl* names the frames called that the call-stream format does not hold
     std::string log;                        // the program's stdout and stderr, relative to the report folder
+    // Per saved frame (frame N at N - 1): its call stream as the capture layer recorded it (docs/calls.md), relative
+    // to the report folder; "" where the frame called something the format does not hold.
+    std::vector<std::string> traces;
     std::string problem;                    // "" or one line: what went wrong with the program on this side
 };
 struct ExecReport {

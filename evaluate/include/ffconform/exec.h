@@ -19,6 +19,7 @@ struct CapturedFrame {
     int context = 0;                    // 1-based, in the order the program created its contexts
     Image image;                        // RGBA8, rows bottom-up; no float buffer, no coverage
     std::vector<std::string> untraced;  // gl* names the frame called that the call-stream format does not hold
+    std::string calls;                  // the frame's call stream (docs/calls.md) as the layer recorded it; "" none
 };
 
 // How one side's program ran.
