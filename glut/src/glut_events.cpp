@@ -66,7 +66,8 @@ constexpr Named kind_names[] = {
     {"special", int(EventKind::special)}, {"specialup", int(EventKind::special_up)},
     {"mouse", int(EventKind::mouse)},     {"motion", int(EventKind::motion)},
     {"passive", int(EventKind::passive)}, {"reshape", int(EventKind::reshape)},
-    {"entry", int(EventKind::entry)},     {"close", int(EventKind::close)}};
+    {"entry", int(EventKind::entry)},     {"close", int(EventKind::close)},
+    {"menu", int(EventKind::menu)}};
 
 template <size_t N> bool lookup(const Named (&table)[N], const std::string& name, int& out) {
     for (const Named& n : table)
@@ -102,12 +103,12 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
         if (tokens.size() < 2)
             return fail(tokens[0],
                         "the line has a frame number but no event; expected one of key, keyup, special, "
-                        "specialup, mouse, motion, passive, reshape, entry, close");
+                        "specialup, mouse, motion, passive, reshape, entry, close, menu");
         int kind = 0;
         if (!lookup(kind_names, tokens[1].text, kind))
             return fail(tokens[1], "unknown event \"" + tokens[1].text +
                                        "\"; expected one of key, keyup, special, "
-                                       "specialup, mouse, motion, passive, reshape, entry, close");
+                                       "specialup, mouse, motion, passive, reshape, entry, close, menu");
         ev.kind = static_cast<EventKind>(kind);
         // Modifier words (+shift, +ctrl, +alt) may follow anywhere after the event's name.
         std::vector<Token> args;
@@ -142,6 +143,18 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
             if (parse_int(t.text, 1, 16384, out)) return true;
             return fail(t, "window size \"" + t.text + "\" is not a whole number from 1 to 16384");
         };
+        auto button = [&](const Token& t) {
+            const std::string& b = t.text;
+            if (b == "left")
+                ev.code = GLUT_LEFT_BUTTON;
+            else if (b == "middle")
+                ev.code = GLUT_MIDDLE_BUTTON;
+            else if (b == "right")
+                ev.code = GLUT_RIGHT_BUTTON;
+            else if (!parse_int(b, 0, 31, ev.code))
+                return fail(t, "mouse button \"" + b + "\" is not left, middle, right or a number from 0 to 31");
+            return true;
+        };
         switch (ev.kind) {
         case EventKind::key:
         case EventKind::key_up:
@@ -175,17 +188,7 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
             break;
         }
         case EventKind::mouse: {
-            if (!need(4, "mouse <left|middle|right|N> <down|up> <x> <y>")) return false;
-            const std::string& b = args[0].text;
-            if (b == "left")
-                ev.code = GLUT_LEFT_BUTTON;
-            else if (b == "middle")
-                ev.code = GLUT_MIDDLE_BUTTON;
-            else if (b == "right")
-                ev.code = GLUT_RIGHT_BUTTON;
-            else if (!parse_int(b, 0, 31, ev.code))
-                return fail(args[0],
-                            "mouse button \"" + b + "\" is not left, middle, right or a number from 0 to 31");
+            if (!need(4, "mouse <left|middle|right|N> <down|up> <x> <y>") || !button(args[0])) return false;
             const std::string& s = args[1].text;
             if (s == "down")
                 ev.state = GLUT_DOWN;
@@ -220,6 +223,25 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
         case EventKind::close:
             if (!need(0, "close")) return false;
             break;
+        case EventKind::menu: {
+            // `menu <button> <entry>[.<entry>...]`: positions from 1, a dot descending into a submenu
+            if (!need(2, "menu <left|middle|right|N> <entry>[.<entry>...]") || !button(args[0])) return false;
+            std::string rest = args[1].text;
+            size_t at = 0;
+            while (true) {
+                size_t dot = rest.find('.', at);
+                std::string part = rest.substr(at, dot == std::string::npos ? std::string::npos : dot - at);
+                int n = 0;
+                if (!parse_int(part, 1, 1000000, n) || part.find_first_not_of("0123456789") != std::string::npos)
+                    return fail(args[1], "menu entry \"" + rest +
+                                             "\" is not a position from 1 (a dot between the positions in "
+                                             "submenus, e.g. `2` or `3.1`)");
+                ev.path.push_back(n);
+                if (dot == std::string::npos) break;
+                at = dot + 1;
+            }
+            break;
+        }
         }
         events.push_back(ev);
     }

@@ -7,7 +7,7 @@
 
 namespace ffglut {
 
-enum class EventKind { key, key_up, special, special_up, mouse, motion, passive, reshape, entry, close };
+enum class EventKind { key, key_up, special, special_up, mouse, motion, passive, reshape, entry, close, menu };
 
 struct Event {
     int frame = 1; // delivered before this frame (1-based) is drawn
@@ -17,7 +17,8 @@ struct Event {
     bool has_xy = false; // key events without x y take the pointer's last position
     int x = 0, y = 0;  // window coordinates, the top-left origin as GLUT reports them; reshape: width, height
     int modifiers = 0; // GLUT_ACTIVE_SHIFT | GLUT_ACTIVE_CTRL | GLUT_ACTIVE_ALT, while the callback runs
-    int line = 0;      // where it was written, for messages
+    std::vector<int> path; // menu: the entry's 1-based position in the attached menu, then in each submenu
+    int line = 0;          // where it was written, for messages
 };
 
 // Parses the file's text. On a mistake returns false and sets `error` to

@@ -54,6 +54,7 @@ struct Window {
     int cursor = GLUT_CURSOR_INHERIT;
     bool full_screen = false;
     void* user_data = nullptr;
+    int menu_of_button[3] = {0, 0, 0}; // glutAttachMenu: the menu each of left, middle, right opens
 };
 
 struct Timer {
@@ -63,11 +64,18 @@ struct Timer {
     int value;
 };
 
+struct MenuItem {
+    std::string label;
+    int value = 0;        // what the callback gets, or the submenu's id
+    bool submenu = false; // glutAddSubMenu, glutChangeToSubMenu
+};
+
 struct Menu {
-    int id;
-    void (*func)(int);
-    int items = 0;
+    int id = 0;
+    void (*func)(int) = nullptr;
+    std::vector<MenuItem> items;
     void* user_data = nullptr;
+    bool alive = true;
 };
 
 struct State {
@@ -90,6 +98,7 @@ struct State {
     int frame_limit = 1;
     int frame_ms = 16;
     std::string dump_dir;
+    std::string events_path;
     std::vector<Event> events;
     size_t next_event = 0;
     bool leave = false;
@@ -131,6 +140,7 @@ void read_environment() {
         text << in.rdbuf();
         std::string error;
         if (!parse_events(path, text.str(), s.events, error)) fatal(2, error);
+        s.events_path = path;
     }
 }
 
@@ -224,6 +234,8 @@ void with_modifiers(int modifiers, int x, int y, bool has_xy) {
     }
 }
 
+void select_menu_entry(const Event& ev, const Window& w);
+
 void deliver(const Event& ev) {
     State& s = st();
     Window* wp = window(s.current);
@@ -281,6 +293,9 @@ void deliver(const Event& ev) {
         }
         glutDestroyWindow(w.id); // calls the close callback
         if (s.action_on_close == GLUT_ACTION_GLUTMAINLOOP_RETURNS) s.leave = true;
+        break;
+    case EventKind::menu:
+        select_menu_entry(ev, w);
         break;
     }
     s.modifiers = 0;
@@ -644,18 +659,22 @@ void glutPostWindowOverlayRedisplay(int) {}
 void glutShowOverlay() {}
 void glutHideOverlay() {}
 
-// ---- menus: accepted, never shown or fired
-// -------------------------------------------------------------------------
+// ---- menus: never shown; a scripted `menu` event selects an entry
+// ------------------------------------------------------
 
 int glutCreateMenu(void (*callback)(int)) {
     State& s = st();
-    s.menus.push_back({static_cast<int>(s.menus.size()) + 1, callback});
+    Menu m;
+    m.id = static_cast<int>(s.menus.size()) + 1;
+    m.func = callback;
+    s.menus.push_back(m);
     s.current_menu = s.menus.back().id;
     return s.current_menu;
 }
 
 void glutDestroyMenu(int menu) {
     State& s = st();
+    if (menu >= 1 && menu <= static_cast<int>(s.menus.size())) s.menus[menu - 1].alive = false;
     if (s.current_menu == menu) s.current_menu = 0;
 }
 
@@ -671,19 +690,95 @@ static Menu* current_menu() {
     return s.current_menu >= 1 ? &s.menus[s.current_menu - 1] : nullptr;
 }
 
-void glutAddMenuEntry(const char*, int) {
-    if (Menu* m = current_menu()) ++m->items;
+static void set_item(int item, const char* label, int value, bool submenu, bool append) {
+    Menu* m = current_menu();
+    if (m == nullptr) return;
+    MenuItem it{label != nullptr ? label : "", value, submenu};
+    if (append)
+        m->items.push_back(it);
+    else if (item >= 1 && item <= static_cast<int>(m->items.size()))
+        m->items[item - 1] = it;
 }
-void glutAddSubMenu(const char*, int) {
-    if (Menu* m = current_menu()) ++m->items;
+
+void glutAddMenuEntry(const char* label, int value) {
+    set_item(0, label, value, false, true);
 }
-void glutChangeToMenuEntry(int, const char*, int) {}
-void glutChangeToSubMenu(int, const char*, int) {}
-void glutRemoveMenuItem(int) {
-    if (Menu* m = current_menu(); m != nullptr && m->items > 0) --m->items;
+void glutAddSubMenu(const char* label, int submenu) {
+    set_item(0, label, submenu, true, true);
 }
-void glutAttachMenu(int) {}
-void glutDetachMenu(int) {}
+void glutChangeToMenuEntry(int item, const char* label, int value) {
+    set_item(item, label, value, false, false);
+}
+void glutChangeToSubMenu(int item, const char* label, int submenu) {
+    set_item(item, label, submenu, true, false);
+}
+void glutRemoveMenuItem(int item) {
+    if (Menu* m = current_menu(); m != nullptr && item >= 1 && item <= static_cast<int>(m->items.size()))
+        m->items.erase(m->items.begin() + (item - 1));
+}
+void glutAttachMenu(int button) {
+    State& s = st();
+    if (button >= 0 && button < 3 && current_menu() != nullptr)
+        current("glutAttachMenu").menu_of_button[button] = s.current_menu;
+}
+void glutDetachMenu(int button) {
+    if (button >= 0 && button < 3) current("glutDetachMenu").menu_of_button[button] = 0;
+}
+
+} // extern "C"
+
+namespace ffglut {
+namespace {
+
+// A scripted `menu <button> <entry>[.<entry>...]`: as if the user opened the menu attached to that button of
+// the window and picked the entry; the callback of the menu holding the entry runs with the entry's value,
+// and glutGetMenu gives that menu while it runs, as in freeglut. A path the menus do not have is a mistake in
+// the event file.
+void select_menu_entry(const Event& ev, const Window& w) {
+    State& s = st();
+    auto fail = [&](const std::string& what) {
+        fatal(2, s.events_path + ":" + std::to_string(ev.line) + ": error: " + what);
+    };
+    static const char* const button_names[] = {"left", "middle", "right"};
+    if (ev.code < 0 || ev.code > 2 || w.menu_of_button[ev.code] == 0)
+        fail("no menu is attached to the " +
+             (ev.code >= 0 && ev.code <= 2 ? std::string(button_names[ev.code]) : std::to_string(ev.code)) +
+             " button of window " + std::to_string(w.id) + "; the program's glutAttachMenu calls say which");
+    int menu = w.menu_of_button[ev.code];
+    std::string walked;
+    for (size_t i = 0; i < ev.path.size(); ++i) {
+        const Menu& m = s.menus[menu - 1];
+        walked += (i ? "." : "") + std::to_string(ev.path[i]);
+        if (!m.alive) fail("menu " + std::to_string(menu) + " was destroyed before entry " + walked);
+        if (ev.path[i] > static_cast<int>(m.items.size()))
+            fail("menu entry \"" + walked + "\" does not exist: menu " + std::to_string(menu) + " has " +
+                 std::to_string(m.items.size()) + " entries");
+        const MenuItem& item = m.items[ev.path[i] - 1];
+        bool last = i + 1 == ev.path.size();
+        if (item.submenu) {
+            if (last)
+                fail("menu entry \"" + walked + "\" (\"" + item.label +
+                     "\") opens a submenu; name one of its entries, e.g. `" + walked + ".1`");
+            if (item.value < 1 || item.value > static_cast<int>(s.menus.size()))
+                fail("menu entry \"" + walked + "\" names submenu " + std::to_string(item.value) +
+                     ", which was never created");
+            menu = item.value;
+            continue;
+        }
+        if (!last)
+            fail("menu entry \"" + walked + "\" (\"" + item.label +
+                 "\") is no submenu; the path ends there");
+        int previous = s.current_menu;
+        s.current_menu = menu;
+        if (m.func) m.func(item.value);
+        s.current_menu = previous;
+    }
+}
+
+} // namespace
+} // namespace ffglut
+
+extern "C" {
 void glutSetMenuFont(int, void*) {}
 void* glutGetMenuData() {
     return current_menu() != nullptr ? current_menu()->user_data : nullptr;
@@ -784,7 +879,7 @@ int glutGet(GLenum query) {
     case GLUT_DISPLAY_MODE_POSSIBLE:
         return 1;
     case GLUT_MENU_NUM_ITEMS:
-        return current_menu() != nullptr ? current_menu()->items : 0;
+        return current_menu() != nullptr ? static_cast<int>(current_menu()->items.size()) : 0;
     case GLUT_RENDERING_CONTEXT:
         return GLUT_CREATE_NEW_CONTEXT;
     case GLUT_DIRECT_RENDERING:

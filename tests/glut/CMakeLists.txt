@@ -23,6 +23,8 @@ ffconform_glut_test("timers fire at the first pass at or after their due time in
   ENVIRONMENT "FFCONFORM_GLUT_FRAMES=10")
 ffconform_glut_test("scripted events reach the callbacks before the frames they name" events
   ENVIRONMENT "FFCONFORM_GLUT_FRAMES=4;FFCONFORM_GLUT_EVENTS=${CMAKE_CURRENT_SOURCE_DIR}/events.txt")
+ffconform_glut_test("a scripted menu event calls the callback of the menu holding the chosen entry" menus
+  ENVIRONMENT "FFCONFORM_GLUT_FRAMES=3;FFCONFORM_GLUT_EVENTS=${CMAKE_CURRENT_SOURCE_DIR}/menu_events.txt")
 ffconform_glut_test("glutInit takes the X options out and glutGet answers from the display mode" get)
 ffconform_glut_test("every shape draws inside its bounds with normals facing the viewer" shapes
   ENVIRONMENT "FFCONFORM_GLUT_FRAMES=100")
@@ -36,6 +38,13 @@ add_test(NAME "glut: a bad event file is named with its line and column and exit
     $<TARGET_FILE:glut_behaviour> ${CMAKE_CURRENT_SOURCE_DIR}/bad_events.txt)
 set_tests_properties("glut: a bad event file is named with its line and column and exits 2" PROPERTIES LABELS glut
   ENVIRONMENT "FFCONFORM_GLUT_EVENTS=${CMAKE_CURRENT_SOURCE_DIR}/bad_events.txt")
+
+# A menu entry the program's menus do not have: the event's line named, exit status 2.
+add_test(NAME "glut: a menu event naming an entry the menus lack is named with its line and exits 2"
+  COMMAND sh -c "out=$(\"$1\" menus-error 2>&1); rc=$?; printf '%s\\n' \"$out\"; test $rc -eq 2 && printf '%s' \"$out\" | grep -qF \"$2:2: error: menu entry \\\"2.5\\\" does not exist: menu 1 has 2 entries\"" sh
+    $<TARGET_FILE:glut_behaviour> ${CMAKE_CURRENT_SOURCE_DIR}/bad_menu_events.txt)
+set_tests_properties("glut: a menu event naming an entry the menus lack is named with its line and exits 2"
+  PROPERTIES LABELS glut ENVIRONMENT "FFCONFORM_GLUT_EVENTS=${CMAKE_CURRENT_SOURCE_DIR}/bad_menu_events.txt")
 
 # Every glut* name Debian's freeglut exports is exported here (its 38 *Ucall variants aside, docs/glut.md), so any
 # program linked against it finds its names.

@@ -169,6 +169,36 @@ static void events_final(void) {
     check(strcmp(log_text, expected) == 0, "the callbacks saw\n%s\nexpected\n%s", log_text, expected);
 }
 
+/* ---- menus: a scripted `menu` event picks an entry of the menu attached to a button, submenus by a path ---- */
+static int main_menu, sub_menu, left_menu;
+static void menu_log(const char* which, int value) {
+    logf_("f%d %s %d in menu %d\n", displays + 1, which, value, glutGetMenu());
+}
+static void main_menu_cb(int value) {
+    menu_log("main", value);
+}
+static void sub_menu_cb(int value) {
+    menu_log("sub", value);
+    /* a program that relabels an entry of another menu from a callback, as demos do for toggles */
+    glutSetMenu(main_menu);
+    glutChangeToMenuEntry(3, "three, changed", 33);
+}
+static void left_menu_cb(int value) {
+    menu_log("left", value);
+}
+static void menus_final(void) {
+    static const char* expected = "f1 main 11 in menu 2\n"
+                                  "f1 display 300x300\n"
+                                  "f2 sub 22 in menu 1\n"
+                                  "f2 left 41 in menu 3\n"
+                                  "f2 display 300x300\n"
+                                  "f3 main 33 in menu 2\n"
+                                  "f3 display 300x300\n";
+    check(strcmp(log_text, expected) == 0, "the callbacks saw\n%s\nexpected\n%s", log_text, expected);
+    check(glutGetMenu() == left_menu, "after the callbacks the current menu is %d, expected %d (the last created)",
+          glutGetMenu(), left_menu);
+}
+
 /* ---- get: glutInit's options and glutGet's answers ---- */
 static void get_display(void) {
     check(glutGet(GLUT_WINDOW_WIDTH) == 80 && glutGet(GLUT_WINDOW_HEIGHT) == 60,
@@ -414,7 +444,7 @@ static void window_for(unsigned mode, int w, int h, void (*display)(void)) {
 int main(int argc, char** argv) {
     if (argc < 2) {
         fprintf(stderr, "usage: glut_behaviour "
-                        "frames|idle-less|clock|timers|events|get|shapes|text|windows|events-error\n");
+                        "frames|idle-less|clock|timers|events|menus|get|shapes|text|windows|events-error|menus-error\n");
         return 2;
     }
     scenario = argv[1];
@@ -469,6 +499,25 @@ int main(int argc, char** argv) {
             glutVisibilityFunc(ev_visibility);
             glutIdleFunc(post_redisplay);
             final_checks = events_final;
+        } else if (strcmp(scenario, "menus") == 0 || strcmp(scenario, "menus-error") == 0) {
+            window_for(GLUT_RGB | GLUT_DOUBLE, 300, 300, ev_display);
+            glutIdleFunc(post_redisplay);
+            sub_menu = glutCreateMenu(sub_menu_cb);
+            glutAddMenuEntry("a", 21);
+            glutAddMenuEntry("b", 22);
+            main_menu = glutCreateMenu(main_menu_cb);
+            glutAddMenuEntry("one", 11);
+            glutAddSubMenu("two", sub_menu);
+            glutAddMenuEntry("three", 13);
+            glutAttachMenu(GLUT_RIGHT_BUTTON);
+            left_menu = glutCreateMenu(left_menu_cb);
+            glutAddMenuEntry("gone", 40);
+            glutAddMenuEntry("left", 41);
+            glutRemoveMenuItem(1);
+            glutAttachMenu(GLUT_LEFT_BUTTON);
+            check(glutGet(GLUT_MENU_NUM_ITEMS) == 1, "the left menu has %d items, expected 1",
+                  glutGet(GLUT_MENU_NUM_ITEMS));
+            if (strcmp(scenario, "menus") == 0) final_checks = menus_final;
         } else if (strcmp(scenario, "shapes") == 0) {
             window_for(GLUT_RGB | GLUT_DOUBLE | GLUT_DEPTH, side, side, shapes_display);
             final_checks = shapes_final;
