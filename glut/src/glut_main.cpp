@@ -168,11 +168,13 @@ void bind(Window& w) {
     s.bound = w.context;
 }
 
-// A new size: a new buffer, bound again, so the context's drawable follows.
+// A new size: a new buffer, bound again, so the context's drawable follows. The old buffer lives until the new
+// one is bound: a capture layer ends the frame at that OSMesaMakeCurrent by reading the buffer bound before.
 void resize(Window& w, int width, int height) {
+    std::vector<unsigned char> old(static_cast<size_t>(width) * height * 4, 0);
+    w.buffer.swap(old);
     w.width = width;
     w.height = height;
-    w.buffer.assign(static_cast<size_t>(width) * height * 4, 0);
     State& s = st();
     if (s.bound == w.context) s.bound = nullptr; // the buffer moved: bind again
     int keep = s.current;

@@ -74,3 +74,22 @@ if(FFCONFORM_BUILD_EXAMPLES)
       $<TARGET_FILE:example_osmesa_quadrics>)
   set_tests_properties("examples: osmesa_quadrics runs on Mesa and writes its image" PROPERTIES LABELS examples)
 endif()
+
+# A window the program grows (glutReshapeWindow before the loop, after a clear) under `ffconform exec`: the frame
+# that ends at the resize's OSMesaMakeCurrent is read by the capture layer from the buffer bound before, so the GLUT
+# keeps it until the new one is bound (it freed it first: SIGSEGV on both sides, as mesa-demos' trippy did). A fixed
+# mmap threshold makes the freed buffer unmapped, so the old order fails every time. Linked as GLUT programs are.
+if(FFCONFORM_BUILD_EXAMPLES AND TARGET ffconform_capture)
+  add_executable(glut_reshape_window reshape_window.c)
+  set_target_properties(glut_reshape_window PROPERTIES OUTPUT_NAME reshape_window)
+  target_include_directories(glut_reshape_window PRIVATE ${FFCONFORM_FREEGLUT_INCLUDE_DIR})
+  target_link_libraries(glut_reshape_window PRIVATE ${FFCONFORM_SYSTEM_GLUT} PkgConfig::GLU ${FFCONFORM_SYSTEM_GL})
+  target_compile_options(glut_reshape_window PRIVATE -fno-sanitize=all)
+  target_link_options(glut_reshape_window PRIVATE -fno-sanitize=all)
+  add_dependencies(glut_reshape_window ffconform ffconform_glut ffconform_capture ffshim_osmesa)
+  add_test(NAME "glut: a window the program resizes under ffconform exec keeps its frames identical on Mesa and the shim"
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/exec/exec_test.py $<TARGET_FILE:ffconform> match
+      --exec-opt=--frames=3 $<TARGET_FILE:glut_reshape_window> --expect-frames=3)
+  set_tests_properties("glut: a window the program resizes under ffconform exec keeps its frames identical on Mesa and the shim"
+    PROPERTIES LABELS glut ENVIRONMENT "NO_COLOR=1;GLIBC_TUNABLES=glibc.malloc.mmap_threshold=131072")
+endif()
