@@ -152,7 +152,8 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
             else if (b == "right")
                 ev.code = GLUT_RIGHT_BUTTON;
             else if (!parse_int(b, 0, 31, ev.code))
-                return fail(t, "mouse button \"" + b + "\" is not left, middle, right or a number from 0 to 31");
+                return fail(t,
+                            "mouse button \"" + b + "\" is not left, middle, right or a number from 0 to 31");
             return true;
         };
         switch (ev.kind) {
@@ -232,7 +233,8 @@ bool parse_events(const std::string& path, const std::string& text, std::vector<
                 size_t dot = rest.find('.', at);
                 std::string part = rest.substr(at, dot == std::string::npos ? std::string::npos : dot - at);
                 int n = 0;
-                if (!parse_int(part, 1, 1000000, n) || part.find_first_not_of("0123456789") != std::string::npos)
+                if (!parse_int(part, 1, 1000000, n) ||
+                    part.find_first_not_of("0123456789") != std::string::npos)
                     return fail(args[1], "menu entry \"" + rest +
                                              "\" is not a position from 1 (a dot between the positions in "
                                              "submenus, e.g. `2` or `3.1`)");

@@ -7,7 +7,19 @@
 
 namespace ffglut {
 
-enum class EventKind { key, key_up, special, special_up, mouse, motion, passive, reshape, entry, close, menu };
+enum class EventKind {
+    key,
+    key_up,
+    special,
+    special_up,
+    mouse,
+    motion,
+    passive,
+    reshape,
+    entry,
+    close,
+    menu
+};
 
 struct Event {
     int frame = 1; // delivered before this frame (1-based) is drawn

@@ -168,8 +168,9 @@ void bind(Window& w) {
     s.bound = w.context;
 }
 
-// A new size: a new buffer, bound again, so the context's drawable follows. The old buffer lives until the new
-// one is bound: a capture layer ends the frame at that OSMesaMakeCurrent by reading the buffer bound before.
+// A new size: a new buffer, bound again, so the context's drawable follows. The old buffer lives until the
+// new one is bound: a capture layer ends the frame at that OSMesaMakeCurrent by reading the buffer bound
+// before.
 void resize(Window& w, int width, int height) {
     std::vector<unsigned char> old(static_cast<size_t>(width) * height * 4, 0);
     w.buffer.swap(old);
@@ -743,9 +744,10 @@ void select_menu_entry(const Event& ev, const Window& w) {
     };
     static const char* const button_names[] = {"left", "middle", "right"};
     if (ev.code < 0 || ev.code > 2 || w.menu_of_button[ev.code] == 0)
-        fail("no menu is attached to the " +
-             (ev.code >= 0 && ev.code <= 2 ? std::string(button_names[ev.code]) : std::to_string(ev.code)) +
-             " button of window " + std::to_string(w.id) + "; the program's glutAttachMenu calls say which");
+        fail("no menu is attached to " +
+             (ev.code >= 0 && ev.code <= 2 ? "the " + std::string(button_names[ev.code]) + " button"
+                                           : "button " + std::to_string(ev.code)) +
+             " of window " + std::to_string(w.id) + "; the program's glutAttachMenu calls say which");
     int menu = w.menu_of_button[ev.code];
     std::string walked;
     for (size_t i = 0; i < ev.path.size(); ++i) {
@@ -768,8 +770,7 @@ void select_menu_entry(const Event& ev, const Window& w) {
             continue;
         }
         if (!last)
-            fail("menu entry \"" + walked + "\" (\"" + item.label +
-                 "\") is no submenu; the path ends there");
+            fail("menu entry \"" + walked + "\" (\"" + item.label + "\") is no submenu; the path ends there");
         int previous = s.current_menu;
         s.current_menu = menu;
         if (m.func) m.func(item.value);

@@ -169,7 +169,7 @@ static void events_final(void) {
     check(strcmp(log_text, expected) == 0, "the callbacks saw\n%s\nexpected\n%s", log_text, expected);
 }
 
-/* ---- menus: a scripted `menu` event picks an entry of the menu attached to a button, submenus by a path ---- */
+/* ---- menus: a scripted `menu` event picks an entry of a button's menu, submenus by a path ---- */
 static int main_menu, sub_menu, left_menu;
 static void menu_log(const char* which, int value) {
     logf_("f%d %s %d in menu %d\n", displays + 1, which, value, glutGetMenu());
@@ -195,8 +195,9 @@ static void menus_final(void) {
                                   "f3 main 33 in menu 2\n"
                                   "f3 display 300x300\n";
     check(strcmp(log_text, expected) == 0, "the callbacks saw\n%s\nexpected\n%s", log_text, expected);
-    check(glutGetMenu() == left_menu, "after the callbacks the current menu is %d, expected %d (the last created)",
-          glutGetMenu(), left_menu);
+    check(glutGetMenu() == left_menu,
+          "after the callbacks the current menu is %d, expected %d (the last created)", glutGetMenu(),
+          left_menu);
 }
 
 /* ---- get: glutInit's options and glutGet's answers ---- */
@@ -443,8 +444,10 @@ static void window_for(unsigned mode, int w, int h, void (*display)(void)) {
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        fprintf(stderr, "usage: glut_behaviour "
-                        "frames|idle-less|clock|timers|events|menus|get|shapes|text|windows|events-error|menus-error\n");
+        fprintf(
+            stderr,
+            "usage: glut_behaviour "
+            "frames|idle-less|clock|timers|events|menus|get|shapes|text|windows|events-error|menus-error\n");
         return 2;
     }
     scenario = argv[1];

@@ -1,7 +1,7 @@
 /* A GLUT program that clears its window at start-up and then asks for another size before the main loop, as
- * classic demos do (glutReshapeWindow after glutCreateWindow): the headless GLUT gives the window a new buffer in
- * its first pass, while a capture layer (ffconform exec) still has the first buffer as the frame to save there.
- * Lit, so the frames are worth comparing; 320x240 at first, then 512x400. */
+ * classic demos do (glutReshapeWindow after glutCreateWindow): the headless GLUT gives the window a new
+ * buffer in its first pass, while a capture layer (ffconform exec) still has the first buffer as the frame to
+ * save there. Lit, so the frames are worth comparing; 320x240 at first, then 512x400. */
 #include <GL/glut.h>
 
 static int frame;
