@@ -228,6 +228,9 @@ ffconform_add_test_program(test_shim_light
     shim_light/mesa_probe.cpp
   LIBS ffshim_light PkgConfig::OSMESA COST 58)
 target_include_directories(test_shim_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+if(FFCONFORM_SANITIZE)
+  target_compile_definitions(test_shim_light PRIVATE FFCONFORM_SANITIZED)
+endif()
 
 # Float against double, term by term: the error budget of the llvmpipe profile's lighting arithmetic.
 ffconform_add_test_program(test_error_budget SOURCES test_error_budget.cpp LIBS ffshim_light)
@@ -518,11 +521,24 @@ ffconform_add_test_program(test_shim_exports SOURCES test_shim_exports.cpp LIBS 
 target_compile_definitions(test_shim_exports PRIVATE FFSHIM_OSMESA_DIR="$<TARGET_FILE_DIR:ffshim_osmesa>")
 add_dependencies(test_shim_exports ffshim_osmesa)
 ffconform_add_test_program(test_shim_variants SOURCES test_shim_variants.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
+# The softpipe twins of the issue-17 in-process tests (and both blend programs, about ten seconds each) are built and
+# run by the release workflow only. Under the sanitizers they would run the same shim code as their llvmpipe twins
+# and test_shim_raster_softpipe (which keeps softpipe's raster under them) beside Mesa's softpipe: 119 s of the
+# sanitizer workflow's test CPU (measured: fragops 67, fog 20, polymode 14, call order 12, rasterpos 6), plus their
+# build. ffconform_with_softpipe_twin(OUT NAME) gives NAME and, outside sanitizer builds, NAME_softpipe.
+function(ffconform_with_softpipe_twin out name)
+  if(FFCONFORM_SANITIZE)
+    set(${out} ${name} PARENT_SCOPE)
+  else()
+    set(${out} ${name} ${name}_softpipe PARENT_SCOPE)
+  endif()
+endfunction()
 # ---- Call order (issue 17) --------------------------------------------------------------------------------------
 # The call-order probes: each case of scenes/suites/call-order on Mesa and the shim in the same process, the state
 # read back (glGetMaterialfv, current colour and normal, enables) after every state call and the float frame equal
 # bit for bit; one program per Mesa driver.
-foreach(t IN ITEMS test_call_order test_call_order_softpipe)
+ffconform_with_softpipe_twin(programs test_call_order)
+foreach(t IN LISTS programs)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference ffconform_scenes PkgConfig::OSMESA)
 endforeach()
 # The call-order probes as a suite (scenes/suites/call-order), exactly: the shim against each Mesa driver, Mesa's
@@ -553,19 +569,22 @@ foreach(t IN ITEMS test_shim_eval test_shim_eval_softpipe)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
 endforeach()
 # Issue 17, clip planes and fragment operations: the shim against each Mesa driver in process, bit for bit.
-foreach(t IN ITEMS test_shim_fragops test_shim_fragops_softpipe)
+ffconform_with_softpipe_twin(programs test_shim_fragops)
+foreach(t IN LISTS programs)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
 # glPushAttrib/glPopAttrib of every attribute group: what each restores, on the shim against Mesa in process.
 ffconform_add_test_program(test_shim_attrib SOURCES test_shim_attrib.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
 # Issue 17, raster position, bitmaps and pixel rectangles: the shim against each Mesa driver in process, bit for bit.
-foreach(t IN ITEMS test_shim_rasterpos test_shim_rasterpos_softpipe)
+ffconform_with_softpipe_twin(programs test_shim_rasterpos)
+foreach(t IN LISTS programs)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
 # Issue 17, fog: the shim against each Mesa driver in process, bit for bit; llvmpipe also without FMA.
-foreach(t IN ITEMS test_shim_fog test_shim_fog_softpipe)
+ffconform_with_softpipe_twin(programs test_shim_fog)
+foreach(t IN LISTS programs)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
@@ -574,19 +593,22 @@ add_test(NAME "test_shim_fog: fog matches llvmpipe without FMA (GALLIUM_OVERRIDE
 set_tests_properties("test_shim_fog: fog matches llvmpipe without FMA (GALLIUM_OVERRIDE_CPU_CAPS=sse4.1)"
   PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=sse4.1")
 # Issue 17, polygon mode and offset: the shim against each Mesa driver in process, bit for bit.
-foreach(t IN ITEMS test_shim_polymode test_shim_polymode_softpipe)
+ffconform_with_softpipe_twin(programs test_shim_polymode)
+foreach(t IN LISTS programs)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
 # Issue 17, blending: the shim against each Mesa driver in process, bit for bit (about ten seconds each: release-only,
 # the sanitizer workflow leaves them out).
-foreach(t IN ITEMS test_shim_blend test_shim_blend_softpipe)
-  add_executable(${t} ${t}.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
-  ffconform_use_catch_pch(${t})
-  target_link_libraries(${t} PRIVATE Catch2::Catch2 ffshim_api ffconform_reference PkgConfig::OSMESA)
-  add_dependencies(${t} ffshim_osmesa)
-  catch_discover_tests(${t} TEST_PREFIX "${t}: " PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS release-only)
-endforeach()
+if(NOT FFCONFORM_SANITIZE)
+  foreach(t IN ITEMS test_shim_blend test_shim_blend_softpipe)
+    add_executable(${t} ${t}.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+    ffconform_use_catch_pch(${t})
+    target_link_libraries(${t} PRIVATE Catch2::Catch2 ffshim_api ffconform_reference PkgConfig::OSMESA)
+    add_dependencies(${t} ffshim_osmesa)
+    catch_discover_tests(${t} TEST_PREFIX "${t}: " PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS release-only)
+  endforeach()
+endif()
 
 # Issue 18, the headless GLUT (glut/): its behaviour, scenario by scenario (label glut).
 add_subdirectory(glut)

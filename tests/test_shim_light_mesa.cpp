@@ -242,7 +242,14 @@ TEST_CASE("Mesa lights random fixed-function states exactly as the shim's matchi
     const auto d = GENERATE(range(0, 3));
     const DriverCase& dc = kDrivers[d];
     CAPTURE(dc.name);
-    const auto sets = random_sets(1234, 80, 160);
+    // Under the sanitizers a quarter of the states (20, from the same seed): each state is a new shader
+    // compile for Mesa, which is not our code; the release build runs all 80.
+#ifdef FFCONFORM_SANITIZED
+    constexpr int kStates = 20;
+#else
+    constexpr int kStates = 80;
+#endif
+    const auto sets = random_sets(1234, kStates, 160);
     std::string renderer;
     const Tally t = compare(dc.driver, dc.arithmetic, sets, &renderer);
     report(dc.name, renderer, t);

@@ -66,9 +66,12 @@ std::vector<std::string> program_environment(const BackendSpec& backend, const s
     env.erase("FFCONFORM_GLUT_EVENTS");
     if (!options.events_file.empty()) env["FFCONFORM_GLUT_EVENTS"] = options.events_file;
     // A sanitizer build's capture layer carries the ASan runtime into a program built without it: the runtime must
-    // not insist on coming first, and leaks in the program or its GL library are not ffconform's findings.
+    // not insist on coming first, leaks in the program or its GL library are not ffconform's findings, and the
+    // program's own crash must end it by its signal, as without the layer (not as ASan's report and exit 1).
     std::string asan = env.count("ASAN_OPTIONS") ? env["ASAN_OPTIONS"] : "";
-    env["ASAN_OPTIONS"] = asan + (asan.empty() ? "" : ":") + "verify_asan_link_order=0:detect_leaks=0";
+    env["ASAN_OPTIONS"] = asan + (asan.empty() ? "" : ":") +
+                          "verify_asan_link_order=0:detect_leaks=0:handle_segv=0:handle_sigbus=0:handle_sigfpe=0:"
+                          "handle_sigill=0:handle_abort=0";
     // Mesa's shader cache would make a side's frames depend on earlier runs' files; llvmpipe compiles afresh.
     env["MESA_SHADER_CACHE_DISABLE"] = "true";
     std::vector<std::string> out;

@@ -44,6 +44,9 @@ if(FFCONFORM_BUILD_EXAMPLES)
     endif()
     ffconform_exec_test("example ${name}: every frame identical on Mesa llvmpipe and the shim"
       match --exec-opt=--frames=${frames} ${events} $<TARGET_FILE:example_${name}> ${args} --expect-frames=${frames})
+    # The examples run the same exec code as lit_sphere's tests above: the sanitizer workflow leaves them out.
+    set_property(TEST "exec: example ${name}: every frame identical on Mesa llvmpipe and the shim"
+      APPEND PROPERTY LABELS release-only)
     ffconform_exec_test("example ${name}: every frame identical on Mesa softpipe and the shim's softpipe profile"
       match --exec-opt=--frames=${frames} --exec-opt=--ref=mesa:softpipe --exec-opt=--test=shim:softpipe ${events}
       $<TARGET_FILE:example_${name}> ${args} --expect-frames=${frames})
