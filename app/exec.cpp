@@ -210,12 +210,14 @@ int exec_command(const ExecCommandOptions& options) {
         CaseResult& r = report.cases[0];
         r.id = name + "/frames";
         r.source = program;
-        r.status = CaseStatus::error;
-        r.failed_side = runs[0].problem.empty() && !runs[1].problem.empty() ? "test" : "ref";
+        const int s = runs[0].problem.empty() && !runs[1].problem.empty() ? 1 : 0; // the side to blame
+        r.status = runs[s].timed_out ? CaseStatus::timeout : runs[s].signal ? CaseStatus::crash : CaseStatus::error;
+        r.failed_side = sides[s].label;
         r.message = "the program saved no frame on either side (a frame ends at glFinish, glFlush, a context switch "
                     "or destruction, or exit, after something was drawn)";
-        for (int s = 0; s < 2; ++s)
-            if (!runs[s].problem.empty()) r.message += "; on " + sides[s].label + " it " + runs[s].problem;
+        for (int k = 0; k < 2; ++k)
+            if (!runs[k].problem.empty()) r.message += "; on " + sides[k].label + " it " + runs[k].problem;
+        std::printf("%s\n", describe_case(r).c_str());
     }
     for (std::size_t i = 0; i < count; ++i) {
         const CapturedFrame* got[2] = {i < runs[0].frames.size() ? &runs[0].frames[i] : nullptr,

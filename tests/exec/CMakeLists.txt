@@ -29,6 +29,8 @@ ffconform_exec_test("a program that crashes on the test side only is a crash cas
   crash $<TARGET_FILE:exec_lit_sphere> crash-on-shim)
 ffconform_exec_test("a program that does not exist is one line and exit 2"
   missing ${CMAKE_CURRENT_BINARY_DIR}/no-such-program)
+ffconform_exec_test("a program that outlives the timeout on both sides is killed and one timeout case"
+  timeout --exec-opt=--timeout=1 sleep 30)
 
 if(FFCONFORM_BUILD_EXAMPLES)
   foreach(name IN LISTS FFCONFORM_GLUT_EXAMPLES ITEMS osmesa_quadrics)

@@ -10,6 +10,7 @@ Scenarios:
   unimplemented  the program calls an entry point the shim stubs: its name in the output and in report.json
   crash          the program crashes on the test side only: exit 3, a PROGRAM/exit case with status crash
   missing        the program does not exist: exit 2, one line naming it, no report folder
+  timeout        the program outlives --timeout on both sides: exit 3, one timeout case NAME/frames, both killed
 Extra ffconform exec options go after the scenario as --exec-opt=VALUE (each one argument).
 """
 import json
@@ -103,6 +104,14 @@ def main():
                 fail(f"expected a crash case {name}/exit on test naming SIGSEGV; got {c!r}")
             if e["test"]["signal"] != "SIGSEGV" or e["ref"]["exit_status"] != 0:
                 fail(f"exec's sides: ref exit {e['ref']['exit_status']}, test signal {e['test']['signal']}")
+        elif scenario == "timeout":
+            if done.returncode != 3:
+                fail(f"exit {done.returncode}, expected 3: the program was killed on both sides")
+            c = cases.get(name + "/frames")
+            if not c or c["status"] != "timeout" or len(cases) != 1:
+                fail(f"expected one timeout case {name}/frames; got {sorted(cases)!r}")
+            if not (e["ref"]["timed_out"] and e["test"]["timed_out"]) or e["ref"]["exit_status"] is not None:
+                fail(f"exec's sides do not say both timed out: {e['ref']!r} {e['test']!r}")
         else:
             fail(f"unknown scenario {scenario!r}")
 
