@@ -87,10 +87,7 @@ ExecSideReport side_report(const Side& side, const ProgramRun& run, const std::s
     x.backend = side.spec.name;
     x.started = run.started;
     if (run.started && !run.timed_out && !run.signal && run.exit_status >= 0) x.exit_status = run.exit_status;
-    if (run.signal) {
-        const char* abbrev = sigabbrev_np(run.signal);
-        x.signal = abbrev ? std::string("SIG") + abbrev : "signal " + std::to_string(run.signal);
-    }
+    if (run.signal) x.signal = signal_name(run.signal);
     x.timed_out = run.timed_out;
     x.frames_saved = static_cast<std::int64_t>(run.frames.size());
     if (run.frames_seen >= 0) x.frames_seen = run.frames_seen;
@@ -237,7 +234,7 @@ int exec_command(const ExecCommandOptions& options) {
         r.failed_side = sides[s].label;
         auto ended = [&](int k) {
             return runs[k].timed_out ? std::string("timed out")
-                   : runs[k].signal  ? "was killed by " + side_report(sides[k], runs[k], "").signal
+                   : runs[k].signal  ? "was killed by " + signal_name(runs[k].signal)
                                      : "exited with " + std::to_string(runs[k].exit_status);
         };
         r.message = "the program " + ended(0) + " on ref, " + ended(1) + " on test";

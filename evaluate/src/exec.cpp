@@ -88,12 +88,12 @@ std::string read_file(const fs::path& path) {
     return text.str();
 }
 
-std::string describe_signal(int sig) {
+} // namespace
+
+std::string signal_name(int sig) {
     const char* name = sigabbrev_np(sig);
     return name ? std::string("SIG") + name : "signal " + std::to_string(sig);
 }
-
-} // namespace
 
 std::vector<std::string> unimplemented_names(const std::string& output) {
     static const std::string prefix = "ffshim: ", suffix = " is not implemented";
@@ -229,7 +229,7 @@ ProgramRun run_program(const std::vector<std::string>& argv, const std::vector<s
         run.problem = std::string("timed out after ") + text + " s (--timeout) and was killed";
     } else if (WIFSIGNALED(status)) {
         run.signal = WTERMSIG(status);
-        run.problem = "crashed: " + describe_signal(run.signal);
+        run.problem = "crashed: " + signal_name(run.signal);
     } else if (WIFEXITED(status)) {
         run.exit_status = WEXITSTATUS(status);
     }

@@ -65,6 +65,9 @@ ProgramRun run_program(const std::vector<std::string>& argv, const std::vector<s
 // The capture folder's frames.jsonl and frame files. Errors name the file and what is wrong in it.
 Result<std::vector<CapturedFrame>> read_capture(const std::string& dir);
 
+// A signal as exec reports it: "SIGSEGV", or "signal 64" where it has no name.
+std::string signal_name(int sig);
+
 // The names in the shim's one-line reports, "ffshim: glFoo is not implemented; ...", each once, in order.
 std::vector<std::string> unimplemented_names(const std::string& output);
 
