@@ -2,6 +2,7 @@
 #include "exec.h"
 
 #include "ffconform/cache.h"
+#include "ffconform/calls.h"
 #include "ffconform/compare.h"
 #include "ffconform/exec.h"
 
@@ -12,7 +13,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 namespace ffc {
 
@@ -38,7 +41,7 @@ struct TempFolder {
 // The case for frame `n` of both sides (either may lack it).
 CaseResult frame_case(const std::string& id, const std::string& source, const CapturedFrame* ref,
                       const CapturedFrame* test, const ProgramRun (&runs)[2], const Side (&sides)[2],
-                      const Tolerance& tolerance, Image (&frames)[2]) {
+                      const Tolerance& tolerance, const AppliedExpectation& expect, Image (&frames)[2]) {
     CaseResult r;
     r.id = id;
     r.source = source;
@@ -69,8 +72,10 @@ CaseResult frame_case(const std::string& id, const std::string& source, const Ca
     frames[1] = test->image;
     r.metrics = compare_frames(frames[0], frames[1]);
     r.compared = true;
-    const CaseVerdict verdict = judge_case(within_tolerance(r.metrics, tolerance), frames[0], frames[1],
-                                           AppliedExpectation{}, sides[0].spec.name, sides[1].spec.name);
+    const CaseVerdict verdict = judge_case(within_tolerance(r.metrics, tolerance), frames[0], frames[1], expect,
+                                           sides[0].spec.name, sides[1].spec.name);
+    r.expect_applies = expect.applies();
+    r.deviation = expect.deviation;
     r.status = verdict.status;
     r.message = verdict.message;
     if (r.status == CaseStatus::fail && !runs[1].unimplemented.empty()) {
@@ -129,6 +134,22 @@ int exec_command(const ExecCommandOptions& options) {
                    kExitBadInput;
         exec.events_file = fs::absolute(options.events_file, ec).string();
     }
+    std::vector<ProgramDeviation> deviations;
+    if (!options.expect_file.empty()) {
+        std::ifstream in(options.expect_file, std::ios::binary);
+        if (!in || fs::is_directory(options.expect_file, ec))
+            return print_error("exec: --expect " + options.expect_file + ": error: cannot read the file; expected a "
+                               "JSON file of the program's known deviations (docs/reference.md, \"exec\")"),
+                   kExitBadInput;
+        std::ostringstream text;
+        text << in.rdbuf();
+        auto parsed = parse_program_expectations(text.str(), options.expect_file, options.frames);
+        if (!parsed) return print_error(parsed.error().message), kExitBadInput;
+        for (const ProgramDeviation& d : *parsed)
+            for (const BackendPattern& p : d.deviation.between)
+                if (auto status = check_backend_pattern(p); !status) return print_error(status.error().message), kExitBadInput;
+        deviations = std::move(*parsed);
+    }
     const std::string program = options.argv[0];
     const std::string name = !options.name.empty() ? options.name : fs::path(program).filename().string();
     if (name.empty() || name.find('/') != std::string::npos)
@@ -161,12 +182,20 @@ int exec_command(const ExecCommandOptions& options) {
         if (!runs[s].started) return print_error("exec: " + runs[s].problem), kExitBadInput;
         logs[s] = "exec/" + sides[s].label + ".log";
         if (auto status = out.write(logs[s], runs[s].output); !status) print_error(status.error().message);
-        // Each frame's recorded call stream, a trace in the project's call-stream format (docs/calls.md).
-        for (const CapturedFrame& f : runs[s].frames) {
+        // Each frame's recorded call stream, a trace in the project's call-stream format (docs/calls.md), its
+        // header naming the frame's case, so that `run`, `export` and `reduce` give it the same id.
+        for (std::size_t k = 0; k < runs[s].frames.size(); ++k) {
+            const CapturedFrame& f = runs[s].frames[k];
             std::string rel;
             if (!f.calls.empty()) {
                 rel = "exec/" + sides[s].label + "/frame-" + std::to_string(f.number) + ".calls";
-                if (auto status = out.write(rel, f.calls); !status) {
+                std::string text = f.calls;
+                if (auto stream = calls::parse_stream(text, rel)) {
+                    stream->header.case_id = name + "/frame=" + std::to_string(k + 1);
+                    stream->header.scene = program;
+                    text = calls::write_stream(*stream);
+                }
+                if (auto status = out.write(rel, text); !status) {
                     print_error(status.error().message);
                     rel.clear();
                 }
@@ -220,8 +249,10 @@ int exec_command(const ExecCommandOptions& options) {
         const CapturedFrame* got[2] = {i < runs[0].frames.size() ? &runs[0].frames[i] : nullptr,
                                        i < runs[1].frames.size() ? &runs[1].frames[i] : nullptr};
         Image frames[2];
-        CaseResult& r = report.cases[i] = frame_case(name + "/frame=" + std::to_string(i + 1), program, got[0], got[1],
-                                                     runs, sides, tolerance, frames);
+        const std::string label = "frame=" + std::to_string(i + 1);
+        CaseResult& r = report.cases[i] =
+            frame_case(name + "/" + label, program, got[0], got[1], runs, sides, tolerance,
+                       program_expectation(deviations, label, sides[0].spec, sides[1].spec), frames);
         if (r.compared && (r.status == CaseStatus::fail || options.run.keep_images)) out.write_case_images(frames, r);
         if (!options.run.quiet || r.status != CaseStatus::pass) std::printf("%s\n", describe_case(r).c_str());
     }
@@ -238,6 +269,17 @@ int exec_command(const ExecCommandOptions& options) {
                                      : "exited with " + std::to_string(runs[k].exit_status);
         };
         r.message = "the program " + ended(0) + " on ref, " + ended(1) + " on test";
+        // A known deviation may expect the ends to differ (a program that exits where the test side lacks what
+        // it checks for); a crash or a timeout stays what it is.
+        const AppliedExpectation expect = program_expectation(deviations, "exit", sides[0].spec, sides[1].spec);
+        r.expect_applies = expect.applies();
+        r.deviation = expect.deviation;
+        if (expect.deviation && r.status == CaseStatus::fail) {
+            const KnownDeviation& d = *expect.deviation;
+            r.status = CaseStatus::xfail;
+            r.message = "known deviation (" + d.key + ", " + d.between[0].text + " vs " + d.between[1].text +
+                        "): " + d.why + "; " + r.message;
+        }
         std::printf("%s\n", describe_case(r).c_str());
     }
     report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

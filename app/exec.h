@@ -15,6 +15,7 @@ struct ExecCommandOptions {
     int frames = 10;               // --frames: at most this many frames per side
     std::string events_file;       // --events: the headless GLUT's scripted input (docs/glut.md)
     std::string name;              // --name: the cases' id prefix (default: the program's file name)
+    std::string expect_file;       // --expect: the program's known deviations (ProgramDeviation, ffconform/exec.h)
     std::vector<std::string> argv; // the program and its arguments
 };
 

@@ -66,14 +66,16 @@ int export_command(const ExportOptions& options) {
     if (!options.output.empty()) {
         std::error_code ec;
         if (std::filesystem::equivalent(options.output, chosen->source, ec))
-            return fail("-o: error: \"" + options.output + "\" is the scene file itself; expected another file");
+            return fail("-o: error: \"" + options.output + "\" is the input file itself; expected another file");
     }
 
     calls::Header header;
     header.case_id = chosen->id;
     header.scene = chosen->source;
     header.tool_version = std::string("ffconform ") + FFCONFORM_VERSION;
-    auto stream = record_case_stream(*chosen->scene, header);
+    // A trace is its stream already (its header kept: it says where the frame came from).
+    auto stream = is_trace(*chosen) ? calls::parse_stream(chosen->canonical, chosen->source)
+                                    : record_case_stream(*chosen->scene, header);
     if (!stream) return fail(chosen->id + ": " + stream.error().message);
     const std::string text = options.format == "calls" ? calls::write_stream(*stream)
                                                        : calls::write_c_program(*stream, ppm_name(chosen->id));

@@ -58,6 +58,7 @@ int coverage_command(const std::vector<Case>& cases, bool json) {
     const auto& rows = coverage_classes();
     std::vector<std::size_t> counts(rows.size(), 0);
     for (const Case& c : cases) {
+        if (is_trace(c)) continue; // a trace has no typed scene to classify
         auto exercised = classes_exercised(*c.scene);
         if (!exercised) {
             std::fprintf(stderr, "ffconform: %s: %s\n", c.id.c_str(), exercised.error().message.c_str());
@@ -97,7 +98,11 @@ int list_command(const std::vector<std::string>& inputs, const std::vector<std::
     }
     JsonDocument list = JsonDocument::array();
     for (const Case& c : selection->cases)
-        list.push_back({{"id", c.id}, {"source", c.source}, {"width", c.width}, {"height", c.height}});
+        list.push_back({{"id", c.id},
+                        {"source", c.source},
+                        {"input", is_trace(c) ? "trace" : "scene"},
+                        {"width", c.width},
+                        {"height", c.height}});
     std::fputs(json_text(list).c_str(), stdout);
     return kExitPass;
 }
@@ -131,7 +136,9 @@ int render_command(const std::string& executable, const std::vector<std::string>
         std::fprintf(stderr, "ffconform: --backend: %s\n", start.message.c_str());
         return start.bad_input ? kExitBadInput : kExitBackend;
     }
-    RenderOutcome outcome = worker.render(chosen->canonical, chosen->width, chosen->height, timeout_s);
+    RenderOutcome outcome = is_trace(*chosen)
+                                ? worker.render_call_stream(chosen->canonical, timeout_s, false).frame
+                                : worker.render(chosen->canonical, chosen->width, chosen->height, timeout_s);
     if (outcome.kind != RenderOutcome::Kind::ok) {
         std::fprintf(stderr, "ffconform: render %s on %s: %s\n", chosen->id.c_str(), backend.c_str(),
                      outcome.message.c_str());
@@ -412,6 +419,10 @@ CLI::App* add_exec(CLI::App& app, ExecFlags& f, std::string& cpu_caps) {
     cmd->add_option("--events", f.options.events_file,
                     "Scripted input events for a GLUT program (the headless GLUT's event file, docs/glut.md)");
     cmd->add_option("--name", f.options.name, "The cases' id prefix (default: the program's file name)");
+    cmd->add_option("--expect", f.options.expect_file,
+                    "The program's known deviations: a JSON file {\"differ\": [{\"between\", \"cases\", \"why\"}]} "
+                    "whose frames are judged xfail (docs/reference.md, \"exec\")")
+        ->type_name("FILE");
     cmd->add_option("--out", f.out, "Report folder (default: $TEST_UNDECLARED_OUTPUTS_DIR or ./ffconform-out)");
     cmd->add_option("--junit", run.junit_file, "Also write junit.xml to FILE")->type_name("FILE");
     cmd->add_option("--json", run.json_file, "Also write report.json to FILE")->type_name("FILE");

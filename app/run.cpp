@@ -47,13 +47,17 @@ std::uint64_t fnv1a(const std::string& text) {
 
 void print_error(const std::string& message) { std::fprintf(stderr, "ffconform: %s\n", message.c_str()); }
 
-// Scene files of a folder, recursively, sorted by path so runs are reproducible.
+// A trace (a call stream, docs/calls.md) is a file named *.calls; every other input file is a scene file.
+bool is_trace_file(const fs::path& path) { return path.extension() == ".calls"; }
+
+// Scene files and traces of a folder, recursively, sorted by path so runs are reproducible.
 std::vector<std::string> scene_files_in(const fs::path& folder) {
     std::vector<std::string> files;
     std::error_code ec;
     for (auto it = fs::recursive_directory_iterator(folder, ec); !ec && it != fs::recursive_directory_iterator();
          it.increment(ec))
-        if (it->is_regular_file() && it->path().extension() == ".json") files.push_back(it->path().string());
+        if (it->is_regular_file() && (it->path().extension() == ".json" || is_trace_file(it->path())))
+            files.push_back(it->path().string());
     std::sort(files.begin(), files.end());
     return files;
 }
@@ -62,7 +66,7 @@ Result<std::vector<std::string>> resolve_input(const std::string& input) {
     std::error_code ec;
     if (fs::is_directory(input, ec)) {
         auto files = scene_files_in(input);
-        if (files.empty()) return Error{input + ": error: the folder holds no scene files (*.json)"};
+        if (files.empty()) return Error{input + ": error: the folder holds no scene files (*.json) or traces (*.calls)"};
         return files;
     }
     if (fs::exists(input, ec)) return std::vector<std::string>{input};
@@ -78,7 +82,7 @@ Result<std::vector<std::string>> resolve_input(const std::string& input) {
     std::sort(names.begin(), names.end());
     std::string builtins;
     for (const auto& name : names) builtins += (builtins.empty() ? "" : ", ") + name;
-    return Error{input + ": error: no such scene file, folder or built-in suite; built-in suites: " +
+    return Error{input + ": error: no such scene file, trace, folder or built-in suite; built-in suites: " +
                  (builtins.empty() ? "(none found in " + suites_dir() + ")" : builtins)};
 }
 
@@ -260,8 +264,15 @@ Result<CaseSelection> select_cases(const std::vector<std::string>& inputs, const
         auto files = resolve_input(input);
         if (!files) return files.error();
         for (const auto& file : *files) {
-            auto cases = load_scene_file(file);
-            if (!cases) return cases.error();
+            Result<std::vector<Case>> cases = std::vector<Case>{};
+            if (is_trace_file(file)) {
+                auto trace = load_trace_file(file);
+                if (!trace) return trace.error();
+                cases->push_back(std::move(*trace));
+            } else {
+                cases = load_scene_file(file);
+                if (!cases) return cases.error();
+            }
             for (auto& c : *cases) {
                 auto [it, fresh] = seen.emplace(c.id, c.source);
                 if (!fresh)
@@ -414,10 +425,11 @@ int print_summary(const RunReport& report, const RunOptions& options, const fs::
                     (long long)s.knife_edge_differing, options.ignore_knife_edge ? "; not judged (--ignore-knife-edge)" : "");
     std::printf("ffconform: report: %s (%.1f s)\n", (out_root / "report.json").string().c_str(), report.wall_ms / 1000.0);
     if (s.xfailed > 0)
-        std::printf("ffconform: %lld cases differ as their scenes expect (xfail: known deviations, not failures)\n",
-                    (long long)s.xfailed);
+        std::printf("ffconform: %lld cases differ as %s expect (xfail: known deviations, not failures)\n",
+                    (long long)s.xfailed, report.exec ? "exec's --expect file" : "their scenes");
     if (s.xpassed > 0)
-        std::printf("ffconform: %lld known deviations are gone (xpass): update the \"expect\" of their scenes\n",
+        std::printf(report.exec ? "ffconform: %lld known deviations are gone (xpass): update exec's --expect file\n"
+                                : "ffconform: %lld known deviations are gone (xpass): update the \"expect\" of their scenes\n",
                     (long long)s.xpassed);
     if (report.baseline) print_baseline(report);
     const RunVerdict verdict = run_verdict(report); // with a baseline, only the new failures count

@@ -11,6 +11,7 @@ add_library(ffconform_scenes
   src/call_recorder.cpp
   src/call_executor.cpp
   src/calls_c.cpp
+  src/trace_case.cpp
 )
 target_include_directories(ffconform_scenes PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_scenes PUBLIC ffconform_core PRIVATE glm::glm)

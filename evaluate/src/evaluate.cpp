@@ -151,6 +151,11 @@ RenderOutcome render_points_on_worker(Side& side, std::size_t job, const std::st
     return worker.render_points(scene_text, width, height, points, options.timeout_s);
 }
 
+RenderOutcome render_case_on_worker(Side& side, std::size_t job, const Case& c, const EvaluateOptions& options) {
+    if (!is_trace(c)) return render_on_worker(side, job, c.canonical, c.width, c.height, options);
+    return render_call_stream_on_worker(side, job, c.canonical, options, false).frame;
+}
+
 SideFrame render_case(Side& side, std::size_t job, const Case& c, const RenderCache& cache,
                       const EvaluateOptions& options) {
     SideFrame frame;
@@ -160,7 +165,7 @@ SideFrame render_case(Side& side, std::size_t job, const Case& c, const RenderCa
         frame.outcome.image = std::move(*hit);
         return frame;
     }
-    frame.outcome = render_on_worker(side, job, c.canonical, c.width, c.height, options);
+    frame.outcome = render_case_on_worker(side, job, c, options);
     frame.ok = frame.outcome.kind == RenderOutcome::Kind::ok;
     if (frame.ok && cached) cache.store(side.identity, c.canonical, c.width, c.height, frame.outcome.image);
     return frame;
@@ -262,7 +267,8 @@ CaseResult evaluate_case(const Case& c, Side (&sides)[2], std::size_t job, const
     const Image& test = frames[1];
     r.metrics = compare_frames(ref, test);
     r.compared = true;
-    const bool mask_ok = !options.knife_edge || knife_edges(c, sides[0], job, cache, options, ref, test, r, mask);
+    // A trace has no typed scene to derive a knife-edge mask from.
+    const bool mask_ok = !options.knife_edge || is_trace(c) || knife_edges(c, sides[0], job, cache, options, ref, test, r, mask);
     const Comparison& judged = options.ignore_knife_edge && r.knife_edge_measured ? r.outside_knife_edge : r.metrics;
     const AppliedExpectation expect = apply_expectation(c.expect, sides[0].spec, sides[1].spec);
     r.expect_applies = expect.applies();
@@ -307,8 +313,8 @@ bool check_determinism(const Case& c, Side& check, std::size_t job, const Image&
                        CaseResult& r) {
     Side own;
     if (isolated(c)) own = side_for_one_case(check);
-    RenderOutcome again = isolated(c) ? render_on_worker(own, 0, c.canonical, c.width, c.height, options)
-                                      : render_on_worker(check, job, c.canonical, c.width, c.height, options);
+    RenderOutcome again = isolated(c) ? render_case_on_worker(own, 0, c, options)
+                                      : render_case_on_worker(check, job, c, options);
     if (again.kind != RenderOutcome::Kind::ok) {
         r.status = status_of(again.kind);
         r.failed_side = check.label;

@@ -3,6 +3,8 @@
 #include "ffconform/exec.h"
 
 #include "ffconform/install_layout.h"
+#include "ffconform/json.h"
+#include "ffconform/scene.h"
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +20,7 @@
 #include <fstream>
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -245,6 +248,114 @@ ProgramRun run_program(const std::vector<std::string>& argv, const std::vector<s
     if (summary.is_object() && summary.contains("frames_seen") && summary["frames_seen"].is_number_integer())
         run.frames_seen = summary["frames_seen"].get<int>();
     return run;
+}
+
+
+namespace {
+
+// "frame=N", N written in decimal without a leading zero, 1 <= N <= limit.
+bool is_frame_label(const json::Value& v, int limit) {
+    const std::string prefix = "frame=";
+    if (!v.is(json::Type::String) || v.text.compare(0, prefix.size(), prefix) != 0) return false;
+    const std::string digits = v.text.substr(prefix.size());
+    if (digits.empty() || digits.size() > 6 || digits[0] == '0' ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+        return false;
+    return std::stoi(digits) <= limit;
+}
+
+} // namespace
+
+Result<std::vector<ProgramDeviation>> parse_program_expectations(std::string_view text, const std::string& origin,
+                                                                 int frames_limit) {
+    using json::Type;
+    using json::Value;
+    auto root = json::parse(text, origin);
+    if (!root) return root.error();
+    auto error = [&](const Value& v, const std::string& key, const std::string& what) {
+        return Error{scene::error_text(origin, v.loc, key, what)};
+    };
+    auto got = [](const Value& v) { return std::string("got ") + json::describe(v.type); };
+    auto unknown_key = [&](const Value& object, const std::string& key,
+                           std::initializer_list<std::string_view> allowed) -> std::optional<Error> {
+        std::string list;
+        for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        if (!object.is(Type::Object)) return error(object, key, "expected an object with keys " + list + ", " + got(object));
+        for (std::size_t i = 0; i < object.keys.size(); ++i)
+            if (std::find(allowed.begin(), allowed.end(), object.keys[i]) == allowed.end())
+                return Error{scene::error_text(origin, object.key_locs[i], key,
+                                        "unknown key \"" + object.keys[i] + "\"; expected one of " + list)};
+        return std::nullopt;
+    };
+    if (auto bad = unknown_key(*root, "", {"differ"})) return *bad;
+    std::vector<ProgramDeviation> entries;
+    const Value* differ = root->find("differ");
+    if (!differ) return error(*root, "", "missing key \"differ\"; expected {\"differ\": [{\"between\", \"cases\", \"why\"}, ...]}");
+    if (!differ->is(Type::Array))
+        return error(*differ, "differ", "expected an array of {\"between\", \"cases\", \"why\"} objects, " + got(*differ));
+    for (std::size_t j = 0; j < differ->items.size(); ++j) {
+        const Value& entry = differ->items[j];
+        const std::string key = "differ[" + std::to_string(j) + "]";
+        if (auto bad = unknown_key(entry, key, {"between", "cases", "why"})) return *bad;
+        ProgramDeviation d;
+        d.deviation.key = key;
+        const Value* between = entry.find("between");
+        if (!between || !between->is(Type::Array) || between->items.size() != 2)
+            return error(between ? *between : entry, key + ".between",
+                         "expected an array of the 2 backends that differ, e.g. [\"mesa:llvmpipe\", \"shim:llvmpipe\"], " +
+                             (!between ? std::string("got none")
+                              : between->is(Type::Array) ? "got " + std::to_string(between->items.size()) + " elements"
+                                                         : got(*between)));
+        for (std::size_t k = 0; k < 2; ++k) {
+            const Value& p = between->items[k];
+            const std::string pkey = key + ".between[" + std::to_string(k) + "]";
+            if (!p.is(Type::String) || p.text.empty())
+                return error(p, pkey, "expected a backend name or family (\"mesa:llvmpipe\", \"shim:*\"), " +
+                                          (p.is(Type::String) ? std::string("got an empty string") : got(p)));
+            d.deviation.between[k] = {p.text, scene::error_text(origin, p.loc, "", "") + pkey};
+        }
+        if (d.deviation.between[0].text == d.deviation.between[1].text)
+            return error(between->items[1], key + ".between[1]",
+                         "\"" + d.deviation.between[1].text + "\" is also between[0]; expected two different backends");
+        const Value* why = entry.find("why");
+        if (!why || !why->is(Type::String) || why->text.empty())
+            return error(why ? *why : entry, key + ".why",
+                         "expected a sentence saying why these backends differ, " +
+                             (!why ? std::string("got none") : why->is(Type::String) ? "got an empty string" : got(*why)));
+        d.deviation.why = why->text;
+        if (const Value* cases = entry.find("cases")) {
+            if (!cases->is(Type::Array) || cases->items.empty())
+                return error(*cases, key + ".cases",
+                             "expected a non-empty array of labels (\"frame=1\", \"exit\"), " +
+                                 (cases->is(Type::Array) ? std::string("got an empty array") : got(*cases)));
+            for (std::size_t k = 0; k < cases->items.size(); ++k) {
+                const Value& v = cases->items[k];
+                const std::string lkey = key + ".cases[" + std::to_string(k) + "]";
+                if (!(is_frame_label(v, frames_limit) || (v.is(Type::String) && v.text == "exit")))
+                    return error(v, lkey,
+                                 (v.is(Type::String) ? "\"" + v.text + "\"" : got(v)) +
+                                     " is not a case label of the program; expected \"frame=N\" with N from 1 to " +
+                                     std::to_string(frames_limit) + " (--frames), or \"exit\"");
+                if (std::find(d.labels.begin(), d.labels.end(), v.text) != d.labels.end())
+                    return error(v, lkey, "\"" + v.text + "\" is listed twice; expected each case once");
+                d.labels.push_back(v.text);
+            }
+        }
+        entries.push_back(std::move(d));
+    }
+    return entries;
+}
+
+AppliedExpectation program_expectation(const std::vector<ProgramDeviation>& entries, const std::string& label,
+                                       const BackendSpec& ref, const BackendSpec& test) {
+    for (const ProgramDeviation& d : entries) {
+        if (!d.labels.empty() && std::find(d.labels.begin(), d.labels.end(), label) == d.labels.end()) continue;
+        Expectation one;
+        one.differ.push_back(d.deviation);
+        AppliedExpectation applied = apply_expectation(one, ref, test);
+        if (applied.deviation) return applied;
+    }
+    return {};
 }
 
 } // namespace ffc

@@ -60,13 +60,21 @@ struct Expectation {
 
 using Scene = scene::Scene;
 
+// What a case renders from. A scene: each backend replays the typed scene (replay.h). A trace: a recorded call
+// stream (docs/calls.md; `ffconform exec` saves one per frame) that each backend executes as written; its `scene`
+// is GL's initial state at the stream's size, which no backend renders, so scene-based tools (knife edges,
+// explain's lighting terms) have nothing to read from it.
+enum class CaseInput { scene, trace };
+
 struct Case {
     std::string id;        // stable, readable: "<scene name>" or "<scene name>/axis=value,axis=value"
     std::string source;    // the scene file it came from (or "<text>" origin)
     std::shared_ptr<const Scene> scene; // the resolved scene (every sweep axis fixed); never null in a
                                         // loaded case
-    std::string canonical; // canonical_text(*scene), derived once when the case is made: what is sent to
-                           // workers and hashed for the reference cache (nothing parses it back but a worker)
+    CaseInput input = CaseInput::scene;
+    std::string canonical; // canonical_text(*scene), derived once when the case is made; for a trace, the stream's
+                           // canonical text (calls::write_stream). What is sent to workers and hashed for the
+                           // reference cache (nothing parses it back but a worker)
     Tolerance tolerance;
     Expectation expect;
     int width = 0;         // image size in pixels
@@ -80,5 +88,12 @@ Case make_case(std::shared_ptr<const Scene> scene, std::string id, std::string s
 Result<std::vector<Case>> load_scene_file(const std::string& path);
 // The same for scene text; `origin` names it in error messages.
 Result<std::vector<Case>> load_scene_text(std::string_view text, const std::string& origin);
+// A trace file (a call stream, docs/calls.md) as one case: its id the header's "case" where that is a valid case id
+// (`ffconform exec` writes "PROGRAM/frame=N"), else the file's name without ".calls"; the tolerance exact. The error
+// is the parser's one line (FILE:LINE:COL: error: ...).
+Result<Case> load_trace_file(const std::string& path);
+// The same for a stream's text; `origin` names it in error messages and is the case's source.
+Result<Case> load_trace_text(std::string_view text, const std::string& origin);
+inline bool is_trace(const Case& c) { return c.input == CaseInput::trace; }
 
 } // namespace ffc

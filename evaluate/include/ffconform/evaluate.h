@@ -92,6 +92,9 @@ RenderOutcome render_points_on_worker(Side& side, std::size_t job, const std::st
 // of the driver a `crash` or `timeout` outcome (options.timeout_s), after which the worker restarts on next use.
 CallStreamOutcome render_call_stream_on_worker(Side& side, std::size_t job, const std::string& stream,
                                                const EvaluateOptions& options, bool errors_after_each_call = true);
+// The case's frame rendered on the side's worker `job` (never the cache): a scene's canonical text rendered, a
+// trace's stream executed (without glGetError after each call).
+RenderOutcome render_case_on_worker(Side& side, std::size_t job, const Case& c, const EvaluateOptions& options);
 // Whether a case renders in workers of its own: its scene says "isolate" (docs/determinism.md). evaluate_case and
 // check_determinism then start a worker per side for the case alone (its knife-edge mask renders after it in the
 // reference's) and stop them after; its frames are cached like any other (a fresh worker's frame is the case's own).

@@ -4,6 +4,8 @@
 #pragma once
 
 #include "ffconform/backend.h"
+#include "ffconform/case.h"
+#include "ffconform/evaluate.h"
 #include "ffconform/error.h"
 #include "ffconform/image.h"
 
@@ -68,6 +70,22 @@ Result<std::vector<CapturedFrame>> read_capture(const std::string& dir);
 // A signal as exec reports it: "SIGSEGV", or "signal 64" where it has no name.
 std::string signal_name(int sig);
 
+// A program's known deviation (`exec --expect FILE`, docs/reference.md "exec"): an entry of the file's "differ",
+// as a scene's expect.differ, its "cases" the labels of the program's cases (the text of the id after "NAME/":
+// "frame=3", "exit"); no "cases": every case of the program.
+struct ProgramDeviation {
+    KnownDeviation deviation;
+    std::vector<std::string> labels; // empty: all
+};
+// Parses an expectations file's text: {"differ": [{"between": [A, B], "cases": [...], "why": "..."}, ...]}. A label
+// is "exit" or "frame=N", 1 <= N <= frames_limit. Errors are one line, "ORIGIN:LINE:COL: error: KEY: what was wrong,
+// the bad value quoted, and what would be right"; backend patterns are checked by the caller
+// (check_backend_pattern).
+Result<std::vector<ProgramDeviation>> parse_program_expectations(std::string_view text, const std::string& origin,
+                                                                 int frames_limit);
+// The first entry whose pair matches (ref, test) in either order and whose labels hold `label` (or are empty).
+AppliedExpectation program_expectation(const std::vector<ProgramDeviation>& entries, const std::string& label,
+                                       const BackendSpec& ref, const BackendSpec& test);
 // The names in the shim's one-line reports, "ffshim: glFoo is not implemented; ...", each once, in order.
 std::vector<std::string> unimplemented_names(const std::string& output);
 
