@@ -50,6 +50,12 @@ std::optional<std::string> output_problem(const std::string& output, const std::
     const fs::path out(output);
     const std::string at = "-o " + output + ": error: ";
     if (fs::is_directory(out, ec)) return at + "a folder; expected a file name for the reduced scene (small.json)";
+    // A trace reduces to a trace, which `run` knows by its name.
+    if (is_trace(c) && out.extension() != ".calls")
+        return at + "the case is a trace, which reduces to a trace; expected a file name ending in .calls (small.calls)";
+    if (!is_trace(c) && out.extension() == ".calls")
+        return at + "the case is a scene, which reduces to a scene file; expected a file name not ending in .calls "
+                    "(small.json)";
     for (const std::string& given : {input, c.source})
         if (fs::exists(out, ec) && fs::exists(given, ec) && fs::equivalent(out, given, ec))
             return at + "the input scene file \"" + given +
@@ -90,6 +96,38 @@ Result<const Case*> choose_case(const std::vector<Case>& cases, const std::strin
                  input + "` prints"};
 }
 
+// A trace reduces to a trace: the calls that still fail as it does (ffconform/reduce.h, reduce_trace).
+int reduce_trace_command(const Case& c, Side (&sides)[2], const EvaluateOptions& evaluate, const CaseResult& first,
+                         const std::string& pair, const ReduceCommandOptions& options) {
+    std::size_t tried = 0;
+    auto on_step = [&](const ReduceStep& step) {
+        ++tried;
+        if (options.quiet) return;
+        std::printf("[%zu] %s%s%s — %s\n", tried, step.change.c_str(), step.outcome.empty() ? "" : ": ",
+                    step.outcome.c_str(), step.kept ? "kept" : "dropped");
+        std::fflush(stdout);
+    };
+    auto calls_of = [](const std::string& text) {
+        std::size_t lines = 0;
+        for (char ch : text) lines += ch == '\n';
+        return lines >= 2 ? lines - 2 : 0; // less the header and the end of frame
+    };
+    std::printf("ffconform: reduce %s on %s (a trace of %zu calls, %dx%d): %s\n", c.id.c_str(), pair.c_str(),
+                calls_of(c.canonical), c.width, c.height, measured(first).c_str());
+    std::fflush(stdout);
+    auto reduced = reduce_trace(c, sides, 0, evaluate, on_step, options.max_steps);
+    for (auto& side : sides)
+        for (auto& w : side.workers) w->stop();
+    if (!reduced) return fail(kExitBackend, reduced.error().message);
+    if (auto written = write_file_atomically(options.output, reduced->stream); !written)
+        return fail(kExitBadInput, written.error().message);
+    std::printf("ffconform: reduced %s from %zu to %zu calls in %zu steps (%zu kept%s): %s (the trace: %s) -> %s\n",
+                c.id.c_str(), reduced->calls_before, reduced->calls_after, reduced->steps, reduced->kept,
+                reduced->fixed_point ? "" : ", stopped at --max-steps", describe_blame(reduced->reduced_top).c_str(),
+                describe_blame(reduced->top).c_str(), options.output.c_str());
+    return kExitPass;
+}
+
 } // namespace
 
 int reduce_command(const ReduceCommandOptions& options) {
@@ -122,6 +160,8 @@ int reduce_command(const ReduceCommandOptions& options) {
     case CaseStatus::fail:
     case CaseStatus::xfail: break;
     }
+
+    if (is_trace(c)) return reduce_trace_command(c, sides, evaluate, first, pair, options);
 
     std::size_t tried = 0;
     auto on_step = [&](const ReduceStep& step) {

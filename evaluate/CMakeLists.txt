@@ -8,6 +8,8 @@ add_library(ffconform_evaluate STATIC
   src/mesa_version.cpp
   src/fuzz_run.cpp
   src/blame.cpp
+  src/trace_edits.cpp
+  src/reduce_trace.cpp
   src/exec.cpp
 )
 target_include_directories(ffconform_evaluate PUBLIC include)

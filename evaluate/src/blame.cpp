@@ -19,7 +19,10 @@
 // pieces explain less than half the difference (every lighting render agrees), the rest is `raster`.
 #include "ffconform/blame.h"
 
+#include "ffconform/calls.h"
 #include "ffconform/scene.h"
+
+#include "trace_edits.h"
 
 #include <algorithm>
 #include <array>
@@ -194,14 +197,122 @@ class Blamer {
         return attribute({emission, scene_ambient}, lights);
     }
 
+    // A trace (blame.h): the same renders made by editing the stream's own calls (trace_edits.h). A stream's
+    // all-dark render E (every light's colours and the scene ambient black) keeps the emission of lit draws and
+    // the colour of unlit ones; it takes the emission's place, and every other render is taken less E.
+    Result<std::vector<BlameEntry>> run_trace() {
+        auto stream = calls::parse_stream(c_.canonical, c_.source);
+        if (!stream) return Error{"blame: " + stream.error().message};
+        auto whole = render_stream(*stream, "the trace");
+        if (!whole) return whole.error();
+        const trace_edit::LightUse use = trace_edit::light_use(*stream);
+        if (!use.lighting) return attribute({-1, -1}, {});
+        auto edited = [&](auto&& edit) {
+            calls::Stream copy = *stream;
+            edit(copy);
+            return copy;
+        };
+        auto dark = render_stream(edited([](calls::Stream& s) {
+                                      trace_edit::darken_lights(s, std::nullopt);
+                                      trace_edit::darken_scene_ambient(s);
+                                  }),
+                                  "every light and the scene ambient dark");
+        if (!dark) return dark.error();
+        const int E = *dark;
+        auto less_dark = [&](Result<int> r) -> Result<int> {
+            if (!r) return r;
+            subtract(*r, E);
+            return r;
+        };
+        auto ambient = less_dark(render_stream(
+            edited([](calls::Stream& s) { trace_edit::darken_lights(s, std::nullopt); }), "the scene ambient alone"));
+        if (!ambient) return ambient.error();
+        std::vector<LightRenders> lights;
+        for (int i = 0; i < trace_edit::kLights; ++i) {
+            const auto& colour = use.colour[std::size_t(i)];
+            if (!use.enabled[std::size_t(i)] || !(colour[0] || colour[1] || colour[2])) continue;
+            const std::string name = "GL_LIGHT" + std::to_string(i);
+            LightRenders l;
+            l.position = std::size_t(i);
+            l.gl_index = i;
+            l.spot = use.spot[std::size_t(i)];
+            l.attenuated = use.attenuated[std::size_t(i)];
+            auto alone = [&](calls::Stream& s) {
+                trace_edit::darken_lights(s, i);
+                trace_edit::darken_scene_ambient(s);
+            };
+            auto full = less_dark(render_stream(edited(alone), name + " alone"));
+            if (!full) return full.error();
+            l.full = l.bare = *full;
+            if (l.spot || l.attenuated) {
+                auto probe = less_dark(render_stream(
+                    edited([&](calls::Stream& s) { trace_edit::factor_probe(s, i, float(kProbe)); }),
+                    name + "'s factor probe"));
+                if (!probe) return probe.error();
+                l.probe = *probe;
+                if (l.spot && l.attenuated) {
+                    auto q = less_dark(render_stream(edited([&](calls::Stream& s) {
+                                                         trace_edit::factor_probe(s, i, float(kProbe));
+                                                         trace_edit::strip_factors(s, i, true, false);
+                                                     }),
+                                                     name + "'s factor probe without its cone"));
+                    if (!q) return q.error();
+                    l.probe_no_cone = *q;
+                }
+                auto bare = less_dark(render_stream(edited([&](calls::Stream& s) {
+                                                        alone(s);
+                                                        trace_edit::strip_factors(s, i, true, true);
+                                                    }),
+                                                    name + " without its cone and attenuation"));
+                if (!bare) return bare.error();
+                l.bare = *bare;
+            }
+            for (int t = 0; t < 3; ++t) {
+                if (!colour[std::size_t(t)]) continue;
+                auto term = less_dark(render_stream(edited([&](calls::Stream& s) {
+                                                        alone(s);
+                                                        trace_edit::strip_factors(s, i, l.spot, l.attenuated);
+                                                        trace_edit::keep_term(s, i, t);
+                                                    }),
+                                                    name + " " + kTermNames[t] + " alone"));
+                if (!term) return term.error();
+                l.term[t] = *term;
+            }
+            lights.push_back(l);
+        }
+        return attribute({E, *ambient}, lights);
+    }
+
   private:
+    // A frame less another, channel by channel (as fractions; the 8-bit frame is left as it was).
+    void subtract(int from, int what) {
+        for (int s = 0; s < 2; ++s) {
+            Image& a = frames_[std::size_t(from)].side[s];
+            const Image& b = frames_[std::size_t(what)].side[s];
+            if (a.rgba_float.empty()) {
+                a.rgba_float.resize(a.rgba8.size());
+                for (std::size_t i = 0; i < a.rgba8.size(); ++i) a.rgba_float[i] = a.rgba8[i] / 255.0f;
+            }
+            for (std::size_t i = 0; i < a.rgba_float.size(); ++i) a.rgba_float[i] -= float(at(b, i));
+        }
+    }
+
+    // Renders a stream on both sides; returns the frames' index.
+    Result<int> render_stream(const calls::Stream& stream, const std::string& what) {
+        return keep_frames(calls::write_stream(stream), what, true);
+    }
+
     // Renders on both sides; returns the frames' index.
     Result<int> render(const Edit& edit, const std::string& what) {
         if (!edit.scene) return Error{"blame: " + what + ": " + edit.scene.error().message};
-        const std::string text = scene::canonical_text(edit.scene.value());
+        return keep_frames(scene::canonical_text(edit.scene.value()), what, false);
+    }
+
+    Result<int> keep_frames(const std::string& text, const std::string& what, bool stream) {
         Frames f;
         for (int s = 0; s < 2; ++s) {
-            RenderOutcome out = render_on_worker(sides_[s], job_, text, c_.width, c_.height, evaluate_);
+            RenderOutcome out = stream ? without_coverage(render_call_stream_on_worker(sides_[s], job_, text, evaluate_, false).frame)
+                                       : render_on_worker(sides_[s], job_, text, c_.width, c_.height, evaluate_);
             if (out.kind != RenderOutcome::Kind::ok)
                 return Error{"blame: " + sides_[s].label + " " + sides_[s].spec.name + ": rendering " + what +
                              ": " + out.message};
@@ -447,9 +558,11 @@ Result<std::vector<BlameEntry>> blame_case(const Case& c, Side (&sides)[2], std:
     if (isolated(c) && !(sides[0].own_workers && sides[1].own_workers)) {
         // An isolated case renders in workers of its own (docs/determinism.md); its edits render there after it.
         Side own[2] = {side_for_one_case(sides[0]), side_for_one_case(sides[1])};
-        return Blamer(c, own, 0, renders).run();
+        Blamer blamer(c, own, 0, renders);
+        return is_trace(c) ? blamer.run_trace() : blamer.run();
     }
-    return Blamer(c, sides, job, renders).run();
+    Blamer blamer(c, sides, job, renders);
+    return is_trace(c) ? blamer.run_trace() : blamer.run();
 }
 
 } // namespace ffc

@@ -153,7 +153,12 @@ RenderOutcome render_points_on_worker(Side& side, std::size_t job, const std::st
 
 RenderOutcome render_case_on_worker(Side& side, std::size_t job, const Case& c, const EvaluateOptions& options) {
     if (!is_trace(c)) return render_on_worker(side, job, c.canonical, c.width, c.height, options);
-    return render_call_stream_on_worker(side, job, c.canonical, options, false).frame;
+    return without_coverage(render_call_stream_on_worker(side, job, c.canonical, options, false).frame);
+}
+
+RenderOutcome without_coverage(RenderOutcome frame) {
+    frame.image.coverage.clear();
+    return frame;
 }
 
 SideFrame render_case(Side& side, std::size_t job, const Case& c, const RenderCache& cache,

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <set>
 #include <string>
 
 namespace ffc {
@@ -34,6 +35,7 @@ using GetProcAddressFn = ProcFn (*)(const char* name);
 using PushAttribFn = void (*)(GLbitfield mask);
 using GetIntegervFn = void (*)(GLenum pname, GLint* params);
 using VoidFn = void (*)();
+using DeleteListsFn = void (*)(GLuint list, GLsizei range);
 using SetPerPixelLightingFn = void (*)(GLboolean enable); // the shim's ffshim_set_per_pixel_lighting
 using SetSpecularModelFn = void (*)(GLint model);          // the shim's ffshim_set_specular_model
 constexpr GLint kShimSpecularBlinn = 0, kShimSpecularPhong = 1; // FFSHIM_SPECULAR_BLINN, _PHONG (ffshim/api.h)
@@ -86,6 +88,7 @@ class OsmesaBackend final : public Backend {
         push_attrib_ = reinterpret_cast<PushAttribFn>(lookup("glPushAttrib"));
         pop_attrib_ = reinterpret_cast<VoidFn>(lookup("glPopAttrib"));
         get_integerv_ = reinterpret_cast<GetIntegervFn>(lookup("glGetIntegerv"));
+        delete_lists_ = reinterpret_cast<DeleteListsFn>(lookup("glDeleteLists"));
         // The GL 2.0 calls a call stream may make (absent ones stay null: a stream that needs one is refused).
         for (int i = 0; i < calls::kGlslTableSize; ++i)
             calls::glsl_table_slots(glsl_calls_)[i] = lookup(calls::kGlslTableNames[i]);
@@ -261,10 +264,45 @@ class OsmesaBackend final : public Backend {
             gl_.LoadIdentity();
         }
         gl_.MatrixMode(GL_MODELVIEW);
+        undo_unpushed_state(stream);
         while (gl_.GetError() != GL_NO_ERROR) {
         }
         if (!result) return Error{identity_.name + ": " + result.error().message};
         return Ok{};
+    }
+
+    // What a stream may set that glPushAttrib(GL_ALL_ATTRIB_BITS) does not save, put back to GL's initial state so
+    // that the next stream does not see it (a trace's reduction executes streams without a list's glNewList or a
+    // map's glMap2f): its display lists deleted, the evaluator maps it defined back to GL's initial map (order 1
+    // over [0, 1], the attribute's initial value: OpenGL 2.1, table 6.32), the unpack alignment back to 4.
+    void undo_unpushed_state(const calls::Stream& stream) {
+        std::set<GLuint> lists;
+        std::set<GLenum> maps;
+        bool unpack = false;
+        for (const calls::Call& c : stream.calls) {
+            const auto* first = c.args.empty() ? nullptr : std::get_if<std::int64_t>(&c.args[0]);
+            if (!first) continue;
+            if (c.id == calls::CallId::NewList && *first > 0) lists.insert(GLuint(*first));
+            if (c.id == calls::CallId::Map2f) maps.insert(GLenum(*first));
+            if (c.id == calls::CallId::PixelStorei && *first == GL_UNPACK_ALIGNMENT) unpack = true;
+        }
+        if (delete_lists_)
+            for (GLuint list : lists) delete_lists_(list, 1);
+        struct InitialMap {
+            GLenum target;
+            GLint size;
+            GLfloat value[4];
+        };
+        static const InitialMap kInitial[] = {
+            {GL_MAP2_VERTEX_3, 3, {0, 0, 0, 1}},        {GL_MAP2_VERTEX_4, 4, {0, 0, 0, 1}},
+            {GL_MAP2_NORMAL, 3, {0, 0, 1, 0}},          {GL_MAP2_COLOR_4, 4, {1, 1, 1, 1}},
+            {GL_MAP2_INDEX, 1, {1, 0, 0, 0}},           {GL_MAP2_TEXTURE_COORD_1, 1, {0, 0, 0, 1}},
+            {GL_MAP2_TEXTURE_COORD_2, 2, {0, 0, 0, 1}}, {GL_MAP2_TEXTURE_COORD_3, 3, {0, 0, 0, 1}},
+            {GL_MAP2_TEXTURE_COORD_4, 4, {0, 0, 0, 1}},
+        };
+        for (const InitialMap& m : kInitial) // an illegal target defined nothing
+            if (maps.count(m.target)) gl_.Map2f(m.target, 0, 1, m.size, 1, 0, 1, m.size, 1, m.value);
+        if (unpack) gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
     }
 
     // One context serves every case of this process (creating one costs 20 ms on llvmpipe and about
@@ -313,6 +351,7 @@ class OsmesaBackend final : public Backend {
     PushAttribFn push_attrib_ = nullptr;
     VoidFn pop_attrib_ = nullptr;
     GetIntegervFn get_integerv_ = nullptr;
+    DeleteListsFn delete_lists_ = nullptr;
     GlTable gl_;
     calls::GlslTable glsl_calls_; // a call stream's GL 2.0 calls; null entries where the library has none
     std::unique_ptr<GlslLighting> glsl_; // Mesa's phong programs; null for the shim and GL 1.x libraries

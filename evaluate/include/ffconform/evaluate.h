@@ -93,8 +93,11 @@ RenderOutcome render_points_on_worker(Side& side, std::size_t job, const std::st
 CallStreamOutcome render_call_stream_on_worker(Side& side, std::size_t job, const std::string& stream,
                                                const EvaluateOptions& options, bool errors_after_each_call = true);
 // The case's frame rendered on the side's worker `job` (never the cache): a scene's canonical text rendered, a
-// trace's stream executed (without glGetError after each call).
+// trace's stream executed (without glGetError after each call). A trace's frame has no coverage: the stencil
+// buffer that a case's replay fills with 1 where a fragment was drawn is the program's own in a trace.
 RenderOutcome render_case_on_worker(Side& side, std::size_t job, const Case& c, const EvaluateOptions& options);
+// The outcome with its image's coverage dropped (a trace's frame; blame's renders of a trace's edits).
+RenderOutcome without_coverage(RenderOutcome frame);
 // Whether a case renders in workers of its own: its scene says "isolate" (docs/determinism.md). evaluate_case and
 // check_determinism then start a worker per side for the case alone (its knife-edge mask renders after it in the
 // reference's) and stop them after; its frames are cached like any other (a fresh worker's frame is the case's own).

@@ -85,6 +85,26 @@ Result<ReduceOutcome> reduce_case(const Case& c, Side (&sides)[2], std::size_t j
                                   const std::function<void(const ReduceStep&)>& on_step,
                                   std::size_t max_steps = ReduceOptions{}.max_steps);
 
+// A failing trace (a recorded call stream, CaseInput::trace) reduced against both sides: delta debugging over its
+// calls, in rounds of two passes until a round removes nothing -- (1) ddmin over the top level's units (a call
+// outside glBegin/glEnd and display lists, a whole glBegin..glEnd, a whole glNewList..glEndList; the last glFinish
+// stays), (2) ddmin over the vertices inside glBegin/glEnd, each with the attribute calls just before it. A candidate
+// is kept while it stays out of the case's tolerance with the same top blame entry (light and term) as the trace,
+// and GL raises no more errors on the reference than for the trace (so the state the remaining draws need stays:
+// a glPopMatrix without its glPushMatrix, a glEndList without its glNewList raise one). Renders on worker `job` of
+// both sides, never through the cache. An Error when the trace does not fail to begin with.
+struct TraceReduceOutcome {
+    std::string stream;            // the reduced trace's text (docs/calls.md), its header's case "<id>-reduced"
+    BlameEntry top, reduced_top;   // as ReduceOutcome's
+    std::size_t calls_before = 0, calls_after = 0;
+    std::size_t steps = 0, kept = 0;
+    bool fixed_point = true;
+};
+Result<TraceReduceOutcome> reduce_trace(const Case& c, Side (&sides)[2], std::size_t job,
+                                        const EvaluateOptions& evaluate,
+                                        const std::function<void(const ReduceStep&)>& on_step,
+                                        std::size_t max_steps = ReduceOptions{}.max_steps);
+
 // A scene as a scene file's text (scene::to_dom: what differs from GL's initial state), laid out for people: a key
 // per line, a light or an object per line; `description` (when not "") after the name. `run`, `explain`, `export`
 // and `reduce` take it.
