@@ -58,10 +58,14 @@ bool is_query(std::string_view name) {
     // its mode draws nothing into the buffer by itself. glFinish and glFlush end frames (wrapped, never
     // marked). Of the OSMesa* names only the colour clamp and the post-processing filters change a frame
     // (Mesa calls OSMesaGetCurrentContext itself, inside its own calls).
+    // glGenLists only reserves names: a stream records the names its glNewList and glCallList use as written,
+    // which work the same unreserved. The colour-index state (glClearIndex, glIndex*, glIndexMask) changes
+    // nothing in the RGBA buffers that have streams.
     if (name.starts_with("OSMesa")) return name != "OSMesaColorClamp" && name != "OSMesaPostprocess";
     return name.starts_with("glGet") || name.starts_with("glIs") || name.starts_with("glAre") ||
            name == "glReadPixels" || name == "glReadnPixels" || name == "glReadnPixelsARB" ||
-           name == "glRenderMode" || name == "glFinish" || name == "glFlush";
+           name == "glRenderMode" || name == "glFinish" || name == "glFlush" || name == "glGenLists" ||
+           name == "glClearIndex" || name.starts_with("glIndex");
 }
 
 template <class F> F real(int index) {

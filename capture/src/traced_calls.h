@@ -92,6 +92,7 @@ FFCAP_TRACE(glNormal3fv, (const GLfloat* v), (v), t.Normal3f(v[0], v[1], v[2])) 
 FFCAP_TRACE(glVertex2f, (GLfloat x, GLfloat y), (x, y), t.Vertex3f(x, y, 0.0f)) \
 FFCAP_TRACE(glVertex2fv, (const GLfloat* v), (v), t.Vertex3f(v[0], v[1], 0.0f)) \
 FFCAP_TRACE(glVertex3fv, (const GLfloat* v), (v), t.Vertex3f(v[0], v[1], v[2])) \
+FFCAP_TRACE(glVertex4fv, (const GLfloat* v), (v), t.Vertex4f(v[0], v[1], v[2], v[3])) \
 FFCAP_TRACE(glVertex2i, (GLint x, GLint y), (x, y), exact_int(x) && exact_int(y) ? \
             t.Vertex3f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), 0.0f) : not_recorded()) \
 /* Unsigned bytes as Mesa's vbo takes them (UBYTE_TO_FLOAT: u / 255.0f, a float division). */ \

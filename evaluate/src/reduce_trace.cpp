@@ -7,6 +7,7 @@
 #include "ffconform/reduce.h"
 
 #include "ddmin.h"
+#include "trace_edits.h"
 
 #include <cstring>
 #include <set>
@@ -105,6 +106,54 @@ std::size_t gl_errors(const std::vector<std::uint32_t>& errors) {
 
 bool same_class(const BlameEntry& a, const BlameEntry& b) { return a.light == b.light && a.term == b.term; }
 
+std::int64_t first_int(const Call& c) {
+    const auto* v = c.args.empty() ? nullptr : std::get_if<std::int64_t>(&c.args[0]);
+    return v ? *v : -1;
+}
+
+// The top-level units that draw (a glBegin..glEnd, glCallList, glEvalMesh2, glBitmap) but wrote none of the pixels
+// whose last writer is at one of `lines`: positions in `units`. A writer inside a display list keeps the list and
+// every glCallList that reaches it, through the lists that call it.
+std::vector<std::size_t> idle_draws(const Stream& s, const std::vector<Unit>& units, const std::set<std::size_t>& lines) {
+    std::vector<std::size_t> unit_of(s.calls.size(), units.size());
+    for (std::size_t u = 0; u < units.size(); ++u)
+        for (std::size_t k = units[u].first; k <= units[u].last; ++k) unit_of[k] = u;
+    std::set<std::size_t> needed;
+    std::set<std::int64_t> lists;
+    for (std::size_t line : lines) {
+        if (line < 2 || line - 2 >= s.calls.size()) continue;
+        const std::size_t u = unit_of[line - 2];
+        if (u == units.size()) continue;
+        needed.insert(u);
+        if (s.calls[units[u].first].id == CallId::NewList) lists.insert(first_int(s.calls[units[u].first]));
+    }
+    // Lists that call a needed list are needed too.
+    for (bool grew = true; grew;) {
+        grew = false;
+        for (std::size_t u = 0; u < units.size(); ++u) {
+            const Call& open = s.calls[units[u].first];
+            if (open.id != CallId::NewList || lists.count(first_int(open))) continue;
+            for (std::size_t k = units[u].first; k <= units[u].last; ++k)
+                if (s.calls[k].id == CallId::CallList && lists.count(first_int(s.calls[k]))) {
+                    lists.insert(first_int(open));
+                    needed.insert(u);
+                    grew = true;
+                    break;
+                }
+        }
+    }
+    std::vector<std::size_t> idle;
+    for (std::size_t u = 0; u < units.size(); ++u) {
+        const Call& open = s.calls[units[u].first];
+        const bool draws = open.id == CallId::Begin || open.id == CallId::CallList || open.id == CallId::EvalMesh2 ||
+                           open.id == CallId::Bitmap;
+        if (!draws || needed.count(u)) continue;
+        if (open.id == CallId::CallList && lists.count(first_int(open))) continue;
+        idle.push_back(u);
+    }
+    return idle;
+}
+
 } // namespace
 
 Result<TraceReduceOutcome> reduce_trace(const Case& c, Side (&sides)[2], std::size_t job,
@@ -200,6 +249,28 @@ Result<TraceReduceOutcome> reduce_trace(const Case& c, Side (&sides)[2], std::si
         current = candidate;
         return true;
     };
+    // First, in one step: every draw that wrote none of the differing pixels last, on either side (the trace drawn
+    // with each vertex in the colour of its line: trace_edits.h).
+    {
+        const Stream index = trace_edit::line_index_stream(current);
+        const std::string text = calls::write_stream(index);
+        std::set<std::size_t> lines;
+        for (int s = 0; s < 2; ++s) {
+            CallStreamOutcome out = render_call_stream_on_worker(sides[s], job, text, evaluate, false);
+            if (out.frame.kind != RenderOutcome::Kind::ok) continue;
+            const std::vector<std::uint8_t>& rgba = out.frame.image.rgba8;
+            for (std::size_t p = 0; p < differs_at.size() && 4 * p + 3 < rgba.size(); ++p)
+                if (differs_at[p]) lines.insert(trace_edit::line_of_pixel(&rgba[4 * p]));
+        }
+        const std::vector<Unit> units = top_units(current);
+        const std::vector<std::size_t> idle = idle_draws(current, units, lines);
+        if (!idle.empty()) {
+            auto kept = attempt(without(current, units, idle),
+                                std::to_string(idle.size()) + " draws of " + std::to_string(units.size()) +
+                                    " calls that wrote none of the differing pixels removed");
+            if (!kept) return kept.error();
+        }
+    }
     for (;;) {
         const std::size_t size_at_round = current.calls.size();
         for (int pass = 0; pass < 2 && !bounded(); ++pass) {

@@ -175,4 +175,50 @@ void factor_probe(Stream& stream, int light, float grey) {
                                                     std::vector<float>{1, 1, 1, 1}})});
 }
 
+std::array<float, 4> line_colour(std::size_t line) {
+    // k / 255 in float, times 255 and rounded, is k again: the unorm8 conversion of every driver gives the byte back.
+    return {float(line & 255) / 255.0f, float((line >> 8) & 255) / 255.0f, float((line >> 16) & 255) / 255.0f, 1.0f};
+}
+
+std::size_t line_of_pixel(const std::uint8_t* rgba) {
+    return std::size_t(rgba[0]) | std::size_t(rgba[1]) << 8 | std::size_t(rgba[2]) << 16;
+}
+
+Stream line_index_stream(const Stream& stream) {
+    // Capabilities that change a fragment's colour but not whether it is drawn; GL_DITHER is on initially.
+    auto colour_only = [](std::int64_t cap) {
+        return cap == GL_LIGHTING || cap == GL_BLEND || cap == GL_FOG || cap == GL_ALPHA_TEST || cap == GL_DITHER ||
+               cap == GL_COLOR_MATERIAL || cap == GL_TEXTURE_2D || cap == GL_MAP2_COLOR_4;
+    };
+    Stream out;
+    out.header = stream.header;
+    out.calls.reserve(stream.calls.size() * 2 + 8);
+    for (GLenum cap : {GL_DITHER, GL_LIGHTING, GL_BLEND, GL_FOG, GL_ALPHA_TEST})
+        out.calls.push_back(make_call(CallId::Disable, {std::int64_t(cap)}));
+    out.calls.push_back(make_call(CallId::ShadeModel, {std::int64_t(GL_FLAT)}));
+    out.calls.push_back(make_call(CallId::ClearColor, {0.0f, 0.0f, 0.0f, 0.0f}));
+    for (std::size_t i = 0; i < stream.calls.size(); ++i) {
+        Call c = stream.calls[i];
+        const std::size_t line = i + 2;
+        switch (c.id) {
+        case CallId::Enable:
+            if (colour_only(int_arg(c, 0))) c.id = CallId::Disable;
+            break;
+        case CallId::ShadeModel: c.args[0] = std::int64_t(GL_FLAT); break;
+        case CallId::ClearColor: c.args = {0.0f, 0.0f, 0.0f, 0.0f}; break;
+        case CallId::Vertex3f:
+        case CallId::Vertex4f:
+        case CallId::EvalMesh2:
+        case CallId::RasterPos4f: {
+            const std::array<float, 4> code = line_colour(line);
+            out.calls.push_back(make_call(CallId::Color4f, {code[0], code[1], code[2], code[3]}));
+            break;
+        }
+        default: break;
+        }
+        out.calls.push_back(std::move(c));
+    }
+    return out;
+}
+
 } // namespace ffc::trace_edit

@@ -6,6 +6,7 @@
 #include "ffconform/calls.h"
 
 #include <array>
+#include <cstdint>
 #include <optional>
 
 namespace ffc::trace_edit {
@@ -36,5 +37,16 @@ void strip_factors(calls::Stream& stream, int light, bool cone, bool attenuation
 // ambient, the material's ambient white on both faces and colour material off, so that the frame reads
 // grey * attenuation * spot (plus what the all-dark render shows: emission and unlit draws).
 void factor_probe(calls::Stream& stream, int light, float grey);
+
+// "Which draw wrote this pixel": the stream drawn so that each pixel's colour names the trace line of the call that
+// wrote it last -- unlit, flat (each primitive in its provoking vertex's colour), unblended, without fog, dither,
+// alpha test or colour material, cleared to 0 (no line), and before each glVertex, glEvalMesh2 and glRasterPos4f a
+// glColor4f of the line of that call (line_colour). Depth, stencil, culling, clipping, polygon mode and stipple stay,
+// so the frame's coverage is the trace's.
+calls::Stream line_index_stream(const calls::Stream& stream);
+// Line n (1-based, the header is line 1) as an RGB colour exact through an RGBA8 buffer: n = r + 256 g + 65536 b.
+std::array<float, 4> line_colour(std::size_t line);
+// The line an RGBA8 pixel of the line-index stream's frame names; 0 where nothing drew.
+std::size_t line_of_pixel(const std::uint8_t* rgba);
 
 } // namespace ffc::trace_edit
