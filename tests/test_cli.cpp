@@ -132,7 +132,7 @@ TEST_CASE("bad input gets one clear line naming it, exit 2, and nothing is writt
     const std::string out = " --out " + shell_quote(dir / "out");
     auto row = GENERATE_COPY(table<std::string, std::string>({
         {"run no-such-scene.json" + out,
-         "ffconform: no-such-scene.json: error: no such scene file, folder or built-in suite; built-in suites: call-order, curves, default, extremes, fuzz-regressions, mesa-deviations\n"},
+         "ffconform: no-such-scene.json: error: no such scene file, trace, folder or built-in suite; built-in suites: call-order, curves, default, extremes, fuzz-regressions, mesa-deviations\n"},
         {"run " + kLitQuad + " --ref mesa:swrast" + out,
          "ffconform: --ref: backend \"mesa:swrast\": unknown Mesa driver \"swrast\"; expected llvmpipe or softpipe\n"},
         {"run " + kLitQuad + " --test vulkan" + out,

@@ -2,18 +2,23 @@
 // vertices' lighting terms and each driver's own lit colours, to a verdict.
 #include "ffconform/explain.h"
 
+#include "ffconform/calls.h"
 #include "ffconform/gl_resolve.h"
 #include "ffconform/replay.h"
 #include "ffshim/api.h"
 #include "ffshim/fragment_light.h"
 #include "ffshim/cpu_caps.h"
 
+#include "trace_edits.h"
+
 #include <GL/osmesa.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace ffc {
@@ -53,27 +58,40 @@ std::vector<std::size_t> object_offsets(const PreparedCase& prepared, std::size_
     return offsets;
 }
 
-} // namespace
-
-Result<CapturedVertices> capture_shim_vertices(const scene::Scene& scene) {
+// Runs `draw` on a fresh context of the in-process shim (a width x height float buffer, 24 depth and 8 stencil
+// bits), every draw observed into `captured` (states, vertices, state_of).
+Status observe_on_shim(int width, int height, const std::function<Status(const GlTable&)>& draw,
+                       CapturedVertices& captured) {
     auto lookup = [](const char* name) { return ffshim::lookup(name); };
     GlTable gl;
     if (auto status = resolve_gl_table(lookup, gl); !status) return Error{"the shim: " + status.error().message};
     auto create = reinterpret_cast<CreateContextExtFn>(lookup("OSMesaCreateContextExt"));
     auto make_current = reinterpret_cast<MakeCurrentFn>(lookup("OSMesaMakeCurrent"));
     auto destroy = reinterpret_cast<DestroyContextFn>(lookup("OSMesaDestroyContext"));
+    OSMesaContext context = create(GL_RGBA, 24, 8, 0, nullptr);
+    if (!context) return Error{"the shim: OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0) failed"};
+    std::vector<float> buffer(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+    if (!make_current(context, buffer.data(), GL_FLOAT, width, height)) {
+        destroy(context);
+        return Error{"the shim: OSMesaMakeCurrent failed on a float buffer"};
+    }
+    Observed observed{&captured};
+    ffshim::observe_draws(&observe, &observed);
+    Status status = draw(gl);
+    ffshim::observe_draws(nullptr, nullptr);
+    destroy(context);
+    if (!status) return Error{"the shim: " + status.error().message};
+    return Ok{};
+}
+
+} // namespace
+
+Result<CapturedVertices> capture_shim_vertices(const scene::Scene& scene) {
+    auto lookup = [](const char* name) { return ffshim::lookup(name); };
     auto set_per_pixel = reinterpret_cast<SetPerPixelLightingFn>(lookup("ffshim_set_per_pixel_lighting"));
     auto set_specular = reinterpret_cast<SetSpecularModelFn>(lookup("ffshim_set_specular_model"));
     auto prepared = prepare_case(scene);
     if (!prepared) return prepared.error();
-
-    OSMesaContext context = create(GL_RGBA, 24, 8, 0, nullptr);
-    if (!context) return Error{"the shim: OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0) failed"};
-    std::vector<float> buffer(static_cast<std::size_t>(scene.width) * static_cast<std::size_t>(scene.height) * 4);
-    if (!make_current(context, buffer.data(), GL_FLOAT, scene.width, scene.height)) {
-        destroy(context);
-        return Error{"the shim: OSMesaMakeCurrent failed on a float buffer"};
-    }
     // The shim's extensions as the shim backend sets them (reference/src/osmesa_backend.cpp): the specular model and
     // per-pixel lighting are part of the vertex state a draw sees.
     struct Ext {
@@ -95,12 +113,9 @@ Result<CapturedVertices> capture_shim_vertices(const scene::Scene& scene) {
     ext.end_specular_model = [](void* b) { static_cast<Ext*>(b)->specular(FFSHIM_SPECULAR_BLINN); };
 
     CapturedVertices captured;
-    Observed observed{&captured};
-    ffshim::observe_draws(&observe, &observed);
-    Status status = replay_case(*prepared, gl, &ext);
-    ffshim::observe_draws(nullptr, nullptr);
-    destroy(context);
-    if (!status) return Error{"the shim: " + status.error().message};
+    Status status = observe_on_shim(
+        scene.width, scene.height, [&](const GlTable& gl) { return replay_case(*prepared, gl, &ext); }, captured);
+    if (!status) return status.error();
 
     std::size_t total = 0;
     const auto offsets = object_offsets(*prepared, scene.objects.size(), total);
@@ -275,6 +290,294 @@ FragmentExplained explain_fragment(const CapturedVertices& captured, std::size_t
     return f;
 }
 
+// ---- a trace's pixel -----------------------------------------------------------------------------------
+
+using calls::CallId;
+
+std::int64_t int_arg(const calls::Call& c, std::size_t k) {
+    const auto* v = k < c.args.size() ? std::get_if<std::int64_t>(&c.args[k]) : nullptr;
+    return v ? *v : -1;
+}
+float float_arg(const calls::Call& c, std::size_t k) {
+    const auto* v = k < c.args.size() ? std::get_if<float>(&c.args[k]) : nullptr;
+    return v ? *v : 0.0f;
+}
+bool is_vertex_call(CallId id) { return id == CallId::Vertex3f || id == CallId::Vertex4f; }
+glm::vec4 vertex_position(const calls::Call& c) {
+    return {float_arg(c, 0), float_arg(c, 1), float_arg(c, 2), c.id == CallId::Vertex4f ? float_arg(c, 3) : 1.0f};
+}
+calls::Call make_call(CallId id, std::vector<calls::Arg> args) {
+    calls::Call c;
+    c.id = id;
+    c.args = std::move(args);
+    return c;
+}
+
+// The primitive a vertex call belongs to.
+struct TracePrimitive {
+    std::size_t begin = 0;               // its glBegin's call index
+    GLenum mode = GL_POINTS;
+    std::vector<std::size_t> vertices;   // its glVertex calls' indices, in order
+    std::size_t provoking = 0;           // the vertex call's place in `vertices`
+    std::int64_t list = -1;              // the display list it is compiled into, or -1
+    std::size_t list_open = 0;           // that list's glNewList call index
+};
+
+std::optional<TracePrimitive> primitive_of(const calls::Stream& s, std::size_t call) {
+    TracePrimitive p;
+    std::size_t i = call;
+    while (i > 0 && s.calls[i].id != CallId::Begin && s.calls[i].id != CallId::End) --i;
+    if (s.calls[i].id != CallId::Begin) return std::nullopt;
+    p.begin = i;
+    p.mode = GLenum(int_arg(s.calls[i], 0));
+    for (std::size_t k = i + 1; k < s.calls.size() && s.calls[k].id != CallId::End; ++k)
+        if (is_vertex_call(s.calls[k].id)) {
+            if (k == call) p.provoking = p.vertices.size();
+            p.vertices.push_back(k);
+        }
+    for (std::size_t k = i; k-- > 0;) {
+        if (s.calls[k].id == CallId::EndList) break;
+        if (s.calls[k].id == CallId::NewList) {
+            p.list = int_arg(s.calls[k], 0);
+            p.list_open = k;
+            break;
+        }
+    }
+    return p;
+}
+
+// The vertices (places in p.vertices) of the triangle, line or point whose provoking vertex is p.provoking under
+// flat shading: the last vertex of each triangle, quad, line segment or point, the first of a polygon.
+std::vector<std::size_t> provoked_by(const TracePrimitive& p) {
+    const std::size_t j = p.provoking, n = p.vertices.size();
+    auto range = [](std::size_t from, std::size_t to) {
+        std::vector<std::size_t> out;
+        for (std::size_t k = from; k <= to; ++k) out.push_back(k);
+        return out;
+    };
+    switch (p.mode) {
+    case GL_TRIANGLES:
+    case GL_TRIANGLE_STRIP: return j >= 2 ? range(j - 2, j) : range(0, j);
+    case GL_TRIANGLE_FAN: return j >= 2 ? std::vector<std::size_t>{0, j - 1, j} : range(0, j);
+    case GL_QUADS:
+    case GL_QUAD_STRIP: return j >= 3 ? range(j - 3, j) : range(0, j);
+    case GL_POLYGON: return n ? range(0, std::min<std::size_t>(n, 16) - 1) : std::vector<std::size_t>{};
+    case GL_LINES:
+    case GL_LINE_STRIP:
+    case GL_LINE_LOOP: return j >= 1 ? range(j - 1, j) : std::vector<std::size_t>{0, n ? n - 1 : 0};
+    default: return {j};
+    }
+}
+
+std::string mode_name(GLenum mode) {
+    const std::string name = calls::enum_name(mode);
+    return name.empty() ? std::to_string(mode) : name;
+}
+
+// The call at `line` in words, and its primitive where it is a vertex.
+std::string draw_text(const calls::Stream& s, std::size_t line, const std::optional<TracePrimitive>& p) {
+    if (line < 2 || line - 2 >= s.calls.size()) return "the clear (nothing drew there)";
+    const calls::Call& c = s.calls[line - 2];
+    std::string text = std::string(calls::call_info(c.id).name) + " at line " + std::to_string(line);
+    if (p)
+        text += ": vertex " + std::to_string(p->provoking) + " of glBegin(" + mode_name(p->mode) + ") at line " +
+                std::to_string(p->begin + 2) +
+                (p->list >= 0 ? ", in display list " + std::to_string(p->list) + " (glNewList at line " +
+                                    std::to_string(p->list_open + 2) + ")"
+                              : "");
+    return text;
+}
+
+// The top-level call that executes a primitive: its glEnd, or for one in a display list the last top-level
+// glCallList of that list (its glEndList where a GL_COMPILE_AND_EXECUTE list is never called). nullopt where a list
+// calls other lists or evaluates (its vertices are not the calls').
+std::optional<std::size_t> executing_call(const calls::Stream& s, const TracePrimitive& p) {
+    if (p.list < 0) {
+        std::size_t k = p.vertices.empty() ? p.begin : p.vertices.back();
+        while (k < s.calls.size() && s.calls[k].id != CallId::End) ++k;
+        return k < s.calls.size() ? std::optional<std::size_t>(k) : std::nullopt;
+    }
+    std::size_t end = p.list_open;
+    while (end < s.calls.size() && s.calls[end].id != CallId::EndList) {
+        if (s.calls[end].id == CallId::CallList || s.calls[end].id == CallId::EvalMesh2) return std::nullopt;
+        ++end;
+    }
+    if (end == s.calls.size()) return std::nullopt;
+    std::optional<std::size_t> last;
+    bool inside = false;
+    for (std::size_t k = 0; k < s.calls.size(); ++k) {
+        if (s.calls[k].id == CallId::NewList) inside = true;
+        else if (s.calls[k].id == CallId::EndList) inside = false;
+        else if (!inside && s.calls[k].id == CallId::CallList && int_arg(s.calls[k], 0) == p.list) last = k;
+    }
+    if (!last && int_arg(s.calls[p.list_open], 1) == GL_COMPILE_AND_EXECUTE) last = end;
+    return last;
+}
+
+// The calls before `p`'s glBegin as executed: the top level before it, or before the list's executing call with
+// the list's own calls before the primitive after them.
+std::vector<calls::Call> state_before(const calls::Stream& s, const TracePrimitive& p, std::size_t executing) {
+    std::vector<calls::Call> out;
+    if (p.list < 0) return std::vector<calls::Call>(s.calls.begin(), s.calls.begin() + std::ptrdiff_t(p.begin));
+    const std::size_t top = std::min(executing, p.list_open);
+    out.assign(s.calls.begin(), s.calls.begin() + std::ptrdiff_t(top));
+    for (std::size_t k = p.list_open + 1; k < p.begin; ++k) out.push_back(s.calls[k]);
+    return out;
+}
+
+// One vertex drawn lit as a point where it projects, alone on the frame's stencil (the coverage), after the state
+// `before` left: depth test, blending, fog, alpha test, scissor and dither off, point size 1.
+calls::Stream point_stream(const calls::Stream& s, std::vector<calls::Call> before, const ffshim::VertexIn& v) {
+    calls::Stream out;
+    out.header = s.header;
+    out.calls = std::move(before);
+    for (GLenum cap : {GL_DEPTH_TEST, GL_BLEND, GL_FOG, GL_ALPHA_TEST, GL_SCISSOR_TEST, GL_DITHER})
+        out.calls.push_back(make_call(CallId::Disable, {std::int64_t(cap)}));
+    out.calls.push_back(make_call(CallId::PointSize, {1.0f}));
+    out.calls.push_back(make_call(CallId::Enable, {std::int64_t(GL_STENCIL_TEST)}));
+    out.calls.push_back(make_call(CallId::StencilFunc, {std::int64_t(GL_ALWAYS), std::int64_t(1), std::int64_t(0xff)}));
+    out.calls.push_back(
+        make_call(CallId::StencilOp, {std::int64_t(GL_KEEP), std::int64_t(GL_KEEP), std::int64_t(GL_REPLACE)}));
+    out.calls.push_back(make_call(CallId::ClearStencil, {std::int64_t(0)}));
+    out.calls.push_back(make_call(CallId::Clear, {std::int64_t(GL_STENCIL_BUFFER_BIT)}));
+    out.calls.push_back(make_call(CallId::Color4f, {v.color.r, v.color.g, v.color.b, v.color.a}));
+    out.calls.push_back(make_call(CallId::Normal3f, {v.normal.x, v.normal.y, v.normal.z}));
+    out.calls.push_back(make_call(CallId::Begin, {std::int64_t(GL_POINTS)}));
+    out.calls.push_back(make_call(CallId::Vertex4f, {v.position.x, v.position.y, v.position.z, v.position.w}));
+    out.calls.push_back(make_call(CallId::End, {}));
+    out.calls.push_back(make_call(CallId::Finish, {}));
+    return out;
+}
+
+// explain_pixel for a trace: the line-index render names each side's last writer of the pixel; the shim, executing
+// the trace in this process up to that primitive, gives its vertices' state and terms; each side draws each vertex
+// lit as a point.
+std::variant<Explanation, ExplainError> explain_trace_pixel(const Case& c, int x, int y, Side (&sides)[2],
+                                                            const EvaluateOptions& options,
+                                                            const Image* const (*frames)[2], Explanation e) {
+    auto parsed = calls::parse_stream(c.canonical, c.source);
+    if (!parsed) return ExplainError{true, parsed.error().message};
+    const calls::Stream& s = *parsed;
+    const std::size_t at = static_cast<std::size_t>(y) * static_cast<std::size_t>(c.width) + static_cast<std::size_t>(x);
+    const std::string index_text = calls::write_stream(trace_edit::line_index_stream(s));
+    for (int k = 0; k < 2; ++k) {
+        RenderOutcome frame;
+        if (!frames || !(*frames)[k]) {
+            frame = render_case_on_worker(sides[k], 0, c, options);
+            if (frame.kind != RenderOutcome::Kind::ok) return ExplainError{false, failure_text(sides[k], frame, "the trace")};
+        }
+        const Image& image = frames && (*frames)[k] ? *(*frames)[k] : frame.image;
+        ExplainedPixel& p = e.pixel[k];
+        for (int ch = 0; ch < 4; ++ch) p.rgba8[ch] = image.rgba8[4 * at + ch];
+        p.rgba = float_at(image, at);
+        const RenderOutcome index = render_call_stream_on_worker(sides[k], 0, index_text, options, false).frame;
+        if (index.kind != RenderOutcome::Kind::ok)
+            return ExplainError{false, failure_text(sides[k], index, "the line-index render")};
+        p.line = trace_edit::line_of_pixel(&index.image.rgba8[4 * at]);
+        p.covered = p.line != 0;
+    }
+    e.pixel_differs = e.pixel[0].rgba8 != e.pixel[1].rgba8;
+    e.coverage_differs = e.pixel[0].line != e.pixel[1].line;
+
+    std::string untraced; // why the vertices' terms or colours are missing, for the reason
+    for (int k = 0; k < 2; ++k) {
+        const std::size_t line = e.pixel[k].line;
+        const bool vertex = line >= 2 && line - 2 < s.calls.size() && is_vertex_call(s.calls[line - 2].id);
+        const auto primitive = vertex ? primitive_of(s, line - 2) : std::nullopt;
+        e.pixel[k].draw = draw_text(s, line, primitive);
+        if (k == 1 && line == e.pixel[0].line) continue;
+        if (!primitive) continue;
+        const auto executing = executing_call(s, *primitive);
+        if (!executing) {
+            untraced = "the primitive is in a display list that calls other lists or evaluates";
+            continue;
+        }
+        // The shim's view: the trace executed up to the primitive, its vertices found by their positions among the
+        // last vertices drawn.
+        calls::Stream prefix;
+        prefix.header = s.header;
+        prefix.calls.assign(s.calls.begin(), s.calls.begin() + std::ptrdiff_t(*executing + 1));
+        prefix.calls.push_back(make_call(CallId::Finish, {}));
+        CapturedVertices captured;
+        Status status = observe_on_shim(
+            c.width, c.height,
+            [&](const GlTable& gl) -> Status {
+                auto run = calls::execute_stream(prefix, gl, nullptr);
+                if (!run) return run.error();
+                return Ok{};
+            },
+            captured);
+        if (!status) return ExplainError{false, c.id + ": " + status.error().message};
+        const std::vector<calls::Call> before = state_before(s, *primitive, *executing);
+        for (std::size_t place : provoked_by(*primitive)) {
+            const std::size_t call = primitive->vertices[place];
+            ExplainedVertex v;
+            v.line = call + 2;
+            v.vertex = place;
+            const glm::vec4 position = vertex_position(s.calls[call]);
+            std::optional<std::size_t> found;
+            for (std::size_t o = captured.vertices.size(); o-- > 0 && !found;)
+                if (captured.vertices[o].position == position) found = o;
+            if (!found) {
+                v.in.position = position;
+                untraced = "the shim drew no vertex at the position of line " + std::to_string(v.line);
+                e.vertices.push_back(std::move(v));
+                continue;
+            }
+            v.in = captured.vertices[*found];
+            const ffshim::VertexState& state = captured.states[captured.state_of[*found]];
+            ffshim::VertexStage stage;
+            stage.configure(state, e.profile.arithmetic, ffshim::Specialisation::generic);
+            v.traced = stage.trace(v.in, v.profile);
+            ffshim::Arithmetic spec;
+            spec.profile = ffshim::Profile::spec;
+            stage.configure(state, spec, ffshim::Specialisation::generic);
+            stage.trace(v.in, v.spec);
+            // Each side's own lit colour: the vertex drawn as a point where it projects.
+            const std::string point_text = calls::write_stream(point_stream(s, before, v.in));
+            for (int side = 0; side < 2; ++side) {
+                const RenderOutcome lit = render_call_stream_on_worker(sides[side], 0, point_text, options, false).frame;
+                if (lit.kind != RenderOutcome::Kind::ok)
+                    return ExplainError{false, failure_text(sides[side], lit, "drawing a vertex as a point")};
+                for (std::size_t q = 0; q < lit.image.coverage.size(); ++q)
+                    if (lit.image.coverage[q]) {
+                        v.side[side].drawn = true;
+                        v.side[side].front = float_at(lit.image, q);
+                        break;
+                    }
+            }
+            e.vertices.push_back(std::move(v));
+        }
+    }
+    for (ExplainedVertex& v : e.vertices) {
+        const SideVertexColor& a = v.side[0];
+        const SideVertexColor& b = v.side[1];
+        v.colors_differ = a.drawn != b.drawn || (a.drawn && colors_differ(a.front, b.front));
+        e.vertex_colors_differ = e.vertex_colors_differ || v.colors_differ;
+    }
+    e.verdict = explain_verdict(e.vertex_colors_differ, e.coverage_differs);
+    switch (e.verdict) {
+    case ExplainVerdict::raster:
+        e.reason = e.coverage_differs ? "the lit vertex colours agree; the pixel was written last by " +
+                                            e.pixel[0].draw + " on ref and by " + e.pixel[1].draw + " on test"
+                   : e.pixel_differs ? "the same call wrote the pixel last on both sides, and its lit vertex colours "
+                                       "agree; the pixel differs in interpolation or the fragment stage"
+                                     : "the same call wrote the pixel last on both sides, its lit vertex colours agree, "
+                                       "and so does the pixel";
+        break;
+    case ExplainVerdict::lighting:
+        e.reason = "the same call wrote the pixel last on both sides (" + e.pixel[0].draw +
+                   "), and its lit vertex colours differ";
+        break;
+    case ExplainVerdict::both:
+        e.reason = "the lit vertex colours differ, and the pixel was written last by " + e.pixel[0].draw +
+                   " on ref and by " + e.pixel[1].draw + " on test";
+        break;
+    }
+    if (!untraced.empty()) e.reason += " (not every vertex traced: " + untraced + ")";
+    return e;
+}
+
 } // namespace
 
 std::variant<Explanation, ExplainError> explain_pixel(const Case& c, int x, int y, Side (&sides)[2],
@@ -296,6 +599,7 @@ std::variant<Explanation, ExplainError> explain_pixel(const Case& c, int x, int 
     e.height = c.height;
     for (int k = 0; k < 2; ++k) e.backend[k] = sides[k].spec.name;
     e.profile = terms_profile_of(sides[1].spec);
+    if (is_trace(c)) return explain_trace_pixel(c, x, y, sides, options, frames, std::move(e));
     e.two_side = s.lighting && s.two_side;
     e.per_pixel = s.lighting && s.shade_model == scene::Scene::Shade::Phong;
     const std::size_t at = static_cast<std::size_t>(y) * static_cast<std::size_t>(c.width) + static_cast<std::size_t>(x);
@@ -493,6 +797,9 @@ JsonDocument pixel_json(const std::string& backend, const ExplainedPixel& p) {
     j["rgba8"] = JsonDocument::array({p.rgba8[0], p.rgba8[1], p.rgba8[2], p.rgba8[3]});
     j["rgba"] = vec(p.rgba);
     j["triangle"] = p.triangle < 0 ? JsonDocument(nullptr) : JsonDocument(p.triangle);
+    // A trace's pixel: the line that wrote it last (0: the clear) and that call in words; null for a scene.
+    j["line"] = p.draw.empty() ? JsonDocument(nullptr) : JsonDocument(p.line);
+    j["draw"] = p.draw.empty() ? JsonDocument(nullptr) : JsonDocument(p.draw);
     return j;
 }
 
@@ -517,6 +824,7 @@ JsonDocument explanation_json(const Explanation& e) {
     for (const ExplainedVertex& v : e.vertices) {
         JsonDocument jv = JsonDocument::object();
         jv["triangle"] = v.triangle;
+        jv["line"] = v.line ? JsonDocument(v.line) : JsonDocument(nullptr); // a trace's vertex: its glVertex line
         jv["object"] = v.object;
         jv["vertex"] = v.vertex;
         jv["position"] = vec(v.in.position);
@@ -644,16 +952,23 @@ std::string explanation_text(const Explanation& e) {
     for (int k = 0; k < 2; ++k) {
         const ExplainedPixel& p = e.pixel[k];
         char line[512];
+        const std::string where = !p.draw.empty()  ? "written last by " + p.draw // a trace
+                                  : p.triangle >= 0 ? "triangle " + std::to_string(p.triangle)
+                                  : p.covered       ? "covered, triangle unknown"
+                                                    : "not covered";
         std::snprintf(line, sizeof line, "  %-4s %-22s rgba8 (%d,%d,%d,%d)  float %s  %s\n", k ? "test" : "ref",
                       e.backend[k].c_str(), p.rgba8[0], p.rgba8[1], p.rgba8[2], p.rgba8[3], v4(p.rgba).c_str(),
-                      p.triangle < 0 ? (p.covered ? "covered, triangle unknown" : "not covered")
-                                     : ("triangle " + std::to_string(p.triangle)).c_str());
+                      where.c_str());
         out << line;
     }
     out << "  terms: " << e.profile.name << " (" << e.profile.why << ") beside shim:spec\n";
     for (const ExplainedVertex& v : e.vertices) {
-        out << "\n  triangle " << v.triangle << " vertex " << v.vertex % 3 << " (object " << v.object << ", vertex "
-            << v.vertex << ")" << (v.colors_differ ? "  <- lit colours differ" : "") << "\n";
+        if (v.line) // a trace's vertex
+            out << "\n  line " << v.line << ": vertex " << v.vertex << " of its primitive"
+                << (v.colors_differ ? "  <- lit colours differ" : "") << "\n";
+        else
+            out << "\n  triangle " << v.triangle << " vertex " << v.vertex % 3 << " (object " << v.object << ", vertex "
+                << v.vertex << ")" << (v.colors_differ ? "  <- lit colours differ" : "") << "\n";
         row(out, "", e.profile.name, "shim:spec");
         if (!v.traced) row(out, "(terms)", "not traceable (shim:fast)", "");
         row(out, "eye position", v3(glm::dvec3(v.profile.eye_position)) + (v.profile.object_space ? " object sp." : ""),

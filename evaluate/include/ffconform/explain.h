@@ -56,6 +56,11 @@ struct ExplainedPixel {
     std::array<std::uint8_t, 4> rgba8{};
     std::array<float, 4> rgba{};
     long triangle = -1;                     // the covering triangle (index over the case's triangles) or -1 for none
+    // A trace (CaseInput::trace): the line of the call that wrote the pixel last -- its primitive's provoking
+    // vertex, a glEvalMesh2 or a glRasterPos4f (the header is line 1); 0 where nothing drew (the clear). And that
+    // call in words ("glVertex3f at line 120: vertex 5 of glBegin(GL_QUAD_STRIP) at line 114, in display list 3").
+    std::size_t line = 0;
+    std::string draw;
 };
 
 // One side's own lit colour of a vertex (the float buffer at its point; primary + secondary with separate
@@ -69,7 +74,8 @@ struct SideVertexColor {
 };
 
 struct ExplainedVertex {
-    std::size_t triangle = 0;        // over the case's triangles
+    std::size_t triangle = 0;        // over the case's triangles (a trace: 0)
+    std::size_t line = 0;            // a trace: the line of its glVertex call; 0 for a scene's vertex
     std::size_t object = 0;          // scene object
     std::size_t vertex = 0;          // the vertex's index among its object's
     ffshim::VertexIn in;             // as submitted: object position, normal, current colour
