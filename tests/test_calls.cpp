@@ -232,6 +232,53 @@ TEST_CASE("A stream of illegal calls runs on workers of both sides, with the sam
     CHECK(frames[0].coverage == frames[1].coverage);
 }
 
+TEST_CASE("A stream renders after any other as on a fresh worker: display lists and evaluator maps do not leak",
+          "[calls][worker]") {
+    // Stream A compiles and executes list 1 (a triangle over the frame), defines a bilinear patch over the frame and evaluates it;
+    // B calls list 1 and evaluates GL_MAP2_VERTEX_3 without defining either. Fresh, B draws nothing (list 1 is
+    // empty, the map is GL's initial one-point map at the origin); after A it must draw nothing either. Without the
+    // worker's clean-up (osmesa_backend.cpp, undo_unpushed_state) B drew A's triangle and patch.
+    const std::string viewport = "{\"call\":\"glViewport\",\"args\":[0,0,8,8]}\n";
+    const std::string a = stream_of(viewport +
+        "{\"call\":\"glNewList\",\"args\":[1,\"GL_COMPILE_AND_EXECUTE\"]}\n{\"call\":\"glBegin\",\"args\":[\"GL_TRIANGLES\"]}\n"
+        "{\"call\":\"glVertex3f\",\"args\":[-1,-1,0]}\n{\"call\":\"glVertex3f\",\"args\":[3,-1,0]}\n"
+        "{\"call\":\"glVertex3f\",\"args\":[-1,3,0]}\n{\"call\":\"glEnd\",\"args\":[]}\n"
+        "{\"call\":\"glEndList\",\"args\":[]}\n"
+        "{\"call\":\"glMap2f\",\"args\":[\"GL_MAP2_VERTEX_3\",0,1,3,2,0,1,6,2,[-1,-1,0,1,-1,0,-1,1,0,1,1,0]]}\n"
+        "{\"call\":\"glEnable\",\"args\":[\"GL_MAP2_VERTEX_3\"]}\n{\"call\":\"glMapGrid2f\",\"args\":[2,0,1,2,0,1]}\n"
+        "{\"call\":\"glEvalMesh2\",\"args\":[\"GL_FILL\",0,2,0,2]}\n{\"call\":\"glFinish\",\"args\":[]}\n");
+    const std::string b = stream_of(viewport +
+        "{\"call\":\"glCallList\",\"args\":[1]}\n{\"call\":\"glEnable\",\"args\":[\"GL_MAP2_VERTEX_3\"]}\n"
+        "{\"call\":\"glMapGrid2f\",\"args\":[2,0,1,2,0,1]}\n{\"call\":\"glEvalMesh2\",\"args\":[\"GL_FILL\",0,2,0,2]}\n"
+        "{\"call\":\"glFinish\",\"args\":[]}\n");
+    EvaluateOptions options;
+    options.executable = FFCONFORM_WORKER;
+    options.timeout_s = 60;
+    auto drawn_pixels = [](const Image& image) { // white where drawn; the frame starts transparent black
+        std::size_t n = 0;
+        for (std::size_t p = 0; p < image.pixel_count(); ++p) n += image.rgba8[4 * p + 3] == 255;
+        return n;
+    };
+    for (const char* name : {"mesa:llvmpipe", "shim:llvmpipe"}) {
+        CAPTURE(name);
+        Side side;
+        auto spec = parse_backend_name(name);
+        REQUIRE(spec);
+        side.spec = *spec;
+        side.workers.push_back(std::make_unique<Worker>());
+        CallStreamOutcome drawn = render_call_stream_on_worker(side, 0, a, options);
+        REQUIRE(drawn.frame.kind == RenderOutcome::Kind::ok);
+        REQUIRE(drawn_pixels(drawn.frame.image) == 64);
+        CallStreamOutcome after = render_call_stream_on_worker(side, 0, b, options);
+        Side fresh = side_for_one_case(side);
+        CallStreamOutcome alone = render_call_stream_on_worker(fresh, 0, b, options);
+        REQUIRE(after.frame.kind == RenderOutcome::Kind::ok);
+        REQUIRE(alone.frame.kind == RenderOutcome::Kind::ok);
+        CHECK(drawn_pixels(alone.frame.image) == 0);
+        CHECK(same_frame(after.frame.image, alone.frame.image));
+    }
+}
+
 TEST_CASE("A few cases' streams round-trip and execute on the shim as replayed (the sanitizer build's sample)",
           "[calls][sample]") {
     const auto cases = default_suite();

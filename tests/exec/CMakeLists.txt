@@ -56,3 +56,13 @@ if(FFCONFORM_BUILD_EXAMPLES)
       APPEND PROPERTY LABELS release-only)
   endforeach()
 endif()
+
+# The traces exec saves, as cases of run, list, export, blame, explain and reduce; exec --expect.
+set(run_trace ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trace_test.py $<TARGET_FILE:ffconform>)
+function(ffconform_trace_test name scenario)
+  add_test(NAME "exec: ${name}" COMMAND ${run_trace} ${scenario} $<TARGET_FILE:exec_lit_sphere>)
+  set_tests_properties("exec: ${name}" PROPERTIES LABELS exec ENVIRONMENT "NO_COLOR=1")
+endfunction()
+ffconform_trace_test("a program's traces are cases of run list export blame and explain with exec's figures" tools)
+ffconform_trace_test("reduce shrinks a frame's trace to a few calls that fail the same way" reduce)
+ffconform_trace_test("exec --expect judges a recorded deviation xfail and a gone one xpass and refuses a bad file" expect)
