@@ -97,6 +97,16 @@ struct ListState {
     int call_depth = 0;
     bool replaying = false;       // executing commands of a list (not recording them)
     GLuint highest_name = 0;      // the highest name ever given a list (glGenLists, glEndList); never lowered
+    // GL_COMPILE_AND_EXECUTE as Mesa 22.3 executes it (the profiles that model Mesa; docs/mesa-facts.md, "Display
+    // lists compiled and executed"): the primitives compiled since the list's last flush wait in `deferred` and run
+    // at the next compiled state call (before it, a glMaterial's after it) or at glEndList.
+    std::vector<ListCommand> deferred;
+    bool in_primitive = false; // between a compiled glBegin and its glEnd
+    // What the list last compiled of each material attribute (dlist.c's ListState.CurrentMaterial): a glMaterial
+    // that restates it is executed and flushes nothing. Index: face + 2 * {emission, ambient, diffuse, specular,
+    // shininess, colour indexes}; size 0: unknown (glNewList, a compiled glCallList).
+    std::array<glm::vec4, 12> compiled_material{};
+    std::array<int, 12> compiled_material_size{};
 };
 
 // Mesa's display-list name table holds keys below ~0u - 1 (docs/mesa-facts.md "Display list names").
@@ -370,9 +380,18 @@ bool raster_pos_query(const osmesa_context* c, GLenum pname, std::vector<double>
 // Copies the framebuffer into the user's buffer (glFinish / glFlush).
 void copy_to_user(osmesa_context* c);
 
+// What a compiled call is to Mesa's display-list compiler in GL_COMPILE_AND_EXECUTE: a state call (flushes the
+// primitives compiled before it, then runs), glBegin and glEnd (what lies between them, the ends included, waits),
+// a whole primitive (glDrawArrays, glDrawElements: waits), or glMaterial outside glBegin/glEnd (runs first, then
+// flushes unless it restates what the list holds: list_material_executed).
+enum class ListCall { state, begin, end, primitive, material };
+
 // Whether a display list is being compiled; if so, stores cmd; returns true when the caller must
-// not also execute it now (GL_COMPILE).
-bool record(osmesa_context* c, ListCommand cmd);
+// not also execute it now (GL_COMPILE, or a call of a primitive that GL_COMPILE_AND_EXECUTE defers).
+bool record(osmesa_context* c, ListCommand cmd, ListCall kind = ListCall::state);
+// After a glMaterial outside glBegin/glEnd compiled with GL_COMPILE_AND_EXECUTE was executed: flushes the primitives
+// that wait unless every attribute it names already holds these values in the list (dlist.c save_Materialfv).
+void list_material_executed(osmesa_context* c, GLenum face, GLenum pname, const GLfloat* params);
 
 // Colour material: the tracked attributes take the current colour; with keep_pending (glEnable(GL_COLOR_MATERIAL)), not those
 // glMaterial set since the last draw (pending_material).

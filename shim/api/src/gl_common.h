@@ -16,8 +16,10 @@
 // return without executing it. Outside a glNewList the command is not even built (it would cost
 // more than a glVertex), and its building is out of line (record_call): an entry point such as
 // glVertex3f keeps the prologue of the call it executes, not that of a std::function's.
-#define FF_SAVE(call)                                                                              \
-    if (c->lists.compiling && ::ffshim::api::record_call(c, [=]() { call; })) [[unlikely]] return
+#define FF_SAVE(call) FF_SAVE_AS(::ffshim::api::ListCall::state, call)
+// FF_SAVE of a call that is not a plain state call to Mesa's list compiler (ListCall).
+#define FF_SAVE_AS(kind, call)                                                                     \
+    if (c->lists.compiling && ::ffshim::api::record_call(c, [=]() { call; }, kind)) [[unlikely]] return
 
 // Calls that are illegal between glBegin and glEnd: GL_INVALID_OPERATION and no effect.
 // They also end Mesa's immediate-mode vertex format, as its FLUSH_VERTICES does (vbo_reset).
@@ -38,8 +40,8 @@ namespace ffshim::api {
 
 // FF_SAVE's recording: the call as a list command, built only inside glNewList.
 template <typename Call>
-[[gnu::noinline, gnu::cold]] bool record_call(osmesa_context* c, const Call& call) {
-    return record(c, ListCommand(call));
+[[gnu::noinline, gnu::cold]] bool record_call(osmesa_context* c, const Call& call, ListCall kind) {
+    return record(c, ListCommand(call), kind);
 }
 
 } // namespace ffshim::api

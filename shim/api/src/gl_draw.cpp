@@ -215,7 +215,7 @@ void draw_or_record(osmesa_context* c, GLenum mode, std::vector<VertexIn> verts,
         draw_vertices(cc, mode, verts);
         vbo_reset(cc);
     };
-    if (record(c, cmd)) return;
+    if (record(c, cmd, ListCall::primitive)) return;
     vbo_reset(c);
     c->vbo.color = color_input;
     draw_vertices(c, mode, verts);
@@ -540,13 +540,13 @@ using namespace ffshim::api;
 
 void Begin(GLenum mode) {
     FF_CTX();
-    FF_SAVE(Begin(mode));
+    FF_SAVE_AS(ListCall::begin, Begin(mode));
     begin_primitive(c, mode);
 }
 
 void End() {
     FF_CTX();
-    FF_SAVE(End());
+    FF_SAVE_AS(ListCall::end, End());
     end_primitive(c);
 }
 

@@ -223,13 +223,9 @@ void LightModeli(GLenum pname, GLint param) {
     LightModeliv(pname, p);
 }
 
-void Materialfv(GLenum face, GLenum pname, const GLfloat* params) {
-    FF_CTX();
-    if (!params) return;
-    std::array<GLfloat, 4> p{params[0], 0, 0, 0};
-    if (pname != GL_SHININESS)
-        for (int i = 1; i < (pname == GL_COLOR_INDEXES ? 3 : 4); ++i) p[i] = params[i];
-    FF_SAVE(Materialfv(face, pname, p.data()));
+namespace {
+
+void material(osmesa_context* c, GLenum face, GLenum pname, const std::array<GLfloat, 4>& p) {
     // glMaterial is legal between glBegin and glEnd.
     if (face != GL_FRONT && face != GL_BACK && face != GL_FRONT_AND_BACK) FF_ERROR(GL_INVALID_ENUM);
     unsigned attr = 0;
@@ -273,6 +269,20 @@ void Materialfv(GLenum face, GLenum pname, const GLfloat* params) {
     }
     if (c->in_begin_end && !c->material_runs.empty()) material_in_begin_end_set(c);
     c->vertex_dirty = true;
+}
+
+} // namespace
+
+void Materialfv(GLenum face, GLenum pname, const GLfloat* params) {
+    FF_CTX();
+    if (!params) return;
+    std::array<GLfloat, 4> p{params[0], 0, 0, 0};
+    if (pname != GL_SHININESS)
+        for (int i = 1; i < (pname == GL_COLOR_INDEXES ? 3 : 4); ++i) p[i] = params[i];
+    FF_SAVE_AS(ListCall::material, Materialfv(face, pname, p.data()));
+    material(c, face, pname, p);
+    // GL_COMPILE_AND_EXECUTE: executed first, then the list's primitives before it flushed (save_Materialfv).
+    if (c->lists.compiling) list_material_executed(c, face, pname, p.data());
 }
 
 void Materialf(GLenum face, GLenum pname, GLfloat param) {

@@ -1,0 +1,263 @@
+// Display lists on the shim against Mesa 22.3 in the same process, bit for bit: the same GL calls on the system
+// libOSMesa (llvmpipe, or softpipe in test_shim_lists_softpipe) and on the shim, RGBA8 pixels compared. Issue 18's
+// public programs found where they differed (docs/programs.md, "Deviations found"): glMaterial between the
+// primitives of a GL_COMPILE_AND_EXECUTE list (D1).
+#include "ffshim/api.h"
+#include "shim_mesa_target.h"
+
+#include <catch2/catch.hpp>
+
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#ifndef FFSHIM_LISTS_DRIVER
+#define FFSHIM_LISTS_DRIVER "llvmpipe"
+#endif
+
+namespace {
+
+// Mesa's driver is chosen once per process: fix it before the first context.
+const bool kDriverSet = [] {
+    setenv("GALLIUM_DRIVER", FFSHIM_LISTS_DRIVER, 1);
+    return true;
+}();
+
+using Gl = ffc::GlTable;
+
+// The entry points the scripts use beyond the GL table.
+struct MoreGl {
+    void (*Rectf)(GLfloat, GLfloat, GLfloat, GLfloat);
+    void (*DrawArrays)(GLenum, GLint, GLsizei);
+    void (*VertexPointer)(GLint, GLenum, GLsizei, const GLvoid*);
+    void (*EnableClientState)(GLenum);
+    void (*DisableClientState)(GLenum);
+    void (*Flush)();
+    void (*GetMaterialfv)(GLenum, GLenum, GLfloat*);
+    void (*GetFloatv)(GLenum, GLfloat*);
+    void (*Normal3f)(GLfloat, GLfloat, GLfloat);
+    explicit MoreGl(bool shim)
+        : Rectf(gl_entry_point<decltype(Rectf)>(shim, "glRectf")),
+          DrawArrays(gl_entry_point<decltype(DrawArrays)>(shim, "glDrawArrays")),
+          VertexPointer(gl_entry_point<decltype(VertexPointer)>(shim, "glVertexPointer")),
+          EnableClientState(gl_entry_point<decltype(EnableClientState)>(shim, "glEnableClientState")),
+          DisableClientState(gl_entry_point<decltype(DisableClientState)>(shim, "glDisableClientState")),
+          Flush(gl_entry_point<decltype(Flush)>(shim, "glFlush")),
+          GetMaterialfv(gl_entry_point<decltype(GetMaterialfv)>(shim, "glGetMaterialfv")),
+          GetFloatv(gl_entry_point<decltype(GetFloatv)>(shim, "glGetFloatv")),
+          Normal3f(gl_entry_point<decltype(Normal3f)>(shim, "glNormal3f")) {
+        REQUIRE(Rectf);
+        REQUIRE(DrawArrays);
+        REQUIRE(VertexPointer);
+        REQUIRE(EnableClientState);
+        REQUIRE(DisableClientState);
+        REQUIRE(Flush);
+        REQUIRE(GetMaterialfv);
+        REQUIRE(GetFloatv);
+        REQUIRE(Normal3f);
+    }
+};
+
+constexpr int kSlots = 8, kSlotW = 16, kW = kSlots * kSlotW, kH = 16;
+constexpr GLfloat kMaterials[4][4] = {{0.8f, 0, 0, 1}, {0, 0.8f, 0, 1}, {0, 0, 0.8f, 1}, {0.8f, 0.8f, 0, 1}};
+
+// Plays a script, one character a call, on the current context: a lit row of kSlots slots under a directional white
+// light, each primitive filling the next slot.
+//   A B C D  glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE, red, green, blue, yellow)
+//   q o t l  a primitive in the next slot: GL_QUADS, GL_POLYGON, GL_TRIANGLES (two), GL_LINES (ten)
+//   r a      the slot as glRectf, as glDrawArrays(GL_QUADS) of a vertex array
+//   L M      glCallList of an empty list, of a list that sets material D
+//   s n      glShadeModel(GL_SMOOTH), glNormal3f(0, 0, 1): state calls
+//   p P      glPushAttrib(GL_LIGHTING_BIT), glPopAttrib
+//   g G f    glGetFloatv(GL_CURRENT_COLOR), glGetMaterialfv, glFlush: calls that are not compiled
+//   ( [ )    glNewList(1, GL_COMPILE_AND_EXECUTE), glNewList(2, GL_COMPILE), glEndList
+//   1 2      glCallList(1), glCallList(2)
+void play(const Gl& gl, const MoreGl& more, const std::string& script) {
+    static const GLfloat direction[4] = {0, 0, 1, 0}, white[4] = {1, 1, 1, 1};
+    gl.Enable(GL_LIGHTING);
+    gl.Enable(GL_LIGHT0);
+    gl.Lightfv(GL_LIGHT0, GL_POSITION, direction);
+    gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, white);
+    gl.NewList(5, GL_COMPILE);
+    gl.EndList();
+    gl.NewList(6, GL_COMPILE);
+    gl.Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE, kMaterials[3]);
+    gl.EndList();
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    int slot = 0;
+    GLfloat quad[8];
+    float v[4];
+    for (const char op : script) {
+        const float x0 = -1 + slot * (2.0f / kSlots), x1 = x0 + 2.0f / kSlots;
+        switch (op) {
+        case 'A': case 'B': case 'C': case 'D':
+            gl.Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE, kMaterials[op - 'A']);
+            break;
+        case 'q': case 'o':
+            gl.Begin(op == 'q' ? GL_QUADS : GL_POLYGON);
+            gl.Vertex3f(x0, -1, 0), gl.Vertex3f(x1, -1, 0), gl.Vertex3f(x1, 1, 0), gl.Vertex3f(x0, 1, 0);
+            gl.End();
+            ++slot;
+            break;
+        case 't':
+            gl.Begin(GL_TRIANGLES);
+            gl.Vertex3f(x0, -1, 0), gl.Vertex3f(x1, -1, 0), gl.Vertex3f(x1, 1, 0);
+            gl.Vertex3f(x0, -1, 0), gl.Vertex3f(x1, 1, 0), gl.Vertex3f(x0, 1, 0);
+            gl.End();
+            ++slot;
+            break;
+        case 'l':
+            gl.Begin(GL_LINES);
+            for (int i = 0; i < 10; ++i) gl.Vertex3f(x0, -0.95f + 0.2f * i, 0), gl.Vertex3f(x1, -0.95f + 0.2f * i, 0);
+            gl.End();
+            ++slot;
+            break;
+        case 'r': more.Rectf(x0, -1, x1, 1), ++slot; break;
+        case 'a': {
+            const GLfloat corners[8] = {x0, -1, x1, -1, x1, 1, x0, 1};
+            std::memcpy(quad, corners, sizeof quad);
+            more.EnableClientState(GL_VERTEX_ARRAY);
+            more.VertexPointer(2, GL_FLOAT, 0, quad);
+            more.DrawArrays(GL_QUADS, 0, 4);
+            more.DisableClientState(GL_VERTEX_ARRAY);
+            ++slot;
+            break;
+        }
+        case 'L': gl.CallList(5); break;
+        case 'M': gl.CallList(6); break;
+        case 's': gl.ShadeModel(GL_SMOOTH); break;
+        case 'n': more.Normal3f(0, 0, 1); break;
+        case 'p': gl.PushAttrib(GL_LIGHTING_BIT); break;
+        case 'P': gl.PopAttrib(); break;
+        case 'g': more.GetFloatv(GL_CURRENT_COLOR, v); break;
+        case 'G': more.GetMaterialfv(GL_FRONT, GL_DIFFUSE, v); break;
+        case 'f': more.Flush(); break;
+        case '(': gl.NewList(1, GL_COMPILE_AND_EXECUTE); break;
+        case '[': gl.NewList(2, GL_COMPILE); break;
+        case ')': gl.EndList(); break;
+        case '1': gl.CallList(1); break;
+        case '2': gl.CallList(2); break;
+        default: FAIL("unknown script character '" << op << "'");
+        }
+    }
+    REQUIRE(gl.GetError() == GL_NO_ERROR);
+    gl.Finish();
+}
+
+std::vector<std::uint8_t> render(bool shim, const char* profile, const std::string& script) {
+    OsmesaTarget t(shim, GL_UNSIGNED_BYTE, kW, kH, profile);
+    play(t.gl, MoreGl(shim), script);
+    return t.rgba8;
+}
+
+std::size_t differing(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+    REQUIRE(a.size() == b.size());
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.size(); i += 4) n += std::memcmp(&a[i], &b[i], 4) != 0;
+    return n;
+}
+
+// The material each slot was drawn with, read at its centre: "ABCD" by the material's letter, '.' for nothing drawn.
+std::string slot_materials(const std::vector<std::uint8_t>& rgba8) {
+    std::string s;
+    for (int i = 0; i < kSlots; ++i) {
+        const std::uint8_t* p = &rgba8[(std::size_t(kH / 2) * kW + std::size_t(i) * kSlotW + kSlotW / 2) * 4];
+        const bool r = p[0] > 200, g = p[1] > 200, b = p[2] > 200;
+        s += r && g ? 'D' : r ? 'A' : g ? 'B' : b ? 'C' : (p[0] | p[1] | p[2]) ? '?' : '.';
+    }
+    return s;
+}
+
+} // namespace
+
+TEST_CASE("GL_COMPILE_AND_EXECUTE lists draw their primitives when and as Mesa draws them", "[shim][lists]") {
+    // Each script: the calls (play's key) and what it shows of Mesa's rule (docs/mesa-facts.md, "Display lists
+    // compiled and executed").
+    const auto [script, what] = GENERATE(table<const char*, const char*>({
+        {"(AqBqCqDq)", "quads each take the next glMaterial's material and the last its own"},
+        {"(AoBoCoDo)", "polygons the same"},
+        {"(AtBtCtDt)", "triangles the same"},
+        {"(AlBlClDl)", "lines the same"},
+        {"(ArBrCrDr)", "glRect the same"},
+        {"(AaBaCaDa)", "glDrawArrays the same"},
+        {"(AqqCqq)", "every primitive since the last flush takes the material"},
+        {"(AqAqBq)", "a glMaterial that restates the list's material flushes nothing"},
+        {"(AqLqAqBq)", "after a compiled glCallList the list no longer knows its material"},
+        {"(AqMqBq)", "a called list's material is executed after the primitives before the call"},
+        {"(ApqBqPqBqCq)", "glPopAttrib leaves the list's material known"},
+        {"(AqsBq)", "a state call runs after the primitives before it"},
+        {"(AqnBq)", "glNormal runs after the primitives before it"},
+        {"(AqgBq)", "a glGet is not compiled and flushes nothing"},
+        {"(AqGBq)", "glGetMaterialfv flushes nothing"},
+        {"(AqfBq)", "glFlush flushes nothing"},
+        {"(AqBq)Cq", "glEndList runs what waits"},
+        {"[AqBqCq)2", "a GL_COMPILE list called draws each with its own material"},
+        {"AqBqCq", "immediate mode draws each with its own material"},
+    }));
+    CAPTURE(script, what, FFSHIM_LISTS_DRIVER);
+    const std::vector<std::uint8_t> mesa = render(false, FFSHIM_LISTS_DRIVER, script);
+    const std::vector<std::uint8_t> shim = render(true, FFSHIM_LISTS_DRIVER, script);
+    CAPTURE(slot_materials(mesa), slot_materials(shim));
+    CHECK(differing(mesa, shim) == 0);
+}
+
+TEST_CASE("A GL_COMPILE_AND_EXECUTE list draws a primitive with the material of the glMaterial after it as Mesa does",
+          "[shim][lists]") {
+    // The old rule (each command executed as it is compiled, as GL says) gives "ABC....."; shim:spec keeps it.
+    const std::string script = "(AqBqCq)";
+    const std::string mesa = slot_materials(render(false, FFSHIM_LISTS_DRIVER, script));
+    CAPTURE(FFSHIM_LISTS_DRIVER);
+    REQUIRE(mesa == "BCC.....");
+    CHECK(slot_materials(render(true, FFSHIM_LISTS_DRIVER, script)) == mesa);
+    CHECK(slot_materials(render(true, "spec", script)) == "ABC.....");
+}
+
+TEST_CASE("The checkerboard floor of docs/programs.md's D1 compiled and executed renders as on Mesa", "[shim][lists]") {
+    // D1's program, smaller: a 4 x 4 checkerboard of GL_POLYGON squares, a glMaterial before each, under a scaled
+    // and rotated modelview with GL_NORMALIZE, a positional light and a perspective projection.
+    const auto draw = [](bool shim, bool compile_and_execute) {
+        OsmesaTarget t(shim, GL_UNSIGNED_BYTE, 64, 64, FFSHIM_LISTS_DRIVER);
+        const Gl& gl = t.gl;
+        static const GLfloat pos[4] = {2, 4, 2, 1}, amb[4] = {.2f, .2f, .2f, 1}, dif[4] = {.8f, .8f, .8f, 1};
+        static const GLfloat col[2][4] = {{0, 0, 0.8f, 1}, {0.8f, 0.8f, 0, 1}};
+        gl.MatrixMode(GL_PROJECTION);
+        gl.Frustum(-1, 1, -1, 1, 1, 3);
+        gl.MatrixMode(GL_MODELVIEW);
+        gl.Translatef(0, 0, -2);
+        gl.Enable(GL_DEPTH_TEST);
+        gl.Enable(GL_LIGHTING);
+        gl.Enable(GL_LIGHT0);
+        gl.Enable(GL_NORMALIZE);
+        gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
+        gl.Lightfv(GL_LIGHT0, GL_AMBIENT, amb);
+        gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+        gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        gl.Translatef(0, -1.5f, 0);
+        gl.Rotatef(-90, 1, 0, 0);
+        gl.Scalef(2, 2, 2);
+        if (compile_and_execute) gl.NewList(1, GL_COMPILE_AND_EXECUTE);
+        for (int j = 0; j < 4; ++j)
+            for (int i = 0; i < 4; ++i) {
+                const float x0 = -1 + i / 2.f, x1 = x0 + 1 / 2.f, y0 = -1 + j / 2.f, y1 = y0 + 1 / 2.f;
+                gl.Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE, col[(i ^ j) & 1]);
+                gl.Begin(GL_POLYGON);
+                gl.Vertex4f(x0, y1, 0, 1), gl.Vertex4f(x0, y0, 0, 1), gl.Vertex4f(x1, y0, 0, 1), gl.Vertex4f(x1, y1, 0, 1);
+                gl.End();
+            }
+        if (compile_and_execute) gl.EndList();
+        REQUIRE(gl.GetError() == GL_NO_ERROR);
+        gl.Finish();
+        return t.rgba8;
+    };
+    const std::vector<std::uint8_t> mesa = draw(false, true);
+    CAPTURE(FFSHIM_LISTS_DRIVER);
+    // The case shows the rule: Mesa's list draws otherwise than its immediate mode (the squares change colour).
+    REQUIRE(differing(mesa, draw(false, false)) > 500);
+    CHECK(differing(mesa, draw(true, true)) == 0);
+}
