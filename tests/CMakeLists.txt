@@ -598,9 +598,9 @@ foreach(t IN LISTS programs)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
-# Issue 18, display lists where the public programs found the shim departing from Mesa (docs/programs.md,
-# "Deviations found"): the shim against each Mesa driver in process, bit for bit.
-ffconform_with_softpipe_twin(programs test_shim_lists)
+# Issue 18, where the public programs found the shim departing from Mesa (docs/programs.md, "Deviations found"):
+# the shim against each Mesa driver in process, bit for bit.
+ffconform_with_softpipe_twin(programs test_shim_programs)
 foreach(t IN LISTS programs)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
 endforeach()

@@ -440,6 +440,9 @@ void DistinctVertices::begin(std::size_t n) {
 
 void begin_primitive(osmesa_context* c, GLenum mode) {
     if (c->in_begin_end) FF_ERROR(GL_INVALID_OPERATION);
+    // vbo_exec_Begin validates the state (_mesa_update_state) before it looks at the mode, which analyses the
+    // modelview: a primitive with no vertex, or an invalid mode, leaves it analysed as a draw does.
+    analyse_modelview(c);
     if (const GLenum error = begin_mode_error(c, mode); error != GL_NO_ERROR) FF_ERROR(error);
     // vbo_exec_Begin: a format with no vertex yet (attributes given outside glBegin/glEnd only) is reset first.
     if (!c->vbo.position) vbo_reset(c);
@@ -654,6 +657,7 @@ void DrawArrays(GLenum mode, GLint first, GLsizei count) {
     FF_CTX();
     if (!c->lists.compiling || c->lists.replaying) {
         FF_OUTSIDE_BEGIN_END();
+        analyse_modelview(c); // the draw validates the state (_mesa_update_state) before its checks
     }
     if (count < 0 || first < 0) FF_ERROR(GL_INVALID_VALUE);
     if (!valid_prim(mode)) FF_ERROR(GL_INVALID_ENUM);
@@ -668,6 +672,7 @@ void DrawElements(GLenum mode, GLsizei count, GLenum type, const GLvoid* indices
     FF_CTX();
     if (!c->lists.compiling || c->lists.replaying) {
         FF_OUTSIDE_BEGIN_END();
+        analyse_modelview(c); // the draw validates the state (_mesa_update_state) before its checks
     }
     if (count < 0) FF_ERROR(GL_INVALID_VALUE);
     if (!valid_prim(mode)) FF_ERROR(GL_INVALID_ENUM);
@@ -714,6 +719,7 @@ void ReadPixels(GLint x, GLint y, GLsizei width, GLsizei height, GLenum format, 
     FF_OUTSIDE_BEGIN_END();
     c->fb.flush_tiles(); // issue 17, blending: a readback flushes softpipe's tiles
     if (width < 0 || height < 0) FF_ERROR(GL_INVALID_VALUE);
+    analyse_modelview(c); // _mesa_ReadPixels then validates the state (_mesa_update_state): the modelview is analysed
     int comps = 0;
     switch (format) {
     case GL_RGBA: comps = 4; break;

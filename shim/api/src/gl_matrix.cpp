@@ -121,8 +121,12 @@ void PushMatrix() {
     FF_OUTSIDE_BEGIN_END();
     auto& s = c->stacks[stack_index(c->st.matrix_mode)];
     if (static_cast<int>(s.size()) >= max_depth(c->st.matrix_mode)) FF_ERROR(GL_STACK_OVERFLOW);
-    s.push_back(s.back());
+    // _math_matrix_push_copy analyses the matrix before it copies it (so that a glPopMatrix with nothing changed is a
+    // no-op): from here on both the top and its copy carry analysed flags, and a glScale or glRotate after the push
+    // adds to those (docs/mesa-facts.md, "Matrix flags": D3 of docs/programs.md).
     auto& f = c->stack_flags[stack_index(c->st.matrix_mode)];
+    f.back() = lm::MesaMatrix::analysed(&s.back()[0][0], f.back()).flags;
+    s.push_back(s.back());
     f.push_back(f.back()); // the copy keeps the flags
 }
 

@@ -352,6 +352,7 @@ void Bitmap(GLsizei width, GLsizei height, GLfloat xorig, GLfloat yorig, GLfloat
     if (width < 0 || height < 0) FF_ERROR(GL_INVALID_VALUE);
     RasterPosState& rp = c->st.raster_pos;
     if (!rp.valid) return;
+    analyse_modelview(c); // _mesa_Bitmap validates the state (_mesa_update_state): the modelview is analysed
     if (c->render.mode == GL_RENDER && bitmap && width > 0 && height > 0) {
         const float epsilon = 0.0001f;
         const int x = static_cast<int>(std::floor(rp.position[0] + epsilon - xorig));
@@ -400,6 +401,7 @@ void DrawPixels(GLsizei width, GLsizei height, GLenum format, GLenum type, const
     }
     FF_OUTSIDE_BEGIN_END();
     if (width < 0 || height < 0) FF_ERROR(GL_INVALID_VALUE);
+    analyse_modelview(c); // _mesa_DrawPixels validates the state (_mesa_update_state): the modelview is analysed
     if (!is_pixel_format(format) || !is_pixel_type(type)) FF_ERROR(GL_INVALID_ENUM);
     if (!comps || (type != GL_UNSIGNED_BYTE && type != GL_FLOAT)) {
         report_unmodelled(format, type);

@@ -1,7 +1,8 @@
-// Display lists on the shim against Mesa 22.3 in the same process, bit for bit: the same GL calls on the system
-// libOSMesa (llvmpipe, or softpipe in test_shim_lists_softpipe) and on the shim, RGBA8 pixels compared. Issue 18's
-// public programs found where they differed (docs/programs.md, "Deviations found"): glMaterial between the
-// primitives of a GL_COMPILE_AND_EXECUTE list (D1).
+// Where issue 18's public programs found the shim departing from Mesa 22.3 (docs/programs.md, "Deviations found"),
+// on the shim against Mesa in the same process, bit for bit: the same GL calls on the system libOSMesa (llvmpipe, or
+// softpipe in test_shim_programs_softpipe) and on the shim, RGBA8 pixels compared. D1: glMaterial between the
+// primitives of a GL_COMPILE_AND_EXECUTE list; D3: the matrix flags a glPushMatrix leaves (a lit torus under
+// glScalef).
 #include "ffshim/api.h"
 #include "shim_mesa_target.h"
 
@@ -10,6 +11,7 @@
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -17,15 +19,15 @@
 #include <string>
 #include <vector>
 
-#ifndef FFSHIM_LISTS_DRIVER
-#define FFSHIM_LISTS_DRIVER "llvmpipe"
+#ifndef FFSHIM_PROGRAMS_DRIVER
+#define FFSHIM_PROGRAMS_DRIVER "llvmpipe"
 #endif
 
 namespace {
 
 // Mesa's driver is chosen once per process: fix it before the first context.
 const bool kDriverSet = [] {
-    setenv("GALLIUM_DRIVER", FFSHIM_LISTS_DRIVER, 1);
+    setenv("GALLIUM_DRIVER", FFSHIM_PROGRAMS_DRIVER, 1);
     return true;
 }();
 
@@ -200,9 +202,9 @@ TEST_CASE("GL_COMPILE_AND_EXECUTE lists draw their primitives when and as Mesa d
         {"[AqBqCq)2", "a GL_COMPILE list called draws each with its own material"},
         {"AqBqCq", "immediate mode draws each with its own material"},
     }));
-    CAPTURE(script, what, FFSHIM_LISTS_DRIVER);
-    const std::vector<std::uint8_t> mesa = render(false, FFSHIM_LISTS_DRIVER, script);
-    const std::vector<std::uint8_t> shim = render(true, FFSHIM_LISTS_DRIVER, script);
+    CAPTURE(script, what, FFSHIM_PROGRAMS_DRIVER);
+    const std::vector<std::uint8_t> mesa = render(false, FFSHIM_PROGRAMS_DRIVER, script);
+    const std::vector<std::uint8_t> shim = render(true, FFSHIM_PROGRAMS_DRIVER, script);
     CAPTURE(slot_materials(mesa), slot_materials(shim));
     CHECK(differing(mesa, shim) == 0);
 }
@@ -211,10 +213,10 @@ TEST_CASE("A GL_COMPILE_AND_EXECUTE list draws a primitive with the material of 
           "[shim][lists]") {
     // The old rule (each command executed as it is compiled, as GL says) gives "ABC....."; shim:spec keeps it.
     const std::string script = "(AqBqCq)";
-    const std::string mesa = slot_materials(render(false, FFSHIM_LISTS_DRIVER, script));
-    CAPTURE(FFSHIM_LISTS_DRIVER);
+    const std::string mesa = slot_materials(render(false, FFSHIM_PROGRAMS_DRIVER, script));
+    CAPTURE(FFSHIM_PROGRAMS_DRIVER);
     REQUIRE(mesa == "BCC.....");
-    CHECK(slot_materials(render(true, FFSHIM_LISTS_DRIVER, script)) == mesa);
+    CHECK(slot_materials(render(true, FFSHIM_PROGRAMS_DRIVER, script)) == mesa);
     CHECK(slot_materials(render(true, "spec", script)) == "ABC.....");
 }
 
@@ -222,7 +224,7 @@ TEST_CASE("The checkerboard floor of docs/programs.md's D1 compiled and executed
     // D1's program, smaller: a 4 x 4 checkerboard of GL_POLYGON squares, a glMaterial before each, under a scaled
     // and rotated modelview with GL_NORMALIZE, a positional light and a perspective projection.
     const auto draw = [](bool shim, bool compile_and_execute) {
-        OsmesaTarget t(shim, GL_UNSIGNED_BYTE, 64, 64, FFSHIM_LISTS_DRIVER);
+        OsmesaTarget t(shim, GL_UNSIGNED_BYTE, 64, 64, FFSHIM_PROGRAMS_DRIVER);
         const Gl& gl = t.gl;
         static const GLfloat pos[4] = {2, 4, 2, 1}, amb[4] = {.2f, .2f, .2f, 1}, dif[4] = {.8f, .8f, .8f, 1};
         static const GLfloat col[2][4] = {{0, 0, 0.8f, 1}, {0.8f, 0.8f, 0, 1}};
@@ -256,8 +258,107 @@ TEST_CASE("The checkerboard floor of docs/programs.md's D1 compiled and executed
         return t.rgba8;
     };
     const std::vector<std::uint8_t> mesa = draw(false, true);
-    CAPTURE(FFSHIM_LISTS_DRIVER);
+    CAPTURE(FFSHIM_PROGRAMS_DRIVER);
     // The case shows the rule: Mesa's list draws otherwise than its immediate mode (the squares change colour).
     REQUIRE(differing(mesa, draw(false, false)) > 500);
     CHECK(differing(mesa, draw(true, true)) == 0);
+}
+
+namespace {
+
+// A lit torus of quad strips (ring radius 0.85, tube radius 0.275), each vertex with its unit normal.
+void torus(const Gl& gl) {
+    const int rings = 15, sides = 10;
+    const float ring = 0.85f, tube = 0.275f, two_pi = 6.28318530718f;
+    for (int i = 0; i < rings; ++i) {
+        gl.Begin(GL_QUAD_STRIP);
+        for (int j = 0; j <= sides; ++j)
+            for (int k = 1; k >= 0; --k) {
+                const float theta = two_pi * float(i + k) / rings, phi = two_pi * float(j) / sides;
+                const float ct = std::cos(theta), st = std::sin(theta), cp = std::cos(phi), sp = std::sin(phi);
+                gl.Normal3f(ct * cp, st * cp, sp);
+                gl.Vertex3f(ct * (ring + tube * cp), st * (ring + tube * cp), tube * sp);
+            }
+        gl.End();
+    }
+}
+
+// D3 of docs/programs.md, as our own program: lightlab's torus under a uniform glScalef and rotations, two coloured
+// directional lights with a white specular, GL_NORMALIZE, after a modelview Mesa analyses from scratch (a
+// glMultMatrixf, as gluLookAt's). `analyse` runs between that modelview and the torus's own transforms: where Mesa
+// analyses the matrix there (glPushMatrix, or a call that validates the state), the scaled rotation inherits
+// flags that make it angle-preserving, and Mesa inverts it by its transpose; else the draw analyses it from scratch
+// as a general 3D matrix.
+std::vector<std::uint8_t> scaled_torus(bool shim, const std::function<void(const Gl&, const MoreGl&)>& analyse) {
+    OsmesaTarget t(shim, GL_UNSIGNED_BYTE, 256, 256, FFSHIM_PROGRAMS_DRIVER);
+    const Gl& gl = t.gl;
+    const MoreGl more(shim);
+    static const GLfloat l0[4] = {-1, 0, 1, 0}, l1[4] = {1, 0, 1, 0}, red[4] = {1, 0, 0, 1}, green[4] = {0, 1, 0, 1};
+    static const GLfloat white[4] = {1, 1, 1, 1}, amb[4] = {.33f, .22f, .03f, 1}, dif[4] = {.78f, .57f, .11f, 1};
+    static const GLfloat spe[4] = {.99f, .91f, .81f, 1};
+    static const GLfloat look[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, -5, 1};
+    gl.Lightfv(GL_LIGHT0, GL_POSITION, l0);
+    gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, red);
+    gl.Lightfv(GL_LIGHT0, GL_SPECULAR, white);
+    gl.Lightfv(GL_LIGHT1, GL_POSITION, l1);
+    gl.Lightfv(GL_LIGHT1, GL_DIFFUSE, green);
+    gl.Lightfv(GL_LIGHT1, GL_SPECULAR, white);
+    gl.Enable(GL_LIGHT0);
+    gl.Enable(GL_LIGHT1);
+    gl.Enable(GL_LIGHTING);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.Enable(GL_NORMALIZE);
+    gl.MatrixMode(GL_PROJECTION);
+    gl.Frustum(-0.5, 0.5, -0.5, 0.5, 1, 10);
+    gl.MatrixMode(GL_MODELVIEW);
+    gl.MultMatrixf(look);
+    gl.Translatef(0, 0, -1);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.Materialfv(GL_FRONT, GL_AMBIENT, amb);
+    gl.Materialfv(GL_FRONT, GL_DIFFUSE, dif);
+    gl.Materialfv(GL_FRONT, GL_SPECULAR, spe);
+    gl.Materialf(GL_FRONT, GL_SHININESS, 27.8f);
+    analyse(gl, more);
+    gl.Scalef(1.3f, 1.3f, 1.3f);
+    gl.Rotatef(20, 1, 0, 0);
+    gl.Translatef(-0.65f, 0.7f, 0);
+    gl.Rotatef(90, 1, 0, 0);
+    torus(gl);
+    REQUIRE(gl.GetError() == GL_NO_ERROR);
+    gl.Finish();
+    return t.rgba8;
+}
+
+} // namespace
+
+TEST_CASE("A lit torus under glScalef after a glPushMatrix renders as on Mesa", "[shim][matrix]") {
+    using Analyse = std::function<void(const Gl&, const MoreGl&)>;
+    static GLubyte pixels[64];
+    static GLfloat none[6];
+    const auto [what, analyse] = GENERATE(table<const char*, Analyse>({
+        {"glPushMatrix (lightlab's display function)", [](const Gl& gl, const MoreGl&) { gl.PushMatrix(); }},
+        {"glPushMatrix then glPopMatrix", [](const Gl& gl, const MoreGl&) { gl.PushMatrix(), gl.PopMatrix(); }},
+        {"an empty glBegin/glEnd", [](const Gl& gl, const MoreGl&) { gl.Begin(GL_TRIANGLES), gl.End(); }},
+        {"glDrawArrays of no vertex",
+         [](const Gl&, const MoreGl& more) {
+             more.EnableClientState(GL_VERTEX_ARRAY);
+             more.VertexPointer(2, GL_FLOAT, 0, none);
+             more.DrawArrays(GL_TRIANGLES, 0, 0);
+             more.DisableClientState(GL_VERTEX_ARRAY);
+         }},
+        {"glReadPixels", [](const Gl& gl, const MoreGl&) { gl.ReadPixels(0, 0, 2, 2, GL_RGBA, GL_UNSIGNED_BYTE, pixels); }},
+        {"glBitmap", [](const Gl& gl, const MoreGl&) { gl.Bitmap(2, 2, 0, 0, 0, 0, pixels); }},
+    }));
+    CAPTURE(what, FFSHIM_PROGRAMS_DRIVER);
+    const std::vector<std::uint8_t> mesa = scaled_torus(false, analyse);
+    // The case shows the rule: without the analysis Mesa draws other bits (a 1 LSB difference in a few pixels).
+    REQUIRE(differing(mesa, scaled_torus(false, [](const Gl&, const MoreGl&) {})) > 0);
+    CHECK(differing(mesa, scaled_torus(true, analyse)) == 0);
+}
+
+TEST_CASE("A lit torus under glScalef with no analysis before it renders as on Mesa", "[shim][matrix]") {
+    // The draw analyses the scaled rotation from scratch (a general 3D matrix), on Mesa and on the shim alike.
+    const auto nothing = [](const Gl&, const MoreGl&) {};
+    CAPTURE(FFSHIM_PROGRAMS_DRIVER);
+    CHECK(differing(scaled_torus(false, nothing), scaled_torus(true, nothing)) == 0);
 }
