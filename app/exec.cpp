@@ -59,6 +59,14 @@ CaseResult frame_case(const std::string& id, const std::string& source, const Ca
                     std::to_string(runs[s].frames.size()) + " frames, " + sides[other].label + " " +
                     std::to_string(runs[other].frames.size()) +
                     (runs[s].problem.empty() ? "" : "; the program " + runs[s].problem);
+        // A program that took another path on one side (it checked for something there) saves other frames: a
+        // known deviation may expect that. A crash or a timeout stays what it is.
+        if (expect.deviation && r.status == CaseStatus::error && runs[s].problem.empty()) {
+            r.expect_applies = true;
+            r.deviation = expect.deviation;
+            r.status = CaseStatus::xfail;
+            r.message = known_deviation_text(*expect.deviation) + "; " + r.message;
+        }
         return r;
     }
     if (ref->image.width != test->image.width || ref->image.height != test->image.height) {
@@ -275,10 +283,8 @@ int exec_command(const ExecCommandOptions& options) {
         r.expect_applies = expect.applies();
         r.deviation = expect.deviation;
         if (expect.deviation && r.status == CaseStatus::fail) {
-            const KnownDeviation& d = *expect.deviation;
             r.status = CaseStatus::xfail;
-            r.message = "known deviation (" + d.key + ", " + d.between[0].text + " vs " + d.between[1].text +
-                        "): " + d.why + "; " + r.message;
+            r.message = known_deviation_text(*expect.deviation) + "; " + r.message;
         }
         std::printf("%s\n", describe_case(r).c_str());
     }

@@ -89,6 +89,10 @@ AppliedExpectation apply_expectation(const Expectation& expect, const BackendSpe
     return applied;
 }
 
+std::string known_deviation_text(const KnownDeviation& d) {
+    return "known deviation (" + d.key + ", " + d.between[0].text + " vs " + d.between[1].text + "): " + d.why;
+}
+
 CaseVerdict judge_case(bool within, const Image& ref, const Image& test, const AppliedExpectation& expect,
                        const std::string& ref_name, const std::string& test_name) {
     for (int s = 0; s < 2; ++s) {
@@ -105,7 +109,7 @@ CaseVerdict judge_case(bool within, const Image& ref, const Image& test, const A
     if (!expect.deviation) return {within ? CaseStatus::pass : CaseStatus::fail, ""};
     const KnownDeviation& d = *expect.deviation;
     const std::string pair = d.between[0].text + " vs " + d.between[1].text;
-    if (!within) return {CaseStatus::xfail, "known deviation (" + d.key + ", " + pair + "): " + d.why};
+    if (!within) return {CaseStatus::xfail, known_deviation_text(d)};
     return {CaseStatus::xpass, "the known deviation is gone: within tolerance, where " + d.key + " (" + pair +
                                    ") expects a difference (\"" + d.why + "\"); update the scene's expect"};
 }

@@ -45,6 +45,8 @@ AppliedExpectation apply_expectation(const Expectation& expect, const BackendSpe
 // The verdict on a compared case. A NaN or Inf in the float buffer of a side that must be finite fails the
 // case, whatever else holds ("expect.finite: shim:spec wrote NaN at pixel (3,5) channel G ..."). Otherwise
 // `within` (the tolerance) decides: pass/fail, or, where a known deviation applies, xfail/xpass.
+// An xfail's message: "known deviation (expect.differ[0], mesa:* vs shim:spec): why".
+std::string known_deviation_text(const KnownDeviation& d);
 struct CaseVerdict {
     CaseStatus status = CaseStatus::pass;
     std::string message; // "" on pass
