@@ -1,8 +1,8 @@
 // Where issue 18's public programs found the shim departing from Mesa 22.3 (docs/programs.md, "Deviations found"),
 // on the shim against Mesa in the same process, bit for bit: the same GL calls on the system libOSMesa (llvmpipe, or
 // softpipe in test_shim_programs_softpipe) and on the shim, RGBA8 pixels compared. D1: glMaterial between the
-// primitives of a GL_COMPILE_AND_EXECUTE list; D3: the matrix flags a glPushMatrix leaves (a lit torus under
-// glScalef).
+// primitives of a GL_COMPILE_AND_EXECUTE list; D2: how llvmpipe splits the quads of an indexed draw (a called
+// list's); D3: the matrix flags a glPushMatrix leaves (a lit torus under glScalef).
 #include "ffshim/api.h"
 #include "shim_mesa_target.h"
 
@@ -37,6 +37,7 @@ using Gl = ffc::GlTable;
 struct MoreGl {
     void (*Rectf)(GLfloat, GLfloat, GLfloat, GLfloat);
     void (*DrawArrays)(GLenum, GLint, GLsizei);
+    void (*DrawElements)(GLenum, GLsizei, GLenum, const GLvoid*);
     void (*VertexPointer)(GLint, GLenum, GLsizei, const GLvoid*);
     void (*EnableClientState)(GLenum);
     void (*DisableClientState)(GLenum);
@@ -47,6 +48,7 @@ struct MoreGl {
     explicit MoreGl(bool shim)
         : Rectf(gl_entry_point<decltype(Rectf)>(shim, "glRectf")),
           DrawArrays(gl_entry_point<decltype(DrawArrays)>(shim, "glDrawArrays")),
+          DrawElements(gl_entry_point<decltype(DrawElements)>(shim, "glDrawElements")),
           VertexPointer(gl_entry_point<decltype(VertexPointer)>(shim, "glVertexPointer")),
           EnableClientState(gl_entry_point<decltype(EnableClientState)>(shim, "glEnableClientState")),
           DisableClientState(gl_entry_point<decltype(DisableClientState)>(shim, "glDisableClientState")),
@@ -56,6 +58,7 @@ struct MoreGl {
           Normal3f(gl_entry_point<decltype(Normal3f)>(shim, "glNormal3f")) {
         REQUIRE(Rectf);
         REQUIRE(DrawArrays);
+        REQUIRE(DrawElements);
         REQUIRE(VertexPointer);
         REQUIRE(EnableClientState);
         REQUIRE(DisableClientState);
@@ -361,4 +364,114 @@ TEST_CASE("A lit torus under glScalef with no analysis before it renders as on M
     const auto nothing = [](const Gl&, const MoreGl&) {};
     CAPTURE(FFSHIM_PROGRAMS_DRIVER);
     CHECK(differing(scaled_torus(false, nothing), scaled_torus(true, nothing)) == 0);
+}
+
+namespace {
+
+// D2 of docs/programs.md: a lit, tilted 6 x 6 grid of quads facing the viewer, nothing clipped, drawn by `draw` (its
+// 144 corners given), under a positional light with a specular term.
+using QuadDraw = std::function<void(const Gl&, const MoreGl&, const std::vector<GLfloat>&)>;
+std::vector<std::uint8_t> quad_grid(bool shim, const QuadDraw& draw) {
+    OsmesaTarget t(shim, GL_UNSIGNED_BYTE, 128, 128, FFSHIM_PROGRAMS_DRIVER);
+    const Gl& gl = t.gl;
+    const MoreGl more(shim);
+    static const GLfloat pos[4] = {2, 4, 2, 1}, amb[4] = {.2f, .2f, .2f, 1}, dif[4] = {.8f, .8f, .8f, 1};
+    static const GLfloat mat[4] = {.8f, .6f, .3f, 1}, spe[4] = {.4f, .4f, .4f, 1};
+    gl.MatrixMode(GL_PROJECTION);
+    gl.Frustum(-1, 1, -1, 1, 1, 3);
+    gl.MatrixMode(GL_MODELVIEW);
+    gl.Translatef(0, 0, -2.2f);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.Enable(GL_LIGHTING);
+    gl.Enable(GL_LIGHT0);
+    gl.Enable(GL_NORMALIZE);
+    gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
+    gl.Lightfv(GL_LIGHT0, GL_AMBIENT, amb);
+    gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+    gl.Lightfv(GL_LIGHT0, GL_SPECULAR, spe);
+    gl.Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE, mat);
+    gl.Materialfv(GL_FRONT_AND_BACK, GL_SPECULAR, spe);
+    gl.Materialf(GL_FRONT_AND_BACK, GL_SHININESS, 10);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.Rotatef(25, 1, 1, 0);
+    gl.Scalef(0.7f, 0.7f, 0.7f);
+    std::vector<GLfloat> corners; // x, y, z of each quad's corners (x0,y1) (x0,y0) (x1,y0) (x1,y1), as scube's
+    for (int j = 0; j < 6; ++j)
+        for (int i = 0; i < 6; ++i) {
+            const float x0 = -1 + i / 3.f, x1 = -1 + (i + 1) / 3.f, y0 = -1 + j / 3.f, y1 = -1 + (j + 1) / 3.f;
+            corners.insert(corners.end(), {x0, y1, 0, x0, y0, 0, x1, y0, 0, x1, y1, 0});
+        }
+    draw(gl, more, corners);
+    REQUIRE(gl.GetError() == GL_NO_ERROR);
+    gl.Finish();
+    return t.rgba8;
+}
+
+void begin_quads(const Gl& gl, const std::vector<GLfloat>& v) {
+    gl.Begin(GL_QUADS);
+    for (std::size_t i = 0; i < v.size(); i += 3) gl.Vertex3f(v[i], v[i + 1], v[i + 2]);
+    gl.End();
+}
+
+void element_quads(const MoreGl& more, const std::vector<GLfloat>& v) {
+    static std::vector<GLuint> elements;
+    elements.resize(v.size() / 3);
+    for (std::size_t i = 0; i < elements.size(); ++i) elements[i] = static_cast<GLuint>(i);
+    more.EnableClientState(GL_VERTEX_ARRAY);
+    more.VertexPointer(3, GL_FLOAT, 0, v.data());
+    more.DrawElements(GL_QUADS, static_cast<GLsizei>(elements.size()), GL_UNSIGNED_INT, elements.data());
+    more.DisableClientState(GL_VERTEX_ARRAY);
+}
+
+} // namespace
+
+TEST_CASE("Lit quads drawn indexed split as Mesa's llvmpipe splits them", "[shim][lists]") {
+    const auto [what, draw] = GENERATE(table<const char*, QuadDraw>({
+        {"glBegin(GL_QUADS) compiled and called (scube's checkerboard)",
+         [](const Gl& gl, const MoreGl&, const std::vector<GLfloat>& v) {
+             gl.NewList(1, GL_COMPILE), begin_quads(gl, v), gl.EndList(), gl.CallList(1);
+         }},
+        {"glRect compiled and called",
+         [](const Gl& gl, const MoreGl& more, const std::vector<GLfloat>& v) {
+             gl.NewList(1, GL_COMPILE);
+             for (std::size_t i = 0; i < v.size(); i += 12) more.Rectf(v[i], v[i + 4], v[i + 6], v[i + 1]); // (x0,y0,x1,y1)
+             gl.EndList();
+             gl.CallList(1);
+         }},
+        {"glDrawArrays(GL_QUADS) compiled and called",
+         [](const Gl& gl, const MoreGl& more, const std::vector<GLfloat>& v) {
+             gl.NewList(1, GL_COMPILE);
+             more.EnableClientState(GL_VERTEX_ARRAY);
+             more.VertexPointer(3, GL_FLOAT, 0, v.data());
+             more.DrawArrays(GL_QUADS, 0, static_cast<GLsizei>(v.size() / 3));
+             more.DisableClientState(GL_VERTEX_ARRAY);
+             gl.EndList();
+             gl.CallList(1);
+         }},
+        {"glDrawElements(GL_QUADS)",
+         [](const Gl&, const MoreGl& more, const std::vector<GLfloat>& v) { element_quads(more, v); }},
+        {"glBegin(GL_QUADS) in immediate mode",
+         [](const Gl& gl, const MoreGl&, const std::vector<GLfloat>& v) { begin_quads(gl, v); }},
+        {"glBegin(GL_QUADS) compiled and executed",
+         [](const Gl& gl, const MoreGl&, const std::vector<GLfloat>& v) {
+             gl.NewList(1, GL_COMPILE_AND_EXECUTE), begin_quads(gl, v), gl.EndList();
+         }},
+    }));
+    CAPTURE(what, FFSHIM_PROGRAMS_DRIVER);
+    const std::vector<std::uint8_t> mesa = quad_grid(false, draw);
+    CHECK(differing(mesa, quad_grid(true, draw)) == 0);
+}
+
+TEST_CASE("Mesa's llvmpipe splits the quads of a called list otherwise than immediate-mode quads", "[shim][lists]") {
+    // The case above shows the rule only where the two splits differ: llvmpipe's lp_setup_draw_arrays takes a
+    // smooth quad as (0,1,2),(0,2,3), lp_setup_draw_elements as (0,1,3),(1,2,3); softpipe splits both alike.
+    const QuadDraw immediate = [](const Gl& gl, const MoreGl&, const std::vector<GLfloat>& v) { begin_quads(gl, v); };
+    const QuadDraw elements = [](const Gl&, const MoreGl& more, const std::vector<GLfloat>& v) {
+        element_quads(more, v);
+    };
+    const std::size_t split_apart = differing(quad_grid(false, immediate), quad_grid(false, elements));
+    CAPTURE(FFSHIM_PROGRAMS_DRIVER);
+    if (std::strcmp(FFSHIM_PROGRAMS_DRIVER, "llvmpipe") == 0) CHECK(split_apart > 20); // 49 px measured
+    else CHECK(split_apart == 0);
+    CHECK(differing(quad_grid(true, immediate), quad_grid(true, elements)) == split_apart);
 }

@@ -281,6 +281,8 @@ struct osmesa_context {
     // glMaterial stated through glEnable(GL_COLOR_MATERIAL) only before the frame's first draw (measured: the same
     // calls after a draw track the colour; docs/mesa-facts.md "Call order").
     bool drawn_since_clear = false;
+    // The draw under way is glDrawElements: the driver gets it indexed (RasterState::indexed).
+    bool indexed_draw = false;
     // Evaluators: the control points of every GL_MAP1_* and GL_MAP2_* target (not attribute state; gl_eval.cpp).
     std::array<ffshim::EvalMap, ffshim::kEvalTargets> map1 = ffshim::initial_eval_maps(1);
     std::array<ffshim::EvalMap, ffshim::kEvalTargets> map2 = ffshim::initial_eval_maps(2);

@@ -202,7 +202,8 @@ ClientArray* client_array(osmesa_context* c, GLenum array) {
 // The drawing of a gathered primitive, recorded in display lists (arrays are dereferenced at
 // compile time, as GL requires).
 // color_input: the colour array is enabled (else the draw reads the current colour, RasterState::uniform_color).
-void draw_or_record(osmesa_context* c, GLenum mode, std::vector<VertexIn> verts, bool color_input) {
+// indexed: glDrawElements (RasterState::indexed); a list draws what it recorded indexed in any case.
+void draw_or_record(osmesa_context* c, GLenum mode, std::vector<VertexIn> verts, bool color_input, bool indexed) {
     auto cmd = [mode, verts, color_input]() {
         osmesa_context* cc = current();
         if (!cc) return;
@@ -218,7 +219,9 @@ void draw_or_record(osmesa_context* c, GLenum mode, std::vector<VertexIn> verts,
     if (record(c, cmd, ListCall::primitive)) return;
     vbo_reset(c);
     c->vbo.color = color_input;
+    c->indexed_draw = indexed;
     draw_vertices(c, mode, verts);
+    c->indexed_draw = false;
     vbo_reset(c); // an array draw leaves the immediate-mode format empty
 }
 
@@ -264,6 +267,9 @@ void fog_vertices(osmesa_context* c, const VertexIn* in, VertexOut* out, std::si
 RasterState raster_state(osmesa_context* c) {
     RasterState rs = c->st.raster;
     rs.flat = c->st.shade_model == GL_FLAT;
+    // A called list's primitives are drawn from its vertex store with an index buffer (vbo_save_loopback.c aside:
+    // vbo_save_draw.c draws them indexed); a GL_COMPILE_AND_EXECUTE list's deferred ones run as immediate mode.
+    rs.indexed = c->indexed_draw || c->lists.call_depth > 0;
     rs.two_side = c->st.lighting.enabled && c->st.lighting.model.two_side;
     rs.color_sum = c->st.lighting.enabled && c->st.lighting.model.separate_specular;
     // ff_fragment_shader.cpp filter_fp_input_mask: unlit, a colour that is no per-vertex input is the current colour
@@ -665,7 +671,7 @@ void DrawArrays(GLenum mode, GLint first, GLsizei count) {
     std::vector<VertexIn> verts;
     verts.reserve(static_cast<std::size_t>(count));
     for (GLsizei i = 0; i < count; ++i) verts.push_back(array_vertex(c, static_cast<std::size_t>(first + i)));
-    draw_or_record(c, mode, std::move(verts), c->color_array.enabled && c->color_array.pointer);
+    draw_or_record(c, mode, std::move(verts), c->color_array.enabled && c->color_array.pointer, false);
 }
 
 void DrawElements(GLenum mode, GLsizei count, GLenum type, const GLvoid* indices) {
@@ -687,7 +693,7 @@ void DrawElements(GLenum mode, GLsizei count, GLenum type, const GLvoid* indices
         else idx = static_cast<const GLuint*>(indices)[i];
         verts.push_back(array_vertex(c, idx));
     }
-    draw_or_record(c, mode, std::move(verts), c->color_array.enabled && c->color_array.pointer);
+    draw_or_record(c, mode, std::move(verts), c->color_array.enabled && c->color_array.pointer, true);
 }
 
 void Clear(GLbitfield mask) {

@@ -671,11 +671,12 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
         break;
     case GL_QUADS: {
         // lp_setup_draw_arrays splits a smooth quad (0,1,2),(0,2,3) (its rectangle path); flat
-        // quads, every quad of a draw that reaches draw's clipper (draw_decompose_tmp.h) and
-        // every softpipe quad (sp_prim_vbuf.c) are split (0,1,3),(1,2,3).
+        // quads, every quad of a draw that reaches draw's clipper (draw_decompose_tmp.h), every quad of an
+        // indexed draw (lp_setup_draw_elements: display lists, glDrawElements) and every softpipe quad
+        // (sp_prim_vbuf.c) are split (0,1,3),(1,2,3).
         bool any_clipped = false;
         for (const ClipVertex& cv : v) any_clipped = any_clipped || cv.clipmask != 0;
-        const bool split_012 = !softpipe && !state.flat && !any_clipped;
+        const bool split_012 = !softpipe && !state.flat && !state.indexed && !any_clipped;
         for (std::size_t i = 3; i < n; i += 4) {
             if (split_012) {
                 tri(i - 3, i - 2, i - 1);

@@ -177,6 +177,10 @@ struct RasterState {
     GLenum cull_face = GL_BACK;
     GLenum front_face = GL_CCW;
     bool flat = false;           // glShadeModel(GL_FLAT)
+    // The driver gets the draw as indexed (an index buffer: Mesa's display-list playback, glDrawElements), which
+    // llvmpipe's lp_setup_draw_elements draws without lp_setup_draw_arrays's split of quads (docs/mesa-facts.md,
+    // "Quads of an indexed draw").
+    bool indexed = false;
     // Unlit, the colour no per-vertex input: every fragment gets the colour itself, as under flat shading (Mesa's
     // fixed-function fragment program reads the current colour as a uniform; docs/mesa-facts.md, "Unlit colour").
     bool uniform_color = false;
