@@ -475,3 +475,263 @@ TEST_CASE("Mesa's llvmpipe splits the quads of a called list otherwise than imme
     else CHECK(split_apart == 0);
     CHECK(differing(quad_grid(true, immediate), quad_grid(true, elements)) == split_apart);
 }
+
+namespace {
+
+// D4 of docs/programs.md: what one extension the shim's GL_EXTENSIONS names does, on the current context: its entry
+// points (looked up by name, as a program gets them) and enums in use, everything observable appended to `out`
+// (pixels, query results, errors), to be compared with Mesa's.
+using ExtensionCheck = std::function<void(bool shim, const Gl&, std::vector<double>& out)>;
+
+template <class Fn> Fn entry(bool shim, const char* name) {
+    const Fn f = gl_entry_point<Fn>(shim, name);
+    INFO(name);
+    REQUIRE(f);
+    return f;
+}
+
+void read_back(const Gl& gl, std::vector<double>& out) {
+    std::uint8_t px[8 * 8 * 4];
+    gl.ReadPixels(0, 0, 8, 8, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    out.insert(out.end(), std::begin(px), std::end(px));
+    out.push_back(gl.GetError());
+}
+
+void get_floats(bool shim, GLenum pname, int n, std::vector<double>& out) {
+    GLfloat v[16] = {};
+    entry<void (*)(GLenum, GLfloat*)>(shim, "glGetFloatv")(pname, v);
+    out.insert(out.end(), v, v + n);
+}
+
+// A blended square over a cleared grey: the blending state set by `set`.
+void blended_square(const Gl& gl, std::vector<double>& out, const std::function<void()>& set) {
+    gl.ClearColor(0.25f, 0.5f, 0.75f, 0.5f);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    gl.Enable(GL_BLEND);
+    set();
+    gl.Begin(GL_TRIANGLES);
+    gl.Color4f(0.9f, 0.3f, 0.6f, 0.7f), gl.Vertex3f(-1, -1, 0), gl.Vertex3f(3, -1, 0);
+    gl.Color4f(0.1f, 0.8f, 0.2f, 0.4f), gl.Vertex3f(-1, 3, 0);
+    gl.End();
+    read_back(gl, out);
+}
+
+// An image of each format drawn and read back: 8 x 8 pixels of n components, bytes and floats.
+void pixel_format(bool shim, const Gl& gl, GLenum format, int n, std::vector<double>& out) {
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    std::uint8_t bytes[8 * 8 * 4];
+    GLfloat floats[8 * 8 * 4];
+    for (int i = 0; i < 8 * 8 * n; ++i) bytes[i] = static_cast<std::uint8_t>(37 * i + 11), floats[i] = (i % 7) / 6.0f;
+    const auto read_pixels = entry<void (*)(GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, GLvoid*)>(shim, "glReadPixels");
+    for (const GLenum type : {GLenum(GL_UNSIGNED_BYTE), GLenum(GL_FLOAT)}) {
+        gl.Clear(GL_COLOR_BUFFER_BIT);
+        gl.RasterPos4f(-1, -1, 0, 1);
+        entry<void (*)(GLsizei, GLsizei, GLenum, GLenum, const GLvoid*)>(shim, "glDrawPixels")(
+            8, 8, format, type, type == GL_FLOAT ? static_cast<const void*>(floats) : bytes);
+        read_back(gl, out);
+        std::uint8_t b[8 * 8 * 4] = {};
+        GLfloat f[8 * 8 * 4] = {};
+        read_pixels(0, 0, 8, 8, format, type, type == GL_FLOAT ? static_cast<void*>(f) : b);
+        if (type == GL_FLOAT) out.insert(out.end(), f, f + 8 * 8 * n);
+        else out.insert(out.end(), b, b + 8 * 8 * n);
+        out.push_back(gl.GetError());
+    }
+}
+
+// A lit square under a scale (rescaled or normalised normals, specular terms), the lighting state set by `set`.
+void lit_square(const Gl& gl, std::vector<double>& out, const std::function<void()>& set) {
+    static const GLfloat pos[4] = {0.3f, 0.4f, 1, 0}, spe[4] = {1, 1, 1, 1};
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    gl.Enable(GL_LIGHTING);
+    gl.Enable(GL_LIGHT0);
+    gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
+    gl.Lightfv(GL_LIGHT0, GL_SPECULAR, spe);
+    gl.Materialfv(GL_FRONT, GL_SPECULAR, spe);
+    gl.Materialf(GL_FRONT, GL_SHININESS, 20);
+    gl.Scalef(0.5f, 0.5f, 0.5f);
+    set();
+    gl.Begin(GL_QUADS);
+    gl.Normal3f(0, 0, 1), gl.Vertex3f(-2, -2, 0), gl.Normal3f(0.3f, 0, 1), gl.Vertex3f(2, -2, 0);
+    gl.Normal3f(0, 0.3f, 1), gl.Vertex3f(2, 2, 0), gl.Normal3f(-0.3f, 0, 1), gl.Vertex3f(-2, 2, 0);
+    gl.End();
+    read_back(gl, out);
+}
+
+const std::vector<std::pair<std::string, ExtensionCheck>>& extension_checks() {
+    static const std::vector<std::pair<std::string, ExtensionCheck>> checks = {
+        {"GL_EXT_abgr", [](bool shim, const Gl& gl, std::vector<double>& out) { pixel_format(shim, gl, 0x8000, 4, out); }},
+        {"GL_EXT_bgra",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             pixel_format(shim, gl, GL_BGRA, 4, out);
+             pixel_format(shim, gl, GL_BGR, 3, out);
+         }},
+        {"GL_EXT_blend_color",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             const auto blend_color = entry<void (*)(GLfloat, GLfloat, GLfloat, GLfloat)>(shim, "glBlendColorEXT");
+             blended_square(gl, out, [&] {
+                 blend_color(0.2f, 0.4f, 0.6f, 0.8f);
+                 gl.BlendFunc(GL_CONSTANT_COLOR, GL_ONE_MINUS_CONSTANT_ALPHA);
+             });
+             get_floats(shim, GL_BLEND_COLOR, 4, out);
+         }},
+        {"GL_EXT_blend_minmax",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             const auto equation = entry<void (*)(GLenum)>(shim, "glBlendEquationEXT");
+             blended_square(gl, out, [&] { equation(GL_MAX); });
+             blended_square(gl, out, [&] { equation(GL_MIN); });
+             get_floats(shim, GL_BLEND_EQUATION, 1, out);
+         }},
+        {"GL_EXT_blend_subtract",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             const auto equation = entry<void (*)(GLenum)>(shim, "glBlendEquationEXT");
+             blended_square(gl, out, [&] { equation(GL_FUNC_REVERSE_SUBTRACT), gl.BlendFunc(GL_SRC_ALPHA, GL_ONE); });
+         }},
+        {"GL_EXT_draw_range_elements",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             static const GLfloat v[8] = {-1, -1, 1, -1, 1, 1, -1, 1};
+             static const GLubyte e[6] = {0, 1, 2, 0, 2, 3};
+             gl.Clear(GL_COLOR_BUFFER_BIT);
+             entry<void (*)(GLenum)>(shim, "glEnableClientState")(GL_VERTEX_ARRAY);
+             entry<void (*)(GLint, GLenum, GLsizei, const GLvoid*)>(shim, "glVertexPointer")(2, GL_FLOAT, 0, v);
+             entry<void (*)(GLenum, GLuint, GLuint, GLsizei, GLenum, const GLvoid*)>(shim, "glDrawRangeElementsEXT")(
+                 GL_TRIANGLES, 0, 3, 6, GL_UNSIGNED_BYTE, e);
+             read_back(gl, out);
+             get_floats(shim, GL_MAX_ELEMENTS_VERTICES, 1, out);
+             get_floats(shim, GL_MAX_ELEMENTS_INDICES, 1, out);
+         }},
+        {"GL_EXT_rescale_normal",
+         [](bool, const Gl& gl, std::vector<double>& out) {
+             lit_square(gl, out, [&] { gl.Enable(GL_RESCALE_NORMAL_EXT); });
+         }},
+        {"GL_EXT_separate_specular_color",
+         [](bool, const Gl& gl, std::vector<double>& out) {
+             lit_square(gl, out, [&] { gl.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL_EXT, GL_SEPARATE_SPECULAR_COLOR_EXT); });
+         }},
+        {"GL_ARB_transpose_matrix",
+         [](bool shim, const Gl&, std::vector<double>& out) {
+             const GLfloat m[16] = {1, 2, 0, 3, 0, 1, 0, 4, 0, 0, 2, 5, 0, 0, 0, 1};
+             const GLdouble d[16] = {0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0.5, 0, 0, 0, 1};
+             entry<void (*)(const GLfloat*)>(shim, "glLoadTransposeMatrixfARB")(m);
+             entry<void (*)(const GLdouble*)>(shim, "glMultTransposeMatrixdARB")(d);
+             get_floats(shim, GL_MODELVIEW_MATRIX, 16, out);
+             get_floats(shim, GL_TRANSPOSE_MODELVIEW_MATRIX_ARB, 16, out);
+             entry<void (*)(GLenum)>(shim, "glMatrixMode")(GL_PROJECTION);
+             entry<void (*)(const GLdouble*)>(shim, "glLoadTransposeMatrixdARB")(d);
+             entry<void (*)(const GLfloat*)>(shim, "glMultTransposeMatrixfARB")(m);
+             get_floats(shim, GL_TRANSPOSE_PROJECTION_MATRIX_ARB, 16, out);
+             get_floats(shim, GL_TRANSPOSE_TEXTURE_MATRIX_ARB, 16, out);
+         }},
+        {"GL_EXT_blend_func_separate",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             const auto func = entry<void (*)(GLenum, GLenum, GLenum, GLenum)>(shim, "glBlendFuncSeparateEXT");
+             blended_square(gl, out, [&] { func(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ZERO); });
+         }},
+        {"GL_NV_blend_square",
+         [](bool, const Gl& gl, std::vector<double>& out) {
+             blended_square(gl, out, [&] { gl.BlendFunc(GL_SRC_COLOR, GL_DST_COLOR); });
+             blended_square(gl, out, [&] { gl.BlendFunc(GL_ONE_MINUS_DST_COLOR, GL_ONE_MINUS_SRC_COLOR); });
+         }},
+        {"GL_NV_light_max_exponent",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             get_floats(shim, GL_MAX_SHININESS_NV, 1, out);
+             get_floats(shim, GL_MAX_SPOT_EXPONENT_NV, 1, out);
+             out.push_back(gl.GetError());
+         }},
+        {"GL_ARB_window_pos",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             entry<void (*)(GLfloat, GLfloat)>(shim, "glWindowPos2fARB")(3.25f, 4.5f);
+             get_floats(shim, GL_CURRENT_RASTER_POSITION, 4, out);
+             const GLdouble p[3] = {1.5, 2.75, 0.25};
+             entry<void (*)(const GLdouble*)>(shim, "glWindowPos3dvARB")(p);
+             get_floats(shim, GL_CURRENT_RASTER_POSITION, 4, out);
+             entry<void (*)(GLint, GLint, GLint)>(shim, "glWindowPos3iARB")(5, 6, 1);
+             get_floats(shim, GL_CURRENT_RASTER_POSITION, 4, out);
+             out.push_back(gl.GetError());
+         }},
+        {"GL_EXT_stencil_wrap",
+         [](bool, const Gl& gl, std::vector<double>& out) {
+             gl.ClearStencil(254);
+             gl.Clear(GL_STENCIL_BUFFER_BIT);
+             gl.Enable(GL_STENCIL_TEST);
+             gl.StencilFunc(GL_ALWAYS, 0, 0xff);
+             gl.StencilOp(GL_KEEP, GL_KEEP, GL_INCR_WRAP_EXT);
+             for (int k = 0; k < 3; ++k) { // 254 -> 255 -> 0 -> 1 where the triangle is
+                 gl.Begin(GL_TRIANGLES);
+                 gl.Vertex3f(-1, -1, 0), gl.Vertex3f(1, -1, 0), gl.Vertex3f(-1, 1, 0);
+                 gl.End();
+             }
+             gl.StencilOp(GL_KEEP, GL_KEEP, GL_DECR_WRAP_EXT);
+             gl.Begin(GL_TRIANGLES);
+             gl.Vertex3f(-1, 1, 0), gl.Vertex3f(1, -1, 0), gl.Vertex3f(1, 1, 0);
+             gl.End();
+             std::uint8_t s[8 * 8];
+             gl.ReadPixels(0, 0, 8, 8, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, s);
+             out.insert(out.end(), std::begin(s), std::end(s));
+             out.push_back(gl.GetError());
+         }},
+    };
+    return checks;
+}
+
+std::vector<std::string> words(const char* s) {
+    std::vector<std::string> w;
+    std::string cur;
+    for (; s && *s; ++s) {
+        if (*s == ' ') {
+            if (!cur.empty()) w.push_back(cur);
+            cur.clear();
+        } else {
+            cur += *s;
+        }
+    }
+    if (!cur.empty()) w.push_back(cur);
+    return w;
+}
+
+} // namespace
+
+TEST_CASE("glGetString(GL_EXTENSIONS) names extensions of Mesa's in Mesa's order and form", "[shim][extensions]") {
+    CAPTURE(FFSHIM_PROGRAMS_DRIVER);
+    OsmesaTarget mesa(false, GL_UNSIGNED_BYTE, 8, 8, FFSHIM_PROGRAMS_DRIVER);
+    const std::string mesa_string = reinterpret_cast<const char*>(mesa.gl.GetString(GL_EXTENSIONS));
+    OsmesaTarget shim(true, GL_UNSIGNED_BYTE, 8, 8, FFSHIM_PROGRAMS_DRIVER);
+    const char* shim_chars = reinterpret_cast<const char*>(shim.gl.GetString(GL_EXTENSIONS));
+    REQUIRE(shim_chars);
+    const std::string shim_string = shim_chars;
+    CAPTURE(shim_string);
+    // Mesa's form: names separated by one space, a space after the last.
+    REQUIRE(mesa_string.back() == ' ');
+    CHECK(shim_string.back() == ' ');
+    CHECK(shim_string.find("  ") == std::string::npos);
+    // Each of the shim's is Mesa's, in Mesa's order: a subsequence of Mesa's list.
+    const std::vector<std::string> ours = words(shim_chars), theirs = words(mesa_string.c_str());
+    std::size_t at = 0;
+    for (const std::string& name : ours) {
+        CAPTURE(name);
+        while (at < theirs.size() && theirs[at] != name) ++at;
+        CHECK(at < theirs.size());
+    }
+    // And each has its check below, no more and no fewer.
+    std::vector<std::string> checked;
+    for (const auto& [name, check] : extension_checks()) checked.push_back(name);
+    CHECK(ours == checked);
+}
+
+TEST_CASE("Each extension glGetString(GL_EXTENSIONS) names works on the shim as on Mesa", "[shim][extensions]") {
+    const auto& checks = extension_checks();
+    const std::size_t i = GENERATE_COPY(range(std::size_t(0), checks.size()));
+    const auto& [name, check] = checks[i];
+    CAPTURE(name, FFSHIM_PROGRAMS_DRIVER);
+    std::vector<double> results[2];
+    for (const bool shim : {false, true}) {
+        OsmesaTarget t(shim, GL_UNSIGNED_BYTE, 8, 8, FFSHIM_PROGRAMS_DRIVER);
+        check(shim, t.gl, results[shim]);
+        t.gl.Finish();
+        results[shim].push_back(t.gl.GetError());
+    }
+    REQUIRE(results[0].size() == results[1].size());
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < results[0].size(); ++k)
+        differ += std::memcmp(&results[0][k], &results[1][k], sizeof(double)) != 0;
+    CHECK(differ == 0);
+}

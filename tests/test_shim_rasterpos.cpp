@@ -430,15 +430,16 @@ TEST_CASE("Text from display lists of bitmaps and the raster position kept by gl
 
 TEST_CASE("A valid glDrawPixels format the shim does not draw sets GL_INVALID_OPERATION where Mesa draws it",
           "[shim][rasterpos]") {
-    // Mesa draws GL_BGRA images; the shim does not model them: it says so (one line on stderr, once per format and
-    // type) and sets GL_INVALID_OPERATION, as an unimplemented entry point does, instead of drawing nothing silently.
+    // Mesa draws GL_LUMINANCE_ALPHA images; the shim does not model them: it says so (one line on stderr, once per
+    // format and type) and sets GL_INVALID_OPERATION, as an unimplemented entry point does, instead of drawing nothing
+    // silently.
     const GLubyte px[16]{};
     for (int shim = 0; shim < 2; ++shim) {
         CAPTURE(shim);
         OsmesaTarget t(shim == 1, GL_UNSIGNED_BYTE, 8, 8, FFSHIM_RASTERPOS_DRIVER);
         const RasterGl r(shim == 1);
         r.WindowPos2i(0, 0);
-        r.DrawPixels(2, 2, GL_BGRA, GL_UNSIGNED_BYTE, px);
+        r.DrawPixels(2, 2, GL_LUMINANCE_ALPHA, GL_UNSIGNED_BYTE, px);
         CHECK(t.gl.GetError() == (shim ? GLenum(GL_INVALID_OPERATION) : GLenum(GL_NO_ERROR)));
     }
 }

@@ -388,6 +388,17 @@ void copy_to_user(osmesa_context* c);
 // flushes unless it restates what the list holds: list_material_executed).
 enum class ListCall { state, begin, end, primitive, material };
 
+// GL_ABGR_EXT (EXT_abgr), which GL/gl.h does not define.
+constexpr GLenum kAbgr = 0x8000;
+// The colour components of a glDrawPixels/glReadPixels format: how many, and the RGBA channel each one in memory is
+// (GL_BGRA: 2, 1, 0, 3); components 0 for a format the shim does not convert. Both drivers draw and read
+// GL_BGR, GL_BGRA and GL_ABGR_EXT as the same components reordered to RGBA, bit for bit (gl_raster_pos.cpp).
+struct PixelLayout {
+    int components = 0;
+    std::array<int, 4> channel{0, 1, 2, 3};
+};
+PixelLayout pixel_layout(GLenum format);
+
 // Whether a display list is being compiled; if so, stores cmd; returns true when the caller must
 // not also execute it now (GL_COMPILE, or a call of a primitive that GL_COMPILE_AND_EXECUTE defers).
 bool record(osmesa_context* c, ListCommand cmd, ListCall kind = ListCall::state);

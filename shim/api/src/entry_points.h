@@ -306,7 +306,32 @@
     X(void, BlendFuncSeparate, (GLenum src_rgb, GLenum dst_rgb, GLenum src_alpha, GLenum dst_alpha), (src_rgb, dst_rgb, src_alpha, dst_alpha)) \
     X(void, BlendEquation, (GLenum mode), (mode))                                                              \
     X(void, BlendEquationSeparate, (GLenum rgb, GLenum alpha), (rgb, alpha))                                   \
-    X(void, BlendColor, (GLfloat r, GLfloat g, GLfloat b, GLfloat a), (r, g, b, a))
+    X(void, BlendColor, (GLfloat r, GLfloat g, GLfloat b, GLfloat a), (r, g, b, a)) \
+    /* Issue 18: the extension names of those core entry points whose extensions GL_EXTENSIONS lists, as Mesa exports them (gl_variants.cpp). */ \
+    X(void, BlendColorEXT, (GLfloat r, GLfloat g, GLfloat b, GLfloat a), (r, g, b, a)) \
+    X(void, BlendEquationEXT, (GLenum mode), (mode)) \
+    X(void, BlendFuncSeparateEXT, (GLenum src_rgb, GLenum dst_rgb, GLenum src_alpha, GLenum dst_alpha), (src_rgb, dst_rgb, src_alpha, dst_alpha)) \
+    X(void, DrawRangeElementsEXT, (GLenum mode, GLuint start, GLuint end, GLsizei count, GLenum type, const GLvoid* indices), (mode, start, end, count, type, indices)) \
+    X(void, LoadTransposeMatrixfARB, (const GLfloat* m), (m)) \
+    X(void, LoadTransposeMatrixdARB, (const GLdouble* m), (m)) \
+    X(void, MultTransposeMatrixfARB, (const GLfloat* m), (m)) \
+    X(void, MultTransposeMatrixdARB, (const GLdouble* m), (m)) \
+    X(void, WindowPos2sARB, (GLshort x, GLshort y), (x, y)) \
+    X(void, WindowPos2svARB, (const GLshort* v), (v)) \
+    X(void, WindowPos2iARB, (GLint x, GLint y), (x, y)) \
+    X(void, WindowPos2ivARB, (const GLint* v), (v)) \
+    X(void, WindowPos2fARB, (GLfloat x, GLfloat y), (x, y)) \
+    X(void, WindowPos2fvARB, (const GLfloat* v), (v)) \
+    X(void, WindowPos2dARB, (GLdouble x, GLdouble y), (x, y)) \
+    X(void, WindowPos2dvARB, (const GLdouble* v), (v)) \
+    X(void, WindowPos3sARB, (GLshort x, GLshort y, GLshort z), (x, y, z)) \
+    X(void, WindowPos3svARB, (const GLshort* v), (v)) \
+    X(void, WindowPos3iARB, (GLint x, GLint y, GLint z), (x, y, z)) \
+    X(void, WindowPos3ivARB, (const GLint* v), (v)) \
+    X(void, WindowPos3fARB, (GLfloat x, GLfloat y, GLfloat z), (x, y, z)) \
+    X(void, WindowPos3fvARB, (const GLfloat* v), (v)) \
+    X(void, WindowPos3dARB, (GLdouble x, GLdouble y, GLdouble z), (x, y, z)) \
+    X(void, WindowPos3dvARB, (const GLdouble* v), (v))
 
 #define FFSHIM_DECLARE_GL(ret, name, params, args) ret name params;
 

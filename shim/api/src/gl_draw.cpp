@@ -727,9 +727,9 @@ void ReadPixels(GLint x, GLint y, GLsizei width, GLsizei height, GLenum format, 
     if (width < 0 || height < 0) FF_ERROR(GL_INVALID_VALUE);
     analyse_modelview(c); // _mesa_ReadPixels then validates the state (_mesa_update_state): the modelview is analysed
     int comps = 0;
+    const PixelLayout layout = pixel_layout(format);
     switch (format) {
-    case GL_RGBA: comps = 4; break;
-    case GL_RGB: comps = 3; break;
+    case GL_RGBA: case GL_RGB: case GL_BGRA: case GL_BGR: case kAbgr: comps = layout.components; break;
     case GL_STENCIL_INDEX: comps = 1; if (c->stencil_bits <= 0) FF_ERROR(GL_INVALID_OPERATION); break;
     case GL_DEPTH_COMPONENT: comps = 1; if (c->depth_bits <= 0) FF_ERROR(GL_INVALID_OPERATION); break;
     default: FF_ERROR(GL_INVALID_ENUM);
@@ -800,10 +800,14 @@ void ReadPixels(GLint x, GLint y, GLsizei width, GLsizei height, GLenum format, 
                 }
             }
             for (int k = 0; k < comps; ++k) {
-                if (type == GL_UNSIGNED_BYTE) dst[k] = u[k];
-                else if (type == GL_FLOAT) std::memcpy(dst + 4 * k, &f[k], 4);
+                // The channel the format puts k-th (GL_BGRA: blue first); depth and stencil have their one.
+                const int ch = format == GL_STENCIL_INDEX || format == GL_DEPTH_COMPONENT
+                                   ? 0
+                                   : layout.channel[static_cast<std::size_t>(k)];
+                if (type == GL_UNSIGNED_BYTE) dst[k] = u[ch];
+                else if (type == GL_FLOAT) std::memcpy(dst + 4 * k, &f[ch], 4);
                 else {
-                    const GLuint v = static_cast<GLuint>(u[k]) * 0x01010101u;
+                    const GLuint v = static_cast<GLuint>(u[ch]) * 0x01010101u;
                     std::memcpy(dst + 4 * k, &v, 4);
                 }
             }

@@ -229,6 +229,7 @@ bool is_pixel_format(GLenum f) {
     switch (f) {
     case GL_COLOR_INDEX: case GL_STENCIL_INDEX: case GL_DEPTH_COMPONENT: case GL_RED: case GL_GREEN: case GL_BLUE:
     case GL_ALPHA: case GL_RGB: case GL_RGBA: case GL_LUMINANCE: case GL_LUMINANCE_ALPHA: case GL_BGR: case GL_BGRA:
+    case kAbgr:
         return true;
     default: return false;
     }
@@ -247,15 +248,6 @@ bool is_pixel_type(GLenum t) {
     }
 }
 
-int pixel_components(GLenum format) {
-    switch (format) {
-    case GL_RGBA: return 4;
-    case GL_RGB: return 3;
-    case GL_LUMINANCE: return 1;
-    default: return 0;
-    }
-}
-
 // The bytes of one row of an unpacked image: GL_UNPACK_ALIGNMENT's padding (row length and skips are not modelled:
 // glPixelStorei refuses them).
 std::size_t unpack_row_bytes(std::size_t bytes, int alignment) {
@@ -264,6 +256,18 @@ std::size_t unpack_row_bytes(std::size_t bytes, int alignment) {
 }
 
 } // namespace
+
+PixelLayout pixel_layout(GLenum format) {
+    switch (format) {
+    case GL_RGBA: return {4, {0, 1, 2, 3}};
+    case GL_RGB: return {3, {0, 1, 2, 3}};
+    case GL_LUMINANCE: return {1, {0, 1, 2, 3}};
+    case GL_BGRA: return {4, {2, 1, 0, 3}};
+    case GL_BGR: return {3, {2, 1, 0, 3}};
+    case kAbgr: return {4, {3, 2, 1, 0}};
+    default: return {};
+    }
+}
 
 } // namespace ffshim::api
 
@@ -371,12 +375,15 @@ void Bitmap(GLsizei width, GLsizei height, GLfloat xorig, GLfloat yorig, GLfloat
     rp.position[1] = rp.position[1] + ymove;
 }
 
-// _mesa_DrawPixels and st_DrawPixels for GL_RGB, GL_RGBA and GL_LUMINANCE of GL_UNSIGNED_BYTE or GL_FLOAT: the image
+// _mesa_DrawPixels and st_DrawPixels for GL_RGB, GL_RGBA, GL_LUMINANCE, GL_BGR, GL_BGRA and GL_ABGR_EXT of
+// GL_UNSIGNED_BYTE or GL_FLOAT (the last three as their components reordered to RGBA, bit for bit on both drivers:
+// docs/mesa-facts.md, "Raster position, bitmaps and pixel rectangles"): the image
 // as a texture drawn at the rounded raster position (util_iround: half away from zero), one texel per pixel (pixel
 // zoom 1), at the raster position's depth. Other valid formats and types: reported, GL_INVALID_OPERATION.
 void DrawPixels(GLsizei width, GLsizei height, GLenum format, GLenum type, const GLvoid* pixels) {
     FF_CTX();
-    const int comps = pixel_components(format);
+    const PixelLayout layout = pixel_layout(format);
+    const int comps = layout.components;
     const std::size_t texel = type == GL_FLOAT ? 4 : 1;
     const auto row_bytes = [&](int alignment) {
         return unpack_row_bytes(static_cast<std::size_t>(width) * static_cast<std::size_t>(comps) * texel, alignment);
@@ -421,8 +428,9 @@ void DrawPixels(GLsizei width, GLsizei height, GLenum format, GLenum type, const
             float v[4] = {0, 0, 0, 1};
             for (int k = 0; k < comps; ++k) {
                 const std::size_t at = (i * static_cast<std::size_t>(comps) + static_cast<std::size_t>(k)) * texel;
-                if (type == GL_FLOAT) std::memcpy(&v[k], row + at, 4);
-                else v[k] = static_cast<float>(row[at]) * (1.0f / 255.0f); // ubyte_to_float
+                float& channel = v[layout.channel[static_cast<std::size_t>(k)]];
+                if (type == GL_FLOAT) std::memcpy(&channel, row + at, 4);
+                else channel = static_cast<float>(row[at]) * (1.0f / 255.0f); // ubyte_to_float
             }
             if (comps == 1) v[1] = v[2] = v[0];
             colors[j * w + i] = {v[0], v[1], v[2], v[3]};

@@ -231,6 +231,12 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
     case GL_MODELVIEW_MATRIX: mat(c->stacks[0].back()); return true;
     case GL_PROJECTION_MATRIX: mat(c->stacks[1].back()); return true;
     case GL_TEXTURE_MATRIX: mat(c->stacks[2].back()); return true;
+    // ARB_transpose_matrix (GL 1.3); Mesa 22.3 has no GL_TRANSPOSE_COLOR_MATRIX (GL_INVALID_ENUM).
+    case GL_TRANSPOSE_MODELVIEW_MATRIX: mat(glm::transpose(c->stacks[0].back())); return true;
+    case GL_TRANSPOSE_PROJECTION_MATRIX: mat(glm::transpose(c->stacks[1].back())); return true;
+    case GL_TRANSPOSE_TEXTURE_MATRIX: mat(glm::transpose(c->stacks[2].back())); return true;
+    // NV_light_max_exponent: Mesa's limits of glMaterial's shininess and glLight's spot exponent (floats).
+    case GL_MAX_SHININESS_NV: case GL_MAX_SPOT_EXPONENT_NV: kind = Kind::floating; v = {128.0}; return true;
     case GL_MODELVIEW_STACK_DEPTH: v = {double(c->stacks[0].size())}; return true;
     case GL_PROJECTION_STACK_DEPTH: v = {double(c->stacks[1].size())}; return true;
     case GL_TEXTURE_STACK_DEPTH: v = {double(c->stacks[2].size())}; return true;
@@ -241,6 +247,7 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
     case GL_ATTRIB_STACK_DEPTH: v = {double(c->attrib_stack.size())}; return true;
     case GL_MAX_LIST_NESTING: v = {double(kMaxListNesting)}; return true;
     case GL_MAX_LIGHTS: v = {8.0}; return true;
+    case GL_MAX_ELEMENTS_VERTICES: case GL_MAX_ELEMENTS_INDICES: v = {3000.0}; return true; // both drivers' (measured)
     case GL_MAX_VIEWPORT_DIMS: v = {double(kMaxViewport), double(kMaxViewport)}; return true;
     case GL_MATRIX_MODE: v = {double(s.matrix_mode)}; return true;
     case GL_VIEWPORT:
@@ -599,6 +606,20 @@ GLenum GetError() {
     return e;
 }
 
+// GL_EXTENSIONS: the extensions of Mesa 22.3's list (llvmpipe's and softpipe's alike) whose entry points and enums
+// the shim implements as Mesa does, in Mesa's order and form (space-separated, a space after the last). Each is
+// checked by test_shim_programs ("glGetString(GL_EXTENSIONS) names ..."): GL_EXT_abgr and GL_EXT_bgra (the formats in
+// glDrawPixels and glReadPixels), GL_EXT_blend_color, GL_EXT_blend_minmax, GL_EXT_blend_subtract,
+// GL_EXT_blend_func_separate and GL_NV_blend_square (gl_blend.cpp), GL_EXT_draw_range_elements,
+// GL_EXT_rescale_normal, GL_EXT_separate_specular_color, GL_ARB_transpose_matrix, GL_NV_light_max_exponent,
+// GL_ARB_window_pos (gl_raster_pos.cpp) and GL_EXT_stencil_wrap; the EXT and ARB names of their entry points are
+// gl_variants.cpp's. Texturing, fog coordinates, secondary colours, point parameters, buffer objects and shaders are
+// not modelled, so none of their extensions is listed.
+constexpr const char* kExtensions =
+    "GL_EXT_abgr GL_EXT_bgra GL_EXT_blend_color GL_EXT_blend_minmax GL_EXT_blend_subtract GL_EXT_draw_range_elements "
+    "GL_EXT_rescale_normal GL_EXT_separate_specular_color GL_ARB_transpose_matrix GL_EXT_blend_func_separate "
+    "GL_NV_blend_square GL_NV_light_max_exponent GL_ARB_window_pos GL_EXT_stencil_wrap ";
+
 const GLubyte* GetString(GLenum name) {
     FF_CTX(nullptr);
     FF_OUTSIDE_BEGIN_END(nullptr);
@@ -606,7 +627,7 @@ const GLubyte* GetString(GLenum name) {
     case GL_VENDOR: return reinterpret_cast<const GLubyte*>("ffconform");
     case GL_RENDERER: return reinterpret_cast<const GLubyte*>(c->renderer.c_str());
     case GL_VERSION: return reinterpret_cast<const GLubyte*>("1.5 ffshim");
-    case GL_EXTENSIONS: return reinterpret_cast<const GLubyte*>("");
+    case GL_EXTENSIONS: return reinterpret_cast<const GLubyte*>(kExtensions);
     default: FF_ERROR(GL_INVALID_ENUM, nullptr);
     }
 }

@@ -408,4 +408,37 @@ void PopClientAttrib() {
     if (e.mask & GL_CLIENT_PIXEL_STORE_BIT) c->pack_alignment = e.pack_alignment;
 }
 
+
+// Issue 18: the extension names of core entry points (EXT_blend_color, EXT_blend_minmax, EXT_blend_func_separate,
+// EXT_draw_range_elements, ARB_transpose_matrix, ARB_window_pos), the same functions under the names Mesa exports
+// for them; GL_EXTENSIONS lists those extensions (gl_state.cpp).
+void BlendColorEXT(GLfloat r, GLfloat g, GLfloat b, GLfloat a) { BlendColor(r, g, b, a); }
+void BlendEquationEXT(GLenum mode) { BlendEquation(mode); }
+void BlendFuncSeparateEXT(GLenum src_rgb, GLenum dst_rgb, GLenum src_alpha, GLenum dst_alpha) {
+    BlendFuncSeparate(src_rgb, dst_rgb, src_alpha, dst_alpha);
+}
+void DrawRangeElementsEXT(GLenum mode, GLuint start, GLuint end, GLsizei count, GLenum type, const GLvoid* indices) {
+    DrawRangeElements(mode, start, end, count, type, indices);
+}
+void LoadTransposeMatrixfARB(const GLfloat* m) { LoadTransposeMatrixf(m); }
+void LoadTransposeMatrixdARB(const GLdouble* m) { LoadTransposeMatrixd(m); }
+void MultTransposeMatrixfARB(const GLfloat* m) { MultTransposeMatrixf(m); }
+void MultTransposeMatrixdARB(const GLdouble* m) { MultTransposeMatrixd(m); }
+void WindowPos2sARB(GLshort x, GLshort y) { WindowPos2s(x, y); }
+void WindowPos2svARB(const GLshort* v) { WindowPos2sv(v); }
+void WindowPos2iARB(GLint x, GLint y) { WindowPos2i(x, y); }
+void WindowPos2ivARB(const GLint* v) { WindowPos2iv(v); }
+void WindowPos2fARB(GLfloat x, GLfloat y) { WindowPos2f(x, y); }
+void WindowPos2fvARB(const GLfloat* v) { WindowPos2fv(v); }
+void WindowPos2dARB(GLdouble x, GLdouble y) { WindowPos2d(x, y); }
+void WindowPos2dvARB(const GLdouble* v) { WindowPos2dv(v); }
+void WindowPos3sARB(GLshort x, GLshort y, GLshort z) { WindowPos3s(x, y, z); }
+void WindowPos3svARB(const GLshort* v) { WindowPos3sv(v); }
+void WindowPos3iARB(GLint x, GLint y, GLint z) { WindowPos3i(x, y, z); }
+void WindowPos3ivARB(const GLint* v) { WindowPos3iv(v); }
+void WindowPos3fARB(GLfloat x, GLfloat y, GLfloat z) { WindowPos3f(x, y, z); }
+void WindowPos3fvARB(const GLfloat* v) { WindowPos3fv(v); }
+void WindowPos3dARB(GLdouble x, GLdouble y, GLdouble z) { WindowPos3d(x, y, z); }
+void WindowPos3dvARB(const GLdouble* v) { WindowPos3dv(v); }
+
 } // namespace ffshim::gl
