@@ -179,6 +179,25 @@ std::string slot_materials(const std::vector<std::uint8_t>& rgba8) {
     return s;
 }
 
+// GLUT scube's view and light, which D1 and D2 of docs/programs.md were found in: glFrustum(-1, 1, -1, 1, 1, 3), the
+// eye `distance` back, the depth test, light 0 at (2, 4, 2, 1) with ambient 0.2 and diffuse 0.8, GL_NORMALIZE; the
+// buffers cleared.
+void scube_view_and_light(const Gl& gl, float distance) {
+    static const GLfloat pos[4] = {2, 4, 2, 1}, amb[4] = {.2f, .2f, .2f, 1}, dif[4] = {.8f, .8f, .8f, 1};
+    gl.MatrixMode(GL_PROJECTION);
+    gl.Frustum(-1, 1, -1, 1, 1, 3);
+    gl.MatrixMode(GL_MODELVIEW);
+    gl.Translatef(0, 0, -distance);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.Enable(GL_LIGHTING);
+    gl.Enable(GL_LIGHT0);
+    gl.Enable(GL_NORMALIZE);
+    gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
+    gl.Lightfv(GL_LIGHT0, GL_AMBIENT, amb);
+    gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+}
+
 } // namespace
 
 TEST_CASE("GL_COMPILE_AND_EXECUTE lists draw their primitives when and as Mesa draws them", "[shim][lists]") {
@@ -229,20 +248,8 @@ TEST_CASE("The checkerboard floor of docs/programs.md's D1 compiled and executed
     const auto draw = [](bool shim, bool compile_and_execute) {
         OsmesaTarget t(shim, GL_UNSIGNED_BYTE, 64, 64, FFSHIM_PROGRAMS_DRIVER);
         const Gl& gl = t.gl;
-        static const GLfloat pos[4] = {2, 4, 2, 1}, amb[4] = {.2f, .2f, .2f, 1}, dif[4] = {.8f, .8f, .8f, 1};
         static const GLfloat col[2][4] = {{0, 0, 0.8f, 1}, {0.8f, 0.8f, 0, 1}};
-        gl.MatrixMode(GL_PROJECTION);
-        gl.Frustum(-1, 1, -1, 1, 1, 3);
-        gl.MatrixMode(GL_MODELVIEW);
-        gl.Translatef(0, 0, -2);
-        gl.Enable(GL_DEPTH_TEST);
-        gl.Enable(GL_LIGHTING);
-        gl.Enable(GL_LIGHT0);
-        gl.Enable(GL_NORMALIZE);
-        gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
-        gl.Lightfv(GL_LIGHT0, GL_AMBIENT, amb);
-        gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, dif);
-        gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        scube_view_and_light(gl, 2);
         gl.Translatef(0, -1.5f, 0);
         gl.Rotatef(-90, 1, 0, 0);
         gl.Scalef(2, 2, 2);
@@ -375,24 +382,12 @@ std::vector<std::uint8_t> quad_grid(bool shim, const QuadDraw& draw) {
     OsmesaTarget t(shim, GL_UNSIGNED_BYTE, 128, 128, FFSHIM_PROGRAMS_DRIVER);
     const Gl& gl = t.gl;
     const MoreGl more(shim);
-    static const GLfloat pos[4] = {2, 4, 2, 1}, amb[4] = {.2f, .2f, .2f, 1}, dif[4] = {.8f, .8f, .8f, 1};
     static const GLfloat mat[4] = {.8f, .6f, .3f, 1}, spe[4] = {.4f, .4f, .4f, 1};
-    gl.MatrixMode(GL_PROJECTION);
-    gl.Frustum(-1, 1, -1, 1, 1, 3);
-    gl.MatrixMode(GL_MODELVIEW);
-    gl.Translatef(0, 0, -2.2f);
-    gl.Enable(GL_DEPTH_TEST);
-    gl.Enable(GL_LIGHTING);
-    gl.Enable(GL_LIGHT0);
-    gl.Enable(GL_NORMALIZE);
-    gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
-    gl.Lightfv(GL_LIGHT0, GL_AMBIENT, amb);
-    gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+    scube_view_and_light(gl, 2.2f);
     gl.Lightfv(GL_LIGHT0, GL_SPECULAR, spe);
     gl.Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE, mat);
     gl.Materialfv(GL_FRONT_AND_BACK, GL_SPECULAR, spe);
     gl.Materialf(GL_FRONT_AND_BACK, GL_SHININESS, 10);
-    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     gl.Rotatef(25, 1, 1, 0);
     gl.Scalef(0.7f, 0.7f, 0.7f);
     std::vector<GLfloat> corners; // x, y, z of each quad's corners (x0,y1) (x0,y0) (x1,y0) (x1,y1), as scube's
