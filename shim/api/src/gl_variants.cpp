@@ -408,7 +408,6 @@ void PopClientAttrib() {
     if (e.mask & GL_CLIENT_PIXEL_STORE_BIT) c->pack_alignment = e.pack_alignment;
 }
 
-
 // Issue 18: the extension names of core entry points (EXT_blend_color, EXT_blend_minmax, EXT_blend_func_separate,
 // EXT_draw_range_elements, ARB_transpose_matrix, ARB_window_pos), the same functions under the names Mesa exports
 // for them; GL_EXTENSIONS lists those extensions (gl_state.cpp).
