@@ -1,8 +1,8 @@
 // Where issue 18's public programs found the shim departing from Mesa 22.3 (docs/programs.md, "Deviations found"),
 // on the shim against Mesa in the same process, bit for bit: the same GL calls on the system libOSMesa (llvmpipe, or
 // softpipe in test_shim_programs_softpipe) and on the shim, RGBA8 pixels compared. D1: glMaterial between the
-// primitives of a GL_COMPILE_AND_EXECUTE list; D3: the matrix flags a glPushMatrix leaves (a lit torus under
-// glScalef).
+// primitives of a GL_COMPILE_AND_EXECUTE list; D2: how llvmpipe splits the quads of an indexed draw (a called
+// list's); D3: the matrix flags a glPushMatrix leaves (a lit torus under glScalef).
 #include "ffshim/api.h"
 #include "shim_mesa_target.h"
 
@@ -37,6 +37,7 @@ using Gl = ffc::GlTable;
 struct MoreGl {
     void (*Rectf)(GLfloat, GLfloat, GLfloat, GLfloat);
     void (*DrawArrays)(GLenum, GLint, GLsizei);
+    void (*DrawElements)(GLenum, GLsizei, GLenum, const GLvoid*);
     void (*VertexPointer)(GLint, GLenum, GLsizei, const GLvoid*);
     void (*EnableClientState)(GLenum);
     void (*DisableClientState)(GLenum);
@@ -47,6 +48,7 @@ struct MoreGl {
     explicit MoreGl(bool shim)
         : Rectf(gl_entry_point<decltype(Rectf)>(shim, "glRectf")),
           DrawArrays(gl_entry_point<decltype(DrawArrays)>(shim, "glDrawArrays")),
+          DrawElements(gl_entry_point<decltype(DrawElements)>(shim, "glDrawElements")),
           VertexPointer(gl_entry_point<decltype(VertexPointer)>(shim, "glVertexPointer")),
           EnableClientState(gl_entry_point<decltype(EnableClientState)>(shim, "glEnableClientState")),
           DisableClientState(gl_entry_point<decltype(DisableClientState)>(shim, "glDisableClientState")),
@@ -56,6 +58,7 @@ struct MoreGl {
           Normal3f(gl_entry_point<decltype(Normal3f)>(shim, "glNormal3f")) {
         REQUIRE(Rectf);
         REQUIRE(DrawArrays);
+        REQUIRE(DrawElements);
         REQUIRE(VertexPointer);
         REQUIRE(EnableClientState);
         REQUIRE(DisableClientState);
@@ -176,6 +179,25 @@ std::string slot_materials(const std::vector<std::uint8_t>& rgba8) {
     return s;
 }
 
+// GLUT scube's view and light, which D1 and D2 of docs/programs.md were found in: glFrustum(-1, 1, -1, 1, 1, 3), the
+// eye `distance` back, the depth test, light 0 at (2, 4, 2, 1) with ambient 0.2 and diffuse 0.8, GL_NORMALIZE; the
+// buffers cleared.
+void scube_view_and_light(const Gl& gl, float distance) {
+    static const GLfloat pos[4] = {2, 4, 2, 1}, amb[4] = {.2f, .2f, .2f, 1}, dif[4] = {.8f, .8f, .8f, 1};
+    gl.MatrixMode(GL_PROJECTION);
+    gl.Frustum(-1, 1, -1, 1, 1, 3);
+    gl.MatrixMode(GL_MODELVIEW);
+    gl.Translatef(0, 0, -distance);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.Enable(GL_LIGHTING);
+    gl.Enable(GL_LIGHT0);
+    gl.Enable(GL_NORMALIZE);
+    gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
+    gl.Lightfv(GL_LIGHT0, GL_AMBIENT, amb);
+    gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+}
+
 } // namespace
 
 TEST_CASE("GL_COMPILE_AND_EXECUTE lists draw their primitives when and as Mesa draws them", "[shim][lists]") {
@@ -226,20 +248,8 @@ TEST_CASE("The checkerboard floor of docs/programs.md's D1 compiled and executed
     const auto draw = [](bool shim, bool compile_and_execute) {
         OsmesaTarget t(shim, GL_UNSIGNED_BYTE, 64, 64, FFSHIM_PROGRAMS_DRIVER);
         const Gl& gl = t.gl;
-        static const GLfloat pos[4] = {2, 4, 2, 1}, amb[4] = {.2f, .2f, .2f, 1}, dif[4] = {.8f, .8f, .8f, 1};
         static const GLfloat col[2][4] = {{0, 0, 0.8f, 1}, {0.8f, 0.8f, 0, 1}};
-        gl.MatrixMode(GL_PROJECTION);
-        gl.Frustum(-1, 1, -1, 1, 1, 3);
-        gl.MatrixMode(GL_MODELVIEW);
-        gl.Translatef(0, 0, -2);
-        gl.Enable(GL_DEPTH_TEST);
-        gl.Enable(GL_LIGHTING);
-        gl.Enable(GL_LIGHT0);
-        gl.Enable(GL_NORMALIZE);
-        gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
-        gl.Lightfv(GL_LIGHT0, GL_AMBIENT, amb);
-        gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, dif);
-        gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        scube_view_and_light(gl, 2);
         gl.Translatef(0, -1.5f, 0);
         gl.Rotatef(-90, 1, 0, 0);
         gl.Scalef(2, 2, 2);
@@ -361,4 +371,362 @@ TEST_CASE("A lit torus under glScalef with no analysis before it renders as on M
     const auto nothing = [](const Gl&, const MoreGl&) {};
     CAPTURE(FFSHIM_PROGRAMS_DRIVER);
     CHECK(differing(scaled_torus(false, nothing), scaled_torus(true, nothing)) == 0);
+}
+
+namespace {
+
+// D2 of docs/programs.md: a lit, tilted 6 x 6 grid of quads facing the viewer, nothing clipped, drawn by `draw` (its
+// 144 corners given), under a positional light with a specular term.
+using QuadDraw = std::function<void(const Gl&, const MoreGl&, const std::vector<GLfloat>&)>;
+std::vector<std::uint8_t> quad_grid(bool shim, const QuadDraw& draw) {
+    OsmesaTarget t(shim, GL_UNSIGNED_BYTE, 128, 128, FFSHIM_PROGRAMS_DRIVER);
+    const Gl& gl = t.gl;
+    const MoreGl more(shim);
+    static const GLfloat mat[4] = {.8f, .6f, .3f, 1}, spe[4] = {.4f, .4f, .4f, 1};
+    scube_view_and_light(gl, 2.2f);
+    gl.Lightfv(GL_LIGHT0, GL_SPECULAR, spe);
+    gl.Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE, mat);
+    gl.Materialfv(GL_FRONT_AND_BACK, GL_SPECULAR, spe);
+    gl.Materialf(GL_FRONT_AND_BACK, GL_SHININESS, 10);
+    gl.Rotatef(25, 1, 1, 0);
+    gl.Scalef(0.7f, 0.7f, 0.7f);
+    std::vector<GLfloat> corners; // x, y, z of each quad's corners (x0,y1) (x0,y0) (x1,y0) (x1,y1), as scube's
+    for (int j = 0; j < 6; ++j)
+        for (int i = 0; i < 6; ++i) {
+            const float x0 = -1 + i / 3.f, x1 = -1 + (i + 1) / 3.f, y0 = -1 + j / 3.f, y1 = -1 + (j + 1) / 3.f;
+            corners.insert(corners.end(), {x0, y1, 0, x0, y0, 0, x1, y0, 0, x1, y1, 0});
+        }
+    draw(gl, more, corners);
+    REQUIRE(gl.GetError() == GL_NO_ERROR);
+    gl.Finish();
+    return t.rgba8;
+}
+
+void begin_quads(const Gl& gl, const std::vector<GLfloat>& v) {
+    gl.Begin(GL_QUADS);
+    for (std::size_t i = 0; i < v.size(); i += 3) gl.Vertex3f(v[i], v[i + 1], v[i + 2]);
+    gl.End();
+}
+
+void element_quads(const MoreGl& more, const std::vector<GLfloat>& v) {
+    static std::vector<GLuint> elements;
+    elements.resize(v.size() / 3);
+    for (std::size_t i = 0; i < elements.size(); ++i) elements[i] = static_cast<GLuint>(i);
+    more.EnableClientState(GL_VERTEX_ARRAY);
+    more.VertexPointer(3, GL_FLOAT, 0, v.data());
+    more.DrawElements(GL_QUADS, static_cast<GLsizei>(elements.size()), GL_UNSIGNED_INT, elements.data());
+    more.DisableClientState(GL_VERTEX_ARRAY);
+}
+
+} // namespace
+
+TEST_CASE("Lit quads drawn indexed split as Mesa's llvmpipe splits them", "[shim][lists]") {
+    const auto [what, draw] = GENERATE(table<const char*, QuadDraw>({
+        {"glBegin(GL_QUADS) compiled and called (scube's checkerboard)",
+         [](const Gl& gl, const MoreGl&, const std::vector<GLfloat>& v) {
+             gl.NewList(1, GL_COMPILE), begin_quads(gl, v), gl.EndList(), gl.CallList(1);
+         }},
+        {"glRect compiled and called",
+         [](const Gl& gl, const MoreGl& more, const std::vector<GLfloat>& v) {
+             gl.NewList(1, GL_COMPILE);
+             for (std::size_t i = 0; i < v.size(); i += 12) more.Rectf(v[i], v[i + 4], v[i + 6], v[i + 1]); // (x0,y0,x1,y1)
+             gl.EndList();
+             gl.CallList(1);
+         }},
+        {"glDrawArrays(GL_QUADS) compiled and called",
+         [](const Gl& gl, const MoreGl& more, const std::vector<GLfloat>& v) {
+             gl.NewList(1, GL_COMPILE);
+             more.EnableClientState(GL_VERTEX_ARRAY);
+             more.VertexPointer(3, GL_FLOAT, 0, v.data());
+             more.DrawArrays(GL_QUADS, 0, static_cast<GLsizei>(v.size() / 3));
+             more.DisableClientState(GL_VERTEX_ARRAY);
+             gl.EndList();
+             gl.CallList(1);
+         }},
+        {"glDrawElements(GL_QUADS)",
+         [](const Gl&, const MoreGl& more, const std::vector<GLfloat>& v) { element_quads(more, v); }},
+        {"glBegin(GL_QUADS) in immediate mode",
+         [](const Gl& gl, const MoreGl&, const std::vector<GLfloat>& v) { begin_quads(gl, v); }},
+        {"glBegin(GL_QUADS) compiled and executed",
+         [](const Gl& gl, const MoreGl&, const std::vector<GLfloat>& v) {
+             gl.NewList(1, GL_COMPILE_AND_EXECUTE), begin_quads(gl, v), gl.EndList();
+         }},
+    }));
+    CAPTURE(what, FFSHIM_PROGRAMS_DRIVER);
+    const std::vector<std::uint8_t> mesa = quad_grid(false, draw);
+    CHECK(differing(mesa, quad_grid(true, draw)) == 0);
+}
+
+TEST_CASE("Mesa's llvmpipe splits the quads of a called list otherwise than immediate-mode quads", "[shim][lists]") {
+    // The case above shows the rule only where the two splits differ: llvmpipe's lp_setup_draw_arrays takes a
+    // smooth quad as (0,1,2),(0,2,3), lp_setup_draw_elements as (0,1,3),(1,2,3); softpipe splits both alike.
+    const QuadDraw immediate = [](const Gl& gl, const MoreGl&, const std::vector<GLfloat>& v) { begin_quads(gl, v); };
+    const QuadDraw elements = [](const Gl&, const MoreGl& more, const std::vector<GLfloat>& v) {
+        element_quads(more, v);
+    };
+    const std::size_t split_apart = differing(quad_grid(false, immediate), quad_grid(false, elements));
+    CAPTURE(FFSHIM_PROGRAMS_DRIVER);
+    if (std::strcmp(FFSHIM_PROGRAMS_DRIVER, "llvmpipe") == 0) CHECK(split_apart > 20); // 49 px measured
+    else CHECK(split_apart == 0);
+    CHECK(differing(quad_grid(true, immediate), quad_grid(true, elements)) == split_apart);
+}
+
+namespace {
+
+// D4 of docs/programs.md: what one extension the shim's GL_EXTENSIONS names does, on the current context: its entry
+// points (looked up by name, as a program gets them) and enums in use, everything observable appended to `out`
+// (pixels, query results, errors), to be compared with Mesa's.
+using ExtensionCheck = std::function<void(bool shim, const Gl&, std::vector<double>& out)>;
+
+template <class Fn> Fn entry(bool shim, const char* name) {
+    const Fn f = gl_entry_point<Fn>(shim, name);
+    INFO(name);
+    REQUIRE(f);
+    return f;
+}
+
+void read_back(const Gl& gl, std::vector<double>& out) {
+    std::uint8_t px[8 * 8 * 4];
+    gl.ReadPixels(0, 0, 8, 8, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    out.insert(out.end(), std::begin(px), std::end(px));
+    out.push_back(gl.GetError());
+}
+
+void get_floats(bool shim, GLenum pname, int n, std::vector<double>& out) {
+    GLfloat v[16] = {};
+    entry<void (*)(GLenum, GLfloat*)>(shim, "glGetFloatv")(pname, v);
+    out.insert(out.end(), v, v + n);
+}
+
+// A blended square over a cleared grey: the blending state set by `set`.
+void blended_square(const Gl& gl, std::vector<double>& out, const std::function<void()>& set) {
+    gl.ClearColor(0.25f, 0.5f, 0.75f, 0.5f);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    gl.Enable(GL_BLEND);
+    set();
+    gl.Begin(GL_TRIANGLES);
+    gl.Color4f(0.9f, 0.3f, 0.6f, 0.7f), gl.Vertex3f(-1, -1, 0), gl.Vertex3f(3, -1, 0);
+    gl.Color4f(0.1f, 0.8f, 0.2f, 0.4f), gl.Vertex3f(-1, 3, 0);
+    gl.End();
+    read_back(gl, out);
+}
+
+// An image of each format drawn and read back: 8 x 8 pixels of n components, bytes and floats.
+void pixel_format(bool shim, const Gl& gl, GLenum format, int n, std::vector<double>& out) {
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    std::uint8_t bytes[8 * 8 * 4];
+    GLfloat floats[8 * 8 * 4];
+    for (int i = 0; i < 8 * 8 * n; ++i) bytes[i] = static_cast<std::uint8_t>(37 * i + 11), floats[i] = (i % 7) / 6.0f;
+    const auto read_pixels = entry<void (*)(GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, GLvoid*)>(shim, "glReadPixels");
+    for (const GLenum type : {GLenum(GL_UNSIGNED_BYTE), GLenum(GL_FLOAT)}) {
+        gl.Clear(GL_COLOR_BUFFER_BIT);
+        gl.RasterPos4f(-1, -1, 0, 1);
+        entry<void (*)(GLsizei, GLsizei, GLenum, GLenum, const GLvoid*)>(shim, "glDrawPixels")(
+            8, 8, format, type, type == GL_FLOAT ? static_cast<const void*>(floats) : bytes);
+        read_back(gl, out);
+        std::uint8_t b[8 * 8 * 4] = {};
+        GLfloat f[8 * 8 * 4] = {};
+        read_pixels(0, 0, 8, 8, format, type, type == GL_FLOAT ? static_cast<void*>(f) : b);
+        if (type == GL_FLOAT) out.insert(out.end(), f, f + 8 * 8 * n);
+        else out.insert(out.end(), b, b + 8 * 8 * n);
+        out.push_back(gl.GetError());
+    }
+}
+
+// A lit square under a scale (rescaled or normalised normals, specular terms), the lighting state set by `set`.
+void lit_square(const Gl& gl, std::vector<double>& out, const std::function<void()>& set) {
+    static const GLfloat pos[4] = {0.3f, 0.4f, 1, 0}, spe[4] = {1, 1, 1, 1};
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    gl.Enable(GL_LIGHTING);
+    gl.Enable(GL_LIGHT0);
+    gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
+    gl.Lightfv(GL_LIGHT0, GL_SPECULAR, spe);
+    gl.Materialfv(GL_FRONT, GL_SPECULAR, spe);
+    gl.Materialf(GL_FRONT, GL_SHININESS, 20);
+    gl.Scalef(0.5f, 0.5f, 0.5f);
+    set();
+    gl.Begin(GL_QUADS);
+    gl.Normal3f(0, 0, 1), gl.Vertex3f(-2, -2, 0), gl.Normal3f(0.3f, 0, 1), gl.Vertex3f(2, -2, 0);
+    gl.Normal3f(0, 0.3f, 1), gl.Vertex3f(2, 2, 0), gl.Normal3f(-0.3f, 0, 1), gl.Vertex3f(-2, 2, 0);
+    gl.End();
+    read_back(gl, out);
+}
+
+const std::vector<std::pair<std::string, ExtensionCheck>>& extension_checks() {
+    static const std::vector<std::pair<std::string, ExtensionCheck>> checks = {
+        {"GL_EXT_abgr", [](bool shim, const Gl& gl, std::vector<double>& out) { pixel_format(shim, gl, 0x8000, 4, out); }},
+        {"GL_EXT_bgra",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             pixel_format(shim, gl, GL_BGRA, 4, out);
+             pixel_format(shim, gl, GL_BGR, 3, out);
+         }},
+        {"GL_EXT_blend_color",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             const auto blend_color = entry<void (*)(GLfloat, GLfloat, GLfloat, GLfloat)>(shim, "glBlendColorEXT");
+             blended_square(gl, out, [&] {
+                 blend_color(0.2f, 0.4f, 0.6f, 0.8f);
+                 gl.BlendFunc(GL_CONSTANT_COLOR, GL_ONE_MINUS_CONSTANT_ALPHA);
+             });
+             get_floats(shim, GL_BLEND_COLOR, 4, out);
+         }},
+        {"GL_EXT_blend_minmax",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             const auto equation = entry<void (*)(GLenum)>(shim, "glBlendEquationEXT");
+             blended_square(gl, out, [&] { equation(GL_MAX); });
+             blended_square(gl, out, [&] { equation(GL_MIN); });
+             get_floats(shim, GL_BLEND_EQUATION, 1, out);
+         }},
+        {"GL_EXT_blend_subtract",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             const auto equation = entry<void (*)(GLenum)>(shim, "glBlendEquationEXT");
+             blended_square(gl, out, [&] { equation(GL_FUNC_REVERSE_SUBTRACT), gl.BlendFunc(GL_SRC_ALPHA, GL_ONE); });
+         }},
+        {"GL_EXT_draw_range_elements",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             static const GLfloat v[8] = {-1, -1, 1, -1, 1, 1, -1, 1};
+             static const GLubyte e[6] = {0, 1, 2, 0, 2, 3};
+             gl.Clear(GL_COLOR_BUFFER_BIT);
+             entry<void (*)(GLenum)>(shim, "glEnableClientState")(GL_VERTEX_ARRAY);
+             entry<void (*)(GLint, GLenum, GLsizei, const GLvoid*)>(shim, "glVertexPointer")(2, GL_FLOAT, 0, v);
+             entry<void (*)(GLenum, GLuint, GLuint, GLsizei, GLenum, const GLvoid*)>(shim, "glDrawRangeElementsEXT")(
+                 GL_TRIANGLES, 0, 3, 6, GL_UNSIGNED_BYTE, e);
+             read_back(gl, out);
+             get_floats(shim, GL_MAX_ELEMENTS_VERTICES, 1, out);
+             get_floats(shim, GL_MAX_ELEMENTS_INDICES, 1, out);
+         }},
+        {"GL_EXT_rescale_normal",
+         [](bool, const Gl& gl, std::vector<double>& out) {
+             lit_square(gl, out, [&] { gl.Enable(GL_RESCALE_NORMAL_EXT); });
+         }},
+        {"GL_EXT_separate_specular_color",
+         [](bool, const Gl& gl, std::vector<double>& out) {
+             lit_square(gl, out, [&] { gl.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL_EXT, GL_SEPARATE_SPECULAR_COLOR_EXT); });
+         }},
+        {"GL_ARB_transpose_matrix",
+         [](bool shim, const Gl&, std::vector<double>& out) {
+             const GLfloat m[16] = {1, 2, 0, 3, 0, 1, 0, 4, 0, 0, 2, 5, 0, 0, 0, 1};
+             const GLdouble d[16] = {0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0.5, 0, 0, 0, 1};
+             entry<void (*)(const GLfloat*)>(shim, "glLoadTransposeMatrixfARB")(m);
+             entry<void (*)(const GLdouble*)>(shim, "glMultTransposeMatrixdARB")(d);
+             get_floats(shim, GL_MODELVIEW_MATRIX, 16, out);
+             get_floats(shim, GL_TRANSPOSE_MODELVIEW_MATRIX_ARB, 16, out);
+             entry<void (*)(GLenum)>(shim, "glMatrixMode")(GL_PROJECTION);
+             entry<void (*)(const GLdouble*)>(shim, "glLoadTransposeMatrixdARB")(d);
+             entry<void (*)(const GLfloat*)>(shim, "glMultTransposeMatrixfARB")(m);
+             get_floats(shim, GL_TRANSPOSE_PROJECTION_MATRIX_ARB, 16, out);
+             get_floats(shim, GL_TRANSPOSE_TEXTURE_MATRIX_ARB, 16, out);
+         }},
+        {"GL_EXT_blend_func_separate",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             const auto func = entry<void (*)(GLenum, GLenum, GLenum, GLenum)>(shim, "glBlendFuncSeparateEXT");
+             blended_square(gl, out, [&] { func(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ZERO); });
+         }},
+        {"GL_NV_blend_square",
+         [](bool, const Gl& gl, std::vector<double>& out) {
+             blended_square(gl, out, [&] { gl.BlendFunc(GL_SRC_COLOR, GL_DST_COLOR); });
+             blended_square(gl, out, [&] { gl.BlendFunc(GL_ONE_MINUS_DST_COLOR, GL_ONE_MINUS_SRC_COLOR); });
+         }},
+        {"GL_NV_light_max_exponent",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             get_floats(shim, GL_MAX_SHININESS_NV, 1, out);
+             get_floats(shim, GL_MAX_SPOT_EXPONENT_NV, 1, out);
+             out.push_back(gl.GetError());
+         }},
+        {"GL_ARB_window_pos",
+         [](bool shim, const Gl& gl, std::vector<double>& out) {
+             entry<void (*)(GLfloat, GLfloat)>(shim, "glWindowPos2fARB")(3.25f, 4.5f);
+             get_floats(shim, GL_CURRENT_RASTER_POSITION, 4, out);
+             const GLdouble p[3] = {1.5, 2.75, 0.25};
+             entry<void (*)(const GLdouble*)>(shim, "glWindowPos3dvARB")(p);
+             get_floats(shim, GL_CURRENT_RASTER_POSITION, 4, out);
+             entry<void (*)(GLint, GLint, GLint)>(shim, "glWindowPos3iARB")(5, 6, 1);
+             get_floats(shim, GL_CURRENT_RASTER_POSITION, 4, out);
+             out.push_back(gl.GetError());
+         }},
+        {"GL_EXT_stencil_wrap",
+         [](bool, const Gl& gl, std::vector<double>& out) {
+             gl.ClearStencil(254);
+             gl.Clear(GL_STENCIL_BUFFER_BIT);
+             gl.Enable(GL_STENCIL_TEST);
+             gl.StencilFunc(GL_ALWAYS, 0, 0xff);
+             gl.StencilOp(GL_KEEP, GL_KEEP, GL_INCR_WRAP_EXT);
+             for (int k = 0; k < 3; ++k) { // 254 -> 255 -> 0 -> 1 where the triangle is
+                 gl.Begin(GL_TRIANGLES);
+                 gl.Vertex3f(-1, -1, 0), gl.Vertex3f(1, -1, 0), gl.Vertex3f(-1, 1, 0);
+                 gl.End();
+             }
+             gl.StencilOp(GL_KEEP, GL_KEEP, GL_DECR_WRAP_EXT);
+             gl.Begin(GL_TRIANGLES);
+             gl.Vertex3f(-1, 1, 0), gl.Vertex3f(1, -1, 0), gl.Vertex3f(1, 1, 0);
+             gl.End();
+             std::uint8_t s[8 * 8];
+             gl.ReadPixels(0, 0, 8, 8, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, s);
+             out.insert(out.end(), std::begin(s), std::end(s));
+             out.push_back(gl.GetError());
+         }},
+    };
+    return checks;
+}
+
+std::vector<std::string> words(const char* s) {
+    std::vector<std::string> w;
+    std::string cur;
+    for (; s && *s; ++s) {
+        if (*s == ' ') {
+            if (!cur.empty()) w.push_back(cur);
+            cur.clear();
+        } else {
+            cur += *s;
+        }
+    }
+    if (!cur.empty()) w.push_back(cur);
+    return w;
+}
+
+} // namespace
+
+TEST_CASE("glGetString(GL_EXTENSIONS) names extensions of Mesa's in Mesa's order and form", "[shim][extensions]") {
+    CAPTURE(FFSHIM_PROGRAMS_DRIVER);
+    OsmesaTarget mesa(false, GL_UNSIGNED_BYTE, 8, 8, FFSHIM_PROGRAMS_DRIVER);
+    const std::string mesa_string = reinterpret_cast<const char*>(mesa.gl.GetString(GL_EXTENSIONS));
+    OsmesaTarget shim(true, GL_UNSIGNED_BYTE, 8, 8, FFSHIM_PROGRAMS_DRIVER);
+    const char* shim_chars = reinterpret_cast<const char*>(shim.gl.GetString(GL_EXTENSIONS));
+    REQUIRE(shim_chars);
+    const std::string shim_string = shim_chars;
+    CAPTURE(shim_string);
+    // Mesa's form: names separated by one space, a space after the last.
+    REQUIRE(mesa_string.back() == ' ');
+    CHECK(shim_string.back() == ' ');
+    CHECK(shim_string.find("  ") == std::string::npos);
+    // Each of the shim's is Mesa's, in Mesa's order: a subsequence of Mesa's list.
+    const std::vector<std::string> ours = words(shim_chars), theirs = words(mesa_string.c_str());
+    std::size_t at = 0;
+    for (const std::string& name : ours) {
+        CAPTURE(name);
+        while (at < theirs.size() && theirs[at] != name) ++at;
+        CHECK(at < theirs.size());
+    }
+    // And each has its check below, no more and no fewer.
+    std::vector<std::string> checked;
+    for (const auto& [name, check] : extension_checks()) checked.push_back(name);
+    CHECK(ours == checked);
+}
+
+TEST_CASE("Each extension glGetString(GL_EXTENSIONS) names works on the shim as on Mesa", "[shim][extensions]") {
+    const auto& checks = extension_checks();
+    const std::size_t i = GENERATE_COPY(range(std::size_t(0), checks.size()));
+    const auto& [name, check] = checks[i];
+    CAPTURE(name, FFSHIM_PROGRAMS_DRIVER);
+    std::vector<double> results[2];
+    for (const bool shim : {false, true}) {
+        OsmesaTarget t(shim, GL_UNSIGNED_BYTE, 8, 8, FFSHIM_PROGRAMS_DRIVER);
+        check(shim, t.gl, results[shim]);
+        t.gl.Finish();
+        results[shim].push_back(t.gl.GetError());
+    }
+    REQUIRE(results[0].size() == results[1].size());
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < results[0].size(); ++k)
+        differ += std::memcmp(&results[0][k], &results[1][k], sizeof(double)) != 0;
+    CHECK(differ == 0);
 }

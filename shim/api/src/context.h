@@ -281,6 +281,8 @@ struct osmesa_context {
     // glMaterial stated through glEnable(GL_COLOR_MATERIAL) only before the frame's first draw (measured: the same
     // calls after a draw track the colour; docs/mesa-facts.md "Call order").
     bool drawn_since_clear = false;
+    // The draw under way is glDrawElements: the driver gets it indexed (RasterState::indexed).
+    bool indexed_draw = false;
     // Evaluators: the control points of every GL_MAP1_* and GL_MAP2_* target (not attribute state; gl_eval.cpp).
     std::array<ffshim::EvalMap, ffshim::kEvalTargets> map1 = ffshim::initial_eval_maps(1);
     std::array<ffshim::EvalMap, ffshim::kEvalTargets> map2 = ffshim::initial_eval_maps(2);
@@ -385,6 +387,17 @@ void copy_to_user(osmesa_context* c);
 // a whole primitive (glDrawArrays, glDrawElements: waits), or glMaterial outside glBegin/glEnd (runs first, then
 // flushes unless it restates what the list holds: list_material_executed).
 enum class ListCall { state, begin, end, primitive, material };
+
+// GL_ABGR_EXT (EXT_abgr), which GL/gl.h does not define.
+constexpr GLenum kAbgr = 0x8000;
+// The colour components of a glDrawPixels/glReadPixels format: how many, and the RGBA channel each one in memory is
+// (GL_BGRA: 2, 1, 0, 3); components 0 for a format the shim does not convert. Both drivers draw and read
+// GL_BGR, GL_BGRA and GL_ABGR_EXT as the same components reordered to RGBA, bit for bit (gl_raster_pos.cpp).
+struct PixelLayout {
+    int components = 0;
+    std::array<int, 4> channel{0, 1, 2, 3};
+};
+PixelLayout pixel_layout(GLenum format);
 
 // Whether a display list is being compiled; if so, stores cmd; returns true when the caller must
 // not also execute it now (GL_COMPILE, or a call of a primitive that GL_COMPILE_AND_EXECUTE defers).
