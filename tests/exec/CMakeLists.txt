@@ -66,3 +66,7 @@ endfunction()
 ffconform_trace_test("a program's traces are cases of run list export blame and explain with exec's figures" tools)
 ffconform_trace_test("reduce shrinks a frame's trace to a few calls that fail the same way" reduce)
 ffconform_trace_test("exec --expect judges a recorded deviation xfail and a gone one xpass and refuses a bad file" expect)
+add_test(NAME "exec: every recorded deviation file of the public programs is one exec --expect reads"
+  COMMAND ${run_trace} recorded ${PROJECT_SOURCE_DIR}/docs/programs-expect)
+set_tests_properties("exec: every recorded deviation file of the public programs is one exec --expect reads"
+  PROPERTIES LABELS exec ENVIRONMENT "NO_COLOR=1")

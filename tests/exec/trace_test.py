@@ -8,6 +8,7 @@ deviation, identical against the shim's llvmpipe profile). Scenarios:
   tools    the traces exec saves are cases of run, list, export, blame and explain with exec's own figures
   reduce   reduce shrinks a frame's trace to a few calls that still fail the same way, and only there
   expect   exec --expect: a recorded deviation makes the frames xfail, a gone one xpass, a bad file exit 2
+  recorded PROGRAM is a folder: each of its --expect files (docs/programs-expect/) is one exec reads
 """
 import json
 import os
@@ -150,10 +151,23 @@ def expect(ffconform, program, work):
             fail("a bad --expect file still ran the program")
 
 
+def recorded(ffconform, folder, work):
+    """Every file of docs/programs-expect/ (the public programs' recorded deviations) is one exec takes: run with a
+    program that draws nothing, each file is read (no exit 2) and the run ends for want of frames (exit 3)."""
+    files = sorted(f for f in os.listdir(folder) if f.endswith(".json"))
+    if not files:
+        fail(f"no files in {folder}")
+    for f in files:
+        done = run(ffconform, "exec", "-q", "--frames", "10", "--out", os.path.join(work, f), "--expect",
+                   os.path.join(folder, f), "--", "true", expect=3)
+        if "error:" in done.stderr and f in done.stderr:
+            fail(f"{f} is refused: {done.stderr.strip()}")
+
+
 def main():
     ffconform, scenario, program = sys.argv[1], sys.argv[2], sys.argv[3]
     with tempfile.TemporaryDirectory() as work:
-        {"tools": tools, "reduce": reduce, "expect": expect}[scenario](ffconform, program, work)
+        {"tools": tools, "reduce": reduce, "expect": expect, "recorded": recorded}[scenario](ffconform, program, work)
     print(f"trace_test: {scenario}: ok")
 
 
