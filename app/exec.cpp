@@ -1,10 +1,12 @@
 // `ffconform exec` (exec.h): the program on both sides, its frames paired and judged, run's reports.
 #include "exec.h"
 
+#include "ffconform/blame.h"
 #include "ffconform/cache.h"
 #include "ffconform/calls.h"
 #include "ffconform/compare.h"
 #include "ffconform/exec.h"
+#include "ffconform/explain.h"
 
 #include <unistd.h>
 
@@ -111,6 +113,35 @@ ExecSideReport side_report(const Side& side, const ProgramRun& run, const std::s
     x.log = log;
     x.problem = run.problem;
     return x;
+}
+
+// The failing frames, worst first (at most --blame-limit), blamed and their worst pixel explained as `run` does,
+// through the reference side's trace of the frame (a frame without one is not blamed).
+void blame_frames(RunReport& report, const ProgramRun& ref, Side (&sides)[2], const RunOptions& run,
+                  const std::string& program) {
+    const std::vector<std::size_t> chosen = cases_to_blame(report.cases, std::size_t(std::max(0, run.blame_limit)));
+    EvaluateOptions evaluate;
+    evaluate.executable = run.executable;
+    evaluate.timeout_s = run.timeout_s;
+    std::size_t blamed = 0;
+    for (std::size_t index : chosen) {
+        CaseResult& r = report.cases[index];
+        if (index >= ref.frames.size() || ref.frames[index].calls.empty()) continue;
+        auto trace = load_trace_text(ref.frames[index].calls, program);
+        if (!trace) continue;
+        trace->id = r.id;
+        auto entries = blame_case(*trace, sides, 0, BlameOptions{run.timeout_s}, evaluate);
+        if (!entries) {
+            print_error(r.id + ": " + entries.error().message);
+            continue;
+        }
+        r.blame = std::move(*entries);
+        ++blamed;
+        std::printf("[blame %zu/%zu] %s\n", blamed, chosen.size(), describe_case(r).c_str());
+        auto e = explain_pixel(*trace, r.metrics.max_at.x, r.metrics.max_at.y, sides, evaluate);
+        if (const Explanation* got = std::get_if<Explanation>(&e)) r.explain_json = explanation_json(*got).dump();
+    }
+    std::fflush(stdout);
 }
 
 } // namespace
@@ -288,6 +319,7 @@ int exec_command(const ExecCommandOptions& options) {
         }
         std::printf("%s\n", describe_case(r).c_str());
     }
+    if (options.run.blame) blame_frames(report, runs[0], sides, options.run, program);
     report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out.finish(report, options.run);
 }

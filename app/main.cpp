@@ -401,6 +401,7 @@ struct ExecFlags {
     std::string out;
     int max_lsb = -1;
     double max_percent = -1;
+    bool no_blame = false;
 };
 
 CLI::App* add_exec(CLI::App& app, ExecFlags& f, std::string& cpu_caps) {
@@ -437,6 +438,10 @@ CLI::App* add_exec(CLI::App& app, ExecFlags& f, std::string& cpu_caps) {
         ->check(CLI::Range(0.1, 86400.0))
         ->capture_default_str();
     cmd->add_flag("--quiet,-q", run.quiet, "Print failing frames and the summary only");
+    cmd->add_flag("--no-blame", f.no_blame, "Do not blame failing frames (blamed through their traces otherwise)");
+    cmd->add_option("--blame-limit", run.blame_limit, "Blame at most this many failing frames, worst first")
+        ->check(CLI::Range(0, 1000000))
+        ->capture_default_str();
     cmd->add_option("--cpu-caps", cpu_caps, kCpuCapsHelp);
     return cmd;
 }
@@ -446,6 +451,7 @@ int exec_with(ExecFlags& f) {
     if (!f.out.empty()) run.out = f.out;
     if (f.max_lsb >= 0) run.max_lsb = f.max_lsb;
     if (f.max_percent >= 0) run.max_percent = f.max_percent;
+    run.blame = !f.no_blame;
     return exec_command(f.options);
 }
 

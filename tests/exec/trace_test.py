@@ -46,6 +46,12 @@ def tools(ffconform, program, work):
     out = exec_against_spec(ffconform, program, work)
     exec_report = report(out)
     traces = os.path.join(out, "exec", "ref")
+    # exec itself blames each failing frame through its trace and explains its worst pixel.
+    for c in exec_report["cases"]:
+        top = c["blame"][0] if c["blame"] else None
+        if not top or (top["light"], top["term"]) != (0, "diffuse") or not c["explain"] or \
+                c["explain"]["verdict"] != "lighting":
+            fail(f"exec's {c['id']}: blame {c['blame']!r}, explain {c['explain'] and c['explain']['verdict']!r}")
     expected_ids = ["lit_sphere/frame=1", "lit_sphere/frame=2"]
     if exec_report["exec"]["ref"]["traces"] != ["exec/ref/frame-1.calls", "exec/ref/frame-2.calls"]:
         fail(f"report.json's exec.ref.traces: {exec_report['exec']['ref']['traces']!r}")
