@@ -665,6 +665,24 @@ std::array<GLfloat, 16> floats16(const GLdouble* m) {
 void not_recorded() {
     if (t_context != nullptr) drop_stream(*t_context);
 }
+// glRect as Mesa 22.3 draws it (shim/api/src/gl_variants.cpp models the same): glBegin(GL_QUADS), the corners
+// (x1,y1) (x2,y1) (x2,y2) (x1,y2) by glVertex2f, glEnd. Between glBegin and glEnd Mesa raises GL_INVALID_OPERATION
+// and draws nothing, which those calls would not do: not recorded there.
+void record_rect(const ffc::GlTable& t, GLfloat x1, GLfloat y1, GLfloat x2, GLfloat y2) {
+    if (t_context != nullptr && t_context->recorder != nullptr) {
+        const auto& calls = t_context->recorder->stream().calls;
+        for (auto it = calls.rbegin(); it != calls.rend(); ++it) {
+            if (it->id == ffc::calls::CallId::End) break;
+            if (it->id == ffc::calls::CallId::Begin) return not_recorded();
+        }
+    }
+    t.Begin(GL_QUADS);
+    t.Vertex3f(x1, y1, 0.0f);
+    t.Vertex3f(x2, y1, 0.0f);
+    t.Vertex3f(x2, y2, 0.0f);
+    t.Vertex3f(x1, y2, 0.0f);
+    t.End();
+}
 } // namespace
 
 // The recorded calls (traced_calls.h): marked as a trampoline marks its name, appended to the current

@@ -100,6 +100,22 @@ FFCAP_TRACE(glColor3ub, (GLubyte r, GLubyte g, GLubyte b), (r, g, b), \
             t.Color4f(r / 255.0f, g / 255.0f, b / 255.0f, 1.0f)) \
 FFCAP_TRACE(glColor4ub, (GLubyte r, GLubyte g, GLubyte b, GLubyte a), (r, g, b, a), \
             t.Color4f(r / 255.0f, g / 255.0f, b / 255.0f, a / 255.0f)) \
+FFCAP_TRACE(glColor3ubv, (const GLubyte* v), (v), t.Color4f(v[0] / 255.0f, v[1] / 255.0f, v[2] / 255.0f, 1.0f)) \
+FFCAP_TRACE(glColor4ubv, (const GLubyte* v), (v), \
+            t.Color4f(v[0] / 255.0f, v[1] / 255.0f, v[2] / 255.0f, v[3] / 255.0f)) \
+FFCAP_TRACE(glVertex3i, (GLint x, GLint y, GLint z), (x, y, z), exact_int(x) && exact_int(y) && exact_int(z) ? \
+            t.Vertex3f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), static_cast<GLfloat>(z)) : not_recorded()) \
+/* The raster position: a missing z is 0, w 1 (Mesa's glRasterPos2f/2i/3f call its float rasterpos so). */ \
+FFCAP_TRACE(glRasterPos2f, (GLfloat x, GLfloat y), (x, y), t.RasterPos4f(x, y, 0.0f, 1.0f)) \
+FFCAP_TRACE(glRasterPos3f, (GLfloat x, GLfloat y, GLfloat z), (x, y, z), t.RasterPos4f(x, y, z, 1.0f)) \
+FFCAP_TRACE(glRasterPos2i, (GLint x, GLint y), (x, y), exact_int(x) && exact_int(y) ? \
+            t.RasterPos4f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), 0.0f, 1.0f) : not_recorded()) \
+/* glRect as Mesa draws it: glBegin(GL_QUADS), the corners by glVertex2f, glEnd (record_rect). */ \
+FFCAP_TRACE(glRectf, (GLfloat x1, GLfloat y1, GLfloat x2, GLfloat y2), (x1, y1, x2, y2), record_rect(t, x1, y1, x2, y2)) \
+FFCAP_TRACE(glRecti, (GLint x1, GLint y1, GLint x2, GLint y2), (x1, y1, x2, y2), \
+            exact_int(x1) && exact_int(y1) && exact_int(x2) && exact_int(y2) ? \
+            record_rect(t, static_cast<GLfloat>(x1), static_cast<GLfloat>(y1), static_cast<GLfloat>(x2), \
+                        static_cast<GLfloat>(y2)) : not_recorded()) \
 /* Doubles: Mesa rounds each to float before anything else (its vbo's glVertex3d and glNormal3d, and */ \
 /* _mesa_Translated, _mesa_Scaled, _mesa_Rotated, _mesa_MultMatrixd, _mesa_LoadMatrixd call the float entry */ \
 /* points with (GLfloat) casts), so the stream holds the floats Mesa computes with. */ \
@@ -107,6 +123,10 @@ FFCAP_TRACE(glVertex2d, (GLdouble x, GLdouble y), (x, y), t.Vertex3f(f(x), f(y),
 FFCAP_TRACE(glVertex3d, (GLdouble x, GLdouble y, GLdouble z), (x, y, z), t.Vertex3f(f(x), f(y), f(z))) \
 FFCAP_TRACE(glVertex3dv, (const GLdouble* v), (v), t.Vertex3f(f(v[0]), f(v[1]), f(v[2]))) \
 FFCAP_TRACE(glNormal3d, (GLdouble x, GLdouble y, GLdouble z), (x, y, z), t.Normal3f(f(x), f(y), f(z))) \
+FFCAP_TRACE(glColor3d, (GLdouble r, GLdouble g, GLdouble b), (r, g, b), t.Color4f(f(r), f(g), f(b), 1.0f)) \
+FFCAP_TRACE(glColor3dv, (const GLdouble* v), (v), t.Color4f(f(v[0]), f(v[1]), f(v[2]), 1.0f)) \
+FFCAP_TRACE(glMapGrid2d, (GLint un, GLdouble u1, GLdouble u2, GLint vn, GLdouble v1, GLdouble v2), \
+            (un, u1, u2, vn, v1, v2), t.MapGrid2f(un, f(u1), f(u2), vn, f(v1), f(v2))) \
 FFCAP_TRACE(glNormal3dv, (const GLdouble* v), (v), t.Normal3f(f(v[0]), f(v[1]), f(v[2]))) \
 FFCAP_TRACE(glTranslated, (GLdouble x, GLdouble y, GLdouble z), (x, y, z), t.Translatef(f(x), f(y), f(z))) \
 FFCAP_TRACE(glScaled, (GLdouble x, GLdouble y, GLdouble z), (x, y, z), t.Scalef(f(x), f(y), f(z))) \

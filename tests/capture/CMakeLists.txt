@@ -23,6 +23,7 @@ set(capture_cases
   limit "FFCONFORM_CAPTURE_FRAMES caps the frames saved and counts the rest"
   vectors "a frame drawn with the array variants of glColor glNormal and glVertex keeps a call stream that reproduces it"
   doubles "a frame drawn with the double and unsigned-byte variants keeps a call stream that reproduces it"
+  shorthands "a frame drawn with glRect glRasterPos2 and the other shorthands keeps a call stream that reproduces it"
   none "a program that makes no context gets an empty frames.jsonl and a summary"
   threads "two threads with a context each save a frame each"
   procaddress "calls through OSMesaGetProcAddress's pointers go through the layer"

@@ -192,6 +192,50 @@ int main(int argc, char** argv) {
         glFinish();
         return 0;
     }
+    if (strcmp(mode, "shorthands") == 0) {
+        /* The shorthands the layer records as calls of the format: glRect as glBegin(GL_QUADS) and its corners,
+           glRasterPos2i/2f/3f as glRasterPos4f, glVertex3i, glColor3ubv/4ubv/3d/3dv as glColor4f, glMapGrid2d as
+           glMapGrid2f; glGenLists and glClearIndex change no pixel and are left out. */
+        static unsigned char buffer[32 * 32 * 4];
+        static const GLubyte c3[] = {250, 120, 10}, c4[] = {20, 200, 90, 255}, glyph[8] = {0xff, 0x81, 0x81, 0x81,
+                                                                                           0x81, 0x81, 0x81, 0xff};
+        static const GLdouble cd[] = {0.3, 0.45, 0.95};
+        static const GLfloat patch[12] = {-0.9f, -0.9f, 0.0f, -0.2f, -0.9f, 0.0f, -0.9f, -0.2f, 0.0f,
+                                          -0.2f, -0.2f, 0.0f};
+        GLuint list;
+        bind(context(OSMESA_RGBA), buffer, GL_UNSIGNED_BYTE, 32, 32);
+        glClearIndex(3.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        glColor3ubv(c3);
+        glRectf(0.1f, 0.1f, 0.8f, 0.5f);
+        glColor4ubv(c4);
+        glRecti(-1, 0, 0, 1);
+        glColor3d(0.9, 0.2, 0.6);
+        glBegin(GL_TRIANGLES);
+        glVertex3i(1, 1, 0);
+        glVertex3i(0, 1, 0);
+        glVertex3i(1, 0, 0);
+        glEnd();
+        glColor3dv(cd);
+        glMap2f(GL_MAP2_VERTEX_3, 0, 1, 3, 2, 0, 1, 6, 2, patch);
+        glEnable(GL_MAP2_VERTEX_3);
+        glMapGrid2d(4, 0.0, 1.0, 4, 0.0, 1.0);
+        list = glGenLists(1);
+        glNewList(list, GL_COMPILE);
+        glEvalMesh2(GL_FILL, 0, 4, 0, 4);
+        glEndList();
+        glCallList(list);
+        glColor3f(1.0f, 1.0f, 1.0f);
+        glRasterPos2i(0, 0);
+        glBitmap(8, 8, 0, 0, 0, 0, glyph);
+        glRasterPos2f(-0.5f, 0.6f);
+        glBitmap(8, 8, 0, 0, 0, 0, glyph);
+        glRasterPos3f(0.5f, -0.6f, 0.0f);
+        glBitmap(8, 8, 0, 0, 0, 0, glyph);
+        dump("1", 32, 32);
+        glFinish();
+        return 0;
+    }
     if (strcmp(mode, "doubles") == 0) {
         /* The double and unsigned-byte variants the layer records as floats, on a context with depth and no
            stencil buffer (its stream's frame is the 24/8 header's while the stencil test stays off); then a

@@ -164,6 +164,18 @@ def case_vectors(args, out):
     expect_summary(out, 1, 1, 1)
 
 
+def case_shorthands(args, out):
+    proc, work = run(args, [args.probe, "shorthands"], out)
+    check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
+    no_layer_output(proc)
+    # Recorded as calls of the format (glGenLists and glClearIndex left out): the stream must give the frame on Mesa.
+    expect_frames(args, out, work, [("glFinish", 1, 32, 32, "1",
+                                     ["glColor3d", "glColor3dv", "glColor3f", "glColor3ubv", "glColor4ubv",
+                                      "glMapGrid2d", "glRasterPos2f", "glRasterPos2i", "glRasterPos3f", "glRectf",
+                                      "glRecti", "glVertex3i"], True)])
+    expect_summary(out, 1, 1, 1)
+
+
 def case_doubles(args, out):
     proc, work = run(args, [args.probe, "doubles"], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
