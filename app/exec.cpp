@@ -15,9 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 namespace ffc {
 
@@ -175,14 +173,9 @@ int exec_command(const ExecCommandOptions& options) {
     }
     std::vector<ProgramDeviation> deviations;
     if (!options.expect_file.empty()) {
-        std::ifstream in(options.expect_file, std::ios::binary);
-        if (!in || fs::is_directory(options.expect_file, ec))
-            return print_error("exec: --expect " + options.expect_file + ": error: cannot read the file; expected a "
-                               "JSON file of the program's known deviations (docs/reference.md, \"exec\")"),
-                   kExitBadInput;
-        std::ostringstream text;
-        text << in.rdbuf();
-        auto parsed = parse_program_expectations(text.str(), options.expect_file, options.frames);
+        auto text = read_input_file(options.expect_file, "the file of the program's known deviations");
+        if (!text) return print_error("exec: --expect " + text.error().message), kExitBadInput;
+        auto parsed = parse_program_expectations(*text, options.expect_file, options.frames);
         if (!parsed) return print_error(parsed.error().message), kExitBadInput;
         for (const ProgramDeviation& d : *parsed)
             for (const BackendPattern& p : d.deviation.between)

@@ -74,6 +74,16 @@ const char* kHeader = "{\"format\":\"ffconform-calls\",\"version\":1,\"width\":8
 
 std::string stream_of(const std::string& body) { return std::string(kHeader) + body + "{\"end\":\"frame\"}\n"; }
 
+// A side of one worker (not started yet) for a backend name.
+Side side_of(const char* name) {
+    Side side;
+    auto spec = parse_backend_name(name);
+    REQUIRE(spec);
+    side.spec = *spec;
+    side.workers.push_back(std::make_unique<Worker>());
+    return side;
+}
+
 std::string parse_error(const std::string& text) {
     auto parsed = calls::parse_stream(text, "bad.calls");
     return parsed ? std::string("(no error)") : parsed.error().message;
@@ -190,11 +200,7 @@ TEST_CASE("A stream of illegal calls runs on workers of both sides, with the sam
     std::vector<Image> frames;
     for (const char* name : {"mesa:llvmpipe", "shim:llvmpipe"}) {
         CAPTURE(name);
-        Side side;
-        auto spec = parse_backend_name(name);
-        REQUIRE(spec);
-        side.spec = *spec;
-        side.workers.push_back(std::make_unique<Worker>());
+        Side side = side_of(name);
         CallStreamOutcome outcome = render_call_stream_on_worker(side, 0, stream, options);
         REQUIRE(outcome.frame.kind == RenderOutcome::Kind::ok);
         CHECK(outcome.errors == expected);
@@ -261,11 +267,7 @@ TEST_CASE("A stream renders after any other as on a fresh worker: display lists 
     };
     for (const char* name : {"mesa:llvmpipe", "shim:llvmpipe"}) {
         CAPTURE(name);
-        Side side;
-        auto spec = parse_backend_name(name);
-        REQUIRE(spec);
-        side.spec = *spec;
-        side.workers.push_back(std::make_unique<Worker>());
+        Side side = side_of(name);
         CallStreamOutcome drawn = render_call_stream_on_worker(side, 0, a, options);
         REQUIRE(drawn.frame.kind == RenderOutcome::Kind::ok);
         REQUIRE(drawn_pixels(drawn.frame.image) == 64);

@@ -290,6 +290,18 @@ FragmentExplained explain_fragment(const CapturedVertices& captured, std::size_t
     return f;
 }
 
+// The vertex's terms under `state` as the terms profile and shim:spec compute them (v.profile, v.spec; v.traced
+// false where the profile cannot trace).
+void trace_terms(const ffshim::VertexState& state, const TermsProfile& profile, ExplainedVertex& v) {
+    ffshim::VertexStage stage;
+    stage.configure(state, profile.arithmetic, ffshim::Specialisation::generic);
+    v.traced = stage.trace(v.in, v.profile);
+    ffshim::Arithmetic spec;
+    spec.profile = ffshim::Profile::spec;
+    stage.configure(state, spec, ffshim::Specialisation::generic);
+    stage.trace(v.in, v.spec);
+}
+
 // ---- a trace's pixel -----------------------------------------------------------------------------------
 
 using calls::CallId;
@@ -525,14 +537,7 @@ std::variant<Explanation, ExplainError> explain_trace_pixel(const Case& c, int x
                 continue;
             }
             v.in = captured.vertices[*found];
-            const ffshim::VertexState& state = captured.states[captured.state_of[*found]];
-            ffshim::VertexStage stage;
-            stage.configure(state, e.profile.arithmetic, ffshim::Specialisation::generic);
-            v.traced = stage.trace(v.in, v.profile);
-            ffshim::Arithmetic spec;
-            spec.profile = ffshim::Profile::spec;
-            stage.configure(state, spec, ffshim::Specialisation::generic);
-            stage.trace(v.in, v.spec);
+            trace_terms(captured.states[captured.state_of[*found]], e.profile, v);
             // Each side's own lit colour: the vertex drawn as a point where it projects.
             const std::string point_text = calls::write_stream(point_stream(s, before, v.in));
             for (int side = 0; side < 2; ++side) {
@@ -654,14 +659,7 @@ std::variant<Explanation, ExplainError> explain_pixel(const Case& c, int x, int 
         v.object = captured->object_of[g];
         v.vertex = captured->index_in_object[g];
         v.in = captured->vertices[g];
-        const ffshim::VertexState& state = captured->states[captured->state_of[g]];
-        ffshim::VertexStage stage;
-        stage.configure(state, e.profile.arithmetic, ffshim::Specialisation::generic);
-        v.traced = stage.trace(v.in, v.profile);
-        ffshim::Arithmetic spec;
-        spec.profile = ffshim::Profile::spec;
-        stage.configure(state, spec, ffshim::Specialisation::generic);
-        stage.trace(v.in, v.spec);
+        trace_terms(captured->states[captured->state_of[g]], e.profile, v);
         e.vertices.push_back(std::move(v));
         points.push_back({static_cast<std::uint32_t>(captured->object_of[g]),
                           static_cast<std::uint32_t>(captured->index_in_object[g]), false});

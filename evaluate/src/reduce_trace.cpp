@@ -1,6 +1,6 @@
-// A failing trace reduced against both sides (ffconform/reduce.h, reduce_trace): delta debugging over the calls of a
-// recorded call stream, keeping a candidate only while it fails as the trace does and GL raises no error the trace
-// did not.
+// A failing trace reduced against both sides (ffconform/reduce.h, reduce_trace): delta debugging over the
+// calls of a recorded call stream, keeping a candidate only while it fails as the trace does and GL raises no
+// error the trace did not.
 #include "ffconform/blame.h"
 #include "ffconform/calls.h"
 #include "ffconform/compare.h"
@@ -27,8 +27,8 @@ struct Unit {
     std::size_t first = 0, last = 0;
 };
 
-// The removable units of the top level: a call outside glBegin/glEnd and display lists; a whole glBegin..glEnd; a
-// whole glNewList..glEndList. The stream's last glFinish stays (the frame ends there).
+// The removable units of the top level: a call outside glBegin/glEnd and display lists; a whole
+// glBegin..glEnd; a whole glNewList..glEndList. The stream's last glFinish stays (the frame ends there).
 std::vector<Unit> top_units(const Stream& s) {
     std::vector<Unit> units;
     std::size_t end = s.calls.size();
@@ -39,7 +39,8 @@ std::vector<Unit> top_units(const Stream& s) {
         if (open == CallId::Begin || open == CallId::NewList) {
             const CallId close = open == CallId::Begin ? CallId::End : CallId::EndList;
             std::size_t j = i + 1;
-            while (j < end && s.calls[j].id != close) ++j;
+            while (j < end && s.calls[j].id != close)
+                ++j;
             u.last = j < end ? j : end - 1;
         }
         units.push_back(u);
@@ -48,10 +49,12 @@ std::vector<Unit> top_units(const Stream& s) {
     return units;
 }
 
-bool is_vertex(CallId id) { return id == CallId::Vertex3f || id == CallId::Vertex4f; }
+bool is_vertex(CallId id) {
+    return id == CallId::Vertex3f || id == CallId::Vertex4f;
+}
 
-// The vertices inside glBegin/glEnd (display lists' included), each with the attribute calls just before it since
-// the previous vertex or the glBegin: removing one keeps the primitive's other vertices as they were.
+// The vertices inside glBegin/glEnd (display lists' included), each with the attribute calls just before it
+// since the previous vertex or the glBegin: removing one keeps the primitive's other vertices as they were.
 std::vector<Unit> vertex_units(const Stream& s) {
     std::vector<Unit> units;
     bool inside = false;
@@ -74,7 +77,8 @@ std::vector<Unit> vertex_units(const Stream& s) {
 Stream without(const Stream& s, const std::vector<Unit>& units, const std::vector<std::size_t>& removed) {
     std::vector<bool> drop(s.calls.size(), false);
     for (std::size_t r : removed)
-        for (std::size_t k = units[r].first; k <= units[r].last; ++k) drop[k] = true;
+        for (std::size_t k = units[r].first; k <= units[r].last; ++k)
+            drop[k] = true;
     Stream out;
     out.header = s.header;
     for (std::size_t k = 0; k < s.calls.size(); ++k)
@@ -100,24 +104,29 @@ std::string lines_text(const std::vector<Unit>& units, const std::vector<std::si
 
 std::size_t gl_errors(const std::vector<std::uint32_t>& errors) {
     std::size_t n = 0;
-    for (std::uint32_t e : errors) n += e != GL_NO_ERROR && e != calls::kErrorNotChecked;
+    for (std::uint32_t e : errors)
+        n += e != GL_NO_ERROR && e != calls::kErrorNotChecked;
     return n;
 }
 
-bool same_class(const BlameEntry& a, const BlameEntry& b) { return a.light == b.light && a.term == b.term; }
+bool same_class(const BlameEntry& a, const BlameEntry& b) {
+    return a.light == b.light && a.term == b.term;
+}
 
 std::int64_t first_int(const Call& c) {
     const auto* v = c.args.empty() ? nullptr : std::get_if<std::int64_t>(&c.args[0]);
     return v ? *v : -1;
 }
 
-// The top-level units that draw (a glBegin..glEnd, glCallList, glEvalMesh2, glBitmap) but wrote none of the pixels
-// whose last writer is at one of `lines`: positions in `units`. A writer inside a display list keeps the list and
-// every glCallList that reaches it, through the lists that call it.
-std::vector<std::size_t> idle_draws(const Stream& s, const std::vector<Unit>& units, const std::set<std::size_t>& lines) {
+// The top-level units that draw (a glBegin..glEnd, glCallList, glEvalMesh2, glBitmap) but wrote none of the
+// pixels whose last writer is at one of `lines`: positions in `units`. A writer inside a display list keeps
+// the list and every glCallList that reaches it, through the lists that call it.
+std::vector<std::size_t> idle_draws(const Stream& s, const std::vector<Unit>& units,
+                                    const std::set<std::size_t>& lines) {
     std::vector<std::size_t> unit_of(s.calls.size(), units.size());
     for (std::size_t u = 0; u < units.size(); ++u)
-        for (std::size_t k = units[u].first; k <= units[u].last; ++k) unit_of[k] = u;
+        for (std::size_t k = units[u].first; k <= units[u].last; ++k)
+            unit_of[k] = u;
     std::set<std::size_t> needed;
     std::set<std::int64_t> lists;
     for (std::size_t line : lines) {
@@ -145,8 +154,8 @@ std::vector<std::size_t> idle_draws(const Stream& s, const std::vector<Unit>& un
     std::vector<std::size_t> idle;
     for (std::size_t u = 0; u < units.size(); ++u) {
         const Call& open = s.calls[units[u].first];
-        const bool draws = open.id == CallId::Begin || open.id == CallId::CallList || open.id == CallId::EvalMesh2 ||
-                           open.id == CallId::Bitmap;
+        const bool draws = open.id == CallId::Begin || open.id == CallId::CallList ||
+                           open.id == CallId::EvalMesh2 || open.id == CallId::Bitmap;
         if (!draws || needed.count(u)) continue;
         if (open.id == CallId::CallList && lists.count(first_int(open))) continue;
         idle.push_back(u);
@@ -158,7 +167,8 @@ std::vector<std::size_t> idle_draws(const Stream& s, const std::vector<Unit>& un
 
 Result<TraceReduceOutcome> reduce_trace(const Case& c, Side (&sides)[2], std::size_t job,
                                         const EvaluateOptions& evaluate,
-                                        const std::function<void(const ReduceStep&)>& on_step, std::size_t max_steps) {
+                                        const std::function<void(const ReduceStep&)>& on_step,
+                                        std::size_t max_steps) {
     auto parsed = calls::parse_stream(c.canonical, c.source);
     if (!parsed) return parsed.error();
     const BlameOptions blame_options{evaluate.timeout_s};
@@ -167,8 +177,8 @@ Result<TraceReduceOutcome> reduce_trace(const Case& c, Side (&sides)[2], std::si
     // reduction stays on the trace's own mismatch (a candidate without the camera or the lit object may fail
     // somewhere else, in the same light and term).
     std::vector<bool> differs_at;
-    // How a stream fares: GL errors on the reference, out of tolerance, the top blame entry (none: it passes or
-    // fails another way; `last` says how).
+    // How a stream fares: GL errors on the reference, out of tolerance, the top blame entry (none: it passes
+    // or fails another way; `last` says how).
     auto fares = [&](const Stream& stream, std::size_t& errors, std::optional<BlameEntry>& top) -> Status {
         const std::string text = calls::write_stream(stream);
         Image frames[2];
@@ -184,15 +194,16 @@ Result<TraceReduceOutcome> reduce_trace(const Case& c, Side (&sides)[2], std::si
         }
         const Comparison m = compare_frames(frames[0], frames[1]);
         if (within_tolerance(m, c.tolerance)) {
-            last = "passes (max " + std::to_string(m.max_abs_lsb) + " LSB, " + std::to_string(m.pixels_differing) +
-                   " px differ)";
+            last = "passes (max " + std::to_string(m.max_abs_lsb) + " LSB, " +
+                   std::to_string(m.pixels_differing) + " px differ)";
             return Ok{};
         }
         const std::vector<std::uint8_t>&a = frames[0].rgba8, &b = frames[1].rgba8;
         const std::size_t pixels = a.size() / 4;
         if (differs_at.empty()) {
             differs_at.assign(pixels, false);
-            for (std::size_t p = 0; p < pixels; ++p) differs_at[p] = std::memcmp(&a[4 * p], &b[4 * p], 4) != 0;
+            for (std::size_t p = 0; p < pixels; ++p)
+                differs_at[p] = std::memcmp(&a[4 * p], &b[4 * p], 4) != 0;
         } else {
             bool overlap = false;
             for (std::size_t p = 0; p < pixels && p < differs_at.size() && !overlap; ++p)
@@ -215,8 +226,8 @@ Result<TraceReduceOutcome> reduce_trace(const Case& c, Side (&sides)[2], std::si
     if (Status s = fares(*parsed, errors_at_start, want); !s)
         return Error{c.id + ": error: the trace cannot be blamed: " + s.error().message};
     if (!want)
-        return Error{c.id + ": error: the trace does not fail on " + sides[0].spec.name + " vs " + sides[1].spec.name +
-                     ": it " + last + "; expected a failing trace to reduce"};
+        return Error{c.id + ": error: the trace does not fail on " + sides[0].spec.name + " vs " +
+                     sides[1].spec.name + ": it " + last + "; expected a failing trace to reduce"};
 
     TraceReduceOutcome result;
     result.top = result.reduced_top = *want;
@@ -240,7 +251,7 @@ Result<TraceReduceOutcome> reduce_trace(const Case& c, Side (&sides)[2], std::si
                    : errors > errors_at_start    ? "fails, but GL raises " + std::to_string(errors) +
                                                     " errors on the reference where the trace raises " +
                                                     std::to_string(errors_at_start)
-                                                 : "still fails (" + describe_blame(*got) + ")";
+                                              : "still fails (" + describe_blame(*got) + ")";
         }
         on_step(ReduceStep{change, kept, last});
         if (!kept) return false;
@@ -249,8 +260,8 @@ Result<TraceReduceOutcome> reduce_trace(const Case& c, Side (&sides)[2], std::si
         current = candidate;
         return true;
     };
-    // First, in one step: every draw that wrote none of the differing pixels last, on either side (the trace drawn
-    // with each vertex in the colour of its line: trace_edits.h).
+    // First, in one step: every draw that wrote none of the differing pixels last, on either side (the trace
+    // drawn with each vertex in the colour of its line: trace_edits.h).
     {
         const Stream index = trace_edit::line_index_stream(current);
         const std::string text = calls::write_stream(index);
@@ -279,10 +290,12 @@ Result<TraceReduceOutcome> reduce_trace(const Case& c, Side (&sides)[2], std::si
             const char* what = pass == 0 ? "calls" : "vertices";
             Status s = ddmin(
                 units.size(),
-                [&](const std::vector<std::size_t>& removed, const std::vector<std::size_t>&) -> Result<bool> {
+                [&](const std::vector<std::size_t>& removed,
+                    const std::vector<std::size_t>&) -> Result<bool> {
                     return attempt(without(base, units, removed),
-                                   std::to_string(removed.size()) + " " + what + " of " + std::to_string(units.size()) +
-                                       " removed (lines " + lines_text(units, removed) + ")");
+                                   std::to_string(removed.size()) + " " + what + " of " +
+                                       std::to_string(units.size()) + " removed (lines " +
+                                       lines_text(units, removed) + ")");
                 },
                 bounded);
             if (!s) return s.error();

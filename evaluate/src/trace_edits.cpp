@@ -85,13 +85,15 @@ LightUse light_use(const Stream& stream) {
         if (c.id == CallId::Enable) {
             const std::int64_t cap = int_arg(c, 0);
             if (cap == GL_LIGHTING) use.lighting = true;
-            if (cap >= GL_LIGHT0 && cap < GL_LIGHT0 + kLights) use.enabled[std::size_t(cap - GL_LIGHT0)] = true;
+            if (cap >= GL_LIGHT0 && cap < GL_LIGHT0 + kLights)
+                use.enabled[std::size_t(cap - GL_LIGHT0)] = true;
         }
         const int light = light_of(c);
         if (light < 0) continue;
         const std::int64_t pname = int_arg(c, 1);
         if (const int t = colour_term(pname); t >= 0) {
-            if (const auto* v = floats_arg(c, 2); v && !rgb_black(*v)) use.colour[std::size_t(light)][std::size_t(t)] = true;
+            if (const auto* v = floats_arg(c, 2); v && !rgb_black(*v))
+                use.colour[std::size_t(light)][std::size_t(t)] = true;
         } else if (pname == GL_SPOT_CUTOFF) {
             if (float_arg(c, 2) != 180.0f) use.spot[std::size_t(light)] = true;
         } else if (pname == GL_CONSTANT_ATTENUATION) {
@@ -112,7 +114,8 @@ void darken_lights(Stream& stream, std::optional<int> keep) {
     std::vector<Call> first;
     for (int l = 0; l < kLights; ++l)
         if (!keep || *keep != l)
-            for (int t = 0; t < 3; ++t) first.push_back(light_colour(l, t, {0, 0, 0, 1}));
+            for (int t = 0; t < 3; ++t)
+                first.push_back(light_colour(l, t, {0, 0, 0, 1}));
     prepend(stream, std::move(first));
 }
 
@@ -139,11 +142,16 @@ void strip_factors(Stream& stream, int light, bool cone, bool attenuation) {
         if (light_of(c) != light) continue;
         const std::int64_t pname = int_arg(c, 1);
         float value = 0;
-        if (cone && pname == GL_SPOT_CUTOFF) value = 180;
-        else if (attenuation && pname == GL_CONSTANT_ATTENUATION) value = 1;
-        else if (!(attenuation && (pname == GL_LINEAR_ATTENUATION || pname == GL_QUADRATIC_ATTENUATION))) continue;
-        if (c.id == CallId::Lightf) c.args[2] = value;
-        else if (auto* v = floats_arg(c, 2); v && !v->empty()) (*v)[0] = value;
+        if (cone && pname == GL_SPOT_CUTOFF)
+            value = 180;
+        else if (attenuation && pname == GL_CONSTANT_ATTENUATION)
+            value = 1;
+        else if (!(attenuation && (pname == GL_LINEAR_ATTENUATION || pname == GL_QUADRATIC_ATTENUATION)))
+            continue;
+        if (c.id == CallId::Lightf)
+            c.args[2] = value;
+        else if (auto* v = floats_arg(c, 2); v && !v->empty())
+            (*v)[0] = value;
     }
 }
 
@@ -156,7 +164,8 @@ void factor_probe(Stream& stream, int light, float grey) {
     for (Call& c : stream.calls) {
         if (light_of(c) == light && int_arg(c, 1) == GL_AMBIENT) set_rgb(c, 2, grey, grey, grey);
         if (c.id == CallId::Enable && int_arg(c, 0) == GL_COLOR_MATERIAL) c.id = CallId::Disable;
-        if (c.id == CallId::Materialfv && (int_arg(c, 1) == GL_AMBIENT || int_arg(c, 1) == GL_AMBIENT_AND_DIFFUSE)) {
+        if (c.id == CallId::Materialfv &&
+            (int_arg(c, 1) == GL_AMBIENT || int_arg(c, 1) == GL_AMBIENT_AND_DIFFUSE)) {
             const bool both = int_arg(c, 1) == GL_AMBIENT_AND_DIFFUSE;
             if (both) {
                 // The diffuse as the program set it, then the ambient white.
@@ -176,8 +185,10 @@ void factor_probe(Stream& stream, int light, float grey) {
 }
 
 std::array<float, 4> line_colour(std::size_t line) {
-    // k / 255 in float, times 255 and rounded, is k again: the unorm8 conversion of every driver gives the byte back.
-    return {float(line & 255) / 255.0f, float((line >> 8) & 255) / 255.0f, float((line >> 16) & 255) / 255.0f, 1.0f};
+    // k / 255 in float, times 255 and rounded, is k again: the unorm8 conversion of every driver gives the
+    // byte back.
+    return {float(line & 255) / 255.0f, float((line >> 8) & 255) / 255.0f, float((line >> 16) & 255) / 255.0f,
+            1.0f};
 }
 
 std::size_t line_of_pixel(const std::uint8_t* rgba) {
@@ -187,8 +198,8 @@ std::size_t line_of_pixel(const std::uint8_t* rgba) {
 Stream line_index_stream(const Stream& stream) {
     // Capabilities that change a fragment's colour but not whether it is drawn; GL_DITHER is on initially.
     auto colour_only = [](std::int64_t cap) {
-        return cap == GL_LIGHTING || cap == GL_BLEND || cap == GL_FOG || cap == GL_ALPHA_TEST || cap == GL_DITHER ||
-               cap == GL_COLOR_MATERIAL || cap == GL_TEXTURE_2D || cap == GL_MAP2_COLOR_4;
+        return cap == GL_LIGHTING || cap == GL_BLEND || cap == GL_FOG || cap == GL_ALPHA_TEST ||
+               cap == GL_DITHER || cap == GL_COLOR_MATERIAL || cap == GL_TEXTURE_2D || cap == GL_MAP2_COLOR_4;
     };
     Stream out;
     out.header = stream.header;
@@ -204,8 +215,12 @@ Stream line_index_stream(const Stream& stream) {
         case CallId::Enable:
             if (colour_only(int_arg(c, 0))) c.id = CallId::Disable;
             break;
-        case CallId::ShadeModel: c.args[0] = std::int64_t(GL_FLAT); break;
-        case CallId::ClearColor: c.args = {0.0f, 0.0f, 0.0f, 0.0f}; break;
+        case CallId::ShadeModel:
+            c.args[0] = std::int64_t(GL_FLAT);
+            break;
+        case CallId::ClearColor:
+            c.args = {0.0f, 0.0f, 0.0f, 0.0f};
+            break;
         case CallId::Vertex3f:
         case CallId::Vertex4f:
         case CallId::EvalMesh2:
@@ -214,7 +229,8 @@ Stream line_index_stream(const Stream& stream) {
             out.calls.push_back(make_call(CallId::Color4f, {code[0], code[1], code[2], code[3]}));
             break;
         }
-        default: break;
+        default:
+            break;
         }
         out.calls.push_back(std::move(c));
     }

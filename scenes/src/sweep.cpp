@@ -590,16 +590,22 @@ Result<std::vector<Case>> load_scene_text(std::string_view text, const std::stri
     }
 }
 
-Result<std::vector<Case>> load_scene_file(const std::string& path) {
+Result<std::string> read_input_file(const std::string& path, const std::string& kind) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
-        return Error{path + ": error: cannot open scene file: " + std::strerror(EISDIR)};
+        return Error{path + ": error: cannot open " + kind + ": " + std::strerror(EISDIR)};
     std::ifstream in(path, std::ios::binary);
-    if (!in) return Error{path + ": error: cannot open scene file: " + std::strerror(errno)};
+    if (!in) return Error{path + ": error: cannot open " + kind + ": " + std::strerror(errno)};
     std::ostringstream text;
     text << in.rdbuf();
-    if (in.bad()) return Error{path + ": error: cannot read scene file: " + std::strerror(errno)};
-    return load_scene_text(text.str(), path);
+    if (in.bad()) return Error{path + ": error: cannot read " + kind + ": " + std::strerror(errno)};
+    return text.str();
+}
+
+Result<std::vector<Case>> load_scene_file(const std::string& path) {
+    auto text = read_input_file(path, "scene file");
+    if (!text) return text.error();
+    return load_scene_text(*text, path);
 }
 
 } // namespace ffc

@@ -3,11 +3,8 @@
 #include "ffconform/case.h"
 
 #include <cctype>
-#include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace ffc {
 
@@ -40,15 +37,9 @@ Result<Case> load_trace_text(std::string_view text, const std::string& origin) {
 }
 
 Result<Case> load_trace_file(const std::string& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-        return Error{path + ": error: cannot open trace file: " + std::strerror(EISDIR)};
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Error{path + ": error: cannot open trace file: " + std::strerror(errno)};
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) return Error{path + ": error: cannot read trace file: " + std::strerror(errno)};
-    return load_trace_text(text.str(), path);
+    auto text = read_input_file(path, "trace file");
+    if (!text) return text.error();
+    return load_trace_text(*text, path);
 }
 
 } // namespace ffc

@@ -197,8 +197,10 @@ int main(int argc, char** argv) {
            glRasterPos2i/2f/3f as glRasterPos4f, glVertex3i, glColor3ubv/4ubv/3d/3dv as glColor4f, glMapGrid2d as
            glMapGrid2f; glGenLists and glClearIndex change no pixel and are left out. */
         static unsigned char buffer[32 * 32 * 4];
-        static const GLubyte c3[] = {250, 120, 10}, c4[] = {20, 200, 90, 255}, glyph[8] = {0xff, 0x81, 0x81, 0x81,
-                                                                                           0x81, 0x81, 0x81, 0xff};
+        /* An 8x8 glyph: rows of one byte, each padded to the initial GL_UNPACK_ALIGNMENT of 4. */
+        static const GLubyte c3[] = {250, 120, 10}, c4[] = {20, 200, 90, 255},
+                             glyph[32] = {0xff, 0, 0, 0, 0x81, 0, 0, 0, 0x81, 0, 0, 0, 0x81, 0, 0, 0,
+                                          0x81, 0, 0, 0, 0x81, 0, 0, 0, 0x81, 0, 0, 0, 0xff, 0, 0, 0};
         static const GLdouble cd[] = {0.3, 0.45, 0.95};
         static const GLfloat patch[12] = {-0.9f, -0.9f, 0.0f, -0.2f, -0.9f, 0.0f, -0.9f, -0.2f, 0.0f,
                                           -0.2f, -0.2f, 0.0f};

@@ -155,6 +155,11 @@ def expect(ffconform, program, work):
             fail(f"--expect {text}: expected one line naming {path} and {says!r}; got {lines!r}")
         if os.path.exists(os.path.join(out, "report.json")):
             fail("a bad --expect file still ran the program")
+    missing = os.path.join(work, "no-such.json")
+    done = run(ffconform, "exec", "-q", "--out", os.path.join(work, "missing"), "--expect", missing, "--", program,
+               expect=2)
+    if missing not in done.stderr or "cannot open" not in done.stderr:
+        fail(f"--expect of a missing file: {done.stderr!r}")
 
 
 def recorded(ffconform, folder, work):

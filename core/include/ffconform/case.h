@@ -88,6 +88,9 @@ Case make_case(std::shared_ptr<const Scene> scene, std::string id, std::string s
 Result<std::vector<Case>> load_scene_file(const std::string& path);
 // The same for scene text; `origin` names it in error messages.
 Result<std::vector<Case>> load_scene_text(std::string_view text, const std::string& origin);
+// A file's whole text; the error is one line, "PATH: error: cannot open KIND: reason" (a folder, a missing file,
+// no permission) or "cannot read".
+Result<std::string> read_input_file(const std::string& path, const std::string& kind);
 // A trace file (a call stream, docs/calls.md) as one case: its id the header's "case" where that is a valid case id
 // (`ffconform exec` writes "PROGRAM/frame=N"), else the file's name without ".calls"; the tolerance exact. The error
 // is the parser's one line (FILE:LINE:COL: error: ...).
