@@ -202,12 +202,19 @@ foreach(t IN ITEMS test_shim_raster test_shim_raster_softpipe test_shim_api)
   target_compile_definitions(${t} PRIVATE FFSHIM_OSMESA_DIR="$<TARGET_FILE_DIR:ffshim_osmesa>")
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
+if(FFCONFORM_SANITIZE)
+  # The longer randomized comparison on a quarter of its seeds (the same code on more triangles).
+  target_compile_definitions(test_shim_raster PRIVATE FFCONFORM_SANITIZED)
+endif()
 # shim:fast's eight-pixel (AVX2) loop on a CPU whose AVX-512 would take the sixteen-pixel one:
 # GALLIUM_OVERRIDE_CPU_CAPS=avx turns AVX-512 off for the shim (Mesa reads the same variable; the tests compare
 # against it under it).
 set(avx2_test "test_shim_raster: shim:fast's raster under GALLIUM_OVERRIDE_CPU_CAPS=avx")
 add_test(NAME ${avx2_test} COMMAND test_shim_raster "[fast]")
-set_tests_properties(${avx2_test} PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=avx")
+# The same code as the [fast] cases of test_shim_raster itself, on another loop width: not again under the
+# sanitizers (14 s there).
+set_tests_properties(${avx2_test} PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=avx"
+  LABELS release-only)
 
 # The shim's per-pixel lighting and specular model against Mesa, both through their backends (mesa:llvmpipe,
 # shim:llvmpipe: the drop-in library), and the reference's per-vertex program on a Mesa context of its own.
@@ -331,6 +338,10 @@ add_test(NAME "tests: no Catch2 test name starts with a dash" COMMAND sh -c
 # ffconform explain (issue 15, item 1): the traced terms are the vertex stage's, the verdict follows the lit vertex
 # colours (against Mesa), bad input is one line and exit 2.
 ffconform_add_test_program(test_explain SOURCES test_explain.cpp LIBS ffconform_app nlohmann_json::nlohmann_json)
+if(FFCONFORM_SANITIZE)
+  # VertexStage::trace against run() on every fourth default case (the same code; 21 s for all of them there).
+  target_compile_definitions(test_explain PRIVATE FFCONFORM_SANITIZED)
+endif()
 add_dependencies(test_explain ffconform ffconform-worker ffshim_osmesa)
 # The default suite through explain against softpipe (149 cases, about 30 s on 2 shared cores): hidden from Catch2's
 # discovery and registered here, release-only.

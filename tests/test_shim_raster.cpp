@@ -414,7 +414,13 @@ TEST_CASE("two-sided lighting picks the back colour by the fixed-point area sign
 
 TEST_CASE("a longer randomized comparison over 40 seeds matches Mesa", "[shim][raster]") {
     Diff total;
-    for (unsigned seed = 100; seed < 140; ++seed) {
+    // Under the sanitizers 10 of the seeds (the same code; the release build runs all 40).
+#ifdef FFCONFORM_SANITIZED
+    constexpr unsigned kSeeds = 10;
+#else
+    constexpr unsigned kSeeds = 40;
+#endif
+    for (unsigned seed = 100; seed < 100 + kSeeds; ++seed) {
         const Diff d = compare(random_triangles(seed, 200, 1.5f, seed & 1, seed & 2), seed & 4 ? GL_FLOAT : GL_UNSIGNED_BYTE, 128, 128);
         total.pixels += d.pixels;
         total.differing += d.differing;
