@@ -306,25 +306,12 @@ void trace_terms(const ffshim::VertexState& state, const TermsProfile& profile, 
 
 using calls::CallId;
 
-std::int64_t int_arg(const calls::Call& c, std::size_t k) {
-    const auto* v = k < c.args.size() ? std::get_if<std::int64_t>(&c.args[k]) : nullptr;
-    return v ? *v : -1;
-}
-float float_arg(const calls::Call& c, std::size_t k) {
-    const auto* v = k < c.args.size() ? std::get_if<float>(&c.args[k]) : nullptr;
-    return v ? *v : 0.0f;
-}
-bool is_vertex_call(CallId id) { return id == CallId::Vertex3f || id == CallId::Vertex4f; }
+using trace_edit::float_arg;
+using trace_edit::int_arg;
+using trace_edit::make_call;
 glm::vec4 vertex_position(const calls::Call& c) {
     return {float_arg(c, 0), float_arg(c, 1), float_arg(c, 2), c.id == CallId::Vertex4f ? float_arg(c, 3) : 1.0f};
 }
-calls::Call make_call(CallId id, std::vector<calls::Arg> args) {
-    calls::Call c;
-    c.id = id;
-    c.args = std::move(args);
-    return c;
-}
-
 // The primitive a vertex call belongs to.
 struct TracePrimitive {
     std::size_t begin = 0;               // its glBegin's call index
@@ -343,7 +330,7 @@ std::optional<TracePrimitive> primitive_of(const calls::Stream& s, std::size_t c
     p.begin = i;
     p.mode = GLenum(int_arg(s.calls[i], 0));
     for (std::size_t k = i + 1; k < s.calls.size() && s.calls[k].id != CallId::End; ++k)
-        if (is_vertex_call(s.calls[k].id)) {
+        if (trace_edit::is_vertex(s.calls[k].id)) {
             if (k == call) p.provoking = p.vertices.size();
             p.vertices.push_back(k);
         }
@@ -494,7 +481,7 @@ std::variant<Explanation, ExplainError> explain_trace_pixel(const Case& c, int x
     std::string untraced; // why the vertices' terms or colours are missing, for the reason
     for (int k = 0; k < 2; ++k) {
         const std::size_t line = e.pixel[k].line;
-        const bool vertex = line >= 2 && line - 2 < s.calls.size() && is_vertex_call(s.calls[line - 2].id);
+        const bool vertex = line >= 2 && line - 2 < s.calls.size() && trace_edit::is_vertex(s.calls[line - 2].id);
         const auto primitive = vertex ? primitive_of(s, line - 2) : std::nullopt;
         e.pixel[k].draw = draw_text(s, line, primitive);
         if (k == 1 && line == e.pixel[0].line) continue;

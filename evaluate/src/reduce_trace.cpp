@@ -49,9 +49,7 @@ std::vector<Unit> top_units(const Stream& s) {
     return units;
 }
 
-bool is_vertex(CallId id) {
-    return id == CallId::Vertex3f || id == CallId::Vertex4f;
-}
+using trace_edit::is_vertex;
 
 // The vertices inside glBegin/glEnd (display lists' included), each with the attribute calls just before it
 // since the previous vertex or the glBegin: removing one keeps the primitive's other vertices as they were.
@@ -113,10 +111,7 @@ bool same_class(const BlameEntry& a, const BlameEntry& b) {
     return a.light == b.light && a.term == b.term;
 }
 
-std::int64_t first_int(const Call& c) {
-    const auto* v = c.args.empty() ? nullptr : std::get_if<std::int64_t>(&c.args[0]);
-    return v ? *v : -1;
-}
+std::int64_t first_int(const Call& c) { return trace_edit::int_arg(c, 0); }
 
 // The top-level units that draw (a glBegin..glEnd, glCallList, glEvalMesh2, glBitmap) but wrote none of the
 // pixels whose last writer is at one of `lines`: positions in `units`. A writer inside a display list keeps

@@ -17,24 +17,12 @@ using calls::Stream;
 
 constexpr GLenum kColourNames[3] = {GL_AMBIENT, GL_DIFFUSE, GL_SPECULAR};
 
-std::int64_t int_arg(const Call& c, std::size_t k) {
-    if (k >= c.args.size()) return -1;
-    const auto* v = std::get_if<std::int64_t>(&c.args[k]);
-    return v ? *v : -1;
-}
 std::vector<float>* floats_arg(Call& c, std::size_t k) {
     return k < c.args.size() ? std::get_if<std::vector<float>>(&c.args[k]) : nullptr;
 }
 const std::vector<float>* floats_arg(const Call& c, std::size_t k) {
     return k < c.args.size() ? std::get_if<std::vector<float>>(&c.args[k]) : nullptr;
 }
-float float_arg(const Call& c, std::size_t k) {
-    if (k >= c.args.size()) return 0;
-    if (const auto* v = std::get_if<float>(&c.args[k])) return *v;
-    if (const auto* v = floats_arg(c, k); v && !v->empty()) return (*v)[0];
-    return 0;
-}
-
 // The light a glLight* call names (0..7), or -1.
 int light_of(const Call& c) {
     if (c.id != CallId::Lightf && c.id != CallId::Lightfv) return -1;
@@ -53,12 +41,6 @@ bool rgb_black(const std::vector<float>& v) {
     return true;
 }
 
-Call make_call(CallId id, std::vector<Arg> args) {
-    Call c;
-    c.id = id;
-    c.args = std::move(args);
-    return c;
-}
 Call light_colour(int light, int term, std::vector<float> rgba) {
     return make_call(CallId::Lightfv,
                      {std::int64_t(GL_LIGHT0 + light), std::int64_t(kColourNames[term]), std::move(rgba)});
@@ -78,6 +60,24 @@ void prepend(Stream& stream, std::vector<Call> first) {
 
 } // namespace
 
+std::int64_t int_arg(const Call& c, std::size_t k) {
+    if (k >= c.args.size()) return -1;
+    const auto* v = std::get_if<std::int64_t>(&c.args[k]);
+    return v ? *v : -1;
+}
+float float_arg(const Call& c, std::size_t k) {
+    if (k >= c.args.size()) return 0;
+    if (const auto* v = std::get_if<float>(&c.args[k])) return *v;
+    if (const auto* v = floats_arg(c, k); v && !v->empty()) return (*v)[0];
+    return 0;
+}
+
+Call make_call(CallId id, std::vector<Arg> args) {
+    Call c;
+    c.id = id;
+    c.args = std::move(args);
+    return c;
+}
 LightUse light_use(const Stream& stream) {
     LightUse use;
     use.colour[0][1] = use.colour[0][2] = true; // GL_LIGHT0's diffuse and specular are white

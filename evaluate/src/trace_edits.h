@@ -8,10 +8,18 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 namespace ffc::trace_edit {
 
 constexpr int kLights = 8;
+
+// A call's argument k as an integer (an enum, a name) or -1, as a float (a float array's first) or 0; a call made of
+// its id and arguments; whether it is a glVertex.
+std::int64_t int_arg(const calls::Call& c, std::size_t k);
+float float_arg(const calls::Call& c, std::size_t k);
+calls::Call make_call(calls::CallId id, std::vector<calls::Arg> args);
+inline bool is_vertex(calls::CallId id) { return id == calls::CallId::Vertex3f || id == calls::CallId::Vertex4f; }
 
 // What a trace does with its lights, read from every call of the stream (display lists included).
 struct LightUse {
