@@ -11,7 +11,7 @@ struct ReduceCommandOptions {
     std::string id;                  // --case; "" when the input holds one case
     std::string ref = "mesa:llvmpipe";
     std::string test = "shim";
-    std::string output;              // -o: the reduced scene file
+    std::string output;              // -o: the reduced scene file (a trace: the reduced trace, *.calls)
     double timeout_s = 120.0;        // per render and backend
     std::size_t max_steps = 1000;    // candidates tried before the reduction stops where it is
     bool ignore_knife_edge = false;  // judge the tolerance without the knife-edge pixels, as run --ignore-knife-edge
