@@ -13,7 +13,11 @@ add_library(ffshim_raster STATIC
   # Issue 17: alpha test and polygon stipple.
   src/rs_fragtests.cpp
   # Issue 17: blending.
-  src/rs_blend.cpp)
+  src/rs_blend.cpp
+  # Issue 19: texturing, each profile's sampler and texture environment.
+  src/rs_texture_llvmpipe.cpp
+  src/rs_texture_softpipe.cpp
+  src/rs_texture_spec.cpp)
 target_include_directories(ffshim_raster PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ffshim_raster PUBLIC ffshim_state)
 # Issue 17, fog: gallivm's exp2 (light_math).

@@ -1,0 +1,78 @@
+// Issue 19: texturing as the raster stage reads it. A texture object's images and sampler state (glTexImage2D,
+// glTexSubImage2D, glTexParameter), the texture environment (glTexEnv), and the samplers and environment functions
+// of each profile: llvmpipe's and softpipe's arithmetic bit for bit (docs/mesa-facts.md, "Texturing"), shim:spec's
+// in double precision as the GL 2.1 text (§3.8.8-3.8.13) gives it.
+#pragma once
+
+#include "ffshim/state.h"
+
+#include <GL/gl.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace ffshim {
+
+// One mipmap level, its texels expanded to RGBA8 from the base format (the driver's own format fetches to the same
+// RGBA: LUMINANCE L to (L, L, L, 1), ALPHA A to (0, 0, 0, A), LUMINANCE_ALPHA to (L, L, L, A), INTENSITY I to
+// (I, I, I, I), RGB to (R, G, B, 1)). Row 0 is t = 0: the first row glTexImage2D reads.
+struct TextureLevel {
+    int width = 0, height = 0; // texels; 0 x 0: the level is not specified
+    std::vector<std::uint8_t> rgba;
+};
+
+// The maximum texture size and level count of Mesa 22.3's llvmpipe and softpipe (GL_MAX_TEXTURE_SIZE 16384).
+inline constexpr int kMaxTextureLevels = 15;
+
+// A texture object of target GL_TEXTURE_2D, GL's initial values (GL 2.1 table 6.16).
+struct TextureObject {
+    GLenum base_format = GL_RGBA; // of level base_level: GL_ALPHA, GL_LUMINANCE, GL_LUMINANCE_ALPHA, GL_INTENSITY,
+                                  // GL_RGB or GL_RGBA
+    std::vector<TextureLevel> levels; // index: the level
+    GLenum min_filter = GL_NEAREST_MIPMAP_LINEAR;
+    GLenum mag_filter = GL_LINEAR;
+    GLenum wrap_s = GL_REPEAT, wrap_t = GL_REPEAT; // GL_REPEAT, GL_CLAMP, GL_CLAMP_TO_EDGE
+    float border_color[4] = {0, 0, 0, 0};          // GL_TEXTURE_BORDER_COLOR, clamped to [0, 1] when set
+    float min_lod = -1000.0f, max_lod = 1000.0f;   // GL_TEXTURE_MIN_LOD, GL_TEXTURE_MAX_LOD
+    int base_level = 0, max_level = 1000;          // GL_TEXTURE_BASE_LEVEL, GL_TEXTURE_MAX_LEVEL
+
+    const TextureLevel* level(int i) const {
+        return i >= 0 && i < static_cast<int>(levels.size()) && levels[static_cast<std::size_t>(i)].width > 0
+                   ? &levels[static_cast<std::size_t>(i)]
+                   : nullptr;
+    }
+};
+
+// Whether a minification filter reads mipmaps.
+inline bool mipmapped(GLenum min_filter) { return min_filter != GL_NEAREST && min_filter != GL_LINEAR; }
+
+// The texture environment of unit 0 (glTexEnv, GL_TEXTURE_ENV and GL_TEXTURE_FILTER_CONTROL).
+struct TextureEnv {
+    GLenum mode = GL_MODULATE;           // GL_MODULATE, GL_REPLACE, GL_DECAL, GL_BLEND, GL_ADD
+    float color[4] = {0, 0, 0, 0};       // GL_TEXTURE_ENV_COLOR, clamped to [0, 1]
+    float lod_bias = 0.0f;               // GL_TEXTURE_LOD_BIAS of GL_TEXTURE_FILTER_CONTROL
+};
+
+// Sampling of one 2x2 quad of fragments, as the drivers' fragment shaders sample: texture coordinates after the
+// divide by q, fragment k of the quad at (x0 + (k & 1), y0 + (k >> 1)) with (x0, y0) even, y in the rasterizer's
+// rows (y down from the window's top). The level of detail comes from the quad's differences; rgba[k] receives
+// fragment k's filtered texel, each channel in [0, 1].
+void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
+                          float rgba[4][4]);
+void sample_quad_softpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
+                          float rgba[4][4]);
+// shim:spec: one fragment from its coordinates and their exact partial derivatives in window x and y (GL 2.1 §3.8.8:
+// rho = max of the lengths of the derivative vectors, lambda = log2(rho) + bias clamped to [min_lod, max_lod]).
+void sample_spec(const TextureObject& tex, const TextureEnv& env, double s, double t, double dsdx, double dtdx,
+                 double dsdy, double dtdy, double rgba[4]);
+
+// The texture environment's combination of the fragment's primary colour and its texel (GL 2.1 table 3.22 and
+// 3.23, by the texture's base format), as each profile's fragment shader computes it; out may alias color.
+void tex_env_llvmpipe(const TextureEnv& env, GLenum base_format, const float color[4], const float texel[4],
+                      float out[4]);
+void tex_env_softpipe(const TextureEnv& env, GLenum base_format, const float color[4], const float texel[4],
+                      float out[4]);
+void tex_env_spec(const TextureEnv& env, GLenum base_format, const double color[4], const double texel[4],
+                  double out[4]);
+
+} // namespace ffshim

@@ -1,0 +1,4 @@
+// Issue 19: llvmpipe's texture sampling and texture environment (ffshim/texture.h).
+#include "ffshim/texture.h"
+
+namespace ffshim {} // namespace ffshim
