@@ -593,6 +593,11 @@ foreach(t IN LISTS programs)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
+# Issue 19, texturing: lit textured scenes on the shim against each Mesa driver in process, bit for bit.
+ffconform_with_softpipe_twin(programs test_shim_texture)
+foreach(t IN LISTS programs)
+  ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
+endforeach()
 # Issue 17, fog: the shim against each Mesa driver in process, bit for bit; llvmpipe also without FMA.
 ffconform_with_softpipe_twin(programs test_shim_fog)
 foreach(t IN LISTS programs)

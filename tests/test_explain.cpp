@@ -55,7 +55,7 @@ Case case_named(const std::string& file, const std::string& id) {
     return {};
 }
 
-static_assert(sizeof(ffshim::VertexIn) == 11 * sizeof(float), "a vertex is its 11 floats");
+static_assert(sizeof(ffshim::VertexIn) == 15 * sizeof(float), "a vertex is its 15 floats (position, normal, colour, texture coordinate)");
 
 bool same_bits(const glm::vec4& a, const glm::vec4& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 

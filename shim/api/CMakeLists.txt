@@ -16,7 +16,8 @@ add_library(ffshim_api STATIC
   src/gl_raster_pos.cpp # Issue 17: raster position, bitmaps, pixel rectangles
   src/gl_fog.cpp # issue 17: fog
   src/gl_fragtests.cpp # issue 17: alpha test and polygon stipple
-  src/gl_blend.cpp) # issue 17: blending
+  src/gl_blend.cpp # issue 17: blending
+  src/gl_texture.cpp) # issue 19: texturing
 target_include_directories(ffshim_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ffshim_api PUBLIC ffshim_state ffshim_light ffshim_raster)
 target_compile_features(ffshim_api PUBLIC cxx_std_20)

@@ -6,6 +6,7 @@
 #include "ffshim/raster.h"
 #include "ffshim/fragment_light.h"
 #include "ffshim/state.h"
+#include "ffshim/texture.h"
 #include "ffshim/vertex_stage.h"
 
 #include <GL/gl.h>
@@ -51,6 +52,27 @@ struct RasterPosState {
     float distance = 0.0f;
 };
 
+// Issue 19: texture generation of one coordinate (glTexGen, GL_TEXTURE_GEN_S + i).
+struct TexGenCoord {
+    bool enabled = false;
+    GLenum mode = GL_EYE_LINEAR;      // GL_OBJECT_LINEAR, GL_EYE_LINEAR, GL_SPHERE_MAP (GL_REFLECTION_MAP, GL_NORMAL_MAP)
+    glm::vec4 object_plane{0, 0, 0, 0};
+    glm::vec4 eye_plane{0, 0, 0, 0};  // as given times the inverse of the modelview at the call (Mesa's EyePlane)
+};
+
+// Issue 19: texture unit 0 (gl_texture.cpp): the enable, the binding, the environment and texture generation.
+struct TextureUnitState {
+    bool enabled_2d = false;          // GL_TEXTURE_2D
+    GLuint binding_2d = 0;            // GL_TEXTURE_BINDING_2D
+    ffshim::TextureEnv env;
+    std::array<TexGenCoord, 4> gen = [] {
+        std::array<TexGenCoord, 4> g{};
+        g[0].object_plane = g[0].eye_plane = {1, 0, 0, 0};
+        g[1].object_plane = g[1].eye_plane = {0, 1, 0, 0};
+        return g;
+    }();
+};
+
 // The state glPushAttrib(GL_ALL_ATTRIB_BITS) saves.
 struct AttribState {
     LightingState lighting;
@@ -71,6 +93,7 @@ struct AttribState {
     // Issue 17: the raster position (GL_CURRENT_BIT).
     RasterPosState raster_pos;
     GLenum fog_hint = GL_DONT_CARE; // issue 17: glHint(GL_FOG_HINT) (GL_HINT_BIT)
+    TextureUnitState texture;        // issue 19 (GL_TEXTURE_BIT; the enables also GL_ENABLE_BIT)
 };
 
 struct AttribEntry {
@@ -126,7 +149,7 @@ struct DistinctVertices {
     // Empties the batch for up to n vertices.
     void begin(std::size_t n);
     // Appends one vertex to the batch (at most the n given to begin). Inline in gl_draw.cpp, its one user.
-    inline void add(const glm::vec4& position, const glm::vec3& normal, const glm::vec4& color);
+    inline void add(const glm::vec4& position, const glm::vec3& normal, const glm::vec4& color, const glm::vec4& texcoord);
     // begin(n) and add() of in[0..n-1].
     void build(const VertexIn* in, std::size_t n);
 };
@@ -292,6 +315,12 @@ struct osmesa_context {
     // from the one it last handed, a record that starts all zero, and the drivers start with every bit set
     // (set_polygon_stipple, gl_fragtests.cpp). Not attribute state.
     std::array<std::uint32_t, 32> stipple_handed{};
+    // Issue 19: the texture objects by name (glGenTextures, glBindTexture) and the default texture (name 0); a name
+    // that glGenTextures gave but no glBindTexture bound yet maps to null. A bound object lives as long as a binding
+    // or the table holds it (glDeleteTextures of a bound name unbinds it first).
+    std::map<GLuint, std::shared_ptr<ffshim::TextureObject>> textures;
+    std::shared_ptr<ffshim::TextureObject> default_texture = std::make_shared<ffshim::TextureObject>();
+    GLuint highest_texture_name = 0; // the names glGenTextures gave go on from here
     std::array<std::uint32_t, 32> stipple_driver = [] {
         std::array<std::uint32_t, 32> a;
         a.fill(~0u);
@@ -374,6 +403,14 @@ bool* eval_cap(osmesa_context* c, GLenum cap);
 void set_user_clip_planes(osmesa_context* c, RasterState& rs);
 // Issue 17: the stipple pattern the draw's driver holds (RasterState::stipple_rows; gl_fragtests.cpp).
 void set_polygon_stipple(osmesa_context* c, RasterState& rs);
+
+// Issue 19 (gl_texture.cpp): the capability flags of texturing (GL_TEXTURE_2D, GL_TEXTURE_GEN_S..Q) or nullptr; the
+// glGet values of its state; the texture a draw samples (null where GL_TEXTURE_2D is off or the bound texture is
+// incomplete); each vertex's texture coordinate after generation and the texture matrix.
+bool* texture_cap(osmesa_context* c, GLenum cap);
+bool texture_query(const osmesa_context* c, GLenum pname, std::vector<double>& v);
+const TextureObject* draw_texture(osmesa_context* c);
+void texture_vertices(osmesa_context* c, const VertexIn* in, VertexOut* out, std::size_t n);
 
 // Issue 17: the glGet values of the raster position and GL_UNPACK_ALIGNMENT (gl_raster_pos.cpp); false for another
 // pname.

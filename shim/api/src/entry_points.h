@@ -307,6 +307,35 @@
     X(void, BlendEquation, (GLenum mode), (mode))                                                              \
     X(void, BlendEquationSeparate, (GLenum rgb, GLenum alpha), (rgb, alpha))                                   \
     X(void, BlendColor, (GLfloat r, GLfloat g, GLfloat b, GLfloat a), (r, g, b, a)) \
+    /* Issue 19: texturing (gl_texture.cpp). */                                                             \
+    X(void, GenTextures, (GLsizei n, GLuint* textures), (n, textures))                                         \
+    X(void, DeleteTextures, (GLsizei n, const GLuint* textures), (n, textures))                                \
+    X(GLboolean, IsTexture, (GLuint texture), (texture))                                                       \
+    X(void, BindTexture, (GLenum target, GLuint texture), (target, texture))                                   \
+    X(void, TexImage2D, (GLenum target, GLint level, GLint internalformat, GLsizei width, GLsizei height, GLint border, GLenum format, GLenum type, const GLvoid* pixels), (target, level, internalformat, width, height, border, format, type, pixels)) \
+    X(void, TexSubImage2D, (GLenum target, GLint level, GLint xoffset, GLint yoffset, GLsizei width, GLsizei height, GLenum format, GLenum type, const GLvoid* pixels), (target, level, xoffset, yoffset, width, height, format, type, pixels)) \
+    X(void, TexParameterf, (GLenum target, GLenum pname, GLfloat param), (target, pname, param))              \
+    X(void, TexParameterfv, (GLenum target, GLenum pname, const GLfloat* params), (target, pname, params))    \
+    X(void, TexParameteri, (GLenum target, GLenum pname, GLint param), (target, pname, param))                \
+    X(void, TexParameteriv, (GLenum target, GLenum pname, const GLint* params), (target, pname, params))      \
+    X(void, GetTexParameterfv, (GLenum target, GLenum pname, GLfloat* params), (target, pname, params))       \
+    X(void, GetTexParameteriv, (GLenum target, GLenum pname, GLint* params), (target, pname, params))         \
+    X(void, GetTexLevelParameteriv, (GLenum target, GLint level, GLenum pname, GLint* params), (target, level, pname, params)) \
+    X(void, GetTexLevelParameterfv, (GLenum target, GLint level, GLenum pname, GLfloat* params), (target, level, pname, params)) \
+    X(void, TexEnvf, (GLenum target, GLenum pname, GLfloat param), (target, pname, param))                    \
+    X(void, TexEnvfv, (GLenum target, GLenum pname, const GLfloat* params), (target, pname, params))          \
+    X(void, TexEnvi, (GLenum target, GLenum pname, GLint param), (target, pname, param))                      \
+    X(void, TexEnviv, (GLenum target, GLenum pname, const GLint* params), (target, pname, params))            \
+    X(void, GetTexEnvfv, (GLenum target, GLenum pname, GLfloat* params), (target, pname, params))             \
+    X(void, GetTexEnviv, (GLenum target, GLenum pname, GLint* params), (target, pname, params))               \
+    X(void, TexGenf, (GLenum coord, GLenum pname, GLfloat param), (coord, pname, param))                      \
+    X(void, TexGenfv, (GLenum coord, GLenum pname, const GLfloat* params), (coord, pname, params))            \
+    X(void, TexGeni, (GLenum coord, GLenum pname, GLint param), (coord, pname, param))                        \
+    X(void, TexGeniv, (GLenum coord, GLenum pname, const GLint* params), (coord, pname, params))              \
+    X(void, TexGend, (GLenum coord, GLenum pname, GLdouble param), (coord, pname, param))                     \
+    X(void, TexGendv, (GLenum coord, GLenum pname, const GLdouble* params), (coord, pname, params))           \
+    X(void, GetTexGenfv, (GLenum coord, GLenum pname, GLfloat* params), (coord, pname, params))               \
+    X(void, GetTexGeniv, (GLenum coord, GLenum pname, GLint* params), (coord, pname, params))                 \
     /* Issue 18: the extension names of those core entry points whose extensions GL_EXTENSIONS lists, as Mesa exports them (gl_variants.cpp). */ \
     X(void, BlendColorEXT, (GLfloat r, GLfloat g, GLfloat b, GLfloat a), (r, g, b, a)) \
     X(void, BlendEquationEXT, (GLenum mode), (mode)) \

@@ -13,7 +13,7 @@ namespace ffshim::api {
 
 // Inline in glVertex's path (add_distinct_vertex): one function's prologue per vertex, not two.
 [[gnu::always_inline]] inline void DistinctVertices::add(const glm::vec4& position, const glm::vec3& normal,
-                                                         const glm::vec4& color) {
+                                                         const glm::vec4& color, const glm::vec4& texcoord) {
     const auto bits = [](float f) { return static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(f)); };
     // Hashed on position xyz and normal, what tells a mesh's vertices apart: three independent products of their
     // bits in pairs, the slot from the sum's top bits (multiplicative hashing); compared bit for bit on position,
@@ -25,14 +25,15 @@ namespace ffshim::api {
     for (std::size_t slot = static_cast<std::size_t>(h >> table_shift);; slot = (slot + 1) & mask) {
         const std::uint32_t entry = table[slot];
         if (entry == 0) {
-            vertices.push_back({position, normal, color});
+            vertices.push_back({position, normal, color, texcoord});
             table[slot] = static_cast<std::uint32_t>(vertices.size());
             elements.push_back(static_cast<std::uint32_t>(vertices.size() - 1));
             return;
         }
         const VertexIn& seen = vertices[entry - 1];
         if (std::memcmp(&seen.position, &position, sizeof position) == 0 &&
-            std::memcmp(&seen.normal, &normal, sizeof normal) == 0 && std::memcmp(&seen.color, &color, sizeof color) == 0) {
+            std::memcmp(&seen.normal, &normal, sizeof normal) == 0 && std::memcmp(&seen.color, &color, sizeof color) == 0 &&
+            std::memcmp(&seen.texcoord, &texcoord, sizeof texcoord) == 0) {
             elements.push_back(entry - 1);
             return;
         }
@@ -133,6 +134,11 @@ VertexIn array_vertex(osmesa_context* c, std::size_t i) {
         v.color = {0, 0, 0, 1};
         for (int k = 0; k < c->color_array.size; ++k) v.color[k] = component(c->color_array, i, k, true);
     }
+    v.texcoord = c->current_texcoord; // issue 19: the texture coordinate array (s, t, r, q; missing t, r 0 and q 1)
+    if (c->texcoord_array.enabled && c->texcoord_array.pointer) {
+        v.texcoord = {0, 0, 0, 1};
+        for (int k = 0; k < c->texcoord_array.size; ++k) v.texcoord[k] = component(c->texcoord_array, i, k, false);
+    }
     return v;
 }
 
@@ -145,8 +151,8 @@ constexpr std::size_t kTriangleBatch = 3 * 256;
 // A vertex of lit independent triangles (c->gather_distinct), the common case of a lit mesh: out of line, so that
 // glVertex's own body is a test and a jump.
 [[gnu::noinline]] void add_distinct_vertex(osmesa_context* c, const glm::vec4& p, const glm::vec3& normal,
-                                           const glm::vec4& color) {
-    c->distinct.add(p, normal, color);
+                                           const glm::vec4& color, const glm::vec4& texcoord) {
+    c->distinct.add(p, normal, color, texcoord);
     if (c->distinct.elements.size() == kTriangleBatch) [[unlikely]] {
         draw_distinct(c, GL_TRIANGLES);
         c->distinct.begin(kTriangleBatch);
@@ -156,7 +162,7 @@ constexpr std::size_t kTriangleBatch = 3 * 256;
 [[gnu::noinline]] void add_vertex(osmesa_context* c, const glm::vec4& p, const glm::vec3& normal, const glm::vec4& color,
                                   const glm::vec4& texcoord) {
     if (!c->in_begin_end) return; // glVertex outside glBegin/glEnd has no effect
-    c->vertices.push_back({p, normal, color});
+    c->vertices.push_back({p, normal, color, texcoord});
     if (c->render.mode == GL_FEEDBACK) c->texcoords.push_back(texcoord);
     // GL_TRIANGLES is drawn as its batches fill (Mesa's vbo, too, draws a full buffer before glEnd).
     if (c->begin_mode == GL_TRIANGLES && c->vertices.size() == kTriangleBatch && c->material_runs.empty()) {
@@ -249,6 +255,7 @@ void configure_vertex_stage(osmesa_context* c) {
 // Issue 17: the fog coordinates of n vertices the vertex stage transformed (nothing where fog is off). Mesa's
 // program takes the eye z from its eye position where lighting computed one: a positional light or a local viewer.
 void fog_vertices(osmesa_context* c, const VertexIn* in, VertexOut* out, std::size_t n) {
+    texture_vertices(c, in, out, n); // issue 19: the texture coordinates too (nothing where texturing is off)
     const Fog& fog = c->st.raster.fog;
     if (!fog.enabled) [[likely]] return;
     if (fog.coord_src != GL_FRAGMENT_DEPTH) { // glFogCoord is not implemented: the current fog coordinate, 0
@@ -280,6 +287,8 @@ RasterState raster_state(osmesa_context* c) {
     if (c->per_pixel_lighting) rs.fragment = &c->fragment_lighting;
     set_user_clip_planes(c, rs);
     set_polygon_stipple(c, rs); // issue 17
+    rs.texture = draw_texture(c); // issue 19
+    rs.tex_env = c->st.texture.env;
     return rs;
 }
 
@@ -430,7 +439,7 @@ void draw_material_runs(osmesa_context* c) {
 void DistinctVertices::build(const VertexIn* in, std::size_t n) {
     // (the observer sees these vertices in draw_distinct, through the elements)
     begin(n);
-    for (std::size_t i = 0; i < n; ++i) add(in[i].position, in[i].normal, in[i].color);
+    for (std::size_t i = 0; i < n; ++i) add(in[i].position, in[i].normal, in[i].color, in[i].texcoord);
 }
 
 void DistinctVertices::begin(std::size_t n) {
@@ -498,7 +507,7 @@ void end_primitive(osmesa_context* c) {
 
 void emit_vertex(osmesa_context* c, const glm::vec4& position, const glm::vec3& normal, const glm::vec4& color,
                  const glm::vec4& texcoord) {
-    if (c->gather_distinct) return add_distinct_vertex(c, position, normal, color);
+    if (c->gather_distinct) return add_distinct_vertex(c, position, normal, color, texcoord);
     add_vertex(c, position, normal, color, texcoord);
 }
 
@@ -594,7 +603,8 @@ void Normal3d(GLdouble x, GLdouble y, GLdouble z) {
 void Vertex4f(GLfloat x, GLfloat y, GLfloat z, GLfloat w) {
     FF_CTX();
     FF_SAVE(Vertex4f(x, y, z, w));
-    if (c->gather_distinct) return add_distinct_vertex(c, {x, y, z, w}, c->st.current_normal, c->st.current_color);
+    if (c->gather_distinct)
+        return add_distinct_vertex(c, {x, y, z, w}, c->st.current_normal, c->st.current_color, c->current_texcoord);
     add_vertex(c, {x, y, z, w}, c->st.current_normal, c->st.current_color, c->current_texcoord);
 }
 void Vertex2f(GLfloat x, GLfloat y) { Vertex4f(x, y, 0.0f, 1.0f); }

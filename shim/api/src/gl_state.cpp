@@ -38,6 +38,8 @@ bool* cap_flag(osmesa_context* c, GLenum cap) {
     if (cap == GL_POLYGON_OFFSET_POINT) return &s.raster.offset_point;
     // Issue 17: blending.
     if (cap == GL_BLEND) return &s.raster.blend.enabled;
+    // Issue 19: texturing.
+    if (bool* f = texture_cap(c, cap)) return f;
     switch (cap) {
     case GL_LIGHTING: return &s.lighting.enabled;
     case GL_NORMALIZE: return &s.lighting.normalize;
@@ -200,6 +202,20 @@ void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
         const bool enabled = d.raster.blend.enabled;
         d.raster.blend = s.raster.blend;
         d.raster.blend.enabled = enabled;
+    }
+    // Issue 19, texturing (attrib.c): GL_ENABLE_BIT and GL_TEXTURE_BIT hold the enables (GL_TEXTURE_2D, the texture
+    // generation of s, t, r, q), GL_TEXTURE_BIT the binding, the environment and the generation modes and planes.
+    if (mask & (GL_ENABLE_BIT | GL_TEXTURE_BIT)) {
+        d.texture.enabled_2d = s.texture.enabled_2d;
+        for (std::size_t k = 0; k < 4; ++k) d.texture.gen[k].enabled = s.texture.gen[k].enabled;
+    }
+    if (mask & GL_TEXTURE_BIT) {
+        const TextureUnitState now = d.texture;
+        d.texture = s.texture;
+        d.texture.enabled_2d = now.enabled_2d;
+        for (std::size_t k = 0; k < 4; ++k) d.texture.gen[k].enabled = now.gen[k].enabled;
+        // A binding whose texture was deleted since the push restores to the default texture.
+        if (d.texture.binding_2d != 0 && !c->textures.count(d.texture.binding_2d)) d.texture.binding_2d = 0;
     }
     c->vertex_dirty = true;
 }
@@ -376,6 +392,7 @@ bool query(osmesa_context* c, GLenum pname, std::vector<double>& v, Kind& kind) 
     default:
         if (eval_query(c, pname, v)) return kind = Kind::floating, true; // evaluators (gl_eval.cpp)
         if (feedback_query(c, pname, v)) return true;
+        if (texture_query(c, pname, v)) return true; // issue 19
         // Issue 17: the raster position.
         if (raster_pos_query(c, pname, v)) {
             kind = pname == GL_CURRENT_RASTER_POSITION_VALID ? Kind::boolean

@@ -9,7 +9,7 @@ namespace ffshim::raster {
 
 FastLoop fast_loop_for(const DrawContext& dc) {
     const Arithmetic& a = dc.arithmetic;
-    if (a.profile != Profile::fast || dc.state.fragment || dc.fog.enabled || !a.fma || !a.cpu.avx2_fma() || !dc.ops.span_simd)
+    if (a.profile != Profile::fast || dc.state.fragment || dc.fog.enabled || dc.state.texture || !a.fma || !a.cpu.avx2_fma() || !dc.ops.span_simd)
         return nullptr;
     const bool avx512 = a.avx512 && a.cpu.avx512();
     return avx512 ? fast_loop_avx512(dc.ops) : fast_loop_avx2(dc.ops);

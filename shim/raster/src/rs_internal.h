@@ -26,6 +26,7 @@ struct ClipVertex {
     // Per-pixel lighting's varyings (RasterState::fragment set): eye position xyz, eye normal xyz, colour rgba.
     float varying[kVaryings]{};
     float fog = 0.0f; // issue 17: the fog coordinate (VertexOut::fog)
+    glm::vec4 texcoord{0, 0, 0, 1}; // issue 19: VertexOut::texcoord
 };
 
 // The varyings in a fragment's interpolated form.

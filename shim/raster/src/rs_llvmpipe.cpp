@@ -159,6 +159,63 @@ FFSHIM_END_AVX2_FMA
 // Shades the covered pixels x0..x0+n-1 of row py (n <= kChunk) and writes them. Extra: the triangle's draw has one
 // of issue 17's per-fragment steps (polygon offset, fog, alpha test or stipple, blending; extra_steps); without them
 // the span is compiled as before they existed, none of their tests in the per-span and per-pixel code.
+// Issue 19: the colours of a textured span before fog (rs_texture_*.cpp): per fragment the primary and secondary
+// colours as the untextured paths interpolate them, the texture coordinate of each fragment of its 2x2 quad (quads
+// at even x and even rows y down, as llvmpipe shades them) divided by its q, the quad sampled by the profile's
+// sampler, the texel combined with the primary colour by the texture environment, then the secondary colour added.
+// shim:spec samples one fragment with the exact derivatives of s/q and t/q at its centre, in double.
+template <bool Fused>
+void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py, float (*col)[kChunk]) {
+    const TextureObject& tex = *dc.state.texture;
+    const TextureEnv& env = dc.state.tex_env;
+    const bool spec = dc.arithmetic.profile == Profile::spec;
+    for (int j = 0; j < n; ++j) {
+        const int x = x0 + j;
+        const float fx = static_cast<float>(x), fy = static_cast<float>(py);
+        float prim[4], sec[4] = {0, 0, 0, 0};
+        if (t.flatshade) {
+            for (int ch = 0; ch < 4; ++ch) prim[ch] = t.flat[0][ch], sec[ch] = t.nsets > 1 ? t.flat[1][ch] : 0.0f;
+        } else {
+            const float oow = 1.0f / eval<Fused>(t.cw, fx, fy);
+            for (int ch = 0; ch < 4; ++ch) prim[ch] = eval<Fused>(t.cc[0][ch], fx, fy) * oow;
+            if (t.nsets > 1)
+                for (int ch = 0; ch < 3; ++ch) sec[ch] = eval<Fused>(t.cc[1][ch], fx, fy) * oow;
+        }
+        float out[4];
+        if (spec) {
+            // s/q = S/Q with S, Q the planes of s/w and q/w: exact derivatives (S_x Q - S Q_x) / Q^2.
+            auto plane = [&](const Coef& c) { return double(c.a0) + double(c.dadx) * fx + double(c.dady) * fy; };
+            const double S = plane(t.ct[0]), T = plane(t.ct[1]), Q = plane(t.ct[2]);
+            const double s = S / Q, tt = T / Q;
+            const double dsdx = (double(t.ct[0].dadx) * Q - S * t.ct[2].dadx) / (Q * Q);
+            const double dsdy = (double(t.ct[0].dady) * Q - S * t.ct[2].dady) / (Q * Q);
+            const double dtdx = (double(t.ct[1].dadx) * Q - T * t.ct[2].dadx) / (Q * Q);
+            const double dtdy = (double(t.ct[1].dady) * Q - T * t.ct[2].dady) / (Q * Q);
+            double texel[4], color[4], result[4];
+            sample_spec(tex, env, s, tt, dsdx, dtdx, dsdy, dtdy, texel);
+            for (int ch = 0; ch < 4; ++ch) color[ch] = prim[ch];
+            tex_env_spec(env, tex.base_format, color, texel, result);
+            for (int ch = 0; ch < 4; ++ch) out[ch] = static_cast<float>(result[ch]);
+        } else {
+            const int qx = x & ~1, qy = py & ~1;
+            float s4[4], t4[4];
+            for (int k = 0; k < 4; ++k) {
+                const float kx = static_cast<float>(qx + (k & 1)), ky = static_cast<float>(qy + (k >> 1));
+                const float oow = 1.0f / eval<Fused>(t.cw, kx, ky);
+                const float q = eval<Fused>(t.ct[2], kx, ky) * oow;
+                const float rq = 1.0f / q; // the projector: coordinates times 1/q
+                s4[k] = eval<Fused>(t.ct[0], kx, ky) * oow * rq;
+                t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
+            }
+            float texels[4][4];
+            sample_quad_llvmpipe(tex, env, s4, t4, texels);
+            tex_env_llvmpipe(env, tex.base_format, prim, texels[(x & 1) + 2 * (py & 1)], out);
+        }
+        for (int ch = 0; ch < 3; ++ch) out[ch] = out[ch] + sec[ch];
+        for (int ch = 0; ch < 4; ++ch) col[ch][j] = out[ch];
+    }
+}
+
 template <bool Fused, int Simd, bool Extra>
 [[gnu::always_inline]] inline void shade_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py) {
     const FragmentOps& ops = dc.ops;
@@ -170,7 +227,8 @@ template <bool Fused, int Simd, bool Extra>
     std::uint32_t* z24 = o.z24;
     auto& col = o.col;
     auto& u8 = o.u8;
-    const bool smooth = !fragment && !t.flatshade && !fog; // fogged colours: the scalar path below
+    const bool textured = Extra && dc.state.texture && !fragment; // issue 19
+    const bool smooth = !fragment && !t.flatshade && !fog && !textured; // fogged colours: the scalar path below
     if constexpr (Simd == 2) smooth_span_avx2(t, x0, n, fy, smooth, ops.rgba8, o);
     if constexpr (Simd == 1) smooth_span_sse2(t, x0, n, fy, smooth, ops.rgba8, o);
     bool converted = Simd != 0 && smooth; // col (and u8 for rgba8) are done
@@ -198,6 +256,9 @@ template <bool Fused, int Simd, bool Extra>
         for (int k = 0; k < kVaryings; ++k) varying[k] = var[k];
         float* const rgba[4] = {col[0], col[1], col[2], col[3]};
         fragment->shade_span(varying, n, t.front, rgba); // arrays of kChunk, a multiple of 8
+    } else if (textured) [[unlikely]] {
+        textured_span<Fused>(dc, t, x0, n, py, col);
+        converted = false;
     } else if (t.flatshade) {
         glm::vec4 out = t.flat[0];
         if (t.nsets > 1) {
@@ -363,7 +424,7 @@ template <bool Extra>
 
 // Whether a triangle takes one of issue 17's per-fragment steps (shade_span's Extra).
 bool extra_steps(const DrawContext& dc, const Triangle& t) {
-    return t.offset || dc.fog.enabled || dc.ops.kills || dc.ops.blend;
+    return t.offset || dc.fog.enabled || dc.ops.kills || dc.ops.blend || dc.state.texture;
 }
 
 [[gnu::target("avx2,fma")]] void rasterize_fma(const DrawContext& dc, const Triangle& t) {
@@ -491,6 +552,12 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
 
     // Issue 17: the fog coordinate, perspective-correct like the colours (emit_perspective_coef).
     if (dc.fog.enabled) t.cf = s.linear(v0->fog * v0->win.w, v1->fog * v1->win.w, v2->fog * v2->win.w);
+    // Issue 19: the texture coordinate's s, t and q, perspective-correct like the colours.
+    if (dc.state.texture && !dc.state.fragment)
+        for (int k = 0; k < 3; ++k) {
+            const int c = k == 2 ? 3 : k;
+            t.ct[k] = s.linear(v0->texcoord[c] * v0->win.w, v1->texcoord[c] * v1->win.w, v2->texcoord[c] * v2->win.w);
+        }
 
     if (!fused)
         rasterize_unfused(dc, t);

@@ -38,6 +38,7 @@ struct Triangle {
     glm::vec4 flat[2];
     Coef cv[kVaryings];
     Coef cf; // issue 17: the fog coordinate times 1/w (DrawContext::fog enabled)
+    Coef ct[3]; // issue 19: the texture coordinate's s, t and q times 1/w (RasterState::texture set)
     int nsets;
     bool flatshade;
     bool front;

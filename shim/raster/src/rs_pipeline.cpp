@@ -85,6 +85,7 @@ ClipVertex clip_interp(float t, const ClipVertex& out, const ClipVertex& in, con
         for (int w = 0; w < 2; ++w) v.color[f][w] = lerp(out.color[f][w], in.color[f][w]);
     for (int k = 0; k < kVaryings; ++k) v.varying[k] = out.varying[k] + t * (in.varying[k] - out.varying[k]);
     v.fog = out.fog + t * (in.fog - out.fog); // issue 17
+    v.texcoord = lerp(out.texcoord, in.texcoord); // issue 19
     v.clipmask = 0;
     return v;
 }
@@ -326,6 +327,7 @@ struct LineDraw {
                         for (int k = 0; k < 4; ++k) v.color[f][w][k] = mix(a.color[f][w][k], b.color[f][w][k]);
                 for (int k = 0; k < kVaryings; ++k) v.varying[k] = mix(a.varying[k], b.varying[k]);
                 v.fog = mix(a.fog, b.fog); // issue 17
+                for (int k = 0; k < 4; ++k) v.texcoord[k] = mix(a.texcoord[k], b.texcoord[k]); // issue 19
                 return v;
             };
             const ClipVertex s = t0 > 0.0f ? lerp(t0) : a;
@@ -532,6 +534,7 @@ template <bool Fused>
             for (int w = 0; w < 2; ++w) v[i].color[f][w] = vertices[i].color[f][w];
         v[i].clipmask = compute_clipmask(vertices[i].clip);
         v[i].fog = vertices[i].fog; // issue 17
+        v[i].texcoord = vertices[i].texcoord; // issue 19
         if (varyings) {
             const VertexOut& vo = vertices[i];
             const float var[kVaryings] = {vo.eye_position.x, vo.eye_position.y, vo.eye_position.z,

@@ -171,6 +171,16 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
     if (dc.fog.enabled)
         cf = linear_coef(t, t.vmin->fog * t.vmin->win.w, t.vmid->fog * t.vmid->win.w, t.vmax->fog * t.vmax->win.w);
 
+    // Issue 19: the texture coordinate's s, t and q, perspective-correct like the colours (tri_persp_coeff).
+    const TextureObject* texture = fragment ? nullptr : dc.state.texture;
+    Coef ct[3]{};
+    if (texture)
+        for (int k = 0; k < 3; ++k) {
+            const int c = k == 2 ? 3 : k;
+            ct[k] = linear_coef(t, t.vmin->texcoord[c] * t.vmin->win.w, t.vmid->texcoord[c] * t.vmid->win.w,
+                                t.vmax->texcoord[c] * t.vmax->win.w);
+        }
+
     // Edges (setup_tri_edges): x shifted by +offset, y by -offset.
     const float vmin_x = t.vmin->win.x + kPixelOffset, vmid_x = t.vmid->win.x + kPixelOffset;
     const float vmin_y = t.vmin->win.y - kPixelOffset, vmid_y = t.vmid->win.y - kPixelOffset;
@@ -204,6 +214,30 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
                 for (int ch = 0; ch < 4; ++ch) color[k][ch] = at(cc[k][ch]) / w;
         }
         glm::vec4 out = color[0];
+        // Issue 19: the quad's texture coordinates (each of its four fragments' s/w, t/w, q/w over w, then times 1/q),
+        // sampled by softpipe's sampler, this fragment's texel combined with the primary colour; the colour sum after.
+        if (texture) [[unlikely]] {
+            float s4[4], t4[4];
+            for (int k = 0; k < 4; ++k) {
+                auto at_k = [&](const Coef& c) {
+                    float a = c.a0 + c.dadx * static_cast<float>(qx) + c.dady * static_cast<float>(qy);
+                    if (k & 1) a = a + c.dadx;
+                    if (k >> 1) a = a + c.dady;
+                    return a;
+                };
+                const float w = at_k(cw);
+                const float rq = 1.0f / (at_k(ct[2]) / w);
+                s4[k] = at_k(ct[0]) / w * rq;
+                t4[k] = at_k(ct[1]) / w * rq;
+            }
+            float texels[4][4];
+            sample_quad_softpipe(*texture, dc.state.tex_env, s4, t4, texels);
+            const float prim[4] = {out.r, out.g, out.b, out.a};
+            float env_out[4];
+            tex_env_softpipe(dc.state.tex_env, texture->base_format, prim, texels[(right ? 1 : 0) + (lower ? 2 : 0)],
+                             env_out);
+            out = {env_out[0], env_out[1], env_out[2], env_out[3]};
+        }
         if (nsets > 1) {
             out.r = out.r + color[1].r;
             out.g = out.g + color[1].g;
@@ -221,7 +255,7 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         write_fragment(dc, x, y, static_cast<std::uint32_t>(zs), out);
     };
 
-    const bool smooth = !fragment && !flatshade && !dc.fog.enabled;
+    const bool smooth = !fragment && !flatshade && !dc.fog.enabled && !texture;
     auto shade_smooth = [&](int x0, int n, int y) {
         SpanOut o;
         const FragmentOps& ops = dc.ops;

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "ffshim/state.h"
+#include "ffshim/texture.h"
 
 #include <glm/glm.hpp>
 
@@ -225,6 +226,11 @@ struct RasterState {
     float offset_factor = 0.0f, offset_units = 0.0f;
     // Issue 17: blending (GL_BLEND and its state); a draw without it never reads the destination.
     Blend blend;
+    // Issue 19: texturing. The texture every fragment of a filled triangle samples at its interpolated coordinate
+    // (VertexOut::texcoord divided by q), combined with the primary colour by tex_env; then the secondary colour is
+    // added (color_sum) and fog applied. Null: GL_TEXTURE_2D off. Lines and points are drawn untextured.
+    const TextureObject* texture = nullptr;
+    TextureEnv tex_env;
 };
 
 struct ClearValues {

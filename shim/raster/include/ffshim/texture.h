@@ -19,6 +19,7 @@ namespace ffshim {
 struct TextureLevel {
     int width = 0, height = 0; // texels; 0 x 0: the level is not specified
     std::vector<std::uint8_t> rgba;
+    GLenum base_format = GL_RGBA; // the level's base internal format (TextureObject::base_format)
 };
 
 // The maximum texture size and level count of Mesa 22.3's llvmpipe and softpipe (GL_MAX_TEXTURE_SIZE 16384).
@@ -26,8 +27,8 @@ inline constexpr int kMaxTextureLevels = 15;
 
 // A texture object of target GL_TEXTURE_2D, GL's initial values (GL 2.1 table 6.16).
 struct TextureObject {
-    GLenum base_format = GL_RGBA; // of level base_level: GL_ALPHA, GL_LUMINANCE, GL_LUMINANCE_ALPHA, GL_INTENSITY,
-                                  // GL_RGB or GL_RGBA
+    GLenum base_format = GL_RGBA; // of level base_level (set for each draw): GL_ALPHA, GL_LUMINANCE,
+                                  // GL_LUMINANCE_ALPHA, GL_INTENSITY, GL_RGB or GL_RGBA
     std::vector<TextureLevel> levels; // index: the level
     GLenum min_filter = GL_NEAREST_MIPMAP_LINEAR;
     GLenum mag_filter = GL_LINEAR;

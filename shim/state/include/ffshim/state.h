@@ -133,6 +133,7 @@ struct VertexIn {
     glm::vec4 position{0, 0, 0, 1};
     glm::vec3 normal{0, 0, 1};
     glm::vec4 color{1, 1, 1, 1};
+    glm::vec4 texcoord{0, 0, 0, 1}; // issue 19: texture unit 0's coordinate (glTexCoord, the array)
 };
 
 // What the vertex stage hands to primitive assembly and the rasterizer.
@@ -150,6 +151,9 @@ struct VertexOut {
     glm::vec4 vertex_color{1, 1, 1, 1};
     // Issue 17: the fog coordinate (set by ffshim::fog_coordinates where fog is on; else unused).
     float fog = 0.0f;
+    // Issue 19: texture unit 0's coordinate after texture generation and the texture matrix (set by
+    // ffshim::texture_coordinates where GL_TEXTURE_2D is on; else unused).
+    glm::vec4 texcoord{0, 0, 0, 1};
 };
 
 // One fragment's inputs to per-pixel lighting, interpolated perspective-correctly by the raster stage.
