@@ -593,6 +593,10 @@ foreach(t IN LISTS programs)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
+# Issue 19, texturing: softpipe's sampler and texture environment (ffshim/texture.h) against Mesa's softpipe in
+# process, bit for bit.
+ffconform_add_test_program(test_texture_sampler_softpipe SOURCES test_texture_sampler_softpipe.cpp
+  LIBS ffshim_raster ffconform_reference PkgConfig::OSMESA)
 # Issue 17, fog: the shim against each Mesa driver in process, bit for bit; llvmpipe also without FMA.
 ffconform_with_softpipe_twin(programs test_shim_fog)
 foreach(t IN LISTS programs)
