@@ -214,7 +214,7 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
                 for (int ch = 0; ch < 4; ++ch) color[k][ch] = at(cc[k][ch]) / w;
         }
         glm::vec4 out = color[0];
-        // Issue 19: the quad's texture coordinates (each of its four fragments' s/w, t/w, q/w over w, then times 1/q),
+        // Issue 19: the quad's texture coordinates (each of its four fragments' s/w, t/w, q/w over w, then over q),
         // sampled by softpipe's sampler, this fragment's texel combined with the primary colour; the colour sum after.
         if (texture) [[unlikely]] {
             float s4[4], t4[4];
@@ -226,9 +226,9 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
                     return a;
                 };
                 const float w = at_k(cw);
-                const float rq = 1.0f / (at_k(ct[2]) / w);
-                s4[k] = at_k(ct[0]) / w * rq;
-                t4[k] = at_k(ct[1]) / w * rq;
+                const float q = at_k(ct[2]) / w; // the projector: one division by q (measured)
+                s4[k] = at_k(ct[0]) / w / q;
+                t4[k] = at_k(ct[1]) / w / q;
             }
             float texels[4][4];
             sample_quad_softpipe(*texture, dc.state.tex_env, s4, t4, texels);
