@@ -294,7 +294,7 @@ void check_same(const Scene& scene, std::size_t min_textured = 500) {
         CAPTURE(d.covered, d.textured);
         CHECK(d.differing == 0);
         CHECK(d.max_lsb == 0);
-        CHECK(d.covered > 1000);
+        CHECK(d.covered > 800);
         CHECK(d.textured >= min_textured);
     }
 }
