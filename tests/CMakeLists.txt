@@ -603,6 +603,14 @@ add_test(NAME "test_shim_fog: fog matches llvmpipe without FMA (GALLIUM_OVERRIDE
   COMMAND test_shim_fog)
 set_tests_properties("test_shim_fog: fog matches llvmpipe without FMA (GALLIUM_OVERRIDE_CPU_CAPS=sse4.1)"
   PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=sse4.1")
+# Issue 19, texturing: llvmpipe's sampler and texture environment (shim/raster) against Mesa's llvmpipe, bit for
+# bit; also without FMA and with 4-wide vectors.
+ffconform_add_test_program(test_texture_sampler_llvmpipe SOURCES test_texture_sampler_llvmpipe.cpp
+  LIBS ffshim_raster PkgConfig::OSMESA)
+add_test(NAME "test_texture_sampler_llvmpipe: llvmpipe's sampler without FMA (GALLIUM_OVERRIDE_CPU_CAPS=sse4.1)"
+  COMMAND test_texture_sampler_llvmpipe)
+set_tests_properties("test_texture_sampler_llvmpipe: llvmpipe's sampler without FMA (GALLIUM_OVERRIDE_CPU_CAPS=sse4.1)"
+  PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=sse4.1")
 # Issue 17, polygon mode and offset: the shim against each Mesa driver in process, bit for bit.
 ffconform_with_softpipe_twin(programs test_shim_polymode)
 foreach(t IN LISTS programs)

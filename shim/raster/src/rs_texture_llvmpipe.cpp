@@ -1,4 +1,396 @@
-// Issue 19: llvmpipe's texture sampling and texture environment (ffshim/texture.h).
+// Issue 19: llvmpipe's texture sampling and texture environment (ffshim/texture.h), as Mesa 22.3's gallivm
+// builds them for the fixed-function fragment program (docs/mesa-facts.md, "Texturing: llvmpipe's sampler and
+// environment"). Two samplers: the 8-bit fixed-point one (REPEAT and CLAMP_TO_EDGE on both axes) and the float
+// one (any axis GL_CLAMP, with the border colour). The level of detail is one per 2x2 quad, from the quad's
+// first fragment's differences.
 #include "ffshim/texture.h"
 
-namespace ffshim {} // namespace ffshim
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace ffshim {
+namespace {
+
+constexpr float kInv255 = static_cast<float>(1.0 / 255.0); // gallivm's unorm8 to float: x times this
+
+float floorf_(float x) { return std::floor(x); }
+
+// cvtps2dq under the default rounding mode: nearest, ties to even.
+std::int32_t round_even(float x) { return static_cast<std::int32_t>(std::nearbyint(x)); }
+
+// lp_build_fract: x - floor(x), which may be 1 for a tiny negative x.
+float fract(float x) { return x - floorf_(x); }
+// lp_build_fract_safe: the same, kept below 1.
+float fract_safe(float x) { return std::min(fract(x), std::nextafter(1.0f, 0.0f)); }
+
+std::uint32_t bits(float x) { return std::bit_cast<std::uint32_t>(x); }
+// The biased exponent less 127, less `bias` (lp_build_extract_exponent with bias -bias).
+std::int32_t exponent(float x, std::int32_t bias) {
+    return static_cast<std::int32_t>((bits(x) >> 23) & 0xffu) - 127 + bias;
+}
+// lp_build_fast_log2: (exponent - 1) + mantissa in [1, 2): a piecewise linear log2, exact at powers of two.
+float fast_log2(float x) {
+    const float mant = std::bit_cast<float>((bits(x) & 0x007fffffu) | 0x3f800000u);
+    return static_cast<float>(exponent(x, -1)) + mant;
+}
+
+float lerp_f(bool fma, float w, float a, float b) {
+    const float d = b - a;
+    return fma ? std::fma(w, d, a) : a + w * d;
+}
+// The 8-bit lerp on 16-bit lanes (pmulhrsw): a + ((w * (b - a) + 128) >> 8), w in [0, 255].
+int lerp8(int w, int a, int b) { return (a + ((w * (b - a) + 128) >> 8)) & 0xff; }
+
+struct Sampler {
+    const TextureObject& tex;
+    bool aos;        // both wraps REPEAT or CLAMP_TO_EDGE: the 8-bit sampler
+    bool fma;
+    float border[4]; // GL's border colour as the base format sees it
+};
+
+int texel(const TextureLevel& l, int x, int y, int c) {
+    return l.rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(l.width) + static_cast<std::size_t>(x)) * 4 +
+                  static_cast<std::size_t>(c)];
+}
+
+bool pot(int n) { return (n & (n - 1)) == 0; }
+
+// ---- the 8-bit sampler (lp_bld_sample_aos.c) ----
+
+int wrap_nearest_aos(float coord, int n, GLenum wrap) {
+    const float u = coord * static_cast<float>(n);
+    int i = static_cast<int>(floorf_(u));
+    if (wrap == GL_REPEAT) {
+        if (pot(n)) return i & (n - 1);
+        return static_cast<int>(fract_safe(coord) * static_cast<float>(n));
+    }
+    return std::clamp(i, 0, n - 1);
+}
+
+// Returns x0, x1 and the 8-bit weight.
+void wrap_linear_aos(float coord, int n, GLenum wrap, int& x0, int& x1, int& w) {
+    int i = round_even(coord * static_cast<float>(n << 8)) - 128;
+    w = i & 255;
+    x0 = i >> 8;
+    if (wrap == GL_REPEAT) {
+        if (pot(n)) {
+            x0 &= n - 1;
+        } else {
+            const float u = fract(coord) * static_cast<float>(n) * 256.0f;
+            i = round_even(u) - 128;
+            w = i & 255;
+            x0 = i >> 8;
+            if (x0 < 0) x0 = n - 1;
+            x0 = std::min(x0, n - 1);
+        }
+        x1 = x0 != n - 1 ? x0 + 1 : 0;
+    } else { // GL_CLAMP_TO_EDGE
+        const bool inside = x0 >= 0 && x0 < n - 1;
+        x0 = std::clamp(x0, 0, n - 1);
+        x1 = inside ? x0 + 1 : x0;
+    }
+}
+
+void sample_level_aos(const Sampler& sp, const TextureLevel& l, GLenum filter, float s, float t, int out[4]) {
+    if (filter == GL_NEAREST) {
+        const int x = wrap_nearest_aos(s, l.width, sp.tex.wrap_s), y = wrap_nearest_aos(t, l.height, sp.tex.wrap_t);
+        for (int c = 0; c < 4; ++c) out[c] = texel(l, x, y, c);
+        return;
+    }
+    int x0, x1, wx, y0, y1, wy;
+    wrap_linear_aos(s, l.width, sp.tex.wrap_s, x0, x1, wx);
+    wrap_linear_aos(t, l.height, sp.tex.wrap_t, y0, y1, wy);
+    for (int c = 0; c < 4; ++c) {
+        const int r0 = lerp8(wx, texel(l, x0, y0, c), texel(l, x1, y0, c));
+        const int r1 = lerp8(wx, texel(l, x0, y1, c), texel(l, x1, y1, c));
+        out[c] = lerp8(wy, r0, r1);
+    }
+}
+
+// ---- the float sampler (lp_bld_sample_soa.c) ----
+
+// -1 or n: outside (GL_CLAMP's border).
+int wrap_nearest_soa(float coord, int n, GLenum wrap) {
+    if (wrap == GL_REPEAT) {
+        if (pot(n)) return static_cast<int>(floorf_(coord * static_cast<float>(n))) & (n - 1);
+        return static_cast<int>(fract_safe(coord) * static_cast<float>(n));
+    }
+    return std::clamp(static_cast<int>(coord * static_cast<float>(n)), 0, n - 1); // itrunc, then clamp
+}
+
+void wrap_linear_soa(float coord, int n, GLenum wrap, int& x0, int& x1, float& w) {
+    const float nf = static_cast<float>(n);
+    float u;
+    switch (wrap) {
+    case GL_REPEAT:
+        if (pot(n)) {
+            u = coord * nf - 0.5f;
+            const float fl = floorf_(u);
+            w = u - fl;
+            x0 = static_cast<int>(fl) & (n - 1);
+            x1 = (static_cast<int>(fl) + 1) & (n - 1);
+        } else {
+            u = fract(coord) * nf - 0.5f;
+            const float fl = floorf_(u);
+            w = u - fl;
+            x0 = u < 0.0f ? n - 1 : static_cast<int>(fl);
+            x1 = x0 != n - 1 ? x0 + 1 : 0;
+        }
+        return;
+    case GL_CLAMP: {
+        u = std::min(std::max(coord * nf, 0.0f), nf) - 0.5f;
+        const float fl = floorf_(u);
+        w = u - fl;
+        x0 = static_cast<int>(fl);
+        x1 = x0 + 1;
+        return;
+    }
+    default: { // GL_CLAMP_TO_EDGE
+        u = std::max(std::min(coord * nf, nf) - 0.5f, 0.0f);
+        const float fl = floorf_(u);
+        w = u - fl;
+        x0 = static_cast<int>(fl);
+        x1 = std::min(x0 + 1, n - 1);
+        return;
+    }
+    }
+}
+
+void fetch_soa(const Sampler& sp, const TextureLevel& l, int x, int y, float out[4]) {
+    if (x < 0 || x >= l.width || y < 0 || y >= l.height) {
+        for (int c = 0; c < 4; ++c) out[c] = sp.border[c];
+        return;
+    }
+    for (int c = 0; c < 4; ++c) out[c] = static_cast<float>(texel(l, x, y, c)) * kInv255;
+    // Channels the format does not store come from the swizzle: exactly 0 or 1.
+    switch (sp.tex.base_format) {
+    case GL_ALPHA: out[0] = out[1] = out[2] = 0.0f; break;
+    case GL_LUMINANCE:
+    case GL_RGB: out[3] = 1.0f; break;
+    default: break;
+    }
+}
+
+void sample_level_soa(const Sampler& sp, const TextureLevel& l, GLenum filter, float s, float t, float out[4]) {
+    if (filter == GL_NEAREST) {
+        fetch_soa(sp, l, wrap_nearest_soa(s, l.width, sp.tex.wrap_s), wrap_nearest_soa(t, l.height, sp.tex.wrap_t),
+                  out);
+        return;
+    }
+    int x0, x1, y0, y1;
+    float wx, wy;
+    wrap_linear_soa(s, l.width, sp.tex.wrap_s, x0, x1, wx);
+    wrap_linear_soa(t, l.height, sp.tex.wrap_t, y0, y1, wy);
+    float c00[4], c01[4], c10[4], c11[4];
+    fetch_soa(sp, l, x0, y0, c00);
+    fetch_soa(sp, l, x1, y0, c01);
+    fetch_soa(sp, l, x0, y1, c10);
+    fetch_soa(sp, l, x1, y1, c11);
+    for (int c = 0; c < 4; ++c) {
+        const float r0 = lerp_f(sp.fma, wx, c00[c], c01[c]);
+        const float r1 = lerp_f(sp.fma, wx, c10[c], c11[c]);
+        out[c] = lerp_f(sp.fma, wy, r0, r1);
+    }
+}
+
+// The last level the view reaches: base + log2 of the base level's larger side, no further than max_level.
+int last_level(const TextureObject& tex) {
+    const TextureLevel* b = tex.level(tex.base_level);
+    int n = std::max(b->width, b->height), k = 0;
+    while (n > 1) {
+        n >>= 1;
+        ++k;
+    }
+    return std::max(tex.base_level, std::min(tex.base_level + k, tex.max_level));
+}
+
+// Whether every level from base to the last one is there, each half the one before (GL 2.1 §3.8.10).
+bool complete(const TextureObject& tex) {
+    const TextureLevel* b = tex.level(tex.base_level);
+    if (!b || tex.base_level > tex.max_level) return false;
+    if (!mipmapped(tex.min_filter)) return true;
+    int w = b->width, h = b->height;
+    for (int l = tex.base_level + 1; l <= last_level(tex); ++l) {
+        w = std::max(1, w / 2);
+        h = std::max(1, h / 2);
+        const TextureLevel* li = tex.level(l);
+        if (!li || li->width != w || li->height != h) return false;
+    }
+    return true;
+}
+
+} // namespace
+
+void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
+                          float rgba[4][4], bool fma) {
+    if (!complete(tex)) { // Mesa samples an incomplete texture as opaque black
+        for (int k = 0; k < 4; ++k) {
+            rgba[k][0] = rgba[k][1] = rgba[k][2] = 0.0f;
+            rgba[k][3] = 1.0f;
+        }
+        return;
+    }
+    Sampler sp{tex, (tex.wrap_s != GL_CLAMP && tex.wrap_t != GL_CLAMP), fma, {}};
+    {
+        const float* bc = tex.border_color;
+        float* o = sp.border;
+        switch (tex.base_format) {
+        case GL_ALPHA: o[0] = o[1] = o[2] = 0.0f, o[3] = bc[3]; break;
+        case GL_LUMINANCE: o[0] = o[1] = o[2] = bc[0], o[3] = 1.0f; break;
+        case GL_LUMINANCE_ALPHA: o[0] = o[1] = o[2] = bc[0], o[3] = bc[3]; break;
+        case GL_INTENSITY: o[0] = o[1] = o[2] = o[3] = bc[0]; break;
+        case GL_RGB: o[0] = bc[0], o[1] = bc[1], o[2] = bc[2], o[3] = 1.0f; break;
+        default: std::memcpy(o, bc, sizeof sp.border); break;
+        }
+    }
+
+    // The sampler state as the state tracker hands it to the driver (st_convert_sampler).
+    const GLenum minf = tex.min_filter, magf = tex.mag_filter;
+    const GLenum min_img = (minf == GL_NEAREST || minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_NEAREST_MIPMAP_LINEAR)
+                               ? GL_NEAREST
+                               : GL_LINEAR;
+    enum Mip { none, nearest, linear } mip = !mipmapped(minf) ? none
+                                            : (minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_LINEAR_MIPMAP_NEAREST)
+                                                ? nearest
+                                                : linear;
+    const float bias = std::round(std::clamp(env.lod_bias, -16.0f, 16.0f) * 256.0f) / 256.0f;
+    float min_lod = std::max(tex.min_lod, 0.0f), max_lod = tex.max_lod;
+    if (max_lod < min_lod) std::swap(min_lod, max_lod);
+    const int first = tex.base_level, last = mip == none ? first : last_level(tex);
+    if (last == first && max_lod > 0.0f && first == 0) mip = none; // a one-level view with max_lod > 0
+
+    const bool need_lod = min_img != magf || mip != none;
+    const bool lod_equal = need_lod && min_lod == max_lod;
+    const bool apply_min = need_lod && !lod_equal && min_lod > 0.0f;
+    const bool apply_max = need_lod && !lod_equal && max_lod < 14.0f;
+
+    // The level of detail, one for the quad.
+    bool positive = false;
+    int ipart = 0;
+    float fpart = 0.0f;
+    if (need_lod) {
+        const TextureLevel* b = tex.level(first);
+        const float w = static_cast<float>(b->width), h = static_cast<float>(b->height);
+        float lod;
+        bool done = false;
+        if (lod_equal) {
+            lod = min_lod;
+        } else {
+            const float dsdx = (s[1] - s[0]) * w, dsdy = (s[2] - s[0]) * w;
+            const float dtdx = (t[1] - t[0]) * h, dtdy = (t[2] - t[0]) * h;
+            const float rho2 = std::max(dsdx * dsdx + dtdx * dtdx, dsdy * dsdy + dtdy * dtdy);
+            if (bias == 0.0f && !apply_min && !apply_max && mip != linear) {
+                ipart = exponent(rho2, 1) >> 1; // round(log2(sqrt(rho2))) from the exponent alone
+                positive = rho2 > 1.0f;
+                done = true;
+            }
+            lod = fast_log2(rho2) * 0.5f;
+            lod = lod + bias;
+            if (apply_max) lod = std::min(lod, max_lod);
+            if (apply_min) lod = std::max(lod, min_lod);
+        }
+        if (!done) {
+            positive = lod > 0.0f;
+            if (mip == linear) {
+                const float fl = floorf_(lod);
+                ipart = static_cast<int>(fl);
+                fpart = lod - fl;
+            } else {
+                ipart = round_even(lod);
+            }
+        }
+    }
+    int level0 = first, level1 = first;
+    if (mip == nearest) {
+        level0 = std::clamp(ipart + first, first, last);
+    } else if (mip == linear) {
+        level0 = ipart + first;
+        level1 = level0 + 1;
+        if (level0 < first) {
+            level0 = level1 = first;
+            fpart = 0.0f;
+        }
+        if (level0 >= last) {
+            level0 = level1 = last;
+            fpart = 0.0f;
+        }
+    }
+    const bool minify = need_lod && (min_img == magf ? true : positive);
+    const GLenum filter = minify ? min_img : magf;
+    const bool blend = minify && mip == linear;
+
+    const TextureLevel& l0 = *tex.level(level0);
+    const TextureLevel& l1 = *tex.level(level1);
+    for (int k = 0; k < 4; ++k) {
+        if (sp.aos) {
+            int c0[4];
+            sample_level_aos(sp, l0, filter, s[k], t[k], c0);
+            const int wl = static_cast<int>(fpart * 256.0f);
+            if (blend && wl > 0) {
+                int c1[4];
+                sample_level_aos(sp, l1, filter, s[k], t[k], c1);
+                for (int c = 0; c < 4; ++c) c0[c] = lerp8(wl, c0[c], c1[c]);
+            }
+            for (int c = 0; c < 4; ++c) rgba[k][c] = static_cast<float>(c0[c]) * kInv255;
+        } else {
+            float c0[4];
+            sample_level_soa(sp, l0, filter, s[k], t[k], c0);
+            if (blend && fpart > 0.0f) {
+                float c1[4];
+                sample_level_soa(sp, l1, filter, s[k], t[k], c1);
+                for (int c = 0; c < 4; ++c) c0[c] = lerp_f(fma, fpart, c0[c], c1[c]);
+            }
+            std::memcpy(rgba[k], c0, sizeof c0);
+        }
+    }
+}
+
+// The texture environment: Mesa turns each glTexEnv mode into a combine of the texel and the previous colour for
+// the texture's base format (texstate.c), and its fixed-function fragment program computes it in float.
+void tex_env_llvmpipe(const TextureEnv& env, GLenum base_format, const float color[4], const float texel[4],
+                      float out[4], bool fma) {
+    (void)fma;
+    const float* c = color;
+    const float* tx = texel;
+    const float* k = env.color;
+    float r[4];
+    // interpolate(a0, a1, a2) = a0 * a2 + a1 * (1 - a2), as NIR's flrp(a1, a0, a2) lowered for llvmpipe.
+    auto interp = [](float a0, float a1, float a2) { return a1 * (1.0f - a2) + a0 * a2; };
+    const bool has_rgb = base_format != GL_ALPHA;
+    const bool has_alpha = base_format == GL_ALPHA || base_format == GL_LUMINANCE_ALPHA ||
+                           base_format == GL_INTENSITY || base_format == GL_RGBA;
+    switch (env.mode) {
+    case GL_REPLACE:
+        for (int i = 0; i < 3; ++i) r[i] = has_rgb ? tx[i] : c[i];
+        r[3] = has_alpha ? tx[3] : c[3];
+        break;
+    case GL_DECAL:
+        for (int i = 0; i < 3; ++i) {
+            if (base_format == GL_RGBA) r[i] = interp(tx[i], c[i], tx[3]);
+            else if (base_format == GL_RGB) r[i] = tx[i];
+            else r[i] = c[i];
+        }
+        r[3] = c[3];
+        break;
+    case GL_BLEND:
+        for (int i = 0; i < 3; ++i) r[i] = has_rgb ? interp(k[i], c[i], tx[i]) : c[i];
+        if (base_format == GL_INTENSITY) r[3] = interp(k[3], c[3], tx[3]);
+        else r[3] = has_alpha ? c[3] * tx[3] : c[3];
+        break;
+    case GL_ADD:
+        for (int i = 0; i < 3; ++i) r[i] = has_rgb ? std::min(std::max(c[i] + tx[i], 0.0f), 1.0f) : c[i];
+        if (base_format == GL_INTENSITY) r[3] = std::min(std::max(c[3] + tx[3], 0.0f), 1.0f);
+        else r[3] = has_alpha ? c[3] * tx[3] : c[3];
+        break;
+    default: // GL_MODULATE
+        for (int i = 0; i < 3; ++i) r[i] = has_rgb ? c[i] * tx[i] : c[i];
+        r[3] = has_alpha ? c[3] * tx[3] : c[3];
+        break;
+    }
+    std::memcpy(out, r, sizeof r);
+}
+
+} // namespace ffshim

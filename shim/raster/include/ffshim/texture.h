@@ -56,9 +56,10 @@ struct TextureEnv {
 // Sampling of one 2x2 quad of fragments, as the drivers' fragment shaders sample: texture coordinates after the
 // divide by q, fragment k of the quad at (x0 + (k & 1), y0 + (k >> 1)) with (x0, y0) even, y in the rasterizer's
 // rows (y down from the window's top). The level of detail comes from the quad's differences; rgba[k] receives
-// fragment k's filtered texel, each channel in [0, 1].
+// fragment k's filtered texel, each channel in [0, 1]. llvmpipe's `fma`: Arithmetic::fma (its float sampler's
+// lerps are multiply-adds, fused where Mesa sees FMA).
 void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
-                          float rgba[4][4]);
+                          float rgba[4][4], bool fma);
 void sample_quad_softpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
                           float rgba[4][4]);
 // shim:spec: one fragment from its coordinates and their exact partial derivatives in window x and y (GL 2.1 §3.8.8:
@@ -69,7 +70,7 @@ void sample_spec(const TextureObject& tex, const TextureEnv& env, double s, doub
 // The texture environment's combination of the fragment's primary colour and its texel (GL 2.1 table 3.22 and
 // 3.23, by the texture's base format), as each profile's fragment shader computes it; out may alias color.
 void tex_env_llvmpipe(const TextureEnv& env, GLenum base_format, const float color[4], const float texel[4],
-                      float out[4]);
+                      float out[4], bool fma);
 void tex_env_softpipe(const TextureEnv& env, GLenum base_format, const float color[4], const float texel[4],
                       float out[4]);
 void tex_env_spec(const TextureEnv& env, GLenum base_format, const double color[4], const double texel[4],
