@@ -366,3 +366,79 @@ TEST_CASE("Random textures, filters, wraps, levels and environments sample as ll
     }
     CHECK(pixels == std::size_t(n) * 64 * 64);
 }
+
+namespace {
+
+// A 16 x 16 RGBA texture with its full pyramid of random texels, REPEAT, the filters given.
+Config pyramid(std::mt19937& r, GLenum min_filter, GLenum mag_filter) {
+    Config c;
+    c.tex.min_filter = min_filter;
+    c.tex.mag_filter = mag_filter;
+    for (int w = 16; w >= 1; w /= 2) c.images.push_back(make_image(r, GL_RGBA, w, w));
+    for (const Image& im : c.images) c.tex.levels.push_back(im.level);
+    c.env.mode = GL_REPLACE;
+    for (float& k : c.color) k = 1.0f;
+    return c;
+}
+
+} // namespace
+
+TEST_CASE("A level of detail of exactly one half picks the level as llvmpipe rounds it: up from the exponent "
+          "without bias or LOD clamp, to even otherwise",
+          "[texture][llvmpipe]") {
+    MesaWindow f(GL_FLOAT, 64, 64);
+    const Gl gl;
+    std::mt19937 r(5);
+    std::size_t pixels = 0;
+    // ds/dx = dt/dx = 1 texel per pixel: rho^2 = 2, lambda = 0.5 exactly; then 1.5 (rho^2 = 8) and 2.5 (32).
+    for (double step : {1.0, 2.0, 4.0}) {
+        for (float bias : {0.0f, 1.0f / 1024, 1.0f / 256}) { // 2^-10 is 0 once the state tracker rounds it
+            for (float max_lod : {1000.0f, 13.0f}) {
+                Config c = pyramid(r, GL_NEAREST_MIPMAP_NEAREST, GL_NEAREST);
+                c.env.lod_bias = bias;
+                c.tex.max_lod = max_lod;
+                c.map = {{step / 16, 0, 0.125}, {step / 16, 1.0 / 1024, 0.25}};
+                CAPTURE(step, bias, max_lod);
+                check(f, gl, c, pixels);
+            }
+        }
+    }
+    CHECK(pixels == 18 * 64 * 64);
+}
+
+TEST_CASE("GL_TEXTURE_LOD_BIAS reaches llvmpipe rounded to a multiple of 1/256", "[texture][llvmpipe]") {
+    MesaWindow f(GL_FLOAT, 64, 64);
+    const Gl gl;
+    std::mt19937 r(6);
+    std::size_t pixels = 0;
+    for (GLenum wrap : {GL_REPEAT, GL_CLAMP}) { // the 8-bit sampler and the float one
+        for (float bias : {0.3f, -0.3f, 0.7f, 1.0f / 3, 0.5f / 256, 1.5f / 256, 20.0f, -20.0f}) {
+            Config c = pyramid(r, GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR);
+            c.tex.wrap_s = c.tex.wrap_t = wrap;
+            c.env.lod_bias = bias;
+            c.map = {{1.0 / 8, 0, 0.0625}, {0, 1.0 / 8, 0.1875}}; // lambda = 1 before the bias
+            CAPTURE(wrap, bias);
+            check(f, gl, c, pixels);
+        }
+    }
+    CHECK(pixels == 16 * 64 * 64);
+}
+
+TEST_CASE("In a window of odd height the quads pair the rows counted from the top, the bottom row with a row "
+          "outside the window",
+          "[texture][llvmpipe]") {
+    MesaWindow f(GL_FLOAT, 64, 33), b(GL_UNSIGNED_BYTE, 64, 33);
+    const Gl gl;
+    std::mt19937 r(7);
+    std::size_t pixels = 0;
+    for (int i = 0; i < 24; ++i) {
+        Config c = random_config(r);
+        c.w = 64;
+        c.h = 33;
+        c.vy0 = i % 2; // the rectangle on rows 0-31 or 1-32
+        c.vh = 32;
+        CAPTURE(i);
+        check(i % 4 < 2 ? f : b, gl, c, pixels);
+    }
+    CHECK(pixels == 24 * 64 * 32);
+}
