@@ -208,8 +208,8 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
                 t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
             }
             float texels[4][4];
-            sample_quad_llvmpipe(tex, env, s4, t4, texels);
-            tex_env_llvmpipe(env, tex.base_format, prim, texels[(x & 1) + 2 * (py & 1)], out);
+            sample_quad_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
+            tex_env_llvmpipe(env, tex.base_format, prim, texels[(x & 1) + 2 * (py & 1)], out, dc.arithmetic.fma);
         }
         for (int ch = 0; ch < 3; ++ch) out[ch] = out[ch] + sec[ch];
         for (int ch = 0; ch < 4; ++ch) col[ch][j] = out[ch];
