@@ -212,9 +212,10 @@ void perspective(const Gl& gl) {
 
 // A floor receding into the distance (every level of detail from magnification to the smallest mipmap), texture
 // coordinates repeating `repeat` times, vertex colours, optionally lit by a spotlight.
-Scene floor_scene(const TexSetup& s, float repeat, bool lit) {
+Scene floor_scene(const TexSetup& s, float repeat, bool lit, float roll = 0.0f) {
     return [=](const Gl& gl, const Tex& tex, bool textured) {
         perspective(gl);
+        gl.Rotatef(roll, 0.0f, 0.0f, 1.0f); // a roll about the view axis tilts the lines of equal level of detail
         gl.Translatef(0.0f, -1.2f, -1.5f);
         gl.Rotatef(20.0f, 1.0f, 0.0f, 0.0f);
         make_texture(tex, s, 5);
@@ -309,6 +310,8 @@ TEST_CASE("A textured floor in perspective matches Mesa with each filter and wra
                 s.mag = mag, s.min = min, s.wrap_s = s.wrap_t = wrap;
                 CAPTURE(mag, min, wrap);
                 check_same(floor_scene(s, 3.0f, false));
+                check_same(floor_scene(s, 3.0f, false, 35.0f));
+                check_same(floor_scene(s, 1.0f, false, -60.0f));
             }
 }
 
@@ -320,6 +323,7 @@ TEST_CASE("A mipmapped floor matches Mesa with the four mipmap filters at every 
             s.min = min, s.mag = mag, s.mipmaps = true, s.w = 32, s.h = 32;
             CAPTURE(min, mag);
             check_same(floor_scene(s, 4.0f, false));
+            check_same(floor_scene(s, 4.0f, false, 35.0f));
         }
 }
 

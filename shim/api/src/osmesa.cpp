@@ -23,6 +23,7 @@ void apply_profile(osmesa_context* c, Profile p) {
     c->arithmetic.profile = p;
     // From the caps decided when the context was made (CreateContextExt), as Mesa decides util_cpu_caps once.
     c->arithmetic.fma = (p == Profile::llvmpipe || p == Profile::fast) && c->cpu.llvmpipe_fma();
+    c->arithmetic.vector8 = c->cpu.mesa.avx; // issue 19: llvmpipe's 8-wide fragment vectors (texture sampling)
     c->arithmetic.avx512 = p == Profile::fast && c->cpu.fast_avx512();
     c->arithmetic.cpu = c->cpu.detected;
     switch (p) {

@@ -197,19 +197,25 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
             tex_env_spec(env, tex.base_format, color, texel, result);
             for (int ch = 0; ch < 4; ++ch) out[ch] = static_cast<float>(result[ch]);
         } else {
-            const int qx = x & ~1, qy = py & ~1;
-            float s4[4], t4[4];
-            for (int k = 0; k < 4; ++k) {
-                const float kx = static_cast<float>(qx + (k & 1)), ky = static_cast<float>(qy + (k >> 1));
+            // With 8-wide vectors (AVX: not under GALLIUM_OVERRIDE_CPU_CAPS=sse4.1) the fragment shader samples the
+            // quad with its neighbour in the 4x4 block (sample_quad_pair_llvmpipe).
+            const bool pair = dc.arithmetic.vector8;
+            const int qx = pair ? x & ~3 : x & ~1, qy = py & ~1;
+            float s4[8], t4[8];
+            for (int k = 0; k < (pair ? 8 : 4); ++k) {
+                const float kx = static_cast<float>(qx + (k & 1) + (k >> 2) * 2);
+                const float ky = static_cast<float>(qy + ((k >> 1) & 1));
                 const float oow = 1.0f / eval<Fused>(t.cw, kx, ky);
                 const float q = eval<Fused>(t.ct[2], kx, ky) * oow;
                 const float rq = 1.0f / q; // the projector: coordinates times 1/q
                 s4[k] = eval<Fused>(t.ct[0], kx, ky) * oow * rq;
                 t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
             }
-            float texels[4][4];
-            sample_quad_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
-            tex_env_llvmpipe(env, tex.base_format, prim, texels[(x & 1) + 2 * (py & 1)], out, dc.arithmetic.fma);
+            float texels[8][4];
+            if (pair) sample_quad_pair_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
+            else sample_quad_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
+            const int at = (x & 1) + 2 * (py & 1) + (pair ? ((x >> 1) & 1) * 4 : 0);
+            tex_env_llvmpipe(env, tex.base_format, prim, texels[at], out, dc.arithmetic.fma);
         }
         for (int ch = 0; ch < 3; ++ch) out[ch] = out[ch] + sec[ch];
         for (int ch = 0; ch < 4; ++ch) col[ch][j] = out[ch];

@@ -174,7 +174,10 @@ void fetch_soa(const Sampler& sp, const TextureLevel& l, int x, int y, float out
     }
 }
 
-void sample_level_soa(const Sampler& sp, const TextureLevel& l, GLenum filter, float s, float t, float out[4]) {
+// nearest_weights: a fragment of a vector that also holds linear ones (llvmpipe's combined path): the linear
+// filter's addressing, each weight made 1 where it is above 0.5 and 0 elsewhere.
+void sample_level_soa(const Sampler& sp, const TextureLevel& l, GLenum filter, float s, float t, float out[4],
+                      bool nearest_weights = false) {
     if (filter == GL_NEAREST) {
         fetch_soa(sp, l, wrap_nearest_soa(s, l.width, sp.tex.wrap_s), wrap_nearest_soa(t, l.height, sp.tex.wrap_t),
                   out);
@@ -184,6 +187,10 @@ void sample_level_soa(const Sampler& sp, const TextureLevel& l, GLenum filter, f
     float wx, wy;
     wrap_linear_soa(s, l.width, sp.tex.wrap_s, x0, x1, wx);
     wrap_linear_soa(t, l.height, sp.tex.wrap_t, y0, y1, wy);
+    if (nearest_weights) {
+        wx = wx > 0.5f ? 1.0f : 0.0f;
+        wy = wy > 0.5f ? 1.0f : 0.0f;
+    }
     float c00[4], c01[4], c10[4], c11[4];
     fetch_soa(sp, l, x0, y0, c00);
     fetch_soa(sp, l, x1, y0, c01);
@@ -222,17 +229,18 @@ bool complete(const TextureObject& tex) {
     return true;
 }
 
-} // namespace
+// One quad's level of detail as the sampler resolves it: which levels, the blend weight, and the filter.
+struct QuadPlan {
+    bool minify = false, blend = false;
+    GLenum filter = GL_NEAREST;
+    GLenum min_img = GL_NEAREST, mag = GL_NEAREST;
+    int level0 = 0, level1 = 0;
+    float fpart = 0.0f;
+    // The quad's fragments are in llvmpipe's linear mask: the filter its lanes need is the linear one.
+    bool linear() const { return filter == GL_LINEAR; }
+};
 
-void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
-                          float rgba[4][4], bool fma) {
-    if (!complete(tex)) { // Mesa samples an incomplete texture as opaque black
-        for (int k = 0; k < 4; ++k) {
-            rgba[k][0] = rgba[k][1] = rgba[k][2] = 0.0f;
-            rgba[k][3] = 1.0f;
-        }
-        return;
-    }
+Sampler make_sampler(const TextureObject& tex, bool fma) {
     Sampler sp{tex, (tex.wrap_s != GL_CLAMP && tex.wrap_t != GL_CLAMP), fma, {}};
     {
         const float* bc = tex.border_color;
@@ -246,6 +254,10 @@ void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const
         default: std::memcpy(o, bc, sizeof sp.border); break;
         }
     }
+    return sp;
+}
+
+QuadPlan plan_quad(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4]) {
 
     // The sampler state as the state tracker hands it to the driver (st_convert_sampler).
     const GLenum minf = tex.min_filter, magf = tex.mag_filter;
@@ -318,12 +330,26 @@ void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const
             fpart = 0.0f;
         }
     }
-    const bool minify = need_lod && (min_img == magf ? true : positive);
-    const GLenum filter = minify ? min_img : magf;
-    const bool blend = minify && mip == linear;
+    QuadPlan plan;
+    plan.minify = need_lod && (min_img == magf ? true : positive);
+    plan.filter = plan.minify ? min_img : magf;
+    plan.blend = plan.minify && mip == linear;
+    plan.min_img = min_img, plan.mag = magf;
+    plan.level0 = level0, plan.level1 = level1, plan.fpart = fpart;
+    return plan;
+}
 
-    const TextureLevel& l0 = *tex.level(level0);
-    const TextureLevel& l1 = *tex.level(level1);
+// The quad's four texels by its plan; `combined`: its vector also holds quads of the other filter and some need the
+// linear one, so the float sampler runs the linear filter for all, with 0/1 weights in the nearest ones.
+void sample_planned(const Sampler& sp, const QuadPlan& plan, bool combined, const float s[4], const float t[4],
+                    float rgba[4][4]) {
+    const TextureObject& tex = sp.tex;
+    const bool blend = plan.blend;
+    const float fpart = plan.fpart;
+    const bool nearest_weights = combined && !plan.linear();
+    const GLenum filter = combined ? GL_LINEAR : plan.filter;
+    const TextureLevel& l0 = *tex.level(plan.level0);
+    const TextureLevel& l1 = *tex.level(plan.level1);
     for (int k = 0; k < 4; ++k) {
         if (sp.aos) {
             int c0[4];
@@ -337,15 +363,42 @@ void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const
             for (int c = 0; c < 4; ++c) rgba[k][c] = static_cast<float>(c0[c]) * kInv255;
         } else {
             float c0[4];
-            sample_level_soa(sp, l0, filter, s[k], t[k], c0);
+            sample_level_soa(sp, l0, filter, s[k], t[k], c0, nearest_weights);
             if (blend && fpart > 0.0f) {
                 float c1[4];
-                sample_level_soa(sp, l1, filter, s[k], t[k], c1);
-                for (int c = 0; c < 4; ++c) c0[c] = lerp_f(fma, fpart, c0[c], c1[c]);
+                sample_level_soa(sp, l1, filter, s[k], t[k], c1, nearest_weights);
+                for (int c = 0; c < 4; ++c) c0[c] = lerp_f(sp.fma, fpart, c0[c], c1[c]);
             }
             std::memcpy(rgba[k], c0, sizeof c0);
         }
     }
+}
+
+void incomplete_texels(int n, float (*rgba)[4]) { // Mesa samples an incomplete texture as opaque black
+    for (int k = 0; k < n; ++k) {
+        rgba[k][0] = rgba[k][1] = rgba[k][2] = 0.0f;
+        rgba[k][3] = 1.0f;
+    }
+}
+
+} // namespace
+
+void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
+                          float rgba[4][4], bool fma) {
+    if (!complete(tex)) return incomplete_texels(4, rgba);
+    sample_planned(make_sampler(tex, fma), plan_quad(tex, env, s, t), false, s, t, rgba);
+}
+
+void sample_quad_pair_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[8], const float t[8],
+                               float rgba[8][4], bool fma) {
+    if (!complete(tex)) return incomplete_texels(8, rgba);
+    const Sampler sp = make_sampler(tex, fma);
+    const QuadPlan a = plan_quad(tex, env, s, t), b = plan_quad(tex, env, s + 4, t + 4);
+    // lp_bld_sample_soa.c: where the minification and magnification filters differ, a vector whose quads disagree
+    // takes the combined path if any of its quads needs the linear filter (the 8-bit sampler decides per quad).
+    const bool combined = !sp.aos && a.min_img != a.mag && a.linear() != b.linear();
+    sample_planned(sp, a, combined, s, t, rgba);
+    sample_planned(sp, b, combined, s + 4, t + 4, rgba + 4);
 }
 
 // The texture environment: Mesa turns each glTexEnv mode into a combine of the texel and the previous colour for

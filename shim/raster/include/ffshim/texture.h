@@ -61,6 +61,11 @@ struct TextureEnv {
 // lerps are multiply-adds, fused where Mesa sees FMA).
 void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
                           float rgba[4][4], bool fma);
+// Two quads of one 8-wide vector of llvmpipe's fragment shader with AVX (quads at x0 and x0 + 2 of a 4x4 block, x0 a
+// multiple of 4): s[0..3], t[0..3] the first quad's, s[4..7], t[4..7] the second's. Its float sampler (a GL_CLAMP
+// wrap) runs the linear filter for both where the quads disagree on minification and one of them needs it.
+void sample_quad_pair_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[8], const float t[8],
+                               float rgba[8][4], bool fma);
 void sample_quad_softpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
                           float rgba[4][4]);
 // shim:spec: one fragment from its coordinates and their exact partial derivatives in window x and y (GL 2.1 §3.8.8:

@@ -34,6 +34,9 @@ struct Arithmetic {
     // shim:fast only: its pixel loop takes sixteen pixels per step (CpuCaps::fast_avx512(): AVX-512 F, VL, BW, DQ,
     // not turned off by GALLIUM_OVERRIDE_CPU_CAPS=avx or lower, as Mesa's); the same pixels as its eight-pixel loop.
     bool avx512 = false;
+    // Issue 19: llvmpipe's fragment shader runs 8-wide vectors of two 2x2 quads (Mesa sees AVX; 4-wide, one quad, under
+    // GALLIUM_OVERRIDE_CPU_CAPS=sse4.1), which its float texture sampler decides filters for together.
+    bool vector8 = true;
     // What this CPU executes (CPUID; an override does not change it): which compiled code paths may run. Defaults
     // to this CPU's, so that an Arithmetic made by hand (tests, benchmarks) runs the code a context would.
     CpuFeatures cpu = detect_cpu_features();
