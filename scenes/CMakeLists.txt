@@ -12,6 +12,7 @@ add_library(ffconform_scenes
   src/call_executor.cpp
   src/calls_c.cpp
   src/trace_case.cpp
+  src/texture_image.cpp # issue 19: the images of a scene's texture
 )
 target_include_directories(ffconform_scenes PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_scenes PUBLIC ffconform_core PRIVATE glm::glm)

@@ -511,31 +511,31 @@ class Reader {
         std::string for_type = " for type \"" + t->text + "\"";
         switch (o.type) {
         case ObjectType::Plane:
-            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "size", "divisions", "primitive"}, for_type);
+            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "size", "divisions", "primitive", "texcoords"}, for_type);
             break;
         case ObjectType::Sphere:
-            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "radius", "slices", "stacks", "primitive"},
+            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "radius", "slices", "stacks", "primitive", "texcoords"},
                        for_type);
             break;
         case ObjectType::Cylinder:
         case ObjectType::Cone:
             check_keys(v, path,
                        {"type", "transform", "normals", "color", "vertex_colors", "radius", "top_radius", "height",
-                        "slices", "stacks", "caps", "primitive"},
+                        "slices", "stacks", "caps", "primitive", "texcoords"},
                        for_type);
             o.stacks = 1;
             break;
         case ObjectType::Torus:
             check_keys(v, path,
                        {"type", "transform", "normals", "color", "vertex_colors", "major_radius", "minor_radius",
-                        "rings", "sides", "primitive"},
+                        "rings", "sides", "primitive", "texcoords"},
                        for_type);
             break;
         case ObjectType::Cube:
-            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "size", "divisions", "primitive"}, for_type);
+            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "size", "divisions", "primitive", "texcoords"}, for_type);
             break;
         case ObjectType::Triangles:
-            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "positions", "colors", "primitive"},
+            check_keys(v, path, {"type", "transform", "normals", "color", "vertex_colors", "positions", "colors", "primitive", "texcoords"},
                        for_type);
             o.normals = NormalKind::Face;
             break;
@@ -558,6 +558,7 @@ class Reader {
             if (k == "type") continue;
             if (k == "primitive")
                 o.primitive = static_cast<Primitive>(choice(x, p, {"triangles", "points", "lines", "line_strip", "line_loop"}));
+            else if (k == "texcoords") o.texcoords = boolean(x, p); // issue 19
             else if (k == "transform") o.transform = ops(x, p);
             else if (k == "normals") {
                 if (o.type == ObjectType::Triangles && x.is(Type::Array)) {
@@ -644,6 +645,95 @@ class Reader {
         return o;
     }
 
+    // Issue 19: the value of `v` named in `table` (the scene file's names of a GL enum).
+    template <std::size_t N>
+    GLenum texture_choice(const Value& v, const std::string& path, const TextureName (&table)[N]) const {
+        if (!v.is(Type::String) || [&] {
+                for (const auto& n : table)
+                    if (v.text == n.name) return false;
+                return true;
+            }()) {
+            std::vector<std::string> names;
+            for (const auto& n : table) names.emplace_back(n.name);
+            std::string list;
+            for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+            std::string hint;
+            if (v.is(Type::String)) {
+                int best = 1 << 30;
+                for (const auto& n : names)
+                    if (int d = edit_distance(v.text, n); d < best && d <= 3) best = d, hint = "; did you mean \"" + n + "\"?";
+            }
+            fail(v.loc, path, (v.is(Type::String) ? "unknown value \"" + v.text + "\"" : "expected a string, " + got(v)) +
+                                  "; expected one of " + list + hint);
+        }
+        for (const auto& n : table)
+            if (v.text == n.name) return n.value;
+        return 0;
+    }
+
+    // Issue 19: {"image", "format", "mipmaps", "min_filter", "mag_filter", "wrap_s", "wrap_t", "border_color", "env",
+    // "env_color", "lod_bias", "min_lod", "max_lod", "base_level", "max_level", "matrix", "gen_s", "gen_t"}.
+    Texture texture(const Value& v, const std::string& path) const {
+        check_keys(v, path,
+                   {"image", "format", "mipmaps", "min_filter", "mag_filter", "wrap_s", "wrap_t", "border_color", "env",
+                    "env_color", "lod_bias", "min_lod", "max_lod", "base_level", "max_level", "matrix", "gen_s",
+                    "gen_t"});
+        Texture t;
+        for (size_t i = 0; i < v.keys.size(); ++i) {
+            const std::string& k = v.keys[i];
+            const Value& x = v.items[i];
+            const std::string p = child(path, k);
+            if (k == "image") t.image = texture_image(x, p);
+            else if (k == "format") t.format = texture_choice(x, p, kTextureFormats);
+            else if (k == "mipmaps") t.mipmaps = boolean(x, p);
+            else if (k == "min_filter") t.min_filter = texture_choice(x, p, kTextureFilters);
+            else if (k == "mag_filter") {
+                t.mag_filter = texture_choice(x, p, kTextureFilters);
+                if (t.mag_filter != GL_NEAREST && t.mag_filter != GL_LINEAR)
+                    fail(x.loc, p, "\"" + x.text + "\" is a minification filter; expected nearest or linear");
+            } else if (k == "wrap_s") t.wrap_s = texture_choice(x, p, kTextureWraps);
+            else if (k == "wrap_t") t.wrap_t = texture_choice(x, p, kTextureWraps);
+            else if (k == "border_color") t.border_color = vec<4>(x, p);
+            else if (k == "env") t.env = texture_choice(x, p, kTextureEnvs);
+            else if (k == "env_color") t.env_color = vec<4>(x, p);
+            else if (k == "lod_bias") t.lod_bias = number_in(x, p, -1000, 1000, "-1000..1000");
+            else if (k == "min_lod") t.min_lod = number_in(x, p, -1000, 1000, "-1000..1000");
+            else if (k == "max_lod") t.max_lod = number_in(x, p, -1000, 1000, "-1000..1000");
+            else if (k == "base_level") t.base_level = integer(x, p, 0, 14);
+            else if (k == "max_level") t.max_level = integer(x, p, 0, 1000);
+            else if (k == "matrix") t.matrix = ops(x, p);
+            else if (k == "gen_s" || k == "gen_t") {
+                check_keys(x, p, {"mode", "plane"});
+                TexGen g;
+                if (const Value* m = x.find("mode")) g.mode = texture_choice(*m, child(p, "mode"), kTexGenModes);
+                if (const Value* q = x.find("plane")) g.plane = vec<4>(*q, child(p, "plane"));
+                (k == "gen_s" ? t.gen_s : t.gen_t) = g;
+            }
+        }
+        return t;
+    }
+
+    // Issue 19: {"pattern", "size", "cells", "colors", "seed"}.
+    TextureImage texture_image(const Value& v, const std::string& path) const {
+        check_keys(v, path, {"pattern", "size", "cells", "colors", "seed"});
+        TextureImage im;
+        if (const Value* x = v.find("pattern"))
+            im.pattern = static_cast<TextureImage::Pattern>(choice(*x, child(path, "pattern"), {"checker", "gradient", "noise"}));
+        if (const Value* x = v.find("size")) {
+            const std::string p = child(path, "size");
+            if (!x->is(Type::Array) || x->items.size() != 2) fail(x->loc, p, "expected an array of 2 integers, " + got(*x));
+            im.size = {integer(x->items[0], element(p, 0), 1, 1024), integer(x->items[1], element(p, 1), 1, 1024)};
+        }
+        if (const Value* x = v.find("cells")) im.cells = integer(*x, child(path, "cells"), 1, 1024);
+        if (const Value* x = v.find("colors")) {
+            const std::string p = child(path, "colors");
+            if (!x->is(Type::Array) || x->items.size() != 2) fail(x->loc, p, "expected an array of 2 colours, " + got(*x));
+            im.colors = {vec<4>(x->items[0], element(p, 0)), vec<4>(x->items[1], element(p, 1))};
+        }
+        if (const Value* x = v.find("seed")) im.seed = integer(*x, child(path, "seed"), 0, 1 << 30);
+        return im;
+    }
+
     // Issue 17: {"src", "dst", "src_alpha", "dst_alpha", "equation", "equation_alpha", "color", "depth_mask_from"}.
     Blend blend(const Value& v, const std::string& path, const Scene&) const {
         check_keys(v, path, {"src", "dst", "src_alpha", "dst_alpha", "equation", "equation_alpha", "color", "depth_mask_from"});
@@ -695,7 +785,9 @@ class Reader {
                     // Issue 17: polygon mode and offset.
                     "polygon_mode", "polygon_offset",
                     // Issue 17: blending.
-                    "blend"});
+                    "blend",
+                    // Issue 19: texturing.
+                    "texture"});
         Scene s;
         s.name = default_name;
         for (size_t i = 0; i < root.keys.size(); ++i) {
@@ -854,6 +946,7 @@ class Reader {
             }
             // Issue 17: blending.
             else if (k == "blend") s.blend = blend(x, k, s);
+            else if (k == "texture") s.texture = texture(x, k); // issue 19
             // "sweep" is expanded and "expect" read by sweep.cpp before a case reaches here.
         }
         // Issue 17: blending's depth_mask_from names an object of the scene (objects may come after "blend").
@@ -863,6 +956,17 @@ class Reader {
                  "object " + std::to_string(s.blend->depth_mask_from) + " is not in the scene; expected 0.." +
                      std::to_string(static_cast<int>(s.objects.size()) - 1));
         if (const Value* x = root.find("calls")) check_call_places(s, *x);
+        // Issue 19: what is not modelled with a texture yet is refused, not drawn untextured by one side.
+        if (const Value* x = root.find("texture")) {
+            if (s.shade_model == Scene::Shade::Phong)
+                fail(x->loc, "texture", "a texture with shade_model \"phong\" is not supported yet (its GLSL reference "
+                                        "program has no texturing); expected shade_model smooth or flat");
+            for (std::size_t j = 0; j < s.objects.size(); ++j)
+                if (s.objects[j].primitive != Primitive::Triangles ||
+                    (s.objects[j].type == ObjectType::BezierPatch && s.objects[j].patch_mesh != GL_FILL))
+                    fail(x->loc, "texture", "objects[" + std::to_string(j) + "] is drawn as points or lines, which the "
+                                            "shim does not texture yet; expected filled triangles with a texture");
+        }
         return s;
     }
 

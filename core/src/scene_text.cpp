@@ -111,6 +111,7 @@ Value object_dom(const Object& x) {
     static const char* const kPrimitives[] = {"triangles", "points", "lines", "line_strip", "line_loop"};
     if (x.primitive != Primitive::Triangles)
         o.add("primitive", Value::make_string(kPrimitives[static_cast<int>(x.primitive)]));
+    if (!x.texcoords) o.add("texcoords", Value::make_bool(false)); // issue 19
     if (!x.transform.empty()) o.add("transform", ops_dom(x.transform));
     const bool triangles = x.type == ObjectType::Triangles;
     if (triangles && !x.given_normals.empty()) o.add("normals", list(x.given_normals));
@@ -332,6 +333,46 @@ json::Value to_dom(const Scene& s) {
         if (b.color) bo.add("color", numbers(*b.color));
         if (b.depth_mask_from >= 0) bo.add("depth_mask_from", number(b.depth_mask_from));
         o.add("blend", std::move(bo));
+    }
+    // Issue 19: the texture, only where stated; within it what differs from GL's initial state (the image whole).
+    if (s.texture) {
+        const Texture& t = *s.texture;
+        const Texture defaults;
+        Value to = Value::make_object();
+        Value im = Value::make_object();
+        im.add("pattern", Value::make_string(kTexturePatterns[static_cast<int>(t.image.pattern)]));
+        im.add("size", Value::make_array({number(t.image.size[0]), number(t.image.size[1])}));
+        if (t.image.pattern == TextureImage::Pattern::Checker) im.add("cells", number(t.image.cells));
+        if (t.image.pattern != TextureImage::Pattern::Noise)
+            im.add("colors", Value::make_array({numbers(t.image.colors[0]), numbers(t.image.colors[1])}));
+        if (t.image.pattern == TextureImage::Pattern::Noise) im.add("seed", number(t.image.seed));
+        to.add("image", std::move(im));
+        auto name = [&](const char* key, const auto& table, GLenum value, GLenum initial) {
+            if (value != initial) to.add(key, Value::make_string(texture_name(table, value)));
+        };
+        name("format", kTextureFormats, t.format, defaults.format);
+        if (t.mipmaps) to.add("mipmaps", Value::make_bool(true));
+        name("min_filter", kTextureFilters, t.min_filter, defaults.min_filter);
+        name("mag_filter", kTextureFilters, t.mag_filter, defaults.mag_filter);
+        name("wrap_s", kTextureWraps, t.wrap_s, defaults.wrap_s);
+        name("wrap_t", kTextureWraps, t.wrap_t, defaults.wrap_t);
+        if (t.border_color) to.add("border_color", numbers(*t.border_color));
+        name("env", kTextureEnvs, t.env, defaults.env);
+        if (t.env_color) to.add("env_color", numbers(*t.env_color));
+        if (t.lod_bias) to.add("lod_bias", number(*t.lod_bias));
+        if (t.min_lod) to.add("min_lod", number(*t.min_lod));
+        if (t.max_lod) to.add("max_lod", number(*t.max_lod));
+        if (t.base_level) to.add("base_level", number(*t.base_level));
+        if (t.max_level) to.add("max_level", number(*t.max_level));
+        if (!t.matrix.empty()) to.add("matrix", ops_dom(t.matrix));
+        for (const auto& [key, gen] : {std::pair{"gen_s", &t.gen_s}, std::pair{"gen_t", &t.gen_t}}) {
+            if (!*gen) continue;
+            Value g = Value::make_object();
+            g.add("mode", Value::make_string(texture_name(kTexGenModes, (*gen)->mode)));
+            g.add("plane", numbers((*gen)->plane));
+            to.add(key, std::move(g));
+        }
+        o.add("texture", std::move(to));
     }
     // Issue 17: the scissor box, only where stated.
     if (s.scissor) {

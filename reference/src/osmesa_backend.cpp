@@ -310,11 +310,23 @@ class OsmesaBackend final : public Backend {
     // a replay may touch is saved by glPushAttrib(GL_ALL_ATTRIB_BITS) and the two matrix stacks' tops,
     // and restored afterwards. tests/test_reference.cpp checks that a case renders the same after any other.
     Status replay_from_initial_state(const PreparedCase& prepared) {
-        return replay_from_initial_state([&] { return replay_case(prepared, gl_, &extensions_); });
+        const Status status = replay_from_initial_state([&] { return replay_case(prepared, gl_, &extensions_); });
+        if (prepared.scene().texture) clear_texture_images();
+        return status;
+    }
+    // Issue 19: the default texture's images a scene's texture gave, undefined again (glPushAttrib saves a texture's
+    // parameters, not its images): a later case without mipmaps must not find this one's levels.
+    void clear_texture_images() {
+        for (GLint level = 0; level < 15; ++level)
+            gl_.TexImage2D(GL_TEXTURE_2D, level, GL_RGBA, 0, 0, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+        while (gl_.GetError() != GL_NO_ERROR) {
+        }
     }
     template <class Replay> Status replay_from_initial_state(Replay replay) {
         while (gl_.GetError() != GL_NO_ERROR) {
         }
+        gl_.MatrixMode(GL_TEXTURE); // issue 19: a scene's texture matrix
+        gl_.PushMatrix();
         gl_.MatrixMode(GL_PROJECTION);
         gl_.PushMatrix();
         gl_.MatrixMode(GL_MODELVIEW);
@@ -325,6 +337,8 @@ class OsmesaBackend final : public Backend {
         if (!status && set_per_pixel_lighting_) set_per_pixel_lighting_(GL_FALSE); // not in glPushAttrib's state
         if (!status && set_specular_model_) set_specular_model_(kShimSpecularBlinn);
         pop_attrib_();
+        gl_.MatrixMode(GL_TEXTURE);
+        gl_.PopMatrix();
         gl_.MatrixMode(GL_PROJECTION);
         gl_.PopMatrix();
         gl_.MatrixMode(GL_MODELVIEW);

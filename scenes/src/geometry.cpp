@@ -270,6 +270,7 @@ TriangleList generate(const Object& o) {
         }
     }
 
+    for (const Corner& c : m.corners) out.texcoords.push_back(c.uv); // issue 19
     if (o.type == ObjectType::Triangles && !o.colors.empty()) {
         for (const auto& c : o.colors) out.colors.push_back({c[0], c[1], c[2], c[3]});
     } else if (o.vertex_colors == VertexColors::Uv) {

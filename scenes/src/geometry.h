@@ -16,6 +16,7 @@ struct TriangleList {
     std::vector<glm::dvec3> positions;
     std::vector<glm::dvec3> normals;   // unit length, never NaN
     std::vector<glm::dvec4> colors;    // empty unless the object has per-vertex colours
+    std::vector<glm::dvec2> texcoords; // issue 19: the object kind's texture coordinate (s, t) of every vertex
     size_t triangle_count() const { return positions.size() / 3; }
 };
 

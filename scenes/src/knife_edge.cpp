@@ -84,7 +84,7 @@ Result<std::optional<scene::Scene>> knife_edge_case(const scene::Scene& s, doubl
     scene::Scene mask = s;
     for (const char* key : {"lighting", "lights", "light_model", "material", "color_material", "normalize",
                             "rescale_normal", "shade_model", "specular_model", "color", "clear_color", "tolerance",
-                            "fog"}) { // issue 17: the mask is drawn without fog
+                            "fog", "texture"}) { // issue 17, 19: the mask is drawn without fog and texture
         auto reset = scene::with_default(mask, key);
         if (!reset) return reset.error();
         mask = std::move(*reset);

@@ -10,6 +10,7 @@
 #include "geometry.h"
 #include "ffconform/json.h"
 #include "ffconform/scene.h"
+#include "ffconform/texture_image.h"
 
 #include <array>
 #include <cstdio>
@@ -126,6 +127,7 @@ PerPixelLighting per_pixel_lighting_of(const Scene& s) {
 struct GlMesh {
     std::vector<GLfloat> normal_position;
     std::vector<GLfloat> colors;
+    std::vector<GLfloat> texcoords; // issue 19: s, t per vertex, where the scene has a texture and the object takes them
 };
 
 GlMesh gl_mesh(const geometry::TriangleList& mesh) {
@@ -139,6 +141,44 @@ GlMesh gl_mesh(const geometry::TriangleList& mesh) {
     for (const auto& c : mesh.colors)
         for (double x : {c.r, c.g, c.b, c.a}) m.colors.push_back(static_cast<GLfloat>(x));
     return m;
+}
+
+// Issue 19: the scene's texture as GL state: each level's image (GL_RGBA bytes, so rows need no unpack alignment),
+// the parameters, the environment, the texture matrix and texture generation that differ from GL's initial state,
+// then GL_TEXTURE_2D on.
+static void set_texture(const GlTable& gl, const scene::Texture& t, const std::vector<TextureLevelImage>& levels) {
+    const scene::Texture d;
+    for (std::size_t i = 0; i < levels.size(); ++i)
+        gl.TexImage2D(GL_TEXTURE_2D, static_cast<GLint>(i), static_cast<GLint>(t.format), levels[i].width,
+                      levels[i].height, 0, GL_RGBA, GL_UNSIGNED_BYTE, levels[i].rgba.data());
+    auto param = [&](GLenum pname, GLenum value, GLenum initial) {
+        if (value != initial) gl.TexParameteri(GL_TEXTURE_2D, pname, static_cast<GLint>(value));
+    };
+    param(GL_TEXTURE_MIN_FILTER, t.min_filter, d.min_filter);
+    param(GL_TEXTURE_MAG_FILTER, t.mag_filter, d.mag_filter);
+    param(GL_TEXTURE_WRAP_S, t.wrap_s, d.wrap_s);
+    param(GL_TEXTURE_WRAP_T, t.wrap_t, d.wrap_t);
+    if (t.border_color) gl.TexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, f4(*t.border_color).data());
+    if (t.min_lod) gl.TexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MIN_LOD, static_cast<GLfloat>(*t.min_lod));
+    if (t.max_lod) gl.TexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_LOD, static_cast<GLfloat>(*t.max_lod));
+    if (t.base_level) gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, *t.base_level);
+    if (t.max_level) gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, *t.max_level);
+    if (t.env != d.env) gl.TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, static_cast<GLint>(t.env));
+    if (t.env_color) gl.TexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, f4(*t.env_color).data());
+    if (t.lod_bias) gl.TexEnvf(GL_TEXTURE_FILTER_CONTROL, GL_TEXTURE_LOD_BIAS, static_cast<GLfloat>(*t.lod_bias));
+    if (!t.matrix.empty()) {
+        gl.MatrixMode(GL_TEXTURE);
+        apply_ops(gl, t.matrix);
+        gl.MatrixMode(GL_MODELVIEW);
+    }
+    const std::pair<GLenum, const std::optional<scene::TexGen>*> gens[] = {{GL_S, &t.gen_s}, {GL_T, &t.gen_t}};
+    for (const auto& [coord, gen] : gens) {
+        if (!*gen) continue;
+        gl.TexGeni(coord, GL_TEXTURE_GEN_MODE, static_cast<GLint>((*gen)->mode));
+        gl.TexGenfv(coord, (*gen)->mode == GL_OBJECT_LINEAR ? GL_OBJECT_PLANE : GL_EYE_PLANE, f4((*gen)->plane).data());
+        gl.Enable(coord == GL_S ? GL_TEXTURE_GEN_S : GL_TEXTURE_GEN_T);
+    }
+    gl.Enable(GL_TEXTURE_2D);
 }
 
 // A bezier_patch as GL evaluates it: glMap2f of each net over [0, 1]^2 (u major, packed), its enables,
@@ -175,6 +215,7 @@ static void set_current_color(const GlTable& gl, std::array<GLfloat, 4>& current
 struct PreparedCase::Parts {
     Scene scene;
     std::vector<GlMesh> meshes; // one per object
+    std::vector<TextureLevelImage> texture; // issue 19: the texture's levels (none without a texture)
     std::vector<calls::PlacedCall> calls; // call-order probes: the stated calls in replay's order
 };
 
@@ -189,7 +230,15 @@ Result<PreparedCase> prepare_case(const Scene& scene) {
     prepared.parts_ = std::make_unique<PreparedCase::Parts>();
     prepared.parts_->scene = scene;
     // All geometry before the first GL call, so nothing is half-issued on failure.
-    for (const auto& o : prepared.parts_->scene.objects) prepared.parts_->meshes.push_back(gl_mesh(geometry::generate(o)));
+    for (const auto& o : prepared.parts_->scene.objects) {
+        const geometry::TriangleList triangles = geometry::generate(o);
+        GlMesh mesh = gl_mesh(triangles);
+        if (scene.texture && o.texcoords) // issue 19
+            for (const auto& t : triangles.texcoords)
+                for (double x : {t.x, t.y}) mesh.texcoords.push_back(static_cast<GLfloat>(x));
+        prepared.parts_->meshes.push_back(std::move(mesh));
+    }
+    if (scene.texture) prepared.parts_->texture = texture_levels(*scene.texture);
     if (!scene.calls.empty()) {
         std::vector<std::size_t> vertices;
         for (const auto& m : prepared.parts_->meshes) vertices.push_back(m.normal_position.size() / 6);
@@ -210,7 +259,10 @@ namespace {
 
 // What replay_case issues before the geometry: the frame, every piece of state, the current colour (tracked in
 // `current`: glColor4f is issued only when it changes) and the extensions' begin calls.
-Status begin_frame(const Scene& s, const GlTable& gl, const GlExtensions* extensions, std::array<GLfloat, 4>& current) {
+// texture: the scene's texture levels (issue 19), or null to draw without its texture (explain's lit points: the
+// vertex colours before texturing).
+Status begin_frame(const Scene& s, const GlTable& gl, const GlExtensions* extensions, std::array<GLfloat, 4>& current,
+                   const std::vector<TextureLevelImage>* texture) {
     const bool per_pixel = s.shade_model == Scene::Shade::Phong;
     if (per_pixel && !(extensions && extensions->begin_per_pixel_lighting && extensions->end_per_pixel_lighting))
         return Error{"shade_model \"phong\" needs per-pixel lighting, which this backend does not provide"};
@@ -335,6 +387,7 @@ Status begin_frame(const Scene& s, const GlTable& gl, const GlExtensions* extens
 
     current = {1, 1, 1, 1};
     set_current_color(gl, current, f4(s.color));
+    if (s.texture && texture) set_texture(gl, *s.texture, *texture); // issue 19
     const PerPixelLighting lighting = per_pixel_lighting_of(s);
     if (phong_specular && !extensions->begin_specular_model(extensions->backend, lighting)) {
         gl.Finish();
@@ -385,7 +438,7 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
     const std::vector<calls::PlacedCall>& placed = prepared.parts_->calls;
     std::size_t next = 0;
     std::array<GLfloat, 4> current;
-    if (auto status = begin_frame(s, gl, extensions, current); !status) return status;
+    if (auto status = begin_frame(s, gl, extensions, current, &prepared.parts_->texture); !status) return status;
     auto set_color = [&](std::array<GLfloat, 4> c) { set_current_color(gl, current, c); };
     for (size_t k = 0; k < s.objects.size(); ++k) {
         const auto& o = s.objects[k];
@@ -411,7 +464,9 @@ Status replay_case(const PreparedCase& prepared, const GlTable& gl, const GlExte
         // The arrays' addresses read once: the GL calls in between are opaque to the compiler.
         const GLfloat* const colors = mesh.colors.empty() ? nullptr : mesh.colors.data();
         const GLfloat* const normal_position = mesh.normal_position.data();
+        const GLfloat* const texcoords = mesh.texcoords.empty() ? nullptr : mesh.texcoords.data(); // issue 19
         auto vertex = [&](size_t v) {
+            if (texcoords) gl.TexCoord2f(texcoords[2 * v], texcoords[2 * v + 1]);
             if (colors) {
                 const GLfloat* c = colors + 4 * v;
                 current = {c[0], c[1], c[2], c[3]};
@@ -498,7 +553,7 @@ Status replay_points(const PreparedCase& prepared, const GlTable& gl, const GlEx
             return Error{"replay_points: vertex " + std::to_string(p.vertex) + " of object " +
                          std::to_string(p.object) + " is not in the case"};
     std::array<GLfloat, 4> current;
-    if (auto status = begin_frame(s, gl, extensions, current); !status) return status;
+    if (auto status = begin_frame(s, gl, extensions, current, nullptr); !status) return status;
     // Each point alone on its pixel, whatever the depth test would make of it.
     if (s.depth_test) gl.Disable(GL_DEPTH_TEST);
     auto set_color = [&](std::array<GLfloat, 4> c) { set_current_color(gl, current, c); };

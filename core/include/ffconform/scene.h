@@ -152,6 +152,8 @@ struct Object {
     bool auto_normal = false;
     // Lines and points (issue 17)
     Primitive primitive = Primitive::Triangles;
+    // Issue 19: whether its vertices give glTexCoord (the object kind's coordinates) where the scene has a texture.
+    bool texcoords = true;
     bool operator==(const Object&) const = default;
 };
 
@@ -243,6 +245,41 @@ inline constexpr BlendName kBlendFactors[] = {
 inline constexpr BlendName kBlendEquations[] = {
     {"add", 0x8006}, {"subtract", 0x800A}, {"reverse_subtract", 0x800B}, {"min", 0x8007}, {"max", 0x8008}};
 
+// Issue 19: texturing (scene key "texture"): one GL_TEXTURE_2D texture on unit 0 (its default texture object),
+// glTexImage2D of every level, glTexParameter, glTexEnv, glTexGen and the texture matrix, then
+// glEnable(GL_TEXTURE_2D). Every object's vertices take the texture coordinate of its kind (scenes/README.md,
+// "texture"). Every value unstated is GL's initial one (so a texture without mipmaps under GL's default
+// minification filter, GL_NEAREST_MIPMAP_LINEAR, is incomplete: GL draws as if texturing were off).
+struct TextureImage {
+    enum class Pattern { Checker, Gradient, Noise } pattern = Pattern::Checker;
+    std::array<int, 2> size{8, 8};            // texels, 1..1024 each
+    int cells = 2;                            // checker: cells across each axis, 1..size
+    std::array<Vec4, 2> colors{Vec4{1, 1, 1, 1}, Vec4{0, 0, 0, 1}}; // checker's two; gradient's (0,0) and far corner
+    int seed = 1;                             // noise
+    bool operator==(const TextureImage&) const = default;
+};
+struct TexGen {
+    GLenum mode = GL_OBJECT_LINEAR;           // GL_OBJECT_LINEAR or GL_EYE_LINEAR
+    Vec4 plane{0, 0, 0, 0};                   // the object or eye plane (the eye plane under the scene's modelview)
+    bool operator==(const TexGen&) const = default;
+};
+struct Texture {
+    TextureImage image;
+    GLenum format = GL_RGB;                   // base internal format: GL_RGB, GL_RGBA, GL_LUMINANCE, GL_ALPHA,
+                                              // GL_LUMINANCE_ALPHA, GL_INTENSITY (from the image's RGBA: L, I = R)
+    bool mipmaps = false;                     // every level down to 1 x 1, each the 2 x 2 box average of the one above
+    GLenum min_filter = GL_NEAREST_MIPMAP_LINEAR, mag_filter = GL_LINEAR;
+    GLenum wrap_s = GL_REPEAT, wrap_t = GL_REPEAT; // GL_REPEAT, GL_CLAMP, GL_CLAMP_TO_EDGE
+    std::optional<Vec4> border_color;
+    GLenum env = GL_MODULATE;                 // GL_MODULATE, GL_REPLACE, GL_DECAL, GL_BLEND, GL_ADD
+    std::optional<Vec4> env_color;
+    std::optional<double> lod_bias, min_lod, max_lod;
+    std::optional<int> base_level, max_level;
+    std::vector<MatrixOp> matrix;             // onto the texture matrix's identity
+    std::optional<TexGen> gen_s, gen_t;       // glTexGen of s and t, enabled
+    bool operator==(const Texture&) const = default;
+};
+
 struct Scene {
     std::string name;
     // Why the scene's cases must each render in a worker of their own ("" when they need not): set on scenes whose
@@ -298,6 +335,8 @@ struct Scene {
     std::optional<PolygonOffset> polygon_offset;
     // Issue 17: blending; none: GL_BLEND stays off.
     std::optional<Blend> blend;
+    // Issue 19: texturing; none: GL_TEXTURE_2D stays off.
+    std::optional<Texture> texture;
 
     Material front_material() const;
     Material back_material() const;
@@ -313,6 +352,31 @@ Result<Scene> parse_scene(const json::Value& root, const std::string& origin, co
 std::optional<StipplePattern> named_stipple(std::string_view name);
 // Their names, as a list for messages: "zero, one, halftone, checker, diagonal".
 inline constexpr const char* kStippleNames = "zero, one, halftone, checker, diagonal";
+
+// Issue 19: the scene file's names of the texture key's GL values, one table each (parser, canonical text, coverage).
+struct TextureName {
+    const char* name;
+    GLenum value;
+};
+inline constexpr TextureName kTextureFormats[] = {{"rgb", GL_RGB}, {"rgba", GL_RGBA}, {"luminance", GL_LUMINANCE},
+                                                  {"alpha", GL_ALPHA}, {"luminance_alpha", GL_LUMINANCE_ALPHA},
+                                                  {"intensity", GL_INTENSITY}};
+inline constexpr TextureName kTextureFilters[] = {
+    {"nearest", GL_NEAREST}, {"linear", GL_LINEAR}, {"nearest_mipmap_nearest", GL_NEAREST_MIPMAP_NEAREST},
+    {"linear_mipmap_nearest", GL_LINEAR_MIPMAP_NEAREST}, {"nearest_mipmap_linear", GL_NEAREST_MIPMAP_LINEAR},
+    {"linear_mipmap_linear", GL_LINEAR_MIPMAP_LINEAR}};
+inline constexpr TextureName kTextureWraps[] = {{"repeat", GL_REPEAT}, {"clamp", GL_CLAMP},
+                                                {"clamp_to_edge", GL_CLAMP_TO_EDGE}};
+inline constexpr TextureName kTextureEnvs[] = {{"modulate", GL_MODULATE}, {"replace", GL_REPLACE}, {"decal", GL_DECAL},
+                                               {"blend", GL_BLEND}, {"add", GL_ADD}};
+inline constexpr TextureName kTexGenModes[] = {{"object_linear", GL_OBJECT_LINEAR}, {"eye_linear", GL_EYE_LINEAR}};
+inline constexpr const char* kTexturePatterns[] = {"checker", "gradient", "noise"};
+// The name of `value` in one of those tables ("?" for none).
+template <std::size_t N> const char* texture_name(const TextureName (&table)[N], GLenum value) {
+    for (const auto& n : table)
+        if (n.value == value) return n.name;
+    return "?";
+}
 
 // ---- canonical text ---------------------------------------------------------------------------------
 // The scene as a DOM in the scene-file format, stating only what differs from GL's initial state (and

@@ -98,6 +98,18 @@ struct GlTable {
     void (*BlendEquationSeparate)(GLenum rgb, GLenum alpha) = nullptr;
     void (*BlendColor)(GLfloat r, GLfloat g, GLfloat b, GLfloat a) = nullptr;
     void (*DepthMask)(GLboolean flag) = nullptr;
+    // Issue 19: texturing (scene key "texture": unit 0's default texture object).
+    void (*TexImage2D)(GLenum target, GLint level, GLint internalformat, GLsizei width, GLsizei height, GLint border,
+                       GLenum format, GLenum type, const GLvoid* pixels) = nullptr;
+    void (*TexParameteri)(GLenum target, GLenum pname, GLint param) = nullptr;
+    void (*TexParameterf)(GLenum target, GLenum pname, GLfloat param) = nullptr;
+    void (*TexParameterfv)(GLenum target, GLenum pname, const GLfloat* params) = nullptr;
+    void (*TexEnvi)(GLenum target, GLenum pname, GLint param) = nullptr;
+    void (*TexEnvf)(GLenum target, GLenum pname, GLfloat param) = nullptr;
+    void (*TexEnvfv)(GLenum target, GLenum pname, const GLfloat* params) = nullptr;
+    void (*TexGeni)(GLenum coord, GLenum pname, GLint param) = nullptr;
+    void (*TexGenfv)(GLenum coord, GLenum pname, const GLfloat* params) = nullptr;
+    void (*TexCoord2f)(GLfloat s, GLfloat t) = nullptr;
 };
 
 // Names of every entry above, in declaration order, as GL exports them ("glEnable", ...).
@@ -130,6 +142,9 @@ inline constexpr const char* kGlTableNames[] = {
     "glPolygonMode", "glPolygonOffset",
     // Issue 17: blending.
     "glBlendFunc", "glBlendFuncSeparate", "glBlendEquationSeparate", "glBlendColor", "glDepthMask",
+    // Issue 19: texturing.
+    "glTexImage2D", "glTexParameteri", "glTexParameterf", "glTexParameterfv", "glTexEnvi", "glTexEnvf", "glTexEnvfv",
+    "glTexGeni", "glTexGenfv", "glTexCoord2f",
 };
 
 // The table viewed as an array of untyped slots, in the order of kGlTableNames.

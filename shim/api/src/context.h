@@ -65,6 +65,9 @@ struct TextureUnitState {
     bool enabled_2d = false;          // GL_TEXTURE_2D
     GLuint binding_2d = 0;            // GL_TEXTURE_BINDING_2D
     ffshim::TextureEnv env;
+    // In a glPushAttrib(GL_TEXTURE_BIT) entry: the bound texture's parameters at the push (no images), which the pop
+    // puts back into that texture if it still exists (attrib.c saves the bound objects' sampler state).
+    ffshim::TextureObject saved_parameters;
     std::array<TexGenCoord, 4> gen = [] {
         std::array<TexGenCoord, 4> g{};
         g[0].object_plane = g[0].eye_plane = {1, 0, 0, 0};
@@ -408,6 +411,10 @@ void set_polygon_stipple(osmesa_context* c, RasterState& rs);
 // glGet values of its state; the texture a draw samples (null where GL_TEXTURE_2D is off or the bound texture is
 // incomplete); each vertex's texture coordinate after generation and the texture matrix.
 bool* texture_cap(osmesa_context* c, GLenum cap);
+// glPushAttrib(GL_TEXTURE_BIT) and its pop: the bound texture's parameters into `unit`, and back into the texture of
+// the saved binding where it still exists.
+void save_texture_parameters(osmesa_context* c, TextureUnitState& unit);
+void restore_texture_parameters(osmesa_context* c, const TextureUnitState& unit);
 bool texture_query(const osmesa_context* c, GLenum pname, std::vector<double>& v);
 const TextureObject* draw_texture(osmesa_context* c);
 void texture_vertices(osmesa_context* c, const VertexIn* in, VertexOut* out, std::size_t n);

@@ -216,6 +216,7 @@ void restore(osmesa_context* c, GLbitfield mask, const AttribState& s) {
         for (std::size_t k = 0; k < 4; ++k) d.texture.gen[k].enabled = now.gen[k].enabled;
         // A binding whose texture was deleted since the push restores to the default texture.
         if (d.texture.binding_2d != 0 && !c->textures.count(d.texture.binding_2d)) d.texture.binding_2d = 0;
+        restore_texture_parameters(c, s.texture);
     }
     c->vertex_dirty = true;
 }
@@ -584,6 +585,7 @@ void PushAttrib(GLbitfield mask) {
     FF_OUTSIDE_BEGIN_END();
     if (static_cast<int>(c->attrib_stack.size()) >= kMaxAttribDepth) FF_ERROR(GL_STACK_OVERFLOW);
     c->attrib_stack.push_back({mask, c->st});
+    if (mask & GL_TEXTURE_BIT) save_texture_parameters(c, c->attrib_stack.back().saved.texture); // issue 19
 }
 
 void PopAttrib() {

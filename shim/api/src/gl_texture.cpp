@@ -271,6 +271,22 @@ bool* texture_cap(osmesa_context* c, GLenum cap) {
     return nullptr;
 }
 
+void save_texture_parameters(osmesa_context* c, TextureUnitState& unit) {
+    unit.saved_parameters = bound_texture(c);
+    unit.saved_parameters.levels.clear();
+}
+
+void restore_texture_parameters(osmesa_context* c, const TextureUnitState& unit) {
+    const GLuint name = unit.binding_2d;
+    TextureObject* t = name == 0 ? c->default_texture.get() : nullptr;
+    if (name != 0)
+        if (auto it = c->textures.find(name); it != c->textures.end()) t = it->second.get();
+    if (!t) return;
+    std::vector<TextureLevel> levels = std::move(t->levels);
+    *t = unit.saved_parameters;
+    t->levels = std::move(levels);
+}
+
 bool texture_query(const osmesa_context* c, GLenum pname, std::vector<double>& v) {
     switch (pname) {
     case GL_TEXTURE_BINDING_2D: v = {double(c->st.texture.binding_2d)}; return true;
