@@ -108,6 +108,13 @@ ffconform_add_suite(NAME default-fast SCENES ${PROJECT_SOURCE_DIR}/scenes/suites
 # at most 0.1% of a case's pixels more than 1 LSB off or differing in coverage.
 ffconform_add_suite(NAME default-mesa-drivers SCENES ${PROJECT_SOURCE_DIR}/scenes/suites/default
   ARGS --ref mesa:llvmpipe --test mesa:softpipe --max-lsb 1 --max-percent 0.1 LABELS release-only)
+# Issue 19: the texture suites against shim:spec (GL 2.1's sampling in double): the cases where the drivers' sampling
+# departs from the text are expect.differ, each with its figures (docs/mesa-facts.md, "Texturing: where the drivers
+# depart from GL").
+file(GLOB texture_suites ${PROJECT_SOURCE_DIR}/scenes/suites/default/texture-*.json)
+ffconform_add_suite(NAME texture-spec SCENES ${texture_suites} ARGS --ref mesa:llvmpipe --test shim:spec LABELS release-only)
+ffconform_add_suite(NAME texture-spec-softpipe SCENES ${texture_suites}
+  ARGS --ref mesa:softpipe --test shim:spec LABELS release-only)
 
 # Every row of the coverage table (every light parameter and value class, light model, materials, colour
 # material, normal handling, shade model) is exercised by some case of the default suite or, for the

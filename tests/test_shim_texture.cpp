@@ -543,6 +543,20 @@ TEST_CASE("Texture state reads back as on Mesa: names, parameters, levels, the e
         note({gl.GetError()});
         gl.Enable(GL_TEXTURE_2D);
         note({tex.IsEnabled(GL_TEXTURE_2D), gl.GetError()});
+        // glPushAttrib(GL_TEXTURE_BIT) saves the bound texture's parameters (not only the binding): the pop puts
+        // them back into it; a texture bound in between keeps what was set on it.
+        tex.PushAttrib(GL_TEXTURE_BIT);
+        tex.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        tex.BindTexture(GL_TEXTURE_2D, names[2]);
+        tex.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        tex.PopAttrib();
+        GLint after[3] = {-1, -1, -1};
+        tex.GetIntegerv(GL_TEXTURE_BINDING_2D, &after[0]);
+        tex.GetTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, &after[1]);
+        tex.BindTexture(GL_TEXTURE_2D, names[2]);
+        tex.GetTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, &after[2]);
+        tex.BindTexture(GL_TEXTURE_2D, names[1]);
+        note({after[0], after[1], after[2], gl.GetError()});
         tex.DeleteTextures(1, &names[1]);
         GLint bound = -1;
         tex.GetIntegerv(GL_TEXTURE_BINDING_2D, &bound);

@@ -228,7 +228,9 @@ void walk_lighting(const Scene* s, const Emit& emit) {
     emit("light_model.ambient", colour_class(s->light_model_ambient));
     emit("light_model.local_viewer", s->local_viewer ? "true" : "false");
     emit("light_model.two_side", s->two_side ? "true" : "false");
-    emit("light_model.color_control", s->separate_specular ? "separate_specular_color" : "single_color");
+    // Issue 19: the colour control shows only where a texture is on (without one, the sum of the two colours is the
+    // single colour): it counts only there.
+    if (s->texture) emit("light_model.color_control", s->separate_specular ? "separate_specular_color" : "single_color");
     emit("specular_model", s->specular_model == Scene::Specular::Phong ? "phong" : "blinn");
     const scene::Material front = s->front_material();
     material_rows(emit, "front", &front);
@@ -305,8 +307,51 @@ void walk_issue17(const Scene* s, const Emit& emit) {
     }
 }
 
+// Issue 19: texturing: the image, its format, filters, wraps, environment, mipmaps, the level-of-detail controls and
+// where the coordinates come from.
+void walk_texture(const Scene* s, const Emit& emit) {
+    static const char* const kImages[] = {"off", "checker", "gradient", "noise"};
+    static const char* const kLod[] = {"default", "bias", "min or max lod", "base or max level"};
+    static const char* const kCoords[] = {"object's", "object_linear", "eye_linear", "texture matrix"};
+    auto names = [&](const char* parameter, const auto& table) {
+        for (const auto& n : table) emit(parameter, n.name);
+    };
+    if (!s) {
+        all(emit, "texture", kImages);
+        names("texture.format", scene::kTextureFormats);
+        names("texture.min_filter", scene::kTextureFilters);
+        emit("texture.mag_filter", "nearest");
+        emit("texture.mag_filter", "linear");
+        names("texture.wrap", scene::kTextureWraps);
+        names("texture.env", scene::kTextureEnvs);
+        all(emit, "texture.mipmaps", kOffOn);
+        all(emit, "texture.lod", kLod);
+        all(emit, "texture.coordinates", kCoords);
+        return;
+    }
+    if (!s->texture) return emit("texture", kImages[0]);
+    const scene::Texture& t = *s->texture;
+    emit("texture", kImages[1 + static_cast<int>(t.image.pattern)]);
+    emit("texture.format", scene::texture_name(scene::kTextureFormats, t.format));
+    emit("texture.min_filter", scene::texture_name(scene::kTextureFilters, t.min_filter));
+    emit("texture.mag_filter", scene::texture_name(scene::kTextureFilters, t.mag_filter));
+    emit("texture.wrap", scene::texture_name(scene::kTextureWraps, t.wrap_s));
+    emit("texture.wrap", scene::texture_name(scene::kTextureWraps, t.wrap_t));
+    emit("texture.env", scene::texture_name(scene::kTextureEnvs, t.env));
+    emit("texture.mipmaps", kOffOn[t.mipmaps]);
+    if (!t.lod_bias && !t.min_lod && !t.max_lod && !t.base_level && !t.max_level) emit("texture.lod", kLod[0]);
+    if (t.lod_bias) emit("texture.lod", kLod[1]);
+    if (t.min_lod || t.max_lod) emit("texture.lod", kLod[2]);
+    if (t.base_level || t.max_level) emit("texture.lod", kLod[3]);
+    if (!t.gen_s && !t.gen_t) emit("texture.coordinates", kCoords[0]);
+    for (const auto* g : {&t.gen_s, &t.gen_t})
+        if (*g) emit("texture.coordinates", kCoords[(*g)->mode == GL_OBJECT_LINEAR ? 1 : 2]);
+    if (!t.matrix.empty()) emit("texture.coordinates", kCoords[3]);
+}
+
 // The whole walk: with s == nullptr every class of every parameter (the table), else the classes s exercises.
 void walk(const Scene* s, const Emit& emit) {
+    walk_texture(s, emit); // issue 19
     call_rows(s, emit); // call-order probes
     walk_lighting(s, emit);
     line_point_rows(s, emit); // lines and points (issue 17)

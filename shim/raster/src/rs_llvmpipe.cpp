@@ -504,7 +504,7 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
 
     const bool fused = dc.arithmetic.fma && dc.arithmetic.profile != Profile::softpipe;
     // shim:fast trades perspective-correct colours for a plane per colour (its AVX2 span only).
-    t.affine = dc.arithmetic.profile == Profile::fast && !dc.state.fragment && !dc.fog.enabled && fused &&
+    t.affine = dc.arithmetic.profile == Profile::fast && !dc.state.fragment && !dc.fog.enabled && !dc.state.texture && fused &&
                dc.arithmetic.cpu.avx2_fma();
     t.cz = s.linear(v0->win.z, v1->win.z, v2->win.z);
     // Issue 17: llvmpipe's own offset of filled triangles (lp_state_setup.c lp_do_offset_tri, on the setup's
