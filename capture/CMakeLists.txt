@@ -5,7 +5,7 @@ enable_language(ASM)
 # The names the layer wraps in C++ (src/capture.cpp, and the recorded calls of src/traced_calls.h); every other name
 # of the list is a generated trampoline.
 set(FFCAP_WRAPPED OSMesaCreateContext OSMesaCreateContextExt OSMesaCreateContextAttribs OSMesaMakeCurrent
-  OSMesaDestroyContext OSMesaPixelStore OSMesaGetProcAddress glFinish glFlush)
+  OSMesaDestroyContext OSMesaPixelStore OSMesaGetProcAddress glFinish glFlush glGenTextures)
 set(FFCAP_EXPORTS ${PROJECT_SOURCE_DIR}/shim/api/mesa_exports.txt)
 set(FFCAP_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_command(OUTPUT ${FFCAP_GENERATED}/trampolines.S ${FFCAP_GENERATED}/capture_names.h

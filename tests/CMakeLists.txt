@@ -439,7 +439,8 @@ foreach(entry IN ITEMS "roundtrip:every default-suite stream reads back as itsel
                        "shim:every default-suite stream executes on the shim as replayed:release-only"
                        "sample:a sample of streams round-trips and executes on the shim:"
                        "floats:floats are shortest round-trip text:" "errors:bad streams are refused with line and column:"
-                       "worker:illegal calls on workers of both sides give the same errors:")
+                       "worker:illegal calls on workers of both sides give the same errors:"
+                       "texture:texture calls read back, are refused when short, execute alike on Mesa and the shim:")
   string(REPLACE ":" ";" entry "${entry}")
   list(GET entry 0 tag)
   list(GET entry 1 title)

@@ -11,9 +11,13 @@
 #include <catch2/catch.hpp>
 
 #include <GL/gl.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
 namespace {
@@ -311,4 +315,220 @@ TEST_CASE("A few cases' streams round-trip and execute on the shim as replayed (
             break;
         }
     CHECK(checked == 4);
+}
+
+// ---- issue 19: the texture calls ----------------------------------------------------------------------------
+
+namespace {
+
+// A textured quad over a 16x16 frame: a 2x2 RGB texture at GL_UNPACK_ALIGNMENT 1 (rows of 6 bytes, unpadded) on an
+// object the stream names 5 (which no GL gives first), nearest filtering, repeated twice across the quad, one texel
+// replaced by glTexSubImage2D, modulated by a colour; then a triangle with texture coordinates generated from
+// object-linear planes over a replacing environment; then the object deleted.
+std::string textured_stream() {
+    const std::string header =
+        "{\"format\":\"ffconform-calls\",\"version\":1,\"width\":16,\"height\":16,\"context\":{\"gl\":\"1.2\","
+        "\"color\":\"GL_RGBA\",\"type\":\"GL_UNSIGNED_BYTE\",\"depth_bits\":24,\"stencil_bits\":8},"
+        "\"case\":null,\"scene\":null,\"tool\":null}\n";
+    return header +
+           "{\"call\":\"glViewport\",\"args\":[0,0,16,16]}\n"
+           "{\"call\":\"glClearColor\",\"args\":[0.2,0.2,0.2,1]}\n"
+           "{\"call\":\"glClear\",\"args\":[\"GL_COLOR_BUFFER_BIT|GL_DEPTH_BUFFER_BIT|GL_STENCIL_BUFFER_BIT\"]}\n"
+           "{\"call\":\"glPixelStorei\",\"args\":[\"GL_UNPACK_ALIGNMENT\",1]}\n"
+           "{\"call\":\"glGenTextures\",\"args\":[1,[5]]}\n"
+           "{\"call\":\"glBindTexture\",\"args\":[\"GL_TEXTURE_2D\",5]}\n"
+           "{\"call\":\"glTexParameteri\",\"args\":[\"GL_TEXTURE_2D\",\"GL_TEXTURE_MIN_FILTER\",\"GL_NEAREST\"]}\n"
+           "{\"call\":\"glTexParameteri\",\"args\":[\"GL_TEXTURE_2D\",\"GL_TEXTURE_MAG_FILTER\",\"GL_NEAREST\"]}\n"
+           "{\"call\":\"glTexParameterf\",\"args\":[\"GL_TEXTURE_2D\",\"GL_TEXTURE_WRAP_S\",10497]}\n"
+           "{\"call\":\"glTexParameterfv\",\"args\":[\"GL_TEXTURE_2D\",\"GL_TEXTURE_BORDER_COLOR\",[0,0,1,1]]}\n"
+           "{\"call\":\"glTexImage2D\",\"args\":[\"GL_TEXTURE_2D\",0,\"GL_RGB\",2,2,0,\"GL_RGB\",\"GL_UNSIGNED_BYTE\","
+           "[255,0,0,0,255,0,0,0,255,255,255,255]]}\n"
+           "{\"call\":\"glTexSubImage2D\",\"args\":[\"GL_TEXTURE_2D\",0,1,1,1,1,\"GL_RGB\",\"GL_UNSIGNED_BYTE\",[255,200,0]]}\n"
+           "{\"call\":\"glTexEnvi\",\"args\":[\"GL_TEXTURE_ENV\",\"GL_TEXTURE_ENV_MODE\",\"GL_MODULATE\"]}\n"
+           "{\"call\":\"glEnable\",\"args\":[\"GL_TEXTURE_2D\"]}\n"
+           "{\"call\":\"glBegin\",\"args\":[\"GL_QUADS\"]}\n"
+           "{\"call\":\"glColor4f\",\"args\":[1,0.75,1,1]}\n"
+           "{\"call\":\"glTexCoord2f\",\"args\":[0,0]}\n"
+           "{\"call\":\"glVertex3f\",\"args\":[-1,-1,0]}\n"
+           "{\"call\":\"glTexCoord2f\",\"args\":[2,0]}\n"
+           "{\"call\":\"glVertex3f\",\"args\":[1,-1,0]}\n"
+           "{\"call\":\"glTexCoord4f\",\"args\":[2,2,0,1]}\n"
+           "{\"call\":\"glVertex3f\",\"args\":[1,1,0]}\n"
+           "{\"call\":\"glTexCoord2f\",\"args\":[0,2]}\n"
+           "{\"call\":\"glVertex3f\",\"args\":[-1,1,0]}\n"
+           "{\"call\":\"glEnd\",\"args\":[]}\n"
+           "{\"call\":\"glTexEnvf\",\"args\":[\"GL_TEXTURE_ENV\",\"GL_TEXTURE_ENV_MODE\",7681]}\n"
+           "{\"call\":\"glTexEnvfv\",\"args\":[\"GL_TEXTURE_ENV\",\"GL_TEXTURE_ENV_COLOR\",[0.5,0.5,0.5,1]]}\n"
+           "{\"call\":\"glTexGeni\",\"args\":[\"GL_S\",\"GL_TEXTURE_GEN_MODE\",\"GL_OBJECT_LINEAR\"]}\n"
+           "{\"call\":\"glTexGenfv\",\"args\":[\"GL_S\",\"GL_OBJECT_PLANE\",[0.5,0,0,0.5]]}\n"
+           "{\"call\":\"glTexGeni\",\"args\":[\"GL_T\",\"GL_TEXTURE_GEN_MODE\",\"GL_OBJECT_LINEAR\"]}\n"
+           "{\"call\":\"glTexGenfv\",\"args\":[\"GL_T\",\"GL_OBJECT_PLANE\",[0,0.5,0,0.5]]}\n"
+           "{\"call\":\"glEnable\",\"args\":[\"GL_TEXTURE_GEN_S\"]}\n"
+           "{\"call\":\"glEnable\",\"args\":[\"GL_TEXTURE_GEN_T\"]}\n"
+           "{\"call\":\"glBegin\",\"args\":[\"GL_TRIANGLES\"]}\n"
+           "{\"call\":\"glVertex3f\",\"args\":[-0.5,-0.5,0]}\n"
+           "{\"call\":\"glVertex3f\",\"args\":[0.5,-0.5,0]}\n"
+           "{\"call\":\"glVertex3f\",\"args\":[0,0.5,0]}\n"
+           "{\"call\":\"glEnd\",\"args\":[]}\n"
+           "{\"call\":\"glDeleteTextures\",\"args\":[1,[5]]}\n"
+           "{\"call\":\"glFinish\",\"args\":[]}\n"
+           "{\"end\":\"frame\"}\n";
+}
+
+std::size_t distinct_colours(const Image& image) {
+    std::vector<std::uint32_t> colours;
+    for (std::size_t p = 0; p < image.pixel_count(); ++p) {
+        std::uint32_t c = 0;
+        std::memcpy(&c, &image.rgba8[4 * p], 4);
+        colours.push_back(c);
+    }
+    std::sort(colours.begin(), colours.end());
+    return static_cast<std::size_t>(std::unique(colours.begin(), colours.end()) - colours.begin());
+}
+
+} // namespace
+
+TEST_CASE("The texture calls read back as themselves, and the recorder writes the texels GL reads at its alignment",
+          "[calls][texture]") {
+    const std::string text = textured_stream();
+    auto parsed = calls::parse_stream(text, "textured.calls");
+    if (!parsed) FAIL(parsed.error().message);
+    CHECK(calls::write_stream(*parsed) == text);
+    REQUIRE(parsed->calls.size() == 40);
+    CHECK(std::get<std::vector<std::uint8_t>>(parsed->calls[10].args[8]).size() == 12);
+
+    // Recorded: a 3x2 RGB image reads rows of 9 bytes, the first padded to 12 at the initial alignment of 4 (21
+    // bytes: GL reads no padding after the last row), unpadded at 1;
+    // glGenTextures gives the recorder's names and records them; null pixels and another type are null.
+    std::vector<GLubyte> texels(24);
+    for (std::size_t k = 0; k < texels.size(); ++k) texels[k] = static_cast<GLubyte>(10 * k);
+    calls::Header header;
+    header.width = header.height = 4;
+    calls::Recorder recorder(header);
+    {
+        const calls::Recorder::Current current(recorder);
+        const GlTable& gl = recorder.gl();
+        GLuint names[2] = {0, 0};
+        gl.GenTextures(2, names);
+        CHECK(names[0] != names[1]);
+        gl.BindTexture(GL_TEXTURE_2D, names[1]);
+        gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, 3, 2, 0, GL_RGB, GL_UNSIGNED_BYTE, texels.data());
+        gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        gl.TexImage2D(GL_TEXTURE_2D, 1, GL_RGB, 3, 2, 0, GL_RGB, GL_UNSIGNED_BYTE, texels.data());
+        gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 1, 1, GL_LUMINANCE, GL_UNSIGNED_BYTE, texels.data());
+        gl.TexImage2D(GL_TEXTURE_2D, 2, GL_RGBA, 1, 1, 0, GL_RGBA, GL_FLOAT, texels.data());
+        gl.TexImage2D(GL_TEXTURE_2D, 3, 4, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+        gl.DeleteTextures(2, names);
+    }
+    const calls::Stream recorded = recorder.take();
+    REQUIRE(recorded.calls.size() == 9);
+    const auto bytes = [&](std::size_t k) { return std::get<std::vector<std::uint8_t>>(recorded.calls[k].args[8]); };
+    CHECK(bytes(2).size() == 21);
+    CHECK(bytes(4).size() == 18);
+    CHECK(bytes(4)[17] == 170);
+    CHECK(bytes(5) == std::vector<std::uint8_t>{0});
+    CHECK(std::holds_alternative<std::monostate>(recorded.calls[6].args[8]));
+    CHECK(std::holds_alternative<std::monostate>(recorded.calls[7].args[8]));
+    const std::string recorded_text = calls::write_stream(recorded);
+    CHECK(recorded_text.find("{\"call\":\"glGenTextures\",\"args\":[2,[1,2]]}\n{\"call\":\"glBindTexture\",\"args\":"
+                             "[\"GL_TEXTURE_2D\",2]}\n{\"call\":\"glTexImage2D\",\"args\":[\"GL_TEXTURE_2D\",0,\"GL_RGB8\",3,2,"
+                             "0,\"GL_RGB\",\"GL_UNSIGNED_BYTE\",[0,10,20,") != std::string::npos);
+    CHECK(recorded_text.find("{\"call\":\"glTexImage2D\",\"args\":[\"GL_TEXTURE_2D\",3,4,1,1,0,\"GL_RGBA\","
+                             "\"GL_UNSIGNED_BYTE\",null]}") != std::string::npos);
+    CHECK(recorded_text.find("{\"call\":\"glDeleteTextures\",\"args\":[2,[1,2]]}") != std::string::npos);
+    auto reparsed = calls::parse_stream(recorded_text, "recorded.calls");
+    if (!reparsed) FAIL(reparsed.error().message);
+    CHECK(calls::write_stream(*reparsed) == recorded_text);
+}
+
+TEST_CASE("A texture call with the wrong number of texels or names is refused with its line and the count GL reads",
+          "[calls][texture]") {
+    // 2x2 GL_RGB rows of 6 bytes: the first is padded to 8 at the initial GL_UNPACK_ALIGNMENT of 4, so 14 bytes.
+    const std::string image = "{\"call\":\"glTexImage2D\",\"args\":[\"GL_TEXTURE_2D\",0,3,2,2,0,\"GL_RGB\","
+                              "\"GL_UNSIGNED_BYTE\",[1,2,3,4,5,6,7,8,9,10,11,12]]}\n";
+    CHECK(parse_error(stream_of("{\"call\":\"glEnable\",\"args\":[\"GL_TEXTURE_2D\"]}\n" + image)) ==
+          "bad.calls:3:86: error: glTexImage2D pixels hold 12 bytes, not the 14 GL reads for 2x2 GL_RGB "
+          "GL_UNSIGNED_BYTE at GL_UNPACK_ALIGNMENT 4; expected an array of 14 integers 0..255, or null");
+    // At alignment 1 the same 12 bytes are the image; a texel past 255 is named.
+    CHECK(parse_error(stream_of("{\"call\":\"glPixelStorei\",\"args\":[\"GL_UNPACK_ALIGNMENT\",1]}\n" + image)) ==
+          "(no error)");
+    CHECK(parse_error(stream_of("{\"call\":\"glTexSubImage2D\",\"args\":[\"GL_TEXTURE_2D\",0,0,0,1,1,\"GL_LUMINANCE\","
+                                "\"GL_UNSIGNED_BYTE\",[256]]}\n")) ==
+          "bad.calls:2:96: error: GLubyte 256 is not an integer from 0 to 255; expected one");
+    CHECK(parse_error(stream_of("{\"call\":\"glTexImage2D\",\"args\":[\"GL_TEXTURE_2D\",0,4,1,1,0,\"GL_RGBA\","
+                                "\"GL_FLOAT\",[0,0,0,0]]}\n")) ==
+          "bad.calls:2:79: error: glTexImage2D pixels of type GL_FLOAT are not held by a stream; expected null (a "
+          "stream holds GL_UNSIGNED_BYTE texels only)");
+    CHECK(parse_error(stream_of("{\"call\":\"glGenTextures\",\"args\":[2,[1]]}\n")) ==
+          "bad.calls:2:35: error: glGenTextures takes 2 texture names for n 2, not 1; expected an array of 2");
+}
+
+TEST_CASE("A texturing stream renders the same frame on Mesa llvmpipe and on the shim, and leaves no texture behind",
+          "[calls][texture]") {
+    auto parsed = calls::parse_stream(textured_stream(), "textured.calls");
+    REQUIRE(parsed);
+    // The same quad and triangle without a texture of their own: from GL's initial state texturing has no complete
+    // texture, so it draws the quad in its colour (untextured).
+    calls::Stream untextured = *parsed;
+    std::erase_if(untextured.calls, [](const calls::Call& c) {
+        return c.id == calls::CallId::TexImage2D || c.id == calls::CallId::TexSubImage2D ||
+               c.id == calls::CallId::GenTextures || c.id == calls::CallId::BindTexture ||
+               c.id == calls::CallId::DeleteTextures;
+    });
+    const std::string text = textured_stream(), plain = calls::write_stream(untextured);
+    EvaluateOptions options;
+    options.executable = FFCONFORM_WORKER;
+    options.timeout_s = 60;
+    std::vector<Image> frames;
+    // On workers: one process per side, as a run executes a trace (Mesa's driver is chosen once a process).
+    for (const char* name : {"mesa:llvmpipe", "shim:llvmpipe", "mesa:softpipe", "shim:softpipe"}) {
+        CAPTURE(name);
+        Side side = side_of(name);
+        CallStreamOutcome outcome = render_call_stream_on_worker(side, 0, text, options);
+        INFO(outcome.frame.message);
+        REQUIRE(outcome.frame.kind == RenderOutcome::Kind::ok);
+        CHECK(std::count_if(outcome.errors.begin(), outcome.errors.end(), [](GLenum e) {
+                  return e != GL_NO_ERROR && e != calls::kErrorNotChecked;
+              }) == 0);
+        // The texels show: the clear colour, four modulated texels and the triangle's replaced ones.
+        CHECK(distinct_colours(outcome.frame.image) >= 6);
+        frames.push_back(outcome.frame.image);
+        // After it, on the same worker, the untextured stream renders as on a fresh one: the stream's texture
+        // object is gone and the default texture has no image.
+        CallStreamOutcome after = render_call_stream_on_worker(side, 0, plain, options);
+        Side fresh = side_for_one_case(side);
+        CallStreamOutcome alone = render_call_stream_on_worker(fresh, 0, plain, options);
+        REQUIRE(after.frame.kind == RenderOutcome::Kind::ok);
+        REQUIRE(alone.frame.kind == RenderOutcome::Kind::ok);
+        CHECK(same_frame(after.frame.image, alone.frame.image));
+        CHECK(distinct_colours(alone.frame.image) <= 3);
+    }
+    CHECK(frames[0].rgba8 == frames[1].rgba8);
+    CHECK(frames[2].rgba8 == frames[3].rgba8);
+
+    // As a C program (texels as an array, the texture name through the variable glGenTextures filled), built as a
+    // user builds it and run on Mesa llvmpipe: the same frame.
+    std::string folder = (std::filesystem::temp_directory_path() / "ffconform-texture-XXXXXX").string();
+    REQUIRE(::mkdtemp(folder.data()));
+    const std::filesystem::path dir = folder;
+    const std::string program = calls::write_c_program(*parsed, "textured.ppm");
+    CHECK(program.find("static GLuint texture_5;") != std::string::npos);
+    CHECK(program.find("glBindTexture(GL_TEXTURE_2D, texture_5);") != std::string::npos);
+    std::ofstream(dir / "textured.c") << program;
+    const int status = std::system(("cd '" + folder + "' && cc -std=c99 -pedantic -Wall -Wextra -Werror -o textured "
+                                    "textured.c -lOSMesa >build.txt 2>&1 && GALLIUM_DRIVER=llvmpipe ./textured "
+                                    "textured.ppm >run.txt 2>&1").c_str());
+    const auto read = [](const std::filesystem::path& path) {
+        std::ifstream in(path, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    INFO(read(dir / "build.txt") + read(dir / "run.txt"));
+    CHECK(status == 0);
+    CHECK(read(dir / "run.txt").empty()); // no GL error after the frame
+    const std::string ppm = read(dir / "textured.ppm");
+    std::filesystem::remove_all(dir);
+    std::string want = "P6\n16 16\n255\n";
+    for (int y = 15; y >= 0; --y)
+        for (int x = 0; x < 16; ++x) want.append(reinterpret_cast<const char*>(&frames[0].rgba8[4 * (16 * y + x)]), 3);
+    CHECK(ppm == want);
 }

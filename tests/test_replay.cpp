@@ -194,6 +194,40 @@ ffc::GlTable recorder() {
         log("glBlendColor(" + num(r) + " " + num(g) + " " + num(b) + " " + num(a) + ")");
     };
     t.DepthMask = [](GLboolean f) { log("glDepthMask(" + std::to_string(int(f)) + ")"); };
+    // Issue 19: texturing (an image by its size and format, a pointer's values by their first).
+    t.TexImage2D = [](GLenum, GLint level, GLint internal, GLsizei w, GLsizei h, GLint border, GLenum format, GLenum type,
+                      const GLvoid*) {
+        log("glTexImage2D(" + std::to_string(level) + ", " + std::to_string(internal) + ", " + std::to_string(w) + "x" +
+            std::to_string(h) + ", " + std::to_string(border) + ", " + std::to_string(format) + ", " +
+            std::to_string(type) + ")");
+    };
+    t.TexSubImage2D = [](GLenum, GLint level, GLint x, GLint y, GLsizei w, GLsizei h, GLenum format, GLenum type,
+                         const GLvoid*) {
+        log("glTexSubImage2D(" + std::to_string(level) + ", " + std::to_string(x) + " " + std::to_string(y) + ", " +
+            std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(format) + ", " + std::to_string(type) + ")");
+    };
+    t.TexParameteri = [](GLenum, GLenum p, GLint v) { log("glTexParameteri(" + std::to_string(p) + ", " + std::to_string(v) + ")"); };
+    t.TexParameterf = [](GLenum, GLenum p, GLfloat v) { log("glTexParameterf(" + std::to_string(p) + ", " + num(v) + ")"); };
+    t.TexParameterfv = [](GLenum, GLenum p, const GLfloat* v) { log("glTexParameterfv(" + std::to_string(p) + ", " + num(v[0]) + ")"); };
+    t.TexEnvi = [](GLenum, GLenum p, GLint v) { log("glTexEnvi(" + std::to_string(p) + ", " + std::to_string(v) + ")"); };
+    t.TexEnvf = [](GLenum, GLenum p, GLfloat v) { log("glTexEnvf(" + std::to_string(p) + ", " + num(v) + ")"); };
+    t.TexEnvfv = [](GLenum, GLenum p, const GLfloat* v) { log("glTexEnvfv(" + std::to_string(p) + ", " + num(v[0]) + ")"); };
+    t.TexGeni = [](GLenum c, GLenum p, GLint v) {
+        log("glTexGeni(" + std::to_string(c) + ", " + std::to_string(p) + ", " + std::to_string(v) + ")");
+    };
+    t.TexGenfv = [](GLenum c, GLenum p, const GLfloat* v) {
+        log("glTexGenfv(" + std::to_string(c) + ", " + std::to_string(p) + ", " + num(v[0]) + ")");
+    };
+    t.TexCoord2f = [](GLfloat s, GLfloat tc) { log("glTexCoord2f(" + num(s) + " " + num(tc) + ")"); };
+    t.TexCoord4f = [](GLfloat s, GLfloat tc, GLfloat r, GLfloat q) {
+        log("glTexCoord4f(" + num(s) + " " + num(tc) + " " + num(r) + " " + num(q) + ")");
+    };
+    t.GenTextures = [](GLsizei n, GLuint* names) {
+        for (GLsizei k = 0; k < n; ++k) names[k] = GLuint(k + 1);
+        log("glGenTextures(" + std::to_string(n) + ")");
+    };
+    t.BindTexture = [](GLenum, GLuint name) { log("glBindTexture(" + std::to_string(name) + ")"); };
+    t.DeleteTextures = [](GLsizei n, const GLuint*) { log("glDeleteTextures(" + std::to_string(n) + ")"); };
     return t;
 }
 

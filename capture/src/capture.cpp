@@ -86,6 +86,7 @@ __attribute__((constructor(101))) void resolve_next() {
     FFCAP_TRACED_CALLS(FFCAP_MARK_RECORDED)
 #undef FFCAP_MARK_RECORDED
     g_class[nm::k_glFinish].recorded = g_class[nm::k_glFlush].recorded = true;
+    g_class[nm::k_glGenTextures].recorded = true; // issue 19: wrapped below, recorded after the call
 }
 
 // A stream longer than this is given up (its frames get "calls": null), and no more stream files are written
@@ -683,7 +684,36 @@ void record_rect(const ffc::GlTable& t, GLfloat x1, GLfloat y1, GLfloat x2, GLfl
     t.Vertex3f(x1, y2, 0.0f);
     t.End();
 }
+// Issue 19: the stream's texel counts assume the initial unpack row length and skips (docs/calls.md): a
+// glPixelStorei that sets any unpack state but the alignment to other than 0 ends the stream. The pack state
+// changes no pixel drawn (the executor puts it back).
+void record_pixel_store(const ffc::GlTable& t, GLenum pname, GLint value) {
+    const bool pack = pname >= GL_PACK_SWAP_BYTES && pname <= GL_PACK_ALIGNMENT;
+    if (pname == GL_UNPACK_ALIGNMENT || pack || value == 0) return t.PixelStorei(pname, value);
+    not_recorded();
+}
+// Issue 19: texels the stream holds: none, or GL_UNSIGNED_BYTE ones of at most kMaxTexelBytes.
+bool record_texels(GLsizei w, GLsizei h, GLenum format, GLenum type, const GLvoid* pixels) {
+    return pixels == nullptr ||
+           (type == GL_UNSIGNED_BYTE && ffc::calls::texel_bytes(w, h, format, 8) <= ffc::calls::kMaxTexelBytes);
+}
 } // namespace
+
+// Issue 19: glGenTextures is recorded after the library's call, with the names it gave the program (which the
+// program's glBindTexture then uses; the executor maps them to the names its GL gives).
+FFCAP_EXPORT void glGenTextures(GLsizei n, GLuint* textures) {
+    ffcap_called[nm::k_glGenTextures] = 1;
+    real<void (*)(GLsizei, GLuint*)>(nm::k_glGenTextures)(n, textures);
+    Context* ctx = t_context;
+    if (ctx == nullptr || ctx->recorder == nullptr || Nested::inside()) return;
+    if (n > ffc::calls::kMaxTextureNames) return drop_stream(*ctx);
+    ffc::calls::Call call;
+    call.id = ffc::calls::CallId::GenTextures;
+    std::vector<std::int64_t> names;
+    for (GLsizei k = 0; k < n && textures != nullptr; ++k) names.push_back(textures[k]);
+    call.args = {std::int64_t{n}, std::move(names)};
+    ctx->recorder->append(std::move(call));
+}
 
 // The recorded calls (traced_calls.h): marked as a trampoline marks its name, appended to the current
 // context's stream while it has one, then forwarded. No lock: a context is current on one thread at a time.
@@ -717,6 +747,7 @@ OSMESAproc wrapped(std::string_view name) {
     if (name == "OSMesaGetProcAddress") return reinterpret_cast<OSMESAproc>(&OSMesaGetProcAddress);
     if (name == "glFinish") return reinterpret_cast<OSMESAproc>(&glFinish);
     if (name == "glFlush") return reinterpret_cast<OSMESAproc>(&glFlush);
+    if (name == "glGenTextures") return reinterpret_cast<OSMESAproc>(&glGenTextures);
 #define FFCAP_PROC(fn, params, args, record)                                                                 \
     if (name == #fn) return reinterpret_cast<OSMESAproc>(&fn);
     FFCAP_TRACED_CALLS(FFCAP_PROC)

@@ -68,7 +68,7 @@ FFCAP_TRACE(glScissor, (GLint x, GLint y, GLsizei w, GLsizei h), (x, y, w, h), t
 FFCAP_TRACE(glRasterPos4f, (GLfloat x, GLfloat y, GLfloat z, GLfloat w), (x, y, z, w), t.RasterPos4f(x, y, z, w)) \
 FFCAP_TRACE(glBitmap, (GLsizei w, GLsizei h, GLfloat xo, GLfloat yo, GLfloat xm, GLfloat ym, const GLubyte* b), \
             (w, h, xo, yo, xm, ym, b), t.Bitmap(w, h, xo, yo, xm, ym, b)) \
-FFCAP_TRACE(glPixelStorei, (GLenum pname, GLint p), (pname, p), t.PixelStorei(pname, p)) \
+FFCAP_TRACE(glPixelStorei, (GLenum pname, GLint p), (pname, p), record_pixel_store(t, pname, p)) \
 FFCAP_TRACE(glFogf, (GLenum pname, GLfloat p), (pname, p), t.Fogf(pname, p)) \
 FFCAP_TRACE(glFogfv, (GLenum pname, const GLfloat* p), (pname, p), t.Fogfv(pname, p)) \
 FFCAP_TRACE(glFogi, (GLenum pname, GLint p), (pname, p), t.Fogi(pname, p)) \
@@ -82,6 +82,35 @@ FFCAP_TRACE(glBlendFuncSeparate, (GLenum sr, GLenum dr, GLenum sa, GLenum da), (
 FFCAP_TRACE(glBlendEquationSeparate, (GLenum rgb, GLenum alpha), (rgb, alpha), t.BlendEquationSeparate(rgb, alpha)) \
 FFCAP_TRACE(glBlendColor, (GLfloat r, GLfloat g, GLfloat b, GLfloat a), (r, g, b, a), t.BlendColor(r, g, b, a)) \
 FFCAP_TRACE(glDepthMask, (GLboolean flag), (flag), t.DepthMask(flag)) \
+/* Issue 19: texturing. Texels only of GL_UNSIGNED_BYTE (or none) and at the initial row length and skips, which */ \
+/* the stream's byte counts assume (record_texels); glGenTextures is wrapped in capture.cpp (it records the names */ \
+/* the library gave, after the call). */ \
+FFCAP_TRACE(glTexImage2D, (GLenum target, GLint level, GLint internal, GLsizei w, GLsizei h, GLint border, \
+            GLenum format, GLenum type, const GLvoid* pixels), (target, level, internal, w, h, border, format, type, \
+            pixels), record_texels(w, h, format, type, pixels) ? \
+            t.TexImage2D(target, level, internal, w, h, border, format, type, pixels) : not_recorded()) \
+FFCAP_TRACE(glTexSubImage2D, (GLenum target, GLint level, GLint x, GLint y, GLsizei w, GLsizei h, GLenum format, \
+            GLenum type, const GLvoid* pixels), (target, level, x, y, w, h, format, type, pixels), \
+            record_texels(w, h, format, type, pixels) ? \
+            t.TexSubImage2D(target, level, x, y, w, h, format, type, pixels) : not_recorded()) \
+FFCAP_TRACE(glTexParameteri, (GLenum target, GLenum pname, GLint p), (target, pname, p), \
+            t.TexParameteri(target, pname, p)) \
+FFCAP_TRACE(glTexParameterf, (GLenum target, GLenum pname, GLfloat p), (target, pname, p), \
+            t.TexParameterf(target, pname, p)) \
+FFCAP_TRACE(glTexParameterfv, (GLenum target, GLenum pname, const GLfloat* p), (target, pname, p), \
+            t.TexParameterfv(target, pname, p)) \
+FFCAP_TRACE(glTexEnvi, (GLenum target, GLenum pname, GLint p), (target, pname, p), t.TexEnvi(target, pname, p)) \
+FFCAP_TRACE(glTexEnvf, (GLenum target, GLenum pname, GLfloat p), (target, pname, p), t.TexEnvf(target, pname, p)) \
+FFCAP_TRACE(glTexEnvfv, (GLenum target, GLenum pname, const GLfloat* p), (target, pname, p), \
+            t.TexEnvfv(target, pname, p)) \
+FFCAP_TRACE(glTexGeni, (GLenum coord, GLenum pname, GLint p), (coord, pname, p), t.TexGeni(coord, pname, p)) \
+FFCAP_TRACE(glTexGenfv, (GLenum coord, GLenum pname, const GLfloat* p), (coord, pname, p), \
+            t.TexGenfv(coord, pname, p)) \
+FFCAP_TRACE(glTexCoord2f, (GLfloat s, GLfloat tc), (s, tc), t.TexCoord2f(s, tc)) \
+FFCAP_TRACE(glTexCoord4f, (GLfloat s, GLfloat tc, GLfloat r, GLfloat q), (s, tc, r, q), t.TexCoord4f(s, tc, r, q)) \
+FFCAP_TRACE(glBindTexture, (GLenum target, GLuint texture), (target, texture), t.BindTexture(target, texture)) \
+FFCAP_TRACE(glDeleteTextures, (GLsizei n, const GLuint* textures), (n, textures), \
+            n <= ffc::calls::kMaxTextureNames ? t.DeleteTextures(n, textures) : not_recorded()) \
 /* Normalised: GL's own definitions of these variants (the GL 1.x spec, "Vertex Specification": a missing */ \
 /* colour alpha is 1, a missing z 0; integers are converted to float, exact below 2^24), checked against */ \
 /* Mesa by tests/capture ("a frame's call stream reproduces it"). */ \
@@ -93,6 +122,12 @@ FFCAP_TRACE(glVertex2f, (GLfloat x, GLfloat y), (x, y), t.Vertex3f(x, y, 0.0f)) 
 FFCAP_TRACE(glVertex2fv, (const GLfloat* v), (v), t.Vertex3f(v[0], v[1], 0.0f)) \
 FFCAP_TRACE(glVertex3fv, (const GLfloat* v), (v), t.Vertex3f(v[0], v[1], v[2])) \
 FFCAP_TRACE(glVertex4fv, (const GLfloat* v), (v), t.Vertex4f(v[0], v[1], v[2], v[3])) \
+/* Issue 19: a missing r is 0 and q 1 (GL 1.x, "Vertex Specification"). */ \
+FFCAP_TRACE(glTexCoord2fv, (const GLfloat* v), (v), t.TexCoord2f(v[0], v[1])) \
+FFCAP_TRACE(glTexCoord3f, (GLfloat s, GLfloat tc, GLfloat r), (s, tc, r), t.TexCoord4f(s, tc, r, 1.0f)) \
+FFCAP_TRACE(glTexCoord4fv, (const GLfloat* v), (v), t.TexCoord4f(v[0], v[1], v[2], v[3])) \
+FFCAP_TRACE(glTexCoord2i, (GLint s, GLint tc), (s, tc), exact_int(s) && exact_int(tc) ? \
+            t.TexCoord2f(static_cast<GLfloat>(s), static_cast<GLfloat>(tc)) : not_recorded()) \
 FFCAP_TRACE(glVertex2i, (GLint x, GLint y), (x, y), exact_int(x) && exact_int(y) ? \
             t.Vertex3f(static_cast<GLfloat>(x), static_cast<GLfloat>(y), 0.0f) : not_recorded()) \
 /* Unsigned bytes as Mesa's vbo takes them (UBYTE_TO_FLOAT: u / 255.0f, a float division). */ \
@@ -124,6 +159,7 @@ FFCAP_TRACE(glVertex3d, (GLdouble x, GLdouble y, GLdouble z), (x, y, z), t.Verte
 FFCAP_TRACE(glVertex3dv, (const GLdouble* v), (v), t.Vertex3f(f(v[0]), f(v[1]), f(v[2]))) \
 FFCAP_TRACE(glNormal3d, (GLdouble x, GLdouble y, GLdouble z), (x, y, z), t.Normal3f(f(x), f(y), f(z))) \
 FFCAP_TRACE(glColor3d, (GLdouble r, GLdouble g, GLdouble b), (r, g, b), t.Color4f(f(r), f(g), f(b), 1.0f)) \
+FFCAP_TRACE(glTexCoord2d, (GLdouble s, GLdouble tc), (s, tc), t.TexCoord2f(f(s), f(tc))) \
 FFCAP_TRACE(glColor3dv, (const GLdouble* v), (v), t.Color4f(f(v[0]), f(v[1]), f(v[2]), 1.0f)) \
 FFCAP_TRACE(glMapGrid2d, (GLint un, GLdouble u1, GLdouble u2, GLint vn, GLdouble v1, GLdouble v2), \
             (un, u1, u2, vn, v1, v2), t.MapGrid2f(un, f(u1), f(u2), vn, f(v1), f(v2))) \

@@ -250,6 +250,9 @@ class OsmesaBackend final : public Backend {
             if (errors) *errors = std::move(result->errors);
         }
         pop_attrib_();
+        // Issue 19: the stream's texture objects deleted (glPopAttrib has bound the default texture again).
+        if (result && !result->textures.empty())
+            gl_.DeleteTextures(static_cast<GLsizei>(result->textures.size()), result->textures.data());
         // Every case begins with each matrix stack one identity deep: pop what the stream pushed, and load the
         // identity where it changed or popped (at depth 1 a pop only raises GL_STACK_UNDERFLOW).
         const GLenum modes[3] = {GL_PROJECTION, GL_TEXTURE, GL_MODELVIEW};
@@ -274,18 +277,26 @@ class OsmesaBackend final : public Backend {
     // What a stream may set that glPushAttrib(GL_ALL_ATTRIB_BITS) does not save, put back to GL's initial state so
     // that the next stream does not see it (a trace's reduction executes streams without a list's glNewList or a
     // map's glMap2f): its display lists deleted, the evaluator maps it defined back to GL's initial map (order 1
-    // over [0, 1], the attribute's initial value: OpenGL 2.1, table 6.32), the unpack alignment back to 4.
+    // over [0, 1], the attribute's initial value: OpenGL 2.1, table 6.32), the unpack alignment back to 4. Issue 19:
+    // the default texture's images the stream specified emptied (a texture of no image is GL's initial one), the
+    // unpack row length and skips back to 0.
     void undo_unpushed_state(const calls::Stream& stream) {
         std::set<GLuint> lists;
         std::set<GLenum> maps;
+        std::set<GLint> levels;
         bool unpack = false;
         for (const calls::Call& c : stream.calls) {
             const auto* first = c.args.empty() ? nullptr : std::get_if<std::int64_t>(&c.args[0]);
             if (!first) continue;
             if (c.id == calls::CallId::NewList && *first > 0) lists.insert(GLuint(*first));
             if (c.id == calls::CallId::Map2f) maps.insert(GLenum(*first));
-            if (c.id == calls::CallId::PixelStorei && *first == GL_UNPACK_ALIGNMENT) unpack = true;
+            if (c.id == calls::CallId::PixelStorei) unpack = true;
+            if (c.id == calls::CallId::TexImage2D && *first == GL_TEXTURE_2D) {
+                const auto level = std::get<std::int64_t>(c.args[1]);
+                if (level >= 0 && level < 16) levels.insert(GLint(level));
+            }
         }
+        for (GLint level : levels) gl_.TexImage2D(GL_TEXTURE_2D, level, GL_RGBA, 0, 0, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
         if (delete_lists_)
             for (GLuint list : lists) delete_lists_(list, 1);
         struct InitialMap {
@@ -302,7 +313,13 @@ class OsmesaBackend final : public Backend {
         };
         for (const InitialMap& m : kInitial) // an illegal target defined nothing
             if (maps.count(m.target)) gl_.Map2f(m.target, 0, 1, m.size, 1, 0, 1, m.size, 1, m.value);
-        if (unpack) gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        // The pack state too: a captured program's glPixelStorei(GL_PACK_ALIGNMENT, 1) before its own glReadPixels
+        // would misplace the coverage rows read back after the stream (read_coverage assumes 4).
+        if (unpack)
+            for (GLenum pname : {GL_UNPACK_ROW_LENGTH, GL_UNPACK_SKIP_ROWS, GL_UNPACK_SKIP_PIXELS, GL_PACK_ROW_LENGTH,
+                                 GL_PACK_SKIP_ROWS, GL_PACK_SKIP_PIXELS})
+                gl_.PixelStorei(pname, 0);
+        if (unpack) gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4), gl_.PixelStorei(GL_PACK_ALIGNMENT, 4);
     }
 
     // One context serves every case of this process (creating one costs 20 ms on llvmpipe and about

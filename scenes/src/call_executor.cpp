@@ -1,6 +1,7 @@
 // execute_stream (calls.h): a parsed stream issued on a GlTable, call by call.
 #include "ffconform/calls.h"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <unordered_map>
@@ -63,6 +64,40 @@ struct Args {
     }
 };
 
+// Issue 19: the pixel store the stream set (glPixelStorei), for how far GL may read a texel array.
+struct Unpack {
+    GLint row_length = 0, skip_rows = 0, skip_pixels = 0;
+    void set(GLenum pname, GLint value) {
+        if (value < 0) return; // GL refuses a negative value (GL_INVALID_VALUE) and keeps the old one
+        if (pname == GL_UNPACK_ROW_LENGTH) row_length = value;
+        if (pname == GL_UNPACK_SKIP_ROWS) skip_rows = value;
+        if (pname == GL_UNPACK_SKIP_PIXELS) skip_pixels = value;
+    }
+};
+
+// A Pixels argument as GL takes it: null, or the stream's bytes padded with zeros to the most GL may read for
+// that size at any alignment and the stream's row length and skips (a stream's array holds exactly the bytes at its
+// alignment without them: docs/calls.md), so that GL never reads past it.
+struct Texels {
+    std::vector<GLubyte> bytes;
+    const GLvoid* pointer = nullptr;
+    Texels(const Arg& arg, GLsizei width, GLsizei height, GLenum type, const Unpack& unpack) {
+        const auto* v = std::get_if<std::vector<std::uint8_t>>(&arg);
+        if (!v) return;
+        std::size_t reach = 0;
+        if (width > 0 && height > 0 && width <= (1 << 16) && height <= (1 << 16)) {
+            const std::size_t pixel = type == GL_UNSIGNED_BYTE ? 4 : 16; // RGBA of bytes, or of 4-byte values
+            const std::size_t row = static_cast<std::size_t>(std::max(unpack.row_length, width)) * pixel;
+            const std::size_t stride = (row + 7) / 8 * 8;
+            reach = (static_cast<std::size_t>(unpack.skip_rows) + static_cast<std::size_t>(height) + 1) * stride +
+                    static_cast<std::size_t>(unpack.skip_pixels) * pixel;
+        }
+        bytes.assign(std::max(v->size(), reach), 0);
+        std::copy(v->begin(), v->end(), bytes.begin());
+        pointer = bytes.data();
+    }
+};
+
 } // namespace
 
 Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, const GlslTable* glsl,
@@ -79,6 +114,18 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
     std::unordered_map<std::int64_t, GLuint> objects{{0, 0}};
     bool inside_begin = false; // after glBegin, before glEnd
     GLint unpack_alignment = 4; // Issue 17: GL_UNPACK_ALIGNMENT as the stream set it (glBitmap's rows)
+    // Issue 19: the stream's texture names (its glGenTextures' answers) as this GL named them; the row length and
+    // skips its glPixelStorei set (how far a texel array may be read).
+    std::unordered_map<std::int64_t, GLuint> textures{{0, 0}};
+    Unpack unpack;
+    const auto texture = [&](std::int64_t name) {
+        auto it = textures.find(name);
+        return it == textures.end() ? static_cast<GLuint>(name) : it->second;
+    };
+    const auto keep = [&](GLuint name) { // a name the caller may delete afterwards, once
+        if (name != 0 && std::find(result.textures.begin(), result.textures.end(), name) == result.textures.end())
+            result.textures.push_back(name);
+    };
     if (options.errors_after_each_call) {
         result.errors.reserve(stream.calls.size());
         while (gl.GetError() != GL_NO_ERROR) {
@@ -186,6 +233,7 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
         case CallId::PixelStorei:
             if (a.e(0) == GL_UNPACK_ALIGNMENT && (a.n(1) == 1 || a.n(1) == 2 || a.n(1) == 4 || a.n(1) == 8))
                 unpack_alignment = a.n(1);
+            unpack.set(a.e(0), a.n(1));
             gl.PixelStorei(a.e(0), a.n(1));
             break;
         case CallId::Bitmap: {
@@ -211,6 +259,53 @@ Result<ExecuteResult> execute_stream(const Stream& stream, const GlTable& gl, co
         case CallId::BlendEquationSeparate: gl.BlendEquationSeparate(a.e(0), a.e(1)); break;
         case CallId::BlendColor: gl.BlendColor(a.f(0), a.f(1), a.f(2), a.f(3)); break;
         case CallId::DepthMask: gl.DepthMask(static_cast<GLboolean>(a.n(0))); break;
+        // Issue 19: texturing.
+        case CallId::TexImage2D: {
+            const Texels texels(call.args[8], a.n(3), a.n(4), a.e(7), unpack);
+            gl.TexImage2D(a.e(0), a.n(1), a.n(2), a.n(3), a.n(4), a.n(5), a.e(6), a.e(7), texels.pointer);
+            break;
+        }
+        case CallId::TexSubImage2D: {
+            const Texels texels(call.args[8], a.n(4), a.n(5), a.e(7), unpack);
+            gl.TexSubImage2D(a.e(0), a.n(1), a.n(2), a.n(3), a.n(4), a.n(5), a.e(6), a.e(7), texels.pointer);
+            break;
+        }
+        case CallId::TexParameteri: gl.TexParameteri(a.e(0), a.e(1), a.n(2)); break;
+        case CallId::TexParameterf: gl.TexParameterf(a.e(0), a.e(1), a.f(2)); break;
+        case CallId::TexParameterfv: gl.TexParameterfv(a.e(0), a.e(1), a.fv(2)); break;
+        case CallId::TexEnvi: gl.TexEnvi(a.e(0), a.e(1), a.n(2)); break;
+        case CallId::TexEnvf: gl.TexEnvf(a.e(0), a.e(1), a.f(2)); break;
+        case CallId::TexEnvfv: gl.TexEnvfv(a.e(0), a.e(1), a.fv(2)); break;
+        case CallId::TexGeni: gl.TexGeni(a.e(0), a.e(1), a.n(2)); break;
+        case CallId::TexGenfv: gl.TexGenfv(a.e(0), a.e(1), a.fv(2)); break;
+        case CallId::TexCoord2f: gl.TexCoord2f(a.f(0), a.f(1)); break;
+        case CallId::TexCoord4f: gl.TexCoord4f(a.f(0), a.f(1), a.f(2), a.f(3)); break;
+        case CallId::GenTextures: {
+            // Fresh names from this GL, each taking the place of the name the stream recorded at its position.
+            const auto& recorded = std::get<std::vector<std::int64_t>>(call.args[1]);
+            const GLsizei n = a.n(0);
+            std::vector<GLuint> names(static_cast<std::size_t>(std::clamp<GLsizei>(n, 1, GLsizei(kMaxTextureNames))));
+            gl.GenTextures(n > GLsizei(kMaxTextureNames) ? GLsizei(kMaxTextureNames) : n, names.data());
+            for (std::size_t k = 0; n > 0 && k < names.size(); ++k) {
+                if (k < recorded.size()) textures[recorded[k]] = names[k];
+                keep(names[k]);
+            }
+            break;
+        }
+        case CallId::BindTexture: {
+            const GLuint name = texture(a.i(1));
+            if (!textures.count(a.i(1))) keep(name); // bound as written: GL made it, the caller may delete it
+            gl.BindTexture(a.e(0), name);
+            break;
+        }
+        case CallId::DeleteTextures: {
+            const auto& recorded = std::get<std::vector<std::int64_t>>(call.args[1]);
+            const GLsizei n = a.n(0);
+            std::vector<GLuint> names(std::max<std::size_t>(recorded.size(), 1));
+            for (std::size_t k = 0; k < recorded.size(); ++k) names[k] = texture(recorded[k]);
+            gl.DeleteTextures(n > 0 ? std::min<GLsizei>(n, GLsizei(recorded.size())) : n, names.data());
+            break;
+        }
         case CallId::Count: break;
         }
         if (call.id == CallId::Begin) inside_begin = true;

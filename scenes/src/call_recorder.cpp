@@ -12,7 +12,6 @@ namespace ffc::calls {
 
 namespace {
 thread_local Recorder* t_current = nullptr;
-thread_local GLint t_unpack_alignment = 4; // Issue 17: GL_UNPACK_ALIGNMENT as recorded (glBitmap's rows)
 } // namespace
 
 // The recorder's private parts, for the table functions below.
@@ -27,6 +26,11 @@ struct RecorderAccess {
         t_current->stream_.calls.push_back(std::move(call));
     }
     static std::uint32_t create() { return t_current ? t_current->next_object_++ : 0; }
+    // Issue 17: GL_UNPACK_ALIGNMENT as the current recorder's calls set it (glBitmap's rows; issue 19: texels).
+    static GLint unpack_alignment() { return t_current ? t_current->unpack_alignment_ : 4; }
+    static void set_unpack_alignment(GLint a) {
+        if (t_current) t_current->unpack_alignment_ = a;
+    }
 };
 
 namespace {
@@ -61,6 +65,14 @@ std::size_t light_model_floats(GLenum pname) {
                    pname == GL_LIGHT_MODEL_COLOR_CONTROL
                ? 1
                : 0;
+}
+
+// Issue 19: a texel array as the stream holds it: the bytes GL reads at the recorded alignment, or null (no
+// pixels, or a type other than GL_UNSIGNED_BYTE).
+Arg texels(GLsizei w, GLsizei h, GLenum format, GLenum type, const GLvoid* pixels) {
+    if (!pixels || type != GL_UNSIGNED_BYTE) return std::monostate{};
+    const auto* p = static_cast<const std::uint8_t*>(pixels);
+    return std::vector<std::uint8_t>(p, p + texel_bytes(w, h, format, RecorderAccess::unpack_alignment()));
 }
 
 const GlTable& recording_gl() {
@@ -157,11 +169,11 @@ const GlTable& recording_gl() {
         };
         t.PixelStorei = [](GLenum pname, GLint param) {
             if (pname == GL_UNPACK_ALIGNMENT && (param == 1 || param == 2 || param == 4 || param == 8))
-                t_unpack_alignment = param;
+                A::set_unpack_alignment(param);
             A::add(CallId::PixelStorei, {I(pname), I(param)});
         };
         t.Bitmap = [](GLsizei w, GLsizei h, GLfloat xo, GLfloat yo, GLfloat xm, GLfloat ym, const GLubyte* bits) {
-            const std::size_t n = bits ? bitmap_bytes(w, h, t_unpack_alignment) : 0;
+            const std::size_t n = bits ? bitmap_bytes(w, h, A::unpack_alignment()) : 0;
             A::add(CallId::Bitmap, {I(w), I(h), F(xo), F(yo), F(xm), F(ym), std::vector<std::int64_t>(bits, bits + n)});
         };
         // Issue 17: fog.
@@ -184,6 +196,48 @@ const GlTable& recording_gl() {
         t.BlendEquationSeparate = [](GLenum rgb, GLenum alpha) { A::add(CallId::BlendEquationSeparate, {I(rgb), I(alpha)}); };
         t.BlendColor = [](GLfloat r, GLfloat g, GLfloat b, GLfloat a) { A::add(CallId::BlendColor, {F(r), F(g), F(b), F(a)}); };
         t.DepthMask = [](GLboolean flag) { A::add(CallId::DepthMask, {I(flag)}); };
+        // Issue 19: texturing. Texel arrays are the bytes GL reads at the recorded alignment (as glBitmap's rows);
+        // a type other than GL_UNSIGNED_BYTE, which a stream does not hold, is recorded with null pixels.
+        t.TexImage2D = [](GLenum target, GLint level, GLint internal, GLsizei w, GLsizei h, GLint border, GLenum format,
+                          GLenum type, const GLvoid* pixels) {
+            A::add(CallId::TexImage2D, {I(target), I(level), I(internal), I(w), I(h), I(border), I(format), I(type),
+                                        texels(w, h, format, type, pixels)});
+        };
+        t.TexSubImage2D = [](GLenum target, GLint level, GLint x, GLint y, GLsizei w, GLsizei h, GLenum format,
+                             GLenum type, const GLvoid* pixels) {
+            A::add(CallId::TexSubImage2D, {I(target), I(level), I(x), I(y), I(w), I(h), I(format), I(type),
+                                           texels(w, h, format, type, pixels)});
+        };
+        t.TexParameteri = [](GLenum target, GLenum pname, GLint v) { A::add(CallId::TexParameteri, {I(target), I(pname), I(v)}); };
+        t.TexParameterf = [](GLenum target, GLenum pname, GLfloat v) { A::add(CallId::TexParameterf, {I(target), I(pname), F(v)}); };
+        t.TexParameterfv = [](GLenum target, GLenum pname, const GLfloat* v) {
+            A::add(CallId::TexParameterfv, {I(target), I(pname), Fs(v, pname == GL_TEXTURE_BORDER_COLOR ? 4 : 1)});
+        };
+        t.TexEnvi = [](GLenum target, GLenum pname, GLint v) { A::add(CallId::TexEnvi, {I(target), I(pname), I(v)}); };
+        t.TexEnvf = [](GLenum target, GLenum pname, GLfloat v) { A::add(CallId::TexEnvf, {I(target), I(pname), F(v)}); };
+        t.TexEnvfv = [](GLenum target, GLenum pname, const GLfloat* v) {
+            A::add(CallId::TexEnvfv, {I(target), I(pname), Fs(v, pname == GL_TEXTURE_ENV_COLOR ? 4 : 1)});
+        };
+        t.TexGeni = [](GLenum coord, GLenum pname, GLint v) { A::add(CallId::TexGeni, {I(coord), I(pname), I(v)}); };
+        t.TexGenfv = [](GLenum coord, GLenum pname, const GLfloat* v) {
+            A::add(CallId::TexGenfv,
+                   {I(coord), I(pname), Fs(v, pname == GL_OBJECT_PLANE || pname == GL_EYE_PLANE ? 4 : 1)});
+        };
+        t.TexCoord2f = [](GLfloat s, GLfloat tc) { A::add(CallId::TexCoord2f, {F(s), F(tc)}); };
+        t.TexCoord4f = [](GLfloat s, GLfloat tc, GLfloat r, GLfloat q) {
+            A::add(CallId::TexCoord4f, {F(s), F(tc), F(r), F(q)});
+        };
+        // Names from the count glCreate* take theirs from, recorded as given.
+        t.GenTextures = [](GLsizei n, GLuint* textures) {
+            std::vector<std::int64_t> names;
+            for (GLsizei k = 0; k < n && textures; ++k) names.push_back(textures[k] = A::create());
+            A::add(CallId::GenTextures, {I(n), std::move(names)});
+        };
+        t.BindTexture = [](GLenum target, GLuint texture) { A::add(CallId::BindTexture, {I(target), I(texture)}); };
+        t.DeleteTextures = [](GLsizei n, const GLuint* textures) {
+            A::add(CallId::DeleteTextures, {I(n), textures && n > 0 ? std::vector<std::int64_t>(textures, textures + n)
+                                                                    : std::vector<std::int64_t>()});
+        };
         return t;
     }();
     return table;
@@ -241,6 +295,11 @@ const GlslTable& recording_glsl() {
 } // namespace
 
 Recorder::Recorder(Header header) { stream_.header = std::move(header); }
+
+void Recorder::append(Call call) {
+    if (is_gl20_call(call.id)) stream_.header.gl_version = "2.0";
+    stream_.calls.push_back(std::move(call));
+}
 Recorder::~Recorder() {
     if (t_current == this) t_current = nullptr;
 }

@@ -5,6 +5,7 @@
 
 #include <GL/glext.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -109,6 +110,22 @@ const std::vector<CallInfo>& infos() {
         {CallId::BlendEquationSeparate, "glBlendEquationSeparate", {P::Enum, P::Enum}},
         {CallId::BlendColor, "glBlendColor", {P::Float, P::Float, P::Float, P::Float}},
         {CallId::DepthMask, "glDepthMask", {P::Int}},
+        // Issue 19: texturing (unit 0).
+        {CallId::TexImage2D, "glTexImage2D", {P::Enum, P::Int, P::Int, P::Int, P::Int, P::Int, P::Enum, P::Enum, P::Pixels}},
+        {CallId::TexParameteri, "glTexParameteri", {P::Enum, P::Enum, P::Int}},
+        {CallId::TexParameterf, "glTexParameterf", {P::Enum, P::Enum, P::Float}},
+        {CallId::TexParameterfv, "glTexParameterfv", {P::Enum, P::Enum, P::Floats}},
+        {CallId::TexEnvi, "glTexEnvi", {P::Enum, P::Enum, P::Int}},
+        {CallId::TexEnvf, "glTexEnvf", {P::Enum, P::Enum, P::Float}},
+        {CallId::TexEnvfv, "glTexEnvfv", {P::Enum, P::Enum, P::Floats}},
+        {CallId::TexGeni, "glTexGeni", {P::Enum, P::Enum, P::Int}},
+        {CallId::TexGenfv, "glTexGenfv", {P::Enum, P::Enum, P::Floats}},
+        {CallId::TexCoord2f, "glTexCoord2f", {P::Float, P::Float}},
+        {CallId::GenTextures, "glGenTextures", {P::Int, P::Textures}},
+        {CallId::BindTexture, "glBindTexture", {P::Enum, P::Texture}},
+        {CallId::DeleteTextures, "glDeleteTextures", {P::Int, P::Textures}},
+        {CallId::TexSubImage2D, "glTexSubImage2D", {P::Enum, P::Int, P::Int, P::Int, P::Int, P::Int, P::Enum, P::Enum, P::Pixels}},
+        {CallId::TexCoord4f, "glTexCoord4f", {P::Float, P::Float, P::Float, P::Float}},
     };
     return table;
 }
@@ -177,6 +194,36 @@ constexpr EnumName kEnums[] = {
     {GL_POLYGON_STIPPLE, "GL_POLYGON_STIPPLE"},
     // Issue 17: polygon offset's other enables.
     {GL_POLYGON_OFFSET_LINE, "GL_POLYGON_OFFSET_LINE"}, {GL_POLYGON_OFFSET_POINT, "GL_POLYGON_OFFSET_POINT"},
+    // Issue 19: texture parameters and their values (GL_LINEAR is fog's above).
+    {GL_TEXTURE_MAG_FILTER, "GL_TEXTURE_MAG_FILTER"}, {GL_TEXTURE_MIN_FILTER, "GL_TEXTURE_MIN_FILTER"},
+    {GL_TEXTURE_WRAP_S, "GL_TEXTURE_WRAP_S"}, {GL_TEXTURE_WRAP_T, "GL_TEXTURE_WRAP_T"},
+    {GL_TEXTURE_BORDER_COLOR, "GL_TEXTURE_BORDER_COLOR"}, {GL_TEXTURE_MIN_LOD, "GL_TEXTURE_MIN_LOD"},
+    {GL_TEXTURE_MAX_LOD, "GL_TEXTURE_MAX_LOD"}, {GL_TEXTURE_BASE_LEVEL, "GL_TEXTURE_BASE_LEVEL"},
+    {GL_TEXTURE_MAX_LEVEL, "GL_TEXTURE_MAX_LEVEL"}, {GL_TEXTURE_LOD_BIAS, "GL_TEXTURE_LOD_BIAS"},
+    {GL_TEXTURE_PRIORITY, "GL_TEXTURE_PRIORITY"}, {GL_GENERATE_MIPMAP, "GL_GENERATE_MIPMAP"},
+    {GL_NEAREST, "GL_NEAREST"}, {GL_NEAREST_MIPMAP_NEAREST, "GL_NEAREST_MIPMAP_NEAREST"},
+    {GL_LINEAR_MIPMAP_NEAREST, "GL_LINEAR_MIPMAP_NEAREST"}, {GL_NEAREST_MIPMAP_LINEAR, "GL_NEAREST_MIPMAP_LINEAR"},
+    {GL_LINEAR_MIPMAP_LINEAR, "GL_LINEAR_MIPMAP_LINEAR"}, {GL_CLAMP, "GL_CLAMP"}, {GL_REPEAT, "GL_REPEAT"},
+    {GL_CLAMP_TO_EDGE, "GL_CLAMP_TO_EDGE"}, {GL_CLAMP_TO_BORDER, "GL_CLAMP_TO_BORDER"},
+    {GL_MIRRORED_REPEAT, "GL_MIRRORED_REPEAT"},
+    // Issue 19: the texture environment (GL_REPLACE and GL_BLEND are named above).
+    {GL_TEXTURE_ENV, "GL_TEXTURE_ENV"}, {GL_TEXTURE_ENV_MODE, "GL_TEXTURE_ENV_MODE"},
+    {GL_TEXTURE_ENV_COLOR, "GL_TEXTURE_ENV_COLOR"}, {GL_TEXTURE_FILTER_CONTROL, "GL_TEXTURE_FILTER_CONTROL"},
+    {GL_MODULATE, "GL_MODULATE"}, {GL_DECAL, "GL_DECAL"}, {GL_ADD, "GL_ADD"},
+    // Issue 19: texture coordinate generation.
+    {GL_S, "GL_S"}, {GL_T, "GL_T"}, {GL_R, "GL_R"}, {GL_Q, "GL_Q"}, {GL_TEXTURE_GEN_S, "GL_TEXTURE_GEN_S"},
+    {GL_TEXTURE_GEN_T, "GL_TEXTURE_GEN_T"}, {GL_TEXTURE_GEN_R, "GL_TEXTURE_GEN_R"}, {GL_TEXTURE_GEN_Q, "GL_TEXTURE_GEN_Q"},
+    {GL_TEXTURE_GEN_MODE, "GL_TEXTURE_GEN_MODE"}, {GL_OBJECT_PLANE, "GL_OBJECT_PLANE"}, {GL_EYE_PLANE, "GL_EYE_PLANE"},
+    {GL_OBJECT_LINEAR, "GL_OBJECT_LINEAR"}, {GL_EYE_LINEAR, "GL_EYE_LINEAR"}, {GL_SPHERE_MAP, "GL_SPHERE_MAP"},
+    {GL_NORMAL_MAP, "GL_NORMAL_MAP"}, {GL_REFLECTION_MAP, "GL_REFLECTION_MAP"},
+    // Issue 19: texel formats and types, internal formats, and glPixelStorei's other names.
+    {GL_RED, "GL_RED"}, {GL_GREEN, "GL_GREEN"}, {GL_BLUE, "GL_BLUE"}, {GL_ALPHA, "GL_ALPHA"}, {GL_RGB, "GL_RGB"},
+    {GL_RGBA, "GL_RGBA"}, {GL_BGR, "GL_BGR"}, {GL_BGRA, "GL_BGRA"}, {GL_LUMINANCE, "GL_LUMINANCE"},
+    {GL_LUMINANCE_ALPHA, "GL_LUMINANCE_ALPHA"}, {GL_INTENSITY, "GL_INTENSITY"}, {GL_ALPHA8, "GL_ALPHA8"},
+    {GL_LUMINANCE8, "GL_LUMINANCE8"}, {GL_LUMINANCE8_ALPHA8, "GL_LUMINANCE8_ALPHA8"}, {GL_INTENSITY8, "GL_INTENSITY8"},
+    {GL_RGB8, "GL_RGB8"}, {GL_RGBA8, "GL_RGBA8"}, {GL_UNSIGNED_BYTE, "GL_UNSIGNED_BYTE"}, {GL_FLOAT, "GL_FLOAT"},
+    {GL_UNPACK_ROW_LENGTH, "GL_UNPACK_ROW_LENGTH"}, {GL_UNPACK_SKIP_ROWS, "GL_UNPACK_SKIP_ROWS"},
+    {GL_UNPACK_SKIP_PIXELS, "GL_UNPACK_SKIP_PIXELS"}, {GL_PACK_ALIGNMENT, "GL_PACK_ALIGNMENT"},
 };
 
 // Names the parser reads beyond kEnums (values with several names, and GL_TRUE/GL_FALSE for GLint arguments).
@@ -201,6 +248,8 @@ constexpr EnumName kAttribBits[] = {
     {GL_FOG_BIT, "GL_FOG_BIT"},
     // Issue 17: alpha test and polygon stipple.
     {GL_POLYGON_STIPPLE_BIT, "GL_POLYGON_STIPPLE_BIT"},
+    // Issue 19: texturing.
+    {GL_TEXTURE_BIT, "GL_TEXTURE_BIT"},
 };
 
 // The bits a bitfield argument of `call` is written with.
@@ -271,7 +320,31 @@ template <class F> std::string real_text(F v) {
     return std::string(buf, end);
 }
 
-void put_arg(std::string& out, CallId call, std::size_t index, Param param, const Arg& arg) {
+} // namespace
+
+bool int_is_enum(CallId call, std::size_t index, const std::vector<Arg>& args) {
+    const auto pname = [&] {
+        const auto* p = args.size() > 1 ? std::get_if<std::int64_t>(&args[1]) : nullptr;
+        return p ? *p : 0;
+    };
+    switch (call) {
+    case CallId::TexParameteri:
+        return index == 2 && (pname() == GL_TEXTURE_MIN_FILTER || pname() == GL_TEXTURE_MAG_FILTER ||
+                              pname() == GL_TEXTURE_WRAP_S || pname() == GL_TEXTURE_WRAP_T);
+    case CallId::TexEnvi: return index == 2 && pname() == GL_TEXTURE_ENV_MODE;
+    case CallId::TexGeni: return index == 2 && pname() == GL_TEXTURE_GEN_MODE;
+    case CallId::TexImage2D: {
+        const auto* v = index == 2 ? std::get_if<std::int64_t>(&args[2]) : nullptr;
+        return v && *v > 4;
+    }
+    default: return false;
+    }
+}
+
+namespace {
+
+void put_arg(std::string& out, const Call& c, std::size_t index, Param param, const Arg& arg) {
+    const CallId call = c.id;
     if (std::holds_alternative<std::monostate>(arg)) {
         out += "null";
         return;
@@ -292,14 +365,18 @@ void put_arg(std::string& out, CallId call, std::size_t index, Param param, cons
         return;
     }
     case Param::Int:
-        // glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, ...) takes an enum through a GLint.
+        // glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, ...) and the texture calls' modes take an enum through a GLint.
         if (call == CallId::LightModeli && index == 1) {
             const auto v = std::get<std::int64_t>(arg);
             if (v == GL_SEPARATE_SPECULAR_COLOR || v == GL_SINGLE_COLOR) return put_string(out, enum_name(v));
+        } else if (int_is_enum(call, index, c.args)) {
+            const auto v = std::get<std::int64_t>(arg);
+            if (v > 1 && !enum_name(v).empty()) return put_string(out, enum_name(v));
         }
         [[fallthrough]];
     case Param::UInt:
-    case Param::Object: out += std::to_string(std::get<std::int64_t>(arg)); return;
+    case Param::Object:
+    case Param::Texture: out += std::to_string(std::get<std::int64_t>(arg)); return;
     case Param::Float: out += real_text(std::get<float>(arg)); return;
     case Param::Double: out += real_text(std::get<double>(arg)); return;
     case Param::Floats: {
@@ -319,7 +396,18 @@ void put_arg(std::string& out, CallId call, std::size_t index, Param param, cons
         out += ']';
         return;
     }
+    case Param::Pixels: { // issue 19: texels
+        out += '[';
+        const auto& v = std::get<std::vector<std::uint8_t>>(arg);
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            if (i) out += ',';
+            out += std::to_string(v[i]);
+        }
+        out += ']';
+        return;
+    }
     case Param::IntsOrNull:
+    case Param::Textures: // issue 19
     case Param::Bytes: { // issue 17: glBitmap's rows, glPolygonStipple's pattern
         out += '[';
         const auto& v = std::get<std::vector<std::int64_t>>(arg);
@@ -637,6 +725,27 @@ class StreamParser {
             case GL_FOG_COORD_SRC: return 1;
             default: return 0;
             }
+        // Issue 19: texturing.
+        case CallId::TexParameterfv:
+            switch (pname) {
+            case GL_TEXTURE_BORDER_COLOR: return 4;
+            case GL_TEXTURE_MIN_FILTER: case GL_TEXTURE_MAG_FILTER: case GL_TEXTURE_WRAP_S: case GL_TEXTURE_WRAP_T:
+            case GL_TEXTURE_MIN_LOD: case GL_TEXTURE_MAX_LOD: case GL_TEXTURE_BASE_LEVEL: case GL_TEXTURE_MAX_LEVEL:
+            case GL_TEXTURE_LOD_BIAS: case GL_TEXTURE_PRIORITY: case GL_GENERATE_MIPMAP: return 1;
+            default: return 0;
+            }
+        case CallId::TexEnvfv:
+            switch (pname) {
+            case GL_TEXTURE_ENV_COLOR: return 4;
+            case GL_TEXTURE_ENV_MODE: case GL_TEXTURE_LOD_BIAS: return 1;
+            default: return 0;
+            }
+        case CallId::TexGenfv:
+            switch (pname) {
+            case GL_OBJECT_PLANE: case GL_EYE_PLANE: return 4;
+            case GL_TEXTURE_GEN_MODE: return 1;
+            default: return 0;
+            }
         default: return 0;
         }
     }
@@ -663,9 +772,87 @@ class StreamParser {
             return true;
         case Param::UInt:
         case Param::Object:
-            if (!integer(v, 0, 0xFFFFFFFF, i, param == Param::Object ? "object name" : "GLuint")) return false;
+        case Param::Texture:
+            if (!integer(v, 0, 0xFFFFFFFF, i,
+                         param == Param::Object ? "object name" : param == Param::Texture ? "texture name" : "GLuint"))
+                return false;
             out = i;
             return true;
+        case Param::Textures: { // issue 19: n names, none for a negative n (GL raises GL_INVALID_VALUE)
+            const std::int64_t n = std::get<std::int64_t>(before[0]);
+            if (n > kMaxTextureNames) {
+                fail(v.loc.column - 2 - static_cast<int>(std::to_string(n).size()),
+                     std::string(info.name) + " n " + std::to_string(n) + " is more names than a stream holds; expected "
+                                              "at most " + std::to_string(kMaxTextureNames));
+                return false;
+            }
+            const std::size_t want = n > 0 ? static_cast<std::size_t>(n) : 0;
+            if (!v.is(json::Type::Array) || v.items.size() != want) {
+                fail(v.loc.column, std::string(info.name) + " takes " + std::to_string(want) + " texture name" +
+                                       (want == 1 ? "" : "s") + " for n " + std::to_string(n) + ", not " +
+                                       (v.is(json::Type::Array) ? std::to_string(v.items.size()) : quoted(v)) +
+                                       "; expected an array of " + std::to_string(want));
+                return false;
+            }
+            std::vector<std::int64_t> names(want);
+            for (std::size_t k = 0; k < want; ++k)
+                if (!integer(v.items[k], 0, 0xFFFFFFFF, names[k], "texture name")) return false;
+            out = std::move(names);
+            return true;
+        }
+        case Param::Pixels: { // issue 19: the bytes GL reads at the stream's GL_UNPACK_ALIGNMENT, or null
+            if (v.is(json::Type::Null)) {
+                out = std::monostate{};
+                return true;
+            }
+            const bool sub = info.id == CallId::TexSubImage2D;
+            const auto n = [&](std::size_t k) { return std::get<std::int64_t>(before[k]); };
+            const std::int64_t width = n(sub ? 4 : 3), height = n(sub ? 5 : 4), format = n(6), type = n(7);
+            if (type != GL_UNSIGNED_BYTE) {
+                fail(v.loc.column, std::string(info.name) + " pixels of type " + enum_text(info.id, type) +
+                                       (enum_name(type).empty() ? std::to_string(type) : std::string()) +
+                                       " are not held by a stream; expected null (a stream holds GL_UNSIGNED_BYTE "
+                                       "texels only)");
+                return false;
+            }
+            const std::size_t want = texel_bytes(width, height, format, unpack_alignment_);
+            if (want > kMaxTexelBytes) {
+                fail(v.loc.column, std::string(info.name) + " of " + std::to_string(width) + "x" +
+                                       std::to_string(height) + " reads " + std::to_string(want) +
+                                       " bytes, more than a stream holds; expected at most " +
+                                       std::to_string(kMaxTexelBytes) + " (4096x4096 GL_RGBA)");
+                return false;
+            }
+            if (!v.is(json::Type::Array) || v.items.size() != want) {
+                const std::string name = enum_name(format);
+                fail(v.loc.column,
+                     std::string(info.name) + " pixels hold " +
+                         (v.is(json::Type::Array) ? std::to_string(v.items.size()) + " bytes" : quoted(v)) +
+                         ", not the " + std::to_string(want) + " GL reads for " + std::to_string(width) + "x" +
+                         std::to_string(height) + " " + (name.empty() ? std::to_string(format) : name) +
+                         " GL_UNSIGNED_BYTE at GL_UNPACK_ALIGNMENT " + std::to_string(unpack_alignment_) +
+                         "; expected an array of " + std::to_string(want) + " integers 0..255, or null");
+                return false;
+            }
+            std::vector<std::uint8_t> bytes(want);
+            for (std::size_t k = 0; k < want; ++k) {
+                const json::Value& b = v.items[k];
+                // The common case without the general reader: one to three digits.
+                if (b.is(json::Type::Number) && !b.text.empty() && b.text.size() <= 3 &&
+                    std::all_of(b.text.begin(), b.text.end(), [](char c) { return c >= '0' && c <= '9'; }) &&
+                    (b.text.size() == 1 || b.text[0] != '0')) {
+                    const int x = std::stoi(b.text);
+                    if (x <= 255) {
+                        bytes[k] = static_cast<std::uint8_t>(x);
+                        continue;
+                    }
+                }
+                if (!integer(b, 0, 255, i, "GLubyte")) return false;
+                bytes[k] = static_cast<std::uint8_t>(i);
+            }
+            out = std::move(bytes);
+            return true;
+        }
         case Param::Float: {
             float f = 0;
             if (!real(v, f, "GLfloat")) return false;
@@ -888,6 +1075,11 @@ class StreamParser {
             if (!arg(*info, k, args->items[k], call.args, a)) return std::nullopt;
             call.args.push_back(std::move(a));
         }
+        // Issue 19: the unpack alignment the texel counts of later calls are checked at (GL takes 1, 2, 4 and 8).
+        if (info->id == CallId::PixelStorei && std::get<std::int64_t>(call.args[0]) == GL_UNPACK_ALIGNMENT) {
+            const auto a = std::get<std::int64_t>(call.args[1]);
+            if (a == 1 || a == 2 || a == 4 || a == 8) unpack_alignment_ = static_cast<int>(a);
+        }
         if (info->id == CallId::ShaderSource) {
             const auto count = std::get<std::int64_t>(call.args[1]);
             const auto& strings = std::get<std::vector<std::string>>(call.args[2]);
@@ -931,6 +1123,7 @@ class StreamParser {
     std::string origin_;
     int line_ = 0;
     std::string error_;
+    int unpack_alignment_ = 4; // issue 19: GL_UNPACK_ALIGNMENT as the stream's calls so far set it
 };
 
 } // namespace
@@ -947,6 +1140,23 @@ std::size_t map2_point_floats(std::int64_t target, std::int64_t ustride, std::in
     }
     if (uorder < 1 || uorder > 30 || vorder < 1 || vorder > 30 || ustride < k || vstride < k) return 0;
     return static_cast<std::size_t>((uorder - 1) * ustride + (vorder - 1) * vstride + k);
+}
+
+std::size_t texel_bytes(std::int64_t width, std::int64_t height, std::int64_t format, std::int64_t alignment) {
+    int components = 0;
+    switch (format) {
+    case GL_RED: case GL_GREEN: case GL_BLUE: case GL_ALPHA: case GL_LUMINANCE: case GL_INTENSITY:
+    case GL_DEPTH_COMPONENT: components = 1; break;
+    case GL_LUMINANCE_ALPHA: case GL_RG: components = 2; break;
+    case GL_RGB: case GL_BGR: components = 3; break;
+    case GL_RGBA: case GL_BGRA: case GL_ABGR_EXT: components = 4; break;
+    default: return 0;
+    }
+    if (width <= 0 || height <= 0 || alignment <= 0 || width > (1 << 16) || height > (1 << 16)) return 0;
+    // Every row but the last padded to the alignment: GL starts each row on a multiple of it and reads no further
+    // than the last row's texels (OpenGL 2.1, "Unpacking").
+    const std::int64_t row = width * components, a = alignment;
+    return static_cast<std::size_t>((row + a - 1) / a * a * (height - 1) + row);
 }
 
 const CallInfo& call_info(CallId id) { return infos()[static_cast<std::size_t>(id)]; }
@@ -980,7 +1190,7 @@ std::string write_call(const Call& call) {
     out += "\",\"args\":[";
     for (std::size_t k = 0; k < call.args.size(); ++k) {
         if (k) out += ',';
-        put_arg(out, call.id, k, k < info.params.size() ? info.params[k] : Param::Int, call.args[k]);
+        put_arg(out, call, k, k < info.params.size() ? info.params[k] : Param::Int, call.args[k]);
     }
     out += ']';
     if (call.ret) out += ",\"ret\":" + std::to_string(*call.ret);

@@ -11,7 +11,8 @@ namespace ffc::calls {
 namespace {
 
 bool is_vertex_call(CallId id) {
-    return id == CallId::Color4f || id == CallId::Normal3f || id == CallId::Vertex3f || id == CallId::Vertex4f;
+    return id == CallId::Color4f || id == CallId::Normal3f || id == CallId::Vertex3f || id == CallId::Vertex4f ||
+           id == CallId::TexCoord2f; // issue 19
 }
 
 // A run of per-vertex calls this long or longer becomes a table the program walks (the same calls in the same
@@ -122,6 +123,9 @@ class CWriter {
             if (is_gl20_call(c.id)) gl2_.insert(call_info(c.id).name);
             if (c.ret) max_object_ = std::max<std::uint64_t>(max_object_, *c.ret);
         }
+        for (const Call& c : s_.calls)
+            if (c.id == CallId::GenTextures)
+                for (auto name : std::get<std::vector<std::int64_t>>(c.args[1])) texture_names_.insert(name);
         if (gl2_.count("glCompileShader")) gl2_.insert("glGetShaderiv"), gl2_.insert("glGetShaderInfoLog");
         if (gl2_.count("glLinkProgram")) gl2_.insert("glGetProgramiv"), gl2_.insert("glGetProgramInfoLog");
     }
@@ -164,6 +168,11 @@ class CWriter {
                 "#include <GL/osmesa.h>\n#include <GL/gl.h>\n#include <GL/glext.h>\n\n"
                 "#include <math.h>\n#include <stddef.h>\n#include <stdio.h>\n#include <stdlib.h>\n\n";
         out_ += "#define WIDTH " + std::to_string(h.width) + "\n#define HEIGHT " + std::to_string(h.height) + "\n\n";
+        if (!texture_names_.empty()) { // issue 19
+            out_ += "/* The stream's texture names (its glGenTextures' answers) as this GL names them. */\n";
+            for (auto name : texture_names_) out_ += "static GLuint texture_" + std::to_string(name) + ";\n";
+            out_ += "\n";
+        }
         if (!gl2_.empty()) {
             out_ += "/* GL 2.0 entry points, from OSMesaGetProcAddress. */\n";
             for (const auto& fn : gl2_) out_ += "static " + proc_type(fn) + " p_" + fn + ";\n";
@@ -223,7 +232,7 @@ class CWriter {
         // One letter per call and the calls' arguments in one array: as data, a mesh's thousands of calls compile
         // in a fraction of the time they take as statements.
         out_ += "/* Per-vertex calls as data: issue() makes one call per letter of `ops`, in order, taking its arguments\n"
-                " * from `args`: c glColor4f (4), n glNormal3f (3), v glVertex3f (3), w glVertex4f (4). */\n"
+                " * from `args`: c glColor4f (4), n glNormal3f (3), v glVertex3f (3), w glVertex4f (4), t glTexCoord2f (2). */\n"
                 "static void issue(const char *ops, const GLfloat *v) {\n"
                 "    for (; *ops; ++ops) {\n"
                 "        switch (*ops) {\n"
@@ -231,6 +240,7 @@ class CWriter {
                 "        case 'n': glNormal3f(v[0], v[1], v[2]); v += 3; break;\n"
                 "        case 'v': glVertex3f(v[0], v[1], v[2]); v += 3; break;\n"
                 "        case 'w': glVertex4f(v[0], v[1], v[2], v[3]); v += 4; break;\n"
+                "        case 't': glTexCoord2f(v[0], v[1]); v += 2; break;\n"
                 "        }\n    }\n}\n\n";
         for (std::size_t r = 0; r < runs_.size(); ++r) {
             const std::string n = std::to_string(r + 1);
@@ -239,7 +249,11 @@ class CWriter {
             std::size_t on_line = 0;
             for (std::size_t k = runs_[r].first; k < runs_[r].second; ++k) {
                 const Call& c = s_.calls[k];
-                ops += c.id == CallId::Color4f ? 'c' : c.id == CallId::Normal3f ? 'n' : c.id == CallId::Vertex3f ? 'v' : 'w';
+                ops += c.id == CallId::Color4f    ? 'c'
+                       : c.id == CallId::Normal3f ? 'n'
+                       : c.id == CallId::Vertex3f ? 'v'
+                       : c.id == CallId::Vertex4f ? 'w'
+                                                  : 't';
                 if ((k - runs_[r].first + 1) % 96 == 0 && k + 1 < runs_[r].second) ops += "\"\n    \"";
                 for (const Arg& a : c.args) {
                     args += (on_line ? " " : "    ") + c_float(std::get<float>(a)) + ",";
@@ -261,6 +275,13 @@ class CWriter {
         return std::to_string(v) + "u";
     }
 
+    // Issue 19: a texture name as the executor takes it: the variable of a name the stream's glGenTextures gave
+    // before this call, else the name as written.
+    std::string texture(std::int64_t name) const {
+        if (generated_.count(name)) return "texture_" + std::to_string(name);
+        return std::to_string(name) + "u";
+    }
+
     std::string argument(const Call& c, std::size_t k) const {
         const Param p = call_info(c.id).params[k];
         const Arg& a = c.args[k];
@@ -270,6 +291,8 @@ class CWriter {
         case Param::Int: {
             const auto v = std::get<std::int64_t>(a);
             if (c.id == CallId::LightModeli && k == 1 && !enum_name(v).empty() && v > 1) return enum_name(v);
+            // Issue 19: the texture calls' modes and internal formats by name.
+            if (int_is_enum(c.id, k, c.args) && !enum_name(v).empty() && v > 1) return enum_name(v);
             // Issue 17: glFogi's mode and coordinate source by name.
             if (c.id == CallId::Fogi && k == 1 && !enum_name(v).empty() && v > 1 &&
                 (std::get<std::int64_t>(c.args[0]) == GL_FOG_MODE || std::get<std::int64_t>(c.args[0]) == GL_FOG_COORD_SRC))
@@ -280,6 +303,9 @@ class CWriter {
         case Param::Float: return c_float(std::get<float>(a));
         case Param::Double: return c_double(std::get<double>(a));
         case Param::Object: return object(a);
+        case Param::Texture: return texture(std::get<std::int64_t>(a));
+        case Param::Textures:
+        case Param::Pixels:
         case Param::Floats:
         case Param::Strings:
         case Param::IntsOrNull:
@@ -287,6 +313,30 @@ class CWriter {
         case Param::Doubles: return "v"; // declared by statement()
         }
         return "0";
+    }
+
+    // Issue 19: texels as a C array padded with zeros as the executor pads them (call_executor.cpp, Texels): to
+    // the most GL may read for the size at any alignment and the stream's row length and skips.
+    std::string texels(const Call& c, std::size_t k) const {
+        const auto& v = std::get<std::vector<std::uint8_t>>(c.args[k]);
+        const bool sub = c.id == CallId::TexSubImage2D;
+        const auto n = [&](std::size_t i) { return std::get<std::int64_t>(c.args[i]); };
+        const std::int64_t width = n(sub ? 4 : 3), height = n(sub ? 5 : 4);
+        std::size_t reach = 0;
+        if (width > 0 && height > 0 && width <= (1 << 16) && height <= (1 << 16)) {
+            const std::size_t pixel = n(7) == GL_UNSIGNED_BYTE ? 4 : 16;
+            const std::size_t row = static_cast<std::size_t>(std::max<std::int64_t>(row_length_, width)) * pixel;
+            const std::size_t stride = (row + 7) / 8 * 8;
+            reach = (static_cast<std::size_t>(skip_rows_) + static_cast<std::size_t>(height) + 1) * stride +
+                    static_cast<std::size_t>(skip_pixels_) * pixel;
+        }
+        std::string decl = "static const GLubyte p[" + std::to_string(std::max<std::size_t>({v.size(), reach, 1})) + "] = {";
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            if (i % 24 == 0) decl += "\n        ";
+            decl += std::to_string(v[i]) + (i + 1 < v.size() ? ", " : "");
+        }
+        if (v.empty()) decl += "0";
+        return decl + "\n    };\n    ";
     }
 
     // One call as a C statement (a block when it needs an array).
@@ -297,7 +347,24 @@ class CWriter {
         std::vector<std::string> args;
         for (std::size_t k = 0; k < c.args.size(); ++k) {
             const Param p = info.params[k];
-            if (p == Param::Bytes) { // issue 17: glBitmap's rows; glPolygonStipple's pattern, always the 128 GL reads
+            if (p == Param::Pixels) { // issue 19: texels, or null
+                if (std::holds_alternative<std::monostate>(c.args[k])) {
+                    args.push_back("NULL");
+                } else {
+                    decl += texels(c, k);
+                    args.push_back("p");
+                }
+            } else if (p == Param::Textures) { // issue 19: glGenTextures' names (written back), glDeleteTextures'
+                const auto& v = std::get<std::vector<std::int64_t>>(c.args[k]);
+                if (c.id == CallId::GenTextures) {
+                    decl += "GLuint t[" + std::to_string(std::max<std::size_t>(v.size(), 1)) + "]; ";
+                } else {
+                    decl += "const GLuint t[" + std::to_string(std::max<std::size_t>(v.size(), 1)) + "] = {";
+                    for (std::size_t i = 0; i < v.size(); ++i) decl += (i ? ", " : "") + texture(v[i]);
+                    decl += std::string(v.empty() ? "0" : "") + "}; ";
+                }
+                args.push_back("t");
+            } else if (p == Param::Bytes) { // issue 17: glBitmap's rows; glPolygonStipple's pattern, always the 128 GL reads
                 const auto& v = std::get<std::vector<std::int64_t>>(c.args[k]);
                 const std::size_t n = std::max<std::size_t>(v.size(), c.id == CallId::PolygonStipple ? 128 : 1);
                 decl += "static const GLubyte b[" + std::to_string(n) + "] = {";
@@ -345,6 +412,11 @@ class CWriter {
         call += ";";
         if (c.id == CallId::CompileShader) call += " check_shader(" + args[0] + ");";
         if (c.id == CallId::LinkProgram) call += " check_program(" + args[0] + ");";
+        if (c.id == CallId::GenTextures) { // issue 19: the names this GL gave, in the stream's names' places
+            const auto& v = std::get<std::vector<std::int64_t>>(c.args[1]);
+            for (std::size_t i = 0; i < v.size(); ++i)
+                call += " texture_" + std::to_string(v[i]) + " = t[" + std::to_string(i) + "];";
+        }
         if (decl.empty()) return "    " + call + "\n";
         if (decl.find('\n') != std::string::npos) return "    {\n    " + decl + call + "\n    }\n";
         return "    { " + decl + call + " }\n";
@@ -368,6 +440,7 @@ class CWriter {
             const Call& c = s_.calls[k];
             if (c.id == CallId::End && depth) --depth;
             std::string st = statement(c);
+            track(c);
             if (depth) st = "    " + st;
             out_ += st;
             if (c.id == CallId::Begin) ++depth;
@@ -414,7 +487,22 @@ class CWriter {
                 "    return 0;\n}\n";
     }
 
+    // Issue 19: what later statements depend on: the texture names generated so far, the pixel store set so far
+    // (as the executor tracks them).
+    void track(const Call& c) {
+        if (c.id == CallId::GenTextures)
+            for (auto name : std::get<std::vector<std::int64_t>>(c.args[1])) generated_.insert(name);
+        if (c.id == CallId::PixelStorei) {
+            const auto pname = std::get<std::int64_t>(c.args[0]), v = std::get<std::int64_t>(c.args[1]);
+            if (v >= 0 && pname == GL_UNPACK_ROW_LENGTH) row_length_ = v;
+            if (v >= 0 && pname == GL_UNPACK_SKIP_ROWS) skip_rows_ = v;
+            if (v >= 0 && pname == GL_UNPACK_SKIP_PIXELS) skip_pixels_ = v;
+        }
+    }
+
     const Stream& s_;
+    std::set<std::int64_t> texture_names_, generated_; // issue 19
+    std::int64_t row_length_ = 0, skip_rows_ = 0, skip_pixels_ = 0;
     std::string ppm_;
     std::set<std::string> gl2_; // the GL 2.0 entry points the program loads
     std::uint64_t max_object_ = 0;

@@ -24,6 +24,7 @@ set(capture_cases
   vectors "a frame drawn with the array variants of glColor glNormal and glVertex keeps a call stream that reproduces it"
   doubles "a frame drawn with the double and unsigned-byte variants keeps a call stream that reproduces it"
   shorthands "a frame drawn with glRect glRasterPos2 and the other shorthands keeps a call stream that reproduces it"
+  textured "a frame drawn with a textured quad keeps a call stream that reproduces it"
   none "a program that makes no context gets an empty frames.jsonl and a summary"
   threads "two threads with a context each save a frame each"
   procaddress "calls through OSMesaGetProcAddress's pointers go through the layer"

@@ -192,6 +192,66 @@ int main(int argc, char** argv) {
         glFinish();
         return 0;
     }
+    if (strcmp(mode, "textured") == 0) {
+        /* Issue 19: a textured quad, as a program draws one. A texture object of glGenTextures' name, a 3x2 RGB
+           image at GL_UNPACK_ALIGNMENT 1 (rows of 9 bytes, unpadded) and a texel replaced, nearest filtering,
+           modulated by the colour; texture coordinates through the variants the layer records as glTexCoord2f and
+           glTexCoord4f; a second texture bound over a triangle with generated coordinates; both deleted. */
+        static unsigned char buffer[24 * 24 * 4];
+        static const GLubyte image[18] = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 0, 0, 255, 255, 255, 0, 255};
+        static const GLubyte texel[3] = {40, 40, 40};
+        static const GLubyte stripes[2 * 2 * 4] = {255, 128, 0, 255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 128, 0, 255};
+        static const GLfloat t0[2] = {0.0f, 0.0f}, t3[4] = {0.0f, 1.0f, 0.0f, 1.0f};
+        static const GLfloat plane_s[4] = {0.5f, 0.0f, 0.0f, 0.5f}, plane_t[4] = {0.0f, 0.5f, 0.0f, 0.5f};
+        static const GLfloat env[4] = {0.2f, 0.4f, 0.6f, 1.0f};
+        GLuint textures[2];
+        bind(context(OSMESA_RGBA), buffer, GL_UNSIGNED_BYTE, 24, 24);
+        glClearColor(0.1f, 0.1f, 0.1f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        glGenTextures(2, textures);
+        glBindTexture(GL_TEXTURE_2D, textures[0]);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, 3, 2, 0, GL_RGB, GL_UNSIGNED_BYTE, image);
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 1, 0, 1, 1, GL_RGB, GL_UNSIGNED_BYTE, texel);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        glEnable(GL_TEXTURE_2D);
+        glColor4f(1.0f, 0.8f, 0.6f, 1.0f);
+        glBegin(GL_QUADS);
+        glTexCoord2fv(t0);
+        glVertex3f(-0.9f, -0.9f, 0.0f);
+        glTexCoord2d(1.0, 0.0);
+        glVertex3f(0.9f, -0.9f, 0.0f);
+        glTexCoord2i(1, 1);
+        glVertex3f(0.9f, 0.9f, 0.0f);
+        glTexCoord3f(0.0f, 1.0f, 0.0f);
+        glVertex3f(-0.9f, 0.9f, 0.0f);
+        glEnd();
+        glBindTexture(GL_TEXTURE_2D, textures[1]);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 2, 2, 0, GL_RGBA, GL_UNSIGNED_BYTE, stripes);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, env);
+        glTexEnvf(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_BLEND);
+        glTexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+        glTexGenfv(GL_S, GL_OBJECT_PLANE, plane_s);
+        glTexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+        glTexGenfv(GL_T, GL_OBJECT_PLANE, plane_t);
+        glEnable(GL_TEXTURE_GEN_S);
+        glEnable(GL_TEXTURE_GEN_T);
+        glBegin(GL_TRIANGLES);
+        glTexCoord4fv(t3);
+        glVertex3f(-0.5f, -0.5f, 0.0f);
+        glVertex3f(0.5f, -0.5f, 0.0f);
+        glVertex3f(0.0f, 0.6f, 0.0f);
+        glEnd();
+        glDeleteTextures(2, textures);
+        dump("1", 24, 24);
+        glFinish();
+        return 0;
+    }
     if (strcmp(mode, "shorthands") == 0) {
         /* The shorthands the layer records as calls of the format: glRect as glBegin(GL_QUADS) and its corners,
            glRasterPos2i/2f/3f as glRasterPos4f, glVertex3i, glColor3ubv/4ubv/3d/3dv as glColor4f, glMapGrid2d as

@@ -176,6 +176,22 @@ def case_shorthands(args, out):
     expect_summary(out, 1, 1, 1)
 
 
+def case_textured(args, out):
+    proc, work = run(args, [args.probe, "textured"], out)
+    check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")
+    no_layer_output(proc)
+    # Issue 19: the texture calls recorded (glGenTextures with the names the library gave), the texture coordinate
+    # variants as glTexCoord2f and glTexCoord4f: the stream must give the frame on Mesa.
+    expect_frames(args, out, work, [("glFinish", 1, 24, 24, "1",
+                                     ["glTexCoord2d", "glTexCoord2fv", "glTexCoord2i", "glTexCoord3f",
+                                      "glTexCoord4fv"], True)])
+    expect_summary(out, 1, 1, 1)
+    text = read(os.path.join(out, "frame-0001.calls")).decode()
+    for line in ('{"call":"glGenTextures","args":[2,[1,2]]}', '{"call":"glBindTexture","args":["GL_TEXTURE_2D",1]}',
+                 '{"call":"glTexCoord4f","args":[0,1,0,1]}', '{"call":"glDeleteTextures","args":[2,[1,2]]}'):
+        check(line in text.split("\n"), f"frame-0001.calls has no line {line}")
+
+
 def case_doubles(args, out):
     proc, work = run(args, [args.probe, "doubles"], out)
     check(proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr}")

@@ -82,6 +82,9 @@ enum class CallId : std::uint8_t {
     PolygonMode, PolygonOffset,
     // Issue 17: blending.
     BlendFunc, BlendFuncSeparate, BlendEquationSeparate, BlendColor, DepthMask,
+    // Issue 19: texturing (unit 0).
+    TexImage2D, TexParameteri, TexParameterf, TexParameterfv, TexEnvi, TexEnvf, TexEnvfv, TexGeni, TexGenfv, TexCoord2f,
+    GenTextures, BindTexture, DeleteTextures, TexSubImage2D, TexCoord4f,
     Count
 };
 
@@ -104,7 +107,11 @@ enum class Param : std::uint8_t {
     // Issue 17.
     Doubles,   // const GLdouble*: an array of doubles (glClipPlane's 4)
     // Issue 17: raster position and bitmaps; alpha test and polygon stipple.
-    Bytes      // const GLubyte*: an array of integers 0..255 (glBitmap's rows, glPolygonStipple's 128)
+    Bytes,     // const GLubyte*: an array of integers 0..255 (glBitmap's rows, glPolygonStipple's 128)
+    // Issue 19: texturing.
+    Texture,   // a texture name (GLuint): mapped, where the stream's own glGenTextures returned it, to this GL's
+    Textures,  // GLuint*: an array of texture names (glGenTextures' answer, glDeleteTextures' names)
+    Pixels     // const GLvoid*: texels as an array of integers 0..255, or null (glTexImage2D, glTexSubImage2D)
 };
 
 struct CallInfo {
@@ -126,12 +133,24 @@ inline std::size_t bitmap_bytes(std::int64_t width, std::int64_t height, std::in
     const std::int64_t row = (width + 7) / 8, a = alignment;
     return static_cast<std::size_t>((row + a - 1) / a * a * height);
 }
+// Issue 19: the bytes glTexImage2D and glTexSubImage2D read for a width x height image of `format` with type
+// GL_UNSIGNED_BYTE at an unpack alignment (rows of width x components bytes, each but the last padded to the
+// alignment: GL reads no further than the last row's texels); 0 for a
+// size below 1 or a format GL does not take for texels.
+std::size_t texel_bytes(std::int64_t width, std::int64_t height, std::int64_t format, std::int64_t alignment);
+// The most texel bytes a stream's call may hold: a 4096 x 4096 RGBA image.
+inline constexpr std::size_t kMaxTexelBytes = std::size_t{4096} * 4096 * 4;
+// The most texture names one glGenTextures or glDeleteTextures of a stream may hold.
+inline constexpr std::int64_t kMaxTextureNames = 4096;
+
 // nullptr when the stream format has no call of that name.
 const CallInfo* find_call(std::string_view name);
 
 // One argument's value. Enum, Bitfield, Int, UInt and Object are integers (an illegal value is kept as written).
+// Textures are integers too (std::vector<std::int64_t>); Pixels are bytes (std::vector<std::uint8_t>) or null.
 using Arg = std::variant<std::int64_t, float, double, std::vector<float>, std::vector<std::string>,
-                         std::vector<std::int64_t>, std::monostate /* null */, std::vector<double> /* Doubles */>;
+                         std::vector<std::int64_t>, std::monostate /* null */, std::vector<double> /* Doubles */,
+                         std::vector<std::uint8_t> /* Pixels */>;
 
 struct Call {
     CallId id = CallId::Finish;
@@ -139,6 +158,12 @@ struct Call {
     std::optional<std::uint32_t> ret; // the object name the call returned when recorded
     int line = 0;                     // 1-based line in the text it was parsed from; 0 when recorded
 };
+
+// Issue 19: a GLint argument that carries a GL enum and is written by its name where the value has one (beyond 1)
+// (docs/calls.md, "Arguments"): the texture calls' enum-valued parameters (glTexParameteri's filters and wrap modes,
+// glTexEnvi's GL_TEXTURE_ENV_MODE, glTexGeni's GL_TEXTURE_GEN_MODE) and glTexImage2D's internal format past 4 (1 to
+// 4 are component counts). `args`: the call's arguments (the pname decides).
+bool int_is_enum(CallId call, std::size_t index, const std::vector<Arg>& args);
 
 // The first line: what the frame needs.
 struct Header {
@@ -181,7 +206,8 @@ std::string write_c_program(const Stream& stream, const std::string& default_ppm
 
 // A GlTable (and GlslTable) whose entries append the calls made through them to a Stream, in order, and draw
 // nothing. Queries are answered, not recorded: glGetError gives GL_NO_ERROR, glGetString a fixed text, glGet*iv
-// GL_TRUE (a shader compiles, a program links), glReadPixels zeros; glCreate* give 1, 2, 3, ... Recording is
+// GL_TRUE (a shader compiles, a program links), glReadPixels zeros; glCreate* give 1, 2, 3, ..., and so does
+// glGenTextures, from the same count (issue 19; it records the names it gave). Recording is
 // per thread: the tables' functions append to the recorder current on the calling thread (one at a time,
 // the way a GL context is current), so a Recorder must be current while its tables are called.
 class Recorder {
@@ -211,12 +237,16 @@ class Recorder {
 
     // The calls recorded so far.
     const Stream& stream() const { return stream_; }
+    // Issue 19: appends a call as the tables do, for a caller that issued it on a GL of its own and records what
+    // that GL answered (the capture layer's glGenTextures records the names the program got).
+    void append(Call call);
     Stream take() { return std::move(stream_); }
 
   private:
     friend struct RecorderAccess;
     Stream stream_;
     std::uint32_t next_object_ = 1;
+    int unpack_alignment_ = 4; // GL_UNPACK_ALIGNMENT as its glPixelStorei set it (glBitmap's rows, texels)
 };
 
 // ---- executing -------------------------------------------------------------------------------------------
@@ -236,6 +266,9 @@ struct ExecuteResult {
     // The objects the stream's glCreateShader / glCreateProgram made, as this GL named them (the caller may
     // delete them: a stream need not).
     std::vector<GLuint> shaders, programs;
+    // Issue 19: the texture names this GL's glGenTextures gave the stream, and the other names it bound (as written),
+    // in order without repeats: the caller may delete them so that the next stream finds none of them.
+    std::vector<GLuint> textures;
     bool inside_begin = false; // the stream ended between glBegin and glEnd (an illegal stream may)
 };
 

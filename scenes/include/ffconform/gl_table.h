@@ -98,6 +98,26 @@ struct GlTable {
     void (*BlendEquationSeparate)(GLenum rgb, GLenum alpha) = nullptr;
     void (*BlendColor)(GLfloat r, GLfloat g, GLfloat b, GLfloat a) = nullptr;
     void (*DepthMask)(GLboolean flag) = nullptr;
+    // Issue 19: texturing (scene key "texture": unit 0's default texture object).
+    void (*TexImage2D)(GLenum target, GLint level, GLint internalformat, GLsizei width, GLsizei height, GLint border,
+                       GLenum format, GLenum type, const GLvoid* pixels) = nullptr;
+    void (*TexParameteri)(GLenum target, GLenum pname, GLint param) = nullptr;
+    void (*TexParameterf)(GLenum target, GLenum pname, GLfloat param) = nullptr;
+    void (*TexParameterfv)(GLenum target, GLenum pname, const GLfloat* params) = nullptr;
+    void (*TexEnvi)(GLenum target, GLenum pname, GLint param) = nullptr;
+    void (*TexEnvf)(GLenum target, GLenum pname, GLfloat param) = nullptr;
+    void (*TexEnvfv)(GLenum target, GLenum pname, const GLfloat* params) = nullptr;
+    void (*TexGeni)(GLenum coord, GLenum pname, GLint param) = nullptr;
+    void (*TexGenfv)(GLenum coord, GLenum pname, const GLfloat* params) = nullptr;
+    void (*TexCoord2f)(GLfloat s, GLfloat t) = nullptr;
+    // Issue 19: the call stream's texture calls (docs/calls.md), which its executor issues through this table:
+    // texture objects, a sub-image, the four-component texture coordinate.
+    void (*GenTextures)(GLsizei n, GLuint* textures) = nullptr;
+    void (*BindTexture)(GLenum target, GLuint texture) = nullptr;
+    void (*DeleteTextures)(GLsizei n, const GLuint* textures) = nullptr;
+    void (*TexSubImage2D)(GLenum target, GLint level, GLint xoffset, GLint yoffset, GLsizei width, GLsizei height,
+                          GLenum format, GLenum type, const GLvoid* pixels) = nullptr;
+    void (*TexCoord4f)(GLfloat s, GLfloat t, GLfloat r, GLfloat q) = nullptr;
 };
 
 // Names of every entry above, in declaration order, as GL exports them ("glEnable", ...).
@@ -130,6 +150,11 @@ inline constexpr const char* kGlTableNames[] = {
     "glPolygonMode", "glPolygonOffset",
     // Issue 17: blending.
     "glBlendFunc", "glBlendFuncSeparate", "glBlendEquationSeparate", "glBlendColor", "glDepthMask",
+    // Issue 19: texturing.
+    "glTexImage2D", "glTexParameteri", "glTexParameterf", "glTexParameterfv", "glTexEnvi", "glTexEnvf", "glTexEnvfv",
+    "glTexGeni", "glTexGenfv", "glTexCoord2f",
+    // Issue 19: the call stream's texture calls.
+    "glGenTextures", "glBindTexture", "glDeleteTextures", "glTexSubImage2D", "glTexCoord4f",
 };
 
 // The table viewed as an array of untyped slots, in the order of kGlTableNames.
