@@ -971,8 +971,11 @@ const std::string kColorMaterialFaces = source_path("scenes/suites/default/color
 
 TEST_CASE("run --check-determinism: the isolated colour-material cases are stable, in any company", "[cli][determinism]") {
     TempDir dir;
+    // Mesa's undefined values depend on llvmpipe's vector width (on a CPU with AVX-512 this case reads 142 LSB and no
+    // case depends on the one before): the figures below are sse4.1's, the same on every x86-64 CPU.
     auto r = run_ffconform("run " + shell_quote(kColorMaterialFaces) + " " + shell_quote(kColorMaterialBack) +
-                           " --check-determinism --jobs 1 --no-knife-edge --no-cache --out " + shell_quote(dir / "out"));
+                           " --check-determinism --jobs 1 --no-knife-edge --no-cache --cpu-caps sse4.1 --out " +
+                           shell_quote(dir / "out"));
     CAPTURE(r.out, r.err);
     CHECK(r.exit_code == 1); // the departures are still there
     CHECK(r.out.find(" 0 unstable,") != std::string::npos);
@@ -1001,7 +1004,7 @@ TEST_CASE("run --check-determinism: without isolation, a frame that depends on t
     scene.erase(at, scene.find('\n', at) + 1 - at);
     std::ofstream(dir / "back.json") << scene;
     const std::string args = "run " + shell_quote(kColorMaterialFaces) + " " + shell_quote(dir / "back.json") +
-                             " --jobs 1 --no-knife-edge --cache-dir " + shell_quote(dir / "cache") + " --out " +
+                             " --jobs 1 --no-knife-edge --cpu-caps sse4.1 --cache-dir " + shell_quote(dir / "cache") + " --out " +
                              shell_quote(dir / "out");
     auto r = run_ffconform(args + " --check-determinism");
     CAPTURE(r.out, r.err);

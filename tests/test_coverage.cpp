@@ -38,9 +38,10 @@ TEST_CASE("the coverage table has one row per parameter and class, none repeated
     // evaluators: vertex 2, normal 3, colour 2; lines and points: primitive 5, line width 3, line stipple 3, point
     // size 3; clip planes 3, scissor 2; raster position and bitmaps: 2 more stated calls, polygon mode 1 more;
     // fog 4; alpha test 9 and its ref 3, polygon stipple 2; polygon mode front 3, back 3, polygon offset 3;
-    // blending: blend 2, equation 5, constant colour 2.
+    // blending: blend 2, equation 5, constant colour 2; texturing (issue 19): image 4, format 6, minification 6,
+    // magnification 2, wrap 3, environment 5, mipmaps 2, level of detail 4, coordinates 4.
     CHECK(rows.size() == 8 * 29 + 2 + 3 + 2 + 2 + 9 + 2 + 30 + 16 + 19 + 6 + 2 + 3 + 2 + 5 + 3 + 3 + 3 + 3 + 2 + 2 + 4 + 9 + 3 + 2 +
-                         3 + 3 + 3 + 2 + 5 + 2);
+                         3 + 3 + 3 + 2 + 5 + 2 + 4 + 6 + 6 + 2 + 3 + 5 + 2 + 4 + 4);
 }
 
 TEST_CASE("an object drawn as lines counts its primitive width and stipple and not the point size", "[coverage]") {
@@ -97,7 +98,27 @@ TEST_CASE("parameters that cannot change the image are not counted", "[coverage]
     CHECK(unlit == std::set<std::string>{"lighting = off", "shade_model = flat", "clip_planes = 0", "scissor = off",
                                          "fog = off", "alpha_test = off", "polygon_stipple = off",
                                          "polygon mode front = fill", "polygon mode back = fill", "polygon offset = off",
-                                         "blend = off"});
+                                         "blend = off", "texture = off"});
+}
+
+TEST_CASE("the colour control counts only where a texture is on, and a texture counts its state", "[coverage]") {
+    // Issue 19: without a texture the sum of the primary and secondary colours is the single colour's, so a
+    // color_control case that renders the same under both settings must not count as covering either.
+    const auto untextured = rows_of(R"({"lighting": true, "light_model": {"color_control": "separate_specular_color"}})");
+    for (const auto& r : untextured) CHECK(r.find("color_control") == std::string::npos);
+    const auto textured = rows_of(R"({"lighting": true, "light_model": {"color_control": "separate_specular_color"},
+        "objects": [{"type": "sphere"}],
+        "texture": {"image": {"pattern": "noise"}, "format": "luminance", "mipmaps": true, "min_filter": "linear_mipmap_nearest",
+                    "wrap_t": "clamp", "env": "decal", "lod_bias": 0.5, "gen_s": {"mode": "eye_linear", "plane": [1, 0, 0, 0]}}})");
+    for (const char* r : {"light_model.color_control = separate_specular_color", "texture = noise",
+                          "texture.format = luminance", "texture.min_filter = linear_mipmap_nearest",
+                          "texture.mag_filter = linear", "texture.wrap = repeat", "texture.wrap = clamp",
+                          "texture.env = decal", "texture.mipmaps = on", "texture.lod = bias",
+                          "texture.coordinates = eye_linear"}) { // (and t the object's own, below)
+        CAPTURE(r);
+        CHECK(textured.count(r));
+    }
+    CHECK(textured.count("texture.coordinates = object's")); // t is the object's own, s generated
 }
 
 TEST_CASE("the knife-edge mask case marks the triangles at a spot's cone edge and nothing unlit", "[knife-edge]") {

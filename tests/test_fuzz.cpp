@@ -70,9 +70,10 @@ TEST_CASE("252 cases of seed 1 exercise every row of the coverage table, extreme
     // The call-order rows (scene key "calls") are the call-order suite's: fuzz states no calls.
     std::string unexercised;
     for (std::size_t i = 0; i < rows.size(); ++i)
-        // The fuzzer generates no stated calls and no evaluator objects (bezier_patch) yet: their rows are the
-        // suites' to cover.
-        if (counts[i] == 0 && rows[i].parameter.rfind("calls.", 0) != 0 && rows[i].parameter.rfind("evaluator.", 0) != 0)
+        // The fuzzer generates no stated calls, no evaluator objects (bezier_patch) and no textures yet: their rows
+        // (and the colour control's, which counts only where a texture is on) are the suites' to cover.
+        if (counts[i] == 0 && rows[i].parameter.rfind("calls.", 0) != 0 && rows[i].parameter.rfind("evaluator.", 0) != 0 &&
+            rows[i].parameter.rfind("texture", 0) != 0 && rows[i].parameter != "light_model.color_control")
             unexercised += rows[i].parameter + " = " + rows[i].value_class + "; ";
     CHECK(unexercised == "");
 }

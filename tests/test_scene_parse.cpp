@@ -277,17 +277,17 @@ TEST_CASE("Every validation error is exact: location, key path, bad value and wh
          "x.json:1:2: error: unknown key \"lightning\"; expected one of name, description, isolate, size, tolerance, clear_color, "
          "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
          "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep, expect, calls, "
-         "line_width, point_size, line_stipple, clip_planes, scissor, fog, alpha_test, polygon_stipple, polygon_mode, polygon_offset, blend; "
+         "line_width, point_size, line_stipple, clip_planes, scissor, fog, alpha_test, polygon_stipple, polygon_mode, polygon_offset, blend, texture; "
          "did you mean \"lighting\"?"},
         {R"({"specular_mode": "phong"})",
          "x.json:1:2: error: unknown key \"specular_mode\"; expected one of name, description, isolate, size, tolerance, clear_color, "
          "depth_test, depth_func, cull_face, front_face, projection, modelview, lighting, lights, light_model, material, "
          "color_material, normalize, rescale_normal, shade_model, specular_model, color, objects, sweep, expect, calls, "
-         "line_width, point_size, line_stipple, clip_planes, scissor, fog, alpha_test, polygon_stipple, polygon_mode, polygon_offset, blend; "
+         "line_width, point_size, line_stipple, clip_planes, scissor, fog, alpha_test, polygon_stipple, polygon_mode, polygon_offset, blend, texture; "
          "did you mean \"specular_model\"?"},
         {R"({"objects": [{"type": "plane", "radius": 1}]})",
          "x.json:1:32: error: objects[0]: unknown key \"radius\" for type \"plane\"; expected one of type, transform, normals, "
-         "color, vertex_colors, size, divisions, primitive"},
+         "color, vertex_colors, size, divisions, primitive, texcoords"},
         {R"({"material": {"front": {"shinyness": 3}}})",
          "x.json:1:25: error: material.front: unknown key \"shinyness\"; expected one of ambient, diffuse, specular, emission, "
          "shininess; did you mean \"shininess\"?"},

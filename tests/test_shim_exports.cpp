@@ -119,12 +119,12 @@ TEST_CASE("an unimplemented GL function sets GL_INVALID_OPERATION and says so on
     // Without a current context: no error to set, and the line was said already.
     dropin_symbol<decltype(&OSMesaMakeCurrent)>("OSMesaMakeCurrent")(nullptr, nullptr, 0, 0, 0);
     CHECK(stderr_of([&] { accum(GL_ACCUM, 0.5f); }).empty());
-    // Another function has its own line; one that returns a value returns 0 (glIsTexture: GL_FALSE).
-    const auto is_texture = dropin_symbol<decltype(&glIsTexture)>("glIsTexture");
+    // Another function has its own line; one that returns a value returns 0 (glIsBuffer: GL_FALSE).
+    const auto is_buffer = dropin_symbol<GLboolean (*)(GLuint)>("glIsBuffer");
     DropInContext c;
     GLboolean answer = GL_TRUE;
-    CHECK(stderr_of([&] { answer = is_texture(1); }) ==
-          "ffshim: glIsTexture is not implemented; the frame may differ from Mesa's\n");
+    CHECK(stderr_of([&] { answer = is_buffer(1); }) ==
+          "ffshim: glIsBuffer is not implemented; the frame may differ from Mesa's\n");
     CHECK(answer == GL_FALSE);
     CHECK(get_error() == GL_INVALID_OPERATION);
 }

@@ -327,7 +327,9 @@ class OsmesaBackend final : public Backend {
     // a replay may touch is saved by glPushAttrib(GL_ALL_ATTRIB_BITS) and the two matrix stacks' tops,
     // and restored afterwards. tests/test_reference.cpp checks that a case renders the same after any other.
     Status replay_from_initial_state(const PreparedCase& prepared) {
-        const Status status = replay_from_initial_state([&] { return replay_case(prepared, gl_, &extensions_); });
+        const bool textured = prepared.scene().texture.has_value();
+        const Status status =
+            replay_from_initial_state([&] { return replay_case(prepared, gl_, &extensions_); }, textured);
         if (prepared.scene().texture) clear_texture_images();
         return status;
     }
@@ -339,11 +341,16 @@ class OsmesaBackend final : public Backend {
         while (gl_.GetError() != GL_NO_ERROR) {
         }
     }
-    template <class Replay> Status replay_from_initial_state(Replay replay) {
+    // texture_matrix: the replay may set the texture matrix (issue 19: a scene's texture), saved and restored too; only
+    // then, so that an untextured case's calls stay what they were (Mesa's undefined reads in the mesa-deviations
+    // cases change with the calls before them: docs/determinism.md).
+    template <class Replay> Status replay_from_initial_state(Replay replay, bool texture_matrix = false) {
         while (gl_.GetError() != GL_NO_ERROR) {
         }
-        gl_.MatrixMode(GL_TEXTURE); // issue 19: a scene's texture matrix
-        gl_.PushMatrix();
+        if (texture_matrix) { // issue 19: a scene's texture matrix
+            gl_.MatrixMode(GL_TEXTURE);
+            gl_.PushMatrix();
+        }
         gl_.MatrixMode(GL_PROJECTION);
         gl_.PushMatrix();
         gl_.MatrixMode(GL_MODELVIEW);
@@ -354,8 +361,10 @@ class OsmesaBackend final : public Backend {
         if (!status && set_per_pixel_lighting_) set_per_pixel_lighting_(GL_FALSE); // not in glPushAttrib's state
         if (!status && set_specular_model_) set_specular_model_(kShimSpecularBlinn);
         pop_attrib_();
-        gl_.MatrixMode(GL_TEXTURE);
-        gl_.PopMatrix();
+        if (texture_matrix) {
+            gl_.MatrixMode(GL_TEXTURE);
+            gl_.PopMatrix();
+        }
         gl_.MatrixMode(GL_PROJECTION);
         gl_.PopMatrix();
         gl_.MatrixMode(GL_MODELVIEW);

@@ -343,7 +343,7 @@ void walk_texture(const Scene* s, const Emit& emit) {
     if (t.lod_bias) emit("texture.lod", kLod[1]);
     if (t.min_lod || t.max_lod) emit("texture.lod", kLod[2]);
     if (t.base_level || t.max_level) emit("texture.lod", kLod[3]);
-    if (!t.gen_s && !t.gen_t) emit("texture.coordinates", kCoords[0]);
+    if (!t.gen_s || !t.gen_t) emit("texture.coordinates", kCoords[0]); // a coordinate from the object's own
     for (const auto* g : {&t.gen_s, &t.gen_t})
         if (*g) emit("texture.coordinates", kCoords[(*g)->mode == GL_OBJECT_LINEAR ? 1 : 2]);
     if (!t.matrix.empty()) emit("texture.coordinates", kCoords[3]);

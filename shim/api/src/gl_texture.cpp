@@ -301,6 +301,12 @@ const TextureObject* draw_texture(osmesa_context* c) {
     TextureObject& t = bound_texture(c);
     if (!complete(t)) return nullptr; // GL 2.1 §3.8.10: as if texturing were off for the unit (Mesa alike: measured)
     t.base_format = t.level(t.base_level)->base_format;
+    if (c->arithmetic.profile != Profile::spec)
+        for (GLenum wrap : {t.wrap_s, t.wrap_t})
+            if (wrap == GL_MIRRORED_REPEAT || wrap == GL_CLAMP_TO_BORDER) {
+                static std::atomic_flag once = ATOMIC_FLAG_INIT;
+                not_modelled(once, "sampling with GL_MIRRORED_REPEAT or GL_CLAMP_TO_BORDER on Mesa's profiles");
+            }
     return &t;
 }
 
