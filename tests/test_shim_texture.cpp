@@ -62,6 +62,12 @@ struct Tex {
     void (*PixelStorei)(GLenum, GLint);
     GLboolean (*IsEnabled)(GLenum);
     void (*GetIntegerv)(GLenum, GLint*);
+    void (*EnableClientState)(GLenum);
+    void (*VertexPointer)(GLint, GLenum, GLsizei, const GLvoid*);
+    void (*NormalPointer)(GLenum, GLsizei, const GLvoid*);
+    void (*TexCoordPointer)(GLint, GLenum, GLsizei, const GLvoid*);
+    void (*DrawArrays)(GLenum, GLint, GLsizei);
+    void (*DrawElements)(GLenum, GLsizei, GLenum, const GLvoid*);
 
     explicit Tex(bool shim) {
         auto get = [shim](auto& fn, const char* name) {
@@ -94,6 +100,12 @@ struct Tex {
         get(PixelStorei, "glPixelStorei");
         get(IsEnabled, "glIsEnabled");
         get(GetIntegerv, "glGetIntegerv");
+        get(EnableClientState, "glEnableClientState");
+        get(VertexPointer, "glVertexPointer");
+        get(NormalPointer, "glNormalPointer");
+        get(TexCoordPointer, "glTexCoordPointer");
+        get(DrawArrays, "glDrawArrays");
+        get(DrawElements, "glDrawElements");
     }
 };
 
@@ -469,6 +481,49 @@ TEST_CASE("Textures in display lists, texture objects switched between draws and
         }
     };
     check_same(scene);
+}
+
+TEST_CASE("Texture coordinate arrays of 2, 3 and 4 components in glDrawArrays and glDrawElements match Mesa",
+          "[shim][texture]") {
+    TexSetup s;
+    s.mipmaps = true, s.min = GL_LINEAR_MIPMAP_NEAREST, s.w = 16, s.h = 16;
+    for (int size : {2, 3, 4})
+        for (bool elements : {false, true}) {
+            CAPTURE(size, elements);
+            const Scene scene = [=](const Gl& gl, const Tex& tex, bool textured) {
+                perspective(gl);
+                gl.Translatef(0.0f, -0.3f, -2.5f);
+                gl.Rotatef(-55.0f, 1.0f, 0.0f, 0.0f);
+                make_texture(tex, s, 21);
+                if (textured) gl.Enable(GL_TEXTURE_2D);
+                gl.Enable(GL_LIGHTING);
+                gl.Enable(GL_LIGHT0);
+                // A strip of 2 x 9 vertices, its coordinates s, t (r 0.5, q 1.25 where given: projective).
+                static std::vector<GLfloat> position, normal, texcoord;
+                position.clear(), normal.clear(), texcoord.clear();
+                for (int i = 0; i < 9; ++i)
+                    for (int k = 0; k < 2; ++k) {
+                        const float u = float(i) / 8.0f;
+                        position.insert(position.end(), {-1.5f + 3.0f * float(k), -3.0f + 7.0f * u, 0.0f});
+                        normal.insert(normal.end(), {0.2f * float(k) - 0.1f, 0.0f, 1.0f});
+                        const float q = size == 4 ? 1.25f : 1.0f;
+                        const float st[4] = {2.0f * float(k) * q, 5.0f * u * q, 0.5f, q};
+                        texcoord.insert(texcoord.end(), st, st + size);
+                    }
+                tex.EnableClientState(GL_VERTEX_ARRAY);
+                tex.EnableClientState(GL_NORMAL_ARRAY);
+                tex.EnableClientState(GL_TEXTURE_COORD_ARRAY);
+                tex.VertexPointer(3, GL_FLOAT, 0, position.data());
+                tex.NormalPointer(GL_FLOAT, 0, normal.data());
+                tex.TexCoordPointer(size, GL_FLOAT, 0, texcoord.data());
+                if (!elements) return tex.DrawArrays(GL_TRIANGLE_STRIP, 0, 18);
+                static std::vector<GLushort> index;
+                index.clear();
+                for (GLushort i = 0; i < 18; ++i) index.push_back(i);
+                tex.DrawElements(GL_TRIANGLE_STRIP, 18, GL_UNSIGNED_SHORT, index.data());
+            };
+            check_same(scene);
+        }
 }
 
 TEST_CASE("An incomplete texture draws as if texturing were off, on Mesa as in GL", "[shim][texture]") {
