@@ -8,6 +8,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <climits>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -169,6 +170,9 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
     const TextureObject& tex = *dc.state.texture;
     const TextureEnv& env = dc.state.tex_env;
     const bool spec = dc.arithmetic.profile == Profile::spec;
+    // The quad (or the two quads of a vector) last sampled: the span's next fragment in it reuses its texels.
+    int sampled_qx = INT_MIN;
+    float texels[8][4];
     for (int j = 0; j < n; ++j) {
         const int x = x0 + j;
         const float fx = static_cast<float>(x), fy = static_cast<float>(py);
@@ -202,7 +206,7 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
             const bool pair = dc.arithmetic.vector8;
             const int qx = pair ? x & ~3 : x & ~1, qy = py & ~1;
             float s4[8], t4[8];
-            for (int k = 0; k < (pair ? 8 : 4); ++k) {
+            for (int k = 0; k < (pair ? 8 : 4) && qx != sampled_qx; ++k) {
                 const float kx = static_cast<float>(qx + (k & 1) + (k >> 2) * 2);
                 const float ky = static_cast<float>(qy + ((k >> 1) & 1));
                 const float oow = 1.0f / eval<Fused>(t.cw, kx, ky);
@@ -211,9 +215,11 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
                 s4[k] = eval<Fused>(t.ct[0], kx, ky) * oow * rq;
                 t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
             }
-            float texels[8][4];
-            if (pair) sample_quad_pair_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
-            else sample_quad_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
+            if (qx != sampled_qx) {
+                if (pair) sample_quad_pair_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
+                else sample_quad_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
+                sampled_qx = qx;
+            }
             const int at = (x & 1) + 2 * (py & 1) + (pair ? ((x >> 1) & 1) * 4 : 0);
             tex_env_llvmpipe(env, tex.base_format, prim, texels[at], out, dc.arithmetic.fma);
         }

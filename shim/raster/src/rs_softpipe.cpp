@@ -7,6 +7,7 @@
 #include <emmintrin.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 
@@ -189,6 +190,9 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
     init_edge(t.etop, vmid_x, vmid_y, vmax_y);
     init_edge(t.ebot, vmin_x, vmin_y, vmid_y);
 
+    // Issue 19: the quad last sampled (its origin) and its four texels: the row's next fragment in it reuses them.
+    int sampled_qx = INT_MIN, sampled_qy = INT_MIN;
+    float texels[4][4];
     auto shade = [&](int x, int y) {
         // Quad origin (even x, even y) and the pixel's place in the quad.
         const int qx = x & ~1, qy = y & ~1;
@@ -216,7 +220,7 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         glm::vec4 out = color[0];
         // Issue 19: the quad's texture coordinates (each of its four fragments' s/w, t/w, q/w over w, then over q),
         // sampled by softpipe's sampler, this fragment's texel combined with the primary colour; the colour sum after.
-        if (texture) [[unlikely]] {
+        if (texture && (qx != sampled_qx || qy != sampled_qy)) [[unlikely]] {
             float s4[4], t4[4];
             for (int k = 0; k < 4; ++k) {
                 auto at_k = [&](const Coef& c) {
@@ -230,8 +234,10 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
                 s4[k] = at_k(ct[0]) / w / q;
                 t4[k] = at_k(ct[1]) / w / q;
             }
-            float texels[4][4];
             sample_quad_softpipe(*texture, dc.state.tex_env, s4, t4, texels);
+            sampled_qx = qx, sampled_qy = qy;
+        }
+        if (texture) [[unlikely]] {
             const float prim[4] = {out.r, out.g, out.b, out.a};
             float env_out[4];
             tex_env_softpipe(dc.state.tex_env, texture->base_format, prim, texels[(right ? 1 : 0) + (lower ? 2 : 0)],
