@@ -377,6 +377,25 @@ void texture_vertices(osmesa_context* c, const VertexIn* in, VertexOut* out, std
 namespace ffshim::gl {
 using namespace ffshim::api;
 
+namespace {
+
+// The scalar forms of a glXxxfv call of one value, and its integer-array form, whose `color_pname` takes four colour
+// components (INT_TO_FLOAT, as glLightiv's colours) and every other pname one value.
+void one_value(void (*fv)(GLenum, GLenum, const GLfloat*), GLenum target, GLenum pname, GLfloat value) {
+    const GLfloat p[4] = {value, 0, 0, 0};
+    fv(target, pname, p);
+}
+void int_values(void (*fv)(GLenum, GLenum, const GLfloat*), GLenum target, GLenum pname, const GLint* params,
+                GLenum color_pname) {
+    if (!params) return;
+    GLfloat p[4] = {static_cast<GLfloat>(params[0]), 0, 0, 0};
+    if (pname == color_pname)
+        for (int k = 0; k < 4; ++k) p[k] = static_cast<float>((2.0 * params[k] + 1.0) / 4294967295.0);
+    fv(target, pname, p);
+}
+
+} // namespace
+
 void GenTextures(GLsizei n, GLuint* textures) {
     FF_CTX();
     FF_OUTSIDE_BEGIN_END();
@@ -528,20 +547,12 @@ void TexParameterfv(GLenum target, GLenum pname, const GLfloat* params) {
     default: FF_ERROR(GL_INVALID_ENUM);
     }
 }
-void TexParameterf(GLenum target, GLenum pname, GLfloat param) {
-    const GLfloat p[4] = {param, 0, 0, 0};
-    TexParameterfv(target, pname, p);
-}
+void TexParameterf(GLenum target, GLenum pname, GLfloat param) { one_value(TexParameterfv, target, pname, param); }
 void TexParameteri(GLenum target, GLenum pname, GLint param) {
-    const GLfloat p[4] = {static_cast<GLfloat>(param), 0, 0, 0};
-    TexParameterfv(target, pname, p);
+    one_value(TexParameterfv, target, pname, static_cast<GLfloat>(param));
 }
 void TexParameteriv(GLenum target, GLenum pname, const GLint* params) {
-    if (!params) return;
-    GLfloat p[4] = {static_cast<GLfloat>(params[0]), 0, 0, 0};
-    if (pname == GL_TEXTURE_BORDER_COLOR) // INT_TO_FLOAT, as glLightiv's colours
-        for (int k = 0; k < 4; ++k) p[k] = static_cast<float>((2.0 * params[k] + 1.0) / 4294967295.0);
-    TexParameterfv(target, pname, p);
+    int_values(TexParameterfv, target, pname, params, GL_TEXTURE_BORDER_COLOR);
 }
 
 void GetTexParameterfv(GLenum target, GLenum pname, GLfloat* params) {
@@ -641,20 +652,12 @@ void TexEnvfv(GLenum target, GLenum pname, const GLfloat* params) {
     default: FF_ERROR(GL_INVALID_ENUM);
     }
 }
-void TexEnvf(GLenum target, GLenum pname, GLfloat param) {
-    const GLfloat p[4] = {param, 0, 0, 0};
-    TexEnvfv(target, pname, p);
-}
+void TexEnvf(GLenum target, GLenum pname, GLfloat param) { one_value(TexEnvfv, target, pname, param); }
 void TexEnvi(GLenum target, GLenum pname, GLint param) {
-    const GLfloat p[4] = {static_cast<GLfloat>(param), 0, 0, 0};
-    TexEnvfv(target, pname, p);
+    one_value(TexEnvfv, target, pname, static_cast<GLfloat>(param));
 }
 void TexEnviv(GLenum target, GLenum pname, const GLint* params) {
-    if (!params) return;
-    GLfloat p[4] = {static_cast<GLfloat>(params[0]), 0, 0, 0};
-    if (pname == GL_TEXTURE_ENV_COLOR)
-        for (int k = 0; k < 4; ++k) p[k] = static_cast<float>((2.0 * params[k] + 1.0) / 4294967295.0);
-    TexEnvfv(target, pname, p);
+    int_values(TexEnvfv, target, pname, params, GL_TEXTURE_ENV_COLOR);
 }
 
 void GetTexEnvfv(GLenum target, GLenum pname, GLfloat* params) {

@@ -160,32 +160,14 @@ Sampler make_sampler(const TextureObject& tex, const TextureEnv& env) {
         s.last_level = base;
     }
     s.mag_img = tex.mag_filter == GL_NEAREST ? Filter::nearest : Filter::linear;
-    switch (tex.min_filter) {
-    case GL_NEAREST:
-        s.min_img = Filter::nearest;
-        s.mip = MipFilter::none;
-        break;
-    case GL_LINEAR:
-        s.min_img = Filter::linear;
-        s.mip = MipFilter::none;
-        break;
-    case GL_NEAREST_MIPMAP_NEAREST:
-        s.min_img = Filter::nearest;
-        s.mip = MipFilter::nearest;
-        break;
-    case GL_LINEAR_MIPMAP_NEAREST:
-        s.min_img = Filter::linear;
-        s.mip = MipFilter::nearest;
-        break;
-    case GL_NEAREST_MIPMAP_LINEAR:
-        s.min_img = Filter::nearest;
-        s.mip = MipFilter::linear;
-        break;
-    default:
-        s.min_img = Filter::linear;
-        s.mip = MipFilter::linear;
-        break;
-    }
+    // The minification filter as its image filter and its mipmap filter.
+    const GLenum minf = tex.min_filter;
+    s.min_img = minf == GL_NEAREST || minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_NEAREST_MIPMAP_LINEAR
+                    ? Filter::nearest
+                    : Filter::linear;
+    s.mip = minf == GL_NEAREST || minf == GL_LINEAR                                   ? MipFilter::none
+            : minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_LINEAR_MIPMAP_NEAREST ? MipFilter::nearest
+                                                                                    : MipFilter::linear;
     s.wrap_s = wrap_of(tex.wrap_s);
     s.wrap_t = wrap_of(tex.wrap_t);
     // The state tracker raises min_lod to 0; a max_lod below min_lod stays as given (gallium's clamp then
