@@ -265,6 +265,16 @@ unsigned pot_size(unsigned log2size, int level) {
     return static_cast<int>(log2size) >= level ? 1u << (log2size - static_cast<unsigned>(level)) : 1u;
 }
 
+// The four texels at (x0 | x1, y0 | y1) blended by the weights xw, yw (bilerp: x first, then y).
+void bilinear(const Sampler& sp, int level, int x0, int x1, int y0, int y1, float xw, float yw, float out[4]) {
+    float t00[4], t10[4], t01[4], t11[4];
+    fetch(sp, level, x0, y0, t00);
+    fetch(sp, level, x1, y0, t10);
+    fetch(sp, level, x0, y1, t01);
+    fetch(sp, level, x1, y1, t11);
+    bilerp(xw, yw, t00, t10, t01, t11, out);
+}
+
 // One image filter at one level (softpipe's img_filter_2d_*, its power-of-two fast paths where it takes
 // them).
 void img_filter(const Sampler& sp, Filter filter, int level, float s, float t, float out[4]) {
@@ -282,12 +292,7 @@ void img_filter(const Sampler& sp, Filter filter, int level, float s, float t, f
             const float xw = u - static_cast<float>(uf), yw = v - static_cast<float>(vf);
             const int x0 = uf & static_cast<int>(xs - 1), y0 = vf & static_cast<int>(ys - 1);
             const int x1 = (x0 + 1) & static_cast<int>(xs - 1), y1 = (y0 + 1) & static_cast<int>(ys - 1);
-            float t00[4], t10[4], t01[4], t11[4];
-            fetch(sp, level, x0, y0, t00);
-            fetch(sp, level, x1, y0, t10);
-            fetch(sp, level, x0, y1, t01);
-            fetch(sp, level, x1, y1, t11);
-            bilerp(xw, yw, t00, t10, t01, t11, out);
+            bilinear(sp, level, x0, x1, y0, y1, xw, yw, out);
         }
         return;
     }
@@ -308,12 +313,7 @@ void img_filter(const Sampler& sp, Filter filter, int level, float s, float t, f
     float xw, yw;
     wrap_linear(sp.wrap_s, s, w, x0, x1, xw);
     wrap_linear(sp.wrap_t, t, h, y0, y1, yw);
-    float t00[4], t10[4], t01[4], t11[4];
-    fetch(sp, level, x0, y0, t00);
-    fetch(sp, level, x1, y0, t10);
-    fetch(sp, level, x0, y1, t01);
-    fetch(sp, level, x1, y1, t11);
-    bilerp(xw, yw, t00, t10, t01, t11, out);
+    bilinear(sp, level, x0, x1, y0, y1, xw, yw, out);
 }
 
 } // namespace
