@@ -418,6 +418,8 @@ void restore_texture_parameters(osmesa_context* c, const TextureUnitState& unit)
 bool texture_query(const osmesa_context* c, GLenum pname, std::vector<double>& v);
 const TextureObject* draw_texture(osmesa_context* c);
 void texture_vertices(osmesa_context* c, const VertexIn* in, VertexOut* out, std::size_t n);
+// Whether texturing generates a coordinate from the eye-space normal (GL_SPHERE_MAP on an enabled coordinate).
+bool eye_texgen(const osmesa_context* c);
 
 // Issue 17: the glGet values of the raster position and GL_UNPACK_ALIGNMENT (gl_raster_pos.cpp); false for another
 // pname.

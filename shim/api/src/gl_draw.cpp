@@ -245,6 +245,7 @@ void configure_vertex_stage(osmesa_context* c) {
         vs.lighting = c->st.lighting;
         vs.per_pixel = c->per_pixel_lighting;
         vs.specular = c->specular_model;
+        vs.eye_texgen = eye_texgen(c); // issue 19
         c->vertex_stage.configure(vs, c->arithmetic, c->specialisation);
         if (vs.per_pixel) c->fragment_lighting.configure(vs.lighting, c->arithmetic, vs.specular);
         c->vertex_dirty = false;

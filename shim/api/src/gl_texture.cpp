@@ -310,6 +310,14 @@ const TextureObject* draw_texture(osmesa_context* c) {
     return &t;
 }
 
+bool eye_texgen(const osmesa_context* c) {
+    const TextureUnitState& u = c->st.texture;
+    if (!u.enabled_2d) return false;
+    for (const TexGenCoord& g : u.gen)
+        if (g.enabled && g.mode == GL_SPHERE_MAP) return true;
+    return false;
+}
+
 void texture_vertices(osmesa_context* c, const VertexIn* in, VertexOut* out, std::size_t n) {
     const TextureUnitState& u = c->st.texture;
     if (!u.enabled_2d) [[likely]] return;
@@ -318,13 +326,61 @@ void texture_vertices(osmesa_context* c, const VertexIn* in, VertexOut* out, std
     const bool texmat = !texture_matrix_identity(c);
     const float* mv = &c->vertex_state.modelview[0][0];
     const float* tm = &c->stacks[2].back()[0][0];
-    static std::atomic_flag sphere_once = ATOMIC_FLAG_INIT;
+    static std::atomic_flag cube_once = ATOMIC_FLAG_INIT;
     bool eye_needed = false;
+    const bool sphere = eye_texgen(c);
     for (const TexGenCoord& g : u.gen) {
         eye_needed = eye_needed || (g.enabled && g.mode == GL_EYE_LINEAR);
-        if (g.enabled && g.mode != GL_EYE_LINEAR && g.mode != GL_OBJECT_LINEAR)
-            not_modelled(sphere_once, "texture generation GL_SPHERE_MAP, GL_REFLECTION_MAP and GL_NORMAL_MAP");
+        if (g.enabled && (g.mode == GL_REFLECTION_MAP || g.mode == GL_NORMAL_MAP))
+            not_modelled(cube_once, "texture generation GL_REFLECTION_MAP and GL_NORMAL_MAP");
     }
+    // A DP3 and 1/sqrt(|x|) as the programs compute them (llvmpipe's NIR from z, softpipe's TGSI from x).
+    auto dp3 = [&](const glm::vec3& a, const glm::vec3& b) -> float {
+        if (spec) return static_cast<float>(double(a.x) * b.x + double(a.y) * b.y + double(a.z) * b.z);
+        if (softpipe) return (a.x * b.x + a.y * b.y) + a.z * b.z;
+        return (a.z * b.z + a.y * b.y) + a.x * b.x;
+    };
+    auto rsq = [&](float x) {
+        return spec ? static_cast<float>(1.0 / std::sqrt(std::fabs(double(x)))) : 1.0f / std::sqrt(std::fabs(x));
+    };
+    // get_transformed_normal in eye space: the normal times the modelview's inverse (its rows), then GL_NORMALIZE's
+    // DP3, RSQ and MUL, or GL_RESCALE_NORMAL's factor (update_modelview_scale) on a modelview that is not
+    // length-preserving.
+    lightmath::MesaMatrix mvm{};
+    float normal_scale = 1.0f;
+    if (sphere) {
+        const glm::mat4& m = c->vertex_state.modelview;
+        mvm = lightmath::MesaMatrix::analysed(&m[0][0], c->vertex_state.modelview_flags);
+        if (!mvm.length_preserving()) {
+            const float* iv = mvm.inv.data();
+            float f = iv[2] * iv[2] + iv[6] * iv[6] + iv[10] * iv[10];
+            if (f < 1e-12f) f = 1.0f;
+            normal_scale = 1.0f / std::sqrt(f);
+        }
+    }
+    const LightingState& ls = c->st.lighting;
+    auto sphere_st = [&](const VertexIn& v, glm::vec4 eye) {
+        const float* iv = mvm.inv.data();
+        glm::vec3 nrm{dp3(v.normal, {iv[0], iv[1], iv[2]}), dp3(v.normal, {iv[4], iv[5], iv[6]}),
+                      dp3(v.normal, {iv[8], iv[9], iv[10]})};
+        if (ls.normalize) {
+            const float r = rsq(dp3(nrm, nrm));
+            nrm = {nrm.x * r, nrm.y * r, nrm.z * r};
+        } else if (ls.rescale_normal) {
+            nrm = {nrm.x * normal_scale, nrm.y * normal_scale, nrm.z * normal_scale};
+        }
+        const glm::vec3 e{eye.x, eye.y, eye.z};
+        const float re = rsq(dp3(e, e));
+        const glm::vec3 u{e.x * re, e.y * re, e.z * re};
+        // build_sphere_texgen: r = u - 2 (n.u) n; m^-1 = rsq(rx^2 + ry^2 + (rz + 1)^2) / 2; (s, t) = r m^-1 + 1/2,
+        // each step rounded (llvmpipe does not fuse the MADs).
+        float d = dp3(nrm, u);
+        d = d + d;
+        const glm::vec3 r{-d * nrm.x + u.x, -d * nrm.y + u.y, -d * nrm.z + u.z};
+        const glm::vec3 r1{r.x, r.y, r.z + 1.0f};
+        const float inv_m = rsq(dp3(r1, r1)) * 0.5f;
+        return glm::vec2{r.x * inv_m + 0.5f, r.y * inv_m + 0.5f};
+    };
     // A DP4 of the fixed-function vertex program: softpipe's TGSI sums left to right; llvmpipe's NIR from the last
     // component ((w w' + z z') + y y') + x x'; shim:spec in double.
     auto dp4 = [&](const glm::vec4& a, const glm::vec4& b) -> float {
@@ -359,12 +415,14 @@ void texture_vertices(osmesa_context* c, const VertexIn* in, VertexOut* out, std
     for (std::size_t i = 0; i < n; ++i) {
         glm::vec4 t = in[i].texcoord;
         if (u.gen[0].enabled || u.gen[1].enabled || u.gen[2].enabled || u.gen[3].enabled) {
-            const glm::vec4 eye = eye_needed ? transform(mv, in[i].position) : glm::vec4(0);
+            const glm::vec4 eye = eye_needed || sphere ? transform(mv, in[i].position) : glm::vec4(0);
+            const glm::vec2 st = sphere ? sphere_st(in[i], eye) : glm::vec2(0);
             for (int k = 0; k < 4; ++k) {
                 const TexGenCoord& g = u.gen[static_cast<std::size_t>(k)];
                 if (!g.enabled) continue;
                 if (g.mode == GL_OBJECT_LINEAR) t[k] = dp4(in[i].position, g.object_plane);
                 else if (g.mode == GL_EYE_LINEAR) t[k] = dp4(eye, g.eye_plane);
+                else if (g.mode == GL_SPHERE_MAP) t[k] = st[k];
                 else t[k] = 0.0f;
             }
         }
@@ -702,6 +760,7 @@ void TexGenfv(GLenum coord, GLenum pname, const GLfloat* params) {
             !((m == GL_REFLECTION_MAP || m == GL_NORMAL_MAP) && cube_ok))
             FF_ERROR(GL_INVALID_ENUM);
         g.mode = m;
+        c->vertex_dirty = true; // GL_SPHERE_MAP puts the vertex program in eye space (eye_texgen)
         return;
     }
     case GL_OBJECT_PLANE: g.object_plane = {p[0], p[1], p[2], p[3]}; return;

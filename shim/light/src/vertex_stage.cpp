@@ -592,7 +592,8 @@ void VertexStage::configure(const VertexState& state, const Arithmetic& arithmet
     // The Phong reflection model is beyond Mesa's fixed-function program: it is lit in eye space, as the GLSL
     // program that renders it on Mesa is.
     // shim:fast lights in eye space always (one program, no object-space variant).
-    s.need_eye = need_vertices || !mv.length_preserving() || s.reflect || arithmetic.profile == Profile::fast;
+    s.need_eye = need_vertices || !mv.length_preserving() || s.reflect || arithmetic.profile == Profile::fast ||
+                 state.eye_texgen; // issue 19: sphere-map texture generation puts the program in eye space
     s.normalize = ls.normalize;
     s.rescale = ls.rescale_normal;
 
