@@ -16,6 +16,8 @@ add_library(ffconform_scenes
 )
 target_include_directories(ffconform_scenes PUBLIC include PRIVATE src)
 target_link_libraries(ffconform_scenes PUBLIC ffconform_core PRIVATE glm::glm)
+# Issue 19: a scene's texture from an image file (read through the lazily loaded image codec).
+target_link_libraries(ffconform_scenes PRIVATE ffconform_image_files)
 # `ffconform fuzz --illegal` (issue 15, item 5): illegal calls mixed into a case's call stream.
 target_sources(ffconform_scenes PRIVATE src/illegal_calls.cpp)
 # call-order probes (issue 17): a scene's stated calls (scene key "calls").

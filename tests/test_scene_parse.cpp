@@ -795,3 +795,36 @@ TEST_CASE("Alpha test and polygon stipple errors name the key and what is expect
           "diagonal or an array of 32 rows of 8 hex digits");
     CHECK(error_of(R"({"polygon_stipple": ["ffffffff"]})").find("an array of 32 rows") != std::string::npos);
 }
+
+TEST_CASE("A texture from an image file is found beside the scene file, and a changed file is refused, not reused",
+          "[scene][texture]") {
+    // Issue 19: the file's bytes are part of the case (their digest is in the canonical text, which keys the reference
+    // cache and reaches the workers), so an edited image cannot be served the frames of the one before.
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ffconform-texture-file-test";
+    std::filesystem::create_directories(dir / "img");
+    const std::filesystem::path image = dir / "img" / "t.png";
+    std::ofstream(image, std::ios::binary) << "first bytes";
+    const std::string scene_file = (dir / "scene.json").string();
+    auto cases = ffc::load_scene_text(R"({"texture": {"image": {"file": "img/t.png"}}, "objects": [{"type": "plane"}]})",
+                                      scene_file);
+    REQUIRE(cases.ok());
+    const auto& tex = (*cases)[0].scene->texture;
+    REQUIRE(tex);
+    CHECK(tex->image.file == std::filesystem::weakly_canonical(image).string());
+    CHECK(tex->image.digest.size() == 16);
+    const std::string canonical = ffc::scene::canonical_text(*(*cases)[0].scene);
+    CHECK(canonical.find(tex->image.digest) != std::string::npos);
+    auto again = ffc::scene::parse_canonical(canonical);
+    REQUIRE(again.ok());
+    CHECK(*again == *(*cases)[0].scene);
+    std::ofstream(image, std::ios::binary) << "other bytes";
+    auto changed = ffc::scene::parse_canonical(canonical);
+    REQUIRE_FALSE(changed.ok());
+    CHECK(changed.error().message.find("changed since the case was made") != std::string::npos);
+    auto missing = ffc::load_scene_text(R"({"texture": {"image": {"file": "img/none.png"}}})", scene_file);
+    REQUIRE_FALSE(missing.ok());
+    CHECK(missing.error().message ==
+          scene_file + ":1:32: error: texture.image.file: cannot read \"" + (dir / "img" / "none.png").string() +
+              "\"; expected an image file (a path relative to the scene file's folder, or absolute)");
+    std::filesystem::remove_all(dir);
+}

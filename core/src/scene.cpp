@@ -1,6 +1,9 @@
 #include "ffconform/scene.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <filesystem>
 #include <cmath>
 #include <initializer_list>
 #include <string_view>
@@ -713,8 +716,37 @@ class Reader {
         return t;
     }
 
-    // Issue 19: {"pattern", "size", "cells", "colors", "seed"}.
+    // Issue 19: {"pattern", "size", "cells", "colors", "seed"}, or {"file", "digest"} (an image file: its path
+    // relative to the scene file's folder, and in canonical text its bytes' digest, which must still match).
     TextureImage texture_image(const Value& v, const std::string& path) const {
+        if (v.is(Type::Object) && v.find("file")) {
+            check_keys(v, path, {"file", "digest"}, " with \"file\"");
+            TextureImage im;
+            im.pattern = TextureImage::Pattern::File;
+            const Value& f = *v.find("file");
+            const std::string given = string(f, child(path, "file"));
+            std::filesystem::path p(given);
+            if (p.is_relative()) {
+                const std::filesystem::path from(origin_);
+                p = (from.has_parent_path() ? from.parent_path() : std::filesystem::path(".")) / p;
+            }
+            std::error_code ec;
+            const std::filesystem::path abs = std::filesystem::weakly_canonical(p, ec);
+            im.file = (ec ? p : abs).string();
+            std::ifstream in(im.file, std::ios::binary);
+            if (!in)
+                fail(f.loc, child(path, "file"), "cannot read \"" + im.file + "\"; expected an image file (a path relative to "
+                                                 "the scene file's folder, or absolute)");
+            std::uint64_t h = 14695981039346656037ull;
+            for (char byte; in.get(byte);) h = (h ^ static_cast<unsigned char>(byte)) * 1099511628211ull;
+            char hex[17];
+            std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+            im.digest = hex;
+            if (const Value* d = v.find("digest"); d && string(*d, child(path, "digest")) != im.digest)
+                fail(d->loc, child(path, "digest"), "\"" + im.file + "\" changed since the case was made (its digest is " +
+                                                     im.digest + ", not " + d->text + "); expected the same file");
+            return im;
+        }
         check_keys(v, path, {"pattern", "size", "cells", "colors", "seed"});
         TextureImage im;
         if (const Value* x = v.find("pattern"))

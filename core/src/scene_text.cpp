@@ -340,12 +340,17 @@ json::Value to_dom(const Scene& s) {
         const Texture defaults;
         Value to = Value::make_object();
         Value im = Value::make_object();
+        if (t.image.pattern == TextureImage::Pattern::File) {
+            im.add("digest", Value::make_string(t.image.digest));
+            im.add("file", Value::make_string(t.image.file));
+        } else {
         im.add("pattern", Value::make_string(kTexturePatterns[static_cast<int>(t.image.pattern)]));
         im.add("size", Value::make_array({number(t.image.size[0]), number(t.image.size[1])}));
         if (t.image.pattern == TextureImage::Pattern::Checker) im.add("cells", number(t.image.cells));
         if (t.image.pattern != TextureImage::Pattern::Noise)
             im.add("colors", Value::make_array({numbers(t.image.colors[0]), numbers(t.image.colors[1])}));
         if (t.image.pattern == TextureImage::Pattern::Noise) im.add("seed", number(t.image.seed));
+        }
         to.add("image", std::move(im));
         auto name = [&](const char* key, const auto& table, GLenum value, GLenum initial) {
             if (value != initial) to.add(key, Value::make_string(texture_name(table, value)));

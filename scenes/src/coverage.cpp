@@ -310,7 +310,7 @@ void walk_issue17(const Scene* s, const Emit& emit) {
 // Issue 19: texturing: the image, its format, filters, wraps, environment, mipmaps, the level-of-detail controls and
 // where the coordinates come from.
 void walk_texture(const Scene* s, const Emit& emit) {
-    static const char* const kImages[] = {"off", "checker", "gradient", "noise"};
+    static const char* const kImages[] = {"off", "checker", "gradient", "noise", "file"};
     static const char* const kLod[] = {"default", "bias", "min or max lod", "base or max level"};
     static const char* const kCoords[] = {"object's", "object_linear", "eye_linear", "texture matrix"};
     auto names = [&](const char* parameter, const auto& table) {

@@ -238,7 +238,11 @@ Result<PreparedCase> prepare_case(const Scene& scene) {
                 for (double x : {t.x, t.y}) mesh.texcoords.push_back(static_cast<GLfloat>(x));
         prepared.parts_->meshes.push_back(std::move(mesh));
     }
-    if (scene.texture) prepared.parts_->texture = texture_levels(*scene.texture);
+    if (scene.texture) {
+        auto levels = texture_levels(*scene.texture);
+        if (!levels) return levels.error();
+        prepared.parts_->texture = std::move(*levels);
+    }
     if (!scene.calls.empty()) {
         std::vector<std::size_t> vertices;
         for (const auto& m : prepared.parts_->meshes) vertices.push_back(m.normal_position.size() / 6);

@@ -1,6 +1,8 @@
 // Issue 19: the images of a scene's texture (ffconform/texture_image.h).
 #include "ffconform/texture_image.h"
 
+#include "ffconform/image_io.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -44,6 +46,7 @@ TextureLevelImage level0(const scene::TextureImage& im) {
                 for (int k = 0; k < 4; ++k) t[k] = static_cast<std::uint8_t>(r >> (8 * k));
                 break;
             }
+            case scene::TextureImage::Pattern::File: break; // texture_levels reads it
             }
         }
     return l;
@@ -71,8 +74,18 @@ TextureLevelImage half(const TextureLevelImage& a) {
 
 } // namespace
 
-std::vector<TextureLevelImage> texture_levels(const scene::Texture& texture) {
-    std::vector<TextureLevelImage> levels{level0(texture.image)};
+Result<std::vector<TextureLevelImage>> texture_levels(const scene::Texture& texture) {
+    std::vector<TextureLevelImage> levels;
+    if (texture.image.pattern == scene::TextureImage::Pattern::File) {
+        auto image = read_image(texture.image.file);
+        if (!image) return Error{"texture.image.file: " + image.error().message};
+        if (image->width > 16384 || image->height > 16384)
+            return Error{"texture.image.file: \"" + texture.image.file + "\" is " + std::to_string(image->width) + "x" +
+                         std::to_string(image->height) + "; expected at most 16384 texels a side (GL_MAX_TEXTURE_SIZE)"};
+        levels.push_back({image->width, image->height, std::move(image->rgba8)}); // bottom-up rows: t = 0 first
+    } else {
+        levels.push_back(level0(texture.image));
+    }
     while (texture.mipmaps && (levels.back().width > 1 || levels.back().height > 1)) levels.push_back(half(levels.back()));
     return levels;
 }

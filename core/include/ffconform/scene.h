@@ -251,7 +251,10 @@ inline constexpr BlendName kBlendEquations[] = {
 // "texture"). Every value unstated is GL's initial one (so a texture without mipmaps under GL's default
 // minification filter, GL_NEAREST_MIPMAP_LINEAR, is incomplete: GL draws as if texturing were off).
 struct TextureImage {
-    enum class Pattern { Checker, Gradient, Noise } pattern = Pattern::Checker;
+    // File: an image file's texels (its size, its bottom row at t = 0), read when the case replays.
+    enum class Pattern { Checker, Gradient, Noise, File } pattern = Pattern::Checker;
+    std::string file;                         // File: the path, absolute (a relative one is the scene file's)
+    std::string digest;                       // File: FNV-1a 64 of its bytes at load time, 16 hex digits
     std::array<int, 2> size{8, 8};            // texels, 1..1024 each
     int cells = 2;                            // checker: cells across each axis, 1..size
     std::array<Vec4, 2> colors{Vec4{1, 1, 1, 1}, Vec4{0, 0, 0, 1}}; // checker's two; gradient's (0,0) and far corner
@@ -370,7 +373,7 @@ inline constexpr TextureName kTextureWraps[] = {{"repeat", GL_REPEAT}, {"clamp",
 inline constexpr TextureName kTextureEnvs[] = {{"modulate", GL_MODULATE}, {"replace", GL_REPLACE}, {"decal", GL_DECAL},
                                                {"blend", GL_BLEND}, {"add", GL_ADD}};
 inline constexpr TextureName kTexGenModes[] = {{"object_linear", GL_OBJECT_LINEAR}, {"eye_linear", GL_EYE_LINEAR}};
-inline constexpr const char* kTexturePatterns[] = {"checker", "gradient", "noise"};
+inline constexpr const char* kTexturePatterns[] = {"checker", "gradient", "noise", "file"};
 // The name of `value` in one of those tables ("?" for none).
 template <std::size_t N> const char* texture_name(const TextureName (&table)[N], GLenum value) {
     for (const auto& n : table)
