@@ -258,6 +258,24 @@ Scene floor_scene(const TexSetup& s, float repeat, bool lit, float roll = 0.0f) 
     };
 }
 
+// A sphere of 10 quad strips of 16 segments, its normals the unit directions; texcoords: (segment, ring) fractions.
+void sphere_strips(const Gl& gl, const Tex& tex, float radius, bool texcoords) {
+    const int rings = 10, segments = 16;
+    for (int i = 0; i < rings; ++i) {
+        gl.Begin(GL_QUAD_STRIP);
+        for (int j = 0; j <= segments; ++j)
+            for (int k = 1; k >= 0; --k) {
+                const float th = 3.14159265f * float(i + k) / float(rings);
+                const float ph = 6.2831853f * float(j) / float(segments);
+                const float x = std::sin(th) * std::cos(ph), y = std::cos(th), z = std::sin(th) * std::sin(ph);
+                gl.Normal3f(x, y, z);
+                if (texcoords) tex.TexCoord2f(float(j) / float(segments), float(i + k) / float(rings));
+                gl.Vertex3f(radius * x, radius * y, radius * z);
+            }
+        gl.End();
+    }
+}
+
 // A lit sphere, its texture wrapped once around (s) and pole to pole (t), with specular highlights from two lights;
 // separate: GL_SEPARATE_SPECULAR_COLOR.
 Scene sphere_scene(const TexSetup& s, bool separate, bool flat) {
@@ -283,20 +301,7 @@ Scene sphere_scene(const TexSetup& s, bool separate, bool flat) {
         gl.Materialfv(GL_FRONT_AND_BACK, GL_SPECULAR, specular);
         gl.Materialf(GL_FRONT_AND_BACK, GL_SHININESS, 24.0f);
         if (separate) gl.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SEPARATE_SPECULAR_COLOR);
-        const int rings = 10, segments = 16;
-        for (int i = 0; i < rings; ++i) {
-            gl.Begin(GL_QUAD_STRIP);
-            for (int j = 0; j <= segments; ++j)
-                for (int k = 1; k >= 0; --k) {
-                    const float th = 3.14159265f * float(i + k) / float(rings);
-                    const float ph = 6.2831853f * float(j) / float(segments);
-                    const float x = std::sin(th) * std::cos(ph), y = std::cos(th), z = std::sin(th) * std::sin(ph);
-                    gl.Normal3f(x, y, z);
-                    tex.TexCoord2f(float(j) / float(segments), float(i + k) / float(rings));
-                    gl.Vertex3f(2.0f * x, 2.0f * y, 2.0f * z);
-                }
-            gl.End();
-        }
+        sphere_strips(gl, tex, 2.0f, true);
     };
 }
 
@@ -432,42 +437,16 @@ TEST_CASE("The texture matrix, texture generation (object, eye, sphere map) and 
                 gl.Enable(GL_TEXTURE_GEN_S);
                 gl.Enable(GL_TEXTURE_GEN_T);
                 if (normalize) gl.Enable(GL_NORMALIZE);
-                const Scene base = sphere_scene(s, false, false);
-                base(gl, tex, textured);
-                if (!lit) return;
+                if (lit) return sphere_scene(s, false, false)(gl, tex, textured);
+                // Unlit, under a scaling modelview.
+                perspective(gl);
+                gl.Translatef(0.0f, 0.0f, -4.0f);
+                gl.Scalef(1.2f, 0.9f, 1.1f);
+                make_texture(tex, s, 13);
+                if (textured) gl.Enable(GL_TEXTURE_2D);
+                sphere_strips(gl, tex, 1.5f, false);
             };
-            const Scene scaled = [=](const Gl& gl, const Tex& tex, bool textured) {
-                gl.MatrixMode(GL_MODELVIEW);
-                if (!lit) {
-                    // Unlit: the same generation with lighting off, under a scaling modelview.
-                    tex.TexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_SPHERE_MAP);
-                    tex.TexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_SPHERE_MAP);
-                    gl.Enable(GL_TEXTURE_GEN_S);
-                    gl.Enable(GL_TEXTURE_GEN_T);
-                    if (normalize) gl.Enable(GL_NORMALIZE);
-                    perspective(gl);
-                    gl.Translatef(0.0f, 0.0f, -4.0f);
-                    gl.Scalef(1.2f, 0.9f, 1.1f);
-                    make_texture(tex, s, 13);
-                    if (textured) gl.Enable(GL_TEXTURE_2D);
-                    const int rings = 10, segments = 16;
-                    for (int i = 0; i < rings; ++i) {
-                        gl.Begin(GL_QUAD_STRIP);
-                        for (int j = 0; j <= segments; ++j)
-                            for (int k = 1; k >= 0; --k) {
-                                const float th = 3.14159265f * float(i + k) / float(rings);
-                                const float ph = 6.2831853f * float(j) / float(segments);
-                                const float x = std::sin(th) * std::cos(ph), y = std::cos(th), z = std::sin(th) * std::sin(ph);
-                                gl.Normal3f(x, y, z);
-                                gl.Vertex3f(1.5f * x, 1.5f * y, 1.5f * z);
-                            }
-                        gl.End();
-                    }
-                    return;
-                }
-                sphere_map(gl, tex, textured);
-            };
-            check_same(scaled);
+            check_same(sphere_map);
         }
     // q != 1: each vertex's coordinate times its own q projects back to the same s/q, t/q.
     const Scene projective = [s](const Gl& gl, const Tex& tex, bool textured) {
