@@ -55,7 +55,13 @@ int main(int argc, char** argv) {
         else if (arg == "--case" && i + 1 < argc) glob = argv[++i];
         else if (arg == "--size" && i + 1 < argc) size = std::max(1, std::atoi(argv[++i]));
         else if (arg == "--mesa-disk-cache") disk_cache = true;
-        else backends.push_back(arg);
+        else if (arg.rfind("-", 0) == 0) {
+            return std::fprintf(stderr,
+                                "bench_render: unknown option \"%s\"; usage: bench_render [--repeat N] [--case GLOB] "
+                                "[--size PIXELS] [--mesa-disk-cache] BACKEND...\n",
+                                arg.c_str()),
+                   2;
+        } else backends.push_back(arg);
     }
     if (backends.empty()) backends = {"mesa:llvmpipe", "mesa:softpipe"};
     // A fresh state means llvmpipe compiles the state's shaders; its on-disk cache (on by default in
@@ -140,6 +146,19 @@ int main(int argc, char** argv) {
             std::printf("  %-16s fresh process %8.2f ms (x%.2f)   fresh state %8.2f ms (x%.2f)   warm %8.2f ms (x%.2f)\n",
                         backends[b].c_str(), median(process), median(ratio_process), median(first), median(ratio_first),
                         median(warm), median(ratio_warm));
+            if (b == 0) continue;
+            // The cases this backend gains least on, warm: where the next speed-up is to be found.
+            std::vector<std::size_t> order(picked.size());
+            for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+            std::sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return ratio_warm[l] < ratio_warm[r]; });
+            const auto under_2 = std::count_if(ratio_warm.begin(), ratio_warm.end(), [](double r) { return r < 2.0; });
+            std::printf("  %-16s warm: lowest x%.2f, %td of %zu cases under x2; the five lowest:\n", "", ratio_warm[order[0]],
+                        under_2, picked.size());
+            for (std::size_t k = 0; k < std::min<std::size_t>(5, order.size()); ++k) {
+                const std::size_t i = picked[order[k]];
+                std::printf("  %-16s   %-52s %8.2f ms against %8.2f ms (x%.2f)\n", "", cases[i].id.c_str(),
+                            all[b][i].median_ms, all[0][i].median_ms, ratio_warm[order[k]]);
+            }
         }
     };
     auto is_phong = [](const ffc::Case& c) {

@@ -41,7 +41,7 @@ std::optional<double> parse_number(const std::string& s) {
 
 struct Plane {
     int width = 0, height = 0, channels = 0;
-    std::vector<float> values; // top-down, as in the file
+    detail::PixelBuffer<float> values; // top-down, as in the file
     std::vector<std::string> names;
     // The largest magnitude of any value, alpha included: the peak idiff's PSNR is taken against.
     double peak() const {
@@ -68,7 +68,7 @@ Result<Plane> read_plane(const std::string& path) {
         return detail::oversize_reason(h.width, h.height, h.depth, h.channels);
     };
     detail::ImageHeader header;
-    std::vector<std::uint8_t> unused;
+    detail::PixelBuffer<std::uint8_t> unused;
     Plane p;
     if (const std::string why = (*codec)->read(path, request, header, unused, p.values); !why.empty()) {
         return Error{path + ": error: cannot read image: " + why};

@@ -9,10 +9,36 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace ffc::detail {
+
+// An allocator whose resize leaves new elements uninitialised: a decoded image's buffer is written whole by the
+// decoder, and zero-filling it first cost `ffconform diff` 16% of its time on a 2048x2048 pair (64 MB a plane).
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = UninitializedAllocator<U>;
+    };
+    UninitializedAllocator() = default;
+    template <class U>
+    UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+
+// The pixels a read hands back: every element is written by the decoder before the read returns.
+template <class T>
+using PixelBuffer = std::vector<T, UninitializedAllocator<T>>;
 
 // What a file says of itself before its pixels are read.
 struct ImageHeader {
@@ -36,14 +62,14 @@ struct ImageCodec {
     bool (*can_write_extension)(const std::string& extension);
     // Reads every channel of subimage 0, top-down rows, into `u8` or `floats` (as `request` says).
     std::string (*read)(const std::string& path, const ReadRequest& request, ImageHeader& header,
-                        std::vector<std::uint8_t>& u8, std::vector<float>& floats);
+                        PixelBuffer<std::uint8_t>& u8, PixelBuffer<float>& floats);
     // Writes `channels`-channel top-down pixels to `path` as 8-bit (`floats` null) or float. Alpha is
     // channel 3 of 4; `tag_straight_alpha` records it as unassociated (PNG, TIFF).
     std::string (*write)(const std::string& path, int width, int height, int channels, bool tag_straight_alpha,
                          const std::uint8_t* u8, const float* floats);
 };
 
-inline constexpr int kImageCodecVersion = 1;
+inline constexpr int kImageCodecVersion = 2;
 
 // The codec: the builtin one when linked in, else the module, opened on the first call. Null, with `why_not`
 // set (one line: where it looked and the loader's reason), when it cannot be loaded.

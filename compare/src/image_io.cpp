@@ -81,8 +81,8 @@ Result<Image> read_image(const std::string& path) {
         return detail::oversize_reason(h.width, h.height, h.depth, h.channels);
     };
     detail::ImageHeader spec;
-    std::vector<std::uint8_t> raw8;
-    std::vector<float> rawf;
+    detail::PixelBuffer<std::uint8_t> raw8;
+    detail::PixelBuffer<float> rawf;
     if (const std::string why = (*codec)->read(path, request, spec, raw8, rawf); !why.empty()) {
         return Error{path + ": error: cannot read image: " + why};
     }

@@ -29,7 +29,7 @@ bool can_write_extension(const std::string& extension) {
 }
 
 std::string read(const std::string& path, const ReadRequest& request, ImageHeader& header,
-                 std::vector<std::uint8_t>& u8, std::vector<float>& floats) {
+                 PixelBuffer<std::uint8_t>& u8, PixelBuffer<float>& floats) {
     OIIO::ImageSpec config;
     if (request.straight_alpha) config.attribute("oiio:UnassociatedAlpha", 1);
     auto in = OIIO::ImageInput::open(path, request.straight_alpha ? &config : nullptr);
