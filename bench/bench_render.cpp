@@ -4,7 +4,7 @@
 //
 //   bench_render [--repeat N] [--case GLOB] [--size PIXELS] [--mesa-disk-cache] BACKEND...
 //
-// For each case and backend, in a new worker process: the first frame of an unlit triangle at the same
+// For each case and backend, in a new worker process (its start timed, from exec until it says it is ready): the first frame of an unlit triangle at the same
 // size (the process warms up: code pages, buffers), then the case's first frame (a fresh state in a warm
 // process: llvmpipe compiles the state's shaders now), then the median of N more frames of the case
 // (state already seen: llvmpipe's shader cache is warm). A frame is what `ffconform run` times: the case
@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -31,6 +32,7 @@
 namespace {
 
 struct Timing {
+    double start_ms = 0;   // the worker's start, until it says it is ready (Mesa's or the shim's load included)
     double process_ms = 0; // the warm-up frame: first frame of a fresh process
     double first_ms = 0;   // the case's first frame: a fresh state
     double median_ms = 0;  // the case again: a state seen before
@@ -96,7 +98,10 @@ int main(int argc, char** argv) {
         for (std::size_t b = 0; b < backends.size(); ++b) {
             // A new worker per case and backend: the first frame really meets a fresh state.
             ffc::Worker worker;
+            const auto started = std::chrono::steady_clock::now();
             ffc::WorkerStart start = worker.start(executable, backends[b], 120);
+            const double start_ms =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
             if (!start.ok) return std::fprintf(stderr, "\nbench_render: %s\n", start.message.c_str()), 3;
             Timing t;
             std::vector<double> warm;
@@ -105,6 +110,7 @@ int main(int argc, char** argv) {
             ffc::RenderOutcome first = worker.render(warmup, c.width, c.height, 120);
             if (first.kind != ffc::RenderOutcome::Kind::ok)
                 return std::fprintf(stderr, "\nbench_render: warm-up on %s: %s\n", backends[b].c_str(), first.message.c_str()), 3;
+            t.start_ms = start_ms;
             t.process_ms = first.ms;
             for (int r = 0; r <= repeat; ++r) {
                 ffc::RenderOutcome out = worker.render(c.canonical, c.width, c.height, 120);
@@ -132,10 +138,11 @@ int main(int argc, char** argv) {
         std::printf("\nmedian over %zu %s (xR = %s time / this backend's time, median of per-case ratios):\n",
                     picked.size(), title, backends[0].c_str());
         for (std::size_t b = 0; b < backends.size(); ++b) {
-            std::vector<double> process, first, warm, ratio_process, ratio_first, ratio_warm;
+            std::vector<double> starts, process, first, warm, ratio_process, ratio_first, ratio_warm;
             for (std::size_t i : picked) {
                 const Timing& t = all[b][i];
                 const Timing& base = all[0][i];
+                starts.push_back(t.start_ms);
                 process.push_back(t.process_ms);
                 first.push_back(t.first_ms);
                 warm.push_back(t.median_ms);
@@ -146,6 +153,7 @@ int main(int argc, char** argv) {
             std::printf("  %-16s fresh process %8.2f ms (x%.2f)   fresh state %8.2f ms (x%.2f)   warm %8.2f ms (x%.2f)\n",
                         backends[b].c_str(), median(process), median(ratio_process), median(first), median(ratio_first),
                         median(warm), median(ratio_warm));
+            std::printf("  %-16s worker start %8.2f ms (exec until ready)\n", "", median(starts));
             if (b == 0) continue;
             // The cases this backend gains least on, warm: where the next speed-up is to be found.
             std::vector<std::size_t> order(picked.size());

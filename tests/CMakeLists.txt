@@ -215,8 +215,10 @@ foreach(t IN ITEMS test_shim_raster test_shim_raster_softpipe test_shim_api)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
 if(FFCONFORM_SANITIZE)
-  # The longer randomized comparison on a quarter of its seeds (the same code on more triangles).
+  # The longer randomized comparison on a quarter of its seeds (the same code on more triangles), on each driver
+  # (softpipe's took 21 s of the sanitizer workflow with all 40).
   target_compile_definitions(test_shim_raster PRIVATE FFCONFORM_SANITIZED)
+  target_compile_definitions(test_shim_raster_softpipe PRIVATE FFCONFORM_SANITIZED)
 endif()
 # shim:fast's eight-pixel (AVX2) loop on a CPU whose AVX-512 would take the sixteen-pixel one:
 # GALLIUM_OVERRIDE_CPU_CAPS=avx turns AVX-512 off for the shim (Mesa reads the same variable; the tests compare
@@ -296,9 +298,11 @@ endforeach()
 # eight lights at once, clipping at w = 0 and the degenerate normals; and every mesa-deviations scene. The
 # other suite tests are labelled release-only: under the sanitizers they would run the same ffconform code
 # (scene parsing, workers, the reference, the comparison, the reports) on other light and material values.
-# The debug preset (CMakePresets.json) also leaves out, by name, the three test_idiff tests that run the real
-# idiff program beside ours: agreement with another program is established by the release run (and by
-# diff/idiff_text); test_idiff's own tests of every option still run under the sanitizers.
+# The debug preset (CMakePresets.json) also leaves out, by name, the three test_idiff tests and the test_cli test
+# ("... diff answers as idiff does on those files") that run the real idiff program beside ours: agreement with
+# another program is established by the release run (and by diff/idiff_text); test_idiff's own tests of every option
+# still run under the sanitizers. It leaves out test_error_budget too (16 s there): a measurement of the release
+# build's float error, whose lighting code runs under the sanitizers in test_shim_light.
 set(sanitized_suite_sample default/spot default/phong-lights default/color-material-faces
   default/eight-lights extremes/clip-w extremes/normals)
 get_property(registered_tests DIRECTORY PROPERTY TESTS)
@@ -641,8 +645,10 @@ foreach(t IN LISTS programs)
 endforeach()
 add_test(NAME "test_shim_fog: fog matches llvmpipe without FMA (GALLIUM_OVERRIDE_CPU_CAPS=sse4.1)"
   COMMAND test_shim_fog)
+# Release only, as the texture tests' reruns are: the unfused paths run under the sanitizers in test_shim_raster's and
+# test_fragment_lanes' own cases, and this rerun took 16 s of the sanitizer workflow.
 set_tests_properties("test_shim_fog: fog matches llvmpipe without FMA (GALLIUM_OVERRIDE_CPU_CAPS=sse4.1)"
-  PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=sse4.1")
+  PROPERTIES ENVIRONMENT "NO_COLOR=1;GALLIUM_OVERRIDE_CPU_CAPS=sse4.1" LABELS release-only)
 # Issue 19, texturing: llvmpipe's sampler and texture environment (shim/raster) against Mesa's llvmpipe, bit for
 # bit; also without FMA and with 4-wide vectors.
 ffconform_add_test_program(test_texture_sampler_llvmpipe SOURCES test_texture_sampler_llvmpipe.cpp
