@@ -173,6 +173,22 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
     return blocks;
 }
 
+// Issue 19: the texture coordinates of the eight fragments of a quad pair (textured_span's order: fragment k at
+// (qx + (k & 1) + (k >> 2) * 2, qy + ((k >> 1) & 1))), fused, each lane textured_span's scalar operations: s/w and
+// q/w each times 1 / (1/w) interpolated, then times 1 / q.
+void quad_coords_avx2(const Triangle& t, int qx, int qy, float s[8], float tc[8]) {
+    const __m256 kx = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(qx), _mm256_setr_epi32(0, 1, 0, 1, 2, 3, 2, 3)));
+    const __m256 ky = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(qy), _mm256_setr_epi32(0, 0, 1, 1, 0, 0, 1, 1)));
+    auto ev = [&](const Coef& c) {
+        return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), ky, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), kx, _mm256_set1_ps(c.a0)));
+    };
+    const __m256 one = _mm256_set1_ps(1.0f);
+    const __m256 oow = _mm256_div_ps(one, ev(t.cw));
+    const __m256 rq = _mm256_div_ps(one, _mm256_mul_ps(ev(t.ct[2]), oow));
+    _mm256_storeu_ps(s, _mm256_mul_ps(_mm256_mul_ps(ev(t.ct[0]), oow), rq));
+    _mm256_storeu_ps(tc, _mm256_mul_ps(_mm256_mul_ps(ev(t.ct[1]), oow), rq));
+}
+
 // eval<true> in lanes: fma(dady, y, fma(dadx, x, a0)).
 [[gnu::always_inline]] inline __m256 eval_lanes(const Coef& c, __m256 fx, __m256 fy) {
     return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
@@ -202,11 +218,14 @@ FFSHIM_END_AVX2_FMA
 // at even x and even rows y down, as llvmpipe shades them) divided by its q, the quad sampled by the profile's
 // sampler, the texel combined with the primary colour by the texture environment, then the secondary colour added.
 // shim:spec samples one fragment with the exact derivatives of s/q and t/q at its centre, in double.
-template <bool Fused>
+// The llvmpipe profile's sampler is prepared once for the span (SamplerLlvmpipe); with Simd 2 (fused, AVX2) the
+// coordinates of a quad pair are computed in lanes (quad_coords_avx2).
+template <bool Fused, int Simd>
 void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py, float (*col)[kChunk]) {
     const TextureObject& tex = *dc.state.texture;
     const TextureEnv& env = dc.state.tex_env;
     const bool spec = dc.arithmetic.profile == Profile::spec;
+    const SamplerLlvmpipe sampler(tex, env, dc.arithmetic.fma);
     // The quad (or the two quads of a vector) last sampled: the span's next fragment in it reuses its texels.
     int sampled_qx = INT_MIN;
     float texels[8][4];
@@ -242,19 +261,23 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
             // quad with its neighbour in the 4x4 block (sample_quad_pair_llvmpipe).
             const bool pair = dc.arithmetic.vector8;
             const int qx = pair ? x & ~3 : x & ~1, qy = py & ~1;
-            float s4[8], t4[8];
-            for (int k = 0; k < (pair ? 8 : 4) && qx != sampled_qx; ++k) {
-                const float kx = static_cast<float>(qx + (k & 1) + (k >> 2) * 2);
-                const float ky = static_cast<float>(qy + ((k >> 1) & 1));
-                const float oow = 1.0f / eval<Fused>(t.cw, kx, ky);
-                const float q = eval<Fused>(t.ct[2], kx, ky) * oow;
-                const float rq = 1.0f / q; // the projector: coordinates times 1/q
-                s4[k] = eval<Fused>(t.ct[0], kx, ky) * oow * rq;
-                t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
-            }
             if (qx != sampled_qx) {
-                if (pair) sample_quad_pair_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
-                else sample_quad_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
+                float s4[8], t4[8];
+                if (Simd == 2 && pair) {
+                    quad_coords_avx2(t, qx, qy, s4, t4);
+                } else {
+                    for (int k = 0; k < (pair ? 8 : 4); ++k) {
+                        const float kx = static_cast<float>(qx + (k & 1) + (k >> 2) * 2);
+                        const float ky = static_cast<float>(qy + ((k >> 1) & 1));
+                        const float oow = 1.0f / eval<Fused>(t.cw, kx, ky);
+                        const float q = eval<Fused>(t.ct[2], kx, ky) * oow;
+                        const float rq = 1.0f / q; // the projector: coordinates times 1/q
+                        s4[k] = eval<Fused>(t.ct[0], kx, ky) * oow * rq;
+                        t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
+                    }
+                }
+                if (pair) sampler.quad_pair(s4, t4, texels);
+                else sampler.quad(s4, t4, texels);
                 sampled_qx = qx;
             }
             const int at = (x & 1) + 2 * (py & 1) + (pair ? ((x >> 1) & 1) * 4 : 0);
@@ -297,7 +320,7 @@ template <bool Fused, int Simd, bool Extra>
     if (fragment) {
         for (int ch = 0; ch < 4; ++ch) std::memcpy(col[ch], lit[ch], sizeof(float) * static_cast<std::size_t>(n));
     } else if (textured) [[unlikely]] {
-        textured_span<Fused>(dc, t, x0, n, py, col);
+        textured_span<Fused, Simd>(dc, t, x0, n, py, col);
         converted = false;
     } else if (t.flatshade) {
         glm::vec4 out = t.flat[0];

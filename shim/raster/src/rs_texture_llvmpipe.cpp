@@ -5,11 +5,17 @@
 // first fragment's differences.
 #include "ffshim/texture.h"
 
+#include "ffshim/cpu_caps.h"
+
+#include <immintrin.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+
+#include "ffshim/target_avx2.h"
 
 namespace ffshim {
 namespace {
@@ -240,55 +246,30 @@ struct QuadPlan {
     bool linear() const { return filter == GL_LINEAR; }
 };
 
-Sampler make_sampler(const TextureObject& tex, bool fma) {
-    Sampler sp{tex, (tex.wrap_s != GL_CLAMP && tex.wrap_t != GL_CLAMP), fma, {}};
-    {
-        const float* bc = tex.border_color;
-        float* o = sp.border;
-        switch (tex.base_format) {
-        case GL_ALPHA: o[0] = o[1] = o[2] = 0.0f, o[3] = bc[3]; break;
-        case GL_LUMINANCE: o[0] = o[1] = o[2] = bc[0], o[3] = 1.0f; break;
-        case GL_LUMINANCE_ALPHA: o[0] = o[1] = o[2] = bc[0], o[3] = bc[3]; break;
-        case GL_INTENSITY: o[0] = o[1] = o[2] = o[3] = bc[0]; break;
-        case GL_RGB: o[0] = bc[0], o[1] = bc[1], o[2] = bc[2], o[3] = 1.0f; break;
-        default: std::memcpy(o, bc, sizeof sp.border); break;
-        }
-    }
+enum Mip { none = 0, nearest = 1, linear = 2 };
+
+Sampler make_sampler(const SamplerLlvmpipe& p) {
+    Sampler sp{*p.tex, p.aos, p.fma, {}};
+    std::memcpy(sp.border, p.border, sizeof sp.border);
     return sp;
 }
 
-QuadPlan plan_quad(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4]) {
-
-    // The sampler state as the state tracker hands it to the driver (st_convert_sampler).
-    const GLenum minf = tex.min_filter, magf = tex.mag_filter;
-    const GLenum min_img = (minf == GL_NEAREST || minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_NEAREST_MIPMAP_LINEAR)
-                               ? GL_NEAREST
-                               : GL_LINEAR;
-    enum Mip { none, nearest, linear } mip = !mipmapped(minf) ? none
-                                            : (minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_LINEAR_MIPMAP_NEAREST)
-                                                ? nearest
-                                                : linear;
-    const float bias = std::round(std::clamp(env.lod_bias, -16.0f, 16.0f) * 256.0f) / 256.0f;
-    float min_lod = std::max(tex.min_lod, 0.0f), max_lod = tex.max_lod;
-    if (max_lod < min_lod) std::swap(min_lod, max_lod);
-    const int first = tex.base_level, last = mip == none ? first : last_level(tex);
-    if (last == first && max_lod > 0.0f && first == 0) mip = none; // a one-level view with max_lod > 0
-
-    const bool need_lod = min_img != magf || mip != none;
-    const bool lod_equal = need_lod && min_lod == max_lod;
-    const bool apply_min = need_lod && !lod_equal && min_lod > 0.0f;
-    const bool apply_max = need_lod && !lod_equal && max_lod < 14.0f;
+// The quad's plan from the prepared state and its coordinates (only the level of detail is per quad).
+QuadPlan plan_quad(const SamplerLlvmpipe& p, const float s[4], const float t[4]) {
+    const int mip = p.mip;
+    const float bias = p.bias, min_lod = p.min_lod, max_lod = p.max_lod;
+    const int first = p.first, last = p.last;
+    const bool apply_min = p.apply_min, apply_max = p.apply_max;
 
     // The level of detail, one for the quad.
     bool positive = false;
     int ipart = 0;
     float fpart = 0.0f;
-    if (need_lod) {
-        const TextureLevel* b = tex.level(first);
-        const float w = static_cast<float>(b->width), h = static_cast<float>(b->height);
+    if (p.need_lod) {
+        const float w = p.base_w, h = p.base_h;
         float lod;
         bool done = false;
-        if (lod_equal) {
+        if (p.lod_equal) {
             lod = min_lod;
         } else {
             const float dsdx = (s[1] - s[0]) * w, dsdy = (s[2] - s[0]) * w;
@@ -331,10 +312,10 @@ QuadPlan plan_quad(const TextureObject& tex, const TextureEnv& env, const float 
         }
     }
     QuadPlan plan;
-    plan.minify = need_lod && (min_img == magf ? true : positive);
-    plan.filter = plan.minify ? min_img : magf;
+    plan.minify = p.need_lod && (p.min_img == p.mag ? true : positive);
+    plan.filter = plan.minify ? p.min_img : p.mag;
     plan.blend = plan.minify && mip == linear;
-    plan.min_img = min_img, plan.mag = magf;
+    plan.min_img = p.min_img, plan.mag = p.mag;
     plan.level0 = level0, plan.level1 = level1, plan.fpart = fpart;
     return plan;
 }
@@ -382,23 +363,310 @@ void incomplete_texels(int n, float (*rgba)[4]) { // Mesa samples an incomplete 
 }
 
 } // namespace
+} // namespace ffshim
+
+// ---- the same samplers, a quad's four fragments in SIMD lanes (AVX2 and FMA: gathers; the fused multiply-adds
+// only where the driver fuses) ----
+// Each lane does the scalar code's operations in its order: std::min(a, b) is minps(b, a) and std::max(a, b) is
+// maxps(b, a) (NaN and signed zeros as the scalar comparisons give them), floor is roundps toward -inf, a float to
+// int conversion truncates (cvttps2dq, as static_cast compiles on x86) and round_even is cvtps2dq under the default
+// rounding mode; texels are gathered as the 32-bit RGBA8 words the level stores.
+FFSHIM_BEGIN_AVX2_FMA
+namespace ffshim {
+namespace {
+
+inline __m128i set1i(int v) { return _mm_set1_epi32(v); }
+inline __m128 fract4(__m128 x) { return _mm_sub_ps(x, _mm_floor_ps(x)); }
+inline __m128 fract_safe4(__m128 x) { return _mm_min_ps(_mm_set1_ps(std::nextafter(1.0f, 0.0f)), fract4(x)); }
+inline __m128i clamp4(__m128i i, int n) { return _mm_min_epi32(_mm_max_epi32(i, _mm_setzero_si128()), set1i(n - 1)); }
+// x0 != n - 1 ? x0 + 1 : 0
+inline __m128i next_repeat4(__m128i x0, int n) {
+    return _mm_andnot_si128(_mm_cmpeq_epi32(x0, set1i(n - 1)), _mm_add_epi32(x0, set1i(1)));
+}
+inline __m128i gather4(const TextureLevel& l, __m128i x, __m128i y) {
+    const __m128i idx = _mm_add_epi32(_mm_mullo_epi32(y, set1i(l.width)), x);
+    return _mm_i32gather_epi32(reinterpret_cast<const int*>(l.rgba.data()), idx, 4);
+}
+
+// The 8-bit sampler: a level's four texels as integers, fragments 0 and 1 in lo, 2 and 3 in hi, each R, G, B, A.
+struct Ints16 {
+    __m256i lo, hi;
+};
+inline Ints16 expand8(__m128i g) { return {_mm256_cvtepu8_epi32(g), _mm256_cvtepu8_epi32(_mm_srli_si128(g, 8))}; }
+// A weight per fragment to one per channel of Ints16's halves.
+inline Ints16 spread4(__m128i w) {
+    const __m256i v = _mm256_castsi128_si256(w);
+    return {_mm256_permutevar8x32_epi32(v, _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1)),
+            _mm256_permutevar8x32_epi32(v, _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3))};
+}
+inline __m256i lerp8v(__m256i w, __m256i a, __m256i b) {
+    const __m256i p = _mm256_add_epi32(_mm256_mullo_epi32(w, _mm256_sub_epi32(b, a)), _mm256_set1_epi32(128));
+    return _mm256_and_si256(_mm256_add_epi32(a, _mm256_srai_epi32(p, 8)), _mm256_set1_epi32(255));
+}
+inline Ints16 lerp8v(const Ints16& w, const Ints16& a, const Ints16& b) {
+    return {lerp8v(w.lo, a.lo, b.lo), lerp8v(w.hi, a.hi, b.hi)};
+}
+
+inline __m128i wrap_nearest_aos4(__m128 coord, int n, GLenum wrap) {
+    const __m128 nf = _mm_set1_ps(static_cast<float>(n));
+    if (wrap == GL_REPEAT && !pot(n)) return _mm_cvttps_epi32(_mm_mul_ps(fract_safe4(coord), nf));
+    const __m128i i = _mm_cvttps_epi32(_mm_floor_ps(_mm_mul_ps(coord, nf)));
+    return wrap == GL_REPEAT ? _mm_and_si128(i, set1i(n - 1)) : clamp4(i, n);
+}
+
+inline void wrap_linear_aos4(__m128 coord, int n, GLenum wrap, __m128i& x0, __m128i& x1, __m128i& w) {
+    const __m128i k128 = set1i(128), k255 = set1i(255), last = set1i(n - 1);
+    __m128i i = _mm_sub_epi32(_mm_cvtps_epi32(_mm_mul_ps(coord, _mm_set1_ps(static_cast<float>(n << 8)))), k128);
+    w = _mm_and_si128(i, k255);
+    x0 = _mm_srai_epi32(i, 8);
+    if (wrap == GL_REPEAT) {
+        if (pot(n)) {
+            x0 = _mm_and_si128(x0, last);
+        } else {
+            const __m128 u =
+                _mm_mul_ps(_mm_mul_ps(fract4(coord), _mm_set1_ps(static_cast<float>(n))), _mm_set1_ps(256.0f));
+            i = _mm_sub_epi32(_mm_cvtps_epi32(u), k128);
+            w = _mm_and_si128(i, k255);
+            x0 = _mm_srai_epi32(i, 8);
+            x0 = _mm_blendv_epi8(x0, last, _mm_cmpgt_epi32(_mm_setzero_si128(), x0));
+            x0 = _mm_min_epi32(x0, last);
+        }
+        x1 = next_repeat4(x0, n);
+    } else { // GL_CLAMP_TO_EDGE
+        const __m128i inside = _mm_and_si128(_mm_cmpgt_epi32(x0, set1i(-1)), _mm_cmpgt_epi32(last, x0));
+        x0 = clamp4(x0, n);
+        x1 = _mm_sub_epi32(x0, inside);
+    }
+}
+
+inline Ints16 sample_level_aos4(const TextureObject& tex, const TextureLevel& l, GLenum filter, __m128 s, __m128 t) {
+    if (filter == GL_NEAREST)
+        return expand8(gather4(l, wrap_nearest_aos4(s, l.width, tex.wrap_s), wrap_nearest_aos4(t, l.height, tex.wrap_t)));
+    __m128i x0, x1, wx, y0, y1, wy;
+    wrap_linear_aos4(s, l.width, tex.wrap_s, x0, x1, wx);
+    wrap_linear_aos4(t, l.height, tex.wrap_t, y0, y1, wy);
+    const Ints16 wxs = spread4(wx), wys = spread4(wy);
+    const Ints16 r0 = lerp8v(wxs, expand8(gather4(l, x0, y0)), expand8(gather4(l, x1, y0)));
+    const Ints16 r1 = lerp8v(wxs, expand8(gather4(l, x0, y1)), expand8(gather4(l, x1, y1)));
+    return lerp8v(wys, r0, r1);
+}
+
+// The float sampler: four channel planes of the quad's fragments.
+struct Planes {
+    __m128 c[4];
+};
+
+inline __m128i wrap_nearest_soa4(__m128 coord, int n, GLenum wrap) {
+    const __m128 nf = _mm_set1_ps(static_cast<float>(n));
+    if (wrap == GL_REPEAT) {
+        if (pot(n)) return _mm_and_si128(_mm_cvttps_epi32(_mm_floor_ps(_mm_mul_ps(coord, nf))), set1i(n - 1));
+        return _mm_cvttps_epi32(_mm_mul_ps(fract_safe4(coord), nf));
+    }
+    return clamp4(_mm_cvttps_epi32(_mm_mul_ps(coord, nf)), n);
+}
+
+inline void wrap_linear_soa4(__m128 coord, int n, GLenum wrap, __m128i& x0, __m128i& x1, __m128& w) {
+    const __m128 nf = _mm_set1_ps(static_cast<float>(n)), half = _mm_set1_ps(0.5f), zero = _mm_setzero_ps();
+    __m128 u, fl;
+    switch (wrap) {
+    case GL_REPEAT:
+        if (pot(n)) {
+            u = _mm_sub_ps(_mm_mul_ps(coord, nf), half);
+            fl = _mm_floor_ps(u);
+            w = _mm_sub_ps(u, fl);
+            const __m128i i = _mm_cvttps_epi32(fl);
+            x0 = _mm_and_si128(i, set1i(n - 1));
+            x1 = _mm_and_si128(_mm_add_epi32(i, set1i(1)), set1i(n - 1));
+        } else {
+            u = _mm_sub_ps(_mm_mul_ps(fract4(coord), nf), half);
+            fl = _mm_floor_ps(u);
+            w = _mm_sub_ps(u, fl);
+            x0 = _mm_blendv_epi8(_mm_cvttps_epi32(fl), set1i(n - 1), _mm_castps_si128(_mm_cmplt_ps(u, zero)));
+            x1 = next_repeat4(x0, n);
+        }
+        return;
+    case GL_CLAMP:
+        u = _mm_sub_ps(_mm_min_ps(nf, _mm_max_ps(zero, _mm_mul_ps(coord, nf))), half);
+        fl = _mm_floor_ps(u);
+        w = _mm_sub_ps(u, fl);
+        x0 = _mm_cvttps_epi32(fl);
+        x1 = _mm_add_epi32(x0, set1i(1));
+        return;
+    default: // GL_CLAMP_TO_EDGE
+        u = _mm_max_ps(zero, _mm_sub_ps(_mm_min_ps(nf, _mm_mul_ps(coord, nf)), half));
+        fl = _mm_floor_ps(u);
+        w = _mm_sub_ps(u, fl);
+        x0 = _mm_cvttps_epi32(fl);
+        x1 = _mm_min_epi32(_mm_add_epi32(x0, set1i(1)), set1i(n - 1));
+        return;
+    }
+}
+
+inline Planes fetch_soa4(const Sampler& sp, const TextureLevel& l, __m128i x, __m128i y) {
+    const __m128i inside =
+        _mm_and_si128(_mm_and_si128(_mm_cmpgt_epi32(x, set1i(-1)), _mm_cmpgt_epi32(set1i(l.width), x)),
+                      _mm_and_si128(_mm_cmpgt_epi32(y, set1i(-1)), _mm_cmpgt_epi32(set1i(l.height), y)));
+    // Outside lanes read texel 0 and take the border colour.
+    const __m128i g = gather4(l, _mm_and_si128(x, inside), _mm_and_si128(y, inside));
+    const __m128 k = _mm_set1_ps(kInv255);
+    Planes p;
+    for (int c = 0; c < 4; ++c)
+        p.c[c] = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(g, 8 * c), set1i(255))), k);
+    switch (sp.tex.base_format) {
+    case GL_ALPHA: p.c[0] = p.c[1] = p.c[2] = _mm_setzero_ps(); break;
+    case GL_LUMINANCE:
+    case GL_RGB: p.c[3] = _mm_set1_ps(1.0f); break;
+    default: break;
+    }
+    const __m128 in = _mm_castsi128_ps(inside);
+    for (int c = 0; c < 4; ++c) p.c[c] = _mm_blendv_ps(_mm_set1_ps(sp.border[c]), p.c[c], in);
+    return p;
+}
+
+inline __m128 lerp_f4(bool fma, __m128 w, __m128 a, __m128 b) {
+    const __m128 d = _mm_sub_ps(b, a);
+    return fma ? _mm_fmadd_ps(w, d, a) : _mm_add_ps(a, _mm_mul_ps(w, d));
+}
+
+inline Planes sample_level_soa4(const Sampler& sp, const TextureLevel& l, GLenum filter, __m128 s, __m128 t,
+                                bool nearest_weights) {
+    if (filter == GL_NEAREST)
+        return fetch_soa4(sp, l, wrap_nearest_soa4(s, l.width, sp.tex.wrap_s), wrap_nearest_soa4(t, l.height, sp.tex.wrap_t));
+    __m128i x0, x1, y0, y1;
+    __m128 wx, wy;
+    wrap_linear_soa4(s, l.width, sp.tex.wrap_s, x0, x1, wx);
+    wrap_linear_soa4(t, l.height, sp.tex.wrap_t, y0, y1, wy);
+    if (nearest_weights) {
+        const __m128 half = _mm_set1_ps(0.5f), one = _mm_set1_ps(1.0f);
+        wx = _mm_and_ps(_mm_cmpgt_ps(wx, half), one);
+        wy = _mm_and_ps(_mm_cmpgt_ps(wy, half), one);
+    }
+    const Planes c00 = fetch_soa4(sp, l, x0, y0), c01 = fetch_soa4(sp, l, x1, y0);
+    const Planes c10 = fetch_soa4(sp, l, x0, y1), c11 = fetch_soa4(sp, l, x1, y1);
+    Planes out;
+    for (int c = 0; c < 4; ++c) {
+        const __m128 r0 = lerp_f4(sp.fma, wx, c00.c[c], c01.c[c]);
+        const __m128 r1 = lerp_f4(sp.fma, wx, c10.c[c], c11.c[c]);
+        out.c[c] = lerp_f4(sp.fma, wy, r0, r1);
+    }
+    return out;
+}
+
+// sample_planned in lanes.
+[[gnu::noinline]] void sample_planned_lanes(const Sampler& sp, const QuadPlan& plan, bool combined, const float s[4],
+                                            const float t[4], float rgba[4][4]) {
+    const TextureObject& tex = sp.tex;
+    const GLenum filter = combined ? GL_LINEAR : plan.filter;
+    const TextureLevel& l0 = *tex.level(plan.level0);
+    const TextureLevel& l1 = *tex.level(plan.level1);
+    const __m128 vs = _mm_loadu_ps(s), vt = _mm_loadu_ps(t);
+    float* const out = &rgba[0][0];
+    if (sp.aos) {
+        Ints16 c0 = sample_level_aos4(tex, l0, filter, vs, vt);
+        const int wl = static_cast<int>(plan.fpart * 256.0f);
+        if (plan.blend && wl > 0) {
+            const __m256i w = _mm256_set1_epi32(wl);
+            c0 = lerp8v(Ints16{w, w}, c0, sample_level_aos4(tex, l1, filter, vs, vt));
+        }
+        const __m256 k = _mm256_set1_ps(kInv255);
+        _mm256_storeu_ps(out, _mm256_mul_ps(_mm256_cvtepi32_ps(c0.lo), k));
+        _mm256_storeu_ps(out + 8, _mm256_mul_ps(_mm256_cvtepi32_ps(c0.hi), k));
+        return;
+    }
+    const bool nearest_weights = combined && !plan.linear();
+    Planes c0 = sample_level_soa4(sp, l0, filter, vs, vt, nearest_weights);
+    if (plan.blend && plan.fpart > 0.0f) {
+        const Planes c1 = sample_level_soa4(sp, l1, filter, vs, vt, nearest_weights);
+        const __m128 f = _mm_set1_ps(plan.fpart);
+        for (int c = 0; c < 4; ++c) c0.c[c] = lerp_f4(sp.fma, f, c0.c[c], c1.c[c]);
+    }
+    _MM_TRANSPOSE4_PS(c0.c[0], c0.c[1], c0.c[2], c0.c[3]);
+    for (int k = 0; k < 4; ++k) _mm_storeu_ps(out + 4 * k, c0.c[k]);
+}
+
+} // namespace
+} // namespace ffshim
+FFSHIM_END_AVX2_FMA
+
+namespace ffshim {
+namespace {
+
+const bool kLanes = detect_cpu_features().avx2_fma();
+
+void sample_quad(const Sampler& sp, bool lanes, const QuadPlan& plan, bool combined, const float s[4],
+                 const float t[4], float rgba[4][4]) {
+    if (lanes) sample_planned_lanes(sp, plan, combined, s, t, rgba);
+    else sample_planned(sp, plan, combined, s, t, rgba);
+}
+
+} // namespace
+
+SamplerLlvmpipe::SamplerLlvmpipe(const TextureObject& tex_, const TextureEnv& env, bool fma_) : tex(&tex_) {
+    complete = ffshim::complete(tex_);
+    aos = tex_.wrap_s != GL_CLAMP && tex_.wrap_t != GL_CLAMP; // both wraps REPEAT or CLAMP_TO_EDGE: the 8-bit sampler
+    fma = fma_;
+    lanes = kLanes;
+    {
+        const float* bc = tex_.border_color;
+        float* o = border;
+        switch (tex_.base_format) {
+        case GL_ALPHA: o[0] = o[1] = o[2] = 0.0f, o[3] = bc[3]; break;
+        case GL_LUMINANCE: o[0] = o[1] = o[2] = bc[0], o[3] = 1.0f; break;
+        case GL_LUMINANCE_ALPHA: o[0] = o[1] = o[2] = bc[0], o[3] = bc[3]; break;
+        case GL_INTENSITY: o[0] = o[1] = o[2] = o[3] = bc[0]; break;
+        case GL_RGB: o[0] = bc[0], o[1] = bc[1], o[2] = bc[2], o[3] = 1.0f; break;
+        default: std::memcpy(o, bc, sizeof border); break;
+        }
+    }
+    if (!complete) return;
+
+    // The sampler state as the state tracker hands it to the driver (st_convert_sampler).
+    const GLenum minf = tex_.min_filter;
+    mag = tex_.mag_filter;
+    min_img = (minf == GL_NEAREST || minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_NEAREST_MIPMAP_LINEAR)
+                  ? GL_NEAREST
+                  : GL_LINEAR;
+    mip = !mipmapped(minf) ? none
+          : (minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_LINEAR_MIPMAP_NEAREST) ? nearest
+                                                                                    : linear;
+    bias = std::round(std::clamp(env.lod_bias, -16.0f, 16.0f) * 256.0f) / 256.0f;
+    min_lod = std::max(tex_.min_lod, 0.0f), max_lod = tex_.max_lod;
+    if (max_lod < min_lod) std::swap(min_lod, max_lod);
+    first = tex_.base_level, last = mip == none ? first : last_level(tex_);
+    if (last == first && max_lod > 0.0f && first == 0) mip = none; // a one-level view with max_lod > 0
+
+    need_lod = min_img != mag || mip != none;
+    lod_equal = need_lod && min_lod == max_lod;
+    apply_min = need_lod && !lod_equal && min_lod > 0.0f;
+    apply_max = need_lod && !lod_equal && max_lod < 14.0f;
+    const TextureLevel* b = tex_.level(first);
+    base_w = static_cast<float>(b->width), base_h = static_cast<float>(b->height);
+}
+
+void SamplerLlvmpipe::quad(const float s[4], const float t[4], float rgba[4][4]) const {
+    if (!complete) return incomplete_texels(4, rgba);
+    sample_quad(make_sampler(*this), lanes, plan_quad(*this, s, t), false, s, t, rgba);
+}
+
+void SamplerLlvmpipe::quad_pair(const float s[8], const float t[8], float rgba[8][4]) const {
+    if (!complete) return incomplete_texels(8, rgba);
+    const Sampler sp = make_sampler(*this);
+    const QuadPlan a = plan_quad(*this, s, t), b = plan_quad(*this, s + 4, t + 4);
+    // lp_bld_sample_soa.c: where the minification and magnification filters differ, a vector whose quads disagree
+    // takes the combined path if any of its quads needs the linear filter (the 8-bit sampler decides per quad).
+    const bool combined = !sp.aos && a.min_img != a.mag && a.linear() != b.linear();
+    sample_quad(sp, lanes, a, combined, s, t, rgba);
+    sample_quad(sp, lanes, b, combined, s + 4, t + 4, rgba + 4);
+}
 
 void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
                           float rgba[4][4], bool fma) {
-    if (!complete(tex)) return incomplete_texels(4, rgba);
-    sample_planned(make_sampler(tex, fma), plan_quad(tex, env, s, t), false, s, t, rgba);
+    SamplerLlvmpipe(tex, env, fma).quad(s, t, rgba);
 }
 
 void sample_quad_pair_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[8], const float t[8],
                                float rgba[8][4], bool fma) {
-    if (!complete(tex)) return incomplete_texels(8, rgba);
-    const Sampler sp = make_sampler(tex, fma);
-    const QuadPlan a = plan_quad(tex, env, s, t), b = plan_quad(tex, env, s + 4, t + 4);
-    // lp_bld_sample_soa.c: where the minification and magnification filters differ, a vector whose quads disagree
-    // takes the combined path if any of its quads needs the linear filter (the 8-bit sampler decides per quad).
-    const bool combined = !sp.aos && a.min_img != a.mag && a.linear() != b.linear();
-    sample_planned(sp, a, combined, s, t, rgba);
-    sample_planned(sp, b, combined, s + 4, t + 4, rgba + 4);
+    SamplerLlvmpipe(tex, env, fma).quad_pair(s, t, rgba);
 }
 
 // The texture environment: Mesa turns each glTexEnv mode into a combine of the texel and the previous colour for

@@ -66,6 +66,27 @@ void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const
 // wrap) runs the linear filter for both where the quads disagree on minification and one of them needs it.
 void sample_quad_pair_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[8], const float t[8],
                                float rgba[8][4], bool fma);
+// llvmpipe's sampler prepared once for a draw's texture and environment (the texture's completeness, its border
+// colour as the base format sees it, the level-of-detail state the driver derives from the sampler): quad() gives
+// sample_quad_llvmpipe's texels and quad_pair() sample_quad_pair_llvmpipe's, bit for bit, without deriving that
+// state again for each quad; where the CPU has AVX2 and FMA (whatever the driver's arithmetic), each quad's four
+// fragments are sampled in SIMD lanes, the scalar operations lane by lane. Refers to the texture: valid while the
+// texture object is unchanged.
+struct SamplerLlvmpipe {
+    SamplerLlvmpipe(const TextureObject& tex, const TextureEnv& env, bool fma);
+    void quad(const float s[4], const float t[4], float rgba[4][4]) const;
+    void quad_pair(const float s[8], const float t[8], float rgba[8][4]) const;
+
+    const TextureObject* tex;
+    bool complete = false, aos = false, fma = false, lanes = false;
+    float border[4] = {0, 0, 0, 0};
+    GLenum min_img = GL_NEAREST, mag = GL_NEAREST;
+    int mip = 0; // 0: none, 1: nearest, 2: linear
+    float bias = 0.0f, min_lod = 0.0f, max_lod = 0.0f;
+    int first = 0, last = 0;
+    bool need_lod = false, lod_equal = false, apply_min = false, apply_max = false;
+    float base_w = 0.0f, base_h = 0.0f;
+};
 void sample_quad_softpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
                           float rgba[4][4]);
 // shim:spec: one fragment from its coordinates and their exact partial derivatives in window x and y (GL 2.1 §3.8.8:
