@@ -189,6 +189,23 @@ void quad_coords_avx2(const Triangle& t, int qx, int qy, float s[8], float tc[8]
     _mm256_storeu_ps(tc, _mm256_mul_ps(_mm256_mul_ps(ev(t.ct[1]), oow), rq));
 }
 
+// Issue 19: a textured span's primary and secondary colours (nsets 2; else the primary only), fused, eight pixels at
+// a time: textured_span's scalar eval(c) * (1 / eval(w)) lane by lane (lanes past n computed and ignored).
+void textured_colors_avx2(const Triangle& t, int x0, int n, float fy, float (*prim)[kChunk], float (*sec)[kChunk]) {
+    const __m256 vfy = _mm256_set1_ps(fy), one = _mm256_set1_ps(1.0f);
+    auto ev = [&](const Coef& c, __m256 fx) {
+        return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), vfy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
+    };
+    for (int j = 0; j < n; j += 8) {
+        const __m256 fx = _mm256_cvtepi32_ps(
+            _mm256_add_epi32(_mm256_set1_epi32(x0 + j), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+        const __m256 oow = _mm256_div_ps(one, ev(t.cw, fx));
+        for (int ch = 0; ch < 4; ++ch) _mm256_storeu_ps(prim[ch] + j, _mm256_mul_ps(ev(t.cc[0][ch], fx), oow));
+        if (t.nsets > 1)
+            for (int ch = 0; ch < 3; ++ch) _mm256_storeu_ps(sec[ch] + j, _mm256_mul_ps(ev(t.cc[1][ch], fx), oow));
+    }
+}
+
 // eval<true> in lanes: fma(dady, y, fma(dadx, x, a0)).
 [[gnu::always_inline]] inline __m256 eval_lanes(const Coef& c, __m256 fx, __m256 fy) {
     return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
@@ -229,11 +246,18 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
     // The quad (or the two quads of a vector) last sampled: the span's next fragment in it reuses its texels.
     int sampled_qx = INT_MIN;
     float texels[8][4];
+    const bool lane_colors = Simd == 2 && !t.flatshade;
+    float lane_prim[4][kChunk], lane_sec[3][kChunk];
+    if (lane_colors) textured_colors_avx2(t, x0, n, static_cast<float>(py), lane_prim, lane_sec);
     for (int j = 0; j < n; ++j) {
         const int x = x0 + j;
         const float fx = static_cast<float>(x), fy = static_cast<float>(py);
         float prim[4], sec[4] = {0, 0, 0, 0};
-        if (t.flatshade) {
+        if (lane_colors) {
+            for (int ch = 0; ch < 4; ++ch) prim[ch] = lane_prim[ch][j];
+            if (t.nsets > 1)
+                for (int ch = 0; ch < 3; ++ch) sec[ch] = lane_sec[ch][j];
+        } else if (t.flatshade) {
             for (int ch = 0; ch < 4; ++ch) prim[ch] = t.flat[0][ch], sec[ch] = t.nsets > 1 ? t.flat[1][ch] : 0.0f;
         } else {
             const float oow = 1.0f / eval<Fused>(t.cw, fx, fy);
@@ -276,7 +300,8 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
                         t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
                     }
                 }
-                if (pair) sampler.quad_pair(s4, t4, texels);
+                // Only the quads the span reaches (the pair's first at x <= qx + 1, its second from qx + 2).
+                if (pair) sampler.quad_pair(s4, t4, texels, (x <= qx + 1 ? 1u : 0u) | (x0 + n - 1 >= qx + 2 ? 2u : 0u));
                 else sampler.quad(s4, t4, texels);
                 sampled_qx = qx;
             }

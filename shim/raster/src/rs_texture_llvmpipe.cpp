@@ -648,15 +648,15 @@ void SamplerLlvmpipe::quad(const float s[4], const float t[4], float rgba[4][4])
     sample_quad(make_sampler(*this), lanes, plan_quad(*this, s, t), false, s, t, rgba);
 }
 
-void SamplerLlvmpipe::quad_pair(const float s[8], const float t[8], float rgba[8][4]) const {
+void SamplerLlvmpipe::quad_pair(const float s[8], const float t[8], float rgba[8][4], unsigned quads) const {
     if (!complete) return incomplete_texels(8, rgba);
     const Sampler sp = make_sampler(*this);
     const QuadPlan a = plan_quad(*this, s, t), b = plan_quad(*this, s + 4, t + 4);
     // lp_bld_sample_soa.c: where the minification and magnification filters differ, a vector whose quads disagree
     // takes the combined path if any of its quads needs the linear filter (the 8-bit sampler decides per quad).
     const bool combined = !sp.aos && a.min_img != a.mag && a.linear() != b.linear();
-    sample_quad(sp, lanes, a, combined, s, t, rgba);
-    sample_quad(sp, lanes, b, combined, s + 4, t + 4, rgba + 4);
+    if (quads & 1) sample_quad(sp, lanes, a, combined, s, t, rgba);
+    if (quads & 2) sample_quad(sp, lanes, b, combined, s + 4, t + 4, rgba + 4);
 }
 
 void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],

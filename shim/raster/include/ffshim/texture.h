@@ -75,7 +75,9 @@ void sample_quad_pair_llvmpipe(const TextureObject& tex, const TextureEnv& env, 
 struct SamplerLlvmpipe {
     SamplerLlvmpipe(const TextureObject& tex, const TextureEnv& env, bool fma);
     void quad(const float s[4], const float t[4], float rgba[4][4]) const;
-    void quad_pair(const float s[8], const float t[8], float rgba[8][4]) const;
+    // quads: which of the two quads' texels to write (bit 0 the first, bit 1 the second); both quads' levels of
+    // detail decide the pair's filter all the same.
+    void quad_pair(const float s[8], const float t[8], float rgba[8][4], unsigned quads = 3) const;
 
     const TextureObject* tex;
     bool complete = false, aos = false, fma = false, lanes = false;
