@@ -246,17 +246,19 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
     // The quad (or the two quads of a vector) last sampled: the span's next fragment in it reuses its texels.
     int sampled_qx = INT_MIN;
     float texels[8][4];
-    const bool lane_colors = Simd == 2 && !t.flatshade;
-    float lane_prim[4][kChunk], lane_sec[3][kChunk];
+    // planar (llvmpipe's profile, fused AVX2): the colours in lanes, each fragment's texel into a channel plane, and
+    // the environment and colour sum over the span's planes afterwards (tex_env_llvmpipe_planes).
+    const bool planar = Simd == 2 && !spec;
+    const bool lane_colors = planar && !t.flatshade;
+    const int padded = (n + 7) & ~7;
+    float lane_prim[4][kChunk], lane_sec[3][kChunk], lane_texel[4][kChunk];
     if (lane_colors) textured_colors_avx2(t, x0, n, static_cast<float>(py), lane_prim, lane_sec);
     for (int j = 0; j < n; ++j) {
         const int x = x0 + j;
         const float fx = static_cast<float>(x), fy = static_cast<float>(py);
         float prim[4], sec[4] = {0, 0, 0, 0};
-        if (lane_colors) {
-            for (int ch = 0; ch < 4; ++ch) prim[ch] = lane_prim[ch][j];
-            if (t.nsets > 1)
-                for (int ch = 0; ch < 3; ++ch) sec[ch] = lane_sec[ch][j];
+        if (planar) {
+            // the colours are the planes' (lane_prim, lane_sec, or the flat ones after the loop)
         } else if (t.flatshade) {
             for (int ch = 0; ch < 4; ++ch) prim[ch] = t.flat[0][ch], sec[ch] = t.nsets > 1 ? t.flat[1][ch] : 0.0f;
         } else {
@@ -306,11 +308,32 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
                 sampled_qx = qx;
             }
             const int at = (x & 1) + 2 * (py & 1) + (pair ? ((x >> 1) & 1) * 4 : 0);
+            if (planar) {
+                for (int ch = 0; ch < 4; ++ch) lane_texel[ch][j] = texels[at][ch];
+                continue;
+            }
             tex_env_llvmpipe(env, tex.base_format, prim, texels[at], out, dc.arithmetic.fma);
         }
         for (int ch = 0; ch < 3; ++ch) out[ch] = out[ch] + sec[ch];
         for (int ch = 0; ch < 4; ++ch) col[ch][j] = out[ch];
     }
+    if (!planar) return;
+    // The lanes past n: zeros, computed and ignored.
+    for (int ch = 0; ch < 4; ++ch)
+        for (int j = n; j < padded; ++j) lane_texel[ch][j] = 0.0f;
+    if (!lane_colors)
+        for (int ch = 0; ch < 4; ++ch) {
+            for (int j = 0; j < padded; ++j) lane_prim[ch][j] = t.flat[0][ch];
+            if (ch < 3 && t.nsets > 1)
+                for (int j = 0; j < padded; ++j) lane_sec[ch][j] = t.flat[1][ch];
+        }
+    const float* const prim[4] = {lane_prim[0], lane_prim[1], lane_prim[2], lane_prim[3]};
+    const float* const texel[4] = {lane_texel[0], lane_texel[1], lane_texel[2], lane_texel[3]};
+    float* const out[4] = {col[0], col[1], col[2], col[3]};
+    tex_env_llvmpipe_planes(env, tex.base_format, padded, prim, texel, out);
+    // The colour sum, + 0 without a secondary colour (as the scalar path: -0 becomes +0).
+    for (int ch = 0; ch < 3; ++ch)
+        for (int j = 0; j < n; ++j) col[ch][j] = col[ch][j] + (t.nsets > 1 ? lane_sec[ch][j] : 0.0f);
 }
 
 // lit: with a fragment shader, the span's colours, shaded by flush_lit (rgba[c][j] for pixel x0 + j).

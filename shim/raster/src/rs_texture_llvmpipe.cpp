@@ -584,6 +584,54 @@ inline Planes sample_level_soa4(const Sampler& sp, const TextureLevel& l, GLenum
     for (int k = 0; k < 4; ++k) _mm_storeu_ps(out + 4 * k, c0.c[k]);
 }
 
+// tex_env_llvmpipe's operations on eight fragments' channel planes (interpolate unfused, as the scalar code).
+[[gnu::noinline]] void tex_env_lanes(const TextureEnv& env, GLenum base_format, int n, const float* const color[4],
+                                     const float* const texel[4], float* const out[4]) {
+    const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+    auto interp = [&](__m256 a0, __m256 a1, __m256 a2) {
+        return _mm256_add_ps(_mm256_mul_ps(a1, _mm256_sub_ps(one, a2)), _mm256_mul_ps(a0, a2));
+    };
+    auto add_clamped = [&](__m256 a, __m256 b) { return _mm256_min_ps(one, _mm256_max_ps(zero, _mm256_add_ps(a, b))); };
+    const bool has_rgb = base_format != GL_ALPHA;
+    const bool has_alpha = base_format == GL_ALPHA || base_format == GL_LUMINANCE_ALPHA ||
+                           base_format == GL_INTENSITY || base_format == GL_RGBA;
+    __m256 k[4];
+    for (int i = 0; i < 4; ++i) k[i] = _mm256_set1_ps(env.color[i]);
+    for (int j = 0; j < n; j += 8) {
+        __m256 c[4], tx[4], r[4];
+        for (int i = 0; i < 4; ++i) c[i] = _mm256_loadu_ps(color[i] + j), tx[i] = _mm256_loadu_ps(texel[i] + j);
+        switch (env.mode) {
+        case GL_REPLACE:
+            for (int i = 0; i < 3; ++i) r[i] = has_rgb ? tx[i] : c[i];
+            r[3] = has_alpha ? tx[3] : c[3];
+            break;
+        case GL_DECAL:
+            for (int i = 0; i < 3; ++i) {
+                if (base_format == GL_RGBA) r[i] = interp(tx[i], c[i], tx[3]);
+                else if (base_format == GL_RGB) r[i] = tx[i];
+                else r[i] = c[i];
+            }
+            r[3] = c[3];
+            break;
+        case GL_BLEND:
+            for (int i = 0; i < 3; ++i) r[i] = has_rgb ? interp(k[i], c[i], tx[i]) : c[i];
+            if (base_format == GL_INTENSITY) r[3] = interp(k[3], c[3], tx[3]);
+            else r[3] = has_alpha ? _mm256_mul_ps(c[3], tx[3]) : c[3];
+            break;
+        case GL_ADD:
+            for (int i = 0; i < 3; ++i) r[i] = has_rgb ? add_clamped(c[i], tx[i]) : c[i];
+            if (base_format == GL_INTENSITY) r[3] = add_clamped(c[3], tx[3]);
+            else r[3] = has_alpha ? _mm256_mul_ps(c[3], tx[3]) : c[3];
+            break;
+        default: // GL_MODULATE
+            for (int i = 0; i < 3; ++i) r[i] = has_rgb ? _mm256_mul_ps(c[i], tx[i]) : c[i];
+            r[3] = has_alpha ? _mm256_mul_ps(c[3], tx[3]) : c[3];
+            break;
+        }
+        for (int i = 0; i < 4; ++i) _mm256_storeu_ps(out[i] + j, r[i]);
+    }
+}
+
 } // namespace
 } // namespace ffshim
 FFSHIM_END_AVX2_FMA
@@ -712,6 +760,17 @@ void tex_env_llvmpipe(const TextureEnv& env, GLenum base_format, const float col
         break;
     }
     std::memcpy(out, r, sizeof r);
+}
+
+void tex_env_llvmpipe_planes(const TextureEnv& env, GLenum base_format, int n, const float* const color[4],
+                             const float* const texel[4], float* const out[4]) {
+    if (kLanes) return tex_env_lanes(env, base_format, n, color, texel, out);
+    for (int j = 0; j < n; ++j) {
+        float c[4], tx[4], r[4];
+        for (int i = 0; i < 4; ++i) c[i] = color[i][j], tx[i] = texel[i][j];
+        tex_env_llvmpipe(env, base_format, c, tx, r, false);
+        for (int i = 0; i < 4; ++i) out[i][j] = r[i];
+    }
 }
 
 } // namespace ffshim

@@ -100,6 +100,10 @@ void sample_spec(const TextureObject& tex, const TextureEnv& env, double s, doub
 // 3.23, by the texture's base format), as each profile's fragment shader computes it; out may alias color.
 void tex_env_llvmpipe(const TextureEnv& env, GLenum base_format, const float color[4], const float texel[4],
                       float out[4], bool fma);
+// tex_env_llvmpipe for n fragments in channel planes (color[c][j], texel[c][j], out[c][j]; n a multiple of 8 or the
+// planes padded to one), the same operations per fragment: eight at a time in AVX2 lanes where the CPU has AVX2.
+void tex_env_llvmpipe_planes(const TextureEnv& env, GLenum base_format, int n, const float* const color[4],
+                             const float* const texel[4], float* const out[4]);
 void tex_env_softpipe(const TextureEnv& env, GLenum base_format, const float color[4], const float texel[4],
                       float out[4]);
 void tex_env_spec(const TextureEnv& env, GLenum base_format, const double color[4], const double texel[4],
