@@ -206,6 +206,19 @@ void textured_colors_avx2(const Triangle& t, int x0, int n, float fy, float (*pr
     }
 }
 
+// Issue 19: a textured span's colours to unorm8 planes, eight at a time: smooth_span_avx2's conversion (the scalar
+// unorm8_llvmpipe lane by lane: NaN and below 0 to 0, above 1 to 1, x * 255 rounded to nearest even).
+void unorm8_planes_avx2(const float (*col)[kChunk], int n, std::uint8_t (*u8)[kChunk]) {
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), k255 = _mm256_set1_ps(255.0f);
+    for (int j = 0; j < n; j += 8)
+        for (int ch = 0; ch < 4; ++ch) {
+            const __m256 x = _mm256_min_ps(one, _mm256_max_ps(_mm256_loadu_ps(col[ch] + j), zero));
+            const __m256i u = _mm256_cvtps_epi32(_mm256_mul_ps(x, k255));
+            const __m128i w = _mm_packs_epi32(_mm256_castsi256_si128(u), _mm256_extracti128_si256(u, 1));
+            _mm_storel_epi64(reinterpret_cast<__m128i*>(u8[ch] + j), _mm_packus_epi16(w, w));
+        }
+}
+
 // eval<true> in lanes: fma(dady, y, fma(dadx, x, a0)).
 [[gnu::always_inline]] inline __m256 eval_lanes(const Coef& c, __m256 fx, __m256 fy) {
     return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
@@ -237,15 +250,27 @@ FFSHIM_END_AVX2_FMA
 // shim:spec samples one fragment with the exact derivatives of s/q and t/q at its centre, in double.
 // The llvmpipe profile's sampler is prepared once for the span (SamplerLlvmpipe); with Simd 2 (fused, AVX2) the
 // coordinates of a quad pair are computed in lanes (quad_coords_avx2).
+// Fragments whose colour no later step can read are not sampled (their texels zeros, their colours computed and
+// never stored): those the depth test will reject (z24 against the depth plane now; a span's pixels are distinct,
+// so nothing else changes them first), unless the stencil is on and the alpha test or stipple may kill them (then
+// whether the stencil takes its depth-fail operation depends on the colour).
 template <bool Fused, int Simd>
-void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py, float (*col)[kChunk]) {
+void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py, float (*col)[kChunk],
+                   const std::uint32_t* z24, std::size_t i0) {
     const TextureObject& tex = *dc.state.texture;
     const TextureEnv& env = dc.state.tex_env;
     const bool spec = dc.arithmetic.profile == Profile::spec;
     const SamplerLlvmpipe sampler(tex, env, dc.arithmetic.fma);
+    const FragmentOps& ops = dc.ops;
+    std::uint64_t live = n == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n) - 1;
+    if (!spec && ops.depth && !(ops.stencil && ops.kills))
+        for (int j = 0; j < n; ++j)
+            if (!compare_func(ops.depth_func, z24[j], ops.depth_plane[i0 + static_cast<std::size_t>(j)]))
+                live &= ~(std::uint64_t(1) << j);
     // The quad (or the two quads of a vector) last sampled: the span's next fragment in it reuses its texels.
     int sampled_qx = INT_MIN;
     float texels[8][4];
+    const float zero_texel[4] = {0, 0, 0, 0};
     // planar (llvmpipe's profile, fused AVX2): the colours in lanes, each fragment's texel into a channel plane, and
     // the environment and colour sum over the span's planes afterwards (tex_env_llvmpipe_planes).
     const bool planar = Simd == 2 && !spec;
@@ -287,7 +312,8 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
             // quad with its neighbour in the 4x4 block (sample_quad_pair_llvmpipe).
             const bool pair = dc.arithmetic.vector8;
             const int qx = pair ? x & ~3 : x & ~1, qy = py & ~1;
-            if (qx != sampled_qx) {
+            const bool sampled = live >> j & 1;
+            if (sampled && qx != sampled_qx) {
                 float s4[8], t4[8];
                 if (Simd == 2 && pair) {
                     quad_coords_avx2(t, qx, qy, s4, t4);
@@ -302,17 +328,25 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
                         t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
                     }
                 }
-                // Only the quads the span reaches (the pair's first at x <= qx + 1, its second from qx + 2).
-                if (pair) sampler.quad_pair(s4, t4, texels, (x <= qx + 1 ? 1u : 0u) | (x0 + n - 1 >= qx + 2 ? 2u : 0u));
+                // Only the quads with live fragments of the span (the pair's first: columns qx, qx + 1; its second:
+                // qx + 2, qx + 3; this fragment is live).
+                auto reached = [&](int c0) {
+                    unsigned any = 0;
+                    for (int c = c0; c < c0 + 2; ++c)
+                        if (c >= x && c < x0 + n) any |= static_cast<unsigned>(live >> (c - x0) & 1);
+                    return any;
+                };
+                if (pair) sampler.quad_pair(s4, t4, texels, reached(qx) | reached(qx + 2) << 1);
                 else sampler.quad(s4, t4, texels);
                 sampled_qx = qx;
             }
             const int at = (x & 1) + 2 * (py & 1) + (pair ? ((x >> 1) & 1) * 4 : 0);
+            const float* const texel = sampled ? texels[at] : zero_texel;
             if (planar) {
-                for (int ch = 0; ch < 4; ++ch) lane_texel[ch][j] = texels[at][ch];
+                for (int ch = 0; ch < 4; ++ch) lane_texel[ch][j] = texel[ch];
                 continue;
             }
-            tex_env_llvmpipe(env, tex.base_format, prim, texels[at], out, dc.arithmetic.fma);
+            tex_env_llvmpipe(env, tex.base_format, prim, texel, out, dc.arithmetic.fma);
         }
         for (int ch = 0; ch < 3; ++ch) out[ch] = out[ch] + sec[ch];
         for (int ch = 0; ch < 4; ++ch) col[ch][j] = out[ch];
@@ -368,8 +402,13 @@ template <bool Fused, int Simd, bool Extra>
     if (fragment) {
         for (int ch = 0; ch < 4; ++ch) std::memcpy(col[ch], lit[ch], sizeof(float) * static_cast<std::size_t>(n));
     } else if (textured) [[unlikely]] {
-        textured_span<Fused, Simd>(dc, t, x0, n, py, col);
+        textured_span<Fused, Simd>(dc, t, x0, n, py, col, z24, i0);
         converted = false;
+        if constexpr (Simd == 2)
+            if (ops.rgba8 && !fog && dc.arithmetic.profile != Profile::spec) { // lanes past n: the padded planes
+                unorm8_planes_avx2(col, n, u8);
+                converted = true;
+            }
     } else if (t.flatshade) {
         glm::vec4 out = t.flat[0];
         if (t.nsets > 1) {
