@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 namespace ffshim::raster {
 
@@ -254,6 +255,47 @@ FFSHIM_END_AVX2_FMA
 // never stored): those the depth test will reject (z24 against the depth plane now; a span's pixels are distinct,
 // so nothing else changes them first), unless the stencil is on and the alpha test or stipple may kill them (then
 // whether the stencil takes its depth-fail operation depends on the colour).
+// The texels of the quads an even row's textured spans sampled, kept for the next row's spans of the same triangle
+// (a quad covers both rows; its texels depend on its coordinates, the pair's and the draw's texture state alone).
+// Identified by the triangle's edges, bounding box and the planes of 1/w and of the texture coordinate: a span of the
+// odd row py + 1 reuses them only if the last even row sampled was py with the same identity. No other span can find
+// them so: a triangle with the same identity has the same coverage, so its first span is at a row it shares with
+// the triangle that left them, not below that triangle's last one.
+struct TexelRows {
+    Plane plane[3];
+    int box[4];
+    Coef cw, ct[3];
+    int row = INT_MIN;       // the even row sampled
+    int base = 0, step = 4;  // vector v at column base + v * step
+    std::uint32_t gen = 0;   // the entries of this row: stamp[v] == gen
+    std::vector<std::uint32_t> stamp;
+    std::vector<std::uint8_t> quads; // which quads of vector v are there
+    std::vector<std::array<float, 32>> texels; // vector v's texels (textured_span's texels[8][4])
+
+    bool same(const Triangle& t) const {
+        const int b[4] = {t.bx0, t.bx1, t.by0, t.by1};
+        return std::memcmp(plane, t.plane, sizeof plane) == 0 && std::memcmp(box, b, sizeof box) == 0 &&
+               std::memcmp(&cw, &t.cw, sizeof cw) == 0 && std::memcmp(ct, t.ct, sizeof ct) == 0;
+    }
+    void reset(const Triangle& t, int py, int vstep) {
+        std::memcpy(plane, t.plane, sizeof plane);
+        const int b[4] = {t.bx0, t.bx1, t.by0, t.by1};
+        std::memcpy(box, b, sizeof box);
+        cw = t.cw;
+        std::memcpy(ct, t.ct, sizeof ct);
+        row = py;
+        step = vstep;
+        base = t.bx0 & -vstep;
+        const std::size_t n = static_cast<std::size_t>((t.bx1 - base) / vstep + 1);
+        if (stamp.size() < n) stamp.resize(n, 0), quads.resize(n, 0), texels.resize(n);
+        if (++gen == 0) { // wrapped: no stale stamp may match
+            std::fill(stamp.begin(), stamp.end(), 0u);
+            gen = 1;
+        }
+    }
+};
+thread_local TexelRows texel_rows;
+
 template <bool Fused, int Simd>
 void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py, float (*col)[kChunk],
                    const std::uint32_t* z24, std::size_t i0) {
@@ -267,24 +309,108 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
         for (int j = 0; j < n; ++j)
             if (!compare_func(ops.depth_func, z24[j], ops.depth_plane[i0 + static_cast<std::size_t>(j)]))
                 live &= ~(std::uint64_t(1) << j);
+    const bool pair = dc.arithmetic.vector8; // see quad_texels
+    const float zero_texel[4] = {0, 0, 0, 0};
+    float texels[8][4];
+    // The coordinates of the quad (or with `pair` the two quads of a vector) at qx and their texels (quads: which of a
+    // pair's to sample). With 8-wide vectors (AVX: not under GALLIUM_OVERRIDE_CPU_CAPS=sse4.1) the fragment shader
+    // samples the quad with its neighbour in the 4x4 block (sample_quad_pair_llvmpipe).
+    auto quad_texels = [&](int qx, unsigned quads, float (*into)[4]) {
+        const int qy = py & ~1;
+        float s4[8], t4[8];
+        if (Simd == 2 && pair) {
+            quad_coords_avx2(t, qx, qy, s4, t4);
+        } else {
+            for (int k = 0; k < (pair ? 8 : 4); ++k) {
+                const float kx = static_cast<float>(qx + (k & 1) + (k >> 2) * 2);
+                const float ky = static_cast<float>(qy + ((k >> 1) & 1));
+                const float oow = 1.0f / eval<Fused>(t.cw, kx, ky);
+                const float q = eval<Fused>(t.ct[2], kx, ky) * oow;
+                const float rq = 1.0f / q; // the projector: coordinates times 1/q
+                s4[k] = eval<Fused>(t.ct[0], kx, ky) * oow * rq;
+                t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
+            }
+        }
+        if (pair) sampler.quad_pair(s4, t4, into, quads);
+        else sampler.quad(s4, t4, into);
+    };
+    // Fragment at column c (of the vector at qx) of row py: its texel's index in texels.
+    auto texel_at = [&](int c, int qx) { return ((c - qx) & 1) + 2 * (py & 1) + (((c - qx) >> 1) & 1) * 4; };
+
+    if (Simd == 2 && !spec) {
+        // llvmpipe's profile, fused AVX2: the colours in lanes, the texels vector by vector into channel planes, the
+        // environment and the colour sum over the planes (lanes past n: zeros and the flat colours, then ignored).
+        const int padded = (n + 7) & ~7;
+        float lane_prim[4][kChunk], lane_sec[3][kChunk], lane_texel[4][kChunk];
+        if (!t.flatshade) {
+            textured_colors_avx2(t, x0, n, static_cast<float>(py), lane_prim, lane_sec);
+        } else {
+            for (int ch = 0; ch < 4; ++ch) {
+                for (int j = 0; j < padded; ++j) lane_prim[ch][j] = t.flat[0][ch];
+                if (ch < 3 && t.nsets > 1)
+                    for (int j = 0; j < padded; ++j) lane_sec[ch][j] = t.flat[1][ch];
+            }
+        }
+        const int step = pair ? 4 : 2;
+        // The even row's texels kept in texel_rows; the odd row's taken from there where its quads are.
+        TexelRows& rows = texel_rows;
+        const bool odd = py & 1, same = rows.same(t);
+        if (!odd && (!same || rows.row != py || rows.step != step)) rows.reset(t, py, step);
+        const bool reuse = odd && same && rows.row == py - 1 && rows.step == step;
+        for (int qx = x0 & -step; qx < x0 + n; qx += step) {
+            const int a = std::max(qx, x0), b = std::min(qx + step, x0 + n); // the span's columns of this vector
+            const std::uint64_t bits = live >> (a - x0) & ((std::uint64_t(1) << (b - a)) - 1);
+            float(*tx)[4] = texels;
+            if (bits) {
+                // Only the quads with live fragments (a pair's first: columns qx, qx + 1; its second: qx + 2, qx + 3).
+                const std::uint64_t first = (std::uint64_t(1) << std::max(0, qx + 2 - a)) - 1;
+                const unsigned need = pair ? ((bits & first) ? 1u : 0u) | ((bits & ~first) ? 2u : 0u) : 1u;
+                const std::size_t v = static_cast<std::size_t>((qx - rows.base) / step);
+                if (!odd || reuse) {
+                    float(*kept)[4] = reinterpret_cast<float(*)[4]>(rows.texels[v].data());
+                    const unsigned have = rows.stamp[v] == rows.gen ? rows.quads[v] : 0u;
+                    if (odd && (need & ~have) == 0) {
+                        tx = kept;
+                    } else if (!odd) {
+                        quad_texels(qx, need, kept); // writes the quads of `need` only
+                        rows.stamp[v] = rows.gen;
+                        rows.quads[v] = static_cast<std::uint8_t>(have | need);
+                        tx = kept;
+                    } else {
+                        quad_texels(qx, need, texels);
+                    }
+                } else {
+                    quad_texels(qx, need, texels);
+                }
+            }
+            for (int c = a; c < b; ++c) {
+                const int j = c - x0;
+                const float* const texel = (live >> j & 1) ? tx[texel_at(c, qx)] : zero_texel;
+                for (int ch = 0; ch < 4; ++ch) lane_texel[ch][j] = texel[ch];
+            }
+        }
+        for (int ch = 0; ch < 4; ++ch)
+            for (int j = n; j < padded; ++j) lane_texel[ch][j] = 0.0f;
+        const float* const prim[4] = {lane_prim[0], lane_prim[1], lane_prim[2], lane_prim[3]};
+        const float* const texel[4] = {lane_texel[0], lane_texel[1], lane_texel[2], lane_texel[3]};
+        float* const out[4] = {col[0], col[1], col[2], col[3]};
+        tex_env_llvmpipe_planes(env, tex.base_format, padded, prim, texel, out);
+        // The colour sum, + 0 without a secondary colour (as the scalar path: -0 becomes +0).
+        for (int ch = 0; ch < 3; ++ch)
+            if (t.nsets > 1)
+                for (int j = 0; j < n; ++j) col[ch][j] = col[ch][j] + lane_sec[ch][j];
+            else
+                for (int j = 0; j < n; ++j) col[ch][j] = col[ch][j] + 0.0f;
+        return;
+    }
+
     // The quad (or the two quads of a vector) last sampled: the span's next fragment in it reuses its texels.
     int sampled_qx = INT_MIN;
-    float texels[8][4];
-    const float zero_texel[4] = {0, 0, 0, 0};
-    // planar (llvmpipe's profile, fused AVX2): the colours in lanes, each fragment's texel into a channel plane, and
-    // the environment and colour sum over the span's planes afterwards (tex_env_llvmpipe_planes).
-    const bool planar = Simd == 2 && !spec;
-    const bool lane_colors = planar && !t.flatshade;
-    const int padded = (n + 7) & ~7;
-    float lane_prim[4][kChunk], lane_sec[3][kChunk], lane_texel[4][kChunk];
-    if (lane_colors) textured_colors_avx2(t, x0, n, static_cast<float>(py), lane_prim, lane_sec);
     for (int j = 0; j < n; ++j) {
         const int x = x0 + j;
         const float fx = static_cast<float>(x), fy = static_cast<float>(py);
         float prim[4], sec[4] = {0, 0, 0, 0};
-        if (planar) {
-            // the colours are the planes' (lane_prim, lane_sec, or the flat ones after the loop)
-        } else if (t.flatshade) {
+        if (t.flatshade) {
             for (int ch = 0; ch < 4; ++ch) prim[ch] = t.flat[0][ch], sec[ch] = t.nsets > 1 ? t.flat[1][ch] : 0.0f;
         } else {
             const float oow = 1.0f / eval<Fused>(t.cw, fx, fy);
@@ -308,66 +434,26 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
             tex_env_spec(env, tex.base_format, color, texel, result);
             for (int ch = 0; ch < 4; ++ch) out[ch] = static_cast<float>(result[ch]);
         } else {
-            // With 8-wide vectors (AVX: not under GALLIUM_OVERRIDE_CPU_CAPS=sse4.1) the fragment shader samples the
-            // quad with its neighbour in the 4x4 block (sample_quad_pair_llvmpipe).
-            const bool pair = dc.arithmetic.vector8;
-            const int qx = pair ? x & ~3 : x & ~1, qy = py & ~1;
+            const int qx = pair ? x & ~3 : x & ~1;
             const bool sampled = live >> j & 1;
             if (sampled && qx != sampled_qx) {
-                float s4[8], t4[8];
-                if (Simd == 2 && pair) {
-                    quad_coords_avx2(t, qx, qy, s4, t4);
-                } else {
-                    for (int k = 0; k < (pair ? 8 : 4); ++k) {
-                        const float kx = static_cast<float>(qx + (k & 1) + (k >> 2) * 2);
-                        const float ky = static_cast<float>(qy + ((k >> 1) & 1));
-                        const float oow = 1.0f / eval<Fused>(t.cw, kx, ky);
-                        const float q = eval<Fused>(t.ct[2], kx, ky) * oow;
-                        const float rq = 1.0f / q; // the projector: coordinates times 1/q
-                        s4[k] = eval<Fused>(t.ct[0], kx, ky) * oow * rq;
-                        t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
-                    }
-                }
-                // Only the quads with live fragments of the span (the pair's first: columns qx, qx + 1; its second:
-                // qx + 2, qx + 3; this fragment is live).
+                // Only the quads with live fragments of the span from x on (a pair's first: columns qx, qx + 1; its
+                // second: qx + 2, qx + 3).
                 auto reached = [&](int c0) {
                     unsigned any = 0;
                     for (int c = c0; c < c0 + 2; ++c)
                         if (c >= x && c < x0 + n) any |= static_cast<unsigned>(live >> (c - x0) & 1);
                     return any;
                 };
-                if (pair) sampler.quad_pair(s4, t4, texels, reached(qx) | reached(qx + 2) << 1);
-                else sampler.quad(s4, t4, texels);
+                quad_texels(qx, reached(qx) | reached(qx + 2) << 1, texels);
                 sampled_qx = qx;
             }
-            const int at = (x & 1) + 2 * (py & 1) + (pair ? ((x >> 1) & 1) * 4 : 0);
-            const float* const texel = sampled ? texels[at] : zero_texel;
-            if (planar) {
-                for (int ch = 0; ch < 4; ++ch) lane_texel[ch][j] = texel[ch];
-                continue;
-            }
+            const float* const texel = sampled ? texels[texel_at(x, qx)] : zero_texel;
             tex_env_llvmpipe(env, tex.base_format, prim, texel, out, dc.arithmetic.fma);
         }
         for (int ch = 0; ch < 3; ++ch) out[ch] = out[ch] + sec[ch];
         for (int ch = 0; ch < 4; ++ch) col[ch][j] = out[ch];
     }
-    if (!planar) return;
-    // The lanes past n: zeros, computed and ignored.
-    for (int ch = 0; ch < 4; ++ch)
-        for (int j = n; j < padded; ++j) lane_texel[ch][j] = 0.0f;
-    if (!lane_colors)
-        for (int ch = 0; ch < 4; ++ch) {
-            for (int j = 0; j < padded; ++j) lane_prim[ch][j] = t.flat[0][ch];
-            if (ch < 3 && t.nsets > 1)
-                for (int j = 0; j < padded; ++j) lane_sec[ch][j] = t.flat[1][ch];
-        }
-    const float* const prim[4] = {lane_prim[0], lane_prim[1], lane_prim[2], lane_prim[3]};
-    const float* const texel[4] = {lane_texel[0], lane_texel[1], lane_texel[2], lane_texel[3]};
-    float* const out[4] = {col[0], col[1], col[2], col[3]};
-    tex_env_llvmpipe_planes(env, tex.base_format, padded, prim, texel, out);
-    // The colour sum, + 0 without a secondary colour (as the scalar path: -0 becomes +0).
-    for (int ch = 0; ch < 3; ++ch)
-        for (int j = 0; j < n; ++j) col[ch][j] = col[ch][j] + (t.nsets > 1 ? lane_sec[ch][j] : 0.0f);
 }
 
 // lit: with a fragment shader, the span's colours, shaded by flush_lit (rgba[c][j] for pixel x0 + j).
