@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <optional>
 #include <vector>
 
 namespace ffshim::raster {
@@ -255,34 +257,44 @@ FFSHIM_END_AVX2_FMA
 // never stored): those the depth test will reject (z24 against the depth plane now; a span's pixels are distinct,
 // so nothing else changes them first), unless the stencil is on and the alpha test or stipple may kill them (then
 // whether the stencil takes its depth-fail operation depends on the colour).
-// The texels of the quads an even row's textured spans sampled, kept for the next row's spans of the same triangle
-// (a quad covers both rows; its texels depend on its coordinates, the pair's and the draw's texture state alone).
-// Identified by the triangle's edges, bounding box and the planes of 1/w and of the texture coordinate: a span of the
-// odd row py + 1 reuses them only if the last even row sampled was py with the same identity. No other span can find
-// them so: a triangle with the same identity has the same coverage, so its first span is at a row it shares with
-// the triangle that left them, not below that triangle's last one.
-struct TexelRows {
+// A triangle's textured spans in the AVX2 path, from one to the next: its sampler (prepared once), and the texels of
+// the quads its even row sampled, kept for the next row's spans (a quad covers both rows; its texels depend on its
+// coordinates, the pair's and the draw's texture state alone). A span continues the triangle of the last one if the
+// triangle has the same identity (edges, bounding box, the planes of 1/w and of the texture coordinate) and the
+// span comes after the last one (a later row, or the same row further right): a triangle's spans come in that
+// order, and another triangle of the same identity has the same coverage, so its first span is never after the
+// last span of the one before it (in another draw or the same).
+struct TexturedRun {
     Plane plane[3];
-    int box[4];
+    int box[4] = {0, 0, 0, 0};
     Coef cw, ct[3];
-    int row = INT_MIN;       // the even row sampled
+    int last_py = INT_MIN, last_x0 = INT_MIN; // the last span
+    std::optional<SamplerLlvmpipe> sampler;
+    int row = INT_MIN;       // the even row whose texels are kept
     int base = 0, step = 4;  // vector v at column base + v * step
     std::uint32_t gen = 0;   // the entries of this row: stamp[v] == gen
     std::vector<std::uint32_t> stamp;
     std::vector<std::uint8_t> quads; // which quads of vector v are there
     std::vector<std::array<float, 32>> texels; // vector v's texels (textured_span's texels[8][4])
 
-    bool same(const Triangle& t) const {
+    // Whether the span at (py, x0) continues this triangle; else starts it (with its sampler).
+    bool next_span(const DrawContext& dc, const Triangle& t, int py, int x0) {
         const int b[4] = {t.bx0, t.bx1, t.by0, t.by1};
-        return std::memcmp(plane, t.plane, sizeof plane) == 0 && std::memcmp(box, b, sizeof box) == 0 &&
-               std::memcmp(&cw, &t.cw, sizeof cw) == 0 && std::memcmp(ct, t.ct, sizeof ct) == 0;
-    }
-    void reset(const Triangle& t, int py, int vstep) {
+        const bool after = py > last_py || (py == last_py && x0 > last_x0);
+        last_py = py, last_x0 = x0;
+        if (after && sampler && std::memcmp(plane, t.plane, sizeof plane) == 0 && std::memcmp(box, b, sizeof box) == 0 &&
+            std::memcmp(&cw, &t.cw, sizeof cw) == 0 && std::memcmp(ct, t.ct, sizeof ct) == 0)
+            return true;
         std::memcpy(plane, t.plane, sizeof plane);
-        const int b[4] = {t.bx0, t.bx1, t.by0, t.by1};
         std::memcpy(box, b, sizeof box);
         cw = t.cw;
         std::memcpy(ct, t.ct, sizeof ct);
+        sampler.emplace(*dc.state.texture, dc.state.tex_env, dc.arithmetic.fma);
+        row = INT_MIN;
+        return false;
+    }
+    // The even row py's entries start empty.
+    void start_row(const Triangle& t, int py, int vstep) {
         row = py;
         step = vstep;
         base = t.bx0 & -vstep;
@@ -294,7 +306,8 @@ struct TexelRows {
         }
     }
 };
-thread_local TexelRows texel_rows;
+// One per thread, made on first use.
+thread_local std::unique_ptr<TexturedRun> textured_run;
 
 template <bool Fused, int Simd>
 void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py, float (*col)[kChunk],
@@ -302,7 +315,18 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
     const TextureObject& tex = *dc.state.texture;
     const TextureEnv& env = dc.state.tex_env;
     const bool spec = dc.arithmetic.profile == Profile::spec;
-    const SamplerLlvmpipe sampler(tex, env, dc.arithmetic.fma);
+    const bool planar = Simd == 2 && !spec; // see below
+    TexturedRun* run = nullptr;
+    bool continues = false;
+    if constexpr (Simd == 2)
+        if (planar) {
+            if (!textured_run) textured_run = std::make_unique<TexturedRun>();
+            run = textured_run.get();
+            continues = run->next_span(dc, t, py, x0);
+        }
+    std::optional<SamplerLlvmpipe> own;
+    if (!run) own.emplace(tex, env, dc.arithmetic.fma);
+    const SamplerLlvmpipe& sampler = run ? *run->sampler : *own;
     const FragmentOps& ops = dc.ops;
     std::uint64_t live = n == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n) - 1;
     if (!spec && ops.depth && !(ops.stencil && ops.kills))
@@ -337,7 +361,7 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
     // Fragment at column c (of the vector at qx) of row py: its texel's index in texels.
     auto texel_at = [&](int c, int qx) { return ((c - qx) & 1) + 2 * (py & 1) + (((c - qx) >> 1) & 1) * 4; };
 
-    if (Simd == 2 && !spec) {
+    if (planar) {
         // llvmpipe's profile, fused AVX2: the colours in lanes, the texels vector by vector into channel planes, the
         // environment and the colour sum over the planes (lanes past n: zeros and the flat colours, then ignored).
         const int padded = (n + 7) & ~7;
@@ -352,11 +376,11 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
             }
         }
         const int step = pair ? 4 : 2;
-        // The even row's texels kept in texel_rows; the odd row's taken from there where its quads are.
-        TexelRows& rows = texel_rows;
-        const bool odd = py & 1, same = rows.same(t);
-        if (!odd && (!same || rows.row != py || rows.step != step)) rows.reset(t, py, step);
-        const bool reuse = odd && same && rows.row == py - 1 && rows.step == step;
+        // The even row's texels kept in the run; the odd row's taken from there where its quads are.
+        TexturedRun& rows = *run;
+        const bool odd = py & 1;
+        if (!odd && (!continues || rows.row != py || rows.step != step)) rows.start_row(t, py, step);
+        const bool reuse = odd && continues && rows.row == py - 1 && rows.step == step;
         for (int qx = x0 & -step; qx < x0 + n; qx += step) {
             const int a = std::max(qx, x0), b = std::min(qx + step, x0 + n); // the span's columns of this vector
             const std::uint64_t bits = live >> (a - x0) & ((std::uint64_t(1) << (b - a)) - 1);
