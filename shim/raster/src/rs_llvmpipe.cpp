@@ -329,10 +329,18 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
     const SamplerLlvmpipe& sampler = run ? *run->sampler : *own;
     const FragmentOps& ops = dc.ops;
     std::uint64_t live = n == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n) - 1;
-    if (!spec && ops.depth && !(ops.stencil && ops.kills))
-        for (int j = 0; j < n; ++j)
-            if (!compare_func(ops.depth_func, z24[j], ops.depth_plane[i0 + static_cast<std::size_t>(j)]))
-                live &= ~(std::uint64_t(1) << j);
+    if (!spec && ops.depth && !(ops.stencil && ops.kills)) {
+        const std::uint32_t* const d = ops.depth_plane + i0;
+        auto reject = [&](auto passes) { // the depth function's test, chosen once for the span
+            for (int j = 0; j < n; ++j)
+                if (!passes(z24[j], d[j])) live &= ~(std::uint64_t(1) << j);
+        };
+        switch (ops.depth_func) {
+        case GL_LESS: reject([](std::uint32_t z, std::uint32_t b) { return z < b; }); break;
+        case GL_LEQUAL: reject([](std::uint32_t z, std::uint32_t b) { return z <= b; }); break;
+        default: reject([&](std::uint32_t z, std::uint32_t b) { return compare_func(ops.depth_func, z, b); }); break;
+        }
+    }
     const bool pair = dc.arithmetic.vector8; // see quad_texels
     const float zero_texel[4] = {0, 0, 0, 0};
     float texels[8][4];
@@ -369,10 +377,13 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
         if (!t.flatshade) {
             textured_colors_avx2(t, x0, n, static_cast<float>(py), lane_prim, lane_sec);
         } else {
+            const glm::vec4 second = t.nsets > 1 ? t.flat[1] : glm::vec4(0.0f); // set only with two colours
+            const float flat[2][4] = {{t.flat[0].r, t.flat[0].g, t.flat[0].b, t.flat[0].a},
+                                      {second.r, second.g, second.b, 0.0f}};
             for (int ch = 0; ch < 4; ++ch) {
-                for (int j = 0; j < padded; ++j) lane_prim[ch][j] = t.flat[0][ch];
+                for (int j = 0; j < padded; ++j) lane_prim[ch][j] = flat[0][ch];
                 if (ch < 3 && t.nsets > 1)
-                    for (int j = 0; j < padded; ++j) lane_sec[ch][j] = t.flat[1][ch];
+                    for (int j = 0; j < padded; ++j) lane_sec[ch][j] = flat[1][ch];
             }
         }
         const int step = pair ? 4 : 2;
