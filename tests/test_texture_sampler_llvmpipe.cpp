@@ -442,3 +442,56 @@ TEST_CASE("In a window of odd height the quads pair the rows counted from the to
     }
     CHECK(pixels == 24 * 64 * 32);
 }
+
+TEST_CASE("The sampler's scalar path (CPUs without AVX2 and FMA) gives its SIMD lanes' texels bit for bit, and the "
+          "environment over channel planes gives tex_env_llvmpipe's colours",
+          "[texture][llvmpipe]") {
+    // Where this CPU has AVX2 and FMA the lanes are the path the Mesa comparisons above check; the scalar path must
+    // agree with them on any coordinate, in range or far outside, for quads and quad pairs, fused and not.
+    std::mt19937 r(23);
+    std::size_t compared = 0;
+    for (int i = 0; i < 400; ++i) {
+        const Config c = random_config(r);
+        for (bool fma : {false, true}) {
+            ffshim::SamplerLlvmpipe lanes(c.tex, c.env, fma), scalar(c.tex, c.env, fma);
+            scalar.lanes = false;
+            for (int q = 0; q < 8; ++q) {
+                // A pair of quads at a random pixel of the mapping, sometimes far out or with coarse steps.
+                const double X = irand(r, -64, 128), Y = irand(r, -64, 128), k = std::ldexp(1.0, irand(r, -2, 3));
+                float s[8], t[8];
+                for (int f = 0; f < 8; ++f) {
+                    const double x = X + k * ((f & 1) + (f >> 2) * 2) + 0.5, y = Y + k * ((f >> 1) & 1) + 0.5;
+                    s[f] = float(c.map.s[0] * x + c.map.s[1] * y + c.map.s[2]);
+                    t[f] = float(c.map.t[0] * x + c.map.t[1] * y + c.map.t[2]);
+                    if (irand(r, 0, 15) == 0) s[f] = -s[f] * 3.0f - 0.25f;
+                }
+                float a[8][4], b[8][4];
+                std::memset(a, 0, sizeof a);
+                std::memset(b, 0, sizeof b);
+                lanes.quad_pair(s, t, a);
+                scalar.quad_pair(s, t, b);
+                CAPTURE(describe(c), fma, i, q);
+                CHECK(std::memcmp(a, b, sizeof a) == 0);
+                lanes.quad(s, t, a);
+                scalar.quad(s, t, b);
+                CHECK(std::memcmp(a, b, sizeof a) == 0);
+                // The environment of these texels with random colours, as planes and fragment by fragment.
+                float color[4][8], texel[4][8], planes[4][8];
+                for (int f = 0; f < 8; ++f)
+                    for (int ch = 0; ch < 4; ++ch) color[ch][f] = frand(r), texel[ch][f] = a[f][ch];
+                const float* const cp[4] = {color[0], color[1], color[2], color[3]};
+                const float* const tp[4] = {texel[0], texel[1], texel[2], texel[3]};
+                float* const op[4] = {planes[0], planes[1], planes[2], planes[3]};
+                ffshim::tex_env_llvmpipe_planes(c.env, c.tex.base_format, 8, cp, tp, op);
+                for (int f = 0; f < 8; ++f) {
+                    const float col[4] = {color[0][f], color[1][f], color[2][f], color[3][f]};
+                    float want[4];
+                    ffshim::tex_env_llvmpipe(c.env, c.tex.base_format, col, a[f], want, fma);
+                    for (int ch = 0; ch < 4; ++ch) CHECK(std::memcmp(&planes[ch][f], &want[ch], 4) == 0);
+                }
+                ++compared;
+            }
+        }
+    }
+    CHECK(compared == 400u * 2 * 8);
+}
