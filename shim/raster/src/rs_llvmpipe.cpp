@@ -13,6 +13,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <optional>
+#include <vector>
 
 namespace ffshim::raster {
 
@@ -173,6 +176,52 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
     return blocks;
 }
 
+// Issue 19: the texture coordinates of the eight fragments of a quad pair (textured_span's order: fragment k at
+// (qx + (k & 1) + (k >> 2) * 2, qy + ((k >> 1) & 1))), fused, each lane textured_span's scalar operations: s/w and
+// q/w each times 1 / (1/w) interpolated, then times 1 / q.
+void quad_coords_avx2(const Triangle& t, int qx, int qy, float s[8], float tc[8]) {
+    const __m256 kx = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(qx), _mm256_setr_epi32(0, 1, 0, 1, 2, 3, 2, 3)));
+    const __m256 ky = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(qy), _mm256_setr_epi32(0, 0, 1, 1, 0, 0, 1, 1)));
+    auto ev = [&](const Coef& c) {
+        return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), ky, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), kx, _mm256_set1_ps(c.a0)));
+    };
+    const __m256 one = _mm256_set1_ps(1.0f);
+    const __m256 oow = _mm256_div_ps(one, ev(t.cw));
+    const __m256 rq = _mm256_div_ps(one, _mm256_mul_ps(ev(t.ct[2]), oow));
+    _mm256_storeu_ps(s, _mm256_mul_ps(_mm256_mul_ps(ev(t.ct[0]), oow), rq));
+    _mm256_storeu_ps(tc, _mm256_mul_ps(_mm256_mul_ps(ev(t.ct[1]), oow), rq));
+}
+
+// Issue 19: a textured span's primary and secondary colours (nsets 2; else the primary only), fused, eight pixels at
+// a time: textured_span's scalar eval(c) * (1 / eval(w)) lane by lane (lanes past n computed and ignored).
+void textured_colors_avx2(const Triangle& t, int x0, int n, float fy, float (*prim)[kChunk], float (*sec)[kChunk]) {
+    const __m256 vfy = _mm256_set1_ps(fy), one = _mm256_set1_ps(1.0f);
+    auto ev = [&](const Coef& c, __m256 fx) {
+        return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), vfy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
+    };
+    for (int j = 0; j < n; j += 8) {
+        const __m256 fx = _mm256_cvtepi32_ps(
+            _mm256_add_epi32(_mm256_set1_epi32(x0 + j), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+        const __m256 oow = _mm256_div_ps(one, ev(t.cw, fx));
+        for (int ch = 0; ch < 4; ++ch) _mm256_storeu_ps(prim[ch] + j, _mm256_mul_ps(ev(t.cc[0][ch], fx), oow));
+        if (t.nsets > 1)
+            for (int ch = 0; ch < 3; ++ch) _mm256_storeu_ps(sec[ch] + j, _mm256_mul_ps(ev(t.cc[1][ch], fx), oow));
+    }
+}
+
+// Issue 19: a textured span's colours to unorm8 planes, eight at a time: smooth_span_avx2's conversion (the scalar
+// unorm8_llvmpipe lane by lane: NaN and below 0 to 0, above 1 to 1, x * 255 rounded to nearest even).
+void unorm8_planes_avx2(const float (*col)[kChunk], int n, std::uint8_t (*u8)[kChunk]) {
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), k255 = _mm256_set1_ps(255.0f);
+    for (int j = 0; j < n; j += 8)
+        for (int ch = 0; ch < 4; ++ch) {
+            const __m256 x = _mm256_min_ps(one, _mm256_max_ps(_mm256_loadu_ps(col[ch] + j), zero));
+            const __m256i u = _mm256_cvtps_epi32(_mm256_mul_ps(x, k255));
+            const __m128i w = _mm_packs_epi32(_mm256_castsi256_si128(u), _mm256_extracti128_si256(u, 1));
+            _mm_storel_epi64(reinterpret_cast<__m128i*>(u8[ch] + j), _mm_packus_epi16(w, w));
+        }
+}
+
 // eval<true> in lanes: fma(dady, y, fma(dadx, x, a0)).
 [[gnu::always_inline]] inline __m256 eval_lanes(const Coef& c, __m256 fx, __m256 fy) {
     return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
@@ -202,14 +251,196 @@ FFSHIM_END_AVX2_FMA
 // at even x and even rows y down, as llvmpipe shades them) divided by its q, the quad sampled by the profile's
 // sampler, the texel combined with the primary colour by the texture environment, then the secondary colour added.
 // shim:spec samples one fragment with the exact derivatives of s/q and t/q at its centre, in double.
-template <bool Fused>
-void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py, float (*col)[kChunk]) {
+// The llvmpipe profile's sampler is prepared once for the span (SamplerLlvmpipe); with Simd 2 (fused, AVX2) the
+// coordinates of a quad pair are computed in lanes (quad_coords_avx2).
+// Fragments whose colour no later step can read are not sampled (their texels zeros, their colours computed and
+// never stored): those the depth test will reject (z24 against the depth plane now; a span's pixels are distinct,
+// so nothing else changes them first), unless the stencil is on and the alpha test or stipple may kill them (then
+// whether the stencil takes its depth-fail operation depends on the colour).
+// A triangle's textured spans in the AVX2 path, from one to the next: its sampler (prepared once), and the texels of
+// the quads its even row sampled, kept for the next row's spans (a quad covers both rows; its texels depend on its
+// coordinates, the pair's and the draw's texture state alone). A span continues the triangle of the last one if the
+// triangle has the same identity (edges, bounding box, the planes of 1/w and of the texture coordinate) and the
+// span comes after the last one (a later row, or the same row further right): a triangle's spans come in that
+// order, and another triangle of the same identity has the same coverage, so its first span is never after the
+// last span of the one before it (in another draw or the same).
+struct TexturedRun {
+    Plane plane[3];
+    int box[4] = {0, 0, 0, 0};
+    Coef cw, ct[3];
+    int last_py = INT_MIN, last_x0 = INT_MIN; // the last span
+    std::optional<SamplerLlvmpipe> sampler;
+    int row = INT_MIN;       // the even row whose texels are kept
+    int base = 0, step = 4;  // vector v at column base + v * step
+    std::uint32_t gen = 0;   // the entries of this row: stamp[v] == gen
+    std::vector<std::uint32_t> stamp;
+    std::vector<std::uint8_t> quads; // which quads of vector v are there
+    std::vector<std::array<float, 32>> texels; // vector v's texels (textured_span's texels[8][4])
+
+    // Whether the span at (py, x0) continues this triangle; else starts it (with its sampler).
+    bool next_span(const DrawContext& dc, const Triangle& t, int py, int x0) {
+        const int b[4] = {t.bx0, t.bx1, t.by0, t.by1};
+        const bool after = py > last_py || (py == last_py && x0 > last_x0);
+        last_py = py, last_x0 = x0;
+        if (after && sampler && std::memcmp(plane, t.plane, sizeof plane) == 0 && std::memcmp(box, b, sizeof box) == 0 &&
+            std::memcmp(&cw, &t.cw, sizeof cw) == 0 && std::memcmp(ct, t.ct, sizeof ct) == 0)
+            return true;
+        std::memcpy(plane, t.plane, sizeof plane);
+        std::memcpy(box, b, sizeof box);
+        cw = t.cw;
+        std::memcpy(ct, t.ct, sizeof ct);
+        sampler.emplace(*dc.state.texture, dc.state.tex_env, dc.arithmetic.fma);
+        row = INT_MIN;
+        return false;
+    }
+    // The even row py's entries start empty.
+    void start_row(const Triangle& t, int py, int vstep) {
+        row = py;
+        step = vstep;
+        base = t.bx0 & -vstep;
+        const std::size_t n = static_cast<std::size_t>((t.bx1 - base) / vstep + 1);
+        if (stamp.size() < n) stamp.resize(n, 0), quads.resize(n, 0), texels.resize(n);
+        if (++gen == 0) { // wrapped: no stale stamp may match
+            std::fill(stamp.begin(), stamp.end(), 0u);
+            gen = 1;
+        }
+    }
+};
+// One per thread, made on first use.
+thread_local std::unique_ptr<TexturedRun> textured_run;
+
+template <bool Fused, int Simd>
+void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py, float (*col)[kChunk],
+                   const std::uint32_t* z24, std::size_t i0) {
     const TextureObject& tex = *dc.state.texture;
     const TextureEnv& env = dc.state.tex_env;
     const bool spec = dc.arithmetic.profile == Profile::spec;
+    const bool planar = Simd == 2 && !spec; // see below
+    TexturedRun* run = nullptr;
+    bool continues = false;
+    if constexpr (Simd == 2)
+        if (planar) {
+            if (!textured_run) textured_run = std::make_unique<TexturedRun>();
+            run = textured_run.get();
+            continues = run->next_span(dc, t, py, x0);
+        }
+    std::optional<SamplerLlvmpipe> own;
+    if (!run) own.emplace(tex, env, dc.arithmetic.fma);
+    const SamplerLlvmpipe& sampler = run ? *run->sampler : *own;
+    const FragmentOps& ops = dc.ops;
+    std::uint64_t live = n == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n) - 1;
+    if (!spec && ops.depth && !(ops.stencil && ops.kills)) {
+        const std::uint32_t* const d = ops.depth_plane + i0;
+        auto reject = [&](auto passes) { // the depth function's test, chosen once for the span
+            for (int j = 0; j < n; ++j)
+                if (!passes(z24[j], d[j])) live &= ~(std::uint64_t(1) << j);
+        };
+        switch (ops.depth_func) {
+        case GL_LESS: reject([](std::uint32_t z, std::uint32_t b) { return z < b; }); break;
+        case GL_LEQUAL: reject([](std::uint32_t z, std::uint32_t b) { return z <= b; }); break;
+        default: reject([&](std::uint32_t z, std::uint32_t b) { return compare_func(ops.depth_func, z, b); }); break;
+        }
+    }
+    const bool pair = dc.arithmetic.vector8; // see quad_texels
+    const float zero_texel[4] = {0, 0, 0, 0};
+    float texels[8][4];
+    // The coordinates of the quad (or with `pair` the two quads of a vector) at qx and their texels (quads: which of a
+    // pair's to sample). With 8-wide vectors (AVX: not under GALLIUM_OVERRIDE_CPU_CAPS=sse4.1) the fragment shader
+    // samples the quad with its neighbour in the 4x4 block (sample_quad_pair_llvmpipe).
+    auto quad_texels = [&](int qx, unsigned quads, float (*into)[4]) {
+        const int qy = py & ~1;
+        float s4[8], t4[8];
+        if (Simd == 2 && pair) {
+            quad_coords_avx2(t, qx, qy, s4, t4);
+        } else {
+            for (int k = 0; k < (pair ? 8 : 4); ++k) {
+                const float kx = static_cast<float>(qx + (k & 1) + (k >> 2) * 2);
+                const float ky = static_cast<float>(qy + ((k >> 1) & 1));
+                const float oow = 1.0f / eval<Fused>(t.cw, kx, ky);
+                const float q = eval<Fused>(t.ct[2], kx, ky) * oow;
+                const float rq = 1.0f / q; // the projector: coordinates times 1/q
+                s4[k] = eval<Fused>(t.ct[0], kx, ky) * oow * rq;
+                t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
+            }
+        }
+        if (pair) sampler.quad_pair(s4, t4, into, quads);
+        else sampler.quad(s4, t4, into);
+    };
+    // Fragment at column c (of the vector at qx) of row py: its texel's index in texels.
+    auto texel_at = [&](int c, int qx) { return ((c - qx) & 1) + 2 * (py & 1) + (((c - qx) >> 1) & 1) * 4; };
+
+    if (planar) {
+        // llvmpipe's profile, fused AVX2: the colours in lanes, the texels vector by vector into channel planes, the
+        // environment and the colour sum over the planes (lanes past n: zeros and the flat colours, then ignored).
+        const int padded = (n + 7) & ~7;
+        float lane_prim[4][kChunk], lane_sec[3][kChunk], lane_texel[4][kChunk];
+        if (!t.flatshade) {
+            textured_colors_avx2(t, x0, n, static_cast<float>(py), lane_prim, lane_sec);
+        } else {
+            const glm::vec4 second = t.nsets > 1 ? t.flat[1] : glm::vec4(0.0f); // set only with two colours
+            const float flat[2][4] = {{t.flat[0].r, t.flat[0].g, t.flat[0].b, t.flat[0].a},
+                                      {second.r, second.g, second.b, 0.0f}};
+            for (int ch = 0; ch < 4; ++ch) {
+                for (int j = 0; j < padded; ++j) lane_prim[ch][j] = flat[0][ch];
+                if (ch < 3 && t.nsets > 1)
+                    for (int j = 0; j < padded; ++j) lane_sec[ch][j] = flat[1][ch];
+            }
+        }
+        const int step = pair ? 4 : 2;
+        // The even row's texels kept in the run; the odd row's taken from there where its quads are.
+        TexturedRun& rows = *run;
+        const bool odd = py & 1;
+        if (!odd && (!continues || rows.row != py || rows.step != step)) rows.start_row(t, py, step);
+        const bool reuse = odd && continues && rows.row == py - 1 && rows.step == step;
+        for (int qx = x0 & -step; qx < x0 + n; qx += step) {
+            const int a = std::max(qx, x0), b = std::min(qx + step, x0 + n); // the span's columns of this vector
+            const std::uint64_t bits = live >> (a - x0) & ((std::uint64_t(1) << (b - a)) - 1);
+            float(*tx)[4] = texels;
+            if (bits) {
+                // Only the quads with live fragments (a pair's first: columns qx, qx + 1; its second: qx + 2, qx + 3).
+                const std::uint64_t first = (std::uint64_t(1) << std::max(0, qx + 2 - a)) - 1;
+                const unsigned need = pair ? ((bits & first) ? 1u : 0u) | ((bits & ~first) ? 2u : 0u) : 1u;
+                const std::size_t v = static_cast<std::size_t>((qx - rows.base) / step);
+                if (!odd || reuse) {
+                    float(*kept)[4] = reinterpret_cast<float(*)[4]>(rows.texels[v].data());
+                    const unsigned have = rows.stamp[v] == rows.gen ? rows.quads[v] : 0u;
+                    if (odd && (need & ~have) == 0) {
+                        tx = kept;
+                    } else if (!odd) {
+                        quad_texels(qx, need, kept); // writes the quads of `need` only
+                        rows.stamp[v] = rows.gen;
+                        rows.quads[v] = static_cast<std::uint8_t>(have | need);
+                        tx = kept;
+                    } else {
+                        quad_texels(qx, need, texels);
+                    }
+                } else {
+                    quad_texels(qx, need, texels);
+                }
+            }
+            for (int c = a; c < b; ++c) {
+                const int j = c - x0;
+                const float* const texel = (live >> j & 1) ? tx[texel_at(c, qx)] : zero_texel;
+                for (int ch = 0; ch < 4; ++ch) lane_texel[ch][j] = texel[ch];
+            }
+        }
+        for (int ch = 0; ch < 4; ++ch)
+            for (int j = n; j < padded; ++j) lane_texel[ch][j] = 0.0f;
+        const float* const prim[4] = {lane_prim[0], lane_prim[1], lane_prim[2], lane_prim[3]};
+        const float* const texel[4] = {lane_texel[0], lane_texel[1], lane_texel[2], lane_texel[3]};
+        float* const out[4] = {col[0], col[1], col[2], col[3]};
+        tex_env_llvmpipe_planes(env, tex.base_format, padded, prim, texel, out);
+        // The colour sum, + 0 without a secondary colour (as the scalar path: -0 becomes +0).
+        for (int ch = 0; ch < 3; ++ch)
+            if (t.nsets > 1)
+                for (int j = 0; j < n; ++j) col[ch][j] = col[ch][j] + lane_sec[ch][j];
+            else
+                for (int j = 0; j < n; ++j) col[ch][j] = col[ch][j] + 0.0f;
+        return;
+    }
+
     // The quad (or the two quads of a vector) last sampled: the span's next fragment in it reuses its texels.
     int sampled_qx = INT_MIN;
-    float texels[8][4];
     for (int j = 0; j < n; ++j) {
         const int x = x0 + j;
         const float fx = static_cast<float>(x), fy = static_cast<float>(py);
@@ -238,27 +469,22 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
             tex_env_spec(env, tex.base_format, color, texel, result);
             for (int ch = 0; ch < 4; ++ch) out[ch] = static_cast<float>(result[ch]);
         } else {
-            // With 8-wide vectors (AVX: not under GALLIUM_OVERRIDE_CPU_CAPS=sse4.1) the fragment shader samples the
-            // quad with its neighbour in the 4x4 block (sample_quad_pair_llvmpipe).
-            const bool pair = dc.arithmetic.vector8;
-            const int qx = pair ? x & ~3 : x & ~1, qy = py & ~1;
-            float s4[8], t4[8];
-            for (int k = 0; k < (pair ? 8 : 4) && qx != sampled_qx; ++k) {
-                const float kx = static_cast<float>(qx + (k & 1) + (k >> 2) * 2);
-                const float ky = static_cast<float>(qy + ((k >> 1) & 1));
-                const float oow = 1.0f / eval<Fused>(t.cw, kx, ky);
-                const float q = eval<Fused>(t.ct[2], kx, ky) * oow;
-                const float rq = 1.0f / q; // the projector: coordinates times 1/q
-                s4[k] = eval<Fused>(t.ct[0], kx, ky) * oow * rq;
-                t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
-            }
-            if (qx != sampled_qx) {
-                if (pair) sample_quad_pair_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
-                else sample_quad_llvmpipe(tex, env, s4, t4, texels, dc.arithmetic.fma);
+            const int qx = pair ? x & ~3 : x & ~1;
+            const bool sampled = live >> j & 1;
+            if (sampled && qx != sampled_qx) {
+                // Only the quads with live fragments of the span from x on (a pair's first: columns qx, qx + 1; its
+                // second: qx + 2, qx + 3).
+                auto reached = [&](int c0) {
+                    unsigned any = 0;
+                    for (int c = c0; c < c0 + 2; ++c)
+                        if (c >= x && c < x0 + n) any |= static_cast<unsigned>(live >> (c - x0) & 1);
+                    return any;
+                };
+                quad_texels(qx, reached(qx) | reached(qx + 2) << 1, texels);
                 sampled_qx = qx;
             }
-            const int at = (x & 1) + 2 * (py & 1) + (pair ? ((x >> 1) & 1) * 4 : 0);
-            tex_env_llvmpipe(env, tex.base_format, prim, texels[at], out, dc.arithmetic.fma);
+            const float* const texel = sampled ? texels[texel_at(x, qx)] : zero_texel;
+            tex_env_llvmpipe(env, tex.base_format, prim, texel, out, dc.arithmetic.fma);
         }
         for (int ch = 0; ch < 3; ++ch) out[ch] = out[ch] + sec[ch];
         for (int ch = 0; ch < 4; ++ch) col[ch][j] = out[ch];
@@ -297,8 +523,13 @@ template <bool Fused, int Simd, bool Extra>
     if (fragment) {
         for (int ch = 0; ch < 4; ++ch) std::memcpy(col[ch], lit[ch], sizeof(float) * static_cast<std::size_t>(n));
     } else if (textured) [[unlikely]] {
-        textured_span<Fused>(dc, t, x0, n, py, col);
+        textured_span<Fused, Simd>(dc, t, x0, n, py, col, z24, i0);
         converted = false;
+        if constexpr (Simd == 2)
+            if (ops.rgba8 && !fog && dc.arithmetic.profile != Profile::spec) { // lanes past n: the padded planes
+                unorm8_planes_avx2(col, n, u8);
+                converted = true;
+            }
     } else if (t.flatshade) {
         glm::vec4 out = t.flat[0];
         if (t.nsets > 1) {

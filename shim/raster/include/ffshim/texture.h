@@ -66,6 +66,29 @@ void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const
 // wrap) runs the linear filter for both where the quads disagree on minification and one of them needs it.
 void sample_quad_pair_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[8], const float t[8],
                                float rgba[8][4], bool fma);
+// llvmpipe's sampler prepared once for a draw's texture and environment (the texture's completeness, its border
+// colour as the base format sees it, the level-of-detail state the driver derives from the sampler): quad() gives
+// sample_quad_llvmpipe's texels and quad_pair() sample_quad_pair_llvmpipe's, bit for bit, without deriving that
+// state again for each quad; where the CPU has AVX2 and FMA (whatever the driver's arithmetic), each quad's four
+// fragments are sampled in SIMD lanes, the scalar operations lane by lane. Refers to the texture: valid while the
+// texture object is unchanged.
+struct SamplerLlvmpipe {
+    SamplerLlvmpipe(const TextureObject& tex, const TextureEnv& env, bool fma);
+    void quad(const float s[4], const float t[4], float rgba[4][4]) const;
+    // quads: which of the two quads' texels to write (bit 0 the first, bit 1 the second); both quads' levels of
+    // detail decide the pair's filter all the same.
+    void quad_pair(const float s[8], const float t[8], float rgba[8][4], unsigned quads = 3) const;
+
+    const TextureObject* tex;
+    bool complete = false, aos = false, fma = false, lanes = false;
+    float border[4] = {0, 0, 0, 0};
+    GLenum min_img = GL_NEAREST, mag = GL_NEAREST;
+    int mip = 0; // 0: none, 1: nearest, 2: linear
+    float bias = 0.0f, min_lod = 0.0f, max_lod = 0.0f;
+    int first = 0, last = 0;
+    bool need_lod = false, lod_equal = false, apply_min = false, apply_max = false;
+    float base_w = 0.0f, base_h = 0.0f;
+};
 void sample_quad_softpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
                           float rgba[4][4]);
 // shim:spec: one fragment from its coordinates and their exact partial derivatives in window x and y (GL 2.1 §3.8.8:
@@ -77,6 +100,10 @@ void sample_spec(const TextureObject& tex, const TextureEnv& env, double s, doub
 // 3.23, by the texture's base format), as each profile's fragment shader computes it; out may alias color.
 void tex_env_llvmpipe(const TextureEnv& env, GLenum base_format, const float color[4], const float texel[4],
                       float out[4], bool fma);
+// tex_env_llvmpipe for n fragments in channel planes (color[c][j], texel[c][j], out[c][j]; n a multiple of 8 or the
+// planes padded to one), the same operations per fragment: eight at a time in AVX2 lanes where the CPU has AVX2.
+void tex_env_llvmpipe_planes(const TextureEnv& env, GLenum base_format, int n, const float* const color[4],
+                             const float* const texel[4], float* const out[4]);
 void tex_env_softpipe(const TextureEnv& env, GLenum base_format, const float color[4], const float texel[4],
                       float out[4]);
 void tex_env_spec(const TextureEnv& env, GLenum base_format, const double color[4], const double texel[4],
