@@ -12,9 +12,18 @@
 #include "rs_internal.h"
 
 #include "ffshim/light_math.h"
+#include "ffshim/target_avx2.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace ffshim::raster {
 
@@ -25,6 +34,7 @@ FogProgram fog_program(const Fog& fog, const Arithmetic& arithmetic, ColorFormat
     p.mode = fog.mode;
     p.profile = arithmetic.profile;
     p.fma = arithmetic.fma;
+    p.lanes = arithmetic.cpu.avx2_fma();
     // prog_statevars.c STATE_FOG_PARAMS_OPTIMIZED, in its precisions: a float quotient, the density times double
     // constants rounded to float.
     p.params[0] = fog.end == fog.start ? 1.0f : static_cast<float>(-1.0f / (fog.end - fog.start));
@@ -98,10 +108,127 @@ void apply_mesa(const FogProgram& p, const float* fogc, int n, float* const* rgb
     }
 }
 
+#if defined(__x86_64__)
+
+FFSHIM_BEGIN_AVX2_FMA
+
+// llvmpipe's factor and blend compiled for AVX2 and FMA (run only where FogProgram::lanes): eight fragments at a time
+// in lanes whose operations are mesa_factor's and apply_mesa's lane by lane (each add, sub and mul correctly rounded,
+// maxps/minps as the scalar selects, exp2 lp_pow_impl.h's, the one lighting's lanes use), so every lane has the
+// scalar code's bits; and one fragment at a time (lines) with the same scalar code, its fused multiply-adds and floor
+// instructions instead of libm calls.
+
+struct F8 {
+    __m256 v;
+    F8() = default;
+    F8(float x) : v(_mm256_set1_ps(x)) {} // a uniform, broadcast
+    explicit F8(__m256 x) : v(x) {}
+};
+struct M8 { // a comparison's lanes: all ones where true
+    __m256 v;
+};
+
+inline F8 operator+(F8 a, F8 b) { return F8(_mm256_add_ps(a.v, b.v)); }
+inline F8 operator-(F8 a, F8 b) { return F8(_mm256_sub_ps(a.v, b.v)); }
+inline F8 operator*(F8 a, F8 b) { return F8(_mm256_mul_ps(a.v, b.v)); }
+inline F8 operator-(F8 a) { return F8(_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0f))); } // the sign bit, as -x
+inline M8 operator<(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; } // ordered, as C++'s
+inline M8 operator>(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
+inline F8 sel(M8 m, F8 a, F8 b) { return F8(_mm256_blendv_ps(b.v, a.v, m.v)); }
+inline M8 is_nan(F8 x) { return {_mm256_cmp_ps(x.v, x.v, _CMP_UNORD_Q)}; }
+inline F8 floor_of(F8 x) { return F8(_mm256_round_ps(x.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)); }
+template <bool Fma>
+inline F8 mad(F8 a, F8 b, F8 c) {
+    if constexpr (Fma) return F8(_mm256_fmadd_ps(a.v, b.v, c.v));
+    else return a * b + c;
+}
+inline F8 pow2_of_int(F8 i) {
+    const __m256i k = _mm256_add_epi32(_mm256_cvttps_epi32(i.v), _mm256_set1_epi32(127));
+    return F8(_mm256_castsi256_ps(_mm256_slli_epi32(k, 23)));
+}
+
+#include "../../light/src/lp_pow_impl.h" // lp_exp2_t, for float and F8
+
+// mesa_factor<false> on eight fragments: saturate's max(f, 0) is maxps(f, 0) (f > 0 ? f : 0, NaN to 0), its min(., 1)
+// minps(f, 1) (f < 1 ? f : 1).
+template <bool Fma>
+[[gnu::always_inline]] inline F8 factor_lanes(const FogProgram& p, F8 fogc) {
+    F8 f(1.0f);
+    switch (p.mode) {
+    case GL_LINEAR: f = fogc * F8(p.params[0]) + F8(p.params[1]); break; // two roundings (-ffp-contract=off)
+    case GL_EXP: f = lp_exp2_t<Fma>(-(fogc * F8(p.params[2]))); break;
+    case GL_EXP2: {
+        const F8 t = fogc * F8(p.params[3]);
+        f = lp_exp2_t<Fma>(-(t * t));
+        break;
+    }
+    default: break;
+    }
+    return F8(_mm256_min_ps(_mm256_max_ps(f.v, _mm256_setzero_ps()), _mm256_set1_ps(1.0f)));
+}
+
+template <bool Fma>
+void apply_llvmpipe_lanes(const FogProgram& p, const float* fogc, int n, float* const* rgb) {
+    auto fog8 = [&](const float* c, float* r, float* g, float* b) {
+        const F8 f = factor_lanes<Fma>(p, F8(_mm256_loadu_ps(c)));
+        const F8 keep = F8(1.0f) - f;
+        float* const planes[3] = {r, g, b};
+        for (int ch = 0; ch < 3; ++ch) {
+            const F8 fogged = F8(p.color[ch]) * keep;
+            const F8 kept = F8(_mm256_loadu_ps(planes[ch])) * f;
+            _mm256_storeu_ps(planes[ch], (fogged + kept).v);
+        }
+    };
+    int j = 0;
+    for (; j + 8 <= n; j += 8) fog8(fogc + j, rgb[0] + j, rgb[1] + j, rgb[2] + j);
+    if (j == n) return;
+    // The last fragments through eight-lane copies (the lanes past n: copies of the last fragment, then dropped).
+    alignas(32) float c[8], r[8], g[8], b[8];
+    for (int k = 0; k < 8; ++k) {
+        const int at = j + k < n ? j + k : n - 1;
+        c[k] = fogc[at], r[k] = rgb[0][at], g[k] = rgb[1][at], b[k] = rgb[2][at];
+    }
+    fog8(c, r, g, b);
+    for (int k = 0; j + k < n; ++k) rgb[0][j + k] = r[k], rgb[1][j + k] = g[k], rgb[2][j + k] = b[k];
+}
+
+// One fragment: apply_mesa<false> with the fused exp2 compiled for FMA.
+void apply_llvmpipe_one_fma(const FogProgram& p, float fogc, float* const* rgb) {
+    float f = 1.0f;
+    switch (p.mode) {
+    case GL_LINEAR: f = fogc * p.params[0] + p.params[1]; break;
+    case GL_EXP: f = lp_exp2_t<true>(-(fogc * p.params[2])); break;
+    case GL_EXP2: {
+        const float t = fogc * p.params[3];
+        f = lp_exp2_t<true>(-(t * t));
+        break;
+    }
+    default: break;
+    }
+    f = f > 0.0f ? f : 0.0f;
+    f = f < 1.0f ? f : 1.0f;
+    const float g = 1.0f - f;
+    for (int ch = 0; ch < 3; ++ch) {
+        const float fogged = p.color[ch] * g;
+        const float kept = *rgb[ch] * f;
+        *rgb[ch] = fogged + kept;
+    }
+}
+
+FFSHIM_END_AVX2_FMA
+
+#endif
+
 } // namespace
 
 void apply_fog(const FogProgram& p, const float* fogc, int n, float* const* rgb) {
     if (p.profile == Profile::softpipe) return apply_mesa<true>(p, fogc, n, rgb);
+#if defined(__x86_64__)
+    if (p.profile != Profile::spec && p.lanes) {
+        if (n == 1 && p.fma) return apply_llvmpipe_one_fma(p, fogc[0], rgb);
+        return p.fma ? apply_llvmpipe_lanes<true>(p, fogc, n, rgb) : apply_llvmpipe_lanes<false>(p, fogc, n, rgb);
+    }
+#endif
     if (p.profile != Profile::spec) return apply_mesa<false>(p, fogc, n, rgb);
     for (int j = 0; j < n; ++j) {
         const double f = spec_factor(p, fogc[j]);

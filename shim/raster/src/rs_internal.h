@@ -120,6 +120,7 @@ struct FogProgram {
     GLenum mode = GL_EXP;
     Profile profile = Profile::llvmpipe;
     bool fma = false;       // llvmpipe: exp2's polynomial fused
+    bool lanes = false;     // llvmpipe: the factor in AVX2 lanes (Arithmetic::cpu.avx2_fma(); the same bits)
     // Mesa's STATE_FOG_PARAMS_OPTIMIZED (prog_statevars.c): -1/(end - start) (1 where end == start),
     // end/(end - start), density/ln 2, density/sqrt(ln 2).
     float params[4] = {0, 0, 0, 0};

@@ -178,6 +178,31 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
     return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
 }
 
+// The fog coordinates of pixels x0..x0+n-1 of row fy, eight at a time (shade_span's scalar eval(cf) * (1 / eval(cw))
+// in lanes; the lanes past n computed and ignored).
+inline void fog_coords_avx2(const Triangle& t, int x0, int n, float fy, float* fogc) {
+    const __m256 vfy = _mm256_set1_ps(fy);
+    for (int j = 0; j < n; j += 8) {
+        const __m256 fx = _mm256_cvtepi32_ps(
+            _mm256_add_epi32(_mm256_set1_epi32(x0 + j), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+        const __m256 oow = _mm256_div_ps(_mm256_set1_ps(1.0f), eval_lanes(t.cw, fx, vfy));
+        _mm256_storeu_ps(fogc + j, _mm256_mul_ps(eval_lanes(t.cf, fx, vfy), oow));
+    }
+}
+
+// unorm8_llvmpipe of the four float planes into the unorm8 ones, eight pixels at a time (smooth_span_avx2's
+// conversion: minps(1, maxps(c, 0)) * 255, cvtps2dq to nearest even; the lanes past n computed and ignored).
+inline void unorm8_planes_avx2(const float (*col)[kChunk], int n, std::uint8_t (*u8)[kChunk]) {
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), k255 = _mm256_set1_ps(255.0f);
+    for (int ch = 0; ch < 4; ++ch)
+        for (int j = 0; j < n; j += 8) {
+            const __m256 x = _mm256_min_ps(one, _mm256_max_ps(_mm256_loadu_ps(col[ch] + j), zero));
+            const __m256i u = _mm256_cvtps_epi32(_mm256_mul_ps(x, k255));
+            const __m128i w = _mm_packs_epi32(_mm256_castsi256_si128(u), _mm256_extracti128_si256(u, 1));
+            _mm_storel_epi64(reinterpret_cast<__m128i*>(u8[ch] + j), _mm_packus_epi16(w, w));
+        }
+}
+
 // The fused AVX2 gather: gather_lit's operations eight pixels at a time (fma(dady, y, fma(dadx, x, a0)), a correctly
 // rounded 1 / w, a product), the lanes past n computed and overwritten by the next run or flush_lit's padding.
 inline void gather_lit_avx2(const Triangle& t, LitBatch& b, int x0, int n, int py) {
@@ -279,10 +304,12 @@ template <bool Fused, int Simd, bool Extra>
     auto& col = o.col;
     auto& u8 = o.u8;
     const bool textured = Extra && dc.state.texture && !fragment; // issue 19
-    const bool smooth = !fragment && !t.flatshade && !fog && !textured; // fogged colours: the scalar path below
-    if constexpr (Simd == 2) smooth_span_avx2(t, x0, n, fy, smooth, ops.rgba8, o);
+    // Fogged colours: the lanes' float planes, fogged below, then converted (AVX2), else the scalar path below.
+    const bool smooth = !fragment && !t.flatshade && !(fog && Simd != 2) && !textured;
+    if constexpr (Simd == 2) smooth_span_avx2(t, x0, n, fy, smooth, ops.rgba8 && !fog, o);
     if constexpr (Simd == 1) smooth_span_sse2(t, x0, n, fy, smooth, ops.rgba8, o);
-    bool converted = Simd != 0 && smooth; // col (and u8 for rgba8) are done
+    const bool colored = Simd != 0 && smooth; // col is done
+    bool converted = colored && !fog;        // col (and u8 for rgba8) are done
     float fx[kChunk];
     if (!converted)
         for (int j = 0; j < n; ++j) fx[j] = static_cast<float>(x0 + j);
@@ -316,7 +343,7 @@ template <bool Fused, int Simd, bool Extra>
             if (ops.rgba8 && !fog) std::memset(u8[ch], unorm8_llvmpipe(out[ch]), kChunk); // whole plane: two stores
         }
         converted = !fog;
-    } else if (!converted) {
+    } else if (!colored) {
         float oow[kChunk];
         for (int j = 0; j < n; ++j) oow[j] = 1.0f / eval<Fused>(t.cw, fx[j], fy); // lp_build_rcp: a correctly rounded division
         for (int ch = 0; ch < 4; ++ch)
@@ -330,14 +357,23 @@ template <bool Fused, int Simd, bool Extra>
 
     // Issue 17: fog, on the final fragment colour (before any later fragment operation); rs_fog.cpp.
     if (fog) [[unlikely]] {
-        float fogc[kChunk];
-        for (int j = 0; j < n; ++j) fogc[j] = eval<Fused>(t.cf, fx[j], fy) * (1.0f / eval<Fused>(t.cw, fx[j], fy));
+        alignas(32) float fogc[kChunk];
         float* const rgb[3] = {col[0], col[1], col[2]};
-        apply_fog(dc.fog, fogc, n, rgb);
+        if constexpr (Simd == 2) {
+            // In lanes, whole groups of eight (the planes hold kChunk; the lanes past n are ignored).
+            fog_coords_avx2(t, x0, n, fy, fogc);
+            apply_fog(dc.fog, fogc, (n + 7) & ~7, rgb);
+        } else {
+            for (int j = 0; j < n; ++j) fogc[j] = eval<Fused>(t.cf, fx[j], fy) * (1.0f / eval<Fused>(t.cw, fx[j], fy));
+            apply_fog(dc.fog, fogc, n, rgb);
+        }
     }
-    if (ops.rgba8 && !converted)
-        for (int ch = 0; ch < 4; ++ch)
-            for (int j = 0; j < n; ++j) u8[ch][j] = unorm8_llvmpipe(col[ch][j]);
+    if (ops.rgba8 && !converted) {
+        if constexpr (Simd == 2) unorm8_planes_avx2(col, n, u8);
+        else
+            for (int ch = 0; ch < 4; ++ch)
+                for (int j = 0; j < n; ++j) u8[ch][j] = unorm8_llvmpipe(col[ch][j]);
+    }
     // Eight pixels at a time where the state allows (AVX2), pixels first..n-1 one by one.
     int first = 0;
     if constexpr (Simd == 2) {
