@@ -54,10 +54,32 @@ void points(const Gl& gl, bool source) {
     gl.End();
 }
 
+// The source as smooth-shaded triangles instead (llvmpipe's span writer blends their spans): an irregular grid over
+// the window, cells 2 to 23 pixels wide, each vertex's colour from its own mix (-0.1 to 1.18: clamped into unorm8, not
+// into float), z tilted one way in even passes and the other way in odd ones.
+void triangles(const Gl& gl, int pass) {
+    const float at[] = {0.0f, 2.3f, 9.7f, 21.1f, 40.6f, 44.2f, 56.0f, 64.0f};
+    auto vertex = [&](int i, int j) {
+        const unsigned h = 37u * i + 101u * j + 53u * i * j + 17u;
+        gl.Color4f(static_cast<float>((h * 7u) & 255u) / 200.0f - 0.1f, static_cast<float>((h * 13u) & 255u) / 200.0f - 0.1f,
+                   static_cast<float>((h * 29u) & 255u) / 200.0f - 0.1f, static_cast<float>((h * 5u) & 255u) / 200.0f - 0.1f);
+        const float z = 0.5f * static_cast<float>((i + 2 * j) % 5 - 2) / 2.0f;
+        gl.Vertex3f(at[i], at[j], pass % 2 ? -z : z);
+    };
+    gl.Begin(GL_TRIANGLES);
+    for (int j = 0; j + 1 < 8; ++j)
+        for (int i = 0; i + 1 < 8; ++i) {
+            vertex(i, j), vertex(i + 1, j), vertex(i + 1, j + 1);
+            vertex(i, j), vertex(i + 1, j + 1), vertex(i, j + 1);
+        }
+    gl.End();
+}
+
 struct BlendCase {
     GLenum src_rgb, dst_rgb, src_alpha, dst_alpha, eq_rgb, eq_alpha;
     float color[4];
     int passes = 1; // source passes (more than one: a float destination beyond 1)
+    bool triangles = false; // the source as triangles(), not one point per pixel
 };
 
 std::string describe(const BlendCase& b) {
@@ -93,7 +115,7 @@ std::size_t differing(const BlendCase& b, GLenum type, const std::function<void(
         gl.BlendEquationSeparate(b.eq_rgb, b.eq_alpha);
         gl.BlendColor(b.color[0], b.color[1], b.color[2], b.color[3]);
         if (extra) extra(gl, target->shim);
-        for (int p = 0; p < b.passes; ++p) points(gl, true);
+        for (int p = 0; p < b.passes; ++p) b.triangles ? triangles(gl, p) : points(gl, true);
         REQUIRE(gl.GetError() == GL_NO_ERROR);
         gl.Finish();
     }
@@ -177,6 +199,21 @@ TEST_CASE("Blending into a float buffer matches Mesa for every factor and equati
         CAPTURE(describe(b));
         CHECK(differing(b, GL_FLOAT) == 0);
     }
+}
+
+TEST_CASE("Blended triangles match Mesa for every factor and equation with and without a depth test", "[shim][blend]") {
+    for (GLenum type : {GLenum(GL_UNSIGNED_BYTE), GLenum(GL_FLOAT)})
+        for (BlendCase b : cases()) {
+            b.triangles = true;
+            b.passes = 2;
+            CAPTURE(type, describe(b));
+            CHECK(differing(b, type) == 0);
+            // GL_LESS: the second pass's triangles pass where their z tilts below the first's.
+            CHECK(differing(b, type, [](const Gl& gl, bool) {
+                      gl.Enable(GL_DEPTH_TEST);
+                      gl.DepthFunc(GL_LESS);
+                  }) == 0);
+        }
 }
 
 TEST_CASE("The constant colour outside 0..1 is taken as Mesa takes it on either buffer", "[shim][blend]") {

@@ -16,12 +16,7 @@ namespace ffshim::raster {
 
 namespace {
 
-// gallium's PIPE_BLENDFACTOR_ codes (p_defines.h): an inverse factor is its factor's code with bit 4 set.
-enum : std::uint8_t {
-    kOne = 0x01, kSrcColor = 0x02, kSrcAlpha = 0x03, kDstAlpha = 0x04, kDstColor = 0x05, kSrcAlphaSaturate = 0x06,
-    kConstColor = 0x07, kConstAlpha = 0x08, kZero = 0x11, kInvSrcColor = 0x12, kInvSrcAlpha = 0x13,
-    kInvDstAlpha = 0x14, kInvDstColor = 0x15, kInvConstColor = 0x17, kInvConstAlpha = 0x18,
-};
+using namespace blend_factor;
 
 std::uint8_t pipe_factor(GLenum f) {
     switch (f) {

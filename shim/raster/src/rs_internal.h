@@ -47,6 +47,15 @@ struct ViewportXform {
 
 ViewportXform viewport_xform(const Viewport& vp, int fb_height);
 
+// gallium's PIPE_BLENDFACTOR_ codes (p_defines.h): an inverse factor is its factor's code with bit 4 set.
+namespace blend_factor {
+enum : std::uint8_t {
+    kOne = 0x01, kSrcColor = 0x02, kSrcAlpha = 0x03, kDstAlpha = 0x04, kDstColor = 0x05, kSrcAlphaSaturate = 0x06,
+    kConstColor = 0x07, kConstAlpha = 0x08, kZero = 0x11, kInvSrcColor = 0x12, kInvSrcAlpha = 0x13,
+    kInvDstAlpha = 0x14, kInvDstColor = 0x15, kInvConstColor = 0x17, kInvConstAlpha = 0x18,
+};
+} // namespace blend_factor
+
 // Issue 17, blending: one draw's blend state as the blend stores read it (blend_ops in rs_blend.cpp). Factors are
 // gallium's PIPE_BLENDFACTOR_ codes (their numbering decides llvmpipe's complementary-factor path), equations GL's.
 struct BlendOps {
@@ -103,6 +112,20 @@ struct FragmentOps {
 };
 
 FragmentOps fragment_ops(Framebuffer& fb, const RasterState& st);
+
+// Issue 17, blending: whether llvmpipe's AVX2 span writer (rs_llvmpipe.cpp write_span_avx2) blends the draw's spans:
+// GL_BLEND on (which clears span_writable and span_simd), llvmpipe's blend (not softpipe's tiles), no alpha test or
+// stipple, and otherwise span_simd's state (fragment_ops): every colour channel written; no stencil test, or one that
+// always passes, keeps the stencil on a depth failure and keeps or replaces it on a pass; depth LESS, LEQUAL, ALWAYS or
+// off.
+inline bool span_simd_blend(const FragmentOps& f) {
+    if (!f.blend || f.kills || f.tile || f.blend_ops.softpipe || !f.all_color_write) return false;
+    if (f.stencil && !(f.stencil_func == GL_ALWAYS && !(f.depth && f.stencil_depth_fail != GL_KEEP) &&
+                       (f.stencil_depth_pass == GL_KEEP || f.stencil_depth_pass == GL_REPLACE)))
+        return false;
+    const GLenum depth_func = f.depth ? f.depth_func : GL_ALWAYS;
+    return depth_func == GL_LESS || depth_func == GL_LEQUAL || depth_func == GL_ALWAYS;
+}
 
 // Issue 17 (rs_fragtests.cpp): the alpha test and polygon stipple of a draw of `mode` (stipple for polygons only).
 void set_fragment_kills(FragmentOps& f, const RasterState& st, const Arithmetic& arithmetic, GLenum mode);

@@ -49,19 +49,29 @@ constexpr std::array<std::uint64_t, 256> kByteMask = byte_masks();
     __builtin_memcpy(s, &v, 8);
 }
 
-// Four float planes (r, g, b, a of eight pixels) to eight RGBA pixels at out (a 4x8 transpose), two pixels per
-// store, the lanes of pass only.
-[[gnu::always_inline]] inline void store_float_pixels(float* out, __m256i pass, const __m256 (&v)[4]) {
+// Four float planes (r, g, b, a of eight pixels) as eight RGBA pixels (a 4x8 transpose), two pixels per vector:
+// pixels[k] holds pixels 2k and 2k + 1.
+[[gnu::always_inline]] inline void float_pixels(const __m256 (&v)[4], __m256 (&pixels)[4]) {
     const __m256 rg_lo = _mm256_unpacklo_ps(v[0], v[1]), rg_hi = _mm256_unpackhi_ps(v[0], v[1]);
     const __m256 ba_lo = _mm256_unpacklo_ps(v[2], v[3]), ba_hi = _mm256_unpackhi_ps(v[2], v[3]);
     const __m256 p04 = _mm256_shuffle_ps(rg_lo, ba_lo, 0x44), p15 = _mm256_shuffle_ps(rg_lo, ba_lo, 0xee);
     const __m256 p26 = _mm256_shuffle_ps(rg_hi, ba_hi, 0x44), p37 = _mm256_shuffle_ps(rg_hi, ba_hi, 0xee);
-    const __m256 pixels[4] = {_mm256_permute2f128_ps(p04, p15, 0x20), _mm256_permute2f128_ps(p26, p37, 0x20),
-                              _mm256_permute2f128_ps(p04, p15, 0x31), _mm256_permute2f128_ps(p26, p37, 0x31)};
-    for (int k = 0; k < 4; ++k) {
-        const __m256i idx = _mm256_setr_epi32(2 * k, 2 * k, 2 * k, 2 * k, 2 * k + 1, 2 * k + 1, 2 * k + 1, 2 * k + 1);
-        _mm256_maskstore_ps(out + 8 * k, _mm256_permutevar8x32_epi32(pass, idx), pixels[k]);
-    }
+    pixels[0] = _mm256_permute2f128_ps(p04, p15, 0x20), pixels[1] = _mm256_permute2f128_ps(p26, p37, 0x20);
+    pixels[2] = _mm256_permute2f128_ps(p04, p15, 0x31), pixels[3] = _mm256_permute2f128_ps(p26, p37, 0x31);
+}
+
+// The lanes of float_pixels' vector k that belong to the pixels of pass.
+[[gnu::always_inline]] inline __m256i pixel_mask(__m256i pass, int k) {
+    const __m256i idx = _mm256_setr_epi32(2 * k, 2 * k, 2 * k, 2 * k, 2 * k + 1, 2 * k + 1, 2 * k + 1, 2 * k + 1);
+    return _mm256_permutevar8x32_epi32(pass, idx);
+}
+
+// Four float planes (r, g, b, a of eight pixels) to eight RGBA pixels at out, two pixels per store, the lanes of
+// pass only.
+[[gnu::always_inline]] inline void store_float_pixels(float* out, __m256i pass, const __m256 (&v)[4]) {
+    __m256 pixels[4];
+    float_pixels(v, pixels);
+    for (int k = 0; k < 4; ++k) _mm256_maskstore_ps(out + 8 * k, pixel_mask(pass, k), pixels[k]);
 }
 
 } // namespace

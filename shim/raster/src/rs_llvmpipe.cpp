@@ -86,6 +86,7 @@ void smooth_span_sse2(const Triangle& t, int x0, int n, float fy, bool colors, b
 // llvmpipe's fused span (hardware FMA and AVX2), with the AVX2 helpers it shares with shim:fast's loop.
 FFSHIM_BEGIN_AVX2_FMA
 #include "rs_lanes_avx2.h"
+#include "rs_blend_avx2.h" // issue 17
 
 namespace ffshim::raster {
 namespace {
@@ -127,50 +128,79 @@ void smooth_span_avx2(const Triangle& t, int x0, int n, float fy, bool colors, b
     }
 }
 
-// write_span's result for the span's first n & ~7 pixels, eight at a time: the depth test (LESS, LEQUAL, ALWAYS or
-// none) and write, the stencil kept or replaced by ref under the write mask where the depth test passes (replay's
-// coverage marking), and the colour of every channel (rgba8: the four unorm8 planes; else four float planes). Pixel
-// by pixel the same as write_span. Returns how many pixels it wrote (0 in any other state): the rest go to write_span.
+// write_span's result for the span's n pixels, eight at a time (the last group's lanes past n masked off): the depth
+// test (LESS, LEQUAL, ALWAYS or none) and write, the stencil kept or replaced by ref under the write mask where the
+// depth test passes (replay's coverage marking), and the colour of every channel (rgba8: the four unorm8 planes; else
+// four float planes), blended where GL_BLEND is on (span_simd_blend: rs_blend_avx2.h, blend_rgba8_llvmpipe's and
+// blend_rgba32f's operations). Pixel by pixel the same as write_span and store_rgba8 / store_rgba32f. Returns how many
+// pixels it wrote: n, or 0 in any other state (then write_span or the pixel loop). The planes hold kChunk values.
 int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint32_t* z24, const std::uint8_t* const* u8,
                     const float* const* col) {
-    if (!f.span_simd || n < 8) return 0;
+    const bool blend = f.blend;
+    if (!(f.span_simd || span_simd_blend(f))) return 0;
     const GLenum func = f.depth ? f.depth_func : GL_ALWAYS;
     const bool replace_stencil = f.stencil && f.stencil_depth_pass == GL_REPLACE;
     const std::uint64_t keep = ~(std::uint64_t(0x0101010101010101) * f.write_mask);
     const std::uint64_t put = std::uint64_t(0x0101010101010101) * (f.ref & f.write_mask);
     const __m256i all = _mm256_set1_epi32(-1);
-    const int blocks = n & ~7;
-    for (int j = 0; j < blocks; j += 8) {
+    const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const BlendOps& bo = f.blend_ops;
+    const __m256 color2 = _mm256_setr_ps(bo.color[0], bo.color[1], bo.color[2], bo.color[3], bo.color[0], bo.color[1],
+                                         bo.color[2], bo.color[3]);
+    for (int j = 0; j < n; j += 8) {
         const std::size_t i = i0 + static_cast<std::size_t>(j);
+        const bool whole = n - j >= 8;
+        const __m256i live = whole ? all : _mm256_cmpgt_epi32(_mm256_set1_epi32(n - j), iota);
         const __m256i z = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(z24 + j));
-        __m256i pass = all;
+        __m256i pass = live;
         if (func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
-            std::uint32_t* depth = f.depth_plane + i;
-            const __m256i d = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(depth));
-            pass = depth_passes(func, z, d);
-            if (f.depth_write) _mm256_storeu_si256(reinterpret_cast<__m256i*>(depth), _mm256_blendv_epi8(d, z, pass));
+            int* depth = reinterpret_cast<int*>(f.depth_plane + i);
+            const __m256i d = _mm256_maskload_epi32(depth, live);
+            pass = _mm256_and_si256(live, depth_passes(func, z, d));
+            if (f.depth_write) _mm256_maskstore_epi32(depth, pass, z);
         } else if (f.depth && f.depth_write) {
-            _mm256_storeu_si256(reinterpret_cast<__m256i*>(f.depth_plane + i), z);
+            _mm256_maskstore_epi32(reinterpret_cast<int*>(f.depth_plane + i), live, z);
         }
         const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
         if (bits == 0) continue;
-        if (replace_stencil) replace_stencil8(f.stencil_plane + i, bits, keep, put);
+        if (replace_stencil) {
+            if (whole) {
+                replace_stencil8(f.stencil_plane + i, bits, keep, put);
+            } else { // byte by byte: the eight bytes may run past the plane
+                std::uint8_t* s = f.stencil_plane + i;
+                for (int k = 0; k < n - j; ++k)
+                    if (bits & (1 << k)) s[k] = static_cast<std::uint8_t>((s[k] & keep) | put);
+            }
+        }
         if (f.rgba8) {
             auto plane = [&](int ch) {
                 std::uint64_t v;
                 __builtin_memcpy(&v, u8[ch] + j, 8);
                 return _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(v)));
             };
-            const __m256i rgba = _mm256_or_si256(_mm256_or_si256(plane(0), _mm256_slli_epi32(plane(1), 8)),
-                                                 _mm256_or_si256(_mm256_slli_epi32(plane(2), 16), _mm256_slli_epi32(plane(3), 24)));
-            _mm256_maskstore_epi32(reinterpret_cast<int*>(f.color8 + i * 4), pass, rgba);
+            __m256i rgba = _mm256_or_si256(_mm256_or_si256(plane(0), _mm256_slli_epi32(plane(1), 8)),
+                                           _mm256_or_si256(_mm256_slli_epi32(plane(2), 16), _mm256_slli_epi32(plane(3), 24)));
+            int* out = reinterpret_cast<int*>(f.color8 + i * 4);
+            if (blend) rgba = blend_rgba8_lanes(bo, rgba, _mm256_maskload_epi32(out, pass));
+            _mm256_maskstore_epi32(out, pass, rgba);
             continue;
         }
         const __m256 planes[4] = {_mm256_loadu_ps(col[0] + j), _mm256_loadu_ps(col[1] + j), _mm256_loadu_ps(col[2] + j),
                                   _mm256_loadu_ps(col[3] + j)};
-        store_float_pixels(f.color32f + i * 4, pass, planes);
+        float* out = f.color32f + i * 4;
+        if (!blend) {
+            store_float_pixels(out, pass, planes);
+            continue;
+        }
+        __m256 pixels[4];
+        float_pixels(planes, pixels);
+        for (int k = 0; k < 4; ++k) {
+            const __m256i m = pixel_mask(pass, k);
+            const __m256 d = _mm256_maskload_ps(out + 8 * k, m);
+            _mm256_maskstore_ps(out + 8 * k, m, blend_rgba32f_lanes(bo, pixels[k], d, color2));
+        }
     }
-    return blocks;
+    return n;
 }
 
 // eval<true> in lanes: fma(dady, y, fma(dadx, x, a0)).
