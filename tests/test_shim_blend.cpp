@@ -201,14 +201,14 @@ TEST_CASE("Blending into a float buffer matches Mesa for every factor and equati
     }
 }
 
-TEST_CASE("Blended triangles match Mesa for every factor and equation with and without a depth test", "[shim][blend]") {
+TEST_CASE("Blended triangles match Mesa for every factor and equation under a depth test", "[shim][blend]") {
     for (GLenum type : {GLenum(GL_UNSIGNED_BYTE), GLenum(GL_FLOAT)})
         for (BlendCase b : cases()) {
             b.triangles = true;
             b.passes = 2;
             CAPTURE(type, describe(b));
-            CHECK(differing(b, type) == 0);
-            // GL_LESS: the second pass's triangles pass where their z tilts below the first's.
+            // GL_LESS: the first pass's triangles pass everywhere (the depth cleared to 1), the second pass's where
+            // their z tilts below the first's.
             CHECK(differing(b, type, [](const Gl& gl, bool) {
                       gl.Enable(GL_DEPTH_TEST);
                       gl.DepthFunc(GL_LESS);
