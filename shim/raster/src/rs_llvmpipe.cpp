@@ -147,6 +147,7 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
     const BlendOps& bo = f.blend_ops;
     const __m256 color2 = _mm256_setr_ps(bo.color[0], bo.color[1], bo.color[2], bo.color[3], bo.color[0], bo.color[1],
                                          bo.color[2], bo.color[3]);
+    const __m256i color_u16 = constant_u16(bo);
     for (int j = 0; j < n; j += 8) {
         const std::size_t i = i0 + static_cast<std::size_t>(j);
         const bool whole = n - j >= 8;
@@ -181,7 +182,7 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
             __m256i rgba = _mm256_or_si256(_mm256_or_si256(plane(0), _mm256_slli_epi32(plane(1), 8)),
                                            _mm256_or_si256(_mm256_slli_epi32(plane(2), 16), _mm256_slli_epi32(plane(3), 24)));
             int* out = reinterpret_cast<int*>(f.color8 + i * 4);
-            if (blend) rgba = blend_rgba8_lanes(bo, rgba, _mm256_maskload_epi32(out, pass));
+            if (blend) rgba = blend_rgba8_lanes(bo, rgba, _mm256_maskload_epi32(out, pass), color_u16);
             _mm256_maskstore_epi32(out, pass, rgba);
             continue;
         }
@@ -192,13 +193,12 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
             store_float_pixels(out, pass, planes);
             continue;
         }
-        __m256 pixels[4];
+        __m256 pixels[4], dst[4], blended[4];
+        __m256i masks[4];
         float_pixels(planes, pixels);
-        for (int k = 0; k < 4; ++k) {
-            const __m256i m = pixel_mask(pass, k);
-            const __m256 d = _mm256_maskload_ps(out + 8 * k, m);
-            _mm256_maskstore_ps(out + 8 * k, m, blend_rgba32f_lanes(bo, pixels[k], d, color2));
-        }
+        for (int k = 0; k < 4; ++k) masks[k] = pixel_mask(pass, k), dst[k] = _mm256_maskload_ps(out + 8 * k, masks[k]);
+        blend_rgba32f_lanes<4>(bo, pixels, dst, color2, blended);
+        for (int k = 0; k < 4; ++k) _mm256_maskstore_ps(out + 8 * k, masks[k], blended[k]);
     }
     return n;
 }
