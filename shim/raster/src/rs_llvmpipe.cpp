@@ -220,6 +220,12 @@ inline void fog_coords_avx2(const Triangle& t, int x0, int n, float fy, float* f
     }
 }
 
+// A float plane's first n values (rounded up to eight) set to c.
+inline void fill_plane_avx2(float* plane, int n, float c) {
+    const __m256 v = _mm256_set1_ps(c);
+    for (int j = 0; j < n; j += 8) _mm256_storeu_ps(plane + j, v);
+}
+
 // unorm8_llvmpipe of the four float planes into the unorm8 ones, eight pixels at a time (smooth_span_avx2's
 // conversion: minps(1, maxps(c, 0)) * 255, cvtps2dq to nearest even; the lanes past n computed and ignored).
 inline void unorm8_planes_avx2(const float (*col)[kChunk], int n, std::uint8_t (*u8)[kChunk]) {
@@ -368,9 +374,13 @@ template <bool Fused, int Simd, bool Extra>
         // float planes are for float buffers, fog and the alpha test).
         const bool floats = !ops.rgba8 || Extra;
         for (int ch = 0; ch < 4; ++ch) {
-            if (floats)
-                for (int j = 0; j < n; ++j) col[ch][j] = out[ch];
-            if (ops.rgba8 && !fog) std::memset(u8[ch], unorm8_llvmpipe(out[ch]), kChunk); // whole plane: two stores
+            const float c = out[ch];
+            if (floats) {
+                if constexpr (Simd == 2) fill_plane_avx2(col[ch], n, c); // whole groups of eight (the planes hold kChunk)
+                else
+                    for (int j = 0; j < n; ++j) col[ch][j] = c;
+            }
+            if (ops.rgba8 && !fog) std::memset(u8[ch], unorm8_llvmpipe(c), kChunk); // whole plane: two stores
         }
         converted = !fog;
     } else if (!colored) {
