@@ -78,25 +78,42 @@ template <int N>
     }
 }
 
+// One side's terms mul8(v, factor): the RGB channels' factor fr, the alpha channel's fa in lanes 3 and 7 of each 128-bit
+// half. A ONE factor (255) on every channel passes v through and a ZERO one gives 0: mul8(v, 255) is v and mul8(v, 0)
+// is 0 for every unorm8 v ((255 v + (v - 1) + 128) >> 8 = v for v >= 1, 128 >> 8 = 0).
+template <int N>
+[[gnu::always_inline]] inline void terms_u16(std::uint8_t fr, std::uint8_t fa, const __m256i (&v)[N],
+                                             const __m256i (&s)[N], const __m256i (&d)[N], __m256i c, __m256i (&t)[N]) {
+    using namespace blend_factor;
+    if (fr == fa && fr == kOne) {
+        for (int k = 0; k < N; ++k) t[k] = v[k];
+        return;
+    }
+    if (fr == fa && fr == kZero) {
+        for (int k = 0; k < N; ++k) t[k] = _mm256_setzero_si256();
+        return;
+    }
+    __m256i f[N];
+    factor_u16<N>(fr, s, d, c, f);
+    if (fa != fr) {
+        __m256i alpha[N];
+        factor_u16<N>(fa, s, d, c, alpha);
+        for (int k = 0; k < N; ++k) f[k] = _mm256_blend_epi16(f[k], alpha[k], 0x88);
+    }
+    for (int k = 0; k < N; ++k) t[k] = mul8_u16(v[k], f[k]);
+}
+
 // The blend of N vectors of four pixels: the RGB channels' factors and equation, the alpha channel's in lanes 3 and 7
 // of each 128-bit half.
 template <int N>
 [[gnu::always_inline]] inline void blend_u16(const BlendOps& b, const __m256i (&s)[N], const __m256i (&d)[N], __m256i c,
                                              __m256i (&r)[N]) {
-    __m256i fs[N], fd[N], alpha[N], ts[N], td[N];
-    factor_u16<N>(b.src_rgb, s, d, c, fs);
-    if (b.src_alpha != b.src_rgb) {
-        factor_u16<N>(b.src_alpha, s, d, c, alpha);
-        for (int k = 0; k < N; ++k) fs[k] = _mm256_blend_epi16(fs[k], alpha[k], 0x88);
-    }
-    factor_u16<N>(b.dst_rgb, s, d, c, fd);
-    if (b.dst_alpha != b.dst_rgb) {
-        factor_u16<N>(b.dst_alpha, s, d, c, alpha);
-        for (int k = 0; k < N; ++k) fd[k] = _mm256_blend_epi16(fd[k], alpha[k], 0x88);
-    }
-    for (int k = 0; k < N; ++k) ts[k] = mul8_u16(s[k], fs[k]), td[k] = mul8_u16(d[k], fd[k]);
+    __m256i ts[N], td[N];
+    terms_u16<N>(b.src_rgb, b.src_alpha, s, s, d, c, ts);
+    terms_u16<N>(b.dst_rgb, b.dst_alpha, d, s, d, c, td);
     equation_u16<N>(b.equation_rgb, ts, td, r);
     if (b.equation_alpha == b.equation_rgb) return;
+    __m256i alpha[N];
     equation_u16<N>(b.equation_alpha, ts, td, alpha);
     for (int k = 0; k < N; ++k) r[k] = _mm256_blend_epi16(r[k], alpha[k], 0x88);
 }
