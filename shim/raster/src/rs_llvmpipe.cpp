@@ -89,6 +89,7 @@ void smooth_span_sse2(const Triangle& t, int x0, int n, float fy, bool colors, b
 // llvmpipe's fused span (hardware FMA and AVX2), with the AVX2 helpers it shares with shim:fast's loop.
 FFSHIM_BEGIN_AVX2_FMA
 #include "rs_lanes_avx2.h"
+#include "rs_blend_avx2.h" // issue 17
 
 namespace ffshim::raster {
 namespace {
@@ -130,50 +131,79 @@ void smooth_span_avx2(const Triangle& t, int x0, int n, float fy, bool colors, b
     }
 }
 
-// write_span's result for the span's first n & ~7 pixels, eight at a time: the depth test (LESS, LEQUAL, ALWAYS or
-// none) and write, the stencil kept or replaced by ref under the write mask where the depth test passes (replay's
-// coverage marking), and the colour of every channel (rgba8: the four unorm8 planes; else four float planes). Pixel
-// by pixel the same as write_span. Returns how many pixels it wrote (0 in any other state): the rest go to write_span.
+// write_span's result for the span's n pixels, eight at a time (the last group's lanes past n masked off): the depth
+// test (LESS, LEQUAL, ALWAYS or none) and write, the stencil kept or replaced by ref under the write mask where the
+// depth test passes (replay's coverage marking), and the colour of every channel (rgba8: the four unorm8 planes; else
+// four float planes), blended where GL_BLEND is on (span_simd_blend: rs_blend_avx2.h, blend_rgba8_llvmpipe's and
+// blend_rgba32f's operations). Pixel by pixel the same as write_span and store_rgba8 / store_rgba32f. Returns how many
+// pixels it wrote: n, or 0 in any other state (then write_span or the pixel loop). The planes hold kChunk values.
 int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint32_t* z24, const std::uint8_t* const* u8,
                     const float* const* col) {
-    if (!f.span_simd || n < 8) return 0;
+    const bool blend = f.blend;
+    if (!(f.span_simd || span_simd_blend(f))) return 0;
     const GLenum func = f.depth ? f.depth_func : GL_ALWAYS;
     const bool replace_stencil = f.stencil && f.stencil_depth_pass == GL_REPLACE;
     const std::uint64_t keep = ~(std::uint64_t(0x0101010101010101) * f.write_mask);
     const std::uint64_t put = std::uint64_t(0x0101010101010101) * (f.ref & f.write_mask);
     const __m256i all = _mm256_set1_epi32(-1);
-    const int blocks = n & ~7;
-    for (int j = 0; j < blocks; j += 8) {
+    const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const BlendOps& bo = f.blend_ops;
+    const __m256 color2 = _mm256_setr_ps(bo.color[0], bo.color[1], bo.color[2], bo.color[3], bo.color[0], bo.color[1],
+                                         bo.color[2], bo.color[3]);
+    const __m256i color_u16 = constant_u16(bo);
+    for (int j = 0; j < n; j += 8) {
         const std::size_t i = i0 + static_cast<std::size_t>(j);
+        const bool whole = n - j >= 8;
+        const __m256i live = whole ? all : _mm256_cmpgt_epi32(_mm256_set1_epi32(n - j), iota);
         const __m256i z = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(z24 + j));
-        __m256i pass = all;
+        __m256i pass = live;
         if (func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
-            std::uint32_t* depth = f.depth_plane + i;
-            const __m256i d = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(depth));
-            pass = depth_passes(func, z, d);
-            if (f.depth_write) _mm256_storeu_si256(reinterpret_cast<__m256i*>(depth), _mm256_blendv_epi8(d, z, pass));
+            int* depth = reinterpret_cast<int*>(f.depth_plane + i);
+            const __m256i d = _mm256_maskload_epi32(depth, live);
+            pass = _mm256_and_si256(live, depth_passes(func, z, d));
+            if (f.depth_write) _mm256_maskstore_epi32(depth, pass, z);
         } else if (f.depth && f.depth_write) {
-            _mm256_storeu_si256(reinterpret_cast<__m256i*>(f.depth_plane + i), z);
+            _mm256_maskstore_epi32(reinterpret_cast<int*>(f.depth_plane + i), live, z);
         }
         const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
         if (bits == 0) continue;
-        if (replace_stencil) replace_stencil8(f.stencil_plane + i, bits, keep, put);
+        if (replace_stencil) {
+            if (whole) {
+                replace_stencil8(f.stencil_plane + i, bits, keep, put);
+            } else { // byte by byte: the eight bytes may run past the plane
+                std::uint8_t* s = f.stencil_plane + i;
+                for (int k = 0; k < n - j; ++k)
+                    if (bits & (1 << k)) s[k] = static_cast<std::uint8_t>((s[k] & keep) | put);
+            }
+        }
         if (f.rgba8) {
             auto plane = [&](int ch) {
                 std::uint64_t v;
                 __builtin_memcpy(&v, u8[ch] + j, 8);
                 return _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(v)));
             };
-            const __m256i rgba = _mm256_or_si256(_mm256_or_si256(plane(0), _mm256_slli_epi32(plane(1), 8)),
-                                                 _mm256_or_si256(_mm256_slli_epi32(plane(2), 16), _mm256_slli_epi32(plane(3), 24)));
-            _mm256_maskstore_epi32(reinterpret_cast<int*>(f.color8 + i * 4), pass, rgba);
+            __m256i rgba = _mm256_or_si256(_mm256_or_si256(plane(0), _mm256_slli_epi32(plane(1), 8)),
+                                           _mm256_or_si256(_mm256_slli_epi32(plane(2), 16), _mm256_slli_epi32(plane(3), 24)));
+            int* out = reinterpret_cast<int*>(f.color8 + i * 4);
+            if (blend) rgba = blend_rgba8_lanes(bo, rgba, _mm256_maskload_epi32(out, pass), color_u16);
+            _mm256_maskstore_epi32(out, pass, rgba);
             continue;
         }
         const __m256 planes[4] = {_mm256_loadu_ps(col[0] + j), _mm256_loadu_ps(col[1] + j), _mm256_loadu_ps(col[2] + j),
                                   _mm256_loadu_ps(col[3] + j)};
-        store_float_pixels(f.color32f + i * 4, pass, planes);
+        float* out = f.color32f + i * 4;
+        if (!blend) {
+            store_float_pixels(out, pass, planes);
+            continue;
+        }
+        __m256 pixels[4], dst[4], blended[4];
+        __m256i masks[4];
+        float_pixels(planes, pixels);
+        for (int k = 0; k < 4; ++k) masks[k] = pixel_mask(pass, k), dst[k] = _mm256_maskload_ps(out + 8 * k, masks[k]);
+        blend_rgba32f_lanes<4>(bo, pixels, dst, color2, blended);
+        for (int k = 0; k < 4; ++k) _mm256_maskstore_ps(out + 8 * k, masks[k], blended[k]);
     }
-    return blocks;
+    return n;
 }
 
 // Issue 19: the texture coordinates of the eight fragments of a quad pair (textured_span's order: fragment k at
@@ -209,22 +239,41 @@ void textured_colors_avx2(const Triangle& t, int x0, int n, float fy, float (*pr
     }
 }
 
-// Issue 19: a textured span's colours to unorm8 planes, eight at a time: smooth_span_avx2's conversion (the scalar
-// unorm8_llvmpipe lane by lane: NaN and below 0 to 0, above 1 to 1, x * 255 rounded to nearest even).
-void unorm8_planes_avx2(const float (*col)[kChunk], int n, std::uint8_t (*u8)[kChunk]) {
+// eval<true> in lanes: fma(dady, y, fma(dadx, x, a0)).
+[[gnu::always_inline]] inline __m256 eval_lanes(const Coef& c, __m256 fx, __m256 fy) {
+    return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
+}
+
+// The fog coordinates of pixels x0..x0+n-1 of row fy, eight at a time (shade_span's scalar eval(cf) * (1 / eval(cw))
+// in lanes; the lanes past n computed and ignored).
+inline void fog_coords_avx2(const Triangle& t, int x0, int n, float fy, float* fogc) {
+    const __m256 vfy = _mm256_set1_ps(fy);
+    for (int j = 0; j < n; j += 8) {
+        const __m256 fx = _mm256_cvtepi32_ps(
+            _mm256_add_epi32(_mm256_set1_epi32(x0 + j), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+        const __m256 oow = _mm256_div_ps(_mm256_set1_ps(1.0f), eval_lanes(t.cw, fx, vfy));
+        _mm256_storeu_ps(fogc + j, _mm256_mul_ps(eval_lanes(t.cf, fx, vfy), oow));
+    }
+}
+
+// A float plane's first n values (rounded up to eight) set to c.
+inline void fill_plane_avx2(float* plane, int n, float c) {
+    const __m256 v = _mm256_set1_ps(c);
+    for (int j = 0; j < n; j += 8) _mm256_storeu_ps(plane + j, v);
+}
+
+// unorm8_llvmpipe of the four float planes into the unorm8 ones, eight pixels at a time (smooth_span_avx2's
+// conversion: minps(1, maxps(c, 0)) * 255, cvtps2dq to nearest even; the lanes past n computed and ignored): after
+// fog, and for a textured span's colours.
+inline void unorm8_planes_avx2(const float (*col)[kChunk], int n, std::uint8_t (*u8)[kChunk]) {
     const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), k255 = _mm256_set1_ps(255.0f);
-    for (int j = 0; j < n; j += 8)
-        for (int ch = 0; ch < 4; ++ch) {
+    for (int ch = 0; ch < 4; ++ch)
+        for (int j = 0; j < n; j += 8) {
             const __m256 x = _mm256_min_ps(one, _mm256_max_ps(_mm256_loadu_ps(col[ch] + j), zero));
             const __m256i u = _mm256_cvtps_epi32(_mm256_mul_ps(x, k255));
             const __m128i w = _mm_packs_epi32(_mm256_castsi256_si128(u), _mm256_extracti128_si256(u, 1));
             _mm_storel_epi64(reinterpret_cast<__m128i*>(u8[ch] + j), _mm_packus_epi16(w, w));
         }
-}
-
-// eval<true> in lanes: fma(dady, y, fma(dadx, x, a0)).
-[[gnu::always_inline]] inline __m256 eval_lanes(const Coef& c, __m256 fx, __m256 fy) {
-    return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
 }
 
 // The fused AVX2 gather: gather_lit's operations eight pixels at a time (fma(dady, y, fma(dadx, x, a0)), a correctly
@@ -505,10 +554,12 @@ template <bool Fused, int Simd, bool Extra>
     auto& col = o.col;
     auto& u8 = o.u8;
     const bool textured = Extra && dc.state.texture && !fragment; // issue 19
-    const bool smooth = !fragment && !t.flatshade && !fog && !textured; // fogged colours: the scalar path below
-    if constexpr (Simd == 2) smooth_span_avx2(t, x0, n, fy, smooth, ops.rgba8, o);
+    // Fogged colours: the lanes' float planes, fogged below, then converted (AVX2), else the scalar path below.
+    const bool smooth = !fragment && !t.flatshade && !(fog && Simd != 2) && !textured;
+    if constexpr (Simd == 2) smooth_span_avx2(t, x0, n, fy, smooth, ops.rgba8 && !fog, o);
     if constexpr (Simd == 1) smooth_span_sse2(t, x0, n, fy, smooth, ops.rgba8, o);
-    bool converted = Simd != 0 && smooth; // col (and u8 for rgba8) are done
+    const bool colored = Simd != 0 && smooth; // col is done
+    bool converted = colored && !fog;        // col (and u8 for rgba8) are done
     float fx[kChunk];
     if (!converted)
         for (int j = 0; j < n; ++j) fx[j] = static_cast<float>(x0 + j);
@@ -542,12 +593,16 @@ template <bool Fused, int Simd, bool Extra>
         // float planes are for float buffers, fog and the alpha test).
         const bool floats = !ops.rgba8 || Extra;
         for (int ch = 0; ch < 4; ++ch) {
-            if (floats)
-                for (int j = 0; j < n; ++j) col[ch][j] = out[ch];
-            if (ops.rgba8 && !fog) std::memset(u8[ch], unorm8_llvmpipe(out[ch]), kChunk); // whole plane: two stores
+            const float c = out[ch];
+            if (floats) {
+                if constexpr (Simd == 2) fill_plane_avx2(col[ch], n, c); // whole groups of eight (the planes hold kChunk)
+                else
+                    for (int j = 0; j < n; ++j) col[ch][j] = c;
+            }
+            if (ops.rgba8 && !fog) std::memset(u8[ch], unorm8_llvmpipe(c), kChunk); // whole plane: two stores
         }
         converted = !fog;
-    } else if (!converted) {
+    } else if (!colored) {
         float oow[kChunk];
         for (int j = 0; j < n; ++j) oow[j] = 1.0f / eval<Fused>(t.cw, fx[j], fy); // lp_build_rcp: a correctly rounded division
         for (int ch = 0; ch < 4; ++ch)
@@ -561,14 +616,23 @@ template <bool Fused, int Simd, bool Extra>
 
     // Issue 17: fog, on the final fragment colour (before any later fragment operation); rs_fog.cpp.
     if (fog) [[unlikely]] {
-        float fogc[kChunk];
-        for (int j = 0; j < n; ++j) fogc[j] = eval<Fused>(t.cf, fx[j], fy) * (1.0f / eval<Fused>(t.cw, fx[j], fy));
+        alignas(32) float fogc[kChunk];
         float* const rgb[3] = {col[0], col[1], col[2]};
-        apply_fog(dc.fog, fogc, n, rgb);
+        if constexpr (Simd == 2) {
+            // In lanes, whole groups of eight (the planes hold kChunk; the lanes past n are ignored).
+            fog_coords_avx2(t, x0, n, fy, fogc);
+            apply_fog(dc.fog, fogc, (n + 7) & ~7, rgb);
+        } else {
+            for (int j = 0; j < n; ++j) fogc[j] = eval<Fused>(t.cf, fx[j], fy) * (1.0f / eval<Fused>(t.cw, fx[j], fy));
+            apply_fog(dc.fog, fogc, n, rgb);
+        }
     }
-    if (ops.rgba8 && !converted)
-        for (int ch = 0; ch < 4; ++ch)
-            for (int j = 0; j < n; ++j) u8[ch][j] = unorm8_llvmpipe(col[ch][j]);
+    if (ops.rgba8 && !converted) {
+        if constexpr (Simd == 2) unorm8_planes_avx2(col, n, u8);
+        else
+            for (int ch = 0; ch < 4; ++ch)
+                for (int j = 0; j < n; ++j) u8[ch][j] = unorm8_llvmpipe(col[ch][j]);
+    }
     // Eight pixels at a time where the state allows (AVX2), pixels first..n-1 one by one.
     int first = 0;
     if constexpr (Simd == 2) {
