@@ -161,10 +161,11 @@ template <bool Fused>
 }
 
 // Every pixel of the inclusive box whose sample passes all n edge planes (c + (dcdy*y - dcdx*x) * 256 > 0, in
-// wrapping int64 as lp_rast's), shaded row by row.
+// wrapping int64 as lp_rast's), shaded row by row, pixel by pixel. Always inlined: compiled for FMA in fill_planes_fma
+// (an out-of-line copy would be the baseline's, its fusions libm calls).
 template <bool Fused>
-void fill_planes(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0, int bx1,
-                 int by1) {
+[[gnu::always_inline]] inline void fill_planes(const DrawContext& dc, const Attributes& a, const Plane* plane, int n,
+                                               int bx0, int by0, int bx1, int by1) {
     using U = std::uint64_t;
     QuadTexels cache;
     for (int py = by0; py <= by1; ++py)
@@ -183,20 +184,91 @@ void fill_planes(const DrawContext& dc, const Attributes& a, const Plane* plane,
                                                  int bx0, int by0, int bx1, int by1) {
     fill_planes<true>(dc, a, plane, n, bx0, by0, bx1, by1);
 }
+void fill_planes_libm(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0, int bx1,
+                      int by1) {
+    fill_planes<true>(dc, a, plane, n, bx0, by0, bx1, by1);
+}
+void fill_planes_unfused(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0,
+                         int bx1, int by1) {
+    fill_planes<false>(dc, a, plane, n, bx0, by0, bx1, by1);
+}
 
-void fill(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0, int bx1, int by1) {
+// Issue 20: the attribute planes as the triangles' pixel loop reads them (rs_llvmpipe.h; a line or point faces front,
+// has no polygon offset, and its colours are perspective-correct).
+Triangle span_triangle(const Attributes& a) {
+    Triangle t{};
+    t.cz = a.cz, t.cw = a.cw, t.cf = a.cf;
+    for (int k = 0; k < 2; ++k) {
+        t.flat[k] = a.flat[k];
+        for (int ch = 0; ch < 4; ++ch) t.cc[k][ch] = a.cc[k][ch];
+    }
+    for (int k = 0; k < kVaryings; ++k) t.cv[k] = a.cv[k];
+    for (int k = 0; k < 3; ++k) t.ct[k] = a.ct[k];
+    t.nsets = a.nsets;
+    t.flatshade = a.flatshade;
+    t.front = true;
+    t.convex = true;
+    t.affine = false;
+    t.offset = false;
+    return t;
+}
+
+// floor(a / b) for b > 0.
+inline std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a / b - (a % b < 0 ? 1 : 0); }
+
+// Issue 20: fill_planes' pixels, where no plane's value wraps around int64 in the box, as runs: in row y each plane is
+// A - B*x with A = c + dcdy*y*256 and B = dcdx*256 exactly, so the pixels passing it are x <= floor((A - 1) / B) for
+// B > 0, x >= floor(-A / -B) + 1 for B < 0, every pixel or none for B = 0, and a row's covered pixels are the
+// interval of the box within all n bounds. The runs are shaded and written by the triangles' span loop (the same
+// interpolation, shading, texturing, fog and fragment operations, pixel for pixel, as shade_llvmpipe).
+void fill_rows(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0, int bx1,
+               int by1) {
+    const Triangle t = span_triangle(a);
+    constexpr int kRuns = 128;
+    SpanRun runs[kRuns];
+    int count = 0;
+    for (int py = by0; py <= by1; ++py) {
+        std::int64_t lo = bx0, hi = bx1;
+        for (int e = 0; e < n; ++e) {
+            const std::int64_t A = plane[e].c + plane[e].dcdy * py * kFixedOne32;
+            const std::int64_t B = plane[e].dcdx * kFixedOne32;
+            if (B > 0) hi = std::min(hi, floor_div(A - 1, B));
+            else if (B < 0) lo = std::max(lo, floor_div(-A, -B) + 1);
+            else if (A <= 0) hi = lo - 1;
+        }
+        if (lo > hi) continue;
+        runs[count++] = {static_cast<int>(lo), static_cast<int>(hi - lo + 1), py};
+        if (count == kRuns) {
+            shade_runs_llvmpipe(dc, t, runs, count);
+            count = 0;
+        }
+    }
+    shade_runs_llvmpipe(dc, t, runs, count);
+}
+
+// The box's pixels inside the n planes, shaded. wraps: a plane's value may wrap around int64 (a coordinate of 2^28
+// or more in fixed point), where only fill_planes' exact per-pixel sums find them.
+void fill(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, bool wraps, int bx0, int by0, int bx1,
+          int by1) {
     bx0 = std::max(bx0, dc.clip_x0);
     by0 = std::max(by0, dc.clip_y0);
     bx1 = std::min(bx1, dc.clip_x1 - 1);
     by1 = std::min(by1, dc.clip_y1 - 1);
     if (bx0 > bx1 || by0 > by1) return;
+    // The span loop's textured colours add a zero secondary colour without colour sum (a -0 channel becomes +0,
+    // seen in a float buffer only), and its shim:spec texturing takes the triangles' derivatives, not the line's.
+    const bool textured_apart =
+        a.texture && (dc.arithmetic.profile == Profile::spec || (!dc.ops.rgba8 && a.nsets == 1));
+    // The box within 2^20 pixels (it is clipped to the framebuffer), so that (dcdy*y - dcdx*x) * 256 < 2^58.
+    const bool small = bx0 > -(1 << 20) && bx1 < (1 << 20) && by0 > -(1 << 20) && by1 < (1 << 20);
+    if (!wraps && small && !textured_apart) return fill_rows(dc, a, plane, n, bx0, by0, bx1, by1);
     const bool fused = dc.arithmetic.fma;
     if (!fused)
-        fill_planes<false>(dc, a, plane, n, bx0, by0, bx1, by1);
+        fill_planes_unfused(dc, a, plane, n, bx0, by0, bx1, by1);
     else if (dc.arithmetic.cpu.avx2_fma())
         fill_planes_fma(dc, a, plane, n, bx0, by0, bx1, by1);
     else
-        fill_planes<true>(dc, a, plane, n, bx0, by0, bx1, by1);
+        fill_planes_libm(dc, a, plane, n, bx0, by0, bx1, by1);
 }
 
 inline bool sign(float x) { return x >= 0.0f; }
@@ -396,7 +468,11 @@ void line_llvmpipe(const DrawContext& dc, const ClipVertex& in1, const ClipVerte
         const double ex = double(a2.win.x) - a1.win.x, ey = double(a2.win.y) - a1.win.y, l = std::hypot(ex, ey);
         at.dir_x = ex / l, at.dir_y = ey / l;
     }
-    fill(dc, at, plane, 4, bx0, by0, bx1, by1);
+    // No edge value wraps where every corner is within 2^28 in fixed point (the triangles' `convex`).
+    bool wraps = false;
+    for (int i = 0; i < 4; ++i)
+        wraps = wraps || !(x[i] > -(1 << 28) && x[i] < (1 << 28) && y[i] > -(1 << 28) && y[i] < (1 << 28));
+    fill(dc, at, plane, 4, wraps, bx0, by0, bx1, by1);
 }
 
 void point_llvmpipe(const DrawContext& dc, const ClipVertex& v) {
@@ -422,7 +498,7 @@ void point_llvmpipe(const DrawContext& dc, const ClipVertex& v) {
     const int bx1 = bx0 + w - 1, by1 = by0 + w - 1;
     // Every attribute is constant: colours premultiplied by 1/w (perspective inputs), depth as is.
     const Attributes at = point_attributes(dc, v);
-    fill(dc, at, nullptr, 0, bx0, by0, bx1, by1);
+    fill(dc, at, nullptr, 0, false, bx0, by0, bx1, by1);
 }
 
 // ---------------------------------------------------------------------------------------------- softpipe

@@ -545,6 +545,22 @@ bool extra_steps(const DrawContext& dc, const Triangle& t) {
 void rasterize_fused_libm(const DrawContext& dc, const Triangle& t) { rasterize<true, 0, true>(dc, t); }
 void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<false, 1, true>(dc, t); }
 
+// Issue 20: the runs of a line or point (shade_runs_llvmpipe), in the variants of the triangles' loops above.
+template <bool Fused, int Simd, bool Extra>
+[[gnu::always_inline]] inline void shade_runs(const DrawContext& dc, const Triangle& t, const SpanRun* runs, int count) {
+    LitBatch batch;
+    LitBatch* const lit = dc.state.fragment ? &batch : nullptr;
+    for (int r = 0; r < count; ++r)
+        for (int x0 = runs[r].x0, end = runs[r].x0 + runs[r].n; x0 < end; x0 += kChunk)
+            cover_run<Fused, Simd, Extra>(dc, t, lit, x0, std::min(kChunk, end - x0), runs[r].py);
+    if (lit) finish_lit<Fused, Simd, Extra>(dc, t, *lit);
+}
+template <bool Extra>
+[[gnu::target("avx2,fma"), gnu::flatten]] void shade_runs_fma(const DrawContext& dc, const Triangle& t,
+                                                              const SpanRun* runs, int count) {
+    shade_runs<true, 2, Extra>(dc, t, runs, count);
+}
+
 } // namespace
 
 namespace {
@@ -676,6 +692,15 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
 }
 
 } // namespace
+
+void shade_runs_llvmpipe(const DrawContext& dc, const Triangle& t, const SpanRun* runs, int count) {
+    if (count == 0) return;
+    const bool fused = dc.arithmetic.fma && dc.arithmetic.profile != Profile::softpipe;
+    if (!fused) shade_runs<false, 1, true>(dc, t, runs, count);
+    else if (!dc.arithmetic.cpu.avx2_fma()) shade_runs<true, 0, true>(dc, t, runs, count);
+    else if (extra_steps(dc, t)) shade_runs_fma<true>(dc, t, runs, count);
+    else shade_runs_fma<false>(dc, t, runs, count);
+}
 
 void setup_triangle_llvmpipe(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2) {
     setup_general<false>(dc, v0, v1, v2);

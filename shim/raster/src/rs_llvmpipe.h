@@ -50,6 +50,14 @@ struct Triangle {
     float zoffset = 0.0f;
 };
 
+// Issue 20: lines and points (rs_lines.cpp), whose coverage is not a triangle's, shaded by the triangles' pixel loop:
+// each run (pixels x0..x0+n-1 of row py, y down) shaded and written in order as a triangle's span of the same
+// attribute planes is (t's planes and box are not read), its variant chosen as for a triangle.
+struct SpanRun {
+    int x0, n, py;
+};
+void shade_runs_llvmpipe(const DrawContext& dc, const Triangle& t, const SpanRun* runs, int count);
+
 // Its member functions are always inlined, so each file compiles them with its own instruction set.
 struct Setup {
     // init_args() of lp_state_setup.c: shared terms of every attribute's plane equation.
