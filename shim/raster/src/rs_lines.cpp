@@ -216,28 +216,54 @@ Triangle span_triangle(const Attributes& a) {
 // floor(a / b) for b > 0.
 inline std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a / b - (a % b < 0 ? 1 : 0); }
 
+// floor(N / d) for d > 0 as N steps by s from row to row, exactly: q = floor(N / d) and r = N - q*d in [0, d).
+struct RowBound {
+    std::int64_t q, r, d, sq, sr;
+    void start(std::int64_t n, std::int64_t divisor, std::int64_t s) {
+        d = divisor;
+        q = floor_div(n, d), r = n - q * d;
+        sq = floor_div(s, d), sr = s - sq * d;
+    }
+    void step() {
+        q += sq, r += sr;
+        if (r >= d) r -= d, ++q;
+    }
+};
+
 // Issue 20: fill_planes' pixels, where no plane's value wraps around int64 in the box, as runs: in row y each plane is
 // A - B*x with A = c + dcdy*y*256 and B = dcdx*256 exactly, so the pixels passing it are x <= floor((A - 1) / B) for
-// B > 0, x >= floor(-A / -B) + 1 for B < 0, every pixel or none for B = 0, and a row's covered pixels are the
-// interval of the box within all n bounds. The runs are shaded and written by the triangles' span loop (the same
-// interpolation, shading, texturing, fog and fragment operations, pixel for pixel, as shade_llvmpipe).
+// B > 0, x >= floor(-A / -B) + 1 for B < 0, every pixel or none for B = 0 (as A > 0), and a row's covered pixels are
+// the interval of the box within all n bounds (each stepped from row to row by RowBound, a plane without y bounding
+// every row alike). The runs are shaded and written by the triangles' span loop (the same interpolation, shading,
+// texturing, fog and fragment operations, pixel for pixel, as shade_llvmpipe).
 void fill_rows(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0, int bx1,
                int by1) {
+    std::int64_t lo0 = bx0, hi0 = bx1; // the bounds of every row
+    RowBound lo[4], hi[4];             // lo: x >= q + 1; hi: x <= q
+    std::int64_t row_a[4], row_s[4];   // a plane without x: the row passes where A > 0
+    int nlo = 0, nhi = 0, nrow = 0;
+    for (int e = 0; e < n; ++e) {
+        const std::int64_t B = plane[e].dcdx * kFixedOne32, S = plane[e].dcdy * kFixedOne32;
+        const std::int64_t A = plane[e].c + S * by0;
+        if (B == 0) row_a[nrow] = A, row_s[nrow++] = S;
+        else if (S == 0 && B > 0) hi0 = std::min(hi0, floor_div(A - 1, B));
+        else if (S == 0) lo0 = std::max(lo0, floor_div(-A, -B) + 1);
+        else if (B > 0) hi[nhi++].start(A - 1, B, S);
+        else lo[nlo++].start(-A, -B, -S);
+    }
+    if (lo0 > hi0) return;
     const Triangle t = span_triangle(a);
     constexpr int kRuns = 128;
     SpanRun runs[kRuns];
     int count = 0;
     for (int py = by0; py <= by1; ++py) {
-        std::int64_t lo = bx0, hi = bx1;
-        for (int e = 0; e < n; ++e) {
-            const std::int64_t A = plane[e].c + plane[e].dcdy * py * kFixedOne32;
-            const std::int64_t B = plane[e].dcdx * kFixedOne32;
-            if (B > 0) hi = std::min(hi, floor_div(A - 1, B));
-            else if (B < 0) lo = std::max(lo, floor_div(-A, -B) + 1);
-            else if (A <= 0) hi = lo - 1;
-        }
-        if (lo > hi) continue;
-        runs[count++] = {static_cast<int>(lo), static_cast<int>(hi - lo + 1), py};
+        std::int64_t x0 = lo0, x1 = hi0;
+        bool row = true;
+        for (int k = 0; k < nrow; ++k) row = row && row_a[k] > 0, row_a[k] += row_s[k];
+        for (int k = 0; k < nhi; ++k) x1 = std::min(x1, hi[k].q), hi[k].step();
+        for (int k = 0; k < nlo; ++k) x0 = std::max(x0, lo[k].q + 1), lo[k].step();
+        if (!row || x0 > x1) continue;
+        runs[count++] = {static_cast<int>(x0), static_cast<int>(x1 - x0 + 1), py};
         if (count == kRuns) {
             shade_runs_llvmpipe(dc, t, runs, count);
             count = 0;
