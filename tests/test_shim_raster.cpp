@@ -536,6 +536,49 @@ TEST_CASE("lit lines and points match Mesa bit for bit", "[shim][raster][lines]"
     }
 }
 
+// Lines and points on the pixel grid: ends on pixel centres, pixel edges and quarter pixels, slopes of small ratios
+// (0, 1/3, 1/2, 2/3, 1, 3/2, 2, 3, vertical: both directions), so that edges pass exactly through pixel centres and a
+// row's first or last pixel is decided by the fill rule, in widths 1 to 4 and point sizes 1 to 5. Every pixel and
+// the stencil (INCR: a pixel hit twice shows) compared.
+Scene grid_lines(int S, bool points) {
+    return [S, points](const Gl& gl) {
+        const float offs[3] = {0.5f, 0.0f, 0.25f};
+        const int steps[][2] = {{6, 0}, {6, 2}, {6, 3}, {6, 4}, {6, 6}, {4, 6}, {3, 6}, {2, 6}, {0, 6}};
+        const float widths[] = {1.0f, 2.0f, 3.0f, 1.5f, 4.0f, 2.5f, 5.0f};
+        int cell = 0;
+        for (float ox : offs)
+            for (float oy : offs)
+                for (int k = 0; k < int(std::size(steps)); ++k, ++cell) {
+                    const float width = widths[cell % std::size(widths)];
+                    const float bx = float((cell % 9) * 10 + 2) + ox, by = float((cell / 9) * 10 + 2) + oy;
+                    const bool flip_x = cell % 2, flip_y = (cell / 2) % 2; // every direction
+                    const float x0 = flip_x ? bx + 6 : bx, y0 = flip_y ? by + 6 : by;
+                    const float x1 = x0 + float(flip_x ? -steps[k][0] : steps[k][0]);
+                    const float y1 = y0 + float(flip_y ? -steps[k][1] : steps[k][1]);
+                    if (points) gl.PointSize(width);
+                    else gl.LineWidth(width);
+                    gl.Begin(points ? GL_POINTS : GL_LINES);
+                    gl.Color4f(1, float(cell % 3) / 2.0f, 0.25f, 1);
+                    gl.Vertex3f(ndc(x0, S), ndc(y0, S), 0);
+                    gl.Color4f(0, 0.5f, float(cell % 5) / 4.0f, 1);
+                    gl.Vertex3f(ndc(x1, S), ndc(y1, S), 0);
+                    gl.End();
+                }
+    };
+}
+
+TEST_CASE("lines and points with ends on pixel centres and pixel edges follow Mesa's rules", "[shim][raster][lines]") {
+    const int S = 96;
+    for (bool points : {false, true})
+        for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+            CAPTURE(points, type);
+            const Diff d = compare(grid_lines(S, points), type, S, S);
+            report(points ? "grid points" : "grid lines", d);
+            CHECK(d.differing == 0);
+            CHECK(d.stencil_differing == 0);
+        }
+}
+
 #ifndef FFSHIM_RASTER_SOFTPIPE
 // shim:fast's own raster (eight pixels per step, edge functions in int32 where they fit, colours as planes)
 // against llvmpipe, in ffconform's state (stencil ALWAYS/REPLACE marking coverage). Coverage and depth are
