@@ -234,10 +234,9 @@ struct RowBound {
 // A - B*x with A = c + dcdy*y*256 and B = dcdx*256 exactly, so the pixels passing it are x <= floor((A - 1) / B) for
 // B > 0, x >= floor(-A / -B) + 1 for B < 0, every pixel or none for B = 0 (as A > 0), and a row's covered pixels are
 // the interval of the box within all n bounds (each stepped from row to row by RowBound, a plane without y bounding
-// every row alike). The runs are shaded and written by the triangles' span loop (the same interpolation, shading,
-// texturing, fog and fragment operations, pixel for pixel, as shade_llvmpipe).
-void fill_rows(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0, int bx1,
-               int by1) {
+// every row alike). emit(x0, n, y) takes each row's run, top to bottom.
+template <class Emit>
+[[gnu::always_inline]] inline void row_runs(const Plane* plane, int n, int bx0, int by0, int bx1, int by1, Emit emit) {
     std::int64_t lo0 = bx0, hi0 = bx1; // the bounds of every row
     RowBound lo[4], hi[4];             // lo: x >= q + 1; hi: x <= q
     std::int64_t row_a[4], row_s[4];   // a plane without x: the row passes where A > 0
@@ -252,24 +251,118 @@ void fill_rows(const DrawContext& dc, const Attributes& a, const Plane* plane, i
         else lo[nlo++].start(-A, -B, -S);
     }
     if (lo0 > hi0) return;
-    const Triangle t = span_triangle(a);
-    constexpr int kRuns = 128;
-    SpanRun runs[kRuns];
-    int count = 0;
     for (int py = by0; py <= by1; ++py) {
         std::int64_t x0 = lo0, x1 = hi0;
         bool row = true;
         for (int k = 0; k < nrow; ++k) row = row && row_a[k] > 0, row_a[k] += row_s[k];
         for (int k = 0; k < nhi; ++k) x1 = std::min(x1, hi[k].q), hi[k].step();
         for (int k = 0; k < nlo; ++k) x0 = std::max(x0, lo[k].q + 1), lo[k].step();
-        if (!row || x0 > x1) continue;
-        runs[count++] = {static_cast<int>(x0), static_cast<int>(x1 - x0 + 1), py};
+        if (row && x0 <= x1) emit(static_cast<int>(x0), static_cast<int>(x1 - x0 + 1), py);
+    }
+}
+
+// The runs shaded and written by the triangles' span loop (the same interpolation, shading, texturing, fog and
+// fragment operations, pixel for pixel, as shade_llvmpipe).
+void fill_runs(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0, int bx1,
+               int by1) {
+    const Triangle t = span_triangle(a);
+    constexpr int kRuns = 128;
+    SpanRun runs[kRuns];
+    int count = 0;
+    row_runs(plane, n, bx0, by0, bx1, by1, [&](int x0, int len, int py) {
+        runs[count++] = {x0, len, py};
         if (count == kRuns) {
             shade_runs_llvmpipe(dc, t, runs, count);
             count = 0;
         }
-    }
+    });
     shade_runs_llvmpipe(dc, t, runs, count);
+}
+
+// Issue 20: llvmpipe with FMA, untextured and without a fragment shader: the covered pixels gathered in any rows (a
+// steep line's runs are a pixel or two), shade_llvmpipe's interpolation eight fragments at a time in AVX2 lanes (the
+// same fused operations lane by lane: fma(dady, y, fma(dadx, x, a0)); the depth's min(z, 1), scale, max(., 0) and
+// round to nearest even as z24_from_z; the colours over w by a correctly rounded division, the secondary added),
+// fog over the batch, then each fragment's write_fragment in order.
+struct Gathered {
+    static constexpr int kMax = 64;
+    int n = 0;
+    alignas(32) std::int32_t x[kMax], y[kMax];
+};
+
+[[gnu::target("avx2,fma"), gnu::always_inline]] inline __m256 ev_lanes(__m256 fx, __m256 fy, const Coef& c) {
+    return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
+}
+
+[[gnu::target("avx2,fma")]] void shade_gathered_fma(const DrawContext& dc, const Attributes& a, Gathered& g) {
+    const int n = g.n;
+    g.n = 0;
+    if (n == 0) return;
+    for (int j = n; j < ((n + 7) & ~7); ++j) g.x[j] = g.x[n - 1], g.y[j] = g.y[n - 1]; // whole lanes
+    alignas(32) std::uint32_t z24[Gathered::kMax];
+    alignas(32) float col[4][Gathered::kMax];
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), k24 = _mm256_set1_ps(16777215.0f);
+    const bool fog = dc.fog.enabled;
+    float flat[4];
+    if (a.flatshade)
+        for (int ch = 0; ch < 4; ++ch)
+            flat[ch] = a.nsets > 1 && ch < 3 ? a.flat[0][ch] + a.flat[1][ch] : a.flat[0][ch];
+    for (int j = 0; j < n; j += 8) {
+        const __m256 fx = _mm256_cvtepi32_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(g.x + j)));
+        const __m256 fy = _mm256_cvtepi32_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(g.y + j)));
+        const __m256 z = _mm256_max_ps(_mm256_mul_ps(_mm256_min_ps(one, ev_lanes(fx, fy, a.cz)), k24), zero);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(z24 + j), _mm256_cvtps_epi32(z));
+        if (a.flatshade) {
+            for (int ch = 0; ch < 4; ++ch) _mm256_store_ps(col[ch] + j, _mm256_set1_ps(flat[ch]));
+        } else {
+            const __m256 oow = _mm256_div_ps(one, ev_lanes(fx, fy, a.cw));
+            for (int ch = 0; ch < 4; ++ch) {
+                __m256 c = _mm256_mul_ps(ev_lanes(fx, fy, a.cc[0][ch]), oow);
+                if (a.nsets > 1 && ch < 3) c = _mm256_add_ps(c, _mm256_mul_ps(ev_lanes(fx, fy, a.cc[1][ch]), oow));
+                _mm256_store_ps(col[ch] + j, c);
+            }
+        }
+    }
+    if (fog) [[unlikely]] { // issue 17 (rs_fog.cpp)
+        alignas(32) float fogc[Gathered::kMax] = {}; // (set below; zeroed for -Wmaybe-uninitialized)
+        for (int j = 0; j < n; j += 8) {
+            const __m256 fx = _mm256_cvtepi32_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(g.x + j)));
+            const __m256 fy = _mm256_cvtepi32_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(g.y + j)));
+            _mm256_store_ps(fogc + j, _mm256_mul_ps(ev_lanes(fx, fy, a.cf), _mm256_div_ps(one, ev_lanes(fx, fy, a.cw))));
+        }
+        float* const rgb[3] = {col[0], col[1], col[2]};
+        apply_fog(dc.fog, fogc, n, rgb);
+    }
+    for (int j = 0; j < n; ++j)
+        write_fragment(dc, g.x[j], g.y[j], z24[j], glm::vec4(col[0][j], col[1][j], col[2][j], col[3][j]));
+}
+
+// Runs of four pixels or more go to the triangles' span loop (measured faster there: one vector per run, its writer's
+// depth function resolved once), shorter ones are gathered (a steep line's one- and two-pixel runs, eight to a
+// vector): each pixel is shaded and written once either way, and a primitive's pixels are distinct, so the order
+// between the two makes no difference.
+[[gnu::target("avx2,fma")]] void fill_gathered_fma(const DrawContext& dc, const Attributes& a, const Plane* plane,
+                                                   int n, int bx0, int by0, int bx1, int by1) {
+    Gathered g;
+    const Triangle* t = nullptr;
+    Triangle spans;
+    constexpr int kRuns = 64;
+    SpanRun runs[kRuns];
+    int count = 0;
+    row_runs(plane, n, bx0, by0, bx1, by1, [&](int x0, int len, int py) {
+        if (len >= 4) {
+            if (!t) spans = span_triangle(a), t = &spans;
+            runs[count++] = {x0, len, py};
+            if (count == kRuns) shade_runs_llvmpipe(dc, *t, runs, count), count = 0;
+            return;
+        }
+        for (int x = x0; x < x0 + len; ++x) {
+            g.x[g.n] = x, g.y[g.n] = py;
+            if (++g.n == Gathered::kMax) shade_gathered_fma(dc, a, g);
+        }
+    });
+    shade_gathered_fma(dc, a, g);
+    if (t) shade_runs_llvmpipe(dc, *t, runs, count);
 }
 
 // The box's pixels inside the n planes, shaded. wraps: a plane's value may wrap around int64 (a coordinate of 2^28
@@ -287,8 +380,10 @@ void fill(const DrawContext& dc, const Attributes& a, const Plane* plane, int n,
         a.texture && (dc.arithmetic.profile == Profile::spec || (!dc.ops.rgba8 && a.nsets == 1));
     // The box within 2^20 pixels (it is clipped to the framebuffer), so that (dcdy*y - dcdx*x) * 256 < 2^58.
     const bool small = bx0 > -(1 << 20) && bx1 < (1 << 20) && by0 > -(1 << 20) && by1 < (1 << 20);
-    if (!wraps && small && !textured_apart) return fill_rows(dc, a, plane, n, bx0, by0, bx1, by1);
     const bool fused = dc.arithmetic.fma;
+    if (!wraps && small && fused && dc.arithmetic.cpu.avx2_fma() && !a.texture && !dc.state.fragment)
+        return fill_gathered_fma(dc, a, plane, n, bx0, by0, bx1, by1);
+    if (!wraps && small && !textured_apart) return fill_runs(dc, a, plane, n, bx0, by0, bx1, by1);
     if (!fused)
         fill_planes_unfused(dc, a, plane, n, bx0, by0, bx1, by1);
     else if (dc.arithmetic.cpu.avx2_fma())
