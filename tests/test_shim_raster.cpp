@@ -441,6 +441,7 @@ struct LineSceneOptions {
     bool flat = false;
     bool stipple = false;
     bool lit = false;
+    bool specular = false; // lit, with GL_SEPARATE_SPECULAR_COLOR: the secondary colour added per fragment
 };
 
 Scene random_lines(const LineSceneOptions& o) {
@@ -456,6 +457,13 @@ Scene random_lines(const LineSceneOptions& o) {
             gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, white);
             gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
             gl.Enable(GL_COLOR_MATERIAL);
+            if (o.specular) {
+                const float shine[4] = {0.9f, 0.8f, 0.6f, 1.0f};
+                gl.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SEPARATE_SPECULAR_COLOR);
+                gl.Lightfv(GL_LIGHT0, GL_SPECULAR, white);
+                gl.Materialfv(GL_FRONT_AND_BACK, GL_SPECULAR, shine);
+                gl.Materialf(GL_FRONT_AND_BACK, GL_SHININESS, 8.0f);
+            }
         }
         const float widths[] = {1.0f, 1.0f, 0.5f, 1.25f, 1.5f, 2.0f, 2.5f, 3.0f, 4.6f, 7.0f, 10.0f};
         const GLenum modes[] = {GL_LINES, GL_LINE_STRIP, GL_LINE_LOOP};
@@ -534,6 +542,19 @@ TEST_CASE("lit lines and points match Mesa bit for bit", "[shim][raster][lines]"
         o.lit = true;
         check_lines(points ? "lit points" : "lit lines", o);
     }
+}
+
+TEST_CASE("lit lines and points with a separate specular colour match Mesa bit for bit", "[shim][raster][lines]") {
+    for (bool points : {false, true})
+        for (bool flat : {false, true}) {
+            LineSceneOptions o;
+            o.seed = 41 + unsigned(points) * 2 + unsigned(flat);
+            o.points = points;
+            o.flat = flat;
+            o.lit = true;
+            o.specular = true;
+            check_lines(points ? "lit points, separate specular" : "lit lines, separate specular", o);
+        }
 }
 
 // Lines and points on the pixel grid: ends on pixel centres, pixel edges and quarter pixels, slopes of small ratios
