@@ -283,7 +283,7 @@ void fill_runs(const DrawContext& dc, const Attributes& a, const Plane* plane, i
 // steep line's runs are a pixel or two), shade_llvmpipe's interpolation eight fragments at a time in AVX2 lanes (the
 // same fused operations lane by lane: fma(dady, y, fma(dadx, x, a0)); the depth's min(z, 1), scale, max(., 0) and
 // round to nearest even as z24_from_z; the colours over w by a correctly rounded division, the secondary added),
-// fog over the batch, then each fragment's write_fragment in order.
+// fog over the batch, then each fragment's write_fragment in order (flatten: inlined, as it is into shade_llvmpipe).
 struct Gathered {
     static constexpr int kMax = 64;
     int n = 0;
@@ -294,7 +294,7 @@ struct Gathered {
     return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
 }
 
-[[gnu::target("avx2,fma")]] void shade_gathered_fma(const DrawContext& dc, const Attributes& a, Gathered& g) {
+[[gnu::target("avx2,fma"), gnu::flatten]] void shade_gathered_fma(const DrawContext& dc, const Attributes& a, Gathered& g) {
     const int n = g.n;
     g.n = 0;
     if (n == 0) return;
