@@ -291,10 +291,12 @@ struct Gathered {
 };
 
 [[gnu::target("avx2,fma"), gnu::always_inline]] inline __m256 ev_lanes(__m256 fx, __m256 fy, const Coef& c) {
-    return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
+    const __m256 ax = _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0));
+    return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, ax);
 }
 
-[[gnu::target("avx2,fma"), gnu::flatten]] void shade_gathered_fma(const DrawContext& dc, const Attributes& a, Gathered& g) {
+[[gnu::target("avx2,fma"), gnu::flatten]] void shade_gathered_fma(const DrawContext& dc, const Attributes& a,
+                                                                  Gathered& g) {
     const int n = g.n;
     g.n = 0;
     if (n == 0) return;
@@ -328,7 +330,8 @@ struct Gathered {
         for (int j = 0; j < n; j += 8) {
             const __m256 fx = _mm256_cvtepi32_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(g.x + j)));
             const __m256 fy = _mm256_cvtepi32_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(g.y + j)));
-            _mm256_store_ps(fogc + j, _mm256_mul_ps(ev_lanes(fx, fy, a.cf), _mm256_div_ps(one, ev_lanes(fx, fy, a.cw))));
+            const __m256 oow = _mm256_div_ps(one, ev_lanes(fx, fy, a.cw));
+            _mm256_store_ps(fogc + j, _mm256_mul_ps(ev_lanes(fx, fy, a.cf), oow));
         }
         float* const rgb[3] = {col[0], col[1], col[2]};
         apply_fog(dc.fog, fogc, n, rgb);

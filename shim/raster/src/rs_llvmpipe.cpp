@@ -547,7 +547,8 @@ void rasterize_unfused(const DrawContext& dc, const Triangle& t) { rasterize<fal
 
 // Issue 20: the runs of a line or point (shade_runs_llvmpipe), in the variants of the triangles' loops above.
 template <bool Fused, int Simd, bool Extra>
-[[gnu::always_inline]] inline void shade_runs(const DrawContext& dc, const Triangle& t, const SpanRun* runs, int count) {
+[[gnu::always_inline]] inline void shade_runs(const DrawContext& dc, const Triangle& t, const SpanRun* runs,
+                                              int count) {
     LitBatch batch;
     LitBatch* const lit = dc.state.fragment ? &batch : nullptr;
     for (int r = 0; r < count; ++r)
