@@ -161,10 +161,11 @@ template <bool Fused>
 }
 
 // Every pixel of the inclusive box whose sample passes all n edge planes (c + (dcdy*y - dcdx*x) * 256 > 0, in
-// wrapping int64 as lp_rast's), shaded row by row.
+// wrapping int64 as lp_rast's), shaded row by row, pixel by pixel. Always inlined: compiled for FMA in fill_planes_fma
+// (an out-of-line copy would be the baseline's, its fusions libm calls).
 template <bool Fused>
-void fill_planes(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0, int bx1,
-                 int by1) {
+[[gnu::always_inline]] inline void fill_planes(const DrawContext& dc, const Attributes& a, const Plane* plane, int n,
+                                               int bx0, int by0, int bx1, int by1) {
     using U = std::uint64_t;
     QuadTexels cache;
     for (int py = by0; py <= by1; ++py)
@@ -183,20 +184,215 @@ void fill_planes(const DrawContext& dc, const Attributes& a, const Plane* plane,
                                                  int bx0, int by0, int bx1, int by1) {
     fill_planes<true>(dc, a, plane, n, bx0, by0, bx1, by1);
 }
+void fill_planes_libm(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0, int bx1,
+                      int by1) {
+    fill_planes<true>(dc, a, plane, n, bx0, by0, bx1, by1);
+}
+void fill_planes_unfused(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0,
+                         int bx1, int by1) {
+    fill_planes<false>(dc, a, plane, n, bx0, by0, bx1, by1);
+}
 
-void fill(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0, int bx1, int by1) {
+// Issue 20: the attribute planes as the triangles' pixel loop reads them (rs_llvmpipe.h; a line or point faces front,
+// has no polygon offset, and its colours are perspective-correct).
+Triangle span_triangle(const Attributes& a) {
+    Triangle t{};
+    t.cz = a.cz, t.cw = a.cw, t.cf = a.cf;
+    for (int k = 0; k < 2; ++k) {
+        t.flat[k] = a.flat[k];
+        for (int ch = 0; ch < 4; ++ch) t.cc[k][ch] = a.cc[k][ch];
+    }
+    for (int k = 0; k < kVaryings; ++k) t.cv[k] = a.cv[k];
+    for (int k = 0; k < 3; ++k) t.ct[k] = a.ct[k];
+    t.nsets = a.nsets;
+    t.flatshade = a.flatshade;
+    t.front = true;
+    t.convex = true;
+    t.affine = false;
+    t.offset = false;
+    return t;
+}
+
+// floor(a / b) for b > 0.
+inline std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a / b - (a % b < 0 ? 1 : 0); }
+
+// floor(N / d) for d > 0 as N steps by s from row to row, exactly: q = floor(N / d) and r = N - q*d in [0, d).
+struct RowBound {
+    std::int64_t q, r, d, sq, sr;
+    void start(std::int64_t n, std::int64_t divisor, std::int64_t s) {
+        d = divisor;
+        q = floor_div(n, d), r = n - q * d;
+        sq = floor_div(s, d), sr = s - sq * d;
+    }
+    void step() {
+        q += sq, r += sr;
+        if (r >= d) r -= d, ++q;
+    }
+};
+
+// Issue 20: fill_planes' pixels, where no plane's value wraps around int64 in the box, as runs: in row y each plane is
+// A - B*x with A = c + dcdy*y*256 and B = dcdx*256 exactly, so the pixels passing it are x <= floor((A - 1) / B) for
+// B > 0, x >= floor(-A / -B) + 1 for B < 0, every pixel or none for B = 0 (as A > 0), and a row's covered pixels are
+// the interval of the box within all n bounds (each stepped from row to row by RowBound, a plane without y bounding
+// every row alike). emit(x0, n, y) takes each row's run, top to bottom.
+template <class Emit>
+[[gnu::always_inline]] inline void row_runs(const Plane* plane, int n, int bx0, int by0, int bx1, int by1, Emit emit) {
+    std::int64_t lo0 = bx0, hi0 = bx1; // the bounds of every row
+    RowBound lo[4], hi[4];             // lo: x >= q + 1; hi: x <= q
+    std::int64_t row_a[4], row_s[4];   // a plane without x: the row passes where A > 0
+    int nlo = 0, nhi = 0, nrow = 0;
+    for (int e = 0; e < n; ++e) {
+        const std::int64_t B = plane[e].dcdx * kFixedOne32, S = plane[e].dcdy * kFixedOne32;
+        const std::int64_t A = plane[e].c + S * by0;
+        if (B == 0) row_a[nrow] = A, row_s[nrow++] = S;
+        else if (S == 0 && B > 0) hi0 = std::min(hi0, floor_div(A - 1, B));
+        else if (S == 0) lo0 = std::max(lo0, floor_div(-A, -B) + 1);
+        else if (B > 0) hi[nhi++].start(A - 1, B, S);
+        else lo[nlo++].start(-A, -B, -S);
+    }
+    if (lo0 > hi0) return;
+    for (int py = by0; py <= by1; ++py) {
+        std::int64_t x0 = lo0, x1 = hi0;
+        bool row = true;
+        for (int k = 0; k < nrow; ++k) row = row && row_a[k] > 0, row_a[k] += row_s[k];
+        for (int k = 0; k < nhi; ++k) x1 = std::min(x1, hi[k].q), hi[k].step();
+        for (int k = 0; k < nlo; ++k) x0 = std::max(x0, lo[k].q + 1), lo[k].step();
+        if (row && x0 <= x1) emit(static_cast<int>(x0), static_cast<int>(x1 - x0 + 1), py);
+    }
+}
+
+// The runs shaded and written by the triangles' span loop (the same interpolation, shading, texturing, fog and
+// fragment operations, pixel for pixel, as shade_llvmpipe).
+void fill_runs(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, int bx0, int by0, int bx1,
+               int by1) {
+    const Triangle t = span_triangle(a);
+    constexpr int kRuns = 128;
+    SpanRun runs[kRuns];
+    int count = 0;
+    row_runs(plane, n, bx0, by0, bx1, by1, [&](int x0, int len, int py) {
+        runs[count++] = {x0, len, py};
+        if (count == kRuns) {
+            shade_runs_llvmpipe(dc, t, runs, count);
+            count = 0;
+        }
+    });
+    shade_runs_llvmpipe(dc, t, runs, count);
+}
+
+// Issue 20: llvmpipe with FMA, untextured and without a fragment shader: the covered pixels gathered in any rows (a
+// steep line's runs are a pixel or two), shade_llvmpipe's interpolation eight fragments at a time in AVX2 lanes (the
+// same fused operations lane by lane: fma(dady, y, fma(dadx, x, a0)); the depth's min(z, 1), scale, max(., 0) and
+// round to nearest even as z24_from_z; the colours over w by a correctly rounded division, the secondary added),
+// fog over the batch, then each fragment's write_fragment in order (flatten: inlined, as it is into shade_llvmpipe).
+struct Gathered {
+    static constexpr int kMax = 64;
+    int n = 0;
+    alignas(32) std::int32_t x[kMax], y[kMax];
+};
+
+[[gnu::target("avx2,fma"), gnu::always_inline]] inline __m256 ev_lanes(__m256 fx, __m256 fy, const Coef& c) {
+    const __m256 ax = _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0));
+    return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, ax);
+}
+
+[[gnu::target("avx2,fma"), gnu::flatten]] void shade_gathered_fma(const DrawContext& dc, const Attributes& a,
+                                                                  Gathered& g) {
+    const int n = g.n;
+    g.n = 0;
+    if (n == 0) return;
+    for (int j = n; j < ((n + 7) & ~7); ++j) g.x[j] = g.x[n - 1], g.y[j] = g.y[n - 1]; // whole lanes
+    alignas(32) std::uint32_t z24[Gathered::kMax];
+    alignas(32) float col[4][Gathered::kMax];
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), k24 = _mm256_set1_ps(16777215.0f);
+    const bool fog = dc.fog.enabled;
+    float flat[4];
+    if (a.flatshade)
+        for (int ch = 0; ch < 4; ++ch)
+            flat[ch] = a.nsets > 1 && ch < 3 ? a.flat[0][ch] + a.flat[1][ch] : a.flat[0][ch];
+    for (int j = 0; j < n; j += 8) {
+        const __m256 fx = _mm256_cvtepi32_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(g.x + j)));
+        const __m256 fy = _mm256_cvtepi32_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(g.y + j)));
+        const __m256 z = _mm256_max_ps(_mm256_mul_ps(_mm256_min_ps(one, ev_lanes(fx, fy, a.cz)), k24), zero);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(z24 + j), _mm256_cvtps_epi32(z));
+        if (a.flatshade) {
+            for (int ch = 0; ch < 4; ++ch) _mm256_store_ps(col[ch] + j, _mm256_set1_ps(flat[ch]));
+        } else {
+            const __m256 oow = _mm256_div_ps(one, ev_lanes(fx, fy, a.cw));
+            for (int ch = 0; ch < 4; ++ch) {
+                __m256 c = _mm256_mul_ps(ev_lanes(fx, fy, a.cc[0][ch]), oow);
+                if (a.nsets > 1 && ch < 3) c = _mm256_add_ps(c, _mm256_mul_ps(ev_lanes(fx, fy, a.cc[1][ch]), oow));
+                _mm256_store_ps(col[ch] + j, c);
+            }
+        }
+    }
+    if (fog) [[unlikely]] { // issue 17 (rs_fog.cpp)
+        alignas(32) float fogc[Gathered::kMax] = {}; // (set below; zeroed for -Wmaybe-uninitialized)
+        for (int j = 0; j < n; j += 8) {
+            const __m256 fx = _mm256_cvtepi32_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(g.x + j)));
+            const __m256 fy = _mm256_cvtepi32_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(g.y + j)));
+            const __m256 oow = _mm256_div_ps(one, ev_lanes(fx, fy, a.cw));
+            _mm256_store_ps(fogc + j, _mm256_mul_ps(ev_lanes(fx, fy, a.cf), oow));
+        }
+        float* const rgb[3] = {col[0], col[1], col[2]};
+        apply_fog(dc.fog, fogc, n, rgb);
+    }
+    for (int j = 0; j < n; ++j)
+        write_fragment(dc, g.x[j], g.y[j], z24[j], glm::vec4(col[0][j], col[1][j], col[2][j], col[3][j]));
+}
+
+// Runs of four pixels or more go to the triangles' span loop (measured faster there: one vector per run, its writer's
+// depth function resolved once), shorter ones are gathered (a steep line's one- and two-pixel runs, eight to a
+// vector): each pixel is shaded and written once either way, and a primitive's pixels are distinct, so the order
+// between the two makes no difference.
+[[gnu::target("avx2,fma")]] void fill_gathered_fma(const DrawContext& dc, const Attributes& a, const Plane* plane,
+                                                   int n, int bx0, int by0, int bx1, int by1) {
+    Gathered g;
+    const Triangle* t = nullptr;
+    Triangle spans;
+    constexpr int kRuns = 64;
+    SpanRun runs[kRuns];
+    int count = 0;
+    row_runs(plane, n, bx0, by0, bx1, by1, [&](int x0, int len, int py) {
+        if (len >= 4) {
+            if (!t) spans = span_triangle(a), t = &spans;
+            runs[count++] = {x0, len, py};
+            if (count == kRuns) shade_runs_llvmpipe(dc, *t, runs, count), count = 0;
+            return;
+        }
+        for (int x = x0; x < x0 + len; ++x) {
+            g.x[g.n] = x, g.y[g.n] = py;
+            if (++g.n == Gathered::kMax) shade_gathered_fma(dc, a, g);
+        }
+    });
+    shade_gathered_fma(dc, a, g);
+    if (t) shade_runs_llvmpipe(dc, *t, runs, count);
+}
+
+// The box's pixels inside the n planes, shaded. wraps: a plane's value may wrap around int64 (a coordinate of 2^28
+// or more in fixed point), where only fill_planes' exact per-pixel sums find them.
+void fill(const DrawContext& dc, const Attributes& a, const Plane* plane, int n, bool wraps, int bx0, int by0, int bx1,
+          int by1) {
     bx0 = std::max(bx0, dc.clip_x0);
     by0 = std::max(by0, dc.clip_y0);
     bx1 = std::min(bx1, dc.clip_x1 - 1);
     by1 = std::min(by1, dc.clip_y1 - 1);
     if (bx0 > bx1 || by0 > by1) return;
+    // The span loop's textured colours add a zero secondary colour without colour sum (a -0 channel becomes +0,
+    // seen in a float buffer only), and its shim:spec texturing takes the triangles' derivatives, not the line's.
+    const bool textured_apart =
+        a.texture && (dc.arithmetic.profile == Profile::spec || (!dc.ops.rgba8 && a.nsets == 1));
+    // The box within 2^20 pixels (it is clipped to the framebuffer), so that (dcdy*y - dcdx*x) * 256 < 2^58.
+    const bool small = bx0 > -(1 << 20) && bx1 < (1 << 20) && by0 > -(1 << 20) && by1 < (1 << 20);
     const bool fused = dc.arithmetic.fma;
+    if (!wraps && small && fused && dc.arithmetic.cpu.avx2_fma() && !a.texture && !dc.state.fragment)
+        return fill_gathered_fma(dc, a, plane, n, bx0, by0, bx1, by1);
+    if (!wraps && small && !textured_apart) return fill_runs(dc, a, plane, n, bx0, by0, bx1, by1);
     if (!fused)
-        fill_planes<false>(dc, a, plane, n, bx0, by0, bx1, by1);
+        fill_planes_unfused(dc, a, plane, n, bx0, by0, bx1, by1);
     else if (dc.arithmetic.cpu.avx2_fma())
         fill_planes_fma(dc, a, plane, n, bx0, by0, bx1, by1);
     else
-        fill_planes<true>(dc, a, plane, n, bx0, by0, bx1, by1);
+        fill_planes_libm(dc, a, plane, n, bx0, by0, bx1, by1);
 }
 
 inline bool sign(float x) { return x >= 0.0f; }
@@ -396,7 +592,11 @@ void line_llvmpipe(const DrawContext& dc, const ClipVertex& in1, const ClipVerte
         const double ex = double(a2.win.x) - a1.win.x, ey = double(a2.win.y) - a1.win.y, l = std::hypot(ex, ey);
         at.dir_x = ex / l, at.dir_y = ey / l;
     }
-    fill(dc, at, plane, 4, bx0, by0, bx1, by1);
+    // No edge value wraps where every corner is within 2^28 in fixed point (the triangles' `convex`).
+    bool wraps = false;
+    for (int i = 0; i < 4; ++i)
+        wraps = wraps || !(x[i] > -(1 << 28) && x[i] < (1 << 28) && y[i] > -(1 << 28) && y[i] < (1 << 28));
+    fill(dc, at, plane, 4, wraps, bx0, by0, bx1, by1);
 }
 
 void point_llvmpipe(const DrawContext& dc, const ClipVertex& v) {
@@ -422,7 +622,7 @@ void point_llvmpipe(const DrawContext& dc, const ClipVertex& v) {
     const int bx1 = bx0 + w - 1, by1 = by0 + w - 1;
     // Every attribute is constant: colours premultiplied by 1/w (perspective inputs), depth as is.
     const Attributes at = point_attributes(dc, v);
-    fill(dc, at, nullptr, 0, bx0, by0, bx1, by1);
+    fill(dc, at, nullptr, 0, false, bx0, by0, bx1, by1);
 }
 
 // ---------------------------------------------------------------------------------------------- softpipe
