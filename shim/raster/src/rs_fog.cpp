@@ -118,35 +118,7 @@ FFSHIM_BEGIN_AVX2_FMA
 // scalar code's bits; and one fragment at a time (lines) with the same scalar code, its fused multiply-adds and floor
 // instructions instead of libm calls.
 
-struct F8 {
-    __m256 v;
-    F8() = default;
-    F8(float x) : v(_mm256_set1_ps(x)) {} // a uniform, broadcast
-    explicit F8(__m256 x) : v(x) {}
-};
-struct M8 { // a comparison's lanes: all ones where true
-    __m256 v;
-};
-
-inline F8 operator+(F8 a, F8 b) { return F8(_mm256_add_ps(a.v, b.v)); }
-inline F8 operator-(F8 a, F8 b) { return F8(_mm256_sub_ps(a.v, b.v)); }
-inline F8 operator*(F8 a, F8 b) { return F8(_mm256_mul_ps(a.v, b.v)); }
-inline F8 operator-(F8 a) { return F8(_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0f))); } // the sign bit, as -x
-inline M8 operator<(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; } // ordered, as C++'s
-inline M8 operator>(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
-inline F8 sel(M8 m, F8 a, F8 b) { return F8(_mm256_blendv_ps(b.v, a.v, m.v)); }
-inline M8 is_nan(F8 x) { return {_mm256_cmp_ps(x.v, x.v, _CMP_UNORD_Q)}; }
-inline F8 floor_of(F8 x) { return F8(_mm256_round_ps(x.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)); }
-template <bool Fma>
-inline F8 mad(F8 a, F8 b, F8 c) {
-    if constexpr (Fma) return F8(_mm256_fmadd_ps(a.v, b.v, c.v));
-    else return a * b + c;
-}
-inline F8 pow2_of_int(F8 i) {
-    const __m256i k = _mm256_add_epi32(_mm256_cvttps_epi32(i.v), _mm256_set1_epi32(127));
-    return F8(_mm256_castsi256_ps(_mm256_slli_epi32(k, 23)));
-}
-
+#include "../../light/src/lanes_f8.h"   // F8: the scalar operations lane by lane
 #include "../../light/src/lp_pow_impl.h" // lp_exp2_t, for float and F8
 
 // mesa_factor<false> on eight fragments: saturate's max(f, 0) is maxps(f, 0) (f > 0 ? f : 0, NaN to 0), its min(., 1)

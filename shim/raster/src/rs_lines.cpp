@@ -210,6 +210,7 @@ Triangle span_triangle(const Attributes& a) {
     t.convex = true;
     t.affine = false;
     t.offset = false;
+    t.in_box = false; // plane and the box are left unset
     return t;
 }
 

@@ -328,6 +328,12 @@ struct TexturedRun {
 
     // Whether the span at (py, x0) continues this triangle; else starts it (with its sampler).
     bool next_span(const DrawContext& dc, const Triangle& t, int py, int x0) {
+        if (!t.in_box) { // a line's or point's span: a run of its own, which no later span continues
+            last_py = INT_MAX, last_x0 = INT_MAX;
+            sampler.emplace(*dc.state.texture, dc.state.tex_env, dc.arithmetic.fma);
+            row = INT_MIN;
+            return false;
+        }
         const int b[4] = {t.bx0, t.bx1, t.by0, t.by1};
         const bool after = py > last_py || (py == last_py && x0 > last_x0);
         last_py = py, last_x0 = x0;
@@ -342,12 +348,12 @@ struct TexturedRun {
         row = INT_MIN;
         return false;
     }
-    // The even row py's entries start empty.
-    void start_row(const Triangle& t, int py, int vstep) {
+    // The even row py's entries start empty, for columns first..last.
+    void start_row(int first, int last, int py, int vstep) {
         row = py;
         step = vstep;
-        base = t.bx0 & -vstep;
-        const std::size_t n = static_cast<std::size_t>((t.bx1 - base) / vstep + 1);
+        base = first & -vstep;
+        const std::size_t n = static_cast<std::size_t>((last - base) / vstep + 1);
         if (stamp.size() < n) stamp.resize(n, 0), quads.resize(n, 0), texels.resize(n);
         if (++gen == 0) { // wrapped: no stale stamp may match
             std::fill(stamp.begin(), stamp.end(), 0u);
@@ -439,7 +445,10 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
         // The even row's texels kept in the run; the odd row's taken from there where its quads are.
         TexturedRun& rows = *run;
         const bool odd = py & 1;
-        if (!odd && (!continues || rows.row != py || rows.step != step)) rows.start_row(t, py, step);
+        if (!odd && (!continues || rows.row != py || rows.step != step)) {
+            if (t.in_box) rows.start_row(t.bx0, t.bx1, py, step);
+            else rows.start_row(x0, x0 + n - 1, py, step);
+        }
         const bool reuse = odd && continues && rows.row == py - 1 && rows.step == step;
         for (int qx = x0 & -step; qx < x0 + n; qx += step) {
             const int a = std::max(qx, x0), b = std::min(qx + step, x0 + n); // the span's columns of this vector
