@@ -107,25 +107,15 @@ struct FragmentOps {
     // Issue 17, blending: set where GL_BLEND is on; blend_ops is then the draw's blend state resolved (rs_blend.cpp).
     bool blend = false;
     BlendOps blend_ops;
+    // Issue 20: llvmpipe's AVX2 span writer blends this draw's spans (rs_llvmpipe.cpp write_span_avx2,
+    // rs_blend_avx2.h): set by the draw where GL_BLEND clears span_simd, to span_simd's value before that (so no alpha
+    // test or stipple, which clear it first), on llvmpipe's profiles only.
+    bool blend_simd = false;
     // Issue 17, blending: softpipe over a unorm8 buffer, its float tiles (Framebuffer::tile_color()); else null.
     float* tile = nullptr;
 };
 
 FragmentOps fragment_ops(Framebuffer& fb, const RasterState& st);
-
-// Issue 17, blending: whether llvmpipe's AVX2 span writer (rs_llvmpipe.cpp write_span_avx2) blends the draw's spans:
-// GL_BLEND on (which clears span_writable and span_simd), llvmpipe's blend (not softpipe's tiles), no alpha test or
-// stipple, and otherwise span_simd's state (fragment_ops): every colour channel written; no stencil test, or one that
-// always passes, keeps the stencil on a depth failure and keeps or replaces it on a pass; depth LESS, LEQUAL, ALWAYS or
-// off.
-inline bool span_simd_blend(const FragmentOps& f) {
-    if (!f.blend || f.kills || f.tile || f.blend_ops.softpipe || !f.all_color_write) return false;
-    if (f.stencil && !(f.stencil_func == GL_ALWAYS && !(f.depth && f.stencil_depth_fail != GL_KEEP) &&
-                       (f.stencil_depth_pass == GL_KEEP || f.stencil_depth_pass == GL_REPLACE)))
-        return false;
-    const GLenum depth_func = f.depth ? f.depth_func : GL_ALWAYS;
-    return depth_func == GL_LESS || depth_func == GL_LEQUAL || depth_func == GL_ALWAYS;
-}
 
 // Issue 17 (rs_fragtests.cpp): the alpha test and polygon stipple of a draw of `mode` (stipple for polygons only).
 void set_fragment_kills(FragmentOps& f, const RasterState& st, const Arithmetic& arithmetic, GLenum mode);

@@ -134,13 +134,13 @@ void smooth_span_avx2(const Triangle& t, int x0, int n, float fy, bool colors, b
 // write_span's result for the span's n pixels, eight at a time (the last group's lanes past n masked off): the depth
 // test (LESS, LEQUAL, ALWAYS or none) and write, the stencil kept or replaced by ref under the write mask where the
 // depth test passes (replay's coverage marking), and the colour of every channel (rgba8: the four unorm8 planes; else
-// four float planes), blended where GL_BLEND is on (span_simd_blend: rs_blend_avx2.h, blend_rgba8_llvmpipe's and
+// four float planes), blended where GL_BLEND is on (FragmentOps::blend_simd: rs_blend_avx2.h, blend_rgba8_llvmpipe's and
 // blend_rgba32f's operations). Pixel by pixel the same as write_span and store_rgba8 / store_rgba32f. Returns how many
 // pixels it wrote: n, or 0 in any other state (then write_span or the pixel loop). The planes hold kChunk values.
 int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint32_t* z24, const std::uint8_t* const* u8,
                     const float* const* col) {
     const bool blend = f.blend;
-    if (!(f.span_simd || span_simd_blend(f))) return 0;
+    if (!(f.span_simd || f.blend_simd)) return 0;
     const GLenum func = f.depth ? f.depth_func : GL_ALWAYS;
     const bool replace_stencil = f.stencil && f.stencil_depth_pass == GL_REPLACE;
     const std::uint64_t keep = ~(std::uint64_t(0x0101010101010101) * f.write_mask);

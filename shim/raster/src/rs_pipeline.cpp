@@ -676,10 +676,11 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
     dc.fog = fog_program(state.fog, arithmetic, fb.format()); // issue 17
     // Issue 17: the alpha test and polygon stipple (rs_fragtests.cpp), before the span writers are chosen.
     if (state.alpha_test.enabled || state.polygon_stipple) set_fragment_kills(dc.ops, state, arithmetic, mode);
-    // Issue 17, blending: resolved once per draw; the pixel loops' span writers do not blend.
+    // Issue 17, blending: resolved once per draw; of the span writers only llvmpipe's AVX2 one blends (issue 20).
     if (state.blend.enabled) [[unlikely]] {
         dc.ops.blend = true;
         dc.ops.blend_ops = blend_ops(state.blend, dc.ops.rgba8, softpipe, fused);
+        dc.ops.blend_simd = dc.ops.span_simd && !softpipe;
         dc.ops.span_writable = dc.ops.span_simd = false;
     }
     // Issue 17, blending: softpipe over unorm8 writes through its float tiles, blending or not (what a later blend reads).
