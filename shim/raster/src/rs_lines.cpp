@@ -210,7 +210,7 @@ Triangle span_triangle(const Attributes& a) {
     t.convex = true;
     t.affine = false;
     t.offset = false;
-    t.in_box = false; // plane and the box are left unset
+    // serial 0: plane and the box are left unset, and its textured spans keep nothing for the next
     return t;
 }
 

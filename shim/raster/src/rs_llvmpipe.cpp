@@ -94,18 +94,23 @@ FFSHIM_BEGIN_AVX2_FMA
 namespace ffshim::raster {
 namespace {
 
+// eval<true> in lanes: fma(dady, y, fma(dadx, x, a0)).
+[[gnu::always_inline]] inline __m256 eval_lanes(const Coef& c, __m256 fx, __m256 fy) {
+    return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
+}
+// The columns x .. x + 7 as floats, in lanes.
+[[gnu::always_inline]] inline __m256 column_lanes(int x) {
+    return _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(x), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+}
+
 // Fused (llvmpipe on FMA CPUs), AVX2: a = fma(dady, y, fma(dadx, x, a0)).
 void smooth_span_avx2(const Triangle& t, int x0, int n, float fy, bool colors, bool rgba8, SpanOut& o) {
     const __m256 vfy = _mm256_set1_ps(fy);
     const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
     const __m256 k255 = _mm256_set1_ps(255.0f);
-    auto ev = [&](const Coef& c, __m256 fx) {
-        return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), vfy,
-                               _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
-    };
+    auto ev = [&](const Coef& c, __m256 fx) { return eval_lanes(c, fx, vfy); };
     for (int j = 0; j < n; j += 8) {
-        const __m256 fx = _mm256_cvtepi32_ps(
-            _mm256_add_epi32(_mm256_set1_epi32(x0 + j), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+        const __m256 fx = column_lanes(x0 + j);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(o.z24 + j), z24_lanes(t.cz, fx, vfy));
         if (!colors) continue;
         __m256 c[4];
@@ -212,9 +217,7 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
 void quad_coords_avx2(const Triangle& t, int qx, int qy, float s[8], float tc[8]) {
     const __m256 kx = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(qx), _mm256_setr_epi32(0, 1, 0, 1, 2, 3, 2, 3)));
     const __m256 ky = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(qy), _mm256_setr_epi32(0, 0, 1, 1, 0, 0, 1, 1)));
-    auto ev = [&](const Coef& c) {
-        return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), ky, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), kx, _mm256_set1_ps(c.a0)));
-    };
+    auto ev = [&](const Coef& c) { return eval_lanes(c, kx, ky); };
     const __m256 one = _mm256_set1_ps(1.0f);
     const __m256 oow = _mm256_div_ps(one, ev(t.cw));
     const __m256 rq = _mm256_div_ps(one, _mm256_mul_ps(ev(t.ct[2]), oow));
@@ -226,12 +229,9 @@ void quad_coords_avx2(const Triangle& t, int qx, int qy, float s[8], float tc[8]
 // a time: textured_span's scalar eval(c) * (1 / eval(w)) lane by lane (lanes past n computed and ignored).
 void textured_colors_avx2(const Triangle& t, int x0, int n, float fy, float (*prim)[kChunk], float (*sec)[kChunk]) {
     const __m256 vfy = _mm256_set1_ps(fy), one = _mm256_set1_ps(1.0f);
-    auto ev = [&](const Coef& c, __m256 fx) {
-        return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), vfy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
-    };
+    auto ev = [&](const Coef& c, __m256 fx) { return eval_lanes(c, fx, vfy); };
     for (int j = 0; j < n; j += 8) {
-        const __m256 fx = _mm256_cvtepi32_ps(
-            _mm256_add_epi32(_mm256_set1_epi32(x0 + j), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+        const __m256 fx = column_lanes(x0 + j);
         const __m256 oow = _mm256_div_ps(one, ev(t.cw, fx));
         for (int ch = 0; ch < 4; ++ch) _mm256_storeu_ps(prim[ch] + j, _mm256_mul_ps(ev(t.cc[0][ch], fx), oow));
         if (t.nsets > 1)
@@ -239,18 +239,13 @@ void textured_colors_avx2(const Triangle& t, int x0, int n, float fy, float (*pr
     }
 }
 
-// eval<true> in lanes: fma(dady, y, fma(dadx, x, a0)).
-[[gnu::always_inline]] inline __m256 eval_lanes(const Coef& c, __m256 fx, __m256 fy) {
-    return _mm256_fmadd_ps(_mm256_set1_ps(c.dady), fy, _mm256_fmadd_ps(_mm256_set1_ps(c.dadx), fx, _mm256_set1_ps(c.a0)));
-}
 
 // The fog coordinates of pixels x0..x0+n-1 of row fy, eight at a time (shade_span's scalar eval(cf) * (1 / eval(cw))
 // in lanes; the lanes past n computed and ignored).
 inline void fog_coords_avx2(const Triangle& t, int x0, int n, float fy, float* fogc) {
     const __m256 vfy = _mm256_set1_ps(fy);
     for (int j = 0; j < n; j += 8) {
-        const __m256 fx = _mm256_cvtepi32_ps(
-            _mm256_add_epi32(_mm256_set1_epi32(x0 + j), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+        const __m256 fx = column_lanes(x0 + j);
         const __m256 oow = _mm256_div_ps(_mm256_set1_ps(1.0f), eval_lanes(t.cw, fx, vfy));
         _mm256_storeu_ps(fogc + j, _mm256_mul_ps(eval_lanes(t.cf, fx, vfy), oow));
     }
@@ -281,8 +276,7 @@ inline void unorm8_planes_avx2(const float (*col)[kChunk], int n, std::uint8_t (
 inline void gather_lit_avx2(const Triangle& t, LitBatch& b, int x0, int n, int py) {
     const __m256 fy = _mm256_set1_ps(static_cast<float>(py));
     for (int j = 0; j < n; j += 8) {
-        const __m256 fx = _mm256_cvtepi32_ps(
-            _mm256_add_epi32(_mm256_set1_epi32(x0 + j), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+        const __m256 fx = column_lanes(x0 + j);
         const __m256 oow = _mm256_div_ps(_mm256_set1_ps(1.0f), eval_lanes(t.cw, fx, fy));
         for (int k = 0; k < kVaryings; ++k)
             _mm256_storeu_ps(b.var[k] + b.count + j, _mm256_mul_ps(eval_lanes(t.cv[k], fx, fy), oow));
@@ -308,16 +302,11 @@ FFSHIM_END_AVX2_FMA
 // whether the stencil takes its depth-fail operation depends on the colour).
 // A triangle's textured spans in the AVX2 path, from one to the next: its sampler (prepared once), and the texels of
 // the quads its even row sampled, kept for the next row's spans (a quad covers both rows; its texels depend on its
-// coordinates, the pair's and the draw's texture state alone). A span continues the triangle of the last one if the
-// triangle has the same identity (edges, bounding box, the planes of 1/w and of the texture coordinate) and the
-// span comes after the last one (a later row, or the same row further right): a triangle's spans come in that
-// order, and another triangle of the same identity has the same coverage, so its first span is never after the
-// last span of the one before it (in another draw or the same).
+// coordinates, the pair's and the draw's texture state alone). A span continues the last one's triangle where both
+// have the same Triangle::serial (the pixel loop takes a triangle's rows top to bottom); a line's or point's run
+// (serial 0) keeps nothing.
 struct TexturedRun {
-    Plane plane[3];
-    int box[4] = {0, 0, 0, 0};
-    Coef cw, ct[3];
-    int last_py = INT_MIN, last_x0 = INT_MIN; // the last span
+    std::uint64_t serial = 0; // the triangle of the last span
     std::optional<SamplerLlvmpipe> sampler;
     int row = INT_MIN;       // the even row whose texels are kept
     int base = 0, step = 4;  // vector v at column base + v * step
@@ -326,24 +315,10 @@ struct TexturedRun {
     std::vector<std::uint8_t> quads; // which quads of vector v are there
     std::vector<std::array<float, 32>> texels; // vector v's texels (textured_span's texels[8][4])
 
-    // Whether the span at (py, x0) continues this triangle; else starts it (with its sampler).
-    bool next_span(const DrawContext& dc, const Triangle& t, int py, int x0) {
-        if (!t.in_box) { // a line's or point's span: a run of its own, which no later span continues
-            last_py = INT_MAX, last_x0 = INT_MAX;
-            sampler.emplace(*dc.state.texture, dc.state.tex_env, dc.arithmetic.fma);
-            row = INT_MIN;
-            return false;
-        }
-        const int b[4] = {t.bx0, t.bx1, t.by0, t.by1};
-        const bool after = py > last_py || (py == last_py && x0 > last_x0);
-        last_py = py, last_x0 = x0;
-        if (after && sampler && std::memcmp(plane, t.plane, sizeof plane) == 0 && std::memcmp(box, b, sizeof box) == 0 &&
-            std::memcmp(&cw, &t.cw, sizeof cw) == 0 && std::memcmp(ct, t.ct, sizeof ct) == 0)
-            return true;
-        std::memcpy(plane, t.plane, sizeof plane);
-        std::memcpy(box, b, sizeof box);
-        cw = t.cw;
-        std::memcpy(ct, t.ct, sizeof ct);
+    // Whether this span continues the last one's triangle; else starts it (with its sampler).
+    bool next_span(const DrawContext& dc, const Triangle& t) {
+        if (t.serial != 0 && t.serial == serial) return true;
+        serial = t.serial;
         sampler.emplace(*dc.state.texture, dc.state.tex_env, dc.arithmetic.fma);
         row = INT_MIN;
         return false;
@@ -377,7 +352,7 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
         if (planar) {
             if (!textured_run) textured_run = std::make_unique<TexturedRun>();
             run = textured_run.get();
-            continues = run->next_span(dc, t, py, x0);
+            continues = run->next_span(dc, t);
         }
     std::optional<SamplerLlvmpipe> own;
     if (!run) own.emplace(tex, env, dc.arithmetic.fma);
@@ -446,7 +421,7 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
         TexturedRun& rows = *run;
         const bool odd = py & 1;
         if (!odd && (!continues || rows.row != py || rows.step != step)) {
-            if (t.in_box) rows.start_row(t.bx0, t.bx1, py, step);
+            if (t.serial) rows.start_row(t.bx0, t.bx1, py, step);
             else rows.start_row(x0, x0 + n - 1, py, step);
         }
         const bool reuse = odd && continues && rows.row == py - 1 && rows.step == step;
@@ -870,6 +845,9 @@ template <bool Extra>
 
 namespace {
 
+// The last Triangle::serial this thread gave.
+thread_local std::uint64_t triangle_serial = 0;
+
 // llvmpipe's setup (lp_setup_tri.c do_triangle_ccw), then its pixel loop; with Fast (shim:fast, chosen per draw by
 // DrawContext::setup), shim:fast's loop wherever the triangle's planes fit it.
 template <bool Fast>
@@ -897,6 +875,7 @@ void setup_general(const DrawContext& dc, const ClipVertex& in0, const ClipVerte
 
     // Edge planes (do_triangle_ccw), in window y-down fixed point.
     Triangle t;
+    t.serial = ++triangle_serial;
     Plane* plane = t.plane;
     const std::int32_t dcdy_[3] = {wrap_sub(x[0], x[1]), wrap_sub(x[1], x[2]), wrap_sub(x[2], x[0])};
     const std::int32_t dcdx_[3] = {wrap_sub(y[0], y[1]), wrap_sub(y[1], y[2]), wrap_sub(y[2], y[0])};

@@ -48,15 +48,15 @@ struct Triangle {
     // interpolated z; offset says whether there is one (GL_POLYGON_OFFSET_FILL with a nonzero factor or units).
     bool offset = false;
     float zoffset = 0.0f;
-    // Whether plane and the box are this primitive's coverage and its spans come row by row inside the box (a
-    // triangle's); false for shade_runs_llvmpipe's lines and points, whose textured spans then keep no texels from
-    // one span to the next (textured_span's TexturedRun).
-    bool in_box = true;
+    // A number of its own per thread, set by llvmpipe's setup (1, 2, ...): a textured span keeps the sampler and the
+    // even row's texels for the triangle's next spans (textured_span's TexturedRun). 0 (lines' and points' runs,
+    // whose planes and box are unset): nothing kept.
+    std::uint64_t serial = 0;
 };
 
 // Issue 20: lines and points (rs_lines.cpp), whose coverage is not a triangle's, shaded by the triangles' pixel loop:
 // each run (pixels x0..x0+n-1 of row py, y down) shaded and written in order as a triangle's span of the same
-// attribute planes is (its planes and box are not read: in_box false), its variant chosen as for a triangle.
+// attribute planes is (its planes and box are not read: serial 0), its variant chosen as for a triangle.
 struct SpanRun {
     int x0, n, py;
 };
