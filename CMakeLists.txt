@@ -14,6 +14,17 @@ option(FFCONFORM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(FFCONFORM_BUILD_TESTS "Build the Catch2 tests" ON)
 option(FFCONFORM_BUILD_BENCH "Build the benchmarks in bench/ (never run by ctest)" ON)
 
+# lld where the compiler can use it: it links the test programs about three times faster than ld.bfd (a test program
+# with ASan: 0.64 s against 2.09 s), and CI links some 200 of them. FFCONFORM_USE_LLD=OFF keeps the system's default.
+option(FFCONFORM_USE_LLD "Link with LLVM's lld where the compiler accepts -fuse-ld=lld" ON)
+if(FFCONFORM_USE_LLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld FFCONFORM_LINKER_LLD)
+  if(FFCONFORM_LINKER_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
+
 # No -ffast-math anywhere: the shim must reproduce Mesa's float operation order.
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
