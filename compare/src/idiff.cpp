@@ -43,12 +43,6 @@ struct Plane {
     int width = 0, height = 0, channels = 0;
     detail::PixelBuffer<float> values; // top-down, as in the file
     std::vector<std::string> names;
-    // The largest magnitude of any value, alpha included: the peak idiff's PSNR is taken against.
-    double peak() const {
-        double m = 0.0;
-        for (float v : values) m = std::max(m, std::fabs(double(v)));
-        return m;
-    }
     float at(int x, int y, int c) const {
         if (x >= width || y >= height || c >= channels) return 0.0f;
         return values[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(channels) + std::size_t(c)];
@@ -82,6 +76,49 @@ Result<Plane> read_plane(const std::string& path) {
 
 bool exceeds(double diff, float a, float b, double thresh, double relative) {
     return diff > thresh && diff > relative * (std::fabs(double(a)) + std::fabs(double(b))) * 0.5;
+}
+
+// What the statistics are made of, summed in idiff's order (row by row, pixel by pixel, channel by channel).
+struct IdiffSums {
+    double sum = 0.0, sum_sq = 0.0, max_err = 0.0;
+    int max_x = -1, max_y = -1, max_c = -1;
+    std::int64_t nwarn = 0, nfail = 0;
+    // The largest magnitude of any value of either image, alpha included (NaN left out): the peak idiff's PSNR is
+    // taken against.
+    double peak = 0.0;
+};
+
+// Compares a and b over W x H x C, the union of their shapes, missing values being 0, and writes a - b into `diff`
+// where it is not empty. SameShape (both images W x H x C, as every frame pair is): the values are read in
+// storage order, without at()'s bounds checks; the sums are the same, in the same order.
+template <bool SameShape>
+IdiffSums sum_differences(const Plane& a, const Plane& b, int W, int H, int C, const IdiffOptions& o,
+                          std::vector<float>& diff) {
+    IdiffSums s;
+    const bool keep = !diff.empty();
+    std::size_t i = 0;
+    for (int y = 0; y < H; ++y) {
+        for (int x = 0; x < W; ++x) {
+            bool warned = false, failed = false;
+            for (int c = 0; c < C; ++c, ++i) {
+                const float va = SameShape ? a.values[i] : a.at(x, y, c);
+                const float vb = SameShape ? b.values[i] : b.at(x, y, c);
+                const double d = std::fabs(double(va) - double(vb));
+                if (keep) diff[i] = va - vb;
+                s.sum += d;
+                s.sum_sq += d * d;
+                if (d > s.max_err) {
+                    s.max_err = d, s.max_x = x, s.max_y = y, s.max_c = c;
+                }
+                s.peak = std::max({s.peak, std::fabs(double(va)), std::fabs(double(vb))});
+                warned = warned || exceeds(d, va, vb, o.warn, o.warn_relative);
+                failed = failed || exceeds(d, va, vb, o.fail, o.fail_relative);
+            }
+            s.nwarn += warned ? 1 : 0;
+            s.nfail += failed ? 1 : 0;
+        }
+    }
+    return s;
 }
 
 std::string values_of(const Plane& p, int x, int y) {
@@ -222,36 +259,21 @@ IdiffOutcome run_idiff(const IdiffOptions& o) {
     const std::int64_t npels = std::int64_t(W) * H;
     const std::int64_t npels_a = std::int64_t(a->width) * a->height;
 
-    double sum = 0.0, sum_sq = 0.0, max_err = 0.0;
-    int max_x = -1, max_y = -1, max_c = -1;
-    std::int64_t nwarn = 0, nfail = 0;
-    std::vector<float> diff(std::size_t(npels) * std::size_t(C));
-    for (int y = 0; y < H; ++y) {
-        for (int x = 0; x < W; ++x) {
-            bool warned = false, failed = false;
-            for (int c = 0; c < C; ++c) {
-                const float va = a->at(x, y, c), vb = b->at(x, y, c);
-                const double d = std::fabs(double(va) - double(vb));
-                diff[(std::size_t(y) * std::size_t(W) + std::size_t(x)) * std::size_t(C) + std::size_t(c)] = va - vb;
-                sum += d;
-                sum_sq += d * d;
-                if (d > max_err) {
-                    max_err = d, max_x = x, max_y = y, max_c = c;
-                }
-                warned = warned || exceeds(d, va, vb, o.warn, o.warn_relative);
-                failed = failed || exceeds(d, va, vb, o.fail, o.fail_relative);
-            }
-            nwarn += warned ? 1 : 0;
-            nfail += failed ? 1 : 0;
-        }
-    }
+    // The difference image is kept only when it is written (-o): at 4096x4096 RGBA it is 256 MB to fill.
+    std::vector<float> diff(o.output.empty() ? 0 : std::size_t(npels) * std::size_t(C));
+    const IdiffSums s = a->width == b->width && a->height == b->height && a->channels == b->channels
+                            ? sum_differences<true>(*a, *b, W, H, C, o, diff)
+                            : sum_differences<false>(*a, *b, W, H, C, o, diff);
+    const double sum = s.sum, sum_sq = s.sum_sq, max_err = s.max_err;
+    const int max_x = s.max_x, max_y = s.max_y, max_c = s.max_c;
+    const std::int64_t nwarn = s.nwarn, nfail = s.nfail;
     const double nvals = double(npels) * double(C);
     const double mean = nvals > 0 ? sum / nvals : 0.0;
     const double rms = nvals > 0 ? std::sqrt(sum_sq / nvals) : 0.0;
     // PSNR against the images' peak: 1, or the largest magnitude of any value (alpha included) of
     // either image when that is larger (idiff 2.4.7 on float files: 0.5 vs 4.0 in one pixel of 4x4
     // RGBA gives RMS 0.4375 and "Peak SNR = 19.2216" = 20 log10(4 / 0.4375)).
-    const double peak = std::max({1.0, a->peak(), b->peak()});
+    const double peak = std::max(1.0, s.peak);
     const double psnr = rms == 0.0 ? std::numeric_limits<double>::infinity() : 20.0 * std::log10(peak / rms);
 
     int verdict = kIdiffPass;
