@@ -278,3 +278,30 @@ TEST_CASE("diff -o writes A minus B, -abs its magnitude, -scale multiplies, -od 
         CHECK_FALSE(fs::exists(out));
     }
 }
+
+TEST_CASE("an 8-bit file compares as OpenImageIO's floats of it: every value under every alpha, exactly", "[idiff]") {
+    // diff keeps an 8-bit file's bytes and converts each value as it compares; OpenImageIO converts when it reads
+    // floats. A PNG with every red, green and blue value under every alpha (associated on reading, as idiff reads
+    // it), against the float EXR oiiotool writes of it, must differ nowhere: a conversion that rounded one value
+    // otherwise (bytes / 255 instead of bytes * (1 / 255): 378 of 1,024 values) shows as a max error above 0.
+    const fs::path dir = idiff_dir();
+    ffc::Image img;
+    img.width = img.height = 256;
+    img.rgba8.resize(std::size_t(256 * 256 * 4));
+    for (int a = 0; a < 256; ++a)
+        for (int v = 0; v < 256; ++v) {
+            std::uint8_t* p = &img.rgba8[std::size_t((a * 256 + v) * 4)];
+            p[0] = std::uint8_t(v), p[1] = std::uint8_t(255 - v), p[2] = std::uint8_t((v * 7) & 255), p[3] = std::uint8_t(a);
+        }
+    const std::string png = (dir / "every_value_alpha.png").string(), exr = (dir / "every_value_alpha.exr").string();
+    REQUIRE(ffc::write_image(img, png).ok());
+    std::filesystem::remove(exr);
+    const std::string convert = "oiiotool '" + png + "' -d float -o '" + exr + "' 2>&1";
+    INFO(convert);
+    REQUIRE(std::system(convert.c_str()) == 0);
+    const ffc::IdiffOutcome out = ffc::idiff_main({"-v", "-fail", "0", "-warn", "0", png, exr});
+    CAPTURE(out.lines, out.error_lines);
+    CHECK(out.exit_code == ffc::kIdiffPass);
+    CHECK(std::find(out.lines.begin(), out.lines.end(), "  Max error  = 0") != out.lines.end());
+    CHECK(std::find(out.lines.begin(), out.lines.end(), "  0 pixels (0%) over 0") != out.lines.end());
+}

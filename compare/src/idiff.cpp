@@ -39,13 +39,20 @@ std::optional<double> parse_number(const std::string& s) {
     return v;
 }
 
+// An image's values, top-down as in the file. An 8-bit file stays 8-bit (a quarter of the memory of its floats, and no
+// conversion pass): OpenImageIO 2.4.7 reads such a file as floats by reading its bytes, associated alpha applied
+// to them, and multiplying each by 1/255 in float, which value() does, bit for bit (every value under every alpha
+// of an RGBA PNG, measured; tests/test_idiff.cpp checks it against OpenImageIO's float read).
 struct Plane {
     int width = 0, height = 0, channels = 0;
-    detail::PixelBuffer<float> values; // top-down, as in the file
+    bool is_u8 = false;
+    detail::PixelBuffer<float> floats;
+    detail::PixelBuffer<std::uint8_t> bytes;
     std::vector<std::string> names;
+    float value(std::size_t i) const { return is_u8 ? float(bytes[i]) * (1.0f / 255.0f) : floats[i]; }
     float at(int x, int y, int c) const {
         if (x >= width || y >= height || c >= channels) return 0.0f;
-        return values[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(channels) + std::size_t(c)];
+        return value((std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(channels) + std::size_t(c));
     }
 };
 
@@ -53,7 +60,6 @@ Result<Plane> read_plane(const std::string& path) {
     auto codec = detail::codec_for(path, "read");
     if (!codec) return codec.error();
     detail::ReadRequest request;
-    request.always_float = true;
     request.accept = [](const detail::ImageHeader& h) -> std::string {
         if (h.width <= 0 || h.height <= 0 || h.channels <= 0) {
             return "it is " + std::to_string(h.width) + "x" + std::to_string(h.height) + " with " +
@@ -62,11 +68,11 @@ Result<Plane> read_plane(const std::string& path) {
         return detail::oversize_reason(h.width, h.height, h.depth, h.channels);
     };
     detail::ImageHeader header;
-    detail::PixelBuffer<std::uint8_t> unused;
     Plane p;
-    if (const std::string why = (*codec)->read(path, request, header, unused, p.values); !why.empty()) {
+    if (const std::string why = (*codec)->read(path, request, header, p.bytes, p.floats); !why.empty()) {
         return Error{path + ": error: cannot read image: " + why};
     }
+    p.is_u8 = header.sample == detail::ImageHeader::Sample::u8;
     p.width = header.width;
     p.height = header.height * std::max(1, header.depth);
     p.channels = header.channels;
@@ -101,8 +107,8 @@ IdiffSums sum_differences(const Plane& a, const Plane& b, int W, int H, int C, c
         for (int x = 0; x < W; ++x) {
             bool warned = false, failed = false;
             for (int c = 0; c < C; ++c, ++i) {
-                const float va = SameShape ? a.values[i] : a.at(x, y, c);
-                const float vb = SameShape ? b.values[i] : b.at(x, y, c);
+                const float va = SameShape ? a.value(i) : a.at(x, y, c);
+                const float vb = SameShape ? b.value(i) : b.at(x, y, c);
                 const double d = std::fabs(double(va) - double(vb));
                 if (keep) diff[i] = va - vb;
                 s.sum += d;

@@ -50,7 +50,6 @@ struct ImageHeader {
 // How to read a file's pixels.
 struct ReadRequest {
     bool straight_alpha = false; // ask the reader not to premultiply (PNG, TIFF)
-    bool always_float = false;   // floats whatever the file holds; else 8-bit files as u8, the rest as float
     // Called with the header before the pixels are allocated: "" to go on, else why not (the read's result).
     std::function<std::string(const ImageHeader&)> accept;
 };
@@ -60,7 +59,7 @@ struct ImageCodec {
     int version; // kImageCodecVersion: a module of another build is refused
     // Whether a file with this lower-case extension ("png") can be written.
     bool (*can_write_extension)(const std::string& extension);
-    // Reads every channel of subimage 0, top-down rows, into `u8` or `floats` (as `request` says).
+    // Reads every channel of subimage 0, top-down rows: an 8-bit file into `u8`, any other into `floats`.
     std::string (*read)(const std::string& path, const ReadRequest& request, ImageHeader& header,
                         PixelBuffer<std::uint8_t>& u8, PixelBuffer<float>& floats);
     // Writes `channels`-channel top-down pixels to `path` as 8-bit (`floats` null) or float. Alpha is
@@ -69,7 +68,7 @@ struct ImageCodec {
                          const std::uint8_t* u8, const float* floats);
 };
 
-inline constexpr int kImageCodecVersion = 2;
+inline constexpr int kImageCodecVersion = 3;
 
 // The codec: the builtin one when linked in, else the module, opened on the first call. Null, with `why_not`
 // set (one line: where it looked and the loader's reason), when it cannot be loaded.

@@ -51,7 +51,7 @@ std::string read(const std::string& path, const ReadRequest& request, ImageHeade
     const std::size_t values = std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(std::max(1, spec.depth)) *
                                std::size_t(spec.nchannels);
     bool ok;
-    if (header.sample == ImageHeader::Sample::u8 && !request.always_float) {
+    if (header.sample == ImageHeader::Sample::u8) {
         u8.resize(values);
         ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, u8.data());
     } else {
