@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -130,10 +131,9 @@ TEST_CASE("the knife-edge mask case marks the triangles at a spot's cone edge an
     REQUIRE(cases);
     auto mask = ffc::knife_edge_case(*(*cases)[0].scene);
     REQUIRE(mask);
-    REQUIRE(*mask);
-    auto mask_cases = ffc::load_scene_text(ffc::scene::canonical_text(**mask), "mask");
+    auto mask_cases = ffc::load_scene_text(ffc::scene::canonical_text(*mask), "mask");
     REQUIRE(mask_cases); // a valid scene
-    const ffc::scene::Scene& m = **mask;
+    const ffc::scene::Scene& m = *mask;
     CHECK_FALSE(m.lighting);
     REQUIRE(m.objects.size() == 1);
     CHECK(m.objects[0].type == ffc::scene::ObjectType::Triangles);
@@ -150,9 +150,7 @@ TEST_CASE("the knife-edge mask case marks the triangles at a spot's cone edge an
 
     auto unlit = ffc::load_scene_text(R"({"name": "u", "objects": [{"type": "plane"}]})", "unlit-test");
     REQUIRE(unlit);
-    auto none = ffc::knife_edge_case(*(*unlit)[0].scene);
-    REQUIRE(none);
-    CHECK_FALSE(*none);
+    CHECK_FALSE(ffc::knife_edge_case(*(*unlit)[0].scene));
 }
 
 TEST_CASE("with specular_model phong the knife edge is r.v, and the mask case is plain GL", "[knife-edge]") {
@@ -171,11 +169,49 @@ TEST_CASE("with specular_model phong the knife edge is r.v, and the mask case is
         REQUIRE(cases);
         auto mask = ffc::knife_edge_case(*(*cases)[0].scene);
         REQUIRE(mask);
-        REQUIRE(*mask);
-        const std::string text = ffc::scene::canonical_text(**mask);
+        const std::string text = ffc::scene::canonical_text(*mask);
         CHECK(text.find("specular_model") == std::string::npos); // the mask needs no extension to render
         CHECK((text.find("[1,1,1,1]") != std::string::npos) == (std::string(model) == "phong"));
     }
+}
+
+TEST_CASE("the knife-edge mask scene is the case with each lighting and colour key put back to its default, and "
+          "its objects replaced, on every scene file of the suites",
+          "[knife-edge]") {
+    // knife_edge_case sets the fields directly; the scene's text says what putting a key back means (with_default
+    // removes it from the text, with_objects goes through the parser). Both must give the same scene, and the one
+    // a worker receives is its canonical text read back.
+    std::size_t masks = 0;
+    for (const auto& entry :
+         std::filesystem::recursive_directory_iterator(std::string(FFCONFORM_SOURCE_DIR) + "/scenes/suites")) {
+        if (entry.path().extension() != ".json") continue;
+        auto cases = ffc::load_scene_file(entry.path().string());
+        if (!cases) FAIL(cases.error().message);
+        // The first and the last case of each file: a file's cases differ only in its sweep's values, and the
+        // text's way is slow (every reset a trip through the whole scene's text; 11 s for every case).
+        for (std::size_t k = 0; k < cases->size(); k += std::max<std::size_t>(1, cases->size() - 1)) {
+            const ffc::Case& c = (*cases)[k];
+            CAPTURE(c.id);
+            const auto mask = ffc::knife_edge_case(*c.scene);
+            if (!mask) continue;
+            ++masks;
+            ffc::scene::Scene by_text = *c.scene;
+            for (const char* key : {"lighting", "lights", "light_model", "material", "color_material", "normalize",
+                                    "rescale_normal", "shade_model", "specular_model", "color", "clear_color",
+                                    "tolerance", "fog", "texture"}) {
+                auto reset = ffc::scene::with_default(by_text, key);
+                if (!reset) FAIL(reset.error().message);
+                by_text = std::move(*reset);
+            }
+            auto expected = ffc::scene::with_objects(by_text, mask->objects);
+            if (!expected) FAIL(expected.error().message);
+            CHECK(*mask == *expected);
+            auto received = ffc::scene::parse_canonical(ffc::scene::canonical_text(*mask));
+            if (!received) FAIL(received.error().message);
+            CHECK(*received == *mask);
+        }
+    }
+    CHECK(masks >= 100); // the lit ones
 }
 
 // Issue 17: user clip planes count lit or unlit.

@@ -218,13 +218,9 @@ bool knife_edges(const Case& c, Side& ref_side, std::size_t job, const RenderCac
         return true;
     }
     auto mask_scene = knife_edge_case(*c.scene, options.knife_edge_epsilon);
-    if (!mask_scene) {
-        r.message = "knife-edge mask: " + mask_scene.error().message;
-        return false;
-    }
-    if (!*mask_scene) return true; // nothing can be a knife edge
+    if (!mask_scene) return true; // nothing can be a knife edge
     RenderOutcome mask =
-        render_on_worker(ref_side, job, scene::canonical_text(**mask_scene), c.width, c.height, options);
+        render_on_worker(ref_side, job, scene::canonical_text(*mask_scene), c.width, c.height, options);
     if (mask.kind != RenderOutcome::Kind::ok) {
         r.failed_side = ref_side.label;
         r.message = "knife-edge mask: " + mask.message;

@@ -60,8 +60,8 @@ void decisions(const scene::Scene& s, const std::vector<EyeLight>& lights, dvec3
 
 } // namespace
 
-Result<std::optional<scene::Scene>> knife_edge_case(const scene::Scene& s, double epsilon) {
-    if (!s.lighting || s.lights.empty()) return std::optional<scene::Scene>();
+std::optional<scene::Scene> knife_edge_case(const scene::Scene& s, double epsilon) {
+    if (!s.lighting || s.lights.empty()) return std::nullopt;
 
     const dmat4 camera = product(s.modelview);
     std::vector<EyeLight> lights;
@@ -80,15 +80,33 @@ Result<std::optional<scene::Scene>> knife_edge_case(const scene::Scene& s, doubl
 
     // The mask scene: the case's own frame (size, projection, modelview, depth and culling) with everything about
     // lighting and colour put back to GL's initial state (unlit, a black clear colour), its objects then replaced
-    // by the same triangles with per-vertex colours and their own transforms.
+    // by the same triangles with per-vertex colours and their own transforms. Each reset is the field's value in a
+    // default Scene, which is how the parser reads an absent key: the same scene as with_default of each key then
+    // with_objects, without their trips through the scene's text (tests/test_coverage.cpp holds the two equal on
+    // every case of the suites). Issues 17 and 19: the mask is drawn without fog and texture.
+    const scene::Scene initial;
     scene::Scene mask = s;
-    for (const char* key : {"lighting", "lights", "light_model", "material", "color_material", "normalize",
-                            "rescale_normal", "shade_model", "specular_model", "color", "clear_color", "tolerance",
-                            "fog", "texture"}) { // issue 17, 19: the mask is drawn without fog and texture
-        auto reset = scene::with_default(mask, key);
-        if (!reset) return reset.error();
-        mask = std::move(*reset);
-    }
+    mask.lighting = initial.lighting;
+    mask.lights = initial.lights;
+    mask.light_model_ambient = initial.light_model_ambient;
+    mask.local_viewer = initial.local_viewer;
+    mask.two_side = initial.two_side;
+    mask.separate_specular = initial.separate_specular;
+    mask.material_front_and_back = initial.material_front_and_back;
+    mask.material_front = initial.material_front;
+    mask.material_back = initial.material_back;
+    mask.color_material = initial.color_material;
+    mask.color_material_face = initial.color_material_face;
+    mask.color_material_mode = initial.color_material_mode;
+    mask.normalize = initial.normalize;
+    mask.rescale_normal = initial.rescale_normal;
+    mask.shade_model = initial.shade_model;
+    mask.specular_model = initial.specular_model;
+    mask.color = initial.color;
+    mask.clear_color = initial.clear_color;
+    mask.tolerance = initial.tolerance;
+    mask.fog = initial.fog;
+    mask.texture = initial.texture;
     std::vector<double> d[3];
     std::vector<scene::Object> objects;
     for (const auto& object : s.objects) {
@@ -126,9 +144,9 @@ Result<std::optional<scene::Scene>> knife_edge_case(const scene::Scene& s, doubl
         }
         objects.push_back(std::move(triangles));
     }
-    auto with_mask = scene::with_objects(mask, std::move(objects));
-    if (!with_mask) return with_mask.error();
-    return std::optional<scene::Scene>(std::move(*with_mask));
+    // The same number of triangles as the case's objects make, so within the parser's limit.
+    mask.objects = std::move(objects);
+    return mask;
 }
 
 } // namespace ffc

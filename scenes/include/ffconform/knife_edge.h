@@ -27,7 +27,6 @@ inline constexpr double kDefaultKnifeEdgeEpsilon = 1.0 / 65536.0;
 // per-pixel shading (phong) decides per fragment, so a triangle is also marked when a decision changes
 // sign between its vertices (a superset of the pixels concerned).
 // Returns nullopt when no pixel can be a knife edge (lighting off or no light): nothing to render.
-Result<std::optional<scene::Scene>> knife_edge_case(const scene::Scene& scene,
-                                                   double epsilon = kDefaultKnifeEdgeEpsilon);
+std::optional<scene::Scene> knife_edge_case(const scene::Scene& scene, double epsilon = kDefaultKnifeEdgeEpsilon);
 
 } // namespace ffc
