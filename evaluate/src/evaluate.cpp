@@ -148,6 +148,13 @@ CallStreamOutcome render_call_stream_on_worker(Side& side, std::size_t job, cons
     return worker.render_call_stream(stream, options.timeout_s, errors_after_each_call);
 }
 
+RenderOutcome render_knife_edge_mask_on_worker(Side& side, std::size_t job, const Case& c,
+                                              const EvaluateOptions& options) {
+    Worker& worker = *side.workers[job];
+    if (auto failed = start_worker(side, job, options)) return *failed;
+    return worker.render_knife_edge_mask(c.canonical, c.width, c.height, options.knife_edge_epsilon, options.timeout_s);
+}
+
 RenderOutcome render_points_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width,
                                       int height, const std::vector<LitPoint>& points, const EvaluateOptions& options) {
     Worker& worker = *side.workers[job];
@@ -217,10 +224,8 @@ bool knife_edges(const Case& c, Side& ref_side, std::size_t job, const RenderCac
         if (mask_out) *mask_out = std::move(*hit);
         return true;
     }
-    auto mask_scene = knife_edge_case(*c.scene, options.knife_edge_epsilon);
-    if (!mask_scene) return true; // nothing can be a knife edge
-    RenderOutcome mask =
-        render_on_worker(ref_side, job, scene::canonical_text(*mask_scene), c.width, c.height, options);
+    if (!has_knife_edges(*c.scene)) return true; // nothing can be a knife edge
+    RenderOutcome mask = render_knife_edge_mask_on_worker(ref_side, job, c, options);
     if (mask.kind != RenderOutcome::Kind::ok) {
         r.failed_side = ref_side.label;
         r.message = "knife-edge mask: " + mask.message;

@@ -60,10 +60,8 @@ Judged judge(const Case& k, Side (&sides)[2], std::size_t job, const EvaluateOpt
     r.metrics = compare_frames(frames[0], frames[1]);
     const Comparison* judged = &r.metrics;
     if (evaluate.ignore_knife_edge) {
-        auto mask_scene = knife_edge_case(*k.scene, evaluate.knife_edge_epsilon);
-        if (mask_scene) {
-            RenderOutcome mask = render_on_worker(sides[0], job, scene::canonical_text(*mask_scene), k.width,
-                                                  k.height, evaluate);
+        if (has_knife_edges(*k.scene)) {
+            RenderOutcome mask = render_knife_edge_mask_on_worker(sides[0], job, k, evaluate);
             if (mask.kind == RenderOutcome::Kind::ok) {
                 measure_knife_edge(frames[0], frames[1], mask.image, r);
                 if (r.knife_edge_measured) judged = &r.outside_knife_edge;

@@ -1,5 +1,7 @@
 #include "ffconform/worker.h"
 
+#include "ffconform/knife_edge.h"
+
 #include <malloc.h>
 #include <poll.h>
 #include <sys/mman.h>
@@ -151,6 +153,8 @@ constexpr std::uint32_t kPointsRequest = 0xffffffffu;
 // A request's first word is the case's width, or this for a call stream (no width comes near it): then the
 // stream's text and a flags word (kStreamErrors) follow, and the reply to a frame adds the errors after each call.
 constexpr std::uint32_t kCallStreamRequest = 0xCA11CA11u;
+// Or this for a knife-edge mask: width, height, the canonical case and epsilon (f64) follow; the reply is render's.
+constexpr std::uint32_t kKnifeEdgeMaskRequest = 0xED6E3A5Cu;
 enum : std::uint32_t { kStreamErrors = 1 };
 
 void put_image(std::string& reply, const Image& image) {
@@ -245,6 +249,36 @@ std::string points_reply(Backend& backend, Reader& in) {
     return reply;
 }
 
+// The knife-edge mask request (kKnifeEdgeMaskRequest, after its code): the case's mask scene made here and rendered.
+std::string knife_edge_mask_reply(Backend& backend, Reader& in) {
+    const int width = static_cast<int>(in.u32());
+    const int height = static_cast<int>(in.u32());
+    const std::string canonical = in.str();
+    const double epsilon = in.f64();
+    std::string reply;
+    auto fail = [&](const std::string& message, double ms) {
+        put_u32(reply, kRenderError);
+        put_f64(reply, ms);
+        put_str(reply, message);
+        return reply;
+    };
+    if (!in.ok) return fail("the worker got a malformed knife-edge mask request", 0.0);
+    auto scene = scene::parse_canonical(canonical);
+    if (!scene) return fail(scene.error().message, 0.0);
+    const auto mask = knife_edge_case(*scene, epsilon);
+    if (!mask) return fail("the case has no knife edges (lighting off or no light): there is no mask to render", 0.0);
+    Image image = blank_image(width, height);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Status status = backend.render_into(*mask, image);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!status) return fail(status.error().message, ms);
+    put_u32(reply, kRenderOk);
+    put_u32(reply, 1);
+    put_f64(reply, ms);
+    put_image(reply, image);
+    return reply;
+}
+
 } // namespace
 
 namespace {
@@ -309,6 +343,11 @@ int worker_main(const std::string& backend_name) {
         Reader in{request};
         if (request.size() >= 4 && std::memcmp(request.data(), &kPointsRequest, 4) == 0) {
             if (!send_frame(kResponseFd, points_reply(*backend, in))) return 3;
+            continue;
+        }
+        if (request.size() >= 4 && std::memcmp(request.data(), &kKnifeEdgeMaskRequest, 4) == 0) {
+            in.u32();
+            if (!send_frame(kResponseFd, knife_edge_mask_reply(*backend, in))) return 3;
             continue;
         }
         if (request.size() >= 4 && std::memcmp(request.data(), &kCallStreamRequest, 4) == 0) {
@@ -499,6 +538,17 @@ RenderOutcome Worker::render_points(const std::string& canonical, int width, int
         put_u32(request, p.vertex);
         put_u32(request, p.negate_normal ? 1u : 0u);
     }
+    return exchange(request, width, height, timeout_s, 1);
+}
+
+RenderOutcome Worker::render_knife_edge_mask(const std::string& canonical, int width, int height, double epsilon,
+                                             double timeout_s) {
+    std::string request;
+    put_u32(request, kKnifeEdgeMaskRequest);
+    put_u32(request, static_cast<std::uint32_t>(width));
+    put_u32(request, static_cast<std::uint32_t>(height));
+    put_str(request, canonical);
+    put_f64(request, epsilon);
     return exchange(request, width, height, timeout_s, 1);
 }
 

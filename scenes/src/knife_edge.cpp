@@ -61,7 +61,7 @@ void decisions(const scene::Scene& s, const std::vector<EyeLight>& lights, dvec3
 } // namespace
 
 std::optional<scene::Scene> knife_edge_case(const scene::Scene& s, double epsilon) {
-    if (!s.lighting || s.lights.empty()) return std::nullopt;
+    if (!has_knife_edges(s)) return std::nullopt;
 
     const dmat4 camera = product(s.modelview);
     std::vector<EyeLight> lights;

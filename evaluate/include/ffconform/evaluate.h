@@ -84,6 +84,10 @@ struct SideFrame {
 // Renders `scene_text` (a canonical text) on the side's worker `job`, starting it if it is not running.
 RenderOutcome render_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width, int height,
                                const EvaluateOptions& options);
+// The case's knife-edge mask (Worker::render_knife_edge_mask, options.knife_edge_epsilon) on the side's worker `job`,
+// starting it if it is not running; for a case with has_knife_edges.
+RenderOutcome render_knife_edge_mask_on_worker(Side& side, std::size_t job, const Case& c,
+                                              const EvaluateOptions& options);
 // ffconform explain: the case's vertices drawn lit as points (Worker::render_points) on the side's worker `job`,
 // starting it if it is not running.
 RenderOutcome render_points_on_worker(Side& side, std::size_t job, const std::string& scene_text, int width,

@@ -55,6 +55,11 @@ class Worker {
     // outcome's image holds the float buffer and coverage (its RGBA8 buffer zero). Crash and timeout as render().
     RenderOutcome render_points(const std::string& canonical, int width, int height, const std::vector<LitPoint>& points,
                                 double timeout_s);
+    // The knife-edge mask of a case (knife_edge_case of the canonical case with `epsilon`, made and rendered in the
+    // worker: the mask's triangles are many, its text several times the case's). A case without knife edges
+    // (has_knife_edges false) is an error outcome. Crash and timeout as render().
+    RenderOutcome render_knife_edge_mask(const std::string& canonical, int width, int height, double epsilon,
+                                         double timeout_s);
     // Executes a call stream's text (docs/calls.md; parsed in the worker, its errors an `error` outcome) from GL's
     // initial state, within timeout_s, with glGetError after each call when `errors`; a crash or timeout as for
     // render().

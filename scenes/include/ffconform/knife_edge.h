@@ -17,6 +17,9 @@ namespace ffc {
 // vectors: about 256 float ulps near 1).
 inline constexpr double kDefaultKnifeEdgeEpsilon = 1.0 / 65536.0;
 
+// Whether any pixel of the scene can be a knife edge: lighting on with a light.
+inline bool has_knife_edges(const scene::Scene& scene) { return scene.lighting && !scene.lights.empty(); }
+
 // The mask scene of a case's scene: the same frame and geometry with lighting
 // off, every triangle white (1,1,1,1) when its lighting depends on a knife edge, black otherwise, on a
 // black clear colour, so its red channel is the case's knife-edge mask pixel for pixel (the positions
@@ -26,7 +29,7 @@ inline constexpr double kDefaultKnifeEdgeEpsilon = 1.0 / 65536.0;
 // Smooth and flat shading decide per vertex, so a triangle is marked when one of its vertices is;
 // per-pixel shading (phong) decides per fragment, so a triangle is also marked when a decision changes
 // sign between its vertices (a superset of the pixels concerned).
-// Returns nullopt when no pixel can be a knife edge (lighting off or no light): nothing to render.
+// Returns nullopt when no pixel can be a knife edge (has_knife_edges false): nothing to render.
 std::optional<scene::Scene> knife_edge_case(const scene::Scene& scene, double epsilon = kDefaultKnifeEdgeEpsilon);
 
 } // namespace ffc
