@@ -257,8 +257,12 @@ endif()
 ffconform_add_test_program(test_fragment_lanes SOURCES test_fragment_lanes.cpp LIBS ffshim_light)
 target_include_directories(test_fragment_lanes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-# Float against double, term by term: the error budget of the llvmpipe profile's lighting arithmetic.
-ffconform_add_test_program(test_error_budget SOURCES test_error_budget.cpp LIBS ffshim_light)
+# Float against double, term by term: the error budget of the llvmpipe profile's lighting arithmetic. A
+# measurement of the release build's float error, so not built under the sanitizers (16 s of their tests), whose
+# lighting code runs there in test_shim_light.
+if(NOT FFCONFORM_SANITIZE)
+  ffconform_add_test_program(test_error_budget SOURCES test_error_budget.cpp LIBS ffshim_light)
+endif()
 
 # The README's recipes, run as written (tests/readme_recipes.sh says how blocks are marked): each runnable block
 # must exit as the README says and print the lines it quotes. The driver placeholder is the shim's drop-in library;
@@ -301,8 +305,7 @@ endforeach()
 # The debug preset (CMakePresets.json) also leaves out, by name, the three test_idiff tests and the test_cli test
 # ("... diff answers as idiff does on those files") that run the real idiff program beside ours: agreement with
 # another program is established by the release run (and by diff/idiff_text); test_idiff's own tests of every option
-# still run under the sanitizers. It leaves out test_error_budget too (16 s there): a measurement of the release
-# build's float error, whose lighting code runs under the sanitizers in test_shim_light.
+# still run under the sanitizers.
 set(sanitized_suite_sample default/spot default/phong-lights default/color-material-faces
   default/eight-lights extremes/clip-w extremes/normals)
 get_property(registered_tests DIRECTORY PROPERTY TESTS)
@@ -406,16 +409,18 @@ set_target_properties(perturb_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE
 ffconform_add_test_program(test_blame SOURCES test_blame.cpp LIBS ffconform_evaluate nlohmann_json::nlohmann_json)
 # Blame end to end: `ffconform run` against each planted perturbation (seconds each: two Mesa workers and about
 # a dozen renders per side), labelled release-only like the suites: under the sanitizers test_blame runs the report
-# code, and the suites' sample the workers.
-add_executable(test_blame_perturb test_blame_perturb.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
-ffconform_use_catch_pch(test_blame_perturb)
-target_link_libraries(test_blame_perturb PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json ffconform_evaluate)
-target_compile_definitions(test_blame_perturb PRIVATE
-  FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}"
-  FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
-add_dependencies(test_blame_perturb ffconform perturb_osmesa)
-catch_discover_tests(test_blame_perturb TEST_PREFIX "test_blame_perturb: "
-  PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS release-only) # one label: a list here would reach CTest as two properties
+# code, and the suites' sample the workers; so a sanitizer build does not build it (nor test_reduce_e2e below).
+if(NOT FFCONFORM_SANITIZE)
+  add_executable(test_blame_perturb test_blame_perturb.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+  ffconform_use_catch_pch(test_blame_perturb)
+  target_link_libraries(test_blame_perturb PRIVATE Catch2::Catch2 nlohmann_json::nlohmann_json ffconform_evaluate)
+  target_compile_definitions(test_blame_perturb PRIVATE
+    FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
+  add_dependencies(test_blame_perturb ffconform perturb_osmesa)
+  catch_discover_tests(test_blame_perturb TEST_PREFIX "test_blame_perturb: "
+    PROPERTIES ENVIRONMENT "NO_COLOR=1" LABELS release-only) # one label: a list here would reach CTest as two properties
+endif()
 # explain against the blame engineer's planted perturbations (tests/fixtures/perturb_osmesa.c): four Mesa-backed rows,
 # release-only like test_blame_perturb.
 add_dependencies(test_explain perturb_osmesa)
@@ -434,15 +439,17 @@ ffconform_add_test_program(test_reduce SOURCES test_reduce.cpp LIBS ffconform_ev
 ffconform_add_test_program(test_reduce_cli SOURCES test_reduce_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_reduce_cli ffconform)
 # `ffconform reduce` on real mismatches (llvmpipe vs softpipe, the planted perturbations): each reduction renders a few
-# hundred frames, so release-only.
-add_executable(test_reduce_e2e test_reduce_e2e.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
-ffconform_use_catch_pch(test_reduce_e2e)
-target_link_libraries(test_reduce_e2e PRIVATE Catch2::Catch2 ffconform_scenes nlohmann_json::nlohmann_json)
-target_compile_definitions(test_reduce_e2e PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}" FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
-catch_discover_tests(test_reduce_e2e TEST_PREFIX "test_reduce_e2e: " PROPERTIES ENVIRONMENT "NO_COLOR=1"
-  LABELS "release-only")
-add_dependencies(test_reduce_e2e ffconform perturb_osmesa)
+# hundred frames, so release-only (and not built under the sanitizers).
+if(NOT FFCONFORM_SANITIZE)
+  add_executable(test_reduce_e2e test_reduce_e2e.cpp $<TARGET_OBJECTS:ffconform_catch_main>)
+  ffconform_use_catch_pch(test_reduce_e2e)
+  target_link_libraries(test_reduce_e2e PRIVATE Catch2::Catch2 ffconform_scenes nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_reduce_e2e PRIVATE FFCONFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FFCONFORM_BINARY_DIR="${PROJECT_BINARY_DIR}" FFCONFORM_EXECUTABLE="$<TARGET_FILE:ffconform>")
+  catch_discover_tests(test_reduce_e2e TEST_PREFIX "test_reduce_e2e: " PROPERTIES ENVIRONMENT "NO_COLOR=1"
+    LABELS "release-only")
+  add_dependencies(test_reduce_e2e ffconform perturb_osmesa)
+endif()
 
 # The call stream (issue 15, item 4: docs/calls.md): record, text, parse, execute on the shim and on Mesa, parse
 # errors, illegal calls on worker processes of both sides.
