@@ -166,6 +166,25 @@ void put_image(std::string& reply, const Image& image) {
     reply.append(reinterpret_cast<const char*>(image.coverage.data()), image.coverage.size());
 }
 
+// A request's reply when it fails: kRenderError, the time spent and the message.
+std::string error_reply(const std::string& message, double ms) {
+    std::string reply;
+    put_u32(reply, kRenderError);
+    put_f64(reply, ms);
+    put_str(reply, message);
+    return reply;
+}
+
+// A request's reply with one frame: kRenderOk, one time and the image.
+std::string frame_reply(const Image& image, double ms) {
+    std::string reply;
+    put_u32(reply, kRenderOk);
+    put_u32(reply, 1);
+    put_f64(reply, ms);
+    put_image(reply, image);
+    return reply;
+}
+
 bool read_image(Reader& in, Image& image) {
     image.width = static_cast<int>(in.u32());
     image.height = static_cast<int>(in.u32());
@@ -222,7 +241,6 @@ std::string points_reply(Backend& backend, Reader& in) {
         p.negate_normal = in.u32() != 0;
         points.push_back(p);
     }
-    std::string reply;
     auto scene = scene::parse_canonical(canonical);
     Status status = !in.ok ? Status(Error{"the points request was malformed"})
                    : scene ? Status(Ok{})
@@ -231,12 +249,8 @@ std::string points_reply(Backend& backend, Reader& in) {
     const auto t0 = std::chrono::steady_clock::now();
     if (status) status = backend.render_points_into(*scene, points, image);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (!status) {
-        put_u32(reply, kRenderError);
-        put_f64(reply, ms);
-        put_str(reply, status.error().message);
-        return reply;
-    }
+    if (!status) return error_reply(status.error().message, ms);
+    std::string reply;
     put_u32(reply, kRenderOk);
     put_u32(reply, 1);
     put_f64(reply, ms);
@@ -255,28 +269,17 @@ std::string knife_edge_mask_reply(Backend& backend, Reader& in) {
     const int height = static_cast<int>(in.u32());
     const std::string canonical = in.str();
     const double epsilon = in.f64();
-    std::string reply;
-    auto fail = [&](const std::string& message, double ms) {
-        put_u32(reply, kRenderError);
-        put_f64(reply, ms);
-        put_str(reply, message);
-        return reply;
-    };
-    if (!in.ok) return fail("the worker got a malformed knife-edge mask request", 0.0);
+    if (!in.ok) return error_reply("the worker got a malformed knife-edge mask request", 0.0);
     auto scene = scene::parse_canonical(canonical);
-    if (!scene) return fail(scene.error().message, 0.0);
+    if (!scene) return error_reply(scene.error().message, 0.0);
     const auto mask = knife_edge_case(*scene, epsilon);
-    if (!mask) return fail("the case has no knife edges (lighting off or no light): there is no mask to render", 0.0);
+    if (!mask) return error_reply("the case has no knife edges (lighting off or no light): there is no mask to render", 0.0);
     Image image = blank_image(width, height);
     const auto t0 = std::chrono::steady_clock::now();
     const Status status = backend.render_into(*mask, image);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (!status) return fail(status.error().message, ms);
-    put_u32(reply, kRenderOk);
-    put_u32(reply, 1);
-    put_f64(reply, ms);
-    put_image(reply, image);
-    return reply;
+    if (!status) return error_reply(status.error().message, ms);
+    return frame_reply(image, ms);
 }
 
 } // namespace
@@ -287,26 +290,16 @@ namespace {
 std::string serve_call_stream(Backend& backend, Reader& in) {
     const std::string text = in.str();
     const std::uint32_t flags = in.u32();
-    std::string reply;
-    auto fail = [&](const std::string& message, double ms) {
-        put_u32(reply, kRenderError);
-        put_f64(reply, ms);
-        put_str(reply, message);
-        return reply;
-    };
-    if (!in.ok) return fail("the worker got a malformed call stream request", 0.0);
+    if (!in.ok) return error_reply("the worker got a malformed call stream request", 0.0);
     auto stream = calls::parse_stream(text, "call stream");
-    if (!stream) return fail(stream.error().message, 0.0);
+    if (!stream) return error_reply(stream.error().message, 0.0);
     Image image = blank_image(stream->header.width, stream->header.height);
     std::vector<GLenum> errors;
     const auto t0 = std::chrono::steady_clock::now();
     Status status = backend.execute_into(*stream, flags & kStreamErrors, image, errors);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (!status) return fail(status.error().message, ms);
-    put_u32(reply, kRenderOk);
-    put_u32(reply, 1);
-    put_f64(reply, ms);
-    put_image(reply, image);
+    if (!status) return error_reply(status.error().message, ms);
+    std::string reply = frame_reply(image, ms);
     put_u32(reply, static_cast<std::uint32_t>(errors.size()));
     for (GLenum e : errors) put_u32(reply, e);
     return reply;
@@ -374,9 +367,7 @@ int worker_main(const std::string& backend_name) {
             times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         }
         if (!frame) {
-            put_u32(reply, kRenderError);
-            put_f64(reply, times.back());
-            put_str(reply, frame.error().message);
+            reply = error_reply(frame.error().message, times.back());
         } else {
             put_u32(reply, kRenderOk);
             put_u32(reply, static_cast<std::uint32_t>(times.size()));
