@@ -430,6 +430,94 @@ TEST_CASE("a longer randomized comparison over 40 seeds matches Mesa", "[shim][r
     CHECK(total.differing == 0);
 }
 
+// The depth buffers the scene leaves on Mesa and on the shim (GL_DEPTH_COMPONENT as GL_UNSIGNED_INT): how many
+// pixels differ.
+std::size_t depth_differing(const Scene& scene, GLenum type, int w, int h, GLenum stencil_pass) {
+    Target mesa(false, type, w, h), shim(true, type, w, h);
+    std::vector<std::uint32_t> z[2];
+    Target* t[2] = {&mesa, &shim};
+    for (int k = 0; k < 2; ++k) {
+        t[k]->bind();
+        prologue(t[k]->gl, stencil_pass);
+        scene(t[k]->gl);
+        t[k]->gl.Finish();
+        z[k].assign(std::size_t(w) * std::size_t(h), 0);
+        t[k]->gl.ReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, z[k].data());
+    }
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < z[0].size(); ++i) n += z[0][i] != z[1][i];
+    return n;
+}
+
+// Issue 20: ffconform's own frame marks coverage with GL_REPLACE (or a state keeps the stencil), which llvmpipe's
+// profile draws in its one-pass AVX2 loop (rs_llvmpipe.cpp triangle_rows_avx2) where no other step applies: smooth
+// and flat, perspective-correct (w != 1) and with the secondary colour added (separate specular), without and with
+// the depth test (LESS, LEQUAL, and a depth mask off), into both buffer types; every pixel, float bit, stencil value
+// and depth value compared.
+TEST_CASE("triangles under coverage marking (GL_REPLACE, GL_KEEP) match Mesa bit for bit, depth included",
+          "[shim][raster]") {
+    struct Variant {
+        const char* what;
+        bool flat, lit;
+        GLenum depth; // GL_NONE: no depth test
+        bool depth_mask;
+    };
+    const Variant variants[] = {{"smooth", false, false, GL_NONE, true},     {"flat", true, false, GL_NONE, true},
+                                {"smooth, LESS", false, false, GL_LESS, true}, {"flat, LEQUAL", true, false, GL_LEQUAL, true},
+                                {"lit, separate specular, LEQUAL", false, true, GL_LEQUAL, true},
+                                {"smooth, LESS, depth mask off", false, false, GL_LESS, false}};
+    for (const Variant& v : variants)
+        for (GLenum pass : {GL_REPLACE, GL_KEEP})
+            for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+                CAPTURE(v.what, pass, type);
+                auto scene = [&v](const Gl& gl) {
+                    std::mt19937 r(77);
+                    frustum_view(gl);
+                    gl.Rotatef(25, 1, 0.5f, 0);
+                    gl.ShadeModel(v.flat ? GL_FLAT : GL_SMOOTH);
+                    if (v.depth != GL_NONE) {
+                        gl.Enable(GL_DEPTH_TEST);
+                        gl.DepthFunc(v.depth);
+                    }
+                    if (v.lit) {
+                        const float white[4] = {1, 1, 1, 1}, pos[4] = {0.3f, 0.5f, 1.0f, 0.0f};
+                        const float shine[4] = {0.9f, 0.8f, 0.6f, 1.0f};
+                        gl.Enable(GL_LIGHTING);
+                        gl.Enable(GL_LIGHT0);
+                        gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, white);
+                        gl.Lightfv(GL_LIGHT0, GL_SPECULAR, white);
+                        gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
+                        gl.Enable(GL_COLOR_MATERIAL);
+                        gl.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SEPARATE_SPECULAR_COLOR);
+                        gl.Materialfv(GL_FRONT_AND_BACK, GL_SPECULAR, shine);
+                        gl.Materialf(GL_FRONT_AND_BACK, GL_SHININESS, 8.0f);
+                    }
+                    gl.Begin(GL_TRIANGLES);
+                    for (int i = 0; i < 300; ++i) {
+                        if (i == 150 && !v.depth_mask) {
+                            gl.End();
+                            gl.DepthMask(GL_FALSE); // the second half tested against the first, not written
+                            gl.Begin(GL_TRIANGLES);
+                        }
+                        // Small triangles (a few pixels, as on the suite's meshes) and some large ones.
+                        const float size = i % 10 == 0 ? 2.5f : 0.25f;
+                        const float cx = urand(r, -2.5f, 2.5f), cy = urand(r, -2.5f, 2.5f), cz = urand(r, -2.5f, 2.5f);
+                        for (int k = 0; k < 3; ++k) {
+                            gl.Color4f(urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1), urand(r, 0, 1));
+                            if (v.lit) gl.Normal3f(urand(r, -1, 1), urand(r, -1, 1), urand(r, 0, 1));
+                            gl.Vertex3f(cx + urand(r, -size, size), cy + urand(r, -size, size), cz + urand(r, -size, size));
+                        }
+                    }
+                    gl.End();
+                };
+                const Diff d = compare(scene, type, 128, 128, nullptr, FFSHIM_RASTER_DRIVER, pass);
+                report("coverage marking", d);
+                CHECK(d.differing == 0);
+                CHECK(d.stencil_differing == 0);
+                CHECK(depth_differing(scene, type, 128, 128, pass) == 0);
+            }
+}
+
 // Lines and points (issue 17): random primitives of random widths, sizes and stipples, some crossing the side
 // planes (llvmpipe keeps them whole inside its guard band, softpipe clips them) and the near and far planes, with w
 // != 1 for perspective-correct colours, under the depth test (GL_LEQUAL: a later fragment at the same depth wins,

@@ -284,6 +284,144 @@ inline void gather_lit_avx2(const Triangle& t, LitBatch& b, int x0, int n, int p
     b.run[b.runs++] = {x0, n, py};
     b.count += n;
 }
+
+// Issue 20: an untextured, unlit triangle without issue 17's steps, in a state the AVX2 span writer handles
+// (FragmentOps::span_simd; no blending), in one pass: each row's coverage as rasterize_fma_steps finds it, then
+// eight pixels at a time from the first covered one, their depth, depth test and write, stencil and colour in
+// registers, the uncovered lanes masked off. Pixel by pixel the operations of shade_span (smooth_span_avx2's
+// depth and colours, the flat span's constants) and write_span_avx2, without the span's planes in between: a pixel's
+// result depends on its own column and row alone, and a triangle's pixels are distinct, so neither grouping them by
+// eight instead of by run nor the order of their writes within the triangle changes a bit.
+void triangle_rows_avx2(const DrawContext& dc, const Triangle& t) {
+    using U = std::uint64_t;
+    const FragmentOps& f = dc.ops;
+    __m256i row[3], step4[3], down[3];
+    for (int e = 0; e < 3; ++e) {
+        const U step = U(0) - (U(t.plane[e].dcdx) << kFixedOrder);
+        const U v = U(t.plane[e].c) + ((U(t.plane[e].dcdy) * U(std::int64_t(t.by0)) -
+                                        U(t.plane[e].dcdx) * U(std::int64_t(t.bx0))) << kFixedOrder);
+        row[e] = _mm256_setr_epi64x(std::int64_t(v), std::int64_t(v + step), std::int64_t(v + 2 * step),
+                                    std::int64_t(v + 3 * step));
+        step4[e] = _mm256_set1_epi64x(std::int64_t(4 * step));
+        down[e] = _mm256_set1_epi64x(std::int64_t(U(t.plane[e].dcdy) << kFixedOrder));
+    }
+    // Locals: the stores through the planes could alias f, which would be read again per group.
+    std::uint32_t* const depth_plane = f.depth_plane;
+    std::uint8_t* const stencil_plane = f.stencil_plane;
+    std::uint8_t* const color8 = f.color8;
+    float* const color32f = f.color32f;
+    const bool rgba8 = f.rgba8;
+    const GLenum func = f.depth ? f.depth_func : GL_ALWAYS;
+    const bool write_z = f.depth && f.depth_write;
+    const bool replace_stencil = f.stencil && f.stencil_depth_pass == GL_REPLACE;
+    const U keep = ~(U(0x0101010101010101) * f.write_mask);
+    const U put = U(0x0101010101010101) * (f.ref & f.write_mask);
+    const std::size_t pixels = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
+    const bool flat = t.flatshade, two = t.nsets > 1, affine = t.affine;
+    const __m256 zero_ps = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), k255 = _mm256_set1_ps(255.0f);
+    // Bytes r0..r3 g0..g3 b0..b3 a0..a3 of each 128-bit half to four RGBA pixels.
+    const __m256i to_pixels =
+        _mm256_broadcastsi128_si256(_mm_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15));
+    const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    // The flat span's colour: flat[0] (+ flat[1]'s RGB with two sets), as floats and as its unorm8 pixel.
+    __m256 flat_c[4];
+    __m256i flat_px = _mm256_setzero_si256();
+    if (flat) {
+        glm::vec4 out = t.flat[0];
+        if (two) {
+            out.r = out.r + t.flat[1].r;
+            out.g = out.g + t.flat[1].g;
+            out.b = out.b + t.flat[1].b;
+        }
+        std::uint32_t px = 0;
+        for (int ch = 0; ch < 4; ++ch) {
+            flat_c[ch] = _mm256_set1_ps(out[ch]);
+            px |= std::uint32_t(unorm8_llvmpipe(out[ch])) << (8 * ch);
+        }
+        flat_px = _mm256_set1_epi32(static_cast<int>(px));
+    }
+    const __m256i zero = _mm256_setzero_si256();
+    for (int py = t.by0; py <= t.by1; ++py) {
+        __m256i ve[3] = {row[0], row[1], row[2]};
+        for (int e = 0; e < 3; ++e) row[e] = _mm256_add_epi64(row[e], down[e]);
+        const __m256 fy = _mm256_set1_ps(static_cast<float>(py));
+        const std::size_t row_i = pixel_index(f, 0, py);
+        for (int base = t.bx0; base <= t.bx1; base += 64) {
+            const int count = std::min(64, t.bx1 + 1 - base);
+            U mask = 0;
+            for (int k = 0; k < count; k += 4) {
+                const __m256i inside = _mm256_and_si256(
+                    _mm256_and_si256(_mm256_cmpgt_epi64(ve[0], zero), _mm256_cmpgt_epi64(ve[1], zero)),
+                    _mm256_cmpgt_epi64(ve[2], zero));
+                mask |= U(_mm256_movemask_pd(_mm256_castsi256_pd(inside))) << k;
+                for (int e = 0; e < 3; ++e) ve[e] = _mm256_add_epi64(ve[e], step4[e]);
+            }
+            if (count < 64) mask &= (U(1) << count) - 1;
+            while (mask) {
+                const int j = __builtin_ctzll(mask);
+                const int x = base + j;
+                const std::size_t i = row_i + static_cast<std::size_t>(x);
+                const __m256i live =
+                    _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(static_cast<int>(mask >> j & 0xff)), lane_bit),
+                                       lane_bit);
+                mask = j + 8 >= 64 ? 0 : mask & (~U(0) << (j + 8));
+                const __m256 fx = column_lanes(x);
+                const __m256i z = z24_lanes(t.cz, fx, fy);
+                __m256i pass = live;
+                int* depth = reinterpret_cast<int*>(depth_plane + i);
+                if (func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
+                    pass = _mm256_and_si256(live, depth_passes(func, z, _mm256_maskload_epi32(depth, live)));
+                    if (write_z) _mm256_maskstore_epi32(depth, pass, z);
+                } else if (write_z) {
+                    _mm256_maskstore_epi32(depth, live, z);
+                }
+                const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
+                if (bits == 0) continue;
+                if (replace_stencil) {
+                    if (i + 8 <= pixels) {
+                        replace_stencil8(stencil_plane + i, bits, keep, put);
+                    } else { // byte by byte: the eight bytes would run past the plane
+                        std::uint8_t* s = stencil_plane + i;
+                        for (int m = bits; m; m &= m - 1) {
+                            std::uint8_t& b = s[__builtin_ctz(m)];
+                            b = static_cast<std::uint8_t>((b & keep) | put);
+                        }
+                    }
+                }
+                __m256 c[4];
+                if (flat) {
+                    if (rgba8) {
+                        _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, flat_px);
+                        continue;
+                    }
+                    for (int ch = 0; ch < 4; ++ch) c[ch] = flat_c[ch];
+                } else if (affine) {
+                    for (int ch = 0; ch < 4; ++ch) c[ch] = eval_lanes(t.cc[0][ch], fx, fy);
+                    if (two)
+                        for (int ch = 0; ch < 3; ++ch) c[ch] = _mm256_add_ps(c[ch], eval_lanes(t.cc[1][ch], fx, fy));
+                } else {
+                    const __m256 oow = _mm256_div_ps(one, eval_lanes(t.cw, fx, fy));
+                    for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_mul_ps(eval_lanes(t.cc[0][ch], fx, fy), oow);
+                    if (two)
+                        for (int ch = 0; ch < 3; ++ch)
+                            c[ch] = _mm256_add_ps(c[ch], _mm256_mul_ps(eval_lanes(t.cc[1][ch], fx, fy), oow));
+                }
+                if (rgba8) {
+                    // smooth_span_avx2's unorm8: minps(1, maxps(c, 0)) * 255 (NaN to 0), cvtps2dq; 0..255, so the
+                    // saturating packs keep each value.
+                    __m256i u[4];
+                    for (int ch = 0; ch < 4; ++ch)
+                        u[ch] = _mm256_cvtps_epi32(_mm256_mul_ps(_mm256_min_ps(one, _mm256_max_ps(c[ch], zero_ps)), k255));
+                    const __m256i rg = _mm256_packs_epi32(u[0], u[1]), ba = _mm256_packs_epi32(u[2], u[3]);
+                    const __m256i px = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), to_pixels);
+                    _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, px);
+                } else {
+                    store_float_pixels(color32f + i * 4, pass, c);
+                }
+            }
+        }
+    }
+}
 FFSHIM_END_AVX2_FMA
 
 // Shades the covered pixels x0..x0+n-1 of row py (n <= kChunk) and writes them. Extra: the triangle's draw has one
@@ -816,6 +954,7 @@ bool extra_steps(const DrawContext& dc, const Triangle& t) {
 
 [[gnu::target("avx2,fma")]] void rasterize_fma(const DrawContext& dc, const Triangle& t) {
     if (extra_steps(dc, t)) rasterize_fma_steps<true>(dc, t);
+    else if (!dc.state.fragment && dc.ops.span_simd) triangle_rows_avx2(dc, t); // issue 20: one pass
     else rasterize_fma_steps<false>(dc, t);
 }
 
