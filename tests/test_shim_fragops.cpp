@@ -430,6 +430,35 @@ TEST_CASE("Lit triangles of varying alpha under every alpha test function and re
     for (int f : {1, 3, 4, 5, 6}) CHECK(covered[f] > 0);
 }
 
+// Issue 20: under ffconform's own coverage marking (GL_REPLACE), with and without the depth test, llvmpipe's profile
+// applies the alpha test in its one-pass AVX2 loop (rs_llvmpipe.cpp triangle_rows_avx2); the same comparisons there,
+// and flat-shaded, where a fragment's alpha is its vertex's exactly (0 and 1 against the refs 0 and 1: the float
+// compares' equal case).
+TEST_CASE("The alpha test under coverage marking (GL_REPLACE), with and without the depth test, matches Mesa bit for bit",
+          "[shim][fragops][alpha]") {
+    const GLenum funcs[] = {GL_NEVER, GL_LESS, GL_EQUAL, GL_LEQUAL, GL_GREATER, GL_NOTEQUAL, GL_GEQUAL, GL_ALWAYS};
+    const float refs[] = {0.0f, 1.0f, 0.5f, 0.502f, 0.37f, -0.5f, 1.5f};
+    std::size_t covered[8] = {};
+    for (int variant = 0; variant < 3; ++variant) // no depth test; the depth test; the depth test, flat shading
+        for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT})
+            for (int f = 0; f < 8; ++f)
+                for (float ref : refs) {
+                    CAPTURE(variant, type, funcs[f], ref);
+                    const Scene marked = [&](const Gl& gl, bool shim) {
+                        gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+                        if (variant > 0) gl.Enable(GL_DEPTH_TEST);
+                        if (variant == 2) gl.ShadeModel(GL_FLAT);
+                        alpha_stipple_triangles(11u + unsigned(f), funcs[f], ref, false)(gl, shim);
+                    };
+                    const Diff d = compare(marked, type, 48, 48);
+                    CHECK(d.differing == 0);
+                    covered[f] += d.covered;
+                }
+    CHECK(covered[0] == 0);
+    CHECK(covered[7] > 5000);
+    for (int f : {1, 3, 4, 5, 6}) CHECK(covered[f] > 0);
+}
+
 TEST_CASE("Polygon stipple cuts filled triangles anchored at the window corner and leaves lines and points whole as on Mesa", "[shim][fragops][stipple]") {
     // A window height that is no multiple of 32 and a viewport at an odd offset: the pattern stays on the window. (The
     // width stays a multiple of 4: compare's stencil readback packs rows at glReadPixels' default alignment.)

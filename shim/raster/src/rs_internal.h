@@ -111,6 +111,10 @@ struct FragmentOps {
     // rs_blend_avx2.h): set by the draw where GL_BLEND clears span_simd, to span_simd's value before that (so no alpha
     // test or stipple, which clear it first), on llvmpipe's profiles only.
     bool blend_simd = false;
+    // Issue 20: llvmpipe's one-pass AVX2 loop (rs_llvmpipe.cpp triangle_rows_avx2) applies this draw's alpha test in
+    // lanes: set by the draw where the alpha test without the stipple clears span_simd, to span_simd's value before
+    // that, on llvmpipe's profiles only.
+    bool alpha_simd = false;
     // Issue 17, blending: softpipe over a unorm8 buffer, its float tiles (Framebuffer::tile_color()); else null.
     float* tile = nullptr;
 };

@@ -292,6 +292,9 @@ inline void gather_lit_avx2(const Triangle& t, LitBatch& b, int x0, int n, int p
 // depth and colours, the flat span's constants) and write_span_avx2, without the span's planes in between: a pixel's
 // result depends on its own column and row alone, and a triangle's pixels are distinct, so neither grouping them by
 // eight instead of by run nor the order of their writes within the triangle changes a bit.
+// With FragmentOps::alpha_simd, the draw's alpha test (its one step of issue 17 here) kills lanes before the depth
+// test, as fragment_survives does before fragment_tests: the unorm8 alpha against the unorm8 ref into rgba8 (the
+// colour's own conversion), else the floats.
 void triangle_rows_avx2(const DrawContext& dc, const Triangle& t) {
     using U = std::uint64_t;
     const FragmentOps& f = dc.ops;
@@ -318,13 +321,44 @@ void triangle_rows_avx2(const DrawContext& dc, const Triangle& t) {
     const U put = U(0x0101010101010101) * (f.ref & f.write_mask);
     const std::size_t pixels = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
     const bool flat = t.flatshade, two = t.nsets > 1, affine = t.affine;
+    const bool alpha = f.alpha_simd;
+    const GLenum alpha_func = f.alpha_func;
+    const __m256i ref8 = _mm256_set1_epi32(f.alpha_ref8);
+    const __m256 ref = _mm256_set1_ps(f.alpha_ref);
+    // alpha_passes in lanes (all ones where it passes): a8 the unorm8 alphas (int32 lanes), a the float ones; the
+    // float compares ordered, as C++'s, but for != (true where either is NaN).
+    const auto alpha_passes = [&](__m256i a8, __m256 a) {
+        const __m256i all = _mm256_set1_epi32(-1);
+        if (f.alpha_unorm8) {
+            switch (alpha_func) {
+            case GL_NEVER: return _mm256_setzero_si256();
+            case GL_LESS: return _mm256_cmpgt_epi32(ref8, a8);
+            case GL_EQUAL: return _mm256_cmpeq_epi32(a8, ref8);
+            case GL_LEQUAL: return _mm256_andnot_si256(_mm256_cmpgt_epi32(a8, ref8), all);
+            case GL_GREATER: return _mm256_cmpgt_epi32(a8, ref8);
+            case GL_NOTEQUAL: return _mm256_andnot_si256(_mm256_cmpeq_epi32(a8, ref8), all);
+            case GL_GEQUAL: return _mm256_andnot_si256(_mm256_cmpgt_epi32(ref8, a8), all);
+            default: return all;
+            }
+        }
+        switch (alpha_func) {
+        case GL_NEVER: return _mm256_setzero_si256();
+        case GL_LESS: return _mm256_castps_si256(_mm256_cmp_ps(a, ref, _CMP_LT_OQ));
+        case GL_EQUAL: return _mm256_castps_si256(_mm256_cmp_ps(a, ref, _CMP_EQ_OQ));
+        case GL_LEQUAL: return _mm256_castps_si256(_mm256_cmp_ps(a, ref, _CMP_LE_OQ));
+        case GL_GREATER: return _mm256_castps_si256(_mm256_cmp_ps(a, ref, _CMP_GT_OQ));
+        case GL_NOTEQUAL: return _mm256_castps_si256(_mm256_cmp_ps(a, ref, _CMP_NEQ_UQ));
+        case GL_GEQUAL: return _mm256_castps_si256(_mm256_cmp_ps(a, ref, _CMP_GE_OQ));
+        default: return all;
+        }
+    };
     const __m256 zero_ps = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), k255 = _mm256_set1_ps(255.0f);
     // Bytes r0..r3 g0..g3 b0..b3 a0..a3 of each 128-bit half to four RGBA pixels.
     const __m256i to_pixels =
         _mm256_broadcastsi128_si256(_mm_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15));
     const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     // The flat span's colour: flat[0] (+ flat[1]'s RGB with two sets), as floats and as its unorm8 pixel.
-    __m256 flat_c[4];
+    __m256 flat_c[4] = {zero_ps, zero_ps, zero_ps, zero_ps};
     __m256i flat_px = _mm256_setzero_si256();
     if (flat) {
         glm::vec4 out = t.flat[0];
@@ -366,14 +400,39 @@ void triangle_rows_avx2(const DrawContext& dc, const Triangle& t) {
                                        lane_bit);
                 mask = j + 8 >= 64 ? 0 : mask & (~U(0) << (j + 8));
                 const __m256 fx = column_lanes(x);
-                const __m256i z = z24_lanes(t.cz, fx, fy);
+                __m256 c[4];
+                const auto colours = [&] {
+                    if (flat) {
+                        for (int ch = 0; ch < 4; ++ch) c[ch] = flat_c[ch];
+                    } else if (affine) {
+                        for (int ch = 0; ch < 4; ++ch) c[ch] = eval_lanes(t.cc[0][ch], fx, fy);
+                        if (two)
+                            for (int ch = 0; ch < 3; ++ch) c[ch] = _mm256_add_ps(c[ch], eval_lanes(t.cc[1][ch], fx, fy));
+                    } else {
+                        const __m256 oow = _mm256_div_ps(one, eval_lanes(t.cw, fx, fy));
+                        for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_mul_ps(eval_lanes(t.cc[0][ch], fx, fy), oow);
+                        if (two)
+                            for (int ch = 0; ch < 3; ++ch)
+                                c[ch] = _mm256_add_ps(c[ch], _mm256_mul_ps(eval_lanes(t.cc[1][ch], fx, fy), oow));
+                    }
+                };
+                // smooth_span_avx2's unorm8: minps(1, maxps(c, 0)) * 255 (NaN to 0), cvtps2dq.
+                const auto unorm8 = [&](__m256 v) {
+                    return _mm256_cvtps_epi32(_mm256_mul_ps(_mm256_min_ps(one, _mm256_max_ps(v, zero_ps)), k255));
+                };
                 __m256i pass = live;
+                if (alpha) {
+                    colours();
+                    pass = _mm256_and_si256(pass, alpha_passes(unorm8(c[3]), c[3]));
+                    if (_mm256_testz_si256(pass, pass)) continue;
+                }
+                const __m256i z = z24_lanes(t.cz, fx, fy);
                 int* depth = reinterpret_cast<int*>(depth_plane + i);
                 if (func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
-                    pass = _mm256_and_si256(live, depth_passes(func, z, _mm256_maskload_epi32(depth, live)));
+                    pass = _mm256_and_si256(pass, depth_passes(func, z, _mm256_maskload_epi32(depth, pass)));
                     if (write_z) _mm256_maskstore_epi32(depth, pass, z);
                 } else if (write_z) {
-                    _mm256_maskstore_epi32(depth, live, z);
+                    _mm256_maskstore_epi32(depth, pass, z);
                 }
                 const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
                 if (bits == 0) continue;
@@ -388,30 +447,15 @@ void triangle_rows_avx2(const DrawContext& dc, const Triangle& t) {
                         }
                     }
                 }
-                __m256 c[4];
-                if (flat) {
-                    if (rgba8) {
-                        _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, flat_px);
-                        continue;
-                    }
-                    for (int ch = 0; ch < 4; ++ch) c[ch] = flat_c[ch];
-                } else if (affine) {
-                    for (int ch = 0; ch < 4; ++ch) c[ch] = eval_lanes(t.cc[0][ch], fx, fy);
-                    if (two)
-                        for (int ch = 0; ch < 3; ++ch) c[ch] = _mm256_add_ps(c[ch], eval_lanes(t.cc[1][ch], fx, fy));
-                } else {
-                    const __m256 oow = _mm256_div_ps(one, eval_lanes(t.cw, fx, fy));
-                    for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_mul_ps(eval_lanes(t.cc[0][ch], fx, fy), oow);
-                    if (two)
-                        for (int ch = 0; ch < 3; ++ch)
-                            c[ch] = _mm256_add_ps(c[ch], _mm256_mul_ps(eval_lanes(t.cc[1][ch], fx, fy), oow));
+                if (flat && rgba8) {
+                    _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, flat_px);
+                    continue;
                 }
+                if (!alpha) colours();
                 if (rgba8) {
-                    // smooth_span_avx2's unorm8: minps(1, maxps(c, 0)) * 255 (NaN to 0), cvtps2dq; 0..255, so the
-                    // saturating packs keep each value.
+                    // 0..255, so the saturating packs keep each value.
                     __m256i u[4];
-                    for (int ch = 0; ch < 4; ++ch)
-                        u[ch] = _mm256_cvtps_epi32(_mm256_mul_ps(_mm256_min_ps(one, _mm256_max_ps(c[ch], zero_ps)), k255));
+                    for (int ch = 0; ch < 4; ++ch) u[ch] = unorm8(c[ch]);
                     const __m256i rg = _mm256_packs_epi32(u[0], u[1]), ba = _mm256_packs_epi32(u[2], u[3]);
                     const __m256i px = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), to_pixels);
                     _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, px);
@@ -953,7 +997,10 @@ bool extra_steps(const DrawContext& dc, const Triangle& t) {
 }
 
 [[gnu::target("avx2,fma")]] void rasterize_fma(const DrawContext& dc, const Triangle& t) {
-    if (extra_steps(dc, t)) rasterize_fma_steps<true>(dc, t);
+    // Issue 20: the alpha test alone of issue 17's steps, where the span writer's state allows the rest.
+    const bool alpha_only = dc.ops.alpha_simd && !t.offset && !dc.fog.enabled && !dc.ops.blend && !dc.state.texture;
+    if (alpha_only && !dc.state.fragment) triangle_rows_avx2(dc, t);
+    else if (extra_steps(dc, t)) rasterize_fma_steps<true>(dc, t);
     else if (!dc.state.fragment && dc.ops.span_simd) triangle_rows_avx2(dc, t); // issue 20: one pass
     else rasterize_fma_steps<false>(dc, t);
 }

@@ -675,7 +675,11 @@ void draw(Framebuffer& fb, GLenum mode, std::span<const VertexOut> vertices, std
     }
     dc.fog = fog_program(state.fog, arithmetic, fb.format()); // issue 17
     // Issue 17: the alpha test and polygon stipple (rs_fragtests.cpp), before the span writers are chosen.
-    if (state.alpha_test.enabled || state.polygon_stipple) set_fragment_kills(dc.ops, state, arithmetic, mode);
+    if (state.alpha_test.enabled || state.polygon_stipple) {
+        const bool simd = dc.ops.span_simd;
+        set_fragment_kills(dc.ops, state, arithmetic, mode);
+        dc.ops.alpha_simd = simd && !softpipe && dc.ops.alpha_test && !dc.ops.stipple; // issue 20
+    }
     // Issue 17, blending: resolved once per draw; of the span writers only llvmpipe's AVX2 one blends (issue 20).
     if (state.blend.enabled) [[unlikely]] {
         dc.ops.blend = true;
