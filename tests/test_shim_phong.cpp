@@ -660,3 +660,83 @@ TEST_CASE("the shim's Phong specular per pixel differs from Blinn's where the mo
     s.back.specular[0] = s.back.specular[1] = s.back.specular[2] = 0;
     CHECK(render(ffc::SpecularModel::blinn) == render(ffc::SpecularModel::phong));
 }
+
+// Issue 20: ffconform's frame marks coverage with GL_REPLACE, where llvmpipe's profile writes the shaded fragments of
+// per-pixel lighting in one AVX2 pass (rs_llvmpipe.cpp lit_runs_avx2); under GL_INCR the same fragments go through
+// the scalar span writer. Both writers on the same lit, depth-tested, partly overlapping triangles: every colour
+// bit, every depth value and the coverage the same (the shaded colours are the fragment shader's either way).
+TEST_CASE("per-pixel lighting's fragments are written alike under GL_REPLACE and GL_INCR, every bit and the depth",
+          "[shim][phong]") {
+    using SetPerPixel = void (*)(GLboolean);
+    const auto set_per_pixel = reinterpret_cast<SetPerPixel>(ffshim::lookup("ffshim_set_per_pixel_lighting"));
+    REQUIRE(set_per_pixel);
+    for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT})
+        for (GLenum func : {GL_LESS, GL_LEQUAL}) {
+            CAPTURE(type, func);
+            const int S = 96;
+            std::vector<std::uint32_t> depth[2];
+            std::vector<std::uint8_t> stencil[2], rgba8[2];
+            std::vector<float> rgba32f[2];
+            const GLenum passes[2] = {GL_REPLACE, GL_INCR};
+            for (int k = 0; k < 2; ++k) {
+                OsmesaTarget shim(true, type, S, S, "llvmpipe");
+                const ffc::GlTable& gl = shim.gl;
+                gl.ClearColor(0.1f, 0.2f, 0.3f, 0.4f);
+                gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+                gl.Enable(GL_STENCIL_TEST);
+                gl.StencilFunc(GL_ALWAYS, 1, 0xff);
+                gl.StencilOp(GL_KEEP, GL_KEEP, passes[k]);
+                gl.Enable(GL_DEPTH_TEST);
+                gl.DepthFunc(func);
+                gl.MatrixMode(GL_PROJECTION);
+                gl.Frustum(-1, 1, -1, 1, 1.5, 20);
+                gl.MatrixMode(GL_MODELVIEW);
+                gl.Translatef(0, 0, -4);
+                gl.Enable(GL_LIGHTING);
+                gl.Enable(GL_LIGHT0);
+                const float pos[4] = {0.3f, 0.5f, 1.0f, 0.0f}, spec[4] = {0.9f, 0.8f, 0.6f, 1.0f};
+                gl.Lightfv(GL_LIGHT0, GL_POSITION, pos);
+                gl.Lightfv(GL_LIGHT0, GL_SPECULAR, spec);
+                gl.Materialfv(GL_FRONT_AND_BACK, GL_SPECULAR, spec);
+                gl.Materialf(GL_FRONT_AND_BACK, GL_SHININESS, 12.0f);
+                gl.Enable(GL_COLOR_MATERIAL);
+                set_per_pixel(GL_TRUE);
+                std::uint32_t seed = 5;
+                const auto next = [&seed](float lo, float hi) {
+                    seed = seed * 1664525u + 1013904223u;
+                    return lo + (hi - lo) * float(seed >> 8) / float(1u << 24);
+                };
+                gl.Begin(GL_TRIANGLES);
+                for (int i = 0; i < 240; ++i) {
+                    const float size = i % 12 == 0 ? 2.0f : 0.3f;
+                    const float cx = next(-2.5f, 2.5f), cy = next(-2.5f, 2.5f), cz = next(-1.5f, 1.5f);
+                    for (int v = 0; v < 3; ++v) {
+                        gl.Color4f(next(0, 1), next(0, 1), next(0, 1), next(0, 1));
+                        gl.Normal3f(next(-1, 1), next(-1, 1), next(0.2f, 1));
+                        gl.Vertex3f(cx + next(-size, size), cy + next(-size, size), cz + next(-size, size));
+                    }
+                }
+                gl.End();
+                set_per_pixel(GL_FALSE);
+                gl.Finish();
+                REQUIRE(gl.GetError() == GL_NO_ERROR);
+                depth[k].assign(std::size_t(S) * S, 0);
+                gl.ReadPixels(0, 0, S, S, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, depth[k].data());
+                stencil[k] = shim.stencil();
+                rgba8[k] = shim.rgba8;
+                rgba32f[k] = shim.rgba32f;
+            }
+            std::size_t colour = 0, z = 0, covered[2] = {0, 0}, coverage = 0;
+            for (std::size_t i = 0; i < std::size_t(S) * S; ++i) {
+                colour += type == GL_FLOAT ? std::memcmp(&rgba32f[0][i * 4], &rgba32f[1][i * 4], 16) != 0
+                                           : std::memcmp(&rgba8[0][i * 4], &rgba8[1][i * 4], 4) != 0;
+                z += depth[0][i] != depth[1][i];
+                coverage += (stencil[0][i] != 0) != (stencil[1][i] != 0);
+                for (int k = 0; k < 2; ++k) covered[k] += stencil[k][i] != 0;
+            }
+            CHECK(covered[0] > std::size_t(S) * S / 4); // the triangles cover the frame
+            CHECK(colour == 0);
+            CHECK(z == 0);
+            CHECK(coverage == 0);
+        }
+}

@@ -285,6 +285,94 @@ inline void gather_lit_avx2(const Triangle& t, LitBatch& b, int x0, int n, int p
     b.count += n;
 }
 
+// Issue 20: write_span_avx2's operations on eight pixels of one row in registers (no blending), for the one-pass
+// loops below: the draw's constants once, then per group the depth test and write, the stencil, and the colour.
+struct GroupWriter {
+    // Locals: the stores through the planes could alias f, which would be read again per group.
+    std::uint32_t* depth_plane;
+    std::uint8_t* stencil_plane;
+    std::uint8_t* color8;
+    float* color32f;
+    bool rgba8;
+    GLenum func;
+    bool write_z, replace_stencil;
+    std::uint64_t keep, put;
+    std::size_t pixels;
+    explicit GroupWriter(const FragmentOps& f)
+        : depth_plane(f.depth_plane), stencil_plane(f.stencil_plane), color8(f.color8), color32f(f.color32f),
+          rgba8(f.rgba8), func(f.depth ? f.depth_func : GL_ALWAYS), write_z(f.depth && f.depth_write),
+          replace_stencil(f.stencil && f.stencil_depth_pass == GL_REPLACE),
+          keep(~(std::uint64_t(0x0101010101010101) * f.write_mask)),
+          put(std::uint64_t(0x0101010101010101) * (f.ref & f.write_mask)),
+          pixels(static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height)) {}
+
+    // smooth_span_avx2's unorm8: minps(1, maxps(c, 0)) * 255 (NaN to 0), cvtps2dq.
+    [[gnu::always_inline]] static __m256i unorm8(__m256 v) {
+        const __m256 x = _mm256_min_ps(_mm256_set1_ps(1.0f), _mm256_max_ps(v, _mm256_setzero_ps()));
+        return _mm256_cvtps_epi32(_mm256_mul_ps(x, _mm256_set1_ps(255.0f)));
+    }
+    // The depth test (LESS, LEQUAL or ALWAYS) and write of the unorm24 values z at storage index i.., then the stencil
+    // where it passes: pass narrowed to those lanes; their bits (0: nothing more to write).
+    [[gnu::always_inline]] int depth_stencil(std::size_t i, __m256i& pass, __m256i z) const {
+        int* depth = reinterpret_cast<int*>(depth_plane + i);
+        if (func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
+            pass = _mm256_and_si256(pass, depth_passes(func, z, _mm256_maskload_epi32(depth, pass)));
+            if (write_z) _mm256_maskstore_epi32(depth, pass, z);
+        } else if (write_z) {
+            _mm256_maskstore_epi32(depth, pass, z);
+        }
+        const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
+        if (bits == 0 || !replace_stencil) return bits;
+        if (i + 8 <= pixels) {
+            replace_stencil8(stencil_plane + i, bits, keep, put);
+        } else { // byte by byte: the eight bytes would run past the plane
+            std::uint8_t* s = stencil_plane + i;
+            for (int m = bits; m; m &= m - 1) {
+                std::uint8_t& b = s[__builtin_ctz(m)];
+                b = static_cast<std::uint8_t>((b & keep) | put);
+            }
+        }
+        return bits;
+    }
+    // The colours c (four channel planes of eight pixels) into the lanes of pass: unorm8 (0..255, so the saturating
+    // packs keep each value) or floats.
+    [[gnu::always_inline]] void colour(std::size_t i, __m256i pass, const __m256 (&c)[4]) const {
+        if (!rgba8) return store_float_pixels(color32f + i * 4, pass, c);
+        // Bytes r0..r3 g0..g3 b0..b3 a0..a3 of each 128-bit half to four RGBA pixels.
+        const __m256i to_pixels =
+            _mm256_broadcastsi128_si256(_mm_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15));
+        const __m256i rg = _mm256_packs_epi32(unorm8(c[0]), unorm8(c[1]));
+        const __m256i ba = _mm256_packs_epi32(unorm8(c[2]), unorm8(c[3]));
+        const __m256i px = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), to_pixels);
+        _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, px);
+    }
+};
+
+// Issue 20: per-pixel lighting's shaded batch (flush_lit) written run by run in the same eight-pixel groups, where
+// no step of issue 17 applies and the span writer's state allows: each run's depth (smooth_span_avx2's), then
+// GroupWriter's writes of the shaded colours, lane for lane shade_span's and write_span_avx2's (lanes past a run's
+// end masked off, their colours not read).
+void lit_runs_avx2(const DrawContext& dc, const Triangle& t, const LitBatch& b) {
+    const GroupWriter w(dc.ops);
+    const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    int first = 0;
+    for (int r = 0; r < b.runs; ++r) {
+        const LitBatch::Run& run = b.run[r];
+        const __m256 fy = _mm256_set1_ps(static_cast<float>(run.py));
+        const std::size_t i0 = pixel_index(dc.ops, run.x0, run.py);
+        for (int j = 0; j < run.n; j += 8) {
+            const std::size_t i = i0 + static_cast<std::size_t>(j);
+            const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(run.n - j), iota);
+            __m256i pass = live;
+            if (w.depth_stencil(i, pass, z24_lanes(t.cz, column_lanes(run.x0 + j), fy)) == 0) continue;
+            __m256 c[4];
+            for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_maskload_ps(b.rgba[ch] + first + j, live);
+            w.colour(i, pass, c);
+        }
+        first += run.n;
+    }
+}
+
 // Issue 20: an untextured, unlit triangle without issue 17's steps, in a state the AVX2 span writer handles
 // (FragmentOps::span_simd; no blending), in one pass: each row's coverage as rasterize_fma_steps finds it, then
 // eight pixels at a time from the first covered one, their depth, depth test and write, stencil and colour in
@@ -308,18 +396,7 @@ void triangle_rows_avx2(const DrawContext& dc, const Triangle& t) {
         step4[e] = _mm256_set1_epi64x(std::int64_t(4 * step));
         down[e] = _mm256_set1_epi64x(std::int64_t(U(t.plane[e].dcdy) << kFixedOrder));
     }
-    // Locals: the stores through the planes could alias f, which would be read again per group.
-    std::uint32_t* const depth_plane = f.depth_plane;
-    std::uint8_t* const stencil_plane = f.stencil_plane;
-    std::uint8_t* const color8 = f.color8;
-    float* const color32f = f.color32f;
-    const bool rgba8 = f.rgba8;
-    const GLenum func = f.depth ? f.depth_func : GL_ALWAYS;
-    const bool write_z = f.depth && f.depth_write;
-    const bool replace_stencil = f.stencil && f.stencil_depth_pass == GL_REPLACE;
-    const U keep = ~(U(0x0101010101010101) * f.write_mask);
-    const U put = U(0x0101010101010101) * (f.ref & f.write_mask);
-    const std::size_t pixels = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
+    const GroupWriter w(f);
     const bool flat = t.flatshade, two = t.nsets > 1, affine = t.affine;
     const bool alpha = f.alpha_simd;
     const GLenum alpha_func = f.alpha_func;
@@ -352,10 +429,7 @@ void triangle_rows_avx2(const DrawContext& dc, const Triangle& t) {
         default: return all;
         }
     };
-    const __m256 zero_ps = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), k255 = _mm256_set1_ps(255.0f);
-    // Bytes r0..r3 g0..g3 b0..b3 a0..a3 of each 128-bit half to four RGBA pixels.
-    const __m256i to_pixels =
-        _mm256_broadcastsi128_si256(_mm_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15));
+    const __m256 zero_ps = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
     const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     // The flat span's colour: flat[0] (+ flat[1]'s RGB with two sets), as floats and as its unorm8 pixel.
     __m256 flat_c[4] = {zero_ps, zero_ps, zero_ps, zero_ps};
@@ -416,52 +490,19 @@ void triangle_rows_avx2(const DrawContext& dc, const Triangle& t) {
                                 c[ch] = _mm256_add_ps(c[ch], _mm256_mul_ps(eval_lanes(t.cc[1][ch], fx, fy), oow));
                     }
                 };
-                // smooth_span_avx2's unorm8: minps(1, maxps(c, 0)) * 255 (NaN to 0), cvtps2dq.
-                const auto unorm8 = [&](__m256 v) {
-                    return _mm256_cvtps_epi32(_mm256_mul_ps(_mm256_min_ps(one, _mm256_max_ps(v, zero_ps)), k255));
-                };
                 __m256i pass = live;
                 if (alpha) {
                     colours();
-                    pass = _mm256_and_si256(pass, alpha_passes(unorm8(c[3]), c[3]));
+                    pass = _mm256_and_si256(pass, alpha_passes(GroupWriter::unorm8(c[3]), c[3]));
                     if (_mm256_testz_si256(pass, pass)) continue;
                 }
-                const __m256i z = z24_lanes(t.cz, fx, fy);
-                int* depth = reinterpret_cast<int*>(depth_plane + i);
-                if (func != GL_ALWAYS) { // unorm24 values: the signed compare is the unsigned one
-                    pass = _mm256_and_si256(pass, depth_passes(func, z, _mm256_maskload_epi32(depth, pass)));
-                    if (write_z) _mm256_maskstore_epi32(depth, pass, z);
-                } else if (write_z) {
-                    _mm256_maskstore_epi32(depth, pass, z);
-                }
-                const int bits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
-                if (bits == 0) continue;
-                if (replace_stencil) {
-                    if (i + 8 <= pixels) {
-                        replace_stencil8(stencil_plane + i, bits, keep, put);
-                    } else { // byte by byte: the eight bytes would run past the plane
-                        std::uint8_t* s = stencil_plane + i;
-                        for (int m = bits; m; m &= m - 1) {
-                            std::uint8_t& b = s[__builtin_ctz(m)];
-                            b = static_cast<std::uint8_t>((b & keep) | put);
-                        }
-                    }
-                }
-                if (flat && rgba8) {
-                    _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, flat_px);
+                if (w.depth_stencil(i, pass, z24_lanes(t.cz, fx, fy)) == 0) continue;
+                if (flat && w.rgba8) {
+                    _mm256_maskstore_epi32(reinterpret_cast<int*>(w.color8 + i * 4), pass, flat_px);
                     continue;
                 }
                 if (!alpha) colours();
-                if (rgba8) {
-                    // 0..255, so the saturating packs keep each value.
-                    __m256i u[4];
-                    for (int ch = 0; ch < 4; ++ch) u[ch] = unorm8(c[ch]);
-                    const __m256i rg = _mm256_packs_epi32(u[0], u[1]), ba = _mm256_packs_epi32(u[2], u[3]);
-                    const __m256i px = _mm256_shuffle_epi8(_mm256_packus_epi16(rg, ba), to_pixels);
-                    _mm256_maskstore_epi32(reinterpret_cast<int*>(color8 + i * 4), pass, px);
-                } else {
-                    store_float_pixels(color32f + i * 4, pass, c);
-                }
+                w.colour(i, pass, c);
             }
         }
     }
@@ -854,6 +895,12 @@ template <bool Fused, int Simd, bool Extra>
     for (int k = 0; k < kVaryings; ++k) varying[k] = b.var[k];
     float* const rgba[4] = {b.rgba[0], b.rgba[1], b.rgba[2], b.rgba[3]};
     dc.state.fragment->shade_span(varying, b.count, t.front, rgba);
+    if constexpr (Simd == 2 && !Extra)
+        if (dc.ops.span_simd) { // issue 20: the runs written in one pass
+            lit_runs_avx2(dc, t, b);
+            b.count = b.runs = 0;
+            return;
+        }
     int first = 0;
     for (int r = 0; r < b.runs; ++r) {
         const LitBatch::Run& run = b.run[r];
