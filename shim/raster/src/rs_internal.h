@@ -377,13 +377,10 @@ inline std::uint8_t unorm8_gallium(float f) {
     return static_cast<std::uint8_t>(bits);
 }
 
-// Per-fragment operations at pixel (x, y_down): stencil test, depth test against the unorm24
-// value z24, stencil update, colour write.
-inline void write_fragment(const DrawContext& dc, int x, int y_down, std::uint32_t z24, const glm::vec4& color) {
+// The colour write of a fragment at storage index i that passed the stencil and depth tests (write_fragment's last
+// step).
+inline void store_fragment(const DrawContext& dc, std::size_t i, const glm::vec4& color) {
     const FragmentOps& f = dc.ops;
-    const std::size_t i = pixel_index(f, x, y_down);
-    if (f.kills && !fragment_survives(f, x, y_down, color[3])) return; // issue 17: alpha test, stipple
-    if (!fragment_tests(f, i, z24)) return;
     if (f.tile) [[unlikely]] { // issue 17, blending: softpipe over unorm8, through its float tiles
         const float src[4] = {color[0], color[1], color[2], color[3]};
         return f.blend ? blend_rgba8_softpipe(f, i, src) : store_tile_softpipe(f, i, src);
@@ -401,6 +398,16 @@ inline void write_fragment(const DrawContext& dc, int x, int y_down, std::uint32
         const float rgba[4] = {color[0], color[1], color[2], color[3]};
         store_rgba32f(f, i, rgba);
     }
+}
+
+// Per-fragment operations at pixel (x, y_down): stencil test, depth test against the unorm24
+// value z24, stencil update, colour write.
+inline void write_fragment(const DrawContext& dc, int x, int y_down, std::uint32_t z24, const glm::vec4& color) {
+    const FragmentOps& f = dc.ops;
+    const std::size_t i = pixel_index(f, x, y_down);
+    if (f.kills && !fragment_survives(f, x, y_down, color[3])) return; // issue 17: alpha test, stipple
+    if (!fragment_tests(f, i, z24)) return;
+    store_fragment(dc, i, color);
 }
 
 // Whether a triangle of GL-space orientation ccw (counter-clockwise in window y-up) faces front.

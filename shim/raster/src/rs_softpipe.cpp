@@ -3,6 +3,7 @@
 // scanline edges with ceil/truncate (pixels on top and right edges are included), attribute
 // plane equations from vmin, evaluated per 2x2 quad by increments.
 #include "rs_internal.h"
+#include "rs_texture_softpipe.h"
 
 #include <emmintrin.h>
 
@@ -10,6 +11,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 namespace ffshim::raster {
 
@@ -106,6 +108,26 @@ void smooth_span_sse2(const Coef& cz, const Coef& cw, const Coef (&cc)[2][4], in
     }
 }
 
+// Issue 20: the texture coordinates of the four fragments of the quad at (qx, qy), both even (fragment k at
+// (qx + (k & 1), qy + (k >> 1))), in SSE lanes, fragment k in lane k: each coefficient at the quad's origin as
+// ((a0 + dadx qx) + dady qy), plus dadx for the right column, plus dady for the lower row, then s/w, t/w and q/w
+// over w, and s and t over q, the scalar code's operations in its order.
+void quad_texcoords_sse2(const Coef& cw, const Coef (&ct)[3], int qx, int qy, float s[4], float t[4]) {
+    const float fx = static_cast<float>(qx), fy = static_cast<float>(qy);
+    const __m128 right = _mm_castsi128_ps(_mm_setr_epi32(0, -1, 0, -1));
+    const __m128 lower = _mm_castsi128_ps(_mm_setr_epi32(0, 0, -1, -1));
+    auto at = [&](const Coef& c) {
+        __m128 a = _mm_set1_ps(c.a0 + c.dadx * fx + c.dady * fy);
+        a = _mm_or_ps(_mm_and_ps(right, _mm_add_ps(a, _mm_set1_ps(c.dadx))), _mm_andnot_ps(right, a));
+        a = _mm_or_ps(_mm_and_ps(lower, _mm_add_ps(a, _mm_set1_ps(c.dady))), _mm_andnot_ps(lower, a));
+        return a;
+    };
+    const __m128 w = at(cw);
+    const __m128 q = _mm_div_ps(at(ct[2]), w); // the projector: one division by q (measured)
+    _mm_storeu_ps(s, _mm_div_ps(_mm_div_ps(at(ct[0]), w), q));
+    _mm_storeu_ps(t, _mm_div_ps(_mm_div_ps(at(ct[1]), w), q));
+}
+
 } // namespace
 
 void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const ClipVertex& v1,
@@ -173,7 +195,12 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         cf = linear_coef(t, t.vmin->fog * t.vmin->win.w, t.vmid->fog * t.vmid->win.w, t.vmax->fog * t.vmax->win.w);
 
     // Issue 19: the texture coordinate's s, t and q, perspective-correct like the colours (tri_persp_coeff).
-    const TextureObject* texture = fragment ? nullptr : dc.state.texture;
+    // Issue 20: an environment whose result is the primary colour itself (GL_DECAL of a format without colour) draws
+    // as an untextured triangle: the same colour in every bit, without the texture's coordinates.
+    const TextureObject* texture =
+        fragment || (dc.state.texture && tex_env_keeps_color_softpipe(dc.state.tex_env, dc.state.texture->base_format))
+            ? nullptr
+            : dc.state.texture;
     Coef ct[3]{};
     if (texture)
         for (int k = 0; k < 3; ++k) {
@@ -190,9 +217,14 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
     init_edge(t.etop, vmid_x, vmid_y, vmax_y);
     init_edge(t.ebot, vmin_x, vmin_y, vmid_y);
 
-    // Issue 19: the quad last sampled (its origin) and its four texels: the row's next fragment in it reuses them.
+    // Issue 20: softpipe's sampler prepared once for the triangle; the quad last sampled (its origin), its
+    // fragments' coordinates and its level of detail: the row's next fragment in it reuses them. Each fragment's
+    // texel is filtered from its own coordinates and its quad's level of detail alone, so only the fragments
+    // shaded are filtered.
+    std::optional<SamplerSoftpipe> sampler;
+    if (texture) sampler.emplace(*texture, dc.state.tex_env);
     int sampled_qx = INT_MIN, sampled_qy = INT_MIN;
-    float texels[4][4];
+    float quad_s[4], quad_t[4], quad_lod = 0.0f;
     // A coefficient at pixel (x, y): from its quad's origin (even x, even y), then the pixel's place in the quad.
     auto at_pixel = [](const Coef& c, int x, int y) {
         float a = c.a0 + c.dadx * static_cast<float>(x & ~1) + c.dady * static_cast<float>(y & ~1);
@@ -201,11 +233,17 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         return a;
     };
     // lit: the fragment shader's colour for this pixel (per-pixel lighting, shaded a span at a time by shade_lit).
+    // Issue 20: without the alpha test and stipple (which read the colour), the stencil and depth tests come first
+    // and a fragment that fails them is not shaded (its colour would not be written; the tests do not read it).
     auto shade = [&](int x, int y, const glm::vec4* lit) {
-        // Quad origin (even x, even y) and the pixel's place in the quad.
-        const int qx = x & ~1, qy = y & ~1;
-        const bool right = (x & 1) != 0, lower = (y & 1) != 0;
         auto at = [&](const Coef& c) { return at_pixel(c, x, y); };
+        // convert_quad_depth: (unsigned)(z * (2^24 - 1)), truncating.
+        float zs = at(cz) * 16777215.0f;
+        zs = std::clamp(zs, 0.0f, 16777215.0f);
+        const auto z24 = static_cast<std::uint32_t>(zs);
+        const bool tests_first = !dc.ops.kills;
+        const std::size_t index = pixel_index(dc.ops, x, y);
+        if (tests_first && !fragment_tests(dc.ops, index, z24)) return;
         glm::vec4 color[2]{};
         if (fragment) {
             color[0] = *lit;
@@ -220,28 +258,19 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         glm::vec4 out = color[0];
         // Issue 19: the quad's texture coordinates (each of its four fragments' s/w, t/w, q/w over w, then over q),
         // sampled by softpipe's sampler, this fragment's texel combined with the primary colour; the colour sum after.
-        if (texture && (qx != sampled_qx || qy != sampled_qy)) [[unlikely]] {
-            float s4[4], t4[4];
-            for (int k = 0; k < 4; ++k) {
-                auto at_k = [&](const Coef& c) {
-                    float a = c.a0 + c.dadx * static_cast<float>(qx) + c.dady * static_cast<float>(qy);
-                    if (k & 1) a = a + c.dadx;
-                    if (k >> 1) a = a + c.dady;
-                    return a;
-                };
-                const float w = at_k(cw);
-                const float q = at_k(ct[2]) / w; // the projector: one division by q (measured)
-                s4[k] = at_k(ct[0]) / w / q;
-                t4[k] = at_k(ct[1]) / w / q;
-            }
-            sample_quad_softpipe(*texture, dc.state.tex_env, s4, t4, texels);
-            sampled_qx = qx, sampled_qy = qy;
-        }
         if (texture) [[unlikely]] {
+            const int qx = x & ~1, qy = y & ~1;
+            if (qx != sampled_qx || qy != sampled_qy) {
+                quad_texcoords_sse2(cw, ct, qx, qy, quad_s, quad_t);
+                quad_lod = sampler->lod(quad_s, quad_t);
+                sampled_qx = qx, sampled_qy = qy;
+            }
+            const int k = (x & 1) + (y & 1) * 2;
+            float texel[4];
+            sampler->texel(quad_lod, quad_s[k], quad_t[k], texel);
             const float prim[4] = {out.r, out.g, out.b, out.a};
             float env_out[4];
-            tex_env_softpipe(dc.state.tex_env, texture->base_format, prim, texels[(right ? 1 : 0) + (lower ? 2 : 0)],
-                             env_out);
+            tex_env_softpipe(dc.state.tex_env, texture->base_format, prim, texel, env_out);
             out = {env_out[0], env_out[1], env_out[2], env_out[3]};
         }
         if (nsets > 1) {
@@ -255,10 +284,10 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
             float* const rgb[3] = {&out.r, &out.g, &out.b};
             apply_fog(dc.fog, &fogc, 1, rgb);
         }
-        // convert_quad_depth: (unsigned)(z * (2^24 - 1)), truncating.
-        float zs = at(cz) * 16777215.0f;
-        zs = std::clamp(zs, 0.0f, 16777215.0f);
-        write_fragment(dc, x, y, static_cast<std::uint32_t>(zs), out);
+        if (tests_first)
+            store_fragment(dc, index, out);
+        else
+            write_fragment(dc, x, y, z24, out);
     };
 
     // Per-pixel lighting: the span's varyings, each fragment's as the scalar path had them (at(v) / at(w), softpipe's

@@ -7,7 +7,9 @@
 // hands them over, the mipmap and image filters chosen as softpipe chooses them (its power-of-two fast paths
 // included), texels fetched as ubyte * (1/255) floats. The environment is the texenv program as tgsi_exec
 // runs it.
-#include "ffshim/texture.h"
+#include "rs_texture_softpipe.h"
+
+#include <emmintrin.h>
 
 #include <algorithm>
 #include <cmath>
@@ -79,27 +81,13 @@ unsigned log2_floor(unsigned v) {
     return 31u - static_cast<unsigned>(__builtin_clz(v | 1u));
 }
 
-enum class Wrap { repeat, clamp, clamp_to_edge };
-enum class Filter { nearest, linear };
-enum class MipFilter { none, nearest, linear };
+using Wrap = SamplerSoftpipe::Wrap;
+using Img = SamplerSoftpipe::Img;
+using Level = SamplerSoftpipe::Level;
 
 Wrap wrap_of(GLenum w) {
     return w == GL_CLAMP ? Wrap::clamp : w == GL_CLAMP_TO_EDGE ? Wrap::clamp_to_edge : Wrap::repeat;
 }
-
-// What softpipe samples from: the resource's level-0 size, the view's first and last level, the sampler.
-struct Sampler {
-    const TextureObject* tex;
-    unsigned width0, height0;
-    bool pot2d;
-    unsigned xpot, ypot; // log2 of width0, height0
-    int first_level, last_level;
-    Filter min_img, mag_img;
-    MipFilter mip;
-    Wrap wrap_s, wrap_t;
-    float min_lod, max_lod, lod_bias;
-    float border[4];
-};
 
 // The border colour as the state tracker hands it to the sampler: per the base format's components
 // (texstate's colour translation), then clamped to [0, 1] for a unorm format.
@@ -129,70 +117,21 @@ void translate_border(GLenum base, const float in[4], float out[4]) {
         out[i] = sp_clamp(c[i], 0.0f, 1.0f);
 }
 
-Sampler make_sampler(const TextureObject& tex, const TextureEnv& env) {
-    Sampler s{};
-    s.tex = &tex;
-    const int base = tex.base_level;
-    const TextureLevel* b = tex.level(base);
-    // The resource's level 0: the image at level 0 where it is consistent with the base level, else the base
-    // level's size scaled up (st_finalize_texture's choice).
-    const TextureLevel* l0 = tex.level(0);
-    if (l0 && static_cast<int>(minify(static_cast<unsigned>(l0->width), base)) == b->width &&
-        static_cast<int>(minify(static_cast<unsigned>(l0->height), base)) == b->height) {
-        s.width0 = static_cast<unsigned>(l0->width);
-        s.height0 = static_cast<unsigned>(l0->height);
-    } else {
-        s.width0 = b->width > 1 ? static_cast<unsigned>(b->width) << base : 1u;
-        s.height0 = b->height > 1 ? static_cast<unsigned>(b->height) << base : 1u;
-        if (s.width0 == 1 && s.height0 == 1) s.width0 <<= base;
-    }
-    s.pot2d = pow2_or_zero(s.width0) && pow2_or_zero(s.height0);
-    s.xpot = log2_floor(s.width0);
-    s.ypot = log2_floor(s.height0);
-    s.first_level = base;
-    const bool mip = mipmapped(tex.min_filter);
-    if (mip) {
-        // The last level of a complete mipmap: the base level's log2 size, at most max_level.
-        const int top =
-            base + static_cast<int>(log2_floor(static_cast<unsigned>(std::max(b->width, b->height))));
-        s.last_level = std::min({top, tex.max_level, kMaxTextureLevels - 1});
-    } else {
-        s.last_level = base;
-    }
-    s.mag_img = tex.mag_filter == GL_NEAREST ? Filter::nearest : Filter::linear;
-    // The minification filter as its image filter and its mipmap filter.
-    const GLenum minf = tex.min_filter;
-    s.min_img = minf == GL_NEAREST || minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_NEAREST_MIPMAP_LINEAR
-                    ? Filter::nearest
-                    : Filter::linear;
-    s.mip = minf == GL_NEAREST || minf == GL_LINEAR                                   ? MipFilter::none
-            : minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_LINEAR_MIPMAP_NEAREST ? MipFilter::nearest
-                                                                                    : MipFilter::linear;
-    s.wrap_s = wrap_of(tex.wrap_s);
-    s.wrap_t = wrap_of(tex.wrap_t);
-    // The state tracker raises min_lod to 0; a max_lod below min_lod stays as given (gallium's clamp then
-    // gives max_lod to a lambda above min_lod and min_lod to the rest).
-    s.min_lod = std::max(tex.min_lod, 0.0f);
-    s.max_lod = tex.max_lod;
-    s.lod_bias = quantize_lod_bias(env.lod_bias);
-    translate_border(tex.base_format, tex.border_color, s.border);
-    return s;
+// The texel at (x, y) of a level, its four channels as floats (ubyte * (1/255) each, in SSE lanes: the same
+// conversion and product per channel); outside the level: the border colour.
+__m128 fetch(const Level& l, const float* border, int x, int y) {
+    if (x < 0 || x >= l.w || y < 0 || y >= l.h) return _mm_load_ps(border);
+    const std::uint8_t* p = l.rgba + (static_cast<std::size_t>(y) * l.row + static_cast<std::size_t>(x)) * 4;
+    std::int32_t bits;
+    std::memcpy(&bits, p, sizeof bits);
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i v = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(bits), zero), zero);
+    return _mm_mul_ps(_mm_cvtepi32_ps(v), _mm_set1_ps(1.0f / 255.0f));
 }
 
-// The texel at (x, y) of a level, as floats; outside the level: the border colour.
-void fetch(const Sampler& sp, int level, int x, int y, float out[4]) {
-    const int w = static_cast<int>(minify(sp.width0, level)), h = static_cast<int>(minify(sp.height0, level));
-    if (x < 0 || x >= w || y < 0 || y >= h) {
-        for (int c = 0; c < 4; ++c)
-            out[c] = sp.border[c];
-        return;
-    }
-    const TextureLevel* l = sp.tex->level(level);
-    const std::uint8_t* p = &l->rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(l->width) +
-                                      static_cast<std::size_t>(x)) *
-                                     4];
-    for (int c = 0; c < 4; ++c)
-        out[c] = static_cast<float>(p[c]) * (1.0f / 255.0f);
+// sp_lerp of each channel: v0 + a * (v1 - v0), each step rounded.
+__m128 lerp4(__m128 a, __m128 v0, __m128 v1) {
+    return _mm_add_ps(v0, _mm_mul_ps(a, _mm_sub_ps(v1, v0)));
 }
 
 int repeat_index(int coord, unsigned size) {
@@ -252,133 +191,181 @@ void wrap_linear(Wrap mode, float s, unsigned size, int& i0, int& i1, float& w) 
     }
 }
 
-void bilerp(float xw, float yw, const float t00[4], const float t10[4], const float t01[4],
-            const float t11[4], float out[4]) {
-    for (int c = 0; c < 4; ++c) {
-        const float a = sp_lerp(xw, t00[c], t10[c]);
-        const float b = sp_lerp(xw, t01[c], t11[c]);
-        out[c] = sp_lerp(yw, a, b);
-    }
-}
-
-unsigned pot_size(unsigned log2size, int level) {
-    return static_cast<int>(log2size) >= level ? 1u << (log2size - static_cast<unsigned>(level)) : 1u;
-}
-
 // The four texels at (x0 | x1, y0 | y1) blended by the weights xw, yw (bilerp: x first, then y).
-void bilinear(const Sampler& sp, int level, int x0, int x1, int y0, int y1, float xw, float yw, float out[4]) {
-    float t00[4], t10[4], t01[4], t11[4];
-    fetch(sp, level, x0, y0, t00);
-    fetch(sp, level, x1, y0, t10);
-    fetch(sp, level, x0, y1, t01);
-    fetch(sp, level, x1, y1, t11);
-    bilerp(xw, yw, t00, t10, t01, t11, out);
+__m128 bilinear(const Level& l, const float* border, int x0, int x1, int y0, int y1, float xw, float yw) {
+    const __m128 t00 = fetch(l, border, x0, y0), t10 = fetch(l, border, x1, y0);
+    const __m128 t01 = fetch(l, border, x0, y1), t11 = fetch(l, border, x1, y1);
+    const __m128 wx = _mm_set1_ps(xw);
+    return lerp4(_mm_set1_ps(yw), lerp4(wx, t00, t10), lerp4(wx, t01, t11));
 }
 
-// One image filter at one level (softpipe's img_filter_2d_*, its power-of-two fast paths where it takes
-// them).
-void img_filter(const Sampler& sp, Filter filter, int level, float s, float t, float out[4]) {
-    const bool fast = sp.pot2d && sp.wrap_s == sp.wrap_t;
-    if (fast && sp.wrap_s == Wrap::repeat) {
-        const unsigned xs = pot_size(sp.xpot, level), ys = pot_size(sp.ypot, level);
-        if (filter == Filter::nearest) {
-            const float u = s * static_cast<float>(xs), v = t * static_cast<float>(ys);
-            const int x0 = sp_ifloor(u) & static_cast<int>(xs - 1),
-                      y0 = sp_ifloor(v) & static_cast<int>(ys - 1);
-            fetch(sp, level, x0, y0, out);
-        } else {
-            const float u = s * static_cast<float>(xs) - 0.5f, v = t * static_cast<float>(ys) - 0.5f;
-            const int uf = sp_ifloor(u), vf = sp_ifloor(v);
-            const float xw = u - static_cast<float>(uf), yw = v - static_cast<float>(vf);
-            const int x0 = uf & static_cast<int>(xs - 1), y0 = vf & static_cast<int>(ys - 1);
-            const int x1 = (x0 + 1) & static_cast<int>(xs - 1), y1 = (y0 + 1) & static_cast<int>(ys - 1);
-            bilinear(sp, level, x0, x1, y0, y1, xw, yw, out);
+// One image filter at one level (softpipe's img_filter_2d_*, its power-of-two fast paths where it takes them:
+// there a level's size is the power of two minified, which is the level's size).
+__m128 img_filter(const SamplerSoftpipe& sp, Img img, int level, float s, float t) {
+    const Level& l = sp.levels[level];
+    const float* border = sp.border;
+    switch (img) {
+    case Img::pot_repeat_nearest: {
+        const float u = s * static_cast<float>(l.w), v = t * static_cast<float>(l.h);
+        const int x0 = sp_ifloor(u) & (l.w - 1), y0 = sp_ifloor(v) & (l.h - 1);
+        return fetch(l, border, x0, y0);
+    }
+    case Img::pot_repeat_linear: {
+        const float u = s * static_cast<float>(l.w) - 0.5f, v = t * static_cast<float>(l.h) - 0.5f;
+        const int uf = sp_ifloor(u), vf = sp_ifloor(v);
+        const float xw = u - static_cast<float>(uf), yw = v - static_cast<float>(vf);
+        const int x0 = uf & (l.w - 1), y0 = vf & (l.h - 1);
+        const int x1 = (x0 + 1) & (l.w - 1), y1 = (y0 + 1) & (l.h - 1);
+        return bilinear(l, border, x0, x1, y0, y1, xw, yw);
+    }
+    case Img::pot_clamp_nearest: {
+        const float u = s * static_cast<float>(l.w), v = t * static_cast<float>(l.h);
+        const int x0 = std::clamp(sp_ifloor(u), 0, l.w - 1);
+        const int y0 = std::clamp(sp_ifloor(v), 0, l.h - 1);
+        return fetch(l, border, x0, y0);
+    }
+    case Img::nearest: {
+        const unsigned w = static_cast<unsigned>(l.w), h = static_cast<unsigned>(l.h);
+        return fetch(l, border, wrap_nearest(sp.wrap_s, s, w), wrap_nearest(sp.wrap_t, t, h));
+    }
+    case Img::linear:
+    default: {
+        const unsigned w = static_cast<unsigned>(l.w), h = static_cast<unsigned>(l.h);
+        int x0, x1, y0, y1;
+        float xw, yw;
+        wrap_linear(sp.wrap_s, s, w, x0, x1, xw);
+        wrap_linear(sp.wrap_t, t, h, y0, y1, yw);
+        return bilinear(l, border, x0, x1, y0, y1, xw, yw);
+    }
+    }
+}
+
+// The texel of one fragment of a quad of level of detail lod: softpipe's mipmap filter choosing the level(s) and
+// image filter.
+__m128 sample(const SamplerSoftpipe& sp, float lod, float s, float t) {
+    switch (sp.mip) {
+    case 0:
+        return img_filter(sp, sp.same_filter || lod <= 0.0f ? sp.mag_img : sp.min_img, sp.first_level, s, t);
+    case 1:
+        if (lod <= 0.0f) return img_filter(sp, sp.mag_img, sp.first_level, s, t);
+        return img_filter(sp, sp.min_img, std::min(sp.first_level + static_cast<int>(lod + 0.5f), sp.last_level),
+                          s, t);
+    default: {
+        const int level0 = sp.first_level + static_cast<int>(lod);
+        if (sp.pot_linear_repeat) {
+            if (static_cast<unsigned>(level0) >= static_cast<unsigned>(sp.last_level))
+                return img_filter(sp, Img::pot_repeat_linear, level0 < 0 ? sp.first_level : sp.last_level, s, t);
+        } else if (lod <= 0.0f) {
+            return img_filter(sp, sp.mag_img, sp.first_level, s, t);
+        } else if (level0 >= sp.last_level) {
+            return img_filter(sp, sp.min_img, sp.last_level, s, t);
         }
-        return;
+        const float blend = sp_frac(lod);
+        const __m128 a = img_filter(sp, sp.min_img, level0, s, t);
+        const __m128 b = img_filter(sp, sp.min_img, level0 + 1, s, t);
+        return lerp4(_mm_set1_ps(blend), a, b);
     }
-    if (fast && sp.wrap_s == Wrap::clamp && filter == Filter::nearest) {
-        const unsigned xs = pot_size(sp.xpot, level), ys = pot_size(sp.ypot, level);
-        const float u = s * static_cast<float>(xs), v = t * static_cast<float>(ys);
-        const int x0 = std::clamp(sp_ifloor(u), 0, static_cast<int>(xs) - 1);
-        const int y0 = std::clamp(sp_ifloor(v), 0, static_cast<int>(ys) - 1);
-        fetch(sp, level, x0, y0, out);
-        return;
     }
-    const unsigned w = minify(sp.width0, level), h = minify(sp.height0, level);
-    if (filter == Filter::nearest) {
-        fetch(sp, level, wrap_nearest(sp.wrap_s, s, w), wrap_nearest(sp.wrap_t, t, h), out);
-        return;
-    }
-    int x0, x1, y0, y1;
-    float xw, yw;
-    wrap_linear(sp.wrap_s, s, w, x0, x1, xw);
-    wrap_linear(sp.wrap_t, t, h, y0, y1, yw);
-    bilinear(sp, level, x0, x1, y0, y1, xw, yw, out);
 }
 
 } // namespace
 
-void sample_quad_softpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
-                          float rgba[4][4]) {
-    const Sampler sp = make_sampler(tex, env);
-    // Level of detail, one per quad: the differences right minus left and top minus bottom along the quad's
-    // bottom row's left fragment (fragments 3 - 2 and 0 - 2 of the interface's layout), scaled by the base
-    // level's size.
-    const float dsdx = std::fabs(s[3] - s[2]), dsdy = std::fabs(s[0] - s[2]);
-    const float dtdx = std::fabs(t[3] - t[2]), dtdy = std::fabs(t[0] - t[2]);
-    const float bw = static_cast<float>(minify(sp.width0, sp.first_level));
-    const float bh = static_cast<float>(minify(sp.height0, sp.first_level));
-    const float maxx = std::max(dsdx, dsdy) * bw;
-    const float maxy = std::max(dtdx, dtdy) * bh;
-    const float rho = std::max(maxx, maxy);
-    const float lambda = sp_fast_log2(rho) + sp.lod_bias;
-    const float lod = sp_clamp(lambda, sp.min_lod, sp.max_lod);
-
-    const bool pot_linear_repeat = sp.pot2d && sp.mip == MipFilter::linear && sp.min_img == sp.mag_img &&
-                                   sp.min_img == Filter::linear && sp.wrap_s == Wrap::repeat &&
-                                   sp.wrap_t == Wrap::repeat;
-    for (int k = 0; k < 4; ++k) {
-        float* out = rgba[k];
-        switch (sp.mip) {
-        case MipFilter::none:
-            if (sp.min_img == sp.mag_img || lod <= 0.0f)
-                img_filter(sp, sp.mag_img, sp.first_level, s[k], t[k], out);
-            else
-                img_filter(sp, sp.min_img, sp.first_level, s[k], t[k], out);
-            break;
-        case MipFilter::nearest:
-            if (lod <= 0.0f) {
-                img_filter(sp, sp.mag_img, sp.first_level, s[k], t[k], out);
-            } else {
-                const int level = std::min(sp.first_level + static_cast<int>(lod + 0.5f), sp.last_level);
-                img_filter(sp, sp.min_img, level, s[k], t[k], out);
-            }
-            break;
-        case MipFilter::linear: {
-            const int level0 = sp.first_level + static_cast<int>(lod);
-            if (pot_linear_repeat) {
-                if (static_cast<unsigned>(level0) >= static_cast<unsigned>(sp.last_level)) {
-                    img_filter(sp, Filter::linear, level0 < 0 ? sp.first_level : sp.last_level, s[k], t[k],
-                               out);
-                    break;
-                }
-            } else if (lod <= 0.0f) {
-                img_filter(sp, sp.mag_img, sp.first_level, s[k], t[k], out);
-                break;
-            } else if (level0 >= sp.last_level) {
-                img_filter(sp, sp.min_img, sp.last_level, s[k], t[k], out);
-                break;
-            }
-            const float blend = sp_frac(lod);
-            float a[4], b[4];
-            img_filter(sp, sp.min_img, level0, s[k], t[k], a);
-            img_filter(sp, sp.min_img, level0 + 1, s[k], t[k], b);
-            for (int c = 0; c < 4; ++c)
-                out[c] = sp_lerp(blend, a[c], b[c]);
-            break;
-        }
+SamplerSoftpipe::SamplerSoftpipe(const TextureObject& tex, const TextureEnv& env) {
+    const int base = tex.base_level;
+    const TextureLevel* b = tex.level(base);
+    // The resource's level 0: the image at level 0 where it is consistent with the base level, else the base
+    // level's size scaled up (st_finalize_texture's choice).
+    unsigned width0, height0;
+    const TextureLevel* l0 = tex.level(0);
+    if (l0 && static_cast<int>(minify(static_cast<unsigned>(l0->width), base)) == b->width &&
+        static_cast<int>(minify(static_cast<unsigned>(l0->height), base)) == b->height) {
+        width0 = static_cast<unsigned>(l0->width);
+        height0 = static_cast<unsigned>(l0->height);
+    } else {
+        width0 = b->width > 1 ? static_cast<unsigned>(b->width) << base : 1u;
+        height0 = b->height > 1 ? static_cast<unsigned>(b->height) << base : 1u;
+        if (width0 == 1 && height0 == 1) width0 <<= base;
+    }
+    const bool pot2d = pow2_or_zero(width0) && pow2_or_zero(height0);
+    for (int i = 0; i < kMaxTextureLevels; ++i) {
+        Level& l = levels[i];
+        l.w = static_cast<int>(minify(width0, i));
+        l.h = static_cast<int>(minify(height0, i));
+        if (const TextureLevel* image = tex.level(i)) {
+            l.rgba = image->rgba.data();
+            l.row = static_cast<std::size_t>(image->width);
         }
     }
+    first_level = base;
+    if (mipmapped(tex.min_filter)) {
+        // The last level of a complete mipmap: the base level's log2 size, at most max_level.
+        const int top =
+            base + static_cast<int>(log2_floor(static_cast<unsigned>(std::max(b->width, b->height))));
+        last_level = std::min({top, tex.max_level, kMaxTextureLevels - 1});
+    } else {
+        last_level = base;
+    }
+    wrap_s = wrap_of(tex.wrap_s);
+    wrap_t = wrap_of(tex.wrap_t);
+    // An image filter as img_filter runs it: the power-of-two fast paths where both wraps agree.
+    const bool fast = pot2d && wrap_s == wrap_t;
+    auto img_of = [&](bool linear) {
+        if (fast && wrap_s == Wrap::repeat) return linear ? Img::pot_repeat_linear : Img::pot_repeat_nearest;
+        if (fast && wrap_s == Wrap::clamp && !linear) return Img::pot_clamp_nearest;
+        return linear ? Img::linear : Img::nearest;
+    };
+    const bool mag_linear = tex.mag_filter != GL_NEAREST;
+    // The minification filter as its image filter and its mipmap filter.
+    const GLenum minf = tex.min_filter;
+    const bool min_linear =
+        !(minf == GL_NEAREST || minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_NEAREST_MIPMAP_LINEAR);
+    mip = minf == GL_NEAREST || minf == GL_LINEAR                                   ? 0
+          : minf == GL_NEAREST_MIPMAP_NEAREST || minf == GL_LINEAR_MIPMAP_NEAREST ? 1
+                                                                                  : 2;
+    mag_img = img_of(mag_linear);
+    min_img = img_of(min_linear);
+    same_filter = mag_linear == min_linear;
+    pot_linear_repeat = pot2d && mip == 2 && same_filter && min_linear && wrap_s == Wrap::repeat &&
+                        wrap_t == Wrap::repeat;
+    // The state tracker raises min_lod to 0; a max_lod below min_lod stays as given (gallium's clamp then
+    // gives max_lod to a lambda above min_lod and min_lod to the rest).
+    min_lod = std::max(tex.min_lod, 0.0f);
+    max_lod = tex.max_lod;
+    lod_bias = quantize_lod_bias(env.lod_bias);
+    base_w = static_cast<float>(minify(width0, first_level));
+    base_h = static_cast<float>(minify(height0, first_level));
+    translate_border(tex.base_format, tex.border_color, border);
+}
+
+// Level of detail, one per quad: the differences right minus left and top minus bottom along the quad's bottom
+// row's left fragment (fragments 3 - 2 and 0 - 2 of the interface's layout), scaled by the base level's size.
+float SamplerSoftpipe::lod(const float s[4], const float t[4]) const {
+    const float dsdx = std::fabs(s[3] - s[2]), dsdy = std::fabs(s[0] - s[2]);
+    const float dtdx = std::fabs(t[3] - t[2]), dtdy = std::fabs(t[0] - t[2]);
+    const float maxx = std::max(dsdx, dsdy) * base_w;
+    const float maxy = std::max(dtdx, dtdy) * base_h;
+    const float rho = std::max(maxx, maxy);
+    const float lambda = sp_fast_log2(rho) + lod_bias;
+    return sp_clamp(lambda, min_lod, max_lod);
+}
+
+void SamplerSoftpipe::texel(float lod, float s, float t, float out[4]) const {
+    _mm_storeu_ps(out, sample(*this, lod, s, t));
+}
+
+void SamplerSoftpipe::quad(const float s[4], const float t[4], float rgba[4][4]) const {
+    const float l = lod(s, t);
+    for (int k = 0; k < 4; ++k)
+        texel(l, s[k], t[k], rgba[k]);
+}
+
+void sample_quad_softpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],
+                          float rgba[4][4]) {
+    SamplerSoftpipe(tex, env).quad(s, t, rgba);
+}
+
+bool tex_env_keeps_color_softpipe(const TextureEnv& env, GLenum base_format) {
+    return env.mode == GL_DECAL && base_format != GL_RGB && base_format != GL_RGBA;
 }
 
 void tex_env_softpipe(const TextureEnv& env, GLenum base_format, const float color[4], const float texel[4],
