@@ -63,6 +63,31 @@ struct SpanOut {
     std::uint8_t u8[4][kChunk];
 };
 
+// Pixels x .. x + 3 of row y in SSE lanes: a coefficient at each, the scalar at_pixel's operations in its order.
+struct Lanes4 {
+    __m128 fqx, fqy, odd;
+    bool lower;
+    Lanes4(int x, int y) : fqy(_mm_set1_ps(static_cast<float>(y & ~1))), lower((y & 1) != 0) {
+        const __m128i xi = _mm_add_epi32(_mm_set1_epi32(x), _mm_setr_epi32(0, 1, 2, 3));
+        fqx = _mm_cvtepi32_ps(_mm_and_si128(xi, _mm_set1_epi32(~1)));
+        odd = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(xi, _mm_set1_epi32(1)), _mm_set1_epi32(1)));
+    }
+    __m128 at(const Coef& c) const {
+        const __m128 dadx = _mm_set1_ps(c.dadx);
+        __m128 a = _mm_add_ps(_mm_add_ps(_mm_set1_ps(c.a0), _mm_mul_ps(dadx, fqx)), _mm_mul_ps(_mm_set1_ps(c.dady), fqy));
+        a = _mm_or_ps(_mm_and_ps(odd, _mm_add_ps(a, dadx)), _mm_andnot_ps(odd, a));
+        if (lower) a = _mm_add_ps(a, _mm_set1_ps(c.dady));
+        return a;
+    }
+};
+
+// convert_quad_depth in lanes: (unsigned)clamp(z * (2^24 - 1), 0, 2^24 - 1), where minps(hi, v) is hi < v ? hi : v
+// and maxps(t, 0) gives 0 for NaN and -0 as the scalar conversion does.
+__m128i depth_lanes(__m128 z) {
+    const __m128 k24 = _mm_set1_ps(16777215.0f);
+    return _mm_cvttps_epi32(_mm_max_ps(_mm_min_ps(k24, _mm_mul_ps(z, k24)), _mm_setzero_ps()));
+}
+
 // The smooth-shaded (not flat, no fragment shader) span x0..x0+n-1 of row y in SSE2 lanes, each
 // lane doing the scalar code's operations in its order (lanes past n are computed and ignored):
 // at() = ((a0 + dadx*qx) + dady*qy) [+ dadx if x odd] [+ dady if y odd]; colour = at(c) / at(w);
@@ -71,26 +96,13 @@ struct SpanOut {
 // (NaN -> 0) and float_to_ubyte, whose magic-number form is exact at 0 and 1 as well.
 void smooth_span_sse2(const Coef& cz, const Coef& cw, const Coef (&cc)[2][4], int nsets, int x0,
                       int n, int y, bool rgba8, SpanOut& o) {
-    const __m128 fqy = _mm_set1_ps(static_cast<float>(y & ~1));
-    const bool lower = (y & 1) != 0;
     const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
-    const __m128 k24 = _mm_set1_ps(16777215.0f);
     const __m128 kscale = _mm_set1_ps(255.0f / 256.0f), kmagic = _mm_set1_ps(32768.0f);
     const __m128i lowbyte = _mm_set1_epi32(0xff);
     for (int j = 0; j < n; j += 4) {
-        const __m128i xi = _mm_add_epi32(_mm_set1_epi32(x0 + j), _mm_setr_epi32(0, 1, 2, 3));
-        const __m128 fqx = _mm_cvtepi32_ps(_mm_and_si128(xi, _mm_set1_epi32(~1)));
-        const __m128 odd = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(xi, _mm_set1_epi32(1)), _mm_set1_epi32(1)));
-        auto at = [&](const Coef& c) {
-            const __m128 dadx = _mm_set1_ps(c.dadx);
-            __m128 a = _mm_add_ps(_mm_add_ps(_mm_set1_ps(c.a0), _mm_mul_ps(dadx, fqx)),
-                                  _mm_mul_ps(_mm_set1_ps(c.dady), fqy));
-            a = _mm_or_ps(_mm_and_ps(odd, _mm_add_ps(a, dadx)), _mm_andnot_ps(odd, a));
-            if (lower) a = _mm_add_ps(a, _mm_set1_ps(c.dady));
-            return a;
-        };
-        const __m128 zs = _mm_max_ps(_mm_min_ps(k24, _mm_mul_ps(at(cz), k24)), zero);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(o.z24 + j), _mm_cvttps_epi32(zs));
+        const Lanes4 lanes(x0 + j, y);
+        auto at = [&](const Coef& c) { return lanes.at(c); };
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(o.z24 + j), depth_lanes(at(cz)));
         const __m128 w = at(cw);
         __m128 c[4];
         for (int ch = 0; ch < 4; ++ch) c[ch] = _mm_div_ps(at(cc[0][ch]), w);
@@ -217,14 +229,6 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
     init_edge(t.etop, vmid_x, vmid_y, vmax_y);
     init_edge(t.ebot, vmin_x, vmin_y, vmid_y);
 
-    // Issue 20: softpipe's sampler prepared once for the triangle; the quad last sampled (its origin), its
-    // fragments' coordinates and its level of detail: the row's next fragment in it reuses them. Each fragment's
-    // texel is filtered from its own coordinates and its quad's level of detail alone, so only the fragments
-    // shaded are filtered.
-    std::optional<SamplerSoftpipe> sampler;
-    if (texture) sampler.emplace(*texture, dc.state.tex_env);
-    int sampled_qx = INT_MIN, sampled_qy = INT_MIN;
-    float quad_s[4], quad_t[4], quad_lod = 0.0f;
     // A coefficient at pixel (x, y): from its quad's origin (even x, even y), then the pixel's place in the quad.
     auto at_pixel = [](const Coef& c, int x, int y) {
         float a = c.a0 + c.dadx * static_cast<float>(x & ~1) + c.dady * static_cast<float>(y & ~1);
@@ -232,9 +236,10 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         if (y & 1) a = a + c.dady;
         return a;
     };
-    // lit: the fragment shader's colour for this pixel (per-pixel lighting, shaded a span at a time by shade_lit).
-    // Issue 20: without the alpha test and stipple (which read the colour), the stencil and depth tests come first
-    // and a fragment that fails them is not shaded (its colour would not be written; the tests do not read it).
+    // Per-pixel lighting's fragment: lit, the fragment shader's colour for this pixel (shaded a span at a time by
+    // shade_lit). Issue 20: without the alpha test and stipple (which read the colour), the stencil and depth tests
+    // come first and a fragment that fails them is not shaded (its colour would not be written; the tests do not
+    // read it).
     auto shade = [&](int x, int y, const glm::vec4* lit) {
         auto at = [&](const Coef& c) { return at_pixel(c, x, y); };
         // convert_quad_depth: (unsigned)(z * (2^24 - 1)), truncating.
@@ -244,40 +249,7 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         const bool tests_first = !dc.ops.kills;
         const std::size_t index = pixel_index(dc.ops, x, y);
         if (tests_first && !fragment_tests(dc.ops, index, z24)) return;
-        glm::vec4 color[2]{};
-        if (fragment) {
-            color[0] = *lit;
-        } else if (flatshade) {
-            color[0] = provoking.color[face][0];
-            color[1] = provoking.color[face][1];
-        } else {
-            const float w = at(cw);
-            for (int k = 0; k < nsets; ++k)
-                for (int ch = 0; ch < 4; ++ch) color[k][ch] = at(cc[k][ch]) / w;
-        }
-        glm::vec4 out = color[0];
-        // Issue 19: the quad's texture coordinates (each of its four fragments' s/w, t/w, q/w over w, then over q),
-        // sampled by softpipe's sampler, this fragment's texel combined with the primary colour; the colour sum after.
-        if (texture) [[unlikely]] {
-            const int qx = x & ~1, qy = y & ~1;
-            if (qx != sampled_qx || qy != sampled_qy) {
-                quad_texcoords_sse2(cw, ct, qx, qy, quad_s, quad_t);
-                quad_lod = sampler->lod(quad_s, quad_t);
-                sampled_qx = qx, sampled_qy = qy;
-            }
-            const int k = (x & 1) + (y & 1) * 2;
-            float texel[4];
-            sampler->texel(quad_lod, quad_s[k], quad_t[k], texel);
-            const float prim[4] = {out.r, out.g, out.b, out.a};
-            float env_out[4];
-            tex_env_softpipe(dc.state.tex_env, texture->base_format, prim, texel, env_out);
-            out = {env_out[0], env_out[1], env_out[2], env_out[3]};
-        }
-        if (nsets > 1) {
-            out.r = out.r + color[1].r;
-            out.g = out.g + color[1].g;
-            out.b = out.b + color[1].b;
-        }
+        glm::vec4 out = *lit;
         // Issue 17: fog, on the fragment shader's final colour (rs_fog.cpp).
         if (dc.fog.enabled) [[unlikely]] {
             const float fogc = at(cf) / at(cw);
@@ -340,6 +312,93 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         }
     };
 
+    // Issue 20: softpipe's sampler prepared once for the triangle; the quad last sampled (its origin), its
+    // fragments' coordinates and its level of detail: the row's next fragment in it reuses them. Each fragment's
+    // texel is filtered from its own coordinates and its quad's level of detail alone, so only the fragments
+    // shaded are filtered.
+    std::optional<SamplerSoftpipe> sampler;
+    if (texture) sampler.emplace(*texture, dc.state.tex_env);
+    int sampled_qx = INT_MIN, sampled_qy = INT_MIN;
+    float quad_s[4], quad_t[4], quad_lod = 0.0f;
+    // Issue 20: a span of flat, fogged or textured fragments (no fragment shader). Its depths, colours
+    // (at(c) / at(w)) and fog coordinates (at(f) / at(w)) in SSE lanes, the scalar operations lane by lane (Lanes4);
+    // without the alpha test and stipple (which read the colour), the stencil and depth tests first, and only the
+    // fragments that pass them shaded (their colours would not be written; the tests do not read them): each one's
+    // texel, the texture environment on its primary colour (in lanes, tex_env_softpipe_planes), the secondary colour
+    // added, fog, and the colour written.
+    auto shade_span = [&](int x0, int n, int y) {
+        alignas(16) std::uint32_t z24[kChunk];
+        alignas(16) float col[2][4][kChunk];
+        alignas(16) float fogc[kChunk];
+        for (int j = 0; j < n; j += 4) {
+            const Lanes4 lanes(x0 + j, y);
+            _mm_store_si128(reinterpret_cast<__m128i*>(z24 + j), depth_lanes(lanes.at(cz)));
+            if (!flatshade) {
+                const __m128 w = lanes.at(cw);
+                for (int k = 0; k < nsets; ++k)
+                    for (int ch = 0; ch < 4; ++ch) _mm_store_ps(col[k][ch] + j, _mm_div_ps(lanes.at(cc[k][ch]), w));
+            }
+            if (dc.fog.enabled) _mm_store_ps(fogc + j, _mm_div_ps(lanes.at(cf), lanes.at(cw)));
+        }
+        const FragmentOps& ops = dc.ops;
+        const std::size_t i0 = pixel_index(ops, x0, y);
+        const bool tests_first = !ops.kills;
+        int shaded[kChunk];
+        int m = 0;
+        for (int j = 0; j < n; ++j)
+            if (!tests_first || fragment_tests(ops, i0 + static_cast<std::size_t>(j), z24[j])) shaded[m++] = j;
+        if (m == 0) return;
+        // The shaded fragments' values, packed: fragment k of them is the span's shaded[k].
+        alignas(16) float prim[4][kChunk], sec[3][kChunk], texel[4][kChunk], fog[kChunk];
+        for (int k = 0; k < m; ++k) {
+            const int j = shaded[k];
+            for (int ch = 0; ch < 4; ++ch) prim[ch][k] = flatshade ? provoking.color[face][0][ch] : col[0][ch][j];
+            if (nsets > 1)
+                for (int ch = 0; ch < 3; ++ch) sec[ch][k] = flatshade ? provoking.color[face][1][ch] : col[1][ch][j];
+            if (dc.fog.enabled) fog[k] = fogc[j];
+        }
+        // Issue 19: the quad's texture coordinates (each of its four fragments' s/w, t/w, q/w over w, then over q),
+        // sampled by softpipe's sampler, the texel combined with the primary colour; the colour sum after.
+        if (texture) {
+            for (int k = 0; k < m; ++k) {
+                const int x = x0 + shaded[k];
+                const int qx = x & ~1, qy = y & ~1;
+                if (qx != sampled_qx || qy != sampled_qy) {
+                    quad_texcoords_sse2(cw, ct, qx, qy, quad_s, quad_t);
+                    quad_lod = sampler->lod(quad_s, quad_t);
+                    sampled_qx = qx, sampled_qy = qy;
+                }
+                const int q = (x & 1) + (y & 1) * 2;
+                float rgba[4];
+                sampler->texel(quad_lod, quad_s[q], quad_t[q], rgba);
+                for (int ch = 0; ch < 4; ++ch) texel[ch][k] = rgba[ch];
+            }
+            const int padded = (m + 3) & ~3; // the planes' lanes past m: zeros, computed and ignored
+            for (int k = m; k < padded; ++k)
+                for (int ch = 0; ch < 4; ++ch) prim[ch][k] = texel[ch][k] = 0.0f;
+            const float* const c_in[4] = {prim[0], prim[1], prim[2], prim[3]};
+            const float* const t_in[4] = {texel[0], texel[1], texel[2], texel[3]};
+            float* const c_out[4] = {prim[0], prim[1], prim[2], prim[3]};
+            tex_env_softpipe_planes(dc.state.tex_env, texture->base_format, padded, c_in, t_in, c_out);
+        }
+        if (nsets > 1)
+            for (int ch = 0; ch < 3; ++ch)
+                for (int k = 0; k < m; ++k) prim[ch][k] = prim[ch][k] + sec[ch][k];
+        // Issue 17: fog, on the fragment shader's final colour (rs_fog.cpp).
+        if (dc.fog.enabled) [[unlikely]] {
+            float* const rgb[3] = {prim[0], prim[1], prim[2]};
+            apply_fog(dc.fog, fog, m, rgb);
+        }
+        for (int k = 0; k < m; ++k) {
+            const int j = shaded[k];
+            const glm::vec4 out(prim[0][k], prim[1][k], prim[2][k], prim[3][k]);
+            if (tests_first)
+                store_fragment(dc, i0 + static_cast<std::size_t>(j), out);
+            else
+                write_fragment(dc, x0 + j, y, z24[j], out);
+        }
+    };
+
     const int minx = dc.clip_x0, maxx = dc.clip_x1, miny = dc.clip_y0, maxy = dc.clip_y1;
     auto subtriangle = [&](Edge& eleft, Edge& eright, int lines) {
         const int sy = static_cast<int>(eleft.sy);
@@ -355,7 +414,7 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
             } else if (fragment) {
                 for (int x0 = left; x0 < right; x0 += kChunk) shade_lit(x0, std::min(kChunk, right - x0), sy + y);
             } else {
-                for (int x = left; x < right; ++x) shade(x, sy + y, nullptr);
+                for (int x0 = left; x0 < right; x0 += kChunk) shade_span(x0, std::min(kChunk, right - x0), sy + y);
             }
         }
         eleft.sx += static_cast<float>(lines) * eleft.dxdy;

@@ -364,6 +364,62 @@ void sample_quad_softpipe(const TextureObject& tex, const TextureEnv& env, const
     SamplerSoftpipe(tex, env).quad(s, t, rgba);
 }
 
+void tex_env_softpipe_planes(const TextureEnv& env, GLenum base_format, int n, const float* const color[4],
+                             const float* const texel[4], float* const out[4]) {
+    const bool has_rgb = base_format != GL_ALPHA;
+    const bool has_alpha = base_format == GL_ALPHA || base_format == GL_LUMINANCE_ALPHA ||
+                           base_format == GL_INTENSITY || base_format == GL_RGBA;
+    const __m128 one = _mm_set1_ps(1.0f);
+    // mix(a, b, t) = a + t * (b - a), each step rounded (sp_lerp(t, a, b)).
+    auto mix = [](__m128 a, __m128 b, __m128 t) { return _mm_add_ps(a, _mm_mul_ps(t, _mm_sub_ps(b, a))); };
+    // std::min(v, 1): minps(1, v) is 1 < v ? 1 : v (NaN stays).
+    auto min1 = [&](__m128 v) { return _mm_min_ps(one, v); };
+    for (int j = 0; j < n; j += 4) {
+        __m128 p[4], x[4];
+        for (int c = 0; c < 4; ++c) {
+            p[c] = _mm_loadu_ps(color[c] + j);
+            x[c] = _mm_loadu_ps(texel[c] + j);
+        }
+        __m128 r[4] = {p[0], p[1], p[2], p[3]};
+        switch (env.mode) {
+        case GL_REPLACE:
+            if (has_rgb) r[0] = x[0], r[1] = x[1], r[2] = x[2];
+            if (has_alpha) r[3] = x[3];
+            break;
+        case GL_MODULATE:
+            if (has_rgb)
+                for (int c = 0; c < 3; ++c) r[c] = _mm_mul_ps(x[c], p[c]);
+            if (has_alpha) r[3] = _mm_mul_ps(x[3], p[3]);
+            break;
+        case GL_DECAL:
+            if (base_format == GL_RGB)
+                for (int c = 0; c < 3; ++c) r[c] = x[c];
+            else if (base_format == GL_RGBA)
+                for (int c = 0; c < 3; ++c) r[c] = mix(p[c], x[c], x[3]);
+            break;
+        case GL_BLEND:
+            if (has_rgb)
+                for (int c = 0; c < 3; ++c) r[c] = mix(p[c], _mm_set1_ps(env.color[c]), x[c]);
+            if (base_format == GL_INTENSITY)
+                r[3] = mix(p[3], _mm_set1_ps(env.color[3]), x[3]);
+            else if (has_alpha)
+                r[3] = _mm_mul_ps(x[3], p[3]);
+            break;
+        case GL_ADD:
+            if (has_rgb)
+                for (int c = 0; c < 3; ++c) r[c] = min1(_mm_add_ps(x[c], p[c]));
+            if (base_format == GL_INTENSITY)
+                r[3] = min1(_mm_add_ps(x[3], p[3]));
+            else if (has_alpha)
+                r[3] = _mm_mul_ps(x[3], p[3]);
+            break;
+        default:
+            break;
+        }
+        for (int c = 0; c < 4; ++c) _mm_storeu_ps(out[c] + j, r[c]);
+    }
+}
+
 bool tex_env_keeps_color_softpipe(const TextureEnv& env, GLenum base_format) {
     return env.mode == GL_DECAL && base_format != GL_RGB && base_format != GL_RGBA;
 }

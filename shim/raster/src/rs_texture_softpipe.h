@@ -46,6 +46,11 @@ struct SamplerSoftpipe {
     alignas(16) float border[4] = {0, 0, 0, 0};
 };
 
+// tex_env_softpipe for n fragments in channel planes (color[c][j], texel[c][j], out[c][j]; n a multiple of 4, out may
+// alias color), the same operations per fragment, four at a time in SSE lanes.
+void tex_env_softpipe_planes(const TextureEnv& env, GLenum base_format, int n, const float* const color[4],
+                             const float* const texel[4], float* const out[4]);
+
 // Whether tex_env_softpipe's result is the primary colour as given, whatever the texel (GL_DECAL of a format
 // without colour).
 bool tex_env_keeps_color_softpipe(const TextureEnv& env, GLenum base_format);
