@@ -55,8 +55,9 @@ struct Log2Table {
             v[i] = static_cast<float>(std::log2(1.0 + i * (1.0 / 256)));
     }
 };
+const Log2Table kLog2Table; // built once, at start-up (a function's static would be checked on every call)
 float sp_fast_log2(float x) {
-    static const Log2Table table;
+    const Log2Table& table = kLog2Table;
     std::uint32_t bits;
     std::memcpy(&bits, &x, sizeof bits);
     const float exponent = static_cast<float>(static_cast<int>((bits & 0x7f800000u) >> 23) - 127);
