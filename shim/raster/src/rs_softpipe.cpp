@@ -94,11 +94,18 @@ __m128i depth_lanes(__m128 z) {
 // depth = (unsigned)clamp(at(z) * (2^24 - 1), 0, 2^24 - 1), where minps(hi, v) is hi < v ? hi : v and
 // maxps(t, 0) gives 0 for NaN and -0 as the scalar conversion does; for rgba8 the clamp to [0,1]
 // (NaN -> 0) and float_to_ubyte, whose magic-number form is exact at 0 and 1 as well.
+// The rgba8 store's conversion in lanes: the clamp to [0,1] (NaN -> 0) and float_to_ubyte, whose magic-number form is
+// exact at 0 and 1 as well; the four lanes' bytes in order.
+std::int32_t unorm8_lanes(__m128 c) {
+    const __m128 f = _mm_max_ps(_mm_min_ps(_mm_set1_ps(1.0f), c), _mm_setzero_ps());
+    const __m128i bits = _mm_and_si128(
+        _mm_castps_si128(_mm_add_ps(_mm_mul_ps(f, _mm_set1_ps(255.0f / 256.0f)), _mm_set1_ps(32768.0f))),
+        _mm_set1_epi32(0xff));
+    return _mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(bits, bits), _mm_setzero_si128()));
+}
+
 void smooth_span_sse2(const Coef& cz, const Coef& cw, const Coef (&cc)[2][4], int nsets, int x0,
                       int n, int y, bool rgba8, SpanOut& o) {
-    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
-    const __m128 kscale = _mm_set1_ps(255.0f / 256.0f), kmagic = _mm_set1_ps(32768.0f);
-    const __m128i lowbyte = _mm_set1_epi32(0xff);
     for (int j = 0; j < n; j += 4) {
         const Lanes4 lanes(x0 + j, y);
         auto at = [&](const Coef& c) { return lanes.at(c); };
@@ -111,10 +118,7 @@ void smooth_span_sse2(const Coef& cz, const Coef& cw, const Coef (&cc)[2][4], in
         for (int ch = 0; ch < 4; ++ch) {
             _mm_storeu_ps(o.col[ch] + j, c[ch]);
             if (!rgba8) continue;
-            const __m128 f = _mm_max_ps(_mm_min_ps(one, c[ch]), zero);
-            const __m128i bits = _mm_and_si128(_mm_castps_si128(_mm_add_ps(_mm_mul_ps(f, kscale), kmagic)), lowbyte);
-            const __m128i b = _mm_packus_epi16(_mm_packs_epi32(bits, bits), _mm_setzero_si128());
-            const int bytes = _mm_cvtsi128_si32(b);
+            const std::int32_t bytes = unorm8_lanes(c[ch]);
             __builtin_memcpy(o.u8[ch] + j, &bytes, 4);
         }
     }
@@ -388,6 +392,23 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         if (dc.fog.enabled) [[unlikely]] {
             float* const rgb[3] = {prim[0], prim[1], prim[2]};
             apply_fog(dc.fog, fog, m, rgb);
+        }
+        if (tests_first && ops.rgba8 && !ops.tile) {
+            // store_fragment's rgba8 store, its conversion in lanes (unorm8_lanes) over the planes padded to four.
+            alignas(16) std::uint8_t u8[4][kChunk];
+            const int padded = (m + 3) & ~3;
+            for (int k = m; k < padded; ++k)
+                for (int ch = 0; ch < 4; ++ch) prim[ch][k] = 0.0f;
+            for (int ch = 0; ch < 4; ++ch)
+                for (int k = 0; k < padded; k += 4) {
+                    const std::int32_t bytes = unorm8_lanes(_mm_load_ps(prim[ch] + k));
+                    __builtin_memcpy(u8[ch] + k, &bytes, 4);
+                }
+            for (int k = 0; k < m; ++k) {
+                const std::uint8_t rgba[4] = {u8[0][k], u8[1][k], u8[2][k], u8[3][k]};
+                store_rgba8(ops, i0 + static_cast<std::size_t>(shaded[k]), rgba);
+            }
+            return;
         }
         for (int k = 0; k < m; ++k) {
             const int j = shaded[k];
