@@ -8,10 +8,10 @@
 #include <emmintrin.h>
 
 #include <algorithm>
-#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 namespace ffshim::raster {
 
@@ -143,6 +143,17 @@ void quad_texcoords_sse2(const Coef& cw, const Coef (&ct)[3], int qx, int qy, fl
     _mm_storeu_ps(s, _mm_div_ps(_mm_div_ps(at(ct[0]), w), q));
     _mm_storeu_ps(t, _mm_div_ps(_mm_div_ps(at(ct[1]), w), q));
 }
+
+// Issue 20: a quad's fragments' texture coordinates and its level of detail, kept for the quad's other row: entry
+// (qx - the clip rectangle's even left) / 2 of the thread's table, valid for the triangle numbered `triangle` at row
+// pair qy.
+struct QuadSample {
+    std::uint64_t triangle = 0;
+    int qy = 0;
+    float s[4], t[4], lod;
+};
+thread_local std::vector<QuadSample> quad_samples;
+thread_local std::uint64_t textured_triangles = 0; // numbers each textured triangle this thread sets up, from 1
 
 } // namespace
 
@@ -316,14 +327,18 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         }
     };
 
-    // Issue 20: softpipe's sampler prepared once for the triangle; the quad last sampled (its origin), its
-    // fragments' coordinates and its level of detail: the row's next fragment in it reuses them. Each fragment's
-    // texel is filtered from its own coordinates and its quad's level of detail alone, so only the fragments
-    // shaded are filtered.
+    // Issue 20: softpipe's sampler prepared once for the triangle; each quad's fragments' coordinates and level of
+    // detail computed once for the triangle (QuadSample), for both of its rows. Each fragment's texel is filtered from
+    // its own coordinates and its quad's level of detail alone, so only the fragments shaded are filtered.
     std::optional<SamplerSoftpipe> sampler;
-    if (texture) sampler.emplace(*texture, dc.state.tex_env);
-    int sampled_qx = INT_MIN, sampled_qy = INT_MIN;
-    float quad_s[4], quad_t[4], quad_lod = 0.0f;
+    const int quad_x0 = dc.clip_x0 & ~1; // the quads' first column
+    std::uint64_t triangle = 0;
+    if (texture) {
+        sampler.emplace(*texture, dc.state.tex_env);
+        triangle = ++textured_triangles;
+        const auto columns = static_cast<std::size_t>((dc.clip_x1 - quad_x0) / 2 + 1);
+        if (quad_samples.size() < columns) quad_samples.resize(columns);
+    }
     // Issue 20: a span of flat, fogged or textured fragments (no fragment shader). Its depths, colours
     // (at(c) / at(w)) and fog coordinates (at(f) / at(w)) in SSE lanes, the scalar operations lane by lane (Lanes4);
     // without the alpha test and stipple (which read the colour), the stencil and depth tests first, and only the
@@ -364,20 +379,22 @@ void setup_triangle_softpipe(const DrawContext& dc, const ClipVertex& v0, const 
         // Issue 19: the quad's texture coordinates (each of its four fragments' s/w, t/w, q/w over w, then over q),
         // sampled by softpipe's sampler, the texel combined with the primary colour; the colour sum after.
         if (texture) {
+            const int padded = (m + 3) & ~3; // the planes' lanes past m: zeros, computed and ignored
+            alignas(16) float lod[kChunk], s[kChunk], t[kChunk];
             for (int k = 0; k < m; ++k) {
                 const int x = x0 + shaded[k];
                 const int qx = x & ~1, qy = y & ~1;
-                if (qx != sampled_qx || qy != sampled_qy) {
-                    quad_texcoords_sse2(cw, ct, qx, qy, quad_s, quad_t);
-                    quad_lod = sampler->lod(quad_s, quad_t);
-                    sampled_qx = qx, sampled_qy = qy;
+                QuadSample& quad = quad_samples[static_cast<std::size_t>((qx - quad_x0) / 2)];
+                if (quad.triangle != triangle || quad.qy != qy) {
+                    quad_texcoords_sse2(cw, ct, qx, qy, quad.s, quad.t);
+                    quad.lod = sampler->lod(quad.s, quad.t);
+                    quad.triangle = triangle, quad.qy = qy;
                 }
                 const int q = (x & 1) + (y & 1) * 2;
-                float rgba[4];
-                sampler->texel(quad_lod, quad_s[q], quad_t[q], rgba);
-                for (int ch = 0; ch < 4; ++ch) texel[ch][k] = rgba[ch];
+                lod[k] = quad.lod, s[k] = quad.s[q], t[k] = quad.t[q];
             }
-            const int padded = (m + 3) & ~3; // the planes' lanes past m: zeros, computed and ignored
+            float* const t_out[4] = {texel[0], texel[1], texel[2], texel[3]};
+            sampler->texels(m, lod, s, t, t_out);
             for (int k = m; k < padded; ++k)
                 for (int ch = 0; ch < 4; ++ch) prim[ch][k] = texel[ch][k] = 0.0f;
             const float* const c_in[4] = {prim[0], prim[1], prim[2], prim[3]};

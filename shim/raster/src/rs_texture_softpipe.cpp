@@ -10,6 +10,7 @@
 #include "rs_texture_softpipe.h"
 
 #include <emmintrin.h>
+#include <xmmintrin.h>
 
 #include <algorithm>
 #include <cmath>
@@ -352,6 +353,24 @@ float SamplerSoftpipe::lod(const float s[4], const float t[4]) const {
 
 void SamplerSoftpipe::texel(float lod, float s, float t, float out[4]) const {
     _mm_storeu_ps(out, sample(*this, lod, s, t));
+}
+
+void SamplerSoftpipe::texels(int n, const float* lod, const float* s, const float* t, float* const out[4]) const {
+    int k = 0;
+    for (; k + 4 <= n; k += 4) {
+        __m128 v0 = sample(*this, lod[k], s[k], t[k]), v1 = sample(*this, lod[k + 1], s[k + 1], t[k + 1]);
+        __m128 v2 = sample(*this, lod[k + 2], s[k + 2], t[k + 2]), v3 = sample(*this, lod[k + 3], s[k + 3], t[k + 3]);
+        _MM_TRANSPOSE4_PS(v0, v1, v2, v3); // four fragments' channels into four channels' fragments (moves only)
+        _mm_storeu_ps(out[0] + k, v0);
+        _mm_storeu_ps(out[1] + k, v1);
+        _mm_storeu_ps(out[2] + k, v2);
+        _mm_storeu_ps(out[3] + k, v3);
+    }
+    for (; k < n; ++k) {
+        alignas(16) float v[4];
+        _mm_store_ps(v, sample(*this, lod[k], s[k], t[k]));
+        for (int c = 0; c < 4; ++c) out[c][k] = v[c];
+    }
 }
 
 void SamplerSoftpipe::quad(const float s[4], const float t[4], float rgba[4][4]) const {

@@ -22,6 +22,9 @@ struct SamplerSoftpipe {
     // One fragment's filtered texel at (s, t) in a quad of level of detail `lod`: what sample_quad_softpipe gives
     // that fragment (each fragment's texel depends on its own coordinates and its quad's lod only).
     void texel(float lod, float s, float t, float out[4]) const;
+    // texel() for n fragments: fragment k's at (s[k], t[k]) in a quad of level of detail lod[k], into channel planes
+    // (out[c][k]; n a multiple of 4 or the planes and inputs padded to one).
+    void texels(int n, const float* lod, const float* s, const float* t, float* const out[4]) const;
     // sample_quad_softpipe.
     void quad(const float s[4], const float t[4], float rgba[4][4]) const;
 
