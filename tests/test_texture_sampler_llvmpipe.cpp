@@ -443,8 +443,8 @@ TEST_CASE("In a window of odd height the quads pair the rows counted from the to
     CHECK(pixels == 24 * 64 * 32);
 }
 
-TEST_CASE("The sampler's scalar path (CPUs without AVX2 and FMA) gives its SIMD lanes' texels bit for bit, and the "
-          "environment over channel planes gives tex_env_llvmpipe's colours",
+TEST_CASE("The sampler's scalar path (CPUs without AVX2 and FMA) gives its SIMD lanes' texels bit for bit, quad pairs "
+          "in rows as planes too, and the environment over channel planes gives tex_env_llvmpipe's colours",
           "[texture][llvmpipe]") {
     // Where this CPU has AVX2 and FMA the lanes are the path the Mesa comparisons above check; the scalar path must
     // agree with them on any coordinate, in range or far outside, for quads and quad pairs, fused and not.
@@ -472,6 +472,25 @@ TEST_CASE("The sampler's scalar path (CPUs without AVX2 and FMA) gives its SIMD 
                 scalar.quad_pair(s, t, b);
                 CAPTURE(describe(c), fma, i, q);
                 CHECK(std::memcmp(a, b, sizeof a) == 0);
+                // The same pair in rows (the span's order), as planes: quad_pair's texels, lanes and scalar.
+                float sr[8], tr[8];
+                for (int f = 0; f < 8; ++f) {
+                    const int lane = (f & 1) + (f >> 2) * 2 + ((f >> 1) & 1) * 4;
+                    sr[lane] = s[f], tr[lane] = t[f];
+                }
+                for (const ffshim::SamplerLlvmpipe* sampler : {&lanes, &scalar}) {
+                    float top[4][4], bottom[4][4];
+                    float* const tp[4] = {top[0], top[1], top[2], top[3]};
+                    float* const bp[4] = {bottom[0], bottom[1], bottom[2], bottom[3]};
+                    sampler->rows(sr, tr, tp, bp);
+                    for (int f = 0; f < 8; ++f) {
+                        const int column = (f & 1) + (f >> 2) * 2;
+                        for (int ch = 0; ch < 4; ++ch) {
+                            const float got = (f >> 1) & 1 ? bottom[ch][column] : top[ch][column];
+                            CHECK(std::memcmp(&got, &b[f][ch], 4) == 0);
+                        }
+                    }
+                }
                 lanes.quad(s, t, a);
                 scalar.quad(s, t, b);
                 CHECK(std::memcmp(a, b, sizeof a) == 0);

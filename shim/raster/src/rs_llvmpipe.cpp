@@ -90,6 +90,7 @@ void smooth_span_sse2(const Triangle& t, int x0, int n, float fy, bool colors, b
 FFSHIM_BEGIN_AVX2_FMA
 #include "rs_lanes_avx2.h"
 #include "rs_blend_avx2.h" // issue 17
+#include "rs_tex_env_avx2.h" // issue 20
 
 namespace ffshim::raster {
 namespace {
@@ -211,12 +212,12 @@ int write_span_avx2(const FragmentOps& f, std::size_t i0, int n, const std::uint
     return n;
 }
 
-// Issue 19: the texture coordinates of the eight fragments of a quad pair (textured_span's order: fragment k at
-// (qx + (k & 1) + (k >> 2) * 2, qy + ((k >> 1) & 1))), fused, each lane textured_span's scalar operations: s/w and
-// q/w each times 1 / (1/w) interpolated, then times 1 / q.
+// Issue 19: the texture coordinates of the eight fragments of a quad pair in rows (SamplerLlvmpipe::rows' order: lane
+// i at (qx + (i & 3), qy + (i >> 2))), fused, each lane textured_span's scalar operations: s/w and q/w each times
+// 1 / (1/w) interpolated, then times 1 / q.
 void quad_coords_avx2(const Triangle& t, int qx, int qy, float s[8], float tc[8]) {
-    const __m256 kx = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(qx), _mm256_setr_epi32(0, 1, 0, 1, 2, 3, 2, 3)));
-    const __m256 ky = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(qy), _mm256_setr_epi32(0, 0, 1, 1, 0, 0, 1, 1)));
+    const __m256 kx = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(qx), _mm256_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3)));
+    const __m256 ky = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(qy), _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1)));
     auto ev = [&](const Coef& c) { return eval_lanes(c, kx, ky); };
     const __m256 one = _mm256_set1_ps(1.0f);
     const __m256 oow = _mm256_div_ps(one, ev(t.cw));
@@ -224,21 +225,6 @@ void quad_coords_avx2(const Triangle& t, int qx, int qy, float s[8], float tc[8]
     _mm256_storeu_ps(s, _mm256_mul_ps(_mm256_mul_ps(ev(t.ct[0]), oow), rq));
     _mm256_storeu_ps(tc, _mm256_mul_ps(_mm256_mul_ps(ev(t.ct[1]), oow), rq));
 }
-
-// Issue 19: a textured span's primary and secondary colours (nsets 2; else the primary only), fused, eight pixels at
-// a time: textured_span's scalar eval(c) * (1 / eval(w)) lane by lane (lanes past n computed and ignored).
-void textured_colors_avx2(const Triangle& t, int x0, int n, float fy, float (*prim)[kChunk], float (*sec)[kChunk]) {
-    const __m256 vfy = _mm256_set1_ps(fy), one = _mm256_set1_ps(1.0f);
-    auto ev = [&](const Coef& c, __m256 fx) { return eval_lanes(c, fx, vfy); };
-    for (int j = 0; j < n; j += 8) {
-        const __m256 fx = column_lanes(x0 + j);
-        const __m256 oow = _mm256_div_ps(one, ev(t.cw, fx));
-        for (int ch = 0; ch < 4; ++ch) _mm256_storeu_ps(prim[ch] + j, _mm256_mul_ps(ev(t.cc[0][ch], fx), oow));
-        if (t.nsets > 1)
-            for (int ch = 0; ch < 3; ++ch) _mm256_storeu_ps(sec[ch] + j, _mm256_mul_ps(ev(t.cc[1][ch], fx), oow));
-    }
-}
-
 
 // The fog coordinates of pixels x0..x0+n-1 of row fy, eight at a time (shade_span's scalar eval(cf) * (1 / eval(cw))
 // in lanes; the lanes past n computed and ignored).
@@ -294,26 +280,26 @@ FFSHIM_END_AVX2_FMA
 // at even x and even rows y down, as llvmpipe shades them) divided by its q, the quad sampled by the profile's
 // sampler, the texel combined with the primary colour by the texture environment, then the secondary colour added.
 // shim:spec samples one fragment with the exact derivatives of s/q and t/q at its centre, in double.
-// The llvmpipe profile's sampler is prepared once for the span (SamplerLlvmpipe); with Simd 2 (fused, AVX2) the
-// coordinates of a quad pair are computed in lanes (quad_coords_avx2).
+// The llvmpipe profile's sampler is prepared once for the span (SamplerLlvmpipe), or with Simd 2 (fused, AVX2) and
+// 8-wide vectors once for the triangle, whose spans take textured_planes (the quad pairs in lanes, channel planes).
 // Fragments whose colour no later step can read are not sampled (their texels zeros, their colours computed and
 // never stored): those the depth test will reject (z24 against the depth plane now; a span's pixels are distinct,
 // so nothing else changes them first), unless the stencil is on and the alpha test or stipple may kill them (then
-// whether the stencil takes its depth-fail operation depends on the colour).
+// whether the stencil takes its depth-fail operation depends on the colour). textured_planes samples whole quad
+// pairs (the texels of a pair's dead fragments are never read either).
 // A triangle's textured spans in the AVX2 path, from one to the next: its sampler (prepared once), and the texels of
-// the quads its even row sampled, kept for the next row's spans (a quad covers both rows; its texels depend on its
-// coordinates, the pair's and the draw's texture state alone). A span continues the last one's triangle where both
-// have the same Triangle::serial (the pixel loop takes a triangle's rows top to bottom); a line's or point's run
-// (serial 0) keeps nothing.
+// the bottom rows of the quads its even row sampled, kept for the next row's spans (a quad covers both rows; its
+// texels depend on its coordinates, the pair's and the draw's texture state alone). A span continues the last one's
+// triangle where both have the same Triangle::serial (the pixel loop takes a triangle's rows top to bottom); a line's
+// or point's run (serial 0) keeps nothing.
 struct TexturedRun {
     std::uint64_t serial = 0; // the triangle of the last span
     std::optional<SamplerLlvmpipe> sampler;
-    int row = INT_MIN;       // the even row whose texels are kept
-    int base = 0, step = 4;  // vector v at column base + v * step
-    std::uint32_t gen = 0;   // the entries of this row: stamp[v] == gen
+    int row = INT_MIN;      // the even row whose quads' bottom rows are kept
+    int base = 0;           // vector v at columns base + 4 v .. base + 4 v + 3
+    std::uint32_t gen = 0;  // the entries of this row: stamp[v] == gen
     std::vector<std::uint32_t> stamp;
-    std::vector<std::uint8_t> quads; // which quads of vector v are there
-    std::vector<std::array<float, 32>> texels; // vector v's texels (textured_span's texels[8][4])
+    std::vector<float> kept; // vector v's bottom row: channel c of column base + 4 v + j at kept[16 v + 4 c + j]
 
     // Whether this span continues the last one's triangle; else starts it (with its sampler).
     bool next_span(const DrawContext& dc, const Triangle& t) {
@@ -324,12 +310,11 @@ struct TexturedRun {
         return false;
     }
     // The even row py's entries start empty, for columns first..last.
-    void start_row(int first, int last, int py, int vstep) {
+    void start_row(int first, int last, int py) {
         row = py;
-        step = vstep;
-        base = first & -vstep;
-        const std::size_t n = static_cast<std::size_t>((last - base) / vstep + 1);
-        if (stamp.size() < n) stamp.resize(n, 0), quads.resize(n, 0), texels.resize(n);
+        base = first & -4;
+        const std::size_t n = static_cast<std::size_t>((last - base) / 4 + 1);
+        if (stamp.size() < n) stamp.resize(n, 0), kept.resize(16 * n);
         if (++gen == 0) { // wrapped: no stale stamp may match
             std::fill(stamp.begin(), stamp.end(), 0u);
             gen = 1;
@@ -339,24 +324,147 @@ struct TexturedRun {
 // One per thread, made on first use.
 thread_local std::unique_ptr<TexturedRun> textured_run;
 
+} // namespace
+} // namespace ffshim::raster
+
+FFSHIM_BEGIN_AVX2_FMA
+namespace ffshim::raster {
+namespace {
+
+// Issue 20: whether the environment leaves the texel out (tex_env_llvmpipe): GL_DECAL of a format without colours
+// (alpha, luminance, luminance-alpha, intensity) keeps the fragment's colour, so nothing needs sampling.
+inline bool texel_unused(const TextureEnv& env, GLenum base_format) {
+    return env.mode == GL_DECAL && base_format != GL_RGB && base_format != GL_RGBA;
+}
+
+// Issue 20: bit j set where pixel x0 + j of the span (j < n) passes the depth test against the depth plane now, eight
+// at a time for GL_LESS and GL_LEQUAL (unorm24 values: the signed compare is the unsigned one), else one by one.
+inline std::uint64_t depth_live_avx2(const FragmentOps& ops, const std::uint32_t* z24, std::size_t i0, int n) {
+    const std::uint32_t* const d = ops.depth_plane + i0;
+    std::uint64_t live = 0;
+    if (ops.depth_func == GL_LESS || ops.depth_func == GL_LEQUAL) {
+        const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        for (int j = 0; j < n; j += 8) {
+            const __m256i lanes = _mm256_cmpgt_epi32(_mm256_set1_epi32(n - j), iota);
+            const __m256i stored = _mm256_maskload_epi32(reinterpret_cast<const int*>(d + j), lanes);
+            const __m256i z = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(z24 + j));
+            const __m256i pass = _mm256_and_si256(lanes, depth_passes(ops.depth_func, z, stored));
+            live |= std::uint64_t(static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(pass)))) << j;
+        }
+        return live;
+    }
+    for (int j = 0; j < n; ++j)
+        if (compare_func(ops.depth_func, z24[j], d[j])) live |= std::uint64_t(1) << j;
+    return live;
+}
+
+// Issue 20: textured_span on llvmpipe's profile, fused AVX2, 8-wide vectors: each quad pair's texels sampled in lanes
+// straight into the span's channel planes (its top row's, or where this row is the quads' bottom one and the span
+// before sampled them, the kept ones), then eight pixels at a time the colours as textured_span's scalar path interpolates
+// them (eval(c) * (1 / eval(w)), fused), the environment (tex_env_lanes8) and the colour sum. Every fragment's texel is textured_span's scalar one
+// (the pair's coordinates, the sampler's plans); lanes past n, and the vectors that no live fragment reads, hold zero
+// texels, every fragment of a sampled vector its own (dead ones included: their colours are never stored).
+void textured_planes(const DrawContext& dc, const Triangle& t, int x0, int n, int py, float (*col)[kChunk],
+                     const std::uint32_t* z24, std::size_t i0, TexturedRun& rows, bool continues) {
+    const TextureObject& tex = *dc.state.texture;
+    const TextureEnv& env = dc.state.tex_env;
+    const FragmentOps& ops = dc.ops;
+    const bool unused = texel_unused(env, tex.base_format);
+    // Column c's texel at planes[ch][c - qx0]: the span's first vector at 0.
+    const int qx0 = x0 & -4, end = x0 + n;
+    alignas(32) float planes[4][kChunk + 16];
+    if (!unused) {
+        std::uint64_t live = n == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n) - 1;
+        if (ops.depth && !(ops.stencil && ops.kills)) live &= depth_live_avx2(ops, z24, i0, n);
+        const int qy = py & ~1;
+        const bool odd = py & 1;
+        if (!odd && (!continues || rows.row != py)) {
+            if (t.serial) rows.start_row(t.bx0, t.bx1, py);
+            else rows.start_row(x0, end - 1, py);
+        }
+        const bool reuse = odd && continues && rows.row == py - 1;
+        const SamplerLlvmpipe& sampler = *rows.sampler;
+        const __m128 zero = _mm_setzero_ps();
+        for (int qx = qx0; qx < end; qx += 4) {
+            const int a = std::max(qx, x0), b = std::min(qx + 4, end); // the span's columns of this vector
+            float* const here[4] = {planes[0] + (qx - qx0), planes[1] + (qx - qx0), planes[2] + (qx - qx0),
+                                    planes[3] + (qx - qx0)};
+            if (!(live >> (a - x0) & ((std::uint64_t(1) << (b - a)) - 1))) {
+                for (int ch = 0; ch < 4; ++ch) _mm_storeu_ps(here[ch], zero);
+                continue;
+            }
+            const std::size_t v = static_cast<std::size_t>((qx - rows.base) / 4);
+            if (reuse && rows.stamp[v] == rows.gen) {
+                const float* const k = rows.kept.data() + 16 * v;
+                for (int ch = 0; ch < 4; ++ch) _mm_storeu_ps(here[ch], _mm_loadu_ps(k + 4 * ch));
+                continue;
+            }
+            float s[8], tc[8];
+            quad_coords_avx2(t, qx, qy, s, tc);
+            if (odd) {
+                sampler.rows(s, tc, nullptr, here);
+                continue;
+            }
+            float* const k = rows.kept.data() + 16 * v;
+            float* const bottom[4] = {k, k + 4, k + 8, k + 12};
+            sampler.rows(s, tc, here, bottom);
+            rows.stamp[v] = rows.gen;
+        }
+        // Zeros from the last vector on to the last lane read below.
+        for (int j = ((end + 3) & -4) - qx0; j < x0 - qx0 + ((n + 7) & ~7); j += 4)
+            for (int ch = 0; ch < 4; ++ch) _mm_storeu_ps(planes[ch] + j, zero);
+    }
+    const __m256 vfy = _mm256_set1_ps(static_cast<float>(py)), one = _mm256_set1_ps(1.0f);
+    const bool two = t.nsets > 1;
+    const glm::vec4 second = two ? t.flat[1] : glm::vec4(0.0f); // set only with two colours
+    for (int j = 0; j < n; j += 8) {
+        __m256 c[4], sec[3], r[4];
+        if (!t.flatshade) {
+            const __m256 fx = column_lanes(x0 + j);
+            const __m256 oow = _mm256_div_ps(one, eval_lanes(t.cw, fx, vfy));
+            for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_mul_ps(eval_lanes(t.cc[0][ch], fx, vfy), oow);
+            for (int ch = 0; ch < 3; ++ch)
+                sec[ch] = two ? _mm256_mul_ps(eval_lanes(t.cc[1][ch], fx, vfy), oow) : _mm256_setzero_ps();
+        } else {
+            for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_set1_ps(t.flat[0][ch]);
+            for (int ch = 0; ch < 3; ++ch) sec[ch] = _mm256_set1_ps(second[ch]);
+        }
+        if (unused) {
+            for (int ch = 0; ch < 4; ++ch) r[ch] = c[ch];
+        } else {
+            __m256 tx[4];
+            for (int ch = 0; ch < 4; ++ch) tx[ch] = _mm256_loadu_ps(planes[ch] + (x0 - qx0) + j);
+            tex_env_lanes8(env, tex.base_format, c, tx, r);
+        }
+        // The colour sum, + 0 without a secondary colour (as the scalar path: -0 becomes +0).
+        for (int ch = 0; ch < 3; ++ch) r[ch] = _mm256_add_ps(r[ch], sec[ch]);
+        for (int ch = 0; ch < 4; ++ch) _mm256_storeu_ps(col[ch] + j, r[ch]);
+    }
+}
+
+} // namespace
+} // namespace ffshim::raster
+FFSHIM_END_AVX2_FMA
+
+namespace ffshim::raster {
+namespace {
+
 template <bool Fused, int Simd>
 void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int py, float (*col)[kChunk],
                    const std::uint32_t* z24, std::size_t i0) {
     const TextureObject& tex = *dc.state.texture;
     const TextureEnv& env = dc.state.tex_env;
     const bool spec = dc.arithmetic.profile == Profile::spec;
-    const bool planar = Simd == 2 && !spec; // see below
-    TexturedRun* run = nullptr;
-    bool continues = false;
+    const bool pair = dc.arithmetic.vector8; // see quad_texels
     if constexpr (Simd == 2)
-        if (planar) {
+        if (!spec && pair) { // llvmpipe's profile, fused AVX2, 8-wide vectors
             if (!textured_run) textured_run = std::make_unique<TexturedRun>();
-            run = textured_run.get();
-            continues = run->next_span(dc, t);
+            TexturedRun& run = *textured_run;
+            const bool continues = run.next_span(dc, t);
+            return textured_planes(dc, t, x0, n, py, col, z24, i0, run, continues);
         }
     std::optional<SamplerLlvmpipe> own;
-    if (!run) own.emplace(tex, env, dc.arithmetic.fma);
-    const SamplerLlvmpipe& sampler = run ? *run->sampler : *own;
+    if (!spec) own.emplace(tex, env, dc.arithmetic.fma);
     const FragmentOps& ops = dc.ops;
     std::uint64_t live = n == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n) - 1;
     if (!spec && ops.depth && !(ops.stencil && ops.kills)) {
@@ -371,7 +479,6 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
         default: reject([&](std::uint32_t z, std::uint32_t b) { return compare_func(ops.depth_func, z, b); }); break;
         }
     }
-    const bool pair = dc.arithmetic.vector8; // see quad_texels
     const float zero_texel[4] = {0, 0, 0, 0};
     float texels[8][4];
     // The coordinates of the quad (or with `pair` the two quads of a vector) at qx and their texels (quads: which of a
@@ -380,97 +487,20 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
     auto quad_texels = [&](int qx, unsigned quads, float (*into)[4]) {
         const int qy = py & ~1;
         float s4[8], t4[8];
-        if (Simd == 2 && pair) {
-            quad_coords_avx2(t, qx, qy, s4, t4);
-        } else {
-            for (int k = 0; k < (pair ? 8 : 4); ++k) {
-                const float kx = static_cast<float>(qx + (k & 1) + (k >> 2) * 2);
-                const float ky = static_cast<float>(qy + ((k >> 1) & 1));
-                const float oow = 1.0f / eval<Fused>(t.cw, kx, ky);
-                const float q = eval<Fused>(t.ct[2], kx, ky) * oow;
-                const float rq = 1.0f / q; // the projector: coordinates times 1/q
-                s4[k] = eval<Fused>(t.ct[0], kx, ky) * oow * rq;
-                t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
-            }
+        for (int k = 0; k < (pair ? 8 : 4); ++k) {
+            const float kx = static_cast<float>(qx + (k & 1) + (k >> 2) * 2);
+            const float ky = static_cast<float>(qy + ((k >> 1) & 1));
+            const float oow = 1.0f / eval<Fused>(t.cw, kx, ky);
+            const float q = eval<Fused>(t.ct[2], kx, ky) * oow;
+            const float rq = 1.0f / q; // the projector: coordinates times 1/q
+            s4[k] = eval<Fused>(t.ct[0], kx, ky) * oow * rq;
+            t4[k] = eval<Fused>(t.ct[1], kx, ky) * oow * rq;
         }
-        if (pair) sampler.quad_pair(s4, t4, into, quads);
-        else sampler.quad(s4, t4, into);
+        if (pair) own->quad_pair(s4, t4, into, quads);
+        else own->quad(s4, t4, into);
     };
     // Fragment at column c (of the vector at qx) of row py: its texel's index in texels.
     auto texel_at = [&](int c, int qx) { return ((c - qx) & 1) + 2 * (py & 1) + (((c - qx) >> 1) & 1) * 4; };
-
-    if (planar) {
-        // llvmpipe's profile, fused AVX2: the colours in lanes, the texels vector by vector into channel planes, the
-        // environment and the colour sum over the planes (lanes past n: zeros and the flat colours, then ignored).
-        const int padded = (n + 7) & ~7;
-        float lane_prim[4][kChunk], lane_sec[3][kChunk], lane_texel[4][kChunk];
-        if (!t.flatshade) {
-            textured_colors_avx2(t, x0, n, static_cast<float>(py), lane_prim, lane_sec);
-        } else {
-            const glm::vec4 second = t.nsets > 1 ? t.flat[1] : glm::vec4(0.0f); // set only with two colours
-            const float flat[2][4] = {{t.flat[0].r, t.flat[0].g, t.flat[0].b, t.flat[0].a},
-                                      {second.r, second.g, second.b, 0.0f}};
-            for (int ch = 0; ch < 4; ++ch) {
-                for (int j = 0; j < padded; ++j) lane_prim[ch][j] = flat[0][ch];
-                if (ch < 3 && t.nsets > 1)
-                    for (int j = 0; j < padded; ++j) lane_sec[ch][j] = flat[1][ch];
-            }
-        }
-        const int step = pair ? 4 : 2;
-        // The even row's texels kept in the run; the odd row's taken from there where its quads are.
-        TexturedRun& rows = *run;
-        const bool odd = py & 1;
-        if (!odd && (!continues || rows.row != py || rows.step != step)) {
-            if (t.serial) rows.start_row(t.bx0, t.bx1, py, step);
-            else rows.start_row(x0, x0 + n - 1, py, step);
-        }
-        const bool reuse = odd && continues && rows.row == py - 1 && rows.step == step;
-        for (int qx = x0 & -step; qx < x0 + n; qx += step) {
-            const int a = std::max(qx, x0), b = std::min(qx + step, x0 + n); // the span's columns of this vector
-            const std::uint64_t bits = live >> (a - x0) & ((std::uint64_t(1) << (b - a)) - 1);
-            float(*tx)[4] = texels;
-            if (bits) {
-                // Only the quads with live fragments (a pair's first: columns qx, qx + 1; its second: qx + 2, qx + 3).
-                const std::uint64_t first = (std::uint64_t(1) << std::max(0, qx + 2 - a)) - 1;
-                const unsigned need = pair ? ((bits & first) ? 1u : 0u) | ((bits & ~first) ? 2u : 0u) : 1u;
-                const std::size_t v = static_cast<std::size_t>((qx - rows.base) / step);
-                if (!odd || reuse) {
-                    float(*kept)[4] = reinterpret_cast<float(*)[4]>(rows.texels[v].data());
-                    const unsigned have = rows.stamp[v] == rows.gen ? rows.quads[v] : 0u;
-                    if (odd && (need & ~have) == 0) {
-                        tx = kept;
-                    } else if (!odd) {
-                        quad_texels(qx, need, kept); // writes the quads of `need` only
-                        rows.stamp[v] = rows.gen;
-                        rows.quads[v] = static_cast<std::uint8_t>(have | need);
-                        tx = kept;
-                    } else {
-                        quad_texels(qx, need, texels);
-                    }
-                } else {
-                    quad_texels(qx, need, texels);
-                }
-            }
-            for (int c = a; c < b; ++c) {
-                const int j = c - x0;
-                const float* const texel = (live >> j & 1) ? tx[texel_at(c, qx)] : zero_texel;
-                for (int ch = 0; ch < 4; ++ch) lane_texel[ch][j] = texel[ch];
-            }
-        }
-        for (int ch = 0; ch < 4; ++ch)
-            for (int j = n; j < padded; ++j) lane_texel[ch][j] = 0.0f;
-        const float* const prim[4] = {lane_prim[0], lane_prim[1], lane_prim[2], lane_prim[3]};
-        const float* const texel[4] = {lane_texel[0], lane_texel[1], lane_texel[2], lane_texel[3]};
-        float* const out[4] = {col[0], col[1], col[2], col[3]};
-        tex_env_llvmpipe_planes(env, tex.base_format, padded, prim, texel, out);
-        // The colour sum, + 0 without a secondary colour (as the scalar path: -0 becomes +0).
-        for (int ch = 0; ch < 3; ++ch)
-            if (t.nsets > 1)
-                for (int j = 0; j < n; ++j) col[ch][j] = col[ch][j] + lane_sec[ch][j];
-            else
-                for (int j = 0; j < n; ++j) col[ch][j] = col[ch][j] + 0.0f;
-        return;
-    }
 
     // The quad (or the two quads of a vector) last sampled: the span's next fragment in it reuses its texels.
     int sampled_qx = INT_MIN;

@@ -355,6 +355,12 @@ void sample_planned(const Sampler& sp, const QuadPlan& plan, bool combined, cons
     }
 }
 
+// lp_bld_sample_soa.c: where the minification and magnification filters differ, a vector whose quads disagree takes
+// the combined path if any of its quads needs the linear filter (the 8-bit sampler decides per quad).
+bool combined_pair(const SamplerLlvmpipe& p, const QuadPlan& a, const QuadPlan& b) {
+    return !p.aos && a.min_img != a.mag && a.linear() != b.linear();
+}
+
 void incomplete_texels(int n, float (*rgba)[4]) { // Mesa samples an incomplete texture as opaque black
     for (int k = 0; k < n; ++k) {
         rgba[k][0] = rgba[k][1] = rgba[k][2] = 0.0f;
@@ -365,269 +371,317 @@ void incomplete_texels(int n, float (*rgba)[4]) { // Mesa samples an incomplete 
 } // namespace
 } // namespace ffshim
 
-// ---- the same samplers, a quad's four fragments in SIMD lanes (AVX2 and FMA: gathers; the fused multiply-adds
-// only where the driver fuses) ----
+// ---- the same samplers in SIMD lanes (AVX2 and FMA: gathers; the fused multiply-adds only where the driver fuses),
+// eight fragments at a time: a quad pair, or one quad in lanes 0-3 (and again in 4-7) ----
 // Each lane does the scalar code's operations in its order: std::min(a, b) is minps(b, a) and std::max(a, b) is
 // maxps(b, a) (NaN and signed zeros as the scalar comparisons give them), floor is roundps toward -inf, a float to
 // int conversion truncates (cvttps2dq, as static_cast compiles on x86) and round_even is cvtps2dq under the default
-// rounding mode; texels are gathered as the 32-bit RGBA8 words the level stores.
+// rounding mode; texels are gathered as the 32-bit RGBA8 words the level stores. The lanes of one call share a plan's
+// levels and filter; the weight between two levels is per lane.
 FFSHIM_BEGIN_AVX2_FMA
+#include "rs_tex_env_avx2.h"
+
 namespace ffshim {
 namespace {
 
-inline __m128i set1i(int v) { return _mm_set1_epi32(v); }
-inline __m128 fract4(__m128 x) { return _mm_sub_ps(x, _mm_floor_ps(x)); }
-inline __m128 fract_safe4(__m128 x) { return _mm_min_ps(_mm_set1_ps(std::nextafter(1.0f, 0.0f)), fract4(x)); }
-inline __m128i clamp4(__m128i i, int n) { return _mm_min_epi32(_mm_max_epi32(i, _mm_setzero_si128()), set1i(n - 1)); }
+constexpr float kBelowOne = 0x1.fffffep-1f; // std::nextafter(1.0f, 0.0f): fract_safe's bound
+
+inline __m256i set1i(int v) { return _mm256_set1_epi32(v); }
+inline __m256 fract8(__m256 x) { return _mm256_sub_ps(x, _mm256_floor_ps(x)); }
+inline __m256 fract_safe8(__m256 x) { return _mm256_min_ps(_mm256_set1_ps(kBelowOne), fract8(x)); }
+inline __m256i clamp8(__m256i i, int n) {
+    return _mm256_min_epi32(_mm256_max_epi32(i, _mm256_setzero_si256()), set1i(n - 1));
+}
 // x0 != n - 1 ? x0 + 1 : 0
-inline __m128i next_repeat4(__m128i x0, int n) {
-    return _mm_andnot_si128(_mm_cmpeq_epi32(x0, set1i(n - 1)), _mm_add_epi32(x0, set1i(1)));
+inline __m256i next_repeat8(__m256i x0, int n) {
+    return _mm256_andnot_si256(_mm256_cmpeq_epi32(x0, set1i(n - 1)), _mm256_add_epi32(x0, set1i(1)));
 }
-inline __m128i gather4(const TextureLevel& l, __m128i x, __m128i y) {
-    const __m128i idx = _mm_add_epi32(_mm_mullo_epi32(y, set1i(l.width)), x);
-    return _mm_i32gather_epi32(reinterpret_cast<const int*>(l.rgba.data()), idx, 4);
+inline __m256i gather8(const TextureLevel& l, __m256i x, __m256i y) {
+    const __m256i idx = _mm256_add_epi32(_mm256_mullo_epi32(y, set1i(l.width)), x);
+    return _mm256_i32gather_epi32(reinterpret_cast<const int*>(l.rgba.data()), idx, 4);
 }
 
-// The 8-bit sampler: a level's four texels as integers, fragments 0 and 1 in lo, 2 and 3 in hi, each R, G, B, A.
-struct Ints16 {
-    __m256i lo, hi;
+// The 8-bit sampler's texels, two channels to a 32-bit lane, one in each 16-bit half: rb (red low, blue high), ga.
+struct Texels16 {
+    __m256i rb, ga;
 };
-inline Ints16 expand8(__m128i g) { return {_mm256_cvtepu8_epi32(g), _mm256_cvtepu8_epi32(_mm_srli_si128(g, 8))}; }
-// A weight per fragment to one per channel of Ints16's halves.
-inline Ints16 spread4(__m128i w) {
-    const __m256i v = _mm256_castsi128_si256(w);
-    return {_mm256_permutevar8x32_epi32(v, _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1)),
-            _mm256_permutevar8x32_epi32(v, _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3))};
+inline Texels16 split16(__m256i g) {
+    const __m256i m = set1i(0x00ff00ff);
+    return {_mm256_and_si256(g, m), _mm256_and_si256(_mm256_srli_epi32(g, 8), m)};
 }
-inline __m256i lerp8v(__m256i w, __m256i a, __m256i b) {
-    const __m256i p = _mm256_add_epi32(_mm256_mullo_epi32(w, _mm256_sub_epi32(b, a)), _mm256_set1_epi32(128));
-    return _mm256_and_si256(_mm256_add_epi32(a, _mm256_srai_epi32(p, 8)), _mm256_set1_epi32(255));
+// A lane's weight w in [0, 255] in both 16-bit halves, and 256 - w likewise.
+struct Weight16 {
+    __m256i w, iw;
+};
+inline Weight16 weight16(__m256i w) {
+    const __m256i both = _mm256_or_si256(w, _mm256_slli_epi32(w, 16));
+    return {both, _mm256_sub_epi16(_mm256_set1_epi16(256), both)};
 }
-inline Ints16 lerp8v(const Ints16& w, const Ints16& a, const Ints16& b) {
-    return {lerp8v(w.lo, a.lo, b.lo), lerp8v(w.hi, a.hi, b.hi)};
+// lerp8 in each 16-bit half: a + ((w (b - a) + 128) >> 8), the shift arithmetic, is ((256 - w) a + w b + 128) >> 8,
+// whose sum is at most 256 * 255 + 128 (a, b, w in [0, 255]): exact in 16 unsigned bits, and the result already in
+// [0, 255] (lerp8's mask changes nothing).
+inline __m256i lerp16(const Weight16& w, __m256i a, __m256i b) {
+    const __m256i sum = _mm256_add_epi16(_mm256_add_epi16(_mm256_mullo_epi16(w.iw, a), _mm256_mullo_epi16(w.w, b)),
+                                         _mm256_set1_epi16(128));
+    return _mm256_srli_epi16(sum, 8);
+}
+inline Texels16 lerp16(const Weight16& w, const Texels16& a, const Texels16& b) {
+    return {lerp16(w, a.rb, b.rb), lerp16(w, a.ga, b.ga)};
 }
 
-inline __m128i wrap_nearest_aos4(__m128 coord, int n, GLenum wrap) {
-    const __m128 nf = _mm_set1_ps(static_cast<float>(n));
-    if (wrap == GL_REPEAT && !pot(n)) return _mm_cvttps_epi32(_mm_mul_ps(fract_safe4(coord), nf));
-    const __m128i i = _mm_cvttps_epi32(_mm_floor_ps(_mm_mul_ps(coord, nf)));
-    return wrap == GL_REPEAT ? _mm_and_si128(i, set1i(n - 1)) : clamp4(i, n);
+// wrap_nearest_aos; REPEAT of a size not a power of two clamped as well, which changes no index of a finite
+// coordinate (fract_safe is below 1) and keeps a NaN or infinite one's gather inside the level.
+inline __m256i wrap_nearest_aos8(__m256 coord, int n, GLenum wrap) {
+    const __m256 nf = _mm256_set1_ps(static_cast<float>(n));
+    if (wrap == GL_REPEAT && !pot(n)) return clamp8(_mm256_cvttps_epi32(_mm256_mul_ps(fract_safe8(coord), nf)), n);
+    const __m256i i = _mm256_cvttps_epi32(_mm256_floor_ps(_mm256_mul_ps(coord, nf)));
+    return wrap == GL_REPEAT ? _mm256_and_si256(i, set1i(n - 1)) : clamp8(i, n);
 }
 
-inline void wrap_linear_aos4(__m128 coord, int n, GLenum wrap, __m128i& x0, __m128i& x1, __m128i& w) {
-    const __m128i k128 = set1i(128), k255 = set1i(255), last = set1i(n - 1);
-    __m128i i = _mm_sub_epi32(_mm_cvtps_epi32(_mm_mul_ps(coord, _mm_set1_ps(static_cast<float>(n << 8)))), k128);
-    w = _mm_and_si128(i, k255);
-    x0 = _mm_srai_epi32(i, 8);
+inline void wrap_linear_aos8(__m256 coord, int n, GLenum wrap, __m256i& x0, __m256i& x1, __m256i& w) {
+    const __m256i k128 = set1i(128), k255 = set1i(255), last = set1i(n - 1);
+    __m256i i = _mm256_sub_epi32(_mm256_cvtps_epi32(_mm256_mul_ps(coord, _mm256_set1_ps(static_cast<float>(n << 8)))), k128);
+    w = _mm256_and_si256(i, k255);
+    x0 = _mm256_srai_epi32(i, 8);
     if (wrap == GL_REPEAT) {
         if (pot(n)) {
-            x0 = _mm_and_si128(x0, last);
+            x0 = _mm256_and_si256(x0, last);
         } else {
-            const __m128 u =
-                _mm_mul_ps(_mm_mul_ps(fract4(coord), _mm_set1_ps(static_cast<float>(n))), _mm_set1_ps(256.0f));
-            i = _mm_sub_epi32(_mm_cvtps_epi32(u), k128);
-            w = _mm_and_si128(i, k255);
-            x0 = _mm_srai_epi32(i, 8);
-            x0 = _mm_blendv_epi8(x0, last, _mm_cmpgt_epi32(_mm_setzero_si128(), x0));
-            x0 = _mm_min_epi32(x0, last);
+            const __m256 u =
+                _mm256_mul_ps(_mm256_mul_ps(fract8(coord), _mm256_set1_ps(static_cast<float>(n))), _mm256_set1_ps(256.0f));
+            i = _mm256_sub_epi32(_mm256_cvtps_epi32(u), k128);
+            w = _mm256_and_si256(i, k255);
+            x0 = _mm256_srai_epi32(i, 8);
+            x0 = _mm256_blendv_epi8(x0, last, _mm256_cmpgt_epi32(_mm256_setzero_si256(), x0));
+            x0 = _mm256_min_epi32(x0, last);
         }
-        x1 = next_repeat4(x0, n);
+        x1 = next_repeat8(x0, n);
     } else { // GL_CLAMP_TO_EDGE
-        const __m128i inside = _mm_and_si128(_mm_cmpgt_epi32(x0, set1i(-1)), _mm_cmpgt_epi32(last, x0));
-        x0 = clamp4(x0, n);
-        x1 = _mm_sub_epi32(x0, inside);
+        const __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(x0, set1i(-1)), _mm256_cmpgt_epi32(last, x0));
+        x0 = clamp8(x0, n);
+        x1 = _mm256_sub_epi32(x0, inside);
     }
 }
 
-inline Ints16 sample_level_aos4(const TextureObject& tex, const TextureLevel& l, GLenum filter, __m128 s, __m128 t) {
+[[gnu::always_inline]] inline Texels16 sample_level_aos8(const TextureObject& tex, const TextureLevel& l, GLenum filter, __m256 s, __m256 t) {
     if (filter == GL_NEAREST)
-        return expand8(gather4(l, wrap_nearest_aos4(s, l.width, tex.wrap_s), wrap_nearest_aos4(t, l.height, tex.wrap_t)));
-    __m128i x0, x1, wx, y0, y1, wy;
-    wrap_linear_aos4(s, l.width, tex.wrap_s, x0, x1, wx);
-    wrap_linear_aos4(t, l.height, tex.wrap_t, y0, y1, wy);
-    const Ints16 wxs = spread4(wx), wys = spread4(wy);
-    const Ints16 r0 = lerp8v(wxs, expand8(gather4(l, x0, y0)), expand8(gather4(l, x1, y0)));
-    const Ints16 r1 = lerp8v(wxs, expand8(gather4(l, x0, y1)), expand8(gather4(l, x1, y1)));
-    return lerp8v(wys, r0, r1);
+        return split16(gather8(l, wrap_nearest_aos8(s, l.width, tex.wrap_s), wrap_nearest_aos8(t, l.height, tex.wrap_t)));
+    __m256i x0, x1, wx, y0, y1, wy;
+    wrap_linear_aos8(s, l.width, tex.wrap_s, x0, x1, wx);
+    wrap_linear_aos8(t, l.height, tex.wrap_t, y0, y1, wy);
+    const Weight16 wxs = weight16(wx), wys = weight16(wy);
+    const Texels16 r0 = lerp16(wxs, split16(gather8(l, x0, y0)), split16(gather8(l, x1, y0)));
+    const Texels16 r1 = lerp16(wxs, split16(gather8(l, x0, y1)), split16(gather8(l, x1, y1)));
+    return lerp16(wys, r0, r1);
 }
 
-// The float sampler: four channel planes of the quad's fragments.
-struct Planes {
-    __m128 c[4];
+// The float sampler: four channel planes of eight fragments.
+struct Planes8 {
+    __m256 c[4];
 };
 
-inline __m128i wrap_nearest_soa4(__m128 coord, int n, GLenum wrap) {
-    const __m128 nf = _mm_set1_ps(static_cast<float>(n));
+inline __m256i wrap_nearest_soa8(__m256 coord, int n, GLenum wrap) {
+    const __m256 nf = _mm256_set1_ps(static_cast<float>(n));
     if (wrap == GL_REPEAT) {
-        if (pot(n)) return _mm_and_si128(_mm_cvttps_epi32(_mm_floor_ps(_mm_mul_ps(coord, nf))), set1i(n - 1));
-        return _mm_cvttps_epi32(_mm_mul_ps(fract_safe4(coord), nf));
+        if (pot(n)) return _mm256_and_si256(_mm256_cvttps_epi32(_mm256_floor_ps(_mm256_mul_ps(coord, nf))), set1i(n - 1));
+        return _mm256_cvttps_epi32(_mm256_mul_ps(fract_safe8(coord), nf));
     }
-    return clamp4(_mm_cvttps_epi32(_mm_mul_ps(coord, nf)), n);
+    return clamp8(_mm256_cvttps_epi32(_mm256_mul_ps(coord, nf)), n);
 }
 
-inline void wrap_linear_soa4(__m128 coord, int n, GLenum wrap, __m128i& x0, __m128i& x1, __m128& w) {
-    const __m128 nf = _mm_set1_ps(static_cast<float>(n)), half = _mm_set1_ps(0.5f), zero = _mm_setzero_ps();
-    __m128 u, fl;
+inline void wrap_linear_soa8(__m256 coord, int n, GLenum wrap, __m256i& x0, __m256i& x1, __m256& w) {
+    const __m256 nf = _mm256_set1_ps(static_cast<float>(n)), half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps();
+    __m256 u, fl;
     switch (wrap) {
     case GL_REPEAT:
         if (pot(n)) {
-            u = _mm_sub_ps(_mm_mul_ps(coord, nf), half);
-            fl = _mm_floor_ps(u);
-            w = _mm_sub_ps(u, fl);
-            const __m128i i = _mm_cvttps_epi32(fl);
-            x0 = _mm_and_si128(i, set1i(n - 1));
-            x1 = _mm_and_si128(_mm_add_epi32(i, set1i(1)), set1i(n - 1));
+            u = _mm256_sub_ps(_mm256_mul_ps(coord, nf), half);
+            fl = _mm256_floor_ps(u);
+            w = _mm256_sub_ps(u, fl);
+            const __m256i i = _mm256_cvttps_epi32(fl);
+            x0 = _mm256_and_si256(i, set1i(n - 1));
+            x1 = _mm256_and_si256(_mm256_add_epi32(i, set1i(1)), set1i(n - 1));
         } else {
-            u = _mm_sub_ps(_mm_mul_ps(fract4(coord), nf), half);
-            fl = _mm_floor_ps(u);
-            w = _mm_sub_ps(u, fl);
-            x0 = _mm_blendv_epi8(_mm_cvttps_epi32(fl), set1i(n - 1), _mm_castps_si128(_mm_cmplt_ps(u, zero)));
-            x1 = next_repeat4(x0, n);
+            u = _mm256_sub_ps(_mm256_mul_ps(fract8(coord), nf), half);
+            fl = _mm256_floor_ps(u);
+            w = _mm256_sub_ps(u, fl);
+            x0 = _mm256_blendv_epi8(_mm256_cvttps_epi32(fl), set1i(n - 1),
+                                    _mm256_castps_si256(_mm256_cmp_ps(u, zero, _CMP_LT_OS)));
+            x1 = next_repeat8(x0, n);
         }
         return;
     case GL_CLAMP:
-        u = _mm_sub_ps(_mm_min_ps(nf, _mm_max_ps(zero, _mm_mul_ps(coord, nf))), half);
-        fl = _mm_floor_ps(u);
-        w = _mm_sub_ps(u, fl);
-        x0 = _mm_cvttps_epi32(fl);
-        x1 = _mm_add_epi32(x0, set1i(1));
+        u = _mm256_sub_ps(_mm256_min_ps(nf, _mm256_max_ps(zero, _mm256_mul_ps(coord, nf))), half);
+        fl = _mm256_floor_ps(u);
+        w = _mm256_sub_ps(u, fl);
+        x0 = _mm256_cvttps_epi32(fl);
+        x1 = _mm256_add_epi32(x0, set1i(1));
         return;
     default: // GL_CLAMP_TO_EDGE
-        u = _mm_max_ps(zero, _mm_sub_ps(_mm_min_ps(nf, _mm_mul_ps(coord, nf)), half));
-        fl = _mm_floor_ps(u);
-        w = _mm_sub_ps(u, fl);
-        x0 = _mm_cvttps_epi32(fl);
-        x1 = _mm_min_epi32(_mm_add_epi32(x0, set1i(1)), set1i(n - 1));
+        u = _mm256_max_ps(zero, _mm256_sub_ps(_mm256_min_ps(nf, _mm256_mul_ps(coord, nf)), half));
+        fl = _mm256_floor_ps(u);
+        w = _mm256_sub_ps(u, fl);
+        x0 = _mm256_cvttps_epi32(fl);
+        x1 = _mm256_min_epi32(_mm256_add_epi32(x0, set1i(1)), set1i(n - 1));
         return;
     }
 }
 
-inline Planes fetch_soa4(const Sampler& sp, const TextureLevel& l, __m128i x, __m128i y) {
-    const __m128i inside =
-        _mm_and_si128(_mm_and_si128(_mm_cmpgt_epi32(x, set1i(-1)), _mm_cmpgt_epi32(set1i(l.width), x)),
-                      _mm_and_si128(_mm_cmpgt_epi32(y, set1i(-1)), _mm_cmpgt_epi32(set1i(l.height), y)));
+[[gnu::always_inline]] inline Planes8 fetch_soa8(const SamplerLlvmpipe& sp, const TextureLevel& l, __m256i x, __m256i y) {
+    const __m256i inside =
+        _mm256_and_si256(_mm256_and_si256(_mm256_cmpgt_epi32(x, set1i(-1)), _mm256_cmpgt_epi32(set1i(l.width), x)),
+                         _mm256_and_si256(_mm256_cmpgt_epi32(y, set1i(-1)), _mm256_cmpgt_epi32(set1i(l.height), y)));
     // Outside lanes read texel 0 and take the border colour.
-    const __m128i g = gather4(l, _mm_and_si128(x, inside), _mm_and_si128(y, inside));
-    const __m128 k = _mm_set1_ps(kInv255);
-    Planes p;
+    const __m256i g = gather8(l, _mm256_and_si256(x, inside), _mm256_and_si256(y, inside));
+    const __m256 k = _mm256_set1_ps(kInv255);
+    Planes8 p;
     for (int c = 0; c < 4; ++c)
-        p.c[c] = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(g, 8 * c), set1i(255))), k);
-    switch (sp.tex.base_format) {
-    case GL_ALPHA: p.c[0] = p.c[1] = p.c[2] = _mm_setzero_ps(); break;
+        p.c[c] = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(g, 8 * c), set1i(255))), k);
+    switch (sp.tex->base_format) {
+    case GL_ALPHA: p.c[0] = p.c[1] = p.c[2] = _mm256_setzero_ps(); break;
     case GL_LUMINANCE:
-    case GL_RGB: p.c[3] = _mm_set1_ps(1.0f); break;
+    case GL_RGB: p.c[3] = _mm256_set1_ps(1.0f); break;
     default: break;
     }
-    const __m128 in = _mm_castsi128_ps(inside);
-    for (int c = 0; c < 4; ++c) p.c[c] = _mm_blendv_ps(_mm_set1_ps(sp.border[c]), p.c[c], in);
+    const __m256 in = _mm256_castsi256_ps(inside);
+    for (int c = 0; c < 4; ++c) p.c[c] = _mm256_blendv_ps(_mm256_set1_ps(sp.border[c]), p.c[c], in);
     return p;
 }
 
-inline __m128 lerp_f4(bool fma, __m128 w, __m128 a, __m128 b) {
-    const __m128 d = _mm_sub_ps(b, a);
-    return fma ? _mm_fmadd_ps(w, d, a) : _mm_add_ps(a, _mm_mul_ps(w, d));
+inline __m256 lerp_f8(bool fma, __m256 w, __m256 a, __m256 b) {
+    const __m256 d = _mm256_sub_ps(b, a);
+    return fma ? _mm256_fmadd_ps(w, d, a) : _mm256_add_ps(a, _mm256_mul_ps(w, d));
 }
 
-inline Planes sample_level_soa4(const Sampler& sp, const TextureLevel& l, GLenum filter, __m128 s, __m128 t,
-                                bool nearest_weights) {
+[[gnu::always_inline]] inline Planes8 sample_level_soa8(const SamplerLlvmpipe& sp, const TextureLevel& l, GLenum filter, __m256 s, __m256 t,
+                                 bool nearest_weights) {
+    const TextureObject& tex = *sp.tex;
     if (filter == GL_NEAREST)
-        return fetch_soa4(sp, l, wrap_nearest_soa4(s, l.width, sp.tex.wrap_s), wrap_nearest_soa4(t, l.height, sp.tex.wrap_t));
-    __m128i x0, x1, y0, y1;
-    __m128 wx, wy;
-    wrap_linear_soa4(s, l.width, sp.tex.wrap_s, x0, x1, wx);
-    wrap_linear_soa4(t, l.height, sp.tex.wrap_t, y0, y1, wy);
+        return fetch_soa8(sp, l, wrap_nearest_soa8(s, l.width, tex.wrap_s), wrap_nearest_soa8(t, l.height, tex.wrap_t));
+    __m256i x0, x1, y0, y1;
+    __m256 wx, wy;
+    wrap_linear_soa8(s, l.width, tex.wrap_s, x0, x1, wx);
+    wrap_linear_soa8(t, l.height, tex.wrap_t, y0, y1, wy);
     if (nearest_weights) {
-        const __m128 half = _mm_set1_ps(0.5f), one = _mm_set1_ps(1.0f);
-        wx = _mm_and_ps(_mm_cmpgt_ps(wx, half), one);
-        wy = _mm_and_ps(_mm_cmpgt_ps(wy, half), one);
+        const __m256 half = _mm256_set1_ps(0.5f), one = _mm256_set1_ps(1.0f);
+        wx = _mm256_and_ps(_mm256_cmp_ps(wx, half, _CMP_GT_OS), one);
+        wy = _mm256_and_ps(_mm256_cmp_ps(wy, half, _CMP_GT_OS), one);
     }
-    const Planes c00 = fetch_soa4(sp, l, x0, y0), c01 = fetch_soa4(sp, l, x1, y0);
-    const Planes c10 = fetch_soa4(sp, l, x0, y1), c11 = fetch_soa4(sp, l, x1, y1);
-    Planes out;
+    const Planes8 c00 = fetch_soa8(sp, l, x0, y0), c01 = fetch_soa8(sp, l, x1, y0);
+    const Planes8 c10 = fetch_soa8(sp, l, x0, y1), c11 = fetch_soa8(sp, l, x1, y1);
+    Planes8 out;
     for (int c = 0; c < 4; ++c) {
-        const __m128 r0 = lerp_f4(sp.fma, wx, c00.c[c], c01.c[c]);
-        const __m128 r1 = lerp_f4(sp.fma, wx, c10.c[c], c11.c[c]);
-        out.c[c] = lerp_f4(sp.fma, wy, r0, r1);
+        const __m256 r0 = lerp_f8(sp.fma, wx, c00.c[c], c01.c[c]);
+        const __m256 r1 = lerp_f8(sp.fma, wx, c10.c[c], c11.c[c]);
+        out.c[c] = lerp_f8(sp.fma, wy, r0, r1);
     }
     return out;
 }
 
-// sample_planned in lanes.
-[[gnu::noinline]] void sample_planned_lanes(const Sampler& sp, const QuadPlan& plan, bool combined, const float s[4],
-                                            const float t[4], float rgba[4][4]) {
-    const TextureObject& tex = sp.tex;
+// sample_planned in lanes: the texels of eight fragments by one plan's levels and filter, fpart each lane's weight
+// between the plan's two levels (read where the plan blends): a lane whose weight leaves the second level out in the
+// scalar path (the 8-bit sampler's int(fpart * 256) not above 0, the float one's fpart not above 0) keeps the first
+// level's texel (the 8-bit lerp with weight 0 is its first texel exactly; the float one is a select).
+[[gnu::always_inline]] inline Planes8 sample_lanes(const SamplerLlvmpipe& sp, const QuadPlan& plan, bool combined, __m256 s, __m256 t, __m256 fpart) {
+    const TextureObject& tex = *sp.tex;
     const GLenum filter = combined ? GL_LINEAR : plan.filter;
     const TextureLevel& l0 = *tex.level(plan.level0);
-    const TextureLevel& l1 = *tex.level(plan.level1);
-    const __m128 vs = _mm_loadu_ps(s), vt = _mm_loadu_ps(t);
-    float* const out = &rgba[0][0];
+    Planes8 out;
     if (sp.aos) {
-        Ints16 c0 = sample_level_aos4(tex, l0, filter, vs, vt);
-        const int wl = static_cast<int>(plan.fpart * 256.0f);
-        if (plan.blend && wl > 0) {
-            const __m256i w = _mm256_set1_epi32(wl);
-            c0 = lerp8v(Ints16{w, w}, c0, sample_level_aos4(tex, l1, filter, vs, vt));
+        Texels16 c0 = sample_level_aos8(tex, l0, filter, s, t);
+        if (plan.blend) {
+            const __m256i wl = _mm256_max_epi32(_mm256_cvttps_epi32(_mm256_mul_ps(fpart, _mm256_set1_ps(256.0f))),
+                                                _mm256_setzero_si256());
+            if (!_mm256_testz_si256(wl, wl))
+                c0 = lerp16(weight16(wl), c0, sample_level_aos8(tex, *tex.level(plan.level1), filter, s, t));
         }
+        const __m256i low = set1i(0xffff);
+        const __m256i ch[4] = {_mm256_and_si256(c0.rb, low), _mm256_and_si256(c0.ga, low), _mm256_srli_epi32(c0.rb, 16),
+                               _mm256_srli_epi32(c0.ga, 16)};
         const __m256 k = _mm256_set1_ps(kInv255);
-        _mm256_storeu_ps(out, _mm256_mul_ps(_mm256_cvtepi32_ps(c0.lo), k));
-        _mm256_storeu_ps(out + 8, _mm256_mul_ps(_mm256_cvtepi32_ps(c0.hi), k));
-        return;
+        for (int c = 0; c < 4; ++c) out.c[c] = _mm256_mul_ps(_mm256_cvtepi32_ps(ch[c]), k);
+        return out;
     }
     const bool nearest_weights = combined && !plan.linear();
-    Planes c0 = sample_level_soa4(sp, l0, filter, vs, vt, nearest_weights);
-    if (plan.blend && plan.fpart > 0.0f) {
-        const Planes c1 = sample_level_soa4(sp, l1, filter, vs, vt, nearest_weights);
-        const __m128 f = _mm_set1_ps(plan.fpart);
-        for (int c = 0; c < 4; ++c) c0.c[c] = lerp_f4(sp.fma, f, c0.c[c], c1.c[c]);
+    out = sample_level_soa8(sp, l0, filter, s, t, nearest_weights);
+    if (plan.blend) {
+        const __m256 on = _mm256_cmp_ps(fpart, _mm256_setzero_ps(), _CMP_GT_OQ);
+        if (_mm256_movemask_ps(on)) {
+            const Planes8 c1 = sample_level_soa8(sp, *tex.level(plan.level1), filter, s, t, nearest_weights);
+            for (int c = 0; c < 4; ++c)
+                out.c[c] = _mm256_blendv_ps(out.c[c], lerp_f8(sp.fma, fpart, out.c[c], c1.c[c]), on);
+        }
     }
-    _MM_TRANSPOSE4_PS(c0.c[0], c0.c[1], c0.c[2], c0.c[3]);
-    for (int k = 0; k < 4; ++k) _mm_storeu_ps(out + 4 * k, c0.c[k]);
+    return out;
 }
 
-// tex_env_llvmpipe's operations on eight fragments' channel planes (interpolate unfused, as the scalar code).
+// A quad pair's texels in lanes, the first quad's plan in the lanes not in Second (a _mm256_blend_ps mask) and the
+// second's in those: one pass where the plans share their levels and filter (the weights per lane), else one per plan.
+template <int Second>
+[[gnu::always_inline]] inline Planes8 pair_lanes(const SamplerLlvmpipe& sp, const QuadPlan& a, const QuadPlan& b, bool combined, __m256 s, __m256 t) {
+    const __m256 fpart = _mm256_blend_ps(_mm256_set1_ps(a.fpart), _mm256_set1_ps(b.fpart), Second);
+    const bool same = a.level0 == b.level0 && a.filter == b.filter && a.blend == b.blend && (!a.blend || a.level1 == b.level1);
+    const Planes8 x = sample_lanes(sp, a, combined, s, t, fpart);
+    if (same) return x;
+    const Planes8 y = sample_lanes(sp, b, combined, s, t, fpart);
+    Planes8 out;
+    for (int c = 0; c < 4; ++c) out.c[c] = _mm256_blend_ps(x.c[c], y.c[c], Second);
+    return out;
+}
+
+// The texels of lanes 0-3 (Half 0) or 4-7 (Half 1) as four fragments' RGBA.
+template <int Half>
+inline void store_fragments(const Planes8& p, float (*rgba)[4]) {
+    __m128 c[4];
+    for (int k = 0; k < 4; ++k) c[k] = Half ? _mm256_extractf128_ps(p.c[k], 1) : _mm256_castps256_ps128(p.c[k]);
+    _MM_TRANSPOSE4_PS(c[0], c[1], c[2], c[3]);
+    for (int k = 0; k < 4; ++k) _mm_storeu_ps(rgba[k], c[k]);
+}
+
+[[gnu::noinline]] void quad_lanes(const SamplerLlvmpipe& sp, const QuadPlan& plan, const float s[4], const float t[4],
+                                  float rgba[4][4]) {
+    const __m128 s4 = _mm_loadu_ps(s), t4 = _mm_loadu_ps(t);
+    const __m256 vs = _mm256_insertf128_ps(_mm256_castps128_ps256(s4), s4, 1);
+    const __m256 vt = _mm256_insertf128_ps(_mm256_castps128_ps256(t4), t4, 1);
+    store_fragments<0>(sample_lanes(sp, plan, false, vs, vt, _mm256_set1_ps(plan.fpart)), rgba);
+}
+
+// quad_pair's order: the first quad's fragments in lanes 0-3.
+[[gnu::noinline]] void quad_pair_lanes(const SamplerLlvmpipe& sp, const QuadPlan& a, const QuadPlan& b, bool combined,
+                                       const float s[8], const float t[8], float rgba[8][4], unsigned quads) {
+    const Planes8 p = pair_lanes<0xf0>(sp, a, b, combined, _mm256_loadu_ps(s), _mm256_loadu_ps(t));
+    if (quads & 1) store_fragments<0>(p, rgba);
+    if (quads & 2) store_fragments<1>(p, rgba + 4);
+}
+
+// SamplerLlvmpipe::rows: the first quad's fragments in lanes 0, 1, 4, 5; lanes 0-3 the top row's, 4-7 the bottom
+// row's. Without a level of detail every quad has the same plan (plan_quad reads no coordinate).
+[[gnu::noinline]] void rows_lanes(const SamplerLlvmpipe& sp, const float s[8], const float t[8], float* const top[4],
+                                  float* const bottom[4]) {
+    const __m256 vs = _mm256_loadu_ps(s), vt = _mm256_loadu_ps(t);
+    Planes8 p;
+    if (!sp.need_lod) {
+        p = sample_lanes(sp, plan_quad(sp, s, t), false, vs, vt, _mm256_setzero_ps());
+    } else {
+        // The quads' first, second and third fragments (plan_quad's differences): lanes 0, 1, 4 and 2, 3, 6.
+        const float sa[4] = {s[0], s[1], s[4], s[5]}, ta[4] = {t[0], t[1], t[4], t[5]};
+        const float sb[4] = {s[2], s[3], s[6], s[7]}, tb[4] = {t[2], t[3], t[6], t[7]};
+        const QuadPlan a = plan_quad(sp, sa, ta), b = plan_quad(sp, sb, tb);
+        p = pair_lanes<0xcc>(sp, a, b, combined_pair(sp, a, b), vs, vt);
+    }
+    if (top)
+        for (int c = 0; c < 4; ++c) _mm_storeu_ps(top[c], _mm256_castps256_ps128(p.c[c]));
+    if (bottom)
+        for (int c = 0; c < 4; ++c) _mm_storeu_ps(bottom[c], _mm256_extractf128_ps(p.c[c], 1));
+}
+
+// tex_env_llvmpipe's operations on eight fragments' channel planes at a time.
 [[gnu::noinline]] void tex_env_lanes(const TextureEnv& env, GLenum base_format, int n, const float* const color[4],
                                      const float* const texel[4], float* const out[4]) {
-    const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
-    auto interp = [&](__m256 a0, __m256 a1, __m256 a2) {
-        return _mm256_add_ps(_mm256_mul_ps(a1, _mm256_sub_ps(one, a2)), _mm256_mul_ps(a0, a2));
-    };
-    auto add_clamped = [&](__m256 a, __m256 b) { return _mm256_min_ps(one, _mm256_max_ps(zero, _mm256_add_ps(a, b))); };
-    const bool has_rgb = base_format != GL_ALPHA;
-    const bool has_alpha = base_format == GL_ALPHA || base_format == GL_LUMINANCE_ALPHA ||
-                           base_format == GL_INTENSITY || base_format == GL_RGBA;
-    __m256 k[4];
-    for (int i = 0; i < 4; ++i) k[i] = _mm256_set1_ps(env.color[i]);
     for (int j = 0; j < n; j += 8) {
         __m256 c[4], tx[4], r[4];
         for (int i = 0; i < 4; ++i) c[i] = _mm256_loadu_ps(color[i] + j), tx[i] = _mm256_loadu_ps(texel[i] + j);
-        switch (env.mode) {
-        case GL_REPLACE:
-            for (int i = 0; i < 3; ++i) r[i] = has_rgb ? tx[i] : c[i];
-            r[3] = has_alpha ? tx[3] : c[3];
-            break;
-        case GL_DECAL:
-            for (int i = 0; i < 3; ++i) {
-                if (base_format == GL_RGBA) r[i] = interp(tx[i], c[i], tx[3]);
-                else if (base_format == GL_RGB) r[i] = tx[i];
-                else r[i] = c[i];
-            }
-            r[3] = c[3];
-            break;
-        case GL_BLEND:
-            for (int i = 0; i < 3; ++i) r[i] = has_rgb ? interp(k[i], c[i], tx[i]) : c[i];
-            if (base_format == GL_INTENSITY) r[3] = interp(k[3], c[3], tx[3]);
-            else r[3] = has_alpha ? _mm256_mul_ps(c[3], tx[3]) : c[3];
-            break;
-        case GL_ADD:
-            for (int i = 0; i < 3; ++i) r[i] = has_rgb ? add_clamped(c[i], tx[i]) : c[i];
-            if (base_format == GL_INTENSITY) r[3] = add_clamped(c[3], tx[3]);
-            else r[3] = has_alpha ? _mm256_mul_ps(c[3], tx[3]) : c[3];
-            break;
-        default: // GL_MODULATE
-            for (int i = 0; i < 3; ++i) r[i] = has_rgb ? _mm256_mul_ps(c[i], tx[i]) : c[i];
-            r[3] = has_alpha ? _mm256_mul_ps(c[3], tx[3]) : c[3];
-            break;
-        }
+        tex_env_lanes8(env, base_format, c, tx, r);
         for (int i = 0; i < 4; ++i) _mm256_storeu_ps(out[i] + j, r[i]);
     }
 }
@@ -640,12 +694,6 @@ namespace ffshim {
 namespace {
 
 const bool kLanes = detect_cpu_features().avx2_fma();
-
-void sample_quad(const Sampler& sp, bool lanes, const QuadPlan& plan, bool combined, const float s[4],
-                 const float t[4], float rgba[4][4]) {
-    if (lanes) sample_planned_lanes(sp, plan, combined, s, t, rgba);
-    else sample_planned(sp, plan, combined, s, t, rgba);
-}
 
 } // namespace
 
@@ -693,18 +741,36 @@ SamplerLlvmpipe::SamplerLlvmpipe(const TextureObject& tex_, const TextureEnv& en
 
 void SamplerLlvmpipe::quad(const float s[4], const float t[4], float rgba[4][4]) const {
     if (!complete) return incomplete_texels(4, rgba);
-    sample_quad(make_sampler(*this), lanes, plan_quad(*this, s, t), false, s, t, rgba);
+    const QuadPlan plan = plan_quad(*this, s, t);
+    if (lanes) quad_lanes(*this, plan, s, t, rgba);
+    else sample_planned(make_sampler(*this), plan, false, s, t, rgba);
 }
 
 void SamplerLlvmpipe::quad_pair(const float s[8], const float t[8], float rgba[8][4], unsigned quads) const {
     if (!complete) return incomplete_texels(8, rgba);
-    const Sampler sp = make_sampler(*this);
     const QuadPlan a = plan_quad(*this, s, t), b = plan_quad(*this, s + 4, t + 4);
-    // lp_bld_sample_soa.c: where the minification and magnification filters differ, a vector whose quads disagree
-    // takes the combined path if any of its quads needs the linear filter (the 8-bit sampler decides per quad).
-    const bool combined = !sp.aos && a.min_img != a.mag && a.linear() != b.linear();
-    if (quads & 1) sample_quad(sp, lanes, a, combined, s, t, rgba);
-    if (quads & 2) sample_quad(sp, lanes, b, combined, s + 4, t + 4, rgba + 4);
+    const bool combined = combined_pair(*this, a, b);
+    if (lanes) return quad_pair_lanes(*this, a, b, combined, s, t, rgba, quads);
+    const Sampler sp = make_sampler(*this);
+    if (quads & 1) sample_planned(sp, a, combined, s, t, rgba);
+    if (quads & 2) sample_planned(sp, b, combined, s + 4, t + 4, rgba + 4);
+}
+
+void SamplerLlvmpipe::rows(const float s[8], const float t[8], float* const top[4], float* const bottom[4]) const {
+    if (complete && lanes) return rows_lanes(*this, s, t, top, bottom);
+    // quad_pair's order: fragment k at column (k & 1) + (k >> 2) * 2 of row (k >> 1) & 1.
+    float sk[8], tk[8], rgba[8][4];
+    for (int k = 0; k < 8; ++k) {
+        const int lane = (k & 1) + (k >> 2) * 2 + ((k >> 1) & 1) * 4;
+        sk[k] = s[lane], tk[k] = t[lane];
+    }
+    quad_pair(sk, tk, rgba);
+    for (int k = 0; k < 8; ++k) {
+        const int column = (k & 1) + (k >> 2) * 2;
+        float* const* const row = (k >> 1) & 1 ? bottom : top;
+        if (row)
+            for (int c = 0; c < 4; ++c) row[c][column] = rgba[k][c];
+    }
 }
 
 void sample_quad_llvmpipe(const TextureObject& tex, const TextureEnv& env, const float s[4], const float t[4],

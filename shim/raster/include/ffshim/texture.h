@@ -69,15 +69,19 @@ void sample_quad_pair_llvmpipe(const TextureObject& tex, const TextureEnv& env, 
 // llvmpipe's sampler prepared once for a draw's texture and environment (the texture's completeness, its border
 // colour as the base format sees it, the level-of-detail state the driver derives from the sampler): quad() gives
 // sample_quad_llvmpipe's texels and quad_pair() sample_quad_pair_llvmpipe's, bit for bit, without deriving that
-// state again for each quad; where the CPU has AVX2 and FMA (whatever the driver's arithmetic), each quad's four
-// fragments are sampled in SIMD lanes, the scalar operations lane by lane. Refers to the texture: valid while the
-// texture object is unchanged.
+// state again for each quad; where the CPU has AVX2 and FMA (whatever the driver's arithmetic), the fragments are
+// sampled in eight SIMD lanes (a quad pair together, where its quads share their levels and filter), the scalar
+// operations lane by lane. Refers to the texture: valid while the texture object is unchanged.
 struct SamplerLlvmpipe {
     SamplerLlvmpipe(const TextureObject& tex, const TextureEnv& env, bool fma);
     void quad(const float s[4], const float t[4], float rgba[4][4]) const;
     // quads: which of the two quads' texels to write (bit 0 the first, bit 1 the second); both quads' levels of
     // detail decide the pair's filter all the same.
     void quad_pair(const float s[8], const float t[8], float rgba[8][4], unsigned quads = 3) const;
+    // quad_pair's texels with the pair's fragments in rows, as channel planes: s[i], t[i] for column x0 + (i & 3) of
+    // row y0 + (i >> 2) (the first quad: i = 0, 1, 4, 5); top[c][j] receives channel c of column x0 + j's texel in
+    // row y0 and bottom[c][j] in row y0 + 1 (j = 0..3; a null one is left out). Both quads are sampled.
+    void rows(const float s[8], const float t[8], float* const top[4], float* const bottom[4]) const;
 
     const TextureObject* tex;
     bool complete = false, aos = false, fma = false, lanes = false;
