@@ -321,8 +321,9 @@ struct TexturedRun {
         }
     }
 };
-// One per thread, made on first use.
-thread_local std::unique_ptr<TexturedRun> textured_run;
+// One per thread, made on first use (and freed with the thread); textured_run the same one, read without a call.
+thread_local std::unique_ptr<TexturedRun> textured_run_owner;
+[[gnu::tls_model("initial-exec")]] constinit thread_local TexturedRun* textured_run = nullptr;
 
 } // namespace
 } // namespace ffshim::raster
@@ -345,9 +346,15 @@ inline std::uint64_t depth_live_avx2(const FragmentOps& ops, const std::uint32_t
     if (ops.depth_func == GL_LESS || ops.depth_func == GL_LEQUAL) {
         const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
         for (int j = 0; j < n; j += 8) {
+            const __m256i z = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(z24 + j));
+            if (n - j >= 8) { // the span's eight pixels
+                const __m256i stored = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(d + j));
+                const __m256i pass = depth_passes(ops.depth_func, z, stored);
+                live |= std::uint64_t(static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(pass)))) << j;
+                continue;
+            }
             const __m256i lanes = _mm256_cmpgt_epi32(_mm256_set1_epi32(n - j), iota);
             const __m256i stored = _mm256_maskload_epi32(reinterpret_cast<const int*>(d + j), lanes);
-            const __m256i z = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(z24 + j));
             const __m256i pass = _mm256_and_si256(lanes, depth_passes(ops.depth_func, z, stored));
             live |= std::uint64_t(static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(pass)))) << j;
         }
@@ -458,7 +465,10 @@ void textured_span(const DrawContext& dc, const Triangle& t, int x0, int n, int 
     const bool pair = dc.arithmetic.vector8; // see quad_texels
     if constexpr (Simd == 2)
         if (!spec && pair) { // llvmpipe's profile, fused AVX2, 8-wide vectors
-            if (!textured_run) textured_run = std::make_unique<TexturedRun>();
+            if (!textured_run) [[unlikely]] {
+                textured_run_owner = std::make_unique<TexturedRun>();
+                textured_run = textured_run_owner.get();
+            }
             TexturedRun& run = *textured_run;
             const bool continues = run.next_span(dc, t);
             return textured_planes(dc, t, x0, n, py, col, z24, i0, run, continues);

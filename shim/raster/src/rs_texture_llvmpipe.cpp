@@ -22,10 +22,10 @@ namespace {
 
 constexpr float kInv255 = static_cast<float>(1.0 / 255.0); // gallivm's unorm8 to float: x times this
 
-float floorf_(float x) { return std::floor(x); }
+[[gnu::always_inline]] inline float floorf_(float x) { return std::floor(x); }
 
 // cvtps2dq under the default rounding mode: nearest, ties to even.
-std::int32_t round_even(float x) { return static_cast<std::int32_t>(std::nearbyint(x)); }
+[[gnu::always_inline]] inline std::int32_t round_even(float x) { return static_cast<std::int32_t>(std::nearbyint(x)); }
 
 // lp_build_fract: x - floor(x), which may be 1 for a tiny negative x.
 float fract(float x) { return x - floorf_(x); }
@@ -255,7 +255,8 @@ Sampler make_sampler(const SamplerLlvmpipe& p) {
 }
 
 // The quad's plan from the prepared state and its coordinates (only the level of detail is per quad).
-QuadPlan plan_quad(const SamplerLlvmpipe& p, const float s[4], const float t[4]) {
+// Inlined: in the lanes' code (compiled for AVX2) its floor and rounding are single instructions.
+[[gnu::always_inline]] inline QuadPlan plan_quad(const SamplerLlvmpipe& p, const float s[4], const float t[4]) {
     const int mip = p.mip;
     const float bias = p.bias, min_lod = p.min_lod, max_lod = p.max_lod;
     const int first = p.first, last = p.last;
@@ -400,6 +401,23 @@ inline __m256i gather8(const TextureLevel& l, __m256i x, __m256i y) {
     const __m256i idx = _mm256_add_epi32(_mm256_mullo_epi32(y, set1i(l.width)), x);
     return _mm256_i32gather_epi32(reinterpret_cast<const int*>(l.rgba.data()), idx, 4);
 }
+// The texels at N index vectors of eight lanes each (texel words of the level): where every lane of each vector
+// reads one texel (a magnified texture's quad pairs mostly do), those N words loaded once, else gathered.
+template <int N>
+[[gnu::always_inline]] inline void fetch8(const TextureLevel& l, const __m256i (&idx)[N], __m256i (&g)[N]) {
+    const int* const base = reinterpret_cast<const int*>(l.rgba.data());
+    __m256i same = _mm256_set1_epi32(-1);
+    for (int k = 0; k < N; ++k)
+        same = _mm256_and_si256(same, _mm256_cmpeq_epi32(idx[k], _mm256_broadcastd_epi32(_mm256_castsi256_si128(idx[k]))));
+    if (_mm256_movemask_ps(_mm256_castsi256_ps(same)) == 0xff) {
+        for (int k = 0; k < N; ++k) g[k] = _mm256_set1_epi32(base[_mm256_cvtsi256_si32(idx[k])]);
+        return;
+    }
+    for (int k = 0; k < N; ++k) g[k] = _mm256_i32gather_epi32(base, idx[k], 4);
+}
+inline __m256i index8(const TextureLevel& l, __m256i x, __m256i y) {
+    return _mm256_add_epi32(_mm256_mullo_epi32(y, set1i(l.width)), x);
+}
 
 // The 8-bit sampler's texels, two channels to a 32-bit lane, one in each 16-bit half: rb (red low, blue high), ga.
 struct Texels16 {
@@ -464,14 +482,23 @@ inline void wrap_linear_aos8(__m256 coord, int n, GLenum wrap, __m256i& x0, __m2
 }
 
 [[gnu::always_inline]] inline Texels16 sample_level_aos8(const TextureObject& tex, const TextureLevel& l, GLenum filter, __m256 s, __m256 t) {
-    if (filter == GL_NEAREST)
-        return split16(gather8(l, wrap_nearest_aos8(s, l.width, tex.wrap_s), wrap_nearest_aos8(t, l.height, tex.wrap_t)));
+    if (filter == GL_NEAREST) {
+        const __m256i idx[1] = {index8(l, wrap_nearest_aos8(s, l.width, tex.wrap_s), wrap_nearest_aos8(t, l.height, tex.wrap_t))};
+        __m256i g[1];
+        fetch8(l, idx, g);
+        return split16(g[0]);
+    }
     __m256i x0, x1, wx, y0, y1, wy;
     wrap_linear_aos8(s, l.width, tex.wrap_s, x0, x1, wx);
     wrap_linear_aos8(t, l.height, tex.wrap_t, y0, y1, wy);
+    const __m256i row0 = _mm256_mullo_epi32(y0, set1i(l.width)), row1 = _mm256_mullo_epi32(y1, set1i(l.width));
+    const __m256i idx[4] = {_mm256_add_epi32(row0, x0), _mm256_add_epi32(row0, x1), _mm256_add_epi32(row1, x0),
+                            _mm256_add_epi32(row1, x1)};
+    __m256i g[4];
+    fetch8(l, idx, g);
     const Weight16 wxs = weight16(wx), wys = weight16(wy);
-    const Texels16 r0 = lerp16(wxs, split16(gather8(l, x0, y0)), split16(gather8(l, x1, y0)));
-    const Texels16 r1 = lerp16(wxs, split16(gather8(l, x0, y1)), split16(gather8(l, x1, y1)));
+    const Texels16 r0 = lerp16(wxs, split16(g[0]), split16(g[1]));
+    const Texels16 r1 = lerp16(wxs, split16(g[2]), split16(g[3]));
     return lerp16(wys, r0, r1);
 }
 
