@@ -397,9 +397,9 @@ inline __m256i clamp8(__m256i i, int n) {
 inline __m256i next_repeat8(__m256i x0, int n) {
     return _mm256_andnot_si256(_mm256_cmpeq_epi32(x0, set1i(n - 1)), _mm256_add_epi32(x0, set1i(1)));
 }
-inline __m256i gather8(const TextureLevel& l, __m256i x, __m256i y) {
-    const __m256i idx = _mm256_add_epi32(_mm256_mullo_epi32(y, set1i(l.width)), x);
-    return _mm256_i32gather_epi32(reinterpret_cast<const int*>(l.rgba.data()), idx, 4);
+// The index of texel (x, y) of the level in each lane.
+inline __m256i index8(const TextureLevel& l, __m256i x, __m256i y) {
+    return _mm256_add_epi32(_mm256_mullo_epi32(y, set1i(l.width)), x);
 }
 // The texels at N index vectors of eight lanes each (texel words of the level): where every lane of each vector
 // reads one texel (a magnified texture's quad pairs mostly do), those N words loaded once, else gathered.
@@ -414,9 +414,6 @@ template <int N>
         return;
     }
     for (int k = 0; k < N; ++k) g[k] = _mm256_i32gather_epi32(base, idx[k], 4);
-}
-inline __m256i index8(const TextureLevel& l, __m256i x, __m256i y) {
-    return _mm256_add_epi32(_mm256_mullo_epi32(y, set1i(l.width)), x);
 }
 
 // The 8-bit sampler's texels, two channels to a 32-bit lane, one in each 16-bit half: rb (red low, blue high), ga.
@@ -554,12 +551,14 @@ inline void wrap_linear_soa8(__m256 coord, int n, GLenum wrap, __m256i& x0, __m2
     }
 }
 
-[[gnu::always_inline]] inline Planes8 fetch_soa8(const SamplerLlvmpipe& sp, const TextureLevel& l, __m256i x, __m256i y) {
-    const __m256i inside =
-        _mm256_and_si256(_mm256_and_si256(_mm256_cmpgt_epi32(x, set1i(-1)), _mm256_cmpgt_epi32(set1i(l.width), x)),
-                         _mm256_and_si256(_mm256_cmpgt_epi32(y, set1i(-1)), _mm256_cmpgt_epi32(set1i(l.height), y)));
-    // Outside lanes read texel 0 and take the border colour.
-    const __m256i g = gather8(l, _mm256_and_si256(x, inside), _mm256_and_si256(y, inside));
+// fetch_soa's lanes: the lanes inside the level, and the index of each lane's texel (outside lanes read texel 0).
+[[gnu::always_inline]] inline __m256i inside_soa8(const TextureLevel& l, __m256i x, __m256i y) {
+    return _mm256_and_si256(_mm256_and_si256(_mm256_cmpgt_epi32(x, set1i(-1)), _mm256_cmpgt_epi32(set1i(l.width), x)),
+                            _mm256_and_si256(_mm256_cmpgt_epi32(y, set1i(-1)), _mm256_cmpgt_epi32(set1i(l.height), y)));
+}
+// The texel words g of those lanes as fetch_soa's channels: the outside lanes take the border colour (every lane
+// inside: nothing to take).
+[[gnu::always_inline]] inline Planes8 texels_soa8(const SamplerLlvmpipe& sp, __m256i g, __m256i inside) {
     const __m256 k = _mm256_set1_ps(kInv255);
     Planes8 p;
     for (int c = 0; c < 4; ++c)
@@ -571,8 +570,21 @@ inline void wrap_linear_soa8(__m256 coord, int n, GLenum wrap, __m256i& x0, __m2
     default: break;
     }
     const __m256 in = _mm256_castsi256_ps(inside);
-    for (int c = 0; c < 4; ++c) p.c[c] = _mm256_blendv_ps(_mm256_set1_ps(sp.border[c]), p.c[c], in);
+    if (_mm256_movemask_ps(in) != 0xff)
+        for (int c = 0; c < 4; ++c) p.c[c] = _mm256_blendv_ps(_mm256_set1_ps(sp.border[c]), p.c[c], in);
     return p;
+}
+// The texels of N lanes' coordinates (x[k], y[k]) as fetch_soa gives them.
+template <int N>
+[[gnu::always_inline]] inline void fetch_soa8(const SamplerLlvmpipe& sp, const TextureLevel& l, const __m256i (&x)[N],
+                                              const __m256i (&y)[N], Planes8 (&out)[N]) {
+    __m256i inside[N], idx[N], g[N];
+    for (int k = 0; k < N; ++k) {
+        inside[k] = inside_soa8(l, x[k], y[k]);
+        idx[k] = index8(l, _mm256_and_si256(x[k], inside[k]), _mm256_and_si256(y[k], inside[k]));
+    }
+    fetch8(l, idx, g);
+    for (int k = 0; k < N; ++k) out[k] = texels_soa8(sp, g[k], inside[k]);
 }
 
 inline __m256 lerp_f8(bool fma, __m256 w, __m256 a, __m256 b) {
@@ -583,8 +595,12 @@ inline __m256 lerp_f8(bool fma, __m256 w, __m256 a, __m256 b) {
 [[gnu::always_inline]] inline Planes8 sample_level_soa8(const SamplerLlvmpipe& sp, const TextureLevel& l, GLenum filter, __m256 s, __m256 t,
                                  bool nearest_weights) {
     const TextureObject& tex = *sp.tex;
-    if (filter == GL_NEAREST)
-        return fetch_soa8(sp, l, wrap_nearest_soa8(s, l.width, tex.wrap_s), wrap_nearest_soa8(t, l.height, tex.wrap_t));
+    if (filter == GL_NEAREST) {
+        const __m256i x[1] = {wrap_nearest_soa8(s, l.width, tex.wrap_s)}, y[1] = {wrap_nearest_soa8(t, l.height, tex.wrap_t)};
+        Planes8 c[1];
+        fetch_soa8(sp, l, x, y, c);
+        return c[0];
+    }
     __m256i x0, x1, y0, y1;
     __m256 wx, wy;
     wrap_linear_soa8(s, l.width, tex.wrap_s, x0, x1, wx);
@@ -594,12 +610,13 @@ inline __m256 lerp_f8(bool fma, __m256 w, __m256 a, __m256 b) {
         wx = _mm256_and_ps(_mm256_cmp_ps(wx, half, _CMP_GT_OS), one);
         wy = _mm256_and_ps(_mm256_cmp_ps(wy, half, _CMP_GT_OS), one);
     }
-    const Planes8 c00 = fetch_soa8(sp, l, x0, y0), c01 = fetch_soa8(sp, l, x1, y0);
-    const Planes8 c10 = fetch_soa8(sp, l, x0, y1), c11 = fetch_soa8(sp, l, x1, y1);
+    const __m256i xs[4] = {x0, x1, x0, x1}, ys[4] = {y0, y0, y1, y1};
+    Planes8 corner[4]; // (x0, y0), (x1, y0), (x0, y1), (x1, y1)
+    fetch_soa8(sp, l, xs, ys, corner);
     Planes8 out;
     for (int c = 0; c < 4; ++c) {
-        const __m256 r0 = lerp_f8(sp.fma, wx, c00.c[c], c01.c[c]);
-        const __m256 r1 = lerp_f8(sp.fma, wx, c10.c[c], c11.c[c]);
+        const __m256 r0 = lerp_f8(sp.fma, wx, corner[0].c[c], corner[1].c[c]);
+        const __m256 r1 = lerp_f8(sp.fma, wx, corner[2].c[c], corner[3].c[c]);
         out.c[c] = lerp_f8(sp.fma, wy, r0, r1);
     }
     return out;
