@@ -46,6 +46,9 @@ endfunction()
 
 ffconform_add_test_program(test_scenes SOURCES test_json.cpp test_scene_parse.cpp test_sweep.cpp
   test_geometry.cpp test_replay.cpp test_coverage.cpp LIBS ffconform_scenes glm::glm)
+if(FFCONFORM_SANITIZE)
+  target_compile_definitions(test_scenes PRIVATE FFCONFORM_SANITIZED) # the knife-edge masks compared two ways: release only
+endif()
 ffconform_add_test_program(test_compare SOURCES test_compare.cpp test_image_io.cpp test_idiff.cpp test_report.cpp
   test_report_html.cpp
   LIBS ffconform_compare OpenImageIO::OpenImageIO)
@@ -613,6 +616,9 @@ foreach(t IN LISTS programs)
   ffconform_add_test_program(${t} SOURCES ${t}.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
   add_dependencies(${t} ffshim_osmesa)
 endforeach()
+if(FFCONFORM_SANITIZE)
+  target_compile_definitions(test_shim_fragops PRIVATE FFCONFORM_SANITIZED) # the alpha test's coverage marking on 3 refs
+endif()
 # glPushAttrib/glPopAttrib of every attribute group: what each restores, on the shim against Mesa in process.
 ffconform_add_test_program(test_shim_attrib SOURCES test_shim_attrib.cpp LIBS ffshim_api ffconform_reference PkgConfig::OSMESA)
 # Issue 17, raster position, bitmaps and pixel rectangles: the shim against each Mesa driver in process, bit for bit.

@@ -175,6 +175,9 @@ TEST_CASE("with specular_model phong the knife edge is r.v, and the mask case is
     }
 }
 
+// Release builds only: it checks that two ways give the same scene, not memory; the text's way under the sanitizers
+// took 18 s (knife_edge_case itself runs there in the other knife-edge tests and every lit suite case).
+#ifndef FFCONFORM_SANITIZED
 TEST_CASE("the knife-edge mask scene is the case with each lighting and colour key put back to its default, and "
           "its objects replaced, on every scene file of the suites",
           "[knife-edge]") {
@@ -213,6 +216,7 @@ TEST_CASE("the knife-edge mask scene is the case with each lighting and colour k
     }
     CHECK(masks >= 100); // the lit ones
 }
+#endif
 
 // Issue 17: user clip planes count lit or unlit.
 TEST_CASE("clip planes land in their count class whether the case is lit or not", "[coverage]") {

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -437,7 +438,13 @@ TEST_CASE("Lit triangles of varying alpha under every alpha test function and re
 TEST_CASE("The alpha test under coverage marking (GL_REPLACE), with and without the depth test, matches Mesa bit for bit",
           "[shim][fragops][alpha]") {
     const GLenum funcs[] = {GL_NEVER, GL_LESS, GL_EQUAL, GL_LEQUAL, GL_GREATER, GL_NOTEQUAL, GL_GEQUAL, GL_ALWAYS};
+    // Under the sanitizers three of the refs (21 s there with all seven; the same code on other values): the ones
+    // an 8-bit alpha meets exactly (0.502, 128/255) or between two values (0.5), and one below every alpha.
+#ifdef FFCONFORM_SANITIZED
+    const float refs[] = {0.5f, 0.502f, -0.5f};
+#else
     const float refs[] = {0.0f, 1.0f, 0.5f, 0.502f, 0.37f, -0.5f, 1.5f};
+#endif
     std::size_t covered[8] = {};
     for (int variant = 0; variant < 3; ++variant) // no depth test; the depth test; the depth test, flat shading
         for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT})
@@ -455,7 +462,7 @@ TEST_CASE("The alpha test under coverage marking (GL_REPLACE), with and without 
                     covered[f] += d.covered;
                 }
     CHECK(covered[0] == 0);
-    CHECK(covered[7] > 5000);
+    CHECK(covered[7] > 5000 * std::size(refs) / 7);
     for (int f : {1, 3, 4, 5, 6}) CHECK(covered[f] > 0);
 }
 

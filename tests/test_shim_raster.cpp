@@ -16,6 +16,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #ifndef FFSHIM_RASTER_DRIVER
@@ -466,9 +467,17 @@ TEST_CASE("triangles under coverage marking (GL_REPLACE, GL_KEEP) match Mesa bit
                                 {"smooth, LESS", false, false, GL_LESS, true}, {"flat, LEQUAL", true, false, GL_LEQUAL, true},
                                 {"lit, separate specular, LEQUAL", false, true, GL_LEQUAL, true},
                                 {"smooth, LESS, depth mask off", false, false, GL_LESS, false}};
+    // Under the sanitizers softpipe's twin draws the GL_REPLACE pass only (17 s there with both; GL_KEEP runs the same
+    // code); llvmpipe's, whose one-pass loop this is about, and the release build draw both.
+#ifdef FFCONFORM_SANITIZED
+    const bool both_passes = std::string_view(FFSHIM_RASTER_DRIVER) != "softpipe";
+#else
+    const bool both_passes = true;
+#endif
     for (const Variant& v : variants)
         for (GLenum pass : {GL_REPLACE, GL_KEEP})
             for (GLenum type : {GL_UNSIGNED_BYTE, GL_FLOAT}) {
+                if (pass == GL_KEEP && !both_passes) continue;
                 CAPTURE(v.what, pass, type);
                 auto scene = [&v](const Gl& gl) {
                     std::mt19937 r(77);
