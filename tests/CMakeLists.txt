@@ -323,11 +323,11 @@ foreach(t IN LISTS sanitized_suite_sample)
   endif()
 endforeach()
 
-# ffconform diff against OpenImageIO's idiff, word for word, on generated pairs (docs/diff.md): against idiff's
-# recorded answers, and every eighth check against the installed idiff as well. Skipped, not passed, where idiff is
-# not installed. About 100 tool runs (each OpenImageIO process spends about 0.4 s of CPU loading its libraries;
-# running both tools on every check took 92 s in CI); release only (the diff code runs under the sanitizers in
-# test_compare).
+# ffconform diff against OpenImageIO's idiff, word for word, on generated pairs (docs/diff.md): every eighth of the
+# recorded checks through the CLI and the installed idiff (test_compare holds every check in process), and -o's
+# images against the installed idiff's. Skipped, not passed, where idiff is not installed. About 45 tool runs (each
+# OpenImageIO process spends about 0.4 s of CPU loading its libraries; running both tools on every check took 92 s in
+# CI, the CLI on every check 56 s); release only (the diff code runs under the sanitizers in test_compare).
 add_test(NAME diff/idiff_text COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/idiff/compare_text.sh
   $<TARGET_FILE:ffconform> ${CMAKE_CURRENT_BINARY_DIR}/idiff-text)
 set_tests_properties(diff/idiff_text PROPERTIES SKIP_RETURN_CODE 77 LABELS "diff;release-only" TIMEOUT 900)
@@ -514,9 +514,9 @@ endforeach()
 # The longest tests start first: CTest runs a higher COST first, and a fresh clone (CI) has no timing history, so
 # without these the longest ran last, alone on one core of a -j2 run (diff/idiff_text: 90 s, started at test
 # 440 of 498). Seconds as measured in CI's release workflow.
-set_tests_properties(diff/idiff_text PROPERTIES COST 50)
-set_tests_properties("test_export: every default-suite scene file's programs write the reference's frame" PROPERTIES COST 10)
-set_tests_properties(readme_recipes PROPERTIES COST 14)
+set_tests_properties(diff/idiff_text PROPERTIES COST 14)
+set_tests_properties("test_export: every default-suite scene file's programs write the reference's frame" PROPERTIES COST 27)
+set_tests_properties(readme_recipes PROPERTIES COST 17)
 
 # libFuzzer targets and the replay of their corpora and findings (tests/fuzz/CMakeLists.txt).
 add_subdirectory(fuzz)

@@ -305,3 +305,41 @@ TEST_CASE("an 8-bit file compares as OpenImageIO's floats of it: every value und
     CHECK(std::find(out.lines.begin(), out.lines.end(), "  Max error  = 0") != out.lines.end());
     CHECK(std::find(out.lines.begin(), out.lines.end(), "  0 pixels (0%) over 0") != out.lines.end());
 }
+
+TEST_CASE("diff answers every check of tests/idiff/compare_text.sh as idiff 2.4.7 did: its recorded text and exit code",
+          "[idiff]") {
+    // In process, through idiff_main, whose lines the CLI prints as they are (compare_text.sh runs the CLI itself on
+    // a sample of these checks, and the installed idiff on the same sample, to notice a new OpenImageIO).
+    const fs::path source = fs::path(FFCONFORM_SOURCE_DIR) / "tests" / "idiff";
+    const fs::path dir = idiff_dir() / "recorded-answers";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    for (const auto& pair : fs::directory_iterator(source / "pairs")) fs::copy_file(pair.path(), dir / pair.path().filename());
+    std::ofstream(dir / "not_an_image.png") << "hello\n";
+    std::vector<std::pair<std::string, std::string>> answers; // key, recorded answer
+    {
+        std::ifstream in(source / "idiff-answers.txt");
+        REQUIRE(in);
+        for (std::string line; std::getline(in, line);) {
+            if (line.rfind("#", 0) == 0) continue;
+            if (line.rfind("> ", 0) == 0) answers.emplace_back(line.substr(2), "");
+            else if (!answers.empty()) answers.back().second += line + "\n";
+        }
+    }
+    REQUIRE(answers.size() >= 70);
+    const fs::path before = fs::current_path();
+    fs::current_path(dir); // the answers name the files as the checks give them, relative
+    for (const auto& [key, recorded] : answers) {
+        CAPTURE(key);
+        const bool exit_only = key.rfind("rc ", 0) == 0; // a usage error: idiff prints its help, ours one line
+        std::vector<std::string> args;
+        std::istringstream words(exit_only ? key.substr(3) : key);
+        for (std::string w; words >> w;) args.push_back(w);
+        const ffc::IdiffOutcome out = ffc::idiff_main(args);
+        std::string answer = "exit " + std::to_string(out.exit_code) + "\n";
+        if (!exit_only)
+            for (const auto& line : out.lines) answer += "| " + line + "\n";
+        CHECK(answer == recorded);
+    }
+    fs::current_path(before);
+}

@@ -2,10 +2,12 @@
 # `ffconform diff` against OpenImageIO's idiff: for every pair and option set below, ffconform diff's standard output
 # and exit code must be idiff's. idiff's answers are recorded in tests/idiff/idiff-answers.txt (made by this script
 # with --record from the idiff named in the file's first line; the pairs, made by oiiotool, are in tests/idiff/pairs),
-# because each idiff and oiiotool process spends about 0.4 s of CPU loading OpenImageIO's libraries, and running both
-# tools on every check took 92 s of CI's release workflow. Every eighth check still runs the installed idiff too and
-# fails where it no longer answers as recorded (a new OpenImageIO: rerun --record and review the diff). Where -o is
-# given, ffconform's difference image must equal the one the installed idiff writes (compared by idiff -fail 0).
+# because each idiff, oiiotool and ffconform process spends about 0.4 s of CPU loading OpenImageIO's libraries, and
+# running both tools on every check took 92 s of CI's release workflow. test_compare holds idiff_main (what `ffconform
+# diff` prints, line for line) to every recorded answer in process; here every eighth check runs the CLI and the
+# installed idiff, each failing where it no longer answers as recorded (a new OpenImageIO: rerun --record and review
+# the diff), and every check must be recorded. Where -o is given, ffconform's difference image must equal the one the
+# installed idiff writes (compared by idiff -fail 0), and the usage errors' exit codes come from the CLI.
 # usage: compare_text.sh FFCONFORM WORKDIR [--record]
 # exit: 0 identical everywhere, 1 a difference (each one printed), 77 idiff/oiiotool missing (CTest SKIP), 2 usage.
 set -u
@@ -92,6 +94,7 @@ check() { # options... A B
     return
   fi
   expected=${answer[$key]}
+  [ $((checks % 8)) -eq 1 ] || return 0 # the others: test_compare, in process
   ff_out=$("$ff" diff "$@" 2>/dev/null); ff_rc=$?
   got=$(answer_of "$ff_rc" "$ff_out")$'\n'
   if [ "$got" != "$expected" ]; then
@@ -100,14 +103,12 @@ check() { # options... A B
     echo "  idiff (recorded):"; printf '%s' "$expected" | sed 's/^/    /'
     echo "  ffconform diff:"; printf '%s' "$got" | sed 's/^/    /'
   fi
-  if [ $((checks % 8)) -eq 1 ]; then
-    idiff_out=$(idiff "$@" 2>/dev/null); idiff_rc=$?
-    got=$(answer_of "$idiff_rc" "$idiff_out")$'\n'
-    if [ "$got" != "$expected" ]; then
-      failures=$((failures + 1))
-      echo "IDIFF CHANGED: the installed idiff answers diff $key otherwise than recorded; rerun with --record and review"
-      printf '%s' "$got" | sed 's/^/    /'
-    fi
+  idiff_out=$(idiff "$@" 2>/dev/null); idiff_rc=$?
+  got=$(answer_of "$idiff_rc" "$idiff_out")$'\n'
+  if [ "$got" != "$expected" ]; then
+    failures=$((failures + 1))
+    echo "IDIFF CHANGED: the installed idiff answers diff $key otherwise than recorded; rerun with --record and review"
+    printf '%s' "$got" | sed 's/^/    /'
   fi
 }
 check_output() { # EXT options... A B: both tools write -o, the images must be equal
@@ -237,4 +238,4 @@ if [ "$failures" -ne 0 ]; then
   echo "compare_text.sh: $failures comparison(s) differ between idiff and ffconform diff"
   exit 1
 fi
-echo "compare_text.sh: ffconform diff printed what idiff printed, with its exit code, in every comparison ($checks)"
+echo "compare_text.sh: every check recorded ($checks); ffconform diff and the installed idiff printed the recorded text, with its exit code, on every eighth, and -o wrote idiff's images"
