@@ -359,6 +359,22 @@ void lit_runs_avx2(const DrawContext& dc, const Triangle& t, const LitBatch& b) 
     }
 }
 
+// The three edge values of the box's first row at its first four pixels, and their steps four pixels right and one
+// row down, in int64 lanes that wrap as the scalar loop's uint64 arithmetic does (rasterize_fma_steps and
+// triangle_rows_avx2 walk a triangle's rows from these).
+inline void edge_rows_avx2(const Triangle& t, __m256i (&row)[3], __m256i (&step4)[3], __m256i (&down)[3]) {
+    using U = std::uint64_t;
+    for (int e = 0; e < 3; ++e) {
+        const U step = U(0) - (U(t.plane[e].dcdx) << kFixedOrder);
+        const U v = U(t.plane[e].c) + ((U(t.plane[e].dcdy) * U(std::int64_t(t.by0)) -
+                                        U(t.plane[e].dcdx) * U(std::int64_t(t.bx0))) << kFixedOrder);
+        row[e] = _mm256_setr_epi64x(std::int64_t(v), std::int64_t(v + step), std::int64_t(v + 2 * step),
+                                    std::int64_t(v + 3 * step));
+        step4[e] = _mm256_set1_epi64x(std::int64_t(4 * step));
+        down[e] = _mm256_set1_epi64x(std::int64_t(U(t.plane[e].dcdy) << kFixedOrder));
+    }
+}
+
 // Issue 20: an untextured, unlit triangle without issue 17's steps, in a state the AVX2 span writer handles
 // (FragmentOps::span_simd; no blending), in one pass: each row's coverage as rasterize_fma_steps finds it, then
 // eight pixels at a time from the first covered one, their depth, depth test and write, stencil and colour in
@@ -373,15 +389,7 @@ void triangle_rows_avx2(const DrawContext& dc, const Triangle& t) {
     using U = std::uint64_t;
     const FragmentOps& f = dc.ops;
     __m256i row[3], step4[3], down[3];
-    for (int e = 0; e < 3; ++e) {
-        const U step = U(0) - (U(t.plane[e].dcdx) << kFixedOrder);
-        const U v = U(t.plane[e].c) + ((U(t.plane[e].dcdy) * U(std::int64_t(t.by0)) -
-                                        U(t.plane[e].dcdx) * U(std::int64_t(t.bx0))) << kFixedOrder);
-        row[e] = _mm256_setr_epi64x(std::int64_t(v), std::int64_t(v + step), std::int64_t(v + 2 * step),
-                                    std::int64_t(v + 3 * step));
-        step4[e] = _mm256_set1_epi64x(std::int64_t(4 * step));
-        down[e] = _mm256_set1_epi64x(std::int64_t(U(t.plane[e].dcdy) << kFixedOrder));
-    }
+    edge_rows_avx2(t, row, step4, down);
     const GroupWriter w(f);
     const bool flat = t.flatshade, two = t.nsets > 1, affine = t.affine;
     const bool alpha = f.alpha_simd;
@@ -1037,17 +1045,8 @@ template <bool Fused, int Simd, bool Extra>
 // flatten: the AVX2 span helpers inlined into both variants (as into the one loop there was before Extra).
 template <bool Extra>
 [[gnu::target("avx2,fma"), gnu::flatten]] void rasterize_fma_steps(const DrawContext& dc, const Triangle& t) {
-    using U = std::uint64_t;
     __m256i row[3], step4[3], down[3];
-    for (int e = 0; e < 3; ++e) {
-        const U step = U(0) - (U(t.plane[e].dcdx) << kFixedOrder);
-        const U v = U(t.plane[e].c) + ((U(t.plane[e].dcdy) * U(std::int64_t(t.by0)) -
-                                        U(t.plane[e].dcdx) * U(std::int64_t(t.bx0))) << kFixedOrder);
-        row[e] = _mm256_setr_epi64x(std::int64_t(v), std::int64_t(v + step), std::int64_t(v + 2 * step),
-                                    std::int64_t(v + 3 * step));
-        step4[e] = _mm256_set1_epi64x(std::int64_t(4 * step));
-        down[e] = _mm256_set1_epi64x(std::int64_t(U(t.plane[e].dcdy) << kFixedOrder));
-    }
+    edge_rows_avx2(t, row, step4, down);
     const __m256i zero = _mm256_setzero_si256();
     LitBatch batch;
     LitBatch* const lit = dc.state.fragment ? &batch : nullptr;
