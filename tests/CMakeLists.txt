@@ -305,8 +305,9 @@ endforeach()
 # eight lights at once, clipping at w = 0 and the degenerate normals; and every mesa-deviations scene. The
 # other suite tests are labelled release-only: under the sanitizers they would run the same ffconform code
 # (scene parsing, workers, the reference, the comparison, the reports) on other light and material values.
-# The debug preset (CMakePresets.json) also leaves out, by name, the three test_idiff tests and the test_cli test
-# ("... diff answers as idiff does on those files") that run the real idiff program beside ours: agreement with
+# The debug preset (CMakePresets.json) also leaves out, by name, the four test_idiff tests that hold ours to idiff
+# (three run the real idiff beside it, one reads its recorded answers) and the test_cli test ("... diff answers as
+# idiff does on those files") that runs it too: agreement with
 # another program is established by the release run (and by diff/idiff_text); test_idiff's own tests of every option
 # still run under the sanitizers.
 set(sanitized_suite_sample default/spot default/phong-lights default/color-material-faces
