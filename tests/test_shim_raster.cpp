@@ -59,12 +59,15 @@ void prologue(const Gl& gl, GLenum stencil_pass) {
 }
 
 // Renders the scene on Mesa and the shim (the shim under `profile`) and compares every pixel.
+// With `depth_differing`, also how many pixels' depth (GL_DEPTH_COMPONENT as GL_UNSIGNED_INT) differs.
 Diff compare(const Scene& scene, GLenum type, int w = 128, int h = 128, std::vector<std::uint8_t>* shim_stencil = nullptr,
-             const char* profile = FFSHIM_RASTER_DRIVER, GLenum stencil_pass = GL_INCR) {
+             const char* profile = FFSHIM_RASTER_DRIVER, GLenum stencil_pass = GL_INCR,
+             std::size_t* depth_differing = nullptr) {
     Target mesa(false, type, w, h), shim(true, type, w, h);
     ffshim_select_profile(shim.ctx, profile);
     Diff d;
     std::vector<std::uint8_t> s[2];
+    std::vector<std::uint32_t> z[2];
     Target* t[2] = {&mesa, &shim};
     for (int k = 0; k < 2; ++k) {
         t[k]->bind();
@@ -72,6 +75,14 @@ Diff compare(const Scene& scene, GLenum type, int w = 128, int h = 128, std::vec
         scene(t[k]->gl);
         t[k]->gl.Finish();
         s[k] = t[k]->stencil();
+        if (depth_differing) {
+            z[k].assign(std::size_t(w) * std::size_t(h), 0);
+            t[k]->gl.ReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, z[k].data());
+        }
+    }
+    if (depth_differing) {
+        *depth_differing = 0;
+        for (std::size_t i = 0; i < z[0].size(); ++i) *depth_differing += z[0][i] != z[1][i];
     }
     d.pixels = std::size_t(w) * h;
     for (std::size_t i = 0; i < d.pixels; ++i) {
@@ -431,25 +442,6 @@ TEST_CASE("a longer randomized comparison over 40 seeds matches Mesa", "[shim][r
     CHECK(total.differing == 0);
 }
 
-// The depth buffers the scene leaves on Mesa and on the shim (GL_DEPTH_COMPONENT as GL_UNSIGNED_INT): how many
-// pixels differ.
-std::size_t depth_differing(const Scene& scene, GLenum type, int w, int h, GLenum stencil_pass) {
-    Target mesa(false, type, w, h), shim(true, type, w, h);
-    std::vector<std::uint32_t> z[2];
-    Target* t[2] = {&mesa, &shim};
-    for (int k = 0; k < 2; ++k) {
-        t[k]->bind();
-        prologue(t[k]->gl, stencil_pass);
-        scene(t[k]->gl);
-        t[k]->gl.Finish();
-        z[k].assign(std::size_t(w) * std::size_t(h), 0);
-        t[k]->gl.ReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, z[k].data());
-    }
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < z[0].size(); ++i) n += z[0][i] != z[1][i];
-    return n;
-}
-
 // Issue 20: ffconform's own frame marks coverage with GL_REPLACE (or a state keeps the stencil), which llvmpipe's
 // profile draws in its one-pass AVX2 loop (rs_llvmpipe.cpp triangle_rows_avx2) where no other step applies: smooth
 // and flat, perspective-correct (w != 1) and with the secondary colour added (separate specular), without and with
@@ -519,11 +511,12 @@ TEST_CASE("triangles under coverage marking (GL_REPLACE, GL_KEEP) match Mesa bit
                     }
                     gl.End();
                 };
-                const Diff d = compare(scene, type, 128, 128, nullptr, FFSHIM_RASTER_DRIVER, pass);
+                std::size_t depth_differing = 0;
+                const Diff d = compare(scene, type, 128, 128, nullptr, FFSHIM_RASTER_DRIVER, pass, &depth_differing);
                 report("coverage marking", d);
                 CHECK(d.differing == 0);
                 CHECK(d.stencil_differing == 0);
-                CHECK(depth_differing(scene, type, 128, 128, pass) == 0);
+                CHECK(depth_differing == 0);
             }
 }
 

@@ -250,17 +250,7 @@ std::string points_reply(Backend& backend, Reader& in) {
     if (status) status = backend.render_points_into(*scene, points, image);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!status) return error_reply(status.error().message, ms);
-    std::string reply;
-    put_u32(reply, kRenderOk);
-    put_u32(reply, 1);
-    put_f64(reply, ms);
-    put_u32(reply, static_cast<std::uint32_t>(image.width));
-    put_u32(reply, static_cast<std::uint32_t>(image.height));
-    put_u32(reply, kHasFloat | kHasCoverage);
-    reply.append(reinterpret_cast<const char*>(image.rgba8.data()), image.rgba8.size());
-    reply.append(reinterpret_cast<const char*>(image.rgba_float.data()), image.rgba_float.size() * sizeof(float));
-    reply.append(reinterpret_cast<const char*>(image.coverage.data()), image.coverage.size());
-    return reply;
+    return frame_reply(image, ms); // blank_image's float and coverage planes, which the points fill
 }
 
 // The knife-edge mask request (kKnifeEdgeMaskRequest, after its code): the case's mask scene made here and rendered.
