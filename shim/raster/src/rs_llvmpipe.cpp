@@ -815,8 +815,11 @@ template <bool Fused, int Simd, bool Extra>
     if constexpr (Simd == 1) smooth_span_sse2(t, x0, n, fy, smooth, ops.rgba8, o);
     const bool colored = Simd != 0 && smooth; // col is done
     bool converted = colored && !fog;        // col (and u8 for rgba8) are done
+    // The pixels' x as floats, for the scalar evaluations below only (the lanes, the textured, lit and flat spans
+    // make their own or need none).
     float fx[kChunk];
-    if (!converted)
+    const bool scalar_x = Simd == 0 || (fog && Simd != 2) || (!fragment && !textured && !t.flatshade && !colored);
+    if (scalar_x)
         for (int j = 0; j < n; ++j) fx[j] = static_cast<float>(x0 + j);
     if constexpr (Simd == 0)
         for (int j = 0; j < n; ++j) z24[j] = z24_from_z(eval<Fused>(t.cz, fx[j], fy));
